@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(brdfkit VERSION 0.1.0 DESCRIPTION "BRDFs you can trust, proven by numbers, fast"
+        LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+set(BRDFKIT_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(BRDFKIT_BUILD_TESTS "Build the test suite" ${BRDFKIT_TOP_LEVEL})
+option(BRDFKIT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ${BRDFKIT_TOP_LEVEL})
+option(BRDFKIT_BUILD_NOTEBOOKS "Build the literate programs in notebooks_cpp/" ${BRDFKIT_TOP_LEVEL})
+option(BRDFKIT_BUILD_CLI "Build the brdfkit command-line tool" ON)
+option(BRDFKIT_WARNINGS_AS_ERRORS "Treat warnings in brdfkit's own targets as errors" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+
+# Warnings and flags for brdfkit's own code only; never exported to consumers.
+add_library(brdfkit_options INTERFACE)
+# -Wno-restrict: GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3
+# (GCC bug 105651).
+target_compile_options(brdfkit_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wno-restrict
+                       $<$<BOOL:${BRDFKIT_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# brdfkit_module(<name> [INTERFACE]) defines brdfkit_<name>, exported as brdfkit::<name>.
+function(brdfkit_install_module target)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARGV1})
+  install(TARGETS ${target} EXPORT brdfkitTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+add_subdirectory(fresnel)
+add_subdirectory(brdf)
+add_subdirectory(montecarlo)
+if(BRDFKIT_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
+
+install(EXPORT brdfkitTargets NAMESPACE brdfkit::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
+configure_package_config_file(cmake/brdfkitConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
+
+if(BRDFKIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BRDFKIT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(BRDFKIT_BUILD_NOTEBOOKS)
+  add_subdirectory(notebooks_cpp)
+endif()

@@ -1,0 +1,12 @@
+# Google Benchmark programs. Speed is measured here, never in tests. Run e.g.
+#   build/bench/bench_eval --benchmark_min_time=0.2
+find_package(benchmark CONFIG REQUIRED)
+add_executable(bench_eval eval_bench.cpp)
+target_link_libraries(bench_eval PRIVATE brdfkit::brdf benchmark::benchmark benchmark::benchmark_main
+                      $<BUILD_INTERFACE:brdfkit_options>)
+# The scalar loops are compiled like the library's batch kernel, so "scalar" means one call per
+# pair and "batch" means the SoA kernel, not "unoptimised" versus "optimised".
+target_compile_options(bench_eval PRIVATE -fno-math-errno)
+add_executable(bench_checks checks_bench.cpp)
+target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo benchmark::benchmark
+                      benchmark::benchmark_main $<BUILD_INTERFACE:brdfkit_options>)

@@ -1,0 +1,62 @@
+// The whole `brdfkit check` suite on one material, and what plain uniform random sampling would
+// need for the same albedo error: its per-sample variance and cost are measured here, then
+// scaled to the number of samples that gives the suite's sigma (1e-4) at every angle.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/montecarlo/checks.hpp"
+#include "brdfkit/montecarlo/integrate.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::montecarlo;
+
+const char* kGold = R"({"name":"gold","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
+  "masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.2211,0.4283,1.3319],
+  "k":[3.2154,2.4599,1.8693]}})";
+
+void BM_CheckSuite(benchmark::State& st) {
+  const AnalyticBrdf f(parse_material(kGold, "gold"));
+  CheckOptions o;
+  for (auto _ : st) benchmark::DoNotOptimize(run_checks(f, o));
+}
+BENCHMARK(BM_CheckSuite)->Unit(benchmark::kMillisecond);
+
+void BM_EnergyCheck(benchmark::State& st) {
+  const AnalyticBrdf f(parse_material(kGold, "gold"));
+  CheckOptions o;
+  for (auto _ : st) benchmark::DoNotOptimize(check_energy(f, o));
+}
+BENCHMARK(BM_EnergyCheck)->Unit(benchmark::kMillisecond);
+
+// Time the energy check would take with uniform random points and the uniform mapping, at the
+// same sigma (1e-4) at every angle: sum over angles of N_needed x measured time per sample.
+void BM_EnergyUniformRandomSameError(benchmark::State& st) {
+  const AnalyticBrdf f(parse_material(kGold, "gold"));
+  const CheckOptions o;
+  double extrapolated = 0;
+  for (auto _ : st) {
+    extrapolated = 0;
+    for (double td : o.energy_theta_deg) {
+      const Vec3<double> wi = spherical_direction(td * math::kPi / 180, 0.3);
+      IntegratorOptions io;
+      io.points = PointSet::random;
+      io.mapping = Mapping::uniform;
+      io.samples = 1 << 16;
+      io.replicates = 1;
+      const auto t0 = std::chrono::steady_clock::now();
+      const RgbEstimate e = reflected_energy(f, wi, io);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s = std::max({e.std_error.x, e.std_error.y, e.std_error.z});
+      const double n_needed = static_cast<double>(io.samples) * (s / o.albedo_sigma) * (s / o.albedo_sigma);
+      extrapolated += dt / static_cast<double>(io.samples) * n_needed;
+    }
+  }
+  st.counters["uniform_random_seconds_for_sigma_1e-4"] = extrapolated;
+}
+BENCHMARK(BM_EnergyUniformRandomSameError)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace

@@ -1,0 +1,171 @@
+// BRDF evaluation throughput: scalar (one templated call per pair) against the SoA batch
+// kernel, float and double, for several term combinations; exact Fresnel against Schlick.
+// Inputs: 8192 random pairs (L2-resident), 6% below the horizon, alpha = 0.3.
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "brdfkit/brdf/batch.hpp"
+
+namespace {
+
+using namespace brdfkit;
+
+MaterialParams<double> variant(int v) {
+  MaterialParams<double> p;
+  p.alpha_x = p.alpha_y = 0.3;
+  p.kd = {0.3, 0.2, 0.1};
+  p.ks = {0.7, 0.8, 0.9};
+  switch (v) {
+    case 0:  // the research baseline: Beckmann, V-cavity, Schlick, + Lambert
+      p.masking = Masking::v_cavity;
+      p.fresnel = FresnelType::schlick;
+      break;
+    case 1:  // same with the exact dielectric Fresnel
+      p.masking = Masking::v_cavity;
+      p.fresnel = FresnelType::dielectric;
+      break;
+    case 2:  // exact conductor, height-correlated exact Smith
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::conductor;
+      p.eta = {0.22, 0.43, 1.33};
+      p.k = {3.2, 2.46, 1.87};
+      break;
+    case 3:  // separable rational Smith, dielectric
+      p.masking = Masking::smith_separable;
+      p.smith_form = SmithForm::rational;
+      p.fresnel = FresnelType::dielectric;
+      break;
+    default:  // Lambert only
+      p.model = Model::lambert;
+      break;
+  }
+  update_derived(p);
+  return p;
+}
+const char* kNames[] = {"vcavity_schlick", "vcavity_dielectric", "smith_conductor", "smith_rational_dielectric",
+                        "lambert_only"};
+
+template <class T>
+struct Data {
+  std::vector<T> c[6];
+  std::vector<T> r, g, b;
+  explicit Data(std::size_t n) : r(n), g(n), b(n) {
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int w = 0; w < 2; ++w) {
+        const double z = u(rng) * 1.06 - 0.06, rr = std::sqrt(std::max(0.0, 1 - z * z)), phi = 6.283185307 * u(rng);
+        c[3 * w].push_back(T(rr * std::cos(phi)));
+        c[3 * w + 1].push_back(T(rr * std::sin(phi)));
+        c[3 * w + 2].push_back(T(z));
+      }
+  }
+};
+
+constexpr std::size_t kN = 8192;
+
+template <class T>
+void BM_Scalar(benchmark::State& st) {
+  const MaterialParams<T> p = cast_params<T>(variant(static_cast<int>(st.range(0))));
+  Data<T> d(kN);
+  for (auto _ : st) {
+    for (std::size_t j = 0; j < kN; ++j) {
+      const Rgb<T> f = eval_material(p, Vec3<T>(d.c[0][j], d.c[1][j], d.c[2][j]),
+                                     Vec3<T>(d.c[3][j], d.c[4][j], d.c[5][j]));
+      d.r[j] = f.x;
+      d.g[j] = f.y;
+      d.b[j] = f.z;
+    }
+    benchmark::DoNotOptimize(d.r.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kN));
+  st.SetLabel(kNames[st.range(0)]);
+}
+
+template <class T>
+void BM_Batch(benchmark::State& st) {
+  const MaterialParams<T> p = cast_params<T>(variant(static_cast<int>(st.range(0))));
+  Data<T> d(kN);
+  for (auto _ : st) {
+    eval_batch(p, {d.c[0], d.c[1], d.c[2]}, {d.c[3], d.c[4], d.c[5]}, {d.r, d.g, d.b});
+    benchmark::DoNotOptimize(d.r.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kN));
+  st.SetLabel(kNames[st.range(0)]);
+}
+
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 4);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 4);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 4);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 4);
+
+// Fresnel alone, one channel, cos spread evenly over [0, 1].
+template <class T, int Kind>
+void BM_Fresnel(benchmark::State& st) {
+  std::vector<T> c(4096), out(4096);
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = T((i + 0.5) / c.size());
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if constexpr (Kind == 0) out[i] = fresnel_schlick(c[i], T(0.04));
+      if constexpr (Kind == 1) out[i] = fresnel_dielectric(c[i], T(1.5));
+      if constexpr (Kind == 2) out[i] = fresnel_conductor(c[i], T(0.22), T(3.2));
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * c.size()));
+}
+BENCHMARK_TEMPLATE(BM_Fresnel, float, 0)->Name("BM_Fresnel<float>/schlick");
+BENCHMARK_TEMPLATE(BM_Fresnel, float, 1)->Name("BM_Fresnel<float>/exact_dielectric");
+BENCHMARK_TEMPLATE(BM_Fresnel, float, 2)->Name("BM_Fresnel<float>/exact_conductor");
+BENCHMARK_TEMPLATE(BM_Fresnel, double, 0)->Name("BM_Fresnel<double>/schlick");
+BENCHMARK_TEMPLATE(BM_Fresnel, double, 1)->Name("BM_Fresnel<double>/exact_dielectric");
+BENCHMARK_TEMPLATE(BM_Fresnel, double, 2)->Name("BM_Fresnel<double>/exact_conductor");
+
+}  // namespace
+
+// This core's fp32 FMA throughput, measured in the same run: 12 independent chains of
+// 512-bit (or 256-bit) FMAs. flops = 2 x 16 (or 8) per instruction.
+#if defined(__x86_64__)
+#include <immintrin.h>
+namespace {
+__attribute__((target("avx512f"))) void BM_PeakFma512(benchmark::State& st) {
+  if (!__builtin_cpu_supports("avx512f")) {
+    st.SkipWithError("no AVX-512");
+    return;
+  }
+  __m512 a[12];
+  for (int i = 0; i < 12; ++i) a[i] = _mm512_set1_ps(1.0f + i * 1e-3f);
+  const __m512 b = _mm512_set1_ps(0.9999f), c = _mm512_set1_ps(1e-4f);
+  for (auto _ : st) {
+    for (int k = 0; k < 1000; ++k)
+      for (int i = 0; i < 12; ++i) a[i] = _mm512_fmadd_ps(a[i], b, c);
+    benchmark::DoNotOptimize(a);
+  }
+  st.counters["GFLOPs"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 32,
+                                             benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_PeakFma512);
+__attribute__((target("avx2,fma"))) void BM_PeakFma256(benchmark::State& st) {
+  if (!__builtin_cpu_supports("fma")) {
+    st.SkipWithError("no FMA");
+    return;
+  }
+  __m256 a[12];
+  for (int i = 0; i < 12; ++i) a[i] = _mm256_set1_ps(1.0f + i * 1e-3f);
+  const __m256 b = _mm256_set1_ps(0.9999f), c = _mm256_set1_ps(1e-4f);
+  for (auto _ : st) {
+    for (int k = 0; k < 1000; ++k)
+      for (int i = 0; i < 12; ++i) a[i] = _mm256_fmadd_ps(a[i], b, c);
+    benchmark::DoNotOptimize(a);
+  }
+  st.counters["GFLOPs"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 16,
+                                             benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+BENCHMARK(BM_PeakFma256);
+}  // namespace
+#endif

@@ -1,0 +1,194 @@
+// The Beckmann microfacet distribution: D, Smith's Lambda, and sampling with pdfs.
+// Isotropic when alpha_x == alpha_y; alpha_x is the RMS slope along the tangent (+x).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "brdfkit/brdf/conventions.hpp"
+
+namespace brdfkit {
+
+/// Exponent of the Beckmann D beyond which D is treated as exactly 0: e^-80 = 1.8e-35, which is
+/// representable in float, so D never produces a denormal, and the dropped tail is at most
+/// ~1e-29 for any alpha in [1e-4, 100] (it also keeps 1/cos^4 finite at grazing half vectors).
+inline constexpr double kBeckmannMaxExponent = 80.0;
+
+/// Beckmann D(h), normalised: integral of D(m)(m.n) dm = 1.
+/// Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces", eq. 25, with
+/// the anisotropic slope scaling of Heitz 2014, "Understanding the Masking-Shadowing Function",
+/// eq. 82. tan^2(theta) is taken from the components, (hx^2 + hy^2) / hz^2 = |n x h|^2 / hz^2,
+/// never from 1 - cos^2, which costs 2e-3 relative error at alpha = 0.01 in float.
+/// Written with one division per call (the reciprocals of alpha are loop-invariant and hoisted).
+template <class T>
+inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
+  using math::select;
+  const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
+  const T s = math::sqr(h.x * iax) + math::sqr(h.y * iay);  // tan^2 / alpha^2 * hz^2
+  const bool up = h.z > T(0);
+  const T inv_hz2 = T(1) / select(up, h.z * h.z, T(1));
+  // below the horizon the exponent is set beyond the cut-off, so one comparison decides
+  const T e = select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent));
+  const bool keep = e < T(kBeckmannMaxExponent);
+  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * iax * iay) * inv_hz2 * inv_hz2;
+  return select(keep, d, T(0));
+}
+
+/// The argument a = 1 / (alpha(phi) tan theta) of Smith's Lambda for direction w, with the
+/// anisotropic projected alpha (Heitz 2014, eq. 80). Floored at 1e-30 so that a direction on
+/// the horizon gives a huge finite Lambda (G1 ~ 0) rather than inf.
+template <class T>
+inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  using math::select;
+  const T s2 = math::sqr(alpha_x * w.x) + math::sqr(alpha_y * w.y);  // (alpha tan * cos)^2
+  const bool along_normal = s2 <= T(0);
+  const T a = math::max(w.z, T(0)) / math::sqrt(select(along_normal, T(1), s2));
+  return select(along_normal, T(std::numeric_limits<float>::max()), math::max(a, T(1e-30)));
+}
+
+/// Exact Smith Lambda for Beckmann. Heitz 2014, eq. 69:
+/// Lambda(a) = (erf(a) - 1)/2 + exp(-a^2)/(2 a sqrt(pi)), written with erfc, because erf(a) - 1
+/// cancels completely for large a (Lambda(3) would lose all digits in float).
+template <class T>
+inline T beckmann_lambda_exact_a(T a) {
+  using math::select;
+  const bool tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
+  const T as = select(tiny, T(1), a);
+  const T l = T(0.5) * (math::exp_nonpositive(-as * as) / (as * T(math::kSqrtPi)) - math::erfc(as));
+  return select(tiny, T(0), math::max(l, T(0)));
+}
+
+/// Rational approximation of the Beckmann Lambda: Walter et al. 2007, eq. 27 (its G1), the
+/// same expression Heitz 2014 gives below eq. 69. Within 0.35% of the exact G1. Clamped at 0:
+/// just below a = 1.6 the fit overshoots G1 = 1 by 6e-5.
+template <class T>
+inline T beckmann_lambda_rational_a(T a) {
+  using math::select;
+  const bool tail = a >= T(1.6);
+  const T as = select(tail, T(1), a);
+  const T l = (T(1) - T(1.259) * as + T(0.396) * as * as) / (T(3.535) * as + T(2.181) * as * as);
+  return select(tail, T(0), math::max(l, T(0)));
+}
+
+template <class T>
+inline T beckmann_lambda(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  return beckmann_lambda_exact_a(beckmann_smith_a(w, alpha_x, alpha_y));
+}
+template <class T>
+inline T beckmann_lambda_rational(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  return beckmann_lambda_rational_a(beckmann_smith_a(w, alpha_x, alpha_y));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampling (double precision; these are used by the Monte Carlo checks, not by shaders).
+
+/// erf^-1(x) for x in (-1, 1): Giles 2010, "Approximating the erfinv function" (single
+/// precision branch), refined to double precision by Newton steps on erf.
+inline double erfinv(double x) {
+  if (!(x > -1.0)) return -std::numeric_limits<double>::infinity();
+  if (!(x < 1.0)) return std::numeric_limits<double>::infinity();
+  double w = -std::log((1.0 - x) * (1.0 + x)), p;
+  if (w < 5.0) {
+    w -= 2.5;
+    p = 2.81022636e-08;
+    p = 3.43273939e-07 + p * w;
+    p = -3.5233877e-06 + p * w;
+    p = -4.39150654e-06 + p * w;
+    p = 0.00021858087 + p * w;
+    p = -0.00125372503 + p * w;
+    p = -0.00417768164 + p * w;
+    p = 0.246640727 + p * w;
+    p = 1.50140941 + p * w;
+  } else {
+    w = std::sqrt(w) - 3.0;
+    p = -0.000200214257;
+    p = 0.000100950558 + p * w;
+    p = 0.00134934322 + p * w;
+    p = -0.00367342844 + p * w;
+    p = 0.00573950773 + p * w;
+    p = -0.0076224613 + p * w;
+    p = 0.00943887047 + p * w;
+    p = 1.00167406 + p * w;
+    p = 2.83297682 + p * w;
+  }
+  double y = p * x;
+  for (int i = 0; i < 4; ++i) {
+    // Newton on erf(y) = x. The residual erf(y) - x is formed from erfc on either tail, where
+    // erf(y) and x agree in all their leading digits.
+    const double r = y > 0 ? (1.0 - x) - std::erfc(y) : std::erfc(-y) - (1.0 + x);
+    const double d = 2.0 / math::kSqrtPi * std::exp(-y * y);
+    y -= r / d;
+  }
+  return y;
+}
+
+/// Microfacet normal from the distribution of normals, D(h) (h.n): Walter et al. 2007,
+/// eq. 28-29, with the anisotropic azimuth of the stretched Gaussian slopes.
+/// pdf of h = beckmann_d(h) * h.z.
+inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, double alpha_y) {
+  // Slopes are Gaussian with std alpha/sqrt(2) per axis: radius^2 = -ln(1 - u1), phi = 2 pi u2.
+  const double r = std::sqrt(-std::log1p(-u.x));
+  const double phi = 2.0 * math::kPi * u.y;
+  const double sx = alpha_x * r * std::cos(phi), sy = alpha_y * r * std::sin(phi);
+  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
+  return {-sx * inv, -sy * inv, inv};
+}
+
+/// Visible-normal sampling: h drawn with density G1(wo, h) max(0, wo.h) D(h) / wo.z
+/// (Heitz & d'Eon 2014, "Importance Sampling Microfacet-Based BSDFs using the Distribution of
+/// Visible Normals": stretch, sample the alpha = 1 visible slopes, rotate, unstretch).
+/// For alpha = 1 the visible x-slope has density proportional to exp(-x^2)(1 - x tan theta) on
+/// x < cot theta; its CDF in the erf domain b = erf(x) is
+///   C(b) = (1 + b + tan theta exp(-erfinv(b)^2) / sqrt(pi)) / (1 + erf(cot) + tan exp(-cot^2)/sqrt(pi)),
+/// with dC/db proportional to 1 - x tan theta; it is inverted by safeguarded Newton steps
+/// (the approach of Jakob 2014, "An Improved Visible Normal Sampling Routine for the Beckmann
+/// Distribution"). The y-slope is an independent Gaussian.
+inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<double>& u,
+                                            double alpha_x, double alpha_y) {
+  // 1. stretch
+  Vec3<double> ws(alpha_x * wo.x, alpha_y * wo.y, wo.z);
+  const double len = std::sqrt(ws.x * ws.x + ws.y * ws.y + ws.z * ws.z);
+  ws /= len;
+  const double sin_t = std::sqrt(ws.x * ws.x + ws.y * ws.y);
+  const double cos_t = ws.z;
+  const double cos_phi = sin_t > 0 ? ws.x / sin_t : 1.0;
+  const double sin_phi = sin_t > 0 ? ws.y / sin_t : 0.0;
+  // 2. sample the x-slope by inverting C(b)
+  const double u1 = std::min(std::max(u.x, 1e-12), 1.0 - 1e-12);
+  double slope_x;
+  if (sin_t <= 1e-12) {
+    slope_x = erfinv(2.0 * u1 - 1.0);
+  } else {
+    const double tan_t = sin_t / cos_t;
+    const double cot_t = cos_t / sin_t;
+    double lo = -1.0, hi = std::erf(cot_t);
+    const double norm = 1.0 / (1.0 + hi + tan_t * std::exp(-cot_t * cot_t) / math::kSqrtPi);
+    double b = lo + (hi - lo) * u1;
+    for (int it = 0; it < 60; ++it) {
+      if (!(b > lo && b < hi)) b = 0.5 * (lo + hi);
+      const double x = erfinv(b);
+      const double value = norm * (1.0 + b + tan_t * std::exp(-x * x) / math::kSqrtPi) - u1;
+      if (std::abs(value) < 1e-13) break;
+      if (value > 0) hi = b; else lo = b;
+      const double deriv = norm * (1.0 - x * tan_t);
+      b -= value / deriv;
+      if (hi - lo < 1e-16) break;
+    }
+    slope_x = erfinv(b);
+  }
+  const double slope_y = erfinv(2.0 * std::min(std::max(u.y, 1e-12), 1.0 - 1e-12) - 1.0);
+  // 3. rotate and 4. unstretch
+  const double sx = alpha_x * (cos_phi * slope_x - sin_phi * slope_y);
+  const double sy = alpha_y * (sin_phi * slope_x + cos_phi * slope_y);
+  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
+  return {-sx * inv, -sy * inv, inv};
+}
+
+/// Mirror reflection of wo about h.
+template <class T>
+inline Vec3<T> reflect_about(const Vec3<T>& wo, const Vec3<T>& h) {
+  const T d = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  return h * (T(2) * d) - wo;
+}
+
+}  // namespace brdfkit

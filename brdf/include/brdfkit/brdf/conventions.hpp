@@ -1,0 +1,64 @@
+// brdfkit's conventions, stated once for every header in brdf/.
+//
+//  * Local shading frame: the normal is +z; the tangent (the direction of alpha_x for an
+//    anisotropic material) is +x.
+//  * wi points toward the light, wo toward the viewer; both are unit vectors pointing away
+//    from the surface. f(wi, wo) is the BRDF itself: it excludes the cosine factor. It is 0
+//    when either direction is at or below the horizon (these are reflection-only models).
+//  * h = normalize(wi + wo) is the half vector; cos_d = wi.h = wo.h.
+//  * Every microfacet distribution D is normalised so that the projected microfacet area is
+//    one: integral over the hemisphere of D(m) (m.n) dm = 1.
+//  * pdfs are per unit solid angle of the sampled direction.
+//  * The width parameter is always called alpha: for Beckmann it is the RMS slope, for the
+//    course notes' Gaussian it is m, in radians of theta_h. brdfkit has no "roughness".
+//  * Colour is per channel: every colour quantity is an Rgb<T>.
+//  * One body per term, templated on the scalar T (float, double, ceres::Jet): see scalar.hpp.
+#pragma once
+
+#include "brdfkit/scalar.hpp"
+
+namespace brdfkit {
+
+/// Geometry of one (wi, wo) pair in the local frame.
+template <class T>
+struct HalfVector {
+  Vec3<T> h;    ///< unit half vector; (0, 0, 1) when the pair is not valid
+  T cos_i;      ///< n.wi
+  T cos_o;      ///< n.wo
+  T cos_d;      ///< wi.h = wo.h
+  bool valid;   ///< both directions strictly above the horizon
+};
+
+/// Half vector and cosines. Both directions above the horizon make |wi + wo| >= cos_i + cos_o
+/// > 0, so the normalisation is safe whenever the pair is valid.
+template <class T>
+inline HalfVector<T> half_vector(const Vec3<T>& wi, const Vec3<T>& wo) {
+  using math::select;
+  HalfVector<T> g;
+  g.cos_i = wi.z;
+  g.cos_o = wo.z;
+  g.valid = math::both_positive(wi.z, wo.z);
+  const Vec3<T> s = wi + wo;
+  const T len2 = s.x * s.x + s.y * s.y + s.z * s.z;
+  const T inv = T(1) / math::sqrt(select(g.valid, len2, T(1)));
+  g.h = Vec3<T>(select(g.valid, s.x * inv, T(0)), select(g.valid, s.y * inv, T(0)),
+                select(g.valid, s.z * inv, T(1)));
+  g.cos_d = math::max(wi.x * g.h.x + wi.y * g.h.y + wi.z * g.h.z, T(0));
+  return g;
+}
+
+/// Unit direction from spherical angles (theta from +z, phi from +x toward +y).
+template <class T>
+inline Vec3<T> spherical_direction(T theta, T phi) {
+  const T s = math::sin(theta);
+  return {s * math::cos(phi), s * math::sin(phi), math::cos(theta)};
+}
+
+/// Rotation about the normal by angle phi.
+template <class T>
+inline Vec3<T> rotate_about_normal(const Vec3<T>& w, T phi) {
+  const T c = math::cos(phi), s = math::sin(phi);
+  return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
+}
+
+}  // namespace brdfkit

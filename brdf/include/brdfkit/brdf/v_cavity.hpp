@@ -1,0 +1,34 @@
+// The Cook-Torrance V-cavity shadowing-masking term, as in the course notes:
+// G = min(1, Gs, Gm), Gm = 2 (N.H)(N.V) / (V.H), Gs = 2 (N.H)(N.L) / (V.H).
+#pragma once
+
+#include "brdfkit/brdf/conventions.hpp"
+
+namespace brdfkit {
+
+/// V-cavity masking of one direction w by facet h: min(1, 2 (n.h)(n.w) / (w.h)), 0 when w sees
+/// the back of the facet. Blinn 1977 from Torrance & Sparrow 1967; in Heitz 2014 (§4) it is a
+/// valid, normalised masking function for any D, of a different microsurface than Smith's.
+template <class T>
+inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
+  using math::select;
+  const T wh = w.x * h.x + w.y * h.y + w.z * h.z;
+  const bool front = math::all_positive(wh, w.z, h.z);
+  const T g = T(2) * h.z * w.z / select(front, wh, T(1));
+  return select(front, math::min(T(1), g), T(0));
+}
+
+/// Cook & Torrance 1982, "A Reflectance Model for Computer Graphics", the G term:
+/// min(1, Gs, Gm) = min(1, 2 (n.h) min(n.wi, n.wo) / (wo.h)): for a reflection pair
+/// wi.h = wo.h, so the two ratios share their denominator (one division, as in the notes).
+template <class T>
+inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
+  using math::select;
+  const T vh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  const T cmin = math::min(wi.z, wo.z);
+  const bool front = math::all_positive(vh, cmin, h.z);
+  const T g = T(2) * h.z * cmin / select(front, vh, T(1));
+  return select(front, math::min(T(1), g), T(0));
+}
+
+}  // namespace brdfkit

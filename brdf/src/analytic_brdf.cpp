@@ -1,0 +1,96 @@
+#include "brdfkit/brdf/analytic_brdf.hpp"
+
+#include <algorithm>
+
+namespace brdfkit {
+
+std::string to_string(SpecularSampling s) {
+  switch (s) {
+    case SpecularSampling::d: return "d";
+    case SpecularSampling::visible: return "visible";
+    default: return "automatic";
+  }
+}
+
+AnalyticBrdf::AnalyticBrdf(Material m, SpecularSampling s) : material_(std::move(m)) {
+  validate(material_.params);
+  update_derived(material_.params);
+  const MaterialParams<double>& p = material_.params;
+  if (s == SpecularSampling::automatic)
+    s = p.masking == Masking::v_cavity || p.distribution == Distribution::gaussian
+            ? SpecularSampling::d
+            : SpecularSampling::visible;
+  sampling_ = s;
+  if (p.model == Model::lambert) {
+    p_spec_ = 0;
+  } else {
+    const double kd = std::max({p.kd.x, p.kd.y, p.kd.z});
+    const double ks = std::max({p.ks.x, p.ks.y, p.ks.z});
+    p_spec_ = kd + ks > 0 ? ks / (kd + ks) : 0;
+  }
+}
+
+Rgb<double> AnalyticBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  return eval_material(material_.params, wi, wo);
+}
+
+double AnalyticBrdf::d(const Vec3<double>& m) const { return microfacet_d(material_.params, m); }
+
+double AnalyticBrdf::g1(const Vec3<double>& w, const Vec3<double>& m) const {
+  return microfacet_g1(material_.params, w, m);
+}
+
+double AnalyticBrdf::width() const {
+  return std::min(material_.params.alpha_x, material_.params.alpha_y);
+}
+
+double AnalyticBrdf::g1_tolerance() const {
+  const MaterialParams<double>& p = material_.params;
+  return p.masking != Masking::v_cavity && p.smith_form == SmithForm::rational ? 0.0035 : 0.0;
+}
+
+double AnalyticBrdf::specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi) const {
+  const MaterialParams<double>& p = material_.params;
+  if (wo.z <= 0 || wi.z <= 0) return 0;
+  const HalfVector<double> g = half_vector(wi, wo);
+  const double wo_h = wo.x * g.h.x + wo.y * g.h.y + wo.z * g.h.z;
+  if (wo_h <= 0) return 0;
+  const double dh = beckmann_d(g.h, p.alpha_x, p.alpha_y);
+  if (sampling_ == SpecularSampling::visible) {
+    // density of h is G1(wo, h) (wo.h) D(h) / wo.z; the reflection Jacobian is 1 / (4 wo.h)
+    const double g1 = smith_g1(wo, g.h, p.alpha_x, p.alpha_y, SmithForm::exact);
+    return g1 * dh / (4.0 * wo.z);
+  }
+  return dh * g.h.z / (4.0 * wo_h);
+}
+
+BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in) const {
+  BrdfSample s;
+  if (wo.z <= 0) return s;
+  Vec2<double> u = u_in;
+  const MaterialParams<double>& p = material_.params;
+  if (u.x < p_spec_) {
+    u.x = std::min(u.x / p_spec_, std::nextafter(1.0, 0.0));
+    const Vec3<double> h = sampling_ == SpecularSampling::visible
+                               ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
+                               : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
+    s.wi = reflect_about(wo, h);
+  } else {
+    u.x = p_spec_ > 0 ? std::min((u.x - p_spec_) / (1 - p_spec_), std::nextafter(1.0, 0.0)) : u.x;
+    s.wi = sample_cosine_hemisphere(u);
+  }
+  if (s.wi.z <= 0) return s;
+  s.pdf = pdf(wo, s.wi);
+  if (!(s.pdf > 0)) return s;
+  s.valid = true;
+  s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
+  return s;
+}
+
+double AnalyticBrdf::pdf(const Vec3<double>& wo, const Vec3<double>& wi) const {
+  if (wi.z <= 0 || wo.z <= 0) return 0;
+  const double diffuse = (1 - p_spec_) * cosine_hemisphere_pdf(wi);
+  return p_spec_ > 0 ? diffuse + p_spec_ * specular_pdf(wo, wi) : diffuse;
+}
+
+}  // namespace brdfkit

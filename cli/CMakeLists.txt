@@ -1,0 +1,10 @@
+# The brdfkit command-line tool.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(brdfkit
+  main.cpp
+  check_command.cpp
+  eval_command.cpp
+  output.cpp)
+target_link_libraries(brdfkit PRIVATE brdfkit::montecarlo CLI11::CLI11 $<BUILD_INTERFACE:brdfkit_options>)
+target_compile_definitions(brdfkit PRIVATE BRDFKIT_VERSION="${PROJECT_VERSION}")
+install(TARGETS brdfkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

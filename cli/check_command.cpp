@@ -1,0 +1,155 @@
+#include <iostream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/montecarlo/checks.hpp"
+#include "commands.hpp"
+#include "output.hpp"
+
+namespace brdfkit::cli {
+
+std::unique_ptr<AnalyticBrdf> load_analytic(const std::filesystem::path& file,
+                                            SpecularSampling sampling) {
+  Material m = load_material(file);
+  try {
+    return std::make_unique<AnalyticBrdf>(std::move(m), sampling);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file.string(), "", e.what());
+  }
+}
+
+std::unique_ptr<Brdf> load_brdf(const std::filesystem::path& file, SpecularSampling sampling) {
+  return load_analytic(file, sampling);
+}
+
+namespace {
+
+struct CheckArgs {
+  std::vector<std::string> files;
+  bool json = false;
+  std::size_t samples = 1 << 17;
+  std::uint64_t seed = 1;
+  double sigma = 1e-4;
+  std::string sampling = "auto";
+  std::vector<std::string> skip;
+};
+
+SpecularSampling sampling_from(const std::string& s) {
+  if (s == "auto") return SpecularSampling::automatic;
+  if (s == "d") return SpecularSampling::d;
+  return SpecularSampling::visible;
+}
+
+nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& file,
+                           const std::string& model, const CheckArgs& a) {
+  nlohmann::json j;
+  j["schema"] = "brdfkit.check/1";
+  j["file"] = file;
+  j["material"] = r.brdf;
+  j["model"] = model;
+  j["seed"] = a.seed;
+  j["samples"] = a.samples;
+  j["albedo_sigma_target"] = a.sigma;
+  j["passed"] = r.ok();
+  j["seconds"] = r.seconds;
+  for (const auto& c : r.checks) {
+    nlohmann::json cj;
+    cj["name"] = c.name;
+    cj["passed"] = c.passed;
+    cj["expected_pass"] = c.expected_pass;
+    cj["as_expected"] = c.ok();
+    cj["skipped"] = c.skipped;
+    cj["value"] = c.value;
+    cj["std_error"] = c.std_error;
+    cj["threshold"] = c.threshold;
+    cj["rule"] = c.rule;
+    cj["detail"] = c.detail;
+    cj["seconds"] = c.seconds;
+    j["checks"].push_back(cj);
+  }
+  for (const auto& p : r.energy_curve) {
+    j["energy_curve"].push_back({{"theta_deg", p.theta_deg},
+                                 {"energy", rgb_json(p.energy.value)},
+                                 {"std_error", rgb_json(p.energy.std_error)},
+                                 {"samples", p.energy.n}});
+  }
+  return j;
+}
+
+std::string report_table(const montecarlo::CheckReport& r, const std::string& model) {
+  std::vector<std::vector<std::string>> rows{{"check", "result", "value", "sigma", "threshold"}};
+  for (const auto& c : r.checks) {
+    std::string result = c.skipped ? "skipped" : c.passed ? "pass" : "FAIL";
+    if (!c.skipped && !c.expected_pass) result += c.ok() ? " (expected)" : " (UNEXPECTED)";
+    rows.push_back({c.name, result, c.skipped ? "-" : format_number(c.value, 8),
+                    c.skipped ? "-" : format_number(c.std_error, 3),
+                    c.skipped ? "-" : format_number(c.threshold, 6)});
+  }
+  std::string out = r.brdf + ": " + model + "\n" + render_table(rows);
+  for (const auto& c : r.checks)
+    if (!c.skipped && !c.passed)
+      out += "  " + c.name + ": " + c.rule + "\n    " + c.detail + "\n";
+  int ok = 0, bad = 0;
+  for (const auto& c : r.checks) (c.ok() ? ok : bad) += 1;
+  out += (r.ok() ? "all checks as expected" : "CHECKS FAILED") + std::string(": ") +
+         std::to_string(ok) + " as expected, " + std::to_string(bad) + " not (" +
+         format_number(r.seconds, 3) + " s)\n";
+  return out;
+}
+
+}  // namespace
+
+void register_check(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "check",
+      "Run the property-check suite (reciprocity, energy, isotropy, D normalisation, white "
+      "furnace, chi-square, sample weights, finiteness). Exit 0 if every check is as "
+      "expected, 1 if any fails, 2 for bad input.");
+  cmd->add_option("MATERIAL", a->files, "material JSON file(s)")->required();
+  cmd->add_flag("--json", a->json, "write one JSON document to stdout");
+  cmd->add_option("--samples", a->samples,
+                  "chi-square samples per direction and pairs for reciprocity/isotropy")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of every random choice")->capture_default_str();
+  cmd->add_option("--sigma", a->sigma, "target standard error of each albedo estimate")
+      ->check(CLI::Range(1e-7, 1e-1))
+      ->capture_default_str();
+  cmd->add_option("--sampling", a->sampling, "specular sampling: auto | d | visible")
+      ->check(CLI::IsMember({"auto", "d", "visible"}))
+      ->capture_default_str();
+  cmd->add_option("--skip", a->skip, "skip a check by name (repeatable)")
+      ->check(CLI::IsMember(montecarlo::check_names()));
+  cmd->callback([a, &exit_code] {
+    nlohmann::json many = nlohmann::json::array();
+    bool all_ok = true;
+    std::string text;
+    for (const auto& file : a->files) {
+      auto brdf = load_analytic(file, sampling_from(a->sampling));
+      montecarlo::CheckOptions o;
+      o.seed = a->seed;
+      o.samples = a->samples;
+      o.albedo_sigma = a->sigma;
+      o.skip = a->skip;
+      const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
+      all_ok = all_ok && r.ok();
+      std::string model = describe(brdf->material().params);
+      if (brdf->material().params.model == Model::cook_torrance)
+        model += ", " + to_string(brdf->sampling()) + " sampling";
+      if (a->json)
+        many.push_back(report_json(r, file, model, *a));
+      else
+        std::cout << report_table(r, model) << (a->files.size() > 1 ? "\n" : "") << std::flush;
+    }
+    if (a->json) {
+      if (many.size() == 1)
+        std::cout << many[0].dump(2) << "\n";
+      else
+        std::cout << nlohmann::json{{"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}}.dump(2)
+                  << "\n";
+    }
+    exit_code = all_ok ? kExitOk : kExitCheckFailed;
+  });
+}
+
+}  // namespace brdfkit::cli

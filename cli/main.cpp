@@ -1,0 +1,55 @@
+// brdfkit <command> [options] <files>: see README.md, "CLI reference", or `brdfkit help`.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "brdfkit/error.hpp"
+#include "commands.hpp"
+#include "output.hpp"
+
+int main(int argc, char** argv) {
+  using namespace brdfkit::cli;
+  CLI::App app{"brdfkit: measure, validate, fit and export BRDFs", "brdfkit"};
+  app.set_version_flag("--version", std::string("brdfkit ") + BRDFKIT_VERSION);
+  app.require_subcommand(1);
+  int exit_code = kExitOk;
+  register_check(app, exit_code);
+  register_eval(app, exit_code);
+  register_albedo(app, exit_code);
+  CLI::App* help = app.add_subcommand("help", "Show help for a command: brdfkit help <command>");
+  std::string help_topic;
+  help->add_option("COMMAND", help_topic, "command name");
+  help->callback([&] {
+    if (help_topic.empty()) {
+      std::cout << app.help();
+      return;
+    }
+    CLI::App* sub = nullptr;
+    try {
+      sub = app.get_subcommand(help_topic);
+    } catch (const CLI::OptionNotFound&) {
+    }
+    if (!sub) throw UsageError("help: unknown command \"" + help_topic + "\"");
+    std::cout << sub->help();
+  });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  } catch (const brdfkit::InputError& e) {
+    std::cerr << "brdfkit: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "brdfkit: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "brdfkit: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return exit_code;
+}

@@ -1,0 +1,38 @@
+// Small helpers shared by the CLI commands: number formatting, tables, atomic file output,
+// and the exit-code conventions (0 pass, 1 a check failed, 2 bad usage or bad input).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brdfkit/scalar.hpp"
+
+namespace brdfkit::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitCheckFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Thrown for bad command-line values; main() prints it and exits with 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string format_number(double v, int significant = 6);
+
+/// Parses "x,y,z" into a unit vector; throws UsageError naming the option.
+Vec3<double> parse_direction(const std::string& text, const std::string& option);
+
+/// A plain text table with left-aligned columns.
+std::string render_table(const std::vector<std::vector<std::string>>& rows);
+
+/// Writes text to `path` through a temporary file in the same directory and a rename, so a
+/// failure never leaves half a file behind.
+void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
+
+nlohmann::json rgb_json(const Rgb<double>& c);
+
+}  // namespace brdfkit::cli

@@ -1,0 +1,258 @@
+// Scalar helpers shared by every brdfkit module (it lives in the bottom module, fresnel).
+//
+// Every physical term in brdfkit is one function body templated on the scalar T, instantiated
+// for float (what the GPU computes), double (the reference) and ceres::Jet (fitting). The rules
+// that make one body serve all three:
+//   * transcendentals go through brdfkit::math:: (double -> std::, Jet -> found by ADL,
+//     float -> the branch-free, vectorisable versions below, which the generated GLSL mirrors);
+//   * choices are made with math::select(), never with early returns, so the batch kernels
+//     vectorise and Jets keep their derivatives.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#ifndef GLM_FORCE_XYZW_ONLY
+#error "brdfkit needs GLM_FORCE_XYZW_ONLY (set by the brdfkit::fresnel target): Vec3<ceres::Jet> needs plain members"
+#endif
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace brdfkit {
+
+template <class T>
+using Vec3 = glm::vec<3, T, glm::defaultp>;
+template <class T>
+using Vec2 = glm::vec<2, T, glm::defaultp>;
+/// One value per colour channel (linear RGB). Every colour quantity in brdfkit is per channel.
+template <class T>
+using Rgb = glm::vec<3, T, glm::defaultp>;
+
+namespace detail {
+// Unqualified calls below see the std:: overloads through the using-declarations and the
+// ceres:: overloads for Jets through argument-dependent lookup.
+using std::abs;
+using std::acos;
+using std::asin;
+using std::atan;
+using std::atan2;
+using std::cos;
+using std::erf;
+using std::erfc;
+using std::exp;
+using std::log;
+using std::sin;
+using std::sqrt;
+using std::tan;
+template <class T> inline T adl_abs(const T& x) { return abs(x); }
+template <class T> inline T adl_acos(const T& x) { return acos(x); }
+template <class T> inline T adl_asin(const T& x) { return asin(x); }
+template <class T> inline T adl_atan(const T& x) { return atan(x); }
+template <class T> inline T adl_atan2(const T& y, const T& x) { return atan2(y, x); }
+template <class T> inline T adl_cos(const T& x) { return cos(x); }
+template <class T> inline T adl_erf(const T& x) { return erf(x); }
+template <class T> inline T adl_erfc(const T& x) { return erfc(x); }
+template <class T> inline T adl_exp(const T& x) { return exp(x); }
+template <class T> inline T adl_log(const T& x) { return log(x); }
+template <class T> inline T adl_sin(const T& x) { return sin(x); }
+template <class T> inline T adl_sqrt(const T& x) { return sqrt(x); }
+template <class T> inline T adl_tan(const T& x) { return tan(x); }
+}  // namespace detail
+
+namespace math {
+
+inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kInvPi = 0.31830988618379067154;
+inline constexpr double kSqrtPi = 1.77245385090551602730;
+
+/// Branch-free choice: `c ? a : b`. One spelling for float, double and Jet; the batch kernels
+/// rely on it being if-converted into a blend.
+template <class T>
+inline T select(bool c, const T& a, const T& b) {
+  return c ? a : b;
+}
+template <class T>
+inline T min(const T& a, const T& b) {
+  return a < b ? a : b;
+}
+template <class T>
+inline T max(const T& a, const T& b) {
+  return a < b ? b : a;
+}
+template <class T>
+inline T clamp(const T& x, const T& lo, const T& hi) {
+  return min(max(x, lo), hi);
+}
+template <class T>
+inline T sqr(const T& x) {
+  return x * x;
+}
+
+/// a > 0 && b > 0 as one comparison: GCC 12 does not vectorise a loop whose select mask is
+/// the && (or &) of two comparisons, so the hot terms test min(a, b) > 0 instead.
+template <class T>
+inline bool both_positive(const T& a, const T& b) {
+  return min(a, b) > T(0);
+}
+template <class T>
+inline bool all_positive(const T& a, const T& b, const T& c) {
+  return min(min(a, b), c) > T(0);
+}
+
+#define BRDFKIT_FORWARD_UNARY(name)                                          \
+  inline double name(double x) { return std::name(x); }                      \
+  template <class T>                                                         \
+    requires(!std::is_arithmetic_v<T>)                                       \
+  inline T name(const T& x) {                                                \
+    return detail::adl_##name(x);                                            \
+  }
+
+// float: acos/asin/atan/cos/sin/tan/log/sqrt/abs go to std:: (sqrt and abs vectorise with
+// -fno-math-errno); exp and erfc have float versions of their own below.
+#define BRDFKIT_FORWARD_UNARY_WITH_FLOAT(name) \
+  inline float name(float x) { return std::name(x); } \
+  BRDFKIT_FORWARD_UNARY(name)
+
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(abs)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(acos)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(asin)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(atan)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(cos)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(erf)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(log)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(sin)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(sqrt)
+BRDFKIT_FORWARD_UNARY_WITH_FLOAT(tan)
+BRDFKIT_FORWARD_UNARY(exp)
+BRDFKIT_FORWARD_UNARY(erfc)
+#undef BRDFKIT_FORWARD_UNARY_WITH_FLOAT
+#undef BRDFKIT_FORWARD_UNARY
+
+inline float atan2(float y, float x) { return std::atan2(y, x); }
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+template <class T>
+  requires(!std::is_arithmetic_v<T>)
+inline T atan2(const T& y, const T& x) {
+  return detail::adl_atan2(y, x);
+}
+
+/// e^x in float, branch-free so that loops over it vectorise (std::expf blocks SIMD without
+/// -ffast-math; performance.md §2). Cody-Waite reduction x = n ln2 + r, |r| <= ln2/2, then the
+/// degree-7 Taylor polynomial: truncation error r^8/8! < 5e-9, below float's 6e-8 epsilon.
+/// Results below FLT_MIN (x < -87.34) are flushed to 0 on purpose: denormals make the vector
+/// path 1.8x slower and no BRDF term is that small and still visible.
+inline float exp(float x) {
+  constexpr float kLog2e = 1.44269504088896341f;
+  constexpr float kLn2Hi = 0.693359375f;  // few mantissa bits, so n * kLn2Hi is exact
+  constexpr float kLn2Lo = -2.12194440e-4f;
+  constexpr float kLo = -87.3365447f;  // ln(FLT_MIN)
+  constexpr float kHi = 88.7228394f;   // ln(FLT_MAX)
+  // Clamp with min/max patterns (one instruction each); a NaN becomes kLo here and is
+  // restored at the end. Every select below tests one comparison, so the vectoriser emits a
+  // single mask per select (chains of dependent selects made it shuffle masks through
+  // general registers, at twice the cost).
+  float xc = x > kLo ? x : kLo;
+  xc = xc < kHi ? xc : kHi;
+  // Round to nearest by adding and subtracting 1.5 * 2^23 (|xc log2 e| < 2^22): two adds that
+  // vectorise and need no SSE4.1 (std::nearbyint is a library call on baseline x86-64, and
+  // lrint or a truncate-and-fix stops GCC 12 vectorising). The barrier keeps -ffast-math in a
+  // consumer's translation unit from folding the pair away.
+  constexpr float kRound = 12582912.0f;
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+  const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
+#else
+  const float nf = (xc * kLog2e + kRound) - kRound;
+#endif
+  const int n = static_cast<int>(nf);
+  const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  // 2^n as 2^(n/2) 2^(n - n/2), so both factors stay normal for every n in [-126, 128].
+  const int n1 = n >> 1, n2 = n - n1;
+  const float s1 = std::bit_cast<float>(static_cast<std::int32_t>((n1 + 127) << 23));
+  const float s2 = std::bit_cast<float>(static_cast<std::int32_t>((n2 + 127) << 23));
+  float y = p * s1 * s2;
+  y = x < kLo ? 0.0f : y;
+  y = x > kHi ? INFINITY : y;
+  return x == x ? y : x;
+}
+
+/// e^x for the arguments BRDF terms pass, x <= 0 (exp(-tan^2/alpha^2), exp(-a^2)): the same
+/// polynomial as exp() without its overflow split and NaN/Inf handling, half the instructions.
+/// Results below FLT_MIN (x < -87.34) are 0. Exact as well for 0 < x < 88; not for NaN or Inf.
+inline float exp_nonpositive(float x) {
+  constexpr float kLog2e = 1.44269504088896341f;
+  constexpr float kLn2Hi = 0.693359375f;
+  constexpr float kLn2Lo = -2.12194440e-4f;
+  constexpr float kLo = -87.3365447f;
+  constexpr float kRound = 12582912.0f;
+  const float xc = x > kLo ? x : kLo;
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+  const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
+#else
+  const float nf = (xc * kLog2e + kRound) - kRound;
+#endif
+  const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
+  float p = 1.0f / 5040.0f;
+  p = p * r + 1.0f / 720.0f;
+  p = p * r + 1.0f / 120.0f;
+  p = p * r + 1.0f / 24.0f;
+  p = p * r + 1.0f / 6.0f;
+  p = p * r + 0.5f;
+  p = p * r + 1.0f;
+  p = p * r + 1.0f;
+  const float scale = std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
+  return x < kLo ? 0.0f : p * scale;
+}
+inline double exp_nonpositive(double x) { return std::exp(x); }
+template <class T>
+  requires(!std::is_arithmetic_v<T>)
+inline T exp_nonpositive(const T& x) {
+  return detail::adl_exp(x);
+}
+
+/// erfc(x) in float with fractional error below 1.2e-7 everywhere: the Chebyshev fit of
+/// Press et al., "Numerical Recipes" (2nd ed.), §6.2, function erfcc. GLSL has no erf, so the
+/// generated shaders use the same formula and this is their C++ reference.
+inline float erfc(float x) {
+  const float z = x < 0.0f ? -x : x;
+  const float t = 1.0f / (1.0f + 0.5f * z);
+  float p = 0.17087277f;
+  p = p * t - 0.82215223f;
+  p = p * t + 1.48851587f;
+  p = p * t - 1.13520398f;
+  p = p * t + 0.27886807f;
+  p = p * t - 0.18628806f;
+  p = p * t + 0.09678418f;
+  p = p * t + 0.37409196f;
+  p = p * t + 1.00002368f;
+  p = p * t - 1.26551223f;
+  const float r = t * exp_nonpositive(-z * z + p);  // the exponent is <= 3e-8 (at z = 0)
+  return x >= 0.0f ? r : 2.0f - r;
+}
+
+/// (1 - c)^5 by multiplication, with 1 - c kept in [0, 1] (pow of a negative base is
+/// undefined in GLSL, and c can exceed 1 by an ulp after normalisation).
+template <class T>
+inline T one_minus_pow5(const T& c) {
+  const T m = clamp(T(1) - c, T(0), T(1));
+  const T m2 = m * m;
+  return m2 * m2 * m;
+}
+
+/// sqrt of a quantity that is >= 0 in exact arithmetic but may round below it.
+template <class T>
+inline T safe_sqrt(const T& x) {
+  return sqrt(max(x, T(0)));
+}
+
+}  // namespace math
+}  // namespace brdfkit

@@ -1,0 +1,91 @@
+// The property-check suite: every check returns its measured value, the value's own
+// uncertainty (Monte Carlo sigma or quadrature error estimate) and the threshold derived from
+// that uncertainty plus a stated floor. Each check rejects a deliberately broken model in the
+// tests (tests/montecarlo/checks_test.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "brdfkit/brdf/brdf.hpp"
+#include "brdfkit/montecarlo/estimate.hpp"
+
+namespace brdfkit::montecarlo {
+
+struct CheckResult {
+  std::string name;
+  bool passed = false;
+  /// false when the BRDF itself declares that the property does not hold (an anisotropic
+  /// material is not isotropic): the check must then fail, and passing would be the error.
+  bool expected_pass = true;
+  bool skipped = false;        ///< not applicable (e.g. no microfacet distribution)
+  double value = 0;
+  double std_error = 0;        ///< uncertainty of value (0 for exact, deterministic checks)
+  double threshold = 0;
+  std::string rule;            ///< how value and threshold decide, e.g. "value <= threshold"
+  std::string detail;          ///< what was measured, where the worst case was
+  double seconds = 0;
+  /// The result agrees with what the BRDF declares.
+  bool ok() const { return skipped || passed == expected_pass; }
+};
+
+struct CheckOptions {
+  std::uint64_t seed = 1;
+  /// chi-square samples per incident direction, and the number of random pairs for the
+  /// reciprocity, isotropy and finiteness checks.
+  std::size_t samples = 1 << 17;
+  double albedo_sigma = 1e-4;       ///< target standard error of every albedo estimate
+  double significance = 0.01;       ///< family-wise false-alarm rate of each statistical check
+  /// Relative asymmetry allowed by reciprocity. The two evaluations differ only by rounding
+  /// (wi.h and wo.h are two dot products of the same value): ~1e-15 in double; 1e-10 leaves
+  /// five decades of margin and is still 9 decades below any modelling asymmetry.
+  double reciprocity_tolerance = 1e-10;
+  /// Relative change allowed under a rotation about n: the rotation moves each direction by a
+  /// few ulp, which moves f by < 2e-11 relative for alpha >= 1e-4 (d ln D / d theta < 2e5).
+  double isotropy_tolerance = 1e-8;
+  std::vector<double> energy_theta_deg{0, 15, 30, 45, 60, 70, 80, 85, 89};
+  std::vector<double> chi2_theta_deg{20, 60, 85};
+  std::vector<double> furnace_theta_deg{0, 30, 60, 80, 89};
+  std::vector<std::string> skip;    ///< names of checks not to run
+};
+
+/// One point of an energy curve: the reflected energy for light from theta, per channel.
+struct EnergyPoint {
+  double theta_deg = 0;
+  RgbEstimate energy;
+};
+
+struct CheckReport {
+  std::string brdf;
+  std::vector<CheckResult> checks;
+  std::vector<EnergyPoint> energy_curve;
+  double seconds = 0;
+  bool ok() const;
+};
+
+CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o);
+CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve = nullptr);
+CheckResult check_isotropy(const Brdf& f, const CheckOptions& o);
+/// For anisotropic BRDFs: invariance under phi -> phi + pi and under y -> -y (exact maps).
+CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o);
+CheckResult check_d_normalization(const Brdf& f, const CheckOptions& o);
+CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o);
+/// chi-square of sample() against pdf() (first) and per-sample weight consistency (second).
+std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOptions& o);
+CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o);
+
+/// Adaptive estimates: Owen-Sobol points, BRDF sampling, 16 replicates, the samples grown
+/// from 16 x 4096 until every channel's sigma is below `sigma` (at most 2^20 evaluations).
+/// Energy reflected for light from wi (integral f(wi, wo) cos_o dwo):
+RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed);
+/// Directional albedo seen from wo (integral f(wi, wo) cos_i dwi):
+RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed);
+
+/// The whole suite, in a fixed order.
+CheckReport run_checks(const Brdf& f, const CheckOptions& o);
+
+/// Names of all checks, in run order.
+std::vector<std::string> check_names();
+
+}  // namespace brdfkit::montecarlo

@@ -1,0 +1,446 @@
+#include "brdfkit/montecarlo/checks.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "brdfkit/montecarlo/chi2.hpp"
+#include "brdfkit/montecarlo/integrate.hpp"
+#include "brdfkit/montecarlo/quadrature.hpp"
+#include "brdfkit/montecarlo/random.hpp"
+#include "brdfkit/montecarlo/special.hpp"
+
+namespace brdfkit::montecarlo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string num(double v, int prec = 4) {
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+double deg(double d) { return d * math::kPi / 180; }
+
+// A random direction on the hemisphere; a fifth of them grazing, cos in [1e-6, 0.05].
+Vec3<double> random_direction(Pcg32& rng) {
+  const double u = rng.next_double();
+  double z;
+  if (u < 0.2)
+    z = std::exp(std::log(1e-6) + (std::log(0.05) - std::log(1e-6)) * rng.next_double());
+  else
+    z = rng.next_double();
+  z = std::max(z, 1e-6);
+  const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * math::kPi * rng.next_double();
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// Relative difference, absolute below 1e-3 sr^-1: differences between values that are both
+// ~0 (1e-27 vs 0 deep in a lobe's tail) say nothing about the property being tested.
+double rel_diff(const Rgb<double>& a, const Rgb<double>& b) {
+  double m = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
+    m = std::max(m, std::abs(a[c] - b[c]) / s);
+  }
+  return m;
+}
+
+// Largest relative difference between f on random pairs and f on the transformed pairs.
+template <class Map>
+std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t seed,
+                                                   Map&& map) {
+  Pcg32 rng(derive_seed(seed, 11));
+  double worst = 0;
+  std::string where;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3<double> wi = random_direction(rng), wo = random_direction(rng);
+    const auto [a, b] = map(wi, wo, rng);
+    const double d = rel_diff(a, b);
+    if (d > worst || std::isnan(d)) {
+      worst = std::isnan(d) ? INFINITY : d;
+      std::ostringstream s;
+      s.precision(6);
+      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << ","
+        << wo.y << "," << wo.z << "): " << a.x << " vs " << b.x;
+      where = s.str();
+    }
+  }
+  return {worst, where};
+}
+
+}  // namespace
+
+bool CheckReport::ok() const {
+  return std::all_of(checks.begin(), checks.end(), [](const CheckResult& c) { return c.ok(); });
+}
+
+std::vector<std::string> check_names() {
+  return {"finite_nonnegative", "reciprocity",     "isotropy",  "anisotropic_symmetry",
+          "d_normalization",    "white_furnace",   "energy",    "chi2",
+          "sample_weights"};
+}
+
+CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "reciprocity";
+  const auto [worst, where] = max_pair_difference(
+      o.samples, o.seed, [&](const Vec3<double>& wi, const Vec3<double>& wo, Pcg32&) {
+        return std::pair{f.eval(wi, wo), f.eval(wo, wi)};
+      });
+  r.value = worst;
+  r.threshold = o.reciprocity_tolerance;
+  r.rule = "max relative |f(wi,wo) - f(wo,wi)| (absolute below 1e-3) <= threshold";
+  r.passed = worst <= r.threshold;
+  r.detail = std::to_string(o.samples) + " random pairs, 20% grazing (cos in [1e-6, 0.05])";
+  if (!r.passed) r.detail += "; " + where;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckResult check_isotropy(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "isotropy";
+  r.expected_pass = f.claims_isotropy();
+  const auto [worst, where] = max_pair_difference(
+      o.samples, o.seed + 1, [&](const Vec3<double>& wi, const Vec3<double>& wo, Pcg32& rng) {
+        const double phi = 2 * math::kPi * rng.next_double();
+        return std::pair{f.eval(wi, wo), f.eval(rotate_about_normal(wi, phi), rotate_about_normal(wo, phi))};
+      });
+  r.value = worst;
+  r.threshold = o.isotropy_tolerance;
+  r.rule = "max relative change of f under a common rotation about n (absolute below 1e-3) <= threshold";
+  r.passed = worst <= r.threshold;
+  r.detail = std::to_string(o.samples) + " random pairs and rotations";
+  if (!r.expected_pass) r.detail += "; the BRDF declares itself anisotropic, so this must fail";
+  if (!r.passed) r.detail += "; " + where;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "anisotropic_symmetry";
+  if (f.claims_isotropy()) {
+    r.skipped = true;
+    r.detail = "isotropic BRDF (covered by the isotropy check)";
+    return r;
+  }
+  const auto [worst, where] = max_pair_difference(
+      o.samples, o.seed + 2, [&](const Vec3<double>& wi, const Vec3<double>& wo, Pcg32& rng) {
+        // Both maps are exact in floating point: (x, y) -> (-x, -y) and (x, y) -> (x, -y).
+        const bool half_turn = rng.next_double() < 0.5;
+        auto m = [&](const Vec3<double>& w) {
+          return half_turn ? Vec3<double>(-w.x, -w.y, w.z) : Vec3<double>(w.x, -w.y, w.z);
+        };
+        return std::pair{f.eval(wi, wo), f.eval(m(wi), m(wo))};
+      });
+  r.value = worst;
+  r.threshold = o.reciprocity_tolerance;
+  r.rule = "max relative change under phi -> phi + pi and y -> -y <= threshold";
+  r.passed = worst <= r.threshold;
+  r.detail = std::to_string(o.samples) + " random pairs";
+  if (!r.passed) r.detail += "; " + where;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+namespace {
+
+RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::uint64_t seed,
+                     bool albedo) {
+  IntegratorOptions io;
+  io.points = PointSet::sobol_owen;
+  io.mapping = Mapping::brdf;
+  io.replicates = 16;
+  // At least 16 x 4096 evaluations: with fewer, a rare feature of the integrand (samples that
+  // fall below the horizon, a thin lobe) can be missed by all 16 replicates alike, and their
+  // spread then understates the error (measured: 5 sigma deviations at 16 x 256).
+  io.samples = 4096;
+  io.seed = seed;
+  RgbEstimate e;
+  for (;;) {
+    e = albedo ? directional_albedo(f, w, io) : reflected_energy(f, w, io);
+    const double s = std::max({e.std_error.x, e.std_error.y, e.std_error.z});
+    if (!(s > sigma) || io.samples >= (1u << 16)) break;
+    // Owen-scrambled nets on importance-sampled lobes converge about as N^-0.75
+    // (performance.md §1.2): grow N for the target at that rate, at most 16x a step, then round
+    // up to a power of 2 so every replicate stays a net.
+    const double grow = std::min(16.0, std::max(2.0, 1.1 * std::pow(s / sigma, 1 / 0.75)));
+    std::size_t next = io.samples;
+    while (next < io.samples * grow && next < (1u << 16)) next *= 2;
+    io.samples = next;
+  }
+  return e;
+}
+
+}  // namespace
+
+RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed) {
+  return adaptive(f, wi, sigma, seed, false);
+}
+
+RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed) {
+  return adaptive(f, wo, sigma, seed, true);
+}
+
+CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "energy";
+  const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
+  const double alpha = sidak(o.significance, tests);
+  const double k = student_t_quantile(1 - alpha, 15);  // 16 replicates
+  const double floor = 1e-6;
+  double worst_margin = -INFINITY;
+  std::size_t evaluations = 0;
+  std::string over;
+  int n_over = 0;
+  for (double td : o.energy_theta_deg) {
+    const Vec3<double> wi = spherical_direction(deg(td), 0.3);
+    const RgbEstimate e = adaptive_energy(f, wi, o.albedo_sigma, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)));
+    evaluations += e.n;
+    if (curve) curve->push_back({td, e});
+    for (int c = 0; c < 3; ++c) {
+      const double s = std::isfinite(e.std_error[c]) ? e.std_error[c] : 0;
+      const double thr = 1 + k * s + floor;
+      const double margin = e.value[c] - thr;
+      if (margin > 0 || !std::isfinite(e.value[c])) ++n_over;
+      if (margin > worst_margin || !std::isfinite(e.value[c])) {
+        worst_margin = std::isfinite(e.value[c]) ? margin : INFINITY;
+        r.value = e.value[c];
+        r.std_error = s;
+        r.threshold = thr;
+        over = num(td, 3) + " deg, channel " + std::to_string(c);
+      }
+    }
+  }
+  r.passed = worst_margin <= 0;
+  r.rule = "max over theta and channel of E, the energy reflected for light from theta, "
+           "<= 1 + k sigma + 1e-6 (k = " + num(k, 3) + ", Student t, 15 dof, Sidak over " +
+           std::to_string(tests) + ")";
+  r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
+             std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
+  r.detail += "; worst at " + over;
+  if (n_over) r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
+                          " (angle, channel) estimates above the threshold";
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "d_normalization";
+  const MicrofacetView* m = f.microfacet();
+  if (!m) {
+    r.skipped = true;
+    r.detail = "not a microfacet model";
+    return r;
+  }
+  const RgbEstimate e = pole_quadrature([&](const Vec3<double>& h) { return Rgb<double>(m->d(h) * h.z); },
+                                        m->width());
+  r.value = e.value.x;
+  r.std_error = e.std_error.x;
+  r.threshold = 3 * r.std_error + 1e-6;
+  r.passed = std::abs(r.value - 1) <= r.threshold;
+  r.rule = "|integral of D(m)(m.n) dm - 1| <= 3 x quadrature error + 1e-6";
+  r.detail = "lobe-adapted Gauss-Legendre quadrature over the hemisphere";
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "white_furnace";
+  const MicrofacetView* m = f.microfacet();
+  if (!m) {
+    r.skipped = true;
+    r.detail = "not a microfacet model";
+    return r;
+  }
+  double worst = -1;
+  std::string at;
+  for (double td : o.furnace_theta_deg) {
+    const Vec3<double> wo = spherical_direction(deg(td), 0.4);
+    // Heitz 2014, §6: integral over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi = 1 for F = 1,
+    // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1; the cut wo.h = 0 is a phi
+    // breakpoint of the quadrature.
+    const double so = std::sqrt(wo.x * wo.x + wo.y * wo.y), phi_o = std::atan2(wo.y, wo.x);
+    PhiBreaks breaks = [&](double th) -> std::vector<double> {
+      if (so <= 0) return {};
+      const double c = -wo.z * std::cos(th) / (so * std::sin(th));
+      if (!(c > -1 && c < 1)) return {};
+      return {phi_o - std::acos(c), phi_o + std::acos(c)};
+    };
+    const RgbEstimate e = pole_quadrature(
+        [&](const Vec3<double>& h) {
+          const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+          return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z : 0.0);
+        },
+        m->width(), breaks, {0.5 * math::kPi - deg(td)});
+    const double dev = std::abs(e.value.x - 1) - 3 * e.std_error.x;
+    if (dev > worst) {
+      worst = dev;
+      r.value = e.value.x;
+      r.std_error = e.std_error.x;
+      r.threshold = 3 * e.std_error.x + 1e-5 + m->g1_tolerance();
+      at = num(td, 3);
+    }
+  }
+  r.passed = std::abs(r.value - 1) <= r.threshold;
+  r.rule = "|integral of D G1(wo) / (4 |cos_o|) over the sphere - 1| <= 3 x quadrature error + 1e-5"
+           " + the stated error of an approximate G1, worst theta_o";
+  r.detail = "weak white furnace (Heitz 2014), quadrature, worst at theta_o = " + at + " deg";
+  if (m->g1_tolerance() > 0)
+    r.detail += "; G1 is an approximation stated to be within " + num(m->g1_tolerance() * 100, 3) + "%";
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult chi, w;
+  chi.name = "chi2";
+  w.name = "sample_weights";
+  const int m = static_cast<int>(o.chi2_theta_deg.size());
+  Chi2Options co;
+  co.samples = o.samples;
+  co.significance = sidak(o.significance, m);
+  double min_p = 1, worst_w = 0;
+  std::string failures;
+  std::size_t valid = 0;
+  for (int i = 0; i < m; ++i) {
+    co.seed = derive_seed(o.seed, 100 + static_cast<std::uint64_t>(i));
+    const Vec3<double> wo = spherical_direction(deg(o.chi2_theta_deg[i]), 0.7);
+    const Chi2Result c = chi2_test(f, wo, co);
+    valid += c.valid_samples;
+    const double p = c.failure.empty() ? c.p_value : 0;
+    if (!c.failure.empty()) failures += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
+    if (p < min_p || i == 0) {
+      min_p = std::min(min_p, p);
+      if (p == min_p)
+        chi.detail = "worst theta_o " + num(o.chi2_theta_deg[i], 3) + " deg: chi2 = " +
+                     num(c.statistic, 6) + ", dof = " + std::to_string(c.dof);
+    }
+    worst_w = std::max({worst_w, c.max_weight_error, c.max_pdf_error});
+  }
+  chi.value = min_p;
+  chi.threshold = co.significance;
+  chi.passed = min_p >= co.significance;
+  chi.rule = "min p-value >= threshold (0.01, Sidak over " + std::to_string(m) + " directions)";
+  chi.detail = std::to_string(m) + " x " + std::to_string(o.samples) + " samples, " +
+               std::to_string(co.cos_bins) + " x " + std::to_string(co.phi_bins) + " cells; " +
+               chi.detail + (failures.empty() ? "" : ";" + failures);
+  chi.seconds = seconds_since(t0);
+  w.value = worst_w;
+  w.threshold = 1e-9;
+  w.passed = worst_w <= w.threshold;
+  w.rule = "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9 "
+           "(both are double-precision recomputations of the same quantity)";
+  w.detail = std::to_string(valid) + " valid samples of the chi2 runs";
+  return {chi, w};
+}
+
+CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "finite_nonnegative";
+  std::vector<Vec3<double>> dirs;
+  for (double z : {1.0, 0.999999, 0.5, 0.05, 1e-4, 1e-6, 1e-8, 0.0, -1e-8, -0.5, -1.0})
+    for (double phi : {0.0, 0.3, 1.7, 3.14159}) {
+      const double s = std::sqrt(std::max(0.0, 1 - z * z));
+      dirs.push_back({s * std::cos(phi), s * std::sin(phi), z});
+    }
+  Pcg32 rng(derive_seed(o.seed, 5));
+  for (int i = 0; i < 200; ++i) dirs.push_back(random_direction(rng));
+  std::size_t bad = 0, below = 0, n = 0;
+  std::string first;
+  for (const auto& wi : dirs)
+    for (const auto& wo : dirs) {
+      const Rgb<double> v = f.eval(wi, wo);
+      ++n;
+      const bool finite = std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+      const bool neg = v.x < 0 || v.y < 0 || v.z < 0;
+      const bool under = (wi.z <= 0 || wo.z <= 0) && (v.x != 0 || v.y != 0 || v.z != 0);
+      if (!finite || neg || under) {
+        ++bad;
+        below += under;
+        if (first.empty()) {
+          std::ostringstream s;
+          s << "first at wi.z=" << wi.z << " wo.z=" << wo.z << ": f=(" << v.x << "," << v.y << "," << v.z << ")";
+          first = s.str();
+        }
+      }
+    }
+  // Samples at grazing and normal incidence must be finite too.
+  for (const auto& wo : dirs) {
+    if (wo.z <= 0) continue;
+    for (int i = 0; i < 64; ++i) {
+      const BrdfSample s = f.sample(wo, rng.next_2d());
+      ++n;
+      if (s.valid && !(std::isfinite(s.pdf) && s.pdf > 0 && std::isfinite(s.weight.x) &&
+                       std::isfinite(s.weight.y) && std::isfinite(s.weight.z) && s.weight.x >= 0 &&
+                       s.weight.y >= 0 && s.weight.z >= 0)) {
+        ++bad;
+        if (first.empty()) first = "a sample with a non-finite or negative weight or pdf";
+      }
+    }
+  }
+  r.value = static_cast<double>(bad);
+  r.threshold = 0;
+  r.passed = bad == 0;
+  r.rule = "number of NaN, Inf, negative, or below-horizon nonzero values == 0";
+  r.detail = std::to_string(n) + " evaluations and samples: grazing (cos 1e-4 ... 0), normal, "
+             "below-horizon and random directions";
+  if (bad) r.detail += "; " + std::to_string(below) + " nonzero below the horizon; " + first;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckReport run_checks(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckReport rep;
+  rep.brdf = f.name();
+  auto want = [&](const std::string& n) {
+    return std::find(o.skip.begin(), o.skip.end(), n) == o.skip.end();
+  };
+  auto skipped = [](const std::string& n) {
+    CheckResult r;
+  r.name = n;
+    r.skipped = true;
+    r.detail = "skipped on request";
+    return r;
+  };
+  auto add = [&](const std::string& n, auto&& fn) { rep.checks.push_back(want(n) ? fn() : skipped(n)); };
+  add("finite_nonnegative", [&] { return check_finite_nonnegative(f, o); });
+  add("reciprocity", [&] { return check_reciprocity(f, o); });
+  add("isotropy", [&] { return check_isotropy(f, o); });
+  add("anisotropic_symmetry", [&] { return check_anisotropic_symmetry(f, o); });
+  add("d_normalization", [&] { return check_d_normalization(f, o); });
+  add("white_furnace", [&] { return check_white_furnace(f, o); });
+  add("energy", [&] { return check_energy(f, o, &rep.energy_curve); });
+  if (want("chi2") || want("sample_weights")) {
+    auto [chi, w] = check_sampling(f, o);
+    rep.checks.push_back(want("chi2") ? chi : skipped("chi2"));
+    rep.checks.push_back(want("sample_weights") ? w : skipped("sample_weights"));
+  } else {
+    rep.checks.push_back(skipped("chi2"));
+    rep.checks.push_back(skipped("sample_weights"));
+  }
+  rep.seconds = seconds_since(t0);
+  return rep;
+}
+
+}  // namespace brdfkit::montecarlo

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs brdfkit's build and test dependencies from Debian 12's archive. Idempotent: when
+# every package is already installed it does nothing (and needs no network).
+set -euo pipefail
+packages=(
+  cmake g++ make pkgconf
+  libglm-dev nlohmann-json3-dev libcli11-dev
+  libceres-dev libeigen3-dev
+  libopenexr-dev libopenimageio-dev
+  libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
+  gnuplot-nox glslang-tools
+  libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
+  libtinyobjloader-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+sudo=()
+if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
+echo "install-deps: installing ${missing[*]}"
+"${sudo[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

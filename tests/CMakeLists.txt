@@ -1,0 +1,38 @@
+# Tests mirror the modules. One executable per module; CTest labels: quick (every CI run),
+# wide (long sweeps: `ctest -L wide`).
+find_package(GTest CONFIG REQUIRED)
+find_package(rapidcheck CONFIG REQUIRED)
+find_package(Ceres CONFIG REQUIRED)
+include(GoogleTest)
+
+set(BRDFKIT_TEST_DATA ${CMAKE_SOURCE_DIR}/data)
+
+function(brdfkit_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main rapidcheck_gtest
+                        rapidcheck $<BUILD_INTERFACE:brdfkit_options>)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_compile_definitions(${name} PRIVATE BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}")
+  gtest_discover_tests(${name} PROPERTIES LABELS quick DISCOVERY_TIMEOUT 60)
+endfunction()
+
+brdfkit_test(fresnel_tests
+  SOURCES fresnel/dielectric_test.cpp fresnel/conductor_test.cpp fresnel/schlick_test.cpp
+          fresnel/scalar_test.cpp
+  LIBS brdfkit::fresnel)
+
+brdfkit_test(brdf_tests
+  SOURCES brdf/beckmann_test.cpp brdf/gaussian_test.cpp brdf/smith_test.cpp brdf/v_cavity_test.cpp
+          brdf/cook_torrance_test.cpp brdf/material_test.cpp brdf/batch_test.cpp
+          brdf/sampling_test.cpp brdf/stress_test.cpp brdf/scalar_types_test.cpp
+  LIBS brdfkit::brdf Ceres::ceres)
+
+brdfkit_test(montecarlo_tests
+  SOURCES montecarlo/random_test.cpp montecarlo/convergence_test.cpp montecarlo/quadrature_test.cpp
+          montecarlo/special_test.cpp montecarlo/chi2_test.cpp montecarlo/checks_test.cpp
+          montecarlo/albedo_test.cpp
+  LIBS brdfkit::montecarlo)
+
+add_subdirectory(cli)
+add_subdirectory(consumer)

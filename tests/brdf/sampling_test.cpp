@@ -1,0 +1,59 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "brdfkit/brdf/analytic_brdf.hpp"
+
+namespace {
+
+using namespace brdfkit;
+
+Material make(double alpha, Masking masking, Rgb<double> kd) {
+  Material m;
+  m.name = "s";
+  m.params.alpha_x = m.params.alpha_y = alpha;
+  m.params.masking = masking;
+  m.params.kd = kd;
+  m.params.ks = Rgb<double>(0.8);
+  update_derived(m.params);
+  return m;
+}
+
+TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (auto s : {SpecularSampling::d, SpecularSampling::visible})
+    for (const Rgb<double>& kd : {Rgb<double>(0), Rgb<double>(0.3)}) {
+      const AnalyticBrdf f(make(0.2, Masking::smith_correlated, kd), s);
+      for (int i = 0; i < 2000; ++i) {
+        const double z = u(rng);
+        const Vec3<double> wo(std::sqrt(1 - z * z), 0, z);
+        const BrdfSample smp = f.sample(wo, {u(rng), u(rng)});
+        if (!smp.valid) continue;
+        EXPECT_NEAR(smp.pdf, f.pdf(wo, smp.wi), 1e-12 * smp.pdf);
+        const Rgb<double> w = f.eval(smp.wi, wo) * (smp.wi.z / smp.pdf);
+        EXPECT_NEAR(smp.weight.x, w.x, 1e-12 * std::max(1.0, w.x));
+      }
+    }
+}
+
+TEST(AnalyticBrdfSampling, VisibleNormalWeightIsG2OverG1) {
+  // Heitz & d'Eon 2014: with VNDF sampling the weight of the specular lobe is F G2 / G1(wo).
+  const AnalyticBrdf f(make(0.3, Masking::smith_separable, Rgb<double>(0)), SpecularSampling::visible);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Vec3<double> wo(std::sin(1.0), 0, std::cos(1.0));
+  for (int i = 0; i < 1000; ++i) {
+    const BrdfSample smp = f.sample(wo, {u(rng), u(rng)});
+    if (!smp.valid) continue;
+    const HalfVector<double> g = half_vector(smp.wi, wo);
+    const MaterialParams<double>& p = f.material().params;
+    const double g1o = smith_g1(wo, g.h, 0.3, 0.3, SmithForm::exact);
+    const double g2 = microfacet_g(p, smp.wi, wo, g.h);
+    const double F = fresnel_term(p, g.cos_d, g.cos_o).x;
+    EXPECT_NEAR(smp.weight.x, 0.8 * F * g2 / g1o, 1e-10);
+    EXPECT_LE(smp.weight.x, 0.8 + 1e-12);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,37 @@
+# The brdfkit CLI as a user runs it: exit codes (0 pass, 1 a check failed, 2 bad input) and
+# messages that name the file and the key.
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
+set(M ${CMAKE_SOURCE_DIR}/data/materials)
+set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+set(BK $<TARGET_FILE:brdfkit>)
+
+function(cli_test name code regex)
+  add_test(NAME cli.${name} COMMAND ${EXPECT} ${code} ${regex} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS quick)
+endfunction()
+
+cli_test(check_passes 0 "all checks as expected" -- ${BK} check ${M}/gold_beckmann_smith.json --samples 20000)
+cli_test(check_many 0 "white_diffuse" -- ${BK} check ${M}/lambert_white.json ${M}/copper_v_cavity.json --samples 20000)
+cli_test(check_anisotropic_expected 0 "isotropy +FAIL \\(expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)
+cli_test(check_notes_schlick_fails 1 "reciprocity +FAIL" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --samples 20000)
+cli_test(check_notes_pi_fails 1 "energy +FAIL" -- ${BK} check ${M}/course_notes/notes_pi_denominator.json --samples 20000)
+cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --skip reciprocity --skip energy --skip chi2 --samples 20000)
+cli_test(missing_file 2 "nonexistent.json: cannot open" -- ${BK} check ${BAD}/nonexistent.json)
+cli_test(unknown_key 2 "unknown_key.json: key \"roughness\": unknown key" -- ${BK} check ${BAD}/unknown_key.json)
+cli_test(negative_alpha 2 "negative_alpha.json: key \"alpha\": expected a number in \\[1e-4, 100\\], found -0.1" -- ${BK} check ${BAD}/negative_alpha.json)
+cli_test(wrong_type 2 "wrong_type.json: key \"fresnel.eta\": expected a number or an array \\[r, g, b\\], found the string" -- ${BK} eval ${BAD}/wrong_type.json --wi 0,0,1 --wo 0,0,1)
+cli_test(missing_key 2 "missing_key.json: key \"masking\": missing" -- ${BK} albedo ${BAD}/missing_key.json --theta-o 10)
+cli_test(invalid_json 2 "invalid_json.json: byte [0-9]+: invalid JSON" -- ${BK} check ${BAD}/invalid_json.json)
+cli_test(bad_option 2 "samples" -- ${BK} check ${M}/lambert_white.json --samples abc)
+cli_test(no_command 2 "subcommand" -- ${BK})
+cli_test(eval_terms 0 "D = .*G = .*F = " -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0.3,0,1 --wo -0.2,0.1,1)
+cli_test(eval_zero_direction 2 "--wi: the direction must be finite and non-zero" -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0,0,0 --wo 0,0,1)
+cli_test(eval_json 0 "\"schema\": \"brdfkit.eval/1\"" -- ${BK} eval ${M}/lambert_white.json --wi 0,0,1 --wo 0,1,1 --json)
+cli_test(albedo_lambert 0 "R  0.8 \\+- " -- ${BK} albedo ${M}/lambert_white.json --theta-o 40)
+cli_test(albedo_json 0 "\"std_error\"" -- ${BK} albedo ${M}/gold_beckmann_smith.json --theta-o 60 --json)
+cli_test(help 0 "check" -- ${BK} help check)
+cli_test(version 0 "brdfkit 0" -- ${BK} --version)
+
+add_test(NAME cli.check_json COMMAND ${CMAKE_COMMAND} -DBRDFKIT=${BK} -DMATERIAL=${M}/red_plastic.json
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
+set_tests_properties(cli.check_json PROPERTIES LABELS quick)

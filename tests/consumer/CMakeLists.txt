@@ -1,0 +1,9 @@
+# Installs brdfkit, moves the install tree (it must be relocatable), then configures, builds and
+# runs a tiny separate project that finds it with find_package(brdfkit CONFIG REQUIRED) and runs
+# the property checks on a BRDF type of its own.
+add_test(NAME consumer.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/project
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+set_tests_properties(consumer.find_package PROPERTIES LABELS quick TIMEOUT 600)
