@@ -138,43 +138,42 @@ inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, dou
 /// (Heitz & d'Eon 2014, "Importance Sampling Microfacet-Based BSDFs using the Distribution of
 /// Visible Normals": stretch, sample the alpha = 1 visible slopes, rotate, unstretch).
 /// For alpha = 1 the visible x-slope has density proportional to exp(-x^2)(1 - x tan theta) on
-/// x < cot theta; its CDF in the erf domain b = erf(x) is
-///   C(b) = (1 + b + tan theta exp(-erfinv(b)^2) / sqrt(pi)) / (1 + erf(cot) + tan exp(-cot^2)/sqrt(pi)),
-/// with dC/db proportional to 1 - x tan theta; it is inverted by safeguarded Newton steps
-/// (the approach of Jakob 2014, "An Improved Visible Normal Sampling Routine for the Beckmann
-/// Distribution"). The y-slope is an independent Gaussian.
+/// x < cot theta, with CDF
+///   C(x) = (erfc(-x) + tan theta exp(-x^2) / sqrt(pi)) / (erfc(-cot) + tan theta exp(-cot^2) / sqrt(pi)),
+///   C'(x) = 2 exp(-x^2) (1 - x tan theta) / (sqrt(pi) * denominator),
+/// inverted by Newton steps safeguarded by bisection, started from the normal-incidence
+/// solution erfinv(2u - 1) (Jakob 2014, "An Improved Visible Normal Sampling Routine for the
+/// Beckmann Distribution", inverts the same CDF). The y-slope is an independent Gaussian.
 inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<double>& u,
                                             double alpha_x, double alpha_y) {
   // 1. stretch
   Vec3<double> ws(alpha_x * wo.x, alpha_y * wo.y, wo.z);
-  const double len = std::sqrt(ws.x * ws.x + ws.y * ws.y + ws.z * ws.z);
-  ws /= len;
+  ws /= std::sqrt(ws.x * ws.x + ws.y * ws.y + ws.z * ws.z);
   const double sin_t = std::sqrt(ws.x * ws.x + ws.y * ws.y);
   const double cos_t = ws.z;
   const double cos_phi = sin_t > 0 ? ws.x / sin_t : 1.0;
   const double sin_phi = sin_t > 0 ? ws.y / sin_t : 0.0;
-  // 2. sample the x-slope by inverting C(b)
+  // 2. sample the x-slope by inverting C(x)
   const double u1 = std::min(std::max(u.x, 1e-12), 1.0 - 1e-12);
-  double slope_x;
-  if (sin_t <= 1e-12) {
-    slope_x = erfinv(2.0 * u1 - 1.0);
-  } else {
-    const double tan_t = sin_t / cos_t;
-    const double cot_t = cos_t / sin_t;
-    double lo = -1.0, hi = std::erf(cot_t);
-    const double norm = 1.0 / (1.0 + hi + tan_t * std::exp(-cot_t * cot_t) / math::kSqrtPi);
-    double b = lo + (hi - lo) * u1;
-    for (int it = 0; it < 60; ++it) {
-      if (!(b > lo && b < hi)) b = 0.5 * (lo + hi);
-      const double x = erfinv(b);
-      const double value = norm * (1.0 + b + tan_t * std::exp(-x * x) / math::kSqrtPi) - u1;
-      if (std::abs(value) < 1e-13) break;
-      if (value > 0) hi = b; else lo = b;
-      const double deriv = norm * (1.0 - x * tan_t);
-      b -= value / deriv;
-      if (hi - lo < 1e-16) break;
+  double slope_x = erfinv(2.0 * u1 - 1.0);
+  if (sin_t > 1e-12) {
+    const double tan_t = sin_t / cos_t, cot_t = cos_t / sin_t;
+    const double k = tan_t / math::kSqrtPi;
+    const double norm = 1.0 / (std::erfc(-cot_t) + k * std::exp(-cot_t * cot_t));
+    double lo = -10.0, hi = cot_t;
+    double x = std::min(slope_x, hi - 1e-3 * (hi - lo));
+    for (int it = 0; it < 64; ++it) {
+      const double ex = std::exp(-x * x);
+      const double value = norm * (std::erfc(-x) + k * ex) - u1;
+      if (std::abs(value) < 1e-14) break;
+      (value > 0 ? hi : lo) = x;
+      const double deriv = norm * (2.0 / math::kSqrtPi) * ex * (1.0 - x * tan_t);
+      double next = x - value / deriv;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (hi - lo < 1e-15 * std::max(1.0, std::abs(x))) break;
+      x = next;
     }
-    slope_x = erfinv(b);
+    slope_x = x;
   }
   const double slope_y = erfinv(2.0 * std::min(std::max(u.y, 1e-12), 1.0 - 1e-12) - 1.0);
   // 3. rotate and 4. unstretch
