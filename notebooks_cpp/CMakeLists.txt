@@ -1,5 +1,21 @@
 # Literate programs: each answers one question against the library and writes report.md plus
-# plots (gnuplot) into notebooks_cpp/<name>/report/ when run as
+# plots (gnuplot) into notebooks_cpp/<name>/report/. Build and run them all with
 #   cmake --build build --target notebooks
-# (or build/notebooks_cpp/<name> <output_dir>).
-set(BRDFKIT_NOTEBOOK_TARGETS)
+# or one with  build/notebooks_cpp/<name> [output_dir].
+add_custom_target(notebooks)
+function(brdfkit_notebook name)
+  cmake_parse_arguments(N "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${name}/main.cpp)
+  target_link_libraries(${name} PRIVATE ${N_LIBS} $<BUILD_INTERFACE:brdfkit_options>)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_compile_definitions(${name} PRIVATE
+    BRDFKIT_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+    BRDFKIT_REPORT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${name}/report")
+  add_custom_target(run_${name} COMMAND ${name} DEPENDS ${name}
+                    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} USES_TERMINAL)
+  add_dependencies(notebooks run_${name})
+endfunction()
+
+brdfkit_notebook(fresnel_exact_vs_schlick LIBS brdfkit::brdf)
+brdfkit_notebook(montecarlo_convergence LIBS brdfkit::montecarlo)
+brdfkit_notebook(property_checks LIBS brdfkit::montecarlo)

@@ -38,8 +38,9 @@ inline T smith_g_correlated(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>&
   const T hi = wi.x * h.x + wi.y * h.y + wi.z * h.z;
   const T ho = wo.x * h.x + wo.y * h.y + wo.z * h.z;
   const bool front = math::both_positive(math::min(hi, ho), math::min(wi.z, wo.z));
-  const T g = T(1) / (T(1) + smith_lambda(wi, alpha_x, alpha_y, form) +
-                      smith_lambda(wo, alpha_x, alpha_y, form));
+  // (Lambda_i + Lambda_o) first: addition is commutative, so G(wi, wo) = G(wo, wi) bit for bit
+  const T g = T(1) / (T(1) + (smith_lambda(wi, alpha_x, alpha_y, form) +
+                              smith_lambda(wo, alpha_x, alpha_y, form)));
   return math::select(front, g, T(0));
 }
 

@@ -19,12 +19,13 @@ inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
 }
 
 /// Cook & Torrance 1982, "A Reflectance Model for Computer Graphics", the G term:
-/// min(1, Gs, Gm) = min(1, 2 (n.h) min(n.wi, n.wo) / (wo.h)): for a reflection pair
-/// wi.h = wo.h, so the two ratios share their denominator (one division, as in the notes).
+/// min(1, Gs, Gm) = min(1, 2 (n.h) min(n.wi, n.wo) / (v.h)): for a reflection pair
+/// wi.h = wo.h, so the two ratios share their denominator (one division, as in the notes). The
+/// mean of the two dot products is used so that G(wi, wo) = G(wo, wi) bit for bit.
 template <class T>
 inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
   using math::select;
-  const T vh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  const T vh = T(0.5) * ((wo.x * h.x + wo.y * h.y + wo.z * h.z) + (wi.x * h.x + wi.y * h.y + wi.z * h.z));
   const T cmin = math::min(wi.z, wo.z);
   const bool front = math::all_positive(vh, cmin, h.z);
   const T g = T(2) * h.z * cmin / select(front, vh, T(1));

@@ -37,9 +37,10 @@ struct CheckOptions {
   std::size_t samples = 1 << 17;
   double albedo_sigma = 1e-4;       ///< target standard error of every albedo estimate
   double significance = 0.01;       ///< family-wise false-alarm rate of each statistical check
-  /// Relative asymmetry allowed by reciprocity. The two evaluations differ only by rounding
-  /// (wi.h and wo.h are two dot products of the same value): ~1e-15 in double; 1e-10 leaves
-  /// five decades of margin and is still 9 decades below any modelling asymmetry.
+  /// Relative asymmetry allowed by reciprocity. brdfkit's own terms are symmetric bit for bit
+  /// (measured asymmetry 0); a BRDF that computes wi.h and wo.h separately differs by rounding,
+  /// up to ~1e-11 relative near grazing. 1e-10 allows that and is still 9 decades below the
+  /// asymmetry of any non-reciprocal model (the notes' Schlick: ~0.9).
   double reciprocity_tolerance = 1e-10;
   /// Relative change allowed under a rotation about n: the rotation moves each direction by a
   /// few ulp, which moves f by < 2e-11 relative for alpha >= 1e-4 (d ln D / d theta < 2e5).

@@ -1,0 +1,123 @@
+// The notebooks' shared machinery: a Markdown report with tables, and plots drawn by gnuplot
+// from data files written next to the report. Every plot keeps its .dat and .gp files, so it
+// can be redrawn or inspected without rerunning the notebook.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace brdfkit::notebook {
+
+inline std::string num(double v, int significant = 4) {
+  std::ostringstream s;
+  s.precision(significant);
+  s << v;
+  return s.str();
+}
+
+class Report {
+ public:
+  /// out_dir receives report.md, *.png, *.dat, *.gp.
+  Report(std::filesystem::path out_dir, std::string title) : dir_(std::move(out_dir)) {
+    std::filesystem::create_directories(dir_);
+    md_ << "# " << title << "\n\n";
+  }
+
+  std::ostringstream& md() { return md_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+    md_ << "|";
+    for (const auto& h : header) md_ << " " << h << " |";
+    md_ << "\n|";
+    for (std::size_t i = 0; i < header.size(); ++i) md_ << " --- |";
+    md_ << "\n";
+    for (const auto& r : rows) {
+      md_ << "|";
+      for (const auto& c : r) md_ << " " << c << " |";
+      md_ << "\n";
+    }
+    md_ << "\n";
+  }
+
+  /// One data series: x, y columns (more columns allowed, for error bars).
+  struct Series {
+    explicit Series(std::string t, std::string st = "linespoints", std::string cols = "1:2")
+        : title(std::move(t)), style(std::move(st)), using_cols(std::move(cols)) {}
+    std::string title;
+    std::vector<std::vector<double>> rows;
+    std::string style;
+    std::string using_cols;
+  };
+
+  /// Writes name.dat/name.gp, runs gnuplot to name.png, and links the image in the report.
+  void plot(const std::string& name, const std::string& caption, const std::vector<Series>& series,
+            const std::string& xlabel, const std::string& ylabel, const std::string& extra = "") {
+    const auto dat = dir_ / (name + ".dat"), gp = dir_ / (name + ".gp");
+    {
+      std::ofstream d(dat);
+      d.precision(10);
+      for (std::size_t s = 0; s < series.size(); ++s) {
+        d << "# " << series[s].title << "\n";
+        for (const auto& r : series[s].rows) {
+          for (std::size_t c = 0; c < r.size(); ++c) d << (c ? " " : "") << r[c];
+          d << "\n";
+        }
+        d << "\n\n";
+      }
+    }
+    {
+      std::ofstream g(gp);
+      g << "set terminal pngcairo size 900,560 font 'Sans,11'\n"
+        << "set output '" << name << ".png'\n"
+        << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
+        << "set key outside right\nset grid\n"
+        << extra << "\n"
+        << "plot ";
+      for (std::size_t s = 0; s < series.size(); ++s)
+        g << (s ? ", \\\n     " : "") << "'" << name << ".dat' index " << s << " using "
+          << series[s].using_cols << " with " << series[s].style << " title '" << series[s].title << "'";
+      g << "\n";
+    }
+    const std::string cmd = "cd '" + dir_.string() + "' && gnuplot '" + name + ".gp'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed for " + gp.string());
+    md_ << "![" << caption << "](" << name << ".png)\n\n*" << caption << "* (data: `" << name
+        << ".dat`, script: `" << name << ".gp`)\n\n";
+  }
+
+  void write() {
+    std::ofstream out(dir_ / "report.md");
+    out << md_.str();
+    std::printf("wrote %s\n", (dir_ / "report.md").c_str());
+  }
+
+ private:
+  std::filesystem::path dir_;
+  std::ostringstream md_;
+};
+
+/// Best-of-k wall time of fn, in seconds.
+template <class F>
+double best_time(F&& fn, int k = 5) {
+  double best = 1e300;
+  for (int i = 0; i < k; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best;
+}
+
+/// The output directory: argv[1] if given, else the notebook's own report/ folder.
+inline std::filesystem::path output_dir(int argc, char** argv, const char* default_dir) {
+  return argc > 1 ? std::filesystem::path(argv[1]) : std::filesystem::path(default_dir);
+}
+
+}  // namespace brdfkit::notebook
