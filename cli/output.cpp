@@ -6,7 +6,6 @@
 #include <random>
 #include <sstream>
 
-#include <unistd.h>
 
 namespace brdfkit::cli {
 
@@ -59,29 +58,6 @@ std::string render_table(const std::vector<std::vector<std::string>>& rows) {
     out += line + "\n";
   }
   return out;
-}
-
-void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-    out << contents;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::filesystem::remove(tmp);
-      throw std::runtime_error("cannot write " + path.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
-  }
 }
 
 nlohmann::json rgb_json(const Rgb<double>& c) { return nlohmann::json::array({c.x, c.y, c.z}); }

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "brdfkit/io.hpp"
 #include "brdfkit/scalar.hpp"
 
 namespace brdfkit::cli {
@@ -28,10 +29,6 @@ Vec3<double> parse_direction(const std::string& text, const std::string& option)
 
 /// A plain text table with left-aligned columns.
 std::string render_table(const std::vector<std::vector<std::string>>& rows);
-
-/// Writes text to `path` through a temporary file in the same directory and a rename, so a
-/// failure never leaves half a file behind.
-void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
 
 nlohmann::json rgb_json(const Rgb<double>& c);
 

@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
               "the relative RMS error fall with the number of samples N for each point set (independent "
               "random, jittered, Owen-scrambled Sobol) and each mapping (uniform hemisphere, cosine, the "
               "BRDF's own importance sampling), and which wins per unit of time?\n\n"
-              "Method: 32 independent randomisations per N = 2^k; relative RMSE against the value from "
-              "`albedo_quadrature` (its own error estimate is shown); slope = least squares of log RMSE "
+              "Method: 32 independent randomisations per N = 2^k; relative RMSE against a reference "
+              "(stated per case); slope = least squares of log RMSE "
               "on log N over N >= 256. Time = best of 3 runs of one estimate at N = 4096 on this "
               "machine.\n\n";
   const std::vector<Case> cases{
@@ -45,11 +45,28 @@ int main(int argc, char** argv) {
     const AnalyticBrdf f(parse_material(c.json, c.name));
     const double t = c.theta_deg * M_PI / 180;
     const Vec3<double> wo(std::sin(t), 0, std::cos(t));
-    const RgbEstimate ref = albedo_quadrature(f, wo, c.width);
+    // Reference: Lambert's albedo is kd exactly. For the lobes, the h-domain quadrature's error
+    // estimate (1e-5 with the V-cavity's kink) is above the errors being measured, so the
+    // reference is an Owen-Sobol estimate with 64 x 2^20 BRDF samples, shown with its sigma and
+    // next to the quadrature value.
+    const RgbEstimate quad = albedo_quadrature(f, wo, c.width);
+    RgbEstimate ref;
+    if (f.material().params.model == Model::lambert) {
+      ref.value = f.material().params.kd;
+      ref.std_error = Rgb<double>(0);
+    } else {
+      IntegratorOptions big;
+      big.samples = std::size_t{1} << 20;
+      big.replicates = 64;
+      big.seed = 99;
+      ref = directional_albedo(f, wo, big);
+    }
     rep.md() << "## " << c.name << " (theta_o = " << c.theta_deg << " deg)\n\n"
-             << "Reference albedo " << num(ref.value.x, 10) << " (quadrature error estimate "
-             << num(ref.std_error.x, 2) << "); " << describe(f.material().params) << ", sampling "
-             << to_string(f.sampling()) << ".\n\n";
+             << describe(f.material().params)
+             << (f.material().params.model == Model::lambert ? std::string() : ", sampling " + to_string(f.sampling()))
+             << ". Reference albedo " << num(ref.value.x, 10) << " +- " << num(ref.std_error.x, 2)
+             << (f.material().params.model == Model::lambert ? " (exact: kd)" : " (Owen-Sobol, 64 x 2^20)")
+             << "; quadrature " << num(quad.value.x, 10) << " +- " << num(quad.std_error.x, 2) << ".\n\n";
     std::vector<notebook::Report::Series> by_n, by_t;
     std::vector<std::vector<std::string>> rows;
     double base_eff = 0;
@@ -99,8 +116,10 @@ int main(int argc, char** argv) {
                "efficiency 1/(MSE t) vs random+uniform"},
               rows);
   }
-  rep.md() << "Reading the tables: Owen-scrambled Sobol reaches slopes near -1.5 only on smooth integrands "
-              "(Lambert); importance sampling makes the integrand discontinuous where reflected directions "
+  rep.md() << "Reading the tables: with the cosine or BRDF mapping Lambert's estimator has zero variance "
+              "(the weight is kd for every sample), so those rows only show rounding. Owen-scrambled "
+              "Sobol reaches slopes near -1.5 only on smooth integrands (Lambert, uniform mapping); "
+              "importance sampling makes the integrand discontinuous where reflected directions "
               "cross the horizon, which caps QMC near N^-0.75 (performance.md §1.2) while still cutting the "
               "constant by orders of magnitude for narrow lobes. The check suite uses Owen-Sobol with BRDF "
               "sampling and 16 replicates for its error bars.\n";
