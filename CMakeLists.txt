@@ -46,9 +46,14 @@ endfunction()
 add_subdirectory(fresnel)
 add_subdirectory(brdf)
 add_subdirectory(montecarlo)
+add_subdirectory(measured)
+add_subdirectory(fit)
 if(BRDFKIT_BUILD_CLI)
   add_subdirectory(cli)
 endif()
+
+# data the library reads at run time (CIE tables, n,k tables, built-in materials)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/brdfkit)
 
 install(EXPORT brdfkitTargets NAMESPACE brdfkit::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)

@@ -34,5 +34,13 @@ brdfkit_test(montecarlo_tests
           montecarlo/albedo_test.cpp
   LIBS brdfkit::montecarlo)
 
+brdfkit_test(measured_tests
+  SOURCES measured/merl_test.cpp measured/formats_test.cpp measured/checks_test.cpp measured/fuzz_test.cpp
+  LIBS brdfkit::measured)
+
+brdfkit_test(fit_tests
+  SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
+  LIBS brdfkit::fit Ceres::ceres)
+
 add_subdirectory(cli)
 add_subdirectory(consumer)

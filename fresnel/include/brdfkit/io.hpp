@@ -17,10 +17,12 @@ namespace brdfkit {
 template <class Writer>
 inline void write_atomically(const std::filesystem::path& path, Writer&& write) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  // ".<stem>.tmp<pid><ext>": the extension stays last, for writers that choose the format by it
   std::string name = ".";
-  name += path.filename().string();
+  name += path.stem().string();
   name += ".tmp";
   name += std::to_string(::getpid());
+  name += path.extension().string();
   const std::filesystem::path tmp = dir / name;
   try {
     write(tmp);

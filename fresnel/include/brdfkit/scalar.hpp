@@ -248,10 +248,12 @@ inline T one_minus_pow5(const T& c) {
   return m2 * m2 * m;
 }
 
-/// sqrt of a quantity that is >= 0 in exact arithmetic but may round below it.
+/// sqrt of a quantity that is >= 0 in exact arithmetic but may round below it; 0 for x <= 0
+/// without evaluating sqrt(0), whose derivative is infinite (a Jet would carry NaN).
 template <class T>
 inline T safe_sqrt(const T& x) {
-  return sqrt(max(x, T(0)));
+  const bool pos = x > T(0);
+  return select(pos, sqrt(select(pos, x, T(1))), T(0));
 }
 
 }  // namespace math

@@ -183,11 +183,5 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
   return {-sx * inv, -sy * inv, inv};
 }
 
-/// Mirror reflection of wo about h.
-template <class T>
-inline Vec3<T> reflect_about(const Vec3<T>& wo, const Vec3<T>& h) {
-  const T d = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-  return h * (T(2) * d) - wo;
-}
 
 }  // namespace brdfkit

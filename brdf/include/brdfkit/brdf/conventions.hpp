@@ -58,6 +58,13 @@ inline Vec3<T> spherical_direction(T theta, T phi) {
   return {s * math::cos(phi), s * math::sin(phi), math::cos(theta)};
 }
 
+/// Mirror reflection of w about the unit vector h.
+template <class T>
+inline Vec3<T> reflect_about(const Vec3<T>& w, const Vec3<T>& h) {
+  const T d = w.x * h.x + w.y * h.y + w.z * h.z;
+  return h * (T(2) * d) - w;
+}
+
 /// Rotation about the normal by angle phi.
 template <class T>
 inline Vec3<T> rotate_about_normal(const Vec3<T>& w, T phi) {

@@ -7,10 +7,14 @@
 
 namespace brdfkit {
 
-/// theta_h = atan2(|n x h|, n.h): accurate near the normal, where acos(n.h) is not.
+/// theta_h = atan2(|n x h|, n.h): accurate near the normal, where acos(n.h) is not. Exactly
+/// at the normal it returns 0 without taking sqrt(0), whose derivative a Jet cannot carry.
 template <class T>
 inline T theta_of(const Vec3<T>& h) {
-  return math::atan2(math::sqrt(h.x * h.x + h.y * h.y), h.z);
+  using math::select;
+  const T s2 = h.x * h.x + h.y * h.y;
+  const bool at_normal = !(s2 > T(0));
+  return select(at_normal, T(0), math::atan2(math::sqrt(select(at_normal, T(1), s2)), h.z));
 }
 
 /// The k that makes the notes' D a distribution: 1 / (2 pi integral_0^{pi/2} exp(-(t/m)^2)

@@ -32,7 +32,7 @@ inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
   const T small = select(big > T(0), ek * ek / select(big > T(0), big, T(1)), T(0));
   const T a2 = select(re_pos, big, small);
   const T b2 = select(re_pos, small, big);
-  const T a = math::sqrt(a2);
+  const T a = math::safe_sqrt(a2);  // a = 0 under total internal reflection (k = 0, eta < 1)
   const T rs_num = math::sqr(a - c) + b2;
   const T rs_den = math::sqr(a + c) + b2;
   const T ac = a * c;

@@ -1,0 +1,263 @@
+#include <unistd.h>
+
+#include <cmath>
+#include <optional>
+#include <iostream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/fit/fit.hpp"
+#include "brdfkit/fit/published.hpp"
+#include "brdfkit/fit/sha256.hpp"
+#include "brdfkit/fit/slice.hpp"
+#include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/merl.hpp"
+#include "brdfkit/montecarlo/checks.hpp"
+#include "commands.hpp"
+#include "image_io.hpp"
+#include "output.hpp"
+
+namespace brdfkit::cli {
+namespace {
+
+// data | model | relative error, side by side; EXR linear (alpha = data present), PNG display.
+void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
+  const int w = s.width, h = s.height, W = 3 * w;
+  std::vector<float> exr(static_cast<std::size_t>(W * h * 4), 0);
+  double peak = 0;
+  for (std::size_t i = 0; i < s.data.size(); ++i)
+    if (s.valid[i]) peak = std::max({peak, s.data[i].x, s.data[i].y, s.data[i].z, s.model[i].x, s.model[i].y, s.model[i].z});
+  const double norm = std::log1p(std::max(peak, 1e-12));
+  const int scale = 3;
+  std::vector<unsigned char> png(static_cast<std::size_t>(W * scale * h * scale * 3), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * w + x);
+      const Rgb<double> d = s.data[i], m = s.model[i];
+      double err = 0;
+      for (int c = 0; c < 3; ++c) err += std::abs(m[c] - d[c]) / std::max(std::abs(d[c]), 1e-4) / 3;
+      const float panel[3][4] = {{float(d.x), float(d.y), float(d.z), s.valid[i] ? 1.f : 0.f},
+                                 {float(m.x), float(m.y), float(m.z), 1.f},
+                                 {float(err), float(err), float(err), s.valid[i] ? 1.f : 0.f}};
+      // PNG: theta_d = 0 at the bottom, as in BRDF Explorer; log display of data and model,
+      // relative error from black (0) to white (>= 100%)
+      for (int p = 0; p < 3; ++p) {
+        float* px = &exr[static_cast<std::size_t>(((h - 1 - y) * W + p * w + x) * 4)];
+        for (int c = 0; c < 4; ++c) px[c] = panel[p][c];
+        unsigned char rgb[3];
+        for (int c = 0; c < 3; ++c) {
+          float v;
+          if (p < 2) v = static_cast<float>(std::log1p(std::max(0.0, double(panel[p][c]))) / norm);
+          else v = static_cast<float>(std::min(1.0, err));
+          const bool show = p == 1 || s.valid[i];
+          rgb[c] = show ? to_srgb8(v) : (c == 2 ? 60 : 20);
+        }
+        for (int a = 0; a < scale; ++a)
+          for (int b = 0; b < scale; ++b) {
+            const std::size_t o = static_cast<std::size_t>((((h - 1 - y) * scale + a) * W * scale + (p * w + x) * scale + b) * 3);
+            png[o] = rgb[0], png[o + 1] = rgb[1], png[o + 2] = rgb[2];
+          }
+      }
+    }
+  write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
+  write_png(prefix.string() + ".png", W * scale, h * scale, png);
+}
+
+nlohmann::json params_json(const MaterialParams<double>& p) {
+  Material m;
+  m.params = p;
+  return material_to_json(m);
+}
+
+}  // namespace
+
+void register_fit(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string data, model = "cook-torrance", loss = "log", robust = "none", out, image;
+    double cutoff = 80;
+    int threads = 0, starts = 4;
+    std::size_t first_pass = 20000;
+    std::uint64_t seed = 1;
+    bool json = false, verbose = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit", "Fit a material to measured data with Ceres. Writes the material JSON with a \"fit\" block "
+             "(data hash, loss, cut-off, every metric, 1-sigma per parameter, iterations, time) and a "
+             "residual image (theta_h x theta_d slice at phi_d = 90 deg: data | fit | relative error) "
+             "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
+  cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")->required();
+  cmd->add_option("--model", a->model, "template: lambert | cook-torrance | a material JSON file")->capture_default_str();
+  cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))->capture_default_str();
+  cmd->add_option("--robust", a->robust, "robust loss on top: none | huber:a | cauchy:a | soft_l1:a")->capture_default_str();
+  cmd->add_option("--cutoff", a->cutoff, "ignore samples with theta_i or theta_o above (deg)")->check(CLI::Range(1.0, 90.0))->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Ceres threads (0: all cores)")->check(CLI::Range(0, 256))->capture_default_str();
+  cmd->add_option("--starts", a->starts, "Levenberg-Marquardt starts from the alpha grid")->check(CLI::Range(1, 16))->capture_default_str();
+  cmd->add_option("--first-pass", a->first_pass, "stratified subsample for the starts (0: all)")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the energy check")->capture_default_str();
+  cmd->add_option("-o,--output", a->out, "fitted material JSON (default: print only)");
+  cmd->add_option("--image", a->image, "residual image prefix (default: the output's name + _residual)");
+  cmd->add_flag("--json", a->json, "print the fitted material JSON on stdout");
+  cmd->add_flag("-v,--verbose", a->verbose, "progress on stderr even when it is not a terminal");
+  cmd->callback([a, &exit_code] {
+    const std::filesystem::path data_path = a->data;
+    if (!measured::is_measured_file(data_path))
+      throw InputError(a->data, "", "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
+    Material templ;
+    if (std::filesystem::path(a->model).extension() == ".json") {
+      templ = load_material(a->model);
+    } else {
+      try {
+        templ = fit::default_template(a->model);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--model: ") + e.what());
+      }
+    }
+    fit::FitOptions o;
+    try {
+      o.loss = fit::loss_from_string(a->loss);
+      o.robust = fit::robust_from_string(a->robust);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    o.cutoff_deg = a->cutoff;
+    o.threads = a->threads;
+    o.starts = a->starts;
+    o.first_pass = a->first_pass;
+    const bool tty = ::isatty(2) || a->verbose;
+    if (tty) o.progress = [](const std::string& m) { std::cerr << "fit: " << m << "\n"; };
+
+    std::optional<measured::Merl> merl;
+    measured::Table table;
+    if (data_path.extension() == ".binary") {
+      merl = measured::Merl::read(data_path);
+      table = merl->to_table(a->data);
+    } else {
+      table = measured::read_table(data_path);
+    }
+    fit::FitResult r;
+    try {
+      r = fit::fit(table, templ, o);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(a->data, "", e.what());
+    }
+    if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit")
+      r.material.name = data_path.stem().string() + "_" + (templ.params.model == Model::lambert ? "lambert" : "cook_torrance");
+    // energy check of the fitted material
+    const AnalyticBrdf fitted(r.material);
+    montecarlo::CheckOptions co;
+    co.seed = a->seed;
+    co.albedo_sigma = 1e-3;
+    const montecarlo::CheckResult energy = montecarlo::check_energy(fitted, co);
+
+    nlohmann::json fj;
+    fj["data"] = data_path.filename().string();
+    fj["data_sha256"] = fit::sha256_file(data_path);
+    fj["format"] = table.format;
+    fj["quantity"] = measured::to_string(table.quantity);
+    fj["colour"] = table.colour;
+    fj["loss"] = fit::to_string(o.loss);
+    fj["robust"] = fit::to_string(o.robust);
+    fj["cutoff_deg"] = o.cutoff_deg;
+    fj["metrics"] = r.metrics.to_json();
+    fj["quality"] = r.quality;
+    if (templ.params.model == Model::cook_torrance) {
+      fj["lambert_baseline"] = r.lambert.to_json();
+      fj["gain_over_lambert"] = r.gain_over_lambert;
+    }
+    std::size_t gamut = 0;
+    for (const auto& s : table.samples) gamut += s.out_of_gamut;
+    if (gamut) fj["out_of_gamut_samples"] = gamut;
+    fj["sigma"] = r.sigma;
+    fj["iterations"] = r.iterations;
+    fj["termination"] = r.termination;
+    fj["seconds"] = r.seconds;
+    fj["threads"] = o.threads;
+    for (const auto& s : r.starts) {
+      nlohmann::json sj{{"alpha0", s.alpha0}, {"cost", s.cost}, {"iterations", s.iterations}};
+      sj["material"] = params_json(fit::unpack(templ.params, s.params));
+      fj["starts"].push_back(sj);
+    }
+    fj["energy_check"] = {{"passed", energy.passed}, {"max_energy", energy.value}, {"std_error", energy.std_error},
+                          {"threshold", energy.threshold}, {"detail", energy.detail}};
+    r.material.fit = fj;
+    const nlohmann::json out = material_to_json(r.material);
+    if (!a->out.empty()) write_file_atomically(a->out, out.dump(2) + "\n");
+    // residual image
+    std::string prefix = a->image;
+    if (prefix.empty() && !a->out.empty())
+      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem()).string() + "_residual";
+    if (!prefix.empty()) {
+      const fit::Lookup lookup = merl ? fit::Lookup([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
+        return merl->lookup_interpolated(wi, wo, f);
+      })
+                                      : fit::nearest_lookup(table);
+      write_slice(fit::residual_slice(lookup, r.material.params), prefix);
+    }
+    if (a->json) std::cout << out.dump(2) << "\n";
+    // summary on stderr
+    std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
+    const auto& p = r.material.params;
+    auto sig = [&](const char* k) { return r.sigma.contains(k) ? " +- " + format_number(r.sigma[k].get<double>(), 2) : std::string(); };
+    std::cerr << "  kd = (" << format_number(p.kd.x) << sig("kd_r") << ", " << format_number(p.kd.y) << sig("kd_g") << ", "
+              << format_number(p.kd.z) << sig("kd_b") << ")\n";
+    if (p.model == Model::cook_torrance) {
+      std::cerr << "  ks = (" << format_number(p.ks.x) << sig("ks_r") << ", " << format_number(p.ks.y) << sig("ks_g") << ", "
+                << format_number(p.ks.z) << sig("ks_b") << ")\n"
+                << "  alpha = " << format_number(p.alpha_x) << " (log alpha" << sig("log_alpha_x") << ")";
+      if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << format_number(p.alpha_y);
+      std::cerr << "\n";
+      if (p.fresnel != FresnelType::none) std::cerr << "  fresnel parameter = " << format_number(fit::pack(p)[8]) << sig("fresnel_0") << "\n";
+    }
+    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log " << format_number(r.metrics.log, 4)
+              << ", cube-root " << format_number(r.metrics.cube_root, 4) << ", relative RMSE " << format_number(r.metrics.rel_rmse, 4)
+              << " over " << r.metrics.samples << " samples (" << r.quality << " fit)\n"
+              << "  " << r.iterations << " iterations (" << r.termination << "), " << format_number(r.seconds, 3) << " s\n";
+    if (templ.params.model == Model::cook_torrance)
+      std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
+                << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE " << format_number(r.lambert.rel_rmse, 3) << ")\n";
+    if (gamut)
+      std::cerr << "  note: " << gamut << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
+                   "kd, ks >= 0 cannot follow them\n";
+    if (r.quality == "poor")
+      std::cerr << "brdfkit: warning: poor fit (relative RMSE " << format_number(r.metrics.rel_rmse, 3)
+                << " >= 0.5): this model cannot explain the data\n";
+    if (!energy.passed)
+      std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
+    else
+      std::cerr << "  energy check: pass (max " << format_number(energy.value, 5) << ")\n";
+    exit_code = energy.passed ? kExitOk : kExitCheckFailed;
+  });
+}
+
+void register_import(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string file, name, out;
+    bool as_published = false, list = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "import", "Import a published Cook-Torrance fit (Ngan et al. 2005, bbm .fit format) as a material, "
+                "converted to brdfkit's convention (denominator 4) without changing f.");
+  cmd->add_option("FIT", a->file, "a Ngan Cook-Torrance .fit file")->required();
+  cmd->add_option("NAME", a->name, "the material name (see --list)");
+  cmd->add_flag("--list", a->list, "list the names in the file");
+  cmd->add_flag("--as-published", a->as_published, "keep Ngan's pi denominator");
+  cmd->add_option("-o,--output", a->out, "material JSON (default: stdout)");
+  cmd->callback([a, &exit_code] {
+    if (a->list) {
+      for (const auto& n : fit::ngan_names(a->file)) std::cout << n << "\n";
+      exit_code = kExitOk;
+      return;
+    }
+    if (a->name.empty()) throw UsageError("import: give a NAME or --list");
+    const Material m = fit::import_ngan_cook_torrance(a->file, a->name, a->as_published);
+    const std::string text = material_to_json(m).dump(2) + "\n";
+    if (a->out.empty())
+      std::cout << text;
+    else
+      write_file_atomically(a->out, text);
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace brdfkit::cli

@@ -1,0 +1,15 @@
+# brdfkit::fit: Ceres fitting of analytic materials to measured data. The only module that
+# links Ceres; its Ceres-facing header (residual.hpp) is included by nothing else.
+find_package(Ceres CONFIG REQUIRED)
+add_library(brdfkit_fit
+  src/fit.cpp
+  src/published.cpp
+  src/residual.cpp
+  src/sha256.cpp
+  src/slice.cpp)
+add_library(brdfkit::fit ALIAS brdfkit_fit)
+target_include_directories(brdfkit_fit PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(brdfkit_fit PUBLIC brdfkit::measured PRIVATE Ceres::ceres $<BUILD_INTERFACE:brdfkit_options>)
+brdfkit_install_module(brdfkit_fit fit)

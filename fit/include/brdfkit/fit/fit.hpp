@@ -1,0 +1,105 @@
+// Fitting analytic materials to tabulated data with Ceres (Levenberg-Marquardt, bounds on every
+// parameter, residuals in blocks of many samples, DENSE_NORMAL_CHOLESKY, all cores).
+//
+// The fitted model keeps the template's structure (model, distribution, masking, Fresnel type,
+// denominator). Free parameters: kd and ks per channel; log alpha (log alpha_x and log alpha_y if
+// the template is anisotropic); the Fresnel parameters, shared by the channels (dielectric eta,
+// conductor eta and k, Schlick f0). With shared Fresnel, f_c = kd_c / pi + ks_c S(alpha, F),
+// which the residual exploits: S and its derivatives are computed once per sample.
+//
+// Losses (every fit reports all of them; w = the sample's solid-angle measure, normalised):
+//   ngan-l2:   sqrt(w) (f cos_i - y cos_i)                        (Ngan et al. 2005)
+//   log:       sqrt(w) (log(1 + f cos_i) - log(1 + y cos_i))      (Loew et al. 2012, E2)
+//   cube-root: sqrt(w) (cbrt(f cos_i) - cbrt(y cos_i))            (Fores et al. 2012)
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "brdfkit/brdf/material.hpp"
+#include "brdfkit/measured/table.hpp"
+
+namespace brdfkit::fit {
+
+enum class Loss { ngan_l2, log, cube_root };
+std::string to_string(Loss l);
+Loss loss_from_string(const std::string& s);  ///< throws std::invalid_argument
+
+struct Robust {
+  enum class Kind { none, huber, cauchy, soft_l1 } kind = Kind::none;
+  double scale = 1;
+};
+Robust robust_from_string(const std::string& s);  ///< "none", "huber:a", "cauchy:a", "soft_l1:a"
+std::string to_string(const Robust& r);
+
+struct FitOptions {
+  Loss loss = Loss::log;
+  Robust robust;
+  double cutoff_deg = 80;          ///< samples with theta_i or theta_o above are not used
+  int threads = 0;                 ///< 0: all cores
+  int alpha_grid = 12;             ///< initialisation grid, log-spaced in [0.005, 1]
+  int starts = 4;                  ///< LM starts from the best grid points
+  std::size_t first_pass = 20000;  ///< stratified subsample for the starts (0: all samples)
+  int max_iterations = 50;         ///< per start, on the first-pass samples
+  int polish_iterations = 25;      ///< on all samples
+  bool covariance = true;
+  std::uint64_t seed = 1;
+  std::size_t block_size = 1024;   ///< samples per Ceres residual block
+  std::function<void(const std::string&)> progress;  ///< stage messages (may be empty)
+};
+
+/// All error metrics of a material against data (same samples, same weights).
+struct Metrics {
+  double ngan_l2 = 0, log = 0, cube_root = 0;
+  /// Weighted RMS of (f - y) cos_i over the weighted RMS of y cos_i, on luminance (a colour
+  /// outside the fit's gamut does not count as a model error).
+  double rel_rmse = 0;
+  std::size_t samples = 0;
+  nlohmann::json to_json() const;
+};
+
+struct StartResult {
+  double alpha0 = 0;           ///< grid alpha it started from
+  double cost = 0;             ///< final loss on the first-pass samples
+  std::vector<double> params;  ///< the 10-vector (kd, ks, log alpha_x, log alpha_y, fresnel 0, 1)
+  int iterations = 0;
+};
+
+struct FitResult {
+  Material material;
+  Metrics metrics;
+  std::vector<StartResult> starts;
+  nlohmann::json sigma;        ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
+  int iterations = 0;          ///< of the final polish
+  double seconds = 0;
+  std::string termination;
+  /// "good" (relative RMSE < 0.15), "fair" (< 0.5) or "poor": the model cannot explain the data.
+  std::string quality;
+  /// For Cook-Torrance templates: a Lambert-only fit with the same loss on the same samples,
+  /// and the ratio of the two fits' values of the chosen loss (< 1: Cook-Torrance is better).
+  Metrics lambert;
+  double gain_over_lambert = 0;
+};
+
+/// Parameter names of the 10-vector, and which are free for a template.
+const std::vector<std::string>& parameter_names();
+std::vector<bool> free_parameters(const MaterialParams<double>& structure);
+std::vector<double> pack(const MaterialParams<double>& p);
+MaterialParams<double> unpack(const MaterialParams<double>& structure, const std::vector<double>& x);
+
+/// The samples a fit uses: valid, within the cut-off; their weights normalised to sum 1.
+measured::Table select_samples(const measured::Table& data, double cutoff_deg);
+
+Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& p);
+
+FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o);
+
+/// The documented default templates: "lambert", "cook-torrance" (Beckmann, height-correlated
+/// Smith, exact dielectric Fresnel, denominator 4, kd 0.5, ks 0.5, alpha 0.2, eta 1.5).
+Material default_template(const std::string& name);  ///< throws std::invalid_argument
+
+}  // namespace brdfkit::fit

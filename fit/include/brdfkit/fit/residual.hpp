@@ -1,0 +1,49 @@
+// The Ceres residual functors (internal; included by the fitter, its tests and benchmarks).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <ceres/ceres.h>
+
+#include "brdfkit/fit/fit.hpp"
+
+namespace brdfkit::fit {
+
+inline constexpr int kParams = 10;  // kd[3], ks[3], log alpha_x, log alpha_y, fresnel[2]
+enum : int { kKd = 0, kKs = 3, kLogAlphaX = 6, kLogAlphaY = 7, kFresnel0 = 8, kFresnel1 = 9 };
+
+/// One sample, precomputed: geometry, the square root of its weight, and the transformed data.
+struct Prepared {
+  Vec3<double> wi, wo;
+  HalfVector<double> g;  ///< half vector and cosines, computed once
+  double sw = 1;         ///< sqrt(weight)
+  double y[3];           ///< data transformed by the loss (y cos, log(1 + y cos), cbrt(y cos))
+};
+
+std::vector<Prepared> prepare(const measured::Table& selected, Loss loss);
+
+/// The specular shape S with f_c = kd_c / pi + ks_c S (the channels share F), for any scalar
+/// (double or Jet): the same terms as eval_material, on geometry computed once in double.
+template <class T>
+T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
+  if (p.model == Model::lambert || !s.g.valid) return T(0);
+  const Vec3<T> h(T(s.g.h.x), T(s.g.h.y), T(s.g.h.z));
+  const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
+  const T d = microfacet_d(p, h);
+  const T g = microfacet_g(p, wi, wo, h);
+  const T f = fresnel_term(p, T(s.g.cos_d), T(s.g.cos_o)).x;
+  const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
+  return d * g * f / T(denom);
+}
+
+/// A block of samples, analytic in kd and ks, automatic (Jet) in the shared nonlinear
+/// parameters, whose derivatives are computed once per sample for all three channels.
+ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Loss loss,
+                                     const Prepared* samples, std::size_t count);
+
+/// One sample per block, everything by AutoDiffCostFunction<., 3, 10> over the full
+/// eval_material: the naive reference setup, for tests and the benchmark.
+ceres::CostFunction* make_naive_cost(const MaterialParams<double>& structure, Loss loss, const Prepared& sample);
+
+}  // namespace brdfkit::fit

@@ -1,0 +1,14 @@
+// SHA-256 (FIPS 180-4) of a file, to record which data a fit came from.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace brdfkit::fit {
+
+std::string sha256_hex(std::string_view bytes);
+/// Throws InputError if the file cannot be read.
+std::string sha256_file(const std::filesystem::path& file);
+
+}  // namespace brdfkit::fit

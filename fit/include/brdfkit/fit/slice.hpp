@@ -1,0 +1,28 @@
+// The theta_h x theta_d slice at a fixed phi_d (90 deg by default) of data and a fitted model:
+// BRDF Explorer's "image slice" and MERL's native parameterisation, for residual images.
+// theta_h runs along x on MERL's sqrt spacing (90 columns), theta_d along y (90 rows).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "brdfkit/brdf/cook_torrance.hpp"
+#include "brdfkit/measured/table.hpp"
+
+namespace brdfkit::fit {
+
+struct Slice {
+  int width = 90, height = 90;
+  double phi_d = 0;
+  std::vector<Rgb<double>> data, model;  ///< row-major, row = theta_d
+  std::vector<bool> valid;               ///< data available at the pixel
+};
+
+using Lookup = std::function<bool(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f)>;
+
+Slice residual_slice(const Lookup& data, const MaterialParams<double>& model, double phi_d = 0.5 * math::kPi);
+
+/// Nearest valid sample whose wi and wo are both within max_deg of the query (brute force).
+Lookup nearest_lookup(const measured::Table& t, double max_deg = 3);
+
+}  // namespace brdfkit::fit

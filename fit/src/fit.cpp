@@ -1,0 +1,495 @@
+#include <algorithm>
+#include <cstdlib>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+
+#include "brdfkit/fit/residual.hpp"
+
+namespace brdfkit::fit {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double log_clamp(double a) { return std::log(std::clamp(a, kMinAlpha, 10.0)); }
+
+// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
+void bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
+  for (int c = 0; c < 3; ++c) {
+    lo[kKd + c] = 0, hi[kKd + c] = 10;
+    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
+  }
+  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
+  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
+  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
+  switch (s.fresnel) {
+    case FresnelType::dielectric: lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10; break;
+    case FresnelType::conductor: lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20; break;
+    case FresnelType::schlick: lo[kFresnel0] = 0, hi[kFresnel0] = 1; break;
+    case FresnelType::none: break;
+  }
+}
+
+struct Problem {
+  std::unique_ptr<ceres::Problem> problem;
+  std::unique_ptr<ceres::LossFunction> robust;
+  std::vector<double> x;
+};
+
+ceres::LossFunction* make_robust(const Robust& r) {
+  switch (r.kind) {
+    case Robust::Kind::huber: return new ceres::HuberLoss(r.scale);
+    case Robust::Kind::cauchy: return new ceres::CauchyLoss(r.scale);
+    case Robust::Kind::soft_l1: return new ceres::SoftLOneLoss(r.scale);
+    default: return nullptr;
+  }
+}
+
+Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x0,
+              const FitOptions& o) {
+  Problem pr;
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  pr.problem = std::make_unique<ceres::Problem>(po);
+  pr.robust.reset(make_robust(o.robust));
+  pr.x = x0;
+  double* x = pr.x.data();
+  pr.problem->AddParameterBlock(x, kParams);
+  const std::vector<bool> free = free_parameters(s);
+  std::vector<int> fixed;
+  for (int i = 0; i < kParams; ++i)
+    if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
+  if (!fixed.empty()) pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
+  double lo[kParams], hi[kParams];
+  bounds(s, lo, hi);
+  for (int i = 0; i < kParams; ++i)
+    if (free[static_cast<std::size_t>(i)]) {
+      pr.problem->SetParameterLowerBound(x, i, lo[i]);
+      pr.problem->SetParameterUpperBound(x, i, hi[i]);
+    }
+  const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+  for (std::size_t b = 0; b < data.size(); b += bs)
+    pr.problem->AddResidualBlock(make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b)),
+                                 pr.robust.get(), x);
+  return pr;
+}
+
+int threads(const FitOptions& o) {
+  return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+}
+
+// tolerance: relative cost change that ends a solve. Near the optimum a displacement of one
+// sigma changes the cost by about 1/m relative (m residuals): with m ~ 1e4-1e6, 1e-9 stops within
+// a few hundredths of a sigma. The starts use 1e-8: in the flat valleys of degenerate parameters
+// (ks against a conductor's F level) LM otherwise crawls for 100 iterations.
+ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations, double tolerance = 1e-10) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.num_threads = threads(o);
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = tolerance;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = tolerance;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, pr.problem.get(), &summary);
+  return summary;
+}
+
+// Shape S of every sample for given nonlinear parameters.
+std::vector<double> shapes(const MaterialParams<double>& p, const std::vector<Prepared>& data) {
+  std::vector<double> s(data.size());
+  for (std::size_t j = 0; j < data.size(); ++j) s[j] = specular_shape(p, data[j]);
+  return s;
+}
+
+// Linear least squares for kd_c, ks_c >= 0 on the cosine-weighted L2 error, given S.
+void linear_albedos(const measured::Table& sel, const std::vector<double>& shape, bool lambert, std::vector<double>& x) {
+  // shape may be empty when lambert
+  for (int c = 0; c < 3; ++c) {
+    double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+    for (std::size_t j = 0; j < sel.samples.size(); ++j) {
+      const auto& smp = sel.samples[j];
+      const double w = smp.weight * smp.wi.z * smp.wi.z, y = sel.f(j)[c];
+      const double u = math::kInvPi, v = lambert ? 0 : shape[j];
+      a11 += w * u * u, a12 += w * u * v, a22 += w * v * v, b1 += w * u * y, b2 += w * v * y;
+    }
+    double kd = 0, ks = 0;
+    const double det = a11 * a22 - a12 * a12;
+    if (!lambert && det > 1e-300) {
+      kd = (a22 * b1 - a12 * b2) / det;
+      ks = (a11 * b2 - a12 * b1) / det;
+    }
+    if (lambert || kd < 0 || ks < 0 || !(det > 1e-300)) {  // the best one-term solutions
+      const double kd1 = a11 > 0 ? std::max(0.0, b1 / a11) : 0, ks1 = a22 > 0 ? std::max(0.0, b2 / a22) : 0;
+      const double e_kd = -2 * kd1 * b1 + kd1 * kd1 * a11, e_ks = -2 * ks1 * b2 + ks1 * ks1 * a22;
+      if (lambert || e_kd <= e_ks) kd = kd1, ks = 0;
+      else kd = 0, ks = ks1;
+    }
+    x[kKd + c] = std::min(kd, 10.0);
+    x[kKs + c] = std::min(ks, 1e3);
+  }
+}
+
+double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x,
+                  Loss loss) {
+  ceres::CostFunction* cf = make_block_cost(s, loss, data.data(), data.size());
+  std::vector<double> r(3 * data.size());
+  const double* params[] = {x.data()};
+  cf->Evaluate(params, r.data(), nullptr);
+  delete cf;
+  double sum = 0;
+  for (double v : r) sum += v * v;
+  return 0.5 * sum;
+}
+
+// Every k-th sample after sorting by theta_h: a subsample stratified by theta_h.
+measured::Table stratified(const measured::Table& sel, std::size_t target) {
+  if (target == 0 || sel.samples.size() <= target) return sel;
+  std::vector<std::size_t> idx(sel.samples.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  auto cos_h = [&](std::size_t i) {
+    const Vec3<double> h = sel.samples[i].wi + sel.samples[i].wo;
+    return h.z / std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
+  };
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return cos_h(a) > cos_h(b); });
+  measured::Table out = sel;
+  out.samples.clear();
+  const double step = static_cast<double>(sel.samples.size()) / static_cast<double>(target);
+  double wsum = 0;
+  for (std::size_t k = 0; k < target; ++k) {
+    out.samples.push_back(sel.samples[idx[static_cast<std::size_t>(k * step)]]);
+    wsum += out.samples.back().weight;
+  }
+  for (auto& s : out.samples) s.weight /= wsum;
+  return out;
+}
+
+}  // namespace
+
+std::string to_string(Loss l) {
+  return l == Loss::ngan_l2 ? "ngan-l2" : l == Loss::log ? "log" : "cube-root";
+}
+
+Loss loss_from_string(const std::string& s) {
+  if (s == "ngan-l2") return Loss::ngan_l2;
+  if (s == "log") return Loss::log;
+  if (s == "cube-root") return Loss::cube_root;
+  throw std::invalid_argument("unknown loss \"" + s + "\" (ngan-l2 | log | cube-root)");
+}
+
+Robust robust_from_string(const std::string& s) {
+  Robust r;
+  if (s == "none") return r;
+  const auto colon = s.find(':');
+  const std::string kind = s.substr(0, colon);
+  if (kind == "huber") r.kind = Robust::Kind::huber;
+  else if (kind == "cauchy") r.kind = Robust::Kind::cauchy;
+  else if (kind == "soft_l1") r.kind = Robust::Kind::soft_l1;
+  else throw std::invalid_argument("unknown robust loss \"" + s + "\" (none | huber:a | cauchy:a | soft_l1:a)");
+  if (colon != std::string::npos) {
+    try {
+      r.scale = std::stod(s.substr(colon + 1));
+    } catch (const std::exception&) {
+      r.scale = -1;
+    }
+  }
+  if (!(r.scale > 0)) throw std::invalid_argument("robust loss \"" + s + "\": the scale must be a number > 0");
+  return r;
+}
+
+std::string to_string(const Robust& r) {
+  switch (r.kind) {
+    case Robust::Kind::huber: return "huber:" + std::to_string(r.scale);
+    case Robust::Kind::cauchy: return "cauchy:" + std::to_string(r.scale);
+    case Robust::Kind::soft_l1: return "soft_l1:" + std::to_string(r.scale);
+    default: return "none";
+  }
+}
+
+nlohmann::json Metrics::to_json() const {
+  return {{"ngan_l2", ngan_l2}, {"log", log}, {"cube_root", cube_root}, {"rel_rmse", rel_rmse}, {"samples", samples}};
+}
+
+const std::vector<std::string>& parameter_names() {
+  static const std::vector<std::string> n{"kd_r", "kd_g", "kd_b", "ks_r", "ks_g", "ks_b",
+                                          "log_alpha_x", "log_alpha_y", "fresnel_0", "fresnel_1"};
+  return n;
+}
+
+std::vector<bool> free_parameters(const MaterialParams<double>& s) {
+  std::vector<bool> f(kParams, false);
+  for (int c = 0; c < 3; ++c) f[kKd + c] = true;
+  if (s.model == Model::lambert) return f;
+  for (int c = 0; c < 3; ++c) f[kKs + c] = true;
+  f[kLogAlphaX] = true;
+  f[kLogAlphaY] = s.alpha_x != s.alpha_y;
+  f[kFresnel0] = s.fresnel != FresnelType::none;
+  f[kFresnel1] = s.fresnel == FresnelType::conductor;
+  return f;
+}
+
+std::vector<double> pack(const MaterialParams<double>& p) {
+  std::vector<double> x(kParams, 0);
+  for (int c = 0; c < 3; ++c) x[kKd + c] = p.kd[c], x[kKs + c] = p.ks[c];
+  x[kLogAlphaX] = log_clamp(p.alpha_x);
+  x[kLogAlphaY] = log_clamp(p.alpha_y);
+  switch (p.fresnel) {
+    case FresnelType::dielectric: x[kFresnel0] = p.eta.x; break;
+    case FresnelType::conductor: x[kFresnel0] = p.eta.x, x[kFresnel1] = p.k.x; break;
+    case FresnelType::schlick: x[kFresnel0] = p.f0.x; break;
+    case FresnelType::none: break;
+  }
+  return x;
+}
+
+MaterialParams<double> unpack(const MaterialParams<double>& s, const std::vector<double>& x) {
+  MaterialParams<double> p = s;
+  p.kd = {x[kKd], x[kKd + 1], x[kKd + 2]};
+  if (s.model == Model::lambert) return p;
+  p.ks = {x[kKs], x[kKs + 1], x[kKs + 2]};
+  p.alpha_x = std::exp(x[kLogAlphaX]);
+  p.alpha_y = s.alpha_x == s.alpha_y ? p.alpha_x : std::exp(x[kLogAlphaY]);
+  switch (s.fresnel) {
+    case FresnelType::dielectric: p.eta = Rgb<double>(x[kFresnel0]); break;
+    case FresnelType::conductor: p.eta = Rgb<double>(x[kFresnel0]), p.k = Rgb<double>(x[kFresnel1]); break;
+    case FresnelType::schlick: p.f0 = Rgb<double>(x[kFresnel0]); break;
+    case FresnelType::none: break;
+  }
+  update_derived(p);
+  return p;
+}
+
+measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
+  measured::Table out = data;
+  out.samples.clear();
+  const double c = std::cos(cutoff_deg * math::kPi / 180);
+  double wsum = 0;
+  for (std::size_t i = 0; i < data.samples.size(); ++i) {
+    const auto& s = data.samples[i];
+    if (!s.valid || s.wi.z < c || s.wo.z < c || !(s.weight > 0)) continue;
+    out.samples.push_back(s);
+    wsum += s.weight;
+  }
+  if (out.samples.empty()) throw std::invalid_argument("no valid samples within the " + std::to_string(cutoff_deg) + " deg cut-off");
+  for (auto& s : out.samples) s.weight /= wsum;
+  return out;
+}
+
+Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
+  Metrics m;
+  m.samples = sel.samples.size();
+  double e[3] = {0, 0, 0}, num = 0, den = 0;
+  const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
+  for (std::size_t j = 0; j < sel.samples.size(); ++j) {
+    const auto& s = sel.samples[j];
+    const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
+    for (int c = 0; c < 3; ++c) {
+      const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
+      e[0] += s.weight * (a - b) * (a - b);
+      e[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
+      e[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
+    }
+    const double a = (f.x * lum.x + f.y * lum.y + f.z * lum.z) * s.wi.z, b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+    num += s.weight * (a - b) * (a - b);
+    den += s.weight * b * b;
+  }
+  m.ngan_l2 = std::sqrt(e[0] / 3);
+  m.log = std::sqrt(e[1] / 3);
+  m.cube_root = std::sqrt(e[2] / 3);
+  m.rel_rmse = den > 0 ? std::sqrt(num / den) : 0;
+  return m;
+}
+
+Material default_template(const std::string& name) {
+  Material m;
+  if (name == "lambert") {
+    m.name = "lambert_fit";
+    m.params.model = Model::lambert;
+    m.params.kd = Rgb<double>(0.5);
+    m.params.ks = Rgb<double>(0);
+    return m;
+  }
+  if (name == "cook-torrance" || name == "cook_torrance") {
+    m.name = "cook_torrance_fit";
+    m.params.model = Model::cook_torrance;
+    m.params.distribution = Distribution::beckmann;
+    m.params.masking = Masking::smith_correlated;
+    m.params.fresnel = FresnelType::dielectric;
+    m.params.eta = Rgb<double>(1.5);
+    m.params.kd = Rgb<double>(0.5);
+    m.params.ks = Rgb<double>(0.5);
+    m.params.alpha_x = m.params.alpha_y = 0.2;
+    return m;
+  }
+  throw std::invalid_argument("unknown model template \"" + name + "\" (lambert | cook-torrance | a material JSON file)");
+}
+
+FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
+  const auto t0 = Clock::now();
+  auto say = [&](const std::string& m) {
+    if (o.progress)
+      o.progress("[" + std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) + " s] " + m);
+  };
+  MaterialParams<double> structure = templ.params;
+  validate(structure);
+  if (data.format == "merl" && structure.model == Model::cook_torrance && !structure.isotropic())
+    throw std::invalid_argument("MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
+                                "template cannot be identified from them; use an isotropic one");
+  update_derived(structure);
+  const bool lambert = structure.model == Model::lambert;
+  const measured::Table sel = select_samples(data, o.cutoff_deg);
+  const measured::Table first = stratified(sel, o.first_pass);
+  const std::vector<Prepared> first_data = prepare(first, o.loss);
+  say("data: " + std::to_string(sel.samples.size()) + " samples within " + std::to_string(o.cutoff_deg) +
+      " deg; first pass on " + std::to_string(first.samples.size()));
+
+  // 1. grid over alpha, the linear albedos solved at each
+  std::vector<double> x0 = pack(structure);
+  struct GridPoint {
+    double alpha, cost;
+    std::vector<double> x;
+  };
+  std::vector<GridPoint> grid;
+  const int ng = lambert ? 1 : std::max(1, o.alpha_grid);
+  for (int g = 0; g < ng; ++g) {
+    const double alpha = lambert ? structure.alpha_x : 0.005 * std::pow(1.0 / 0.005, ng > 1 ? g / double(ng - 1) : 0.0);
+    std::vector<double> x = x0;
+    x[kLogAlphaX] = x[kLogAlphaY] = log_clamp(alpha);
+    const std::vector<double> s = shapes(unpack(structure, x), first_data);
+    linear_albedos(first, s, lambert, x);
+    grid.push_back({alpha, loss_value(structure, first_data, x, o.loss), x});
+  }
+  // 2. LM from the best grid points, at least two grid steps apart
+  std::vector<std::size_t> order(grid.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return grid[a].cost < grid[b].cost; });
+  std::vector<std::size_t> chosen;
+  for (std::size_t k : order) {
+    if (static_cast<int>(chosen.size()) >= std::max(1, o.starts)) break;
+    bool far = true;
+    for (std::size_t c : chosen) far = far && (k > c + 1 || c > k + 1);
+    if (far) chosen.push_back(k);
+  }
+  FitResult res;
+  for (std::size_t k : chosen) {
+    Problem pr = build(structure, first_data, grid[k].x, o);
+    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, 1e-8);
+    res.starts.push_back({grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
+    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(sum.final_cost) + " after " +
+        std::to_string(sum.iterations.size()) + " iterations");
+  }
+  const StartResult& best = *std::min_element(res.starts.begin(), res.starts.end(),
+                                              [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; });
+  // 3. polish on every selected sample
+  const std::vector<Prepared> all = first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
+  // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
+  // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
+  Problem pr = build(structure, all, best.params, o);
+  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, 1e-9);
+  if (std::getenv("BRDFKIT_CERES_REPORT")) say(sum.FullReport());
+  res.iterations = static_cast<int>(sum.iterations.size());
+  res.termination = ceres::TerminationTypeToString(sum.termination_type);
+  say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(sum.final_cost) + ", " +
+      std::to_string(res.iterations) + " iterations, " + res.termination);
+
+  // 4. 1-sigma of the free parameters from the sandwich covariance A^-1 B A^-1 at the optimum,
+  // A = J^T J and B = sum over samples of g g^T, g = sum over the sample's channels of r_c j_c
+  // (a heteroscedasticity- and cluster-robust estimator: the residuals of a loss on measured
+  // values do not share one variance, and the three channels of one measurement share its
+  // noise), so (J^T J)^-1 s^2 would understate sigma by a factor of 2-3.
+  // A and B are accumulated block by block (Ceres' Covariance would form the 3N x 10 Jacobian).
+  const std::vector<bool> free = free_parameters(structure);
+  nlohmann::json sigma;
+  if (o.covariance) {
+    std::vector<int> fi;
+    for (int i = 0; i < kParams; ++i)
+      if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
+    const std::size_t nf = fi.size();
+    std::vector<double> a(nf * nf, 0.0), bm(nf * nf, 0.0);
+    const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+    std::vector<double> r(3 * bs), jac(3 * bs * kParams);
+    const double* params[] = {pr.x.data()};
+    double* jacs[] = {jac.data()};
+    for (std::size_t b = 0; b < all.size(); b += bs) {
+      const std::size_t n = std::min(bs, all.size() - b);
+      std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n));
+      cf->Evaluate(params, r.data(), jacs);
+      for (std::size_t smp = 0; smp < n; ++smp) {
+        double g[kParams] = {};  // sum over the sample's channels of r_c j_c
+        for (std::size_t row = 3 * smp; row < 3 * smp + 3; ++row) {
+          const double* jr = jac.data() + row * kParams;
+          for (std::size_t u = 0; u < nf; ++u) {
+            g[u] += r[row] * jr[fi[u]];
+            for (std::size_t v = 0; v <= u; ++v) a[u * nf + v] += jr[fi[u]] * jr[fi[v]];
+          }
+        }
+        for (std::size_t u = 0; u < nf; ++u)
+          for (std::size_t v = 0; v <= u; ++v) bm[u * nf + v] += g[u] * g[v];
+      }
+    }
+    for (std::size_t u = 0; u < nf; ++u)
+      for (std::size_t v = 0; v < u; ++v) a[v * nf + u] = a[u * nf + v], bm[v * nf + u] = bm[u * nf + v];
+    // A^-1 by Gauss-Jordan with partial pivoting (nf <= 10)
+    std::vector<double> inv(nf * nf, 0.0);
+    for (std::size_t u = 0; u < nf; ++u) inv[u * nf + u] = 1;
+    bool ok = true;
+    for (std::size_t c = 0; c < nf && ok; ++c) {
+      std::size_t piv = c;
+      for (std::size_t rr = c + 1; rr < nf; ++rr)
+        if (std::abs(a[rr * nf + c]) > std::abs(a[piv * nf + c])) piv = rr;
+      if (!(std::abs(a[piv * nf + c]) > 1e-300)) {
+        ok = false;
+        break;
+      }
+      for (std::size_t k = 0; k < nf; ++k) std::swap(a[c * nf + k], a[piv * nf + k]), std::swap(inv[c * nf + k], inv[piv * nf + k]);
+      const double d = a[c * nf + c];
+      for (std::size_t k = 0; k < nf; ++k) a[c * nf + k] /= d, inv[c * nf + k] /= d;
+      for (std::size_t rr = 0; rr < nf; ++rr) {
+        if (rr == c) continue;
+        const double f = a[rr * nf + c];
+        for (std::size_t k = 0; k < nf; ++k) a[rr * nf + k] -= f * a[c * nf + k], inv[rr * nf + k] -= f * inv[c * nf + k];
+      }
+    }
+    if (ok) {
+      // diag(A^-1 B A^-1), with a small-sample factor m / (m - p)
+      const double m = static_cast<double>(3 * all.size()), p = static_cast<double>(nf);
+      const double dof = m / std::max(1.0, m - p);
+      const auto& names = parameter_names();
+      for (std::size_t u = 0; u < nf; ++u) {
+        double var = 0;
+        for (std::size_t k = 0; k < nf; ++k)
+          for (std::size_t l = 0; l < nf; ++l) var += inv[u * nf + k] * bm[k * nf + l] * inv[l * nf + u];
+        sigma[names[static_cast<std::size_t>(fi[u])]] = std::sqrt(std::max(0.0, var * dof));
+      }
+    } else {
+      sigma["error"] = "J^T J is singular at the optimum: some parameter is not determined by the data";
+    }
+    say("covariance done");
+  }
+  res.sigma = sigma;
+  res.material = templ;
+  res.material.params = unpack(structure, pr.x);
+  res.metrics = evaluate(sel, res.material.params);
+  res.quality = res.metrics.rel_rmse < 0.15 ? "good" : res.metrics.rel_rmse < 0.5 ? "fair" : "poor";
+  if (!lambert) {  // the Lambert-only baseline, on the first-pass samples, judged on all
+    MaterialParams<double> ls;
+    ls.model = Model::lambert;
+    std::vector<double> lx = pack(ls);
+    linear_albedos(first, {}, true, lx);
+    FitOptions lo = o;
+    Problem lp = build(ls, first_data, lx, lo);
+    solve(lp, lo, o.max_iterations);
+    res.lambert = evaluate(sel, unpack(ls, lp.x));
+    auto pick = [&](const Metrics& m) { return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root; };
+    res.gain_over_lambert = pick(res.lambert) > 0 ? pick(res.metrics) / pick(res.lambert) : 0;
+  }
+  res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace brdfkit::fit

@@ -1,0 +1,250 @@
+#include "brdfkit/measured/checks.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace brdfkit::measured {
+namespace {
+
+using montecarlo::CheckReport;
+using montecarlo::CheckResult;
+
+std::string num(double v, int p = 4) {
+  std::ostringstream s;
+  s.precision(p);
+  s << v;
+  return s.str();
+}
+
+double deg_of(double r) { return r * 180 / math::kPi; }
+
+CheckResult skipped(const std::string& name, const std::string& why) {
+  CheckResult r;
+  r.name = name;
+  r.skipped = true;
+  r.detail = why;
+  return r;
+}
+
+CheckResult finite_check(const Table& t) {
+  CheckResult r;
+  r.name = "finite_nonnegative";
+  std::size_t nonfinite = 0, negative = 0, missing = 0, gamut = 0;
+  double lowest = 0;
+  std::string first;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    const Sample& s = t.samples[i];
+    if (!s.valid) {
+      ++missing;
+      continue;
+    }
+    const Rgb<double>& v = s.value;
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) {
+      ++nonfinite;
+      if (first.empty()) first = "sample " + std::to_string(i) + " is not finite";
+    } else if (s.out_of_gamut) {
+      ++gamut;
+    } else if (v.x < 0 || v.y < 0 || v.z < 0) {
+      ++negative;
+      lowest = std::min({lowest, v.x, v.y, v.z});
+      if (first.empty()) first = "sample " + std::to_string(i) + " is negative";
+    }
+  }
+  r.value = static_cast<double>(nonfinite + negative);
+  r.passed = r.value == 0;
+  r.rule = "number of valid samples that are NaN, Inf or negative == 0";
+  r.detail = std::to_string(t.samples.size()) + " samples, " + std::to_string(missing) +
+             " missing or masked (below the horizon or marked missing)";
+  if (negative)
+    r.detail += "; " + std::to_string(negative) + " with a negative channel (lowest " + num(lowest, 3) +
+                ": instrument noise near zero, or a colour outside the sRGB gamut)";
+  if (gamut)
+    r.detail += "; " + std::to_string(gamut) + " non-negative measurements with a negative channel after conversion "
+                "to linear sRGB (outside the gamut; not counted)";
+  if (!first.empty()) r.detail += "; first: " + first;
+  return r;
+}
+
+// Azimuth-free key of a pair for matching: (theta_i, theta_o, |phi_o - phi_i|), in degrees.
+struct PairKey {
+  double ti, to, dphi;
+};
+PairKey key(const Vec3<double>& wi, const Vec3<double>& wo) {
+  const double ti = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0))), to = deg_of(std::acos(std::clamp(wo.z, -1.0, 1.0)));
+  double d = deg_of(std::atan2(wo.y, wo.x) - std::atan2(wi.y, wi.x));
+  d = std::fmod(std::fmod(d, 360) + 360, 360);
+  if (d > 180) d = 360 - d;
+  return {ti, to, d};
+}
+
+}  // namespace
+
+CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<IncidenceEnergy>* energy_rows) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckReport rep;
+  rep.brdf = t.source;
+  rep.checks.push_back(finite_check(t));
+
+  // Index of valid samples by quantised azimuth-free key, for reciprocity and isotropy pairs.
+  const double q = o.match_tolerance_deg;
+  std::multimap<std::tuple<long, long, long>, std::size_t> index;
+  auto qkey = [&](const PairKey& k) {
+    return std::make_tuple(std::lround(k.ti / q), std::lround(k.to / q), std::lround(k.dphi / q));
+  };
+  for (std::size_t i = 0; i < t.samples.size(); ++i)
+    if (t.samples[i].valid) index.emplace(qkey(key(t.samples[i].wi, t.samples[i].wo)), i);
+
+  const double allowed = 3 * std::sqrt(2.0) * o.noise;
+  auto rel = [](const Rgb<double>& a, const Rgb<double>& b) {
+    double m = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
+      m = std::max(m, std::abs(a[c] - b[c]) / s);
+    }
+    return m;
+  };
+
+  {  // reciprocity: (wi, wo) against (wo, wi), up to a common rotation about n
+    CheckResult r;
+    r.name = "reciprocity";
+    std::size_t pairs = 0, over = 0;
+    double worst = 0;
+    std::string where;
+    for (std::size_t i = 0; i < t.samples.size(); ++i) {
+      const Sample& a = t.samples[i];
+      if (!a.valid) continue;
+      const PairKey k = key(a.wi, a.wo);
+      if (std::abs(k.ti - k.to) < q) continue;  // its own partner
+      const auto range = index.equal_range(qkey({k.to, k.ti, k.dphi}));
+      for (auto it = range.first; it != range.second; ++it) {
+        const double d = rel(t.f(i), t.f(it->second));
+        ++pairs;
+        if (d > allowed) ++over;
+        if (d > worst) {
+          worst = d;
+          where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " + num(k.dphi, 3) + " deg";
+        }
+        break;
+      }
+    }
+    if (pairs == 0) {
+      rep.checks.push_back(skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)"));
+    } else {
+      r.value = worst;
+      r.threshold = allowed;
+      r.passed = worst <= allowed;
+      r.rule = "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 sqrt(2) x noise";
+      r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) + " above the threshold; worst at " + where;
+      rep.checks.push_back(r);
+    }
+  }
+  {  // isotropy: same (theta_i, theta_o, dphi), different phi_i
+    CheckResult r;
+    r.name = "isotropy";
+    std::size_t pairs = 0;
+    double worst = 0;
+    for (auto it = index.begin(); it != index.end();) {
+      auto next = index.upper_bound(it->first);
+      if (std::distance(it, next) > 1) {
+        const std::size_t a = it->second;
+        const double phi_a = std::atan2(t.samples[a].wi.y, t.samples[a].wi.x);
+        for (auto jt = std::next(it); jt != next; ++jt) {
+          const double phi_b = std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x);
+          if (std::abs(deg_of(phi_a - phi_b)) < q) continue;
+          ++pairs;
+          worst = std::max(worst, rel(t.f(a), t.f(jt->second)));
+        }
+      }
+      it = next;
+    }
+    if (pairs == 0) {
+      rep.checks.push_back(skipped("isotropy", "no pairs related by a rotation about n (every incidence shares one azimuth?)"));
+    } else {
+      r.value = worst;
+      r.threshold = allowed;
+      r.passed = worst <= allowed;
+      r.rule = "max relative change over pairs related by a rotation about n <= 3 sqrt(2) x noise";
+      r.detail = std::to_string(pairs) + " pairs";
+      rep.checks.push_back(r);
+    }
+  }
+  {  // energy per incidence direction, by the Voronoi weights of the outgoing samples
+    std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
+    for (std::size_t i = 0; i < t.samples.size(); ++i) {
+      const auto& w = t.samples[i].wi;
+      groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
+    }
+    CheckResult r;
+    r.name = "energy";
+    double worst = -1;
+    std::string above, uncertain;
+    std::size_t tested = 0;
+    for (const auto& [k, idx] : groups) {
+      if (idx.size() < 8) continue;
+      ++tested;
+      IncidenceEnergy e;
+      const Vec3<double>& wi = t.samples[idx[0]].wi;
+      e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
+      e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
+      double covered = 0;
+      Rgb<double> largest(0);  // the largest single term: the quadrature's uncertainty
+      for (std::size_t i : idx) {
+        const Sample& s = t.samples[i];
+        if (!s.valid) continue;
+        // the cell's projected solid angle when known (exact for a constant f), else cos x solid angle
+        const Rgb<double> term = t.f(i) * (s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight);
+        e.energy += term;
+        for (int c = 0; c < 3; ++c) largest[c] = std::max(largest[c], term[c]);
+        covered += s.weight;
+        ++e.samples;
+      }
+      e.coverage = covered / (2 * math::kPi);
+      int c = 0;
+      for (int ch = 1; ch < 3; ++ch)
+        if (e.energy[ch] > e.energy[c]) c = ch;
+      const double m = e.energy[c], lower = m - largest[c];
+      e.above_one = lower > 1 + o.energy_allowance;
+      const std::string at = num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", without its largest term " + num(lower, 4) + ")";
+      if (e.above_one) above += (above.empty() ? "" : ", ") + at;
+      else if (m > 1 + o.energy_allowance) uncertain += (uncertain.empty() ? "" : ", ") + at;
+      if (m > worst) {
+        worst = m;
+        r.value = m;
+        r.std_error = largest[c];
+      }
+      if (energy_rows) energy_rows->push_back(e);
+    }
+    if (tested == 0) {
+      rep.checks.push_back(skipped("energy", "no incidence direction has 8 or more samples to integrate over"));
+    } else {
+      r.threshold = 1 + o.energy_allowance;
+      r.passed = above.empty();
+      r.rule = "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails if E minus its "
+               "largest single term (the quadrature's uncertainty, shown as sigma) exceeds 1 + allowance";
+      r.detail = std::to_string(tested) + " incidence directions" +
+                 (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
+                 (uncertain.empty() ? "" : "; above 1 only within the uncertainty of one sparse sample at theta_i = " + uncertain);
+      rep.checks.push_back(r);
+    }
+  }
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+CheckReport check_merl(const MerlBrdf& m, const TableCheckOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CheckReport rep;
+  rep.brdf = m.name();
+  rep.checks.push_back(finite_check(m.merl().to_table(m.name())));
+  rep.checks.push_back(skipped("reciprocity", "holds by the MERL format: phi_d is folded by reciprocity"));
+  rep.checks.push_back(skipped("isotropy", "holds by the MERL format: there is no phi_h"));
+  CheckResult e = montecarlo::check_energy(m, o.mc, &rep.energy_curve);
+  rep.checks.push_back(e);
+  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace brdfkit::measured

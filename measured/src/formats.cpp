@@ -1,0 +1,407 @@
+#include "brdfkit/measured/formats.hpp"
+
+#include <algorithm>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
+#include "brdfkit/measured/color.hpp"
+#include "brdfkit/measured/merl.hpp"
+
+namespace brdfkit::measured {
+namespace {
+
+Vec3<double> dir(double theta, double phi) {
+  return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep)) out.push_back(trim(item));
+  return out;
+}
+
+// Strict number parsing: the whole cell must be a finite number.
+double number(const std::string& cell, const std::string& file, int line, const std::string& column) {
+  std::size_t used = 0;
+  double v;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {
+    throw InputError(file, "line " + std::to_string(line),
+                     "column \"" + column + "\": expected a number, found \"" + cell + "\"");
+  }
+  if (used != cell.size())
+    throw InputError(file, "line " + std::to_string(line),
+                     "column \"" + column + "\": expected a number, found \"" + cell + "\"");
+  if (!std::isfinite(v))
+    throw InputError(file, "line " + std::to_string(line), "column \"" + column + "\": " + cell + " is not finite");
+  return v;
+}
+
+std::ifstream open(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "", "cannot open the file");
+  return in;
+}
+
+bool below_horizon(const Sample& s) { return !(s.wi.z > 0 && s.wo.z > 0); }
+
+}  // namespace
+
+Table read_astm(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in = open(path);
+  Table t;
+  t.source = file;
+  t.format = "astm";
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> vars;
+  long num_points = -1;
+  std::map<std::string, std::string> header;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string l = trim(line);
+    if (l.empty()) continue;
+    const auto sp = l.find_first_of(" \t");
+    const std::string key = l.substr(0, sp), value = sp == std::string::npos ? "" : trim(l.substr(sp));
+    if (key == "VARS") {
+      vars = split(value, ',');
+      break;
+    }
+    if (key == "NUM_POINTS") {
+      try {
+        num_points = std::stol(value);
+      } catch (const std::exception&) {
+        num_points = -2;
+      }
+      if (num_points < 0)
+        throw InputError(file, "line " + std::to_string(line_no), "NUM_POINTS: expected a count >= 0, found \"" + value + "\"");
+    }
+    if (key.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_0123456789") != std::string::npos)
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "expected a header line \"KEY value\" or \"VARS ...\", found \"" + l.substr(0, 40) + "\"");
+    header[key] = value;
+  }
+  if (vars.empty()) throw InputError(file, "line " + std::to_string(line_no), "no VARS line: not an ASTM E1392 file");
+  if (vars.size() < 5 || vars[0] != "theta_i" || vars[1] != "phi_i" || vars[2] != "theta_s" || vars[3] != "phi_s")
+    throw InputError(file, "line " + std::to_string(line_no),
+                     "VARS must start with theta_i,phi_i,theta_s,phi_s and name at least one value column");
+  t.description = header.count("SAMPLE_NAME") ? header["SAMPLE_NAME"] : "";
+  // value columns
+  std::vector<std::string> vcols(vars.begin() + 4, vars.end());
+  std::vector<double> wavelengths;
+  bool spectral = true;
+  for (const auto& v : vcols) {
+    if (v.size() > 2 && v.substr(v.size() - 2) == "nm") {
+      try {
+        wavelengths.push_back(std::stod(v.substr(0, v.size() - 2)));
+      } catch (const std::exception&) {
+        spectral = false;
+      }
+    } else {
+      spectral = false;
+    }
+  }
+  enum { kSpectral, kRgb, kXyz, kGrey } mode;
+  if (spectral) {
+    mode = kSpectral;
+  } else if (vcols == std::vector<std::string>{"R", "G", "B"}) {
+    mode = kRgb;
+  } else if (vcols == std::vector<std::string>{"X", "Y", "Z"}) {
+    mode = kXyz;
+  } else if (vcols.size() == 1) {
+    mode = kGrey;
+  } else {
+    throw InputError(file, "line " + std::to_string(line_no),
+                     "value columns must be NNNnm (spectral), R,G,B, X,Y,Z or one column");
+  }
+  Colorimetry cie;
+  if (mode == kSpectral) cie = Colorimetry::load(data_dir() / "cie");
+  t.channels = mode == kGrey ? 1 : 3;
+  t.colour = mode == kSpectral ? "linear sRGB from spectra (CIE 1931 2 deg, D65)"
+             : mode == kRgb    ? "linear RGB as given"
+             : mode == kXyz    ? "linear sRGB from XYZ (IEC 61966-2-1)"
+                               : "grey";
+  std::vector<double> v(vcols.size());
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string l = trim(line);
+    if (l.empty()) continue;
+    const auto cells = split(l, ',');
+    if (cells.size() != vars.size())
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "expected " + std::to_string(vars.size()) + " comma-separated values (VARS), found " +
+                           std::to_string(cells.size()));
+    double a[4];
+    for (int k = 0; k < 4; ++k) a[k] = number(cells[k], file, line_no, vars[k]);
+    for (std::size_t k = 0; k < vcols.size(); ++k) v[k] = number(cells[4 + k], file, line_no, vcols[k]);
+    Sample s;
+    s.wi = dir(a[0], a[1]);
+    s.wo = dir(a[2], a[3]);
+    switch (mode) {
+      case kSpectral: s.value = xyz_to_linear_srgb(cie.xyz(wavelengths, v)); break;
+      case kRgb: s.value = {v[0], v[1], v[2]}; break;
+      case kXyz: s.value = xyz_to_linear_srgb({v[0], v[1], v[2]}); break;
+      case kGrey: s.value = Rgb<double>(v[0]); break;
+    }
+    // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
+    // sees them as measured. Only directions below the horizon are masked.
+    s.valid = !below_horizon(s);
+    if (mode != kGrey && mode != kRgb) {
+      const bool measured_negative = std::any_of(v.begin(), v.end(), [](double x) { return x < 0; });
+      s.out_of_gamut = !measured_negative && (s.value.x < 0 || s.value.y < 0 || s.value.z < 0);
+    }
+    t.samples.push_back(s);
+  }
+  if (num_points >= 0 && static_cast<long>(t.samples.size()) != num_points)
+    throw InputError(file, "line " + std::to_string(line_no),
+                     "NUM_POINTS says " + std::to_string(num_points) + ", the file has " +
+                         std::to_string(t.samples.size()) + " rows (truncated?)");
+  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+  assign_solid_angle_weights(t);
+  return t;
+}
+
+void write_astm(const Table& t, const std::filesystem::path& path) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "LAB_NAME brdfkit virtual gonioreflectometer\nSAMPLE_NAME " << (t.description.empty() ? "brdfkit" : t.description)
+    << "\nMEAS_NAME BRDF\nNUM_POINTS " << t.samples.size() << "\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n";
+  for (const auto& s : t.samples) {
+    const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
+    o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) << "," << std::atan2(s.wi.y, s.wi.x) << ","
+      << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) << "," << std::atan2(s.wo.y, s.wo.x) << "," << v.x << "," << v.y
+      << "," << v.z << "\n";
+  }
+  write_file_atomically(path, o.str());
+}
+
+Table read_csv(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in = open(path);
+  Table t;
+  t.source = file;
+  t.format = "csv";
+  bool degrees = true, header_seen = false;
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> names{"theta_i", "phi_i", "theta_o", "phi_o", "value"};
+  int columns = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string l = trim(line);
+    if (l.empty()) continue;
+    if (l[0] == '#') {
+      const auto colon = l.find(':');
+      if (colon != std::string::npos) {
+        const std::string key = trim(l.substr(1, colon - 1)), value = trim(l.substr(colon + 1));
+        if (key == "quantity") {
+          if (value == "brdf") t.quantity = Quantity::brdf;
+          else if (value == "brdf_cos") t.quantity = Quantity::brdf_cos;
+          else throw InputError(file, "line " + std::to_string(line_no), "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
+        } else if (key == "angles") {
+          if (value == "degrees") degrees = true;
+          else if (value == "radians") degrees = false;
+          else throw InputError(file, "line " + std::to_string(line_no), "angles: expected degrees or radians, found \"" + value + "\"");
+        } else if (key == "description") {
+          t.description = value;
+        }
+      }
+      continue;
+    }
+    const auto cells = split(l, ',');
+    if (!header_seen && !cells.empty() && !std::isdigit(static_cast<unsigned char>(cells[0][0])) && cells[0][0] != '-' &&
+        cells[0][0] != '.') {
+      header_seen = true;
+      names = cells;
+      if (cells.size() != 5 && cells.size() != 7)
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "header: expected theta_i,phi_i,theta_o,phi_o and 1 or 3 value columns, found " +
+                             std::to_string(cells.size()) + " columns");
+      columns = static_cast<int>(cells.size());
+      continue;
+    }
+    header_seen = true;
+    if (columns == 0) {
+      if (cells.size() != 5 && cells.size() != 7)
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "expected 5 (grey) or 7 (RGB) comma-separated values, found " + std::to_string(cells.size()));
+      columns = static_cast<int>(cells.size());
+      if (names.size() != cells.size()) names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
+    }
+    if (static_cast<int>(cells.size()) != columns)
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
+    double a[7];
+    for (int k = 0; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
+    const double scale = degrees ? math::kPi / 180 : 1.0;
+    for (int k = 0; k < 4; ++k)
+      if (std::abs(a[k] * scale) > 2 * math::kPi + 1e-9)
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "column \"" + names[k] + "\": angle " + cells[k] + (degrees ? " deg" : " rad") + " out of range");
+    Sample s;
+    s.wi = dir(a[0] * scale, a[1] * scale);
+    s.wo = dir(a[2] * scale, a[3] * scale);
+    s.value = columns == 5 ? Rgb<double>(a[4]) : Rgb<double>(a[4], a[5], a[6]);
+    s.valid = !(s.value.x < 0 || s.value.y < 0 || s.value.z < 0) && !below_horizon(s);
+    t.samples.push_back(s);
+  }
+  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+  t.channels = columns == 5 ? 1 : 3;
+  t.colour = t.channels == 1 ? "grey" : "linear RGB as given";
+  assign_solid_angle_weights(t);
+  return t;
+}
+
+void write_csv(const Table& t, const std::filesystem::path& path) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "# brdfkit csv\n# quantity: " << to_string(t.quantity) << "\n# angles: degrees\n";
+  if (!t.description.empty()) o << "# description: " << t.description << "\n";
+  o << "theta_i,phi_i,theta_o,phi_o,r,g,b\n";
+  const double k = 180 / math::kPi;
+  for (const auto& s : t.samples) {
+    const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
+    o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) * k << "," << std::atan2(s.wi.y, s.wi.x) * k << ","
+      << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) * k << "," << std::atan2(s.wo.y, s.wo.x) * k << "," << v.x << ","
+      << v.y << "," << v.z << "\n";
+  }
+  write_file_atomically(path, o.str());
+}
+
+Table read_alta(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in = open(path);
+  Table t;
+  t.source = file;
+  t.format = "alta";
+  int din = -1, dout = -1;
+  std::string pin, pout, line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string l = trim(line);
+    if (l.empty()) continue;
+    if (l[0] == '#') {
+      std::istringstream s(l.substr(1));
+      std::string key;
+      s >> key;
+      if (key == "DIM") {
+        if (!(s >> din >> dout) || din < 1 || dout < 1)
+          throw InputError(file, "line " + std::to_string(line_no), "#DIM: expected two positive counts");
+      } else if (key == "PARAM_IN") {
+        s >> pin;
+        if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
+          throw InputError(file, "line " + std::to_string(line_no),
+                           "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + pin + "\"");
+      } else if (key == "PARAM_OUT") {
+        s >> pout;
+        if (pout != "INV_STERADIAN" && pout != "INV_STERADIAN_COSINE_FACTOR" && pout != "RGB_COLOR")
+          throw InputError(file, "line " + std::to_string(line_no),
+                           "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR and RGB_COLOR, found \"" + pout + "\"");
+      } else if (key == "SAMPLE") {
+        std::getline(s, t.description);
+        t.description = trim(t.description);
+      }
+      continue;
+    }
+    if (din < 0 || pin.empty())
+      throw InputError(file, "line " + std::to_string(line_no), "data before the #DIM and #PARAM_IN header lines");
+    if (pout.empty()) {
+      pout = dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
+      t.description += (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
+    }
+    const int need_in = pin == "COS_TH" ? 1 : 3;
+    if (din != need_in)
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " + std::to_string(need_in));
+    std::istringstream s(l);
+    std::vector<double> v;
+    std::string cell;
+    while (s >> cell) v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
+    if (static_cast<int>(v.size()) != din + dout)
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "expected " + std::to_string(din + dout) + " numbers (#DIM), found " + std::to_string(v.size()));
+    Sample smp;
+    if (pin == "COS_TH") {
+      const double th = std::acos(std::clamp(v[0], -1.0, 1.0));
+      smp.wi = smp.wo = dir(th, 0);
+    } else {
+      const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);
+      smp.wi = dir(v[0], 0);
+      smp.wo = dir(tv, dphi);
+    }
+    smp.value = dout == 3 ? Rgb<double>(v[din], v[din + 1], v[din + 2]) : Rgb<double>(v[din]);
+    smp.valid = !(smp.value.x < 0 || smp.value.y < 0 || smp.value.z < 0) && !below_horizon(smp);
+    t.samples.push_back(smp);
+  }
+  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+  t.channels = dout == 3 ? 3 : 1;
+  t.quantity = pout == "INV_STERADIAN_COSINE_FACTOR" ? Quantity::brdf_cos : Quantity::brdf;
+  t.colour = t.channels == 1 ? "grey" : "linear RGB as given";
+  assign_solid_angle_weights(t);
+  return t;
+}
+
+bool is_measured_file(const std::filesystem::path& file) {
+  const std::string e = file.extension().string();
+  return e == ".binary" || e == ".astm" || e == ".csv" || e == ".dat" || e == ".alta";
+}
+
+Table read_table(const std::filesystem::path& file) {
+  const std::string e = file.extension().string();
+  if (e == ".binary") return Merl::read(file).to_table(file.string());
+  if (e == ".astm") return read_astm(file);
+  if (e == ".csv") return read_csv(file);
+  if (e == ".dat" || e == ".alta") return read_alta(file);
+  throw InputError(file.string(), "", "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");
+}
+
+void assign_solid_angle_weights(Table& t) {
+  // group by incidence direction
+  std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    const auto& w = t.samples[i].wi;
+    groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
+  }
+  const int nt = 90, np = 360;  // 1-degree cells
+  for (auto& [key, idx] : groups) {
+    if (idx.size() < 8) continue;
+    std::vector<double> w(idx.size(), 0), pw(idx.size(), 0);
+    for (int a = 0; a < nt; ++a) {
+      const double th0 = 0.5 * math::kPi * a / nt, th1 = 0.5 * math::kPi * (a + 1) / nt, th = 0.5 * (th0 + th1);
+      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * math::kPi / np;
+      const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) * 2 * math::kPi / np;
+      for (int b = 0; b < np; ++b) {
+        const double ph = 2 * math::kPi * (b + 0.5) / np;
+        const Vec3<double> d = dir(th, ph);
+        std::size_t best = 0;
+        double best_dot = -2;
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+          const auto& o = t.samples[idx[k]].wo;
+          const double dt = o.x * d.x + o.y * d.y + o.z * d.z;
+          if (dt > best_dot) best_dot = dt, best = k;
+        }
+        w[best] += cell;
+        pw[best] += pcell;
+      }
+    }
+    for (std::size_t k = 0; k < idx.size(); ++k) t.samples[idx[k]].weight = w[k], t.samples[idx[k]].projected_weight = pw[k];
+  }
+}
+
+}  // namespace brdfkit::measured

@@ -1,0 +1,206 @@
+#include "brdfkit/measured/merl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
+
+namespace brdfkit::measured {
+namespace {
+
+constexpr double kHalfPi = 0.5 * math::kPi;
+
+Vec3<double> rotate_z(const Vec3<double>& v, double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x - s * v.y, s * v.x + c * v.y, v.z};
+}
+Vec3<double> rotate_y(const Vec3<double>& v, double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
+}
+
+double fold_phi_d(double phi_d) {
+  // reciprocity: f(phi_d) = f(phi_d + pi); MERL stores [0, pi)
+  if (phi_d < 0) phi_d += math::kPi;
+  if (phi_d >= math::kPi) phi_d -= math::kPi;
+  return phi_d;
+}
+
+}  // namespace
+
+std::string to_string(Quantity q) { return q == Quantity::brdf ? "brdf" : "brdf_cos"; }
+
+HalfDiff half_diff(const Vec3<double>& wi, const Vec3<double>& wo) {
+  Vec3<double> h = wi + wo;
+  h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
+  HalfDiff r;
+  r.theta_h = std::atan2(std::sqrt(h.x * h.x + h.y * h.y), h.z);
+  r.phi_h = std::atan2(h.y, h.x);
+  const Vec3<double> d = rotate_y(rotate_z(wi, -r.phi_h), -r.theta_h);
+  r.theta_d = std::atan2(std::sqrt(d.x * d.x + d.y * d.y), d.z);
+  r.phi_d = std::atan2(d.y, d.x);
+  return r;
+}
+
+void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& wi, Vec3<double>& wo) {
+  const Vec3<double> d(std::sin(theta_d) * std::cos(phi_d), std::sin(theta_d) * std::sin(phi_d), std::cos(theta_d));
+  wi = rotate_y(d, theta_h);
+  const Vec3<double> h(std::sin(theta_h), 0, std::cos(theta_h));
+  wo = reflect_about(wi, h);
+}
+
+Merl::Merl() : data_(3 * kMerlSize, -1.0) {}
+
+Merl Merl::read(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name, "", "cannot open the file");
+  std::int32_t dims[3];
+  in.read(reinterpret_cast<char*>(dims), sizeof dims);
+  if (in.gcount() != static_cast<std::streamsize>(sizeof dims))
+    throw InputError(name, "byte " + std::to_string(in.gcount()),
+                     "truncated header: a MERL file starts with three int32 dimensions");
+  const int expected[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
+  const char* what[3] = {"theta_h", "theta_d", "phi_d"};
+  for (int i = 0; i < 3; ++i)
+    if (dims[i] != expected[i])
+      throw InputError(name, "byte " + std::to_string(4 * i),
+                       std::string("dimension ") + what[i] + ": expected " + std::to_string(expected[i]) +
+                           ", found " + std::to_string(dims[i]));
+  Merl m;
+  in.read(reinterpret_cast<char*>(m.data_.data()), static_cast<std::streamsize>(m.data_.size() * sizeof(double)));
+  const std::size_t got = static_cast<std::size_t>(in.gcount());
+  if (got != m.data_.size() * sizeof(double)) {
+    const std::size_t sample = got / sizeof(double);
+    throw InputError(name, "byte " + std::to_string(12 + got),
+                     "truncated: expected " + std::to_string(kMerlFileBytes) + " bytes, the data ends in channel " +
+                         std::to_string(sample / kMerlSize) + " at sample " + std::to_string(sample % kMerlSize));
+  }
+  char extra;
+  if (in.read(&extra, 1))
+    throw InputError(name, "byte " + std::to_string(kMerlFileBytes),
+                     "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
+  for (std::size_t i = 0; i < m.data_.size(); ++i)
+    if (!std::isfinite(m.data_[i]))
+      throw InputError(name, "byte " + std::to_string(12 + 8 * i),
+                       "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
+                           std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
+                           std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
+                           std::to_string(i % kMerlPhiD) + ")");
+  return m;
+}
+
+void Merl::write(const std::filesystem::path& file) const {
+  std::string bytes(kMerlFileBytes, '\0');
+  const std::int32_t dims[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
+  std::memcpy(bytes.data(), dims, sizeof dims);
+  std::memcpy(bytes.data() + 12, data_.data(), data_.size() * sizeof(double));
+  write_file_atomically(file, bytes);
+}
+
+HalfDiff Merl::bin_centre(int i, int j, int k) {
+  const double u = (i + 0.5) / kMerlThetaH;
+  return {u * u * kHalfPi, 0.0, (j + 0.5) / kMerlThetaD * kHalfPi, (k + 0.5) / kMerlPhiD * math::kPi};
+}
+
+bool Merl::at(std::size_t index, Rgb<double>& f) const {
+  for (int c = 0; c < 3; ++c) {
+    const double v = data_[c * kMerlSize + index];
+    if (v < 0) return false;
+    f[c] = v * kMerlScale[c];
+  }
+  return true;
+}
+
+void Merl::set(std::size_t index, const Rgb<double>& f) {
+  for (int c = 0; c < 3; ++c) data_[c * kMerlSize + index] = f[c] / kMerlScale[c];
+}
+
+void Merl::set_missing(std::size_t index) {
+  for (int c = 0; c < 3; ++c) data_[c * kMerlSize + index] = -1;
+}
+
+bool Merl::lookup_nearest(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) const {
+  if (wi.z <= 0 || wo.z <= 0) return false;
+  const HalfDiff hd = half_diff(wi, wo);
+  const int i = std::clamp(static_cast<int>(std::sqrt(hd.theta_h / kHalfPi) * kMerlThetaH), 0, kMerlThetaH - 1);
+  const int j = std::clamp(static_cast<int>(hd.theta_d / kHalfPi * kMerlThetaD), 0, kMerlThetaD - 1);
+  const int k = std::clamp(static_cast<int>(fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD), 0, kMerlPhiD - 1);
+  return at(index(i, j, k), f);
+}
+
+bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) const {
+  if (wi.z <= 0 || wo.z <= 0) return false;
+  const HalfDiff hd = half_diff(wi, wo);
+  // continuous index of the bin centres
+  const double ui = std::sqrt(hd.theta_h / kHalfPi) * kMerlThetaH - 0.5;
+  const double uj = hd.theta_d / kHalfPi * kMerlThetaD - 0.5;
+  const double uk = fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD - 0.5;
+  const int i0 = static_cast<int>(std::floor(ui)), j0 = static_cast<int>(std::floor(uj)),
+            k0 = static_cast<int>(std::floor(uk));
+  const double ti = ui - i0, tj = uj - j0, tk = uk - k0;
+  Rgb<double> sum(0);
+  double wsum = 0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const int i = std::clamp(i0 + a, 0, kMerlThetaH - 1), j = std::clamp(j0 + b, 0, kMerlThetaD - 1);
+        const int k = ((k0 + c) % kMerlPhiD + kMerlPhiD) % kMerlPhiD;
+        const double w = (a ? ti : 1 - ti) * (b ? tj : 1 - tj) * (c ? tk : 1 - tk);
+        Rgb<double> v;
+        if (w > 0 && at(index(i, j, k), v)) {
+          sum += v * w;
+          wsum += w;
+        }
+      }
+  if (!(wsum > 0)) return false;
+  f = sum / wsum;
+  return true;
+}
+
+Table Merl::to_table(const std::string& source) const {
+  Table t;
+  t.source = source;
+  t.format = "merl";
+  t.quantity = Quantity::brdf;
+  t.colour = "linear RGB (MERL's channel scales)";
+  t.samples.reserve(kMerlSize);
+  const double dtd = kHalfPi / kMerlThetaD, dpd = math::kPi / kMerlPhiD;
+  for (int i = 0; i < kMerlThetaH; ++i) {
+    const double a = static_cast<double>(i) / kMerlThetaH, b = static_cast<double>(i + 1) / kMerlThetaH;
+    const double dth = (b * b - a * a) * kHalfPi;
+    for (int j = 0; j < kMerlThetaD; ++j)
+      for (int k = 0; k < kMerlPhiD; ++k) {
+        const HalfDiff c = bin_centre(i, j, k);
+        Sample s;
+        from_half_diff(c.theta_h, c.theta_d, c.phi_d, s.wi, s.wo);
+        s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
+        // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h dphi_h,
+        // phi_h over 2 pi, x 2 for the folded phi_d
+        s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd * dpd * dth *
+                   2 * math::kPi * 2;
+        t.samples.push_back(s);
+      }
+  }
+  return t;
+}
+
+std::size_t Merl::valid_count() const {
+  std::size_t n = 0;
+  Rgb<double> f;
+  for (std::size_t i = 0; i < kMerlSize; ++i) n += at(i, f);
+  return n;
+}
+
+Rgb<double> MerlBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  Rgb<double> f(0);
+  if (!m_.lookup_interpolated(wi, wo, f)) return Rgb<double>(0);
+  return f;
+}
+
+}  // namespace brdfkit::measured

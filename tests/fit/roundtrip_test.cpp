@@ -1,0 +1,79 @@
+// measure -> fit recovers the generating parameters within the fit's own 1-sigma (times 5), at
+// 1% multiplicative noise, on ASTM-like and MERL sampling; and the fitted material passes the
+// property checks.
+#include <gtest/gtest.h>
+
+#include "brdfkit/fit/fit.hpp"
+#include "brdfkit/measured/gonio.hpp"
+#include "brdfkit/montecarlo/checks.hpp"
+#include "mutants.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::fit;
+
+void round_trip(const std::string& json, const std::string& grid, std::uint64_t seed) {
+  const Material truth = test_support::material(json);
+  const AnalyticBrdf f(truth);
+  measured::GonioOptions go = measured::parse_grid(grid);
+  go.noise = 0.01;
+  go.seed = seed;
+  const measured::Table data = measured::measure(f, go, "truth");
+  // start from a perturbed template: the numbers of the template are only a starting point
+  Material templ = truth;
+  templ.params.alpha_x *= 1.7;
+  templ.params.alpha_y *= 1.7;
+  FitOptions o;
+  o.loss = Loss::log;
+  const FitResult r = fit::fit(data, templ, o);
+  const std::vector<double> want = pack(truth.params), got = pack(r.material.params);
+  const std::vector<bool> free = free_parameters(truth.params);
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    if (!free[k]) continue;
+    const std::string name = parameter_names()[k];
+    ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
+    const double s = r.sigma[name].get<double>();
+    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << json << " " << name;  // determined by the data
+    EXPECT_NEAR(got[k], want[k], 5 * s + 1e-9) << json << " on " << grid << ": " << name << " sigma " << s;
+  }
+  EXPECT_EQ(r.quality, "good") << r.metrics.rel_rmse;
+  montecarlo::CheckOptions co;
+  co.samples = 1 << 14;
+  co.albedo_sigma = 1e-3;
+  const montecarlo::CheckReport rep = montecarlo::run_checks(AnalyticBrdf(r.material), co);
+  for (const auto& c : rep.checks) EXPECT_TRUE(c.ok()) << json << ": " << c.name << " " << c.detail;
+}
+
+const char* kModels[] = {
+    R"({"model":"cook_torrance","distribution":"beckmann","alpha":%A,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":[0.4,0.2,0.1],"ks":[0.5,0.5,0.5]})",
+    R"({"model":"cook_torrance","distribution":"beckmann","alpha":%A,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.5},"kd":[0.05,0.1,0.2],"ks":[0.9,0.7,0.5]})",
+    R"({"model":"cook_torrance","distribution":"gaussian","alpha":%A,"masking":"v_cavity","fresnel":{"type":"dielectric","eta":1.8},"kd":0.3,"ks":0.6})",
+};
+
+std::string with_alpha(const char* t, double a) {
+  std::string s = t;
+  s.replace(s.find("%A"), 2, std::to_string(a));
+  return s;
+}
+
+TEST(FitRoundTrip, AstmLikeSamplingRecoversEveryModel) {
+  std::uint64_t seed = 1;
+  for (const char* m : kModels)
+    for (double alpha : {0.05, 0.2, 0.8}) round_trip(with_alpha(m, alpha), "astm-like", seed++);
+}
+
+TEST(FitRoundTrip, MerlGridSampling) {
+  round_trip(with_alpha(kModels[0], 0.15), "merl", 11);
+  round_trip(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.4,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":0.22,"k":3.2},"kd":0,"ks":[1,0.8,0.4]})",
+             "merl", 12);
+}
+
+TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {
+  round_trip(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.4,"alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.1,"ks":0.8})",
+             "random:20000", 13);
+}
+
+TEST(FitRoundTrip, Lambert) { round_trip(R"({"model":"lambert","kd":[0.2,0.5,0.7]})", "astm-like", 21); }
+
+}  // namespace

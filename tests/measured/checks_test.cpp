@@ -1,0 +1,93 @@
+#include "brdfkit/measured/checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/gonio.hpp"
+#include "mutants.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::measured;
+using test_support::material;
+
+const montecarlo::CheckResult& find(const montecarlo::CheckReport& r, const std::string& name) {
+  for (const auto& c : r.checks)
+    if (c.name == name) return c;
+  throw std::runtime_error("no check " + name);
+}
+
+TEST(MeasuredChecks, EnergyFlagsTheIncidencesAboveOne) {
+  const AnalyticBrdf bright(material(R"({"model":"lambert","kd":[1.1,0.5,0.5]})"));
+  const AnalyticBrdf fine(material(R"({"model":"lambert","kd":[0.9,0.5,0.5]})"));
+  GonioOptions o = parse_grid("astm-like");
+  std::vector<IncidenceEnergy> rows;
+  const auto bad = check_table(measure(bright, o, "bright"), TableCheckOptions{}, &rows);
+  EXPECT_FALSE(find(bad, "energy").passed);
+  ASSERT_EQ(rows.size(), 8u);
+  for (const auto& e : rows) {
+    EXPECT_TRUE(e.above_one) << e.theta_deg;
+    EXPECT_NEAR(e.energy.x, 1.1, 0.01);  // the Voronoi quadrature of a constant
+  }
+  EXPECT_TRUE(find(check_table(measure(fine, o, "fine"), TableCheckOptions{}), "energy").passed);
+}
+
+TEST(MeasuredChecks, ReciprocityOnMatchedPairsRejectsTheNotesSchlick) {
+  const std::string base = R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","kd":0.2,"fresnel":{"type":"schlick","f0":0.04,"cosine":)";
+  const AnalyticBrdf notes(material(base + R"("n_dot_wo"}})")), physical(material(base + R"("h_dot_wi"}})"));
+  const GonioOptions o = parse_grid("astm-like");
+  const auto rn = check_table(measure(notes, o, "notes"), TableCheckOptions{});
+  const auto rp = check_table(measure(physical, o, "physical"), TableCheckOptions{});
+  EXPECT_FALSE(find(rn, "reciprocity").passed) << find(rn, "reciprocity").detail;
+  EXPECT_TRUE(find(rp, "reciprocity").passed) << find(rp, "reciprocity").detail;
+}
+
+TEST(MeasuredChecks, MerlEnergyByMonteCarlo) {
+  const AnalyticBrdf pi(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.05,"masking":"v_cavity","fresnel":{"type":"none"},"denominator":"pi"})"));
+  const AnalyticBrdf four(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"v_cavity","fresnel":{"type":"none"}})"));
+  TableCheckOptions o;
+  o.mc.albedo_sigma = 2e-3;
+  o.mc.energy_theta_deg = {0, 30, 60};
+  EXPECT_FALSE(find(check_merl(MerlBrdf(measure_merl(pi, GonioOptions{}), "pi"), o), "energy").passed);
+  EXPECT_TRUE(find(check_merl(MerlBrdf(measure_merl(four, GonioOptions{}), "four"), o), "energy").passed);
+}
+
+TEST(MeasuredChecks, NegativeMeasurementsAreReported) {
+  Table t = measure(AnalyticBrdf(material(R"({"model":"lambert","kd":0.5})")), parse_grid("random:100"), "neg");
+  t.samples[7].value = {0.1, -0.01, 0.1};
+  const auto r = check_table(t, TableCheckOptions{});
+  EXPECT_FALSE(find(r, "finite_nonnegative").passed);
+  EXPECT_EQ(find(r, "finite_nonnegative").value, 1.0);
+}
+
+TEST(Gonio, NoiseMissingAndCutOff) {
+  const AnalyticBrdf f(material(R"({"model":"lambert","kd":0.5})"));
+  GonioOptions o = parse_grid("random:40000");
+  o.noise = 0.05;
+  o.missing = 0.2;
+  o.max_theta_deg = 70;
+  const Table t = measure(f, o, "n");
+  double sum = 0, sum2 = 0;
+  std::size_t valid = 0, beyond = 0;
+  const double c70 = std::cos(70 * M_PI / 180);
+  for (const auto& s : t.samples) {
+    if (s.wi.z < c70 || s.wo.z < c70) {
+      beyond += s.valid;
+      continue;
+    }
+    if (!s.valid) continue;
+    const double r = s.value.x / (0.5 / M_PI);
+    sum += r, sum2 += r * r, ++valid;
+  }
+  EXPECT_EQ(beyond, 0u);
+  const double mean = sum / valid, sd = std::sqrt(sum2 / valid - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 4 * 0.05 / std::sqrt(double(valid)));  // log-normal noise keeps the mean
+  EXPECT_NEAR(sd, 0.05, 0.003);
+  const double inside = (1 - c70) * (1 - c70);  // fraction of uniform pairs within the cut-off
+  EXPECT_NEAR(valid / (40000.0 * inside), 0.8, 0.02);
+  EXPECT_THROW(parse_grid("random:abc"), std::invalid_argument);
+  EXPECT_THROW(parse_grid("merl2"), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,144 @@
+#include "brdfkit/measured/formats.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/measured/color.hpp"
+#include "brdfkit/measured/gonio.hpp"
+#include "mutants.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::measured;
+
+std::filesystem::path tmp(const std::string& name) { return std::filesystem::temp_directory_path() / ("brdfkit_test_" + name); }
+std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
+
+void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+template <class F>
+void expect_error(F&& read, const std::string& needle) {
+  try {
+    read();
+    ADD_FAILURE() << "no error, expected: " << needle;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Astm, ReadsTheCornellMeasurements) {
+  for (const char* f : {"acryl_blue.astm", "cayman.astm"}) {
+    const Table t = read_astm(data(f));
+    EXPECT_EQ(t.samples.size(), 1439u) << f;
+    EXPECT_EQ(t.quantity, Quantity::brdf);
+    EXPECT_EQ(t.channels, 3);
+    std::set<long> incidences;
+    for (const auto& s : t.samples) incidences.insert(std::lround(s.wi.z * 1e6));
+    EXPECT_EQ(incidences.size(), 8u);  // theta_i 10 ... 80 deg
+  }
+}
+
+TEST(Astm, FlatSpectrumIsWhite) {
+  // a spectrally flat f = 1 must come out (1, 1, 1) in linear sRGB within 1% (D65, CIE 1931)
+  std::string s = "MEAS_NAME BRDF\nNUM_POINTS 1\nVARS theta_i,phi_i,theta_s,phi_s";
+  for (int l = 400; l <= 700; l += 10) s += "," + std::to_string(l) + "nm";
+  s += "\n0.1,0,0.2,3.14";
+  for (int l = 400; l <= 700; l += 10) s += ",1";
+  write_text(tmp("flat.astm"), s + "\n");
+  const Table t = read_astm(tmp("flat.astm"));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(t.samples[0].value[c], 1.0, 0.01) << c;
+}
+
+TEST(Astm, RejectsBadFilesNamingTheLine) {
+  const auto p = tmp("bad.astm");
+  write_text(p, "MEAS_NAME BRDF\nthis is not a header\n");
+  expect_error([&] { read_astm(p); }, "line 2: expected a header line");
+  write_text(p, "MEAS_NAME BRDF\n");
+  expect_error([&] { read_astm(p); }, "no VARS line");
+  write_text(p, "VARS theta_i,phi_i,theta_s,phi_s,R,G,B\n0.1,0,0.2,3.1,1,2,3\n0.1,0,0.2,3.1,1,2\n");
+  expect_error([&] { read_astm(p); }, "line 3: expected 7 comma-separated values");
+  write_text(p, "VARS theta_i,phi_i,theta_s,phi_s,R,G,B\n0.1,0,0.2,3.1,1,two,3\n");
+  expect_error([&] { read_astm(p); }, "line 2: column \"G\": expected a number, found \"two\"");
+  write_text(p, "VARS theta_i,phi_i,theta_s,phi_s,R,G,B\n0.1,0,0.2,3.1,1,nan,3\n");
+  expect_error([&] { read_astm(p); }, "line 2: column \"G\": nan is not finite");
+  write_text(p, "NUM_POINTS 3\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n0.1,0,0.2,3.1,1,2,3\n");
+  expect_error([&] { read_astm(p); }, "NUM_POINTS says 3, the file has 1 rows");
+  write_text(p, "NUM_POINTS -4\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n");
+  expect_error([&] { read_astm(p); }, "line 1: NUM_POINTS: expected a count >= 0");
+}
+
+TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
+  const AnalyticBrdf f(test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+    "masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0.3})"));
+  GonioOptions o = parse_grid("random:500");
+  o.missing = 0.1;
+  const Table t = measure(f, o, "test");
+  write_csv(t, tmp("rt.csv"));
+  const Table back = read_csv(tmp("rt.csv"));
+  ASSERT_EQ(back.samples.size(), t.samples.size());
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    EXPECT_EQ(back.samples[i].valid, t.samples[i].valid);
+    if (t.samples[i].valid) {
+      EXPECT_NEAR(back.samples[i].value.x, t.samples[i].value.x, 1e-9 * t.samples[i].value.x + 1e-15);
+    }
+    EXPECT_NEAR(back.samples[i].wo.z, t.samples[i].wo.z, 1e-9);
+  }
+}
+
+TEST(Csv, RejectsBadFilesNamingTheLine) {
+  const auto p = tmp("bad.csv");
+  write_text(p, "theta_i,phi_i,theta_o,phi_o,r,g,b\n10,0,20,180,0.1,0.2\n");
+  expect_error([&] { read_csv(p); }, "line 2: expected 7 values, found 6");
+  write_text(p, "10,0,20,180,0.1\n10,0,twenty,180,0.1\n");
+  expect_error([&] { read_csv(p); }, "line 2: column \"theta_o\": expected a number");
+  write_text(p, "10,0,20,180,NaN\n");
+  expect_error([&] { read_csv(p); }, "line 1: column \"value\": NaN is not finite");
+  write_text(p, "10,0,2000,180,0.1\n");
+  expect_error([&] { read_csv(p); }, "angle 2000 deg out of range");
+  write_text(p, "# quantity: radiance\n10,0,20,180,0.1\n");
+  expect_error([&] { read_csv(p); }, "line 1: quantity: expected brdf or brdf_cos");
+  write_text(p, "# only comments\n");
+  expect_error([&] { read_csv(p); }, "no data rows");
+}
+
+TEST(Alta, ReadsTheRetroReflectorsAndTheMerlSlice) {
+  // the 3M file declares INV_STERADIAN_COSINE_FACTOR; the gray tape declares no output, which
+  // the reader takes as INV_STERADIAN and says so in the description
+  EXPECT_EQ(read_alta(data("retro-3M-jaune.dat")).quantity, Quantity::brdf_cos);
+  const Table gray = read_alta(data("retro-gray-tape.dat"));
+  EXPECT_EQ(gray.quantity, Quantity::brdf);
+  EXPECT_NE(gray.description.find("no #PARAM_OUT"), std::string::npos);
+  EXPECT_EQ(gray.channels, 1);
+  EXPECT_GT(gray.samples.size(), 7000u);
+  // the retro-reflection peak: wo = wi at theta 15 deg
+  double best = 0;
+  Vec3<double> at;
+  for (const auto& s : gray.samples)
+    if (std::abs(s.wi.z - std::cos(15 * M_PI / 180)) < 1e-9 && s.value.x > best) best = s.value.x, at = s.wo;
+  EXPECT_NEAR(at.z, std::cos(15 * M_PI / 180), 1e-6);
+  const Table felt = read_alta(data("pink-felt-1d.alta"));
+  EXPECT_EQ(felt.samples.size(), 90u);
+  EXPECT_EQ(felt.channels, 3);
+  EXPECT_NEAR(felt.samples[0].value.x, 0.1097, 1e-3);
+}
+
+TEST(Alta, RejectsBadHeaders) {
+  const auto p = tmp("bad.dat");
+  write_text(p, "#DIM 3 1\n#PARAM_IN SOMETHING_ELSE\n");
+  expect_error([&] { read_alta(p); }, "line 2: #PARAM_IN: supported are");
+  write_text(p, "0.1 0.2 0.3 0.4\n");
+  expect_error([&] { read_alta(p); }, "line 1: data before the #DIM");
+  write_text(p, "#DIM 3 1\n#PARAM_IN ISOTROPIC_TL_TV_PROJ_DPHI\n0.1 0.2 0.3\n");
+  expect_error([&] { read_alta(p); }, "line 3: expected 4 numbers");
+}
+
+TEST(ReadTable, DispatchesOnTheExtension) {
+  expect_error([] { read_table("x.unknown"); }, "unknown data format");
+}
+
+}  // namespace

@@ -1,0 +1,136 @@
+#include "brdfkit/measured/merl.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/measured/gonio.hpp"
+#include "mutants.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::measured;
+
+std::filesystem::path tmp(const std::string& name) { return std::filesystem::temp_directory_path() / ("brdfkit_test_" + name); }
+
+TEST(MerlHalfDiff, RoundTripsRandomPairs) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const double th = u(rng) * 1.5, td = u(rng) * 1.5, pd = (u(rng) * 2 - 1) * 3.1;
+    Vec3<double> wi, wo;
+    from_half_diff(th, td, pd, wi, wo);
+    const HalfDiff hd = half_diff(wi, wo);
+    EXPECT_NEAR(hd.theta_h, th, 1e-12);
+    EXPECT_NEAR(hd.theta_d, td, 1e-12);
+    EXPECT_NEAR(std::remainder(hd.phi_d - pd, 2 * M_PI), 0.0, 1e-9);
+  }
+}
+
+TEST(MerlFile, ExactLayoutAndRoundTrip) {
+  const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":[0.3,0.5,0.7]})"));
+  GonioOptions o;
+  const Merl m = measure_merl(f, o);
+  const auto path = tmp("lambert.binary");
+  m.write(path);
+  EXPECT_EQ(std::filesystem::file_size(path), kMerlFileBytes);
+  std::ifstream in(path, std::ios::binary);
+  std::int32_t dims[3];
+  in.read(reinterpret_cast<char*>(dims), 12);
+  EXPECT_EQ(dims[0], 90);
+  EXPECT_EQ(dims[1], 90);
+  EXPECT_EQ(dims[2], 180);
+  // planar: channel c of bin i is at 12 + 8 (c N + i); stored = f / scale
+  const std::size_t bin = Merl::index(10, 20, 30);
+  for (int c = 0; c < 3; ++c) {
+    in.seekg(static_cast<std::streamoff>(12 + 8 * (c * kMerlSize + bin)));
+    double v;
+    in.read(reinterpret_cast<char*>(&v), 8);
+    EXPECT_NEAR(v * kMerlScale[c], f.material().params.kd[c] / M_PI, 1e-15);
+  }
+  const Merl back = Merl::read(path);
+  EXPECT_EQ(back.valid_count(), m.valid_count());
+  Rgb<double> a, b;
+  ASSERT_TRUE(m.at(bin, a));
+  ASSERT_TRUE(back.at(bin, b));
+  EXPECT_EQ(a, b);
+  std::filesystem::remove(path);
+}
+
+TEST(MerlLookup, BinCentresAndInterpolation) {
+  const AnalyticBrdf f(test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+    "masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.2})"));
+  const Merl m = measure_merl(f, GonioOptions{});
+  for (int i : {3, 40, 80})
+    for (int j : {5, 30, 60})
+      for (int k : {0, 45, 179}) {
+        const HalfDiff c = Merl::bin_centre(i, j, k);
+        Vec3<double> wi, wo;
+        from_half_diff(c.theta_h, c.theta_d, c.phi_d, wi, wo);
+        if (wi.z <= 0 || wo.z <= 0) continue;
+        Rgb<double> near, interp;
+        ASSERT_TRUE(m.lookup_nearest(wi, wo, near));
+        ASSERT_TRUE(m.lookup_interpolated(wi, wo, interp));
+        const Rgb<double> exact = f.eval(wi, wo);
+        EXPECT_NEAR(near.x, exact.x, 1e-12 * exact.x);
+        EXPECT_NEAR(interp.x, exact.x, 1e-9 * exact.x);
+        // reciprocity of the lookup: the format folds phi_d
+        Rgb<double> swapped;
+        ASSERT_TRUE(m.lookup_interpolated(wo, wi, swapped));
+        EXPECT_NEAR(swapped.x, interp.x, 1e-9 * interp.x);
+      }
+}
+
+void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream(p, std::ios::binary) << bytes;
+}
+
+void expect_input_error(const std::filesystem::path& p, const std::string& needle) {
+  try {
+    Merl::read(p);
+    ADD_FAILURE() << "no error for " << p;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
+  }
+}
+
+TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
+  const auto good = tmp("good.binary");
+  measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")), GonioOptions{}).write(good);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto bad = tmp("bad.binary");
+  write_bytes(bad, bytes.substr(0, 1000));
+  expect_input_error(bad, "byte 1000: truncated");
+  write_bytes(bad, bytes.substr(0, 7));
+  expect_input_error(bad, "truncated header");
+  std::string wrong = bytes;
+  const std::int32_t d = -90;
+  std::memcpy(wrong.data() + 4, &d, 4);
+  write_bytes(bad, wrong);
+  expect_input_error(bad, "byte 4: dimension theta_d: expected 90, found -90");
+  std::string nan = bytes;
+  const double q = std::nan("");
+  std::memcpy(nan.data() + 12 + 8 * 12345, &q, 8);
+  write_bytes(bad, nan);
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * 12345) + ": non-finite value");
+  write_bytes(bad, bytes + "x");
+  expect_input_error(bad, "trailing bytes");
+  write_bytes(bad, "garbage, not a MERL file at all");
+  expect_input_error(bad, "dimension theta_h");
+  expect_input_error(tmp("nonexistent.binary"), "cannot open");
+  std::filesystem::remove(good);
+  std::filesystem::remove(bad);
+}
+
+}  // namespace
