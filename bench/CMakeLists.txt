@@ -1,6 +1,7 @@
 # Google Benchmark programs. Speed is measured here, never in tests. Run e.g.
 #   build/bench/bench_eval --benchmark_min_time=0.2
 find_package(benchmark CONFIG REQUIRED)
+find_package(Ceres CONFIG REQUIRED)
 add_executable(bench_eval eval_bench.cpp)
 target_link_libraries(bench_eval PRIVATE brdfkit::brdf benchmark::benchmark benchmark::benchmark_main
                       $<BUILD_INTERFACE:brdfkit_options>)
@@ -10,3 +11,6 @@ target_compile_options(bench_eval PRIVATE -fno-math-errno)
 add_executable(bench_checks checks_bench.cpp)
 target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo benchmark::benchmark
                       benchmark::benchmark_main $<BUILD_INTERFACE:brdfkit_options>)
+add_executable(bench_fit fit_bench.cpp)
+target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::benchmark benchmark::benchmark_main
+                      $<BUILD_INTERFACE:brdfkit_options>)

@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <iostream>
@@ -43,14 +44,13 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
       for (int p = 0; p < 3; ++p) {
         float* px = &exr[static_cast<std::size_t>(((h - 1 - y) * W + p * w + x) * 4)];
         for (int c = 0; c < 4; ++c) px[c] = panel[p][c];
-        unsigned char rgb[3];
-        for (int c = 0; c < 3; ++c) {
-          float v;
-          if (p < 2) v = static_cast<float>(std::log1p(std::max(0.0, double(panel[p][c]))) / norm);
-          else v = static_cast<float>(std::min(1.0, err));
-          const bool show = p == 1 || s.valid[i];
-          rgb[c] = show ? to_srgb8(v) : (c == 2 ? 60 : 20);
-        }
+        const bool show = p == 1 || s.valid[i];
+        auto level = [&](int c) -> unsigned char {
+          if (!show) return c == 2 ? 60 : 20;  // no data: dark blue
+          const double v = p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
+          return to_srgb8(static_cast<float>(v));
+        };
+        const std::array<unsigned char, 3> rgb{level(0), level(1), level(2)};
         for (int a = 0; a < scale; ++a)
           for (int b = 0; b < scale; ++b) {
             const std::size_t o = static_cast<std::size_t>((((h - 1 - y) * scale + a) * W * scale + (p * w + x) * scale + b) * 3);

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
@@ -14,6 +15,17 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double log_clamp(double a) { return std::log(std::clamp(a, kMinAlpha, 10.0)); }
+
+// fn(begin, end, part) over `parts` contiguous ranges of [0, n), each on its own thread.
+template <class F>
+void parallel_ranges(std::size_t n, int parts, F&& fn) {
+  parts = std::max(1, std::min<int>(parts, static_cast<int>(n / 4096) + 1));
+  std::vector<std::thread> pool;
+  for (int p = 1; p < parts; ++p)
+    pool.emplace_back([&, p] { fn(n * p / parts, n * (p + 1) / parts, p); });
+  fn(0, n / parts, 0);
+  for (auto& t : pool) t.join();
+}
 
 // Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
 void bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
@@ -283,21 +295,27 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
 Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   Metrics m;
   m.samples = sel.samples.size();
-  double e[3] = {0, 0, 0}, num = 0, den = 0;
   const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
-  for (std::size_t j = 0; j < sel.samples.size(); ++j) {
-    const auto& s = sel.samples[j];
-    const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
-    for (int c = 0; c < 3; ++c) {
-      const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
-      e[0] += s.weight * (a - b) * (a - b);
-      e[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
-      e[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
+  const int parts = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(parts), {0, 0, 0, 0, 0});
+  parallel_ranges(sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
+    auto& acc = partial[static_cast<std::size_t>(part)];
+    for (std::size_t j = begin; j < end; ++j) {
+      const auto& s = sel.samples[j];
+      const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
+      for (int c = 0; c < 3; ++c) {
+        const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
+        acc[0] += s.weight * (a - b) * (a - b);
+        acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
+        acc[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
+      }
+      const double a = (f.x * lum.x + f.y * lum.y + f.z * lum.z) * s.wi.z, b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+      acc[3] += s.weight * (a - b) * (a - b);
+      acc[4] += s.weight * b * b;
     }
-    const double a = (f.x * lum.x + f.y * lum.y + f.z * lum.z) * s.wi.z, b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
-    num += s.weight * (a - b) * (a - b);
-    den += s.weight * b * b;
-  }
+  });
+  double e[3] = {0, 0, 0}, num = 0, den = 0;
+  for (const auto& acc : partial) e[0] += acc[0], e[1] += acc[1], e[2] += acc[2], num += acc[3], den += acc[4];
   m.ngan_l2 = std::sqrt(e[0] / 3);
   m.log = std::sqrt(e[1] / 3);
   m.cube_root = std::sqrt(e[2] / 3);
@@ -410,28 +428,37 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     for (int i = 0; i < kParams; ++i)
       if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
     const std::size_t nf = fi.size();
-    std::vector<double> a(nf * nf, 0.0), bm(nf * nf, 0.0);
     const std::size_t bs = std::max<std::size_t>(1, o.block_size);
-    std::vector<double> r(3 * bs), jac(3 * bs * kParams);
-    const double* params[] = {pr.x.data()};
-    double* jacs[] = {jac.data()};
-    for (std::size_t b = 0; b < all.size(); b += bs) {
-      const std::size_t n = std::min(bs, all.size() - b);
-      std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n));
-      cf->Evaluate(params, r.data(), jacs);
-      for (std::size_t smp = 0; smp < n; ++smp) {
-        double g[kParams] = {};  // sum over the sample's channels of r_c j_c
-        for (std::size_t row = 3 * smp; row < 3 * smp + 3; ++row) {
-          const double* jr = jac.data() + row * kParams;
-          for (std::size_t u = 0; u < nf; ++u) {
-            g[u] += r[row] * jr[fi[u]];
-            for (std::size_t v = 0; v <= u; ++v) a[u * nf + v] += jr[fi[u]] * jr[fi[v]];
+    const std::size_t nblocks = (all.size() + bs - 1) / bs;
+    const int parts = threads(o);
+    std::vector<std::vector<double>> pa(static_cast<std::size_t>(parts), std::vector<double>(nf * nf, 0.0)), pb = pa;
+    parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int part) {
+      std::vector<double>& a = pa[static_cast<std::size_t>(part)];
+      std::vector<double>& bm = pb[static_cast<std::size_t>(part)];
+      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
+      const double* params[] = {pr.x.data()};
+      double* jacs[] = {jac.data()};
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
+        std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n));
+        cf->Evaluate(params, r.data(), jacs);
+        for (std::size_t smp = 0; smp < n; ++smp) {
+          double g[kParams] = {};  // sum over the sample's channels of r_c j_c
+          for (std::size_t row = 3 * smp; row < 3 * smp + 3; ++row) {
+            const double* jr = jac.data() + row * kParams;
+            for (std::size_t u = 0; u < nf; ++u) {
+              g[u] += r[row] * jr[fi[u]];
+              for (std::size_t v = 0; v <= u; ++v) a[u * nf + v] += jr[fi[u]] * jr[fi[v]];
+            }
           }
+          for (std::size_t u = 0; u < nf; ++u)
+            for (std::size_t v = 0; v <= u; ++v) bm[u * nf + v] += g[u] * g[v];
         }
-        for (std::size_t u = 0; u < nf; ++u)
-          for (std::size_t v = 0; v <= u; ++v) bm[u * nf + v] += g[u] * g[v];
       }
-    }
+    });
+    std::vector<double> a(nf * nf, 0.0), bm(nf * nf, 0.0);
+    for (int part = 0; part < parts; ++part)
+      for (std::size_t k = 0; k < nf * nf; ++k) a[k] += pa[static_cast<std::size_t>(part)][k], bm[k] += pb[static_cast<std::size_t>(part)][k];
     for (std::size_t u = 0; u < nf; ++u)
       for (std::size_t v = 0; v < u; ++v) a[v * nf + u] = a[u * nf + v], bm[v * nf + u] = bm[u * nf + v];
     // A^-1 by Gauss-Jordan with partial pivoting (nf <= 10)

@@ -75,7 +75,7 @@ class Report {
     }
     {
       std::ofstream g(gp);
-      g << "set terminal pngcairo size 900,560 font 'Sans,11'\n"
+      g << "set terminal pngcairo noenhanced size 900,560 font 'Sans,11'\n"
         << "set output '" << name << ".png'\n"
         << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
         << "set key outside right\nset grid\n"

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/fit/sha256.hpp"
 
 namespace {
 
@@ -44,6 +45,16 @@ TEST(NganImport, GoldMetallicPaintAsPublished) {
   EXPECT_EQ(m.params.masking, Masking::v_cavity);
   EXPECT_EQ(m.params.fresnel, FresnelType::schlick);
   EXPECT_THROW(fit::import_ngan_cook_torrance(fits(), "unobtainium", false), InputError);
+}
+
+TEST(Sha256, MatchesTheFipsVectorsAndSha256sum) {
+  EXPECT_EQ(fit::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(fit::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(fit::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  // computed with sha256sum
+  EXPECT_EQ(fit::sha256_file(std::string(BRDFKIT_DATA_DIR) + "/measured/cayman.astm"),
+            "996f2b04eeacb26e1813e592909e68bd12acfebd205f06e025c0ff5c7d49119c");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-set terminal pngcairo size 900,560 font 'Sans,11'
+set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
 set output 'schlick_error.png'
 set xlabel 'angle of incidence (deg)'
 set ylabel 'F_Schlick - F_exact'

@@ -1,4 +1,4 @@
-set terminal pngcairo size 900,560 font 'Sans,11'
+set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
 set output 'energy_curves.png'
 set xlabel 'theta (deg)'
 set ylabel 'integral of f cos dwo'
