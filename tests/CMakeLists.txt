@@ -44,3 +44,10 @@ brdfkit_test(fit_tests
 
 add_subdirectory(cli)
 add_subdirectory(consumer)
+
+# GLSL: glslangValidator for every target, and parity with the C++ code on headless GL
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+brdfkit_test(glsl_tests
+  SOURCES glsl/validate_test.cpp glsl/parity_test.cpp
+  LIBS brdfkit::glsl_gl brdfkit::montecarlo)
+target_compile_definitions(glsl_tests PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")

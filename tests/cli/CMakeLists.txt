@@ -63,3 +63,17 @@ cli_test(check_garbage_astm 2 "garbage.astm: line 1: expected a header line" -- 
 cli_test(import_list 0 "gold-metallic-paint" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit --list)
 cli_test(import_one 0 "\"denominator\": \"4\"" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit gold-metallic-paint)
 cli_test(import_unknown 2 "no material named" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit unobtainium)
+
+# glsl: the output as written is valid GLSL for each target; only the used terms are emitted
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+foreach(target 330 450 es300)
+  add_test(NAME cli.glsl_valid_${target}
+           COMMAND sh -c "\"$1\" glsl \"$2\" \"$3\" --target ${target} --interface uniforms -o \"$4\" && \"$5\" -S frag \"$4\""
+                   sh ${BK} ${M}/gold_beckmann_smith.json ${M}/red_plastic.json ${OUT}/lib_${target}.glsl ${GLSLANG_VALIDATOR})
+  set_tests_properties(cli.glsl_valid_${target} PROPERTIES LABELS quick)
+endforeach()
+cli_test(glsl_entry_points 0 "vec3 bk_gold_world\\(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B\\)" -- ${BK} glsl ${M}/gold_beckmann_smith.json)
+cli_test(glsl_only_used_terms 0 "bk_fresnel_conductor" "bk_lambert|bk_smith|bk_fresnel_dielectric|bk_fresnel_schlick|bk_erfc" -- ${BK} glsl ${M}/copper_v_cavity.json)
+cli_test(glsl_brdf_explorer 0 "::begin parameters" -- ${BK} glsl ${M}/gold_beckmann_smith.json --format brdf)
+cli_test(glsl_bad_target 2 "--target" -- ${BK} glsl ${M}/gold_beckmann_smith.json --target 120)
+cli_test(glsl_bad_material 2 "negative_alpha.json: key \"alpha\"" -- ${BK} glsl ${BAD}/negative_alpha.json)

@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include <brdfkit/fresnel/dielectric.hpp>
+#include <brdfkit/glsl/codegen.hpp>
+#include <brdfkit/glsl/gl_context.hpp>
 #include <brdfkit/montecarlo/checks.hpp>
 
 namespace {
@@ -48,5 +50,12 @@ int main() {
               reciprocity_caught ? "yes" : "NO");
   // a header-only term from the installed tree, in float
   const float f = brdfkit::fresnel_dielectric(1.0f, 1.5f);
-  return r.ok() && reciprocity_caught && std::abs(f - 0.04f) < 1e-7f ? 0 : 1;
+  // GLSL export from the installed library, and (where EGL works) the headless context
+  const brdfkit::Material m = brdfkit::parse_material(R"({"name":"c","model":"lambert","kd":0.5})", "consumer.json");
+  const std::string lib = brdfkit::glsl::generate_library({m}, {});
+  const bool glsl_ok = lib.find("vec3 bk_c(vec3 wi, vec3 wo)") != std::string::npos;
+  std::string why;
+  const auto ctx = brdfkit::glsl::GlContext::create(brdfkit::glsl::GlContext::Api::gl45_core, &why);
+  std::printf("glsl export: %s; GL: %s\n", glsl_ok ? "ok" : "FAILED", ctx ? ctx->renderer().c_str() : why.c_str());
+  return glsl_ok && r.ok() && reciprocity_caught && std::abs(f - 0.04f) < 1e-7f ? 0 : 1;
 }

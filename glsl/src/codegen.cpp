@@ -1,0 +1,522 @@
+#include "brdfkit/glsl/codegen.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace brdfkit::glsl {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// The term functions, each the GLSL twin of the C++ function named in its first comment line.
+struct Snippet {
+  std::vector<std::string> needs;
+  std::string code;
+};
+
+const std::map<std::string, Snippet>& snippets() {
+  static const std::map<std::string, Snippet> s = {
+      {"bk_half_vector",
+       {{},
+        R"(// brdfkit::half_vector (brdf/conventions.hpp): cos_d = |wi + wo| / 2 keeps f reciprocal bit for bit
+struct bk_half_vector_t {
+  vec3 h;
+  float cos_i;
+  float cos_o;
+  float cos_d;
+  bool valid;
+};
+bk_half_vector_t bk_half_vector(vec3 wi, vec3 wo) {
+  bk_half_vector_t g;
+  g.cos_i = wi.z;
+  g.cos_o = wo.z;
+  g.valid = min(wi.z, wo.z) > 0.0;
+  vec3 s = wi + wo;
+  float len2 = dot(s, s);
+  float inv = 1.0 / sqrt(g.valid ? len2 : 1.0);
+  g.h = g.valid ? s * inv : vec3(0.0, 0.0, 1.0);
+  g.cos_d = g.valid ? 0.5 * sqrt(len2) : 0.0;
+  return g;
+}
+)"}},
+      {"bk_lambert",
+       {{},
+        R"(// brdfkit::lambert (brdf/lambert.hpp)
+vec3 bk_lambert(vec3 kd, vec3 wi, vec3 wo) {
+  return min(wi.z, wo.z) > 0.0 ? kd * 0.318309886 : vec3(0.0);
+}
+)"}},
+      {"bk_beckmann_d",
+       {{},
+        R"(// brdfkit::beckmann_d (brdf/beckmann.hpp), Walter et al. 2007, eq. 25: tan^2 from the components,
+// not from 1 - cos^2 (2e-3 relative error at alpha = 0.01 in fp32); 0 beyond exp(-80)
+float bk_beckmann_d(vec3 h, float alpha_x, float alpha_y) {
+  float iax = 1.0 / alpha_x;
+  float iay = 1.0 / alpha_y;
+  float s = (h.x * iax) * (h.x * iax) + (h.y * iay) * (h.y * iay);
+  bool up = h.z > 0.0;
+  float inv_hz2 = 1.0 / (up ? h.z * h.z : 1.0);
+  float e = up ? s * inv_hz2 : 160.0;
+  bool keep = e < 80.0;
+  float d = exp(-(keep ? e : 0.0)) * (0.318309886 * iax * iay) * inv_hz2 * inv_hz2;
+  return keep ? d : 0.0;
+}
+)"}},
+      {"bk_theta_of",
+       {{},
+        R"(// brdfkit::theta_of (brdf/gaussian.hpp): atan2(|n x h|, n.h), exact near the normal. The
+// driver's atan is not used: llvmpipe's is good to about 1e-6, which exp(-(theta/alpha)^2) turns
+// into 2e-5 of D at theta = 3 alpha. Two half-angle steps tan(x/2) = t / (1 + sqrt(1 + t^2))
+// bring t below tan(pi/16) = 0.199, where the odd series to t^11 is exact to float rounding.
+float bk_theta_of(vec3 h) {
+  float s = sqrt(h.x * h.x + h.y * h.y);
+  float c = max(h.z, 0.0);
+  bool swap = s > c;
+  float den = swap ? s : c;
+  float t = (swap ? c : s) / (den > 0.0 ? den : 1.0);
+  t = t / (1.0 + sqrt(1.0 + t * t));
+  t = t / (1.0 + sqrt(1.0 + t * t));
+  float t2 = t * t;
+  float a = 4.0 * t * (1.0 + t2 * (-0.333333333 + t2 * (0.2 + t2 * (-0.142857143 + t2 * (0.111111111 + t2 * -0.0909090909)))));
+  return swap ? 1.57079633 - a : a;
+}
+)"}},
+      {"bk_gaussian_d",
+       {{"bk_theta_of"},
+        R"(// brdfkit::gaussian_d (brdf/gaussian.hpp): the course notes' k exp(-(theta_h / alpha)^2)
+float bk_gaussian_d(vec3 h, float alpha, float k) {
+  float t = bk_theta_of(h) / alpha;
+  return h.z > 0.0 ? k * exp(-t * t) : 0.0;
+}
+)"}},
+      {"bk_v_cavity_g",
+       {{},
+        R"(// brdfkit::v_cavity_g (brdf/v_cavity.hpp), Cook & Torrance 1982: min(1, Gs, Gm)
+float bk_v_cavity_g(vec3 wi, vec3 wo, vec3 h) {
+  float vh = 0.5 * (dot(wo, h) + dot(wi, h));
+  float cmin = min(wi.z, wo.z);
+  bool front = min(min(vh, cmin), h.z) > 0.0;
+  float g = 2.0 * h.z * cmin / (front ? vh : 1.0);
+  return front ? min(1.0, g) : 0.0;
+}
+)"}},
+      {"bk_erfc",
+       {{},
+        R"(// brdfkit::math::erfc(float) (scalar.hpp): GLSL has no erf; Press et al., Numerical Recipes,
+// erfcc, fractional error below 1.2e-7
+float bk_erfc(float x) {
+  float z = abs(x);
+  float t = 1.0 / (1.0 + 0.5 * z);
+  float p = 0.17087277;
+  p = p * t - 0.82215223;
+  p = p * t + 1.48851587;
+  p = p * t - 1.13520398;
+  p = p * t + 0.27886807;
+  p = p * t - 0.18628806;
+  p = p * t + 0.09678418;
+  p = p * t + 0.37409196;
+  p = p * t + 1.00002368;
+  p = p * t - 1.26551223;
+  float r = t * exp(-z * z + p);
+  return x >= 0.0 ? r : 2.0 - r;
+}
+)"}},
+      {"bk_beckmann_smith_a",
+       {{},
+        R"(// brdfkit::beckmann_smith_a (brdf/beckmann.hpp): a = 1 / (alpha(phi) tan theta), floored at 1e-30
+float bk_beckmann_smith_a(vec3 w, float alpha_x, float alpha_y) {
+  float s2 = (alpha_x * w.x) * (alpha_x * w.x) + (alpha_y * w.y) * (alpha_y * w.y);
+  bool along_normal = s2 <= 0.0;
+  float a = max(w.z, 0.0) / sqrt(along_normal ? 1.0 : s2);
+  return along_normal ? 3.4028235e38 : max(a, 1.0e-30);
+}
+)"}},
+      {"bk_beckmann_lambda_exact_a",
+       {{"bk_erfc"},
+        R"(// brdfkit::beckmann_lambda_exact_a (brdf/beckmann.hpp), Heitz 2014, eq. 69, with erfc
+float bk_beckmann_lambda_exact_a(float a) {
+  bool tiny = a > 9.0;
+  float as = tiny ? 1.0 : a;
+  float l = 0.5 * (exp(-as * as) / (as * 1.7724538509) - bk_erfc(as));
+  return tiny ? 0.0 : max(l, 0.0);
+}
+)"}},
+      {"bk_beckmann_lambda_rational_a",
+       {{},
+        R"(// brdfkit::beckmann_lambda_rational_a (brdf/beckmann.hpp), Walter et al. 2007, eq. 27
+float bk_beckmann_lambda_rational_a(float a) {
+  bool tail = a >= 1.6;
+  float as = tail ? 1.0 : a;
+  float l = (1.0 - 1.259 * as + 0.396 * as * as) / (3.535 * as + 2.181 * as * as);
+  return tail ? 0.0 : max(l, 0.0);
+}
+)"}},
+  };
+  return s;
+}
+
+// Smith functions, generated per form (the C++ takes the form as an argument).
+Snippet smith_snippet(const std::string& name, const std::string& form) {
+  const std::string lam = "bk_beckmann_lambda_" + form + "_a";
+  if (name == "bk_smith_lambda_" + form)
+    return {{"bk_beckmann_smith_a", lam},
+            "// brdfkit::smith_lambda (brdf/smith.hpp), " + form + " form\nfloat bk_smith_lambda_" + form +
+                "(vec3 w, float alpha_x, float alpha_y) {\n  return " + lam +
+                "(bk_beckmann_smith_a(w, alpha_x, alpha_y));\n}\n"};
+  if (name == "bk_smith_g1_" + form)
+    return {{"bk_smith_lambda_" + form},
+            "// brdfkit::smith_g1 (brdf/smith.hpp): chi+(w.h) / (1 + Lambda(w))\nfloat bk_smith_g1_" + form +
+                "(vec3 w, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(dot(w, h), w.z) > 0.0;\n  float g = 1.0 / (1.0 + bk_smith_lambda_" +
+                form + "(w, alpha_x, alpha_y));\n  return front ? g : 0.0;\n}\n"};
+  if (name == "bk_smith_g_separable_" + form)
+    return {{"bk_smith_g1_" + form},
+            "// brdfkit::smith_g_separable (brdf/smith.hpp): G1(wi) G1(wo)\nfloat bk_smith_g_separable_" + form +
+                "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  return bk_smith_g1_" + form +
+                "(wi, h, alpha_x, alpha_y) * bk_smith_g1_" + form + "(wo, h, alpha_x, alpha_y);\n}\n"};
+  return {{"bk_smith_lambda_" + form},
+          "// brdfkit::smith_g_correlated (brdf/smith.hpp): 1 / (1 + (Lambda(wi) + Lambda(wo)))\nfloat bk_smith_g_correlated_" +
+              form +
+              "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(min(dot(wi, h), dot(wo, h)), min(wi.z, wo.z)) > 0.0;\n"
+              "  float g = 1.0 / (1.0 + (bk_smith_lambda_" + form + "(wi, alpha_x, alpha_y) + bk_smith_lambda_" + form +
+              "(wo, alpha_x, alpha_y)));\n  return front ? g : 0.0;\n}\n"};
+}
+
+const std::map<std::string, Snippet>& fresnel_snippets() {
+  static const std::map<std::string, Snippet> s = {
+      {"bk_one_minus_pow5",
+       {{},
+        R"(// brdfkit::math::one_minus_pow5 (scalar.hpp): (1 - c)^5 by multiplication, 1 - c in [0, 1] (no pow)
+float bk_one_minus_pow5(float c) {
+  float m = clamp(1.0 - c, 0.0, 1.0);
+  float m2 = m * m;
+  return m2 * m2 * m;
+}
+)"}},
+      {"bk_fresnel_schlick",
+       {{"bk_one_minus_pow5"},
+        R"(// brdfkit::fresnel_schlick (fresnel/schlick.hpp), Schlick 1994, eq. 24
+vec3 bk_fresnel_schlick(float cos_theta, vec3 f0) {
+  return f0 + (vec3(1.0) - f0) * bk_one_minus_pow5(cos_theta);
+}
+)"}},
+      {"bk_fresnel_dielectric",
+       {{},
+        R"(// brdfkit::fresnel_dielectric (fresnel/dielectric.hpp), Walter et al. 2007, eq. 22 (g form), either side
+float bk_fresnel_dielectric(float cos_theta_i, float eta) {
+  bool inside = cos_theta_i < 0.0;
+  float c = min(inside ? -cos_theta_i : cos_theta_i, 1.0);
+  float e = inside ? 1.0 / eta : eta;
+  float e2m1 = (e - 1.0) * (e + 1.0);
+  float g2 = e2m1 + c * c;
+  bool tir = g2 < 0.0;
+  float g = g2 > 0.0 ? sqrt(g2) : 0.0;
+  float s = g + c;
+  bool interface_ = s > 0.0;
+  float s_safe = interface_ ? s : 1.0;
+  float d = e2m1 / s_safe;
+  float a = d / s_safe;
+  float b = (c * s - 1.0) / (c * d + 1.0);
+  float f = 0.5 * a * a * (1.0 + b * b);
+  return tir ? 1.0 : (interface_ ? f : 0.0);
+}
+vec3 bk_fresnel_dielectric(float cos_theta_i, vec3 eta) {
+  return vec3(bk_fresnel_dielectric(cos_theta_i, eta.x), bk_fresnel_dielectric(cos_theta_i, eta.y),
+              bk_fresnel_dielectric(cos_theta_i, eta.z));
+}
+)"}},
+      {"bk_fresnel_conductor",
+       {{},
+        R"(// brdfkit::fresnel_conductor (fresnel/conductor.hpp): complex index in real arithmetic, no cancellation
+float bk_fresnel_conductor(float cos_theta_i, float eta, float k) {
+  float c = clamp(cos_theta_i, 0.0, 1.0);
+  float c2 = c * c;
+  float s2 = (1.0 - c) * (1.0 + c);
+  float t0 = eta * eta - k * k - s2;
+  float ek = eta * k;
+  float norm = sqrt(t0 * t0 + 4.0 * ek * ek);
+  bool re_pos = t0 >= 0.0;
+  float big = 0.5 * (norm + (re_pos ? t0 : -t0));
+  float small_ = big > 0.0 ? ek * ek / big : 0.0;
+  float a2 = re_pos ? big : small_;
+  float b2 = re_pos ? small_ : big;
+  float a = a2 > 0.0 ? sqrt(a2) : 0.0;
+  float rs_num = (a - c) * (a - c) + b2;
+  float rs_den = (a + c) * (a + c) + b2;
+  float ac = a * c;
+  float rp_num = (ac - s2) * (ac - s2) + b2 * c2;
+  float rp_den = (ac + s2) * (ac + s2) + b2 * c2;
+  bool ok = min(rs_den, rp_den) > 0.0;
+  float rs = rs_num / (ok ? rs_den : 1.0);
+  float rp = rs * rp_num / (ok ? rp_den : 1.0);
+  return ok ? 0.5 * (rs + rp) : 0.0;
+}
+vec3 bk_fresnel_conductor(float cos_theta_i, vec3 eta, vec3 k) {
+  return vec3(bk_fresnel_conductor(cos_theta_i, eta.x, k.x), bk_fresnel_conductor(cos_theta_i, eta.y, k.y),
+              bk_fresnel_conductor(cos_theta_i, eta.z, k.z));
+}
+)"}},
+  };
+  return s;
+}
+
+Snippet find_snippet(const std::string& name) {
+  if (auto it = snippets().find(name); it != snippets().end()) return it->second;
+  if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
+  for (const std::string form : {"exact", "rational"})
+    for (const std::string base : {"bk_smith_lambda_", "bk_smith_g1_", "bk_smith_g_separable_", "bk_smith_g_correlated_"})
+      if (name == base + form) return smith_snippet(name, form);
+  throw std::logic_error("no GLSL snippet " + name);
+}
+
+// Emits snippets once each, dependencies first.
+class Emitter {
+ public:
+  void need(const std::string& name) {
+    if (done_.count(name)) return;
+    done_.insert(name);
+    const Snippet s = find_snippet(name);
+    for (const auto& d : s.needs) need(d);
+    out_ << s.code << "\n";
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::set<std::string> done_;
+  std::ostringstream out_;
+};
+
+std::string form_name(SmithForm f) { return f == SmithForm::exact ? "exact" : "rational"; }
+
+std::string d_function(const MaterialParams<double>& p) {
+  return p.distribution == Distribution::beckmann ? "bk_beckmann_d" : "bk_gaussian_d";
+}
+std::string g_function(const MaterialParams<double>& p) {
+  switch (p.masking) {
+    case Masking::v_cavity: return "bk_v_cavity_g";
+    case Masking::smith_separable: return "bk_smith_g_separable_" + form_name(p.smith_form);
+    default: return "bk_smith_g_correlated_" + form_name(p.smith_form);
+  }
+}
+std::string f_function(const MaterialParams<double>& p) {
+  switch (p.fresnel) {
+    case FresnelType::dielectric: return "bk_fresnel_dielectric";
+    case FresnelType::conductor: return "bk_fresnel_conductor";
+    case FresnelType::schlick: return "bk_fresnel_schlick";
+    default: return "";
+  }
+}
+
+bool has_kd(const MaterialParams<double>& p) { return p.kd.x != 0 || p.kd.y != 0 || p.kd.z != 0; }
+
+std::string vec3_literal(const Rgb<double>& c) {
+  if (c.x == c.y && c.y == c.z) return "vec3(" + literal(c.x) + ")";
+  return "vec3(" + literal(c.x) + ", " + literal(c.y) + ", " + literal(c.z) + ")";
+}
+
+// How the material function reads its parameters.
+enum class Access { baked, block, explorer };
+
+struct Params {
+  Access access;
+  std::string instance;  // uniform-block instance name
+  const MaterialParams<double>* p;
+  std::string kd() const { return access == Access::baked ? vec3_literal(p->kd) : access == Access::block ? instance + ".kd.xyz" : "kd"; }
+  std::string ks() const { return access == Access::baked ? vec3_literal(p->ks) : access == Access::block ? instance + ".ks.xyz" : "ks"; }
+  std::string alpha_x() const { return access == Access::baked ? literal(p->alpha_x) : access == Access::block ? instance + ".alpha.x" : (p->isotropic() ? "alpha" : "alpha_x"); }
+  std::string alpha_y() const { return access == Access::baked ? literal(p->alpha_y) : access == Access::block ? instance + ".alpha.y" : (p->isotropic() ? "alpha" : "alpha_y"); }
+  std::string gaussian_k() const { return access == Access::baked ? literal(p->gaussian_k) : access == Access::block ? instance + ".alpha.z" : literal(p->gaussian_k); }
+  std::string eta() const { return access == Access::baked ? vec3_literal(p->eta) : access == Access::block ? instance + ".eta.xyz" : "eta"; }
+  std::string k() const { return access == Access::baked ? vec3_literal(p->k) : access == Access::block ? instance + ".k.xyz" : "k"; }
+  std::string f0() const { return access == Access::baked ? vec3_literal(p->f0) : access == Access::block ? instance + ".f0.xyz" : "f0"; }
+};
+
+void need_material(Emitter& e, const MaterialParams<double>& p) {
+  for (const auto& f : used_functions(p)) e.need(f);
+}
+
+std::string material_body(const Material& m, const std::string& fn, const Params& q) {
+  const MaterialParams<double>& p = m.params;
+  std::ostringstream o;
+  o << "// " << m.name << ": " << describe(p) << "\n";
+  o << "vec3 " << fn << "(vec3 wi, vec3 wo) {\n";
+  if (p.model == Model::lambert) {
+    o << "  return bk_lambert(" << q.kd() << ", wi, wo);\n}\n";
+    return o.str();
+  }
+  o << "  bk_half_vector_t g = bk_half_vector(wi, wo);\n  if (!g.valid) return vec3(0.0);\n";
+  if (p.distribution == Distribution::beckmann)
+    o << "  float D = bk_beckmann_d(g.h, " << q.alpha_x() << ", " << q.alpha_y() << ");\n";
+  else
+    o << "  float D = bk_gaussian_d(g.h, " << q.alpha_x() << ", " << q.gaussian_k() << ");\n";
+  if (p.masking == Masking::v_cavity)
+    o << "  float G = bk_v_cavity_g(wi, wo, g.h);\n";
+  else
+    o << "  float G = " << g_function(p) << "(wi, wo, g.h, " << q.alpha_x() << ", " << q.alpha_y() << ");\n";
+  switch (p.fresnel) {
+    case FresnelType::dielectric: o << "  vec3 F = bk_fresnel_dielectric(g.cos_d, " << q.eta() << ");\n"; break;
+    case FresnelType::conductor: o << "  vec3 F = bk_fresnel_conductor(g.cos_d, " << q.eta() << ", " << q.k() << ");\n"; break;
+    case FresnelType::schlick:
+      o << "  vec3 F = bk_fresnel_schlick(" << (p.schlick_cosine == SchlickCosine::h_dot_wi ? "g.cos_d" : "g.cos_o") << ", "
+        << q.f0() << ");\n";
+      break;
+    case FresnelType::none: o << "  vec3 F = vec3(1.0);\n"; break;
+  }
+  o << "  vec3 f = " << q.ks() << " * F * (D * G / (" << (p.denominator == Denominator::four ? "4.0" : "3.14159265")
+    << " * g.cos_i * g.cos_o));\n";
+  if (has_kd(p)) o << "  f += " << q.kd() << " * 0.318309886;\n";
+  o << "  return f;\n}\n";
+  return o.str();
+}
+
+std::string world_wrapper(const std::string& fn) {
+  return "// " + fn + " in world space: L toward the light, V toward the viewer, N, T, B an orthonormal frame\n"
+         "vec3 " + fn + "_world(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B) {\n"
+         "  return " + fn + "(vec3(dot(L, T), dot(L, B), dot(L, N)), vec3(dot(V, T), dot(V, B), dot(V, N)));\n}\n";
+}
+
+struct Field {
+  std::string name;
+  Rgb<double> value;
+  double w;
+};
+
+std::vector<Field> block_fields(const MaterialParams<double>& p) {
+  std::vector<Field> f;
+  if (p.model == Model::lambert || has_kd(p)) f.push_back({"kd", p.kd, 0});
+  if (p.model == Model::lambert) return f;
+  f.push_back({"ks", p.ks, 0});
+  f.push_back({"alpha", {p.alpha_x, p.alpha_y, p.gaussian_k}, 0});
+  if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) f.push_back({"eta", p.eta, 0});
+  if (p.fresnel == FresnelType::conductor) f.push_back({"k", p.k, 0});
+  if (p.fresnel == FresnelType::schlick) f.push_back({"f0", p.f0, 0});
+  return f;
+}
+
+std::string header(const Options& o) {
+  std::string h;
+  if (o.version_line) {
+    switch (o.target) {
+      case Target::glsl330: h += "#version 330 core\n"; break;
+      case Target::glsl450: h += "#version 450 core\n"; break;
+      case Target::es300: h += "#version 300 es\n"; break;
+    }
+  }
+  if (o.target == Target::es300) h += "precision highp float;\nprecision highp int;\n";
+  return h;
+}
+
+}  // namespace
+
+std::string to_string(Target t) { return t == Target::glsl330 ? "330" : t == Target::glsl450 ? "450" : "es300"; }
+
+Target target_from_string(const std::string& s) {
+  if (s == "330") return Target::glsl330;
+  if (s == "450") return Target::glsl450;
+  if (s == "es300") return Target::es300;
+  throw std::invalid_argument("unknown GLSL target \"" + s + "\" (330 | 450 | es300)");
+}
+
+Interface interface_from_string(const std::string& s) {
+  if (s == "baked") return Interface::baked;
+  if (s == "uniforms") return Interface::uniforms;
+  throw std::invalid_argument("unknown interface \"" + s + "\" (baked | uniforms)");
+}
+
+std::string literal(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  std::string s = buf;
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  const auto e = s.find('e');
+  if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
+  return s;
+}
+
+std::string entry_point(const Material& m) {
+  std::string s = "bk_";
+  for (char c : m.name) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (s == "bk_") s += "material";
+  return s;
+}
+
+std::string uniform_block_name(const Material& m) { return entry_point(m) + "_block"; }
+
+std::set<std::string> used_functions(const MaterialParams<double>& p) {
+  if (p.model == Model::lambert) return {"bk_lambert"};
+  std::set<std::string> s{"bk_half_vector", d_function(p), g_function(p)};
+  if (const std::string f = f_function(p); !f.empty()) s.insert(f);
+  return s;
+}
+
+std::string generate_library(const std::vector<Material>& materials, const Options& o) {
+  std::ostringstream out;
+  out << header(o);
+  out << "// Generated by brdfkit " << BRDFKIT_VERSION_STRING << " (GLSL " << to_string(o.target) << ", "
+      << (o.interface == Interface::baked ? "baked" : "uniforms")
+      << "): local frame, z = normal; wi toward the light, wo toward the viewer; f excludes the cosine.\n\n";
+  Emitter e;
+  for (const auto& m : materials) need_material(e, m.params);
+  std::ostringstream mats;
+  int binding = o.first_binding;
+  std::set<std::string> names;
+  for (const auto& m : materials) {
+    const std::string fn = entry_point(m);
+    if (!names.insert(fn).second) throw std::invalid_argument("two materials share the GLSL name " + fn);
+    Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params};
+    if (o.interface == Interface::uniforms) {
+      mats << "layout(std140";
+      if (o.target == Target::glsl450) mats << ", set = 0, binding = " << binding++;
+      mats << ") uniform " << uniform_block_name(m) << " {\n";
+      for (const auto& f : block_fields(m.params)) mats << "  vec4 " << f.name << ";\n";
+      mats << "} " << fn << "_u;\n\n";
+    }
+    mats << material_body(m, fn, q) << "\n" << world_wrapper(fn) << "\n";
+  }
+  out << e.str() << mats.str();
+  return out.str();
+}
+
+std::vector<float> uniform_block(const Material& m) {
+  std::vector<float> v;
+  for (const auto& f : block_fields(m.params)) {
+    v.push_back(static_cast<float>(f.value.x));
+    v.push_back(static_cast<float>(f.value.y));
+    v.push_back(static_cast<float>(f.value.z));
+    v.push_back(0.0f);
+  }
+  return v;
+}
+
+std::string generate_brdf_explorer(const Material& m) {
+  const MaterialParams<double>& p = m.params;
+  std::ostringstream o;
+  o << "analytic\n\n# Generated by brdfkit " << BRDFKIT_VERSION_STRING << ": " << m.name << ", " << describe(p)
+    << "\n# brdfkit conventions: f excludes the cosine; L = wi, V = wo; X, Y = tangent, bitangent.\n\n";
+  o << "::begin parameters\n";
+  auto color = [&](const char* n, const Rgb<double>& c) { o << "color " << n << " " << c.x << " " << c.y << " " << c.z << "\n"; };
+  if (p.model == Model::lambert || has_kd(p)) color("kd", p.kd);
+  if (p.model == Model::cook_torrance) {
+    color("ks", p.ks);
+    if (p.isotropic())
+      o << "float alpha 0.0001 1 " << p.alpha_x << "\n";
+    else
+      o << "float alpha_x 0.0001 1 " << p.alpha_x << "\nfloat alpha_y 0.0001 1 " << p.alpha_y << "\n";
+    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) color("eta", p.eta);
+    if (p.fresnel == FresnelType::conductor) color("k", p.k);
+    if (p.fresnel == FresnelType::schlick) color("f0", p.f0);
+  }
+  o << "::end parameters\n\n::begin shader\n";
+  Emitter e;
+  need_material(e, p);
+  o << e.str();
+  Params q{Access::explorer, "", &p};
+  o << material_body(m, "bk_brdf", q) << "\n";
+  o << "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {\n"
+       "  return bk_brdf(vec3(dot(L, X), dot(L, Y), dot(L, N)), vec3(dot(V, X), dot(V, Y), dot(V, N)));\n}\n";
+  o << "::end shader\n";
+  return o.str();
+}
+
+}  // namespace brdfkit::glsl
