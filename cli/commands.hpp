@@ -18,6 +18,7 @@ void register_measure(CLI::App& app, int& exit_code);
 void register_fit(CLI::App& app, int& exit_code);
 void register_import(CLI::App& app, int& exit_code);
 void register_glsl(CLI::App& app, int& exit_code);
+void register_render(CLI::App& app, int& exit_code);
 
 /// Loads any BRDF the CLI understands from a file (material JSON). Throws InputError.
 std::unique_ptr<AnalyticBrdf> load_analytic(const std::filesystem::path& file,

@@ -14,7 +14,7 @@
 #include "brdfkit/measured/merl.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "commands.hpp"
-#include "image_io.hpp"
+#include "brdfkit/render/image_io.hpp"
 #include "output.hpp"
 
 namespace brdfkit::cli {
@@ -48,7 +48,7 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
         auto level = [&](int c) -> unsigned char {
           if (!show) return c == 2 ? 60 : 20;  // no data: dark blue
           const double v = p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
-          return to_srgb8(static_cast<float>(v));
+          return io::to_srgb8(static_cast<float>(v));
         };
         const std::array<unsigned char, 3> rgb{level(0), level(1), level(2)};
         for (int a = 0; a < scale; ++a)
@@ -58,8 +58,8 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
           }
       }
     }
-  write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
-  write_png(prefix.string() + ".png", W * scale, h * scale, png);
+  io::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
+  io::write_png(prefix.string() + ".png", W * scale, h * scale, png);
 }
 
 nlohmann::json params_json(const MaterialParams<double>& p) {

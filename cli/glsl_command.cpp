@@ -2,22 +2,37 @@
 
 #include "brdfkit/error.hpp"
 #include "brdfkit/glsl/codegen.hpp"
+#include "brdfkit/render/analysis.hpp"
+#include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene_shader.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+#include "scene_common.hpp"
 
 namespace brdfkit::cli {
 
 void register_glsl(CLI::App& app, int& exit_code) {
   struct Args {
     std::vector<std::string> files;
-    std::string target = "330", interface = "baked", format = "glsl", out;
+    std::string target = "330", interface = "baked", format = "glsl", out, scene, vertex;
+    double max_error = 0;
+    bool full = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "glsl", "Export materials as a self-contained GLSL library (one function per used term, named like its "
               "C++ twin, and vec3 bk_<material>(vec3 wi, vec3 wo) plus a world-space wrapper), or as a Disney "
               "BRDF Explorer .brdf file.");
-  cmd->add_option("MATERIAL", a->files, "material JSON file(s)")->required();
+  cmd->add_option("MATERIAL", a->files, "material JSON file(s)");
+  cmd->add_option("--scene", a->scene,
+                  "generate the scene's fragment shader instead (scene JSON or built-in name): only the lights, shadows, "
+                  "environment and materials it uses");
+  cmd->add_option("--max-error", a->max_error,
+                  "with --scene: allow cheaper terms (Schlick, rational Smith, dropped terms) where the error over the "
+                  "scene's own (wi, wo) pairs, from its rendered G-buffer, stays within this fraction of the peak radiance")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--full", a->full, "with --scene: the full shader (every light slot, shadows, environment)");
+  cmd->add_option("--vertex", a->vertex, "with --scene: also write the vertex shader here");
   cmd->add_option("--target", a->target, "330 | 450 | es300")->check(CLI::IsMember({"330", "450", "es300"}))->capture_default_str();
   cmd->add_option("--interface", a->interface, "baked (constants folded in) | uniforms (std140 block per material)")
       ->check(CLI::IsMember({"baked", "uniforms"}))
@@ -27,6 +42,36 @@ void register_glsl(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("-o,--output", a->out, "output file (default: stdout)");
   cmd->callback([a, &exit_code] {
+    if (!a->scene.empty()) {
+      if (!a->files.empty()) throw UsageError("glsl: give MATERIAL files or --scene, not both");
+      render::Scene s = load_scene_arg(a->scene);
+      render::SceneShaderOptions so;
+      so.full = a->full;
+      if (a->max_error > 0 && !a->full) {
+        // the scene's (wi, wo) pairs come from its G-buffer, rendered with the shader as written
+        auto ctx = make_gl_context();
+        const auto tables = render::shading_tables(s);
+        const auto gbuffer = render::render_raster(s, tables, render::generate_scene_shader(s));
+        const auto pr = render::prune(s, tables, gbuffer, a->max_error);
+        std::cerr << "pruning within max error " << a->max_error << " (max |change| / peak radiance over " << pr.points
+                  << " shading points of the G-buffer):\n";
+        for (const auto& st : pr.steps)
+          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << st.material << ": " << st.change << "  error "
+                    << format_number(st.error, 3) << " (rms " << format_number(st.rms, 3) << ")"
+                    << (st.accepted ? "" : " > max error") << "\n";
+        so.overrides = pr.materials;
+      }
+      const auto sh = render::generate_scene_shader(s, so);
+      for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
+      if (a->out.empty())
+        std::cout << sh.fragment;
+      else
+        write_file_atomically(a->out, sh.fragment);
+      if (!a->vertex.empty()) write_file_atomically(a->vertex, sh.vertex);
+      exit_code = kExitOk;
+      return;
+    }
+    if (a->files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
     std::vector<Material> mats;
     for (const auto& f : a->files) mats.push_back(load_analytic(f)->material());
     std::string text;

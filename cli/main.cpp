@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   register_fit(app, exit_code);
   register_import(app, exit_code);
   register_glsl(app, exit_code);
+  register_render(app, exit_code);
   CLI::App* help = app.add_subcommand("help", "Show help for a command: brdfkit help <command>");
   std::string help_topic;
   help->add_option("COMMAND", help_topic, "command name");

@@ -6,102 +6,16 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "brdfkit/detail/json_reader.hpp"
 #include "brdfkit/error.hpp"
 
 namespace brdfkit {
 namespace {
 
 using json = nlohmann::json;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-std::string type_name(const json& v) {
-  if (v.is_null()) return "null";
-  if (v.is_boolean()) return "a boolean";
-  if (v.is_number()) return "the number " + v.dump();
-  if (v.is_string()) return "the string " + v.dump();
-  if (v.is_array()) return "an array of " + std::to_string(v.size());
-  return "an object";
-}
-
-// Reads one JSON object with a fixed set of allowed keys and names every problem by its key path.
-class Reader {
- public:
-  Reader(const json& j, std::string source, std::string prefix)
-      : j_(j), source_(std::move(source)), prefix_(std::move(prefix)) {
-    if (!j_.is_object()) fail("", "expected a JSON object, found " + type_name(j_));
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    const std::string where = key.empty() ? (prefix_.empty() ? std::string() : "key \"" + prefix_ + "\"")
-                                          : "key \"" + path(key) + "\"";
-    throw InputError(source_, where, what);
-  }
-  std::string path(const std::string& key) const {
-    return prefix_.empty() ? key : prefix_ + "." + key;
-  }
-  bool has(const std::string& key) {
-    used_.insert(key);
-    return j_.contains(key);
-  }
-  const json& at(const std::string& key) {
-    used_.insert(key);
-    if (!j_.contains(key)) fail(key, "missing (required here)");
-    return j_.at(key);
-  }
-  std::string string(const std::string& key, std::initializer_list<const char*> allowed) {
-    const json& v = at(key);
-    if (!v.is_string()) fail(key, "expected a string, found " + type_name(v));
-    const std::string s = v.get<std::string>();
-    std::string list;
-    for (const char* a : allowed) {
-      if (s == a) return s;
-      list += std::string(list.empty() ? "" : " | ") + "\"" + a + "\"";
-    }
-    fail(key, "expected one of " + list + ", found \"" + s + "\"");
-  }
-  double number(const std::string& key, double lo, double hi, bool lo_open, const char* range) {
-    return check_number(at(key), key, lo, hi, lo_open, range);
-  }
-  // A colour: one number (grey) or [r, g, b].
-  Rgb<double> rgb(const std::string& key, double lo, double hi, bool lo_open, const char* range) {
-    const json& v = at(key);
-    if (v.is_number()) {
-      const double x = check_number(v, key, lo, hi, lo_open, range);
-      return Rgb<double>(x);
-    }
-    if (!v.is_array() || v.size() != 3)
-      fail(key, "expected a number or an array [r, g, b], found " + type_name(v));
-    Rgb<double> c;
-    for (int i = 0; i < 3; ++i)
-      c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", lo, hi, lo_open, range);
-    return c;
-  }
-  void reject_unknown() const {
-    for (auto it = j_.begin(); it != j_.end(); ++it)
-      if (!used_.count(it.key())) fail(it.key(), "unknown key");
-  }
-
- private:
-  double check_number(const json& v, const std::string& key, double lo, double hi, bool lo_open,
-                      const char* range) const {
-    if (!v.is_number()) fail(key, std::string("expected a number ") + range + ", found " + type_name(v));
-    const double x = v.get<double>();
-    const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
-    if (!ok) fail(key, std::string("expected a number ") + range + ", found " + fmt(x));
-    return x;
-  }
-
-  const json& j_;
-  std::string source_;
-  std::string prefix_;
-  std::set<std::string> used_;
-};
+using detail::Reader;
+using detail::fmt;
+using detail::type_name;
 
 constexpr double kInf = 1e300;
 

@@ -1,0 +1,168 @@
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/measured/formats.hpp"
+#include "brdfkit/render/analysis.hpp"
+#include "brdfkit/render/image_io.hpp"
+#include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene_shader.hpp"
+#include "commands.hpp"
+#include "output.hpp"
+#include "scene_common.hpp"
+
+namespace brdfkit::cli {
+
+render::Scene load_scene_arg(const std::string& arg) {
+  std::error_code ec;
+  const std::filesystem::path p(arg);
+  if (p.extension() == ".json" || std::filesystem::exists(p, ec)) return render::load_scene(p, io::read_image);
+  for (const auto& n : render::builtin_scene_names())
+    if (n == arg) return render::builtin_scene(n);
+  std::string names;
+  for (const auto& n : render::builtin_scene_names()) names += " " + n;
+  throw UsageError("\"" + arg + "\" is neither a scene file nor a built-in scene (built in:" + names + ")");
+}
+
+std::unique_ptr<glsl::GlContext> make_gl_context() {
+  std::string why;
+  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+  if (!ctx) throw std::runtime_error("no headless OpenGL 4.5 context: " + why);
+  return ctx;
+}
+
+namespace {
+
+// Rotates v about the unit axis a by angle t (Rodrigues).
+Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
+  return v * std::cos(t) + glm::cross(a, v) * std::sin(t) + a * (glm::dot(a, v) * (1 - std::cos(t)));
+}
+
+}  // namespace
+
+void register_render(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string scene, material, out, png, reference, samples_out, json_out;
+    bool list = false, compare = false, full = false;
+    int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
+    double exposure = 0;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Rasterize a scene (JSON file or built-in name) headless with the generated GLSL: linear EXR + tone-mapped "
+                "PNG. --reference also renders the CPU ray-cast reference, --compare reports the image error.");
+  cmd->add_option("SCENE", a->scene, "scene JSON file or built-in scene name (see --list)");
+  cmd->add_flag("--list", a->list, "list the built-in scenes");
+  cmd->add_option("--material", a->material, "material JSON: replaces the material of every object");
+  cmd->add_option("-o,--output", a->out, "output EXR (the PNG goes next to it)");
+  cmd->add_option("--png", a->png, "tone-mapped PNG (default: the EXR's name with .png)");
+  cmd->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str();
+  cmd->add_option("--reference", a->reference, "also render the CPU reference to this EXR");
+  cmd->add_flag("--compare", a->compare, "render the reference and report the raster's image error against it");
+  cmd->add_flag("--full", a->full, "use the full (unpruned) shader instead of the scene's pruned one");
+  cmd->add_option("--shadow-res", a->shadow_res, "override the scene's shadow-map resolution")->check(CLI::Range(16, 8192));
+  cmd->add_option("--pcf", a->pcf, "override the PCF kernel (odd)")->check(CLI::Range(1, 15));
+  cmd->add_option("--width", a->width, "override the image width")->check(CLI::Range(1, 8192));
+  cmd->add_option("--height", a->height, "override the image height")->check(CLI::Range(1, 8192));
+  cmd->add_option("--frames", a->frames, "frames to time (the median is reported)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--samples-out", a->samples_out,
+                  "write BRDF samples read back from the image (sphere method: one light, no environment) as CSV, "
+                  "for the first object's material");
+  cmd->add_option("--sweep", a->sweep, "with --samples-out: render this many light positions, from beside the camera "
+                                       "to behind the object, and write all their samples")
+      ->check(CLI::Range(1, 64));
+  cmd->add_option("--json", a->json_out, "write timings and image errors as JSON");
+  cmd->callback([a, &exit_code] {
+    if (a->list) {
+      for (const auto& n : render::builtin_scene_names())
+        std::printf("%-14s %s\n", n.c_str(), render::builtin_scene_description(n).c_str());
+      exit_code = kExitOk;
+      return;
+    }
+    if (a->scene.empty()) throw UsageError("render: give a SCENE (file or built-in name) or --list");
+    if (a->out.empty() && a->samples_out.empty() && !a->compare) throw UsageError("render: give -o out.exr, --samples-out or --compare");
+    if (!a->out.empty() && std::filesystem::path(a->out).extension() != ".exr") throw UsageError("-o: the image is written as EXR (.exr)");
+    if (a->pcf && a->pcf % 2 == 0) throw UsageError("--pcf: the kernel size must be odd");
+    render::Scene s = load_scene_arg(a->scene);
+    if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
+    if (a->shadow_res) s.shadow.resolution = a->shadow_res;
+    if (a->pcf) s.shadow.pcf = a->pcf;
+    if (a->width) s.camera.width = a->width;
+    if (a->height) s.camera.height = a->height;
+    auto ctx = make_gl_context();
+    nlohmann::json report{{"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
+
+    if (!a->samples_out.empty()) {
+      if (s.lights.size() != 1 || s.environment)
+        throw UsageError("--samples-out: the scene must have exactly one light and no environment");
+      const std::string first = s.objects.front().material;
+      measured::Table all;
+      const Vec3<double> c = s.objects.front().type == render::Object::Type::sphere ? s.objects.front().center : s.camera.target;
+      const Vec3<double> view = glm::normalize(s.camera.position - c);
+      const Vec3<double> axis = glm::normalize(glm::cross(view, s.camera.up));
+      const render::Light base = s.lights[0];
+      for (int k = 0; k < a->sweep; ++k) {
+        if (a->sweep > 1) {
+          // the angle between the light and the camera, seen from the object: 10 .. 150 degrees
+          const double angle = (10 + 140.0 * k / (a->sweep - 1)) * math::kPi / 180;
+          const Vec3<double> to_light = rotate(view, axis, -angle);
+          if (base.type == render::Light::Type::directional)
+            s.lights[0].direction = -to_light;
+          else
+            s.lights[0].position = c + to_light * glm::length(base.position - c);
+        }
+        const auto tables = render::shading_tables(s);
+        const auto shader = render::generate_scene_shader(s);
+        const auto img = render::render_raster(s, tables, shader);
+        const auto t = render::image_samples(s, img, 0);
+        if (k == 0) all = t;
+        else all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
+      }
+      all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" + s.materials.at(first).name + "\")";
+      measured::write_csv(all, a->samples_out);
+      std::printf("wrote %s: %zu BRDF samples from %d image(s) of %s\n", a->samples_out.c_str(), all.samples.size(), a->sweep,
+                  s.name.c_str());
+      report["samples"] = all.samples.size();
+      if (a->out.empty() && !a->compare) {
+        exit_code = kExitOk;
+        return;
+      }
+      s.lights[0] = base;
+    }
+
+    const auto tables = render::shading_tables(s);
+    const auto shader = render::generate_scene_shader(s, {a->full, {}});
+    render::RasterOptions ro;
+    ro.frames = a->frames;
+    const auto img = render::render_raster(s, tables, shader, ro);
+    std::printf("%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n", s.name.c_str(), s.camera.width, s.camera.height,
+                a->full ? "full" : "pruned", img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
+    for (const auto& skip : shader.skipped) std::printf("  skipped: %s\n", skip.c_str());
+    report["frame_ms"] = img.frame_ms;
+    report["shadow_ms"] = img.shadow_ms;
+    if (!a->out.empty()) {
+      io::write_exr(a->out, img.color);
+      const std::string png = a->png.empty() ? std::filesystem::path(a->out).replace_extension(".png").string() : a->png;
+      io::write_tonemapped_png(png, img.color, a->exposure);
+      std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
+    }
+    if (a->compare || !a->reference.empty()) {
+      const auto ref = render::render_reference(s, tables);
+      if (!a->reference.empty()) {
+        io::write_exr(a->reference, ref.color);
+        std::printf("wrote %s (CPU reference)\n", a->reference.c_str());
+      }
+      const auto e = render::compare_images(img, ref);
+      std::printf("raster vs reference: %s\n", e.summary().c_str());
+      report["error"] = {{"interior_pixels", e.interior}, {"rel_rms", e.rel_rms}, {"p50", e.p50}, {"p95", e.p95},
+                         {"p99", e.p99}, {"max", e.max}, {"silhouette_pixels", e.silhouette},
+                         {"coverage_mismatch", e.coverage_mismatch}, {"shadow_edge_pixels", e.shadow_edge},
+                         {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges}, {"rel_rms_all", e.rel_rms_all}};
+    }
+    if (!a->json_out.empty()) write_file_atomically(a->json_out, report.dump(2) + "\n");
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace brdfkit::cli

@@ -1,0 +1,18 @@
+// Scene loading and headless GL for `brdfkit render` and `brdfkit glsl --scene`.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/render/scene.hpp"
+
+namespace brdfkit::cli {
+
+/// A scene file, or a built-in scene by name. Throws InputError / UsageError.
+render::Scene load_scene_arg(const std::string& arg);
+
+/// A GL 4.5 core context; throws std::runtime_error with the reason when there is none.
+std::unique_ptr<glsl::GlContext> make_gl_context();
+
+}  // namespace brdfkit::cli

@@ -1,0 +1,54 @@
+// The two renderers of a scene, and what they produce: a linear radiance image and a G-buffer
+// (per pixel the world position, the object, the shading frame and the material), so the
+// pairs (wi, wo) a scene produces can be recovered from its image.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "brdfkit/render/scene.hpp"
+#include "brdfkit/render/shading.hpp"
+
+namespace brdfkit::render {
+
+struct RenderBuffers {
+  Image color;     ///< 3 channels, linear radiance
+  Image position;  ///< xyz, w = object index + 1 (0: background)
+  Image normal;    ///< shading normal xyz, w = material index (into ShadingTables::materials)
+  Image tangent;   ///< shading tangent xyz (orthogonal to the normal)
+  Image visibility;  ///< reference only: 1 channel, bit l set when light l is visible
+  double frame_ms = 0;      ///< raster: median time of a frame (shadow passes + main pass)
+  double shadow_ms = 0;     ///< raster: of which the shadow passes
+};
+
+/// The CPU reference: one ray per pixel centre, exact spheres and rectangles (OBJ meshes as
+/// triangles with interpolated normals), exact hard shadows by shadow rays, and the C++ BRDF in
+/// double. Threads over rows.
+RenderBuffers render_reference(const Scene& s, const ShadingTables& t);
+
+/// The camera's ray through pixel (x, y) (row 0 at the top), as the rasterizer projects it.
+void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<double>& dir);
+
+/// Radiance at a shading point with every light visible (as the G-buffer analysis uses it),
+/// or with the visibility bits given.
+Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
+                  const Vec3<double>& p, const Vec3<double>& wo, unsigned visible = ~0u);
+
+}  // namespace brdfkit::render
+
+namespace brdfkit::render {
+
+struct SceneShader;
+
+struct RasterOptions {
+  int frames = 1;  ///< frames drawn; frame_ms is their median (the first includes llvmpipe's JIT)
+};
+
+/// Rasterizes the scene with the given shaders on the current GL 4.5 context (see
+/// glsl::GlContext): one shadow pass per shadow map, a background pass, then the objects into
+/// four RGBA32F targets (colour and the G-buffer). Throws std::runtime_error for GL errors and
+/// std::invalid_argument for scenes it cannot shadow (a point light that sees the scene over
+/// more than 160 degrees would need a cube map).
+RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& shader, const RasterOptions& o = {});
+
+}  // namespace brdfkit::render

@@ -1,0 +1,239 @@
+#include "brdfkit/render/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "brdfkit/fresnel/conductor.hpp"
+#include "brdfkit/fresnel/dielectric.hpp"
+
+namespace brdfkit::render {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+}  // namespace
+
+std::string ImageError::summary() const {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "interior %zu px: rel RMS %.2e, pixel error p50 %.2e p95 %.2e p99 %.2e max %.2e; "
+                "silhouette %zu px (coverage differs on %zu), shadow edge %zu px; rel RMS incl. shadow edges %.2e, all pixels %.2e",
+                interior, rel_rms, p50, p95, p99, max, silhouette, coverage_mismatch, shadow_edge, rel_rms_with_shadow_edges, rel_rms_all);
+  return b;
+}
+
+ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int radius) {
+  const int w = b.color.width, h = b.color.height;
+  if (a.color.width != w || a.color.height != h) throw std::invalid_argument("images of different sizes");
+  ImageError e;
+  e.pixels = static_cast<std::size_t>(w) * h;
+  auto obj = [](const RenderBuffers& r, int x, int y) { return r.position.at(x, y)[3]; };
+  std::vector<double> lum;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) lum.push_back(*std::max_element(b.color.at(x, y), b.color.at(x, y) + 3));
+  const double floor = 1e-3 * std::max(percentile(lum, 0.99), 1e-30);
+  std::vector<double> errs;
+  double num = 0, den = 0, num_s = 0, den_s = 0, num_a = 0, den_a = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool ca = obj(a, x, y) > 0, cb = obj(b, x, y) > 0;
+      e.covered += cb;
+      e.coverage_mismatch += ca != cb;
+      bool silhouette = false, shadow_edge = false;
+      for (int dy = -1; dy <= 1 && !silhouette; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
+          if (obj(a, xx, yy) != obj(a, x, y) || obj(b, xx, yy) != obj(b, x, y) || obj(a, xx, yy) != obj(b, xx, yy)) silhouette = true;
+        }
+      if (!b.visibility.empty() && cb)
+        for (int dy = -radius; dy <= radius && !shadow_edge; ++dy)
+          for (int dx = -radius; dx <= radius; ++dx) {
+            const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
+            if (obj(b, xx, yy) > 0 && b.visibility.at(xx, yy)[0] != b.visibility.at(x, y)[0]) {
+              shadow_edge = true;
+              break;
+            }
+          }
+      double d2 = 0, r2 = 0, dmax = 0, rmax = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = double(a.color.at(x, y)[k]) - b.color.at(x, y)[k];
+        d2 += d * d;
+        r2 += double(b.color.at(x, y)[k]) * b.color.at(x, y)[k];
+        dmax = std::max(dmax, std::abs(d));
+        rmax = std::max(rmax, double(b.color.at(x, y)[k]));
+      }
+      num_a += d2;
+      den_a += r2;
+      if (silhouette) {
+        ++e.silhouette;
+        continue;
+      }
+      num_s += d2;
+      den_s += r2;
+      if (shadow_edge) {
+        ++e.shadow_edge;
+        continue;
+      }
+      if (!(ca && cb)) continue;
+      ++e.interior;
+      num += d2;
+      den += r2;
+      errs.push_back(dmax / (rmax + floor));
+    }
+  e.rel_rms = den > 0 ? std::sqrt(num / den) : 0;
+  e.rel_rms_with_shadow_edges = den_s > 0 ? std::sqrt(num_s / den_s) : 0;
+  e.rel_rms_all = den_a > 0 ? std::sqrt(num_a / den_a) : 0;
+  e.p50 = percentile(errs, 0.5);
+  e.p95 = percentile(errs, 0.95);
+  e.p99 = percentile(errs, 0.99);
+  e.max = errs.empty() ? 0 : *std::max_element(errs.begin(), errs.end());
+  return e;
+}
+
+std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& g, int stride) {
+  std::vector<ShadingPoint> out;
+  const int w = g.position.width, h = g.position.height;
+  for (int y = 0; y < h; y += stride)
+    for (int x = 0; x < w; x += stride) {
+      const float* p = g.position.at(x, y);
+      if (!(p[3] > 0)) continue;
+      ShadingPoint sp;
+      sp.material = static_cast<int>(std::lround(g.normal.at(x, y)[3]));
+      const float* n = g.normal.at(x, y);
+      const float* t = g.tangent.at(x, y);
+      sp.frame = make_frame({n[0], n[1], n[2]}, {t[0], t[1], t[2]});
+      sp.p = {p[0], p[1], p[2]};
+      sp.wo = glm::normalize(s.camera.position - sp.p);
+      out.push_back(sp);
+    }
+  return out;
+}
+
+measured::Table image_samples(const Scene& s, const RenderBuffers& img, int material, double min_cos) {
+  if (s.lights.size() != 1 || s.environment)
+    throw std::invalid_argument("BRDF samples from an image need a scene with exactly one light and no environment");
+  measured::Table t;
+  t.source = "image of " + s.name;
+  t.format = "csv";
+  t.description = "BRDF samples from a rendered image (sphere method): f = L / (E cos theta_i)";
+  t.colour = "linear sRGB";
+  for (int y = 0; y < img.color.height; ++y)
+    for (int x = 0; x < img.color.width; ++x) {
+      const float* p = img.position.at(x, y);
+      if (!(p[3] > 0) || std::lround(img.normal.at(x, y)[3]) != material) continue;
+      const float* n = img.normal.at(x, y);
+      const float* tg = img.tangent.at(x, y);
+      const Frame f = make_frame({n[0], n[1], n[2]}, {tg[0], tg[1], tg[2]});
+      const Vec3<double> pos(p[0], p[1], p[2]);
+      Vec3<double> wi;
+      Rgb<double> e;
+      light_at(s.lights[0], pos, wi, e);
+      measured::Sample smp;
+      smp.wi = f.to_local(wi);
+      smp.wo = f.to_local(glm::normalize(s.camera.position - pos));
+      if (smp.wi.z < min_cos || smp.wo.z < min_cos) continue;
+      const float* c = img.color.at(x, y);
+      smp.value = Rgb<double>(c[0], c[1], c[2]) / (e * smp.wi.z);
+      t.samples.push_back(smp);
+    }
+  return t;
+}
+
+namespace {
+
+// F(1) of the exact Fresnel, per channel: Schlick's f0
+Rgb<double> normal_incidence(const MaterialParams<double>& p) {
+  Rgb<double> f0;
+  for (int c = 0; c < 3; ++c)
+    f0[c] = p.fresnel == FresnelType::dielectric ? fresnel_dielectric(1.0, p.eta[c]) : fresnel_conductor(1.0, p.eta[c], p.k[c]);
+  return f0;
+}
+
+}  // namespace
+
+PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g, double max_error) {
+  PruneResult r;
+  const auto points = shading_points(s, g, 1);
+  r.points = points.size();
+  for (std::size_t mi = 0; mi < t.materials.size(); ++mi) {
+    const std::string& key = t.materials[mi];
+    const Material& original = s.materials.at(key);
+    std::vector<const ShadingPoint*> mine;
+    for (const auto& p : points)
+      if (p.material == static_cast<int>(mi)) mine.push_back(&p);
+    // the reference radiance of every point, and its peak and RMS
+    ShadingTables tables = t;
+    std::vector<Rgb<double>> ref;
+    double peak = 0, sum2 = 0;
+    for (const auto* p : mine) {
+      ref.push_back(shade(s, t, static_cast<int>(mi), original, p->frame, p->p, p->wo));
+      for (int c = 0; c < 3; ++c) {
+        peak = std::max(peak, ref.back()[c]);
+        sum2 += ref.back()[c] * ref.back()[c];
+      }
+    }
+    const double rms_ref = mine.empty() ? 0 : std::sqrt(sum2 / (3.0 * mine.size()));
+    auto measure = [&](const Material& m, double& err, double& rms) {
+      if (s.environment) tables.albedo[mi] = specular_albedo_table(m);
+      double worst = 0, d2 = 0;
+      for (std::size_t i = 0; i < mine.size(); ++i) {
+        const Rgb<double> v = shade(s, tables, static_cast<int>(mi), m, mine[i]->frame, mine[i]->p, mine[i]->wo);
+        for (int c = 0; c < 3; ++c) {
+          const double d = std::abs(v[c] - ref[i][c]);
+          worst = std::max(worst, d);
+          d2 += d * d;
+        }
+      }
+      err = peak > 0 ? worst / peak : 0;
+      rms = rms_ref > 0 ? std::sqrt(d2 / (3.0 * std::max<std::size_t>(1, mine.size()))) / rms_ref : 0;
+    };
+    Material current = original;
+    auto attempt = [&](const std::string& change, Material next) {
+      PruneStep step;
+      step.material = key;
+      step.change = change;
+      measure(next, step.error, step.rms);
+      step.accepted = step.error <= max_error;
+      if (step.accepted) current = std::move(next);
+      r.steps.push_back(step);
+    };
+    const MaterialParams<double>& p = original.params;
+    if (p.model == Model::cook_torrance) {
+      if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) {
+        Material next = current;
+        next.params.fresnel = FresnelType::schlick;
+        next.params.f0 = normal_incidence(p);
+        next.params.schlick_cosine = SchlickCosine::h_dot_wi;
+        attempt(std::string("exact ") + (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
+                    " Fresnel -> Schlick (f0 = F(0 degrees))",
+                next);
+      }
+      if (p.masking != Masking::v_cavity && p.smith_form == SmithForm::exact) {
+        Material next = current;
+        next.params.smith_form = SmithForm::rational;
+        attempt("exact Smith Lambda (erfc) -> Walter's rational G1", next);
+      }
+      if (p.kd.x > 0 || p.kd.y > 0 || p.kd.z > 0) {
+        Material next = current;
+        next.params.kd = Rgb<double>(0);
+        attempt("drop the diffuse term (kd -> 0)", next);
+      }
+      {
+        Material next = current;
+        next.params.model = Model::lambert;
+        attempt("drop the specular term (Lambert only)", next);
+      }
+    }
+    r.materials.emplace(key, current);
+  }
+  return r;
+}
+
+}  // namespace brdfkit::render

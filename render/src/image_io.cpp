@@ -1,0 +1,94 @@
+#include "brdfkit/render/image_io.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
+
+namespace brdfkit::io {
+namespace {
+
+void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+  write_atomically(file, [&](const std::filesystem::path& tmp) {
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    if (!out) throw std::runtime_error("cannot write " + file.string() + ": " + OIIO::geterror());
+    if (!out->open(tmp.string(), spec) || !out->write_image(type, data) || !out->close())
+      throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
+  });
+}
+
+}  // namespace
+
+void write_exr(const std::filesystem::path& file, int width, int height, const std::vector<std::string>& channels,
+               const std::vector<float>& pixels) {
+  OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = channels;
+  spec.attribute("Software", "brdfkit");
+  write_image(file, spec, OIIO::TypeDesc::FLOAT, pixels.data());
+}
+
+void write_png(const std::filesystem::path& file, int width, int height, const std::vector<unsigned char>& rgb) {
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  write_image(file, spec, OIIO::TypeDesc::UINT8, rgb.data());
+}
+
+unsigned char to_srgb8(float v) {
+  v = std::clamp(v, 0.0f, 1.0f);
+  const float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+  return static_cast<unsigned char>(std::lround(s * 255));
+}
+
+render::Image read_image(const std::filesystem::path& file) {
+  auto in = OIIO::ImageInput::open(file.string());
+  if (!in) {
+    std::string err = OIIO::geterror();
+    if (!std::filesystem::exists(file)) err = "cannot open the file";
+    throw InputError(file.string(), "", err.empty() ? "cannot read the image" : err);
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw InputError(file.string(), "", "empty image");
+  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
+    throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
+  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+  in->close();
+  render::Image img(spec.width, spec.height, 3);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
+    for (int c = 0; c < 3; ++c) {
+      float v = px[i * static_cast<std::size_t>(spec.nchannels) + static_cast<std::size_t>(std::min(c, spec.nchannels - 1))];
+      if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+      if (!std::isfinite(v) || v < 0)
+        throw InputError(file.string(), "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) + ", " +
+                                            std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
+                         "radiance must be finite and non-negative, found " + std::to_string(v));
+      img.data[i * 3 + static_cast<std::size_t>(c)] = v;
+    }
+  return img;
+}
+
+void write_exr(const std::filesystem::path& file, const render::Image& rgb) {
+  write_exr(file, rgb.width, rgb.height, {"R", "G", "B"}, rgb.data);
+}
+
+void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb, double exposure_ev) {
+  const float k = static_cast<float>(std::exp2(exposure_ev));
+  std::vector<unsigned char> out(static_cast<std::size_t>(rgb.width) * rgb.height * 3);
+  for (std::size_t i = 0; i < out.size() / 3; ++i) {
+    float c[3];
+    float m = 0;
+    for (int j = 0; j < 3; ++j) {
+      c[j] = std::max(0.0f, rgb.data[i * 3 + static_cast<std::size_t>(j)] * k);
+      m = std::max(m, c[j]);
+    }
+    // Reinhard on the largest channel keeps the hue; values below ~0.1 stay nearly linear
+    const float scale = m > 0 ? (m / (1 + m)) / m : 0;
+    for (int j = 0; j < 3; ++j) out[i * 3 + static_cast<std::size_t>(j)] = to_srgb8(c[j] * scale);
+  }
+  write_png(file, rgb.width, rgb.height, out);
+}
+
+}  // namespace brdfkit::io

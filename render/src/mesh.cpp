@@ -1,0 +1,149 @@
+#include "brdfkit/render/mesh.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "brdfkit/error.hpp"
+
+namespace brdfkit::render {
+
+void orthonormal_basis(const Vec3<double>& n, Vec3<double>& t, Vec3<double>& b) {
+  const double sign = std::copysign(1.0, n.z);
+  const double a = -1.0 / (sign + n.z), c = n.x * n.y * a;
+  t = {1 + sign * n.x * n.x * a, sign * c, -sign * n.x};
+  b = {c, sign + n.y * n.y * a, -n.y};
+}
+
+namespace {
+
+void push(std::vector<float>& v, const Vec3<double>& p) {
+  v.push_back(static_cast<float>(p.x));
+  v.push_back(static_cast<float>(p.y));
+  v.push_back(static_cast<float>(p.z));
+}
+
+Mesh sphere(const Object& o) {
+  Mesh m;
+  const int np = o.segments_phi, nt = o.segments_theta;
+  for (int j = 0; j <= nt; ++j)
+    for (int i = 0; i <= np; ++i) {
+      const double theta = math::kPi * j / nt, phi = 2 * math::kPi * i / np;
+      const Vec3<double> n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      push(m.position, o.center + o.radius * n);
+      push(m.normal, n);
+      push(m.tangent, Vec3<double>(-std::sin(phi), 0, -std::cos(phi)));
+    }
+  for (int j = 0; j < nt; ++j)
+    for (int i = 0; i < np; ++i) {
+      const unsigned a = static_cast<unsigned>(j * (np + 1) + i), b = a + 1, c = a + static_cast<unsigned>(np + 1), d = c + 1;
+      if (j > 0) m.index.insert(m.index.end(), {a, c, b});
+      if (j < nt - 1) m.index.insert(m.index.end(), {b, c, d});
+    }
+  return m;
+}
+
+Mesh plane(const Object& o) {
+  Mesh m;
+  const Vec3<double> b = glm::cross(o.normal, o.tangent);
+  for (double sy : {-0.5, 0.5})
+    for (double sx : {-0.5, 0.5}) {
+      push(m.position, o.center + o.tangent * (sx * o.size[0]) + b * (sy * o.size[1]));
+      push(m.normal, o.normal);
+      push(m.tangent, o.tangent);
+    }
+  // counter-clockwise seen from the side the normal points to
+  m.index = {0, 1, 3, 0, 3, 2};
+  return m;
+}
+
+Mesh obj(const Object& o) {
+  tinyobj::ObjReader reader;
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = true;
+  config.vertex_color = false;
+  if (!reader.ParseFromFile(o.file.string(), config)) {
+    std::string msg = reader.Error();
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
+    throw InputError(o.file.string(), "", msg.empty() ? "cannot read the OBJ file" : msg);
+  }
+  const auto& attrib = reader.GetAttrib();
+  Mesh m;
+  std::vector<Vec3<double>> normals;
+  bool has_normals = true;
+  for (const auto& shape : reader.GetShapes())
+    for (const auto& idx : shape.mesh.indices) {
+      if (idx.vertex_index < 0 || 3 * static_cast<std::size_t>(idx.vertex_index) + 2 >= attrib.vertices.size())
+        throw InputError(o.file.string(), "shape \"" + shape.name + "\"", "vertex index out of range");
+      const float* v = &attrib.vertices[3 * static_cast<std::size_t>(idx.vertex_index)];
+      push(m.position, o.translate + o.scale * Vec3<double>(v[0], v[1], v[2]));
+      if (idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 < attrib.normals.size()) {
+        const float* n = &attrib.normals[3 * static_cast<std::size_t>(idx.normal_index)];
+        normals.push_back(glm::normalize(Vec3<double>(n[0], n[1], n[2])));
+      } else {
+        has_normals = false;
+        normals.push_back(Vec3<double>(0));
+      }
+      m.index.push_back(static_cast<unsigned>(m.index.size()));
+    }
+  if (m.index.empty()) throw InputError(o.file.string(), "", "the OBJ file has no faces");
+  const std::size_t n = m.vertices();
+  auto pos = [&](std::size_t i) { return Vec3<double>(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]); };
+  if (!has_normals) {
+    // area-weighted normals of vertices that share a position
+    std::map<std::tuple<float, float, float>, Vec3<double>> acc;
+    for (std::size_t t = 0; t < n; t += 3) {
+      const Vec3<double> fn = glm::cross(pos(t + 1) - pos(t), pos(t + 2) - pos(t));
+      for (std::size_t k = 0; k < 3; ++k)
+        acc[{m.position[3 * (t + k)], m.position[3 * (t + k) + 1], m.position[3 * (t + k) + 2]}] += fn;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3<double> s = acc[{m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]}];
+      normals[i] = glm::length(s) > 0 ? glm::normalize(s) : Vec3<double>(0, 1, 0);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3<double> t, b;
+    orthonormal_basis(normals[i], t, b);
+    push(m.normal, normals[i]);
+    push(m.tangent, t);
+  }
+  return m;
+}
+
+}  // namespace
+
+Mesh tessellate(const Object& o) {
+  switch (o.type) {
+    case Object::Type::sphere: return sphere(o);
+    case Object::Type::plane: return plane(o);
+    default: return obj(o);
+  }
+}
+
+Triangles triangles(const Mesh& m) {
+  Triangles t;
+  auto v = [&](const std::vector<float>& a, unsigned i) { return Vec3<double>(a[3 * i], a[3 * i + 1], a[3 * i + 2]); };
+  Vec3<double> lo(1e300), hi(-1e300);
+  for (std::size_t k = 0; k + 2 < m.index.size(); k += 3) {
+    const unsigned a = m.index[k], b = m.index[k + 1], c = m.index[k + 2];
+    t.p0.push_back(v(m.position, a));
+    t.e1.push_back(v(m.position, b) - v(m.position, a));
+    t.e2.push_back(v(m.position, c) - v(m.position, a));
+    t.n0.push_back(v(m.normal, a));
+    t.n1.push_back(v(m.normal, b));
+    t.n2.push_back(v(m.normal, c));
+    t.t0.push_back(v(m.tangent, a));
+    for (unsigned i : {a, b, c}) {
+      lo = glm::min(lo, v(m.position, i));
+      hi = glm::max(hi, v(m.position, i));
+    }
+  }
+  t.center = 0.5 * (lo + hi);
+  t.radius = 0.5 * glm::length(hi - lo);
+  return t;
+}
+
+}  // namespace brdfkit::render

@@ -1,0 +1,430 @@
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/render/mesh.hpp"
+#include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene_shader.hpp"
+
+namespace brdfkit::render {
+namespace {
+
+void check_gl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw std::runtime_error(std::string("GL error ") + std::to_string(e) + " in " + where);
+}
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;
+};
+
+GpuMesh upload(const Mesh& m) {
+  GpuMesh g;
+  std::vector<float> interleaved;
+  interleaved.reserve(m.vertices() * 9);
+  for (std::size_t i = 0; i < m.vertices(); ++i)
+    for (const auto* a : {&m.position, &m.normal, &m.tangent})
+      for (int k = 0; k < 3; ++k) interleaved.push_back((*a)[3 * i + static_cast<std::size_t>(k)]);
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(static_cast<std::size_t>(a) * 3 * sizeof(float)));
+  }
+  glGenBuffers(1, &g.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.index.size() * sizeof(unsigned)), m.index.data(), GL_STATIC_DRAW);
+  g.count = static_cast<GLsizei>(m.index.size());
+  glBindVertexArray(0);
+  return g;
+}
+
+GLuint texture(int w, int h, GLenum internal, GLenum format, const float* data, bool linear, bool wrap_u) {
+  GLuint t;
+  glGenTextures(1, &t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, linear ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, linear ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap_u ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal), w, h, 0, format, GL_FLOAT, data);
+  return t;
+}
+
+GLuint image_texture(const Image& img, bool linear, bool wrap_u) {
+  if (img.channels != 3) throw std::invalid_argument("expected a 3-channel image");
+  return texture(img.width, img.height, GL_RGB32F, GL_RGB, img.data.data(), linear, wrap_u);
+}
+
+glm::mat4 to_f(const glm::dmat4& m) { return glm::mat4(m); }
+
+struct ShadowView {
+  glm::dmat4 view_projection{1};
+  glm::vec4 light{0};
+  double texel = 0;  ///< world size of a texel (directional), or per unit distance (point), times res
+};
+
+ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Vec3<double>& c, double r) {
+  ShadowView v;
+  if (l.type == Light::Type::directional) {
+    const Vec3<double> d = l.direction;
+    const Vec3<double> up = std::abs(d.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
+    const glm::dmat4 view = glm::lookAt(c - d * (2 * r), c, up);
+    v.view_projection = glm::ortho(-r, r, -r, r, 0.9 * r, 3.1 * r) * view;
+    v.light = glm::vec4(glm::vec3(d), 0.0f);
+    v.texel = 2 * r;
+    return v;
+  }
+  const Vec3<double> lp = l.position;
+  const Vec3<double> axis = glm::normalize(c - lp);
+  double max_angle = 0, near = 1e300, far = 0;
+  for (const auto& m : meshes)
+    for (std::size_t i = 0; i < m.vertices(); ++i) {
+      const Vec3<double> p(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]);
+      const Vec3<double> d = p - lp;
+      const double len = glm::length(d);
+      if (len <= 0) continue;
+      max_angle = std::max(max_angle, std::acos(std::clamp(glm::dot(d / len, axis), -1.0, 1.0)));
+      near = std::min(near, len);
+      far = std::max(far, len);
+    }
+  if (max_angle > 80 * math::kPi / 180)
+    throw std::invalid_argument("a point light sees the scene over more than 160 degrees; its shadow would need a cube map "
+                                "(move the light away from the scene, or set \"shadows\": false)");
+  const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
+  const glm::dmat4 view = glm::lookAt(lp, lp + axis, up);
+  const double fov = 2 * max_angle * 1.02 + 1e-3;
+  v.view_projection = glm::perspective(fov, 1.0, std::max(0.5 * near, 1e-4 * r), far * 1.05) * view;
+  v.texel = 2 * std::tan(fov / 2);
+  v.light = glm::vec4(glm::vec3(lp), 1.0f);
+  return v;
+}
+
+const char* kBackgroundVertex = R"(#version 330 core
+void main() {
+  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
+  gl_Position = vec4(p, 1.0, 1.0);
+}
+)";
+const char* kBackgroundFragment = R"(#version 330 core
+// the camera ray through the pixel centre, as the reference renderer casts it
+uniform vec3 bk_forward;
+uniform vec3 bk_right;  // right * tan(fov / 2) * aspect
+uniform vec3 bk_up;     // up * tan(fov / 2)
+uniform vec2 bk_size;
+uniform int bk_has_environment;
+uniform sampler2D bk_environment;
+uniform float bk_environment_scale;
+uniform vec3 bk_background;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec4 o_position;
+layout(location = 2) out vec4 o_normal;
+layout(location = 3) out vec4 o_tangent;
+void main() {
+  vec2 ndc = 2.0 * gl_FragCoord.xy / bk_size - 1.0;
+  vec3 d = normalize(bk_forward + ndc.x * bk_right + ndc.y * bk_up);
+  vec3 c = bk_background;
+  if (bk_has_environment != 0) {
+    vec2 uv = vec2(d.x * d.x + d.z * d.z < 1.0e-12 ? 0.5 : 0.5 + atan(d.x, -d.z) * 0.159154943, acos(clamp(d.y, -1.0, 1.0)) * 0.318309886);
+    c = bk_environment_scale * texture(bk_environment, uv).rgb;
+  }
+  o_color = vec4(c, 1.0);
+  o_position = vec4(0.0);
+  o_normal = vec4(0.0);
+  o_tangent = vec4(0.0);
+}
+)";
+
+Image read_attachment(int index, int w, int h, int channels) {
+  std::vector<float> rgba(static_cast<std::size_t>(4) * w * h);
+  glReadBuffer(static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + index));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  Image img(w, h, channels);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float* src = &rgba[(static_cast<std::size_t>(h - 1 - y) * w + x) * 4];  // GL rows are bottom-up
+      std::copy(src, src + channels, img.at(x, y));
+    }
+  return img;
+}
+
+}  // namespace
+
+RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& sh, const RasterOptions& o) {
+  const int w = s.camera.width, h = s.camera.height;
+  std::vector<Mesh> meshes;
+  for (const auto& obj : s.objects) meshes.push_back(tessellate(obj));
+  // bounds from the triangles themselves
+  Vec3<double> lo(1e300), hi(-1e300);
+  for (const auto& m : meshes)
+    for (std::size_t i = 0; i < m.vertices(); ++i) {
+      const Vec3<double> p(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]);
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+  const Vec3<double> bc = 0.5 * (lo + hi);
+  const double br = std::max(0.5 * glm::length(hi - lo), 1e-6);
+
+  const GLuint prog = glsl::compile_program(sh.vertex, sh.fragment);
+  const GLuint shadow_prog = glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment);
+  const GLuint bg_prog = glsl::compile_program(kBackgroundVertex, kBackgroundFragment);
+  std::vector<GpuMesh> gpu;
+  for (const auto& m : meshes) gpu.push_back(upload(m));
+  GLuint empty_vao;
+  glGenVertexArrays(1, &empty_vao);
+  std::vector<GLuint> textures;
+
+  // shadow maps: one per slot; slots of absent lights (full shader) get a 1 x 1 map, masked off
+  struct ShadowMap {
+    GLuint tex = 0, fbo = 0, depth = 0;
+    int res = 1;
+    ShadowView view;
+    bool active = false;
+  };
+  std::vector<ShadowMap> maps(static_cast<std::size_t>(sh.shadow_maps));
+  int shadow_mask = 0;
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const int slot = sh.shadow_slot[i];
+    if (slot < 0 || !s.lights[i].shadows) continue;
+    maps[static_cast<std::size_t>(slot)].active = true;
+    maps[static_cast<std::size_t>(slot)].res = s.shadow.resolution;
+    maps[static_cast<std::size_t>(slot)].view = shadow_view(s.lights[i], meshes, bc, br);
+    shadow_mask |= 1 << slot;
+  }
+  for (auto& m : maps) {
+    const float far_depth = 1e30f;
+    std::vector<float> init(static_cast<std::size_t>(m.res) * m.res, far_depth);
+    m.tex = texture(m.res, m.res, GL_R32F, GL_RED, init.data(), false, false);
+    if (!m.active) continue;
+    glGenRenderbuffers(1, &m.depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, m.depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, m.res, m.res);
+    glGenFramebuffers(1, &m.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.tex, 0);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("shadow framebuffer incomplete");
+  }
+  check_gl("shadow setup");
+
+  // environment textures (dummies when the full shader runs without one)
+  const float black[4] = {0, 0, 0, 0};
+  GLuint env_tex, irr_tex, albedo_tex;
+  if (s.environment) {
+    env_tex = image_texture(s.environment->radiance, true, true);
+    irr_tex = image_texture(t.irradiance, true, true);
+  } else {
+    env_tex = texture(1, 1, GL_RGB32F, GL_RGB, black, true, true);
+    irr_tex = texture(1, 1, GL_RGB32F, GL_RGB, black, true, true);
+  }
+  {
+    const int rows = std::max<int>(1, static_cast<int>(sh.materials.size()));
+    std::vector<float> table(static_cast<std::size_t>(kAlbedoTableSize) * rows * 3, 0.0f);
+    for (std::size_t m = 0; m < sh.materials.size(); ++m) {
+      // the used materials' tables come from ShadingTables; the full shader's extra materials are unused
+      const auto it = std::find(t.materials.begin(), t.materials.end(), sh.materials[m]);
+      if (it == t.materials.end() || t.albedo.empty()) continue;
+      const auto& row = t.albedo[static_cast<std::size_t>(it - t.materials.begin())];
+      for (int i = 0; i < kAlbedoTableSize; ++i)
+        for (int k = 0; k < 3; ++k)
+          table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 + static_cast<std::size_t>(k)] =
+              static_cast<float>(row[static_cast<std::size_t>(i)][k]);
+    }
+    albedo_tex = texture(kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
+  }
+  textures.insert(textures.end(), {env_tex, irr_tex, albedo_tex});
+
+  // main targets
+  GLuint fbo, depth, targets[4];
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenTextures(4, targets);
+  for (int i = 0; i < 4; ++i) {
+    glBindTexture(GL_TEXTURE_2D, targets[i]);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, targets[i], 0);
+  }
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+  glDrawBuffers(4, bufs);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("main framebuffer incomplete");
+
+  // camera
+  const Camera& cam = s.camera;
+  const double dist = glm::length(cam.position - bc);
+  const double near = std::max(dist - 1.05 * br, 1e-3 * br), far = dist + 1.05 * br;
+  const glm::dmat4 view = glm::lookAt(cam.position, cam.target, cam.up);
+  const glm::dmat4 proj = glm::perspective(cam.fov_y_deg * math::kPi / 180, double(w) / h, near, far);
+  const glm::mat4 vp = to_f(proj * view);
+
+  // static uniforms
+  glUseProgram(prog);
+  auto loc = [&](const std::string& name) { return glGetUniformLocation(prog, name.c_str()); };
+  glUniformMatrix4fv(loc("bk_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
+  glUniform3f(loc("bk_eye"), float(cam.position.x), float(cam.position.y), float(cam.position.z));
+  int np = 0, nd = 0;
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const Light& l = s.lights[i];
+    const std::string k = "[" + std::to_string(sh.light_slot[i]) + "]";
+    if (l.type == Light::Type::point) {
+      ++np;
+      glUniform3f(loc("bk_point_position" + k), float(l.position.x), float(l.position.y), float(l.position.z));
+      glUniform3f(loc("bk_point_intensity" + k), float(l.intensity.x), float(l.intensity.y), float(l.intensity.z));
+    } else {
+      ++nd;
+      glUniform3f(loc("bk_directional_direction" + k), float(l.direction.x), float(l.direction.y), float(l.direction.z));
+      glUniform3f(loc("bk_directional_irradiance" + k), float(l.intensity.x), float(l.intensity.y), float(l.intensity.z));
+    }
+  }
+  glUniform1i(loc("bk_point_count"), np);
+  glUniform1i(loc("bk_directional_count"), nd);
+  glUniform1i(loc("bk_shadow_mask"), shadow_mask);
+  glUniform1i(loc("bk_environment_on"), s.environment ? 1 : 0);
+  glUniform1i(loc("bk_pcf_radius"), (s.shadow.pcf - 1) / 2);
+  int unit = 0;
+  for (std::size_t k = 0; k < maps.size(); ++k, ++unit) {
+    const std::string n = std::to_string(k);
+    glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+    glBindTexture(GL_TEXTURE_2D, maps[k].tex);
+    glUniform1i(loc("bk_shadow_map" + n), unit);
+    const glm::mat4 svp = to_f(maps[k].view.view_projection);
+    glUniformMatrix4fv(loc("bk_shadow_view_projection" + n), 1, GL_FALSE, glm::value_ptr(svp));
+    glUniform4fv(loc("bk_shadow_light" + n), 1, glm::value_ptr(maps[k].view.light));
+    glUniform4f(loc("bk_shadow_params" + n), float(maps[k].view.texel / maps[k].res), float(s.shadow.bias),
+                float(s.shadow.slope_bias), float(maps[k].res));
+  }
+  const GLuint env_units[3] = {env_tex, irr_tex, albedo_tex};
+  const char* env_names[3] = {"bk_environment", "bk_irradiance", "bk_albedo_table"};
+  const int env_unit0 = unit;
+  for (int k = 0; k < 3; ++k, ++unit) {
+    glActiveTexture(static_cast<GLenum>(GL_TEXTURE0 + unit));
+    glBindTexture(GL_TEXTURE_2D, env_units[k]);
+    glUniform1i(loc(env_names[k]), unit);
+  }
+  glUniform1f(loc("bk_environment_scale"), s.environment ? float(s.environment->scale) : 0.0f);
+  check_gl("uniforms");
+
+  glUseProgram(bg_prog);
+  {
+    const Vec3<double> f = glm::normalize(cam.target - cam.position);
+    const Vec3<double> r = glm::normalize(glm::cross(f, cam.up));
+    const Vec3<double> u = glm::cross(r, f);
+    const double th = std::tan(cam.fov_y_deg * math::kPi / 360), aspect = double(w) / h;
+    auto set3 = [&](const char* n, const Vec3<double>& v) { glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z)); };
+    set3("bk_forward", f);
+    set3("bk_right", r * (th * aspect));
+    set3("bk_up", u * th);
+    set3("bk_background", s.background);
+    glUniform2f(glGetUniformLocation(bg_prog, "bk_size"), float(w), float(h));
+    glUniform1i(glGetUniformLocation(bg_prog, "bk_has_environment"), s.environment ? 1 : 0);
+    glUniform1i(glGetUniformLocation(bg_prog, "bk_environment"), env_unit0);
+    glUniform1f(glGetUniformLocation(bg_prog, "bk_environment_scale"), s.environment ? float(s.environment->scale) : 0.0f);
+  }
+  glUseProgram(shadow_prog);
+  const GLint shadow_vp_loc = glGetUniformLocation(shadow_prog, "bk_light_view_projection");
+  const GLint shadow_light_loc = glGetUniformLocation(shadow_prog, "bk_light");
+
+  std::vector<int> material_index;
+  for (const auto& obj : s.objects)
+    material_index.push_back(static_cast<int>(std::find(sh.materials.begin(), sh.materials.end(), obj.material) - sh.materials.begin()));
+  const GLint mat_loc = loc("bk_material"), obj_loc = loc("bk_object");
+
+  std::vector<double> frame_ms, shadow_ms;
+  for (int frame = 0; frame < std::max(1, o.frames); ++frame) {
+    const auto t0 = std::chrono::steady_clock::now();
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(shadow_prog);
+    for (auto& m : maps) {
+      if (!m.active) continue;
+      glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
+      glViewport(0, 0, m.res, m.res);
+      const float far_depth[4] = {1e30f, 0, 0, 0};
+      glClearBufferfv(GL_COLOR, 0, far_depth);
+      glClear(GL_DEPTH_BUFFER_BIT);
+      const glm::mat4 svp = to_f(m.view.view_projection);
+      glUniformMatrix4fv(shadow_vp_loc, 1, GL_FALSE, glm::value_ptr(svp));
+      glUniform4fv(shadow_light_loc, 1, glm::value_ptr(m.view.light));
+      for (const auto& g : gpu) {
+        glBindVertexArray(g.vao);
+        glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      }
+    }
+    glFinish();
+    const auto t1 = std::chrono::steady_clock::now();
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glViewport(0, 0, w, h);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(bg_prog);
+    glBindVertexArray(empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glEnable(GL_DEPTH_TEST);
+    glUseProgram(prog);
+    for (std::size_t i = 0; i < gpu.size(); ++i) {
+      glUniform1i(mat_loc, material_index[i]);
+      glUniform1f(obj_loc, float(i + 1));
+      glBindVertexArray(gpu[i].vao);
+      glDrawElements(GL_TRIANGLES, gpu[i].count, GL_UNSIGNED_INT, nullptr);
+    }
+    glFinish();
+    const auto t2 = std::chrono::steady_clock::now();
+    frame_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    shadow_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  check_gl("draw");
+  RenderBuffers out;
+  out.color = read_attachment(0, w, h, 3);
+  out.position = read_attachment(1, w, h, 4);
+  out.normal = read_attachment(2, w, h, 4);
+  out.tangent = read_attachment(3, w, h, 4);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  out.frame_ms = median(frame_ms);
+  out.shadow_ms = median(shadow_ms);
+
+  for (auto& g : gpu) {
+    glDeleteVertexArrays(1, &g.vao);
+    glDeleteBuffers(1, &g.vbo);
+    glDeleteBuffers(1, &g.ebo);
+  }
+  for (auto& m : maps) {
+    glDeleteTextures(1, &m.tex);
+    if (m.fbo) glDeleteFramebuffers(1, &m.fbo);
+    if (m.depth) glDeleteRenderbuffers(1, &m.depth);
+  }
+  glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
+  glDeleteTextures(4, targets);
+  glDeleteRenderbuffers(1, &depth);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteVertexArrays(1, &empty_vao);
+  glDeleteProgram(prog);
+  glDeleteProgram(shadow_prog);
+  glDeleteProgram(bg_prog);
+  check_gl("cleanup");
+  return out;
+}
+
+}  // namespace brdfkit::render

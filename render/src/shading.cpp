@@ -1,0 +1,147 @@
+#include "brdfkit/render/shading.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/montecarlo/quadrature.hpp"
+
+namespace brdfkit::render {
+
+std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
+  std::vector<Rgb<double>> t(kAlbedoTableSize, Rgb<double>(0));
+  if (m.params.model != Model::cook_torrance) return t;
+  Material spec = m;
+  spec.params.kd = Rgb<double>(0);
+  const AnalyticBrdf brdf(spec);
+  const int azimuths = m.params.isotropic() ? 1 : 4;
+  auto entry = [&](int i) {
+    // the last entries sit at grazing; theta_o = 90 degrees itself has zero albedo measure, so
+    // take it 0.06 degrees above the horizon
+    const double mu = std::max(double(i) / (kAlbedoTableSize - 1), std::cos(math::kPi / 2 - 1e-3));
+    Rgb<double> sum(0);
+    for (int a = 0; a < azimuths; ++a) {
+      const double phi = math::kPi / 4 * a;
+      const double s = std::sqrt(std::max(0.0, 1 - mu * mu));
+      sum += montecarlo::albedo_quadrature(brdf, Vec3<double>(s * std::cos(phi), s * std::sin(phi), mu), brdf.width()).value;
+    }
+    t[static_cast<std::size_t>(i)] = sum / double(azimuths);
+  };
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k)
+    pool.emplace_back([&, k] {
+      for (int i = k; i < kAlbedoTableSize; i += threads) entry(i);
+    });
+  for (auto& th : pool) th.join();
+  return t;
+}
+
+Rgb<double> lookup_albedo(const std::vector<Rgb<double>>& table, double cos_o) {
+  const double x = std::clamp(cos_o, 0.0, 1.0) * (kAlbedoTableSize - 1);
+  const int i = std::min(static_cast<int>(std::floor(x)), kAlbedoTableSize - 2);
+  const double f = x - i;
+  return table[static_cast<std::size_t>(i)] * (1 - f) + table[static_cast<std::size_t>(i + 1)] * f;
+}
+
+Vec2<double> latlong_uv(const Vec3<double>& d) {
+  // at the poles u is undefined; both renderers take u = 0.5 there (atan2(0, -0) differs between
+  // C and GLSL implementations)
+  const bool pole = d.x * d.x + d.z * d.z < 1e-12;
+  return {pole ? 0.5 : 0.5 + std::atan2(d.x, -d.z) / (2 * math::kPi), std::acos(std::clamp(d.y, -1.0, 1.0)) / math::kPi};
+}
+
+Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv) {
+  const double x = uv.x * img.width - 0.5, y = uv.y * img.height - 0.5;
+  const double fx = std::floor(x), fy = std::floor(y);
+  const double tx = x - fx, ty = y - fy;
+  auto wrap = [&](long i) { return static_cast<int>(((i % img.width) + img.width) % img.width); };
+  auto clampy = [&](long j) { return static_cast<int>(std::clamp<long>(j, 0, img.height - 1)); };
+  const int x0 = wrap(static_cast<long>(fx)), x1 = wrap(static_cast<long>(fx) + 1);
+  const int y0 = clampy(static_cast<long>(fy)), y1 = clampy(static_cast<long>(fy) + 1);
+  Rgb<double> c(0);
+  for (int k = 0; k < 3; ++k)
+    c[k] = (1 - ty) * ((1 - tx) * img.at(x0, y0)[k] + tx * img.at(x1, y0)[k]) + ty * ((1 - tx) * img.at(x0, y1)[k] + tx * img.at(x1, y1)[k]);
+  return c;
+}
+
+namespace {
+Vec3<double> latlong_direction(double u, double v) {
+  const double theta = v * math::kPi, phi = (u - 0.5) * 2 * math::kPi;
+  return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
+}
+}  // namespace
+
+Image irradiance_map(const Image& env, int w, int h) {
+  std::vector<Vec3<double>> dir(static_cast<std::size_t>(env.width) * env.height);
+  std::vector<Rgb<double>> le(dir.size());
+  for (int y = 0; y < env.height; ++y) {
+    const double theta = (y + 0.5) / env.height * math::kPi;
+    const double d_omega = (2 * math::kPi / env.width) * (math::kPi / env.height) * std::sin(theta);
+    for (int x = 0; x < env.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * env.width + x;
+      dir[i] = latlong_direction((x + 0.5) / env.width, (y + 0.5) / env.height);
+      le[i] = Rgb<double>(env.at(x, y)[0], env.at(x, y)[1], env.at(x, y)[2]) * (d_omega / math::kPi);
+    }
+  }
+  Image out(w, h, 3);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Vec3<double> n = latlong_direction((x + 0.5) / w, (y + 0.5) / h);
+      Rgb<double> e(0);
+      for (std::size_t i = 0; i < dir.size(); ++i) e += le[i] * std::max(0.0, glm::dot(n, dir[i]));
+      for (int k = 0; k < 3; ++k) out.at(x, y)[k] = static_cast<float>(e[k]);
+    }
+  return out;
+}
+
+ShadingTables shading_tables(const Scene& s) {
+  ShadingTables t;
+  t.materials = s.used_materials();
+  if (s.environment) {
+    for (const auto& name : t.materials) t.albedo.push_back(specular_albedo_table(s.materials.at(name)));
+    t.irradiance = irradiance_map(s.environment->radiance);
+  }
+  return t;
+}
+
+Frame make_frame(const Vec3<double>& n, const Vec3<double>& t) {
+  Frame f;
+  f.n = glm::normalize(n);
+  Vec3<double> tt = t - f.n * glm::dot(f.n, t);
+  const double len = glm::length(tt);
+  if (!(len > 1e-9)) {
+    // any tangent will do where the given one is degenerate (the poles of a sphere)
+    tt = std::abs(f.n.x) < 0.9 ? Vec3<double>(1, 0, 0) : Vec3<double>(0, 1, 0);
+    tt = tt - f.n * glm::dot(f.n, tt);
+  }
+  f.t = glm::normalize(tt);
+  f.b = glm::cross(f.n, f.t);
+  return f;
+}
+
+void light_at(const Light& l, const Vec3<double>& p, Vec3<double>& wi, Rgb<double>& e) {
+  if (l.type == Light::Type::point) {
+    const Vec3<double> d = l.position - p;
+    const double d2 = glm::dot(d, d);
+    wi = d / std::sqrt(d2);
+    e = l.intensity / d2;
+  } else {
+    wi = -l.direction;
+    e = l.intensity;
+  }
+}
+
+Rgb<double> environment_term(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
+                             const Vec3<double>& wo) {
+  if (!s.environment) return Rgb<double>(0);
+  const double c = glm::dot(f.n, wo);
+  const Vec3<double> r = f.n * (2 * c) - wo;
+  Rgb<double> spec = sample_bilinear(s.environment->radiance, latlong_uv(r)) *
+                     lookup_albedo(t.albedo[static_cast<std::size_t>(material)], std::max(c, 0.0));
+  const Rgb<double> diff = m.params.kd * sample_bilinear(t.irradiance, latlong_uv(f.n));
+  return (spec + diff) * s.environment->scale;
+}
+
+}  // namespace brdfkit::render

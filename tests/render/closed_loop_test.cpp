@@ -1,0 +1,96 @@
+// Image-based BRDF measurement end to end: export -> raster -> measure -> fit -> compare.
+// A sphere of known material is rendered (the generated GLSL, on llvmpipe) under a directional
+// light at six angles from the camera; the G-buffer gives (wi, wo) per pixel; the samples are fit
+// with the fitting module; the parameters must come back.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "brdfkit/fit/fit.hpp"
+#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/render/analysis.hpp"
+#include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene_shader.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::render;
+
+measured::Table photograph(const Material& m) {
+  Scene s;
+  s.name = "sphere_measure";
+  s.camera.position = {0, 0, 6};
+  s.camera.target = {0, 0, 0};
+  s.camera.fov_y_deg = 24;
+  s.camera.width = s.camera.height = 160;
+  s.materials.emplace("m", m);
+  Object ball;
+  ball.material = "m";
+  s.objects = {ball};
+  Light l;
+  l.type = Light::Type::directional;
+  l.intensity = Rgb<double>(3);
+  l.shadows = false;
+  s.lights = {l};
+  measured::Table all;
+  for (int k = 0; k < 6; ++k) {
+    const double a = (10 + 28.0 * k) * math::kPi / 180;  // light-camera angle 10 .. 150 degrees
+    s.lights[0].direction = -Vec3<double>(0, std::sin(a), std::cos(a));
+    const RenderBuffers img = render_raster(s, shading_tables(s), generate_scene_shader(s));
+    const measured::Table t = image_samples(s, img, 0);
+    all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
+  }
+  return all;
+}
+
+class ClosedLoop : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string why;
+    ctx_ = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+    if (!ctx_) GTEST_SKIP() << "no EGL/Mesa context (" << why << ")";
+  }
+  std::unique_ptr<glsl::GlContext> ctx_;
+};
+
+// Stated tolerance of the recovery: 2% relative on alpha, kd, ks and eta.
+constexpr double kTol = 0.02;
+
+TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
+  const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
+  const measured::Table samples = photograph(truth);
+  ASSERT_GT(samples.samples.size(), 20000u);
+  Material templ = truth;  // same structure, parameters moved away
+  templ.params.alpha_x = templ.params.alpha_y = 0.5;
+  templ.params.kd = Rgb<double>(0.3);
+  templ.params.ks = Rgb<double>(0.3);
+  templ.params.eta = Rgb<double>(1.3);
+  fit::FitOptions o;
+  const fit::FitResult r = fit::fit(samples, templ, o);
+  const auto& p = r.material.params;
+  std::printf("recovered alpha %.5f (true %.3f), kd %.4f %.4f %.4f, ks %.4f, eta %.4f; rel RMSE %.2e, %zu samples\n", p.alpha_x,
+              truth.params.alpha_x, p.kd.x, p.kd.y, p.kd.z, p.ks.x, p.eta.x, r.metrics.rel_rmse, samples.samples.size());
+  EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(p.kd[c], truth.params.kd[c], kTol * truth.params.kd[c] + 1e-3) << c;
+    EXPECT_NEAR(p.ks[c], truth.params.ks[c], kTol * truth.params.ks[c]) << c;
+  }
+  EXPECT_NEAR(p.eta.x, truth.params.eta.x, kTol * truth.params.eta.x);
+  EXPECT_EQ(r.quality, "good");
+}
+
+TEST_F(ClosedLoop, GoldConductorParametersAreRecovered) {
+  const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_beckmann_smith.json");
+  const measured::Table samples = photograph(truth);
+  Material templ = truth;
+  templ.params.alpha_x = templ.params.alpha_y = 0.1;
+  fit::FitOptions o;
+  const fit::FitResult r = fit::fit(samples, templ, o);
+  const auto& p = r.material.params;
+  std::printf("gold: alpha %.5f (true %.4f), ks %.4f, rel RMSE %.2e\n", p.alpha_x, truth.params.alpha_x, p.ks.x, r.metrics.rel_rmse);
+  EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
+  EXPECT_LT(r.metrics.rel_rmse, 0.02);
+}
+
+}  // namespace

@@ -1,0 +1,150 @@
+// Scene JSON: every built-in scene loads; bad input names the file and the key; OBJ meshes and
+// EXR environments are read.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/render/image_io.hpp"
+#include "brdfkit/render/mesh.hpp"
+#include "brdfkit/render/scene.hpp"
+#include "brdfkit/render/shading.hpp"
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::render;
+using json = nlohmann::json;
+
+json minimal() {
+  return json::parse(R"({
+    "camera": {"position": [0, 1, 4], "target": [0, 0, 0], "width": 64, "height": 48},
+    "materials": {"white": "materials/lambert_white.json"},
+    "objects": [{"type": "sphere", "radius": 1, "material": "white"}],
+    "lights": [{"type": "point", "position": [2, 3, 2], "intensity": 10}]
+  })");
+}
+
+std::string error_of(const json& j) {
+  try {
+    parse_scene(j, "scene.json", io::read_image);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneJson, BuiltInScenesLoad) {
+  for (const auto& n : builtin_scene_names()) {
+    const Scene s = builtin_scene(n);
+    EXPECT_FALSE(s.objects.empty()) << n;
+    EXPECT_FALSE(builtin_scene_description(n).empty());
+    for (const auto& o : s.objects) EXPECT_TRUE(s.materials.count(o.material)) << n;
+  }
+  EXPECT_THROW(builtin_scene("nonexistent"), std::invalid_argument);
+}
+
+TEST(SceneJson, MinimalSceneParses) {
+  const Scene s = parse_scene(minimal(), "scene.json", io::read_image);
+  EXPECT_EQ(s.camera.width, 64);
+  EXPECT_EQ(s.materials.at("white").name, "white_diffuse");
+  EXPECT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.shadow.pcf, 3);
+}
+
+TEST(SceneJson, BadInputNamesTheKey) {
+  json j = minimal();
+  j["objects"][0]["radius"] = -1;
+  EXPECT_NE(error_of(j).find("scene.json: key \"objects[0].radius\": expected a number in (0, 1e6], found -1"), std::string::npos)
+      << error_of(j);
+  j = minimal();
+  j["objects"][0]["material"] = "gold";
+  EXPECT_NE(error_of(j).find("key \"objects[0].material\": no material named \"gold\""), std::string::npos) << error_of(j);
+  j = minimal();
+  j["lights"][0]["colour"] = 1;
+  EXPECT_NE(error_of(j).find("key \"lights[0].colour\": unknown key"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["shadow_map"] = {{"pcf", 4}};
+  EXPECT_NE(error_of(j).find("key \"shadow_map.pcf\": expected an odd kernel size"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["camera"]["up"] = {0, 0, 0};
+  EXPECT_NE(error_of(j).find("key \"camera.up\": expected a non-zero direction"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["materials"]["white"] = "materials/nonexistent.json";
+  EXPECT_NE(error_of(j).find("nonexistent.json: cannot open the file"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["materials"]["white"] = json::parse(R"({"name": "w", "model": "lambert", "kd": 1.5e400})", nullptr, false);
+  EXPECT_FALSE(error_of(j).empty());
+  j = minimal();
+  j["lights"] = json::array();
+  EXPECT_NE(error_of(j).find("neither lights nor an environment"), std::string::npos) << error_of(j);
+  j = minimal();
+  j["environment"] = {{"file", "nonexistent.exr"}};
+  EXPECT_NE(error_of(j).find("nonexistent.exr"), std::string::npos) << error_of(j);
+}
+
+TEST(SceneJson, ObjMeshWithComputedNormals) {
+  Object o;
+  o.type = Object::Type::mesh;
+  o.file = std::filesystem::path(BRDFKIT_TEST_FILES) / "tetrahedron.obj";
+  o.scale = 2;
+  const Mesh m = tessellate(o);
+  EXPECT_EQ(m.index.size(), 12u);
+  // the apex normal is the area-weighted mean of its three faces: it points up
+  EXPECT_GT(m.normal[1], 0.5);
+  for (std::size_t i = 0; i < m.vertices(); ++i) {
+    const Vec3<double> n(m.normal[3 * i], m.normal[3 * i + 1], m.normal[3 * i + 2]);
+    const Vec3<double> t(m.tangent[3 * i], m.tangent[3 * i + 1], m.tangent[3 * i + 2]);
+    EXPECT_NEAR(glm::length(n), 1, 1e-6);
+    EXPECT_NEAR(glm::dot(n, t), 0, 1e-6);
+  }
+  o.file = "nonexistent.obj";
+  EXPECT_THROW(tessellate(o), InputError);
+}
+
+TEST(SceneJson, ExrEnvironmentRoundTrip) {
+  const auto dir = std::filesystem::temp_directory_path() / "bk_scene_test";
+  std::filesystem::create_directories(dir);
+  io::write_exr(dir / "sky.exr", procedural_sky(64));
+  json j = minimal();
+  j["environment"] = {{"file", (dir / "sky.exr").string()}, {"scale", 0.5}};
+  const Scene s = parse_scene(j, dir / "scene.json", io::read_image);
+  ASSERT_TRUE(s.environment.has_value());
+  EXPECT_EQ(s.environment->radiance.width, 64);
+  EXPECT_EQ(s.environment->radiance.height, 32);
+  EXPECT_FLOAT_EQ(s.environment->radiance.data[100], procedural_sky(64).data[100]);
+  // a lat-long lookup at a texel centre returns the texel
+  const Vec2<double> uv((5 + 0.5) / 64, (7 + 0.5) / 32);
+  EXPECT_NEAR(sample_bilinear(s.environment->radiance, uv).x, s.environment->radiance.at(5, 7)[0], 1e-6);
+  // and latlong_uv inverts the sky's parameterisation
+  const Vec3<double> d = glm::normalize(Vec3<double>(0.3, 0.5, -0.8));
+  const Vec2<double> q = latlong_uv(d);
+  const double theta = q.y * math::kPi, phi = (q.x - 0.5) * 2 * math::kPi;
+  EXPECT_NEAR(std::sin(theta) * std::sin(phi), d.x, 1e-12);
+  EXPECT_NEAR(-std::sin(theta) * std::cos(phi), d.z, 1e-12);
+}
+
+TEST(Shading, IrradianceOfAUniformSkyIsItsRadiance) {
+  // a constant environment L: E(n) / pi = L for every n (the cosine integral is pi)
+  Image env(64, 32, 3);
+  std::fill(env.data.begin(), env.data.end(), 0.7f);
+  const Image irr = irradiance_map(env, 16, 8);
+  for (float v : irr.data) EXPECT_NEAR(v, 0.7, 0.7 * 2e-3);
+}
+
+TEST(Shading, SpecularAlbedoTableIsBelowOneAndMatchesTheDielectricAtNormalIncidence) {
+  const Material m = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
+  const auto t = specular_albedo_table(m);
+  ASSERT_EQ(t.size(), static_cast<std::size_t>(kAlbedoTableSize));
+  for (const auto& a : t) {
+    EXPECT_LT(a.x, 1.0);
+    EXPECT_GT(a.x, 0.0);
+  }
+  // ks * ~F(0) = 0.55 * 0.04 at normal incidence, a little less for masking
+  EXPECT_NEAR(t.back().x, 0.55 * 0.04, 0.004);
+  // rising toward grazing (Fresnel), as for every dielectric coat
+  EXPECT_GT(t[3].x, t.back().x);
+}
+
+}  // namespace
