@@ -14,3 +14,6 @@ target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo benchmark::benchm
 add_executable(bench_fit fit_bench.cpp)
 target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::benchmark benchmark::benchmark_main
                       $<BUILD_INTERFACE:brdfkit_options>)
+add_executable(bench_render render_bench.cpp)
+target_link_libraries(bench_render PRIVATE brdfkit::render brdfkit::tools benchmark::benchmark benchmark::benchmark_main
+                      $<BUILD_INTERFACE:brdfkit_options>)

@@ -59,7 +59,9 @@ void register_render(CLI::App& app, int& exit_code) {
   cmd->add_option("--png", a->png, "tone-mapped PNG (default: the EXR's name with .png)");
   cmd->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str();
   cmd->add_option("--reference", a->reference, "also render the CPU reference to this EXR");
-  cmd->add_flag("--compare", a->compare, "render the reference and report the raster's image error against it");
+  cmd->add_flag("--compare", a->compare,
+                "render the reference and report the raster's image error against it; exit 1 when the interior "
+                "error exceeds the stated tolerances (rel RMS 5e-3, p99 2e-2)");
   cmd->add_flag("--full", a->full, "use the full (unpruned) shader instead of the scene's pruned one");
   cmd->add_option("--shadow-res", a->shadow_res, "override the scene's shadow-map resolution")->check(CLI::Range(16, 8192));
   cmd->add_option("--pcf", a->pcf, "override the PCF kernel (odd)")->check(CLI::Range(1, 15));
@@ -155,13 +157,17 @@ void register_render(CLI::App& app, int& exit_code) {
       }
       const auto e = render::compare_images(img, ref);
       std::printf("raster vs reference: %s\n", e.summary().c_str());
+      // the stated image tolerances of the test suite (interior pixels)
+      const bool ok = e.rel_rms <= 5e-3 && e.p99 <= 2e-2;
+      std::printf("image check (interior rel RMS <= 5e-3, p99 <= 2e-2): %s\n", ok ? "pass" : "FAIL");
+      if (!ok) exit_code = kExitCheckFailed;
       report["error"] = {{"interior_pixels", e.interior}, {"rel_rms", e.rel_rms}, {"p50", e.p50}, {"p95", e.p95},
                          {"p99", e.p99}, {"max", e.max}, {"silhouette_pixels", e.silhouette},
                          {"coverage_mismatch", e.coverage_mismatch}, {"shadow_edge_pixels", e.shadow_edge},
                          {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges}, {"rel_rms_all", e.rel_rms_all}};
     }
     if (!a->json_out.empty()) write_file_atomically(a->json_out, report.dump(2) + "\n");
-    exit_code = kExitOk;
+    if (exit_code != kExitCheckFailed) exit_code = kExitOk;
   });
 }
 

@@ -57,3 +57,9 @@ brdfkit_test(render_tests
   SOURCES render/scene_test.cpp render/raster_test.cpp render/closed_loop_test.cpp
   LIBS brdfkit::render brdfkit::tools brdfkit::fit)
 target_compile_definitions(render_tests PRIVATE BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# wide: the long sweeps, not run by CI's quick suite (ctest -L wide)
+add_test(NAME wide.glsl_alpha_sweep COMMAND glsl_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
+add_test(NAME wide.render_full_resolution_and_shadow_sweep
+         COMMAND render_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
+set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep PROPERTIES LABELS wide TIMEOUT 1800)

@@ -131,3 +131,12 @@ TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {
 }
 
 }  // namespace
+
+namespace {
+// The wide sweep (ctest -L wide): thirteen alphas from 0.01 to 1, on both APIs.
+TEST_F(GlParity, DISABLED_WideAlphaSweep) {
+  const std::vector<double> alphas = {0.01, 0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 1.0};
+  run_parity(GlContext::Api::gl45_core, Target::glsl330, alphas);
+  run_parity(GlContext::Api::gles32, Target::es300, alphas);
+}
+}  // namespace

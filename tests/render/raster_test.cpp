@@ -202,4 +202,28 @@ TEST_F(Raster, PruningStaysWithinTheBudgetOnTheImage) {
   }
 }
 
+// The wide sweep (ctest -L wide): the built-in scenes at their full 320 x 240, and every shadow-map
+// resolution from 128 to 4096 with each PCF size: the error must fall with resolution.
+TEST_F(Raster, DISABLED_WideFullResolutionAndShadowSweep) {
+  for (const auto& name : builtin_scene_names()) {
+    const Scene s = builtin_scene(name);
+    const ShadingTables t = shading_tables(s);
+    expect_within_tolerance(compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)), name + " 320x240");
+  }
+  Scene s = builtin_scene("sphere_point");
+  const ShadingTables t = shading_tables(s);
+  const RenderBuffers ref = render_reference(s, t);
+  for (int pcf : {1, 3, 5, 7}) {
+    double previous = 1e300;
+    for (int res : {128, 256, 512, 1024, 2048, 4096}) {
+      s.shadow.resolution = res;
+      s.shadow.pcf = pcf;
+      const ImageError e = compare_images(render_raster(s, t, generate_scene_shader(s)), ref);
+      std::printf("pcf %d, shadow map %d: rel RMS incl. shadow edges %.3e\n", pcf, res, e.rel_rms_with_shadow_edges);
+      EXPECT_LT(e.rel_rms_with_shadow_edges, previous) << pcf << " " << res;
+      previous = e.rel_rms_with_shadow_edges;
+    }
+  }
+}
+
 }  // namespace
