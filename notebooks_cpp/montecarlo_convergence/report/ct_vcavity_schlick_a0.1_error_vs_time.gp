@@ -1,4 +1,4 @@
-set terminal pngcairo size 900,560 font 'Sans,11'
+set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
 set output 'ct_vcavity_schlick_a0.1_error_vs_time.png'
 set xlabel 'seconds per estimate'
 set ylabel 'relative RMSE'
