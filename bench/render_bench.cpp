@@ -31,7 +31,7 @@ glsl::GlContext* context() {
 
 struct Prepared {
   Scene scene;
-  ShadingTables tables;
+  ShadingTables tables, budget_tables;  // budget_tables: the pruned materials' albedo rows
   RenderBuffers reference;
   SceneShader full, pruned, budget;  // budget: pruned with --max-error 0.02
   std::string budget_steps;
@@ -52,10 +52,12 @@ const Prepared& prepared(const std::string& name) {
   for (const auto& s : pr.steps)
     if (s.accepted) p.budget_steps += s.material + ": " + s.change + "; ";
   p.budget = generate_scene_shader(p.scene, {false, pr.materials});
+  p.budget_tables = shading_tables(p.scene, pr.materials);
   return cache.emplace(name, std::move(p)).first->second;
 }
 
 const SceneShader& variant(const Prepared& p, int v) { return v == 0 ? p.full : v == 1 ? p.pruned : p.budget; }
+const ShadingTables& tables(const Prepared& p, int v) { return v == 2 ? p.budget_tables : p.tables; }
 const char* variant_name(int v) { return v == 0 ? "full" : v == 1 ? "pruned" : "pruned+max-error-0.02"; }
 
 void BM_Frame(benchmark::State& state, const std::string& name) {
@@ -67,7 +69,7 @@ void BM_Frame(benchmark::State& state, const std::string& name) {
   for (auto _ : state) {
     RasterOptions o;
     o.frames = 5;
-    img = render_raster(p.scene, p.tables, sh, o);
+    img = render_raster(p.scene, tables(p, v), sh, o);
     state.SetIterationTime(img.frame_ms / 1000);
   }
   const ImageError e = compare_images(img, p.reference);
@@ -89,7 +91,7 @@ void BM_FullOverPruned(benchmark::State& state, const std::string& name) {
     RasterOptions o;
     o.frames = 5;
     full_ms = render_raster(p.scene, p.tables, p.full, o).frame_ms;
-    pruned_ms = render_raster(p.scene, p.tables, variant(p, v), o).frame_ms;
+    pruned_ms = render_raster(p.scene, tables(p, v), variant(p, v), o).frame_ms;
     state.SetIterationTime((full_ms + pruned_ms) / 1000);
   }
   state.counters["full_ms"] = full_ms;

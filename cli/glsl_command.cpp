@@ -44,6 +44,10 @@ void register_glsl(CLI::App& app, int& exit_code) {
   cmd->callback([a, &exit_code] {
     if (!a->scene.empty()) {
       if (!a->files.empty()) throw UsageError("glsl: give MATERIAL files or --scene, not both");
+      if (a->target != "330" || a->interface != "baked" || a->format != "glsl")
+        throw UsageError("glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, --interface and "
+                         "--format do not apply");
+      if (a->full && a->max_error > 0) throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
       render::Scene s = load_scene_arg(a->scene);
       render::SceneShaderOptions so;
       so.full = a->full;
@@ -63,15 +67,23 @@ void register_glsl(CLI::App& app, int& exit_code) {
       }
       const auto sh = render::generate_scene_shader(s, so);
       for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
-      if (a->out.empty())
-        std::cout << sh.fragment;
-      else
-        write_file_atomically(a->out, sh.fragment);
       if (!a->vertex.empty()) write_file_atomically(a->vertex, sh.vertex);
+      if (a->out.empty()) {
+        std::cout << sh.fragment;
+      } else {
+        try {
+          write_file_atomically(a->out, sh.fragment);
+        } catch (...) {  // both shaders or neither
+          std::error_code ec;
+          if (!a->vertex.empty()) std::filesystem::remove(a->vertex, ec);
+          throw;
+        }
+      }
       exit_code = kExitOk;
       return;
     }
     if (a->files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
+    if (!a->vertex.empty() || a->max_error > 0 || a->full) throw UsageError("glsl: --vertex, --max-error and --full need --scene");
     std::vector<Material> mats;
     for (const auto& f : a->files) mats.push_back(load_analytic(f)->material());
     std::string text;

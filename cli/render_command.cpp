@@ -86,6 +86,12 @@ void register_render(CLI::App& app, int& exit_code) {
     if (a->out.empty() && a->samples_out.empty() && !a->compare) throw UsageError("render: give -o out.exr, --samples-out or --compare");
     if (!a->out.empty() && std::filesystem::path(a->out).extension() != ".exr") throw UsageError("-o: the image is written as EXR (.exr)");
     if (a->pcf && a->pcf % 2 == 0) throw UsageError("--pcf: the kernel size must be odd");
+    if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png") throw UsageError("--png: the file must end in .png");
+    if (!a->png.empty() && a->out.empty()) throw UsageError("--png needs -o out.exr");
+    if (!a->reference.empty() && std::filesystem::path(a->reference).extension() != ".exr")
+      throw UsageError("--reference: the reference image is written as EXR (.exr)");
+    if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64) throw UsageError("--exposure: expected stops in [-64, 64]");
+    if (a->sweep > 1 && a->samples_out.empty()) throw UsageError("--sweep needs --samples-out");
     render::Scene s = load_scene_arg(a->scene);
     if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
     if (a->shadow_res) s.shadow.resolution = a->shadow_res;
@@ -146,7 +152,13 @@ void register_render(CLI::App& app, int& exit_code) {
     if (!a->out.empty()) {
       io::write_exr(a->out, img.color);
       const std::string png = a->png.empty() ? std::filesystem::path(a->out).replace_extension(".png").string() : a->png;
-      io::write_tonemapped_png(png, img.color, a->exposure);
+      try {
+        io::write_tonemapped_png(png, img.color, a->exposure);
+      } catch (...) {  // both images or neither
+        std::error_code ec;
+        std::filesystem::remove(a->out, ec);
+        throw;
+      }
       std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
     }
     if (a->compare || !a->reference.empty()) {

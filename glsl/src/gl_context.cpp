@@ -138,6 +138,7 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
                                   const std::string& expression, const std::vector<Pair>& pairs,
                                   const std::vector<std::pair<std::string, std::vector<float>>>& blocks) {
   const int n = static_cast<int>(pairs.size());
+  if (n == 0) return {};
   const int w = std::min(n, 256), h = (n + w - 1) / w;
   const bool es = version_line.find(" es") != std::string::npos;
   const std::string precision = es ? "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n" : "";
@@ -149,14 +150,29 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
                          "void main() {\n  ivec2 p = ivec2(gl_FragCoord.xy);\n"
                          "  vec3 wi = texelFetch(bk_wi_tex, p, 0).xyz;\n  vec3 wo = texelFetch(bk_wo_tex, p, 0).xyz;\n"
                          "  bk_out = " + expression + ";\n}\n";
-  const GLuint prog = compile_program(vs, fs);
+  // deleted on every way out, a throw included
+  struct Objects {
+    GLuint prog = 0, tex[3] = {0, 0, 0}, fbo = 0, vao = 0;
+    std::vector<GLuint> ubos;
+    ~Objects() {
+      if (!ubos.empty()) glDeleteBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
+      glDeleteVertexArrays(1, &vao);
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteTextures(3, tex);
+      glDeleteProgram(prog);
+    }
+  } o;
+  o.prog = compile_program(vs, fs);
+  const GLuint prog = o.prog;
   std::vector<float> wi(static_cast<std::size_t>(4 * w * h), 0), wo(wi.size(), 0);
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
       wi[static_cast<std::size_t>(4 * i + c)] = pairs[static_cast<std::size_t>(i)].wi[c];
       wo[static_cast<std::size_t>(4 * i + c)] = pairs[static_cast<std::size_t>(i)].wo[c];
     }
-  GLuint tex[3], fbo, vao;
+  GLuint* tex = o.tex;
+  GLuint& fbo = o.fbo;
+  GLuint& vao = o.vao;
   glGenTextures(3, tex);
   const float* src[2] = {wi.data(), wo.data()};
   for (int t = 0; t < 3; ++t) {
@@ -179,7 +195,8 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, tex[1]);
   glUniform1i(glGetUniformLocation(prog, "bk_wo_tex"), 1);
-  std::vector<GLuint> ubos(blocks.size());
+  std::vector<GLuint>& ubos = o.ubos;
+  ubos.resize(blocks.size());
   if (!blocks.empty()) glGenBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const GLuint idx = glGetUniformBlockIndex(prog, blocks[b].first.c_str());
@@ -195,11 +212,6 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   std::vector<float> out(static_cast<std::size_t>(4 * w * h));
   glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, out.data());
   const GLenum err = glGetError();
-  if (!ubos.empty()) glDeleteBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
-  glDeleteVertexArrays(1, &vao);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(3, tex);
-  glDeleteProgram(prog);
   if (err != GL_NO_ERROR) throw std::runtime_error("GL error " + std::to_string(err));
   out.resize(static_cast<std::size_t>(4 * n));
   return out;

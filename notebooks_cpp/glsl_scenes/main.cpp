@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
           so.overrides = pr.materials;
         }
         const SceneShader sh = generate_scene_shader(s, so);
-        const RenderBuffers rp = render_raster(s, t, sh, ro);
+        const RenderBuffers rp = render_raster(s, budget > 0 ? shading_tables(s, so.overrides) : t, sh, ro);
         const io::SpirvCount c = io::count_spirv(sh.fragment);
         rows.push_back({name, "pruned, E = " + num(budget, 2), changes.empty() ? "-" : changes, std::to_string(c.function_instructions),
                         std::to_string(c.optimized), num(rp.frame_ms, 3), num(rf.frame_ms / rp.frame_ms, 3),

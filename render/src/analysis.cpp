@@ -119,6 +119,8 @@ std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& g,
 measured::Table image_samples(const Scene& s, const RenderBuffers& img, int material, double min_cos) {
   if (s.lights.size() != 1 || s.environment)
     throw std::invalid_argument("BRDF samples from an image need a scene with exactly one light and no environment");
+  if (!(s.lights[0].intensity.x > 0 && s.lights[0].intensity.y > 0 && s.lights[0].intensity.z > 0))
+    throw std::invalid_argument("BRDF samples from an image need a light with positive intensity in every channel");
   measured::Table t;
   t.source = "image of " + s.name;
   t.format = "csv";

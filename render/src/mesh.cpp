@@ -78,11 +78,18 @@ Mesh obj(const Object& o) {
       if (idx.vertex_index < 0 || 3 * static_cast<std::size_t>(idx.vertex_index) + 2 >= attrib.vertices.size())
         throw InputError(o.file.string(), "shape \"" + shape.name + "\"", "vertex index out of range");
       const float* v = &attrib.vertices[3 * static_cast<std::size_t>(idx.vertex_index)];
-      push(m.position, o.translate + o.scale * Vec3<double>(v[0], v[1], v[2]));
-      if (idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 < attrib.normals.size()) {
-        const float* n = &attrib.normals[3 * static_cast<std::size_t>(idx.normal_index)];
-        normals.push_back(glm::normalize(Vec3<double>(n[0], n[1], n[2])));
-      } else {
+      const Vec3<double> p = o.translate + o.scale * Vec3<double>(v[0], v[1], v[2]);
+      if (!(std::abs(p.x) <= 1e6 && std::abs(p.y) <= 1e6 && std::abs(p.z) <= 1e6))
+        throw InputError(o.file.string(), "vertex " + std::to_string(idx.vertex_index + 1),
+                         "coordinates must be finite and within 1e6 after scale and translate");
+      push(m.position, p);
+      const float* n = idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 < attrib.normals.size()
+                           ? &attrib.normals[3 * static_cast<std::size_t>(idx.normal_index)]
+                           : nullptr;
+      const double nlen = n ? std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]) : 0;
+      if (n && nlen > 1e-12 && std::isfinite(nlen)) {
+        normals.push_back(Vec3<double>(n[0], n[1], n[2]) / nlen);
+      } else {  // missing, zero or non-finite normals: computed from the faces
         has_normals = false;
         normals.push_back(Vec3<double>(0));
       }
@@ -136,6 +143,8 @@ Triangles triangles(const Mesh& m) {
     t.n1.push_back(v(m.normal, b));
     t.n2.push_back(v(m.normal, c));
     t.t0.push_back(v(m.tangent, a));
+    t.t1.push_back(v(m.tangent, b));
+    t.t2.push_back(v(m.tangent, c));
     for (unsigned i : {a, b, c}) {
       lo = glm::min(lo, v(m.position, i));
       hi = glm::max(hi, v(m.position, i));

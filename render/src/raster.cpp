@@ -9,6 +9,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "brdfkit/error.hpp"
 #include "brdfkit/glsl/gl_context.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/render.hpp"
@@ -22,28 +23,53 @@ void check_gl(const char* where) {
   if (e != GL_NO_ERROR) throw std::runtime_error(std::string("GL error ") + std::to_string(e) + " in " + where);
 }
 
+// Every GL object of one render, deleted when it goes out of scope, also when a throw leaves early.
+struct GlObjects {
+  std::vector<GLuint> programs, buffers, vertex_arrays, textures, framebuffers, renderbuffers;
+  GlObjects() = default;
+  GlObjects(const GlObjects&) = delete;
+  GlObjects& operator=(const GlObjects&) = delete;
+  ~GlObjects() {
+    for (GLuint p : programs) glDeleteProgram(p);
+    auto del = [](void (*f)(GLsizei, const GLuint*), const std::vector<GLuint>& v) {
+      if (!v.empty()) f(static_cast<GLsizei>(v.size()), v.data());
+    };
+    del(glDeleteBuffers, buffers);
+    del(glDeleteVertexArrays, vertex_arrays);
+    del(glDeleteTextures, textures);
+    del(glDeleteFramebuffers, framebuffers);
+    del(glDeleteRenderbuffers, renderbuffers);
+  }
+  GLuint program(GLuint p) { return programs.emplace_back(p); }
+  GLuint buffer() { GLuint b; glGenBuffers(1, &b); return buffers.emplace_back(b); }
+  GLuint vertex_array() { GLuint v; glGenVertexArrays(1, &v); return vertex_arrays.emplace_back(v); }
+  GLuint texture() { GLuint t; glGenTextures(1, &t); return textures.emplace_back(t); }
+  GLuint framebuffer() { GLuint f; glGenFramebuffers(1, &f); return framebuffers.emplace_back(f); }
+  GLuint renderbuffer() { GLuint r; glGenRenderbuffers(1, &r); return renderbuffers.emplace_back(r); }
+};
+
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei count = 0;
 };
 
-GpuMesh upload(const Mesh& m) {
+GpuMesh upload(GlObjects& gl, const Mesh& m) {
   GpuMesh g;
   std::vector<float> interleaved;
   interleaved.reserve(m.vertices() * 9);
   for (std::size_t i = 0; i < m.vertices(); ++i)
     for (const auto* a : {&m.position, &m.normal, &m.tangent})
       for (int k = 0; k < 3; ++k) interleaved.push_back((*a)[3 * i + static_cast<std::size_t>(k)]);
-  glGenVertexArrays(1, &g.vao);
+  g.vao = gl.vertex_array();
   glBindVertexArray(g.vao);
-  glGenBuffers(1, &g.vbo);
+  g.vbo = gl.buffer();
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
   for (GLuint a = 0; a < 3; ++a) {
     glEnableVertexAttribArray(a);
     glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(static_cast<std::size_t>(a) * 3 * sizeof(float)));
   }
-  glGenBuffers(1, &g.ebo);
+  g.ebo = gl.buffer();
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.index.size() * sizeof(unsigned)), m.index.data(), GL_STATIC_DRAW);
   g.count = static_cast<GLsizei>(m.index.size());
@@ -51,9 +77,8 @@ GpuMesh upload(const Mesh& m) {
   return g;
 }
 
-GLuint texture(int w, int h, GLenum internal, GLenum format, const float* data, bool linear, bool wrap_u) {
-  GLuint t;
-  glGenTextures(1, &t);
+GLuint texture(GlObjects& gl, int w, int h, GLenum internal, GLenum format, const float* data, bool linear, bool wrap_u) {
+  const GLuint t = gl.texture();
   glBindTexture(GL_TEXTURE_2D, t);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, linear ? GL_LINEAR : GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, linear ? GL_LINEAR : GL_NEAREST);
@@ -64,9 +89,9 @@ GLuint texture(int w, int h, GLenum internal, GLenum format, const float* data, 
   return t;
 }
 
-GLuint image_texture(const Image& img, bool linear, bool wrap_u) {
+GLuint image_texture(GlObjects& gl, const Image& img, bool linear, bool wrap_u) {
   if (img.channels != 3) throw std::invalid_argument("expected a 3-channel image");
-  return texture(img.width, img.height, GL_RGB32F, GL_RGB, img.data.data(), linear, wrap_u);
+  return texture(gl, img.width, img.height, GL_RGB32F, GL_RGB, img.data.data(), linear, wrap_u);
 }
 
 glm::mat4 to_f(const glm::dmat4& m) { return glm::mat4(m); }
@@ -74,7 +99,7 @@ glm::mat4 to_f(const glm::dmat4& m) { return glm::mat4(m); }
 struct ShadowView {
   glm::dmat4 view_projection{1};
   glm::vec4 light{0};
-  double texel = 0;  ///< world size of a texel (directional), or per unit distance (point), times res
+  double texel = 0;  ///< extent of the map in world units (directional) or per unit distance (point); / res per texel
 };
 
 ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Vec3<double>& c, double r) {
@@ -90,7 +115,7 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
   }
   const Vec3<double> lp = l.position;
   const Vec3<double> axis = glm::normalize(c - lp);
-  double max_angle = 0, near = 1e300, far = 0;
+  double max_angle = 0, far = 0;
   for (const auto& m : meshes)
     for (std::size_t i = 0; i < m.vertices(); ++i) {
       const Vec3<double> p(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]);
@@ -98,7 +123,6 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
       const double len = glm::length(d);
       if (len <= 0) continue;
       max_angle = std::max(max_angle, std::acos(std::clamp(glm::dot(d / len, axis), -1.0, 1.0)));
-      near = std::min(near, len);
       far = std::max(far, len);
     }
   if (max_angle > 80 * math::kPi / 180)
@@ -107,7 +131,9 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
   const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
   const glm::dmat4 view = glm::lookAt(lp, lp + axis, up);
   const double fov = 2 * max_angle * 1.02 + 1e-3;
-  v.view_projection = glm::perspective(fov, 1.0, std::max(0.5 * near, 1e-4 * r), far * 1.05) * view;
+  // the near plane must not clip the inside of a large triangle whose vertices are all farther
+  // away; the map stores linear distance, so a small near plane costs no depth precision there
+  v.view_projection = glm::perspective(fov, 1.0, 1e-4 * far, far * 1.05) * view;
   v.texel = 2 * std::tan(fov / 2);
   v.light = glm::vec4(glm::vec3(lp), 1.0f);
   return v;
@@ -179,16 +205,7 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   const Vec3<double> bc = 0.5 * (lo + hi);
   const double br = std::max(0.5 * glm::length(hi - lo), 1e-6);
 
-  const GLuint prog = glsl::compile_program(sh.vertex, sh.fragment);
-  const GLuint shadow_prog = glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment);
-  const GLuint bg_prog = glsl::compile_program(kBackgroundVertex, kBackgroundFragment);
-  std::vector<GpuMesh> gpu;
-  for (const auto& m : meshes) gpu.push_back(upload(m));
-  GLuint empty_vao;
-  glGenVertexArrays(1, &empty_vao);
-  std::vector<GLuint> textures;
-
-  // shadow maps: one per slot; slots of absent lights (full shader) get a 1 x 1 map, masked off
+  // everything that can reject the scene comes before the first GL object
   struct ShadowMap {
     GLuint tex = 0, fbo = 0, depth = 0;
     int res = 1;
@@ -202,18 +219,43 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     if (slot < 0 || !s.lights[i].shadows) continue;
     maps[static_cast<std::size_t>(slot)].active = true;
     maps[static_cast<std::size_t>(slot)].res = s.shadow.resolution;
-    maps[static_cast<std::size_t>(slot)].view = shadow_view(s.lights[i], meshes, bc, br);
+    try {
+      maps[static_cast<std::size_t>(slot)].view = shadow_view(s.lights[i], meshes, bc, br);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(s.source.string(), "key \"lights[" + std::to_string(i) + "]\"", e.what());
+    }
     shadow_mask |= 1 << slot;
   }
+  // the albedo rows must belong to the materials this shader emits
+  std::vector<const std::vector<Rgb<double>>*> albedo_rows(sh.materials.size(), nullptr);
+  for (std::size_t m = 0; m < sh.materials.size(); ++m) {
+    const auto it = std::find(t.materials.begin(), t.materials.end(), sh.materials[m]);
+    if (it == t.materials.end() || t.albedo.empty()) continue;  // the full shader's unused materials
+    const auto row = static_cast<std::size_t>(it - t.materials.begin());
+    if (t.albedo_of[row] != material_fingerprint(sh.emitted[m]))
+      throw std::invalid_argument("render_raster: the shading tables of material \"" + sh.materials[m] +
+                                  "\" belong to another version of it; build them with shading_tables(scene, overrides)");
+    albedo_rows[m] = &t.albedo[row];
+  }
+
+  GlObjects gl;
+  const GLuint prog = gl.program(glsl::compile_program(sh.vertex, sh.fragment));
+  const GLuint shadow_prog = gl.program(glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
+  const GLuint bg_prog = gl.program(glsl::compile_program(kBackgroundVertex, kBackgroundFragment));
+  std::vector<GpuMesh> gpu;
+  for (const auto& m : meshes) gpu.push_back(upload(gl, m));
+  const GLuint empty_vao = gl.vertex_array();
+
+  // shadow maps: one per slot; slots of absent lights (full shader) get a 1 x 1 map, masked off
   for (auto& m : maps) {
     const float far_depth = 1e30f;
     std::vector<float> init(static_cast<std::size_t>(m.res) * m.res, far_depth);
-    m.tex = texture(m.res, m.res, GL_R32F, GL_RED, init.data(), false, false);
+    m.tex = texture(gl, m.res, m.res, GL_R32F, GL_RED, init.data(), false, false);
     if (!m.active) continue;
-    glGenRenderbuffers(1, &m.depth);
+    m.depth = gl.renderbuffer();
     glBindRenderbuffer(GL_RENDERBUFFER, m.depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, m.res, m.res);
-    glGenFramebuffers(1, &m.fbo);
+    m.fbo = gl.framebuffer();
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.tex, 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.depth);
@@ -225,42 +267,37 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   const float black[4] = {0, 0, 0, 0};
   GLuint env_tex, irr_tex, albedo_tex;
   if (s.environment) {
-    env_tex = image_texture(s.environment->radiance, true, true);
-    irr_tex = image_texture(t.irradiance, true, true);
+    env_tex = image_texture(gl, s.environment->radiance, true, true);
+    irr_tex = image_texture(gl, t.irradiance, true, true);
   } else {
-    env_tex = texture(1, 1, GL_RGB32F, GL_RGB, black, true, true);
-    irr_tex = texture(1, 1, GL_RGB32F, GL_RGB, black, true, true);
+    env_tex = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
+    irr_tex = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
   }
   {
     const int rows = std::max<int>(1, static_cast<int>(sh.materials.size()));
     std::vector<float> table(static_cast<std::size_t>(kAlbedoTableSize) * rows * 3, 0.0f);
     for (std::size_t m = 0; m < sh.materials.size(); ++m) {
-      // the used materials' tables come from ShadingTables; the full shader's extra materials are unused
-      const auto it = std::find(t.materials.begin(), t.materials.end(), sh.materials[m]);
-      if (it == t.materials.end() || t.albedo.empty()) continue;
-      const auto& row = t.albedo[static_cast<std::size_t>(it - t.materials.begin())];
+      if (!albedo_rows[m]) continue;
       for (int i = 0; i < kAlbedoTableSize; ++i)
         for (int k = 0; k < 3; ++k)
           table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 + static_cast<std::size_t>(k)] =
-              static_cast<float>(row[static_cast<std::size_t>(i)][k]);
+              static_cast<float>((*albedo_rows[m])[static_cast<std::size_t>(i)][k]);
     }
-    albedo_tex = texture(kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
+    albedo_tex = texture(gl, kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
   }
-  textures.insert(textures.end(), {env_tex, irr_tex, albedo_tex});
 
   // main targets
-  GLuint fbo, depth, targets[4];
-  glGenFramebuffers(1, &fbo);
+  const GLuint fbo = gl.framebuffer();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glGenTextures(4, targets);
   for (int i = 0; i < 4; ++i) {
-    glBindTexture(GL_TEXTURE_2D, targets[i]);
+    const GLuint target = gl.texture();
+    glBindTexture(GL_TEXTURE_2D, target);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, targets[i], 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, target, 0);
   }
-  glGenRenderbuffers(1, &depth);
+  const GLuint depth = gl.renderbuffer();
   glBindRenderbuffer(GL_RENDERBUFFER, depth);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
@@ -271,7 +308,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   // camera
   const Camera& cam = s.camera;
   const double dist = glm::length(cam.position - bc);
-  const double near = std::max(dist - 1.05 * br, 1e-3 * br), far = dist + 1.05 * br;
+  // depth is 32-bit float: a near plane at 1e-5 of the far one still resolves the scene
+  const double far = dist + 1.05 * br, near = std::max(dist - 1.05 * br, 1e-5 * far);
   const glm::dmat4 view = glm::lookAt(cam.position, cam.target, cam.up);
   const glm::dmat4 proj = glm::perspective(cam.fov_y_deg * math::kPi / 180, double(w) / h, near, far);
   const glm::mat4 vp = to_f(proj * view);
@@ -405,25 +443,6 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   out.frame_ms = median(frame_ms);
   out.shadow_ms = median(shadow_ms);
 
-  for (auto& g : gpu) {
-    glDeleteVertexArrays(1, &g.vao);
-    glDeleteBuffers(1, &g.vbo);
-    glDeleteBuffers(1, &g.ebo);
-  }
-  for (auto& m : maps) {
-    glDeleteTextures(1, &m.tex);
-    if (m.fbo) glDeleteFramebuffers(1, &m.fbo);
-    if (m.depth) glDeleteRenderbuffers(1, &m.depth);
-  }
-  glDeleteTextures(static_cast<GLsizei>(textures.size()), textures.data());
-  glDeleteTextures(4, targets);
-  glDeleteRenderbuffers(1, &depth);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteVertexArrays(1, &empty_vao);
-  glDeleteProgram(prog);
-  glDeleteProgram(shadow_prog);
-  glDeleteProgram(bg_prog);
-  check_gl("cleanup");
   return out;
 }
 

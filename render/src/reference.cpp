@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/render.hpp"
+#include "parallel.hpp"
 
 namespace brdfkit::render {
 namespace {
@@ -72,7 +72,7 @@ bool hit_mesh(const Triangles& m, const Vec3<double>& org, const Vec3<double>& d
     h.n = glm::normalize(m.n0[i] * (1 - u - v) + m.n1[i] * u + m.n2[i] * v);
     h.geometric = glm::normalize(glm::cross(m.e1[i], m.e2[i]));
     if (glm::dot(h.geometric, h.n) < 0) h.geometric = -h.geometric;
-    h.tangent = m.t0[i];
+    h.tangent = m.t0[i] * (1 - u - v) + m.t1[i] * u + m.t2[i] * v;  // as the rasterizer interpolates it
     any = true;
   }
   return any;
@@ -192,13 +192,7 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t) {
       out.visibility.at(x, y)[0] = static_cast<float>(visible);
     }
   };
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned k = 0; k < threads; ++k)
-    pool.emplace_back([&, k] {
-      for (int y = static_cast<int>(k); y < h; y += static_cast<int>(threads)) row(y);
-    });
-  for (auto& th : pool) th.join();
+  detail::parallel_for(h, row);
   return out;
 }
 

@@ -34,12 +34,12 @@ Camera read_camera(Reader r) {
   if (r.has("position")) c.position = r.vec3("position");
   if (r.has("target")) c.target = r.vec3("target");
   if (r.has("up")) c.up = r.vec3("up", true);
-  if (r.has("fov_y")) c.fov_y_deg = r.number("fov_y", 0, 179, true, "in (0, 179] degrees");
+  if (r.has("fov_y")) c.fov_y_deg = r.number("fov_y", 0.01, 179, false, "in [0.01, 179] degrees");
   if (r.has("width")) c.width = r.integer("width", 1, 8192);
   if (r.has("height")) c.height = r.integer("height", 1, 8192);
   r.reject_unknown();
   const Vec3<double> f = c.target - c.position;
-  if (glm::length(f) == 0) r.fail("target", "the camera's target equals its position");
+  if (!(glm::length(f) >= 1e-6)) r.fail("target", "the camera's target equals its position");
   if (glm::length(glm::cross(f, c.up)) <= 1e-9 * glm::length(f) * glm::length(c.up))
     r.fail("up", "the camera's up vector is parallel to its view direction");
   return c;
@@ -65,14 +65,15 @@ Object read_object(Reader r, const std::filesystem::path& scene_file, const std:
     if (r.has("tangent")) o.tangent = r.vec3("tangent", true);
     if (r.has("size")) {
       const json& s = r.at("size");
-      if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number() || !(s[0].get<double>() > 0) ||
-          !(s[1].get<double>() > 0) || !std::isfinite(s[0].get<double>()) || !std::isfinite(s[1].get<double>()))
-        r.fail("size", "expected [width, height], both positive, found " + s.dump());
+      auto ok = [](const json& x) { return x.is_number() && x.get<double>() > 0 && x.get<double>() <= kBig; };
+      if (!s.is_array() || s.size() != 2 || !ok(s[0]) || !ok(s[1]))
+        r.fail("size", "expected [width, height], both in (0, 1e6], found " + s.dump());
       o.size[0] = s[0].get<double>();
       o.size[1] = s[1].get<double>();
     }
     // the tangent, made orthogonal to the normal
-    Vec3<double> t = o.tangent - o.normal * glm::dot(o.normal, o.tangent);
+    Vec3<double> t = glm::normalize(o.tangent);
+    t = t - o.normal * glm::dot(o.normal, t);
     if (glm::length(t) < 1e-6) r.fail("tangent", "parallel to the plane's normal");
     o.tangent = glm::normalize(t);
   } else {
@@ -139,7 +140,7 @@ void Scene::bounds(Vec3<double>& center, double& radius) const {
       for (double sx : {-0.5, 0.5})
         for (double sy : {-0.5, 0.5}) add(o.center + o.tangent * (sx * o.size[0]) + b * (sy * o.size[1]));
     } else {
-      // meshes: the caller's tessellation refines this; a unit box around the translation is the fallback
+      // meshes: a box of the scale around the translation (the rasterizer bounds the triangles themselves)
       add(o.translate - Vec3<double>(o.scale));
       add(o.translate + Vec3<double>(o.scale));
     }
@@ -164,12 +165,19 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
     if (!mats.is_object() || mats.empty()) r.fail("materials", "expected an object {name: material file or material JSON}");
     for (auto it = mats.begin(); it != mats.end(); ++it) {
       const std::string key = "materials." + it.key();
+      // keys become GLSL identifiers (m_<key>), so they must be identifiers themselves
+      const bool identifier = !it.key().empty() && it.key().size() <= 64 &&
+                              std::all_of(it.key().begin(), it.key().end(), [](char ch) {
+                                return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_';
+                              });
+      if (!identifier)
+        throw InputError(src, "key \"" + key + "\"", "material names may use only letters, digits and '_' (at most 64)");
       if (it->is_string()) {
         const auto file = resolve(it->get<std::string>(), source);
         try {
           s.materials.emplace(it.key(), load_material(file));
-        } catch (const InputError&) {
-          throw;
+        } catch (const InputError& e) {
+          throw InputError(src, "key \"" + key + "\"", e.what());
         }
       } else if (it->is_object()) {
         s.materials.emplace(it.key(), material_from_json(*it, src + " (" + key + ")"));
@@ -187,6 +195,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   if (r.has("lights")) {
     const json& ls = r.at("lights");
     if (!ls.is_array()) r.fail("lights", "expected an array of lights");
+    if (ls.size() > kMaxLights) r.fail("lights", "at most " + std::to_string(kMaxLights) + " lights, found " + std::to_string(ls.size()));
     for (std::size_t i = 0; i < ls.size(); ++i) s.lights.push_back(read_light(Reader(ls[i], src, "lights[" + std::to_string(i) + "]")));
   }
   if (r.has("environment")) {
@@ -196,8 +205,9 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       const auto file = resolve(e.any_string("file"), source);
       env.radiance = load_image(file);
       env.source = file.string();
-      if (env.radiance.width < 2 || env.radiance.height < 2)
-        e.fail("file", "the environment image must be at least 2 x 2");
+      if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 || env.radiance.height > 16384)
+        e.fail("file", "the environment image must be between 2 x 2 and 16384 x 16384, found " +
+                           std::to_string(env.radiance.width) + " x " + std::to_string(env.radiance.height));
     } else if (e.has("procedural")) {
       e.string("procedural", {"sky"});
       env.radiance = procedural_sky(256);

@@ -92,9 +92,9 @@ vec3 bk_specular_albedo(sampler2D table, int material, float mu) {
 }
 )";
 
-std::string lit(double v) { return glsl::literal(v); }
-
-std::string vec3_lit(const Rgb<double>& c) { return "vec3(" + lit(c.x) + ", " + lit(c.y) + ", " + lit(c.z) + ")"; }
+std::string vec3_lit(const Rgb<double>& c) {
+  return "vec3(" + glsl::literal(c.x) + ", " + glsl::literal(c.y) + ", " + glsl::literal(c.z) + ")";
+}
 
 }  // namespace
 
@@ -147,7 +147,7 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
   glsl::Options go;
   go.version_line = false;
   std::ostringstream f;
-  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << s.name << "\" (" << (o.full ? "full" : "pruned") << ")\n";
+  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << glsl::comment_text(s.name) << "\" (" << (o.full ? "full" : "pruned") << ")\n";
   f << glsl::generate_library(lib_mats, go);
   f << "in vec3 v_position;\nin vec3 v_normal;\nin vec3 v_tangent;\n"
        "uniform vec3 bk_eye;\nuniform int bk_material;\nuniform float bk_object;\n"
@@ -204,7 +204,6 @@ void main() {
     f << "  // the slope bias follows the true surface, not the interpolated normal\n"
          "  vec3 ng = cross(dFdx(v_position), dFdy(v_position));\n"
          "  ng = dot(ng, ng) > 0.0 ? normalize(ng) : n;\n";
-  f << R"()";
   auto light_code = [&](bool point, int slot, int shadow, bool guarded) {
     const std::string k = std::to_string(slot);
     f << "  {  // " << (point ? "point" : "directional") << " light " << slot << "\n";

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/montecarlo/quadrature.hpp"
+#include "parallel.hpp"
 
 namespace brdfkit::render {
 
@@ -28,13 +28,7 @@ std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
     }
     t[static_cast<std::size_t>(i)] = sum / double(azimuths);
   };
-  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k)
-    pool.emplace_back([&, k] {
-      for (int i = k; i < kAlbedoTableSize; i += threads) entry(i);
-    });
-  for (auto& th : pool) th.join();
+  detail::parallel_for(kAlbedoTableSize, entry);
   return t;
 }
 
@@ -73,7 +67,26 @@ Vec3<double> latlong_direction(double u, double v) {
 }
 }  // namespace
 
-Image irradiance_map(const Image& env, int w, int h) {
+namespace {
+// A box-filtered copy at most max_w wide (the irradiance is smooth: the cosine lobe is 180 degrees wide).
+Image downsample(const Image& env, int max_w) {
+  if (env.width <= max_w) return env;
+  const int f = (env.width + max_w - 1) / max_w;
+  Image out(env.width / f, std::max(1, env.height / f), 3);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int k = 0; k < 3; ++k) {
+        double sum = 0;
+        for (int dy = 0; dy < f; ++dy)
+          for (int dx = 0; dx < f; ++dx) sum += env.at(x * f + dx, std::min(y * f + dy, env.height - 1))[k];
+        out.at(x, y)[k] = static_cast<float>(sum / (f * f));
+      }
+  return out;
+}
+}  // namespace
+
+Image irradiance_map(const Image& full_env, int w, int h) {
+  const Image env = downsample(full_env, 512);
   std::vector<Vec3<double>> dir(static_cast<std::size_t>(env.width) * env.height);
   std::vector<Rgb<double>> le(dir.size());
   for (int y = 0; y < env.height; ++y) {
@@ -96,11 +109,24 @@ Image irradiance_map(const Image& env, int w, int h) {
   return out;
 }
 
-ShadingTables shading_tables(const Scene& s) {
+std::string material_fingerprint(const Material& m) {
+  nlohmann::json j = material_to_json(m);
+  j.erase("name");
+  j.erase("description");
+  j.erase("fit");
+  return j.dump();
+}
+
+ShadingTables shading_tables(const Scene& s, const std::map<std::string, Material>& overrides) {
   ShadingTables t;
   t.materials = s.used_materials();
   if (s.environment) {
-    for (const auto& name : t.materials) t.albedo.push_back(specular_albedo_table(s.materials.at(name)));
+    for (const auto& name : t.materials) {
+      const auto it = overrides.find(name);
+      const Material& m = it != overrides.end() ? it->second : s.materials.at(name);
+      t.albedo.push_back(specular_albedo_table(m));
+      t.albedo_of.push_back(material_fingerprint(m));
+    }
     t.irradiance = irradiance_map(s.environment->radiance);
   }
   return t;

@@ -83,7 +83,7 @@ cli_test(render_list 0 "sphere_point .*point light" -- ${BK} render --list)
 cli_test(render_builtin 0 "wrote .*sp\\.exr and .*sp\\.png" -- ${BK} render sphere_point --width 96 --height 72 -o ${OUT}/sp.exr)
 cli_test(render_compare 0 "raster vs reference: interior" -- ${BK} render sphere_env --width 96 --height 72 --compare)
 cli_test(render_material_swap 0 "frame" -- ${BK} render material_grid --width 96 --height 72 --material ${M}/copper_v_cavity.json -o ${OUT}/grid_cu.exr)
-cli_test(render_bad_scene 2 "bad_scene.json: key \"camera.fov_y\": expected a number in \\(0, 179\\]" -- ${BK} render ${BAD}/bad_scene.json -o ${OUT}/x.exr)
+cli_test(render_bad_scene 2 "bad_scene.json: key \"camera.fov_y\": expected a number in \\[0.01, 179\\]" -- ${BK} render ${BAD}/bad_scene.json -o ${OUT}/x.exr)
 cli_test(render_bad_scene_material 2 "negative_alpha.json: key \"alpha\"" -- ${BK} render ${BAD}/scene_bad_material.json -o ${OUT}/x.exr)
 cli_test(render_unknown 2 "neither a scene file nor a built-in scene" -- ${BK} render no_such_scene -o ${OUT}/x.exr)
 cli_test(render_bad_ext 2 "written as EXR" -- ${BK} render sphere_point -o ${OUT}/x.png)
@@ -97,3 +97,8 @@ cli_test(glsl_scene_max_error 0 "applied sphere: exact dielectric Fresnel -> Sch
 set_tests_properties(cli.glsl_scene_max_error PROPERTIES FIXTURES_SETUP pruned_frag)
 add_test(NAME cli.glsl_scene_valid COMMAND ${GLSLANG_VALIDATOR} -S frag ${OUT}/sphere_point_pruned.frag)
 set_tests_properties(cli.glsl_scene_valid PROPERTIES LABELS quick FIXTURES_REQUIRED pruned_frag)
+# bad input leaves nothing behind
+add_test(NAME cli.render_bad_input_writes_nothing
+         COMMAND sh -c "rm -f \"$2\" \"$3\"; \"$1\" render \"$4\" -o \"$2\"; rc=$?; [ $rc -eq 2 ] && [ ! -e \"$2\" ] && [ ! -e \"$3\" ]"
+                 sh ${BK} ${OUT}/nothing.exr ${OUT}/nothing.png ${BAD}/bad_scene.json)
+set_tests_properties(cli.render_bad_input_writes_nothing PROPERTIES LABELS quick)

@@ -39,6 +39,15 @@ std::vector<Pair> make_pairs(double alpha) {
     for (double to : thetas)
       for (double dphi : {0.0, 0.7, 2.0, 3.14159})
         push(spherical_direction(ti, 0.3), spherical_direction(to, 0.3 + dphi));
+  // at and below the horizon: f must be exactly 0 on both sides
+  for (double tb : {1.5707963267948966, 1.58, 2.0, 3.0})
+    for (double ta : {0.0, 0.7, 1.5})
+      for (int swap = 0; swap < 2; ++swap) {
+        const glm::dvec3 a = spherical_direction(ta, 0.4), b = spherical_direction(tb, 2.0);
+        const glm::dvec3& wi = swap ? b : a;
+        const glm::dvec3& wo = swap ? a : b;
+        out.push_back({{float(wi.x), float(wi.y), float(wi.z)}, {float(wo.x), float(wo.y), float(wo.z)}});
+      }
   montecarlo::Pcg32 rng(7, 11);
   for (int i = 0; i < 1500; ++i) {
     const double t = 3.0 * rng.next_double();  // tan(theta_h) / alpha up to 3

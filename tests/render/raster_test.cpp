@@ -167,37 +167,43 @@ TEST(SceneShader, EmitsOnlyWhatTheSceneNeeds) {
 }
 
 TEST_F(Raster, PruningStaysWithinTheBudgetOnTheImage) {
-  const Scene s = small("sphere_point");
-  const ShadingTables t = shading_tables(s);
-  const RenderBuffers full = render_raster(s, t, generate_scene_shader(s));
-  for (double budget : {0.005, 0.05}) {
-    const PruneResult pr = prune(s, t, full, budget);
-    bool any = false;
-    for (const auto& st : pr.steps) {
-      if (st.accepted) {
-        EXPECT_LE(st.error, budget) << st.change;
-      }
-      any |= st.accepted;
-    }
-    const auto sh = generate_scene_shader(s, {false, pr.materials});
-    const RenderBuffers pruned = render_raster(s, t, sh);
-    // measured on the GPU image: max |change| / peak radiance, per material
-    double peak = 0, worst = 0;
-    for (int y = 0; y < full.color.height; ++y)
-      for (int x = 0; x < full.color.width; ++x)
-        for (int c = 0; c < 3; ++c) {
-          if (full.position.at(x, y)[3] != 1.0f) continue;  // the sphere
-          peak = std::max(peak, double(full.color.at(x, y)[c]));
-          worst = std::max(worst, std::abs(double(full.color.at(x, y)[c]) - pruned.color.at(x, y)[c]));
+  for (const char* name : {"sphere_point", "sphere_env"}) {
+    const Scene s = small(name);
+    const ShadingTables t = shading_tables(s);
+    const RenderBuffers full = render_raster(s, t, generate_scene_shader(s));
+    for (double budget : {0.005, 0.05}) {
+      const PruneResult pr = prune(s, t, full, budget);
+      bool any = false;
+      for (const auto& st : pr.steps) {
+        if (st.accepted) {
+          EXPECT_LE(st.error, budget) << st.change;
         }
-    std::printf("budget %.3f: %s, image error %.4f of peak\n", budget, any ? "swaps applied" : "no swap", worst / peak);
-    EXPECT_LE(worst / peak, budget + 1e-4);
-    if (budget == 0.05) {
-      EXPECT_TRUE(any);  // Schlick is within 5% for this plastic
-      EXPECT_EQ(sh.fragment.find("bk_fresnel_dielectric"), std::string::npos);
-    } else {
-      EXPECT_FALSE(any);
-      EXPECT_NE(sh.fragment.find("bk_fresnel_dielectric"), std::string::npos);
+        any |= st.accepted;
+      }
+      const auto sh = generate_scene_shader(s, {false, pr.materials});
+      // the tables of the original materials do not fit the pruned shader
+      if (any && s.environment) {
+        EXPECT_THROW(render_raster(s, t, sh), std::invalid_argument);
+      }
+      const RenderBuffers pruned = render_raster(s, shading_tables(s, pr.materials), sh);
+      // measured on the GPU image: max |change| / peak radiance, on the sphere (object 1)
+      double peak = 0, worst = 0;
+      for (int y = 0; y < full.color.height; ++y)
+        for (int x = 0; x < full.color.width; ++x)
+          for (int c = 0; c < 3; ++c) {
+            if (full.position.at(x, y)[3] != 1.0f) continue;
+            peak = std::max(peak, double(full.color.at(x, y)[c]));
+            worst = std::max(worst, std::abs(double(full.color.at(x, y)[c]) - pruned.color.at(x, y)[c]));
+          }
+      std::printf("%s, budget %.3f: %s, image error %.4f of peak\n", name, budget, any ? "swaps applied" : "no swap", worst / peak);
+      EXPECT_LE(worst / peak, budget + 1e-4) << name;
+      if (budget == 0.05) {
+        EXPECT_TRUE(any) << name;  // Schlick is within 5% for this plastic
+        EXPECT_EQ(sh.fragment.find("bk_fresnel_dielectric"), std::string::npos) << name;
+      } else {
+        EXPECT_FALSE(any) << name;
+        EXPECT_NE(sh.fragment.find("bk_fresnel_dielectric"), std::string::npos) << name;
+      }
     }
   }
 }

@@ -86,14 +86,15 @@ class Reader {
       c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", lo, hi, lo_open, range);
     return c;
   }
-  /// Three finite numbers [x, y, z]; nonzero: a direction, which must not be (0, 0, 0).
-  Vec3<double> vec3(const std::string& key, bool nonzero = false) {
+  /// Three numbers [x, y, z] in [-1e6, 1e6]; direction: also of length at least 1e-6.
+  Vec3<double> vec3(const std::string& key, bool direction = false) {
     const json& v = at(key);
     if (!v.is_array() || v.size() != 3) fail(key, "expected an array [x, y, z], found " + type_name(v));
     Vec3<double> c;
     for (int i = 0; i < 3; ++i)
-      c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", -kHuge, kHuge, false, "(finite)");
-    if (nonzero && c.x == 0 && c.y == 0 && c.z == 0) fail(key, "expected a non-zero direction, found [0, 0, 0]");
+      c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", -1e6, 1e6, false, "in [-1e6, 1e6]");
+    if (direction && !(std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z) >= 1e-6))
+      fail(key, "expected a direction (length at least 1e-6), found " + v.dump());
     return c;
   }
   int integer(const std::string& key, int lo, int hi) {
@@ -131,7 +132,6 @@ class Reader {
     return x;
   }
 
-  static constexpr double kHuge = 1e300;
   const json& j_;
   std::string source_;
   std::string prefix_;

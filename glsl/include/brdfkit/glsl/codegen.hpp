@@ -49,6 +49,9 @@ std::string uniform_block_name(const Material& m);
 /// vec3 N, vec3 X, vec3 Y)`; the GLSL is valid as 330 core and as 300 es.
 std::string generate_brdf_explorer(const Material& m);
 
+/// Text safe inside a // comment: control characters (a newline would end it) become spaces.
+std::string comment_text(const std::string& s);
+
 /// A GLSL float literal that round-trips a float: always with a '.' or an exponent.
 std::string literal(double v);
 

@@ -21,7 +21,7 @@ Mesh tessellate(const Object& o);
 
 /// A ray-triangle soup for the reference renderer (OBJ meshes only).
 struct Triangles {
-  std::vector<Vec3<double>> p0, e1, e2, n0, n1, n2, t0;
+  std::vector<Vec3<double>> p0, e1, e2, n0, n1, n2, t0, t1, t2;
   Vec3<double> center{0};
   double radius = 0;
 };

@@ -41,6 +41,8 @@ struct Object {
   double scale = 1;
 };
 
+inline constexpr std::size_t kMaxLights = 12;  ///< each shadowing light takes one of the 16 texture units
+
 struct Light {
   enum class Type { point, directional } type = Type::point;
   Vec3<double> position{0, 5, 0};   ///< point

@@ -12,6 +12,8 @@
 // ignores occlusion; neither renderer shadows the environment.
 #pragma once
 
+#include <map>
+#include <string>
 #include <vector>
 
 #include "brdfkit/brdf/material.hpp"
@@ -40,9 +42,14 @@ Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv);
 struct ShadingTables {
   std::vector<std::string> materials;                 ///< used materials, in shader order
   std::vector<std::vector<Rgb<double>>> albedo;       ///< per material (empty without environment)
+  std::vector<std::string> albedo_of;                 ///< the material JSON each albedo row belongs to
   Image irradiance;                                   ///< empty without environment
 };
-ShadingTables shading_tables(const Scene& s);
+/// overrides: per material key, the material a pruned shader emits instead (its albedo rows
+/// must be the pruned material's, or the environment term would not match the shader's BRDF).
+ShadingTables shading_tables(const Scene& s, const std::map<std::string, Material>& overrides = {});
+/// The material JSON text that ShadingTables::albedo_of records.
+std::string material_fingerprint(const Material& m);
 
 /// The world-space local frame of a shading point: n, and t made orthogonal to n; b = n x t.
 struct Frame {
