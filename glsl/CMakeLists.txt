@@ -9,11 +9,12 @@ target_link_libraries(brdfkit_glsl PUBLIC brdfkit::brdf PRIVATE $<BUILD_INTERFAC
 target_compile_definitions(brdfkit_glsl PRIVATE BRDFKIT_VERSION_STRING="${PROJECT_VERSION}")
 brdfkit_install_module(brdfkit_glsl glsl)
 
-# The headless GL part: EGL surfaceless/device, GL entry points from libOpenGL (glvnd).
+# The headless GL part: EGL surfaceless/device, or OSMesa loaded at run time; GL entry points
+# come from the context's implementation (detail/gl_api.hpp), so no GL library is linked.
 set(OpenGL_GL_PREFERENCE GLVND)
-find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 add_library(brdfkit_glsl_gl src/gl_context.cpp)
 add_library(brdfkit::glsl_gl ALIAS brdfkit_glsl_gl)
-target_link_libraries(brdfkit_glsl_gl PUBLIC brdfkit::glsl PRIVATE OpenGL::OpenGL OpenGL::EGL
+target_link_libraries(brdfkit_glsl_gl PUBLIC brdfkit::glsl PRIVATE OpenGL::EGL ${CMAKE_DL_LIBS}
                       $<BUILD_INTERFACE:brdfkit_options>)
 brdfkit_install_module(brdfkit_glsl_gl glsl_gl)

@@ -10,7 +10,7 @@ packages=(
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gnuplot-nox glslang-tools
   libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
-  libtinyobjloader-dev spirv-tools
+  libtinyobjloader-dev spirv-tools libosmesa6
 )
 missing=()
 for p in "${packages[@]}"; do

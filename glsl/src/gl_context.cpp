@@ -1,15 +1,54 @@
-#define GL_GLEXT_PROTOTYPES 1
 #include "brdfkit/glsl/gl_context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
-#include <GL/glcorearb.h>
+#include <dlfcn.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
+#include "brdfkit/glsl/detail/gl_api.hpp"
+
 namespace brdfkit::glsl {
+
+namespace detail {
 namespace {
+const GlApi* g_current = nullptr;
+}
+const GlApi& gl_api() {
+  if (!g_current) throw std::logic_error("brdfkit: a GL call without a current brdfkit::glsl::GlContext");
+  return *g_current;
+}
+}  // namespace detail
+
+namespace {
+
+// Fills the table; false (naming the first missing function) if one is missing.
+template <class Get>
+bool load_gl(detail::GlApi& api, Get get, std::string* why) {
+#define BRDFKIT_GL_LOAD(type, name)                                  \
+  api.fn_##name = reinterpret_cast<type>(get(#name));                \
+  if (!api.fn_##name) {                                              \
+    *why = std::string("the GL implementation has no ") + #name;     \
+    return false;                                                    \
+  }
+  BRDFKIT_GL_FUNCTIONS(BRDFKIT_GL_LOAD)
+#undef BRDFKIT_GL_LOAD
+  return true;
+}
+
+// OSMesa, declared here (values from GL/osmesa.h) so that neither its header nor its library is
+// needed to build: it is dlopen'ed when EGL fails.
+using OSMesaContext = struct osmesa_context*;
+using OSMesaCreateContextAttribsFn = OSMesaContext (*)(const int*, OSMesaContext);
+using OSMesaDestroyContextFn = void (*)(OSMesaContext);
+using OSMesaMakeCurrentFn = unsigned char (*)(OSMesaContext, void*, unsigned, int, int);
+using OSMesaGetProcAddressFn = void (*(*)(const char*))();
+constexpr int kOsmesaFormat = 0x22, kOsmesaDepthBits = 0x30, kOsmesaStencilBits = 0x31, kOsmesaAccumBits = 0x32,
+              kOsmesaProfile = 0x33, kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37;
+constexpr unsigned kGlRgba = 0x1908, kGlUnsignedByte = 0x1401;
 
 EGLDisplay open_display(std::string* why) {
   auto get_platform_display =
@@ -54,15 +93,40 @@ GLuint compile(GLenum type, const std::string& src) {
 
 }  // namespace
 
-std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why) {
+GlContext::GlContext() : gl_(std::make_unique<detail::GlApi>()) {}
+
+std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why, Backend backend) {
   std::string reason;
   if (!why) why = &reason;
+  if (backend == Backend::automatic) {
+    if (const char* env = std::getenv("BRDFKIT_GL_BACKEND")) {
+      if (std::strcmp(env, "egl") == 0) backend = Backend::egl;
+      else if (std::strcmp(env, "osmesa") == 0) backend = Backend::osmesa;
+    }
+  }
+  std::unique_ptr<GlContext> ctx(new GlContext);
+  ctx->api_ = api;
+  std::string egl_why, osmesa_why;
+  if (backend != Backend::osmesa) {
+    if (ctx->init_egl(api, &egl_why)) return ctx;
+    if (backend == Backend::egl) {
+      *why = "EGL: " + egl_why;
+      return nullptr;
+    }
+  }
+  if (api == Api::gl45_core && ctx->init_osmesa(&osmesa_why)) return ctx;
+  if (api != Api::gl45_core) osmesa_why = "OSMesa offers desktop GL only, not GLES";
+  *why = (backend == Backend::osmesa ? std::string() : "EGL: " + egl_why + "; ") + "OSMesa: " + osmesa_why;
+  return nullptr;
+}
+
+bool GlContext::init_egl(Api api, std::string* why) {
   EGLDisplay d = open_display(why);
-  if (d == EGL_NO_DISPLAY) return nullptr;
+  if (d == EGL_NO_DISPLAY) return false;
   if (!eglBindAPI(api == Api::gles32 ? EGL_OPENGL_ES_API : EGL_OPENGL_API)) {
     *why = "eglBindAPI failed";
     eglTerminate(d);
-    return nullptr;
+    return false;
   }
   const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, api == Api::gles32 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT,
                                    EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
@@ -74,7 +138,7 @@ std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why) {
     if (!eglChooseConfig(d, any, &config, 1, &n) || n < 1) {
       *why = "no EGL config for the requested API";
       eglTerminate(d);
-      return nullptr;
+      return false;
     }
   }
   const EGLint gl_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
@@ -85,27 +149,76 @@ std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why) {
     *why = "eglCreateContext/eglMakeCurrent failed for " + std::string(api == Api::gles32 ? "GLES 3.2" : "GL 4.5 core");
     if (c != EGL_NO_CONTEXT) eglDestroyContext(d, c);
     eglTerminate(d);
-    return nullptr;
+    return false;
   }
-  std::unique_ptr<GlContext> ctx(new GlContext);
-  ctx->display_ = d;
-  ctx->context_ = c;
-  ctx->api_ = api;
-  return ctx;
+  display_ = d;
+  context_ = c;
+  backend_ = Backend::egl;
+  if (!load_gl(*gl_, [](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }, why)) {
+    eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    eglDestroyContext(d, c);
+    eglTerminate(d);
+    display_ = context_ = nullptr;
+    return false;
+  }
+  detail::g_current = gl_.get();
+  return true;
+}
+
+bool GlContext::init_osmesa(std::string* why) {
+  void* lib = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_LOCAL);
+  if (!lib) lib = dlopen("libOSMesa.so", RTLD_NOW | RTLD_LOCAL);
+  if (!lib) {
+    *why = "libOSMesa.so.8 not found (Debian: libosmesa6)";
+    return false;
+  }
+  osmesa_ = lib;
+  const auto create = reinterpret_cast<OSMesaCreateContextAttribsFn>(dlsym(lib, "OSMesaCreateContextAttribs"));
+  const auto make_current = reinterpret_cast<OSMesaMakeCurrentFn>(dlsym(lib, "OSMesaMakeCurrent"));
+  const auto get_proc = reinterpret_cast<OSMesaGetProcAddressFn>(dlsym(lib, "OSMesaGetProcAddress"));
+  if (!create || !make_current || !get_proc) {
+    *why = "libOSMesa lacks OSMesaCreateContextAttribs/MakeCurrent/GetProcAddress";
+    return false;
+  }
+  const int attribs[] = {kOsmesaFormat, static_cast<int>(kGlRgba), kOsmesaDepthBits, 24, kOsmesaStencilBits, 0,
+                         kOsmesaAccumBits, 0, kOsmesaProfile, kOsmesaCoreProfile, kOsmesaMajor, 4, kOsmesaMinor, 5, 0};
+  OSMesaContext c = create(attribs, nullptr);
+  if (!c) {
+    *why = "OSMesaCreateContextAttribs failed for GL 4.5 core";
+    return false;
+  }
+  const auto destroy = reinterpret_cast<OSMesaDestroyContextFn>(dlsym(lib, "OSMesaDestroyContext"));
+  buffer_.assign(4 * 4 * 4, 0);  // rendering goes to brdfkit's own framebuffers
+  if (!make_current(c, buffer_.data(), kGlUnsignedByte, 4, 4) ||
+      !load_gl(*gl_, [get_proc](const char* name) { return reinterpret_cast<void*>(get_proc(name)); }, why)) {
+    if (why->empty()) *why = "OSMesaMakeCurrent failed";
+    if (destroy) destroy(c);
+    return false;
+  }
+  context_ = c;
+  backend_ = Backend::osmesa;
+  detail::g_current = gl_.get();
+  return true;
 }
 
 GlContext::~GlContext() {
-  if (display_) {
+  if (detail::g_current == gl_.get()) detail::g_current = nullptr;
+  if (backend_ == Backend::egl && display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
     eglTerminate(display_);
   }
+  if (backend_ == Backend::osmesa && context_ && osmesa_) {
+    const auto destroy = reinterpret_cast<OSMesaDestroyContextFn>(dlsym(osmesa_, "OSMesaDestroyContext"));
+    if (destroy) destroy(static_cast<OSMesaContext>(context_));
+  }
+  // libOSMesa stays loaded: unloading a GL driver while the process runs is not safe
 }
 
 std::string GlContext::renderer() const {
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const char* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  return std::string(r ? r : "?") + ", " + (v ? v : "?");
+  return std::string(r ? r : "?") + ", " + (v ? v : "?") + (backend_ == Backend::osmesa ? " (OSMesa)" : " (EGL)");
 }
 
 unsigned compile_program(const std::string& vertex, const std::string& fragment) {

@@ -1,5 +1,4 @@
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/glcorearb.h>
+#include "brdfkit/glsl/detail/gl_api.hpp"
 
 #include <algorithm>
 #include <chrono>

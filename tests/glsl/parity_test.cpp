@@ -89,10 +89,11 @@ void compare(const Material& m, const std::vector<Pair>& pairs, const std::vecto
 
 class GlParity : public ::testing::Test {};
 
-void run_parity(GlContext::Api api, Target target, const std::vector<double>& alphas) {
+void run_parity(GlContext::Api api, Target target, const std::vector<double>& alphas,
+                GlContext::Backend backend = GlContext::Backend::automatic) {
   std::string why;
-  auto ctx = GlContext::create(api, &why);
-  if (!ctx) GTEST_SKIP() << "no EGL/Mesa context (" << why << "); install libegl-mesa0 libgl1-mesa-dri";
+  auto ctx = GlContext::create(api, &why, backend);
+  if (!ctx) GTEST_SKIP() << "no headless GL context (" << why << "); install libegl-mesa0 libgl1-mesa-dri libosmesa6";
   std::printf("GL: %s\n", ctx->renderer().c_str());
   const std::string version = target == Target::es300 ? "#version 300 es" : "#version 330 core";
   for (double alpha : alphas) {
@@ -118,6 +119,11 @@ void run_parity(GlContext::Api api, Target target, const std::vector<double>& al
 TEST_F(GlParity, Gl45CoreRunsGlsl330) { run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01, 0.05, 0.2, 1.0}); }
 
 TEST_F(GlParity, Gles32RunsGlslEs300) { run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}); }
+
+// The fallback: the same numbers through OSMesa (GL 4.5 core, loaded at run time).
+TEST_F(GlParity, OsmesaFallbackRunsGlsl330) {
+  run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01}, GlContext::Backend::osmesa);
+}
 
 // The world-space wrapper: the same values as the local function after the frame change.
 TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {

@@ -62,6 +62,15 @@ TEST_F(Raster, BuiltInScenesMatchTheReference) {
   }
 }
 
+TEST(RasterFallback, OsmesaRendersTheSameScene) {
+  std::string why;
+  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why, glsl::GlContext::Backend::osmesa);
+  if (!ctx) GTEST_SKIP() << "no OSMesa (" << why << "); install libosmesa6";
+  const Scene s = small("sphere_point");
+  const ShadingTables t = shading_tables(s);
+  expect_within_tolerance(compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)), "OSMesa");
+}
+
 TEST_F(Raster, ObjMeshMatchesTheReference) {
   Scene s = small("sphere_point");
   Object mesh;

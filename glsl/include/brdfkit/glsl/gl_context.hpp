@@ -1,6 +1,8 @@
 // A headless OpenGL context: EGL on the surfaceless platform (Mesa), or the EGL device platform,
-// no display and no loader (GL entry points from libOpenGL through glvnd). With Mesa's llvmpipe
-// this gives GL 4.5 core and GLES 3.2 on any machine, GPU or not.
+// with no display; OSMesa (libOSMesa.so.8, loaded at run time) is the fallback when EGL cannot
+// make a context. GL entry points are loaded from whichever made the context. With Mesa's
+// llvmpipe this gives GL 4.5 core (and, through EGL, GLES 3.2) on any machine, GPU or not.
+// The environment variable BRDFKIT_GL_BACKEND=egl|osmesa forces one backend.
 #pragma once
 
 #include <memory>
@@ -9,23 +11,37 @@
 
 namespace brdfkit::glsl {
 
+namespace detail {
+struct GlApi;
+}
+
 class GlContext {
  public:
   enum class Api { gl45_core, gles32 };
-  /// nullptr (and the reason in *why) when no EGL implementation can make a context.
-  static std::unique_ptr<GlContext> create(Api api, std::string* why);
+  enum class Backend { automatic, egl, osmesa };
+  /// nullptr (and the reasons in *why) when no backend can make a context. automatic: EGL, then
+  /// OSMesa (GL 4.5 core only), unless BRDFKIT_GL_BACKEND says otherwise. One context at a time
+  /// is current; GL calls go to the one created last.
+  static std::unique_ptr<GlContext> create(Api api, std::string* why, Backend backend = Backend::automatic);
   ~GlContext();
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
 
-  std::string renderer() const;  ///< GL_RENDERER / GL_VERSION
+  std::string renderer() const;  ///< GL_RENDERER / GL_VERSION (backend)
   Api api() const { return api_; }
+  Backend backend() const { return backend_; }
 
  private:
-  GlContext() = default;
-  void* display_ = nullptr;
-  void* context_ = nullptr;
+  GlContext();
+  bool init_egl(Api api, std::string* why);
+  bool init_osmesa(std::string* why);
+  void* display_ = nullptr;  // EGL
+  void* context_ = nullptr;  // EGL or OSMesa
+  void* osmesa_ = nullptr;   // the dlopen handle
+  std::vector<unsigned char> buffer_;  // OSMesa's (unused) default framebuffer
   Api api_ = Api::gl45_core;
+  Backend backend_ = Backend::egl;
+  std::unique_ptr<detail::GlApi> gl_;
 };
 
 /// Compiles and links; throws std::runtime_error with the driver's log.
