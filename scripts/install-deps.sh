@@ -2,11 +2,13 @@
 # Installs brdfkit's build and test dependencies from Debian 12's archive. Idempotent: when
 # every package is already installed it does nothing (and needs no network).
 set -euo pipefail
+# openimageio-tools: Debian 12's OpenImageIOConfig.cmake names its tools (/usr/bin/iconvert...)
+# as imported targets, and find_package fails where they are absent (--no-install-recommends).
 packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
   libceres-dev libeigen3-dev
-  libopenexr-dev libopenimageio-dev
+  libopenexr-dev libopenimageio-dev openimageio-tools
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gnuplot-nox glslang-tools
   libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
