@@ -46,26 +46,13 @@ void bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kPara
 
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
-  std::unique_ptr<ceres::LossFunction> robust;
   std::vector<double> x;
 };
-
-ceres::LossFunction* make_robust(const Robust& r) {
-  switch (r.kind) {
-    case Robust::Kind::huber: return new ceres::HuberLoss(r.scale);
-    case Robust::Kind::cauchy: return new ceres::CauchyLoss(r.scale);
-    case Robust::Kind::soft_l1: return new ceres::SoftLOneLoss(r.scale);
-    default: return nullptr;
-  }
-}
 
 Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x0,
               const FitOptions& o) {
   Problem pr;
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  pr.problem = std::make_unique<ceres::Problem>(po);
-  pr.robust.reset(make_robust(o.robust));
+  pr.problem = std::make_unique<ceres::Problem>();
   pr.x = x0;
   double* x = pr.x.data();
   pr.problem->AddParameterBlock(x, kParams);
@@ -81,10 +68,12 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
       pr.problem->SetParameterLowerBound(x, i, lo[i]);
       pr.problem->SetParameterUpperBound(x, i, hi[i]);
     }
+  // Compressed blocks (residual.cpp): the same LM steps as 3 rows per sample, at 11 rows per
+  // block. The robust loss is applied per residual inside the block.
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   for (std::size_t b = 0; b < data.size(); b += bs)
-    pr.problem->AddResidualBlock(make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b)),
-                                 pr.robust.get(), x);
+    pr.problem->AddResidualBlock(
+        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true), nullptr, x);
   return pr;
 }
 
@@ -148,8 +137,8 @@ void linear_albedos(const measured::Table& sel, const std::vector<double>& shape
 }
 
 double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x,
-                  Loss loss) {
-  ceres::CostFunction* cf = make_block_cost(s, loss, data.data(), data.size());
+                  const FitOptions& o) {
+  ceres::CostFunction* cf = make_block_cost(s, o.loss, data.data(), data.size(), o.robust);
   std::vector<double> r(3 * data.size());
   const double* params[] = {x.data()};
   cf->Evaluate(params, r.data(), nullptr);
@@ -162,19 +151,19 @@ double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& 
 // Every k-th sample after sorting by theta_h: a subsample stratified by theta_h.
 measured::Table stratified(const measured::Table& sel, std::size_t target) {
   if (target == 0 || sel.samples.size() <= target) return sel;
-  std::vector<std::size_t> idx(sel.samples.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  auto cos_h = [&](std::size_t i) {
+  // (cos theta_h, index) pairs, sorted by decreasing cos theta_h, ties by index (a stable order)
+  std::vector<std::pair<double, std::size_t>> key(sel.samples.size());
+  for (std::size_t i = 0; i < key.size(); ++i) {
     const Vec3<double> h = sel.samples[i].wi + sel.samples[i].wo;
-    return h.z / std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
-  };
-  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return cos_h(a) > cos_h(b); });
-  measured::Table out = sel;
-  out.samples.clear();
+    key[i] = {-h.z / std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z), i};
+  }
+  std::sort(key.begin(), key.end());
+  measured::Table out = sel.without_samples();
+  out.samples.reserve(target);
   const double step = static_cast<double>(sel.samples.size()) / static_cast<double>(target);
   double wsum = 0;
   for (std::size_t k = 0; k < target; ++k) {
-    out.samples.push_back(sel.samples[idx[static_cast<std::size_t>(k * step)]]);
+    out.samples.push_back(sel.samples[key[static_cast<std::size_t>(k * step)].second]);
     wsum += out.samples.back().weight;
   }
   for (auto& s : out.samples) s.weight /= wsum;
@@ -277,8 +266,8 @@ MaterialParams<double> unpack(const MaterialParams<double>& s, const std::vector
 }
 
 measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
-  measured::Table out = data;
-  out.samples.clear();
+  measured::Table out = data.without_samples();
+  out.samples.reserve(data.samples.size());
   const double c = std::cos(cutoff_deg * math::kPi / 180);
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
@@ -380,7 +369,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     x[kLogAlphaX] = x[kLogAlphaY] = log_clamp(alpha);
     const std::vector<double> s = shapes(unpack(structure, x), first_data);
     linear_albedos(first, s, lambert, x);
-    grid.push_back({alpha, loss_value(structure, first_data, x, o.loss), x});
+    grid.push_back({alpha, loss_value(structure, first_data, x, o), x});
   }
   // 2. LM from the best grid points, at least two grid steps apart
   std::vector<std::size_t> order(grid.size());
@@ -440,7 +429,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
       double* jacs[] = {jac.data()};
       for (std::size_t blk = b0; blk < b1; ++blk) {
         const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
-        std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n));
+        std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
         cf->Evaluate(params, r.data(), jacs);
         for (std::size_t smp = 0; smp < n; ++smp) {
           double g[kParams] = {};  // sum over the sample's channels of r_c j_c

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <thread>
 
 namespace brdfkit::fit {
 namespace {
@@ -54,14 +56,96 @@ MaterialParams<T> params_from(const MaterialParams<double>& s, const T* x, bool 
   return p;
 }
 
+// The robust loss rho, applied per residual as the exact reformulation
+// r' = sign(r) sqrt(rho(r^2)): the solver minimises 1/2 sum r'^2 = 1/2 sum rho(r^2), the robust
+// objective of every single residual. (Ceres' own LossFunction acts on a whole residual block,
+// i.e. on the summed squares of 1024 samples, which would down-weight blocks, not outliers.)
+// dr'/dr = rho'(s) |r| / sqrt(rho(s)), which tends to rho'(0) = 1 as r -> 0.
+struct RobustTransform {
+  Robust::Kind kind;
+  double b;  // a^2
+  explicit RobustTransform(const Robust& r) : kind(r.kind), b(r.scale * r.scale) {}
+  // rho(s) and rho'(s), the functions of Ceres' HuberLoss, CauchyLoss and SoftLOneLoss, in
+  // forms without cancellation for s << a^2 (Ceres' soft_l1, 2b (sqrt(1 + s/b) - 1), keeps
+  // only ~1e-10 of relative precision there)
+  void rho(double s, double& v, double& d) const {
+    switch (kind) {
+      case Robust::Kind::huber:
+        if (s <= b) {
+          v = s, d = 1;
+        } else {
+          const double r = std::sqrt(s), a = std::sqrt(b);
+          v = 2 * a * r - b, d = a / r;
+        }
+        return;
+      case Robust::Kind::cauchy: v = b * std::log1p(s / b), d = 1 / (1 + s / b); return;
+      case Robust::Kind::soft_l1: {
+        const double q = std::sqrt(1 + s / b);
+        v = 2 * s / (q + 1), d = 1 / q;
+        return;
+      }
+      case Robust::Kind::none: v = s, d = 1; return;
+    }
+  }
+  // r in, r' out; returns dr'/dr
+  double apply(double& r) const {
+    if (kind == Robust::Kind::none) return 1;
+    const double s = r * r;
+    double v, d;
+    rho(s, v, d);
+    if (!(s > 0) || !(v > 0)) return d;
+    const double root = std::sqrt(v), scale = d * std::abs(r) / root;
+    r = std::copysign(root, r);
+    return scale;
+  }
+};
+
+// Cholesky with a rank cut: R (upper triangular, row-major n x n) with
+// R^T R = A for positive semidefinite A; a pivot below 1e-12 of its diagonal (a column that the
+// block's data cannot distinguish from earlier ones, or a fixed parameter's zero column) gives
+// a zero row. Then z with R^T z = b on the nonzero rows.
+void compress(const double* a, const double* b, int n, double* r, double* z) {
+  for (int i = 0; i < n * n; ++i) r[i] = 0;
+  for (int k = 0; k < n; ++k) {
+    double d = a[k * n + k];
+    for (int m = 0; m < k; ++m) d -= r[m * n + k] * r[m * n + k];
+    if (!(d > 1e-12 * a[k * n + k]) || !(d > 0)) {
+      z[k] = 0;
+      continue;
+    }
+    const double rk = std::sqrt(d);
+    r[k * n + k] = rk;
+    for (int j = k + 1; j < n; ++j) {
+      double v = a[k * n + j];
+      for (int m = 0; m < k; ++m) v -= r[m * n + k] * r[m * n + j];
+      r[k * n + j] = v / rk;
+    }
+    double v = b[k];
+    for (int m = 0; m < k; ++m) v -= r[m * n + k] * z[m];
+    z[k] = v / rk;
+  }
+}
+
 // N: derivative slots of the Jet, one per free nonlinear parameter (log alpha_x, log alpha_y,
 // fresnel 0, fresnel 1, in that order, skipping fixed ones).
+//
+// Two output forms of the same residuals:
+// - dense: 3 residuals per sample (one per channel) and their Jacobian rows;
+// - compressed: kParams + 1 residuals for the whole block. With J, r the dense block's
+//   Jacobian and residuals, it returns R (J^T J = R^T R, Cholesky) with residuals z
+//   (R^T z = J^T r) and one more residual e = sqrt(|r|^2 - |z|^2) whose Jacobian row is 0.
+//   Then cost (1/2 |r|^2), gradient (J^T r), normal matrix (J^T J) and its diagonal (the LM
+//   damping and Jacobi scaling) are those of the dense block, so Levenberg-Marquardt takes the
+//   same steps, but Ceres handles 11 rows per block instead of 3 per sample (3072): on a MERL
+//   table it no longer writes, zeroes and multiplies a 2.7M x 10 dense Jacobian. Without a
+//   Jacobian request only |r| is needed: z = 0, e = |r|.
 template <int N>
 class BlockCost : public ceres::CostFunction {
  public:
-  BlockCost(const MaterialParams<double>& s, Loss loss, const Prepared* samples, std::size_t count)
-      : s_(s), t_{loss}, samples_(samples), count_(count) {
-    set_num_residuals(static_cast<int>(3 * count));
+  BlockCost(const MaterialParams<double>& s, Loss loss, const Robust& robust, const Prepared* samples,
+            std::size_t count, bool compressed)
+      : s_(s), t_{loss}, robust_(robust), samples_(samples), count_(count), compressed_(compressed) {
+    set_num_residuals(compressed ? kParams + 1 : static_cast<int>(3 * count));
     mutable_parameter_block_sizes()->push_back(kParams);
     const std::vector<bool> free = free_parameters(s);
     for (int k = 0; k < 4; ++k)
@@ -69,9 +153,46 @@ class BlockCost : public ceres::CostFunction {
   }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
-    using J = ceres::Jet<double, N>;
-    const double* x = parameters[0];
     const bool jac = jacobians && jacobians[0];
+    if (!compressed_) {
+      rows(parameters[0], jac, [&](std::size_t row, double r, const int* idx, const double* val, int m) {
+        residuals[row] = r;
+        if (!jac) return;
+        double* jr = jacobians[0] + row * kParams;
+        for (int k = 0; k < kParams; ++k) jr[k] = 0;
+        for (int k = 0; k < m; ++k) jr[idx[k]] = val[k];
+      });
+      return true;
+    }
+    double ss = 0;
+    double a[kParams * kParams] = {}, b[kParams] = {};
+    rows(parameters[0], jac, [&](std::size_t, double r, const int* idx, const double* val, int m) {
+      ss += r * r;
+      for (int u = 0; u < m; ++u) {
+        b[idx[u]] += val[u] * r;
+        for (int v = 0; v < m; ++v) a[idx[u] * kParams + idx[v]] += val[u] * val[v];
+      }
+    });
+    for (int k = 0; k < kParams; ++k) residuals[k] = 0;
+    if (!jac) {
+      residuals[kParams] = std::sqrt(ss);
+      return true;
+    }
+    double* rm = jacobians[0];  // (kParams + 1) x kParams, row-major
+    compress(a, b, kParams, rm, residuals);
+    double zz = 0;
+    for (int k = 0; k < kParams; ++k) zz += residuals[k] * residuals[k];
+    residuals[kParams] = std::sqrt(std::max(0.0, ss - zz));
+    for (int k = 0; k < kParams; ++k) rm[kParams * kParams + k] = 0;
+    return true;
+  }
+
+ private:
+  // sink(row, residual, indices, values, count) for every residual row: its value and the
+  // nonzero entries of its Jacobian row (kd_c, ks_c and the nonlinear slots).
+  template <class Sink>
+  void rows(const double* x, bool jac, Sink&& sink) const {
+    using J = ceres::Jet<double, N>;
     const MaterialParams<double> pd = params_from<double>(s_, x, false);
     MaterialParams<J> pj;
     if (jac) {
@@ -81,6 +202,8 @@ class BlockCost : public ceres::CostFunction {
       pj = params_from<J>(s_, xj, false);
     }
     const double inv_pi = math::kInvPi;
+    int idx[2 + 4];
+    double val[2 + 4];
     for (std::size_t j = 0; j < count_; ++j) {
       const Prepared& smp = samples_[j];
       const double cos_i = smp.wi.z;
@@ -95,26 +218,26 @@ class BlockCost : public ceres::CostFunction {
       for (int c = 0; c < 3; ++c) {
         const double f = x[kKd + c] * inv_pi + x[kKs + c] * shape;
         const double v = f * cos_i;
-        const std::size_t row = 3 * j + static_cast<std::size_t>(c);
-        residuals[row] = smp.sw * (t_(v) - smp.y[c]);
+        double r = smp.sw * (t_(v) - smp.y[c]);
+        const double robust_scale = robust_.apply(r);
+        int m = 0;
         if (jac) {
-          const double dr_df = smp.sw * t_.derivative(v) * cos_i;
-          double* jr = jacobians[0] + row * kParams;
-          for (int k = 0; k < kParams; ++k) jr[k] = 0;
-          jr[kKd + c] = dr_df * inv_pi;
-          jr[kKs + c] = dr_df * shape;
-          for (int k = 0; k < nslots_; ++k) jr[slot_[k]] = dr_df * x[kKs + c] * ds[k];
+          const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
+          idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
+          idx[m] = kKs + c, val[m++] = dr_df * shape;
+          for (int k = 0; k < nslots_; ++k) idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[k];
         }
+        sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
     }
-    return true;
   }
 
- private:
   MaterialParams<double> s_;
   Transform t_;
+  RobustTransform robust_;
   const Prepared* samples_;
   std::size_t count_;
+  bool compressed_;
   int slot_[4] = {0, 0, 0, 0};
   int nslots_ = 0;
 };
@@ -144,32 +267,41 @@ struct NaiveResidual {
 
 std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   const Transform tr{loss};
-  std::vector<Prepared> out;
-  out.reserve(t.samples.size());
-  for (std::size_t i = 0; i < t.samples.size(); ++i) {
-    const measured::Sample& s = t.samples[i];
-    Prepared p;
-    p.wi = s.wi;
-    p.wo = s.wo;
-    p.g = half_vector(s.wi, s.wo);
-    p.sw = std::sqrt(s.weight);
-    const Rgb<double> f = t.f(i);
-    for (int c = 0; c < 3; ++c) p.y[c] = tr(f[c] * s.wi.z);
-    out.push_back(p);
+  std::vector<Prepared> out(t.samples.size());
+  auto range = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const measured::Sample& s = t.samples[i];
+      Prepared& p = out[i];
+      p.wi = s.wi;
+      p.wo = s.wo;
+      p.g = half_vector(s.wi, s.wo);
+      p.sw = std::sqrt(s.weight);
+      const Rgb<double> f = t.f(i);
+      for (int c = 0; c < 3; ++c) p.y[c] = tr(f[c] * s.wi.z);
+    }
+  };
+  // a MERL table has ~1M samples (log1p or cbrt each): worth a second core
+  const std::size_t n = out.size();
+  if (n < 100000 || std::thread::hardware_concurrency() < 2) {
+    range(0, n);
+  } else {
+    std::thread other(range, n / 2, n);
+    range(0, n / 2);
+    other.join();
   }
   return out;
 }
 
 ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss, const Prepared* samples,
-                                     std::size_t count) {
+                                     std::size_t count, const Robust& robust, bool compressed) {
   const std::vector<bool> free = free_parameters(s);
   const int n = static_cast<int>(std::count(free.begin() + kLogAlphaX, free.end(), true));
   switch (n) {
-    case 0: return new BlockCost<1>(s, loss, samples, count);  // Lambert: no nonlinear parameter
-    case 1: return new BlockCost<1>(s, loss, samples, count);
-    case 2: return new BlockCost<2>(s, loss, samples, count);
-    case 3: return new BlockCost<3>(s, loss, samples, count);
-    default: return new BlockCost<4>(s, loss, samples, count);
+    case 0:  // Lambert: no nonlinear parameter
+    case 1: return new BlockCost<1>(s, loss, robust, samples, count, compressed);
+    case 2: return new BlockCost<2>(s, loss, robust, samples, count, compressed);
+    case 3: return new BlockCost<3>(s, loss, robust, samples, count, compressed);
+    default: return new BlockCost<4>(s, loss, robust, samples, count, compressed);
   }
 }
 

@@ -97,6 +97,119 @@ TEST(BlockResidual, AgreesWithTheNaiveAutomaticResidual) {
     }
 }
 
+// The compressed block (kParams + 1 rows) has the dense block's cost, gradient J^T r and normal
+// matrix J^T J, so Levenberg-Marquardt takes the same steps on either; and without a Jacobian
+// request the same cost.
+TEST(BlockResidual, CompressedFormKeepsCostGradientAndNormalMatrix) {
+  for (const auto& js : structures())
+    for (const Robust& robust : {Robust{}, Robust{Robust::Kind::cauchy, 0.01}}) {
+      const Material m = test_support::material(js);
+      const std::vector<Prepared> data = samples(m.params, Loss::log, 300);
+      std::unique_ptr<ceres::CostFunction> dense(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust));
+      std::unique_ptr<ceres::CostFunction> comp(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust, true));
+      ASSERT_EQ(comp->num_residuals(), kParams + 1);
+      std::vector<double> x = pack(m.params);
+      for (double& v : x) v *= 1.05;
+      const double* params[] = {x.data()};
+      const std::size_t nd = 3 * data.size();
+      std::vector<double> rd(nd), jd(nd * kParams), rc(kParams + 1), jc((kParams + 1) * kParams), rc0(kParams + 1);
+      double* jds[] = {jd.data()};
+      double* jcs[] = {jc.data()};
+      ASSERT_TRUE(dense->Evaluate(params, rd.data(), jds));
+      ASSERT_TRUE(comp->Evaluate(params, rc.data(), jcs));
+      ASSERT_TRUE(comp->Evaluate(params, rc0.data(), nullptr));
+      auto sq = [](const std::vector<double>& v) {
+        double s = 0;
+        for (double e : v) s += e * e;
+        return s;
+      };
+      EXPECT_NEAR(sq(rc), sq(rd), 1e-12 * sq(rd)) << js;
+      EXPECT_NEAR(sq(rc0), sq(rd), 1e-12 * sq(rd)) << js;
+      double scale = 0;
+      for (int u = 0; u < kParams; ++u)
+        for (std::size_t i = 0; i < nd; ++i) scale = std::max(scale, jd[i * kParams + u] * jd[i * kParams + u]);
+      for (int u = 0; u < kParams; ++u) {
+        double gd = 0, gc = 0;
+        for (std::size_t i = 0; i < nd; ++i) gd += jd[i * kParams + u] * rd[i];
+        for (int i = 0; i <= kParams; ++i) gc += jc[i * kParams + u] * rc[i];
+        EXPECT_NEAR(gc, gd, 1e-9 * std::sqrt(scale * sq(rd))) << js << " gradient " << parameter_names()[u];
+        for (int v = 0; v < kParams; ++v) {
+          double ad = 0, ac = 0;
+          for (std::size_t i = 0; i < nd; ++i) ad += jd[i * kParams + u] * jd[i * kParams + v];
+          for (int i = 0; i <= kParams; ++i) ac += jc[i * kParams + u] * jc[i * kParams + v];
+          EXPECT_NEAR(ac, ad, 1e-9 * scale * static_cast<double>(nd)) << js << " J^T J " << u << "," << v;
+        }
+      }
+    }
+}
+
+// The robust loss acts on every residual: the block's cost is 1/2 sum rho(r_i^2) of the plain
+// residuals r_i (checked against Ceres' own loss functions one residual at a time), and its
+// Jacobian matches central differences (except within 1% of Huber's kink at |r| = a,
+// where central differences straddle the jump of rho'').
+TEST(BlockResidual, RobustLossActsOnEveryResidual) {
+  const Material m = test_support::material(structures()[0]);
+  const std::vector<Prepared> data = samples(m.params, Loss::ngan_l2, 60);
+  std::vector<double> x = pack(m.params);
+  for (double& v : x) v *= 1.1;
+  const double* params[] = {x.data()};
+  std::unique_ptr<ceres::CostFunction> plain(make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size()));
+  std::vector<double> r(3 * data.size()), rr(3 * data.size());
+  ASSERT_TRUE(plain->Evaluate(params, r.data(), nullptr));
+  double rms = 0;
+  for (double v : r) rms += v * v;
+  rms = std::sqrt(rms / static_cast<double>(r.size()));
+  const double a = 0.5 * rms;  // a scale inside the residuals' range, so both regimes occur
+  const std::pair<Robust::Kind, ceres::LossFunction*> kinds[] = {{Robust::Kind::huber, new ceres::HuberLoss(a)},
+                                                                  {Robust::Kind::cauchy, new ceres::CauchyLoss(a)},
+                                                                  {Robust::Kind::soft_l1, new ceres::SoftLOneLoss(a)}};
+  for (const auto& [kind, loss] : kinds) {
+    std::unique_ptr<ceres::LossFunction> rho(loss);
+    std::unique_ptr<ceres::CostFunction> cf(make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size(), {kind, a}));
+    ASSERT_TRUE(cf->Evaluate(params, rr.data(), nullptr));
+    double want = 0, got = 0;
+    int outside = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      double v[3];
+      rho->Evaluate(r[i] * r[i], v);
+      want += v[0];
+      got += rr[i] * rr[i];
+      EXPECT_GE(rr[i] * r[i], 0) << "the sign of the residual is kept";
+      outside += std::abs(r[i]) > a;
+    }
+    EXPECT_GT(outside, 10);
+    EXPECT_LT(outside, static_cast<int>(r.size()) - 10);
+    EXPECT_NEAR(got, want, 1e-12 * want);
+    // central differences, h = 1e-6 (ceres::GradientChecker's numeric Jacobian disagrees with
+    // both this and the analytic one by up to 2e-3 on these transformed residuals)
+    std::vector<double> jac(r.size() * kParams), r0(r.size());
+    double* js[] = {jac.data()};
+    ASSERT_TRUE(cf->Evaluate(params, r0.data(), js));
+    const std::vector<bool> free = free_parameters(m.params);
+    int near_kink = 0;
+    for (int k = 0; k < kParams; ++k) {
+      if (!free[static_cast<std::size_t>(k)]) continue;
+      const double h = 1e-6;
+      std::vector<double> xp = x, xm = x, rp(r.size()), rm(r.size());
+      xp[k] += h, xm[k] -= h;
+      const double* pp[] = {xp.data()};
+      const double* pm[] = {xm.data()};
+      ASSERT_TRUE(cf->Evaluate(pp, rp.data(), nullptr));
+      ASSERT_TRUE(cf->Evaluate(pm, rm.data(), nullptr));
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        if (kind == Robust::Kind::huber && std::abs(std::abs(r[i]) / a - 1) < 0.01) {
+          ++near_kink;
+          continue;
+        }
+        const double fd = (rp[i] - rm[i]) / (2 * h), an = jac[i * kParams + k];
+        EXPECT_NEAR(an, fd, 1e-6 * std::max(std::abs(fd), 1e-3)) << "robust " << static_cast<int>(kind) << " row " << i
+                                                                  << " parameter " << parameter_names()[k];
+      }
+    }
+    EXPECT_LT(near_kink, 10 * kParams);  // (row, parameter) pairs skipped
+  }
+}
+
 TEST(NaiveResidual, JacobianMatchesNumericDifferentiation) {
   const Material m = test_support::material(structures()[0]);
   const std::vector<Prepared> data = samples(m.params, Loss::log, 5);

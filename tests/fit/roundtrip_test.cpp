@@ -3,6 +3,8 @@
 // property checks.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
@@ -77,3 +79,37 @@ TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {
 TEST(FitRoundTrip, Lambert) { round_trip(R"({"model":"lambert","kd":[0.2,0.5,0.7]})", "astm-like", 21); }
 
 }  // namespace
+
+// A robust loss acts on single residuals: with 3% of the samples corrupted (x4, as from
+// specks or interreflections), the Cauchy fit stays near the truth where the plain fit is
+// pulled away. The scale is 3x the RMS residual the clean data has at the truth.
+TEST(FitRoundTrip, RobustLossResistsOutliers) {
+  const Material truth = test_support::material(with_alpha(kModels[0], 0.15));
+  measured::GonioOptions go = measured::parse_grid("astm-like");
+  go.noise = 0.01;
+  go.seed = 9;
+  measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
+  const Metrics clean = evaluate(select_samples(data, 80), truth.params);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  int corrupted = 0;
+  for (auto& s : data.samples)
+    if (u(rng) < 0.03) s.value = s.value * 4.0, ++corrupted;
+  ASSERT_GT(corrupted, 50);
+  Material templ = truth;
+  templ.params.alpha_x = templ.params.alpha_y = 0.3;
+  FitOptions o;
+  const FitResult plain = fit::fit(data, templ, o);
+  o.robust = {Robust::Kind::cauchy, 3 * clean.log / std::sqrt(static_cast<double>(clean.samples))};
+  const FitResult robust = fit::fit(data, templ, o);
+  auto err = [&](const FitResult& r) {
+    double e = std::abs(r.material.params.alpha_x / 0.15 - 1);
+    for (int c = 0; c < 3; ++c)
+      e = std::max({e, std::abs(r.material.params.kd[c] - truth.params.kd[c]) / truth.params.kd[c],
+                    std::abs(r.material.params.ks[c] - truth.params.ks[c]) / truth.params.ks[c]});
+    return e;
+  };
+  EXPECT_LT(err(robust), 0.02) << "robust alpha " << robust.material.params.alpha_x;
+  EXPECT_GT(err(plain), 4 * err(robust)) << "plain alpha " << plain.material.params.alpha_x << ", robust "
+                                         << robust.material.params.alpha_x;
+}

@@ -32,15 +32,30 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
   const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
   const T d = microfacet_d(p, h);
   const T g = microfacet_g(p, wi, wo, h);
-  const T f = fresnel_term(p, T(s.g.cos_d), T(s.g.cos_o)).x;
+  // the channels share the Fresnel parameters: evaluate channel 0 only
+  T f = T(1);
+  switch (p.fresnel) {
+    case FresnelType::dielectric: f = fresnel_dielectric(T(s.g.cos_d), p.eta.x); break;
+    case FresnelType::conductor: f = fresnel_conductor(T(s.g.cos_d), p.eta.x, p.k.x); break;
+    case FresnelType::schlick:
+      f = fresnel_schlick(T(p.schlick_cosine == SchlickCosine::h_dot_wi ? s.g.cos_d : s.g.cos_o), p.f0.x);
+      break;
+    case FresnelType::none: break;
+  }
   const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
   return d * g * f / T(denom);
 }
 
 /// A block of samples, analytic in kd and ks, automatic (Jet) in the shared nonlinear
 /// parameters, whose derivatives are computed once per sample for all three channels.
+/// `robust` acts on every residual (r -> sign(r) sqrt(rho(r^2))), not on the block.
+/// compressed = false: 3 residuals per sample (one per channel), the plain least-squares rows.
+/// compressed = true: kParams + 1 residuals for the whole block with the same cost, gradient
+/// and normal matrix J^T J (see residual.cpp), so Levenberg-Marquardt takes the same steps;
+/// the fitter uses this form, tests and the covariance use the plain one.
 ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Loss loss,
-                                     const Prepared* samples, std::size_t count);
+                                     const Prepared* samples, std::size_t count, const Robust& robust = {},
+                                     bool compressed = false);
 
 /// One sample per block, everything by AutoDiffCostFunction<., 3, 10> over the full
 /// eval_material: the naive reference setup, for tests and the benchmark.

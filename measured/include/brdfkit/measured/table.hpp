@@ -41,6 +41,13 @@ struct Table {
     if (quantity == Quantity::brdf) return s.value;
     return s.wi.z > 0 ? s.value / s.wi.z : Rgb<double>(0);
   }
+  /// A copy of everything but the samples (a table is ~100 bytes per sample; MERL has 1.46M).
+  Table without_samples() const {
+    Table t;
+    t.source = source, t.format = format, t.description = description, t.quantity = quantity;
+    t.channels = channels, t.colour = colour;
+    return t;
+  }
   std::size_t valid_count() const {
     std::size_t n = 0;
     for (const auto& s : samples) n += s.valid;
