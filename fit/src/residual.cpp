@@ -91,7 +91,7 @@ struct RobustTransform {
   double apply(double& r) const {
     if (kind == Robust::Kind::none) return 1;
     const double s = r * r;
-    double v, d;
+    double v = s, d = 1;
     rho(s, v, d);
     if (!(s > 0) || !(v > 0)) return d;
     const double root = std::sqrt(v), scale = d * std::abs(r) / root;
