@@ -40,14 +40,15 @@ inline HalfVector<T> half_vector(const Vec3<T>& wi, const Vec3<T>& wo) {
   g.valid = math::both_positive(wi.z, wo.z);
   const Vec3<T> s = wi + wo;
   const T len2 = s.x * s.x + s.y * s.y + s.z * s.z;
-  const T inv = T(1) / math::sqrt(select(g.valid, len2, T(1)));
+  const T len = math::sqrt(select(g.valid, len2, T(1)));  // one square root for h and cos_d
+  const T inv = T(1) / len;
   g.h = Vec3<T>(select(g.valid, s.x * inv, T(0)), select(g.valid, s.y * inv, T(0)),
                 select(g.valid, s.z * inv, T(1)));
   // wi.h = wo.h = |wi + wo| / 2 for unit vectors. Taking it from |wi + wo| rather than from one
   // of the two dot products makes every term symmetric in (wi, wo) bit for bit, so f is exactly
   // reciprocal in floating point too (the dot products differ by rounding, which near grazing
   // is 1e-11 relative).
-  g.cos_d = select(g.valid, T(0.5) * math::sqrt(len2), T(0));
+  g.cos_d = select(g.valid, T(0.5) * len, T(0));
   return g;
 }
 
