@@ -32,6 +32,12 @@ MaterialParams<double> variant(int v) {
       p.eta = {0.22, 0.43, 1.33};
       p.k = {3.2, 2.46, 1.87};
       break;
+    case 5:  // V-cavity with the exact conductor (the fused kernel's most expensive Fresnel)
+      p.masking = Masking::v_cavity;
+      p.fresnel = FresnelType::conductor;
+      p.eta = {0.22, 0.43, 1.33};
+      p.k = {3.2, 2.46, 1.87};
+      break;
     case 3:  // separable rational Smith, dielectric
       p.masking = Masking::smith_separable;
       p.smith_form = SmithForm::rational;
@@ -45,7 +51,7 @@ MaterialParams<double> variant(int v) {
   return p;
 }
 const char* kNames[] = {"vcavity_schlick", "vcavity_dielectric", "smith_conductor", "smith_rational_dielectric",
-                        "lambert_only"};
+                        "lambert_only", "vcavity_conductor"};
 
 template <class T>
 struct Data {
@@ -98,10 +104,10 @@ void BM_Batch(benchmark::State& st) {
   st.SetLabel(kNames[st.range(0)]);
 }
 
-BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 4);
-BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 4);
-BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 4);
-BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 4);
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 5);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 5);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 5);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 5);
 
 // Fresnel alone, one channel, cos spread evenly over [0, 1].
 template <class T, int Kind>

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 namespace brdfkit {
 namespace {
@@ -139,6 +140,79 @@ BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* 
   }
 }
 
+// Beckmann D with the V-cavity G, the research baseline and the commonest fitted model, in one
+// pass with two divisions instead of four. With s = wi + wo (h = s / |s|, |s|^2 = len2):
+//   tan^2(theta_h) / alpha^2 = ((sx/ax)^2 + (sy/ay)^2) / sz^2     (from components, as beckmann_d)
+//   1 / hz^4 = (len2 / sz^2)^2
+//   G = min(1, 2 hz cmin / (h.wo)) = min(1, 4 sz cmin / len2)        (h.wo = |s| / 2)
+// so D G / (cos_i cos_o) needs only u = 1 / (sz^2 len2) and w = 1 / (cos_i cos_o), and cos_d
+// = |s| / 2 the one square root. The same cut-off as beckmann_d (exponent >= 80: D = 0, no
+// denormals). For valid pairs sz^2 len2 >= sz^4 >= 1.6e-31 down to cosines of 1e-8; where it
+// underflows, the exponent is inf or NaN and the pair's D is 0, as in beckmann_d.
+template <class T, FresnelType F, bool NDotWo>
+BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
+                                std::size_t n) {
+  const T inv_pi = T(math::kInvPi);
+  const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
+  const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
+  const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
+  const T iax = T(1) / p.alpha_x, iay = T(1) / p.alpha_y, dnorm = T(math::kInvPi) * iax * iay;
+  const T e0 = p.eta.x, e1 = p.eta.y, e2 = p.eta.z, k0 = p.k.x, k1 = p.k.y, k2 = p.k.z;
+  const T f00 = p.f0.x, f01 = p.f0.y, f02 = p.f0.z;
+  const T cut = T(kBeckmannMaxExponent);
+#pragma GCC unroll 2  // two independent vectors in flight: the exp polynomial is a dependent chain
+  for (std::size_t j = 0; j < n; ++j) {
+    const T iz = in.iz[j], oz = in.oz[j];
+    const bool valid = math::both_positive(iz, oz);
+    const T sx = in.ix[j] + in.ox[j], sy = in.iy[j] + in.oy[j], sz = iz + oz;
+    const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
+    const T u = T(1) / (valid ? sz2 * len2 : T(1));
+    const T w = T(1) / (valid ? iz * oz : T(1));
+    const T len = math::sqrt(valid ? len2 : T(1));
+    const T inv_sz2 = u * len2;
+    const T t2 = math::sqr(sx * iax) + math::sqr(sy * iay);
+    const T e = valid ? t2 * inv_sz2 : T(2) * cut;
+    const bool keep = e < cut;
+    const T q = len2 * inv_sz2;  // 1 / hz^2
+    const T d = math::exp_nonpositive(-(keep ? e : T(0))) * dnorm * q * q;
+    const T cmin = math::min(iz, oz);
+    const T gm = math::min(T(1), T(4) * sz * cmin * (u * sz2));
+    const T spec = keep ? d * gm * w : T(0);
+    const T c = NDotWo ? oz : T(0.5) * len;
+    T fr = T(1), fg = T(1), fb = T(1);
+    if constexpr (F == FresnelType::dielectric) {
+      fr = fresnel_dielectric(c, e0), fg = fresnel_dielectric(c, e1), fb = fresnel_dielectric(c, e2);
+    } else if constexpr (F == FresnelType::conductor) {
+      fr = fresnel_conductor(c, e0, k0), fg = fresnel_conductor(c, e1, k1), fb = fresnel_conductor(c, e2, k2);
+    } else if constexpr (F == FresnelType::schlick) {
+      fr = fresnel_schlick(c, f00), fg = fresnel_schlick(c, f01), fb = fresnel_schlick(c, f02);
+    }
+    const T diff = valid ? T(1) : T(0);
+    r[j] = kdr * diff + ksr * fr * spec;
+    g[j] = kdg * diff + ksg * fg * spec;
+    b[j] = kdb * diff + ksb * fb * spec;
+  }
+}
+
+// true when the Beckmann + V-cavity kernel handled the tile
+template <class T>
+BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r, T* g, T* b, std::size_t n) {
+  // float only: in double, std::exp (exp_nonpositive(double)) is a call, the fused loop does not
+  // vectorise, and the per-term loops are faster
+  if (!std::is_same_v<T, float> || p.distribution != Distribution::beckmann || p.masking != Masking::v_cavity)
+    return false;
+  switch (p.fresnel) {
+    case FresnelType::dielectric: beckmann_vcavity<T, FresnelType::dielectric, false>(p, in, r, g, b, n); break;
+    case FresnelType::conductor: beckmann_vcavity<T, FresnelType::conductor, false>(p, in, r, g, b, n); break;
+    case FresnelType::none: beckmann_vcavity<T, FresnelType::none, false>(p, in, r, g, b, n); break;
+    case FresnelType::schlick:
+      if (p.schlick_cosine == SchlickCosine::n_dot_wo) beckmann_vcavity<T, FresnelType::schlick, true>(p, in, r, g, b, n);
+      else beckmann_vcavity<T, FresnelType::schlick, false>(p, in, r, g, b, n);
+      break;
+  }
+  return true;
+}
+
 template <class T>
 BK_INLINE void eval_batch_impl(const MaterialParams<T>& p, DirectionsSoA<T> wi, DirectionsSoA<T> wo,
                                RgbSoA<T> f) {
@@ -158,6 +232,7 @@ BK_INLINE void eval_batch_impl(const MaterialParams<T>& p, DirectionsSoA<T> wi, 
       lambert_only(p, in, r, g, b, m);
       continue;
     }
+    if (beckmann_vcavity_tile(p, in, r, g, b, m)) continue;
     tile_geometry(in, t.hx, t.hy, t.hz, t.cd, m);
     tile_d(p, t.hx, t.hy, t.hz, t.d, m);
     tile_g(p, in, t, t.g, m);

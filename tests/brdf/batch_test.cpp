@@ -83,4 +83,47 @@ TEST(BatchEval, RejectsMismatchedLengths) {
   EXPECT_THROW(eval_batch(p, {a, a, a}, {a, a, b}, {a, a, a}), std::invalid_argument);
 }
 
+// Grazing and degenerate pairs through the batch kernels (the fused Beckmann + V-cavity float
+// loop included): cosines of 0, 1e-8, 1e-6 and 1e-3, below the horizon, alpha from 1e-4 to
+// 10. Every value finite and >= 0; against the double scalar path within 1e-4 (plus a floor of
+// 1e-6 of the pair set's largest value) wherever both cosines are >= 1e-6, where float still
+// represents the geometry.
+TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
+  const double zs[] = {0.0, 1e-8, 1e-6, 1e-3, 0.3, 1.0, -1e-8, -0.5};
+  const double phis[] = {0.0, 0.7, 3.14159265358979, 4.0};
+  std::vector<float> c[6];
+  for (double zi : zs)
+    for (double zo : zs)
+      for (double pi : phis)
+        for (double po : {0.0, 1.3, 3.14159265358979}) {
+          const double ri = std::sqrt(1 - zi * zi), ro = std::sqrt(1 - zo * zo);
+          const double v[6] = {ri * std::cos(pi), ri * std::sin(pi), zi, ro * std::cos(pi + po), ro * std::sin(pi + po), zo};
+          for (int k = 0; k < 6; ++k) c[k].push_back(static_cast<float>(v[k]));
+        }
+  const std::size_t n = c[0].size();
+  for (double alpha : {1e-4, 0.01, 0.3, 1.0, 10.0})
+    for (int i = 0; i < 192; i += 5) {
+      MaterialParams<double> pd = variant(i);
+      pd.alpha_x = pd.alpha_y = alpha;
+      update_derived(pd);
+      const MaterialParams<float> pf = cast_params<float>(pd);
+      std::vector<float> r(n), g(n), b(n);
+      eval_batch(pf, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {r, g, b});
+      std::vector<double> ref(n);
+      double peak = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]), Vec3<double>(c[3][j], c[4][j], c[5][j])).x;
+        if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) peak = std::max(peak, ref[j]);
+      }
+      for (std::size_t j = 0; j < n; ++j) {
+        ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 && std::isfinite(b[j]) && b[j] >= 0)
+            << "variant " << i << " alpha " << alpha << " pair " << j << ": " << r[j];
+        if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) {
+          EXPECT_NEAR(r[j], ref[j], 1e-4 * ref[j] + 1e-6 * peak)
+              << "variant " << i << " alpha " << alpha << " cos " << c[2][j] << ", " << c[5][j];
+        }
+      }
+    }
+}
+
 }  // namespace
