@@ -206,7 +206,12 @@ void register_fit(CLI::App& app, int& exit_code) {
                 << "  alpha = " << format_number(p.alpha_x) << " (log alpha" << sig("log_alpha_x") << ")";
       if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << format_number(p.alpha_y);
       std::cerr << "\n";
-      if (p.fresnel != FresnelType::none) std::cerr << "  fresnel parameter = " << format_number(fit::pack(p)[8]) << sig("fresnel_0") << "\n";
+      const std::vector<double> packed = fit::pack(p);
+      if (p.fresnel == FresnelType::dielectric) std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+      if (p.fresnel == FresnelType::schlick) std::cerr << "  f0 = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+      if (p.fresnel == FresnelType::conductor)
+        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << ", k = " << format_number(packed[9])
+                  << sig("fresnel_1") << "\n";
     }
     std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log " << format_number(r.metrics.log, 4)
               << ", cube-root " << format_number(r.metrics.cube_root, 4) << ", relative RMSE " << format_number(r.metrics.rel_rmse, 4)

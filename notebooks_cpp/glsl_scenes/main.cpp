@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   }
   notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR), "GLSL in rasterized scenes");
   rep.md() << "Every image here is the generated GLSL running on " << ctx->renderer()
-           << " through EGL (no display), compared with brdfkit's CPU reference: one ray per pixel centre, exact "
+           << " with no display, compared with brdfkit's CPU reference: one ray per pixel centre, exact "
               "spheres and rectangles, exact hard shadows, the C++ BRDF in double. Both renderers share one shading "
               "definition (render/shading.hpp): lights times f cos, plus reflection mapping weighted by the lobe's "
               "directional albedo and the diffuse irradiance of the environment. Reproduce with "
@@ -248,8 +248,14 @@ int main(int argc, char** argv) {
               "M.json`.)\n\n";
   {
     std::vector<std::vector<std::string>> rows;
-    for (const char* f : {"red_plastic.json", "schlick_ceramic.json", "copper_v_cavity.json", "glass_gaussian.json", "gold_beckmann_smith.json"}) {
-      const Material truth = load_material(material_file(f));
+    std::vector<Material> truths;
+    for (const char* f : {"red_plastic.json", "schlick_ceramic.json", "copper_v_cavity.json", "glass_gaussian.json", "gold_beckmann_smith.json"})
+      truths.push_back(load_material(material_file(f)));
+    // a conductor within the fitted model's reach: one n, k for every channel, coloured ks
+    truths.push_back(parse_material(R"({"name":"grey_metal","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
+      "masking":"smith_correlated","fresnel":{"type":"conductor","eta":1.2,"k":3.0},"kd":0,"ks":[0.9,0.8,0.6]})",
+                                    "grey_metal"));
+    for (const Material& truth : truths) {
       Scene s = measuring_scene(truth);
       measured::Table all;
       for (int k = 0; k < 6; ++k) {
@@ -269,15 +275,17 @@ int main(int argc, char** argv) {
       auto rgb = [](const Rgb<double>& c) { return num(c.x, 4) + " " + num(c.y, 4) + " " + num(c.z, 4); };
       rows.push_back({truth.name, std::to_string(all.samples.size()), num(q.alpha_x, 4) + " / " + num(p.alpha_x, 5),
                       rgb(q.kd) + " / " + rgb(p.kd), rgb(q.ks) + " / " + rgb(p.ks),
-                      q.fresnel == FresnelType::schlick ? rgb(q.f0) + " / " + rgb(p.f0) : rgb(q.eta) + " / " + rgb(p.eta),
+                      q.fresnel == FresnelType::schlick     ? rgb(q.f0) + " / " + rgb(p.f0)
+                      : q.fresnel == FresnelType::conductor ? rgb(q.eta) + " (k " + rgb(q.k) + ") / " + rgb(p.eta) + " (k " + rgb(p.k) + ")"
+                                                            : rgb(q.eta) + " / " + rgb(p.eta),
                       num(r.metrics.rel_rmse, 3), r.quality});
     }
-    rep.table({"material", "samples", "alpha true / fit", "kd true / fit", "ks true / fit", "eta or f0 true / fit", "rel RMSE", "quality"},
+    rep.table({"material", "samples", "alpha true / fit", "kd true / fit", "ks true / fit", "eta (k) or f0 true / fit", "rel RMSE", "quality"},
               rows);
-    rep.md() << "Where the model structure can represent the material, the parameters come back to float precision. The fitter "
-                "shares the Fresnel parameters across channels (so the scalar part of f is computed once per sample): a "
-                "conductor with per-channel n, k (gold, copper) cannot be represented exactly, ks absorbs the difference, "
-                "and alpha is still recovered.\n\n";
+    rep.md() << "Where the model structure can represent the material, the parameters come back to float precision, a "
+                "conductor's n and k included (grey_metal). The fitter shares the Fresnel parameters across channels (so the "
+                "scalar part of f is computed once per sample): a conductor with per-channel n, k (gold, copper) cannot be "
+                "represented exactly, ks absorbs the difference, and alpha is still recovered.\n\n";
   }
   rep.write();
   return 0;

@@ -80,7 +80,33 @@ TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
   EXPECT_EQ(r.quality, "good");
 }
 
-TEST_F(ClosedLoop, GoldConductorParametersAreRecovered) {
+// A conductor the fitted model can represent (one eta, k for all channels, coloured ks): every
+// parameter comes back, eta and k included.
+TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
+  const Material truth = parse_material(R"({"name":"grey_metal","model":"cook_torrance","distribution":"beckmann",
+    "alpha":0.25,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":1.2,"k":3.0},"kd":0,"ks":[0.9,0.8,0.6]})", "grey_metal.json");
+  const measured::Table samples = photograph(truth);
+  Material templ = truth;
+  templ.params.alpha_x = templ.params.alpha_y = 0.1;
+  templ.params.ks = Rgb<double>(0.5);
+  templ.params.eta = Rgb<double>(0.5);
+  templ.params.k = Rgb<double>(2.0);
+  fit::FitOptions o;
+  const fit::FitResult r = fit::fit(samples, templ, o);
+  const auto& p = r.material.params;
+  std::printf("grey metal: alpha %.5f, ks %.4f %.4f %.4f, eta %.4f, k %.4f; rel RMSE %.2e\n", p.alpha_x, p.ks.x, p.ks.y,
+              p.ks.z, p.eta.x, p.k.x, r.metrics.rel_rmse);
+  EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.ks[c], truth.params.ks[c], kTol * truth.params.ks[c]) << c;
+  EXPECT_NEAR(p.eta.x, truth.params.eta.x, kTol * truth.params.eta.x);
+  EXPECT_NEAR(p.k.x, truth.params.k.x, kTol * truth.params.k.x);
+  EXPECT_EQ(r.quality, "good");
+}
+
+// Gold has a different n, k per channel, which the fitted model (Fresnel parameters shared by
+// the channels) cannot represent: ks absorbs the colour, eta and k are not gold's, but alpha
+// comes back and the fit explains the image to 2%.
+TEST_F(ClosedLoop, GoldOutsideTheSharedFresnelModelStillRecoversAlpha) {
   const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_beckmann_smith.json");
   const measured::Table samples = photograph(truth);
   Material templ = truth;
