@@ -88,7 +88,7 @@ void register_fit(CLI::App& app, int& exit_code) {
   cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")->required();
   cmd->add_option("--model", a->model, "template: lambert | cook-torrance | a material JSON file")->capture_default_str();
   cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))->capture_default_str();
-  cmd->add_option("--robust", a->robust, "robust loss on top: none | huber:a | cauchy:a | soft_l1:a")->capture_default_str();
+  cmd->add_option("--robust", a->robust, "robust loss per residual: none | huber:a | cauchy:a | soft_l1:a (a in the loss's units)")->capture_default_str();
   cmd->add_option("--cutoff", a->cutoff, "ignore samples with theta_i or theta_o above (deg)")->check(CLI::Range(1.0, 90.0))->capture_default_str();
   cmd->add_option("--threads", a->threads, "Ceres threads (0: all cores)")->check(CLI::Range(0, 256))->capture_default_str();
   cmd->add_option("--starts", a->starts, "Levenberg-Marquardt starts from the alpha grid")->check(CLI::Range(1, 16))->capture_default_str();

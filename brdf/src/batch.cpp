@@ -6,6 +6,7 @@
 #include "brdfkit/brdf/batch.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -148,7 +149,8 @@ BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* 
 // so D G / (cos_i cos_o) needs only u = 1 / (sz^2 len2) and w = 1 / (cos_i cos_o), and cos_d
 // = |s| / 2 the one square root. The same cut-off as beckmann_d (exponent >= 80: D = 0, no
 // denormals). For valid pairs sz^2 len2 >= sz^4 >= 1.6e-31 down to cosines of 1e-8; where it
-// underflows, the exponent is inf or NaN and the pair's D is 0, as in beckmann_d.
+// underflows (both cosines below ~2e-10) the exponent is inf or NaN and the kernel returns
+// f = kd / pi, where beckmann_d may still give a finite D: float cannot hold that geometry.
 template <class T, FresnelType F, bool NDotWo>
 BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
                                 std::size_t n) {
@@ -167,7 +169,9 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
     const T sx = in.ix[j] + in.ox[j], sy = in.iy[j] + in.oy[j], sz = iz + oz;
     const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
     const T u = T(1) / (valid ? sz2 * len2 : T(1));
-    const T w = T(1) / (valid ? iz * oz : T(1));
+    // floored at the smallest normal: a denormal product (cosines ~1e-20 and below) would give
+    // w = inf and an infinite f where the exact value is finite
+    const T w = T(1) / (valid ? math::max(iz * oz, std::numeric_limits<T>::min()) : T(1));
     const T len = math::sqrt(valid ? len2 : T(1));
     const T inv_sz2 = u * len2;
     const T t2 = math::sqr(sx * iax) + math::sqr(sy * iay);

@@ -344,6 +344,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   };
   MaterialParams<double> structure = templ.params;
   validate(structure);
+  if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))
+    throw std::invalid_argument("robust loss " + to_string(o.robust) + ": the scale must be a finite number > 0");
   if (data.format == "merl" && structure.model == Model::cook_torrance && !structure.isotropic())
     throw std::invalid_argument("MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
                                 "template cannot be identified from them; use an isotropic one");

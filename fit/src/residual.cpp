@@ -56,11 +56,13 @@ MaterialParams<T> params_from(const MaterialParams<double>& s, const T* x, bool 
   return p;
 }
 
-// The robust loss rho, applied per residual as the exact reformulation
-// r' = sign(r) sqrt(rho(r^2)): the solver minimises 1/2 sum r'^2 = 1/2 sum rho(r^2), the robust
-// objective of every single residual. (Ceres' own LossFunction acts on a whole residual block,
-// i.e. on the summed squares of 1024 samples, which would down-weight blocks, not outliers.)
-// dr'/dr = rho'(s) |r| / sqrt(rho(s)), which tends to rho'(0) = 1 as r -> 0.
+// The robust loss rho, applied per residual to the unweighted loss difference u = t(f) - t(y)
+// (so its scale a is in the loss's own units, whatever the number of samples and their solid-
+// angle weights w), as the exact reformulation r' = sqrt(w) sign(u) sqrt(rho(u^2)): the solver
+// minimises 1/2 sum r'^2 = 1/2 sum w rho(u^2), the robust objective of every single residual.
+// (Ceres' own LossFunction acts on a whole residual block, i.e. on the summed squares of 1024
+// samples, which would down-weight blocks, not outliers.) du'/du = rho'(s) |u| / sqrt(rho(s)),
+// which tends to rho'(0) = 1 as u -> 0.
 struct RobustTransform {
   Robust::Kind kind;
   double b;  // a^2
@@ -87,7 +89,7 @@ struct RobustTransform {
       case Robust::Kind::none: v = s, d = 1; return;
     }
   }
-  // r in, r' out; returns dr'/dr
+  // u in, u' = sign(u) sqrt(rho(u^2)) out; returns du'/du
   double apply(double& r) const {
     if (kind == Robust::Kind::none) return 1;
     const double s = r * r;
@@ -218,8 +220,9 @@ class BlockCost : public ceres::CostFunction {
       for (int c = 0; c < 3; ++c) {
         const double f = x[kKd + c] * inv_pi + x[kKs + c] * shape;
         const double v = f * cos_i;
-        double r = smp.sw * (t_(v) - smp.y[c]);
-        const double robust_scale = robust_.apply(r);
+        double u = t_(v) - smp.y[c];
+        const double robust_scale = robust_.apply(u);
+        const double r = smp.sw * u;
         int m = 0;
         if (jac) {
           const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;

@@ -71,6 +71,8 @@ TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
       // test instead
       if (wi.z > 1e-3 && wo.z > 1e-3) {
         EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x)) << "variant " << i << " pair " << j;
+        EXPECT_NEAR(gf[j], ref.y, 1e-6 + 2e-5 * std::abs(ref.y)) << "variant " << i << " pair " << j;
+        EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z)) << "variant " << i << " pair " << j;
       }
       EXPECT_TRUE(std::isfinite(rf[j]) && rf[j] >= 0);
     }
@@ -85,9 +87,9 @@ TEST(BatchEval, RejectsMismatchedLengths) {
 
 // Grazing and degenerate pairs through the batch kernels (the fused Beckmann + V-cavity float
 // loop included): cosines of 0, 1e-8, 1e-6 and 1e-3, below the horizon, alpha from 1e-4 to
-// 10. Every value finite and >= 0; against the double scalar path within 1e-4 (plus a floor of
-// 1e-6 of the pair set's largest value) wherever both cosines are >= 1e-6, where float still
-// represents the geometry.
+// 10. Every value finite and >= 0; every channel against the double scalar path within 1e-4
+// (with a tiny absolute floor) wherever both cosines are >= 1e-6, where float still represents
+// the geometry.
 TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
   const double zs[] = {0.0, 1e-8, 1e-6, 1e-3, 0.3, 1.0, -1e-8, -0.5};
   const double phis[] = {0.0, 0.7, 3.14159265358979, 4.0};
@@ -109,18 +111,19 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
       const MaterialParams<float> pf = cast_params<float>(pd);
       std::vector<float> r(n), g(n), b(n);
       eval_batch(pf, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {r, g, b});
-      std::vector<double> ref(n);
-      double peak = 0;
-      for (std::size_t j = 0; j < n; ++j) {
-        ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]), Vec3<double>(c[3][j], c[4][j], c[5][j])).x;
-        if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) peak = std::max(peak, ref[j]);
-      }
+      std::vector<Rgb<double>> ref(n);
+      for (std::size_t j = 0; j < n; ++j)
+        ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]), Vec3<double>(c[3][j], c[4][j], c[5][j]));
       for (std::size_t j = 0; j < n; ++j) {
         ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 && std::isfinite(b[j]) && b[j] >= 0)
             << "variant " << i << " alpha " << alpha << " pair " << j << ": " << r[j];
         if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) {
-          EXPECT_NEAR(r[j], ref[j], 1e-4 * ref[j] + 1e-6 * peak)
-              << "variant " << i << " alpha " << alpha << " cos " << c[2][j] << ", " << c[5][j];
+          // per pair: float rounding of the inputs and of cos_i cos_o, plus an absolute floor at
+          // 1e-7 of the pair's diffuse part (the mirror pairs at cos 1e-6 reach f ~ 1e11)
+          const float got[3] = {r[j], g[j], b[j]};
+          for (int ch = 0; ch < 3; ++ch)
+            EXPECT_NEAR(got[ch], ref[j][ch], 1e-4 * ref[j][ch] + 1e-7 * pd.kd[ch] + 1e-12)
+                << "variant " << i << " alpha " << alpha << " channel " << ch << " cos " << c[2][j] << ", " << c[5][j];
         }
       }
     }

@@ -102,9 +102,22 @@ TEST(BlockResidual, AgreesWithTheNaiveAutomaticResidual) {
 // request the same cost.
 TEST(BlockResidual, CompressedFormKeepsCostGradientAndNormalMatrix) {
   for (const auto& js : structures())
-    for (const Robust& robust : {Robust{}, Robust{Robust::Kind::cauchy, 0.01}}) {
+    for (const bool robust_on : {false, true}) {
       const Material m = test_support::material(js);
       const std::vector<Prepared> data = samples(m.params, Loss::log, 300);
+      // Cauchy with a scale of half the typical |u| at the test point (1.05 x the truth), so
+      // most residuals are in its robust regime
+      Robust robust;
+      if (robust_on) {
+        std::vector<double> x0 = pack(m.params), r0(3 * data.size());
+        for (double& v : x0) v *= 1.05;
+        const double* p0[] = {x0.data()};
+        std::unique_ptr<ceres::CostFunction> plain(make_block_cost(m.params, Loss::log, data.data(), data.size()));
+        ASSERT_TRUE(plain->Evaluate(p0, r0.data(), nullptr));
+        double ms = 0;
+        for (std::size_t i = 0; i < r0.size(); ++i) ms += std::pow(r0[i] / data[i / 3].sw, 2);
+        robust = {Robust::Kind::cauchy, 0.5 * std::sqrt(ms / static_cast<double>(r0.size()))};
+      }
       std::unique_ptr<ceres::CostFunction> dense(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust));
       std::unique_ptr<ceres::CostFunction> comp(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust, true));
       ASSERT_EQ(comp->num_residuals(), kParams + 1);
@@ -143,8 +156,9 @@ TEST(BlockResidual, CompressedFormKeepsCostGradientAndNormalMatrix) {
     }
 }
 
-// The robust loss acts on every residual: the block's cost is 1/2 sum rho(r_i^2) of the plain
-// residuals r_i (checked against Ceres' own loss functions one residual at a time), and its
+// The robust loss acts on every residual: the block's cost is 1/2 sum w_i rho(u_i^2) of the
+// unweighted loss differences u_i = r_i / sqrt(w_i) (checked against Ceres' own loss functions
+// one residual at a time), and its
 // Jacobian matches central differences (except within 1% of Huber's kink at |r| = a,
 // where central differences straddle the jump of rho'').
 TEST(BlockResidual, RobustLossActsOnEveryResidual) {
@@ -154,10 +168,13 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
   for (double& v : x) v *= 1.1;
   const double* params[] = {x.data()};
   std::unique_ptr<ceres::CostFunction> plain(make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size()));
-  std::vector<double> r(3 * data.size()), rr(3 * data.size());
+  std::vector<double> r(3 * data.size()), rr(3 * data.size()), u(3 * data.size());
   ASSERT_TRUE(plain->Evaluate(params, r.data(), nullptr));
   double rms = 0;
-  for (double v : r) rms += v * v;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    u[i] = r[i] / data[i / 3].sw;  // the unweighted loss difference the robust loss sees
+    rms += u[i] * u[i];
+  }
   rms = std::sqrt(rms / static_cast<double>(r.size()));
   const double a = 0.5 * rms;  // a scale inside the residuals' range, so both regimes occur
   const std::pair<Robust::Kind, ceres::LossFunction*> kinds[] = {{Robust::Kind::huber, new ceres::HuberLoss(a)},
@@ -171,11 +188,11 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
     int outside = 0;
     for (std::size_t i = 0; i < r.size(); ++i) {
       double v[3];
-      rho->Evaluate(r[i] * r[i], v);
-      want += v[0];
+      rho->Evaluate(u[i] * u[i], v);
+      want += data[i / 3].sw * data[i / 3].sw * v[0];  // w rho(u^2)
       got += rr[i] * rr[i];
       EXPECT_GE(rr[i] * r[i], 0) << "the sign of the residual is kept";
-      outside += std::abs(r[i]) > a;
+      outside += std::abs(u[i]) > a;
     }
     EXPECT_GT(outside, 10);
     EXPECT_LT(outside, static_cast<int>(r.size()) - 10);
@@ -197,7 +214,7 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
       ASSERT_TRUE(cf->Evaluate(pp, rp.data(), nullptr));
       ASSERT_TRUE(cf->Evaluate(pm, rm.data(), nullptr));
       for (std::size_t i = 0; i < r.size(); ++i) {
-        if (kind == Robust::Kind::huber && std::abs(std::abs(r[i]) / a - 1) < 0.01) {
+        if (kind == Robust::Kind::huber && std::abs(std::abs(u[i]) / a - 1) < 0.01) {
           ++near_kink;
           continue;
         }

@@ -78,11 +78,20 @@ TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {
 
 TEST(FitRoundTrip, Lambert) { round_trip(R"({"model":"lambert","kd":[0.2,0.5,0.7]})", "astm-like", 21); }
 
-}  // namespace
+TEST(FitOptions, RobustScaleMustBePositive) {
+  const Material m = test_support::material(R"({"model":"lambert","kd":0.5})");
+  measured::Table t = measured::measure(AnalyticBrdf(m), measured::parse_grid("astm-like"), "lambert");
+  FitOptions o;
+  o.robust = {Robust::Kind::huber, 0};
+  EXPECT_THROW(fit::fit(t, m, o), std::invalid_argument);
+  o.robust = {Robust::Kind::cauchy, std::nan("")};
+  EXPECT_THROW(fit::fit(t, m, o), std::invalid_argument);
+}
+
 
 // A robust loss acts on single residuals: with 3% of the samples corrupted (x4, as from
 // specks or interreflections), the Cauchy fit stays near the truth where the plain fit is
-// pulled away. The scale is 3x the RMS residual the clean data has at the truth.
+// pulled away. The scale is 3x the RMS log difference the clean data has at the truth.
 TEST(FitRoundTrip, RobustLossResistsOutliers) {
   const Material truth = test_support::material(with_alpha(kModels[0], 0.15));
   measured::GonioOptions go = measured::parse_grid("astm-like");
@@ -100,7 +109,7 @@ TEST(FitRoundTrip, RobustLossResistsOutliers) {
   templ.params.alpha_x = templ.params.alpha_y = 0.3;
   FitOptions o;
   const FitResult plain = fit::fit(data, templ, o);
-  o.robust = {Robust::Kind::cauchy, 3 * clean.log / std::sqrt(static_cast<double>(clean.samples))};
+  o.robust = {Robust::Kind::cauchy, 3 * clean.log};  // in the loss's units: 3x the clean RMS difference
   const FitResult robust = fit::fit(data, templ, o);
   auto err = [&](const FitResult& r) {
     double e = std::abs(r.material.params.alpha_x / 0.15 - 1);
@@ -113,3 +122,5 @@ TEST(FitRoundTrip, RobustLossResistsOutliers) {
   EXPECT_GT(err(plain), 4 * err(robust)) << "plain alpha " << plain.material.params.alpha_x << ", robust "
                                          << robust.material.params.alpha_x;
 }
+
+}  // namespace

@@ -29,6 +29,9 @@ enum class Loss { ngan_l2, log, cube_root };
 std::string to_string(Loss l);
 Loss loss_from_string(const std::string& s);  ///< throws std::invalid_argument
 
+/// A robust loss on every residual, Ceres' rho functions with scale a (> 0), applied to the
+/// unweighted loss difference t(f cos) - t(y cos): a is in the loss's units (for `log`, a
+/// difference of log(1 + f cos)), independent of the number of samples.
 struct Robust {
   enum class Kind { none, huber, cauchy, soft_l1 } kind = Kind::none;
   double scale = 1;

@@ -48,7 +48,8 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
 
 /// A block of samples, analytic in kd and ks, automatic (Jet) in the shared nonlinear
 /// parameters, whose derivatives are computed once per sample for all three channels.
-/// `robust` acts on every residual (r -> sign(r) sqrt(rho(r^2))), not on the block.
+/// `robust` acts on every residual, not on the block: on the unweighted loss difference
+/// u = t(f) - t(y), as sqrt(w) sign(u) sqrt(rho(u^2)), so its scale is in the loss's units.
 /// compressed = false: 3 residuals per sample (one per channel), the plain least-squares rows.
 /// compressed = true: kParams + 1 residuals for the whole block with the same cost, gradient
 /// and normal matrix J^T J (see residual.cpp), so Levenberg-Marquardt takes the same steps;
