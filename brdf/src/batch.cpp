@@ -162,7 +162,6 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
   const T e0 = p.eta.x, e1 = p.eta.y, e2 = p.eta.z, k0 = p.k.x, k1 = p.k.y, k2 = p.k.z;
   const T f00 = p.f0.x, f01 = p.f0.y, f02 = p.f0.z;
   const T cut = T(kBeckmannMaxExponent);
-#pragma GCC unroll 2  // two independent vectors in flight: the exp polynomial is a dependent chain
   for (std::size_t j = 0; j < n; ++j) {
     const T iz = in.iz[j], oz = in.oz[j];
     const bool valid = math::both_positive(iz, oz);
