@@ -6,9 +6,14 @@
 #include "brdfkit/brdf/batch.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace brdfkit {
 namespace {
@@ -197,6 +202,102 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
   }
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same kernel for Schlick at h.wi, by hand in AVX-512: the two divisions and the square
+// root become rcp14 / rsqrt14 with one Newton step each (relative error ~ 4e-9, below float's
+// half ulp 6e-8), which GCC emits only under -ffast-math. Every other operation is the portable
+// kernel's, in the same order: exp_nonpositive's reduction and polynomial (scalar.hpp),
+// one_minus_pow5's clamp. Held to the double scalar path by the same tests.
+// GCC 12 reports its own intrinsics' _mm512_undefined_ps() placeholders as maybe-uninitialized
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define BK_AVX512 __attribute__((target("avx512f"), always_inline)) inline
+BK_AVX512 __m512 rcp_nr(__m512 x) {
+  const __m512 r = _mm512_rcp14_ps(x);
+  return _mm512_fmadd_ps(r, _mm512_fnmadd_ps(x, r, _mm512_set1_ps(1.0f)), r);  // r + r (1 - x r)
+}
+BK_AVX512 __m512 sqrt_nr(__m512 x) {  // x > 0
+  const __m512 y = _mm512_rsqrt14_ps(x);
+  const __m512 xy = _mm512_mul_ps(x, y);  // ~ sqrt(x); one Newton step on 1/sqrt: y (3 - x y^2) / 2
+  return _mm512_mul_ps(_mm512_mul_ps(xy, _mm512_set1_ps(0.5f)), _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
+}
+BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // math::exp_nonpositive(float), x >= kLo here
+  const __m512 nf = _mm512_sub_ps(_mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(12582912.0f)),
+                                  _mm512_set1_ps(12582912.0f));
+  const __m512 r = _mm512_fnmadd_ps(nf, _mm512_set1_ps(-2.12194440e-4f), _mm512_fnmadd_ps(nf, _mm512_set1_ps(0.693359375f), x));
+  __m512 p = _mm512_set1_ps(1.0f / 5040.0f);
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 720.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 24.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 6.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+  const __m512i e = _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(nf), _mm512_set1_epi32(127)), 23);
+  return _mm512_mul_ps(p, _mm512_castsi512_ps(e));
+}
+
+__attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(const MaterialParams<float>& p, In<float> in,
+                                                                       float* r, float* g, float* b, std::size_t n) {
+  const float inv_pi = static_cast<float>(math::kInvPi);
+  const float inv_denom = p.denominator == Denominator::four ? 0.25f : inv_pi;
+  const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi), kdb = _mm512_set1_ps(p.kd.z * inv_pi);
+  const __m512 ksr = _mm512_set1_ps(p.ks.x * inv_denom), ksg = _mm512_set1_ps(p.ks.y * inv_denom),
+               ksb = _mm512_set1_ps(p.ks.z * inv_denom);
+  const float iaxs = 1.0f / p.alpha_x, iays = 1.0f / p.alpha_y;
+  const __m512 iax = _mm512_set1_ps(iaxs), iay = _mm512_set1_ps(iays);
+  const __m512 dnorm = _mm512_set1_ps(static_cast<float>(math::kInvPi) * iaxs * iays);
+  const __m512 f0r = _mm512_set1_ps(p.f0.x), f0g = _mm512_set1_ps(p.f0.y), f0b = _mm512_set1_ps(p.f0.z);
+  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps(), cut = _mm512_set1_ps(float(kBeckmannMaxExponent));
+  const __m512 tiny = _mm512_set1_ps(std::numeric_limits<float>::min());
+  for (std::size_t j = 0; j < n; j += 16) {
+    const __mmask16 lanes = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
+    const __m512 ix = _mm512_maskz_loadu_ps(lanes, in.ix + j), iy = _mm512_maskz_loadu_ps(lanes, in.iy + j);
+    const __m512 iz = _mm512_maskz_loadu_ps(lanes, in.iz + j), ox = _mm512_maskz_loadu_ps(lanes, in.ox + j);
+    const __m512 oy = _mm512_maskz_loadu_ps(lanes, in.oy + j), oz = _mm512_maskz_loadu_ps(lanes, in.oz + j);
+    const __m512 cmin = _mm512_min_ps(iz, oz);
+    const __mmask16 valid = _mm512_cmp_ps_mask(cmin, zero, _CMP_GT_OQ);
+    const __m512 sx = _mm512_add_ps(ix, ox), sy = _mm512_add_ps(iy, oy), sz = _mm512_add_ps(iz, oz);
+    const __m512 sz2 = _mm512_mul_ps(sz, sz);
+    const __m512 len2 = _mm512_fmadd_ps(sx, sx, _mm512_fmadd_ps(sy, sy, sz2));
+    const __m512 u = rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_mul_ps(sz2, len2)));
+    const __m512 w = rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_max_ps(_mm512_mul_ps(iz, oz), tiny)));
+    const __m512 len = sqrt_nr(_mm512_mask_mov_ps(one, valid, len2));
+    const __m512 inv_sz2 = _mm512_mul_ps(u, len2);
+    const __m512 ax = _mm512_mul_ps(sx, iax), ay = _mm512_mul_ps(sy, iay);
+    const __m512 t2 = _mm512_fmadd_ps(ax, ax, _mm512_mul_ps(ay, ay));
+    const __m512 e = _mm512_mask_mov_ps(_mm512_add_ps(cut, cut), valid, _mm512_mul_ps(t2, inv_sz2));
+    const __mmask16 keep = _mm512_cmp_ps_mask(e, cut, _CMP_LT_OQ);  // false for NaN
+    const __m512 q = _mm512_mul_ps(len2, inv_sz2);
+    const __m512 d = _mm512_mul_ps(_mm512_mul_ps(exp_nonpositive_avx512(_mm512_maskz_sub_ps(keep, zero, e)), dnorm),
+                                   _mm512_mul_ps(q, q));
+    const __m512 gm = _mm512_min_ps(one, _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(4.0f), _mm512_mul_ps(sz, cmin)),
+                                                       _mm512_mul_ps(u, sz2)));
+    const __m512 spec = _mm512_maskz_mul_ps(keep, _mm512_mul_ps(d, gm), w);
+    const __m512 c = _mm512_mul_ps(_mm512_set1_ps(0.5f), len);
+    const __m512 m = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(one, c), zero), one);
+    const __m512 m2 = _mm512_mul_ps(m, m);
+    const __m512 m5 = _mm512_mul_ps(_mm512_mul_ps(m2, m2), m);
+    const __m512 fr = _mm512_fmadd_ps(_mm512_sub_ps(one, f0r), m5, f0r);
+    const __m512 fg = _mm512_fmadd_ps(_mm512_sub_ps(one, f0g), m5, f0g);
+    const __m512 fb = _mm512_fmadd_ps(_mm512_sub_ps(one, f0b), m5, f0b);
+    const __m512 diff = _mm512_mask_mov_ps(zero, valid, one);
+    _mm512_mask_storeu_ps(r + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksr, fr), spec, _mm512_mul_ps(kdr, diff)));
+    _mm512_mask_storeu_ps(g + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksg, fg), spec, _mm512_mul_ps(kdg, diff)));
+    _mm512_mask_storeu_ps(b + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksb, fb), spec, _mm512_mul_ps(kdb, diff)));
+  }
+}
+
+#pragma GCC diagnostic pop
+
+// BRDFKIT_NO_AVX512 (any value) switches the hand-written kernel off (tests use it to run
+// the portable kernels on AVX-512 machines too)
+bool cpu_has_avx512f() {
+  static const bool has = __builtin_cpu_supports("avx512f") && !std::getenv("BRDFKIT_NO_AVX512");
+  return has;
+}
+#endif
+
 // true when the Beckmann + V-cavity kernel handled the tile
 template <class T>
 BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r, T* g, T* b, std::size_t n) {
@@ -204,6 +305,14 @@ BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r,
   // vectorise, and the per-term loops are faster
   if (!std::is_same_v<T, float> || p.distribution != Distribution::beckmann || p.masking != Masking::v_cavity)
     return false;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (std::is_same_v<T, float>) {
+    if (p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::h_dot_wi && cpu_has_avx512f()) {
+      beckmann_vcavity_schlick_avx512(p, in, r, g, b, n);
+      return true;
+    }
+  }
+#endif
   switch (p.fresnel) {
     case FresnelType::dielectric: beckmann_vcavity<T, FresnelType::dielectric, false>(p, in, r, g, b, n); break;
     case FresnelType::conductor: beckmann_vcavity<T, FresnelType::conductor, false>(p, in, r, g, b, n); break;

@@ -104,7 +104,7 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
         }
   const std::size_t n = c[0].size();
   for (double alpha : {1e-4, 0.01, 0.3, 1.0, 10.0})
-    for (int i = 0; i < 192; i += 5) {
+    for (int i = 0; i < 192; ++i) {
       MaterialParams<double> pd = variant(i);
       pd.alpha_x = pd.alpha_y = alpha;
       update_derived(pd);

@@ -4,7 +4,9 @@
 // terms are the same templated functions as the scalar path (cook_torrance.hpp), except for
 // float Beckmann + V-cavity materials: there one fused loop takes D, G and the cosine
 // denominator from s = wi + wo with two divisions instead of four (batch.cpp derives it; the
-// tests hold it to the double scalar path like every other variant).
+// tests hold it to the double scalar path like every other variant). With Schlick at h.wi on
+// an AVX-512 CPU the same kernel runs hand-written, with rcp14/rsqrt14 and a Newton step in place
+// of the divisions and the square root (BRDFKIT_NO_AVX512=1 switches it off).
 #pragma once
 
 #include <cstddef>
