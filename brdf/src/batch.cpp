@@ -147,15 +147,8 @@ BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* 
 }
 
 // Beckmann D with the V-cavity G, the research baseline and the commonest fitted model, in one
-// pass with two divisions instead of four. With s = wi + wo (h = s / |s|, |s|^2 = len2):
-//   tan^2(theta_h) / alpha^2 = ((sx/ax)^2 + (sy/ay)^2) / sz^2     (from components, as beckmann_d)
-//   1 / hz^4 = (len2 / sz^2)^2
-//   G = min(1, 2 hz cmin / (h.wo)) = min(1, 4 sz cmin / len2)        (h.wo = |s| / 2)
-// so D G / (cos_i cos_o) needs only u = 1 / (sz^2 len2) and w = 1 / (cos_i cos_o), and cos_d
-// = |s| / 2 the one square root. The same cut-off as beckmann_d (exponent >= 80: D = 0, no
-// denormals). For valid pairs sz^2 len2 >= sz^4 >= 1.6e-31 down to cosines of 1e-8; where it
-// underflows (both cosines below ~2e-10) the exponent is inf or NaN and the kernel returns
-// f = kd / pi, where beckmann_d may still give a finite D: float cannot hold that geometry.
+// pass: beckmann_v_cavity() (cook_torrance.hpp, the scalar path's own function) takes D, G and
+// the cosine denominator from s = wi + wo with two divisions instead of four.
 template <class T, FresnelType F, bool NDotWo>
 BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
                                 std::size_t n) {
@@ -163,30 +156,14 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
   const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
-  const T iax = T(1) / p.alpha_x, iay = T(1) / p.alpha_y, dnorm = T(math::kInvPi) * iax * iay;
+  const T iax = T(1) / p.alpha_x, iay = T(1) / p.alpha_y;
   const T e0 = p.eta.x, e1 = p.eta.y, e2 = p.eta.z, k0 = p.k.x, k1 = p.k.y, k2 = p.k.z;
   const T f00 = p.f0.x, f01 = p.f0.y, f02 = p.f0.z;
-  const T cut = T(kBeckmannMaxExponent);
   for (std::size_t j = 0; j < n; ++j) {
-    const T iz = in.iz[j], oz = in.oz[j];
-    const bool valid = math::both_positive(iz, oz);
-    const T sx = in.ix[j] + in.ox[j], sy = in.iy[j] + in.oy[j], sz = iz + oz;
-    const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
-    const T u = T(1) / (valid ? sz2 * len2 : T(1));
-    // floored at the smallest normal: a denormal product (cosines ~1e-20 and below) would give
-    // w = inf and an infinite f where the exact value is finite
-    const T w = T(1) / (valid ? math::max(iz * oz, std::numeric_limits<T>::min()) : T(1));
-    const T len = math::sqrt(valid ? len2 : T(1));
-    const T inv_sz2 = u * len2;
-    const T t2 = math::sqr(sx * iax) + math::sqr(sy * iay);
-    const T e = valid ? t2 * inv_sz2 : T(2) * cut;
-    const bool keep = e < cut;
-    const T q = len2 * inv_sz2;  // 1 / hz^2
-    const T d = math::exp_nonpositive(-(keep ? e : T(0))) * dnorm * q * q;
-    const T cmin = math::min(iz, oz);
-    const T gm = math::min(T(1), T(4) * sz * cmin * (u * sz2));
-    const T spec = keep ? d * gm * w : T(0);
-    const T c = NDotWo ? oz : T(0.5) * len;
+    const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
+    const BeckmannVCavity<T> bv = beckmann_v_cavity(wi, wo, iax, iay);
+    const T spec = bv.d * bv.g * bv.inv_cos;
+    const T c = NDotWo ? wo.z : bv.cos_d;
     T fr = T(1), fg = T(1), fb = T(1);
     if constexpr (F == FresnelType::dielectric) {
       fr = fresnel_dielectric(c, e0), fg = fresnel_dielectric(c, e1), fb = fresnel_dielectric(c, e2);
@@ -195,7 +172,7 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
     } else if constexpr (F == FresnelType::schlick) {
       fr = fresnel_schlick(c, f00), fg = fresnel_schlick(c, f01), fb = fresnel_schlick(c, f02);
     }
-    const T diff = valid ? T(1) : T(0);
+    const T diff = bv.valid ? T(1) : T(0);
     r[j] = kdr * diff + ksr * fr * spec;
     g[j] = kdg * diff + ksg * fg * spec;
     b[j] = kdb * diff + ksb * fb * spec;
@@ -205,9 +182,10 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
 #if defined(__x86_64__) && defined(__GNUC__)
 // The same kernel for Schlick at h.wi, by hand in AVX-512: the two divisions and the square
 // root become rcp14 / rsqrt14 with one Newton step each (relative error ~ 4e-9, below float's
-// half ulp 6e-8), which GCC emits only under -ffast-math. Every other operation is the portable
-// kernel's, in the same order: exp_nonpositive's reduction and polynomial (scalar.hpp),
-// one_minus_pow5's clamp. Held to the double scalar path by the same tests.
+// half ulp 6e-8), which GCC emits only under -ffast-math. Every other operation is
+// beckmann_v_cavity()'s (cook_torrance.hpp), in the same order, with exp_nonpositive's reduction
+// and polynomial (scalar.hpp) and one_minus_pow5's clamp. Held to the double scalar path by the
+// same tests.
 // GCC 12 reports its own intrinsics' _mm512_undefined_ps() placeholders as maybe-uninitialized
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"

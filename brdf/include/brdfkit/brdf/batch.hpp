@@ -1,10 +1,9 @@
 // Many evaluations at once, structure-of-arrays: the fast path for integrators, fitting
 // residuals and benchmarks. Each term is evaluated for a tile of pairs in its own tight loop,
 // with the material's choices (D, G, F) taken once per tile, so every loop vectorises. The
-// terms are the same templated functions as the scalar path (cook_torrance.hpp), except for
-// float Beckmann + V-cavity materials: there one fused loop takes D, G and the cosine
-// denominator from s = wi + wo with two divisions instead of four (batch.cpp derives it; the
-// tests hold it to the double scalar path like every other variant). With Schlick at h.wi on
+// terms are the same templated functions as the scalar path (cook_torrance.hpp); for float
+// Beckmann + V-cavity materials one fused loop calls beckmann_v_cavity(), which takes D, G and
+// the cosine denominator from s = wi + wo with two divisions instead of four. With Schlick at h.wi on
 // an AVX-512 CPU the same kernel runs hand-written, with rcp14/rsqrt14 and a Newton step in place
 // of the divisions and the square root (BRDFKIT_NO_AVX512=1 switches it off).
 #pragma once

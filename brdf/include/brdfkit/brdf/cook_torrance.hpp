@@ -7,6 +7,9 @@
 // conservation at low alpha with F = 1; `brdfkit check` shows it.
 #pragma once
 
+#include <limits>
+#include <type_traits>
+
 #include "brdfkit/brdf/beckmann.hpp"
 #include "brdfkit/brdf/conventions.hpp"
 #include "brdfkit/brdf/gaussian.hpp"
@@ -137,6 +140,47 @@ struct Terms {
   Rgb<T> f = Rgb<T>(T(0));         ///< diffuse + specular
 };
 
+/// Beckmann D with the V-cavity G for a reflection pair, from s = wi + wo (h = s / |s|,
+/// |s|^2 = len2) without normalising h:
+///   tan^2(theta_h) / alpha^2 = ((sx/ax)^2 + (sy/ay)^2) / sz^2     (from components, as beckmann_d)
+///   1 / hz^4 = (len2 / sz^2)^2,   G = min(1, 2 hz cmin / (h.wo)) = min(1, 4 sz cmin / len2)
+/// (h.wo = |s| / 2 for unit vectors). Two divisions that depend only on the inputs,
+/// 1 / (sz^2 len2) and 1 / (cos_i cos_o), instead of four in a chain (1/|s|, 1/hz^2, 1/(h.wo),
+/// then the denominator), and the square root only for cos_d: the scalar path is latency-bound
+/// and the batch kernel divider-bound. Same cut-off as beckmann_d (exponent >= 80: D = 0).
+/// cos_i cos_o is floored at the smallest normal number of T (a denormal product would make
+/// 1/(cos_i cos_o) infinite). Where sz^2 len2 underflows (both cosines below ~2e-10 in float,
+/// ~1e-77 in double) D is 0, where beckmann_d may still give a finite value.
+template <class T>
+struct BeckmannVCavity {
+  T d, g;       ///< D (0 when cut off or invalid) and G (0 when invalid)
+  T inv_cos;    ///< 1 / (cos_i cos_o), 1 when invalid
+  T cos_d;      ///< wi.h, 0 when invalid
+  bool valid;   ///< both directions strictly above the horizon
+};
+template <class T>
+inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x, T inv_alpha_y) {
+  using math::select;
+  BeckmannVCavity<T> r;
+  const T iz = wi.z, oz = wo.z;
+  r.valid = math::both_positive(iz, oz);
+  const T sx = wi.x + wo.x, sy = wi.y + wo.y, sz = iz + oz;
+  const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
+  const T u = T(1) / select(r.valid, sz2 * len2, T(1));
+  r.inv_cos = T(1) / select(r.valid, math::max(iz * oz, std::numeric_limits<T>::min()), T(1));
+  r.cos_d = select(r.valid, T(0.5) * math::sqrt(select(r.valid, len2, T(1))), T(0));
+  const T inv_sz2 = u * len2;
+  const T t2 = math::sqr(sx * inv_alpha_x) + math::sqr(sy * inv_alpha_y);
+  const T cut = T(kBeckmannMaxExponent);
+  const T e = select(r.valid, t2 * inv_sz2, T(2) * cut);
+  const bool keep = e < cut;  // false for NaN (underflowed u)
+  const T q = len2 * inv_sz2;  // 1 / hz^2
+  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
+  r.d = select(keep, d, T(0));
+  r.g = select(r.valid, math::min(T(1), T(4) * sz * math::min(iz, oz) * (u * sz2)), T(0));
+  return r;
+}
+
 template <class T>
 inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo) {
   using math::select;
@@ -145,6 +189,18 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
   if (p.model == Model::lambert) {
     t.f = t.diffuse;
     return t;
+  }
+  const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(math::kInvPi);
+  if constexpr (std::is_floating_point_v<T>) {  // ceres::Jet keeps the general path
+    if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
+      const BeckmannVCavity<T> b = beckmann_v_cavity(wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
+      t.d = b.d;
+      t.g = b.g;
+      t.fresnel = fresnel_term(p, b.cos_d, wo.z);
+      t.specular = p.ks * t.fresnel * (b.d * b.g * b.inv_cos * inv_denom);
+      t.f = t.diffuse + t.specular;
+      return t;
+    }
   }
   const HalfVector<T> g = half_vector(wi, wo);
   t.d = microfacet_d(p, g.h);
