@@ -10,6 +10,7 @@
 
 #include "brdfkit/glsl/codegen.hpp"
 #include "variants.hpp"
+#include "temp.hpp"
 
 namespace {
 
@@ -22,8 +23,7 @@ struct ToolRun {
 };
 
 ToolRun validate(const std::string& source, const std::string& args, const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto file = dir / (name + ".frag"), log = dir / (name + ".log");
+  const auto file = brdfkit::test_support::temp_path(name + ".frag"), log = brdfkit::test_support::temp_path(name + ".log");
   std::ofstream(file) << source;
   const std::string cmd = std::string(GLSLANG_VALIDATOR) + " " + args + " " + file.string() + " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());

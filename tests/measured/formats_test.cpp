@@ -10,13 +10,14 @@
 #include "brdfkit/measured/color.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
+#include "temp.hpp"
 
 namespace {
 
 using namespace brdfkit;
 using namespace brdfkit::measured;
 
-std::filesystem::path tmp(const std::string& name) { return std::filesystem::temp_directory_path() / ("brdfkit_test_" + name); }
+std::filesystem::path tmp(const std::string& name) { return brdfkit::test_support::temp_path(name); }
 std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
 
 void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }

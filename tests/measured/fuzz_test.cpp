@@ -12,6 +12,7 @@
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/measured/merl.hpp"
 #include "mutants.hpp"
+#include "temp.hpp"
 
 namespace {
 
@@ -39,7 +40,7 @@ std::string mutate(std::string s, std::mt19937_64& rng) {
 
 void fuzz(const std::filesystem::path& good, int iterations, std::uint64_t seed) {
   const std::string bytes = slurp(good);
-  const auto path = std::filesystem::temp_directory_path() / ("brdfkit_fuzz" + good.extension().string());
+  const auto path = brdfkit::test_support::temp_path("brdfkit_fuzz" + good.extension().string());
   std::mt19937_64 rng(seed);
   int read_ok = 0, rejected = 0;
   for (int i = 0; i < iterations; ++i) {
@@ -63,11 +64,11 @@ TEST(ReaderFuzz, AstmCsvAltaAndMerlNeverCrash) {
   fuzz(d + "acryl_blue.astm", 150, 1);
   fuzz(d + "pink-felt-1d.alta", 400, 2);
   const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":0.5})"));
-  const auto csv = std::filesystem::temp_directory_path() / "brdfkit_fuzz_src.csv";
+  const auto csv = brdfkit::test_support::temp_path("brdfkit_fuzz_src.csv");
   write_csv(measure(f, parse_grid("random:200"), "fuzz"), csv);
   fuzz(csv, 400, 3);
   // MERL: header and size mutations (the payload is 35 MB, so a few hundred whole-file reads)
-  const auto merl = std::filesystem::temp_directory_path() / "brdfkit_fuzz_src.binary";
+  const auto merl = brdfkit::test_support::temp_path("brdfkit_fuzz_src.binary");
   measure_merl(f, GonioOptions{}).write(merl);
   fuzz(merl, 12, 4);
   std::filesystem::remove(csv);

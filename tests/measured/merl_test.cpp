@@ -11,13 +11,14 @@
 #include "brdfkit/error.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
+#include "temp.hpp"
 
 namespace {
 
 using namespace brdfkit;
 using namespace brdfkit::measured;
 
-std::filesystem::path tmp(const std::string& name) { return std::filesystem::temp_directory_path() / ("brdfkit_test_" + name); }
+std::filesystem::path tmp(const std::string& name) { return brdfkit::test_support::temp_path(name); }
 
 TEST(MerlHalfDiff, RoundTripsRandomPairs) {
   std::mt19937_64 rng(1);

@@ -57,20 +57,29 @@ class ClosedLoop : public ::testing::Test {
 // Stated tolerance of the recovery: 2% relative on alpha, kd, ks and eta.
 constexpr double kTol = 0.02;
 
+// photograph -> fit, from a template of the truth's structure with the parameters `moved` sets
+template <class Move>
+fit::FitResult fit_from_images(const Material& truth, Move&& moved, std::size_t* count = nullptr) {
+  const measured::Table samples = photograph(truth);
+  if (count) *count = samples.samples.size();
+  Material templ = truth;
+  moved(templ.params);
+  return fit::fit(samples, templ, fit::FitOptions{});
+}
+
 TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
   const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
-  const measured::Table samples = photograph(truth);
-  ASSERT_GT(samples.samples.size(), 20000u);
-  Material templ = truth;  // same structure, parameters moved away
-  templ.params.alpha_x = templ.params.alpha_y = 0.5;
-  templ.params.kd = Rgb<double>(0.3);
-  templ.params.ks = Rgb<double>(0.3);
-  templ.params.eta = Rgb<double>(1.3);
-  fit::FitOptions o;
-  const fit::FitResult r = fit::fit(samples, templ, o);
+  std::size_t count = 0;
+  const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) {
+    t.alpha_x = t.alpha_y = 0.5;
+    t.kd = Rgb<double>(0.3);
+    t.ks = Rgb<double>(0.3);
+    t.eta = Rgb<double>(1.3);
+  }, &count);
+  ASSERT_GT(count, 20000u);
   const auto& p = r.material.params;
   std::printf("recovered alpha %.5f (true %.3f), kd %.4f %.4f %.4f, ks %.4f, eta %.4f; rel RMSE %.2e, %zu samples\n", p.alpha_x,
-              truth.params.alpha_x, p.kd.x, p.kd.y, p.kd.z, p.ks.x, p.eta.x, r.metrics.rel_rmse, samples.samples.size());
+              truth.params.alpha_x, p.kd.x, p.kd.y, p.kd.z, p.ks.x, p.eta.x, r.metrics.rel_rmse, count);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(p.kd[c], truth.params.kd[c], kTol * truth.params.kd[c] + 1e-3) << c;
@@ -85,14 +94,12 @@ TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
 TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
   const Material truth = parse_material(R"({"name":"grey_metal","model":"cook_torrance","distribution":"beckmann",
     "alpha":0.25,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":1.2,"k":3.0},"kd":0,"ks":[0.9,0.8,0.6]})", "grey_metal.json");
-  const measured::Table samples = photograph(truth);
-  Material templ = truth;
-  templ.params.alpha_x = templ.params.alpha_y = 0.1;
-  templ.params.ks = Rgb<double>(0.5);
-  templ.params.eta = Rgb<double>(0.5);
-  templ.params.k = Rgb<double>(2.0);
-  fit::FitOptions o;
-  const fit::FitResult r = fit::fit(samples, templ, o);
+  const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) {
+    t.alpha_x = t.alpha_y = 0.1;
+    t.ks = Rgb<double>(0.5);
+    t.eta = Rgb<double>(0.5);
+    t.k = Rgb<double>(2.0);
+  });
   const auto& p = r.material.params;
   std::printf("grey metal: alpha %.5f, ks %.4f %.4f %.4f, eta %.4f, k %.4f; rel RMSE %.2e\n", p.alpha_x, p.ks.x, p.ks.y,
               p.ks.z, p.eta.x, p.k.x, r.metrics.rel_rmse);
@@ -108,11 +115,7 @@ TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
 // comes back and the fit explains the image to 2%.
 TEST_F(ClosedLoop, GoldOutsideTheSharedFresnelModelStillRecoversAlpha) {
   const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_beckmann_smith.json");
-  const measured::Table samples = photograph(truth);
-  Material templ = truth;
-  templ.params.alpha_x = templ.params.alpha_y = 0.1;
-  fit::FitOptions o;
-  const fit::FitResult r = fit::fit(samples, templ, o);
+  const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) { t.alpha_x = t.alpha_y = 0.1; });
   const auto& p = r.material.params;
   std::printf("gold: alpha %.5f (true %.4f), ks %.4f, rel RMSE %.2e\n", p.alpha_x, truth.params.alpha_x, p.ks.x, r.metrics.rel_rmse);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);

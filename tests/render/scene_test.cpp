@@ -10,6 +10,7 @@
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/shading.hpp"
+#include "temp.hpp"
 
 namespace {
 
@@ -121,7 +122,7 @@ TEST(SceneJson, ObjMeshWithComputedNormals) {
 }
 
 TEST(SceneJson, ExrEnvironmentRoundTrip) {
-  const auto dir = std::filesystem::temp_directory_path() / "bk_scene_test";
+  const auto dir = brdfkit::test_support::temp_path("bk_scene_test");
   std::filesystem::create_directories(dir);
   io::write_exr(dir / "sky.exr", procedural_sky(64));
   json j = minimal();
