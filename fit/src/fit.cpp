@@ -268,6 +268,7 @@ MaterialParams<double> unpack(const MaterialParams<double>& s, const std::vector
 measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   measured::Table out = data.without_samples();
   out.samples.reserve(data.samples.size());
+  advise_huge_pages(out.samples.data(), data.samples.size() * sizeof(measured::Sample));
   const double c = std::cos(cutoff_deg * math::kPi / 180);
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {

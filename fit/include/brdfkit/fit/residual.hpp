@@ -23,6 +23,11 @@ struct Prepared {
 
 std::vector<Prepared> prepare(const measured::Table& selected, Loss loss);
 
+/// Asks the kernel for transparent huge pages on the 2 MiB extents inside [p, p + bytes) of a
+/// fresh, untouched allocation (Linux; nothing elsewhere). A MERL fit touches ~220 MB of new
+/// sample arrays; at 4 KiB a page that is ~55k page faults, ~0.3 s on this VM.
+void advise_huge_pages(const void* p, std::size_t bytes);
+
 /// The specular shape S with f_c = kd_c / pi + ks_c S (the channels share F), for any scalar
 /// (double or Jet): the same terms as eval_material, on geometry computed once in double.
 template <class T>
