@@ -266,6 +266,7 @@ __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(const Ma
   }
 }
 
+#undef BK_AVX512
 #pragma GCC diagnostic pop
 
 // BRDFKIT_NO_AVX512 (any value) switches the hand-written kernel off (tests use it to run

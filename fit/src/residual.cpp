@@ -95,14 +95,14 @@ struct RobustTransform {
     }
   }
   // u in, u' = sign(u) sqrt(rho(u^2)) out; returns du'/du
-  double apply(double& r) const {
+  double apply(double& u) const {
     if (kind == Robust::Kind::none) return 1;
-    const double s = r * r;
+    const double s = u * u;
     double v = s, d = 1;
     rho(s, v, d);
     if (!(s > 0) || !(v > 0)) return d;
-    const double root = std::sqrt(v), scale = d * std::abs(r) / root;
-    r = std::copysign(root, r);
+    const double root = std::sqrt(v), scale = d * std::abs(u) / root;
+    u = std::copysign(root, u);
     return scale;
   }
 };

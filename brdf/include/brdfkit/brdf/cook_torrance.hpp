@@ -113,7 +113,26 @@ inline T microfacet_g(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<
   }
 }
 
-/// The Fresnel term, per channel. cos_d = wi.h; cos_o = n.wo (only the notes' Schlick uses it).
+/// The Fresnel term of channel c (0, 1, 2). cos_d = wi.h; cos_o = n.wo (only the notes' Schlick
+/// uses it). The fitter, whose channels share the Fresnel parameters, evaluates channel 0 only.
+template <class T>
+inline T fresnel_channel(const MaterialParams<T>& p, int c, T cos_d, T cos_o) {
+  switch (p.fresnel) {
+    case FresnelType::dielectric:
+      return fresnel_dielectric(cos_d, p.eta[c]);
+    case FresnelType::conductor:
+      return fresnel_conductor(cos_d, p.eta[c], p.k[c]);
+    case FresnelType::schlick:
+      return fresnel_schlick(p.schlick_cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, p.f0[c]);
+    case FresnelType::none:
+    default:
+      return T(1);
+  }
+}
+
+/// The Fresnel term, all channels: fresnel_channel() for c = 0, 1, 2, written with the Rgb
+/// overloads so that Schlick's (1 - c)^5 is computed once (three fresnel_channel calls cost the
+/// scalar path 10%).
 template <class T>
 inline Rgb<T> fresnel_term(const MaterialParams<T>& p, T cos_d, T cos_o) {
   switch (p.fresnel) {
@@ -190,9 +209,9 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
     t.f = t.diffuse;
     return t;
   }
-  const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(math::kInvPi);
   if constexpr (std::is_floating_point_v<T>) {  // ceres::Jet keeps the general path
     if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
+      const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(math::kInvPi);
       const BeckmannVCavity<T> b = beckmann_v_cavity(wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
       t.d = b.d;
       t.g = b.g;

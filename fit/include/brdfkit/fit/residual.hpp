@@ -37,16 +37,7 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
   const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
   const T d = microfacet_d(p, h);
   const T g = microfacet_g(p, wi, wo, h);
-  // the channels share the Fresnel parameters: evaluate channel 0 only
-  T f = T(1);
-  switch (p.fresnel) {
-    case FresnelType::dielectric: f = fresnel_dielectric(T(s.g.cos_d), p.eta.x); break;
-    case FresnelType::conductor: f = fresnel_conductor(T(s.g.cos_d), p.eta.x, p.k.x); break;
-    case FresnelType::schlick:
-      f = fresnel_schlick(T(p.schlick_cosine == SchlickCosine::h_dot_wi ? s.g.cos_d : s.g.cos_o), p.f0.x);
-      break;
-    case FresnelType::none: break;
-  }
+  const T f = fresnel_channel(p, 0, T(s.g.cos_d), T(s.g.cos_o));  // the channels share F
   const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
   return d * g * f / T(denom);
 }
