@@ -56,7 +56,9 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
   for (const auto& c : r.checks) {
     nlohmann::json cj;
     cj["name"] = c.name;
+    cj["state"] = c.state();
     cj["passed"] = c.passed;
+    cj["inconclusive"] = c.inconclusive;
     cj["expected_pass"] = c.expected_pass;
     cj["as_expected"] = c.ok();
     cj["skipped"] = c.skipped;
@@ -80,15 +82,15 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
 std::string report_table(const montecarlo::CheckReport& r, const std::string& model) {
   std::vector<std::vector<std::string>> rows{{"check", "result", "value", "sigma", "threshold"}};
   for (const auto& c : r.checks) {
-    std::string result = c.skipped ? "skipped" : c.passed ? "pass" : "FAIL";
-    if (!c.skipped && !c.expected_pass) result += c.ok() ? " (expected)" : " (UNEXPECTED)";
+    std::string result = c.state();
+    if (!c.skipped && !c.inconclusive && !c.expected_pass) result += c.ok() ? " (expected)" : " (UNEXPECTED)";
     rows.push_back({c.name, result, c.skipped ? "-" : format_number(c.value, 8),
                     c.skipped ? "-" : format_number(c.std_error, 3),
                     c.skipped ? "-" : format_number(c.threshold, 6)});
   }
   std::string out = r.brdf + ": " + model + "\n" + render_table(rows);
   for (const auto& c : r.checks)
-    if (!c.skipped && !c.passed)
+    if (!c.skipped && (!c.passed || c.inconclusive))
       out += "  " + c.name + ": " + c.rule + "\n    " + c.detail + "\n";
   int ok = 0, bad = 0;
   for (const auto& c : r.checks) (c.ok() ? ok : bad) += 1;
@@ -114,7 +116,9 @@ void register_check(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(std::size_t{1000}, std::size_t{1} << 26))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of every random choice")->capture_default_str();
-  cmd->add_option("--sigma", a->sigma, "target standard error of each albedo estimate")
+  cmd->add_option("--sigma", a->sigma,
+                  "energy resolution: an excess of 3 sigma over 1 is caught with probability 0.99 "
+                  "(each estimate is refined to sigma x 3 / (k + t_0.99))")
       ->check(CLI::Range(1e-7, 1e-1))
       ->capture_default_str();
   cmd->add_option("--sampling", a->sampling, "specular sampling: auto | d | visible")

@@ -49,12 +49,33 @@ double AnalyticBrdf::g1_tolerance() const {
   return p.masking != Masking::v_cavity && p.smith_form == SmithForm::rational ? 0.0035 : 0.0;
 }
 
+Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  const MaterialParams<double>& p = material_.params;
+  if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
+  const Vec3<double> diffuse = p.kd * math::kInvPi;
+  if (p.model == Model::lambert) return diffuse;
+  Vec3<double> h = wi + wo;
+  h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
+  const double cos_d = wi.x * h.x + wi.y * h.y + wi.z * h.z;
+  const double gi = g1(wi, h), go = g1(wo, h);
+  double g2 = 0;
+  switch (p.masking) {
+    case Masking::v_cavity: g2 = std::min(gi, go); break;
+    case Masking::smith_separable: g2 = gi * go; break;
+    case Masking::smith_correlated: g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0; break;
+  }
+  const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * wi.z * wo.z;
+  return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
+}
+
 double AnalyticBrdf::specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi) const {
   const MaterialParams<double>& p = material_.params;
   if (wo.z <= 0 || wi.z <= 0) return 0;
   const HalfVector<double> g = half_vector(wi, wo);
   const double wo_h = wo.x * g.h.x + wo.y * g.h.y + wo.z * g.h.z;
   if (wo_h <= 0) return 0;
+  if (sampling_ == SpecularSampling::d && p.distribution == Distribution::gaussian)
+    return gaussian_d_sampling_pdf(g.h, p.alpha_x) / (4.0 * wo_h);
   const double dh = beckmann_d(g.h, p.alpha_x, p.alpha_y);
   if (sampling_ == SpecularSampling::visible) {
     // density of h is G1(wo, h) (wo.h) D(h) / wo.z; the reflection Jacobian is 1 / (4 wo.h)
@@ -71,9 +92,9 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
   const MaterialParams<double>& p = material_.params;
   if (u.x < p_spec_) {
     u.x = std::min(u.x / p_spec_, std::nextafter(1.0, 0.0));
-    const Vec3<double> h = sampling_ == SpecularSampling::visible
-                               ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
-                               : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
+    const Vec3<double> h = sampling_ == SpecularSampling::visible ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
+                           : p.distribution == Distribution::gaussian ? sample_gaussian_d(u, p.alpha_x)
+                                                                       : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
     s.wi = reflect_about(wo, h);
   } else {
     u.x = p_spec_ > 0 ? std::min((u.x - p_spec_) / (1 - p_spec_), std::nextafter(1.0, 0.0)) : u.x;

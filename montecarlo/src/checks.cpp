@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "brdfkit/montecarlo/chi2.hpp"
@@ -78,14 +79,20 @@ std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t 
 
 }  // namespace
 
+std::string CheckResult::state() const {
+  if (skipped) return "skipped";
+  if (inconclusive) return "inconclusive";
+  return passed ? "pass" : "FAIL";
+}
+
 bool CheckReport::ok() const {
   return std::all_of(checks.begin(), checks.end(), [](const CheckResult& c) { return c.ok(); });
 }
 
 std::vector<std::string> check_names() {
-  return {"finite_nonnegative", "reciprocity",     "isotropy",  "anisotropic_symmetry",
-          "d_normalization",    "white_furnace",   "energy",    "chi2",
-          "sample_weights"};
+  return {"finite_nonnegative", "reciprocity",   "composition", "isotropy",
+          "anisotropic_symmetry", "d_normalization", "white_furnace", "energy",
+          "chi2", "sample_weights"};
 }
 
 CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o) {
@@ -102,6 +109,63 @@ CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o) {
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) + " random pairs, 20% grazing (cos in [1e-6, 0.05])";
   if (!r.passed) r.detail += "; " + where;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
+  const auto t0 = Clock::now();
+  CheckResult r;
+  r.name = "composition";
+  const MicrofacetView* m = f.microfacet();
+  if (!m || std::isnan(m->composed({0, 0, 1}, {0, 0, 1}).x)) {
+    r.skipped = true;
+    r.detail = m ? "the BRDF provides no general composition" : "not a microfacet model";
+    return r;
+  }
+  Pcg32 rng(derive_seed(o.seed, 13));
+  // Per pair, the tolerance is C eps (1 + kappa): kappa is the pair's componentwise condition
+  // number (a dot product near cos_d = 0, D's exponent and 1/G1 near grazing all show up in
+  // it) plus |ln f|. Two correct paths differ by rounding of that order; C = o.composition_ops bounds the
+  // rounding steps.
+  const double eps = std::numeric_limits<double>::epsilon();
+  double worst = 0;
+  std::string where;
+  for (std::size_t i = 0; i < o.samples; ++i) {
+    const Vec3<double> wi = random_direction(rng), wo = random_direction(rng);
+    const Rgb<double> a = f.eval(wi, wo), b = m->composed(wi, wo);
+    double d = 0;
+    for (int c = 0; c < 3; ++c) {
+      // relative, absolute only below 1e-200 sr^-1 (a value that is 0 in one path and an
+      // underflowed tail in the other)
+      const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-200});
+      d = std::max(d, std::isnan(a[c] - b[c]) ? INFINITY : std::abs(a[c] - b[c]) / s);
+    }
+    // kappa >= 0 can only lower the ratio: compute it only where the ratio without it
+    // would be a new worst
+    const double bound = d / (o.composition_ops * eps);
+    if (!(bound > worst) && !std::isnan(d)) continue;
+    const double kappa = composition_condition(*m, wi, wo);
+    const double ratio = bound / (1 + kappa);
+    if (ratio > worst || std::isnan(ratio)) {
+      worst = std::isnan(ratio) ? INFINITY : ratio;
+      std::ostringstream s;
+      s.precision(6);
+      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << "," << wo.y << ","
+        << wo.z << "): eval " << a.x << " vs composed " << b.x << ", relative difference " << d << ", kappa "
+        << kappa;
+      where = s.str();
+    }
+  }
+  r.value = worst;
+  r.threshold = 1;
+  r.rule = "max over pairs of relative |eval(wi,wo) - f composed from d(), g1() and F| / (" +
+           num(o.composition_ops, 3) + " eps (1 + kappa)) <= 1, kappa the pair's componentwise condition number + |ln f|";
+  r.passed = worst <= r.threshold;
+  r.detail = std::to_string(o.samples) +
+             " random pairs, 20% grazing: eval() (and its fused fast path) against the general composition "
+             "whose d() and g1() the d_normalization and white_furnace checks integrate";
+  r.detail += "; " + where;
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -158,7 +222,7 @@ CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o) {
 namespace {
 
 RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::uint64_t seed,
-                     bool albedo) {
+                     bool albedo, std::size_t budget) {
   IntegratorOptions io;
   io.points = PointSet::sobol_owen;
   io.mapping = Mapping::brdf;
@@ -166,32 +230,47 @@ RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::ui
   // At least 16 x 4096 evaluations: with fewer, a rare feature of the integrand (samples that
   // fall below the horizon, a thin lobe) can be missed by all 16 replicates alike, and their
   // spread then understates the error (measured: 5 sigma deviations at 16 x 256).
-  io.samples = 4096;
+  io.samples = std::min<std::size_t>(4096, budget);
   io.seed = seed;
   RgbEstimate e;
   for (;;) {
     e = albedo ? directional_albedo(f, w, io) : reflected_energy(f, w, io);
     const double s = std::max({e.std_error.x, e.std_error.y, e.std_error.z});
-    if (!(s > sigma) || io.samples >= (1u << 16)) break;
+    if (!(s > sigma) || io.samples >= budget) break;
     // Owen-scrambled nets on importance-sampled lobes converge about as N^-0.75
     // (performance.md §1.2): grow N for the target at that rate, at most 16x a step, then round
     // up to a power of 2 so every replicate stays a net.
     const double grow = std::min(16.0, std::max(2.0, 1.1 * std::pow(s / sigma, 1 / 0.75)));
     std::size_t next = io.samples;
-    while (next < io.samples * grow && next < (1u << 16)) next *= 2;
+    while (next < io.samples * grow && next < budget) next *= 2;
     io.samples = next;
   }
   return e;
 }
 
-}  // namespace
-
-RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed) {
-  return adaptive(f, wi, sigma, seed, false);
+// The energy check's decision quantile: Student's t (16 replicates, 15 dof) at the family-wise
+// significance, Sidak-corrected over the (angle, channel) estimates.
+double energy_k(const CheckOptions& o) {
+  const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
+  return student_t_quantile(1 - sidak(o.significance, tests), 15);
 }
 
-RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed) {
-  return adaptive(f, wo, sigma, seed, true);
+}  // namespace
+
+RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed,
+                            std::size_t budget) {
+  return adaptive(f, wi, sigma, seed, false, budget);
+}
+
+RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed,
+                            std::size_t budget) {
+  return adaptive(f, wo, sigma, seed, true, budget);
+}
+
+// An estimate of E = 1 + 3 s_target must exceed 1 + k s with probability >= power: with
+// (E_hat - E) / s ~ t_15, that holds when s (k + t_power) <= 3 s_target.
+double energy_sigma_required(const CheckOptions& o) {
+  return 3 * o.albedo_sigma / (energy_k(o) + student_t_quantile(o.power, 15));
 }
 
 CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve) {
@@ -199,41 +278,51 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   CheckResult r;
   r.name = "energy";
   const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
-  const double alpha = sidak(o.significance, tests);
-  const double k = student_t_quantile(1 - alpha, 15);  // 16 replicates
+  const double k = energy_k(o), needed = energy_sigma_required(o);
   const double floor = 1e-6;
-  double worst_margin = -INFINITY;
+  double worst_margin = -INFINITY, worst_sigma = 0;
   std::size_t evaluations = 0;
-  std::string over;
+  std::string over, unresolved;
   int n_over = 0;
   for (double td : o.energy_theta_deg) {
     const Vec3<double> wi = spherical_direction(deg(td), 0.3);
-    const RgbEstimate e = adaptive_energy(f, wi, o.albedo_sigma, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)));
+    const RgbEstimate e = adaptive_energy(f, wi, needed, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)),
+                                          o.energy_budget);
     evaluations += e.n;
     if (curve) curve->push_back({td, e});
+    bool resolved = true;
     for (int c = 0; c < 3; ++c) {
-      const double s = std::isfinite(e.std_error[c]) ? e.std_error[c] : 0;
+      const bool finite = std::isfinite(e.value[c]) && std::isfinite(e.std_error[c]);
+      const double s = finite ? e.std_error[c] : 0;
       const double thr = 1 + k * s + floor;
       const double margin = e.value[c] - thr;
-      if (margin > 0 || !std::isfinite(e.value[c])) ++n_over;
-      if (margin > worst_margin || !std::isfinite(e.value[c])) {
-        worst_margin = std::isfinite(e.value[c]) ? margin : INFINITY;
+      if (margin > 0 || !finite) ++n_over;
+      else if (s > needed) resolved = false;
+      worst_sigma = std::max(worst_sigma, s);
+      if (margin > worst_margin || !finite) {
+        worst_margin = finite ? margin : INFINITY;
         r.value = e.value[c];
         r.std_error = s;
         r.threshold = thr;
         over = num(td, 3) + " deg, channel " + std::to_string(c);
       }
     }
+    if (!resolved) unresolved += (unresolved.empty() ? "" : ", ") + num(td, 3);
   }
-  r.passed = worst_margin <= 0;
+  r.passed = worst_margin <= 0 && unresolved.empty();
+  r.inconclusive = worst_margin <= 0 && !unresolved.empty();
   r.rule = "max over theta and channel of E, the energy reflected for light from theta, "
            "<= 1 + k sigma + 1e-6 (k = " + num(k, 3) + ", Student t, 15 dof, Sidak over " +
-           std::to_string(tests) + ")";
+           std::to_string(tests) + "), every sigma <= " + num(needed, 3) + " so that an excess of " +
+           num(3 * o.albedo_sigma, 3) + " is caught with probability " + num(o.power, 3);
   r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
              std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
   r.detail += "; worst at " + over;
   if (n_over) r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
                           " (angle, channel) estimates above the threshold";
+  if (r.inconclusive)
+    r.detail += "; INCONCLUSIVE: sigma " + num(worst_sigma, 3) + " > " + num(needed, 3) + " after " +
+                std::to_string(16 * o.energy_budget) + " samples per angle at theta = " + unresolved + " deg";
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -426,6 +515,7 @@ CheckReport run_checks(const Brdf& f, const CheckOptions& o) {
   auto add = [&](const std::string& n, auto&& fn) { rep.checks.push_back(want(n) ? fn() : skipped(n)); };
   add("finite_nonnegative", [&] { return check_finite_nonnegative(f, o); });
   add("reciprocity", [&] { return check_reciprocity(f, o); });
+  add("composition", [&] { return check_composition(f, o); });
   add("isotropy", [&] { return check_isotropy(f, o); });
   add("anisotropic_symmetry", [&] { return check_anisotropic_symmetry(f, o); });
   add("d_normalization", [&] { return check_d_normalization(f, o); });

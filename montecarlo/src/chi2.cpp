@@ -65,6 +65,8 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     return ic * np + ip;
   };
 
+  const MicrofacetView* reference = f.microfacet();
+  if (reference && std::isnan(reference->composed({0, 0, 1}, {0, 0, 1}).x)) reference = nullptr;
   Pcg32 rng(derive_seed(o.seed, 77));
   for (std::size_t i = 0; i < o.samples; ++i) {
     const BrdfSample s = f.sample(wo, rng.next_2d());
@@ -77,7 +79,10 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     res.observed[cell_of(s.wi)] += 1;
     const double pdf = f.pdf(wo, s.wi);
     res.max_pdf_error = std::max(res.max_pdf_error, rel_err(s.pdf, pdf));
-    const Rgb<double> w = pdf > 0 ? f.eval(s.wi, wo) * (s.wi.z / pdf) : Rgb<double>(0);
+    // f from the general composition where the BRDF has one: sample() builds its weight from
+    // eval(), so comparing with eval() again would be a tautology for brdfkit's own materials.
+    const Rgb<double> fv = reference ? reference->composed(s.wi, wo) : f.eval(s.wi, wo);
+    const Rgb<double> w = pdf > 0 ? fv * (s.wi.z / pdf) : Rgb<double>(0);
     for (int c = 0; c < 3; ++c) res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));
   }
 

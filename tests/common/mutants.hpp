@@ -1,7 +1,9 @@
 // Deliberately broken BRDFs: each property check must reject one of these.
 #pragma once
 
+#include <cmath>
 #include <limits>
+#include <string>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 
@@ -79,6 +81,73 @@ class BrokenMicrofacet : public Forwarding, public MicrofacetView {
 
  private:
   bool break_d_;
+};
+
+/// eval()'s specular part scaled by `factor` (a 2% low D in the fused Beckmann + V-cavity
+/// path is factor 0.98) while the microfacet view (d, g1, composed) stays correct: a symmetric
+/// defect that lowers f, which reciprocity, energy and the quadrature checks cannot see.
+class SpecularScaled : public Forwarding {
+ public:
+  SpecularScaled(const AnalyticBrdf& b, double factor) : Forwarding(b), a_(b), factor_(factor) {}
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    const Rgb<double> f = a_.eval(wi, wo);
+    if (!(wi.z > 0 && wo.z > 0)) return f;
+    const Rgb<double> diffuse = a_.material().params.kd * (1 / M_PI);
+    return diffuse + (f - diffuse) * factor_;
+  }
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    BrdfSample s = a_.sample(wo, u);  // the weight from this eval(), as AnalyticBrdf builds it
+    if (s.valid) s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
+    return s;
+  }
+
+ private:
+  const AnalyticBrdf& a_;
+  double factor_;
+};
+
+/// A reciprocal, non-negative BRDF whose reflected energy is exactly `energy` for every
+/// incidence, with a sampling weight that varies (so its Monte Carlo sigma is not 0):
+///   f = (energy / pi) (1 + b P(wi) P(wo)),  P(w) = [w.z > 1/2] - 3/4,
+/// where the integral of P(w) cos over the hemisphere is 0 (the cap z > 1/2 holds 3/4 of
+/// the projected solid angle), so the b term integrates to 0. Sampled by the default
+/// cosine-weighted sampler; the discontinuity at z = 1/2 keeps the QMC error from vanishing.
+class KnownEnergy : public Brdf {
+ public:
+  explicit KnownEnergy(double energy, double b = 4) : e_(energy), b_(b) {}
+  std::string name() const override { return "known_energy"; }
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
+    auto p = [](const Vec3<double>& w) { return (w.z > 0.5 ? 1.0 : 0.0) - 0.75; };
+    return Rgb<double>(e_ / M_PI * (1 + b_ * p(wi) * p(wo)));
+  }
+
+ private:
+  double e_, b_;
+};
+
+/// An anisotropic material seen in a tangent frame rotated by `angle` about n: it keeps the
+/// half-turn symmetry phi -> phi + pi but breaks the mirror y -> -y.
+class RotatedFrame : public Forwarding {
+ public:
+  RotatedFrame(const Brdf& b, double angle) : Forwarding(b), c_(std::cos(angle)), s_(std::sin(angle)) {}
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override { return b_.eval(r(wi), r(wo)); }
+
+ private:
+  Vec3<double> r(const Vec3<double>& w) const { return {c_ * w.x - s_ * w.y, s_ * w.x + c_ * w.y, w.z}; }
+  double c_, s_;
+};
+
+/// f x (1 + eps (wi.x + wo.x)): reciprocal, keeps the mirror y -> -y, breaks phi -> phi + pi.
+class OddInX : public Forwarding {
+ public:
+  OddInX(const Brdf& b, double eps) : Forwarding(b), eps_(eps) {}
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    return b_.eval(wi, wo) * (1 + eps_ * (wi.x + wo.x));
+  }
+
+ private:
+  double eps_;
 };
 
 }  // namespace brdfkit::test_support

@@ -109,6 +109,117 @@ TEST(FiniteCheck, RejectsNanAtGrazing) {
   EXPECT_FALSE(check_finite_nonnegative(bad, fast()).passed);
 }
 
+// The fused Beckmann + V-cavity path (what eval() runs for such materials) 2% low: the checks
+// that integrate or compare eval() alone (reciprocity, energy, the quadratures of d() and
+// g1(), chi2) still pass; the two that compare eval() with the general composition fail.
+// The composition check catches a defect of 1e-10 relative.
+TEST(CompositionCheck, RejectsADefectInTheFusedPathThatNoOtherCheckSees) {
+  const AnalyticBrdf copper(load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
+  EXPECT_TRUE(check_composition(copper, fast()).passed);
+  const test_support::SpecularScaled low(copper, 0.98);
+  const CheckReport r = run_checks(low, fast());
+  for (const auto& c : r.checks) {
+    if (c.name == "composition" || c.name == "sample_weights")
+      EXPECT_FALSE(c.passed) << c.name << ": " << c.detail;
+    else
+      EXPECT_TRUE(c.ok()) << c.name << ": " << c.detail;
+  }
+  for (double defect : {1e-6, 1e-10}) {
+    const test_support::SpecularScaled tiny(copper, 1 - defect);
+    EXPECT_FALSE(check_composition(tiny, fast()).passed) << defect;
+  }
+}
+
+TEST(CompositionCheck, PassesEveryBuiltInMaterialWithMargin) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {
+    if (e.path().extension() != ".json") continue;
+    const AnalyticBrdf f(load_material(e.path()));
+    const CheckResult c = check_composition(f, fast());
+    if (c.skipped) continue;
+    EXPECT_LT(c.value, 0.5) << e.path() << ": " << c.detail;  // the ratio to the tolerance
+  }
+}
+
+TEST(EnergyCheck, RejectsAOnePercentExcessWithNonzeroVariance) {
+  const test_support::KnownEnergy over(1.01), under(0.99);
+  const CheckResult bad = check_energy(over, fast()), good = check_energy(under, fast());
+  EXPECT_FALSE(bad.passed);
+  EXPECT_FALSE(bad.inconclusive);
+  EXPECT_GT(bad.std_error, 0);  // the mutant's estimates do have a spread
+  EXPECT_NEAR(bad.value, 1.01, 5 * bad.std_error + 1e-12);
+  EXPECT_TRUE(good.passed) << good.detail;
+}
+
+// The decision's power, at the stated resolution 3 sigma_target: over 100 seeds an excess of
+// 3 sigma_target is caught at least 99 times, and a material 3 sigma_target below 1 passes
+// at least 99 times. One incidence angle keeps it fast; the rule is the same.
+TEST(EnergyCheck, CatchesAThreeSigmaExcessAndPassesThreeSigmaBelow) {
+  CheckOptions o = fast();
+  o.energy_theta_deg = {30};
+  const double s = o.albedo_sigma;
+  const test_support::KnownEnergy over(1 + 3 * s), under(1 - 3 * s);
+  int caught = 0, passed = 0, inconclusive = 0;
+  double max_sigma = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    o.seed = seed;
+    const CheckResult a = check_energy(over, o), b = check_energy(under, o);
+    caught += !a.passed && !a.inconclusive;
+    passed += b.passed;
+    inconclusive += a.inconclusive + b.inconclusive;
+    max_sigma = std::max({max_sigma, a.std_error, b.std_error});
+  }
+  EXPECT_GE(caught, 99);
+  EXPECT_GE(passed, 99);
+  EXPECT_EQ(inconclusive, 0);
+  EXPECT_GT(max_sigma, 0.1 * energy_sigma_required(o));  // the test runs near its sigma, not at 0
+  EXPECT_LE(max_sigma, energy_sigma_required(o));
+}
+
+// Out of budget before sigma is reached: neither pass nor fail.
+TEST(EnergyCheck, InconclusiveWhenTheBudgetIsSpentFirst) {
+  CheckOptions o = fast();
+  o.albedo_sigma = 1e-7;
+  o.energy_budget = 4096;
+  const test_support::KnownEnergy f(0.9);
+  const CheckResult r = check_energy(f, o);
+  EXPECT_TRUE(r.inconclusive) << r.detail;
+  EXPECT_FALSE(r.passed);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.state(), "inconclusive");
+  // a clear excess is a fail even when sigma is not reached
+  const test_support::KnownEnergy over(1.5);
+  const CheckResult f2 = check_energy(over, o);
+  EXPECT_FALSE(f2.passed);
+  EXPECT_FALSE(f2.inconclusive);
+}
+
+// The course notes' Gaussian D with the Beckmann Smith G: with a Beckmann proposal its energy
+// estimate had sigma 5e-3 and passed at 1.0199; with the Gaussian's own sampler the estimate
+// reaches its sigma and shows the excess.
+TEST(EnergyCheck, GaussianDWithBeckmannSmithExceedsOne) {
+  const AnalyticBrdf f(material(R"({"model":"cook_torrance","distribution":"gaussian","alpha":0.5,
+    "masking":"smith_correlated","fresnel":{"type":"none"},"kd":0,"ks":1})"));
+  const CheckResult r = check_energy(f, fast());
+  EXPECT_FALSE(r.inconclusive);
+  EXPECT_FALSE(r.passed);
+  EXPECT_LE(r.std_error, energy_sigma_required(fast()));
+  EXPECT_GT(r.value, 1.02);
+}
+
+TEST(AnisotropicSymmetryCheck, RejectsARotatedFrameAndAnOddTerm) {
+  const AnalyticBrdf aniso(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.3,
+    "alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5}})"));
+  EXPECT_TRUE(check_anisotropic_symmetry(aniso, fast()).passed);
+  for (double angle : {0.1, 1e-6}) {
+    const test_support::RotatedFrame rotated(aniso, angle);  // breaks y -> -y
+    EXPECT_FALSE(check_anisotropic_symmetry(rotated, fast()).passed) << angle;
+  }
+  for (double eps : {0.01, 1e-6}) {
+    const test_support::OddInX odd(aniso, eps);  // breaks phi -> phi + pi
+    EXPECT_FALSE(check_anisotropic_symmetry(odd, fast()).passed) << eps;
+  }
+}
+
 TEST(CheckSuite, EveryBuiltInPhysicalMaterialPasses) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {

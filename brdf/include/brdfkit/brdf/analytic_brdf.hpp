@@ -17,8 +17,10 @@ std::string to_string(SpecularSampling s);
 
 /// A material as a Brdf. Sampling mixes a cosine lobe for kd and the specular lobe, chosen
 /// with probability proportional to max(kd) and max(ks). The Gaussian D has no closed-form
-/// inverse CDF: its lobe is sampled with a Beckmann proposal of the same alpha (tan t ~ t),
-/// which is a valid importance sampler (the pdf is the proposal's, not D's).
+/// inverse CDF for D(h)(h.n): D-sampling draws theta_h from a truncated Rayleigh density
+/// (sample_gaussian_d), whose weight against D(h)(h.n) is bounded. Visible-normal sampling of
+/// the Gaussian uses the Beckmann visible normals of the same alpha as a proposal (the pdf is
+/// the proposal's, not D's).
 class AnalyticBrdf : public Brdf, public MicrofacetView {
  public:
   /// Throws std::invalid_argument for invalid parameters (see validate()).
@@ -38,6 +40,10 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   double width() const override;
   /// Walter et al. 2007's stated bound (0.35%) for the rational Smith G1, else 0.
   double g1_tolerance() const override;
+  /// kd / pi + ks F(wi.h) d(h) G2 / (denominator cos_i cos_o) with G2 = min(G1i, G1o)
+  /// (V-cavity), G1i G1o (separable Smith) or 1 / (1/G1i + 1/G1o - 1) (height-correlated
+  /// Smith: Lambda = 1/G1 - 1), h and wi.h by normalising wi + wo and a dot product.
+  Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const override;
 
   const Material& material() const { return material_; }
   SpecularSampling sampling() const { return sampling_; }

@@ -33,7 +33,19 @@ class MicrofacetView {
   /// Stated relative error of g1() when it approximates an exact masking function (0 when
   /// exact). The weak white furnace allows this much.
   virtual double g1_tolerance() const { return 0; }
+  /// f(wi, wo) rebuilt by the general composition from d() and g1() (G2 from the two G1s
+  /// by the masking model's rule) and the Fresnel term: the reference that eval() and every
+  /// fast path must match, so that the quadrature checks of d() and g1() speak for eval().
+  /// The default returns NaN: a BRDF without it has its composition check skipped.
+  virtual Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const;
 };
+
+/// The condition number of the composed f at (wi, wo), for tolerances of paths that must
+/// agree with it: the largest over channels of the componentwise condition number (the sum
+/// over the six input components x_j of |d ln f / d ln x_j|, by forward differences of
+/// relative size 1e-7) plus |ln f| (an exponential's rounding error relative to its value
+/// grows with its argument, which the inputs' condition does not show). 0 where f is 0.
+double composition_condition(const MicrofacetView& m, const Vec3<double>& wi, const Vec3<double>& wo);
 
 class Brdf {
  public:

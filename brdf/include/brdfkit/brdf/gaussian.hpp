@@ -44,4 +44,27 @@ inline T gaussian_d(const Vec3<T>& h, T alpha, T k) {
   return math::select(h.z > T(0), k * math::exp(-t * t), T(0));
 }
 
+/// Microfacet normal for the Gaussian D: theta_h from the Rayleigh density
+/// (2 t / alpha^2) exp(-(t / alpha)^2) truncated to [0, pi/2], phi uniform. Against D(h)(h.n)
+/// the sampling weight D cos t / pdf = k pi alpha^2 c sin t cos t / t is bounded (by
+/// k pi alpha^2 c), where a Beckmann proposal of the same alpha has an infinite-variance
+/// weight: its tail exp(-tan^2 t / alpha^2) falls far faster than the Gaussian's.
+inline Vec3<double> sample_gaussian_d(const Vec2<double>& u, double alpha) {
+  const double c = -std::expm1(-math::sqr(0.5 * math::kPi / alpha));  // mass below pi/2
+  const double t = alpha * std::sqrt(-std::log1p(-u.x * c));
+  const double phi = 2.0 * math::kPi * u.y, st = std::sin(t);
+  return {st * std::cos(phi), st * std::sin(phi), std::cos(t)};
+}
+
+/// Density of sample_gaussian_d per unit solid angle of h:
+/// t exp(-(t / alpha)^2) / (pi alpha^2 c sin t), with t / sin t -> 1 at the normal.
+inline double gaussian_d_sampling_pdf(const Vec3<double>& h, double alpha) {
+  if (!(h.z > 0)) return 0;
+  const double s = std::sqrt(h.x * h.x + h.y * h.y);
+  const double t = std::atan2(s, h.z);
+  const double c = -std::expm1(-math::sqr(0.5 * math::kPi / alpha));
+  const double ratio = s > 0 ? t / s : 1.0;  // |h| = 1: sin t = s
+  return ratio * std::exp(-math::sqr(t / alpha)) / (math::kPi * alpha * alpha * c);
+}
+
 }  // namespace brdfkit

@@ -20,6 +20,9 @@ struct CheckResult {
   /// material is not isotropic): the check must then fail, and passing would be the error.
   bool expected_pass = true;
   bool skipped = false;        ///< not applicable (e.g. no microfacet distribution)
+  /// The check could not reach the uncertainty it needs to decide within its budget: neither
+  /// a pass nor a fail was proven. Counts as not ok (exit 1), never as a pass.
+  bool inconclusive = false;
   double value = 0;
   double std_error = 0;        ///< uncertainty of value (0 for exact, deterministic checks)
   double threshold = 0;
@@ -27,7 +30,9 @@ struct CheckResult {
   std::string detail;          ///< what was measured, where the worst case was
   double seconds = 0;
   /// The result agrees with what the BRDF declares.
-  bool ok() const { return skipped || passed == expected_pass; }
+  bool ok() const { return skipped || (!inconclusive && passed == expected_pass); }
+  /// "pass", "FAIL", "inconclusive" or "skipped".
+  std::string state() const;
 };
 
 struct CheckOptions {
@@ -35,7 +40,15 @@ struct CheckOptions {
   /// chi-square samples per incident direction, and the number of random pairs for the
   /// reciprocity, isotropy and finiteness checks.
   std::size_t samples = 1 << 17;
-  double albedo_sigma = 1e-4;       ///< target standard error of every albedo estimate
+  /// The energy check's resolution: an excess of 3 x albedo_sigma over 1 is caught with
+  /// probability >= power, and a material at 1 - 3 x albedo_sigma passes with at least that
+  /// probability. Each estimate is refined until its sigma is at most
+  /// 3 albedo_sigma / (k + t_power), k the Sidak-corrected decision quantile.
+  double albedo_sigma = 1e-4;
+  double power = 0.99;
+  /// Samples per replicate the energy check may spend on one incidence angle (16 replicates);
+  /// an estimate that has not reached its sigma by then makes the check inconclusive.
+  std::size_t energy_budget = std::size_t{1} << 20;
   double significance = 0.01;       ///< family-wise false-alarm rate of each statistical check
   /// Relative asymmetry allowed by reciprocity. brdfkit's own terms are symmetric bit for bit
   /// (measured asymmetry 0); a BRDF that computes wi.h and wo.h separately differs by rounding,
@@ -45,6 +58,10 @@ struct CheckOptions {
   /// Relative change allowed under a rotation about n: the rotation moves each direction by a
   /// few ulp, which moves f by < 2e-11 relative for alpha >= 1e-4 (d ln D / d theta < 2e5).
   double isotropy_tolerance = 1e-8;
+  /// eval() and the general composition compute h, wi.h, D and G by different formulas; per
+  /// pair they may differ by composition_ops x eps x (1 + kappa), kappa the pair's measured
+  /// condition number (relative change of f per relative change of the inputs).
+  double composition_ops = 16;
   std::vector<double> energy_theta_deg{0, 15, 30, 45, 60, 70, 80, 85, 89};
   std::vector<double> chi2_theta_deg{20, 60, 85};
   std::vector<double> furnace_theta_deg{0, 30, 60, 80, 89};
@@ -68,6 +85,8 @@ struct CheckReport {
 CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o);
 CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve = nullptr);
 CheckResult check_isotropy(const Brdf& f, const CheckOptions& o);
+/// eval() against MicrofacetView::composed() on random pairs (skipped without a composition).
+CheckResult check_composition(const Brdf& f, const CheckOptions& o);
 /// For anisotropic BRDFs: invariance under phi -> phi + pi and under y -> -y (exact maps).
 CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o);
 CheckResult check_d_normalization(const Brdf& f, const CheckOptions& o);
@@ -76,12 +95,19 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o);
 std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOptions& o);
 CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o);
 
-/// Adaptive estimates: Owen-Sobol points, BRDF sampling, 16 replicates, the samples grown
-/// from 16 x 4096 until every channel's sigma is below `sigma` (at most 2^20 evaluations).
+/// Adaptive estimates: Owen-Sobol points, BRDF sampling, 16 replicates, the samples per
+/// replicate grown from 4096 until every channel's sigma is at most `sigma` or `budget`
+/// samples per replicate are spent (check the returned sigma: it may be above `sigma`).
 /// Energy reflected for light from wi (integral f(wi, wo) cos_o dwo):
-RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed);
+RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed,
+                            std::size_t budget = std::size_t{1} << 20);
 /// Directional albedo seen from wo (integral f(wi, wo) cos_i dwi):
-RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed);
+RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed,
+                            std::size_t budget = std::size_t{1} << 20);
+
+/// The sigma every energy estimate must reach so that the check has the power stated in
+/// CheckOptions (3 albedo_sigma / (k + t_power)); k is the decision quantile.
+double energy_sigma_required(const CheckOptions& o);
 
 /// The whole suite, in a fixed order.
 CheckReport run_checks(const Brdf& f, const CheckOptions& o);
