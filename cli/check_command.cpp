@@ -31,6 +31,7 @@ struct CheckArgs {
   std::size_t samples = 1 << 17;
   std::uint64_t seed = 1;
   double sigma = 1e-4;
+  std::size_t energy_budget = std::size_t{1} << 20;
   std::string sampling = "auto";
   std::vector<std::string> skip;
 };
@@ -51,6 +52,7 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
   j["seed"] = a.seed;
   j["samples"] = a.samples;
   j["albedo_sigma_target"] = a.sigma;
+  j["energy_budget"] = a.energy_budget;
   j["passed"] = r.ok();
   j["seconds"] = r.seconds;
   for (const auto& c : r.checks) {
@@ -121,6 +123,11 @@ void register_check(CLI::App& app, int& exit_code) {
                   "(each estimate is refined to sigma x 3 / (k + t_0.99))")
       ->check(CLI::Range(1e-7, 1e-1))
       ->capture_default_str();
+  cmd->add_option("--energy-budget", a->energy_budget,
+                  "samples per replicate (16 replicates) the energy check may spend on one incidence "
+                  "angle; short of its sigma by then, the check is inconclusive")
+      ->check(CLI::Range(std::size_t{256}, std::size_t{1} << 26))
+      ->capture_default_str();
   cmd->add_option("--sampling", a->sampling, "specular sampling: auto | d | visible")
       ->check(CLI::IsMember({"auto", "d", "visible"}))
       ->capture_default_str();
@@ -136,6 +143,7 @@ void register_check(CLI::App& app, int& exit_code) {
         to.mc.seed = a->seed;
         to.mc.samples = a->samples;
         to.mc.albedo_sigma = a->sigma;
+        to.mc.energy_budget = a->energy_budget;
         std::vector<measured::IncidenceEnergy> rows;
         montecarlo::CheckReport r;
         std::string model;
@@ -177,6 +185,7 @@ void register_check(CLI::App& app, int& exit_code) {
       o.seed = a->seed;
       o.samples = a->samples;
       o.albedo_sigma = a->sigma;
+      o.energy_budget = a->energy_budget;
       o.skip = a->skip;
       const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
       all_ok = all_ok && r.ok();

@@ -68,3 +68,6 @@ add_test(NAME wide.glsl_alpha_sweep COMMAND glsl_tests --gtest_also_run_disabled
 add_test(NAME wide.render_full_resolution_and_shadow_sweep
          COMMAND render_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
 set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep PROPERTIES LABELS wide TIMEOUT 1800)
+# every fast path against the general composition on 1e6 pairs per variant (quick runs 1e5)
+add_test(NAME wide.fast_paths_1e6 COMMAND brdf_tests --gtest_filter=FastPaths.AgreeWithTheGeneralComposition*)
+set_tests_properties(wide.fast_paths_1e6 PROPERTIES LABELS wide TIMEOUT 1800 ENVIRONMENT BRDFKIT_FAST_PATH_PAIRS=1000000)

@@ -16,6 +16,8 @@ cli_test(check_anisotropic_expected 0 "isotropy +FAIL \\(expected\\)" -- ${BK} c
 cli_test(check_notes_schlick_fails 1 "reciprocity +FAIL" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --samples 20000)
 cli_test(check_notes_pi_fails 1 "energy +FAIL" -- ${BK} check ${M}/course_notes/notes_pi_denominator.json --samples 20000)
 cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --skip reciprocity --skip energy --skip chi2 --samples 20000)
+cli_test(check_inconclusive 1 "energy +inconclusive" -- ${BK} check ${M}/gold_beckmann_smith.json --sigma 1e-7 --energy-budget 256 --samples 20000)
+cli_test(check_gaussian_beckmann_smith_energy_fails 1 "energy +FAIL" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/gaussian_beckmann_smith.json --samples 20000)
 cli_test(missing_file 2 "nonexistent.json: cannot open" -- ${BK} check ${BAD}/nonexistent.json)
 cli_test(unknown_key 2 "unknown_key.json: key \"roughness\": unknown key" -- ${BK} check ${BAD}/unknown_key.json)
 cli_test(negative_alpha 2 "negative_alpha.json: key \"alpha\": expected a number in \\[1e-4, 100\\], found -0.1" -- ${BK} check ${BAD}/negative_alpha.json)
