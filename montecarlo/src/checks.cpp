@@ -408,15 +408,16 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
   co.samples = o.samples;
   co.significance = sidak(o.significance, m);
   double min_p = 1, worst_w = 0;
-  std::string failures;
+  std::string failures, untested;
   std::size_t valid = 0;
   for (int i = 0; i < m; ++i) {
     co.seed = derive_seed(o.seed, 100 + static_cast<std::uint64_t>(i));
     const Vec3<double> wo = spherical_direction(deg(o.chi2_theta_deg[i]), 0.7);
     const Chi2Result c = chi2_test(f, wo, co);
     valid += c.valid_samples;
-    const double p = c.failure.empty() ? c.p_value : 0;
-    if (!c.failure.empty()) failures += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
+    const double p = c.failure.empty() || c.inconclusive ? c.p_value : 0;
+    if (c.inconclusive) untested += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
+    else if (!c.failure.empty()) failures += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
     if (p < min_p || i == 0) {
       min_p = std::min(min_p, p);
       if (p == min_p)
@@ -427,17 +428,19 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
   }
   chi.value = min_p;
   chi.threshold = co.significance;
-  chi.passed = min_p >= co.significance;
+  chi.passed = min_p >= co.significance && untested.empty();
+  chi.inconclusive = min_p >= co.significance && !untested.empty();
   chi.rule = "min p-value >= threshold (0.01, Sidak over " + std::to_string(m) + " directions)";
   chi.detail = std::to_string(m) + " x " + std::to_string(o.samples) + " samples, " +
-               std::to_string(co.cos_bins) + " x " + std::to_string(co.phi_bins) + " cells; " +
-               chi.detail + (failures.empty() ? "" : ";" + failures);
+               std::to_string(co.theta_bins) + " x " + std::to_string(co.phi_bins) +
+               " cells in lobe-scaled half-vector coordinates; " + chi.detail +
+               (failures.empty() ? "" : ";" + failures) + (untested.empty() ? "" : "; INCONCLUSIVE:" + untested);
   chi.seconds = seconds_since(t0);
   w.value = worst_w;
   w.threshold = 1e-9;
   w.passed = worst_w <= w.threshold;
-  w.rule = "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9 "
-           "(both are double-precision recomputations of the same quantity)";
+  w.rule = "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9, f from the "
+           "general composition where the BRDF has one (else eval())";
   w.detail = std::to_string(valid) + " valid samples of the chi2 runs";
   return {chi, w};
 }

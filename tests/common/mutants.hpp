@@ -150,4 +150,46 @@ class OddInX : public Forwarding {
   double eps_;
 };
 
+/// Draws from `sampler` but reports the density of `claimed` (e.g. a sampler at 1.1 alpha
+/// whose pdf() still uses alpha): a shape defect that integrates to 1.
+class SampledFrom : public Forwarding {
+ public:
+  SampledFrom(const Brdf& claimed, const Brdf& sampler) : Forwarding(claimed), sampler_(sampler) {}
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    BrdfSample s = sampler_.sample(wo, u);
+    if (!s.valid) return s;
+    s.pdf = b_.pdf(wo, s.wi);
+    s.valid = s.pdf > 0;
+    s.weight = s.valid ? b_.eval(s.wi, wo) * (s.wi.z / s.pdf) : Rgb<double>(0);
+    return s;
+  }
+
+ private:
+  const Brdf& sampler_;
+};
+
+/// pdf() x (1 + delta) on one side of the plane of incidence and x (1 - delta) on the other
+/// (a Jacobian wrong on one side of the lobe); the sampler is unchanged. For an isotropic
+/// lobe both sides hold the same mass, so the claimed pdf still integrates to 1.
+class SkewedPdf : public Forwarding {
+ public:
+  SkewedPdf(const Brdf& b, double delta) : Forwarding(b), delta_(delta) {}
+  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override {
+    return b_.pdf(wo, wi) * factor(wo, wi);
+  }
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    BrdfSample s = b_.sample(wo, u);
+    if (!s.valid) return s;
+    s.pdf *= factor(wo, s.wi);
+    s.weight /= factor(wo, s.wi);
+    return s;
+  }
+
+ private:
+  double factor(const Vec3<double>& wo, const Vec3<double>& wi) const {
+    return wo.x * wi.y - wo.y * wi.x > 0 ? 1 + delta_ : 1 - delta_;
+  }
+  double delta_;
+};
+
 }  // namespace brdfkit::test_support

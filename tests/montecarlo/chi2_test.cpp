@@ -47,7 +47,49 @@ TEST(Chi2, LambertCosineSampling) {
   const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":0.5})"));
   const Chi2Result r = chi2_test(f, {0, 0, 1}, Chi2Options{});
   EXPECT_TRUE(r.passed) << r.p_value;
-  EXPECT_NEAR(r.pdf_integral, 1.0, 1e-6);
+  // the horizon cuts the half-vector cells: their quadrature loses a few 1e-6
+  EXPECT_NEAR(r.pdf_integral, 1.0, 1e-5);
+}
+
+// Shape defects the statistic itself must see (both claimed pdfs integrate to 1, so the
+// normalisation test cannot): a sampler at 1.1 alpha, and a pdf 5% high on one side of the
+// plane of incidence and 5% low on the other. Also at alpha = 0.002, a lobe that on the old
+// fixed grid of the sphere fell into one cell.
+TEST(Chi2, RejectsShapeDefects) {
+  Chi2Options o;
+  o.samples = 1 << 17;
+  o.significance = 0.01;
+  const Vec3<double> wo(std::sin(0.6) * std::cos(0.3), std::sin(0.6) * std::sin(0.3), std::cos(0.6));
+  for (double alpha : {0.3, 0.002}) {
+    const AnalyticBrdf f(test_support::material(ct(alpha, alpha, "smith_correlated")));
+    const AnalyticBrdf wider(test_support::material(ct(1.1 * alpha, 1.1 * alpha, "smith_correlated")));
+    const Chi2Result good = chi2_test(f, wo, o);
+    EXPECT_TRUE(good.passed) << alpha << ": p = " << good.p_value << " " << good.failure;
+    EXPECT_GE(good.dof, 500) << alpha;  // the lobe fills many cells
+    // below 1 by the visible normals whose reflection falls below the horizon (0.5% here)
+    EXPECT_LE(good.pdf_integral, 1.0 + 1e-6);
+    EXPECT_GT(good.pdf_integral, 0.99);
+    const test_support::SampledFrom too_wide(f, wider);
+    const Chi2Result a = chi2_test(too_wide, wo, o);
+    EXPECT_FALSE(a.passed) << alpha << ": p = " << a.p_value;
+    EXPECT_TRUE(a.failure.empty()) << a.failure;  // rejected by the statistic, not a shortcut
+    const test_support::SkewedPdf skewed(f, 0.05);
+    const Chi2Result b = chi2_test(skewed, wo, o);
+    EXPECT_FALSE(b.passed) << alpha << ": p = " << b.p_value;
+    EXPECT_TRUE(b.failure.empty()) << b.failure;
+    EXPECT_NEAR(b.pdf_integral, good.pdf_integral, 1e-3);
+  }
+}
+
+// Too few cells to test a shape: inconclusive, not a pass.
+TEST(Chi2, TooFewCellsIsInconclusive) {
+  Chi2Options o;
+  o.theta_bins = 2;
+  o.phi_bins = 2;
+  const AnalyticBrdf f(test_support::material(ct(0.3, 0.3, "smith_correlated")));
+  const Chi2Result r = chi2_test(f, {0, 0, 1}, o);
+  EXPECT_TRUE(r.inconclusive);
+  EXPECT_FALSE(r.passed);
 }
 
 }  // namespace
