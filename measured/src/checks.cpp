@@ -29,6 +29,55 @@ CheckResult skipped(const std::string& name, const std::string& why) {
   return r;
 }
 
+// For each live sample (indices into t.samples, all at one incidence), a lower bound of f over
+// its Voronoi cell: sqrt(f_j min_q f_q) over its k nearest others q by outgoing direction
+// (distance on the projected disk, buckets of about 4 samples so the search is O(n k)).
+std::vector<Rgb<double>> neighbourhood_minimum(const Table& t, const std::vector<std::size_t>& live, int k) {
+  const std::size_t n = live.size();
+  std::vector<Rgb<double>> out(n);
+  const int g = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(n) / 4)));
+  auto bucket = [&](double v) { return std::clamp(static_cast<int>((v + 1) * 0.5 * g), 0, g - 1); };
+  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(g) * g);
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3<double>& wo = t.samples[live[j]].wo;
+    grid[static_cast<std::size_t>(bucket(wo.x)) * g + bucket(wo.y)].push_back(j);
+  }
+  const double cell = 2.0 / g;
+  std::vector<std::pair<double, std::size_t>> best;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3<double>& a = t.samples[live[j]].wo;
+    const int bx = bucket(a.x), by = bucket(a.y);
+    best.clear();
+    for (int ring = 0; ring <= g; ++ring) {
+      for (int x = bx - ring; x <= bx + ring; ++x)
+        for (int y = by - ring; y <= by + ring; ++y) {
+          if (x < 0 || y < 0 || x >= g || y >= g || (std::abs(x - bx) != ring && std::abs(y - by) != ring)) continue;
+          for (std::size_t q : grid[static_cast<std::size_t>(x) * g + y]) {
+            if (q == j) continue;
+            const Vec3<double>& b = t.samples[live[q]].wo;
+            best.push_back({(a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y), q});
+          }
+        }
+      if (static_cast<int>(best.size()) >= k) {
+        std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
+        best.resize(k);
+        // every sample outside the searched rings is at least ring * cell away
+        if (best[k - 1].first <= (ring * cell) * (ring * cell)) break;
+      }
+    }
+    const Rgb<double> fj = t.f(live[j]);
+    Rgb<double> m = fj;
+    for (const auto& [d, q] : best) {
+      const Rgb<double> v = t.f(live[q]);
+      for (int c = 0; c < 3; ++c) m[c] = std::min(m[c], v[c]);
+    }
+    // the cell reaches half-way to its neighbours, where a log-concave f (a lobe) is at least
+    // the geometric mean of the two values
+    for (int c = 0; c < 3; ++c) out[j][c] = std::sqrt(std::max(0.0, fj[c]) * std::max(0.0, m[c]));
+  }
+  return out;
+}
+
 CheckResult finite_check(const Table& t) {
   CheckResult r;
   r.name = "finite_nonnegative";
@@ -190,30 +239,39 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
       e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
       double covered = 0;
-      Rgb<double> largest(0);  // the largest single term: the quadrature's uncertainty
+      std::vector<std::size_t> live;
+      std::vector<double> w;
       for (std::size_t i : idx) {
         const Sample& s = t.samples[i];
         if (!s.valid) continue;
         // the cell's projected solid angle when known (exact for a constant f), else cos x solid angle
-        const Rgb<double> term = t.f(i) * (s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight);
-        e.energy += term;
-        for (int c = 0; c < 3; ++c) largest[c] = std::max(largest[c], term[c]);
+        const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
+        e.energy += t.f(i) * pw;
+        live.push_back(i);
+        w.push_back(pw);
         covered += s.weight;
         ++e.samples;
       }
+      // A lower bound that sparse sampling cannot inflate: each cell counts at the geometric
+      // mean of its own f and the smallest f of its nearest measured neighbours, the least f
+      // can be at the cell's edge, half-way to them, if log f is concave between samples (a
+      // lobe; no dip narrower than the sampling). A single sample on a glossy peak is held
+      // down by its neighbours; a lobe that the sampling resolves keeps its excess.
+      const std::vector<Rgb<double>> low = neighbourhood_minimum(t, live, o.energy_neighbours);
+      for (std::size_t j = 0; j < live.size(); ++j) e.lower += low[j] * w[j];
       e.coverage = covered / (2 * math::kPi);
       int c = 0;
       for (int ch = 1; ch < 3; ++ch)
         if (e.energy[ch] > e.energy[c]) c = ch;
-      const double m = e.energy[c], lower = m - largest[c];
+      const double m = e.energy[c], lower = std::max({e.lower.x, e.lower.y, e.lower.z});
       e.above_one = lower > 1 + o.energy_allowance;
-      const std::string at = num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", without its largest term " + num(lower, 4) + ")";
+      const std::string at = num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
       if (e.above_one) above += (above.empty() ? "" : ", ") + at;
       else if (m > 1 + o.energy_allowance) uncertain += (uncertain.empty() ? "" : ", ") + at;
       if (m > worst) {
         worst = m;
         r.value = m;
-        r.std_error = largest[c];
+        r.std_error = m - e.lower[c];
       }
       if (energy_rows) energy_rows->push_back(e);
     }
@@ -221,12 +279,15 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       rep.checks.push_back(skipped("energy", "no incidence direction has 8 or more samples to integrate over"));
     } else {
       r.threshold = 1 + o.energy_allowance;
-      r.passed = above.empty();
-      r.rule = "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails if E minus its "
-               "largest single term (the quadrature's uncertainty, shown as sigma) exceeds 1 + allowance";
+      r.passed = above.empty() && uncertain.empty();
+      r.inconclusive = above.empty() && !uncertain.empty();
+      r.rule = "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails if the lower "
+               "bound (each cell at sqrt(f x the smallest f of its " + std::to_string(o.energy_neighbours) +
+               " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if E does "
+               "but the bound does not";
       r.detail = std::to_string(tested) + " incidence directions" +
                  (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
-                 (uncertain.empty() ? "" : "; above 1 only within the uncertainty of one sparse sample at theta_i = " + uncertain);
+                 (uncertain.empty() ? "" : "; above 1 only by cells whose neighbours are lower (unresolved peaks) at theta_i = " + uncertain);
       rep.checks.push_back(r);
     }
   }

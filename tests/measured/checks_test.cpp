@@ -33,6 +33,33 @@ TEST(MeasuredChecks, EnergyFlagsTheIncidencesAboveOne) {
   EXPECT_TRUE(find(check_table(measure(fine, o, "fine"), TableCheckOptions{}), "energy").passed);
 }
 
+// An excess that lives in a glossy peak (alpha 0.3, ks 1.3: E ~ 1.2-1.3): the lower bound
+// (each cell at sqrt(f x the least f of its 4 nearest neighbours)) still exceeds 1, where
+// dropping the largest term used to excuse it. A physical lobe (alpha 0.4, ks 1) passes. A lobe the
+// astm-like grid does not resolve (alpha 0.2, ks 1: its Voronoi sum is 1.35 at 80 deg, the
+// true energy 0.93) is inconclusive, not a pass and not a fail.
+TEST(MeasuredChecks, EnergyRejectsAnExcessInAGlossyPeak) {
+  auto lobe = [](double alpha, double ks) {
+    return AnalyticBrdf(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" + std::to_string(alpha) +
+                                 R"(,"masking":"v_cavity","fresnel":{"type":"none"},"kd":0,"ks":)" + std::to_string(ks) + "}"));
+  };
+  const GonioOptions o = parse_grid("astm-like");
+  std::vector<IncidenceEnergy> rows;
+  const auto bad = check_table(measure(lobe(0.3, 1.3), o, "bright"), TableCheckOptions{}, &rows);
+  EXPECT_FALSE(find(bad, "energy").passed) << find(bad, "energy").detail;
+  EXPECT_FALSE(find(bad, "energy").inconclusive);
+  int above = 0;
+  for (const auto& e : rows) {
+    above += e.above_one;
+    EXPECT_LE(e.lower.x, e.energy.x);
+  }
+  EXPECT_GE(above, 3);
+  const auto good = check_table(measure(lobe(0.4, 1.0), o, "physical"), TableCheckOptions{});
+  EXPECT_TRUE(find(good, "energy").passed) << find(good, "energy").detail;
+  const auto narrow = check_table(measure(lobe(0.2, 1.0), o, "narrow"), TableCheckOptions{});
+  EXPECT_TRUE(find(narrow, "energy").inconclusive) << find(narrow, "energy").detail;
+}
+
 TEST(MeasuredChecks, ReciprocityOnMatchedPairsRejectsTheNotesSchlick) {
   const std::string base = R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","kd":0.2,"fresnel":{"type":"schlick","f0":0.04,"cosine":)";
   const AnalyticBrdf notes(material(base + R"("n_dot_wo"}})")), physical(material(base + R"("h_dot_wi"}})"));
