@@ -19,5 +19,6 @@ endfunction()
 brdfkit_notebook(fresnel_exact_vs_schlick LIBS brdfkit::brdf)
 brdfkit_notebook(montecarlo_convergence LIBS brdfkit::montecarlo)
 brdfkit_notebook(property_checks LIBS brdfkit::montecarlo)
+target_include_directories(property_checks PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)  # the mutants
 brdfkit_notebook(fit_measured LIBS brdfkit::fit)
 brdfkit_notebook(glsl_scenes LIBS brdfkit::render brdfkit::tools brdfkit::fit)

@@ -22,6 +22,26 @@ inline std::string num(double v, int significant = 4) {
   return s.str();
 }
 
+/// `git rev-parse --short HEAD` of the source tree, "+ uncommitted changes" when it is dirty.
+inline std::string source_commit() {
+  const std::string dir = std::filesystem::path(BRDFKIT_DATA_DIR).parent_path().string();
+  auto run = [](const std::string& cmd) {
+    std::string out;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+      char buf[256];
+      while (std::fgets(buf, sizeof buf, p)) out += buf;
+      pclose(p);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+  };
+  std::string c = run("git -C '" + dir + "' rev-parse --short HEAD 2>/dev/null");
+  if (c.empty()) return "unknown (not a git checkout)";
+  if (!run("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null").empty())
+    c += " + uncommitted changes";
+  return c;
+}
+
 class Report {
  public:
   /// out_dir receives report.md, *.png, *.dat, *.gp.
@@ -92,9 +112,11 @@ class Report {
         << ".dat`, script: `" << name << ".gp`)\n\n";
   }
 
+  /// Writes report.md, stamped with the commit of the source tree it was made from (and
+  /// whether that tree had uncommitted changes).
   void write() {
     std::ofstream out(dir_ / "report.md");
-    out << md_.str();
+    out << md_.str() << "\n---\nMade from commit " << source_commit() << ".\n";
     std::printf("wrote %s\n", (dir_ / "report.md").c_str());
   }
 
