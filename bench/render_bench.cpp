@@ -3,6 +3,7 @@
 // variant against the CPU reference; and shadow-map resolution / PCF size against error and time.
 //   build/bench/bench_render
 // Each iteration rasterizes 5 frames and reports their median (the first includes llvmpipe's JIT).
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -81,22 +82,28 @@ void BM_Frame(benchmark::State& state, const std::string& name) {
   state.SetLabel(variant_name(v) + std::string(v == 2 ? " (" + p.budget_steps + ")" : ""));
 }
 
-// full / pruned frame time, both measured in the same iteration
+// full / pruned frame time: each iteration renders both, interleaved; the counters are the
+// medians over the iterations (of the two frame times and of their per-iteration ratio)
 void BM_FullOverPruned(benchmark::State& state, const std::string& name) {
   if (!context()) return state.SkipWithError("no GL context");
   const Prepared& p = prepared(name);
   const int v = static_cast<int>(state.range(0));
-  double full_ms = 0, pruned_ms = 0;
+  std::vector<double> full_ms, pruned_ms, ratio;
   for (auto _ : state) {
     RasterOptions o;
     o.frames = 5;
-    full_ms = render_raster(p.scene, p.tables, p.full, o).frame_ms;
-    pruned_ms = render_raster(p.scene, tables(p, v), variant(p, v), o).frame_ms;
-    state.SetIterationTime((full_ms + pruned_ms) / 1000);
+    full_ms.push_back(render_raster(p.scene, p.tables, p.full, o).frame_ms);
+    pruned_ms.push_back(render_raster(p.scene, tables(p, v), variant(p, v), o).frame_ms);
+    ratio.push_back(full_ms.back() / pruned_ms.back());
+    state.SetIterationTime((full_ms.back() + pruned_ms.back()) / 1000);
   }
-  state.counters["full_ms"] = full_ms;
-  state.counters["pruned_ms"] = pruned_ms;
-  state.counters["ratio"] = full_ms / pruned_ms;
+  auto median = [](std::vector<double> x) {
+    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+    return x[x.size() / 2];
+  };
+  state.counters["full_ms"] = median(full_ms);
+  state.counters["pruned_ms"] = median(pruned_ms);
+  state.counters["ratio"] = median(ratio);
   state.SetLabel(variant_name(v));
 }
 
@@ -124,7 +131,7 @@ void BM_ShadowMap(benchmark::State& state) {
 const bool registered = [] {
   for (const auto& n : builtin_scene_names()) {
     benchmark::RegisterBenchmark(("BM_Frame/" + n).c_str(), BM_Frame, n)->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
-    benchmark::RegisterBenchmark(("BM_FullOverPruned/" + n).c_str(), BM_FullOverPruned, n)->DenseRange(1, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+    benchmark::RegisterBenchmark(("BM_FullOverPruned/" + n).c_str(), BM_FullOverPruned, n)->DenseRange(1, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
   }
   benchmark::RegisterBenchmark("BM_ShadowMap", BM_ShadowMap)
       ->ArgsProduct({{256, 512, 1024, 2048, 4096}, {1, 3, 5}})

@@ -4,6 +4,7 @@
 // the material that made it?
 //
 // Run: cmake --build build --target run_glsl_scenes   (needs EGL + Mesa: headless llvmpipe)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -127,8 +128,14 @@ int main(int argc, char** argv) {
       const ImageError e = compare_images(img, render_reference(s, t));
       std::string file = label.substr(0, label.find(' '));
       image(rep, "fitted_" + file, img.color, label + ": raster; interior rel RMS vs reference " + num(e.rel_rms, 3));
+      // the tolerance Raster.BuiltInScenesMatchTheReference holds the built-in scenes to
+      const bool over = e.rel_rms > 5e-3 || e.p99 > 2e-2;
       rep.md() << "*" << label << "*: " << describe(m.params) << "; raster vs reference interior rel RMS " << num(e.rel_rms, 3)
-               << ", p99 " << num(e.p99, 3) << "\n\n";
+               << ", p99 " << num(e.p99, 3)
+               << (over ? " — **outside the test suite's tolerance for the built-in scenes (rel RMS <= 5e-3, p99 <= 2e-2); "
+                          "no test covers this material**"
+                        : "")
+               << "\n\n";
     }
   }
 
@@ -173,8 +180,9 @@ int main(int argc, char** argv) {
               "uniform counts, shadow code for every slot, the environment compiled in, every material). Pruned: only what "
               "the scene uses. With `--max-error E` (`brdfkit glsl --scene NAME --max-error E`) a swap is kept only where the "
               "largest change over the scene's own shading points (from its G-buffer), relative to the material's peak "
-              "radiance, stays within E. Frame times are measured in the same run; `build/bench/bench_render` measures the "
-              "same with Google Benchmark.\n\n";
+              "radiance, stays within E. Each frame time is the median of 5 frames; \"full / this\" is the median over 5 "
+              "interleaved (full, pruned) renders of their ratio. `build/bench/bench_render` measures the same with Google "
+              "Benchmark.\n\n";
   {
     std::vector<std::vector<std::string>> rows;
     for (const auto& name : builtin_scene_names()) {
@@ -198,10 +206,24 @@ int main(int argc, char** argv) {
           so.overrides = pr.materials;
         }
         const SceneShader sh = generate_scene_shader(s, so);
-        const RenderBuffers rp = render_raster(s, budget > 0 ? shading_tables(s, so.overrides) : t, sh, ro);
+        const ShadingTables tp = budget > 0 ? shading_tables(s, so.overrides) : t;
+        // the ratio is the median over 5 interleaved (full, pruned) render pairs, each frame time
+        // itself the median of 5 frames, so a drift of the machine's speed hits both alike
+        std::vector<double> ratios, pruned_ms;
+        RenderBuffers rp;
+        for (int k = 0; k < 5; ++k) {
+          const double full_ms = render_raster(s, t, full, ro).frame_ms;
+          rp = render_raster(s, tp, sh, ro);
+          ratios.push_back(full_ms / rp.frame_ms);
+          pruned_ms.push_back(rp.frame_ms);
+        }
+        auto median = [](std::vector<double> v) {
+          std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+          return v[v.size() / 2];
+        };
         const io::SpirvCount c = io::count_spirv(sh.fragment);
         rows.push_back({name, "pruned, E = " + num(budget, 2), changes.empty() ? "-" : changes, std::to_string(c.function_instructions),
-                        std::to_string(c.optimized), num(rp.frame_ms, 3), num(rf.frame_ms / rp.frame_ms, 3),
+                        std::to_string(c.optimized), num(median(pruned_ms), 3), num(median(ratios), 3),
                         num(compare_images(rp, ref).rel_rms, 3)});
       }
     }
