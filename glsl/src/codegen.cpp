@@ -473,9 +473,16 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
     if (!names.insert(fn).second) throw std::invalid_argument("two materials share the GLSL name " + fn);
     Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params};
     if (o.interface == Interface::uniforms) {
-      mats << "layout(std140";
-      if (o.target == Target::glsl450) mats << ", set = 0, binding = " << binding++;
-      mats << ") uniform " << uniform_block_name(m) << " {\n";
+      if (o.target == Target::glsl450) {
+        // `set` exists only in Vulkan GLSL (GL_KHR_vulkan_glsl, which defines VULKAN); a GL 4.5
+        // driver rejects it, so one source serves both
+        mats << "#ifdef VULKAN\nlayout(std140, set = 0, binding = " << binding
+             << ")\n#else\nlayout(std140, binding = " << binding << ")\n#endif\n";
+        ++binding;
+      } else {
+        mats << "layout(std140)\n";
+      }
+      mats << "uniform " << uniform_block_name(m) << " {\n";
       for (const auto& f : block_fields(m.params)) mats << "  vec4 " << f.name << ";\n";
       mats << "} " << fn << "_u;\n\n";
     }

@@ -249,7 +249,8 @@ unsigned compile_program(const std::string& vertex, const std::string& fragment)
 
 std::vector<float> evaluate_pairs(const std::string& version_line, const std::string& library,
                                   const std::string& expression, const std::vector<Pair>& pairs,
-                                  const std::vector<std::pair<std::string, std::vector<float>>>& blocks) {
+                                  const std::vector<UniformBlock>& blocks,
+                                  const std::vector<Uniform>& uniforms) {
   const int n = static_cast<int>(pairs.size());
   if (n == 0) return {};
   const int w = std::min(n, 256), h = (n + w - 1) / w;
@@ -312,13 +313,39 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   ubos.resize(blocks.size());
   if (!blocks.empty()) glGenBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    const GLuint idx = glGetUniformBlockIndex(prog, blocks[b].first.c_str());
-    if (idx == GL_INVALID_INDEX) throw std::runtime_error("no uniform block " + blocks[b].first);
-    glUniformBlockBinding(prog, idx, static_cast<GLuint>(b));
+    const GLuint idx = glGetUniformBlockIndex(prog, blocks[b].name.c_str());
+    if (idx == GL_INVALID_INDEX) throw std::runtime_error("no uniform block " + blocks[b].name);
+    GLuint binding = static_cast<GLuint>(b);
+    if (blocks[b].binding < 0)
+      glUniformBlockBinding(prog, idx, binding);
+    else
+      binding = static_cast<GLuint>(blocks[b].binding);
     glBindBuffer(GL_UNIFORM_BUFFER, ubos[b]);
-    glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(blocks[b].second.size() * sizeof(float)),
-                 blocks[b].second.data(), GL_STATIC_DRAW);
-    glBindBufferBase(GL_UNIFORM_BUFFER, static_cast<GLuint>(b), ubos[b]);
+    glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(blocks[b].data.size() * sizeof(float)),
+                 blocks[b].data.data(), GL_STATIC_DRAW);
+    glBindBufferBase(GL_UNIFORM_BUFFER, binding, ubos[b]);
+  }
+  for (const Uniform& u : uniforms) {
+    const GLint loc = glGetUniformLocation(prog, u.name.c_str());
+    if (loc < 0) throw std::runtime_error("no uniform " + u.name);
+    const std::vector<float>& v = u.value;
+    switch (v.size()) {
+      case 1:
+        glUniform1f(loc, v[0]);
+        break;
+      case 2:
+        glUniform2f(loc, v[0], v[1]);
+        break;
+      case 3:
+        glUniform3f(loc, v[0], v[1], v[2]);
+        break;
+      case 4:
+        glUniform4f(loc, v[0], v[1], v[2], v[3]);
+        break;
+      default:
+        throw std::runtime_error("uniform " + u.name + ": 1 to 4 values, got " +
+                                 std::to_string(v.size()));
+    }
   }
   glViewport(0, 0, w, h);
   glDrawArrays(GL_TRIANGLES, 0, 3);

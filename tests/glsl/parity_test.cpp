@@ -1,30 +1,45 @@
-// Numerical parity of the generated GLSL with the C++ code, on Mesa's llvmpipe through EGL.
-// The (wi, wo) pairs are float textures read with texelFetch, so both sides see the same
-// floats; the C++ side evaluates them in double. Tolerance, per channel:
-//   |f_gl - f_cpp| <= 1e-5 * |f_cpp| + floor,   floor = 1e-6 * max f_cpp of that material.
-// The floor exists because fp32 cannot carry the far tail of a narrow lobe: at alpha = 0.01 the
-// exponent of D reaches -80, where one ulp of tan^2 is a 1e-5 change of D. Every value above the
-// floor must meet the relative bound.
+// Numerical parity of the generated GLSL with the C++ code, on Mesa's llvmpipe (EGL, and OSMesa
+// for the fallback). The (wi, wo) pairs are float textures read with texelFetch, so both sides see
+// the same floats; the C++ side evaluates them in double at the material's double parameters.
+//
+// Tolerance, per pair and channel, from that pair alone (no term shared across pairs):
+//   |f_gl - f_cpp| <= sum_j max_(s = +-1) |f(x + s K ulp(x_j) e_j) - f(x)|  +  R u |f(x)|  +
+//   FLT_MIN / (cos_i cos_o)
+// x_j are the floats the shader reads: the six direction components and the parameters it sees
+// (alpha_x, alpha_y, the Gaussian's k, eta, k, f0; kd and ks enter linearly, so their rounding is
+// inside the R u term). The first term is the pair's float condition: what K ulp of error in each
+// input does to f here, evaluated in double, so the bound is wide where fp32 cannot do better
+// (the far tail of a narrow lobe, grazing pairs, the e^-80 cut-off of D) and tight elsewhere.
+// K = 8 ulp per input stands for the roundings of the intermediates that feed on it (half vector,
+// tan^2, a of Smith, cos_d). R u = 64 * 2^-24 = 3.8e-6 is the shader's own chain of roundings on
+// the way to f (up to ~60 float operations, GLSL's exp/sqrt/division at a few ulp) and erfcc's
+// fractional error (1.2e-7, 2 u). FLT_MIN / (cos_i cos_o) is what D G flushed to zero at the
+// smallest normal float becomes after the division by the cosines (ks F <= 1 here).
+// A check that cannot fail proves nothing: the same comparison must reject a shader returning 0,
+// a constant shader and D scaled by 1 + 1e-4, for every material (run_parity).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "brdfkit/brdf/conventions.hpp"
 #include "brdfkit/brdf/material.hpp"
 #include "brdfkit/glsl/codegen.hpp"
 #include "brdfkit/glsl/gl_context.hpp"
 #include "brdfkit/montecarlo/random.hpp"
+#include "gl_required.hpp"
 #include "variants.hpp"
 
 namespace {
 
 using namespace brdfkit;
 using namespace brdfkit::glsl;
-
-constexpr double kRel = 1e-5;
-constexpr double kFloor = 1e-6;
 
 // A grid of directions (grazing included, up to 89.95 degrees) plus pairs around the specular
 // peak of a lobe of width alpha, where a narrow lobe's values live.
@@ -59,77 +74,332 @@ std::vector<Pair> make_pairs(double alpha) {
   return out;
 }
 
-struct Worst {
-  double excess = 0;  // max of |err| / (rel |ref| + floor)
-  std::string where;
+constexpr int kUlps = 8;                         // K
+constexpr double kChainRoundoff = 64 * 0x1p-24;  // R u
+
+double float_ulp(double v) {
+  const float f = std::abs(static_cast<float>(v));
+  return double(std::nextafter(f, std::numeric_limits<float>::infinity())) - double(f);
+}
+
+// The C++ reference and its per-pair tolerance, for one material on one set of pairs.
+struct Expected {
+  std::vector<Rgb<double>> f, tol;
 };
 
-void compare(const Material& m, const std::vector<Pair>& pairs, const std::vector<float>& gl, Worst& worst, const std::string& tag) {
-  std::vector<Rgb<double>> ref(pairs.size());
-  Rgb<double> peak(0);
+// Moves parameter j (0 alpha_x, 1 alpha_y, 2 Gaussian k, 3 eta, 4 k, 5 f0) by s float ulps,
+// without update_derived: the shader reads k as given, whatever alpha is.
+bool nudge_param(MaterialParams<double>& q, int j, double s) {
+  auto rgb = [s](Rgb<double>& c) {
+    for (int i = 0; i < 3; ++i) c[i] += s * float_ulp(c[i]);
+  };
+  const bool ct = q.model == Model::cook_torrance;
+  switch (j) {
+    case 0:
+      if (!ct) return false;
+      q.alpha_x += s * float_ulp(q.alpha_x);
+      return true;
+    case 1:
+      if (!ct) return false;
+      q.alpha_y += s * float_ulp(q.alpha_y);
+      return true;
+    case 2:
+      if (!ct || q.distribution != Distribution::gaussian) return false;
+      q.gaussian_k += s * float_ulp(q.gaussian_k);
+      return true;
+    case 3:
+      if (!ct || (q.fresnel != FresnelType::dielectric && q.fresnel != FresnelType::conductor))
+        return false;
+      rgb(q.eta);
+      return true;
+    case 4:
+      if (!ct || q.fresnel != FresnelType::conductor) return false;
+      rgb(q.k);
+      return true;
+    case 5:
+      if (!ct || q.fresnel != FresnelType::schlick) return false;
+      rgb(q.f0);
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Fatal failure (and a partial result) when the C++ reference or a nudged twin is not finite.
+void expected_values(const Material& m, const std::vector<Pair>& pairs, Expected& out) {
+  out.f.assign(pairs.size(), Rgb<double>(0));
+  out.tol.assign(pairs.size(), Rgb<double>(0));
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const auto& p = pairs[i];
-    const glm::dvec3 wi(p.wi[0], p.wi[1], p.wi[2]), wo(p.wo[0], p.wo[1], p.wo[2]);
-    ref[i] = eval_material(m.params, wi, wo);
-    for (int c = 0; c < 3; ++c) peak[c] = std::max(peak[c], ref[i][c]);
+    double x[6] = {p.wi[0], p.wi[1], p.wi[2], p.wo[0], p.wo[1], p.wo[2]};
+    auto eval = [&](const MaterialParams<double>& q, const double* v) {
+      return eval_material(q, glm::dvec3(v[0], v[1], v[2]), glm::dvec3(v[3], v[4], v[5]));
+    };
+    const Rgb<double> f = eval(m.params, x);
+    for (int c = 0; c < 3; ++c)
+      ASSERT_TRUE(std::isfinite(f[c])) << m.name << " (" << describe(m.params)
+                                       << "): C++ reference " << f[c] << " at pair " << i;
+    Rgb<double> sens(0);
+    auto add = [&](const Rgb<double>& a, const Rgb<double>& b, Rgb<double>& worst) {
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_TRUE(std::isfinite(a[c]) && std::isfinite(b[c]))
+            << m.name << ": nudged reference not finite at pair " << i;
+        worst[c] = std::max({worst[c], std::abs(a[c] - f[c]), std::abs(b[c] - f[c])});
+      }
+    };
+    for (int j = 0; j < 6; ++j) {
+      const double x0 = x[j], d = kUlps * float_ulp(x0);
+      x[j] = x0 + d;
+      const Rgb<double> up = eval(m.params, x);
+      x[j] = x0 - d;
+      const Rgb<double> down = eval(m.params, x);
+      x[j] = x0;
+      Rgb<double> w(0);
+      add(up, down, w);
+      if (::testing::Test::HasFatalFailure()) return;
+      sens += w;
+    }
+    for (int j = 0; j < 6; ++j) {
+      MaterialParams<double> up = m.params, down = m.params;
+      if (!nudge_param(up, j, kUlps)) continue;
+      nudge_param(down, j, -kUlps);
+      Rgb<double> w(0);
+      add(eval(up, x), eval(down, x), w);
+      if (::testing::Test::HasFatalFailure()) return;
+      sens += w;
+    }
+    const double cos_product = x[2] * x[5];
+    const double underflow =
+        x[2] > 0 && x[5] > 0 ? double(std::numeric_limits<float>::min()) / cos_product : 0.0;
+    out.f[i] = f;
+    for (int c = 0; c < 3; ++c)
+      out.tol[i][c] = sens[c] + kChainRoundoff * std::abs(f[c]) + underflow;
   }
-  for (std::size_t i = 0; i < pairs.size(); ++i)
+}
+
+// The one comparison every GL result goes through, the real shaders' and the mutants' alike.
+struct Verdict {
+  std::size_t failed = 0, pairs = 0;
+  double worst = 0;  // max over pairs and channels of |error| / tolerance (inf: nonzero error where
+                     // tol = 0, or not finite)
+  std::string where;
+  void merge(const Verdict& v) {
+    failed += v.failed;
+    pairs += v.pairs;
+    if (where.empty() || v.worst > worst) {
+      worst = v.worst;
+      where = v.where;
+    }
+  }
+  double failed_fraction() const { return pairs ? double(failed) / double(pairs) : 0.0; }
+};
+
+Verdict judge(const Material& m, const std::vector<Pair>& pairs, const Expected& e,
+              const std::vector<float>& gl, const std::string& tag) {
+  Verdict v;
+  v.pairs = pairs.size();
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    bool bad = false;
     for (int c = 0; c < 3; ++c) {
-      const double g = gl[4 * i + static_cast<std::size_t>(c)], r = ref[i][c];
-      ASSERT_TRUE(std::isfinite(g)) << tag << " " << m.name << " pair " << i << " channel " << c;
-      const double excess = std::abs(g - r) / (kRel * std::abs(r) + kFloor * peak[c] + 1e-300);
-      if (excess > worst.excess) {
-        char buf[256];
-        std::snprintf(buf, sizeof buf, "%s %s (%s) pair %zu ch %d: gl %.9g cpp %.9g peak %.3g", tag.c_str(), m.name.c_str(),
-                      describe(m.params).c_str(), i, c, g, r, peak[c]);
-        worst = {excess, buf};
+      const double g = gl[4 * i + static_cast<std::size_t>(c)], r = e.f[i][c], t = e.tol[i][c],
+                   err = std::abs(g - r);
+      const double ratio = !std::isfinite(g) ? HUGE_VAL
+                           : err == 0        ? 0.0
+                           : t > 0           ? err / t
+                                             : HUGE_VAL;
+      bad = bad || !(ratio <= 1.0);
+      if (ratio > v.worst || v.where.empty()) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "%s %s (%s) pair %zu ch %d: gl %.9g cpp %.9g tol %.3g (%.2g relative)",
+                      tag.c_str(), m.name.c_str(), describe(m.params).c_str(), i, c, g, r, t,
+                      r != 0 ? t / std::abs(r) : 0.0);
+        v.worst = std::max(v.worst, ratio);
+        v.where = buf;
       }
     }
+    v.failed += bad;
+  }
+  return v;
+}
+
+std::string version_line(Target target) {
+  switch (target) {
+    case Target::es300:
+      return "#version 300 es";
+    case Target::glsl450:
+      return "#version 450 core";
+    default:
+      return "#version 330 core";
+  }
+}
+
+// The library evaluated on the pairs: baked, or through the material's uniform block (at 450
+// the block sits at the binding the shader declares, first_binding = 2, not one the harness
+// assigns).
+std::vector<float> run_library(const Material& m, Target target, Interface iface,
+                               const std::vector<Pair>& pairs, const std::string& mutate_from = "",
+                               const std::string& mutate_to = "") {
+  Options o;
+  o.target = target;
+  o.interface = iface;
+  o.version_line = false;
+  o.first_binding = 2;
+  std::string lib = generate_library({m}, o);
+  if (!mutate_from.empty()) {
+    const auto at = lib.find(mutate_from);
+    if (at == std::string::npos)
+      throw std::logic_error("mutant: no \"" + mutate_from + "\" in the library of " + m.name);
+    lib.replace(at, mutate_from.size(), mutate_to);
+  }
+  std::vector<UniformBlock> blocks;
+  if (iface == Interface::uniforms)
+    blocks.push_back({uniform_block_name(m), uniform_block(m),
+                      target == Target::glsl450 ? o.first_binding : -1});
+  return evaluate_pairs(version_line(target), lib, "vec4(" + entry_point(m) + "(wi, wo), 1.0)",
+                        pairs, blocks);
+}
+
+double median_value(const Expected& e) {
+  std::vector<double> v;
+  for (const auto& f : e.f)
+    for (int c = 0; c < 3; ++c)
+      if (f[c] > 0) v.push_back(f[c]);
+  if (v.empty()) return 1.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The mutants go through the same judge as the real shader; each must be rejected for every
+// material (D only where there is a D). The zero and constant shaders have one source for every
+// material (the constant, the median of the material's nonzero f, is a uniform), so the driver
+// compiles them once. Returns the verdicts: zero, constant, D * (1 + 1e-4) (with_d only).
+std::array<Verdict, 3> judge_mutants(const Material& m, Target target,
+                                     const std::vector<Pair>& pairs, const Expected& e,
+                                     bool with_d) {
+  std::array<Verdict, 3> v;
+  const std::string version = version_line(target);
+  v[0] = judge(m, pairs, e, evaluate_pairs(version, "", "vec4(0.0)", pairs), "zero mutant");
+  EXPECT_GT(v[0].failed, 0u) << "a shader returning 0 passes for " << m.name;
+  const float c = static_cast<float>(median_value(e));
+  v[1] = judge(m, pairs, e,
+               evaluate_pairs(version, "uniform float bk_c;\n", "vec4(vec3(bk_c), 1.0)", pairs, {},
+                              {{"bk_c", {c}}}),
+               "constant mutant");
+  EXPECT_GT(v[1].failed, 0u) << "a shader returning " << c << " passes for " << m.name;
+  if (with_d && m.params.model == Model::cook_torrance) {
+    v[2] = judge(
+        m, pairs, e,
+        run_library(m, target, Interface::baked, pairs, "  float D = ", "  float D = 1.0001 * "),
+        "D mutant");
+    EXPECT_GT(v[2].failed, 0u) << "D * (1 + 1e-4) passes for " << m.name;
+  }
+  return v;
+}
+
+// Every variant at each alpha, baked and through uniforms, against C++; the zero and constant
+// mutants at each alpha, the D * (1 + 1e-4) one (a compile per material) at d_mutant_alphas.
+void run_parity(GlContext::Api api, Target target, const std::vector<double>& alphas,
+                const std::vector<double>& d_mutant_alphas) {
+  std::string why;
+  auto ctx = GlContext::create(api, &why);
+  BRDFKIT_REQUIRE_CONTEXT(ctx, why);
+  std::printf("GL: %s; GLSL %s\n", ctx->renderer().c_str(), to_string(target).c_str());
+  for (double alpha : alphas) {
+    const auto pairs = make_pairs(alpha);
+    Verdict real;
+    std::array<Verdict, 3> mutants;
+    const bool d_mutant =
+        std::find(d_mutant_alphas.begin(), d_mutant_alphas.end(), alpha) != d_mutant_alphas.end();
+    for (const auto& m : test_support::glsl_variants({alpha})) {
+      Expected e;
+      expected_values(m, pairs, e);
+      if (::testing::Test::HasFatalFailure()) return;
+      for (Interface iface : {Interface::baked, Interface::uniforms}) {
+        const Verdict v = judge(m, pairs, e, run_library(m, target, iface, pairs),
+                                iface == Interface::baked ? "baked" : "uniforms");
+        EXPECT_EQ(v.failed, 0u) << v.failed << " of " << v.pairs
+                                << " pairs out of tolerance; worst: " << v.where;
+        real.merge(v);
+      }
+      const auto mv = judge_mutants(m, target, pairs, e, d_mutant);
+      for (int k = 0; k < 3; ++k)
+        mutants[static_cast<std::size_t>(k)].merge(mv[static_cast<std::size_t>(k)]);
+    }
+    std::printf("alpha %.3g: %zu pairs x 2 interfaces, worst error / tolerance = %.3f  [%s]\n",
+                alpha, pairs.size(), real.worst, real.where.c_str());
+    std::printf("  mutants rejected on: zero %.1f%%, constant %.1f%% of (material, pair)",
+                100 * mutants[0].failed_fraction(), 100 * mutants[1].failed_fraction());
+    if (d_mutant)
+      std::printf(", D * (1 + 1e-4) %.1f%% of (Cook-Torrance material, pair)",
+                  100 * mutants[2].failed_fraction());
+    std::printf("\n");
+  }
 }
 
 class GlParity : public ::testing::Test {};
 
-void run_parity(GlContext::Api api, Target target, const std::vector<double>& alphas,
-                GlContext::Backend backend = GlContext::Backend::automatic) {
-  std::string why;
-  auto ctx = GlContext::create(api, &why, backend);
-  if (!ctx) GTEST_SKIP() << "no headless GL context (" << why << "); install libegl-mesa0 libgl1-mesa-dri libosmesa6";
-  std::printf("GL: %s\n", ctx->renderer().c_str());
-  const std::string version = target == Target::es300 ? "#version 300 es" : "#version 330 core";
-  for (double alpha : alphas) {
-    const auto pairs = make_pairs(alpha);
-    Worst worst;
-    for (const auto& m : test_support::glsl_variants({alpha}))
-      for (Interface iface : {Interface::baked, Interface::uniforms}) {
-        Options o;
-        o.target = target;
-        o.interface = iface;
-        o.version_line = false;
-        std::vector<std::pair<std::string, std::vector<float>>> blocks;
-        if (iface == Interface::uniforms) blocks.push_back({uniform_block_name(m), uniform_block(m)});
-        const auto gl = evaluate_pairs(version, generate_library({m}, o), "vec4(" + entry_point(m) + "(wi, wo), 1.0)", pairs, blocks);
-        compare(m, pairs, gl, worst, iface == Interface::baked ? "baked" : "uniforms");
-        if (::testing::Test::HasFatalFailure()) return;
-      }
-    std::printf("alpha %.3g: %zu pairs, worst error / tolerance = %.3f  [%s]\n", alpha, pairs.size(), worst.excess, worst.where.c_str());
-    EXPECT_LE(worst.excess, 1.0) << worst.where;
-  }
+TEST_F(GlParity, Gl45CoreRunsGlsl330) {
+  run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01, 0.05, 0.2, 1.0}, {0.01, 0.2});
 }
 
-TEST_F(GlParity, Gl45CoreRunsGlsl330) { run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01, 0.05, 0.2, 1.0}); }
+// 450 on GL (the Vulkan build of the same source is checked by glslangValidator -V): the uniform
+// block at the binding the shader declares
+TEST_F(GlParity, Gl45CoreRunsGlsl450) {
+  run_parity(GlContext::Api::gl45_core, Target::glsl450, {0.05}, {});
+}
 
-TEST_F(GlParity, Gles32RunsGlslEs300) { run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}); }
+TEST_F(GlParity, Gles32RunsGlslEs300) {
+  run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}, {});
+}
 
-// The fallback: the same numbers through OSMesa (GL 4.5 core, loaded at run time).
-TEST_F(GlParity, OsmesaFallbackRunsGlsl330) {
-  run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01}, GlContext::Backend::osmesa);
+// The README says EGL and OSMesa give the same numbers: every variant at alpha = 0.01 (the
+// narrowest lobe of the quick suite), baked, through each backend, compared bit for bit;
+// OSMesa's results also go through the parity judge, so the fallback is held to the same
+// tolerance as EGL. Under BRDFKIT_REQUIRE_GL=1 both backends must exist.
+TEST(GlBackends, EglAndOsmesaGiveBitIdenticalNumbers) {
+  const auto pairs = make_pairs(0.01);
+  const auto mats = test_support::glsl_variants({0.01});
+  std::vector<std::vector<float>> out[2];
+  const GlContext::Backend backends[2] = {GlContext::Backend::egl, GlContext::Backend::osmesa};
+  for (int b = 0; b < 2; ++b) {
+    std::string why;
+    auto ctx = GlContext::create(GlContext::Api::gl45_core, &why, backends[b]);
+    BRDFKIT_REQUIRE_CONTEXT(ctx, why);
+    ASSERT_EQ(ctx->backend(), backends[b]);
+    std::printf("GL: %s\n", ctx->renderer().c_str());
+    for (const auto& m : mats)
+      out[b].push_back(run_library(m, Target::glsl330, Interface::baked, pairs));
+  }
+  std::size_t values = 0, differ = 0;
+  std::int64_t max_ulps = 0;
+  for (std::size_t r = 0; r < out[0].size(); ++r)
+    for (std::size_t i = 0; i < out[0][r].size(); ++i) {
+      const auto a = std::bit_cast<std::int32_t>(out[0][r][i]),
+                 b = std::bit_cast<std::int32_t>(out[1][r][i]);
+      ++values;
+      if (a != b) {
+        ++differ;
+        max_ulps = std::max(max_ulps, std::abs(std::int64_t(a) - std::int64_t(b)));
+      }
+    }
+  std::printf("EGL vs OSMesa: %zu of %zu floats differ (at most %lld ulp)\n", differ, values,
+              static_cast<long long>(max_ulps));
+  EXPECT_EQ(differ, 0u);
+  for (std::size_t k = 0; k < mats.size(); ++k) {
+    Expected e;
+    expected_values(mats[k], pairs, e);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    const Verdict v = judge(mats[k], pairs, e, out[1][k], "OSMesa");
+    EXPECT_EQ(v.failed, 0u) << v.where;
+  }
 }
 
 // The world-space wrapper: the same values as the local function after the frame change.
 TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {
   std::string why;
   auto ctx = GlContext::create(GlContext::Api::gl45_core, &why);
-  if (!ctx) GTEST_SKIP() << "no EGL/Mesa context (" << why << ")";
+  BRDFKIT_REQUIRE_CONTEXT(ctx, why);
   const Material m = test_support::glsl_variants({0.3})[3];
   Options o;
   o.version_line = false;
@@ -148,10 +418,11 @@ TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {
 }  // namespace
 
 namespace {
-// The wide sweep (ctest -L wide): thirteen alphas from 0.01 to 1, on both APIs.
+// The wide sweep (ctest -L wide): thirteen alphas from 0.01 to 1, every target.
 TEST_F(GlParity, DISABLED_WideAlphaSweep) {
   const std::vector<double> alphas = {0.01, 0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 1.0};
-  run_parity(GlContext::Api::gl45_core, Target::glsl330, alphas);
-  run_parity(GlContext::Api::gles32, Target::es300, alphas);
+  run_parity(GlContext::Api::gl45_core, Target::glsl330, alphas, alphas);
+  run_parity(GlContext::Api::gl45_core, Target::glsl450, alphas, alphas);
+  run_parity(GlContext::Api::gles32, Target::es300, alphas, alphas);
 }
 }  // namespace

@@ -50,12 +50,27 @@ unsigned compile_program(const std::string& vertex, const std::string& fragment)
 /// A full-screen pass that evaluates `expression` (GLSL, using vec3 wi and vec3 wo, yielding a
 /// vec4) at each of the given direction pairs, read back as RGBA32F. The pairs are uploaded as
 /// RGBA32F textures and read with texelFetch, so GPU and CPU see identical inputs.
-/// `library` is spliced after the #version line; `blocks` are (uniform block name, std140 data).
+/// `library` is spliced after the #version line; `blocks` fill uniform blocks (std140 data) and
+/// `uniforms` set loose float/vec2/vec3/vec4 uniforms (1 to 4 values). A block or uniform the
+/// program does not have is an error (std::runtime_error), so a harness cannot set nothing.
 struct Pair {
   float wi[3], wo[3];
 };
+struct UniformBlock {
+  std::string name;
+  std::vector<float> data;  ///< std140 contents
+  /// -1: the harness assigns the binding (glUniformBlockBinding). Otherwise the binding the shader
+  /// declares with layout(binding = N): the buffer is bound there and the program is left as
+  /// compiled, so a shader whose declared binding is wrong reads no data.
+  int binding = -1;
+};
+struct Uniform {
+  std::string name;
+  std::vector<float> value;
+};
 std::vector<float> evaluate_pairs(const std::string& version_line, const std::string& library,
                                   const std::string& expression, const std::vector<Pair>& pairs,
-                                  const std::vector<std::pair<std::string, std::vector<float>>>& blocks = {});
+                                  const std::vector<UniformBlock>& blocks = {},
+                                  const std::vector<Uniform>& uniforms = {});
 
 }  // namespace brdfkit::glsl
