@@ -26,6 +26,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "brdfkit/brdf/conventions.hpp"
@@ -351,6 +352,169 @@ TEST_F(GlParity, Gl45CoreRunsGlsl450) {
 
 TEST_F(GlParity, Gles32RunsGlslEs300) {
   run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}, {});
+}
+
+// Disney's BRDF Explorer (wdas/brdf) runs a .brdf by splicing it into its shader templates
+// (src/shaderTemplates/*.frag, "#version 410"): one `uniform float|bool|vec3 <name>;` per
+// parameter at ::INSERT_UNIFORMS_HERE::, the ::begin shader text at ::INSERT_BRDF_FUNCTION_HERE::,
+// and every uniform set to its parameter's value read into a float (BRDFBase::loadBRDF,
+// processParameterLine, adjustShaderPreRender). This harness does the same, with a main() that
+// calls BRDF on the pairs in a permuted frame (N = -y, X = x, Y = z: the dot products are exact).
+struct ExplorerFile {
+  struct Slider {
+    std::string name;
+    float min, max, value;
+  };
+  std::string uniforms, shader;
+  std::vector<Uniform> values;  // every parameter at its default, as the Explorer sets it
+  std::vector<Slider> sliders;
+};
+
+void parse_explorer(const std::string& file, ExplorerFile& out) {
+  ASSERT_EQ(file.rfind("analytic\n", 0), 0u) << file;
+  const auto pa = file.find("::begin parameters\n"), pb = file.find("::end parameters\n");
+  const auto sa = file.find("::begin shader\n"), sb = file.find("::end shader\n");
+  ASSERT_TRUE(pa != std::string::npos && pb != std::string::npos && pa < pb &&
+              sa != std::string::npos && sb != std::string::npos && pb < sa && sa < sb)
+      << file;
+  out.shader = file.substr(sa + 15, sb - sa - 15);
+  std::istringstream params(file.substr(pa + 19, pb - pa - 19));
+  std::string line;
+  while (std::getline(params, line)) {
+    std::istringstream ls(line);
+    std::string kind, name;
+    ls >> kind >> name;
+    if (kind == "float") {
+      ExplorerFile::Slider sl{name, 0, 0, 0};
+      ASSERT_TRUE(ls >> sl.min >> sl.max >> sl.value) << line;
+      out.uniforms += "uniform float " + name + ";\n";
+      out.values.push_back({name, {sl.value}});
+      out.sliders.push_back(sl);
+    } else if (kind == "color") {
+      float r, g, b;
+      ASSERT_TRUE(ls >> r >> g >> b) << line;
+      out.uniforms += "uniform vec3 " + name + ";\n";
+      out.values.push_back({name, {r, g, b}});
+    } else {
+      FAIL() << "a parameter line brdfkit does not write: \"" << line << "\"";
+    }
+  }
+}
+
+// The material with its alphas moved (a slider), derived terms (the Gaussian's k) recomputed.
+Material with_alpha(Material m, double ax, double ay) {
+  m.params.alpha_x = ax;
+  m.params.alpha_y = ay;
+  update_derived(m.params);
+  return m;
+}
+
+std::vector<float> run_explorer(const ExplorerFile& f, const std::vector<Pair>& pairs,
+                                const std::vector<Uniform>& values) {
+  return evaluate_pairs("#version 410", f.uniforms + f.shader,
+                        "vec4(BRDF(vec3(wi.x, -wi.z, wi.y), vec3(wo.x, -wo.z, wo.y), vec3(0.0, "
+                        "-1.0, 0.0), vec3(1.0, 0.0, 0.0), "
+                        "vec3(0.0, 0.0, 1.0)), 1.0)",
+                        pairs, {}, values);
+}
+
+// Every variant's .brdf inside the Explorer's template on the GL 4.5 context, against C++: at
+// the defaults, and with the alpha slider moved to other alphas (one below 1e-2, one above 1),
+// against C++ at those alphas. A baked Gaussian k would fail the moved slider.
+TEST(BrdfExplorer, RunsInTheExplorerTemplateAndFollowsTheSlider) {
+  std::string why;
+  auto ctx = GlContext::create(GlContext::Api::gl45_core, &why);
+  BRDFKIT_REQUIRE_CONTEXT(ctx, why);
+  const std::pair<double, double> moves[] = {{0.3, 0.02},
+                                             {0.05, 2.5}};  // default alpha -> slider alpha
+  for (const auto& [alpha, moved] : moves) {
+    Verdict at_default, at_moved;
+    for (const auto& m : test_support::glsl_variants({alpha})) {
+      ExplorerFile f;
+      parse_explorer(generate_brdf_explorer(m), f);
+      ASSERT_FALSE(::testing::Test::HasFatalFailure()) << m.name;
+      const auto pairs = make_pairs(alpha);
+      Expected e;
+      expected_values(m, pairs, e);
+      ASSERT_FALSE(::testing::Test::HasFatalFailure());
+      const Verdict v = judge(m, pairs, e, run_explorer(f, pairs, f.values), ".brdf at defaults");
+      EXPECT_EQ(v.failed, 0u) << v.where;
+      at_default.merge(v);
+      if (m.params.model != Model::cook_torrance) continue;
+      // the slider: the Explorer sets the alpha uniform(s), nothing else changes
+      const double ratio = m.params.alpha_y / m.params.alpha_x;
+      const float ax = static_cast<float>(moved), ay = static_cast<float>(moved * ratio);
+      const Material mm = with_alpha(m, ax, ay);
+      std::vector<Uniform> values = f.values;
+      int set = 0;
+      for (auto& u : values) {
+        if (u.name == "alpha" || u.name == "alpha_x") u.value = {ax}, ++set;
+        if (u.name == "alpha_y") u.value = {ay}, ++set;
+      }
+      ASSERT_EQ(set, m.params.isotropic() ? 1 : 2) << m.name << ": no alpha slider";
+      const auto moved_pairs = make_pairs(moved);
+      Expected em;
+      expected_values(mm, moved_pairs, em);
+      ASSERT_FALSE(::testing::Test::HasFatalFailure());
+      const Verdict w =
+          judge(mm, moved_pairs, em, run_explorer(f, moved_pairs, values), ".brdf, slider moved");
+      EXPECT_EQ(w.failed, 0u) << w.where;
+      at_moved.merge(w);
+    }
+    std::printf(".brdf alpha %.3g: worst error / tolerance %.3f [%s]\n", alpha, at_default.worst,
+                at_default.where.c_str());
+    std::printf(".brdf slider moved %.3g -> %.3g: worst error / tolerance %.3f [%s]\n", alpha,
+                moved, at_moved.worst, at_moved.where.c_str());
+  }
+}
+
+// The Explorer reads each number into a float: each must come back as the float of the
+// material's value (9 significant digits), including values with more digits than the old 6;
+// every alpha slider spans brdfkit's whole alpha range.
+TEST(BrdfExplorer, ParametersRoundTripAndSlidersSpanTheAlphaRange) {
+  std::vector<Material> mats = test_support::glsl_variants({0.3});
+  mats.push_back(parse_material(
+      R"({"name":"digits","model":"cook_torrance","distribution":"beckmann","alpha_x":0.0123456789,
+    "alpha_y":0.987654321,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.123456789,1.23456789,2.34567891],
+    "k":[3.45678912,4.56789123,5.67891234]},"kd":[0.0987654321,0.123456789,0.00123456789],"ks":[0.876543219,0.765432198,0.654321987]})",
+      "digits.json"));
+  mats.push_back(parse_material(
+      R"({"name":"gdigits","model":"cook_torrance","distribution":"gaussian","alpha":76.5432198,
+    "masking":"v_cavity","fresnel":{"type":"schlick","f0":[0.0312345678,0.5,0.912345678]},"kd":0})",
+      "gdigits.json"));
+  for (const auto& m : mats) {
+    ExplorerFile f;
+    parse_explorer(generate_brdf_explorer(m), f);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure()) << m.name;
+    const auto& p = m.params;
+    auto expect = [&](const std::string& name, std::vector<double> want) {
+      const auto it = std::find_if(f.values.begin(), f.values.end(),
+                                   [&](const Uniform& u) { return u.name == name; });
+      ASSERT_NE(it, f.values.end()) << m.name << ": no parameter " << name;
+      ASSERT_EQ(it->value.size(), want.size()) << name;
+      for (std::size_t i = 0; i < want.size(); ++i)
+        EXPECT_EQ(it->value[i], static_cast<float>(want[i]))
+            << m.name << " " << name << "[" << i << "]";
+    };
+    auto rgb = [](const Rgb<double>& c) { return std::vector<double>{c.x, c.y, c.z}; };
+    const bool ct = p.model == Model::cook_torrance;
+    if (!ct || p.kd != Rgb<double>(0)) expect("kd", rgb(p.kd));
+    if (!ct) continue;
+    expect("ks", rgb(p.ks));
+    if (p.isotropic())
+      expect("alpha", {p.alpha_x});
+    else
+      expect("alpha_x", {p.alpha_x}), expect("alpha_y", {p.alpha_y});
+    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
+      expect("eta", rgb(p.eta));
+    if (p.fresnel == FresnelType::conductor) expect("k", rgb(p.k));
+    if (p.fresnel == FresnelType::schlick) expect("f0", rgb(p.f0));
+    ASSERT_EQ(f.sliders.size(), p.isotropic() ? 1u : 2u) << m.name;
+    for (const auto& sl : f.sliders) {
+      EXPECT_EQ(sl.min, static_cast<float>(kMinAlpha)) << m.name << " " << sl.name;
+      EXPECT_EQ(sl.max, static_cast<float>(kMaxAlpha)) << m.name << " " << sl.name;
+    }
+  }
 }
 
 // The README says EGL and OSMesa give the same numbers: every variant at alpha = 0.01 (the

@@ -46,7 +46,9 @@ std::vector<float> uniform_block(const Material& m);
 std::string uniform_block_name(const Material& m);
 
 /// Disney BRDF Explorer's .brdf format: a parameters block and `vec3 BRDF(vec3 L, vec3 V,
-/// vec3 N, vec3 X, vec3 Y)`; the GLSL is valid as 330 core and as 300 es.
+/// vec3 N, vec3 X, vec3 Y)`; the GLSL is valid as 330 core, 410 (the Explorer's templates) and
+/// 300 es. Numbers are written with 9 significant digits (they round-trip a float); alpha is a
+/// slider over [kMinAlpha, kMaxAlpha], and the Gaussian's k is computed from it in the shader.
 std::string generate_brdf_explorer(const Material& m);
 
 /// Text safe inside a // comment: control characters (a newline would end it) become spaces.
