@@ -58,6 +58,17 @@ brdfkit_test(render_tests
   LIBS brdfkit::render brdfkit::tools brdfkit::fit)
 target_compile_definitions(render_tests PRIVATE BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# BRDFKIT_REQUIRE_GL=1 turns a missing GL context into a failure, and without it the same test
+# skips. A context that cannot exist on any machine: GLES through OSMesa (desktop GL only).
+add_test(NAME quick.require_gl_fails_without_context COMMAND glsl_tests --gtest_filter=GlParity.Gles32RunsGlslEs300)
+set_tests_properties(quick.require_gl_fails_without_context PROPERTIES LABELS quick
+                     ENVIRONMENT "BRDFKIT_REQUIRE_GL=1;BRDFKIT_GL_BACKEND=osmesa"
+                     PASS_REGULAR_EXPRESSION "BRDFKIT_REQUIRE_GL=1 and no headless GL context.*\\[  FAILED  \\] GlParity.Gles32RunsGlslEs300")
+add_test(NAME quick.no_gl_context_skips COMMAND glsl_tests --gtest_filter=GlParity.Gles32RunsGlslEs300)
+set_tests_properties(quick.no_gl_context_skips PROPERTIES LABELS quick
+                     ENVIRONMENT "BRDFKIT_REQUIRE_GL=0;BRDFKIT_GL_BACKEND=osmesa"
+                     PASS_REGULAR_EXPRESSION "\\[  SKIPPED \\] GlParity.Gles32RunsGlslEs300")
+
 # the batch kernels once more with the hand-written AVX-512 kernel switched off, so that the
 # portable kernels it replaces on AVX-512 machines are tested there too
 add_test(NAME quick.batch_without_avx512 COMMAND brdf_tests --gtest_filter=BatchEval.*)

@@ -99,9 +99,15 @@ std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why, Backend 
   std::string reason;
   if (!why) why = &reason;
   if (backend == Backend::automatic) {
-    if (const char* env = std::getenv("BRDFKIT_GL_BACKEND")) {
-      if (std::strcmp(env, "egl") == 0) backend = Backend::egl;
-      else if (std::strcmp(env, "osmesa") == 0) backend = Backend::osmesa;
+    if (const char* env = std::getenv("BRDFKIT_GL_BACKEND"); env && *env) {
+      if (std::strcmp(env, "egl") == 0) {
+        backend = Backend::egl;
+      } else if (std::strcmp(env, "osmesa") == 0) {
+        backend = Backend::osmesa;
+      } else {
+        *why = std::string("BRDFKIT_GL_BACKEND is \"") + env + "\"; expected egl or osmesa";
+        return nullptr;
+      }
     }
   }
   std::unique_ptr<GlContext> ctx(new GlContext);

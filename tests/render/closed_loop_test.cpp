@@ -11,6 +11,7 @@
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
+#include "gl_required.hpp"
 
 namespace {
 
@@ -49,7 +50,7 @@ class ClosedLoop : public ::testing::Test {
   void SetUp() override {
     std::string why;
     ctx_ = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
-    if (!ctx_) GTEST_SKIP() << "no EGL/Mesa context (" << why << ")";
+    BRDFKIT_REQUIRE_CONTEXT(ctx_, why);
   }
   std::unique_ptr<glsl::GlContext> ctx_;
 };

@@ -10,6 +10,7 @@
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "brdfkit/render/spirv.hpp"
+#include "gl_required.hpp"
 
 namespace {
 
@@ -30,7 +31,7 @@ class Raster : public ::testing::Test {
   void SetUp() override {
     std::string why;
     ctx_ = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
-    if (!ctx_) GTEST_SKIP() << "no EGL/Mesa context (" << why << "); install libegl-mesa0 libgl1-mesa-dri";
+    BRDFKIT_REQUIRE_CONTEXT(ctx_, why);
   }
   std::unique_ptr<glsl::GlContext> ctx_;
 };
@@ -65,7 +66,7 @@ TEST_F(Raster, BuiltInScenesMatchTheReference) {
 TEST(RasterFallback, OsmesaRendersTheSameScene) {
   std::string why;
   auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why, glsl::GlContext::Backend::osmesa);
-  if (!ctx) GTEST_SKIP() << "no OSMesa (" << why << "); install libosmesa6";
+  BRDFKIT_REQUIRE_CONTEXT(ctx, why);
   const Scene s = small("sphere_point");
   const ShadingTables t = shading_tables(s);
   expect_within_tolerance(compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)), "OSMesa");

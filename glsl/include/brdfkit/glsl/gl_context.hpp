@@ -2,7 +2,8 @@
 // with no display; OSMesa (libOSMesa.so.8, loaded at run time) is the fallback when EGL cannot
 // make a context. GL entry points are loaded from whichever made the context. With Mesa's
 // llvmpipe this gives GL 4.5 core (and, through EGL, GLES 3.2) on any machine, GPU or not.
-// The environment variable BRDFKIT_GL_BACKEND=egl|osmesa forces one backend.
+// The environment variable BRDFKIT_GL_BACKEND=egl|osmesa forces one backend; any other value is
+// an error (no context, and why says so).
 #pragma once
 
 #include <memory>
