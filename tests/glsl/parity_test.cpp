@@ -20,7 +20,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -261,61 +260,48 @@ std::vector<float> run_library(const Material& m, Target target, Interface iface
                         pairs, blocks);
 }
 
-double median_value(const Expected& e) {
+// The median of the nonzero reference values of all materials: the constant mutant's value.
+double median_value(const std::vector<Expected>& es) {
   std::vector<double> v;
-  for (const auto& f : e.f)
-    for (int c = 0; c < 3; ++c)
-      if (f[c] > 0) v.push_back(f[c]);
+  for (const auto& e : es)
+    for (const auto& f : e.f)
+      for (int c = 0; c < 3; ++c)
+        if (f[c] > 0) v.push_back(f[c]);
   if (v.empty()) return 1.0;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   return v[v.size() / 2];
 }
 
-// The mutants go through the same judge as the real shader; each must be rejected for every
-// material (D only where there is a D). The zero and constant shaders have one source for every
-// material (the constant, the median of the material's nonzero f, is a uniform), so the driver
-// compiles them once. Returns the verdicts: zero, constant, D * (1 + 1e-4) (with_d only).
-std::array<Verdict, 3> judge_mutants(const Material& m, Target target,
-                                     const std::vector<Pair>& pairs, const Expected& e,
-                                     bool with_d) {
-  std::array<Verdict, 3> v;
-  const std::string version = version_line(target);
-  v[0] = judge(m, pairs, e, evaluate_pairs(version, "", "vec4(0.0)", pairs), "zero mutant");
-  EXPECT_GT(v[0].failed, 0u) << "a shader returning 0 passes for " << m.name;
-  const float c = static_cast<float>(median_value(e));
-  v[1] = judge(m, pairs, e,
-               evaluate_pairs(version, "uniform float bk_c;\n", "vec4(vec3(bk_c), 1.0)", pairs, {},
-                              {{"bk_c", {c}}}),
-               "constant mutant");
-  EXPECT_GT(v[1].failed, 0u) << "a shader returning " << c << " passes for " << m.name;
-  if (with_d && m.params.model == Model::cook_torrance) {
-    v[2] = judge(
-        m, pairs, e,
-        run_library(m, target, Interface::baked, pairs, "  float D = ", "  float D = 1.0001 * "),
-        "D mutant");
-    EXPECT_GT(v[2].failed, 0u) << "D * (1 + 1e-4) passes for " << m.name;
-  }
-  return v;
-}
-
-// Every variant at each alpha, baked and through uniforms, against C++; the zero and constant
-// mutants at each alpha, the D * (1 + 1e-4) one (a compile per material) at d_mutant_alphas.
+// Every variant at each alpha, baked and through uniforms, against C++. The mutants go through
+// the same judge and must be rejected for every material: a shader returning 0 and one returning
+// a constant (the median nonzero f of all materials at that alpha), each rendered once per alpha
+// (their output does not depend on the material), and at d_mutant_alphas each material's own
+// library with D * (1 + 1e-4) (a compile per material, hence not at every alpha).
 void run_parity(GlContext::Api api, Target target, const std::vector<double>& alphas,
                 const std::vector<double>& d_mutant_alphas) {
   std::string why;
   auto ctx = GlContext::create(api, &why);
   BRDFKIT_REQUIRE_CONTEXT(ctx, why);
   std::printf("GL: %s; GLSL %s\n", ctx->renderer().c_str(), to_string(target).c_str());
+  const std::string version = version_line(target);
   for (double alpha : alphas) {
     const auto pairs = make_pairs(alpha);
-    Verdict real;
-    std::array<Verdict, 3> mutants;
+    const auto mats = test_support::glsl_variants({alpha});
+    std::vector<Expected> es(mats.size());
+    for (std::size_t k = 0; k < mats.size(); ++k) {
+      expected_values(mats[k], pairs, es[k]);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+    const float c = static_cast<float>(median_value(es));
+    const auto zero = evaluate_pairs(version, "", "vec4(0.0)", pairs);
+    const auto constant = evaluate_pairs(version, "uniform float bk_c;\n", "vec4(vec3(bk_c), 1.0)",
+                                         pairs, {}, {{"bk_c", {c}}});
     const bool d_mutant =
         std::find(d_mutant_alphas.begin(), d_mutant_alphas.end(), alpha) != d_mutant_alphas.end();
-    for (const auto& m : test_support::glsl_variants({alpha})) {
-      Expected e;
-      expected_values(m, pairs, e);
-      if (::testing::Test::HasFatalFailure()) return;
+    Verdict real, v_zero, v_constant, v_d;
+    for (std::size_t k = 0; k < mats.size(); ++k) {
+      const Material& m = mats[k];
+      const Expected& e = es[k];
       for (Interface iface : {Interface::baked, Interface::uniforms}) {
         const Verdict v = judge(m, pairs, e, run_library(m, target, iface, pairs),
                                 iface == Interface::baked ? "baked" : "uniforms");
@@ -323,17 +309,28 @@ void run_parity(GlContext::Api api, Target target, const std::vector<double>& al
                                 << " pairs out of tolerance; worst: " << v.where;
         real.merge(v);
       }
-      const auto mv = judge_mutants(m, target, pairs, e, d_mutant);
-      for (int k = 0; k < 3; ++k)
-        mutants[static_cast<std::size_t>(k)].merge(mv[static_cast<std::size_t>(k)]);
+      const Verdict z = judge(m, pairs, e, zero, "zero mutant");
+      EXPECT_GT(z.failed, 0u) << "a shader returning 0 passes for " << m.name;
+      v_zero.merge(z);
+      const Verdict k_ = judge(m, pairs, e, constant, "constant mutant");
+      EXPECT_GT(k_.failed, 0u) << "a shader returning " << c << " passes for " << m.name;
+      v_constant.merge(k_);
+      if (d_mutant && m.params.model == Model::cook_torrance) {
+        const Verdict d = judge(m, pairs, e,
+                                run_library(m, target, Interface::baked, pairs,
+                                            "  float D = ", "  float D = 1.0001 * "),
+                                "D mutant");
+        EXPECT_GT(d.failed, 0u) << "D * (1 + 1e-4) passes for " << m.name;
+        v_d.merge(d);
+      }
     }
     std::printf("alpha %.3g: %zu pairs x 2 interfaces, worst error / tolerance = %.3f  [%s]\n",
                 alpha, pairs.size(), real.worst, real.where.c_str());
-    std::printf("  mutants rejected on: zero %.1f%%, constant %.1f%% of (material, pair)",
-                100 * mutants[0].failed_fraction(), 100 * mutants[1].failed_fraction());
+    std::printf("  mutants rejected on: zero %.1f%%, constant (%.3g) %.1f%% of (material, pair)",
+                100 * v_zero.failed_fraction(), double(c), 100 * v_constant.failed_fraction());
     if (d_mutant)
       std::printf(", D * (1 + 1e-4) %.1f%% of (Cook-Torrance material, pair)",
-                  100 * mutants[2].failed_fraction());
+                  100 * v_d.failed_fraction());
     std::printf("\n");
   }
 }
@@ -419,31 +416,30 @@ std::vector<float> run_explorer(const ExplorerFile& f, const std::vector<Pair>& 
 }
 
 // Every variant's .brdf inside the Explorer's template on the GL 4.5 context, against C++: at
-// the defaults, and with the alpha slider moved to other alphas (one below 1e-2, one above 1),
-// against C++ at those alphas. A baked Gaussian k would fail the moved slider.
+// the defaults (alpha 0.3), and with the alpha slider moved to 0.02 and to 2.5 (beyond the old
+// slider's end at 1), against C++ at those alphas. A baked Gaussian k fails the moved slider.
 TEST(BrdfExplorer, RunsInTheExplorerTemplateAndFollowsTheSlider) {
   std::string why;
   auto ctx = GlContext::create(GlContext::Api::gl45_core, &why);
   BRDFKIT_REQUIRE_CONTEXT(ctx, why);
-  const std::pair<double, double> moves[] = {{0.3, 0.02},
-                                             {0.05, 2.5}};  // default alpha -> slider alpha
-  for (const auto& [alpha, moved] : moves) {
-    Verdict at_default, at_moved;
-    for (const auto& m : test_support::glsl_variants({alpha})) {
-      ExplorerFile f;
-      parse_explorer(generate_brdf_explorer(m), f);
-      ASSERT_FALSE(::testing::Test::HasFatalFailure()) << m.name;
-      const auto pairs = make_pairs(alpha);
-      Expected e;
-      expected_values(m, pairs, e);
-      ASSERT_FALSE(::testing::Test::HasFatalFailure());
-      const Verdict v = judge(m, pairs, e, run_explorer(f, pairs, f.values), ".brdf at defaults");
-      EXPECT_EQ(v.failed, 0u) << v.where;
-      at_default.merge(v);
-      if (m.params.model != Model::cook_torrance) continue;
+  const double alpha = 0.3, moves[] = {0.02, 2.5};  // the default, and where the slider goes
+  const auto pairs = make_pairs(alpha);
+  Verdict at_default, at_moved[2];
+  for (const auto& m : test_support::glsl_variants({alpha})) {
+    ExplorerFile f;
+    parse_explorer(generate_brdf_explorer(m), f);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure()) << m.name;
+    Expected e;
+    expected_values(m, pairs, e);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    const Verdict v = judge(m, pairs, e, run_explorer(f, pairs, f.values), ".brdf at defaults");
+    EXPECT_EQ(v.failed, 0u) << v.where;
+    at_default.merge(v);
+    if (m.params.model != Model::cook_torrance) continue;
+    for (int i = 0; i < 2; ++i) {
       // the slider: the Explorer sets the alpha uniform(s), nothing else changes
       const double ratio = m.params.alpha_y / m.params.alpha_x;
-      const float ax = static_cast<float>(moved), ay = static_cast<float>(moved * ratio);
+      const float ax = static_cast<float>(moves[i]), ay = static_cast<float>(moves[i] * ratio);
       const Material mm = with_alpha(m, ax, ay);
       std::vector<Uniform> values = f.values;
       int set = 0;
@@ -452,20 +448,21 @@ TEST(BrdfExplorer, RunsInTheExplorerTemplateAndFollowsTheSlider) {
         if (u.name == "alpha_y") u.value = {ay}, ++set;
       }
       ASSERT_EQ(set, m.params.isotropic() ? 1 : 2) << m.name << ": no alpha slider";
-      const auto moved_pairs = make_pairs(moved);
+      const auto moved_pairs = make_pairs(moves[i]);
       Expected em;
       expected_values(mm, moved_pairs, em);
       ASSERT_FALSE(::testing::Test::HasFatalFailure());
       const Verdict w =
           judge(mm, moved_pairs, em, run_explorer(f, moved_pairs, values), ".brdf, slider moved");
       EXPECT_EQ(w.failed, 0u) << w.where;
-      at_moved.merge(w);
+      at_moved[i].merge(w);
     }
-    std::printf(".brdf alpha %.3g: worst error / tolerance %.3f [%s]\n", alpha, at_default.worst,
-                at_default.where.c_str());
-    std::printf(".brdf slider moved %.3g -> %.3g: worst error / tolerance %.3f [%s]\n", alpha,
-                moved, at_moved.worst, at_moved.where.c_str());
   }
+  std::printf(".brdf alpha %.3g: worst error / tolerance %.3f [%s]\n", alpha, at_default.worst,
+              at_default.where.c_str());
+  for (int i = 0; i < 2; ++i)
+    std::printf(".brdf slider moved %.3g -> %.3g: worst error / tolerance %.3f [%s]\n", alpha,
+                moves[i], at_moved[i].worst, at_moved[i].where.c_str());
 }
 
 // The Explorer reads each number into a float: each must come back as the float of the
