@@ -17,6 +17,7 @@
 // smallest normal float becomes after the division by the cosines (ks F <= 1 here).
 // A check that cannot fail proves nothing: the same comparison must reject a shader returning 0,
 // a constant shader and D scaled by 1 + 1e-4, for every material (run_parity).
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -333,6 +334,18 @@ void run_parity(GlContext::Api api, Target target, const std::vector<double>& al
                   100 * v_d.failed_fraction());
     std::printf("\n");
   }
+}
+
+// A non-finite C++ reference is a failure, never a skipped pair (no GL needed). The material
+// is made bad after parsing, which would reject it.
+void expected_values_with_nan_ks() {
+  Material m = test_support::glsl_variants({0.1})[0];
+  m.params.ks = Rgb<double>(std::numeric_limits<double>::quiet_NaN());
+  Expected e;
+  expected_values(m, {Pair{{0.0f, 0.6f, 0.8f}, {0.6f, 0.0f, 0.8f}}}, e);
+}
+TEST(GlParityJudge, NonFiniteReferenceIsAFailure) {
+  EXPECT_FATAL_FAILURE(expected_values_with_nan_ks(), "C++ reference nan");
 }
 
 class GlParity : public ::testing::Test {};
