@@ -1,5 +1,7 @@
 #include "brdfkit/glsl/codegen.hpp"
 
+#include "brdfkit/gauss_legendre.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -261,7 +263,54 @@ vec3 bk_fresnel_conductor(float cos_theta_i, vec3 eta, vec3 k) {
   return s;
 }
 
+// brdfkit::gaussian_d_norm in GLSL, for the one export whose alpha can change at run time (the
+// BRDF Explorer's slider), where k cannot be a literal. The same four 16-point Gauss-Legendre
+// panels as the C++ (nodes and weights printed from brdfkit::GaussLegendre<16>), with
+// sin(m s) cos(m s) = sin(2 m s) / 2 by an odd series: 2 m s lies in [0, pi], folded to
+// [0, pi/2], where the series to x^15 is exact to float rounding (GLSL sets no precision for sin).
+Snippet gaussian_norm_snippet() {
+  const auto& rule = GaussLegendre<16>::get();
+  std::ostringstream o;
+  o << "// brdfkit::gaussian_d_norm (brdf/gaussian.hpp): k = 1 / (2 pi m integral_0^s_max "
+       "exp(-s^2) sin(m s) cos(m s) ds),\n"
+       "// s_max = min(pi / (2 m), 10), four 16-point Gauss-Legendre panels\n"
+       "float bk_half_sin_2x(float x) {\n"
+       "  float y = x > 0.785398163 ? 1.57079633 - x : x;\n"
+       "  float y2 = 4.0 * y * y;\n"
+       "  float s = 2.0 * y * (1.0 + y2 * (-0.166666667 + y2 * (0.00833333333 + y2 * "
+       "(-0.000198412698 + y2 * (2.75573192e-06 + y2 * "
+       "(-2.50521084e-08 + y2 * (1.60590438e-10 + y2 * -7.64716373e-13)))))));\n"
+       "  return 0.5 * s;\n"
+       "}\n"
+       "float bk_gaussian_d_norm(float m) {\n"
+       "  const float x[8] = float[8](";
+  for (int i = 0; i < 8; ++i)
+    o << (i ? ", " : "") << literal(rule.x[static_cast<std::size_t>(15 - i)]);
+  o << ");\n  const float w[8] = float[8](";
+  for (int i = 0; i < 8; ++i)
+    o << (i ? ", " : "") << literal(rule.w[static_cast<std::size_t>(15 - i)]);
+  o << ");\n"
+       "  float s_max = min(1.57079633 / m, 10.0);\n"
+       "  float integral = 0.0;\n"
+       "  for (int p = 0; p < 4; ++p) {\n"
+       "    float half_ = 0.125 * s_max;\n"
+       "    float mid = s_max * (0.25 * float(p) + 0.125);\n"
+       "    float panel = 0.0;\n"
+       "    for (int i = 0; i < 8; ++i) {\n"
+       "      float lo = mid - half_ * x[i];\n"
+       "      float hi = mid + half_ * x[i];\n"
+       "      panel += w[i] * (exp(-lo * lo) * bk_half_sin_2x(m * lo) + exp(-hi * hi) * "
+       "bk_half_sin_2x(m * hi));\n"
+       "    }\n"
+       "    integral += panel * half_;\n"
+       "  }\n"
+       "  return 1.0 / (6.28318531 * m * integral);\n"
+       "}\n";
+  return {{}, o.str()};
+}
+
 Snippet find_snippet(const std::string& name) {
+  if (name == "bk_gaussian_d_norm") return gaussian_norm_snippet();
   if (auto it = snippets().find(name); it != snippets().end()) return it->second;
   if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
   for (const std::string form : {"exact", "rational"})
@@ -326,7 +375,11 @@ struct Params {
   std::string ks() const { return access == Access::baked ? vec3_literal(p->ks) : access == Access::block ? instance + ".ks.xyz" : "ks"; }
   std::string alpha_x() const { return access == Access::baked ? literal(p->alpha_x) : access == Access::block ? instance + ".alpha.x" : (p->isotropic() ? "alpha" : "alpha_x"); }
   std::string alpha_y() const { return access == Access::baked ? literal(p->alpha_y) : access == Access::block ? instance + ".alpha.y" : (p->isotropic() ? "alpha" : "alpha_y"); }
-  std::string gaussian_k() const { return access == Access::baked ? literal(p->gaussian_k) : access == Access::block ? instance + ".alpha.z" : literal(p->gaussian_k); }
+  std::string gaussian_k() const {
+    return access == Access::baked   ? literal(p->gaussian_k)
+           : access == Access::block ? instance + ".alpha.z"
+                                     : "bk_gaussian_d_norm(alpha)";
+  }
   std::string eta() const { return access == Access::baked ? vec3_literal(p->eta) : access == Access::block ? instance + ".eta.xyz" : "eta"; }
   std::string k() const { return access == Access::baked ? vec3_literal(p->k) : access == Access::block ? instance + ".k.xyz" : "k"; }
   std::string f0() const { return access == Access::baked ? vec3_literal(p->f0) : access == Access::block ? instance + ".f0.xyz" : "f0"; }
@@ -473,9 +526,16 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
     if (!names.insert(fn).second) throw std::invalid_argument("two materials share the GLSL name " + fn);
     Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params};
     if (o.interface == Interface::uniforms) {
-      mats << "layout(std140";
-      if (o.target == Target::glsl450) mats << ", set = 0, binding = " << binding++;
-      mats << ") uniform " << uniform_block_name(m) << " {\n";
+      if (o.target == Target::glsl450) {
+        // `set` exists only in Vulkan GLSL (GL_KHR_vulkan_glsl, which defines VULKAN); a GL 4.5
+        // driver rejects it, so one source serves both
+        mats << "#ifdef VULKAN\nlayout(std140, set = 0, binding = " << binding
+             << ")\n#else\nlayout(std140, binding = " << binding << ")\n#endif\n";
+        ++binding;
+      } else {
+        mats << "layout(std140)\n";
+      }
+      mats << "uniform " << uniform_block_name(m) << " {\n";
       for (const auto& f : block_fields(m.params)) mats << "  vec4 " << f.name << ";\n";
       mats << "} " << fn << "_u;\n\n";
     }
@@ -499,17 +559,39 @@ std::vector<float> uniform_block(const Material& m) {
 std::string generate_brdf_explorer(const Material& m) {
   const MaterialParams<double>& p = m.params;
   std::ostringstream o;
-  o << "analytic\n\n# Generated by brdfkit " << BRDFKIT_VERSION_STRING << ": " << comment_text(m.name) << ", " << describe(p)
-    << "\n# brdfkit conventions: f excludes the cosine; L = wi, V = wo; X, Y = tangent, bitangent.\n\n";
-  o << "::begin parameters\n";
-  auto color = [&](const char* n, const Rgb<double>& c) { o << "color " << n << " " << c.x << " " << c.y << " " << c.z << "\n"; };
+  o << "analytic\n\n# Generated by brdfkit " << BRDFKIT_VERSION_STRING << ": "
+    << comment_text(m.name) << ", " << describe(p)
+    << "\n# brdfkit conventions: f excludes the cosine; L = wi, V = wo; X, Y = tangent, "
+       "bitangent.\n";
+  // the Explorer reads each number into a float: 9 significant digits give that float back
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return std::string(buf);
+  };
+  if (p.model == Model::cook_torrance)
+    o << "# alpha sliders span brdfkit's whole range [" << num(kMinAlpha) << ", " << num(kMaxAlpha)
+      << "] (the Explorer's sliders are linear: type small values)."
+      << (p.distribution == Distribution::gaussian
+              ? " The Gaussian's k is computed from alpha in the shader."
+              : "")
+      << "\n";
+  o << "\n::begin parameters\n";
+  auto color = [&](const char* n, const Rgb<double>& c) {
+    o << "color " << n << " " << num(c.x) << " " << num(c.y) << " " << num(c.z) << "\n";
+  };
+  auto slider = [&](const char* n, double v) {
+    o << "float " << n << " " << num(kMinAlpha) << " " << num(kMaxAlpha) << " " << num(v) << "\n";
+  };
   if (p.model == Model::lambert || has_kd(p)) color("kd", p.kd);
   if (p.model == Model::cook_torrance) {
     color("ks", p.ks);
-    if (p.isotropic())
-      o << "float alpha 0.0001 1 " << p.alpha_x << "\n";
-    else
-      o << "float alpha_x 0.0001 1 " << p.alpha_x << "\nfloat alpha_y 0.0001 1 " << p.alpha_y << "\n";
+    if (p.isotropic()) {
+      slider("alpha", p.alpha_x);
+    } else {
+      slider("alpha_x", p.alpha_x);
+      slider("alpha_y", p.alpha_y);
+    }
     if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) color("eta", p.eta);
     if (p.fresnel == FresnelType::conductor) color("k", p.k);
     if (p.fresnel == FresnelType::schlick) color("f0", p.f0);
@@ -517,6 +599,8 @@ std::string generate_brdf_explorer(const Material& m) {
   o << "::end parameters\n\n::begin shader\n";
   Emitter e;
   need_material(e, p);
+  if (p.model == Model::cook_torrance && p.distribution == Distribution::gaussian)
+    e.need("bk_gaussian_d_norm");
   o << e.str();
   Params q{Access::explorer, "", &p};
   o << material_body(m, "bk_brdf", q) << "\n";
