@@ -40,6 +40,7 @@ brdfkit_test(measured_tests
 
 brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
+          fit/coverage_test.cpp
   LIBS brdfkit::fit Ceres::ceres)
 
 add_subdirectory(cli)
@@ -67,4 +68,6 @@ set_tests_properties(quick.batch_without_avx512 PROPERTIES LABELS quick ENVIRONM
 add_test(NAME wide.glsl_alpha_sweep COMMAND glsl_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
 add_test(NAME wide.render_full_resolution_and_shadow_sweep
          COMMAND render_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
-set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep PROPERTIES LABELS wide TIMEOUT 1800)
+add_test(NAME wide.fit_sigma_coverage COMMAND fit_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
+set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep wide.fit_sigma_coverage
+                     PROPERTIES LABELS wide TIMEOUT 1800)

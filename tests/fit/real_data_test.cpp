@@ -18,16 +18,16 @@ TEST(FitRealData, CornellFitsAgreeAcrossStartsAndBeatLambert) {
     FitOptions o;
     o.starts = 4;
     const FitResult r = fit::fit(t, default_template("cook-torrance"), o);
-    // Starts that reach the best cost converge to the same alpha within its 1-sigma.
+    // Starts that reach the best cost converge to the same alpha, within 5% (0.05 in log alpha).
+    // (Not within its 1-sigma: on these sparse grids a few peak samples carry alpha, and the
+    // leverage-corrected sigma of log alpha is 0.5-1.4, which would make the check empty.)
     double best = 1e300;
     for (const auto& s : r.starts) best = std::min(best, s.cost);
-    const double sigma = r.sigma.at("log_alpha_x").get<double>();
     int at_best = 0;
     for (const auto& s : r.starts)
       if (s.cost <= best * (1 + 1e-6)) {
         ++at_best;
-        EXPECT_NEAR(s.params[6], r.starts.front().params[6] * 0 + std::log(r.material.params.alpha_x), std::max(sigma, 1e-9) + 0.05)
-            << f;
+        EXPECT_NEAR(s.params[6], std::log(r.material.params.alpha_x), 0.05) << f;
       }
     EXPECT_GE(at_best, 2) << f << ": fewer than two starts reach the same minimum";
     // Stated margin: Cook-Torrance's log loss is at most half of a Lambert-only fit's.

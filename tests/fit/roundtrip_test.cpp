@@ -1,13 +1,18 @@
-// measure -> fit recovers the generating parameters within the fit's own 1-sigma (times 5), at
-// 1% multiplicative noise, on ASTM-like and MERL sampling; and the fitted material passes the
-// property checks.
+// measure -> fit recovers the generating parameters within k of the fit's own 1-sigma, at 1%
+// multiplicative noise, on ASTM-like and MERL sampling; and the fitted material passes the
+// property checks. The sigma is calibrated by coverage_test.cpp; k is the two-sided Gaussian
+// quantile that keeps the family-wise false-alarm rate of a TEST at 1% over all its
+// comparisons (Sidak): 3.8 for the 72 of AstmLikeSamplingRecoversEveryModel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
+#include "brdfkit/montecarlo/special.hpp"
 #include "mutants.hpp"
 
 namespace {
@@ -15,7 +20,8 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::fit;
 
-void round_trip(const std::string& json, const std::string& grid, std::uint64_t seed) {
+// fits: how many round trips the calling TEST makes (its family of comparisons)
+void round_trip(const std::string& json, const std::string& grid, std::uint64_t seed, int fits) {
   const Material truth = test_support::material(json);
   const AnalyticBrdf f(truth);
   measured::GonioOptions go = measured::parse_grid(grid);
@@ -31,14 +37,21 @@ void round_trip(const std::string& json, const std::string& grid, std::uint64_t 
   const FitResult r = fit::fit(data, templ, o);
   const std::vector<double> want = pack(truth.params), got = pack(r.material.params);
   const std::vector<bool> free = free_parameters(truth.params);
+  const int comparisons = fits * static_cast<int>(std::count(free.begin(), free.end(), true));
+  const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
+  double max_z = 0;
   for (std::size_t k = 0; k < want.size(); ++k) {
     if (!free[k]) continue;
     const std::string name = parameter_names()[k];
     ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
     const double s = r.sigma[name].get<double>();
+    max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
     EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << json << " " << name;  // determined by the data
-    EXPECT_NEAR(got[k], want[k], 5 * s + 1e-9) << json << " on " << grid << ": " << name << " sigma " << s;
+    EXPECT_NEAR(got[k], want[k], z * s)
+        << json << " on " << grid << ": " << name << " sigma " << s << ", k " << z;
   }
+  std::printf("%s on %s: largest |fitted - true| / sigma %.2f (k = %.2f)\n", json.c_str(),
+              grid.c_str(), max_z, z);
   EXPECT_EQ(r.quality, "good") << r.metrics.rel_rmse;
   montecarlo::CheckOptions co;
   co.samples = 1 << 14;
@@ -62,21 +75,25 @@ std::string with_alpha(const char* t, double a) {
 TEST(FitRoundTrip, AstmLikeSamplingRecoversEveryModel) {
   std::uint64_t seed = 1;
   for (const char* m : kModels)
-    for (double alpha : {0.05, 0.2, 0.8}) round_trip(with_alpha(m, alpha), "astm-like", seed++);
+    for (double alpha : {0.05, 0.2, 0.8}) round_trip(with_alpha(m, alpha), "astm-like", seed++, 9);
 }
 
 TEST(FitRoundTrip, MerlGridSampling) {
-  round_trip(with_alpha(kModels[0], 0.15), "merl", 11);
-  round_trip(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.4,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":0.22,"k":3.2},"kd":0,"ks":[1,0.8,0.4]})",
-             "merl", 12);
+  round_trip(with_alpha(kModels[0], 0.15), "merl", 11, 2);
+  round_trip(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.4,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":0.22,"k":3.2},"kd":0,"ks":[1,0.8,0.4]})",
+      "merl", 12, 2);
 }
 
 TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {
-  round_trip(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.4,"alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.1,"ks":0.8})",
-             "random:20000", 13);
+  round_trip(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.4,"alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.1,"ks":0.8})",
+      "random:20000", 13, 1);
 }
 
-TEST(FitRoundTrip, Lambert) { round_trip(R"({"model":"lambert","kd":[0.2,0.5,0.7]})", "astm-like", 21); }
+TEST(FitRoundTrip, Lambert) {
+  round_trip(R"({"model":"lambert","kd":[0.2,0.5,0.7]})", "astm-like", 21, 1);
+}
 
 TEST(FitOptions, RobustScaleMustBePositive) {
   const Material m = test_support::material(R"({"model":"lambert","kd":0.5})");
