@@ -168,6 +168,8 @@ void register_fit(CLI::App& app, int& exit_code) {
     for (const auto& s : table.samples) gamut += s.out_of_gamut;
     if (gamut) fj["out_of_gamut_samples"] = gamut;
     fj["sigma"] = r.sigma;
+    fj["at_bound"] = nlohmann::json::array();
+    for (const auto& b : r.at_bound) fj["at_bound"].push_back(b.to_json());
     fj["iterations"] = r.iterations;
     fj["termination"] = r.termination;
     fj["seconds"] = r.seconds;
@@ -223,6 +225,23 @@ void register_fit(CLI::App& app, int& exit_code) {
     if (gamut)
       std::cerr << "  note: " << gamut << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
                    "kd, ks >= 0 cannot follow them\n";
+    for (const auto& b : r.at_bound) {
+      // the names the summary above prints
+      std::string name = b.parameter;
+      if (b.parameter == "log_alpha_x") name = "alpha";
+      if (b.parameter == "log_alpha_y") name = "alpha_y";
+      if (b.parameter == "fresnel_0") name = p.fresnel == FresnelType::schlick ? "f0" : "eta";
+      if (b.parameter == "fresnel_1") name = "k";
+      if (b.which == "grid floor")
+        std::cerr
+            << "brdfkit: warning: " << name << " = " << format_number(b.value, 3)
+            << " is within one grid step of the start grid's floor " << format_number(b.limit)
+            << ": the lobe may be narrower than the data resolve, and its sigma says little\n";
+      else
+        std::cerr << "brdfkit: warning: " << name << " = " << format_number(b.value, 4)
+                  << " is at its " << b.which << " bound " << format_number(b.limit)
+                  << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
+    }
     if (r.quality == "poor")
       std::cerr << "brdfkit: warning: poor fit (relative RMSE " << format_number(r.metrics.rel_rmse, 3)
                 << " >= 0.5): this model cannot explain the data\n";

@@ -172,6 +172,40 @@ measured::Table stratified(const measured::Table& sel, std::size_t target) {
   return out;
 }
 
+// Point g of the n-point start grid, log-spaced in [kGridAlphaMin, kGridAlphaMax].
+double grid_alpha(int g, int n) {
+  return kGridAlphaMin * std::pow(kGridAlphaMax / kGridAlphaMin, n > 1 ? g / double(n - 1) : 0.0);
+}
+
+// The free parameters at a bound: within max(1e-3 |bound|, 1e-6 of the range) of it (the solver
+// stopped on it); and alpha below the start grid's second point (0.0081 for 12 points), where
+// no grid point below brackets the minimum and a sparse grid (5 deg steps) has no sample on
+// the lobe's flanks.
+std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::vector<double>& x,
+                                   const FitOptions& o) {
+  double lo[kParams], hi[kParams];
+  bounds(s, lo, hi);
+  const std::vector<bool> free = free_parameters(s);
+  const auto& names = parameter_names();
+  std::vector<AtBound> out;
+  for (int i = 0; i < kParams; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const std::string& name = names[static_cast<std::size_t>(i)];
+    const bool log_alpha = i == kLogAlphaX || i == kLogAlphaY;
+    auto near = [&](double b) {
+      return std::abs(x[i] - b) <= std::max(1e-3 * std::abs(b), 1e-6 * (hi[i] - lo[i]));
+    };
+    auto value = [&](double v) { return log_alpha ? std::exp(v) : v; };
+    if (near(lo[i]))
+      out.push_back({name, value(x[i]), value(lo[i]), "lower"});
+    else if (near(hi[i]))
+      out.push_back({name, value(x[i]), value(hi[i]), "upper"});
+    else if (log_alpha && o.alpha_grid > 1 && x[i] < std::log(grid_alpha(1, o.alpha_grid)))
+      out.push_back({name, value(x[i]), kGridAlphaMin, "grid floor"});
+  }
+  return out;
+}
+
 // 1-sigma of the free parameters from the cluster-robust sandwich covariance at the optimum,
 //   V = A^-1 B A^-1,  A = J^T J,  B = sum over samples i of g_i g_i^T,  g_i = J_i^T e_i,
 // J_i (3 x p) and r_i the rows of sample i's three channels, which share the measurement's
@@ -294,6 +328,10 @@ std::string to_string(const Robust& r) {
 
 nlohmann::json Metrics::to_json() const {
   return {{"ngan_l2", ngan_l2}, {"log", log}, {"cube_root", cube_root}, {"rel_rmse", rel_rmse}, {"samples", samples}};
+}
+
+nlohmann::json AtBound::to_json() const {
+  return {{"parameter", parameter}, {"value", value}, {"limit", limit}, {"which", which}};
 }
 
 const std::vector<std::string>& parameter_names() {
@@ -447,7 +485,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   std::vector<GridPoint> grid;
   const int ng = lambert ? 1 : std::max(1, o.alpha_grid);
   for (int g = 0; g < ng; ++g) {
-    const double alpha = lambert ? structure.alpha_x : 0.005 * std::pow(1.0 / 0.005, ng > 1 ? g / double(ng - 1) : 0.0);
+    const double alpha = lambert ? structure.alpha_x : grid_alpha(g, ng);
     std::vector<double> x = x0;
     x[kLogAlphaX] = x[kLogAlphaY] = log_clamp(alpha);
     const std::vector<double> s = shapes(unpack(structure, x), first_data);
@@ -494,6 +532,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     say("covariance done");
   }
   res.sigma = sigma;
+  res.at_bound = find_at_bound(structure, pr.x, o);
   res.material = templ;
   res.material.params = unpack(structure, pr.x);
   res.metrics = evaluate(sel, res.material.params);

@@ -46,7 +46,7 @@ cli_test(check_merl 0 "isotropy +skipped" -- ${BK} check ${OUT}/gold.binary --si
 set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 cli_test(check_astm 0 "energy by measured incidence" -- ${BK} check ${OUT}/rp.astm)
 set_tests_properties(cli.check_astm PROPERTIES FIXTURES_REQUIRED rp_astm)
-cli_test(fit_astm 0 "good fit" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
+cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
 set_tests_properties(cli.fit_astm PROPERTIES FIXTURES_REQUIRED rp_astm FIXTURES_SETUP rp_fit)
 cli_test(fit_output_checks 0 "all checks as expected" -- ${BK} check ${OUT}/rp_fit.json --samples 20000)
 set_tests_properties(cli.fit_output_checks PROPERTIES FIXTURES_REQUIRED rp_fit)
@@ -54,6 +54,9 @@ add_test(NAME cli.fit_json_block COMMAND ${CMAKE_COMMAND} -DFILE=${OUT}/rp_fit.j
          -P ${CMAKE_CURRENT_SOURCE_DIR}/fit_json.cmake)
 set_tests_properties(cli.fit_json_block PROPERTIES LABELS quick FIXTURES_REQUIRED rp_fit)
 cli_test(fit_retro_poor 0 "poor fit" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/retro-gray-tape.dat --model cook-torrance --starts 2)
+# fits that end at a limit say so: acryl_blue at eta's upper bound, cayman beside the alpha grid's floor
+cli_test(fit_flags_eta_at_bound 0 "warning: eta = 10 is at its upper bound 10" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/acryl_blue.astm --model cook-torrance)
+cli_test(fit_flags_alpha_grid_floor 0 "warning: alpha = 0.0059[0-9]* is within one grid step of the start grid's floor 0.005" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --model cook-torrance)
 cli_test(fit_bad_model 2 "--model: unknown model template" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --model phong)
 cli_test(fit_bad_data 2 "unknown data format" -- ${BK} fit ${M}/gold_beckmann_smith.json)
 cli_test(measure_bad_ext 2 "the merl grid is written as MERL .binary" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid merl -o ${OUT}/x.csv)

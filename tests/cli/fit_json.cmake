@@ -1,7 +1,7 @@
 # The fitted material's "fit" block names the data's hash, the loss and cut-off, every metric,
 # sigma per parameter, iterations and time; the residual image exists as EXR and PNG.
 file(READ ${FILE} j)
-foreach(key data_sha256 loss cutoff_deg metrics sigma iterations seconds starts energy_check quality)
+foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts energy_check quality)
   string(JSON v ERROR_VARIABLE err GET "${j}" fit ${key})
   if(err)
     message(FATAL_ERROR "fit block lacks \"${key}\": ${err}")
@@ -13,6 +13,11 @@ foreach(m ngan_l2 log cube_root rel_rmse)
     message(FATAL_ERROR "metrics lack \"${m}\"")
   endif()
 endforeach()
+# the fit of red_plastic's own measurement ends inside every bound
+string(JSON n_at_bound LENGTH "${j}" fit at_bound)
+if(NOT n_at_bound EQUAL 0)
+  message(FATAL_ERROR "a fit of the template's own measurement is flagged at a bound")
+endif()
 string(JSON sha GET "${j}" fit data_sha256)
 string(LENGTH "${sha}" n)
 if(NOT n EQUAL 64)

@@ -88,6 +88,7 @@ Coverage coverage(const std::string& json, const std::string& grid, double noise
     o.threads = 1;
     o.starts = 1;  // the template is the truth: every start ends at the same minimum
     const FitResult r = fit::fit(data, truth, o);
+    EXPECT_TRUE(r.at_bound.empty()) << json << ": a parameter at a limit has no Gaussian sigma";
     const std::vector<double> got = pack(r.material.params);
     std::vector<double> zs;
     for (std::size_t p = 0; p < want.size(); ++p) {

@@ -39,12 +39,14 @@ struct Robust {
 Robust robust_from_string(const std::string& s);  ///< "none", "huber:a", "cauchy:a", "soft_l1:a"
 std::string to_string(const Robust& r);
 
+inline constexpr double kGridAlphaMin = 0.005, kGridAlphaMax = 1;  ///< the start grid's alpha range
+
 struct FitOptions {
   Loss loss = Loss::log;
   Robust robust;
   double cutoff_deg = 80;          ///< samples with theta_i or theta_o above are not used
   int threads = 0;                 ///< 0: all cores
-  int alpha_grid = 12;             ///< initialisation grid, log-spaced in [0.005, 1]
+  int alpha_grid = 12;  ///< initialisation grid, log-spaced in [kGridAlphaMin, kGridAlphaMax]
   int starts = 4;                  ///< LM starts from the best grid points
   std::size_t first_pass = 20000;  ///< stratified subsample for the starts (0: all samples)
   int max_iterations = 50;         ///< per start, on the first-pass samples
@@ -72,11 +74,24 @@ struct StartResult {
   int iterations = 0;
 };
 
+/// A free parameter that ended at, or next to, a limit of the search: the data may want a value
+/// beyond it, and its sigma is no Gaussian 1-sigma there.
+struct AtBound {
+  std::string parameter;  ///< a parameter_names() entry
+  double value = 0;       ///< in the parameter's own units, alpha itself for log_alpha_*
+  double limit = 0;       ///< the limit, in the same units
+  /// "lower" or "upper" bound (within max(1e-3 |bound|, 1e-6 of the range)), or
+  /// "grid floor": alpha below the start grid's second point (one grid step above its 0.005)
+  std::string which;
+  nlohmann::json to_json() const;
+};
+
 struct FitResult {
   Material material;
   Metrics metrics;
   std::vector<StartResult> starts;
   nlohmann::json sigma;        ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
+  std::vector<AtBound> at_bound;  ///< free parameters at a limit (empty: none)
   int iterations = 0;          ///< of the final polish
   double seconds = 0;
   std::string termination;
