@@ -160,6 +160,11 @@ void register_fit(CLI::App& app, int& exit_code) {
     fj["cutoff_deg"] = o.cutoff_deg;
     fj["metrics"] = r.metrics.to_json();
     fj["quality"] = r.quality;
+    fj["quality_metric"] = {{"name", fit::FitResult::kQualityMetric},
+                            {"value", r.metrics.log_ratio_rms},
+                            {"floor", r.metrics.log_ratio_floor},
+                            {"good_below", fit::FitResult::kGoodBelow},
+                            {"fair_below", fit::FitResult::kFairBelow}};
     if (templ.params.model == Model::cook_torrance) {
       fj["lambert_baseline"] = r.lambert.to_json();
       fj["gain_over_lambert"] = r.gain_over_lambert;
@@ -215,10 +220,14 @@ void register_fit(CLI::App& app, int& exit_code) {
         std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << ", k = " << format_number(packed[9])
                   << sig("fresnel_1") << "\n";
     }
-    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log " << format_number(r.metrics.log, 4)
-              << ", cube-root " << format_number(r.metrics.cube_root, 4) << ", relative RMSE " << format_number(r.metrics.rel_rmse, 4)
-              << " over " << r.metrics.samples << " samples (" << r.quality << " fit)\n"
-              << "  " << r.iterations << " iterations (" << r.termination << "), " << format_number(r.seconds, 3) << " s\n";
+    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log "
+              << format_number(r.metrics.log, 4) << ", cube-root "
+              << format_number(r.metrics.cube_root, 4) << ", relative RMSE "
+              << format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
+              << format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
+              << " samples (" << r.quality << " fit on the RMS log ratio)\n"
+              << "  " << r.iterations << " iterations (" << r.termination << "), "
+              << format_number(r.seconds, 3) << " s\n";
     if (templ.params.model == Model::cook_torrance)
       std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
                 << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE " << format_number(r.lambert.rel_rmse, 3) << ")\n";
@@ -243,8 +252,11 @@ void register_fit(CLI::App& app, int& exit_code) {
                   << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
     }
     if (r.quality == "poor")
-      std::cerr << "brdfkit: warning: poor fit (relative RMSE " << format_number(r.metrics.rel_rmse, 3)
-                << " >= 0.5): this model cannot explain the data\n";
+      std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
+                << format_number(r.metrics.log_ratio_rms, 3)
+                << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
+                   "this model "
+                   "cannot explain the data\n";
     if (!energy.passed)
       std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
     else

@@ -327,7 +327,13 @@ std::string to_string(const Robust& r) {
 }
 
 nlohmann::json Metrics::to_json() const {
-  return {{"ngan_l2", ngan_l2}, {"log", log}, {"cube_root", cube_root}, {"rel_rmse", rel_rmse}, {"samples", samples}};
+  return {{"ngan_l2", ngan_l2},
+          {"log", log},
+          {"cube_root", cube_root},
+          {"rel_rmse", rel_rmse},
+          {"log_ratio_rms", log_ratio_rms},
+          {"log_ratio_floor", log_ratio_floor},
+          {"samples", samples}};
 }
 
 nlohmann::json AtBound::to_json() const {
@@ -406,18 +412,23 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
   const int parts = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(parts), {0, 0, 0, 0, 0});
+  std::vector<double> model_lum(sel.samples.size());
+  std::vector<std::pair<double, double>> data_lum(sel.samples.size());  // (y, weight)
   parallel_ranges(sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
     auto& acc = partial[static_cast<std::size_t>(part)];
     for (std::size_t j = begin; j < end; ++j) {
       const auto& s = sel.samples[j];
       const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
+      model_lum[j] = f.x * lum.x + f.y * lum.y + f.z * lum.z;
+      data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
       for (int c = 0; c < 3; ++c) {
         const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
         acc[0] += s.weight * (a - b) * (a - b);
         acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
         acc[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
       }
-      const double a = (f.x * lum.x + f.y * lum.y + f.z * lum.z) * s.wi.z, b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+      const double a = model_lum[j] * s.wi.z,
+                   b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
       acc[3] += s.weight * (a - b) * (a - b);
       acc[4] += s.weight * b * b;
     }
@@ -428,6 +439,24 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   m.log = std::sqrt(e[1] / 3);
   m.cube_root = std::sqrt(e[2] / 3);
   m.rel_rmse = den > 0 ? std::sqrt(num / den) : 0;
+  // the quality metric: RMS log ratio, floored at 1% of the weighted median of the data
+  double wsum = 0, ratio = 0;
+  for (const auto& d : data_lum) wsum += d.second;
+  std::vector<std::pair<double, double>> sorted = data_lum;
+  std::sort(sorted.begin(), sorted.end());
+  double cum = 0, median = 0;
+  for (const auto& [v, w] : sorted) {
+    cum += w;
+    median = v;
+    if (cum >= 0.5 * wsum) break;
+  }
+  const double lift = std::max(0.01 * median, 1e-300);
+  for (std::size_t j = 0; j < data_lum.size(); ++j) {
+    const double d = std::log((model_lum[j] + lift) / (data_lum[j].first + lift));
+    ratio += data_lum[j].second * d * d;
+  }
+  m.log_ratio_floor = lift;
+  m.log_ratio_rms = wsum > 0 ? std::sqrt(ratio / wsum) : 0;
   return m;
 }
 
@@ -536,7 +565,12 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   res.material = templ;
   res.material.params = unpack(structure, pr.x);
   res.metrics = evaluate(sel, res.material.params);
-  res.quality = res.metrics.rel_rmse < 0.15 ? "good" : res.metrics.rel_rmse < 0.5 ? "fair" : "poor";
+  // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on
+  // rel_rmse, which a few peak samples carry: cayman's fit has rel_rmse 0.02 with its diffuse
+  // 5-1000x the data off the specular peak
+  res.quality = res.metrics.log_ratio_rms < FitResult::kGoodBelow   ? "good"
+                : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
+                                                                    : "poor";
   if (!lambert) {  // the Lambert-only baseline, on the first-pass samples, judged on all
     MaterialParams<double> ls;
     ls.model = Model::lambert;

@@ -1,13 +1,14 @@
 # The fitted material's "fit" block names the data's hash, the loss and cut-off, every metric,
 # sigma per parameter, iterations and time; the residual image exists as EXR and PNG.
 file(READ ${FILE} j)
-foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts energy_check quality)
+foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts energy_check quality
+            quality_metric)
   string(JSON v ERROR_VARIABLE err GET "${j}" fit ${key})
   if(err)
     message(FATAL_ERROR "fit block lacks \"${key}\": ${err}")
   endif()
 endforeach()
-foreach(m ngan_l2 log cube_root rel_rmse)
+foreach(m ngan_l2 log cube_root rel_rmse log_ratio_rms log_ratio_floor)
   string(JSON v ERROR_VARIABLE err GET "${j}" fit metrics ${m})
   if(err)
     message(FATAL_ERROR "metrics lack \"${m}\"")
@@ -17,6 +18,11 @@ endforeach()
 string(JSON n_at_bound LENGTH "${j}" fit at_bound)
 if(NOT n_at_bound EQUAL 0)
   message(FATAL_ERROR "a fit of the template's own measurement is flagged at a bound")
+endif()
+# the grade names its metric
+string(JSON qm GET "${j}" fit quality_metric name)
+if(NOT qm STREQUAL "log_ratio_rms")
+  message(FATAL_ERROR "quality_metric.name is \"${qm}\", expected log_ratio_rms")
 endif()
 string(JSON sha GET "${j}" fit data_sha256)
 string(LENGTH "${sha}" n)

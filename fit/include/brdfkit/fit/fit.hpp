@@ -63,6 +63,13 @@ struct Metrics {
   /// Weighted RMS of (f - y) cos_i over the weighted RMS of y cos_i, on luminance (a colour
   /// outside the fit's gamut does not count as a model error).
   double rel_rmse = 0;
+  /// The quality grade's metric, which weighs the whole lobe: the solid-angle-weighted RMS of
+  /// log((f + e) / (y + e)) on luminance, so every sample counts as a relative error whatever
+  /// its size (a specular peak 1e3 above the diffuse level counts no more than a diffuse sample).
+  /// e = log_ratio_floor = 1% of the weighted median of y: data at the noise floor count as
+  /// differences of that size, not as infinite ratios.
+  double log_ratio_rms = 0;
+  double log_ratio_floor = 0;
   std::size_t samples = 0;
   nlohmann::json to_json() const;
 };
@@ -95,8 +102,12 @@ struct FitResult {
   int iterations = 0;          ///< of the final polish
   double seconds = 0;
   std::string termination;
-  /// "good" (relative RMSE < 0.15), "fair" (< 0.5) or "poor": the model cannot explain the data.
+  /// "good" (metrics.log_ratio_rms < 0.15: fit and data differ by a typical factor below
+  /// exp(0.15) = 1.16), "fair" (< 0.5, a factor 1.65) or "poor": the model cannot explain the
+  /// data. Graded on log_ratio_rms, not rel_rmse, which a few specular-peak samples can carry.
   std::string quality;
+  static constexpr const char* kQualityMetric = "log_ratio_rms";
+  static constexpr double kGoodBelow = 0.15, kFairBelow = 0.5;
   /// For Cook-Torrance templates: a Lambert-only fit with the same loss on the same samples,
   /// and the ratio of the two fits' values of the chosen loss (< 1: Cook-Torrance is better).
   Metrics lambert;
