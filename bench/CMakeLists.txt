@@ -12,7 +12,8 @@ add_executable(bench_checks checks_bench.cpp)
 target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo benchmark::benchmark
                       benchmark::benchmark_main $<BUILD_INTERFACE:brdfkit_options>)
 add_executable(bench_fit fit_bench.cpp)
-target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::benchmark benchmark::benchmark_main
+# its own main(): the run exits 1 when the two fits end at different errors
+target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::benchmark
                       $<BUILD_INTERFACE:brdfkit_options>)
 add_executable(bench_render render_bench.cpp)
 target_link_libraries(bench_render PRIVATE brdfkit::render brdfkit::tools benchmark::benchmark benchmark::benchmark_main

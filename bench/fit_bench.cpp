@@ -1,10 +1,17 @@
 // A full MERL-grid material (the red plastic of data/materials/, 1% noise, 909,696 bins within
 // 80 deg, x 3 channels): brdfkit's fitter against a naive Ceres setup, one AutoDiff residual
-// block per sample with DENSE_QR, started from the same template, measured in the same run.
-// Both report their final log-loss metric, so the times are compared at the same final error.
+// block per sample, started from the same template, measured in the same run. The naive setup
+// gets everything brdfkit's solver gets except brdfkit's own ideas: the same threads, linear
+// solver (DENSE_NORMAL_CHOLESKY), tolerances, bounds and iteration budget (the starts' plus the
+// polish's). The times compare only at the same final error: the run fails (the benchmark
+// reports an error and the program exits 1) if the two final log metrics differ by more than
+// 1e-6 relative.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
@@ -16,9 +23,13 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::fit;
 
-const char* kTruth = R"({"name":"red_plastic","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
+const char* kTruth =
+    R"({"name":"red_plastic","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
   "masking":"smith_separable","smith_form":"rational","fresnel":{"type":"dielectric","eta":1.5},
   "kd":[0.45,0.06,0.04],"ks":0.55})";
+
+constexpr double kSameError = 1e-6;  // relative difference of the final log metrics
+bool g_failed = false;
 
 const measured::Table& data() {
   static const measured::Table t = [] {
@@ -38,42 +49,90 @@ Material start() {
   return m;
 }
 
+struct Timed {
+  Metrics metrics;
+  double seconds = 0;
+};
+std::optional<Timed> g_brdfkit;  // brdfkit's fit, from its benchmark (or run on demand)
+
+Timed brdfkit_fit() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const FitResult r = fit::fit(data(), start(), FitOptions{});
+  return {r.metrics, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+}
+
 void BM_FitMerl_Brdfkit(benchmark::State& st) {
-  const measured::Table& t = data();
-  FitOptions o;
-  FitResult r;
-  for (auto _ : st) r = fit::fit(t, start(), o);
-  st.counters["log_metric"] = r.metrics.log;
-  st.counters["alpha"] = r.material.params.alpha_x;
-  st.counters["samples"] = static_cast<double>(r.metrics.samples);
+  for (auto _ : st) g_brdfkit = brdfkit_fit();
+  st.counters["log_metric"] = g_brdfkit->metrics.log;
+  st.counters["samples"] = static_cast<double>(g_brdfkit->metrics.samples);
 }
 BENCHMARK(BM_FitMerl_Brdfkit)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-void BM_FitMerl_NaiveOneBlockPerSampleDenseQR(benchmark::State& st) {
+void BM_FitMerl_NaiveOneBlockPerSample(benchmark::State& st) {
   const measured::Table sel = select_samples(data(), 80);
   const std::vector<Prepared> prep = prepare(sel, Loss::log);
   const Material templ = start();
+  const FitOptions o;
   std::vector<double> x;
+  double seconds = 0;
   for (auto _ : st) {
+    const auto t0 = std::chrono::steady_clock::now();
     x = pack(templ.params);
     ceres::Problem problem;
-    for (const auto& p : prep) problem.AddResidualBlock(make_naive_cost(templ.params, Loss::log, p), nullptr, x.data());
-    problem.SetManifold(x.data(), new ceres::SubsetManifold(kParams, {kLogAlphaY, kFresnel1}));
-    for (int i = 0; i < 6; ++i) problem.SetParameterLowerBound(x.data(), i, 0);
-    problem.SetParameterLowerBound(x.data(), kFresnel0, 1.0001);
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.num_threads = 2;
-    so.max_num_iterations = 50;
-    so.logging_type = ceres::SILENT;
+    for (const auto& p : prep)
+      problem.AddResidualBlock(make_naive_cost(templ.params, Loss::log, p), nullptr, x.data());
+    // brdfkit's free parameters and bounds
+    const std::vector<bool> free = free_parameters(templ.params);
+    std::vector<int> fixed;
+    for (int i = 0; i < kParams; ++i)
+      if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
+    problem.SetManifold(x.data(), new ceres::SubsetManifold(kParams, fixed));
+    double lo[kParams], hi[kParams];
+    parameter_bounds(templ.params, lo, hi);
+    for (int i = 0; i < kParams; ++i)
+      if (free[static_cast<std::size_t>(i)]) {
+        problem.SetParameterLowerBound(x.data(), i, lo[i]);
+        problem.SetParameterUpperBound(x.data(), i, hi[i]);
+      }
+    // brdfkit's solver settings: its threads, DENSE_NORMAL_CHOLESKY, the polish's tolerances,
+    // and as many iterations as brdfkit's starts and polish together
+    const ceres::Solver::Options so = solver_options(
+        resolved_threads(o), o.max_iterations + o.polish_iterations, kPolishTolerance);
     ceres::Solver::Summary sum;
     ceres::Solve(so, &problem, &sum);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     st.counters["iterations"] = static_cast<double>(sum.iterations.size());
+    st.counters["threads"] = so.num_threads;
   }
   const Metrics m = evaluate(sel, unpack(templ.params, x));
+  if (!g_brdfkit) g_brdfkit = brdfkit_fit();  // when --benchmark_filter left it out
+  const double ours = g_brdfkit->metrics.log, rel = std::abs(m.log - ours) / std::max(ours, 1e-300);
   st.counters["log_metric"] = m.log;
+  st.counters["brdfkit_log_metric"] = ours;
+  st.counters["relative_difference"] = rel;
   st.counters["alpha"] = std::exp(x[kLogAlphaX]);
+  st.counters["time_ratio_naive_over_brdfkit"] = seconds / g_brdfkit->seconds;
+  std::fprintf(stderr,
+               "final log metric: brdfkit %.10g, naive %.10g, relative difference %.3g (limit "
+               "%.0e); time %.2f s / %.2f s = %.2f\n",
+               ours, m.log, rel, kSameError, seconds, g_brdfkit->seconds,
+               seconds / g_brdfkit->seconds);
+  if (!(rel <= kSameError)) {
+    g_failed = true;
+    st.SkipWithError("the two fits end at different errors: the times do not compare");
+  }
 }
-BENCHMARK(BM_FitMerl_NaiveOneBlockPerSampleDenseQR)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_FitMerl_NaiveOneBlockPerSample)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return g_failed ? 1 : 0;
+}

@@ -29,23 +29,6 @@ void parallel_ranges(std::size_t n, int parts, F&& fn) {
   for (auto& t : pool) t.join();
 }
 
-// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
-void bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
-  for (int c = 0; c < 3; ++c) {
-    lo[kKd + c] = 0, hi[kKd + c] = 10;
-    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
-  }
-  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
-  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
-  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
-  switch (s.fresnel) {
-    case FresnelType::dielectric: lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10; break;
-    case FresnelType::conductor: lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20; break;
-    case FresnelType::schlick: lo[kFresnel0] = 0, hi[kFresnel0] = 1; break;
-    case FresnelType::none: break;
-  }
-}
-
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double> x;
@@ -64,7 +47,7 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
     if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
   if (!fixed.empty()) pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
   double lo[kParams], hi[kParams];
-  bounds(s, lo, hi);
+  parameter_bounds(s, lo, hi);
   for (int i = 0; i < kParams; ++i)
     if (free[static_cast<std::size_t>(i)]) {
       pr.problem->SetParameterLowerBound(x, i, lo[i]);
@@ -79,27 +62,15 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
   return pr;
 }
 
-int threads(const FitOptions& o) {
-  return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-}
-
 // tolerance: relative cost change that ends a solve. Near the optimum a displacement of one
 // sigma changes the cost by about 1/m relative (m residuals): with m ~ 1e4-1e6, 1e-9 stops within
 // a few hundredths of a sigma. The starts use 1e-8: in the flat valleys of degenerate parameters
 // (ks against a conductor's F level) LM otherwise crawls for 100 iterations.
-ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations, double tolerance = 1e-10) {
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.num_threads = threads(o);
-  so.max_num_iterations = max_iterations;
-  so.function_tolerance = tolerance;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = tolerance;
-  so.logging_type = ceres::SILENT;
+ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations,
+                             double tolerance = 1e-10) {
   ceres::Solver::Summary summary;
-  ceres::Solve(so, pr.problem.get(), &summary);
+  ceres::Solve(solver_options(resolved_threads(o), max_iterations, tolerance), pr.problem.get(),
+               &summary);
   return summary;
 }
 
@@ -184,7 +155,7 @@ double grid_alpha(int g, int n) {
 std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::vector<double>& x,
                                    const FitOptions& o) {
   double lo[kParams], hi[kParams];
-  bounds(s, lo, hi);
+  parameter_bounds(s, lo, hi);
   const std::vector<bool> free = free_parameters(s);
   const auto& names = parameter_names();
   std::vector<AtBound> out;
@@ -228,7 +199,7 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
   const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   const std::size_t nblocks = (all.size() + bs - 1) / bs;
-  const int parts = threads(o);
+  const int parts = resolved_threads(o);
   // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
   auto accumulate = [&](auto&& fn) {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
@@ -285,6 +256,49 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
 }
 
 }  // namespace
+
+// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
+void parameter_bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
+  for (int c = 0; c < 3; ++c) {
+    lo[kKd + c] = 0, hi[kKd + c] = 10;
+    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
+  }
+  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
+  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
+  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
+  switch (s.fresnel) {
+    case FresnelType::dielectric:
+      lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10;
+      break;
+    case FresnelType::conductor:
+      lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20;
+      break;
+    case FresnelType::schlick:
+      lo[kFresnel0] = 0, hi[kFresnel0] = 1;
+      break;
+    case FresnelType::none:
+      break;
+  }
+}
+
+int resolved_threads(const FitOptions& o) {
+  return o.threads > 0 ? o.threads
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+ceres::Solver::Options solver_options(int threads, int max_iterations, double tolerance) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.num_threads = threads;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = tolerance;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = tolerance;
+  so.logging_type = ceres::SILENT;
+  return so;
+}
 
 std::string to_string(Loss l) {
   return l == Loss::ngan_l2 ? "ngan-l2" : l == Loss::log ? "log" : "cube-root";
@@ -535,7 +549,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   FitResult res;
   for (std::size_t k : chosen) {
     Problem pr = build(structure, first_data, grid[k].x, o);
-    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, 1e-8);
+    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, kStartTolerance);
     res.starts.push_back({grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
     say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(sum.final_cost) + " after " +
         std::to_string(sum.iterations.size()) + " iterations");
@@ -547,7 +561,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
   Problem pr = build(structure, all, best.params, o);
-  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, 1e-9);
+  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, kPolishTolerance);
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(sum.FullReport());
   res.iterations = static_cast<int>(sum.iterations.size());
   res.termination = ceres::TerminationTypeToString(sum.termination_type);

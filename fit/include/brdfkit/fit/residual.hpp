@@ -23,6 +23,18 @@ struct Prepared {
 
 std::vector<Prepared> prepare(const measured::Table& selected, Loss loss);
 
+/// The fitter's solver settings, shared with the benchmark's naive baseline so that the two
+/// differ only in how the residuals are built: Levenberg-Marquardt, DENSE_NORMAL_CHOLESKY,
+/// `threads` threads, function and parameter tolerance `tolerance`, gradient tolerance 1e-12.
+ceres::Solver::Options solver_options(int threads, int max_iterations, double tolerance);
+/// The relative cost change that ends the LM starts, and the polish on all samples (fit.cpp).
+inline constexpr double kStartTolerance = 1e-8, kPolishTolerance = 1e-9;
+/// FitOptions::threads with 0 resolved to the number of cores.
+int resolved_threads(const FitOptions& o);
+/// Bounds of the 10-vector for a template's structure (fixed parameters get [0, 0]).
+void parameter_bounds(const MaterialParams<double>& structure, double lo[kParams],
+                      double hi[kParams]);
+
 /// Asks the kernel for transparent huge pages on the 2 MiB extents inside [p, p + bytes) of a
 /// fresh, untouched allocation (Linux; nothing elsewhere). A MERL fit touches ~220 MB of new
 /// sample arrays; at 4 KiB a page that is ~55k page faults, ~0.3 s on this VM.
