@@ -64,6 +64,10 @@ struct Coverage {
         "within 2 sigma %.3f (binomial s.e. %.4f)\n",
         what, count(), z.size(), within(1), binomial(0.683, count()), between_fits(), within(2),
         binomial(0.954, count()));
+    std::printf(
+        "  mutants: sigma x 0.7: within 1 sigma %.3f, within 2 sigma %.3f; sigma x 1.3: within 1 "
+        "sigma %.3f\n",
+        within(1, 0.7), within(2, 0.7), within(1, 1.3));
     for (const auto& [name, v] : by_name) {
       double m = 0, ss = 0;
       for (double x : v) m += x, ss += x * x;
