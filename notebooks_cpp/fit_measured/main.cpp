@@ -20,7 +20,12 @@ namespace {
 std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
 
 std::vector<std::string> metric_row(const std::string& name, const fit::Metrics& m) {
-  return {name, num(m.ngan_l2, 4), num(m.log, 4), num(m.cube_root, 4), num(m.rel_rmse, 4)};
+  return {name,
+          num(m.ngan_l2, 4),
+          num(m.log, 4),
+          num(m.cube_root, 4),
+          num(m.rel_rmse, 4),
+          num(m.log_ratio_rms, 3)};
 }
 
 // In-plane (phi_o = phi_i + pi) data points and the fitted model, per incidence.
@@ -70,9 +75,13 @@ int main(int argc, char** argv) {
     rows.push_back(metric_row(std::string(f) + " Cook-Torrance", ct.metrics));
     rows.back().push_back(ct.quality);
     rows.back().push_back(num(ct.gain_over_lambert, 3));
+    std::string at_bound;
+    for (const auto& b : ct.at_bound)
+      at_bound += (at_bound.empty() ? "" : ", ") + b.parameter + " " + num(b.value, 3) + " (" +
+                  b.which + ")";
+    rows.back().push_back(at_bound);
     rows.push_back(metric_row(std::string(f) + " Lambert only", ct.lambert));
-    rows.back().push_back("");
-    rows.back().push_back("");
+    for (int k = 0; k < 3; ++k) rows.back().push_back("");
     double lo = 1e300, hi = -1e300, best = 1e300;
     for (const auto& s : ct.starts) best = std::min(best, s.cost);
     int n_best = 0;
@@ -82,11 +91,23 @@ int main(int argc, char** argv) {
                       num(ct.sigma.value("log_alpha_x", 0.0), 3), num(ct.material.params.eta.x, 4), num(ct.seconds, 3)});
     if (std::string(f).find(".astm") != std::string::npos) in_plane_plot(rep, std::string(f).substr(0, std::string(f).size() - 5), t, ct.material);
   }
-  rep.table({"data, model", "ngan-l2", "log", "cube-root", "relative RMSE (luminance)", "quality", "log loss / Lambert's"}, rows);
-  rep.md() << "Quality: good below 0.15 relative RMSE, fair below 0.5, poor above (the model cannot explain the "
-              "data). The acrylic is glossy and its peaks are sampled by a handful of directions; its blue is "
-              "outside the sRGB gamut (negative red after conversion), which kd, ks >= 0 cannot follow. The "
-              "retro-reflective tapes put their peak back toward the light, where a microfacet model has none: "
+  rep.table({"data, model", "ngan-l2", "log", "cube-root", "relative RMSE (luminance)",
+             "RMS log ratio", "quality", "log loss / Lambert's", "at a bound"},
+            rows);
+  rep.md() << "Quality: graded on the RMS log ratio (solid-angle-weighted RMS of log((f + e) / (y "
+              "+ e)) on "
+              "luminance, e = 1% of the data's weighted median), which weighs every sample of the "
+              "lobe as a "
+              "relative error: good below 0.15, fair below 0.5, poor above (the model cannot "
+              "explain the data). "
+              "The relative RMSE of f cos is carried by the few specular-peak samples: cayman's "
+              "fit has 0.02 "
+              "there while its diffuse is 5-1000x the data away from the peak. The acrylic is "
+              "glossy and its peaks are sampled by a handful of directions; its blue is "
+              "outside the sRGB gamut (negative red after conversion), which kd, ks >= 0 cannot "
+              "follow. The "
+              "retro-reflective tapes put their peak back toward the light, where a microfacet "
+              "model has none: "
               "Cook-Torrance barely improves on Lambert and the fit says so.\n\n";
   rep.table({"data", "starts", "starts at the best cost", "their alpha", "sigma(log alpha)", "eta", "seconds"}, spread);
 
@@ -129,8 +150,12 @@ int main(int argc, char** argv) {
   rep.table({"fraction", "samples", "seconds (this machine)", "max relative parameter error", "held-out log metric"}, trows);
   rep.plot("time_vs_error", "Fit time against parameter error and held-out error (1%, 10%, 100%)", {pe, he},
            "seconds", "error", "set logscale xy");
-  rep.md() << "With noise as the only error the parameter error falls as 1/sqrt(samples), and the held-out "
-              "metric stops improving once the noise floor (1%) dominates. `build/bench/bench_fit` times the "
-              "full-grid fit against a one-block-per-sample DENSE_QR Ceres setup in the same run.\n";
+  rep.md() << "With noise as the only error the parameter error falls as 1/sqrt(samples), and the "
+              "held-out "
+              "metric stops improving once the noise floor (1%) dominates. `build/bench/bench_fit` "
+              "times the "
+              "full-grid fit against a one-block-per-sample Ceres setup with the same solver "
+              "settings in the same "
+              "run, and fails unless both end at the same error.\n";
   rep.write();
 }
