@@ -160,6 +160,11 @@ void register_fit(CLI::App& app, int& exit_code) {
     fj["cutoff_deg"] = o.cutoff_deg;
     fj["metrics"] = r.metrics.to_json();
     fj["quality"] = r.quality;
+    fj["quality_metric"] = {{"name", fit::FitResult::kQualityMetric},
+                            {"value", r.metrics.log_ratio_rms},
+                            {"floor", r.metrics.log_ratio_floor},
+                            {"good_below", fit::FitResult::kGoodBelow},
+                            {"fair_below", fit::FitResult::kFairBelow}};
     if (templ.params.model == Model::cook_torrance) {
       fj["lambert_baseline"] = r.lambert.to_json();
       fj["gain_over_lambert"] = r.gain_over_lambert;
@@ -168,6 +173,8 @@ void register_fit(CLI::App& app, int& exit_code) {
     for (const auto& s : table.samples) gamut += s.out_of_gamut;
     if (gamut) fj["out_of_gamut_samples"] = gamut;
     fj["sigma"] = r.sigma;
+    fj["at_bound"] = nlohmann::json::array();
+    for (const auto& b : r.at_bound) fj["at_bound"].push_back(b.to_json());
     fj["iterations"] = r.iterations;
     fj["termination"] = r.termination;
     fj["seconds"] = r.seconds;
@@ -213,19 +220,43 @@ void register_fit(CLI::App& app, int& exit_code) {
         std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << ", k = " << format_number(packed[9])
                   << sig("fresnel_1") << "\n";
     }
-    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log " << format_number(r.metrics.log, 4)
-              << ", cube-root " << format_number(r.metrics.cube_root, 4) << ", relative RMSE " << format_number(r.metrics.rel_rmse, 4)
-              << " over " << r.metrics.samples << " samples (" << r.quality << " fit)\n"
-              << "  " << r.iterations << " iterations (" << r.termination << "), " << format_number(r.seconds, 3) << " s\n";
+    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log "
+              << format_number(r.metrics.log, 4) << ", cube-root "
+              << format_number(r.metrics.cube_root, 4) << ", relative RMSE "
+              << format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
+              << format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
+              << " samples (" << r.quality << " fit on the RMS log ratio)\n"
+              << "  " << r.iterations << " iterations (" << r.termination << "), "
+              << format_number(r.seconds, 3) << " s\n";
     if (templ.params.model == Model::cook_torrance)
       std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
                 << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE " << format_number(r.lambert.rel_rmse, 3) << ")\n";
     if (gamut)
       std::cerr << "  note: " << gamut << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
                    "kd, ks >= 0 cannot follow them\n";
+    for (const auto& b : r.at_bound) {
+      // the names the summary above prints
+      std::string name = b.parameter;
+      if (b.parameter == "log_alpha_x") name = "alpha";
+      if (b.parameter == "log_alpha_y") name = "alpha_y";
+      if (b.parameter == "fresnel_0") name = p.fresnel == FresnelType::schlick ? "f0" : "eta";
+      if (b.parameter == "fresnel_1") name = "k";
+      if (b.which == "grid floor")
+        std::cerr
+            << "brdfkit: warning: " << name << " = " << format_number(b.value, 3)
+            << " is within one grid step of the start grid's floor " << format_number(b.limit)
+            << ": the lobe may be narrower than the data resolve, and its sigma says little\n";
+      else
+        std::cerr << "brdfkit: warning: " << name << " = " << format_number(b.value, 4)
+                  << " is at its " << b.which << " bound " << format_number(b.limit)
+                  << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
+    }
     if (r.quality == "poor")
-      std::cerr << "brdfkit: warning: poor fit (relative RMSE " << format_number(r.metrics.rel_rmse, 3)
-                << " >= 0.5): this model cannot explain the data\n";
+      std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
+                << format_number(r.metrics.log_ratio_rms, 3)
+                << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
+                   "this model "
+                   "cannot explain the data\n";
     if (!energy.passed)
       std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
     else

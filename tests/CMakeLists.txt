@@ -36,10 +36,12 @@ brdfkit_test(montecarlo_tests
 
 brdfkit_test(measured_tests
   SOURCES measured/merl_test.cpp measured/formats_test.cpp measured/checks_test.cpp measured/fuzz_test.cpp
+          measured/merl_reference_test.cpp
   LIBS brdfkit::measured)
 
 brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
+          fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp
   LIBS brdfkit::fit Ceres::ceres)
 
 add_subdirectory(cli)
@@ -78,7 +80,9 @@ set_tests_properties(quick.batch_without_avx512 PROPERTIES LABELS quick ENVIRONM
 add_test(NAME wide.glsl_alpha_sweep COMMAND glsl_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
 add_test(NAME wide.render_full_resolution_and_shadow_sweep
          COMMAND render_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
-set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep PROPERTIES LABELS wide TIMEOUT 1800)
+add_test(NAME wide.fit_sigma_coverage COMMAND fit_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)
+set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shadow_sweep wide.fit_sigma_coverage
+                     PROPERTIES LABELS wide TIMEOUT 1800)
 # every fast path against the general composition on 1e6 pairs per variant (quick runs 1e5)
 add_test(NAME wide.fast_paths_1e6 COMMAND brdf_tests --gtest_filter=FastPaths.AgreeWithTheGeneralComposition*)
 set_tests_properties(wide.fast_paths_1e6 PROPERTIES LABELS wide TIMEOUT 1800 ENVIRONMENT BRDFKIT_FAST_PATH_PAIRS=1000000)

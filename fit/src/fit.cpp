@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <Eigen/Dense>
+
 #include "brdfkit/fit/residual.hpp"
 
 namespace brdfkit::fit {
@@ -27,23 +29,6 @@ void parallel_ranges(std::size_t n, int parts, F&& fn) {
   for (auto& t : pool) t.join();
 }
 
-// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
-void bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
-  for (int c = 0; c < 3; ++c) {
-    lo[kKd + c] = 0, hi[kKd + c] = 10;
-    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
-  }
-  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
-  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
-  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
-  switch (s.fresnel) {
-    case FresnelType::dielectric: lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10; break;
-    case FresnelType::conductor: lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20; break;
-    case FresnelType::schlick: lo[kFresnel0] = 0, hi[kFresnel0] = 1; break;
-    case FresnelType::none: break;
-  }
-}
-
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double> x;
@@ -62,7 +47,7 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
     if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
   if (!fixed.empty()) pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
   double lo[kParams], hi[kParams];
-  bounds(s, lo, hi);
+  parameter_bounds(s, lo, hi);
   for (int i = 0; i < kParams; ++i)
     if (free[static_cast<std::size_t>(i)]) {
       pr.problem->SetParameterLowerBound(x, i, lo[i]);
@@ -77,27 +62,15 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
   return pr;
 }
 
-int threads(const FitOptions& o) {
-  return o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-}
-
 // tolerance: relative cost change that ends a solve. Near the optimum a displacement of one
 // sigma changes the cost by about 1/m relative (m residuals): with m ~ 1e4-1e6, 1e-9 stops within
 // a few hundredths of a sigma. The starts use 1e-8: in the flat valleys of degenerate parameters
 // (ks against a conductor's F level) LM otherwise crawls for 100 iterations.
-ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations, double tolerance = 1e-10) {
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.num_threads = threads(o);
-  so.max_num_iterations = max_iterations;
-  so.function_tolerance = tolerance;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = tolerance;
-  so.logging_type = ceres::SILENT;
+ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations,
+                             double tolerance = 1e-10) {
   ceres::Solver::Summary summary;
-  ceres::Solve(so, pr.problem.get(), &summary);
+  ceres::Solve(solver_options(resolved_threads(o), max_iterations, tolerance), pr.problem.get(),
+               &summary);
   return summary;
 }
 
@@ -170,7 +143,162 @@ measured::Table stratified(const measured::Table& sel, std::size_t target) {
   return out;
 }
 
+// Point g of the n-point start grid, log-spaced in [kGridAlphaMin, kGridAlphaMax].
+double grid_alpha(int g, int n) {
+  return kGridAlphaMin * std::pow(kGridAlphaMax / kGridAlphaMin, n > 1 ? g / double(n - 1) : 0.0);
+}
+
+// The free parameters at a bound: within max(1e-3 |bound|, 1e-6 of the range) of it (the solver
+// stopped on it); and alpha below the start grid's second point (0.0081 for 12 points), where
+// no grid point below brackets the minimum and a sparse grid (5 deg steps) has no sample on
+// the lobe's flanks.
+std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::vector<double>& x,
+                                   const FitOptions& o) {
+  double lo[kParams], hi[kParams];
+  parameter_bounds(s, lo, hi);
+  const std::vector<bool> free = free_parameters(s);
+  const auto& names = parameter_names();
+  std::vector<AtBound> out;
+  for (int i = 0; i < kParams; ++i) {
+    if (!free[static_cast<std::size_t>(i)]) continue;
+    const std::string& name = names[static_cast<std::size_t>(i)];
+    const bool log_alpha = i == kLogAlphaX || i == kLogAlphaY;
+    auto near = [&](double b) {
+      return std::abs(x[i] - b) <= std::max(1e-3 * std::abs(b), 1e-6 * (hi[i] - lo[i]));
+    };
+    auto value = [&](double v) { return log_alpha ? std::exp(v) : v; };
+    if (near(lo[i]))
+      out.push_back({name, value(x[i]), value(lo[i]), "lower"});
+    else if (near(hi[i]))
+      out.push_back({name, value(x[i]), value(hi[i]), "upper"});
+    else if (log_alpha && o.alpha_grid > 1 && x[i] < std::log(grid_alpha(1, o.alpha_grid)))
+      out.push_back({name, value(x[i]), kGridAlphaMin, "grid floor"});
+  }
+  return out;
+}
+
+// 1-sigma of the free parameters from the cluster-robust sandwich covariance at the optimum,
+//   V = A^-1 B A^-1,  A = J^T J,  B = sum over samples i of g_i g_i^T,  g_i = J_i^T e_i,
+// J_i (3 x p) and r_i the rows of sample i's three channels, which share the measurement's
+// noise (a cluster), and e_i its residuals corrected for leverage: e_i = (I - H_ii)^-1 r_i with
+// H_ii = J_i A^-1 J_i^T (CR3, Bell and McCaffrey 2002; the jackknife form of the sandwich).
+// Plain residuals (e_i = r_i, "CR0") are too small where a few samples carry a parameter (the
+// specular peak of a sparse goniometric grid holds alpha, ks and eta): the fit pulls those
+// residuals toward the data by their leverage. On 60 re-measurements of an ASTM-like grid
+// CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
+// A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian);
+// the Jacobian is evaluated twice, once for A and once for B.
+nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
+                              const std::vector<Prepared>& all, const std::vector<double>& x,
+                              const FitOptions& o) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+  const std::vector<bool> free = free_parameters(structure);
+  std::vector<int> fi;
+  for (int i = 0; i < kParams; ++i)
+    if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
+  const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
+  const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+  const std::size_t nblocks = (all.size() + bs - 1) / bs;
+  const int parts = resolved_threads(o);
+  // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
+  auto accumulate = [&](auto&& fn) {
+    std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
+    parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
+      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
+      const double* params[] = {x.data()};
+      double* jacs[] = {jac.data()};
+      Eigen::Matrix<double, 3, Eigen::Dynamic> ji(3, nf);
+      Eigen::Vector3d ri;
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
+        std::unique_ptr<ceres::CostFunction> cf(
+            make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
+        cf->Evaluate(params, r.data(), jacs);
+        for (std::size_t smp = 0; smp < n; ++smp) {
+          for (int c = 0; c < 3; ++c) {
+            const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
+            ri[c] = r[row];
+            for (Eigen::Index u = 0; u < nf; ++u)
+              ji(c, u) =
+                  jac[row * kParams + static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
+          }
+          fn(ji, ri, part[static_cast<std::size_t>(p)]);
+        }
+      }
+    });
+    Mat sum = Mat::Zero(nf, nf);
+    for (const Mat& m : part) sum += m;
+    return sum;
+  };
+  const Mat a = accumulate(
+      [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+  const Eigen::FullPivLU<Mat> lu(a);
+  if (!lu.isInvertible())
+    return {{"error",
+             "J^T J is singular at the optimum: some parameter is not determined by the data"}};
+  const Mat ainv = lu.inverse();
+  const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
+    const Eigen::Matrix3d h = ji * ainv * ji.transpose();
+    const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
+    const Eigen::VectorXd g = ji.transpose() * e;
+    acc.noalias() += g * g.transpose();
+  });
+  if (!b.allFinite())  // leverage 1: without one sample, some parameter is not determined at all
+    return {
+        {"error", "a single sample determines a parameter (leverage 1): its sigma is not defined"}};
+  const Mat v = ainv * b * ainv;
+  nlohmann::json sigma;
+  const auto& names = parameter_names();
+  for (Eigen::Index u = 0; u < nf; ++u)
+    sigma[names[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])]] =
+        std::sqrt(std::max(0.0, v(u, u)));
+  return sigma;
+}
+
 }  // namespace
+
+// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
+void parameter_bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
+  for (int c = 0; c < 3; ++c) {
+    lo[kKd + c] = 0, hi[kKd + c] = 10;
+    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
+  }
+  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
+  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
+  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
+  switch (s.fresnel) {
+    case FresnelType::dielectric:
+      lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10;
+      break;
+    case FresnelType::conductor:
+      lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20;
+      break;
+    case FresnelType::schlick:
+      lo[kFresnel0] = 0, hi[kFresnel0] = 1;
+      break;
+    case FresnelType::none:
+      break;
+  }
+}
+
+int resolved_threads(const FitOptions& o) {
+  return o.threads > 0 ? o.threads
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+ceres::Solver::Options solver_options(int threads, int max_iterations, double tolerance) {
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.num_threads = threads;
+  so.max_num_iterations = max_iterations;
+  so.function_tolerance = tolerance;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = tolerance;
+  so.logging_type = ceres::SILENT;
+  return so;
+}
 
 std::string to_string(Loss l) {
   return l == Loss::ngan_l2 ? "ngan-l2" : l == Loss::log ? "log" : "cube-root";
@@ -213,7 +341,17 @@ std::string to_string(const Robust& r) {
 }
 
 nlohmann::json Metrics::to_json() const {
-  return {{"ngan_l2", ngan_l2}, {"log", log}, {"cube_root", cube_root}, {"rel_rmse", rel_rmse}, {"samples", samples}};
+  return {{"ngan_l2", ngan_l2},
+          {"log", log},
+          {"cube_root", cube_root},
+          {"rel_rmse", rel_rmse},
+          {"log_ratio_rms", log_ratio_rms},
+          {"log_ratio_floor", log_ratio_floor},
+          {"samples", samples}};
+}
+
+nlohmann::json AtBound::to_json() const {
+  return {{"parameter", parameter}, {"value", value}, {"limit", limit}, {"which", which}};
 }
 
 const std::vector<std::string>& parameter_names() {
@@ -288,18 +426,23 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
   const int parts = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(parts), {0, 0, 0, 0, 0});
+  std::vector<double> model_lum(sel.samples.size());
+  std::vector<std::pair<double, double>> data_lum(sel.samples.size());  // (y, weight)
   parallel_ranges(sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
     auto& acc = partial[static_cast<std::size_t>(part)];
     for (std::size_t j = begin; j < end; ++j) {
       const auto& s = sel.samples[j];
       const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
+      model_lum[j] = f.x * lum.x + f.y * lum.y + f.z * lum.z;
+      data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
       for (int c = 0; c < 3; ++c) {
         const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
         acc[0] += s.weight * (a - b) * (a - b);
         acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
         acc[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
       }
-      const double a = (f.x * lum.x + f.y * lum.y + f.z * lum.z) * s.wi.z, b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+      const double a = model_lum[j] * s.wi.z,
+                   b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
       acc[3] += s.weight * (a - b) * (a - b);
       acc[4] += s.weight * b * b;
     }
@@ -310,6 +453,24 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   m.log = std::sqrt(e[1] / 3);
   m.cube_root = std::sqrt(e[2] / 3);
   m.rel_rmse = den > 0 ? std::sqrt(num / den) : 0;
+  // the quality metric: RMS log ratio, floored at 1% of the weighted median of the data
+  double wsum = 0, ratio = 0;
+  for (const auto& d : data_lum) wsum += d.second;
+  std::vector<std::pair<double, double>> sorted = data_lum;
+  std::sort(sorted.begin(), sorted.end());
+  double cum = 0, median = 0;
+  for (const auto& [v, w] : sorted) {
+    cum += w;
+    median = v;
+    if (cum >= 0.5 * wsum) break;
+  }
+  const double lift = std::max(0.01 * median, 1e-300);
+  for (std::size_t j = 0; j < data_lum.size(); ++j) {
+    const double d = std::log((model_lum[j] + lift) / (data_lum[j].first + lift));
+    ratio += data_lum[j].second * d * d;
+  }
+  m.log_ratio_floor = lift;
+  m.log_ratio_rms = wsum > 0 ? std::sqrt(ratio / wsum) : 0;
   return m;
 }
 
@@ -367,7 +528,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   std::vector<GridPoint> grid;
   const int ng = lambert ? 1 : std::max(1, o.alpha_grid);
   for (int g = 0; g < ng; ++g) {
-    const double alpha = lambert ? structure.alpha_x : 0.005 * std::pow(1.0 / 0.005, ng > 1 ? g / double(ng - 1) : 0.0);
+    const double alpha = lambert ? structure.alpha_x : grid_alpha(g, ng);
     std::vector<double> x = x0;
     x[kLogAlphaX] = x[kLogAlphaY] = log_clamp(alpha);
     const std::vector<double> s = shapes(unpack(structure, x), first_data);
@@ -388,7 +549,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   FitResult res;
   for (std::size_t k : chosen) {
     Problem pr = build(structure, first_data, grid[k].x, o);
-    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, 1e-8);
+    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, kStartTolerance);
     res.starts.push_back({grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
     say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(sum.final_cost) + " after " +
         std::to_string(sum.iterations.size()) + " iterations");
@@ -400,101 +561,30 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
   Problem pr = build(structure, all, best.params, o);
-  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, 1e-9);
+  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, kPolishTolerance);
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(sum.FullReport());
   res.iterations = static_cast<int>(sum.iterations.size());
   res.termination = ceres::TerminationTypeToString(sum.termination_type);
   say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(sum.final_cost) + ", " +
       std::to_string(res.iterations) + " iterations, " + res.termination);
 
-  // 4. 1-sigma of the free parameters from the sandwich covariance A^-1 B A^-1 at the optimum,
-  // A = J^T J and B = sum over samples of g g^T, g = sum over the sample's channels of r_c j_c
-  // (a heteroscedasticity- and cluster-robust estimator: the residuals of a loss on measured
-  // values do not share one variance, and the three channels of one measurement share its
-  // noise), so (J^T J)^-1 s^2 would understate sigma by a factor of 2-3.
-  // A and B are accumulated block by block (Ceres' Covariance would form the 3N x 10 Jacobian).
-  const std::vector<bool> free = free_parameters(structure);
+  // 4. 1-sigma of the free parameters (sandwich_sigma)
   nlohmann::json sigma;
   if (o.covariance) {
-    std::vector<int> fi;
-    for (int i = 0; i < kParams; ++i)
-      if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
-    const std::size_t nf = fi.size();
-    const std::size_t bs = std::max<std::size_t>(1, o.block_size);
-    const std::size_t nblocks = (all.size() + bs - 1) / bs;
-    const int parts = threads(o);
-    std::vector<std::vector<double>> pa(static_cast<std::size_t>(parts), std::vector<double>(nf * nf, 0.0)), pb = pa;
-    parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int part) {
-      std::vector<double>& a = pa[static_cast<std::size_t>(part)];
-      std::vector<double>& bm = pb[static_cast<std::size_t>(part)];
-      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
-      const double* params[] = {pr.x.data()};
-      double* jacs[] = {jac.data()};
-      for (std::size_t blk = b0; blk < b1; ++blk) {
-        const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
-        std::unique_ptr<ceres::CostFunction> cf(make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
-        cf->Evaluate(params, r.data(), jacs);
-        for (std::size_t smp = 0; smp < n; ++smp) {
-          double g[kParams] = {};  // sum over the sample's channels of r_c j_c
-          for (std::size_t row = 3 * smp; row < 3 * smp + 3; ++row) {
-            const double* jr = jac.data() + row * kParams;
-            for (std::size_t u = 0; u < nf; ++u) {
-              g[u] += r[row] * jr[fi[u]];
-              for (std::size_t v = 0; v <= u; ++v) a[u * nf + v] += jr[fi[u]] * jr[fi[v]];
-            }
-          }
-          for (std::size_t u = 0; u < nf; ++u)
-            for (std::size_t v = 0; v <= u; ++v) bm[u * nf + v] += g[u] * g[v];
-        }
-      }
-    });
-    std::vector<double> a(nf * nf, 0.0), bm(nf * nf, 0.0);
-    for (int part = 0; part < parts; ++part)
-      for (std::size_t k = 0; k < nf * nf; ++k) a[k] += pa[static_cast<std::size_t>(part)][k], bm[k] += pb[static_cast<std::size_t>(part)][k];
-    for (std::size_t u = 0; u < nf; ++u)
-      for (std::size_t v = 0; v < u; ++v) a[v * nf + u] = a[u * nf + v], bm[v * nf + u] = bm[u * nf + v];
-    // A^-1 by Gauss-Jordan with partial pivoting (nf <= 10)
-    std::vector<double> inv(nf * nf, 0.0);
-    for (std::size_t u = 0; u < nf; ++u) inv[u * nf + u] = 1;
-    bool ok = true;
-    for (std::size_t c = 0; c < nf && ok; ++c) {
-      std::size_t piv = c;
-      for (std::size_t rr = c + 1; rr < nf; ++rr)
-        if (std::abs(a[rr * nf + c]) > std::abs(a[piv * nf + c])) piv = rr;
-      if (!(std::abs(a[piv * nf + c]) > 1e-300)) {
-        ok = false;
-        break;
-      }
-      for (std::size_t k = 0; k < nf; ++k) std::swap(a[c * nf + k], a[piv * nf + k]), std::swap(inv[c * nf + k], inv[piv * nf + k]);
-      const double d = a[c * nf + c];
-      for (std::size_t k = 0; k < nf; ++k) a[c * nf + k] /= d, inv[c * nf + k] /= d;
-      for (std::size_t rr = 0; rr < nf; ++rr) {
-        if (rr == c) continue;
-        const double f = a[rr * nf + c];
-        for (std::size_t k = 0; k < nf; ++k) a[rr * nf + k] -= f * a[c * nf + k], inv[rr * nf + k] -= f * inv[c * nf + k];
-      }
-    }
-    if (ok) {
-      // diag(A^-1 B A^-1), with a small-sample factor m / (m - p)
-      const double m = static_cast<double>(3 * all.size()), p = static_cast<double>(nf);
-      const double dof = m / std::max(1.0, m - p);
-      const auto& names = parameter_names();
-      for (std::size_t u = 0; u < nf; ++u) {
-        double var = 0;
-        for (std::size_t k = 0; k < nf; ++k)
-          for (std::size_t l = 0; l < nf; ++l) var += inv[u * nf + k] * bm[k * nf + l] * inv[l * nf + u];
-        sigma[names[static_cast<std::size_t>(fi[u])]] = std::sqrt(std::max(0.0, var * dof));
-      }
-    } else {
-      sigma["error"] = "J^T J is singular at the optimum: some parameter is not determined by the data";
-    }
+    sigma = sandwich_sigma(structure, all, pr.x, o);
     say("covariance done");
   }
   res.sigma = sigma;
+  res.at_bound = find_at_bound(structure, pr.x, o);
   res.material = templ;
   res.material.params = unpack(structure, pr.x);
   res.metrics = evaluate(sel, res.material.params);
-  res.quality = res.metrics.rel_rmse < 0.15 ? "good" : res.metrics.rel_rmse < 0.5 ? "fair" : "poor";
+  // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on
+  // rel_rmse, which a few peak samples carry: cayman's fit has rel_rmse 0.02 with its diffuse
+  // 5-1000x the data off the specular peak
+  res.quality = res.metrics.log_ratio_rms < FitResult::kGoodBelow   ? "good"
+                : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
+                                                                    : "poor";
   if (!lambert) {  // the Lambert-only baseline, on the first-pass samples, judged on all
     MaterialParams<double> ls;
     ls.model = Model::lambert;

@@ -39,12 +39,14 @@ struct Robust {
 Robust robust_from_string(const std::string& s);  ///< "none", "huber:a", "cauchy:a", "soft_l1:a"
 std::string to_string(const Robust& r);
 
+inline constexpr double kGridAlphaMin = 0.005, kGridAlphaMax = 1;  ///< the start grid's alpha range
+
 struct FitOptions {
   Loss loss = Loss::log;
   Robust robust;
   double cutoff_deg = 80;          ///< samples with theta_i or theta_o above are not used
   int threads = 0;                 ///< 0: all cores
-  int alpha_grid = 12;             ///< initialisation grid, log-spaced in [0.005, 1]
+  int alpha_grid = 12;  ///< initialisation grid, log-spaced in [kGridAlphaMin, kGridAlphaMax]
   int starts = 4;                  ///< LM starts from the best grid points
   std::size_t first_pass = 20000;  ///< stratified subsample for the starts (0: all samples)
   int max_iterations = 50;         ///< per start, on the first-pass samples
@@ -61,6 +63,13 @@ struct Metrics {
   /// Weighted RMS of (f - y) cos_i over the weighted RMS of y cos_i, on luminance (a colour
   /// outside the fit's gamut does not count as a model error).
   double rel_rmse = 0;
+  /// The quality grade's metric, which weighs the whole lobe: the solid-angle-weighted RMS of
+  /// log((f + e) / (y + e)) on luminance, so every sample counts as a relative error whatever
+  /// its size (a specular peak 1e3 above the diffuse level counts no more than a diffuse sample).
+  /// e = log_ratio_floor = 1% of the weighted median of y: data at the noise floor count as
+  /// differences of that size, not as infinite ratios.
+  double log_ratio_rms = 0;
+  double log_ratio_floor = 0;
   std::size_t samples = 0;
   nlohmann::json to_json() const;
 };
@@ -72,16 +81,33 @@ struct StartResult {
   int iterations = 0;
 };
 
+/// A free parameter that ended at, or next to, a limit of the search: the data may want a value
+/// beyond it, and its sigma is no Gaussian 1-sigma there.
+struct AtBound {
+  std::string parameter;  ///< a parameter_names() entry
+  double value = 0;       ///< in the parameter's own units, alpha itself for log_alpha_*
+  double limit = 0;       ///< the limit, in the same units
+  /// "lower" or "upper" bound (within max(1e-3 |bound|, 1e-6 of the range)), or
+  /// "grid floor": alpha below the start grid's second point (one grid step above its 0.005)
+  std::string which;
+  nlohmann::json to_json() const;
+};
+
 struct FitResult {
   Material material;
   Metrics metrics;
   std::vector<StartResult> starts;
   nlohmann::json sigma;        ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
+  std::vector<AtBound> at_bound;  ///< free parameters at a limit (empty: none)
   int iterations = 0;          ///< of the final polish
   double seconds = 0;
   std::string termination;
-  /// "good" (relative RMSE < 0.15), "fair" (< 0.5) or "poor": the model cannot explain the data.
+  /// "good" (metrics.log_ratio_rms < 0.15: fit and data differ by a typical factor below
+  /// exp(0.15) = 1.16), "fair" (< 0.5, a factor 1.65) or "poor": the model cannot explain the
+  /// data. Graded on log_ratio_rms, not rel_rmse, which a few specular-peak samples can carry.
   std::string quality;
+  static constexpr const char* kQualityMetric = "log_ratio_rms";
+  static constexpr double kGoodBelow = 0.15, kFairBelow = 0.5;
   /// For Cook-Torrance templates: a Lambert-only fit with the same loss on the same samples,
   /// and the ratio of the two fits' values of the chosen loss (< 1: Cook-Torrance is better).
   Metrics lambert;
