@@ -184,7 +184,7 @@ void register_fit(CLI::App& app, int& exit_code) {
       sj["material"] = params_json(fit::unpack(templ.params, s.params));
       fj["starts"].push_back(sj);
     }
-    fj["energy_check"] = {{"passed", energy.passed}, {"max_energy", energy.value}, {"std_error", energy.std_error},
+    fj["energy_check"] = {{"state", energy.state()}, {"passed", energy.passed}, {"max_energy", energy.value}, {"std_error", energy.std_error},
                           {"threshold", energy.threshold}, {"detail", energy.detail}};
     r.material.fit = fj;
     const nlohmann::json out = material_to_json(r.material);
@@ -257,7 +257,9 @@ void register_fit(CLI::App& app, int& exit_code) {
                 << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
                    "this model "
                    "cannot explain the data\n";
-    if (!energy.passed)
+    if (energy.inconclusive)
+      std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail << "\n";
+    else if (!energy.passed)
       std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
     else
       std::cerr << "  energy check: pass (max " << format_number(energy.value, 5) << ")\n";
