@@ -1,6 +1,7 @@
 #include "brdfkit/montecarlo/checks.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -230,6 +231,7 @@ RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::ui
   // At least 16 x 4096 evaluations: with fewer, a rare feature of the integrand (samples that
   // fall below the horizon, a thin lobe) can be missed by all 16 replicates alike, and their
   // spread then understates the error (measured: 5 sigma deviations at 16 x 256).
+  budget = std::bit_floor(std::max<std::size_t>(budget, 1));  // replicates stay nets
   io.samples = std::min<std::size_t>(4096, budget);
   io.seed = seed;
   RgbEstimate e;
