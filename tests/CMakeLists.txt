@@ -19,7 +19,7 @@ endfunction()
 
 brdfkit_test(fresnel_tests
   SOURCES fresnel/dielectric_test.cpp fresnel/conductor_test.cpp fresnel/schlick_test.cpp
-          fresnel/scalar_test.cpp
+          fresnel/scalar_test.cpp fresnel/io_test.cpp
   LIBS brdfkit::fresnel)
 
 brdfkit_test(brdf_tests
