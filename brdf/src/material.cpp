@@ -193,22 +193,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
 }
 
 Material parse_material(std::string_view text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw InputError(source, "byte " + std::to_string(e.byte),
-                     std::string("invalid JSON: ") + e.what());
-  }
-  return material_from_json(j, source);
+  return material_from_json(detail::parse_json(text, source), source);
 }
 
 Material load_material(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_material(s.str(), file.string());
+  return parse_material(read_input_file(file), file.string());
 }
 
 nlohmann::json material_to_json(const Material& m) {

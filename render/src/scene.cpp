@@ -227,17 +227,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
 }
 
 Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw InputError(file.string(), "byte " + std::to_string(e.byte), "invalid JSON (" + std::string(e.what()) + ")");
-  }
-  return parse_scene(j, file, load_image);
+  return parse_scene(detail::load_json(file), file, load_image);
 }
 
 Image procedural_sky(int width) {

@@ -104,3 +104,20 @@ add_test(NAME cli.render_bad_input_writes_nothing
          COMMAND sh -c "rm -f \"$2\" \"$3\"; \"$1\" render \"$4\" -o \"$2\"; rc=$?; [ $rc -eq 2 ] && [ ! -e \"$2\" ] && [ ! -e \"$3\" ]"
                  sh ${BK} ${OUT}/nothing.exr ${OUT}/nothing.png ${BAD}/bad_scene.json)
 set_tests_properties(cli.render_bad_input_writes_nothing PROPERTIES LABELS quick)
+
+# Hostile input (issue 10): every reader fails with exit 2, naming the file and the place, and a
+# failed run leaves every existing output as it was.
+set(KEEPS ${CMAKE_CURRENT_SOURCE_DIR}/keeps.sh)
+set(HOSTILE ${OUT}/hostile)
+add_test(NAME cli.hostile_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_hostile.sh ${HOSTILE})
+set_tests_properties(cli.hostile_inputs PROPERTIES LABELS quick FIXTURES_SETUP hostile)
+function(hostile_test name code regex)
+  cli_test(${name} ${code} ${regex} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED hostile)
+endfunction()
+hostile_test(deep_material_fit 2 "deep_fit.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} check ${HOSTILE}/deep_fit.json)
+hostile_test(deep_scene_material 2 "deep_scene.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} render ${HOSTILE}/deep_scene.json -o ${OUT}/x.exr)
+cli_test(json_number_overflow 2 "number_overflow.json: byte 28: the number 1e400 is outside the range of a double" -- ${BK} check ${BAD}/number_overflow.json)
+cli_test(scene_number_overflow 2 "scene_number_overflow.json: byte [0-9]+: the number -1e400 is outside" -- ${BK} render ${BAD}/scene_number_overflow.json -o ${OUT}/x.exr)
+cli_test(scene_uint_above_int64 2 "scene_huge_width.json: key \"camera.width\": expected an integer in \\[1, 8192\\], found 18446744073709551516" -- ${BK} render ${BAD}/scene_huge_width.json -o ${OUT}/x.exr)
+cli_test(json_directory 2 "bad: is a directory, expected a file" -- ${BK} check ${BAD})

@@ -3,14 +3,20 @@
 // scene and fit-output readers.
 #pragma once
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/scalar.hpp"
 
 namespace brdfkit::detail {
@@ -24,11 +30,23 @@ inline std::string fmt(double v) {
   return s.str();
 }
 
+/// At most `max` characters of `s`, then "..." and the length: an error message quotes a file's
+/// content, never more.
+inline std::string excerpt(std::string_view s, std::size_t max = 40) {
+  if (s.size() <= max) return std::string(s);
+  return std::string(s.substr(0, max)) + "... (" + std::to_string(s.size()) + " characters)";
+}
+
+/// dump() that cannot throw on a string that is not UTF-8 (invalid bytes become U+FFFD).
+inline std::string safe_dump(const json& v, int indent = -1) {
+  return v.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 inline std::string type_name(const json& v) {
   if (v.is_null()) return "null";
   if (v.is_boolean()) return "a boolean";
-  if (v.is_number()) return "the number " + v.dump();
-  if (v.is_string()) return "the string " + v.dump();
+  if (v.is_number()) return "the number " + safe_dump(v);
+  if (v.is_string()) return "the string " + excerpt(safe_dump(v));
   if (v.is_array()) return "an array of " + std::to_string(v.size());
   return "an object";
 }
@@ -94,13 +112,20 @@ class Reader {
     for (int i = 0; i < 3; ++i)
       c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", -1e6, 1e6, false, "in [-1e6, 1e6]");
     if (direction && !(std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z) >= 1e-6))
-      fail(key, "expected a direction (length at least 1e-6), found " + v.dump());
+      fail(key, "expected a direction (length at least 1e-6), found " + excerpt(safe_dump(v)));
     return c;
   }
   int integer(const std::string& key, int lo, int hi) {
     const json& v = at(key);
     const std::string range = "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!v.is_number_integer()) fail(key, "expected an integer " + range + ", found " + type_name(v));
+    // an unsigned above INT64_MAX would wrap through get<long long>()
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (hi < 0 || u > static_cast<std::uint64_t>(hi) || static_cast<long long>(u) < lo)
+        fail(key, "expected an integer " + range + ", found " + std::to_string(u));
+      return static_cast<int>(u);
+    }
     const auto x = v.get<long long>();
     if (x < lo || x > hi) fail(key, "expected an integer " + range + ", found " + std::to_string(x));
     return static_cast<int>(x);
@@ -137,5 +162,59 @@ class Reader {
   std::string prefix_;
   std::set<std::string> used_;
 };
+
+/// Deeper nesting than any brdfkit document needs; nlohmann's copy, dump and comparison recurse
+/// once per level, so an unbounded depth is a stack overflow.
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Rejects, before nlohmann parses them, the two things it handles badly: nesting deeper than
+/// kMaxJsonDepth, and numbers beyond the range of a double (out_of_range.406, which carries no byte
+/// offset). Byte offsets count from 1, as nlohmann's do. Other syntax is left to the parser.
+inline void prescan_json(std::string_view text, const std::string& source) {
+  int depth = 0;
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      for (++i; i < n && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth)
+        throw InputError(source, "byte " + std::to_string(i + 1),
+                         "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    } else if (c == ']' || c == '}') {
+      --depth;  // a mismatch is the parser's to report
+    } else if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
+      std::size_t j = i;
+      while (j < n && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '-' || text[j] == '+' ||
+                       text[j] == '.' || text[j] == 'e' || text[j] == 'E'))
+        ++j;
+      const std::string token(text.substr(i, j - i));
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (end == token.c_str() + token.size() && std::isinf(v))
+        throw InputError(source, "byte " + std::to_string(i + 1),
+                         "the number " + excerpt(token) + " is outside the range of a double");
+      i = j - 1;
+    }
+  }
+}
+
+/// Parses a JSON document; every failure is an InputError naming `source` and, where known,
+/// the byte offset.
+inline json parse_json(std::string_view text, const std::string& source) {
+  prescan_json(text, source);
+  try {
+    return json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    throw InputError(source, "byte " + std::to_string(e.byte), "invalid JSON: " + excerpt(e.what(), 160));
+  } catch (const json::exception& e) {
+    throw InputError(source, "", "invalid JSON: " + excerpt(e.what(), 160));
+  }
+}
+
+inline json load_json(const std::filesystem::path& file) {
+  return parse_json(read_input_file(file), file.string());
+}
 
 }  // namespace brdfkit::detail
