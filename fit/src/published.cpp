@@ -1,9 +1,14 @@
 #include "brdfkit/fit/published.hpp"
 
-#include <fstream>
-#include <regex>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string_view>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 
 namespace brdfkit::fit {
 namespace {
@@ -15,26 +20,122 @@ struct NganRow {
   int line;
 };
 
+constexpr const char* kNganShape =
+    "expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), NganCookTorrance(albedo = [r, g, b], eta = f0, "
+    "roughness = m))\"";
+
+// One line of the file, read token by token (a std::regex here recursed once per character and
+// overflowed the stack on a long line, GCC bug 86164).
+class NganLine {
+ public:
+  NganLine(std::string_view text, const std::filesystem::path& file, int line) : s_(text), file_(file), line_(line) {}
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_.string(), "line " + std::to_string(line_) + ", column " + std::to_string(pos_ + 1), what);
+  }
+  void skip_space() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  void expect(std::string_view token) {
+    skip_space();
+    if (s_.substr(pos_, token.size()) != token) fail(kNganShape);
+    pos_ += token.size();
+  }
+  std::string name() {
+    skip_space();
+    const std::size_t from = pos_;
+    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_' || s_[pos_] == '.' ||
+                                s_[pos_] == '-'))
+      ++pos_;
+    if (pos_ == from) fail(kNganShape);
+    return std::string(s_.substr(from, pos_ - from));
+  }
+  double number() {
+    skip_space();
+    const std::size_t from = pos_;
+    while (pos_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '-' || s_[pos_] == '+' ||
+                                s_[pos_] == '.' || s_[pos_] == 'e' || s_[pos_] == 'E'))
+      ++pos_;
+    const std::string token(s_.substr(from, pos_ - from));
+    char* end = nullptr;
+    errno = 0;
+    const double v = token.empty() ? 0 : std::strtod(token.c_str(), &end);
+    if (token.empty() || end != token.c_str() + token.size() || !std::isfinite(v) || errno == ERANGE) {
+      pos_ = from;
+      fail("expected a finite number, found \"" + excerpt(token.empty() ? s_.substr(from, 1) : std::string_view(token)) + "\"");
+    }
+    return v;
+  }
+  Rgb<double> rgb() {
+    expect("[");
+    Rgb<double> c;
+    c.x = number();
+    expect(",");
+    c.y = number();
+    expect(",");
+    c.z = number();
+    expect("]");
+    return c;
+  }
+  void expect_end() {
+    skip_space();
+    if (pos_ != s_.size()) fail(kNganShape);
+  }
+
+ private:
+  static std::string excerpt(std::string_view t) {
+    return t.size() <= 24 ? std::string(t) : std::string(t.substr(0, 24)) + "...";
+  }
+
+  std::string_view s_;
+  const std::filesystem::path& file_;
+  int line_;
+  std::size_t pos_ = 0;
+};
+
 std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  const std::string num = R"(\s*([-+0-9.eE]+)\s*)";
-  const std::regex row(R"(^\s*([A-Za-z0-9_.-]+)\s*=\s*Aggregate\(\s*Lambertian\(\s*albedo\s*=\s*\[)" + num + "," + num + "," +
-                       num + R"(\]\s*\)\s*,\s*NganCookTorrance\(\s*albedo\s*=\s*\[)" + num + "," + num + "," + num +
-                       R"(\]\s*,\s*eta\s*=)" + num + R"(,\s*roughness\s*=)" + num + R"(\)\s*\)\s*$)");
+  std::istringstream in(read_input_file(file));
   std::vector<NganRow> out;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    std::smatch m;
-    if (!std::regex_match(line, m, row))
-      throw InputError(file.string(), "line " + std::to_string(n),
-                       "expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), NganCookTorrance(albedo = [r, g, b], eta = f0, roughness = m))\"");
-    auto d = [&](int i) { return std::stod(m[static_cast<std::size_t>(i)].str()); };
-    out.push_back({m[1].str(), {d(2), d(3), d(4)}, {d(5), d(6), d(7)}, d(8), d(9), n});
+    NganLine p(line, file, n);
+    NganRow r;
+    r.line = n;
+    r.name = p.name();
+    p.expect("=");
+    p.expect("Aggregate");
+    p.expect("(");
+    p.expect("Lambertian");
+    p.expect("(");
+    p.expect("albedo");
+    p.expect("=");
+    r.kd = p.rgb();
+    p.expect(")");
+    p.expect(",");
+    p.expect("NganCookTorrance");
+    p.expect("(");
+    p.expect("albedo");
+    p.expect("=");
+    r.ks = p.rgb();
+    p.expect(",");
+    p.expect("eta");
+    p.expect("=");
+    r.f0 = p.number();
+    p.expect(",");
+    p.expect("roughness");
+    p.expect("=");
+    r.m = p.number();
+    p.expect(")");
+    p.expect(")");
+    p.expect_end();
+    out.push_back(r);
   }
+  if (out.empty())
+    throw InputError(file.string(), "", "no materials in the file (" + std::string(kNganShape) + " on each line)");
   return out;
 }
 

@@ -121,3 +121,8 @@ cli_test(json_number_overflow 2 "number_overflow.json: byte 28: the number 1e400
 cli_test(scene_number_overflow 2 "scene_number_overflow.json: byte [0-9]+: the number -1e400 is outside" -- ${BK} render ${BAD}/scene_number_overflow.json -o ${OUT}/x.exr)
 cli_test(scene_uint_above_int64 2 "scene_huge_width.json: key \"camera.width\": expected an integer in \\[1, 8192\\], found 18446744073709551516" -- ${BK} render ${BAD}/scene_huge_width.json -o ${OUT}/x.exr)
 cli_test(json_directory 2 "bad: is a directory, expected a file" -- ${BK} check ${BAD})
+hostile_test(fit_file_long_line 2 "long_line.fit: line 1, column [0-9]+: expected \"name = Aggregate" -- ${BK} import ${HOSTILE}/long_line.fit --list)
+hostile_test(fit_file_long_name 2 "long_name.fit: line 1, column [0-9]+: expected \"name = Aggregate" -- ${BK} import ${HOSTILE}/long_name.fit --list)
+cli_test(fit_file_bad_number 2 "bad_number.fit: line 2, column 55: expected a finite number, found \"--\"" -- ${BK} import ${BAD}/bad_number.fit --list)
+cli_test(fit_file_overflow 2 "overflow_number.fit: line 1, column [0-9]+: expected a finite number, found \"1e999\"" -- ${BK} import ${BAD}/overflow_number.fit blue-acrylic)
+cli_test(fit_file_empty 2 "empty.fit: no materials in the file" -- ${BK} import ${BAD}/empty.fit --list)
