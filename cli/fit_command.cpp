@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/sha256.hpp"
@@ -181,6 +182,7 @@ void register_fit(CLI::App& app, int& exit_code) {
                           {"threshold", energy.threshold}, {"detail", energy.detail}};
     r.material.fit = fj;
     const nlohmann::json out = material_to_json(r.material);
+    OutputTransaction outputs;  // the material and its residual images, all or none
     if (!a->out.empty()) write_file_atomically(a->out, out.dump(2) + "\n");
     // residual image
     std::string prefix = a->image;
@@ -193,6 +195,7 @@ void register_fit(CLI::App& app, int& exit_code) {
                                       : fit::nearest_lookup(table);
       write_slice(fit::residual_slice(lookup, r.material.params), prefix);
     }
+    outputs.commit();
     if (a->json) std::cout << out.dump(2) << "\n";
     // summary on stderr
     std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";

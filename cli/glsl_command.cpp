@@ -1,6 +1,7 @@
 #include <iostream>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/glsl/codegen.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
@@ -67,18 +68,11 @@ void register_glsl(CLI::App& app, int& exit_code) {
       }
       const auto sh = render::generate_scene_shader(s, so);
       for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
+      OutputTransaction outputs;  // both shaders or neither, and an existing one is kept on failure
       if (!a->vertex.empty()) write_file_atomically(a->vertex, sh.vertex);
-      if (a->out.empty()) {
-        std::cout << sh.fragment;
-      } else {
-        try {
-          write_file_atomically(a->out, sh.fragment);
-        } catch (...) {  // both shaders or neither
-          std::error_code ec;
-          if (!a->vertex.empty()) std::filesystem::remove(a->vertex, ec);
-          throw;
-        }
-      }
+      if (!a->out.empty()) write_file_atomically(a->out, sh.fragment);
+      outputs.commit();
+      if (a->out.empty()) std::cout << sh.fragment;
       exit_code = kExitOk;
       return;
     }

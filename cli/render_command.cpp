@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/image_io.hpp"
@@ -99,6 +100,7 @@ void register_render(CLI::App& app, int& exit_code) {
     if (a->width) s.camera.width = a->width;
     if (a->height) s.camera.height = a->height;
     auto ctx = make_gl_context();
+    OutputTransaction outputs;  // every file of the run, or none (existing ones are kept on failure)
     nlohmann::json report{{"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
 
     if (!a->samples_out.empty()) {
@@ -133,6 +135,7 @@ void register_render(CLI::App& app, int& exit_code) {
                   s.name.c_str());
       report["samples"] = all.samples.size();
       if (a->out.empty() && !a->compare) {
+        outputs.commit();
         exit_code = kExitOk;
         return;
       }
@@ -152,13 +155,7 @@ void register_render(CLI::App& app, int& exit_code) {
     if (!a->out.empty()) {
       io::write_exr(a->out, img.color);
       const std::string png = a->png.empty() ? std::filesystem::path(a->out).replace_extension(".png").string() : a->png;
-      try {
-        io::write_tonemapped_png(png, img.color, a->exposure);
-      } catch (...) {  // both images or neither
-        std::error_code ec;
-        std::filesystem::remove(a->out, ec);
-        throw;
-      }
+      io::write_tonemapped_png(png, img.color, a->exposure);
       std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
     }
     if (a->compare || !a->reference.empty()) {
@@ -179,6 +176,7 @@ void register_render(CLI::App& app, int& exit_code) {
                          {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges}, {"rel_rms_all", e.rel_rms_all}};
     }
     if (!a->json_out.empty()) write_file_atomically(a->json_out, report.dump(2) + "\n");
+    outputs.commit();
     if (exit_code != kExitCheckFailed) exit_code = kExitOk;
   });
 }

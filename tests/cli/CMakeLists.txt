@@ -126,3 +126,15 @@ hostile_test(fit_file_long_name 2 "long_name.fit: line 1, column [0-9]+: expecte
 cli_test(fit_file_bad_number 2 "bad_number.fit: line 2, column 55: expected a finite number, found \"--\"" -- ${BK} import ${BAD}/bad_number.fit --list)
 cli_test(fit_file_overflow 2 "overflow_number.fit: line 1, column [0-9]+: expected a finite number, found \"1e999\"" -- ${BK} import ${BAD}/overflow_number.fit blue-acrylic)
 cli_test(fit_file_empty 2 "empty.fit: no materials in the file" -- ${BK} import ${BAD}/empty.fit --list)
+# D14-D16: a run that fails after writing its first output keeps every existing output
+function(keeps_test name code regex files)
+  add_test(NAME cli.${name} COMMAND ${KEEPS} ${code} ${regex} ${files} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS quick)
+endfunction()
+keeps_test(render_png_fails_keeps_exr 2 "cannot write .*no_such_dir/x.png" ${OUT}/keep_render.exr
+           -- ${BK} render sphere_point --width 32 --height 24 -o ${OUT}/keep_render.exr --png ${OUT}/no_such_dir/x.png)
+keeps_test(glsl_fragment_fails_keeps_vertex 2 "cannot write .*no_such_dir/x.frag" ${OUT}/keep.vert
+           -- ${BK} glsl --scene sphere_point --vertex ${OUT}/keep.vert -o ${OUT}/no_such_dir/x.frag)
+keeps_test(fit_image_fails_keeps_material 2 "cannot write .*no_such_dir/r" ${OUT}/keep_fit.json
+           -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/keep_fit.json --image ${OUT}/no_such_dir/r)
+set_tests_properties(cli.fit_image_fails_keeps_material PROPERTIES FIXTURES_REQUIRED rp_astm)
