@@ -92,6 +92,9 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   if (r.has("name")) {
     if (!j.at("name").is_string()) r.fail("name", "expected a string, found " + type_name(j.at("name")));
     m.name = j.at("name").get<std::string>();
+    // a name is written into shader identifiers, report lines and measured-file headers
+    for (unsigned char c : m.name)
+      if (c < 0x20 || c == 0x7f) r.fail("name", "expected a name on one line, found a control character");
   } else {
     m.name = std::filesystem::path(source).stem().string();
   }

@@ -19,6 +19,8 @@ Vec3<double> dir(double theta, double phi) {
   return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
 }
 
+std::string excerpt(const std::string& s) { return s.size() <= 32 ? s : s.substr(0, 32) + "..."; }
+
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
   if (a == std::string::npos) return "";
@@ -41,20 +43,45 @@ double number(const std::string& cell, const std::string& file, int line, const 
     v = std::stod(cell, &used);
   } catch (const std::exception&) {
     throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + column + "\": expected a number, found \"" + cell + "\"");
+                     "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   }
   if (used != cell.size())
     throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + column + "\": expected a number, found \"" + cell + "\"");
+                     "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   if (!std::isfinite(v))
-    throw InputError(file, "line " + std::to_string(line), "column \"" + column + "\": " + cell + " is not finite");
+    throw InputError(file, "line " + std::to_string(line), "column \"" + excerpt(column) + "\": " + excerpt(cell) + " is not finite");
   return v;
+}
+
+// An angle cell, in the file's unit: finite and within one turn either way.
+double angle(const std::string& cell, double scale, const char* unit, const std::string& file, int line,
+             const std::string& column) {
+  const double a = number(cell, file, line, column);
+  if (std::abs(a * scale) > 2 * math::kPi + 1e-9)
+    throw InputError(file, "line " + std::to_string(line),
+                     "column \"" + column + "\": angle " + excerpt(cell) + unit + " is outside [-2 pi, 2 pi]");
+  return a;
+}
+
+// A description written into a header line: a control character (a newline in a material's
+// name) would start a new header line or a data row, so each becomes a space.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return s;
 }
 
 std::ifstream open(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string(), "", "cannot open the file");
   return in;
+}
+
+std::string fmt_cell(double v) {
+  std::ostringstream o;
+  o.precision(10);
+  o << v;
+  return o.str();
 }
 
 bool below_horizon(const Sample& s) { return !(s.wi.z > 0 && s.wo.z > 0); }
@@ -83,13 +110,14 @@ Table read_astm(const std::filesystem::path& path) {
       break;
     }
     if (key == "NUM_POINTS") {
+      std::size_t used = 0;
       try {
-        num_points = std::stol(value);
+        num_points = std::stol(value, &used);
       } catch (const std::exception&) {
         num_points = -2;
       }
-      if (num_points < 0)
-        throw InputError(file, "line " + std::to_string(line_no), "NUM_POINTS: expected a count >= 0, found \"" + value + "\"");
+      if (num_points < 0 || used != value.size() || !std::isdigit(static_cast<unsigned char>(value[0])))
+        throw InputError(file, "line " + std::to_string(line_no), "NUM_POINTS: expected a count >= 0, found \"" + excerpt(value) + "\"");
     }
     if (key.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_0123456789") != std::string::npos)
       throw InputError(file, "line " + std::to_string(line_no),
@@ -107,15 +135,28 @@ Table read_astm(const std::filesystem::path& path) {
   bool spectral = true;
   for (const auto& v : vcols) {
     if (v.size() > 2 && v.substr(v.size() - 2) == "nm") {
+      // a column that says it is a wavelength must be one the CIE tables cover, and only once
+      const std::string nm = v.substr(0, v.size() - 2);
+      std::size_t used = 0;
+      double w = NAN;
       try {
-        wavelengths.push_back(std::stod(v.substr(0, v.size() - 2)));
+        w = std::stod(nm, &used);
       } catch (const std::exception&) {
-        spectral = false;
+        used = 0;
       }
+      if (used != nm.size() || !std::isdigit(static_cast<unsigned char>(nm[0])) || !(w >= 360 && w <= 830))
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "VARS: spectral column \"" + excerpt(v) + "\": expected a wavelength in [360, 830] nm");
+      if (std::find(wavelengths.begin(), wavelengths.end(), w) != wavelengths.end())
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "VARS: spectral column \"" + excerpt(v) + "\" appears twice");
+      wavelengths.push_back(w);
     } else {
       spectral = false;
     }
   }
+  if (!wavelengths.empty() && !spectral)
+    throw InputError(file, "line " + std::to_string(line_no), "VARS: spectral NNNnm columns mixed with other value columns");
   enum { kSpectral, kRgb, kXyz, kGrey } mode;
   if (spectral) {
     mode = kSpectral;
@@ -147,7 +188,7 @@ Table read_astm(const std::filesystem::path& path) {
                        "expected " + std::to_string(vars.size()) + " comma-separated values (VARS), found " +
                            std::to_string(cells.size()));
     double a[4];
-    for (int k = 0; k < 4; ++k) a[k] = number(cells[k], file, line_no, vars[k]);
+    for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
     for (std::size_t k = 0; k < vcols.size(); ++k) v[k] = number(cells[4 + k], file, line_no, vcols[k]);
     Sample s;
     s.wi = dir(a[0], a[1]);
@@ -179,7 +220,7 @@ Table read_astm(const std::filesystem::path& path) {
 void write_astm(const Table& t, const std::filesystem::path& path) {
   std::ostringstream o;
   o.precision(10);
-  o << "LAB_NAME brdfkit virtual gonioreflectometer\nSAMPLE_NAME " << (t.description.empty() ? "brdfkit" : t.description)
+  o << "LAB_NAME brdfkit virtual gonioreflectometer\nSAMPLE_NAME " << (t.description.empty() ? "brdfkit" : one_line(t.description))
     << "\nMEAS_NAME BRDF\nNUM_POINTS " << t.samples.size() << "\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n";
   for (const auto& s : t.samples) {
     const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
@@ -247,12 +288,9 @@ Table read_csv(const std::filesystem::path& path) {
       throw InputError(file, "line " + std::to_string(line_no),
                        "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
     double a[7];
-    for (int k = 0; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
     const double scale = degrees ? math::kPi / 180 : 1.0;
-    for (int k = 0; k < 4; ++k)
-      if (std::abs(a[k] * scale) > 2 * math::kPi + 1e-9)
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "column \"" + names[k] + "\": angle " + cells[k] + (degrees ? " deg" : " rad") + " out of range");
+    for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], scale, degrees ? " deg" : " rad", file, line_no, names[k]);
+    for (int k = 4; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
     Sample s;
     s.wi = dir(a[0] * scale, a[1] * scale);
     s.wo = dir(a[2] * scale, a[3] * scale);
@@ -271,7 +309,7 @@ void write_csv(const Table& t, const std::filesystem::path& path) {
   std::ostringstream o;
   o.precision(10);
   o << "# brdfkit csv\n# quantity: " << to_string(t.quantity) << "\n# angles: degrees\n";
-  if (!t.description.empty()) o << "# description: " << t.description << "\n";
+  if (!t.description.empty()) o << "# description: " << one_line(t.description) << "\n";
   o << "theta_i,phi_i,theta_o,phi_o,r,g,b\n";
   const double k = 180 / math::kPi;
   for (const auto& s : t.samples) {
@@ -301,8 +339,10 @@ Table read_alta(const std::filesystem::path& path) {
       std::string key;
       s >> key;
       if (key == "DIM") {
-        if (!(s >> din >> dout) || din < 1 || dout < 1)
-          throw InputError(file, "line " + std::to_string(line_no), "#DIM: expected two positive counts");
+        std::string extra;
+        if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))
+          throw InputError(file, "line " + std::to_string(line_no),
+                           "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
       } else if (key == "PARAM_IN") {
         s >> pin;
         if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
@@ -325,6 +365,10 @@ Table read_alta(const std::filesystem::path& path) {
       pout = dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
       t.description += (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
     }
+    if ((pout == "RGB_COLOR") != (dout == 3))
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "#PARAM_OUT " + pout + " with #DIM dout " + std::to_string(dout) +
+                           ": RGB_COLOR has 3 output columns, INV_STERADIAN and INV_STERADIAN_COSINE_FACTOR 1");
     const int need_in = pin == "COS_TH" ? 1 : 3;
     if (din != need_in)
       throw InputError(file, "line " + std::to_string(line_no),
@@ -338,7 +382,9 @@ Table read_alta(const std::filesystem::path& path) {
                        "expected " + std::to_string(din + dout) + " numbers (#DIM), found " + std::to_string(v.size()));
     Sample smp;
     if (pin == "COS_TH") {
-      const double th = std::acos(std::clamp(v[0], -1.0, 1.0));
+      if (!(v[0] >= -1 && v[0] <= 1))
+        throw InputError(file, "line " + std::to_string(line_no), "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
+      const double th = std::acos(v[0]);
       smp.wi = smp.wo = dir(th, 0);
     } else {
       const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);

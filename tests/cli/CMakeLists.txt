@@ -138,3 +138,14 @@ keeps_test(glsl_fragment_fails_keeps_vertex 2 "cannot write .*no_such_dir/x.frag
 keeps_test(fit_image_fails_keeps_material 2 "cannot write .*no_such_dir/r" ${OUT}/keep_fit.json
            -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/keep_fit.json --image ${OUT}/no_such_dir/r)
 set_tests_properties(cli.fit_image_fails_keeps_material PROPERTIES FIXTURES_REQUIRED rp_astm)
+# measured readers: nothing out of range is read silently
+cli_test(astm_nan_wavelength 2 "nan_wavelength.astm: line 3: VARS: spectral column \"nannm\": expected a wavelength in \\[360, 830\\] nm" -- ${BK} check ${BAD}/nan_wavelength.astm)
+cli_test(astm_infrared_wavelength 2 "infrared_wavelength.astm: line 3: VARS: spectral column \"900nm\"" -- ${BK} check ${BAD}/infrared_wavelength.astm)
+cli_test(astm_duplicate_wavelength 2 "duplicate_wavelength.astm: line 3: VARS: spectral column \"500nm\" appears twice" -- ${BK} check ${BAD}/duplicate_wavelength.astm)
+cli_test(astm_angle_out_of_range 2 "angle_out_of_range.astm: line 4: column \"theta_s\": angle 1e300 rad is outside" -- ${BK} check ${BAD}/angle_out_of_range.astm)
+cli_test(astm_num_points_junk 2 "num_points_junk.astm: line 2: NUM_POINTS: expected a count >= 0, found \"2abc\"" -- ${BK} check ${BAD}/num_points_junk.astm)
+cli_test(alta_dim_overflow 2 "dim_overflow.alta: line 1: #DIM: expected" -- ${BK} check ${BAD}/dim_overflow.alta)
+cli_test(alta_dim_dout2 2 "dim_dout2.alta: line 1: #DIM: expected .*dout 1 \\(grey\\) or 3 \\(RGB\\)" -- ${BK} check ${BAD}/dim_dout2.alta)
+cli_test(alta_rgb_one_column 2 "rgb_one_column.alta: line 4: #PARAM_OUT RGB_COLOR with #DIM dout 1" -- ${BK} check ${BAD}/rgb_one_column.alta)
+cli_test(alta_cos_out_of_range 2 "cos_out_of_range.alta: line 5: column 1: COS_TH 1.5 is outside \\[-1, 1\\]" -- ${BK} check ${BAD}/cos_out_of_range.alta)
+cli_test(material_name_newline 2 "name_newline.json: key \"name\": expected a name on one line" -- ${BK} measure ${BAD}/name_newline.json --grid astm-like -o ${OUT}/injected.astm)
