@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 
 #include "brdfkit/montecarlo/checks.hpp"
@@ -73,6 +74,9 @@ void register_albedo(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
   cmd->add_flag("--json", a->json, "write one JSON document to stdout");
   cmd->callback([a, &exit_code] {
+    // CLI::Range lets nan through (it compares false with both ends)
+    if (!(a->theta >= 0 && a->theta <= 90)) throw UsageError("--theta-o: expected degrees in [0, 90]");
+    if (!(std::abs(a->phi) <= 360)) throw UsageError("--phi-o: expected degrees in [-360, 360]");
     auto brdf = load_analytic(a->file);
     const double d = math::kPi / 180;
     const Vec3<double> wo = spherical_direction(a->theta * d, a->phi * d);

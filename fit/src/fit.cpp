@@ -193,13 +193,18 @@ Robust robust_from_string(const std::string& s) {
   else if (kind == "soft_l1") r.kind = Robust::Kind::soft_l1;
   else throw std::invalid_argument("unknown robust loss \"" + s + "\" (none | huber:a | cauchy:a | soft_l1:a)");
   if (colon != std::string::npos) {
+    // the whole scale must be a number: "huber:0.5junk" is a typo, not 0.5
+    const std::string scale = s.substr(colon + 1);
+    std::size_t used = 0;
     try {
-      r.scale = std::stod(s.substr(colon + 1));
+      r.scale = std::stod(scale, &used);
     } catch (const std::exception&) {
-      r.scale = -1;
+      used = 0;
     }
+    if (used == 0 || used != scale.size()) r.scale = -1;
   }
-  if (!(r.scale > 0)) throw std::invalid_argument("robust loss \"" + s + "\": the scale must be a number > 0");
+  if (!(r.scale > 0 && std::isfinite(r.scale)))
+    throw std::invalid_argument("robust loss \"" + s + "\": the scale must be a finite number > 0");
   return r;
 }
 

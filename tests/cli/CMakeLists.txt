@@ -149,3 +149,9 @@ cli_test(alta_dim_dout2 2 "dim_dout2.alta: line 1: #DIM: expected .*dout 1 \\(gr
 cli_test(alta_rgb_one_column 2 "rgb_one_column.alta: line 4: #PARAM_OUT RGB_COLOR with #DIM dout 1" -- ${BK} check ${BAD}/rgb_one_column.alta)
 cli_test(alta_cos_out_of_range 2 "cos_out_of_range.alta: line 5: column 1: COS_TH 1.5 is outside \\[-1, 1\\]" -- ${BK} check ${BAD}/cos_out_of_range.alta)
 cli_test(material_name_newline 2 "name_newline.json: key \"name\": expected a name on one line" -- ${BK} measure ${BAD}/name_newline.json --grid astm-like -o ${OUT}/injected.astm)
+# options: nan, junk after a number and unbounded sizes are usage errors
+cli_test(albedo_phi_nan 2 "--phi-o: expected degrees in \\[-360, 360\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o 10 --phi-o nan)
+cli_test(albedo_theta_nan 2 "--theta-o: expected degrees in \\[0, 90\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o nan)
+cli_test(measure_random_unbounded 2 "random:N needs a positive integer N up to 100000000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid random:100000000000 -o ${OUT}/x.csv)
+cli_test(fit_robust_junk 2 "robust loss \"huber:0.5junk\": the scale must be a finite number > 0" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:0.5junk)
+cli_test(fit_robust_inf 2 "robust loss \"huber:inf\": the scale must be a finite number > 0" "pink-felt" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:inf)
