@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
   help->add_option("COMMAND", help_topic, "command name");
   help->callback([&] {
     if (help_topic.empty()) {
-      std::cout << app.help();
+      // app.help() would describe the selected subcommand, "help" itself
+      std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
       return;
     }
     CLI::App* sub = nullptr;
@@ -37,6 +38,10 @@ int main(int argc, char** argv) {
     if (!sub) throw UsageError("help: unknown command \"" + help_topic + "\"");
     std::cout << sub->help();
   });
+  if (argc < 2) {  // no command: the usage, and bad usage
+    std::cerr << app.help();
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

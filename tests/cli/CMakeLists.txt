@@ -25,13 +25,14 @@ cli_test(wrong_type 2 "wrong_type.json: key \"fresnel.eta\": expected a number o
 cli_test(missing_key 2 "missing_key.json: key \"masking\": missing" -- ${BK} albedo ${BAD}/missing_key.json --theta-o 10)
 cli_test(invalid_json 2 "invalid_json.json: byte [0-9]+: invalid JSON" -- ${BK} check ${BAD}/invalid_json.json)
 cli_test(bad_option 2 "samples" -- ${BK} check ${M}/lambert_white.json --samples abc)
-cli_test(no_command 2 "subcommand" -- ${BK})
+cli_test(no_command 2 "Usage: brdfkit .*SUBCOMMAND" -- ${BK})
 cli_test(eval_terms 0 "D = .*G = .*F = " -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0.3,0,1 --wo -0.2,0.1,1)
 cli_test(eval_zero_direction 2 "--wi: the direction must be finite and non-zero" -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0,0,0 --wo 0,0,1)
 cli_test(eval_json 0 "\"schema\": \"brdfkit.eval/1\"" -- ${BK} eval ${M}/lambert_white.json --wi 0,0,1 --wo 0,1,1 --json)
 cli_test(albedo_lambert 0 "R  0.8 \\+- " -- ${BK} albedo ${M}/lambert_white.json --theta-o 40)
 cli_test(albedo_json 0 "\"std_error\"" -- ${BK} albedo ${M}/gold_beckmann_smith.json --theta-o 60 --json)
 cli_test(help 0 "check" -- ${BK} help check)
+cli_test(help_lists_commands 0 "render +Rasterize a scene" -- ${BK} help)
 cli_test(version 0 "brdfkit 0" -- ${BK} --version)
 
 add_test(NAME cli.check_json COMMAND ${CMAKE_COMMAND} -DBRDFKIT=${BK} -DMATERIAL=${M}/red_plastic.json
