@@ -156,3 +156,5 @@ cli_test(albedo_theta_nan 2 "--theta-o: expected degrees in \\[0, 90\\]" -- ${BK
 cli_test(measure_random_unbounded 2 "random:N needs a positive integer N up to 100000000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid random:100000000000 -o ${OUT}/x.csv)
 cli_test(fit_robust_junk 2 "robust loss \"huber:0.5junk\": the scale must be a finite number > 0" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:0.5junk)
 cli_test(fit_robust_inf 2 "robust loss \"huber:inf\": the scale must be a finite number > 0" "pink-felt" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:inf)
+# D4: the environment's size is checked from its header, before its pixels are allocated
+cli_test(render_huge_environment 2 "huge_header.ppm: header: the image is 60000 x 60000 with 3 channels. at most 16384 x 16384" -- ${BK} render ${BAD}/scene_huge_environment.json -o ${OUT}/x.exr)

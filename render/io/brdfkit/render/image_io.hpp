@@ -22,6 +22,11 @@ unsigned char to_srgb8(float linear);
 
 /// Reads an image as float RGB (grey is copied to three channels, alpha dropped). 8-bit
 /// formats are decoded from sRGB. Throws InputError naming the file.
+/// The largest image read_image() accepts, checked from the header before the pixels are
+/// allocated (a lat-long environment of 16384 x 8192 is 1.6 GB as float RGB).
+inline constexpr int kMaxImageSide = 16384;
+inline constexpr int kMaxImageChannels = 16;
+
 render::Image read_image(const std::filesystem::path& file);
 /// Linear RGB image -> EXR (R, G, B) and a tone-mapped 8-bit sRGB PNG (exposure 2^ev, then
 /// x / (1 + x) on luminance-preserving channels clipped at 1).
