@@ -199,10 +199,9 @@ void register_check(CLI::App& app, int& exit_code) {
     }
     if (a->json) {
       if (many.size() == 1)
-        std::cout << many[0].dump(2) << "\n";
+        std::cout << json_text(many[0]);
       else
-        std::cout << nlohmann::json{{"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}}.dump(2)
-                  << "\n";
+        std::cout << json_text(nlohmann::json{{"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}});
     }
     exit_code = all_ok ? kExitOk : kExitCheckFailed;
   });

@@ -38,7 +38,7 @@ void register_eval(CLI::App& app, int& exit_code) {
                        {"f", rgb_json(t.f)},         {"D", t.d},
                        {"G", t.g},                   {"F", rgb_json(t.fresnel)},
                        {"diffuse", rgb_json(t.diffuse)}, {"specular", rgb_json(t.specular)}};
-      std::cout << j.dump(2) << "\n";
+      std::cout << json_text(j);
     } else {
       std::cout << brdf->name() << ": " << describe(brdf->material().params) << "\n"
                 << "wi = " << rgb_text(wi) << "  wo = " << rgb_text(wo) << "\n"
@@ -84,7 +84,7 @@ void register_albedo(CLI::App& app, int& exit_code) {
     const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(
         *brdf, wo, brdf->material().params.model == Model::lambert ? 1.0 : brdf->width());
     if (a->json) {
-      std::cout << nlohmann::json{{"schema", "brdfkit.albedo/1"},
+      std::cout << json_text(nlohmann::json{{"schema", "brdfkit.albedo/1"},
                                   {"material", brdf->name()},
                                   {"theta_o_deg", a->theta},
                                   {"phi_o_deg", a->phi},
@@ -92,9 +92,7 @@ void register_albedo(CLI::App& app, int& exit_code) {
                                   {"std_error", rgb_json(e.std_error)},
                                   {"samples", e.n},
                                   {"quadrature", rgb_json(q.value)},
-                                  {"quadrature_error", rgb_json(q.std_error)}}
-                       .dump(2)
-                << "\n";
+                                  {"quadrature_error", rgb_json(q.std_error)}});
     } else {
       std::cout << brdf->name() << ": directional albedo at theta_o = " << a->theta << " deg\n";
       const char* ch[] = {"R", "G", "B"};

@@ -183,7 +183,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     r.material.fit = fj;
     const nlohmann::json out = material_to_json(r.material);
     OutputTransaction outputs;  // the material and its residual images, all or none
-    if (!a->out.empty()) write_file_atomically(a->out, out.dump(2) + "\n");
+    if (!a->out.empty()) write_file_atomically(a->out, json_text(out));
     // residual image
     std::string prefix = a->image;
     if (prefix.empty() && !a->out.empty())
@@ -196,7 +196,7 @@ void register_fit(CLI::App& app, int& exit_code) {
       write_slice(fit::residual_slice(lookup, r.material.params), prefix);
     }
     outputs.commit();
-    if (a->json) std::cout << out.dump(2) << "\n";
+    if (a->json) std::cout << json_text(out);
     // summary on stderr
     std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
     const auto& p = r.material.params;
@@ -259,7 +259,7 @@ void register_import(CLI::App& app, int& exit_code) {
     }
     if (a->name.empty()) throw UsageError("import: give a NAME or --list");
     const Material m = fit::import_ngan_cook_torrance(a->file, a->name, a->as_published);
-    const std::string text = material_to_json(m).dump(2) + "\n";
+    const std::string text = json_text(material_to_json(m));
     if (a->out.empty())
       std::cout << text;
     else

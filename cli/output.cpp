@@ -62,4 +62,8 @@ std::string render_table(const std::vector<std::vector<std::string>>& rows) {
 
 nlohmann::json rgb_json(const Rgb<double>& c) { return nlohmann::json::array({c.x, c.y, c.z}); }
 
+std::string json_text(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace brdfkit::cli

@@ -32,4 +32,9 @@ std::string render_table(const std::vector<std::vector<std::string>>& rows);
 
 nlohmann::json rgb_json(const Rgb<double>& c);
 
+/// A JSON document as written to stdout or a file, indented, with a newline. A string that is
+/// not UTF-8 (a file name) has its invalid bytes written as U+FFFD instead of throwing after
+/// the work is done.
+std::string json_text(const nlohmann::json& j);
+
 }  // namespace brdfkit::cli

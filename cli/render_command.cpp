@@ -175,7 +175,7 @@ void register_render(CLI::App& app, int& exit_code) {
                          {"coverage_mismatch", e.coverage_mismatch}, {"shadow_edge_pixels", e.shadow_edge},
                          {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges}, {"rel_rms_all", e.rel_rms_all}};
     }
-    if (!a->json_out.empty()) write_file_atomically(a->json_out, report.dump(2) + "\n");
+    if (!a->json_out.empty()) write_file_atomically(a->json_out, json_text(report));
     outputs.commit();
     if (exit_code != kExitCheckFailed) exit_code = kExitOk;
   });
