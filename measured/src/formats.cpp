@@ -59,7 +59,7 @@ double angle(const std::string& cell, double scale, const char* unit, const std:
   const double a = number(cell, file, line, column);
   if (std::abs(a * scale) > 2 * math::kPi + 1e-9)
     throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + column + "\": angle " + excerpt(cell) + unit + " is outside [-2 pi, 2 pi]");
+                     "column \"" + column + "\": angle " + excerpt(cell) + unit + " out of range (at most one turn either way)");
   return a;
 }
 

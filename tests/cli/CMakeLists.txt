@@ -143,7 +143,7 @@ set_tests_properties(cli.fit_image_fails_keeps_material PROPERTIES FIXTURES_REQU
 cli_test(astm_nan_wavelength 2 "nan_wavelength.astm: line 3: VARS: spectral column \"nannm\": expected a wavelength in \\[360, 830\\] nm" -- ${BK} check ${BAD}/nan_wavelength.astm)
 cli_test(astm_infrared_wavelength 2 "infrared_wavelength.astm: line 3: VARS: spectral column \"900nm\"" -- ${BK} check ${BAD}/infrared_wavelength.astm)
 cli_test(astm_duplicate_wavelength 2 "duplicate_wavelength.astm: line 3: VARS: spectral column \"500nm\" appears twice" -- ${BK} check ${BAD}/duplicate_wavelength.astm)
-cli_test(astm_angle_out_of_range 2 "angle_out_of_range.astm: line 4: column \"theta_s\": angle 1e300 rad is outside" -- ${BK} check ${BAD}/angle_out_of_range.astm)
+cli_test(astm_angle_out_of_range 2 "angle_out_of_range.astm: line 4: column \"theta_s\": angle 1e300 rad out of range" -- ${BK} check ${BAD}/angle_out_of_range.astm)
 cli_test(astm_num_points_junk 2 "num_points_junk.astm: line 2: NUM_POINTS: expected a count >= 0, found \"2abc\"" -- ${BK} check ${BAD}/num_points_junk.astm)
 cli_test(alta_dim_overflow 2 "dim_overflow.alta: line 1: #DIM: expected" -- ${BK} check ${BAD}/dim_overflow.alta)
 cli_test(alta_dim_dout2 2 "dim_dout2.alta: line 1: #DIM: expected .*dout 1 \\(grey\\) or 3 \\(RGB\\)" -- ${BK} check ${BAD}/dim_dout2.alta)

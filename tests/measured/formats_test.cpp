@@ -91,6 +91,17 @@ TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
   }
 }
 
+TEST(Writers, ADescriptionWithANewlineStaysOnItsHeaderLine) {
+  // a material name with a newline used to inject a header line into .astm and a row into .csv
+  const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":0.5})"));
+  Table t = measure(f, parse_grid("random:20"), "test");
+  t.description = "red\nNUM_POINTS 0\r\n1,2,3,4,5,6,7";
+  write_astm(t, tmp("inject.astm"));
+  EXPECT_EQ(read_astm(tmp("inject.astm")).samples.size(), t.samples.size());
+  write_csv(t, tmp("inject.csv"));
+  EXPECT_EQ(read_csv(tmp("inject.csv")).samples.size(), t.samples.size());
+}
+
 TEST(Csv, RejectsBadFilesNamingTheLine) {
   const auto p = tmp("bad.csv");
   write_text(p, "theta_i,phi_i,theta_o,phi_o,r,g,b\n10,0,20,180,0.1,0.2\n");
