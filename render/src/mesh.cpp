@@ -3,10 +3,13 @@
 #include <tiny_obj_loader.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
+#include <sstream>
 #include <tuple>
 
 #include "brdfkit/error.hpp"
+#include "brdfkit/io.hpp"
 
 namespace brdfkit::render {
 
@@ -59,7 +62,47 @@ Mesh plane(const Object& o) {
   return m;
 }
 
+namespace {
+
+// tinyobjloader reads a number that does not parse (nan, inf, abc) as 0, so a broken mesh
+// renders, and indexes its joint table with a vw line's id unchecked (UB). Its input is checked
+// here first: each v, vn and vt value is a finite number, and vw lines are refused.
+void check_obj_lines(const std::filesystem::path& file) {
+  std::istringstream in(read_input_file(file));
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    std::istringstream s(line);
+    std::string key;
+    if (!(s >> key)) continue;
+    const std::string where = "line " + std::to_string(n);
+    if (key == "vw")
+      throw InputError(file.string(), where, "vw (skin weight) lines are not supported");
+    if (key != "v" && key != "vn" && key != "vt") continue;
+    std::string cell;
+    int count = 0;
+    while (s >> cell) {
+      if (cell[0] == '#') break;
+      char* end = nullptr;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (end != cell.c_str() + cell.size() || !std::isfinite(v) || !(std::abs(v) <= 1e30))
+        throw InputError(file.string(), where,
+                         key + " value " + std::to_string(count + 1) + ": expected a finite number, found \"" +
+                             (cell.size() <= 24 ? cell : cell.substr(0, 24) + "...") + "\"");
+      ++count;
+    }
+    const int need = key == "vt" ? 1 : 3;
+    if (count < need)
+      throw InputError(file.string(), where, key + ": expected at least " + std::to_string(need) + " numbers, found " +
+                                                 std::to_string(count));
+  }
+}
+
+}  // namespace
+
 Mesh obj(const Object& o) {
+  check_obj_lines(o.file);
   tinyobj::ObjReader reader;
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;

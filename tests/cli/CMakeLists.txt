@@ -163,3 +163,6 @@ add_test(NAME cli.check_json_non_utf8_name
          COMMAND sh -c "f=\"$1/bad$(printf '\\377')name.json\"; cp \"$2\" \"$f\" && \"$3\" check \"$f\" --json --samples 20000 | grep -q '\"schema\"'"
                  sh ${OUT} ${M}/lambert_white.json ${BK})
 set_tests_properties(cli.check_json_non_utf8_name PROPERTIES LABELS quick)
+# D13, D27: OBJ values that are not numbers, and vw lines, are refused before tinyobjloader
+cli_test(obj_nan_vertex 2 "nan_vertex.obj: line 2: v value 3: expected a finite number, found \"nan\"" -- ${BK} render ${BAD}/scene_nan_vertex.json -o ${OUT}/x.exr)
+cli_test(obj_vw_line 2 "joint.obj: line 4: vw \\(skin weight\\) lines are not supported" -- ${BK} render ${BAD}/scene_joint.json -o ${OUT}/x.exr)
