@@ -9,7 +9,7 @@ target_link_libraries(bench_eval PRIVATE brdfkit::brdf benchmark::benchmark benc
 # pair and "batch" means the SoA kernel, not "unoptimised" versus "optimised".
 target_compile_options(bench_eval PRIVATE -fno-math-errno)
 add_executable(bench_checks checks_bench.cpp)
-target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo benchmark::benchmark
+target_link_libraries(bench_checks PRIVATE brdfkit::montecarlo brdfkit::measured benchmark::benchmark
                       benchmark::benchmark_main $<BUILD_INTERFACE:brdfkit_options>)
 add_executable(bench_fit fit_bench.cpp)
 target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::benchmark benchmark::benchmark_main

@@ -6,6 +6,8 @@
 #include <chrono>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/montecarlo/integrate.hpp"
 
@@ -31,6 +33,17 @@ void BM_EnergyCheck(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(check_energy(f, o));
 }
 BENCHMARK(BM_EnergyCheck)->Unit(benchmark::kMillisecond);
+
+// Solid-angle weights of a measured table with every sample at one incidence (a dense
+// gonioreflectometer scan): 32,400 one-degree cells each go to the nearest measured direction.
+void BM_SolidAngleWeights(benchmark::State& st) {
+  const AnalyticBrdf f(parse_material(kGold, "gold"));
+  measured::Table t = measured::measure(f, measured::parse_grid("random:" + std::to_string(st.range(0))), "bench");
+  for (auto& s : t.samples) s.wi = Vec3<double>(0, 0, 1);
+  for (auto _ : st) measured::assign_solid_angle_weights(t);
+  st.SetItemsProcessed(st.iterations() * st.range(0));
+}
+BENCHMARK(BM_SolidAngleWeights)->Arg(1000)->Arg(60000)->Unit(benchmark::kMillisecond);
 
 // Time the energy check would take with uniform random points and the uniform mapping, at the
 // same sigma (1e-4) at every angle: sum over angles of N_needed x measured time per sample.

@@ -1,11 +1,12 @@
 #include "brdfkit/measured/formats.hpp"
 
 #include <algorithm>
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "brdfkit/error.hpp"
 #include "brdfkit/io.hpp"
@@ -417,6 +418,68 @@ Table read_table(const std::filesystem::path& file) {
   throw InputError(file.string(), "", "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");
 }
 
+namespace {
+
+// The nearest of a set of unit vectors (largest dot product; the lowest index among equals) by a
+// 3-d tree, so that N samples cost O((cells + N) log N) instead of O(cells N).
+class NearestDirection {
+ public:
+  explicit NearestDirection(std::vector<Vec3<double>> points) : p_(std::move(points)), order_(p_.size()) {
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
+    build(0, order_.size(), 0);
+  }
+
+  std::size_t nearest(const Vec3<double>& d) const {
+    std::size_t best = 0;
+    double best_dot = -2;
+    search(0, order_.size(), 0, d, best, best_dot);
+    return best;
+  }
+
+ private:
+  static constexpr std::size_t kLeaf = 8;
+
+  void build(std::size_t lo, std::size_t hi, int axis) {
+    if (hi - lo <= kLeaf) return;
+    const std::size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+                     order_.begin() + static_cast<std::ptrdiff_t>(hi),
+                     [&](std::size_t a, std::size_t b) { return p_[a][axis] < p_[b][axis]; });
+    build(lo, mid, (axis + 1) % 3);
+    build(mid + 1, hi, (axis + 1) % 3);
+  }
+
+  void consider(std::size_t k, const Vec3<double>& d, std::size_t& best, double& best_dot) const {
+    const auto& o = p_[k];
+    const double dt = o.x * d.x + o.y * d.y + o.z * d.z;
+    if (dt > best_dot || (dt == best_dot && k < best)) best_dot = dt, best = k;
+  }
+
+  void search(std::size_t lo, std::size_t hi, int axis, const Vec3<double>& d, std::size_t& best, double& best_dot) const {
+    if (hi - lo <= kLeaf) {
+      for (std::size_t i = lo; i < hi; ++i) consider(order_[i], d, best, best_dot);
+      return;
+    }
+    const std::size_t mid = lo + (hi - lo) / 2;
+    consider(order_[mid], d, best, best_dot);
+    const double gap = d[axis] - p_[order_[mid]][axis];
+    const int next = (axis + 1) % 3;
+    if (gap < 0) search(lo, mid, next, d, best, best_dot);
+    else search(mid + 1, hi, next, d, best, best_dot);
+    // a point across the plane is at least |gap| away, so its dot is at most 1 - gap^2 / 2
+    // (for unit vectors; the 1e-9 covers their rounding)
+    if (gap * gap <= 2 + 1e-9 - 2 * best_dot) {
+      if (gap < 0) search(mid + 1, hi, next, d, best, best_dot);
+      else search(lo, mid, next, d, best, best_dot);
+    }
+  }
+
+  std::vector<Vec3<double>> p_;
+  std::vector<std::size_t> order_;
+};
+
+}  // namespace
+
 void assign_solid_angle_weights(Table& t) {
   // group by incidence direction
   std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
@@ -424,9 +487,12 @@ void assign_solid_angle_weights(Table& t) {
     const auto& w = t.samples[i].wi;
     groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
   }
-  const int nt = 90, np = 360;  // 1-degree cells
+  const int nt = 90, np = 360;  // 1-degree cells, each given to the nearest measured direction
   for (auto& [key, idx] : groups) {
     if (idx.size() < 8) continue;
+    std::vector<Vec3<double>> wo(idx.size());
+    for (std::size_t k = 0; k < idx.size(); ++k) wo[k] = t.samples[idx[k]].wo;
+    const NearestDirection nearest(std::move(wo));
     std::vector<double> w(idx.size(), 0), pw(idx.size(), 0);
     for (int a = 0; a < nt; ++a) {
       const double th0 = 0.5 * math::kPi * a / nt, th1 = 0.5 * math::kPi * (a + 1) / nt, th = 0.5 * (th0 + th1);
@@ -434,14 +500,7 @@ void assign_solid_angle_weights(Table& t) {
       const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) * 2 * math::kPi / np;
       for (int b = 0; b < np; ++b) {
         const double ph = 2 * math::kPi * (b + 0.5) / np;
-        const Vec3<double> d = dir(th, ph);
-        std::size_t best = 0;
-        double best_dot = -2;
-        for (std::size_t k = 0; k < idx.size(); ++k) {
-          const auto& o = t.samples[idx[k]].wo;
-          const double dt = o.x * d.x + o.y * d.y + o.z * d.z;
-          if (dt > best_dot) best_dot = dt, best = k;
-        }
+        const std::size_t best = nearest.nearest(dir(th, ph));
         w[best] += cell;
         pw[best] += pcell;
       }

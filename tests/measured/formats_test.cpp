@@ -102,6 +102,41 @@ TEST(Writers, ADescriptionWithANewlineStaysOnItsHeaderLine) {
   EXPECT_EQ(read_csv(tmp("inject.csv")).samples.size(), t.samples.size());
 }
 
+TEST(SolidAngleWeights, EachCellGoesToTheNearestMeasuredDirection) {
+  // the reference is the direct O(cells x N) search the 3-d tree replaced
+  const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":0.5})"));
+  Table t = measure(f, parse_grid("random:3000"), "test");
+  // a few incidences of many samples, one with duplicated directions (ties go to the first)
+  for (std::size_t i = 0; i < t.samples.size(); ++i) t.samples[i].wi = Vec3<double>(0, 0, 1) * (i % 3 == 0 ? 1.0 : 0.5);
+  for (std::size_t i = 0; i < 200; i += 3) t.samples[i + 300].wo = t.samples[i].wo;
+  assign_solid_angle_weights(t);
+  auto dir = [](double th, double ph) {
+    return Vec3<double>(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+  };
+  for (int group = 0; group < 2; ++group) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < t.samples.size(); ++i)
+      if ((i % 3 == 0) == (group == 0)) idx.push_back(i);
+    std::vector<double> w(idx.size(), 0);
+    for (int a = 0; a < 90; ++a) {
+      const double th0 = 0.5 * math::kPi * a / 90, th1 = 0.5 * math::kPi * (a + 1) / 90;
+      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * math::kPi / 360;
+      for (int b = 0; b < 360; ++b) {
+        const Vec3<double> d = dir(0.5 * (th0 + th1), 2 * math::kPi * (b + 0.5) / 360);
+        std::size_t best = 0;
+        double best_dot = -2;
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+          const auto& o = t.samples[idx[k]].wo;
+          const double dt = o.x * d.x + o.y * d.y + o.z * d.z;
+          if (dt > best_dot) best_dot = dt, best = k;
+        }
+        w[best] += cell;
+      }
+    }
+    for (std::size_t k = 0; k < idx.size(); ++k) EXPECT_NEAR(t.samples[idx[k]].weight, w[k], 1e-15) << k;
+  }
+}
+
 TEST(Csv, RejectsBadFilesNamingTheLine) {
   const auto p = tmp("bad.csv");
   write_text(p, "theta_i,phi_i,theta_o,phi_o,r,g,b\n10,0,20,180,0.1,0.2\n");
