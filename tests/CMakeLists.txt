@@ -54,7 +54,7 @@ target_compile_definitions(glsl_tests PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALID
 
 # render: scenes, raster vs CPU reference, pruning, and the closed loop through the fitter
 brdfkit_test(render_tests
-  SOURCES render/scene_test.cpp render/raster_test.cpp render/closed_loop_test.cpp
+  SOURCES render/scene_test.cpp render/raster_test.cpp render/closed_loop_test.cpp render/spirv_test.cpp
   LIBS brdfkit::render brdfkit::tools brdfkit::fit)
 target_compile_definitions(render_tests PRIVATE BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
 

@@ -1,9 +1,15 @@
 #include "brdfkit/render/spirv.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -41,24 +47,49 @@ std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
+// Runs argv[0] with its arguments, no shell, stdout and stderr to `log`; true if it exited 0.
+bool run(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    std::ofstream(log) << "cannot run " << args[0] << ": " << std::strerror(rc) << "\n";
+    return false;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 }  // namespace
 
 SpirvCount count_spirv(const std::string& source) {
   SpirvCount c;
-  const auto dir = std::filesystem::temp_directory_path() / ("brdfkit_spirv_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  // a private directory (mode 0700, unpredictable name), and the tools run without a shell, so
+  // neither $TMPDIR nor anyone else's files can change what runs or what is read
+  std::string templ = (std::filesystem::temp_directory_path() / "brdfkit_spirv_XXXXXX").string();
+  if (!::mkdtemp(templ.data())) {
+    c.log = "cannot create a temporary directory: " + std::string(std::strerror(errno));
+    return c;
+  }
+  const std::filesystem::path dir = templ;
   const auto frag = dir / "shader.frag", spv = dir / "shader.spv", opt = dir / "shader.opt.spv", log = dir / "log.txt";
   std::ofstream(frag) << source;
-  const std::string cmd = std::string(GLSLANG_VALIDATOR) + " -G --auto-map-locations --auto-map-bindings -o " + spv.string() + " " +
-                          frag.string() + " > " + log.string() + " 2>&1";
-  if (std::system(cmd.c_str()) != 0) {
+  if (!run({GLSLANG_VALIDATOR, "-G", "--auto-map-locations", "--auto-map-bindings", "-o", spv.string(), frag.string()}, log)) {
     c.log = slurp(log);
   } else {
     count(spv, c.instructions, c.function_instructions);
     const std::string spirv_opt = SPIRV_OPT;
     if (!spirv_opt.empty()) {
-      const std::string o = spirv_opt + " -O " + spv.string() + " -o " + opt.string() + " > " + log.string() + " 2>&1";
-      if (std::system(o.c_str()) == 0) {
+      if (run({spirv_opt, "-O", spv.string(), "-o", opt.string()}, log)) {
         long all = 0;
         count(opt, all, c.optimized);
       } else {
