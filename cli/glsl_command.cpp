@@ -18,6 +18,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
     std::string target = "330", interface = "baked", format = "glsl", out, scene, vertex;
     double max_error = 0;
     bool full = false;
+    bool allow_paths_outside = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
@@ -32,6 +33,8 @@ void register_glsl(CLI::App& app, int& exit_code) {
                   "with --scene: allow cheaper terms (Schlick, rational Smith, dropped terms) where the error over the "
                   "scene's own (wi, wo) pairs, from its rendered G-buffer, stays within this fraction of the peak radiance")
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--allow-paths-outside", a->allow_paths_outside,
+                "with --scene: let the scene name files outside its folder and the data directory");
   cmd->add_flag("--full", a->full, "with --scene: the full shader (every light slot, shadows, environment)");
   cmd->add_option("--vertex", a->vertex, "with --scene: also write the vertex shader here");
   cmd->add_option("--target", a->target, "330 | 450 | es300")->check(CLI::IsMember({"330", "450", "es300"}))->capture_default_str();
@@ -49,7 +52,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
         throw UsageError("glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, --interface and "
                          "--format do not apply");
       if (a->full && a->max_error > 0) throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
-      render::Scene s = load_scene_arg(a->scene);
+      render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
       render::SceneShaderOptions so;
       so.full = a->full;
       if (a->max_error > 0 && !a->full) {
@@ -77,7 +80,8 @@ void register_glsl(CLI::App& app, int& exit_code) {
       return;
     }
     if (a->files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
-    if (!a->vertex.empty() || a->max_error > 0 || a->full) throw UsageError("glsl: --vertex, --max-error and --full need --scene");
+    if (!a->vertex.empty() || a->max_error > 0 || a->full || a->allow_paths_outside)
+      throw UsageError("glsl: --vertex, --max-error, --full and --allow-paths-outside need --scene");
     std::vector<Material> mats;
     for (const auto& f : a->files) mats.push_back(load_analytic(f)->material());
     std::string text;

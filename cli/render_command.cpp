@@ -15,10 +15,12 @@
 
 namespace brdfkit::cli {
 
-render::Scene load_scene_arg(const std::string& arg) {
+render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
   std::error_code ec;
   const std::filesystem::path p(arg);
-  if (p.extension() == ".json" || std::filesystem::exists(p, ec)) return render::load_scene(p, io::read_image);
+  if (p.extension() == ".json" || std::filesystem::exists(p, ec))
+    return render::load_scene(p, io::read_image,
+                              allow_paths_outside ? render::PathPolicy::anywhere : render::PathPolicy::confined);
   for (const auto& n : render::builtin_scene_names())
     if (n == arg) return render::builtin_scene(n);
   std::string names;
@@ -45,7 +47,7 @@ Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
 void register_render(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scene, material, out, png, reference, samples_out, json_out;
-    bool list = false, compare = false, full = false;
+    bool list = false, compare = false, full = false, allow_paths_outside = false;
     int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
     double exposure = 0;
   };
@@ -55,6 +57,8 @@ void register_render(CLI::App& app, int& exit_code) {
                 "PNG. --reference also renders the CPU ray-cast reference, --compare reports the image error.");
   cmd->add_option("SCENE", a->scene, "scene JSON file or built-in scene name (see --list)");
   cmd->add_flag("--list", a->list, "list the built-in scenes");
+  cmd->add_flag("--allow-paths-outside", a->allow_paths_outside,
+                "let the scene name files outside its folder and the data directory");
   cmd->add_option("--material", a->material, "material JSON: replaces the material of every object");
   cmd->add_option("-o,--output", a->out, "output EXR (the PNG goes next to it)");
   cmd->add_option("--png", a->png, "tone-mapped PNG (default: the EXR's name with .png)");
@@ -93,7 +97,7 @@ void register_render(CLI::App& app, int& exit_code) {
       throw UsageError("--reference: the reference image is written as EXR (.exr)");
     if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64) throw UsageError("--exposure: expected stops in [-64, 64]");
     if (a->sweep > 1 && a->samples_out.empty()) throw UsageError("--sweep needs --samples-out");
-    render::Scene s = load_scene_arg(a->scene);
+    render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
     if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
     if (a->shadow_res) s.shadow.resolution = a->shadow_res;
     if (a->pcf) s.shadow.pcf = a->pcf;

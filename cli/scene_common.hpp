@@ -9,8 +9,9 @@
 
 namespace brdfkit::cli {
 
-/// A scene file, or a built-in scene by name. Throws InputError / UsageError.
-render::Scene load_scene_arg(const std::string& arg);
+/// A scene file, or a built-in scene by name. Throws InputError / UsageError. The files a scene
+/// names must be in its folder or the data directory unless allow_paths_outside.
+render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside);
 
 /// A GL 4.5 core context; throws std::runtime_error with the reason when there is none.
 std::unique_ptr<glsl::GlContext> make_gl_context();

@@ -4,6 +4,7 @@
 set -euo pipefail
 # openimageio-tools: Debian 12's OpenImageIOConfig.cmake names its tools (/usr/bin/iconvert...)
 # as imported targets, and find_package fails where they are absent (--no-install-recommends).
+# strace: a CLI test shows that an OBJ's mtllib line opens no file.
 packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
@@ -13,6 +14,7 @@ packages=(
   gnuplot-nox glslang-tools
   libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libtinyobjloader-dev spirv-tools libosmesa6
+  strace
 )
 missing=()
 for p in "${packages[@]}"; do

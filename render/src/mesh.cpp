@@ -66,9 +66,11 @@ namespace {
 
 // tinyobjloader reads a number that does not parse (nan, inf, abc) as 0, so a broken mesh
 // renders, and indexes its joint table with a vw line's id unchecked (UB). Its input is checked
-// here first: each v, vn and vt value is a finite number, and vw lines are refused.
-void check_obj_lines(const std::filesystem::path& file) {
-  std::istringstream in(read_input_file(file));
+// here first: each v, vn and vt value is a finite number, and vw lines are refused. Returns the
+// text, which tinyobjloader then parses from memory, so that an mtllib line opens no file.
+std::string checked_obj_text(const std::filesystem::path& file) {
+  std::string text = read_input_file(file);
+  std::istringstream in(text);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
@@ -97,17 +99,19 @@ void check_obj_lines(const std::filesystem::path& file) {
       throw InputError(file.string(), where, key + ": expected at least " + std::to_string(need) + " numbers, found " +
                                                  std::to_string(count));
   }
+  return text;
 }
 
 }  // namespace
 
 Mesh obj(const Object& o) {
-  check_obj_lines(o.file);
+  const std::string text = checked_obj_text(o.file);
   tinyobj::ObjReader reader;
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
-  if (!reader.ParseFromFile(o.file.string(), config)) {
+  // brdfkit's materials come from the scene: no .mtl is read (an empty material stream)
+  if (!reader.ParseFromString(text, "", config)) {
     std::string msg = reader.Error();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
     throw InputError(o.file.string(), "", msg.empty() ? "cannot read the OBJ file" : msg);

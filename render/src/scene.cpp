@@ -19,14 +19,37 @@ using detail::Reader;
 
 constexpr double kBig = 1e6;
 
-std::filesystem::path resolve(const std::filesystem::path& p, const std::filesystem::path& scene_file) {
-  if (p.is_absolute()) return p;
+bool inside(const std::filesystem::path& p, const std::filesystem::path& dir) {
   std::error_code ec;
-  const auto local = scene_file.parent_path() / p;
-  if (std::filesystem::exists(local, ec)) return local;
-  const auto data = measured::data_dir() / p;
-  if (std::filesystem::exists(data, ec)) return data;
-  return local;  // the error names the path relative to the scene
+  // absolute first: weakly_canonical leaves a relative path whose first part does not exist as it is
+  const auto a = std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec);
+  if (ec) return false;
+  const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir.empty() ? "." : dir, ec), ec);
+  if (ec) return false;
+  auto ai = a.begin();
+  for (auto di = d.begin(); di != d.end(); ++di, ++ai) {
+    if (di->empty()) continue;  // a trailing separator
+    if (ai == a.end() || *ai != *di) return false;
+  }
+  return true;
+}
+
+// `where` is the key naming the path, for the error.
+std::filesystem::path resolve(const std::filesystem::path& p, const std::filesystem::path& scene_file, PathPolicy policy,
+                              const std::string& where) {
+  std::error_code ec;
+  std::filesystem::path found = scene_file.parent_path() / p;  // the error names it relative to the scene
+  if (p.is_absolute()) {
+    found = p;
+  } else if (!std::filesystem::exists(found, ec)) {
+    const auto data = measured::data_dir() / p;
+    if (std::filesystem::exists(data, ec)) found = data;
+  }
+  if (policy == PathPolicy::confined && !inside(found, scene_file.parent_path()) && !inside(found, measured::data_dir()))
+    throw InputError(scene_file.string(), "key \"" + where + "\"",
+                     "the path " + brdfkit::detail::excerpt(p.string(), 80) +
+                         " is outside the scene's folder and the data directory (--allow-paths-outside allows it)");
+  return found;
 }
 
 Camera read_camera(Reader r) {
@@ -45,7 +68,8 @@ Camera read_camera(Reader r) {
   return c;
 }
 
-Object read_object(Reader r, const std::filesystem::path& scene_file, const std::set<std::string>& materials) {
+Object read_object(Reader r, const std::filesystem::path& scene_file, const std::set<std::string>& materials,
+                   PathPolicy paths) {
   Object o;
   const std::string type = r.string("type", {"sphere", "plane", "mesh"});
   o.material = r.any_string("material");
@@ -78,7 +102,7 @@ Object read_object(Reader r, const std::filesystem::path& scene_file, const std:
     o.tangent = glm::normalize(t);
   } else {
     o.type = Object::Type::mesh;
-    o.file = resolve(r.any_string("file"), scene_file);
+    o.file = resolve(r.any_string("file"), scene_file, paths, r.path("file"));
     if (r.has("translate")) o.translate = r.vec3("translate");
     if (r.has("scale")) o.scale = r.number("scale", 0, kBig, true, "in (0, 1e6]");
   }
@@ -153,7 +177,7 @@ void Scene::bounds(Vec3<double>& center, double& radius) const {
   radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
 }
 
-Scene parse_scene(const json& j, const std::filesystem::path& source, const ImageLoader& load_image) {
+Scene parse_scene(const json& j, const std::filesystem::path& source, const ImageLoader& load_image, PathPolicy paths) {
   const std::string src = source.string();
   Reader r(j, src, "");
   Scene s;
@@ -173,7 +197,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       if (!identifier)
         throw InputError(src, "key \"" + key + "\"", "material names may use only letters, digits and '_' (at most 64)");
       if (it->is_string()) {
-        const auto file = resolve(it->get<std::string>(), source);
+        const auto file = resolve(it->get<std::string>(), source, paths, key);
         try {
           s.materials.emplace(it.key(), load_material(file));
         } catch (const InputError& e) {
@@ -191,7 +215,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   const json& objs = r.at("objects");
   if (!objs.is_array() || objs.empty()) r.fail("objects", "expected a non-empty array of objects");
   for (std::size_t i = 0; i < objs.size(); ++i)
-    s.objects.push_back(read_object(Reader(objs[i], src, "objects[" + std::to_string(i) + "]"), source, names));
+    s.objects.push_back(read_object(Reader(objs[i], src, "objects[" + std::to_string(i) + "]"), source, names, paths));
   if (r.has("lights")) {
     const json& ls = r.at("lights");
     if (!ls.is_array()) r.fail("lights", "expected an array of lights");
@@ -202,7 +226,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
     Reader e(r.at("environment"), src, "environment");
     Environment env;
     if (e.has("file")) {
-      const auto file = resolve(e.any_string("file"), source);
+      const auto file = resolve(e.any_string("file"), source, paths, "environment.file");
       env.radiance = load_image(file);
       env.source = file.string();
       if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 || env.radiance.height > 16384)
@@ -226,8 +250,8 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   return s;
 }
 
-Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image) {
-  return parse_scene(detail::load_json(file), file, load_image);
+Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image, PathPolicy paths) {
+  return parse_scene(detail::load_json(file), file, load_image, paths);
 }
 
 Image procedural_sky(int width) {

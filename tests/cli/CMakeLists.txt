@@ -166,3 +166,15 @@ set_tests_properties(cli.check_json_non_utf8_name PROPERTIES LABELS quick)
 # D13, D27: OBJ values that are not numbers, and vw lines, are refused before tinyobjloader
 cli_test(obj_nan_vertex 2 "nan_vertex.obj: line 2: v value 3: expected a finite number, found \"nan\"" -- ${BK} render ${BAD}/scene_nan_vertex.json -o ${OUT}/x.exr)
 cli_test(obj_vw_line 2 "joint.obj: line 4: vw \\(skin weight\\) lines are not supported" -- ${BK} render ${BAD}/scene_joint.json -o ${OUT}/x.exr)
+# scene paths stay in the scene's folder and the data directory unless --allow-paths-outside
+cli_test(scene_path_outside 2 "scene_outside.json: key \"materials.white\": the path /etc/passwd is outside the scene's folder and the data directory" -- ${BK} render ${BAD}/scene_outside.json -o ${OUT}/x.exr)
+cli_test(scene_path_dotdot 2 "scene_dotdot.json: key \"objects\\[0\\].file\": the path ../../data/tetrahedron.obj is outside" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json)
+cli_test(scene_path_allowed_outside 2 "passwd: byte [0-9]+: invalid JSON" -- ${BK} render ${BAD}/scene_outside.json --allow-paths-outside -o ${OUT}/x.exr)
+cli_test(scene_path_allowed_dotdot 0 "bk_" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json --allow-paths-outside)
+find_program(STRACE strace)
+if(STRACE)  # an OBJ's mtllib line opens no file (brdfkit's materials come from the scene)
+  add_test(NAME cli.obj_mtllib_opens_nothing
+           COMMAND sh -c "\"$1\" -f -e trace=open,openat -o \"$2\" \"$3\" render \"$4\" --width 32 --height 24 -o \"$5\" && ! grep -q probe.mtl \"$2\""
+                   sh ${STRACE} ${OUT}/mtllib.strace ${BK} ${BAD}/scene_mtllib.json ${OUT}/mtllib.exr)
+  set_tests_properties(cli.obj_mtllib_opens_nothing PROPERTIES LABELS quick)
+endif()

@@ -86,11 +86,18 @@ struct Scene {
 /// Reads an image (EXR, HDR, PNG, ...) as linear float RGB; throws InputError naming the file.
 using ImageLoader = std::function<Image(const std::filesystem::path&)>;
 
-/// Parses scene JSON; material and mesh paths are relative to the scene file's directory, then
-/// to brdfkit's data directory (so "materials/gold_beckmann_smith.json" always resolves).
-/// Throws InputError naming the file and the key.
-Scene parse_scene(const nlohmann::json& j, const std::filesystem::path& source, const ImageLoader& load_image);
-Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image);
+/// Where the files a scene names may be: `confined`, inside the scene file's folder or brdfkit's
+/// data directory (after following links and ".."); `anywhere` the user can read.
+enum class PathPolicy { confined, anywhere };
+
+/// Parses scene JSON; material, mesh and environment paths are relative to the scene file's
+/// directory, then to brdfkit's data directory (so "materials/gold_beckmann_smith.json" always
+/// resolves). Throws InputError naming the file and the key, also for a path outside those two
+/// folders unless `paths` is PathPolicy::anywhere.
+Scene parse_scene(const nlohmann::json& j, const std::filesystem::path& source, const ImageLoader& load_image,
+                  PathPolicy paths = PathPolicy::confined);
+Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image,
+                 PathPolicy paths = PathPolicy::confined);
 
 /// Built-in scenes: "sphere_point" (sphere under a point light, shadow on a plane),
 /// "sphere_env" (the same under the procedural sky environment), "material_grid".
