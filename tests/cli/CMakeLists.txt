@@ -178,3 +178,5 @@ if(STRACE)  # an OBJ's mtllib line opens no file (brdfkit's materials come from 
                    sh ${STRACE} ${OUT}/mtllib.strace ${BK} ${BAD}/scene_mtllib.json ${OUT}/mtllib.exr)
   set_tests_properties(cli.obj_mtllib_opens_nothing PROPERTIES LABELS quick)
 endif()
+# an error quotes at most a short excerpt of the file
+hostile_test(json_long_string_excerpt 2 "long_string.json: expected a JSON object, found the string \"a{39}\\.\\.\\. \\(100002 characters\\)$" -- ${BK} check ${HOSTILE}/long_string.json)

@@ -16,3 +16,5 @@ repeat() { printf "%${2}s" "" | tr ' ' "$1"; }
 # D2: one 200k-character line in a .fit file
 { printf 'blue-acrylic = Aggregate(Lambertian(albedo = [0.0143, 0.033, 0.'; repeat '1' 200000; printf ']))\n'; } >"$dir/long_line.fit"
 { printf 'x'; repeat 'a' 200000; printf ' = Aggregate(\n'; } >"$dir/long_name.fit"
+# a material file that is one long JSON string: the error quotes only an excerpt
+{ printf '"'; repeat 'a' 100000; printf '"\n'; } >"$dir/long_string.json"
