@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 
 #include "brdfkit/montecarlo/checks.hpp"
@@ -37,7 +38,7 @@ void register_eval(CLI::App& app, int& exit_code) {
                        {"f", rgb_json(t.f)},         {"D", t.d},
                        {"G", t.g},                   {"F", rgb_json(t.fresnel)},
                        {"diffuse", rgb_json(t.diffuse)}, {"specular", rgb_json(t.specular)}};
-      std::cout << j.dump(2) << "\n";
+      std::cout << json_text(j);
     } else {
       std::cout << brdf->name() << ": " << describe(brdf->material().params) << "\n"
                 << "wi = " << rgb_text(wi) << "  wo = " << rgb_text(wo) << "\n"
@@ -73,6 +74,9 @@ void register_albedo(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
   cmd->add_flag("--json", a->json, "write one JSON document to stdout");
   cmd->callback([a, &exit_code] {
+    // CLI::Range lets nan through (it compares false with both ends)
+    if (!(a->theta >= 0 && a->theta <= 90)) throw UsageError("--theta-o: expected degrees in [0, 90]");
+    if (!(std::abs(a->phi) <= 360)) throw UsageError("--phi-o: expected degrees in [-360, 360]");
     auto brdf = load_analytic(a->file);
     const double d = math::kPi / 180;
     const Vec3<double> wo = spherical_direction(a->theta * d, a->phi * d);
@@ -80,7 +84,7 @@ void register_albedo(CLI::App& app, int& exit_code) {
     const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(
         *brdf, wo, brdf->material().params.model == Model::lambert ? 1.0 : brdf->width());
     if (a->json) {
-      std::cout << nlohmann::json{{"schema", "brdfkit.albedo/1"},
+      std::cout << json_text(nlohmann::json{{"schema", "brdfkit.albedo/1"},
                                   {"material", brdf->name()},
                                   {"theta_o_deg", a->theta},
                                   {"phi_o_deg", a->phi},
@@ -88,9 +92,7 @@ void register_albedo(CLI::App& app, int& exit_code) {
                                   {"std_error", rgb_json(e.std_error)},
                                   {"samples", e.n},
                                   {"quadrature", rgb_json(q.value)},
-                                  {"quadrature_error", rgb_json(q.std_error)}}
-                       .dump(2)
-                << "\n";
+                                  {"quadrature_error", rgb_json(q.std_error)}});
     } else {
       std::cout << brdf->name() << ": directional albedo at theta_o = " << a->theta << " deg\n";
       const char* ch[] = {"R", "G", "B"};

@@ -92,6 +92,9 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   if (r.has("name")) {
     if (!j.at("name").is_string()) r.fail("name", "expected a string, found " + type_name(j.at("name")));
     m.name = j.at("name").get<std::string>();
+    // a name is written into shader identifiers, report lines and measured-file headers
+    for (unsigned char c : m.name)
+      if (c < 0x20 || c == 0x7f) r.fail("name", "expected a name on one line, found a control character");
   } else {
     m.name = std::filesystem::path(source).stem().string();
   }
@@ -193,22 +196,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
 }
 
 Material parse_material(std::string_view text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw InputError(source, "byte " + std::to_string(e.byte),
-                     std::string("invalid JSON: ") + e.what());
-  }
-  return material_from_json(j, source);
+  return material_from_json(detail::parse_json(text, source), source);
 }
 
 Material load_material(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_material(s.str(), file.string());
+  return parse_material(read_input_file(file), file.string());
 }
 
 nlohmann::json material_to_json(const Material& m) {

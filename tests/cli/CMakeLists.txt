@@ -25,13 +25,14 @@ cli_test(wrong_type 2 "wrong_type.json: key \"fresnel.eta\": expected a number o
 cli_test(missing_key 2 "missing_key.json: key \"masking\": missing" -- ${BK} albedo ${BAD}/missing_key.json --theta-o 10)
 cli_test(invalid_json 2 "invalid_json.json: byte [0-9]+: invalid JSON" -- ${BK} check ${BAD}/invalid_json.json)
 cli_test(bad_option 2 "samples" -- ${BK} check ${M}/lambert_white.json --samples abc)
-cli_test(no_command 2 "subcommand" -- ${BK})
+cli_test(no_command 2 "Usage: brdfkit .*SUBCOMMAND" -- ${BK})
 cli_test(eval_terms 0 "D = .*G = .*F = " -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0.3,0,1 --wo -0.2,0.1,1)
 cli_test(eval_zero_direction 2 "--wi: the direction must be finite and non-zero" -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0,0,0 --wo 0,0,1)
 cli_test(eval_json 0 "\"schema\": \"brdfkit.eval/1\"" -- ${BK} eval ${M}/lambert_white.json --wi 0,0,1 --wo 0,1,1 --json)
 cli_test(albedo_lambert 0 "R  0.8 \\+- " -- ${BK} albedo ${M}/lambert_white.json --theta-o 40)
 cli_test(albedo_json 0 "\"std_error\"" -- ${BK} albedo ${M}/gold_beckmann_smith.json --theta-o 60 --json)
 cli_test(help 0 "check" -- ${BK} help check)
+cli_test(help_lists_commands 0 "render +Rasterize a scene" -- ${BK} help)
 cli_test(version 0 "brdfkit 0" -- ${BK} --version)
 
 add_test(NAME cli.check_json COMMAND ${CMAKE_COMMAND} -DBRDFKIT=${BK} -DMATERIAL=${M}/red_plastic.json
@@ -107,3 +108,78 @@ add_test(NAME cli.render_bad_input_writes_nothing
          COMMAND sh -c "rm -f \"$2\" \"$3\"; \"$1\" render \"$4\" -o \"$2\"; rc=$?; [ $rc -eq 2 ] && [ ! -e \"$2\" ] && [ ! -e \"$3\" ]"
                  sh ${BK} ${OUT}/nothing.exr ${OUT}/nothing.png ${BAD}/bad_scene.json)
 set_tests_properties(cli.render_bad_input_writes_nothing PROPERTIES LABELS quick)
+
+# Hostile input (issue 10): every reader fails with exit 2, naming the file and the place, and a
+# failed run leaves every existing output as it was.
+set(KEEPS ${CMAKE_CURRENT_SOURCE_DIR}/keeps.sh)
+set(HOSTILE ${OUT}/hostile)
+add_test(NAME cli.hostile_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_hostile.sh ${HOSTILE})
+set_tests_properties(cli.hostile_inputs PROPERTIES LABELS quick FIXTURES_SETUP hostile)
+function(hostile_test name code regex)
+  cli_test(${name} ${code} ${regex} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED hostile)
+endfunction()
+hostile_test(deep_material_fit 2 "deep_fit.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} check ${HOSTILE}/deep_fit.json)
+hostile_test(deep_scene_material 2 "deep_scene.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} render ${HOSTILE}/deep_scene.json -o ${OUT}/x.exr)
+cli_test(json_number_overflow 2 "number_overflow.json: byte 28: the number 1e400 is outside the range of a double" -- ${BK} check ${BAD}/number_overflow.json)
+cli_test(scene_number_overflow 2 "scene_number_overflow.json: byte [0-9]+: the number -1e400 is outside" -- ${BK} render ${BAD}/scene_number_overflow.json -o ${OUT}/x.exr)
+cli_test(scene_uint_above_int64 2 "scene_huge_width.json: key \"camera.width\": expected an integer in \\[1, 8192\\], found 18446744073709551516" -- ${BK} render ${BAD}/scene_huge_width.json -o ${OUT}/x.exr)
+cli_test(json_directory 2 "bad: is a directory, expected a file" -- ${BK} check ${BAD})
+hostile_test(fit_file_long_line 2 "long_line.fit: line 1, column [0-9]+: expected \"name = Aggregate" -- ${BK} import ${HOSTILE}/long_line.fit --list)
+hostile_test(fit_file_long_name 2 "long_name.fit: line 1, column [0-9]+: expected \"name = Aggregate" -- ${BK} import ${HOSTILE}/long_name.fit --list)
+cli_test(fit_file_bad_number 2 "bad_number.fit: line 2, column 55: expected a finite number, found \"--\"" -- ${BK} import ${BAD}/bad_number.fit --list)
+cli_test(fit_file_overflow 2 "overflow_number.fit: line 1, column [0-9]+: expected a finite number, found \"1e999\"" -- ${BK} import ${BAD}/overflow_number.fit blue-acrylic)
+cli_test(fit_file_empty 2 "empty.fit: no materials in the file" -- ${BK} import ${BAD}/empty.fit --list)
+# D14-D16: a run that fails after writing its first output keeps every existing output
+function(keeps_test name code regex files)
+  add_test(NAME cli.${name} COMMAND ${KEEPS} ${code} ${regex} ${files} ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS quick)
+endfunction()
+keeps_test(render_png_fails_keeps_exr 2 "cannot write .*no_such_dir/x.png" ${OUT}/keep_render.exr
+           -- ${BK} render sphere_point --width 32 --height 24 -o ${OUT}/keep_render.exr --png ${OUT}/no_such_dir/x.png)
+keeps_test(glsl_fragment_fails_keeps_vertex 2 "cannot write .*no_such_dir/x.frag" ${OUT}/keep.vert
+           -- ${BK} glsl --scene sphere_point --vertex ${OUT}/keep.vert -o ${OUT}/no_such_dir/x.frag)
+keeps_test(fit_image_fails_keeps_material 2 "cannot write .*no_such_dir/r" ${OUT}/keep_fit.json
+           -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/keep_fit.json --image ${OUT}/no_such_dir/r)
+set_tests_properties(cli.fit_image_fails_keeps_material PROPERTIES FIXTURES_REQUIRED rp_astm)
+# measured readers: nothing out of range is read silently
+cli_test(astm_nan_wavelength 2 "nan_wavelength.astm: line 3: VARS: spectral column \"nannm\": expected a wavelength in \\[360, 830\\] nm" -- ${BK} check ${BAD}/nan_wavelength.astm)
+cli_test(astm_infrared_wavelength 2 "infrared_wavelength.astm: line 3: VARS: spectral column \"900nm\"" -- ${BK} check ${BAD}/infrared_wavelength.astm)
+cli_test(astm_duplicate_wavelength 2 "duplicate_wavelength.astm: line 3: VARS: spectral column \"500nm\" appears twice" -- ${BK} check ${BAD}/duplicate_wavelength.astm)
+cli_test(astm_angle_out_of_range 2 "angle_out_of_range.astm: line 4: column \"theta_s\": angle 1e300 rad out of range" -- ${BK} check ${BAD}/angle_out_of_range.astm)
+cli_test(astm_num_points_junk 2 "num_points_junk.astm: line 2: NUM_POINTS: expected a count >= 0, found \"2abc\"" -- ${BK} check ${BAD}/num_points_junk.astm)
+cli_test(alta_dim_overflow 2 "dim_overflow.alta: line 1: #DIM: expected" -- ${BK} check ${BAD}/dim_overflow.alta)
+cli_test(alta_dim_dout2 2 "dim_dout2.alta: line 1: #DIM: expected .*dout 1 \\(grey\\) or 3 \\(RGB\\)" -- ${BK} check ${BAD}/dim_dout2.alta)
+cli_test(alta_rgb_one_column 2 "rgb_one_column.alta: line 4: #PARAM_OUT RGB_COLOR with #DIM dout 1" -- ${BK} check ${BAD}/rgb_one_column.alta)
+cli_test(alta_cos_out_of_range 2 "cos_out_of_range.alta: line 5: column 1: COS_TH 1.5 is outside \\[-1, 1\\]" -- ${BK} check ${BAD}/cos_out_of_range.alta)
+cli_test(material_name_newline 2 "name_newline.json: key \"name\": expected a name on one line" -- ${BK} measure ${BAD}/name_newline.json --grid astm-like -o ${OUT}/injected.astm)
+# options: nan, junk after a number and unbounded sizes are usage errors
+cli_test(albedo_phi_nan 2 "--phi-o: expected degrees in \\[-360, 360\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o 10 --phi-o nan)
+cli_test(albedo_theta_nan 2 "--theta-o: expected degrees in \\[0, 90\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o nan)
+cli_test(measure_random_unbounded 2 "random:N needs a positive integer N up to 100000000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid random:100000000000 -o ${OUT}/x.csv)
+cli_test(fit_robust_junk 2 "robust loss \"huber:0.5junk\": the scale must be a finite number > 0" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:0.5junk)
+cli_test(fit_robust_inf 2 "robust loss \"huber:inf\": the scale must be a finite number > 0" "pink-felt" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:inf)
+# D4: the environment's size is checked from its header, before its pixels are allocated
+cli_test(render_huge_environment 2 "huge_header.ppm: header: the image is 60000 x 60000 with 3 channels. at most 16384 x 16384" -- ${BK} render ${BAD}/scene_huge_environment.json -o ${OUT}/x.exr)
+# D17: a file name that is not UTF-8 is written with U+FFFD in --json instead of throwing
+add_test(NAME cli.check_json_non_utf8_name
+         COMMAND sh -c "f=\"$1/bad$(printf '\\377')name.json\"; cp \"$2\" \"$f\" && \"$3\" check \"$f\" --json --samples 20000 | grep -q '\"schema\"'"
+                 sh ${OUT} ${M}/lambert_white.json ${BK})
+set_tests_properties(cli.check_json_non_utf8_name PROPERTIES LABELS quick)
+# D13, D27: OBJ values that are not numbers, and vw lines, are refused before tinyobjloader
+cli_test(obj_nan_vertex 2 "nan_vertex.obj: line 2: v value 3: expected a finite number, found \"nan\"" -- ${BK} render ${BAD}/scene_nan_vertex.json -o ${OUT}/x.exr)
+cli_test(obj_vw_line 2 "joint.obj: line 4: vw \\(skin weight\\) lines are not supported" -- ${BK} render ${BAD}/scene_joint.json -o ${OUT}/x.exr)
+# scene paths stay in the scene's folder and the data directory unless --allow-paths-outside
+cli_test(scene_path_outside 2 "scene_outside.json: key \"materials.white\": the path /etc/passwd is outside the scene's folder and the data directory" -- ${BK} render ${BAD}/scene_outside.json -o ${OUT}/x.exr)
+cli_test(scene_path_dotdot 2 "scene_dotdot.json: key \"objects\\[0\\].file\": the path ../../data/tetrahedron.obj is outside" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json)
+cli_test(scene_path_allowed_outside 2 "passwd: byte [0-9]+: invalid JSON" -- ${BK} render ${BAD}/scene_outside.json --allow-paths-outside -o ${OUT}/x.exr)
+cli_test(scene_path_allowed_dotdot 0 "bk_" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json --allow-paths-outside)
+find_program(STRACE strace)
+if(STRACE)  # an OBJ's mtllib line opens no file (brdfkit's materials come from the scene)
+  add_test(NAME cli.obj_mtllib_opens_nothing
+           COMMAND sh -c "\"$1\" -f -e trace=open,openat -o \"$2\" \"$3\" render \"$4\" --width 32 --height 24 -o \"$5\" && ! grep -q probe.mtl \"$2\""
+                   sh ${STRACE} ${OUT}/mtllib.strace ${BK} ${BAD}/scene_mtllib.json ${OUT}/mtllib.exr)
+  set_tests_properties(cli.obj_mtllib_opens_nothing PROPERTIES LABELS quick)
+endif()
+# an error quotes at most a short excerpt of the file
+hostile_test(json_long_string_excerpt 2 "long_string.json: expected a JSON object, found the string \"a{39}\\.\\.\\. \\(100002 characters\\)$" -- ${BK} check ${HOSTILE}/long_string.json)
