@@ -38,7 +38,8 @@ BENCHMARK(BM_EnergyCheck)->Unit(benchmark::kMillisecond);
 // gonioreflectometer scan): 32,400 one-degree cells each go to the nearest measured direction.
 void BM_SolidAngleWeights(benchmark::State& st) {
   const AnalyticBrdf f(parse_material(kGold, "gold"));
-  measured::Table t = measured::measure(f, measured::parse_grid("random:" + std::to_string(st.range(0))), "bench");
+  measured::Table t =
+      measured::measure(f, measured::parse_grid("random:" + std::to_string(st.range(0))), "bench");
   for (auto& s : t.samples) s.wi = Vec3<double>(0, 0, 1);
   for (auto _ : st) measured::assign_solid_angle_weights(t);
   st.SetItemsProcessed(st.iterations() * st.range(0));

@@ -3,8 +3,8 @@
 // variant against the CPU reference; and shadow-map resolution / PCF size against error and time.
 //   build/bench/bench_render
 // Each iteration rasterizes 5 frames and reports their median (the first includes llvmpipe's JIT).
-#include <algorithm>
 #include <benchmark/benchmark.h>
+#include <algorithm>
 
 #include <cstdio>
 #include <map>
@@ -131,7 +131,11 @@ void BM_ShadowMap(benchmark::State& state) {
 const bool registered = [] {
   for (const auto& n : builtin_scene_names()) {
     benchmark::RegisterBenchmark(("BM_Frame/" + n).c_str(), BM_Frame, n)->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
-    benchmark::RegisterBenchmark(("BM_FullOverPruned/" + n).c_str(), BM_FullOverPruned, n)->DenseRange(1, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(5);
+    benchmark::RegisterBenchmark(("BM_FullOverPruned/" + n).c_str(), BM_FullOverPruned, n)
+        ->DenseRange(1, 2)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(5);
   }
   benchmark::RegisterBenchmark("BM_ShadowMap", BM_ShadowMap)
       ->ArgsProduct({{256, 512, 1024, 2048, 4096}, {1, 3, 5}})

@@ -85,7 +85,8 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
   std::vector<std::vector<std::string>> rows{{"check", "result", "value", "sigma", "threshold"}};
   for (const auto& c : r.checks) {
     std::string result = c.state();
-    if (!c.skipped && !c.inconclusive && !c.expected_pass) result += c.ok() ? " (expected)" : " (UNEXPECTED)";
+    if (!c.skipped && !c.inconclusive && !c.expected_pass)
+      result += c.ok() ? " (expected)" : " (UNEXPECTED)";
     rows.push_back({c.name, result, c.skipped ? "-" : format_number(c.value, 8),
                     c.skipped ? "-" : format_number(c.std_error, 3),
                     c.skipped ? "-" : format_number(c.threshold, 6)});
@@ -123,9 +124,10 @@ void register_check(CLI::App& app, int& exit_code) {
                   "(each estimate is refined to sigma x 3 / (k + t_0.99))")
       ->check(CLI::Range(1e-7, 1e-1))
       ->capture_default_str();
-  cmd->add_option("--energy-budget", a->energy_budget,
-                  "samples per replicate (16 replicates) the energy check may spend on one incidence "
-                  "angle; short of its sigma by then, the check is inconclusive")
+  cmd->add_option(
+         "--energy-budget", a->energy_budget,
+         "samples per replicate (16 replicates) the energy check may spend on one incidence "
+         "angle; short of its sigma by then, the check is inconclusive")
       ->check(CLI::Range(std::size_t{256}, std::size_t{1} << 26))
       ->capture_default_str();
   cmd->add_option("--sampling", a->sampling, "specular sampling: auto | d | visible")
@@ -201,7 +203,8 @@ void register_check(CLI::App& app, int& exit_code) {
       if (many.size() == 1)
         std::cout << json_text(many[0]);
       else
-        std::cout << json_text(nlohmann::json{{"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}});
+        std::cout << json_text(nlohmann::json{
+            {"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}});
     }
     exit_code = all_ok ? kExitOk : kExitCheckFailed;
   });

@@ -75,7 +75,8 @@ void register_albedo(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", a->json, "write one JSON document to stdout");
   cmd->callback([a, &exit_code] {
     // CLI::Range lets nan through (it compares false with both ends)
-    if (!(a->theta >= 0 && a->theta <= 90)) throw UsageError("--theta-o: expected degrees in [0, 90]");
+    if (!(a->theta >= 0 && a->theta <= 90))
+      throw UsageError("--theta-o: expected degrees in [0, 90]");
     if (!(std::abs(a->phi) <= 360)) throw UsageError("--phi-o: expected degrees in [-360, 360]");
     auto brdf = load_analytic(a->file);
     const double d = math::kPi / 180;
@@ -85,14 +86,14 @@ void register_albedo(CLI::App& app, int& exit_code) {
         *brdf, wo, brdf->material().params.model == Model::lambert ? 1.0 : brdf->width());
     if (a->json) {
       std::cout << json_text(nlohmann::json{{"schema", "brdfkit.albedo/1"},
-                                  {"material", brdf->name()},
-                                  {"theta_o_deg", a->theta},
-                                  {"phi_o_deg", a->phi},
-                                  {"albedo", rgb_json(e.value)},
-                                  {"std_error", rgb_json(e.std_error)},
-                                  {"samples", e.n},
-                                  {"quadrature", rgb_json(q.value)},
-                                  {"quadrature_error", rgb_json(q.std_error)}});
+                                            {"material", brdf->name()},
+                                            {"theta_o_deg", a->theta},
+                                            {"phi_o_deg", a->phi},
+                                            {"albedo", rgb_json(e.value)},
+                                            {"std_error", rgb_json(e.std_error)},
+                                            {"samples", e.n},
+                                            {"quadrature", rgb_json(q.value)},
+                                            {"quadrature_error", rgb_json(q.std_error)}});
     } else {
       std::cout << brdf->name() << ": directional albedo at theta_o = " << a->theta << " deg\n";
       const char* ch[] = {"R", "G", "B"};

@@ -6,16 +6,16 @@
 #include <iostream>
 
 #include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/sha256.hpp"
 #include "brdfkit/fit/slice.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/merl.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
-#include "commands.hpp"
 #include "brdfkit/render/image_io.hpp"
+#include "commands.hpp"
 #include "output.hpp"
 
 namespace brdfkit::cli {
@@ -185,7 +185,8 @@ void register_fit(CLI::App& app, int& exit_code) {
       sj["material"] = params_json(fit::unpack(templ.params, s.params));
       fj["starts"].push_back(sj);
     }
-    fj["energy_check"] = {{"state", energy.state()}, {"passed", energy.passed}, {"max_energy", energy.value}, {"std_error", energy.std_error},
+    fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
+                          {"max_energy", energy.value},    {"std_error", energy.std_error},
                           {"threshold", energy.threshold}, {"detail", energy.detail}};
     r.material.fit = fj;
     const nlohmann::json out = material_to_json(r.material);
@@ -261,7 +262,8 @@ void register_fit(CLI::App& app, int& exit_code) {
                    "this model "
                    "cannot explain the data\n";
     if (energy.inconclusive)
-      std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail << "\n";
+      std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail
+                << "\n";
     else if (!energy.passed)
       std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
     else

@@ -1,8 +1,8 @@
 #include <iostream>
 
 #include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
 #include "brdfkit/glsl/codegen.hpp"
+#include "brdfkit/io.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
@@ -81,7 +81,8 @@ void register_glsl(CLI::App& app, int& exit_code) {
     }
     if (a->files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
     if (!a->vertex.empty() || a->max_error > 0 || a->full || a->allow_paths_outside)
-      throw UsageError("glsl: --vertex, --max-error, --full and --allow-paths-outside need --scene");
+      throw UsageError(
+          "glsl: --vertex, --max-error, --full and --allow-paths-outside need --scene");
     std::vector<Material> mats;
     for (const auto& f : a->files) mats.push_back(load_analytic(f)->material());
     std::string text;

@@ -19,8 +19,9 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
   std::error_code ec;
   const std::filesystem::path p(arg);
   if (p.extension() == ".json" || std::filesystem::exists(p, ec))
-    return render::load_scene(p, io::read_image,
-                              allow_paths_outside ? render::PathPolicy::anywhere : render::PathPolicy::confined);
+    return render::load_scene(
+        p, io::read_image,
+        allow_paths_outside ? render::PathPolicy::anywhere : render::PathPolicy::confined);
   for (const auto& n : render::builtin_scene_names())
     if (n == arg) return render::builtin_scene(n);
   std::string names;
@@ -104,7 +105,8 @@ void register_render(CLI::App& app, int& exit_code) {
     if (a->width) s.camera.width = a->width;
     if (a->height) s.camera.height = a->height;
     auto ctx = make_gl_context();
-    OutputTransaction outputs;  // every file of the run, or none (existing ones are kept on failure)
+    OutputTransaction
+        outputs;  // every file of the run, or none (existing ones are kept on failure)
     nlohmann::json report{{"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
 
     if (!a->samples_out.empty()) {

@@ -60,9 +60,15 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
   const double gi = g1(wi, h), go = g1(wo, h);
   double g2 = 0;
   switch (p.masking) {
-    case Masking::v_cavity: g2 = std::min(gi, go); break;
-    case Masking::smith_separable: g2 = gi * go; break;
-    case Masking::smith_correlated: g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0; break;
+    case Masking::v_cavity:
+      g2 = std::min(gi, go);
+      break;
+    case Masking::smith_separable:
+      g2 = gi * go;
+      break;
+    case Masking::smith_correlated:
+      g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0;
+      break;
   }
   const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * wi.z * wo.z;
   return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
@@ -92,9 +98,11 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
   const MaterialParams<double>& p = material_.params;
   if (u.x < p_spec_) {
     u.x = std::min(u.x / p_spec_, std::nextafter(1.0, 0.0));
-    const Vec3<double> h = sampling_ == SpecularSampling::visible ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
-                           : p.distribution == Distribution::gaussian ? sample_gaussian_d(u, p.alpha_x)
-                                                                       : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
+    const Vec3<double> h = sampling_ == SpecularSampling::visible
+                               ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
+                           : p.distribution == Distribution::gaussian
+                               ? sample_gaussian_d(u, p.alpha_x)
+                               : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
     s.wi = reflect_about(wo, h);
   } else {
     u.x = p_spec_ > 0 ? std::min((u.x - p_spec_) / (1 - p_spec_), std::nextafter(1.0, 0.0)) : u.x;

@@ -21,7 +21,8 @@ Rgb<double> MicrofacetView::composed(const Vec3<double>&, const Vec3<double>&) c
   return Rgb<double>(std::numeric_limits<double>::quiet_NaN());
 }
 
-double composition_condition(const MicrofacetView& m, const Vec3<double>& wi, const Vec3<double>& wo) {
+double composition_condition(const MicrofacetView& m, const Vec3<double>& wi,
+                             const Vec3<double>& wo) {
   constexpr double h = 1e-7;
   const Rgb<double> b = m.composed(wi, wo);
   Rgb<double> k(0);

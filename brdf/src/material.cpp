@@ -94,7 +94,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     m.name = j.at("name").get<std::string>();
     // a name is written into shader identifiers, report lines and measured-file headers
     for (unsigned char c : m.name)
-      if (c < 0x20 || c == 0x7f) r.fail("name", "expected a name on one line, found a control character");
+      if (c < 0x20 || c == 0x7f)
+        r.fail("name", "expected a name on one line, found a control character");
   } else {
     m.name = std::filesystem::path(source).stem().string();
   }

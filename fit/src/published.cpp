@@ -21,17 +21,21 @@ struct NganRow {
 };
 
 constexpr const char* kNganShape =
-    "expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), NganCookTorrance(albedo = [r, g, b], eta = f0, "
+    "expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), NganCookTorrance(albedo = [r, g, "
+    "b], eta = f0, "
     "roughness = m))\"";
 
 // One line of the file, read token by token (a std::regex here recursed once per character and
 // overflowed the stack on a long line, GCC bug 86164).
 class NganLine {
  public:
-  NganLine(std::string_view text, const std::filesystem::path& file, int line) : s_(text), file_(file), line_(line) {}
+  NganLine(std::string_view text, const std::filesystem::path& file, int line)
+      : s_(text), file_(file), line_(line) {}
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file_.string(), "line " + std::to_string(line_) + ", column " + std::to_string(pos_ + 1), what);
+    throw InputError(file_.string(),
+                     "line " + std::to_string(line_) + ", column " + std::to_string(pos_ + 1),
+                     what);
   }
   void skip_space() {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
@@ -44,8 +48,8 @@ class NganLine {
   std::string name() {
     skip_space();
     const std::size_t from = pos_;
-    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_' || s_[pos_] == '.' ||
-                                s_[pos_] == '-'))
+    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) ||
+                                s_[pos_] == '_' || s_[pos_] == '.' || s_[pos_] == '-'))
       ++pos_;
     if (pos_ == from) fail(kNganShape);
     return std::string(s_.substr(from, pos_ - from));
@@ -53,16 +57,19 @@ class NganLine {
   double number() {
     skip_space();
     const std::size_t from = pos_;
-    while (pos_ < s_.size() && (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '-' || s_[pos_] == '+' ||
-                                s_[pos_] == '.' || s_[pos_] == 'e' || s_[pos_] == 'E'))
+    while (pos_ < s_.size() &&
+           (std::isdigit(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '-' ||
+            s_[pos_] == '+' || s_[pos_] == '.' || s_[pos_] == 'e' || s_[pos_] == 'E'))
       ++pos_;
     const std::string token(s_.substr(from, pos_ - from));
     char* end = nullptr;
     errno = 0;
     const double v = token.empty() ? 0 : std::strtod(token.c_str(), &end);
-    if (token.empty() || end != token.c_str() + token.size() || !std::isfinite(v) || errno == ERANGE) {
+    if (token.empty() || end != token.c_str() + token.size() || !std::isfinite(v) ||
+        errno == ERANGE) {
       pos_ = from;
-      fail("expected a finite number, found \"" + excerpt(token.empty() ? s_.substr(from, 1) : std::string_view(token)) + "\"");
+      fail("expected a finite number, found \"" +
+           excerpt(token.empty() ? s_.substr(from, 1) : std::string_view(token)) + "\"");
     }
     return v;
   }
@@ -135,7 +142,8 @@ std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
     out.push_back(r);
   }
   if (out.empty())
-    throw InputError(file.string(), "", "no materials in the file (" + std::string(kNganShape) + " on each line)");
+    throw InputError(file.string(), "",
+                     "no materials in the file (" + std::string(kNganShape) + " on each line)");
   return out;
 }
 

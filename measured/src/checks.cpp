@@ -32,7 +32,8 @@ CheckResult skipped(const std::string& name, const std::string& why) {
 // For each live sample (indices into t.samples, all at one incidence), a lower bound of f over
 // its Voronoi cell: sqrt(f_j min_q f_q) over its k nearest others q by outgoing direction
 // (distance on the projected disk, buckets of about 4 samples so the search is O(n k)).
-std::vector<Rgb<double>> neighbourhood_minimum(const Table& t, const std::vector<std::size_t>& live, int k) {
+std::vector<Rgb<double>> neighbourhood_minimum(const Table& t, const std::vector<std::size_t>& live,
+                                               int k) {
   const std::size_t n = live.size();
   std::vector<Rgb<double>> out(n);
   const int g = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(n) / 4)));
@@ -51,7 +52,9 @@ std::vector<Rgb<double>> neighbourhood_minimum(const Table& t, const std::vector
     for (int ring = 0; ring <= g; ++ring) {
       for (int x = bx - ring; x <= bx + ring; ++x)
         for (int y = by - ring; y <= by + ring; ++y) {
-          if (x < 0 || y < 0 || x >= g || y >= g || (std::abs(x - bx) != ring && std::abs(y - by) != ring)) continue;
+          if (x < 0 || y < 0 || x >= g || y >= g ||
+              (std::abs(x - bx) != ring && std::abs(y - by) != ring))
+            continue;
           for (std::size_t q : grid[static_cast<std::size_t>(x) * g + y]) {
             if (q == j) continue;
             const Vec3<double>& b = t.samples[live[q]].wo;
@@ -265,7 +268,8 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
         if (e.energy[ch] > e.energy[c]) c = ch;
       const double m = e.energy[c], lower = std::max({e.lower.x, e.lower.y, e.lower.z});
       e.above_one = lower > 1 + o.energy_allowance;
-      const std::string at = num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
+      const std::string at =
+          num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
       if (e.above_one) above += (above.empty() ? "" : ", ") + at;
       else if (m > 1 + o.energy_allowance) uncertain += (uncertain.empty() ? "" : ", ") + at;
       if (m > worst) {
@@ -281,13 +285,20 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       r.threshold = 1 + o.energy_allowance;
       r.passed = above.empty() && uncertain.empty();
       r.inconclusive = above.empty() && !uncertain.empty();
-      r.rule = "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails if the lower "
-               "bound (each cell at sqrt(f x the smallest f of its " + std::to_string(o.energy_neighbours) +
-               " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if E does "
-               "but the bound does not";
+      r.rule =
+          "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails "
+          "if the lower "
+          "bound (each cell at sqrt(f x the smallest f of its " +
+          std::to_string(o.energy_neighbours) +
+          " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if "
+          "E does "
+          "but the bound does not";
       r.detail = std::to_string(tested) + " incidence directions" +
                  (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
-                 (uncertain.empty() ? "" : "; above 1 only by cells whose neighbours are lower (unresolved peaks) at theta_i = " + uncertain);
+                 (uncertain.empty() ? ""
+                                    : "; above 1 only by cells whose neighbours are lower "
+                                      "(unresolved peaks) at theta_i = " +
+                                          uncertain);
       rep.checks.push_back(r);
     }
   }

@@ -20,7 +20,9 @@ Vec3<double> dir(double theta, double phi) {
   return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
 }
 
-std::string excerpt(const std::string& s) { return s.size() <= 32 ? s : s.substr(0, 32) + "..."; }
+std::string excerpt(const std::string& s) {
+  return s.size() <= 32 ? s : s.substr(0, 32) + "...";
+}
 
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r\n");
@@ -43,24 +45,28 @@ double number(const std::string& cell, const std::string& file, int line, const 
   try {
     v = std::stod(cell, &used);
   } catch (const std::exception&) {
-    throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
+    throw InputError(
+        file, "line " + std::to_string(line),
+        "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   }
   if (used != cell.size())
-    throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
+    throw InputError(
+        file, "line " + std::to_string(line),
+        "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   if (!std::isfinite(v))
-    throw InputError(file, "line " + std::to_string(line), "column \"" + excerpt(column) + "\": " + excerpt(cell) + " is not finite");
+    throw InputError(file, "line " + std::to_string(line),
+                     "column \"" + excerpt(column) + "\": " + excerpt(cell) + " is not finite");
   return v;
 }
 
 // An angle cell, in the file's unit: finite and within one turn either way.
-double angle(const std::string& cell, double scale, const char* unit, const std::string& file, int line,
-             const std::string& column) {
+double angle(const std::string& cell, double scale, const char* unit, const std::string& file,
+             int line, const std::string& column) {
   const double a = number(cell, file, line, column);
   if (std::abs(a * scale) > 2 * math::kPi + 1e-9)
     throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + column + "\": angle " + excerpt(cell) + unit + " out of range (at most one turn either way)");
+                     "column \"" + column + "\": angle " + excerpt(cell) + unit +
+                         " out of range (at most one turn either way)");
   return a;
 }
 
@@ -117,8 +123,10 @@ Table read_astm(const std::filesystem::path& path) {
       } catch (const std::exception&) {
         num_points = -2;
       }
-      if (num_points < 0 || used != value.size() || !std::isdigit(static_cast<unsigned char>(value[0])))
-        throw InputError(file, "line " + std::to_string(line_no), "NUM_POINTS: expected a count >= 0, found \"" + excerpt(value) + "\"");
+      if (num_points < 0 || used != value.size() ||
+          !std::isdigit(static_cast<unsigned char>(value[0])))
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "NUM_POINTS: expected a count >= 0, found \"" + excerpt(value) + "\"");
     }
     if (key.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_0123456789") != std::string::npos)
       throw InputError(file, "line " + std::to_string(line_no),
@@ -145,9 +153,11 @@ Table read_astm(const std::filesystem::path& path) {
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used != nm.size() || !std::isdigit(static_cast<unsigned char>(nm[0])) || !(w >= 360 && w <= 830))
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "VARS: spectral column \"" + excerpt(v) + "\": expected a wavelength in [360, 830] nm");
+      if (used != nm.size() || !std::isdigit(static_cast<unsigned char>(nm[0])) ||
+          !(w >= 360 && w <= 830))
+        throw InputError(
+            file, "line " + std::to_string(line_no),
+            "VARS: spectral column \"" + excerpt(v) + "\": expected a wavelength in [360, 830] nm");
       if (std::find(wavelengths.begin(), wavelengths.end(), w) != wavelengths.end())
         throw InputError(file, "line " + std::to_string(line_no),
                          "VARS: spectral column \"" + excerpt(v) + "\" appears twice");
@@ -157,7 +167,8 @@ Table read_astm(const std::filesystem::path& path) {
     }
   }
   if (!wavelengths.empty() && !spectral)
-    throw InputError(file, "line " + std::to_string(line_no), "VARS: spectral NNNnm columns mixed with other value columns");
+    throw InputError(file, "line " + std::to_string(line_no),
+                     "VARS: spectral NNNnm columns mixed with other value columns");
   enum { kSpectral, kRgb, kXyz, kGrey } mode;
   if (spectral) {
     mode = kSpectral;
@@ -221,8 +232,10 @@ Table read_astm(const std::filesystem::path& path) {
 void write_astm(const Table& t, const std::filesystem::path& path) {
   std::ostringstream o;
   o.precision(10);
-  o << "LAB_NAME brdfkit virtual gonioreflectometer\nSAMPLE_NAME " << (t.description.empty() ? "brdfkit" : one_line(t.description))
-    << "\nMEAS_NAME BRDF\nNUM_POINTS " << t.samples.size() << "\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n";
+  o << "LAB_NAME brdfkit virtual gonioreflectometer\nSAMPLE_NAME "
+    << (t.description.empty() ? "brdfkit" : one_line(t.description))
+    << "\nMEAS_NAME BRDF\nNUM_POINTS " << t.samples.size()
+    << "\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n";
   for (const auto& s : t.samples) {
     const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
     o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) << "," << std::atan2(s.wi.y, s.wi.x) << ","
@@ -290,7 +303,8 @@ Table read_csv(const std::filesystem::path& path) {
                        "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
     double a[7];
     const double scale = degrees ? math::kPi / 180 : 1.0;
-    for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], scale, degrees ? " deg" : " rad", file, line_no, names[k]);
+    for (int k = 0; k < 4; ++k)
+      a[k] = angle(cells[k], scale, degrees ? " deg" : " rad", file, line_no, names[k]);
     for (int k = 4; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
     Sample s;
     s.wi = dir(a[0] * scale, a[1] * scale);
@@ -342,8 +356,9 @@ Table read_alta(const std::filesystem::path& path) {
       if (key == "DIM") {
         std::string extra;
         if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))
-          throw InputError(file, "line " + std::to_string(line_no),
-                           "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
+          throw InputError(
+              file, "line " + std::to_string(line_no),
+              "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
       } else if (key == "PARAM_IN") {
         s >> pin;
         if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
@@ -367,9 +382,10 @@ Table read_alta(const std::filesystem::path& path) {
       t.description += (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
     }
     if ((pout == "RGB_COLOR") != (dout == 3))
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "#PARAM_OUT " + pout + " with #DIM dout " + std::to_string(dout) +
-                           ": RGB_COLOR has 3 output columns, INV_STERADIAN and INV_STERADIAN_COSINE_FACTOR 1");
+      throw InputError(
+          file, "line " + std::to_string(line_no),
+          "#PARAM_OUT " + pout + " with #DIM dout " + std::to_string(dout) +
+              ": RGB_COLOR has 3 output columns, INV_STERADIAN and INV_STERADIAN_COSINE_FACTOR 1");
     const int need_in = pin == "COS_TH" ? 1 : 3;
     if (din != need_in)
       throw InputError(file, "line " + std::to_string(line_no),
@@ -384,7 +400,8 @@ Table read_alta(const std::filesystem::path& path) {
     Sample smp;
     if (pin == "COS_TH") {
       if (!(v[0] >= -1 && v[0] <= 1))
-        throw InputError(file, "line " + std::to_string(line_no), "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
       const double th = std::acos(v[0]);
       smp.wi = smp.wo = dir(th, 0);
     } else {
@@ -424,7 +441,8 @@ namespace {
 // 3-d tree, so that N samples cost O((cells + N) log N) instead of O(cells N).
 class NearestDirection {
  public:
-  explicit NearestDirection(std::vector<Vec3<double>> points) : p_(std::move(points)), order_(p_.size()) {
+  explicit NearestDirection(std::vector<Vec3<double>> points)
+      : p_(std::move(points)), order_(p_.size()) {
     for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
     build(0, order_.size(), 0);
   }
@@ -442,7 +460,8 @@ class NearestDirection {
   void build(std::size_t lo, std::size_t hi, int axis) {
     if (hi - lo <= kLeaf) return;
     const std::size_t mid = lo + (hi - lo) / 2;
-    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo), order_.begin() + static_cast<std::ptrdiff_t>(mid),
+    std::nth_element(order_.begin() + static_cast<std::ptrdiff_t>(lo),
+                     order_.begin() + static_cast<std::ptrdiff_t>(mid),
                      order_.begin() + static_cast<std::ptrdiff_t>(hi),
                      [&](std::size_t a, std::size_t b) { return p_[a][axis] < p_[b][axis]; });
     build(lo, mid, (axis + 1) % 3);
@@ -455,7 +474,8 @@ class NearestDirection {
     if (dt > best_dot || (dt == best_dot && k < best)) best_dot = dt, best = k;
   }
 
-  void search(std::size_t lo, std::size_t hi, int axis, const Vec3<double>& d, std::size_t& best, double& best_dot) const {
+  void search(std::size_t lo, std::size_t hi, int axis, const Vec3<double>& d, std::size_t& best,
+              double& best_dot) const {
     if (hi - lo <= kLeaf) {
       for (std::size_t i = lo; i < hi; ++i) consider(order_[i], d, best, best_dot);
       return;
@@ -464,13 +484,17 @@ class NearestDirection {
     consider(order_[mid], d, best, best_dot);
     const double gap = d[axis] - p_[order_[mid]][axis];
     const int next = (axis + 1) % 3;
-    if (gap < 0) search(lo, mid, next, d, best, best_dot);
-    else search(mid + 1, hi, next, d, best, best_dot);
+    if (gap < 0)
+      search(lo, mid, next, d, best, best_dot);
+    else
+      search(mid + 1, hi, next, d, best, best_dot);
     // a point across the plane is at least |gap| away, so its dot is at most 1 - gap^2 / 2
     // (for unit vectors; the 1e-9 covers their rounding)
     if (gap * gap <= 2 + 1e-9 - 2 * best_dot) {
-      if (gap < 0) search(mid + 1, hi, next, d, best, best_dot);
-      else search(lo, mid, next, d, best, best_dot);
+      if (gap < 0)
+        search(mid + 1, hi, next, d, best, best_dot);
+      else
+        search(lo, mid, next, d, best, best_dot);
     }
   }
 

@@ -50,9 +50,11 @@ GonioOptions parse_grid(const std::string& text) {
     }
     // the cap keeps a typo from allocating until the machine runs out of memory (MERL is 1.46e6)
     constexpr long kMaxRandom = 100'000'000;
-    if (used == 0 || used != text.size() - 7 || n < 1 || n > kMaxRandom || !std::isdigit(static_cast<unsigned char>(text[7])))
-      throw std::invalid_argument("--grid random:N needs a positive integer N up to 100000000, found \"" +
-                                  (text.size() <= 40 ? text : text.substr(0, 40) + "...") + "\"");
+    if (used == 0 || used != text.size() - 7 || n < 1 || n > kMaxRandom ||
+        !std::isdigit(static_cast<unsigned char>(text[7])))
+      throw std::invalid_argument(
+          "--grid random:N needs a positive integer N up to 100000000, found \"" +
+          (text.size() <= 40 ? text : text.substr(0, 40) + "...") + "\"");
     o.random_count = static_cast<std::size_t>(n);
   } else {
     throw std::invalid_argument("--grid: expected merl, astm-like or random:N, found \"" + text + "\"");

@@ -91,9 +91,8 @@ bool CheckReport::ok() const {
 }
 
 std::vector<std::string> check_names() {
-  return {"finite_nonnegative", "reciprocity",   "composition", "isotropy",
-          "anisotropic_symmetry", "d_normalization", "white_furnace", "energy",
-          "chi2", "sample_weights"};
+  return {"finite_nonnegative", "reciprocity",   "composition", "isotropy", "anisotropic_symmetry",
+          "d_normalization",    "white_furnace", "energy",      "chi2",     "sample_weights"};
 }
 
 CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o) {
@@ -127,8 +126,8 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   Pcg32 rng(derive_seed(o.seed, 13));
   // Per pair, the tolerance is C eps (1 + kappa): kappa is the pair's componentwise condition
   // number (a dot product near cos_d = 0, D's exponent and 1/G1 near grazing all show up in
-  // it) plus |ln f|. Two correct paths differ by rounding of that order; C = o.composition_ops bounds the
-  // rounding steps.
+  // it) plus |ln f|. Two correct paths differ by rounding of that order; C = o.composition_ops
+  // bounds the rounding steps.
   const double eps = std::numeric_limits<double>::epsilon();
   double worst = 0;
   std::string where;
@@ -152,19 +151,21 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
       worst = std::isnan(ratio) ? INFINITY : ratio;
       std::ostringstream s;
       s.precision(6);
-      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << "," << wo.y << ","
-        << wo.z << "): eval " << a.x << " vs composed " << b.x << ", relative difference " << d << ", kappa "
-        << kappa;
+      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << "," << wo.y
+        << "," << wo.z << "): eval " << a.x << " vs composed " << b.x << ", relative difference "
+        << d << ", kappa " << kappa;
       where = s.str();
     }
   }
   r.value = worst;
   r.threshold = 1;
   r.rule = "max over pairs of relative |eval(wi,wo) - f composed from d(), g1() and F| / (" +
-           num(o.composition_ops, 3) + " eps (1 + kappa)) <= 1, kappa the pair's componentwise condition number + |ln f|";
+           num(o.composition_ops, 3) +
+           " eps (1 + kappa)) <= 1, kappa the pair's componentwise condition number + |ln f|";
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) +
-             " random pairs, 20% grazing: eval() (and its fused fast path) against the general composition "
+             " random pairs, 20% grazing: eval() (and its fused fast path) against the general "
+             "composition "
              "whose d() and g1() the d_normalization and white_furnace checks integrate";
   r.detail += "; " + where;
   r.seconds = seconds_since(t0);
@@ -288,8 +289,8 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   int n_over = 0;
   for (double td : o.energy_theta_deg) {
     const Vec3<double> wi = spherical_direction(deg(td), 0.3);
-    const RgbEstimate e = adaptive_energy(f, wi, needed, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)),
-                                          o.energy_budget);
+    const RgbEstimate e = adaptive_energy(
+        f, wi, needed, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), o.energy_budget);
     evaluations += e.n;
     if (curve) curve->push_back({td, e});
     bool resolved = true;
@@ -298,8 +299,10 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
       const double s = finite ? e.std_error[c] : 0;
       const double thr = 1 + k * s + floor;
       const double margin = e.value[c] - thr;
-      if (margin > 0 || !finite) ++n_over;
-      else if (s > needed) resolved = false;
+      if (margin > 0 || !finite)
+        ++n_over;
+      else if (s > needed)
+        resolved = false;
       worst_sigma = std::max(worst_sigma, s);
       if (margin > worst_margin || !finite) {
         worst_margin = finite ? margin : INFINITY;
@@ -313,18 +316,21 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   }
   r.passed = worst_margin <= 0 && unresolved.empty();
   r.inconclusive = worst_margin <= 0 && !unresolved.empty();
-  r.rule = "max over theta and channel of E, the energy reflected for light from theta, "
-           "<= 1 + k sigma + 1e-6 (k = " + num(k, 3) + ", Student t, 15 dof, Sidak over " +
-           std::to_string(tests) + "), every sigma <= " + num(needed, 3) + " so that an excess of " +
-           num(3 * o.albedo_sigma, 3) + " is caught with probability " + num(o.power, 3);
+  r.rule =
+      "max over theta and channel of E, the energy reflected for light from theta, "
+      "<= 1 + k sigma + 1e-6 (k = " +
+      num(k, 3) + ", Student t, 15 dof, Sidak over " + std::to_string(tests) +
+      "), every sigma <= " + num(needed, 3) + " so that an excess of " +
+      num(3 * o.albedo_sigma, 3) + " is caught with probability " + num(o.power, 3);
   r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
              std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
   r.detail += "; worst at " + over;
   if (n_over) r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
                           " (angle, channel) estimates above the threshold";
   if (r.inconclusive)
-    r.detail += "; INCONCLUSIVE: sigma " + num(worst_sigma, 3) + " > " + num(needed, 3) + " after " +
-                std::to_string(16 * o.energy_budget) + " samples per angle at theta = " + unresolved + " deg";
+    r.detail += "; INCONCLUSIVE: sigma " + num(worst_sigma, 3) + " > " + num(needed, 3) +
+                " after " + std::to_string(16 * o.energy_budget) +
+                " samples per angle at theta = " + unresolved + " deg";
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -418,8 +424,10 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
     const Chi2Result c = chi2_test(f, wo, co);
     valid += c.valid_samples;
     const double p = c.failure.empty() || c.inconclusive ? c.p_value : 0;
-    if (c.inconclusive) untested += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
-    else if (!c.failure.empty()) failures += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
+    if (c.inconclusive)
+      untested += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
+    else if (!c.failure.empty())
+      failures += " theta_o " + num(o.chi2_theta_deg[i], 3) + ": " + c.failure + ";";
     if (p < min_p || i == 0) {
       min_p = std::min(min_p, p);
       if (p == min_p)
@@ -436,13 +444,16 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
   chi.detail = std::to_string(m) + " x " + std::to_string(o.samples) + " samples, " +
                std::to_string(co.theta_bins) + " x " + std::to_string(co.phi_bins) +
                " cells in lobe-scaled half-vector coordinates; " + chi.detail +
-               (failures.empty() ? "" : ";" + failures) + (untested.empty() ? "" : "; INCONCLUSIVE:" + untested);
+               (failures.empty() ? "" : ";" + failures) +
+               (untested.empty() ? "" : "; INCONCLUSIVE:" + untested);
   chi.seconds = seconds_since(t0);
   w.value = worst_w;
   w.threshold = 1e-9;
   w.passed = worst_w <= w.threshold;
-  w.rule = "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9, f from the "
-           "general composition where the BRDF has one (else eval())";
+  w.rule =
+      "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9, f from "
+      "the "
+      "general composition where the BRDF has one (else eval())";
   w.detail = std::to_string(valid) + " valid samples of the chi2 runs";
   return {chi, w};
 }

@@ -54,7 +54,8 @@ struct CellIntegrator {
   }
 
   // adaptive quadrisection where the pdf is sharp or cut by the horizon
-  double integrate(double c0, double c1, double p0, double p1, double coarse, int depth, int min_depth = 0) const {
+  double integrate(double c0, double c1, double p0, double p1, double coarse, int depth,
+                   int min_depth = 0) const {
     const double cm = 0.5 * (c0 + c1), pm = 0.5 * (p0 + p1);
     const double a = rule(c0, cm, p0, pm), b = rule(cm, c1, p0, pm);
     const double c = rule(c0, cm, pm, p1), d = rule(cm, c1, pm, p1);
@@ -62,8 +63,10 @@ struct CellIntegrator {
     if (depth >= std::max(7, min_depth) ||
         (depth >= min_depth && std::abs(fine - coarse) <= std::max(abs_tol, 1e-7 * std::abs(fine))))
       return fine;
-    return integrate(c0, cm, p0, pm, a, depth + 1, min_depth) + integrate(cm, c1, p0, pm, b, depth + 1, min_depth) +
-           integrate(c0, cm, pm, p1, c, depth + 1, min_depth) + integrate(cm, c1, pm, p1, d, depth + 1, min_depth);
+    return integrate(c0, cm, p0, pm, a, depth + 1, min_depth) +
+           integrate(cm, c1, p0, pm, b, depth + 1, min_depth) +
+           integrate(c0, cm, pm, p1, c, depth + 1, min_depth) +
+           integrate(cm, c1, pm, p1, d, depth + 1, min_depth);
   }
 };
 

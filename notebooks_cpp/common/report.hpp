@@ -38,7 +38,8 @@ inline std::string source_commit() {
   std::string c = run("git -C '" + dir + "' rev-parse --short HEAD 2>/dev/null");
   if (c.empty()) return "unknown (not a git checkout)";
   // the reports themselves change while the notebooks run: they do not count as changes
-  if (!run("git -C '" + dir + "' status --porcelain --untracked-files=no -- . ':!notebooks_cpp/*/report' 2>/dev/null")
+  if (!run("git -C '" + dir +
+           "' status --porcelain --untracked-files=no -- . ':!notebooks_cpp/*/report' 2>/dev/null")
            .empty())
     c += " + uncommitted changes";
   return c;

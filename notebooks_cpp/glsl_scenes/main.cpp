@@ -130,9 +130,11 @@ int main(int argc, char** argv) {
       image(rep, "fitted_" + file, img.color, label + ": raster; interior rel RMS vs reference " + num(e.rel_rms, 3));
       // the tolerance Raster.BuiltInScenesMatchTheReference holds the built-in scenes to
       const bool over = e.rel_rms > 5e-3 || e.p99 > 2e-2;
-      rep.md() << "*" << label << "*: " << describe(m.params) << "; raster vs reference interior rel RMS " << num(e.rel_rms, 3)
-               << ", p99 " << num(e.p99, 3)
-               << (over ? " — **outside the test suite's tolerance for the built-in scenes (rel RMS <= 5e-3, p99 <= 2e-2); "
+      rep.md() << "*" << label << "*: " << describe(m.params)
+               << "; raster vs reference interior rel RMS " << num(e.rel_rms, 3) << ", p99 "
+               << num(e.p99, 3)
+               << (over ? " — **outside the test suite's tolerance for the built-in scenes (rel "
+                          "RMS <= 5e-3, p99 <= 2e-2); "
                           "no test covers this material**"
                         : "")
                << "\n\n";
@@ -176,12 +178,18 @@ int main(int argc, char** argv) {
   }
 
   // 4. pruning
-  rep.md() << "## 4. Pruning the scene's shader\n\nFull: what a generic renderer ships (4 point + 4 directional slots with "
-              "uniform counts, shadow code for every slot, the environment compiled in, every material). Pruned: only what "
-              "the scene uses. With `--max-error E` (`brdfkit glsl --scene NAME --max-error E`) a swap is kept only where the "
-              "largest change over the scene's own shading points (from its G-buffer), relative to the material's peak "
-              "radiance, stays within E. Each frame time is the median of 5 frames; \"full / this\" is the median over 5 "
-              "interleaved (full, pruned) renders of their ratio. `build/bench/bench_render` measures the same with Google "
+  rep.md() << "## 4. Pruning the scene's shader\n\nFull: what a generic renderer ships (4 point + "
+              "4 directional slots with "
+              "uniform counts, shadow code for every slot, the environment compiled in, every "
+              "material). Pruned: only what "
+              "the scene uses. With `--max-error E` (`brdfkit glsl --scene NAME --max-error E`) a "
+              "swap is kept only where the "
+              "largest change over the scene's own shading points (from its G-buffer), relative to "
+              "the material's peak "
+              "radiance, stays within E. Each frame time is the median of 5 frames; \"full / "
+              "this\" is the median over 5 "
+              "interleaved (full, pruned) renders of their ratio. `build/bench/bench_render` "
+              "measures the same with Google "
               "Benchmark.\n\n";
   {
     std::vector<std::vector<std::string>> rows;
@@ -222,8 +230,9 @@ int main(int argc, char** argv) {
           return v[v.size() / 2];
         };
         const io::SpirvCount c = io::count_spirv(sh.fragment);
-        rows.push_back({name, "pruned, E = " + num(budget, 2), changes.empty() ? "-" : changes, std::to_string(c.function_instructions),
-                        std::to_string(c.optimized), num(median(pruned_ms), 3), num(median(ratios), 3),
+        rows.push_back({name, "pruned, E = " + num(budget, 2), changes.empty() ? "-" : changes,
+                        std::to_string(c.function_instructions), std::to_string(c.optimized),
+                        num(median(pruned_ms), 3), num(median(ratios), 3),
                         num(compare_images(rp, ref).rel_rms, 3)});
       }
     }

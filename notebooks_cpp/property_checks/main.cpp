@@ -35,7 +35,9 @@ class ScaledView : public test_support::Forwarding, public MicrofacetView {
   ScaledView(const Brdf& b, double dd, double dg) : Forwarding(b), dd_(dd), dg_(dg) {}
   const MicrofacetView* microfacet() const override { return this; }
   double d(const Vec3<double>& m) const override { return b_.microfacet()->d(m) * (1 + dd_); }
-  double g1(const Vec3<double>& w, const Vec3<double>& m) const override { return b_.microfacet()->g1(w, m) * (1 - dg_); }
+  double g1(const Vec3<double>& w, const Vec3<double>& m) const override {
+    return b_.microfacet()->g1(w, m) * (1 - dg_);
+  }
   double width() const override { return b_.microfacet()->width(); }
 
  private:
@@ -78,23 +80,28 @@ void power_section(notebook::Report& rep) {
               "(the fused path).\n\n";
   CheckOptions o;
   o.samples = 1 << 17;
-  const std::string base = R"({"model":"cook_torrance","distribution":"beckmann","masking":"smith_correlated",
+  const std::string base =
+      R"({"model":"cook_torrance","distribution":"beckmann","masking":"smith_correlated",
     "fresnel":{"type":"dielectric","eta":1.5},"kd":0.2,"ks":0.8,)";
   const AnalyticBrdf iso(parse_material(base + R"("alpha":0.3})", "iso"));
   const AnalyticBrdf aniso(parse_material(base + R"("alpha_x":0.3,"alpha_y":0.1})", "aniso"));
-  const AnalyticBrdf copper(load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
+  const AnalyticBrdf copper(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
   std::vector<std::vector<std::string>> rows;
-  auto row = [&](const std::string& check, const std::string& mutant, const std::function<bool(double)>& fails) {
+  auto row = [&](const std::string& check, const std::string& mutant,
+                 const std::function<bool(double)>& fails) {
     rows.push_back({check, mutant, smallest_caught(fails)});
   };
   row("reciprocity", "f x (1 + d (cos_i - cos_o)), iso", [&](double d) {
-    return !check_reciprocity(Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.z - b.z); }), o).passed;
+    return !check_reciprocity(Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.z - b.z); }), o)
+                .passed;
   });
   row("composition", "fused Beckmann + V-cavity specular x (1 - d), copper", [&](double d) {
     return !check_composition(test_support::SpecularScaled(copper, 1 - d), o).passed;
   });
   row("isotropy", "f x (1 + d (wi.x + wo.x)), iso", [&](double d) {
-    return !check_isotropy(Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.x + b.x); }), o).passed;
+    return !check_isotropy(Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.x + b.x); }), o)
+                .passed;
   });
   row("anisotropic_symmetry", "tangent frame rotated by d rad, aniso", [&](double d) {
     return !check_anisotropic_symmetry(test_support::RotatedFrame(aniso, d), o).passed;
@@ -102,15 +109,12 @@ void power_section(notebook::Report& rep) {
   row("anisotropic_symmetry", "f x (1 + d (wi.x + wo.x)), aniso", [&](double d) {
     return !check_anisotropic_symmetry(test_support::OddInX(aniso, d), o).passed;
   });
-  row("d_normalization", "D x (1 + d), iso", [&](double d) {
-    return !check_d_normalization(ScaledView(iso, d, 0), o).passed;
-  });
-  row("white_furnace", "G1 x (1 - d), iso", [&](double d) {
-    return !check_white_furnace(ScaledView(iso, 0, d), o).passed;
-  });
-  row("sample_weights", "sample() weight x (1 + d), iso", [&](double d) {
-    return !check_sampling(WeightScaled(iso, d), o).second.passed;
-  });
+  row("d_normalization", "D x (1 + d), iso",
+      [&](double d) { return !check_d_normalization(ScaledView(iso, d, 0), o).passed; });
+  row("white_furnace", "G1 x (1 - d), iso",
+      [&](double d) { return !check_white_furnace(ScaledView(iso, 0, d), o).passed; });
+  row("sample_weights", "sample() weight x (1 + d), iso",
+      [&](double d) { return !check_sampling(WeightScaled(iso, d), o).second.passed; });
   rep.table({"check", "mutant", "smallest d caught"}, rows);
 
   // energy: a BRDF with exactly known energy E = 1 + d and a nonzero sampling variance
@@ -129,31 +133,38 @@ void power_section(notebook::Report& rep) {
         rejected += !r.passed && !r.inconclusive;
       }
       s.rows.push_back({k, static_cast<double>(rejected) / seeds});
-      er.push_back({num(k, 2) + " sigma_target = " + num(k * st, 2), std::to_string(rejected) + " / " + std::to_string(seeds)});
+      er.push_back({num(k, 2) + " sigma_target = " + num(k * st, 2),
+                    std::to_string(rejected) + " / " + std::to_string(seeds)});
     }
-    rep.md() << "### energy\n\nsigma_target = " << num(st, 2) << " (`--sigma`); every estimate is refined to "
-             << num(energy_sigma_required(e), 3) << " so that 3 sigma_target is caught with probability 0.99 "
+    rep.md() << "### energy\n\nsigma_target = " << num(st, 2)
+             << " (`--sigma`); every estimate is refined to " << num(energy_sigma_required(e), 3)
+             << " so that 3 sigma_target is caught with probability 0.99 "
              << "(one incidence angle here, so k is Sidak over 3 estimates).\n\n";
     rep.table({"excess d", "rejected"}, er);
-    rep.plot("power_energy", "energy check: rejection rate against the excess (in sigma_target)", {s},
-             "excess / sigma_target", "rejection rate", "set yrange [0:1.05]");
+    rep.plot("power_energy", "energy check: rejection rate against the excess (in sigma_target)",
+             {s}, "excess / sigma_target", "rejection rate", "set yrange [0:1.05]");
   }
   // chi2: shape defects that integrate to 1, so only the statistic can see them
   {
-    const AnalyticBrdf lobe(parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
-      "masking":"smith_correlated","fresnel":{"type":"none"}})", "lobe"));
+    const AnalyticBrdf lobe(
+        parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+      "masking":"smith_correlated","fresnel":{"type":"none"}})",
+                       "lobe"));
     Chi2Options co;
     co.samples = 1 << 17;
     co.significance = sidak(0.01, 3);  // as in the suite: 3 directions
-    const Vec3<double> wo(std::sin(1.0) * std::cos(0.7), std::sin(1.0) * std::sin(0.7), std::cos(1.0));
+    const Vec3<double> wo(std::sin(1.0) * std::cos(0.7), std::sin(1.0) * std::sin(0.7),
+                          std::cos(1.0));
     notebook::Report::Series wide("sampler at alpha (1 + d)", "linespoints", "1:2"),
         skew("pdf x (1 +- d) across the plane of incidence", "linespoints", "1:2");
     std::vector<std::vector<std::string>> cr;
     const int seeds = 20;
     for (double d : {0.0, 0.005, 0.01, 0.02, 0.03, 0.05}) {
-      const AnalyticBrdf sampler(parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" +
-                                                    std::to_string(0.3 * (1 + d)) +
-                                                    R"(,"masking":"smith_correlated","fresnel":{"type":"none"}})", "s"));
+      const AnalyticBrdf sampler(
+          parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" +
+                             std::to_string(0.3 * (1 + d)) +
+                             R"(,"masking":"smith_correlated","fresnel":{"type":"none"}})",
+                         "s"));
       const test_support::SampledFrom a(lobe, sampler);
       const test_support::SkewedPdf b(lobe, d);
       int ra = 0, rb = 0;
@@ -164,14 +175,17 @@ void power_section(notebook::Report& rep) {
       }
       wide.rows.push_back({d, static_cast<double>(ra) / seeds});
       skew.rows.push_back({d, static_cast<double>(rb) / seeds});
-      cr.push_back({num(d, 3), std::to_string(ra) + " / " + std::to_string(seeds), std::to_string(rb) + " / " + std::to_string(seeds)});
+      cr.push_back({num(d, 3), std::to_string(ra) + " / " + std::to_string(seeds),
+                    std::to_string(rb) + " / " + std::to_string(seeds)});
     }
-    rep.md() << "### chi2\n\nBeckmann alpha 0.3, visible-normal sampling, theta_o 57 deg, 2^17 samples, "
-                "significance 0.01 / 3 (Sidak, as in the suite). Both defects leave the pdf's integral "
-                "unchanged, so the normalisation test cannot see them.\n\n";
+    rep.md()
+        << "### chi2\n\nBeckmann alpha 0.3, visible-normal sampling, theta_o 57 deg, 2^17 samples, "
+           "significance 0.01 / 3 (Sidak, as in the suite). Both defects leave the pdf's integral "
+           "unchanged, so the normalisation test cannot see them.\n\n";
     rep.table({"defect d", "sampler at alpha (1 + d): rejected", "pdf skewed +- d: rejected"}, cr);
-    rep.plot("power_chi2", "chi2: rejection rate against the size of a shape defect", {wide, skew}, "defect d",
-             "rejection rate", "set yrange [0:1.05]\nset logscale x 10\nset xrange [0.002:0.06]");
+    rep.plot("power_chi2", "chi2: rejection rate against the size of a shape defect", {wide, skew},
+             "defect d", "rejection rate",
+             "set yrange [0:1.05]\nset logscale x 10\nset xrange [0.002:0.06]");
   }
 }
 

@@ -52,12 +52,14 @@ render::Image read_image(const std::filesystem::path& file) {
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw InputError(file.string(), "", "empty image");
   // from the header, before the pixels are allocated: a 64-byte header may claim 60000 x 60000
-  if (spec.width > kMaxImageSide || spec.height > kMaxImageSide || spec.nchannels > kMaxImageChannels)
+  if (spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
+      spec.nchannels > kMaxImageChannels)
     throw InputError(file.string(), "header",
-                     "the image is " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " with " +
-                         std::to_string(spec.nchannels) + " channels; at most " + std::to_string(kMaxImageSide) +
-                         " x " + std::to_string(kMaxImageSide) + " with " + std::to_string(kMaxImageChannels) +
-                         " channels is read");
+                     "the image is " + std::to_string(spec.width) + " x " +
+                         std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
+                         " channels; at most " + std::to_string(kMaxImageSide) + " x " +
+                         std::to_string(kMaxImageSide) + " with " +
+                         std::to_string(kMaxImageChannels) + " channels is read");
   std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
     throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());

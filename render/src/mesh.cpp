@@ -90,14 +90,16 @@ std::string checked_obj_text(const std::filesystem::path& file) {
       const double v = std::strtod(cell.c_str(), &end);
       if (end != cell.c_str() + cell.size() || !std::isfinite(v) || !(std::abs(v) <= 1e30))
         throw InputError(file.string(), where,
-                         key + " value " + std::to_string(count + 1) + ": expected a finite number, found \"" +
+                         key + " value " + std::to_string(count + 1) +
+                             ": expected a finite number, found \"" +
                              (cell.size() <= 24 ? cell : cell.substr(0, 24) + "...") + "\"");
       ++count;
     }
     const int need = key == "vt" ? 1 : 3;
     if (count < need)
-      throw InputError(file.string(), where, key + ": expected at least " + std::to_string(need) + " numbers, found " +
-                                                 std::to_string(count));
+      throw InputError(file.string(), where,
+                       key + ": expected at least " + std::to_string(need) + " numbers, found " +
+                           std::to_string(count));
   }
   return text;
 }

@@ -21,10 +21,12 @@ constexpr double kBig = 1e6;
 
 bool inside(const std::filesystem::path& p, const std::filesystem::path& dir) {
   std::error_code ec;
-  // absolute first: weakly_canonical leaves a relative path whose first part does not exist as it is
+  // absolute first: weakly_canonical leaves a relative path whose first part does not exist as it
+  // is
   const auto a = std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec);
   if (ec) return false;
-  const auto d = std::filesystem::weakly_canonical(std::filesystem::absolute(dir.empty() ? "." : dir, ec), ec);
+  const auto d =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(dir.empty() ? "." : dir, ec), ec);
   if (ec) return false;
   auto ai = a.begin();
   for (auto di = d.begin(); di != d.end(); ++di, ++ai) {
@@ -35,20 +37,24 @@ bool inside(const std::filesystem::path& p, const std::filesystem::path& dir) {
 }
 
 // `where` is the key naming the path, for the error.
-std::filesystem::path resolve(const std::filesystem::path& p, const std::filesystem::path& scene_file, PathPolicy policy,
+std::filesystem::path resolve(const std::filesystem::path& p,
+                              const std::filesystem::path& scene_file, PathPolicy policy,
                               const std::string& where) {
   std::error_code ec;
-  std::filesystem::path found = scene_file.parent_path() / p;  // the error names it relative to the scene
+  std::filesystem::path found =
+      scene_file.parent_path() / p;  // the error names it relative to the scene
   if (p.is_absolute()) {
     found = p;
   } else if (!std::filesystem::exists(found, ec)) {
     const auto data = measured::data_dir() / p;
     if (std::filesystem::exists(data, ec)) found = data;
   }
-  if (policy == PathPolicy::confined && !inside(found, scene_file.parent_path()) && !inside(found, measured::data_dir()))
+  if (policy == PathPolicy::confined && !inside(found, scene_file.parent_path()) &&
+      !inside(found, measured::data_dir()))
     throw InputError(scene_file.string(), "key \"" + where + "\"",
                      "the path " + brdfkit::detail::excerpt(p.string(), 80) +
-                         " is outside the scene's folder and the data directory (--allow-paths-outside allows it)");
+                         " is outside the scene's folder and the data directory "
+                         "(--allow-paths-outside allows it)");
   return found;
 }
 
@@ -68,8 +74,8 @@ Camera read_camera(Reader r) {
   return c;
 }
 
-Object read_object(Reader r, const std::filesystem::path& scene_file, const std::set<std::string>& materials,
-                   PathPolicy paths) {
+Object read_object(Reader r, const std::filesystem::path& scene_file,
+                   const std::set<std::string>& materials, PathPolicy paths) {
   Object o;
   const std::string type = r.string("type", {"sphere", "plane", "mesh"});
   o.material = r.any_string("material");
@@ -177,7 +183,8 @@ void Scene::bounds(Vec3<double>& center, double& radius) const {
   radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
 }
 
-Scene parse_scene(const json& j, const std::filesystem::path& source, const ImageLoader& load_image, PathPolicy paths) {
+Scene parse_scene(const json& j, const std::filesystem::path& source, const ImageLoader& load_image,
+                  PathPolicy paths) {
   const std::string src = source.string();
   Reader r(j, src, "");
   Scene s;
@@ -215,7 +222,8 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   const json& objs = r.at("objects");
   if (!objs.is_array() || objs.empty()) r.fail("objects", "expected a non-empty array of objects");
   for (std::size_t i = 0; i < objs.size(); ++i)
-    s.objects.push_back(read_object(Reader(objs[i], src, "objects[" + std::to_string(i) + "]"), source, names, paths));
+    s.objects.push_back(read_object(Reader(objs[i], src, "objects[" + std::to_string(i) + "]"),
+                                    source, names, paths));
   if (r.has("lights")) {
     const json& ls = r.at("lights");
     if (!ls.is_array()) r.fail("lights", "expected an array of lights");
@@ -250,7 +258,8 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   return s;
 }
 
-Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image, PathPolicy paths) {
+Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image,
+                 PathPolicy paths) {
   return parse_scene(detail::load_json(file), file, load_image, paths);
 }
 

@@ -9,10 +9,10 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <string>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <vector>
 
 namespace brdfkit::io {
@@ -83,7 +83,9 @@ SpirvCount count_spirv(const std::string& source) {
   const std::filesystem::path dir = templ;
   const auto frag = dir / "shader.frag", spv = dir / "shader.spv", opt = dir / "shader.opt.spv", log = dir / "log.txt";
   std::ofstream(frag) << source;
-  if (!run({GLSLANG_VALIDATOR, "-G", "--auto-map-locations", "--auto-map-bindings", "-o", spv.string(), frag.string()}, log)) {
+  if (!run({GLSLANG_VALIDATOR, "-G", "--auto-map-locations", "--auto-map-bindings", "-o",
+            spv.string(), frag.string()},
+           log)) {
     c.log = slurp(log);
   } else {
     count(spv, c.instructions, c.function_instructions);

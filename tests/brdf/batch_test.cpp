@@ -6,9 +6,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <iostream>
 #include <limits>
 #include <random>
-#include <iostream>
 #include <vector>
 
 namespace {
@@ -143,25 +143,27 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),
 // C = 16 in double and in float (float exp and erfc approximations, AVX-512 rcp14 and
-// rsqrt14 with one Newton step included; measured worst ratio 0.13). Quick: 1e5 pairs per variant; BRDFKIT_FAST_PATH_PAIRS sets
-// more (the wide label runs 1e6).
+// rsqrt14 with one Newton step included; measured worst ratio 0.13). Quick: 1e5 pairs per variant;
+// BRDFKIT_FAST_PATH_PAIRS sets more (the wide label runs 1e6).
 struct PathError {
   double worst = 0;  ///< largest error / tolerance
   std::size_t failed = 0;
 };
 
 template <class Out>
-void compare_with_composition(const AnalyticBrdf& ref, const Pairs& in, const Out& got, double eps, double c,
-                              PathError& e) {
+void compare_with_composition(const AnalyticBrdf& ref, const Pairs& in, const Out& got, double eps,
+                              double c, PathError& e) {
   const std::size_t n = in.d[0].size();
   for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]), wo(in.d[3][j], in.d[4][j], in.d[5][j]);
+    const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
+        wo(in.d[3][j], in.d[4][j], in.d[5][j]);
     const Rgb<double> r = ref.composed(wi, wo);
     double d = 0;
     for (int ch = 0; ch < 3; ++ch) {
       const double v = got(j, ch);
       const double s = std::max({std::abs(r[ch]), std::abs(v), 1e-200});
-      d = std::max(d, std::isfinite(v) && std::isfinite(r[ch]) ? std::abs(v - r[ch]) / s : INFINITY);
+      d = std::max(d,
+                   std::isfinite(v) && std::isfinite(r[ch]) ? std::abs(v - r[ch]) / s : INFINITY);
     }
     const double bound = d / (c * eps);
     if (bound <= 1 && bound <= e.worst) continue;  // kappa >= 0 only lowers the ratio
@@ -178,8 +180,9 @@ Pairs grazing_pairs(std::size_t n, std::uint64_t seed) {
   for (std::size_t i = 0; i < n; ++i)
     for (int w = 0; w < 2; ++w) {
       const double t = u(rng);
-      double z = t < 0.2 ? std::exp(std::log(1e-6) + (std::log(0.05) - std::log(1e-6)) * u(rng))
-                 : t < 0.3 ? -u(rng) : u(rng);
+      double z = t < 0.2   ? std::exp(std::log(1e-6) + (std::log(0.05) - std::log(1e-6)) * u(rng))
+                 : t < 0.3 ? -u(rng)
+                           : u(rng);
       const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 6.283185307179586 * u(rng);
       // double paths get the unit vector, the float batch its rounding (an input error of
       // eps_f / 2 per component, which the tolerance's kappa eps_f covers)
@@ -206,21 +209,32 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
     eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
     eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
     PathError s, d, f;
-    compare_with_composition(ref, in, [&](std::size_t j, int ch) {
-      return ref.eval({in.d[0][j], in.d[1][j], in.d[2][j]}, {in.d[3][j], in.d[4][j], in.d[5][j]})[ch];
-    }, std::numeric_limits<double>::epsilon(), 16, s);
-    compare_with_composition(ref, in, [&](std::size_t j, int ch) { return (ch == 0 ? rd : ch == 1 ? gd : bd)[j]; },
-                             std::numeric_limits<double>::epsilon(), 16, d);
-    compare_with_composition(ref, in, [&](std::size_t j, int ch) {
-      return static_cast<double>((ch == 0 ? rf : ch == 1 ? gf : bf)[j]);
-    }, std::numeric_limits<float>::epsilon(), 16, f);
+    compare_with_composition(
+        ref, in,
+        [&](std::size_t j, int ch) {
+          return ref.eval({in.d[0][j], in.d[1][j], in.d[2][j]},
+                          {in.d[3][j], in.d[4][j], in.d[5][j]})[ch];
+        },
+        std::numeric_limits<double>::epsilon(), 16, s);
+    compare_with_composition(
+        ref, in, [&](std::size_t j, int ch) { return (ch == 0   ? rd
+                                                      : ch == 1 ? gd
+                                                                : bd)[j]; },
+        std::numeric_limits<double>::epsilon(), 16, d);
+    compare_with_composition(
+        ref, in,
+        [&](std::size_t j, int ch) {
+          return static_cast<double>((ch == 0 ? rf : ch == 1 ? gf : bf)[j]);
+        },
+        std::numeric_limits<float>::epsilon(), 16, f);
     EXPECT_EQ(s.failed, 0u) << "scalar eval, variant " << i << ", worst ratio " << s.worst;
     EXPECT_EQ(d.failed, 0u) << "double batch, variant " << i << ", worst ratio " << d.worst;
     EXPECT_EQ(f.failed, 0u) << "float batch, variant " << i << ", worst ratio " << f.worst;
-    for (auto [acc, one] : {std::pair{&scalar, &s}, {&batch_d, &d}, {&batch_f, &f}}) acc->worst = std::max(acc->worst, one->worst);
+    for (auto [acc, one] : {std::pair{&scalar, &s}, {&batch_d, &d}, {&batch_f, &f}})
+      acc->worst = std::max(acc->worst, one->worst);
   }
-  std::cout << n << " pairs x 192 variants; worst error / tolerance: scalar " << scalar.worst << ", double batch "
-            << batch_d.worst << ", float batch " << batch_f.worst << "\n";
+  std::cout << n << " pairs x 192 variants; worst error / tolerance: scalar " << scalar.worst
+            << ", double batch " << batch_d.worst << ", float batch " << batch_f.worst << "\n";
 }
 
 // The comparison has power: the float batch output with its specular part 2% low (what a
@@ -237,14 +251,19 @@ TEST(FastPaths, TheComparisonRejectsASlightlyWrongKernel) {
   const AnalyticBrdf ref(Material{"variant", pd, "", {}});
   std::vector<float> rf(n), gf(n), bf(n);
   eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
-  const auto lobe = static_cast<std::size_t>(std::count_if(rf.begin(), rf.end(), [](float v) { return v > 1e-30f; }));
+  const auto lobe = static_cast<std::size_t>(
+      std::count_if(rf.begin(), rf.end(), [](float v) { return v > 1e-30f; }));
   for (auto [defect, share] : {std::pair{0.02, 0.95}, {1e-4, 0.15}}) {
     PathError e;
-    compare_with_composition(ref, in, [&](std::size_t j, int ch) {
-      return (1 - defect) * (ch == 0 ? rf : ch == 1 ? gf : bf)[j];
-    }, std::numeric_limits<float>::epsilon(), 16, e);
+    compare_with_composition(
+        ref, in,
+        [&](std::size_t j, int ch) {
+          return (1 - defect) * (ch == 0 ? rf : ch == 1 ? gf : bf)[j];
+        },
+        std::numeric_limits<float>::epsilon(), 16, e);
     EXPECT_GT(e.failed, share * lobe) << "defect " << defect << ": " << e.failed << " of " << lobe;
-    std::cout << "defect " << defect << ": fails " << e.failed << " of " << lobe << " pairs with f > 1e-30\n";
+    std::cout << "defect " << defect << ": fails " << e.failed << " of " << lobe
+              << " pairs with f > 1e-30\n";
   }
 }
 

@@ -130,11 +130,16 @@ class KnownEnergy : public Brdf {
 /// half-turn symmetry phi -> phi + pi but breaks the mirror y -> -y.
 class RotatedFrame : public Forwarding {
  public:
-  RotatedFrame(const Brdf& b, double angle) : Forwarding(b), c_(std::cos(angle)), s_(std::sin(angle)) {}
-  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override { return b_.eval(r(wi), r(wo)); }
+  RotatedFrame(const Brdf& b, double angle)
+      : Forwarding(b), c_(std::cos(angle)), s_(std::sin(angle)) {}
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    return b_.eval(r(wi), r(wo));
+  }
 
  private:
-  Vec3<double> r(const Vec3<double>& w) const { return {c_ * w.x - s_ * w.y, s_ * w.x + c_ * w.y, w.z}; }
+  Vec3<double> r(const Vec3<double>& w) const {
+    return {c_ * w.x - s_ * w.y, s_ * w.x + c_ * w.y, w.z};
+  }
   double c_, s_;
 };
 

@@ -40,8 +40,10 @@ TEST(MeasuredChecks, EnergyFlagsTheIncidencesAboveOne) {
 // true energy 0.93) is inconclusive, not a pass and not a fail.
 TEST(MeasuredChecks, EnergyRejectsAnExcessInAGlossyPeak) {
   auto lobe = [](double alpha, double ks) {
-    return AnalyticBrdf(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" + std::to_string(alpha) +
-                                 R"(,"masking":"v_cavity","fresnel":{"type":"none"},"kd":0,"ks":)" + std::to_string(ks) + "}"));
+    return AnalyticBrdf(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" +
+                                 std::to_string(alpha) +
+                                 R"(,"masking":"v_cavity","fresnel":{"type":"none"},"kd":0,"ks":)" +
+                                 std::to_string(ks) + "}"));
   };
   const GonioOptions o = parse_grid("astm-like");
   std::vector<IncidenceEnergy> rows;

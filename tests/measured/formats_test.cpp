@@ -107,7 +107,8 @@ TEST(SolidAngleWeights, EachCellGoesToTheNearestMeasuredDirection) {
   const AnalyticBrdf f(test_support::material(R"({"model":"lambert","kd":0.5})"));
   Table t = measure(f, parse_grid("random:3000"), "test");
   // a few incidences of many samples, one with duplicated directions (ties go to the first)
-  for (std::size_t i = 0; i < t.samples.size(); ++i) t.samples[i].wi = Vec3<double>(0, 0, 1) * (i % 3 == 0 ? 1.0 : 0.5);
+  for (std::size_t i = 0; i < t.samples.size(); ++i)
+    t.samples[i].wi = Vec3<double>(0, 0, 1) * (i % 3 == 0 ? 1.0 : 0.5);
   for (std::size_t i = 0; i < 200; i += 3) t.samples[i + 300].wo = t.samples[i].wo;
   assign_solid_angle_weights(t);
   auto dir = [](double th, double ph) {
@@ -133,7 +134,8 @@ TEST(SolidAngleWeights, EachCellGoesToTheNearestMeasuredDirection) {
         w[best] += cell;
       }
     }
-    for (std::size_t k = 0; k < idx.size(); ++k) EXPECT_NEAR(t.samples[idx[k]].weight, w[k], 1e-15) << k;
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      EXPECT_NEAR(t.samples[idx[k]].weight, w[k], 1e-15) << k;
   }
 }
 

@@ -114,7 +114,8 @@ TEST(FiniteCheck, RejectsNanAtGrazing) {
 // g1(), chi2) still pass; the two that compare eval() with the general composition fail.
 // The composition check catches a defect of 1e-10 relative.
 TEST(CompositionCheck, RejectsADefectInTheFusedPathThatNoOtherCheckSees) {
-  const AnalyticBrdf copper(load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
+  const AnalyticBrdf copper(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
   EXPECT_TRUE(check_composition(copper, fast()).passed);
   const test_support::SpecularScaled low(copper, 0.98);
   const CheckReport r = run_checks(low, fast());
@@ -131,7 +132,8 @@ TEST(CompositionCheck, RejectsADefectInTheFusedPathThatNoOtherCheckSees) {
 }
 
 TEST(CompositionCheck, PassesEveryBuiltInMaterialWithMargin) {
-  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(std::string(BRDFKIT_DATA_DIR) +
+                                                                     "/materials")) {
     if (e.path().extension() != ".json") continue;
     const AnalyticBrdf f(load_material(e.path()));
     const CheckResult c = check_composition(f, fast());
@@ -207,7 +209,8 @@ TEST(EnergyCheck, GaussianDWithBeckmannSmithExceedsOne) {
 }
 
 TEST(AnisotropicSymmetryCheck, RejectsARotatedFrameAndAnOddTerm) {
-  const AnalyticBrdf aniso(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.3,
+  const AnalyticBrdf aniso(
+      material(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.3,
     "alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5}})"));
   EXPECT_TRUE(check_anisotropic_symmetry(aniso, fast()).passed);
   for (double angle : {0.1, 1e-6}) {

@@ -59,10 +59,12 @@ TEST(Chi2, RejectsShapeDefects) {
   Chi2Options o;
   o.samples = 1 << 17;
   o.significance = 0.01;
-  const Vec3<double> wo(std::sin(0.6) * std::cos(0.3), std::sin(0.6) * std::sin(0.3), std::cos(0.6));
+  const Vec3<double> wo(std::sin(0.6) * std::cos(0.3), std::sin(0.6) * std::sin(0.3),
+                        std::cos(0.6));
   for (double alpha : {0.3, 0.002}) {
     const AnalyticBrdf f(test_support::material(ct(alpha, alpha, "smith_correlated")));
-    const AnalyticBrdf wider(test_support::material(ct(1.1 * alpha, 1.1 * alpha, "smith_correlated")));
+    const AnalyticBrdf wider(
+        test_support::material(ct(1.1 * alpha, 1.1 * alpha, "smith_correlated")));
     const Chi2Result good = chi2_test(f, wo, o);
     EXPECT_TRUE(good.passed) << alpha << ": p = " << good.p_value << " " << good.failure;
     EXPECT_GE(good.dof, 500) << alpha;  // the lobe fills many cells

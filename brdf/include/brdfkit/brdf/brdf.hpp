@@ -45,7 +45,8 @@ class MicrofacetView {
 /// over the six input components x_j of |d ln f / d ln x_j|, by forward differences of
 /// relative size 1e-7) plus |ln f| (an exponential's rounding error relative to its value
 /// grows with its argument, which the inputs' condition does not show). 0 where f is 0.
-double composition_condition(const MicrofacetView& m, const Vec3<double>& wi, const Vec3<double>& wo);
+double composition_condition(const MicrofacetView& m, const Vec3<double>& wi,
+                             const Vec3<double>& wo);
 
 class Brdf {
  public:

@@ -186,8 +186,8 @@ inline void prescan_json(std::string_view text, const std::string& source) {
       --depth;  // a mismatch is the parser's to report
     } else if (c == '-' || std::isdigit(static_cast<unsigned char>(c))) {
       std::size_t j = i;
-      while (j < n && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '-' || text[j] == '+' ||
-                       text[j] == '.' || text[j] == 'e' || text[j] == 'E'))
+      while (j < n && (std::isdigit(static_cast<unsigned char>(text[j])) || text[j] == '-' ||
+                       text[j] == '+' || text[j] == '.' || text[j] == 'e' || text[j] == 'E'))
         ++j;
       const std::string token(text.substr(i, j - i));
       char* end = nullptr;
@@ -207,7 +207,8 @@ inline json parse_json(std::string_view text, const std::string& source) {
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
-    throw InputError(source, "byte " + std::to_string(e.byte), "invalid JSON: " + excerpt(e.what(), 160));
+    throw InputError(source, "byte " + std::to_string(e.byte),
+                     "invalid JSON: " + excerpt(e.what(), 160));
   } catch (const json::exception& e) {
     throw InputError(source, "", "invalid JSON: " + excerpt(e.what(), 160));
   }

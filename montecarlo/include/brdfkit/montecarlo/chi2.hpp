@@ -18,9 +18,9 @@
 namespace brdfkit::montecarlo {
 
 struct Chi2Options {
-  int theta_bins = 50;          ///< cells in t (theta_h, scaled to the lobe)
-  int phi_bins = 50;            ///< cells in phi_h
-  int min_dof = 20;             ///< fewer degrees of freedom after pooling: inconclusive
+  int theta_bins = 50;  ///< cells in t (theta_h, scaled to the lobe)
+  int phi_bins = 50;    ///< cells in phi_h
+  int min_dof = 20;     ///< fewer degrees of freedom after pooling: inconclusive
   std::size_t samples = 1 << 17;
   double significance = 0.01;   ///< per test (apply sidak() for several)
   double min_expected = 5;      ///< cells expecting fewer are pooled

@@ -94,8 +94,8 @@ enum class PathPolicy { confined, anywhere };
 /// directory, then to brdfkit's data directory (so "materials/gold_beckmann_smith.json" always
 /// resolves). Throws InputError naming the file and the key, also for a path outside those two
 /// folders unless `paths` is PathPolicy::anywhere.
-Scene parse_scene(const nlohmann::json& j, const std::filesystem::path& source, const ImageLoader& load_image,
-                  PathPolicy paths = PathPolicy::confined);
+Scene parse_scene(const nlohmann::json& j, const std::filesystem::path& source,
+                  const ImageLoader& load_image, PathPolicy paths = PathPolicy::confined);
 Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image,
                  PathPolicy paths = PathPolicy::confined);
 
