@@ -17,12 +17,20 @@ option(BRDFKIT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ${BRD
 option(BRDFKIT_BUILD_NOTEBOOKS "Build the literate programs in notebooks_cpp/" ${BRDFKIT_TOP_LEVEL})
 option(BRDFKIT_BUILD_CLI "Build the brdfkit command-line tool" ON)
 option(BRDFKIT_WARNINGS_AS_ERRORS "Treat warnings in brdfkit's own targets as errors" OFF)
+set(BRDFKIT_SANITIZE "" CACHE STRING "Sanitizers for every target of this build, e.g. address,undefined")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+
+# A sanitizer build instruments everything this project compiles (libraries, tests, CLI) and
+# stops at the first report (-fno-sanitize-recover): `cmake -B build-asan -DBRDFKIT_SANITIZE=address,undefined`.
+if(BRDFKIT_SANITIZE)
+  add_compile_options(-fsanitize=${BRDFKIT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${BRDFKIT_SANITIZE})
+endif()
 
 # Warnings and flags for brdfkit's own code only; never exported to consumers.
 add_library(brdfkit_options INTERFACE)
