@@ -118,7 +118,7 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   CheckResult r;
   r.name = "composition";
   const MicrofacetView* m = f.microfacet();
-  if (!m || std::isnan(m->composed({0, 0, 1}, {0, 0, 1}).x)) {
+  if (!has_composition(m)) {
     r.skipped = true;
     r.detail = m ? "the BRDF provides no general composition" : "not a microfacet model";
     return r;

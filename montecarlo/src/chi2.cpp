@@ -95,8 +95,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     return ic * np + ip;
   };
 
-  const MicrofacetView* reference = view;
-  if (reference && std::isnan(reference->composed({0, 0, 1}, {0, 0, 1}).x)) reference = nullptr;
+  const MicrofacetView* reference = has_composition(view) ? view : nullptr;
   Pcg32 rng(derive_seed(o.seed, 77));
   for (std::size_t i = 0; i < o.samples; ++i) {
     const BrdfSample s = f.sample(wo, rng.next_2d());

@@ -39,7 +39,8 @@ inline std::string source_commit() {
   if (c.empty()) return "unknown (not a git checkout)";
   // the reports themselves change while the notebooks run: they do not count as changes
   if (!run("git -C '" + dir +
-           "' status --porcelain --untracked-files=no -- . ':(exclude,glob)notebooks_cpp/*/report/**' 2>/dev/null")
+           "' status --porcelain --untracked-files=no -- . "
+           "':(exclude,glob)notebooks_cpp/*/report/**' 2>/dev/null")
            .empty())
     c += " + uncommitted changes";
   return c;

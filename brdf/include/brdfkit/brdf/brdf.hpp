@@ -3,6 +3,7 @@
 // eval(), and optionally sample()/pdf() and microfacet().
 #pragma once
 
+#include <cmath>
 #include <span>
 #include <string>
 
@@ -39,6 +40,12 @@ class MicrofacetView {
   /// The default returns NaN: a BRDF without it has its composition check skipped.
   virtual Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const;
 };
+
+/// Whether m provides composed() (the default returns NaN): the composition check and the
+/// sample-weight check then compare with it.
+inline bool has_composition(const MicrofacetView* m) {
+  return m && !std::isnan(m->composed({0, 0, 1}, {0, 0, 1}).x);
+}
 
 /// The condition number of the composed f at (wi, wo), for tolerances of paths that must
 /// agree with it: the largest over channels of the componentwise condition number (the sum
