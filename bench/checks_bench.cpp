@@ -16,7 +16,8 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::montecarlo;
 
-const char* kGold = R"({"name":"gold","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
+const char* kGold =
+    R"({"name":"gold","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
   "masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.2211,0.4283,1.3319],
   "k":[3.2154,2.4599,1.8693]}})";
 
@@ -63,9 +64,11 @@ void BM_EnergyUniformRandomSameError(benchmark::State& st) {
       io.replicates = 1;
       const auto t0 = std::chrono::steady_clock::now();
       const RgbEstimate e = reflected_energy(f, wi, io);
-      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double dt =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double s = std::max({e.std_error.x, e.std_error.y, e.std_error.z});
-      const double n_needed = static_cast<double>(io.samples) * (s / o.albedo_sigma) * (s / o.albedo_sigma);
+      const double n_needed =
+          static_cast<double>(io.samples) * (s / o.albedo_sigma) * (s / o.albedo_sigma);
       extrapolated += dt / static_cast<double>(io.samples) * n_needed;
     }
   }

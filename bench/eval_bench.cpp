@@ -50,8 +50,8 @@ MaterialParams<double> variant(int v) {
   update_derived(p);
   return p;
 }
-const char* kNames[] = {"vcavity_schlick", "vcavity_dielectric", "smith_conductor", "smith_rational_dielectric",
-                        "lambert_only", "vcavity_conductor"};
+const char* kNames[] = {"vcavity_schlick",           "vcavity_dielectric", "smith_conductor",
+                        "smith_rational_dielectric", "lambert_only",       "vcavity_conductor"};
 
 template <class T>
 struct Data {
@@ -62,7 +62,8 @@ struct Data {
     std::uniform_real_distribution<double> u(0, 1);
     for (std::size_t i = 0; i < n; ++i)
       for (int w = 0; w < 2; ++w) {
-        const double z = u(rng) * 1.06 - 0.06, rr = std::sqrt(std::max(0.0, 1 - z * z)), phi = 6.283185307 * u(rng);
+        const double z = u(rng) * 1.06 - 0.06, rr = std::sqrt(std::max(0.0, 1 - z * z)),
+                     phi = 6.283185307 * u(rng);
         c[3 * w].push_back(T(rr * std::cos(phi)));
         c[3 * w + 1].push_back(T(rr * std::sin(phi)));
         c[3 * w + 2].push_back(T(z));
@@ -152,8 +153,9 @@ __attribute__((target("avx512f"))) void BM_PeakFma512(benchmark::State& st) {
       for (int i = 0; i < 12; ++i) a[i] = _mm512_fmadd_ps(a[i], b, c);
     benchmark::DoNotOptimize(a);
   }
-  st.counters["GFLOPs"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 32,
-                                             benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+  st.counters["GFLOPs"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 32,
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_PeakFma512);
 __attribute__((target("avx2,fma"))) void BM_PeakFma256(benchmark::State& st) {
@@ -169,8 +171,9 @@ __attribute__((target("avx2,fma"))) void BM_PeakFma256(benchmark::State& st) {
       for (int i = 0; i < 12; ++i) a[i] = _mm256_fmadd_ps(a[i], b, c);
     benchmark::DoNotOptimize(a);
   }
-  st.counters["GFLOPs"] = benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 16,
-                                             benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+  st.counters["GFLOPs"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 16,
+                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
 }
 BENCHMARK(BM_PeakFma256);
 }  // namespace

@@ -57,9 +57,15 @@ const Prepared& prepared(const std::string& name) {
   return cache.emplace(name, std::move(p)).first->second;
 }
 
-const SceneShader& variant(const Prepared& p, int v) { return v == 0 ? p.full : v == 1 ? p.pruned : p.budget; }
-const ShadingTables& tables(const Prepared& p, int v) { return v == 2 ? p.budget_tables : p.tables; }
-const char* variant_name(int v) { return v == 0 ? "full" : v == 1 ? "pruned" : "pruned+max-error-0.02"; }
+const SceneShader& variant(const Prepared& p, int v) {
+  return v == 0 ? p.full : v == 1 ? p.pruned : p.budget;
+}
+const ShadingTables& tables(const Prepared& p, int v) {
+  return v == 2 ? p.budget_tables : p.tables;
+}
+const char* variant_name(int v) {
+  return v == 0 ? "full" : v == 1 ? "pruned" : "pruned+max-error-0.02";
+}
 
 void BM_Frame(benchmark::State& state, const std::string& name) {
   if (!context()) return state.SkipWithError("no GL context");
@@ -130,7 +136,11 @@ void BM_ShadowMap(benchmark::State& state) {
 
 const bool registered = [] {
   for (const auto& n : builtin_scene_names()) {
-    benchmark::RegisterBenchmark(("BM_Frame/" + n).c_str(), BM_Frame, n)->DenseRange(0, 2)->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+    benchmark::RegisterBenchmark(("BM_Frame/" + n).c_str(), BM_Frame, n)
+        ->DenseRange(0, 2)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
     benchmark::RegisterBenchmark(("BM_FullOverPruned/" + n).c_str(), BM_FullOverPruned, n)
         ->DenseRange(1, 2)
         ->UseManualTime()

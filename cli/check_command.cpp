@@ -112,7 +112,8 @@ void register_check(CLI::App& app, int& exit_code) {
       "Run the property-check suite (reciprocity, energy, isotropy, D normalisation, white "
       "furnace, chi-square, sample weights, finiteness). Exit 0 if every check is as "
       "expected, 1 if any fails, 2 for bad input.");
-  cmd->add_option("FILE", a->files, "material JSON or measured data (.binary, .astm, .csv, .dat)")->required();
+  cmd->add_option("FILE", a->files, "material JSON or measured data (.binary, .astm, .csv, .dat)")
+      ->required();
   cmd->add_flag("--json", a->json, "write one JSON document to stdout");
   cmd->add_option("--samples", a->samples,
                   "chi-square samples per direction and pairs for reciprocity/isotropy")
@@ -150,33 +151,43 @@ void register_check(CLI::App& app, int& exit_code) {
         montecarlo::CheckReport r;
         std::string model;
         if (std::filesystem::path(file).extension() == ".binary") {
-          const measured::MerlBrdf m(measured::Merl::read(file), std::filesystem::path(file).stem().string());
+          const measured::MerlBrdf m(measured::Merl::read(file),
+                                     std::filesystem::path(file).stem().string());
           r = measured::check_merl(m, to);
-          model = "MERL table (" + std::to_string(m.merl().valid_count()) + " valid bins), interpolated lookup";
+          model = "MERL table (" + std::to_string(m.merl().valid_count()) +
+                  " valid bins), interpolated lookup";
         } else {
           const measured::Table t = measured::read_table(file);
           r = measured::check_table(t, to, &rows);
           model = t.format + " table, " + std::to_string(t.samples.size()) + " samples (" +
-                  std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) + ", " + t.colour;
+                  std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) +
+                  ", " + t.colour;
         }
         all_ok = all_ok && r.ok();
         if (a->json) {
           nlohmann::json j = report_json(r, file, model, *a);
           for (const auto& e : rows)
-            j["energy_by_incidence"].push_back({{"theta_i_deg", e.theta_deg}, {"phi_i_deg", e.phi_deg},
-                                                {"energy", rgb_json(e.energy)}, {"samples", e.samples},
-                                                {"coverage", e.coverage}, {"above_one", e.above_one}});
+            j["energy_by_incidence"].push_back({{"theta_i_deg", e.theta_deg},
+                                                {"phi_i_deg", e.phi_deg},
+                                                {"energy", rgb_json(e.energy)},
+                                                {"samples", e.samples},
+                                                {"coverage", e.coverage},
+                                                {"above_one", e.above_one}});
           many.push_back(j);
         } else {
           std::string out = report_table(r, model);
           if (!rows.empty()) {
-            std::vector<std::vector<std::string>> er{{"theta_i", "phi_i", "energy R", "G", "B", "samples", "coverage", ""}};
+            std::vector<std::vector<std::string>> er{
+                {"theta_i", "phi_i", "energy R", "G", "B", "samples", "coverage", ""}};
             for (const auto& e : rows)
-              er.push_back({format_number(e.theta_deg, 4), format_number(e.phi_deg, 4), format_number(e.energy.x, 4),
-                            format_number(e.energy.y, 4), format_number(e.energy.z, 4), std::to_string(e.samples),
+              er.push_back({format_number(e.theta_deg, 4), format_number(e.phi_deg, 4),
+                            format_number(e.energy.x, 4), format_number(e.energy.y, 4),
+                            format_number(e.energy.z, 4), std::to_string(e.samples),
                             format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
-            out += "energy by measured incidence (sum of f cos x solid angle over the measured directions):\n" +
-                   render_table(er);
+            out +=
+                "energy by measured incidence (sum of f cos x solid angle over the measured "
+                "directions):\n" +
+                render_table(er);
           }
           std::cout << out << (a->files.size() > 1 ? "\n" : "") << std::flush;
         }

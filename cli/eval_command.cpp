@@ -10,7 +10,8 @@ namespace brdfkit::cli {
 namespace {
 
 std::string rgb_text(const Rgb<double>& c) {
-  return "(" + format_number(c.x, 9) + ", " + format_number(c.y, 9) + ", " + format_number(c.z, 9) + ")";
+  return "(" + format_number(c.x, 9) + ", " + format_number(c.y, 9) + ", " + format_number(c.z, 9) +
+         ")";
 }
 
 }  // namespace
@@ -22,8 +23,9 @@ void register_eval(CLI::App& app, int& exit_code) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "eval", "Evaluate f(wi, wo) per channel (cosine excluded) and its terms D, G and F. "
-              "Directions are in the local frame (z = normal) and are normalised.");
+      "eval",
+      "Evaluate f(wi, wo) per channel (cosine excluded) and its terms D, G and F. "
+      "Directions are in the local frame (z = normal) and are normalised.");
   cmd->add_option("MATERIAL", a->file, "material JSON file")->required();
   cmd->add_option("--wi", a->wi, "direction toward the light, x,y,z")->required();
   cmd->add_option("--wo", a->wo, "direction toward the viewer, x,y,z")->required();
@@ -33,11 +35,16 @@ void register_eval(CLI::App& app, int& exit_code) {
     const Vec3<double> wi = parse_direction(a->wi, "--wi"), wo = parse_direction(a->wo, "--wo");
     const Terms<double> t = material_terms(brdf->material().params, wi, wo);
     if (a->json) {
-      nlohmann::json j{{"schema", "brdfkit.eval/1"}, {"material", brdf->name()},
-                       {"wi", rgb_json(wi)},         {"wo", rgb_json(wo)},
-                       {"f", rgb_json(t.f)},         {"D", t.d},
-                       {"G", t.g},                   {"F", rgb_json(t.fresnel)},
-                       {"diffuse", rgb_json(t.diffuse)}, {"specular", rgb_json(t.specular)}};
+      nlohmann::json j{{"schema", "brdfkit.eval/1"},
+                       {"material", brdf->name()},
+                       {"wi", rgb_json(wi)},
+                       {"wo", rgb_json(wo)},
+                       {"f", rgb_json(t.f)},
+                       {"D", t.d},
+                       {"G", t.g},
+                       {"F", rgb_json(t.fresnel)},
+                       {"diffuse", rgb_json(t.diffuse)},
+                       {"specular", rgb_json(t.specular)}};
       std::cout << json_text(j);
     } else {
       std::cout << brdf->name() << ": " << describe(brdf->material().params) << "\n"
@@ -61,16 +68,19 @@ void register_albedo(CLI::App& app, int& exit_code) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "albedo", "Directional albedo E(wo) = integral of f(wi, wo) cos(theta_i) dwi per channel, by "
-                "importance-sampled Owen-Sobol Monte Carlo with its standard error, and by "
-                "deterministic quadrature as a cross-check.");
+      "albedo",
+      "Directional albedo E(wo) = integral of f(wi, wo) cos(theta_i) dwi per channel, by "
+      "importance-sampled Owen-Sobol Monte Carlo with its standard error, and by "
+      "deterministic quadrature as a cross-check.");
   cmd->add_option("MATERIAL", a->file, "material JSON file")->required();
   cmd->add_option("--theta-o", a->theta, "viewing angle from the normal, degrees")
       ->required()
       ->check(CLI::Range(0.0, 90.0));
   cmd->add_option("--phi-o", a->phi, "viewing azimuth, degrees (anisotropic materials)")
       ->capture_default_str();
-  cmd->add_option("--sigma", a->sigma, "target standard error")->check(CLI::Range(1e-7, 1e-1))->capture_default_str();
+  cmd->add_option("--sigma", a->sigma, "target standard error")
+      ->check(CLI::Range(1e-7, 1e-1))
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
   cmd->add_flag("--json", a->json, "write one JSON document to stdout");
   cmd->callback([a, &exit_code] {

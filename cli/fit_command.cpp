@@ -2,8 +2,8 @@
 
 #include <array>
 #include <cmath>
-#include <optional>
 #include <iostream>
+#include <optional>
 
 #include "brdfkit/error.hpp"
 #include "brdfkit/fit/fit.hpp"
@@ -27,7 +27,9 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
   std::vector<float> exr(static_cast<std::size_t>(W * h * 4), 0);
   double peak = 0;
   for (std::size_t i = 0; i < s.data.size(); ++i)
-    if (s.valid[i]) peak = std::max({peak, s.data[i].x, s.data[i].y, s.data[i].z, s.model[i].x, s.model[i].y, s.model[i].z});
+    if (s.valid[i])
+      peak = std::max(
+          {peak, s.data[i].x, s.data[i].y, s.data[i].z, s.model[i].x, s.model[i].y, s.model[i].z});
   const double norm = std::log1p(std::max(peak, 1e-12));
   const int scale = 3;
   std::vector<unsigned char> png(static_cast<std::size_t>(W * scale * h * scale * 3), 0);
@@ -48,13 +50,15 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
         const bool show = p == 1 || s.valid[i];
         auto level = [&](int c) -> unsigned char {
           if (!show) return c == 2 ? 60 : 20;  // no data: dark blue
-          const double v = p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
+          const double v =
+              p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
           return io::to_srgb8(static_cast<float>(v));
         };
         const std::array<unsigned char, 3> rgb{level(0), level(1), level(2)};
         for (int a = 0; a < scale; ++a)
           for (int b = 0; b < scale; ++b) {
-            const std::size_t o = static_cast<std::size_t>((((h - 1 - y) * scale + a) * W * scale + (p * w + x) * scale + b) * 3);
+            const std::size_t o = static_cast<std::size_t>(
+                (((h - 1 - y) * scale + a) * W * scale + (p * w + x) * scale + b) * 3);
             png[o] = rgb[0], png[o + 1] = rgb[1], png[o + 2] = rgb[2];
           }
       }
@@ -82,27 +86,44 @@ void register_fit(CLI::App& app, int& exit_code) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "fit", "Fit a material to measured data with Ceres. Writes the material JSON with a \"fit\" block "
-             "(data hash, loss, cut-off, every metric, 1-sigma per parameter, iterations, time) and a "
-             "residual image (theta_h x theta_d slice at phi_d = 90 deg: data | fit | relative error) "
-             "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
-  cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")->required();
-  cmd->add_option("--model", a->model, "template: lambert | cook-torrance | a material JSON file")->capture_default_str();
-  cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))->capture_default_str();
-  cmd->add_option("--robust", a->robust, "robust loss per residual: none | huber:a | cauchy:a | soft_l1:a (a in the loss's units)")->capture_default_str();
-  cmd->add_option("--cutoff", a->cutoff, "ignore samples with theta_i or theta_o above (deg)")->check(CLI::Range(1.0, 90.0))->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Ceres threads (0: all cores)")->check(CLI::Range(0, 256))->capture_default_str();
-  cmd->add_option("--starts", a->starts, "Levenberg-Marquardt starts from the alpha grid")->check(CLI::Range(1, 16))->capture_default_str();
-  cmd->add_option("--first-pass", a->first_pass, "stratified subsample for the starts (0: all)")->capture_default_str();
+      "fit",
+      "Fit a material to measured data with Ceres. Writes the material JSON with a \"fit\" block "
+      "(data hash, loss, cut-off, every metric, 1-sigma per parameter, iterations, time) and a "
+      "residual image (theta_h x theta_d slice at phi_d = 90 deg: data | fit | relative error) "
+      "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
+  cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")
+      ->required();
+  cmd->add_option("--model", a->model, "template: lambert | cook-torrance | a material JSON file")
+      ->capture_default_str();
+  cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")
+      ->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))
+      ->capture_default_str();
+  cmd->add_option(
+         "--robust", a->robust,
+         "robust loss per residual: none | huber:a | cauchy:a | soft_l1:a (a in the loss's units)")
+      ->capture_default_str();
+  cmd->add_option("--cutoff", a->cutoff, "ignore samples with theta_i or theta_o above (deg)")
+      ->check(CLI::Range(1.0, 90.0))
+      ->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Ceres threads (0: all cores)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  cmd->add_option("--starts", a->starts, "Levenberg-Marquardt starts from the alpha grid")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+  cmd->add_option("--first-pass", a->first_pass, "stratified subsample for the starts (0: all)")
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the energy check")->capture_default_str();
   cmd->add_option("-o,--output", a->out, "fitted material JSON (default: print only)");
-  cmd->add_option("--image", a->image, "residual image prefix (default: the output's name + _residual)");
+  cmd->add_option("--image", a->image,
+                  "residual image prefix (default: the output's name + _residual)");
   cmd->add_flag("--json", a->json, "print the fitted material JSON on stdout");
   cmd->add_flag("-v,--verbose", a->verbose, "progress on stderr even when it is not a terminal");
   cmd->callback([a, &exit_code] {
     const std::filesystem::path data_path = a->data;
     if (!measured::is_measured_file(data_path))
-      throw InputError(a->data, "", "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
+      throw InputError(a->data, "",
+                       "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
     Material templ;
     if (std::filesystem::path(a->model).extension() == ".json") {
       templ = load_material(a->model);
@@ -142,7 +163,8 @@ void register_fit(CLI::App& app, int& exit_code) {
       throw InputError(a->data, "", e.what());
     }
     if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit")
-      r.material.name = data_path.stem().string() + "_" + (templ.params.model == Model::lambert ? "lambert" : "cook_torrance");
+      r.material.name = data_path.stem().string() + "_" +
+                        (templ.params.model == Model::lambert ? "lambert" : "cook_torrance");
     // energy check of the fitted material
     const AnalyticBrdf fitted(r.material);
     montecarlo::CheckOptions co;
@@ -195,12 +217,15 @@ void register_fit(CLI::App& app, int& exit_code) {
     // residual image
     std::string prefix = a->image;
     if (prefix.empty() && !a->out.empty())
-      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem()).string() + "_residual";
+      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem())
+                   .string() +
+               "_residual";
     if (!prefix.empty()) {
-      const fit::Lookup lookup = merl ? fit::Lookup([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
-        return merl->lookup_interpolated(wi, wo, f);
-      })
-                                      : fit::nearest_lookup(table);
+      const fit::Lookup lookup =
+          merl ? fit::Lookup([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
+            return merl->lookup_interpolated(wi, wo, f);
+          })
+               : fit::nearest_lookup(table);
       write_slice(fit::residual_slice(lookup, r.material.params), prefix);
     }
     outputs.commit();
@@ -208,21 +233,28 @@ void register_fit(CLI::App& app, int& exit_code) {
     // summary on stderr
     std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
     const auto& p = r.material.params;
-    auto sig = [&](const char* k) { return r.sigma.contains(k) ? " +- " + format_number(r.sigma[k].get<double>(), 2) : std::string(); };
-    std::cerr << "  kd = (" << format_number(p.kd.x) << sig("kd_r") << ", " << format_number(p.kd.y) << sig("kd_g") << ", "
-              << format_number(p.kd.z) << sig("kd_b") << ")\n";
+    auto sig = [&](const char* k) {
+      return r.sigma.contains(k) ? " +- " + format_number(r.sigma[k].get<double>(), 2)
+                                 : std::string();
+    };
+    std::cerr << "  kd = (" << format_number(p.kd.x) << sig("kd_r") << ", " << format_number(p.kd.y)
+              << sig("kd_g") << ", " << format_number(p.kd.z) << sig("kd_b") << ")\n";
     if (p.model == Model::cook_torrance) {
-      std::cerr << "  ks = (" << format_number(p.ks.x) << sig("ks_r") << ", " << format_number(p.ks.y) << sig("ks_g") << ", "
-                << format_number(p.ks.z) << sig("ks_b") << ")\n"
-                << "  alpha = " << format_number(p.alpha_x) << " (log alpha" << sig("log_alpha_x") << ")";
+      std::cerr << "  ks = (" << format_number(p.ks.x) << sig("ks_r") << ", "
+                << format_number(p.ks.y) << sig("ks_g") << ", " << format_number(p.ks.z)
+                << sig("ks_b") << ")\n"
+                << "  alpha = " << format_number(p.alpha_x) << " (log alpha" << sig("log_alpha_x")
+                << ")";
       if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << format_number(p.alpha_y);
       std::cerr << "\n";
       const std::vector<double> packed = fit::pack(p);
-      if (p.fresnel == FresnelType::dielectric) std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
-      if (p.fresnel == FresnelType::schlick) std::cerr << "  f0 = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+      if (p.fresnel == FresnelType::dielectric)
+        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+      if (p.fresnel == FresnelType::schlick)
+        std::cerr << "  f0 = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
       if (p.fresnel == FresnelType::conductor)
-        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << ", k = " << format_number(packed[9])
-                  << sig("fresnel_1") << "\n";
+        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0")
+                  << ", k = " << format_number(packed[9]) << sig("fresnel_1") << "\n";
     }
     std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log "
               << format_number(r.metrics.log, 4) << ", cube-root "
@@ -234,10 +266,13 @@ void register_fit(CLI::App& app, int& exit_code) {
               << format_number(r.seconds, 3) << " s\n";
     if (templ.params.model == Model::cook_torrance)
       std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
-                << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE " << format_number(r.lambert.rel_rmse, 3) << ")\n";
+                << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
+                << format_number(r.lambert.rel_rmse, 3) << ")\n";
     if (gamut)
-      std::cerr << "  note: " << gamut << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
-                   "kd, ks >= 0 cannot follow them\n";
+      std::cerr
+          << "  note: " << gamut
+          << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
+             "kd, ks >= 0 cannot follow them\n";
     for (const auto& b : r.at_bound) {
       // the names the summary above prints
       std::string name = b.parameter;
@@ -279,8 +314,9 @@ void register_import(CLI::App& app, int& exit_code) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "import", "Import a published Cook-Torrance fit (Ngan et al. 2005, bbm .fit format) as a material, "
-                "converted to brdfkit's convention (denominator 4) without changing f.");
+      "import",
+      "Import a published Cook-Torrance fit (Ngan et al. 2005, bbm .fit format) as a material, "
+      "converted to brdfkit's convention (denominator 4) without changing f.");
   cmd->add_option("FIT", a->file, "a Ngan Cook-Torrance .fit file")->required();
   cmd->add_option("NAME", a->name, "the material name (see --list)");
   cmd->add_flag("--list", a->list, "list the names in the file");

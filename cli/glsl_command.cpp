@@ -21,24 +21,33 @@ void register_glsl(CLI::App& app, int& exit_code) {
     bool allow_paths_outside = false;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "glsl", "Export materials as a self-contained GLSL library (one function per used term, named like its "
-              "C++ twin, and vec3 bk_<material>(vec3 wi, vec3 wo) plus a world-space wrapper), or as a Disney "
-              "BRDF Explorer .brdf file.");
+  CLI::App* cmd = app.add_subcommand("glsl",
+                                     "Export materials as a self-contained GLSL library (one "
+                                     "function per used term, named like its "
+                                     "C++ twin, and vec3 bk_<material>(vec3 wi, vec3 wo) plus a "
+                                     "world-space wrapper), or as a Disney "
+                                     "BRDF Explorer .brdf file.");
   cmd->add_option("MATERIAL", a->files, "material JSON file(s)");
   cmd->add_option("--scene", a->scene,
-                  "generate the scene's fragment shader instead (scene JSON or built-in name): only the lights, shadows, "
+                  "generate the scene's fragment shader instead (scene JSON or built-in name): "
+                  "only the lights, shadows, "
                   "environment and materials it uses");
   cmd->add_option("--max-error", a->max_error,
-                  "with --scene: allow cheaper terms (Schlick, rational Smith, dropped terms) where the error over the "
-                  "scene's own (wi, wo) pairs, from its rendered G-buffer, stays within this fraction of the peak radiance")
+                  "with --scene: allow cheaper terms (Schlick, rational Smith, dropped terms) "
+                  "where the error over the "
+                  "scene's own (wi, wo) pairs, from its rendered G-buffer, stays within this "
+                  "fraction of the peak radiance")
       ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--allow-paths-outside", a->allow_paths_outside,
                 "with --scene: let the scene name files outside its folder and the data directory");
-  cmd->add_flag("--full", a->full, "with --scene: the full shader (every light slot, shadows, environment)");
+  cmd->add_flag("--full", a->full,
+                "with --scene: the full shader (every light slot, shadows, environment)");
   cmd->add_option("--vertex", a->vertex, "with --scene: also write the vertex shader here");
-  cmd->add_option("--target", a->target, "330 | 450 | es300")->check(CLI::IsMember({"330", "450", "es300"}))->capture_default_str();
-  cmd->add_option("--interface", a->interface, "baked (constants folded in) | uniforms (std140 block per material)")
+  cmd->add_option("--target", a->target, "330 | 450 | es300")
+      ->check(CLI::IsMember({"330", "450", "es300"}))
+      ->capture_default_str();
+  cmd->add_option("--interface", a->interface,
+                  "baked (constants folded in) | uniforms (std140 block per material)")
       ->check(CLI::IsMember({"baked", "uniforms"}))
       ->capture_default_str();
   cmd->add_option("--format", a->format, "glsl | brdf (Disney BRDF Explorer; one material)")
@@ -49,9 +58,12 @@ void register_glsl(CLI::App& app, int& exit_code) {
     if (!a->scene.empty()) {
       if (!a->files.empty()) throw UsageError("glsl: give MATERIAL files or --scene, not both");
       if (a->target != "330" || a->interface != "baked" || a->format != "glsl")
-        throw UsageError("glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, --interface and "
-                         "--format do not apply");
-      if (a->full && a->max_error > 0) throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
+        throw UsageError(
+            "glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, "
+            "--interface and "
+            "--format do not apply");
+      if (a->full && a->max_error > 0)
+        throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
       render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
       render::SceneShaderOptions so;
       so.full = a->full;
@@ -61,12 +73,14 @@ void register_glsl(CLI::App& app, int& exit_code) {
         const auto tables = render::shading_tables(s);
         const auto gbuffer = render::render_raster(s, tables, render::generate_scene_shader(s));
         const auto pr = render::prune(s, tables, gbuffer, a->max_error);
-        std::cerr << "pruning within max error " << a->max_error << " (max |change| / peak radiance over " << pr.points
+        std::cerr << "pruning within max error " << a->max_error
+                  << " (max |change| / peak radiance over " << pr.points
                   << " shading points of the G-buffer):\n";
         for (const auto& st : pr.steps)
-          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << st.material << ": " << st.change << "  error "
-                    << format_number(st.error, 3) << " (rms " << format_number(st.rms, 3) << ")"
-                    << (st.accepted ? "" : " > max error") << "\n";
+          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << st.material << ": "
+                    << st.change << "  error " << format_number(st.error, 3) << " (rms "
+                    << format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
+                    << "\n";
         so.overrides = pr.materials;
       }
       const auto sh = render::generate_scene_shader(s, so);

@@ -16,16 +16,21 @@ void register_measure(CLI::App& app, int& exit_code) {
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
-      "measure", "Virtual gonioreflectometer: tabulate a material on a measurement grid, with "
-                 "multiplicative (log-normal) noise, missing samples and a grazing cut-off.");
+      "measure",
+      "Virtual gonioreflectometer: tabulate a material on a measurement grid, with "
+      "multiplicative (log-normal) noise, missing samples and a grazing cut-off.");
   cmd->add_option("MATERIAL", a->file, "material JSON file")->required();
   cmd->add_option("--grid", a->grid, "merl | astm-like | random:N")->capture_default_str();
   cmd->add_option("--noise", a->noise, "sigma of the multiplicative noise (0.01 = 1%)")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   cmd->add_option("--missing", a->missing, "fraction of samples dropped at random")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  cmd->add_option("--max-theta", a->max_theta, "drop samples with theta_i or theta_o above this (deg)")
-      ->check(CLI::Range(0.0, 90.0))->capture_default_str();
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--max-theta", a->max_theta,
+                  "drop samples with theta_i or theta_o above this (deg)")
+      ->check(CLI::Range(0.0, 90.0))
+      ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
   cmd->add_option("-o,--output", a->out, "output: .binary (merl grid), .astm or .csv")->required();
   cmd->callback([a, &exit_code] {
@@ -43,10 +48,12 @@ void register_measure(CLI::App& app, int& exit_code) {
     const std::string ext = std::filesystem::path(a->out).extension().string();
     const std::string desc = brdf->name() + ": " + describe(brdf->material().params);
     if (o.grid == measured::Grid::merl) {
-      if (ext != ".binary") throw UsageError("-o: the merl grid is written as MERL .binary, found \"" + ext + "\"");
+      if (ext != ".binary")
+        throw UsageError("-o: the merl grid is written as MERL .binary, found \"" + ext + "\"");
       const measured::Merl m = measured::measure_merl(*brdf, o);
       m.write(a->out);
-      std::cerr << "wrote " << a->out << ": " << m.valid_count() << " valid bins of " << measured::kMerlSize << "\n";
+      std::cerr << "wrote " << a->out << ": " << m.valid_count() << " valid bins of "
+                << measured::kMerlSize << "\n";
     } else {
       const measured::Table t = measured::measure(*brdf, o, desc);
       if (ext == ".astm")
@@ -55,7 +62,8 @@ void register_measure(CLI::App& app, int& exit_code) {
         measured::write_csv(t, a->out);
       else
         throw UsageError("-o: expected .astm or .csv for this grid, found \"" + ext + "\"");
-      std::cerr << "wrote " << a->out << ": " << t.valid_count() << " valid samples of " << t.samples.size() << "\n";
+      std::cerr << "wrote " << a->out << ": " << t.valid_count() << " valid samples of "
+                << t.samples.size() << "\n";
     }
     exit_code = kExitOk;
   });

@@ -6,7 +6,6 @@
 #include <random>
 #include <sstream>
 
-
 namespace brdfkit::cli {
 
 std::string format_number(double v, int significant) {
@@ -32,11 +31,13 @@ Vec3<double> parse_direction(const std::string& text, const std::string& option)
       throw UsageError(option + ": expected three numbers x,y,z, found \"" + text + "\"");
     }
   }
-  if (v.size() != 3) throw UsageError(option + ": expected three numbers x,y,z, found \"" + text + "\"");
+  if (v.size() != 3)
+    throw UsageError(option + ": expected three numbers x,y,z, found \"" + text + "\"");
   const Vec3<double> w(v[0], v[1], v[2]);
   const double len = std::sqrt(w.x * w.x + w.y * w.y + w.z * w.z);
   if (!std::isfinite(len) || len <= 0)
-    throw UsageError(option + ": the direction must be finite and non-zero, found \"" + text + "\"");
+    throw UsageError(option + ": the direction must be finite and non-zero, found \"" + text +
+                     "\"");
   return w / len;
 }
 
@@ -60,7 +61,9 @@ std::string render_table(const std::vector<std::vector<std::string>>& rows) {
   return out;
 }
 
-nlohmann::json rgb_json(const Rgb<double>& c) { return nlohmann::json::array({c.x, c.y, c.z}); }
+nlohmann::json rgb_json(const Rgb<double>& c) {
+  return nlohmann::json::array({c.x, c.y, c.z});
+}
 
 std::string json_text(const nlohmann::json& j) {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

@@ -26,7 +26,8 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
     if (n == arg) return render::builtin_scene(n);
   std::string names;
   for (const auto& n : render::builtin_scene_names()) names += " " + n;
-  throw UsageError("\"" + arg + "\" is neither a scene file nor a built-in scene (built in:" + names + ")");
+  throw UsageError("\"" + arg +
+                   "\" is neither a scene file nor a built-in scene (built in:" + names + ")");
 }
 
 std::unique_ptr<glsl::GlContext> make_gl_context() {
@@ -40,7 +41,8 @@ namespace {
 
 // Rotates v about the unit axis a by angle t (Rodrigues).
 Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
-  return v * std::cos(t) + glm::cross(a, v) * std::sin(t) + a * (glm::dot(a, v) * (1 - std::cos(t)));
+  return v * std::cos(t) + glm::cross(a, v) * std::sin(t) +
+         a * (glm::dot(a, v) * (1 - std::cos(t)));
 }
 
 }  // namespace
@@ -53,32 +55,41 @@ void register_render(CLI::App& app, int& exit_code) {
     double exposure = 0;
   };
   auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand(
-      "render", "Rasterize a scene (JSON file or built-in name) headless with the generated GLSL: linear EXR + tone-mapped "
-                "PNG. --reference also renders the CPU ray-cast reference, --compare reports the image error.");
+  CLI::App* cmd = app.add_subcommand("render",
+                                     "Rasterize a scene (JSON file or built-in name) headless with "
+                                     "the generated GLSL: linear EXR + tone-mapped "
+                                     "PNG. --reference also renders the CPU ray-cast reference, "
+                                     "--compare reports the image error.");
   cmd->add_option("SCENE", a->scene, "scene JSON file or built-in scene name (see --list)");
   cmd->add_flag("--list", a->list, "list the built-in scenes");
   cmd->add_flag("--allow-paths-outside", a->allow_paths_outside,
                 "let the scene name files outside its folder and the data directory");
-  cmd->add_option("--material", a->material, "material JSON: replaces the material of every object");
+  cmd->add_option("--material", a->material,
+                  "material JSON: replaces the material of every object");
   cmd->add_option("-o,--output", a->out, "output EXR (the PNG goes next to it)");
   cmd->add_option("--png", a->png, "tone-mapped PNG (default: the EXR's name with .png)");
   cmd->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str();
   cmd->add_option("--reference", a->reference, "also render the CPU reference to this EXR");
   cmd->add_flag("--compare", a->compare,
-                "render the reference and report the raster's image error against it; exit 1 when the interior "
+                "render the reference and report the raster's image error against it; exit 1 when "
+                "the interior "
                 "error exceeds the stated tolerances (rel RMS 5e-3, p99 2e-2)");
-  cmd->add_flag("--full", a->full, "use the full (unpruned) shader instead of the scene's pruned one");
-  cmd->add_option("--shadow-res", a->shadow_res, "override the scene's shadow-map resolution")->check(CLI::Range(16, 8192));
+  cmd->add_flag("--full", a->full,
+                "use the full (unpruned) shader instead of the scene's pruned one");
+  cmd->add_option("--shadow-res", a->shadow_res, "override the scene's shadow-map resolution")
+      ->check(CLI::Range(16, 8192));
   cmd->add_option("--pcf", a->pcf, "override the PCF kernel (odd)")->check(CLI::Range(1, 15));
   cmd->add_option("--width", a->width, "override the image width")->check(CLI::Range(1, 8192));
   cmd->add_option("--height", a->height, "override the image height")->check(CLI::Range(1, 8192));
-  cmd->add_option("--frames", a->frames, "frames to time (the median is reported)")->check(CLI::Range(1, 1000));
+  cmd->add_option("--frames", a->frames, "frames to time (the median is reported)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_option("--samples-out", a->samples_out,
-                  "write BRDF samples read back from the image (sphere method: one light, no environment) as CSV, "
+                  "write BRDF samples read back from the image (sphere method: one light, no "
+                  "environment) as CSV, "
                   "for the first object's material");
-  cmd->add_option("--sweep", a->sweep, "with --samples-out: render this many light positions, from beside the camera "
-                                       "to behind the object, and write all their samples")
+  cmd->add_option("--sweep", a->sweep,
+                  "with --samples-out: render this many light positions, from beside the camera "
+                  "to behind the object, and write all their samples")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--json", a->json_out, "write timings and image errors as JSON");
   cmd->callback([a, &exit_code] {
@@ -88,15 +99,20 @@ void register_render(CLI::App& app, int& exit_code) {
       exit_code = kExitOk;
       return;
     }
-    if (a->scene.empty()) throw UsageError("render: give a SCENE (file or built-in name) or --list");
-    if (a->out.empty() && a->samples_out.empty() && !a->compare) throw UsageError("render: give -o out.exr, --samples-out or --compare");
-    if (!a->out.empty() && std::filesystem::path(a->out).extension() != ".exr") throw UsageError("-o: the image is written as EXR (.exr)");
+    if (a->scene.empty())
+      throw UsageError("render: give a SCENE (file or built-in name) or --list");
+    if (a->out.empty() && a->samples_out.empty() && !a->compare)
+      throw UsageError("render: give -o out.exr, --samples-out or --compare");
+    if (!a->out.empty() && std::filesystem::path(a->out).extension() != ".exr")
+      throw UsageError("-o: the image is written as EXR (.exr)");
     if (a->pcf && a->pcf % 2 == 0) throw UsageError("--pcf: the kernel size must be odd");
-    if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png") throw UsageError("--png: the file must end in .png");
+    if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png")
+      throw UsageError("--png: the file must end in .png");
     if (!a->png.empty() && a->out.empty()) throw UsageError("--png needs -o out.exr");
     if (!a->reference.empty() && std::filesystem::path(a->reference).extension() != ".exr")
       throw UsageError("--reference: the reference image is written as EXR (.exr)");
-    if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64) throw UsageError("--exposure: expected stops in [-64, 64]");
+    if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64)
+      throw UsageError("--exposure: expected stops in [-64, 64]");
     if (a->sweep > 1 && a->samples_out.empty()) throw UsageError("--sweep needs --samples-out");
     render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
     if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
@@ -107,14 +123,17 @@ void register_render(CLI::App& app, int& exit_code) {
     auto ctx = make_gl_context();
     OutputTransaction
         outputs;  // every file of the run, or none (existing ones are kept on failure)
-    nlohmann::json report{{"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
+    nlohmann::json report{
+        {"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
 
     if (!a->samples_out.empty()) {
       if (s.lights.size() != 1 || s.environment)
         throw UsageError("--samples-out: the scene must have exactly one light and no environment");
       const std::string first = s.objects.front().material;
       measured::Table all;
-      const Vec3<double> c = s.objects.front().type == render::Object::Type::sphere ? s.objects.front().center : s.camera.target;
+      const Vec3<double> c = s.objects.front().type == render::Object::Type::sphere
+                                 ? s.objects.front().center
+                                 : s.camera.target;
       const Vec3<double> view = glm::normalize(s.camera.position - c);
       const Vec3<double> axis = glm::normalize(glm::cross(view, s.camera.up));
       const render::Light base = s.lights[0];
@@ -132,13 +151,16 @@ void register_render(CLI::App& app, int& exit_code) {
         const auto shader = render::generate_scene_shader(s);
         const auto img = render::render_raster(s, tables, shader);
         const auto t = render::image_samples(s, img, 0);
-        if (k == 0) all = t;
-        else all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
+        if (k == 0)
+          all = t;
+        else
+          all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
       }
-      all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" + s.materials.at(first).name + "\")";
+      all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
+                         s.materials.at(first).name + "\")";
       measured::write_csv(all, a->samples_out);
-      std::printf("wrote %s: %zu BRDF samples from %d image(s) of %s\n", a->samples_out.c_str(), all.samples.size(), a->sweep,
-                  s.name.c_str());
+      std::printf("wrote %s: %zu BRDF samples from %d image(s) of %s\n", a->samples_out.c_str(),
+                  all.samples.size(), a->sweep, s.name.c_str());
       report["samples"] = all.samples.size();
       if (a->out.empty() && !a->compare) {
         outputs.commit();
@@ -153,14 +175,17 @@ void register_render(CLI::App& app, int& exit_code) {
     render::RasterOptions ro;
     ro.frames = a->frames;
     const auto img = render::render_raster(s, tables, shader, ro);
-    std::printf("%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n", s.name.c_str(), s.camera.width, s.camera.height,
-                a->full ? "full" : "pruned", img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
+    std::printf("%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n",
+                s.name.c_str(), s.camera.width, s.camera.height, a->full ? "full" : "pruned",
+                img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
     for (const auto& skip : shader.skipped) std::printf("  skipped: %s\n", skip.c_str());
     report["frame_ms"] = img.frame_ms;
     report["shadow_ms"] = img.shadow_ms;
     if (!a->out.empty()) {
       io::write_exr(a->out, img.color);
-      const std::string png = a->png.empty() ? std::filesystem::path(a->out).replace_extension(".png").string() : a->png;
+      const std::string png = a->png.empty()
+                                  ? std::filesystem::path(a->out).replace_extension(".png").string()
+                                  : a->png;
       io::write_tonemapped_png(png, img.color, a->exposure);
       std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
     }
@@ -174,12 +199,20 @@ void register_render(CLI::App& app, int& exit_code) {
       std::printf("raster vs reference: %s\n", e.summary().c_str());
       // the stated image tolerances of the test suite (interior pixels)
       const bool ok = e.rel_rms <= 5e-3 && e.p99 <= 2e-2;
-      std::printf("image check (interior rel RMS <= 5e-3, p99 <= 2e-2): %s\n", ok ? "pass" : "FAIL");
+      std::printf("image check (interior rel RMS <= 5e-3, p99 <= 2e-2): %s\n",
+                  ok ? "pass" : "FAIL");
       if (!ok) exit_code = kExitCheckFailed;
-      report["error"] = {{"interior_pixels", e.interior}, {"rel_rms", e.rel_rms}, {"p50", e.p50}, {"p95", e.p95},
-                         {"p99", e.p99}, {"max", e.max}, {"silhouette_pixels", e.silhouette},
-                         {"coverage_mismatch", e.coverage_mismatch}, {"shadow_edge_pixels", e.shadow_edge},
-                         {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges}, {"rel_rms_all", e.rel_rms_all}};
+      report["error"] = {{"interior_pixels", e.interior},
+                         {"rel_rms", e.rel_rms},
+                         {"p50", e.p50},
+                         {"p95", e.p95},
+                         {"p99", e.p99},
+                         {"max", e.max},
+                         {"silhouette_pixels", e.silhouette},
+                         {"coverage_mismatch", e.coverage_mismatch},
+                         {"shadow_edge_pixels", e.shadow_edge},
+                         {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges},
+                         {"rel_rms_all", e.rel_rms_all}};
     }
     if (!a->json_out.empty()) write_file_atomically(a->json_out, json_text(report));
     outputs.commit();

@@ -6,9 +6,12 @@ namespace brdfkit {
 
 std::string to_string(SpecularSampling s) {
   switch (s) {
-    case SpecularSampling::d: return "d";
-    case SpecularSampling::visible: return "visible";
-    default: return "automatic";
+    case SpecularSampling::d:
+      return "d";
+    case SpecularSampling::visible:
+      return "visible";
+    default:
+      return "automatic";
   }
 }
 
@@ -34,7 +37,9 @@ Rgb<double> AnalyticBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) c
   return eval_material(material_.params, wi, wo);
 }
 
-double AnalyticBrdf::d(const Vec3<double>& m) const { return microfacet_d(material_.params, m); }
+double AnalyticBrdf::d(const Vec3<double>& m) const {
+  return microfacet_d(material_.params, m);
+}
 
 double AnalyticBrdf::g1(const Vec3<double>& w, const Vec3<double>& m) const {
   return microfacet_g1(material_.params, w, m);

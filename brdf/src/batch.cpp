@@ -36,10 +36,11 @@ struct Tile {
 };
 
 template <class T>
-BK_INLINE void tile_geometry(In<T> in, T* BK_R hx, T* BK_R hy, T* BK_R hz, T* BK_R cd, std::size_t n) {
+BK_INLINE void tile_geometry(In<T> in, T* BK_R hx, T* BK_R hy, T* BK_R hz, T* BK_R cd,
+                             std::size_t n) {
   for (std::size_t j = 0; j < n; ++j) {
-    const HalfVector<T> g = half_vector(Vec3<T>(in.ix[j], in.iy[j], in.iz[j]),
-                                        Vec3<T>(in.ox[j], in.oy[j], in.oz[j]));
+    const HalfVector<T> g =
+        half_vector(Vec3<T>(in.ix[j], in.iy[j], in.iz[j]), Vec3<T>(in.ox[j], in.oy[j], in.oz[j]));
     hx[j] = g.h.x;
     hy[j] = g.h.y;
     hz[j] = g.h.z;
@@ -60,8 +61,8 @@ BK_INLINE void tile_d(const MaterialParams<T>& p, const T* BK_R hx, const T* BK_
 }
 
 template <class T, Masking M, SmithForm S>
-BK_INLINE void tile_g_loop(const MaterialParams<T>& p, In<T> in, const T* BK_R hx,
-                           const T* BK_R hy, const T* BK_R hz, T* BK_R g, std::size_t n) {
+BK_INLINE void tile_g_loop(const MaterialParams<T>& p, In<T> in, const T* BK_R hx, const T* BK_R hy,
+                           const T* BK_R hz, T* BK_R g, std::size_t n) {
   const T ax = p.alpha_x, ay = p.alpha_y;
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
@@ -76,17 +77,22 @@ BK_INLINE void tile_g_loop(const MaterialParams<T>& p, In<T> in, const T* BK_R h
 }
 
 template <class T>
-BK_INLINE void tile_g(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R g, std::size_t n) {
+BK_INLINE void tile_g(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R g,
+                      std::size_t n) {
   const bool exact = p.smith_form == SmithForm::exact;
   switch (p.masking) {
     case Masking::v_cavity:
       return tile_g_loop<T, Masking::v_cavity, SmithForm::exact>(p, in, t.hx, t.hy, t.hz, g, n);
     case Masking::smith_separable:
-      return exact ? tile_g_loop<T, Masking::smith_separable, SmithForm::exact>(p, in, t.hx, t.hy, t.hz, g, n)
-                   : tile_g_loop<T, Masking::smith_separable, SmithForm::rational>(p, in, t.hx, t.hy, t.hz, g, n);
+      return exact ? tile_g_loop<T, Masking::smith_separable, SmithForm::exact>(p, in, t.hx, t.hy,
+                                                                                t.hz, g, n)
+                   : tile_g_loop<T, Masking::smith_separable, SmithForm::rational>(
+                         p, in, t.hx, t.hy, t.hz, g, n);
     case Masking::smith_correlated:
-      return exact ? tile_g_loop<T, Masking::smith_correlated, SmithForm::exact>(p, in, t.hx, t.hy, t.hz, g, n)
-                   : tile_g_loop<T, Masking::smith_correlated, SmithForm::rational>(p, in, t.hx, t.hy, t.hz, g, n);
+      return exact ? tile_g_loop<T, Masking::smith_correlated, SmithForm::exact>(p, in, t.hx, t.hy,
+                                                                                 t.hz, g, n)
+                   : tile_g_loop<T, Masking::smith_correlated, SmithForm::rational>(
+                         p, in, t.hx, t.hy, t.hz, g, n);
   }
 }
 
@@ -150,8 +156,8 @@ BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* 
 // pass: beckmann_v_cavity() (cook_torrance.hpp, the scalar path's own function) takes D, G and
 // the cosine denominator from s = wi + wo with two divisions instead of four.
 template <class T, FresnelType F, bool NDotWo>
-BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
-                                std::size_t n) {
+BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g,
+                                T* BK_R b, std::size_t n) {
   const T inv_pi = T(math::kInvPi);
   const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
@@ -166,9 +172,11 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
     const T c = NDotWo ? wo.z : bv.cos_d;
     T fr = T(1), fg = T(1), fb = T(1);
     if constexpr (F == FresnelType::dielectric) {
-      fr = fresnel_dielectric(c, e0), fg = fresnel_dielectric(c, e1), fb = fresnel_dielectric(c, e2);
+      fr = fresnel_dielectric(c, e0), fg = fresnel_dielectric(c, e1),
+      fb = fresnel_dielectric(c, e2);
     } else if constexpr (F == FresnelType::conductor) {
-      fr = fresnel_conductor(c, e0, k0), fg = fresnel_conductor(c, e1, k1), fb = fresnel_conductor(c, e2, k2);
+      fr = fresnel_conductor(c, e0, k0), fg = fresnel_conductor(c, e1, k1),
+      fb = fresnel_conductor(c, e2, k2);
     } else if constexpr (F == FresnelType::schlick) {
       fr = fresnel_schlick(c, f00), fg = fresnel_schlick(c, f01), fb = fresnel_schlick(c, f02);
     }
@@ -197,12 +205,15 @@ BK_AVX512 __m512 rcp_nr(__m512 x) {
 BK_AVX512 __m512 sqrt_nr(__m512 x) {  // x > 0
   const __m512 y = _mm512_rsqrt14_ps(x);
   const __m512 xy = _mm512_mul_ps(x, y);  // ~ sqrt(x); one Newton step on 1/sqrt: y (3 - x y^2) / 2
-  return _mm512_mul_ps(_mm512_mul_ps(xy, _mm512_set1_ps(0.5f)), _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
+  return _mm512_mul_ps(_mm512_mul_ps(xy, _mm512_set1_ps(0.5f)),
+                       _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
 }
 BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // math::exp_nonpositive(float), x >= kLo here
-  const __m512 nf = _mm512_sub_ps(_mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(12582912.0f)),
-                                  _mm512_set1_ps(12582912.0f));
-  const __m512 r = _mm512_fnmadd_ps(nf, _mm512_set1_ps(-2.12194440e-4f), _mm512_fnmadd_ps(nf, _mm512_set1_ps(0.693359375f), x));
+  const __m512 nf = _mm512_sub_ps(
+      _mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(12582912.0f)),
+      _mm512_set1_ps(12582912.0f));
+  const __m512 r = _mm512_fnmadd_ps(nf, _mm512_set1_ps(-2.12194440e-4f),
+                                    _mm512_fnmadd_ps(nf, _mm512_set1_ps(0.693359375f), x));
   __m512 p = _mm512_set1_ps(1.0f / 5040.0f);
   p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 720.0f));
   p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
@@ -211,35 +222,43 @@ BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // math::exp_nonpositive(fl
   p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
   p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
   p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
-  const __m512i e = _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(nf), _mm512_set1_epi32(127)), 23);
+  const __m512i e =
+      _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(nf), _mm512_set1_epi32(127)), 23);
   return _mm512_mul_ps(p, _mm512_castsi512_ps(e));
 }
 
-__attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(const MaterialParams<float>& p, In<float> in,
-                                                                       float* r, float* g, float* b, std::size_t n) {
+__attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(
+    const MaterialParams<float>& p, In<float> in, float* r, float* g, float* b, std::size_t n) {
   const float inv_pi = static_cast<float>(math::kInvPi);
   const float inv_denom = p.denominator == Denominator::four ? 0.25f : inv_pi;
-  const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi), kdb = _mm512_set1_ps(p.kd.z * inv_pi);
+  const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi),
+               kdb = _mm512_set1_ps(p.kd.z * inv_pi);
   const __m512 ksr = _mm512_set1_ps(p.ks.x * inv_denom), ksg = _mm512_set1_ps(p.ks.y * inv_denom),
                ksb = _mm512_set1_ps(p.ks.z * inv_denom);
   const float iaxs = 1.0f / p.alpha_x, iays = 1.0f / p.alpha_y;
   const __m512 iax = _mm512_set1_ps(iaxs), iay = _mm512_set1_ps(iays);
   const __m512 dnorm = _mm512_set1_ps(static_cast<float>(math::kInvPi) * iaxs * iays);
-  const __m512 f0r = _mm512_set1_ps(p.f0.x), f0g = _mm512_set1_ps(p.f0.y), f0b = _mm512_set1_ps(p.f0.z);
-  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps(), cut = _mm512_set1_ps(float(kBeckmannMaxExponent));
+  const __m512 f0r = _mm512_set1_ps(p.f0.x), f0g = _mm512_set1_ps(p.f0.y),
+               f0b = _mm512_set1_ps(p.f0.z);
+  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps(),
+               cut = _mm512_set1_ps(float(kBeckmannMaxExponent));
   const __m512 tiny = _mm512_set1_ps(std::numeric_limits<float>::min());
   for (std::size_t j = 0; j < n; j += 16) {
     const __mmask16 lanes = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
-    const __m512 ix = _mm512_maskz_loadu_ps(lanes, in.ix + j), iy = _mm512_maskz_loadu_ps(lanes, in.iy + j);
-    const __m512 iz = _mm512_maskz_loadu_ps(lanes, in.iz + j), ox = _mm512_maskz_loadu_ps(lanes, in.ox + j);
-    const __m512 oy = _mm512_maskz_loadu_ps(lanes, in.oy + j), oz = _mm512_maskz_loadu_ps(lanes, in.oz + j);
+    const __m512 ix = _mm512_maskz_loadu_ps(lanes, in.ix + j),
+                 iy = _mm512_maskz_loadu_ps(lanes, in.iy + j);
+    const __m512 iz = _mm512_maskz_loadu_ps(lanes, in.iz + j),
+                 ox = _mm512_maskz_loadu_ps(lanes, in.ox + j);
+    const __m512 oy = _mm512_maskz_loadu_ps(lanes, in.oy + j),
+                 oz = _mm512_maskz_loadu_ps(lanes, in.oz + j);
     const __m512 cmin = _mm512_min_ps(iz, oz);
     const __mmask16 valid = _mm512_cmp_ps_mask(cmin, zero, _CMP_GT_OQ);
     const __m512 sx = _mm512_add_ps(ix, ox), sy = _mm512_add_ps(iy, oy), sz = _mm512_add_ps(iz, oz);
     const __m512 sz2 = _mm512_mul_ps(sz, sz);
     const __m512 len2 = _mm512_fmadd_ps(sx, sx, _mm512_fmadd_ps(sy, sy, sz2));
     const __m512 u = rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_mul_ps(sz2, len2)));
-    const __m512 w = rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_max_ps(_mm512_mul_ps(iz, oz), tiny)));
+    const __m512 w =
+        rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_max_ps(_mm512_mul_ps(iz, oz), tiny)));
     const __m512 len = sqrt_nr(_mm512_mask_mov_ps(one, valid, len2));
     const __m512 inv_sz2 = _mm512_mul_ps(u, len2);
     const __m512 ax = _mm512_mul_ps(sx, iax), ay = _mm512_mul_ps(sy, iay);
@@ -247,10 +266,12 @@ __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(const Ma
     const __m512 e = _mm512_mask_mov_ps(_mm512_add_ps(cut, cut), valid, _mm512_mul_ps(t2, inv_sz2));
     const __mmask16 keep = _mm512_cmp_ps_mask(e, cut, _CMP_LT_OQ);  // false for NaN
     const __m512 q = _mm512_mul_ps(len2, inv_sz2);
-    const __m512 d = _mm512_mul_ps(_mm512_mul_ps(exp_nonpositive_avx512(_mm512_maskz_sub_ps(keep, zero, e)), dnorm),
-                                   _mm512_mul_ps(q, q));
-    const __m512 gm = _mm512_min_ps(one, _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(4.0f), _mm512_mul_ps(sz, cmin)),
-                                                       _mm512_mul_ps(u, sz2)));
+    const __m512 d = _mm512_mul_ps(
+        _mm512_mul_ps(exp_nonpositive_avx512(_mm512_maskz_sub_ps(keep, zero, e)), dnorm),
+        _mm512_mul_ps(q, q));
+    const __m512 gm = _mm512_min_ps(
+        one, _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(4.0f), _mm512_mul_ps(sz, cmin)),
+                           _mm512_mul_ps(u, sz2)));
     const __m512 spec = _mm512_maskz_mul_ps(keep, _mm512_mul_ps(d, gm), w);
     const __m512 c = _mm512_mul_ps(_mm512_set1_ps(0.5f), len);
     const __m512 m = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(one, c), zero), one);
@@ -260,9 +281,12 @@ __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(const Ma
     const __m512 fg = _mm512_fmadd_ps(_mm512_sub_ps(one, f0g), m5, f0g);
     const __m512 fb = _mm512_fmadd_ps(_mm512_sub_ps(one, f0b), m5, f0b);
     const __m512 diff = _mm512_mask_mov_ps(zero, valid, one);
-    _mm512_mask_storeu_ps(r + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksr, fr), spec, _mm512_mul_ps(kdr, diff)));
-    _mm512_mask_storeu_ps(g + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksg, fg), spec, _mm512_mul_ps(kdg, diff)));
-    _mm512_mask_storeu_ps(b + j, lanes, _mm512_fmadd_ps(_mm512_mul_ps(ksb, fb), spec, _mm512_mul_ps(kdb, diff)));
+    _mm512_mask_storeu_ps(r + j, lanes,
+                          _mm512_fmadd_ps(_mm512_mul_ps(ksr, fr), spec, _mm512_mul_ps(kdr, diff)));
+    _mm512_mask_storeu_ps(g + j, lanes,
+                          _mm512_fmadd_ps(_mm512_mul_ps(ksg, fg), spec, _mm512_mul_ps(kdg, diff)));
+    _mm512_mask_storeu_ps(b + j, lanes,
+                          _mm512_fmadd_ps(_mm512_mul_ps(ksb, fb), spec, _mm512_mul_ps(kdb, diff)));
   }
 }
 
@@ -279,26 +303,37 @@ bool cpu_has_avx512f() {
 
 // true when the Beckmann + V-cavity kernel handled the tile
 template <class T>
-BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r, T* g, T* b, std::size_t n) {
+BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r, T* g, T* b,
+                                     std::size_t n) {
   // float only: in double, std::exp (exp_nonpositive(double)) is a call, the fused loop does not
   // vectorise, and the per-term loops are faster
-  if (!std::is_same_v<T, float> || p.distribution != Distribution::beckmann || p.masking != Masking::v_cavity)
+  if (!std::is_same_v<T, float> || p.distribution != Distribution::beckmann ||
+      p.masking != Masking::v_cavity)
     return false;
 #if defined(__x86_64__) && defined(__GNUC__)
   if constexpr (std::is_same_v<T, float>) {
-    if (p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::h_dot_wi && cpu_has_avx512f()) {
+    if (p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::h_dot_wi &&
+        cpu_has_avx512f()) {
       beckmann_vcavity_schlick_avx512(p, in, r, g, b, n);
       return true;
     }
   }
 #endif
   switch (p.fresnel) {
-    case FresnelType::dielectric: beckmann_vcavity<T, FresnelType::dielectric, false>(p, in, r, g, b, n); break;
-    case FresnelType::conductor: beckmann_vcavity<T, FresnelType::conductor, false>(p, in, r, g, b, n); break;
-    case FresnelType::none: beckmann_vcavity<T, FresnelType::none, false>(p, in, r, g, b, n); break;
+    case FresnelType::dielectric:
+      beckmann_vcavity<T, FresnelType::dielectric, false>(p, in, r, g, b, n);
+      break;
+    case FresnelType::conductor:
+      beckmann_vcavity<T, FresnelType::conductor, false>(p, in, r, g, b, n);
+      break;
+    case FresnelType::none:
+      beckmann_vcavity<T, FresnelType::none, false>(p, in, r, g, b, n);
+      break;
     case FresnelType::schlick:
-      if (p.schlick_cosine == SchlickCosine::n_dot_wo) beckmann_vcavity<T, FresnelType::schlick, true>(p, in, r, g, b, n);
-      else beckmann_vcavity<T, FresnelType::schlick, false>(p, in, r, g, b, n);
+      if (p.schlick_cosine == SchlickCosine::n_dot_wo)
+        beckmann_vcavity<T, FresnelType::schlick, true>(p, in, r, g, b, n);
+      else
+        beckmann_vcavity<T, FresnelType::schlick, false>(p, in, r, g, b, n);
       break;
   }
   return true;
@@ -328,7 +363,8 @@ BK_INLINE void eval_batch_impl(const MaterialParams<T>& p, DirectionsSoA<T> wi, 
     tile_d(p, t.hx, t.hy, t.hz, t.d, m);
     tile_g(p, in, t, t.g, m);
     const T* cosine =
-        p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo ? in.oz : t.cd;
+        p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo ? in.oz
+                                                                                         : t.cd;
     for (int c = 0; c < 3; ++c) tile_f_channel(p, cosine, t.f[c], c, m);
     combine(p, in, t, r, g, b, m);
   }

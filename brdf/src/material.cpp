@@ -13,38 +13,51 @@ namespace brdfkit {
 namespace {
 
 using json = nlohmann::json;
-using detail::Reader;
 using detail::fmt;
+using detail::Reader;
 using detail::type_name;
 
 constexpr double kInf = 1e300;
 
 }  // namespace
 
-std::string to_string(Model v) { return v == Model::lambert ? "lambert" : "cook_torrance"; }
+std::string to_string(Model v) {
+  return v == Model::lambert ? "lambert" : "cook_torrance";
+}
 std::string to_string(Distribution v) {
   return v == Distribution::beckmann ? "beckmann" : "gaussian";
 }
 std::string to_string(Masking v) {
   switch (v) {
-    case Masking::v_cavity: return "v_cavity";
-    case Masking::smith_separable: return "smith_separable";
-    default: return "smith_correlated";
+    case Masking::v_cavity:
+      return "v_cavity";
+    case Masking::smith_separable:
+      return "smith_separable";
+    default:
+      return "smith_correlated";
   }
 }
-std::string to_string(SmithForm v) { return v == SmithForm::exact ? "exact" : "rational"; }
+std::string to_string(SmithForm v) {
+  return v == SmithForm::exact ? "exact" : "rational";
+}
 std::string to_string(FresnelType v) {
   switch (v) {
-    case FresnelType::none: return "none";
-    case FresnelType::dielectric: return "dielectric";
-    case FresnelType::conductor: return "conductor";
-    default: return "schlick";
+    case FresnelType::none:
+      return "none";
+    case FresnelType::dielectric:
+      return "dielectric";
+    case FresnelType::conductor:
+      return "conductor";
+    default:
+      return "schlick";
   }
 }
 std::string to_string(SchlickCosine v) {
   return v == SchlickCosine::h_dot_wi ? "h_dot_wi" : "n_dot_wo";
 }
-std::string to_string(Denominator v) { return v == Denominator::four ? "4" : "pi"; }
+std::string to_string(Denominator v) {
+  return v == Denominator::four ? "4" : "pi";
+}
 
 std::string describe(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return "lambert";
@@ -67,8 +80,7 @@ void validate(const MaterialParams<double>& p) {
   if (!finite3(p.ks) || p.ks.x < 0 || p.ks.y < 0 || p.ks.z < 0)
     bad("ks must be finite and >= 0 in every channel");
   for (double a : {p.alpha_x, p.alpha_y})
-    if (!(a >= kMinAlpha && a <= kMaxAlpha))
-      bad("alpha " + fmt(a) + " is outside [1e-4, 100]");
+    if (!(a >= kMinAlpha && a <= kMaxAlpha)) bad("alpha " + fmt(a) + " is outside [1e-4, 100]");
   if (p.distribution == Distribution::gaussian && p.alpha_x != p.alpha_y)
     bad("the Gaussian distribution is isotropic: alpha_x must equal alpha_y");
   if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) {
@@ -90,7 +102,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   Material m;
   MaterialParams<double>& p = m.params;
   if (r.has("name")) {
-    if (!j.at("name").is_string()) r.fail("name", "expected a string, found " + type_name(j.at("name")));
+    if (!j.at("name").is_string())
+      r.fail("name", "expected a string, found " + type_name(j.at("name")));
     m.name = j.at("name").get<std::string>();
     // a name is written into shader identifiers, report lines and measured-file headers
     for (unsigned char c : m.name)
@@ -105,7 +118,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     m.description = j.at("description").get<std::string>();
   }
   if (r.has("fit")) {
-    if (!j.at("fit").is_object()) r.fail("fit", "expected an object, found " + type_name(j.at("fit")));
+    if (!j.at("fit").is_object())
+      r.fail("fit", "expected an object, found " + type_name(j.at("fit")));
     m.fit = j.at("fit");
   }
   const std::string model = r.string("model", {"lambert", "cook_torrance"});
@@ -126,7 +140,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   const char* alpha_range = "in [1e-4, 100]";
   const bool iso = r.has("alpha");
   const bool aniso = r.has("alpha_x") || r.has("alpha_y");
-  if (iso && aniso) r.fail("alpha", "give either \"alpha\" or \"alpha_x\" and \"alpha_y\", not both");
+  if (iso && aniso)
+    r.fail("alpha", "give either \"alpha\" or \"alpha_x\" and \"alpha_y\", not both");
   if (iso) {
     p.alpha_x = p.alpha_y = r.number("alpha", kMinAlpha, kMaxAlpha, false, alpha_range);
   } else if (aniso) {
@@ -138,7 +153,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     r.at("alpha");  // reports it missing
   }
 
-  const std::string masking = r.string("masking", {"v_cavity", "smith_separable", "smith_correlated"});
+  const std::string masking =
+      r.string("masking", {"v_cavity", "smith_separable", "smith_correlated"});
   p.masking = masking == "v_cavity"          ? Masking::v_cavity
               : masking == "smith_separable" ? Masking::smith_separable
                                              : Masking::smith_correlated;
@@ -146,7 +162,7 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     if (p.masking == Masking::v_cavity)
       r.fail("smith_form", "only meaningful with a Smith masking");
     p.smith_form = r.string("smith_form", {"exact", "rational"}) == "exact" ? SmithForm::exact
-                                                                             : SmithForm::rational;
+                                                                            : SmithForm::rational;
   }
 
   {
@@ -162,7 +178,8 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     } else if (type == "schlick") {
       p.fresnel = FresnelType::schlick;
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
-      if (has_f0 == has_eta) f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
+      if (has_f0 == has_eta)
+        f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
       if (has_f0) {
         p.f0 = f.rgb("f0", 0, 1, false, "in [0, 1]");
       } else {

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <array>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -16,7 +16,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double log_clamp(double a) { return std::log(std::clamp(a, kMinAlpha, 10.0)); }
+double log_clamp(double a) {
+  return std::log(std::clamp(a, kMinAlpha, 10.0));
+}
 
 // fn(begin, end, part) over `parts` contiguous ranges of [0, n), each on its own thread.
 template <class F>
@@ -34,8 +36,8 @@ struct Problem {
   std::vector<double> x;
 };
 
-Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x0,
-              const FitOptions& o) {
+Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data,
+              const std::vector<double>& x0, const FitOptions& o) {
   Problem pr;
   pr.problem = std::make_unique<ceres::Problem>();
   pr.x = x0;
@@ -58,7 +60,8 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   for (std::size_t b = 0; b < data.size(); b += bs)
     pr.problem->AddResidualBlock(
-        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true), nullptr, x);
+        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true),
+        nullptr, x);
   return pr;
 }
 
@@ -82,7 +85,8 @@ std::vector<double> shapes(const MaterialParams<double>& p, const std::vector<Pr
 }
 
 // Linear least squares for kd_c, ks_c >= 0 on the cosine-weighted L2 error, given S.
-void linear_albedos(const measured::Table& sel, const std::vector<double>& shape, bool lambert, std::vector<double>& x) {
+void linear_albedos(const measured::Table& sel, const std::vector<double>& shape, bool lambert,
+                    std::vector<double>& x) {
   // shape may be empty when lambert
   for (int c = 0; c < 3; ++c) {
     double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
@@ -99,18 +103,21 @@ void linear_albedos(const measured::Table& sel, const std::vector<double>& shape
       ks = (a11 * b2 - a12 * b1) / det;
     }
     if (lambert || kd < 0 || ks < 0 || !(det > 1e-300)) {  // the best one-term solutions
-      const double kd1 = a11 > 0 ? std::max(0.0, b1 / a11) : 0, ks1 = a22 > 0 ? std::max(0.0, b2 / a22) : 0;
+      const double kd1 = a11 > 0 ? std::max(0.0, b1 / a11) : 0,
+                   ks1 = a22 > 0 ? std::max(0.0, b2 / a22) : 0;
       const double e_kd = -2 * kd1 * b1 + kd1 * kd1 * a11, e_ks = -2 * ks1 * b2 + ks1 * ks1 * a22;
-      if (lambert || e_kd <= e_ks) kd = kd1, ks = 0;
-      else kd = 0, ks = ks1;
+      if (lambert || e_kd <= e_ks)
+        kd = kd1, ks = 0;
+      else
+        kd = 0, ks = ks1;
     }
     x[kKd + c] = std::min(kd, 10.0);
     x[kKs + c] = std::min(ks, 1e3);
   }
 }
 
-double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& data, const std::vector<double>& x,
-                  const FitOptions& o) {
+double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& data,
+                  const std::vector<double>& x, const FitOptions& o) {
   ceres::CostFunction* cf = make_block_cost(s, o.loss, data.data(), data.size(), o.robust);
   std::vector<double> r(3 * data.size());
   const double* params[] = {x.data()};
@@ -316,10 +323,15 @@ Robust robust_from_string(const std::string& s) {
   if (s == "none") return r;
   const auto colon = s.find(':');
   const std::string kind = s.substr(0, colon);
-  if (kind == "huber") r.kind = Robust::Kind::huber;
-  else if (kind == "cauchy") r.kind = Robust::Kind::cauchy;
-  else if (kind == "soft_l1") r.kind = Robust::Kind::soft_l1;
-  else throw std::invalid_argument("unknown robust loss \"" + s + "\" (none | huber:a | cauchy:a | soft_l1:a)");
+  if (kind == "huber")
+    r.kind = Robust::Kind::huber;
+  else if (kind == "cauchy")
+    r.kind = Robust::Kind::cauchy;
+  else if (kind == "soft_l1")
+    r.kind = Robust::Kind::soft_l1;
+  else
+    throw std::invalid_argument("unknown robust loss \"" + s +
+                                "\" (none | huber:a | cauchy:a | soft_l1:a)");
   if (colon != std::string::npos) {
     // the whole scale must be a number: "huber:0.5junk" is a typo, not 0.5
     const std::string scale = s.substr(colon + 1);
@@ -338,10 +350,14 @@ Robust robust_from_string(const std::string& s) {
 
 std::string to_string(const Robust& r) {
   switch (r.kind) {
-    case Robust::Kind::huber: return "huber:" + std::to_string(r.scale);
-    case Robust::Kind::cauchy: return "cauchy:" + std::to_string(r.scale);
-    case Robust::Kind::soft_l1: return "soft_l1:" + std::to_string(r.scale);
-    default: return "none";
+    case Robust::Kind::huber:
+      return "huber:" + std::to_string(r.scale);
+    case Robust::Kind::cauchy:
+      return "cauchy:" + std::to_string(r.scale);
+    case Robust::Kind::soft_l1:
+      return "soft_l1:" + std::to_string(r.scale);
+    default:
+      return "none";
   }
 }
 
@@ -360,8 +376,9 @@ nlohmann::json AtBound::to_json() const {
 }
 
 const std::vector<std::string>& parameter_names() {
-  static const std::vector<std::string> n{"kd_r", "kd_g", "kd_b", "ks_r", "ks_g", "ks_b",
-                                          "log_alpha_x", "log_alpha_y", "fresnel_0", "fresnel_1"};
+  static const std::vector<std::string> n{"kd_r",      "kd_g",     "kd_b",        "ks_r",
+                                          "ks_g",      "ks_b",     "log_alpha_x", "log_alpha_y",
+                                          "fresnel_0", "fresnel_1"};
   return n;
 }
 
@@ -383,10 +400,17 @@ std::vector<double> pack(const MaterialParams<double>& p) {
   x[kLogAlphaX] = log_clamp(p.alpha_x);
   x[kLogAlphaY] = log_clamp(p.alpha_y);
   switch (p.fresnel) {
-    case FresnelType::dielectric: x[kFresnel0] = p.eta.x; break;
-    case FresnelType::conductor: x[kFresnel0] = p.eta.x, x[kFresnel1] = p.k.x; break;
-    case FresnelType::schlick: x[kFresnel0] = p.f0.x; break;
-    case FresnelType::none: break;
+    case FresnelType::dielectric:
+      x[kFresnel0] = p.eta.x;
+      break;
+    case FresnelType::conductor:
+      x[kFresnel0] = p.eta.x, x[kFresnel1] = p.k.x;
+      break;
+    case FresnelType::schlick:
+      x[kFresnel0] = p.f0.x;
+      break;
+    case FresnelType::none:
+      break;
   }
   return x;
 }
@@ -399,10 +423,17 @@ MaterialParams<double> unpack(const MaterialParams<double>& s, const std::vector
   p.alpha_x = std::exp(x[kLogAlphaX]);
   p.alpha_y = s.alpha_x == s.alpha_y ? p.alpha_x : std::exp(x[kLogAlphaY]);
   switch (s.fresnel) {
-    case FresnelType::dielectric: p.eta = Rgb<double>(x[kFresnel0]); break;
-    case FresnelType::conductor: p.eta = Rgb<double>(x[kFresnel0]), p.k = Rgb<double>(x[kFresnel1]); break;
-    case FresnelType::schlick: p.f0 = Rgb<double>(x[kFresnel0]); break;
-    case FresnelType::none: break;
+    case FresnelType::dielectric:
+      p.eta = Rgb<double>(x[kFresnel0]);
+      break;
+    case FresnelType::conductor:
+      p.eta = Rgb<double>(x[kFresnel0]), p.k = Rgb<double>(x[kFresnel1]);
+      break;
+    case FresnelType::schlick:
+      p.f0 = Rgb<double>(x[kFresnel0]);
+      break;
+    case FresnelType::none:
+      break;
   }
   update_derived(p);
   return p;
@@ -420,7 +451,9 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
     out.samples.push_back(s);
     wsum += s.weight;
   }
-  if (out.samples.empty()) throw std::invalid_argument("no valid samples within the " + std::to_string(cutoff_deg) + " deg cut-off");
+  if (out.samples.empty())
+    throw std::invalid_argument("no valid samples within the " + std::to_string(cutoff_deg) +
+                                " deg cut-off");
   for (auto& s : out.samples) s.weight /= wsum;
   return out;
 }
@@ -453,7 +486,8 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
     }
   });
   double e[3] = {0, 0, 0}, num = 0, den = 0;
-  for (const auto& acc : partial) e[0] += acc[0], e[1] += acc[1], e[2] += acc[2], num += acc[3], den += acc[4];
+  for (const auto& acc : partial)
+    e[0] += acc[0], e[1] += acc[1], e[2] += acc[2], num += acc[3], den += acc[4];
   m.ngan_l2 = std::sqrt(e[0] / 3);
   m.log = std::sqrt(e[1] / 3);
   m.cube_root = std::sqrt(e[2] / 3);
@@ -500,29 +534,35 @@ Material default_template(const std::string& name) {
     m.params.alpha_x = m.params.alpha_y = 0.2;
     return m;
   }
-  throw std::invalid_argument("unknown model template \"" + name + "\" (lambert | cook-torrance | a material JSON file)");
+  throw std::invalid_argument("unknown model template \"" + name +
+                              "\" (lambert | cook-torrance | a material JSON file)");
 }
 
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
   const auto t0 = Clock::now();
   auto say = [&](const std::string& m) {
     if (o.progress)
-      o.progress("[" + std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) + " s] " + m);
+      o.progress(
+          "[" +
+          std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) +
+          " s] " + m);
   };
   MaterialParams<double> structure = templ.params;
   validate(structure);
   if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))
-    throw std::invalid_argument("robust loss " + to_string(o.robust) + ": the scale must be a finite number > 0");
+    throw std::invalid_argument("robust loss " + to_string(o.robust) +
+                                ": the scale must be a finite number > 0");
   if (data.format == "merl" && structure.model == Model::cook_torrance && !structure.isotropic())
-    throw std::invalid_argument("MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
-                                "template cannot be identified from them; use an isotropic one");
+    throw std::invalid_argument(
+        "MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
+        "template cannot be identified from them; use an isotropic one");
   update_derived(structure);
   const bool lambert = structure.model == Model::lambert;
   const measured::Table sel = select_samples(data, o.cutoff_deg);
   const measured::Table first = stratified(sel, o.first_pass);
   const std::vector<Prepared> first_data = prepare(first, o.loss);
-  say("data: " + std::to_string(sel.samples.size()) + " samples within " + std::to_string(o.cutoff_deg) +
-      " deg; first pass on " + std::to_string(first.samples.size()));
+  say("data: " + std::to_string(sel.samples.size()) + " samples within " +
+      std::to_string(o.cutoff_deg) + " deg; first pass on " + std::to_string(first.samples.size()));
 
   // 1. grid over alpha, the linear albedos solved at each
   std::vector<double> x0 = pack(structure);
@@ -543,7 +583,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   // 2. LM from the best grid points, at least two grid steps apart
   std::vector<std::size_t> order(grid.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return grid[a].cost < grid[b].cost; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return grid[a].cost < grid[b].cost; });
   std::vector<std::size_t> chosen;
   for (std::size_t k : order) {
     if (static_cast<int>(chosen.size()) >= std::max(1, o.starts)) break;
@@ -555,14 +596,18 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   for (std::size_t k : chosen) {
     Problem pr = build(structure, first_data, grid[k].x, o);
     const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, kStartTolerance);
-    res.starts.push_back({grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
-    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(sum.final_cost) + " after " +
-        std::to_string(sum.iterations.size()) + " iterations");
+    res.starts.push_back(
+        {grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
+    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " +
+        std::to_string(sum.final_cost) + " after " + std::to_string(sum.iterations.size()) +
+        " iterations");
   }
-  const StartResult& best = *std::min_element(res.starts.begin(), res.starts.end(),
-                                              [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; });
+  const StartResult& best =
+      *std::min_element(res.starts.begin(), res.starts.end(),
+                        [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; });
   // 3. polish on every selected sample
-  const std::vector<Prepared> all = first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
+  const std::vector<Prepared> all =
+      first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
   Problem pr = build(structure, all, best.params, o);
@@ -570,8 +615,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(sum.FullReport());
   res.iterations = static_cast<int>(sum.iterations.size());
   res.termination = ceres::TerminationTypeToString(sum.termination_type);
-  say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(sum.final_cost) + ", " +
-      std::to_string(res.iterations) + " iterations, " + res.termination);
+  say("polish on " + std::to_string(all.size()) + " samples: cost " +
+      std::to_string(sum.final_cost) + ", " + std::to_string(res.iterations) + " iterations, " +
+      res.termination);
 
   // 4. 1-sigma of the free parameters (sandwich_sigma)
   nlohmann::json sigma;
@@ -599,7 +645,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     Problem lp = build(ls, first_data, lx, lo);
     solve(lp, lo, o.max_iterations);
     res.lambert = evaluate(sel, unpack(ls, lp.x));
-    auto pick = [&](const Metrics& m) { return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root; };
+    auto pick = [&](const Metrics& m) {
+      return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root;
+    };
     res.gain_over_lambert = pick(res.lambert) > 0 ? pick(res.metrics) / pick(res.lambert) : 0;
   }
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();

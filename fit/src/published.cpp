@@ -155,12 +155,16 @@ std::vector<std::string> ngan_names(const std::filesystem::path& file) {
   return names;
 }
 
-Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name, bool as_published) {
+Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name,
+                                   bool as_published) {
   for (const auto& r : read_ngan(file)) {
     if (r.name != name) continue;
     Material m;
     m.name = name;
-    m.description = "Ngan et al. 2005 Cook-Torrance fit of MERL " + name + (as_published ? ", as published (pi denominator)" : ", converted to brdfkit's convention (4 denominator, ks x 4/pi)");
+    m.description =
+        "Ngan et al. 2005 Cook-Torrance fit of MERL " + name +
+        (as_published ? ", as published (pi denominator)"
+                      : ", converted to brdfkit's convention (4 denominator, ks x 4/pi)");
     MaterialParams<double>& p = m.params;
     p.model = Model::cook_torrance;
     p.distribution = Distribution::beckmann;

@@ -1,8 +1,8 @@
 #include "brdfkit/fit/residual.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <thread>
 
@@ -21,15 +21,20 @@ struct Transform {
   Loss loss;
   double operator()(double v) const {
     switch (loss) {
-      case Loss::ngan_l2: return v;
-      case Loss::log: return std::log1p(v);
-      default: return std::cbrt(std::max(v, 0.0));
+      case Loss::ngan_l2:
+        return v;
+      case Loss::log:
+        return std::log1p(v);
+      default:
+        return std::cbrt(std::max(v, 0.0));
     }
   }
   double derivative(double v) const {
     switch (loss) {
-      case Loss::ngan_l2: return 1;
-      case Loss::log: return 1 / (1 + v);
+      case Loss::ngan_l2:
+        return 1;
+      case Loss::log:
+        return 1 / (1 + v);
       default: {
         const double c = std::cbrt(std::max(v, 1e-12));  // cbrt is vertical at 0
         return 1 / (3 * c * c);
@@ -49,13 +54,18 @@ MaterialParams<T> params_from(const MaterialParams<double>& s, const T* x, bool 
   p.alpha_x = exp(x[kLogAlphaX]);
   p.alpha_y = s.alpha_x == s.alpha_y ? p.alpha_x : exp(x[kLogAlphaY]);
   switch (s.fresnel) {
-    case FresnelType::dielectric: p.eta = Rgb<T>(x[kFresnel0]); break;
+    case FresnelType::dielectric:
+      p.eta = Rgb<T>(x[kFresnel0]);
+      break;
     case FresnelType::conductor:
       p.eta = Rgb<T>(x[kFresnel0]);
       p.k = Rgb<T>(x[kFresnel1]);
       break;
-    case FresnelType::schlick: p.f0 = Rgb<T>(x[kFresnel0]); break;
-    case FresnelType::none: break;
+    case FresnelType::schlick:
+      p.f0 = Rgb<T>(x[kFresnel0]);
+      break;
+    case FresnelType::none:
+      break;
   }
   update_derived(p);
   return p;
@@ -85,13 +95,17 @@ struct RobustTransform {
           v = 2 * a * r - b, d = a / r;
         }
         return;
-      case Robust::Kind::cauchy: v = b * std::log1p(s / b), d = 1 / (1 + s / b); return;
+      case Robust::Kind::cauchy:
+        v = b * std::log1p(s / b), d = 1 / (1 + s / b);
+        return;
       case Robust::Kind::soft_l1: {
         const double q = std::sqrt(1 + s / b);
         v = 2 * s / (q + 1), d = 1 / q;
         return;
       }
-      case Robust::Kind::none: v = s, d = 1; return;
+      case Robust::Kind::none:
+        v = s, d = 1;
+        return;
     }
   }
   // u in, u' = sign(u) sqrt(rho(u^2)) out; returns du'/du
@@ -149,9 +163,14 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
 template <int N>
 class BlockCost : public ceres::CostFunction {
  public:
-  BlockCost(const MaterialParams<double>& s, Loss loss, const Robust& robust, const Prepared* samples,
-            std::size_t count, bool compressed)
-      : s_(s), t_{loss}, robust_(robust), samples_(samples), count_(count), compressed_(compressed) {
+  BlockCost(const MaterialParams<double>& s, Loss loss, const Robust& robust,
+            const Prepared* samples, std::size_t count, bool compressed)
+      : s_(s),
+        t_{loss},
+        robust_(robust),
+        samples_(samples),
+        count_(count),
+        compressed_(compressed) {
     set_num_residuals(compressed ? kParams + 1 : static_cast<int>(3 * count));
     mutable_parameter_block_sizes()->push_back(kParams);
     const std::vector<bool> free = free_parameters(s);
@@ -159,16 +178,18 @@ class BlockCost : public ceres::CostFunction {
       if (free[static_cast<std::size_t>(kLogAlphaX + k)]) slot_[nslots_++] = kLogAlphaX + k;
   }
 
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
     const bool jac = jacobians && jacobians[0];
     if (!compressed_) {
-      rows(parameters[0], jac, [&](std::size_t row, double r, const int* idx, const double* val, int m) {
-        residuals[row] = r;
-        if (!jac) return;
-        double* jr = jacobians[0] + row * kParams;
-        for (int k = 0; k < kParams; ++k) jr[k] = 0;
-        for (int k = 0; k < m; ++k) jr[idx[k]] = val[k];
-      });
+      rows(parameters[0], jac,
+           [&](std::size_t row, double r, const int* idx, const double* val, int m) {
+             residuals[row] = r;
+             if (!jac) return;
+             double* jr = jacobians[0] + row * kParams;
+             for (int k = 0; k < kParams; ++k) jr[k] = 0;
+             for (int k = 0; k < m; ++k) jr[idx[k]] = val[k];
+           });
       return true;
     }
     double ss = 0;
@@ -233,7 +254,8 @@ class BlockCost : public ceres::CostFunction {
           const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
           idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
           idx[m] = kKs + c, val[m++] = dr_df * shape;
-          for (int k = 0; k < nslots_; ++k) idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[k];
+          for (int k = 0; k < nslots_; ++k)
+            idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[k];
         }
         sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
@@ -262,9 +284,12 @@ struct NaiveResidual {
     for (int c = 0; c < 3; ++c) {
       const T v = f[c] * T(smp.wi.z);
       T t;
-      if (loss == Loss::ngan_l2) t = v;
-      else if (loss == Loss::log) t = log1p(v);
-      else t = cbrt(v < T(1e-36) ? T(1e-36) : v);
+      if (loss == Loss::ngan_l2)
+        t = v;
+      else if (loss == Loss::log)
+        t = log1p(v);
+      else
+        t = cbrt(v < T(1e-36) ? T(1e-36) : v);
       r[c] = T(smp.sw) * (t - T(smp.y[c]));
     }
     return true;
@@ -278,7 +303,8 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
   constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
   const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+  if (end > begin)
+    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
 #else
   (void)p, (void)bytes;
 #endif
@@ -314,21 +340,28 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   return out;
 }
 
-ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss, const Prepared* samples,
-                                     std::size_t count, const Robust& robust, bool compressed) {
+ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss,
+                                     const Prepared* samples, std::size_t count,
+                                     const Robust& robust, bool compressed) {
   const std::vector<bool> free = free_parameters(s);
   const int n = static_cast<int>(std::count(free.begin() + kLogAlphaX, free.end(), true));
   switch (n) {
     case 0:  // Lambert: no nonlinear parameter
-    case 1: return new BlockCost<1>(s, loss, robust, samples, count, compressed);
-    case 2: return new BlockCost<2>(s, loss, robust, samples, count, compressed);
-    case 3: return new BlockCost<3>(s, loss, robust, samples, count, compressed);
-    default: return new BlockCost<4>(s, loss, robust, samples, count, compressed);
+    case 1:
+      return new BlockCost<1>(s, loss, robust, samples, count, compressed);
+    case 2:
+      return new BlockCost<2>(s, loss, robust, samples, count, compressed);
+    case 3:
+      return new BlockCost<3>(s, loss, robust, samples, count, compressed);
+    default:
+      return new BlockCost<4>(s, loss, robust, samples, count, compressed);
   }
 }
 
-ceres::CostFunction* make_naive_cost(const MaterialParams<double>& s, Loss loss, const Prepared& sample) {
-  return new ceres::AutoDiffCostFunction<NaiveResidual, 3, kParams>(new NaiveResidual{s, loss, sample});
+ceres::CostFunction* make_naive_cost(const MaterialParams<double>& s, Loss loss,
+                                     const Prepared& sample) {
+  return new ceres::AutoDiffCostFunction<NaiveResidual, 3, kParams>(
+      new NaiveResidual{s, loss, sample});
 }
 
 }  // namespace brdfkit::fit

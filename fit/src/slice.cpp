@@ -16,7 +16,8 @@ Slice residual_slice(const Lookup& data, const MaterialParams<double>& model, do
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       const double u = (x + 0.5) / s.width;
-      const double theta_h = u * u * 0.5 * math::kPi, theta_d = (y + 0.5) / s.height * 0.5 * math::kPi;
+      const double theta_h = u * u * 0.5 * math::kPi,
+                   theta_d = (y + 0.5) / s.height * 0.5 * math::kPi;
       Vec3<double> wi, wo;
       measured::from_half_diff(theta_h, theta_d, phi_d, wi, wo);
       const std::size_t i = static_cast<std::size_t>(y * s.width + x);
@@ -39,7 +40,8 @@ Lookup nearest_lookup(const measured::Table& t, double max_deg) {
     for (std::size_t k = 0; k < t.samples.size(); ++k) {
       const auto& s = t.samples[k];
       if (!s.valid) continue;
-      const double a = s.wi.x * wi.x + s.wi.y * wi.y + s.wi.z * wi.z, b = s.wo.x * wo.x + s.wo.y * wo.y + s.wo.z * wo.z;
+      const double a = s.wi.x * wi.x + s.wi.y * wi.y + s.wi.z * wi.z,
+                   b = s.wo.x * wo.x + s.wo.y * wo.y + s.wo.z * wo.z;
       if (a < c || b < c) continue;
       if (a + b > best) best = a + b, at = k;
     }

@@ -164,24 +164,34 @@ Snippet smith_snippet(const std::string& name, const std::string& form) {
   const std::string lam = "bk_beckmann_lambda_" + form + "_a";
   if (name == "bk_smith_lambda_" + form)
     return {{"bk_beckmann_smith_a", lam},
-            "// brdfkit::smith_lambda (brdf/smith.hpp), " + form + " form\nfloat bk_smith_lambda_" + form +
-                "(vec3 w, float alpha_x, float alpha_y) {\n  return " + lam +
+            "// brdfkit::smith_lambda (brdf/smith.hpp), " + form + " form\nfloat bk_smith_lambda_" +
+                form + "(vec3 w, float alpha_x, float alpha_y) {\n  return " + lam +
                 "(bk_beckmann_smith_a(w, alpha_x, alpha_y));\n}\n"};
   if (name == "bk_smith_g1_" + form)
-    return {{"bk_smith_lambda_" + form},
-            "// brdfkit::smith_g1 (brdf/smith.hpp): chi+(w.h) / (1 + Lambda(w))\nfloat bk_smith_g1_" + form +
-                "(vec3 w, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(dot(w, h), w.z) > 0.0;\n  float g = 1.0 / (1.0 + bk_smith_lambda_" +
-                form + "(w, alpha_x, alpha_y));\n  return front ? g : 0.0;\n}\n"};
+    return {
+        {"bk_smith_lambda_" + form},
+        "// brdfkit::smith_g1 (brdf/smith.hpp): chi+(w.h) / (1 + Lambda(w))\nfloat bk_smith_g1_" +
+            form +
+            "(vec3 w, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(dot(w, h), w.z) "
+            "> 0.0;\n  float g = 1.0 / (1.0 + bk_smith_lambda_" +
+            form + "(w, alpha_x, alpha_y));\n  return front ? g : 0.0;\n}\n"};
   if (name == "bk_smith_g_separable_" + form)
-    return {{"bk_smith_g1_" + form},
-            "// brdfkit::smith_g_separable (brdf/smith.hpp): G1(wi) G1(wo)\nfloat bk_smith_g_separable_" + form +
-                "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  return bk_smith_g1_" + form +
-                "(wi, h, alpha_x, alpha_y) * bk_smith_g1_" + form + "(wo, h, alpha_x, alpha_y);\n}\n"};
+    return {
+        {"bk_smith_g1_" + form},
+        "// brdfkit::smith_g_separable (brdf/smith.hpp): G1(wi) G1(wo)\nfloat "
+        "bk_smith_g_separable_" +
+            form +
+            "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  return bk_smith_g1_" +
+            form + "(wi, h, alpha_x, alpha_y) * bk_smith_g1_" + form +
+            "(wo, h, alpha_x, alpha_y);\n}\n"};
   return {{"bk_smith_lambda_" + form},
-          "// brdfkit::smith_g_correlated (brdf/smith.hpp): 1 / (1 + (Lambda(wi) + Lambda(wo)))\nfloat bk_smith_g_correlated_" +
+          "// brdfkit::smith_g_correlated (brdf/smith.hpp): 1 / (1 + (Lambda(wi) + "
+          "Lambda(wo)))\nfloat bk_smith_g_correlated_" +
               form +
-              "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(min(dot(wi, h), dot(wo, h)), min(wi.z, wo.z)) > 0.0;\n"
-              "  float g = 1.0 / (1.0 + (bk_smith_lambda_" + form + "(wi, alpha_x, alpha_y) + bk_smith_lambda_" + form +
+              "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  bool front = "
+              "min(min(dot(wi, h), dot(wo, h)), min(wi.z, wo.z)) > 0.0;\n"
+              "  float g = 1.0 / (1.0 + (bk_smith_lambda_" +
+              form + "(wi, alpha_x, alpha_y) + bk_smith_lambda_" + form +
               "(wo, alpha_x, alpha_y)));\n  return front ? g : 0.0;\n}\n"};
 }
 
@@ -314,7 +324,8 @@ Snippet find_snippet(const std::string& name) {
   if (auto it = snippets().find(name); it != snippets().end()) return it->second;
   if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
   for (const std::string form : {"exact", "rational"})
-    for (const std::string base : {"bk_smith_lambda_", "bk_smith_g1_", "bk_smith_g_separable_", "bk_smith_g_correlated_"})
+    for (const std::string base :
+         {"bk_smith_lambda_", "bk_smith_g1_", "bk_smith_g_separable_", "bk_smith_g_correlated_"})
       if (name == base + form) return smith_snippet(name, form);
   throw std::logic_error("no GLSL snippet " + name);
 }
@@ -336,28 +347,39 @@ class Emitter {
   std::ostringstream out_;
 };
 
-std::string form_name(SmithForm f) { return f == SmithForm::exact ? "exact" : "rational"; }
+std::string form_name(SmithForm f) {
+  return f == SmithForm::exact ? "exact" : "rational";
+}
 
 std::string d_function(const MaterialParams<double>& p) {
   return p.distribution == Distribution::beckmann ? "bk_beckmann_d" : "bk_gaussian_d";
 }
 std::string g_function(const MaterialParams<double>& p) {
   switch (p.masking) {
-    case Masking::v_cavity: return "bk_v_cavity_g";
-    case Masking::smith_separable: return "bk_smith_g_separable_" + form_name(p.smith_form);
-    default: return "bk_smith_g_correlated_" + form_name(p.smith_form);
+    case Masking::v_cavity:
+      return "bk_v_cavity_g";
+    case Masking::smith_separable:
+      return "bk_smith_g_separable_" + form_name(p.smith_form);
+    default:
+      return "bk_smith_g_correlated_" + form_name(p.smith_form);
   }
 }
 std::string f_function(const MaterialParams<double>& p) {
   switch (p.fresnel) {
-    case FresnelType::dielectric: return "bk_fresnel_dielectric";
-    case FresnelType::conductor: return "bk_fresnel_conductor";
-    case FresnelType::schlick: return "bk_fresnel_schlick";
-    default: return "";
+    case FresnelType::dielectric:
+      return "bk_fresnel_dielectric";
+    case FresnelType::conductor:
+      return "bk_fresnel_conductor";
+    case FresnelType::schlick:
+      return "bk_fresnel_schlick";
+    default:
+      return "";
   }
 }
 
-bool has_kd(const MaterialParams<double>& p) { return p.kd.x != 0 || p.kd.y != 0 || p.kd.z != 0; }
+bool has_kd(const MaterialParams<double>& p) {
+  return p.kd.x != 0 || p.kd.y != 0 || p.kd.z != 0;
+}
 
 std::string vec3_literal(const Rgb<double>& c) {
   if (c.x == c.y && c.y == c.z) return "vec3(" + literal(c.x) + ")";
@@ -371,18 +393,46 @@ struct Params {
   Access access;
   std::string instance;  // uniform-block instance name
   const MaterialParams<double>* p;
-  std::string kd() const { return access == Access::baked ? vec3_literal(p->kd) : access == Access::block ? instance + ".kd.xyz" : "kd"; }
-  std::string ks() const { return access == Access::baked ? vec3_literal(p->ks) : access == Access::block ? instance + ".ks.xyz" : "ks"; }
-  std::string alpha_x() const { return access == Access::baked ? literal(p->alpha_x) : access == Access::block ? instance + ".alpha.x" : (p->isotropic() ? "alpha" : "alpha_x"); }
-  std::string alpha_y() const { return access == Access::baked ? literal(p->alpha_y) : access == Access::block ? instance + ".alpha.y" : (p->isotropic() ? "alpha" : "alpha_y"); }
+  std::string kd() const {
+    return access == Access::baked   ? vec3_literal(p->kd)
+           : access == Access::block ? instance + ".kd.xyz"
+                                     : "kd";
+  }
+  std::string ks() const {
+    return access == Access::baked   ? vec3_literal(p->ks)
+           : access == Access::block ? instance + ".ks.xyz"
+                                     : "ks";
+  }
+  std::string alpha_x() const {
+    return access == Access::baked   ? literal(p->alpha_x)
+           : access == Access::block ? instance + ".alpha.x"
+                                     : (p->isotropic() ? "alpha" : "alpha_x");
+  }
+  std::string alpha_y() const {
+    return access == Access::baked   ? literal(p->alpha_y)
+           : access == Access::block ? instance + ".alpha.y"
+                                     : (p->isotropic() ? "alpha" : "alpha_y");
+  }
   std::string gaussian_k() const {
     return access == Access::baked   ? literal(p->gaussian_k)
            : access == Access::block ? instance + ".alpha.z"
                                      : "bk_gaussian_d_norm(alpha)";
   }
-  std::string eta() const { return access == Access::baked ? vec3_literal(p->eta) : access == Access::block ? instance + ".eta.xyz" : "eta"; }
-  std::string k() const { return access == Access::baked ? vec3_literal(p->k) : access == Access::block ? instance + ".k.xyz" : "k"; }
-  std::string f0() const { return access == Access::baked ? vec3_literal(p->f0) : access == Access::block ? instance + ".f0.xyz" : "f0"; }
+  std::string eta() const {
+    return access == Access::baked   ? vec3_literal(p->eta)
+           : access == Access::block ? instance + ".eta.xyz"
+                                     : "eta";
+  }
+  std::string k() const {
+    return access == Access::baked   ? vec3_literal(p->k)
+           : access == Access::block ? instance + ".k.xyz"
+                                     : "k";
+  }
+  std::string f0() const {
+    return access == Access::baked   ? vec3_literal(p->f0)
+           : access == Access::block ? instance + ".f0.xyz"
+                                     : "f0";
+  }
 };
 
 void need_material(Emitter& e, const MaterialParams<double>& p) {
@@ -406,27 +456,40 @@ std::string material_body(const Material& m, const std::string& fn, const Params
   if (p.masking == Masking::v_cavity)
     o << "  float G = bk_v_cavity_g(wi, wo, g.h);\n";
   else
-    o << "  float G = " << g_function(p) << "(wi, wo, g.h, " << q.alpha_x() << ", " << q.alpha_y() << ");\n";
+    o << "  float G = " << g_function(p) << "(wi, wo, g.h, " << q.alpha_x() << ", " << q.alpha_y()
+      << ");\n";
   switch (p.fresnel) {
-    case FresnelType::dielectric: o << "  vec3 F = bk_fresnel_dielectric(g.cos_d, " << q.eta() << ");\n"; break;
-    case FresnelType::conductor: o << "  vec3 F = bk_fresnel_conductor(g.cos_d, " << q.eta() << ", " << q.k() << ");\n"; break;
-    case FresnelType::schlick:
-      o << "  vec3 F = bk_fresnel_schlick(" << (p.schlick_cosine == SchlickCosine::h_dot_wi ? "g.cos_d" : "g.cos_o") << ", "
-        << q.f0() << ");\n";
+    case FresnelType::dielectric:
+      o << "  vec3 F = bk_fresnel_dielectric(g.cos_d, " << q.eta() << ");\n";
       break;
-    case FresnelType::none: o << "  vec3 F = vec3(1.0);\n"; break;
+    case FresnelType::conductor:
+      o << "  vec3 F = bk_fresnel_conductor(g.cos_d, " << q.eta() << ", " << q.k() << ");\n";
+      break;
+    case FresnelType::schlick:
+      o << "  vec3 F = bk_fresnel_schlick("
+        << (p.schlick_cosine == SchlickCosine::h_dot_wi ? "g.cos_d" : "g.cos_o") << ", " << q.f0()
+        << ");\n";
+      break;
+    case FresnelType::none:
+      o << "  vec3 F = vec3(1.0);\n";
+      break;
   }
-  o << "  vec3 f = " << q.ks() << " * F * (D * G / (" << (p.denominator == Denominator::four ? "4.0" : "3.14159265")
-    << " * g.cos_i * g.cos_o));\n";
+  o << "  vec3 f = " << q.ks() << " * F * (D * G / ("
+    << (p.denominator == Denominator::four ? "4.0" : "3.14159265") << " * g.cos_i * g.cos_o));\n";
   if (has_kd(p)) o << "  f += " << q.kd() << " * 0.318309886;\n";
   o << "  return f;\n}\n";
   return o.str();
 }
 
 std::string world_wrapper(const std::string& fn) {
-  return "// " + fn + " in world space: L toward the light, V toward the viewer, N, T, B an orthonormal frame\n"
-         "vec3 " + fn + "_world(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B) {\n"
-         "  return " + fn + "(vec3(dot(L, T), dot(L, B), dot(L, N)), vec3(dot(V, T), dot(V, B), dot(V, N)));\n}\n";
+  return "// " + fn +
+         " in world space: L toward the light, V toward the viewer, N, T, B an orthonormal frame\n"
+         "vec3 " +
+         fn +
+         "_world(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B) {\n"
+         "  return " +
+         fn +
+         "(vec3(dot(L, T), dot(L, B), dot(L, N)), vec3(dot(V, T), dot(V, B), dot(V, N)));\n}\n";
 }
 
 struct Field {
@@ -441,7 +504,8 @@ std::vector<Field> block_fields(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return f;
   f.push_back({"ks", p.ks, 0});
   f.push_back({"alpha", {p.alpha_x, p.alpha_y, p.gaussian_k}, 0});
-  if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) f.push_back({"eta", p.eta, 0});
+  if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
+    f.push_back({"eta", p.eta, 0});
   if (p.fresnel == FresnelType::conductor) f.push_back({"k", p.k, 0});
   if (p.fresnel == FresnelType::schlick) f.push_back({"f0", p.f0, 0});
   return f;
@@ -451,9 +515,15 @@ std::string header(const Options& o) {
   std::string h;
   if (o.version_line) {
     switch (o.target) {
-      case Target::glsl330: h += "#version 330 core\n"; break;
-      case Target::glsl450: h += "#version 450 core\n"; break;
-      case Target::es300: h += "#version 300 es\n"; break;
+      case Target::glsl330:
+        h += "#version 330 core\n";
+        break;
+      case Target::glsl450:
+        h += "#version 450 core\n";
+        break;
+      case Target::es300:
+        h += "#version 300 es\n";
+        break;
     }
   }
   if (o.target == Target::es300) h += "precision highp float;\nprecision highp int;\n";
@@ -462,7 +532,9 @@ std::string header(const Options& o) {
 
 }  // namespace
 
-std::string to_string(Target t) { return t == Target::glsl330 ? "330" : t == Target::glsl450 ? "450" : "es300"; }
+std::string to_string(Target t) {
+  return t == Target::glsl330 ? "330" : t == Target::glsl450 ? "450" : "es300";
+}
 
 Target target_from_string(const std::string& s) {
   if (s == "330") return Target::glsl330;
@@ -501,7 +573,9 @@ std::string entry_point(const Material& m) {
   return s;
 }
 
-std::string uniform_block_name(const Material& m) { return entry_point(m) + "_block"; }
+std::string uniform_block_name(const Material& m) {
+  return entry_point(m) + "_block";
+}
 
 std::set<std::string> used_functions(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return {"bk_lambert"};
@@ -513,9 +587,10 @@ std::set<std::string> used_functions(const MaterialParams<double>& p) {
 std::string generate_library(const std::vector<Material>& materials, const Options& o) {
   std::ostringstream out;
   out << header(o);
-  out << "// Generated by brdfkit " << BRDFKIT_VERSION_STRING << " (GLSL " << to_string(o.target) << ", "
-      << (o.interface == Interface::baked ? "baked" : "uniforms")
-      << "): local frame, z = normal; wi toward the light, wo toward the viewer; f excludes the cosine.\n\n";
+  out << "// Generated by brdfkit " << BRDFKIT_VERSION_STRING << " (GLSL " << to_string(o.target)
+      << ", " << (o.interface == Interface::baked ? "baked" : "uniforms")
+      << "): local frame, z = normal; wi toward the light, wo toward the viewer; f excludes the "
+         "cosine.\n\n";
   Emitter e;
   for (const auto& m : materials) need_material(e, m.params);
   std::ostringstream mats;
@@ -523,7 +598,8 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
   std::set<std::string> names;
   for (const auto& m : materials) {
     const std::string fn = entry_point(m);
-    if (!names.insert(fn).second) throw std::invalid_argument("two materials share the GLSL name " + fn);
+    if (!names.insert(fn).second)
+      throw std::invalid_argument("two materials share the GLSL name " + fn);
     Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params};
     if (o.interface == Interface::uniforms) {
       if (o.target == Target::glsl450) {
@@ -592,7 +668,8 @@ std::string generate_brdf_explorer(const Material& m) {
       slider("alpha_x", p.alpha_x);
       slider("alpha_y", p.alpha_y);
     }
-    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) color("eta", p.eta);
+    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
+      color("eta", p.eta);
     if (p.fresnel == FresnelType::conductor) color("k", p.k);
     if (p.fresnel == FresnelType::schlick) color("f0", p.f0);
   }
@@ -605,7 +682,8 @@ std::string generate_brdf_explorer(const Material& m) {
   Params q{Access::explorer, "", &p};
   o << material_body(m, "bk_brdf", q) << "\n";
   o << "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {\n"
-       "  return bk_brdf(vec3(dot(L, X), dot(L, Y), dot(L, N)), vec3(dot(V, X), dot(V, Y), dot(V, N)));\n}\n";
+       "  return bk_brdf(vec3(dot(L, X), dot(L, Y), dot(L, N)), vec3(dot(V, X), dot(V, Y), dot(V, "
+       "N)));\n}\n";
   o << "::end shader\n";
   return o.str();
 }

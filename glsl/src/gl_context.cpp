@@ -18,7 +18,8 @@ namespace {
 const GlApi* g_current = nullptr;
 }
 const GlApi& gl_api() {
-  if (!g_current) throw std::logic_error("brdfkit: a GL call without a current brdfkit::glsl::GlContext");
+  if (!g_current)
+    throw std::logic_error("brdfkit: a GL call without a current brdfkit::glsl::GlContext");
   return *g_current;
 }
 }  // namespace detail
@@ -28,11 +29,11 @@ namespace {
 // Fills the table; false (naming the first missing function) if one is missing.
 template <class Get>
 bool load_gl(detail::GlApi& api, Get get, std::string* why) {
-#define BRDFKIT_GL_LOAD(type, name)                                  \
-  api.fn_##name = reinterpret_cast<type>(get(#name));                \
-  if (!api.fn_##name) {                                              \
-    *why = std::string("the GL implementation has no ") + #name;     \
-    return false;                                                    \
+#define BRDFKIT_GL_LOAD(type, name)                              \
+  api.fn_##name = reinterpret_cast<type>(get(#name));            \
+  if (!api.fn_##name) {                                          \
+    *why = std::string("the GL implementation has no ") + #name; \
+    return false;                                                \
   }
   BRDFKIT_GL_FUNCTIONS(BRDFKIT_GL_LOAD)
 #undef BRDFKIT_GL_LOAD
@@ -46,13 +47,14 @@ using OSMesaCreateContextAttribsFn = OSMesaContext (*)(const int*, OSMesaContext
 using OSMesaDestroyContextFn = void (*)(OSMesaContext);
 using OSMesaMakeCurrentFn = unsigned char (*)(OSMesaContext, void*, unsigned, int, int);
 using OSMesaGetProcAddressFn = void (*(*)(const char*))();
-constexpr int kOsmesaFormat = 0x22, kOsmesaDepthBits = 0x30, kOsmesaStencilBits = 0x31, kOsmesaAccumBits = 0x32,
-              kOsmesaProfile = 0x33, kOsmesaCoreProfile = 0x34, kOsmesaMajor = 0x36, kOsmesaMinor = 0x37;
+constexpr int kOsmesaFormat = 0x22, kOsmesaDepthBits = 0x30, kOsmesaStencilBits = 0x31,
+              kOsmesaAccumBits = 0x32, kOsmesaProfile = 0x33, kOsmesaCoreProfile = 0x34,
+              kOsmesaMajor = 0x36, kOsmesaMinor = 0x37;
 constexpr unsigned kGlRgba = 0x1908, kGlUnsignedByte = 0x1401;
 
 EGLDisplay open_display(std::string* why) {
-  auto get_platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (!get_platform_display) {
     *why = "EGL has no eglGetPlatformDisplayEXT (EGL_EXT_platform_base)";
     return EGL_NO_DISPLAY;
@@ -62,7 +64,8 @@ EGLDisplay open_display(std::string* why) {
   EGLint major = 0, minor = 0;
   if (d != EGL_NO_DISPLAY && eglInitialize(d, &major, &minor)) return d;
   // 2. the device platform (the first device, software or GPU)
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto query_devices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
   if (query_devices) {
     EGLDeviceEXT devices[8];
     EGLint n = 0;
@@ -86,7 +89,8 @@ GLuint compile(GLenum type, const std::string& src) {
     char log[8192];
     glGetShaderInfoLog(s, sizeof log, nullptr, log);
     glDeleteShader(s);
-    throw std::runtime_error(std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") + " shader: " + log);
+    throw std::runtime_error(std::string(type == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+                             " shader: " + log);
   }
   return s;
 }
@@ -122,7 +126,8 @@ std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why, Backend 
   }
   if (api == Api::gl45_core && ctx->init_osmesa(&osmesa_why)) return ctx;
   if (api != Api::gl45_core) osmesa_why = "OSMesa offers desktop GL only, not GLES";
-  *why = (backend == Backend::osmesa ? std::string() : "EGL: " + egl_why + "; ") + "OSMesa: " + osmesa_why;
+  *why = (backend == Backend::osmesa ? std::string() : "EGL: " + egl_why + "; ") +
+         "OSMesa: " + osmesa_why;
   return nullptr;
 }
 
@@ -134,25 +139,35 @@ bool GlContext::init_egl(Api api, std::string* why) {
     eglTerminate(d);
     return false;
   }
-  const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE, api == Api::gles32 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT,
+  const EGLint config_attribs[] = {EGL_RENDERABLE_TYPE,
+                                   api == Api::gles32 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT,
                                    EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_NONE};
   EGLConfig config;
   EGLint n = 0;
   if (!eglChooseConfig(d, config_attribs, &config, 1, &n) || n < 1) {
     // surfaceless contexts do not need a pbuffer-capable config
-    const EGLint any[] = {EGL_RENDERABLE_TYPE, api == Api::gles32 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint any[] = {EGL_RENDERABLE_TYPE,
+                          api == Api::gles32 ? EGL_OPENGL_ES3_BIT : EGL_OPENGL_BIT, EGL_NONE};
     if (!eglChooseConfig(d, any, &config, 1, &n) || n < 1) {
       *why = "no EGL config for the requested API";
       eglTerminate(d);
       return false;
     }
   }
-  const EGLint gl_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-  const EGLint es_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_NONE};
-  EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, api == Api::gles32 ? es_attribs : gl_attribs);
+  const EGLint gl_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                               4,
+                               EGL_CONTEXT_MINOR_VERSION,
+                               5,
+                               EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                               EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                               EGL_NONE};
+  const EGLint es_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2,
+                               EGL_NONE};
+  EGLContext c =
+      eglCreateContext(d, config, EGL_NO_CONTEXT, api == Api::gles32 ? es_attribs : gl_attribs);
   if (c == EGL_NO_CONTEXT || !eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
-    *why = "eglCreateContext/eglMakeCurrent failed for " + std::string(api == Api::gles32 ? "GLES 3.2" : "GL 4.5 core");
+    *why = "eglCreateContext/eglMakeCurrent failed for " +
+           std::string(api == Api::gles32 ? "GLES 3.2" : "GL 4.5 core");
     if (c != EGL_NO_CONTEXT) eglDestroyContext(d, c);
     eglTerminate(d);
     return false;
@@ -160,7 +175,9 @@ bool GlContext::init_egl(Api api, std::string* why) {
   display_ = d;
   context_ = c;
   backend_ = Backend::egl;
-  if (!load_gl(*gl_, [](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); }, why)) {
+  if (!load_gl(
+          *gl_, [](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); },
+          why)) {
     eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(d, c);
     eglTerminate(d);
@@ -179,15 +196,30 @@ bool GlContext::init_osmesa(std::string* why) {
     return false;
   }
   osmesa_ = lib;
-  const auto create = reinterpret_cast<OSMesaCreateContextAttribsFn>(dlsym(lib, "OSMesaCreateContextAttribs"));
+  const auto create =
+      reinterpret_cast<OSMesaCreateContextAttribsFn>(dlsym(lib, "OSMesaCreateContextAttribs"));
   const auto make_current = reinterpret_cast<OSMesaMakeCurrentFn>(dlsym(lib, "OSMesaMakeCurrent"));
-  const auto get_proc = reinterpret_cast<OSMesaGetProcAddressFn>(dlsym(lib, "OSMesaGetProcAddress"));
+  const auto get_proc =
+      reinterpret_cast<OSMesaGetProcAddressFn>(dlsym(lib, "OSMesaGetProcAddress"));
   if (!create || !make_current || !get_proc) {
     *why = "libOSMesa lacks OSMesaCreateContextAttribs/MakeCurrent/GetProcAddress";
     return false;
   }
-  const int attribs[] = {kOsmesaFormat, static_cast<int>(kGlRgba), kOsmesaDepthBits, 24, kOsmesaStencilBits, 0,
-                         kOsmesaAccumBits, 0, kOsmesaProfile, kOsmesaCoreProfile, kOsmesaMajor, 4, kOsmesaMinor, 5, 0};
+  const int attribs[] = {kOsmesaFormat,
+                         static_cast<int>(kGlRgba),
+                         kOsmesaDepthBits,
+                         24,
+                         kOsmesaStencilBits,
+                         0,
+                         kOsmesaAccumBits,
+                         0,
+                         kOsmesaProfile,
+                         kOsmesaCoreProfile,
+                         kOsmesaMajor,
+                         4,
+                         kOsmesaMinor,
+                         5,
+                         0};
   OSMesaContext c = create(attribs, nullptr);
   if (!c) {
     *why = "OSMesaCreateContextAttribs failed for GL 4.5 core";
@@ -196,7 +228,9 @@ bool GlContext::init_osmesa(std::string* why) {
   const auto destroy = reinterpret_cast<OSMesaDestroyContextFn>(dlsym(lib, "OSMesaDestroyContext"));
   buffer_.assign(4 * 4 * 4, 0);  // rendering goes to brdfkit's own framebuffers
   if (!make_current(c, buffer_.data(), kGlUnsignedByte, 4, 4) ||
-      !load_gl(*gl_, [get_proc](const char* name) { return reinterpret_cast<void*>(get_proc(name)); }, why)) {
+      !load_gl(
+          *gl_, [get_proc](const char* name) { return reinterpret_cast<void*>(get_proc(name)); },
+          why)) {
     if (why->empty()) *why = "OSMesaMakeCurrent failed";
     if (destroy) destroy(c);
     return false;
@@ -215,7 +249,8 @@ GlContext::~GlContext() {
     eglTerminate(display_);
   }
   if (backend_ == Backend::osmesa && context_ && osmesa_) {
-    const auto destroy = reinterpret_cast<OSMesaDestroyContextFn>(dlsym(osmesa_, "OSMesaDestroyContext"));
+    const auto destroy =
+        reinterpret_cast<OSMesaDestroyContextFn>(dlsym(osmesa_, "OSMesaDestroyContext"));
     if (destroy) destroy(static_cast<OSMesaContext>(context_));
   }
   // libOSMesa stays loaded: unloading a GL driver while the process runs is not safe
@@ -224,7 +259,8 @@ GlContext::~GlContext() {
 std::string GlContext::renderer() const {
   const char* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const char* v = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-  return std::string(r ? r : "?") + ", " + (v ? v : "?") + (backend_ == Backend::osmesa ? " (OSMesa)" : " (EGL)");
+  return std::string(r ? r : "?") + ", " + (v ? v : "?") +
+         (backend_ == Backend::osmesa ? " (OSMesa)" : " (EGL)");
 }
 
 unsigned compile_program(const std::string& vertex, const std::string& fragment) {
@@ -261,15 +297,19 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   if (n == 0) return {};
   const int w = std::min(n, 256), h = (n + w - 1) / w;
   const bool es = version_line.find(" es") != std::string::npos;
-  const std::string precision = es ? "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n" : "";
+  const std::string precision =
+      es ? "precision highp float;\nprecision highp int;\nprecision highp sampler2D;\n" : "";
   const std::string vs = version_line + "\n" + precision +
-                         "void main() {\n  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);\n"
+                         "void main() {\n  vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, "
+                         "float((gl_VertexID & 2) << 1) - 1.0);\n"
                          "  gl_Position = vec4(p, 0.0, 1.0);\n}\n";
-  const std::string fs = version_line + "\n" + precision + library +
-                         "\nuniform sampler2D bk_wi_tex;\nuniform sampler2D bk_wo_tex;\nout vec4 bk_out;\n"
-                         "void main() {\n  ivec2 p = ivec2(gl_FragCoord.xy);\n"
-                         "  vec3 wi = texelFetch(bk_wi_tex, p, 0).xyz;\n  vec3 wo = texelFetch(bk_wo_tex, p, 0).xyz;\n"
-                         "  bk_out = " + expression + ";\n}\n";
+  const std::string fs =
+      version_line + "\n" + precision + library +
+      "\nuniform sampler2D bk_wi_tex;\nuniform sampler2D bk_wo_tex;\nout vec4 bk_out;\n"
+      "void main() {\n  ivec2 p = ivec2(gl_FragCoord.xy);\n"
+      "  vec3 wi = texelFetch(bk_wi_tex, p, 0).xyz;\n  vec3 wo = texelFetch(bk_wo_tex, p, 0).xyz;\n"
+      "  bk_out = " +
+      expression + ";\n}\n";
   // deleted on every way out, a throw included
   struct Objects {
     GLuint prog = 0, tex[3] = {0, 0, 0}, fbo = 0, vao = 0;
@@ -299,7 +339,8 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
     glBindTexture(GL_TEXTURE_2D, tex[t]);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, t < 2 ? src[t] : nullptr);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT,
+                 t < 2 ? src[t] : nullptr);
   }
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);

@@ -19,7 +19,9 @@ std::string num(double v, int p = 4) {
   return s.str();
 }
 
-double deg_of(double r) { return r * 180 / math::kPi; }
+double deg_of(double r) {
+  return r * 180 / math::kPi;
+}
 
 CheckResult skipped(const std::string& name, const std::string& why) {
   CheckResult r;
@@ -111,10 +113,12 @@ CheckResult finite_check(const Table& t) {
   r.detail = std::to_string(t.samples.size()) + " samples, " + std::to_string(missing) +
              " missing or masked (below the horizon or marked missing)";
   if (negative)
-    r.detail += "; " + std::to_string(negative) + " with a negative channel (lowest " + num(lowest, 3) +
+    r.detail += "; " + std::to_string(negative) + " with a negative channel (lowest " +
+                num(lowest, 3) +
                 ": instrument noise near zero, or a colour outside the sRGB gamut)";
   if (gamut)
-    r.detail += "; " + std::to_string(gamut) + " non-negative measurements with a negative channel after conversion "
+    r.detail += "; " + std::to_string(gamut) +
+                " non-negative measurements with a negative channel after conversion "
                 "to linear sRGB (outside the gamut; not counted)";
   if (!first.empty()) r.detail += "; first: " + first;
   return r;
@@ -125,7 +129,8 @@ struct PairKey {
   double ti, to, dphi;
 };
 PairKey key(const Vec3<double>& wi, const Vec3<double>& wo) {
-  const double ti = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0))), to = deg_of(std::acos(std::clamp(wo.z, -1.0, 1.0)));
+  const double ti = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0))),
+               to = deg_of(std::acos(std::clamp(wo.z, -1.0, 1.0)));
   double d = deg_of(std::atan2(wo.y, wo.x) - std::atan2(wi.y, wi.x));
   d = std::fmod(std::fmod(d, 360) + 360, 360);
   if (d > 180) d = 360 - d;
@@ -134,7 +139,8 @@ PairKey key(const Vec3<double>& wi, const Vec3<double>& wo) {
 
 }  // namespace
 
-CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<IncidenceEnergy>* energy_rows) {
+CheckReport check_table(const Table& t, const TableCheckOptions& o,
+                        std::vector<IncidenceEnergy>* energy_rows) {
   const auto t0 = std::chrono::steady_clock::now();
   CheckReport rep;
   rep.brdf = t.source;
@@ -177,19 +183,24 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
         if (d > allowed) ++over;
         if (d > worst) {
           worst = d;
-          where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " + num(k.dphi, 3) + " deg";
+          where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " +
+                  num(k.dphi, 3) + " deg";
         }
         break;
       }
     }
     if (pairs == 0) {
-      rep.checks.push_back(skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)"));
+      rep.checks.push_back(
+          skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)"));
     } else {
       r.value = worst;
       r.threshold = allowed;
       r.passed = worst <= allowed;
-      r.rule = "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 sqrt(2) x noise";
-      r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) + " above the threshold; worst at " + where;
+      r.rule =
+          "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 "
+          "sqrt(2) x noise";
+      r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) +
+                 " above the threshold; worst at " + where;
       rep.checks.push_back(r);
     }
   }
@@ -213,7 +224,9 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       it = next;
     }
     if (pairs == 0) {
-      rep.checks.push_back(skipped("isotropy", "no pairs related by a rotation about n (every incidence shares one azimuth?)"));
+      rep.checks.push_back(
+          skipped("isotropy",
+                  "no pairs related by a rotation about n (every incidence shares one azimuth?)"));
     } else {
       r.value = worst;
       r.threshold = allowed;
@@ -247,7 +260,8 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       for (std::size_t i : idx) {
         const Sample& s = t.samples[i];
         if (!s.valid) continue;
-        // the cell's projected solid angle when known (exact for a constant f), else cos x solid angle
+        // the cell's projected solid angle when known (exact for a constant f), else cos x solid
+        // angle
         const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
         e.energy += t.f(i) * pw;
         live.push_back(i);
@@ -270,8 +284,10 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       e.above_one = lower > 1 + o.energy_allowance;
       const std::string at =
           num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
-      if (e.above_one) above += (above.empty() ? "" : ", ") + at;
-      else if (m > 1 + o.energy_allowance) uncertain += (uncertain.empty() ? "" : ", ") + at;
+      if (e.above_one)
+        above += (above.empty() ? "" : ", ") + at;
+      else if (m > 1 + o.energy_allowance)
+        uncertain += (uncertain.empty() ? "" : ", ") + at;
       if (m > worst) {
         worst = m;
         r.value = m;
@@ -280,7 +296,8 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o, std::vector<
       if (energy_rows) energy_rows->push_back(e);
     }
     if (tested == 0) {
-      rep.checks.push_back(skipped("energy", "no incidence direction has 8 or more samples to integrate over"));
+      rep.checks.push_back(
+          skipped("energy", "no incidence direction has 8 or more samples to integrate over"));
     } else {
       r.threshold = 1 + o.energy_allowance;
       r.passed = above.empty() && uncertain.empty();
@@ -311,7 +328,8 @@ CheckReport check_merl(const MerlBrdf& m, const TableCheckOptions& o) {
   CheckReport rep;
   rep.brdf = m.name();
   rep.checks.push_back(finite_check(m.merl().to_table(m.name())));
-  rep.checks.push_back(skipped("reciprocity", "holds by the MERL format: phi_d is folded by reciprocity"));
+  rep.checks.push_back(
+      skipped("reciprocity", "holds by the MERL format: phi_d is folded by reciprocity"));
   rep.checks.push_back(skipped("isotropy", "holds by the MERL format: there is no phi_h"));
   CheckResult e = montecarlo::check_energy(m, o.mc, &rep.energy_curve);
   rep.checks.push_back(e);

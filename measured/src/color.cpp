@@ -10,9 +10,12 @@
 namespace brdfkit::measured {
 namespace {
 
-std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& file, std::size_t columns) {
+std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& file,
+                                                  std::size_t columns) {
   std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open the file (set BRDFKIT_DATA_DIR to brdfkit's data/)");
+  if (!in)
+    throw InputError(file.string(), "",
+                     "cannot open the file (set BRDFKIT_DATA_DIR to brdfkit's data/)");
   std::vector<std::vector<double>> rows;
   std::string line;
   int line_no = 0;
@@ -26,12 +29,14 @@ std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& f
       try {
         r.push_back(std::stod(cell));
       } catch (const std::exception&) {
-        throw InputError(file.string(), "line " + std::to_string(line_no), "expected numbers, found \"" + cell + "\"");
+        throw InputError(file.string(), "line " + std::to_string(line_no),
+                         "expected numbers, found \"" + cell + "\"");
       }
     }
     if (r.size() != columns)
-      throw InputError(file.string(), "line " + std::to_string(line_no),
-                       "expected " + std::to_string(columns) + " columns, found " + std::to_string(r.size()));
+      throw InputError(
+          file.string(), "line " + std::to_string(line_no),
+          "expected " + std::to_string(columns) + " columns, found " + std::to_string(r.size()));
     rows.push_back(r);
   }
   return rows;
@@ -59,7 +64,8 @@ Colorimetry Colorimetry::load(const std::filesystem::path& dir) {
   return c;
 }
 
-Vec3<double> Colorimetry::xyz(const std::vector<double>& wavelengths_nm, const std::vector<double>& values) const {
+Vec3<double> Colorimetry::xyz(const std::vector<double>& wavelengths_nm,
+                              const std::vector<double>& values) const {
   Vec3<double> sum(0);
   double norm = 0;
   for (std::size_t k = 0; k < wavelengths_nm.size(); ++k) {

@@ -39,7 +39,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 }
 
 // Strict number parsing: the whole cell must be a finite number.
-double number(const std::string& cell, const std::string& file, int line, const std::string& column) {
+double number(const std::string& cell, const std::string& file, int line,
+              const std::string& column) {
   std::size_t used = 0;
   double v;
   try {
@@ -91,7 +92,9 @@ std::string fmt_cell(double v) {
   return o.str();
 }
 
-bool below_horizon(const Sample& s) { return !(s.wi.z > 0 && s.wo.z > 0); }
+bool below_horizon(const Sample& s) {
+  return !(s.wi.z > 0 && s.wo.z > 0);
+}
 
 }  // namespace
 
@@ -111,7 +114,8 @@ Table read_astm(const std::filesystem::path& path) {
     const std::string l = trim(line);
     if (l.empty()) continue;
     const auto sp = l.find_first_of(" \t");
-    const std::string key = l.substr(0, sp), value = sp == std::string::npos ? "" : trim(l.substr(sp));
+    const std::string key = l.substr(0, sp),
+                      value = sp == std::string::npos ? "" : trim(l.substr(sp));
     if (key == "VARS") {
       vars = split(value, ',');
       break;
@@ -130,13 +134,18 @@ Table read_astm(const std::filesystem::path& path) {
     }
     if (key.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_0123456789") != std::string::npos)
       throw InputError(file, "line " + std::to_string(line_no),
-                       "expected a header line \"KEY value\" or \"VARS ...\", found \"" + l.substr(0, 40) + "\"");
+                       "expected a header line \"KEY value\" or \"VARS ...\", found \"" +
+                           l.substr(0, 40) + "\"");
     header[key] = value;
   }
-  if (vars.empty()) throw InputError(file, "line " + std::to_string(line_no), "no VARS line: not an ASTM E1392 file");
-  if (vars.size() < 5 || vars[0] != "theta_i" || vars[1] != "phi_i" || vars[2] != "theta_s" || vars[3] != "phi_s")
+  if (vars.empty())
     throw InputError(file, "line " + std::to_string(line_no),
-                     "VARS must start with theta_i,phi_i,theta_s,phi_s and name at least one value column");
+                     "no VARS line: not an ASTM E1392 file");
+  if (vars.size() < 5 || vars[0] != "theta_i" || vars[1] != "phi_i" || vars[2] != "theta_s" ||
+      vars[3] != "phi_s")
+    throw InputError(
+        file, "line " + std::to_string(line_no),
+        "VARS must start with theta_i,phi_i,theta_s,phi_s and name at least one value column");
   t.description = header.count("SAMPLE_NAME") ? header["SAMPLE_NAME"] : "";
   // value columns
   std::vector<std::string> vcols(vars.begin() + 4, vars.end());
@@ -197,25 +206,35 @@ Table read_astm(const std::filesystem::path& path) {
     const auto cells = split(l, ',');
     if (cells.size() != vars.size())
       throw InputError(file, "line " + std::to_string(line_no),
-                       "expected " + std::to_string(vars.size()) + " comma-separated values (VARS), found " +
-                           std::to_string(cells.size()));
+                       "expected " + std::to_string(vars.size()) +
+                           " comma-separated values (VARS), found " + std::to_string(cells.size()));
     double a[4];
     for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
-    for (std::size_t k = 0; k < vcols.size(); ++k) v[k] = number(cells[4 + k], file, line_no, vcols[k]);
+    for (std::size_t k = 0; k < vcols.size(); ++k)
+      v[k] = number(cells[4 + k], file, line_no, vcols[k]);
     Sample s;
     s.wi = dir(a[0], a[1]);
     s.wo = dir(a[2], a[3]);
     switch (mode) {
-      case kSpectral: s.value = xyz_to_linear_srgb(cie.xyz(wavelengths, v)); break;
-      case kRgb: s.value = {v[0], v[1], v[2]}; break;
-      case kXyz: s.value = xyz_to_linear_srgb({v[0], v[1], v[2]}); break;
-      case kGrey: s.value = Rgb<double>(v[0]); break;
+      case kSpectral:
+        s.value = xyz_to_linear_srgb(cie.xyz(wavelengths, v));
+        break;
+      case kRgb:
+        s.value = {v[0], v[1], v[2]};
+        break;
+      case kXyz:
+        s.value = xyz_to_linear_srgb({v[0], v[1], v[2]});
+        break;
+      case kGrey:
+        s.value = Rgb<double>(v[0]);
+        break;
     }
     // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
     // sees them as measured. Only directions below the horizon are masked.
     s.valid = !below_horizon(s);
     if (mode != kGrey && mode != kRgb) {
-      const bool measured_negative = std::any_of(v.begin(), v.end(), [](double x) { return x < 0; });
+      const bool measured_negative =
+          std::any_of(v.begin(), v.end(), [](double x) { return x < 0; });
       s.out_of_gamut = !measured_negative && (s.value.x < 0 || s.value.y < 0 || s.value.z < 0);
     }
     t.samples.push_back(s);
@@ -239,8 +258,8 @@ void write_astm(const Table& t, const std::filesystem::path& path) {
   for (const auto& s : t.samples) {
     const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
     o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) << "," << std::atan2(s.wi.y, s.wi.x) << ","
-      << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) << "," << std::atan2(s.wo.y, s.wo.x) << "," << v.x << "," << v.y
-      << "," << v.z << "\n";
+      << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) << "," << std::atan2(s.wo.y, s.wo.x) << "," << v.x
+      << "," << v.y << "," << v.z << "\n";
   }
   write_file_atomically(path, o.str());
 }
@@ -265,13 +284,21 @@ Table read_csv(const std::filesystem::path& path) {
       if (colon != std::string::npos) {
         const std::string key = trim(l.substr(1, colon - 1)), value = trim(l.substr(colon + 1));
         if (key == "quantity") {
-          if (value == "brdf") t.quantity = Quantity::brdf;
-          else if (value == "brdf_cos") t.quantity = Quantity::brdf_cos;
-          else throw InputError(file, "line " + std::to_string(line_no), "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
+          if (value == "brdf")
+            t.quantity = Quantity::brdf;
+          else if (value == "brdf_cos")
+            t.quantity = Quantity::brdf_cos;
+          else
+            throw InputError(file, "line " + std::to_string(line_no),
+                             "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
         } else if (key == "angles") {
-          if (value == "degrees") degrees = true;
-          else if (value == "radians") degrees = false;
-          else throw InputError(file, "line " + std::to_string(line_no), "angles: expected degrees or radians, found \"" + value + "\"");
+          if (value == "degrees")
+            degrees = true;
+          else if (value == "radians")
+            degrees = false;
+          else
+            throw InputError(file, "line " + std::to_string(line_no),
+                             "angles: expected degrees or radians, found \"" + value + "\"");
         } else if (key == "description") {
           t.description = value;
         }
@@ -279,14 +306,15 @@ Table read_csv(const std::filesystem::path& path) {
       continue;
     }
     const auto cells = split(l, ',');
-    if (!header_seen && !cells.empty() && !std::isdigit(static_cast<unsigned char>(cells[0][0])) && cells[0][0] != '-' &&
-        cells[0][0] != '.') {
+    if (!header_seen && !cells.empty() && !std::isdigit(static_cast<unsigned char>(cells[0][0])) &&
+        cells[0][0] != '-' && cells[0][0] != '.') {
       header_seen = true;
       names = cells;
       if (cells.size() != 5 && cells.size() != 7)
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "header: expected theta_i,phi_i,theta_o,phi_o and 1 or 3 value columns, found " +
-                             std::to_string(cells.size()) + " columns");
+        throw InputError(
+            file, "line " + std::to_string(line_no),
+            "header: expected theta_i,phi_i,theta_o,phi_o and 1 or 3 value columns, found " +
+                std::to_string(cells.size()) + " columns");
       columns = static_cast<int>(cells.size());
       continue;
     }
@@ -294,13 +322,16 @@ Table read_csv(const std::filesystem::path& path) {
     if (columns == 0) {
       if (cells.size() != 5 && cells.size() != 7)
         throw InputError(file, "line " + std::to_string(line_no),
-                         "expected 5 (grey) or 7 (RGB) comma-separated values, found " + std::to_string(cells.size()));
+                         "expected 5 (grey) or 7 (RGB) comma-separated values, found " +
+                             std::to_string(cells.size()));
       columns = static_cast<int>(cells.size());
-      if (names.size() != cells.size()) names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
+      if (names.size() != cells.size())
+        names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
     }
     if (static_cast<int>(cells.size()) != columns)
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
+      throw InputError(
+          file, "line " + std::to_string(line_no),
+          "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
     double a[7];
     const double scale = degrees ? math::kPi / 180 : 1.0;
     for (int k = 0; k < 4; ++k)
@@ -329,9 +360,9 @@ void write_csv(const Table& t, const std::filesystem::path& path) {
   const double k = 180 / math::kPi;
   for (const auto& s : t.samples) {
     const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
-    o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) * k << "," << std::atan2(s.wi.y, s.wi.x) * k << ","
-      << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) * k << "," << std::atan2(s.wo.y, s.wo.x) * k << "," << v.x << ","
-      << v.y << "," << v.z << "\n";
+    o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) * k << "," << std::atan2(s.wi.y, s.wi.x) * k
+      << "," << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) * k << ","
+      << std::atan2(s.wo.y, s.wo.x) * k << "," << v.x << "," << v.y << "," << v.z << "\n";
   }
   write_file_atomically(path, o.str());
 }
@@ -362,13 +393,17 @@ Table read_alta(const std::filesystem::path& path) {
       } else if (key == "PARAM_IN") {
         s >> pin;
         if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
-          throw InputError(file, "line " + std::to_string(line_no),
-                           "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + pin + "\"");
+          throw InputError(
+              file, "line " + std::to_string(line_no),
+              "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + pin +
+                  "\"");
       } else if (key == "PARAM_OUT") {
         s >> pout;
         if (pout != "INV_STERADIAN" && pout != "INV_STERADIAN_COSINE_FACTOR" && pout != "RGB_COLOR")
           throw InputError(file, "line " + std::to_string(line_no),
-                           "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR and RGB_COLOR, found \"" + pout + "\"");
+                           "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR "
+                           "and RGB_COLOR, found \"" +
+                               pout + "\"");
       } else if (key == "SAMPLE") {
         std::getline(s, t.description);
         t.description = trim(t.description);
@@ -376,10 +411,12 @@ Table read_alta(const std::filesystem::path& path) {
       continue;
     }
     if (din < 0 || pin.empty())
-      throw InputError(file, "line " + std::to_string(line_no), "data before the #DIM and #PARAM_IN header lines");
+      throw InputError(file, "line " + std::to_string(line_no),
+                       "data before the #DIM and #PARAM_IN header lines");
     if (pout.empty()) {
       pout = dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
-      t.description += (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
+      t.description +=
+          (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
     }
     if ((pout == "RGB_COLOR") != (dout == 3))
       throw InputError(
@@ -389,14 +426,17 @@ Table read_alta(const std::filesystem::path& path) {
     const int need_in = pin == "COS_TH" ? 1 : 3;
     if (din != need_in)
       throw InputError(file, "line " + std::to_string(line_no),
-                       "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " + std::to_string(need_in));
+                       "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
+                           std::to_string(need_in));
     std::istringstream s(l);
     std::vector<double> v;
     std::string cell;
-    while (s >> cell) v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
+    while (s >> cell)
+      v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
     if (static_cast<int>(v.size()) != din + dout)
       throw InputError(file, "line " + std::to_string(line_no),
-                       "expected " + std::to_string(din + dout) + " numbers (#DIM), found " + std::to_string(v.size()));
+                       "expected " + std::to_string(din + dout) + " numbers (#DIM), found " +
+                           std::to_string(v.size()));
     Sample smp;
     if (pin == "COS_TH") {
       if (!(v[0] >= -1 && v[0] <= 1))
@@ -432,7 +472,9 @@ Table read_table(const std::filesystem::path& file) {
   if (e == ".astm") return read_astm(file);
   if (e == ".csv") return read_csv(file);
   if (e == ".dat" || e == ".alta") return read_alta(file);
-  throw InputError(file.string(), "", "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");
+  throw InputError(
+      file.string(), "",
+      "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");
 }
 
 namespace {
@@ -519,9 +561,11 @@ void assign_solid_angle_weights(Table& t) {
     const NearestDirection nearest(std::move(wo));
     std::vector<double> w(idx.size(), 0), pw(idx.size(), 0);
     for (int a = 0; a < nt; ++a) {
-      const double th0 = 0.5 * math::kPi * a / nt, th1 = 0.5 * math::kPi * (a + 1) / nt, th = 0.5 * (th0 + th1);
+      const double th0 = 0.5 * math::kPi * a / nt, th1 = 0.5 * math::kPi * (a + 1) / nt,
+                   th = 0.5 * (th0 + th1);
       const double cell = (std::cos(th0) - std::cos(th1)) * 2 * math::kPi / np;
-      const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) * 2 * math::kPi / np;
+      const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) *
+                           2 * math::kPi / np;
       for (int b = 0; b < np; ++b) {
         const double ph = 2 * math::kPi * (b + 0.5) / np;
         const std::size_t best = nearest.nearest(dir(th, ph));
@@ -529,7 +573,8 @@ void assign_solid_angle_weights(Table& t) {
         pw[best] += pcell;
       }
     }
-    for (std::size_t k = 0; k < idx.size(); ++k) t.samples[idx[k]].weight = w[k], t.samples[idx[k]].projected_weight = pw[k];
+    for (std::size_t k = 0; k < idx.size(); ++k)
+      t.samples[idx[k]].weight = w[k], t.samples[idx[k]].projected_weight = pw[k];
   }
 }
 

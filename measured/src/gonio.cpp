@@ -23,7 +23,8 @@ double normal(Pcg32& rng) {
 }
 
 // Applies the instrument's defects to one sample; false if it is missing.
-bool record(const GonioOptions& o, Pcg32& rng, const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& v) {
+bool record(const GonioOptions& o, Pcg32& rng, const Vec3<double>& wi, const Vec3<double>& wo,
+            Rgb<double>& v) {
   const double cut = std::cos(o.max_theta_deg * math::kPi / 180);
   if (!(wi.z > 0 && wo.z > 0) || wi.z < cut || wo.z < cut) return false;
   if (o.missing > 0 && rng.next_double() < o.missing) return false;
@@ -57,7 +58,8 @@ GonioOptions parse_grid(const std::string& text) {
           (text.size() <= 40 ? text : text.substr(0, 40) + "...") + "\"");
     o.random_count = static_cast<std::size_t>(n);
   } else {
-    throw std::invalid_argument("--grid: expected merl, astm-like or random:N, found \"" + text + "\"");
+    throw std::invalid_argument("--grid: expected merl, astm-like or random:N, found \"" + text +
+                                "\"");
   }
   return o;
 }
@@ -111,7 +113,8 @@ Table measure(const Brdf& f, const GonioOptions& o, const std::string& descripti
   } else {
     Pcg32 dirs(montecarlo::derive_seed(o.seed, 41));
     auto uniform = [&] {
-      const double z = dirs.next_double(), r = std::sqrt(std::max(0.0, 1 - z * z)), p = 2 * math::kPi * dirs.next_double();
+      const double z = dirs.next_double(), r = std::sqrt(std::max(0.0, 1 - z * z)),
+                   p = 2 * math::kPi * dirs.next_double();
       return Vec3<double>(r * std::cos(p), r * std::sin(p), z);
     };
     for (std::size_t i = 0; i < o.random_count; ++i) {

@@ -33,7 +33,9 @@ double fold_phi_d(double phi_d) {
 
 }  // namespace
 
-std::string to_string(Quantity q) { return q == Quantity::brdf ? "brdf" : "brdf_cos"; }
+std::string to_string(Quantity q) {
+  return q == Quantity::brdf ? "brdf" : "brdf_cos";
+}
 
 HalfDiff half_diff(const Vec3<double>& wi, const Vec3<double>& wo) {
   Vec3<double> h = wi + wo;
@@ -47,8 +49,10 @@ HalfDiff half_diff(const Vec3<double>& wi, const Vec3<double>& wo) {
   return r;
 }
 
-void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& wi, Vec3<double>& wo) {
-  const Vec3<double> d(std::sin(theta_d) * std::cos(phi_d), std::sin(theta_d) * std::sin(phi_d), std::cos(theta_d));
+void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& wi,
+                    Vec3<double>& wo) {
+  const Vec3<double> d(std::sin(theta_d) * std::cos(phi_d), std::sin(theta_d) * std::sin(phi_d),
+                       std::cos(theta_d));
   wi = rotate_y(d, theta_h);
   const Vec3<double> h(std::sin(theta_h), 0, std::cos(theta_h));
   wo = reflect_about(wi, h);
@@ -70,26 +74,30 @@ Merl Merl::read(const std::filesystem::path& file) {
   for (int i = 0; i < 3; ++i)
     if (dims[i] != expected[i])
       throw InputError(name, "byte " + std::to_string(4 * i),
-                       std::string("dimension ") + what[i] + ": expected " + std::to_string(expected[i]) +
-                           ", found " + std::to_string(dims[i]));
+                       std::string("dimension ") + what[i] + ": expected " +
+                           std::to_string(expected[i]) + ", found " + std::to_string(dims[i]));
   Merl m;
-  in.read(reinterpret_cast<char*>(m.data_.data()), static_cast<std::streamsize>(m.data_.size() * sizeof(double)));
+  in.read(reinterpret_cast<char*>(m.data_.data()),
+          static_cast<std::streamsize>(m.data_.size() * sizeof(double)));
   const std::size_t got = static_cast<std::size_t>(in.gcount());
   if (got != m.data_.size() * sizeof(double)) {
     const std::size_t sample = got / sizeof(double);
     throw InputError(name, "byte " + std::to_string(12 + got),
-                     "truncated: expected " + std::to_string(kMerlFileBytes) + " bytes, the data ends in channel " +
-                         std::to_string(sample / kMerlSize) + " at sample " + std::to_string(sample % kMerlSize));
+                     "truncated: expected " + std::to_string(kMerlFileBytes) +
+                         " bytes, the data ends in channel " + std::to_string(sample / kMerlSize) +
+                         " at sample " + std::to_string(sample % kMerlSize));
   }
   char extra;
   if (in.read(&extra, 1))
-    throw InputError(name, "byte " + std::to_string(kMerlFileBytes),
-                     "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
+    throw InputError(
+        name, "byte " + std::to_string(kMerlFileBytes),
+        "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
   for (std::size_t i = 0; i < m.data_.size(); ++i)
     if (!std::isfinite(m.data_[i]))
       throw InputError(name, "byte " + std::to_string(12 + 8 * i),
                        "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
-                           std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
+                           std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) +
+                           ", theta_d " +
                            std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
                            std::to_string(i % kMerlPhiD) + ")");
   return m;
@@ -105,7 +113,8 @@ void Merl::write(const std::filesystem::path& file) const {
 
 HalfDiff Merl::bin_centre(int i, int j, int k) {
   const double u = (i + 0.5) / kMerlThetaH;
-  return {u * u * kHalfPi, 0.0, (j + 0.5) / kMerlThetaD * kHalfPi, (k + 0.5) / kMerlPhiD * math::kPi};
+  return {u * u * kHalfPi, 0.0, (j + 0.5) / kMerlThetaD * kHalfPi,
+          (k + 0.5) / kMerlPhiD * math::kPi};
 }
 
 bool Merl::at(std::size_t index, Rgb<double>& f) const {
@@ -128,13 +137,17 @@ void Merl::set_missing(std::size_t index) {
 bool Merl::lookup_nearest(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) const {
   if (wi.z <= 0 || wo.z <= 0) return false;
   const HalfDiff hd = half_diff(wi, wo);
-  const int i = std::clamp(static_cast<int>(std::sqrt(hd.theta_h / kHalfPi) * kMerlThetaH), 0, kMerlThetaH - 1);
-  const int j = std::clamp(static_cast<int>(hd.theta_d / kHalfPi * kMerlThetaD), 0, kMerlThetaD - 1);
-  const int k = std::clamp(static_cast<int>(fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD), 0, kMerlPhiD - 1);
+  const int i = std::clamp(static_cast<int>(std::sqrt(hd.theta_h / kHalfPi) * kMerlThetaH), 0,
+                           kMerlThetaH - 1);
+  const int j =
+      std::clamp(static_cast<int>(hd.theta_d / kHalfPi * kMerlThetaD), 0, kMerlThetaD - 1);
+  const int k =
+      std::clamp(static_cast<int>(fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD), 0, kMerlPhiD - 1);
   return at(index(i, j, k), f);
 }
 
-bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) const {
+bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo,
+                               Rgb<double>& f) const {
   if (wi.z <= 0 || wo.z <= 0) return false;
   const HalfDiff hd = half_diff(wi, wo);
   // continuous index of the bin centres
@@ -149,7 +162,8 @@ bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo, R
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b)
       for (int c = 0; c < 2; ++c) {
-        const int i = std::clamp(i0 + a, 0, kMerlThetaH - 1), j = std::clamp(j0 + b, 0, kMerlThetaD - 1);
+        const int i = std::clamp(i0 + a, 0, kMerlThetaH - 1),
+                  j = std::clamp(j0 + b, 0, kMerlThetaD - 1);
         const int k = ((k0 + c) % kMerlPhiD + kMerlPhiD) % kMerlPhiD;
         const double w = (a ? ti : 1 - ti) * (b ? tj : 1 - tj) * (c ? tk : 1 - tk);
         Rgb<double> v;
@@ -172,7 +186,8 @@ Table Merl::to_table(const std::string& source) const {
   t.samples.reserve(kMerlSize);
   const double dtd = kHalfPi / kMerlThetaD, dpd = math::kPi / kMerlPhiD;
   for (int i = 0; i < kMerlThetaH; ++i) {
-    const double a = static_cast<double>(i) / kMerlThetaH, b = static_cast<double>(i + 1) / kMerlThetaH;
+    const double a = static_cast<double>(i) / kMerlThetaH,
+                 b = static_cast<double>(i + 1) / kMerlThetaH;
     const double dth = (b * b - a * a) * kHalfPi;
     for (int j = 0; j < kMerlThetaD; ++j)
       for (int k = 0; k < kMerlPhiD; ++k) {
@@ -182,8 +197,8 @@ Table Merl::to_table(const std::string& source) const {
         s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
         // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h dphi_h,
         // phi_h over 2 pi, x 2 for the folded phi_d
-        s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd * dpd * dth *
-                   2 * math::kPi * 2;
+        s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd * dpd *
+                   dth * 2 * math::kPi * 2;
         t.samples.push_back(s);
       }
   }

@@ -29,7 +29,9 @@ std::string num(double v, int prec = 4) {
   return s.str();
 }
 
-double deg(double d) { return d * math::kPi / 180; }
+double deg(double d) {
+  return d * math::kPi / 180;
+}
 
 // A random direction on the hemisphere; a fifth of them grazing, cos in [1e-6, 0.05].
 Vec3<double> random_direction(Pcg32& rng) {
@@ -57,8 +59,7 @@ double rel_diff(const Rgb<double>& a, const Rgb<double>& b) {
 
 // Largest relative difference between f on random pairs and f on the transformed pairs.
 template <class Map>
-std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t seed,
-                                                   Map&& map) {
+std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t seed, Map&& map) {
   Pcg32 rng(derive_seed(seed, 11));
   double worst = 0;
   std::string where;
@@ -70,8 +71,8 @@ std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t 
       worst = std::isnan(d) ? INFINITY : d;
       std::ostringstream s;
       s.precision(6);
-      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << ","
-        << wo.y << "," << wo.z << "): " << a.x << " vs " << b.x;
+      s << "worst at wi=(" << wi.x << "," << wi.y << "," << wi.z << ") wo=(" << wo.x << "," << wo.y
+        << "," << wo.z << "): " << a.x << " vs " << b.x;
       where = s.str();
     }
   }
@@ -180,11 +181,13 @@ CheckResult check_isotropy(const Brdf& f, const CheckOptions& o) {
   const auto [worst, where] = max_pair_difference(
       o.samples, o.seed + 1, [&](const Vec3<double>& wi, const Vec3<double>& wo, Pcg32& rng) {
         const double phi = 2 * math::kPi * rng.next_double();
-        return std::pair{f.eval(wi, wo), f.eval(rotate_about_normal(wi, phi), rotate_about_normal(wo, phi))};
+        return std::pair{f.eval(wi, wo),
+                         f.eval(rotate_about_normal(wi, phi), rotate_about_normal(wo, phi))};
       });
   r.value = worst;
   r.threshold = o.isotropy_tolerance;
-  r.rule = "max relative change of f under a common rotation about n (absolute below 1e-3) <= threshold";
+  r.rule =
+      "max relative change of f under a common rotation about n (absolute below 1e-3) <= threshold";
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) + " random pairs and rotations";
   if (!r.expected_pass) r.detail += "; the BRDF declares itself anisotropic, so this must fail";
@@ -325,8 +328,9 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
              std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
   r.detail += "; worst at " + over;
-  if (n_over) r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
-                          " (angle, channel) estimates above the threshold";
+  if (n_over)
+    r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
+                " (angle, channel) estimates above the threshold";
   if (r.inconclusive)
     r.detail += "; INCONCLUSIVE: sigma " + num(worst_sigma, 3) + " > " + num(needed, 3) +
                 " after " + std::to_string(16 * o.energy_budget) +
@@ -345,8 +349,8 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
     r.detail = "not a microfacet model";
     return r;
   }
-  const RgbEstimate e = pole_quadrature([&](const Vec3<double>& h) { return Rgb<double>(m->d(h) * h.z); },
-                                        m->width());
+  const RgbEstimate e = pole_quadrature(
+      [&](const Vec3<double>& h) { return Rgb<double>(m->d(h) * h.z); }, m->width());
   r.value = e.value.x;
   r.std_error = e.std_error.x;
   r.threshold = 3 * r.std_error + 1e-6;
@@ -397,11 +401,13 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
     }
   }
   r.passed = std::abs(r.value - 1) <= r.threshold;
-  r.rule = "|integral of D G1(wo) / (4 |cos_o|) over the sphere - 1| <= 3 x quadrature error + 1e-5"
-           " + the stated error of an approximate G1, worst theta_o";
+  r.rule =
+      "|integral of D G1(wo) / (4 |cos_o|) over the sphere - 1| <= 3 x quadrature error + 1e-5"
+      " + the stated error of an approximate G1, worst theta_o";
   r.detail = "weak white furnace (Heitz 2014), quadrature, worst at theta_o = " + at + " deg";
   if (m->g1_tolerance() > 0)
-    r.detail += "; G1 is an approximation stated to be within " + num(m->g1_tolerance() * 100, 3) + "%";
+    r.detail +=
+        "; G1 is an approximation stated to be within " + num(m->g1_tolerance() * 100, 3) + "%";
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -431,8 +437,8 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
     if (p < min_p || i == 0) {
       min_p = std::min(min_p, p);
       if (p == min_p)
-        chi.detail = "worst theta_o " + num(o.chi2_theta_deg[i], 3) + " deg: chi2 = " +
-                     num(c.statistic, 6) + ", dof = " + std::to_string(c.dof);
+        chi.detail = "worst theta_o " + num(o.chi2_theta_deg[i], 3) +
+                     " deg: chi2 = " + num(c.statistic, 6) + ", dof = " + std::to_string(c.dof);
     }
     worst_w = std::max({worst_w, c.max_weight_error, c.max_pdf_error});
   }
@@ -484,7 +490,8 @@ CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o) {
         below += under;
         if (first.empty()) {
           std::ostringstream s;
-          s << "first at wi.z=" << wi.z << " wo.z=" << wo.z << ": f=(" << v.x << "," << v.y << "," << v.z << ")";
+          s << "first at wi.z=" << wi.z << " wo.z=" << wo.z << ": f=(" << v.x << "," << v.y << ","
+            << v.z << ")";
           first = s.str();
         }
       }
@@ -507,7 +514,8 @@ CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o) {
   r.threshold = 0;
   r.passed = bad == 0;
   r.rule = "number of NaN, Inf, negative, or below-horizon nonzero values == 0";
-  r.detail = std::to_string(n) + " evaluations and samples: grazing (cos 1e-4 ... 0), normal, "
+  r.detail = std::to_string(n) +
+             " evaluations and samples: grazing (cos 1e-4 ... 0), normal, "
              "below-horizon and random directions";
   if (bad) r.detail += "; " + std::to_string(below) + " nonzero below the horizon; " + first;
   r.seconds = seconds_since(t0);
@@ -523,12 +531,14 @@ CheckReport run_checks(const Brdf& f, const CheckOptions& o) {
   };
   auto skipped = [](const std::string& n) {
     CheckResult r;
-  r.name = n;
+    r.name = n;
     r.skipped = true;
     r.detail = "skipped on request";
     return r;
   };
-  auto add = [&](const std::string& n, auto&& fn) { rep.checks.push_back(want(n) ? fn() : skipped(n)); };
+  auto add = [&](const std::string& n, auto&& fn) {
+    rep.checks.push_back(want(n) ? fn() : skipped(n));
+  };
   add("finite_nonnegative", [&] { return check_finite_nonnegative(f, o); });
   add("reciprocity", [&] { return check_reciprocity(f, o); });
   add("composition", [&] { return check_composition(f, o); });

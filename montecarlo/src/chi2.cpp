@@ -112,7 +112,8 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     // eval(), so comparing with eval() again would be a tautology for brdfkit's own materials.
     const Rgb<double> fv = reference ? reference->composed(s.wi, wo) : f.eval(s.wi, wo);
     const Rgb<double> w = pdf > 0 ? fv * (s.wi.z / pdf) : Rgb<double>(0);
-    for (int c = 0; c < 3; ++c) res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));
+    for (int c = 0; c < 3; ++c)
+      res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));
   }
 
   const CellIntegrator integ{f, wo, map, 1e-3 / n};
@@ -157,7 +158,8 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
   // horizon) would otherwise dominate the statistic.
   std::vector<int> order(cells);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return res.expected[a] < res.expected[b]; });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return res.expected[a] < res.expected[b]; });
   auto term = [](double ob, double e) { return (ob - e) * (ob - e) / e; };
   double pool_e = 0, pool_o = 0, last_e = 0, last_o = 0, chi2 = 0;
   int used = 0;

@@ -8,9 +8,12 @@ namespace brdfkit::montecarlo {
 
 std::string to_string(Mapping m) {
   switch (m) {
-    case Mapping::uniform: return "uniform";
-    case Mapping::cosine: return "cosine";
-    default: return "brdf";
+    case Mapping::uniform:
+      return "uniform";
+    case Mapping::cosine:
+      return "cosine";
+    default:
+      return "brdf";
   }
 }
 

@@ -22,12 +22,18 @@ double square_rule(const std::function<double(const Vec2<double>&)>& g) {
 
 double square_rule_n(const std::function<double(const Vec2<double>&)>& g, int n) {
   switch (n) {
-    case 8: return square_rule<8>(g);
-    case 16: return square_rule<16>(g);
-    case 32: return square_rule<32>(g);
-    case 64: return square_rule<64>(g);
-    case 128: return square_rule<128>(g);
-    default: throw std::invalid_argument("square_quadrature: n must be 16, 32, 64 or 128");
+    case 8:
+      return square_rule<8>(g);
+    case 16:
+      return square_rule<16>(g);
+    case 32:
+      return square_rule<32>(g);
+    case 64:
+      return square_rule<64>(g);
+    case 128:
+      return square_rule<128>(g);
+    default:
+      throw std::invalid_argument("square_quadrature: n must be 16, 32, 64 or 128");
   }
 }
 
@@ -76,7 +82,8 @@ Rgb<double> pole_rule(const std::function<Rgb<double>(const Vec3<double>&)>& g,
         }
         ring *= 2 * math::kPi / n_trap;
       } else {
-        for (double& x : br) x = std::fmod(std::fmod(x, 2 * math::kPi) + 2 * math::kPi, 2 * math::kPi);
+        for (double& x : br)
+          x = std::fmod(std::fmod(x, 2 * math::kPi) + 2 * math::kPi, 2 * math::kPi);
         std::sort(br.begin(), br.end());
         br.push_back(br.front() + 2 * math::kPi);
         for (std::size_t q = 0; q + 1 < br.size(); ++q) {
@@ -127,9 +134,8 @@ Estimate square_quadrature(const std::function<double(const Vec2<double>&)>& g, 
   return {fine, std::abs(fine - coarse), static_cast<std::size_t>(n) * n};
 }
 
-RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g,
-                            double width, const PhiBreaks& breaks,
-                            const std::vector<double>& theta_breaks) {
+RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g, double width,
+                            const PhiBreaks& breaks, const std::vector<double>& theta_breaks) {
   const std::vector<double> panels = theta_panels(width, theta_breaks);
   const Rgb<double> fine = pole_rule<16, 32>(g, panels, breaks, 256);
   const Rgb<double> coarse = pole_rule<8, 16>(g, panels, breaks, 128);

@@ -8,9 +8,12 @@ namespace brdfkit::montecarlo {
 
 std::string to_string(PointSet p) {
   switch (p) {
-    case PointSet::random: return "random";
-    case PointSet::stratified: return "stratified";
-    default: return "sobol_owen";
+    case PointSet::random:
+      return "random";
+    case PointSet::stratified:
+      return "stratified";
+    default:
+      return "sobol_owen";
   }
 }
 
@@ -53,7 +56,8 @@ void owen_scramble_all(std::vector<std::uint32_t>& x, std::uint32_t seed) {
   const std::uint32_t* in = x.data();
   const std::size_t n = x.size();
   for (int b = 31; b >= 0; --b)
-    for (std::size_t i = 0; i < n; ++i) o[i] |= (((in[i] >> b) & 1u) ^ owen_flip(in[i], b, seed)) << b;
+    for (std::size_t i = 0; i < n; ++i)
+      o[i] |= (((in[i] >> b) & 1u) ^ owen_flip(in[i], b, seed)) << b;
   x.swap(out);
 }
 

@@ -82,7 +82,9 @@ double gamma_q(double a, double x) {
   return x < a + 1 ? 1 - gamma_series(a, x) : gamma_cf(a, x);
 }
 
-double chi2_p_value(double statistic, double dof) { return gamma_q(dof / 2, statistic / 2); }
+double chi2_p_value(double statistic, double dof) {
+  return gamma_q(dof / 2, statistic / 2);
+}
 
 double incomplete_beta(double a, double b, double x) {
   if (!(x >= 0 && x <= 1)) throw std::invalid_argument("incomplete_beta: x outside [0, 1]");

@@ -57,7 +57,8 @@ class Report {
   std::ostringstream& md() { return md_; }
   const std::filesystem::path& dir() const { return dir_; }
 
-  void table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  void table(const std::vector<std::string>& header,
+             const std::vector<std::vector<std::string>>& rows) {
     md_ << "|";
     for (const auto& h : header) md_ << " " << h << " |";
     md_ << "\n|";
@@ -107,11 +108,13 @@ class Report {
         << "plot ";
       for (std::size_t s = 0; s < series.size(); ++s)
         g << (s ? ", \\\n     " : "") << "'" << name << ".dat' index " << s << " using "
-          << series[s].using_cols << " with " << series[s].style << " title '" << series[s].title << "'";
+          << series[s].using_cols << " with " << series[s].style << " title '" << series[s].title
+          << "'";
       g << "\n";
     }
     const std::string cmd = "cd '" + dir_.string() + "' && gnuplot '" + name + ".gp'";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed for " + gp.string());
+    if (std::system(cmd.c_str()) != 0)
+      throw std::runtime_error("gnuplot failed for " + gp.string());
     md_ << "![" << caption << "](" << name << ".png)\n\n*" << caption << "* (data: `" << name
         << ".dat`, script: `" << name << ".gp`)\n\n";
   }
@@ -136,7 +139,8 @@ double best_time(F&& fn, int k = 5) {
   for (int i = 0; i < k; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     fn();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return best;
 }

@@ -17,7 +17,9 @@ using notebook::num;
 
 namespace {
 
-std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
+std::string data(const std::string& f) {
+  return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f;
+}
 
 std::vector<std::string> metric_row(const std::string& name, const fit::Metrics& m) {
   return {name,
@@ -29,7 +31,8 @@ std::vector<std::string> metric_row(const std::string& name, const fit::Metrics&
 }
 
 // In-plane (phi_o = phi_i + pi) data points and the fitted model, per incidence.
-void in_plane_plot(notebook::Report& rep, const std::string& name, const measured::Table& t, const Material& m) {
+void in_plane_plot(notebook::Report& rep, const std::string& name, const measured::Table& t,
+                   const Material& m) {
   std::vector<notebook::Report::Series> s;
   for (int ti : {20, 40, 60, 80}) {
     const double ci = std::cos(ti * math::kPi / 180);
@@ -46,29 +49,36 @@ void in_plane_plot(notebook::Report& rep, const std::string& name, const measure
     const Vec3<double> wi(std::sin(ti * math::kPi / 180), 0, ci);
     for (int q = 0; q < 360; ++q) {
       const double d = q * 0.25, to = d * math::kPi / 180;
-      const Rgb<double> f = eval_material(m.params, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
+      const Rgb<double> f =
+          eval_material(m.params, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
       fit.rows.push_back({d, (f.x + f.y + f.z) / 3});
     }
     s.push_back(pts);
     s.push_back(fit);
   }
-  rep.plot(name + "_in_plane", name + ": in-plane BRDF (mean of channels), data against the Cook-Torrance fit", s,
+  rep.plot(name + "_in_plane",
+           name + ": in-plane BRDF (mean of channels), data against the Cook-Torrance fit", s,
            "theta_o (deg), on the mirror side", "f (1/sr)", "set logscale y");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR), "Fitting measured data");
-  rep.md() << "Question: how well does Cook-Torrance (Beckmann, height-correlated Smith, exact dielectric "
-              "Fresnel, plus Lambert) explain real measurements, how stable are the fits, and what does "
-              "subsampling trade? Every fit is `brdfkit::fit::fit` with the log loss (Loew 2012 E2), the "
-              "80 deg cut-off and 4 LM starts, as `brdfkit fit DATA --model cook-torrance` runs it.\n\n";
+  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
+                       "Fitting measured data");
+  rep.md()
+      << "Question: how well does Cook-Torrance (Beckmann, height-correlated Smith, exact "
+         "dielectric "
+         "Fresnel, plus Lambert) explain real measurements, how stable are the fits, and what does "
+         "subsampling trade? Every fit is `brdfkit::fit::fit` with the log loss (Loew 2012 E2), "
+         "the "
+         "80 deg cut-off and 4 LM starts, as `brdfkit fit DATA --model cook-torrance` runs it.\n\n";
 
   // 1. Cornell ASTM and the retro-reflective tapes
   rep.md() << "## Real data\n\n";
   std::vector<std::vector<std::string>> rows, spread;
-  for (const char* f : {"acryl_blue.astm", "cayman.astm", "retro-gray-tape.dat", "retro-3M-jaune.dat"}) {
+  for (const char* f :
+       {"acryl_blue.astm", "cayman.astm", "retro-gray-tape.dat", "retro-3M-jaune.dat"}) {
     const measured::Table t = measured::read_table(data(f));
     const fit::FitOptions o;
     const fit::FitResult ct = fit::fit(t, fit::default_template("cook-torrance"), o);
@@ -86,10 +96,14 @@ int main(int argc, char** argv) {
     for (const auto& s : ct.starts) best = std::min(best, s.cost);
     int n_best = 0;
     for (const auto& s : ct.starts)
-      if (s.cost <= best * (1 + 1e-6)) ++n_best, lo = std::min(lo, s.params[6]), hi = std::max(hi, s.params[6]);
-    spread.push_back({f, std::to_string(ct.starts.size()), std::to_string(n_best), num(std::exp(lo), 6) + " .. " + num(std::exp(hi), 6),
-                      num(ct.sigma.value("log_alpha_x", 0.0), 3), num(ct.material.params.eta.x, 4), num(ct.seconds, 3)});
-    if (std::string(f).find(".astm") != std::string::npos) in_plane_plot(rep, std::string(f).substr(0, std::string(f).size() - 5), t, ct.material);
+      if (s.cost <= best * (1 + 1e-6))
+        ++n_best, lo = std::min(lo, s.params[6]), hi = std::max(hi, s.params[6]);
+    spread.push_back({f, std::to_string(ct.starts.size()), std::to_string(n_best),
+                      num(std::exp(lo), 6) + " .. " + num(std::exp(hi), 6),
+                      num(ct.sigma.value("log_alpha_x", 0.0), 3), num(ct.material.params.eta.x, 4),
+                      num(ct.seconds, 3)});
+    if (std::string(f).find(".astm") != std::string::npos)
+      in_plane_plot(rep, std::string(f).substr(0, std::string(f).size() - 5), t, ct.material);
   }
   rep.table({"data, model", "ngan-l2", "log", "cube-root", "relative RMSE (luminance)",
              "RMS log ratio", "quality", "log loss / Lambert's", "at a bound"},
@@ -109,23 +123,32 @@ int main(int argc, char** argv) {
               "retro-reflective tapes put their peak back toward the light, where a microfacet "
               "model has none: "
               "Cook-Torrance barely improves on Lambert and the fit says so.\n\n";
-  rep.table({"data", "starts", "starts at the best cost", "their alpha", "sigma(log alpha)", "eta", "seconds"}, spread);
+  rep.table({"data", "starts", "starts at the best cost", "their alpha", "sigma(log alpha)", "eta",
+             "seconds"},
+            spread);
 
   // 2. Subsampling: time against parameter error and held-out error, on a synthetic MERL grid
-  rep.md() << "## Subsampling: time against error\n\nData: the virtual gonioreflectometer on the MERL grid, "
-              "red plastic (kd 0.45/0.06/0.04, ks 0.55, alpha 0.2, eta 1.5, separable rational Smith), 1% noise. "
-              "Every 10th bin is held out; fits use a stratified fraction of the rest (every k-th bin in theta_h "
-              "order). Parameter error: the largest relative error of kd, ks, alpha, eta against the truth. "
+  rep.md() << "## Subsampling: time against error\n\nData: the virtual gonioreflectometer on the "
+              "MERL grid, "
+              "red plastic (kd 0.45/0.06/0.04, ks 0.55, alpha 0.2, eta 1.5, separable rational "
+              "Smith), 1% noise. "
+              "Every 10th bin is held out; fits use a stratified fraction of the rest (every k-th "
+              "bin in theta_h "
+              "order). Parameter error: the largest relative error of kd, ks, alpha, eta against "
+              "the truth. "
               "Held-out error: the log metric on the held-out bins.\n\n";
-  const Material truth = parse_material(R"({"name":"red_plastic","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
-    "masking":"smith_separable","smith_form":"rational","fresnel":{"type":"dielectric","eta":1.5},"kd":[0.45,0.06,0.04],"ks":0.55})", "truth");
+  const Material truth = parse_material(
+      R"({"name":"red_plastic","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
+    "masking":"smith_separable","smith_form":"rational","fresnel":{"type":"dielectric","eta":1.5},"kd":[0.45,0.06,0.04],"ks":0.55})",
+      "truth");
   measured::GonioOptions go;
   go.noise = 0.01;
   const measured::Table all = measured::measure(AnalyticBrdf(truth), go, "red plastic");
   measured::Table train = all, test = all;
   train.samples.clear();
   test.samples.clear();
-  for (std::size_t i = 0; i < all.samples.size(); ++i) (i % 10 ? train : test).samples.push_back(all.samples[i]);
+  for (std::size_t i = 0; i < all.samples.size(); ++i)
+    (i % 10 ? train : test).samples.push_back(all.samples[i]);
   const measured::Table test_sel = fit::select_samples(test, 80);
   std::vector<std::vector<std::string>> trows;
   notebook::Report::Series pe("parameter error"), he("held-out log metric");
@@ -133,23 +156,28 @@ int main(int argc, char** argv) {
     measured::Table sub = train;
     sub.samples.clear();
     const std::size_t step = static_cast<std::size_t>(std::lround(1 / frac));
-    for (std::size_t i = 0; i < train.samples.size(); i += step) sub.samples.push_back(train.samples[i]);
+    for (std::size_t i = 0; i < train.samples.size(); i += step)
+      sub.samples.push_back(train.samples[i]);
     Material templ = truth;
     templ.params.alpha_x = templ.params.alpha_y = 0.3;
     fit::FitOptions o;
     const fit::FitResult r = fit::fit(sub, templ, o);
     const auto want = fit::pack(truth.params), got = fit::pack(r.material.params);
     double err = 0;
-    for (int k : {0, 1, 2, 3, 4, 5, 8}) err = std::max(err, std::abs(got[k] - want[k]) / std::abs(want[k]));
+    for (int k : {0, 1, 2, 3, 4, 5, 8})
+      err = std::max(err, std::abs(got[k] - want[k]) / std::abs(want[k]));
     err = std::max(err, std::abs(r.material.params.alpha_x - 0.2) / 0.2);
     const fit::Metrics held = fit::evaluate(test_sel, r.material.params);
-    trows.push_back({num(100 * frac, 3) + "%", std::to_string(r.metrics.samples), num(r.seconds, 3), num(err, 3), num(held.log, 5)});
+    trows.push_back({num(100 * frac, 3) + "%", std::to_string(r.metrics.samples), num(r.seconds, 3),
+                     num(err, 3), num(held.log, 5)});
     pe.rows.push_back({r.seconds, err});
     he.rows.push_back({r.seconds, held.log});
   }
-  rep.table({"fraction", "samples", "seconds (this machine)", "max relative parameter error", "held-out log metric"}, trows);
-  rep.plot("time_vs_error", "Fit time against parameter error and held-out error (1%, 10%, 100%)", {pe, he},
-           "seconds", "error", "set logscale xy");
+  rep.table({"fraction", "samples", "seconds (this machine)", "max relative parameter error",
+             "held-out log metric"},
+            trows);
+  rep.plot("time_vs_error", "Fit time against parameter error and held-out error (1%, 10%, 100%)",
+           {pe, he}, "seconds", "error", "set logscale xy");
   rep.md() << "With noise as the only error the parameter error falls as 1/sqrt(samples), and the "
               "held-out "
               "metric stops improving once the noise floor (1%) dominates. `build/bench/bench_fit` "

@@ -19,29 +19,40 @@ using notebook::num;
 struct Interface {
   std::string name;
   double eta, k;  // k = 0: dielectric
-  double exact(double c) const { return k == 0 ? fresnel_dielectric(c, eta) : fresnel_conductor(c, eta, k); }
+  double exact(double c) const {
+    return k == 0 ? fresnel_dielectric(c, eta) : fresnel_conductor(c, eta, k);
+  }
   double f0() const { return exact(1.0); }
 };
 
 int main(int argc, char** argv) {
-  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR), "Exact Fresnel against Schlick");
-  rep.md() << "Question: how far is Schlick's approximation F = f0 + (1 - f0)(1 - cos)^5 from the exact "
-              "Fresnel reflectance, at which angles, for which materials; and what does the exact form "
-              "cost? Schlick uses f0 taken from the exact value at normal incidence, so both agree at 0 deg.\n\n"
-              "Exact forms: `fresnel_dielectric` (the cosine or g form) and `fresnel_conductor` (complex "
-              "index in real arithmetic). Metals: n, k from `data/nk/` (refractiveindex.info, CC0) at 550 nm.\n\n";
+  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
+                       "Exact Fresnel against Schlick");
+  rep.md()
+      << "Question: how far is Schlick's approximation F = f0 + (1 - f0)(1 - cos)^5 from the exact "
+         "Fresnel reflectance, at which angles, for which materials; and what does the exact form "
+         "cost? Schlick uses f0 taken from the exact value at normal incidence, so both agree at 0 "
+         "deg.\n\n"
+         "Exact forms: `fresnel_dielectric` (the cosine or g form) and `fresnel_conductor` "
+         "(complex "
+         "index in real arithmetic). Metals: n, k from `data/nk/` (refractiveindex.info, CC0) at "
+         "550 nm.\n\n";
 
   std::vector<Interface> all{{"glass (1.5)", 1.5, 0}, {"water (1.333)", 1.333, 0}};
-  for (const char* m : {"Au_Johnson", "Ag_Johnson", "Cu_Johnson", "Al_Rakic", "Cr_Johnson", "Fe_Johnson", "Ni_Johnson", "Ti_Johnson"}) {
+  for (const char* m : {"Au_Johnson", "Ag_Johnson", "Cu_Johnson", "Al_Rakic", "Cr_Johnson",
+                        "Fe_Johnson", "Ni_Johnson", "Ti_Johnson"}) {
     const auto t = read_nk_table(std::string(BRDFKIT_DATA_DIR) + "/nk/" + m + ".yml");
     const NkSample s = nk_at(t, 550);
-    all.push_back({std::string(m).substr(0, 2) + " 550 nm (" + num(s.n, 3) + " + " + num(s.k, 3) + "i)", s.n, s.k});
+    all.push_back(
+        {std::string(m).substr(0, 2) + " 550 nm (" + num(s.n, 3) + " + " + num(s.k, 3) + "i)", s.n,
+         s.k});
   }
 
   // 1. Curves for the two dielectrics.
   std::vector<notebook::Report::Series> curves;
   for (int i = 0; i < 2; ++i) {
-    notebook::Report::Series ex(all[i].name + " exact", "lines"), sc(all[i].name + " Schlick", "lines");
+    notebook::Report::Series ex(all[i].name + " exact", "lines"),
+        sc(all[i].name + " Schlick", "lines");
     for (int d = 0; d <= 900; ++d) {
       const double t = d / 10.0, c = std::cos(t * M_PI / 180);
       ex.rows.push_back({t, all[i].exact(c)});
@@ -50,8 +61,8 @@ int main(int argc, char** argv) {
     curves.push_back(ex);
     curves.push_back(sc);
   }
-  rep.plot("dielectric_curves", "Reflectance of glass and water: exact and Schlick", curves, "angle of incidence (deg)",
-           "F", "set yrange [0:1]");
+  rep.plot("dielectric_curves", "Reflectance of glass and water: exact and Schlick", curves,
+           "angle of incidence (deg)", "F", "set yrange [0:1]");
 
   // 2. Errors by angle for everything, and the table.
   std::vector<notebook::Report::Series> errs;
@@ -73,26 +84,43 @@ int main(int argc, char** argv) {
       rms += std::pow(fresnel_schlick(c, m.f0()) - m.exact(c), 2);
     }
     errs.push_back(e);
-    rows.push_back({m.name, num(m.f0(), 4), num(worst, 3), num(at, 3), num(std::sqrt(rms / 10000), 3), num(100 * worst_rel, 3) + "%"});
-    (worst < 0.02 ? good : worst < 0.07 ? fair : poor) += (worst < 0.02 ? good : worst < 0.07 ? fair : poor).empty() ? m.name : ", " + m.name;
+    rows.push_back({m.name, num(m.f0(), 4), num(worst, 3), num(at, 3),
+                    num(std::sqrt(rms / 10000), 3), num(100 * worst_rel, 3) + "%"});
+    (worst < 0.02   ? good
+     : worst < 0.07 ? fair
+                    : poor) += (worst < 0.02   ? good
+                                : worst < 0.07 ? fair
+                                               : poor)
+                                       .empty()
+                                   ? m.name
+                                   : ", " + m.name;
   }
-  rep.plot("schlick_error", "Schlick minus exact, by angle", errs, "angle of incidence (deg)", "F_Schlick - F_exact");
-  rep.table({"material", "f0", "max abs error", "at (deg)", "RMS over cos", "max relative error"}, rows);
+  rep.plot("schlick_error", "Schlick minus exact, by angle", errs, "angle of incidence (deg)",
+           "F_Schlick - F_exact");
+  rep.table({"material", "f0", "max abs error", "at (deg)", "RMS over cos", "max relative error"},
+            rows);
   rep.md() << "Largest error below 0.02: " << good << ". Between 0.02 and 0.07: " << fair
-           << ". Above 0.07: " << poor << ". The errors peak between 74 and 85 deg; a per-material "
-              "choice with an error budget (what `brdfkit glsl --max-error` is for) is worth having.\n\n";
+           << ". Above 0.07: " << poor
+           << ". The errors peak between 74 and 85 deg; a per-material "
+              "choice with an error budget (what `brdfkit glsl --max-error` is for) is worth "
+              "having.\n\n";
 
   // 3. The course notes' sin/tan form against the cosine form.
   double diff = 0;
   for (double eta : {1.5, 1.0 / 1.5, 1.333, 2.4})
     for (int i = -1000; i <= 1000; ++i) {
       const double c = i / 1000.0;
-      diff = std::max(diff, std::abs(fresnel_dielectric_sin_tan(c, eta) - fresnel_dielectric(c, eta)));
+      diff =
+          std::max(diff, std::abs(fresnel_dielectric_sin_tan(c, eta) - fresnel_dielectric(c, eta)));
     }
-  rep.md() << "## The course notes' form\n\nThe notes give F = 1/2 (sin^2(phi - theta)/sin^2(phi + theta) + "
-              "tan^2(phi - theta)/tan^2(phi + theta)). `fresnel_dielectric_sin_tan` implements it (with its "
-              "0/0 limit at normal incidence); over eta in {1.5, 1/1.5, 1.333, 2.4} and both sides of the "
-              "interface the largest difference from the cosine form is **" << num(diff, 3) << "**.\n\n";
+  rep.md() << "## The course notes' form\n\nThe notes give F = 1/2 (sin^2(phi - theta)/sin^2(phi + "
+              "theta) + "
+              "tan^2(phi - theta)/tan^2(phi + theta)). `fresnel_dielectric_sin_tan` implements it "
+              "(with its "
+              "0/0 limit at normal incidence); over eta in {1.5, 1/1.5, 1.333, 2.4} and both sides "
+              "of the "
+              "interface the largest difference from the cosine form is **"
+           << num(diff, 3) << "**.\n\n";
 
   // 4. Cost, scalar, this translation unit (the vectorised numbers come from bench_eval).
   std::vector<double> cosv(1 << 16), out(cosv.size());
@@ -115,8 +143,9 @@ int main(int argc, char** argv) {
              {"exact dielectric (cosine form)", num(td, 3), num(td / ts, 3)},
              {"exact conductor (real arithmetic)", num(tc, 3), num(tc / ts, 3)},
              {"the notes' sin/tan form", num(tt, 3), num(tt / ts, 3)}});
-  rep.md() << "Timings are from this machine and this program's loop (compiled for baseline x86-64); "
-              "`build/bench/bench_eval --benchmark_filter=Fresnel` measures the same ratios with Google "
-              "Benchmark, and `BM_Batch` shows them inside the full vectorised Cook-Torrance kernel.\n";
+  rep.md()
+      << "Timings are from this machine and this program's loop (compiled for baseline x86-64); "
+         "`build/bench/bench_eval --benchmark_filter=Fresnel` measures the same ratios with Google "
+         "Benchmark, and `BM_Batch` shows them inside the full vectorised Cook-Torrance kernel.\n";
   rep.write();
 }

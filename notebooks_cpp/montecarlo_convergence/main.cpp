@@ -24,19 +24,27 @@ struct Case {
 int main(int argc, char** argv) {
   notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
                        "Monte Carlo convergence by point set and mapping");
-  rep.md() << "Question: on the directional-albedo integrals that `brdfkit check` estimates, how does "
-              "the relative RMS error fall with the number of samples N for each point set (independent "
-              "random, jittered, Owen-scrambled Sobol) and each mapping (uniform hemisphere, cosine, the "
-              "BRDF's own importance sampling), and which wins per unit of time?\n\n"
-              "Method: 32 independent randomisations per N = 2^k; relative RMSE against a reference "
-              "(stated per case); slope = least squares of log RMSE "
-              "on log N over N >= 256. Time = best of 3 runs of one estimate at N = 4096 on this "
-              "machine.\n\n";
+  rep.md()
+      << "Question: on the directional-albedo integrals that `brdfkit check` estimates, how does "
+         "the relative RMS error fall with the number of samples N for each point set (independent "
+         "random, jittered, Owen-scrambled Sobol) and each mapping (uniform hemisphere, cosine, "
+         "the "
+         "BRDF's own importance sampling), and which wins per unit of time?\n\n"
+         "Method: 32 independent randomisations per N = 2^k; relative RMSE against a reference "
+         "(stated per case); slope = least squares of log RMSE "
+         "on log N over N >= 256. Time = best of 3 runs of one estimate at N = 4096 on this "
+         "machine.\n\n";
   const std::vector<Case> cases{
       {"lambert", R"({"model":"lambert","kd":0.8})", 45, 1.0},
-      {"ct_vcavity_schlick_a0.5", R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.5,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04}})", 45, 0.5},
-      {"ct_vcavity_schlick_a0.1", R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04}})", 45, 0.1},
-      {"ct_smith_a0.3", R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","fresnel":{"type":"none"}})", 60, 0.3},
+      {"ct_vcavity_schlick_a0.5",
+       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.5,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04}})",
+       45, 0.5},
+      {"ct_vcavity_schlick_a0.1",
+       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04}})",
+       45, 0.1},
+      {"ct_smith_a0.3",
+       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","fresnel":{"type":"none"}})",
+       60, 0.3},
   };
   const PointSet sets[] = {PointSet::random, PointSet::stratified, PointSet::sobol_owen};
   const Mapping maps[] = {Mapping::uniform, Mapping::cosine, Mapping::brdf};
@@ -63,16 +71,21 @@ int main(int argc, char** argv) {
     }
     rep.md() << "## " << c.name << " (theta_o = " << c.theta_deg << " deg)\n\n"
              << describe(f.material().params)
-             << (f.material().params.model == Model::lambert ? std::string() : ", sampling " + to_string(f.sampling()))
+             << (f.material().params.model == Model::lambert
+                     ? std::string()
+                     : ", sampling " + to_string(f.sampling()))
              << ". Reference albedo " << num(ref.value.x, 10) << " +- " << num(ref.std_error.x, 2)
-             << (f.material().params.model == Model::lambert ? " (exact: kd)" : " (Owen-Sobol, 64 x 2^20)")
-             << "; quadrature " << num(quad.value.x, 10) << " +- " << num(quad.std_error.x, 2) << ".\n\n";
+             << (f.material().params.model == Model::lambert ? " (exact: kd)"
+                                                             : " (Owen-Sobol, 64 x 2^20)")
+             << "; quadrature " << num(quad.value.x, 10) << " +- " << num(quad.std_error.x, 2)
+             << ".\n\n";
     std::vector<notebook::Report::Series> by_n, by_t;
     std::vector<std::vector<std::string>> rows;
     double base_eff = 0;
     for (Mapping m : maps)
       for (PointSet ps : sets) {
-        notebook::Report::Series sn(to_string(ps) + " + " + to_string(m)), st(to_string(ps) + " + " + to_string(m));
+        notebook::Report::Series sn(to_string(ps) + " + " + to_string(m)),
+            st(to_string(ps) + " + " + to_string(m));
         std::vector<double> lx, ly;
         double at4096 = 0, time4096 = 0;
         for (int k = 4; k <= 14; ++k) {
@@ -98,7 +111,8 @@ int main(int argc, char** argv) {
         const double mx = std::accumulate(lx.begin(), lx.end(), 0.0) / lx.size();
         const double my = std::accumulate(ly.begin(), ly.end(), 0.0) / ly.size();
         double sxy = 0, sxx = 0;
-        for (std::size_t i = 0; i < lx.size(); ++i) sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+        for (std::size_t i = 0; i < lx.size(); ++i)
+          sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
         const double eff = 1 / (at4096 * at4096 * time4096);
         if (ps == PointSet::random && m == Mapping::uniform) base_eff = eff;
         by_n.push_back(sn);
@@ -108,20 +122,25 @@ int main(int argc, char** argv) {
         rows.push_back({to_string(ps), to_string(m), num(sxy / sxx, 3), num(at4096, 3),
                         num(time4096 * 1e3, 3), num(eff / base_eff, 3)});
       }
-    rep.plot(c.name + "_error_vs_n", c.name + ": relative RMSE against N", by_n, "N (samples per estimate)",
-             "relative RMSE", "set logscale xy\nset format y '%.0e'");
-    rep.plot(c.name + "_error_vs_time", c.name + ": relative RMSE against time (this machine)", by_t,
-             "seconds per estimate", "relative RMSE", "set logscale xy\nset format y '%.0e'\nset format x '%.0e'");
-    rep.table({"points", "mapping", "slope (N >= 256)", "rel. RMSE at 4096", "ms per estimate at 4096",
-               "efficiency 1/(MSE t) vs random+uniform"},
+    rep.plot(c.name + "_error_vs_n", c.name + ": relative RMSE against N", by_n,
+             "N (samples per estimate)", "relative RMSE", "set logscale xy\nset format y '%.0e'");
+    rep.plot(c.name + "_error_vs_time", c.name + ": relative RMSE against time (this machine)",
+             by_t, "seconds per estimate", "relative RMSE",
+             "set logscale xy\nset format y '%.0e'\nset format x '%.0e'");
+    rep.table({"points", "mapping", "slope (N >= 256)", "rel. RMSE at 4096",
+               "ms per estimate at 4096", "efficiency 1/(MSE t) vs random+uniform"},
               rows);
   }
-  rep.md() << "Reading the tables: with the cosine or BRDF mapping Lambert's estimator has zero variance "
-              "(the weight is kd for every sample), so those rows only show rounding. Owen-scrambled "
-              "Sobol reaches slopes near -1.5 only on smooth integrands (Lambert, uniform mapping); "
-              "importance sampling makes the integrand discontinuous where reflected directions "
-              "cross the horizon, which caps QMC near N^-0.75 (performance.md §1.2) while still cutting the "
-              "constant by orders of magnitude for narrow lobes. The check suite uses Owen-Sobol with BRDF "
-              "sampling and 16 replicates for its error bars.\n";
+  rep.md()
+      << "Reading the tables: with the cosine or BRDF mapping Lambert's estimator has zero "
+         "variance "
+         "(the weight is kd for every sample), so those rows only show rounding. Owen-scrambled "
+         "Sobol reaches slopes near -1.5 only on smooth integrands (Lambert, uniform mapping); "
+         "importance sampling makes the integrand discontinuous where reflected directions "
+         "cross the horizon, which caps QMC near N^-0.75 (performance.md §1.2) while still cutting "
+         "the "
+         "constant by orders of magnitude for narrow lobes. The check suite uses Owen-Sobol with "
+         "BRDF "
+         "sampling and 16 replicates for its error bars.\n";
   rep.write();
 }

@@ -13,7 +13,8 @@ namespace {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
-  const auto k = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)));
+  const auto k = static_cast<std::size_t>(
+      std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
   return v[k];
 }
@@ -24,20 +25,24 @@ std::string ImageError::summary() const {
   char b[512];
   std::snprintf(b, sizeof b,
                 "interior %zu px: rel RMS %.2e, pixel error p50 %.2e p95 %.2e p99 %.2e max %.2e; "
-                "silhouette %zu px (coverage differs on %zu), shadow edge %zu px; rel RMS incl. shadow edges %.2e, all pixels %.2e",
-                interior, rel_rms, p50, p95, p99, max, silhouette, coverage_mismatch, shadow_edge, rel_rms_with_shadow_edges, rel_rms_all);
+                "silhouette %zu px (coverage differs on %zu), shadow edge %zu px; rel RMS incl. "
+                "shadow edges %.2e, all pixels %.2e",
+                interior, rel_rms, p50, p95, p99, max, silhouette, coverage_mismatch, shadow_edge,
+                rel_rms_with_shadow_edges, rel_rms_all);
   return b;
 }
 
 ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int radius) {
   const int w = b.color.width, h = b.color.height;
-  if (a.color.width != w || a.color.height != h) throw std::invalid_argument("images of different sizes");
+  if (a.color.width != w || a.color.height != h)
+    throw std::invalid_argument("images of different sizes");
   ImageError e;
   e.pixels = static_cast<std::size_t>(w) * h;
   auto obj = [](const RenderBuffers& r, int x, int y) { return r.position.at(x, y)[3]; };
   std::vector<double> lum;
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) lum.push_back(*std::max_element(b.color.at(x, y), b.color.at(x, y) + 3));
+    for (int x = 0; x < w; ++x)
+      lum.push_back(*std::max_element(b.color.at(x, y), b.color.at(x, y) + 3));
   const double floor = 1e-3 * std::max(percentile(lum, 0.99), 1e-30);
   std::vector<double> errs;
   double num = 0, den = 0, num_s = 0, den_s = 0, num_a = 0, den_a = 0;
@@ -50,7 +55,9 @@ ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int ra
       for (int dy = -1; dy <= 1 && !silhouette; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
-          if (obj(a, xx, yy) != obj(a, x, y) || obj(b, xx, yy) != obj(b, x, y) || obj(a, xx, yy) != obj(b, xx, yy)) silhouette = true;
+          if (obj(a, xx, yy) != obj(a, x, y) || obj(b, xx, yy) != obj(b, x, y) ||
+              obj(a, xx, yy) != obj(b, xx, yy))
+            silhouette = true;
         }
       if (!b.visibility.empty() && cb)
         for (int dy = -radius; dy <= radius && !shadow_edge; ++dy)
@@ -116,11 +123,14 @@ std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& g,
   return out;
 }
 
-measured::Table image_samples(const Scene& s, const RenderBuffers& img, int material, double min_cos) {
+measured::Table image_samples(const Scene& s, const RenderBuffers& img, int material,
+                              double min_cos) {
   if (s.lights.size() != 1 || s.environment)
-    throw std::invalid_argument("BRDF samples from an image need a scene with exactly one light and no environment");
+    throw std::invalid_argument(
+        "BRDF samples from an image need a scene with exactly one light and no environment");
   if (!(s.lights[0].intensity.x > 0 && s.lights[0].intensity.y > 0 && s.lights[0].intensity.z > 0))
-    throw std::invalid_argument("BRDF samples from an image need a light with positive intensity in every channel");
+    throw std::invalid_argument(
+        "BRDF samples from an image need a light with positive intensity in every channel");
   measured::Table t;
   t.source = "image of " + s.name;
   t.format = "csv";
@@ -154,13 +164,15 @@ namespace {
 Rgb<double> normal_incidence(const MaterialParams<double>& p) {
   Rgb<double> f0;
   for (int c = 0; c < 3; ++c)
-    f0[c] = p.fresnel == FresnelType::dielectric ? fresnel_dielectric(1.0, p.eta[c]) : fresnel_conductor(1.0, p.eta[c], p.k[c]);
+    f0[c] = p.fresnel == FresnelType::dielectric ? fresnel_dielectric(1.0, p.eta[c])
+                                                 : fresnel_conductor(1.0, p.eta[c], p.k[c]);
   return f0;
 }
 
 }  // namespace
 
-PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g, double max_error) {
+PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g,
+                  double max_error) {
   PruneResult r;
   const auto points = shading_points(s, g, 1);
   r.points = points.size();
@@ -186,7 +198,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
       if (s.environment) tables.albedo[mi] = specular_albedo_table(m);
       double worst = 0, d2 = 0;
       for (std::size_t i = 0; i < mine.size(); ++i) {
-        const Rgb<double> v = shade(s, tables, static_cast<int>(mi), m, mine[i]->frame, mine[i]->p, mine[i]->wo);
+        const Rgb<double> v =
+            shade(s, tables, static_cast<int>(mi), m, mine[i]->frame, mine[i]->p, mine[i]->wo);
         for (int c = 0; c < 3; ++c) {
           const double d = std::abs(v[c] - ref[i][c]);
           worst = std::max(worst, d);
@@ -194,7 +207,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
         }
       }
       err = peak > 0 ? worst / peak : 0;
-      rms = rms_ref > 0 ? std::sqrt(d2 / (3.0 * std::max<std::size_t>(1, mine.size()))) / rms_ref : 0;
+      rms =
+          rms_ref > 0 ? std::sqrt(d2 / (3.0 * std::max<std::size_t>(1, mine.size()))) / rms_ref : 0;
     };
     Material current = original;
     auto attempt = [&](const std::string& change, Material next) {
@@ -213,7 +227,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
         next.params.fresnel = FresnelType::schlick;
         next.params.f0 = normal_incidence(p);
         next.params.schlick_cosine = SchlickCosine::h_dot_wi;
-        attempt(std::string("exact ") + (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
+        attempt(std::string("exact ") +
+                    (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
                     " Fresnel -> Schlick (f0 = F(0 degrees))",
                 next);
       }

@@ -12,7 +12,8 @@
 namespace brdfkit::io {
 namespace {
 
-void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
+                 OIIO::TypeDesc type, const void* data) {
   write_atomically(file, [&](const std::filesystem::path& tmp) {
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) throw std::runtime_error("cannot write " + file.string() + ": " + OIIO::geterror());
@@ -23,15 +24,16 @@ void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
 
 }  // namespace
 
-void write_exr(const std::filesystem::path& file, int width, int height, const std::vector<std::string>& channels,
-               const std::vector<float>& pixels) {
+void write_exr(const std::filesystem::path& file, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& pixels) {
   OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
   spec.channelnames = channels;
   spec.attribute("Software", "brdfkit");
   write_image(file, spec, OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
-void write_png(const std::filesystem::path& file, int width, int height, const std::vector<unsigned char>& rgb) {
+void write_png(const std::filesystem::path& file, int width, int height,
+               const std::vector<unsigned char>& rgb) {
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   write_image(file, spec, OIIO::TypeDesc::UINT8, rgb.data());
 }
@@ -50,7 +52,8 @@ render::Image read_image(const std::filesystem::path& file) {
     throw InputError(file.string(), "", err.empty() ? "cannot read the image" : err);
   }
   const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw InputError(file.string(), "", "empty image");
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
+    throw InputError(file.string(), "", "empty image");
   // from the header, before the pixels are allocated: a 64-byte header may claim 60000 x 60000
   if (spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
       spec.nchannels > kMaxImageChannels)
@@ -63,16 +66,19 @@ render::Image read_image(const std::filesystem::path& file) {
   std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
     throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
-  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
+                    spec.format.basetype == OIIO::TypeDesc::UINT16;
   in->close();
   render::Image img(spec.width, spec.height, 3);
   for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
     for (int c = 0; c < 3; ++c) {
-      float v = px[i * static_cast<std::size_t>(spec.nchannels) + static_cast<std::size_t>(std::min(c, spec.nchannels - 1))];
+      float v = px[i * static_cast<std::size_t>(spec.nchannels) +
+                   static_cast<std::size_t>(std::min(c, spec.nchannels - 1))];
       if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
       if (!std::isfinite(v) || v < 0)
-        throw InputError(file.string(), "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) + ", " +
-                                            std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
+        throw InputError(file.string(),
+                         "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) +
+                             ", " + std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
                          "radiance must be finite and non-negative, found " + std::to_string(v));
       img.data[i * 3 + static_cast<std::size_t>(c)] = v;
     }
@@ -83,7 +89,8 @@ void write_exr(const std::filesystem::path& file, const render::Image& rgb) {
   write_exr(file, rgb.width, rgb.height, {"R", "G", "B"}, rgb.data);
 }
 
-void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb, double exposure_ev) {
+void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb,
+                          double exposure_ev) {
   const float k = static_cast<float>(std::exp2(exposure_ev));
   std::vector<unsigned char> out(static_cast<std::size_t>(rgb.width) * rgb.height * 3);
   for (std::size_t i = 0; i < out.size() / 3; ++i) {

@@ -34,14 +34,16 @@ Mesh sphere(const Object& o) {
   for (int j = 0; j <= nt; ++j)
     for (int i = 0; i <= np; ++i) {
       const double theta = math::kPi * j / nt, phi = 2 * math::kPi * i / np;
-      const Vec3<double> n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+      const Vec3<double> n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                           -std::sin(theta) * std::sin(phi));
       push(m.position, o.center + o.radius * n);
       push(m.normal, n);
       push(m.tangent, Vec3<double>(-std::sin(phi), 0, -std::cos(phi)));
     }
   for (int j = 0; j < nt; ++j)
     for (int i = 0; i < np; ++i) {
-      const unsigned a = static_cast<unsigned>(j * (np + 1) + i), b = a + 1, c = a + static_cast<unsigned>(np + 1), d = c + 1;
+      const unsigned a = static_cast<unsigned>(j * (np + 1) + i), b = a + 1,
+                     c = a + static_cast<unsigned>(np + 1), d = c + 1;
       if (j > 0) m.index.insert(m.index.end(), {a, c, b});
       if (j < nt - 1) m.index.insert(m.index.end(), {b, c, d});
     }
@@ -124,18 +126,22 @@ Mesh obj(const Object& o) {
   bool has_normals = true;
   for (const auto& shape : reader.GetShapes())
     for (const auto& idx : shape.mesh.indices) {
-      if (idx.vertex_index < 0 || 3 * static_cast<std::size_t>(idx.vertex_index) + 2 >= attrib.vertices.size())
-        throw InputError(o.file.string(), "shape \"" + shape.name + "\"", "vertex index out of range");
+      if (idx.vertex_index < 0 ||
+          3 * static_cast<std::size_t>(idx.vertex_index) + 2 >= attrib.vertices.size())
+        throw InputError(o.file.string(), "shape \"" + shape.name + "\"",
+                         "vertex index out of range");
       const float* v = &attrib.vertices[3 * static_cast<std::size_t>(idx.vertex_index)];
       const Vec3<double> p = o.translate + o.scale * Vec3<double>(v[0], v[1], v[2]);
       if (!(std::abs(p.x) <= 1e6 && std::abs(p.y) <= 1e6 && std::abs(p.z) <= 1e6))
         throw InputError(o.file.string(), "vertex " + std::to_string(idx.vertex_index + 1),
                          "coordinates must be finite and within 1e6 after scale and translate");
       push(m.position, p);
-      const float* n = idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 < attrib.normals.size()
+      const float* n = idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 <
+                                                    attrib.normals.size()
                            ? &attrib.normals[3 * static_cast<std::size_t>(idx.normal_index)]
                            : nullptr;
-      const double nlen = n ? std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]) : 0;
+      const double nlen =
+          n ? std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]) : 0;
       if (n && nlen > 1e-12 && std::isfinite(nlen)) {
         normals.push_back(Vec3<double>(n[0], n[1], n[2]) / nlen);
       } else {  // missing, zero or non-finite normals: computed from the faces
@@ -146,14 +152,17 @@ Mesh obj(const Object& o) {
     }
   if (m.index.empty()) throw InputError(o.file.string(), "", "the OBJ file has no faces");
   const std::size_t n = m.vertices();
-  auto pos = [&](std::size_t i) { return Vec3<double>(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]); };
+  auto pos = [&](std::size_t i) {
+    return Vec3<double>(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]);
+  };
   if (!has_normals) {
     // area-weighted normals of vertices that share a position
     std::map<std::tuple<float, float, float>, Vec3<double>> acc;
     for (std::size_t t = 0; t < n; t += 3) {
       const Vec3<double> fn = glm::cross(pos(t + 1) - pos(t), pos(t + 2) - pos(t));
       for (std::size_t k = 0; k < 3; ++k)
-        acc[{m.position[3 * (t + k)], m.position[3 * (t + k) + 1], m.position[3 * (t + k) + 2]}] += fn;
+        acc[{m.position[3 * (t + k)], m.position[3 * (t + k) + 1], m.position[3 * (t + k) + 2]}] +=
+            fn;
     }
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3<double> s = acc[{m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]}];
@@ -173,15 +182,20 @@ Mesh obj(const Object& o) {
 
 Mesh tessellate(const Object& o) {
   switch (o.type) {
-    case Object::Type::sphere: return sphere(o);
-    case Object::Type::plane: return plane(o);
-    default: return obj(o);
+    case Object::Type::sphere:
+      return sphere(o);
+    case Object::Type::plane:
+      return plane(o);
+    default:
+      return obj(o);
   }
 }
 
 Triangles triangles(const Mesh& m) {
   Triangles t;
-  auto v = [&](const std::vector<float>& a, unsigned i) { return Vec3<double>(a[3 * i], a[3 * i + 1], a[3 * i + 2]); };
+  auto v = [&](const std::vector<float>& a, unsigned i) {
+    return Vec3<double>(a[3 * i], a[3 * i + 1], a[3 * i + 2]);
+  };
   Vec3<double> lo(1e300), hi(-1e300);
   for (std::size_t k = 0; k + 2 < m.index.size(); k += 3) {
     const unsigned a = m.index[k], b = m.index[k + 1], c = m.index[k + 2];

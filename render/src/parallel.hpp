@@ -12,7 +12,8 @@ namespace brdfkit::render::detail {
 
 template <class F>
 void parallel_for(int n, F&& f) {
-  const int threads = std::max(1, std::min(n, static_cast<int>(std::thread::hardware_concurrency())));
+  const int threads =
+      std::max(1, std::min(n, static_cast<int>(std::thread::hardware_concurrency())));
   std::exception_ptr error;
   std::mutex m;
   auto work = [&](int k) {

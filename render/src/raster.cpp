@@ -19,7 +19,8 @@ namespace {
 
 void check_gl(const char* where) {
   const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw std::runtime_error(std::string("GL error ") + std::to_string(e) + " in " + where);
+  if (e != GL_NO_ERROR)
+    throw std::runtime_error(std::string("GL error ") + std::to_string(e) + " in " + where);
 }
 
 // Every GL object of one render, deleted when it goes out of scope, also when a throw leaves early.
@@ -40,11 +41,31 @@ struct GlObjects {
     del(glDeleteRenderbuffers, renderbuffers);
   }
   GLuint program(GLuint p) { return programs.emplace_back(p); }
-  GLuint buffer() { GLuint b; glGenBuffers(1, &b); return buffers.emplace_back(b); }
-  GLuint vertex_array() { GLuint v; glGenVertexArrays(1, &v); return vertex_arrays.emplace_back(v); }
-  GLuint texture() { GLuint t; glGenTextures(1, &t); return textures.emplace_back(t); }
-  GLuint framebuffer() { GLuint f; glGenFramebuffers(1, &f); return framebuffers.emplace_back(f); }
-  GLuint renderbuffer() { GLuint r; glGenRenderbuffers(1, &r); return renderbuffers.emplace_back(r); }
+  GLuint buffer() {
+    GLuint b;
+    glGenBuffers(1, &b);
+    return buffers.emplace_back(b);
+  }
+  GLuint vertex_array() {
+    GLuint v;
+    glGenVertexArrays(1, &v);
+    return vertex_arrays.emplace_back(v);
+  }
+  GLuint texture() {
+    GLuint t;
+    glGenTextures(1, &t);
+    return textures.emplace_back(t);
+  }
+  GLuint framebuffer() {
+    GLuint f;
+    glGenFramebuffers(1, &f);
+    return framebuffers.emplace_back(f);
+  }
+  GLuint renderbuffer() {
+    GLuint r;
+    glGenRenderbuffers(1, &r);
+    return renderbuffers.emplace_back(r);
+  }
 };
 
 struct GpuMesh {
@@ -63,20 +84,24 @@ GpuMesh upload(GlObjects& gl, const Mesh& m) {
   glBindVertexArray(g.vao);
   g.vbo = gl.buffer();
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(interleaved.size() * sizeof(float)),
+               interleaved.data(), GL_STATIC_DRAW);
   for (GLuint a = 0; a < 3; ++a) {
     glEnableVertexAttribArray(a);
-    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(static_cast<std::size_t>(a) * 3 * sizeof(float)));
+    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float),
+                          reinterpret_cast<void*>(static_cast<std::size_t>(a) * 3 * sizeof(float)));
   }
   g.ebo = gl.buffer();
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.index.size() * sizeof(unsigned)), m.index.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.index.size() * sizeof(unsigned)),
+               m.index.data(), GL_STATIC_DRAW);
   g.count = static_cast<GLsizei>(m.index.size());
   glBindVertexArray(0);
   return g;
 }
 
-GLuint texture(GlObjects& gl, int w, int h, GLenum internal, GLenum format, const float* data, bool linear, bool wrap_u) {
+GLuint texture(GlObjects& gl, int w, int h, GLenum internal, GLenum format, const float* data,
+               bool linear, bool wrap_u) {
   const GLuint t = gl.texture();
   glBindTexture(GL_TEXTURE_2D, t);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, linear ? GL_LINEAR : GL_NEAREST);
@@ -93,15 +118,19 @@ GLuint image_texture(GlObjects& gl, const Image& img, bool linear, bool wrap_u) 
   return texture(gl, img.width, img.height, GL_RGB32F, GL_RGB, img.data.data(), linear, wrap_u);
 }
 
-glm::mat4 to_f(const glm::dmat4& m) { return glm::mat4(m); }
+glm::mat4 to_f(const glm::dmat4& m) {
+  return glm::mat4(m);
+}
 
 struct ShadowView {
   glm::dmat4 view_projection{1};
   glm::vec4 light{0};
-  double texel = 0;  ///< extent of the map in world units (directional) or per unit distance (point); / res per texel
+  double texel = 0;  ///< extent of the map in world units (directional) or per unit distance
+                     ///< (point); / res per texel
 };
 
-ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Vec3<double>& c, double r) {
+ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Vec3<double>& c,
+                       double r) {
   ShadowView v;
   if (l.type == Light::Type::directional) {
     const Vec3<double> d = l.direction;
@@ -125,8 +154,9 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
       far = std::max(far, len);
     }
   if (max_angle > 80 * math::kPi / 180)
-    throw std::invalid_argument("a point light sees the scene over more than 160 degrees; its shadow would need a cube map "
-                                "(move the light away from the scene, or set \"shadows\": false)");
+    throw std::invalid_argument(
+        "a point light sees the scene over more than 160 degrees; its shadow would need a cube map "
+        "(move the light away from the scene, or set \"shadows\": false)");
   const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
   const glm::dmat4 view = glm::lookAt(lp, lp + axis, up);
   const double fov = 2 * max_angle * 1.02 + 1e-3;
@@ -181,7 +211,8 @@ Image read_attachment(int index, int w, int h, int channels) {
   Image img(w, h, channels);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const float* src = &rgba[(static_cast<std::size_t>(h - 1 - y) * w + x) * 4];  // GL rows are bottom-up
+      const float* src =
+          &rgba[(static_cast<std::size_t>(h - 1 - y) * w + x) * 4];  // GL rows are bottom-up
       std::copy(src, src + channels, img.at(x, y));
     }
   return img;
@@ -189,7 +220,8 @@ Image read_attachment(int index, int w, int h, int channels) {
 
 }  // namespace
 
-RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& sh, const RasterOptions& o) {
+RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& sh,
+                            const RasterOptions& o) {
   const int w = s.camera.width, h = s.camera.height;
   std::vector<Mesh> meshes;
   for (const auto& obj : s.objects) meshes.push_back(tessellate(obj));
@@ -229,17 +261,20 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   std::vector<const std::vector<Rgb<double>>*> albedo_rows(sh.materials.size(), nullptr);
   for (std::size_t m = 0; m < sh.materials.size(); ++m) {
     const auto it = std::find(t.materials.begin(), t.materials.end(), sh.materials[m]);
-    if (it == t.materials.end() || t.albedo.empty()) continue;  // the full shader's unused materials
+    if (it == t.materials.end() || t.albedo.empty())
+      continue;  // the full shader's unused materials
     const auto row = static_cast<std::size_t>(it - t.materials.begin());
     if (t.albedo_of[row] != material_fingerprint(sh.emitted[m]))
-      throw std::invalid_argument("render_raster: the shading tables of material \"" + sh.materials[m] +
-                                  "\" belong to another version of it; build them with shading_tables(scene, overrides)");
+      throw std::invalid_argument(
+          "render_raster: the shading tables of material \"" + sh.materials[m] +
+          "\" belong to another version of it; build them with shading_tables(scene, overrides)");
     albedo_rows[m] = &t.albedo[row];
   }
 
   GlObjects gl;
   const GLuint prog = gl.program(glsl::compile_program(sh.vertex, sh.fragment));
-  const GLuint shadow_prog = gl.program(glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
+  const GLuint shadow_prog =
+      gl.program(glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
   const GLuint bg_prog = gl.program(glsl::compile_program(kBackgroundVertex, kBackgroundFragment));
   std::vector<GpuMesh> gpu;
   for (const auto& m : meshes) gpu.push_back(upload(gl, m));
@@ -258,7 +293,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, m.tex, 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.depth);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("shadow framebuffer incomplete");
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("shadow framebuffer incomplete");
   }
   check_gl("shadow setup");
 
@@ -279,7 +315,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
       if (!albedo_rows[m]) continue;
       for (int i = 0; i < kAlbedoTableSize; ++i)
         for (int k = 0; k < 3; ++k)
-          table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 + static_cast<std::size_t>(k)] =
+          table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 +
+                static_cast<std::size_t>(k)] =
               static_cast<float>((*albedo_rows[m])[static_cast<std::size_t>(i)][k]);
     }
     albedo_tex = texture(gl, kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
@@ -294,15 +331,18 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-    glFramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i), GL_TEXTURE_2D, target, 0);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, static_cast<GLenum>(GL_COLOR_ATTACHMENT0 + i),
+                           GL_TEXTURE_2D, target, 0);
   }
   const GLuint depth = gl.renderbuffer();
   glBindRenderbuffer(GL_RENDERBUFFER, depth);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, w, h);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+  const GLenum bufs[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                          GL_COLOR_ATTACHMENT3};
   glDrawBuffers(4, bufs);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) throw std::runtime_error("main framebuffer incomplete");
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("main framebuffer incomplete");
 
   // camera
   const Camera& cam = s.camera;
@@ -310,7 +350,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   // depth is 32-bit float: a near plane at 1e-5 of the far one still resolves the scene
   const double far = dist + 1.05 * br, near = std::max(dist - 1.05 * br, 1e-5 * far);
   const glm::dmat4 view = glm::lookAt(cam.position, cam.target, cam.up);
-  const glm::dmat4 proj = glm::perspective(cam.fov_y_deg * math::kPi / 180, double(w) / h, near, far);
+  const glm::dmat4 proj =
+      glm::perspective(cam.fov_y_deg * math::kPi / 180, double(w) / h, near, far);
   const glm::mat4 vp = to_f(proj * view);
 
   // static uniforms
@@ -324,12 +365,16 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     const std::string k = "[" + std::to_string(sh.light_slot[i]) + "]";
     if (l.type == Light::Type::point) {
       ++np;
-      glUniform3f(loc("bk_point_position" + k), float(l.position.x), float(l.position.y), float(l.position.z));
-      glUniform3f(loc("bk_point_intensity" + k), float(l.intensity.x), float(l.intensity.y), float(l.intensity.z));
+      glUniform3f(loc("bk_point_position" + k), float(l.position.x), float(l.position.y),
+                  float(l.position.z));
+      glUniform3f(loc("bk_point_intensity" + k), float(l.intensity.x), float(l.intensity.y),
+                  float(l.intensity.z));
     } else {
       ++nd;
-      glUniform3f(loc("bk_directional_direction" + k), float(l.direction.x), float(l.direction.y), float(l.direction.z));
-      glUniform3f(loc("bk_directional_irradiance" + k), float(l.intensity.x), float(l.intensity.y), float(l.intensity.z));
+      glUniform3f(loc("bk_directional_direction" + k), float(l.direction.x), float(l.direction.y),
+                  float(l.direction.z));
+      glUniform3f(loc("bk_directional_irradiance" + k), float(l.intensity.x), float(l.intensity.y),
+                  float(l.intensity.z));
     }
   }
   glUniform1i(loc("bk_point_count"), np);
@@ -346,8 +391,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     const glm::mat4 svp = to_f(maps[k].view.view_projection);
     glUniformMatrix4fv(loc("bk_shadow_view_projection" + n), 1, GL_FALSE, glm::value_ptr(svp));
     glUniform4fv(loc("bk_shadow_light" + n), 1, glm::value_ptr(maps[k].view.light));
-    glUniform4f(loc("bk_shadow_params" + n), float(maps[k].view.texel / maps[k].res), float(s.shadow.bias),
-                float(s.shadow.slope_bias), float(maps[k].res));
+    glUniform4f(loc("bk_shadow_params" + n), float(maps[k].view.texel / maps[k].res),
+                float(s.shadow.bias), float(s.shadow.slope_bias), float(maps[k].res));
   }
   const GLuint env_units[3] = {env_tex, irr_tex, albedo_tex};
   const char* env_names[3] = {"bk_environment", "bk_irradiance", "bk_albedo_table"};
@@ -366,7 +411,9 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     const Vec3<double> r = glm::normalize(glm::cross(f, cam.up));
     const Vec3<double> u = glm::cross(r, f);
     const double th = std::tan(cam.fov_y_deg * math::kPi / 360), aspect = double(w) / h;
-    auto set3 = [&](const char* n, const Vec3<double>& v) { glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z)); };
+    auto set3 = [&](const char* n, const Vec3<double>& v) {
+      glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z));
+    };
     set3("bk_forward", f);
     set3("bk_right", r * (th * aspect));
     set3("bk_up", u * th);
@@ -374,7 +421,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     glUniform2f(glGetUniformLocation(bg_prog, "bk_size"), float(w), float(h));
     glUniform1i(glGetUniformLocation(bg_prog, "bk_has_environment"), s.environment ? 1 : 0);
     glUniform1i(glGetUniformLocation(bg_prog, "bk_environment"), env_unit0);
-    glUniform1f(glGetUniformLocation(bg_prog, "bk_environment_scale"), s.environment ? float(s.environment->scale) : 0.0f);
+    glUniform1f(glGetUniformLocation(bg_prog, "bk_environment_scale"),
+                s.environment ? float(s.environment->scale) : 0.0f);
   }
   glUseProgram(shadow_prog);
   const GLint shadow_vp_loc = glGetUniformLocation(shadow_prog, "bk_light_view_projection");
@@ -382,7 +430,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
 
   std::vector<int> material_index;
   for (const auto& obj : s.objects)
-    material_index.push_back(static_cast<int>(std::find(sh.materials.begin(), sh.materials.end(), obj.material) - sh.materials.begin()));
+    material_index.push_back(static_cast<int>(
+        std::find(sh.materials.begin(), sh.materials.end(), obj.material) - sh.materials.begin()));
   const GLint mat_loc = loc("bk_material"), obj_loc = loc("bk_object");
 
   std::vector<double> frame_ms, shadow_ms;

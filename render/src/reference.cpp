@@ -14,7 +14,8 @@ struct Hit {
   Vec3<double> n, tangent, geometric;
 };
 
-bool hit_sphere(const Object& o, const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& h) {
+bool hit_sphere(const Object& o, const Vec3<double>& org, const Vec3<double>& d, double tmax,
+                Hit& h) {
   const Vec3<double> oc = org - o.center;
   const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - o.radius * o.radius;
   const double disc = b * b - c;
@@ -35,21 +36,25 @@ bool hit_sphere(const Object& o, const Vec3<double>& org, const Vec3<double>& d,
   return true;
 }
 
-bool hit_plane(const Object& o, const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& h) {
+bool hit_plane(const Object& o, const Vec3<double>& org, const Vec3<double>& d, double tmax,
+               Hit& h) {
   const double dn = glm::dot(d, o.normal);
   if (dn == 0) return false;
   const double t = glm::dot(o.center - org, o.normal) / dn;
   if (!(t > 1e-9) || t >= tmax) return false;
   const Vec3<double> q = org + d * t - o.center;
   const Vec3<double> b = glm::cross(o.normal, o.tangent);
-  if (std::abs(glm::dot(q, o.tangent)) > 0.5 * o.size[0] || std::abs(glm::dot(q, b)) > 0.5 * o.size[1]) return false;
+  if (std::abs(glm::dot(q, o.tangent)) > 0.5 * o.size[0] ||
+      std::abs(glm::dot(q, b)) > 0.5 * o.size[1])
+    return false;
   h.t = t;
   h.n = h.geometric = o.normal;
   h.tangent = o.tangent;
   return true;
 }
 
-bool hit_mesh(const Triangles& m, const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& h) {
+bool hit_mesh(const Triangles& m, const Vec3<double>& org, const Vec3<double>& d, double tmax,
+              Hit& h) {
   // bounding-sphere cull, then every triangle (Moeller-Trumbore)
   const Vec3<double> oc = org - m.center;
   const double b = glm::dot(oc, d), c = glm::dot(oc, oc) - m.radius * m.radius * 1.0001;
@@ -72,7 +77,8 @@ bool hit_mesh(const Triangles& m, const Vec3<double>& org, const Vec3<double>& d
     h.n = glm::normalize(m.n0[i] * (1 - u - v) + m.n1[i] * u + m.n2[i] * v);
     h.geometric = glm::normalize(glm::cross(m.e1[i], m.e2[i]));
     if (glm::dot(h.geometric, h.n) < 0) h.geometric = -h.geometric;
-    h.tangent = m.t0[i] * (1 - u - v) + m.t1[i] * u + m.t2[i] * v;  // as the rasterizer interpolates it
+    h.tangent =
+        m.t0[i] * (1 - u - v) + m.t1[i] * u + m.t2[i] * v;  // as the rasterizer interpolates it
     any = true;
   }
   return any;
@@ -83,7 +89,8 @@ struct Tracer {
   std::vector<Triangles> meshes;  // per object (empty for analytic ones)
 
   explicit Tracer(const Scene& scene) : s(scene) {
-    for (const auto& o : s.objects) meshes.push_back(o.type == Object::Type::mesh ? triangles(tessellate(o)) : Triangles{});
+    for (const auto& o : s.objects)
+      meshes.push_back(o.type == Object::Type::mesh ? triangles(tessellate(o)) : Triangles{});
   }
   bool intersect(const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& best) const {
     bool any = false;
@@ -91,7 +98,7 @@ struct Tracer {
       Hit h;
       h.t = std::min(tmax, best.t);
       const Object& o = s.objects[i];
-      const bool hit = o.type == Object::Type::sphere ? hit_sphere(o, org, d, h.t, h)
+      const bool hit = o.type == Object::Type::sphere  ? hit_sphere(o, org, d, h.t, h)
                        : o.type == Object::Type::plane ? hit_plane(o, org, d, h.t, h)
                                                        : hit_mesh(meshes[i], org, d, h.t, h);
       if (hit && h.t < best.t) {
@@ -116,8 +123,8 @@ void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<
   dir = glm::normalize(f + r * (nx * th * aspect) + u * (ny * th));
 }
 
-Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
-                  const Vec3<double>& p, const Vec3<double>& wo, unsigned visible) {
+Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Material& m,
+                  const Frame& f, const Vec3<double>& p, const Vec3<double>& wo, unsigned visible) {
   Rgb<double> radiance(0);
   const Vec3<double> wo_l = f.to_local(wo);
   for (std::size_t l = 0; l < s.lights.size(); ++l) {
@@ -146,7 +153,9 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t) {
   s.bounds(bc, br);
   std::vector<int> material_of(s.objects.size());
   for (std::size_t i = 0; i < s.objects.size(); ++i)
-    material_of[i] = static_cast<int>(std::find(t.materials.begin(), t.materials.end(), s.objects[i].material) - t.materials.begin());
+    material_of[i] =
+        static_cast<int>(std::find(t.materials.begin(), t.materials.end(), s.objects[i].material) -
+                         t.materials.begin());
   auto row = [&](int y) {
     for (int x = 0; x < w; ++x) {
       Vec3<double> org, d;
@@ -154,7 +163,8 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t) {
       Hit hit;
       Rgb<double> c = s.background;
       if (!tracer.intersect(org, d, 1e300, hit)) {
-        if (s.environment) c = sample_bilinear(s.environment->radiance, latlong_uv(d)) * s.environment->scale;
+        if (s.environment)
+          c = sample_bilinear(s.environment->radiance, latlong_uv(d)) * s.environment->scale;
         for (int k = 0; k < 3; ++k) out.color.at(x, y)[k] = static_cast<float>(c[k]);
         continue;
       }
@@ -168,15 +178,18 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t) {
           Vec3<double> wi;
           Rgb<double> e;
           light_at(light, p, wi, e);
-          const double tmax = light.type == Light::Type::point ? glm::length(light.position - p) : 1e300;
-          const Vec3<double> o2 = p + hit.geometric * (1e-7 * br) * (glm::dot(wi, hit.geometric) >= 0 ? 1.0 : -1.0);
+          const double tmax =
+              light.type == Light::Type::point ? glm::length(light.position - p) : 1e300;
+          const Vec3<double> o2 =
+              p + hit.geometric * (1e-7 * br) * (glm::dot(wi, hit.geometric) >= 0 ? 1.0 : -1.0);
           Hit occ;
           lit = !tracer.intersect(o2, wi, tmax, occ);
         }
         if (lit) visible |= 1u << l;
       }
       const int mi = material_of[static_cast<std::size_t>(hit.object)];
-      c = shade(s, t, mi, s.materials.at(s.objects[static_cast<std::size_t>(hit.object)].material), f, p, -d, visible);
+      c = shade(s, t, mi, s.materials.at(s.objects[static_cast<std::size_t>(hit.object)].material),
+                f, p, -d, visible);
       float* px = out.color.at(x, y);
       for (int k = 0; k < 3; ++k) px[k] = static_cast<float>(c[k]);
       float* pp = out.position.at(x, y);

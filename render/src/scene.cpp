@@ -79,7 +79,8 @@ Object read_object(Reader r, const std::filesystem::path& scene_file,
   Object o;
   const std::string type = r.string("type", {"sphere", "plane", "mesh"});
   o.material = r.any_string("material");
-  if (!materials.count(o.material)) r.fail("material", "no material named \"" + o.material + "\" in \"materials\"");
+  if (!materials.count(o.material))
+    r.fail("material", "no material named \"" + o.material + "\" in \"materials\"");
   if (type == "sphere") {
     o.type = Object::Type::sphere;
     if (r.has("center")) o.center = r.vec3("center");
@@ -95,7 +96,9 @@ Object read_object(Reader r, const std::filesystem::path& scene_file,
     if (r.has("tangent")) o.tangent = r.vec3("tangent", true);
     if (r.has("size")) {
       const json& s = r.at("size");
-      auto ok = [](const json& x) { return x.is_number() && x.get<double>() > 0 && x.get<double>() <= kBig; };
+      auto ok = [](const json& x) {
+        return x.is_number() && x.get<double>() > 0 && x.get<double>() <= kBig;
+      };
       if (!s.is_array() || s.size() != 2 || !ok(s[0]) || !ok(s[1]))
         r.fail("size", "expected [width, height], both in (0, 1e6], found " + s.dump());
       o.size[0] = s[0].get<double>();
@@ -138,7 +141,8 @@ ShadowOptions read_shadow(Reader r) {
   if (r.has("resolution")) s.resolution = r.integer("resolution", 16, 8192);
   if (r.has("pcf")) {
     s.pcf = r.integer("pcf", 1, 15);
-    if (s.pcf % 2 == 0) r.fail("pcf", "expected an odd kernel size (1, 3, 5, ...), found " + std::to_string(s.pcf));
+    if (s.pcf % 2 == 0)
+      r.fail("pcf", "expected an odd kernel size (1, 3, 5, ...), found " + std::to_string(s.pcf));
   }
   if (r.has("bias")) s.bias = r.number("bias", 0, 100, false, "in [0, 100] (shadow-map texels)");
   if (r.has("slope_bias")) s.slope_bias = r.number("slope_bias", 0, 100, false, "in [0, 100]");
@@ -168,9 +172,11 @@ void Scene::bounds(Vec3<double>& center, double& radius) const {
     } else if (o.type == Object::Type::plane) {
       const Vec3<double> b = glm::cross(o.normal, o.tangent);
       for (double sx : {-0.5, 0.5})
-        for (double sy : {-0.5, 0.5}) add(o.center + o.tangent * (sx * o.size[0]) + b * (sy * o.size[1]));
+        for (double sy : {-0.5, 0.5})
+          add(o.center + o.tangent * (sx * o.size[0]) + b * (sy * o.size[1]));
     } else {
-      // meshes: a box of the scale around the translation (the rasterizer bounds the triangles themselves)
+      // meshes: a box of the scale around the translation (the rasterizer bounds the triangles
+      // themselves)
       add(o.translate - Vec3<double>(o.scale));
       add(o.translate + Vec3<double>(o.scale));
     }
@@ -193,16 +199,19 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   if (r.has("camera")) s.camera = read_camera(Reader(r.at("camera"), src, "camera"));
   {
     const json& mats = r.at("materials");
-    if (!mats.is_object() || mats.empty()) r.fail("materials", "expected an object {name: material file or material JSON}");
+    if (!mats.is_object() || mats.empty())
+      r.fail("materials", "expected an object {name: material file or material JSON}");
     for (auto it = mats.begin(); it != mats.end(); ++it) {
       const std::string key = "materials." + it.key();
       // keys become GLSL identifiers (m_<key>), so they must be identifiers themselves
       const bool identifier = !it.key().empty() && it.key().size() <= 64 &&
                               std::all_of(it.key().begin(), it.key().end(), [](char ch) {
-                                return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_';
+                                return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                                       (ch >= '0' && ch <= '9') || ch == '_';
                               });
       if (!identifier)
-        throw InputError(src, "key \"" + key + "\"", "material names may use only letters, digits and '_' (at most 64)");
+        throw InputError(src, "key \"" + key + "\"",
+                         "material names may use only letters, digits and '_' (at most 64)");
       if (it->is_string()) {
         const auto file = resolve(it->get<std::string>(), source, paths, key);
         try {
@@ -213,7 +222,8 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       } else if (it->is_object()) {
         s.materials.emplace(it.key(), material_from_json(*it, src + " (" + key + ")"));
       } else {
-        throw InputError(src, "key \"" + key + "\"", "expected a material file name or a material object");
+        throw InputError(src, "key \"" + key + "\"",
+                         "expected a material file name or a material object");
       }
     }
   }
@@ -227,8 +237,11 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   if (r.has("lights")) {
     const json& ls = r.at("lights");
     if (!ls.is_array()) r.fail("lights", "expected an array of lights");
-    if (ls.size() > kMaxLights) r.fail("lights", "at most " + std::to_string(kMaxLights) + " lights, found " + std::to_string(ls.size()));
-    for (std::size_t i = 0; i < ls.size(); ++i) s.lights.push_back(read_light(Reader(ls[i], src, "lights[" + std::to_string(i) + "]")));
+    if (ls.size() > kMaxLights)
+      r.fail("lights", "at most " + std::to_string(kMaxLights) + " lights, found " +
+                           std::to_string(ls.size()));
+    for (std::size_t i = 0; i < ls.size(); ++i)
+      s.lights.push_back(read_light(Reader(ls[i], src, "lights[" + std::to_string(i) + "]")));
   }
   if (r.has("environment")) {
     Reader e(r.at("environment"), src, "environment");
@@ -237,9 +250,11 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       const auto file = resolve(e.any_string("file"), source, paths, "environment.file");
       env.radiance = load_image(file);
       env.source = file.string();
-      if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 || env.radiance.height > 16384)
+      if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 ||
+          env.radiance.height > 16384)
         e.fail("file", "the environment image must be between 2 x 2 and 16384 x 16384, found " +
-                           std::to_string(env.radiance.width) + " x " + std::to_string(env.radiance.height));
+                           std::to_string(env.radiance.width) + " x " +
+                           std::to_string(env.radiance.height));
     } else if (e.has("procedural")) {
       e.string("procedural", {"sky"});
       env.radiance = procedural_sky(256);
@@ -254,7 +269,8 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   if (r.has("shadow_map")) s.shadow = read_shadow(Reader(r.at("shadow_map"), src, "shadow_map"));
   if (r.has("background")) s.background = r.rgb("background", 0, kBig, false, "in [0, 1e6]");
   r.reject_unknown();
-  if (s.lights.empty() && !s.environment) r.fail("lights", "the scene has neither lights nor an environment");
+  if (s.lights.empty() && !s.environment)
+    r.fail("lights", "the scene has neither lights nor an environment");
   return s;
 }
 
@@ -271,7 +287,8 @@ Image procedural_sky(int width) {
     for (int x = 0; x < w; ++x) {
       const double theta = (y + 0.5) / h * math::kPi, phi = ((x + 0.5) / w - 0.5) * 2 * math::kPi;
       // inverse of u = 0.5 + atan2(d.x, -d.z) / 2 pi, v = acos(d.y) / pi
-      const Vec3<double> d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+      const Vec3<double> d(std::sin(theta) * std::sin(phi), std::cos(theta),
+                           -std::sin(theta) * std::cos(phi));
       Rgb<double> c;
       if (d.y >= 0) {
         const double t = std::pow(1 - d.y, 3.0);
@@ -287,18 +304,26 @@ Image procedural_sky(int width) {
   return img;
 }
 
-std::vector<std::string> builtin_scene_names() { return {"sphere_point", "sphere_env", "material_grid"}; }
+std::vector<std::string> builtin_scene_names() {
+  return {"sphere_point", "sphere_env", "material_grid"};
+}
 
 std::string builtin_scene_description(const std::string& name) {
-  if (name == "sphere_point") return "red plastic sphere on a white plane, one point light casting a shadow";
-  if (name == "sphere_env") return "the same sphere and plane under the procedural sky (reflection mapping), plus a shadowing sun";
-  if (name == "material_grid") return "the built-in materials side by side under a directional light and the sky";
+  if (name == "sphere_point")
+    return "red plastic sphere on a white plane, one point light casting a shadow";
+  if (name == "sphere_env")
+    return "the same sphere and plane under the procedural sky (reflection mapping), plus a "
+           "shadowing sun";
+  if (name == "material_grid")
+    return "the built-in materials side by side under a directional light and the sky";
   throw std::invalid_argument("no built-in scene named \"" + name + "\"");
 }
 
 Scene builtin_scene(const std::string& name) {
   builtin_scene_description(name);  // throws for unknown names
-  const auto mat = [](const char* file) { return load_material(measured::data_dir() / "materials" / file); };
+  const auto mat = [](const char* file) {
+    return load_material(measured::data_dir() / "materials" / file);
+  };
   Scene s;
   s.name = name;
   s.source = "builtin:" + name;
@@ -338,8 +363,9 @@ Scene builtin_scene(const std::string& name) {
       s.lights = {sun};
     }
   } else {
-    const char* files[] = {"gold_beckmann_smith.json", "copper_v_cavity.json", "brushed_aluminium.json",
-                           "red_plastic.json",         "schlick_ceramic.json", "glass_gaussian.json"};
+    const char* files[] = {"gold_beckmann_smith.json", "copper_v_cavity.json",
+                           "brushed_aluminium.json",   "red_plastic.json",
+                           "schlick_ceramic.json",     "glass_gaussian.json"};
     for (int i = 0; i < 6; ++i) {
       const std::string key = "m" + std::to_string(i);
       s.materials.emplace(key, mat(files[i]));

@@ -108,7 +108,8 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
   out.materials = s.used_materials();
   if (o.full)
     for (const auto& [k, m] : s.materials)
-      if (std::find(out.materials.begin(), out.materials.end(), k) == out.materials.end()) out.materials.push_back(k);
+      if (std::find(out.materials.begin(), out.materials.end(), k) == out.materials.end())
+        out.materials.push_back(k);
   for (const auto& [k, m] : s.materials)
     if (std::find(out.materials.begin(), out.materials.end(), k) == out.materials.end())
       out.skipped.push_back("material \"" + k + "\": no object uses it, not emitted");
@@ -127,61 +128,82 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
     out.shadow_slot.push_back(-1);
   }
   if (o.full && (np > kFullPointSlots || nd > kFullDirectionalSlots))
-    throw std::invalid_argument("the full shader has " + std::to_string(kFullPointSlots) + " point and " +
-                                std::to_string(kFullDirectionalSlots) + " directional light slots; the scene has " +
-                                std::to_string(np) + " and " + std::to_string(nd));
+    throw std::invalid_argument("the full shader has " + std::to_string(kFullPointSlots) +
+                                " point and " + std::to_string(kFullDirectionalSlots) +
+                                " directional light slots; the scene has " + std::to_string(np) +
+                                " and " + std::to_string(nd));
   for (std::size_t i = 0; i < s.lights.size(); ++i)
-    if (s.lights[i].shadows || o.full) out.shadow_slot[i] = o.full ? (s.lights[i].type == Light::Type::point ? out.light_slot[i] : kFullPointSlots + out.light_slot[i])
-                                                                  : out.shadow_maps++;
+    if (s.lights[i].shadows || o.full)
+      out.shadow_slot[i] =
+          o.full ? (s.lights[i].type == Light::Type::point ? out.light_slot[i]
+                                                           : kFullPointSlots + out.light_slot[i])
+                 : out.shadow_maps++;
   if (o.full) out.shadow_maps = kFullPointSlots + kFullDirectionalSlots;
   out.environment = o.full || s.environment.has_value();
   if (!o.full) {
     if (np == 0) out.skipped.push_back("no point light: point-light code not emitted");
     if (nd == 0) out.skipped.push_back("no directional light: directional-light code not emitted");
-    if (out.shadow_maps == 0) out.skipped.push_back("no light casts shadows: shadow-map code not emitted");
+    if (out.shadow_maps == 0)
+      out.skipped.push_back("no light casts shadows: shadow-map code not emitted");
     for (std::size_t i = 0; i < s.lights.size(); ++i)
-      if (!s.lights[i].shadows) out.skipped.push_back("light " + std::to_string(i) + " casts no shadow: no shadow lookup for it");
+      if (!s.lights[i].shadows)
+        out.skipped.push_back("light " + std::to_string(i) +
+                              " casts no shadow: no shadow lookup for it");
     if (!s.environment) out.skipped.push_back("no environment: environment code not emitted");
   }
 
   glsl::Options go;
   go.version_line = false;
   std::ostringstream f;
-  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << glsl::comment_text(s.name) << "\" (" << (o.full ? "full" : "pruned") << ")\n";
+  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << glsl::comment_text(s.name)
+    << "\" (" << (o.full ? "full" : "pruned") << ")\n";
   f << glsl::generate_library(lib_mats, go);
   f << "in vec3 v_position;\nin vec3 v_normal;\nin vec3 v_tangent;\n"
        "uniform vec3 bk_eye;\nuniform int bk_material;\nuniform float bk_object;\n"
        "layout(location = 0) out vec4 o_color;\nlayout(location = 1) out vec4 o_position;\n"
        "layout(location = 2) out vec4 o_normal;\nlayout(location = 3) out vec4 o_tangent;\n";
-  const int point_slots = o.full ? kFullPointSlots : np, dir_slots = o.full ? kFullDirectionalSlots : nd;
-  if (point_slots) f << "uniform vec3 bk_point_position[" << point_slots << "];\nuniform vec3 bk_point_intensity[" << point_slots << "];\n";
-  if (dir_slots) f << "uniform vec3 bk_directional_direction[" << dir_slots << "];\nuniform vec3 bk_directional_irradiance[" << dir_slots << "];\n";
-  if (o.full) f << "uniform int bk_point_count;\nuniform int bk_directional_count;\nuniform int bk_shadow_mask;\nuniform int bk_environment_on;\n";
+  const int point_slots = o.full ? kFullPointSlots : np,
+            dir_slots = o.full ? kFullDirectionalSlots : nd;
+  if (point_slots)
+    f << "uniform vec3 bk_point_position[" << point_slots << "];\nuniform vec3 bk_point_intensity["
+      << point_slots << "];\n";
+  if (dir_slots)
+    f << "uniform vec3 bk_directional_direction[" << dir_slots
+      << "];\nuniform vec3 bk_directional_irradiance[" << dir_slots << "];\n";
+  if (o.full)
+    f << "uniform int bk_point_count;\nuniform int bk_directional_count;\nuniform int "
+         "bk_shadow_mask;\nuniform int bk_environment_on;\n";
   for (int k = 0; k < out.shadow_maps; ++k)
-    f << "uniform sampler2D bk_shadow_map" << k << ";\nuniform mat4 bk_shadow_view_projection" << k << ";\nuniform vec4 bk_shadow_light" << k
-      << ";\nuniform vec4 bk_shadow_params" << k << ";\n";
+    f << "uniform sampler2D bk_shadow_map" << k << ";\nuniform mat4 bk_shadow_view_projection" << k
+      << ";\nuniform vec4 bk_shadow_light" << k << ";\nuniform vec4 bk_shadow_params" << k << ";\n";
   if (out.shadow_maps) {
     if (o.full)
       f << "uniform int bk_pcf_radius;\n";
     else
-      f << "const int bk_pcf_radius = " << (s.shadow.pcf - 1) / 2 << ";  // pcf " << s.shadow.pcf << " x " << s.shadow.pcf << "\n";
+      f << "const int bk_pcf_radius = " << (s.shadow.pcf - 1) / 2 << ";  // pcf " << s.shadow.pcf
+        << " x " << s.shadow.pcf << "\n";
     f << kShadowLookup;
   }
-  if (out.environment) f << "uniform sampler2D bk_environment;\nuniform sampler2D bk_irradiance;\nuniform sampler2D bk_albedo_table;\nuniform float bk_environment_scale;\n" << kEnvironment;
+  if (out.environment)
+    f << "uniform sampler2D bk_environment;\nuniform sampler2D bk_irradiance;\nuniform sampler2D "
+         "bk_albedo_table;\nuniform float bk_environment_scale;\n"
+      << kEnvironment;
   // the material switch
   f << "\nvec3 bk_f(vec3 wi, vec3 wo) {\n";
   if (lib_mats.size() == 1)
     f << "  return " << glsl::entry_point(lib_mats[0]) << "(wi, wo);\n";
   else {
     for (std::size_t i = 0; i < lib_mats.size(); ++i)
-      f << "  if (bk_material == " << i << ") return " << glsl::entry_point(lib_mats[i]) << "(wi, wo);\n";
+      f << "  if (bk_material == " << i << ") return " << glsl::entry_point(lib_mats[i])
+        << "(wi, wo);\n";
     f << "  return vec3(0.0);\n";
   }
   f << "}\n";
   if (out.environment) {
     f << "vec3 bk_kd() {\n";
     for (std::size_t i = 0; i < out.emitted.size(); ++i)
-      f << "  if (bk_material == " << i << ") return " << vec3_lit(out.emitted[i].params.kd) << ";\n";
+      f << "  if (bk_material == " << i << ") return " << vec3_lit(out.emitted[i].params.kd)
+        << ";\n";
     f << "  return vec3(0.0);\n}\n";
   }
   f << R"(
@@ -207,19 +229,25 @@ void main() {
   auto light_code = [&](bool point, int slot, int shadow, bool guarded) {
     const std::string k = std::to_string(slot);
     f << "  {  // " << (point ? "point" : "directional") << " light " << slot << "\n";
-    if (guarded) f << "   if (" << slot << " < " << (point ? "bk_point_count" : "bk_directional_count") << ") {\n";
+    if (guarded)
+      f << "   if (" << slot << " < " << (point ? "bk_point_count" : "bk_directional_count")
+        << ") {\n";
     if (point)
-      f << "    vec3 d = bk_point_position[" << k << "] - v_position;\n    float d2 = dot(d, d);\n    vec3 w = d * inversesqrt(d2);\n"
+      f << "    vec3 d = bk_point_position[" << k
+        << "] - v_position;\n    float d2 = dot(d, d);\n    vec3 w = d * inversesqrt(d2);\n"
         << "    vec3 E = bk_point_intensity[" << k << "] / d2;\n";
     else
-      f << "    vec3 w = -bk_directional_direction[" << k << "];\n    vec3 E = bk_directional_irradiance[" << k << "];\n";
+      f << "    vec3 w = -bk_directional_direction[" << k
+        << "];\n    vec3 E = bk_directional_irradiance[" << k << "];\n";
     f << "    vec3 wi = vec3(dot(w, t), dot(w, b), dot(w, n));\n    if (wi.z > 0.0) {\n";
     if (shadow >= 0) {
       const std::string sk = std::to_string(shadow);
-      const std::string call = "bk_shadow(bk_shadow_map" + sk + ", bk_shadow_view_projection" + sk + ", bk_shadow_light" + sk +
-                               ", bk_shadow_params" + sk + ", v_position, abs(dot(ng, w)))";
+      const std::string call = "bk_shadow(bk_shadow_map" + sk + ", bk_shadow_view_projection" + sk +
+                               ", bk_shadow_light" + sk + ", bk_shadow_params" + sk +
+                               ", v_position, abs(dot(ng, w)))";
       if (guarded)
-        f << "      float vis = (bk_shadow_mask & " << (1 << shadow) << ") != 0 ? " << call << " : 1.0;\n";
+        f << "      float vis = (bk_shadow_mask & " << (1 << shadow) << ") != 0 ? " << call
+          << " : 1.0;\n";
       else
         f << "      float vis = " << call << ";\n";
       f << "      L += vis * bk_f(wi, wo) * wi.z * E;\n";
@@ -235,14 +263,18 @@ void main() {
     for (int k = 0; k < kFullDirectionalSlots; ++k) light_code(false, k, kFullPointSlots + k, true);
   } else {
     for (std::size_t i = 0; i < s.lights.size(); ++i)
-      light_code(s.lights[i].type == Light::Type::point, out.light_slot[i], out.shadow_slot[i], false);
+      light_code(s.lights[i].type == Light::Type::point, out.light_slot[i], out.shadow_slot[i],
+                 false);
   }
   if (out.environment) {
     if (o.full) f << "  if (bk_environment_on != 0) {\n";
-    f << "  {  // environment: reflection mapping weighted by the lobe's albedo, and diffuse irradiance\n"
+    f << "  {  // environment: reflection mapping weighted by the lobe's albedo, and diffuse "
+         "irradiance\n"
          "    vec3 r = 2.0 * dot(n, V) * n - V;\n"
-         "    L += bk_environment_scale * (texture(bk_environment, bk_latlong(r)).rgb * bk_specular_albedo(bk_albedo_table, bk_material, wo.z)\n"
-         "                                 + bk_kd() * texture(bk_irradiance, bk_latlong(n)).rgb);\n  }\n";
+         "    L += bk_environment_scale * (texture(bk_environment, bk_latlong(r)).rgb * "
+         "bk_specular_albedo(bk_albedo_table, bk_material, wo.z)\n"
+         "                                 + bk_kd() * texture(bk_irradiance, "
+         "bk_latlong(n)).rgb);\n  }\n";
     if (o.full) f << "  }\n";
   }
   f << R"(  o_color = vec4(L, 1.0);

@@ -24,7 +24,9 @@ std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
     for (int a = 0; a < azimuths; ++a) {
       const double phi = math::kPi / 4 * a;
       const double s = std::sqrt(std::max(0.0, 1 - mu * mu));
-      sum += montecarlo::albedo_quadrature(brdf, Vec3<double>(s * std::cos(phi), s * std::sin(phi), mu), brdf.width()).value;
+      sum += montecarlo::albedo_quadrature(
+                 brdf, Vec3<double>(s * std::cos(phi), s * std::sin(phi), mu), brdf.width())
+                 .value;
     }
     t[static_cast<std::size_t>(i)] = sum / double(azimuths);
   };
@@ -43,7 +45,8 @@ Vec2<double> latlong_uv(const Vec3<double>& d) {
   // at the poles u is undefined; both renderers take u = 0.5 there (atan2(0, -0) differs between
   // C and GLSL implementations)
   const bool pole = d.x * d.x + d.z * d.z < 1e-12;
-  return {pole ? 0.5 : 0.5 + std::atan2(d.x, -d.z) / (2 * math::kPi), std::acos(std::clamp(d.y, -1.0, 1.0)) / math::kPi};
+  return {pole ? 0.5 : 0.5 + std::atan2(d.x, -d.z) / (2 * math::kPi),
+          std::acos(std::clamp(d.y, -1.0, 1.0)) / math::kPi};
 }
 
 Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv) {
@@ -56,7 +59,8 @@ Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv) {
   const int y0 = clampy(static_cast<long>(fy)), y1 = clampy(static_cast<long>(fy) + 1);
   Rgb<double> c(0);
   for (int k = 0; k < 3; ++k)
-    c[k] = (1 - ty) * ((1 - tx) * img.at(x0, y0)[k] + tx * img.at(x1, y0)[k]) + ty * ((1 - tx) * img.at(x0, y1)[k] + tx * img.at(x1, y1)[k]);
+    c[k] = (1 - ty) * ((1 - tx) * img.at(x0, y0)[k] + tx * img.at(x1, y0)[k]) +
+           ty * ((1 - tx) * img.at(x0, y1)[k] + tx * img.at(x1, y1)[k]);
   return c;
 }
 
@@ -68,7 +72,8 @@ Vec3<double> latlong_direction(double u, double v) {
 }  // namespace
 
 namespace {
-// A box-filtered copy at most max_w wide (the irradiance is smooth: the cosine lobe is 180 degrees wide).
+// A box-filtered copy at most max_w wide (the irradiance is smooth: the cosine lobe is 180 degrees
+// wide).
 Image downsample(const Image& env, int max_w) {
   if (env.width <= max_w) return env;
   const int f = (env.width + max_w - 1) / max_w;
@@ -78,7 +83,8 @@ Image downsample(const Image& env, int max_w) {
       for (int k = 0; k < 3; ++k) {
         double sum = 0;
         for (int dy = 0; dy < f; ++dy)
-          for (int dx = 0; dx < f; ++dx) sum += env.at(x * f + dx, std::min(y * f + dy, env.height - 1))[k];
+          for (int dx = 0; dx < f; ++dx)
+            sum += env.at(x * f + dx, std::min(y * f + dy, env.height - 1))[k];
         out.at(x, y)[k] = static_cast<float>(sum / (f * f));
       }
   return out;
@@ -95,7 +101,8 @@ Image irradiance_map(const Image& full_env, int w, int h) {
     for (int x = 0; x < env.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * env.width + x;
       dir[i] = latlong_direction((x + 0.5) / env.width, (y + 0.5) / env.height);
-      le[i] = Rgb<double>(env.at(x, y)[0], env.at(x, y)[1], env.at(x, y)[2]) * (d_omega / math::kPi);
+      le[i] =
+          Rgb<double>(env.at(x, y)[0], env.at(x, y)[1], env.at(x, y)[2]) * (d_omega / math::kPi);
     }
   }
   Image out(w, h, 3);
@@ -159,8 +166,8 @@ void light_at(const Light& l, const Vec3<double>& p, Vec3<double>& wi, Rgb<doubl
   }
 }
 
-Rgb<double> environment_term(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
-                             const Vec3<double>& wo) {
+Rgb<double> environment_term(const Scene& s, const ShadingTables& t, int material,
+                             const Material& m, const Frame& f, const Vec3<double>& wo) {
   if (!s.environment) return Rgb<double>(0);
   const double c = glm::dot(f.n, wo);
   const Vec3<double> r = f.n * (2 * c) - wo;

@@ -33,9 +33,9 @@ void count(const std::filesystem::path& file, long& all, long& in_functions) {
     const std::uint32_t n = words[i] >> 16, op = words[i] & 0xffffu;
     if (n == 0) break;
     ++all;
-    if (op == 54) inside = true;    // OpFunction
+    if (op == 54) inside = true;  // OpFunction
     if (inside) ++in_functions;
-    if (op == 56) inside = false;   // OpFunctionEnd
+    if (op == 56) inside = false;  // OpFunctionEnd
     i += n;
   }
 }
@@ -81,7 +81,8 @@ SpirvCount count_spirv(const std::string& source) {
     return c;
   }
   const std::filesystem::path dir = templ;
-  const auto frag = dir / "shader.frag", spv = dir / "shader.spv", opt = dir / "shader.opt.spv", log = dir / "log.txt";
+  const auto frag = dir / "shader.frag", spv = dir / "shader.spv", opt = dir / "shader.opt.spv",
+             log = dir / "log.txt";
   std::ofstream(frag) << source;
   if (!run({GLSLANG_VALIDATOR, "-G", "--auto-map-locations", "--auto-map-bindings", "-o",
             spv.string(), frag.string()},

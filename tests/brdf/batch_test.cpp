@@ -45,9 +45,11 @@ Pairs random_pairs(std::size_t n) {
   std::uniform_real_distribution<double> u(0, 1);
   for (std::size_t i = 0; i < n; ++i)
     for (int w = 0; w < 2; ++w) {
-      const double z = u(rng) * 1.1 - 0.1, r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 6.283185307 * u(rng);
+      const double z = u(rng) * 1.1 - 0.1, r = std::sqrt(std::max(0.0, 1 - z * z)),
+                   phi = 6.283185307 * u(rng);
       // normalise in float so both precisions see the same unit vectors
-      float v[3] = {static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z)};
+      float v[3] = {static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                    static_cast<float>(z)};
       for (int k = 0; k < 3; ++k) {
         p.f[3 * w + k].push_back(v[k]);
         p.d[3 * w + k].push_back(v[k]);
@@ -67,7 +69,8 @@ TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
     eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
     eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
     for (std::size_t j = 0; j < n; ++j) {
-      const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]), wo(in.d[3][j], in.d[4][j], in.d[5][j]);
+      const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
+          wo(in.d[3][j], in.d[4][j], in.d[5][j]);
       const Rgb<double> ref = eval_material(pd, wi, wo);
       const double tol = 1e-12 * std::max(1.0, std::abs(ref.x));
       EXPECT_NEAR(rd[j], ref.x, tol) << "variant " << i << " pair " << j;
@@ -76,9 +79,12 @@ TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
       // grazing pairs where float cannot represent the cosine product are covered by the stress
       // test instead
       if (wi.z > 1e-3 && wo.z > 1e-3) {
-        EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x)) << "variant " << i << " pair " << j;
-        EXPECT_NEAR(gf[j], ref.y, 1e-6 + 2e-5 * std::abs(ref.y)) << "variant " << i << " pair " << j;
-        EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z)) << "variant " << i << " pair " << j;
+        EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x))
+            << "variant " << i << " pair " << j;
+        EXPECT_NEAR(gf[j], ref.y, 1e-6 + 2e-5 * std::abs(ref.y))
+            << "variant " << i << " pair " << j;
+        EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z))
+            << "variant " << i << " pair " << j;
       }
       EXPECT_TRUE(std::isfinite(rf[j]) && rf[j] >= 0);
     }
@@ -105,7 +111,8 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
       for (double pi : phis)
         for (double po : {0.0, 1.3, 3.14159265358979}) {
           const double ri = std::sqrt(1 - zi * zi), ro = std::sqrt(1 - zo * zo);
-          const double v[6] = {ri * std::cos(pi), ri * std::sin(pi), zi, ro * std::cos(pi + po), ro * std::sin(pi + po), zo};
+          const double v[6] = {ri * std::cos(pi),      ri * std::sin(pi),      zi,
+                               ro * std::cos(pi + po), ro * std::sin(pi + po), zo};
           for (int k = 0; k < 6; ++k) c[k].push_back(static_cast<float>(v[k]));
         }
   const std::size_t n = c[0].size();
@@ -119,9 +126,11 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
       eval_batch(pf, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {r, g, b});
       std::vector<Rgb<double>> ref(n);
       for (std::size_t j = 0; j < n; ++j)
-        ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]), Vec3<double>(c[3][j], c[4][j], c[5][j]));
+        ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]),
+                               Vec3<double>(c[3][j], c[4][j], c[5][j]));
       for (std::size_t j = 0; j < n; ++j) {
-        ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 && std::isfinite(b[j]) && b[j] >= 0)
+        ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 &&
+                    std::isfinite(b[j]) && b[j] >= 0)
             << "variant " << i << " alpha " << alpha << " pair " << j << ": " << r[j];
         if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) {
           // per pair: float rounding of the inputs and of cos_i cos_o, plus an absolute floor at
@@ -129,7 +138,8 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
           const float got[3] = {r[j], g[j], b[j]};
           for (int ch = 0; ch < 3; ++ch)
             EXPECT_NEAR(got[ch], ref[j][ch], 1e-4 * ref[j][ch] + 1e-7 * pd.kd[ch] + 1e-12)
-                << "variant " << i << " alpha " << alpha << " channel " << ch << " cos " << c[2][j] << ", " << c[5][j];
+                << "variant " << i << " alpha " << alpha << " channel " << ch << " cos " << c[2][j]
+                << ", " << c[5][j];
         }
       }
     }

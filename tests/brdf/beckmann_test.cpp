@@ -23,9 +23,9 @@ TEST(BeckmannD, ValueAtNormalIsOneOverPiAlphaXAlphaY) {
 }
 
 TEST(BeckmannD, ProjectedAreaIsOne) {
-  const std::pair<double, double> alphas[] = {{0.01, 0.01}, {0.05, 0.05}, {0.1, 0.1}, {0.3, 0.3},
-                                              {0.5, 0.5},   {1, 1},       {2, 2},     {0.3, 0.05},
-                                              {0.02, 0.2}};
+  const std::pair<double, double> alphas[] = {{0.01, 0.01}, {0.05, 0.05}, {0.1, 0.1},
+                                              {0.3, 0.3},   {0.5, 0.5},   {1, 1},
+                                              {2, 2},       {0.3, 0.05},  {0.02, 0.2}};
   for (auto [ax, ay] : alphas) {
     const double a = std::min(ax, ay);
     const double integral = hemisphere_integral(
@@ -58,14 +58,16 @@ TEST(BeckmannLambda, ErfcFormKeepsRelativeAccuracyInTheTail) {
   for (double a : {0.5, 1.0, 2.0, 3.0, 4.0, 5.0}) {
     const long double al = a;
     const long double ref =
-        0.5L * (std::exp(-al * al) / (al * std::sqrt(static_cast<long double>(M_PI))) - std::erfc(al));
-    EXPECT_NEAR(brdfkit::beckmann_lambda_exact_a(a), static_cast<double>(ref), 1e-11 * static_cast<double>(ref))
+        0.5L *
+        (std::exp(-al * al) / (al * std::sqrt(static_cast<long double>(M_PI))) - std::erfc(al));
+    EXPECT_NEAR(brdfkit::beckmann_lambda_exact_a(a), static_cast<double>(ref),
+                1e-11 * static_cast<double>(ref))
         << a;
     if (a <= 3.0) {  // float keeps ~5 digits of Lambda up to a = 3
       EXPECT_NEAR(brdfkit::beckmann_lambda_exact_a(static_cast<float>(a)), static_cast<double>(ref),
                   2e-5 * static_cast<double>(ref))
           << a;
-      }
+    }
   }
   EXPECT_EQ(brdfkit::beckmann_lambda_exact_a(20.0), 0.0);
 }
@@ -83,7 +85,8 @@ TEST(BeckmannLambda, RationalG1WithinWaltersBound) {
 }
 
 TEST(Erfinv, InvertsErf) {
-  for (double x = -0.999999; x < 1; x += 0.0137) EXPECT_NEAR(std::erf(brdfkit::erfinv(x)), x, 2e-16) << x;
+  for (double x = -0.999999; x < 1; x += 0.0137)
+    EXPECT_NEAR(std::erf(brdfkit::erfinv(x)), x, 2e-16) << x;
   for (double e : {1e-8, 1e-12}) {
     const double x = 1 - e, tail = 1 - x;  // the tail of the rounded x, exactly
     EXPECT_NEAR(std::erfc(brdfkit::erfinv(x)), tail, 1e-9 * tail);
@@ -97,7 +100,8 @@ double numerical_density(Warp&& warp, const Vec2<double>& u) {
   const Vec3<double> a = warp({u.x + e, u.y}), b = warp({u.x - e, u.y});
   const Vec3<double> c = warp({u.x, u.y + e}), d = warp({u.x, u.y - e});
   const Vec3<double> du = (a - b) / (2 * e), dv = (c - d) / (2 * e);
-  const Vec3<double> n(du.y * dv.z - du.z * dv.y, du.z * dv.x - du.x * dv.z, du.x * dv.y - du.y * dv.x);
+  const Vec3<double> n(du.y * dv.z - du.z * dv.y, du.z * dv.x - du.x * dv.z,
+                       du.x * dv.y - du.y * dv.x);
   return 1 / std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
 }
 
@@ -118,7 +122,9 @@ TEST(BeckmannSampling, VisibleNormalDensityIsTheVisibleNormalDistribution) {
       const Vec3<double> wo = dir(theta_o, 0.6);
       for (double u1 : {0.1, 0.5, 0.9})
         for (double u2 : {0.2, 0.6}) {
-          auto warp = [&](const Vec2<double>& u) { return brdfkit::sample_beckmann_visible(wo, u, ax, ay); };
+          auto warp = [&](const Vec2<double>& u) {
+            return brdfkit::sample_beckmann_visible(wo, u, ax, ay);
+          };
           const Vec3<double> h = warp({u1, u2});
           const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
           const double pdf = brdfkit::smith_g1(wo, h, ax, ay, brdfkit::SmithForm::exact) * oh *

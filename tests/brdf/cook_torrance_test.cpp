@@ -68,7 +68,8 @@ RC_GTEST_PROP(CookTorrance, HelmholtzReciprocity, ()) {
   const Vec3<double> wi = dir(*rc::gen::inRange(0, 15700) / 1e4, *rc::gen::inRange(0, 62831) / 1e4);
   const Vec3<double> wo = dir(*rc::gen::inRange(0, 15700) / 1e4, *rc::gen::inRange(0, 62831) / 1e4);
   const Rgb<double> a = eval_material(p, wi, wo), b = eval_material(p, wo, wi);
-  for (int c = 0; c < 3; ++c) RC_ASSERT(std::abs(a[c] - b[c]) <= 1e-12 * std::max(1e-3, std::abs(a[c])));
+  for (int c = 0; c < 3; ++c)
+    RC_ASSERT(std::abs(a[c] - b[c]) <= 1e-12 * std::max(1e-3, std::abs(a[c])));
 }
 
 TEST(CookTorrance, CourseNotesSchlickAtNDotWoIsNotReciprocal) {
@@ -82,8 +83,10 @@ TEST(CookTorrance, CourseNotesSchlickAtNDotWoIsNotReciprocal) {
 
 RC_GTEST_PROP(CookTorrance, NonNegativeAndZeroBelowTheHorizon, ()) {
   const MaterialParams<double> p = variant(*rc::gen::inRange(0, kVariants));
-  const double zi = *rc::gen::inRange(-1000, 1001) / 1000.0, zo = *rc::gen::inRange(-1000, 1001) / 1000.0;
-  const Vec3<double> wi(std::sqrt(1 - zi * zi), 0, zi), wo(-0.6 * std::sqrt(1 - zo * zo), 0.8 * std::sqrt(1 - zo * zo), zo);
+  const double zi = *rc::gen::inRange(-1000, 1001) / 1000.0,
+               zo = *rc::gen::inRange(-1000, 1001) / 1000.0;
+  const Vec3<double> wi(std::sqrt(1 - zi * zi), 0, zi),
+      wo(-0.6 * std::sqrt(1 - zo * zo), 0.8 * std::sqrt(1 - zo * zo), zo);
   const Rgb<double> f = eval_material(p, wi, wo);
   for (int c = 0; c < 3; ++c) {
     RC_ASSERT(std::isfinite(f[c]));

@@ -24,7 +24,8 @@ TEST(GaussianD, ProjectedAreaIsOne) {
 
 TEST(GaussianD, NormalisationTendsToThePlanarGaussian) {
   // For small m the hemisphere is a plane: integral exp(-t^2/m^2) 2 pi t dt = pi m^2.
-  for (double m : {1e-4, 1e-3, 1e-2}) EXPECT_NEAR(brdfkit::gaussian_d_norm(m) * M_PI * m * m, 1.0, m * m);
+  for (double m : {1e-4, 1e-3, 1e-2})
+    EXPECT_NEAR(brdfkit::gaussian_d_norm(m) * M_PI * m * m, 1.0, m * m);
 }
 
 TEST(GaussianD, CloseToBeckmannForSmallAngles) {

@@ -40,7 +40,8 @@ TEST(MaterialJson, RoundTripsThroughCanonicalJson) {
 TEST(MaterialJson, SchlickF0FromEtaFollowsTheNotes) {
   const Material m = parse_material(
       R"({"model":"cook_torrance","distribution":"gaussian","alpha":0.2,"masking":"v_cavity",
-          "fresnel":{"type":"schlick","eta":1.5,"cosine":"n_dot_wo"}})", "s.json");
+          "fresnel":{"type":"schlick","eta":1.5,"cosine":"n_dot_wo"}})",
+      "s.json");
   EXPECT_NEAR(m.params.f0.x, 0.04, 1e-15);
   EXPECT_EQ(m.params.schlick_cosine, SchlickCosine::n_dot_wo);
   EXPECT_GT(m.params.gaussian_k, 0);
@@ -58,27 +59,34 @@ void expect_error(const std::string& json, const std::string& needle) {
 }
 
 TEST(MaterialJson, RejectsBadInputNamingTheKey) {
-  const std::string base = R"("model":"cook_torrance","distribution":"beckmann","masking":"v_cavity","fresnel":{"type":"none"})";
+  const std::string base =
+      R"("model":"cook_torrance","distribution":"beckmann","masking":"v_cavity","fresnel":{"type":"none"})";
   expect_error("{" + base + R"(,"alpha":0.1,"colour":1})", "key \"colour\": unknown key");
   expect_error("{" + base + "}", "key \"alpha\": missing");
   expect_error("{" + base + R"(,"alpha":"0.1"})", "key \"alpha\": expected a number");
-  expect_error("{" + base + R"(,"alpha":0})", "key \"alpha\": expected a number in [1e-4, 100], found 0");
+  expect_error("{" + base + R"(,"alpha":0})",
+               "key \"alpha\": expected a number in [1e-4, 100], found 0");
   expect_error("{" + base + R"(,"alpha":-0.5})", "found -0.5");
   expect_error("{" + base + R"(,"alpha":1e-5})", "key \"alpha\"");
   expect_error("{" + base + R"(,"alpha":0.1,"kd":[0.1,-0.2,0.3]})", "key \"kd[1]\"");
-  expect_error("{" + base + R"(,"alpha":0.1,"kd":[0.1,0.2]})", "key \"kd\": expected a number or an array");
-  expect_error(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"dielectric","eta":0}})",
-               "key \"fresnel.eta\"");
-  expect_error(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"dielectric"}})",
-               "key \"fresnel.eta\": missing");
-  expect_error(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"smith","fresnel":{"type":"none"}})",
-               "key \"masking\": expected one of");
+  expect_error("{" + base + R"(,"alpha":0.1,"kd":[0.1,0.2]})",
+               "key \"kd\": expected a number or an array");
+  expect_error(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"dielectric","eta":0}})",
+      "key \"fresnel.eta\"");
+  expect_error(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"v_cavity","fresnel":{"type":"dielectric"}})",
+      "key \"fresnel.eta\": missing");
+  expect_error(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.1,"masking":"smith","fresnel":{"type":"none"}})",
+      "key \"masking\": expected one of");
   expect_error(R"({"model":"phong"})", "key \"model\"");
   expect_error(R"({"model":"lambert","kd":0.5,)", "byte");
   expect_error(R"([1,2])", "expected a JSON object");
   expect_error("{" + base + R"(,"alpha":0.1,"denominator":"3"})", "key \"denominator\"");
-  expect_error(R"({"model":"cook_torrance","distribution":"gaussian","alpha_x":0.1,"alpha_y":0.2,"masking":"v_cavity","fresnel":{"type":"none"}})",
-               "isotropic");
+  expect_error(
+      R"({"model":"cook_torrance","distribution":"gaussian","alpha_x":0.1,"alpha_y":0.2,"masking":"v_cavity","fresnel":{"type":"none"}})",
+      "isotropic");
 }
 
 TEST(MaterialParams, ValidationRejectsBadParametersWithoutClamping) {

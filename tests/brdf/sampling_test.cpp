@@ -39,7 +39,8 @@ TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
 
 TEST(AnalyticBrdfSampling, VisibleNormalWeightIsG2OverG1) {
   // Heitz & d'Eon 2014: with VNDF sampling the weight of the specular lobe is F G2 / G1(wo).
-  const AnalyticBrdf f(make(0.3, Masking::smith_separable, Rgb<double>(0)), SpecularSampling::visible);
+  const AnalyticBrdf f(make(0.3, Masking::smith_separable, Rgb<double>(0)),
+                       SpecularSampling::visible);
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(0, 1);
   const Vec3<double> wo(std::sin(1.0), 0, std::cos(1.0));

@@ -16,9 +16,15 @@ class ScalarTypes : public ::testing::Test {};
 using Types = ::testing::Types<float, double, Jet>;
 TYPED_TEST_SUITE(ScalarTypes, Types);
 
-double value(double x) { return x; }
-double value(float x) { return x; }
-double value(const Jet& x) { return x.a; }
+double value(double x) {
+  return x;
+}
+double value(float x) {
+  return x;
+}
+double value(const Jet& x) {
+  return x.a;
+}
 
 template <class T>
 MaterialParams<T> params(int i, T alpha, T eta) {
@@ -55,13 +61,16 @@ TEST(JetDerivatives, MatchCentralDifferences) {
     Jet alpha(0.3), eta(1.5);
     alpha.v[0] = 1;
     eta.v[1] = 1;
-    const Rgb<Jet> f = eval_material(params<Jet>(i, alpha, eta), Vec3<Jet>(Jet(wi.x), Jet(wi.y), Jet(wi.z)),
-                                     Vec3<Jet>(Jet(wo.x), Jet(wo.y), Jet(wo.z)));
+    const Rgb<Jet> f =
+        eval_material(params<Jet>(i, alpha, eta), Vec3<Jet>(Jet(wi.x), Jet(wi.y), Jet(wi.z)),
+                      Vec3<Jet>(Jet(wo.x), Jet(wo.y), Jet(wo.z)));
     const double h = 1e-6;
     const double da = (eval_material(params<double>(i, 0.3 + h, 1.5), wi, wo).x -
-                       eval_material(params<double>(i, 0.3 - h, 1.5), wi, wo).x) / (2 * h);
+                       eval_material(params<double>(i, 0.3 - h, 1.5), wi, wo).x) /
+                      (2 * h);
     const double de = (eval_material(params<double>(i, 0.3, 1.5 + h), wi, wo).x -
-                       eval_material(params<double>(i, 0.3, 1.5 - h), wi, wo).x) / (2 * h);
+                       eval_material(params<double>(i, 0.3, 1.5 - h), wi, wo).x) /
+                      (2 * h);
     EXPECT_NEAR(f.x.v[0], da, 1e-6 * std::max(1.0, std::abs(da))) << "d/dalpha, variant " << i;
     EXPECT_NEAR(f.x.v[1], de, 1e-6 * std::max(1.0, std::abs(de))) << "d/deta, variant " << i;
   }

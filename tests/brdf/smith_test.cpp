@@ -20,7 +20,8 @@ TEST(SmithG1, ZeroOnTheHorizonOneAtNormal) {
     // near the horizon Lambda ~ 1 / (2 a sqrt(pi)) (exact) or 1 / (3.535 a) (rational)
     const double a = std::cos(M_PI / 2 - 1e-9) / (0.3 * std::sin(M_PI / 2 - 1e-9));
     const double slope = f == SmithForm::exact ? 2 * std::sqrt(M_PI) : 3.535;
-    EXPECT_NEAR(brdfkit::smith_g1(dir(M_PI / 2 - 1e-9, 0), n, 0.3, 0.3, f), slope * a, 1e-6 * slope * a);
+    EXPECT_NEAR(brdfkit::smith_g1(dir(M_PI / 2 - 1e-9, 0), n, 0.3, 0.3, f), slope * a,
+                1e-6 * slope * a);
     EXPECT_EQ(brdfkit::smith_g1(n, n, 0.3, 0.3, f), 1.0);
   }
 }
@@ -52,7 +53,8 @@ TEST(SmithG, MirrorConfigurationAtGrazingVersusVCavity) {
 TEST(SmithLambda, AnisotropicUsesTheProjectedAlpha) {
   // Along +x the anisotropic Lambda is the isotropic one with alpha_x, along +y with alpha_y.
   for (double t : {0.3, 1.0, 1.4}) {
-    EXPECT_NEAR(brdfkit::beckmann_lambda(dir(t, 0), 0.4, 0.1), brdfkit::beckmann_lambda(dir(t, 0), 0.4, 0.4), 1e-15);
+    EXPECT_NEAR(brdfkit::beckmann_lambda(dir(t, 0), 0.4, 0.1),
+                brdfkit::beckmann_lambda(dir(t, 0), 0.4, 0.4), 1e-15);
     EXPECT_NEAR(brdfkit::beckmann_lambda(dir(t, M_PI / 2), 0.4, 0.1),
                 brdfkit::beckmann_lambda(dir(t, M_PI / 2), 0.1, 0.1), 1e-15);
   }

@@ -17,7 +17,8 @@ std::vector<Vec3<float>> stress_directions() {
   for (double z : {1.0, 0.9999999, 0.7, 0.3, 1e-2, 1e-4, 1e-6, 1e-8, 0.0, -1e-8, -0.3, -1.0})
     for (double phi : {0.0, 0.9, 2.5, 4.0}) {
       const double r = std::sqrt(std::max(0.0, 1 - z * z));
-      d.push_back({static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)), static_cast<float>(z)});
+      d.push_back({static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
+                   static_cast<float>(z)});
     }
   return d;
 }
@@ -37,12 +38,31 @@ std::vector<MaterialParams<double>> stress_materials() {
             p.smith_form = form;
             p.kd = Rgb<double>(0.1);
             switch (f) {
-              case 0: p.fresnel = FresnelType::dielectric; p.eta = Rgb<double>(1.0); break;
-              case 1: p.fresnel = FresnelType::dielectric; p.eta = Rgb<double>(1 + 1e-7); break;
-              case 2: p.fresnel = FresnelType::dielectric; p.eta = Rgb<double>(1 / 1.5); break;  // TIR
-              case 3: p.fresnel = FresnelType::conductor; p.eta = {0.05, 1.0, 3.0}; p.k = {4.0, 0.0, 3.3}; break;
-              case 4: p.fresnel = FresnelType::schlick; p.schlick_cosine = SchlickCosine::n_dot_wo; break;
-              default: p.fresnel = FresnelType::dielectric; p.eta = Rgb<double>(1.5); break;
+              case 0:
+                p.fresnel = FresnelType::dielectric;
+                p.eta = Rgb<double>(1.0);
+                break;
+              case 1:
+                p.fresnel = FresnelType::dielectric;
+                p.eta = Rgb<double>(1 + 1e-7);
+                break;
+              case 2:
+                p.fresnel = FresnelType::dielectric;
+                p.eta = Rgb<double>(1 / 1.5);
+                break;  // TIR
+              case 3:
+                p.fresnel = FresnelType::conductor;
+                p.eta = {0.05, 1.0, 3.0};
+                p.k = {4.0, 0.0, 3.3};
+                break;
+              case 4:
+                p.fresnel = FresnelType::schlick;
+                p.schlick_cosine = SchlickCosine::n_dot_wo;
+                break;
+              default:
+                p.fresnel = FresnelType::dielectric;
+                p.eta = Rgb<double>(1.5);
+                break;
             }
             if (dist == Distribution::gaussian) p.alpha_y = p.alpha_x;
             update_derived(p);
@@ -51,7 +71,9 @@ std::vector<MaterialParams<double>> stress_materials() {
   return out;
 }
 
-double rel(double a, double b, double floor) { return std::abs(a - b) / std::max({std::abs(b), floor}); }
+double rel(double a, double b, double floor) {
+  return std::abs(a - b) / std::max({std::abs(b), floor});
+}
 
 TEST(Stress, NoNanInfOrNegativeAnywhereInFloatOrDouble) {
   const auto dirs = stress_directions();
@@ -63,10 +85,13 @@ TEST(Stress, NoNanInfOrNegativeAnywhereInFloatOrDouble) {
         const Terms<float> tf = material_terms(pf, wi, wo);
         const Terms<double> td = material_terms(pd, Vec3<double>(wi), Vec3<double>(wo));
         for (int c = 0; c < 3; ++c) {
-          ASSERT_TRUE(std::isfinite(tf.f[c]) && tf.f[c] >= 0) << "float alpha " << pd.alpha_x << " wi.z " << wi.z << " wo.z " << wo.z;
-          ASSERT_TRUE(std::isfinite(td.f[c]) && td.f[c] >= 0) << "double alpha " << pd.alpha_x << " wi.z " << wi.z << " wo.z " << wo.z;
-          if (wi.z <= 0 || wo.z <= 0) { ASSERT_EQ(td.f[c], 0.0);
-      }
+          ASSERT_TRUE(std::isfinite(tf.f[c]) && tf.f[c] >= 0)
+              << "float alpha " << pd.alpha_x << " wi.z " << wi.z << " wo.z " << wo.z;
+          ASSERT_TRUE(std::isfinite(td.f[c]) && td.f[c] >= 0)
+              << "double alpha " << pd.alpha_x << " wi.z " << wi.z << " wo.z " << wo.z;
+          if (wi.z <= 0 || wo.z <= 0) {
+            ASSERT_EQ(td.f[c], 0.0);
+          }
         }
         ASSERT_TRUE(std::isfinite(tf.d) && std::isfinite(tf.g));
         ++n;
@@ -119,7 +144,8 @@ TEST(Stress, TanSquaredFromComponentsNotFromOneMinusCosSquared) {
   }
   EXPECT_LT(worst_ours, 1e-5);
   EXPECT_GT(worst_naive, 1e-4);
-  std::printf("D at alpha = 0.01 in float: component form %.2g, 1 - cos^2 form %.2g\n", worst_ours, worst_naive);
+  std::printf("D at alpha = 0.01 in float: component form %.2g, 1 - cos^2 form %.2g\n", worst_ours,
+              worst_naive);
 }
 
 }  // namespace

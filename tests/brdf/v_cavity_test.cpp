@@ -17,7 +17,9 @@ RC_GTEST_PROP(VCavity, EqualsTheCourseNotesFormula, ()) {
   const Vec3<double> L = dir(ti, pi), V = dir(to, po), N(0, 0, 1);
   Vec3<double> H = L + V;
   H /= std::sqrt(H.x * H.x + H.y * H.y + H.z * H.z);
-  auto dot = [](const Vec3<double>& a, const Vec3<double>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+  auto dot = [](const Vec3<double>& a, const Vec3<double>& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+  };
   // G = min{1, Gs, Gm}, Gm = 2 (N.H)(N.V) / (V.H), Gs = 2 (N.H)(N.L) / (V.H)
   const double gm = 2 * dot(N, H) * dot(N, V) / dot(V, H);
   const double gs = 2 * dot(N, H) * dot(N, L) / dot(V, H);

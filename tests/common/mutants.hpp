@@ -9,16 +9,24 @@
 
 namespace brdfkit::test_support {
 
-inline Material material(const std::string& json) { return parse_material(json, "test.json"); }
+inline Material material(const std::string& json) {
+  return parse_material(json, "test.json");
+}
 
 /// Forwards everything to a real BRDF; subclasses break one thing.
 class Forwarding : public Brdf {
  public:
   explicit Forwarding(const Brdf& b) : b_(b) {}
   std::string name() const override { return "mutant of " + b_.name(); }
-  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override { return b_.eval(wi, wo); }
-  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override { return b_.sample(wo, u); }
-  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override { return b_.pdf(wo, wi); }
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    return b_.eval(wi, wo);
+  }
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    return b_.sample(wo, u);
+  }
+  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override {
+    return b_.pdf(wo, wi);
+  }
   const MicrofacetView* microfacet() const override { return b_.microfacet(); }
   bool claims_isotropy() const override { return b_.claims_isotropy(); }
 
@@ -36,7 +44,9 @@ class PdfTimes105 : public Forwarding {
     s.weight /= 1.05;
     return s;
   }
-  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override { return 1.05 * b_.pdf(wo, wi); }
+  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override {
+    return 1.05 * b_.pdf(wo, wi);
+  }
 };
 
 /// sample() returns a weight 1% too high.
@@ -73,7 +83,9 @@ class BrokenMicrofacet : public Forwarding, public MicrofacetView {
  public:
   BrokenMicrofacet(const Brdf& b, bool break_d) : Forwarding(b), break_d_(break_d) {}
   const MicrofacetView* microfacet() const override { return this; }
-  double d(const Vec3<double>& m) const override { return b_.microfacet()->d(m) * (break_d_ ? M_PI : 1.0); }
+  double d(const Vec3<double>& m) const override {
+    return b_.microfacet()->d(m) * (break_d_ ? M_PI : 1.0);
+  }
   double g1(const Vec3<double>& w, const Vec3<double>& m) const override {
     return break_d_ ? b_.microfacet()->g1(w, m) : (m.z > 0 ? 1.0 : 0.0);
   }

@@ -3,8 +3,8 @@
 // so a test comparing the two compares two methods.
 #pragma once
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <vector>
 

@@ -13,7 +13,8 @@ namespace brdfkit::test_support {
 
 inline std::filesystem::path temp_path(const std::string& name) {
   struct Dir {
-    std::filesystem::path path = std::filesystem::temp_directory_path() / ("brdfkit_test_" + std::to_string(::getpid()));
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("brdfkit_test_" + std::to_string(::getpid()));
     Dir() { std::filesystem::create_directories(path); }
     ~Dir() {
       std::error_code ec;

@@ -11,7 +11,9 @@ namespace {
 
 using namespace brdfkit;
 
-std::string fits() { return std::string(BRDFKIT_DATA_DIR) + "/published_fits/ngan_cooktorrance.fit"; }
+std::string fits() {
+  return std::string(BRDFKIT_DATA_DIR) + "/published_fits/ngan_cooktorrance.fit";
+}
 
 TEST(NganImport, BothConventionsGiveTheSameBrdf) {
   const auto names = fit::ngan_names(fits());
@@ -48,8 +50,10 @@ TEST(NganImport, GoldMetallicPaintAsPublished) {
 }
 
 TEST(Sha256, MatchesTheFipsVectorsAndSha256sum) {
-  EXPECT_EQ(fit::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(fit::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(fit::sha256_hex("abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(fit::sha256_hex(""),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   EXPECT_EQ(fit::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
   // computed with sha256sum

@@ -10,7 +10,9 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::fit;
 
-std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
+std::string data(const std::string& f) {
+  return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f;
+}
 
 TEST(FitRealData, CornellFitsAgreeAcrossStartsAndBeatLambert) {
   for (const char* f : {"acryl_blue.astm", "cayman.astm"}) {

@@ -52,18 +52,22 @@ TEST(BlockResidual, JacobianMatchesNumericDifferentiation) {
     for (Loss loss : {Loss::ngan_l2, Loss::log, Loss::cube_root}) {
       const Material m = test_support::material(js);
       const std::vector<Prepared> data = samples(m.params, loss, 40);
-      std::unique_ptr<ceres::CostFunction> cf(make_block_cost(m.params, loss, data.data(), data.size()));
+      std::unique_ptr<ceres::CostFunction> cf(
+          make_block_cost(m.params, loss, data.data(), data.size()));
       std::vector<double> x = pack(m.params);
       for (double& v : x) v *= 1.03;  // away from the data's optimum
       const double* params[] = {x.data()};
       ceres::NumericDiffOptions nd;
       nd.relative_step_size = 1e-7;
-      const ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+      const ceres::GradientChecker checker(
+          cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
       ceres::GradientChecker::ProbeResults res;
       // central differences of cbrt near 0 are good to ~1e-3 only (its curvature grows as
       // v^-5/3); the exact comparison for the cube-root loss is the naive-residual test below
       const double precision = loss == Loss::cube_root ? 5e-3 : 1e-5;
-      EXPECT_TRUE(checker.Probe(params, precision, &res)) << js << " loss " << to_string(loss) << "\n" << res.error_log;
+      EXPECT_TRUE(checker.Probe(params, precision, &res))
+          << js << " loss " << to_string(loss) << "\n"
+          << res.error_log;
     }
 }
 
@@ -72,7 +76,8 @@ TEST(BlockResidual, AgreesWithTheNaiveAutomaticResidual) {
     for (Loss loss : {Loss::ngan_l2, Loss::log, Loss::cube_root}) {
       const Material m = test_support::material(js);
       const std::vector<Prepared> data = samples(m.params, loss, 25);
-      std::unique_ptr<ceres::CostFunction> block(make_block_cost(m.params, loss, data.data(), data.size()));
+      std::unique_ptr<ceres::CostFunction> block(
+          make_block_cost(m.params, loss, data.data(), data.size()));
       std::vector<double> x = pack(m.params);
       for (double& v : x) v *= 0.97;
       const double* params[] = {x.data()};
@@ -90,7 +95,8 @@ TEST(BlockResidual, AgreesWithTheNaiveAutomaticResidual) {
           for (int k = 0; k < kParams; ++k) {
             if (!free[static_cast<std::size_t>(k)]) continue;
             const double a = jb[(3 * j + c) * kParams + k], b = jn[c * kParams + k];
-            EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b))) << js << " parameter " << parameter_names()[k];
+            EXPECT_NEAR(a, b, 1e-9 * std::max(1.0, std::abs(b)))
+                << js << " parameter " << parameter_names()[k];
           }
         }
       }
@@ -112,20 +118,24 @@ TEST(BlockResidual, CompressedFormKeepsCostGradientAndNormalMatrix) {
         std::vector<double> x0 = pack(m.params), r0(3 * data.size());
         for (double& v : x0) v *= 1.05;
         const double* p0[] = {x0.data()};
-        std::unique_ptr<ceres::CostFunction> plain(make_block_cost(m.params, Loss::log, data.data(), data.size()));
+        std::unique_ptr<ceres::CostFunction> plain(
+            make_block_cost(m.params, Loss::log, data.data(), data.size()));
         ASSERT_TRUE(plain->Evaluate(p0, r0.data(), nullptr));
         double ms = 0;
         for (std::size_t i = 0; i < r0.size(); ++i) ms += std::pow(r0[i] / data[i / 3].sw, 2);
         robust = {Robust::Kind::cauchy, 0.5 * std::sqrt(ms / static_cast<double>(r0.size()))};
       }
-      std::unique_ptr<ceres::CostFunction> dense(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust));
-      std::unique_ptr<ceres::CostFunction> comp(make_block_cost(m.params, Loss::log, data.data(), data.size(), robust, true));
+      std::unique_ptr<ceres::CostFunction> dense(
+          make_block_cost(m.params, Loss::log, data.data(), data.size(), robust));
+      std::unique_ptr<ceres::CostFunction> comp(
+          make_block_cost(m.params, Loss::log, data.data(), data.size(), robust, true));
       ASSERT_EQ(comp->num_residuals(), kParams + 1);
       std::vector<double> x = pack(m.params);
       for (double& v : x) v *= 1.05;
       const double* params[] = {x.data()};
       const std::size_t nd = 3 * data.size();
-      std::vector<double> rd(nd), jd(nd * kParams), rc(kParams + 1), jc((kParams + 1) * kParams), rc0(kParams + 1);
+      std::vector<double> rd(nd), jd(nd * kParams), rc(kParams + 1), jc((kParams + 1) * kParams),
+          rc0(kParams + 1);
       double* jds[] = {jd.data()};
       double* jcs[] = {jc.data()};
       ASSERT_TRUE(dense->Evaluate(params, rd.data(), jds));
@@ -140,17 +150,20 @@ TEST(BlockResidual, CompressedFormKeepsCostGradientAndNormalMatrix) {
       EXPECT_NEAR(sq(rc0), sq(rd), 1e-12 * sq(rd)) << js;
       double scale = 0;
       for (int u = 0; u < kParams; ++u)
-        for (std::size_t i = 0; i < nd; ++i) scale = std::max(scale, jd[i * kParams + u] * jd[i * kParams + u]);
+        for (std::size_t i = 0; i < nd; ++i)
+          scale = std::max(scale, jd[i * kParams + u] * jd[i * kParams + u]);
       for (int u = 0; u < kParams; ++u) {
         double gd = 0, gc = 0;
         for (std::size_t i = 0; i < nd; ++i) gd += jd[i * kParams + u] * rd[i];
         for (int i = 0; i <= kParams; ++i) gc += jc[i * kParams + u] * rc[i];
-        EXPECT_NEAR(gc, gd, 1e-9 * std::sqrt(scale * sq(rd))) << js << " gradient " << parameter_names()[u];
+        EXPECT_NEAR(gc, gd, 1e-9 * std::sqrt(scale * sq(rd)))
+            << js << " gradient " << parameter_names()[u];
         for (int v = 0; v < kParams; ++v) {
           double ad = 0, ac = 0;
           for (std::size_t i = 0; i < nd; ++i) ad += jd[i * kParams + u] * jd[i * kParams + v];
           for (int i = 0; i <= kParams; ++i) ac += jc[i * kParams + u] * jc[i * kParams + v];
-          EXPECT_NEAR(ac, ad, 1e-9 * scale * static_cast<double>(nd)) << js << " J^T J " << u << "," << v;
+          EXPECT_NEAR(ac, ad, 1e-9 * scale * static_cast<double>(nd))
+              << js << " J^T J " << u << "," << v;
         }
       }
     }
@@ -167,7 +180,8 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
   std::vector<double> x = pack(m.params);
   for (double& v : x) v *= 1.1;
   const double* params[] = {x.data()};
-  std::unique_ptr<ceres::CostFunction> plain(make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size()));
+  std::unique_ptr<ceres::CostFunction> plain(
+      make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size()));
   std::vector<double> r(3 * data.size()), rr(3 * data.size()), u(3 * data.size());
   ASSERT_TRUE(plain->Evaluate(params, r.data(), nullptr));
   double rms = 0;
@@ -177,12 +191,14 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
   }
   rms = std::sqrt(rms / static_cast<double>(r.size()));
   const double a = 0.5 * rms;  // a scale inside the residuals' range, so both regimes occur
-  const std::pair<Robust::Kind, ceres::LossFunction*> kinds[] = {{Robust::Kind::huber, new ceres::HuberLoss(a)},
-                                                                  {Robust::Kind::cauchy, new ceres::CauchyLoss(a)},
-                                                                  {Robust::Kind::soft_l1, new ceres::SoftLOneLoss(a)}};
+  const std::pair<Robust::Kind, ceres::LossFunction*> kinds[] = {
+      {Robust::Kind::huber, new ceres::HuberLoss(a)},
+      {Robust::Kind::cauchy, new ceres::CauchyLoss(a)},
+      {Robust::Kind::soft_l1, new ceres::SoftLOneLoss(a)}};
   for (const auto& [kind, loss] : kinds) {
     std::unique_ptr<ceres::LossFunction> rho(loss);
-    std::unique_ptr<ceres::CostFunction> cf(make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size(), {kind, a}));
+    std::unique_ptr<ceres::CostFunction> cf(
+        make_block_cost(m.params, Loss::ngan_l2, data.data(), data.size(), {kind, a}));
     ASSERT_TRUE(cf->Evaluate(params, rr.data(), nullptr));
     double want = 0, got = 0;
     int outside = 0;
@@ -219,8 +235,9 @@ TEST(BlockResidual, RobustLossActsOnEveryResidual) {
           continue;
         }
         const double fd = (rp[i] - rm[i]) / (2 * h), an = jac[i * kParams + k];
-        EXPECT_NEAR(an, fd, 1e-6 * std::max(std::abs(fd), 1e-3)) << "robust " << static_cast<int>(kind) << " row " << i
-                                                                  << " parameter " << parameter_names()[k];
+        EXPECT_NEAR(an, fd, 1e-6 * std::max(std::abs(fd), 1e-3))
+            << "robust " << static_cast<int>(kind) << " row " << i << " parameter "
+            << parameter_names()[k];
       }
     }
     EXPECT_LT(near_kink, 10 * kParams);  // (row, parameter) pairs skipped
@@ -235,7 +252,8 @@ TEST(NaiveResidual, JacobianMatchesNumericDifferentiation) {
   for (const auto& d : data) {
     std::unique_ptr<ceres::CostFunction> cf(make_naive_cost(m.params, Loss::log, d));
     ceres::NumericDiffOptions nd;
-    const ceres::GradientChecker checker(cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+    const ceres::GradientChecker checker(
+        cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
     ceres::GradientChecker::ProbeResults res;
     EXPECT_TRUE(checker.Probe(params, 1e-5, &res)) << res.error_log;
   }

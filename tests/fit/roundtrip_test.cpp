@@ -46,7 +46,8 @@ void round_trip(const std::string& json, const std::string& grid, std::uint64_t 
     ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
     const double s = r.sigma[name].get<double>();
     max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
-    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << json << " " << name;  // determined by the data
+    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k])))
+        << json << " " << name;  // determined by the data
     EXPECT_NEAR(got[k], want[k], z * s)
         << json << " on " << grid << ": " << name << " sigma " << s << ", k " << z;
   }
@@ -97,14 +98,14 @@ TEST(FitRoundTrip, Lambert) {
 
 TEST(FitOptions, RobustScaleMustBePositive) {
   const Material m = test_support::material(R"({"model":"lambert","kd":0.5})");
-  measured::Table t = measured::measure(AnalyticBrdf(m), measured::parse_grid("astm-like"), "lambert");
+  measured::Table t =
+      measured::measure(AnalyticBrdf(m), measured::parse_grid("astm-like"), "lambert");
   FitOptions o;
   o.robust = {Robust::Kind::huber, 0};
   EXPECT_THROW(fit::fit(t, m, o), std::invalid_argument);
   o.robust = {Robust::Kind::cauchy, std::nan("")};
   EXPECT_THROW(fit::fit(t, m, o), std::invalid_argument);
 }
-
 
 // A robust loss acts on single residuals: with 3% of the samples corrupted (x4, as from
 // specks or interreflections), the Cauchy fit stays near the truth where the plain fit is
@@ -126,7 +127,8 @@ TEST(FitRoundTrip, RobustLossResistsOutliers) {
   templ.params.alpha_x = templ.params.alpha_y = 0.3;
   FitOptions o;
   const FitResult plain = fit::fit(data, templ, o);
-  o.robust = {Robust::Kind::cauchy, 3 * clean.log};  // in the loss's units: 3x the clean RMS difference
+  o.robust = {Robust::Kind::cauchy,
+              3 * clean.log};  // in the loss's units: 3x the clean RMS difference
   const FitResult robust = fit::fit(data, templ, o);
   auto err = [&](const FitResult& r) {
     double e = std::abs(r.material.params.alpha_x / 0.15 - 1);
@@ -136,8 +138,8 @@ TEST(FitRoundTrip, RobustLossResistsOutliers) {
     return e;
   };
   EXPECT_LT(err(robust), 0.02) << "robust alpha " << robust.material.params.alpha_x;
-  EXPECT_GT(err(plain), 4 * err(robust)) << "plain alpha " << plain.material.params.alpha_x << ", robust "
-                                         << robust.material.params.alpha_x;
+  EXPECT_GT(err(plain), 4 * err(robust)) << "plain alpha " << plain.material.params.alpha_x
+                                         << ", robust " << robust.material.params.alpha_x;
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ TEST(FresnelConductor, AluminiumDipsBelowNormalIncidenceBeforeGrazing) {
   const brdfkit::NkSample s = brdfkit::nk_at(table, 550);
   const double f0 = fresnel_conductor(1.0, s.n, s.k);
   double lowest = 1;
-  for (int i = 0; i < 900; ++i) lowest = std::min(lowest, fresnel_conductor(std::cos(i / 10.0 * M_PI / 180), s.n, s.k));
+  for (int i = 0; i < 900; ++i)
+    lowest = std::min(lowest, fresnel_conductor(std::cos(i / 10.0 * M_PI / 180), s.n, s.k));
   EXPECT_LT(lowest, f0 - 0.01);
   EXPECT_DOUBLE_EQ(fresnel_conductor(0.0, s.n, s.k), 1.0);
 }
@@ -79,7 +80,8 @@ TEST(FresnelConductor, FloatAgreesWithDouble) {
     const brdfkit::NkSample s = brdfkit::nk_at(table, lambda);
     for (int i = 0; i <= 1000; ++i) {
       const double c = i / 1000.0;
-      const float f = fresnel_conductor(static_cast<float>(c), static_cast<float>(s.n), static_cast<float>(s.k));
+      const float f = fresnel_conductor(static_cast<float>(c), static_cast<float>(s.n),
+                                        static_cast<float>(s.k));
       EXPECT_NEAR(f, fresnel_conductor(c, s.n, s.k), 2e-6) << lambda << " " << c;
     }
   }

@@ -25,7 +25,9 @@ long double reference(long double cos_i, long double eta) {
   return (rs * rs + rp * rp) / 2;
 }
 
-double deg(double d) { return d * M_PI / 180; }
+double deg(double d) {
+  return d * M_PI / 180;
+}
 
 TEST(FresnelDielectric, MatchesAmplitudeFormulasFromBothSides) {
   for (double eta : {1.5, 1 / 1.5, 1.33, 2.4, 1.05, 0.5, 3.0})
@@ -54,8 +56,8 @@ TEST(FresnelDielectric, GlassFromAir) {
   const double eta = 1.5;
   EXPECT_DOUBLE_EQ(fresnel_dielectric(1.0, eta), 0.04);
   // 45 deg: HyperPhysics amplitudes rs = -0.30334, rp = 0.09201 (5 digits).
-  EXPECT_NEAR(fresnel_dielectric(std::cos(deg(45)), eta), (0.30334 * 0.30334 + 0.09201 * 0.09201) / 2,
-              2e-5);
+  EXPECT_NEAR(fresnel_dielectric(std::cos(deg(45)), eta),
+              (0.30334 * 0.30334 + 0.09201 * 0.09201) / 2, 2e-5);
   // Brewster angle tan(theta_B) = eta: rp = 0 and rs = (1 - eta^2) / (1 + eta^2).
   const double cb = std::cos(std::atan(eta));
   const double rs = (1 - eta * eta) / (1 + eta * eta);

@@ -22,7 +22,8 @@ TEST(FloatExp, WithinTwoUlpOfCorrectlyRounded) {
 TEST(FloatExp, FlushesUnderflowAndHandlesSpecialValues) {
   EXPECT_EQ(math::exp(-90.0f), 0.0f);
   EXPECT_EQ(math::exp(-std::numeric_limits<float>::infinity()), 0.0f);
-  EXPECT_EQ(math::exp(std::numeric_limits<float>::infinity()), std::numeric_limits<float>::infinity());
+  EXPECT_EQ(math::exp(std::numeric_limits<float>::infinity()),
+            std::numeric_limits<float>::infinity());
   EXPECT_EQ(math::exp(89.0f), std::numeric_limits<float>::infinity());
   EXPECT_TRUE(std::isnan(math::exp(std::numeric_limits<float>::quiet_NaN())));
   EXPECT_EQ(math::exp(0.0f), 1.0f);

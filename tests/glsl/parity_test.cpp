@@ -48,7 +48,8 @@ std::vector<Pair> make_pairs(double alpha) {
   std::vector<Pair> out;
   auto push = [&](const glm::dvec3& wi, const glm::dvec3& wo) {
     if (wi.z <= 0 || wo.z <= 0) return;
-    out.push_back({{float(wi.x), float(wi.y), float(wi.z)}, {float(wo.x), float(wo.y), float(wo.z)}});
+    out.push_back(
+        {{float(wi.x), float(wi.y), float(wi.z)}, {float(wo.x), float(wo.y), float(wo.z)}});
   };
   const double thetas[] = {0.0, 0.2, 0.6, 1.0, 1.3, 1.5, 1.56, 1.5699};
   for (double ti : thetas)
@@ -62,14 +63,16 @@ std::vector<Pair> make_pairs(double alpha) {
         const glm::dvec3 a = spherical_direction(ta, 0.4), b = spherical_direction(tb, 2.0);
         const glm::dvec3& wi = swap ? b : a;
         const glm::dvec3& wo = swap ? a : b;
-        out.push_back({{float(wi.x), float(wi.y), float(wi.z)}, {float(wo.x), float(wo.y), float(wo.z)}});
+        out.push_back(
+            {{float(wi.x), float(wi.y), float(wi.z)}, {float(wo.x), float(wo.y), float(wo.z)}});
       }
   montecarlo::Pcg32 rng(7, 11);
   for (int i = 0; i < 1500; ++i) {
     const double t = 3.0 * rng.next_double();  // tan(theta_h) / alpha up to 3
     const double th = std::atan(alpha * t), ph = 6.283185307 * rng.next_double();
     const glm::dvec3 h = spherical_direction(th, ph);
-    const glm::dvec3 wi = spherical_direction(std::acos(std::min(1.0, rng.next_double())) * 0.999, 6.283185307 * rng.next_double());
+    const glm::dvec3 wi = spherical_direction(std::acos(std::min(1.0, rng.next_double())) * 0.999,
+                                              6.283185307 * rng.next_double());
     push(wi, reflect_about(wi, h));
   }
   return out;
@@ -581,10 +584,12 @@ TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {
   const auto pairs = make_pairs(0.3);
   // a right-handed world frame T = x, B = z, N = T x B = -y
   const std::string expr = "vec4(" + entry_point(m) +
-                           "_world(vec3(wi.x, -wi.z, wi.y), vec3(wo.x, -wo.z, wo.y), vec3(0.0, -1.0, 0.0), vec3(1.0, 0.0, 0.0), "
+                           "_world(vec3(wi.x, -wi.z, wi.y), vec3(wo.x, -wo.z, wo.y), vec3(0.0, "
+                           "-1.0, 0.0), vec3(1.0, 0.0, 0.0), "
                            "vec3(0.0, 0.0, 1.0)), 1.0)";
   const auto world = evaluate_pairs("#version 330 core", lib, expr, pairs);
-  const auto local = evaluate_pairs("#version 330 core", lib, "vec4(" + entry_point(m) + "(wi, wo), 1.0)", pairs);
+  const auto local =
+      evaluate_pairs("#version 330 core", lib, "vec4(" + entry_point(m) + "(wi, wo), 1.0)", pairs);
   for (std::size_t i = 0; i < world.size(); ++i)
     ASSERT_NEAR(world[i], local[i], 1e-5 * std::abs(local[i]) + 1e-6) << i;
 }
@@ -594,7 +599,8 @@ TEST_F(GlParity, WorldWrapperMatchesLocalFrame) {
 namespace {
 // The wide sweep (ctest -L wide): thirteen alphas from 0.01 to 1, every target.
 TEST_F(GlParity, DISABLED_WideAlphaSweep) {
-  const std::vector<double> alphas = {0.01, 0.015, 0.02, 0.03, 0.05, 0.07, 0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 1.0};
+  const std::vector<double> alphas = {0.01, 0.015, 0.02, 0.03, 0.05, 0.07, 0.1,
+                                      0.15, 0.2,   0.3,  0.5,  0.7,  1.0};
   run_parity(GlContext::Api::gl45_core, Target::glsl330, alphas, alphas);
   run_parity(GlContext::Api::gl45_core, Target::glsl450, alphas, alphas);
   run_parity(GlContext::Api::gles32, Target::es300, alphas, alphas);

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "brdfkit/glsl/codegen.hpp"
-#include "variants.hpp"
 #include "temp.hpp"
+#include "variants.hpp"
 
 namespace {
 
@@ -23,9 +23,11 @@ struct ToolRun {
 };
 
 ToolRun validate(const std::string& source, const std::string& args, const std::string& name) {
-  const auto file = brdfkit::test_support::temp_path(name + ".frag"), log = brdfkit::test_support::temp_path(name + ".log");
+  const auto file = brdfkit::test_support::temp_path(name + ".frag"),
+             log = brdfkit::test_support::temp_path(name + ".log");
   std::ofstream(file) << source;
-  const std::string cmd = std::string(GLSLANG_VALIDATOR) + " " + args + " " + file.string() + " > " + log.string() + " 2>&1";
+  const std::string cmd = std::string(GLSLANG_VALIDATOR) + " " + args + " " + file.string() +
+                          " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::ifstream in(log);
   std::stringstream s;
@@ -35,10 +37,13 @@ ToolRun validate(const std::string& source, const std::string& args, const std::
 
 // A fragment stage that calls every entry point, for linking and SPIR-V.
 std::string with_main(const std::string& lib, const std::vector<Material>& mats) {
-  std::string s = lib + "\nlayout(location = 0) out vec4 bk_out;\nvoid main() {\n  vec3 f = vec3(0.0);\n";
+  std::string s =
+      lib + "\nlayout(location = 0) out vec4 bk_out;\nvoid main() {\n  vec3 f = vec3(0.0);\n";
   for (const auto& m : mats)
-    s += "  f += " + entry_point(m) + "(vec3(0.0, 0.6, 0.8), vec3(0.6, 0.0, 0.8)) + " + entry_point(m) +
-         "_world(vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0));\n";
+    s += "  f += " + entry_point(m) + "(vec3(0.0, 0.6, 0.8), vec3(0.6, 0.0, 0.8)) + " +
+         entry_point(m) +
+         "_world(vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, 1.0), vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, "
+         "0.0), vec3(0.0, 1.0, 0.0));\n";
   return s + "  bk_out = vec4(f, 1.0);\n}\n";
 }
 
@@ -66,38 +71,50 @@ TEST(GlslValidation, Vulkan450UniformsCompileToSpirv) {
   Options o;
   o.target = Target::glsl450;
   o.interface = Interface::uniforms;
-  const ToolRun r = validate(with_main(generate_library(mats, o), mats), "-V -o /dev/null", "bk_vk");
+  const ToolRun r =
+      validate(with_main(generate_library(mats, o), mats), "-V -o /dev/null", "bk_vk");
   EXPECT_EQ(r.rc, 0) << r.out;
 }
 
 TEST(GlslValidation, ReflectionShowsTheStd140Block) {
-  const Material m = parse_material(R"({"name":"gold","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
-    "masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.2,0.4,1.3],"k":[3.2,2.5,1.9]},"kd":0.1})", "g.json");
+  const Material m = parse_material(
+      R"({"name":"gold","model":"cook_torrance","distribution":"beckmann","alpha":0.25,
+    "masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.2,0.4,1.3],"k":[3.2,2.5,1.9]},"kd":0.1})",
+      "g.json");
   Options o;
   o.interface = Interface::uniforms;
   const ToolRun r = validate(with_main(generate_library({m}, o), {m}), "-l -q", "bk_reflect");
   ASSERT_EQ(r.rc, 0) << r.out;
   // kd, ks, alpha, eta, k: five vec4 at std140 offsets 0, 16, 32, 48, 64; 80 bytes in all
-  EXPECT_NE(r.out.find("bk_gold_block: offset -1, type ffffffff, size 80,"), std::string::npos) << r.out;
-  const std::pair<const char*, int> members[] = {{"kd", 0}, {"ks", 16}, {"alpha", 32}, {"eta", 48}, {"k", 64}};
+  EXPECT_NE(r.out.find("bk_gold_block: offset -1, type ffffffff, size 80,"), std::string::npos)
+      << r.out;
+  const std::pair<const char*, int> members[] = {
+      {"kd", 0}, {"ks", 16}, {"alpha", 32}, {"eta", 48}, {"k", 64}};
   for (const auto& [member, offset] : members) {
-    const std::string line = std::string("bk_gold_block.") + member + ": offset " + std::to_string(offset) + ", type 8b52,";
-    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;  // 8b52 = GL_FLOAT_VEC4
+    const std::string line = std::string("bk_gold_block.") + member + ": offset " +
+                             std::to_string(offset) + ", type 8b52,";
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n"
+                                                   << r.out;  // 8b52 = GL_FLOAT_VEC4
   }
   EXPECT_EQ(uniform_block(m).size(), 20u);
 }
 
 TEST(GlslCodegen, EmitsOnlyWhatTheMaterialUses) {
-  const Material schlick = parse_material(R"({"name":"s","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
-    "masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0})", "s.json");
+  const Material schlick =
+      parse_material(R"({"name":"s","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
+    "masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0})",
+                     "s.json");
   const std::string lib = generate_library({schlick}, Options{});
-  for (const char* absent : {"bk_lambert", "0.318309886;", "bk_fresnel_dielectric", "bk_fresnel_conductor", "bk_smith", "bk_erfc",
-                             "bk_gaussian_d", "pow("})
+  for (const char* absent :
+       {"bk_lambert", "0.318309886;", "bk_fresnel_dielectric", "bk_fresnel_conductor", "bk_smith",
+        "bk_erfc", "bk_gaussian_d", "pow("})
     EXPECT_EQ(lib.find(absent), std::string::npos) << absent;
   EXPECT_NE(lib.find("bk_fresnel_schlick"), std::string::npos);
   EXPECT_NE(lib.find("bk_v_cavity_g"), std::string::npos);
-  const Material rational = parse_material(R"({"name":"r","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
-    "masking":"smith_separable","smith_form":"rational","fresnel":{"type":"dielectric","eta":1.5},"kd":0.5})", "r.json");
+  const Material rational =
+      parse_material(R"({"name":"r","model":"cook_torrance","distribution":"beckmann","alpha":0.2,
+    "masking":"smith_separable","smith_form":"rational","fresnel":{"type":"dielectric","eta":1.5},"kd":0.5})",
+                     "r.json");
   const std::string lr = generate_library({rational}, Options{});
   EXPECT_EQ(lr.find("bk_erfc"), std::string::npos);  // the rational Smith needs no erf
   EXPECT_NE(lr.find("bk_beckmann_lambda_rational_a"), std::string::npos);
@@ -126,10 +143,14 @@ TEST(BrdfExplorer, ValidAsGlslAndAsGlslEs) {
       if (kind == "float") uniforms += "uniform float " + name + ";\n";
       if (kind == "color") uniforms += "uniform vec3 " + name + ";\n";
     }
-    const std::string main = "\nout vec4 o;\nvoid main() { o = vec4(BRDF(vec3(0.0, 0.6, 0.8), vec3(0.6, 0.0, 0.8), vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0)), 1.0); }\n";
-    const ToolRun es = validate("#version 300 es\nprecision highp float;\n" + uniforms + shader + main, "-l", "bk_brdf_es");
+    const std::string main =
+        "\nout vec4 o;\nvoid main() { o = vec4(BRDF(vec3(0.0, 0.6, 0.8), vec3(0.6, 0.0, 0.8), "
+        "vec3(0.0, 0.0, 1.0), vec3(1.0, 0.0, 0.0), vec3(0.0, 1.0, 0.0)), 1.0); }\n";
+    const ToolRun es = validate(
+        "#version 300 es\nprecision highp float;\n" + uniforms + shader + main, "-l", "bk_brdf_es");
     EXPECT_EQ(es.rc, 0) << m.name << "\n" << es.out;
-    const ToolRun core = validate("#version 330 core\n" + uniforms + shader + main, "-l", "bk_brdf_330");
+    const ToolRun core =
+        validate("#version 330 core\n" + uniforms + shader + main, "-l", "bk_brdf_330");
     EXPECT_EQ(core.rc, 0) << m.name << "\n" << core.out;
   }
 }

@@ -15,24 +15,30 @@ inline std::vector<Material> glsl_variants(const std::vector<double>& alphas) {
     for (const char* dist : {"beckmann", "gaussian"})
       for (const char* mask : {"v_cavity", "smith_separable", "smith_correlated"})
         for (const char* form : {"exact", "rational"})
-          for (const char* fres : {R"({"type":"dielectric","eta":[1.5,1.4,1.33]})",
-                                   R"({"type":"conductor","eta":[0.22,0.43,1.33],"k":[3.2,2.46,1.87]})",
-                                   R"({"type":"schlick","f0":[0.04,0.5,0.9],"cosine":"h_dot_wi"})",
-                                   R"({"type":"schlick","f0":0.04,"cosine":"n_dot_wo"})", R"({"type":"none"})"}) {
+          for (const char* fres :
+               {R"({"type":"dielectric","eta":[1.5,1.4,1.33]})",
+                R"({"type":"conductor","eta":[0.22,0.43,1.33],"k":[3.2,2.46,1.87]})",
+                R"({"type":"schlick","f0":[0.04,0.5,0.9],"cosine":"h_dot_wi"})",
+                R"({"type":"schlick","f0":0.04,"cosine":"n_dot_wo"})", R"({"type":"none"})"}) {
             if (std::string(mask) == "v_cavity" && std::string(form) == "rational") continue;
             const bool aniso = std::string(dist) == "beckmann" && n % 3 == 0;
-            std::string j = std::string(R"({"name":"v)") + std::to_string(n++) + R"(","model":"cook_torrance","distribution":")" +
-                            dist + "\",";
-            j += aniso ? R"("alpha_x":)" + std::to_string(alpha) + R"(,"alpha_y":)" + std::to_string(alpha * 0.4) + ","
+            std::string j = std::string(R"({"name":"v)") + std::to_string(n++) +
+                            R"(","model":"cook_torrance","distribution":")" + dist + "\",";
+            j += aniso ? R"("alpha_x":)" + std::to_string(alpha) + R"(,"alpha_y":)" +
+                             std::to_string(alpha * 0.4) + ","
                        : R"("alpha":)" + std::to_string(alpha) + ",";
             j += std::string(R"("masking":")") + mask + "\",";
-            if (std::string(mask) != "v_cavity") j += std::string(R"("smith_form":")") + form + "\",";
+            if (std::string(mask) != "v_cavity")
+              j += std::string(R"("smith_form":")") + form + "\",";
             j += std::string(R"("fresnel":)") + fres + R"(,"kd":[0.3,0.2,0.1],"ks":[0.7,0.8,0.9]})";
             if (n % 7 == 0) j.insert(j.size() - 1, R"(,"denominator":"pi")");
             out.push_back(parse_material(j, "variant.json"));
           }
-  out.push_back(parse_material(R"({"name":"lambert","model":"lambert","kd":[0.2,0.5,0.8]})", "lambert.json"));
-  out.push_back(parse_material(R"({"name":"specular_only","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0})", "spec.json"));
+  out.push_back(
+      parse_material(R"({"name":"lambert","model":"lambert","kd":[0.2,0.5,0.8]})", "lambert.json"));
+  out.push_back(parse_material(
+      R"({"name":"specular_only","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0})",
+      "spec.json"));
   return out;
 }
 

@@ -63,8 +63,10 @@ TEST(MeasuredChecks, EnergyRejectsAnExcessInAGlossyPeak) {
 }
 
 TEST(MeasuredChecks, ReciprocityOnMatchedPairsRejectsTheNotesSchlick) {
-  const std::string base = R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","kd":0.2,"fresnel":{"type":"schlick","f0":0.04,"cosine":)";
-  const AnalyticBrdf notes(material(base + R"("n_dot_wo"}})")), physical(material(base + R"("h_dot_wi"}})"));
+  const std::string base =
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","kd":0.2,"fresnel":{"type":"schlick","f0":0.04,"cosine":)";
+  const AnalyticBrdf notes(material(base + R"("n_dot_wo"}})")),
+      physical(material(base + R"("h_dot_wi"}})"));
   const GonioOptions o = parse_grid("astm-like");
   const auto rn = check_table(measure(notes, o, "notes"), TableCheckOptions{});
   const auto rp = check_table(measure(physical, o, "physical"), TableCheckOptions{});
@@ -73,17 +75,22 @@ TEST(MeasuredChecks, ReciprocityOnMatchedPairsRejectsTheNotesSchlick) {
 }
 
 TEST(MeasuredChecks, MerlEnergyByMonteCarlo) {
-  const AnalyticBrdf pi(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.05,"masking":"v_cavity","fresnel":{"type":"none"},"denominator":"pi"})"));
-  const AnalyticBrdf four(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"v_cavity","fresnel":{"type":"none"}})"));
+  const AnalyticBrdf pi(material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.05,"masking":"v_cavity","fresnel":{"type":"none"},"denominator":"pi"})"));
+  const AnalyticBrdf four(material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"v_cavity","fresnel":{"type":"none"}})"));
   TableCheckOptions o;
   o.mc.albedo_sigma = 2e-3;
   o.mc.energy_theta_deg = {0, 30, 60};
-  EXPECT_FALSE(find(check_merl(MerlBrdf(measure_merl(pi, GonioOptions{}), "pi"), o), "energy").passed);
-  EXPECT_TRUE(find(check_merl(MerlBrdf(measure_merl(four, GonioOptions{}), "four"), o), "energy").passed);
+  EXPECT_FALSE(
+      find(check_merl(MerlBrdf(measure_merl(pi, GonioOptions{}), "pi"), o), "energy").passed);
+  EXPECT_TRUE(
+      find(check_merl(MerlBrdf(measure_merl(four, GonioOptions{}), "four"), o), "energy").passed);
 }
 
 TEST(MeasuredChecks, NegativeMeasurementsAreReported) {
-  Table t = measure(AnalyticBrdf(material(R"({"model":"lambert","kd":0.5})")), parse_grid("random:100"), "neg");
+  Table t = measure(AnalyticBrdf(material(R"({"model":"lambert","kd":0.5})")),
+                    parse_grid("random:100"), "neg");
   t.samples[7].value = {0.1, -0.01, 0.1};
   const auto r = check_table(t, TableCheckOptions{});
   EXPECT_FALSE(find(r, "finite_nonnegative").passed);

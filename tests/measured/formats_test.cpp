@@ -17,10 +17,16 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::measured;
 
-std::filesystem::path tmp(const std::string& name) { return brdfkit::test_support::temp_path(name); }
-std::string data(const std::string& f) { return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f; }
+std::filesystem::path tmp(const std::string& name) {
+  return brdfkit::test_support::temp_path(name);
+}
+std::string data(const std::string& f) {
+  return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f;
+}
 
-void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
+void write_text(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream(p) << s;
+}
 
 template <class F>
 void expect_error(F&& read, const std::string& needle) {
@@ -74,7 +80,8 @@ TEST(Astm, RejectsBadFilesNamingTheLine) {
 }
 
 TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
-  const AnalyticBrdf f(test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+  const AnalyticBrdf f(
+      test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
     "masking":"v_cavity","fresnel":{"type":"schlick","f0":0.04},"kd":0.3})"));
   GonioOptions o = parse_grid("random:500");
   o.missing = 0.1;
@@ -85,7 +92,8 @@ TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     EXPECT_EQ(back.samples[i].valid, t.samples[i].valid);
     if (t.samples[i].valid) {
-      EXPECT_NEAR(back.samples[i].value.x, t.samples[i].value.x, 1e-9 * t.samples[i].value.x + 1e-15);
+      EXPECT_NEAR(back.samples[i].value.x, t.samples[i].value.x,
+                  1e-9 * t.samples[i].value.x + 1e-15);
     }
     EXPECT_NEAR(back.samples[i].wo.z, t.samples[i].wo.z, 1e-9);
   }
@@ -168,7 +176,8 @@ TEST(Alta, ReadsTheRetroReflectorsAndTheMerlSlice) {
   double best = 0;
   Vec3<double> at;
   for (const auto& s : gray.samples)
-    if (std::abs(s.wi.z - std::cos(15 * M_PI / 180)) < 1e-9 && s.value.x > best) best = s.value.x, at = s.wo;
+    if (std::abs(s.wi.z - std::cos(15 * M_PI / 180)) < 1e-9 && s.value.x > best)
+      best = s.value.x, at = s.wo;
   EXPECT_NEAR(at.z, std::cos(15 * M_PI / 180), 1e-6);
   const Table felt = read_alta(data("pink-felt-1d.alta"));
   EXPECT_EQ(felt.samples.size(), 90u);

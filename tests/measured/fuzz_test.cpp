@@ -26,14 +26,27 @@ std::string slurp(const std::filesystem::path& p) {
 
 std::string mutate(std::string s, std::mt19937_64& rng) {
   std::uniform_int_distribution<int> kind(0, 4);
-  auto pos = [&] { return std::uniform_int_distribution<std::size_t>(0, s.empty() ? 0 : s.size() - 1)(rng); };
+  auto pos = [&] {
+    return std::uniform_int_distribution<std::size_t>(0, s.empty() ? 0 : s.size() - 1)(rng);
+  };
   const int n = 1 + static_cast<int>(rng() % 4);
   for (int k = 0; k < n && !s.empty(); ++k) switch (kind(rng)) {
-      case 0: s.resize(pos()); break;                                           // truncate
-      case 1: s[pos()] = static_cast<char>(rng()); break;                       // flip a byte
-      case 2: s.insert(pos(), std::string(1 + rng() % 8, static_cast<char>(rng()))); break;  // insert garbage
-      case 3: s.insert(pos(), "-1e999,nan,inf,  ,\n"); break;                  // hostile tokens
-      default: { const std::size_t a = pos(); s.erase(a, std::min<std::size_t>(s.size() - a, 1 + rng() % 64)); }
+      case 0:
+        s.resize(pos());
+        break;  // truncate
+      case 1:
+        s[pos()] = static_cast<char>(rng());
+        break;  // flip a byte
+      case 2:
+        s.insert(pos(), std::string(1 + rng() % 8, static_cast<char>(rng())));
+        break;  // insert garbage
+      case 3:
+        s.insert(pos(), "-1e999,nan,inf,  ,\n");
+        break;  // hostile tokens
+      default: {
+        const std::size_t a = pos();
+        s.erase(a, std::min<std::size_t>(s.size() - a, 1 + rng() % 64));
+      }
     }
   return s;
 }

@@ -18,7 +18,9 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::measured;
 
-std::filesystem::path tmp(const std::string& name) { return brdfkit::test_support::temp_path(name); }
+std::filesystem::path tmp(const std::string& name) {
+  return brdfkit::test_support::temp_path(name);
+}
 
 TEST(MerlHalfDiff, RoundTripsRandomPairs) {
   std::mt19937_64 rng(1);
@@ -65,7 +67,8 @@ TEST(MerlFile, ExactLayoutAndRoundTrip) {
 }
 
 TEST(MerlLookup, BinCentresAndInterpolation) {
-  const AnalyticBrdf f(test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+  const AnalyticBrdf f(
+      test_support::material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
     "masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.2})"));
   const Merl m = measure_merl(f, GonioOptions{});
   for (int i : {3, 40, 80})
@@ -104,7 +107,9 @@ void expect_input_error(const std::filesystem::path& p, const std::string& needl
 
 TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   const auto good = tmp("good.binary");
-  measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")), GonioOptions{}).write(good);
+  measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")),
+               GonioOptions{})
+      .write(good);
   std::string bytes;
   {
     std::ifstream in(good, std::ios::binary);

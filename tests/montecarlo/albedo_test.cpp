@@ -21,7 +21,8 @@ double reference_albedo(const Brdf& f, const Vec3<double>& wo, double alpha) {
         const Vec3<double> wi(std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t));
         return f.eval(wi, wo).x * wi.z;
       },
-      1e-9, {to - 4 * alpha, to - 2 * alpha, to - alpha, to, to + alpha, to + 2 * alpha, to + 4 * alpha});
+      1e-9,
+      {to - 4 * alpha, to - 2 * alpha, to - alpha, to, to + alpha, to + 2 * alpha, to + 4 * alpha});
 }
 
 TEST(DirectionalAlbedo, BeckmannSmithAgreesWithIndependentQuadrature) {
@@ -29,22 +30,26 @@ TEST(DirectionalAlbedo, BeckmannSmithAgreesWithIndependentQuadrature) {
     for (double alpha : {0.1, 0.3, 0.7})
       for (double theta_deg : {0.0, 30.0, 60.0, 80.0}) {
         const AnalyticBrdf f(brdfkit::test_support::material(
-            std::string(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)") + std::to_string(alpha) +
-            R"(,"masking":")" + masking + R"(","fresnel":{"type":"none"}})"));
+            std::string(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)") +
+            std::to_string(alpha) + R"(,"masking":")" + masking +
+            R"(","fresnel":{"type":"none"}})"));
         const double t = theta_deg * M_PI / 180;
         const Vec3<double> wo(std::sin(t), 0, std::cos(t));
         const double ref = reference_albedo(f, wo, alpha);
         const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(f, wo, alpha);
         const montecarlo::RgbEstimate mc = montecarlo::adaptive_albedo(f, wo, 2e-5, 7);
-        EXPECT_NEAR(q.value.x, ref, 1e-6) << masking << " alpha " << alpha << " theta " << theta_deg;
-        EXPECT_NEAR(mc.value.x, ref, 1e-4) << masking << " alpha " << alpha << " theta " << theta_deg;
+        EXPECT_NEAR(q.value.x, ref, 1e-6)
+            << masking << " alpha " << alpha << " theta " << theta_deg;
+        EXPECT_NEAR(mc.value.x, ref, 1e-4)
+            << masking << " alpha " << alpha << " theta " << theta_deg;
         EXPECT_NEAR(mc.value.x, ref, 5 * mc.std_error.x + 1e-7) << "sigma " << mc.std_error.x;
         EXPECT_LE(ref, 1.0 + 1e-8);
       }
 }
 
 TEST(DirectionalAlbedo, LambertIsItsAlbedo) {
-  const AnalyticBrdf f(brdfkit::test_support::material(R"({"model":"lambert","kd":[0.2,0.5,0.9]})"));
+  const AnalyticBrdf f(
+      brdfkit::test_support::material(R"({"model":"lambert","kd":[0.2,0.5,0.9]})"));
   for (double t : {0.0, 0.7, 1.4}) {
     const Vec3<double> wo(std::sin(t), 0, std::cos(t));
     const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(f, wo, 1.0);

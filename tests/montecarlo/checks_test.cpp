@@ -40,9 +40,11 @@ TEST(SampleWeightCheck, RejectsAWrongWeight) {
 }
 
 TEST(ReciprocityCheck, RejectsTheCourseNotesSchlickAtNDotWo) {
-  const AnalyticBrdf notes(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+  const AnalyticBrdf notes(
+      material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
     "masking":"smith_correlated","fresnel":{"type":"schlick","f0":0.04,"cosine":"n_dot_wo"}})"));
-  const AnalyticBrdf physical(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+  const AnalyticBrdf physical(
+      material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
     "masking":"smith_correlated","fresnel":{"type":"schlick","f0":0.04,"cosine":"h_dot_wi"}})"));
   EXPECT_FALSE(check_reciprocity(notes, fast()).passed);
   EXPECT_TRUE(check_reciprocity(physical, fast()).passed);
@@ -68,7 +70,8 @@ TEST(EnergyCheck, RejectsLambertAboveOne) {
 }
 
 TEST(IsotropyCheck, RejectsAnisotropicBeckmann) {
-  const AnalyticBrdf aniso(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.3,
+  const AnalyticBrdf aniso(
+      material(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.3,
     "alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5}})"));
   const AnalyticBrdf iso(material(kSmith));
   const CheckResult a = check_isotropy(aniso, fast());
@@ -94,7 +97,8 @@ TEST(DNormalizationCheck, RejectsUnnormalisedBeckmann) {
 
 TEST(WhiteFurnaceCheck, RejectsMissingMasking) {
   const AnalyticBrdf good(material(kSmith));
-  const AnalyticBrdf vcav(material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
+  const AnalyticBrdf vcav(
+      material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
     "masking":"v_cavity","fresnel":{"type":"none"}})"));
   const test_support::BrokenMicrofacet bad(good, false);
   EXPECT_TRUE(check_white_furnace(good, fast()).passed);
@@ -225,11 +229,13 @@ TEST(AnisotropicSymmetryCheck, RejectsARotatedFrameAndAnOddTerm) {
 
 TEST(CheckSuite, EveryBuiltInPhysicalMaterialPasses) {
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {
     if (e.path().extension() != ".json") continue;
     const AnalyticBrdf f(load_material(e.path()));
     const CheckReport r = run_checks(f, fast());
-    for (const auto& c : r.checks) EXPECT_TRUE(c.ok()) << e.path() << ": " << c.name << " " << c.detail;
+    for (const auto& c : r.checks)
+      EXPECT_TRUE(c.ok()) << e.path() << ": " << c.name << " " << c.detail;
     ++n;
   }
   EXPECT_GE(n, 5);

@@ -11,14 +11,18 @@ using namespace brdfkit;
 using namespace brdfkit::montecarlo;
 
 std::string ct(double ax, double ay, const char* masking) {
-  return std::string(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":)") + std::to_string(ax) +
-         R"(,"alpha_y":)" + std::to_string(ay) + R"(,"masking":")" + masking +
+  return std::string(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":)") +
+         std::to_string(ax) + R"(,"alpha_y":)" + std::to_string(ay) + R"(,"masking":")" + masking +
          R"(","fresnel":{"type":"none"}})";
 }
 
 TEST(Chi2, BeckmannSamplersMatchTheirPdfs) {
   // D-sampling and visible-normal sampling, isotropic and anisotropic, normal to grazing.
-  struct Case { double ax, ay; const char* masking; SpecularSampling s; };
+  struct Case {
+    double ax, ay;
+    const char* masking;
+    SpecularSampling s;
+  };
   const Case cases[] = {{0.1, 0.1, "v_cavity", SpecularSampling::d},
                         {0.5, 0.5, "smith_correlated", SpecularSampling::visible},
                         {0.2, 0.05, "smith_correlated", SpecularSampling::visible},
@@ -33,11 +37,11 @@ TEST(Chi2, BeckmannSamplersMatchTheirPdfs) {
     for (double t : thetas) {
       const AnalyticBrdf f(test_support::material(ct(c.ax, c.ay, c.masking)), c.s);
       o.seed = static_cast<std::uint64_t>(++i);
-      const Vec3<double> wo(std::sin(t * M_PI / 180) * std::cos(0.3), std::sin(t * M_PI / 180) * std::sin(0.3),
-                            std::cos(t * M_PI / 180));
+      const Vec3<double> wo(std::sin(t * M_PI / 180) * std::cos(0.3),
+                            std::sin(t * M_PI / 180) * std::sin(0.3), std::cos(t * M_PI / 180));
       const Chi2Result r = chi2_test(f, wo, o);
-      EXPECT_TRUE(r.passed) << c.ax << "," << c.ay << " " << c.masking << " theta " << t << ": p = "
-                            << r.p_value << " " << r.failure;
+      EXPECT_TRUE(r.passed) << c.ax << "," << c.ay << " " << c.masking << " theta " << t
+                            << ": p = " << r.p_value << " " << r.failure;
       EXPECT_LT(r.max_weight_error, 1e-9);
       EXPECT_LE(r.pdf_integral, 1.0 + 1e-6);
     }

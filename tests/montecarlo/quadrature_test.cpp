@@ -12,7 +12,8 @@ using namespace brdfkit;
 using namespace brdfkit::montecarlo;
 
 TEST(SquareQuadrature, IntegratesSmoothFunctionsToRounding) {
-  const Estimate e = square_quadrature([](const Vec2<double>& u) { return std::exp(u.x) * std::cos(u.y); }, 32);
+  const Estimate e =
+      square_quadrature([](const Vec2<double>& u) { return std::exp(u.x) * std::cos(u.y); }, 32);
   EXPECT_NEAR(e.value, (M_E - 1) * std::sin(1.0), 1e-14);
   EXPECT_LT(e.std_error, 1e-12);
 }
@@ -31,7 +32,8 @@ TEST(SquareQuadrature, CosineMappedLambertIsExact) {
 TEST(PoleQuadrature, ResolvesNarrowAndWideBeckmannLobes) {
   for (double alpha : {1e-4, 1e-3, 0.01, 0.3, 3.0, 30.0}) {
     const RgbEstimate e = pole_quadrature(
-        [&](const Vec3<double>& h) { return Rgb<double>(beckmann_d(h, alpha, alpha) * h.z); }, alpha);
+        [&](const Vec3<double>& h) { return Rgb<double>(beckmann_d(h, alpha, alpha) * h.z); },
+        alpha);
     EXPECT_NEAR(e.value.x, 1.0, 1e-8) << alpha;
     EXPECT_LT(e.std_error.x, 1e-7) << alpha;
   }

@@ -11,7 +11,8 @@ using namespace brdfkit::montecarlo;
 TEST(Sobol, FirstPointsOfBothDimensions) {
   const double k = 0x1.0p-32;
   const double d0[] = {0, 0.5, 0.25, 0.75, 0.125, 0.625, 0.375, 0.875};
-  // natural (not Gray-code) order: x_i = xor of the direction numbers 0.5, 0.75, 0.625 selected by i's bits
+  // natural (not Gray-code) order: x_i = xor of the direction numbers 0.5, 0.75, 0.625 selected by
+  // i's bits
   const double d1[] = {0, 0.5, 0.75, 0.25, 0.625, 0.125, 0.375, 0.875};
   for (std::uint32_t i = 0; i < 8; ++i) {
     EXPECT_EQ(sobol_dim0(i) * k, d0[i]);
@@ -24,7 +25,8 @@ bool is_02_net(const std::vector<brdfkit::Vec2<double>>& pts, int m) {
   for (int a = 0; a <= m; ++a) {
     const int nx = 1 << a, ny = 1 << (m - a);
     std::set<long> cells;
-    for (const auto& p : pts) cells.insert(static_cast<long>(p.x * nx) * ny + static_cast<long>(p.y * ny));
+    for (const auto& p : pts)
+      cells.insert(static_cast<long>(p.x * nx) * ny + static_cast<long>(p.y * ny));
     if (cells.size() != pts.size()) return false;
   }
   return true;
@@ -37,7 +39,8 @@ TEST(OwenSobol, ScrambledPointsStayA02Net) {
       EXPECT_TRUE(is_02_net(pts, m)) << "seed " << seed << " m " << m;
     }
   // Different seeds give different point sets.
-  EXPECT_NE(generate_points(PointSet::sobol_owen, 16, 1)[3].x, generate_points(PointSet::sobol_owen, 16, 2)[3].x);
+  EXPECT_NE(generate_points(PointSet::sobol_owen, 16, 1)[3].x,
+            generate_points(PointSet::sobol_owen, 16, 2)[3].x);
 }
 
 TEST(Stratified, OnePointPerCell) {

@@ -69,18 +69,25 @@ fit::FitResult fit_from_images(const Material& truth, Move&& moved, std::size_t*
 }
 
 TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
-  const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
+  const Material truth =
+      load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
   std::size_t count = 0;
-  const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) {
-    t.alpha_x = t.alpha_y = 0.5;
-    t.kd = Rgb<double>(0.3);
-    t.ks = Rgb<double>(0.3);
-    t.eta = Rgb<double>(1.3);
-  }, &count);
+  const fit::FitResult r = fit_from_images(
+      truth,
+      [](MaterialParams<double>& t) {
+        t.alpha_x = t.alpha_y = 0.5;
+        t.kd = Rgb<double>(0.3);
+        t.ks = Rgb<double>(0.3);
+        t.eta = Rgb<double>(1.3);
+      },
+      &count);
   ASSERT_GT(count, 20000u);
   const auto& p = r.material.params;
-  std::printf("recovered alpha %.5f (true %.3f), kd %.4f %.4f %.4f, ks %.4f, eta %.4f; rel RMSE %.2e, %zu samples\n", p.alpha_x,
-              truth.params.alpha_x, p.kd.x, p.kd.y, p.kd.z, p.ks.x, p.eta.x, r.metrics.rel_rmse, count);
+  std::printf(
+      "recovered alpha %.5f (true %.3f), kd %.4f %.4f %.4f, ks %.4f, eta %.4f; rel RMSE %.2e, %zu "
+      "samples\n",
+      p.alpha_x, truth.params.alpha_x, p.kd.x, p.kd.y, p.kd.z, p.ks.x, p.eta.x, r.metrics.rel_rmse,
+      count);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(p.kd[c], truth.params.kd[c], kTol * truth.params.kd[c] + 1e-3) << c;
@@ -93,8 +100,10 @@ TEST_F(ClosedLoop, RedPlasticSphereParametersAreRecovered) {
 // A conductor the fitted model can represent (one eta, k for all channels, coloured ks): every
 // parameter comes back, eta and k included.
 TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
-  const Material truth = parse_material(R"({"name":"grey_metal","model":"cook_torrance","distribution":"beckmann",
-    "alpha":0.25,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":1.2,"k":3.0},"kd":0,"ks":[0.9,0.8,0.6]})", "grey_metal.json");
+  const Material truth =
+      parse_material(R"({"name":"grey_metal","model":"cook_torrance","distribution":"beckmann",
+    "alpha":0.25,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":1.2,"k":3.0},"kd":0,"ks":[0.9,0.8,0.6]})",
+                     "grey_metal.json");
   const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) {
     t.alpha_x = t.alpha_y = 0.1;
     t.ks = Rgb<double>(0.5);
@@ -102,10 +111,11 @@ TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
     t.k = Rgb<double>(2.0);
   });
   const auto& p = r.material.params;
-  std::printf("grey metal: alpha %.5f, ks %.4f %.4f %.4f, eta %.4f, k %.4f; rel RMSE %.2e\n", p.alpha_x, p.ks.x, p.ks.y,
-              p.ks.z, p.eta.x, p.k.x, r.metrics.rel_rmse);
+  std::printf("grey metal: alpha %.5f, ks %.4f %.4f %.4f, eta %.4f, k %.4f; rel RMSE %.2e\n",
+              p.alpha_x, p.ks.x, p.ks.y, p.ks.z, p.eta.x, p.k.x, r.metrics.rel_rmse);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(p.ks[c], truth.params.ks[c], kTol * truth.params.ks[c]) << c;
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(p.ks[c], truth.params.ks[c], kTol * truth.params.ks[c]) << c;
   EXPECT_NEAR(p.eta.x, truth.params.eta.x, kTol * truth.params.eta.x);
   EXPECT_NEAR(p.k.x, truth.params.k.x, kTol * truth.params.k.x);
   EXPECT_EQ(r.quality, "good");
@@ -115,10 +125,13 @@ TEST_F(ClosedLoop, GreyConductorParametersAreRecovered) {
 // the channels) cannot represent: ks absorbs the colour, eta and k are not gold's, but alpha
 // comes back and the fit explains the image to 2%.
 TEST_F(ClosedLoop, GoldOutsideTheSharedFresnelModelStillRecoversAlpha) {
-  const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_beckmann_smith.json");
-  const fit::FitResult r = fit_from_images(truth, [](MaterialParams<double>& t) { t.alpha_x = t.alpha_y = 0.1; });
+  const Material truth = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" /
+                                       "gold_beckmann_smith.json");
+  const fit::FitResult r =
+      fit_from_images(truth, [](MaterialParams<double>& t) { t.alpha_x = t.alpha_y = 0.1; });
   const auto& p = r.material.params;
-  std::printf("gold: alpha %.5f (true %.4f), ks %.4f, rel RMSE %.2e\n", p.alpha_x, truth.params.alpha_x, p.ks.x, r.metrics.rel_rmse);
+  std::printf("gold: alpha %.5f (true %.4f), ks %.4f, rel RMSE %.2e\n", p.alpha_x,
+              truth.params.alpha_x, p.ks.x, r.metrics.rel_rmse);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
   EXPECT_LT(r.metrics.rel_rmse, 0.02);
 }

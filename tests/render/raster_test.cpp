@@ -23,7 +23,8 @@ using namespace brdfkit::render;
 // construction and are reported, bounded in count, not in value.
 constexpr double kRelRms = 5e-3;
 constexpr double kP99 = 2e-2;
-constexpr double kMaxEdgeFraction = 0.2;  // silhouette + shadow-edge pixels / covered pixels, at 200 x 150
+constexpr double kMaxEdgeFraction =
+    0.2;  // silhouette + shadow-edge pixels / covered pixels, at 200 x 150
 constexpr double kMaxCoverageMismatch = 2e-3;
 
 class Raster : public ::testing::Test {
@@ -65,11 +66,14 @@ TEST_F(Raster, BuiltInScenesMatchTheReference) {
 
 TEST(RasterFallback, OsmesaRendersTheSameScene) {
   std::string why;
-  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why, glsl::GlContext::Backend::osmesa);
+  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why,
+                                     glsl::GlContext::Backend::osmesa);
   BRDFKIT_REQUIRE_CONTEXT(ctx, why);
   const Scene s = small("sphere_point");
   const ShadingTables t = shading_tables(s);
-  expect_within_tolerance(compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)), "OSMesa");
+  expect_within_tolerance(
+      compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)),
+      "OSMesa");
 }
 
 TEST_F(Raster, ObjMeshMatchesTheReference) {
@@ -81,7 +85,8 @@ TEST_F(Raster, ObjMeshMatchesTheReference) {
   mesh.translate = {0, 0.3, 0};
   s.objects[0] = mesh;
   const ShadingTables t = shading_tables(s);
-  const auto e = compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t));
+  const auto e =
+      compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t));
   expect_within_tolerance(e, "tetrahedron");
 }
 
@@ -107,7 +112,8 @@ TEST_F(Raster, TheImageCheckRejectsMissingShadowsAndShadowAcne) {
   // 1. a renderer that forgets the shadow
   Scene no_shadow = s;
   no_shadow.lights[0].shadows = false;
-  const ImageError e1 = compare_images(render_raster(no_shadow, t, generate_scene_shader(no_shadow)), ref);
+  const ImageError e1 =
+      compare_images(render_raster(no_shadow, t, generate_scene_shader(no_shadow)), ref);
   EXPECT_GT(e1.rel_rms_with_shadow_edges, 0.2) << e1.summary();
   EXPECT_GT(e1.p99, kP99) << e1.summary();
   // 2. no bias: acne on the lit floor
@@ -131,7 +137,8 @@ TEST_F(Raster, ShadowErrorFallsWithShadowMapResolution) {
   for (int res : {128, 512, 2048}) {
     s.shadow.resolution = res;
     const ImageError e = compare_images(render_raster(s, t, generate_scene_shader(s)), ref);
-    std::printf("shadow map %d: rel RMS incl. shadow edges %.3e\n", res, e.rel_rms_with_shadow_edges);
+    std::printf("shadow map %d: rel RMS incl. shadow edges %.3e\n", res,
+                e.rel_rms_with_shadow_edges);
     EXPECT_LT(e.rel_rms_with_shadow_edges, previous) << res;
     previous = e.rel_rms_with_shadow_edges;
   }
@@ -141,7 +148,8 @@ TEST(SceneShader, EmitsOnlyWhatTheSceneNeeds) {
   Scene s = builtin_scene("sphere_point");
   s.materials.emplace("unused", s.materials.at("floor"));
   const SceneShader p = generate_scene_shader(s);
-  for (const char* absent : {"bk_directional", "bk_environment", "bk_latlong", "m_unused", "bk_shadow_mask", "bk_point_count"})
+  for (const char* absent : {"bk_directional", "bk_environment", "bk_latlong", "m_unused",
+                             "bk_shadow_mask", "bk_point_count"})
     EXPECT_EQ(p.fragment.find(absent), std::string::npos) << absent;
   EXPECT_NE(p.fragment.find("bk_shadow("), std::string::npos);
   EXPECT_NE(p.fragment.find("const int bk_pcf_radius = 1;"), std::string::npos);
@@ -150,7 +158,8 @@ TEST(SceneShader, EmitsOnlyWhatTheSceneNeeds) {
   EXPECT_EQ(q.fragment.find("bk_shadow"), std::string::npos);
   EXPECT_EQ(q.shadow_maps, 0);
   const SceneShader full = generate_scene_shader(s, {true, {}});
-  for (const char* present : {"bk_directional", "bk_environment", "m_unused", "bk_shadow_map7", "bk_point_count"})
+  for (const char* present :
+       {"bk_directional", "bk_environment", "m_unused", "bk_shadow_map7", "bk_point_count"})
     EXPECT_NE(full.fragment.find(present), std::string::npos) << present;
   // both compile to SPIR-V; for a point-light scene with a Schlick-equivalent material (the
   // plastic's Fresnel swapped for Schlick, as --max-error 0.02 does), pruning removes more than
@@ -160,12 +169,16 @@ TEST(SceneShader, EmitsOnlyWhatTheSceneNeeds) {
   schlick.params.fresnel = FresnelType::schlick;
   schlick.params.f0 = Rgb<double>(0.04);
   const auto cp = io::count_spirv(generate_scene_shader(sp).fragment);
-  const auto cs = io::count_spirv(generate_scene_shader(sp, {false, {{"sphere", schlick}}}).fragment);
+  const auto cs =
+      io::count_spirv(generate_scene_shader(sp, {false, {{"sphere", schlick}}}).fragment);
   const auto cf = io::count_spirv(generate_scene_shader(sp, {true, {}}).fragment);
   ASSERT_GT(cp.function_instructions, 0) << cp.log;
   ASSERT_GT(cf.function_instructions, 0) << cf.log;
-  std::printf("SPIR-V function instructions (spirv-opt -O): full %ld (%ld), pruned %ld (%ld), pruned + Schlick %ld (%ld)\n",
-              cf.function_instructions, cf.optimized, cp.function_instructions, cp.optimized, cs.function_instructions, cs.optimized);
+  std::printf(
+      "SPIR-V function instructions (spirv-opt -O): full %ld (%ld), pruned %ld (%ld), pruned + "
+      "Schlick %ld (%ld)\n",
+      cf.function_instructions, cf.optimized, cp.function_instructions, cp.optimized,
+      cs.function_instructions, cs.optimized);
   // glslang's unoptimised output keeps every load and store: there the ratio is about 2; after
   // spirv-opt -O (constant folding, dead code, the fixed PCF loop unrolled) it is far larger
   EXPECT_LT(cs.function_instructions, cp.function_instructions);
@@ -203,9 +216,11 @@ TEST_F(Raster, PruningStaysWithinTheBudgetOnTheImage) {
           for (int c = 0; c < 3; ++c) {
             if (full.position.at(x, y)[3] != 1.0f) continue;
             peak = std::max(peak, double(full.color.at(x, y)[c]));
-            worst = std::max(worst, std::abs(double(full.color.at(x, y)[c]) - pruned.color.at(x, y)[c]));
+            worst = std::max(worst,
+                             std::abs(double(full.color.at(x, y)[c]) - pruned.color.at(x, y)[c]));
           }
-      std::printf("%s, budget %.3f: %s, image error %.4f of peak\n", name, budget, any ? "swaps applied" : "no swap", worst / peak);
+      std::printf("%s, budget %.3f: %s, image error %.4f of peak\n", name, budget,
+                  any ? "swaps applied" : "no swap", worst / peak);
       EXPECT_LE(worst / peak, budget + 1e-4) << name;
       if (budget == 0.05) {
         EXPECT_TRUE(any) << name;  // Schlick is within 5% for this plastic
@@ -224,7 +239,9 @@ TEST_F(Raster, DISABLED_WideFullResolutionAndShadowSweep) {
   for (const auto& name : builtin_scene_names()) {
     const Scene s = builtin_scene(name);
     const ShadingTables t = shading_tables(s);
-    expect_within_tolerance(compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)), name + " 320x240");
+    expect_within_tolerance(
+        compare_images(render_raster(s, t, generate_scene_shader(s)), render_reference(s, t)),
+        name + " 320x240");
   }
   Scene s = builtin_scene("sphere_point");
   const ShadingTables t = shading_tables(s);
@@ -235,7 +252,8 @@ TEST_F(Raster, DISABLED_WideFullResolutionAndShadowSweep) {
       s.shadow.resolution = res;
       s.shadow.pcf = pcf;
       const ImageError e = compare_images(render_raster(s, t, generate_scene_shader(s)), ref);
-      std::printf("pcf %d, shadow map %d: rel RMS incl. shadow edges %.3e\n", pcf, res, e.rel_rms_with_shadow_edges);
+      std::printf("pcf %d, shadow map %d: rel RMS incl. shadow edges %.3e\n", pcf, res,
+                  e.rel_rms_with_shadow_edges);
       EXPECT_LT(e.rel_rms_with_shadow_edges, previous) << pcf << " " << res;
       previous = e.rel_rms_with_shadow_edges;
     }

@@ -57,46 +57,65 @@ TEST(SceneJson, MinimalSceneParses) {
 TEST(SceneJson, BadInputNamesTheKey) {
   json j = minimal();
   j["objects"][0]["radius"] = -1;
-  EXPECT_NE(error_of(j).find("scene.json: key \"objects[0].radius\": expected a number in (0, 1e6], found -1"), std::string::npos)
+  EXPECT_NE(error_of(j).find(
+                "scene.json: key \"objects[0].radius\": expected a number in (0, 1e6], found -1"),
+            std::string::npos)
       << error_of(j);
   j = minimal();
   j["objects"][0]["material"] = "gold";
-  EXPECT_NE(error_of(j).find("key \"objects[0].material\": no material named \"gold\""), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"objects[0].material\": no material named \"gold\""),
+            std::string::npos)
+      << error_of(j);
   j = minimal();
   j["lights"][0]["colour"] = 1;
-  EXPECT_NE(error_of(j).find("key \"lights[0].colour\": unknown key"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"lights[0].colour\": unknown key"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["shadow_map"] = {{"pcf", 4}};
-  EXPECT_NE(error_of(j).find("key \"shadow_map.pcf\": expected an odd kernel size"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"shadow_map.pcf\": expected an odd kernel size"),
+            std::string::npos)
+      << error_of(j);
   j = minimal();
   j["camera"]["up"] = {0, 0, 0};
-  EXPECT_NE(error_of(j).find("key \"camera.up\": expected a direction"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"camera.up\": expected a direction"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["materials"]["white"] = "materials/nonexistent.json";
-  EXPECT_NE(error_of(j).find("scene.json: key \"materials.white\": "), std::string::npos) << error_of(j);
-  EXPECT_NE(error_of(j).find("nonexistent.json: cannot open the file"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("scene.json: key \"materials.white\": "), std::string::npos)
+      << error_of(j);
+  EXPECT_NE(error_of(j).find("nonexistent.json: cannot open the file"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["materials"]["white"] = json::parse(R"({"name": "w", "model": "lambert", "kd": -0.5})");
-  EXPECT_NE(error_of(j).find("(materials.white): key \"kd\": expected a number"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("(materials.white): key \"kd\": expected a number"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["materials"]["a-b"] = "materials/lambert_white.json";
-  EXPECT_NE(error_of(j).find("key \"materials.a-b\": material names may use only letters"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"materials.a-b\": material names may use only letters"),
+            std::string::npos)
+      << error_of(j);
   j = minimal();
   j["lights"][0]["position"] = {1e300, 0, 0};
-  EXPECT_NE(error_of(j).find("key \"lights[0].position[0]\": expected a number in [-1e6, 1e6]"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"lights[0].position[0]\": expected a number in [-1e6, 1e6]"),
+            std::string::npos)
+      << error_of(j);
   j = minimal();
   j["lights"][0] = {{"type", "directional"}, {"direction", {1e-200, 0, 0}}, {"irradiance", 1}};
-  EXPECT_NE(error_of(j).find("key \"lights[0].direction\": expected a direction"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"lights[0].direction\": expected a direction"),
+            std::string::npos)
+      << error_of(j);
   j = minimal();
   j["camera"]["fov_y"] = 1e-300;
   EXPECT_NE(error_of(j).find("key \"camera.fov_y\""), std::string::npos) << error_of(j);
   j = minimal();
   j["lights"] = json::array();
   for (int i = 0; i < 13; ++i) j["lights"].push_back(minimal()["lights"][0]);
-  EXPECT_NE(error_of(j).find("key \"lights\": at most 12 lights"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("key \"lights\": at most 12 lights"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["lights"] = json::array();
-  EXPECT_NE(error_of(j).find("neither lights nor an environment"), std::string::npos) << error_of(j);
+  EXPECT_NE(error_of(j).find("neither lights nor an environment"), std::string::npos)
+      << error_of(j);
   j = minimal();
   j["environment"] = {{"file", "nonexistent.exr"}};
   EXPECT_NE(error_of(j).find("nonexistent.exr"), std::string::npos) << error_of(j);
@@ -134,7 +153,8 @@ TEST(SceneJson, ExrEnvironmentRoundTrip) {
   EXPECT_FLOAT_EQ(s.environment->radiance.data[100], procedural_sky(64).data[100]);
   // a lat-long lookup at a texel centre returns the texel
   const Vec2<double> uv((5 + 0.5) / 64, (7 + 0.5) / 32);
-  EXPECT_NEAR(sample_bilinear(s.environment->radiance, uv).x, s.environment->radiance.at(5, 7)[0], 1e-6);
+  EXPECT_NEAR(sample_bilinear(s.environment->radiance, uv).x, s.environment->radiance.at(5, 7)[0],
+              1e-6);
   // and latlong_uv inverts the sky's parameterisation
   const Vec3<double> d = glm::normalize(Vec3<double>(0.3, 0.5, -0.8));
   const Vec2<double> q = latlong_uv(d);
@@ -152,7 +172,8 @@ TEST(Shading, IrradianceOfAUniformSkyIsItsRadiance) {
 }
 
 TEST(Shading, SpecularAlbedoTableIsBelowOneAndMatchesTheDielectricAtNormalIncidence) {
-  const Material m = load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
+  const Material m =
+      load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "red_plastic.json");
   const auto t = specular_albedo_table(m);
   ASSERT_EQ(t.size(), static_cast<std::size_t>(kAlbedoTableSize));
   for (const auto& a : t) {

@@ -15,7 +15,8 @@
 #include <type_traits>
 
 #ifndef GLM_FORCE_XYZW_ONLY
-#error "brdfkit needs GLM_FORCE_XYZW_ONLY (set by the brdfkit::fresnel target): Vec3<ceres::Jet> needs plain members"
+#error \
+    "brdfkit needs GLM_FORCE_XYZW_ONLY (set by the brdfkit::fresnel target): Vec3<ceres::Jet> needs plain members"
 #endif
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -46,19 +47,58 @@ using std::log;
 using std::sin;
 using std::sqrt;
 using std::tan;
-template <class T> inline T adl_abs(const T& x) { return abs(x); }
-template <class T> inline T adl_acos(const T& x) { return acos(x); }
-template <class T> inline T adl_asin(const T& x) { return asin(x); }
-template <class T> inline T adl_atan(const T& x) { return atan(x); }
-template <class T> inline T adl_atan2(const T& y, const T& x) { return atan2(y, x); }
-template <class T> inline T adl_cos(const T& x) { return cos(x); }
-template <class T> inline T adl_erf(const T& x) { return erf(x); }
-template <class T> inline T adl_erfc(const T& x) { return erfc(x); }
-template <class T> inline T adl_exp(const T& x) { return exp(x); }
-template <class T> inline T adl_log(const T& x) { return log(x); }
-template <class T> inline T adl_sin(const T& x) { return sin(x); }
-template <class T> inline T adl_sqrt(const T& x) { return sqrt(x); }
-template <class T> inline T adl_tan(const T& x) { return tan(x); }
+template <class T>
+inline T adl_abs(const T& x) {
+  return abs(x);
+}
+template <class T>
+inline T adl_acos(const T& x) {
+  return acos(x);
+}
+template <class T>
+inline T adl_asin(const T& x) {
+  return asin(x);
+}
+template <class T>
+inline T adl_atan(const T& x) {
+  return atan(x);
+}
+template <class T>
+inline T adl_atan2(const T& y, const T& x) {
+  return atan2(y, x);
+}
+template <class T>
+inline T adl_cos(const T& x) {
+  return cos(x);
+}
+template <class T>
+inline T adl_erf(const T& x) {
+  return erf(x);
+}
+template <class T>
+inline T adl_erfc(const T& x) {
+  return erfc(x);
+}
+template <class T>
+inline T adl_exp(const T& x) {
+  return exp(x);
+}
+template <class T>
+inline T adl_log(const T& x) {
+  return log(x);
+}
+template <class T>
+inline T adl_sin(const T& x) {
+  return sin(x);
+}
+template <class T>
+inline T adl_sqrt(const T& x) {
+  return sqrt(x);
+}
+template <class T>
+inline T adl_tan(const T& x) {
+  return tan(x);
+}
 }  // namespace detail
 
 namespace math {
@@ -101,18 +141,21 @@ inline bool all_positive(const T& a, const T& b, const T& c) {
   return min(min(a, b), c) > T(0);
 }
 
-#define BRDFKIT_FORWARD_UNARY(name)                                          \
-  inline double name(double x) { return std::name(x); }                      \
-  template <class T>                                                         \
-    requires(!std::is_arithmetic_v<T>)                                       \
-  inline T name(const T& x) {                                                \
-    return detail::adl_##name(x);                                            \
+#define BRDFKIT_FORWARD_UNARY(name)                              \
+  inline double name(double x) {                                 \
+    return std::name(x);                                         \
+  }                                                              \
+  template <class T>                                             \
+  requires(!std::is_arithmetic_v<T>) inline T name(const T& x) { \
+    return detail::adl_##name(x);                                \
   }
 
 // float: acos/asin/atan/cos/sin/tan/log/sqrt/abs go to std:: (sqrt and abs vectorise with
 // -fno-math-errno); exp and erfc have float versions of their own below.
 #define BRDFKIT_FORWARD_UNARY_WITH_FLOAT(name) \
-  inline float name(float x) { return std::name(x); } \
+  inline float name(float x) {                 \
+    return std::name(x);                       \
+  }                                            \
   BRDFKIT_FORWARD_UNARY(name)
 
 BRDFKIT_FORWARD_UNARY_WITH_FLOAT(abs)
@@ -130,11 +173,14 @@ BRDFKIT_FORWARD_UNARY(erfc)
 #undef BRDFKIT_FORWARD_UNARY_WITH_FLOAT
 #undef BRDFKIT_FORWARD_UNARY
 
-inline float atan2(float y, float x) { return std::atan2(y, x); }
-inline double atan2(double y, double x) { return std::atan2(y, x); }
+inline float atan2(float y, float x) {
+  return std::atan2(y, x);
+}
+inline double atan2(double y, double x) {
+  return std::atan2(y, x);
+}
 template <class T>
-  requires(!std::is_arithmetic_v<T>)
-inline T atan2(const T& y, const T& x) {
+requires(!std::is_arithmetic_v<T>) inline T atan2(const T& y, const T& x) {
   return detail::adl_atan2(y, x);
 }
 
@@ -209,13 +255,15 @@ inline float exp_nonpositive(float x) {
   p = p * r + 0.5f;
   p = p * r + 1.0f;
   p = p * r + 1.0f;
-  const float scale = std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
+  const float scale =
+      std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
   return x < kLo ? 0.0f : p * scale;
 }
-inline double exp_nonpositive(double x) { return std::exp(x); }
+inline double exp_nonpositive(double x) {
+  return std::exp(x);
+}
 template <class T>
-  requires(!std::is_arithmetic_v<T>)
-inline T exp_nonpositive(const T& x) {
+requires(!std::is_arithmetic_v<T>) inline T exp_nonpositive(const T& x) {
   return detail::adl_exp(x);
 }
 

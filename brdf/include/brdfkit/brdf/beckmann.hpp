@@ -30,7 +30,8 @@ inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
   // below the horizon the exponent is set beyond the cut-off, so one comparison decides
   const T e = select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent));
   const bool keep = e < T(kBeckmannMaxExponent);
-  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * iax * iay) * inv_hz2 * inv_hz2;
+  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * iax * iay) *
+              inv_hz2 * inv_hz2;
   return select(keep, d, T(0));
 }
 
@@ -139,8 +140,8 @@ inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, dou
 /// Visible Normals": stretch, sample the alpha = 1 visible slopes, rotate, unstretch).
 /// For alpha = 1 the visible x-slope has density proportional to exp(-x^2)(1 - x tan theta) on
 /// x < cot theta, with CDF
-///   C(x) = (erfc(-x) + tan theta exp(-x^2) / sqrt(pi)) / (erfc(-cot) + tan theta exp(-cot^2) / sqrt(pi)),
-///   C'(x) = 2 exp(-x^2) (1 - x tan theta) / (sqrt(pi) * denominator),
+///   C(x) = (erfc(-x) + tan theta exp(-x^2) / sqrt(pi)) / (erfc(-cot) + tan theta exp(-cot^2) /
+///   sqrt(pi)), C'(x) = 2 exp(-x^2) (1 - x tan theta) / (sqrt(pi) * denominator),
 /// inverted by Newton steps safeguarded by bisection, started from the normal-incidence
 /// solution erfinv(2u - 1) (Jakob 2014, "An Improved Visible Normal Sampling Routine for the
 /// Beckmann Distribution", inverts the same CDF). The y-slope is an independent Gaussian.
@@ -182,6 +183,5 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
   const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
   return {-sx * inv, -sy * inv, inv};
 }
-
 
 }  // namespace brdfkit

@@ -42,9 +42,9 @@ struct MaterialParams {
   FresnelType fresnel = FresnelType::dielectric;
   SchlickCosine schlick_cosine = SchlickCosine::h_dot_wi;
   Denominator denominator = Denominator::four;
-  T alpha_x = T(0.1);  ///< Beckmann RMS slope along +x; the Gaussian's m
-  T alpha_y = T(0.1);  ///< Beckmann RMS slope along +y; equal to alpha_x when isotropic
-  T gaussian_k = T(0); ///< normalisation of the Gaussian D; set by update_derived()
+  T alpha_x = T(0.1);   ///< Beckmann RMS slope along +x; the Gaussian's m
+  T alpha_y = T(0.1);   ///< Beckmann RMS slope along +y; equal to alpha_x when isotropic
+  T gaussian_k = T(0);  ///< normalisation of the Gaussian D; set by update_derived()
   Rgb<T> kd = Rgb<T>(T(0));
   Rgb<T> ks = Rgb<T>(T(1));
   Rgb<T> eta = Rgb<T>(T(1.5));  ///< dielectric or conductor index (relative to the outside)
@@ -172,13 +172,14 @@ struct Terms {
 /// ~1e-77 in double) D is 0, where beckmann_d may still give a finite value.
 template <class T>
 struct BeckmannVCavity {
-  T d, g;       ///< D (0 when cut off or invalid) and G (0 when invalid)
-  T inv_cos;    ///< 1 / (cos_i cos_o), 1 when invalid
-  T cos_d;      ///< wi.h, 0 when invalid
-  bool valid;   ///< both directions strictly above the horizon
+  T d, g;      ///< D (0 when cut off or invalid) and G (0 when invalid)
+  T inv_cos;   ///< 1 / (cos_i cos_o), 1 when invalid
+  T cos_d;     ///< wi.h, 0 when invalid
+  bool valid;  ///< both directions strictly above the horizon
 };
 template <class T>
-inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x, T inv_alpha_y) {
+inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x,
+                                            T inv_alpha_y) {
   using math::select;
   BeckmannVCavity<T> r;
   const T iz = wi.z, oz = wo.z;
@@ -192,9 +193,10 @@ inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo
   const T t2 = math::sqr(sx * inv_alpha_x) + math::sqr(sy * inv_alpha_y);
   const T cut = T(kBeckmannMaxExponent);
   const T e = select(r.valid, t2 * inv_sz2, T(2) * cut);
-  const bool keep = e < cut;  // false for NaN (underflowed u)
+  const bool keep = e < cut;   // false for NaN (underflowed u)
   const T q = len2 * inv_sz2;  // 1 / hz^2
-  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
+  const T d = math::exp_nonpositive(-select(keep, e, T(0))) *
+              (T(math::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
   r.d = select(keep, d, T(0));
   r.g = select(r.valid, math::min(T(1), T(4) * sz * math::min(iz, oz) * (u * sz2)), T(0));
   return r;

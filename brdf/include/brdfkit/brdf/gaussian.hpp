@@ -29,10 +29,7 @@ inline T gaussian_d_norm(T m) {
   for (int p = 0; p < 4; ++p) {
     const T a = s_max * T(p / 4.0), b = s_max * T((p + 1) / 4.0);
     integral += gauss_legendre_integrate<16>(
-        [&](const T& s) {
-          return math::exp(-s * s) * math::sin(m * s) * math::cos(m * s);
-        },
-        a, b);
+        [&](const T& s) { return math::exp(-s * s) * math::sin(m * s) * math::cos(m * s); }, a, b);
   }
   return T(1) / (T(2 * math::kPi) * m * integral);
 }

@@ -25,7 +25,8 @@ inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
 template <class T>
 inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
   using math::select;
-  const T vh = T(0.5) * ((wo.x * h.x + wo.y * h.y + wo.z * h.z) + (wi.x * h.x + wi.y * h.y + wi.z * h.z));
+  const T vh =
+      T(0.5) * ((wo.x * h.x + wo.y * h.y + wo.z * h.z) + (wi.x * h.x + wi.y * h.y + wi.z * h.z));
   const T cmin = math::min(wi.z, wo.z);
   const bool front = math::all_positive(vh, cmin, h.z);
   const T g = T(2) * h.z * cmin / select(front, vh, T(1));

@@ -60,8 +60,9 @@ class Reader {
   }
 
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    const std::string where = key.empty() ? (prefix_.empty() ? std::string() : "key \"" + prefix_ + "\"")
-                                          : "key \"" + path(key) + "\"";
+    const std::string where = key.empty()
+                                  ? (prefix_.empty() ? std::string() : "key \"" + prefix_ + "\"")
+                                  : "key \"" + path(key) + "\"";
     throw InputError(source_, where, what);
   }
   std::string path(const std::string& key) const {
@@ -107,10 +108,12 @@ class Reader {
   /// Three numbers [x, y, z] in [-1e6, 1e6]; direction: also of length at least 1e-6.
   Vec3<double> vec3(const std::string& key, bool direction = false) {
     const json& v = at(key);
-    if (!v.is_array() || v.size() != 3) fail(key, "expected an array [x, y, z], found " + type_name(v));
+    if (!v.is_array() || v.size() != 3)
+      fail(key, "expected an array [x, y, z], found " + type_name(v));
     Vec3<double> c;
     for (int i = 0; i < 3; ++i)
-      c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", -1e6, 1e6, false, "in [-1e6, 1e6]");
+      c[i] = check_number(v[i], key + "[" + std::to_string(i) + "]", -1e6, 1e6, false,
+                          "in [-1e6, 1e6]");
     if (direction && !(std::sqrt(c.x * c.x + c.y * c.y + c.z * c.z) >= 1e-6))
       fail(key, "expected a direction (length at least 1e-6), found " + excerpt(safe_dump(v)));
     return c;
@@ -118,7 +121,8 @@ class Reader {
   int integer(const std::string& key, int lo, int hi) {
     const json& v = at(key);
     const std::string range = "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    if (!v.is_number_integer()) fail(key, "expected an integer " + range + ", found " + type_name(v));
+    if (!v.is_number_integer())
+      fail(key, "expected an integer " + range + ", found " + type_name(v));
     // an unsigned above INT64_MAX would wrap through get<long long>()
     if (v.is_number_unsigned()) {
       const auto u = v.get<std::uint64_t>();
@@ -127,7 +131,8 @@ class Reader {
       return static_cast<int>(u);
     }
     const auto x = v.get<long long>();
-    if (x < lo || x > hi) fail(key, "expected an integer " + range + ", found " + std::to_string(x));
+    if (x < lo || x > hi)
+      fail(key, "expected an integer " + range + ", found " + std::to_string(x));
     return static_cast<int>(x);
   }
   bool boolean(const std::string& key) {
@@ -150,7 +155,8 @@ class Reader {
  private:
   double check_number(const json& v, const std::string& key, double lo, double hi, bool lo_open,
                       const char* range) const {
-    if (!v.is_number()) fail(key, std::string("expected a number ") + range + ", found " + type_name(v));
+    if (!v.is_number())
+      fail(key, std::string("expected a number ") + range + ", found " + type_name(v));
     const double x = v.get<double>();
     const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && x <= hi;
     if (!ok) fail(key, std::string("expected a number ") + range + ", found " + fmt(x));

@@ -44,16 +44,16 @@ inline constexpr double kGridAlphaMin = 0.005, kGridAlphaMax = 1;  ///< the star
 struct FitOptions {
   Loss loss = Loss::log;
   Robust robust;
-  double cutoff_deg = 80;          ///< samples with theta_i or theta_o above are not used
-  int threads = 0;                 ///< 0: all cores
-  int alpha_grid = 12;  ///< initialisation grid, log-spaced in [kGridAlphaMin, kGridAlphaMax]
-  int starts = 4;                  ///< LM starts from the best grid points
+  double cutoff_deg = 80;  ///< samples with theta_i or theta_o above are not used
+  int threads = 0;         ///< 0: all cores
+  int alpha_grid = 12;     ///< initialisation grid, log-spaced in [kGridAlphaMin, kGridAlphaMax]
+  int starts = 4;          ///< LM starts from the best grid points
   std::size_t first_pass = 20000;  ///< stratified subsample for the starts (0: all samples)
   int max_iterations = 50;         ///< per start, on the first-pass samples
   int polish_iterations = 25;      ///< on all samples
   bool covariance = true;
   std::uint64_t seed = 1;
-  std::size_t block_size = 1024;   ///< samples per Ceres residual block
+  std::size_t block_size = 1024;                     ///< samples per Ceres residual block
   std::function<void(const std::string&)> progress;  ///< stage messages (may be empty)
 };
 
@@ -97,9 +97,9 @@ struct FitResult {
   Material material;
   Metrics metrics;
   std::vector<StartResult> starts;
-  nlohmann::json sigma;        ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
+  nlohmann::json sigma;           ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
   std::vector<AtBound> at_bound;  ///< free parameters at a limit (empty: none)
-  int iterations = 0;          ///< of the final polish
+  int iterations = 0;             ///< of the final polish
   double seconds = 0;
   std::string termination;
   /// "good" (metrics.log_ratio_rms < 0.15: fit and data differ by a typical factor below
@@ -118,7 +118,8 @@ struct FitResult {
 const std::vector<std::string>& parameter_names();
 std::vector<bool> free_parameters(const MaterialParams<double>& structure);
 std::vector<double> pack(const MaterialParams<double>& p);
-MaterialParams<double> unpack(const MaterialParams<double>& structure, const std::vector<double>& x);
+MaterialParams<double> unpack(const MaterialParams<double>& structure,
+                              const std::vector<double>& x);
 
 /// The samples a fit uses: valid, within the cut-off; their weights normalised to sum 1.
 measured::Table select_samples(const measured::Table& data, double cutoff_deg);

@@ -21,6 +21,7 @@ std::vector<std::string> ngan_names(const std::filesystem::path& file);
 
 /// One material. as_published = true keeps Ngan's convention (denominator pi); false converts
 /// to brdfkit's (denominator 4, ks x 4/pi), which leaves f unchanged. Throws InputError.
-Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name, bool as_published);
+Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name,
+                                   bool as_published);
 
 }  // namespace brdfkit::fit

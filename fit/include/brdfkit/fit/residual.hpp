@@ -50,7 +50,8 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
   const T d = microfacet_d(p, h);
   const T g = microfacet_g(p, wi, wo, h);
   const T f = fresnel_channel(p, 0, T(s.g.cos_d), T(s.g.cos_o));  // the channels share F
-  const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
+  const double denom =
+      (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
   return d * g * f / T(denom);
 }
 
@@ -63,11 +64,12 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
 /// and normal matrix J^T J (see residual.cpp), so Levenberg-Marquardt takes the same steps;
 /// the fitter uses this form, tests and the covariance use the plain one.
 ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Loss loss,
-                                     const Prepared* samples, std::size_t count, const Robust& robust = {},
-                                     bool compressed = false);
+                                     const Prepared* samples, std::size_t count,
+                                     const Robust& robust = {}, bool compressed = false);
 
 /// One sample per block, everything by AutoDiffCostFunction<., 3, 10> over the full
 /// eval_material: the naive reference setup, for tests and the benchmark.
-ceres::CostFunction* make_naive_cost(const MaterialParams<double>& structure, Loss loss, const Prepared& sample);
+ceres::CostFunction* make_naive_cost(const MaterialParams<double>& structure, Loss loss,
+                                     const Prepared& sample);
 
 }  // namespace brdfkit::fit

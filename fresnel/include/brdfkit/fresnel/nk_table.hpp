@@ -57,7 +57,8 @@ inline std::vector<NkSample> read_nk_table(const std::string& path) {
 
 /// n and k at a wavelength by linear interpolation; throws std::out_of_range outside the table.
 inline NkSample nk_at(const std::vector<NkSample>& t, double wavelength_nm) {
-  if (t.empty() || wavelength_nm < t.front().wavelength_nm || wavelength_nm > t.back().wavelength_nm)
+  if (t.empty() || wavelength_nm < t.front().wavelength_nm ||
+      wavelength_nm > t.back().wavelength_nm)
     throw std::out_of_range("wavelength outside the n,k table");
   auto it = std::lower_bound(t.begin(), t.end(), wavelength_nm,
                              [](const NkSample& a, double w) { return a.wavelength_nm < w; });

@@ -19,14 +19,16 @@ enum class Interface {
   uniforms,  ///< the numbers live in a std140 uniform block per material (valid for Vulkan at 450)
 };
 std::string to_string(Target t);
-Target target_from_string(const std::string& s);  ///< "330", "450", "es300"; throws std::invalid_argument
+Target target_from_string(
+    const std::string& s);  ///< "330", "450", "es300"; throws std::invalid_argument
 Interface interface_from_string(const std::string& s);
 
 struct Options {
   Target target = Target::glsl330;
   Interface interface = Interface::baked;
-  bool version_line = true;  ///< start with #version (and ES precision); off to splice into a shader
-  int first_binding = 0;     ///< uniform-block binding of the first material (450 only)
+  bool version_line =
+      true;               ///< start with #version (and ES precision); off to splice into a shader
+  int first_binding = 0;  ///< uniform-block binding of the first material (450 only)
 };
 
 /// The GLSL identifier of a material: "bk_" + its name with every other character an '_'.

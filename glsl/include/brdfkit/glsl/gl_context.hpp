@@ -23,7 +23,8 @@ class GlContext {
   /// nullptr (and the reasons in *why) when no backend can make a context. automatic: EGL, then
   /// OSMesa (GL 4.5 core only), unless BRDFKIT_GL_BACKEND says otherwise. One context at a time
   /// is current; GL calls go to the one created last.
-  static std::unique_ptr<GlContext> create(Api api, std::string* why, Backend backend = Backend::automatic);
+  static std::unique_ptr<GlContext> create(Api api, std::string* why,
+                                           Backend backend = Backend::automatic);
   ~GlContext();
   GlContext(const GlContext&) = delete;
   GlContext& operator=(const GlContext&) = delete;
@@ -36,9 +37,9 @@ class GlContext {
   GlContext();
   bool init_egl(Api api, std::string* why);
   bool init_osmesa(std::string* why);
-  void* display_ = nullptr;  // EGL
-  void* context_ = nullptr;  // EGL or OSMesa
-  void* osmesa_ = nullptr;   // the dlopen handle
+  void* display_ = nullptr;            // EGL
+  void* context_ = nullptr;            // EGL or OSMesa
+  void* osmesa_ = nullptr;             // the dlopen handle
   std::vector<unsigned char> buffer_;  // OSMesa's (unused) default framebuffer
   Api api_ = Api::gl45_core;
   Backend backend_ = Backend::egl;

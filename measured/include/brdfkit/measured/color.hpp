@@ -18,7 +18,8 @@ class Colorimetry {
   /// Reads cie1931_2deg_xyz.csv and cie_d65.csv from `dir`. Throws InputError.
   static Colorimetry load(const std::filesystem::path& dir);
   /// XYZ of a spectrum sampled at `wavelengths_nm` (integers within 360-830 nm).
-  Vec3<double> xyz(const std::vector<double>& wavelengths_nm, const std::vector<double>& values) const;
+  Vec3<double> xyz(const std::vector<double>& wavelengths_nm,
+                   const std::vector<double>& values) const;
 
  private:
   std::vector<double> xbar_, ybar_, zbar_, d65_;  // indexed by nm - 360

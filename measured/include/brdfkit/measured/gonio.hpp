@@ -21,8 +21,8 @@ enum class Grid {
 struct GonioOptions {
   Grid grid = Grid::merl;
   std::size_t random_count = 100000;
-  double noise = 0;           ///< sigma of log-normal multiplicative noise: v exp(sigma n - sigma^2/2)
-  double missing = 0;         ///< fraction of samples dropped at random
+  double noise = 0;    ///< sigma of log-normal multiplicative noise: v exp(sigma n - sigma^2/2)
+  double missing = 0;  ///< fraction of samples dropped at random
   double max_theta_deg = 90;  ///< samples with theta_i or theta_o beyond are missing
   std::uint64_t seed = 1;
 };

@@ -23,8 +23,9 @@
 namespace brdfkit::measured {
 
 inline constexpr int kMerlThetaH = 90, kMerlThetaD = 90, kMerlPhiD = 180;
-inline constexpr std::size_t kMerlSize = std::size_t{kMerlThetaH} * kMerlThetaD * kMerlPhiD;  // 1,458,000
-inline constexpr std::size_t kMerlFileBytes = 12 + 3 * 8 * kMerlSize;                           // 34,992,012
+inline constexpr std::size_t kMerlSize =
+    std::size_t{kMerlThetaH} * kMerlThetaD * kMerlPhiD;                // 1,458,000
+inline constexpr std::size_t kMerlFileBytes = 12 + 3 * 8 * kMerlSize;  // 34,992,012
 inline constexpr double kMerlScale[3] = {1.0 / 1500, 1.15 / 1500, 1.66 / 1500};
 
 /// Rusinkiewicz half/difference angles of a direction pair (Rusinkiewicz 1998, "A New Change
@@ -34,7 +35,8 @@ struct HalfDiff {
 };
 HalfDiff half_diff(const Vec3<double>& wi, const Vec3<double>& wo);
 /// The pair with the given half/difference angles (phi_h = 0).
-void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& wi, Vec3<double>& wo);
+void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& wi,
+                    Vec3<double>& wo);
 
 class Merl {
  public:
@@ -45,7 +47,9 @@ class Merl {
   void write(const std::filesystem::path& file) const;
 
   static std::size_t index(int i_theta_h, int i_theta_d, int i_phi_d) {
-    return static_cast<std::size_t>(i_phi_d) + kMerlPhiD * (static_cast<std::size_t>(i_theta_d) + kMerlThetaD * static_cast<std::size_t>(i_theta_h));
+    return static_cast<std::size_t>(i_phi_d) +
+           kMerlPhiD * (static_cast<std::size_t>(i_theta_d) +
+                        kMerlThetaD * static_cast<std::size_t>(i_theta_h));
   }
   /// Bin-centre angles of (i, j, k).
   static HalfDiff bin_centre(int i_theta_h, int i_theta_d, int i_phi_d);

@@ -14,10 +14,10 @@ namespace brdfkit::measured {
 enum class Quantity { brdf, brdf_cos };
 
 struct Sample {
-  Vec3<double> wi, wo;        ///< local frame, unit vectors (conventions.hpp)
-  Rgb<double> value{0};       ///< as stored (see Table::quantity); grey data in all 3 channels
-  bool valid = true;          ///< false: missing or masked (MERL's negative values)
-  double weight = 1;          ///< the (wi, wo) measure the sample stands for, for fitting losses
+  Vec3<double> wi, wo;   ///< local frame, unit vectors (conventions.hpp)
+  Rgb<double> value{0};  ///< as stored (see Table::quantity); grey data in all 3 channels
+  bool valid = true;     ///< false: missing or masked (MERL's negative values)
+  double weight = 1;     ///< the (wi, wo) measure the sample stands for, for fitting losses
   /// For scattered data with many samples per incidence: the projected solid angle
   /// (integral of cos theta_o) of the sample's Voronoi cell, for energy integrals; 0 if unknown.
   double projected_weight = 0;
@@ -27,12 +27,12 @@ struct Sample {
 };
 
 struct Table {
-  std::string source;         ///< file name
-  std::string format;         ///< "merl", "astm", "csv", "alta"
+  std::string source;  ///< file name
+  std::string format;  ///< "merl", "astm", "csv", "alta"
   std::string description;
   Quantity quantity = Quantity::brdf;
-  int channels = 3;           ///< 1 for monochrome data (value copied to all channels)
-  std::string colour;         ///< "linear sRGB (D65)", "XYZ", "grey", ...
+  int channels = 3;    ///< 1 for monochrome data (value copied to all channels)
+  std::string colour;  ///< "linear sRGB (D65)", "XYZ", "grey", ...
   std::vector<Sample> samples;
 
   /// The BRDF of sample i (divides by cos(theta_i) for brdf_cos data; 0 if cos <= 0).

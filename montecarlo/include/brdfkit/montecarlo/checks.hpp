@@ -19,15 +19,15 @@ struct CheckResult {
   /// false when the BRDF itself declares that the property does not hold (an anisotropic
   /// material is not isotropic): the check must then fail, and passing would be the error.
   bool expected_pass = true;
-  bool skipped = false;        ///< not applicable (e.g. no microfacet distribution)
+  bool skipped = false;  ///< not applicable (e.g. no microfacet distribution)
   /// The check could not reach the uncertainty it needs to decide within its budget: neither
   /// a pass nor a fail was proven. Counts as not ok (exit 1), never as a pass.
   bool inconclusive = false;
   double value = 0;
-  double std_error = 0;        ///< uncertainty of value (0 for exact, deterministic checks)
+  double std_error = 0;  ///< uncertainty of value (0 for exact, deterministic checks)
   double threshold = 0;
-  std::string rule;            ///< how value and threshold decide, e.g. "value <= threshold"
-  std::string detail;          ///< what was measured, where the worst case was
+  std::string rule;    ///< how value and threshold decide, e.g. "value <= threshold"
+  std::string detail;  ///< what was measured, where the worst case was
   double seconds = 0;
   /// The result agrees with what the BRDF declares.
   bool ok() const { return skipped || (!inconclusive && passed == expected_pass); }
@@ -49,7 +49,7 @@ struct CheckOptions {
   /// Samples per replicate the energy check may spend on one incidence angle (16 replicates);
   /// an estimate that has not reached its sigma by then makes the check inconclusive.
   std::size_t energy_budget = std::size_t{1} << 20;
-  double significance = 0.01;       ///< family-wise false-alarm rate of each statistical check
+  double significance = 0.01;  ///< family-wise false-alarm rate of each statistical check
   /// Relative asymmetry allowed by reciprocity. brdfkit's own terms are symmetric bit for bit
   /// (measured asymmetry 0); a BRDF that computes wi.h and wo.h separately differs by rounding,
   /// up to ~1e-11 relative near grazing. 1e-10 allows that and is still 9 decades below the
@@ -65,7 +65,7 @@ struct CheckOptions {
   std::vector<double> energy_theta_deg{0, 15, 30, 45, 60, 70, 80, 85, 89};
   std::vector<double> chi2_theta_deg{20, 60, 85};
   std::vector<double> furnace_theta_deg{0, 30, 60, 80, 89};
-  std::vector<std::string> skip;    ///< names of checks not to run
+  std::vector<std::string> skip;  ///< names of checks not to run
 };
 
 /// One point of an energy curve: the reflected energy for light from theta, per channel.
@@ -83,7 +83,8 @@ struct CheckReport {
 };
 
 CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o);
-CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve = nullptr);
+CheckResult check_energy(const Brdf& f, const CheckOptions& o,
+                         std::vector<EnergyPoint>* curve = nullptr);
 CheckResult check_isotropy(const Brdf& f, const CheckOptions& o);
 /// eval() against MicrofacetView::composed() on random pairs (skipped without a composition).
 CheckResult check_composition(const Brdf& f, const CheckOptions& o);

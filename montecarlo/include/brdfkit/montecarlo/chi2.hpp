@@ -22,8 +22,8 @@ struct Chi2Options {
   int phi_bins = 50;    ///< cells in phi_h
   int min_dof = 20;     ///< fewer degrees of freedom after pooling: inconclusive
   std::size_t samples = 1 << 17;
-  double significance = 0.01;   ///< per test (apply sidak() for several)
-  double min_expected = 5;      ///< cells expecting fewer are pooled
+  double significance = 0.01;  ///< per test (apply sidak() for several)
+  double min_expected = 5;     ///< cells expecting fewer are pooled
   std::uint64_t seed = 1;
 };
 
@@ -32,13 +32,13 @@ struct Chi2Result {
   int dof = 0;
   double p_value = 0;
   bool passed = false;
-  std::string failure;         ///< set when the test failed before the statistic
-  bool inconclusive = false;   ///< too few populated cells to test the shape (dof < min_dof)
+  std::string failure;        ///< set when the test failed before the statistic
+  bool inconclusive = false;  ///< too few populated cells to test the shape (dof < min_dof)
   std::size_t valid_samples = 0;
-  double pdf_integral = 0;     ///< integral of pdf over the sphere
+  double pdf_integral = 0;  ///< integral of pdf over the sphere
   // per-sample consistency (over valid samples)
-  double max_weight_error = 0; ///< max relative |weight - f cos / pdf()| over channels
-  double max_pdf_error = 0;    ///< max relative |sample().pdf - pdf()|
+  double max_weight_error = 0;             ///< max relative |weight - f cos / pdf()| over channels
+  double max_pdf_error = 0;                ///< max relative |sample().pdf - pdf()|
   std::vector<double> observed, expected;  ///< per cell, t-major
 };
 

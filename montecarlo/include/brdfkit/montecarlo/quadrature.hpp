@@ -24,8 +24,8 @@ using PhiBreaks = std::function<std::vector<double>(double theta)>;
 /// Gauss-Legendre per panel, phi by the trapezoid rule (spectrally accurate for a smooth
 /// periodic integrand) or by Gauss-Legendre panels between the given breakpoints.
 /// theta_breaks: extra panel edges where the integrand has a kink or jump along theta.
-RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g,
-                            double width, const PhiBreaks& breaks = {},
+RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g, double width,
+                            const PhiBreaks& breaks = {},
                             const std::vector<double>& theta_breaks = {});
 
 /// Directional albedo integral f(wi, wo) cos_i dwi by quadrature over the half vector

@@ -11,9 +11,14 @@ struct Image {
   std::vector<float> data;
 
   Image() = default;
-  Image(int w, int h, int c) : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, 0.0f) {}
-  float* at(int x, int y) { return data.data() + (static_cast<std::size_t>(y) * width + x) * channels; }
-  const float* at(int x, int y) const { return data.data() + (static_cast<std::size_t>(y) * width + x) * channels; }
+  Image(int w, int h, int c)
+      : width(w), height(h), channels(c), data(static_cast<std::size_t>(w) * h * c, 0.0f) {}
+  float* at(int x, int y) {
+    return data.data() + (static_cast<std::size_t>(y) * width + x) * channels;
+  }
+  const float* at(int x, int y) const {
+    return data.data() + (static_cast<std::size_t>(y) * width + x) * channels;
+  }
   bool empty() const { return data.empty(); }
 };
 

@@ -27,7 +27,8 @@ struct Triangles {
 };
 Triangles triangles(const Mesh& m);
 
-/// A frame (t, b) with t x b = n for a unit n (Duff et al. 2017, "Building an orthonormal basis, revisited").
+/// A frame (t, b) with t x b = n for a unit n (Duff et al. 2017, "Building an orthonormal basis,
+/// revisited").
 void orthonormal_basis(const Vec3<double>& n, Vec3<double>& t, Vec3<double>& b);
 
 }  // namespace brdfkit::render

@@ -12,13 +12,13 @@
 namespace brdfkit::render {
 
 struct RenderBuffers {
-  Image color;     ///< 3 channels, linear radiance
-  Image position;  ///< xyz, w = object index + 1 (0: background)
-  Image normal;    ///< shading normal xyz, w = material index (into ShadingTables::materials)
-  Image tangent;   ///< shading tangent xyz (orthogonal to the normal)
-  Image visibility;  ///< reference only: 1 channel, bit l set when light l is visible
-  double frame_ms = 0;      ///< raster: median time of a frame (shadow passes + main pass)
-  double shadow_ms = 0;     ///< raster: of which the shadow passes
+  Image color;           ///< 3 channels, linear radiance
+  Image position;        ///< xyz, w = object index + 1 (0: background)
+  Image normal;          ///< shading normal xyz, w = material index (into ShadingTables::materials)
+  Image tangent;         ///< shading tangent xyz (orthogonal to the normal)
+  Image visibility;      ///< reference only: 1 channel, bit l set when light l is visible
+  double frame_ms = 0;   ///< raster: median time of a frame (shadow passes + main pass)
+  double shadow_ms = 0;  ///< raster: of which the shadow passes
 };
 
 /// The CPU reference: one ray per pixel centre, exact spheres and rectangles (OBJ meshes as
@@ -31,8 +31,9 @@ void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<
 
 /// Radiance at a shading point with every light visible (as the G-buffer analysis uses it),
 /// or with the visibility bits given.
-Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
-                  const Vec3<double>& p, const Vec3<double>& wo, unsigned visible = ~0u);
+Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Material& m,
+                  const Frame& f, const Vec3<double>& p, const Vec3<double>& wo,
+                  unsigned visible = ~0u);
 
 }  // namespace brdfkit::render
 
@@ -49,6 +50,7 @@ struct RasterOptions {
 /// four RGBA32F targets (colour and the G-buffer). Throws std::runtime_error for GL errors and
 /// std::invalid_argument for scenes it cannot shadow (a point light that sees the scene over
 /// more than 160 degrees would need a cube map).
-RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& shader, const RasterOptions& o = {});
+RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& shader,
+                            const RasterOptions& o = {});
 
 }  // namespace brdfkit::render

@@ -27,7 +27,7 @@ struct Camera {
 
 struct Object {
   enum class Type { sphere, plane, mesh } type = Type::sphere;
-  std::string material;           ///< key into Scene::materials
+  std::string material;  ///< key into Scene::materials
   // sphere
   Vec3<double> center{0, 0, 0};
   double radius = 1;
@@ -41,29 +41,30 @@ struct Object {
   double scale = 1;
 };
 
-inline constexpr std::size_t kMaxLights = 12;  ///< each shadowing light takes one of the 16 texture units
+inline constexpr std::size_t kMaxLights =
+    12;  ///< each shadowing light takes one of the 16 texture units
 
 struct Light {
   enum class Type { point, directional } type = Type::point;
-  Vec3<double> position{0, 5, 0};   ///< point
+  Vec3<double> position{0, 5, 0};    ///< point
   Vec3<double> direction{0, -1, 0};  ///< directional: the direction the light travels
-  Rgb<double> intensity{10};        ///< point: W/sr; directional: irradiance normal to the beam
+  Rgb<double> intensity{10};         ///< point: W/sr; directional: irradiance normal to the beam
   bool shadows = true;
 };
 
 struct ShadowOptions {
   int resolution = 1024;  ///< shadow-map texels per side
   int pcf = 3;            ///< percentage-closer filter: pcf x pcf texels (odd; 1 = none)
-  double bias = 1;        ///< constant depth bias, in shadow-map texels (world size at the receiver)
+  double bias = 1;  ///< constant depth bias, in shadow-map texels (world size at the receiver)
   double slope_bias = 1;  ///< bias per texel of PCF reach per unit tan(theta_i) (tan capped at 20)
 };
 
-/// A lat-long (equirectangular) radiance image: u = 0.5 + atan2(d.x, -d.z) / 2 pi, v = acos(d.y) / pi,
-/// row 0 at the top (+y). Bilinear, wrapping in u and clamped in v, on both renderers.
+/// A lat-long (equirectangular) radiance image: u = 0.5 + atan2(d.x, -d.z) / 2 pi, v = acos(d.y) /
+/// pi, row 0 at the top (+y). Bilinear, wrapping in u and clamped in v, on both renderers.
 struct Environment {
-  Image radiance;               ///< 3 channels
+  Image radiance;  ///< 3 channels
   double scale = 1;
-  std::string source;           ///< file name or "procedural:sky"
+  std::string source;  ///< file name or "procedural:sky"
 };
 
 struct Scene {

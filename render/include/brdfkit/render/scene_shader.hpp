@@ -26,13 +26,13 @@ struct SceneShader {
   std::string vertex, fragment;                ///< GLSL 330 core
   std::string shadow_vertex, shadow_fragment;  ///< the light-space depth pass
   bool full = false;
-  std::vector<std::string> materials;          ///< material keys, in the order of bk_material
-  std::vector<Material> emitted;               ///< what was emitted for each
-  std::vector<int> light_slot;                 ///< per scene light: its index among lights of its type
-  std::vector<int> shadow_slot;                ///< per scene light: its shadow map, or -1
+  std::vector<std::string> materials;  ///< material keys, in the order of bk_material
+  std::vector<Material> emitted;       ///< what was emitted for each
+  std::vector<int> light_slot;         ///< per scene light: its index among lights of its type
+  std::vector<int> shadow_slot;        ///< per scene light: its shadow map, or -1
   int shadow_maps = 0;
   bool environment = false;
-  std::vector<std::string> skipped;            ///< what the analysis left out, in words
+  std::vector<std::string> skipped;  ///< what the analysis left out, in words
 };
 
 /// Throws std::invalid_argument when the full shader's slots cannot hold the scene's lights.

@@ -1,7 +1,8 @@
 // What a pixel's radiance is, defined once for the raster and reference renderers:
 //
 //   L(p, wo) = sum over lights  V_l f(wi_l, wo) cos(theta_i) E_l
-//            + s_env [ env(r) A_spec(cos theta_o) + kd Irr(n) ]      (when the scene has an environment)
+//            + s_env [ env(r) A_spec(cos theta_o) + kd Irr(n) ]      (when the scene has an
+//            environment)
 //
 // E_l = I / d^2 for a point light, the irradiance for a directional one; V_l the visibility
 // (exact on the reference, shadow-mapped on the raster). The environment term is the course
@@ -40,10 +41,10 @@ Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv);
 
 /// Everything the shading needs per scene, computed once and shared by both renderers.
 struct ShadingTables {
-  std::vector<std::string> materials;                 ///< used materials, in shader order
-  std::vector<std::vector<Rgb<double>>> albedo;       ///< per material (empty without environment)
-  std::vector<std::string> albedo_of;                 ///< the material JSON each albedo row belongs to
-  Image irradiance;                                   ///< empty without environment
+  std::vector<std::string> materials;            ///< used materials, in shader order
+  std::vector<std::vector<Rgb<double>>> albedo;  ///< per material (empty without environment)
+  std::vector<std::string> albedo_of;            ///< the material JSON each albedo row belongs to
+  Image irradiance;                              ///< empty without environment
 };
 /// overrides: per material key, the material a pruned shader emits instead (its albedo rows
 /// must be the pruned material's, or the environment term would not match the shader's BRDF).
@@ -54,7 +55,9 @@ std::string material_fingerprint(const Material& m);
 /// The world-space local frame of a shading point: n, and t made orthogonal to n; b = n x t.
 struct Frame {
   Vec3<double> n, t, b;
-  Vec3<double> to_local(const Vec3<double>& w) const { return {glm::dot(w, t), glm::dot(w, b), glm::dot(w, n)}; }
+  Vec3<double> to_local(const Vec3<double>& w) const {
+    return {glm::dot(w, t), glm::dot(w, b), glm::dot(w, n)};
+  }
 };
 Frame make_frame(const Vec3<double>& n, const Vec3<double>& t);
 
@@ -62,7 +65,7 @@ Frame make_frame(const Vec3<double>& n, const Vec3<double>& t);
 void light_at(const Light& l, const Vec3<double>& p, Vec3<double>& wi, Rgb<double>& e);
 
 /// The environment term at a point (0 without an environment).
-Rgb<double> environment_term(const Scene& s, const ShadingTables& t, int material, const Material& m, const Frame& f,
-                             const Vec3<double>& wo);
+Rgb<double> environment_term(const Scene& s, const ShadingTables& t, int material,
+                             const Material& m, const Frame& f, const Vec3<double>& wo);
 
 }  // namespace brdfkit::render

@@ -12,10 +12,11 @@
 namespace brdfkit::io {
 
 /// Float image, interleaved channels (names like "R", "G", "B", "A").
-void write_exr(const std::filesystem::path& file, int width, int height, const std::vector<std::string>& channels,
-               const std::vector<float>& pixels);
+void write_exr(const std::filesystem::path& file, int width, int height,
+               const std::vector<std::string>& channels, const std::vector<float>& pixels);
 /// 8-bit RGB image.
-void write_png(const std::filesystem::path& file, int width, int height, const std::vector<unsigned char>& rgb);
+void write_png(const std::filesystem::path& file, int width, int height,
+               const std::vector<unsigned char>& rgb);
 
 /// Linear value to display 8-bit: Reinhard-free sRGB encoding of a value already in [0, 1].
 unsigned char to_srgb8(float linear);
@@ -31,6 +32,7 @@ render::Image read_image(const std::filesystem::path& file);
 /// Linear RGB image -> EXR (R, G, B) and a tone-mapped 8-bit sRGB PNG (exposure 2^ev, then
 /// x / (1 + x) on luminance-preserving channels clipped at 1).
 void write_exr(const std::filesystem::path& file, const render::Image& rgb);
-void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb, double exposure_ev = 0);
+void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb,
+                          double exposure_ev = 0);
 
 }  // namespace brdfkit::io

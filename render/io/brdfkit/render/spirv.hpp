@@ -7,10 +7,10 @@
 namespace brdfkit::io {
 
 struct SpirvCount {
-  long instructions = -1;            ///< all instructions of the module (-1: not compiled)
-  long function_instructions = -1;   ///< between OpFunction and OpFunctionEnd
-  long optimized = -1;               ///< function instructions after spirv-opt -O (-1: no spirv-opt)
-  std::string log;                   ///< the tools' output when something failed
+  long instructions = -1;           ///< all instructions of the module (-1: not compiled)
+  long function_instructions = -1;  ///< between OpFunction and OpFunctionEnd
+  long optimized = -1;              ///< function instructions after spirv-opt -O (-1: no spirv-opt)
+  std::string log;                  ///< the tools' output when something failed
 };
 
 SpirvCount count_spirv(const std::string& fragment_source);
