@@ -5,6 +5,8 @@ set -euo pipefail
 # openimageio-tools: Debian 12's OpenImageIOConfig.cmake names its tools (/usr/bin/iconvert...)
 # as imported targets, and find_package fails where they are absent (--no-install-recommends).
 # strace: a CLI test shows that an OBJ's mtllib line opens no file.
+# clang-format-14: scripts/check-format.sh. clang, libfuzzer-14-dev: the fuzz targets (fuzz/).
+# libssl-dev: SHA-256 of fitted data from libcrypto.
 packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
@@ -15,6 +17,7 @@ packages=(
   libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libtinyobjloader-dev spirv-tools libosmesa6
   strace
+  clang-format-14 clang libfuzzer-14-dev libssl-dev
 )
 missing=()
 for p in "${packages[@]}"; do
