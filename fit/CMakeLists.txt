@@ -1,6 +1,7 @@
 # brdfkit::fit: Ceres fitting of analytic materials to measured data. The only module that
 # links Ceres; its Ceres-facing header (residual.hpp) is included by nothing else.
 find_package(Ceres CONFIG REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the fitted data
 add_library(brdfkit_fit
   src/fit.cpp
   src/published.cpp
@@ -11,5 +12,5 @@ add_library(brdfkit::fit ALIAS brdfkit_fit)
 target_include_directories(brdfkit_fit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(brdfkit_fit PUBLIC brdfkit::measured PRIVATE Ceres::ceres $<BUILD_INTERFACE:brdfkit_options>)
+target_link_libraries(brdfkit_fit PUBLIC brdfkit::measured PRIVATE Ceres::ceres OpenSSL::Crypto $<BUILD_INTERFACE:brdfkit_options>)
 brdfkit_install_module(brdfkit_fit fit)

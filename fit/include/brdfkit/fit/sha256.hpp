@@ -1,4 +1,4 @@
-// SHA-256 (FIPS 180-4) of a file, to record which data a fit came from.
+// SHA-256 (FIPS 180-4, computed by libcrypto) of a file, to record which data a fit came from.
 #pragma once
 
 #include <filesystem>
