@@ -51,6 +51,7 @@ function(brdfkit_install_module target)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(fresnel)
 add_subdirectory(brdf)
 add_subdirectory(montecarlo)

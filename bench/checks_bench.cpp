@@ -56,7 +56,7 @@ void BM_EnergyUniformRandomSameError(benchmark::State& st) {
   for (auto _ : st) {
     extrapolated = 0;
     for (double td : o.energy_theta_deg) {
-      const Vec3<double> wi = spherical_direction(td * math::kPi / 180, 0.3);
+      const Vec3<double> wi = spherical_direction(td * core::kPi / 180, 0.3);
       IntegratorOptions io;
       io.points = PointSet::random;
       io.mapping = Mapping::uniform;

@@ -1,6 +1,6 @@
 #include <iostream>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/checks.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
@@ -15,12 +15,8 @@ std::unique_ptr<AnalyticBrdf> load_analytic(const std::filesystem::path& file,
   try {
     return std::make_unique<AnalyticBrdf>(std::move(m), sampling);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file.string(), "", e.what());
+    throw core::InputError(file.string(), "", e.what());
   }
-}
-
-std::unique_ptr<Brdf> load_brdf(const std::filesystem::path& file, SpecularSampling sampling) {
-  return load_analytic(file, sampling);
 }
 
 namespace {
@@ -87,9 +83,9 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
     std::string result = c.state();
     if (!c.skipped && !c.inconclusive && !c.expected_pass)
       result += c.ok() ? " (expected)" : " (UNEXPECTED)";
-    rows.push_back({c.name, result, c.skipped ? "-" : format_number(c.value, 8),
-                    c.skipped ? "-" : format_number(c.std_error, 3),
-                    c.skipped ? "-" : format_number(c.threshold, 6)});
+    rows.push_back({c.name, result, c.skipped ? "-" : core::format_number(c.value, 8),
+                    c.skipped ? "-" : core::format_number(c.std_error, 3),
+                    c.skipped ? "-" : core::format_number(c.threshold, 6)});
   }
   std::string out = r.brdf + ": " + model + "\n" + render_table(rows);
   for (const auto& c : r.checks)
@@ -99,7 +95,7 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
   for (const auto& c : r.checks) (c.ok() ? ok : bad) += 1;
   out += (r.ok() ? "all checks as expected" : "CHECKS FAILED") + std::string(": ") +
          std::to_string(ok) + " as expected, " + std::to_string(bad) + " not (" +
-         format_number(r.seconds, 3) + " s)\n";
+         core::format_number(r.seconds, 3) + " s)\n";
   return out;
 }
 
@@ -180,10 +176,10 @@ void register_check(CLI::App& app, int& exit_code) {
             std::vector<std::vector<std::string>> er{
                 {"theta_i", "phi_i", "energy R", "G", "B", "samples", "coverage", ""}};
             for (const auto& e : rows)
-              er.push_back({format_number(e.theta_deg, 4), format_number(e.phi_deg, 4),
-                            format_number(e.energy.x, 4), format_number(e.energy.y, 4),
-                            format_number(e.energy.z, 4), std::to_string(e.samples),
-                            format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
+              er.push_back({core::format_number(e.theta_deg, 4), core::format_number(e.phi_deg, 4),
+                            core::format_number(e.energy.x, 4), core::format_number(e.energy.y, 4),
+                            core::format_number(e.energy.z, 4), std::to_string(e.samples),
+                            core::format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
             out +=
                 "energy by measured incidence (sum of f cos x solid angle over the measured "
                 "directions):\n" +

@@ -20,10 +20,8 @@ void register_import(CLI::App& app, int& exit_code);
 void register_glsl(CLI::App& app, int& exit_code);
 void register_render(CLI::App& app, int& exit_code);
 
-/// Loads any BRDF the CLI understands from a file (material JSON). Throws InputError.
+/// Loads any BRDF the CLI understands from a file (material JSON). Throws core::InputError.
 std::unique_ptr<AnalyticBrdf> load_analytic(
     const std::filesystem::path& file, SpecularSampling sampling = SpecularSampling::automatic);
-std::unique_ptr<Brdf> load_brdf(const std::filesystem::path& file,
-                                SpecularSampling sampling = SpecularSampling::automatic);
 
 }  // namespace brdfkit::cli

@@ -10,8 +10,8 @@ namespace brdfkit::cli {
 namespace {
 
 std::string rgb_text(const Rgb<double>& c) {
-  return "(" + format_number(c.x, 9) + ", " + format_number(c.y, 9) + ", " + format_number(c.z, 9) +
-         ")";
+  return "(" + core::format_number(c.x, 9) + ", " + core::format_number(c.y, 9) + ", " +
+         core::format_number(c.z, 9) + ")";
 }
 
 }  // namespace
@@ -52,7 +52,7 @@ void register_eval(CLI::App& app, int& exit_code) {
                 << "f        = " << rgb_text(t.f) << "\n"
                 << "diffuse  = " << rgb_text(t.diffuse) << "\n"
                 << "specular = " << rgb_text(t.specular) << "\n"
-                << "D = " << format_number(t.d, 9) << "  G = " << format_number(t.g, 9)
+                << "D = " << core::format_number(t.d, 9) << "  G = " << core::format_number(t.g, 9)
                 << "  F = " << rgb_text(t.fresnel) << "\n";
     }
     exit_code = kExitOk;
@@ -89,7 +89,7 @@ void register_albedo(CLI::App& app, int& exit_code) {
       throw UsageError("--theta-o: expected degrees in [0, 90]");
     if (!(std::abs(a->phi) <= 360)) throw UsageError("--phi-o: expected degrees in [-360, 360]");
     auto brdf = load_analytic(a->file);
-    const double d = math::kPi / 180;
+    const double d = core::kPi / 180;
     const Vec3<double> wo = spherical_direction(a->theta * d, a->phi * d);
     const montecarlo::RgbEstimate e = montecarlo::adaptive_albedo(*brdf, wo, a->sigma, a->seed);
     const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(
@@ -108,10 +108,10 @@ void register_albedo(CLI::App& app, int& exit_code) {
       std::cout << brdf->name() << ": directional albedo at theta_o = " << a->theta << " deg\n";
       const char* ch[] = {"R", "G", "B"};
       for (int c = 0; c < 3; ++c)
-        std::cout << "  " << ch[c] << "  " << format_number(e.value[c], 8) << " +- "
-                  << format_number(e.std_error[c], 3) << "   (quadrature "
-                  << format_number(q.value[c], 8) << " +- " << format_number(q.std_error[c], 2)
-                  << ")\n";
+        std::cout << "  " << ch[c] << "  " << core::format_number(e.value[c], 8) << " +- "
+                  << core::format_number(e.std_error[c], 3) << "   (quadrature "
+                  << core::format_number(q.value[c], 8) << " +- "
+                  << core::format_number(q.std_error[c], 2) << ")\n";
       std::cout << "  " << e.n << " samples\n";
     }
     exit_code = kExitOk;

@@ -5,12 +5,12 @@
 #include <iostream>
 #include <optional>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/sha256.hpp"
 #include "brdfkit/fit/slice.hpp"
-#include "brdfkit/io.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/merl.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
@@ -122,8 +122,8 @@ void register_fit(CLI::App& app, int& exit_code) {
   cmd->callback([a, &exit_code] {
     const std::filesystem::path data_path = a->data;
     if (!measured::is_measured_file(data_path))
-      throw InputError(a->data, "",
-                       "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
+      throw core::InputError(a->data, "",
+                             "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
     Material templ;
     if (std::filesystem::path(a->model).extension() == ".json") {
       templ = load_material(a->model);
@@ -160,7 +160,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     try {
       r = fit::fit(table, templ, o);
     } catch (const std::invalid_argument& e) {
-      throw InputError(a->data, "", e.what());
+      throw core::InputError(a->data, "", e.what());
     }
     if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit")
       r.material.name = data_path.stem().string() + "_" +
@@ -212,8 +212,8 @@ void register_fit(CLI::App& app, int& exit_code) {
                           {"threshold", energy.threshold}, {"detail", energy.detail}};
     r.material.fit = fj;
     const nlohmann::json out = material_to_json(r.material);
-    OutputTransaction outputs;  // the material and its residual images, all or none
-    if (!a->out.empty()) write_file_atomically(a->out, json_text(out));
+    core::OutputTransaction outputs;  // the material and its residual images, all or none
+    if (!a->out.empty()) core::write_file_atomically(a->out, json_text(out));
     // residual image
     std::string prefix = a->image;
     if (prefix.empty() && !a->out.empty())
@@ -234,40 +234,41 @@ void register_fit(CLI::App& app, int& exit_code) {
     std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
     const auto& p = r.material.params;
     auto sig = [&](const char* k) {
-      return r.sigma.contains(k) ? " +- " + format_number(r.sigma[k].get<double>(), 2)
+      return r.sigma.contains(k) ? " +- " + core::format_number(r.sigma[k].get<double>(), 2)
                                  : std::string();
     };
-    std::cerr << "  kd = (" << format_number(p.kd.x) << sig("kd_r") << ", " << format_number(p.kd.y)
-              << sig("kd_g") << ", " << format_number(p.kd.z) << sig("kd_b") << ")\n";
+    std::cerr << "  kd = (" << core::format_number(p.kd.x) << sig("kd_r") << ", "
+              << core::format_number(p.kd.y) << sig("kd_g") << ", " << core::format_number(p.kd.z)
+              << sig("kd_b") << ")\n";
     if (p.model == Model::cook_torrance) {
-      std::cerr << "  ks = (" << format_number(p.ks.x) << sig("ks_r") << ", "
-                << format_number(p.ks.y) << sig("ks_g") << ", " << format_number(p.ks.z)
+      std::cerr << "  ks = (" << core::format_number(p.ks.x) << sig("ks_r") << ", "
+                << core::format_number(p.ks.y) << sig("ks_g") << ", " << core::format_number(p.ks.z)
                 << sig("ks_b") << ")\n"
-                << "  alpha = " << format_number(p.alpha_x) << " (log alpha" << sig("log_alpha_x")
-                << ")";
-      if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << format_number(p.alpha_y);
+                << "  alpha = " << core::format_number(p.alpha_x) << " (log alpha"
+                << sig("log_alpha_x") << ")";
+      if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
       std::cerr << "\n";
       const std::vector<double> packed = fit::pack(p);
       if (p.fresnel == FresnelType::dielectric)
-        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+        std::cerr << "  eta = " << core::format_number(packed[8]) << sig("fresnel_0") << "\n";
       if (p.fresnel == FresnelType::schlick)
-        std::cerr << "  f0 = " << format_number(packed[8]) << sig("fresnel_0") << "\n";
+        std::cerr << "  f0 = " << core::format_number(packed[8]) << sig("fresnel_0") << "\n";
       if (p.fresnel == FresnelType::conductor)
-        std::cerr << "  eta = " << format_number(packed[8]) << sig("fresnel_0")
-                  << ", k = " << format_number(packed[9]) << sig("fresnel_1") << "\n";
+        std::cerr << "  eta = " << core::format_number(packed[8]) << sig("fresnel_0")
+                  << ", k = " << core::format_number(packed[9]) << sig("fresnel_1") << "\n";
     }
-    std::cerr << "  metrics: ngan-l2 " << format_number(r.metrics.ngan_l2, 4) << ", log "
-              << format_number(r.metrics.log, 4) << ", cube-root "
-              << format_number(r.metrics.cube_root, 4) << ", relative RMSE "
-              << format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
-              << format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
+    std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
+              << core::format_number(r.metrics.log, 4) << ", cube-root "
+              << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
+              << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
+              << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
               << " samples (" << r.quality << " fit on the RMS log ratio)\n"
               << "  " << r.iterations << " iterations (" << r.termination << "), "
-              << format_number(r.seconds, 3) << " s\n";
+              << core::format_number(r.seconds, 3) << " s\n";
     if (templ.params.model == Model::cook_torrance)
       std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
-                << format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
-                << format_number(r.lambert.rel_rmse, 3) << ")\n";
+                << core::format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
+                << core::format_number(r.lambert.rel_rmse, 3) << ")\n";
     if (gamut)
       std::cerr
           << "  note: " << gamut
@@ -282,17 +283,17 @@ void register_fit(CLI::App& app, int& exit_code) {
       if (b.parameter == "fresnel_1") name = "k";
       if (b.which == "grid floor")
         std::cerr
-            << "brdfkit: warning: " << name << " = " << format_number(b.value, 3)
-            << " is within one grid step of the start grid's floor " << format_number(b.limit)
+            << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 3)
+            << " is within one grid step of the start grid's floor " << core::format_number(b.limit)
             << ": the lobe may be narrower than the data resolve, and its sigma says little\n";
       else
-        std::cerr << "brdfkit: warning: " << name << " = " << format_number(b.value, 4)
-                  << " is at its " << b.which << " bound " << format_number(b.limit)
+        std::cerr << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 4)
+                  << " is at its " << b.which << " bound " << core::format_number(b.limit)
                   << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
     }
     if (r.quality == "poor")
       std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
-                << format_number(r.metrics.log_ratio_rms, 3)
+                << core::format_number(r.metrics.log_ratio_rms, 3)
                 << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
                    "this model "
                    "cannot explain the data\n";
@@ -302,7 +303,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     else if (!energy.passed)
       std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
     else
-      std::cerr << "  energy check: pass (max " << format_number(energy.value, 5) << ")\n";
+      std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
     exit_code = energy.passed ? kExitOk : kExitCheckFailed;
   });
 }
@@ -334,7 +335,7 @@ void register_import(CLI::App& app, int& exit_code) {
     if (a->out.empty())
       std::cout << text;
     else
-      write_file_atomically(a->out, text);
+      core::write_file_atomically(a->out, text);
     exit_code = kExitOk;
   });
 }

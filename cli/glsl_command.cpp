@@ -1,8 +1,8 @@
 #include <iostream>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 #include "brdfkit/glsl/codegen.hpp"
-#include "brdfkit/io.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
@@ -78,16 +78,17 @@ void register_glsl(CLI::App& app, int& exit_code) {
                   << " shading points of the G-buffer):\n";
         for (const auto& st : pr.steps)
           std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << st.material << ": "
-                    << st.change << "  error " << format_number(st.error, 3) << " (rms "
-                    << format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
+                    << st.change << "  error " << core::format_number(st.error, 3) << " (rms "
+                    << core::format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
                     << "\n";
         so.overrides = pr.materials;
       }
       const auto sh = render::generate_scene_shader(s, so);
       for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
-      OutputTransaction outputs;  // both shaders or neither, and an existing one is kept on failure
-      if (!a->vertex.empty()) write_file_atomically(a->vertex, sh.vertex);
-      if (!a->out.empty()) write_file_atomically(a->out, sh.fragment);
+      core::OutputTransaction
+          outputs;  // both shaders or neither, and an existing one is kept on failure
+      if (!a->vertex.empty()) core::write_file_atomically(a->vertex, sh.vertex);
+      if (!a->out.empty()) core::write_file_atomically(a->out, sh.fragment);
       outputs.commit();
       if (a->out.empty()) std::cout << sh.fragment;
       exit_code = kExitOk;
@@ -116,7 +117,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
     if (a->out.empty())
       std::cout << text;
     else
-      write_file_atomically(a->out, text);
+      core::write_file_atomically(a->out, text);
     exit_code = kExitOk;
   });
 }

@@ -3,7 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
-  } catch (const brdfkit::InputError& e) {
+  } catch (const brdfkit::core::InputError& e) {
     std::cerr << "brdfkit: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const UsageError& e) {

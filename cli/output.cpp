@@ -8,15 +8,6 @@
 
 namespace brdfkit::cli {
 
-std::string format_number(double v, int significant) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(significant);
-  s << v;
-  return s.str();
-}
-
 Vec3<double> parse_direction(const std::string& text, const std::string& option) {
   std::vector<double> v;
   std::stringstream ss(text);

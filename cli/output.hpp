@@ -8,8 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "brdfkit/io.hpp"
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/format.hpp"
+#include "brdfkit/core/io.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit::cli {
 
@@ -21,8 +22,6 @@ inline constexpr int kExitBadInput = 2;
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-
-std::string format_number(double v, int significant = 6);
 
 /// Parses "x,y,z" into a unit vector; throws UsageError naming the option.
 Vec3<double> parse_direction(const std::string& text, const std::string& option);

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/image_io.hpp"
@@ -121,7 +121,7 @@ void register_render(CLI::App& app, int& exit_code) {
     if (a->width) s.camera.width = a->width;
     if (a->height) s.camera.height = a->height;
     auto ctx = make_gl_context();
-    OutputTransaction
+    core::OutputTransaction
         outputs;  // every file of the run, or none (existing ones are kept on failure)
     nlohmann::json report{
         {"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
@@ -140,7 +140,7 @@ void register_render(CLI::App& app, int& exit_code) {
       for (int k = 0; k < a->sweep; ++k) {
         if (a->sweep > 1) {
           // the angle between the light and the camera, seen from the object: 10 .. 150 degrees
-          const double angle = (10 + 140.0 * k / (a->sweep - 1)) * math::kPi / 180;
+          const double angle = (10 + 140.0 * k / (a->sweep - 1)) * core::kPi / 180;
           const Vec3<double> to_light = rotate(view, axis, -angle);
           if (base.type == render::Light::Type::directional)
             s.lights[0].direction = -to_light;
@@ -214,7 +214,7 @@ void register_render(CLI::App& app, int& exit_code) {
                          {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges},
                          {"rel_rms_all", e.rel_rms_all}};
     }
-    if (!a->json_out.empty()) write_file_atomically(a->json_out, json_text(report));
+    if (!a->json_out.empty()) core::write_file_atomically(a->json_out, json_text(report));
     outputs.commit();
     if (exit_code != kExitCheckFailed) exit_code = kExitOk;
   });

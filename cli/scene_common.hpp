@@ -9,8 +9,8 @@
 
 namespace brdfkit::cli {
 
-/// A scene file, or a built-in scene by name. Throws InputError / UsageError. The files a scene
-/// names must be in its folder or the data directory unless allow_paths_outside.
+/// A scene file, or a built-in scene by name. Throws core::InputError / UsageError. The files a
+/// scene names must be in its folder or the data directory unless allow_paths_outside.
 render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside);
 
 /// A GL 4.5 core context; throws std::runtime_error with the reason when there is none.

@@ -17,9 +17,12 @@ function(brdfkit_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS quick DISCOVERY_TIMEOUT 60)
 endfunction()
 
+brdfkit_test(core_tests
+  SOURCES core/scalar_test.cpp core/io_test.cpp core/erfinv_test.cpp
+  LIBS brdfkit::core)
+
 brdfkit_test(fresnel_tests
   SOURCES fresnel/dielectric_test.cpp fresnel/conductor_test.cpp fresnel/schlick_test.cpp
-          fresnel/scalar_test.cpp fresnel/io_test.cpp
   LIBS brdfkit::fresnel)
 
 brdfkit_test(brdf_tests

@@ -57,7 +57,7 @@ double AnalyticBrdf::g1_tolerance() const {
 Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& wo) const {
   const MaterialParams<double>& p = material_.params;
   if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
-  const Vec3<double> diffuse = p.kd * math::kInvPi;
+  const Vec3<double> diffuse = p.kd * core::kInvPi;
   if (p.model == Model::lambert) return diffuse;
   Vec3<double> h = wi + wo;
   h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
@@ -75,7 +75,7 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
       g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0;
       break;
   }
-  const double denom = (p.denominator == Denominator::four ? 4.0 : math::kPi) * wi.z * wo.z;
+  const double denom = (p.denominator == Denominator::four ? 4.0 : core::kPi) * wi.z * wo.z;
   return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
 }
 

@@ -2,7 +2,7 @@
 // set errno and selects must be free to compute both sides, or nothing vectorises
 // (performance.md §2). Two more things GCC 12 needs, found by -fopt-info-vec: no
 // `#pragma omp simd` (with it fewer of these loops vectorised), and select masks that are one
-// comparison, not the && of two (hence math::both_positive() in the terms).
+// comparison, not the && of two (hence core::both_positive() in the terms).
 #include "brdfkit/brdf/batch.hpp"
 
 #include <algorithm>
@@ -124,12 +124,12 @@ BK_INLINE void tile_f_channel(const MaterialParams<T>& p, const T* BK_R cosine, 
 template <class T>
 BK_INLINE void combine(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R r, T* BK_R g,
                        T* BK_R b, std::size_t n) {
-  const T inv_pi = T(math::kInvPi);
+  const T inv_pi = T(core::kInvPi);
   const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
   for (std::size_t j = 0; j < n; ++j) {
-    const bool valid = math::both_positive(in.iz[j], in.oz[j]);
+    const bool valid = core::both_positive(in.iz[j], in.oz[j]);
     const T s = t.d[j] * t.g[j] / (valid ? in.iz[j] * in.oz[j] : T(1));
     const T diff = valid ? T(1) : T(0);
     const T spec = valid ? s : T(0);
@@ -142,10 +142,10 @@ BK_INLINE void combine(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T
 template <class T>
 BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
                             std::size_t n) {
-  const T inv_pi = T(math::kInvPi);
+  const T inv_pi = T(core::kInvPi);
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   for (std::size_t j = 0; j < n; ++j) {
-    const bool valid = math::both_positive(in.iz[j], in.oz[j]);
+    const bool valid = core::both_positive(in.iz[j], in.oz[j]);
     r[j] = valid ? kdr : T(0);
     g[j] = valid ? kdg : T(0);
     b[j] = valid ? kdb : T(0);
@@ -158,7 +158,7 @@ BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* 
 template <class T, FresnelType F, bool NDotWo>
 BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g,
                                 T* BK_R b, std::size_t n) {
-  const T inv_pi = T(math::kInvPi);
+  const T inv_pi = T(core::kInvPi);
   const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
@@ -208,7 +208,7 @@ BK_AVX512 __m512 sqrt_nr(__m512 x) {  // x > 0
   return _mm512_mul_ps(_mm512_mul_ps(xy, _mm512_set1_ps(0.5f)),
                        _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
 }
-BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // math::exp_nonpositive(float), x >= kLo here
+BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // core::exp_nonpositive(float), x >= kLo here
   const __m512 nf = _mm512_sub_ps(
       _mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(12582912.0f)),
       _mm512_set1_ps(12582912.0f));
@@ -229,7 +229,7 @@ BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // math::exp_nonpositive(fl
 
 __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(
     const MaterialParams<float>& p, In<float> in, float* r, float* g, float* b, std::size_t n) {
-  const float inv_pi = static_cast<float>(math::kInvPi);
+  const float inv_pi = static_cast<float>(core::kInvPi);
   const float inv_denom = p.denominator == Denominator::four ? 0.25f : inv_pi;
   const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi),
                kdb = _mm512_set1_ps(p.kd.z * inv_pi);
@@ -237,7 +237,7 @@ __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(
                ksb = _mm512_set1_ps(p.ks.z * inv_denom);
   const float iaxs = 1.0f / p.alpha_x, iays = 1.0f / p.alpha_y;
   const __m512 iax = _mm512_set1_ps(iaxs), iay = _mm512_set1_ps(iays);
-  const __m512 dnorm = _mm512_set1_ps(static_cast<float>(math::kInvPi) * iaxs * iays);
+  const __m512 dnorm = _mm512_set1_ps(static_cast<float>(core::kInvPi) * iaxs * iays);
   const __m512 f0r = _mm512_set1_ps(p.f0.x), f0g = _mm512_set1_ps(p.f0.y),
                f0b = _mm512_set1_ps(p.f0.z);
   const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps(),

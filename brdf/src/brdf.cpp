@@ -43,9 +43,4 @@ double Brdf::pdf(const Vec3<double>& /*wo*/, const Vec3<double>& wi) const {
   return cosine_hemisphere_pdf(wi);
 }
 
-void Brdf::eval_many(std::span<const Vec3<double>> wi, std::span<const Vec3<double>> wo,
-                     std::span<Rgb<double>> f) const {
-  for (std::size_t i = 0; i < f.size(); ++i) f[i] = eval(wi[i], wo[i]);
-}
-
 }  // namespace brdfkit

@@ -6,16 +6,16 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "brdfkit/detail/json_reader.hpp"
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/json_reader.hpp"
 
 namespace brdfkit {
 namespace {
 
 using json = nlohmann::json;
-using detail::fmt;
-using detail::Reader;
-using detail::type_name;
+using core::fmt;
+using core::Reader;
+using core::type_name;
 
 constexpr double kInf = 1e300;
 
@@ -214,11 +214,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
 }
 
 Material parse_material(std::string_view text, const std::string& source) {
-  return material_from_json(detail::parse_json(text, source), source);
+  return material_from_json(core::parse_json(text, source), source);
 }
 
 Material load_material(const std::filesystem::path& file) {
-  return parse_material(read_input_file(file), file.string());
+  return parse_material(core::read_input_file(file), file.string());
 }
 
 nlohmann::json material_to_json(const Material& m) {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/residual.hpp"
 
 namespace brdfkit::fit {
@@ -18,17 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 double log_clamp(double a) {
   return std::log(std::clamp(a, kMinAlpha, 10.0));
-}
-
-// fn(begin, end, part) over `parts` contiguous ranges of [0, n), each on its own thread.
-template <class F>
-void parallel_ranges(std::size_t n, int parts, F&& fn) {
-  parts = std::max(1, std::min<int>(parts, static_cast<int>(n / 4096) + 1));
-  std::vector<std::thread> pool;
-  for (int p = 1; p < parts; ++p)
-    pool.emplace_back([&, p] { fn(n * p / parts, n * (p + 1) / parts, p); });
-  fn(0, n / parts, 0);
-  for (auto& t : pool) t.join();
 }
 
 struct Problem {
@@ -93,7 +83,7 @@ void linear_albedos(const measured::Table& sel, const std::vector<double>& shape
     for (std::size_t j = 0; j < sel.samples.size(); ++j) {
       const auto& smp = sel.samples[j];
       const double w = smp.weight * smp.wi.z * smp.wi.z, y = sel.f(j)[c];
-      const double u = math::kInvPi, v = lambert ? 0 : shape[j];
+      const double u = core::kInvPi, v = lambert ? 0 : shape[j];
       a11 += w * u * u, a12 += w * u * v, a22 += w * v * v, b1 += w * u * y, b2 += w * v * y;
     }
     double kd = 0, ks = 0;
@@ -210,7 +200,7 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
   // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
   auto accumulate = [&](auto&& fn) {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
-    parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
+    core::parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
       std::vector<double> r(3 * bs), jac(3 * bs * kParams);
       const double* params[] = {x.data()};
       double* jacs[] = {jac.data()};
@@ -443,7 +433,7 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   measured::Table out = data.without_samples();
   out.samples.reserve(data.samples.size());
   advise_huge_pages(out.samples.data(), data.samples.size() * sizeof(measured::Sample));
-  const double c = std::cos(cutoff_deg * math::kPi / 180);
+  const double c = std::cos(cutoff_deg * core::kPi / 180);
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     const auto& s = data.samples[i];
@@ -466,25 +456,27 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
   std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(parts), {0, 0, 0, 0, 0});
   std::vector<double> model_lum(sel.samples.size());
   std::vector<std::pair<double, double>> data_lum(sel.samples.size());  // (y, weight)
-  parallel_ranges(sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
-    auto& acc = partial[static_cast<std::size_t>(part)];
-    for (std::size_t j = begin; j < end; ++j) {
-      const auto& s = sel.samples[j];
-      const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
-      model_lum[j] = f.x * lum.x + f.y * lum.y + f.z * lum.z;
-      data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
-      for (int c = 0; c < 3; ++c) {
-        const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
-        acc[0] += s.weight * (a - b) * (a - b);
-        acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
-        acc[2] += s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
-      }
-      const double a = model_lum[j] * s.wi.z,
-                   b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
-      acc[3] += s.weight * (a - b) * (a - b);
-      acc[4] += s.weight * b * b;
-    }
-  });
+  core::parallel_ranges(
+      sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
+        auto& acc = partial[static_cast<std::size_t>(part)];
+        for (std::size_t j = begin; j < end; ++j) {
+          const auto& s = sel.samples[j];
+          const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
+          model_lum[j] = f.x * lum.x + f.y * lum.y + f.z * lum.z;
+          data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
+          for (int c = 0; c < 3; ++c) {
+            const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
+            acc[0] += s.weight * (a - b) * (a - b);
+            acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
+            acc[2] +=
+                s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
+          }
+          const double a = model_lum[j] * s.wi.z,
+                       b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+          acc[3] += s.weight * (a - b) * (a - b);
+          acc[4] += s.weight * b * b;
+        }
+      });
   double e[3] = {0, 0, 0}, num = 0, den = 0;
   for (const auto& acc : partial)
     e[0] += acc[0], e[1] += acc[1], e[2] += acc[2], num += acc[3], den += acc[4];

@@ -7,8 +7,8 @@
 #include <sstream>
 #include <string_view>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 
 namespace brdfkit::fit {
 namespace {
@@ -33,9 +33,9 @@ class NganLine {
       : s_(text), file_(file), line_(line) {}
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(file_.string(),
-                     "line " + std::to_string(line_) + ", column " + std::to_string(pos_ + 1),
-                     what);
+    throw core::InputError(file_.string(),
+                           "line " + std::to_string(line_) + ", column " + std::to_string(pos_ + 1),
+                           what);
   }
   void skip_space() {
     while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
@@ -101,7 +101,7 @@ class NganLine {
 };
 
 std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
-  std::istringstream in(read_input_file(file));
+  std::istringstream in(core::read_input_file(file));
   std::vector<NganRow> out;
   std::string line;
   int n = 0;
@@ -142,8 +142,9 @@ std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
     out.push_back(r);
   }
   if (out.empty())
-    throw InputError(file.string(), "",
-                     "no materials in the file (" + std::string(kNganShape) + " on each line)");
+    throw core::InputError(
+        file.string(), "",
+        "no materials in the file (" + std::string(kNganShape) + " on each line)");
   return out;
 }
 
@@ -175,16 +176,16 @@ Material import_ngan_cook_torrance(const std::filesystem::path& file, const std:
     p.alpha_x = p.alpha_y = r.m;
     p.kd = r.kd;
     // ks D G F / (pi c c) = (4 ks / pi) D G F / (4 c c)
-    p.ks = as_published ? r.ks : r.ks * (4 / math::kPi);
+    p.ks = as_published ? r.ks : r.ks * (4 / core::kPi);
     p.denominator = as_published ? Denominator::pi : Denominator::four;
     try {
       validate(p);
     } catch (const std::invalid_argument& e) {
-      throw InputError(file.string(), "line " + std::to_string(r.line), e.what());
+      throw core::InputError(file.string(), "line " + std::to_string(r.line), e.what());
     }
     return m;
   }
-  throw InputError(file.string(), "", "no material named \"" + name + "\"");
+  throw core::InputError(file.string(), "", "no material named \"" + name + "\"");
 }
 
 }  // namespace brdfkit::fit

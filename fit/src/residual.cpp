@@ -10,6 +10,8 @@
 #include <sys/mman.h>
 #endif
 
+#include "brdfkit/core/parallel.hpp"
+
 namespace brdfkit::fit {
 namespace {
 
@@ -229,7 +231,7 @@ class BlockCost : public ceres::CostFunction {
       for (int k = 0; k < nslots_; ++k) xj[slot_[k]].v[k] = 1;
       pj = params_from<J>(s_, xj, false);
     }
-    const double inv_pi = math::kInvPi;
+    const double inv_pi = core::kInvPi;
     int idx[2 + 4];
     double val[2 + 4];
     for (std::size_t j = 0; j < count_; ++j) {
@@ -330,13 +332,9 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   };
   // a MERL table has ~1M samples (log1p or cbrt each): worth a second core
   const std::size_t n = out.size();
-  if (n < 100000 || std::thread::hardware_concurrency() < 2) {
-    range(0, n);
-  } else {
-    std::thread other(range, n / 2, n);
-    range(0, n / 2);
-    other.join();
-  }
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
+  core::parallel_ranges(
+      n, parts, [&](std::size_t begin, std::size_t end, int) { range(begin, end); }, 100000);
   return out;
 }
 

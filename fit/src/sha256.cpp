@@ -7,7 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 
 namespace brdfkit::fit {
 
@@ -53,14 +53,14 @@ std::string sha256_hex(std::string_view bytes) {
 
 std::string sha256_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
+  if (!in) throw core::InputError(file.string(), "", "cannot open the file");
   Sha256 s;
   std::array<char, 1 << 16> buf;
   while (in) {
     in.read(buf.data(), buf.size());
     s.update(buf.data(), static_cast<std::size_t>(in.gcount()));
   }
-  if (in.bad()) throw InputError(file.string(), "", "read error while hashing");
+  if (in.bad()) throw core::InputError(file.string(), "", "read error while hashing");
   return s.finish();
 }
 

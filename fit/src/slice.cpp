@@ -16,8 +16,8 @@ Slice residual_slice(const Lookup& data, const MaterialParams<double>& model, do
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       const double u = (x + 0.5) / s.width;
-      const double theta_h = u * u * 0.5 * math::kPi,
-                   theta_d = (y + 0.5) / s.height * 0.5 * math::kPi;
+      const double theta_h = u * u * 0.5 * core::kPi,
+                   theta_d = (y + 0.5) / s.height * 0.5 * core::kPi;
       Vec3<double> wi, wo;
       measured::from_half_diff(theta_h, theta_d, phi_d, wi, wo);
       const std::size_t i = static_cast<std::size_t>(y * s.width + x);
@@ -33,7 +33,7 @@ Slice residual_slice(const Lookup& data, const MaterialParams<double>& model, do
 }
 
 Lookup nearest_lookup(const measured::Table& t, double max_deg) {
-  const double c = std::cos(max_deg * math::kPi / 180);
+  const double c = std::cos(max_deg * core::kPi / 180);
   return [&t, c](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
     double best = -1;
     std::size_t at = 0;

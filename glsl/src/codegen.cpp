@@ -1,6 +1,7 @@
 #include "brdfkit/glsl/codegen.hpp"
 
-#include "brdfkit/gauss_legendre.hpp"
+#include "brdfkit/core/format.hpp"
+#include "brdfkit/core/gauss_legendre.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -106,7 +107,7 @@ float bk_v_cavity_g(vec3 wi, vec3 wo, vec3 h) {
 )"}},
       {"bk_erfc",
        {{},
-        R"(// brdfkit::math::erfc(float) (scalar.hpp): GLSL has no erf; Press et al., Numerical Recipes,
+        R"(// brdfkit::core::erfc(float) (scalar.hpp): GLSL has no erf; Press et al., Numerical Recipes,
 // erfcc, fractional error below 1.2e-7
 float bk_erfc(float x) {
   float z = abs(x);
@@ -199,7 +200,7 @@ const std::map<std::string, Snippet>& fresnel_snippets() {
   static const std::map<std::string, Snippet> s = {
       {"bk_one_minus_pow5",
        {{},
-        R"(// brdfkit::math::one_minus_pow5 (scalar.hpp): (1 - c)^5 by multiplication, 1 - c in [0, 1] (no pow)
+        R"(// brdfkit::core::one_minus_pow5 (scalar.hpp): (1 - c)^5 by multiplication, 1 - c in [0, 1] (no pow)
 float bk_one_minus_pow5(float c) {
   float m = clamp(1.0 - c, 0.0, 1.0);
   float m2 = m * m;
@@ -275,11 +276,11 @@ vec3 bk_fresnel_conductor(float cos_theta_i, vec3 eta, vec3 k) {
 
 // brdfkit::gaussian_d_norm in GLSL, for the one export whose alpha can change at run time (the
 // BRDF Explorer's slider), where k cannot be a literal. The same four 16-point Gauss-Legendre
-// panels as the C++ (nodes and weights printed from brdfkit::GaussLegendre<16>), with
+// panels as the C++ (nodes and weights printed from brdfkit::core::GaussLegendre<16>), with
 // sin(m s) cos(m s) = sin(2 m s) / 2 by an odd series: 2 m s lies in [0, pi], folded to
 // [0, pi/2], where the series to x^15 is exact to float rounding (GLSL sets no precision for sin).
 Snippet gaussian_norm_snippet() {
-  const auto& rule = GaussLegendre<16>::get();
+  const auto& rule = core::GaussLegendre<16>::get();
   std::ostringstream o;
   o << "// brdfkit::gaussian_d_norm (brdf/gaussian.hpp): k = 1 / (2 pi m integral_0^s_max "
        "exp(-s^2) sin(m s) cos(m s) ds),\n"
@@ -557,9 +558,7 @@ std::string comment_text(const std::string& s) {
 }
 
 std::string literal(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  std::string s = buf;
+  std::string s = core::format_number(v, 9);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   const auto e = s.find('e');
   if (e != std::string::npos && s.find('.') == std::string::npos) s.insert(e, ".0");
@@ -640,11 +639,7 @@ std::string generate_brdf_explorer(const Material& m) {
     << "\n# brdfkit conventions: f excludes the cosine; L = wi, V = wo; X, Y = tangent, "
        "bitangent.\n";
   // the Explorer reads each number into a float: 9 significant digits give that float back
-  auto num = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return std::string(buf);
-  };
+  auto num = [](double v) { return core::format_number(v, 9); };
   if (p.model == Model::cook_torrance)
     o << "# alpha sliders span brdfkit's whole range [" << num(kMinAlpha) << ", " << num(kMaxAlpha)
       << "] (the Explorer's sliders are linear: type small values)."

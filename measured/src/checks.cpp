@@ -6,21 +6,20 @@
 #include <map>
 #include <sstream>
 
+#include "brdfkit/core/format.hpp"
+
 namespace brdfkit::measured {
 namespace {
 
 using montecarlo::CheckReport;
 using montecarlo::CheckResult;
 
-std::string num(double v, int p = 4) {
-  std::ostringstream s;
-  s.precision(p);
-  s << v;
-  return s.str();
+std::string num(double v, int significant = 4) {
+  return core::format_number(v, significant);
 }
 
 double deg_of(double r) {
-  return r * 180 / math::kPi;
+  return r * 180 / core::kPi;
 }
 
 CheckResult skipped(const std::string& name, const std::string& why) {
@@ -276,7 +275,7 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o,
       // down by its neighbours; a lobe that the sampling resolves keeps its excess.
       const std::vector<Rgb<double>> low = neighbourhood_minimum(t, live, o.energy_neighbours);
       for (std::size_t j = 0; j < live.size(); ++j) e.lower += low[j] * w[j];
-      e.coverage = covered / (2 * math::kPi);
+      e.coverage = covered / (2 * core::kPi);
       int c = 0;
       for (int ch = 1; ch < 3; ++ch)
         if (e.energy[ch] > e.energy[c]) c = ch;

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 
 namespace brdfkit::measured {
 namespace {
@@ -14,8 +14,8 @@ std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& f
                                                   std::size_t columns) {
   std::ifstream in(file);
   if (!in)
-    throw InputError(file.string(), "",
-                     "cannot open the file (set BRDFKIT_DATA_DIR to brdfkit's data/)");
+    throw core::InputError(file.string(), "",
+                           "cannot open the file (set BRDFKIT_DATA_DIR to brdfkit's data/)");
   std::vector<std::vector<double>> rows;
   std::string line;
   int line_no = 0;
@@ -29,12 +29,12 @@ std::vector<std::vector<double>> read_csv_numbers(const std::filesystem::path& f
       try {
         r.push_back(std::stod(cell));
       } catch (const std::exception&) {
-        throw InputError(file.string(), "line " + std::to_string(line_no),
-                         "expected numbers, found \"" + cell + "\"");
+        throw core::InputError(file.string(), "line " + std::to_string(line_no),
+                               "expected numbers, found \"" + cell + "\"");
       }
     }
     if (r.size() != columns)
-      throw InputError(
+      throw core::InputError(
           file.string(), "line " + std::to_string(line_no),
           "expected " + std::to_string(columns) + " columns, found " + std::to_string(r.size()));
     rows.push_back(r);

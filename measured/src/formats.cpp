@@ -8,8 +8,8 @@
 #include <tuple>
 #include <vector>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 #include "brdfkit/measured/color.hpp"
 #include "brdfkit/measured/merl.hpp"
 
@@ -46,17 +46,18 @@ double number(const std::string& cell, const std::string& file, int line,
   try {
     v = std::stod(cell, &used);
   } catch (const std::exception&) {
-    throw InputError(
+    throw core::InputError(
         file, "line " + std::to_string(line),
         "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   }
   if (used != cell.size())
-    throw InputError(
+    throw core::InputError(
         file, "line " + std::to_string(line),
         "column \"" + excerpt(column) + "\": expected a number, found \"" + excerpt(cell) + "\"");
   if (!std::isfinite(v))
-    throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + excerpt(column) + "\": " + excerpt(cell) + " is not finite");
+    throw core::InputError(
+        file, "line " + std::to_string(line),
+        "column \"" + excerpt(column) + "\": " + excerpt(cell) + " is not finite");
   return v;
 }
 
@@ -64,10 +65,10 @@ double number(const std::string& cell, const std::string& file, int line,
 double angle(const std::string& cell, double scale, const char* unit, const std::string& file,
              int line, const std::string& column) {
   const double a = number(cell, file, line, column);
-  if (std::abs(a * scale) > 2 * math::kPi + 1e-9)
-    throw InputError(file, "line " + std::to_string(line),
-                     "column \"" + column + "\": angle " + excerpt(cell) + unit +
-                         " out of range (at most one turn either way)");
+  if (std::abs(a * scale) > 2 * core::kPi + 1e-9)
+    throw core::InputError(file, "line " + std::to_string(line),
+                           "column \"" + column + "\": angle " + excerpt(cell) + unit +
+                               " out of range (at most one turn either way)");
   return a;
 }
 
@@ -81,7 +82,7 @@ std::string one_line(std::string s) {
 
 std::ifstream open(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
+  if (!in) throw core::InputError(file.string(), "", "cannot open the file");
   return in;
 }
 
@@ -129,21 +130,22 @@ Table read_astm(const std::filesystem::path& path) {
       }
       if (num_points < 0 || used != value.size() ||
           !std::isdigit(static_cast<unsigned char>(value[0])))
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "NUM_POINTS: expected a count >= 0, found \"" + excerpt(value) + "\"");
+        throw core::InputError(
+            file, "line " + std::to_string(line_no),
+            "NUM_POINTS: expected a count >= 0, found \"" + excerpt(value) + "\"");
     }
     if (key.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZ_0123456789") != std::string::npos)
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "expected a header line \"KEY value\" or \"VARS ...\", found \"" +
-                           l.substr(0, 40) + "\"");
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "expected a header line \"KEY value\" or \"VARS ...\", found \"" +
+                                 l.substr(0, 40) + "\"");
     header[key] = value;
   }
   if (vars.empty())
-    throw InputError(file, "line " + std::to_string(line_no),
-                     "no VARS line: not an ASTM E1392 file");
+    throw core::InputError(file, "line " + std::to_string(line_no),
+                           "no VARS line: not an ASTM E1392 file");
   if (vars.size() < 5 || vars[0] != "theta_i" || vars[1] != "phi_i" || vars[2] != "theta_s" ||
       vars[3] != "phi_s")
-    throw InputError(
+    throw core::InputError(
         file, "line " + std::to_string(line_no),
         "VARS must start with theta_i,phi_i,theta_s,phi_s and name at least one value column");
   t.description = header.count("SAMPLE_NAME") ? header["SAMPLE_NAME"] : "";
@@ -164,20 +166,20 @@ Table read_astm(const std::filesystem::path& path) {
       }
       if (used != nm.size() || !std::isdigit(static_cast<unsigned char>(nm[0])) ||
           !(w >= 360 && w <= 830))
-        throw InputError(
+        throw core::InputError(
             file, "line " + std::to_string(line_no),
             "VARS: spectral column \"" + excerpt(v) + "\": expected a wavelength in [360, 830] nm");
       if (std::find(wavelengths.begin(), wavelengths.end(), w) != wavelengths.end())
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "VARS: spectral column \"" + excerpt(v) + "\" appears twice");
+        throw core::InputError(file, "line " + std::to_string(line_no),
+                               "VARS: spectral column \"" + excerpt(v) + "\" appears twice");
       wavelengths.push_back(w);
     } else {
       spectral = false;
     }
   }
   if (!wavelengths.empty() && !spectral)
-    throw InputError(file, "line " + std::to_string(line_no),
-                     "VARS: spectral NNNnm columns mixed with other value columns");
+    throw core::InputError(file, "line " + std::to_string(line_no),
+                           "VARS: spectral NNNnm columns mixed with other value columns");
   enum { kSpectral, kRgb, kXyz, kGrey } mode;
   if (spectral) {
     mode = kSpectral;
@@ -188,8 +190,8 @@ Table read_astm(const std::filesystem::path& path) {
   } else if (vcols.size() == 1) {
     mode = kGrey;
   } else {
-    throw InputError(file, "line " + std::to_string(line_no),
-                     "value columns must be NNNnm (spectral), R,G,B, X,Y,Z or one column");
+    throw core::InputError(file, "line " + std::to_string(line_no),
+                           "value columns must be NNNnm (spectral), R,G,B, X,Y,Z or one column");
   }
   Colorimetry cie;
   if (mode == kSpectral) cie = Colorimetry::load(data_dir() / "cie");
@@ -205,9 +207,10 @@ Table read_astm(const std::filesystem::path& path) {
     if (l.empty()) continue;
     const auto cells = split(l, ',');
     if (cells.size() != vars.size())
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "expected " + std::to_string(vars.size()) +
-                           " comma-separated values (VARS), found " + std::to_string(cells.size()));
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "expected " + std::to_string(vars.size()) +
+                                 " comma-separated values (VARS), found " +
+                                 std::to_string(cells.size()));
     double a[4];
     for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
     for (std::size_t k = 0; k < vcols.size(); ++k)
@@ -240,10 +243,11 @@ Table read_astm(const std::filesystem::path& path) {
     t.samples.push_back(s);
   }
   if (num_points >= 0 && static_cast<long>(t.samples.size()) != num_points)
-    throw InputError(file, "line " + std::to_string(line_no),
-                     "NUM_POINTS says " + std::to_string(num_points) + ", the file has " +
-                         std::to_string(t.samples.size()) + " rows (truncated?)");
-  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+    throw core::InputError(file, "line " + std::to_string(line_no),
+                           "NUM_POINTS says " + std::to_string(num_points) + ", the file has " +
+                               std::to_string(t.samples.size()) + " rows (truncated?)");
+  if (t.samples.empty())
+    throw core::InputError(file, "line " + std::to_string(line_no), "no data rows");
   assign_solid_angle_weights(t);
   return t;
 }
@@ -261,7 +265,7 @@ void write_astm(const Table& t, const std::filesystem::path& path) {
       << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) << "," << std::atan2(s.wo.y, s.wo.x) << "," << v.x
       << "," << v.y << "," << v.z << "\n";
   }
-  write_file_atomically(path, o.str());
+  core::write_file_atomically(path, o.str());
 }
 
 Table read_csv(const std::filesystem::path& path) {
@@ -289,16 +293,16 @@ Table read_csv(const std::filesystem::path& path) {
           else if (value == "brdf_cos")
             t.quantity = Quantity::brdf_cos;
           else
-            throw InputError(file, "line " + std::to_string(line_no),
-                             "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
+            throw core::InputError(file, "line " + std::to_string(line_no),
+                                   "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
         } else if (key == "angles") {
           if (value == "degrees")
             degrees = true;
           else if (value == "radians")
             degrees = false;
           else
-            throw InputError(file, "line " + std::to_string(line_no),
-                             "angles: expected degrees or radians, found \"" + value + "\"");
+            throw core::InputError(file, "line " + std::to_string(line_no),
+                                   "angles: expected degrees or radians, found \"" + value + "\"");
         } else if (key == "description") {
           t.description = value;
         }
@@ -311,7 +315,7 @@ Table read_csv(const std::filesystem::path& path) {
       header_seen = true;
       names = cells;
       if (cells.size() != 5 && cells.size() != 7)
-        throw InputError(
+        throw core::InputError(
             file, "line " + std::to_string(line_no),
             "header: expected theta_i,phi_i,theta_o,phi_o and 1 or 3 value columns, found " +
                 std::to_string(cells.size()) + " columns");
@@ -321,19 +325,19 @@ Table read_csv(const std::filesystem::path& path) {
     header_seen = true;
     if (columns == 0) {
       if (cells.size() != 5 && cells.size() != 7)
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "expected 5 (grey) or 7 (RGB) comma-separated values, found " +
-                             std::to_string(cells.size()));
+        throw core::InputError(file, "line " + std::to_string(line_no),
+                               "expected 5 (grey) or 7 (RGB) comma-separated values, found " +
+                                   std::to_string(cells.size()));
       columns = static_cast<int>(cells.size());
       if (names.size() != cells.size())
         names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
     }
     if (static_cast<int>(cells.size()) != columns)
-      throw InputError(
+      throw core::InputError(
           file, "line " + std::to_string(line_no),
           "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
     double a[7];
-    const double scale = degrees ? math::kPi / 180 : 1.0;
+    const double scale = degrees ? core::kPi / 180 : 1.0;
     for (int k = 0; k < 4; ++k)
       a[k] = angle(cells[k], scale, degrees ? " deg" : " rad", file, line_no, names[k]);
     for (int k = 4; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
@@ -344,7 +348,8 @@ Table read_csv(const std::filesystem::path& path) {
     s.valid = !(s.value.x < 0 || s.value.y < 0 || s.value.z < 0) && !below_horizon(s);
     t.samples.push_back(s);
   }
-  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+  if (t.samples.empty())
+    throw core::InputError(file, "line " + std::to_string(line_no), "no data rows");
   t.channels = columns == 5 ? 1 : 3;
   t.colour = t.channels == 1 ? "grey" : "linear RGB as given";
   assign_solid_angle_weights(t);
@@ -357,14 +362,14 @@ void write_csv(const Table& t, const std::filesystem::path& path) {
   o << "# brdfkit csv\n# quantity: " << to_string(t.quantity) << "\n# angles: degrees\n";
   if (!t.description.empty()) o << "# description: " << one_line(t.description) << "\n";
   o << "theta_i,phi_i,theta_o,phi_o,r,g,b\n";
-  const double k = 180 / math::kPi;
+  const double k = 180 / core::kPi;
   for (const auto& s : t.samples) {
     const Rgb<double> v = s.valid ? s.value : Rgb<double>(-1);
     o << std::acos(std::clamp(s.wi.z, -1.0, 1.0)) * k << "," << std::atan2(s.wi.y, s.wi.x) * k
       << "," << std::acos(std::clamp(s.wo.z, -1.0, 1.0)) * k << ","
       << std::atan2(s.wo.y, s.wo.x) * k << "," << v.x << "," << v.y << "," << v.z << "\n";
   }
-  write_file_atomically(path, o.str());
+  core::write_file_atomically(path, o.str());
 }
 
 Table read_alta(const std::filesystem::path& path) {
@@ -387,23 +392,24 @@ Table read_alta(const std::filesystem::path& path) {
       if (key == "DIM") {
         std::string extra;
         if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))
-          throw InputError(
+          throw core::InputError(
               file, "line " + std::to_string(line_no),
               "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
       } else if (key == "PARAM_IN") {
         s >> pin;
         if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
-          throw InputError(
+          throw core::InputError(
               file, "line " + std::to_string(line_no),
               "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + pin +
                   "\"");
       } else if (key == "PARAM_OUT") {
         s >> pout;
         if (pout != "INV_STERADIAN" && pout != "INV_STERADIAN_COSINE_FACTOR" && pout != "RGB_COLOR")
-          throw InputError(file, "line " + std::to_string(line_no),
-                           "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR "
-                           "and RGB_COLOR, found \"" +
-                               pout + "\"");
+          throw core::InputError(
+              file, "line " + std::to_string(line_no),
+              "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR "
+              "and RGB_COLOR, found \"" +
+                  pout + "\"");
       } else if (key == "SAMPLE") {
         std::getline(s, t.description);
         t.description = trim(t.description);
@@ -411,37 +417,37 @@ Table read_alta(const std::filesystem::path& path) {
       continue;
     }
     if (din < 0 || pin.empty())
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "data before the #DIM and #PARAM_IN header lines");
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "data before the #DIM and #PARAM_IN header lines");
     if (pout.empty()) {
       pout = dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
       t.description +=
           (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
     }
     if ((pout == "RGB_COLOR") != (dout == 3))
-      throw InputError(
+      throw core::InputError(
           file, "line " + std::to_string(line_no),
           "#PARAM_OUT " + pout + " with #DIM dout " + std::to_string(dout) +
               ": RGB_COLOR has 3 output columns, INV_STERADIAN and INV_STERADIAN_COSINE_FACTOR 1");
     const int need_in = pin == "COS_TH" ? 1 : 3;
     if (din != need_in)
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
-                           std::to_string(need_in));
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
+                                 std::to_string(need_in));
     std::istringstream s(l);
     std::vector<double> v;
     std::string cell;
     while (s >> cell)
       v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
     if (static_cast<int>(v.size()) != din + dout)
-      throw InputError(file, "line " + std::to_string(line_no),
-                       "expected " + std::to_string(din + dout) + " numbers (#DIM), found " +
-                           std::to_string(v.size()));
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "expected " + std::to_string(din + dout) + " numbers (#DIM), found " +
+                                 std::to_string(v.size()));
     Sample smp;
     if (pin == "COS_TH") {
       if (!(v[0] >= -1 && v[0] <= 1))
-        throw InputError(file, "line " + std::to_string(line_no),
-                         "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
+        throw core::InputError(file, "line " + std::to_string(line_no),
+                               "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
       const double th = std::acos(v[0]);
       smp.wi = smp.wo = dir(th, 0);
     } else {
@@ -453,7 +459,8 @@ Table read_alta(const std::filesystem::path& path) {
     smp.valid = !(smp.value.x < 0 || smp.value.y < 0 || smp.value.z < 0) && !below_horizon(smp);
     t.samples.push_back(smp);
   }
-  if (t.samples.empty()) throw InputError(file, "line " + std::to_string(line_no), "no data rows");
+  if (t.samples.empty())
+    throw core::InputError(file, "line " + std::to_string(line_no), "no data rows");
   t.channels = dout == 3 ? 3 : 1;
   t.quantity = pout == "INV_STERADIAN_COSINE_FACTOR" ? Quantity::brdf_cos : Quantity::brdf;
   t.colour = t.channels == 1 ? "grey" : "linear RGB as given";
@@ -472,7 +479,7 @@ Table read_table(const std::filesystem::path& file) {
   if (e == ".astm") return read_astm(file);
   if (e == ".csv") return read_csv(file);
   if (e == ".dat" || e == ".alta") return read_alta(file);
-  throw InputError(
+  throw core::InputError(
       file.string(), "",
       "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");
 }
@@ -561,13 +568,13 @@ void assign_solid_angle_weights(Table& t) {
     const NearestDirection nearest(std::move(wo));
     std::vector<double> w(idx.size(), 0), pw(idx.size(), 0);
     for (int a = 0; a < nt; ++a) {
-      const double th0 = 0.5 * math::kPi * a / nt, th1 = 0.5 * math::kPi * (a + 1) / nt,
+      const double th0 = 0.5 * core::kPi * a / nt, th1 = 0.5 * core::kPi * (a + 1) / nt,
                    th = 0.5 * (th0 + th1);
-      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * math::kPi / np;
+      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * core::kPi / np;
       const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) *
-                           2 * math::kPi / np;
+                           2 * core::kPi / np;
       for (int b = 0; b < np; ++b) {
-        const double ph = 2 * math::kPi * (b + 0.5) / np;
+        const double ph = 2 * core::kPi * (b + 0.5) / np;
         const std::size_t best = nearest.nearest(dir(th, ph));
         w[best] += cell;
         pw[best] += pcell;

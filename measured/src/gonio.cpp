@@ -19,13 +19,13 @@ Vec3<double> dir(double theta, double phi) {
 // Standard normal by Box-Muller.
 double normal(Pcg32& rng) {
   const double u1 = std::max(rng.next_double(), 1e-300), u2 = rng.next_double();
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * math::kPi * u2);
+  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * core::kPi * u2);
 }
 
 // Applies the instrument's defects to one sample; false if it is missing.
 bool record(const GonioOptions& o, Pcg32& rng, const Vec3<double>& wi, const Vec3<double>& wo,
             Rgb<double>& v) {
-  const double cut = std::cos(o.max_theta_deg * math::kPi / 180);
+  const double cut = std::cos(o.max_theta_deg * core::kPi / 180);
   if (!(wi.z > 0 && wo.z > 0) || wi.z < cut || wo.z < cut) return false;
   if (o.missing > 0 && rng.next_double() < o.missing) return false;
   if (o.noise > 0) v *= std::exp(o.noise * normal(rng) - 0.5 * o.noise * o.noise);
@@ -102,7 +102,7 @@ Table measure(const Brdf& f, const GonioOptions& o, const std::string& descripti
     s.valid = record(o, rng, wi, wo, s.value);
     t.samples.push_back(s);
   };
-  const double d = math::kPi / 180;
+  const double d = core::kPi / 180;
   if (o.grid == Grid::astm_like) {
     for (int ti = 10; ti <= 80; ti += 10)
       for (int to = 0; to <= 85; to += 5)
@@ -114,7 +114,7 @@ Table measure(const Brdf& f, const GonioOptions& o, const std::string& descripti
     Pcg32 dirs(montecarlo::derive_seed(o.seed, 41));
     auto uniform = [&] {
       const double z = dirs.next_double(), r = std::sqrt(std::max(0.0, 1 - z * z)),
-                   p = 2 * math::kPi * dirs.next_double();
+                   p = 2 * core::kPi * dirs.next_double();
       return Vec3<double>(r * std::cos(p), r * std::sin(p), z);
     };
     for (std::size_t i = 0; i < o.random_count; ++i) {

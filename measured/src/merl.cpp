@@ -7,13 +7,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 
 namespace brdfkit::measured {
 namespace {
 
-constexpr double kHalfPi = 0.5 * math::kPi;
+constexpr double kHalfPi = 0.5 * core::kPi;
 
 Vec3<double> rotate_z(const Vec3<double>& v, double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -26,8 +26,8 @@ Vec3<double> rotate_y(const Vec3<double>& v, double a) {
 
 double fold_phi_d(double phi_d) {
   // reciprocity: f(phi_d) = f(phi_d + pi); MERL stores [0, pi)
-  if (phi_d < 0) phi_d += math::kPi;
-  if (phi_d >= math::kPi) phi_d -= math::kPi;
+  if (phi_d < 0) phi_d += core::kPi;
+  if (phi_d >= core::kPi) phi_d -= core::kPi;
   return phi_d;
 }
 
@@ -63,43 +63,45 @@ Merl::Merl() : data_(3 * kMerlSize, -1.0) {}
 Merl Merl::read(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(name, "", "cannot open the file");
+  if (!in) throw core::InputError(name, "", "cannot open the file");
   std::int32_t dims[3];
   in.read(reinterpret_cast<char*>(dims), sizeof dims);
   if (in.gcount() != static_cast<std::streamsize>(sizeof dims))
-    throw InputError(name, "byte " + std::to_string(in.gcount()),
-                     "truncated header: a MERL file starts with three int32 dimensions");
+    throw core::InputError(name, "byte " + std::to_string(in.gcount()),
+                           "truncated header: a MERL file starts with three int32 dimensions");
   const int expected[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
   const char* what[3] = {"theta_h", "theta_d", "phi_d"};
   for (int i = 0; i < 3; ++i)
     if (dims[i] != expected[i])
-      throw InputError(name, "byte " + std::to_string(4 * i),
-                       std::string("dimension ") + what[i] + ": expected " +
-                           std::to_string(expected[i]) + ", found " + std::to_string(dims[i]));
+      throw core::InputError(name, "byte " + std::to_string(4 * i),
+                             std::string("dimension ") + what[i] + ": expected " +
+                                 std::to_string(expected[i]) + ", found " +
+                                 std::to_string(dims[i]));
   Merl m;
   in.read(reinterpret_cast<char*>(m.data_.data()),
           static_cast<std::streamsize>(m.data_.size() * sizeof(double)));
   const std::size_t got = static_cast<std::size_t>(in.gcount());
   if (got != m.data_.size() * sizeof(double)) {
     const std::size_t sample = got / sizeof(double);
-    throw InputError(name, "byte " + std::to_string(12 + got),
-                     "truncated: expected " + std::to_string(kMerlFileBytes) +
-                         " bytes, the data ends in channel " + std::to_string(sample / kMerlSize) +
-                         " at sample " + std::to_string(sample % kMerlSize));
+    throw core::InputError(name, "byte " + std::to_string(12 + got),
+                           "truncated: expected " + std::to_string(kMerlFileBytes) +
+                               " bytes, the data ends in channel " +
+                               std::to_string(sample / kMerlSize) + " at sample " +
+                               std::to_string(sample % kMerlSize));
   }
   char extra;
   if (in.read(&extra, 1))
-    throw InputError(
+    throw core::InputError(
         name, "byte " + std::to_string(kMerlFileBytes),
         "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
   for (std::size_t i = 0; i < m.data_.size(); ++i)
     if (!std::isfinite(m.data_[i]))
-      throw InputError(name, "byte " + std::to_string(12 + 8 * i),
-                       "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
-                           std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) +
-                           ", theta_d " +
-                           std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
-                           std::to_string(i % kMerlPhiD) + ")");
+      throw core::InputError(
+          name, "byte " + std::to_string(12 + 8 * i),
+          "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
+              std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
+              std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
+              std::to_string(i % kMerlPhiD) + ")");
   return m;
 }
 
@@ -108,13 +110,13 @@ void Merl::write(const std::filesystem::path& file) const {
   const std::int32_t dims[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
   std::memcpy(bytes.data(), dims, sizeof dims);
   std::memcpy(bytes.data() + 12, data_.data(), data_.size() * sizeof(double));
-  write_file_atomically(file, bytes);
+  core::write_file_atomically(file, bytes);
 }
 
 HalfDiff Merl::bin_centre(int i, int j, int k) {
   const double u = (i + 0.5) / kMerlThetaH;
   return {u * u * kHalfPi, 0.0, (j + 0.5) / kMerlThetaD * kHalfPi,
-          (k + 0.5) / kMerlPhiD * math::kPi};
+          (k + 0.5) / kMerlPhiD * core::kPi};
 }
 
 bool Merl::at(std::size_t index, Rgb<double>& f) const {
@@ -142,7 +144,7 @@ bool Merl::lookup_nearest(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<do
   const int j =
       std::clamp(static_cast<int>(hd.theta_d / kHalfPi * kMerlThetaD), 0, kMerlThetaD - 1);
   const int k =
-      std::clamp(static_cast<int>(fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD), 0, kMerlPhiD - 1);
+      std::clamp(static_cast<int>(fold_phi_d(hd.phi_d) / core::kPi * kMerlPhiD), 0, kMerlPhiD - 1);
   return at(index(i, j, k), f);
 }
 
@@ -153,7 +155,7 @@ bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo,
   // continuous index of the bin centres
   const double ui = std::sqrt(hd.theta_h / kHalfPi) * kMerlThetaH - 0.5;
   const double uj = hd.theta_d / kHalfPi * kMerlThetaD - 0.5;
-  const double uk = fold_phi_d(hd.phi_d) / math::kPi * kMerlPhiD - 0.5;
+  const double uk = fold_phi_d(hd.phi_d) / core::kPi * kMerlPhiD - 0.5;
   const int i0 = static_cast<int>(std::floor(ui)), j0 = static_cast<int>(std::floor(uj)),
             k0 = static_cast<int>(std::floor(uk));
   const double ti = ui - i0, tj = uj - j0, tk = uk - k0;
@@ -184,7 +186,7 @@ Table Merl::to_table(const std::string& source) const {
   t.quantity = Quantity::brdf;
   t.colour = "linear RGB (MERL's channel scales)";
   t.samples.reserve(kMerlSize);
-  const double dtd = kHalfPi / kMerlThetaD, dpd = math::kPi / kMerlPhiD;
+  const double dtd = kHalfPi / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
   for (int i = 0; i < kMerlThetaH; ++i) {
     const double a = static_cast<double>(i) / kMerlThetaH,
                  b = static_cast<double>(i + 1) / kMerlThetaH;
@@ -198,7 +200,7 @@ Table Merl::to_table(const std::string& source) const {
         // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h dphi_h,
         // phi_h over 2 pi, x 2 for the folded phi_d
         s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd * dpd *
-                   dth * 2 * math::kPi * 2;
+                   dth * 2 * core::kPi * 2;
         t.samples.push_back(s);
       }
   }

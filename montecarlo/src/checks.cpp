@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "brdfkit/core/format.hpp"
 #include "brdfkit/montecarlo/chi2.hpp"
 #include "brdfkit/montecarlo/integrate.hpp"
 #include "brdfkit/montecarlo/quadrature.hpp"
@@ -22,15 +23,12 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string num(double v, int prec = 4) {
-  std::ostringstream s;
-  s.precision(prec);
-  s << v;
-  return s.str();
+std::string num(double v, int significant = 4) {
+  return core::format_number(v, significant);
 }
 
 double deg(double d) {
-  return d * math::kPi / 180;
+  return d * core::kPi / 180;
 }
 
 // A random direction on the hemisphere; a fifth of them grazing, cos in [1e-6, 0.05].
@@ -42,7 +40,7 @@ Vec3<double> random_direction(Pcg32& rng) {
   else
     z = rng.next_double();
   z = std::max(z, 1e-6);
-  const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * math::kPi * rng.next_double();
+  const double r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * core::kPi * rng.next_double();
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
@@ -180,7 +178,7 @@ CheckResult check_isotropy(const Brdf& f, const CheckOptions& o) {
   r.expected_pass = f.claims_isotropy();
   const auto [worst, where] = max_pair_difference(
       o.samples, o.seed + 1, [&](const Vec3<double>& wi, const Vec3<double>& wo, Pcg32& rng) {
-        const double phi = 2 * math::kPi * rng.next_double();
+        const double phi = 2 * core::kPi * rng.next_double();
         return std::pair{f.eval(wi, wo),
                          f.eval(rotate_about_normal(wi, phi), rotate_about_normal(wo, phi))};
       });
@@ -390,7 +388,7 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
           const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
           return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z : 0.0);
         },
-        m->width(), breaks, {0.5 * math::kPi - deg(td)});
+        m->width(), breaks, {0.5 * core::kPi - deg(td)});
     const double dev = std::abs(e.value.x - 1) - 3 * e.std_error.x;
     if (dev > worst) {
       worst = dev;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "brdfkit/gauss_legendre.hpp"
+#include "brdfkit/core/gauss_legendre.hpp"
 #include "brdfkit/montecarlo/random.hpp"
 #include "brdfkit/montecarlo/special.hpp"
 
@@ -14,15 +14,15 @@ namespace {
 // The lobe-scaled half-vector coordinates: theta_h = 2 atan(c tan(pi t / 2)), c = w / 2.
 struct HalfVectorCells {
   double c;
-  double theta(double t) const { return 2 * std::atan(c * std::tan(0.5 * math::kPi * t)); }
+  double theta(double t) const { return 2 * std::atan(c * std::tan(0.5 * core::kPi * t)); }
   double dtheta_dt(double t) const {
-    const double u = std::tan(0.5 * math::kPi * t);
-    return math::kPi * c * (1 + u * u) / (1 + c * c * u * u);
+    const double u = std::tan(0.5 * core::kPi * t);
+    return core::kPi * c * (1 + u * u) / (1 + c * c * u * u);
   }
   /// t of the half vector of (wi, wo); tan(theta_h / 2) = |h_xy| / (1 + h_z).
   double t_of(const Vec3<double>& h) const {
     const double s = std::sqrt(h.x * h.x + h.y * h.y);
-    return 2 / math::kPi * std::atan(s / ((1 + h.z) * c));
+    return 2 / core::kPi * std::atan(s / ((1 + h.z) * c));
   }
 };
 
@@ -43,7 +43,7 @@ struct CellIntegrator {
   }
 
   double rule(double t0, double t1, double p0, double p1) const {
-    const auto& r = GaussLegendre<4>::get();
+    const auto& r = core::GaussLegendre<4>::get();
     double sum = 0;
     for (int i = 0; i < 4; ++i) {
       const double t = 0.5 * (t0 + t1) + 0.5 * (t1 - t0) * r.x[i];
@@ -89,9 +89,9 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     Vec3<double> h = wi + wo;
     h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
     double phi = std::atan2(h.y, h.x);
-    if (phi < 0) phi += 2 * math::kPi;
+    if (phi < 0) phi += 2 * core::kPi;
     const int ic = std::min(nc - 1, static_cast<int>(map.t_of(h) * nc));
-    const int ip = std::min(np - 1, static_cast<int>(phi / (2 * math::kPi) * np));
+    const int ip = std::min(np - 1, static_cast<int>(phi / (2 * core::kPi) * np));
     return ic * np + ip;
   };
 
@@ -120,7 +120,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
   for (int ic = 0; ic < nc; ++ic) {
     const double c0 = static_cast<double>(ic) / nc, c1 = static_cast<double>(ic + 1) / nc;
     for (int ip = 0; ip < np; ++ip) {
-      const double p0 = 2 * math::kPi * ip / np, p1 = 2 * math::kPi * (ip + 1) / np;
+      const double p0 = 2 * core::kPi * ip / np, p1 = 2 * core::kPi * (ip + 1) / np;
       const double coarse = integ.rule(c0, c1, p0, p1);
       const double v = integ.integrate(c0, c1, p0, p1, coarse, 0);
       res.pdf_integral += v;
@@ -135,7 +135,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     if (res.expected[k] <= 0 && res.observed[k] > 0) {
       const int ic = k / np, ip = k % np;
       const double c0 = static_cast<double>(ic) / nc, c1 = static_cast<double>(ic + 1) / nc;
-      const double p0 = 2 * math::kPi * ip / np, p1 = 2 * math::kPi * (ip + 1) / np;
+      const double p0 = 2 * core::kPi * ip / np, p1 = 2 * core::kPi * (ip + 1) / np;
       double v = integ.integrate(c0, c1, p0, p1, 0.0, 0, 5);
       if (!(v > 0)) v = integ.integrate(c0, c1, p0, p1, 0.0, 0, 7);
       res.pdf_integral += v;

@@ -69,11 +69,11 @@ RgbEstimate integrate_brdf(const Brdf& f, const Vec3<double>& fixed, const Integ
     switch (o.mapping) {
       case Mapping::uniform: {
         const Vec3<double> w = sample_uniform_hemisphere(u);
-        return eval(w) * (w.z * 2 * math::kPi);
+        return eval(w) * (w.z * 2 * core::kPi);
       }
       case Mapping::cosine: {
         const Vec3<double> w = sample_cosine_hemisphere(u);
-        return w.z > 0 ? eval(w) * math::kPi : Rgb<double>(0);
+        return w.z > 0 ? eval(w) * core::kPi : Rgb<double>(0);
       }
       case Mapping::brdf:
       default: {
@@ -104,10 +104,10 @@ Estimate integrate_hemisphere(const std::function<double(const Vec3<double>&)>& 
   const RgbEstimate e = replicate(o, [&](const Vec2<double>& u) -> Rgb<double> {
     if (o.mapping == Mapping::uniform) {
       const Vec3<double> w = sample_uniform_hemisphere(u);
-      return Rgb<double>(g(w) * 2 * math::kPi);
+      return Rgb<double>(g(w) * 2 * core::kPi);
     }
     const Vec3<double> w = sample_cosine_hemisphere(u);
-    return Rgb<double>(w.z > 0 ? g(w) * math::kPi / w.z : 0.0);
+    return Rgb<double>(w.z > 0 ? g(w) * core::kPi / w.z : 0.0);
   });
   return e.channel(0);
 }

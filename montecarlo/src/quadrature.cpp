@@ -5,14 +5,14 @@
 #include <stdexcept>
 
 #include "brdfkit/brdf/beckmann.hpp"
-#include "brdfkit/gauss_legendre.hpp"
+#include "brdfkit/core/gauss_legendre.hpp"
 
 namespace brdfkit::montecarlo {
 namespace {
 
 template <int N>
 double square_rule(const std::function<double(const Vec2<double>&)>& g) {
-  const auto& r = GaussLegendre<N>::get();
+  const auto& r = core::GaussLegendre<N>::get();
   double sum = 0;
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j)
@@ -41,7 +41,7 @@ double square_rule_n(const std::function<double(const Vec2<double>&)>& g, int n)
 // the horizon on the scale 1/width (a very wide Beckmann lobe piles its mass up at cos ~ 1/alpha),
 // and no panel wider than pi/16.
 std::vector<double> theta_panels(double width, const std::vector<double>& extra) {
-  const double top = 0.5 * math::kPi;
+  const double top = 0.5 * core::kPi;
   std::vector<double> b{0.0, top};
   if (width > 0) {
     for (double t = width / 32; t < top; t *= 2) b.push_back(t);
@@ -55,7 +55,7 @@ std::vector<double> theta_panels(double width, const std::vector<double>& extra)
   for (std::size_t i = 1; i < b.size(); ++i) {
     const double lo = out.back(), hi = b[i];
     if (hi - lo < 1e-12) continue;
-    const int parts = std::max(1, static_cast<int>(std::ceil((hi - lo) / (math::kPi / 16))));
+    const int parts = std::max(1, static_cast<int>(std::ceil((hi - lo) / (core::kPi / 16))));
     for (int k = 1; k <= parts; ++k) out.push_back(lo + (hi - lo) * k / parts);
   }
   return out;
@@ -64,8 +64,8 @@ std::vector<double> theta_panels(double width, const std::vector<double>& extra)
 template <int NT, int NP>
 Rgb<double> pole_rule(const std::function<Rgb<double>(const Vec3<double>&)>& g,
                       const std::vector<double>& panels, const PhiBreaks& breaks, int n_trap) {
-  const auto& rt = GaussLegendre<NT>::get();
-  const auto& rp = GaussLegendre<NP>::get();
+  const auto& rt = core::GaussLegendre<NT>::get();
+  const auto& rp = core::GaussLegendre<NP>::get();
   Rgb<double> total(0);
   for (std::size_t p = 0; p + 1 < panels.size(); ++p) {
     const double a = panels[p], b = panels[p + 1];
@@ -77,15 +77,15 @@ Rgb<double> pole_rule(const std::function<Rgb<double>(const Vec3<double>&)>& g,
       std::vector<double> br = breaks ? breaks(theta) : std::vector<double>{};
       if (br.empty()) {
         for (int k = 0; k < n_trap; ++k) {
-          const double phi = 2 * math::kPi * (k + 0.5) / n_trap;
+          const double phi = 2 * core::kPi * (k + 0.5) / n_trap;
           ring += g({st * std::cos(phi), st * std::sin(phi), ct});
         }
-        ring *= 2 * math::kPi / n_trap;
+        ring *= 2 * core::kPi / n_trap;
       } else {
         for (double& x : br)
-          x = std::fmod(std::fmod(x, 2 * math::kPi) + 2 * math::kPi, 2 * math::kPi);
+          x = std::fmod(std::fmod(x, 2 * core::kPi) + 2 * core::kPi, 2 * core::kPi);
         std::sort(br.begin(), br.end());
-        br.push_back(br.front() + 2 * math::kPi);
+        br.push_back(br.front() + 2 * core::kPi);
         for (std::size_t q = 0; q + 1 < br.size(); ++q) {
           const double pa = br[q], pb = br[q + 1];
           if (pb - pa <= 0) continue;
@@ -124,7 +124,7 @@ RgbEstimate reflection_quadrature(const std::function<Rgb<double>(const Vec3<dou
   // direction) to (pi/2 + theta)/2 (tilted toward it); in between, phi breakpoints follow it.
   const double t = std::acos(std::clamp(fixed.z, -1.0, 1.0));
   return pole_quadrature(in_h, width, [&](double th) { return horizon_breaks(fixed, th); },
-                         {(0.5 * math::kPi - t) / 2, (0.5 * math::kPi + t) / 2});
+                         {(0.5 * core::kPi - t) / 2, (0.5 * core::kPi + t) / 2});
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "brdfkit/brdf/beckmann.hpp"  // erfinv
+#include "brdfkit/core/erfinv.hpp"
 
 namespace brdfkit::montecarlo {
 namespace {
@@ -114,7 +114,7 @@ double student_t_quantile(double p, double nu) {
 
 double normal_quantile(double p) {
   if (!(p > 0 && p < 1)) throw std::invalid_argument("normal_quantile: p outside (0, 1)");
-  return std::sqrt(2.0) * erfinv(2 * p - 1);
+  return std::sqrt(2.0) * core::erfinv(2 * p - 1);
 }
 
 double sidak(double alpha, int m) {

@@ -35,20 +35,20 @@ void in_plane_plot(notebook::Report& rep, const std::string& name, const measure
                    const Material& m) {
   std::vector<notebook::Report::Series> s;
   for (int ti : {20, 40, 60, 80}) {
-    const double ci = std::cos(ti * math::kPi / 180);
+    const double ci = std::cos(ti * core::kPi / 180);
     notebook::Report::Series pts("data theta_i " + std::to_string(ti), "points pt 7 ps 0.6"),
         fit("fit theta_i " + std::to_string(ti), "lines");
     for (std::size_t i = 0; i < t.samples.size(); ++i) {
       const auto& smp = t.samples[i];
       if (std::abs(smp.wi.z - ci) > 1e-4 || !smp.valid) continue;
       const double po = std::atan2(smp.wo.y, smp.wo.x), pi = std::atan2(smp.wi.y, smp.wi.x);
-      if (std::abs(std::remainder(po - pi - math::kPi, 2 * math::kPi)) > 0.02) continue;
+      if (std::abs(std::remainder(po - pi - core::kPi, 2 * core::kPi)) > 0.02) continue;
       const Rgb<double> f = t.f(i);
-      pts.rows.push_back({std::acos(smp.wo.z) * 180 / math::kPi, (f.x + f.y + f.z) / 3});
+      pts.rows.push_back({std::acos(smp.wo.z) * 180 / core::kPi, (f.x + f.y + f.z) / 3});
     }
-    const Vec3<double> wi(std::sin(ti * math::kPi / 180), 0, ci);
+    const Vec3<double> wi(std::sin(ti * core::kPi / 180), 0, ci);
     for (int q = 0; q < 360; ++q) {
-      const double d = q * 0.25, to = d * math::kPi / 180;
+      const double d = q * 0.25, to = d * core::kPi / 180;
       const Rgb<double> f =
           eval_material(m.params, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
       fit.rows.push_back({d, (f.x + f.y + f.z) / 3});

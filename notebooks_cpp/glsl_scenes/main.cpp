@@ -339,7 +339,7 @@ int main(int argc, char** argv) {
       Scene s = measuring_scene(truth);
       measured::Table all;
       for (int k = 0; k < 6; ++k) {
-        const double a = (10 + 28.0 * k) * math::kPi / 180;
+        const double a = (10 + 28.0 * k) * core::kPi / 180;
         s.lights[0].direction = -Vec3<double>(0, std::sin(a), std::cos(a));
         const measured::Table t =
             image_samples(s, render_raster(s, shading_tables(s), generate_scene_shader(s)), 0);

@@ -6,15 +6,15 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 
 namespace brdfkit::io {
 namespace {
 
 void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
                  OIIO::TypeDesc type, const void* data) {
-  write_atomically(file, [&](const std::filesystem::path& tmp) {
+  core::write_atomically(file, [&](const std::filesystem::path& tmp) {
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) throw std::runtime_error("cannot write " + file.string() + ": " + OIIO::geterror());
     if (!out->open(tmp.string(), spec) || !out->write_image(type, data) || !out->close())
@@ -49,23 +49,23 @@ render::Image read_image(const std::filesystem::path& file) {
   if (!in) {
     std::string err = OIIO::geterror();
     if (!std::filesystem::exists(file)) err = "cannot open the file";
-    throw InputError(file.string(), "", err.empty() ? "cannot read the image" : err);
+    throw core::InputError(file.string(), "", err.empty() ? "cannot read the image" : err);
   }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw InputError(file.string(), "", "empty image");
+    throw core::InputError(file.string(), "", "empty image");
   // from the header, before the pixels are allocated: a 64-byte header may claim 60000 x 60000
   if (spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
       spec.nchannels > kMaxImageChannels)
-    throw InputError(file.string(), "header",
-                     "the image is " + std::to_string(spec.width) + " x " +
-                         std::to_string(spec.height) + " with " + std::to_string(spec.nchannels) +
-                         " channels; at most " + std::to_string(kMaxImageSide) + " x " +
-                         std::to_string(kMaxImageSide) + " with " +
-                         std::to_string(kMaxImageChannels) + " channels is read");
+    throw core::InputError(
+        file.string(), "header",
+        "the image is " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+            " with " + std::to_string(spec.nchannels) + " channels; at most " +
+            std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide) + " with " +
+            std::to_string(kMaxImageChannels) + " channels is read");
   std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
-    throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
+    throw core::InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
   const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
                     spec.format.basetype == OIIO::TypeDesc::UINT16;
   in->close();
@@ -76,10 +76,11 @@ render::Image read_image(const std::filesystem::path& file) {
                    static_cast<std::size_t>(std::min(c, spec.nchannels - 1))];
       if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
       if (!std::isfinite(v) || v < 0)
-        throw InputError(file.string(),
-                         "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) +
-                             ", " + std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
-                         "radiance must be finite and non-negative, found " + std::to_string(v));
+        throw core::InputError(
+            file.string(),
+            "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) + ", " +
+                std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
+            "radiance must be finite and non-negative, found " + std::to_string(v));
       img.data[i * 3 + static_cast<std::size_t>(c)] = v;
     }
   return img;

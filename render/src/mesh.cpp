@@ -8,8 +8,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/io.hpp"
 
 namespace brdfkit::render {
 
@@ -33,7 +33,7 @@ Mesh sphere(const Object& o) {
   const int np = o.segments_phi, nt = o.segments_theta;
   for (int j = 0; j <= nt; ++j)
     for (int i = 0; i <= np; ++i) {
-      const double theta = math::kPi * j / nt, phi = 2 * math::kPi * i / np;
+      const double theta = core::kPi * j / nt, phi = 2 * core::kPi * i / np;
       const Vec3<double> n(std::sin(theta) * std::cos(phi), std::cos(theta),
                            -std::sin(theta) * std::sin(phi));
       push(m.position, o.center + o.radius * n);
@@ -71,7 +71,7 @@ namespace {
 // here first: each v, vn and vt value is a finite number, and vw lines are refused. Returns the
 // text, which tinyobjloader then parses from memory, so that an mtllib line opens no file.
 std::string checked_obj_text(const std::filesystem::path& file) {
-  std::string text = read_input_file(file);
+  std::string text = core::read_input_file(file);
   std::istringstream in(text);
   std::string line;
   int n = 0;
@@ -82,7 +82,7 @@ std::string checked_obj_text(const std::filesystem::path& file) {
     if (!(s >> key)) continue;
     const std::string where = "line " + std::to_string(n);
     if (key == "vw")
-      throw InputError(file.string(), where, "vw (skin weight) lines are not supported");
+      throw core::InputError(file.string(), where, "vw (skin weight) lines are not supported");
     if (key != "v" && key != "vn" && key != "vt") continue;
     std::string cell;
     int count = 0;
@@ -91,17 +91,17 @@ std::string checked_obj_text(const std::filesystem::path& file) {
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
       if (end != cell.c_str() + cell.size() || !std::isfinite(v) || !(std::abs(v) <= 1e30))
-        throw InputError(file.string(), where,
-                         key + " value " + std::to_string(count + 1) +
-                             ": expected a finite number, found \"" +
-                             (cell.size() <= 24 ? cell : cell.substr(0, 24) + "...") + "\"");
+        throw core::InputError(file.string(), where,
+                               key + " value " + std::to_string(count + 1) +
+                                   ": expected a finite number, found \"" +
+                                   (cell.size() <= 24 ? cell : cell.substr(0, 24) + "...") + "\"");
       ++count;
     }
     const int need = key == "vt" ? 1 : 3;
     if (count < need)
-      throw InputError(file.string(), where,
-                       key + ": expected at least " + std::to_string(need) + " numbers, found " +
-                           std::to_string(count));
+      throw core::InputError(file.string(), where,
+                             key + ": expected at least " + std::to_string(need) +
+                                 " numbers, found " + std::to_string(count));
   }
   return text;
 }
@@ -118,7 +118,7 @@ Mesh obj(const Object& o) {
   if (!reader.ParseFromString(text, "", config)) {
     std::string msg = reader.Error();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == '\r')) msg.pop_back();
-    throw InputError(o.file.string(), "", msg.empty() ? "cannot read the OBJ file" : msg);
+    throw core::InputError(o.file.string(), "", msg.empty() ? "cannot read the OBJ file" : msg);
   }
   const auto& attrib = reader.GetAttrib();
   Mesh m;
@@ -128,13 +128,14 @@ Mesh obj(const Object& o) {
     for (const auto& idx : shape.mesh.indices) {
       if (idx.vertex_index < 0 ||
           3 * static_cast<std::size_t>(idx.vertex_index) + 2 >= attrib.vertices.size())
-        throw InputError(o.file.string(), "shape \"" + shape.name + "\"",
-                         "vertex index out of range");
+        throw core::InputError(o.file.string(), "shape \"" + shape.name + "\"",
+                               "vertex index out of range");
       const float* v = &attrib.vertices[3 * static_cast<std::size_t>(idx.vertex_index)];
       const Vec3<double> p = o.translate + o.scale * Vec3<double>(v[0], v[1], v[2]);
       if (!(std::abs(p.x) <= 1e6 && std::abs(p.y) <= 1e6 && std::abs(p.z) <= 1e6))
-        throw InputError(o.file.string(), "vertex " + std::to_string(idx.vertex_index + 1),
-                         "coordinates must be finite and within 1e6 after scale and translate");
+        throw core::InputError(
+            o.file.string(), "vertex " + std::to_string(idx.vertex_index + 1),
+            "coordinates must be finite and within 1e6 after scale and translate");
       push(m.position, p);
       const float* n = idx.normal_index >= 0 && 3 * static_cast<std::size_t>(idx.normal_index) + 2 <
                                                     attrib.normals.size()
@@ -150,7 +151,7 @@ Mesh obj(const Object& o) {
       }
       m.index.push_back(static_cast<unsigned>(m.index.size()));
     }
-  if (m.index.empty()) throw InputError(o.file.string(), "", "the OBJ file has no faces");
+  if (m.index.empty()) throw core::InputError(o.file.string(), "", "the OBJ file has no faces");
   const std::size_t n = m.vertices();
   auto pos = [&](std::size_t i) {
     return Vec3<double>(m.position[3 * i], m.position[3 * i + 1], m.position[3 * i + 2]);

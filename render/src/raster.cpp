@@ -8,7 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/glsl/gl_context.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/render.hpp"
@@ -153,7 +153,7 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
       max_angle = std::max(max_angle, std::acos(std::clamp(glm::dot(d / len, axis), -1.0, 1.0)));
       far = std::max(far, len);
     }
-  if (max_angle > 80 * math::kPi / 180)
+  if (max_angle > 80 * core::kPi / 180)
     throw std::invalid_argument(
         "a point light sees the scene over more than 160 degrees; its shadow would need a cube map "
         "(move the light away from the scene, or set \"shadows\": false)");
@@ -253,7 +253,8 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     try {
       maps[static_cast<std::size_t>(slot)].view = shadow_view(s.lights[i], meshes, bc, br);
     } catch (const std::invalid_argument& e) {
-      throw InputError(s.source.string(), "key \"lights[" + std::to_string(i) + "]\"", e.what());
+      throw core::InputError(s.source.string(), "key \"lights[" + std::to_string(i) + "]\"",
+                             e.what());
     }
     shadow_mask |= 1 << slot;
   }
@@ -351,7 +352,7 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   const double far = dist + 1.05 * br, near = std::max(dist - 1.05 * br, 1e-5 * far);
   const glm::dmat4 view = glm::lookAt(cam.position, cam.target, cam.up);
   const glm::dmat4 proj =
-      glm::perspective(cam.fov_y_deg * math::kPi / 180, double(w) / h, near, far);
+      glm::perspective(cam.fov_y_deg * core::kPi / 180, double(w) / h, near, far);
   const glm::mat4 vp = to_f(proj * view);
 
   // static uniforms
@@ -410,7 +411,7 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     const Vec3<double> f = glm::normalize(cam.target - cam.position);
     const Vec3<double> r = glm::normalize(glm::cross(f, cam.up));
     const Vec3<double> u = glm::cross(r, f);
-    const double th = std::tan(cam.fov_y_deg * math::kPi / 360), aspect = double(w) / h;
+    const double th = std::tan(cam.fov_y_deg * core::kPi / 360), aspect = double(w) / h;
     auto set3 = [&](const char* n, const Vec3<double>& v) {
       glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z));
     };

@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "brdfkit/core/parallel.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/render.hpp"
-#include "parallel.hpp"
 
 namespace brdfkit::render {
 namespace {
@@ -117,7 +117,7 @@ void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<
   const Vec3<double> f = glm::normalize(c.target - c.position);
   const Vec3<double> r = glm::normalize(glm::cross(f, c.up));
   const Vec3<double> u = glm::cross(r, f);
-  const double th = std::tan(c.fov_y_deg * math::kPi / 360), aspect = double(c.width) / c.height;
+  const double th = std::tan(c.fov_y_deg * core::kPi / 360), aspect = double(c.width) / c.height;
   const double nx = 2 * x / c.width - 1, ny = 1 - 2 * y / c.height;
   origin = c.position;
   dir = glm::normalize(f + r * (nx * th * aspect) + u * (ny * th));
@@ -205,7 +205,7 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t) {
       out.visibility.at(x, y)[0] = static_cast<float>(visible);
     }
   };
-  detail::parallel_for(h, row);
+  core::parallel_for(h, row);
   return out;
 }
 

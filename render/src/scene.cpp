@@ -7,15 +7,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "brdfkit/detail/json_reader.hpp"
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/json_reader.hpp"
 #include "brdfkit/measured/color.hpp"
 
 namespace brdfkit::render {
 namespace {
 
 using json = nlohmann::json;
-using detail::Reader;
+using core::Reader;
 
 constexpr double kBig = 1e6;
 
@@ -51,10 +51,10 @@ std::filesystem::path resolve(const std::filesystem::path& p,
   }
   if (policy == PathPolicy::confined && !inside(found, scene_file.parent_path()) &&
       !inside(found, measured::data_dir()))
-    throw InputError(scene_file.string(), "key \"" + where + "\"",
-                     "the path " + brdfkit::detail::excerpt(p.string(), 80) +
-                         " is outside the scene's folder and the data directory "
-                         "(--allow-paths-outside allows it)");
+    throw core::InputError(scene_file.string(), "key \"" + where + "\"",
+                           "the path " + core::excerpt(p.string(), 80) +
+                               " is outside the scene's folder and the data directory "
+                               "(--allow-paths-outside allows it)");
   return found;
 }
 
@@ -210,20 +210,20 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
                                        (ch >= '0' && ch <= '9') || ch == '_';
                               });
       if (!identifier)
-        throw InputError(src, "key \"" + key + "\"",
-                         "material names may use only letters, digits and '_' (at most 64)");
+        throw core::InputError(src, "key \"" + key + "\"",
+                               "material names may use only letters, digits and '_' (at most 64)");
       if (it->is_string()) {
         const auto file = resolve(it->get<std::string>(), source, paths, key);
         try {
           s.materials.emplace(it.key(), load_material(file));
-        } catch (const InputError& e) {
-          throw InputError(src, "key \"" + key + "\"", e.what());
+        } catch (const core::InputError& e) {
+          throw core::InputError(src, "key \"" + key + "\"", e.what());
         }
       } else if (it->is_object()) {
         s.materials.emplace(it.key(), material_from_json(*it, src + " (" + key + ")"));
       } else {
-        throw InputError(src, "key \"" + key + "\"",
-                         "expected a material file name or a material object");
+        throw core::InputError(src, "key \"" + key + "\"",
+                               "expected a material file name or a material object");
       }
     }
   }
@@ -276,7 +276,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
 
 Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image,
                  PathPolicy paths) {
-  return parse_scene(detail::load_json(file), file, load_image, paths);
+  return parse_scene(core::load_json(file), file, load_image, paths);
 }
 
 Image procedural_sky(int width) {
@@ -285,7 +285,7 @@ Image procedural_sky(int width) {
   const Vec3<double> sun = glm::normalize(Vec3<double>(-0.5, 0.6, 0.45));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const double theta = (y + 0.5) / h * math::kPi, phi = ((x + 0.5) / w - 0.5) * 2 * math::kPi;
+      const double theta = (y + 0.5) / h * core::kPi, phi = ((x + 0.5) / w - 0.5) * 2 * core::kPi;
       // inverse of u = 0.5 + atan2(d.x, -d.z) / 2 pi, v = acos(d.y) / pi
       const Vec3<double> d(std::sin(theta) * std::sin(phi), std::cos(theta),
                            -std::sin(theta) * std::cos(phi));

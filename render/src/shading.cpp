@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/core/parallel.hpp"
 #include "brdfkit/montecarlo/quadrature.hpp"
-#include "parallel.hpp"
 
 namespace brdfkit::render {
 
@@ -19,10 +19,10 @@ std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
   auto entry = [&](int i) {
     // the last entries sit at grazing; theta_o = 90 degrees itself has zero albedo measure, so
     // take it 0.06 degrees above the horizon
-    const double mu = std::max(double(i) / (kAlbedoTableSize - 1), std::cos(math::kPi / 2 - 1e-3));
+    const double mu = std::max(double(i) / (kAlbedoTableSize - 1), std::cos(core::kPi / 2 - 1e-3));
     Rgb<double> sum(0);
     for (int a = 0; a < azimuths; ++a) {
-      const double phi = math::kPi / 4 * a;
+      const double phi = core::kPi / 4 * a;
       const double s = std::sqrt(std::max(0.0, 1 - mu * mu));
       sum += montecarlo::albedo_quadrature(
                  brdf, Vec3<double>(s * std::cos(phi), s * std::sin(phi), mu), brdf.width())
@@ -30,7 +30,7 @@ std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
     }
     t[static_cast<std::size_t>(i)] = sum / double(azimuths);
   };
-  detail::parallel_for(kAlbedoTableSize, entry);
+  core::parallel_for(kAlbedoTableSize, entry);
   return t;
 }
 
@@ -45,8 +45,8 @@ Vec2<double> latlong_uv(const Vec3<double>& d) {
   // at the poles u is undefined; both renderers take u = 0.5 there (atan2(0, -0) differs between
   // C and GLSL implementations)
   const bool pole = d.x * d.x + d.z * d.z < 1e-12;
-  return {pole ? 0.5 : 0.5 + std::atan2(d.x, -d.z) / (2 * math::kPi),
-          std::acos(std::clamp(d.y, -1.0, 1.0)) / math::kPi};
+  return {pole ? 0.5 : 0.5 + std::atan2(d.x, -d.z) / (2 * core::kPi),
+          std::acos(std::clamp(d.y, -1.0, 1.0)) / core::kPi};
 }
 
 Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv) {
@@ -66,7 +66,7 @@ Rgb<double> sample_bilinear(const Image& img, const Vec2<double>& uv) {
 
 namespace {
 Vec3<double> latlong_direction(double u, double v) {
-  const double theta = v * math::kPi, phi = (u - 0.5) * 2 * math::kPi;
+  const double theta = v * core::kPi, phi = (u - 0.5) * 2 * core::kPi;
   return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
 }
 }  // namespace
@@ -96,13 +96,13 @@ Image irradiance_map(const Image& full_env, int w, int h) {
   std::vector<Vec3<double>> dir(static_cast<std::size_t>(env.width) * env.height);
   std::vector<Rgb<double>> le(dir.size());
   for (int y = 0; y < env.height; ++y) {
-    const double theta = (y + 0.5) / env.height * math::kPi;
-    const double d_omega = (2 * math::kPi / env.width) * (math::kPi / env.height) * std::sin(theta);
+    const double theta = (y + 0.5) / env.height * core::kPi;
+    const double d_omega = (2 * core::kPi / env.width) * (core::kPi / env.height) * std::sin(theta);
     for (int x = 0; x < env.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * env.width + x;
       dir[i] = latlong_direction((x + 0.5) / env.width, (y + 0.5) / env.height);
       le[i] =
-          Rgb<double>(env.at(x, y)[0], env.at(x, y)[1], env.at(x, y)[2]) * (d_omega / math::kPi);
+          Rgb<double>(env.at(x, y)[0], env.at(x, y)[1], env.at(x, y)[2]) * (d_omega / core::kPi);
     }
   }
   Image out(w, h, 3);

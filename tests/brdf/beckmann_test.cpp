@@ -84,15 +84,6 @@ TEST(BeckmannLambda, RationalG1WithinWaltersBound) {
   EXPECT_LT(worst, 0.0035);
 }
 
-TEST(Erfinv, InvertsErf) {
-  for (double x = -0.999999; x < 1; x += 0.0137)
-    EXPECT_NEAR(std::erf(brdfkit::erfinv(x)), x, 2e-16) << x;
-  for (double e : {1e-8, 1e-12}) {
-    const double x = 1 - e, tail = 1 - x;  // the tail of the rounded x, exactly
-    EXPECT_NEAR(std::erfc(brdfkit::erfinv(x)), tail, 1e-9 * tail);
-  }
-}
-
 // Solid-angle density of a warp u -> h by finite differences: 1 / |dh/du1 x dh/du2|.
 template <class Warp>
 double numerical_density(Warp&& warp, const Vec2<double>& u) {

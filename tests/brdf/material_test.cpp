@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 
 namespace {
 
@@ -52,7 +52,7 @@ void expect_error(const std::string& json, const std::string& needle) {
   try {
     parse_material(json, "bad.json");
     ADD_FAILURE() << "no error for " << json;
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
   }

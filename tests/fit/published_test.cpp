@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/fit/sha256.hpp"
 
 namespace {
@@ -46,7 +46,7 @@ TEST(NganImport, GoldMetallicPaintAsPublished) {
   EXPECT_DOUBLE_EQ(m.params.alpha_x, 0.241);
   EXPECT_EQ(m.params.masking, Masking::v_cavity);
   EXPECT_EQ(m.params.fresnel, FresnelType::schlick);
-  EXPECT_THROW(fit::import_ngan_cook_torrance(fits(), "unobtainium", false), InputError);
+  EXPECT_THROW(fit::import_ngan_cook_torrance(fits(), "unobtainium", false), core::InputError);
 }
 
 TEST(Sha256, MatchesTheFipsVectorsAndSha256sum) {

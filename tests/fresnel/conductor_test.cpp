@@ -88,7 +88,7 @@ TEST(FresnelConductor, FloatAgreesWithDouble) {
 }
 
 TEST(NkTable, RejectsMalformedFiles) {
-  EXPECT_THROW(brdfkit::read_nk_table("/nonexistent.yml"), brdfkit::InputError);
+  EXPECT_THROW(brdfkit::read_nk_table("/nonexistent.yml"), brdfkit::core::InputError);
 }
 
 }  // namespace

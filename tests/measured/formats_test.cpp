@@ -6,7 +6,7 @@
 #include <fstream>
 #include <set>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/color.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
@@ -33,7 +33,7 @@ void expect_error(F&& read, const std::string& needle) {
   try {
     read();
     ADD_FAILURE() << "no error, expected: " << needle;
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
@@ -128,10 +128,10 @@ TEST(SolidAngleWeights, EachCellGoesToTheNearestMeasuredDirection) {
       if ((i % 3 == 0) == (group == 0)) idx.push_back(i);
     std::vector<double> w(idx.size(), 0);
     for (int a = 0; a < 90; ++a) {
-      const double th0 = 0.5 * math::kPi * a / 90, th1 = 0.5 * math::kPi * (a + 1) / 90;
-      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * math::kPi / 360;
+      const double th0 = 0.5 * core::kPi * a / 90, th1 = 0.5 * core::kPi * (a + 1) / 90;
+      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * core::kPi / 360;
       for (int b = 0; b < 360; ++b) {
-        const Vec3<double> d = dir(0.5 * (th0 + th1), 2 * math::kPi * (b + 0.5) / 360);
+        const Vec3<double> d = dir(0.5 * (th0 + th1), 2 * core::kPi * (b + 0.5) / 360);
         std::size_t best = 0;
         double best_dot = -2;
         for (std::size_t k = 0; k < idx.size(); ++k) {

@@ -1,13 +1,13 @@
 // Mutation fuzzing of every reader: truncations, byte flips, inserted garbage and repeated
-// lines of valid files. Each reader must either read the file or throw InputError; nothing else
-// (no crash, no other exception type, no hang).
+// lines of valid files. Each reader must either read the file or throw core::InputError; nothing
+// else (no crash, no other exception type, no hang).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/measured/merl.hpp"
@@ -61,7 +61,7 @@ void fuzz(const std::filesystem::path& good, int iterations, std::uint64_t seed)
     try {
       read_table(path);
       ++read_ok;
-    } catch (const InputError&) {
+    } catch (const core::InputError&) {
       ++rejected;
     } catch (const std::exception& e) {
       ADD_FAILURE() << good << " iteration " << i << ": " << typeid(e).name() << ": " << e.what();

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <random>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
 #include "temp.hpp"
@@ -99,7 +99,7 @@ void expect_input_error(const std::filesystem::path& p, const std::string& needl
   try {
     Merl::read(p);
     ADD_FAILURE() << "no error for " << p;
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos) << e.what();
   }

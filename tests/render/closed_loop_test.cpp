@@ -36,7 +36,7 @@ measured::Table photograph(const Material& m) {
   s.lights = {l};
   measured::Table all;
   for (int k = 0; k < 6; ++k) {
-    const double a = (10 + 28.0 * k) * math::kPi / 180;  // light-camera angle 10 .. 150 degrees
+    const double a = (10 + 28.0 * k) * core::kPi / 180;  // light-camera angle 10 .. 150 degrees
     s.lights[0].direction = -Vec3<double>(0, std::sin(a), std::cos(a));
     const RenderBuffers img = render_raster(s, shading_tables(s), generate_scene_shader(s));
     const measured::Table t = image_samples(s, img, 0);

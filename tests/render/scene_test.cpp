@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 #include "brdfkit/render/image_io.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/scene.hpp"
@@ -30,7 +30,7 @@ json minimal() {
 std::string error_of(const json& j) {
   try {
     parse_scene(j, "scene.json", io::read_image);
-  } catch (const InputError& e) {
+  } catch (const core::InputError& e) {
     return e.what();
   }
   return "";
@@ -137,7 +137,7 @@ TEST(SceneJson, ObjMeshWithComputedNormals) {
     EXPECT_NEAR(glm::dot(n, t), 0, 1e-6);
   }
   o.file = "nonexistent.obj";
-  EXPECT_THROW(tessellate(o), InputError);
+  EXPECT_THROW(tessellate(o), core::InputError);
 }
 
 TEST(SceneJson, ExrEnvironmentRoundTrip) {
@@ -158,7 +158,7 @@ TEST(SceneJson, ExrEnvironmentRoundTrip) {
   // and latlong_uv inverts the sky's parameterisation
   const Vec3<double> d = glm::normalize(Vec3<double>(0.3, 0.5, -0.8));
   const Vec2<double> q = latlong_uv(d);
-  const double theta = q.y * math::kPi, phi = (q.x - 0.5) * 2 * math::kPi;
+  const double theta = q.y * core::kPi, phi = (q.x - 0.5) * 2 * core::kPi;
   EXPECT_NEAR(std::sin(theta) * std::sin(phi), d.x, 1e-12);
   EXPECT_NEAR(-std::sin(theta) * std::cos(phi), d.z, 1e-12);
 }

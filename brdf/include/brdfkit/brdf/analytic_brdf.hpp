@@ -47,7 +47,6 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
 
   const Material& material() const { return material_; }
   SpecularSampling sampling() const { return sampling_; }
-  double specular_probability() const { return p_spec_; }
 
  private:
   double specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi) const;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/core/erfinv.hpp"
 
 namespace brdfkit {
 
@@ -22,15 +23,15 @@ inline constexpr double kBeckmannMaxExponent = 80.0;
 /// Written with one division per call (the reciprocals of alpha are loop-invariant and hoisted).
 template <class T>
 inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
-  using math::select;
+  using core::select;
   const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
-  const T s = math::sqr(h.x * iax) + math::sqr(h.y * iay);  // tan^2 / alpha^2 * hz^2
+  const T s = core::sqr(h.x * iax) + core::sqr(h.y * iay);  // tan^2 / alpha^2 * hz^2
   const bool up = h.z > T(0);
   const T inv_hz2 = T(1) / select(up, h.z * h.z, T(1));
   // below the horizon the exponent is set beyond the cut-off, so one comparison decides
   const T e = select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent));
   const bool keep = e < T(kBeckmannMaxExponent);
-  const T d = math::exp_nonpositive(-select(keep, e, T(0))) * (T(math::kInvPi) * iax * iay) *
+  const T d = core::exp_nonpositive(-select(keep, e, T(0))) * (T(core::kInvPi) * iax * iay) *
               inv_hz2 * inv_hz2;
   return select(keep, d, T(0));
 }
@@ -40,11 +41,11 @@ inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
 /// the horizon gives a huge finite Lambda (G1 ~ 0) rather than inf.
 template <class T>
 inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
-  using math::select;
-  const T s2 = math::sqr(alpha_x * w.x) + math::sqr(alpha_y * w.y);  // (alpha tan * cos)^2
+  using core::select;
+  const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);  // (alpha tan * cos)^2
   const bool along_normal = s2 <= T(0);
-  const T a = math::max(w.z, T(0)) / math::sqrt(select(along_normal, T(1), s2));
-  return select(along_normal, T(std::numeric_limits<float>::max()), math::max(a, T(1e-30)));
+  const T a = core::max(w.z, T(0)) / core::sqrt(select(along_normal, T(1), s2));
+  return select(along_normal, T(std::numeric_limits<float>::max()), core::max(a, T(1e-30)));
 }
 
 /// Exact Smith Lambda for Beckmann. Heitz 2014, eq. 69:
@@ -52,11 +53,11 @@ inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
 /// cancels completely for large a (Lambda(3) would lose all digits in float).
 template <class T>
 inline T beckmann_lambda_exact_a(T a) {
-  using math::select;
+  using core::select;
   const bool tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
   const T as = select(tiny, T(1), a);
-  const T l = T(0.5) * (math::exp_nonpositive(-as * as) / (as * T(math::kSqrtPi)) - math::erfc(as));
-  return select(tiny, T(0), math::max(l, T(0)));
+  const T l = T(0.5) * (core::exp_nonpositive(-as * as) / (as * T(core::kSqrtPi)) - core::erfc(as));
+  return select(tiny, T(0), core::max(l, T(0)));
 }
 
 /// Rational approximation of the Beckmann Lambda: Walter et al. 2007, eq. 27 (its G1), the
@@ -64,64 +65,20 @@ inline T beckmann_lambda_exact_a(T a) {
 /// just below a = 1.6 the fit overshoots G1 = 1 by 6e-5.
 template <class T>
 inline T beckmann_lambda_rational_a(T a) {
-  using math::select;
+  using core::select;
   const bool tail = a >= T(1.6);
   const T as = select(tail, T(1), a);
   const T l = (T(1) - T(1.259) * as + T(0.396) * as * as) / (T(3.535) * as + T(2.181) * as * as);
-  return select(tail, T(0), math::max(l, T(0)));
+  return select(tail, T(0), core::max(l, T(0)));
 }
 
 template <class T>
 inline T beckmann_lambda(const Vec3<T>& w, T alpha_x, T alpha_y) {
   return beckmann_lambda_exact_a(beckmann_smith_a(w, alpha_x, alpha_y));
 }
-template <class T>
-inline T beckmann_lambda_rational(const Vec3<T>& w, T alpha_x, T alpha_y) {
-  return beckmann_lambda_rational_a(beckmann_smith_a(w, alpha_x, alpha_y));
-}
 
 // ---------------------------------------------------------------------------------------------
 // Sampling (double precision; these are used by the Monte Carlo checks, not by shaders).
-
-/// erf^-1(x) for x in (-1, 1): Giles 2010, "Approximating the erfinv function" (single
-/// precision branch), refined to double precision by Newton steps on erf.
-inline double erfinv(double x) {
-  if (!(x > -1.0)) return -std::numeric_limits<double>::infinity();
-  if (!(x < 1.0)) return std::numeric_limits<double>::infinity();
-  double w = -std::log((1.0 - x) * (1.0 + x)), p;
-  if (w < 5.0) {
-    w -= 2.5;
-    p = 2.81022636e-08;
-    p = 3.43273939e-07 + p * w;
-    p = -3.5233877e-06 + p * w;
-    p = -4.39150654e-06 + p * w;
-    p = 0.00021858087 + p * w;
-    p = -0.00125372503 + p * w;
-    p = -0.00417768164 + p * w;
-    p = 0.246640727 + p * w;
-    p = 1.50140941 + p * w;
-  } else {
-    w = std::sqrt(w) - 3.0;
-    p = -0.000200214257;
-    p = 0.000100950558 + p * w;
-    p = 0.00134934322 + p * w;
-    p = -0.00367342844 + p * w;
-    p = 0.00573950773 + p * w;
-    p = -0.0076224613 + p * w;
-    p = 0.00943887047 + p * w;
-    p = 1.00167406 + p * w;
-    p = 2.83297682 + p * w;
-  }
-  double y = p * x;
-  for (int i = 0; i < 4; ++i) {
-    // Newton on erf(y) = x. The residual erf(y) - x is formed from erfc on either tail, where
-    // erf(y) and x agree in all their leading digits.
-    const double r = y > 0 ? (1.0 - x) - std::erfc(y) : std::erfc(-y) - (1.0 + x);
-    const double d = 2.0 / math::kSqrtPi * std::exp(-y * y);
-    y -= r / d;
-  }
-  return y;
-}
 
 /// Microfacet normal from the distribution of normals, D(h) (h.n): Walter et al. 2007,
 /// eq. 28-29, with the anisotropic azimuth of the stretched Gaussian slopes.
@@ -129,7 +86,7 @@ inline double erfinv(double x) {
 inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, double alpha_y) {
   // Slopes are Gaussian with std alpha/sqrt(2) per axis: radius^2 = -ln(1 - u1), phi = 2 pi u2.
   const double r = std::sqrt(-std::log1p(-u.x));
-  const double phi = 2.0 * math::kPi * u.y;
+  const double phi = 2.0 * core::kPi * u.y;
   const double sx = alpha_x * r * std::cos(phi), sy = alpha_y * r * std::sin(phi);
   const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
   return {-sx * inv, -sy * inv, inv};
@@ -143,7 +100,7 @@ inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, dou
 ///   C(x) = (erfc(-x) + tan theta exp(-x^2) / sqrt(pi)) / (erfc(-cot) + tan theta exp(-cot^2) /
 ///   sqrt(pi)), C'(x) = 2 exp(-x^2) (1 - x tan theta) / (sqrt(pi) * denominator),
 /// inverted by Newton steps safeguarded by bisection, started from the normal-incidence
-/// solution erfinv(2u - 1) (Jakob 2014, "An Improved Visible Normal Sampling Routine for the
+/// solution core::erfinv(2u - 1) (Jakob 2014, "An Improved Visible Normal Sampling Routine for the
 /// Beckmann Distribution", inverts the same CDF). The y-slope is an independent Gaussian.
 inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<double>& u,
                                             double alpha_x, double alpha_y) {
@@ -156,10 +113,10 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
   const double sin_phi = sin_t > 0 ? ws.y / sin_t : 0.0;
   // 2. sample the x-slope by inverting C(x)
   const double u1 = std::min(std::max(u.x, 1e-12), 1.0 - 1e-12);
-  double slope_x = erfinv(2.0 * u1 - 1.0);
+  double slope_x = core::erfinv(2.0 * u1 - 1.0);
   if (sin_t > 1e-12) {
     const double tan_t = sin_t / cos_t, cot_t = cos_t / sin_t;
-    const double k = tan_t / math::kSqrtPi;
+    const double k = tan_t / core::kSqrtPi;
     const double norm = 1.0 / (std::erfc(-cot_t) + k * std::exp(-cot_t * cot_t));
     double lo = -10.0, hi = cot_t;
     double x = std::min(slope_x, hi - 1e-3 * (hi - lo));
@@ -168,7 +125,7 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
       const double value = norm * (std::erfc(-x) + k * ex) - u1;
       if (std::abs(value) < 1e-14) break;
       (value > 0 ? hi : lo) = x;
-      const double deriv = norm * (2.0 / math::kSqrtPi) * ex * (1.0 - x * tan_t);
+      const double deriv = norm * (2.0 / core::kSqrtPi) * ex * (1.0 - x * tan_t);
       double next = x - value / deriv;
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       if (hi - lo < 1e-15 * std::max(1.0, std::abs(x))) break;
@@ -176,7 +133,7 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
     }
     slope_x = x;
   }
-  const double slope_y = erfinv(2.0 * std::min(std::max(u.y, 1e-12), 1.0 - 1e-12) - 1.0);
+  const double slope_y = core::erfinv(2.0 * std::min(std::max(u.y, 1e-12), 1.0 - 1e-12) - 1.0);
   // 3. rotate and 4. unstretch
   const double sx = alpha_x * (cos_phi * slope_x - sin_phi * slope_y);
   const double sy = alpha_y * (sin_phi * slope_x + cos_phi * slope_y);

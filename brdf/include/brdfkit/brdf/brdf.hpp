@@ -69,9 +69,6 @@ class Brdf {
   virtual const MicrofacetView* microfacet() const { return nullptr; }
   /// Whether the model claims isotropy (the isotropy check then expects invariance).
   virtual bool claims_isotropy() const { return true; }
-  /// Many evaluations at once; the default loops over eval().
-  virtual void eval_many(std::span<const Vec3<double>> wi, std::span<const Vec3<double>> wo,
-                         std::span<Rgb<double>> f) const;
 };
 
 }  // namespace brdfkit

@@ -15,7 +15,7 @@
 //  * One body per term, templated on the scalar T (float, double, ceres::Jet): see scalar.hpp.
 #pragma once
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
 
@@ -33,14 +33,14 @@ struct HalfVector {
 /// > 0, so the normalisation is safe whenever the pair is valid.
 template <class T>
 inline HalfVector<T> half_vector(const Vec3<T>& wi, const Vec3<T>& wo) {
-  using math::select;
+  using core::select;
   HalfVector<T> g;
   g.cos_i = wi.z;
   g.cos_o = wo.z;
-  g.valid = math::both_positive(wi.z, wo.z);
+  g.valid = core::both_positive(wi.z, wo.z);
   const Vec3<T> s = wi + wo;
   const T len2 = s.x * s.x + s.y * s.y + s.z * s.z;
-  const T len = math::sqrt(select(g.valid, len2, T(1)));  // one square root for h and cos_d
+  const T len = core::sqrt(select(g.valid, len2, T(1)));  // one square root for h and cos_d
   const T inv = T(1) / len;
   g.h = Vec3<T>(select(g.valid, s.x * inv, T(0)), select(g.valid, s.y * inv, T(0)),
                 select(g.valid, s.z * inv, T(1)));
@@ -55,8 +55,8 @@ inline HalfVector<T> half_vector(const Vec3<T>& wi, const Vec3<T>& wo) {
 /// Unit direction from spherical angles (theta from +z, phi from +x toward +y).
 template <class T>
 inline Vec3<T> spherical_direction(T theta, T phi) {
-  const T s = math::sin(theta);
-  return {s * math::cos(phi), s * math::sin(phi), math::cos(theta)};
+  const T s = core::sin(theta);
+  return {s * core::cos(phi), s * core::sin(phi), core::cos(theta)};
 }
 
 /// Mirror reflection of w about the unit vector h.
@@ -69,7 +69,7 @@ inline Vec3<T> reflect_about(const Vec3<T>& w, const Vec3<T>& h) {
 /// Rotation about the normal by angle phi.
 template <class T>
 inline Vec3<T> rotate_about_normal(const Vec3<T>& w, T phi) {
-  const T c = math::cos(phi), s = math::sin(phi);
+  const T c = core::cos(phi), s = core::sin(phi);
   return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
 }
 

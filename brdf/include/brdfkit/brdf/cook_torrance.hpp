@@ -180,31 +180,31 @@ struct BeckmannVCavity {
 template <class T>
 inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x,
                                             T inv_alpha_y) {
-  using math::select;
+  using core::select;
   BeckmannVCavity<T> r;
   const T iz = wi.z, oz = wo.z;
-  r.valid = math::both_positive(iz, oz);
+  r.valid = core::both_positive(iz, oz);
   const T sx = wi.x + wo.x, sy = wi.y + wo.y, sz = iz + oz;
   const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
   const T u = T(1) / select(r.valid, sz2 * len2, T(1));
-  r.inv_cos = T(1) / select(r.valid, math::max(iz * oz, std::numeric_limits<T>::min()), T(1));
-  r.cos_d = select(r.valid, T(0.5) * math::sqrt(select(r.valid, len2, T(1))), T(0));
+  r.inv_cos = T(1) / select(r.valid, core::max(iz * oz, std::numeric_limits<T>::min()), T(1));
+  r.cos_d = select(r.valid, T(0.5) * core::sqrt(select(r.valid, len2, T(1))), T(0));
   const T inv_sz2 = u * len2;
-  const T t2 = math::sqr(sx * inv_alpha_x) + math::sqr(sy * inv_alpha_y);
+  const T t2 = core::sqr(sx * inv_alpha_x) + core::sqr(sy * inv_alpha_y);
   const T cut = T(kBeckmannMaxExponent);
   const T e = select(r.valid, t2 * inv_sz2, T(2) * cut);
   const bool keep = e < cut;   // false for NaN (underflowed u)
   const T q = len2 * inv_sz2;  // 1 / hz^2
-  const T d = math::exp_nonpositive(-select(keep, e, T(0))) *
-              (T(math::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
+  const T d = core::exp_nonpositive(-select(keep, e, T(0))) *
+              (T(core::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
   r.d = select(keep, d, T(0));
-  r.g = select(r.valid, math::min(T(1), T(4) * sz * math::min(iz, oz) * (u * sz2)), T(0));
+  r.g = select(r.valid, core::min(T(1), T(4) * sz * core::min(iz, oz) * (u * sz2)), T(0));
   return r;
 }
 
 template <class T>
 inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo) {
-  using math::select;
+  using core::select;
   Terms<T> t;
   t.diffuse = lambert(p.kd, wi, wo);
   if (p.model == Model::lambert) {
@@ -213,7 +213,7 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
   }
   if constexpr (std::is_floating_point_v<T>) {  // ceres::Jet keeps the general path
     if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
-      const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(math::kInvPi);
+      const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(core::kInvPi);
       const BeckmannVCavity<T> b = beckmann_v_cavity(wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
       t.d = b.d;
       t.g = b.g;
@@ -227,7 +227,7 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
   t.d = microfacet_d(p, g.h);
   t.g = microfacet_g(p, wi, wo, g.h);
   t.fresnel = fresnel_term(p, g.cos_d, g.cos_o);
-  const T denom = (p.denominator == Denominator::four ? T(4) : T(math::kPi)) *
+  const T denom = (p.denominator == Denominator::four ? T(4) : T(core::kPi)) *
                   select(g.valid, g.cos_i * g.cos_o, T(1));
   const T s = select(g.valid, t.d * t.g / denom, T(0));
   t.specular = p.ks * t.fresnel * s;

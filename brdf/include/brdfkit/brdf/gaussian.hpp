@@ -3,7 +3,7 @@
 #pragma once
 
 #include "brdfkit/brdf/conventions.hpp"
-#include "brdfkit/gauss_legendre.hpp"
+#include "brdfkit/core/gauss_legendre.hpp"
 
 namespace brdfkit {
 
@@ -11,10 +11,10 @@ namespace brdfkit {
 /// at the normal it returns 0 without taking sqrt(0), whose derivative a Jet cannot carry.
 template <class T>
 inline T theta_of(const Vec3<T>& h) {
-  using math::select;
+  using core::select;
   const T s2 = h.x * h.x + h.y * h.y;
   const bool at_normal = !(s2 > T(0));
-  return select(at_normal, T(0), math::atan2(math::sqrt(select(at_normal, T(1), s2)), h.z));
+  return select(at_normal, T(0), core::atan2(core::sqrt(select(at_normal, T(1), s2)), h.z));
 }
 
 /// The k that makes the notes' D a distribution: 1 / (2 pi integral_0^{pi/2} exp(-(t/m)^2)
@@ -23,22 +23,22 @@ inline T theta_of(const Vec3<T>& h) {
 /// this is exact to rounding for every m in [1e-4, 100]. Templated so a fit can differentiate k.
 template <class T>
 inline T gaussian_d_norm(T m) {
-  using math::select;
-  const T s_max = math::min(T(math::kPi / 2) / m, T(10));
+  using core::select;
+  const T s_max = core::min(T(core::kPi / 2) / m, T(10));
   T integral = T(0);
   for (int p = 0; p < 4; ++p) {
     const T a = s_max * T(p / 4.0), b = s_max * T((p + 1) / 4.0);
-    integral += gauss_legendre_integrate<16>(
-        [&](const T& s) { return math::exp(-s * s) * math::sin(m * s) * math::cos(m * s); }, a, b);
+    integral += core::gauss_legendre_integrate<16>(
+        [&](const T& s) { return core::exp(-s * s) * core::sin(m * s) * core::cos(m * s); }, a, b);
   }
-  return T(1) / (T(2 * math::kPi) * m * integral);
+  return T(1) / (T(2 * core::kPi) * m * integral);
 }
 
 /// D(h) = k exp(-(theta_h / alpha)^2) for h above the horizon; k from gaussian_d_norm(alpha).
 template <class T>
 inline T gaussian_d(const Vec3<T>& h, T alpha, T k) {
   const T t = theta_of(h) / alpha;
-  return math::select(h.z > T(0), k * math::exp(-t * t), T(0));
+  return core::select(h.z > T(0), k * core::exp(-t * t), T(0));
 }
 
 /// Microfacet normal for the Gaussian D: theta_h from the Rayleigh density
@@ -47,9 +47,9 @@ inline T gaussian_d(const Vec3<T>& h, T alpha, T k) {
 /// k pi alpha^2 c), where a Beckmann proposal of the same alpha has an infinite-variance
 /// weight: its tail exp(-tan^2 t / alpha^2) falls far faster than the Gaussian's.
 inline Vec3<double> sample_gaussian_d(const Vec2<double>& u, double alpha) {
-  const double c = -std::expm1(-math::sqr(0.5 * math::kPi / alpha));  // mass below pi/2
+  const double c = -std::expm1(-core::sqr(0.5 * core::kPi / alpha));  // mass below pi/2
   const double t = alpha * std::sqrt(-std::log1p(-u.x * c));
-  const double phi = 2.0 * math::kPi * u.y, st = std::sin(t);
+  const double phi = 2.0 * core::kPi * u.y, st = std::sin(t);
   return {st * std::cos(phi), st * std::sin(phi), std::cos(t)};
 }
 
@@ -59,9 +59,9 @@ inline double gaussian_d_sampling_pdf(const Vec3<double>& h, double alpha) {
   if (!(h.z > 0)) return 0;
   const double s = std::sqrt(h.x * h.x + h.y * h.y);
   const double t = std::atan2(s, h.z);
-  const double c = -std::expm1(-math::sqr(0.5 * math::kPi / alpha));
+  const double c = -std::expm1(-core::sqr(0.5 * core::kPi / alpha));
   const double ratio = s > 0 ? t / s : 1.0;  // |h| = 1: sin t = s
-  return ratio * std::exp(-math::sqr(t / alpha)) / (math::kPi * alpha * alpha * c);
+  return ratio * std::exp(-core::sqr(t / alpha)) / (core::kPi * alpha * alpha * c);
 }
 
 }  // namespace brdfkit

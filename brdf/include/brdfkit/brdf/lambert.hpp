@@ -8,8 +8,8 @@ namespace brdfkit {
 /// f = kd / pi for both directions above the horizon, else 0. Lambert 1760, "Photometria".
 template <class T>
 inline Rgb<T> lambert(const Rgb<T>& kd, const Vec3<T>& wi, const Vec3<T>& wo) {
-  const bool valid = math::both_positive(wi.z, wo.z);
-  const T s = math::select(valid, T(math::kInvPi), T(0));
+  const bool valid = core::both_positive(wi.z, wo.z);
+  const T s = core::select(valid, T(core::kInvPi), T(0));
   return kd * s;
 }
 
@@ -18,7 +18,7 @@ inline Rgb<T> lambert(const Rgb<T>& kd, const Vec3<T>& wi, const Vec3<T>& wo) {
 template <class T>
 inline Vec3<T> sample_cosine_hemisphere(const Vec2<T>& u) {
   const T a = T(2) * u.x - T(1), b = T(2) * u.y - T(1);
-  const T pi4 = T(math::kPi / 4);
+  const T pi4 = T(core::kPi / 4);
   T r, phi;
   if (a == T(0) && b == T(0)) {
     r = T(0);
@@ -30,13 +30,13 @@ inline Vec3<T> sample_cosine_hemisphere(const Vec2<T>& u) {
     r = b;
     phi = T(2) * pi4 - pi4 * (a / b);
   }
-  const T x = r * math::cos(phi), y = r * math::sin(phi);
-  return {x, y, math::safe_sqrt(T(1) - x * x - y * y)};
+  const T x = r * core::cos(phi), y = r * core::sin(phi);
+  return {x, y, core::safe_sqrt(T(1) - x * x - y * y)};
 }
 
 template <class T>
 inline T cosine_hemisphere_pdf(const Vec3<T>& w) {
-  return math::max(w.z, T(0)) * T(math::kInvPi);
+  return core::max(w.z, T(0)) * T(core::kInvPi);
 }
 
 }  // namespace brdfkit

@@ -29,7 +29,7 @@ inline constexpr double kMaxAlpha = 100.0;
 /// an anisotropic Gaussian). Values are never clamped.
 void validate(const MaterialParams<double>& p);
 
-/// Parses material JSON. `source` names the file in errors. Throws InputError naming the key.
+/// Parses material JSON. `source` names the file in errors. Throws core::InputError naming the key.
 Material material_from_json(const nlohmann::json& j, const std::string& source);
 Material parse_material(std::string_view text, const std::string& source);
 Material load_material(const std::filesystem::path& file);

@@ -19,9 +19,9 @@ inline T smith_lambda(const Vec3<T>& w, T alpha_x, T alpha_y, SmithForm form) {
 template <class T>
 inline T smith_g1(const Vec3<T>& w, const Vec3<T>& h, T alpha_x, T alpha_y, SmithForm form) {
   const T wh = w.x * h.x + w.y * h.y + w.z * h.z;
-  const bool front = math::both_positive(wh, w.z);
+  const bool front = core::both_positive(wh, w.z);
   const T g = T(1) / (T(1) + smith_lambda(w, alpha_x, alpha_y, form));
-  return math::select(front, g, T(0));
+  return core::select(front, g, T(0));
 }
 
 /// Separable form G1(wi) G1(wo): Walter et al. 2007, eq. 23; Heitz 2014, eq. 98.
@@ -37,11 +37,11 @@ inline T smith_g_correlated(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>&
                             T alpha_y, SmithForm form) {
   const T hi = wi.x * h.x + wi.y * h.y + wi.z * h.z;
   const T ho = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-  const bool front = math::both_positive(math::min(hi, ho), math::min(wi.z, wo.z));
+  const bool front = core::both_positive(core::min(hi, ho), core::min(wi.z, wo.z));
   // (Lambda_i + Lambda_o) first: addition is commutative, so G(wi, wo) = G(wo, wi) bit for bit
   const T g = T(1) / (T(1) + (smith_lambda(wi, alpha_x, alpha_y, form) +
                               smith_lambda(wo, alpha_x, alpha_y, form)));
-  return math::select(front, g, T(0));
+  return core::select(front, g, T(0));
 }
 
 }  // namespace brdfkit

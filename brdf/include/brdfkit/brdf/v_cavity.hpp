@@ -11,11 +11,11 @@ namespace brdfkit {
 /// valid, normalised masking function for any D, of a different microsurface than Smith's.
 template <class T>
 inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
-  using math::select;
+  using core::select;
   const T wh = w.x * h.x + w.y * h.y + w.z * h.z;
-  const bool front = math::all_positive(wh, w.z, h.z);
+  const bool front = core::all_positive(wh, w.z, h.z);
   const T g = T(2) * h.z * w.z / select(front, wh, T(1));
-  return select(front, math::min(T(1), g), T(0));
+  return select(front, core::min(T(1), g), T(0));
 }
 
 /// Cook & Torrance 1982, "A Reflectance Model for Computer Graphics", the G term:
@@ -24,13 +24,13 @@ inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
 /// mean of the two dot products is used so that G(wi, wo) = G(wo, wi) bit for bit.
 template <class T>
 inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  using math::select;
+  using core::select;
   const T vh =
       T(0.5) * ((wo.x * h.x + wo.y * h.y + wo.z * h.z) + (wi.x * h.x + wi.y * h.y + wi.z * h.z));
-  const T cmin = math::min(wi.z, wo.z);
-  const bool front = math::all_positive(vh, cmin, h.z);
+  const T cmin = core::min(wi.z, wo.z);
+  const bool front = core::all_positive(vh, cmin, h.z);
   const T g = T(2) * h.z * cmin / select(front, vh, T(1));
-  return select(front, math::min(T(1), g), T(0));
+  return select(front, core::min(T(1), g), T(0));
 }
 
 }  // namespace brdfkit

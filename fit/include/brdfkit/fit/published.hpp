@@ -16,11 +16,11 @@
 
 namespace brdfkit::fit {
 
-/// The names in a Ngan Cook-Torrance .fit file. Throws InputError.
+/// The names in a Ngan Cook-Torrance .fit file. Throws core::InputError.
 std::vector<std::string> ngan_names(const std::filesystem::path& file);
 
 /// One material. as_published = true keeps Ngan's convention (denominator pi); false converts
-/// to brdfkit's (denominator 4, ks x 4/pi), which leaves f unchanged. Throws InputError.
+/// to brdfkit's (denominator 4, ks x 4/pi), which leaves f unchanged. Throws core::InputError.
 Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name,
                                    bool as_published);
 

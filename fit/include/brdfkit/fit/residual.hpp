@@ -51,7 +51,7 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
   const T g = microfacet_g(p, wi, wo, h);
   const T f = fresnel_channel(p, 0, T(s.g.cos_d), T(s.g.cos_o));  // the channels share F
   const double denom =
-      (p.denominator == Denominator::four ? 4.0 : math::kPi) * s.g.cos_i * s.g.cos_o;
+      (p.denominator == Denominator::four ? 4.0 : core::kPi) * s.g.cos_i * s.g.cos_o;
   return d * g * f / T(denom);
 }
 

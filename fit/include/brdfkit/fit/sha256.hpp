@@ -8,7 +8,7 @@
 namespace brdfkit::fit {
 
 std::string sha256_hex(std::string_view bytes);
-/// Throws InputError if the file cannot be read.
+/// Throws core::InputError if the file cannot be read.
 std::string sha256_file(const std::filesystem::path& file);
 
 }  // namespace brdfkit::fit

@@ -2,7 +2,7 @@
 // in real arithmetic (a std::complex version is ~60x slower; performance.md §3).
 #pragma once
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
 
@@ -20,26 +20,26 @@ namespace brdfkit {
 /// "Memo on Fresnel equations".
 template <class T>
 inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
-  using math::select;
-  const T c = math::clamp(cos_theta_i, T(0), T(1));
+  using core::select;
+  const T c = core::clamp(cos_theta_i, T(0), T(1));
   const T c2 = c * c;
   const T s2 = (T(1) - c) * (T(1) + c);
   const T t0 = eta * eta - k * k - s2;
   const T ek = eta * k;
-  const T norm = math::sqrt(t0 * t0 + T(4) * ek * ek);  // a^2 + b^2
+  const T norm = core::sqrt(t0 * t0 + T(4) * ek * ek);  // a^2 + b^2
   const bool re_pos = t0 >= T(0);
   const T big = T(0.5) * (norm + select(re_pos, t0, -t0));  // a^2 if t0 >= 0, else b^2
   const T small = select(big > T(0), ek * ek / select(big > T(0), big, T(1)), T(0));
   const T a2 = select(re_pos, big, small);
   const T b2 = select(re_pos, small, big);
-  const T a = math::safe_sqrt(a2);  // a = 0 under total internal reflection (k = 0, eta < 1)
-  const T rs_num = math::sqr(a - c) + b2;
-  const T rs_den = math::sqr(a + c) + b2;
+  const T a = core::safe_sqrt(a2);  // a = 0 under total internal reflection (k = 0, eta < 1)
+  const T rs_num = core::sqr(a - c) + b2;
+  const T rs_den = core::sqr(a + c) + b2;
   const T ac = a * c;
-  const T rp_num = math::sqr(ac - s2) + b2 * c2;
-  const T rp_den = math::sqr(ac + s2) + b2 * c2;
+  const T rp_num = core::sqr(ac - s2) + b2 * c2;
+  const T rp_den = core::sqr(ac + s2) + b2 * c2;
   // Both denominators vanish only for eta = 1, k = 0 at grazing: no interface, F = 0.
-  const bool ok = math::both_positive(rs_den, rp_den);
+  const bool ok = core::both_positive(rs_den, rp_den);
   const T rs = rs_num / select(ok, rs_den, T(1));
   const T rp = rs * rp_num / select(ok, rp_den, T(1));
   return select(ok, T(0.5) * (rs + rp), T(0));
@@ -55,7 +55,7 @@ inline Rgb<T> fresnel_conductor(T cos_theta_i, const Rgb<T>& eta, const Rgb<T>& 
 /// Reflectance at normal incidence, ((eta-1)^2 + k^2) / ((eta+1)^2 + k^2).
 template <class T>
 inline T conductor_f0(T eta, T k) {
-  return (math::sqr(eta - T(1)) + k * k) / (math::sqr(eta + T(1)) + k * k);
+  return (core::sqr(eta - T(1)) + k * k) / (core::sqr(eta + T(1)) + k * k);
 }
 
 }  // namespace brdfkit

@@ -7,7 +7,7 @@
 // either side, total internal reflection included.
 #pragma once
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
 
@@ -18,14 +18,14 @@ namespace brdfkit {
 /// \return reflectance in [0, 1]; 1 under total internal reflection.
 template <class T>
 inline T fresnel_dielectric(T cos_theta_i, T eta) {
-  using math::select;
+  using core::select;
   const bool inside = cos_theta_i < T(0);
-  const T c = math::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
+  const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
   const T e2m1 = (e - T(1)) * (e + T(1));
   const T g2 = e2m1 + c * c;
   const bool tir = g2 < T(0);
-  const T g = math::safe_sqrt(g2);
+  const T g = core::safe_sqrt(g2);
   const T s = g + c;  // 0 only for eta == 1 at grazing, where there is no interface
   const bool interface = s > T(0);
   const T s_safe = select(interface, s, T(1));
@@ -43,22 +43,22 @@ inline T fresnel_dielectric(T cos_theta_i, T eta) {
 /// models use fresnel_dielectric(); this one exists so that tests can show the two agree.
 template <class T>
 inline T fresnel_dielectric_sin_tan(T cos_theta_i, T eta) {
-  using math::select;
+  using core::select;
   const bool inside = cos_theta_i < T(0);
-  const T c = math::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
+  const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
-  const T phi = math::acos(c);
-  const T sin_t = math::sin(phi) / e;
+  const T phi = core::acos(c);
+  const T sin_t = core::sin(phi) / e;
   const bool tir = sin_t >= T(1);
-  const T theta = math::asin(math::min(sin_t, T(1)));
+  const T theta = core::asin(core::min(sin_t, T(1)));
   const bool normal = phi <= T(0);
   // Any finite stand-in angle keeps the unused branch free of 0/0.
   const T p = select(normal, T(0.5), phi);
   const T t = select(normal, T(0.25), theta);
-  const T rs = math::sin(p - t) / math::sin(p + t);
-  const T rp = math::tan(p - t) / math::tan(p + t);
+  const T rs = core::sin(p - t) / core::sin(p + t);
+  const T rp = core::tan(p - t) / core::tan(p + t);
   const T f = T(0.5) * (rs * rs + rp * rp);
-  const T r0 = math::sqr((e - T(1)) / (e + T(1)));
+  const T r0 = core::sqr((e - T(1)) / (e + T(1)));
   return select(tir, T(1), select(normal, r0, f));
 }
 
@@ -72,13 +72,13 @@ inline Rgb<T> fresnel_dielectric(T cos_theta_i, const Rgb<T>& eta) {
 /// Cosine of the refracted direction (>= 0), or 0 under total internal reflection.
 template <class T>
 inline T refracted_cos(T cos_theta_i, T eta) {
-  using math::select;
+  using core::select;
   const bool inside = cos_theta_i < T(0);
-  const T c = math::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
+  const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
   // sin^2 theta_t = (1 - c^2) / e^2, with 1 - c^2 as (1 - c)(1 + c)
   const T sin2_t = (T(1) - c) * (T(1) + c) / (e * e);
-  return math::safe_sqrt(T(1) - sin2_t);
+  return core::safe_sqrt(T(1) - sin2_t);
 }
 
 }  // namespace brdfkit

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
 
@@ -18,10 +18,10 @@ struct NkSample {
   double wavelength_nm, n, k;
 };
 
-/// Reads the first "tabulated nk" block. Throws InputError naming the file and line.
+/// Reads the first "tabulated nk" block. Throws core::InputError naming the file and line.
 inline std::vector<NkSample> read_nk_table(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open the file");
+  if (!in) throw core::InputError(path, "", "cannot open the file");
   std::vector<NkSample> rows;
   std::string line;
   bool in_data = false, seen_type = false;
@@ -43,13 +43,14 @@ inline std::vector<NkSample> read_nk_table(const std::string& path) {
     std::istringstream s(line);
     NkSample r{};
     if (!(s >> r.wavelength_nm >> r.n >> r.k))
-      throw InputError(path, "line " + std::to_string(line_no), "expected \"wavelength_um n k\"");
+      throw core::InputError(path, "line " + std::to_string(line_no),
+                             "expected \"wavelength_um n k\"");
     r.wavelength_nm *= 1000;
     if (!(r.n > 0) || !(r.k >= 0))
-      throw InputError(path, "line " + std::to_string(line_no), "n must be > 0 and k >= 0");
+      throw core::InputError(path, "line " + std::to_string(line_no), "n must be > 0 and k >= 0");
     rows.push_back(r);
   }
-  if (rows.size() < 2) throw InputError(path, "", "no \"tabulated nk\" data block found");
+  if (rows.size() < 2) throw core::InputError(path, "", "no \"tabulated nk\" data block found");
   std::sort(rows.begin(), rows.end(),
             [](const NkSample& a, const NkSample& b) { return a.wavelength_nm < b.wavelength_nm; });
   return rows;
@@ -67,18 +68,6 @@ inline NkSample nk_at(const std::vector<NkSample>& t, double wavelength_nm) {
   const NkSample& a = *(it - 1);
   const double u = (wavelength_nm - a.wavelength_nm) / (b.wavelength_nm - a.wavelength_nm);
   return {wavelength_nm, a.n + u * (b.n - a.n), a.k + u * (b.k - a.k)};
-}
-
-/// Dominant wavelengths of the sRGB primaries (nm), used to give a spectral metal one n, k per
-/// channel. A spectral render would integrate; for RGB rendering this is the usual choice.
-inline constexpr double kRgbWavelengthsNm[3] = {612.0, 549.0, 465.0};
-
-inline void nk_rgb(const std::vector<NkSample>& t, Rgb<double>& eta, Rgb<double>& k) {
-  for (int c = 0; c < 3; ++c) {
-    const NkSample s = nk_at(t, kRgbWavelengthsNm[c]);
-    eta[c] = s.n;
-    k[c] = s.k;
-  }
 }
 
 }  // namespace brdfkit

@@ -1,8 +1,8 @@
 // Schlick's approximation of Fresnel reflectance.
 #pragma once
 
+#include "brdfkit/core/scalar.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
-#include "brdfkit/scalar.hpp"
 
 namespace brdfkit {
 
@@ -11,12 +11,12 @@ namespace brdfkit {
 /// microfacet BRDF (reciprocal), or the course notes' V.N (not reciprocal; see cook_torrance.hpp).
 template <class T>
 inline T fresnel_schlick(T cos_theta, T f0) {
-  return f0 + (T(1) - f0) * math::one_minus_pow5(cos_theta);
+  return f0 + (T(1) - f0) * core::one_minus_pow5(cos_theta);
 }
 
 template <class T>
 inline Rgb<T> fresnel_schlick(T cos_theta, const Rgb<T>& f0) {
-  const T w = math::one_minus_pow5(cos_theta);
+  const T w = core::one_minus_pow5(cos_theta);
   return f0 + (Rgb<T>(T(1)) - f0) * w;
 }
 
@@ -28,7 +28,7 @@ inline Rgb<T> fresnel_schlick(T cos_theta, const Rgb<T>& f0) {
 template <class T>
 inline T schlick_f0_from_ior(T n1, T n2) {
   const T r = n1 / n2;
-  return math::sqr((T(1) - r) / (T(1) + r));
+  return core::sqr((T(1) - r) / (T(1) + r));
 }
 
 /// Schlick with the same signature as fresnel_dielectric(cos_theta_i, eta), valid from either
@@ -37,11 +37,11 @@ inline T schlick_f0_from_ior(T n1, T n2) {
 /// 1 beyond the critical angle.
 template <class T>
 inline T fresnel_schlick_dielectric(T cos_theta_i, T eta) {
-  using math::select;
+  using core::select;
   const bool inside = cos_theta_i < T(0);
   const T e = select(inside, T(1) / eta, eta);
-  const T f0 = math::sqr((e - T(1)) / (e + T(1)));
-  const T c_i = math::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
+  const T f0 = core::sqr((e - T(1)) / (e + T(1)));
+  const T c_i = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T c_t = refracted_cos(cos_theta_i, eta);
   const T sin2_t = (T(1) - c_i) * (T(1) + c_i) / (e * e);
   const bool tir = sin2_t >= T(1);

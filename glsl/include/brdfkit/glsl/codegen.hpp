@@ -2,7 +2,7 @@
 // same numerically stable form (brdfkit::beckmann_d <-> bk_beckmann_d, tan^2 from |n x h|^2,
 // (1 - c)^5 by multiplication, cos_d from |wi + wo| / 2). GLSL has no erf: the exact Smith
 // Lambda uses Numerical Recipes' erfcc (fractional error < 1.2e-7), which is also the C++ float
-// reference (brdfkit::math::erfc(float)). Only what a material uses is emitted.
+// reference (brdfkit::core::erfc(float)). Only what a material uses is emitted.
 #pragma once
 
 #include <set>

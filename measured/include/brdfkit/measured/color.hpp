@@ -9,13 +9,13 @@
 #include <filesystem>
 #include <vector>
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit::measured {
 
 class Colorimetry {
  public:
-  /// Reads cie1931_2deg_xyz.csv and cie_d65.csv from `dir`. Throws InputError.
+  /// Reads cie1931_2deg_xyz.csv and cie_d65.csv from `dir`. Throws core::InputError.
   static Colorimetry load(const std::filesystem::path& dir);
   /// XYZ of a spectrum sampled at `wavelengths_nm` (integers within 360-830 nm).
   Vec3<double> xyz(const std::vector<double>& wavelengths_nm,

@@ -1,4 +1,4 @@
-// Readers and writers for tabulated BRDF data. Every reader throws InputError naming the file
+// Readers and writers for tabulated BRDF data. Every reader throws core::InputError naming the file
 // and the line (text formats) or byte offset (binary) of the first problem: truncated files,
 // wrong dimensions, NaN, negative dimensions and garbage text alike.
 //

@@ -41,7 +41,7 @@ void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& 
 class Merl {
  public:
   Merl();  ///< all samples missing
-  /// Reads a .binary file. Throws InputError naming the file and the byte offset.
+  /// Reads a .binary file. Throws core::InputError naming the file and the byte offset.
   static Merl read(const std::filesystem::path& file);
   /// Writes atomically (temporary + rename).
   void write(const std::filesystem::path& file) const;

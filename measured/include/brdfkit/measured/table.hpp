@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit::measured {
 

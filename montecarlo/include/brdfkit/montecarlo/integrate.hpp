@@ -27,7 +27,7 @@ Mapping mapping_from_string(const std::string& s);  ///< throws std::invalid_arg
 
 /// Uniform hemisphere direction from u; pdf 1 / (2 pi).
 inline Vec3<double> sample_uniform_hemisphere(const Vec2<double>& u) {
-  const double z = u.x, r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * math::kPi * u.y;
+  const double z = u.x, r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * core::kPi * u.y;
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit::montecarlo {
 

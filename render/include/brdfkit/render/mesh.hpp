@@ -16,7 +16,7 @@ struct Mesh {
 /// The object's triangles in world space. Spheres: segments_phi x segments_theta quads with the
 /// exact normal and tangent d p / d phi at each vertex. OBJ: the file's normals (or area-weighted
 /// vertex normals), and a tangent from the normal (Duff et al. 2017's frame).
-/// Throws InputError for an OBJ file that cannot be read.
+/// Throws core::InputError for an OBJ file that cannot be read.
 Mesh tessellate(const Object& o);
 
 /// A ray-triangle soup for the reference renderer (OBJ meshes only).

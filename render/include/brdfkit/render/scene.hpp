@@ -84,7 +84,8 @@ struct Scene {
   void bounds(Vec3<double>& center, double& radius) const;
 };
 
-/// Reads an image (EXR, HDR, PNG, ...) as linear float RGB; throws InputError naming the file.
+/// Reads an image (EXR, HDR, PNG, ...) as linear float RGB; throws core::InputError naming the
+/// file.
 using ImageLoader = std::function<Image(const std::filesystem::path&)>;
 
 /// Where the files a scene names may be: `confined`, inside the scene file's folder or brdfkit's
@@ -93,8 +94,8 @@ enum class PathPolicy { confined, anywhere };
 
 /// Parses scene JSON; material, mesh and environment paths are relative to the scene file's
 /// directory, then to brdfkit's data directory (so "materials/gold_beckmann_smith.json" always
-/// resolves). Throws InputError naming the file and the key, also for a path outside those two
-/// folders unless `paths` is PathPolicy::anywhere.
+/// resolves). Throws core::InputError naming the file and the key, also for a path outside those
+/// two folders unless `paths` is PathPolicy::anywhere.
 Scene parse_scene(const nlohmann::json& j, const std::filesystem::path& source,
                   const ImageLoader& load_image, PathPolicy paths = PathPolicy::confined);
 Scene load_scene(const std::filesystem::path& file, const ImageLoader& load_image,

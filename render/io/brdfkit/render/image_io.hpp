@@ -22,7 +22,7 @@ void write_png(const std::filesystem::path& file, int width, int height,
 unsigned char to_srgb8(float linear);
 
 /// Reads an image as float RGB (grey is copied to three channels, alpha dropped). 8-bit
-/// formats are decoded from sRGB. Throws InputError naming the file.
+/// formats are decoded from sRGB. Throws core::InputError naming the file.
 /// The largest image read_image() accepts, checked from the header before the pixels are
 /// allocated (a lat-long environment of 16384 x 8192 is 1.6 GB as float RGB).
 inline constexpr int kMaxImageSide = 16384;

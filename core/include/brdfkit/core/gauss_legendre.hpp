@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-namespace brdfkit {
+namespace brdfkit::core {
 
 template <int N>
 struct GaussLegendre {
@@ -53,4 +53,4 @@ inline T gauss_legendre_integrate(F&& f, T a, T b) {
   return sum * half;
 }
 
-}  // namespace brdfkit
+}  // namespace brdfkit::core

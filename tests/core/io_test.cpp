@@ -1,4 +1,4 @@
-#include "brdfkit/io.hpp"
+#include "brdfkit/core/io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -45,7 +45,7 @@ TEST(WriteAtomically, DoesNotFollowALinkPlantedAtTheTemporaryName) {
   const fs::path victim = d / "victim.txt";
   std::ofstream(victim) << "precious\n";
   fs::create_symlink(victim, d / (".out.tmp" + std::to_string(::getpid()) + ".txt"));
-  write_file_atomically(d / "out.txt", "new\n");
+  core::write_file_atomically(d / "out.txt", "new\n");
   EXPECT_EQ(slurp(victim), "precious\n");
   EXPECT_EQ(slurp(d / "out.txt"), "new\n");
   EXPECT_FALSE(fs::is_symlink(d / "out.txt"));
@@ -55,9 +55,9 @@ TEST(WriteAtomically, DoesNotFollowALinkPlantedAtTheTemporaryName) {
 TEST(WriteAtomically, AFailedWriterLeavesTheOldFileAndNoTemporary) {
   const fs::path d = fresh_dir("fail");
   std::ofstream(d / "out.txt") << "old\n";
-  EXPECT_THROW(
-      write_atomically(d / "out.txt", [](const fs::path&) { throw std::runtime_error("no"); }),
-      std::runtime_error);
+  EXPECT_THROW(core::write_atomically(d / "out.txt",
+                                      [](const fs::path&) { throw std::runtime_error("no"); }),
+               std::runtime_error);
   EXPECT_EQ(slurp(d / "out.txt"), "old\n");
   EXPECT_EQ(temporaries_in(d), 0);
   fs::remove_all(d);
@@ -67,9 +67,9 @@ TEST(OutputTransaction, NothingIsReplacedUnlessEveryOutputWasWritten) {
   const fs::path d = fresh_dir("tx");
   std::ofstream(d / "a.txt") << "old a\n";
   try {
-    OutputTransaction tx;
-    write_file_atomically(d / "a.txt", "new a\n");
-    write_file_atomically(d / "no_such_dir" / "b.txt", "new b\n");
+    core::OutputTransaction tx;
+    core::write_file_atomically(d / "a.txt", "new a\n");
+    core::write_file_atomically(d / "no_such_dir" / "b.txt", "new b\n");
     tx.commit();
     FAIL() << "the second write should have failed";
   } catch (const std::runtime_error&) {
@@ -77,9 +77,9 @@ TEST(OutputTransaction, NothingIsReplacedUnlessEveryOutputWasWritten) {
   EXPECT_EQ(slurp(d / "a.txt"), "old a\n");
   EXPECT_EQ(temporaries_in(d), 0);
   {
-    OutputTransaction tx;
-    write_file_atomically(d / "a.txt", "new a\n");
-    write_file_atomically(d / "b.txt", "new b\n");
+    core::OutputTransaction tx;
+    core::write_file_atomically(d / "a.txt", "new a\n");
+    core::write_file_atomically(d / "b.txt", "new b\n");
     EXPECT_EQ(slurp(d / "a.txt"), "old a\n");  // not before commit
     tx.commit();
   }
@@ -93,7 +93,7 @@ TEST(WriteAtomically, ASignalDuringTheWriteRemovesTheTemporary) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    write_atomically(d / "out.txt", [](const fs::path& tmp) {
+    core::write_atomically(d / "out.txt", [](const fs::path& tmp) {
       std::ofstream(tmp) << "partial";
       ::kill(::getpid(), SIGTERM);
     });

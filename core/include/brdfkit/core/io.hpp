@@ -25,9 +25,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "brdfkit/error.hpp"
+#include "brdfkit/core/error.hpp"
 
-namespace brdfkit {
+namespace brdfkit::core {
 
 class OutputTransaction;
 
@@ -142,7 +142,7 @@ inline void check_temp_unchanged(const Temp& t, const std::filesystem::path& des
                              t.path.string() + " was replaced while it was written");
 }
 
-inline thread_local brdfkit::OutputTransaction* g_current_transaction = nullptr;
+inline thread_local core::OutputTransaction* g_current_transaction = nullptr;
 
 }  // namespace detail
 
@@ -257,4 +257,4 @@ inline std::string read_input_file(const std::filesystem::path& file) {
   return s.str();
 }
 
-}  // namespace brdfkit
+}  // namespace brdfkit::core

@@ -15,19 +15,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "brdfkit/error.hpp"
-#include "brdfkit/io.hpp"
-#include "brdfkit/scalar.hpp"
+#include "brdfkit/core/error.hpp"
+#include "brdfkit/core/format.hpp"
+#include "brdfkit/core/io.hpp"
+#include "brdfkit/core/scalar.hpp"
 
-namespace brdfkit::detail {
+namespace brdfkit::core {
 
 using json = nlohmann::json;
 
+/// A number as error messages quote it.
 inline std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
+  return format_number(v, 10);
 }
 
 /// At most `max` characters of `s`, then "..." and the length: an error message quotes a file's
@@ -224,4 +223,4 @@ inline json load_json(const std::filesystem::path& file) {
   return parse_json(read_input_file(file), file.string());
 }
 
-}  // namespace brdfkit::detail
+}  // namespace brdfkit::core

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace brdfkit {
+namespace brdfkit::core {
 
 class InputError : public std::runtime_error {
  public:
@@ -22,4 +22,4 @@ class InputError : public std::runtime_error {
   std::string where_;
 };
 
-}  // namespace brdfkit
+}  // namespace brdfkit::core

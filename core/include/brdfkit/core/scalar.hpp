@@ -1,11 +1,11 @@
-// Scalar helpers shared by every brdfkit module (it lives in the bottom module, fresnel).
+// Scalar helpers shared by every brdfkit module (brdfkit::core, the bottom module).
 //
 // Every physical term in brdfkit is one function body templated on the scalar T, instantiated
 // for float (what the GPU computes), double (the reference) and ceres::Jet (fitting). The rules
 // that make one body serve all three:
-//   * transcendentals go through brdfkit::math:: (double -> std::, Jet -> found by ADL,
+//   * transcendentals go through brdfkit::core:: (double -> std::, Jet -> found by ADL,
 //     float -> the branch-free, vectorisable versions below, which the generated GLSL mirrors);
-//   * choices are made with math::select(), never with early returns, so the batch kernels
+//   * choices are made with core::select(), never with early returns, so the batch kernels
 //     vectorise and Jets keep their derivatives.
 #pragma once
 
@@ -16,12 +16,12 @@
 
 #ifndef GLM_FORCE_XYZW_ONLY
 #error \
-    "brdfkit needs GLM_FORCE_XYZW_ONLY (set by the brdfkit::fresnel target): Vec3<ceres::Jet> needs plain members"
+    "brdfkit needs GLM_FORCE_XYZW_ONLY (set by the brdfkit::core target): Vec3<ceres::Jet> needs plain members"
 #endif
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
-namespace brdfkit {
+namespace brdfkit::core {
 
 template <class T>
 using Vec3 = glm::vec<3, T, glm::defaultp>;
@@ -100,8 +100,6 @@ inline T adl_tan(const T& x) {
   return tan(x);
 }
 }  // namespace detail
-
-namespace math {
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kInvPi = 0.31830988618379067154;
@@ -304,5 +302,11 @@ inline T safe_sqrt(const T& x) {
   return select(pos, sqrt(select(pos, x, T(1))), T(0));
 }
 
-}  // namespace math
+}  // namespace brdfkit::core
+
+namespace brdfkit {
+// The vector vocabulary of every module: brdfkit::Vec3 is brdfkit::core::Vec3.
+using core::Rgb;
+using core::Vec2;
+using core::Vec3;
 }  // namespace brdfkit

@@ -1,0 +1,51 @@
+// The inverse error function, for inverse-CDF sampling (Beckmann slopes, normal quantiles).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "brdfkit/core/scalar.hpp"
+
+namespace brdfkit::core {
+
+/// erf^-1(x) for x in (-1, 1): Giles 2010, "Approximating the erfinv function" (single
+/// precision branch), refined to double precision by Newton steps on erf.
+inline double erfinv(double x) {
+  if (!(x > -1.0)) return -std::numeric_limits<double>::infinity();
+  if (!(x < 1.0)) return std::numeric_limits<double>::infinity();
+  double w = -std::log((1.0 - x) * (1.0 + x)), p;
+  if (w < 5.0) {
+    w -= 2.5;
+    p = 2.81022636e-08;
+    p = 3.43273939e-07 + p * w;
+    p = -3.5233877e-06 + p * w;
+    p = -4.39150654e-06 + p * w;
+    p = 0.00021858087 + p * w;
+    p = -0.00125372503 + p * w;
+    p = -0.00417768164 + p * w;
+    p = 0.246640727 + p * w;
+    p = 1.50140941 + p * w;
+  } else {
+    w = std::sqrt(w) - 3.0;
+    p = -0.000200214257;
+    p = 0.000100950558 + p * w;
+    p = 0.00134934322 + p * w;
+    p = -0.00367342844 + p * w;
+    p = 0.00573950773 + p * w;
+    p = -0.0076224613 + p * w;
+    p = 0.00943887047 + p * w;
+    p = 1.00167406 + p * w;
+    p = 2.83297682 + p * w;
+  }
+  double y = p * x;
+  for (int i = 0; i < 4; ++i) {
+    // Newton on erf(y) = x. The residual erf(y) - x is formed from erfc on either tail, where
+    // erf(y) and x agree in all their leading digits.
+    const double r = y > 0 ? (1.0 - x) - std::erfc(y) : std::erfc(-y) - (1.0 + x);
+    const double d = 2.0 / core::kSqrtPi * std::exp(-y * y);
+    y -= r / d;
+  }
+  return y;
+}
+
+}  // namespace brdfkit::core
