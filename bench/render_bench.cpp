@@ -9,21 +9,21 @@
 #include <cstdio>
 #include <map>
 
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
-#include "brdfkit/render/spirv.hpp"
+#include "brdfkit/tools/spirv.hpp"
 
 namespace {
 
 using namespace brdfkit;
 using namespace brdfkit::render;
 
-glsl::GlContext* context() {
-  static std::unique_ptr<glsl::GlContext> ctx = [] {
+gl::GlContext* context() {
+  static std::unique_ptr<gl::GlContext> ctx = [] {
     std::string why;
-    auto c = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+    auto c = gl::GlContext::create(gl::GlContext::Api::gl45_core, &why);
     if (!c) std::fprintf(stderr, "bench_render: no GL context: %s\n", why.c_str());
     return c;
   }();
@@ -80,7 +80,7 @@ void BM_Frame(benchmark::State& state, const std::string& name) {
     state.SetIterationTime(img.frame_ms / 1000);
   }
   const ImageError e = compare_images(img, p.reference);
-  const io::SpirvCount c = io::count_spirv(sh.fragment);
+  const tools::SpirvCount c = tools::count_spirv(sh.fragment);
   state.counters["spirv"] = double(c.function_instructions);
   state.counters["spirv_opt"] = double(c.optimized);
   state.counters["rel_rms"] = e.rel_rms;

@@ -14,7 +14,7 @@
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/merl.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
-#include "brdfkit/render/image_io.hpp"
+#include "brdfkit/tools/image_io.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -52,7 +52,7 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
           if (!show) return c == 2 ? 60 : 20;  // no data: dark blue
           const double v =
               p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
-          return io::to_srgb8(static_cast<float>(v));
+          return tools::to_srgb8(static_cast<float>(v));
         };
         const std::array<unsigned char, 3> rgb{level(0), level(1), level(2)};
         for (int a = 0; a < scale; ++a)
@@ -63,8 +63,8 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
           }
       }
     }
-  io::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
-  io::write_png(prefix.string() + ".png", W * scale, h * scale, png);
+  tools::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
+  tools::write_png(prefix.string() + ".png", W * scale, h * scale, png);
 }
 
 nlohmann::json params_json(const MaterialParams<double>& p) {

@@ -6,9 +6,9 @@
 #include "brdfkit/core/io.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/render/analysis.hpp"
-#include "brdfkit/render/image_io.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
+#include "brdfkit/tools/image_io.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "scene_common.hpp"
@@ -20,7 +20,7 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
   const std::filesystem::path p(arg);
   if (p.extension() == ".json" || std::filesystem::exists(p, ec))
     return render::load_scene(
-        p, io::read_image,
+        p, tools::read_image,
         allow_paths_outside ? render::PathPolicy::anywhere : render::PathPolicy::confined);
   for (const auto& n : render::builtin_scene_names())
     if (n == arg) return render::builtin_scene(n);
@@ -30,9 +30,9 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
                    "\" is neither a scene file nor a built-in scene (built in:" + names + ")");
 }
 
-std::unique_ptr<glsl::GlContext> make_gl_context() {
+std::unique_ptr<gl::GlContext> make_gl_context() {
   std::string why;
-  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+  auto ctx = gl::GlContext::create(gl::GlContext::Api::gl45_core, &why);
   if (!ctx) throw std::runtime_error("no headless OpenGL 4.5 context: " + why);
   return ctx;
 }
@@ -182,17 +182,17 @@ void register_render(CLI::App& app, int& exit_code) {
     report["frame_ms"] = img.frame_ms;
     report["shadow_ms"] = img.shadow_ms;
     if (!a->out.empty()) {
-      io::write_exr(a->out, img.color);
+      tools::write_exr(a->out, img.color);
       const std::string png = a->png.empty()
                                   ? std::filesystem::path(a->out).replace_extension(".png").string()
                                   : a->png;
-      io::write_tonemapped_png(png, img.color, a->exposure);
+      tools::write_tonemapped_png(png, img.color, a->exposure);
       std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
     }
     if (a->compare || !a->reference.empty()) {
       const auto ref = render::render_reference(s, tables);
       if (!a->reference.empty()) {
-        io::write_exr(a->reference, ref.color);
+        tools::write_exr(a->reference, ref.color);
         std::printf("wrote %s (CPU reference)\n", a->reference.c_str());
       }
       const auto e = render::compare_images(img, ref);

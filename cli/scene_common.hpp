@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/scene.hpp"
 
 namespace brdfkit::cli {
@@ -14,6 +14,6 @@ namespace brdfkit::cli {
 render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside);
 
 /// A GL 4.5 core context; throws std::runtime_error with the reason when there is none.
-std::unique_ptr<glsl::GlContext> make_gl_context();
+std::unique_ptr<gl::GlContext> make_gl_context();
 
 }  // namespace brdfkit::cli

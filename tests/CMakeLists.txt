@@ -54,7 +54,7 @@ add_subdirectory(consumer)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 brdfkit_test(glsl_tests
   SOURCES glsl/validate_test.cpp glsl/parity_test.cpp
-  LIBS brdfkit::glsl_gl brdfkit::montecarlo)
+  LIBS brdfkit::glsl brdfkit::gl brdfkit::montecarlo)
 target_compile_definitions(glsl_tests PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}")
 
 # render: scenes, raster vs CPU reference, pruning, and the closed loop through the fitter

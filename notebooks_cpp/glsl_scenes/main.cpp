@@ -10,14 +10,14 @@
 
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/glsl/codegen.hpp"
-#include "brdfkit/glsl/gl_context.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/render/analysis.hpp"
-#include "brdfkit/render/image_io.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
-#include "brdfkit/render/spirv.hpp"
+#include "brdfkit/tools/image_io.hpp"
+#include "brdfkit/tools/spirv.hpp"
 #include "report.hpp"
 
 using namespace brdfkit;
@@ -39,7 +39,7 @@ Image diff_image(const RenderBuffers& a, const RenderBuffers& b, double gain) {
 
 std::string image(notebook::Report& rep, const std::string& name, const Image& img,
                   const std::string& caption, double ev = 0) {
-  io::write_tonemapped_png(rep.dir() / (name + ".png"), img, ev);
+  tools::write_tonemapped_png(rep.dir() / (name + ".png"), img, ev);
   rep.md() << "![" << caption << "](" << name << ".png)\n\n";
   return name + ".png";
 }
@@ -66,7 +66,7 @@ Scene measuring_scene(const Material& m) {
 
 int main(int argc, char** argv) {
   std::string why;
-  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+  auto ctx = gl::GlContext::create(gl::GlContext::Api::gl45_core, &why);
   if (!ctx) {
     std::fprintf(stderr, "glsl_scenes: no headless GL context: %s\n", why.c_str());
     return 1;
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
       const std::string lib = glsl::generate_library({m}, go) +
                               "\nlayout(location = 0) out vec4 o;\nin vec3 a;\nin vec3 b;\nvoid "
                               "main() { o = vec4(bk_v(a, b), 1.0); }\n";
-      const io::SpirvCount c = io::count_spirv(lib);
+      const tools::SpirvCount c = tools::count_spirv(lib);
       Scene s = builtin_scene("sphere_point");
       replace_materials(s, m);
       RasterOptions ro;
@@ -235,7 +235,7 @@ int main(int argc, char** argv) {
       ro.frames = 5;
       const SceneShader full = generate_scene_shader(s, {true, {}});
       const RenderBuffers rf = render_raster(s, t, full, ro);
-      const io::SpirvCount cf = io::count_spirv(full.fragment);
+      const tools::SpirvCount cf = tools::count_spirv(full.fragment);
       rows.push_back({name, "full", "", std::to_string(cf.function_instructions),
                       std::to_string(cf.optimized), num(rf.frame_ms, 3), "1",
                       num(compare_images(rf, ref).rel_rms, 3)});
@@ -265,7 +265,7 @@ int main(int argc, char** argv) {
           std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
           return v[v.size() / 2];
         };
-        const io::SpirvCount c = io::count_spirv(sh.fragment);
+        const tools::SpirvCount c = tools::count_spirv(sh.fragment);
         rows.push_back({name, "pruned, E = " + num(budget, 2), changes.empty() ? "-" : changes,
                         std::to_string(c.function_instructions), std::to_string(c.optimized),
                         num(median(pruned_ms), 3), num(median(ratios), 3),

@@ -1,4 +1,4 @@
-#include "brdfkit/glsl/detail/gl_api.hpp"
+#include "brdfkit/gl/api.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "brdfkit/core/error.hpp"
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
@@ -273,10 +273,9 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   }
 
   GlObjects gl;
-  const GLuint prog = gl.program(glsl::compile_program(sh.vertex, sh.fragment));
-  const GLuint shadow_prog =
-      gl.program(glsl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
-  const GLuint bg_prog = gl.program(glsl::compile_program(kBackgroundVertex, kBackgroundFragment));
+  const GLuint prog = gl.program(gl::compile_program(sh.vertex, sh.fragment));
+  const GLuint shadow_prog = gl.program(gl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
+  const GLuint bg_prog = gl.program(gl::compile_program(kBackgroundVertex, kBackgroundFragment));
   std::vector<GpuMesh> gpu;
   for (const auto& m : meshes) gpu.push_back(upload(gl, m));
   const GLuint empty_vao = gl.vertex_array();

@@ -31,8 +31,8 @@
 
 #include "brdfkit/brdf/conventions.hpp"
 #include "brdfkit/brdf/material.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/glsl/codegen.hpp"
-#include "brdfkit/glsl/gl_context.hpp"
 #include "brdfkit/montecarlo/random.hpp"
 #include "gl_required.hpp"
 #include "variants.hpp"
@@ -41,6 +41,7 @@ namespace {
 
 using namespace brdfkit;
 using namespace brdfkit::glsl;
+using namespace brdfkit::gl;
 
 // A grid of directions (grazing included, up to 89.95 degrees) plus pairs around the specular
 // peak of a lobe of width alpha, where a narrow lobe's values live.

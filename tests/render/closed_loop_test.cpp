@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "brdfkit/fit/fit.hpp"
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
@@ -49,10 +49,10 @@ class ClosedLoop : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string why;
-    ctx_ = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+    ctx_ = gl::GlContext::create(gl::GlContext::Api::gl45_core, &why);
     BRDFKIT_REQUIRE_CONTEXT(ctx_, why);
   }
-  std::unique_ptr<glsl::GlContext> ctx_;
+  std::unique_ptr<gl::GlContext> ctx_;
 };
 
 // Stated tolerance of the recovery: 2% relative on alpha, kd, ks and eta.

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
-#include "brdfkit/render/spirv.hpp"
+#include "brdfkit/tools/spirv.hpp"
 #include "gl_required.hpp"
 
 namespace {
@@ -31,10 +31,10 @@ class Raster : public ::testing::Test {
  protected:
   void SetUp() override {
     std::string why;
-    ctx_ = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why);
+    ctx_ = gl::GlContext::create(gl::GlContext::Api::gl45_core, &why);
     BRDFKIT_REQUIRE_CONTEXT(ctx_, why);
   }
-  std::unique_ptr<glsl::GlContext> ctx_;
+  std::unique_ptr<gl::GlContext> ctx_;
 };
 
 Scene small(const std::string& name) {
@@ -66,8 +66,8 @@ TEST_F(Raster, BuiltInScenesMatchTheReference) {
 
 TEST(RasterFallback, OsmesaRendersTheSameScene) {
   std::string why;
-  auto ctx = glsl::GlContext::create(glsl::GlContext::Api::gl45_core, &why,
-                                     glsl::GlContext::Backend::osmesa);
+  auto ctx =
+      gl::GlContext::create(gl::GlContext::Api::gl45_core, &why, gl::GlContext::Backend::osmesa);
   BRDFKIT_REQUIRE_CONTEXT(ctx, why);
   const Scene s = small("sphere_point");
   const ShadingTables t = shading_tables(s);
@@ -168,10 +168,10 @@ TEST(SceneShader, EmitsOnlyWhatTheSceneNeeds) {
   Material schlick = sp.materials.at("sphere");
   schlick.params.fresnel = FresnelType::schlick;
   schlick.params.f0 = Rgb<double>(0.04);
-  const auto cp = io::count_spirv(generate_scene_shader(sp).fragment);
+  const auto cp = tools::count_spirv(generate_scene_shader(sp).fragment);
   const auto cs =
-      io::count_spirv(generate_scene_shader(sp, {false, {{"sphere", schlick}}}).fragment);
-  const auto cf = io::count_spirv(generate_scene_shader(sp, {true, {}}).fragment);
+      tools::count_spirv(generate_scene_shader(sp, {false, {{"sphere", schlick}}}).fragment);
+  const auto cf = tools::count_spirv(generate_scene_shader(sp, {true, {}}).fragment);
   ASSERT_GT(cp.function_instructions, 0) << cp.log;
   ASSERT_GT(cf.function_instructions, 0) << cf.log;
   std::printf(

@@ -6,10 +6,10 @@
 #include <fstream>
 
 #include "brdfkit/core/error.hpp"
-#include "brdfkit/render/image_io.hpp"
 #include "brdfkit/render/mesh.hpp"
 #include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/shading.hpp"
+#include "brdfkit/tools/image_io.hpp"
 #include "temp.hpp"
 
 namespace {
@@ -29,7 +29,7 @@ json minimal() {
 
 std::string error_of(const json& j) {
   try {
-    parse_scene(j, "scene.json", io::read_image);
+    parse_scene(j, "scene.json", tools::read_image);
   } catch (const core::InputError& e) {
     return e.what();
   }
@@ -47,7 +47,7 @@ TEST(SceneJson, BuiltInScenesLoad) {
 }
 
 TEST(SceneJson, MinimalSceneParses) {
-  const Scene s = parse_scene(minimal(), "scene.json", io::read_image);
+  const Scene s = parse_scene(minimal(), "scene.json", tools::read_image);
   EXPECT_EQ(s.camera.width, 64);
   EXPECT_EQ(s.materials.at("white").name, "white_diffuse");
   EXPECT_EQ(s.lights.size(), 1u);
@@ -143,10 +143,10 @@ TEST(SceneJson, ObjMeshWithComputedNormals) {
 TEST(SceneJson, ExrEnvironmentRoundTrip) {
   const auto dir = brdfkit::test_support::temp_path("bk_scene_test");
   std::filesystem::create_directories(dir);
-  io::write_exr(dir / "sky.exr", procedural_sky(64));
+  tools::write_exr(dir / "sky.exr", procedural_sky(64));
   json j = minimal();
   j["environment"] = {{"file", (dir / "sky.exr").string()}, {"scale", 0.5}};
-  const Scene s = parse_scene(j, dir / "scene.json", io::read_image);
+  const Scene s = parse_scene(j, dir / "scene.json", tools::read_image);
   ASSERT_TRUE(s.environment.has_value());
   EXPECT_EQ(s.environment->radiance.width, 64);
   EXPECT_EQ(s.environment->radiance.height, 32);

@@ -1,4 +1,4 @@
-#include "brdfkit/render/spirv.hpp"
+#include "brdfkit/tools/spirv.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ TEST(CountSpirv, ATemporaryDirectoryWithShellCharactersIsOnlyAPath) {
   const char* old = std::getenv("TMPDIR");
   const std::string saved = old ? old : "";
   ::setenv("TMPDIR", odd.c_str(), 1);
-  const auto c = io::count_spirv(
+  const auto c = tools::count_spirv(
       "#version 450\nlayout(location = 0) out vec4 o;\nvoid main() { o = vec4(1.0); }\n");
   if (old)
     ::setenv("TMPDIR", saved.c_str(), 1);

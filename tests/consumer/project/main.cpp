@@ -5,8 +5,8 @@
 #include <cstdio>
 
 #include <brdfkit/fresnel/dielectric.hpp>
+#include <brdfkit/gl/context.hpp>
 #include <brdfkit/glsl/codegen.hpp>
-#include <brdfkit/glsl/gl_context.hpp>
 #include <brdfkit/montecarlo/checks.hpp>
 
 namespace {
@@ -65,7 +65,7 @@ int main() {
   const std::string lib = brdfkit::glsl::generate_library({m}, {});
   const bool glsl_ok = lib.find("vec3 bk_c(vec3 wi, vec3 wo)") != std::string::npos;
   std::string why;
-  const auto ctx = brdfkit::glsl::GlContext::create(brdfkit::glsl::GlContext::Api::gl45_core, &why);
+  const auto ctx = brdfkit::gl::GlContext::create(brdfkit::gl::GlContext::Api::gl45_core, &why);
   std::printf("glsl export: %s; GL: %s\n", glsl_ok ? "ok" : "FAILED",
               ctx ? ctx->renderer().c_str() : why.c_str());
   return glsl_ok && r.ok() && reciprocity_caught && std::abs(f - 0.04f) < 1e-7f ? 0 : 1;

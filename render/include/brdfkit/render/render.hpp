@@ -46,7 +46,7 @@ struct RasterOptions {
 };
 
 /// Rasterizes the scene with the given shaders on the current GL 4.5 context (see
-/// glsl::GlContext): one shadow pass per shadow map, a background pass, then the objects into
+/// gl::GlContext): one shadow pass per shadow map, a background pass, then the objects into
 /// four RGBA32F targets (colour and the G-buffer). Throws std::runtime_error for GL errors and
 /// std::invalid_argument for scenes it cannot shadow (a point light that sees the scene over
 /// more than 160 degrees would need a cube map).

@@ -1,4 +1,4 @@
-#include "brdfkit/render/image_io.hpp"
+#include "brdfkit/tools/image_io.hpp"
 
 #include <OpenImageIO/imageio.h>
 
@@ -9,7 +9,7 @@
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
 
-namespace brdfkit::io {
+namespace brdfkit::tools {
 namespace {
 
 void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
@@ -108,4 +108,4 @@ void write_tonemapped_png(const std::filesystem::path& file, const render::Image
   write_png(file, rgb.width, rgb.height, out);
 }
 
-}  // namespace brdfkit::io
+}  // namespace brdfkit::tools

@@ -1,4 +1,4 @@
-#include "brdfkit/glsl/gl_context.hpp"
+#include "brdfkit/gl/context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -9,26 +9,24 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "brdfkit/glsl/detail/gl_api.hpp"
+#include "brdfkit/gl/api.hpp"
 
-namespace brdfkit::glsl {
+namespace brdfkit::gl {
 
-namespace detail {
 namespace {
 const GlApi* g_current = nullptr;
 }
 const GlApi& gl_api() {
   if (!g_current)
-    throw std::logic_error("brdfkit: a GL call without a current brdfkit::glsl::GlContext");
+    throw std::logic_error("brdfkit: a GL call without a current brdfkit::gl::GlContext");
   return *g_current;
 }
-}  // namespace detail
 
 namespace {
 
 // Fills the table; false (naming the first missing function) if one is missing.
 template <class Get>
-bool load_gl(detail::GlApi& api, Get get, std::string* why) {
+bool load_gl(GlApi& api, Get get, std::string* why) {
 #define BRDFKIT_GL_LOAD(type, name)                              \
   api.fn_##name = reinterpret_cast<type>(get(#name));            \
   if (!api.fn_##name) {                                          \
@@ -97,7 +95,7 @@ GLuint compile(GLenum type, const std::string& src) {
 
 }  // namespace
 
-GlContext::GlContext() : gl_(std::make_unique<detail::GlApi>()) {}
+GlContext::GlContext() : gl_(std::make_unique<GlApi>()) {}
 
 std::unique_ptr<GlContext> GlContext::create(Api api, std::string* why, Backend backend) {
   std::string reason;
@@ -184,7 +182,7 @@ bool GlContext::init_egl(Api api, std::string* why) {
     display_ = context_ = nullptr;
     return false;
   }
-  detail::g_current = gl_.get();
+  g_current = gl_.get();
   return true;
 }
 
@@ -237,12 +235,12 @@ bool GlContext::init_osmesa(std::string* why) {
   }
   context_ = c;
   backend_ = Backend::osmesa;
-  detail::g_current = gl_.get();
+  g_current = gl_.get();
   return true;
 }
 
 GlContext::~GlContext() {
-  if (detail::g_current == gl_.get()) detail::g_current = nullptr;
+  if (g_current == gl_.get()) g_current = nullptr;
   if (backend_ == Backend::egl && display_) {
     eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (context_) eglDestroyContext(display_, context_);
@@ -404,4 +402,4 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   return out;
 }
 
-}  // namespace brdfkit::glsl
+}  // namespace brdfkit::gl

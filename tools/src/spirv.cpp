@@ -1,4 +1,4 @@
-#include "brdfkit/render/spirv.hpp"
+#include "brdfkit/tools/spirv.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace brdfkit::io {
+namespace brdfkit::tools {
 namespace {
 
 void count(const std::filesystem::path& file, long& all, long& in_functions) {
@@ -105,4 +105,4 @@ SpirvCount count_spirv(const std::string& source) {
   return c;
 }
 
-}  // namespace brdfkit::io
+}  // namespace brdfkit::tools

@@ -10,11 +10,9 @@
 #include <string>
 #include <vector>
 
-namespace brdfkit::glsl {
+namespace brdfkit::gl {
 
-namespace detail {
 struct GlApi;
-}
 
 class GlContext {
  public:
@@ -43,7 +41,7 @@ class GlContext {
   std::vector<unsigned char> buffer_;  // OSMesa's (unused) default framebuffer
   Api api_ = Api::gl45_core;
   Backend backend_ = Backend::egl;
-  std::unique_ptr<detail::GlApi> gl_;
+  std::unique_ptr<GlApi> gl_;
 };
 
 /// Compiles and links; throws std::runtime_error with the driver's log.
@@ -75,4 +73,4 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
                                   const std::vector<UniformBlock>& blocks = {},
                                   const std::vector<Uniform>& uniforms = {});
 
-}  // namespace brdfkit::glsl
+}  // namespace brdfkit::gl

@@ -9,7 +9,7 @@
 
 #include "brdfkit/render/image.hpp"
 
-namespace brdfkit::io {
+namespace brdfkit::tools {
 
 /// Float image, interleaved channels (names like "R", "G", "B", "A").
 void write_exr(const std::filesystem::path& file, int width, int height,
@@ -35,4 +35,4 @@ void write_exr(const std::filesystem::path& file, const render::Image& rgb);
 void write_tonemapped_png(const std::filesystem::path& file, const render::Image& rgb,
                           double exposure_ev = 0);
 
-}  // namespace brdfkit::io
+}  // namespace brdfkit::tools

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace brdfkit::io {
+namespace brdfkit::tools {
 
 struct SpirvCount {
   long instructions = -1;           ///< all instructions of the module (-1: not compiled)
@@ -15,4 +15,4 @@ struct SpirvCount {
 
 SpirvCount count_spirv(const std::string& fragment_source);
 
-}  // namespace brdfkit::io
+}  // namespace brdfkit::tools
