@@ -37,16 +37,6 @@ std::unique_ptr<gl::GlContext> make_gl_context() {
   return ctx;
 }
 
-namespace {
-
-// Rotates v about the unit axis a by angle t (Rodrigues).
-Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
-  return v * std::cos(t) + glm::cross(a, v) * std::sin(t) +
-         a * (glm::dot(a, v) * (1 - std::cos(t)));
-}
-
-}  // namespace
-
 void register_render(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scene, material, out, png, reference, samples_out, json_out;
@@ -130,32 +120,7 @@ void register_render(CLI::App& app, int& exit_code) {
       if (s.lights.size() != 1 || s.environment)
         throw UsageError("--samples-out: the scene must have exactly one light and no environment");
       const std::string first = s.objects.front().material;
-      measured::Table all;
-      const Vec3<double> c = s.objects.front().type == render::Object::Type::sphere
-                                 ? s.objects.front().center
-                                 : s.camera.target;
-      const Vec3<double> view = glm::normalize(s.camera.position - c);
-      const Vec3<double> axis = glm::normalize(glm::cross(view, s.camera.up));
-      const render::Light base = s.lights[0];
-      for (int k = 0; k < a->sweep; ++k) {
-        if (a->sweep > 1) {
-          // the angle between the light and the camera, seen from the object: 10 .. 150 degrees
-          const double angle = (10 + 140.0 * k / (a->sweep - 1)) * core::kPi / 180;
-          const Vec3<double> to_light = rotate(view, axis, -angle);
-          if (base.type == render::Light::Type::directional)
-            s.lights[0].direction = -to_light;
-          else
-            s.lights[0].position = c + to_light * glm::length(base.position - c);
-        }
-        const auto tables = render::shading_tables(s);
-        const auto shader = render::generate_scene_shader(s);
-        const auto img = render::render_raster(s, tables, shader);
-        const auto t = render::image_samples(s, img, 0);
-        if (k == 0)
-          all = t;
-        else
-          all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
-      }
+      measured::Table all = render::sphere_samples(s, a->sweep);
       all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
                          s.materials.at(first).name + "\")";
       measured::write_csv(all, a->samples_out);
@@ -167,7 +132,6 @@ void register_render(CLI::App& app, int& exit_code) {
         exit_code = kExitOk;
         return;
       }
-      s.lights[0] = base;
     }
 
     const auto tables = render::shading_tables(s);

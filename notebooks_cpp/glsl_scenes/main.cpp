@@ -337,14 +337,7 @@ int main(int argc, char** argv) {
         "grey_metal"));
     for (const Material& truth : truths) {
       Scene s = measuring_scene(truth);
-      measured::Table all;
-      for (int k = 0; k < 6; ++k) {
-        const double a = (10 + 28.0 * k) * core::kPi / 180;
-        s.lights[0].direction = -Vec3<double>(0, std::sin(a), std::cos(a));
-        const measured::Table t =
-            image_samples(s, render_raster(s, shading_tables(s), generate_scene_shader(s)), 0);
-        all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
-      }
+      const measured::Table all = sphere_samples(s, 6);  // as `brdfkit render --sweep 6`
       Material templ = truth;
       templ.params.alpha_x = templ.params.alpha_y = truth.params.alpha_x * 2.5;
       templ.params.kd = Rgb<double>(0.3);

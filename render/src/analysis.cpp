@@ -7,6 +7,9 @@
 
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
+#include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene_shader.hpp"
+#include "brdfkit/render/shading.hpp"
 
 namespace brdfkit::render {
 namespace {
@@ -251,6 +254,45 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
     r.materials.emplace(key, current);
   }
   return r;
+}
+
+namespace {
+// v rotated by t about the unit axis a (Rodrigues).
+Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
+  return v * std::cos(t) + glm::cross(a, v) * std::sin(t) +
+         a * (glm::dot(a, v) * (1 - std::cos(t)));
+}
+}  // namespace
+
+measured::Table sphere_samples(Scene s, int positions, int material) {
+  if (positions < 1) throw std::invalid_argument("sphere_samples: positions must be >= 1");
+  if (s.lights.size() != 1 || s.environment)
+    throw std::invalid_argument(
+        "sphere_samples: the scene must have exactly one light and no environment");
+  if (s.objects.empty()) throw std::invalid_argument("sphere_samples: the scene has no object");
+  const Vec3<double> c =
+      s.objects.front().type == Object::Type::sphere ? s.objects.front().center : s.camera.target;
+  const Vec3<double> view = glm::normalize(s.camera.position - c);
+  const Vec3<double> axis = glm::normalize(glm::cross(view, s.camera.up));
+  const Light base = s.lights[0];
+  measured::Table all;
+  for (int k = 0; k < positions; ++k) {
+    if (positions > 1) {
+      const double angle = (10 + 140.0 * k / (positions - 1)) * core::kPi / 180;
+      const Vec3<double> to_light = rotate(view, axis, -angle);
+      if (base.type == Light::Type::directional)
+        s.lights[0].direction = -to_light;
+      else
+        s.lights[0].position = c + to_light * glm::length(base.position - c);
+    }
+    const measured::Table t =
+        image_samples(s, render_raster(s, shading_tables(s), generate_scene_shader(s)), material);
+    if (k == 0)
+      all = t;
+    else
+      all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
+  }
+  return all;
 }
 
 }  // namespace brdfkit::render

@@ -34,15 +34,7 @@ measured::Table photograph(const Material& m) {
   l.intensity = Rgb<double>(3);
   l.shadows = false;
   s.lights = {l};
-  measured::Table all;
-  for (int k = 0; k < 6; ++k) {
-    const double a = (10 + 28.0 * k) * core::kPi / 180;  // light-camera angle 10 .. 150 degrees
-    s.lights[0].direction = -Vec3<double>(0, std::sin(a), std::cos(a));
-    const RenderBuffers img = render_raster(s, shading_tables(s), generate_scene_shader(s));
-    const measured::Table t = image_samples(s, img, 0);
-    all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
-  }
-  return all;
+  return sphere_samples(s, 6);  // light-camera angle 10 .. 150 degrees, as the CLI's --sweep 6
 }
 
 class ClosedLoop : public ::testing::Test {

@@ -56,6 +56,16 @@ std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& gb
 measured::Table image_samples(const Scene& s, const RenderBuffers& image, int material,
                               double min_cos = 0.05);
 
+/// The sphere method over `positions` light positions: the scene's one light is swept so that
+/// the angle between light and camera, seen from object 0 (a sphere's centre, otherwise the
+/// camera target), runs 10 .. 150 degrees, rotating about view x up; a point light keeps its
+/// distance. With one position the light stays as given. Each image comes from render_raster
+/// (a GL context must be current) and is read by image_samples(material); the tables are
+/// concatenated. `brdfkit render --samples-out --sweep N`, its tests and the glsl_scenes notebook
+/// all measure through this function. Throws std::invalid_argument for a scene with other
+/// lights or an environment, or positions < 1.
+measured::Table sphere_samples(Scene s, int positions, int material = 0);
+
 /// One step of pruning and its measured error.
 struct PruneStep {
   std::string material;
