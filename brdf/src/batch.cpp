@@ -209,19 +209,19 @@ BK_AVX512 __m512 sqrt_nr(__m512 x) {  // x > 0
                        _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
 }
 BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // core::exp_nonpositive(float), x >= kLo here
+  using namespace core::float_exp;
   const __m512 nf = _mm512_sub_ps(
-      _mm512_fmadd_ps(x, _mm512_set1_ps(1.44269504088896341f), _mm512_set1_ps(12582912.0f)),
-      _mm512_set1_ps(12582912.0f));
-  const __m512 r = _mm512_fnmadd_ps(nf, _mm512_set1_ps(-2.12194440e-4f),
-                                    _mm512_fnmadd_ps(nf, _mm512_set1_ps(0.693359375f), x));
-  __m512 p = _mm512_set1_ps(1.0f / 5040.0f);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 720.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 24.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 6.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+      _mm512_fmadd_ps(x, _mm512_set1_ps(kLog2e), _mm512_set1_ps(kRound)), _mm512_set1_ps(kRound));
+  const __m512 r =
+      _mm512_fnmadd_ps(nf, _mm512_set1_ps(kLn2Lo), _mm512_fnmadd_ps(nf, _mm512_set1_ps(kLn2Hi), x));
+  __m512 p = _mm512_set1_ps(kTaylor[0]);
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[1]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[2]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[3]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[4]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[5]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[6]));
+  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[7]));
   const __m512i e =
       _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(nf), _mm512_set1_epi32(127)), 23);
   return _mm512_mul_ps(p, _mm512_castsi512_ps(e));

@@ -182,17 +182,40 @@ requires(!std::is_arithmetic_v<T>) inline T atan2(const T& y, const T& x) {
   return detail::adl_atan2(y, x);
 }
 
+/// The constants of the float exp (one copy: exp, exp_nonpositive and brdf's AVX-512 kernel).
+namespace float_exp {
+inline constexpr float kLog2e = 1.44269504088896341f;
+inline constexpr float kLn2Hi = 0.693359375f;  // few mantissa bits, so n * kLn2Hi is exact
+inline constexpr float kLn2Lo = -2.12194440e-4f;
+inline constexpr float kLo = -87.3365447f;    // ln(FLT_MIN)
+inline constexpr float kHi = 88.7228394f;     // ln(FLT_MAX)
+inline constexpr float kRound = 12582912.0f;  // 1.5 * 2^23: adding and subtracting rounds
+/// Taylor coefficients of e^r, 1/7! down to 1/0!, in Horner order.
+inline constexpr float kTaylor[8] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0f, 1.0f / 24.0f,
+                                     1.0f / 6.0f,    0.5f,          1.0f,          1.0f};
+}  // namespace float_exp
+
+/// e^r for |r| <= ln2/2 by the degree-7 Taylor polynomial (Horner).
+inline float exp_taylor(float r) {
+  using float_exp::kTaylor;
+  float p = kTaylor[0];
+  p = p * r + kTaylor[1];
+  p = p * r + kTaylor[2];
+  p = p * r + kTaylor[3];
+  p = p * r + kTaylor[4];
+  p = p * r + kTaylor[5];
+  p = p * r + kTaylor[6];
+  p = p * r + kTaylor[7];
+  return p;
+}
+
 /// e^x in float, branch-free so that loops over it vectorise (std::expf blocks SIMD without
 /// -ffast-math; performance.md §2). Cody-Waite reduction x = n ln2 + r, |r| <= ln2/2, then the
 /// degree-7 Taylor polynomial: truncation error r^8/8! < 5e-9, below float's 6e-8 epsilon.
 /// Results below FLT_MIN (x < -87.34) are flushed to 0 on purpose: denormals make the vector
 /// path 1.8x slower and no BRDF term is that small and still visible.
 inline float exp(float x) {
-  constexpr float kLog2e = 1.44269504088896341f;
-  constexpr float kLn2Hi = 0.693359375f;  // few mantissa bits, so n * kLn2Hi is exact
-  constexpr float kLn2Lo = -2.12194440e-4f;
-  constexpr float kLo = -87.3365447f;  // ln(FLT_MIN)
-  constexpr float kHi = 88.7228394f;   // ln(FLT_MAX)
+  using namespace float_exp;
   // Clamp with min/max patterns (one instruction each); a NaN becomes kLo here and is
   // restored at the end. Every select below tests one comparison, so the vectoriser emits a
   // single mask per select (chains of dependent selects made it shuffle masks through
@@ -203,7 +226,6 @@ inline float exp(float x) {
   // vectorise and need no SSE4.1 (std::nearbyint is a library call on baseline x86-64, and
   // lrint or a truncate-and-fix stops GCC 12 vectorising). The barrier keeps -ffast-math in a
   // consumer's translation unit from folding the pair away.
-  constexpr float kRound = 12582912.0f;
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
   const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
 #else
@@ -211,14 +233,7 @@ inline float exp(float x) {
 #endif
   const int n = static_cast<int>(nf);
   const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
-  float p = 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  p = p * r + 1.0f;
+  const float p = exp_taylor(r);
   // 2^n as 2^(n/2) 2^(n - n/2), so both factors stay normal for every n in [-126, 128].
   const int n1 = n >> 1, n2 = n - n1;
   const float s1 = std::bit_cast<float>(static_cast<std::int32_t>((n1 + 127) << 23));
@@ -233,11 +248,7 @@ inline float exp(float x) {
 /// polynomial as exp() without its overflow split and NaN/Inf handling, half the instructions.
 /// Results below FLT_MIN (x < -87.34) are 0. Exact as well for 0 < x < 88; not for NaN or Inf.
 inline float exp_nonpositive(float x) {
-  constexpr float kLog2e = 1.44269504088896341f;
-  constexpr float kLn2Hi = 0.693359375f;
-  constexpr float kLn2Lo = -2.12194440e-4f;
-  constexpr float kLo = -87.3365447f;
-  constexpr float kRound = 12582912.0f;
+  using namespace float_exp;
   const float xc = x > kLo ? x : kLo;
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
   const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
@@ -245,14 +256,7 @@ inline float exp_nonpositive(float x) {
   const float nf = (xc * kLog2e + kRound) - kRound;
 #endif
   const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
-  float p = 1.0f / 5040.0f;
-  p = p * r + 1.0f / 720.0f;
-  p = p * r + 1.0f / 120.0f;
-  p = p * r + 1.0f / 24.0f;
-  p = p * r + 1.0f / 6.0f;
-  p = p * r + 0.5f;
-  p = p * r + 1.0f;
-  p = p * r + 1.0f;
+  const float p = exp_taylor(r);
   const float scale =
       std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
   return x < kLo ? 0.0f : p * scale;
