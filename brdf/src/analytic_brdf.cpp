@@ -75,7 +75,7 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
       g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0;
       break;
   }
-  const double denom = (p.denominator == Denominator::four ? 4.0 : core::kPi) * wi.z * wo.z;
+  const double denom = denominator_constant<double>(p.denominator) * wi.z * wo.z;
   return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
 }
 

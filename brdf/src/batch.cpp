@@ -125,7 +125,7 @@ template <class T>
 BK_INLINE void combine(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R r, T* BK_R g,
                        T* BK_R b, std::size_t n) {
   const T inv_pi = T(core::kInvPi);
-  const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
+  const T inv_denom = inverse_denominator_constant<T>(p.denominator);
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
   for (std::size_t j = 0; j < n; ++j) {
@@ -159,7 +159,7 @@ template <class T, FresnelType F, bool NDotWo>
 BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g,
                                 T* BK_R b, std::size_t n) {
   const T inv_pi = T(core::kInvPi);
-  const T inv_denom = p.denominator == Denominator::four ? T(0.25) : inv_pi;
+  const T inv_denom = inverse_denominator_constant<T>(p.denominator);
   const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
   const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
   const T iax = T(1) / p.alpha_x, iay = T(1) / p.alpha_y;
@@ -230,7 +230,7 @@ BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // core::exp_nonpositive(fl
 __attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(
     const MaterialParams<float>& p, In<float> in, float* r, float* g, float* b, std::size_t n) {
   const float inv_pi = static_cast<float>(core::kInvPi);
-  const float inv_denom = p.denominator == Denominator::four ? 0.25f : inv_pi;
+  const float inv_denom = inverse_denominator_constant<float>(p.denominator);
   const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi),
                kdb = _mm512_set1_ps(p.kd.z * inv_pi);
   const __m512 ksr = _mm512_set1_ps(p.ks.x * inv_denom), ksg = _mm512_set1_ps(p.ks.y * inv_denom),

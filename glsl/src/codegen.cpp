@@ -476,7 +476,7 @@ std::string material_body(const Material& m, const std::string& fn, const Params
       break;
   }
   o << "  vec3 f = " << q.ks() << " * F * (D * G / ("
-    << (p.denominator == Denominator::four ? "4.0" : "3.14159265") << " * g.cos_i * g.cos_o));\n";
+    << literal(denominator_constant<double>(p.denominator)) << " * g.cos_i * g.cos_o));\n";
   if (has_kd(p)) o << "  f += " << q.kd() << " * 0.318309886;\n";
   o << "  return f;\n}\n";
   return o.str();

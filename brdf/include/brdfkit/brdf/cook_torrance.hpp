@@ -54,6 +54,17 @@ struct MaterialParams {
   bool isotropic() const { return alpha_x == alpha_y; }
 };
 
+/// The specular denominator's constant, 4 or pi (f = ks D G F / (c cos_i cos_o)), and its
+/// inverse (0.25 or 1/pi rounded once to T): the one place the two forms are spelled.
+template <class T>
+inline T denominator_constant(Denominator d) {
+  return d == Denominator::four ? T(4) : T(core::kPi);
+}
+template <class T>
+inline T inverse_denominator_constant(Denominator d) {
+  return d == Denominator::four ? T(0.25) : T(core::kInvPi);
+}
+
 /// Recomputes what depends on other parameters (the Gaussian's k). Call after changing alpha.
 template <class T>
 inline void update_derived(MaterialParams<T>& p) {
@@ -213,7 +224,7 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
   }
   if constexpr (std::is_floating_point_v<T>) {  // ceres::Jet keeps the general path
     if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
-      const T inv_denom = p.denominator == Denominator::four ? T(0.25) : T(core::kInvPi);
+      const T inv_denom = inverse_denominator_constant<T>(p.denominator);
       const BeckmannVCavity<T> b = beckmann_v_cavity(wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
       t.d = b.d;
       t.g = b.g;
@@ -227,8 +238,7 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
   t.d = microfacet_d(p, g.h);
   t.g = microfacet_g(p, wi, wo, g.h);
   t.fresnel = fresnel_term(p, g.cos_d, g.cos_o);
-  const T denom = (p.denominator == Denominator::four ? T(4) : T(core::kPi)) *
-                  select(g.valid, g.cos_i * g.cos_o, T(1));
+  const T denom = denominator_constant<T>(p.denominator) * select(g.valid, g.cos_i * g.cos_o, T(1));
   const T s = select(g.valid, t.d * t.g / denom, T(0));
   t.specular = p.ks * t.fresnel * s;
   t.f = t.diffuse + t.specular;

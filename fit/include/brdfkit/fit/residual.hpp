@@ -50,8 +50,7 @@ T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
   const T d = microfacet_d(p, h);
   const T g = microfacet_g(p, wi, wo, h);
   const T f = fresnel_channel(p, 0, T(s.g.cos_d), T(s.g.cos_o));  // the channels share F
-  const double denom =
-      (p.denominator == Denominator::four ? 4.0 : core::kPi) * s.g.cos_i * s.g.cos_o;
+  const double denom = denominator_constant<double>(p.denominator) * s.g.cos_i * s.g.cos_o;
   return d * g * f / T(denom);
 }
 
