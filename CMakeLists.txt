@@ -18,6 +18,8 @@ option(BRDFKIT_BUILD_NOTEBOOKS "Build the literate programs in notebooks_cpp/" $
 option(BRDFKIT_BUILD_CLI "Build the brdfkit command-line tool" ON)
 option(BRDFKIT_WARNINGS_AS_ERRORS "Treat warnings in brdfkit's own targets as errors" OFF)
 set(BRDFKIT_SANITIZE "" CACHE STRING "Sanitizers for every target of this build, e.g. address,undefined")
+option(BRDFKIT_FUZZ "Build only the libFuzzer targets in fuzz/ (Clang), with ASan and UBSan" OFF)
+set(BRDFKIT_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz test (ctest -L fuzz) runs its target")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -32,12 +34,30 @@ if(BRDFKIT_SANITIZE)
   add_link_options(-fsanitize=${BRDFKIT_SANITIZE})
 endif()
 
+# A fuzzing build (scripts/fuzz.sh; the targets are in fuzz/): the libraries get libFuzzer's
+# coverage instrumentation (fuzzer-no-link) and ASan and UBSan, so that the fuzzer is guided by,
+# and the sanitizers watch, the readers themselves. It builds the libraries and fuzz targets only.
+if(BRDFKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BRDFKIT_FUZZ=ON needs Clang (libFuzzer is part of Clang), found "
+                        "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}. Configure a fresh build "
+                        "directory with CC=clang CXX=clang++, or run scripts/fuzz.sh.")
+  endif()
+  if(BRDFKIT_SANITIZE)
+    message(FATAL_ERROR "BRDFKIT_FUZZ=ON already builds with address,undefined; leave "
+                        "BRDFKIT_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings and flags for brdfkit's own code only; never exported to consumers.
 add_library(brdfkit_options INTERFACE)
 # -Wno-restrict: GCC 12 reports a false -Wrestrict inside std::string concatenation at -O3
-# (GCC bug 105651).
+# (GCC bug 105651); Clang (the fuzzing build) has no such warning and would warn about the flag.
 target_compile_options(brdfkit_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Wno-restrict
+                       -Wnon-virtual-dtor $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
                        $<$<BOOL:${BRDFKIT_WARNINGS_AS_ERRORS}>:-Werror>)
 
 # brdfkit_module(<name> [INTERFACE]) defines brdfkit_<name>, exported as brdfkit::<name>.
@@ -58,7 +78,7 @@ add_subdirectory(measured)
 add_subdirectory(fit)
 add_subdirectory(glsl)
 add_subdirectory(render)
-if(BRDFKIT_BUILD_CLI)
+if(BRDFKIT_BUILD_CLI AND NOT BRDFKIT_FUZZ)
   add_subdirectory(cli)
 endif()
 
@@ -76,13 +96,20 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
 
-if(BRDFKIT_BUILD_TESTS)
+# A fuzzing build has the fuzz tests (ctest -L fuzz) and nothing else: the test suite,
+# benchmarks, notebooks and CLI belong to the normal build.
+if(BRDFKIT_FUZZ)
   enable_testing()
-  add_subdirectory(tests)
-endif()
-if(BRDFKIT_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
-if(BRDFKIT_BUILD_NOTEBOOKS)
-  add_subdirectory(notebooks_cpp)
+  add_subdirectory(fuzz)
+else()
+  if(BRDFKIT_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+  if(BRDFKIT_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
+  if(BRDFKIT_BUILD_NOTEBOOKS)
+    add_subdirectory(notebooks_cpp)
+  endif()
 endif()
