@@ -1,0 +1,17 @@
+// measured::read_astm: ASTM E1392 text. Bad input must throw InputError; a table it returns must
+// keep the promises of table.hpp.
+#include <cstddef>
+#include <cstdint>
+
+#include "brdfkit/error.hpp"
+#include "brdfkit/measured/formats.hpp"
+#include "table_checks.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto file = brdfkit::fuzz::write_input("input.astm", data, size);
+  try {
+    brdfkit::fuzz::check_table(brdfkit::measured::read_astm(file), "astm");
+  } catch (const brdfkit::InputError&) {
+  }
+  return 0;
+}
