@@ -13,7 +13,9 @@ function(brdfkit_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main rapidcheck_gtest
                         rapidcheck $<BUILD_INTERFACE:brdfkit_options>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_compile_definitions(${name} PRIVATE BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}")
+  # BRDFKIT_TEST_FILES: tests/data (test meshes; tests/data/fuzz: inputs the fuzzers found)
+  target_compile_definitions(${name} PRIVATE BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}"
+                             BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} PROPERTIES LABELS quick DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -58,7 +60,6 @@ target_compile_definitions(glsl_tests PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALID
 brdfkit_test(render_tests
   SOURCES render/scene_test.cpp render/raster_test.cpp render/closed_loop_test.cpp render/spirv_test.cpp
   LIBS brdfkit::render brdfkit::tools brdfkit::fit)
-target_compile_definitions(render_tests PRIVATE BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # BRDFKIT_REQUIRE_GL=1 turns a missing GL context into a failure, and without it the same test
 # skips. A context that cannot exist on any machine: GLES through OSMesa (desktop GL only).

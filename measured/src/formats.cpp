@@ -229,6 +229,11 @@ Table read_astm(const std::filesystem::path& path) {
         s.value = Rgb<double>(v[0]);
         break;
     }
+    // finite values near the largest double can sum to Inf in the conversion (then Inf - Inf)
+    if (!(std::isfinite(s.value.x) && std::isfinite(s.value.y) && std::isfinite(s.value.z)))
+      throw InputError(
+          file, "line " + std::to_string(line_no),
+          "the values are too large to convert to " + t.colour + ": the result is not finite");
     // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
     // sees them as measured. Only directions below the horizon are masked.
     s.valid = !below_horizon(s);

@@ -23,6 +23,10 @@ std::filesystem::path tmp(const std::string& name) {
 std::string data(const std::string& f) {
   return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f;
 }
+// inputs the fuzz targets (fuzz/) found, kept as seeds of their corpora too
+std::string found(const std::string& f) {
+  return std::string(BRDFKIT_TEST_FILES) + "/fuzz/" + f;
+}
 
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream(p) << s;
@@ -77,6 +81,17 @@ TEST(Astm, RejectsBadFilesNamingTheLine) {
   expect_error([&] { read_astm(p); }, "NUM_POINTS says 3, the file has 1 rows");
   write_text(p, "NUM_POINTS -4\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n");
   expect_error([&] { read_astm(p); }, "line 1: NUM_POINTS: expected a count >= 0");
+}
+
+TEST(Astm, RejectsValuesWhoseConversionToSrgbOverflows) {
+  // each value is finite, but D65 x ybar x 1e308 and 3.2406 x 1e308 are not: the sample was
+  // Inf and NaN
+  expect_error([] { read_astm(found("astm/spectral_overflow.astm")); },
+               "spectral_overflow.astm: line 2: the values are too large to convert to linear "
+               "sRGB from spectra");
+  expect_error([] { read_astm(found("astm/xyz_overflow.astm")); },
+               "xyz_overflow.astm: line 2: the values are too large to convert to linear sRGB "
+               "from XYZ");
 }
 
 TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
