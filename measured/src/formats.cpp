@@ -434,9 +434,9 @@ Table read_alta(const std::filesystem::path& path) {
                        "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
                            std::to_string(need_in));
     std::istringstream s(l);
+    std::vector<std::string> cells;
     std::vector<double> v;
-    std::string cell;
-    while (s >> cell)
+    for (std::string cell; s >> cell; cells.push_back(cell))
       v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
     if (static_cast<int>(v.size()) != din + dout)
       throw InputError(file, "line " + std::to_string(line_no),
@@ -450,6 +450,9 @@ Table read_alta(const std::filesystem::path& path) {
       const double th = std::acos(v[0]);
       smp.wi = smp.wo = dir(th, 0);
     } else {
+      // theta_l, theta_v cos dphi, theta_v sin dphi (far beyond a turn, hypot() overflows to Inf)
+      for (int k = 0; k < 3; ++k)
+        angle(cells[k], 1.0, " rad", file, line_no, "column " + std::to_string(k + 1));
       const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);
       smp.wi = dir(v[0], 0);
       smp.wo = dir(tv, dphi);

@@ -210,6 +210,12 @@ TEST(Alta, RejectsBadHeaders) {
   expect_error([&] { read_alta(p); }, "line 3: expected 4 numbers");
 }
 
+TEST(Alta, RejectsAnglesBeyondATurn) {
+  // theta_v = hypot(1.7e308, 1.7e308) was Inf, and wo = (NaN, NaN, NaN)
+  expect_error([] { read_alta(found("alta/angle_overflow.alta")); },
+               "angle_overflow.alta: line 3: column \"column 2\": angle 1.7e308 rad out of range");
+}
+
 TEST(ReadTable, DispatchesOnTheExtension) {
   expect_error([] { read_table("x.unknown"); }, "unknown data format");
 }
