@@ -389,6 +389,10 @@ Table read_alta(const std::filesystem::path& path) {
       std::istringstream s(l.substr(1));
       std::string key;
       s >> key;
+      // rows already read were interpreted with the header as it was (channels, quantity)
+      if (!t.samples.empty() && (key == "DIM" || key == "PARAM_IN" || key == "PARAM_OUT"))
+        throw InputError(file, "line " + std::to_string(line_no),
+                         "#" + key + " after the first data row: the header comes before the data");
       if (key == "DIM") {
         std::string extra;
         if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))

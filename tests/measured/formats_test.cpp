@@ -216,6 +216,12 @@ TEST(Alta, RejectsAnglesBeyondATurn) {
                "angle_overflow.alta: line 3: column \"column 2\": angle 1.7e308 rad out of range");
 }
 
+TEST(Alta, RejectsHeaderLinesAfterTheData) {
+  // a later #DIM 1 1 made the whole table grey (channels 1), RGB rows included
+  expect_error([] { read_alta(found("alta/header_after_data.alta")); },
+               "header_after_data.alta: line 5: #DIM after the first data row");
+}
+
 TEST(ReadTable, DispatchesOnTheExtension) {
   expect_error([] { read_table("x.unknown"); }, "unknown data format");
 }
