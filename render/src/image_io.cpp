@@ -63,6 +63,12 @@ render::Image read_image(const std::filesystem::path& file) {
                          " channels; at most " + std::to_string(kMaxImageSide) + " x " +
                          std::to_string(kMaxImageSide) + " with " +
                          std::to_string(kMaxImageChannels) + " channels is read");
+  // a volume (a DDS volume texture) has depth slices: read_image() wrote all of them, depth times
+  // past the end of a buffer sized for one
+  if (spec.depth != 1)
+    throw InputError(
+        file.string(), "header",
+        "a volume image of depth " + std::to_string(spec.depth) + ", expected a 2-d image");
   std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
     throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());

@@ -163,6 +163,22 @@ TEST(SceneJson, ExrEnvironmentRoundTrip) {
   EXPECT_NEAR(-std::sin(theta) * std::cos(phi), d.z, 1e-12);
 }
 
+std::filesystem::path test_file(const std::string& name) {
+  return std::filesystem::path(BRDFKIT_TEST_FILES) / name;
+}
+
+TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
+  // a 2 x 2 x 8 DDS volume texture: reading it into a 2 x 2 buffer wrote 8 times past its end
+  try {
+    io::read_image(test_file("fuzz/image/volume.dds"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("volume.dds: header: a volume image of depth 8"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Shading, IrradianceOfAUniformSkyIsItsRadiance) {
   // a constant environment L: E(n) / pi = L for every n (the cosine integral is pi)
   Image env(64, 32, 3);
