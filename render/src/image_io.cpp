@@ -69,25 +69,48 @@ render::Image read_image(const std::filesystem::path& file) {
     throw InputError(
         file.string(), "header",
         "a volume image of depth " + std::to_string(spec.depth) + ", expected a 2-d image");
-  std::vector<float> px(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, px.data()))
-    throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
+  const int w = spec.width, h = spec.height, nc = spec.nchannels;
   const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
                     spec.format.basetype == OIIO::TypeDesc::UINT16;
+  render::Image img;
+  img.width = w;
+  img.height = h;
+  img.channels = 3;
+  // A band of rows at a time (about 64 MB of floats, whole rows of tiles), the image growing with
+  // the rows read: a header that claims more pixels than the file holds fails at the first band
+  // that is not there, instead of after allocating every pixel (a 22-byte PPM header that claims
+  // 16384 x 16384 made the whole 3.2 GB).
+  const int tile = std::max(1, spec.tile_height);
+  const int band = std::max(tile, (1 << 24) / (w * nc) / tile * tile);
+  std::vector<float> px;
+  for (int y0 = 0; y0 < h; y0 += band) {
+    const int y1 = std::min(h, y0 + band);
+    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(y1 - y0);
+    px.resize(n * static_cast<std::size_t>(nc));
+    const bool ok = spec.tile_width > 0
+                        ? in->read_tiles(0, 0, spec.x, spec.x + w, spec.y + y0, spec.y + y1, spec.z,
+                                         spec.z + 1, 0, nc, OIIO::TypeDesc::FLOAT, px.data())
+                        : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, nc,
+                                             OIIO::TypeDesc::FLOAT, px.data());
+    if (!ok) throw InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
+    const std::size_t first = img.data.size();
+    img.data.resize(first + 3 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        float v =
+            px[i * static_cast<std::size_t>(nc) + static_cast<std::size_t>(std::min(c, nc - 1))];
+        if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+        if (!std::isfinite(v) || v < 0)
+          throw InputError(
+              file.string(),
+              "pixel (" + std::to_string(i % static_cast<std::size_t>(w)) + ", " +
+                  std::to_string(static_cast<std::size_t>(y0) + i / static_cast<std::size_t>(w)) +
+                  ")",
+              "radiance must be finite and non-negative, found " + std::to_string(v));
+        img.data[first + i * 3 + static_cast<std::size_t>(c)] = v;
+      }
+  }
   in->close();
-  render::Image img(spec.width, spec.height, 3);
-  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
-    for (int c = 0; c < 3; ++c) {
-      float v = px[i * static_cast<std::size_t>(spec.nchannels) +
-                   static_cast<std::size_t>(std::min(c, spec.nchannels - 1))];
-      if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-      if (!std::isfinite(v) || v < 0)
-        throw InputError(file.string(),
-                         "pixel (" + std::to_string(i % static_cast<std::size_t>(spec.width)) +
-                             ", " + std::to_string(i / static_cast<std::size_t>(spec.width)) + ")",
-                         "radiance must be finite and non-negative, found " + std::to_string(v));
-      img.data[i * 3 + static_cast<std::size_t>(c)] = v;
-    }
   return img;
 }
 

@@ -2,6 +2,11 @@
 // EXR environments are read.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -167,6 +172,17 @@ std::filesystem::path test_file(const std::string& name) {
   return std::filesystem::path(BRDFKIT_TEST_FILES) / name;
 }
 
+TEST(EnvironmentImage, TiledAndScanlineExrReadTheSame) {
+  // the same 21 x 13 pattern, one file in 8 x 8 tiles with its data window at (3, 2)
+  const Image tiled = io::read_image(test_file("env_tiled.exr"));
+  const Image lines = io::read_image(test_file("env_scanline.exr"));
+  ASSERT_EQ(tiled.width, 21);
+  ASSERT_EQ(tiled.height, 13);
+  EXPECT_EQ(tiled.data, lines.data);
+  EXPECT_FLOAT_EQ(lines.at(20, 12)[0], 4.0f);  // the bottom-right corner of the fill
+  EXPECT_FLOAT_EQ(lines.at(20, 0)[1], 0.5f);   // the top-right
+}
+
 TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
   // a 2 x 2 x 8 DDS volume texture: reading it into a 2 x 2 buffer wrote 8 times past its end
   try {
@@ -177,6 +193,38 @@ TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
               std::string::npos)
         << e.what();
   }
+}
+
+// The process may allocate at most `bytes` more than it has (Linux counts heap and private
+// mappings against RLIMIT_DATA).
+void limit_data(std::size_t bytes) {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages[6] = {};
+  for (auto& p : pages) statm >> p;  // size resident shared text lib data
+  const rlim_t now = static_cast<rlim_t>(pages[5] * static_cast<std::size_t>(::getpagesize()));
+  const rlimit r{now + bytes, now + bytes};
+  ::setrlimit(RLIMIT_DATA, &r);
+}
+
+TEST(EnvironmentImage, AHeaderThatClaimsMorePixelsThanTheFileHoldsFailsBeforeAllocatingThem) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizers' shadow memory counts against RLIMIT_DATA";
+#endif
+  // 22 bytes claim 16384 x 16384 RGB: 3.2 GB of floats that were allocated before the pixels
+  // turned out to be missing (std::bad_alloc where memory is limited, not InputError)
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        limit_data(std::size_t{1} << 30);
+        try {
+          io::read_image(test_file("fuzz/image/huge_truncated.ppm"));
+        } catch (const InputError& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          std::exit(0);
+        }
+        std::exit(1);
+      },
+      ::testing::ExitedWithCode(0), "huge_truncated.ppm: cannot read the pixels");
 }
 
 TEST(Shading, IrradianceOfAUniformSkyIsItsRadiance) {
