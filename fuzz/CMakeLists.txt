@@ -27,7 +27,7 @@ function(brdfkit_fuzzer reader)
   if(NOT F_MAX_LEN)
     set(F_MAX_LEN 16384)  # the large seeds are cut to this; a reader's cost grows with the input
   endif()
-  # and the inputs this fuzzer found once, which tests/ keeps as regression tests
+  # and the reproducers of fixed findings, which tests/data/fuzz/<reader>/ keeps for the gtests
   list(APPEND F_SEEDS ${SRC}/tests/data/fuzz/${reader}/*)
   string(REPLACE ";" "|" seeds "${F_SEEDS}")  # a list cannot pass through add_test's COMMAND
   add_test(NAME fuzz.${reader}
