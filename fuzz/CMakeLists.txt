@@ -60,7 +60,7 @@ brdfkit_fuzzer(alta LIBS brdfkit::measured DICT ${DICTS}/alta.dict
         ${SEEDS}/alta/*)
 brdfkit_fuzzer(material LIBS brdfkit::brdf DICT ${DICTS}/json.dict MAX_LEN 4096
   SEEDS ${SRC}/data/materials/*.json ${SRC}/data/materials/course_notes/*.json
-        ${SRC}/tests/cli/bad/*.json ${SRC}/tests/cli/*.json)
+        ${SRC}/tests/cli/bad/*.json ${SRC}/tests/cli/*.json ${SEEDS}/material/*)
 brdfkit_fuzzer(scene LIBS brdfkit::render brdfkit::tools DICT ${DICTS}/json.dict MAX_LEN 4096
   SEEDS ${SRC}/tests/cli/bad/*scene*.json ${SRC}/tests/cli/sphere_measure.json ${SEEDS}/scene/*)
 find_package(tinyobjloader CONFIG REQUIRED)  # its header, for tinyobj_instrumented.cpp

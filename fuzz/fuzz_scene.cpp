@@ -1,9 +1,11 @@
 // render::load_scene: scene JSON, with environment images read by io::read_image (as the CLI
 // does) and the paths confined to the scene's folder and the data directory. Bad input must throw
-// InputError; a scene it returns must be one the renderers can use as it is.
+// InputError; a scene it returns must be one the renderers can use as it is. The scene's folder
+// holds env.pfm, a 4 x 2 image, so that an environment file can also be read successfully.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "brdfkit/error.hpp"
 #include "brdfkit/render/image_io.hpp"
@@ -69,6 +71,14 @@ void check(const Scene& s) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const bool env = [] {
+    std::string pfm = "PF\n4 2\n-1.0\n";
+    const float rgb[3] = {0.25f, 0.5f, 1.0f};
+    for (int i = 0; i < 8; ++i) pfm.append(reinterpret_cast<const char*>(rgb), sizeof rgb);
+    fuzz::write_input("env.pfm", reinterpret_cast<const std::uint8_t*>(pfm.data()), pfm.size());
+    return true;
+  }();
+  (void)env;
   const auto file = fuzz::write_input("scene.json", data, size);
   try {
     check(load_scene(file, io::read_image, PathPolicy::confined));
