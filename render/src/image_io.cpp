@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include "brdfkit/error.hpp"
 #include "brdfkit/io.hpp"
@@ -20,6 +24,52 @@ void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
     if (!out->open(tmp.string(), spec) || !out->write_image(type, data) || !out->close())
       throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
   });
+}
+
+// OpenEXR 3.1 (Debian 12) allocates the size an attribute claims before reading it: a 703-byte EXR
+// whose "Software" string claimed 1.7 GB took that much memory and 15 s before it failed. So
+// before OpenImageIO opens an EXR (which it recognises by content, whatever the extension), every
+// attribute of its headers must fit in the file. What this walk does not understand it leaves to
+// OpenEXR to report.
+void check_exr_attribute_sizes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char head[8];
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head) ||
+      std::memcmp(head, "\x76\x2f\x31\x01", 4) != 0)
+    return;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return;
+  const bool multipart = (head[5] & 0x10) != 0;  // version flag bit 12
+  auto read_name = [&](std::string& s) {         // NUL-terminated, at most 255 characters
+    s.clear();
+    for (char c; in.get(c);) {
+      if (c == '\0') return true;
+      if (s.size() == 255) return false;
+      s += c;
+    }
+    return false;
+  };
+  std::string name, type;
+  for (;;) {  // each header is a list of attributes ended by an empty name
+    int attributes = 0;
+    for (;; ++attributes) {
+      if (!read_name(name)) return;
+      if (name.empty()) break;
+      if (!read_name(type)) return;
+      const auto at = static_cast<std::uintmax_t>(in.tellg());
+      std::int32_t n = 0;
+      if (!in.read(reinterpret_cast<char*>(&n), sizeof n)) return;
+      if (n < 0 || at + sizeof n + static_cast<std::uintmax_t>(n) > size)
+        throw InputError(file.string(), "byte " + std::to_string(at),
+                         "EXR attribute \"" + name.substr(0, 32) + "\" (" + type.substr(0, 32) +
+                             ") claims " + std::to_string(n) + " bytes, " +
+                             std::to_string(size - std::min(size, at + sizeof n)) +
+                             " follow in the file");
+      in.seekg(n, std::ios::cur);
+    }
+    if (!multipart || attributes == 0) return;  // multipart: an empty header ends the headers
+  }
 }
 
 }  // namespace
@@ -45,6 +95,7 @@ unsigned char to_srgb8(float v) {
 }
 
 render::Image read_image(const std::filesystem::path& file) {
+  check_exr_attribute_sizes(file);
   auto in = OIIO::ImageInput::open(file.string());
   if (!in) {
     std::string err = OIIO::geterror();

@@ -195,6 +195,20 @@ TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
   }
 }
 
+TEST(EnvironmentImage, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
+  // one byte of a 703-byte EXR changed: "Software" claims 1.7 GB, which OpenEXR allocated (and
+  // filled for 15 s) before finding the file short
+  try {
+    io::read_image(test_file("fuzz/image/attribute_size.exr"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("attribute_size.exr: byte 168: EXR attribute "
+                                         "\"Software\" (string) claims 1677721737 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // The process may allocate at most `bytes` more than it has (Linux counts heap and private
 // mappings against RLIMIT_DATA).
 void limit_data(std::size_t bytes) {
