@@ -232,6 +232,11 @@ Table read_astm(const std::filesystem::path& path) {
         s.value = Rgb<double>(v[0]);
         break;
     }
+    // finite values near the largest double can sum to Inf in the conversion (then Inf - Inf)
+    if (!(std::isfinite(s.value.x) && std::isfinite(s.value.y) && std::isfinite(s.value.z)))
+      throw core::InputError(
+          file, "line " + std::to_string(line_no),
+          "the values are too large to convert to " + t.colour + ": the result is not finite");
     // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
     // sees them as measured. Only directions below the horizon are masked.
     s.valid = !below_horizon(s);
@@ -389,6 +394,11 @@ Table read_alta(const std::filesystem::path& path) {
       std::istringstream s(l.substr(1));
       std::string key;
       s >> key;
+      // rows already read were interpreted with the header as it was (channels, quantity)
+      if (!t.samples.empty() && (key == "DIM" || key == "PARAM_IN" || key == "PARAM_OUT"))
+        throw core::InputError(
+            file, "line " + std::to_string(line_no),
+            "#" + key + " after the first data row: the header comes before the data");
       if (key == "DIM") {
         std::string extra;
         if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))
@@ -435,9 +445,9 @@ Table read_alta(const std::filesystem::path& path) {
                              "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
                                  std::to_string(need_in));
     std::istringstream s(l);
+    std::vector<std::string> cells;
     std::vector<double> v;
-    std::string cell;
-    while (s >> cell)
+    for (std::string cell; s >> cell; cells.push_back(cell))
       v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
     if (static_cast<int>(v.size()) != din + dout)
       throw core::InputError(file, "line " + std::to_string(line_no),
@@ -451,6 +461,9 @@ Table read_alta(const std::filesystem::path& path) {
       const double th = std::acos(v[0]);
       smp.wi = smp.wo = dir(th, 0);
     } else {
+      // theta_l, theta_v cos dphi, theta_v sin dphi (far beyond a turn, hypot() overflows to Inf)
+      for (int k = 0; k < 3; ++k)
+        angle(cells[k], 1.0, " rad", file, line_no, "column " + std::to_string(k + 1));
       const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);
       smp.wi = dir(v[0], 0);
       smp.wo = dir(tv, dphi);

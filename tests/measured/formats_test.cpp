@@ -23,6 +23,10 @@ std::filesystem::path tmp(const std::string& name) {
 std::string data(const std::string& f) {
   return std::string(BRDFKIT_DATA_DIR) + "/measured/" + f;
 }
+// inputs the fuzz targets (fuzz/) found, kept as seeds of their corpora too
+std::string found(const std::string& f) {
+  return std::string(BRDFKIT_TEST_FILES) + "/fuzz/" + f;
+}
 
 void write_text(const std::filesystem::path& p, const std::string& s) {
   std::ofstream(p) << s;
@@ -77,6 +81,17 @@ TEST(Astm, RejectsBadFilesNamingTheLine) {
   expect_error([&] { read_astm(p); }, "NUM_POINTS says 3, the file has 1 rows");
   write_text(p, "NUM_POINTS -4\nVARS theta_i,phi_i,theta_s,phi_s,R,G,B\n");
   expect_error([&] { read_astm(p); }, "line 1: NUM_POINTS: expected a count >= 0");
+}
+
+TEST(Astm, RejectsValuesWhoseConversionToSrgbOverflows) {
+  // each value is finite, but D65 x ybar x 1e308 and 3.2406 x 1e308 are not: the sample was
+  // Inf and NaN
+  expect_error([] { read_astm(found("astm/spectral_overflow.astm")); },
+               "spectral_overflow.astm: line 2: the values are too large to convert to linear "
+               "sRGB from spectra");
+  expect_error([] { read_astm(found("astm/xyz_overflow.astm")); },
+               "xyz_overflow.astm: line 2: the values are too large to convert to linear sRGB "
+               "from XYZ");
 }
 
 TEST(Csv, RoundTripsTheVirtualGonioreflectometer) {
@@ -193,6 +208,18 @@ TEST(Alta, RejectsBadHeaders) {
   expect_error([&] { read_alta(p); }, "line 1: data before the #DIM");
   write_text(p, "#DIM 3 1\n#PARAM_IN ISOTROPIC_TL_TV_PROJ_DPHI\n0.1 0.2 0.3\n");
   expect_error([&] { read_alta(p); }, "line 3: expected 4 numbers");
+}
+
+TEST(Alta, RejectsAnglesBeyondATurn) {
+  // theta_v = hypot(1.7e308, 1.7e308) was Inf, and wo = (NaN, NaN, NaN)
+  expect_error([] { read_alta(found("alta/angle_overflow.alta")); },
+               "angle_overflow.alta: line 3: column \"column 2\": angle 1.7e308 rad out of range");
+}
+
+TEST(Alta, RejectsHeaderLinesAfterTheData) {
+  // a later #DIM 1 1 made the whole table grey (channels 1), RGB rows included
+  expect_error([] { read_alta(found("alta/header_after_data.alta")); },
+               "header_after_data.alta: line 5: #DIM after the first data row");
 }
 
 TEST(ReadTable, DispatchesOnTheExtension) {
