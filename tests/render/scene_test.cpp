@@ -195,6 +195,19 @@ TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
   }
 }
 
+TEST(EnvironmentImage, AFormatEnvironmentsDoNotUseIsRefusedBeforeItsReaderRuns) {
+  // 183 bytes of DDS (found by fuzz_image in CI's 30 s) kept OpenImageIO's DDS reader busy for
+  // over 90 s; only the formats an environment map comes in are read
+  try {
+    tools::read_image(test_file("fuzz/image/hang.dds"));
+    ADD_FAILURE() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("hang.dds: header: a dds image; environment images are"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(EnvironmentImage, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
   // one byte of a 703-byte EXR changed: "Software" claims 1.7 GB, which OpenEXR allocated (and
   // filled for 15 s) before finding the file short

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
@@ -120,6 +121,16 @@ render::Image read_image(const std::filesystem::path& file) {
     throw core::InputError(
         file.string(), "header",
         "a volume image of depth " + std::to_string(spec.depth) + ", expected a 2-d image");
+  // Only the formats an environment map comes in. OpenImageIO 2.4's DDS reader overflowed its
+  // buffer on a volume texture and loops for minutes on a 183-byte file the fuzzer made
+  // (tests/data/fuzz/image/hang.dds); plugins an environment never needs are not trusted.
+  static constexpr std::string_view kFormats[] = {"openexr", "hdr", "pnm", "png", "tiff", "jpeg"};
+  const std::string format = in->format_name();
+  if (std::find(std::begin(kFormats), std::end(kFormats), format) == std::end(kFormats))
+    throw core::InputError(file.string(), "header",
+                           "a " + format +
+                               " image; environment images are OpenEXR, Radiance HDR, PFM/PPM/PGM, "
+                               "PNG, TIFF or JPEG");
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
                     spec.format.basetype == OIIO::TypeDesc::UINT16;
