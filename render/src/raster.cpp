@@ -41,30 +41,17 @@ struct GlObjects {
     del(glDeleteRenderbuffers, renderbuffers);
   }
   GLuint program(GLuint p) { return programs.emplace_back(p); }
-  GLuint buffer() {
-    GLuint b;
-    glGenBuffers(1, &b);
-    return buffers.emplace_back(b);
-  }
-  GLuint vertex_array() {
-    GLuint v;
-    glGenVertexArrays(1, &v);
-    return vertex_arrays.emplace_back(v);
-  }
-  GLuint texture() {
-    GLuint t;
-    glGenTextures(1, &t);
-    return textures.emplace_back(t);
-  }
-  GLuint framebuffer() {
-    GLuint f;
-    glGenFramebuffers(1, &f);
-    return framebuffers.emplace_back(f);
-  }
-  GLuint renderbuffer() {
-    GLuint r;
-    glGenRenderbuffers(1, &r);
-    return renderbuffers.emplace_back(r);
+  GLuint buffer() { return make(glGenBuffers, buffers); }
+  GLuint vertex_array() { return make(glGenVertexArrays, vertex_arrays); }
+  GLuint texture() { return make(glGenTextures, textures); }
+  GLuint framebuffer() { return make(glGenFramebuffers, framebuffers); }
+  GLuint renderbuffer() { return make(glGenRenderbuffers, renderbuffers); }
+
+ private:
+  static GLuint make(void (*gen)(GLsizei, GLuint*), std::vector<GLuint>& v) {
+    GLuint id = 0;
+    gen(1, &id);
+    return v.emplace_back(id);
   }
 };
 

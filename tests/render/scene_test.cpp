@@ -183,43 +183,34 @@ TEST(EnvironmentImage, TiledAndScanlineExrReadTheSame) {
   EXPECT_FLOAT_EQ(lines.at(20, 0)[1], 0.5f);   // the top-right
 }
 
+// read_image(file) throws InputError whose message contains `needle`.
+void expect_image_refused(const std::string& file, const std::string& needle) {
+  try {
+    tools::read_image(test_file(file));
+    ADD_FAILURE() << file << ": no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
   // a 2 x 2 x 8 DDS volume texture: reading it into a 2 x 2 buffer wrote 8 times past its end
-  try {
-    tools::read_image(test_file("fuzz/image/volume.dds"));
-    ADD_FAILURE() << "no error";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("volume.dds: header: a volume image of depth 8"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_image_refused("fuzz/image/volume.dds", "volume.dds: header: a volume image of depth 8");
 }
 
 TEST(EnvironmentImage, AFormatEnvironmentsDoNotUseIsRefusedBeforeItsReaderRuns) {
   // 183 bytes of DDS (found by fuzz_image in CI's 30 s) kept OpenImageIO's DDS reader busy for
   // over 90 s; only the formats an environment map comes in are read
-  try {
-    tools::read_image(test_file("fuzz/image/hang.dds"));
-    ADD_FAILURE() << "no error";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("hang.dds: header: a dds image; environment images are"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_image_refused("fuzz/image/hang.dds",
+                       "hang.dds: header: a dds image; environment images are");
 }
 
 TEST(EnvironmentImage, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
   // one byte of a 703-byte EXR changed: "Software" claims 1.7 GB, which OpenEXR allocated (and
   // filled for 15 s) before finding the file short
-  try {
-    tools::read_image(test_file("fuzz/image/attribute_size.exr"));
-    ADD_FAILURE() << "no error";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("attribute_size.exr: byte 168: EXR attribute "
-                                         "\"Software\" (string) claims 1677721737 bytes"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_image_refused("fuzz/image/attribute_size.exr",
+                       "attribute_size.exr: byte 168: EXR attribute "
+                       "\"Software\" (string) claims 1677721737 bytes");
 }
 
 // The process may allocate at most `bytes` more than it has (Linux counts heap and private
