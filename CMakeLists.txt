@@ -32,6 +32,16 @@ find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 if(BRDFKIT_SANITIZE)
   add_compile_options(-fsanitize=${BRDFKIT_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${BRDFKIT_SANITIZE})
+  if(BRDFKIT_SANITIZE MATCHES "address")
+    # Eigen's Memory.h leaves plain malloc/free for its "handmade" allocator, which keeps the
+    # malloc'ed pointer in the 8 bytes before each block, when __SANITIZE_ADDRESS__ is defined.
+    # Debian's libceres is built without ASan: ceres::GradientChecker fills ProbeResults with
+    # matrices malloc'ed inside libceres, whose inline destructor, compiled into our tests, then
+    # read those 8 bytes ("heap-buffer-overflow 8 bytes before" a block allocated in
+    # EvaluateCostFunction). This restores Eigen's choice without ASan for this build (16-byte
+    # SSE2 alignment, which glibc's and ASan's malloc both give), the same on both sides.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 # A fuzzing build (scripts/fuzz.sh; the targets are in fuzz/): the libraries get libFuzzer's
@@ -63,6 +73,10 @@ target_compile_options(brdfkit_options INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # brdfkit_module(<name> [INTERFACE]) defines brdfkit_<name>, exported as brdfkit::<name>.
 function(brdfkit_install_module target)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARGV1})
+  # an installed sanitizer build is instrumented code: whatever links it needs the runtimes
+  if(BRDFKIT_SANITIZE)
+    target_link_options(${target} INTERFACE $<INSTALL_INTERFACE:-fsanitize=${BRDFKIT_SANITIZE}>)
+  endif()
   install(TARGETS ${target} EXPORT brdfkitTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

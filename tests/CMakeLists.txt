@@ -7,6 +7,20 @@ include(GoogleTest)
 
 set(BRDFKIT_TEST_DATA ${CMAKE_SOURCE_DIR}/data)
 
+# The sanitizer build gives every test the LeakSanitizer suppressions of cmake/lsan.supp (leaks
+# inside Mesa, named by library); brdfkit_sanitizer_env() sets it on a folder's add_test tests.
+set(BRDFKIT_TEST_ENV "")
+if(BRDFKIT_SANITIZE)
+  set(BRDFKIT_TEST_ENV
+      "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0")
+endif()
+function(brdfkit_sanitizer_env)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  if(BRDFKIT_TEST_ENV AND tests)
+    set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT "${BRDFKIT_TEST_ENV}")
+  endif()
+endfunction()
+
 function(brdfkit_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -16,7 +30,11 @@ function(brdfkit_test name)
   # BRDFKIT_TEST_FILES: tests/data (test meshes; tests/data/fuzz: inputs the fuzzers found)
   target_compile_definitions(${name} PRIVATE BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}"
                              BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
-  gtest_discover_tests(${name} PROPERTIES LABELS quick DISCOVERY_TIMEOUT 60)
+  set(env "")
+  if(BRDFKIT_TEST_ENV)
+    set(env ENVIRONMENT "${BRDFKIT_TEST_ENV}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS quick ${env})
 endfunction()
 
 brdfkit_test(core_tests
@@ -90,3 +108,5 @@ set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shado
 # every fast path against the general composition on 1e6 pairs per variant (quick runs 1e5)
 add_test(NAME wide.fast_paths_1e6 COMMAND brdf_tests --gtest_filter=FastPaths.AgreeWithTheGeneralComposition*)
 set_tests_properties(wide.fast_paths_1e6 PROPERTIES LABELS wide TIMEOUT 1800 ENVIRONMENT BRDFKIT_FAST_PATH_PAIRS=1000000)
+
+brdfkit_sanitizer_env()

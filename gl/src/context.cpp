@@ -8,8 +8,21 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "brdfkit/gl/api.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BRDFKIT_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BRDFKIT_ASAN 1
+#endif
+#endif
+#if defined(BRDFKIT_ASAN)
+#include <link.h>
+#endif
 
 namespace brdfkit::gl {
 
@@ -49,6 +62,27 @@ constexpr int kOsmesaFormat = 0x22, kOsmesaDepthBits = 0x30, kOsmesaStencilBits 
               kOsmesaAccumBits = 0x32, kOsmesaProfile = 0x33, kOsmesaCoreProfile = 0x34,
               kOsmesaMajor = 0x36, kOsmesaMinor = 0x37;
 constexpr unsigned kGlRgba = 0x1908, kGlUnsignedByte = 0x1401;
+
+#if defined(BRDFKIT_ASAN)
+// AddressSanitizer builds only: keeps the DRI driver that EGL loaded (Mesa's swrast_dri.so with
+// llvmpipe) mapped until exit. eglTerminate dlcloses it, and blocks that only the driver's own
+// static data still pointed to (a u_mm heap, two 56-byte blocks) then look leaked to
+// LeakSanitizer at exit, attributed to no module or a wrong one (libasan.so, libubsan.so).
+// Mapped, they stay reachable, and the driver is loaded once instead of once per context.
+void keep_dri_drivers_loaded() {
+  std::vector<std::string> drivers;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, std::size_t, void* out) {
+        const std::string name = info->dlpi_name ? info->dlpi_name : "";
+        if (name.size() > 7 && name.compare(name.size() - 7, 7, "_dri.so") == 0)
+          static_cast<std::vector<std::string>*>(out)->push_back(name);
+        return 0;
+      },
+      &drivers);
+  for (const std::string& d : drivers)  // a reference that is never closed: loaded until exit
+    dlopen(d.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+}
+#endif
 
 EGLDisplay open_display(std::string* why) {
   auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
@@ -173,6 +207,9 @@ bool GlContext::init_egl(Api api, std::string* why) {
   display_ = d;
   context_ = c;
   backend_ = Backend::egl;
+#if defined(BRDFKIT_ASAN)
+  keep_dri_drivers_loaded();
+#endif
   if (!load_gl(
           *gl_, [](const char* name) { return reinterpret_cast<void*>(eglGetProcAddress(name)); },
           why)) {

@@ -174,12 +174,20 @@ cli_test(scene_path_outside 2 "scene_outside.json: key \"materials.white\": the 
 cli_test(scene_path_dotdot 2 "scene_dotdot.json: key \"objects\\[0\\].file\": the path ../../data/tetrahedron.obj is outside" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json)
 cli_test(scene_path_allowed_outside 2 "passwd: byte [0-9]+: invalid JSON" -- ${BK} render ${BAD}/scene_outside.json --allow-paths-outside -o ${OUT}/x.exr)
 cli_test(scene_path_allowed_dotdot 0 "bk_" -- ${BK} glsl --scene ${BAD}/scene_dotdot.json --allow-paths-outside)
+cli_test(obj_mtllib_renders 0 "wrote .*mtllib_render.exr" -- ${BK} render ${BAD}/scene_mtllib.json --width 32 --height 24 -o ${OUT}/mtllib_render.exr)
 find_program(STRACE strace)
 if(STRACE)  # an OBJ's mtllib line opens no file (brdfkit's materials come from the scene)
   add_test(NAME cli.obj_mtllib_opens_nothing
            COMMAND sh -c "\"$1\" -f -e trace=open,openat -o \"$2\" \"$3\" render \"$4\" --width 32 --height 24 -o \"$5\" && ! grep -q probe.mtl \"$2\""
                    sh ${STRACE} ${OUT}/mtllib.strace ${BK} ${BAD}/scene_mtllib.json ${OUT}/mtllib.exr)
   set_tests_properties(cli.obj_mtllib_opens_nothing PROPERTIES LABELS quick)
+  # LeakSanitizer cannot run under ptrace ("LeakSanitizer does not work under ptrace"): no leak
+  # check under strace; cli.obj_mtllib_renders checks the same run for leaks
+  if(BRDFKIT_SANITIZE)
+    set_property(TEST cli.obj_mtllib_opens_nothing APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+  endif()
 endif()
 # an error quotes at most a short excerpt of the file
 hostile_test(json_long_string_excerpt 2 "long_string.json: expected a JSON object, found the string \"a{39}\\.\\.\\. \\(100002 characters\\)$" -- ${BK} check ${HOSTILE}/long_string.json)
+
+brdfkit_sanitizer_env()

@@ -7,3 +7,4 @@ add_test(NAME consumer.find_package
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(consumer.find_package PROPERTIES LABELS quick TIMEOUT 600)
+brdfkit_sanitizer_env()

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The sanitizer job: every library, the CLI and the tests built with AddressSanitizer (with
+# LeakSanitizer) and UndefinedBehaviorSanitizer in BUILD_DIR, then the whole quick suite run there.
+# Any report fails its test: -fno-sanitize-recover ends a run at its first UBSan finding, and
+# LeakSanitizer checks every exit with only the Mesa leaks of cmake/lsan.supp suppressed.
+# -O2: the Monte Carlo and fitting tests keep their sample counts and run in minutes; -g1: line
+# tables, so that every report names file and line, at a third less compile time than -g.
+# Benchmarks and notebooks have no tests and are not built.
+# Usage: scripts/sanitize.sh [BUILD_DIR [ctest options...]]   (default: build-asan)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-asan}
+[ $# -gt 0 ] && shift
+start=$SECONDS
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+  -DBRDFKIT_SANITIZE=address,undefined,float-cast-overflow -DBRDFKIT_BUILD_BENCH=OFF -DBRDFKIT_BUILD_NOTEBOOKS=OFF
+cmake --build "$build" -j2
+built=$SECONDS
+rc=0
+ctest --test-dir "$build" -L quick -j2 --output-on-failure "$@" || rc=$?
+echo "sanitize: build $((built - start)) s, quick suite $((SECONDS - built)) s"
+exit $rc
