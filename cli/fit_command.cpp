@@ -7,6 +7,7 @@
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
+#include "brdfkit/fit/block.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/sha256.hpp"
@@ -65,12 +66,6 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
     }
   tools::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
   tools::write_png(prefix.string() + ".png", W * scale, h * scale, png);
-}
-
-nlohmann::json params_json(const MaterialParams<double>& p) {
-  Material m;
-  m.params = p;
-  return material_to_json(m);
 }
 
 }  // namespace
@@ -172,41 +167,8 @@ void register_fit(CLI::App& app, int& exit_code) {
     co.albedo_sigma = 1e-3;
     const montecarlo::CheckResult energy = montecarlo::check_energy(fitted, co);
 
-    nlohmann::json fj;
-    fj["data"] = data_path.filename().string();
-    fj["data_sha256"] = fit::sha256_file(data_path);
-    fj["format"] = table.format;
-    fj["quantity"] = measured::to_string(table.quantity);
-    fj["colour"] = table.colour;
-    fj["loss"] = fit::to_string(o.loss);
-    fj["robust"] = fit::to_string(o.robust);
-    fj["cutoff_deg"] = o.cutoff_deg;
-    fj["metrics"] = r.metrics.to_json();
-    fj["quality"] = r.quality;
-    fj["quality_metric"] = {{"name", fit::FitResult::kQualityMetric},
-                            {"value", r.metrics.log_ratio_rms},
-                            {"floor", r.metrics.log_ratio_floor},
-                            {"good_below", fit::FitResult::kGoodBelow},
-                            {"fair_below", fit::FitResult::kFairBelow}};
-    if (templ.params.model == Model::cook_torrance) {
-      fj["lambert_baseline"] = r.lambert.to_json();
-      fj["gain_over_lambert"] = r.gain_over_lambert;
-    }
-    std::size_t gamut = 0;
-    for (const auto& s : table.samples) gamut += s.out_of_gamut;
-    if (gamut) fj["out_of_gamut_samples"] = gamut;
-    fj["sigma"] = r.sigma;
-    fj["at_bound"] = nlohmann::json::array();
-    for (const auto& b : r.at_bound) fj["at_bound"].push_back(b.to_json());
-    fj["iterations"] = r.iterations;
-    fj["termination"] = r.termination;
-    fj["seconds"] = r.seconds;
-    fj["threads"] = o.threads;
-    for (const auto& s : r.starts) {
-      nlohmann::json sj{{"alpha0", s.alpha0}, {"cost", s.cost}, {"iterations", s.iterations}};
-      sj["material"] = params_json(fit::unpack(templ.params, s.params));
-      fj["starts"].push_back(sj);
-    }
+    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path);
+    const std::size_t gamut = fit::out_of_gamut_samples(table);
     fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
                           {"max_energy", energy.value},    {"std_error", energy.std_error},
                           {"threshold", energy.threshold}, {"detail", energy.detail}};
@@ -248,14 +210,14 @@ void register_fit(CLI::App& app, int& exit_code) {
                 << sig("log_alpha_x") << ")";
       if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
       std::cerr << "\n";
+      // the Fresnel parameters the fit shared between the channels (layout.hpp)
       const std::vector<double> packed = fit::pack(p);
-      if (p.fresnel == FresnelType::dielectric)
-        std::cerr << "  eta = " << core::format_number(packed[8]) << sig("fresnel_0") << "\n";
-      if (p.fresnel == FresnelType::schlick)
-        std::cerr << "  f0 = " << core::format_number(packed[8]) << sig("fresnel_0") << "\n";
-      if (p.fresnel == FresnelType::conductor)
-        std::cerr << "  eta = " << core::format_number(packed[8]) << sig("fresnel_0")
-                  << ", k = " << core::format_number(packed[9]) << sig("fresnel_1") << "\n";
+      for (int slot : {fit::kFresnel0, fit::kFresnel1})
+        if (fit::fresnel_slot_param(p.fresnel, slot - fit::kFresnel0))
+          std::cerr << (slot == fit::kFresnel0 ? "  " : ", ") << fit::slot_label(p, slot) << " = "
+                    << core::format_number(packed[static_cast<std::size_t>(slot)])
+                    << sig(fit::parameter_names()[static_cast<std::size_t>(slot)].c_str());
+      if (p.fresnel != FresnelType::none) std::cerr << "\n";
     }
     std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
               << core::format_number(r.metrics.log, 4) << ", cube-root "
@@ -276,11 +238,8 @@ void register_fit(CLI::App& app, int& exit_code) {
              "kd, ks >= 0 cannot follow them\n";
     for (const auto& b : r.at_bound) {
       // the names the summary above prints
-      std::string name = b.parameter;
-      if (b.parameter == "log_alpha_x") name = "alpha";
-      if (b.parameter == "log_alpha_y") name = "alpha_y";
-      if (b.parameter == "fresnel_0") name = p.fresnel == FresnelType::schlick ? "f0" : "eta";
-      if (b.parameter == "fresnel_1") name = "k";
+      std::string name = fit::slot_label(p, b.slot);
+      if (b.slot == fit::kLogAlphaX) name = "alpha";
       if (b.which == "grid floor")
         std::cerr
             << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 3)

@@ -3,7 +3,10 @@
 find_package(Ceres CONFIG REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the fitted data
 add_library(brdfkit_fit
+  src/block.cpp
+  src/covariance.cpp
   src/fit.cpp
+  src/layout.cpp
   src/published.cpp
   src/residual.cpp
   src/sha256.cpp

@@ -48,7 +48,7 @@ brdfkit_test(fresnel_tests
 brdfkit_test(brdf_tests
   SOURCES brdf/beckmann_test.cpp brdf/gaussian_test.cpp brdf/smith_test.cpp brdf/v_cavity_test.cpp
           brdf/cook_torrance_test.cpp brdf/material_test.cpp brdf/batch_test.cpp
-          brdf/sampling_test.cpp brdf/stress_test.cpp brdf/scalar_types_test.cpp
+          brdf/sampling_test.cpp brdf/stress_test.cpp brdf/scalar_types_test.cpp brdf/model_test.cpp
   LIBS brdfkit::brdf Ceres::ceres)
 
 brdfkit_test(montecarlo_tests
@@ -64,7 +64,7 @@ brdfkit_test(measured_tests
 
 brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
-          fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp
+          fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp fit/layout_test.cpp
   LIBS brdfkit::fit Ceres::ceres)
 
 add_subdirectory(cli)

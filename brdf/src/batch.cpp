@@ -48,77 +48,40 @@ BK_INLINE void tile_geometry(In<T> in, T* BK_R hx, T* BK_R hy, T* BK_R hz, T* BK
   }
 }
 
+// Each term's loop is the table entry's own body (cook_torrance.hpp), chosen once per tile by
+// visit() (model.hpp), so inside the loop every choice is a compile-time tag. The material is
+// copied to a local: the loops' stores cannot alias it, and its parameters stay in registers.
 template <class T>
-BK_INLINE void tile_d(const MaterialParams<T>& p, const T* BK_R hx, const T* BK_R hy,
+BK_INLINE void tile_d(const MaterialParams<T>& pm, const T* BK_R hx, const T* BK_R hy,
                       const T* BK_R hz, T* BK_R d, std::size_t n) {
-  if (p.distribution == Distribution::beckmann) {
-    const T ax = p.alpha_x, ay = p.alpha_y;
-    for (std::size_t j = 0; j < n; ++j) d[j] = beckmann_d(Vec3<T>(hx[j], hy[j], hz[j]), ax, ay);
-  } else {
-    const T a = p.alpha_x, k = p.gaussian_k;
-    for (std::size_t j = 0; j < n; ++j) d[j] = gaussian_d(Vec3<T>(hx[j], hy[j], hz[j]), a, k);
-  }
-}
-
-template <class T, Masking M, SmithForm S>
-BK_INLINE void tile_g_loop(const MaterialParams<T>& p, In<T> in, const T* BK_R hx, const T* BK_R hy,
-                           const T* BK_R hz, T* BK_R g, std::size_t n) {
-  const T ax = p.alpha_x, ay = p.alpha_y;
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
-    const Vec3<T> h(hx[j], hy[j], hz[j]);
-    if constexpr (M == Masking::v_cavity)
-      g[j] = v_cavity_g(wi, wo, h);
-    else if constexpr (M == Masking::smith_separable)
-      g[j] = smith_g_separable(wi, wo, h, ax, ay, S);
-    else
-      g[j] = smith_g_correlated(wi, wo, h, ax, ay, S);
-  }
+  const MaterialParams<T> p = pm;
+  visit(p.distribution, [&](auto dist) {
+    for (std::size_t j = 0; j < n; ++j) d[j] = d_term(dist, p, Vec3<T>(hx[j], hy[j], hz[j]));
+  });
 }
 
 template <class T>
-BK_INLINE void tile_g(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R g,
+BK_INLINE void tile_g(const MaterialParams<T>& pm, In<T> in, const Tile<T>& t, T* BK_R g,
                       std::size_t n) {
-  const bool exact = p.smith_form == SmithForm::exact;
-  switch (p.masking) {
-    case Masking::v_cavity:
-      return tile_g_loop<T, Masking::v_cavity, SmithForm::exact>(p, in, t.hx, t.hy, t.hz, g, n);
-    case Masking::smith_separable:
-      return exact ? tile_g_loop<T, Masking::smith_separable, SmithForm::exact>(p, in, t.hx, t.hy,
-                                                                                t.hz, g, n)
-                   : tile_g_loop<T, Masking::smith_separable, SmithForm::rational>(
-                         p, in, t.hx, t.hy, t.hz, g, n);
-    case Masking::smith_correlated:
-      return exact ? tile_g_loop<T, Masking::smith_correlated, SmithForm::exact>(p, in, t.hx, t.hy,
-                                                                                 t.hz, g, n)
-                   : tile_g_loop<T, Masking::smith_correlated, SmithForm::rational>(
-                         p, in, t.hx, t.hy, t.hz, g, n);
-  }
+  const MaterialParams<T> p = pm;
+  const T *BK_R hx = t.hx, *BK_R hy = t.hy, *BK_R hz = t.hz;
+  visit_masking(p, [&](auto m, auto dist, auto form) {
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
+      g[j] = g_term(m, dist, form, p, wi, wo, Vec3<T>(hx[j], hy[j], hz[j]));
+    }
+  });
 }
 
+// channel c of the Fresnel term, at the cosine the material's entry reads (cosine[j])
 template <class T>
-BK_INLINE void tile_f_channel(const MaterialParams<T>& p, const T* BK_R cosine, T* BK_R out, int c,
+BK_INLINE void tile_f_channel(const MaterialParams<T>& pm, const T* BK_R cosine, T* BK_R out, int c,
                               std::size_t n) {
-  switch (p.fresnel) {
-    case FresnelType::dielectric: {
-      const T eta = p.eta[c];
-      for (std::size_t j = 0; j < n; ++j) out[j] = fresnel_dielectric(cosine[j], eta);
-      return;
-    }
-    case FresnelType::conductor: {
-      const T eta = p.eta[c], k = p.k[c];
-      for (std::size_t j = 0; j < n; ++j) out[j] = fresnel_conductor(cosine[j], eta, k);
-      return;
-    }
-    case FresnelType::schlick: {
-      const T f0 = p.f0[c];
-      for (std::size_t j = 0; j < n; ++j) out[j] = fresnel_schlick(cosine[j], f0);
-      return;
-    }
-    case FresnelType::none:
-      for (std::size_t j = 0; j < n; ++j) out[j] = T(1);
-      return;
-  }
+  const MaterialParams<T> p = pm;
+  const T eta = p.eta[c], k = p.k[c], f0 = p.f0[c];
+  visit(p.fresnel, [&](auto f) {
+    for (std::size_t j = 0; j < n; ++j) out[j] = f_term(f, p, eta, k, f0, cosine[j], cosine[j]);
+  });
 }
 
 template <class T>
@@ -170,16 +133,9 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
     const BeckmannVCavity<T> bv = beckmann_v_cavity(wi, wo, iax, iay);
     const T spec = bv.d * bv.g * bv.inv_cos;
     const T c = NDotWo ? wo.z : bv.cos_d;
-    T fr = T(1), fg = T(1), fb = T(1);
-    if constexpr (F == FresnelType::dielectric) {
-      fr = fresnel_dielectric(c, e0), fg = fresnel_dielectric(c, e1),
-      fb = fresnel_dielectric(c, e2);
-    } else if constexpr (F == FresnelType::conductor) {
-      fr = fresnel_conductor(c, e0, k0), fg = fresnel_conductor(c, e1, k1),
-      fb = fresnel_conductor(c, e2, k2);
-    } else if constexpr (F == FresnelType::schlick) {
-      fr = fresnel_schlick(c, f00), fg = fresnel_schlick(c, f01), fb = fresnel_schlick(c, f02);
-    }
+    const T fr = f_term(Tag<F>{}, p, e0, k0, f00, c, c),
+            fg = f_term(Tag<F>{}, p, e1, k1, f01, c, c),
+            fb = f_term(Tag<F>{}, p, e2, k2, f02, c, c);
     const T diff = bv.valid ? T(1) : T(0);
     r[j] = kdr * diff + ksr * fr * spec;
     g[j] = kdg * diff + ksg * fg * spec;
@@ -319,23 +275,14 @@ BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r,
     }
   }
 #endif
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      beckmann_vcavity<T, FresnelType::dielectric, false>(p, in, r, g, b, n);
-      break;
-    case FresnelType::conductor:
-      beckmann_vcavity<T, FresnelType::conductor, false>(p, in, r, g, b, n);
-      break;
-    case FresnelType::none:
-      beckmann_vcavity<T, FresnelType::none, false>(p, in, r, g, b, n);
-      break;
-    case FresnelType::schlick:
-      if (p.schlick_cosine == SchlickCosine::n_dot_wo)
-        beckmann_vcavity<T, FresnelType::schlick, true>(p, in, r, g, b, n);
-      else
-        beckmann_vcavity<T, FresnelType::schlick, false>(p, in, r, g, b, n);
-      break;
-  }
+  const bool n_dot_wo =
+      p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo;
+  visit(p.fresnel, [&](auto f) {
+    if (n_dot_wo)
+      beckmann_vcavity<T, decltype(f)::value, true>(p, in, r, g, b, n);
+    else
+      beckmann_vcavity<T, decltype(f)::value, false>(p, in, r, g, b, n);
+  });
   return true;
 }
 

@@ -1,10 +1,12 @@
 #include "brdfkit/brdf/material.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/json_reader.hpp"
@@ -17,47 +19,20 @@ using core::fmt;
 using core::Reader;
 using core::type_name;
 
-constexpr double kInf = 1e300;
+// The entry of enum E spelled at `key`, from the table (model.hpp).
+template <class E>
+E read_term(Reader& r, const std::string& key) {
+  std::vector<std::string_view> names;
+  for (const Term<E>& t : TermTable<E>::entries) names.push_back(t.json);
+  return *term_from_json<E>(r.one_of(key, names));
+}
+
+// A colour parameter, in its range (model.hpp).
+Rgb<double> read_colour(Reader& r, const ParamSpec& s) {
+  return r.rgb(std::string(s.json), s.valid.lo, s.valid.hi, s.valid.lo_open, s.valid.text.data());
+}
 
 }  // namespace
-
-std::string to_string(Model v) {
-  return v == Model::lambert ? "lambert" : "cook_torrance";
-}
-std::string to_string(Distribution v) {
-  return v == Distribution::beckmann ? "beckmann" : "gaussian";
-}
-std::string to_string(Masking v) {
-  switch (v) {
-    case Masking::v_cavity:
-      return "v_cavity";
-    case Masking::smith_separable:
-      return "smith_separable";
-    default:
-      return "smith_correlated";
-  }
-}
-std::string to_string(SmithForm v) {
-  return v == SmithForm::exact ? "exact" : "rational";
-}
-std::string to_string(FresnelType v) {
-  switch (v) {
-    case FresnelType::none:
-      return "none";
-    case FresnelType::dielectric:
-      return "dielectric";
-    case FresnelType::conductor:
-      return "conductor";
-    default:
-      return "schlick";
-  }
-}
-std::string to_string(SchlickCosine v) {
-  return v == SchlickCosine::h_dot_wi ? "h_dot_wi" : "n_dot_wo";
-}
-std::string to_string(Denominator v) {
-  return v == Denominator::four ? "4" : "pi";
-}
 
 std::string describe(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return "lambert";
@@ -69,31 +44,37 @@ std::string describe(const MaterialParams<double>& p) {
   return s;
 }
 
+// The parameters the material's terms read (model.hpp), each once.
+std::vector<const ParamSpec*> active_params(const MaterialParams<double>& p) {
+  std::vector<const ParamSpec*> out;
+  auto add = [&](const auto& t) {
+    for (const ParamSpec* s : t.params)
+      if (s && std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
+  };
+  add(term(p.model));
+  if (p.model == Model::lambert) return out;
+  add(term(p.distribution));
+  add(term(p.masking));
+  add(term(p.fresnel));
+  return out;
+}
+
 void validate(const MaterialParams<double>& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  auto finite3 = [](const Rgb<double>& c) {
-    return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z);
-  };
-  if (!finite3(p.kd) || p.kd.x < 0 || p.kd.y < 0 || p.kd.z < 0)
-    bad("kd must be finite and >= 0 in every channel");
-  if (p.model == Model::lambert) return;
-  if (!finite3(p.ks) || p.ks.x < 0 || p.ks.y < 0 || p.ks.z < 0)
-    bad("ks must be finite and >= 0 in every channel");
-  for (double a : {p.alpha_x, p.alpha_y})
-    if (!(a >= kMinAlpha && a <= kMaxAlpha)) bad("alpha " + fmt(a) + " is outside [1e-4, 100]");
-  if (p.distribution == Distribution::gaussian && p.alpha_x != p.alpha_y)
-    bad("the Gaussian distribution is isotropic: alpha_x must equal alpha_y");
-  if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) {
-    if (!finite3(p.eta) || !(p.eta.x > 0 && p.eta.y > 0 && p.eta.z > 0))
-      bad("eta must be finite and > 0 in every channel");
-  }
-  if (p.fresnel == FresnelType::conductor) {
-    if (!finite3(p.k) || p.k.x < 0 || p.k.y < 0 || p.k.z < 0)
-      bad("k must be finite and >= 0 in every channel");
-  }
-  if (p.fresnel == FresnelType::schlick) {
+  for (const ParamSpec* s : active_params(p)) {
+    const std::string name(s->json), range(s->valid.text);
+    if (s == &kAlphaParam) {
+      for (double a : {p.alpha_x, p.alpha_y})
+        if (!s->valid.contains(a)) bad("alpha " + fmt(a) + " is not " + range);
+      if (!term(p.distribution).anisotropic && p.alpha_x != p.alpha_y)
+        bad("the " + to_string(p.distribution) +
+            " distribution is isotropic: alpha_x must equal alpha_y");
+      continue;
+    }
+    const Rgb<double>& c = *p.colour(s->json);
     for (int i = 0; i < 3; ++i)
-      if (!(p.f0[i] >= 0 && p.f0[i] <= 1)) bad("f0 must be in [0, 1] in every channel");
+      if (!s->valid.contains(c[i]))
+        bad(name + " must be finite and " + range + " in every channel");
   }
 }
 
@@ -122,77 +103,61 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
       r.fail("fit", "expected an object, found " + type_name(j.at("fit")));
     m.fit = j.at("fit");
   }
-  const std::string model = r.string("model", {"lambert", "cook_torrance"});
-  p.model = model == "lambert" ? Model::lambert : Model::cook_torrance;
+  p.model = read_term<Model>(r, "model");
   p.kd = Rgb<double>(0);
   if (p.model == Model::lambert) {
-    p.kd = r.rgb("kd", 0, kInf, false, ">= 0");
+    p.kd = read_colour(r, kKdParam);
     p.ks = Rgb<double>(0);
     r.reject_unknown();
     return m;
   }
-  if (r.has("kd")) p.kd = r.rgb("kd", 0, kInf, false, ">= 0");
-  p.ks = r.has("ks") ? r.rgb("ks", 0, kInf, false, ">= 0") : Rgb<double>(1);
+  if (r.has("kd")) p.kd = read_colour(r, kKdParam);
+  p.ks = r.has("ks") ? read_colour(r, kKsParam) : Rgb<double>(1);
 
-  p.distribution = r.string("distribution", {"beckmann", "gaussian"}) == "beckmann"
-                       ? Distribution::beckmann
-                       : Distribution::gaussian;
-  const char* alpha_range = "in [1e-4, 100]";
+  p.distribution = read_term<Distribution>(r, "distribution");
+  const Range& alpha = kAlphaParam.valid;
   const bool iso = r.has("alpha");
   const bool aniso = r.has("alpha_x") || r.has("alpha_y");
   if (iso && aniso)
     r.fail("alpha", "give either \"alpha\" or \"alpha_x\" and \"alpha_y\", not both");
   if (iso) {
-    p.alpha_x = p.alpha_y = r.number("alpha", kMinAlpha, kMaxAlpha, false, alpha_range);
+    p.alpha_x = p.alpha_y = r.number("alpha", alpha.lo, alpha.hi, alpha.lo_open, alpha.text.data());
   } else if (aniso) {
-    if (p.distribution == Distribution::gaussian)
-      r.fail("alpha_x", "the Gaussian distribution is isotropic: give \"alpha\"");
-    p.alpha_x = r.number("alpha_x", kMinAlpha, kMaxAlpha, false, alpha_range);
-    p.alpha_y = r.number("alpha_y", kMinAlpha, kMaxAlpha, false, alpha_range);
+    if (!term(p.distribution).anisotropic)
+      r.fail("alpha_x",
+             "the " + to_string(p.distribution) + " distribution is isotropic: give \"alpha\"");
+    p.alpha_x = r.number("alpha_x", alpha.lo, alpha.hi, alpha.lo_open, alpha.text.data());
+    p.alpha_y = r.number("alpha_y", alpha.lo, alpha.hi, alpha.lo_open, alpha.text.data());
   } else {
     r.at("alpha");  // reports it missing
   }
 
-  const std::string masking =
-      r.string("masking", {"v_cavity", "smith_separable", "smith_correlated"});
-  p.masking = masking == "v_cavity"          ? Masking::v_cavity
-              : masking == "smith_separable" ? Masking::smith_separable
-                                             : Masking::smith_correlated;
+  p.masking = read_term<Masking>(r, "masking");
   if (r.has("smith_form")) {
     if (p.masking == Masking::v_cavity)
       r.fail("smith_form", "only meaningful with a Smith masking");
-    p.smith_form = r.string("smith_form", {"exact", "rational"}) == "exact" ? SmithForm::exact
-                                                                            : SmithForm::rational;
+    p.smith_form = read_term<SmithForm>(r, "smith_form");
   }
 
   {
     Reader f(r.at("fresnel"), source, "fresnel");
-    const std::string type = f.string("type", {"dielectric", "conductor", "schlick", "none"});
-    if (type == "dielectric") {
-      p.fresnel = FresnelType::dielectric;
-      p.eta = f.rgb("eta", 0, kInf, true, "> 0");
-    } else if (type == "conductor") {
-      p.fresnel = FresnelType::conductor;
-      p.eta = f.rgb("eta", 0, kInf, true, "> 0");
-      p.k = f.rgb("k", 0, kInf, false, ">= 0");
-    } else if (type == "schlick") {
-      p.fresnel = FresnelType::schlick;
+    p.fresnel = read_term<FresnelType>(f, "type");
+    if (p.fresnel == FresnelType::schlick) {
+      // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
       if (has_f0 == has_eta)
         f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
       if (has_f0) {
-        p.f0 = f.rgb("f0", 0, 1, false, "in [0, 1]");
+        p.f0 = read_colour(f, kSchlickF0Param);
       } else {
-        const Rgb<double> eta = f.rgb("eta", 0, kInf, true, "> 0");
+        const Rgb<double> eta = read_colour(f, kDielectricEtaParam);
         for (int i = 0; i < 3; ++i) p.f0[i] = schlick_f0_from_ior(1.0, eta[i]);
       }
       p.schlick_cosine = SchlickCosine::h_dot_wi;
-      if (f.has("cosine"))
-        p.schlick_cosine = f.string("cosine", {"h_dot_wi", "n_dot_wo"}) == "h_dot_wi"
-                               ? SchlickCosine::h_dot_wi
-                               : SchlickCosine::n_dot_wo;
+      if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
     } else {
-      p.fresnel = FresnelType::none;
+      for (const ParamSpec* s : term(p.fresnel).params)
+        if (s) *p.colour(s->json) = read_colour(f, *s);
     }
     f.reject_unknown();
   }
@@ -201,11 +166,11 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   if (r.has("denominator")) {
     const json& d = j.at("denominator");
     if (d.is_number() && d.get<double>() == 4.0) {
-      p.denominator = Denominator::four;
-    } else if (d.is_string() && (d == "4" || d == "pi")) {
-      p.denominator = d == "4" ? Denominator::four : Denominator::pi;
+      p.denominator = Denominator::four;  // the number 4 reads as "4"
+    } else if (!d.is_string()) {
+      r.fail("denominator", "expected one of \"4\" | \"pi\", found " + type_name(d));
     } else {
-      r.fail("denominator", "expected \"4\" or \"pi\", found " + type_name(d));
+      p.denominator = read_term<Denominator>(r, "denominator");
     }
   }
   r.reject_unknown();
@@ -242,13 +207,9 @@ nlohmann::json material_to_json(const Material& m) {
     if (p.masking != Masking::v_cavity) j["smith_form"] = to_string(p.smith_form);
     json f;
     f["type"] = to_string(p.fresnel);
-    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
-      f["eta"] = rgb(p.eta);
-    if (p.fresnel == FresnelType::conductor) f["k"] = rgb(p.k);
-    if (p.fresnel == FresnelType::schlick) {
-      f["f0"] = rgb(p.f0);
-      f["cosine"] = to_string(p.schlick_cosine);
-    }
+    for (const ParamSpec* s : term(p.fresnel).params)
+      if (s) f[std::string(s->json)] = rgb(*p.colour(s->json));
+    if (p.fresnel == FresnelType::schlick) f["cosine"] = to_string(p.schlick_cosine);
     j["fresnel"] = f;
     j["denominator"] = to_string(p.denominator);
   }

@@ -17,10 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double log_clamp(double a) {
-  return std::log(std::clamp(a, kMinAlpha, 10.0));
-}
-
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double> x;
@@ -101,8 +97,8 @@ void linear_albedos(const measured::Table& sel, const std::vector<double>& shape
       else
         kd = 0, ks = ks1;
     }
-    x[kKd + c] = std::min(kd, 10.0);
-    x[kKs + c] = std::min(ks, 1e3);
+    x[kKd + c] = std::min(kd, kKdParam.search.hi);
+    x[kKs + c] = std::min(ks, kKsParam.search.hi);
   }
 }
 
@@ -165,118 +161,16 @@ std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::v
     };
     auto value = [&](double v) { return log_alpha ? std::exp(v) : v; };
     if (near(lo[i]))
-      out.push_back({name, value(x[i]), value(lo[i]), "lower"});
+      out.push_back({name, i, value(x[i]), value(lo[i]), "lower"});
     else if (near(hi[i]))
-      out.push_back({name, value(x[i]), value(hi[i]), "upper"});
+      out.push_back({name, i, value(x[i]), value(hi[i]), "upper"});
     else if (log_alpha && o.alpha_grid > 1 && x[i] < std::log(grid_alpha(1, o.alpha_grid)))
-      out.push_back({name, value(x[i]), kGridAlphaMin, "grid floor"});
+      out.push_back({name, i, value(x[i]), kGridAlphaMin, "grid floor"});
   }
   return out;
 }
 
-// 1-sigma of the free parameters from the cluster-robust sandwich covariance at the optimum,
-//   V = A^-1 B A^-1,  A = J^T J,  B = sum over samples i of g_i g_i^T,  g_i = J_i^T e_i,
-// J_i (3 x p) and r_i the rows of sample i's three channels, which share the measurement's
-// noise (a cluster), and e_i its residuals corrected for leverage: e_i = (I - H_ii)^-1 r_i with
-// H_ii = J_i A^-1 J_i^T (CR3, Bell and McCaffrey 2002; the jackknife form of the sandwich).
-// Plain residuals (e_i = r_i, "CR0") are too small where a few samples carry a parameter (the
-// specular peak of a sparse goniometric grid holds alpha, ks and eta): the fit pulls those
-// residuals toward the data by their leverage. On 60 re-measurements of an ASTM-like grid
-// CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
-// A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian);
-// the Jacobian is evaluated twice, once for A and once for B.
-nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
-                              const std::vector<Prepared>& all, const std::vector<double>& x,
-                              const FitOptions& o) {
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
-  const std::vector<bool> free = free_parameters(structure);
-  std::vector<int> fi;
-  for (int i = 0; i < kParams; ++i)
-    if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
-  const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
-  const std::size_t bs = std::max<std::size_t>(1, o.block_size);
-  const std::size_t nblocks = (all.size() + bs - 1) / bs;
-  const int parts = resolved_threads(o);
-  // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
-  auto accumulate = [&](auto&& fn) {
-    std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
-    core::parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
-      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
-      const double* params[] = {x.data()};
-      double* jacs[] = {jac.data()};
-      Eigen::Matrix<double, 3, Eigen::Dynamic> ji(3, nf);
-      Eigen::Vector3d ri;
-      for (std::size_t blk = b0; blk < b1; ++blk) {
-        const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
-        std::unique_ptr<ceres::CostFunction> cf(
-            make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
-        cf->Evaluate(params, r.data(), jacs);
-        for (std::size_t smp = 0; smp < n; ++smp) {
-          for (int c = 0; c < 3; ++c) {
-            const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
-            ri[c] = r[row];
-            for (Eigen::Index u = 0; u < nf; ++u)
-              ji(c, u) =
-                  jac[row * kParams + static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
-          }
-          fn(ji, ri, part[static_cast<std::size_t>(p)]);
-        }
-      }
-    });
-    Mat sum = Mat::Zero(nf, nf);
-    for (const Mat& m : part) sum += m;
-    return sum;
-  };
-  const Mat a = accumulate(
-      [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
-  const Eigen::FullPivLU<Mat> lu(a);
-  if (!lu.isInvertible())
-    return {{"error",
-             "J^T J is singular at the optimum: some parameter is not determined by the data"}};
-  const Mat ainv = lu.inverse();
-  const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
-    const Eigen::Matrix3d h = ji * ainv * ji.transpose();
-    const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
-    const Eigen::VectorXd g = ji.transpose() * e;
-    acc.noalias() += g * g.transpose();
-  });
-  if (!b.allFinite())  // leverage 1: without one sample, some parameter is not determined at all
-    return {
-        {"error", "a single sample determines a parameter (leverage 1): its sigma is not defined"}};
-  const Mat v = ainv * b * ainv;
-  nlohmann::json sigma;
-  const auto& names = parameter_names();
-  for (Eigen::Index u = 0; u < nf; ++u)
-    sigma[names[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])]] =
-        std::sqrt(std::max(0.0, v(u, u)));
-  return sigma;
-}
-
 }  // namespace
-
-// Bounds of the 10-vector. alpha is bounded to [1e-4, 10] through its log.
-void parameter_bounds(const MaterialParams<double>& s, double lo[kParams], double hi[kParams]) {
-  for (int c = 0; c < 3; ++c) {
-    lo[kKd + c] = 0, hi[kKd + c] = 10;
-    lo[kKs + c] = 0, hi[kKs + c] = 1e3;
-  }
-  lo[kLogAlphaX] = lo[kLogAlphaY] = std::log(kMinAlpha);
-  hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(10.0);
-  lo[kFresnel0] = hi[kFresnel0] = lo[kFresnel1] = hi[kFresnel1] = 0;
-  switch (s.fresnel) {
-    case FresnelType::dielectric:
-      lo[kFresnel0] = 1.0001, hi[kFresnel0] = 10;
-      break;
-    case FresnelType::conductor:
-      lo[kFresnel0] = 0.01, hi[kFresnel0] = 10, lo[kFresnel1] = 0, hi[kFresnel1] = 20;
-      break;
-    case FresnelType::schlick:
-      lo[kFresnel0] = 0, hi[kFresnel0] = 1;
-      break;
-    case FresnelType::none:
-      break;
-  }
-}
 
 int resolved_threads(const FitOptions& o) {
   return o.threads > 0 ? o.threads
@@ -365,70 +259,6 @@ nlohmann::json AtBound::to_json() const {
   return {{"parameter", parameter}, {"value", value}, {"limit", limit}, {"which", which}};
 }
 
-const std::vector<std::string>& parameter_names() {
-  static const std::vector<std::string> n{"kd_r",      "kd_g",     "kd_b",        "ks_r",
-                                          "ks_g",      "ks_b",     "log_alpha_x", "log_alpha_y",
-                                          "fresnel_0", "fresnel_1"};
-  return n;
-}
-
-std::vector<bool> free_parameters(const MaterialParams<double>& s) {
-  std::vector<bool> f(kParams, false);
-  for (int c = 0; c < 3; ++c) f[kKd + c] = true;
-  if (s.model == Model::lambert) return f;
-  for (int c = 0; c < 3; ++c) f[kKs + c] = true;
-  f[kLogAlphaX] = true;
-  f[kLogAlphaY] = s.alpha_x != s.alpha_y;
-  f[kFresnel0] = s.fresnel != FresnelType::none;
-  f[kFresnel1] = s.fresnel == FresnelType::conductor;
-  return f;
-}
-
-std::vector<double> pack(const MaterialParams<double>& p) {
-  std::vector<double> x(kParams, 0);
-  for (int c = 0; c < 3; ++c) x[kKd + c] = p.kd[c], x[kKs + c] = p.ks[c];
-  x[kLogAlphaX] = log_clamp(p.alpha_x);
-  x[kLogAlphaY] = log_clamp(p.alpha_y);
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      x[kFresnel0] = p.eta.x;
-      break;
-    case FresnelType::conductor:
-      x[kFresnel0] = p.eta.x, x[kFresnel1] = p.k.x;
-      break;
-    case FresnelType::schlick:
-      x[kFresnel0] = p.f0.x;
-      break;
-    case FresnelType::none:
-      break;
-  }
-  return x;
-}
-
-MaterialParams<double> unpack(const MaterialParams<double>& s, const std::vector<double>& x) {
-  MaterialParams<double> p = s;
-  p.kd = {x[kKd], x[kKd + 1], x[kKd + 2]};
-  if (s.model == Model::lambert) return p;
-  p.ks = {x[kKs], x[kKs + 1], x[kKs + 2]};
-  p.alpha_x = std::exp(x[kLogAlphaX]);
-  p.alpha_y = s.alpha_x == s.alpha_y ? p.alpha_x : std::exp(x[kLogAlphaY]);
-  switch (s.fresnel) {
-    case FresnelType::dielectric:
-      p.eta = Rgb<double>(x[kFresnel0]);
-      break;
-    case FresnelType::conductor:
-      p.eta = Rgb<double>(x[kFresnel0]), p.k = Rgb<double>(x[kFresnel1]);
-      break;
-    case FresnelType::schlick:
-      p.f0 = Rgb<double>(x[kFresnel0]);
-      break;
-    case FresnelType::none:
-      break;
-  }
-  update_derived(p);
-  return p;
-}
-
 measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   measured::Table out = data.without_samples();
   out.samples.reserve(data.samples.size());
@@ -449,6 +279,7 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
 }
 
 Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
+  constexpr Loss kLosses[3] = {Loss::ngan_l2, Loss::log, Loss::cube_root};
   Metrics m;
   m.samples = sel.samples.size();
   const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
@@ -466,10 +297,10 @@ Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
           data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
           for (int c = 0; c < 3; ++c) {
             const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
-            acc[0] += s.weight * (a - b) * (a - b);
-            acc[1] += s.weight * std::pow(std::log1p(a) - std::log1p(std::max(b, -0.999999)), 2);
-            acc[2] +=
-                s.weight * std::pow(std::cbrt(std::max(a, 0.0)) - std::cbrt(std::max(b, 0.0)), 2);
+            for (int l = 0; l < 3; ++l) {
+              const LossTransform t{kLosses[l]};
+              acc[l] += s.weight * core::sqr(t(a) - t(b));
+            }
           }
           const double a = model_lum[j] * s.wi.z,
                        b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
@@ -567,7 +398,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   for (int g = 0; g < ng; ++g) {
     const double alpha = lambert ? structure.alpha_x : grid_alpha(g, ng);
     std::vector<double> x = x0;
-    x[kLogAlphaX] = x[kLogAlphaY] = log_clamp(alpha);
+    x[kLogAlphaX] = x[kLogAlphaY] =
+        std::log(std::clamp(alpha, kAlphaParam.search.lo, kAlphaParam.search.hi));
     const std::vector<double> s = shapes(unpack(structure, x), first_data);
     linear_albedos(first, s, lambert, x);
     grid.push_back({alpha, loss_value(structure, first_data, x, o), x});

@@ -15,64 +15,6 @@
 namespace brdfkit::fit {
 namespace {
 
-using std::cbrt;
-using std::log1p;
-
-// The loss's transform t(v) of a cosine-weighted value v = f cos_i, and dt/dv.
-struct Transform {
-  Loss loss;
-  double operator()(double v) const {
-    switch (loss) {
-      case Loss::ngan_l2:
-        return v;
-      case Loss::log:
-        return std::log1p(v);
-      default:
-        return std::cbrt(std::max(v, 0.0));
-    }
-  }
-  double derivative(double v) const {
-    switch (loss) {
-      case Loss::ngan_l2:
-        return 1;
-      case Loss::log:
-        return 1 / (1 + v);
-      default: {
-        const double c = std::cbrt(std::max(v, 1e-12));  // cbrt is vertical at 0
-        return 1 / (3 * c * c);
-      }
-    }
-  }
-};
-
-template <class T>
-MaterialParams<T> params_from(const MaterialParams<double>& s, const T* x, bool kd_ks) {
-  MaterialParams<T> p = cast_params<T>(s);
-  if (kd_ks) {
-    p.kd = Rgb<T>(x[kKd], x[kKd + 1], x[kKd + 2]);
-    p.ks = Rgb<T>(x[kKs], x[kKs + 1], x[kKs + 2]);
-  }
-  using std::exp;
-  p.alpha_x = exp(x[kLogAlphaX]);
-  p.alpha_y = s.alpha_x == s.alpha_y ? p.alpha_x : exp(x[kLogAlphaY]);
-  switch (s.fresnel) {
-    case FresnelType::dielectric:
-      p.eta = Rgb<T>(x[kFresnel0]);
-      break;
-    case FresnelType::conductor:
-      p.eta = Rgb<T>(x[kFresnel0]);
-      p.k = Rgb<T>(x[kFresnel1]);
-      break;
-    case FresnelType::schlick:
-      p.f0 = Rgb<T>(x[kFresnel0]);
-      break;
-    case FresnelType::none:
-      break;
-  }
-  update_derived(p);
-  return p;
-}
-
 // The robust loss rho, applied per residual to the unweighted loss difference u = t(f) - t(y)
 // (so its scale a is in the loss's own units, whatever the number of samples and their solid-
 // angle weights w), as the exact reformulation r' = sqrt(w) sign(u) sqrt(rho(u^2)): the solver
@@ -223,13 +165,13 @@ class BlockCost : public ceres::CostFunction {
   template <class Sink>
   void rows(const double* x, bool jac, Sink&& sink) const {
     using J = ceres::Jet<double, N>;
-    const MaterialParams<double> pd = params_from<double>(s_, x, false);
+    const MaterialParams<double> pd = unpack<double>(s_, x, false);
     MaterialParams<J> pj;
     if (jac) {
       J xj[kParams];
       for (int i = 0; i < kParams; ++i) xj[i] = J(x[i]);
       for (int k = 0; k < nslots_; ++k) xj[slot_[k]].v[k] = 1;
-      pj = params_from<J>(s_, xj, false);
+      pj = unpack<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
     int idx[2 + 4];
@@ -265,7 +207,7 @@ class BlockCost : public ceres::CostFunction {
   }
 
   MaterialParams<double> s_;
-  Transform t_;
+  LossTransform t_;
   RobustTransform robust_;
   const Prepared* samples_;
   std::size_t count_;
@@ -280,19 +222,12 @@ struct NaiveResidual {
   Prepared smp;
   template <class T>
   bool operator()(const T* x, T* r) const {
-    const MaterialParams<T> p = params_from<T>(s, x, true);
+    const MaterialParams<T> p = unpack<T>(s, x, true);
     const Rgb<T> f = eval_material(p, Vec3<T>(T(smp.wi.x), T(smp.wi.y), T(smp.wi.z)),
                                    Vec3<T>(T(smp.wo.x), T(smp.wo.y), T(smp.wo.z)));
+    const LossTransform t{loss};
     for (int c = 0; c < 3; ++c) {
-      const T v = f[c] * T(smp.wi.z);
-      T t;
-      if (loss == Loss::ngan_l2)
-        t = v;
-      else if (loss == Loss::log)
-        t = log1p(v);
-      else
-        t = cbrt(v < T(1e-36) ? T(1e-36) : v);
-      r[c] = T(smp.sw) * (t - T(smp.y[c]));
+      r[c] = T(smp.sw) * (t(f[c] * T(smp.wi.z)) - T(smp.y[c]));
     }
     return true;
   }
@@ -313,7 +248,7 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 }
 
 std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
-  const Transform tr{loss};
+  const LossTransform tr{loss};
   std::vector<Prepared> out;
   out.reserve(t.samples.size());
   advise_huge_pages(out.data(), t.samples.size() * sizeof(Prepared));

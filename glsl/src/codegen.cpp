@@ -348,34 +348,20 @@ class Emitter {
   std::ostringstream out_;
 };
 
+// GLSL twins, by the names in the table of terms (brdf/model.hpp)
 std::string form_name(SmithForm f) {
-  return f == SmithForm::exact ? "exact" : "rational";
+  return std::string(term(f).glsl);
 }
 
 std::string d_function(const MaterialParams<double>& p) {
-  return p.distribution == Distribution::beckmann ? "bk_beckmann_d" : "bk_gaussian_d";
+  return std::string(term(p.distribution).glsl);
 }
 std::string g_function(const MaterialParams<double>& p) {
-  switch (p.masking) {
-    case Masking::v_cavity:
-      return "bk_v_cavity_g";
-    case Masking::smith_separable:
-      return "bk_smith_g_separable_" + form_name(p.smith_form);
-    default:
-      return "bk_smith_g_correlated_" + form_name(p.smith_form);
-  }
+  const std::string name(term(p.masking).glsl);
+  return p.masking == Masking::v_cavity ? name : name + "_" + form_name(p.smith_form);
 }
 std::string f_function(const MaterialParams<double>& p) {
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      return "bk_fresnel_dielectric";
-    case FresnelType::conductor:
-      return "bk_fresnel_conductor";
-    case FresnelType::schlick:
-      return "bk_fresnel_schlick";
-    default:
-      return "";
-  }
+  return std::string(term(p.fresnel).glsl);
 }
 
 bool has_kd(const MaterialParams<double>& p) {
@@ -505,10 +491,8 @@ std::vector<Field> block_fields(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return f;
   f.push_back({"ks", p.ks, 0});
   f.push_back({"alpha", {p.alpha_x, p.alpha_y, p.gaussian_k}, 0});
-  if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
-    f.push_back({"eta", p.eta, 0});
-  if (p.fresnel == FresnelType::conductor) f.push_back({"k", p.k, 0});
-  if (p.fresnel == FresnelType::schlick) f.push_back({"f0", p.f0, 0});
+  for (const ParamSpec* spec : term(p.fresnel).params)  // the Fresnel entry's parameters
+    if (spec) f.push_back({std::string(spec->json), *p.colour(spec->json), 0});
   return f;
 }
 
@@ -663,10 +647,8 @@ std::string generate_brdf_explorer(const Material& m) {
       slider("alpha_x", p.alpha_x);
       slider("alpha_y", p.alpha_y);
     }
-    if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor)
-      color("eta", p.eta);
-    if (p.fresnel == FresnelType::conductor) color("k", p.k);
-    if (p.fresnel == FresnelType::schlick) color("f0", p.f0);
+    for (const ParamSpec* spec : term(p.fresnel).params)
+      if (spec) color(std::string(spec->json).c_str(), *p.colour(spec->json));
   }
   o << "::end parameters\n\n::begin shader\n";
   Emitter e;

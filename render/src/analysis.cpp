@@ -225,7 +225,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
     };
     const MaterialParams<double>& p = original.params;
     if (p.model == Model::cook_torrance) {
-      if (p.fresnel == FresnelType::dielectric || p.fresnel == FresnelType::conductor) {
+      // each term the table of terms (brdf/model.hpp) names a cheaper entry for
+      if (term(p.fresnel).cheaper == FresnelType::schlick && p.fresnel != FresnelType::schlick) {
         Material next = current;
         next.params.fresnel = FresnelType::schlick;
         next.params.f0 = normal_incidence(p);
@@ -235,9 +236,9 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
                     " Fresnel -> Schlick (f0 = F(0 degrees))",
                 next);
       }
-      if (p.masking != Masking::v_cavity && p.smith_form == SmithForm::exact) {
+      if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form) {
         Material next = current;
-        next.params.smith_form = SmithForm::rational;
+        next.params.smith_form = term(p.smith_form).cheaper;
         attempt("exact Smith Lambda (erfc) -> Walter's rational G1", next);
       }
       if (p.kd.x > 0 || p.kd.y > 0 || p.kd.z > 0) {

@@ -14,6 +14,7 @@
 #include "brdfkit/brdf/conventions.hpp"
 #include "brdfkit/brdf/gaussian.hpp"
 #include "brdfkit/brdf/lambert.hpp"
+#include "brdfkit/brdf/model.hpp"
 #include "brdfkit/brdf/smith.hpp"
 #include "brdfkit/brdf/v_cavity.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
@@ -22,141 +23,132 @@
 
 namespace brdfkit {
 
-enum class Model { lambert, cook_torrance };
-enum class Distribution { beckmann, gaussian };
-enum class Masking { v_cavity, smith_separable, smith_correlated };
-enum class FresnelType { none, dielectric, conductor, schlick };
-/// Which cosine Schlick's formula sees. h_dot_wi is the microfacet (reciprocal) choice; the
-/// course notes' n_dot_wo ("V.N") makes f(wi, wo) != f(wo, wi).
-enum class SchlickCosine { h_dot_wi, n_dot_wo };
-enum class Denominator { four, pi };
-
-/// Every parameter of an analytic brdfkit material, templated on the scalar. An aggregate:
-/// the same struct drives scalar evaluation, the batch kernels, fitting and GLSL export.
-template <class T>
-struct MaterialParams {
-  Model model = Model::cook_torrance;
-  Distribution distribution = Distribution::beckmann;
-  Masking masking = Masking::smith_correlated;
-  SmithForm smith_form = SmithForm::exact;
-  FresnelType fresnel = FresnelType::dielectric;
-  SchlickCosine schlick_cosine = SchlickCosine::h_dot_wi;
-  Denominator denominator = Denominator::four;
-  T alpha_x = T(0.1);   ///< Beckmann RMS slope along +x; the Gaussian's m
-  T alpha_y = T(0.1);   ///< Beckmann RMS slope along +y; equal to alpha_x when isotropic
-  T gaussian_k = T(0);  ///< normalisation of the Gaussian D; set by update_derived()
-  Rgb<T> kd = Rgb<T>(T(0));
-  Rgb<T> ks = Rgb<T>(T(1));
-  Rgb<T> eta = Rgb<T>(T(1.5));  ///< dielectric or conductor index (relative to the outside)
-  Rgb<T> k = Rgb<T>(T(0));      ///< conductor extinction
-  Rgb<T> f0 = Rgb<T>(T(0.04));  ///< Schlick's reflectance at normal incidence
-
-  bool isotropic() const { return alpha_x == alpha_y; }
-};
-
-/// The specular denominator's constant, 4 or pi (f = ks D G F / (c cos_i cos_o)), and its
-/// inverse (0.25 or 1/pi rounded once to T): the one place the two forms are spelled.
-template <class T>
-inline T denominator_constant(Denominator d) {
-  return d == Denominator::four ? T(4) : T(core::kPi);
-}
-template <class T>
-inline T inverse_denominator_constant(Denominator d) {
-  return d == Denominator::four ? T(0.25) : T(core::kInvPi);
-}
-
 /// Recomputes what depends on other parameters (the Gaussian's k). Call after changing alpha.
 template <class T>
 inline void update_derived(MaterialParams<T>& p) {
   if (p.distribution == Distribution::gaussian) p.gaussian_k = gaussian_d_norm(p.alpha_x);
 }
 
-/// The same material in another scalar type (double -> float for shaders, -> Jet for fits).
-template <class U, class T>
-inline MaterialParams<U> cast_params(const MaterialParams<T>& p) {
-  auto c = [](const Rgb<T>& v) { return Rgb<U>(U(v.x), U(v.y), U(v.z)); };
-  MaterialParams<U> q;
-  q.model = p.model;
-  q.distribution = p.distribution;
-  q.masking = p.masking;
-  q.smith_form = p.smith_form;
-  q.fresnel = p.fresnel;
-  q.schlick_cosine = p.schlick_cosine;
-  q.denominator = p.denominator;
-  q.alpha_x = U(p.alpha_x);
-  q.alpha_y = U(p.alpha_y);
-  q.gaussian_k = U(p.gaussian_k);
-  q.kd = c(p.kd);
-  q.ks = c(p.ks);
-  q.eta = c(p.eta);
-  q.k = c(p.k);
-  q.f0 = c(p.f0);
-  return q;
+// The C++ body of each table entry (model.hpp), as an overload on its tag: visit() picks it.
+
+template <class T>
+inline T d_term(Tag<Distribution::beckmann>, const MaterialParams<T>& p, const Vec3<T>& h) {
+  return beckmann_d(h, p.alpha_x, p.alpha_y);
+}
+template <class T>
+inline T d_term(Tag<Distribution::gaussian>, const MaterialParams<T>& p, const Vec3<T>& h) {
+  return gaussian_d(h, p.alpha_x, p.gaussian_k);
+}
+
+/// Smith's Lambda of the material's distribution in the material's Smith form. The Gaussian D
+/// has no closed-form Lambda: it uses Beckmann's, an approximation (the white-furnace check
+/// measures how good).
+template <class T, Distribution D, SmithForm S>
+inline T lambda_term(Tag<D>, Tag<S>, const MaterialParams<T>& p, const Vec3<T>& w) {
+  const T a = beckmann_smith_a(w, p.alpha_x, p.alpha_y);
+  if constexpr (S == SmithForm::exact)
+    return beckmann_lambda_exact_a(a);
+  else
+    return beckmann_lambda_rational_a(a);
+}
+
+// Masking bodies: g1_term (one direction; the white furnace and the sampling weights) and
+// g_term, on the tags of the masking, the distribution and the Smith form (the V-cavity
+// ignores the last two).
+template <class T, Distribution D, SmithForm S>
+inline T g1_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const MaterialParams<T>&, const Vec3<T>& w,
+                 const Vec3<T>& h) {
+  return v_cavity_g1(w, h);
+}
+/// Smith G1 from the distribution's Lambda, for both Smith forms of G.
+/// (The V-cavity overload above is the more specialised one: partial ordering picks it.)
+template <class T, Masking M, Distribution D, SmithForm S>
+inline T g1_term(Tag<M>, Tag<D> d, Tag<S> s, const MaterialParams<T>& p, const Vec3<T>& w,
+                 const Vec3<T>& h) {
+  static_assert(M == Masking::smith_separable || M == Masking::smith_correlated);
+  return smith_g1_of(w, h, lambda_term(d, s, p, w));
+}
+
+template <class T, Distribution D, SmithForm S>
+inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const MaterialParams<T>&, const Vec3<T>& wi,
+                const Vec3<T>& wo, const Vec3<T>& h) {
+  return v_cavity_g(wi, wo, h);
+}
+template <class T, Distribution D, SmithForm S>
+inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const MaterialParams<T>& p,
+                const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
+  return g1_term(m, d, s, p, wi, h) * g1_term(m, d, s, p, wo, h);
+}
+template <class T, Distribution D, SmithForm S>
+inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const MaterialParams<T>& p,
+                const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
+  return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, p, wi) + lambda_term(d, s, p, wo));
+}
+
+/// f(tags...) with the tags of the material's masking, distribution and Smith form.
+template <class T, class F>
+inline decltype(auto) visit_masking(const MaterialParams<T>& p, F&& f) {
+  return visit(p.masking, [&](auto m) {
+    return visit(p.distribution,
+                 [&](auto d) { return visit(p.smith_form, [&](auto s) { return f(m, d, s); }); });
+  });
+}
+
+/// The Fresnel term of each entry, for one channel (C = T, colour component c) or all three
+/// (C = Rgb<T>, written with the Rgb overloads so that Schlick's (1 - c)^5 is computed once).
+/// cos_d = wi.h; cos_o = n.wo (only the notes' Schlick uses it).
+template <class T, class C>
+inline C f_term(Tag<FresnelType::none>, const MaterialParams<T>&, const C&, const C&, const C&, T,
+                T) {
+  return C(T(1));
+}
+template <class T, class C>
+inline C f_term(Tag<FresnelType::dielectric>, const MaterialParams<T>&, const C& eta, const C&,
+                const C&, T cos_d, T) {
+  return fresnel_dielectric(cos_d, eta);
+}
+template <class T, class C>
+inline C f_term(Tag<FresnelType::conductor>, const MaterialParams<T>&, const C& eta, const C& k,
+                const C&, T cos_d, T) {
+  return fresnel_conductor(cos_d, eta, k);
+}
+template <class T, class C>
+inline C f_term(Tag<FresnelType::schlick>, const MaterialParams<T>& p, const C&, const C&,
+                const C& f0, T cos_d, T cos_o) {
+  return fresnel_schlick(p.schlick_cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
 }
 
 /// The microfacet distribution the material selects.
 template <class T>
 inline T microfacet_d(const MaterialParams<T>& p, const Vec3<T>& h) {
-  return p.distribution == Distribution::beckmann ? beckmann_d(h, p.alpha_x, p.alpha_y)
-                                                  : gaussian_d(h, p.alpha_x, p.gaussian_k);
+  return visit(p.distribution, [&](auto d) { return d_term(d, p, h); });
 }
 
 /// Masking of one direction, consistent with microfacet_g (used by the white furnace).
 template <class T>
 inline T microfacet_g1(const MaterialParams<T>& p, const Vec3<T>& w, const Vec3<T>& h) {
-  return p.masking == Masking::v_cavity ? v_cavity_g1(w, h)
-                                        : smith_g1(w, h, p.alpha_x, p.alpha_y, p.smith_form);
+  return visit_masking(p, [&](auto m, auto d, auto s) { return g1_term(m, d, s, p, w, h); });
 }
 
-/// The shadowing-masking term the material selects. Smith is the Beckmann Smith function:
-/// with the Gaussian D it is an approximation (the white-furnace check measures how good).
+/// The shadowing-masking term the material selects.
 template <class T>
 inline T microfacet_g(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo,
                       const Vec3<T>& h) {
-  switch (p.masking) {
-    case Masking::v_cavity:
-      return v_cavity_g(wi, wo, h);
-    case Masking::smith_separable:
-      return smith_g_separable(wi, wo, h, p.alpha_x, p.alpha_y, p.smith_form);
-    case Masking::smith_correlated:
-    default:
-      return smith_g_correlated(wi, wo, h, p.alpha_x, p.alpha_y, p.smith_form);
-  }
+  return visit_masking(p, [&](auto m, auto d, auto s) { return g_term(m, d, s, p, wi, wo, h); });
 }
 
-/// The Fresnel term of channel c (0, 1, 2). cos_d = wi.h; cos_o = n.wo (only the notes' Schlick
-/// uses it). The fitter, whose channels share the Fresnel parameters, evaluates channel 0 only.
+/// The Fresnel term of channel c (0, 1, 2). The fitter, whose channels share the Fresnel
+/// parameters, evaluates channel 0 only.
 template <class T>
 inline T fresnel_channel(const MaterialParams<T>& p, int c, T cos_d, T cos_o) {
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      return fresnel_dielectric(cos_d, p.eta[c]);
-    case FresnelType::conductor:
-      return fresnel_conductor(cos_d, p.eta[c], p.k[c]);
-    case FresnelType::schlick:
-      return fresnel_schlick(p.schlick_cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, p.f0[c]);
-    case FresnelType::none:
-    default:
-      return T(1);
-  }
+  return visit(p.fresnel,
+               [&](auto f) { return f_term(f, p, p.eta[c], p.k[c], p.f0[c], cos_d, cos_o); });
 }
 
-/// The Fresnel term, all channels: fresnel_channel() for c = 0, 1, 2, written with the Rgb
-/// overloads so that Schlick's (1 - c)^5 is computed once (three fresnel_channel calls cost the
-/// scalar path 10%).
+/// The Fresnel term, all channels.
 template <class T>
 inline Rgb<T> fresnel_term(const MaterialParams<T>& p, T cos_d, T cos_o) {
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      return fresnel_dielectric(cos_d, p.eta);
-    case FresnelType::conductor:
-      return fresnel_conductor(cos_d, p.eta, p.k);
-    case FresnelType::schlick:
-      return fresnel_schlick(p.schlick_cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, p.f0);
-    case FresnelType::none:
-    default:
-      return Rgb<T>(T(1));
-  }
+  return visit(p.fresnel, [&](auto f) { return f_term(f, p, p.eta, p.k, p.f0, cos_d, cos_o); });
 }
 
 /// Every term of one evaluation, for inspection (`brdfkit eval`) and tests.

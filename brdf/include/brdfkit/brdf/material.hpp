@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,14 +20,13 @@ struct Material {
   nlohmann::json fit;  ///< the "fit" block of a fitted material (null otherwise), kept verbatim
 };
 
-/// Smallest and largest alpha brdfkit accepts. Below 1e-4 the lobe is narrower than the
-/// angular resolution of a float direction near the normal; above 100 every term is flat.
-inline constexpr double kMinAlpha = 1e-4;
-inline constexpr double kMaxAlpha = 100.0;
+/// Smallest and largest alpha brdfkit accepts (kAlphaParam, model.hpp).
+inline constexpr double kMinAlpha = kAlphaParam.valid.lo;
+inline constexpr double kMaxAlpha = kAlphaParam.valid.hi;
 
 /// Throws std::invalid_argument naming the first bad parameter (alpha outside
 /// [kMinAlpha, kMaxAlpha], eta <= 0, k < 0, f0 outside [0, 1], negative albedo, any NaN/Inf,
-/// an anisotropic Gaussian). Values are never clamped.
+/// an anisotropic Gaussian): every range is its ParamSpec's (model.hpp). Never clamped.
 void validate(const MaterialParams<double>& p);
 
 /// Parses material JSON. `source` names the file in errors. Throws core::InputError naming the key.
@@ -37,14 +37,8 @@ Material load_material(const std::filesystem::path& file);
 /// The canonical JSON of a material: every key explicit, readable by material_from_json.
 nlohmann::json material_to_json(const Material& m);
 
-/// Names for the enums, as spelled in the JSON.
-std::string to_string(Model v);
-std::string to_string(Distribution v);
-std::string to_string(Masking v);
-std::string to_string(SmithForm v);
-std::string to_string(FresnelType v);
-std::string to_string(SchlickCosine v);
-std::string to_string(Denominator v);
+/// The parameters the material's terms read (kd, ks, alpha, and its Fresnel's), each once.
+std::vector<const ParamSpec*> active_params(const MaterialParams<double>& p);
 
 /// One line describing the model's structure, e.g. "cook_torrance beckmann smith_correlated
 /// exact, dielectric Fresnel, 4 denominator".

@@ -77,13 +77,18 @@ class Reader {
     return j_.at(key);
   }
   std::string string(const std::string& key, std::initializer_list<const char*> allowed) {
+    return one_of(key, allowed);
+  }
+  /// The string at `key`, which must be one of `allowed` (any range of strings).
+  template <class Names>
+  std::string one_of(const std::string& key, const Names& allowed) {
     const json& v = at(key);
     if (!v.is_string()) fail(key, "expected a string, found " + type_name(v));
     const std::string s = v.get<std::string>();
     std::string list;
-    for (const char* a : allowed) {
+    for (const auto& a : allowed) {
       if (s == a) return s;
-      list += std::string(list.empty() ? "" : " | ") + "\"" + a + "\"";
+      list += std::string(list.empty() ? "" : " | ") + "\"" + std::string(a) + "\"";
     }
     fail(key, "expected one of " + list + ", found \"" + s + "\"");
   }

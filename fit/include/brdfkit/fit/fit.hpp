@@ -13,6 +13,8 @@
 //   cube-root: sqrt(w) (cbrt(f cos_i) - cbrt(y cos_i))            (Fores et al. 2012)
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -21,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "brdfkit/brdf/material.hpp"
+#include "brdfkit/fit/layout.hpp"
 #include "brdfkit/measured/table.hpp"
 
 namespace brdfkit::fit {
@@ -28,6 +31,40 @@ namespace brdfkit::fit {
 enum class Loss { ngan_l2, log, cube_root };
 std::string to_string(Loss l);
 Loss loss_from_string(const std::string& s);  ///< throws std::invalid_argument
+
+/// The loss's transform t(v) of a cosine-weighted value v = f cos_i, the one written for the
+/// residuals, the data they compare with and the reported metrics, for double or ceres::Jet:
+/// v, log(1 + v) or cbrt(v). Measured data may dip below zero: log1p sees at least -0.999999,
+/// cbrt at least 1e-36 (cbrt is vertical at 0, where a Jet's derivative would be infinite).
+struct LossTransform {
+  Loss loss;
+  template <class T>
+  T operator()(T v) const {
+    using std::cbrt;
+    using std::log1p;
+    switch (loss) {
+      case Loss::ngan_l2:
+        return v;
+      case Loss::log:
+        return log1p(v < T(-0.999999) ? T(-0.999999) : v);
+      default:
+        return cbrt(v < T(1e-36) ? T(1e-36) : v);
+    }
+  }
+  /// dt/dv, for the analytic Jacobian rows (cbrt's floored at v = 1e-12, as a finite slope)
+  double derivative(double v) const {
+    switch (loss) {
+      case Loss::ngan_l2:
+        return 1;
+      case Loss::log:
+        return 1 / (1 + std::max(v, -0.999999));
+      default: {
+        const double c = std::cbrt(std::max(v, 1e-12));
+        return 1 / (3 * c * c);
+      }
+    }
+  }
+};
 
 /// A robust loss on every residual, Ceres' rho functions with scale a (> 0), applied to the
 /// unweighted loss difference t(f cos) - t(y cos): a is in the loss's units (for `log`, a
@@ -85,6 +122,7 @@ struct StartResult {
 /// beyond it, and its sigma is no Gaussian 1-sigma there.
 struct AtBound {
   std::string parameter;  ///< a parameter_names() entry
+  int slot = 0;           ///< its slot (layout.hpp)
   double value = 0;       ///< in the parameter's own units, alpha itself for log_alpha_*
   double limit = 0;       ///< the limit, in the same units
   /// "lower" or "upper" bound (within max(1e-3 |bound|, 1e-6 of the range)), or
@@ -113,13 +151,6 @@ struct FitResult {
   Metrics lambert;
   double gain_over_lambert = 0;
 };
-
-/// Parameter names of the 10-vector, and which are free for a template.
-const std::vector<std::string>& parameter_names();
-std::vector<bool> free_parameters(const MaterialParams<double>& structure);
-std::vector<double> pack(const MaterialParams<double>& p);
-MaterialParams<double> unpack(const MaterialParams<double>& structure,
-                              const std::vector<double>& x);
 
 /// The samples a fit uses: valid, within the cut-off; their weights normalised to sum 1.
 measured::Table select_samples(const measured::Table& data, double cutoff_deg);

@@ -10,9 +10,6 @@
 
 namespace brdfkit::fit {
 
-inline constexpr int kParams = 10;  // kd[3], ks[3], log alpha_x, log alpha_y, fresnel[2]
-enum : int { kKd = 0, kKs = 3, kLogAlphaX = 6, kLogAlphaY = 7, kFresnel0 = 8, kFresnel1 = 9 };
-
 /// One sample, precomputed: geometry, the square root of its weight, and the transformed data.
 struct Prepared {
   Vec3<double> wi, wo;
@@ -31,9 +28,12 @@ ceres::Solver::Options solver_options(int threads, int max_iterations, double to
 inline constexpr double kStartTolerance = 1e-8, kPolishTolerance = 1e-9;
 /// FitOptions::threads with 0 resolved to the number of cores.
 int resolved_threads(const FitOptions& o);
-/// Bounds of the 10-vector for a template's structure (fixed parameters get [0, 0]).
-void parameter_bounds(const MaterialParams<double>& structure, double lo[kParams],
-                      double hi[kParams]);
+
+/// 1-sigma of every free parameter at the optimum x, by name (parameter_names()), from the
+/// cluster-robust sandwich covariance (covariance.cpp); {"error": why} where it is not defined.
+nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
+                              const std::vector<Prepared>& all, const std::vector<double>& x,
+                              const FitOptions& o);
 
 /// Asks the kernel for transparent huge pages on the 2 MiB extents inside [p, p + bytes) of a
 /// fresh, untouched allocation (Linux; nothing elsewhere). A MERL fit touches ~220 MB of new

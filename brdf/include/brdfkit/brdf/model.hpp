@@ -1,0 +1,345 @@
+// The model's vocabulary, stated once: the enums that select each term, the parameters of an
+// analytic material, and one table of terms.
+//
+// Each entry of the table (TermTable<E>::entries, in the enum's order) names its JSON spelling,
+// the GLSL twin of its C++ body, its cost class for the scene's pruning, the cheaper entry the
+// pruner may try in its place, and the parameters it reads, each with the range that the JSON
+// reader, validate(), the fitter and the shader sliders all take from here.
+// visit(e, f) turns a runtime choice into the compile-time tag Tag<e> and calls f with it; each
+// term's C++ body is an overload on its tag (terms.hpp), so an entry without a body, or a
+// dispatch site that does not handle it, does not compile.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+
+#include "brdfkit/brdf/conventions.hpp"
+
+namespace brdfkit {
+
+enum class Model { lambert, cook_torrance };
+enum class Distribution { beckmann, gaussian };
+enum class Masking { v_cavity, smith_separable, smith_correlated };
+/// Smith's Lambda: exact (erfc) or Walter et al. 2007's rational approximation.
+enum class SmithForm { exact, rational };
+enum class FresnelType { none, dielectric, conductor, schlick };
+/// Which cosine Schlick's formula sees. h_dot_wi is the microfacet (reciprocal) choice; the
+/// course notes' n_dot_wo ("V.N") makes f(wi, wo) != f(wo, wi).
+enum class SchlickCosine { h_dot_wi, n_dot_wo };
+enum class Denominator { four, pi };
+
+/// The compile-time tag of one table entry: visit() calls its function with Tag<value>{}.
+template <auto V>
+using Tag = std::integral_constant<decltype(V), V>;
+
+/// An interval of values: [lo, hi], or (lo, hi] when lo_open. Never contains NaN or +-Inf.
+struct Range {
+  double lo = 0, hi = 0;
+  bool lo_open = false;
+  std::string_view text;  ///< as error messages state it, e.g. "in [1e-4, 100]", "> 0"
+  constexpr bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && v <= hi && v < std::numeric_limits<double>::infinity();
+  }
+};
+
+/// Stands for "no upper limit" in a Range (finite, so that a Range is always a valid bound).
+inline constexpr double kNoLimit = 1e300;
+
+/// One parameter a term reads.
+struct ParamSpec {
+  std::string_view json;  ///< its key in the material JSON ("alpha", "eta", "k", "f0", ...)
+  Range valid;            ///< what the JSON reader, validate() and the shader sliders accept
+  /// What the fitter searches: finite, inside `valid`; narrower only where the fit needs it
+  /// (the reason is in `search_note`).
+  Range search;
+  std::string_view search_note;
+  /// Its slot in the fit's parameter vector (fit/include/brdfkit/fit/layout.hpp).
+  std::string_view fit_slot;
+};
+
+inline constexpr ParamSpec kKdParam{"kd",
+                                    {0, kNoLimit, false, ">= 0"},
+                                    {0, 10, false, "in [0, 10]"},
+                                    "an albedo of 10 is 10x brighter than white",
+                                    "kd"};
+inline constexpr ParamSpec kKsParam{"ks",
+                                    {0, kNoLimit, false, ">= 0"},
+                                    {0, 1e3, false, "in [0, 1000]"},
+                                    "ks scales D G F, which is not an albedo: 1e3 is a wide box",
+                                    "ks"};
+/// Smallest and largest alpha brdfkit accepts, everywhere (reader, fitter, sliders). Below 1e-4
+/// the lobe is narrower than the angular resolution of a float direction near the normal;
+/// above 100 every term is flat.
+inline constexpr ParamSpec kAlphaParam{"alpha",
+                                       {1e-4, 100, false, "in [1e-4, 100]"},
+                                       {1e-4, 100, false, "in [1e-4, 100]"},
+                                       "",
+                                       "log_alpha"};
+inline constexpr ParamSpec kDielectricEtaParam{
+    "eta",
+    {0, kNoLimit, true, "> 0"},
+    {1.0001, 10, false, "in [1.0001, 10]"},
+    "eta = 1 makes F = 0 and ks undetermined; eta < 1 (seen from inside) has total internal "
+    "reflection, which no reflectance measurement of a surface needs",
+    "fresnel_0"};
+inline constexpr ParamSpec kConductorEtaParam{
+    "eta",
+    {0, kNoLimit, true, "> 0"},
+    {0.01, 10, false, "in [0.01, 10]"},
+    "over 380-780 nm the n of every metal in data/nk is in [0.03, 3.3]",
+    "fresnel_0"};
+inline constexpr ParamSpec kConductorKParam{
+    "k",
+    {0, kNoLimit, false, ">= 0"},
+    {0, 20, false, "in [0, 20]"},
+    "over 380-780 nm the k of every metal in data/nk is below 8.5",
+    "fresnel_1"};
+inline constexpr ParamSpec kSchlickF0Param{
+    "f0", {0, 1, false, "in [0, 1]"}, {0, 1, false, "in [0, 1]"}, "", "fresnel_0"};
+
+/// Cost classes, for the scene's pruning and the benchmarks' grouping.
+enum class Cost { free, arithmetic, exp_sqrt, special };
+
+/// One entry of the table of terms.
+template <class E>
+struct Term {
+  E value;
+  std::string_view json;  ///< JSON spelling
+  std::string_view glsl;  ///< the GLSL twin (glsl/src/library.cpp); empty: inlined or none
+  Cost cost;
+  E cheaper;  ///< what the pruner may try in its place (itself: nothing cheaper)
+  std::array<const ParamSpec*, 2> params{};  ///< the parameters it reads (nullptr: none)
+  bool anisotropic = false;                  ///< distributions: takes alpha_x != alpha_y
+};
+
+template <class E>
+struct TermTable;
+
+template <>
+struct TermTable<Model> {
+  static constexpr std::string_view key = "model";
+  static constexpr std::array<Term<Model>, 2> entries{{
+      {Model::lambert, "lambert", "bk_lambert", Cost::free, Model::lambert, {&kKdParam}},
+      {Model::cook_torrance,
+       "cook_torrance",
+       "",
+       Cost::exp_sqrt,
+       Model::lambert,
+       {&kKdParam, &kKsParam}},
+  }};
+};
+
+template <>
+struct TermTable<Distribution> {
+  static constexpr std::string_view key = "distribution";
+  static constexpr std::array<Term<Distribution>, 2> entries{{
+      // Walter et al. 2007, eq. 25; anisotropic as in Heitz 2014, eq. 82 (beckmann.hpp)
+      {Distribution::beckmann,
+       "beckmann",
+       "bk_beckmann_d",
+       Cost::exp_sqrt,
+       Distribution::beckmann,
+       {&kAlphaParam},
+       true},
+      // the course notes' k exp(-(theta_h / alpha)^2) (gaussian.hpp)
+      {Distribution::gaussian,
+       "gaussian",
+       "bk_gaussian_d",
+       Cost::special,
+       Distribution::gaussian,
+       {&kAlphaParam},
+       false},
+  }};
+};
+
+template <>
+struct TermTable<Masking> {
+  static constexpr std::string_view key = "masking";
+  static constexpr std::array<Term<Masking>, 3> entries{{
+      {Masking::v_cavity, "v_cavity", "bk_v_cavity_g", Cost::arithmetic, Masking::v_cavity},
+      {Masking::smith_separable, "smith_separable", "bk_smith_g_separable", Cost::special,
+       Masking::smith_separable},
+      {Masking::smith_correlated, "smith_correlated", "bk_smith_g_correlated", Cost::special,
+       Masking::smith_correlated},
+  }};
+};
+
+template <>
+struct TermTable<SmithForm> {
+  static constexpr std::string_view key = "smith_form";
+  // the GLSL twin of a Smith masking is its "glsl" name + "_" + the form's
+  static constexpr std::array<Term<SmithForm>, 2> entries{{
+      {SmithForm::exact, "exact", "exact", Cost::special, SmithForm::rational},
+      {SmithForm::rational, "rational", "rational", Cost::arithmetic, SmithForm::rational},
+  }};
+};
+
+template <>
+struct TermTable<FresnelType> {
+  static constexpr std::string_view key = "fresnel.type";
+  static constexpr std::array<Term<FresnelType>, 4> entries{{
+      {FresnelType::none, "none", "", Cost::free, FresnelType::none},
+      {FresnelType::dielectric,
+       "dielectric",
+       "bk_fresnel_dielectric",
+       Cost::exp_sqrt,
+       FresnelType::schlick,
+       {&kDielectricEtaParam}},
+      {FresnelType::conductor,
+       "conductor",
+       "bk_fresnel_conductor",
+       Cost::special,
+       FresnelType::schlick,
+       {&kConductorEtaParam, &kConductorKParam}},
+      {FresnelType::schlick,
+       "schlick",
+       "bk_fresnel_schlick",
+       Cost::arithmetic,
+       FresnelType::schlick,
+       {&kSchlickF0Param}},
+  }};
+};
+
+template <>
+struct TermTable<SchlickCosine> {
+  static constexpr std::string_view key = "fresnel.cosine";
+  static constexpr std::array<Term<SchlickCosine>, 2> entries{{
+      {SchlickCosine::h_dot_wi, "h_dot_wi", "g.cos_d", Cost::free, SchlickCosine::h_dot_wi},
+      {SchlickCosine::n_dot_wo, "n_dot_wo", "g.cos_o", Cost::free, SchlickCosine::n_dot_wo},
+  }};
+};
+
+template <>
+struct TermTable<Denominator> {
+  static constexpr std::string_view key = "denominator";
+  static constexpr std::array<Term<Denominator>, 2> entries{{
+      {Denominator::four, "4", "", Cost::free, Denominator::four},
+      {Denominator::pi, "pi", "", Cost::free, Denominator::pi},
+  }};
+};
+
+namespace detail {
+template <class E>
+constexpr bool in_enum_order() {
+  for (std::size_t i = 0; i < TermTable<E>::entries.size(); ++i)
+    if (static_cast<std::size_t>(TermTable<E>::entries[i].value) != i) return false;
+  return true;
+}
+}  // namespace detail
+
+/// The table entry of v.
+template <class E>
+constexpr const Term<E>& term(E v) {
+  static_assert(detail::in_enum_order<E>(), "TermTable entries must follow the enum's order");
+  return TermTable<E>::entries[static_cast<std::size_t>(v)];
+}
+
+/// An enum with a table of terms.
+template <class E>
+concept TableTerm = requires {
+  TermTable<E>::entries;
+};
+
+/// v's JSON spelling.
+template <TableTerm E>
+std::string to_string(E v) {
+  return std::string(term(v).json);
+}
+
+/// The entry spelled s in JSON, if any.
+template <class E>
+constexpr std::optional<E> term_from_json(std::string_view s) {
+  for (const Term<E>& t : TermTable<E>::entries)
+    if (t.json == s) return t.value;
+  return std::nullopt;
+}
+
+/// Calls f(Tag<v>{}) for the entry v: f is instantiated once per entry of the table.
+template <class E, std::size_t I = 0, class F>
+decltype(auto) visit(E v, F&& f) {
+  constexpr auto& es = TermTable<E>::entries;
+  if constexpr (I + 1 == es.size()) {
+    return f(Tag<es[I].value>{});
+  } else {
+    if (v == es[I].value) return f(Tag<es[I].value>{});
+    return visit<E, I + 1>(v, static_cast<F&&>(f));
+  }
+}
+
+/// Every parameter of an analytic brdfkit material, templated on the scalar. An aggregate:
+/// the same struct drives scalar evaluation, the batch kernels, fitting and GLSL export.
+template <class T>
+struct MaterialParams {
+  Model model = Model::cook_torrance;
+  Distribution distribution = Distribution::beckmann;
+  Masking masking = Masking::smith_correlated;
+  SmithForm smith_form = SmithForm::exact;
+  FresnelType fresnel = FresnelType::dielectric;
+  SchlickCosine schlick_cosine = SchlickCosine::h_dot_wi;
+  Denominator denominator = Denominator::four;
+  T alpha_x = T(0.1);   ///< Beckmann RMS slope along +x; the Gaussian's m
+  T alpha_y = T(0.1);   ///< Beckmann RMS slope along +y; equal to alpha_x when isotropic
+  T gaussian_k = T(0);  ///< normalisation of the Gaussian D; set by update_derived()
+  Rgb<T> kd = Rgb<T>(T(0));
+  Rgb<T> ks = Rgb<T>(T(1));
+  Rgb<T> eta = Rgb<T>(T(1.5));  ///< dielectric or conductor index (relative to the outside)
+  Rgb<T> k = Rgb<T>(T(0));      ///< conductor extinction
+  Rgb<T> f0 = Rgb<T>(T(0.04));  ///< Schlick's reflectance at normal incidence
+
+  bool isotropic() const { return alpha_x == alpha_y; }
+
+  /// The colour a parameter spec names ("kd", "ks", "eta", "k", "f0"); nullptr for "alpha".
+  const Rgb<T>* colour(std::string_view json) const {
+    return json == "kd"    ? &kd
+           : json == "ks"  ? &ks
+           : json == "eta" ? &eta
+           : json == "k"   ? &k
+           : json == "f0"  ? &f0
+                           : nullptr;
+  }
+  Rgb<T>* colour(std::string_view json) {
+    return const_cast<Rgb<T>*>(static_cast<const MaterialParams&>(*this).colour(json));
+  }
+};
+
+/// The specular denominator's constant, 4 or pi (f = ks D G F / (c cos_i cos_o)), and its
+/// inverse (0.25 or 1/pi rounded once to T): the one place the two forms are spelled.
+template <class T>
+inline T denominator_constant(Denominator d) {
+  return d == Denominator::four ? T(4) : T(core::kPi);
+}
+template <class T>
+inline T inverse_denominator_constant(Denominator d) {
+  return d == Denominator::four ? T(0.25) : T(core::kInvPi);
+}
+
+/// The same material in another scalar type (double -> float for shaders, -> Jet for fits).
+template <class U, class T>
+inline MaterialParams<U> cast_params(const MaterialParams<T>& p) {
+  auto c = [](const Rgb<T>& v) { return Rgb<U>(U(v.x), U(v.y), U(v.z)); };
+  MaterialParams<U> q;
+  q.model = p.model;
+  q.distribution = p.distribution;
+  q.masking = p.masking;
+  q.smith_form = p.smith_form;
+  q.fresnel = p.fresnel;
+  q.schlick_cosine = p.schlick_cosine;
+  q.denominator = p.denominator;
+  q.alpha_x = U(p.alpha_x);
+  q.alpha_y = U(p.alpha_y);
+  q.gaussian_k = U(p.gaussian_k);
+  q.kd = c(p.kd);
+  q.ks = c(p.ks);
+  q.eta = c(p.eta);
+  q.k = c(p.k);
+  q.f0 = c(p.f0);
+  return q;
+}
+
+}  // namespace brdfkit

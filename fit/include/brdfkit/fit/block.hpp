@@ -1,0 +1,21 @@
+// The "fit" block that a fitted material carries (README.md, "The fit block"): where the data
+// came from, the options, every metric, the sigmas, the parameters at a bound and the starts.
+#pragma once
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "brdfkit/fit/fit.hpp"
+
+namespace brdfkit::fit {
+
+/// The block of fit result r of `templ` to `data`, read from `file` (named and hashed). The
+/// caller adds what it checked beyond the fit (the CLI's "energy_check").
+nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
+                         const measured::Table& data, const std::filesystem::path& file);
+
+/// Samples of `data` outside the sRGB gamut (a negative channel after colour conversion).
+std::size_t out_of_gamut_samples(const measured::Table& data);
+
+}  // namespace brdfkit::fit

@@ -1,0 +1,91 @@
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "brdfkit/core/parallel.hpp"
+#include "brdfkit/fit/residual.hpp"
+
+namespace brdfkit::fit {
+
+// 1-sigma of the free parameters from the cluster-robust sandwich covariance at the optimum,
+//   V = A^-1 B A^-1,  A = J^T J,  B = sum over samples i of g_i g_i^T,  g_i = J_i^T e_i,
+// J_i (3 x p) and r_i the rows of sample i's three channels, which share the measurement's
+// noise (a cluster), and e_i its residuals corrected for leverage: e_i = (I - H_ii)^-1 r_i with
+// H_ii = J_i A^-1 J_i^T (CR3, Bell and McCaffrey 2002; the jackknife form of the sandwich).
+// Plain residuals (e_i = r_i, "CR0") are too small where a few samples carry a parameter (the
+// specular peak of a sparse goniometric grid holds alpha, ks and eta): the fit pulls those
+// residuals toward the data by their leverage. On 60 re-measurements of an ASTM-like grid
+// CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
+// A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian);
+// the Jacobian is evaluated twice, once for A and once for B.
+nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
+                              const std::vector<Prepared>& all, const std::vector<double>& x,
+                              const FitOptions& o) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+  const std::vector<bool> free = free_parameters(structure);
+  std::vector<int> fi;
+  for (int i = 0; i < kParams; ++i)
+    if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
+  const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
+  const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+  const std::size_t nblocks = (all.size() + bs - 1) / bs;
+  const int parts = resolved_threads(o);
+  // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
+  auto accumulate = [&](auto&& fn) {
+    std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
+    core::parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
+      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
+      const double* params[] = {x.data()};
+      double* jacs[] = {jac.data()};
+      Eigen::Matrix<double, 3, Eigen::Dynamic> ji(3, nf);
+      Eigen::Vector3d ri;
+      for (std::size_t blk = b0; blk < b1; ++blk) {
+        const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
+        std::unique_ptr<ceres::CostFunction> cf(
+            make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
+        cf->Evaluate(params, r.data(), jacs);
+        for (std::size_t smp = 0; smp < n; ++smp) {
+          for (int c = 0; c < 3; ++c) {
+            const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
+            ri[c] = r[row];
+            for (Eigen::Index u = 0; u < nf; ++u)
+              ji(c, u) =
+                  jac[row * kParams + static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
+          }
+          fn(ji, ri, part[static_cast<std::size_t>(p)]);
+        }
+      }
+    });
+    Mat sum = Mat::Zero(nf, nf);
+    for (const Mat& m : part) sum += m;
+    return sum;
+  };
+  const Mat a = accumulate(
+      [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+  const Eigen::FullPivLU<Mat> lu(a);
+  if (!lu.isInvertible())
+    return {{"error",
+             "J^T J is singular at the optimum: some parameter is not determined by the data"}};
+  const Mat ainv = lu.inverse();
+  const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
+    const Eigen::Matrix3d h = ji * ainv * ji.transpose();
+    const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
+    const Eigen::VectorXd g = ji.transpose() * e;
+    acc.noalias() += g * g.transpose();
+  });
+  if (!b.allFinite())  // leverage 1: without one sample, some parameter is not determined at all
+    return {
+        {"error", "a single sample determines a parameter (leverage 1): its sigma is not defined"}};
+  const Mat v = ainv * b * ainv;
+  nlohmann::json sigma;
+  const auto& names = parameter_names();
+  for (Eigen::Index u = 0; u < nf; ++u)
+    sigma[names[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])]] =
+        std::sqrt(std::max(0.0, v(u, u)));
+  return sigma;
+}
+
+}  // namespace brdfkit::fit
