@@ -49,38 +49,51 @@ BK_INLINE void tile_geometry(In<T> in, T* BK_R hx, T* BK_R hy, T* BK_R hz, T* BK
 }
 
 // Each term's loop is the table entry's own body (cook_torrance.hpp), chosen once per tile by
-// visit() (model.hpp), so inside the loop every choice is a compile-time tag. The material is
-// copied to a local: the loops' stores cannot alias it, and its parameters stay in registers.
+// visit() (model.hpp), so inside the loop every choice is a compile-time tag and the body's
+// parameters (a Lobe, or eta, k, f0) are loop-invariant values. The loops are functions of their
+// own, with __restrict arrays: in the body of visit()'s lambda, captured pointers lose
+// __restrict.
+template <class T, class DTag>
+BK_INLINE void tile_d_loop(DTag dist, const Lobe<T> l, const T* BK_R hx, const T* BK_R hy,
+                           const T* BK_R hz, T* BK_R d, std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j) d[j] = d_term(dist, l, Vec3<T>(hx[j], hy[j], hz[j]));
+}
 template <class T>
-BK_INLINE void tile_d(const MaterialParams<T>& pm, const T* BK_R hx, const T* BK_R hy,
+BK_INLINE void tile_d(const MaterialParams<T>& p, const T* BK_R hx, const T* BK_R hy,
                       const T* BK_R hz, T* BK_R d, std::size_t n) {
-  const MaterialParams<T> p = pm;
-  visit(p.distribution, [&](auto dist) {
-    for (std::size_t j = 0; j < n; ++j) d[j] = d_term(dist, p, Vec3<T>(hx[j], hy[j], hz[j]));
-  });
+  visit(p.distribution,
+        [&](auto dist) BRDFKIT_INLINE_LAMBDA { tile_d_loop(dist, lobe_of(p), hx, hy, hz, d, n); });
 }
 
+template <class T, class MTag, class DTag, class STag>
+BK_INLINE void tile_g_loop(MTag m, DTag dist, STag form, const Lobe<T> l, In<T> in,
+                           const T* BK_R hx, const T* BK_R hy, const T* BK_R hz, T* BK_R g,
+                           std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
+    g[j] = g_term(m, dist, form, l, wi, wo, Vec3<T>(hx[j], hy[j], hz[j]));
+  }
+}
 template <class T>
-BK_INLINE void tile_g(const MaterialParams<T>& pm, In<T> in, const Tile<T>& t, T* BK_R g,
+BK_INLINE void tile_g(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R g,
                       std::size_t n) {
-  const MaterialParams<T> p = pm;
-  const T *BK_R hx = t.hx, *BK_R hy = t.hy, *BK_R hz = t.hz;
-  visit_masking(p, [&](auto m, auto dist, auto form) {
-    for (std::size_t j = 0; j < n; ++j) {
-      const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
-      g[j] = g_term(m, dist, form, p, wi, wo, Vec3<T>(hx[j], hy[j], hz[j]));
-    }
+  visit_masking(p, [&](auto m, auto dist, auto form) BRDFKIT_INLINE_LAMBDA {
+    tile_g_loop(m, dist, form, lobe_of(p), in, t.hx, t.hy, t.hz, g, n);
   });
 }
 
 // channel c of the Fresnel term, at the cosine the material's entry reads (cosine[j])
+template <class T, class FTag>
+BK_INLINE void tile_f_loop(FTag f, T eta, T k, T f0, const T* BK_R cosine, T* BK_R out,
+                           std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j)
+    out[j] = f_term(f, eta, k, f0, SchlickCosine::h_dot_wi, cosine[j], cosine[j]);
+}
 template <class T>
-BK_INLINE void tile_f_channel(const MaterialParams<T>& pm, const T* BK_R cosine, T* BK_R out, int c,
+BK_INLINE void tile_f_channel(const MaterialParams<T>& p, const T* BK_R cosine, T* BK_R out, int c,
                               std::size_t n) {
-  const MaterialParams<T> p = pm;
-  const T eta = p.eta[c], k = p.k[c], f0 = p.f0[c];
-  visit(p.fresnel, [&](auto f) {
-    for (std::size_t j = 0; j < n; ++j) out[j] = f_term(f, p, eta, k, f0, cosine[j], cosine[j]);
+  visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
+    tile_f_loop(f, p.eta[c], p.k[c], p.f0[c], cosine, out, n);
   });
 }
 
@@ -133,9 +146,10 @@ BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r,
     const BeckmannVCavity<T> bv = beckmann_v_cavity(wi, wo, iax, iay);
     const T spec = bv.d * bv.g * bv.inv_cos;
     const T c = NDotWo ? wo.z : bv.cos_d;
-    const T fr = f_term(Tag<F>{}, p, e0, k0, f00, c, c),
-            fg = f_term(Tag<F>{}, p, e1, k1, f01, c, c),
-            fb = f_term(Tag<F>{}, p, e2, k2, f02, c, c);
+    constexpr SchlickCosine at_c = SchlickCosine::h_dot_wi;  // c is already the right cosine
+    const T fr = f_term(Tag<F>{}, e0, k0, f00, at_c, c, c),
+            fg = f_term(Tag<F>{}, e1, k1, f01, at_c, c, c),
+            fb = f_term(Tag<F>{}, e2, k2, f02, at_c, c, c);
     const T diff = bv.valid ? T(1) : T(0);
     r[j] = kdr * diff + ksr * fr * spec;
     g[j] = kdg * diff + ksg * fg * spec;
@@ -277,7 +291,7 @@ BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r,
 #endif
   const bool n_dot_wo =
       p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo;
-  visit(p.fresnel, [&](auto f) {
+  visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
     if (n_dot_wo)
       beckmann_vcavity<T, decltype(f)::value, true>(p, in, r, g, b, n);
     else

@@ -30,22 +30,34 @@ inline void update_derived(MaterialParams<T>& p) {
 }
 
 // The C++ body of each table entry (model.hpp), as an overload on its tag: visit() picks it.
+// A body receives only the parameters it reads (a Lobe for the microfacet terms; eta, k, f0 for
+// Fresnel), never the whole material: in the batch evaluator's loops they stay in registers.
+
+/// The microfacet parameters the D, Lambda and G bodies read.
+template <class T>
+struct Lobe {
+  T alpha_x, alpha_y;
+  T gaussian_k;  ///< the Gaussian D's normalisation (update_derived)
+};
+template <class T>
+inline Lobe<T> lobe_of(const MaterialParams<T>& p) {
+  return {p.alpha_x, p.alpha_y, p.gaussian_k};
+}
 
 template <class T>
-inline T d_term(Tag<Distribution::beckmann>, const MaterialParams<T>& p, const Vec3<T>& h) {
-  return beckmann_d(h, p.alpha_x, p.alpha_y);
+inline T d_term(Tag<Distribution::beckmann>, const Lobe<T>& l, const Vec3<T>& h) {
+  return beckmann_d(h, l.alpha_x, l.alpha_y);
 }
 template <class T>
-inline T d_term(Tag<Distribution::gaussian>, const MaterialParams<T>& p, const Vec3<T>& h) {
-  return gaussian_d(h, p.alpha_x, p.gaussian_k);
+inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
+  return gaussian_d(h, l.alpha_x, l.gaussian_k);
 }
 
-/// Smith's Lambda of the material's distribution in the material's Smith form. The Gaussian D
-/// has no closed-form Lambda: it uses Beckmann's, an approximation (the white-furnace check
-/// measures how good).
+/// Smith's Lambda of the distribution in the Smith form. The Gaussian D has no closed-form
+/// Lambda: it uses Beckmann's, an approximation (the white-furnace check measures how good).
 template <class T, Distribution D, SmithForm S>
-inline T lambda_term(Tag<D>, Tag<S>, const MaterialParams<T>& p, const Vec3<T>& w) {
-  const T a = beckmann_smith_a(w, p.alpha_x, p.alpha_y);
+inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  const T a = beckmann_smith_a(w, l.alpha_x, l.alpha_y);
   if constexpr (S == SmithForm::exact)
     return beckmann_lambda_exact_a(a);
   else
@@ -56,99 +68,113 @@ inline T lambda_term(Tag<D>, Tag<S>, const MaterialParams<T>& p, const Vec3<T>& 
 // g_term, on the tags of the masking, the distribution and the Smith form (the V-cavity
 // ignores the last two).
 template <class T, Distribution D, SmithForm S>
-inline T g1_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const MaterialParams<T>&, const Vec3<T>& w,
+inline T g1_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& w,
                  const Vec3<T>& h) {
   return v_cavity_g1(w, h);
 }
 /// Smith G1 from the distribution's Lambda, for both Smith forms of G.
 /// (The V-cavity overload above is the more specialised one: partial ordering picks it.)
 template <class T, Masking M, Distribution D, SmithForm S>
-inline T g1_term(Tag<M>, Tag<D> d, Tag<S> s, const MaterialParams<T>& p, const Vec3<T>& w,
-                 const Vec3<T>& h) {
+inline T g1_term(Tag<M>, Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w, const Vec3<T>& h) {
   static_assert(M == Masking::smith_separable || M == Masking::smith_correlated);
-  return smith_g1_of(w, h, lambda_term(d, s, p, w));
+  return smith_g1_of(w, h, lambda_term(d, s, l, w));
 }
 
 template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const MaterialParams<T>&, const Vec3<T>& wi,
+inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& wi,
                 const Vec3<T>& wo, const Vec3<T>& h) {
   return v_cavity_g(wi, wo, h);
 }
 template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const MaterialParams<T>& p,
+inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  return g1_term(m, d, s, p, wi, h) * g1_term(m, d, s, p, wo, h);
+  return g1_term(m, d, s, l, wi, h) * g1_term(m, d, s, l, wo, h);
 }
 template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const MaterialParams<T>& p,
+inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, p, wi) + lambda_term(d, s, p, wo));
+  return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, l, wi) + lambda_term(d, s, l, wo));
 }
 
 /// f(tags...) with the tags of the material's masking, distribution and Smith form.
 template <class T, class F>
-inline decltype(auto) visit_masking(const MaterialParams<T>& p, F&& f) {
-  return visit(p.masking, [&](auto m) {
-    return visit(p.distribution,
-                 [&](auto d) { return visit(p.smith_form, [&](auto s) { return f(m, d, s); }); });
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline decltype(auto)
+visit_masking(const MaterialParams<T>& p, F&& f) {
+  return visit(p.masking, [&](auto m) BRDFKIT_INLINE_LAMBDA {
+    // the V-cavity reads neither D nor the Smith form: one instantiation, not one per pair
+    if constexpr (decltype(m)::value == Masking::v_cavity)
+      return f(m, Tag<Distribution::beckmann>{}, Tag<SmithForm::exact>{});
+    else
+      return visit(p.distribution, [&](auto d) BRDFKIT_INLINE_LAMBDA {
+        return visit(p.smith_form, [&](auto s) BRDFKIT_INLINE_LAMBDA { return f(m, d, s); });
+      });
   });
 }
 
-/// The Fresnel term of each entry, for one channel (C = T, colour component c) or all three
-/// (C = Rgb<T>, written with the Rgb overloads so that Schlick's (1 - c)^5 is computed once).
-/// cos_d = wi.h; cos_o = n.wo (only the notes' Schlick uses it).
+/// The Fresnel term of each entry, for one channel (C = T) or all three (C = Rgb<T>, written
+/// with the Rgb overloads so that Schlick's (1 - c)^5 is computed once). cos_d = wi.h; cos_o =
+/// n.wo, which only the notes' Schlick (n_dot_wo) reads.
 template <class T, class C>
-inline C f_term(Tag<FresnelType::none>, const MaterialParams<T>&, const C&, const C&, const C&, T,
-                T) {
+inline C f_term(Tag<FresnelType::none>, const C&, const C&, const C&, SchlickCosine, T, T) {
   return C(T(1));
 }
 template <class T, class C>
-inline C f_term(Tag<FresnelType::dielectric>, const MaterialParams<T>&, const C& eta, const C&,
-                const C&, T cos_d, T) {
+inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, const C&, SchlickCosine,
+                T cos_d, T) {
   return fresnel_dielectric(cos_d, eta);
 }
 template <class T, class C>
-inline C f_term(Tag<FresnelType::conductor>, const MaterialParams<T>&, const C& eta, const C& k,
-                const C&, T cos_d, T) {
+inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, const C&, SchlickCosine,
+                T cos_d, T) {
   return fresnel_conductor(cos_d, eta, k);
 }
 template <class T, class C>
-inline C f_term(Tag<FresnelType::schlick>, const MaterialParams<T>& p, const C&, const C&,
-                const C& f0, T cos_d, T cos_o) {
-  return fresnel_schlick(p.schlick_cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
+inline C f_term(Tag<FresnelType::schlick>, const C&, const C&, const C& f0, SchlickCosine cosine,
+                T cos_d, T cos_o) {
+  return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
 }
 
 /// The microfacet distribution the material selects.
 template <class T>
 inline T microfacet_d(const MaterialParams<T>& p, const Vec3<T>& h) {
-  return visit(p.distribution, [&](auto d) { return d_term(d, p, h); });
+  return visit(p.distribution,
+               [&](auto d) BRDFKIT_INLINE_LAMBDA { return d_term(d, lobe_of(p), h); });
 }
 
 /// Masking of one direction, consistent with microfacet_g (used by the white furnace).
 template <class T>
 inline T microfacet_g1(const MaterialParams<T>& p, const Vec3<T>& w, const Vec3<T>& h) {
-  return visit_masking(p, [&](auto m, auto d, auto s) { return g1_term(m, d, s, p, w, h); });
+  return visit_masking(p, [&](auto m, auto d, auto s)
+                              BRDFKIT_INLINE_LAMBDA { return g1_term(m, d, s, lobe_of(p), w, h); });
 }
 
 /// The shadowing-masking term the material selects.
 template <class T>
 inline T microfacet_g(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo,
                       const Vec3<T>& h) {
-  return visit_masking(p, [&](auto m, auto d, auto s) { return g_term(m, d, s, p, wi, wo, h); });
+  return visit_masking(p, [&](auto m, auto d, auto s) BRDFKIT_INLINE_LAMBDA {
+    return g_term(m, d, s, lobe_of(p), wi, wo, h);
+  });
 }
 
 /// The Fresnel term of channel c (0, 1, 2). The fitter, whose channels share the Fresnel
 /// parameters, evaluates channel 0 only.
 template <class T>
 inline T fresnel_channel(const MaterialParams<T>& p, int c, T cos_d, T cos_o) {
-  return visit(p.fresnel,
-               [&](auto f) { return f_term(f, p, p.eta[c], p.k[c], p.f0[c], cos_d, cos_o); });
+  return visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
+    return f_term(f, p.eta[c], p.k[c], p.f0[c], p.schlick_cosine, cos_d, cos_o);
+  });
 }
 
 /// The Fresnel term, all channels.
 template <class T>
 inline Rgb<T> fresnel_term(const MaterialParams<T>& p, T cos_d, T cos_o) {
-  return visit(p.fresnel, [&](auto f) { return f_term(f, p, p.eta, p.k, p.f0, cos_d, cos_o); });
+  return visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
+    return f_term(f, p.eta, p.k, p.f0, p.schlick_cosine, cos_d, cos_o);
+  });
 }
 
 /// Every term of one evaluation, for inspection (`brdfkit eval`) and tests.

@@ -261,8 +261,20 @@ constexpr std::optional<E> term_from_json(std::string_view s) {
 }
 
 /// Calls f(Tag<v>{}) for the entry v: f is instantiated once per entry of the table.
+/// Always inlined, and so should f be where it holds a hot loop (BRDFKIT_INLINE_LAMBDA): in a
+/// function compiled for several targets (target_clones), a call that is not inlined runs the
+/// baseline target's code (the batch evaluator's loops were 4-5x slower through one).
+#if defined(__GNUC__)
+#define BRDFKIT_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define BRDFKIT_INLINE_LAMBDA
+#endif
 template <class E, std::size_t I = 0, class F>
-decltype(auto) visit(E v, F&& f) {
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
+inline decltype(auto)
+visit(E v, F&& f) {
   constexpr auto& es = TermTable<E>::entries;
   if constexpr (I + 1 == es.size()) {
     return f(Tag<es[I].value>{});
