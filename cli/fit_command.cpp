@@ -88,7 +88,8 @@ void register_fit(CLI::App& app, int& exit_code) {
       "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
   cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")
       ->required();
-  cmd->add_option("--model", a->model, "template: lambert | cook-torrance | a material JSON file")
+  cmd->add_option("--model", a->model,
+                  "template: lambert | cook-torrance | ggx | a material JSON file")
       ->capture_default_str();
   cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")
       ->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))
@@ -157,9 +158,12 @@ void register_fit(CLI::App& app, int& exit_code) {
     } catch (const std::invalid_argument& e) {
       throw core::InputError(a->data, "", e.what());
     }
-    if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit")
+    if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit" ||
+        templ.name == "ggx_fit")
       r.material.name = data_path.stem().string() + "_" +
-                        (templ.params.model == Model::lambert ? "lambert" : "cook_torrance");
+                        (templ.params.model == Model::lambert ? "lambert"
+                         : templ.name == "ggx_fit"            ? "ggx"
+                                                              : "cook_torrance");
     // energy check of the fitted material
     const AnalyticBrdf fitted(r.material);
     montecarlo::CheckOptions co;

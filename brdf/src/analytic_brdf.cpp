@@ -3,6 +3,50 @@
 #include <algorithm>
 
 namespace brdfkit {
+namespace {
+
+// The samplers of each distribution entry (model.hpp) and their pdfs per solid angle of h,
+// overloads on its tag. The Gaussian has no visible-normal sampler: asked for one, it uses
+// Beckmann's (a proposal whose pdf is its own, so the estimates stay unbiased).
+Vec3<double> sample_d(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
+                      const Vec2<double>& u) {
+  return sample_beckmann_d(u, p.alpha_x, p.alpha_y);
+}
+Vec3<double> sample_d(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
+                      const Vec2<double>& u) {
+  return sample_gaussian_d(u, p.alpha_x);
+}
+Vec3<double> sample_d(Tag<Distribution::ggx>, const MaterialParams<double>& p,
+                      const Vec2<double>& u) {
+  return sample_ggx_d(u, p.alpha_x, p.alpha_y);
+}
+double d_pdf(Tag<Distribution::beckmann>, const MaterialParams<double>& p, const Vec3<double>& h) {
+  return beckmann_d_sampling_pdf(h, p.alpha_x, p.alpha_y);
+}
+double d_pdf(Tag<Distribution::gaussian>, const MaterialParams<double>& p, const Vec3<double>& h) {
+  return gaussian_d_sampling_pdf(h, p.alpha_x);
+}
+double d_pdf(Tag<Distribution::ggx>, const MaterialParams<double>& p, const Vec3<double>& h) {
+  return ggx_d_sampling_pdf(h, p.alpha_x, p.alpha_y);
+}
+template <Distribution D>
+Vec3<double> sample_visible(Tag<D>, const MaterialParams<double>& p, const Vec3<double>& wo,
+                            const Vec2<double>& u) {
+  if constexpr (D == Distribution::ggx)
+    return sample_ggx_visible(wo, u, p.alpha_x, p.alpha_y);
+  else
+    return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
+}
+template <Distribution D>
+double visible_pdf(Tag<D>, const MaterialParams<double>& p, const Vec3<double>& wo,
+                   const Vec3<double>& h) {
+  if constexpr (D == Distribution::ggx)
+    return ggx_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
+  else
+    return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
+}
+
+}  // namespace
 
 std::string to_string(SpecularSampling s) {
   switch (s) {
@@ -51,7 +95,10 @@ double AnalyticBrdf::width() const {
 
 double AnalyticBrdf::g1_tolerance() const {
   const MaterialParams<double>& p = material_.params;
-  return p.masking != Masking::v_cavity && p.smith_form == SmithForm::rational ? 0.0035 : 0.0;
+  return p.masking != Masking::v_cavity && p.smith_form == SmithForm::rational &&
+                 term(p.distribution).rational_lambda
+             ? 0.0035
+             : 0.0;
 }
 
 Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& wo) const {
@@ -85,15 +132,11 @@ double AnalyticBrdf::specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi
   const HalfVector<double> g = half_vector(wi, wo);
   const double wo_h = wo.x * g.h.x + wo.y * g.h.y + wo.z * g.h.z;
   if (wo_h <= 0) return 0;
-  if (sampling_ == SpecularSampling::d && p.distribution == Distribution::gaussian)
-    return gaussian_d_sampling_pdf(g.h, p.alpha_x) / (4.0 * wo_h);
-  const double dh = beckmann_d(g.h, p.alpha_x, p.alpha_y);
-  if (sampling_ == SpecularSampling::visible) {
-    // density of h is G1(wo, h) (wo.h) D(h) / wo.z; the reflection Jacobian is 1 / (4 wo.h)
-    const double g1 = smith_g1(wo, g.h, p.alpha_x, p.alpha_y, SmithForm::exact);
-    return g1 * dh / (4.0 * wo.z);
-  }
-  return dh * g.h.z / (4.0 * wo_h);
+  // h's density, times the reflection map's Jacobian 1 / (4 wo.h)
+  const double ph = visit(p.distribution, [&](auto d) {
+    return sampling_ == SpecularSampling::visible ? visible_pdf(d, p, wo, g.h) : d_pdf(d, p, g.h);
+  });
+  return ph / (4.0 * wo_h);
 }
 
 BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in) const {
@@ -103,11 +146,10 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
   const MaterialParams<double>& p = material_.params;
   if (u.x < p_spec_) {
     u.x = std::min(u.x / p_spec_, std::nextafter(1.0, 0.0));
-    const Vec3<double> h = sampling_ == SpecularSampling::visible
-                               ? sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y)
-                           : p.distribution == Distribution::gaussian
-                               ? sample_gaussian_d(u, p.alpha_x)
-                               : sample_beckmann_d(u, p.alpha_x, p.alpha_y);
+    const Vec3<double> h = visit(p.distribution, [&](auto d) {
+      return sampling_ == SpecularSampling::visible ? sample_visible(d, p, wo, u)
+                                                    : sample_d(d, p, u);
+    });
     s.wi = reflect_about(wo, h);
   } else {
     u.x = p_spec_ > 0 ? std::min((u.x - p_spec_) / (1 - p_spec_), std::nextafter(1.0, 0.0)) : u.x;

@@ -61,6 +61,9 @@ std::vector<const ParamSpec*> active_params(const MaterialParams<double>& p) {
 
 void validate(const MaterialParams<double>& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (p.model == Model::cook_torrance && p.masking != Masking::v_cavity &&
+      p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
+    bad("the " + to_string(p.distribution) + " distribution has no rational Smith form");
   for (const ParamSpec* s : active_params(p)) {
     const std::string name(s->json), range(s->valid.text);
     if (s == &kAlphaParam) {
@@ -137,6 +140,10 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
     if (p.masking == Masking::v_cavity)
       r.fail("smith_form", "only meaningful with a Smith masking");
     p.smith_form = read_term<SmithForm>(r, "smith_form");
+    if (p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
+      r.fail("smith_form", "the " + to_string(p.distribution) +
+                               " distribution's Lambda is exact and closed-form: \"rational\" "
+                               "is Walter et al.'s approximation of Beckmann's");
   }
 
   {

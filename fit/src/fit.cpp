@@ -345,10 +345,11 @@ Material default_template(const std::string& name) {
     m.params.ks = Rgb<double>(0);
     return m;
   }
-  if (name == "cook-torrance" || name == "cook_torrance") {
-    m.name = "cook_torrance_fit";
+  const bool ggx = name == "ggx";
+  if (name == "cook-torrance" || name == "cook_torrance" || ggx) {
+    m.name = ggx ? "ggx_fit" : "cook_torrance_fit";
     m.params.model = Model::cook_torrance;
-    m.params.distribution = Distribution::beckmann;
+    m.params.distribution = ggx ? Distribution::ggx : Distribution::beckmann;
     m.params.masking = Masking::smith_correlated;
     m.params.fresnel = FresnelType::dielectric;
     m.params.eta = Rgb<double>(1.5);
@@ -358,7 +359,7 @@ Material default_template(const std::string& name) {
     return m;
   }
   throw std::invalid_argument("unknown model template \"" + name +
-                              "\" (lambert | cook-torrance | a material JSON file)");
+                              "\" (lambert | cook-torrance | ggx | a material JSON file)");
 }
 
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {

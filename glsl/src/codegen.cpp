@@ -146,6 +146,30 @@ float bk_beckmann_lambda_exact_a(float a) {
   return tiny ? 0.0 : max(l, 0.0);
 }
 )"}},
+      {"bk_ggx_d",
+       {{},
+        R"(// brdfkit::ggx_d (brdf/ggx.hpp), Walter et al. 2007, eq. 33; Heitz 2014, eq. 85 (anisotropic)
+float bk_ggx_d(vec3 h, float alpha_x, float alpha_y) {
+  float iax = 1.0 / alpha_x;
+  float iay = 1.0 / alpha_y;
+  float s = (h.x * iax) * (h.x * iax) + (h.y * iay) * (h.y * iay) + h.z * h.z;
+  bool up = h.z > 0.0;
+  float su = up ? s : 1.0;
+  float d = (0.318309886 * iax * iay) / (su * su);
+  return up ? d : 0.0;
+}
+)"}},
+      {"bk_ggx_lambda",
+       {{},
+        R"(// brdfkit::ggx_lambda (brdf/ggx.hpp), Heitz 2014, eq. 86, as t / (2 (1 + sqrt(1 + t)))
+float bk_ggx_lambda(vec3 w, float alpha_x, float alpha_y) {
+  float s2 = (alpha_x * w.x) * (alpha_x * w.x) + (alpha_y * w.y) * (alpha_y * w.y);
+  bool above = w.z > 0.0;
+  float t = s2 / (above ? max(w.z * w.z, 1.17549435e-38) : 1.0);
+  float l = t / (2.0 * (1.0 + sqrt(1.0 + t)));
+  return above ? l : 3.4028235e38;
+}
+)"}},
       {"bk_beckmann_lambda_rational_a",
        {{},
         R"(// brdfkit::beckmann_lambda_rational_a (brdf/beckmann.hpp), Walter et al. 2007, eq. 27
@@ -163,6 +187,11 @@ float bk_beckmann_lambda_rational_a(float a) {
 // Smith functions, generated per form (the C++ takes the form as an argument).
 Snippet smith_snippet(const std::string& name, const std::string& form) {
   const std::string lam = "bk_beckmann_lambda_" + form + "_a";
+  if (name == "bk_smith_lambda_ggx")  // GGX's exact Lambda (one form)
+    return {
+        {"bk_ggx_lambda"},
+        "// brdfkit::ggx_lambda (brdf/ggx.hpp) as a Smith Lambda\nfloat bk_smith_lambda_ggx(vec3 "
+        "w, float alpha_x, float alpha_y) {\n  return bk_ggx_lambda(w, alpha_x, alpha_y);\n}\n"};
   if (name == "bk_smith_lambda_" + form)
     return {{"bk_beckmann_smith_a", lam},
             "// brdfkit::smith_lambda (brdf/smith.hpp), " + form + " form\nfloat bk_smith_lambda_" +
@@ -324,7 +353,7 @@ Snippet find_snippet(const std::string& name) {
   if (name == "bk_gaussian_d_norm") return gaussian_norm_snippet();
   if (auto it = snippets().find(name); it != snippets().end()) return it->second;
   if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
-  for (const std::string form : {"exact", "rational"})
+  for (const std::string form : {"exact", "rational", "ggx"})
     for (const std::string base :
          {"bk_smith_lambda_", "bk_smith_g1_", "bk_smith_g_separable_", "bk_smith_g_correlated_"})
       if (name == base + form) return smith_snippet(name, form);
@@ -358,7 +387,9 @@ std::string d_function(const MaterialParams<double>& p) {
 }
 std::string g_function(const MaterialParams<double>& p) {
   const std::string name(term(p.masking).glsl);
-  return p.masking == Masking::v_cavity ? name : name + "_" + form_name(p.smith_form);
+  if (p.masking == Masking::v_cavity) return name;
+  // GGX's Lambda has one (exact) form, named after the distribution
+  return name + "_" + (term(p.distribution).rational_lambda ? form_name(p.smith_form) : "ggx");
 }
 std::string f_function(const MaterialParams<double>& p) {
   return std::string(term(p.fresnel).glsl);
@@ -436,10 +467,11 @@ std::string material_body(const Material& m, const std::string& fn, const Params
     return o.str();
   }
   o << "  bk_half_vector_t g = bk_half_vector(wi, wo);\n  if (!g.valid) return vec3(0.0);\n";
-  if (p.distribution == Distribution::beckmann)
-    o << "  float D = bk_beckmann_d(g.h, " << q.alpha_x() << ", " << q.alpha_y() << ");\n";
-  else
+  if (p.distribution == Distribution::gaussian)
     o << "  float D = bk_gaussian_d(g.h, " << q.alpha_x() << ", " << q.gaussian_k() << ");\n";
+  else
+    o << "  float D = " << d_function(p) << "(g.h, " << q.alpha_x() << ", " << q.alpha_y()
+      << ");\n";
   if (p.masking == Masking::v_cavity)
     o << "  float G = bk_v_cavity_g(wi, wo, g.h);\n";
   else

@@ -236,7 +236,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
                     " Fresnel -> Schlick (f0 = F(0 degrees))",
                 next);
       }
-      if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form) {
+      if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form &&
+          term(p.distribution).rational_lambda) {
         Material next = current;
         next.params.smith_form = term(p.smith_form).cheaper;
         attempt("exact Smith Lambda (erfc) -> Walter's rational G1", next);

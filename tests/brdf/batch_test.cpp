@@ -15,13 +15,20 @@ namespace {
 
 using namespace brdfkit;
 
-MaterialParams<double> variant(int i) {
+// Variants 0-191: every combination with Beckmann or the Gaussian; 192-383: the same with GGX
+// (whose Lambda has only the exact form).
+constexpr int kVariants = 384;
+MaterialParams<double> variant(int v) {
+  const bool ggx = v >= 192;
+  const int i = v % 192;
   MaterialParams<double> p;
   p.kd = {0.2, 0.3, 0.1};
   p.ks = {0.9, 0.8, 1.0};
-  p.distribution = i % 2 ? Distribution::gaussian : Distribution::beckmann;
+  p.distribution = ggx     ? Distribution::ggx
+                   : i % 2 ? Distribution::gaussian
+                           : Distribution::beckmann;
   p.masking = static_cast<Masking>((i / 2) % 3);
-  p.smith_form = (i / 6) % 2 ? SmithForm::rational : SmithForm::exact;
+  p.smith_form = (i / 6) % 2 && !ggx ? SmithForm::rational : SmithForm::exact;
   p.fresnel = static_cast<FresnelType>((i / 12) % 4);
   p.schlick_cosine = (i / 48) % 2 ? SchlickCosine::n_dot_wo : SchlickCosine::h_dot_wi;
   p.denominator = (i / 96) % 2 ? Denominator::pi : Denominator::four;
@@ -29,7 +36,7 @@ MaterialParams<double> variant(int i) {
   if (p.fresnel == FresnelType::conductor) p.eta = {0.2, 0.43, 1.33}, p.k = {3.2, 2.46, 1.87};
   p.f0 = {0.04, 0.5, 0.9};
   p.alpha_x = 0.25;
-  p.alpha_y = p.distribution == Distribution::beckmann && i % 3 == 0 ? 0.1 : 0.25;
+  p.alpha_y = p.distribution != Distribution::gaussian && i % 3 == 0 ? 0.1 : 0.25;
   update_derived(p);
   return p;
 }
@@ -61,7 +68,7 @@ Pairs random_pairs(std::size_t n) {
 TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
   const std::size_t n = 1000;  // not a multiple of the tile size
   Pairs in = random_pairs(n);
-  for (int i = 0; i < 192; ++i) {
+  for (int i = 0; i < kVariants; ++i) {
     const MaterialParams<double> pd = variant(i);
     const MaterialParams<float> pf = cast_params<float>(pd);
     std::vector<double> rd(n), gd(n), bd(n);
@@ -117,7 +124,7 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
         }
   const std::size_t n = c[0].size();
   for (double alpha : {1e-4, 0.01, 0.3, 1.0, 10.0})
-    for (int i = 0; i < 192; ++i) {
+    for (int i = 0; i < kVariants; ++i) {
       MaterialParams<double> pd = variant(i);
       pd.alpha_x = pd.alpha_y = alpha;
       update_derived(pd);
@@ -148,7 +155,7 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
 // Every fast path against the general composition (AnalyticBrdf::composed: d(), g1() and F
 // put together by the textbook formula, the functions the quadrature checks integrate): the
 // scalar double eval() (with its fused Beckmann + V-cavity path), the double batch, and the
-// float batch (fused kernels and, on AVX-512 CPUs, the hand-written one), for all 192
+// float batch (fused kernels and, on AVX-512 CPUs, the hand-written one), for all 384
 // variants, isotropic and anisotropic, on random pairs with a fifth of the directions
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),
@@ -212,7 +219,7 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
   PathError scalar, batch_d, batch_f;
   std::vector<double> rd(n), gd(n), bd(n);
   std::vector<float> rf(n), gf(n), bf(n);
-  for (int i = 0; i < 192; ++i) {
+  for (int i = 0; i < kVariants; ++i) {
     const MaterialParams<double> pd = variant(i);
     const MaterialParams<float> pf = cast_params<float>(pd);
     const AnalyticBrdf ref(Material{"variant", pd, "", {}});
@@ -243,8 +250,9 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
     for (auto [acc, one] : {std::pair{&scalar, &s}, {&batch_d, &d}, {&batch_f, &f}})
       acc->worst = std::max(acc->worst, one->worst);
   }
-  std::cout << n << " pairs x 192 variants; worst error / tolerance: scalar " << scalar.worst
-            << ", double batch " << batch_d.worst << ", float batch " << batch_f.worst << "\n";
+  std::cout << n << " pairs x " << kVariants << " variants; worst error / tolerance: scalar "
+            << scalar.worst << ", double batch " << batch_d.worst << ", float batch "
+            << batch_f.worst << "\n";
 }
 
 // The comparison has power: the float batch output with its specular part 2% low (what a

@@ -11,13 +11,17 @@ Vec3<double> dir(double theta, double phi) {
   return {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
 }
 
-MaterialParams<double> variant(int i) {
+MaterialParams<double> variant(int v) {  // v in [0, 96): 48-95 are GGX
+  const bool ggx = v >= 48;
+  const int i = v % 48;
   MaterialParams<double> p;
   p.kd = {0.2, 0.3, 0.1};
   p.ks = {0.9, 0.8, 1.0};
-  p.distribution = i % 2 ? Distribution::gaussian : Distribution::beckmann;
+  p.distribution = ggx     ? Distribution::ggx
+                   : i % 2 ? Distribution::gaussian
+                           : Distribution::beckmann;
   p.masking = static_cast<Masking>((i / 2) % 3);
-  p.smith_form = (i / 6) % 2 ? SmithForm::rational : SmithForm::exact;
+  p.smith_form = (i / 6) % 2 && !ggx ? SmithForm::rational : SmithForm::exact;
   p.fresnel = static_cast<FresnelType>((i / 12) % 4);
   p.eta = {1.5, 1.6, 1.7};
   if (p.fresnel == FresnelType::conductor) p.eta = {0.2, 0.43, 1.33}, p.k = {3.2, 2.46, 1.87};
@@ -26,7 +30,7 @@ MaterialParams<double> variant(int i) {
   update_derived(p);
   return p;
 }
-constexpr int kVariants = 48;
+constexpr int kVariants = 96;
 
 TEST(CookTorrance, MatchesAHandEvaluation) {
   // Beckmann + V-cavity + exact dielectric, evaluated here from the printed formulas.

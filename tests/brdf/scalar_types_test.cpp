@@ -27,11 +27,15 @@ double value(const Jet& x) {
 }
 
 template <class T>
-MaterialParams<T> params(int i, T alpha, T eta) {
+MaterialParams<T> params(int v, T alpha, T eta) {  // v in [0, 96): 48-95 are GGX
+  const bool ggx = v >= 48;
+  const int i = v % 48;
   MaterialParams<T> p;
-  p.distribution = i % 2 ? Distribution::gaussian : Distribution::beckmann;
+  p.distribution = ggx     ? Distribution::ggx
+                   : i % 2 ? Distribution::gaussian
+                           : Distribution::beckmann;
   p.masking = static_cast<Masking>((i / 2) % 3);
-  p.smith_form = (i / 6) % 2 ? SmithForm::rational : SmithForm::exact;
+  p.smith_form = (i / 6) % 2 && !ggx ? SmithForm::rational : SmithForm::exact;
   p.fresnel = static_cast<FresnelType>((i / 12) % 4);
   p.alpha_x = p.alpha_y = alpha;
   p.eta = Rgb<T>(eta);
@@ -44,7 +48,7 @@ MaterialParams<T> params(int i, T alpha, T eta) {
 TYPED_TEST(ScalarTypes, EveryVariantAgreesWithDouble) {
   using T = TypeParam;
   const Vec3<double> wi(0.3, -0.2, std::sqrt(1 - 0.13)), wo(-0.5, 0.4, std::sqrt(1 - 0.41));
-  for (int i = 0; i < 48; ++i) {
+  for (int i = 0; i < 96; ++i) {
     const Rgb<double> ref = eval_material(params<double>(i, 0.3, 1.5), wi, wo);
     T alpha(0.3), eta(1.5);
     if constexpr (std::is_same_v<T, Jet>) alpha.v[0] = 1, eta.v[1] = 1;
@@ -57,7 +61,7 @@ TYPED_TEST(ScalarTypes, EveryVariantAgreesWithDouble) {
 
 TEST(JetDerivatives, MatchCentralDifferences) {
   const Vec3<double> wi(0.3, -0.2, std::sqrt(1 - 0.13)), wo(-0.5, 0.4, std::sqrt(1 - 0.41));
-  for (int i = 0; i < 48; ++i) {
+  for (int i = 0; i < 96; ++i) {
     Jet alpha(0.3), eta(1.5);
     alpha.v[0] = 1;
     eta.v[1] = 1;

@@ -26,13 +26,14 @@ std::vector<Vec3<float>> stress_directions() {
 std::vector<MaterialParams<double>> stress_materials() {
   std::vector<MaterialParams<double>> out;
   for (double alpha : {1e-4, 1e-3, 1e-2, 0.1, 1.0, 10.0})
-    for (auto dist : {Distribution::beckmann, Distribution::gaussian})
+    for (auto dist : {Distribution::beckmann, Distribution::gaussian, Distribution::ggx})
       for (auto mask : {Masking::v_cavity, Masking::smith_separable, Masking::smith_correlated})
         for (auto form : {SmithForm::exact, SmithForm::rational})
           for (int f = 0; f < 7; ++f) {
+            if (dist == Distribution::ggx && form == SmithForm::rational) continue;  // no such form
             MaterialParams<double> p;
             p.alpha_x = p.alpha_y = alpha;
-            if (dist == Distribution::beckmann && f == 6) p.alpha_y = std::max(1e-4, alpha / 7);
+            if (dist != Distribution::gaussian && f == 6) p.alpha_y = std::max(1e-4, alpha / 7);
             p.distribution = dist;
             p.masking = mask;
             p.smith_form = form;
@@ -105,8 +106,11 @@ TEST(Stress, FloatAgreesWithDoublePerTerm) {
   // cosines >= 1e-4; D compared where it is above 1e-20 of its peak.
   const auto dirs = stress_directions();
   double worst[4] = {0, 0, 0, 0};
-  for (const auto& pd : stress_materials()) {
-    const MaterialParams<float> pf = cast_params<float>(pd);
+  for (const auto& p : stress_materials()) {
+    const MaterialParams<float> pf = cast_params<float>(p);
+    // the double reference at the float parameters: eta = 1 + 1e-7 is not a float, and GGX's long
+    // tail lights the grazing pairs where that difference in F shows in f
+    const MaterialParams<double> pd = cast_params<double>(pf);
     const double peak = 1 / (M_PI * pd.alpha_x * pd.alpha_y);
     for (const auto& wi : dirs)
       for (const auto& wo : dirs) {

@@ -51,6 +51,14 @@ cli_test(check_astm 0 "energy by measured incidence" -- ${BK} check ${OUT}/rp.as
 set_tests_properties(cli.check_astm PROPERTIES FIXTURES_REQUIRED rp_astm)
 cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
 set_tests_properties(cli.fit_astm PROPERTIES FIXTURES_REQUIRED rp_astm FIXTURES_SETUP rp_fit)
+# GGX through measure and fit: gold_ggx measured on the ASTM-like grid with 1% noise, fitted with
+# its own structure as the template, recovers alpha 0.25; the built-in "ggx" template names it
+cli_test(measure_ggx_astm 0 "wrote .*valid samples" -- ${BK} measure ${M}/gold_ggx.json --grid astm-like --noise 0.01 -o ${OUT}/gold_ggx.astm)
+set_tests_properties(cli.measure_ggx_astm PROPERTIES FIXTURES_SETUP ggx_astm)
+cli_test(fit_ggx_closed_loop 0 "alpha = 0\\.2[45]" "poor fit|fair fit" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_ggx.json)
+set_tests_properties(cli.fit_ggx_closed_loop PROPERTIES FIXTURES_REQUIRED ggx_astm)
+cli_test(fit_ggx_template 0 "rp_ggx: cook_torrance ggx smith_correlated" -- ${BK} fit ${OUT}/rp.astm --model ggx)
+set_tests_properties(cli.fit_ggx_template PROPERTIES FIXTURES_REQUIRED rp_astm)
 cli_test(fit_output_checks 0 "all checks as expected" -- ${BK} check ${OUT}/rp_fit.json --samples 20000)
 set_tests_properties(cli.fit_output_checks PROPERTIES FIXTURES_REQUIRED rp_fit)
 add_test(NAME cli.fit_json_block COMMAND ${CMAKE_COMMAND} -DFILE=${OUT}/rp_fit.json -DIMAGE=${OUT}/rp_fit_residual

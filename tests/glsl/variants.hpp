@@ -12,7 +12,7 @@ inline std::vector<Material> glsl_variants(const std::vector<double>& alphas) {
   std::vector<Material> out;
   int n = 0;
   for (double alpha : alphas)
-    for (const char* dist : {"beckmann", "gaussian"})
+    for (const char* dist : {"beckmann", "gaussian", "ggx"})
       for (const char* mask : {"v_cavity", "smith_separable", "smith_correlated"})
         for (const char* form : {"exact", "rational"})
           for (const char* fres :
@@ -21,7 +21,9 @@ inline std::vector<Material> glsl_variants(const std::vector<double>& alphas) {
                 R"({"type":"schlick","f0":[0.04,0.5,0.9],"cosine":"h_dot_wi"})",
                 R"({"type":"schlick","f0":0.04,"cosine":"n_dot_wo"})", R"({"type":"none"})"}) {
             if (std::string(mask) == "v_cavity" && std::string(form) == "rational") continue;
-            const bool aniso = std::string(dist) == "beckmann" && n % 3 == 0;
+            // GGX's Lambda has one (exact) form
+            if (std::string(dist) == "ggx" && std::string(form) == "rational") continue;
+            const bool aniso = std::string(dist) != "gaussian" && n % 3 == 0;
             std::string j = std::string(R"({"name":"v)") + std::to_string(n++) +
                             R"(","model":"cook_torrance","distribution":")" + dist + "\",";
             j += aniso ? R"("alpha_x":)" + std::to_string(alpha) + R"(,"alpha_y":)" +

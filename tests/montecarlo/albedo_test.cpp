@@ -47,6 +47,26 @@ TEST(DirectionalAlbedo, BeckmannSmithAgreesWithIndependentQuadrature) {
       }
 }
 
+// GGX with height-correlated Smith (F = 1), alpha 0.05 to 1, normal to 85 degrees: the
+// library's quadrature and Monte Carlo against the same independent adaptive reference.
+TEST(DirectionalAlbedo, GgxSmithAgreesWithIndependentQuadrature) {
+  for (double alpha : {0.05, 0.3, 1.0})
+    for (double theta_deg : {0.0, 60.0, 85.0}) {
+      const AnalyticBrdf f(brdfkit::test_support::material(
+          std::string(R"({"model":"cook_torrance","distribution":"ggx","alpha":)") +
+          std::to_string(alpha) + R"(,"masking":"smith_correlated","fresnel":{"type":"none"}})"));
+      const double t = theta_deg * M_PI / 180;
+      const Vec3<double> wo(std::sin(t), 0, std::cos(t));
+      const double ref = reference_albedo(f, wo, alpha);
+      const montecarlo::RgbEstimate q = montecarlo::albedo_quadrature(f, wo, alpha);
+      const montecarlo::RgbEstimate mc = montecarlo::adaptive_albedo(f, wo, 2e-5, 7);
+      EXPECT_NEAR(q.value.x, ref, 1e-6) << "alpha " << alpha << " theta " << theta_deg;
+      EXPECT_NEAR(mc.value.x, ref, 1e-4) << "alpha " << alpha << " theta " << theta_deg;
+      EXPECT_NEAR(mc.value.x, ref, 5 * mc.std_error.x + 1e-7) << "sigma " << mc.std_error.x;
+      EXPECT_LE(ref, 1.0 + 1e-8);
+    }
+}
+
 TEST(DirectionalAlbedo, LambertIsItsAlbedo) {
   const AnalyticBrdf f(
       brdfkit::test_support::material(R"({"model":"lambert","kd":[0.2,0.5,0.9]})"));

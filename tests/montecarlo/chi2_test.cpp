@@ -10,13 +10,13 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::montecarlo;
 
-std::string ct(double ax, double ay, const char* masking) {
-  return std::string(R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":)") +
+std::string ct(double ax, double ay, const char* masking, const char* d = "beckmann") {
+  return std::string(R"({"model":"cook_torrance","distribution":")") + d + R"(","alpha_x":)" +
          std::to_string(ax) + R"(,"alpha_y":)" + std::to_string(ay) + R"(,"masking":")" + masking +
          R"(","fresnel":{"type":"none"}})";
 }
 
-TEST(Chi2, BeckmannSamplersMatchTheirPdfs) {
+void expect_samplers_match_pdfs(const char* distribution) {
   // D-sampling and visible-normal sampling, isotropic and anisotropic, normal to grazing.
   struct Case {
     double ax, ay;
@@ -35,16 +35,24 @@ TEST(Chi2, BeckmannSamplersMatchTheirPdfs) {
   int i = 0;
   for (const Case& c : cases)
     for (double t : thetas) {
-      const AnalyticBrdf f(test_support::material(ct(c.ax, c.ay, c.masking)), c.s);
+      const AnalyticBrdf f(test_support::material(ct(c.ax, c.ay, c.masking, distribution)), c.s);
       o.seed = static_cast<std::uint64_t>(++i);
       const Vec3<double> wo(std::sin(t * M_PI / 180) * std::cos(0.3),
                             std::sin(t * M_PI / 180) * std::sin(0.3), std::cos(t * M_PI / 180));
       const Chi2Result r = chi2_test(f, wo, o);
-      EXPECT_TRUE(r.passed) << c.ax << "," << c.ay << " " << c.masking << " theta " << t
-                            << ": p = " << r.p_value << " " << r.failure;
+      EXPECT_TRUE(r.passed) << distribution << " " << c.ax << "," << c.ay << " " << c.masking
+                            << " theta " << t << ": p = " << r.p_value << " " << r.failure;
       EXPECT_LT(r.max_weight_error, 1e-9);
       EXPECT_LE(r.pdf_integral, 1.0 + 1e-6);
     }
+}
+
+TEST(Chi2, BeckmannSamplersMatchTheirPdfs) {
+  expect_samplers_match_pdfs("beckmann");
+}
+// GGX's D-sampling (sample_ggx_d) and visible normals (Heitz 2018, sample_ggx_visible)
+TEST(Chi2, GgxSamplersMatchTheirPdfs) {
+  expect_samplers_match_pdfs("ggx");
 }
 
 TEST(Chi2, LambertCosineSampling) {

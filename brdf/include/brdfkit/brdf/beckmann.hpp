@@ -92,6 +92,11 @@ inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, dou
   return {-sx * inv, -sy * inv, inv};
 }
 
+/// Density of sample_beckmann_d per unit solid angle of h: D(h) h.z.
+inline double beckmann_d_sampling_pdf(const Vec3<double>& h, double alpha_x, double alpha_y) {
+  return h.z > 0 ? beckmann_d(h, alpha_x, alpha_y) * h.z : 0.0;
+}
+
 /// Visible-normal sampling: h drawn with density G1(wo, h) max(0, wo.h) D(h) / wo.z
 /// (Heitz & d'Eon 2014, "Importance Sampling Microfacet-Based BSDFs using the Distribution of
 /// Visible Normals": stretch, sample the alpha = 1 visible slopes, rotate, unstretch).
@@ -139,6 +144,16 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
   const double sy = alpha_y * (sin_phi * slope_x + cos_phi * slope_y);
   const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
   return {-sx * inv, -sy * inv, inv};
+}
+
+/// Density of sample_beckmann_visible per unit solid angle of h:
+/// G1(wo, h) max(0, wo.h) D(h) / wo.z, G1 the exact Smith masking 1 / (1 + Lambda(wo)).
+inline double beckmann_visible_pdf(const Vec3<double>& wo, const Vec3<double>& h, double alpha_x,
+                                   double alpha_y) {
+  const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  if (!(wo.z > 0) || !(oh > 0) || !(h.z > 0)) return 0;
+  const double g1 = 1.0 / (1.0 + beckmann_lambda(wo, alpha_x, alpha_y));
+  return g1 * oh * beckmann_d(h, alpha_x, alpha_y) / wo.z;
 }
 
 }  // namespace brdfkit

@@ -13,6 +13,7 @@
 #include "brdfkit/brdf/beckmann.hpp"
 #include "brdfkit/brdf/conventions.hpp"
 #include "brdfkit/brdf/gaussian.hpp"
+#include "brdfkit/brdf/ggx.hpp"
 #include "brdfkit/brdf/lambert.hpp"
 #include "brdfkit/brdf/model.hpp"
 #include "brdfkit/brdf/smith.hpp"
@@ -52,16 +53,23 @@ template <class T>
 inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
   return gaussian_d(h, l.alpha_x, l.gaussian_k);
 }
+template <class T>
+inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
+  return ggx_d(h, l.alpha_x, l.alpha_y);
+}
 
-/// Smith's Lambda of the distribution in the Smith form. The Gaussian D has no closed-form
-/// Lambda: it uses Beckmann's, an approximation (the white-furnace check measures how good).
+/// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
+/// refuses "rational" for it). The Gaussian D has no closed-form Lambda: it uses Beckmann's, an
+/// approximation (the white-furnace check measures how good).
 template <class T, Distribution D, SmithForm S>
 inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  const T a = beckmann_smith_a(w, l.alpha_x, l.alpha_y);
-  if constexpr (S == SmithForm::exact)
-    return beckmann_lambda_exact_a(a);
-  else
-    return beckmann_lambda_rational_a(a);
+  if constexpr (D == Distribution::ggx) {
+    return ggx_lambda(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
+  } else if constexpr (S == SmithForm::exact) {
+    return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
+  } else {
+    return beckmann_lambda_rational_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
+  }
 }
 
 // Masking bodies: g1_term (one direction; the white furnace and the sampling weights) and

@@ -24,7 +24,7 @@
 namespace brdfkit {
 
 enum class Model { lambert, cook_torrance };
-enum class Distribution { beckmann, gaussian };
+enum class Distribution { beckmann, gaussian, ggx };
 enum class Masking { v_cavity, smith_separable, smith_correlated };
 /// Smith's Lambda: exact (erfc) or Walter et al. 2007's rational approximation.
 enum class SmithForm { exact, rational };
@@ -116,6 +116,9 @@ struct Term {
   E cheaper;  ///< what the pruner may try in its place (itself: nothing cheaper)
   std::array<const ParamSpec*, 2> params{};  ///< the parameters it reads (nullptr: none)
   bool anisotropic = false;                  ///< distributions: takes alpha_x != alpha_y
+  /// distributions: Smith's Lambda has the "rational" form (Walter et al. 2007's approximation
+  /// of Beckmann's erfc form); GGX's exact Lambda is already closed-form and cheap
+  bool rational_lambda = false;
 };
 
 template <class E>
@@ -124,7 +127,7 @@ struct TermTable;
 template <>
 struct TermTable<Model> {
   static constexpr std::string_view key = "model";
-  static constexpr std::array<Term<Model>, 2> entries{{
+  static constexpr auto entries = std::to_array<Term<Model>>({
       {Model::lambert, "lambert", "bk_lambert", Cost::free, Model::lambert, {&kKdParam}},
       {Model::cook_torrance,
        "cook_torrance",
@@ -132,13 +135,13 @@ struct TermTable<Model> {
        Cost::exp_sqrt,
        Model::lambert,
        {&kKdParam, &kKsParam}},
-  }};
+  });
 };
 
 template <>
 struct TermTable<Distribution> {
   static constexpr std::string_view key = "distribution";
-  static constexpr std::array<Term<Distribution>, 2> entries{{
+  static constexpr auto entries = std::to_array<Term<Distribution>>({
       // Walter et al. 2007, eq. 25; anisotropic as in Heitz 2014, eq. 82 (beckmann.hpp)
       {Distribution::beckmann,
        "beckmann",
@@ -146,6 +149,7 @@ struct TermTable<Distribution> {
        Cost::exp_sqrt,
        Distribution::beckmann,
        {&kAlphaParam},
+       true,
        true},
       // the course notes' k exp(-(theta_h / alpha)^2) (gaussian.hpp)
       {Distribution::gaussian,
@@ -154,36 +158,46 @@ struct TermTable<Distribution> {
        Cost::special,
        Distribution::gaussian,
        {&kAlphaParam},
+       false,
+       true},
+      // Trowbridge-Reitz: Walter et al. 2007, eq. 33; anisotropic as in Heitz 2014, eq. 85
+      {Distribution::ggx,
+       "ggx",
+       "bk_ggx_d",
+       Cost::arithmetic,
+       Distribution::ggx,
+       {&kAlphaParam},
+       true,
        false},
-  }};
+  });
 };
 
 template <>
 struct TermTable<Masking> {
   static constexpr std::string_view key = "masking";
-  static constexpr std::array<Term<Masking>, 3> entries{{
+  static constexpr auto entries = std::to_array<Term<Masking>>({
       {Masking::v_cavity, "v_cavity", "bk_v_cavity_g", Cost::arithmetic, Masking::v_cavity},
       {Masking::smith_separable, "smith_separable", "bk_smith_g_separable", Cost::special,
        Masking::smith_separable},
       {Masking::smith_correlated, "smith_correlated", "bk_smith_g_correlated", Cost::special,
        Masking::smith_correlated},
-  }};
+  });
 };
 
 template <>
 struct TermTable<SmithForm> {
   static constexpr std::string_view key = "smith_form";
   // the GLSL twin of a Smith masking is its "glsl" name + "_" + the form's
-  static constexpr std::array<Term<SmithForm>, 2> entries{{
+  static constexpr auto entries = std::to_array<Term<SmithForm>>({
       {SmithForm::exact, "exact", "exact", Cost::special, SmithForm::rational},
       {SmithForm::rational, "rational", "rational", Cost::arithmetic, SmithForm::rational},
-  }};
+  });
 };
 
 template <>
 struct TermTable<FresnelType> {
   static constexpr std::string_view key = "fresnel.type";
-  static constexpr std::array<Term<FresnelType>, 4> entries{{
+  static constexpr auto entries = std::to_array<Term<FresnelType>>({
       {FresnelType::none, "none", "", Cost::free, FresnelType::none},
       {FresnelType::dielectric,
        "dielectric",
@@ -203,25 +217,25 @@ struct TermTable<FresnelType> {
        Cost::arithmetic,
        FresnelType::schlick,
        {&kSchlickF0Param}},
-  }};
+  });
 };
 
 template <>
 struct TermTable<SchlickCosine> {
   static constexpr std::string_view key = "fresnel.cosine";
-  static constexpr std::array<Term<SchlickCosine>, 2> entries{{
+  static constexpr auto entries = std::to_array<Term<SchlickCosine>>({
       {SchlickCosine::h_dot_wi, "h_dot_wi", "g.cos_d", Cost::free, SchlickCosine::h_dot_wi},
       {SchlickCosine::n_dot_wo, "n_dot_wo", "g.cos_o", Cost::free, SchlickCosine::n_dot_wo},
-  }};
+  });
 };
 
 template <>
 struct TermTable<Denominator> {
   static constexpr std::string_view key = "denominator";
-  static constexpr std::array<Term<Denominator>, 2> entries{{
+  static constexpr auto entries = std::to_array<Term<Denominator>>({
       {Denominator::four, "4", "", Cost::free, Denominator::four},
       {Denominator::pi, "pi", "", Cost::free, Denominator::pi},
-  }};
+  });
 };
 
 namespace detail {
@@ -295,8 +309,8 @@ struct MaterialParams {
   FresnelType fresnel = FresnelType::dielectric;
   SchlickCosine schlick_cosine = SchlickCosine::h_dot_wi;
   Denominator denominator = Denominator::four;
-  T alpha_x = T(0.1);   ///< Beckmann RMS slope along +x; the Gaussian's m
-  T alpha_y = T(0.1);   ///< Beckmann RMS slope along +y; equal to alpha_x when isotropic
+  T alpha_x = T(0.1);   ///< Beckmann RMS slope along +x; GGX slope scale; the Gaussian's m
+  T alpha_y = T(0.1);   ///< the same along +y; equal to alpha_x when isotropic
   T gaussian_k = T(0);  ///< normalisation of the Gaussian D; set by update_derived()
   Rgb<T> kd = Rgb<T>(T(0));
   Rgb<T> ks = Rgb<T>(T(1));

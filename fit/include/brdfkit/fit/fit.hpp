@@ -160,7 +160,8 @@ Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& 
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o);
 
 /// The documented default templates: "lambert", "cook-torrance" (Beckmann, height-correlated
-/// Smith, exact dielectric Fresnel, denominator 4, kd 0.5, ks 0.5, alpha 0.2, eta 1.5).
+/// Smith, exact dielectric Fresnel, denominator 4, kd 0.5, ks 0.5, alpha 0.2, eta 1.5) and
+/// "ggx" (the same with the GGX distribution).
 Material default_template(const std::string& name);  ///< throws std::invalid_argument
 
 }  // namespace brdfkit::fit
