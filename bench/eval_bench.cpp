@@ -43,6 +43,18 @@ MaterialParams<double> variant(int v) {
       p.smith_form = SmithForm::rational;
       p.fresnel = FresnelType::dielectric;
       break;
+    case 6:  // GGX, height-correlated Smith, Schlick (the real-time default)
+      p.distribution = Distribution::ggx;
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::schlick;
+      break;
+    case 7:  // GGX, height-correlated Smith, exact conductor
+      p.distribution = Distribution::ggx;
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::conductor;
+      p.eta = {0.22, 0.43, 1.33};
+      p.k = {3.2, 2.46, 1.87};
+      break;
     default:  // Lambert only
       p.model = Model::lambert;
       break;
@@ -51,7 +63,8 @@ MaterialParams<double> variant(int v) {
   return p;
 }
 const char* kNames[] = {"vcavity_schlick",           "vcavity_dielectric", "smith_conductor",
-                        "smith_rational_dielectric", "lambert_only",       "vcavity_conductor"};
+                        "smith_rational_dielectric", "lambert_only",       "vcavity_conductor",
+                        "ggx_smith_schlick",         "ggx_smith_conductor"};
 
 template <class T>
 struct Data {
@@ -105,10 +118,10 @@ void BM_Batch(benchmark::State& st) {
   st.SetLabel(kNames[st.range(0)]);
 }
 
-BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 5);
-BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 5);
-BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 5);
-BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 5);
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 7);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 7);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 7);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 7);
 
 // Fresnel alone, one channel, cos spread evenly over [0, 1].
 template <class T, int Kind>

@@ -363,23 +363,25 @@ Scene builtin_scene(const std::string& name) {
       s.lights = {sun};
     }
   } else {
-    const char* files[] = {"gold_beckmann_smith.json", "copper_v_cavity.json",
-                           "brushed_aluminium.json",   "red_plastic.json",
+    // two rows of four: Beckmann and GGX of the same metal stand side by side
+    const char* files[] = {"gold_beckmann_smith.json", "gold_ggx.json",
+                           "brushed_aluminium.json",   "brushed_aluminium_ggx.json",
+                           "copper_v_cavity.json",     "red_plastic.json",
                            "schlick_ceramic.json",     "glass_gaussian.json"};
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < 8; ++i) {
       const std::string key = "m" + std::to_string(i);
       s.materials.emplace(key, mat(files[i]));
       Object b;
       b.material = key;
       b.radius = 0.42;
-      b.center = {(i % 3 - 1) * 1.0, 0.0, (i / 3) * 1.0 - 0.5};
+      b.center = {(i % 4 - 1.5) * 1.0, 0.0, (i / 4) * 1.0 - 0.5};
       b.segments_phi = 64;
       b.segments_theta = 32;
       s.objects.push_back(b);
     }
     floor.center = {0, -0.42, 0};
     s.objects.push_back(floor);
-    s.camera.position = {0, 2.4, 3.6};
+    s.camera.position = {0, 2.9, 4.4};
     s.camera.target = {0, -0.1, 0};
     s.camera.fov_y_deg = 40;
     Light l;
