@@ -68,6 +68,82 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
   tools::write_png(prefix.string() + ".png", W * scale, h * scale, png);
 }
 
+// The fit's summary on stderr: the parameters with their sigmas, the metrics, the comparison
+// with Lambert, and a warning for every parameter at a limit, a poor fit or a failed energy check.
+void print_summary(const fit::FitResult& r, const Material& templ, const fit::FitOptions& o,
+                   const montecarlo::CheckResult& energy, std::size_t gamut) {
+  std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
+  const auto& p = r.material.params;
+  auto sig = [&](const char* k) {
+    return r.sigma.contains(k) ? " +- " + core::format_number(r.sigma[k].get<double>(), 2)
+                               : std::string();
+  };
+  std::cerr << "  kd = (" << core::format_number(p.kd.x) << sig("kd_r") << ", "
+            << core::format_number(p.kd.y) << sig("kd_g") << ", " << core::format_number(p.kd.z)
+            << sig("kd_b") << ")\n";
+  if (p.model == Model::cook_torrance) {
+    std::cerr << "  ks = (" << core::format_number(p.ks.x) << sig("ks_r") << ", "
+              << core::format_number(p.ks.y) << sig("ks_g") << ", " << core::format_number(p.ks.z)
+              << sig("ks_b") << ")\n"
+              << "  alpha = " << core::format_number(p.alpha_x) << " (log alpha"
+              << sig("log_alpha_x") << ")";
+    if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
+    std::cerr << "\n";
+    // the Fresnel parameters the fit shared between the channels (layout.hpp)
+    const std::vector<double> packed = fit::pack(p);
+    for (int slot : {fit::kFresnel0, fit::kFresnel1})
+      if (fit::fresnel_slot_param(p.fresnel, slot - fit::kFresnel0))
+        std::cerr << (slot == fit::kFresnel0 ? "  " : ", ") << fit::slot_label(p, slot) << " = "
+                  << core::format_number(packed[static_cast<std::size_t>(slot)])
+                  << sig(fit::parameter_names()[static_cast<std::size_t>(slot)].c_str());
+    if (p.fresnel != FresnelType::none) std::cerr << "\n";
+  }
+  std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
+            << core::format_number(r.metrics.log, 4) << ", cube-root "
+            << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
+            << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
+            << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
+            << " samples (" << r.quality << " fit on the RMS log ratio)\n"
+            << "  " << r.iterations << " iterations (" << r.termination << "), "
+            << core::format_number(r.seconds, 3) << " s\n";
+  if (templ.params.model == Model::cook_torrance)
+    std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
+              << core::format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
+              << core::format_number(r.lambert.rel_rmse, 3) << ")\n";
+  if (gamut)
+    std::cerr
+        << "  note: " << gamut
+        << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
+           "kd, ks >= 0 cannot follow them\n";
+  for (const auto& b : r.at_bound) {
+    // the names the summary above prints
+    std::string name = fit::slot_label(p, b.slot);
+    if (b.slot == fit::kLogAlphaX) name = "alpha";
+    if (b.which == "grid floor")
+      std::cerr << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 3)
+                << " is within one grid step of the start grid's floor "
+                << core::format_number(b.limit)
+                << ": the lobe may be narrower than the data resolve, and its sigma says little\n";
+    else
+      std::cerr << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 4)
+                << " is at its " << b.which << " bound " << core::format_number(b.limit)
+                << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
+  }
+  if (r.quality == "poor")
+    std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
+              << core::format_number(r.metrics.log_ratio_rms, 3)
+              << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
+                 "this model "
+                 "cannot explain the data\n";
+  if (energy.inconclusive)
+    std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail
+              << "\n";
+  else if (!energy.passed)
+    std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
+  else
+    std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
+}
+
 }  // namespace
 
 void register_fit(CLI::App& app, int& exit_code) {
@@ -196,77 +272,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     }
     outputs.commit();
     if (a->json) std::cout << json_text(out);
-    // summary on stderr
-    std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
-    const auto& p = r.material.params;
-    auto sig = [&](const char* k) {
-      return r.sigma.contains(k) ? " +- " + core::format_number(r.sigma[k].get<double>(), 2)
-                                 : std::string();
-    };
-    std::cerr << "  kd = (" << core::format_number(p.kd.x) << sig("kd_r") << ", "
-              << core::format_number(p.kd.y) << sig("kd_g") << ", " << core::format_number(p.kd.z)
-              << sig("kd_b") << ")\n";
-    if (p.model == Model::cook_torrance) {
-      std::cerr << "  ks = (" << core::format_number(p.ks.x) << sig("ks_r") << ", "
-                << core::format_number(p.ks.y) << sig("ks_g") << ", " << core::format_number(p.ks.z)
-                << sig("ks_b") << ")\n"
-                << "  alpha = " << core::format_number(p.alpha_x) << " (log alpha"
-                << sig("log_alpha_x") << ")";
-      if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
-      std::cerr << "\n";
-      // the Fresnel parameters the fit shared between the channels (layout.hpp)
-      const std::vector<double> packed = fit::pack(p);
-      for (int slot : {fit::kFresnel0, fit::kFresnel1})
-        if (fit::fresnel_slot_param(p.fresnel, slot - fit::kFresnel0))
-          std::cerr << (slot == fit::kFresnel0 ? "  " : ", ") << fit::slot_label(p, slot) << " = "
-                    << core::format_number(packed[static_cast<std::size_t>(slot)])
-                    << sig(fit::parameter_names()[static_cast<std::size_t>(slot)].c_str());
-      if (p.fresnel != FresnelType::none) std::cerr << "\n";
-    }
-    std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
-              << core::format_number(r.metrics.log, 4) << ", cube-root "
-              << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
-              << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
-              << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
-              << " samples (" << r.quality << " fit on the RMS log ratio)\n"
-              << "  " << r.iterations << " iterations (" << r.termination << "), "
-              << core::format_number(r.seconds, 3) << " s\n";
-    if (templ.params.model == Model::cook_torrance)
-      std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
-                << core::format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
-                << core::format_number(r.lambert.rel_rmse, 3) << ")\n";
-    if (gamut)
-      std::cerr
-          << "  note: " << gamut
-          << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
-             "kd, ks >= 0 cannot follow them\n";
-    for (const auto& b : r.at_bound) {
-      // the names the summary above prints
-      std::string name = fit::slot_label(p, b.slot);
-      if (b.slot == fit::kLogAlphaX) name = "alpha";
-      if (b.which == "grid floor")
-        std::cerr
-            << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 3)
-            << " is within one grid step of the start grid's floor " << core::format_number(b.limit)
-            << ": the lobe may be narrower than the data resolve, and its sigma says little\n";
-      else
-        std::cerr << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 4)
-                  << " is at its " << b.which << " bound " << core::format_number(b.limit)
-                  << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
-    }
-    if (r.quality == "poor")
-      std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
-                << core::format_number(r.metrics.log_ratio_rms, 3)
-                << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
-                   "this model "
-                   "cannot explain the data\n";
-    if (energy.inconclusive)
-      std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail
-                << "\n";
-    else if (!energy.passed)
-      std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
-    else
-      std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
+    print_summary(r, templ, o, energy, gamut);
     exit_code = energy.passed ? kExitOk : kExitCheckFailed;
   });
 }
