@@ -18,6 +18,9 @@ TEST(FitLayout, BoundsAreTheTablesSearchBoxes) {
     s.fresnel = f;
     double lo[kParams], hi[kParams];
     parameter_bounds(s, lo, hi);
+    EXPECT_EQ(std::string(kKdParam.fit_slot) + "_g", parameter_names()[kKd + 1]);
+    EXPECT_EQ(std::string(kKsParam.fit_slot) + "_b", parameter_names()[kKs + 2]);
+    EXPECT_EQ(std::string(kAlphaParam.fit_slot) + "_x", parameter_names()[kLogAlphaX]);
     EXPECT_EQ(lo[kKd + 1], kKdParam.search.lo);
     EXPECT_EQ(hi[kKs + 2], kKsParam.search.hi);
     EXPECT_EQ(lo[kLogAlphaX], std::log(kAlphaParam.search.lo));
@@ -30,6 +33,9 @@ TEST(FitLayout, BoundsAreTheTablesSearchBoxes) {
       EXPECT_EQ(hi[kFresnel0 + i], spec ? spec->search.hi : 0) << to_string(f);
       if (spec) {
         EXPECT_EQ(slot_label(s, kFresnel0 + i), std::string(spec->json));
+        // the slot the table names for it is the one the layout gives it
+        EXPECT_EQ(std::string(spec->fit_slot),
+                  parameter_names()[static_cast<std::size_t>(kFresnel0 + i)]);
       }
     }
   }

@@ -6,7 +6,7 @@
 // pruner may try in its place, and the parameters it reads, each with the range that the JSON
 // reader, validate(), the fitter and the shader sliders all take from here.
 // visit(e, f) turns a runtime choice into the compile-time tag Tag<e> and calls f with it; each
-// term's C++ body is an overload on its tag (terms.hpp), so an entry without a body, or a
+// term's C++ body is an overload on its tag (cook_torrance.hpp), so an entry without a body, or a
 // dispatch site that does not handle it, does not compile.
 #pragma once
 
@@ -59,7 +59,9 @@ struct ParamSpec {
   /// (the reason is in `search_note`).
   Range search;
   std::string_view search_note;
-  /// Its slot in the fit's parameter vector (fit/include/brdfkit/fit/layout.hpp).
+  /// Its slot in the fit's parameter vector (fit/include/brdfkit/fit/layout.hpp): the slot's
+  /// name, or the prefix of its slots (kd_r, kd_g, kd_b; log_alpha_x, log_alpha_y);
+  /// tests/fit/layout_test.cpp holds the two together.
   std::string_view fit_slot;
 };
 
