@@ -88,8 +88,7 @@ inline Vec3<double> sample_beckmann_d(const Vec2<double>& u, double alpha_x, dou
   const double r = std::sqrt(-std::log1p(-u.x));
   const double phi = 2.0 * core::kPi * u.y;
   const double sx = alpha_x * r * std::cos(phi), sy = alpha_y * r * std::sin(phi);
-  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
-  return {-sx * inv, -sy * inv, inv};
+  return normal_from_slopes(sx, sy);
 }
 
 /// Density of sample_beckmann_d per unit solid angle of h: D(h) h.z.
@@ -142,18 +141,15 @@ inline Vec3<double> sample_beckmann_visible(const Vec3<double>& wo, const Vec2<d
   // 3. rotate and 4. unstretch
   const double sx = alpha_x * (cos_phi * slope_x - sin_phi * slope_y);
   const double sy = alpha_y * (sin_phi * slope_x + cos_phi * slope_y);
-  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
-  return {-sx * inv, -sy * inv, inv};
+  return normal_from_slopes(sx, sy);
 }
 
 /// Density of sample_beckmann_visible per unit solid angle of h:
 /// G1(wo, h) max(0, wo.h) D(h) / wo.z, G1 the exact Smith masking 1 / (1 + Lambda(wo)).
 inline double beckmann_visible_pdf(const Vec3<double>& wo, const Vec3<double>& h, double alpha_x,
                                    double alpha_y) {
-  const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-  if (!(wo.z > 0) || !(oh > 0) || !(h.z > 0)) return 0;
-  const double g1 = 1.0 / (1.0 + beckmann_lambda(wo, alpha_x, alpha_y));
-  return g1 * oh * beckmann_d(h, alpha_x, alpha_y) / wo.z;
+  return visible_normal_pdf(wo, h, beckmann_d(h, alpha_x, alpha_y),
+                            beckmann_lambda(wo, alpha_x, alpha_y));
 }
 
 }  // namespace brdfkit

@@ -15,6 +15,8 @@
 //  * One body per term, templated on the scalar T (float, double, ceres::Jet): see scalar.hpp.
 #pragma once
 
+#include <cmath>
+
 #include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
@@ -71,6 +73,23 @@ template <class T>
 inline Vec3<T> rotate_about_normal(const Vec3<T>& w, T phi) {
   const T c = core::cos(phi), s = core::sin(phi);
   return {c * w.x - s * w.y, s * w.x + c * w.y, w.z};
+}
+
+/// The unit microfacet normal of slopes (sx, sy): (-sx, -sy, 1) normalised. Shared by the
+/// samplers of every distribution, which draw slopes.
+inline Vec3<double> normal_from_slopes(double sx, double sy) {
+  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
+  return {-sx * inv, -sy * inv, inv};
+}
+
+/// Density per unit solid angle of h for visible-normal sampling from wo: G1(wo, h) max(0, wo.h)
+/// D(h) / wo.z, with G1 = 1 / (1 + Lambda(wo)) (Heitz 2014, eq. 15 and 43); 0 where wo, h or
+/// their product is not positive. d and lambda are the distribution's D(h) and Lambda(wo).
+inline double visible_normal_pdf(const Vec3<double>& wo, const Vec3<double>& h, double d,
+                                 double lambda) {
+  const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  if (!(wo.z > 0) || !(oh > 0) || !(h.z > 0)) return 0;
+  return oh * d / ((1.0 + lambda) * wo.z);
 }
 
 }  // namespace brdfkit

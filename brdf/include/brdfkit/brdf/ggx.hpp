@@ -57,8 +57,7 @@ inline Vec3<double> sample_ggx_d(const Vec2<double>& u, double alpha_x, double a
   const double r = std::sqrt(u.x / (1.0 - u.x));
   const double phi = 2.0 * core::kPi * u.y;
   const double sx = alpha_x * r * std::cos(phi), sy = alpha_y * r * std::sin(phi);
-  const double inv = 1.0 / std::sqrt(1.0 + sx * sx + sy * sy);
-  return {-sx * inv, -sy * inv, inv};
+  return normal_from_slopes(sx, sy);
 }
 
 /// Density of sample_ggx_d per unit solid angle of h: D(h) h.z.
@@ -97,10 +96,7 @@ inline Vec3<double> sample_ggx_visible(const Vec3<double>& wo, const Vec2<double
 /// Density of sample_ggx_visible per unit solid angle of h: G1(wo, h) max(0, wo.h) D(h) / wo.z.
 inline double ggx_visible_pdf(const Vec3<double>& wo, const Vec3<double>& h, double alpha_x,
                               double alpha_y) {
-  const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-  if (!(wo.z > 0) || !(oh > 0) || !(h.z > 0)) return 0;
-  const double g1 = 1.0 / (1.0 + ggx_lambda(wo, alpha_x, alpha_y));
-  return g1 * oh * ggx_d(h, alpha_x, alpha_y) / wo.z;
+  return visible_normal_pdf(wo, h, ggx_d(h, alpha_x, alpha_y), ggx_lambda(wo, alpha_x, alpha_y));
 }
 
 }  // namespace brdfkit

@@ -44,7 +44,7 @@ struct Range {
   bool lo_open = false;
   std::string_view text;  ///< as error messages state it, e.g. "in [1e-4, 100]", "> 0"
   constexpr bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && v <= hi && v < std::numeric_limits<double>::infinity();
+    return (lo_open ? v > lo : v >= lo) && v <= hi;  // hi is finite (kNoLimit): no Inf, no NaN
   }
 };
 
