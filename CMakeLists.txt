@@ -26,6 +26,9 @@ include(CMakePackageConfigHelpers)
 
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
+# the batch evaluator's SIMD: Google Highway (runtime dispatch) and SLEEF (vector erfc in double)
+find_package(hwy CONFIG REQUIRED)
+find_library(BRDFKIT_SLEEF_LIBRARY sleef REQUIRED)
 
 # A sanitizer build instruments everything this project compiles (libraries, tests, CLI) and
 # stops at the first report (-fno-sanitize-recover): `cmake -B build-asan -DBRDFKIT_SANITIZE=address,undefined`.

@@ -11,15 +11,9 @@ target_include_directories(brdfkit_brdf PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(brdfkit_brdf PUBLIC brdfkit::fresnel nlohmann_json::nlohmann_json
                       PRIVATE $<BUILD_INTERFACE:brdfkit_options>)
-# The batch kernel vectorises only when sqrt need not set errno and both sides of a select
-# may be computed (performance.md §2).
-set(batch_options -fno-math-errno -fno-trapping-math)
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # eval_batch inlines every term's loop into each of its target_clones (a call left out of line
-  # runs the baseline target's code). The table's visit() makes those bodies larger than GCC
-  # 12's default growth limits allow (-fopt-info-inline-missed: "large-function-growth limit
-  # reached"), and the loops that keep a call do not vectorise (4-15x slower in bench_eval).
-  list(APPEND batch_options --param=large-function-growth=400 --param=inline-unit-growth=200)
-endif()
-set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS "${batch_options}")
+# The batch evaluator (batch.cpp) is compiled once per Highway target; foreach_target.h finds
+# the file again through this directory. libsleef is linked by name (Debian installs no CMake
+# package for it), so an installed brdfkit needs only -lsleef on the default path.
+target_include_directories(brdfkit_brdf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(brdfkit_brdf PRIVATE hwy::hwy sleef)
 brdfkit_install_module(brdfkit_brdf brdf)

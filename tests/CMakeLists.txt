@@ -93,10 +93,6 @@ set_tests_properties(quick.no_gl_context_skips PROPERTIES LABELS quick
                      ENVIRONMENT "BRDFKIT_REQUIRE_GL=0;BRDFKIT_GL_BACKEND=osmesa"
                      PASS_REGULAR_EXPRESSION "\\[  SKIPPED \\] GlParity.Gles32RunsGlslEs300")
 
-# the batch kernels once more with the hand-written AVX-512 kernel switched off, so that the
-# portable kernels it replaces on AVX-512 machines are tested there too
-add_test(NAME quick.batch_without_avx512 COMMAND brdf_tests --gtest_filter=BatchEval.*)
-set_tests_properties(quick.batch_without_avx512 PROPERTIES LABELS quick ENVIRONMENT BRDFKIT_NO_AVX512=1)
 
 # wide: the long sweeps, not run by CI's quick suite (ctest -L wide)
 add_test(NAME wide.glsl_alpha_sweep COMMAND glsl_tests --gtest_also_run_disabled_tests --gtest_filter=*DISABLED_Wide*)

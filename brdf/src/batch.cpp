@@ -1,352 +1,324 @@
-// Compiled with -fno-math-errno -fno-trapping-math (see brdf/CMakeLists.txt): sqrt must not
-// set errno and selects must be free to compute both sides, or nothing vectorises
-// (performance.md §2). Two more things GCC 12 needs, found by -fopt-info-vec: no
-// `#pragma omp simd` (with it fewer of these loops vectorised), and select masks that are one
-// comparison, not the && of two (hence core::both_positive() in the terms).
+// The batch evaluator: the term bodies of cook_torrance.hpp, instantiated with T = Pack<L>
+// (lanes-inl.h), a Google Highway vector of float or double lanes, and compiled once per
+// instruction set (AVX-512, AVX2, SSE4 and Highway's portable EMU128), the best one chosen at
+// run time (HWY_DYNAMIC_DISPATCH). No term is written here: a tile of pairs goes through two
+// loops, the microfacet part D G / (cos_i cos_o) with the Fresnel cosine, then Fresnel and the
+// sum with the diffuse part, each loop one instantiation per table entry (visit(), model.hpp),
+// so the number of kernels grows with the sum of the entries, not their product.
 #include "brdfkit/brdf/batch.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <limits>
+#include <cstdint>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#include <immintrin.h>
+// Highway's SSSE3 target gains nothing over SSE4 here, and AVX3_DL (VNNI, VBMI2) nothing over
+// AVX3 for float math: left out, they would only cost build time.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
 #endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "batch.cpp"
+#include <hwy/foreach_target.h>  // re-includes this file once per target
+#include <hwy/highway.h>
 
-namespace brdfkit {
+#include "lanes-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace brdfkit::HWY_NAMESPACE {
 namespace {
 
 constexpr std::size_t kTile = 256;
 
-#define BK_INLINE inline __attribute__((always_inline))
-#define BK_R __restrict
+#define BK_KERNEL __attribute__((flatten)) inline
 
-// The inputs of one tile (the caller's arrays) and its intermediates.
-template <class T>
+template <class L>
 struct In {
-  const T *BK_R ix, *BK_R iy, *BK_R iz, *BK_R ox, *BK_R oy, *BK_R oz;
+  const L *ix, *iy, *iz, *ox, *oy, *oz;
 };
-template <class T>
-struct Tile {
-  alignas(64) T hx[kTile], hy[kTile], hz[kTile], cd[kTile];
-  alignas(64) T d[kTile], g[kTile];
-  alignas(64) T f[3][kTile];
+template <class L>
+struct Out {
+  L *r, *g, *b;
+};
+/// A tile's intermediate terms, one array each.
+template <class L>
+struct Terms {
+  alignas(64) L hx[kTile], hy[kTile], hz[kTile];   ///< the half vector ((0, 0, 1) if invalid)
+  alignas(64) L cos_d[kTile];                      ///< wi.h (0 if invalid)
+  alignas(64) L d[kTile], g[kTile];                ///< D and G
+  alignas(64) L lambda_i[kTile], lambda_o[kTile];  ///< Smith's Lambda of wi and wo
+  alignas(64) L s[kTile];     ///< D G / (cos_i cos_o), 0 if invalid (Beckmann + V-cavity only)
+  alignas(64) L f[3][kTile];  ///< Fresnel per channel
 };
 
-template <class T>
-BK_INLINE void tile_geometry(In<T> in, T* BK_R hx, T* BK_R hy, T* BK_R hz, T* BK_R cd,
-                             std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j) {
-    const HalfVector<T> g =
-        half_vector(Vec3<T>(in.ix[j], in.iy[j], in.iz[j]), Vec3<T>(in.ox[j], in.oy[j], in.oz[j]));
-    hx[j] = g.h.x;
-    hy[j] = g.h.y;
-    hz[j] = g.h.z;
-    cd[j] = g.cos_d;
+template <class L>
+inline Vec3<Pack<L>> load3(const L* x, const L* y, const L* z, std::size_t j) {
+  using P = Pack<L>;
+  return {P::load(x + j), P::load(y + j), P::load(z + j)};
+}
+
+// One loop per term, each the table entry's body (cook_torrance.hpp) on Pack<L>, composed as
+// material_terms() composes them. Short loops, not one fused loop: a Smith + conductor
+// iteration is ~450 instructions with a latency chain through two erfc, which one iteration
+// fills the reorder buffer with, and its loop ran at ~1 instruction per cycle; split, the
+// iterations of each loop overlap.
+
+template <class L>
+BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const HalfVector<P> g =
+        half_vector(load3(in.ix, in.iy, in.iz, j), load3(in.ox, in.oy, in.oz, j));
+    g.h.x.store(t.hx + j);
+    g.h.y.store(t.hy + j);
+    g.h.z.store(t.hz + j);
+    g.cos_d.store(t.cos_d + j);
   }
 }
 
-// Each term's loop is the table entry's own body (cook_torrance.hpp), chosen once per tile by
-// visit() (model.hpp), so inside the loop every choice is a compile-time tag and the body's
-// parameters (a Lobe, or eta, k, f0) are loop-invariant values. The loops are functions of their
-// own, with __restrict arrays: in the body of visit()'s lambda, captured pointers lose
-// __restrict.
-template <class T, class DTag>
-BK_INLINE void tile_d_loop(DTag dist, const Lobe<T> l, const T* BK_R hx, const T* BK_R hy,
-                           const T* BK_R hz, T* BK_R d, std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j) d[j] = d_term(dist, l, Vec3<T>(hx[j], hy[j], hz[j]));
-}
-template <class T>
-BK_INLINE void tile_d(const MaterialParams<T>& p, const T* BK_R hx, const T* BK_R hy,
-                      const T* BK_R hz, T* BK_R d, std::size_t n) {
-  visit(p.distribution,
-        [&](auto dist) BRDFKIT_INLINE_LAMBDA { tile_d_loop(dist, lobe_of(p), hx, hy, hz, d, n); });
+template <class L, class DTag>
+BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  for (std::size_t j = 0; j < n; j += P::size())
+    d_term(dist, l, load3(t.hx, t.hy, t.hz, j)).store(t.d + j);
 }
 
-template <class T, class MTag, class DTag, class STag>
-BK_INLINE void tile_g_loop(MTag m, DTag dist, STag form, const Lobe<T> l, In<T> in,
-                           const T* BK_R hx, const T* BK_R hy, const T* BK_R hz, T* BK_R g,
-                           std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
-    g[j] = g_term(m, dist, form, l, wi, wo, Vec3<T>(hx[j], hy[j], hz[j]));
-  }
-}
-template <class T>
-BK_INLINE void tile_g(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R g,
-                      std::size_t n) {
-  visit_masking(p, [&](auto m, auto dist, auto form) BRDFKIT_INLINE_LAMBDA {
-    tile_g_loop(m, dist, form, lobe_of(p), in, t.hx, t.hy, t.hz, g, n);
-  });
+/// Smith's Lambda of the directions w[j]
+template <class L, class DTag, class STag>
+BK_KERNEL void lambda_loop(DTag dist, STag form, const Lobe<L>& lobe, const L* x, const L* y,
+                           const L* z, L* lambda, std::size_t n) {
+  using P = Pack<L>;
+  const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  for (std::size_t j = 0; j < n; j += P::size())
+    lambda_term(dist, form, l, load3(x, y, z, j)).store(lambda + j);
 }
 
-// channel c of the Fresnel term, at the cosine the material's entry reads (cosine[j])
-template <class T, class FTag>
-BK_INLINE void tile_f_loop(FTag f, T eta, T k, T f0, const T* BK_R cosine, T* BK_R out,
-                           std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j)
-    out[j] = f_term(f, eta, k, f0, SchlickCosine::h_dot_wi, cosine[j], cosine[j]);
-}
-template <class T>
-BK_INLINE void tile_f_channel(const MaterialParams<T>& p, const T* BK_R cosine, T* BK_R out, int c,
-                              std::size_t n) {
-  visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
-    tile_f_loop(f, p.eta[c], p.k[c], p.f0[c], cosine, out, n);
-  });
-}
-
-template <class T>
-BK_INLINE void combine(const MaterialParams<T>& p, In<T> in, const Tile<T>& t, T* BK_R r, T* BK_R g,
-                       T* BK_R b, std::size_t n) {
-  const T inv_pi = T(core::kInvPi);
-  const T inv_denom = inverse_denominator_constant<T>(p.denominator);
-  const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
-  const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
-  for (std::size_t j = 0; j < n; ++j) {
-    const bool valid = core::both_positive(in.iz[j], in.oz[j]);
-    const T s = t.d[j] * t.g[j] / (valid ? in.iz[j] * in.oz[j] : T(1));
-    const T diff = valid ? T(1) : T(0);
-    const T spec = valid ? s : T(0);
-    r[j] = kdr * diff + ksr * t.f[0][j] * spec;
-    g[j] = kdg * diff + ksg * t.f[1][j] * spec;
-    b[j] = kdb * diff + ksb * t.f[2][j] * spec;
-  }
-}
-
-template <class T>
-BK_INLINE void lambert_only(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g, T* BK_R b,
-                            std::size_t n) {
-  const T inv_pi = T(core::kInvPi);
-  const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
-  for (std::size_t j = 0; j < n; ++j) {
-    const bool valid = core::both_positive(in.iz[j], in.oz[j]);
-    r[j] = valid ? kdr : T(0);
-    g[j] = valid ? kdg : T(0);
-    b[j] = valid ? kdb : T(0);
-  }
-}
-
-// Beckmann D with the V-cavity G, the research baseline and the commonest fitted model, in one
-// pass: beckmann_v_cavity() (cook_torrance.hpp, the scalar path's own function) takes D, G and
-// the cosine denominator from s = wi + wo with two divisions instead of four.
-template <class T, FresnelType F, bool NDotWo>
-BK_INLINE void beckmann_vcavity(const MaterialParams<T>& p, In<T> in, T* BK_R r, T* BK_R g,
-                                T* BK_R b, std::size_t n) {
-  const T inv_pi = T(core::kInvPi);
-  const T inv_denom = inverse_denominator_constant<T>(p.denominator);
-  const T kdr = p.kd.x * inv_pi, kdg = p.kd.y * inv_pi, kdb = p.kd.z * inv_pi;
-  const T ksr = p.ks.x * inv_denom, ksg = p.ks.y * inv_denom, ksb = p.ks.z * inv_denom;
-  const T iax = T(1) / p.alpha_x, iay = T(1) / p.alpha_y;
-  const T e0 = p.eta.x, e1 = p.eta.y, e2 = p.eta.z, k0 = p.k.x, k1 = p.k.y, k2 = p.k.z;
-  const T f00 = p.f0.x, f01 = p.f0.y, f02 = p.f0.z;
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<T> wi(in.ix[j], in.iy[j], in.iz[j]), wo(in.ox[j], in.oy[j], in.oz[j]);
-    const BeckmannVCavity<T> bv = beckmann_v_cavity(wi, wo, iax, iay);
-    const T spec = bv.d * bv.g * bv.inv_cos;
-    const T c = NDotWo ? wo.z : bv.cos_d;
-    constexpr SchlickCosine at_c = SchlickCosine::h_dot_wi;  // c is already the right cosine
-    const T fr = f_term(Tag<F>{}, e0, k0, f00, at_c, c, c),
-            fg = f_term(Tag<F>{}, e1, k1, f01, at_c, c, c),
-            fb = f_term(Tag<F>{}, e2, k2, f02, at_c, c, c);
-    const T diff = bv.valid ? T(1) : T(0);
-    r[j] = kdr * diff + ksr * fr * spec;
-    g[j] = kdg * diff + ksg * fg * spec;
-    b[j] = kdb * diff + ksb * fb * spec;
-  }
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// The same kernel for Schlick at h.wi, by hand in AVX-512: the two divisions and the square
-// root become rcp14 / rsqrt14 with one Newton step each (relative error ~ 4e-9, below float's
-// half ulp 6e-8), which GCC emits only under -ffast-math. Every other operation is
-// beckmann_v_cavity()'s (cook_torrance.hpp), in the same order, with exp_nonpositive's reduction
-// and polynomial (scalar.hpp) and one_minus_pow5's clamp. Held to the double scalar path by the
-// same tests.
-// GCC 12 reports its own intrinsics' _mm512_undefined_ps() placeholders as maybe-uninitialized
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#define BK_AVX512 __attribute__((target("avx512f"), always_inline)) inline
-BK_AVX512 __m512 rcp_nr(__m512 x) {
-  const __m512 r = _mm512_rcp14_ps(x);
-  return _mm512_fmadd_ps(r, _mm512_fnmadd_ps(x, r, _mm512_set1_ps(1.0f)), r);  // r + r (1 - x r)
-}
-BK_AVX512 __m512 sqrt_nr(__m512 x) {  // x > 0
-  const __m512 y = _mm512_rsqrt14_ps(x);
-  const __m512 xy = _mm512_mul_ps(x, y);  // ~ sqrt(x); one Newton step on 1/sqrt: y (3 - x y^2) / 2
-  return _mm512_mul_ps(_mm512_mul_ps(xy, _mm512_set1_ps(0.5f)),
-                       _mm512_fnmadd_ps(xy, y, _mm512_set1_ps(3.0f)));
-}
-BK_AVX512 __m512 exp_nonpositive_avx512(__m512 x) {  // core::exp_nonpositive(float), x >= kLo here
-  using namespace core::float_exp;
-  const __m512 nf = _mm512_sub_ps(
-      _mm512_fmadd_ps(x, _mm512_set1_ps(kLog2e), _mm512_set1_ps(kRound)), _mm512_set1_ps(kRound));
-  const __m512 r =
-      _mm512_fnmadd_ps(nf, _mm512_set1_ps(kLn2Lo), _mm512_fnmadd_ps(nf, _mm512_set1_ps(kLn2Hi), x));
-  __m512 p = _mm512_set1_ps(kTaylor[0]);
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[1]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[2]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[3]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[4]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[5]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[6]));
-  p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(kTaylor[7]));
-  const __m512i e =
-      _mm512_slli_epi32(_mm512_add_epi32(_mm512_cvttps_epi32(nf), _mm512_set1_epi32(127)), 23);
-  return _mm512_mul_ps(p, _mm512_castsi512_ps(e));
-}
-
-__attribute__((target("avx512f"))) void beckmann_vcavity_schlick_avx512(
-    const MaterialParams<float>& p, In<float> in, float* r, float* g, float* b, std::size_t n) {
-  const float inv_pi = static_cast<float>(core::kInvPi);
-  const float inv_denom = inverse_denominator_constant<float>(p.denominator);
-  const __m512 kdr = _mm512_set1_ps(p.kd.x * inv_pi), kdg = _mm512_set1_ps(p.kd.y * inv_pi),
-               kdb = _mm512_set1_ps(p.kd.z * inv_pi);
-  const __m512 ksr = _mm512_set1_ps(p.ks.x * inv_denom), ksg = _mm512_set1_ps(p.ks.y * inv_denom),
-               ksb = _mm512_set1_ps(p.ks.z * inv_denom);
-  const float iaxs = 1.0f / p.alpha_x, iays = 1.0f / p.alpha_y;
-  const __m512 iax = _mm512_set1_ps(iaxs), iay = _mm512_set1_ps(iays);
-  const __m512 dnorm = _mm512_set1_ps(static_cast<float>(core::kInvPi) * iaxs * iays);
-  const __m512 f0r = _mm512_set1_ps(p.f0.x), f0g = _mm512_set1_ps(p.f0.y),
-               f0b = _mm512_set1_ps(p.f0.z);
-  const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps(),
-               cut = _mm512_set1_ps(float(kBeckmannMaxExponent));
-  const __m512 tiny = _mm512_set1_ps(std::numeric_limits<float>::min());
-  for (std::size_t j = 0; j < n; j += 16) {
-    const __mmask16 lanes = n - j >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << (n - j)) - 1);
-    const __m512 ix = _mm512_maskz_loadu_ps(lanes, in.ix + j),
-                 iy = _mm512_maskz_loadu_ps(lanes, in.iy + j);
-    const __m512 iz = _mm512_maskz_loadu_ps(lanes, in.iz + j),
-                 ox = _mm512_maskz_loadu_ps(lanes, in.ox + j);
-    const __m512 oy = _mm512_maskz_loadu_ps(lanes, in.oy + j),
-                 oz = _mm512_maskz_loadu_ps(lanes, in.oz + j);
-    const __m512 cmin = _mm512_min_ps(iz, oz);
-    const __mmask16 valid = _mm512_cmp_ps_mask(cmin, zero, _CMP_GT_OQ);
-    const __m512 sx = _mm512_add_ps(ix, ox), sy = _mm512_add_ps(iy, oy), sz = _mm512_add_ps(iz, oz);
-    const __m512 sz2 = _mm512_mul_ps(sz, sz);
-    const __m512 len2 = _mm512_fmadd_ps(sx, sx, _mm512_fmadd_ps(sy, sy, sz2));
-    const __m512 u = rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_mul_ps(sz2, len2)));
-    const __m512 w =
-        rcp_nr(_mm512_mask_mov_ps(one, valid, _mm512_max_ps(_mm512_mul_ps(iz, oz), tiny)));
-    const __m512 len = sqrt_nr(_mm512_mask_mov_ps(one, valid, len2));
-    const __m512 inv_sz2 = _mm512_mul_ps(u, len2);
-    const __m512 ax = _mm512_mul_ps(sx, iax), ay = _mm512_mul_ps(sy, iay);
-    const __m512 t2 = _mm512_fmadd_ps(ax, ax, _mm512_mul_ps(ay, ay));
-    const __m512 e = _mm512_mask_mov_ps(_mm512_add_ps(cut, cut), valid, _mm512_mul_ps(t2, inv_sz2));
-    const __mmask16 keep = _mm512_cmp_ps_mask(e, cut, _CMP_LT_OQ);  // false for NaN
-    const __m512 q = _mm512_mul_ps(len2, inv_sz2);
-    const __m512 d = _mm512_mul_ps(
-        _mm512_mul_ps(exp_nonpositive_avx512(_mm512_maskz_sub_ps(keep, zero, e)), dnorm),
-        _mm512_mul_ps(q, q));
-    const __m512 gm = _mm512_min_ps(
-        one, _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(4.0f), _mm512_mul_ps(sz, cmin)),
-                           _mm512_mul_ps(u, sz2)));
-    const __m512 spec = _mm512_maskz_mul_ps(keep, _mm512_mul_ps(d, gm), w);
-    const __m512 c = _mm512_mul_ps(_mm512_set1_ps(0.5f), len);
-    const __m512 m = _mm512_min_ps(_mm512_max_ps(_mm512_sub_ps(one, c), zero), one);
-    const __m512 m2 = _mm512_mul_ps(m, m);
-    const __m512 m5 = _mm512_mul_ps(_mm512_mul_ps(m2, m2), m);
-    const __m512 fr = _mm512_fmadd_ps(_mm512_sub_ps(one, f0r), m5, f0r);
-    const __m512 fg = _mm512_fmadd_ps(_mm512_sub_ps(one, f0g), m5, f0g);
-    const __m512 fb = _mm512_fmadd_ps(_mm512_sub_ps(one, f0b), m5, f0b);
-    const __m512 diff = _mm512_mask_mov_ps(zero, valid, one);
-    _mm512_mask_storeu_ps(r + j, lanes,
-                          _mm512_fmadd_ps(_mm512_mul_ps(ksr, fr), spec, _mm512_mul_ps(kdr, diff)));
-    _mm512_mask_storeu_ps(g + j, lanes,
-                          _mm512_fmadd_ps(_mm512_mul_ps(ksg, fg), spec, _mm512_mul_ps(kdg, diff)));
-    _mm512_mask_storeu_ps(b + j, lanes,
-                          _mm512_fmadd_ps(_mm512_mul_ps(ksb, fb), spec, _mm512_mul_ps(kdb, diff)));
-  }
-}
-
-#undef BK_AVX512
-#pragma GCC diagnostic pop
-
-// BRDFKIT_NO_AVX512 (any value) switches the hand-written kernel off (tests use it to run
-// the portable kernels on AVX-512 machines too)
-bool cpu_has_avx512f() {
-  static const bool has = __builtin_cpu_supports("avx512f") && !std::getenv("BRDFKIT_NO_AVX512");
-  return has;
-}
-#endif
-
-// true when the Beckmann + V-cavity kernel handled the tile
-template <class T>
-BK_INLINE bool beckmann_vcavity_tile(const MaterialParams<T>& p, In<T> in, T* r, T* g, T* b,
-                                     std::size_t n) {
-  // float only: in double, std::exp (exp_nonpositive(double)) is a call, the fused loop does not
-  // vectorise, and the per-term loops are faster
-  if (!std::is_same_v<T, float> || p.distribution != Distribution::beckmann ||
-      p.masking != Masking::v_cavity)
-    return false;
-#if defined(__x86_64__) && defined(__GNUC__)
-  if constexpr (std::is_same_v<T, float>) {
-    if (p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::h_dot_wi &&
-        cpu_has_avx512f()) {
-      beckmann_vcavity_schlick_avx512(p, in, r, g, b, n);
-      return true;
-    }
-  }
-#endif
-  const bool n_dot_wo =
-      p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo;
-  visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
-    if (n_dot_wo)
-      beckmann_vcavity<T, decltype(f)::value, true>(p, in, r, g, b, n);
+/// G from the Lambdas, as g_term() composes it for the Smith forms
+template <class L, class MTag>
+BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
+    const P li = P::load(t.lambda_i + j), lo = P::load(t.lambda_o + j);
+    P g;
+    if constexpr (MTag::value == Masking::smith_correlated)
+      g = smith_g_correlated_of(wi, wo, h, li + lo);
     else
-      beckmann_vcavity<T, decltype(f)::value, false>(p, in, r, g, b, n);
-  });
-  return true;
+      g = smith_g1_of(wi, h, li) * smith_g1_of(wo, h, lo);
+    g.store(t.g + j);
+  }
 }
 
+template <class L>
+BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    const Tag<Masking::v_cavity> m;
+    g_term(m, Tag<Distribution::beckmann>{}, Tag<SmithForm::exact>{}, Lobe<P>{}, wi, wo,
+           load3(t.hx, t.hy, t.hz, j))
+        .store(t.g + j);
+  }
+}
+
+/// Beckmann with the V-cavity G: beckmann_v_cavity() (cook_torrance.hpp), which the scalar path
+/// runs too, takes D, G and 1 / (cos_i cos_o) from wi + wo with two divisions instead of four.
+template <class L>
+BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  const P iax(L(1) / lobe.alpha_x), iay(L(1) / lobe.alpha_y);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const BeckmannVCavity<P> b =
+        beckmann_v_cavity(load3(in.ix, in.iy, in.iz, j), load3(in.ox, in.oy, in.oz, j), iax, iay);
+    (b.d * b.g * b.inv_cos).store(t.s + j);
+    b.cos_d.store(t.cos_d + j);
+  }
+}
+
+/// Fresnel of one channel at the cosines c[j] (already the one the entry reads)
+template <class L, class FTag>
+BK_KERNEL void fresnel_loop(FTag f, L eta, L k, L f0, const L* c, L* out, std::size_t n) {
+  using P = Pack<L>;
+  const P e(eta), kk(k), r0(f0);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P cj = P::load(c + j);
+    f_term(f, e, kk, r0, SchlickCosine::h_dot_wi, cj, cj).store(out + j);
+  }
+}
+
+/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel;
+/// with kFused the specular factor D G / (cos_i cos_o) is t.s.
+template <bool kFused, class L>
+BK_KERNEL void combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t, Out<L> out,
+                            std::size_t n) {
+  using P = Pack<L>;
+  const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
+  const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
+  const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
+    const auto valid = core::both_positive(iz, oz);
+    P s;
+    if constexpr (kFused)
+      s = P::load(t.s + j);
+    else
+      s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
+    const P diff = core::select(valid, P(1), P(0));
+    (kdr * diff + ksr * P::load(t.f[0] + j) * s).store(out.r + j);
+    (kdg * diff + ksg * P::load(t.f[1] + j) * s).store(out.g + j);
+    (kdb * diff + ksb * P::load(t.f[2] + j) * s).store(out.b + j);
+  }
+}
+
+template <class L>
+BK_KERNEL void lambert_loop(const MaterialParams<L>& p, In<L> in, Out<L> out, std::size_t n) {
+  using P = Pack<L>;
+  const L inv_pi = L(core::kInvPi);
+  const P kr(p.kd.x * inv_pi), kg(p.kd.y * inv_pi), kb(p.kd.z * inv_pi);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const auto valid = core::both_positive(P::load(in.iz + j), P::load(in.oz + j));
+    core::select(valid, kr, P(0)).store(out.r + j);
+    core::select(valid, kg, P(0)).store(out.g + j);
+    core::select(valid, kb, P(0)).store(out.b + j);
+  }
+}
+#undef BK_KERNEL
+
+/// One tile of n pairs, n a multiple of the vector length.
+template <class L>
+void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::size_t n) {
+  if (p.model == Model::lambert) return lambert_loop(p, in, out, n);
+  const Lobe<L> lobe = lobe_of(p);
+  const bool fused = p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity;
+  // plain lambdas: BRDFKIT_INLINE_LAMBDA's always_inline would have GCC inline this target's
+  // code into visit(), which is compiled for the baseline
+  if (fused) {
+    beckmann_v_cavity_loop(lobe, in, t, n);
+  } else {
+    geometry_loop(in, t, n);
+    visit(p.distribution, [&](auto d) {
+      d_loop(d, lobe, t, n);
+      visit(p.masking, [&](auto m) {
+        if constexpr (std::remove_cvref_t<decltype(m)>::value == Masking::v_cavity) {
+          v_cavity_loop(in, t, n);
+        } else {
+          const auto lambdas = [&](auto form) {
+            lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
+            lambda_loop(d, form, lobe, in.ox, in.oy, in.oz, t.lambda_o, n);
+          };
+          // GGX has one Lambda (lambda_term ignores the form): one instantiation, not two
+          if constexpr (std::remove_cvref_t<decltype(d)>::value == Distribution::ggx)
+            lambdas(Tag<SmithForm::exact>{});
+          else
+            visit(p.smith_form, lambdas);
+          smith_loop(m, in, t, n);
+        }
+      });
+    });
+  }
+  const L* cosine = p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo
+                        ? in.oz
+                        : t.cos_d;
+  visit(p.fresnel, [&](auto f) {
+    for (int c = 0; c < 3; ++c) fresnel_loop(f, p.eta[c], p.k[c], p.f0[c], cosine, t.f[c], n);
+  });
+  if (fused)
+    combine_loop<true>(p, in, t, out, n);
+  else
+    combine_loop<false>(p, in, t, out, n);
+}
+
+template <class L>
+void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, DirectionsSoA<L> wo,
+                      RgbSoA<L> f) {
+  const std::size_t n = f.size(), lanes = Pack<L>::size();
+  Terms<L> t;
+  for (std::size_t base = 0; base < n; base += kTile) {
+    const std::size_t m = std::min(kTile, n - base);
+    In<L> in{wi.x.data() + base, wi.y.data() + base, wi.z.data() + base,
+             wo.x.data() + base, wo.y.data() + base, wo.z.data() + base};
+    Out<L> out{f.r.data() + base, f.g.data() + base, f.b.data() + base};
+    if (m % lanes == 0) {
+      tile(p, in, out, t, m);
+      continue;
+    }
+    // the last, partial vector: through zero-padded copies (a zero direction is below the
+    // horizon, so the padding evaluates to 0 without a division by zero)
+    alignas(64) L pad_in[6][kTile] = {}, pad_out[3][kTile];
+    const L* src[6] = {in.ix, in.iy, in.iz, in.ox, in.oy, in.oz};
+    for (int c = 0; c < 6; ++c) std::copy(src[c], src[c] + m, pad_in[c]);
+    const std::size_t padded = (m + lanes - 1) / lanes * lanes;
+    tile(p, {pad_in[0], pad_in[1], pad_in[2], pad_in[3], pad_in[4], pad_in[5]},
+         {pad_out[0], pad_out[1], pad_out[2]}, t, padded);
+    std::copy(pad_out[0], pad_out[0] + m, out.r);
+    std::copy(pad_out[1], pad_out[1] + m, out.g);
+    std::copy(pad_out[2], pad_out[2] + m, out.b);
+  }
+}
+}  // namespace
+
+void eval_batch_float(const MaterialParams<float>& p, DirectionsSoA<float> wi,
+                      DirectionsSoA<float> wo, RgbSoA<float> f) {
+  eval_batch_lanes(p, wi, wo, f);
+}
+void eval_batch_double(const MaterialParams<double>& p, DirectionsSoA<double> wi,
+                       DirectionsSoA<double> wo, RgbSoA<double> f) {
+  eval_batch_lanes(p, wi, wo, f);
+}
+const char* target_name() {
+  return hwy::TargetName(HWY_TARGET);
+}
+
+}  // namespace brdfkit::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace brdfkit {
+
+HWY_EXPORT(eval_batch_float);
+HWY_EXPORT(eval_batch_double);
+HWY_EXPORT(target_name);
+
+namespace {
 template <class T>
-BK_INLINE void eval_batch_impl(const MaterialParams<T>& p, DirectionsSoA<T> wi, DirectionsSoA<T> wo,
-                               RgbSoA<T> f) {
+void check_lengths(DirectionsSoA<T> wi, DirectionsSoA<T> wo, RgbSoA<T> f) {
   const std::size_t n = f.size();
   if (wi.size() != n || wo.size() != n || wi.y.size() != n || wi.z.size() != n ||
       wo.y.size() != n || wo.z.size() != n || f.g.size() != n || f.b.size() != n)
     throw std::invalid_argument("eval_batch: all arrays must have the same length");
-  Tile<T> t;
-  for (std::size_t base = 0; base < n; base += kTile) {
-    const std::size_t m = std::min(kTile, n - base);
-    const In<T> in{wi.x.data() + base, wi.y.data() + base, wi.z.data() + base,
-                   wo.x.data() + base, wo.y.data() + base, wo.z.data() + base};
-    T* r = f.r.data() + base;
-    T* g = f.g.data() + base;
-    T* b = f.b.data() + base;
-    if (p.model == Model::lambert) {
-      lambert_only(p, in, r, g, b, m);
-      continue;
-    }
-    if (beckmann_vcavity_tile(p, in, r, g, b, m)) continue;
-    tile_geometry(in, t.hx, t.hy, t.hz, t.cd, m);
-    tile_d(p, t.hx, t.hy, t.hz, t.d, m);
-    tile_g(p, in, t, t.g, m);
-    const T* cosine =
-        p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo ? in.oz
-                                                                                         : t.cd;
-    for (int c = 0; c < 3; ++c) tile_f_channel(p, cosine, t.f[c], c, m);
-    combine(p, in, t, r, g, b, m);
-  }
 }
-
 }  // namespace
 
-#if defined(__x86_64__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
 void eval_batch(const MaterialParams<float>& p, DirectionsSoA<float> wi, DirectionsSoA<float> wo,
                 RgbSoA<float> f) {
-  eval_batch_impl(p, wi, wo, f);
+  check_lengths(wi, wo, f);
+  HWY_DYNAMIC_DISPATCH(eval_batch_float)(p, wi, wo, f);
+}
+void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi, DirectionsSoA<double> wo,
+                RgbSoA<double> f) {
+  check_lengths(wi, wo, f);
+  HWY_DYNAMIC_DISPATCH(eval_batch_double)(p, wi, wo, f);
 }
 
-#if defined(__x86_64__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi,
-                DirectionsSoA<double> wo, RgbSoA<double> f) {
-  eval_batch_impl(p, wi, wo, f);
+std::vector<BatchTarget> batch_targets() {
+  std::vector<BatchTarget> r;
+  for (const std::int64_t t : hwy::SupportedAndGeneratedTargets())
+    r.push_back({hwy::TargetName(t), t});
+  return r;
+}
+
+void pin_batch_target(std::int64_t bits) {
+  hwy::SetSupportedTargetsForTest(bits);
+}
+
+std::string batch_target_in_use() {
+  return HWY_DYNAMIC_DISPATCH(target_name)();
 }
 
 }  // namespace brdfkit
+#endif  // HWY_ONCE

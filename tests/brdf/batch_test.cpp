@@ -65,37 +65,67 @@ Pairs random_pairs(std::size_t n) {
   return p;
 }
 
-TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
-  const std::size_t n = 1000;  // not a multiple of the tile size
-  Pairs in = random_pairs(n);
-  for (int i = 0; i < kVariants; ++i) {
-    const MaterialParams<double> pd = variant(i);
-    const MaterialParams<float> pf = cast_params<float>(pd);
-    std::vector<double> rd(n), gd(n), bd(n);
-    std::vector<float> rf(n), gf(n), bf(n);
-    eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
-    eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
-    for (std::size_t j = 0; j < n; ++j) {
-      const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
-          wo(in.d[3][j], in.d[4][j], in.d[5][j]);
-      const Rgb<double> ref = eval_material(pd, wi, wo);
-      const double tol = 1e-12 * std::max(1.0, std::abs(ref.x));
-      EXPECT_NEAR(rd[j], ref.x, tol) << "variant " << i << " pair " << j;
-      EXPECT_NEAR(bd[j], ref.z, 1e-12 * std::max(1.0, std::abs(ref.z))) << "variant " << i;
-      // float batch against the double reference: 1e-5 relative with a 1e-6 absolute floor;
-      // grazing pairs where float cannot represent the cosine product are covered by the stress
-      // test instead
-      if (wi.z > 1e-3 && wo.z > 1e-3) {
-        EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x))
-            << "variant " << i << " pair " << j;
-        EXPECT_NEAR(gf[j], ref.y, 1e-6 + 2e-5 * std::abs(ref.y))
-            << "variant " << i << " pair " << j;
-        EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z))
-            << "variant " << i << " pair " << j;
-      }
-      EXPECT_TRUE(std::isfinite(rf[j]) && rf[j] >= 0);
-    }
+// Runs f once per instruction set the batch evaluator was compiled for and this CPU runs
+// (AVX-512, AVX2, SSE4, the portable EMU128), with eval_batch pinned to it.
+template <class F>
+void for_each_target(F f) {
+  const std::vector<BatchTarget> targets = batch_targets();
+  ASSERT_FALSE(targets.empty());
+  for (const BatchTarget& t : targets) {
+    pin_batch_target(t.bits);
+    ASSERT_EQ(batch_target_in_use(), t.name);
+    SCOPED_TRACE("batch target " + t.name);
+    f(t);
   }
+  pin_batch_target(0);
+}
+
+TEST(BatchEval, EveryTargetCanBePinnedAndThePortableOneIsAmongThem) {
+  const std::vector<BatchTarget> targets = batch_targets();
+  std::cout << "batch targets on this CPU:";
+  for (const BatchTarget& t : targets) std::cout << " " << t.name;
+  std::cout << "\n";
+  const bool portable = std::any_of(targets.begin(), targets.end(), [](const BatchTarget& t) {
+    return t.name == "EMU128" || t.name == "SCALAR";
+  });
+  EXPECT_TRUE(portable);
+  for_each_target([](const BatchTarget&) {});              // asserts that each pin takes effect
+  EXPECT_EQ(batch_target_in_use(), targets.front().name);  // unpinned: the best
+}
+
+TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
+  for_each_target([](const BatchTarget&) {
+    const std::size_t n = 1000;  // not a multiple of the tile size
+    Pairs in = random_pairs(n);
+    for (int i = 0; i < kVariants; ++i) {
+      const MaterialParams<double> pd = variant(i);
+      const MaterialParams<float> pf = cast_params<float>(pd);
+      std::vector<double> rd(n), gd(n), bd(n);
+      std::vector<float> rf(n), gf(n), bf(n);
+      eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
+      eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
+      for (std::size_t j = 0; j < n; ++j) {
+        const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
+            wo(in.d[3][j], in.d[4][j], in.d[5][j]);
+        const Rgb<double> ref = eval_material(pd, wi, wo);
+        const double tol = 1e-12 * std::max(1.0, std::abs(ref.x));
+        EXPECT_NEAR(rd[j], ref.x, tol) << "variant " << i << " pair " << j;
+        EXPECT_NEAR(bd[j], ref.z, 1e-12 * std::max(1.0, std::abs(ref.z))) << "variant " << i;
+        // float batch against the double reference: 1e-5 relative with a 1e-6 absolute floor;
+        // grazing pairs where float cannot represent the cosine product are covered by the stress
+        // test instead
+        if (wi.z > 1e-3 && wo.z > 1e-3) {
+          EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x))
+              << "variant " << i << " pair " << j;
+          EXPECT_NEAR(gf[j], ref.y, 1e-6 + 2e-5 * std::abs(ref.y))
+              << "variant " << i << " pair " << j;
+          EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z))
+              << "variant " << i << " pair " << j;
+        }
+        EXPECT_TRUE(std::isfinite(rf[j]) && rf[j] >= 0);
+      }
+    }
+  });
 }
 
 TEST(BatchEval, RejectsMismatchedLengths) {
@@ -129,38 +159,40 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
       pd.alpha_x = pd.alpha_y = alpha;
       update_derived(pd);
       const MaterialParams<float> pf = cast_params<float>(pd);
-      std::vector<float> r(n), g(n), b(n);
-      eval_batch(pf, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {r, g, b});
       std::vector<Rgb<double>> ref(n);
       for (std::size_t j = 0; j < n; ++j)
         ref[j] = eval_material(pd, Vec3<double>(c[0][j], c[1][j], c[2][j]),
                                Vec3<double>(c[3][j], c[4][j], c[5][j]));
-      for (std::size_t j = 0; j < n; ++j) {
-        ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 &&
-                    std::isfinite(b[j]) && b[j] >= 0)
-            << "variant " << i << " alpha " << alpha << " pair " << j << ": " << r[j];
-        if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) {
-          // per pair: float rounding of the inputs and of cos_i cos_o, plus an absolute floor at
-          // 1e-7 of the pair's diffuse part (the mirror pairs at cos 1e-6 reach f ~ 1e11)
-          const float got[3] = {r[j], g[j], b[j]};
-          for (int ch = 0; ch < 3; ++ch)
-            EXPECT_NEAR(got[ch], ref[j][ch], 1e-4 * ref[j][ch] + 1e-7 * pd.kd[ch] + 1e-12)
-                << "variant " << i << " alpha " << alpha << " channel " << ch << " cos " << c[2][j]
-                << ", " << c[5][j];
+      for_each_target([&](const BatchTarget&) {
+        std::vector<float> r(n), g(n), b(n);
+        eval_batch(pf, {c[0], c[1], c[2]}, {c[3], c[4], c[5]}, {r, g, b});
+        for (std::size_t j = 0; j < n; ++j) {
+          ASSERT_TRUE(std::isfinite(r[j]) && r[j] >= 0 && std::isfinite(g[j]) && g[j] >= 0 &&
+                      std::isfinite(b[j]) && b[j] >= 0)
+              << "variant " << i << " alpha " << alpha << " pair " << j << ": " << r[j];
+          if (c[2][j] >= 1e-6f && c[5][j] >= 1e-6f) {
+            // per pair: float rounding of the inputs and of cos_i cos_o, plus an absolute floor at
+            // 1e-7 of the pair's diffuse part (the mirror pairs at cos 1e-6 reach f ~ 1e11)
+            const float got[3] = {r[j], g[j], b[j]};
+            for (int ch = 0; ch < 3; ++ch)
+              EXPECT_NEAR(got[ch], ref[j][ch], 1e-4 * ref[j][ch] + 1e-7 * pd.kd[ch] + 1e-12)
+                  << "variant " << i << " alpha " << alpha << " channel " << ch << " cos "
+                  << c[2][j] << ", " << c[5][j];
+          }
         }
-      }
+      });
     }
 }
 
 // Every fast path against the general composition (AnalyticBrdf::composed: d(), g1() and F
 // put together by the textbook formula, the functions the quadrature checks integrate): the
 // scalar double eval() (with its fused Beckmann + V-cavity path), the double batch, and the
-// float batch (fused kernels and, on AVX-512 CPUs, the hand-written one), for all 384
+// float batch on every instruction set it was compiled for that this CPU runs, for all 384
 // variants, isotropic and anisotropic, on random pairs with a fifth of the directions
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),
-// C = 16 in double and in float (float exp and erfc approximations, AVX-512 rcp14 and
-// rsqrt14 with one Newton step included; measured worst ratio 0.13). Quick: 1e5 pairs per variant;
+// C = 16 in double and in float (float exp and erfc approximations included; measured worst
+// ratio 0.13). Quick: 1e5 pairs per variant;
 // BRDFKIT_FAST_PATH_PAIRS sets more (the wide label runs 1e6).
 struct PathError {
   double worst = 0;  ///< largest error / tolerance
@@ -224,7 +256,6 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
     const MaterialParams<float> pf = cast_params<float>(pd);
     const AnalyticBrdf ref(Material{"variant", pd, "", {}});
     eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
-    eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
     PathError s, d, f;
     compare_with_composition(
         ref, in,
@@ -238,15 +269,21 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
                                                       : ch == 1 ? gd
                                                                 : bd)[j]; },
         std::numeric_limits<double>::epsilon(), 16, d);
-    compare_with_composition(
-        ref, in,
-        [&](std::size_t j, int ch) {
-          return static_cast<double>((ch == 0 ? rf : ch == 1 ? gf : bf)[j]);
-        },
-        std::numeric_limits<float>::epsilon(), 16, f);
+    for_each_target([&](const BatchTarget& t) {
+      eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
+      PathError ft;
+      compare_with_composition(
+          ref, in,
+          [&](std::size_t j, int ch) {
+            return static_cast<double>((ch == 0 ? rf : ch == 1 ? gf : bf)[j]);
+          },
+          std::numeric_limits<float>::epsilon(), 16, ft);
+      EXPECT_EQ(ft.failed, 0u) << "float batch (" << t.name << "), variant " << i
+                               << ", worst ratio " << ft.worst;
+      f.worst = std::max(f.worst, ft.worst);
+    });
     EXPECT_EQ(s.failed, 0u) << "scalar eval, variant " << i << ", worst ratio " << s.worst;
     EXPECT_EQ(d.failed, 0u) << "double batch, variant " << i << ", worst ratio " << d.worst;
-    EXPECT_EQ(f.failed, 0u) << "float batch, variant " << i << ", worst ratio " << f.worst;
     for (auto [acc, one] : {std::pair{&scalar, &s}, {&batch_d, &d}, {&batch_f, &f}})
       acc->worst = std::max(acc->worst, one->worst);
   }

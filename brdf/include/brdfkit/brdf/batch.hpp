@@ -1,15 +1,17 @@
 // Many evaluations at once, structure-of-arrays: the fast path for integrators, fitting
-// residuals and benchmarks. Each term is evaluated for a tile of pairs in its own tight loop,
-// with the material's choices (D, G, F) taken once per tile, so every loop vectorises. The
-// terms are the same templated functions as the scalar path (cook_torrance.hpp); for float
-// Beckmann + V-cavity materials one fused loop calls beckmann_v_cavity(), which takes D, G and
-// the cosine denominator from s = wi + wo with two divisions instead of four. With Schlick at h.wi
-// on an AVX-512 CPU the same kernel runs hand-written, with rcp14/rsqrt14 and a Newton step in
-// place of the divisions and the square root (BRDFKIT_NO_AVX512=1 switches it off).
+// residuals and benchmarks. The terms are the scalar path's own bodies (cook_torrance.hpp),
+// instantiated with a SIMD vector of lanes in place of the scalar (Google Highway; see
+// brdf/src/lanes-inl.h) and compiled for AVX-512, AVX2, SSE4 and a portable fallback, the best
+// one the CPU runs chosen at the first call. A tile of pairs goes through one loop for the
+// microfacet part (for Beckmann + V-cavity beckmann_v_cavity(), two divisions instead of four)
+// and one for Fresnel and the sum, so every table entry is one instantiation per loop.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "brdfkit/brdf/cook_torrance.hpp"
 
@@ -28,10 +30,21 @@ struct RgbSoA {
 };
 
 /// f(wi[j], wo[j]) for every j, per channel. All spans must have the same length.
-/// The float version runs with AVX-512 or AVX2 where the CPU has them (chosen at load time).
 void eval_batch(const MaterialParams<float>& p, DirectionsSoA<float> wi, DirectionsSoA<float> wo,
                 RgbSoA<float> f);
 void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi, DirectionsSoA<double> wo,
                 RgbSoA<double> f);
+
+/// An instruction set the batch evaluator was compiled for (a Highway target).
+struct BatchTarget {
+  std::string name;  ///< "AVX3" (AVX-512), "AVX2", "SSE4", "EMU128" (portable)
+  std::int64_t bits;
+};
+/// The targets this CPU can run, best first; eval_batch uses the first.
+std::vector<BatchTarget> batch_targets();
+/// Restricts eval_batch to the targets in `bits` (tests run every target); 0 undoes it.
+void pin_batch_target(std::int64_t bits);
+/// The name of the target eval_batch runs now.
+std::string batch_target_in_use();
 
 }  // namespace brdfkit

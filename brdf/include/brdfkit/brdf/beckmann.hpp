@@ -26,11 +26,11 @@ inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
   using core::select;
   const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
   const T s = core::sqr(h.x * iax) + core::sqr(h.y * iay);  // tan^2 / alpha^2 * hz^2
-  const bool up = h.z > T(0);
+  const auto up = h.z > T(0);
   const T inv_hz2 = T(1) / select(up, h.z * h.z, T(1));
   // below the horizon the exponent is set beyond the cut-off, so one comparison decides
   const T e = select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent));
-  const bool keep = e < T(kBeckmannMaxExponent);
+  const auto keep = e < T(kBeckmannMaxExponent);
   const T d = core::exp_nonpositive(-select(keep, e, T(0))) * (T(core::kInvPi) * iax * iay) *
               inv_hz2 * inv_hz2;
   return select(keep, d, T(0));
@@ -43,7 +43,7 @@ template <class T>
 inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
   using core::select;
   const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);  // (alpha tan * cos)^2
-  const bool along_normal = s2 <= T(0);
+  const auto along_normal = s2 <= T(0);
   const T a = core::max(w.z, T(0)) / core::sqrt(select(along_normal, T(1), s2));
   return select(along_normal, T(std::numeric_limits<float>::max()), core::max(a, T(1e-30)));
 }
@@ -54,7 +54,7 @@ inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
 template <class T>
 inline T beckmann_lambda_exact_a(T a) {
   using core::select;
-  const bool tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
+  const auto tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
   const T as = select(tiny, T(1), a);
   const T l = T(0.5) * (core::exp_nonpositive(-as * as) / (as * T(core::kSqrtPi)) - core::erfc(as));
   return select(tiny, T(0), core::max(l, T(0)));
@@ -66,7 +66,7 @@ inline T beckmann_lambda_exact_a(T a) {
 template <class T>
 inline T beckmann_lambda_rational_a(T a) {
   using core::select;
-  const bool tail = a >= T(1.6);
+  const auto tail = a >= T(1.6);
   const T as = select(tail, T(1), a);
   const T l = (T(1) - T(1.259) * as + T(0.396) * as * as) / (T(3.535) * as + T(2.181) * as * as);
   return select(tail, T(0), core::max(l, T(0)));

@@ -24,11 +24,11 @@ namespace brdfkit {
 /// Geometry of one (wi, wo) pair in the local frame.
 template <class T>
 struct HalfVector {
-  Vec3<T> h;   ///< unit half vector; (0, 0, 1) when the pair is not valid
-  T cos_i;     ///< n.wi
-  T cos_o;     ///< n.wo
-  T cos_d;     ///< wi.h = wo.h
-  bool valid;  ///< both directions strictly above the horizon
+  Vec3<T> h;            ///< unit half vector; (0, 0, 1) when the pair is not valid
+  T cos_i;              ///< n.wi
+  T cos_o;              ///< n.wo
+  T cos_d;              ///< wi.h = wo.h
+  core::Mask<T> valid;  ///< both directions strictly above the horizon
 };
 
 /// Half vector and cosines. Both directions above the horizon make |wi + wo| >= cos_i + cos_o

@@ -209,10 +209,10 @@ struct Terms {
 /// ~1e-77 in double) D is 0, where beckmann_d may still give a finite value.
 template <class T>
 struct BeckmannVCavity {
-  T d, g;      ///< D (0 when cut off or invalid) and G (0 when invalid)
-  T inv_cos;   ///< 1 / (cos_i cos_o), 1 when invalid
-  T cos_d;     ///< wi.h, 0 when invalid
-  bool valid;  ///< both directions strictly above the horizon
+  T d, g;               ///< D (0 when cut off or invalid) and G (0 when invalid)
+  T inv_cos;            ///< 1 / (cos_i cos_o), 1 when invalid
+  T cos_d;              ///< wi.h, 0 when invalid
+  core::Mask<T> valid;  ///< both directions strictly above the horizon
 };
 template <class T>
 inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x,
@@ -224,13 +224,13 @@ inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo
   const T sx = wi.x + wo.x, sy = wi.y + wo.y, sz = iz + oz;
   const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
   const T u = T(1) / select(r.valid, sz2 * len2, T(1));
-  r.inv_cos = T(1) / select(r.valid, core::max(iz * oz, std::numeric_limits<T>::min()), T(1));
+  r.inv_cos = T(1) / select(r.valid, core::max(iz * oz, core::smallest_normal<T>()), T(1));
   r.cos_d = select(r.valid, T(0.5) * core::sqrt(select(r.valid, len2, T(1))), T(0));
   const T inv_sz2 = u * len2;
   const T t2 = core::sqr(sx * inv_alpha_x) + core::sqr(sy * inv_alpha_y);
   const T cut = T(kBeckmannMaxExponent);
   const T e = select(r.valid, t2 * inv_sz2, T(2) * cut);
-  const bool keep = e < cut;   // false for NaN (underflowed u)
+  const auto keep = e < cut;   // false for NaN (underflowed u)
   const T q = len2 * inv_sz2;  // 1 / hz^2
   const T d = core::exp_nonpositive(-select(keep, e, T(0))) *
               (T(core::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;

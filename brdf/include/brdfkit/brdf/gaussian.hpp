@@ -13,7 +13,7 @@ template <class T>
 inline T theta_of(const Vec3<T>& h) {
   using core::select;
   const T s2 = h.x * h.x + h.y * h.y;
-  const bool at_normal = !(s2 > T(0));
+  const auto at_normal = !(s2 > T(0));
   return select(at_normal, T(0), core::atan2(core::sqrt(select(at_normal, T(1), s2)), h.z));
 }
 

@@ -26,7 +26,7 @@ inline T ggx_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
   using core::select;
   const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
   const T s = core::sqr(h.x * iax) + core::sqr(h.y * iay) + h.z * h.z;
-  const bool up = h.z > T(0);
+  const auto up = h.z > T(0);
   const T d = (T(core::kInvPi) * iax * iay) / core::sqr(select(up, s, T(1)));
   return select(up, d, T(0));
 }
@@ -41,7 +41,7 @@ inline T ggx_lambda(const Vec3<T>& w, T alpha_x, T alpha_y) {
   using core::select;
   const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);
   const T wz2 = w.z * w.z;
-  const bool above = w.z > T(0);
+  const auto above = w.z > T(0);
   const T t = s2 / select(above, core::max(wz2, T(std::numeric_limits<float>::min())), T(1));
   const T l = t / (T(2) * (T(1) + core::sqrt(T(1) + t)));
   return select(above, l, T(std::numeric_limits<float>::max()));

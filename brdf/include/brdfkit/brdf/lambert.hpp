@@ -8,7 +8,7 @@ namespace brdfkit {
 /// f = kd / pi for both directions above the horizon, else 0. Lambert 1760, "Photometria".
 template <class T>
 inline Rgb<T> lambert(const Rgb<T>& kd, const Vec3<T>& wi, const Vec3<T>& wo) {
-  const bool valid = core::both_positive(wi.z, wo.z);
+  const auto valid = core::both_positive(wi.z, wo.z);
   const T s = core::select(valid, T(core::kInvPi), T(0));
   return kd * s;
 }

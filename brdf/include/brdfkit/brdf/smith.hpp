@@ -12,7 +12,7 @@ namespace brdfkit {
 template <class T>
 inline T smith_g1_of(const Vec3<T>& w, const Vec3<T>& h, T lambda) {
   const T wh = w.x * h.x + w.y * h.y + w.z * h.z;
-  const bool front = core::both_positive(wh, w.z);
+  const auto front = core::both_positive(wh, w.z);
   return core::select(front, T(1) / (T(1) + lambda), T(0));
 }
 
@@ -24,7 +24,7 @@ inline T smith_g_correlated_of(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<
                                T lambda_sum) {
   const T hi = wi.x * h.x + wi.y * h.y + wi.z * h.z;
   const T ho = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-  const bool front = core::both_positive(core::min(hi, ho), core::min(wi.z, wo.z));
+  const auto front = core::both_positive(core::min(hi, ho), core::min(wi.z, wo.z));
   return core::select(front, T(1) / (T(1) + lambda_sum), T(0));
 }
 

@@ -13,7 +13,7 @@ template <class T>
 inline T v_cavity_g1(const Vec3<T>& w, const Vec3<T>& h) {
   using core::select;
   const T wh = w.x * h.x + w.y * h.y + w.z * h.z;
-  const bool front = core::all_positive(wh, w.z, h.z);
+  const auto front = core::all_positive(wh, w.z, h.z);
   const T g = T(2) * h.z * w.z / select(front, wh, T(1));
   return select(front, core::min(T(1), g), T(0));
 }
@@ -28,7 +28,7 @@ inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
   const T vh =
       T(0.5) * ((wo.x * h.x + wo.y * h.y + wo.z * h.z) + (wi.x * h.x + wi.y * h.y + wi.z * h.z));
   const T cmin = core::min(wi.z, wo.z);
-  const bool front = core::all_positive(vh, cmin, h.z);
+  const auto front = core::all_positive(vh, cmin, h.z);
   const T g = T(2) * h.z * cmin / select(front, vh, T(1));
   return select(front, core::min(T(1), g), T(0));
 }

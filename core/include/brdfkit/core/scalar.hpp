@@ -12,7 +12,9 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
+#include <utility>
 
 #ifndef GLM_FORCE_XYZW_ONLY
 #error \
@@ -105,19 +107,54 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kInvPi = 0.31830988618379067154;
 inline constexpr double kSqrtPi = 1.77245385090551602730;
 
-/// Branch-free choice: `c ? a : b`. One spelling for float, double and Jet; the batch kernels
-/// rely on it being if-converted into a blend.
+/// A SIMD vector of float or double lanes: the batch evaluator instantiates the term bodies
+/// with one (brdf/src/lanes-inl.h, on Google Highway). Comparisons give its mask_type, and it
+/// provides the static select, min, max and pow2_integral used below, plus sqrt, abs, erfc,
+/// atan2 and exp as hidden friends (found by the calls' argument-dependent lookup).
+template <class T>
+concept Lanes = requires {
+  typename T::lane_type;
+  typename T::mask_type;
+};
+
+/// What a comparison of two T gives: bool, or a Lanes' mask.
+template <class T>
+using Mask = decltype(std::declval<const T&>() > std::declval<const T&>());
+
+/// Branch-free choice: `c ? a : b`. One spelling for float, double, Jet and Lanes; the
+/// auto-vectorised loops rely on it being if-converted into a blend. A term's condition is
+/// `auto` (bool, or a Lanes mask), never `bool`.
 template <class T>
 inline T select(bool c, const T& a, const T& b) {
   return c ? a : b;
+}
+template <Lanes T>
+inline T select(const typename T::mask_type& c, const T& a, const T& b) {
+  return T::select(c, a, b);
 }
 template <class T>
 inline T min(const T& a, const T& b) {
   return a < b ? a : b;
 }
+template <Lanes T>
+inline T min(const T& a, const T& b) {
+  return T::min(a, b);
+}
 template <class T>
 inline T max(const T& a, const T& b) {
   return a < b ? b : a;
+}
+template <Lanes T>
+inline T max(const T& a, const T& b) {
+  return T::max(a, b);
+}
+/// The smallest normal number of T's precision (for a Lanes, of its lanes).
+template <class T>
+inline T smallest_normal() {
+  if constexpr (Lanes<T>)
+    return T(std::numeric_limits<typename T::lane_type>::min());
+  else
+    return std::numeric_limits<T>::min();
 }
 template <class T>
 inline T clamp(const T& x, const T& lo, const T& hi) {
@@ -131,11 +168,11 @@ inline T sqr(const T& x) {
 /// a > 0 && b > 0 as one comparison: GCC 12 does not vectorise a loop whose select mask is
 /// the && (or &) of two comparisons, so the hot terms test min(a, b) > 0 instead.
 template <class T>
-inline bool both_positive(const T& a, const T& b) {
+inline auto both_positive(const T& a, const T& b) {
   return min(a, b) > T(0);
 }
 template <class T>
-inline bool all_positive(const T& a, const T& b, const T& c) {
+inline auto all_positive(const T& a, const T& b, const T& c) {
   return min(min(a, b), c) > T(0);
 }
 
@@ -182,7 +219,8 @@ requires(!std::is_arithmetic_v<T>) inline T atan2(const T& y, const T& x) {
   return detail::adl_atan2(y, x);
 }
 
-/// The constants of the float exp (one copy: exp, exp_nonpositive and brdf's AVX-512 kernel).
+/// The constants of the float exp (one copy: exp(), and exp_nonpositive_f32(), which the scalar
+/// path and the batch evaluator both run).
 namespace float_exp {
 inline constexpr float kLog2e = 1.44269504088896341f;
 inline constexpr float kLn2Hi = 0.693359375f;  // few mantissa bits, so n * kLn2Hi is exact
@@ -195,18 +233,78 @@ inline constexpr float kTaylor[8] = {1.0f / 5040.0f, 1.0f / 720.0f, 1.0f / 120.0
                                      1.0f / 6.0f,    0.5f,          1.0f,          1.0f};
 }  // namespace float_exp
 
-/// e^r for |r| <= ln2/2 by the degree-7 Taylor polynomial (Horner).
-inline float exp_taylor(float r) {
+namespace detail {
+/// e^r for |r| <= ln2/2 by the degree-7 Taylor polynomial (Horner). T is float or a Lanes of
+/// floats: the scalar float path and the batch evaluator run this one body.
+template <class T>
+inline T exp_taylor(const T& r) {
   using float_exp::kTaylor;
-  float p = kTaylor[0];
-  p = p * r + kTaylor[1];
-  p = p * r + kTaylor[2];
-  p = p * r + kTaylor[3];
-  p = p * r + kTaylor[4];
-  p = p * r + kTaylor[5];
-  p = p * r + kTaylor[6];
-  p = p * r + kTaylor[7];
+  T p = T(kTaylor[0]);
+  p = p * r + T(kTaylor[1]);
+  p = p * r + T(kTaylor[2]);
+  p = p * r + T(kTaylor[3]);
+  p = p * r + T(kTaylor[4]);
+  p = p * r + T(kTaylor[5]);
+  p = p * r + T(kTaylor[6]);
+  p = p * r + T(kTaylor[7]);
   return p;
+}
+/// Keeps -ffast-math in a consumer's translation unit from folding (x + c) - c away.
+inline float assoc_barrier(float x) {
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
+  return __builtin_assoc_barrier(x);
+#else
+  return x;
+#endif
+}
+template <Lanes T>
+inline T assoc_barrier(const T& x) {  // Highway's operations are not reassociated
+  return x;
+}
+/// 2^n for a float nf holding an integer n in [-126, 127], by building the exponent bits.
+inline float pow2_integral(float nf) {
+  return std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
+}
+template <Lanes T>
+inline T pow2_integral(const T& nf) {
+  return T::pow2_integral(nf);
+}
+
+/// exp_nonpositive(float)'s body, for float and a Lanes of floats.
+template <class T>
+inline T exp_nonpositive_f32(const T& x) {
+  using namespace float_exp;
+  const T lo(kLo);
+  const T xc = select(x > lo, x, lo);
+  // round to nearest by adding and subtracting 1.5 * 2^23 (see exp() below)
+  const T nf = assoc_barrier(xc * T(kLog2e) + T(kRound)) - T(kRound);
+  const T r = (xc - nf * T(kLn2Hi)) - nf * T(kLn2Lo);
+  const T p = exp_taylor(r);
+  return select(x < lo, T(0), p * pow2_integral(nf));
+}
+
+/// erfc(float)'s body, for float and a Lanes of floats.
+template <class T>
+inline T erfc_f32(const T& x) {
+  const T z = select(x < T(0), -x, x);
+  const T t = T(1) / (T(1) + T(0.5f) * z);
+  T p = T(0.17087277f);
+  p = p * t - T(0.82215223f);
+  p = p * t + T(1.48851587f);
+  p = p * t - T(1.13520398f);
+  p = p * t + T(0.27886807f);
+  p = p * t - T(0.18628806f);
+  p = p * t + T(0.09678418f);
+  p = p * t + T(0.37409196f);
+  p = p * t + T(1.00002368f);
+  p = p * t - T(1.26551223f);
+  const T r = t * exp_nonpositive_f32(-z * z + p);  // the exponent is <= 3e-8 (at z = 0)
+  return select(x >= T(0), r, T(2) - r);
+}
+}  // namespace detail
+
+inline float exp_taylor(float r) {
+  return detail::exp_taylor(r);
 }
 
 /// e^x in float, branch-free so that loops over it vectorise (std::expf blocks SIMD without
@@ -224,13 +322,8 @@ inline float exp(float x) {
   xc = xc < kHi ? xc : kHi;
   // Round to nearest by adding and subtracting 1.5 * 2^23 (|xc log2 e| < 2^22): two adds that
   // vectorise and need no SSE4.1 (std::nearbyint is a library call on baseline x86-64, and
-  // lrint or a truncate-and-fix stops GCC 12 vectorising). The barrier keeps -ffast-math in a
-  // consumer's translation unit from folding the pair away.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-  const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
-#else
-  const float nf = (xc * kLog2e + kRound) - kRound;
-#endif
+  // lrint or a truncate-and-fix stops GCC 12 vectorising).
+  const float nf = detail::assoc_barrier(xc * kLog2e + kRound) - kRound;
   const int n = static_cast<int>(nf);
   const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
   const float p = exp_taylor(r);
@@ -248,45 +341,25 @@ inline float exp(float x) {
 /// polynomial as exp() without its overflow split and NaN/Inf handling, half the instructions.
 /// Results below FLT_MIN (x < -87.34) are 0. Exact as well for 0 < x < 88; not for NaN or Inf.
 inline float exp_nonpositive(float x) {
-  using namespace float_exp;
-  const float xc = x > kLo ? x : kLo;
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12
-  const float nf = __builtin_assoc_barrier(xc * kLog2e + kRound) - kRound;
-#else
-  const float nf = (xc * kLog2e + kRound) - kRound;
-#endif
-  const float r = (xc - nf * kLn2Hi) - nf * kLn2Lo;
-  const float p = exp_taylor(r);
-  const float scale =
-      std::bit_cast<float>(static_cast<std::int32_t>((static_cast<int>(nf) + 127) << 23));
-  return x < kLo ? 0.0f : p * scale;
+  return detail::exp_nonpositive_f32(x);
 }
 inline double exp_nonpositive(double x) {
   return std::exp(x);
 }
+/// Jets: their exp. Lanes: the type's own exp_nonpositive (for float lanes the body above).
 template <class T>
 requires(!std::is_arithmetic_v<T>) inline T exp_nonpositive(const T& x) {
-  return detail::adl_exp(x);
+  if constexpr (requires { T::exp_nonpositive(x); })
+    return T::exp_nonpositive(x);
+  else
+    return detail::adl_exp(x);
 }
 
 /// erfc(x) in float with fractional error below 1.2e-7 everywhere: the Chebyshev fit of
 /// Press et al., "Numerical Recipes" (2nd ed.), §6.2, function erfcc. GLSL has no erf, so the
 /// generated shaders use the same formula and this is their C++ reference.
 inline float erfc(float x) {
-  const float z = x < 0.0f ? -x : x;
-  const float t = 1.0f / (1.0f + 0.5f * z);
-  float p = 0.17087277f;
-  p = p * t - 0.82215223f;
-  p = p * t + 1.48851587f;
-  p = p * t - 1.13520398f;
-  p = p * t + 0.27886807f;
-  p = p * t - 0.18628806f;
-  p = p * t + 0.09678418f;
-  p = p * t + 0.37409196f;
-  p = p * t + 1.00002368f;
-  p = p * t - 1.26551223f;
-  const float r = t * exp_nonpositive(-z * z + p);  // the exponent is <= 3e-8 (at z = 0)
-  return x >= 0.0f ? r : 2.0f - r;
+  return detail::erfc_f32(x);
 }
 
 /// (1 - c)^5 by multiplication, with 1 - c kept in [0, 1] (pow of a negative base is
@@ -302,7 +375,7 @@ inline T one_minus_pow5(const T& c) {
 /// without evaluating sqrt(0), whose derivative is infinite (a Jet would carry NaN).
 template <class T>
 inline T safe_sqrt(const T& x) {
-  const bool pos = x > T(0);
+  const auto pos = x > T(0);
   return select(pos, sqrt(select(pos, x, T(1))), T(0));
 }
 

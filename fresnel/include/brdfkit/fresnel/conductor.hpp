@@ -27,7 +27,7 @@ inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
   const T t0 = eta * eta - k * k - s2;
   const T ek = eta * k;
   const T norm = core::sqrt(t0 * t0 + T(4) * ek * ek);  // a^2 + b^2
-  const bool re_pos = t0 >= T(0);
+  const auto re_pos = t0 >= T(0);
   const T big = T(0.5) * (norm + select(re_pos, t0, -t0));  // a^2 if t0 >= 0, else b^2
   const T small = select(big > T(0), ek * ek / select(big > T(0), big, T(1)), T(0));
   const T a2 = select(re_pos, big, small);
@@ -39,7 +39,7 @@ inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
   const T rp_num = core::sqr(ac - s2) + b2 * c2;
   const T rp_den = core::sqr(ac + s2) + b2 * c2;
   // Both denominators vanish only for eta = 1, k = 0 at grazing: no interface, F = 0.
-  const bool ok = core::both_positive(rs_den, rp_den);
+  const auto ok = core::both_positive(rs_den, rp_den);
   const T rs = rs_num / select(ok, rs_den, T(1));
   const T rp = rs * rp_num / select(ok, rp_den, T(1));
   return select(ok, T(0.5) * (rs + rp), T(0));

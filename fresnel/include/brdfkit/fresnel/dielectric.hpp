@@ -19,15 +19,15 @@ namespace brdfkit {
 template <class T>
 inline T fresnel_dielectric(T cos_theta_i, T eta) {
   using core::select;
-  const bool inside = cos_theta_i < T(0);
+  const auto inside = cos_theta_i < T(0);
   const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
   const T e2m1 = (e - T(1)) * (e + T(1));
   const T g2 = e2m1 + c * c;
-  const bool tir = g2 < T(0);
+  const auto tir = g2 < T(0);
   const T g = core::safe_sqrt(g2);
   const T s = g + c;  // 0 only for eta == 1 at grazing, where there is no interface
-  const bool interface = s > T(0);
+  const auto interface = s > T(0);
   const T s_safe = select(interface, s, T(1));
   const T d = e2m1 / s_safe;  // = g - c
   const T a = d / s_safe;
@@ -44,14 +44,14 @@ inline T fresnel_dielectric(T cos_theta_i, T eta) {
 template <class T>
 inline T fresnel_dielectric_sin_tan(T cos_theta_i, T eta) {
   using core::select;
-  const bool inside = cos_theta_i < T(0);
+  const auto inside = cos_theta_i < T(0);
   const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
   const T phi = core::acos(c);
   const T sin_t = core::sin(phi) / e;
-  const bool tir = sin_t >= T(1);
+  const auto tir = sin_t >= T(1);
   const T theta = core::asin(core::min(sin_t, T(1)));
-  const bool normal = phi <= T(0);
+  const auto normal = phi <= T(0);
   // Any finite stand-in angle keeps the unused branch free of 0/0.
   const T p = select(normal, T(0.5), phi);
   const T t = select(normal, T(0.25), theta);
@@ -73,7 +73,7 @@ inline Rgb<T> fresnel_dielectric(T cos_theta_i, const Rgb<T>& eta) {
 template <class T>
 inline T refracted_cos(T cos_theta_i, T eta) {
   using core::select;
-  const bool inside = cos_theta_i < T(0);
+  const auto inside = cos_theta_i < T(0);
   const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
   // sin^2 theta_t = (1 - c^2) / e^2, with 1 - c^2 as (1 - c)(1 + c)

@@ -38,13 +38,13 @@ inline T schlick_f0_from_ior(T n1, T n2) {
 template <class T>
 inline T fresnel_schlick_dielectric(T cos_theta_i, T eta) {
   using core::select;
-  const bool inside = cos_theta_i < T(0);
+  const auto inside = cos_theta_i < T(0);
   const T e = select(inside, T(1) / eta, eta);
   const T f0 = core::sqr((e - T(1)) / (e + T(1)));
   const T c_i = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T c_t = refracted_cos(cos_theta_i, eta);
   const T sin2_t = (T(1) - c_i) * (T(1) + c_i) / (e * e);
-  const bool tir = sin2_t >= T(1);
+  const auto tir = sin2_t >= T(1);
   const T c = select(e < T(1), c_t, c_i);  // the cosine on the denser side
   return select(tir, T(1), fresnel_schlick(c, f0));
 }

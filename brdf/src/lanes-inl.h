@@ -1,0 +1,202 @@
+// Pack<L>: a SIMD vector of float or double lanes that the term bodies (cook_torrance.hpp and
+// the headers it includes) accept as their scalar T, so the batch evaluator runs the same bodies
+// as the scalar path, one Highway vector at a time (core::Lanes in scalar.hpp states what a T
+// must provide). Google Highway's per-target idiom: foreach_target.h re-includes this header
+// once per instruction set (the guard below toggles), each inside HWY_NAMESPACE.
+//
+// Every function here is `inline`, not always_inline: the term bodies that call them are
+// defined outside Highway's target region, and GCC refuses to inline an always_inline AVX-512
+// function into a baseline one. The kernels that use Pack are __attribute__((flatten)), which
+// inlines the term bodies into them first and then these, so no call is left.
+//
+// Transcendentals: float exp and erfc are brdfkit's own bodies (core::detail::exp_nonpositive_f32,
+// erfc_f32), the ones the scalar float path and the GLSL run; double exp is Highway's
+// (hwy/contrib/math, 1 ulp), double erfc SLEEF's (Sleef_erfcd*_u15, 1.5 ulp), atan2 Highway's
+// atan with the quadrant fixed.
+#if defined(BRDFKIT_BRDF_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef BRDFKIT_BRDF_LANES_INL_H_
+#undef BRDFKIT_BRDF_LANES_INL_H_
+#else
+#define BRDFKIT_BRDF_LANES_INL_H_
+#endif
+
+#include <hwy/contrib/math/math-inl.h>
+#include <hwy/highway.h>
+
+#include <cmath>
+#include <cstddef>
+
+#include "brdfkit/core/scalar.hpp"
+
+#ifndef BRDFKIT_BRDF_SLEEF_DECLARED_
+#define BRDFKIT_BRDF_SLEEF_DECLARED_
+#if HWY_ARCH_X86
+#include <immintrin.h>
+// sleef.h declares its AVX2 and AVX-512 functions only in translation units compiled with
+// -mavx2 / -mavx512f; Highway compiles this one for baseline x86-64 and enables the
+// instruction sets per function, so the three used are declared here (SLEEF 3.5 signatures).
+extern "C" {
+__attribute__((const)) __m128d Sleef_erfcd2_u15sse4(__m128d);
+__attribute__((const)) __m256d Sleef_erfcd4_u15avx2(__m256d);
+__attribute__((const)) __m512d Sleef_erfcd8_u15avx512f(__m512d);
+}
+#endif
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace brdfkit::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+template <class L>
+struct PackMask {
+  hn::Mask<hn::ScalableTag<L>> m;
+};
+
+template <class L>
+struct Pack {
+  using lane_type = L;
+  using mask_type = PackMask<L>;
+  using D = hn::ScalableTag<L>;
+  using V = hn::Vec<D>;
+  V v;
+
+  Pack() = default;
+  inline Pack(V x) : v(x) {}  // NOLINT: implicit, so that Highway results convert
+  inline explicit Pack(double c) : v(hn::Set(D(), static_cast<L>(c))) {}
+  static std::size_t size() { return hn::Lanes(D()); }
+  static inline Pack load(const L* p) { return hn::LoadU(D(), p); }
+  inline void store(L* p) const { hn::StoreU(v, D(), p); }
+
+  // what core:: asks of a Lanes (scalar.hpp)
+  static inline Pack select(mask_type c, Pack a, Pack b) { return hn::IfThenElse(c.m, a.v, b.v); }
+  static inline Pack min(Pack a, Pack b) { return hn::Min(a.v, b.v); }
+  static inline Pack max(Pack a, Pack b) { return hn::Max(a.v, b.v); }
+  static inline Pack pow2_integral(Pack nf) {  // float lanes holding integers in [-126, 127]
+    static_assert(sizeof(L) == 4);
+    // nf + 2^23 + 127 is exact and holds nf + 127 in its low mantissa bits, which the shift
+    // moves into the exponent field: one add and one shift, where ConvertTo would add Highway's
+    // four-instruction overflow fix-up
+    const hn::RebindToSigned<D> di;
+    const auto biased = hn::BitCast(di, hn::Add(nf.v, hn::Set(D(), L(8388608.0f + 127.0f))));
+    return hn::BitCast(D(), hn::ShiftLeft<23>(biased));
+  }
+  static inline Pack exp_nonpositive(Pack x) {
+    if constexpr (sizeof(L) == 4)
+      return core::detail::exp_nonpositive_f32(x);
+    else
+      return hn::Exp(D(), x.v);
+  }
+};
+
+// Hidden friends of a class template would lose Highway's target attributes in GCC 12 (they
+// are instantiated outside the target region): the operators are templates at namespace
+// scope, found by argument-dependent lookup all the same.
+template <class L>
+inline PackMask<L> operator!(PackMask<L> a) {
+  return {hn::Not(a.m)};
+}
+template <class L>
+inline Pack<L> operator+(Pack<L> a, Pack<L> b) {
+  return hn::Add(a.v, b.v);
+}
+template <class L>
+inline Pack<L> operator-(Pack<L> a, Pack<L> b) {
+  return hn::Sub(a.v, b.v);
+}
+template <class L>
+inline Pack<L> operator*(Pack<L> a, Pack<L> b) {
+  return hn::Mul(a.v, b.v);
+}
+template <class L>
+inline Pack<L> operator/(Pack<L> a, Pack<L> b) {
+  return hn::Div(a.v, b.v);
+}
+template <class L>
+inline Pack<L> operator-(Pack<L> a) {
+  return hn::Neg(a.v);
+}
+template <class L>
+inline Pack<L>& operator+=(Pack<L>& a, Pack<L> b) {
+  return a = a + b;
+}
+template <class L>
+inline Pack<L>& operator-=(Pack<L>& a, Pack<L> b) {
+  return a = a - b;
+}
+template <class L>
+inline Pack<L>& operator*=(Pack<L>& a, Pack<L> b) {
+  return a = a * b;
+}
+template <class L>
+inline Pack<L>& operator/=(Pack<L>& a, Pack<L> b) {
+  return a = a / b;
+}
+template <class L>
+inline PackMask<L> operator<(Pack<L> a, Pack<L> b) {
+  return {hn::Lt(a.v, b.v)};
+}
+template <class L>
+inline PackMask<L> operator>(Pack<L> a, Pack<L> b) {
+  return {hn::Gt(a.v, b.v)};
+}
+template <class L>
+inline PackMask<L> operator<=(Pack<L> a, Pack<L> b) {
+  return {hn::Le(a.v, b.v)};
+}
+template <class L>
+inline PackMask<L> operator>=(Pack<L> a, Pack<L> b) {
+  return {hn::Ge(a.v, b.v)};
+}
+template <class L>
+inline PackMask<L> operator==(Pack<L> a, Pack<L> b) {
+  return {hn::Eq(a.v, b.v)};
+}
+template <class L>
+inline Pack<L> exp(Pack<L> x) {
+  return hn::Exp(typename Pack<L>::D(), x.v);
+}
+template <class L>
+inline Pack<L> sqrt(Pack<L> x) {
+  return hn::Sqrt(x.v);
+}
+template <class L>
+inline Pack<L> abs(Pack<L> x) {
+  return hn::Abs(x.v);
+}
+template <class L>
+inline Pack<L> erfc(Pack<L> x) {
+  if constexpr (sizeof(L) == 4) {
+    return core::detail::erfc_f32(x);
+  } else {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+    return typename Pack<L>::V{Sleef_erfcd8_u15avx512f(x.v.raw)};
+#elif HWY_TARGET == HWY_AVX2
+    return typename Pack<L>::V{Sleef_erfcd4_u15avx2(x.v.raw)};
+#elif HWY_TARGET == HWY_SSE4
+    return typename Pack<L>::V{Sleef_erfcd2_u15sse4(x.v.raw)};
+#else
+    HWY_ALIGN L lanes[hn::MaxLanes(typename Pack<L>::D())];
+    hn::Store(x.v, typename Pack<L>::D(), lanes);
+    for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i)
+      lanes[i] = std::erfc(lanes[i]);
+    return hn::Load(typename Pack<L>::D(), lanes);
+#endif
+  }
+}
+template <class L>
+/// atan2(y, x) for y >= 0 (theta_of's use: y = |n x h|), from Highway's atan.
+inline Pack<L> atan2(Pack<L> y, Pack<L> x) {
+  const typename Pack<L>::D d;
+  const typename Pack<L>::V ax = hn::Abs(x.v);
+  const auto x_zero = hn::Eq(ax, hn::Zero(d));
+  const typename Pack<L>::V t =
+      hn::Atan(d, hn::Div(y.v, hn::IfThenElse(x_zero, hn::Set(d, L(1)), ax)));
+  const typename Pack<L>::V pi = hn::Set(d, static_cast<L>(core::kPi));
+  const typename Pack<L>::V r = hn::IfThenElse(hn::Lt(x.v, hn::Zero(d)), hn::Sub(pi, t), t);
+  return hn::IfThenElse(x_zero, hn::Set(d, static_cast<L>(core::kPi / 2)), r);
+}
+
+}  // namespace brdfkit::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target include guard
