@@ -17,6 +17,7 @@ function(brdfkit_notebook name)
 endfunction()
 
 brdfkit_notebook(fresnel_exact_vs_schlick LIBS brdfkit::brdf)
+brdfkit_notebook(beckmann_vs_ggx LIBS brdfkit::montecarlo)
 brdfkit_notebook(montecarlo_convergence LIBS brdfkit::montecarlo)
 brdfkit_notebook(property_checks LIBS brdfkit::montecarlo)
 target_include_directories(property_checks PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)  # the mutants
