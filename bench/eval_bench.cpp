@@ -3,10 +3,17 @@
 // Inputs: 8192 random pairs (L2-resident), 6% below the horizon, alpha = 0.3.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <random>
+#include <type_traits>
 #include <vector>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "brdfkit/brdf/batch.hpp"
+#include "op_count.hpp"
 
 namespace {
 
@@ -105,6 +112,59 @@ void BM_Scalar(benchmark::State& st) {
   st.SetLabel(kNames[st.range(0)]);
 }
 
+#if defined(__x86_64__)
+// 12 independent chains of FMAs; flops = 2 x lanes per instruction
+__attribute__((target("avx512f"))) void fma_chains_512(std::int64_t reps, float* out) {
+  __m512 a[12];
+  for (int i = 0; i < 12; ++i) a[i] = _mm512_set1_ps(1.0f + i * 1e-3f);
+  const __m512 b = _mm512_set1_ps(0.9999f), c = _mm512_set1_ps(1e-4f);
+  for (std::int64_t k = 0; k < reps; ++k)
+    for (int i = 0; i < 12; ++i) a[i] = _mm512_fmadd_ps(a[i], b, c);
+  for (int i = 0; i < 12; ++i) {
+    float lanes[16];
+    _mm512_storeu_ps(lanes, a[i]);
+    out[i] = lanes[0];
+  }
+}
+__attribute__((target("avx2,fma"))) void fma_chains_256(std::int64_t reps, float* out) {
+  __m256 a[12];
+  for (int i = 0; i < 12; ++i) a[i] = _mm256_set1_ps(1.0f + i * 1e-3f);
+  const __m256 b = _mm256_set1_ps(0.9999f), c = _mm256_set1_ps(1e-4f);
+  for (std::int64_t k = 0; k < reps; ++k)
+    for (int i = 0; i < 12; ++i) a[i] = _mm256_fmadd_ps(a[i], b, c);
+  for (int i = 0; i < 12; ++i) {
+    float lanes[8];
+    _mm256_storeu_ps(lanes, a[i]);
+    out[i] = lanes[0];
+  }
+}
+#endif
+
+/// This core's float FMA peak in flop/s (AVX-512 if the CPU has it, else AVX2 + FMA; 0 if
+/// neither), the best of 5 timings of 2e6 x 12 FMAs, measured once per run.
+double fma_peak_flops() {
+  static const double peak = [] {
+#if defined(__x86_64__)
+    const bool wide = __builtin_cpu_supports("avx512f");
+    if (!wide && !__builtin_cpu_supports("fma")) return 0.0;
+    float sink[12];
+    const std::int64_t reps = 2000000;
+    double best = 1e300;
+    for (int t = 0; t < 5; ++t) {
+      const auto t0 = std::chrono::steady_clock::now();
+      wide ? fma_chains_512(reps, sink) : fma_chains_256(reps, sink);
+      best = std::min(best,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    benchmark::DoNotOptimize(sink);
+    return static_cast<double>(reps) * 12 * (wide ? 32 : 16) / best;
+#else
+    return 0.0;
+#endif
+  }();
+  return peak;
+}
+
 template <class T>
 void BM_Batch(benchmark::State& st) {
   const MaterialParams<T> p = cast_params<T>(variant(static_cast<int>(st.range(0))));
@@ -116,6 +176,14 @@ void BM_Batch(benchmark::State& st) {
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kN));
   st.SetLabel(kNames[st.range(0)]);
+  // flops per pair (op_count.hpp: a valid pair, where every term runs; the batch computes every
+  // pair's terms, valid or not), and that work as a share of this core's float FMA peak
+  const double flops = bench::batch_flops_per_eval(variant(static_cast<int>(st.range(0))),
+                                                   {0.3, 0.2, 0.93}, {-0.5, 0.1, 0.86});
+  st.counters["flops_per_eval"] = flops;
+  if (const double peak = fma_peak_flops(); peak > 0)
+    st.counters["fma_peak_share"] = benchmark::Counter(
+        static_cast<double>(st.iterations()) * kN * flops / peak, benchmark::Counter::kIsRate);
 }
 
 BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 7);

@@ -1,0 +1,132 @@
+// Floating-point operations per evaluation, counted by running the term bodies with Counted: a
+// float that counts each add, subtract, multiply, divide and square root as one flop (an FMA is
+// two, as in the FMA peak), and nothing for comparisons, selects, min/max, negation and abs
+// (no arithmetic). It satisfies core::Lanes, so the bodies take the branches the batch
+// evaluator's Pack takes (float exp and erfc are brdfkit's polynomial bodies, counted op by op).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "brdfkit/brdf/cook_torrance.hpp"
+
+namespace brdfkit::bench {
+
+inline std::uint64_t g_flops = 0;
+
+struct Counted {
+  using lane_type = float;
+  struct Mask {
+    bool b;
+    friend Mask operator!(Mask m) { return {!m.b}; }
+  };
+  using mask_type = Mask;
+  float v = 0;
+
+  Counted() = default;
+  explicit Counted(double c) : v(static_cast<float>(c)) {}
+  static Counted make(float x) {
+    Counted c;
+    c.v = x;
+    return c;
+  }
+  static Counted select(Mask c, Counted a, Counted b) { return c.b ? a : b; }
+  static Counted min(Counted a, Counted b) { return a.v < b.v ? a : b; }
+  static Counted max(Counted a, Counted b) { return a.v < b.v ? b : a; }
+  static Counted pow2_integral(Counted nf) {  // Pack: one add and one shift
+    ++g_flops;
+    return make(std::ldexp(1.0f, static_cast<int>(nf.v)));
+  }
+  static Counted exp_nonpositive(Counted x) { return core::detail::exp_nonpositive_f32(x); }
+};
+
+#define BRDFKIT_COUNTED_OP(op)                       \
+  inline Counted operator op(Counted a, Counted b) { \
+    ++g_flops;                                       \
+    return Counted::make(a.v op b.v);                \
+  }
+BRDFKIT_COUNTED_OP(+)
+BRDFKIT_COUNTED_OP(-)
+BRDFKIT_COUNTED_OP(*)
+BRDFKIT_COUNTED_OP(/)
+#undef BRDFKIT_COUNTED_OP
+inline Counted operator-(Counted a) {
+  return Counted::make(-a.v);
+}
+inline Counted& operator+=(Counted& a, Counted b) {
+  return a = a + b;
+}
+inline Counted& operator-=(Counted& a, Counted b) {
+  return a = a - b;
+}
+inline Counted& operator*=(Counted& a, Counted b) {
+  return a = a * b;
+}
+inline Counted& operator/=(Counted& a, Counted b) {
+  return a = a / b;
+}
+inline Counted::Mask operator<(Counted a, Counted b) {
+  return {a.v < b.v};
+}
+inline Counted::Mask operator>(Counted a, Counted b) {
+  return {a.v > b.v};
+}
+inline Counted::Mask operator<=(Counted a, Counted b) {
+  return {a.v <= b.v};
+}
+inline Counted::Mask operator>=(Counted a, Counted b) {
+  return {a.v >= b.v};
+}
+inline Counted::Mask operator==(Counted a, Counted b) {
+  return {a.v == b.v};
+}
+inline Counted sqrt(Counted x) {
+  ++g_flops;
+  return Counted::make(std::sqrt(x.v));
+}
+inline Counted abs(Counted x) {
+  return Counted::make(std::abs(x.v));
+}
+inline Counted erfc(Counted x) {
+  return core::detail::erfc_f32(x);
+}
+inline Counted exp(Counted x) {
+  return core::detail::exp_nonpositive_f32(x);
+}
+inline Counted atan2(Counted y, Counted x) {  // Highway's atan: a degree-8 polynomial and fix-ups
+  g_flops += 20;
+  return Counted::make(std::atan2(y.v, x.v));
+}
+
+/// Flops of one evaluation of p, composed as the batch evaluator composes it (brdf/src/batch.cpp:
+/// Beckmann + V-cavity through beckmann_v_cavity(), else half vector, D, G from the Lambdas,
+/// then Fresnel per channel and the sum). Operations the bodies compute from parameters alone
+/// (1 / alpha inside beckmann_d, for one) are counted too, though the compiler hoists them out
+/// of the batch's loops: the count is an upper bound on the flops the batch executes.
+inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<double>& wid,
+                                   const Vec3<double>& wod) {
+  using C = Counted;
+  const MaterialParams<C> p = cast_params<C>(pd);
+  const Vec3<C> wi(C(wid.x), C(wid.y), C(wid.z)), wo(C(wod.x), C(wod.y), C(wod.z));
+  if (p.model == Model::lambert) return 0;  // a constant per channel, selected: no arithmetic
+  const C iax = C(1) / p.alpha_x, iay = C(1) / p.alpha_y;  // per tile in the batch
+  g_flops = 0;
+  C s, cos_d;
+  if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
+    const BeckmannVCavity<C> b = beckmann_v_cavity(wi, wo, iax, iay);
+    s = b.d * b.g * b.inv_cos;
+    cos_d = b.cos_d;
+  } else {
+    const HalfVector<C> g = half_vector(wi, wo);
+    const C d = microfacet_d(p, g.h), gm = microfacet_g(p, wi, wo, g.h);
+    s = core::select(g.valid, d * gm / (wi.z * wo.z), C(0));
+    cos_d = g.cos_d;
+  }
+  for (int c = 0; c < 3; ++c) {
+    const C f = fresnel_channel(p, c, cos_d, wo.z);
+    (void)(p.kd[c] * C(1) + p.ks[c] * f * s);
+  }
+  return static_cast<double>(g_flops);
+}
+
+}  // namespace brdfkit::bench
