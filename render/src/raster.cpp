@@ -205,14 +205,12 @@ Image read_attachment(int index, int w, int h, int channels) {
   return img;
 }
 
-}  // namespace
-
-RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& sh,
-                            const RasterOptions& o) {
-  const int w = s.camera.width, h = s.camera.height;
-  std::vector<Mesh> meshes;
-  for (const auto& obj : s.objects) meshes.push_back(tessellate(obj));
-  // bounds from the triangles themselves
+struct Bounds {
+  Vec3<double> centre;
+  double radius;
+};
+/// The bounding sphere of the triangles themselves.
+Bounds mesh_bounds(const std::vector<Mesh>& meshes) {
   Vec3<double> lo(1e300), hi(-1e300);
   for (const auto& m : meshes)
     for (std::size_t i = 0; i < m.vertices(); ++i) {
@@ -220,54 +218,61 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
       lo = glm::min(lo, p);
       hi = glm::max(hi, p);
     }
-  const Vec3<double> bc = 0.5 * (lo + hi);
-  const double br = std::max(0.5 * glm::length(hi - lo), 1e-6);
+  return {0.5 * (lo + hi), std::max(0.5 * glm::length(hi - lo), 1e-6)};
+}
 
-  // everything that can reject the scene comes before the first GL object
-  struct ShadowMap {
-    GLuint tex = 0, fbo = 0, depth = 0;
-    int res = 1;
-    ShadowView view;
-    bool active = false;
-  };
+struct ShadowMap {
+  GLuint tex = 0, fbo = 0, depth = 0;
+  int res = 1;
+  ShadowView view;
+  bool active = false;
+};
+
+/// One map per shadow slot of the shader, with the view of the light that uses it; the mask
+/// of active slots. Throws InputError for a light no shadow view can be built for.
+std::vector<ShadowMap> plan_shadow_maps(const Scene& s, const SceneShader& sh,
+                                        const std::vector<Mesh>& meshes, const Bounds& b,
+                                        int& shadow_mask) {
   std::vector<ShadowMap> maps(static_cast<std::size_t>(sh.shadow_maps));
-  int shadow_mask = 0;
+  shadow_mask = 0;
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const int slot = sh.shadow_slot[i];
     if (slot < 0 || !s.lights[i].shadows) continue;
-    maps[static_cast<std::size_t>(slot)].active = true;
-    maps[static_cast<std::size_t>(slot)].res = s.shadow.resolution;
+    ShadowMap& m = maps[static_cast<std::size_t>(slot)];
+    m.active = true;
+    m.res = s.shadow.resolution;
     try {
-      maps[static_cast<std::size_t>(slot)].view = shadow_view(s.lights[i], meshes, bc, br);
+      m.view = shadow_view(s.lights[i], meshes, b.centre, b.radius);
     } catch (const std::invalid_argument& e) {
       throw core::InputError(s.source.string(), "key \"lights[" + std::to_string(i) + "]\"",
                              e.what());
     }
     shadow_mask |= 1 << slot;
   }
-  // the albedo rows must belong to the materials this shader emits
-  std::vector<const std::vector<Rgb<double>>*> albedo_rows(sh.materials.size(), nullptr);
+  return maps;
+}
+
+/// The albedo table row of each material the shader emits (null for the full shader's unused
+/// materials); throws if the tables were built for another version of a material.
+std::vector<const std::vector<Rgb<double>>*> albedo_rows_of(const SceneShader& sh,
+                                                            const ShadingTables& t) {
+  std::vector<const std::vector<Rgb<double>>*> rows(sh.materials.size(), nullptr);
   for (std::size_t m = 0; m < sh.materials.size(); ++m) {
     const auto it = std::find(t.materials.begin(), t.materials.end(), sh.materials[m]);
-    if (it == t.materials.end() || t.albedo.empty())
-      continue;  // the full shader's unused materials
+    if (it == t.materials.end() || t.albedo.empty()) continue;
     const auto row = static_cast<std::size_t>(it - t.materials.begin());
     if (t.albedo_of[row] != material_fingerprint(sh.emitted[m]))
       throw std::invalid_argument(
           "render_raster: the shading tables of material \"" + sh.materials[m] +
           "\" belong to another version of it; build them with shading_tables(scene, overrides)");
-    albedo_rows[m] = &t.albedo[row];
+    rows[m] = &t.albedo[row];
   }
+  return rows;
+}
 
-  GlObjects gl;
-  const GLuint prog = gl.program(gl::compile_program(sh.vertex, sh.fragment));
-  const GLuint shadow_prog = gl.program(gl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
-  const GLuint bg_prog = gl.program(gl::compile_program(kBackgroundVertex, kBackgroundFragment));
-  std::vector<GpuMesh> gpu;
-  for (const auto& m : meshes) gpu.push_back(upload(gl, m));
-  const GLuint empty_vao = gl.vertex_array();
-
-  // shadow maps: one per slot; slots of absent lights (full shader) get a 1 x 1 map, masked off
+/// Shadow map textures, and framebuffers for the active ones; slots of absent lights (full
+/// shader) get a 1 x 1 map, masked off.
+void create_shadow_targets(GlObjects& gl, std::vector<ShadowMap>& maps) {
   for (auto& m : maps) {
     const float far_depth = 1e30f;
     std::vector<float> init(static_cast<std::size_t>(m.res) * m.res, far_depth);
@@ -284,32 +289,26 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
       throw std::runtime_error("shadow framebuffer incomplete");
   }
   check_gl("shadow setup");
+}
 
-  // environment textures (dummies when the full shader runs without one)
-  const float black[4] = {0, 0, 0, 0};
-  GLuint env_tex, irr_tex, albedo_tex;
-  if (s.environment) {
-    env_tex = image_texture(gl, s.environment->radiance, true, true);
-    irr_tex = image_texture(gl, t.irradiance, true, true);
-  } else {
-    env_tex = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
-    irr_tex = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
+/// The albedo table, one row per emitted material (zeros where it has none).
+GLuint albedo_texture(GlObjects& gl, const SceneShader& sh,
+                      const std::vector<const std::vector<Rgb<double>>*>& albedo_rows) {
+  const int rows = std::max<int>(1, static_cast<int>(sh.materials.size()));
+  std::vector<float> table(static_cast<std::size_t>(kAlbedoTableSize) * rows * 3, 0.0f);
+  for (std::size_t m = 0; m < sh.materials.size(); ++m) {
+    if (!albedo_rows[m]) continue;
+    for (int i = 0; i < kAlbedoTableSize; ++i)
+      for (int k = 0; k < 3; ++k)
+        table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 +
+              static_cast<std::size_t>(k)] =
+            static_cast<float>((*albedo_rows[m])[static_cast<std::size_t>(i)][k]);
   }
-  {
-    const int rows = std::max<int>(1, static_cast<int>(sh.materials.size()));
-    std::vector<float> table(static_cast<std::size_t>(kAlbedoTableSize) * rows * 3, 0.0f);
-    for (std::size_t m = 0; m < sh.materials.size(); ++m) {
-      if (!albedo_rows[m]) continue;
-      for (int i = 0; i < kAlbedoTableSize; ++i)
-        for (int k = 0; k < 3; ++k)
-          table[(m * kAlbedoTableSize + static_cast<std::size_t>(i)) * 3 +
-                static_cast<std::size_t>(k)] =
-              static_cast<float>((*albedo_rows[m])[static_cast<std::size_t>(i)][k]);
-    }
-    albedo_tex = texture(gl, kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
-  }
+  return texture(gl, kAlbedoTableSize, rows, GL_RGB32F, GL_RGB, table.data(), false, false);
+}
 
-  // main targets
+/// The main framebuffer: colour, position, normal and tangent (RGBA32F) and a float depth.
+GLuint main_framebuffer(GlObjects& gl, int w, int h) {
   const GLuint fbo = gl.framebuffer();
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   for (int i = 0; i < 4; ++i) {
@@ -330,18 +329,31 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   glDrawBuffers(4, bufs);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw std::runtime_error("main framebuffer incomplete");
+  return fbo;
+}
 
-  // camera
-  const Camera& cam = s.camera;
-  const double dist = glm::length(cam.position - bc);
+/// The camera's view-projection, its depth range fitted to the scene's bounding sphere.
+glm::mat4 camera_view_projection(const Camera& cam, const Bounds& b, int w, int h) {
+  const double dist = glm::length(cam.position - b.centre);
   // depth is 32-bit float: a near plane at 1e-5 of the far one still resolves the scene
-  const double far = dist + 1.05 * br, near = std::max(dist - 1.05 * br, 1e-5 * far);
+  const double far = dist + 1.05 * b.radius, near = std::max(dist - 1.05 * b.radius, 1e-5 * far);
   const glm::dmat4 view = glm::lookAt(cam.position, cam.target, cam.up);
   const glm::dmat4 proj =
       glm::perspective(cam.fov_y_deg * core::kPi / 180, double(w) / h, near, far);
-  const glm::mat4 vp = to_f(proj * view);
+  return to_f(proj * view);
+}
 
-  // static uniforms
+/// The environment, irradiance and albedo-table textures the main program samples.
+struct EnvironmentTextures {
+  GLuint environment, irradiance, albedo;
+};
+
+/// The main program's uniforms that stay fixed for every frame; returns the texture unit of the
+/// environment map (the background program samples it too).
+int set_main_uniforms(GLuint prog, const Scene& s, const SceneShader& sh,
+                      const std::vector<ShadowMap>& maps, int shadow_mask, const glm::mat4& vp,
+                      const EnvironmentTextures& env) {
+  const Camera& cam = s.camera;
   glUseProgram(prog);
   auto loc = [&](const std::string& name) { return glGetUniformLocation(prog, name.c_str()); };
   glUniformMatrix4fv(loc("bk_view_projection"), 1, GL_FALSE, glm::value_ptr(vp));
@@ -381,7 +393,7 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     glUniform4f(loc("bk_shadow_params" + n), float(maps[k].view.texel / maps[k].res),
                 float(s.shadow.bias), float(s.shadow.slope_bias), float(maps[k].res));
   }
-  const GLuint env_units[3] = {env_tex, irr_tex, albedo_tex};
+  const GLuint env_units[3] = {env.environment, env.irradiance, env.albedo};
   const char* env_names[3] = {"bk_environment", "bk_irradiance", "bk_albedo_table"};
   const int env_unit0 = unit;
   for (int k = 0; k < 3; ++k, ++unit) {
@@ -391,44 +403,58 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   }
   glUniform1f(loc("bk_environment_scale"), s.environment ? float(s.environment->scale) : 0.0f);
   check_gl("uniforms");
+  return env_unit0;
+}
 
+/// The background program's uniforms: the camera's rays and the environment (or colour).
+void set_background_uniforms(GLuint bg_prog, const Scene& s, int env_unit) {
+  const Camera& cam = s.camera;
+  const int w = cam.width, h = cam.height;
   glUseProgram(bg_prog);
-  {
-    const Vec3<double> f = glm::normalize(cam.target - cam.position);
-    const Vec3<double> r = glm::normalize(glm::cross(f, cam.up));
-    const Vec3<double> u = glm::cross(r, f);
-    const double th = std::tan(cam.fov_y_deg * core::kPi / 360), aspect = double(w) / h;
-    auto set3 = [&](const char* n, const Vec3<double>& v) {
-      glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z));
-    };
-    set3("bk_forward", f);
-    set3("bk_right", r * (th * aspect));
-    set3("bk_up", u * th);
-    set3("bk_background", s.background);
-    glUniform2f(glGetUniformLocation(bg_prog, "bk_size"), float(w), float(h));
-    glUniform1i(glGetUniformLocation(bg_prog, "bk_has_environment"), s.environment ? 1 : 0);
-    glUniform1i(glGetUniformLocation(bg_prog, "bk_environment"), env_unit0);
-    glUniform1f(glGetUniformLocation(bg_prog, "bk_environment_scale"),
-                s.environment ? float(s.environment->scale) : 0.0f);
-  }
-  glUseProgram(shadow_prog);
-  const GLint shadow_vp_loc = glGetUniformLocation(shadow_prog, "bk_light_view_projection");
-  const GLint shadow_light_loc = glGetUniformLocation(shadow_prog, "bk_light");
+  const Vec3<double> f = glm::normalize(cam.target - cam.position);
+  const Vec3<double> r = glm::normalize(glm::cross(f, cam.up));
+  const Vec3<double> u = glm::cross(r, f);
+  const double th = std::tan(cam.fov_y_deg * core::kPi / 360), aspect = double(w) / h;
+  auto set3 = [&](const char* n, const Vec3<double>& v) {
+    glUniform3f(glGetUniformLocation(bg_prog, n), float(v.x), float(v.y), float(v.z));
+  };
+  set3("bk_forward", f);
+  set3("bk_right", r * (th * aspect));
+  set3("bk_up", u * th);
+  set3("bk_background", s.background);
+  glUniform2f(glGetUniformLocation(bg_prog, "bk_size"), float(w), float(h));
+  glUniform1i(glGetUniformLocation(bg_prog, "bk_has_environment"), s.environment ? 1 : 0);
+  glUniform1i(glGetUniformLocation(bg_prog, "bk_environment"), env_unit);
+  glUniform1f(glGetUniformLocation(bg_prog, "bk_environment_scale"),
+              s.environment ? float(s.environment->scale) : 0.0f);
+}
 
+/// What one frame draws with.
+struct FramePrograms {
+  GLuint main, shadow, background, empty_vao, fbo;
+  GLint material_loc, object_loc;
+};
+
+/// Draws o.frames frames (shadow passes, background, objects); the median frame and shadow
+/// pass times go into out.
+void draw_frames(const Scene& s, const SceneShader& sh, const FramePrograms& p,
+                 const std::vector<ShadowMap>& maps, const std::vector<GpuMesh>& gpu,
+                 const RasterOptions& o, RenderBuffers& out) {
   std::vector<int> material_index;
   for (const auto& obj : s.objects)
     material_index.push_back(static_cast<int>(
         std::find(sh.materials.begin(), sh.materials.end(), obj.material) - sh.materials.begin()));
-  const GLint mat_loc = loc("bk_material"), obj_loc = loc("bk_object");
-
+  glUseProgram(p.shadow);
+  const GLint shadow_vp_loc = glGetUniformLocation(p.shadow, "bk_light_view_projection");
+  const GLint shadow_light_loc = glGetUniformLocation(p.shadow, "bk_light");
   std::vector<double> frame_ms, shadow_ms;
   for (int frame = 0; frame < std::max(1, o.frames); ++frame) {
     const auto t0 = std::chrono::steady_clock::now();
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glDisable(GL_CULL_FACE);
-    glUseProgram(shadow_prog);
-    for (auto& m : maps) {
+    glUseProgram(p.shadow);
+    for (const auto& m : maps) {
       if (!m.active) continue;
       glBindFramebuffer(GL_FRAMEBUFFER, m.fbo);
       glViewport(0, 0, m.res, m.res);
@@ -445,18 +471,18 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     }
     glFinish();
     const auto t1 = std::chrono::steady_clock::now();
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-    glViewport(0, 0, w, h);
+    glBindFramebuffer(GL_FRAMEBUFFER, p.fbo);
+    glViewport(0, 0, s.camera.width, s.camera.height);
     glClear(GL_DEPTH_BUFFER_BIT);
     glDisable(GL_DEPTH_TEST);
-    glUseProgram(bg_prog);
-    glBindVertexArray(empty_vao);
+    glUseProgram(p.background);
+    glBindVertexArray(p.empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glEnable(GL_DEPTH_TEST);
-    glUseProgram(prog);
+    glUseProgram(p.main);
     for (std::size_t i = 0; i < gpu.size(); ++i) {
-      glUniform1i(mat_loc, material_index[i]);
-      glUniform1f(obj_loc, float(i + 1));
+      glUniform1i(p.material_loc, material_index[i]);
+      glUniform1f(p.object_loc, float(i + 1));
       glBindVertexArray(gpu[i].vao);
       glDrawElements(GL_TRIANGLES, gpu[i].count, GL_UNSIGNED_INT, nullptr);
     }
@@ -466,18 +492,62 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
     shadow_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
   }
   check_gl("draw");
-  RenderBuffers out;
-  out.color = read_attachment(0, w, h, 3);
-  out.position = read_attachment(1, w, h, 4);
-  out.normal = read_attachment(2, w, h, 4);
-  out.tangent = read_attachment(3, w, h, 4);
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
   out.frame_ms = median(frame_ms);
   out.shadow_ms = median(shadow_ms);
+}
 
+}  // namespace
+
+RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneShader& sh,
+                            const RasterOptions& o) {
+  const int w = s.camera.width, h = s.camera.height;
+  std::vector<Mesh> meshes;
+  for (const auto& obj : s.objects) meshes.push_back(tessellate(obj));
+  const Bounds bounds = mesh_bounds(meshes);
+  // everything that can reject the scene comes before the first GL object
+  int shadow_mask = 0;
+  std::vector<ShadowMap> maps = plan_shadow_maps(s, sh, meshes, bounds, shadow_mask);
+  const auto albedo_rows = albedo_rows_of(sh, t);
+
+  GlObjects gl;
+  FramePrograms p{};
+  p.main = gl.program(gl::compile_program(sh.vertex, sh.fragment));
+  p.shadow = gl.program(gl::compile_program(sh.shadow_vertex, sh.shadow_fragment));
+  p.background = gl.program(gl::compile_program(kBackgroundVertex, kBackgroundFragment));
+  std::vector<GpuMesh> gpu;
+  for (const auto& m : meshes) gpu.push_back(upload(gl, m));
+  p.empty_vao = gl.vertex_array();
+  create_shadow_targets(gl, maps);
+
+  // environment textures (dummies when the full shader runs without one)
+  const float black[4] = {0, 0, 0, 0};
+  EnvironmentTextures env{};
+  if (s.environment) {
+    env.environment = image_texture(gl, s.environment->radiance, true, true);
+    env.irradiance = image_texture(gl, t.irradiance, true, true);
+  } else {
+    env.environment = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
+    env.irradiance = texture(gl, 1, 1, GL_RGB32F, GL_RGB, black, true, true);
+  }
+  env.albedo = albedo_texture(gl, sh, albedo_rows);
+  p.fbo = main_framebuffer(gl, w, h);
+
+  const int env_unit = set_main_uniforms(p.main, s, sh, maps, shadow_mask,
+                                         camera_view_projection(s.camera, bounds, w, h), env);
+  p.material_loc = glGetUniformLocation(p.main, "bk_material");
+  p.object_loc = glGetUniformLocation(p.main, "bk_object");
+  set_background_uniforms(p.background, s, env_unit);
+
+  RenderBuffers out;
+  draw_frames(s, sh, p, maps, gpu, o, out);
+  out.color = read_attachment(0, w, h, 3);
+  out.position = read_attachment(1, w, h, 4);
+  out.normal = read_attachment(2, w, h, 4);
+  out.tangent = read_attachment(3, w, h, 4);
   return out;
 }
 
