@@ -96,15 +96,10 @@ std::string vec3_lit(const Rgb<double>& c) {
   return "vec3(" + glsl::literal(c.x) + ", " + glsl::literal(c.y) + ", " + glsl::literal(c.z) + ")";
 }
 
-}  // namespace
-
-SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
-  SceneShader out;
-  out.full = o.full;
-  out.vertex = kVertex;
-  out.shadow_vertex = kShadowVertex;
-  out.shadow_fragment = kShadowFragment;
-  // materials: the used ones (full: all of the scene's, used first)
+/// The materials the shader emits (the used ones; full: all of the scene's, used first), with
+/// the overrides applied; returns them renamed "m_<key>" for the GLSL library.
+std::vector<Material> select_materials(const Scene& s, const SceneShaderOptions& o,
+                                       SceneShader& out) {
   out.materials = s.used_materials();
   if (o.full)
     for (const auto& [k, m] : s.materials)
@@ -121,17 +116,25 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
     m.name = "m_" + k;  // scene keys are unique; material names need not be
     lib_mats.push_back(m);
   }
-  // lights
-  int np = 0, nd = 0;
+  return lib_mats;
+}
+
+struct LightCounts {
+  int point = 0, directional = 0;
+};
+
+/// Each light's uniform slot and shadow-map slot (-1: none), what the pruned shader leaves out.
+LightCounts assign_light_slots(const Scene& s, const SceneShaderOptions& o, SceneShader& out) {
+  LightCounts n;
   for (const auto& l : s.lights) {
-    out.light_slot.push_back(l.type == Light::Type::point ? np++ : nd++);
+    out.light_slot.push_back(l.type == Light::Type::point ? n.point++ : n.directional++);
     out.shadow_slot.push_back(-1);
   }
-  if (o.full && (np > kFullPointSlots || nd > kFullDirectionalSlots))
+  if (o.full && (n.point > kFullPointSlots || n.directional > kFullDirectionalSlots))
     throw std::invalid_argument("the full shader has " + std::to_string(kFullPointSlots) +
                                 " point and " + std::to_string(kFullDirectionalSlots) +
-                                " directional light slots; the scene has " + std::to_string(np) +
-                                " and " + std::to_string(nd));
+                                " directional light slots; the scene has " +
+                                std::to_string(n.point) + " and " + std::to_string(n.directional));
   for (std::size_t i = 0; i < s.lights.size(); ++i)
     if (s.lights[i].shadows || o.full)
       out.shadow_slot[i] =
@@ -141,8 +144,9 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
   if (o.full) out.shadow_maps = kFullPointSlots + kFullDirectionalSlots;
   out.environment = o.full || s.environment.has_value();
   if (!o.full) {
-    if (np == 0) out.skipped.push_back("no point light: point-light code not emitted");
-    if (nd == 0) out.skipped.push_back("no directional light: directional-light code not emitted");
+    if (n.point == 0) out.skipped.push_back("no point light: point-light code not emitted");
+    if (n.directional == 0)
+      out.skipped.push_back("no directional light: directional-light code not emitted");
     if (out.shadow_maps == 0)
       out.skipped.push_back("no light casts shadows: shadow-map code not emitted");
     for (std::size_t i = 0; i < s.lights.size(); ++i)
@@ -151,19 +155,18 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
                               " casts no shadow: no shadow lookup for it");
     if (!s.environment) out.skipped.push_back("no environment: environment code not emitted");
   }
+  return n;
+}
 
-  glsl::Options go;
-  go.version_line = false;
-  std::ostringstream f;
-  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << glsl::comment_text(s.name)
-    << "\" (" << (o.full ? "full" : "pruned") << ")\n";
-  f << glsl::generate_library(lib_mats, go);
+/// Inputs, outputs, light and shadow uniforms, the shadow lookup and the environment helpers.
+void emit_declarations(std::ostringstream& f, const Scene& s, const SceneShaderOptions& o,
+                       const SceneShader& out, LightCounts n) {
   f << "in vec3 v_position;\nin vec3 v_normal;\nin vec3 v_tangent;\n"
        "uniform vec3 bk_eye;\nuniform int bk_material;\nuniform float bk_object;\n"
        "layout(location = 0) out vec4 o_color;\nlayout(location = 1) out vec4 o_position;\n"
        "layout(location = 2) out vec4 o_normal;\nlayout(location = 3) out vec4 o_tangent;\n";
-  const int point_slots = o.full ? kFullPointSlots : np,
-            dir_slots = o.full ? kFullDirectionalSlots : nd;
+  const int point_slots = o.full ? kFullPointSlots : n.point,
+            dir_slots = o.full ? kFullDirectionalSlots : n.directional;
   if (point_slots)
     f << "uniform vec3 bk_point_position[" << point_slots << "];\nuniform vec3 bk_point_intensity["
       << point_slots << "];\n";
@@ -188,7 +191,11 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
     f << "uniform sampler2D bk_environment;\nuniform sampler2D bk_irradiance;\nuniform sampler2D "
          "bk_albedo_table;\nuniform float bk_environment_scale;\n"
       << kEnvironment;
-  // the material switch
+}
+
+/// bk_f(wi, wo): the material switch (and bk_kd() for the environment's diffuse part).
+void emit_material_switch(std::ostringstream& f, const std::vector<Material>& lib_mats,
+                          const SceneShader& out) {
   f << "\nvec3 bk_f(vec3 wi, vec3 wo) {\n";
   if (lib_mats.size() == 1)
     f << "  return " << glsl::entry_point(lib_mats[0]) << "(wi, wo);\n";
@@ -206,6 +213,45 @@ SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
         << ";\n";
     f << "  return vec3(0.0);\n}\n";
   }
+}
+
+/// One light's contribution in main(); guarded (full shader): only if the slot is in use.
+void emit_light(std::ostringstream& f, bool point, int slot, int shadow, bool guarded) {
+  const std::string k = std::to_string(slot);
+  f << "  {  // " << (point ? "point" : "directional") << " light " << slot << "\n";
+  if (guarded)
+    f << "   if (" << slot << " < " << (point ? "bk_point_count" : "bk_directional_count")
+      << ") {\n";
+  if (point)
+    f << "    vec3 d = bk_point_position[" << k
+      << "] - v_position;\n    float d2 = dot(d, d);\n    vec3 w = d * inversesqrt(d2);\n"
+      << "    vec3 E = bk_point_intensity[" << k << "] / d2;\n";
+  else
+    f << "    vec3 w = -bk_directional_direction[" << k
+      << "];\n    vec3 E = bk_directional_irradiance[" << k << "];\n";
+  f << "    vec3 wi = vec3(dot(w, t), dot(w, b), dot(w, n));\n    if (wi.z > 0.0) {\n";
+  if (shadow >= 0) {
+    const std::string sk = std::to_string(shadow);
+    const std::string call = "bk_shadow(bk_shadow_map" + sk + ", bk_shadow_view_projection" + sk +
+                             ", bk_shadow_light" + sk + ", bk_shadow_params" + sk +
+                             ", v_position, abs(dot(ng, w)))";
+    if (guarded)
+      f << "      float vis = (bk_shadow_mask & " << (1 << shadow) << ") != 0 ? " << call
+        << " : 1.0;\n";
+    else
+      f << "      float vis = " << call << ";\n";
+    f << "      L += vis * bk_f(wi, wo) * wi.z * E;\n";
+  } else {
+    f << "      L += bk_f(wi, wo) * wi.z * E;\n";
+  }
+  f << "    }\n";
+  if (guarded) f << "   }\n";
+  f << "  }\n";
+}
+
+/// main(): the shading frame, every light, the environment, the G-buffer outputs.
+void emit_main(std::ostringstream& f, const Scene& s, const SceneShaderOptions& o,
+               const SceneShader& out) {
   f << R"(
 void main() {
   vec3 n = normalize(v_normal);
@@ -226,44 +272,13 @@ void main() {
     f << "  // the slope bias follows the true surface, not the interpolated normal\n"
          "  vec3 ng = cross(dFdx(v_position), dFdy(v_position));\n"
          "  ng = dot(ng, ng) > 0.0 ? normalize(ng) : n;\n";
-  auto light_code = [&](bool point, int slot, int shadow, bool guarded) {
-    const std::string k = std::to_string(slot);
-    f << "  {  // " << (point ? "point" : "directional") << " light " << slot << "\n";
-    if (guarded)
-      f << "   if (" << slot << " < " << (point ? "bk_point_count" : "bk_directional_count")
-        << ") {\n";
-    if (point)
-      f << "    vec3 d = bk_point_position[" << k
-        << "] - v_position;\n    float d2 = dot(d, d);\n    vec3 w = d * inversesqrt(d2);\n"
-        << "    vec3 E = bk_point_intensity[" << k << "] / d2;\n";
-    else
-      f << "    vec3 w = -bk_directional_direction[" << k
-        << "];\n    vec3 E = bk_directional_irradiance[" << k << "];\n";
-    f << "    vec3 wi = vec3(dot(w, t), dot(w, b), dot(w, n));\n    if (wi.z > 0.0) {\n";
-    if (shadow >= 0) {
-      const std::string sk = std::to_string(shadow);
-      const std::string call = "bk_shadow(bk_shadow_map" + sk + ", bk_shadow_view_projection" + sk +
-                               ", bk_shadow_light" + sk + ", bk_shadow_params" + sk +
-                               ", v_position, abs(dot(ng, w)))";
-      if (guarded)
-        f << "      float vis = (bk_shadow_mask & " << (1 << shadow) << ") != 0 ? " << call
-          << " : 1.0;\n";
-      else
-        f << "      float vis = " << call << ";\n";
-      f << "      L += vis * bk_f(wi, wo) * wi.z * E;\n";
-    } else {
-      f << "      L += bk_f(wi, wo) * wi.z * E;\n";
-    }
-    f << "    }\n";
-    if (guarded) f << "   }\n";
-    f << "  }\n";
-  };
   if (o.full) {
-    for (int k = 0; k < kFullPointSlots; ++k) light_code(true, k, k, true);
-    for (int k = 0; k < kFullDirectionalSlots; ++k) light_code(false, k, kFullPointSlots + k, true);
+    for (int k = 0; k < kFullPointSlots; ++k) emit_light(f, true, k, k, true);
+    for (int k = 0; k < kFullDirectionalSlots; ++k)
+      emit_light(f, false, k, kFullPointSlots + k, true);
   } else {
     for (std::size_t i = 0; i < s.lights.size(); ++i)
-      light_code(s.lights[i].type == Light::Type::point, out.light_slot[i], out.shadow_slot[i],
+      emit_light(f, s.lights[i].type == Light::Type::point, out.light_slot[i], out.shadow_slot[i],
                  false);
   }
   if (out.environment) {
@@ -283,6 +298,28 @@ void main() {
   o_tangent = vec4(t, 1.0);
 }
 )";
+}
+
+}  // namespace
+
+SceneShader generate_scene_shader(const Scene& s, const SceneShaderOptions& o) {
+  SceneShader out;
+  out.full = o.full;
+  out.vertex = kVertex;
+  out.shadow_vertex = kShadowVertex;
+  out.shadow_fragment = kShadowFragment;
+  const std::vector<Material> lib_mats = select_materials(s, o, out);
+  const LightCounts n = assign_light_slots(s, o, out);
+
+  glsl::Options go;
+  go.version_line = false;
+  std::ostringstream f;
+  f << "#version 330 core\n// brdfkit scene fragment shader for \"" << glsl::comment_text(s.name)
+    << "\" (" << (o.full ? "full" : "pruned") << ")\n";
+  f << glsl::generate_library(lib_mats, go);
+  emit_declarations(f, s, o, out, n);
+  emit_material_switch(f, lib_mats, out);
+  emit_main(f, s, o, out);
   out.fragment = f.str();
   return out;
 }
