@@ -136,6 +136,192 @@ PairKey key(const Vec3<double>& wi, const Vec3<double>& wo) {
   return {ti, to, d};
 }
 
+/// Valid samples by quantised (theta_i, theta_o, dphi), for reciprocity and isotropy pairs.
+struct PairIndex {
+  using Key = std::tuple<long, long, long>;
+  double q;  ///< the match tolerance, deg
+  std::multimap<Key, std::size_t> map;
+  Key key(const PairKey& k) const {
+    return std::make_tuple(std::lround(k.ti / q), std::lround(k.to / q), std::lround(k.dphi / q));
+  }
+  PairIndex(const Table& t, double tolerance_deg) : q(tolerance_deg) {
+    for (std::size_t i = 0; i < t.samples.size(); ++i)
+      if (t.samples[i].valid)
+        map.emplace(key(brdfkit::measured::key(t.samples[i].wi, t.samples[i].wo)), i);
+  }
+};
+
+/// max over channels of |a - b| / max(|a|, |b|, 1e-3)
+double relative_difference(const Rgb<double>& a, const Rgb<double>& b) {
+  double m = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
+    m = std::max(m, std::abs(a[c] - b[c]) / s);
+  }
+  return m;
+}
+
+/// (wi, wo) against (wo, wi), up to a common rotation about n
+CheckResult reciprocity_check(const Table& t, const PairIndex& index, double allowed) {
+  const double q = index.q;
+  CheckResult r;
+  r.name = "reciprocity";
+  std::size_t pairs = 0, over = 0;
+  double worst = 0;
+  std::string where;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    const Sample& a = t.samples[i];
+    if (!a.valid) continue;
+    const PairKey k = key(a.wi, a.wo);
+    if (std::abs(k.ti - k.to) < q) continue;  // its own partner
+    const auto range = index.map.equal_range(index.key({k.to, k.ti, k.dphi}));
+    for (auto it = range.first; it != range.second; ++it) {
+      const double d = relative_difference(t.f(i), t.f(it->second));
+      ++pairs;
+      if (d > allowed) ++over;
+      if (d > worst) {
+        worst = d;
+        where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " +
+                num(k.dphi, 3) + " deg";
+      }
+      break;
+    }
+  }
+  if (pairs == 0) {
+    return skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)");
+  } else {
+    r.value = worst;
+    r.threshold = allowed;
+    r.passed = worst <= allowed;
+    r.rule =
+        "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 "
+        "sqrt(2) x noise";
+    r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) +
+               " above the threshold; worst at " + where;
+    return r;
+  }
+}
+
+/// pairs with the same (theta_i, theta_o, dphi) and different phi_i
+CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index, double allowed) {
+  const double q = pairs_index.q;
+  const auto& index = pairs_index.map;
+  CheckResult r;
+  r.name = "isotropy";
+  std::size_t pairs = 0;
+  double worst = 0;
+  for (auto it = index.begin(); it != index.end();) {
+    auto next = index.upper_bound(it->first);
+    if (std::distance(it, next) > 1) {
+      const std::size_t a = it->second;
+      const double phi_a = std::atan2(t.samples[a].wi.y, t.samples[a].wi.x);
+      for (auto jt = std::next(it); jt != next; ++jt) {
+        const double phi_b = std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x);
+        if (std::abs(deg_of(phi_a - phi_b)) < q) continue;
+        ++pairs;
+        worst = std::max(worst, relative_difference(t.f(a), t.f(jt->second)));
+      }
+    }
+    it = next;
+  }
+  if (pairs == 0) {
+    return skipped("isotropy",
+                   "no pairs related by a rotation about n (every incidence shares one azimuth?)");
+  } else {
+    r.value = worst;
+    r.threshold = allowed;
+    r.passed = worst <= allowed;
+    r.rule = "max relative change over pairs related by a rotation about n <= 3 sqrt(2) x noise";
+    r.detail = std::to_string(pairs) + " pairs";
+    return r;
+  }
+}
+
+/// energy per incidence direction, by the Voronoi weights of the outgoing samples
+CheckResult energy_check(const Table& t, const TableCheckOptions& o,
+                         std::vector<IncidenceEnergy>* energy_rows) {
+  std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    const auto& w = t.samples[i].wi;
+    groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
+  }
+  CheckResult r;
+  r.name = "energy";
+  double worst = -1;
+  std::string above, uncertain;
+  std::size_t tested = 0;
+  for (const auto& [k, idx] : groups) {
+    if (idx.size() < 8) continue;
+    ++tested;
+    IncidenceEnergy e;
+    const Vec3<double>& wi = t.samples[idx[0]].wi;
+    e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
+    e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
+    double covered = 0;
+    std::vector<std::size_t> live;
+    std::vector<double> w;
+    for (std::size_t i : idx) {
+      const Sample& s = t.samples[i];
+      if (!s.valid) continue;
+      // the cell's projected solid angle when known (exact for a constant f), else cos x solid
+      // angle
+      const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
+      e.energy += t.f(i) * pw;
+      live.push_back(i);
+      w.push_back(pw);
+      covered += s.weight;
+      ++e.samples;
+    }
+    // A lower bound that sparse sampling cannot inflate: each cell counts at the geometric
+    // mean of its own f and the smallest f of its nearest measured neighbours, the least f
+    // can be at the cell's edge, half-way to them, if log f is concave between samples (a
+    // lobe; no dip narrower than the sampling). A single sample on a glossy peak is held
+    // down by its neighbours; a lobe that the sampling resolves keeps its excess.
+    const std::vector<Rgb<double>> low = neighbourhood_minimum(t, live, o.energy_neighbours);
+    for (std::size_t j = 0; j < live.size(); ++j) e.lower += low[j] * w[j];
+    e.coverage = covered / (2 * core::kPi);
+    int c = 0;
+    for (int ch = 1; ch < 3; ++ch)
+      if (e.energy[ch] > e.energy[c]) c = ch;
+    const double m = e.energy[c], lower = std::max({e.lower.x, e.lower.y, e.lower.z});
+    e.above_one = lower > 1 + o.energy_allowance;
+    const std::string at =
+        num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
+    if (e.above_one)
+      above += (above.empty() ? "" : ", ") + at;
+    else if (m > 1 + o.energy_allowance)
+      uncertain += (uncertain.empty() ? "" : ", ") + at;
+    if (m > worst) {
+      worst = m;
+      r.value = m;
+      r.std_error = m - e.lower[c];
+    }
+    if (energy_rows) energy_rows->push_back(e);
+  }
+  if (tested == 0) {
+    return skipped("energy", "no incidence direction has 8 or more samples to integrate over");
+  } else {
+    r.threshold = 1 + o.energy_allowance;
+    r.passed = above.empty() && uncertain.empty();
+    r.inconclusive = above.empty() && !uncertain.empty();
+    r.rule =
+        "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails "
+        "if the lower "
+        "bound (each cell at sqrt(f x the smallest f of its " +
+        std::to_string(o.energy_neighbours) +
+        " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if "
+        "E does "
+        "but the bound does not";
+    r.detail = std::to_string(tested) + " incidence directions" +
+               (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
+               (uncertain.empty() ? ""
+                                  : "; above 1 only by cells whose neighbours are lower "
+                                    "(unresolved peaks) at theta_i = " +
+                                        uncertain);
+    return r;
+  }
+}
+
 }  // namespace
 
 CheckReport check_table(const Table& t, const TableCheckOptions& o,
@@ -144,180 +330,11 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o,
   CheckReport rep;
   rep.brdf = t.source;
   rep.checks.push_back(finite_check(t));
-
-  // Index of valid samples by quantised azimuth-free key, for reciprocity and isotropy pairs.
-  const double q = o.match_tolerance_deg;
-  std::multimap<std::tuple<long, long, long>, std::size_t> index;
-  auto qkey = [&](const PairKey& k) {
-    return std::make_tuple(std::lround(k.ti / q), std::lround(k.to / q), std::lround(k.dphi / q));
-  };
-  for (std::size_t i = 0; i < t.samples.size(); ++i)
-    if (t.samples[i].valid) index.emplace(qkey(key(t.samples[i].wi, t.samples[i].wo)), i);
-
+  const PairIndex index(t, o.match_tolerance_deg);
   const double allowed = 3 * std::sqrt(2.0) * o.noise;
-  auto rel = [](const Rgb<double>& a, const Rgb<double>& b) {
-    double m = 0;
-    for (int c = 0; c < 3; ++c) {
-      const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
-      m = std::max(m, std::abs(a[c] - b[c]) / s);
-    }
-    return m;
-  };
-
-  {  // reciprocity: (wi, wo) against (wo, wi), up to a common rotation about n
-    CheckResult r;
-    r.name = "reciprocity";
-    std::size_t pairs = 0, over = 0;
-    double worst = 0;
-    std::string where;
-    for (std::size_t i = 0; i < t.samples.size(); ++i) {
-      const Sample& a = t.samples[i];
-      if (!a.valid) continue;
-      const PairKey k = key(a.wi, a.wo);
-      if (std::abs(k.ti - k.to) < q) continue;  // its own partner
-      const auto range = index.equal_range(qkey({k.to, k.ti, k.dphi}));
-      for (auto it = range.first; it != range.second; ++it) {
-        const double d = rel(t.f(i), t.f(it->second));
-        ++pairs;
-        if (d > allowed) ++over;
-        if (d > worst) {
-          worst = d;
-          where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " +
-                  num(k.dphi, 3) + " deg";
-        }
-        break;
-      }
-    }
-    if (pairs == 0) {
-      rep.checks.push_back(
-          skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)"));
-    } else {
-      r.value = worst;
-      r.threshold = allowed;
-      r.passed = worst <= allowed;
-      r.rule =
-          "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 "
-          "sqrt(2) x noise";
-      r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) +
-                 " above the threshold; worst at " + where;
-      rep.checks.push_back(r);
-    }
-  }
-  {  // isotropy: same (theta_i, theta_o, dphi), different phi_i
-    CheckResult r;
-    r.name = "isotropy";
-    std::size_t pairs = 0;
-    double worst = 0;
-    for (auto it = index.begin(); it != index.end();) {
-      auto next = index.upper_bound(it->first);
-      if (std::distance(it, next) > 1) {
-        const std::size_t a = it->second;
-        const double phi_a = std::atan2(t.samples[a].wi.y, t.samples[a].wi.x);
-        for (auto jt = std::next(it); jt != next; ++jt) {
-          const double phi_b = std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x);
-          if (std::abs(deg_of(phi_a - phi_b)) < q) continue;
-          ++pairs;
-          worst = std::max(worst, rel(t.f(a), t.f(jt->second)));
-        }
-      }
-      it = next;
-    }
-    if (pairs == 0) {
-      rep.checks.push_back(
-          skipped("isotropy",
-                  "no pairs related by a rotation about n (every incidence shares one azimuth?)"));
-    } else {
-      r.value = worst;
-      r.threshold = allowed;
-      r.passed = worst <= allowed;
-      r.rule = "max relative change over pairs related by a rotation about n <= 3 sqrt(2) x noise";
-      r.detail = std::to_string(pairs) + " pairs";
-      rep.checks.push_back(r);
-    }
-  }
-  {  // energy per incidence direction, by the Voronoi weights of the outgoing samples
-    std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
-    for (std::size_t i = 0; i < t.samples.size(); ++i) {
-      const auto& w = t.samples[i].wi;
-      groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
-    }
-    CheckResult r;
-    r.name = "energy";
-    double worst = -1;
-    std::string above, uncertain;
-    std::size_t tested = 0;
-    for (const auto& [k, idx] : groups) {
-      if (idx.size() < 8) continue;
-      ++tested;
-      IncidenceEnergy e;
-      const Vec3<double>& wi = t.samples[idx[0]].wi;
-      e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
-      e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
-      double covered = 0;
-      std::vector<std::size_t> live;
-      std::vector<double> w;
-      for (std::size_t i : idx) {
-        const Sample& s = t.samples[i];
-        if (!s.valid) continue;
-        // the cell's projected solid angle when known (exact for a constant f), else cos x solid
-        // angle
-        const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
-        e.energy += t.f(i) * pw;
-        live.push_back(i);
-        w.push_back(pw);
-        covered += s.weight;
-        ++e.samples;
-      }
-      // A lower bound that sparse sampling cannot inflate: each cell counts at the geometric
-      // mean of its own f and the smallest f of its nearest measured neighbours, the least f
-      // can be at the cell's edge, half-way to them, if log f is concave between samples (a
-      // lobe; no dip narrower than the sampling). A single sample on a glossy peak is held
-      // down by its neighbours; a lobe that the sampling resolves keeps its excess.
-      const std::vector<Rgb<double>> low = neighbourhood_minimum(t, live, o.energy_neighbours);
-      for (std::size_t j = 0; j < live.size(); ++j) e.lower += low[j] * w[j];
-      e.coverage = covered / (2 * core::kPi);
-      int c = 0;
-      for (int ch = 1; ch < 3; ++ch)
-        if (e.energy[ch] > e.energy[c]) c = ch;
-      const double m = e.energy[c], lower = std::max({e.lower.x, e.lower.y, e.lower.z});
-      e.above_one = lower > 1 + o.energy_allowance;
-      const std::string at =
-          num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
-      if (e.above_one)
-        above += (above.empty() ? "" : ", ") + at;
-      else if (m > 1 + o.energy_allowance)
-        uncertain += (uncertain.empty() ? "" : ", ") + at;
-      if (m > worst) {
-        worst = m;
-        r.value = m;
-        r.std_error = m - e.lower[c];
-      }
-      if (energy_rows) energy_rows->push_back(e);
-    }
-    if (tested == 0) {
-      rep.checks.push_back(
-          skipped("energy", "no incidence direction has 8 or more samples to integrate over"));
-    } else {
-      r.threshold = 1 + o.energy_allowance;
-      r.passed = above.empty() && uncertain.empty();
-      r.inconclusive = above.empty() && !uncertain.empty();
-      r.rule =
-          "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails "
-          "if the lower "
-          "bound (each cell at sqrt(f x the smallest f of its " +
-          std::to_string(o.energy_neighbours) +
-          " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if "
-          "E does "
-          "but the bound does not";
-      r.detail = std::to_string(tested) + " incidence directions" +
-                 (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
-                 (uncertain.empty() ? ""
-                                    : "; above 1 only by cells whose neighbours are lower "
-                                      "(unresolved peaks) at theta_i = " +
-                                          uncertain);
-      rep.checks.push_back(r);
-    }
-  }
+  rep.checks.push_back(reciprocity_check(t, index, allowed));
+  rep.checks.push_back(isotropy_check(t, index, allowed));
+  rep.checks.push_back(energy_check(t, o, energy_rows));
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }
