@@ -97,19 +97,16 @@ bool below_horizon(const Sample& s) {
   return !(s.wi.z > 0 && s.wo.z > 0);
 }
 
-}  // namespace
-
-Table read_astm(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::ifstream in = open(path);
-  Table t;
-  t.source = file;
-  t.format = "astm";
-  std::string line;
-  int line_no = 0;
+struct AstmHeader {
   std::vector<std::string> vars;
-  long num_points = -1;
-  std::map<std::string, std::string> header;
+  long num_points = -1;  ///< -1: not given
+  std::map<std::string, std::string> keys;
+};
+
+/// The header lines up to and including VARS; line_no ends at the VARS line.
+AstmHeader read_astm_header(std::ifstream& in, const std::string& file, int& line_no) {
+  AstmHeader h;
+  std::string line;
   while (std::getline(in, line)) {
     ++line_no;
     const std::string l = trim(line);
@@ -118,17 +115,17 @@ Table read_astm(const std::filesystem::path& path) {
     const std::string key = l.substr(0, sp),
                       value = sp == std::string::npos ? "" : trim(l.substr(sp));
     if (key == "VARS") {
-      vars = split(value, ',');
+      h.vars = split(value, ',');
       break;
     }
     if (key == "NUM_POINTS") {
       std::size_t used = 0;
       try {
-        num_points = std::stol(value, &used);
+        h.num_points = std::stol(value, &used);
       } catch (const std::exception&) {
-        num_points = -2;
+        h.num_points = -2;
       }
-      if (num_points < 0 || used != value.size() ||
+      if (h.num_points < 0 || used != value.size() ||
           !std::isdigit(static_cast<unsigned char>(value[0])))
         throw core::InputError(
             file, "line " + std::to_string(line_no),
@@ -138,22 +135,32 @@ Table read_astm(const std::filesystem::path& path) {
       throw core::InputError(file, "line " + std::to_string(line_no),
                              "expected a header line \"KEY value\" or \"VARS ...\", found \"" +
                                  l.substr(0, 40) + "\"");
-    header[key] = value;
+    h.keys[key] = value;
   }
-  if (vars.empty())
+  if (h.vars.empty())
     throw core::InputError(file, "line " + std::to_string(line_no),
                            "no VARS line: not an ASTM E1392 file");
-  if (vars.size() < 5 || vars[0] != "theta_i" || vars[1] != "phi_i" || vars[2] != "theta_s" ||
-      vars[3] != "phi_s")
+  if (h.vars.size() < 5 || h.vars[0] != "theta_i" || h.vars[1] != "phi_i" ||
+      h.vars[2] != "theta_s" || h.vars[3] != "phi_s")
     throw core::InputError(
         file, "line " + std::to_string(line_no),
         "VARS must start with theta_i,phi_i,theta_s,phi_s and name at least one value column");
-  t.description = header.count("SAMPLE_NAME") ? header["SAMPLE_NAME"] : "";
-  // value columns
-  std::vector<std::string> vcols(vars.begin() + 4, vars.end());
-  std::vector<double> wavelengths;
+  return h;
+}
+
+/// What the value columns after the four angles hold.
+struct AstmColumns {
+  enum Mode { kSpectral, kRgb, kXyz, kGrey } mode;
+  std::vector<std::string> names;
+  std::vector<double> wavelengths;  ///< kSpectral: nm per column
+};
+
+AstmColumns astm_columns(const std::vector<std::string>& vars, const std::string& file,
+                         int line_no) {
+  AstmColumns c;
+  c.names.assign(vars.begin() + 4, vars.end());
   bool spectral = true;
-  for (const auto& v : vcols) {
+  for (const auto& v : c.names) {
     if (v.size() > 2 && v.substr(v.size() - 2) == "nm") {
       // a column that says it is a wavelength must be one the CIE tables cover, and only once
       const std::string nm = v.substr(0, v.size() - 2);
@@ -169,87 +176,108 @@ Table read_astm(const std::filesystem::path& path) {
         throw core::InputError(
             file, "line " + std::to_string(line_no),
             "VARS: spectral column \"" + excerpt(v) + "\": expected a wavelength in [360, 830] nm");
-      if (std::find(wavelengths.begin(), wavelengths.end(), w) != wavelengths.end())
+      if (std::find(c.wavelengths.begin(), c.wavelengths.end(), w) != c.wavelengths.end())
         throw core::InputError(file, "line " + std::to_string(line_no),
                                "VARS: spectral column \"" + excerpt(v) + "\" appears twice");
-      wavelengths.push_back(w);
+      c.wavelengths.push_back(w);
     } else {
       spectral = false;
     }
   }
-  if (!wavelengths.empty() && !spectral)
+  if (!c.wavelengths.empty() && !spectral)
     throw core::InputError(file, "line " + std::to_string(line_no),
                            "VARS: spectral NNNnm columns mixed with other value columns");
-  enum { kSpectral, kRgb, kXyz, kGrey } mode;
   if (spectral) {
-    mode = kSpectral;
-  } else if (vcols == std::vector<std::string>{"R", "G", "B"}) {
-    mode = kRgb;
-  } else if (vcols == std::vector<std::string>{"X", "Y", "Z"}) {
-    mode = kXyz;
-  } else if (vcols.size() == 1) {
-    mode = kGrey;
+    c.mode = AstmColumns::kSpectral;
+  } else if (c.names == std::vector<std::string>{"R", "G", "B"}) {
+    c.mode = AstmColumns::kRgb;
+  } else if (c.names == std::vector<std::string>{"X", "Y", "Z"}) {
+    c.mode = AstmColumns::kXyz;
+  } else if (c.names.size() == 1) {
+    c.mode = AstmColumns::kGrey;
   } else {
     throw core::InputError(file, "line " + std::to_string(line_no),
                            "value columns must be NNNnm (spectral), R,G,B, X,Y,Z or one column");
   }
+  return c;
+}
+
+/// One data row (its cells already counted against VARS) as a sample in linear RGB.
+Sample astm_sample(const std::vector<std::string>& cells, const std::vector<std::string>& vars,
+                   const AstmColumns& c, const Colorimetry& cie, const std::string& colour,
+                   const std::string& file, int line_no) {
+  double a[4];
+  for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
+  std::vector<double> v(c.names.size());
+  for (std::size_t k = 0; k < c.names.size(); ++k)
+    v[k] = number(cells[4 + k], file, line_no, c.names[k]);
+  Sample s;
+  s.wi = dir(a[0], a[1]);
+  s.wo = dir(a[2], a[3]);
+  switch (c.mode) {
+    case AstmColumns::kSpectral:
+      s.value = xyz_to_linear_srgb(cie.xyz(c.wavelengths, v));
+      break;
+    case AstmColumns::kRgb:
+      s.value = {v[0], v[1], v[2]};
+      break;
+    case AstmColumns::kXyz:
+      s.value = xyz_to_linear_srgb({v[0], v[1], v[2]});
+      break;
+    case AstmColumns::kGrey:
+      s.value = Rgb<double>(v[0]);
+      break;
+  }
+  // finite values near the largest double can sum to Inf in the conversion (then Inf - Inf)
+  if (!(std::isfinite(s.value.x) && std::isfinite(s.value.y) && std::isfinite(s.value.z)))
+    throw core::InputError(
+        file, "line " + std::to_string(line_no),
+        "the values are too large to convert to " + colour + ": the result is not finite");
+  // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
+  // sees them as measured. Only directions below the horizon are masked.
+  s.valid = !below_horizon(s);
+  if (c.mode != AstmColumns::kGrey && c.mode != AstmColumns::kRgb) {
+    const bool measured_negative = std::any_of(v.begin(), v.end(), [](double x) { return x < 0; });
+    s.out_of_gamut = !measured_negative && (s.value.x < 0 || s.value.y < 0 || s.value.z < 0);
+  }
+  return s;
+}
+
+}  // namespace
+
+Table read_astm(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in = open(path);
+  Table t;
+  t.source = file;
+  t.format = "astm";
+  int line_no = 0;
+  const AstmHeader h = read_astm_header(in, file, line_no);
+  t.description = h.keys.count("SAMPLE_NAME") ? h.keys.at("SAMPLE_NAME") : "";
+  const AstmColumns c = astm_columns(h.vars, file, line_no);
   Colorimetry cie;
-  if (mode == kSpectral) cie = Colorimetry::load(data_dir() / "cie");
-  t.channels = mode == kGrey ? 1 : 3;
-  t.colour = mode == kSpectral ? "linear sRGB from spectra (CIE 1931 2 deg, D65)"
-             : mode == kRgb    ? "linear RGB as given"
-             : mode == kXyz    ? "linear sRGB from XYZ (IEC 61966-2-1)"
-                               : "grey";
-  std::vector<double> v(vcols.size());
+  if (c.mode == AstmColumns::kSpectral) cie = Colorimetry::load(data_dir() / "cie");
+  t.channels = c.mode == AstmColumns::kGrey ? 1 : 3;
+  t.colour = c.mode == AstmColumns::kSpectral ? "linear sRGB from spectra (CIE 1931 2 deg, D65)"
+             : c.mode == AstmColumns::kRgb    ? "linear RGB as given"
+             : c.mode == AstmColumns::kXyz    ? "linear sRGB from XYZ (IEC 61966-2-1)"
+                                              : "grey";
+  std::string line;
   while (std::getline(in, line)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
     const auto cells = split(l, ',');
-    if (cells.size() != vars.size())
+    if (cells.size() != h.vars.size())
       throw core::InputError(file, "line " + std::to_string(line_no),
-                             "expected " + std::to_string(vars.size()) +
+                             "expected " + std::to_string(h.vars.size()) +
                                  " comma-separated values (VARS), found " +
                                  std::to_string(cells.size()));
-    double a[4];
-    for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
-    for (std::size_t k = 0; k < vcols.size(); ++k)
-      v[k] = number(cells[4 + k], file, line_no, vcols[k]);
-    Sample s;
-    s.wi = dir(a[0], a[1]);
-    s.wo = dir(a[2], a[3]);
-    switch (mode) {
-      case kSpectral:
-        s.value = xyz_to_linear_srgb(cie.xyz(wavelengths, v));
-        break;
-      case kRgb:
-        s.value = {v[0], v[1], v[2]};
-        break;
-      case kXyz:
-        s.value = xyz_to_linear_srgb({v[0], v[1], v[2]});
-        break;
-      case kGrey:
-        s.value = Rgb<double>(v[0]);
-        break;
-    }
-    // finite values near the largest double can sum to Inf in the conversion (then Inf - Inf)
-    if (!(std::isfinite(s.value.x) && std::isfinite(s.value.y) && std::isfinite(s.value.z)))
-      throw core::InputError(
-          file, "line " + std::to_string(line_no),
-          "the values are too large to convert to " + t.colour + ": the result is not finite");
-    // Negative measurements (noise near zero) stay valid: the checks report them, the fitter
-    // sees them as measured. Only directions below the horizon are masked.
-    s.valid = !below_horizon(s);
-    if (mode != kGrey && mode != kRgb) {
-      const bool measured_negative =
-          std::any_of(v.begin(), v.end(), [](double x) { return x < 0; });
-      s.out_of_gamut = !measured_negative && (s.value.x < 0 || s.value.y < 0 || s.value.z < 0);
-    }
-    t.samples.push_back(s);
+    t.samples.push_back(astm_sample(cells, h.vars, c, cie, t.colour, file, line_no));
   }
-  if (num_points >= 0 && static_cast<long>(t.samples.size()) != num_points)
+  if (h.num_points >= 0 && static_cast<long>(t.samples.size()) != h.num_points)
     throw core::InputError(file, "line " + std::to_string(line_no),
-                           "NUM_POINTS says " + std::to_string(num_points) + ", the file has " +
+                           "NUM_POINTS says " + std::to_string(h.num_points) + ", the file has " +
                                std::to_string(t.samples.size()) + " rows (truncated?)");
   if (t.samples.empty())
     throw core::InputError(file, "line " + std::to_string(line_no), "no data rows");
