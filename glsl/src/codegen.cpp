@@ -451,6 +451,13 @@ struct Params {
            : access == Access::block ? instance + ".f0.xyz"
                                      : "f0";
   }
+  /// A Fresnel parameter by its table name (ParamSpec::json, model.hpp).
+  std::string fresnel_param(std::string_view json) const {
+    if (json == "eta") return eta();
+    if (json == "k") return k();
+    if (json == "f0") return f0();
+    throw std::logic_error("codegen: no GLSL access for Fresnel parameter " + std::string(json));
+  }
 };
 
 void need_material(Emitter& e, const MaterialParams<double>& p) {
@@ -467,31 +474,25 @@ std::string material_body(const Material& m, const std::string& fn, const Params
     return o.str();
   }
   o << "  bk_half_vector_t g = bk_half_vector(wi, wo);\n  if (!g.valid) return vec3(0.0);\n";
-  if (p.distribution == Distribution::gaussian)
-    o << "  float D = bk_gaussian_d(g.h, " << q.alpha_x() << ", " << q.gaussian_k() << ");\n";
-  else
-    o << "  float D = " << d_function(p) << "(g.h, " << q.alpha_x() << ", " << q.alpha_y()
-      << ");\n";
-  if (p.masking == Masking::v_cavity)
-    o << "  float G = bk_v_cavity_g(wi, wo, g.h);\n";
-  else
-    o << "  float G = " << g_function(p) << "(wi, wo, g.h, " << q.alpha_x() << ", " << q.alpha_y()
-      << ");\n";
-  switch (p.fresnel) {
-    case FresnelType::dielectric:
-      o << "  vec3 F = bk_fresnel_dielectric(g.cos_d, " << q.eta() << ");\n";
-      break;
-    case FresnelType::conductor:
-      o << "  vec3 F = bk_fresnel_conductor(g.cos_d, " << q.eta() << ", " << q.k() << ");\n";
-      break;
-    case FresnelType::schlick:
-      o << "  vec3 F = bk_fresnel_schlick("
-        << (p.schlick_cosine == SchlickCosine::h_dot_wi ? "g.cos_d" : "g.cos_o") << ", " << q.f0()
-        << ");\n";
-      break;
-    case FresnelType::none:
-      o << "  vec3 F = vec3(1.0);\n";
-      break;
+  // every call from the table entries (model.hpp): their GLSL twins and parameters
+  const auto& dist = term(p.distribution);
+  // an anisotropic D takes (alpha_x, alpha_y); the notes' isotropic Gaussian (alpha, its k)
+  o << "  float D = " << dist.glsl << "(g.h, " << q.alpha_x() << ", "
+    << (dist.anisotropic ? q.alpha_y() : q.gaussian_k()) << ");\n";
+  o << "  float G = " << g_function(p) << "(wi, wo, g.h";
+  if (p.masking != Masking::v_cavity)  // the V-cavity reads no microfacet parameter
+    o << ", " << q.alpha_x() << ", " << q.alpha_y();
+  o << ");\n";
+  const auto& fresnel = term(p.fresnel);
+  if (fresnel.glsl.empty()) {  // none
+    o << "  vec3 F = vec3(1.0);\n";
+  } else {
+    // Schlick reads the cosine its entry names; the exact forms the half-vector cosine wi.h
+    o << "  vec3 F = " << fresnel.glsl << "("
+      << (p.fresnel == FresnelType::schlick ? term(p.schlick_cosine).glsl : "g.cos_d");
+    for (const ParamSpec* spec : fresnel.params)
+      if (spec) o << ", " << q.fresnel_param(spec->json);
+    o << ");\n";
   }
   o << "  vec3 f = " << q.ks() << " * F * (D * G / ("
     << literal(denominator_constant<double>(p.denominator)) << " * g.cos_i * g.cos_o));\n";
