@@ -199,14 +199,22 @@ struct PathError {
   std::size_t failed = 0;
 };
 
+/// ref.composed() at every pair (computed once per variant, compared with every path)
+std::vector<Rgb<double>> composition_at(const AnalyticBrdf& ref, const Pairs& in) {
+  std::vector<Rgb<double>> r(in.d[0].size());
+  for (std::size_t j = 0; j < r.size(); ++j)
+    r[j] = ref.composed({in.d[0][j], in.d[1][j], in.d[2][j]}, {in.d[3][j], in.d[4][j], in.d[5][j]});
+  return r;
+}
+
 template <class Out>
-void compare_with_composition(const AnalyticBrdf& ref, const Pairs& in, const Out& got, double eps,
-                              double c, PathError& e) {
+void compare_with_composition(const AnalyticBrdf& ref, const std::vector<Rgb<double>>& composed,
+                              const Pairs& in, const Out& got, double eps, double c, PathError& e) {
   const std::size_t n = in.d[0].size();
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
         wo(in.d[3][j], in.d[4][j], in.d[5][j]);
-    const Rgb<double> r = ref.composed(wi, wo);
+    const Rgb<double>& r = composed[j];
     double d = 0;
     for (int ch = 0; ch < 3; ++ch) {
       const double v = got(j, ch);
@@ -255,25 +263,27 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
     const MaterialParams<double> pd = variant(i);
     const MaterialParams<float> pf = cast_params<float>(pd);
     const AnalyticBrdf ref(Material{"variant", pd, "", {}});
+    const std::vector<Rgb<double>> composed = composition_at(ref, in);
     eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
     PathError s, d, f;
     compare_with_composition(
-        ref, in,
+        ref, composed, in,
         [&](std::size_t j, int ch) {
           return ref.eval({in.d[0][j], in.d[1][j], in.d[2][j]},
                           {in.d[3][j], in.d[4][j], in.d[5][j]})[ch];
         },
         std::numeric_limits<double>::epsilon(), 16, s);
     compare_with_composition(
-        ref, in, [&](std::size_t j, int ch) { return (ch == 0   ? rd
-                                                      : ch == 1 ? gd
-                                                                : bd)[j]; },
+        ref, composed, in,
+        [&](std::size_t j, int ch) {
+          return (ch == 0 ? rd : ch == 1 ? gd : bd)[j];
+        },
         std::numeric_limits<double>::epsilon(), 16, d);
     for_each_target([&](const BatchTarget& t) {
       eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
       PathError ft;
       compare_with_composition(
-          ref, in,
+          ref, composed, in,
           [&](std::size_t j, int ch) {
             return static_cast<double>((ch == 0 ? rf : ch == 1 ? gf : bf)[j]);
           },
@@ -308,10 +318,11 @@ TEST(FastPaths, TheComparisonRejectsASlightlyWrongKernel) {
   eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
   const auto lobe = static_cast<std::size_t>(
       std::count_if(rf.begin(), rf.end(), [](float v) { return v > 1e-30f; }));
+  const std::vector<Rgb<double>> composed = composition_at(ref, in);
   for (auto [defect, share] : {std::pair{0.02, 0.95}, {1e-4, 0.15}}) {
     PathError e;
     compare_with_composition(
-        ref, in,
+        ref, composed, in,
         [&](std::size_t j, int ch) {
           return (1 - defect) * (ch == 0 ? rf : ch == 1 ? gf : bf)[j];
         },
