@@ -29,6 +29,10 @@ find_package(nlohmann_json 3.10 CONFIG REQUIRED)
 # the batch evaluator's SIMD: Google Highway (runtime dispatch) and SLEEF (vector erfc in double)
 find_package(hwy CONFIG REQUIRED)
 find_library(BRDFKIT_SLEEF_LIBRARY sleef REQUIRED)
+# Neural-BRDF networks (Keras weights) are HDF5 files: Debian's libhdf5-dev, through pkg-config
+# (CMake's FindHDF5 would need the C language enabled here and in every consumer)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BRDFKIT_HDF5 REQUIRED IMPORTED_TARGET GLOBAL hdf5)
 
 # A sanitizer build instruments everything this project compiles (libraries, tests, CLI) and
 # stops at the first report (-fno-sanitize-recover): `cmake -B build-asan -DBRDFKIT_SANITIZE=address,undefined`.

@@ -3,6 +3,7 @@
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/checks.hpp"
 #include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/nbrdf.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "commands.hpp"
 #include "output.hpp"
@@ -187,6 +188,24 @@ void register_check(CLI::App& app, int& exit_code) {
           }
           std::cout << out << (a->files.size() > 1 ? "\n" : "") << std::flush;
         }
+        continue;
+      }
+      if (measured::is_nbrdf_file(file)) {
+        const measured::NeuralBrdf net = measured::read_nbrdf(file);
+        montecarlo::CheckOptions o;
+        o.seed = a->seed;
+        o.samples = a->samples;
+        o.albedo_sigma = a->sigma;
+        o.energy_budget = a->energy_budget;
+        o.skip = a->skip;
+        const montecarlo::CheckReport r = montecarlo::run_checks(net, o);
+        all_ok = all_ok && r.ok();
+        const std::string model =
+            "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
+        if (a->json)
+          many.push_back(report_json(r, file, model, *a));
+        else
+          std::cout << report_table(r, model) << (a->files.size() > 1 ? "\n" : "") << std::flush;
         continue;
       }
       auto brdf = load_analytic(file, sampling_from(a->sampling));

@@ -13,7 +13,9 @@
 #include "brdfkit/fit/sha256.hpp"
 #include "brdfkit/fit/slice.hpp"
 #include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/measured/merl.hpp"
+#include "brdfkit/measured/nbrdf.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/tools/image_io.hpp"
 #include "commands.hpp"
@@ -162,7 +164,10 @@ void register_fit(CLI::App& app, int& exit_code) {
       "(data hash, loss, cut-off, every metric, 1-sigma per parameter, iterations, time) and a "
       "residual image (theta_h x theta_d slice at phi_d = 90 deg: data | fit | relative error) "
       "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
-  cmd->add_option("DATA", a->data, "measured data: .binary (MERL), .astm, .csv, .dat/.alta")
+  cmd->add_option(
+         "DATA", a->data,
+         "measured data: .binary (MERL), .astm, .csv, .dat/.alta, or a Neural-BRDF network "
+         "(.h5, tabulated on the MERL grid)")
       ->required();
   cmd->add_option("--model", a->model,
                   "template: lambert | cook-torrance | ggx | a material JSON file")
@@ -193,9 +198,9 @@ void register_fit(CLI::App& app, int& exit_code) {
   cmd->add_flag("-v,--verbose", a->verbose, "progress on stderr even when it is not a terminal");
   cmd->callback([a, &exit_code] {
     const std::filesystem::path data_path = a->data;
-    if (!measured::is_measured_file(data_path))
-      throw core::InputError(a->data, "",
-                             "unknown data format (expected .binary, .astm, .csv, .dat or .alta)");
+    if (!measured::is_measured_file(data_path) && !measured::is_nbrdf_file(data_path))
+      throw core::InputError(
+          a->data, "", "unknown data format (expected .binary, .astm, .csv, .dat, .alta or .h5)");
     Material templ;
     if (std::filesystem::path(a->model).extension() == ".json") {
       templ = load_material(a->model);
@@ -224,6 +229,10 @@ void register_fit(CLI::App& app, int& exit_code) {
     measured::Table table;
     if (data_path.extension() == ".binary") {
       merl = measured::Merl::read(data_path);
+      table = merl->to_table(a->data);
+    } else if (measured::is_nbrdf_file(data_path)) {
+      // a Neural-BRDF network is fitted on the MERL grid it was trained from, noise-free
+      merl = measured::measure_merl(measured::read_nbrdf(data_path), measured::parse_grid("merl"));
       table = merl->to_table(a->data);
     } else {
       table = measured::read_table(data_path);

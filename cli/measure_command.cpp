@@ -3,6 +3,7 @@
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
+#include "brdfkit/measured/nbrdf.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -19,7 +20,8 @@ void register_measure(CLI::App& app, int& exit_code) {
       "measure",
       "Virtual gonioreflectometer: tabulate a material on a measurement grid, with "
       "multiplicative (log-normal) noise, missing samples and a grazing cut-off.");
-  cmd->add_option("MATERIAL", a->file, "material JSON file")->required();
+  cmd->add_option("MATERIAL", a->file, "material JSON file, or a Neural-BRDF network (.h5)")
+      ->required();
   cmd->add_option("--grid", a->grid, "merl | astm-like | random:N")->capture_default_str();
   cmd->add_option("--noise", a->noise, "sigma of the multiplicative noise (0.01 = 1%)")
       ->check(CLI::Range(0.0, 1.0))
@@ -34,7 +36,16 @@ void register_measure(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
   cmd->add_option("-o,--output", a->out, "output: .binary (merl grid), .astm or .csv")->required();
   cmd->callback([a, &exit_code] {
-    auto brdf = load_analytic(a->file);
+    std::unique_ptr<Brdf> brdf;
+    std::string desc;
+    if (measured::is_nbrdf_file(a->file)) {
+      brdf = std::make_unique<measured::NeuralBrdf>(measured::read_nbrdf(a->file));
+      desc = brdf->name() + ": Neural-BRDF network (Sztrajman et al. 2021)";
+    } else {
+      auto analytic = load_analytic(a->file);
+      desc = analytic->name() + ": " + describe(analytic->material().params);
+      brdf = std::move(analytic);
+    }
     measured::GonioOptions o;
     try {
       o = measured::parse_grid(a->grid);
@@ -46,7 +57,6 @@ void register_measure(CLI::App& app, int& exit_code) {
     o.max_theta_deg = a->max_theta;
     o.seed = a->seed;
     const std::string ext = std::filesystem::path(a->out).extension().string();
-    const std::string desc = brdf->name() + ": " + describe(brdf->material().params);
     if (o.grid == measured::Grid::merl) {
       if (ext != ".binary")
         throw UsageError("-o: the merl grid is written as MERL .binary, found \"" + ext + "\"");

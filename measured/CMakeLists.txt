@@ -1,15 +1,17 @@
-# brdfkit::measured: tabulated BRDF data (MERL .binary, ASTM E1392, CSV, ALTA), the virtual
-# gonioreflectometer, and checks on measured data.
+# brdfkit::measured: tabulated BRDF data (MERL .binary, ASTM E1392, CSV, ALTA), Neural-BRDF
+# networks (.h5), the virtual gonioreflectometer, and checks on measured data.
 add_library(brdfkit_measured
   src/checks.cpp
   src/color.cpp
   src/formats.cpp
   src/gonio.cpp
-  src/merl.cpp)
+  src/merl.cpp
+  src/nbrdf.cpp)
 add_library(brdfkit::measured ALIAS brdfkit_measured)
 target_include_directories(brdfkit_measured PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(brdfkit_measured PUBLIC brdfkit::montecarlo PRIVATE $<BUILD_INTERFACE:brdfkit_options>)
+target_link_libraries(brdfkit_measured PUBLIC brdfkit::montecarlo
+                      PRIVATE PkgConfig::BRDFKIT_HDF5 $<BUILD_INTERFACE:brdfkit_options>)
 target_compile_definitions(brdfkit_measured PRIVATE BRDFKIT_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 brdfkit_install_module(brdfkit_measured measured)

@@ -59,8 +59,8 @@ brdfkit_test(montecarlo_tests
 
 brdfkit_test(measured_tests
   SOURCES measured/merl_test.cpp measured/formats_test.cpp measured/checks_test.cpp measured/fuzz_test.cpp
-          measured/merl_reference_test.cpp
-  LIBS brdfkit::measured)
+          measured/merl_reference_test.cpp measured/nbrdf_test.cpp
+  LIBS brdfkit::measured PkgConfig::BRDFKIT_HDF5)
 
 brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp

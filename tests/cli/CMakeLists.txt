@@ -18,6 +18,13 @@ cli_test(check_notes_pi_fails 1 "energy +FAIL" -- ${BK} check ${M}/course_notes/
 cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --skip reciprocity --skip energy --skip chi2 --samples 20000)
 cli_test(check_inconclusive 1 "energy +inconclusive" -- ${BK} check ${M}/gold_beckmann_smith.json --sigma 1e-7 --energy-budget 256 --samples 20000)
 cli_test(check_gaussian_beckmann_smith_energy_fails 1 "energy +FAIL" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/gaussian_beckmann_smith.json --samples 20000)
+# Neural-BRDF networks (data/nbrdf): checked as a BRDF (not reciprocal: phi_d spans [0, 2 pi)
+# in training), tabulated, fitted directly
+set(NB ${CMAKE_SOURCE_DIR}/data/nbrdf)
+cli_test(check_nbrdf_not_reciprocal 1 "reciprocity +FAIL" -- ${BK} check ${NB}/aluminium.h5 --skip energy --samples 20000)
+cli_test(measure_nbrdf 0 "wrote .*valid samples" -- ${BK} measure ${NB}/dark-red-paint.h5 --grid astm-like -o ${CMAKE_CURRENT_BINARY_DIR}/nbrdf.astm)
+cli_test(fit_nbrdf 0 "over 909696 samples \\(good fit" -- ${BK} fit ${NB}/dark-red-paint.h5)
+cli_test(nbrdf_not_hdf5 2 "not_hdf5.h5: offset 0: not an HDF5 file" -- ${BK} check ${BAD}/not_hdf5.h5)
 cli_test(missing_file 2 "nonexistent.json: cannot open" -- ${BK} check ${BAD}/nonexistent.json)
 cli_test(unknown_key 2 "unknown_key.json: key \"roughness\": unknown key" -- ${BK} check ${BAD}/unknown_key.json)
 cli_test(negative_alpha 2 "negative_alpha.json: key \"alpha\": expected a number in \\[1e-4, 100\\], found -0.1" -- ${BK} check ${BAD}/negative_alpha.json)

@@ -1,0 +1,161 @@
+#include "brdfkit/measured/nbrdf.hpp"
+
+#include <hdf5.h>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <span>
+#include <vector>
+
+#include "brdfkit/core/error.hpp"
+
+namespace brdfkit::measured {
+
+std::array<double, 6> nbrdf_input(const Vec3<double>& wi, const Vec3<double>& wo) {
+  const Vec3<double> h = glm::normalize(wi + wo);
+  // sin, cos of theta_h and phi_h from the components (no trigonometric calls)
+  const double st = std::sqrt(h.x * h.x + h.y * h.y), ct = h.z;
+  const double cp = st > 0 ? h.x / st : 1.0, sp = st > 0 ? h.y / st : 0.0;
+  // d = wi rotated by -phi_h about z, then by -theta_h about y
+  const Vec3<double> t(cp * wi.x + sp * wi.y, -sp * wi.x + cp * wi.y, wi.z);
+  const Vec3<double> d(ct * t.x - st * t.z, t.y, st * t.x + ct * t.z);
+  return {st, 0.0, ct, d.x, d.y, d.z};
+}
+
+Rgb<double> nbrdf_forward(const NbrdfWeights& w, const std::array<double, 6>& x) {
+  double a1[21], a2[21];
+  for (int j = 0; j < 21; ++j) {
+    double s = w.b1[j];
+    for (int i = 0; i < 6; ++i) s += x[i] * w.w1[i * 21 + j];
+    a1[j] = std::max(s, 0.0);
+  }
+  for (int j = 0; j < 21; ++j) {
+    double s = w.b2[j];
+    for (int i = 0; i < 21; ++i) s += a1[i] * w.w2[i * 21 + j];
+    a2[j] = std::max(s, 0.0);
+  }
+  Rgb<double> f;
+  for (int j = 0; j < 3; ++j) {
+    double s = w.b3[j];
+    for (int i = 0; i < 21; ++i) s += a2[i] * w.w3[i * 3 + j];
+    f[j] = std::max(std::expm1(s), 0.0);
+  }
+  return f;
+}
+
+Rgb<double> NeuralBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
+  return nbrdf_forward(w_, nbrdf_input(wi, wo));
+}
+
+bool is_nbrdf_file(const std::filesystem::path& path) {
+  return path.extension() == ".h5";
+}
+
+namespace {
+
+// HDF5 handles, closed on scope exit
+struct Handle {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  ~Handle() {
+    if (id >= 0) close(id);
+  }
+};
+
+std::string shape_text(const std::vector<hsize_t>& dims) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < dims.size(); ++i)
+    s += (i ? ", " : "") + std::to_string(static_cast<unsigned long long>(dims[i]));
+  return s + "]";
+}
+
+/// Reads dataset `name` (float, exactly `shape`) into out.
+void read_dataset(hid_t file, const std::string& path, const std::string& name,
+                  const std::vector<hsize_t>& shape, std::span<float> out) {
+  const std::string where = "dataset \"" + name + "\"";
+  if (H5Lexists(file, name.substr(0, name.find('/')).c_str(), H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, name.substr(0, name.rfind('/')).c_str(), H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0)
+    throw core::InputError(path, where, "missing: not the 6-21-21-3 Neural-BRDF network");
+  const Handle ds{H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose};
+  if (ds.id < 0) throw core::InputError(path, where, "cannot be opened as a dataset");
+  const Handle type{H5Dget_type(ds.id), H5Tclose};
+  if (H5Tget_class(type.id) != H5T_FLOAT)
+    throw core::InputError(path, where, "expected floating-point weights");
+  const Handle space{H5Dget_space(ds.id), H5Sclose};
+  const int rank = H5Sget_simple_extent_ndims(space.id);
+  std::vector<hsize_t> dims(rank > 0 ? static_cast<std::size_t>(rank) : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space.id, dims.data(), nullptr);
+  if (dims != shape)
+    throw core::InputError(path, where,
+                           "expected shape " + shape_text(shape) + ", found " + shape_text(dims));
+  if (H5Dread(ds.id, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    throw core::InputError(path, where, "cannot be read (damaged file?)");
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]))
+      throw core::InputError(
+          path, where, "weight " + std::to_string(i) + " is not finite: " + std::to_string(out[i]));
+}
+
+/// The sidecar architecture, if present: Dense 21 relu, Dense 21 relu, Dense 3 linear, Lambda.
+void check_architecture(const std::filesystem::path& json_path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(json_path, ec)) return;
+  const std::string file = json_path.string();
+  std::ifstream in(json_path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw core::InputError(file, "", std::string("not JSON: ") + e.what());
+  }
+  const auto layers = j.value("/config/layers"_json_pointer, nlohmann::json());
+  if (!layers.is_array() || layers.size() != 4)
+    throw core::InputError(file, "key \"config.layers\"",
+                           "expected the 4 layers of the 6-21-21-3 Neural-BRDF network");
+  const int units[3] = {21, 21, 3};
+  const char* activation[3] = {"relu", "relu", "linear"};
+  for (int l = 0; l < 3; ++l) {
+    const auto& c = layers[static_cast<std::size_t>(l)];
+    const std::string key = "key \"config.layers[" + std::to_string(l) + "]\"";
+    if (c.value("class_name", "") != "Dense" ||
+        c.value("/config/units"_json_pointer, 0) != units[l] ||
+        c.value("/config/activation"_json_pointer, std::string()) != activation[l] ||
+        !c.value("/config/use_bias"_json_pointer, false))
+      throw core::InputError(
+          file, key,
+          "expected Dense(" + std::to_string(units[l]) + ", " + activation[l] + ", bias)");
+  }
+  if (layers[3].value("class_name", "") != "Lambda")
+    throw core::InputError(file, "key \"config.layers[3]\"",
+                           "expected the Lambda layer exp(x) - 1");
+}
+
+}  // namespace
+
+NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(file, "", "no such file");
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not on stderr
+  if (H5Fis_hdf5(file.c_str()) <= 0)
+    throw core::InputError(file, "offset 0", "not an HDF5 file (no HDF5 signature)");
+  const Handle f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+  if (f.id < 0) throw core::InputError(file, "", "cannot be opened as HDF5 (damaged file?)");
+  NbrdfWeights w;
+  read_dataset(f.id, file, "dense_1/dense_1/kernel:0", {6, 21}, w.w1);
+  read_dataset(f.id, file, "dense_1/dense_1/bias:0", {21}, w.b1);
+  read_dataset(f.id, file, "dense_2/dense_2/kernel:0", {21, 21}, w.w2);
+  read_dataset(f.id, file, "dense_2/dense_2/bias:0", {21}, w.b2);
+  read_dataset(f.id, file, "dense_3/dense_3/kernel:0", {21, 3}, w.w3);
+  read_dataset(f.id, file, "dense_3/dense_3/bias:0", {3}, w.b3);
+  check_architecture(std::filesystem::path(path).replace_extension(".json"));
+  return NeuralBrdf(w, path.stem().string());
+}
+
+}  // namespace brdfkit::measured
