@@ -2,14 +2,19 @@
 // subsampling cost in accuracy against what it saves in time?
 //
 // Run: cmake --build build --target run_fit_measured
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <random>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/slice.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
+#include "brdfkit/measured/nbrdf.hpp"
+#include "brdfkit/montecarlo/integrate.hpp"
 #include "report.hpp"
 
 using namespace brdfkit;
@@ -59,6 +64,87 @@ void in_plane_plot(notebook::Report& rep, const std::string& name, const measure
   rep.plot(name + "_in_plane",
            name + ": in-plane BRDF (mean of channels), data against the Cook-Torrance fit", s,
            "theta_o (deg), on the mirror side", "f (1/sr)", "set logscale y");
+}
+
+/// The 20 Neural-BRDF networks of data/nbrdf: reciprocity and energy.
+void neural_brdf_section(notebook::Report& rep) {
+  rep.md()
+      << "## The Neural-BRDF networks\n\n"
+         "`data/nbrdf/` holds 20 MERL materials as Sztrajman et al. 2021 encoded them (Keras "
+         "6-21-21-3 networks, read by `measured::read_nbrdf`). Nothing in the network makes it "
+         "reciprocal: swapping wi and wo maps (theta_h, theta_d, phi_d) to (theta_h, theta_d, "
+         "phi_d + pi), and the training data covered phi_d in [0, 2 pi) without tying the two. "
+         "Reciprocity: over 20,000 pairs uniform in (theta_h, theta_d, phi_d) with both "
+         "directions below 80 deg, the relative difference |f(wi, wo) - f(wo, wi)| / max(f(wi, "
+         "wo), f(wo, wi)) of the brightest channel (pairs where both are below 1e-3 of the "
+         "network's f at the mirror direction at normal incidence skipped). Energy: the "
+         "directional albedo E(theta) (Monte Carlo, cosine sampling, 4096 Owen-Sobol points x 16 "
+         "replicates, one standard error) at 0, 45 and 75 deg, the brightest channel.\n\n";
+  std::vector<std::string> names;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(BRDFKIT_DATA_DIR) / "nbrdf"))
+    if (e.path().extension() == ".h5") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::vector<std::vector<std::string>> rows;
+  int non_reciprocal = 0, above_one = 0;
+  for (const auto& n : names) {
+    const measured::NeuralBrdf net =
+        measured::read_nbrdf(std::filesystem::path(BRDFKIT_DATA_DIR) / "nbrdf" / (n + ".h5"));
+    const Rgb<double> peak = net.eval({0, 0, 1}, {0, 0, 1});
+    const double floor = 1e-3 * std::max({peak.x, peak.y, peak.z});
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<double> rel;
+    while (rel.size() < 20000) {
+      const double th = u(rng) * core::kPi / 2, td = u(rng) * core::kPi / 2,
+                   pd = u(rng) * 2 * core::kPi;
+      const Vec3<double> h(std::sin(th), 0, std::cos(th));
+      const Vec3<double> d(std::sin(td) * std::cos(pd), std::sin(td) * std::sin(pd), std::cos(td));
+      // wi: d rotated by theta_h about y; wo: wi reflected about h
+      const Vec3<double> wi(std::cos(th) * d.x + std::sin(th) * d.z, d.y,
+                            -std::sin(th) * d.x + std::cos(th) * d.z);
+      const Vec3<double> wo = 2 * (wi.x * h.x + wi.y * h.y + wi.z * h.z) * h - wi;
+      const double cut = std::cos(80 * core::kPi / 180);
+      if (!(wi.z > cut && wo.z > cut)) continue;
+      const Rgb<double> a = net.eval(wi, wo), b = net.eval(wo, wi);
+      const double ma = std::max({a.x, a.y, a.z}), mb = std::max({b.x, b.y, b.z});
+      if (std::max(ma, mb) < floor) continue;
+      rel.push_back(std::abs(ma - mb) / std::max(ma, mb));
+    }
+    std::sort(rel.begin(), rel.end());
+    const double p50 = rel[rel.size() / 2], p95 = rel[rel.size() * 95 / 100], worst = rel.back();
+    non_reciprocal += p95 > 0.05;
+    std::vector<std::string> row{n, num(p50, 3), num(p95, 3), num(worst, 3)};
+    montecarlo::IntegratorOptions o;
+    o.samples = 4096;
+    o.replicates = 16;
+    double emax = 0;
+    for (const double t : {0.0, 45.0, 75.0}) {
+      const Vec3<double> wo(std::sin(t * core::kPi / 180), 0, std::cos(t * core::kPi / 180));
+      const montecarlo::RgbEstimate e = montecarlo::directional_albedo(net, wo, o);
+      int c = 0;
+      for (int k = 1; k < 3; ++k)
+        if (e.value[k] > e.value[c]) c = k;
+      emax = std::max(emax, e.value[c] - 3 * e.std_error[c]);
+      row.push_back(num(e.value[c], 4) + " +- " + num(e.std_error[c], 2));
+    }
+    above_one += emax > 1;
+    rows.push_back(row);
+  }
+  rep.table({"network", "reciprocity: median", "95th percentile", "worst", "E(0 deg)", "E(45 deg)",
+             "E(75 deg)"},
+            rows);
+  rep.md() << non_reciprocal << " of " << names.size()
+           << " networks differ from their reciprocal by more than 5% on 5% of the pairs or "
+              "more; "
+           << above_one << " reflect more than they receive (E - 3 sigma > 1) at one of the three "
+           << "angles. Cosine sampling rarely hits a narrow metallic peak, so for the polished "
+              "metals (chrome-steel, steel, aluminium) E has a large standard error, itself "
+              "uncertain with so heavy-tailed an integrand. MERL's values are not absolutely "
+              "calibrated (Ngan 2005's published aluminium fit reflects 0.10 at normal incidence: "
+              "`brdfkit import data/published_fits/ngan_cooktorrance.fit aluminium`, then "
+              "`brdfkit albedo`). `brdfkit check data/nbrdf/NAME.h5` runs the full check suite on "
+              "one.\n";
 }
 
 }  // namespace
@@ -185,5 +271,6 @@ int main(int argc, char** argv) {
               "full-grid fit against a one-block-per-sample Ceres setup with the same solver "
               "settings in the same "
               "run, and fails unless both end at the same error.\n";
+  neural_brdf_section(rep);
   rep.write();
 }
