@@ -140,6 +140,25 @@ BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t
   }
 }
 
+/// D G / (cos_i cos_o) and wi.h in one loop, for distributions whose D and Lambda are plain
+/// arithmetic (GGX: no exp, no erfc), where one short iteration beats three loops' loads and
+/// stores (bench_eval, min of 10 alternated runs: GGX + Smith + Schlick 9.7 -> 9.0 us per
+/// 8192 pairs).
+template <class L, class DTag, class MTag, class STag>
+BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
+                             Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    const HalfVector<P> g = half_vector(wi, wo);
+    const P d = d_term(dist, l, g.h), gm = g_term(m, dist, form, l, wi, wo, g.h);
+    const P denom = core::select(g.valid, g.cos_i * g.cos_o, P(1));
+    core::select(g.valid, d * gm / denom, P(0)).store(t.s + j);
+    g.cos_d.store(t.cos_d + j);
+  }
+}
+
 /// Fresnel of one channel at the cosines c[j] (already the one the entry reads)
 template <class L, class FTag>
 BK_KERNEL void fresnel_loop(FTag f, L eta, L k, L f0, const L* c, L* out, std::size_t n) {
@@ -194,31 +213,40 @@ template <class L>
 void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::size_t n) {
   if (p.model == Model::lambert) return lambert_loop(p, in, out, n);
   const Lobe<L> lobe = lobe_of(p);
-  const bool fused = p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity;
+  // one loop for the specular factor where its terms are cheap (Beckmann + V-cavity's fused
+  // body; GGX, whose table entry costs plain arithmetic), else one loop per term
+  const bool beckmann_v_cavity =
+      p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity;
+  const bool fused = beckmann_v_cavity || term(p.distribution).cost == Cost::arithmetic;
   // plain lambdas: BRDFKIT_INLINE_LAMBDA's always_inline would have GCC inline this target's
   // code into visit(), which is compiled for the baseline
-  if (fused) {
+  if (beckmann_v_cavity) {
     beckmann_v_cavity_loop(lobe, in, t, n);
+  } else if (fused) {
+    visit(p.distribution, [&](auto d) {
+      if constexpr (term(std::remove_cvref_t<decltype(d)>::value).cost == Cost::arithmetic)
+        visit(p.masking, [&](auto m) {
+          // the V-cavity and GGX read no Smith form: one instantiation
+          specular_loop(d, m, Tag<SmithForm::exact>{}, lobe, in, t, n);
+        });
+    });
   } else {
     geometry_loop(in, t, n);
     visit(p.distribution, [&](auto d) {
-      d_loop(d, lobe, t, n);
-      visit(p.masking, [&](auto m) {
-        if constexpr (std::remove_cvref_t<decltype(m)>::value == Masking::v_cavity) {
-          v_cavity_loop(in, t, n);
-        } else {
-          const auto lambdas = [&](auto form) {
-            lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
-            lambda_loop(d, form, lobe, in.ox, in.oy, in.oz, t.lambda_o, n);
-          };
-          // GGX has one Lambda (lambda_term ignores the form): one instantiation, not two
-          if constexpr (std::remove_cvref_t<decltype(d)>::value == Distribution::ggx)
-            lambdas(Tag<SmithForm::exact>{});
-          else
-            visit(p.smith_form, lambdas);
-          smith_loop(m, in, t, n);
-        }
-      });
+      if constexpr (term(std::remove_cvref_t<decltype(d)>::value).cost != Cost::arithmetic) {
+        d_loop(d, lobe, t, n);
+        visit(p.masking, [&](auto m) {
+          if constexpr (std::remove_cvref_t<decltype(m)>::value == Masking::v_cavity) {
+            v_cavity_loop(in, t, n);
+          } else {
+            visit(p.smith_form, [&](auto form) {
+              lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
+              lambda_loop(d, form, lobe, in.ox, in.oy, in.oz, t.lambda_o, n);
+            });
+            smith_loop(m, in, t, n);
+          }
+        });
+      }
     });
   }
   const L* cosine = p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo
