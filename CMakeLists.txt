@@ -26,9 +26,8 @@ include(CMakePackageConfigHelpers)
 
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json 3.10 CONFIG REQUIRED)
-# the batch evaluator's SIMD: Google Highway (runtime dispatch) and SLEEF (vector erfc in double)
+# the batch evaluator's SIMD: Google Highway (runtime dispatch)
 find_package(hwy CONFIG REQUIRED)
-find_library(BRDFKIT_SLEEF_LIBRARY sleef REQUIRED)
 # Neural-BRDF networks (Keras weights) are HDF5 files: Debian's libhdf5-dev, through pkg-config
 # (CMake's FindHDF5 would need the C language enabled here and in every consumer)
 find_package(PkgConfig REQUIRED)

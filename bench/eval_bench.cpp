@@ -176,14 +176,18 @@ void BM_Batch(benchmark::State& st) {
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kN));
   st.SetLabel(kNames[st.range(0)]);
-  // flops per pair (op_count.hpp: a valid pair, where every term runs; the batch computes every
-  // pair's terms, valid or not), and that work as a share of this core's float FMA peak
-  const double flops = bench::batch_flops_per_eval(variant(static_cast<int>(st.range(0))),
-                                                   {0.3, 0.2, 0.93}, {-0.5, 0.1, 0.86});
-  st.counters["flops_per_eval"] = flops;
-  if (const double peak = fma_peak_flops(); peak > 0)
-    st.counters["fma_peak_share"] = benchmark::Counter(
-        static_cast<double>(st.iterations()) * kN * flops / peak, benchmark::Counter::kIsRate);
+  // float: flops per pair (op_count.hpp; at a valid pair, where every term runs: the batch
+  // computes every pair's terms, valid or not), and that work as a share of this core's float
+  // FMA peak, measured in this run (the column is a fraction; Google Benchmark prints every
+  // rate with "/s")
+  if constexpr (std::is_same_v<T, float>) {
+    const double flops = bench::batch_flops_per_eval(variant(static_cast<int>(st.range(0))),
+                                                     {0.3, 0.2, 0.93}, {-0.5, 0.1, 0.86});
+    st.counters["flops_per_eval"] = flops;
+    if (const double peak = fma_peak_flops(); peak > 0)
+      st.counters["fma_peak_share"] = benchmark::Counter(
+          static_cast<double>(st.iterations()) * kN * flops / peak, benchmark::Counter::kIsRate);
+  }
 }
 
 BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 7);

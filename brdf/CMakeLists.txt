@@ -12,8 +12,7 @@ target_include_directories(brdfkit_brdf PUBLIC
 target_link_libraries(brdfkit_brdf PUBLIC brdfkit::fresnel nlohmann_json::nlohmann_json
                       PRIVATE $<BUILD_INTERFACE:brdfkit_options>)
 # The batch evaluator (batch.cpp) is compiled once per Highway target; foreach_target.h finds
-# the file again through this directory. libsleef is linked by name (Debian installs no CMake
-# package for it), so an installed brdfkit needs only -lsleef on the default path.
+# the file again through this directory.
 target_include_directories(brdfkit_brdf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(brdfkit_brdf PRIVATE hwy::hwy sleef)
+target_link_libraries(brdfkit_brdf PRIVATE hwy::hwy)
 brdfkit_install_module(brdfkit_brdf brdf)

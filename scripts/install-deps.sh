@@ -6,8 +6,8 @@ set -euo pipefail
 # as imported targets, and find_package fails where they are absent (--no-install-recommends).
 # strace: a CLI test shows that an OBJ's mtllib line opens no file.
 # clang-format-14: scripts/check-format.sh. clang, libfuzzer-14-dev: the fuzz targets (fuzz/).
-# libssl-dev: SHA-256 of fitted data from libcrypto. libhwy-dev, libsleef-dev: the batch
-# evaluator's SIMD (Highway) and vector erfc (SLEEF). libhdf5-dev: Neural-BRDF networks.
+# libssl-dev: SHA-256 of fitted data from libcrypto. libhwy-dev: the batch evaluator's SIMD
+# (Google Highway). libhdf5-dev: Neural-BRDF networks.
 packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
@@ -19,7 +19,7 @@ packages=(
   libtinyobjloader-dev spirv-tools libosmesa6
   strace
   clang-format-14 clang libfuzzer-14-dev libssl-dev
-  libhwy-dev libsleef-dev libhdf5-dev
+  libhwy-dev libhdf5-dev
 )
 missing=()
 for p in "${packages[@]}"; do

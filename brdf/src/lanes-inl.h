@@ -11,8 +11,9 @@
 //
 // Transcendentals: float exp and erfc are brdfkit's own bodies (core::detail::exp_nonpositive_f32,
 // erfc_f32), the ones the scalar float path and the GLSL run; double exp is Highway's
-// (hwy/contrib/math, 1 ulp), double erfc SLEEF's (Sleef_erfcd*_u15, 1.5 ulp), atan2 Highway's
-// atan with the quadrant fixed.
+// (hwy/contrib/math, 1 ulp), double erfc std::erfc lane by lane, atan2 Highway's atan with the
+// quadrant fixed. (SLEEF's vector erfc was tried: Clang rejects calling its AVX2 and AVX-512
+// entry points, whose vector arguments change the ABI, from Highway's per-function targets.)
 #if defined(BRDFKIT_BRDF_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BRDFKIT_BRDF_LANES_INL_H_
 #undef BRDFKIT_BRDF_LANES_INL_H_
@@ -27,21 +28,6 @@
 #include <cstddef>
 
 #include "brdfkit/core/scalar.hpp"
-
-#ifndef BRDFKIT_BRDF_SLEEF_DECLARED_
-#define BRDFKIT_BRDF_SLEEF_DECLARED_
-#if HWY_ARCH_X86
-#include <immintrin.h>
-// sleef.h declares its AVX2 and AVX-512 functions only in translation units compiled with
-// -mavx2 / -mavx512f; Highway compiles this one for baseline x86-64 and enables the
-// instruction sets per function, so the three used are declared here (SLEEF 3.5 signatures).
-extern "C" {
-__attribute__((const)) __m128d Sleef_erfcd2_u15sse4(__m128d);
-__attribute__((const)) __m256d Sleef_erfcd4_u15avx2(__m256d);
-__attribute__((const)) __m512d Sleef_erfcd8_u15avx512f(__m512d);
-}
-#endif
-#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace brdfkit::HWY_NAMESPACE {
@@ -168,19 +154,13 @@ inline Pack<L> erfc(Pack<L> x) {
   if constexpr (sizeof(L) == 4) {
     return core::detail::erfc_f32(x);
   } else {
-#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
-    return typename Pack<L>::V{Sleef_erfcd8_u15avx512f(x.v.raw)};
-#elif HWY_TARGET == HWY_AVX2
-    return typename Pack<L>::V{Sleef_erfcd4_u15avx2(x.v.raw)};
-#elif HWY_TARGET == HWY_SSE4
-    return typename Pack<L>::V{Sleef_erfcd2_u15sse4(x.v.raw)};
-#else
+    // double lanes: std::erfc per lane (Highway has no erfc; the double batch is the
+    // reference path, and only the exact Beckmann Smith reads it)
     HWY_ALIGN L lanes[hn::MaxLanes(typename Pack<L>::D())];
     hn::Store(x.v, typename Pack<L>::D(), lanes);
     for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i)
       lanes[i] = std::erfc(lanes[i]);
     return hn::Load(typename Pack<L>::D(), lanes);
-#endif
   }
 }
 template <class L>
