@@ -109,8 +109,8 @@ inline constexpr double kSqrtPi = 1.77245385090551602730;
 
 /// A SIMD vector of float or double lanes: the batch evaluator instantiates the term bodies
 /// with one (brdf/src/lanes-inl.h, on Google Highway). Comparisons give its mask_type, and it
-/// provides the static select, min, max and pow2_integral used below, plus sqrt, abs, erfc,
-/// atan2 and exp as hidden friends (found by the calls' argument-dependent lookup).
+/// provides the static select, min, max, pow2_integral and exp_nonpositive used below, plus
+/// sqrt, abs, erfc, atan2 and exp in its own namespace (found by argument-dependent lookup).
 template <class T>
 concept Lanes = requires {
   typename T::lane_type;
