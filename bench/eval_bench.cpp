@@ -220,46 +220,33 @@ BENCHMARK_TEMPLATE(BM_Fresnel, double, 2)->Name("BM_Fresnel<double>/exact_conduc
 
 }  // namespace
 
-// This core's fp32 FMA throughput, measured in the same run: 12 independent chains of
-// 512-bit (or 256-bit) FMAs. flops = 2 x 16 (or 8) per instruction.
+// This core's fp32 FMA throughput, measured in the same run with the chains fma_peak_flops()
+// times: 12 independent chains of 512-bit (or 256-bit) FMAs, flops = 2 x 16 (or 8) per
+// instruction.
 #if defined(__x86_64__)
-#include <immintrin.h>
 namespace {
-__attribute__((target("avx512f"))) void BM_PeakFma512(benchmark::State& st) {
-  if (!__builtin_cpu_supports("avx512f")) {
-    st.SkipWithError("no AVX-512");
+template <int kLanes>
+void peak_fma(benchmark::State& st) {
+  if (!__builtin_cpu_supports(kLanes == 16 ? "avx512f" : "fma")) {
+    st.SkipWithError(kLanes == 16 ? "no AVX-512" : "no FMA");
     return;
   }
-  __m512 a[12];
-  for (int i = 0; i < 12; ++i) a[i] = _mm512_set1_ps(1.0f + i * 1e-3f);
-  const __m512 b = _mm512_set1_ps(0.9999f), c = _mm512_set1_ps(1e-4f);
+  float sink[12];
   for (auto _ : st) {
-    for (int k = 0; k < 1000; ++k)
-      for (int i = 0; i < 12; ++i) a[i] = _mm512_fmadd_ps(a[i], b, c);
-    benchmark::DoNotOptimize(a);
+    kLanes == 16 ? fma_chains_512(1000, sink) : fma_chains_256(1000, sink);
+    benchmark::DoNotOptimize(sink);
   }
   st.counters["GFLOPs"] =
-      benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 32,
+      benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 2 * kLanes,
                          benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
+}
+void BM_PeakFma512(benchmark::State& st) {
+  peak_fma<16>(st);
+}
+void BM_PeakFma256(benchmark::State& st) {
+  peak_fma<8>(st);
 }
 BENCHMARK(BM_PeakFma512);
-__attribute__((target("avx2,fma"))) void BM_PeakFma256(benchmark::State& st) {
-  if (!__builtin_cpu_supports("fma")) {
-    st.SkipWithError("no FMA");
-    return;
-  }
-  __m256 a[12];
-  for (int i = 0; i < 12; ++i) a[i] = _mm256_set1_ps(1.0f + i * 1e-3f);
-  const __m256 b = _mm256_set1_ps(0.9999f), c = _mm256_set1_ps(1e-4f);
-  for (auto _ : st) {
-    for (int k = 0; k < 1000; ++k)
-      for (int i = 0; i < 12; ++i) a[i] = _mm256_fmadd_ps(a[i], b, c);
-    benchmark::DoNotOptimize(a);
-  }
-  st.counters["GFLOPs"] =
-      benchmark::Counter(static_cast<double>(st.iterations()) * 1000 * 12 * 16,
-                         benchmark::Counter::kIsRate, benchmark::Counter::kIs1000);
-}
 BENCHMARK(BM_PeakFma256);
 }  // namespace
 #endif

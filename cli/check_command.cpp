@@ -190,25 +190,19 @@ void register_check(CLI::App& app, int& exit_code) {
         }
         continue;
       }
+      // a Neural-BRDF network or an analytic material: the BRDF check suite
+      std::unique_ptr<Brdf> brdf;
+      std::string model;
       if (measured::is_nbrdf_file(file)) {
-        const measured::NeuralBrdf net = measured::read_nbrdf(file);
-        montecarlo::CheckOptions o;
-        o.seed = a->seed;
-        o.samples = a->samples;
-        o.albedo_sigma = a->sigma;
-        o.energy_budget = a->energy_budget;
-        o.skip = a->skip;
-        const montecarlo::CheckReport r = montecarlo::run_checks(net, o);
-        all_ok = all_ok && r.ok();
-        const std::string model =
-            "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
-        if (a->json)
-          many.push_back(report_json(r, file, model, *a));
-        else
-          std::cout << report_table(r, model) << (a->files.size() > 1 ? "\n" : "") << std::flush;
-        continue;
+        brdf = std::make_unique<measured::NeuralBrdf>(measured::read_nbrdf(file));
+        model = "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
+      } else {
+        auto analytic = load_analytic(file, sampling_from(a->sampling));
+        model = describe(analytic->material().params);
+        if (analytic->material().params.model == Model::cook_torrance)
+          model += ", " + to_string(analytic->sampling()) + " sampling";
+        brdf = std::move(analytic);
       }
-      auto brdf = load_analytic(file, sampling_from(a->sampling));
       montecarlo::CheckOptions o;
       o.seed = a->seed;
       o.samples = a->samples;
@@ -217,9 +211,6 @@ void register_check(CLI::App& app, int& exit_code) {
       o.skip = a->skip;
       const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
       all_ok = all_ok && r.ok();
-      std::string model = describe(brdf->material().params);
-      if (brdf->material().params.model == Model::cook_torrance)
-        model += ", " + to_string(brdf->sampling()) + " sampling";
       if (a->json)
         many.push_back(report_json(r, file, model, *a));
       else

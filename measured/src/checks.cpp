@@ -151,16 +151,6 @@ struct PairIndex {
   }
 };
 
-/// max over channels of |a - b| / max(|a|, |b|, 1e-3)
-double relative_difference(const Rgb<double>& a, const Rgb<double>& b) {
-  double m = 0;
-  for (int c = 0; c < 3; ++c) {
-    const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
-    m = std::max(m, std::abs(a[c] - b[c]) / s);
-  }
-  return m;
-}
-
 /// (wi, wo) against (wo, wi), up to a common rotation about n
 CheckResult reciprocity_check(const Table& t, const PairIndex& index, double allowed) {
   const double q = index.q;
@@ -176,7 +166,7 @@ CheckResult reciprocity_check(const Table& t, const PairIndex& index, double all
     if (std::abs(k.ti - k.to) < q) continue;  // its own partner
     const auto range = index.map.equal_range(index.key({k.to, k.ti, k.dphi}));
     for (auto it = range.first; it != range.second; ++it) {
-      const double d = relative_difference(t.f(i), t.f(it->second));
+      const double d = montecarlo::relative_difference(t.f(i), t.f(it->second));
       ++pairs;
       if (d > allowed) ++over;
       if (d > worst) {
@@ -219,7 +209,7 @@ CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index, double 
         const double phi_b = std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x);
         if (std::abs(deg_of(phi_a - phi_b)) < q) continue;
         ++pairs;
-        worst = std::max(worst, relative_difference(t.f(a), t.f(jt->second)));
+        worst = std::max(worst, montecarlo::relative_difference(t.f(a), t.f(jt->second)));
       }
     }
     it = next;

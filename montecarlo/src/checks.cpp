@@ -15,6 +15,16 @@
 #include "brdfkit/montecarlo/special.hpp"
 
 namespace brdfkit::montecarlo {
+
+double relative_difference(const Rgb<double>& a, const Rgb<double>& b) {
+  double m = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
+    m = std::max(m, std::abs(a[c] - b[c]) / s);
+  }
+  return m;
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -44,17 +54,6 @@ Vec3<double> random_direction(Pcg32& rng) {
   return {r * std::cos(phi), r * std::sin(phi), z};
 }
 
-// Relative difference, absolute below 1e-3 sr^-1: differences between values that are both
-// ~0 (1e-27 vs 0 deep in a lobe's tail) say nothing about the property being tested.
-double rel_diff(const Rgb<double>& a, const Rgb<double>& b) {
-  double m = 0;
-  for (int c = 0; c < 3; ++c) {
-    const double s = std::max({std::abs(a[c]), std::abs(b[c]), 1e-3});
-    m = std::max(m, std::abs(a[c] - b[c]) / s);
-  }
-  return m;
-}
-
 // Largest relative difference between f on random pairs and f on the transformed pairs.
 template <class Map>
 std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t seed, Map&& map) {
@@ -64,7 +63,7 @@ std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t 
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3<double> wi = random_direction(rng), wo = random_direction(rng);
     const auto [a, b] = map(wi, wo, rng);
-    const double d = rel_diff(a, b);
+    const double d = relative_difference(a, b);
     if (d > worst || std::isnan(d)) {
       worst = std::isnan(d) ? INFINITY : d;
       std::ostringstream s;

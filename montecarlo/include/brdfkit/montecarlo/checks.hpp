@@ -110,6 +110,12 @@ RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma,
 /// CheckOptions (3 albedo_sigma / (k + t_power)); k is the decision quantile.
 double energy_sigma_required(const CheckOptions& o);
 
+/// max over channels of |a - b| / max(|a|, |b|, 1e-3): relative, absolute below 1e-3 sr^-1
+/// (differences between values that are both ~0, 1e-27 against 0 deep in a lobe's tail, say
+/// nothing about the property tested). The reciprocity and isotropy checks' measure, for
+/// analytic BRDFs and measured tables alike.
+double relative_difference(const Rgb<double>& a, const Rgb<double>& b);
+
 /// The whole suite, in a fixed order.
 CheckReport run_checks(const Brdf& f, const CheckOptions& o);
 
