@@ -91,13 +91,17 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
               << sig("log_alpha_x") << ")";
     if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
     std::cerr << "\n";
-    // the Fresnel parameters the fit shared between the channels (layout.hpp)
+    // the fitted Fresnel parameters, shared or per channel (layout.hpp)
     const std::vector<double> packed = fit::pack(p);
-    for (int slot : {fit::kFresnel0, fit::kFresnel1})
-      if (fit::fresnel_slot_param(p.fresnel, slot - fit::kFresnel0))
-        std::cerr << (slot == fit::kFresnel0 ? "  " : ", ") << fit::slot_label(p, slot) << " = "
+    const std::vector<bool> free = fit::free_parameters(p);
+    const char* sep = "  ";
+    for (int slot = fit::kFresnel0; slot < fit::kParams; ++slot)
+      if (free[static_cast<std::size_t>(slot)]) {
+        std::cerr << sep << fit::slot_label(p, slot) << " = "
                   << core::format_number(packed[static_cast<std::size_t>(slot)])
                   << sig(fit::parameter_names()[static_cast<std::size_t>(slot)].c_str());
+        sep = ", ";
+      }
     if (p.fresnel != FresnelType::none) std::cerr << "\n";
   }
   std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "

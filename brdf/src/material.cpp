@@ -147,8 +147,14 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
   }
 
   {
-    Reader f(r.at("fresnel"), source, "fresnel");
+    const json& fj = r.at("fresnel");
+    Reader f(fj, source, "fresnel");
     p.fresnel = read_term<FresnelType>(f, "type");
+    // which Fresnel parameters were given per channel (MaterialParams::fresnel_rgb)
+    auto given_rgb = [&](std::string_view key) {
+      const std::string k(key);
+      return fj.contains(k) && fj.at(k).is_array();
+    };
     if (p.fresnel == FresnelType::schlick) {
       // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
@@ -156,15 +162,20 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
         f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
       if (has_f0) {
         p.f0 = read_colour(f, kSchlickF0Param);
+        p.fresnel_rgb = given_rgb("f0") ? 1u : 0u;
       } else {
+        p.fresnel_rgb = given_rgb("eta") ? 1u : 0u;
         const Rgb<double> eta = read_colour(f, kDielectricEtaParam);
         for (int i = 0; i < 3; ++i) p.f0[i] = schlick_f0_from_ior(1.0, eta[i]);
       }
       p.schlick_cosine = SchlickCosine::h_dot_wi;
       if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
     } else {
-      for (const ParamSpec* s : term(p.fresnel).params)
-        if (s) *p.colour(s->json) = read_colour(f, *s);
+      for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
+        if (const ParamSpec* s = term(p.fresnel).params[i]) {
+          *p.colour(s->json) = read_colour(f, *s);
+          if (given_rgb(s->json)) p.fresnel_rgb |= 1u << i;
+        }
     }
     f.reject_unknown();
   }
@@ -214,8 +225,13 @@ nlohmann::json material_to_json(const Material& m) {
     if (p.masking != Masking::v_cavity) j["smith_form"] = to_string(p.smith_form);
     json f;
     f["type"] = to_string(p.fresnel);
-    for (const ParamSpec* s : term(p.fresnel).params)
-      if (s) f[std::string(s->json)] = rgb(*p.colour(s->json));
+    // a parameter given per channel, or whose channels differ, as [r, g, b]; else one number
+    for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
+      if (const ParamSpec* s = term(p.fresnel).params[i]) {
+        const Rgb<double>& c = *p.colour(s->json);
+        const bool grey = c.x == c.y && c.x == c.z && !(p.fresnel_rgb >> i & 1u);
+        f[std::string(s->json)] = grey ? json(c.x) : rgb(c);
+      }
     if (p.fresnel == FresnelType::schlick) f["cosine"] = to_string(p.schlick_cosine);
     j["fresnel"] = f;
     j["denominator"] = to_string(p.denominator);

@@ -41,7 +41,7 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
       pr.problem->SetParameterLowerBound(x, i, lo[i]);
       pr.problem->SetParameterUpperBound(x, i, hi[i]);
     }
-  // Compressed blocks (residual.cpp): the same LM steps as 3 rows per sample, at 11 rows per
+  // Compressed blocks (residual.cpp): the same LM steps as 3 rows per sample, at 15 rows per
   // block. The robust loss is applied per residual inside the block.
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   for (std::size_t b = 0; b < data.size(); b += bs)
@@ -63,23 +63,24 @@ ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iteration
   return summary;
 }
 
-// Shape S of every sample for given nonlinear parameters.
-std::vector<double> shapes(const MaterialParams<double>& p, const std::vector<Prepared>& data) {
-  std::vector<double> s(data.size());
-  for (std::size_t j = 0; j < data.size(); ++j) s[j] = specular_shape(p, data[j]);
+// Shapes S_c of every sample for given nonlinear parameters.
+std::vector<std::array<double, 3>> shapes(const MaterialParams<double>& p,
+                                          const std::vector<Prepared>& data) {
+  std::vector<std::array<double, 3>> s(data.size());
+  for (std::size_t j = 0; j < data.size(); ++j) specular_shapes(p, data[j], s[j].data());
   return s;
 }
 
 // Linear least squares for kd_c, ks_c >= 0 on the cosine-weighted L2 error, given S.
-void linear_albedos(const measured::Table& sel, const std::vector<double>& shape, bool lambert,
-                    std::vector<double>& x) {
+void linear_albedos(const measured::Table& sel, const std::vector<std::array<double, 3>>& shape,
+                    bool lambert, std::vector<double>& x) {
   // shape may be empty when lambert
   for (int c = 0; c < 3; ++c) {
     double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
     for (std::size_t j = 0; j < sel.samples.size(); ++j) {
       const auto& smp = sel.samples[j];
       const double w = smp.weight * smp.wi.z * smp.wi.z, y = sel.f(j)[c];
-      const double u = core::kInvPi, v = lambert ? 0 : shape[j];
+      const double u = core::kInvPi, v = lambert ? 0 : shape[j][static_cast<std::size_t>(c)];
       a11 += w * u * u, a12 += w * u * v, a22 += w * v * v, b1 += w * u * y, b2 += w * v * y;
     }
     double kd = 0, ks = 0;
@@ -401,7 +402,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     std::vector<double> x = x0;
     x[kLogAlphaX] = x[kLogAlphaY] =
         std::log(std::clamp(alpha, kAlphaParam.search.lo, kAlphaParam.search.hi));
-    const std::vector<double> s = shapes(unpack(structure, x), first_data);
+    const auto s = shapes(unpack(structure, x), first_data);
     linear_albedos(first, s, lambert, x);
     grid.push_back({alpha, loss_value(structure, first_data, x, o), x});
   }

@@ -5,18 +5,22 @@
 namespace brdfkit::fit {
 
 const std::vector<std::string>& parameter_names() {
-  static const std::vector<std::string> n{"kd_r",      "kd_g",     "kd_b",        "ks_r",
-                                          "ks_g",      "ks_b",     "log_alpha_x", "log_alpha_y",
-                                          "fresnel_0", "fresnel_1"};
+  static const std::vector<std::string> n{
+      "kd_r",        "kd_g",        "kd_b",        "ks_r",       "ks_g",
+      "ks_b",        "log_alpha_x", "log_alpha_y", "fresnel_0",  "fresnel_0_g",
+      "fresnel_0_b", "fresnel_1",   "fresnel_1_g", "fresnel_1_b"};
   return n;
 }
 
 std::string slot_label(const MaterialParams<double>& s, int slot) {
   if (slot == kLogAlphaX) return "alpha_x";
   if (slot == kLogAlphaY) return "alpha_y";
-  if (slot == kFresnel0 || slot == kFresnel1) {
-    const ParamSpec* spec = fresnel_slot_param(s.fresnel, slot - kFresnel0);
-    return spec ? std::string(spec->json) : parameter_names()[static_cast<std::size_t>(slot)];
+  if (slot >= kFresnel0 && slot < kFresnel0 + 6) {
+    const int i = (slot - kFresnel0) / 3, c = (slot - kFresnel0) % 3;
+    const ParamSpec* spec = fresnel_slot_param(s.fresnel, i);
+    if (!spec) return parameter_names()[static_cast<std::size_t>(slot)];
+    if (!fresnel_per_channel(s, i)) return std::string(spec->json);
+    return std::string(spec->json) + "_" + "rgb"[c];
   }
   return parameter_names()[static_cast<std::size_t>(slot)];
 }
@@ -28,7 +32,10 @@ std::vector<bool> free_parameters(const MaterialParams<double>& s) {
   for (int c = 0; c < 3; ++c) f[kKs + c] = true;
   f[kLogAlphaX] = true;
   f[kLogAlphaY] = s.alpha_x != s.alpha_y;
-  for (int i = 0; i < 2; ++i) f[kFresnel0 + i] = fresnel_slot_param(s.fresnel, i) != nullptr;
+  for (int i = 0; i < 2; ++i)
+    if (fresnel_slot_param(s.fresnel, i))
+      for (int c = 0; c < (fresnel_per_channel(s, i) ? 3 : 1); ++c)
+        f[static_cast<std::size_t>(fresnel_slot(i, c))] = true;
   return f;
 }
 
@@ -41,8 +48,10 @@ void parameter_bounds(const MaterialParams<double>& s, double lo[kParams], doubl
   hi[kLogAlphaX] = hi[kLogAlphaY] = std::log(kAlphaParam.search.hi);
   for (int i = 0; i < 2; ++i) {
     const ParamSpec* spec = fresnel_slot_param(s.fresnel, i);
-    lo[kFresnel0 + i] = spec ? spec->search.lo : 0;
-    hi[kFresnel0 + i] = spec ? spec->search.hi : 0;
+    for (int c = 0; c < 3; ++c) {
+      lo[fresnel_slot(i, c)] = spec ? spec->search.lo : 0;
+      hi[fresnel_slot(i, c)] = spec ? spec->search.hi : 0;
+    }
   }
 }
 
@@ -54,7 +63,8 @@ std::vector<double> pack(const MaterialParams<double>& p) {
   x[kLogAlphaY] = std::log(std::clamp(p.alpha_y, a.lo, a.hi));
   for (int i = 0; i < 2; ++i)
     if (const ParamSpec* spec = fresnel_slot_param(p.fresnel, i))
-      x[kFresnel0 + i] = p.colour(spec->json)->x;
+      for (int c = 0; c < 3; ++c)
+        x[static_cast<std::size_t>(fresnel_slot(i, c))] = (*p.colour(spec->json))[c];
   return x;
 }
 

@@ -91,8 +91,8 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
   }
 }
 
-// N: derivative slots of the Jet, one per free nonlinear parameter (log alpha_x, log alpha_y,
-// fresnel 0, fresnel 1, in that order, skipping fixed ones).
+// N: derivative slots of the Jet, at least one per free nonlinear parameter (log alpha_x,
+// log alpha_y, then the Fresnel slots, in slot order, skipping fixed ones).
 //
 // Two output forms of the same residuals:
 // - dense: 3 residuals per sample (one per channel) and their Jacobian rows;
@@ -101,8 +101,8 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
 //   (R^T z = J^T r) and one more residual e = sqrt(|r|^2 - |z|^2) whose Jacobian row is 0.
 //   Then cost (1/2 |r|^2), gradient (J^T r), normal matrix (J^T J) and its diagonal (the LM
 //   damping and Jacobi scaling) are those of the dense block, so Levenberg-Marquardt takes the
-//   same steps, but Ceres handles 11 rows per block instead of 3 per sample (3072): on a MERL
-//   table it no longer writes, zeroes and multiplies a 2.7M x 10 dense Jacobian. Without a
+//   same steps, but Ceres handles 15 rows per block instead of 3 per sample (3072): on a MERL
+//   table it no longer writes, zeroes and multiplies a 2.7M x 14 dense Jacobian. Without a
 //   Jacobian request only |r| is needed: z = 0, e = |r|.
 template <int N>
 class BlockCost : public ceres::CostFunction {
@@ -118,8 +118,8 @@ class BlockCost : public ceres::CostFunction {
     set_num_residuals(compressed ? kParams + 1 : static_cast<int>(3 * count));
     mutable_parameter_block_sizes()->push_back(kParams);
     const std::vector<bool> free = free_parameters(s);
-    for (int k = 0; k < 4; ++k)
-      if (free[static_cast<std::size_t>(kLogAlphaX + k)]) slot_[nslots_++] = kLogAlphaX + k;
+    for (int k = kLogAlphaX; k < kParams; ++k)
+      if (free[static_cast<std::size_t>(k)]) slot_[nslots_++] = k;
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -174,21 +174,24 @@ class BlockCost : public ceres::CostFunction {
       pj = unpack<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
-    int idx[2 + 4];
-    double val[2 + 4];
+    int idx[2 + kMaxNonlinear];
+    double val[2 + kMaxNonlinear];
     for (std::size_t j = 0; j < count_; ++j) {
       const Prepared& smp = samples_[j];
       const double cos_i = smp.wi.z;
-      double shape, ds[N > 0 ? N : 1] = {};
+      double shape[3], ds[3][N] = {};
       if (jac) {
-        const J sj = specular_shape(pj, smp);
-        shape = sj.a;
-        for (int k = 0; k < N; ++k) ds[k] = sj.v[k];
+        J sj[3];
+        specular_shapes(pj, smp, sj);
+        for (int c = 0; c < 3; ++c) {
+          shape[c] = sj[c].a;
+          for (int k = 0; k < N; ++k) ds[c][k] = sj[c].v[k];
+        }
       } else {
-        shape = specular_shape(pd, smp);
+        specular_shapes(pd, smp, shape);
       }
       for (int c = 0; c < 3; ++c) {
-        const double f = x[kKd + c] * inv_pi + x[kKs + c] * shape;
+        const double f = x[kKd + c] * inv_pi + x[kKs + c] * shape[c];
         const double v = f * cos_i;
         double u = t_(v) - smp.y[c];
         const double robust_scale = robust_.apply(u);
@@ -197,9 +200,9 @@ class BlockCost : public ceres::CostFunction {
         if (jac) {
           const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
           idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
-          idx[m] = kKs + c, val[m++] = dr_df * shape;
+          idx[m] = kKs + c, val[m++] = dr_df * shape[c];
           for (int k = 0; k < nslots_; ++k)
-            idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[k];
+            idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[c][k];
         }
         sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
@@ -212,7 +215,7 @@ class BlockCost : public ceres::CostFunction {
   const Prepared* samples_;
   std::size_t count_;
   bool compressed_;
-  int slot_[4] = {0, 0, 0, 0};
+  int slot_[kMaxNonlinear] = {};
   int nslots_ = 0;
 };
 
@@ -286,8 +289,10 @@ ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss,
       return new BlockCost<2>(s, loss, robust, samples, count, compressed);
     case 3:
       return new BlockCost<3>(s, loss, robust, samples, count, compressed);
-    default:
+    case 4:
       return new BlockCost<4>(s, loss, robust, samples, count, compressed);
+    default:  // per-channel Fresnel (5-8): one instantiation, unused derivative slots stay 0
+      return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed);
   }
 }
 

@@ -54,6 +54,11 @@ cli_test(measure_merl 0 "valid bins of 1458000" -- ${BK} measure ${M}/gold_beckm
 set_tests_properties(cli.measure_merl PROPERTIES FIXTURES_SETUP gold_merl)
 cli_test(check_merl 0 "isotropy +skipped" -- ${BK} check ${OUT}/gold.binary --sigma 1e-3)
 set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
+# per-channel Fresnel: gold's template gives n and k as [r, g, b], so the fit recovers each
+# channel's n and k (1% noise; truth eta 0.2211 / 0.4283 / 1.3319, k 3.2154 / 2.4599 / 1.8693;
+# the calibrated within-sigma recovery is FitRoundTrip.PerChannelConductors..., this is the CLI)
+cli_test(fit_merl_per_channel_nk 0 "eta_r = 0\\.2[12][0-9]* \\+- [0-9.e-]*, eta_g = 0\\.4[23][0-9]* \\+- [0-9.e-]*, eta_b = 1\\.3[23][0-9]* \\+- [0-9.e-]*, k_r = 3\\.2[0-9]* \\+- [0-9.e-]*, k_g = 2\\.4[56][0-9]* \\+- [0-9.e-]*, k_b = 1\\.8[67][0-9]* \\+- " -- ${BK} fit ${OUT}/gold.binary --model ${M}/gold_beckmann_smith.json)
+set_tests_properties(cli.fit_merl_per_channel_nk PROPERTIES FIXTURES_REQUIRED gold_merl)
 cli_test(check_astm 0 "energy by measured incidence" -- ${BK} check ${OUT}/rp.astm)
 set_tests_properties(cli.check_astm PROPERTIES FIXTURES_REQUIRED rp_astm)
 cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)

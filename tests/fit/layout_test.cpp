@@ -2,6 +2,8 @@
 // slots hold the template's Fresnel parameters, and pack/unpack are inverse.
 #include "brdfkit/fit/layout.hpp"
 
+#include "brdfkit/brdf/material.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,14 +30,29 @@ TEST(FitLayout, BoundsAreTheTablesSearchBoxes) {
     const std::vector<bool> free = free_parameters(s);
     for (int i = 0; i < 2; ++i) {
       const ParamSpec* spec = term(f).params[static_cast<std::size_t>(i)];
-      EXPECT_EQ(free[static_cast<std::size_t>(kFresnel0 + i)], spec != nullptr) << to_string(f);
-      EXPECT_EQ(lo[kFresnel0 + i], spec ? spec->search.lo : 0) << to_string(f);
-      EXPECT_EQ(hi[kFresnel0 + i], spec ? spec->search.hi : 0) << to_string(f);
+      for (int c = 0; c < 3; ++c) {
+        const int slot = fresnel_slot(i, c);
+        // a single number in the template: one shared value, in the channel-0 slot
+        EXPECT_EQ(free[static_cast<std::size_t>(slot)], spec != nullptr && c == 0) << to_string(f);
+        EXPECT_EQ(lo[slot], spec ? spec->search.lo : 0) << to_string(f);
+        EXPECT_EQ(hi[slot], spec ? spec->search.hi : 0) << to_string(f);
+      }
       if (spec) {
-        EXPECT_EQ(slot_label(s, kFresnel0 + i), std::string(spec->json));
+        EXPECT_EQ(slot_label(s, fresnel_slot(i, 0)), std::string(spec->json));
         // the slot the table names for it is the one the layout gives it
         EXPECT_EQ(std::string(spec->fit_slot),
-                  parameter_names()[static_cast<std::size_t>(kFresnel0 + i)]);
+                  parameter_names()[static_cast<std::size_t>(fresnel_slot(i, 0))]);
+      }
+    }
+    // given as [r, g, b]: fitted per channel, in three slots, labelled per channel
+    s.fresnel_rgb = 3;
+    const std::vector<bool> rgb = free_parameters(s);
+    for (int i = 0; i < 2; ++i) {
+      const ParamSpec* spec = term(f).params[static_cast<std::size_t>(i)];
+      if (!spec) continue;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_TRUE(rgb[static_cast<std::size_t>(fresnel_slot(i, c))]) << to_string(f);
+        EXPECT_EQ(slot_label(s, fresnel_slot(i, c)), std::string(spec->json) + "_" + "rgb"[c]);
       }
     }
   }
@@ -59,7 +76,45 @@ TEST(FitLayout, UnpackInvertsPackForEveryFresnelEntry) {
       if (const ParamSpec* spec = fresnel_slot_param(f, i)) {
         EXPECT_EQ(q.colour(spec->json)->x, p.colour(spec->json)->x) << spec->json;
       }
+    // per channel: every channel comes back; shared: channel 0 for all three
+    MaterialParams<double> r = p;
+    r.eta = {1.2, 1.4, 1.9}, r.k = {3.1, 2.4, 1.8}, r.f0 = {0.9, 0.6, 0.3};
+    r.fresnel_rgb = 1;  // the first parameter per channel, the second shared
+    const MaterialParams<double> back = unpack(r, pack(r));
+    for (int i = 0; i < 2; ++i) {
+      const ParamSpec* spec = fresnel_slot_param(f, i);
+      if (!spec) continue;
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ((*back.colour(spec->json))[c], (*r.colour(spec->json))[i == 0 ? c : 0])
+            << spec->json << " channel " << c;
+      }
+    }
   }
+}
+
+// The JSON form decides: a Fresnel parameter written as [r, g, b] is per channel, a number is
+// shared; the writer keeps the form, so a fitted material read back fits the same way.
+TEST(FitLayout, TheTemplatesJsonFormDecidesPerChannel) {
+  const Material a = parse_material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"conductor","eta":[0.2,0.4,1.3],"k":3}})",
+      "a.json");
+  EXPECT_EQ(a.params.fresnel_rgb, 1u);
+  EXPECT_TRUE(fresnel_per_channel(a.params, 0));
+  EXPECT_FALSE(fresnel_per_channel(a.params, 1));
+  const nlohmann::json j = material_to_json(a);
+  EXPECT_TRUE(j["fresnel"]["eta"].is_array());
+  EXPECT_TRUE(j["fresnel"]["k"].is_number());
+  EXPECT_EQ(material_from_json(j, "b.json").params.fresnel_rgb, 1u);
+  // [v, v, v] is per channel too: the form, not the values, decides
+  const Material g = parse_material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","f0":[0.5,0.5,0.5]}})",
+      "g.json");
+  EXPECT_EQ(g.params.fresnel_rgb, 1u);
+  EXPECT_TRUE(material_to_json(g)["fresnel"]["f0"].is_array());
+  const Material e = parse_material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","eta":[1.5,1.6,1.7]}})",
+      "e.json");
+  EXPECT_EQ(e.params.fresnel_rgb, 1u);
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ std::vector<std::string> structures() {
       R"({"model":"cook_torrance","distribution":"gaussian","alpha":0.25,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.3},"kd":0.3,"ks":0.5})",
       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"none"},"kd":0.3,"ks":0.5,"denominator":"pi"})",
       R"({"model":"lambert","kd":[0.2,0.4,0.6]})",
+      // per-channel Fresnel (a parameter given as [r, g, b] is fitted per channel)
+      R"({"model":"cook_torrance","distribution":"ggx","alpha_x":0.3,"alpha_y":0.12,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.22,0.43,1.33],"k":[3.2,2.46,1.87]},"kd":0.05,"ks":1})",
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","f0":[0.9,0.6,0.3]},"kd":0.1,"ks":0.8})",
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.35,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.3,0.9,1.2],"k":2.5},"kd":0.1,"ks":0.9})",
   };
 }
 

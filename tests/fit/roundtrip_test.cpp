@@ -10,6 +10,7 @@
 #include <random>
 
 #include "brdfkit/fit/fit.hpp"
+#include "brdfkit/fresnel/nk_table.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/montecarlo/special.hpp"
@@ -20,18 +21,27 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::fit;
 
-// fits: how many round trips the calling TEST makes (its family of comparisons)
-void round_trip(const std::string& json, const std::string& grid, std::uint64_t seed, int fits) {
+// fits: how many round trips the calling TEST makes (its family of comparisons); missing: the
+// fraction of the grid's samples dropped at random; perturb_fresnel: the template's Fresnel
+// parameters start 25% off as well
+void round_trip(const std::string& json, const std::string& grid, std::uint64_t seed, int fits,
+                double missing = 0, bool perturb_fresnel = false) {
   const Material truth = test_support::material(json);
   const AnalyticBrdf f(truth);
   measured::GonioOptions go = measured::parse_grid(grid);
   go.noise = 0.01;
   go.seed = seed;
+  go.missing = missing;
   const measured::Table data = measured::measure(f, go, "truth");
   // start from a perturbed template: the numbers of the template are only a starting point
   Material templ = truth;
   templ.params.alpha_x *= 1.7;
   templ.params.alpha_y *= 1.7;
+  if (perturb_fresnel) {
+    templ.params.eta = templ.params.eta * 1.25;
+    templ.params.k = templ.params.k * 0.75;
+    templ.params.f0 = templ.params.f0 * 0.75;
+  }
   FitOptions o;
   o.loss = Loss::log;
   const FitResult r = fit::fit(data, templ, o);
@@ -84,6 +94,29 @@ TEST(FitRoundTrip, MerlGridSampling) {
   round_trip(
       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.4,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":0.22,"k":3.2},"kd":0,"ks":[1,0.8,0.4]})",
       "merl", 12, 2);
+}
+
+// Per-channel Fresnel (a template's [r, g, b] Fresnel parameter is fitted per channel): gold and
+// copper, n and k at 612 / 549 / 465 nm from data/nk (Johnson and Christy), measured on the
+// MERL grid (a random fifth of its bins, to keep the test quick) at 1% noise, recovered from a
+// template 25% off in n and k and 1.7x off in alpha: every one of n_r, n_g, n_b, k_r, k_g, k_b
+// within k sigma (and the sigma below 5% of the value: the colour is determined by the data).
+std::string metal(const char* table, double alpha, const char* masking) {
+  const auto nk = read_nk_table(std::string(BRDFKIT_DATA_DIR) + "/nk/" + table + ".yml");
+  std::string eta, k;
+  for (double nm : {612.0, 549.0, 465.0}) {
+    const NkSample s = nk_at(nk, nm);
+    eta += (eta.empty() ? "" : ",") + std::to_string(s.n);
+    k += (k.empty() ? "" : ",") + std::to_string(s.k);
+  }
+  return R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" + std::to_string(alpha) +
+         R"(,"masking":")" + masking + R"(","fresnel":{"type":"conductor","eta":[)" + eta +
+         R"(],"k":[)" + k + R"(]},"kd":0.02,"ks":1})";
+}
+
+TEST(FitRoundTrip, PerChannelConductorsRecoverTheirNkOnTheMerlGrid) {
+  round_trip(metal("Au_Johnson", 0.25, "smith_correlated"), "merl", 31, 2, 0.8, true);
+  round_trip(metal("Cu_Johnson", 0.12, "v_cavity"), "merl", 32, 2, 0.8, true);
 }
 
 TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {

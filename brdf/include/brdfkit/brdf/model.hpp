@@ -319,6 +319,11 @@ struct MaterialParams {
   Rgb<T> eta = Rgb<T>(T(1.5));  ///< dielectric or conductor index (relative to the outside)
   Rgb<T> k = Rgb<T>(T(0));      ///< conductor extinction
   Rgb<T> f0 = Rgb<T>(T(0.04));  ///< Schlick's reflectance at normal incidence
+  /// Bit i set: the Fresnel entry's parameter i (eta, k or f0) was given per channel, as
+  /// [r, g, b], in the material JSON. It changes no value: the fitter fits such a parameter
+  /// per channel and a single number as one value shared by the channels, and the JSON writer
+  /// keeps the form it was given in.
+  unsigned fresnel_rgb = 0;
 
   bool isotropic() const { return alpha_x == alpha_y; }
 
@@ -367,6 +372,7 @@ inline MaterialParams<U> cast_params(const MaterialParams<T>& p) {
   q.eta = c(p.eta);
   q.k = c(p.k);
   q.f0 = c(p.f0);
+  q.fresnel_rgb = p.fresnel_rgb;
   return q;
 }
 

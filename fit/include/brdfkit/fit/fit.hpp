@@ -3,9 +3,10 @@
 //
 // The fitted model keeps the template's structure (model, distribution, masking, Fresnel type,
 // denominator). Free parameters: kd and ks per channel; log alpha (log alpha_x and log alpha_y if
-// the template is anisotropic); the Fresnel parameters, shared by the channels (dielectric eta,
-// conductor eta and k, Schlick f0). With shared Fresnel, f_c = kd_c / pi + ks_c S(alpha, F),
-// which the residual exploits: S and its derivatives are computed once per sample.
+// the template is anisotropic); the Fresnel parameters (dielectric eta, conductor eta and k,
+// Schlick f0), each per channel where the template gives it as [r, g, b], else one value shared
+// by the channels (layout.hpp). f_c = kd_c / pi + ks_c S_c(alpha, F_c), which the residual
+// exploits: D G is computed once per sample, F once (shared) or per channel.
 //
 // Losses (every fit reports all of them; w = the sample's solid-angle measure, normalised):
 //   ngan-l2:   sqrt(w) (f cos_i - y cos_i)                        (Ngan et al. 2005)
@@ -114,7 +115,7 @@ struct Metrics {
 struct StartResult {
   double alpha0 = 0;           ///< grid alpha it started from
   double cost = 0;             ///< final loss on the first-pass samples
-  std::vector<double> params;  ///< the 10-vector (kd, ks, log alpha_x, log alpha_y, fresnel 0, 1)
+  std::vector<double> params;  ///< the kParams-vector (layout.hpp)
   int iterations = 0;
 };
 

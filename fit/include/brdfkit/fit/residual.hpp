@@ -40,22 +40,33 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
 /// sample arrays; at 4 KiB a page that is ~55k page faults, ~0.3 s on this VM.
 void advise_huge_pages(const void* p, std::size_t bytes);
 
-/// The specular shape S with f_c = kd_c / pi + ks_c S (the channels share F), for any scalar
-/// (double or Jet): the same terms as eval_material, on geometry computed once in double.
+/// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
+/// same terms as eval_material, on geometry computed once in double. D G / (c cos_i cos_o) is
+/// computed once; F once for all three channels unless a Fresnel parameter is fitted per
+/// channel (MaterialParams::fresnel_rgb), then once per channel.
 template <class T>
-T specular_shape(const MaterialParams<T>& p, const Prepared& s) {
-  if (p.model == Model::lambert || !s.g.valid) return T(0);
+void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
+  if (p.model == Model::lambert || !s.g.valid) {
+    out[0] = out[1] = out[2] = T(0);
+    return;
+  }
   const Vec3<T> h(T(s.g.h.x), T(s.g.h.y), T(s.g.h.z));
   const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
-  const T d = microfacet_d(p, h);
-  const T g = microfacet_g(p, wi, wo, h);
-  const T f = fresnel_channel(p, 0, T(s.g.cos_d), T(s.g.cos_o));  // the channels share F
   const double denom = denominator_constant<double>(p.denominator) * s.g.cos_i * s.g.cos_o;
-  return d * g * f / T(denom);
+  const T dg = microfacet_d(p, h) * microfacet_g(p, wi, wo, h) / T(denom);
+  const T cos_d(s.g.cos_d), cos_o(s.g.cos_o);
+  out[0] = dg * fresnel_channel(p, 0, cos_d, cos_o);
+  if (p.fresnel_rgb == 0) {  // the channels share F
+    out[1] = out[2] = out[0];
+    return;
+  }
+  out[1] = dg * fresnel_channel(p, 1, cos_d, cos_o);
+  out[2] = dg * fresnel_channel(p, 2, cos_d, cos_o);
 }
 
-/// A block of samples, analytic in kd and ks, automatic (Jet) in the shared nonlinear
-/// parameters, whose derivatives are computed once per sample for all three channels.
+/// A block of samples, analytic in kd and ks, automatic (Jet) in the nonlinear parameters (alpha
+/// and Fresnel), whose derivatives are computed once per sample (per channel only for a
+/// per-channel Fresnel).
 /// `robust` acts on every residual, not on the block: on the unweighted loss difference
 /// u = t(f) - t(y), as sqrt(w) sign(u) sqrt(rho(u^2)), so its scale is in the loss's units.
 /// compressed = false: 3 residuals per sample (one per channel), the plain least-squares rows.
@@ -66,7 +77,7 @@ ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Lo
                                      const Prepared* samples, std::size_t count,
                                      const Robust& robust = {}, bool compressed = false);
 
-/// One sample per block, everything by AutoDiffCostFunction<., 3, 10> over the full
+/// One sample per block, everything by AutoDiffCostFunction<., 3, kParams> over the full
 /// eval_material: the naive reference setup, for tests and the benchmark.
 ceres::CostFunction* make_naive_cost(const MaterialParams<double>& structure, Loss loss,
                                      const Prepared& sample);
