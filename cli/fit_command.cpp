@@ -1,6 +1,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -228,6 +229,16 @@ void register_fit(CLI::App& app, int& exit_code) {
     o.first_pass = a->first_pass;
     const bool tty = ::isatty(2) || a->verbose;
     if (tty) o.progress = [](const std::string& m) { std::cerr << "fit: " << m << "\n"; };
+    // each stage's wall time, with the progress (the fit's own stages say theirs)
+    auto last = std::chrono::steady_clock::now();
+    auto stage = [&](const std::string& what) {
+      const auto now = std::chrono::steady_clock::now();
+      if (tty)
+        std::cerr << "brdfkit fit: " << what << ": "
+                  << core::format_number(std::chrono::duration<double>(now - last).count(), 3)
+                  << " s\n";
+      last = now;
+    };
 
     std::optional<measured::Merl> merl;
     measured::Table table;
@@ -241,12 +252,14 @@ void register_fit(CLI::App& app, int& exit_code) {
     } else {
       table = measured::read_table(data_path);
     }
+    stage("read the data");
     fit::FitResult r;
     try {
       r = fit::fit(table, templ, o);
     } catch (const std::invalid_argument& e) {
       throw core::InputError(a->data, "", e.what());
     }
+    stage("fit");
     if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit" ||
         templ.name == "ggx_fit")
       r.material.name = data_path.stem().string() + "_" +
@@ -259,8 +272,10 @@ void register_fit(CLI::App& app, int& exit_code) {
     co.seed = a->seed;
     co.albedo_sigma = 1e-3;
     const montecarlo::CheckResult energy = montecarlo::check_energy(fitted, co);
+    stage("energy check");
 
     nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path);
+    stage("fit block (with the data's SHA-256)");
     const std::size_t gamut = fit::out_of_gamut_samples(table);
     fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
                           {"max_energy", energy.value},    {"std_error", energy.std_error},
@@ -284,6 +299,7 @@ void register_fit(CLI::App& app, int& exit_code) {
       write_slice(fit::residual_slice(lookup, r.material.params), prefix);
     }
     outputs.commit();
+    stage("wrote the material and the residual image");
     if (a->json) std::cout << json_text(out);
     print_summary(r, templ, o, energy, gamut);
     exit_code = energy.passed ? kExitOk : kExitCheckFailed;

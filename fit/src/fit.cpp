@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <iterator>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -22,18 +23,25 @@ struct Problem {
   std::vector<double> x;
 };
 
+// hold: free parameters held where they are (on a bound: the active set, solve_bounded)
 Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data,
-              const std::vector<double>& x0, const FitOptions& o) {
+              const std::vector<double>& x0, const FitOptions& o,
+              const std::vector<int>& hold = {}) {
   Problem pr;
   pr.problem = std::make_unique<ceres::Problem>();
   pr.x = x0;
   double* x = pr.x.data();
   pr.problem->AddParameterBlock(x, kParams);
-  const std::vector<bool> free = free_parameters(s);
+  std::vector<bool> free = free_parameters(s);
+  for (int i : hold) free[static_cast<std::size_t>(i)] = false;
   std::vector<int> fixed;
   for (int i = 0; i < kParams; ++i)
     if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
-  if (!fixed.empty()) pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
+  if (static_cast<int>(fixed.size()) == kParams) {
+    pr.problem->SetParameterBlockConstant(x);
+  } else if (!fixed.empty()) {
+    pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
+  }
   double lo[kParams], hi[kParams];
   parameter_bounds(s, lo, hi);
   for (int i = 0; i < kParams; ++i)
@@ -55,12 +63,148 @@ Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data
 // sigma changes the cost by about 1/m relative (m residuals): with m ~ 1e4-1e6, 1e-9 stops within
 // a few hundredths of a sigma. The starts use 1e-8: in the flat valleys of degenerate parameters
 // (ks against a conductor's F level) LM otherwise crawls for 100 iterations.
-ceres::Solver::Summary solve(Problem& pr, const FitOptions& o, int max_iterations,
-                             double tolerance = 1e-10) {
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(resolved_threads(o), max_iterations, tolerance), pr.problem.get(),
-               &summary);
-  return summary;
+// (solve_bounded below takes it.)
+
+// Whether v sits on bound b of a parameter whose range is [lo, hi]: within max(1e-3 |b|, 1e-6
+// of the range).
+bool on_bound(double v, double b, double lo, double hi) {
+  return std::abs(v - b) <= std::max(1e-3 * std::abs(b), 1e-6 * (hi - lo));
+}
+
+// The gradient of the loss at x, in every slot (no manifold, no bounds).
+std::vector<double> loss_gradient(const MaterialParams<double>& s,
+                                  const std::vector<Prepared>& data, std::vector<double> x,
+                                  const FitOptions& o) {
+  ceres::Problem p;
+  p.AddParameterBlock(x.data(), kParams);
+  const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+  for (std::size_t b = 0; b < data.size(); b += bs)
+    p.AddResidualBlock(
+        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true),
+        nullptr, x.data());
+  ceres::Problem::EvaluateOptions eo;
+  eo.num_threads = resolved_threads(o);
+  double cost = 0;
+  std::vector<double> g;
+  p.Evaluate(eo, &cost, nullptr, &g, nullptr);
+  return g;
+}
+
+// The free parameters on a bound that the gradient pushes outward (moving them into the range
+// would raise the loss), each set exactly onto its bound in x.
+std::vector<int> outward_at_bound(const MaterialParams<double>& s,
+                                  const std::vector<Prepared>& data, std::vector<double>& x,
+                                  const FitOptions& o) {
+  double lo[kParams], hi[kParams];
+  parameter_bounds(s, lo, hi);
+  const std::vector<bool> free = free_parameters(s);
+  std::vector<int> at;
+  for (int i = 0; i < kParams; ++i)
+    if (free[static_cast<std::size_t>(i)] &&
+        (on_bound(x[i], lo[i], lo[i], hi[i]) || on_bound(x[i], hi[i], lo[i], hi[i])))
+      at.push_back(i);
+  if (at.empty()) return at;
+  const std::vector<double> g = loss_gradient(s, data, x, o);
+  std::vector<int> out;
+  for (int i : at) {
+    const bool lower = on_bound(x[i], lo[i], lo[i], hi[i]);
+    if (lower ? g[static_cast<std::size_t>(i)] > 0 : g[static_cast<std::size_t>(i)] < 0) {
+      x[i] = lower ? lo[i] : hi[i];
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
+struct Solved {
+  std::vector<double> x;
+  double cost = 0;
+  int iterations = 0;  ///< over every round
+  std::string termination;
+  ceres::Solver::Summary last;  ///< the last round's
+};
+
+// Ends a solve when a free parameter that was inside its range at the start sits on a bound
+// after a step whose actual decrease fell short of its model's (the projection onto the bound
+// is what spoils the model): solve_bounded holds it there.
+class BoundReached : public ceres::IterationCallback {
+ public:
+  BoundReached(const MaterialParams<double>& s, const double* x, const std::vector<int>& hold)
+      : x_(x) {
+    parameter_bounds(s, lo_, hi_);
+    const std::vector<bool> free = free_parameters(s);
+    for (int i = 0; i < kParams; ++i)
+      watch_[i] = free[static_cast<std::size_t>(i)] && !on_bound(x[i], lo_[i], lo_[i], hi_[i]) &&
+                  !on_bound(x[i], hi_[i], lo_[i], hi_[i]) &&
+                  std::find(hold.begin(), hold.end(), i) == hold.end();
+  }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    // a step that gained at least a quarter of its model's decrease is not hurt by the
+    // projection: a bound touched on the way (large early steps) stays free
+    if (!it.step_is_successful || it.relative_decrease >= 0.25) return ceres::SOLVER_CONTINUE;
+    for (int i = 0; i < kParams; ++i)
+      if (watch_[i] &&
+          (on_bound(x_[i], lo_[i], lo_[i], hi_[i]) || on_bound(x_[i], hi_[i], lo_[i], hi_[i])))
+        reached.push_back(i);
+    return reached.empty() ? ceres::SOLVER_CONTINUE : ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  std::vector<int> reached;  ///< the parameters that reached a bound
+
+ private:
+  const double* x_;
+  double lo_[kParams], hi_[kParams];
+  bool watch_[kParams];
+};
+
+// Levenberg-Marquardt with an active set of bounds. Ceres projects a step that crosses a bound
+// onto it, but its model still predicts the decrease of the unprojected step: with kd_b pinned
+// at 0, every step of a MERL polish gained ~1% of the predicted decrease, the trust region
+// halved each time, and the polish crawled for 23 iterations (the starts, 20 of their 35). So a
+// parameter on a bound is held there, out of the model: from the start, those the gradient
+// pushes outward; during a round, one on a bound after a step that fell well short of its model
+// (BoundReached ends the round there). Holding every bound a step touches is too eager: a
+// conductor's early steps touch eta's and k's bounds, and held there the fit ends in a corner. When
+// a round converges, the gradient decides: a held parameter that it pulls inward (the loss falls
+// moving it into the range) is released and the solve goes on; if none is, the point satisfies the
+// bounds' optimality conditions and the solve ends (at most kRounds rounds).
+Solved solve_bounded(const MaterialParams<double>& s, const std::vector<Prepared>& data,
+                     const std::vector<double>& x0, const FitOptions& o, int max_iterations,
+                     double tolerance) {
+  constexpr int kRounds = 8;
+  Solved r;
+  r.x = x0;
+  std::vector<int> hold = outward_at_bound(s, data, r.x, o);
+  for (int round = 0; round < kRounds && r.iterations < max_iterations; ++round) {
+    Problem pr = build(s, data, r.x, o, hold);
+    ceres::Solver::Options so =
+        solver_options(resolved_threads(o), max_iterations - r.iterations, tolerance);
+    BoundReached bound(s, pr.x.data(), hold);
+    so.callbacks.push_back(&bound);
+    so.update_state_every_iteration = true;
+    ceres::Solve(so, pr.problem.get(), &r.last);
+    r.x = pr.x;
+    r.cost = r.last.final_cost;
+    r.iterations += static_cast<int>(r.last.iterations.size()) - 1;  // less iteration 0
+    r.termination = ceres::TerminationTypeToString(r.last.termination_type);
+    if (!bound.reached.empty()) {  // hold them, solve on
+      double lo[kParams], hi[kParams];
+      parameter_bounds(s, lo, hi);
+      for (int i : bound.reached) {
+        r.x[i] = on_bound(r.x[i], lo[i], lo[i], hi[i]) ? lo[i] : hi[i];
+        hold.push_back(i);
+      }
+      std::sort(hold.begin(), hold.end());
+      continue;
+    }
+    // converged with `hold` held: keep those the gradient pushes outward, release the rest
+    std::vector<int> keep = outward_at_bound(s, data, r.x, o);
+    std::vector<int> next;
+    std::set_intersection(hold.begin(), hold.end(), keep.begin(), keep.end(),
+                          std::back_inserter(next));
+    if (next == hold) break;
+    hold = std::move(next);
+  }
+  return r;
 }
 
 // Shapes S_c of every sample for given nonlinear parameters.
@@ -157,9 +301,7 @@ std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::v
     if (!free[static_cast<std::size_t>(i)]) continue;
     const std::string& name = names[static_cast<std::size_t>(i)];
     const bool log_alpha = i == kLogAlphaX || i == kLogAlphaY;
-    auto near = [&](double b) {
-      return std::abs(x[i] - b) <= std::max(1e-3 * std::abs(b), 1e-6 * (hi[i] - lo[i]));
-    };
+    auto near = [&](double b) { return on_bound(x[i], b, lo[i], hi[i]); };
     auto value = [&](double v) { return log_alpha ? std::exp(v) : v; };
     if (near(lo[i]))
       out.push_back({name, i, value(x[i]), value(lo[i]), "lower"});
@@ -189,6 +331,15 @@ ceres::Solver::Options solver_options(int threads, int max_iterations, double to
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = tolerance;
   so.logging_type = ceres::SILENT;
+  if (std::getenv("BRDFKIT_CERES_TRACE")) {
+    so.logging_type = ceres::PER_MINIMIZER_ITERATION;
+    so.minimizer_progress_to_stdout = true;
+  }
+  // With bounds, Ceres' trust-region minimizer runs a projected Armijo line search on every
+  // step (a cost and a full gradient, i.e. Jacobian, evaluation per trial; its own comment calls
+  // it "not terribly effective", ceres-solver issue 187). The steps are still projected onto the
+  // bounds without it; on a MERL polish it made 45 of 81 Jacobian evaluations.
+  so.max_num_line_search_step_size_iterations = 0;
   return so;
 }
 
@@ -420,13 +571,11 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   }
   FitResult res;
   for (std::size_t k : chosen) {
-    Problem pr = build(structure, first_data, grid[k].x, o);
-    const ceres::Solver::Summary sum = solve(pr, o, o.max_iterations, kStartTolerance);
-    res.starts.push_back(
-        {grid[k].alpha, sum.final_cost, pr.x, static_cast<int>(sum.iterations.size())});
-    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " +
-        std::to_string(sum.final_cost) + " after " + std::to_string(sum.iterations.size()) +
-        " iterations");
+    const Solved st =
+        solve_bounded(structure, first_data, grid[k].x, o, o.max_iterations, kStartTolerance);
+    res.starts.push_back({grid[k].alpha, st.cost, st.x, st.iterations});
+    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(st.cost) +
+        " after " + std::to_string(st.iterations) + " iterations");
   }
   const StartResult& best =
       *std::min_element(res.starts.begin(), res.starts.end(),
@@ -436,14 +585,13 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
       first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
-  Problem pr = build(structure, all, best.params, o);
-  const ceres::Solver::Summary sum = solve(pr, o, o.polish_iterations, kPolishTolerance);
-  if (std::getenv("BRDFKIT_CERES_REPORT")) say(sum.FullReport());
-  res.iterations = static_cast<int>(sum.iterations.size());
-  res.termination = ceres::TerminationTypeToString(sum.termination_type);
-  say("polish on " + std::to_string(all.size()) + " samples: cost " +
-      std::to_string(sum.final_cost) + ", " + std::to_string(res.iterations) + " iterations, " +
-      res.termination);
+  const Solved pr =
+      solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance);
+  if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
+  res.iterations = pr.iterations;
+  res.termination = pr.termination;
+  say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(pr.cost) +
+      ", " + std::to_string(res.iterations) + " iterations, " + res.termination);
 
   // 4. 1-sigma of the free parameters (sandwich_sigma)
   nlohmann::json sigma;
@@ -467,9 +615,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     ls.model = Model::lambert;
     std::vector<double> lx = pack(ls);
     linear_albedos(first, {}, true, lx);
-    FitOptions lo = o;
-    Problem lp = build(ls, first_data, lx, lo);
-    solve(lp, lo, o.max_iterations);
+    const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
     res.lambert = evaluate(sel, unpack(ls, lp.x));
     auto pick = [&](const Metrics& m) {
       return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root;
