@@ -1,5 +1,8 @@
 #include "brdfkit/fit/block.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "brdfkit/fit/sha256.hpp"
 
 namespace brdfkit::fit {
@@ -8,6 +11,37 @@ std::size_t out_of_gamut_samples(const measured::Table& data) {
   std::size_t n = 0;
   for (const auto& s : data.samples) n += s.out_of_gamut;
   return n;
+}
+
+std::vector<Basin> basins(const FitResult& r, const MaterialParams<double>& structure) {
+  const std::vector<bool> free = free_parameters(structure);
+  std::vector<std::size_t> order(r.starts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return r.starts[a].cost < r.starts[b].cost;
+  });
+  auto same = [&](const StartResult& a, const StartResult& b) {
+    if (std::abs(a.cost - b.cost) > 1e-6 * std::max(a.cost, b.cost)) return false;
+    for (std::size_t k = 0; k < free.size(); ++k)
+      if (free[k] &&
+          std::abs(a.params[k] - b.params[k]) >
+              1e-3 * std::max(1.0, std::max(std::abs(a.params[k]), std::abs(b.params[k]))))
+        return false;
+    return true;
+  };
+  std::vector<Basin> out;
+  for (std::size_t i : order) {
+    Basin* home = nullptr;
+    for (Basin& b : out)
+      if (same(r.starts[b.starts.front()], r.starts[i])) home = &b;
+    if (home) {
+      home->starts.push_back(i);
+      continue;
+    }
+    const double best = r.starts[order.front()].cost;
+    out.push_back({r.starts[i].cost, best > 0 ? r.starts[i].cost / best : 1.0, {i}});
+  }
+  return out;
 }
 
 nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
@@ -46,6 +80,15 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
     m.params = unpack(templ.params, s.params);
     sj["material"] = material_to_json(m);
     fj["starts"].push_back(sj);
+  }
+  fj["basins"] = nlohmann::json::array();
+  for (const Basin& b : basins(r, templ.params)) {
+    Material m;
+    m.params = unpack(templ.params, r.starts[b.starts.front()].params);
+    fj["basins"].push_back({{"cost", b.cost},
+                            {"cost_ratio", b.cost_ratio},
+                            {"starts", b.starts},
+                            {"material", material_to_json(m)}});
   }
   return fj;
 }

@@ -24,7 +24,9 @@ namespace brdfkit::fit {
 nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
                               const std::vector<Prepared>& all, const std::vector<double>& x,
                               const FitOptions& o) {
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
+  // at most kParams free: fixed-capacity matrices, no heap allocation per sample
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kParams, kParams>;
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kParams, 1>;
   const std::vector<bool> free = free_parameters(structure);
   std::vector<int> fi;
   for (int i = 0; i < kParams; ++i)
@@ -40,7 +42,7 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
       std::vector<double> r(3 * bs), jac(3 * bs * kParams);
       const double* params[] = {x.data()};
       double* jacs[] = {jac.data()};
-      Eigen::Matrix<double, 3, Eigen::Dynamic> ji(3, nf);
+      Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kParams> ji(3, nf);
       Eigen::Vector3d ri;
       for (std::size_t blk = b0; blk < b1; ++blk) {
         const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
@@ -71,9 +73,10 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
              "J^T J is singular at the optimum: some parameter is not determined by the data"}};
   const Mat ainv = lu.inverse();
   const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
-    const Eigen::Matrix3d h = ji * ainv * ji.transpose();
+    const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kParams> ja = ji * ainv;
+    const Eigen::Matrix3d h = ja * ji.transpose();
     const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
-    const Eigen::VectorXd g = ji.transpose() * e;
+    const Vec g = ji.transpose() * e;
     acc.noalias() += g * g.transpose();
   });
   if (!b.allFinite())  // leverage 1: without one sample, some parameter is not determined at all

@@ -10,6 +10,7 @@
 
 #include <Eigen/Dense>
 
+#include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/residual.hpp"
 
@@ -414,7 +415,7 @@ nlohmann::json AtBound::to_json() const {
 measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   measured::Table out = data.without_samples();
   out.samples.reserve(data.samples.size());
-  advise_huge_pages(out.samples.data(), data.samples.size() * sizeof(measured::Sample));
+  core::advise_huge_pages(out.samples.data(), data.samples.size() * sizeof(measured::Sample));
   const double c = std::cos(cutoff_deg * core::kPi / 180);
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
@@ -430,62 +431,79 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   return out;
 }
 
-Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
+namespace {
+
+constexpr double kLum[3] = {0.2126, 0.7152, 0.0722};  // Rec. 709 / sRGB luminance
+
+// The floor of the RMS log ratio: 1% of the weighted median of the data's luminance (clamped
+// at 0); it depends on the data only, so a fit computes it once for all its metrics.
+double log_ratio_floor(const measured::Table& sel) {
+  std::vector<std::pair<double, double>> v(sel.samples.size());  // (y, weight)
+  double wsum = 0;
+  for (std::size_t j = 0; j < v.size(); ++j) {
+    const Rgb<double> y = sel.f(j);
+    v[j] = {std::max(0.0, y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2]), sel.samples[j].weight};
+    wsum += v[j].second;
+  }
+  std::sort(v.begin(), v.end());
+  double cum = 0, median = 0;
+  for (const auto& [y, w] : v) {
+    cum += w;
+    median = y;
+    if (cum >= 0.5 * wsum) break;
+  }
+  return std::max(0.01 * median, 1e-300);
+}
+
+Metrics evaluate_with_floor(const measured::Table& sel, const MaterialParams<double>& p,
+                            double lift) {
   constexpr Loss kLosses[3] = {Loss::ngan_l2, Loss::log, Loss::cube_root};
   Metrics m;
   m.samples = sel.samples.size();
-  const Rgb<double> lum(0.2126, 0.7152, 0.0722);  // Rec. 709 / sRGB luminance
   const int parts = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::array<double, 5>> partial(static_cast<std::size_t>(parts), {0, 0, 0, 0, 0});
-  std::vector<double> model_lum(sel.samples.size());
-  std::vector<std::pair<double, double>> data_lum(sel.samples.size());  // (y, weight)
+  // per part: the three losses, the relative RMSE's numerator and denominator, the weighted sum
+  // of squared log ratios and the weights
+  std::vector<std::array<double, 7>> partial(static_cast<std::size_t>(parts),
+                                             {0, 0, 0, 0, 0, 0, 0});
   core::parallel_ranges(
       sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
         auto& acc = partial[static_cast<std::size_t>(part)];
         for (std::size_t j = begin; j < end; ++j) {
           const auto& s = sel.samples[j];
           const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
-          model_lum[j] = f.x * lum.x + f.y * lum.y + f.z * lum.z;
-          data_lum[j] = {std::max(0.0, y.x * lum.x + y.y * lum.y + y.z * lum.z), s.weight};
           for (int c = 0; c < 3; ++c) {
             const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
             for (int l = 0; l < 3; ++l) {
               const LossTransform t{kLosses[l]};
-              acc[l] += s.weight * core::sqr(t(a) - t(b));
+              acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - t(b));
             }
           }
-          const double a = model_lum[j] * s.wi.z,
-                       b = (y.x * lum.x + y.y * lum.y + y.z * lum.z) * s.wi.z;
+          const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2],
+                       yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2];
+          const double a = fl * s.wi.z, b = yl * s.wi.z;
           acc[3] += s.weight * (a - b) * (a - b);
           acc[4] += s.weight * b * b;
+          const double d = std::log((fl + lift) / (std::max(0.0, yl) + lift));
+          acc[5] += s.weight * d * d;
+          acc[6] += s.weight;
         }
       });
-  double e[3] = {0, 0, 0}, num = 0, den = 0;
+  std::array<double, 7> e{};
   for (const auto& acc : partial)
-    e[0] += acc[0], e[1] += acc[1], e[2] += acc[2], num += acc[3], den += acc[4];
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] += acc[k];
   m.ngan_l2 = std::sqrt(e[0] / 3);
   m.log = std::sqrt(e[1] / 3);
   m.cube_root = std::sqrt(e[2] / 3);
-  m.rel_rmse = den > 0 ? std::sqrt(num / den) : 0;
-  // the quality metric: RMS log ratio, floored at 1% of the weighted median of the data
-  double wsum = 0, ratio = 0;
-  for (const auto& d : data_lum) wsum += d.second;
-  std::vector<std::pair<double, double>> sorted = data_lum;
-  std::sort(sorted.begin(), sorted.end());
-  double cum = 0, median = 0;
-  for (const auto& [v, w] : sorted) {
-    cum += w;
-    median = v;
-    if (cum >= 0.5 * wsum) break;
-  }
-  const double lift = std::max(0.01 * median, 1e-300);
-  for (std::size_t j = 0; j < data_lum.size(); ++j) {
-    const double d = std::log((model_lum[j] + lift) / (data_lum[j].first + lift));
-    ratio += data_lum[j].second * d * d;
-  }
+  m.rel_rmse = e[4] > 0 ? std::sqrt(e[3] / e[4]) : 0;
   m.log_ratio_floor = lift;
-  m.log_ratio_rms = wsum > 0 ? std::sqrt(ratio / wsum) : 0;
+  m.log_ratio_rms = e[6] > 0 ? std::sqrt(e[5] / e[6]) : 0;
   return m;
+}
+
+}  // namespace
+
+Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
+  return evaluate_with_floor(sel, p, log_ratio_floor(sel));
 }
 
 Material default_template(const std::string& name) {
@@ -603,7 +621,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   res.at_bound = find_at_bound(structure, pr.x, o);
   res.material = templ;
   res.material.params = unpack(structure, pr.x);
-  res.metrics = evaluate(sel, res.material.params);
+  const double floor = log_ratio_floor(sel);
+  res.metrics = evaluate_with_floor(sel, res.material.params, floor);
+  say("metrics");
   // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on
   // rel_rmse, which a few peak samples carry: cayman's fit has rel_rmse 0.02 with its diffuse
   // 5-1000x the data off the specular peak
@@ -616,7 +636,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     std::vector<double> lx = pack(ls);
     linear_albedos(first, {}, true, lx);
     const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
-    res.lambert = evaluate(sel, unpack(ls, lp.x));
+    res.lambert = evaluate_with_floor(sel, unpack(ls, lp.x), floor);
+    say("Lambert baseline");
     auto pick = [&](const Metrics& m) {
       return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root;
     };

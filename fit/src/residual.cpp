@@ -6,10 +6,7 @@
 #include <memory>
 #include <thread>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
+#include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
 
 namespace brdfkit::fit {
@@ -238,23 +235,11 @@ struct NaiveResidual {
 
 }  // namespace
 
-void advise_huge_pages(const void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin)
-    madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
-#else
-  (void)p, (void)bytes;
-#endif
-}
-
 std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   const LossTransform tr{loss};
   std::vector<Prepared> out;
   out.reserve(t.samples.size());
-  advise_huge_pages(out.data(), t.samples.size() * sizeof(Prepared));
+  core::advise_huge_pages(out.data(), t.samples.size() * sizeof(Prepared));
   out.resize(t.samples.size());
   auto range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {

@@ -6,9 +6,12 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "brdfkit/core/error.hpp"
+#include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/io.hpp"
+#include "brdfkit/core/parallel.hpp"
 
 namespace brdfkit::measured {
 namespace {
@@ -186,24 +189,33 @@ Table Merl::to_table(const std::string& source) const {
   t.quantity = Quantity::brdf;
   t.colour = "linear RGB (MERL's channel scales)";
   t.samples.reserve(kMerlSize);
+  core::advise_huge_pages(t.samples.data(), kMerlSize * sizeof(Sample));
+  t.samples.resize(kMerlSize);
   const double dtd = kHalfPi / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
-  for (int i = 0; i < kMerlThetaH; ++i) {
-    const double a = static_cast<double>(i) / kMerlThetaH,
-                 b = static_cast<double>(i + 1) / kMerlThetaH;
-    const double dth = (b * b - a * a) * kHalfPi;
-    for (int j = 0; j < kMerlThetaD; ++j)
-      for (int k = 0; k < kMerlPhiD; ++k) {
-        const HalfDiff c = bin_centre(i, j, k);
-        Sample s;
-        from_half_diff(c.theta_h, c.theta_d, c.phi_d, s.wi, s.wo);
-        s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
-        // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h dphi_h,
-        // phi_h over 2 pi, x 2 for the folded phi_d
-        s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd * dpd *
-                   dth * 2 * core::kPi * 2;
-        t.samples.push_back(s);
-      }
-  }
+  // 1.46M bins, each a few sines and cosines: rows of theta_h on two threads (a user's fit reads
+  // one table, and this was half of its reading time)
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
+  core::parallel_ranges(
+      kMerlThetaH, parts,
+      [&](std::size_t i0, std::size_t i1, int) {
+        for (int i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
+          const double a = static_cast<double>(i) / kMerlThetaH,
+                       b = static_cast<double>(i + 1) / kMerlThetaH;
+          const double dth = (b * b - a * a) * kHalfPi;
+          for (int j = 0; j < kMerlThetaD; ++j)
+            for (int k = 0; k < kMerlPhiD; ++k) {
+              const HalfDiff c = bin_centre(i, j, k);
+              Sample& s = t.samples[index(i, j, k)];
+              from_half_diff(c.theta_h, c.theta_d, c.phi_d, s.wi, s.wo);
+              s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
+              // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
+              // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d
+              s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd *
+                         dpd * dth * 2 * core::kPi * 2;
+            }
+        }
+      },
+      1);
   return t;
 }
 

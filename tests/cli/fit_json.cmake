@@ -1,8 +1,8 @@
 # The fitted material's "fit" block names the data's hash, the loss and cut-off, every metric,
 # sigma per parameter, iterations and time; the residual image exists as EXR and PNG.
 file(READ ${FILE} j)
-foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts energy_check quality
-            quality_metric)
+foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts basins energy_check
+            quality quality_metric)
   string(JSON v ERROR_VARIABLE err GET "${j}" fit ${key})
   if(err)
     message(FATAL_ERROR "fit block lacks \"${key}\": ${err}")
@@ -18,6 +18,22 @@ endforeach()
 string(JSON n_at_bound LENGTH "${j}" fit at_bound)
 if(NOT n_at_bound EQUAL 0)
   message(FATAL_ERROR "a fit of the template's own measurement is flagged at a bound")
+endif()
+# the basins: the best first (cost ratio 1), every start in exactly one
+string(JSON nb LENGTH "${j}" fit basins)
+string(JSON ns LENGTH "${j}" fit starts)
+string(JSON r0 GET "${j}" fit basins 0 cost_ratio)
+if(NOT r0 EQUAL 1)
+  message(FATAL_ERROR "the first basin's cost_ratio is ${r0}, expected 1")
+endif()
+set(in_basins 0)
+math(EXPR last "${nb} - 1")
+foreach(b RANGE ${last})
+  string(JSON n LENGTH "${j}" fit basins ${b} starts)
+  math(EXPR in_basins "${in_basins} + ${n}")
+endforeach()
+if(NOT in_basins EQUAL ns)
+  message(FATAL_ERROR "${in_basins} starts in the basins, ${ns} starts")
 endif()
 # the grade names its metric
 string(JSON qm GET "${j}" fit quality_metric name)

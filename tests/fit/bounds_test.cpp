@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "brdfkit/fit/block.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
@@ -122,3 +123,23 @@ TEST(FitAtBound, CornellFitsSayWhereTheyStopped) {
 }
 
 }  // namespace
+
+// Basins (block.hpp): starts that end at the same optimum share one; a different optimum, or
+// the same cost at different parameters (a degenerate valley), is another.
+TEST(FitBasins, StartsAtTheSameOptimumShareOne) {
+  const Material m = test_support::material(
+      R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.1,"ks":0.5})");
+  FitResult r;
+  const std::vector<double> x = pack(m.params);
+  std::vector<double> y = x, z = x;
+  y[kLogAlphaX] += 0.5;   // another alpha
+  z[kLogAlphaX] += 1e-5;  // the same optimum, to the solver's precision
+  r.starts = {{0.2, 1.0, x, 10}, {0.6, 3.0, y, 10}, {0.05, 1.0 + 1e-8, z, 10}, {0.9, 1.0, y, 10}};
+  const std::vector<Basin> b = basins(r, m.params);
+  ASSERT_EQ(b.size(), 3u);
+  EXPECT_EQ(b[0].starts, (std::vector<std::size_t>{0, 2}));
+  EXPECT_DOUBLE_EQ(b[0].cost_ratio, 1);
+  EXPECT_EQ(b[1].starts, (std::vector<std::size_t>{3}));  // same cost, other parameters
+  EXPECT_EQ(b[2].starts, (std::vector<std::size_t>{1}));
+  EXPECT_DOUBLE_EQ(b[2].cost_ratio, 3);
+}

@@ -3,12 +3,23 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "brdfkit/fit/fit.hpp"
 
 namespace brdfkit::fit {
+
+/// A distinct optimum the starts found: its cost (on the first-pass samples), its ratio to the
+/// best start's, and the starts (indices into FitResult::starts, best first) that ended in it.
+/// Two starts share a basin when their costs agree to 1e-6 relative and every free parameter
+/// to 1e-3 (relative, or absolute below 1).
+struct Basin {
+  double cost = 0, cost_ratio = 1;
+  std::vector<std::size_t> starts;
+};
+std::vector<Basin> basins(const FitResult& r, const MaterialParams<double>& structure);
 
 /// The block of fit result r of `templ` to `data`, read from `file` (named and hashed). The
 /// caller adds what it checked beyond the fit (the CLI's "energy_check").

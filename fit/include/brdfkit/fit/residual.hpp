@@ -35,11 +35,6 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
                               const std::vector<Prepared>& all, const std::vector<double>& x,
                               const FitOptions& o);
 
-/// Asks the kernel for transparent huge pages on the 2 MiB extents inside [p, p + bytes) of a
-/// fresh, untouched allocation (Linux; nothing elsewhere). A MERL fit touches ~220 MB of new
-/// sample arrays; at 4 KiB a page that is ~55k page faults, ~0.3 s on this VM.
-void advise_huge_pages(const void* p, std::size_t bytes);
-
 /// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
 /// same terms as eval_material, on geometry computed once in double. D G / (c cos_i cos_o) is
 /// computed once; F once for all three channels unless a Fresnel parameter is fitted per
