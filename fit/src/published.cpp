@@ -13,24 +13,32 @@
 namespace brdfkit::fit {
 namespace {
 
-struct NganRow {
+// name = Aggregate(Lambertian(albedo = [r, g, b]), MODEL(albedo = [r, g, b], K1 = a, K2 = b))
+struct Row {
   std::string name;
   Rgb<double> kd, ks;
-  double f0, m;
+  double a, b;  // the values of the two named fields, in the file's order
   int line;
 };
 
-constexpr const char* kNganShape =
-    "expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), NganCookTorrance(albedo = [r, g, "
-    "b], eta = f0, "
-    "roughness = m))\"";
+struct Shape {
+  const char* model;  // "NganCookTorrance", "LowCookTorrance"
+  const char* k1;
+  const char* k2;
+  std::string text() const {
+    return std::string("expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), ") + model +
+           "(albedo = [r, g, b], " + k1 + " = x, " + k2 + " = y))\"";
+  }
+};
+constexpr Shape kNgan{"NganCookTorrance", "eta", "roughness"};
+constexpr Shape kLow{"LowCookTorrance", "roughness", "eta"};
 
 // One line of the file, read token by token (a std::regex here recursed once per character and
 // overflowed the stack on a long line, GCC bug 86164).
 class NganLine {
  public:
-  NganLine(std::string_view text, const std::filesystem::path& file, int line)
-      : s_(text), file_(file), line_(line) {}
+  NganLine(std::string_view text, const std::filesystem::path& file, int line, const Shape& shape)
+      : s_(text), file_(file), line_(line), shape_(shape.text()) {}
 
   [[noreturn]] void fail(const std::string& what) const {
     throw core::InputError(file_.string(),
@@ -42,7 +50,7 @@ class NganLine {
   }
   void expect(std::string_view token) {
     skip_space();
-    if (s_.substr(pos_, token.size()) != token) fail(kNganShape);
+    if (s_.substr(pos_, token.size()) != token) fail(shape_);
     pos_ += token.size();
   }
   std::string name() {
@@ -51,7 +59,7 @@ class NganLine {
     while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) ||
                                 s_[pos_] == '_' || s_[pos_] == '.' || s_[pos_] == '-'))
       ++pos_;
-    if (pos_ == from) fail(kNganShape);
+    if (pos_ == from) fail(shape_);
     return std::string(s_.substr(from, pos_ - from));
   }
   double number() {
@@ -86,7 +94,7 @@ class NganLine {
   }
   void expect_end() {
     skip_space();
-    if (pos_ != s_.size()) fail(kNganShape);
+    if (pos_ != s_.size()) fail(shape_);
   }
 
  private:
@@ -97,20 +105,21 @@ class NganLine {
   std::string_view s_;
   const std::filesystem::path& file_;
   int line_;
+  std::string shape_;
   std::size_t pos_ = 0;
 };
 
-std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
+std::vector<Row> read_rows(const std::filesystem::path& file, const Shape& shape) {
   std::istringstream in(core::read_input_file(file));
-  std::vector<NganRow> out;
+  std::vector<Row> out;
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    NganLine p(line, file, n);
-    NganRow r;
+    NganLine p(line, file, n, shape);
+    Row r;
     r.line = n;
     r.name = p.name();
     p.expect("=");
@@ -123,69 +132,106 @@ std::vector<NganRow> read_ngan(const std::filesystem::path& file) {
     r.kd = p.rgb();
     p.expect(")");
     p.expect(",");
-    p.expect("NganCookTorrance");
+    p.expect(shape.model);
     p.expect("(");
     p.expect("albedo");
     p.expect("=");
     r.ks = p.rgb();
     p.expect(",");
-    p.expect("eta");
+    p.expect(shape.k1);
     p.expect("=");
-    r.f0 = p.number();
+    r.a = p.number();
     p.expect(",");
-    p.expect("roughness");
+    p.expect(shape.k2);
     p.expect("=");
-    r.m = p.number();
+    r.b = p.number();
     p.expect(")");
     p.expect(")");
     p.expect_end();
     out.push_back(r);
   }
   if (out.empty())
-    throw core::InputError(
-        file.string(), "",
-        "no materials in the file (" + std::string(kNganShape) + " on each line)");
+    throw core::InputError(file.string(), "",
+                           "no materials in the file (" + shape.text() + " on each line)");
   return out;
+}
+
+const Row& find_row(const std::vector<Row>& rows, const std::filesystem::path& file,
+                    const std::string& name) {
+  for (const Row& r : rows)
+    if (r.name == name) return r;
+  throw core::InputError(file.string(), "", "no material named \"" + name + "\"");
+}
+
+void validate_row(const MaterialParams<double>& p, const std::filesystem::path& file,
+                  const Row& r) {
+  try {
+    validate(p);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError(file.string(), "line " + std::to_string(r.line), e.what());
+  }
 }
 
 }  // namespace
 
 std::vector<std::string> ngan_names(const std::filesystem::path& file) {
   std::vector<std::string> names;
-  for (const auto& r : read_ngan(file)) names.push_back(r.name);
+  for (const auto& r : read_rows(file, kNgan)) names.push_back(r.name);
   return names;
 }
 
 Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name,
                                    bool as_published) {
-  for (const auto& r : read_ngan(file)) {
-    if (r.name != name) continue;
-    Material m;
-    m.name = name;
-    m.description =
-        "Ngan et al. 2005 Cook-Torrance fit of MERL " + name +
-        (as_published ? ", as published (pi denominator)"
-                      : ", converted to brdfkit's convention (4 denominator, ks x 4/pi)");
-    MaterialParams<double>& p = m.params;
-    p.model = Model::cook_torrance;
-    p.distribution = Distribution::beckmann;
-    p.masking = Masking::v_cavity;
-    p.fresnel = FresnelType::schlick;
-    p.schlick_cosine = SchlickCosine::h_dot_wi;
-    p.f0 = Rgb<double>(r.f0);
-    p.alpha_x = p.alpha_y = r.m;
-    p.kd = r.kd;
-    // ks D G F / (pi c c) = (4 ks / pi) D G F / (4 c c)
-    p.ks = as_published ? r.ks : r.ks * (4 / core::kPi);
-    p.denominator = as_published ? Denominator::pi : Denominator::four;
-    try {
-      validate(p);
-    } catch (const std::invalid_argument& e) {
-      throw core::InputError(file.string(), "line " + std::to_string(r.line), e.what());
-    }
-    return m;
-  }
-  throw core::InputError(file.string(), "", "no material named \"" + name + "\"");
+  const std::vector<Row> rows = read_rows(file, kNgan);
+  const Row& r = find_row(rows, file, name);
+  Material m;
+  m.name = name;
+  m.description = "Ngan et al. 2005 Cook-Torrance fit of MERL " + name +
+                  (as_published ? ", as published (pi denominator)"
+                                : ", converted to brdfkit's convention (4 denominator, ks x 4/pi)");
+  MaterialParams<double>& p = m.params;
+  p.model = Model::cook_torrance;
+  p.distribution = Distribution::beckmann;
+  p.masking = Masking::v_cavity;
+  p.fresnel = FresnelType::schlick;
+  p.schlick_cosine = SchlickCosine::h_dot_wi;
+  p.f0 = Rgb<double>(r.a);
+  p.alpha_x = p.alpha_y = r.b;
+  p.kd = r.kd;
+  // ks D G F / (pi c c) = (4 ks / pi) D G F / (4 c c)
+  p.ks = as_published ? r.ks : r.ks * (4 / core::kPi);
+  p.denominator = as_published ? Denominator::pi : Denominator::four;
+  validate_row(p, file, r);
+  return m;
+}
+
+std::vector<std::string> low_names(const std::filesystem::path& file) {
+  std::vector<std::string> names;
+  for (const auto& r : read_rows(file, kLow)) names.push_back(r.name);
+  return names;
+}
+
+Material import_low_cook_torrance(const std::filesystem::path& file, const std::string& name) {
+  const std::vector<Row> rows = read_rows(file, kLow);
+  const Row& r = find_row(rows, file, name);
+  Material m;
+  m.name = name;
+  m.description = "Loew et al. 2012 Cook-Torrance fit of MERL " + name +
+                  ", converted to brdfkit's convention (4 denominator, ks x 4)";
+  MaterialParams<double>& p = m.params;
+  p.model = Model::cook_torrance;
+  p.distribution = Distribution::beckmann;
+  p.masking = Masking::v_cavity;
+  p.fresnel = FresnelType::dielectric;
+  p.alpha_x = p.alpha_y = r.a;
+  p.eta = Rgb<double>(r.b);
+  p.kd = r.kd;
+  // ks (pi D) G F / (pi c c) = (4 ks) D G F / (4 c c), D the normalised Beckmann
+  p.ks = r.ks * 4.0;
+  p.denominator = Denominator::four;
+  validate_row(p, file, r);
+  update_derived(p);
+  return m;
 }
 
 }  // namespace brdfkit::fit

@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <random>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
+#include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/slice.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
@@ -147,6 +150,159 @@ void neural_brdf_section(notebook::Report& rep) {
               "one.\n";
 }
 
+/// brdfkit's one-lobe fits against Ngan 2005's and Loew 2012's published Cook-Torrance fits,
+/// on the 20 networks of data/nbrdf tabulated on the MERL grid.
+void published_section(notebook::Report& rep) {
+  const std::filesystem::path pub = std::filesystem::path(BRDFKIT_DATA_DIR) / "published_fits";
+  const std::filesystem::path ngan_file = pub / "ngan_cooktorrance.fit",
+                              low_file = pub / "low_cooktorrance_E2.fit";
+  const std::vector<std::string> ngan = fit::ngan_names(ngan_file), low = fit::low_names(low_file);
+  auto has = [](const std::vector<std::string>& v, const std::string& n) {
+    return std::find(v.begin(), v.end(), n) != v.end();
+  };
+  rep.md()
+      << "## Against the published fits\n\n"
+         "Data: each network of `data/nbrdf/` tabulated on the MERL grid (as `brdfkit fit "
+         "NAME.h5` does), every sample within 80 deg. Fits: `brdfkit::fit::fit` with the "
+         "default `cook-torrance` template (Beckmann, height-correlated Smith, exact dielectric "
+         "Fresnel, one lobe plus Lambert) and the `ggx` template, each with the loss named in "
+         "the column, 4 starts, no covariance (it changes no metric). Published: Ngan et al. "
+         "2005's Cook-Torrance (Beckmann, V-cavity, Schlick; fitted on their L2 metric) and Loew "
+         "et al. 2012's (Beckmann, V-cavity, exact dielectric Fresnel; their E2, the log metric), "
+         "imported by `fit::import_ngan_cook_torrance` / `fit::import_low_cook_torrance` "
+         "(`tests/fit/published_test.cpp` checks both against their formulas). Every metric is "
+         "brdfkit's (fit.hpp: solid-angle weights over the same samples, RMS over channels), so "
+         "each column compares the fits on the same samples and weights.\n\n"
+         "Two caveats. The data are the networks, not MERL's measurements: Sztrajman et al.'s "
+         "networks approximate the tables (and are not reciprocal, see the last section), and "
+         "the published fits were made on the measurements, with their authors' sampling and "
+         "weights; brdfkit fits the very samples it is scored on. So a win here says brdfkit "
+         "finds a better optimum of these metrics on these data, not that its model is better. "
+         "Ngan's and Loew's metrics also differ in detail from brdfkit's of the same name "
+         "(Loew's E2 weights by sin theta_i over an in-plane theta sampling, bbm's lowLog).\n\n";
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(pub.parent_path() / "nbrdf"))
+    if (e.path().extension() == ".h5") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::vector<std::vector<std::string>> rows;
+  int ngan_n = 0, ngan_won = 0, low_n = 0, low_won = 0;
+  std::vector<std::string> lost;
+  struct Kept {
+    std::vector<std::pair<std::string, Material>> fits;
+  };
+  std::map<std::string, Kept> kept;
+  const std::vector<std::string> figure = {"green-plastic", "gold-metallic-paint2", "beige-fabric"};
+  for (const auto& n : names) {
+    const measured::NeuralBrdf net =
+        measured::read_nbrdf(pub.parent_path() / "nbrdf" / (n + ".h5"));
+    const measured::Table table =
+        measured::measure_merl(net, measured::parse_grid("merl")).to_table(n);
+    const measured::Table sel = fit::select_samples(table, 80);
+    auto run = [&](const char* templ, fit::Loss loss) {
+      fit::FitOptions o;
+      o.loss = loss;
+      o.covariance = false;
+      return fit::fit(table, fit::default_template(templ), o);
+    };
+    const fit::FitResult ct_l2 = run("cook-torrance", fit::Loss::ngan_l2),
+                         ct_log = run("cook-torrance", fit::Loss::log),
+                         ggx_log = run("ggx", fit::Loss::log);
+    std::vector<std::string> row{n, num(ct_l2.metrics.ngan_l2, 4)};
+    std::optional<fit::Metrics> mn, ml;
+    Kept k;
+    if (has(ngan, n)) {
+      const Material m = fit::import_ngan_cook_torrance(ngan_file, n, false);
+      mn = fit::evaluate(sel, m.params);
+      k.fits.push_back({"Ngan 2005", m});
+    }
+    if (has(low, n)) {
+      const Material m = fit::import_low_cook_torrance(low_file, n);
+      ml = fit::evaluate(sel, m.params);
+      k.fits.push_back({"Loew 2012 E2", m});
+    }
+    row.push_back(mn ? num(mn->ngan_l2, 4) : "-");
+    row.push_back(num(ct_log.metrics.log, 4));
+    row.push_back(num(ggx_log.metrics.log, 4));
+    row.push_back(ml ? num(ml->log, 4) : "-");
+    row.push_back(num(ct_log.metrics.cube_root, 4));
+    row.push_back(mn ? num(mn->cube_root, 4) : "-");
+    row.push_back(ml ? num(ml->cube_root, 4) : "-");
+    row.push_back(num(ct_log.metrics.log_ratio_rms, 3) + " (" + ct_log.quality + ")");
+    if (mn) {
+      ++ngan_n;
+      if (ct_l2.metrics.ngan_l2 <= mn->ngan_l2)
+        ++ngan_won;
+      else
+        lost.push_back(n + " (ngan-l2 " + num(ct_l2.metrics.ngan_l2 / mn->ngan_l2, 3) +
+                       "x Ngan's)");
+    }
+    if (ml) {
+      ++low_n;
+      if (ct_log.metrics.log <= ml->log)
+        ++low_won;
+      else
+        lost.push_back(n + " (log " + num(ct_log.metrics.log / ml->log, 3) + "x Loew's)");
+    }
+    std::printf("%s: brdfkit CT ngan-l2 %.4g (Ngan %s), log %.4g (Loew %s)\n", n.c_str(),
+                ct_l2.metrics.ngan_l2, mn ? num(mn->ngan_l2, 4).c_str() : "-", ct_log.metrics.log,
+                ml ? num(ml->log, 4).c_str() : "-");
+    rows.push_back(row);
+    if (std::find(figure.begin(), figure.end(), n) != figure.end()) {
+      k.fits.insert(k.fits.begin(), {"brdfkit CT (log)", ct_log.material});
+      kept[n] = std::move(k);
+    }
+  }
+  rep.table(
+      {"material", "ngan-l2: brdfkit CT (ngan-l2 loss)", "Ngan 2005", "log: brdfkit CT (log loss)",
+       "brdfkit GGX (log loss)", "Loew 2012 E2", "cube-root: brdfkit CT (log loss)", "Ngan 2005",
+       "Loew 2012 E2", "RMS log ratio, brdfkit CT (log loss)"},
+      rows);
+  rep.md() << "On its own metric, brdfkit's one-lobe Cook-Torrance is at least as good as Ngan's "
+              "published fit on "
+           << ngan_won << " of " << ngan_n << " materials (ngan-l2) and as Loew's on " << low_won
+           << " of " << low_n << " (log).";
+  if (lost.empty())
+    rep.md() << "\n\n";
+  else {
+    rep.md() << " Where not: ";
+    for (std::size_t i = 0; i < lost.size(); ++i) rep.md() << (i ? "; " : "") << lost[i];
+    rep.md() << ".\n\n";
+  }
+  rep.md() << "Not measured yet: two-lobe fits (issue 11 asks for them; brdfkit has one lobe).\n\n";
+  // in-plane lobes at theta_i = 40 deg, data against each fit
+  for (const auto& n : figure) {
+    if (!kept.count(n)) continue;
+    const Kept& k = kept.at(n);
+    std::vector<notebook::Report::Series> s;
+    const double ti = 40 * core::kPi / 180;
+    // MERL bins are not in-plane; the data series is the table's interpolated lookup
+    notebook::Report::Series pts("data (network on the MERL grid)", "points pt 7 ps 0.5");
+    const measured::NeuralBrdf net =
+        measured::read_nbrdf(pub.parent_path() / "nbrdf" / (n + ".h5"));
+    const Vec3<double> wi(std::sin(ti), 0, std::cos(ti));
+    for (int q = -88; q <= 88; q += 2) {
+      const double to = q * core::kPi / 180;
+      const Rgb<double> f = net.eval(wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
+      pts.rows.push_back({double(q), (f.x + f.y + f.z) / 3});
+    }
+    s.push_back(pts);
+    for (const auto& [label, m] : k.fits) {
+      notebook::Report::Series line(label, "lines lw 2");
+      for (int q = -880; q <= 880; q += 4) {
+        const double to = q * 0.1 * core::kPi / 180;
+        const Rgb<double> f =
+            eval_material(m.params, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
+        line.rows.push_back({q * 0.1, (f.x + f.y + f.z) / 3});
+      }
+      s.push_back(line);
+    }
+    rep.plot(n + "_published_in_plane",
+             n + ": in-plane BRDF at theta_i = 40 deg (mean of channels), the network against "
+                 "brdfkit's fit and the published ones",
+             s, "theta_o (deg; positive: the mirror side)", "f (1/sr)", "set logscale y");
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -272,5 +428,6 @@ int main(int argc, char** argv) {
               "settings in the same "
               "run, and fails unless both end at the same error.\n";
   neural_brdf_section(rep);
+  published_section(rep);
   rep.write();
 }

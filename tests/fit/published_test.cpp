@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "brdfkit/core/error.hpp"
@@ -47,6 +50,58 @@ TEST(NganImport, GoldMetallicPaintAsPublished) {
   EXPECT_EQ(m.params.masking, Masking::v_cavity);
   EXPECT_EQ(m.params.fresnel, FresnelType::schlick);
   EXPECT_THROW(fit::import_ngan_cook_torrance(fits(), "unobtainium", false), core::InputError);
+}
+
+// Loew 2012's Cook-Torrance as they wrote it (fitting.md 3.2): rho_d / pi + ks D' G F / (pi cos_i
+// cos_o), D' = exp(-tan^2 theta_h / m^2) / (m^2 cos^4 theta_h) (Beckmann without its 1/pi),
+// G = min(1, 2 n.h n.o / o.h, 2 n.h n.i / o.h), Cook's exact dielectric F with
+// g = sqrt(eta^2 + c^2 - 1), c = i.h; written out here, independently of brdfkit's terms.
+TEST(LowImport, MatchesTheirFormulaOnEveryMaterial) {
+  const std::string file =
+      std::string(BRDFKIT_DATA_DIR) + "/published_fits/low_cooktorrance_E2.fit";
+  const auto names = fit::low_names(file);
+  EXPECT_EQ(names.size(), 100u);
+  std::mt19937_64 rng(10);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0;
+  for (const auto& name : names) {
+    const Material m = fit::import_low_cook_torrance(file, name);
+    const double a = m.params.alpha_x, eta = m.params.eta.x;
+    for (int k = 0; k < 100; ++k) {
+      auto dir = [&] {
+        const double z = 0.05 + 0.95 * u(rng), r = std::sqrt(1 - z * z), p = 6.2831853 * u(rng);
+        return Vec3<double>(r * std::cos(p), r * std::sin(p), z);
+      };
+      const Vec3<double> wi = dir(), wo = dir();
+      Vec3<double> h = wi + wo;
+      h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
+      const double nh = h.z, c = wi.x * h.x + wi.y * h.y + wi.z * h.z;
+      const double t2 = (1 - nh * nh) / (nh * nh);
+      const double d = std::exp(-t2 / (a * a)) / (a * a * nh * nh * nh * nh);
+      const double g = std::min({1.0, 2 * nh * wo.z / c, 2 * nh * wi.z / c});
+      const double gg = std::sqrt(eta * eta + c * c - 1);
+      const double f = 0.5 * (gg - c) * (gg - c) / ((gg + c) * (gg + c)) *
+                       (1 + std::pow((c * (gg + c) - 1) / (c * (gg - c) + 1), 2));
+      const Rgb<double> got = eval_material(m.params, wi, wo);
+      for (int ch = 0; ch < 3; ++ch) {
+        // the file's ks, recovered from brdfkit's (x 4)
+        const double ks = m.params.ks[ch] / 4;
+        const double want = m.params.kd[ch] / M_PI + ks * d * g * f / (M_PI * wi.z * wo.z);
+        const double rel = std::abs(got[ch] - want) / want;
+        worst = std::max(worst, rel);
+        EXPECT_LT(rel, 1e-10) << name << " channel " << ch;
+      }
+    }
+  }
+  std::printf("largest relative difference over 100 materials x 100 pairs: %.2e\n", worst);
+  const Material ab = fit::import_low_cook_torrance(file, "alum-bronze");
+  EXPECT_DOUBLE_EQ(ab.params.kd.x, 0.0804);
+  EXPECT_DOUBLE_EQ(ab.params.ks.x, 4 * 0.06907);
+  EXPECT_DOUBLE_EQ(ab.params.alpha_x, 0.067645);
+  EXPECT_DOUBLE_EQ(ab.params.eta.x, 2.15363);
+  EXPECT_THROW(fit::import_low_cook_torrance(file, "unobtainium"), core::InputError);
+  // a Ngan file is not a Loew file: the error names the line
+  EXPECT_THROW(fit::import_low_cook_torrance(fits(), "alum-bronze"), core::InputError);
 }
 
 TEST(Sha256, MatchesTheFipsVectorsAndSha256sum) {

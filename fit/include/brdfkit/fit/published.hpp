@@ -24,4 +24,15 @@ std::vector<std::string> ngan_names(const std::filesystem::path& file);
 Material import_ngan_cook_torrance(const std::filesystem::path& file, const std::string& name,
                                    bool as_published);
 
+/// Loew, Kronander, Ynnerman & Unger 2012, "BRDF Models for Accurate and Efficient Rendering of
+/// Glossy Surfaces", Cook-Torrance fits to MERL (bbm's low_cooktorrance_E2.fit):
+///   name = Aggregate(Lambertian(albedo = [r, g, b]), LowCookTorrance(albedo = [r, g, b],
+///          roughness = m, eta = n))
+/// Their model (bbm's cooktorrance.h, fitting.md section 3.2): f = rho_d / pi + ks D' G F /
+/// (pi cos_i cos_o), D' the Beckmann distribution without its 1/pi, the V-cavity G, the exact
+/// dielectric Fresnel with index n. As a brdfkit material: denominator 4 and ks x 4 (pi D' /
+/// pi = 4 D / 4 with D normalised), which leaves f unchanged.
+std::vector<std::string> low_names(const std::filesystem::path& file);
+Material import_low_cook_torrance(const std::filesystem::path& file, const std::string& name);
+
 }  // namespace brdfkit::fit
