@@ -19,6 +19,7 @@
 #include "brdfkit/measured/nbrdf.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/tools/image_io.hpp"
+#include "brdfkit/tools/plot.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -69,6 +70,89 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
     }
   tools::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
   tools::write_png(prefix.string() + ".png", W * scale, h * scale, png);
+}
+
+// Figures a user reads, through gnuplot (tools/plot.hpp): for a dense table (MERL, a network)
+// the theta_h x theta_d slice at phi_d = 90 deg of the data, the fit and log10(fit / data),
+// with axes and colour bars (PREFIX_slices.png); for every table, the data against the fit
+// sample by sample (f cos theta_i on luminance, log-log, at most 20,000 of the fitted samples,
+// PREFIX_scatter.png), which works for sparse data (ASTM, CSV, ALTA) where a slice is empty.
+// Both show six decades below the brightest value (a conductor's 1e-30 floor would flatten the
+// rest); points below fall off the scatter's axes.
+void write_fit_figures(const measured::Table& table, double cutoff_deg,
+                       const MaterialParams<double>& m, const fit::Slice* slice,
+                       const std::string& name, const std::filesystem::path& prefix) {
+  const double lum[3] = {0.2126, 0.7152, 0.0722};
+  auto l = [&](const Rgb<double>& c) { return c.x * lum[0] + c.y * lum[1] + c.z * lum[2]; };
+  if (slice) {
+    tools::PlotSeries d{"", "image", "1:2:3", {}}, f = d, r = d;
+    double peak = -300;  // log10 of the brightest data or fit value: 6 decades below it shown
+    for (std::size_t i = 0; i < slice->data.size(); ++i) {
+      if (slice->valid[i] && l(slice->data[i]) > 0)
+        peak = std::max(peak, std::log10(l(slice->data[i])));
+      if (l(slice->model[i]) > 0) peak = std::max(peak, std::log10(l(slice->model[i])));
+    }
+    for (int y = 0; y < slice->height; ++y)
+      for (int x = 0; x < slice->width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y * slice->width + x);
+        // x: MERL's sqrt spacing of theta_h, u = 90 sqrt(theta_h / 90 deg); y: theta_d (deg)
+        const double u = (x + 0.5) / slice->width * 90, td = (y + 0.5) / slice->height * 90;
+        const double dv = l(slice->data[i]), fv = l(slice->model[i]);
+        const double nan = std::nan("");
+        const bool ok = slice->valid[i] && dv > 0;
+        d.rows.push_back({u, td, ok ? std::log10(dv) : nan});
+        f.rows.push_back({u, td, fv > 0 ? std::log10(fv) : nan});
+        r.rows.push_back({u, td, ok && fv > 0 ? std::log10(fv / dv) : nan});
+      }
+    const std::string axes =
+        "set xrange [0:90]\nset yrange [0:90]\nset size ratio -1\n"
+        "set xtics ('0' 0, '1' 9.487, '5' 21.21, '10' 30, '20' 42.43, '45' 63.64, '90' 90)\n"
+        "set grid front\n";
+    const std::string grey = axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)'\n" +
+                             "set cbrange [" + std::to_string(peak - 6) + ":" +
+                             std::to_string(peak) + "]\n";
+    const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
+    tools::write_plot(
+        {{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
+         {"fit", xl, yl, grey, {f}, false},
+         {"log10(fit / data): red, fit too bright",
+          xl,
+          yl,
+          axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
+                 "set cblabel 'log10 (fit / data)'\n",
+          {r},
+          false}},
+        prefix.string() + "_slices.png", 1500, 520);
+  }
+  tools::PlotSeries pts{"samples", "points pt 7 ps 0.3", "1:2", {}},
+      id{"fit = data", "lines lw 2", "1:2", {}};
+  const double cut = std::cos(cutoff_deg * core::kPi / 180);
+  std::size_t n = 0;  // the fitted samples: valid, within the cut-off
+  for (const auto& s : table.samples) n += s.valid && s.wi.z >= cut && s.wo.z >= cut;
+  const std::size_t step = std::max<std::size_t>(1, n / 20000);
+  double hi = 0;
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < table.samples.size(); ++i) {
+    const auto& s = table.samples[i];
+    if (!(s.valid && s.wi.z >= cut && s.wo.z >= cut) || k++ % step != 0) continue;
+    const double y = l(table.f(i)) * s.wi.z, fv = l(eval_material(m, s.wi, s.wo)) * s.wi.z;
+    if (!(y > 0) || !(fv > 0)) continue;
+    pts.rows.push_back({y, fv});
+    hi = std::max({hi, y, fv});
+  }
+  if (pts.rows.empty()) return;
+  const double lo = hi * 1e-6;  // six decades, as in the slices
+  id.rows = {{lo, lo}, {hi, hi}};
+  const std::string range = "[" + std::to_string(lo) + ":" + std::to_string(2 * hi) + "]";
+  tools::write_plot(
+      {{name + ": every " + std::to_string(step) + " of " + std::to_string(n) + " fitted samples",
+        "data: f cos theta_i (luminance)",
+        "fit: f cos theta_i (luminance)",
+        "set logscale xy\nset size ratio -1\nset format xy '%.0e'\nset xrange " + range +
+            "\nset yrange " + range + "\n",
+        {pts, id},
+        false}},
+      prefix.string() + "_scatter.png", 620, 600);
 }
 
 // The fit's summary on stderr: the parameters with their sigmas, the metrics, the comparison
@@ -296,7 +380,14 @@ void register_fit(CLI::App& app, int& exit_code) {
             return merl->lookup_interpolated(wi, wo, f);
           })
                : fit::nearest_lookup(table);
-      write_slice(fit::residual_slice(lookup, r.material.params), prefix);
+      const fit::Slice slice = fit::residual_slice(lookup, r.material.params);
+      write_slice(slice, prefix);
+      if (tools::have_gnuplot())
+        write_fit_figures(table, o.cutoff_deg, r.material.params, merl ? &slice : nullptr,
+                          r.material.name, prefix);
+      else
+        std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix
+                  << "_slices.png / _scatter.png figures\n";
     }
     outputs.commit();
     stage("wrote the material and the residual image");

@@ -57,8 +57,12 @@ set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 # per-channel Fresnel: gold's template gives n and k as [r, g, b], so the fit recovers each
 # channel's n and k (1% noise; truth eta 0.2211 / 0.4283 / 1.3319, k 3.2154 / 2.4599 / 1.8693;
 # the calibrated within-sigma recovery is FitRoundTrip.PerChannelConductors..., this is the CLI)
-cli_test(fit_merl_per_channel_nk 0 "eta_r = 0\\.2[12][0-9]* \\+- [0-9.e-]*, eta_g = 0\\.4[23][0-9]* \\+- [0-9.e-]*, eta_b = 1\\.3[23][0-9]* \\+- [0-9.e-]*, k_r = 3\\.2[0-9]* \\+- [0-9.e-]*, k_g = 2\\.4[56][0-9]* \\+- [0-9.e-]*, k_b = 1\\.8[67][0-9]* \\+- " -- ${BK} fit ${OUT}/gold.binary --model ${M}/gold_beckmann_smith.json)
-set_tests_properties(cli.fit_merl_per_channel_nk PROPERTIES FIXTURES_REQUIRED gold_merl)
+cli_test(fit_merl_per_channel_nk 0 "eta_r = 0\\.2[12][0-9]* \\+- [0-9.e-]*, eta_g = 0\\.4[23][0-9]* \\+- [0-9.e-]*, eta_b = 1\\.3[23][0-9]* \\+- [0-9.e-]*, k_r = 3\\.2[0-9]* \\+- [0-9.e-]*, k_g = 2\\.4[56][0-9]* \\+- [0-9.e-]*, k_b = 1\\.8[67][0-9]* \\+- " -- ${BK} fit ${OUT}/gold.binary --model ${M}/gold_beckmann_smith.json -o ${OUT}/gold_fit.json)
+set_tests_properties(cli.fit_merl_per_channel_nk PROPERTIES FIXTURES_REQUIRED gold_merl FIXTURES_SETUP gold_fit)
+# a dense table's fit draws the slices and the scatter (gnuplot), both non-empty PNGs
+add_test(NAME cli.fit_merl_figures COMMAND sh -c
+         "for f in '${OUT}/gold_fit_residual_slices.png' '${OUT}/gold_fit_residual_scatter.png'; do head -c 8 \"$f\" | od -An -tx1 | grep -q '89 50 4e 47' || { echo \"not a PNG: $f\"; exit 1; }; done")
+set_tests_properties(cli.fit_merl_figures PROPERTIES LABELS quick FIXTURES_REQUIRED gold_fit)
 cli_test(check_astm 0 "energy by measured incidence" -- ${BK} check ${OUT}/rp.astm)
 set_tests_properties(cli.check_astm PROPERTIES FIXTURES_REQUIRED rp_astm)
 cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
