@@ -119,6 +119,14 @@ TEST(FitRoundTrip, PerChannelConductorsRecoverTheirNkOnTheMerlGrid) {
   round_trip(metal("Cu_Johnson", 0.12, "v_cavity"), "merl", 32, 2, 0.8, true);
 }
 
+// Schlick's f0 per channel (a coloured specular as Schlick users write it), from a template
+// 25% off, on 20,000 random directions
+TEST(FitRoundTrip, PerChannelSchlickF0) {
+  round_trip(
+      R"({"model":"cook_torrance","distribution":"ggx","alpha":0.15,"masking":"smith_correlated","fresnel":{"type":"schlick","f0":[0.9,0.6,0.25]},"kd":0.05,"ks":1})",
+      "random:20000", 33, 1, 0, true);
+}
+
 TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {
   round_trip(
       R"({"model":"cook_torrance","distribution":"beckmann","alpha_x":0.4,"alpha_y":0.1,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5},"kd":0.1,"ks":0.8})",
