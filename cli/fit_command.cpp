@@ -405,21 +405,31 @@ void register_import(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand(
       "import",
-      "Import a published Cook-Torrance fit (Ngan et al. 2005, bbm .fit format) as a material, "
-      "converted to brdfkit's convention (denominator 4) without changing f.");
-  cmd->add_option("FIT", a->file, "a Ngan Cook-Torrance .fit file")->required();
+      "Import a published Cook-Torrance fit (Ngan et al. 2005 or Loew et al. 2012, bbm .fit "
+      "format) as a material, converted to brdfkit's convention (denominator 4) without changing "
+      "f.");
+  cmd->add_option("FIT", a->file,
+                  "a NganCookTorrance or LowCookTorrance .fit file (data/published_fits/)")
+      ->required();
   cmd->add_option("NAME", a->name, "the material name (see --list)");
   cmd->add_flag("--list", a->list, "list the names in the file");
   cmd->add_flag("--as-published", a->as_published, "keep Ngan's pi denominator");
   cmd->add_option("-o,--output", a->out, "material JSON (default: stdout)");
   cmd->callback([a, &exit_code] {
+    const bool low = fit::is_low_cook_torrance_file(a->file);
     if (a->list) {
-      for (const auto& n : fit::ngan_names(a->file)) std::cout << n << "\n";
+      for (const auto& n : low ? fit::low_names(a->file) : fit::ngan_names(a->file))
+        std::cout << n << "\n";
       exit_code = kExitOk;
       return;
     }
     if (a->name.empty()) throw UsageError("import: give a NAME or --list");
-    const Material m = fit::import_ngan_cook_torrance(a->file, a->name, a->as_published);
+    if (low && a->as_published)
+      throw UsageError(
+          "--as-published: Loew's Beckmann D has no 1/pi, which no brdfkit distribution "
+          "spells; the import keeps f with denominator 4 and ks x 4");
+    const Material m = low ? fit::import_low_cook_torrance(a->file, a->name)
+                           : fit::import_ngan_cook_torrance(a->file, a->name, a->as_published);
     const std::string text = json_text(material_to_json(m));
     if (a->out.empty())
       std::cout << text;

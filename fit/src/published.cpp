@@ -211,6 +211,16 @@ std::vector<std::string> low_names(const std::filesystem::path& file) {
   return names;
 }
 
+bool is_low_cook_torrance_file(const std::filesystem::path& file) {
+  std::istringstream in(core::read_input_file(file));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line == "\r") continue;
+    return line.find(std::string(kLow.model) + "(") != std::string::npos;
+  }
+  return false;
+}
+
 Material import_low_cook_torrance(const std::filesystem::path& file, const std::string& name) {
   const std::vector<Row> rows = read_rows(file, kLow);
   const Row& r = find_row(rows, file, name);

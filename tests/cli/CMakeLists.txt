@@ -92,6 +92,9 @@ cli_test(check_truncated_merl 2 "bad.binary: byte 12: truncated" -- ${BK} check 
 cli_test(check_garbage_astm 2 "garbage.astm: line 1: expected a header line" -- ${BK} check ${BAD}/garbage.astm)
 cli_test(import_list 0 "gold-metallic-paint" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit --list)
 cli_test(import_one 0 "\"denominator\": \"4\"" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit gold-metallic-paint)
+cli_test(import_low_one 0 "\"eta\": 2.15363" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/low_cooktorrance_E2.fit alum-bronze)
+cli_test(import_low_list 0 "white-marble" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/low_cooktorrance_E2.fit --list)
+cli_test(import_low_as_published 2 "--as-published: Loew's Beckmann D has no 1/pi" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/low_cooktorrance_E2.fit alum-bronze --as-published)
 cli_test(import_unknown 2 "no material named" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit unobtainium)
 
 # glsl: the output as written is valid GLSL for each target; only the used terms are emitted

@@ -33,6 +33,8 @@ Material import_ngan_cook_torrance(const std::filesystem::path& file, const std:
 /// dielectric Fresnel with index n. As a brdfkit material: denominator 4 and ks x 4 (pi D' /
 /// pi = 4 D / 4 with D normalised), which leaves f unchanged.
 std::vector<std::string> low_names(const std::filesystem::path& file);
+/// Whether the file's first material line is a LowCookTorrance one (else it is read as Ngan's).
+bool is_low_cook_torrance_file(const std::filesystem::path& file);
 Material import_low_cook_torrance(const std::filesystem::path& file, const std::string& name);
 
 }  // namespace brdfkit::fit
