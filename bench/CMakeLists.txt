@@ -18,3 +18,10 @@ target_link_libraries(bench_fit PRIVATE brdfkit::fit Ceres::ceres benchmark::ben
 add_executable(bench_render render_bench.cpp)
 target_link_libraries(bench_render PRIVATE brdfkit::render brdfkit::tools benchmark::benchmark benchmark::benchmark_main
                       $<BUILD_INTERFACE:brdfkit_options>)
+# the CLI path a user runs, stage by stage (fit_cli_bench.cpp)
+add_executable(bench_fit_cli fit_cli_bench.cpp)
+target_link_libraries(bench_fit_cli PRIVATE benchmark::benchmark benchmark::benchmark_main
+                      $<BUILD_INTERFACE:brdfkit_options>)
+target_compile_definitions(bench_fit_cli PRIVATE BRDFKIT_CLI="$<TARGET_FILE:brdfkit>"
+                           BRDFKIT_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+add_dependencies(bench_fit_cli brdfkit)
