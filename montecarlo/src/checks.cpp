@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "brdfkit/core/format.hpp"
+#include "brdfkit/core/parallel.hpp"
 #include "brdfkit/montecarlo/chi2.hpp"
 #include "brdfkit/montecarlo/integrate.hpp"
 #include "brdfkit/montecarlo/quadrature.hpp"
@@ -287,10 +289,19 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   std::size_t evaluations = 0;
   std::string over, unresolved;
   int n_over = 0;
-  for (double td : o.energy_theta_deg) {
-    const Vec3<double> wi = spherical_direction(deg(td), 0.3);
-    const RgbEstimate e = adaptive_energy(
-        f, wi, needed, derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), o.energy_budget);
+  // the angles are independent estimates, each from its own seed: over the cores, then judged
+  // in order (the result does not depend on the number of threads)
+  const std::vector<double>& angles = o.energy_theta_deg;
+  std::vector<RgbEstimate> estimates(angles.size());
+  core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
+    const double td = angles[static_cast<std::size_t>(i)];
+    estimates[static_cast<std::size_t>(i)] = adaptive_energy(
+        f, spherical_direction(deg(td), 0.3), needed,
+        derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), o.energy_budget);
+  });
+  for (std::size_t a = 0; a < angles.size(); ++a) {
+    const double td = angles[a];
+    const RgbEstimate& e = estimates[a];
     evaluations += e.n;
     if (curve) curve->push_back({td, e});
     bool resolved = true;
