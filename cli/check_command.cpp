@@ -198,7 +198,7 @@ void register_check(CLI::App& app, int& exit_code) {
         model = "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
       } else {
         auto analytic = load_analytic(file, sampling_from(a->sampling));
-        model = describe(analytic->material().params);
+        model = describe(analytic->material());
         if (analytic->material().params.model == Model::cook_torrance)
           model += ", " + to_string(analytic->sampling()) + " sampling";
         brdf = std::move(analytic);

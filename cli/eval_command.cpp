@@ -33,7 +33,13 @@ void register_eval(CLI::App& app, int& exit_code) {
   cmd->callback([a, &exit_code] {
     auto brdf = load_analytic(a->file);
     const Vec3<double> wi = parse_direction(a->wi, "--wi"), wo = parse_direction(a->wo, "--wo");
-    const Terms<double> t = material_terms(brdf->material().params, wi, wo);
+    const Material& m = brdf->material();
+    Terms<double> t = material_terms(m.params, wi, wo);
+    std::vector<Terms<double>> more;  // the further specular lobes' terms
+    for (const MaterialParams<double>& l : m.lobes) {
+      more.push_back(material_terms(l, wi, wo));
+      t.f += more.back().specular;
+    }
     if (a->json) {
       nlohmann::json j{{"schema", "brdfkit.eval/1"},
                        {"material", brdf->name()},
@@ -45,15 +51,29 @@ void register_eval(CLI::App& app, int& exit_code) {
                        {"F", rgb_json(t.fresnel)},
                        {"diffuse", rgb_json(t.diffuse)},
                        {"specular", rgb_json(t.specular)}};
+      if (!more.empty()) {  // D, G, F and specular above are the first lobe's
+        nlohmann::json lobes = nlohmann::json::array();
+        for (const Terms<double>& l : more)
+          lobes.push_back({{"D", l.d},
+                           {"G", l.g},
+                           {"F", rgb_json(l.fresnel)},
+                           {"specular", rgb_json(l.specular)}});
+        j["more_lobes"] = lobes;
+      }
       std::cout << json_text(j);
     } else {
-      std::cout << brdf->name() << ": " << describe(brdf->material().params) << "\n"
+      std::cout << brdf->name() << ": " << describe(m) << "\n"
                 << "wi = " << rgb_text(wi) << "  wo = " << rgb_text(wo) << "\n"
                 << "f        = " << rgb_text(t.f) << "\n"
                 << "diffuse  = " << rgb_text(t.diffuse) << "\n"
                 << "specular = " << rgb_text(t.specular) << "\n"
                 << "D = " << core::format_number(t.d, 9) << "  G = " << core::format_number(t.g, 9)
                 << "  F = " << rgb_text(t.fresnel) << "\n";
+      for (std::size_t i = 0; i < more.size(); ++i)
+        std::cout << "lobe " << i + 2 << ": specular = " << rgb_text(more[i].specular)
+                  << "  D = " << core::format_number(more[i].d, 9)
+                  << "  G = " << core::format_number(more[i].g, 9)
+                  << "  F = " << rgb_text(more[i].fresnel) << "\n";
     }
     exit_code = kExitOk;
   });

@@ -43,7 +43,7 @@ void register_measure(CLI::App& app, int& exit_code) {
       desc = brdf->name() + ": Neural-BRDF network (Sztrajman et al. 2021)";
     } else {
       auto analytic = load_analytic(a->file);
-      desc = analytic->name() + ": " + describe(analytic->material().params);
+      desc = analytic->name() + ": " + describe(analytic->material());
       brdf = std::move(analytic);
     }
     measured::GonioOptions o;

@@ -49,6 +49,7 @@ brdfkit_test(brdf_tests
   SOURCES brdf/beckmann_test.cpp brdf/gaussian_test.cpp brdf/smith_test.cpp brdf/v_cavity_test.cpp
           brdf/cook_torrance_test.cpp brdf/material_test.cpp brdf/batch_test.cpp
           brdf/sampling_test.cpp brdf/stress_test.cpp brdf/scalar_types_test.cpp brdf/model_test.cpp brdf/ggx_test.cpp
+          brdf/lobes_test.cpp
   LIBS brdfkit::brdf Ceres::ceres)
 
 brdfkit_test(montecarlo_tests

@@ -60,25 +60,40 @@ std::string to_string(SpecularSampling s) {
 }
 
 AnalyticBrdf::AnalyticBrdf(Material m, SpecularSampling s) : material_(std::move(m)) {
-  validate(material_.params);
+  validate(material_);
   update_derived(material_.params);
+  for (MaterialParams<double>& l : material_.lobes) update_derived(l);
   const MaterialParams<double>& p = material_.params;
-  if (s == SpecularSampling::automatic)
-    s = p.masking == Masking::v_cavity || p.distribution == Distribution::gaussian
-            ? SpecularSampling::d
-            : SpecularSampling::visible;
-  sampling_ = s;
-  if (p.model == Model::lambert) {
-    p_spec_ = 0;
+  // automatic: per lobe, visible normals for Smith masking, D-sampling otherwise
+  auto resolved = [s](const MaterialParams<double>& l) {
+    if (s != SpecularSampling::automatic) return s;
+    return l.masking == Masking::v_cavity || l.distribution == Distribution::gaussian
+               ? SpecularSampling::d
+               : SpecularSampling::visible;
+  };
+  sampling_ = resolved(p);
+  for (const MaterialParams<double>& l : lobes_of(material_)) lobe_sampling_.push_back(resolved(l));
+  // the strategies' probabilities: the cosine lobe by max(kd), each specular lobe by its max(ks)
+  double total = 0;
+  if (p.model != Model::lambert) {
+    for (const MaterialParams<double>& l : lobes_of(material_)) {
+      const double ks = std::max({l.ks.x, l.ks.y, l.ks.z});
+      p_lobe_.push_back(ks);
+      total += ks;
+    }
+  }
+  const double kd = std::max({p.kd.x, p.kd.y, p.kd.z});
+  if (total > 0) {
+    for (double& q : p_lobe_) q /= kd + total;
+    p_spec_ = total / (kd + total);
   } else {
-    const double kd = std::max({p.kd.x, p.kd.y, p.kd.z});
-    const double ks = std::max({p.ks.x, p.ks.y, p.ks.z});
-    p_spec_ = kd + ks > 0 ? ks / (kd + ks) : 0;
+    p_lobe_.assign(p_lobe_.size(), 0.0);
+    p_spec_ = 0;
   }
 }
 
 Rgb<double> AnalyticBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
-  return eval_material(material_.params, wi, wo);
+  return eval_material(material_, wi, wo);
 }
 
 double AnalyticBrdf::d(const Vec3<double>& m) const {
@@ -90,7 +105,9 @@ double AnalyticBrdf::g1(const Vec3<double>& w, const Vec3<double>& m) const {
 }
 
 double AnalyticBrdf::width() const {
-  return std::min(material_.params.alpha_x, material_.params.alpha_y);
+  double w = std::min(material_.params.alpha_x, material_.params.alpha_y);
+  for (const MaterialParams<double>& l : material_.lobes) w = std::min({w, l.alpha_x, l.alpha_y});
+  return w;
 }
 
 double AnalyticBrdf::g1_tolerance() const {
@@ -126,29 +143,39 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
   return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
 }
 
-double AnalyticBrdf::specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi) const {
-  const MaterialParams<double>& p = material_.params;
+double AnalyticBrdf::specular_pdf(std::size_t i, const Vec3<double>& wo,
+                                  const Vec3<double>& wi) const {
+  const MaterialParams<double>& p = lobe(i);
+  const SpecularSampling sampling = lobe_sampling_[i];
   if (wo.z <= 0 || wi.z <= 0) return 0;
   const HalfVector<double> g = half_vector(wi, wo);
   const double wo_h = wo.x * g.h.x + wo.y * g.h.y + wo.z * g.h.z;
   if (wo_h <= 0) return 0;
   // h's density, times the reflection map's Jacobian 1 / (4 wo.h)
   const double ph = visit(p.distribution, [&](auto d) {
-    return sampling_ == SpecularSampling::visible ? visible_pdf(d, p, wo, g.h) : d_pdf(d, p, g.h);
+    return sampling == SpecularSampling::visible ? visible_pdf(d, p, wo, g.h) : d_pdf(d, p, g.h);
   });
   return ph / (4.0 * wo_h);
+}
+
+const MaterialParams<double>& AnalyticBrdf::lobe(std::size_t i) const {
+  return i == 0 ? material_.params : material_.lobes[i - 1];
 }
 
 BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in) const {
   BrdfSample s;
   if (wo.z <= 0) return s;
   Vec2<double> u = u_in;
-  const MaterialParams<double>& p = material_.params;
   if (u.x < p_spec_) {
-    u.x = std::min(u.x / p_spec_, std::nextafter(1.0, 0.0));
+    // the lobe whose interval of [0, p_spec) holds u.x, and u.x rescaled to [0, 1) within it
+    std::size_t i = 0;
+    double lo = 0;
+    while (i + 1 < p_lobe_.size() && u.x >= lo + p_lobe_[i]) lo += p_lobe_[i++];
+    u.x = std::clamp((u.x - lo) / p_lobe_[i], 0.0, std::nextafter(1.0, 0.0));
+    const MaterialParams<double>& p = lobe(i);
     const Vec3<double> h = visit(p.distribution, [&](auto d) {
-      return sampling_ == SpecularSampling::visible ? sample_visible(d, p, wo, u)
-                                                    : sample_d(d, p, u);
+      return lobe_sampling_[i] == SpecularSampling::visible ? sample_visible(d, p, wo, u)
+                                                            : sample_d(d, p, u);
     });
     s.wi = reflect_about(wo, h);
   } else {
@@ -165,8 +192,10 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
 
 double AnalyticBrdf::pdf(const Vec3<double>& wo, const Vec3<double>& wi) const {
   if (wi.z <= 0 || wo.z <= 0) return 0;
-  const double diffuse = (1 - p_spec_) * cosine_hemisphere_pdf(wi);
-  return p_spec_ > 0 ? diffuse + p_spec_ * specular_pdf(wo, wi) : diffuse;
+  double q = (1 - p_spec_) * cosine_hemisphere_pdf(wi);
+  for (std::size_t i = 0; i < p_lobe_.size(); ++i)
+    if (p_lobe_[i] > 0) q += p_lobe_[i] * specular_pdf(i, wo, wi);
+  return q;
 }
 
 }  // namespace brdfkit

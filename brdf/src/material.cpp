@@ -44,6 +44,13 @@ std::string describe(const MaterialParams<double>& p) {
   return s;
 }
 
+std::string describe(const Material& m) {
+  std::string s = describe(m.params);
+  for (std::size_t i = 0; i < m.lobes.size(); ++i)
+    s += "; lobe " + std::to_string(i + 2) + ": " + describe(m.lobes[i]);
+  return s;
+}
+
 // The parameters the material's terms read (model.hpp), each once.
 std::vector<const ParamSpec*> active_params(const MaterialParams<double>& p) {
   std::vector<const ParamSpec*> out;
@@ -81,40 +88,15 @@ void validate(const MaterialParams<double>& p) {
   }
 }
 
-Material material_from_json(const nlohmann::json& j, const std::string& source) {
-  Reader r(j, source, "");
-  Material m;
-  MaterialParams<double>& p = m.params;
-  if (r.has("name")) {
-    if (!j.at("name").is_string())
-      r.fail("name", "expected a string, found " + type_name(j.at("name")));
-    m.name = j.at("name").get<std::string>();
-    // a name is written into shader identifiers, report lines and measured-file headers
-    for (unsigned char c : m.name)
-      if (c < 0x20 || c == 0x7f)
-        r.fail("name", "expected a name on one line, found a control character");
-  } else {
-    m.name = std::filesystem::path(source).stem().string();
-  }
-  if (r.has("description")) {
-    if (!j.at("description").is_string())
-      r.fail("description", "expected a string, found " + type_name(j.at("description")));
-    m.description = j.at("description").get<std::string>();
-  }
-  if (r.has("fit")) {
-    if (!j.at("fit").is_object())
-      r.fail("fit", "expected an object, found " + type_name(j.at("fit")));
-    m.fit = j.at("fit");
-  }
-  p.model = read_term<Model>(r, "model");
-  p.kd = Rgb<double>(0);
-  if (p.model == Model::lambert) {
-    p.kd = read_colour(r, kKdParam);
-    p.ks = Rgb<double>(0);
-    r.reject_unknown();
-    return m;
-  }
-  if (r.has("kd")) p.kd = read_colour(r, kKdParam);
+namespace {
+
+// The keys of one specular lobe: at the top level of a one-lobe material, or in each entry of
+// "lobes".
+constexpr const char* kLobeKeys[] = {"ks",      "distribution", "alpha",   "alpha_x",    "alpha_y",
+                                     "masking", "smith_form",   "fresnel", "denominator"};
+
+// One specular lobe's keys from r into p (model, kd and the rest of p untouched).
+void read_lobe(Reader& r, const json& j, const std::string& source, MaterialParams<double>& p) {
   p.ks = r.has("ks") ? read_colour(r, kKsParam) : Rgb<double>(1);
 
   p.distribution = read_term<Distribution>(r, "distribution");
@@ -148,13 +130,14 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
 
   {
     const json& fj = r.at("fresnel");
-    Reader f(fj, source, "fresnel");
+    Reader f(fj, source, r.path("fresnel"));
     p.fresnel = read_term<FresnelType>(f, "type");
     // which Fresnel parameters were given per channel (MaterialParams::fresnel_rgb)
     auto given_rgb = [&](std::string_view key) {
       const std::string k(key);
       return fj.contains(k) && fj.at(k).is_array();
     };
+    p.fresnel_rgb = 0;
     if (p.fresnel == FresnelType::schlick) {
       // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
@@ -191,8 +174,137 @@ Material material_from_json(const nlohmann::json& j, const std::string& source) 
       p.denominator = read_term<Denominator>(r, "denominator");
     }
   }
-  r.reject_unknown();
   update_derived(p);
+}
+
+json lobe_to_json(const MaterialParams<double>& p) {
+  auto rgb = [](const Rgb<double>& c) { return json::array({c.x, c.y, c.z}); };
+  json j;
+  j["ks"] = rgb(p.ks);
+  j["distribution"] = to_string(p.distribution);
+  if (p.alpha_x == p.alpha_y) {
+    j["alpha"] = p.alpha_x;
+  } else {
+    j["alpha_x"] = p.alpha_x;
+    j["alpha_y"] = p.alpha_y;
+  }
+  j["masking"] = to_string(p.masking);
+  if (p.masking != Masking::v_cavity) j["smith_form"] = to_string(p.smith_form);
+  json f;
+  f["type"] = to_string(p.fresnel);
+  // a parameter given per channel, or whose channels differ, as [r, g, b]; else one number
+  for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
+    if (const ParamSpec* s = term(p.fresnel).params[i]) {
+      const Rgb<double>& c = *p.colour(s->json);
+      const bool grey = c.x == c.y && c.x == c.z && !(p.fresnel_rgb >> i & 1u);
+      f[std::string(s->json)] = grey ? json(c.x) : rgb(c);
+    }
+  if (p.fresnel == FresnelType::schlick) f["cosine"] = to_string(p.schlick_cosine);
+  j["fresnel"] = f;
+  j["denominator"] = to_string(p.denominator);
+  return j;
+}
+
+}  // namespace
+
+void validate(const Material& m) {
+  validate(m.params);
+  if (m.lobes.empty()) return;
+  if (m.params.model != Model::cook_torrance)
+    throw std::invalid_argument("a material with several specular lobes is a cook_torrance");
+  if (m.lobes.size() + 1 > kMaxLobes)
+    throw std::invalid_argument("at most " + std::to_string(kMaxLobes) + " specular lobes");
+  for (std::size_t i = 0; i < m.lobes.size(); ++i) {
+    const MaterialParams<double>& l = m.lobes[i];
+    const std::string which = "specular lobe " + std::to_string(i + 2) + ": ";
+    if (l.model != Model::cook_torrance)
+      throw std::invalid_argument(which + "model must be cook_torrance");
+    if (!(l.kd.x == 0 && l.kd.y == 0 && l.kd.z == 0))
+      throw std::invalid_argument(which + "kd must be 0 (a material has one diffuse term)");
+    try {
+      validate(l);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(which + e.what());
+    }
+  }
+}
+
+std::vector<MaterialParams<double>> lobes_of(const Material& m) {
+  std::vector<MaterialParams<double>> out{m.params};
+  out.insert(out.end(), m.lobes.begin(), m.lobes.end());
+  return out;
+}
+
+void require_one_lobe(const Material& m, const std::string& what) {
+  if (m.lobes.empty()) return;
+  throw core::InputError(m.name, "lobes",
+                         what + " supports one specular lobe; this material has " +
+                             std::to_string(m.lobes.size() + 1));
+}
+
+Material material_from_json(const nlohmann::json& j, const std::string& source) {
+  Reader r(j, source, "");
+  Material m;
+  MaterialParams<double>& p = m.params;
+  if (r.has("name")) {
+    if (!j.at("name").is_string())
+      r.fail("name", "expected a string, found " + type_name(j.at("name")));
+    m.name = j.at("name").get<std::string>();
+    // a name is written into shader identifiers, report lines and measured-file headers
+    for (unsigned char c : m.name)
+      if (c < 0x20 || c == 0x7f)
+        r.fail("name", "expected a name on one line, found a control character");
+  } else {
+    m.name = std::filesystem::path(source).stem().string();
+  }
+  if (r.has("description")) {
+    if (!j.at("description").is_string())
+      r.fail("description", "expected a string, found " + type_name(j.at("description")));
+    m.description = j.at("description").get<std::string>();
+  }
+  if (r.has("fit")) {
+    if (!j.at("fit").is_object())
+      r.fail("fit", "expected an object, found " + type_name(j.at("fit")));
+    m.fit = j.at("fit");
+  }
+  p.model = read_term<Model>(r, "model");
+  p.kd = Rgb<double>(0);
+  if (p.model == Model::lambert) {
+    p.kd = read_colour(r, kKdParam);
+    p.ks = Rgb<double>(0);
+    r.reject_unknown();
+    return m;
+  }
+  if (r.has("kd")) p.kd = read_colour(r, kKdParam);
+
+  if (!r.has("lobes")) {
+    read_lobe(r, j, source, p);
+    r.reject_unknown();
+    return m;
+  }
+  // several specular lobes: every lobe's keys inside "lobes", none at the top level
+  for (const char* key : kLobeKeys)
+    if (j.contains(key))
+      r.fail(key, "with \"lobes\", give each lobe's keys inside its entry of \"lobes\"");
+  const json& lj = j.at("lobes");
+  if (!lj.is_array() || lj.empty() || lj.size() > kMaxLobes)
+    r.fail("lobes", "expected an array of 1 to " + std::to_string(kMaxLobes) +
+                        " specular lobes, found " + type_name(lj) +
+                        (lj.is_array() ? " of " + std::to_string(lj.size()) : std::string()));
+  for (std::size_t i = 0; i < lj.size(); ++i) {
+    const std::string prefix = "lobes[" + std::to_string(i) + "]";
+    Reader lr(lj[i], source, prefix);
+    MaterialParams<double> l = p;  // model and kd from the top level
+    read_lobe(lr, lj[i], source, l);
+    lr.reject_unknown();
+    if (i == 0) {
+      p = l;
+    } else {
+      l.kd = Rgb<double>(0);
+      m.lobes.push_back(l);
+    }
+  }
+  r.reject_unknown();
   return m;
 }
 
@@ -213,28 +325,13 @@ nlohmann::json material_to_json(const Material& m) {
   j["model"] = to_string(p.model);
   j["kd"] = rgb(p.kd);
   if (p.model == Model::cook_torrance) {
-    j["ks"] = rgb(p.ks);
-    j["distribution"] = to_string(p.distribution);
-    if (p.alpha_x == p.alpha_y) {
-      j["alpha"] = p.alpha_x;
+    if (m.lobes.empty()) {
+      j.update(lobe_to_json(p));
     } else {
-      j["alpha_x"] = p.alpha_x;
-      j["alpha_y"] = p.alpha_y;
+      json lobes = json::array({lobe_to_json(p)});
+      for (const MaterialParams<double>& l : m.lobes) lobes.push_back(lobe_to_json(l));
+      j["lobes"] = lobes;
     }
-    j["masking"] = to_string(p.masking);
-    if (p.masking != Masking::v_cavity) j["smith_form"] = to_string(p.smith_form);
-    json f;
-    f["type"] = to_string(p.fresnel);
-    // a parameter given per channel, or whose channels differ, as [r, g, b]; else one number
-    for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
-      if (const ParamSpec* s = term(p.fresnel).params[i]) {
-        const Rgb<double>& c = *p.colour(s->json);
-        const bool grey = c.x == c.y && c.x == c.z && !(p.fresnel_rgb >> i & 1u);
-        f[std::string(s->json)] = grey ? json(c.x) : rgb(c);
-      }
-    if (p.fresnel == FresnelType::schlick) f["cosine"] = to_string(p.schlick_cosine);
-    j["fresnel"] = f;
-    j["denominator"] = to_string(p.denominator);
   }
   if (!m.fit.is_null()) j["fit"] = m.fit;
   return j;

@@ -541,6 +541,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
           std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) +
           " s] " + m);
   };
+  require_one_lobe(templ, "brdfkit fit");
   MaterialParams<double> structure = templ.params;
   validate(structure);
   if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))

@@ -66,7 +66,7 @@ AnalyticBrdf lobe(Distribution d, double alpha) {
   p.fresnel = FresnelType::none;
   p.alpha_x = p.alpha_y = alpha;
   update_derived(p);
-  return AnalyticBrdf(Material{to_string(d) + " " + num(alpha, 3), p, "", {}});
+  return AnalyticBrdf(Material{to_string(d) + " " + num(alpha, 3), p, "", {}, {}});
 }
 
 }  // namespace

@@ -227,6 +227,13 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       }
     }
   }
+  for (const auto& [key, m] : s.materials) {
+    try {
+      require_one_lobe(m, "brdfkit render (the rasterizer's shaders and the CPU reference)");
+    } catch (const core::InputError& e) {
+      throw core::InputError(src, "key \"materials." + key + "\"", e.what());
+    }
+  }
   std::set<std::string> names;
   for (const auto& [k, v] : s.materials) names.insert(k);
   const json& objs = r.at("objects");

@@ -262,7 +262,7 @@ TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
   for (int i = 0; i < kVariants; ++i) {
     const MaterialParams<double> pd = variant(i);
     const MaterialParams<float> pf = cast_params<float>(pd);
-    const AnalyticBrdf ref(Material{"variant", pd, "", {}});
+    const AnalyticBrdf ref(Material{"variant", pd, "", {}, {}});
     const std::vector<Rgb<double>> composed = composition_at(ref, in);
     eval_batch(pd, {in.d[0], in.d[1], in.d[2]}, {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
     PathError s, d, f;
@@ -313,7 +313,7 @@ TEST(FastPaths, TheComparisonRejectsASlightlyWrongKernel) {
   pd.masking = Masking::v_cavity;
   pd.kd = Rgb<double>(0);
   const MaterialParams<float> pf = cast_params<float>(pd);
-  const AnalyticBrdf ref(Material{"variant", pd, "", {}});
+  const AnalyticBrdf ref(Material{"variant", pd, "", {}, {}});
   std::vector<float> rf(n), gf(n), bf(n);
   eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
   const auto lobe = static_cast<std::size_t>(

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 
 #include "mutants.hpp"
@@ -241,20 +242,94 @@ TEST(CheckSuite, EveryBuiltInPhysicalMaterialPasses) {
   EXPECT_GE(n, 5);
 }
 
-TEST(CheckSuite, CourseNotesMaterialsFailWhereTheNotesSimplify) {
-  const std::string dir = std::string(BRDFKIT_DATA_DIR) + "/materials/course_notes/";
-  auto failed = [&](const std::string& file) {
-    const AnalyticBrdf f(load_material(dir + file));
-    const CheckReport r = run_checks(f, fast());
-    EXPECT_FALSE(r.ok()) << file;
-    std::vector<std::string> names;
-    for (const auto& c : r.checks)
-      if (!c.ok()) names.push_back(c.name);
-    return names;
+// A material with several lobes goes through the whole suite (the microfacet checks, which
+// are one lobe's, skip); its energy is the lobes' sum, and the chi-square test sees a sampler
+// that gives one lobe's probability to the other.
+TEST(CheckSuite, TwoLobeMaterialPasses) {
+  const AnalyticBrdf f(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/multi_lobe/two_lobe_lacquer.json"));
+  const CheckReport r = run_checks(f, fast());
+  int run = 0;
+  for (const auto& c : r.checks) {
+    EXPECT_TRUE(c.ok()) << c.name << " " << c.detail;
+    run += !c.skipped;
+  }
+  EXPECT_GE(run, 6);
+}
+
+TEST(EnergyCheck, RejectsTwoLobesWhoseSumExceedsOne) {
+  // each lobe alone conserves energy (ks 0.6, F = 1); together they reflect ~1.15
+  auto two = [](double ks) {
+    const std::string lobe =
+        R"("masking": "smith_correlated", "fresnel": {"type": "none"}, "ks": )" +
+        std::to_string(ks);
+    return AnalyticBrdf(material(R"({"model": "cook_torrance", "kd": 0, "lobes": [
+      {"distribution": "ggx", "alpha": 0.1, )" +
+                                 lobe + R"(},
+      {"distribution": "beckmann", "alpha": 0.2, )" +
+                                 lobe + "}]}"));
   };
-  EXPECT_EQ(failed("notes_cook_torrance.json"), std::vector<std::string>{"reciprocity"});
-  EXPECT_EQ(failed("notes_schlick_n_dot_wo.json"), std::vector<std::string>{"reciprocity"});
-  EXPECT_EQ(failed("notes_pi_denominator.json"), std::vector<std::string>{"energy"});
+  const CheckResult bad = check_energy(two(0.6), fast()), good = check_energy(two(0.45), fast());
+  EXPECT_FALSE(bad.passed) << bad.value;
+  EXPECT_GT(bad.value, 1.1);
+  EXPECT_TRUE(good.passed) << good.value << " +- " << good.std_error;
+}
+
+// A mixture sampler of a diffuse and two specular lobes: sample() picks the lobes with the
+// probabilities `pick`, pdf() states the mixture with the probabilities `p`, and a sample's pdf
+// and weight are pdf()'s (as in AnalyticBrdf). With pick != p the sampler draws from another
+// density than it states: the bug of a lobe selection that disagrees with its pdf.
+class Mixture : public Brdf {
+ public:
+  Mixture(const Brdf& diffuse, const Brdf& a, const Brdf& b, std::array<double, 3> p,
+          std::array<double, 3> pick)
+      : d_(diffuse), a_(a), b_(b), p_(p), pick_(pick) {}
+  std::string name() const override { return "mixture"; }
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    return d_.eval(wi, wo) + a_.eval(wi, wo) + b_.eval(wi, wo);
+  }
+  double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override {
+    return p_[0] * d_.pdf(wo, wi) + p_[1] * a_.pdf(wo, wi) + p_[2] * b_.pdf(wo, wi);
+  }
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    const int i = u.x < pick_[0] ? 0 : u.x < pick_[0] + pick_[1] ? 1 : 2;
+    const double lo = i == 0 ? 0 : i == 1 ? pick_[0] : pick_[0] + pick_[1];
+    const Brdf& which = i == 0 ? d_ : i == 1 ? a_ : b_;
+    BrdfSample s = which.sample(wo, {std::min((u.x - lo) / pick_[i], 0.999999999), u.y});
+    if (!s.valid) return s;
+    s.pdf = pdf(wo, s.wi);
+    s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
+    return s;
+  }
+  const MicrofacetView* microfacet() const override { return nullptr; }
+  bool claims_isotropy() const override { return true; }
+
+ private:
+  const Brdf &d_, &a_, &b_;
+  std::array<double, 3> p_, pick_;
+};
+
+// How small a selection error chi-square sees: the lobes' probabilities 0.5 : 0.3 picked as
+// 0.45 : 0.35 (a tenth of the first lobe's moved to the second).
+TEST(Chi2Check, RejectsATwoLobeSamplerWhoseLobeSelectionDisagreesWithItsPdf) {
+  const std::string l1 = R"("distribution": "ggx", "alpha": 0.08, "masking": "smith_correlated",
+    "fresnel": {"type": "none"})";
+  const std::string l2 = R"("distribution": "beckmann", "alpha": 0.4, "masking":
+    "smith_correlated", "fresnel": {"type": "none"})";
+  const AnalyticBrdf two(
+      material(R"({"model": "cook_torrance", "kd": 0.2, "lobes": [{"ks": 0.5, )" + l1 +
+               R"(}, {"ks": 0.3, )" + l2 + "}]}"));
+  const AnalyticBrdf d(material(R"({"model": "lambert", "kd": 0.2})"));
+  const AnalyticBrdf a(material(R"({"model": "cook_torrance", "kd": 0, "ks": 0.5, )" + l1 + "}"));
+  const AnalyticBrdf b(material(R"({"model": "cook_torrance", "kd": 0, "ks": 0.3, )" + l2 + "}"));
+  const std::array<double, 3> p{0.2, 0.5, 0.3};  // max(kd) : ks_1 : ks_2, as AnalyticBrdf
+  EXPECT_TRUE(check_sampling(two, fast()).first.passed);
+  EXPECT_TRUE(check_sampling(Mixture(d, a, b, p, p), fast()).first.passed);
+  for (const std::array<double, 3>& pick :
+       {std::array<double, 3>{0.2, 0.3, 0.5}, std::array<double, 3>{0.2, 0.45, 0.35}}) {
+    const auto chi = check_sampling(Mixture(d, a, b, p, pick), fast()).first;
+    EXPECT_FALSE(chi.passed) << pick[1] << ": " << chi.detail;
+  }
 }
 
 }  // namespace

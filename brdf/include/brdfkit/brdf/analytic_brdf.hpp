@@ -15,12 +15,12 @@ enum class SpecularSampling {
 
 std::string to_string(SpecularSampling s);
 
-/// A material as a Brdf. Sampling mixes a cosine lobe for kd and the specular lobe, chosen
-/// with probability proportional to max(kd) and max(ks). The Gaussian D has no closed-form
-/// inverse CDF for D(h)(h.n): D-sampling draws theta_h from a truncated Rayleigh density
-/// (sample_gaussian_d), whose weight against D(h)(h.n) is bounded. Visible-normal sampling of
-/// the Gaussian uses the Beckmann visible normals of the same alpha as a proposal (the pdf is
-/// the proposal's, not D's).
+/// A material as a Brdf: the sum of its lobes (Material). Sampling mixes a cosine lobe for kd
+/// and each specular lobe, chosen with probability proportional to max(kd) and each max(ks). The
+/// Gaussian D has no closed-form inverse CDF for D(h)(h.n): D-sampling draws theta_h from a
+/// truncated Rayleigh density (sample_gaussian_d), whose weight against D(h)(h.n) is bounded.
+/// Visible-normal sampling of the Gaussian uses the Beckmann visible normals of the same alpha as a
+/// proposal (the pdf is the proposal's, not D's).
 class AnalyticBrdf : public Brdf, public MicrofacetView {
  public:
   /// Throws std::invalid_argument for invalid parameters (see validate()).
@@ -30,13 +30,21 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override;
   BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override;
   double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override;
+  /// The microfacet terms of a one-lobe Cook-Torrance material; nullptr for Lambert and for
+  /// several lobes (the D, G1 and composition checks are checks of one lobe).
   const MicrofacetView* microfacet() const override {
-    return material_.params.model == Model::cook_torrance ? this : nullptr;
+    return material_.params.model == Model::cook_torrance && material_.lobes.empty() ? this
+                                                                                     : nullptr;
   }
-  bool claims_isotropy() const override { return material_.params.isotropic(); }
+  bool claims_isotropy() const override {
+    bool iso = material_.params.isotropic();
+    for (const MaterialParams<double>& l : material_.lobes) iso = iso && l.isotropic();
+    return iso;
+  }
 
   double d(const Vec3<double>& m) const override;
   double g1(const Vec3<double>& w, const Vec3<double>& m) const override;
+  /// The smallest alpha of any lobe.
   double width() const override;
   /// Walter et al. 2007's stated bound (0.35%) for the rational Smith G1, else 0.
   double g1_tolerance() const override;
@@ -46,14 +54,18 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const override;
 
   const Material& material() const { return material_; }
+  /// The first lobe's sampler (automatic resolves per lobe).
   SpecularSampling sampling() const { return sampling_; }
 
  private:
-  double specular_pdf(const Vec3<double>& wo, const Vec3<double>& wi) const;
+  double specular_pdf(std::size_t lobe, const Vec3<double>& wo, const Vec3<double>& wi) const;
+  const MaterialParams<double>& lobe(std::size_t i) const;
 
   Material material_;
   SpecularSampling sampling_;
-  double p_spec_ = 0;
+  double p_spec_ = 0;                            ///< the probability of sampling any specular lobe
+  std::vector<double> p_lobe_;                   ///< each lobe's (they sum to p_spec_)
+  std::vector<SpecularSampling> lobe_sampling_;  ///< each lobe's sampler
 };
 
 }  // namespace brdfkit
