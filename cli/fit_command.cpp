@@ -79,9 +79,9 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
 // PREFIX_scatter.png), which works for sparse data (ASTM, CSV, ALTA) where a slice is empty.
 // Both show six decades below the brightest value (a conductor's 1e-30 floor would flatten the
 // rest); points below fall off the scatter's axes.
-void write_fit_figures(const measured::Table& table, double cutoff_deg,
-                       const MaterialParams<double>& m, const fit::Slice* slice,
-                       const std::string& name, const std::filesystem::path& prefix) {
+void write_fit_figures(const measured::Table& table, double cutoff_deg, const Material& m,
+                       const fit::Slice* slice, const std::string& name,
+                       const std::filesystem::path& prefix) {
   const double lum[3] = {0.2126, 0.7152, 0.0722};
   auto l = [&](const Rgb<double>& c) { return c.x * lum[0] + c.y * lum[1] + c.z * lum[2]; };
   if (slice) {
@@ -159,32 +159,40 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg,
 // with Lambert, and a warning for every parameter at a limit, a poor fit or a failed energy check.
 void print_summary(const fit::FitResult& r, const Material& templ, const fit::FitOptions& o,
                    const montecarlo::CheckResult& energy, std::size_t gamut) {
-  std::cerr << r.material.name << ": " << describe(r.material.params) << "\n";
-  const auto& p = r.material.params;
-  auto sig = [&](const char* k) {
+  std::cerr << r.material.name << ": " << describe(r.material) << "\n";
+  const fit::Structure lobes = lobes_of(r.material);
+  const std::vector<double> packed = fit::pack(lobes);
+  const std::vector<bool> free = fit::free_parameters(lobes);
+  auto sig = [&](int slot) {
+    const std::string k = fit::parameter_name(slot);
     return r.sigma.contains(k) ? " +- " + core::format_number(r.sigma[k].get<double>(), 2)
                                : std::string();
   };
-  std::cerr << "  kd = (" << core::format_number(p.kd.x) << sig("kd_r") << ", "
-            << core::format_number(p.kd.y) << sig("kd_g") << ", " << core::format_number(p.kd.z)
-            << sig("kd_b") << ")\n";
-  if (p.model == Model::cook_torrance) {
-    std::cerr << "  ks = (" << core::format_number(p.ks.x) << sig("ks_r") << ", "
-              << core::format_number(p.ks.y) << sig("ks_g") << ", " << core::format_number(p.ks.z)
-              << sig("ks_b") << ")\n"
-              << "  alpha = " << core::format_number(p.alpha_x) << " (log alpha"
-              << sig("log_alpha_x") << ")";
+  auto rgb = [&](int slot) {
+    std::string t = "(";
+    for (int c = 0; c < 3; ++c)
+      t += (c ? ", " : "") + core::format_number(packed[static_cast<std::size_t>(slot + c)]) +
+           sig(slot + c);
+    return t + ")";
+  };
+  std::cerr << "  kd = " << rgb(fit::kKd) << "\n";
+  for (std::size_t l = 0; l < lobes.size(); ++l) {
+    const MaterialParams<double>& p = lobes[l];
+    if (p.model != Model::cook_torrance) continue;
+    const int base = fit::kParams * static_cast<int>(l);
+    // one lobe: "  ks = ..."; several: "  lobe 2: ks = ..."
+    const std::string lead = lobes.size() > 1 ? "  lobe " + std::to_string(l + 1) + ": " : "  ";
+    std::cerr << lead << "ks = " << rgb(base + fit::kKs) << "\n"
+              << std::string(lead.size(), ' ') << "alpha = " << core::format_number(p.alpha_x)
+              << " (log alpha" << sig(base + fit::kLogAlphaX) << ")";
     if (p.alpha_x != p.alpha_y) std::cerr << ", alpha_y = " << core::format_number(p.alpha_y);
     std::cerr << "\n";
     // the fitted Fresnel parameters, shared or per channel (layout.hpp)
-    const std::vector<double> packed = fit::pack(p);
-    const std::vector<bool> free = fit::free_parameters(p);
-    const char* sep = "  ";
-    for (int slot = fit::kFresnel0; slot < fit::kParams; ++slot)
+    std::string sep = std::string(lead.size(), ' ');
+    for (int slot = base + fit::kFresnel0; slot < base + fit::kParams; ++slot)
       if (free[static_cast<std::size_t>(slot)]) {
-        std::cerr << sep << fit::slot_label(p, slot) << " = "
-                  << core::format_number(packed[static_cast<std::size_t>(slot)])
-                  << sig(fit::parameter_names()[static_cast<std::size_t>(slot)].c_str());
+        std::cerr << sep << fit::slot_label(p, slot - base) << " = "
+                  << core::format_number(packed[static_cast<std::size_t>(slot)]) << sig(slot);
         sep = ", ";
       }
     if (p.fresnel != FresnelType::none) std::cerr << "\n";
@@ -208,8 +216,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
            "kd, ks >= 0 cannot follow them\n";
   for (const auto& b : r.at_bound) {
     // the names the summary above prints
-    std::string name = fit::slot_label(p, b.slot);
-    if (b.slot == fit::kLogAlphaX) name = "alpha";
+    std::string name = fit::slot_label(lobes, b.slot);
+    if (b.slot % fit::kParams == fit::kLogAlphaX)
+      name = b.slot < fit::kParams ? "alpha"
+                                   : "lobe" + std::to_string(b.slot / fit::kParams + 1) + ".alpha";
     if (b.which == "grid floor")
       std::cerr << "brdfkit: warning: " << name << " = " << core::format_number(b.value, 3)
                 << " is within one grid step of the start grid's floor "
@@ -241,7 +251,7 @@ void register_fit(CLI::App& app, int& exit_code) {
   struct Args {
     std::string data, model = "cook-torrance", loss = "log", robust = "none", out, image;
     double cutoff = 80;
-    int threads = 0, starts = 4;
+    int threads = 0, starts = 4, lobes = 0;
     std::size_t first_pass = 20000;
     std::uint64_t seed = 1;
     bool json = false, verbose = false;
@@ -261,6 +271,11 @@ void register_fit(CLI::App& app, int& exit_code) {
   cmd->add_option("--model", a->model,
                   "template: lambert | cook-torrance | ggx | a material JSON file")
       ->capture_default_str();
+  cmd->add_option("--lobes", a->lobes,
+                  "specular lobes to fit (1 or 2; default: the template's). With a one-lobe "
+                  "template, --lobes 2 adds a second lobe of the same form; a template with "
+                  "several lobes (\"lobes\" in its JSON) gives each lobe its own form")
+      ->check(CLI::Range(1, 2));
   cmd->add_option("--loss", a->loss, "ngan-l2 | log | cube-root")
       ->check(CLI::IsMember({"ngan-l2", "log", "cube-root"}))
       ->capture_default_str();
@@ -299,6 +314,17 @@ void register_fit(CLI::App& app, int& exit_code) {
       } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("--model: ") + e.what());
       }
+    }
+    if (a->lobes > 0 && templ.params.model == Model::lambert)
+      throw UsageError("--lobes: a Lambert template has no specular lobe");
+    if (a->lobes > 0 && !templ.lobes.empty() &&
+        static_cast<std::size_t>(a->lobes) != templ.lobes.size() + 1)
+      throw UsageError("--lobes " + std::to_string(a->lobes) + ": the template " + a->model +
+                       " has " + std::to_string(templ.lobes.size() + 1) + " lobes");
+    if (a->lobes == 2 && templ.lobes.empty()) {  // a second lobe of the first one's form
+      MaterialParams<double> second = templ.params;
+      second.kd = Rgb<double>(0);
+      templ.lobes.push_back(second);
     }
     fit::FitOptions o;
     try {
@@ -346,10 +372,12 @@ void register_fit(CLI::App& app, int& exit_code) {
     stage("fit");
     if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit" ||
         templ.name == "ggx_fit")
-      r.material.name = data_path.stem().string() + "_" +
-                        (templ.params.model == Model::lambert ? "lambert"
-                         : templ.name == "ggx_fit"            ? "ggx"
-                                                              : "cook_torrance");
+      r.material.name =
+          data_path.stem().string() + "_" +
+          (templ.params.model == Model::lambert ? "lambert"
+           : templ.name == "ggx_fit"            ? "ggx"
+                                                : "cook_torrance") +
+          (templ.lobes.empty() ? "" : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
     // energy check of the fitted material
     const AnalyticBrdf fitted(r.material);
     montecarlo::CheckOptions co;
@@ -380,11 +408,11 @@ void register_fit(CLI::App& app, int& exit_code) {
             return merl->lookup_interpolated(wi, wo, f);
           })
                : fit::nearest_lookup(table);
-      const fit::Slice slice = fit::residual_slice(lookup, r.material.params);
+      const fit::Slice slice = fit::residual_slice(lookup, r.material);
       write_slice(slice, prefix);
       if (tools::have_gnuplot())
-        write_fit_figures(table, o.cutoff_deg, r.material.params, merl ? &slice : nullptr,
-                          r.material.name, prefix);
+        write_fit_figures(table, o.cutoff_deg, r.material, merl ? &slice : nullptr, r.material.name,
+                          prefix);
       else
         std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix
                   << "_slices.png / _scatter.png figures\n";

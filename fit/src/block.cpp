@@ -13,7 +13,7 @@ std::size_t out_of_gamut_samples(const measured::Table& data) {
   return n;
 }
 
-std::vector<Basin> basins(const FitResult& r, const MaterialParams<double>& structure) {
+std::vector<Basin> basins(const FitResult& r, const Structure& structure) {
   const std::vector<bool> free = free_parameters(structure);
   std::vector<std::size_t> order(r.starts.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -76,15 +76,20 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
   fj["threads"] = o.threads;
   for (const auto& s : r.starts) {
     nlohmann::json sj{{"alpha0", s.alpha0}, {"cost", s.cost}, {"iterations", s.iterations}};
-    Material m;
-    m.params = unpack(templ.params, s.params);
+    if (s.alpha0_lobes.size() > 1) sj["alpha0_lobes"] = s.alpha0_lobes;
+    Material m = unpack_material(templ, s.params);
+    m.name.clear();
+    m.description.clear();
+    m.fit = nullptr;
     sj["material"] = material_to_json(m);
     fj["starts"].push_back(sj);
   }
   fj["basins"] = nlohmann::json::array();
-  for (const Basin& b : basins(r, templ.params)) {
-    Material m;
-    m.params = unpack(templ.params, r.starts[b.starts.front()].params);
+  for (const Basin& b : basins(r, lobes_of(templ))) {
+    Material m = unpack_material(templ, r.starts[b.starts.front()].params);
+    m.name.clear();
+    m.description.clear();
+    m.fit = nullptr;
     fj["basins"].push_back({{"cost", b.cost},
                             {"cost_ratio", b.cost_ratio},
                             {"starts", b.starts},

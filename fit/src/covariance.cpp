@@ -21,15 +21,16 @@ namespace brdfkit::fit {
 // CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
 // A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian);
 // the Jacobian is evaluated twice, once for A and once for B.
-nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
-                              const std::vector<Prepared>& all, const std::vector<double>& x,
-                              const FitOptions& o) {
-  // at most kParams free: fixed-capacity matrices, no heap allocation per sample
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kParams, kParams>;
-  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kParams, 1>;
+nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
+                              const std::vector<double>& x, const FitOptions& o) {
+  // at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSlots, 1>;
+  using Rows = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSlots>;
   const std::vector<bool> free = free_parameters(structure);
+  const int slots = slot_count(structure);
   std::vector<int> fi;
-  for (int i = 0; i < kParams; ++i)
+  for (int i = 0; i < slots; ++i)
     if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
   const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
@@ -39,10 +40,10 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
   auto accumulate = [&](auto&& fn) {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
     core::parallel_ranges(nblocks, parts, [&](std::size_t b0, std::size_t b1, int p) {
-      std::vector<double> r(3 * bs), jac(3 * bs * kParams);
+      std::vector<double> r(3 * bs), jac(3 * bs * static_cast<std::size_t>(slots));
       const double* params[] = {x.data()};
       double* jacs[] = {jac.data()};
-      Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kParams> ji(3, nf);
+      Rows ji(3, nf);
       Eigen::Vector3d ri;
       for (std::size_t blk = b0; blk < b1; ++blk) {
         const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
@@ -54,8 +55,8 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
             const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
             ri[c] = r[row];
             for (Eigen::Index u = 0; u < nf; ++u)
-              ji(c, u) =
-                  jac[row * kParams + static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
+              ji(c, u) = jac[row * static_cast<std::size_t>(slots) +
+                             static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
           }
           fn(ji, ri, part[static_cast<std::size_t>(p)]);
         }
@@ -73,7 +74,7 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
              "J^T J is singular at the optimum: some parameter is not determined by the data"}};
   const Mat ainv = lu.inverse();
   const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
-    const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kParams> ja = ji * ainv;
+    const Rows ja = ji * ainv;
     const Eigen::Matrix3d h = ja * ji.transpose();
     const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
     const Vec g = ji.transpose() * e;
@@ -84,10 +85,8 @@ nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
         {"error", "a single sample determines a parameter (leverage 1): its sigma is not defined"}};
   const Mat v = ainv * b * ainv;
   nlohmann::json sigma;
-  const auto& names = parameter_names();
   for (Eigen::Index u = 0; u < nf; ++u)
-    sigma[names[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])]] =
-        std::sqrt(std::max(0.0, v(u, u)));
+    sigma[parameter_name(fi[static_cast<std::size_t>(u)])] = std::sqrt(std::max(0.0, v(u, u)));
   return sigma;
 }
 

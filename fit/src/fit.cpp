@@ -25,27 +25,27 @@ struct Problem {
 };
 
 // hold: free parameters held where they are (on a bound: the active set, solve_bounded)
-Problem build(const MaterialParams<double>& s, const std::vector<Prepared>& data,
-              const std::vector<double>& x0, const FitOptions& o,
-              const std::vector<int>& hold = {}) {
+Problem build(const Structure& s, const std::vector<Prepared>& data, const std::vector<double>& x0,
+              const FitOptions& o, const std::vector<int>& hold = {}) {
   Problem pr;
   pr.problem = std::make_unique<ceres::Problem>();
   pr.x = x0;
   double* x = pr.x.data();
-  pr.problem->AddParameterBlock(x, kParams);
+  const int n = slot_count(s);
+  pr.problem->AddParameterBlock(x, n);
   std::vector<bool> free = free_parameters(s);
   for (int i : hold) free[static_cast<std::size_t>(i)] = false;
   std::vector<int> fixed;
-  for (int i = 0; i < kParams; ++i)
+  for (int i = 0; i < n; ++i)
     if (!free[static_cast<std::size_t>(i)]) fixed.push_back(i);
-  if (static_cast<int>(fixed.size()) == kParams) {
+  if (static_cast<int>(fixed.size()) == n) {
     pr.problem->SetParameterBlockConstant(x);
   } else if (!fixed.empty()) {
-    pr.problem->SetManifold(x, new ceres::SubsetManifold(kParams, fixed));
+    pr.problem->SetManifold(x, new ceres::SubsetManifold(n, fixed));
   }
-  double lo[kParams], hi[kParams];
+  double lo[kMaxSlots], hi[kMaxSlots];
   parameter_bounds(s, lo, hi);
-  for (int i = 0; i < kParams; ++i)
+  for (int i = 0; i < n; ++i)
     if (free[static_cast<std::size_t>(i)]) {
       pr.problem->SetParameterLowerBound(x, i, lo[i]);
       pr.problem->SetParameterUpperBound(x, i, hi[i]);
@@ -73,11 +73,10 @@ bool on_bound(double v, double b, double lo, double hi) {
 }
 
 // The gradient of the loss at x, in every slot (no manifold, no bounds).
-std::vector<double> loss_gradient(const MaterialParams<double>& s,
-                                  const std::vector<Prepared>& data, std::vector<double> x,
-                                  const FitOptions& o) {
+std::vector<double> loss_gradient(const Structure& s, const std::vector<Prepared>& data,
+                                  std::vector<double> x, const FitOptions& o) {
   ceres::Problem p;
-  p.AddParameterBlock(x.data(), kParams);
+  p.AddParameterBlock(x.data(), slot_count(s));
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   for (std::size_t b = 0; b < data.size(); b += bs)
     p.AddResidualBlock(
@@ -93,14 +92,13 @@ std::vector<double> loss_gradient(const MaterialParams<double>& s,
 
 // The free parameters on a bound that the gradient pushes outward (moving them into the range
 // would raise the loss), each set exactly onto its bound in x.
-std::vector<int> outward_at_bound(const MaterialParams<double>& s,
-                                  const std::vector<Prepared>& data, std::vector<double>& x,
-                                  const FitOptions& o) {
-  double lo[kParams], hi[kParams];
+std::vector<int> outward_at_bound(const Structure& s, const std::vector<Prepared>& data,
+                                  std::vector<double>& x, const FitOptions& o) {
+  double lo[kMaxSlots], hi[kMaxSlots];
   parameter_bounds(s, lo, hi);
   const std::vector<bool> free = free_parameters(s);
   std::vector<int> at;
-  for (int i = 0; i < kParams; ++i)
+  for (int i = 0; i < slot_count(s); ++i)
     if (free[static_cast<std::size_t>(i)] &&
         (on_bound(x[i], lo[i], lo[i], hi[i]) || on_bound(x[i], hi[i], lo[i], hi[i])))
       at.push_back(i);
@@ -130,11 +128,11 @@ struct Solved {
 // is what spoils the model): solve_bounded holds it there.
 class BoundReached : public ceres::IterationCallback {
  public:
-  BoundReached(const MaterialParams<double>& s, const double* x, const std::vector<int>& hold)
-      : x_(x) {
+  BoundReached(const Structure& s, const double* x, const std::vector<int>& hold)
+      : x_(x), n_(slot_count(s)) {
     parameter_bounds(s, lo_, hi_);
     const std::vector<bool> free = free_parameters(s);
-    for (int i = 0; i < kParams; ++i)
+    for (int i = 0; i < n_; ++i)
       watch_[i] = free[static_cast<std::size_t>(i)] && !on_bound(x[i], lo_[i], lo_[i], hi_[i]) &&
                   !on_bound(x[i], hi_[i], lo_[i], hi_[i]) &&
                   std::find(hold.begin(), hold.end(), i) == hold.end();
@@ -143,7 +141,7 @@ class BoundReached : public ceres::IterationCallback {
     // a step that gained at least a quarter of its model's decrease is not hurt by the
     // projection: a bound touched on the way (large early steps) stays free
     if (!it.step_is_successful || it.relative_decrease >= 0.25) return ceres::SOLVER_CONTINUE;
-    for (int i = 0; i < kParams; ++i)
+    for (int i = 0; i < n_; ++i)
       if (watch_[i] &&
           (on_bound(x_[i], lo_[i], lo_[i], hi_[i]) || on_bound(x_[i], hi_[i], lo_[i], hi_[i])))
         reached.push_back(i);
@@ -153,8 +151,9 @@ class BoundReached : public ceres::IterationCallback {
 
  private:
   const double* x_;
-  double lo_[kParams], hi_[kParams];
-  bool watch_[kParams];
+  int n_;
+  double lo_[kMaxSlots], hi_[kMaxSlots];
+  bool watch_[kMaxSlots];
 };
 
 // Levenberg-Marquardt with an active set of bounds. Ceres projects a step that crosses a bound
@@ -168,7 +167,7 @@ class BoundReached : public ceres::IterationCallback {
 // a round converges, the gradient decides: a held parameter that it pulls inward (the loss falls
 // moving it into the range) is released and the solve goes on; if none is, the point satisfies the
 // bounds' optimality conditions and the solve ends (at most kRounds rounds).
-Solved solve_bounded(const MaterialParams<double>& s, const std::vector<Prepared>& data,
+Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
                      const std::vector<double>& x0, const FitOptions& o, int max_iterations,
                      double tolerance) {
   constexpr int kRounds = 8;
@@ -188,7 +187,7 @@ Solved solve_bounded(const MaterialParams<double>& s, const std::vector<Prepared
     r.iterations += static_cast<int>(r.last.iterations.size()) - 1;  // less iteration 0
     r.termination = ceres::TerminationTypeToString(r.last.termination_type);
     if (!bound.reached.empty()) {  // hold them, solve on
-      double lo[kParams], hi[kParams];
+      double lo[kMaxSlots], hi[kMaxSlots];
       parameter_bounds(s, lo, hi);
       for (int i : bound.reached) {
         r.x[i] = on_bound(r.x[i], lo[i], lo[i], hi[i]) ? lo[i] : hi[i];
@@ -216,39 +215,82 @@ std::vector<std::array<double, 3>> shapes(const MaterialParams<double>& p,
   return s;
 }
 
-// Linear least squares for kd_c, ks_c >= 0 on the cosine-weighted L2 error, given S.
-void linear_albedos(const measured::Table& sel, const std::vector<std::array<double, 3>>& shape,
-                    bool lambert, std::vector<double>& x) {
-  // shape may be empty when lambert
+// Linear least squares for kd_c >= 0 and each lobe's ks_c >= 0 on the cosine-weighted L2 error,
+// given each lobe's shapes S (lobe l's in shape[l]; none for Lambert), per channel: the best of
+// the subsets of the terms whose unconstrained solution is nonnegative (the nonnegative optimum
+// is one of them). Writes slots kKd + c and l kParams + kKs + c of x.
+void linear_albedos(const measured::Table& sel,
+                    const std::vector<const std::vector<std::array<double, 3>>*>& shape,
+                    std::vector<double>& x) {
+  const int k = 1 + static_cast<int>(shape.size());  // the terms: 1 / pi, then S_l
   for (int c = 0; c < 3; ++c) {
-    double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
+    double a[1 + kMaxFitLobes][1 + kMaxFitLobes] = {}, b[1 + kMaxFitLobes] = {};
+    double u[1 + kMaxFitLobes];
     for (std::size_t j = 0; j < sel.samples.size(); ++j) {
       const auto& smp = sel.samples[j];
       const double w = smp.weight * smp.wi.z * smp.wi.z, y = sel.f(j)[c];
-      const double u = core::kInvPi, v = lambert ? 0 : shape[j][static_cast<std::size_t>(c)];
-      a11 += w * u * u, a12 += w * u * v, a22 += w * v * v, b1 += w * u * y, b2 += w * v * y;
+      u[0] = core::kInvPi;
+      for (int l = 1; l < k; ++l) u[l] = (*shape[static_cast<std::size_t>(l - 1)])[j][c];
+      for (int p = 0; p < k; ++p) {
+        b[p] += w * u[p] * y;
+        for (int q = 0; q < k; ++q) a[p][q] += w * u[p] * u[q];
+      }
     }
-    double kd = 0, ks = 0;
-    const double det = a11 * a22 - a12 * a12;
-    if (!lambert && det > 1e-300) {
-      kd = (a22 * b1 - a12 * b2) / det;
-      ks = (a11 * b2 - a12 * b1) / det;
+    double best_err = 0, best[1 + kMaxFitLobes] = {};  // the empty subset: error 0
+    for (unsigned set = 1; set < (1u << k); ++set) {
+      int idx[1 + kMaxFitLobes], m = 0;
+      for (int p = 0; p < k; ++p)
+        if (set >> p & 1u) idx[m++] = p;
+      // Gaussian elimination with partial pivoting on the subset's normal equations
+      double g[1 + kMaxFitLobes][2 + kMaxFitLobes];
+      for (int r = 0; r < m; ++r) {
+        for (int q = 0; q < m; ++q) g[r][q] = a[idx[r]][idx[q]];
+        g[r][m] = b[idx[r]];
+      }
+      bool ok = true;
+      for (int col = 0; col < m && ok; ++col) {
+        int piv = col;
+        for (int r = col + 1; r < m; ++r)
+          if (std::abs(g[r][col]) > std::abs(g[piv][col])) piv = r;
+        if (!(std::abs(g[piv][col]) > 1e-300)) {
+          ok = false;
+          break;
+        }
+        std::swap(g[piv], g[col]);
+        for (int r = col + 1; r < m; ++r) {
+          const double f = g[r][col] / g[col][col];
+          for (int q = col; q <= m; ++q) g[r][q] -= f * g[col][q];
+        }
+      }
+      if (!ok) continue;
+      double sol[1 + kMaxFitLobes] = {}, v[1 + kMaxFitLobes];
+      for (int r = m - 1; r >= 0; --r) {
+        double t = g[r][m];
+        for (int q = r + 1; q < m; ++q) t -= g[r][q] * v[q];
+        v[r] = t / g[r][r];
+      }
+      for (int r = 0; r < m; ++r) {
+        if (!(v[r] >= 0)) ok = false;
+        sol[idx[r]] = v[r];
+      }
+      if (!ok) continue;
+      double err = 0;  // |A s - y|^2 less |y|^2
+      for (int p = 0; p < k; ++p) {
+        err -= 2 * sol[p] * b[p];
+        for (int q = 0; q < k; ++q) err += sol[p] * a[p][q] * sol[q];
+      }
+      if (err < best_err) {
+        best_err = err;
+        for (int p = 0; p < k; ++p) best[p] = sol[p];
+      }
     }
-    if (lambert || kd < 0 || ks < 0 || !(det > 1e-300)) {  // the best one-term solutions
-      const double kd1 = a11 > 0 ? std::max(0.0, b1 / a11) : 0,
-                   ks1 = a22 > 0 ? std::max(0.0, b2 / a22) : 0;
-      const double e_kd = -2 * kd1 * b1 + kd1 * kd1 * a11, e_ks = -2 * ks1 * b2 + ks1 * ks1 * a22;
-      if (lambert || e_kd <= e_ks)
-        kd = kd1, ks = 0;
-      else
-        kd = 0, ks = ks1;
-    }
-    x[kKd + c] = std::min(kd, kKdParam.search.hi);
-    x[kKs + c] = std::min(ks, kKsParam.search.hi);
+    x[kKd + c] = std::min(best[0], kKdParam.search.hi);
+    for (int l = 1; l < k; ++l)
+      x[kParams * (l - 1) + kKs + c] = std::min(best[l], kKsParam.search.hi);
   }
 }
 
-double loss_value(const MaterialParams<double>& s, const std::vector<Prepared>& data,
+double loss_value(const Structure& s, const std::vector<Prepared>& data,
                   const std::vector<double>& x, const FitOptions& o) {
   ceres::CostFunction* cf = make_block_cost(s, o.loss, data.data(), data.size(), o.robust);
   std::vector<double> r(3 * data.size());
@@ -291,17 +333,16 @@ double grid_alpha(int g, int n) {
 // stopped on it); and alpha below the start grid's second point (0.0081 for 12 points), where
 // no grid point below brackets the minimum and a sparse grid (5 deg steps) has no sample on
 // the lobe's flanks.
-std::vector<AtBound> find_at_bound(const MaterialParams<double>& s, const std::vector<double>& x,
+std::vector<AtBound> find_at_bound(const Structure& s, const std::vector<double>& x,
                                    const FitOptions& o) {
-  double lo[kParams], hi[kParams];
+  double lo[kMaxSlots], hi[kMaxSlots];
   parameter_bounds(s, lo, hi);
   const std::vector<bool> free = free_parameters(s);
-  const auto& names = parameter_names();
   std::vector<AtBound> out;
-  for (int i = 0; i < kParams; ++i) {
+  for (int i = 0; i < slot_count(s); ++i) {
     if (!free[static_cast<std::size_t>(i)]) continue;
-    const std::string& name = names[static_cast<std::size_t>(i)];
-    const bool log_alpha = i == kLogAlphaX || i == kLogAlphaY;
+    const std::string name = parameter_name(i);
+    const bool log_alpha = i % kParams == kLogAlphaX || i % kParams == kLogAlphaY;
     auto near = [&](double b) { return on_bound(x[i], b, lo[i], hi[i]); };
     auto value = [&](double v) { return log_alpha ? std::exp(v) : v; };
     if (near(lo[i]))
@@ -455,8 +496,7 @@ double log_ratio_floor(const measured::Table& sel) {
   return std::max(0.01 * median, 1e-300);
 }
 
-Metrics evaluate_with_floor(const measured::Table& sel, const MaterialParams<double>& p,
-                            double lift) {
+Metrics evaluate_with_floor(const measured::Table& sel, const Material& p, double lift) {
   constexpr Loss kLosses[3] = {Loss::ngan_l2, Loss::log, Loss::cube_root};
   Metrics m;
   m.samples = sel.samples.size();
@@ -502,8 +542,14 @@ Metrics evaluate_with_floor(const measured::Table& sel, const MaterialParams<dou
 
 }  // namespace
 
+Metrics evaluate(const measured::Table& sel, const Material& m) {
+  return evaluate_with_floor(sel, m, log_ratio_floor(sel));
+}
+
 Metrics evaluate(const measured::Table& sel, const MaterialParams<double>& p) {
-  return evaluate_with_floor(sel, p, log_ratio_floor(sel));
+  Material m;
+  m.params = p;
+  return evaluate(sel, m);
 }
 
 Material default_template(const std::string& name) {
@@ -532,6 +578,26 @@ Material default_template(const std::string& name) {
                               "\" (lambert | cook-torrance | ggx | a material JSON file)");
 }
 
+namespace {
+
+// Whether two lobes' templates differ only in alpha and ks: then the lobes are interchangeable,
+// and the fit orders them by alpha (the sharper first).
+bool same_form(const MaterialParams<double>& a, const MaterialParams<double>& b) {
+  return a.distribution == b.distribution && a.masking == b.masking &&
+         a.smith_form == b.smith_form && a.fresnel == b.fresnel &&
+         a.schlick_cosine == b.schlick_cosine && a.denominator == b.denominator &&
+         a.fresnel_rgb == b.fresnel_rgb && a.isotropic() == b.isotropic();
+}
+
+// Interchangeable lobes (same_form) in the order of their alpha_x, in x.
+void order_lobes(const Structure& s, std::vector<double>& x) {
+  if (s.size() != 2 || !same_form(s[0], s[1])) return;
+  if (x[kParams + kLogAlphaX] >= x[kLogAlphaX]) return;
+  for (int k = kKs; k < kParams; ++k) std::swap(x[k], x[kParams + k]);
+}
+
+}  // namespace
+
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
   const auto t0 = Clock::now();
   auto say = [&](const std::string& m) {
@@ -541,42 +607,82 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
           std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) +
           " s] " + m);
   };
-  require_one_lobe(templ, "brdfkit fit");
-  MaterialParams<double> structure = templ.params;
-  validate(structure);
+  validate(templ);
+  if (templ.lobes.size() + 1 > static_cast<std::size_t>(kMaxFitLobes))
+    throw std::invalid_argument("the fitter takes at most " + std::to_string(kMaxFitLobes) +
+                                " specular lobes; the template has " +
+                                std::to_string(templ.lobes.size() + 1));
   if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))
     throw std::invalid_argument("robust loss " + to_string(o.robust) +
                                 ": the scale must be a finite number > 0");
-  if (data.format == "merl" && structure.model == Model::cook_torrance && !structure.isotropic())
-    throw std::invalid_argument(
-        "MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
-        "template cannot be identified from them; use an isotropic one");
-  update_derived(structure);
-  const bool lambert = structure.model == Model::lambert;
+  Structure structure = lobes_of(templ);
+  for (MaterialParams<double>& l : structure) {
+    if (data.format == "merl" && l.model == Model::cook_torrance && !l.isotropic())
+      throw std::invalid_argument(
+          "MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
+          "template cannot be identified from them; use an isotropic one");
+    update_derived(l);
+  }
+  const std::size_t nlobes = structure.size();
+  const bool lambert = structure[0].model == Model::lambert;
   const measured::Table sel = select_samples(data, o.cutoff_deg);
   const measured::Table first = stratified(sel, o.first_pass);
   const std::vector<Prepared> first_data = prepare(first, o.loss);
   say("data: " + std::to_string(sel.samples.size()) + " samples within " +
       std::to_string(o.cutoff_deg) + " deg; first pass on " + std::to_string(first.samples.size()));
 
-  // 1. grid over alpha, the linear albedos solved at each
-  std::vector<double> x0 = pack(structure);
+  // 1. grid over alpha (for two lobes, over pairs of alphas), the linear albedos solved at each
+  const std::vector<double> x0 = pack(structure);
   struct GridPoint {
-    double alpha, cost;
+    std::vector<double> alphas;  // per lobe
+    std::vector<int> at;         // grid indices per lobe
+    double cost;
     std::vector<double> x;
   };
   std::vector<GridPoint> grid;
   const int ng = lambert ? 1 : std::max(1, o.alpha_grid);
-  for (int g = 0; g < ng; ++g) {
-    const double alpha = lambert ? structure.alpha_x : grid_alpha(g, ng);
+  auto log_alpha = [](double a) {
+    return std::log(std::clamp(a, kAlphaParam.search.lo, kAlphaParam.search.hi));
+  };
+  if (lambert) {
     std::vector<double> x = x0;
-    x[kLogAlphaX] = x[kLogAlphaY] =
-        std::log(std::clamp(alpha, kAlphaParam.search.lo, kAlphaParam.search.hi));
-    const auto s = shapes(unpack(structure, x), first_data);
-    linear_albedos(first, s, lambert, x);
-    grid.push_back({alpha, loss_value(structure, first_data, x, o), x});
+    linear_albedos(first, {}, x);
+    grid.push_back({{structure[0].alpha_x}, {0}, loss_value(structure, first_data, x, o), x});
+  } else {
+    // each lobe's shapes at each grid alpha, computed once
+    std::vector<std::vector<std::vector<std::array<double, 3>>>> sh(nlobes);
+    for (std::size_t l = 0; l < nlobes; ++l)
+      for (int g = 0; g < ng; ++g) {
+        MaterialParams<double> q = structure[l];
+        q.alpha_x = q.alpha_y = std::exp(log_alpha(grid_alpha(g, ng)));
+        update_derived(q);
+        sh[l].push_back(shapes(q, first_data));
+      }
+    const bool ordered = nlobes == 2 && same_form(structure[0], structure[1]);
+    std::vector<int> at(nlobes, 0);
+    // every combination of grid points, one per lobe (interchangeable lobes: alpha increasing)
+    for (;;) {
+      bool take = true;
+      for (std::size_t l = 1; l < nlobes; ++l)
+        take = take && (ordered ? at[l] > at[l - 1] : at[l] != at[l - 1]);
+      if (take) {
+        std::vector<double> x = x0, alphas;
+        std::vector<const std::vector<std::array<double, 3>>*> s;
+        for (std::size_t l = 0; l < nlobes; ++l) {
+          const double a = grid_alpha(at[l], ng);
+          alphas.push_back(a);
+          x[kParams * l + kLogAlphaX] = x[kParams * l + kLogAlphaY] = log_alpha(a);
+          s.push_back(&sh[l][static_cast<std::size_t>(at[l])]);
+        }
+        linear_albedos(first, s, x);
+        grid.push_back({alphas, at, loss_value(structure, first_data, x, o), x});
+      }
+      std::size_t l = 0;
+      while (l < nlobes && ++at[l] == ng) at[l++] = 0;
+      if (l == nlobes) break;
+    }
   }
-  // 2. LM from the best grid points, at least two grid steps apart
+  // 2. LM from the best grid points, at least two grid steps apart (in some lobe's alpha)
   std::vector<std::size_t> order(grid.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
@@ -585,16 +691,24 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   for (std::size_t k : order) {
     if (static_cast<int>(chosen.size()) >= std::max(1, o.starts)) break;
     bool far = true;
-    for (std::size_t c : chosen) far = far && (k > c + 1 || c > k + 1);
+    for (std::size_t c : chosen) {
+      int d = 0;
+      for (std::size_t l = 0; l < grid[k].at.size(); ++l)
+        d = std::max(d, std::abs(grid[k].at[l] - grid[c].at[l]));
+      far = far && d > 1;
+    }
     if (far) chosen.push_back(k);
   }
   FitResult res;
   for (std::size_t k : chosen) {
-    const Solved st =
+    Solved st =
         solve_bounded(structure, first_data, grid[k].x, o, o.max_iterations, kStartTolerance);
-    res.starts.push_back({grid[k].alpha, st.cost, st.x, st.iterations});
-    say("start alpha " + std::to_string(grid[k].alpha) + ": cost " + std::to_string(st.cost) +
-        " after " + std::to_string(st.iterations) + " iterations");
+    order_lobes(structure, st.x);
+    res.starts.push_back({grid[k].alphas[0], st.cost, st.x, st.iterations, grid[k].alphas});
+    std::string alphas;
+    for (double a : grid[k].alphas) alphas += (alphas.empty() ? "" : ", ") + std::to_string(a);
+    say("start alpha " + alphas + ": cost " + std::to_string(st.cost) + " after " +
+        std::to_string(st.iterations) + " iterations");
   }
   const StartResult& best =
       *std::min_element(res.starts.begin(), res.starts.end(),
@@ -604,8 +718,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
       first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
-  const Solved pr =
-      solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance);
+  Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance);
+  order_lobes(structure, pr.x);
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
   res.iterations = pr.iterations;
   res.termination = pr.termination;
@@ -620,10 +734,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   }
   res.sigma = sigma;
   res.at_bound = find_at_bound(structure, pr.x, o);
-  res.material = templ;
-  res.material.params = unpack(structure, pr.x);
+  res.material = unpack_material(templ, pr.x);
   const double floor = log_ratio_floor(sel);
-  res.metrics = evaluate_with_floor(sel, res.material.params, floor);
+  res.metrics = evaluate_with_floor(sel, res.material, floor);
   say("metrics");
   // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on
   // rel_rmse, which a few peak samples carry: cayman's fit has rel_rmse 0.02 with its diffuse
@@ -632,12 +745,13 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
                 : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
                                                                     : "poor";
   if (!lambert) {  // the Lambert-only baseline, on the first-pass samples, judged on all
-    MaterialParams<double> ls;
-    ls.model = Model::lambert;
+    Material lm;
+    lm.params.model = Model::lambert;
+    const Structure ls{lm.params};
     std::vector<double> lx = pack(ls);
-    linear_albedos(first, {}, true, lx);
+    linear_albedos(first, {}, lx);
     const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
-    res.lambert = evaluate_with_floor(sel, unpack(ls, lp.x), floor);
+    res.lambert = evaluate_with_floor(sel, unpack_material(lm, lp.x), floor);
     say("Lambert baseline");
     auto pick = [&](const Metrics& m) {
       return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root;

@@ -12,6 +12,43 @@ const std::vector<std::string>& parameter_names() {
   return n;
 }
 
+std::string parameter_name(int slot) {
+  const std::string& base = parameter_names()[static_cast<std::size_t>(slot % kParams)];
+  return slot < kParams ? base : "lobe" + std::to_string(slot / kParams + 1) + "." + base;
+}
+
+std::vector<bool> free_parameters(const Structure& s) {
+  std::vector<bool> f;
+  for (std::size_t l = 0; l < s.size(); ++l) {
+    std::vector<bool> one = free_parameters(s[l]);
+    if (l > 0)
+      for (int c = 0; c < 3; ++c) one[kKd + c] = false;  // the diffuse term is lobe 1's
+    f.insert(f.end(), one.begin(), one.end());
+  }
+  return f;
+}
+
+void parameter_bounds(const Structure& s, double* lo, double* hi) {
+  for (std::size_t l = 0; l < s.size(); ++l)
+    parameter_bounds(s[l], lo + kParams * l, hi + kParams * l);
+}
+
+std::vector<double> pack(const Structure& lobes) {
+  std::vector<double> x;
+  for (std::size_t l = 0; l < lobes.size(); ++l) {
+    std::vector<double> one = pack(lobes[l]);
+    if (l > 0)
+      for (int c = 0; c < 3; ++c) one[kKd + c] = 0;
+    x.insert(x.end(), one.begin(), one.end());
+  }
+  return x;
+}
+
+std::string slot_label(const Structure& s, int slot) {
+  const std::string base = slot_label(s[static_cast<std::size_t>(slot / kParams)], slot % kParams);
+  return slot < kParams ? base : "lobe" + std::to_string(slot / kParams + 1) + "." + base;
+}
+
 std::string slot_label(const MaterialParams<double>& s, int slot) {
   if (slot == kLogAlphaX) return "alpha_x";
   if (slot == kLogAlphaY) return "alpha_y";

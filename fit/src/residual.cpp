@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include "brdfkit/core/huge_pages.hpp"
@@ -89,11 +90,12 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
 }
 
 // N: derivative slots of the Jet, at least one per free nonlinear parameter (log alpha_x,
-// log alpha_y, then the Fresnel slots, in slot order, skipping fixed ones).
+// log alpha_y, then the Fresnel slots, in slot order over every lobe, skipping fixed ones).
+// n = slot_count(structure): kParams per lobe.
 //
 // Two output forms of the same residuals:
 // - dense: 3 residuals per sample (one per channel) and their Jacobian rows;
-// - compressed: kParams + 1 residuals for the whole block. With J, r the dense block's
+// - compressed: n + 1 residuals for the whole block. With J, r the dense block's
 //   Jacobian and residuals, it returns R (J^T J = R^T R, Cholesky) with residuals z
 //   (R^T z = J^T r) and one more residual e = sqrt(|r|^2 - |z|^2) whose Jacobian row is 0.
 //   Then cost (1/2 |r|^2), gradient (J^T r), normal matrix (J^T J) and its diagonal (the LM
@@ -101,94 +103,104 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
 //   same steps, but Ceres handles 15 rows per block instead of 3 per sample (3072): on a MERL
 //   table it no longer writes, zeroes and multiplies a 2.7M x 14 dense Jacobian. Without a
 //   Jacobian request only |r| is needed: z = 0, e = |r|.
+// Several lobes: f_c = kd_c / pi + sum_l ks_lc S_lc, each S_l's Jet carrying the derivatives of
+// its own lobe's slots only, so df_c/d(slot k) = sum_l ks_lc dS_lc/dk.
 template <int N>
 class BlockCost : public ceres::CostFunction {
  public:
-  BlockCost(const MaterialParams<double>& s, Loss loss, const Robust& robust,
-            const Prepared* samples, std::size_t count, bool compressed)
+  BlockCost(const Structure& s, Loss loss, const Robust& robust, const Prepared* samples,
+            std::size_t count, bool compressed)
       : s_(s),
+        n_(slot_count(s)),
         t_{loss},
         robust_(robust),
         samples_(samples),
         count_(count),
         compressed_(compressed) {
-    set_num_residuals(compressed ? kParams + 1 : static_cast<int>(3 * count));
-    mutable_parameter_block_sizes()->push_back(kParams);
+    set_num_residuals(compressed ? n_ + 1 : static_cast<int>(3 * count));
+    mutable_parameter_block_sizes()->push_back(n_);
     const std::vector<bool> free = free_parameters(s);
-    for (int k = kLogAlphaX; k < kParams; ++k)
-      if (free[static_cast<std::size_t>(k)]) slot_[nslots_++] = k;
+    for (int k = 0; k < n_; ++k)
+      if (k % kParams >= kLogAlphaX && free[static_cast<std::size_t>(k)]) slot_[nslots_++] = k;
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const bool jac = jacobians && jacobians[0];
+    const int n = n_;
     if (!compressed_) {
       rows(parameters[0], jac,
            [&](std::size_t row, double r, const int* idx, const double* val, int m) {
              residuals[row] = r;
              if (!jac) return;
-             double* jr = jacobians[0] + row * kParams;
-             for (int k = 0; k < kParams; ++k) jr[k] = 0;
+             double* jr = jacobians[0] + row * static_cast<std::size_t>(n);
+             for (int k = 0; k < n; ++k) jr[k] = 0;
              for (int k = 0; k < m; ++k) jr[idx[k]] = val[k];
            });
       return true;
     }
     double ss = 0;
-    double a[kParams * kParams] = {}, b[kParams] = {};
+    double a[kMaxSlots * kMaxSlots] = {}, b[kMaxSlots] = {};
     rows(parameters[0], jac, [&](std::size_t, double r, const int* idx, const double* val, int m) {
       ss += r * r;
       for (int u = 0; u < m; ++u) {
         b[idx[u]] += val[u] * r;
-        for (int v = 0; v < m; ++v) a[idx[u] * kParams + idx[v]] += val[u] * val[v];
+        for (int v = 0; v < m; ++v) a[idx[u] * n + idx[v]] += val[u] * val[v];
       }
     });
-    for (int k = 0; k < kParams; ++k) residuals[k] = 0;
+    for (int k = 0; k < n; ++k) residuals[k] = 0;
     if (!jac) {
-      residuals[kParams] = std::sqrt(ss);
+      residuals[n] = std::sqrt(ss);
       return true;
     }
-    double* rm = jacobians[0];  // (kParams + 1) x kParams, row-major
-    compress(a, b, kParams, rm, residuals);
+    double* rm = jacobians[0];  // (n + 1) x n, row-major
+    compress(a, b, n, rm, residuals);
     double zz = 0;
-    for (int k = 0; k < kParams; ++k) zz += residuals[k] * residuals[k];
-    residuals[kParams] = std::sqrt(std::max(0.0, ss - zz));
-    for (int k = 0; k < kParams; ++k) rm[kParams * kParams + k] = 0;
+    for (int k = 0; k < n; ++k) zz += residuals[k] * residuals[k];
+    residuals[n] = std::sqrt(std::max(0.0, ss - zz));
+    for (int k = 0; k < n; ++k) rm[n * n + k] = 0;
     return true;
   }
 
  private:
   // sink(row, residual, indices, values, count) for every residual row: its value and the
-  // nonzero entries of its Jacobian row (kd_c, ks_c and the nonlinear slots).
+  // nonzero entries of its Jacobian row (kd_c, each lobe's ks_c and the nonlinear slots).
   template <class Sink>
   void rows(const double* x, bool jac, Sink&& sink) const {
     using J = ceres::Jet<double, N>;
-    const MaterialParams<double> pd = unpack<double>(s_, x, false);
-    MaterialParams<J> pj;
+    const std::size_t lobes = s_.size();
+    const std::vector<MaterialParams<double>> pd = unpack_lobes<double>(s_, x, false);
+    std::vector<MaterialParams<J>> pj;
     if (jac) {
-      J xj[kParams];
-      for (int i = 0; i < kParams; ++i) xj[i] = J(x[i]);
+      J xj[kMaxSlots];
+      for (int i = 0; i < n_; ++i) xj[i] = J(x[i]);
       for (int k = 0; k < nslots_; ++k) xj[slot_[k]].v[k] = 1;
-      pj = unpack<J>(s_, xj, false);
+      pj = unpack_lobes<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
-    int idx[2 + kMaxNonlinear];
-    double val[2 + kMaxNonlinear];
+    int idx[1 + kMaxFitLobes + kMaxFitLobes * kMaxNonlinear];
+    double val[1 + kMaxFitLobes + kMaxFitLobes * kMaxNonlinear];
     for (std::size_t j = 0; j < count_; ++j) {
       const Prepared& smp = samples_[j];
       const double cos_i = smp.wi.z;
-      double shape[3], ds[3][N] = {};
-      if (jac) {
-        J sj[3];
-        specular_shapes(pj, smp, sj);
-        for (int c = 0; c < 3; ++c) {
-          shape[c] = sj[c].a;
-          for (int k = 0; k < N; ++k) ds[c][k] = sj[c].v[k];
+      double shape[kMaxFitLobes][3], ds[3][N] = {};
+      for (std::size_t l = 0; l < lobes; ++l) {
+        const double* ks = x + kParams * static_cast<int>(l) + kKs;
+        if (jac) {
+          J sj[3];
+          specular_shapes(pj[l], smp, sj);
+          for (int c = 0; c < 3; ++c) {
+            shape[l][c] = sj[c].a;
+            for (int k = 0; k < N; ++k) ds[c][k] += ks[c] * sj[c].v[k];
+          }
+        } else {
+          specular_shapes(pd[l], smp, shape[l]);
         }
-      } else {
-        specular_shapes(pd, smp, shape);
       }
       for (int c = 0; c < 3; ++c) {
-        const double f = x[kKd + c] * inv_pi + x[kKs + c] * shape[c];
+        double f = x[kKd + c] * inv_pi;
+        for (std::size_t l = 0; l < lobes; ++l)
+          f += x[kParams * static_cast<int>(l) + kKs + c] * shape[l][c];
         const double v = f * cos_i;
         double u = t_(v) - smp.y[c];
         const double robust_scale = robust_.apply(u);
@@ -197,22 +209,23 @@ class BlockCost : public ceres::CostFunction {
         if (jac) {
           const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
           idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
-          idx[m] = kKs + c, val[m++] = dr_df * shape[c];
-          for (int k = 0; k < nslots_; ++k)
-            idx[m] = slot_[k], val[m++] = dr_df * x[kKs + c] * ds[c][k];
+          for (std::size_t l = 0; l < lobes; ++l)
+            idx[m] = kParams * static_cast<int>(l) + kKs + c, val[m++] = dr_df * shape[l][c];
+          for (int k = 0; k < nslots_; ++k) idx[m] = slot_[k], val[m++] = dr_df * ds[c][k];
         }
         sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
     }
   }
 
-  MaterialParams<double> s_;
+  Structure s_;
+  int n_;
   LossTransform t_;
   RobustTransform robust_;
   const Prepared* samples_;
   std::size_t count_;
   bool compressed_;
-  int slot_[kMaxNonlinear] = {};
+  int slot_[kMaxFitLobes * kMaxNonlinear] = {};
   int nslots_ = 0;
 };
 
@@ -261,11 +274,14 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   return out;
 }
 
-ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss,
-                                     const Prepared* samples, std::size_t count,
-                                     const Robust& robust, bool compressed) {
+ceres::CostFunction* make_block_cost(const Structure& s, Loss loss, const Prepared* samples,
+                                     std::size_t count, const Robust& robust, bool compressed) {
+  if (s.empty() || static_cast<int>(s.size()) > kMaxFitLobes)
+    throw std::invalid_argument("the fitter takes 1 to " + std::to_string(kMaxFitLobes) +
+                                " specular lobes");
   const std::vector<bool> free = free_parameters(s);
-  const int n = static_cast<int>(std::count(free.begin() + kLogAlphaX, free.end(), true));
+  int n = 0;
+  for (std::size_t k = 0; k < free.size(); ++k) n += free[k] && k % kParams >= kLogAlphaX;
   switch (n) {
     case 0:  // Lambert: no nonlinear parameter
     case 1:
@@ -276,9 +292,18 @@ ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss,
       return new BlockCost<3>(s, loss, robust, samples, count, compressed);
     case 4:
       return new BlockCost<4>(s, loss, robust, samples, count, compressed);
-    default:  // per-channel Fresnel (5-8): one instantiation, unused derivative slots stay 0
-      return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed);
+    default:
+      if (n <= kMaxNonlinear)  // per-channel Fresnel (5-8): unused derivative slots stay 0
+        return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed);
+      return new BlockCost<kMaxFitLobes * kMaxNonlinear>(s, loss, robust, samples, count,
+                                                         compressed);
   }
+}
+
+ceres::CostFunction* make_block_cost(const MaterialParams<double>& s, Loss loss,
+                                     const Prepared* samples, std::size_t count,
+                                     const Robust& robust, bool compressed) {
+  return make_block_cost(Structure{s}, loss, samples, count, robust, compressed);
 }
 
 ceres::CostFunction* make_naive_cost(const MaterialParams<double>& s, Loss loss,

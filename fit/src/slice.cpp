@@ -6,7 +6,7 @@
 
 namespace brdfkit::fit {
 
-Slice residual_slice(const Lookup& data, const MaterialParams<double>& model, double phi_d) {
+Slice residual_slice(const Lookup& data, const Material& model, double phi_d) {
   Slice s;
   s.phi_d = phi_d;
   const std::size_t n = static_cast<std::size_t>(s.width * s.height);

@@ -66,6 +66,19 @@ set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 # the calibrated within-sigma recovery is FitRoundTrip.PerChannelConductors..., this is the CLI)
 cli_test(fit_merl_per_channel_nk 0 "eta_r = 0\\.2[12][0-9]* \\+- [0-9.e-]*, eta_g = 0\\.4[23][0-9]* \\+- [0-9.e-]*, eta_b = 1\\.3[23][0-9]* \\+- [0-9.e-]*, k_r = 3\\.2[0-9]* \\+- [0-9.e-]*, k_g = 2\\.4[56][0-9]* \\+- [0-9.e-]*, k_b = 1\\.8[67][0-9]* \\+- " -- ${BK} fit ${OUT}/gold.binary --model ${M}/gold_beckmann_smith.json -o ${OUT}/gold_fit.json)
 set_tests_properties(cli.fit_merl_per_channel_nk PROPERTIES FIXTURES_REQUIRED gold_merl FIXTURES_SETUP gold_fit)
+# two specular lobes: the lacquer (a GGX clear coat over a broad Beckmann lobe) measured on the
+# MERL grid at 1% noise and fitted with its own structure (truth: kd 0.18 / 0.05 / 0.03, lobe 1
+# ks 0.9 alpha 0.06 eta 1.5, lobe 2 ks 0.5 / 0.25 / 0.2 alpha 0.35 f0 0.04; the calibrated
+# recovery is FitRoundTrip.TwoLobesRecoverEveryParameterOfBoth); --lobes 2 adds a second lobe
+# of the template's form; --lobes must agree with a template's own lobes
+cli_test(measure_merl_two_lobes 0 "valid bins of 1458000" -- ${BK} measure ${M}/multi_lobe/two_lobe_lacquer.json --grid merl --noise 0.01 -o ${OUT}/lacquer.binary)
+set_tests_properties(cli.measure_merl_two_lobes PROPERTIES FIXTURES_SETUP lacquer_merl)
+cli_test(fit_two_lobes 0 "lobe 2: ks = \\(0\\.(49|50)[0-9]* \\+- [0-9.e-]*, 0\\.2[45][0-9]* \\+- [0-9.e-]*, 0\\.(19|20)[0-9]* \\+- [0-9.e-]*\\)" -- ${BK} fit ${OUT}/lacquer.binary --model ${M}/multi_lobe/two_lobe_lacquer.json -o ${OUT}/lacquer_fit.json)
+cli_test(fit_lobes_2 0 "lacquer_cook_torrance_2lobes: cook_torrance beckmann .*lobe 2: cook_torrance beckmann" -- ${BK} fit ${OUT}/lacquer.binary --lobes 2)
+cli_test(fit_lobes_disagree 2 "--lobes 1: the template .*two_lobe_lacquer.json has 2 lobes" -- ${BK} fit ${OUT}/lacquer.binary --lobes 1 --model ${M}/multi_lobe/two_lobe_lacquer.json)
+cli_test(fit_lobes_lambert 2 "--lobes: a Lambert template has no specular lobe" -- ${BK} fit ${OUT}/lacquer.binary --lobes 2 --model lambert)
+cli_test(fit_lobes_range 2 "--lobes" -- ${BK} fit ${OUT}/lacquer.binary --lobes 3)
+set_tests_properties(cli.fit_two_lobes cli.fit_lobes_2 cli.fit_lobes_disagree cli.fit_lobes_lambert cli.fit_lobes_range PROPERTIES FIXTURES_REQUIRED lacquer_merl)
 # a dense table's fit draws the slices and the scatter (gnuplot), both non-empty PNGs
 add_test(NAME cli.fit_merl_figures COMMAND sh -c
          "for f in '${OUT}/gold_fit_residual_slices.png' '${OUT}/gold_fit_residual_scatter.png'; do head -c 8 \"$f\" | od -An -tx1 | grep -q '89 50 4e 47' || { echo \"not a PNG: $f\"; exit 1; }; done")

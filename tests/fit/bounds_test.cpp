@@ -134,8 +134,11 @@ TEST(FitBasins, StartsAtTheSameOptimumShareOne) {
   std::vector<double> y = x, z = x;
   y[kLogAlphaX] += 0.5;   // another alpha
   z[kLogAlphaX] += 1e-5;  // the same optimum, to the solver's precision
-  r.starts = {{0.2, 1.0, x, 10}, {0.6, 3.0, y, 10}, {0.05, 1.0 + 1e-8, z, 10}, {0.9, 1.0, y, 10}};
-  const std::vector<Basin> b = basins(r, m.params);
+  r.starts = {{0.2, 1.0, x, 10, {}},
+              {0.6, 3.0, y, 10, {}},
+              {0.05, 1.0 + 1e-8, z, 10, {}},
+              {0.9, 1.0, y, 10, {}}};
+  const std::vector<Basin> b = basins(r, {m.params});
   ASSERT_EQ(b.size(), 3u);
   EXPECT_EQ(b[0].starts, (std::vector<std::size_t>{0, 2}));
   EXPECT_DOUBLE_EQ(b[0].cost_ratio, 1);

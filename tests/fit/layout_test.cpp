@@ -3,6 +3,7 @@
 #include "brdfkit/fit/layout.hpp"
 
 #include "brdfkit/brdf/material.hpp"
+#include "mutants.hpp"
 
 #include <gtest/gtest.h>
 
@@ -115,6 +116,35 @@ TEST(FitLayout, TheTemplatesJsonFormDecidesPerChannel) {
       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"schlick","eta":[1.5,1.6,1.7]}})",
       "e.json");
   EXPECT_EQ(e.params.fresnel_rgb, 1u);
+}
+
+// Two lobes: lobe 2's slots follow lobe 1's, named "lobe2." + the name; its kd is fixed (one
+// diffuse term); pack and unpack are inverse over both.
+TEST(FitLayout, ASecondLobeHasItsOwnSlotsButNoDiffuse) {
+  const Material m = test_support::material(R"({"model": "cook_torrance", "kd": 0.1, "lobes": [
+      {"ks": 0.8, "distribution": "ggx", "alpha": 0.1, "masking": "smith_correlated",
+       "fresnel": {"type": "dielectric", "eta": 1.5}},
+      {"ks": [0.4, 0.3, 0.2], "distribution": "beckmann", "alpha": 0.4, "masking": "v_cavity",
+       "fresnel": {"type": "conductor", "eta": [0.2, 0.4, 1.3], "k": 3}}]})");
+  const Structure s = lobes_of(m);
+  ASSERT_EQ(slot_count(s), 2 * kParams);
+  EXPECT_EQ(parameter_name(kParams + kKs + 1), "lobe2.ks_g");
+  EXPECT_EQ(parameter_name(kLogAlphaX), "log_alpha_x");
+  EXPECT_EQ(slot_label(s, kParams + fresnel_slot(0, 2)), "lobe2.eta_b");
+  EXPECT_EQ(slot_label(s, kParams + fresnel_slot(1, 0)), "lobe2.k");
+  const std::vector<bool> free = free_parameters(s);
+  int n = 0;
+  for (int k = 0; k < slot_count(s); ++k) n += free[static_cast<std::size_t>(k)];
+  // kd 3; lobe 1: ks 3, alpha, eta; lobe 2: ks 3, alpha, eta x 3, k
+  EXPECT_EQ(n, 3 + 5 + 8);
+  for (int c = 0; c < 3; ++c) EXPECT_FALSE(free[static_cast<std::size_t>(kParams + kKd + c)]);
+  const std::vector<double> x = pack(s);
+  const Material back = unpack_material(m, x);
+  const std::vector<double> y = pack(lobes_of(back));
+  for (std::size_t k = 0; k < x.size(); ++k) EXPECT_NEAR(y[k], x[k], 1e-15 * std::abs(x[k]));
+  EXPECT_NEAR(back.lobes[0].alpha_x, 0.4, 1e-15);  // through exp(log alpha)
+  EXPECT_EQ(back.lobes[0].eta, m.lobes[0].eta);
+  EXPECT_EQ(back.lobes[0].kd, Rgb<double>(0));
 }
 
 }  // namespace

@@ -107,6 +107,95 @@ TEST(BlockResidual, AgreesWithTheNaiveAutomaticResidual) {
     }
 }
 
+// Two lobes: the block's residuals are sqrt(w) (t(f cos_i) - t(y cos_i)) with f the sum of the
+// lobes (eval_material of the unpacked material, computed here), its Jacobian matches numeric
+// differentiation, and its compressed form has the dense form's cost, gradient and J^T J. The
+// second structure frees 14 nonlinear slots (per-channel n and k in both lobes).
+TEST(BlockResidual, TwoLobesMatchTheSumOfTheLobesAndNumericDifferentiation) {
+  const char* kTwo[] = {
+      R"({"model": "cook_torrance", "kd": [0.2, 0.1, 0.05], "lobes": [
+        {"ks": 0.8, "distribution": "ggx", "alpha": 0.1, "masking": "smith_correlated",
+         "fresnel": {"type": "dielectric", "eta": 1.5}},
+        {"ks": [0.4, 0.3, 0.2], "distribution": "beckmann", "alpha": 0.4, "masking": "v_cavity",
+         "fresnel": {"type": "schlick", "f0": [0.04, 0.05, 0.06]}}]})",
+      R"({"model": "cook_torrance", "kd": 0.05, "lobes": [
+        {"ks": 1, "distribution": "beckmann", "alpha": 0.15, "masking": "smith_separable",
+         "fresnel": {"type": "conductor", "eta": [0.22, 0.43, 1.33], "k": [3.2, 2.46, 1.87]}},
+        {"ks": 0.5, "distribution": "ggx", "alpha": 0.5, "masking": "smith_correlated",
+         "fresnel": {"type": "conductor", "eta": [1.1, 0.9, 0.7], "k": [2.0, 2.5, 3.0]}}]})"};
+  for (const char* js : kTwo)
+    for (Loss loss : {Loss::ngan_l2, Loss::log}) {
+      const Material m = test_support::material(js);
+      const Structure st = lobes_of(m);
+      const int n = slot_count(st);
+      ASSERT_EQ(n, 2 * kParams);
+      measured::Table t;  // the samples' geometry, values from the two-lobe material itself
+      {
+        const std::vector<Prepared> g = samples(m.params, loss, 30);
+        for (const Prepared& p : g) {
+          measured::Sample smp;
+          smp.wi = p.wi, smp.wo = p.wo, smp.weight = 1.0 / 30;
+          smp.value = eval_material(m, p.wi, p.wo) * 1.02;
+          t.samples.push_back(smp);
+        }
+      }
+      const std::vector<Prepared> data = prepare(t, loss);
+      std::unique_ptr<ceres::CostFunction> cf(make_block_cost(st, loss, data.data(), data.size()));
+      ASSERT_EQ(cf->parameter_block_sizes().front(), n);
+      std::vector<double> x = pack(st);
+      for (double& v : x) v *= 1.03;
+      const double* params[] = {x.data()};
+      std::vector<double> r(3 * data.size());
+      ASSERT_TRUE(cf->Evaluate(params, r.data(), nullptr));
+      const Material at = unpack_material(m, x);
+      const LossTransform tr{loss};
+      for (std::size_t j = 0; j < data.size(); ++j) {
+        const Rgb<double> f = eval_material(at, data[j].wi, data[j].wo);
+        for (int c = 0; c < 3; ++c) {
+          const double want = data[j].sw * (tr(f[c] * data[j].wi.z) - data[j].y[c]);
+          EXPECT_NEAR(r[3 * j + c], want, 1e-12 * std::max(1.0, std::abs(want))) << js;
+        }
+      }
+      ceres::NumericDiffOptions nd;
+      nd.relative_step_size = 1e-7;
+      const ceres::GradientChecker checker(
+          cf.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+      ceres::GradientChecker::ProbeResults res;
+      EXPECT_TRUE(checker.Probe(params, 1e-5, &res)) << js << "\n" << res.error_log;
+      // the compressed form: same cost, gradient and normal matrix
+      std::unique_ptr<ceres::CostFunction> comp(
+          make_block_cost(st, loss, data.data(), data.size(), {}, true));
+      ASSERT_EQ(comp->num_residuals(), n + 1);
+      std::vector<double> jd(r.size() * n), rc(n + 1), jc((n + 1) * n);
+      double* jds[] = {jd.data()};
+      double* jcs[] = {jc.data()};
+      ASSERT_TRUE(cf->Evaluate(params, r.data(), jds));
+      ASSERT_TRUE(comp->Evaluate(params, rc.data(), jcs));
+      double cd = 0, cc = 0;
+      for (double v : r) cd += v * v;
+      for (double v : rc) cc += v * v;
+      EXPECT_NEAR(cc, cd, 1e-12 * cd);
+      // each entry against the scale of its row and column (Cauchy-Schwarz: |A_uv| <=
+      // sqrt(A_uu A_vv)), where the dense entry is 0 (channels that share no parameter)
+      std::vector<double> diag(static_cast<std::size_t>(n), 0);
+      for (int u = 0; u < n; ++u)
+        for (std::size_t i = 0; i < r.size(); ++i) diag[u] += jd[i * n + u] * jd[i * n + u];
+      for (int u = 0; u < n; ++u) {
+        double gd = 0, gc = 0;
+        for (std::size_t i = 0; i < r.size(); ++i) gd += jd[i * n + u] * r[i];
+        for (int i = 0; i <= n; ++i) gc += jc[i * n + u] * rc[i];
+        EXPECT_NEAR(gc, gd, 1e-9 * std::sqrt(diag[u] * cd) + 1e-300) << parameter_name(u);
+        for (int v = 0; v < n; ++v) {
+          double ad = 0, ac = 0;
+          for (std::size_t i = 0; i < r.size(); ++i) ad += jd[i * n + u] * jd[i * n + v];
+          for (int i = 0; i <= n; ++i) ac += jc[i * n + u] * jc[i * n + v];
+          EXPECT_NEAR(ac, ad, 1e-9 * std::sqrt(diag[u] * diag[v]) + 1e-300)
+              << parameter_name(u) << ", " << parameter_name(v);
+        }
+      }
+    }
+}
+
 // The compressed block (kParams + 1 rows) has the dense block's cost, gradient J^T r and normal
 // matrix J^T J, so Levenberg-Marquardt takes the same steps on either; and without a Jacobian
 // request the same cost.

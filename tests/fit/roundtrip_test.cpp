@@ -183,4 +183,66 @@ TEST(FitRoundTrip, RobustLossResistsOutliers) {
                                          << ", robust " << robust.material.params.alpha_x;
 }
 
+// Two specular lobes (Material::lobes): measured on the MERL grid (a random fifth of its bins)
+// at 1% noise and fitted from a template with each alpha 1.6x off and the Fresnel parameters
+// 25% off: every free parameter of both lobes within k sigma. One material has lobes of
+// different forms (GGX + dielectric, Beckmann + Schlick); the other two Beckmann lobes of the
+// same form, which the fit orders by alpha (the template lists them the other way round).
+void two_lobe_round_trip(const std::string& json, std::uint64_t seed, bool swap_template,
+                         int fits) {
+  const Material truth = test_support::material(json);
+  measured::GonioOptions go = measured::parse_grid("merl");
+  go.noise = 0.01;
+  go.seed = seed;
+  go.missing = 0.8;
+  const measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
+  Material templ = truth;
+  for (MaterialParams<double>* l : {&templ.params, &templ.lobes[0]}) {
+    l->alpha_x = l->alpha_y = l->alpha_x * 1.6;
+    l->eta = l->eta * 1.25;
+    l->f0 = l->f0 * 0.75;
+    l->ks = Rgb<double>(0.5);
+  }
+  if (swap_template) {
+    std::swap(templ.params.alpha_x, templ.lobes[0].alpha_x);
+    std::swap(templ.params.alpha_y, templ.lobes[0].alpha_y);
+  }
+  const FitResult r = fit::fit(data, templ, FitOptions{});
+  ASSERT_EQ(r.material.lobes.size(), 1u);
+  const Structure lobes = lobes_of(truth);
+  const std::vector<double> want = pack(lobes), got = pack(lobes_of(r.material));
+  const std::vector<bool> free = free_parameters(lobes);
+  const int comparisons = fits * static_cast<int>(std::count(free.begin(), free.end(), true));
+  const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
+  double max_z = 0;
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    if (!free[k]) continue;
+    const std::string name = parameter_name(static_cast<int>(k));
+    ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
+    const double s = r.sigma[name].get<double>();
+    max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
+    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << name;
+    EXPECT_NEAR(got[k], want[k], z * s) << json << ": " << name << " sigma " << s << ", k " << z;
+  }
+  std::printf("two lobes: largest |fitted - true| / sigma %.2f (k = %.2f, %d comparisons)\n", max_z,
+              z, comparisons);
+  EXPECT_EQ(r.quality, "good");
+  EXPECT_TRUE(r.at_bound.empty());
+}
+
+TEST(FitRoundTrip, TwoLobesRecoverEveryParameterOfBoth) {
+  two_lobe_round_trip(R"({"model": "cook_torrance", "kd": [0.18, 0.05, 0.03], "lobes": [
+      {"ks": 0.9, "distribution": "ggx", "alpha": 0.06, "masking": "smith_correlated",
+       "fresnel": {"type": "dielectric", "eta": 1.5}},
+      {"ks": [0.5, 0.25, 0.2], "distribution": "beckmann", "alpha": 0.35,
+       "masking": "smith_separable", "fresnel": {"type": "schlick", "f0": 0.04}}]})",
+                      41, false, 2);
+  two_lobe_round_trip(R"({"model": "cook_torrance", "kd": [0.1, 0.1, 0.2], "lobes": [
+      {"ks": 0.6, "distribution": "beckmann", "alpha": 0.05, "masking": "smith_correlated",
+       "fresnel": {"type": "dielectric", "eta": 1.6}},
+      {"ks": [0.6, 0.4, 0.3], "distribution": "beckmann", "alpha": 0.3,
+       "masking": "smith_correlated", "fresnel": {"type": "dielectric", "eta": 1.6}}]})",
+                      42, true, 2);
+}
+
 }  // namespace

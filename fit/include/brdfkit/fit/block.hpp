@@ -19,7 +19,7 @@ struct Basin {
   double cost = 0, cost_ratio = 1;
   std::vector<std::size_t> starts;
 };
-std::vector<Basin> basins(const FitResult& r, const MaterialParams<double>& structure);
+std::vector<Basin> basins(const FitResult& r, const Structure& structure);
 
 /// The block of fit result r of `templ` to `data`, read from `file` (named and hashed). The
 /// caller adds what it checked beyond the fit (the CLI's "energy_check").

@@ -113,16 +113,17 @@ struct Metrics {
 };
 
 struct StartResult {
-  double alpha0 = 0;           ///< grid alpha it started from
+  double alpha0 = 0;           ///< grid alpha it started from (the first lobe's)
   double cost = 0;             ///< final loss on the first-pass samples
-  std::vector<double> params;  ///< the kParams-vector (layout.hpp)
+  std::vector<double> params;  ///< the parameter vector (layout.hpp; kParams per lobe)
   int iterations = 0;
+  std::vector<double> alpha0_lobes;  ///< every lobe's grid alpha
 };
 
 /// A free parameter that ended at, or next to, a limit of the search: the data may want a value
 /// beyond it, and its sigma is no Gaussian 1-sigma there.
 struct AtBound {
-  std::string parameter;  ///< a parameter_names() entry
+  std::string parameter;  ///< a parameter_name() entry
   int slot = 0;           ///< its slot (layout.hpp)
   double value = 0;       ///< in the parameter's own units, alpha itself for log_alpha_*
   double limit = 0;       ///< the limit, in the same units
@@ -157,7 +158,12 @@ struct FitResult {
 measured::Table select_samples(const measured::Table& data, double cutoff_deg);
 
 Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& p);
+Metrics evaluate(const measured::Table& selected, const Material& m);
 
+/// Fits templ's structure (one diffuse term and 1 to kMaxFitLobes specular lobes) to data.
+/// With two lobes the start grid runs over pairs of alphas (alpha increasing when the lobes
+/// differ only in alpha and ks, which the result keeps: the sharper lobe first), kd and both
+/// ks solved linearly at each pair.
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o);
 
 /// The documented default templates: "lambert", "cook-torrance" (Beckmann, height-correlated

@@ -29,11 +29,10 @@ inline constexpr double kStartTolerance = 1e-8, kPolishTolerance = 1e-9;
 /// FitOptions::threads with 0 resolved to the number of cores.
 int resolved_threads(const FitOptions& o);
 
-/// 1-sigma of every free parameter at the optimum x, by name (parameter_names()), from the
+/// 1-sigma of every free parameter at the optimum x, by name (parameter_name()), from the
 /// cluster-robust sandwich covariance (covariance.cpp); {"error": why} where it is not defined.
-nlohmann::json sandwich_sigma(const MaterialParams<double>& structure,
-                              const std::vector<Prepared>& all, const std::vector<double>& x,
-                              const FitOptions& o);
+nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
+                              const std::vector<double>& x, const FitOptions& o);
 
 /// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
 /// same terms as eval_material, on geometry computed once in double. D G / (c cos_i cos_o) is
@@ -71,6 +70,10 @@ void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
 ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Loss loss,
                                      const Prepared* samples, std::size_t count,
                                      const Robust& robust = {}, bool compressed = false);
+/// The same for several lobes (slot_count(structure) parameters; compressed: that + 1 rows).
+ceres::CostFunction* make_block_cost(const Structure& structure, Loss loss, const Prepared* samples,
+                                     std::size_t count, const Robust& robust = {},
+                                     bool compressed = false);
 
 /// One sample per block, everything by AutoDiffCostFunction<., 3, kParams> over the full
 /// eval_material: the naive reference setup, for tests and the benchmark.

@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "brdfkit/brdf/cook_torrance.hpp"
+#include "brdfkit/brdf/material.hpp"
 #include "brdfkit/measured/table.hpp"
 
 namespace brdfkit::fit {
@@ -20,8 +20,7 @@ struct Slice {
 
 using Lookup = std::function<bool(const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f)>;
 
-Slice residual_slice(const Lookup& data, const MaterialParams<double>& model,
-                     double phi_d = 0.5 * core::kPi);
+Slice residual_slice(const Lookup& data, const Material& model, double phi_d = 0.5 * core::kPi);
 
 /// Nearest valid sample whose wi and wo are both within max_deg of the query (brute force).
 Lookup nearest_lookup(const measured::Table& t, double max_deg = 3);
