@@ -33,7 +33,7 @@ const fs::path& work_dir() {
 }
 
 fs::path measured(const std::string& material) {
-  const fs::path out = work_dir() / (material + ".binary");
+  const fs::path out = work_dir() / (fs::path(material).filename().string() + ".binary");
   if (!fs::exists(out)) {
     const std::string cmd = std::string("'") + BRDFKIT_CLI + "' measure '" + BRDFKIT_DATA_DIR +
                             "/materials/" + material + ".json' --grid merl --noise 0.01 -o '" +
@@ -48,11 +48,13 @@ double bracket_seconds(const std::string& line) {
   return std::atof(line.c_str() + line.find('[') + 1);
 }
 
-void BM_CliFit(benchmark::State& state, const std::string& material) {
+// options: after --model cook-torrance (e.g. "--lobes 2")
+void BM_CliFit(benchmark::State& state, const std::string& material, const std::string& options) {
   const fs::path data = measured(material), log = work_dir() / "fit.log";
   const std::string cmd = std::string("'") + BRDFKIT_CLI + "' fit '" + data.string() +
-                          "' --model cook-torrance -o '" + (work_dir() / "out.json").string() +
-                          "' -v > /dev/null 2> '" + log.string() + "'";
+                          "' --model cook-torrance " + options + " -o '" +
+                          (work_dir() / "out.json").string() + "' -v > /dev/null 2> '" +
+                          log.string() + "'";
   std::map<std::string, double> sum;
   for (auto _ : state) {
     const int rc = std::system(cmd.c_str());
@@ -90,11 +92,18 @@ void BM_CliFit(benchmark::State& state, const std::string& material) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_CliFit, red_plastic, std::string("red_plastic"))
+BENCHMARK_CAPTURE(BM_CliFit, red_plastic, std::string("red_plastic"), std::string())
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(3);
-BENCHMARK_CAPTURE(BM_CliFit, gold, std::string("gold_beckmann_smith"))
+BENCHMARK_CAPTURE(BM_CliFit, gold, std::string("gold_beckmann_smith"), std::string())
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(3);
+// two lobes, as a user asks for them: the lacquer (GGX clear coat over a broad Beckmann lobe)
+// fitted with --lobes 2 (two lobes of the default template's form)
+BENCHMARK_CAPTURE(BM_CliFit, two_lobe_lacquer_lobes_2, std::string("multi_lobe/two_lobe_lacquer"),
+                  std::string("--lobes 2"))
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(3);
