@@ -150,8 +150,8 @@ void neural_brdf_section(notebook::Report& rep) {
               "one.\n";
 }
 
-/// brdfkit's one-lobe fits against Ngan 2005's and Loew 2012's published Cook-Torrance fits,
-/// on the 20 networks of data/nbrdf tabulated on the MERL grid.
+/// brdfkit's one- and two-lobe fits against Ngan 2005's and Loew 2012's published Cook-Torrance
+/// fits, on the 20 networks of data/nbrdf tabulated on the MERL grid.
 void published_section(notebook::Report& rep) {
   const std::filesystem::path pub = std::filesystem::path(BRDFKIT_DATA_DIR) / "published_fits";
   const std::filesystem::path ngan_file = pub / "ngan_cooktorrance.fit",
@@ -165,7 +165,8 @@ void published_section(notebook::Report& rep) {
          "Data: each network of `data/nbrdf/` tabulated on the MERL grid (as `brdfkit fit "
          "NAME.h5` does), every sample within 80 deg. Fits: `brdfkit::fit::fit` with the "
          "default `cook-torrance` template (Beckmann, height-correlated Smith, exact dielectric "
-         "Fresnel, one lobe plus Lambert) and the `ggx` template, each with the loss named in "
+         "Fresnel, one lobe plus Lambert) and the `ggx` template, each with one lobe and with "
+         "two (the template's lobe twice, as `brdfkit fit --lobes 2`), with the loss named in "
          "the column, 4 starts, no covariance (it changes no metric). Published: Ngan et al. "
          "2005's Cook-Torrance (Beckmann, V-cavity, Schlick; fitted on their L2 metric) and Loew "
          "et al. 2012's (Beckmann, V-cavity, exact dielectric Fresnel; their E2, the log metric), "
@@ -185,8 +186,9 @@ void published_section(notebook::Report& rep) {
     if (e.path().extension() == ".h5") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   std::vector<std::vector<std::string>> rows;
-  int ngan_n = 0, ngan_won = 0, low_n = 0, low_won = 0;
-  std::vector<std::string> lost;
+  int ngan_n = 0, ngan_won = 0, low_n = 0, low_won = 0, two_n = 0, two_won = 0;
+  std::vector<std::string> lost, two_lost;
+  std::vector<double> ct2_gain, ggx2_gain;  // two-lobe log metric / one-lobe
   struct Kept {
     std::vector<std::pair<std::string, Material>> fits;
   };
@@ -198,36 +200,66 @@ void published_section(notebook::Report& rep) {
     const measured::Table table =
         measured::measure_merl(net, measured::parse_grid("merl")).to_table(n);
     const measured::Table sel = fit::select_samples(table, 80);
-    auto run = [&](const char* templ, fit::Loss loss) {
+    // lobes = 2: the template's lobe twice (as `brdfkit fit --lobes 2`)
+    auto run = [&](const char* templ, fit::Loss loss, int lobes = 1) {
       fit::FitOptions o;
       o.loss = loss;
       o.covariance = false;
-      return fit::fit(table, fit::default_template(templ), o);
+      Material t = fit::default_template(templ);
+      if (lobes == 2) {
+        t.lobes.push_back(t.params);
+        t.lobes.back().kd = Rgb<double>(0);
+      }
+      return fit::fit(table, t, o);
     };
     const fit::FitResult ct_l2 = run("cook-torrance", fit::Loss::ngan_l2),
                          ct_log = run("cook-torrance", fit::Loss::log),
-                         ggx_log = run("ggx", fit::Loss::log);
-    std::vector<std::string> row{n, num(ct_l2.metrics.ngan_l2, 4)};
+                         ggx_log = run("ggx", fit::Loss::log),
+                         ct2_l2 = run("cook-torrance", fit::Loss::ngan_l2, 2),
+                         ct2_log = run("cook-torrance", fit::Loss::log, 2),
+                         ggx2_log = run("ggx", fit::Loss::log, 2);
+    std::vector<std::string> row{n, num(ct_l2.metrics.ngan_l2, 4), num(ct2_l2.metrics.ngan_l2, 4)};
     std::optional<fit::Metrics> mn, ml;
     Kept k;
     if (has(ngan, n)) {
       const Material m = fit::import_ngan_cook_torrance(ngan_file, n, false);
-      mn = fit::evaluate(sel, m.params);
+      mn = fit::evaluate(sel, m);
       k.fits.push_back({"Ngan 2005", m});
     }
     if (has(low, n)) {
       const Material m = fit::import_low_cook_torrance(low_file, n);
-      ml = fit::evaluate(sel, m.params);
+      ml = fit::evaluate(sel, m);
       k.fits.push_back({"Loew 2012 E2", m});
     }
     row.push_back(mn ? num(mn->ngan_l2, 4) : "-");
     row.push_back(num(ct_log.metrics.log, 4));
+    row.push_back(num(ct2_log.metrics.log, 4));
     row.push_back(num(ggx_log.metrics.log, 4));
+    row.push_back(num(ggx2_log.metrics.log, 4));
     row.push_back(ml ? num(ml->log, 4) : "-");
     row.push_back(num(ct_log.metrics.cube_root, 4));
+    row.push_back(num(ct2_log.metrics.cube_root, 4));
     row.push_back(mn ? num(mn->cube_root, 4) : "-");
     row.push_back(ml ? num(ml->cube_root, 4) : "-");
     row.push_back(num(ct_log.metrics.log_ratio_rms, 3) + " (" + ct_log.quality + ")");
+    // the two-lobe fits against both published fits, each on the metric its loss minimises
+    if (mn) {
+      ++two_n;
+      if (ct2_l2.metrics.ngan_l2 <= mn->ngan_l2)
+        ++two_won;
+      else
+        two_lost.push_back(n + " (ngan-l2 " + num(ct2_l2.metrics.ngan_l2 / mn->ngan_l2, 3) +
+                           "x Ngan's)");
+    }
+    if (ml) {
+      ++two_n;
+      if (ct2_log.metrics.log <= ml->log)
+        ++two_won;
+      else
+        two_lost.push_back(n + " (log " + num(ct2_log.metrics.log / ml->log, 3) + "x Loew's)");
+    }
+    ct2_gain.push_back(ct2_log.metrics.log / ct_log.metrics.log);
+    ggx2_gain.push_back(ggx2_log.metrics.log / ggx_log.metrics.log);
     if (mn) {
       ++ngan_n;
       if (ct_l2.metrics.ngan_l2 <= mn->ngan_l2)
@@ -248,15 +280,16 @@ void published_section(notebook::Report& rep) {
                 ml ? num(ml->log, 4).c_str() : "-");
     rows.push_back(row);
     if (std::find(figure.begin(), figure.end(), n) != figure.end()) {
+      k.fits.insert(k.fits.begin(), {"brdfkit CT, 2 lobes (log)", ct2_log.material});
       k.fits.insert(k.fits.begin(), {"brdfkit CT (log)", ct_log.material});
       kept[n] = std::move(k);
     }
   }
-  rep.table(
-      {"material", "ngan-l2: brdfkit CT (ngan-l2 loss)", "Ngan 2005", "log: brdfkit CT (log loss)",
-       "brdfkit GGX (log loss)", "Loew 2012 E2", "cube-root: brdfkit CT (log loss)", "Ngan 2005",
-       "Loew 2012 E2", "RMS log ratio, brdfkit CT (log loss)"},
-      rows);
+  rep.table({"material", "ngan-l2: brdfkit CT (ngan-l2 loss)", "CT 2 lobes", "Ngan 2005",
+             "log: brdfkit CT (log loss)", "CT 2 lobes", "brdfkit GGX (log loss)", "GGX 2 lobes",
+             "Loew 2012 E2", "cube-root: brdfkit CT (log loss)", "CT 2 lobes", "Ngan 2005",
+             "Loew 2012 E2", "RMS log ratio, brdfkit CT (log loss)"},
+            rows);
   rep.md() << "On its own metric, brdfkit's one-lobe Cook-Torrance is at least as good as Ngan's "
               "published fit on "
            << ngan_won << " of " << ngan_n << " materials (ngan-l2) and as Loew's on " << low_won
@@ -268,7 +301,28 @@ void published_section(notebook::Report& rep) {
     for (std::size_t i = 0; i < lost.size(); ++i) rep.md() << (i ? "; " : "") << lost[i];
     rep.md() << ".\n\n";
   }
-  rep.md() << "Not measured yet: two-lobe fits (issue 11 asks for them; brdfkit has one lobe).\n\n";
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  rep.md() << "Two lobes (the template's lobe twice, as `brdfkit fit --lobes 2`): on the metric "
+              "its loss minimises, brdfkit's two-lobe Cook-Torrance is at least as good as the "
+              "published fit in "
+           << two_won << " of " << two_n << " comparisons (Ngan's on ngan-l2, Loew's on log)";
+  if (two_lost.empty())
+    rep.md() << ".";
+  else {
+    rep.md() << "; not in: ";
+    for (std::size_t i = 0; i < two_lost.size(); ++i) rep.md() << (i ? "; " : "") << two_lost[i];
+    rep.md() << ".";
+  }
+  rep.md() << " The second lobe lowers the log metric to a median " << num(median(ct2_gain), 3)
+           << "x the one-lobe fit's for Cook-Torrance (range "
+           << num(*std::min_element(ct2_gain.begin(), ct2_gain.end()), 3) << "-"
+           << num(*std::max_element(ct2_gain.begin(), ct2_gain.end()), 3) << ") and "
+           << num(median(ggx2_gain), 3) << "x for GGX (range "
+           << num(*std::min_element(ggx2_gain.begin(), ggx2_gain.end()), 3) << "-"
+           << num(*std::max_element(ggx2_gain.begin(), ggx2_gain.end()), 3) << ").\n\n";
   // in-plane lobes at theta_i = 40 deg, data against each fit
   for (const auto& n : figure) {
     if (!kept.count(n)) continue;
@@ -290,8 +344,7 @@ void published_section(notebook::Report& rep) {
       notebook::Report::Series line(label, "lines lw 2");
       for (int q = -880; q <= 880; q += 4) {
         const double to = q * 0.1 * core::kPi / 180;
-        const Rgb<double> f =
-            eval_material(m.params, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
+        const Rgb<double> f = eval_material(m, wi, Vec3<double>(-std::sin(to), 0, std::cos(to)));
         line.rows.push_back({q * 0.1, (f.x + f.y + f.z) / 3});
       }
       s.push_back(line);
