@@ -333,6 +333,46 @@ void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi, Direc
   HWY_DYNAMIC_DISPATCH(eval_batch_double)(p, wi, wo, f);
 }
 
+namespace {
+// The first lobe into f, each further lobe into a scratch tile and added: f is the lobes' sum.
+template <class T>
+void eval_lobes(std::span<const MaterialParams<T>> lobes, DirectionsSoA<T> wi, DirectionsSoA<T> wo,
+                RgbSoA<T> f) {
+  check_lengths(wi, wo, f);
+  if (lobes.empty()) throw std::invalid_argument("eval_batch: no lobes");
+  eval_batch(lobes[0], wi, wo, f);
+  if (lobes.size() == 1) return;
+  constexpr std::size_t kTile = 4096;
+  std::vector<T> r(kTile), g(kTile), b(kTile);
+  for (std::size_t begin = 0; begin < wi.size(); begin += kTile) {
+    const std::size_t n = std::min(kTile, wi.size() - begin);
+    const DirectionsSoA<T> ti{wi.x.subspan(begin, n), wi.y.subspan(begin, n),
+                              wi.z.subspan(begin, n)};
+    const DirectionsSoA<T> to{wo.x.subspan(begin, n), wo.y.subspan(begin, n),
+                              wo.z.subspan(begin, n)};
+    for (std::size_t l = 1; l < lobes.size(); ++l) {
+      eval_batch(lobes[l], ti, to,
+                 RgbSoA<T>{std::span<T>(r.data(), n), std::span<T>(g.data(), n),
+                           std::span<T>(b.data(), n)});
+      for (std::size_t j = 0; j < n; ++j) {
+        f.r[begin + j] += r[j];
+        f.g[begin + j] += g[j];
+        f.b[begin + j] += b[j];
+      }
+    }
+  }
+}
+}  // namespace
+
+void eval_batch(std::span<const MaterialParams<float>> lobes, DirectionsSoA<float> wi,
+                DirectionsSoA<float> wo, RgbSoA<float> f) {
+  eval_lobes(lobes, wi, wo, f);
+}
+void eval_batch(std::span<const MaterialParams<double>> lobes, DirectionsSoA<double> wi,
+                DirectionsSoA<double> wo, RgbSoA<double> f) {
+  eval_lobes(lobes, wi, wo, f);
+}
+
 std::vector<BatchTarget> batch_targets() {
   std::vector<BatchTarget> r;
   for (const std::int64_t t : hwy::SupportedAndGeneratedTargets())

@@ -407,10 +407,13 @@ std::string vec3_literal(const Rgb<double>& c) {
 // How the material function reads its parameters.
 enum class Access { baked, block, explorer };
 
+// suffix: a further lobe's parameter names end in it ("_2": ks_2, alpha_2, eta_2, ...), in the
+// uniform block and among the Explorer's parameters.
 struct Params {
   Access access;
   std::string instance;  // uniform-block instance name
   const MaterialParams<double>* p;
+  std::string suffix;
   std::string kd() const {
     return access == Access::baked   ? vec3_literal(p->kd)
            : access == Access::block ? instance + ".kd.xyz"
@@ -418,38 +421,38 @@ struct Params {
   }
   std::string ks() const {
     return access == Access::baked   ? vec3_literal(p->ks)
-           : access == Access::block ? instance + ".ks.xyz"
-                                     : "ks";
+           : access == Access::block ? instance + ".ks" + suffix + ".xyz"
+                                     : "ks" + suffix;
   }
   std::string alpha_x() const {
     return access == Access::baked   ? literal(p->alpha_x)
-           : access == Access::block ? instance + ".alpha.x"
-                                     : (p->isotropic() ? "alpha" : "alpha_x");
+           : access == Access::block ? instance + ".alpha" + suffix + ".x"
+                                     : (p->isotropic() ? "alpha" : "alpha_x") + suffix;
   }
   std::string alpha_y() const {
     return access == Access::baked   ? literal(p->alpha_y)
-           : access == Access::block ? instance + ".alpha.y"
-                                     : (p->isotropic() ? "alpha" : "alpha_y");
+           : access == Access::block ? instance + ".alpha" + suffix + ".y"
+                                     : (p->isotropic() ? "alpha" : "alpha_y") + suffix;
   }
   std::string gaussian_k() const {
     return access == Access::baked   ? literal(p->gaussian_k)
-           : access == Access::block ? instance + ".alpha.z"
-                                     : "bk_gaussian_d_norm(alpha)";
+           : access == Access::block ? instance + ".alpha" + suffix + ".z"
+                                     : "bk_gaussian_d_norm(alpha" + suffix + ")";
   }
   std::string eta() const {
     return access == Access::baked   ? vec3_literal(p->eta)
-           : access == Access::block ? instance + ".eta.xyz"
-                                     : "eta";
+           : access == Access::block ? instance + ".eta" + suffix + ".xyz"
+                                     : "eta" + suffix;
   }
   std::string k() const {
     return access == Access::baked   ? vec3_literal(p->k)
-           : access == Access::block ? instance + ".k.xyz"
-                                     : "k";
+           : access == Access::block ? instance + ".k" + suffix + ".xyz"
+                                     : "k" + suffix;
   }
   std::string f0() const {
     return access == Access::baked   ? vec3_literal(p->f0)
-           : access == Access::block ? instance + ".f0.xyz"
-                                     : "f0";
+           : access == Access::block ? instance + ".f0" + suffix + ".xyz"
+                                     : "f0" + suffix;
   }
   /// A Fresnel parameter by its table name (ParamSpec::json, model.hpp).
   std::string fresnel_param(std::string_view json) const {
@@ -464,10 +467,13 @@ void need_material(Emitter& e, const MaterialParams<double>& p) {
   for (const auto& f : used_functions(p)) e.need(f);
 }
 
-std::string material_body(const Material& m, const std::string& fn, const Params& q) {
-  const MaterialParams<double>& p = m.params;
+// The function fn of one lobe p (with the material's kd when p has it); `more` are the further
+// lobes' functions, added to f.
+std::string lobe_body(const std::string& title, const MaterialParams<double>& p,
+                      const std::string& fn, const Params& q,
+                      const std::vector<std::string>& more = {}) {
   std::ostringstream o;
-  o << "// " << comment_text(m.name) << ": " << describe(p) << "\n";
+  o << "// " << comment_text(title) << ": " << describe(p) << "\n";
   o << "vec3 " << fn << "(vec3 wi, vec3 wo) {\n";
   if (p.model == Model::lambert) {
     o << "  return bk_lambert(" << q.kd() << ", wi, wo);\n}\n";
@@ -497,7 +503,31 @@ std::string material_body(const Material& m, const std::string& fn, const Params
   o << "  vec3 f = " << q.ks() << " * F * (D * G / ("
     << literal(denominator_constant<double>(p.denominator)) << " * g.cos_i * g.cos_o));\n";
   if (has_kd(p)) o << "  f += " << q.kd() << " * 0.318309886;\n";
+  for (const std::string& l : more) o << "  f += " << l << "(wi, wo);\n";
   o << "  return f;\n}\n";
+  return o.str();
+}
+
+// The suffix of lobe i's parameters (0: none; 1: "_2", ...).
+std::string lobe_suffix(std::size_t i) {
+  return i == 0 ? "" : "_" + std::to_string(i + 1);
+}
+
+// A material's function fn: each further lobe i (i >= 1) as fn_lobe<i+1> with its parameters
+// suffixed, then fn, the first lobe with the diffuse term, adding them.
+std::string material_body(const Material& m, const std::string& fn, Params q) {
+  std::ostringstream o;
+  std::vector<std::string> more;
+  for (std::size_t i = 0; i < m.lobes.size(); ++i) {
+    const std::string name = fn + "_lobe" + std::to_string(i + 2);
+    Params ql = q;
+    ql.p = &m.lobes[i];
+    ql.suffix = lobe_suffix(i + 1);
+    o << lobe_body(m.name + ", lobe " + std::to_string(i + 2), m.lobes[i], name, ql) << "\n";
+    more.push_back(name);
+  }
+  q.p = &m.params;
+  o << lobe_body(m.name, m.params, fn, q, more);
   return o.str();
 }
 
@@ -518,14 +548,21 @@ struct Field {
   double w;
 };
 
-std::vector<Field> block_fields(const MaterialParams<double>& p) {
+// The uniform block's fields: kd, then each lobe's (names suffixed from the second lobe on).
+std::vector<Field> block_fields(const Material& m) {
   std::vector<Field> f;
-  if (p.model == Model::lambert || has_kd(p)) f.push_back({"kd", p.kd, 0});
-  if (p.model == Model::lambert) return f;
-  f.push_back({"ks", p.ks, 0});
-  f.push_back({"alpha", {p.alpha_x, p.alpha_y, p.gaussian_k}, 0});
-  for (const ParamSpec* spec : term(p.fresnel).params)  // the Fresnel entry's parameters
-    if (spec) f.push_back({std::string(spec->json), *p.colour(spec->json), 0});
+  const MaterialParams<double>& p0 = m.params;
+  if (p0.model == Model::lambert || has_kd(p0)) f.push_back({"kd", p0.kd, 0});
+  if (p0.model == Model::lambert) return f;
+  const std::vector<MaterialParams<double>> lobes = lobes_of(m);
+  for (std::size_t i = 0; i < lobes.size(); ++i) {
+    const MaterialParams<double>& p = lobes[i];
+    const std::string sx = lobe_suffix(i);
+    f.push_back({"ks" + sx, p.ks, 0});
+    f.push_back({"alpha" + sx, {p.alpha_x, p.alpha_y, p.gaussian_k}, 0});
+    for (const ParamSpec* spec : term(p.fresnel).params)  // the Fresnel entry's parameters
+      if (spec) f.push_back({std::string(spec->json) + sx, *p.colour(spec->json), 0});
+  }
   return f;
 }
 
@@ -601,7 +638,6 @@ std::set<std::string> used_functions(const MaterialParams<double>& p) {
 }
 
 std::string generate_library(const std::vector<Material>& materials, const Options& o) {
-  for (const Material& m : materials) require_one_lobe(m, "GLSL export");
   std::ostringstream out;
   out << header(o);
   out << "// Generated by brdfkit " << BRDFKIT_VERSION_STRING << " (GLSL " << to_string(o.target)
@@ -609,7 +645,8 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
       << "): local frame, z = normal; wi toward the light, wo toward the viewer; f excludes the "
          "cosine.\n\n";
   Emitter e;
-  for (const auto& m : materials) need_material(e, m.params);
+  for (const auto& m : materials)
+    for (const MaterialParams<double>& l : lobes_of(m)) need_material(e, l);
   std::ostringstream mats;
   int binding = o.first_binding;
   std::set<std::string> names;
@@ -617,7 +654,8 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
     const std::string fn = entry_point(m);
     if (!names.insert(fn).second)
       throw std::invalid_argument("two materials share the GLSL name " + fn);
-    Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params};
+    Params q{o.interface == Interface::baked ? Access::baked : Access::block, fn + "_u", &m.params,
+             ""};
     if (o.interface == Interface::uniforms) {
       if (o.target == Target::glsl450) {
         // `set` exists only in Vulkan GLSL (GL_KHR_vulkan_glsl, which defines VULKAN); a GL 4.5
@@ -629,7 +667,7 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
         mats << "layout(std140)\n";
       }
       mats << "uniform " << uniform_block_name(m) << " {\n";
-      for (const auto& f : block_fields(m.params)) mats << "  vec4 " << f.name << ";\n";
+      for (const auto& f : block_fields(m)) mats << "  vec4 " << f.name << ";\n";
       mats << "} " << fn << "_u;\n\n";
     }
     mats << material_body(m, fn, q) << "\n" << world_wrapper(fn) << "\n";
@@ -639,9 +677,8 @@ std::string generate_library(const std::vector<Material>& materials, const Optio
 }
 
 std::vector<float> uniform_block(const Material& m) {
-  require_one_lobe(m, "GLSL export");
   std::vector<float> v;
-  for (const auto& f : block_fields(m.params)) {
+  for (const auto& f : block_fields(m)) {
     v.push_back(static_cast<float>(f.value.x));
     v.push_back(static_cast<float>(f.value.y));
     v.push_back(static_cast<float>(f.value.z));
@@ -651,48 +688,54 @@ std::vector<float> uniform_block(const Material& m) {
 }
 
 std::string generate_brdf_explorer(const Material& m) {
-  require_one_lobe(m, "GLSL export");
   const MaterialParams<double>& p = m.params;
+  const std::vector<MaterialParams<double>> lobes = lobes_of(m);
   std::ostringstream o;
   o << "analytic\n\n# Generated by brdfkit " << BRDFKIT_VERSION_STRING << ": "
-    << comment_text(m.name) << ", " << describe(p)
+    << comment_text(m.name) << ", " << comment_text(describe(m))
     << "\n# brdfkit conventions: f excludes the cosine; L = wi, V = wo; X, Y = tangent, "
        "bitangent.\n";
   // the Explorer reads each number into a float: 9 significant digits give that float back
   auto num = [](double v) { return core::format_number(v, 9); };
+  bool gaussian = false;
+  for (const MaterialParams<double>& l : lobes)
+    gaussian =
+        gaussian || (l.model == Model::cook_torrance && l.distribution == Distribution::gaussian);
   if (p.model == Model::cook_torrance)
     o << "# alpha sliders span brdfkit's whole range [" << num(kMinAlpha) << ", " << num(kMaxAlpha)
       << "] (the Explorer's sliders are linear: type small values)."
-      << (p.distribution == Distribution::gaussian
-              ? " The Gaussian's k is computed from alpha in the shader."
-              : "")
-      << "\n";
+      << (gaussian ? " The Gaussian's k is computed from alpha in the shader." : "") << "\n";
+  if (lobes.size() > 1)
+    o << "# " << lobes.size()
+      << " specular lobes: the second lobe's parameters end in _2, the third's in _3, ...\n";
   o << "\n::begin parameters\n";
-  auto color = [&](const char* n, const Rgb<double>& c) {
+  auto color = [&](const std::string& n, const Rgb<double>& c) {
     o << "color " << n << " " << num(c.x) << " " << num(c.y) << " " << num(c.z) << "\n";
   };
-  auto slider = [&](const char* n, double v) {
+  auto slider = [&](const std::string& n, double v) {
     o << "float " << n << " " << num(kMinAlpha) << " " << num(kMaxAlpha) << " " << num(v) << "\n";
   };
   if (p.model == Model::lambert || has_kd(p)) color("kd", p.kd);
-  if (p.model == Model::cook_torrance) {
-    color("ks", p.ks);
-    if (p.isotropic()) {
-      slider("alpha", p.alpha_x);
-    } else {
-      slider("alpha_x", p.alpha_x);
-      slider("alpha_y", p.alpha_y);
+  if (p.model == Model::cook_torrance)
+    for (std::size_t i = 0; i < lobes.size(); ++i) {
+      const MaterialParams<double>& l = lobes[i];
+      const std::string sx = lobe_suffix(i);
+      color("ks" + sx, l.ks);
+      if (l.isotropic()) {
+        slider("alpha" + sx, l.alpha_x);
+      } else {
+        slider("alpha_x" + sx, l.alpha_x);
+        slider("alpha_y" + sx, l.alpha_y);
+      }
+      for (const ParamSpec* spec : term(l.fresnel).params)
+        if (spec) color(std::string(spec->json) + sx, *l.colour(spec->json));
     }
-    for (const ParamSpec* spec : term(p.fresnel).params)
-      if (spec) color(std::string(spec->json).c_str(), *p.colour(spec->json));
-  }
   o << "::end parameters\n\n::begin shader\n";
   Emitter e;
-  need_material(e, p);
-  if (p.model == Model::cook_torrance && p.distribution == Distribution::gaussian)
-    e.need("bk_gaussian_d_norm");
+  for (const MaterialParams<double>& l : lobes) need_material(e, l);
+  if (gaussian) e.need("bk_gaussian_d_norm");
   o << e.str();
-  Params q{Access::explorer, "", &p};
+  Params q{Access::explorer, "", &p, ""};
   o << material_body(m, "bk_brdf", q) << "\n";
   o << "vec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {\n"
        "  return bk_brdf(vec3(dot(L, X), dot(L, Y), dot(L, N)), vec3(dot(V, X), dot(V, Y), dot(V, "

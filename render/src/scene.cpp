@@ -406,6 +406,7 @@ Scene builtin_scene(const std::string& name) {
 }
 
 void replace_materials(Scene& s, const Material& m) {
+  require_one_lobe(m, "brdfkit render (the rasterizer's shaders and the CPU reference)");
   s.materials.clear();
   s.materials.emplace("material", m);
   for (auto& o : s.objects) o.material = "material";

@@ -1,6 +1,7 @@
 #include "brdfkit/brdf/batch.hpp"
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/brdf/material.hpp"
 
 #include <gtest/gtest.h>
 
@@ -126,6 +127,48 @@ TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
       }
     }
   });
+}
+
+// Several lobes: the batch sum of the lobes against the scalar eval_material of the material,
+// on 10,000 pairs (more than two of the lobe sum's 4096-pair tiles), double to 1e-12 and float
+// to the tolerance above; a material whose second lobe is dropped differs.
+TEST(BatchEval, SeveralLobesSumLikeTheScalarMaterial) {
+  Material m;
+  m.params = variant(5);
+  m.lobes = {variant(200), variant(77)};
+  for (MaterialParams<double>& l : m.lobes) l.kd = Rgb<double>(0);
+  const std::vector<MaterialParams<double>> ld = lobes_of(m);
+  std::vector<MaterialParams<float>> lf;
+  for (const auto& l : ld) lf.push_back(cast_params<float>(l));
+  const std::size_t n = 10000;
+  Pairs in = random_pairs(n);
+  std::vector<double> rd(n), gd(n), bd(n);
+  std::vector<float> rf(n), gf(n), bf(n), r1(n), g1(n), b1(n);
+  eval_batch(std::span<const MaterialParams<double>>(ld), {in.d[0], in.d[1], in.d[2]},
+             {in.d[3], in.d[4], in.d[5]}, {rd, gd, bd});
+  eval_batch(std::span<const MaterialParams<float>>(lf), {in.f[0], in.f[1], in.f[2]},
+             {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
+  eval_batch(std::span<const MaterialParams<float>>(lf.data(), 2), {in.f[0], in.f[1], in.f[2]},
+             {in.f[3], in.f[4], in.f[5]}, {r1, g1, b1});
+  std::size_t differ = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
+        wo(in.d[3][j], in.d[4][j], in.d[5][j]);
+    const Rgb<double> ref = eval_material(m, wi, wo);
+    EXPECT_NEAR(rd[j], ref.x, 1e-12 * std::max(1.0, std::abs(ref.x))) << j;
+    EXPECT_NEAR(gd[j], ref.y, 1e-12 * std::max(1.0, std::abs(ref.y))) << j;
+    EXPECT_NEAR(bd[j], ref.z, 1e-12 * std::max(1.0, std::abs(ref.z))) << j;
+    if (wi.z > 1e-3 && wo.z > 1e-3) {
+      EXPECT_NEAR(rf[j], ref.x, 1e-6 + 2e-5 * std::abs(ref.x)) << j;
+      EXPECT_NEAR(bf[j], ref.z, 1e-6 + 2e-5 * std::abs(ref.z)) << j;
+      differ += std::abs(r1[j] - ref.x) > 1e-6 + 2e-5 * std::abs(ref.x);
+    }
+  }
+  EXPECT_GT(differ, n / 4);  // without the third lobe the comparison fails
+  std::vector<float> a(4);
+  EXPECT_THROW(
+      eval_batch(std::span<const MaterialParams<float>>(), {a, a, a}, {a, a, a}, {a, a, a}),
+      std::invalid_argument);
 }
 
 TEST(BatchEval, RejectsMismatchedLengths) {

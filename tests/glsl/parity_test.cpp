@@ -137,10 +137,10 @@ void expected_values(const Material& m, const std::vector<Pair>& pairs, Expected
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const auto& p = pairs[i];
     double x[6] = {p.wi[0], p.wi[1], p.wi[2], p.wo[0], p.wo[1], p.wo[2]};
-    auto eval = [&](const MaterialParams<double>& q, const double* v) {
+    auto eval = [&](const Material& q, const double* v) {
       return eval_material(q, glm::dvec3(v[0], v[1], v[2]), glm::dvec3(v[3], v[4], v[5]));
     };
-    const Rgb<double> f = eval(m.params, x);
+    const Rgb<double> f = eval(m, x);
     for (int c = 0; c < 3; ++c)
       ASSERT_TRUE(std::isfinite(f[c])) << m.name << " (" << describe(m.params)
                                        << "): C++ reference " << f[c] << " at pair " << i;
@@ -155,24 +155,26 @@ void expected_values(const Material& m, const std::vector<Pair>& pairs, Expected
     for (int j = 0; j < 6; ++j) {
       const double x0 = x[j], d = kUlps * float_ulp(x0);
       x[j] = x0 + d;
-      const Rgb<double> up = eval(m.params, x);
+      const Rgb<double> up = eval(m, x);
       x[j] = x0 - d;
-      const Rgb<double> down = eval(m.params, x);
+      const Rgb<double> down = eval(m, x);
       x[j] = x0;
       Rgb<double> w(0);
       add(up, down, w);
       if (::testing::Test::HasFatalFailure()) return;
       sens += w;
     }
-    for (int j = 0; j < 6; ++j) {
-      MaterialParams<double> up = m.params, down = m.params;
-      if (!nudge_param(up, j, kUlps)) continue;
-      nudge_param(down, j, -kUlps);
-      Rgb<double> w(0);
-      add(eval(up, x), eval(down, x), w);
-      if (::testing::Test::HasFatalFailure()) return;
-      sens += w;
-    }
+    // every lobe's parameters (lobe 0: m.params, then m.lobes)
+    for (std::size_t l = 0; l <= m.lobes.size(); ++l)
+      for (int j = 0; j < 6; ++j) {
+        Material up = m, down = m;
+        if (!nudge_param(l == 0 ? up.params : up.lobes[l - 1], j, kUlps)) continue;
+        nudge_param(l == 0 ? down.params : down.lobes[l - 1], j, -kUlps);
+        Rgb<double> w(0);
+        add(eval(up, x), eval(down, x), w);
+        if (::testing::Test::HasFatalFailure()) return;
+        sens += w;
+      }
     const double cos_product = x[2] * x[5];
     const double underflow =
         x[2] > 0 && x[5] > 0 ? double(std::numeric_limits<float>::min()) / cos_product : 0.0;
@@ -523,7 +525,17 @@ TEST(BrdfExplorer, ParametersRoundTripAndSlidersSpanTheAlphaRange) {
       expect("eta", rgb(p.eta));
     if (p.fresnel == FresnelType::conductor) expect("k", rgb(p.k));
     if (p.fresnel == FresnelType::schlick) expect("f0", rgb(p.f0));
-    ASSERT_EQ(f.sliders.size(), p.isotropic() ? 1u : 2u) << m.name;
+    std::size_t sliders = 0;
+    for (const MaterialParams<double>& l : lobes_of(m)) sliders += l.isotropic() ? 1 : 2;
+    ASSERT_EQ(f.sliders.size(), sliders) << m.name;
+    for (std::size_t i = 0; i < m.lobes.size(); ++i) {  // a further lobe's, suffixed _2, ...
+      const MaterialParams<double>& l = m.lobes[i];
+      const std::string sx = "_" + std::to_string(i + 2);
+      expect("ks" + sx, rgb(l.ks));
+      if (l.isotropic()) expect("alpha" + sx, {l.alpha_x});
+      if (l.fresnel == FresnelType::schlick) expect("f0" + sx, rgb(l.f0));
+      if (l.fresnel == FresnelType::conductor) expect("k" + sx, rgb(l.k));
+    }
     for (const auto& sl : f.sliders) {
       EXPECT_EQ(sl.min, static_cast<float>(kMinAlpha)) << m.name << " " << sl.name;
       EXPECT_EQ(sl.max, static_cast<float>(kMaxAlpha)) << m.name << " " << sl.name;

@@ -1,6 +1,7 @@
 // Every D x G x F combination (and Lambert), for the GLSL tests.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,29 @@ inline std::vector<Material> glsl_variants(const std::vector<double>& alphas) {
             if (n % 7 == 0) j.insert(j.size() - 1, R"(,"denominator":"pi")");
             out.push_back(parse_material(j, "variant.json"));
           }
+  // two specular lobes (Material::lobes): different forms, the second anisotropic or a
+  // Gaussian; each lobe's function sums into the material's
+  for (double alpha : alphas) {
+    const std::string a = std::to_string(alpha), b = std::to_string(std::min(1.0, 4 * alpha));
+    out.push_back(parse_material(
+        R"({"name":"two_lobes_)" + std::to_string(n++) +
+            R"(","model":"cook_torrance","kd":[0.2,0.1,0.05],"lobes":[
+        {"ks":0.8,"distribution":"ggx","alpha":)" +
+            a + R"(,"masking":"smith_correlated","fresnel":{"type":"dielectric","eta":1.5}},
+        {"ks":[0.4,0.3,0.2],"distribution":"beckmann","alpha_x":)" +
+            b + R"(,"alpha_y":)" + a +
+            R"(,"masking":"smith_separable","fresnel":{"type":"conductor","eta":[0.22,0.43,1.33],"k":[3.2,2.46,1.87]}}]})",
+        "two_lobes.json"));
+    out.push_back(parse_material(
+        R"({"name":"two_lobes_)" + std::to_string(n++) +
+            R"(","model":"cook_torrance","kd":0,"lobes":[
+        {"ks":0.5,"distribution":"beckmann","alpha":)" +
+            a + R"(,"masking":"v_cavity","fresnel":{"type":"schlick","f0":[0.04,0.5,0.9]}},
+        {"ks":0.3,"distribution":"gaussian","alpha":)" +
+            b +
+            R"(,"masking":"smith_correlated","smith_form":"rational","fresnel":{"type":"none"},"denominator":"pi"}]})",
+        "two_lobes.json"));
+  }
   out.push_back(
       parse_material(R"({"name":"lambert","model":"lambert","kd":[0.2,0.5,0.8]})", "lambert.json"));
   out.push_back(parse_material(

@@ -35,6 +35,14 @@ void eval_batch(const MaterialParams<float>& p, DirectionsSoA<float> wi, Directi
 void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi, DirectionsSoA<double> wo,
                 RgbSoA<double> f);
 
+/// A material with several specular lobes: the sum of each lobe's eval_batch (lobes_of(Material),
+/// each cast to the scalar: the further lobes carry kd = 0). Throws std::invalid_argument for
+/// no lobes or spans of different lengths.
+void eval_batch(std::span<const MaterialParams<float>> lobes, DirectionsSoA<float> wi,
+                DirectionsSoA<float> wo, RgbSoA<float> f);
+void eval_batch(std::span<const MaterialParams<double>> lobes, DirectionsSoA<double> wi,
+                DirectionsSoA<double> wo, RgbSoA<double> f);
+
 /// An instruction set the batch evaluator was compiled for (a Highway target).
 struct BatchTarget {
   std::string name;  ///< "AVX3" (AVX-512), "AVX2", "SSE4", "EMU128" (portable)

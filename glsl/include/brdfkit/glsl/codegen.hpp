@@ -39,11 +39,14 @@ std::set<std::string> used_functions(const MaterialParams<double>& p);
 
 /// A self-contained library: the used term functions once, then per material
 /// `vec3 bk_<name>(vec3 wi, vec3 wo)` (local frame, z = normal) and
-/// `vec3 bk_<name>_world(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B)`. No main().
+/// `vec3 bk_<name>_world(vec3 L, vec3 V, vec3 N, vec3 T, vec3 B)`. No main(). A material with
+/// several specular lobes gets each further lobe as `bk_<name>_lobe2`, ... (no diffuse term),
+/// which bk_<name> adds to its first lobe and kd.
 std::string generate_library(const std::vector<Material>& materials, const Options& o);
 
 /// The std140 contents of a material's uniform block (Interface::uniforms), in the order the
-/// block declares them: one vec4 per parameter group.
+/// block declares them: one vec4 per parameter group (kd; ks, alpha, the Fresnel parameters of
+/// each lobe, a further lobe's named with _2, _3, ...).
 std::vector<float> uniform_block(const Material& m);
 std::string uniform_block_name(const Material& m);
 
