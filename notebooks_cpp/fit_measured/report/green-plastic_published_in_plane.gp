@@ -7,5 +7,6 @@ set grid
 set logscale y
 plot 'green-plastic_published_in_plane.dat' index 0 using 1:2 with points pt 7 ps 0.5 title 'data (network on the MERL grid)', \
      'green-plastic_published_in_plane.dat' index 1 using 1:2 with lines lw 2 title 'brdfkit CT (log)', \
-     'green-plastic_published_in_plane.dat' index 2 using 1:2 with lines lw 2 title 'Ngan 2005', \
-     'green-plastic_published_in_plane.dat' index 3 using 1:2 with lines lw 2 title 'Loew 2012 E2'
+     'green-plastic_published_in_plane.dat' index 2 using 1:2 with lines lw 2 title 'brdfkit CT, 2 lobes (log)', \
+     'green-plastic_published_in_plane.dat' index 3 using 1:2 with lines lw 2 title 'Ngan 2005', \
+     'green-plastic_published_in_plane.dat' index 4 using 1:2 with lines lw 2 title 'Loew 2012 E2'
