@@ -80,8 +80,8 @@ struct Coverage {
 Coverage coverage(const std::string& json, const std::string& grid, double noise, int fits) {
   const Material truth = test_support::material(json);
   const AnalyticBrdf f(truth);
-  const std::vector<double> want = pack(truth.params);
-  const std::vector<bool> free = free_parameters(truth.params);
+  const std::vector<double> want = pack(lobes_of(truth));
+  const std::vector<bool> free = free_parameters(lobes_of(truth));
   Coverage c;
   for (int k = 0; k < fits; ++k) {
     measured::GonioOptions go = measured::parse_grid(grid);
@@ -93,11 +93,11 @@ Coverage coverage(const std::string& json, const std::string& grid, double noise
     o.starts = 1;  // the template is the truth: every start ends at the same minimum
     const FitResult r = fit::fit(data, truth, o);
     EXPECT_TRUE(r.at_bound.empty()) << json << ": a parameter at a limit has no Gaussian sigma";
-    const std::vector<double> got = pack(r.material.params);
+    const std::vector<double> got = pack(lobes_of(r.material));
     std::vector<double> zs;
     for (std::size_t p = 0; p < want.size(); ++p) {
       if (!free[p]) continue;
-      const std::string& name = parameter_names()[p];
+      const std::string name = parameter_name(static_cast<int>(p));
       const double z = (got[p] - want[p]) / r.sigma.at(name).get<double>();
       zs.push_back(z);
       c.by_name[name].push_back(z);
@@ -130,6 +130,23 @@ const char* kGoldPerChannel =
 TEST(FitSigmaCoverage, PerChannelConductorSigmasAtTheGaussianRates) {
   const Coverage c = coverage(kGoldPerChannel, "random:20000", 0.01, 24);
   c.print("gold, per-channel n and k, 20000 random directions, 1% noise");
+  expect_calibrated(c);
+}
+
+// Two specular lobes (data/materials/multi_lobe/two_lobe_lacquer.json: a GGX clear coat over a
+// broad Beckmann lobe, 13 free parameters): the same sandwich sigma, the same band. 72 fits:
+// with 24 (as for gold) the spread between fits (s.e. 0.054 of the 1-sigma fraction) left the
+// sigma x 1.3 mutant inside the band (0.747), so the test could not tell a calibrated sigma
+// from one 30% too large; with 72 the between-fit s.e. is 0.028 and both mutants fall out.
+const char* kTwoLobes = R"({"model": "cook_torrance", "kd": [0.18, 0.05, 0.03], "lobes": [
+    {"ks": 0.9, "distribution": "ggx", "alpha": 0.06, "masking": "smith_correlated",
+     "fresnel": {"type": "dielectric", "eta": 1.5}},
+    {"ks": [0.5, 0.25, 0.2], "distribution": "beckmann", "alpha": 0.35,
+     "masking": "smith_separable", "fresnel": {"type": "schlick", "f0": 0.04}}]})";
+
+TEST(FitSigmaCoverage, TwoLobeSigmasAtTheGaussianRates) {
+  const Coverage c = coverage(kTwoLobes, "random:20000", 0.01, 72);
+  c.print("two lobes (GGX + Beckmann), 20000 random directions, 1% noise");
   expect_calibrated(c);
 }
 
