@@ -223,34 +223,54 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
       if (step.accepted) current = std::move(next);
       r.steps.push_back(step);
     };
-    const MaterialParams<double>& p = original.params;
-    if (p.model == Model::cook_torrance) {
-      // each term the table of terms (brdf/model.hpp) names a cheaper entry for
-      if (term(p.fresnel).cheaper == FresnelType::schlick && p.fresnel != FresnelType::schlick) {
-        Material next = current;
-        next.params.fresnel = FresnelType::schlick;
-        next.params.f0 = normal_incidence(p);
-        next.params.schlick_cosine = SchlickCosine::h_dot_wi;
-        attempt(std::string("exact ") +
-                    (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
-                    " Fresnel -> Schlick (f0 = F(0 degrees))",
-                next);
+    // lobe l of a material (0: params, then Material::lobes); each lobe's cheaper terms are
+    // tried in turn, as entries of the table of terms (brdf/model.hpp) name them
+    auto lobe = [](Material& m, std::size_t l) -> MaterialParams<double>& {
+      return l == 0 ? m.params : m.lobes[l - 1];
+    };
+    const std::size_t lobes = original.lobes.size() + 1;
+    auto which = [&](std::size_t l) {
+      return lobes == 1 ? std::string() : " (lobe " + std::to_string(l + 1) + ")";
+    };
+    if (original.params.model == Model::cook_torrance) {
+      for (std::size_t l = 0; l < lobes; ++l) {
+        const MaterialParams<double>& p = l == 0 ? original.params : original.lobes[l - 1];
+        if (term(p.fresnel).cheaper == FresnelType::schlick && p.fresnel != FresnelType::schlick) {
+          Material next = current;
+          MaterialParams<double>& q = lobe(next, l);
+          q.fresnel = FresnelType::schlick;
+          q.f0 = normal_incidence(p);
+          q.schlick_cosine = SchlickCosine::h_dot_wi;
+          attempt(std::string("exact ") +
+                      (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
+                      " Fresnel -> Schlick (f0 = F(0 degrees))" + which(l),
+                  next);
+        }
+        if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form &&
+            term(p.distribution).rational_lambda) {
+          Material next = current;
+          lobe(next, l).smith_form = term(p.smith_form).cheaper;
+          attempt("exact Smith Lambda (erfc) -> Walter's rational G1" + which(l), next);
+        }
       }
-      if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form &&
-          term(p.distribution).rational_lambda) {
-        Material next = current;
-        next.params.smith_form = term(p.smith_form).cheaper;
-        attempt("exact Smith Lambda (erfc) -> Walter's rational G1", next);
-      }
+      const MaterialParams<double>& p = original.params;
       if (p.kd.x > 0 || p.kd.y > 0 || p.kd.z > 0) {
         Material next = current;
         next.params.kd = Rgb<double>(0);
         attempt("drop the diffuse term (kd -> 0)", next);
       }
+      for (std::size_t l = lobes; l-- > 1;) {  // a further lobe, the last first
+        Material next = current;
+        next.lobes.erase(next.lobes.begin() + static_cast<std::ptrdiff_t>(l - 1));
+        attempt("drop specular lobe " + std::to_string(l + 1), next);
+      }
       {
         Material next = current;
         next.params.model = Model::lambert;
-        attempt("drop the specular term (Lambert only)", next);
+        next.lobes.clear();
+        attempt(lobes == 1 ? "drop the specular term (Lambert only)"
+                           : "drop every specular lobe (Lambert only)",
+                next);
       }
     }
     r.materials.emplace(key, current);

@@ -134,7 +134,7 @@ Rgb<double> shade(const Scene& s, const ShadingTables& t, int material, const Ma
     light_at(s.lights[l], p, wi, e);
     const Vec3<double> wi_l = f.to_local(wi);
     if (wi_l.z <= 0) continue;
-    radiance += eval_material(m.params, wi_l, wo_l) * wi_l.z * e;
+    radiance += eval_material(m, wi_l, wo_l) * wi_l.z * e;
   }
   return radiance + environment_term(s, t, material, m, f, wo);
 }

@@ -227,13 +227,6 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
       }
     }
   }
-  for (const auto& [key, m] : s.materials) {
-    try {
-      require_one_lobe(m, "brdfkit render (the rasterizer's shaders and the CPU reference)");
-    } catch (const core::InputError& e) {
-      throw core::InputError(src, "key \"materials." + key + "\"", e.what());
-    }
-  }
   std::set<std::string> names;
   for (const auto& [k, v] : s.materials) names.insert(k);
   const json& objs = r.at("objects");
@@ -406,7 +399,6 @@ Scene builtin_scene(const std::string& name) {
 }
 
 void replace_materials(Scene& s, const Material& m) {
-  require_one_lobe(m, "brdfkit render (the rasterizer's shaders and the CPU reference)");
   s.materials.clear();
   s.materials.emplace("material", m);
   for (auto& o : s.objects) o.material = "material";

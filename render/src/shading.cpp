@@ -14,8 +14,8 @@ std::vector<Rgb<double>> specular_albedo_table(const Material& m) {
   if (m.params.model != Model::cook_torrance) return t;
   Material spec = m;
   spec.params.kd = Rgb<double>(0);
-  const AnalyticBrdf brdf(spec);
-  const int azimuths = m.params.isotropic() ? 1 : 4;
+  const AnalyticBrdf brdf(spec);  // every lobe (Material::lobes) of it
+  const int azimuths = brdf.claims_isotropy() ? 1 : 4;
   auto entry = [&](int i) {
     // the last entries sit at grazing; theta_o = 90 degrees itself has zero albedo measure, so
     // take it 0.06 degrees above the horizon

@@ -34,14 +34,15 @@ cli_test(invalid_json 2 "invalid_json.json: byte [0-9]+: invalid JSON" -- ${BK} 
 cli_test(bad_option 2 "samples" -- ${BK} check ${M}/lambert_white.json --samples abc)
 cli_test(no_command 2 "Usage: brdfkit .*SUBCOMMAND" -- ${BK})
 # several specular lobes (data/materials/multi_lobe): checked, evaluated lobe by lobe, exported
-# as GLSL (each further lobe a function the material's adds); render takes one lobe so far and
-# says so
+# as GLSL (each further lobe a function the material's adds), rendered (raster against the CPU
+# reference) and pruned lobe by lobe
 # (lobe 2 by hand: h = n, D = 1 / (pi 0.35^2) = 2.59845, G = 1, F = 0.04 + 0.96 (1 - 0.95783)^5
 #  = 0.0400001, cos_i = cos_o = 0.95783: ks D G F / (4 cos^2) = ks x 0.0283232)
 cli_test(check_two_lobes 0 "all checks as expected" -- ${BK} check ${M}/multi_lobe/two_lobe_lacquer.json --samples 20000)
 cli_test(eval_two_lobes 0 "lobe 2: specular = \\(0\\.0141615[0-9]*, 0\\.00708079[0-9]*, 0\\.00566463[0-9]*\\)" -- ${BK} eval ${M}/multi_lobe/two_lobe_lacquer.json --wi 0,0.3,1 --wo 0,-0.3,1)
 cli_test(glsl_two_lobes 0 "f \\+= bk_two_lobe_lacquer_lobe2\\(wi, wo\\)" -- ${BK} glsl ${M}/multi_lobe/two_lobe_lacquer.json)
-cli_test(render_two_lobes_refused 2 "two_lobe_lacquer: lobes: brdfkit render .* supports one specular lobe. this material has 2" -- ${BK} render sphere_point --width 32 --height 24 --material ${M}/multi_lobe/two_lobe_lacquer.json -o ${OUT}/two.exr)
+cli_test(render_two_lobes 0 "image check \\(interior rel RMS <= 5e-3, p99 <= 2e-2\\): pass" -- ${BK} render sphere_env --width 96 --height 72 --compare --material ${M}/multi_lobe/two_lobe_lacquer.json)
+cli_test(render_two_lobes_pruned 0 "applied ball: drop specular lobe 2" -- ${BK} glsl --scene ${CMAKE_CURRENT_SOURCE_DIR}/two_lobe_scene.json --max-error 0.02 -o ${OUT}/two_lobe_pruned.frag)
 cli_test(eval_terms 0 "D = .*G = .*F = " -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0.3,0,1 --wo -0.2,0.1,1)
 cli_test(eval_zero_direction 2 "--wi: the direction must be finite and non-zero" -- ${BK} eval ${M}/gold_beckmann_smith.json --wi 0,0,0 --wo 0,0,1)
 cli_test(eval_json 0 "\"schema\": \"brdfkit.eval/1\"" -- ${BK} eval ${M}/lambert_white.json --wi 0,0,1 --wo 0,1,1 --json)
