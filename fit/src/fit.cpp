@@ -663,8 +663,7 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     // every combination of grid points, one per lobe (interchangeable lobes: alpha increasing)
     for (;;) {
       bool take = true;
-      for (std::size_t l = 1; l < nlobes; ++l)
-        take = take && (ordered ? at[l] > at[l - 1] : at[l] != at[l - 1]);
+      for (std::size_t l = 1; l < nlobes; ++l) take = take && (!ordered || at[l] > at[l - 1]);
       if (take) {
         std::vector<double> x = x0, alphas;
         std::vector<const std::vector<std::array<double, 3>>*> s;

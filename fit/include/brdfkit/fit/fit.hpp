@@ -1,6 +1,9 @@
 // Fitting analytic materials to tabulated data with Ceres (Levenberg-Marquardt, bounds on every
 // parameter, residuals in blocks of many samples, DENSE_NORMAL_CHOLESKY, all cores).
 //
+// A template may have two specular lobes (Material::lobes): each lobe has its own ks, alpha and
+// Fresnel slots (layout.hpp), the material one kd, and f_c = kd_c / pi + sum_l ks_lc S_lc.
+//
 // The fitted model keeps the template's structure (model, distribution, masking, Fresnel type,
 // denominator). Free parameters: kd and ks per channel; log alpha (log alpha_x and log alpha_y if
 // the template is anisotropic); the Fresnel parameters (dielectric eta, conductor eta and k,
