@@ -171,6 +171,9 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
     std::size_t i = 0;
     double lo = 0;
     while (i + 1 < p_lobe_.size() && u.x >= lo + p_lobe_[i]) lo += p_lobe_[i++];
+    // u.x in [sum of p_lobe_, p_spec) by rounding, with a last lobe of ks 0: take the last lobe
+    // that has a probability
+    while (i > 0 && !(p_lobe_[i] > 0)) lo -= p_lobe_[--i];
     u.x = std::clamp((u.x - lo) / p_lobe_[i], 0.0, std::nextafter(1.0, 0.0));
     const MaterialParams<double>& p = lobe(i);
     const Vec3<double> h = visit(p.distribution, [&](auto d) {

@@ -3,6 +3,7 @@
 // out separately, evaluated on their own.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -100,6 +101,26 @@ TEST(Lobes, PdfIsTheMixtureOfTheLobesPdfs) {
     const BrdfSample s = two.sample(wo, u);
     if (!s.valid) continue;
     EXPECT_DOUBLE_EQ(s.pdf, two.pdf(wo, s.wi));
+  }
+}
+
+// Lobes with ks 0 have no probability; rounding can still leave u.x between the sum of the
+// lobes' probabilities and the total (kd 0.1, ks 0.1, 0.2, 0: 0.75 against 0.7500000000000001):
+// such a u picks the last lobe that has a probability, never the empty one (a 0/0 there).
+TEST(Lobes, AZeroKsLobeIsNeverSampled) {
+  const std::string lobe = R"("distribution": "ggx", "alpha": 0.3, "masking": "smith_correlated",
+    "fresnel": {"type": "none"}, "ks": )";
+  const AnalyticBrdf f(parse_material(R"({"model": "cook_torrance", "kd": 0.1, "lobes": [{)" +
+                                          lobe + "0.1}, {" + lobe + "0.2}, {" + lobe + "0}]}",
+                                      "zero.json"));
+  const Vec3<double> wo(0.3, 0.1, 0.948683);
+  for (double ux : {0.75, std::nextafter(0.75, 1.0), 0.2, 0.5, 0.0}) {
+    const BrdfSample s = f.sample(wo, {ux, 0.37});
+    // a direction (below the horizon is an invalid sample, not an error), never NaN
+    EXPECT_TRUE(std::isfinite(s.wi.x) && std::isfinite(s.wi.y) && std::isfinite(s.wi.z)) << ux;
+    if (!s.valid) continue;
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(s.weight[c])) << ux;
+    EXPECT_DOUBLE_EQ(s.pdf, f.pdf(wo, s.wi));
   }
 }
 
