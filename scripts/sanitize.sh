@@ -11,6 +11,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-asan}
 [ $# -gt 0 ] && shift
+# Mesa's on-disk shader cache off: with shaders already cached (the Release suite that runs first
+# compiles the same ones) LeakSanitizer's exit check crashed in its tracer ("Tracer caught signal
+# 11 ... LeakSanitizer has encountered a fatal error") after every test of the GL test binaries
+# had passed: 7 of 8 runs of BrdfExplorer.RunsInTheExplorerTemplateAndFollowsTheSlider under
+# ctest, 0 of 4 with the cache off. The cache only saves compile time; the GL tests run slower
+# here without it.
+export MESA_SHADER_CACHE_DISABLE=true
 start=$SECONDS
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
   -DBRDFKIT_SANITIZE=address,undefined,float-cast-overflow -DBRDFKIT_BUILD_BENCH=OFF -DBRDFKIT_BUILD_NOTEBOOKS=OFF
