@@ -12,7 +12,7 @@ packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
   libceres-dev libeigen3-dev
-  libopenexr-dev libopenimageio-dev openimageio-tools
+  libopenexr-dev libpng-dev libopenimageio-dev openimageio-tools
   libgtest-dev libgmock-dev librapidcheck-dev libbenchmark-dev
   gnuplot-nox glslang-tools
   libegl-dev libopengl-dev libgl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri

@@ -1,30 +1,60 @@
 #include "brdfkit/tools/image_io.hpp"
 
-#include <OpenImageIO/imageio.h>
+#include <dlfcn.h>
+#include <png.h>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
+#include "image_reader_module.hpp"
 
 namespace brdfkit::tools {
 namespace {
 
-void write_image(const std::filesystem::path& file, const OIIO::ImageSpec& spec,
-                 OIIO::TypeDesc type, const void* data) {
-  core::write_atomically(file, [&](const std::filesystem::path& tmp) {
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) throw std::runtime_error("cannot write " + file.string() + ": " + OIIO::geterror());
-    if (!out->open(tmp.string(), spec) || !out->write_image(type, data) || !out->close())
-      throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
-  });
+// The OpenImageIO reader, loaded at the first image read (image_reader_module.cpp says why):
+// $BRDFKIT_IMAGE_READER, else the installed module beside the executable's bin/, else the one
+// in the build tree.
+detail::ReadImageFn image_reader() {
+  static const detail::ReadImageFn fn = [] {
+    std::vector<std::string> tried;
+    if (const char* e = std::getenv("BRDFKIT_IMAGE_READER"); e && *e) tried.emplace_back(e);
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) tried.push_back((exe.parent_path() / BRDFKIT_IMAGE_READER_FROM_BIN).string());
+    tried.emplace_back(BRDFKIT_IMAGE_READER_BUILD);
+    std::string errors;
+    for (const std::string& path : tried) {
+      if (!std::filesystem::exists(path, ec)) continue;
+      if (void* h = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL))
+        if (void* f = ::dlsym(h, detail::kReadImageSymbol))
+          return reinterpret_cast<detail::ReadImageFn>(f);
+      errors += std::string("; ") + ::dlerror();
+    }
+    throw std::runtime_error(
+        "cannot load brdfkit's image reader (tried " + tried.front() +
+        (tried.size() > 1 ? " and " + std::to_string(tried.size() - 1) + " more" : "") + ")" +
+        errors);
+  }();
+  return fn;
 }
 
 // OpenEXR 3.1 (Debian 12) allocates the size an attribute claims before reading it: a 703-byte EXR
@@ -77,16 +107,50 @@ void check_exr_attribute_sizes(const std::filesystem::path& file) {
 
 void write_exr(const std::filesystem::path& file, int width, int height,
                const std::vector<std::string>& channels, const std::vector<float>& pixels) {
-  OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = channels;
-  spec.attribute("Software", "brdfkit");
-  write_image(file, spec, OIIO::TypeDesc::FLOAT, pixels.data());
+  const std::size_t nc = channels.size();
+  if (width <= 0 || height <= 0 || nc == 0 ||
+      pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * nc)
+    throw std::invalid_argument("write_exr: " + std::to_string(pixels.size()) + " floats for " +
+                                std::to_string(width) + " x " + std::to_string(height) + " x " +
+                                std::to_string(nc));
+  core::write_atomically(file, [&](const std::filesystem::path& tmp) {
+    try {
+      Imf::Header header(width, height);  // ZIP compression, as OpenImageIO wrote them
+      header.insert("Software", Imf::StringAttribute("brdfkit"));
+      Imf::FrameBuffer fb;
+      const std::size_t xs = sizeof(float) * nc, ys = xs * static_cast<std::size_t>(width);
+      for (std::size_t c = 0; c < nc; ++c) {
+        header.channels().insert(channels[c], Imf::Channel(Imf::FLOAT));
+        // const_cast: OpenEXR's Slice takes char*, and an OutputFile only reads it
+        fb.insert(channels[c],
+                  Imf::Slice(Imf::FLOAT,
+                             const_cast<char*>(reinterpret_cast<const char*>(pixels.data() + c)),
+                             xs, ys));
+      }
+      Imf::OutputFile out(tmp.c_str(), header);
+      out.setFrameBuffer(fb);
+      out.writePixels(height);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot write " + file.string() + ": " + e.what());
+    }
+  });
 }
 
 void write_png(const std::filesystem::path& file, int width, int height,
                const std::vector<unsigned char>& rgb) {
-  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-  write_image(file, spec, OIIO::TypeDesc::UINT8, rgb.data());
+  if (width <= 0 || height <= 0 ||
+      rgb.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3)
+    throw std::invalid_argument("write_png: " + std::to_string(rgb.size()) + " bytes for " +
+                                std::to_string(width) + " x " + std::to_string(height) + " x 3");
+  core::write_atomically(file, [&](const std::filesystem::path& tmp) {
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = static_cast<png_uint_32>(width);
+    image.height = static_cast<png_uint_32>(height);
+    image.format = PNG_FORMAT_RGB;
+    if (!png_image_write_to_file(&image, tmp.c_str(), 0, rgb.data(), 0, nullptr))
+      throw std::runtime_error("cannot write " + file.string() + ": " + image.message);
+  });
 }
 
 unsigned char to_srgb8(float v) {
@@ -97,82 +161,16 @@ unsigned char to_srgb8(float v) {
 
 render::Image read_image(const std::filesystem::path& file) {
   check_exr_attribute_sizes(file);
-  auto in = OIIO::ImageInput::open(file.string());
-  if (!in) {
-    std::string err = OIIO::geterror();
-    if (!std::filesystem::exists(file)) err = "cannot open the file";
-    throw core::InputError(file.string(), "", err.empty() ? "cannot read the image" : err);
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-    throw core::InputError(file.string(), "", "empty image");
-  // from the header, before the pixels are allocated: a 64-byte header may claim 60000 x 60000
-  if (spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
-      spec.nchannels > kMaxImageChannels)
-    throw core::InputError(
-        file.string(), "header",
-        "the image is " + std::to_string(spec.width) + " x " + std::to_string(spec.height) +
-            " with " + std::to_string(spec.nchannels) + " channels; at most " +
-            std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide) + " with " +
-            std::to_string(kMaxImageChannels) + " channels is read");
-  // a volume (a DDS volume texture) has depth slices: read_image() wrote all of them, depth times
-  // past the end of a buffer sized for one
-  if (spec.depth != 1)
-    throw core::InputError(
-        file.string(), "header",
-        "a volume image of depth " + std::to_string(spec.depth) + ", expected a 2-d image");
-  // Only the formats an environment map comes in. OpenImageIO 2.4's DDS reader overflowed its
-  // buffer on a volume texture and loops for minutes on a 183-byte file the fuzzer made
-  // (tests/data/fuzz/image/hang.dds); plugins an environment never needs are not trusted.
-  static constexpr std::string_view kFormats[] = {"openexr", "hdr", "pnm", "png", "tiff", "jpeg"};
-  const std::string format = in->format_name();
-  if (std::find(std::begin(kFormats), std::end(kFormats), format) == std::end(kFormats))
-    throw core::InputError(file.string(), "header",
-                           "a " + format +
-                               " image; environment images are OpenEXR, Radiance HDR, PFM/PPM/PGM, "
-                               "PNG, TIFF or JPEG");
-  const int w = spec.width, h = spec.height, nc = spec.nchannels;
-  const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
-                    spec.format.basetype == OIIO::TypeDesc::UINT16;
+  if (!std::filesystem::exists(file))
+    throw core::InputError(file.string(), "", "cannot open the file");
+  detail::ImageReadResult r;
+  image_reader()(file.string().c_str(), &r);
+  if (!r.ok) throw core::InputError(file.string(), r.field, r.message);
   render::Image img;
-  img.width = w;
-  img.height = h;
+  img.width = r.width;
+  img.height = r.height;
   img.channels = 3;
-  // A band of rows at a time (about 64 MB of floats, whole rows of tiles), the image growing with
-  // the rows read: a header that claims more pixels than the file holds fails at the first band
-  // that is not there, instead of after allocating every pixel (a 22-byte PPM header that claims
-  // 16384 x 16384 made the whole 3.2 GB).
-  const int tile = std::max(1, spec.tile_height);
-  const int band = std::max(tile, (1 << 24) / (w * nc) / tile * tile);
-  std::vector<float> px;
-  for (int y0 = 0; y0 < h; y0 += band) {
-    const int y1 = std::min(h, y0 + band);
-    const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(y1 - y0);
-    px.resize(n * static_cast<std::size_t>(nc));
-    const bool ok = spec.tile_width > 0
-                        ? in->read_tiles(0, 0, spec.x, spec.x + w, spec.y + y0, spec.y + y1, spec.z,
-                                         spec.z + 1, 0, nc, OIIO::TypeDesc::FLOAT, px.data())
-                        : in->read_scanlines(0, 0, spec.y + y0, spec.y + y1, spec.z, 0, nc,
-                                             OIIO::TypeDesc::FLOAT, px.data());
-    if (!ok) throw core::InputError(file.string(), "", "cannot read the pixels: " + in->geterror());
-    const std::size_t first = img.data.size();
-    img.data.resize(first + 3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < 3; ++c) {
-        float v =
-            px[i * static_cast<std::size_t>(nc) + static_cast<std::size_t>(std::min(c, nc - 1))];
-        if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-        if (!std::isfinite(v) || v < 0)
-          throw core::InputError(
-              file.string(),
-              "pixel (" + std::to_string(i % static_cast<std::size_t>(w)) + ", " +
-                  std::to_string(static_cast<std::size_t>(y0) + i / static_cast<std::size_t>(w)) +
-                  ")",
-              "radiance must be finite and non-negative, found " + std::to_string(v));
-        img.data[first + i * 3 + static_cast<std::size_t>(c)] = v;
-      }
-  }
-  in->close();
+  img.data = std::move(r.rgb);
   return img;
 }
 
