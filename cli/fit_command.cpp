@@ -84,6 +84,7 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
                        const std::filesystem::path& prefix) {
   const double lum[3] = {0.2126, 0.7152, 0.0722};
   auto l = [&](const Rgb<double>& c) { return c.x * lum[0] + c.y * lum[1] + c.z * lum[2]; };
+  std::vector<tools::Figure> figures;  // drawn at the same time (tools::write_plots)
   if (slice) {
     tools::PlotSeries d{"", "image", "1:2:3", {}}, f = d, r = d;
     double peak = -300;  // log10 of the brightest data or fit value: 6 decades below it shown
@@ -112,17 +113,19 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
                              "set cbrange [" + std::to_string(peak - 6) + ":" +
                              std::to_string(peak) + "]\n";
     const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
-    tools::write_plot(
-        {{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
-         {"fit", xl, yl, grey, {f}, false},
-         {"log10(fit / data): red, fit too bright",
-          xl,
-          yl,
-          axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
-                 "set cblabel 'log10 (fit / data)'\n",
-          {r},
-          false}},
-        prefix.string() + "_slices.png", 1500, 520);
+    figures.push_back(
+        {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
+          {"fit", xl, yl, grey, {f}, false},
+          {"log10(fit / data): red, fit too bright",
+           xl,
+           yl,
+           axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
+                  "set cblabel 'log10 (fit / data)'\n",
+           {r},
+           false}},
+         prefix.string() + "_slices.png",
+         1500,
+         520});
   }
   tools::PlotSeries pts{"samples", "points pt 7 ps 0.3", "1:2", {}},
       id{"fit = data", "lines lw 2", "1:2", {}};
@@ -140,19 +143,23 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
     pts.rows.push_back({y, fv});
     hi = std::max({hi, y, fv});
   }
-  if (pts.rows.empty()) return;
-  const double lo = hi * 1e-6;  // six decades, as in the slices
-  id.rows = {{lo, lo}, {hi, hi}};
-  const std::string range = "[" + std::to_string(lo) + ":" + std::to_string(2 * hi) + "]";
-  tools::write_plot(
-      {{name + ": every " + std::to_string(step) + " of " + std::to_string(n) + " fitted samples",
-        "data: f cos theta_i (luminance)",
-        "fit: f cos theta_i (luminance)",
-        "set logscale xy\nset size ratio -1\nset format xy '%.0e'\nset xrange " + range +
-            "\nset yrange " + range + "\n",
-        {pts, id},
-        false}},
-      prefix.string() + "_scatter.png", 620, 600);
+  if (!pts.rows.empty()) {
+    const double lo = hi * 1e-6;  // six decades, as in the slices
+    id.rows = {{lo, lo}, {hi, hi}};
+    const std::string range = "[" + std::to_string(lo) + ":" + std::to_string(2 * hi) + "]";
+    figures.push_back({{{name + ": every " + std::to_string(step) + " of " + std::to_string(n) +
+                             " fitted samples",
+                         "data: f cos theta_i (luminance)",
+                         "fit: f cos theta_i (luminance)",
+                         "set logscale xy\nset size ratio -1\nset format xy '%.0e'\nset xrange " +
+                             range + "\nset yrange " + range + "\n",
+                         {pts, id},
+                         false}},
+                       prefix.string() + "_scatter.png",
+                       620,
+                       600});
+  }
+  tools::write_plots(figures);
 }
 
 // The fit's summary on stderr: the parameters with their sigmas, the metrics, the comparison

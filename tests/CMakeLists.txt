@@ -81,6 +81,7 @@ target_compile_definitions(glsl_tests PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALID
 # render: scenes, raster vs CPU reference, pruning, and the closed loop through the fitter
 brdfkit_test(render_tests
   SOURCES render/scene_test.cpp render/raster_test.cpp render/closed_loop_test.cpp render/spirv_test.cpp
+          render/tools_test.cpp
   LIBS brdfkit::render brdfkit::tools brdfkit::fit)
 
 # BRDFKIT_REQUIRE_GL=1 turns a missing GL context into a failure, and without it the same test

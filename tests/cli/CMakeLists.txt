@@ -10,6 +10,11 @@ function(cli_test name code regex)
   set_tests_properties(cli.${name} PROPERTIES LABELS quick)
 endfunction()
 
+# OpenImageIO (260 shared libraries, 0.55 s to load) is a module loaded only where an image is
+# read: the CLI does not link it
+add_test(NAME cli.links_no_openimageio COMMAND sh -c
+         "if ldd '${BK}' | grep OpenImageIO; then exit 1; fi; ldd '${BK}' | wc -l")
+set_tests_properties(cli.links_no_openimageio PROPERTIES LABELS quick)
 cli_test(check_passes 0 "all checks as expected" -- ${BK} check ${M}/gold_beckmann_smith.json --samples 20000)
 cli_test(check_many 0 "white_diffuse" -- ${BK} check ${M}/lambert_white.json ${M}/copper_v_cavity.json --samples 20000)
 cli_test(check_anisotropic_expected 0 "isotropy +FAIL \\(expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)

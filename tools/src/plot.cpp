@@ -1,12 +1,19 @@
 #include "brdfkit/tools/plot.hpp"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "brdfkit/core/io.hpp"
@@ -17,13 +24,6 @@ namespace {
 std::string gp_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
-// for the shell: 'it''s' is gnuplot's escape, the shell's is 'it'\''s'
-std::string sh_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
 }
 
@@ -69,33 +69,87 @@ std::string plot_script(const std::vector<PlotPanel>& panels, const std::filesys
 }
 
 bool have_gnuplot() {
-  return std::system("gnuplot --version > /dev/null 2>&1") == 0;
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  for (std::size_t b = 0; b <= dirs.size();) {
+    const std::size_t e = std::min(dirs.find(':', b), dirs.size());
+    const std::string dir = e > b ? dirs.substr(b, e - b) : ".";
+    if (::access((dir + "/gnuplot").c_str(), X_OK) == 0) return true;
+    b = e + 1;
+  }
+  return false;
 }
 
 void write_plot(const std::vector<PlotPanel>& panels, const std::filesystem::path& png, int width,
                 int height) {
-  core::write_atomically(png, [&](const std::filesystem::path& tmp) {
+  write_plots({{panels, png, width, height}});
+}
+
+void write_plots(const std::vector<Figure>& figures) {
+  // Every figure's temporary is made (write_atomically, nested) before the processes start, so
+  // each is committed, or discarded, like any other output of the run.
+  std::vector<std::filesystem::path> temps;
+  auto nest = [&](auto&& self, std::size_t k) -> void {
+    if (k < figures.size()) {
+      core::write_atomically(figures[k].png, [&](const std::filesystem::path& tmp) {
+        temps.push_back(tmp);
+        self(self, k + 1);
+      });
+      return;
+    }
     // gnuplot reads a script file ~8x faster than the same script on a pipe (1.1 s against
-    // 0.13 s for a 90 x 90 x 3 slice figure): the script goes to a temporary file
-    std::string script_path =
-        (std::filesystem::temp_directory_path() / "brdfkit-plot-XXXXXX.gp").string();
-    const int fd = ::mkstemps(script_path.data(), 3);
-    if (fd < 0)
-      throw std::runtime_error("cannot write " + png.string() +
-                               ": cannot create a temporary gnuplot script");
-    const std::string script = plot_script(panels, tmp, width, height);
-    FILE* f = ::fdopen(fd, "w");
-    const bool wrote = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
-    if (f) std::fclose(f);
-    // gnuplot says nothing on our stdout (a --json run prints the material there)
-    const int rc =
-        wrote ? std::system(("gnuplot " + sh_quote(script_path) + " > /dev/null 2>&1").c_str())
-              : -1;
-    ::unlink(script_path.c_str());
-    if (rc != 0)
-      throw std::runtime_error("cannot write " + png.string() + ": gnuplot failed (status " +
-                               std::to_string(rc) + "; is gnuplot installed?)");
-  });
+    // 0.13 s for a 90 x 90 x 3 slice figure): each script goes to a temporary file
+    struct Run {
+      std::string script;
+      pid_t pid = -1;
+    };
+    std::vector<Run> runs(figures.size());
+    std::string error;
+    for (std::size_t i = 0; i < figures.size() && error.empty(); ++i) {
+      const Figure& fig = figures[i];
+      runs[i].script = (std::filesystem::temp_directory_path() / "brdfkit-plot-XXXXXX.gp").string();
+      const int fd = ::mkstemps(runs[i].script.data(), 3);
+      if (fd < 0) {
+        runs[i].script.clear();
+        error = "cannot write " + fig.png.string() + ": cannot create a temporary gnuplot script";
+        break;
+      }
+      const std::string script = plot_script(fig.panels, temps[i], fig.width, fig.height);
+      FILE* f = ::fdopen(fd, "w");
+      const bool wrote = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
+      const bool closed = f ? std::fclose(f) == 0 : ::close(fd) == 0;
+      if (!wrote || !closed) {
+        error = "cannot write " + fig.png.string() + ": cannot write its gnuplot script";
+        break;
+      }
+      // gnuplot says nothing on our stdout (a --json run prints the material there)
+      posix_spawn_file_actions_t io;
+      posix_spawn_file_actions_init(&io);
+      posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
+      posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+      char* argv[] = {const_cast<char*>("gnuplot"), runs[i].script.data(), nullptr};
+      const int rc = ::posix_spawnp(&runs[i].pid, "gnuplot", &io, nullptr, argv, environ);
+      posix_spawn_file_actions_destroy(&io);
+      if (rc != 0) {
+        runs[i].pid = -1;
+        error = "cannot write " + fig.png.string() + ": cannot run gnuplot (" + std::strerror(rc) +
+                "; is gnuplot installed?)";
+      }
+    }
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].pid > 0) {
+        int status = 0;
+        while (::waitpid(runs[i].pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && error.empty())
+          error = "cannot write " + figures[i].png.string() + ": gnuplot failed (status " +
+                  std::to_string(status) + ")";
+      }
+      if (!runs[i].script.empty()) ::unlink(runs[i].script.c_str());
+    }
+    if (!error.empty()) throw std::runtime_error(error);
+  };
+  nest(nest, 0);
 }
 
 }  // namespace brdfkit::tools

@@ -33,7 +33,18 @@ std::string plot_script(const std::vector<PlotPanel>& panels, const std::filesys
 void write_plot(const std::vector<PlotPanel>& panels, const std::filesystem::path& png,
                 int width = 900, int height = 560);
 
-/// Whether a gnuplot executable runs here.
+/// One figure of write_plots().
+struct Figure {
+  std::vector<PlotPanel> panels;
+  std::filesystem::path png;
+  int width = 900, height = 560;
+};
+/// write_plot() for each figure, their gnuplot processes running at the same time (a figure
+/// takes gnuplot 0.25 s; a fit writes two). All are written or, on any failure, none (the
+/// first failure is thrown once every process has ended).
+void write_plots(const std::vector<Figure>& figures);
+
+/// Whether an executable named gnuplot is on the PATH (looked up, not run).
 bool have_gnuplot();
 
 }  // namespace brdfkit::tools
