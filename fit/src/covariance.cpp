@@ -1,12 +1,10 @@
 #include <algorithm>
 #include <cmath>
-#include <cstddef>
 #include <memory>
 #include <vector>
 
 #include <Eigen/Dense>
 
-#include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/residual.hpp"
 
@@ -22,16 +20,16 @@ namespace brdfkit::fit {
 // residuals toward the data by their leverage. On 60 re-measurements of an ASTM-like grid
 // CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
 // A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian), on
-// every core. The Jacobian is evaluated once: the pass for A keeps each sample's J_i and r_i
-// (3 x (nf + 1) doubles, 0.3 GB for a full MERL table with one lobe) for the pass for B, which
-// evaluates them again only where keeping them would take more than kMaxKeptBytes.
+// every core. The Jacobian is evaluated twice, once for A and once for B: keeping each sample's
+// J_i and r_i from the first pass for the second (0.3 GB for a MERL table) was slower, 0.51-0.60 s
+// against 0.44-0.47 s on gold (bench_fit_cli's table), because fresh memory is expensive on the
+// VM measured here (first touch of 300 MB: 0.13-0.95 s, by the page faults).
 nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
                               const std::vector<double>& x, const FitOptions& o) {
   // at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
   using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSlots, 1>;
   using Rows = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSlots>;
-  constexpr std::size_t kMaxKeptBytes = std::size_t{2} << 30;
   const std::vector<bool> free = free_parameters(structure);
   const int slots = slot_count(structure);
   std::vector<int> fi;
@@ -41,71 +39,47 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   const std::size_t nblocks = (all.size() + bs - 1) / bs;
   const int parts = resolved_threads(o);
-  // per sample: J_i (3 x nf, column-major) then r_i
-  const std::size_t per = 3 * static_cast<std::size_t>(nf + 1);
-  std::unique_ptr<double[]> kept;
-  if (all.size() * per * sizeof(double) <= kMaxKeptBytes) {
-    kept.reset(new double[all.size() * per]);  // uninitialised: pass A writes every entry
-    core::advise_huge_pages(kept.get(), all.size() * per * sizeof(double));
-  }
-  // fn(J_i as 3 x nf, r_i, sum) for every sample, over `parts` threads (a block at least per
-  // thread); evaluated: J_i and r_i from the cost (and kept), else from `kept`
-  auto accumulate = [&](bool evaluate, auto&& fn) {
+  // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
+  auto accumulate = [&](auto&& fn) {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
     core::parallel_ranges(
         nblocks, parts,
         [&](std::size_t b0, std::size_t b1, int p) {
-          std::vector<double> r, jac;
-          if (evaluate) {
-            r.resize(3 * bs);
-            jac.resize(3 * bs * static_cast<std::size_t>(slots));
-          }
+          std::vector<double> r(3 * bs), jac(3 * bs * static_cast<std::size_t>(slots));
           const double* params[] = {x.data()};
           double* jacs[] = {jac.data()};
           Rows ji(3, nf);
           Eigen::Vector3d ri;
           for (std::size_t blk = b0; blk < b1; ++blk) {
             const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
-            if (evaluate) {
-              std::unique_ptr<ceres::CostFunction> cf(
-                  make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
-              cf->Evaluate(params, r.data(), jacs);
-            }
+            std::unique_ptr<ceres::CostFunction> cf(
+                make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
+            cf->Evaluate(params, r.data(), jacs);
             for (std::size_t smp = 0; smp < n; ++smp) {
-              double* k = kept ? kept.get() + (b + smp) * per : nullptr;
-              if (evaluate) {
-                for (int c = 0; c < 3; ++c) {
-                  const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
-                  ri[c] = r[row];
-                  for (Eigen::Index u = 0; u < nf; ++u)
-                    ji(c, u) = jac[row * static_cast<std::size_t>(slots) +
-                                   static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
-                }
-                if (k) {
-                  std::copy(ji.data(), ji.data() + 3 * nf, k);
-                  std::copy(ri.data(), ri.data() + 3, k + 3 * nf);
-                }
-              } else {
-                ji = Eigen::Map<const Rows>(k, 3, nf);
-                ri = Eigen::Map<const Eigen::Vector3d>(k + 3 * nf);
+              for (int c = 0; c < 3; ++c) {
+                const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
+                ri[c] = r[row];
+                for (Eigen::Index u = 0; u < nf; ++u)
+                  ji(c, u) = jac[row * static_cast<std::size_t>(slots) +
+                                 static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
               }
               fn(ji, ri, part[static_cast<std::size_t>(p)]);
             }
           }
         },
-        1);
+        1);  // every block its own part if need be: a MERL table has ~900 blocks
     Mat sum = Mat::Zero(nf, nf);
     for (const Mat& m : part) sum += m;
     return sum;
   };
   const Mat a = accumulate(
-      true, [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+      [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
   const Eigen::FullPivLU<Mat> lu(a);
   if (!lu.isInvertible())
     return {{"error",
              "J^T J is singular at the optimum: some parameter is not determined by the data"}};
   const Mat ainv = lu.inverse();
-  const Mat b = accumulate(!kept, [&](const auto& ji, const auto& ri, Mat& acc) {
+  const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
     const Rows ja = ji * ainv;
     const Eigen::Matrix3d h = ja * ji.transpose();
     const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
