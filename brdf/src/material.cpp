@@ -235,13 +235,6 @@ std::vector<MaterialParams<double>> lobes_of(const Material& m) {
   return out;
 }
 
-void require_one_lobe(const Material& m, const std::string& what) {
-  if (m.lobes.empty()) return;
-  throw core::InputError(m.name, "lobes",
-                         what + " supports one specular lobe; this material has " +
-                             std::to_string(m.lobes.size() + 1));
-}
-
 Material material_from_json(const nlohmann::json& j, const std::string& source) {
   Reader r(j, source, "");
   Material m;

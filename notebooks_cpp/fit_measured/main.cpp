@@ -186,7 +186,19 @@ void published_section(notebook::Report& rep) {
     if (e.path().extension() == ".h5") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   std::vector<std::vector<std::string>> rows;
-  int ngan_n = 0, ngan_won = 0, low_n = 0, low_won = 0, two_n = 0, two_won = 0;
+  // comparisons of brdfkit's metric with a published fit's: counted, and named where lost
+  struct Tally {
+    int n = 0, won = 0;
+    void add(std::vector<std::string>& lost, const std::string& material, const char* metric,
+             double ours, double theirs, const char* whose) {
+      ++n;
+      if (ours <= theirs)
+        ++won;
+      else
+        lost.push_back(material + " (" + metric + " " + num(ours / theirs, 3) + "x " + whose + ")");
+    }
+  };
+  Tally ngan_t, low_t, two_t;
   std::vector<std::string> lost, two_lost;
   std::vector<double> ct2_gain, ggx2_gain;  // two-lobe log metric / one-lobe
   struct Kept {
@@ -243,38 +255,12 @@ void published_section(notebook::Report& rep) {
     row.push_back(ml ? num(ml->cube_root, 4) : "-");
     row.push_back(num(ct_log.metrics.log_ratio_rms, 3) + " (" + ct_log.quality + ")");
     // the two-lobe fits against both published fits, each on the metric its loss minimises
-    if (mn) {
-      ++two_n;
-      if (ct2_l2.metrics.ngan_l2 <= mn->ngan_l2)
-        ++two_won;
-      else
-        two_lost.push_back(n + " (ngan-l2 " + num(ct2_l2.metrics.ngan_l2 / mn->ngan_l2, 3) +
-                           "x Ngan's)");
-    }
-    if (ml) {
-      ++two_n;
-      if (ct2_log.metrics.log <= ml->log)
-        ++two_won;
-      else
-        two_lost.push_back(n + " (log " + num(ct2_log.metrics.log / ml->log, 3) + "x Loew's)");
-    }
+    if (mn) two_t.add(two_lost, n, "ngan-l2", ct2_l2.metrics.ngan_l2, mn->ngan_l2, "Ngan's");
+    if (ml) two_t.add(two_lost, n, "log", ct2_log.metrics.log, ml->log, "Loew's");
     ct2_gain.push_back(ct2_log.metrics.log / ct_log.metrics.log);
     ggx2_gain.push_back(ggx2_log.metrics.log / ggx_log.metrics.log);
-    if (mn) {
-      ++ngan_n;
-      if (ct_l2.metrics.ngan_l2 <= mn->ngan_l2)
-        ++ngan_won;
-      else
-        lost.push_back(n + " (ngan-l2 " + num(ct_l2.metrics.ngan_l2 / mn->ngan_l2, 3) +
-                       "x Ngan's)");
-    }
-    if (ml) {
-      ++low_n;
-      if (ct_log.metrics.log <= ml->log)
-        ++low_won;
-      else
-        lost.push_back(n + " (log " + num(ct_log.metrics.log / ml->log, 3) + "x Loew's)");
-    }
+    if (mn) ngan_t.add(lost, n, "ngan-l2", ct_l2.metrics.ngan_l2, mn->ngan_l2, "Ngan's");
+    if (ml) low_t.add(lost, n, "log", ct_log.metrics.log, ml->log, "Loew's");
     std::printf("%s: brdfkit CT ngan-l2 %.4g (Ngan %s), log %.4g (Loew %s)\n", n.c_str(),
                 ct_l2.metrics.ngan_l2, mn ? num(mn->ngan_l2, 4).c_str() : "-", ct_log.metrics.log,
                 ml ? num(ml->log, 4).c_str() : "-");
@@ -292,8 +278,8 @@ void published_section(notebook::Report& rep) {
             rows);
   rep.md() << "On its own metric, brdfkit's one-lobe Cook-Torrance is at least as good as Ngan's "
               "published fit on "
-           << ngan_won << " of " << ngan_n << " materials (ngan-l2) and as Loew's on " << low_won
-           << " of " << low_n << " (log).";
+           << ngan_t.won << " of " << ngan_t.n << " materials (ngan-l2) and as Loew's on "
+           << low_t.won << " of " << low_t.n << " (log).";
   if (lost.empty())
     rep.md() << "\n\n";
   else {
@@ -308,7 +294,7 @@ void published_section(notebook::Report& rep) {
   rep.md() << "Two lobes (the template's lobe twice, as `brdfkit fit --lobes 2`): on the metric "
               "its loss minimises, brdfkit's two-lobe Cook-Torrance is at least as good as the "
               "published fit in "
-           << two_won << " of " << two_n << " comparisons (Ngan's on ngan-l2, Loew's on log)";
+           << two_t.won << " of " << two_t.n << " comparisons (Ngan's on ngan-l2, Loew's on log)";
   if (two_lost.empty())
     rep.md() << ".";
   else {

@@ -158,10 +158,8 @@ TEST(Lobes, BadInputNamesTheLobeAndTheKey) {
       std::string::npos);
 }
 
-TEST(Lobes, RefusedByWhatTakesOneLobe) {
+TEST(Lobes, AFurtherLobeWithADiffuseTermOrABadAlphaIsRefused) {
   const Material m = parse_material(kTwo, "two.json");
-  EXPECT_THROW(require_one_lobe(m, "x"), core::InputError);
-  EXPECT_NO_THROW(require_one_lobe(one(kLobe1, "0"), "x"));
   Material bad = m;
   bad.lobes[0].kd = Rgb<double>(0.1);  // a second diffuse term
   EXPECT_THROW(AnalyticBrdf{bad}, std::invalid_argument);

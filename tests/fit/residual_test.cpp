@@ -180,6 +180,7 @@ TEST(BlockResidual, TwoLobesMatchTheSumOfTheLobesAndNumericDifferentiation) {
       std::vector<double> diag(static_cast<std::size_t>(n), 0);
       for (int u = 0; u < n; ++u)
         for (std::size_t i = 0; i < r.size(); ++i) diag[u] += jd[i * n + u] * jd[i * n + u];
+      int coupling_seen = 0;
       for (int u = 0; u < n; ++u) {
         double gd = 0, gc = 0;
         for (std::size_t i = 0; i < r.size(); ++i) gd += jd[i * n + u] * r[i];
@@ -189,10 +190,15 @@ TEST(BlockResidual, TwoLobesMatchTheSumOfTheLobesAndNumericDifferentiation) {
           double ad = 0, ac = 0;
           for (std::size_t i = 0; i < r.size(); ++i) ad += jd[i * n + u] * jd[i * n + v];
           for (int i = 0; i <= n; ++i) ac += jc[i * n + u] * jc[i * n + v];
-          EXPECT_NEAR(ac, ad, 1e-9 * std::sqrt(diag[u] * diag[v]) + 1e-300)
-              << parameter_name(u) << ", " << parameter_name(v);
+          const double tol = 1e-9 * std::sqrt(diag[u] * diag[v]) + 1e-300;
+          EXPECT_NEAR(ac, ad, tol) << parameter_name(u) << ", " << parameter_name(v);
+          // the mutant: a compressed form that lost the coupling of the two lobes (J^T J's
+          // entries between a slot of lobe 1 and one of lobe 2 zero)
+          if ((u < kParams) != (v < kParams) && std::abs(ad) > tol) ++coupling_seen;
         }
       }
+      // the tolerance sees the coupling: many cross-lobe entries are far above it
+      EXPECT_GT(coupling_seen, 20) << js;
     }
 }
 

@@ -21,6 +21,31 @@ namespace {
 using namespace brdfkit;
 using namespace brdfkit::fit;
 
+// Every free parameter of every lobe fitted within k sigma of the truth, and determined by the
+// data (sigma < 5% of max(1, |truth|)); k: the two-sided 1% level, Sidak-corrected over `fits`
+// fits x the free parameters (the calling TEST's family of comparisons).
+void expect_within_sigma(const Material& truth, const FitResult& r, int fits,
+                         const std::string& what) {
+  const Structure lobes = lobes_of(truth);
+  ASSERT_EQ(lobes_of(r.material).size(), lobes.size());
+  const std::vector<double> want = pack(lobes), got = pack(lobes_of(r.material));
+  const std::vector<bool> free = free_parameters(lobes);
+  const int comparisons = fits * static_cast<int>(std::count(free.begin(), free.end(), true));
+  const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
+  double max_z = 0;
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    if (!free[k]) continue;
+    const std::string name = parameter_name(static_cast<int>(k));
+    ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
+    const double s = r.sigma[name].get<double>();
+    max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
+    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << what << ": " << name;
+    EXPECT_NEAR(got[k], want[k], z * s) << what << ": " << name << " sigma " << s << ", k " << z;
+  }
+  std::printf("%s: largest |fitted - true| / sigma %.2f (k = %.2f, %d comparisons)\n", what.c_str(),
+              max_z, z, comparisons);
+}
+
 // fits: how many round trips the calling TEST makes (its family of comparisons); missing: the
 // fraction of the grid's samples dropped at random; perturb_fresnel: the template's Fresnel
 // parameters start 25% off as well
@@ -45,24 +70,7 @@ void round_trip(const std::string& json, const std::string& grid, std::uint64_t 
   FitOptions o;
   o.loss = Loss::log;
   const FitResult r = fit::fit(data, templ, o);
-  const std::vector<double> want = pack(truth.params), got = pack(r.material.params);
-  const std::vector<bool> free = free_parameters(truth.params);
-  const int comparisons = fits * static_cast<int>(std::count(free.begin(), free.end(), true));
-  const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
-  double max_z = 0;
-  for (std::size_t k = 0; k < want.size(); ++k) {
-    if (!free[k]) continue;
-    const std::string name = parameter_names()[k];
-    ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
-    const double s = r.sigma[name].get<double>();
-    max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
-    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k])))
-        << json << " " << name;  // determined by the data
-    EXPECT_NEAR(got[k], want[k], z * s)
-        << json << " on " << grid << ": " << name << " sigma " << s << ", k " << z;
-  }
-  std::printf("%s on %s: largest |fitted - true| / sigma %.2f (k = %.2f)\n", json.c_str(),
-              grid.c_str(), max_z, z);
+  expect_within_sigma(truth, r, fits, json + " on " + grid);
   EXPECT_EQ(r.quality, "good") << r.metrics.rel_rmse;
   montecarlo::CheckOptions co;
   co.samples = 1 << 14;
@@ -209,23 +217,7 @@ void two_lobe_round_trip(const std::string& json, std::uint64_t seed, bool swap_
   }
   const FitResult r = fit::fit(data, templ, FitOptions{});
   ASSERT_EQ(r.material.lobes.size(), 1u);
-  const Structure lobes = lobes_of(truth);
-  const std::vector<double> want = pack(lobes), got = pack(lobes_of(r.material));
-  const std::vector<bool> free = free_parameters(lobes);
-  const int comparisons = fits * static_cast<int>(std::count(free.begin(), free.end(), true));
-  const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
-  double max_z = 0;
-  for (std::size_t k = 0; k < want.size(); ++k) {
-    if (!free[k]) continue;
-    const std::string name = parameter_name(static_cast<int>(k));
-    ASSERT_TRUE(r.sigma.contains(name)) << name << " " << r.sigma.dump();
-    const double s = r.sigma[name].get<double>();
-    max_z = std::max(max_z, std::abs(got[k] - want[k]) / s);
-    EXPECT_LT(s, 0.05 * std::max(1.0, std::abs(want[k]))) << name;
-    EXPECT_NEAR(got[k], want[k], z * s) << json << ": " << name << " sigma " << s << ", k " << z;
-  }
-  std::printf("two lobes: largest |fitted - true| / sigma %.2f (k = %.2f, %d comparisons)\n", max_z,
-              z, comparisons);
+  expect_within_sigma(truth, r, fits, "two lobes: " + json);
   EXPECT_EQ(r.quality, "good");
   EXPECT_TRUE(r.at_bound.empty());
 }

@@ -52,10 +52,6 @@ inline Rgb<double> eval_material(const Material& m, const Vec3<double>& wi,
   return f;
 }
 
-/// Throws core::InputError (file: the material's name, key "lobes") when m has more than one
-/// specular lobe: for the parts of brdfkit that do not take several yet (`what` names it).
-void require_one_lobe(const Material& m, const std::string& what);
-
 /// Parses material JSON. `source` names the file in errors. Throws core::InputError naming the key.
 Material material_from_json(const nlohmann::json& j, const std::string& source);
 Material parse_material(std::string_view text, const std::string& source);
