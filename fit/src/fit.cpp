@@ -496,48 +496,67 @@ double log_ratio_floor(const measured::Table& sel) {
   return std::max(0.01 * median, 1e-300);
 }
 
-Metrics evaluate_with_floor(const measured::Table& sel, const Material& p, double lift) {
+// The metrics of each material on the selected samples, in one pass: the data's transforms are
+// computed once for all of them (a fit's metrics and its Lambert baseline's: 0.52 s on a MERL
+// table as two passes).
+std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
+                                         const std::vector<const Material*>& ms, double lift) {
   constexpr Loss kLosses[3] = {Loss::ngan_l2, Loss::log, Loss::cube_root};
-  Metrics m;
-  m.samples = sel.samples.size();
+  const std::size_t nm = ms.size();
   const int parts = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  // per part: the three losses, the relative RMSE's numerator and denominator, the weighted sum
-  // of squared log ratios and the weights
-  std::vector<std::array<double, 7>> partial(static_cast<std::size_t>(parts),
+  // per part and material: the three losses, the relative RMSE's numerator and denominator, the
+  // weighted sum of squared log ratios and the weights
+  std::vector<std::array<double, 7>> partial(static_cast<std::size_t>(parts) * nm,
                                              {0, 0, 0, 0, 0, 0, 0});
   core::parallel_ranges(
       sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
-        auto& acc = partial[static_cast<std::size_t>(part)];
         for (std::size_t j = begin; j < end; ++j) {
           const auto& s = sel.samples[j];
-          const Rgb<double> f = eval_material(p, s.wi, s.wo), y = sel.f(j);
-          for (int c = 0; c < 3; ++c) {
-            const double a = f[c] * s.wi.z, b = y[c] * s.wi.z;
-            for (int l = 0; l < 3; ++l) {
-              const LossTransform t{kLosses[l]};
-              acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - t(b));
+          const Rgb<double> y = sel.f(j);
+          double tb[3][3];  // [loss][channel] of the data
+          for (int c = 0; c < 3; ++c)
+            for (int l = 0; l < 3; ++l) tb[l][c] = LossTransform{kLosses[l]}(y[c] * s.wi.z);
+          const double yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2], b = yl * s.wi.z;
+          const double log_y = std::log(std::max(0.0, yl) + lift);
+          for (std::size_t k = 0; k < nm; ++k) {
+            auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
+            const Rgb<double> f = eval_material(*ms[k], s.wi, s.wo);
+            for (int c = 0; c < 3; ++c) {
+              const double a = f[c] * s.wi.z;
+              for (int l = 0; l < 3; ++l) {
+                const LossTransform t{kLosses[l]};
+                acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - tb[l][c]);
+              }
             }
+            const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2], a = fl * s.wi.z;
+            acc[3] += s.weight * (a - b) * (a - b);
+            acc[4] += s.weight * b * b;
+            const double d = std::log(fl + lift) - log_y;
+            acc[5] += s.weight * d * d;
+            acc[6] += s.weight;
           }
-          const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2],
-                       yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2];
-          const double a = fl * s.wi.z, b = yl * s.wi.z;
-          acc[3] += s.weight * (a - b) * (a - b);
-          acc[4] += s.weight * b * b;
-          const double d = std::log((fl + lift) / (std::max(0.0, yl) + lift));
-          acc[5] += s.weight * d * d;
-          acc[6] += s.weight;
         }
       });
-  std::array<double, 7> e{};
-  for (const auto& acc : partial)
-    for (std::size_t k = 0; k < e.size(); ++k) e[k] += acc[k];
-  m.ngan_l2 = std::sqrt(e[0] / 3);
-  m.log = std::sqrt(e[1] / 3);
-  m.cube_root = std::sqrt(e[2] / 3);
-  m.rel_rmse = e[4] > 0 ? std::sqrt(e[3] / e[4]) : 0;
-  m.log_ratio_floor = lift;
-  m.log_ratio_rms = e[6] > 0 ? std::sqrt(e[5] / e[6]) : 0;
-  return m;
+  std::vector<Metrics> out(nm);
+  for (std::size_t k = 0; k < nm; ++k) {
+    std::array<double, 7> e{};
+    for (int part = 0; part < parts; ++part)
+      for (std::size_t q = 0; q < e.size(); ++q)
+        e[q] += partial[static_cast<std::size_t>(part) * nm + k][q];
+    Metrics& m = out[k];
+    m.samples = sel.samples.size();
+    m.ngan_l2 = std::sqrt(e[0] / 3);
+    m.log = std::sqrt(e[1] / 3);
+    m.cube_root = std::sqrt(e[2] / 3);
+    m.rel_rmse = e[4] > 0 ? std::sqrt(e[3] / e[4]) : 0;
+    m.log_ratio_floor = lift;
+    m.log_ratio_rms = e[6] > 0 ? std::sqrt(e[5] / e[6]) : 0;
+  }
+  return out;
+}
+
+Metrics evaluate_with_floor(const measured::Table& sel, const Material& p, double lift) {
+  return evaluate_with_floor(sel, std::vector<const Material*>{&p}, lift).front();
 }
 
 }  // namespace
@@ -734,24 +753,30 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   res.sigma = sigma;
   res.at_bound = find_at_bound(structure, pr.x, o);
   res.material = unpack_material(templ, pr.x);
+  // the Lambert-only baseline, fitted on the first-pass samples, judged on all with the fit
+  Material lambert_fit;
+  if (!lambert) {
+    lambert_fit.params.model = Model::lambert;
+    const Structure ls{lambert_fit.params};
+    std::vector<double> lx = pack(ls);
+    linear_albedos(first, {}, lx);
+    const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
+    lambert_fit = unpack_material(lambert_fit, lp.x);
+  }
   const double floor = log_ratio_floor(sel);
-  res.metrics = evaluate_with_floor(sel, res.material, floor);
-  say("metrics");
+  const std::vector<Metrics> metrics =
+      lambert ? evaluate_with_floor(sel, {&res.material}, floor)
+              : evaluate_with_floor(sel, {&res.material, &lambert_fit}, floor);
+  res.metrics = metrics[0];
+  say(lambert ? "metrics" : "metrics, and the Lambert baseline's");
   // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on
   // rel_rmse, which a few peak samples carry: cayman's fit has rel_rmse 0.02 with its diffuse
   // 5-1000x the data off the specular peak
   res.quality = res.metrics.log_ratio_rms < FitResult::kGoodBelow   ? "good"
                 : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
                                                                     : "poor";
-  if (!lambert) {  // the Lambert-only baseline, on the first-pass samples, judged on all
-    Material lm;
-    lm.params.model = Model::lambert;
-    const Structure ls{lm.params};
-    std::vector<double> lx = pack(ls);
-    linear_albedos(first, {}, lx);
-    const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
-    res.lambert = evaluate_with_floor(sel, unpack_material(lm, lp.x), floor);
-    say("Lambert baseline");
+  if (!lambert) {
+    res.lambert = metrics[1];
     auto pick = [&](const Metrics& m) {
       return o.loss == Loss::ngan_l2 ? m.ngan_l2 : o.loss == Loss::log ? m.log : m.cube_root;
     };
