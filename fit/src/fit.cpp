@@ -121,6 +121,7 @@ struct Solved {
   int iterations = 0;  ///< over every round
   std::string termination;
   ceres::Solver::Summary last;  ///< the last round's
+  std::vector<int> hold;        ///< the parameters held on a bound at the end (sorted)
 };
 
 // Ends a solve when a free parameter that was inside its range at the start sits on a bound
@@ -167,13 +168,16 @@ class BoundReached : public ceres::IterationCallback {
 // a round converges, the gradient decides: a held parameter that it pulls inward (the loss falls
 // moving it into the range) is released and the solve goes on; if none is, the point satisfies the
 // bounds' optimality conditions and the solve ends (at most kRounds rounds).
+// hold0: the parameters to hold from the start, instead of asking the gradient at x0 (the
+// polish passes the best start's final set: its first round then saves a gradient on all the
+// samples, 0.15 s on a MERL table, and the last round's check on all of them stands).
 Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
                      const std::vector<double>& x0, const FitOptions& o, int max_iterations,
-                     double tolerance) {
+                     double tolerance, const std::vector<int>* hold0 = nullptr) {
   constexpr int kRounds = 8;
   Solved r;
   r.x = x0;
-  std::vector<int> hold = outward_at_bound(s, data, r.x, o);
+  std::vector<int> hold = hold0 ? *hold0 : outward_at_bound(s, data, r.x, o);
   for (int round = 0; round < kRounds && r.iterations < max_iterations; ++round) {
     Problem pr = build(s, data, r.x, o, hold);
     ceres::Solver::Options so =
@@ -204,6 +208,7 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
     if (next == hold) break;
     hold = std::move(next);
   }
+  r.hold = hold;
   return r;
 }
 
@@ -608,11 +613,16 @@ bool same_form(const MaterialParams<double>& a, const MaterialParams<double>& b)
          a.fresnel_rgb == b.fresnel_rgb && a.isotropic() == b.isotropic();
 }
 
-// Interchangeable lobes (same_form) in the order of their alpha_x, in x.
-void order_lobes(const Structure& s, std::vector<double>& x) {
+// Interchangeable lobes (same_form) in the order of their alpha_x, in x, and in the slot
+// indices `hold` (sorted) when given.
+void order_lobes(const Structure& s, std::vector<double>& x, std::vector<int>* hold = nullptr) {
   if (s.size() != 2 || !same_form(s[0], s[1])) return;
   if (x[kParams + kLogAlphaX] >= x[kLogAlphaX]) return;
   for (int k = kKs; k < kParams; ++k) std::swap(x[k], x[kParams + k]);
+  if (!hold) return;
+  for (int& i : *hold)
+    if (i % kParams >= kKs) i = i < kParams ? i + kParams : i - kParams;
+  std::sort(hold->begin(), hold->end());
 }
 
 }  // namespace
@@ -718,25 +728,30 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
     if (far) chosen.push_back(k);
   }
   FitResult res;
+  std::vector<std::vector<int>> start_hold;  // per start: the parameters it held on a bound
   for (std::size_t k : chosen) {
     Solved st =
         solve_bounded(structure, first_data, grid[k].x, o, o.max_iterations, kStartTolerance);
-    order_lobes(structure, st.x);
+    order_lobes(structure, st.x, &st.hold);
     res.starts.push_back({grid[k].alphas[0], st.cost, st.x, st.iterations, grid[k].alphas});
+    start_hold.push_back(st.hold);
     std::string alphas;
     for (double a : grid[k].alphas) alphas += (alphas.empty() ? "" : ", ") + std::to_string(a);
     say("start alpha " + alphas + ": cost " + std::to_string(st.cost) + " after " +
         std::to_string(st.iterations) + " iterations");
   }
-  const StartResult& best =
-      *std::min_element(res.starts.begin(), res.starts.end(),
-                        [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; });
+  const std::size_t best_k = static_cast<std::size_t>(
+      std::min_element(res.starts.begin(), res.starts.end(),
+                       [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; }) -
+      res.starts.begin());
+  const StartResult& best = res.starts[best_k];
   // 3. polish on every selected sample
   const std::vector<Prepared> all =
       first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
-  Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance);
+  Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance,
+                            &start_hold[best_k]);
   order_lobes(structure, pr.x);
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
   res.iterations = pr.iterations;
