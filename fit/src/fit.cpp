@@ -157,6 +157,51 @@ class BoundReached : public ceres::IterationCallback {
   bool watch_[kMaxSlots];
 };
 
+// Ends a solve that converges linearly along one direction, with the point that the geometric
+// series of its steps leads to. Where the model is far from the data (two lobes of one form on
+// a material whose lobes differ), the Gauss-Newton normal matrix overestimates the curvature
+// along one direction: every step is the same fraction of the way (the lacquer's polish: each
+// step 0.64 of the one before, the actual decrease 1.64 of the model's, 11 iterations of 0.31 s
+// on a MERL table). Three successful steps in one direction (cosine > 0.99) that shrink by a
+// steady ratio q (within 5%, 0.2 < q < 0.9) end the solve, with the limit of the series, the
+// last point + q / (1 - q) times the last step; solve_bounded takes it if its cost is lower.
+class LinearConvergence : public ceres::IterationCallback {
+ public:
+  LinearConvergence(const double* x, int n) : x_(x), n_(n) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration > 0 && !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    path_.emplace_back(x_, x_ + n_);
+    const std::size_t k = path_.size();
+    if (k < 4) return ceres::SOLVER_CONTINUE;
+    double q[2], c[2];
+    for (int j = 0; j < 2; ++j) {  // steps k-3 -> k-2 (a), k-2 -> k-1 (b); then one later
+      const std::vector<double>&x0 = path_[k - 4 + j], &x1 = path_[k - 3 + j],
+            &x2 = path_[k - 2 + j];
+      double aa = 0, bb = 0, ab = 0;
+      for (int i = 0; i < n_; ++i) {
+        const double a = x1[i] - x0[i], b = x2[i] - x1[i];
+        aa += a * a, bb += b * b, ab += a * b;
+      }
+      if (!(aa > 0 && bb > 0)) return ceres::SOLVER_CONTINUE;
+      q[j] = std::sqrt(bb / aa);
+      c[j] = ab / std::sqrt(aa * bb);
+    }
+    if (!(c[0] > 0.99 && c[1] > 0.99 && q[1] > 0.2 && q[1] < 0.9 &&
+          std::abs(q[1] - q[0]) < 0.05 * q[1]))
+      return ceres::SOLVER_CONTINUE;
+    const std::vector<double>&x1 = path_[k - 2], &x2 = path_[k - 1];
+    limit.resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) limit[i] = x2[i] + q[1] / (1 - q[1]) * (x2[i] - x1[i]);
+    return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+  }
+  std::vector<double> limit;  ///< set when it ended the solve
+
+ private:
+  const double* x_;
+  int n_;
+  std::vector<std::vector<double>> path_;  // the point after each successful step
+};
+
 // Levenberg-Marquardt with an active set of bounds. Ceres projects a step that crosses a bound
 // onto it, but its model still predicts the decrease of the unprojected step: with kd_b pinned
 // at 0, every step of a MERL polish gained ~1% of the predicted decrease, the trust region
@@ -171,25 +216,46 @@ class BoundReached : public ceres::IterationCallback {
 // hold0: the parameters to hold from the start, instead of asking the gradient at x0 (the
 // polish passes the best start's final set: its first round then saves a gradient on all the
 // samples, 0.15 s on a MERL table, and the last round's check on all of them stands).
+// A round that LinearConvergence ends goes on from the limit of its steps where that costs less,
+// else from its last point (at most kLeaps times per solve).
 Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
                      const std::vector<double>& x0, const FitOptions& o, int max_iterations,
                      double tolerance, const std::vector<int>* hold0 = nullptr) {
-  constexpr int kRounds = 8;
+  constexpr int kRounds = 8, kLeaps = 3;
   Solved r;
   r.x = x0;
   std::vector<int> hold = hold0 ? *hold0 : outward_at_bound(s, data, r.x, o);
-  for (int round = 0; round < kRounds && r.iterations < max_iterations; ++round) {
+  int leaps = 0;
+  for (int round = 0; round < kRounds + kLeaps && r.iterations < max_iterations; ++round) {
     Problem pr = build(s, data, r.x, o, hold);
     ceres::Solver::Options so =
         solver_options(resolved_threads(o), max_iterations - r.iterations, tolerance);
     BoundReached bound(s, pr.x.data(), hold);
     so.callbacks.push_back(&bound);
+    LinearConvergence linear(pr.x.data(), slot_count(s));
+    if (leaps < kLeaps) so.callbacks.push_back(&linear);
     so.update_state_every_iteration = true;
     ceres::Solve(so, pr.problem.get(), &r.last);
     r.x = pr.x;
     r.cost = r.last.final_cost;
     r.iterations += static_cast<int>(r.last.iterations.size()) - 1;  // less iteration 0
     r.termination = ceres::TerminationTypeToString(r.last.termination_type);
+    if (bound.reached.empty() && !linear.limit.empty()) {
+      ++leaps;
+      double lo[kMaxSlots], hi[kMaxSlots];
+      parameter_bounds(s, lo, hi);
+      std::vector<double> leap = linear.limit;
+      for (int i = 0; i < slot_count(s); ++i) leap[i] = std::clamp(leap[i], lo[i], hi[i]);
+      pr.x = leap;  // the parameter block Ceres evaluates
+      double cost = 0;
+      ceres::Problem::EvaluateOptions eo;
+      eo.num_threads = resolved_threads(o);
+      if (pr.problem->Evaluate(eo, &cost, nullptr, nullptr, nullptr) && cost < r.cost) {
+        r.x = leap;
+        r.cost = cost;
+      }
+      continue;  // solve on from there, with the same bounds held
+    }
     if (!bound.reached.empty()) {  // hold them, solve on
       double lo[kMaxSlots], hi[kMaxSlots];
       parameter_bounds(s, lo, hi);
