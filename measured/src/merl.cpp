@@ -192,8 +192,23 @@ Table Merl::to_table(const std::string& source) const {
   core::advise_huge_pages(t.samples.data(), kMerlSize * sizeof(Sample));
   t.samples.resize(kMerlSize);
   const double dtd = kHalfPi / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
-  // 1.46M bins, each a few sines and cosines: rows of theta_h on two threads (a user's fit reads
-  // one table, and this was half of its reading time)
+  // the sines and cosines of the bin centres' angles, once per angle (each of the 1.46M bins
+  // took eight): the same values from_half_diff(bin_centre()) computes, in the same arithmetic
+  double sth[kMerlThetaH], cth[kMerlThetaH], std_[kMerlThetaD], ctd[kMerlThetaD], spd[kMerlPhiD],
+      cpd[kMerlPhiD];
+  for (int i = 0; i < kMerlThetaH; ++i) {
+    const double a = bin_centre(i, 0, 0).theta_h;
+    sth[i] = std::sin(a), cth[i] = std::cos(a);
+  }
+  for (int j = 0; j < kMerlThetaD; ++j) {
+    const double a = bin_centre(0, j, 0).theta_d;
+    std_[j] = std::sin(a), ctd[j] = std::cos(a);
+  }
+  for (int k = 0; k < kMerlPhiD; ++k) {
+    const double a = bin_centre(0, 0, k).phi_d;
+    spd[k] = std::sin(a), cpd[k] = std::cos(a);
+  }
+  // rows of theta_h on two threads (a user's fit reads one table)
   const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
   core::parallel_ranges(
       kMerlThetaH, parts,
@@ -204,14 +219,15 @@ Table Merl::to_table(const std::string& source) const {
           const double dth = (b * b - a * a) * kHalfPi;
           for (int j = 0; j < kMerlThetaD; ++j)
             for (int k = 0; k < kMerlPhiD; ++k) {
-              const HalfDiff c = bin_centre(i, j, k);
               Sample& s = t.samples[index(i, j, k)];
-              from_half_diff(c.theta_h, c.theta_d, c.phi_d, s.wi, s.wo);
+              // from_half_diff: d rotated about y by theta_h, reflected about h
+              const Vec3<double> d(std_[j] * cpd[k], std_[j] * spd[k], ctd[j]);
+              s.wi = Vec3<double>(cth[i] * d.x + sth[i] * d.z, d.y, -sth[i] * d.x + cth[i] * d.z);
+              s.wo = reflect_about(s.wi, Vec3<double>(sth[i], 0, cth[i]));
               s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
               // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
               // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d
-              s.weight = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd *
-                         dpd * dth * 2 * core::kPi * 2;
+              s.weight = 4 * ctd[j] * std_[j] * sth[i] * dtd * dpd * dth * 2 * core::kPi * 2;
             }
         }
       },

@@ -105,6 +105,36 @@ void expect_input_error(const std::filesystem::path& p, const std::string& needl
   }
 }
 
+// to_table() computes each angle's sine and cosine once: every one of the 1.46M samples must
+// still be from_half_diff(bin_centre()) of its bin, with the measure of the bin, bit for bit
+TEST(MerlTable, EverySampleIsItsBinCentreBitForBit) {
+  Merl m;  // every bin missing but one: geometry and weight do not depend on the values
+  m.set(Merl::index(3, 4, 5), Rgb<double>(0.25, 0.5, 0.75));
+  const Table t = m.to_table("bins");
+  ASSERT_EQ(t.samples.size(), kMerlSize);
+  const double dtd = core::kPi / 2 / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
+  std::size_t off = 0, valid = 0;
+  for (int i = 0; i < kMerlThetaH; ++i) {
+    const double a = static_cast<double>(i) / kMerlThetaH,
+                 b = static_cast<double>(i + 1) / kMerlThetaH;
+    const double dth = (b * b - a * a) * core::kPi / 2;
+    for (int j = 0; j < kMerlThetaD; ++j)
+      for (int k = 0; k < kMerlPhiD; ++k) {
+        const HalfDiff c = Merl::bin_centre(i, j, k);
+        Vec3<double> wi, wo;
+        from_half_diff(c.theta_h, c.theta_d, c.phi_d, wi, wo);
+        const Sample& s = t.samples[Merl::index(i, j, k)];
+        const double w = 4 * std::cos(c.theta_d) * std::sin(c.theta_d) * std::sin(c.theta_h) * dtd *
+                         dpd * dth * 2 * core::kPi * 2;
+        off += !(s.wi == wi && s.wo == wo && s.weight == w);
+        valid += s.valid;
+      }
+  }
+  EXPECT_EQ(off, 0u) << "samples whose direction or weight differ from their bin's";
+  EXPECT_EQ(valid, 1u);
+  EXPECT_TRUE(t.samples[Merl::index(3, 4, 5)].valid);
+}
+
 TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   const auto good = tmp("good.binary");
   measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")),
