@@ -6,7 +6,7 @@ add_custom_target(notebooks)
 function(brdfkit_notebook name)
   cmake_parse_arguments(N "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}/main.cpp)
-  target_link_libraries(${name} PRIVATE ${N_LIBS} $<BUILD_INTERFACE:brdfkit_options>)
+  target_link_libraries(${name} PRIVATE ${N_LIBS} brdfkit::tools $<BUILD_INTERFACE:brdfkit_options>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(${name} PRIVATE
     BRDFKIT_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
@@ -22,4 +22,4 @@ brdfkit_notebook(montecarlo_convergence LIBS brdfkit::montecarlo)
 brdfkit_notebook(property_checks LIBS brdfkit::montecarlo)
 target_include_directories(property_checks PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)  # the mutants
 brdfkit_notebook(fit_measured LIBS brdfkit::fit)
-brdfkit_notebook(glsl_scenes LIBS brdfkit::render brdfkit::tools brdfkit::fit)
+brdfkit_notebook(glsl_scenes LIBS brdfkit::render brdfkit::fit)

@@ -1,6 +1,6 @@
 // The notebooks' shared machinery: a Markdown report with tables, and plots drawn by gnuplot
-// from data files written next to the report. Every plot keeps its .dat and .gp files, so it
-// can be redrawn or inspected without rerunning the notebook.
+// through tools::write_plot (the CLI's fit figures use the same). Every plot keeps its .gp
+// script, its data inline, so it can be redrawn or inspected without rerunning the notebook.
 #pragma once
 
 #include <chrono>
@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "brdfkit/tools/plot.hpp"
 
 namespace brdfkit::notebook {
 
@@ -48,7 +50,9 @@ inline std::string source_commit() {
 
 class Report {
  public:
-  /// out_dir receives report.md, *.png, *.dat, *.gp.
+  static constexpr int kWidth = 900, kHeight = 560;  ///< a plot's size in pixels
+
+  /// out_dir receives report.md, *.png, *.gp.
   Report(std::filesystem::path out_dir, std::string title) : dir_(std::move(out_dir)) {
     std::filesystem::create_directories(dir_);
     md_ << "# " << title << "\n\n";
@@ -82,41 +86,21 @@ class Report {
     std::string using_cols;
   };
 
-  /// Writes name.dat/name.gp, runs gnuplot to name.png, and links the image in the report.
+  /// Draws name.png through tools::write_plot (gnuplot, the plotting `brdfkit fit` draws its
+  /// figures with), keeps the script with its data inline as name.gp (`gnuplot name.gp` in the
+  /// report's folder redraws it), and links the image in the report.
   void plot(const std::string& name, const std::string& caption, const std::vector<Series>& series,
             const std::string& xlabel, const std::string& ylabel, const std::string& extra = "") {
-    const auto dat = dir_ / (name + ".dat"), gp = dir_ / (name + ".gp");
+    tools::PlotPanel panel{"", xlabel, ylabel, "set key outside right\n" + extra, {}, false};
+    for (const Series& s : series) panel.series.push_back({s.title, s.style, s.using_cols, s.rows});
     {
-      std::ofstream d(dat);
-      d.precision(10);
-      for (std::size_t s = 0; s < series.size(); ++s) {
-        d << "# " << series[s].title << "\n";
-        for (const auto& r : series[s].rows) {
-          for (std::size_t c = 0; c < r.size(); ++c) d << (c ? " " : "") << r[c];
-          d << "\n";
-        }
-        d << "\n\n";
-      }
+      std::ofstream g(dir_ / (name + ".gp"));
+      g << tools::plot_script({panel}, name + ".png", kWidth, kHeight);
+      if (!g) throw std::runtime_error("cannot write " + (dir_ / (name + ".gp")).string());
     }
-    {
-      std::ofstream g(gp);
-      g << "set terminal pngcairo noenhanced size 900,560 font 'Sans,11'\n"
-        << "set output '" << name << ".png'\n"
-        << "set xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\n"
-        << "set key outside right\nset grid\n"
-        << extra << "\n"
-        << "plot ";
-      for (std::size_t s = 0; s < series.size(); ++s)
-        g << (s ? ", \\\n     " : "") << "'" << name << ".dat' index " << s << " using "
-          << series[s].using_cols << " with " << series[s].style << " title '" << series[s].title
-          << "'";
-      g << "\n";
-    }
-    const std::string cmd = "cd '" + dir_.string() + "' && gnuplot '" + name + ".gp'";
-    if (std::system(cmd.c_str()) != 0)
-      throw std::runtime_error("gnuplot failed for " + gp.string());
-    md_ << "![" << caption << "](" << name << ".png)\n\n*" << caption << "* (data: `" << name
-        << ".dat`, script: `" << name << ".gp`)\n\n";
+    tools::write_plot({panel}, dir_ / (name + ".png"), kWidth, kHeight);
+    md_ << "![" << caption << "](" << name << ".png)\n\n*" << caption << "* (script and data: `"
+        << name << ".gp`)\n\n";
   }
 
   /// Writes report.md, stamped with the commit of the source tree it was made from (and
