@@ -1,9 +1,21 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+0.080767925 0.00110703515
+0.268003228 0.000446833433
+1.20027666 0.000118050065
+EOD
+$d0_1 << EOD
+0.080767925 0.000589846724
+0.268003228 0.000589733943
+1.20027666 0.000589743904
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'time_vs_error.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'seconds'
 set ylabel 'error'
 set key outside right
-set grid
 set logscale xy
-plot 'time_vs_error.dat' index 0 using 1:2 with linespoints title 'parameter error', \
-     'time_vs_error.dat' index 1 using 1:2 with linespoints title 'held-out log metric'
+plot $d0_0 using 1:2 with linespoints title 'parameter error', $d0_1 using 1:2 with linespoints title 'held-out log metric'

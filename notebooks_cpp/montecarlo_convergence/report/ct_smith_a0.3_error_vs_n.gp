@@ -1,17 +1,129 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+16 0.569623218
+32 0.407443491
+64 0.317478508
+128 0.21813433
+256 0.183721974
+512 0.115153856
+1024 0.082191348
+2048 0.0579313851
+4096 0.0395613403
+8192 0.0252043701
+16384 0.0195556591
+EOD
+$d0_1 << EOD
+16 0.42325173
+32 0.296481192
+64 0.217163105
+128 0.0766553714
+256 0.0465656429
+512 0.0202042111
+1024 0.0152733224
+2048 0.00378912294
+4096 0.00289631676
+8192 0.00135740212
+16384 0.000927436774
+EOD
+$d0_2 << EOD
+16 0.27341969
+32 0.166394253
+64 0.0520386188
+128 0.0362733873
+256 0.0146391149
+512 0.00534425218
+1024 0.00216343241
+2048 0.000776944185
+4096 0.000322956143
+8192 0.000115946588
+16384 4.5173394e-05
+EOD
+$d0_3 << EOD
+16 0.51937523
+32 0.473783244
+64 0.332952573
+128 0.21316663
+256 0.173310259
+512 0.101149685
+1024 0.0886028374
+2048 0.0579521404
+4096 0.0447589223
+8192 0.0238074333
+16384 0.0210646198
+EOD
+$d0_4 << EOD
+16 0.443731353
+32 0.235313986
+64 0.117780351
+128 0.0767649374
+256 0.0367799325
+512 0.0228799973
+1024 0.0114440356
+2048 0.00601638582
+4096 0.00248966046
+8192 0.00155114298
+16384 0.000645519325
+EOD
+$d0_5 << EOD
+16 0.320602474
+32 0.190593866
+64 0.101872284
+128 0.0385457057
+256 0.0202305889
+512 0.0118091596
+1024 0.00440279399
+2048 0.00196449587
+4096 0.00106216881
+8192 0.000386190704
+16384 0.000159748337
+EOD
+$d0_6 << EOD
+16 0.0602081679
+32 0.0423125535
+64 0.0257620067
+128 0.0198717766
+256 0.0134801742
+512 0.0101573206
+1024 0.00745785114
+2048 0.00633456277
+4096 0.00443485041
+8192 0.00323673896
+16384 0.00224162322
+EOD
+$d0_7 << EOD
+16 0.0433440223
+32 0.0350767989
+64 0.0147818575
+128 0.0102997459
+256 0.00375626896
+512 0.00253332675
+1024 0.0013821055
+2048 0.000967458009
+4096 0.00033960494
+8192 0.000250004765
+16384 9.36564264e-05
+EOD
+$d0_8 << EOD
+16 0.0119254003
+32 0.00783022797
+64 0.00442049028
+128 0.00246486862
+256 0.00162162722
+512 0.000644952059
+1024 0.000423065414
+2048 0.000178633938
+4096 0.000120151817
+8192 6.14542897e-05
+16384 2.42551613e-05
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'ct_smith_a0.3_error_vs_n.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'N (samples per estimate)'
 set ylabel 'relative RMSE'
 set key outside right
-set grid
 set logscale xy
 set format y '%.0e'
-plot 'ct_smith_a0.3_error_vs_n.dat' index 0 using 1:2 with linespoints title 'random + uniform', \
-     'ct_smith_a0.3_error_vs_n.dat' index 1 using 1:2 with linespoints title 'stratified + uniform', \
-     'ct_smith_a0.3_error_vs_n.dat' index 2 using 1:2 with linespoints title 'sobol_owen + uniform', \
-     'ct_smith_a0.3_error_vs_n.dat' index 3 using 1:2 with linespoints title 'random + cosine', \
-     'ct_smith_a0.3_error_vs_n.dat' index 4 using 1:2 with linespoints title 'stratified + cosine', \
-     'ct_smith_a0.3_error_vs_n.dat' index 5 using 1:2 with linespoints title 'sobol_owen + cosine', \
-     'ct_smith_a0.3_error_vs_n.dat' index 6 using 1:2 with linespoints title 'random + brdf', \
-     'ct_smith_a0.3_error_vs_n.dat' index 7 using 1:2 with linespoints title 'stratified + brdf', \
-     'ct_smith_a0.3_error_vs_n.dat' index 8 using 1:2 with linespoints title 'sobol_owen + brdf'
+plot $d0_0 using 1:2 with linespoints title 'random + uniform', $d0_1 using 1:2 with linespoints title 'stratified + uniform', $d0_2 using 1:2 with linespoints title 'sobol_owen + uniform', $d0_3 using 1:2 with linespoints title 'random + cosine', $d0_4 using 1:2 with linespoints title 'stratified + cosine', $d0_5 using 1:2 with linespoints title 'sobol_owen + cosine', $d0_6 using 1:2 with linespoints title 'random + brdf', $d0_7 using 1:2 with linespoints title 'stratified + brdf', $d0_8 using 1:2 with linespoints title 'sobol_owen + brdf'

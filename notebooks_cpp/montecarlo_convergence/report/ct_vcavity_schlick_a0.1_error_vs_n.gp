@@ -1,17 +1,129 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+16 0.797679712
+32 0.976468258
+64 0.695397915
+128 0.443269399
+256 0.333728966
+512 0.260335727
+1024 0.189365915
+2048 0.127148073
+4096 0.0699004813
+8192 0.0489058858
+16384 0.0450340207
+EOD
+$d0_1 << EOD
+16 1.48238037
+32 0.906853721
+64 0.599002336
+128 0.3406679
+256 0.203045315
+512 0.0865475402
+1024 0.058783553
+2048 0.0219085061
+4096 0.0148198607
+8192 0.00521118773
+16384 0.00320344569
+EOD
+$d0_2 << EOD
+16 1.47394245
+32 0.879510782
+64 0.471449803
+128 0.260915362
+256 0.103818579
+512 0.0348151612
+1024 0.014131285
+2048 0.00712652949
+4096 0.00235565665
+8192 0.000844860175
+16384 0.000348616639
+EOD
+$d0_3 << EOD
+16 1.08810982
+32 0.791354554
+64 0.544028471
+128 0.519287423
+256 0.352810121
+512 0.217752055
+1024 0.142715836
+2048 0.0973675239
+4096 0.0813063806
+8192 0.0629960683
+16384 0.0445866929
+EOD
+$d0_4 << EOD
+16 1.08384387
+32 0.808177248
+64 0.362609698
+128 0.27678304
+256 0.0870909495
+512 0.0624985691
+1024 0.0262989699
+2048 0.013968751
+4096 0.00822031054
+8192 0.00404043819
+16384 0.00213137898
+EOD
+$d0_5 << EOD
+16 0.873107858
+32 0.705308743
+64 0.369404386
+128 0.205990321
+256 0.0611515197
+512 0.0307417709
+1024 0.0112935749
+2048 0.003124423
+4096 0.00139881309
+8192 0.000707622044
+16384 0.000228032543
+EOD
+$d0_6 << EOD
+16 0.00727512622
+32 0.00580226955
+64 0.00373755859
+128 0.00301576239
+256 0.00221162745
+512 0.00134338956
+1024 0.00101343798
+2048 0.000747390043
+4096 0.000475642985
+8192 0.000256791721
+16384 0.000192076822
+EOD
+$d0_7 << EOD
+16 0.0030774496
+32 0.00216051342
+64 0.00124470666
+128 0.000613657397
+256 0.000358526671
+512 0.000198446799
+1024 0.000124014049
+2048 8.31620987e-05
+4096 4.0821269e-05
+8192 2.91692814e-05
+16384 1.51322132e-05
+EOD
+$d0_8 << EOD
+16 0.00247130102
+32 0.00140827379
+64 0.000729682262
+128 0.000283827774
+256 0.000150685339
+512 7.76218749e-05
+1024 4.1763314e-05
+2048 1.7187769e-05
+4096 1.17219466e-05
+8192 9.44812801e-06
+16384 6.26870354e-06
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'ct_vcavity_schlick_a0.1_error_vs_n.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'N (samples per estimate)'
 set ylabel 'relative RMSE'
 set key outside right
-set grid
 set logscale xy
 set format y '%.0e'
-plot 'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 0 using 1:2 with linespoints title 'random + uniform', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 1 using 1:2 with linespoints title 'stratified + uniform', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 2 using 1:2 with linespoints title 'sobol_owen + uniform', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 3 using 1:2 with linespoints title 'random + cosine', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 4 using 1:2 with linespoints title 'stratified + cosine', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 5 using 1:2 with linespoints title 'sobol_owen + cosine', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 6 using 1:2 with linespoints title 'random + brdf', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 7 using 1:2 with linespoints title 'stratified + brdf', \
-     'ct_vcavity_schlick_a0.1_error_vs_n.dat' index 8 using 1:2 with linespoints title 'sobol_owen + brdf'
+plot $d0_0 using 1:2 with linespoints title 'random + uniform', $d0_1 using 1:2 with linespoints title 'stratified + uniform', $d0_2 using 1:2 with linespoints title 'sobol_owen + uniform', $d0_3 using 1:2 with linespoints title 'random + cosine', $d0_4 using 1:2 with linespoints title 'stratified + cosine', $d0_5 using 1:2 with linespoints title 'sobol_owen + cosine', $d0_6 using 1:2 with linespoints title 'random + brdf', $d0_7 using 1:2 with linespoints title 'stratified + brdf', $d0_8 using 1:2 with linespoints title 'sobol_owen + brdf'

@@ -1,17 +1,129 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+16 0.262336722
+32 0.188544402
+64 0.148140846
+128 0.105727754
+256 0.0864161172
+512 0.0554025912
+1024 0.0390171215
+2048 0.0270238317
+4096 0.0184441626
+8192 0.00987857398
+16384 0.00825227308
+EOD
+$d0_1 << EOD
+16 0.148357653
+32 0.0642989194
+64 0.0472953257
+128 0.0151120977
+256 0.010847769
+512 0.0045850071
+1024 0.00286094456
+2048 0.00141246979
+4096 0.000591524449
+8192 0.000434081023
+16384 0.000185830273
+EOD
+$d0_2 << EOD
+16 0.0899672922
+32 0.0518261174
+64 0.0221262276
+128 0.0119122269
+256 0.0053794845
+512 0.0015485337
+1024 0.000802583896
+2048 0.000221658178
+4096 0.000103897902
+8192 3.66448837e-05
+16384 1.39666559e-05
+EOD
+$d0_3 << EOD
+16 0.228021525
+32 0.20949463
+64 0.183537728
+128 0.108395449
+256 0.0943359908
+512 0.0509417831
+1024 0.0394672617
+2048 0.0264274142
+4096 0.0219219438
+8192 0.011631677
+16384 0.0104937478
+EOD
+$d0_4 << EOD
+16 0.195309325
+32 0.139709056
+64 0.0798473272
+128 0.0603937727
+256 0.0288280121
+512 0.0189265002
+1024 0.00774337534
+2048 0.00410180634
+4096 0.00178651702
+8192 0.00120013276
+16384 0.000478872579
+EOD
+$d0_5 << EOD
+16 0.123263548
+32 0.0822687085
+64 0.0517665029
+128 0.0213081694
+256 0.0101462842
+512 0.00429570671
+1024 0.0017682279
+2048 0.000673734928
+4096 0.000351085332
+8192 0.000124782242
+16384 6.67011731e-05
+EOD
+$d0_6 << EOD
+16 0.111893548
+32 0.063359761
+64 0.0499863188
+128 0.0435817276
+256 0.0290111234
+512 0.0218935063
+1024 0.0150284868
+2048 0.0095788073
+4096 0.00628347375
+8192 0.00415540061
+16384 0.00299854747
+EOD
+$d0_7 << EOD
+16 0.0506353496
+32 0.035098269
+64 0.0210545912
+128 0.00912996549
+256 0.00418476595
+512 0.00258232335
+1024 0.00171306783
+2048 0.000759967626
+4096 0.000453446884
+8192 0.000150204156
+16384 0.000116748733
+EOD
+$d0_8 << EOD
+16 0.0536742772
+32 0.0220999974
+64 0.015443559
+128 0.00744883981
+256 0.00349004079
+512 0.00150821886
+1024 0.000612700761
+2048 0.000310305826
+4096 0.000111309867
+8192 5.72219971e-05
+16384 2.22572749e-05
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'ct_vcavity_schlick_a0.5_error_vs_n.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'N (samples per estimate)'
 set ylabel 'relative RMSE'
 set key outside right
-set grid
 set logscale xy
 set format y '%.0e'
-plot 'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 0 using 1:2 with linespoints title 'random + uniform', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 1 using 1:2 with linespoints title 'stratified + uniform', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 2 using 1:2 with linespoints title 'sobol_owen + uniform', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 3 using 1:2 with linespoints title 'random + cosine', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 4 using 1:2 with linespoints title 'stratified + cosine', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 5 using 1:2 with linespoints title 'sobol_owen + cosine', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 6 using 1:2 with linespoints title 'random + brdf', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 7 using 1:2 with linespoints title 'stratified + brdf', \
-     'ct_vcavity_schlick_a0.5_error_vs_n.dat' index 8 using 1:2 with linespoints title 'sobol_owen + brdf'
+plot $d0_0 using 1:2 with linespoints title 'random + uniform', $d0_1 using 1:2 with linespoints title 'stratified + uniform', $d0_2 using 1:2 with linespoints title 'sobol_owen + uniform', $d0_3 using 1:2 with linespoints title 'random + cosine', $d0_4 using 1:2 with linespoints title 'stratified + cosine', $d0_5 using 1:2 with linespoints title 'sobol_owen + cosine', $d0_6 using 1:2 with linespoints title 'random + brdf', $d0_7 using 1:2 with linespoints title 'stratified + brdf', $d0_8 using 1:2 with linespoints title 'sobol_owen + brdf'

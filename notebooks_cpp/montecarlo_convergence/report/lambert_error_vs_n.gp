@@ -1,17 +1,129 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+16 0.144102642
+32 0.110264293
+64 0.0718552086
+128 0.0544373409
+256 0.0408251329
+512 0.0281651475
+1024 0.0175483562
+2048 0.0108016243
+4096 0.00818871935
+8192 0.0047940718
+16384 0.0042403863
+EOD
+$d0_1 << EOD
+16 0.0352183677
+32 0.0226313988
+64 0.00785198694
+128 0.0060598578
+256 0.00250828432
+512 0.00154216955
+1024 0.00058046457
+2048 0.000438142744
+4096 0.00012010609
+8192 9.8137627e-05
+16384 3.48642594e-05
+EOD
+$d0_2 << EOD
+16 0.00964374394
+32 0.00383842097
+64 0.00133083719
+128 0.000390910084
+256 0.000161600462
+512 4.89232607e-05
+1024 1.93938819e-05
+2048 5.30958145e-06
+4096 1.96745273e-06
+8192 7.1306278e-07
+16384 3.19332964e-07
+EOD
+$d0_3 << EOD
+16 1.38777878e-16
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+$d0_4 << EOD
+16 1.38777878e-16
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+$d0_5 << EOD
+16 1.38777878e-16
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+$d0_6 << EOD
+16 8.13657433e-17
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+$d0_7 << EOD
+16 9.50147179e-17
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+$d0_8 << EOD
+16 6.49074091e-17
+32 4.16333634e-16
+64 1.11022302e-15
+128 2.35922393e-15
+256 3.60822483e-15
+512 8.8817842e-15
+1024 1.51267887e-14
+2048 3.59434704e-14
+4096 6.00908212e-14
+8192 1.43635104e-13
+16384 2.40918396e-13
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'lambert_error_vs_n.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'N (samples per estimate)'
 set ylabel 'relative RMSE'
 set key outside right
-set grid
 set logscale xy
 set format y '%.0e'
-plot 'lambert_error_vs_n.dat' index 0 using 1:2 with linespoints title 'random + uniform', \
-     'lambert_error_vs_n.dat' index 1 using 1:2 with linespoints title 'stratified + uniform', \
-     'lambert_error_vs_n.dat' index 2 using 1:2 with linespoints title 'sobol_owen + uniform', \
-     'lambert_error_vs_n.dat' index 3 using 1:2 with linespoints title 'random + cosine', \
-     'lambert_error_vs_n.dat' index 4 using 1:2 with linespoints title 'stratified + cosine', \
-     'lambert_error_vs_n.dat' index 5 using 1:2 with linespoints title 'sobol_owen + cosine', \
-     'lambert_error_vs_n.dat' index 6 using 1:2 with linespoints title 'random + brdf', \
-     'lambert_error_vs_n.dat' index 7 using 1:2 with linespoints title 'stratified + brdf', \
-     'lambert_error_vs_n.dat' index 8 using 1:2 with linespoints title 'sobol_owen + brdf'
+plot $d0_0 using 1:2 with linespoints title 'random + uniform', $d0_1 using 1:2 with linespoints title 'stratified + uniform', $d0_2 using 1:2 with linespoints title 'sobol_owen + uniform', $d0_3 using 1:2 with linespoints title 'random + cosine', $d0_4 using 1:2 with linespoints title 'stratified + cosine', $d0_5 using 1:2 with linespoints title 'sobol_owen + cosine', $d0_6 using 1:2 with linespoints title 'random + brdf', $d0_7 using 1:2 with linespoints title 'stratified + brdf', $d0_8 using 1:2 with linespoints title 'sobol_owen + brdf'

@@ -1,18 +1,130 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+5.42164062e-07 0.144102642
+1.08432812e-06 0.110264293
+2.16865625e-06 0.0718552086
+4.3373125e-06 0.0544373409
+8.674625e-06 0.0408251329
+1.734925e-05 0.0281651475
+3.46985e-05 0.0175483562
+6.9397e-05 0.0108016243
+0.000138794 0.00818871935
+0.000277588 0.0047940718
+0.000555176 0.0042403863
+EOD
+$d0_1 << EOD
+4.58921875e-07 0.0352183677
+9.1784375e-07 0.0226313988
+1.8356875e-06 0.00785198694
+3.671375e-06 0.0060598578
+7.34275e-06 0.00250828432
+1.46855e-05 0.00154216955
+2.9371e-05 0.00058046457
+5.8742e-05 0.000438142744
+0.000117484 0.00012010609
+0.000234968 9.8137627e-05
+0.000469936 3.48642594e-05
+EOD
+$d0_2 << EOD
+5.31753906e-07 0.00964374394
+1.06350781e-06 0.00383842097
+2.12701562e-06 0.00133083719
+4.25403125e-06 0.000390910084
+8.5080625e-06 0.000161600462
+1.7016125e-05 4.89232607e-05
+3.403225e-05 1.93938819e-05
+6.80645e-05 5.30958145e-06
+0.000136129 1.96745273e-06
+0.000272258 7.1306278e-07
+0.000544516 3.19332964e-07
+EOD
+$d0_3 << EOD
+5.48585937e-07 1.38777878e-16
+1.09717187e-06 4.16333634e-16
+2.19434375e-06 1.11022302e-15
+4.3886875e-06 2.35922393e-15
+8.777375e-06 3.60822483e-15
+1.755475e-05 8.8817842e-15
+3.51095e-05 1.51267887e-14
+7.0219e-05 3.59434704e-14
+0.000140438 6.00908212e-14
+0.000280876 1.43635104e-13
+0.000561752 2.40918396e-13
+EOD
+$d0_4 << EOD
+5.12304687e-07 1.38777878e-16
+1.02460937e-06 4.16333634e-16
+2.04921875e-06 1.11022302e-15
+4.0984375e-06 2.35922393e-15
+8.196875e-06 3.60822483e-15
+1.639375e-05 8.8817842e-15
+3.27875e-05 1.51267887e-14
+6.5575e-05 3.59434704e-14
+0.00013115 6.00908212e-14
+0.0002623 1.43635104e-13
+0.0005246 2.40918396e-13
+EOD
+$d0_5 << EOD
+5.99113281e-07 1.38777878e-16
+1.19822656e-06 4.16333634e-16
+2.39645312e-06 1.11022302e-15
+4.79290625e-06 2.35922393e-15
+9.5858125e-06 3.60822483e-15
+1.9171625e-05 8.8817842e-15
+3.834325e-05 1.51267887e-14
+7.66865e-05 3.59434704e-14
+0.000153373 6.00908212e-14
+0.000306746 1.43635104e-13
+0.000613492 2.40918396e-13
+EOD
+$d0_6 << EOD
+7.87011719e-07 8.13657433e-17
+1.57402344e-06 4.16333634e-16
+3.14804688e-06 1.11022302e-15
+6.29609375e-06 2.35922393e-15
+1.25921875e-05 3.60822483e-15
+2.5184375e-05 8.8817842e-15
+5.036875e-05 1.51267887e-14
+0.0001007375 3.59434704e-14
+0.000201475 6.00908212e-14
+0.00040295 1.43635104e-13
+0.0008059 2.40918396e-13
+EOD
+$d0_7 << EOD
+7.15269531e-07 9.50147179e-17
+1.43053906e-06 4.16333634e-16
+2.86107813e-06 1.11022302e-15
+5.72215625e-06 2.35922393e-15
+1.14443125e-05 3.60822483e-15
+2.2888625e-05 8.8817842e-15
+4.577725e-05 1.51267887e-14
+9.15545e-05 3.59434704e-14
+0.000183109 6.00908212e-14
+0.000366218 1.43635104e-13
+0.000732436 2.40918396e-13
+EOD
+$d0_8 << EOD
+8.06929688e-07 6.49074091e-17
+1.61385938e-06 4.16333634e-16
+3.22771875e-06 1.11022302e-15
+6.4554375e-06 2.35922393e-15
+1.2910875e-05 3.60822483e-15
+2.582175e-05 8.8817842e-15
+5.16435e-05 1.51267887e-14
+0.000103287 3.59434704e-14
+0.000206574 6.00908212e-14
+0.000413148 1.43635104e-13
+0.000826296 2.40918396e-13
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'lambert_error_vs_time.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'seconds per estimate'
 set ylabel 'relative RMSE'
 set key outside right
-set grid
 set logscale xy
 set format y '%.0e'
 set format x '%.0e'
-plot 'lambert_error_vs_time.dat' index 0 using 1:2 with linespoints title 'random + uniform', \
-     'lambert_error_vs_time.dat' index 1 using 1:2 with linespoints title 'stratified + uniform', \
-     'lambert_error_vs_time.dat' index 2 using 1:2 with linespoints title 'sobol_owen + uniform', \
-     'lambert_error_vs_time.dat' index 3 using 1:2 with linespoints title 'random + cosine', \
-     'lambert_error_vs_time.dat' index 4 using 1:2 with linespoints title 'stratified + cosine', \
-     'lambert_error_vs_time.dat' index 5 using 1:2 with linespoints title 'sobol_owen + cosine', \
-     'lambert_error_vs_time.dat' index 6 using 1:2 with linespoints title 'random + brdf', \
-     'lambert_error_vs_time.dat' index 7 using 1:2 with linespoints title 'stratified + brdf', \
-     'lambert_error_vs_time.dat' index 8 using 1:2 with linespoints title 'sobol_owen + brdf'
+plot $d0_0 using 1:2 with linespoints title 'random + uniform', $d0_1 using 1:2 with linespoints title 'stratified + uniform', $d0_2 using 1:2 with linespoints title 'sobol_owen + uniform', $d0_3 using 1:2 with linespoints title 'random + cosine', $d0_4 using 1:2 with linespoints title 'stratified + cosine', $d0_5 using 1:2 with linespoints title 'sobol_owen + cosine', $d0_6 using 1:2 with linespoints title 'random + brdf', $d0_7 using 1:2 with linespoints title 'stratified + brdf', $d0_8 using 1:2 with linespoints title 'sobol_owen + brdf'

@@ -1,20 +1,144 @@
-set terminal pngcairo noenhanced size 900,560 font 'Sans,11'
+$d0_0 << EOD
+0 0.04315409 1.40254246e-05
+15 0.0462124269 2.55081099e-05
+30 0.0570666244 2.63870135e-05
+45 0.0765013933 2.74177453e-05
+60 0.10027802 2.15972686e-05
+70 0.116643903 1.48913037e-05
+80 0.134950599 1.4282087e-05
+85 0.145641996 9.48141219e-06
+89 0.155134603 8.37860567e-06
+EOD
+$d0_1 << EOD
+0 0.0399923995 9.79701417e-07
+15 0.0399978717 1.08465102e-06
+30 0.0403898062 2.04454621e-06
+45 0.0443389057 3.44354218e-06
+60 0.0642102959 4.00849906e-06
+70 0.100729499 5.45350655e-06
+80 0.176883118 7.97251593e-06
+85 0.240524906 7.48138742e-06
+89 0.310055949 7.62139856e-06
+EOD
+$d0_2 << EOD
+0 1.27323954 6.24757395e-17
+15 1.27323965 3.69721497e-07
+30 1.27324012 7.6686477e-07
+45 1.27324041 8.62911872e-07
+60 1.27323814 2.329525e-06
+70 1.27317853 1.02937849e-05
+80 1.25919434 2.22122691e-05
+85 1.20076164 2.47762006e-05
+89 1.23325811 1.73407357e-05
+EOD
+$d0_3 << EOD
+0 1 0
+15 1.00000008 2.90378585e-07
+30 1.00000045 6.02294182e-07
+45 1.00000068 6.77729399e-07
+60 0.999998897 1.82960466e-06
+70 0.999952076 8.08471973e-06
+80 0.988968922 1.74454753e-05
+85 0.943075991 1.94591824e-05
+89 0.968632485 3.8243235e-05
+EOD
+$d0_4 << EOD
+0 0.0509299928 1.1037962e-08
+15 0.0509423434 6.81020451e-08
+30 0.0513796247 4.39305286e-07
+45 0.0580682989 1.34180534e-06
+60 0.1104089 8.10250873e-06
+70 0.223968111 1.90701755e-05
+80 0.403224309 2.10583289e-05
+85 0.513479266 2.98183387e-05
+89 0.702568159 2.48300319e-05
+EOD
+$d0_5 << EOD
+0 0.0400000032 1.2698336e-08
+15 0.0400004191 3.04856026e-08
+30 0.0400826436 3.72662057e-08
+45 0.0427036563 2.27827539e-07
+60 0.0726887447 1.71965233e-06
+70 0.155183015 6.95983088e-06
+80 0.334318384 1.15360005e-05
+85 0.481030777 2.02646438e-05
+89 0.695252482 3.42359565e-05
+EOD
+$d0_6 << EOD
+0 1.05 5.73316705e-17
+15 1.05 5.73316705e-17
+30 1.05 5.73316705e-17
+45 1.05 5.73316705e-17
+60 1.05 5.73316705e-17
+70 1.05 5.73316705e-17
+80 1.05 5.73316705e-17
+85 1.05 5.73316705e-17
+89 1.05 5.73316705e-17
+EOD
+$d0_7 << EOD
+0 1 0
+15 1 0
+30 1 0
+45 1 0
+60 1 0
+70 1 0
+80 1 0
+85 1 0
+89 1 0
+EOD
+$d0_8 << EOD
+0 0.0400904785 1.2194955e-07
+15 0.0404780912 6.44956576e-07
+30 0.0428816317 5.02503423e-07
+45 0.0518536283 8.33210308e-07
+60 0.0777259063 9.50933535e-07
+70 0.115091922 7.22837771e-07
+80 0.186619457 1.19021195e-06
+85 0.245675867 8.38750386e-07
+89 0.310846742 4.49406196e-06
+EOD
+$d0_9 << EOD
+0 0.0402162288 1.12012733e-06
+15 0.0406989553 1.43318438e-06
+30 0.0433166649 2.67912933e-06
+45 0.052240368 4.20344328e-06
+60 0.0770143841 4.13239766e-06
+70 0.112832687 5.27257658e-06
+80 0.182250851 7.44191844e-06
+85 0.240066072 7.05701576e-06
+89 0.304158583 7.43614074e-06
+EOD
+$d0_10 << EOD
+0 0.908249464 8.16066452e-07
+15 0.90266164 1.7788734e-05
+30 0.888213065 2.37560474e-05
+45 0.873813846 3.80448507e-05
+60 0.878226753 1.91178401e-05
+70 0.901935481 2.65855397e-05
+80 0.951261203 3.28293307e-05
+85 0.989804756 2.45451835e-05
+89 1.0303959 1.96265455e-05
+EOD
+$d0_11 << EOD
+0 0.861894015 5.44703441e-07
+15 0.859913008 7.02694779e-06
+30 0.85615614 1.10247791e-05
+45 0.859540234 2.01141876e-05
+60 0.882862901 2.4735364e-05
+70 0.91144502 2.72109814e-05
+80 0.951850051 2.29847292e-05
+85 0.975368363 3.3254378e-05
+89 0.995045954 1.67523042e-05
+EOD
+set terminal pngcairo noenhanced size 900,560 font 'Sans,10'
 set output 'energy_curves.png'
+reset
+set grid
+set key top left
+set title ''
 set xlabel 'theta (deg)'
 set ylabel 'integral of f cos dwo'
 set key outside right
-set grid
 set yrange [0:1.35]
 set arrow from 0,1 to 89,1 nohead dt 2
-plot 'energy_curves.dat' index 0 using 1:2:3 with yerrorlines title 'schlick_n_dot_wo', \
-     'energy_curves.dat' index 1 using 1:2:3 with yerrorlines title 'schlick_h_dot_wi', \
-     'energy_curves.dat' index 2 using 1:2:3 with yerrorlines title 'denominator_pi', \
-     'energy_curves.dat' index 3 using 1:2:3 with yerrorlines title 'denominator_4', \
-     'energy_curves.dat' index 4 using 1:2:3 with yerrorlines title 'notes_cook_torrance', \
-     'energy_curves.dat' index 5 using 1:2:3 with yerrorlines title 'notes_terms_physical', \
-     'energy_curves.dat' index 6 using 1:2:3 with yerrorlines title 'lambert_1', \
-     'energy_curves.dat' index 7 using 1:2:3 with yerrorlines title 'lambert_1', \
-     'energy_curves.dat' index 8 using 1:2:3 with yerrorlines title 'beckmann_0.3x0', \
-     'energy_curves.dat' index 9 using 1:2:3 with yerrorlines title 'beckmann_0', \
-     'energy_curves.dat' index 10 using 1:2:3 with yerrorlines title 'gaussian_smith', \
-     'energy_curves.dat' index 11 using 1:2:3 with yerrorlines title 'gaussian_vcavity'
+plot $d0_0 using 1:2:3 with yerrorlines title 'schlick_n_dot_wo', $d0_1 using 1:2:3 with yerrorlines title 'schlick_h_dot_wi', $d0_2 using 1:2:3 with yerrorlines title 'denominator_pi', $d0_3 using 1:2:3 with yerrorlines title 'denominator_4', $d0_4 using 1:2:3 with yerrorlines title 'notes_cook_torrance', $d0_5 using 1:2:3 with yerrorlines title 'notes_terms_physical', $d0_6 using 1:2:3 with yerrorlines title 'lambert_1', $d0_7 using 1:2:3 with yerrorlines title 'lambert_1', $d0_8 using 1:2:3 with yerrorlines title 'beckmann_0.3x0', $d0_9 using 1:2:3 with yerrorlines title 'beckmann_0', $d0_10 using 1:2:3 with yerrorlines title 'gaussian_smith', $d0_11 using 1:2:3 with yerrorlines title 'gaussian_vcavity'
