@@ -38,9 +38,17 @@ function(brdfkit_fuzzer reader)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   math(EXPR timeout "${BRDFKIT_FUZZ_SECONDS} + 300")  # start-up, the seeds, the final report
+  set(options ${sanitizer_options})
+  if(reader STREQUAL "image")
+    # OpenImageIO's leak (lsan.supp) is allocated in libstdc++ called from OpenImageIO, neither
+    # built with frame pointers: the fast unwinder's stack ends in libstdc++ and the suppression
+    # never matches (the module loaded by dlopen since 941aa1a). The full unwinder finds
+    # libOpenImageIO.so; the target runs as many inputs a second (OpenImageIO dominates).
+    list(TRANSFORM options REPLACE "^ASAN_OPTIONS=(.*)$" "ASAN_OPTIONS=\\1:fast_unwind_on_malloc=0")
+  endif()
   # TMPDIR: the targets' private folders (fuzz_support.hpp), in the build tree
   set_tests_properties(fuzz.${reader} PROPERTIES LABELS fuzz TIMEOUT ${timeout}
-                       ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp;${sanitizer_options}")
+                       ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp;${options}")
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
