@@ -45,6 +45,12 @@ function(brdfkit_fuzzer reader)
     # never matches (the module loaded by dlopen since 941aa1a). The full unwinder finds
     # libOpenImageIO.so; the target runs as many inputs a second (OpenImageIO dominates).
     list(TRANSFORM options REPLACE "^ASAN_OPTIONS=(.*)$" "ASAN_OPTIONS=\\1:fast_unwind_on_malloc=0")
+  elseif(reader STREQUAL "nbrdf")
+    # libhdf5 allocates sizes a damaged file states (one of 0xec00000000000128 bytes was found)
+    # and reports a failed allocation as a failed open, which read_nbrdf turns into an
+    # InputError (the release CLI: exit 2, "cannot be opened as HDF5"). ASan's default aborts on
+    # such a request instead of returning null as malloc does.
+    list(TRANSFORM options REPLACE "^ASAN_OPTIONS=(.*)$" "ASAN_OPTIONS=\\1:allocator_may_return_null=1")
   endif()
   # TMPDIR: the targets' private folders (fuzz_support.hpp), in the build tree
   set_tests_properties(fuzz.${reader} PROPERTIES LABELS fuzz TIMEOUT ${timeout}
@@ -77,5 +83,8 @@ brdfkit_fuzzer(obj LIBS brdfkit::render tinyobjloader::tinyobjloader DICT ${DICT
   SEEDS ${SRC}/tests/data/*.obj ${SRC}/tests/cli/bad/*.obj ${SEEDS}/obj/*)
 brdfkit_fuzzer(fit LIBS brdfkit::fit DICT ${DICTS}/fit.dict
   SEEDS ${SRC}/data/published_fits/*.fit ${SRC}/tests/cli/bad/*.fit)
+# a network is 18.7 kB: MAX_LEN keeps the seeds whole
+brdfkit_fuzzer(nbrdf LIBS brdfkit::measured DICT ${DICTS}/nbrdf.dict MAX_LEN 32768
+  SEEDS ${SRC}/data/nbrdf/*.h5 ${SRC}/tests/cli/bad/*.h5)
 brdfkit_fuzzer(image LIBS brdfkit::tools DICT ${DICTS}/image.dict
   SEEDS ${SRC}/tests/cli/bad/*.ppm ${SEEDS}/image/*)

@@ -1,12 +1,18 @@
 #include "brdfkit/measured/nbrdf.hpp"
 
 #include <hdf5.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <span>
 #include <vector>
@@ -136,12 +142,8 @@ void check_architecture(const std::filesystem::path& json_path) {
                            "expected the Lambda layer exp(x) - 1");
 }
 
-}  // namespace
-
-NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(file, "", "no such file");
+/// The six datasets, read in this process.
+NbrdfWeights read_weights(const std::string& file) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not on stderr
   if (H5Fis_hdf5(file.c_str()) <= 0)
     throw core::InputError(file, "offset 0", "not an HDF5 file (no HDF5 signature)");
@@ -154,6 +156,98 @@ NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
   read_dataset(f.id, file, "dense_2/dense_2/bias:0", {21}, w.b2);
   read_dataset(f.id, file, "dense_3/dense_3/kernel:0", {21, 3}, w.w3);
   read_dataset(f.id, file, "dense_3/dense_3/bias:0", {3}, w.b3);
+  return w;
+}
+
+/// What the reading process sends back: the weights, or the InputError it threw.
+struct Reply {
+  int status = 0;  // 0: the weights, 1: an InputError
+  char where[256] = {};
+  char detail[768] = {};
+  NbrdfWeights w;
+};
+
+void copy_text(char* to, std::size_t size, const std::string& from) {
+  const std::size_t n = std::min(size - 1, from.size());
+  std::memcpy(to, from.data(), n);
+  to[n] = 0;
+}
+
+/// read_weights in a child process (fork), so that libhdf5's own faults on a damaged file (the
+/// fuzz.nbrdf target found a segmentation fault in H5Dread within 30 s) end the child, not the
+/// caller: any end of the child other than its reply is reported as an InputError. The parent
+/// never calls libhdf5.
+NbrdfWeights read_weights_isolated(const std::string& file) {
+  int fd[2];
+  if (::pipe(fd) != 0)
+    throw std::runtime_error("read_nbrdf: pipe: " + std::string(std::strerror(errno)));
+  std::fflush(nullptr);  // nothing buffered is written twice
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fd[0]), ::close(fd[1]);
+    throw std::runtime_error("read_nbrdf: fork: " + std::string(std::strerror(errno)));
+  }
+  if (pid == 0) {
+    // the child: a fault ends it by its signal (no handler of the parent's runs), a loop in
+    // libhdf5 after 60 s; _exit, so that no exit handler of the parent's runs either
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
+    ::alarm(60);
+    ::close(fd[0]);
+    Reply r;
+    try {
+      r.w = read_weights(file);
+    } catch (const core::InputError& e) {
+      r.status = 1;
+      copy_text(r.where, sizeof r.where, e.where());
+      // the message without its "file: where: " prefix
+      const std::string what = e.what();
+      const std::size_t skip = file.size() + 2 + (e.where().empty() ? 0 : e.where().size() + 2);
+      copy_text(r.detail, sizeof r.detail, what.size() > skip ? what.substr(skip) : what);
+    } catch (...) {
+      ::_exit(3);
+    }
+    const char* p = reinterpret_cast<const char*>(&r);
+    for (std::size_t left = sizeof r; left > 0;) {
+      const ssize_t n = ::write(fd[1], p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) ::_exit(4);
+      p += n, left -= static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  Reply r;
+  std::size_t got = 0;
+  char* p = reinterpret_cast<char*>(&r);
+  while (got < sizeof r) {
+    const ssize_t n = ::read(fd[0], p + got, sizeof r - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd[0]);
+  int st = 0;
+  while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+  }
+  if (got != sizeof r || !WIFEXITED(st) || WEXITSTATUS(st) != 0)
+    throw core::InputError(
+        file, "",
+        "libhdf5 failed on it (" +
+            (WIFSIGNALED(st) ? "killed by signal " + std::to_string(WTERMSIG(st))
+                             : "exit status " + std::to_string(WEXITSTATUS(st))) +
+            "): a damaged HDF5 file");
+  r.where[sizeof r.where - 1] = r.detail[sizeof r.detail - 1] = 0;
+  if (r.status != 0) throw core::InputError(file, r.where, r.detail);
+  return r.w;
+}
+
+}  // namespace
+
+NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(file, "", "no such file");
+  const NbrdfWeights w = read_weights_isolated(file);
   check_architecture(std::filesystem::path(path).replace_extension(".json"));
   return NeuralBrdf(w, path.stem().string());
 }

@@ -10,6 +10,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -200,6 +201,22 @@ TEST(NeuralBrdf, BadFilesAreRejectedByName) {
   std::filesystem::remove(dir / "net.json");
   EXPECT_EQ(message_of(net), "(no error)");  // without the sidecar the weights are enough
   std::filesystem::remove_all(dir);
+}
+
+// Damaged networks the fuzz target (fuzz/fuzz_nbrdf.cpp) found: one makes libhdf5 request
+// 0xec00000000000128 bytes, the other makes H5Dread itself fault (a segmentation fault in
+// libhdf5's memcpy, which ended `brdfkit check` with signal 11 before the read was moved to a
+// child process). Both are InputErrors naming the file; the fault is reported as libhdf5's.
+TEST(NeuralBrdf, LibHdf5FaultsOnDamagedFilesAreInputErrors) {
+  const std::string dir = std::string(BRDFKIT_TEST_FILES) + "/fuzz/nbrdf/";
+  const std::string huge = message_of(dir + "huge_allocation.h5");
+  EXPECT_NE(huge.find(dir + "huge_allocation.h5: "), std::string::npos) << huge;
+  EXPECT_EQ(huge.find("(no error)"), std::string::npos);
+  const std::string fault = message_of(dir + "h5dread_segfault.h5");
+  EXPECT_EQ(fault, dir + "h5dread_segfault.h5: libhdf5 failed on it (killed by signal " +
+                       std::to_string(SIGSEGV) + "): a damaged HDF5 file");
+  // the reader still reads after a child's fault
+  EXPECT_EQ(message_of(kNet), "(no error)");
 }
 
 }  // namespace

@@ -61,6 +61,9 @@ class NeuralBrdf : public Brdf {
 /// must be the architecture above. Throws core::InputError naming the file and the dataset,
 /// attribute or JSON key at fault: not HDF5, a missing layer, a kernel or bias of the wrong
 /// shape or type, a non-finite weight.
+/// libhdf5 is called in a child process (fork; glibc's malloc is safe after fork, and the child
+/// calls nothing but libhdf5): a fault of libhdf5's on a damaged file, or a child still running
+/// after 60 s, is an InputError too ("libhdf5 failed on it"), not the caller's crash.
 NeuralBrdf read_nbrdf(const std::filesystem::path& path);
 
 /// Whether the file is a Neural-BRDF network (by its .h5 extension).
