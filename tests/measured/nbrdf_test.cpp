@@ -9,11 +9,14 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -134,6 +137,39 @@ TEST(NeuralBrdf, InputIsTheTrainingScriptsRusinkiewiczVectors) {
         for (int k = 0; k < 6; ++k)
           EXPECT_NEAR(x[k], want[k], 1e-12) << th << " " << td << " " << pd << " component " << k;
       }
+}
+
+// nbrdf_forward runs its units innermost, in an AVX2 clone where the CPU has one; each sum must
+// still be added in its inputs' order, so it equals the textbook loops (written here, compiled
+// for the baseline) to the bit, on 20,000 random inputs of both networks.
+TEST(NeuralBrdf, ForwardPassIsThePlainLoopsToTheBit) {
+  for (const std::string& file : {kNet, kPaint}) {
+    const measured::NbrdfWeights w = read_nbrdf(file).weights();
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int n = 0; n < 20000; ++n) {
+      std::array<double, 6> x;
+      for (double& v : x) v = u(rng);
+      double a1[21], a2[21], want[3];
+      for (int j = 0; j < 21; ++j) {
+        double s = w.b1[j];
+        for (int i = 0; i < 6; ++i) s += x[i] * w.w1[i * 21 + j];
+        a1[j] = std::max(s, 0.0);
+      }
+      for (int j = 0; j < 21; ++j) {
+        double s = w.b2[j];
+        for (int i = 0; i < 21; ++i) s += a1[i] * w.w2[i * 21 + j];
+        a2[j] = std::max(s, 0.0);
+      }
+      for (int j = 0; j < 3; ++j) {
+        double s = w.b3[j];
+        for (int i = 0; i < 21; ++i) s += a2[i] * w.w3[i * 3 + j];
+        want[j] = std::max(std::expm1(s), 0.0);
+      }
+      const Rgb<double> got = measured::nbrdf_forward(w, x);
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(got[c], want[c]) << file << " input " << n;
+    }
+  }
 }
 
 TEST(NeuralBrdf, ZeroAtAndBelowTheHorizon) {
