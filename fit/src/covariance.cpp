@@ -25,7 +25,8 @@ namespace brdfkit::fit {
 // against 0.44-0.47 s on gold (bench_fit_cli's table), because fresh memory is expensive on the
 // VM measured here (first touch of 300 MB: 0.13-0.95 s, by the page faults).
 nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
-                              const std::vector<double>& x, const FitOptions& o) {
+                              const std::vector<double>& x, const FitOptions& o,
+                              const std::vector<double>* jtj) {
   // at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
   using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSlots, 1>;
@@ -72,8 +73,16 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
     for (const Mat& m : part) sum += m;
     return sum;
   };
-  const Mat a = accumulate(
-      [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+  Mat a(nf, nf);
+  if (jtj) {  // the polish's (residual.hpp, BlockTap): the same sum, in another order
+    for (Eigen::Index u = 0; u < nf; ++u)
+      for (Eigen::Index v = 0; v < nf; ++v)
+        a(u, v) = (*jtj)[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)] * slots +
+                                                  fi[static_cast<std::size_t>(v)])];
+  } else {
+    a = accumulate(
+        [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+  }
   const Eigen::FullPivLU<Mat> lu(a);
   if (!lu.isInvertible())
     return {{"error",

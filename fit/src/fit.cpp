@@ -23,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 struct Problem {
   std::unique_ptr<ceres::Problem> problem;
   std::vector<double> x;
+  std::vector<BlockTap> taps;  ///< one per residual block, in block order (residual.hpp)
 };
 
 // hold: free parameters held where they are (on a bound: the active set, solve_bounded)
@@ -54,9 +55,11 @@ Problem build(const Structure& s, const std::vector<Prepared>& data, const std::
   // Compressed blocks (residual.cpp): the same LM steps as 3 rows per sample, at 15 rows per
   // block. The robust loss is applied per residual inside the block.
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
+  pr.taps.resize((data.size() + bs - 1) / bs);  // never resized again: the blocks point into it
   for (std::size_t b = 0; b < data.size(); b += bs)
     pr.problem->AddResidualBlock(
-        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true),
+        make_block_cost(s, o.loss, data.data() + b, std::min(bs, data.size() - b), o.robust, true,
+                        &pr.taps[b / bs]),
         nullptr, x);
   return pr;
 }
@@ -123,6 +126,9 @@ struct Solved {
   std::string termination;
   ceres::Solver::Summary last;  ///< the last round's
   std::vector<int> hold;        ///< the parameters held on a bound at the end (sorted)
+  /// J^T J at x in every slot (row-major), where the last round's last Jacobian was evaluated
+  /// at x itself (the usual end of a converged polish); else empty
+  std::vector<double> jtj;
 };
 
 // Ends a solve when a free parameter that was inside its range at the start sits on a bound
@@ -182,6 +188,7 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
   r.x = x0;
   std::vector<int> hold = hold0 ? *hold0 : outward_at_bound(s, data, r.x, o);
   int leaps = 0;
+  std::vector<BlockTap> taps;  // the last round's
   for (int round = 0; round < kRounds + kLeaps && r.iterations < max_iterations; ++round) {
     Problem pr = build(s, data, r.x, o, hold);
     ceres::Solver::Options so =
@@ -192,6 +199,7 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
     if (leaps < kLeaps) so.callbacks.push_back(&linear);
     so.update_state_every_iteration = true;
     ceres::Solve(so, pr.problem.get(), &r.last);
+    taps = std::move(pr.taps);  // the buffer moves, the blocks' pointers into it stay valid
     r.x = pr.x;
     r.cost = r.last.final_cost;
     r.iterations += static_cast<int>(r.last.iterations.size()) - 1;  // less iteration 0
@@ -231,6 +239,14 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
     hold = std::move(next);
   }
   r.hold = hold;
+  // J^T J, summed over the blocks in block order, if every block last saw the point returned
+  const int n = slot_count(s);
+  if (!taps.empty() &&
+      std::all_of(taps.begin(), taps.end(), [&](const BlockTap& t) { return t.x == r.x; })) {
+    r.jtj.assign(static_cast<std::size_t>(n * n), 0.0);
+    for (const BlockTap& t : taps)
+      for (std::size_t k = 0; k < r.jtj.size(); ++k) r.jtj[k] += t.jtj[k];
+  }
   return r;
 }
 
@@ -774,7 +790,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
   Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance,
                             &start_hold[best_k]);
+  const std::vector<double> unordered = pr.x;
   order_lobes(structure, pr.x);
+  if (pr.x != unordered || !o.reuse_polish_jtj) pr.jtj.clear();  // swapped lobes: so its slots
   if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
   res.iterations = pr.iterations;
   res.termination = pr.termination;
@@ -784,7 +802,8 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   // 4. 1-sigma of the free parameters (sandwich_sigma)
   nlohmann::json sigma;
   if (o.covariance) {
-    sigma = sandwich_sigma(structure, all, pr.x, o);
+    sigma = sandwich_sigma(structure, all, pr.x, o, pr.jtj.empty() ? nullptr : &pr.jtj);
+    res.jtj_from_polish = !pr.jtj.empty();
     say("covariance done");
   }
   res.sigma = sigma;

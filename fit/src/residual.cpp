@@ -109,14 +109,19 @@ template <int N>
 class BlockCost : public ceres::CostFunction {
  public:
   BlockCost(const Structure& s, Loss loss, const Robust& robust, const Prepared* samples,
-            std::size_t count, bool compressed)
+            std::size_t count, bool compressed, BlockTap* tap)
       : s_(s),
         n_(slot_count(s)),
         t_{loss},
         robust_(robust),
         samples_(samples),
         count_(count),
-        compressed_(compressed) {
+        compressed_(compressed),
+        tap_(tap) {
+    if (tap_) {
+      tap_->x.assign(static_cast<std::size_t>(n_), std::nan(""));
+      tap_->jtj.assign(static_cast<std::size_t>(n_ * n_), 0.0);
+    }
     set_num_residuals(compressed ? n_ + 1 : static_cast<int>(3 * count));
     mutable_parameter_block_sizes()->push_back(n_);
     const std::vector<bool> free = free_parameters(s);
@@ -152,6 +157,10 @@ class BlockCost : public ceres::CostFunction {
     if (!jac) {
       residuals[n] = std::sqrt(ss);
       return true;
+    }
+    if (tap_) {
+      std::copy(parameters[0], parameters[0] + n, tap_->x.begin());
+      std::copy(a, a + n * n, tap_->jtj.begin());
     }
     double* rm = jacobians[0];  // (n + 1) x n, row-major
     compress(a, b, n, rm, residuals);
@@ -225,6 +234,7 @@ class BlockCost : public ceres::CostFunction {
   const Prepared* samples_;
   std::size_t count_;
   bool compressed_;
+  BlockTap* tap_;
   int slot_[kMaxFitLobes * kMaxNonlinear] = {};
   int nslots_ = 0;
 };
@@ -275,7 +285,8 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
 }
 
 ceres::CostFunction* make_block_cost(const Structure& s, Loss loss, const Prepared* samples,
-                                     std::size_t count, const Robust& robust, bool compressed) {
+                                     std::size_t count, const Robust& robust, bool compressed,
+                                     BlockTap* tap) {
   if (s.empty() || static_cast<int>(s.size()) > kMaxFitLobes)
     throw std::invalid_argument("the fitter takes 1 to " + std::to_string(kMaxFitLobes) +
                                 " specular lobes");
@@ -285,18 +296,18 @@ ceres::CostFunction* make_block_cost(const Structure& s, Loss loss, const Prepar
   switch (n) {
     case 0:  // Lambert: no nonlinear parameter
     case 1:
-      return new BlockCost<1>(s, loss, robust, samples, count, compressed);
+      return new BlockCost<1>(s, loss, robust, samples, count, compressed, tap);
     case 2:
-      return new BlockCost<2>(s, loss, robust, samples, count, compressed);
+      return new BlockCost<2>(s, loss, robust, samples, count, compressed, tap);
     case 3:
-      return new BlockCost<3>(s, loss, robust, samples, count, compressed);
+      return new BlockCost<3>(s, loss, robust, samples, count, compressed, tap);
     case 4:
-      return new BlockCost<4>(s, loss, robust, samples, count, compressed);
+      return new BlockCost<4>(s, loss, robust, samples, count, compressed, tap);
     default:
       if (n <= kMaxNonlinear)  // per-channel Fresnel (5-8): unused derivative slots stay 0
-        return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed);
+        return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed, tap);
       return new BlockCost<kMaxFitLobes * kMaxNonlinear>(s, loss, robust, samples, count,
-                                                         compressed);
+                                                         compressed, tap);
   }
 }
 

@@ -237,4 +237,38 @@ TEST(FitRoundTrip, TwoLobesRecoverEveryParameterOfBoth) {
                       42, true, 2);
 }
 
+// The covariance takes J^T J from the polish's last evaluation (FitOptions::reuse_polish_jtj):
+// the fit is the same to the bit, and every sigma the same as with J^T J computed anew, up to
+// the order of the sums (1e-9 relative; keeping the polish's first evaluation's J^T J instead of
+// its last moves them by up to 1e-3 relative and fails), for one lobe and for two.
+TEST(FitCovariance, TakesThePolishsJtJAtTheOptimum) {
+  const std::string two = R"({"model": "cook_torrance", "kd": [0.18, 0.05, 0.03], "lobes": [
+      {"ks": 0.9, "distribution": "ggx", "alpha": 0.06, "masking": "smith_correlated",
+       "fresnel": {"type": "dielectric", "eta": 1.5}},
+      {"ks": [0.5, 0.25, 0.2], "distribution": "beckmann", "alpha": 0.35,
+       "masking": "smith_separable", "fresnel": {"type": "schlick", "f0": 0.04}}]})";
+  for (const std::string& json : {with_alpha(kModels[0], 0.15), two}) {
+    const Material truth = test_support::material(json);
+    measured::GonioOptions go = measured::parse_grid("merl");
+    go.noise = 0.01;
+    go.seed = 5;
+    go.missing = 0.8;
+    const measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
+    Material templ = truth;
+    templ.params.alpha_x = templ.params.alpha_y = truth.params.alpha_x * 1.6;
+    FitOptions o;
+    const FitResult reused = fit::fit(data, templ, o);
+    o.reuse_polish_jtj = false;
+    const FitResult anew = fit::fit(data, templ, o);
+    EXPECT_TRUE(reused.jtj_from_polish) << json;
+    EXPECT_FALSE(anew.jtj_from_polish);
+    EXPECT_EQ(pack(lobes_of(reused.material)), pack(lobes_of(anew.material)));
+    ASSERT_EQ(reused.sigma.size(), anew.sigma.size());
+    ASSERT_FALSE(anew.sigma.contains("error")) << anew.sigma.dump();
+    for (const auto& [name, s] : anew.sigma.items())
+      EXPECT_NEAR(reused.sigma[name].get<double>(), s.get<double>(), 1e-9 * s.get<double>())
+          << json << ": " << name;
+  }
+}
+
 }  // namespace

@@ -93,6 +93,9 @@ struct FitOptions {
   int max_iterations = 50;         ///< per start, on the first-pass samples
   int polish_iterations = 25;      ///< on all samples
   bool covariance = true;
+  /// The covariance takes J^T J from the polish's last evaluation where that was at the
+  /// optimum (one pass over the samples fewer); false: it computes J^T J anew (tests compare)
+  bool reuse_polish_jtj = true;
   std::uint64_t seed = 1;
   std::size_t block_size = 1024;                     ///< samples per Ceres residual block
   std::function<void(const std::string&)> progress;  ///< stage messages (may be empty)
@@ -141,6 +144,7 @@ struct FitResult {
   Metrics metrics;
   std::vector<StartResult> starts;
   nlohmann::json sigma;           ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
+  bool jtj_from_polish = false;   ///< sigma's J^T J came from the polish (FitOptions)
   std::vector<AtBound> at_bound;  ///< free parameters at a limit (empty: none)
   int iterations = 0;             ///< of the final polish
   double seconds = 0;

@@ -31,8 +31,11 @@ int resolved_threads(const FitOptions& o);
 
 /// 1-sigma of every free parameter at the optimum x, by name (parameter_name()), from the
 /// cluster-robust sandwich covariance (covariance.cpp); {"error": why} where it is not defined.
+/// jtj: J^T J at x in every slot (row-major, as BlockTap holds it), if known: the first of the
+/// two passes over the samples is then skipped.
 nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
-                              const std::vector<double>& x, const FitOptions& o);
+                              const std::vector<double>& x, const FitOptions& o,
+                              const std::vector<double>* jtj = nullptr);
 
 /// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
 /// same terms as eval_material, on geometry computed once in double. D G / (c cos_i cos_o) is
@@ -70,10 +73,20 @@ void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
 ceres::CostFunction* make_block_cost(const MaterialParams<double>& structure, Loss loss,
                                      const Prepared* samples, std::size_t count,
                                      const Robust& robust = {}, bool compressed = false);
+/// What a compressed block saw at its last evaluation with a Jacobian: the point, and the
+/// block's J^T J in every slot (row-major, slot_count x slot_count) before its compression. The
+/// polish's last such evaluation is usually at its optimum, where the covariance needs the
+/// same sum (fit.cpp: sandwich_sigma then skips one pass over the samples).
+struct BlockTap {
+  std::vector<double> x, jtj;
+};
+
 /// The same for several lobes (slot_count(structure) parameters; compressed: that + 1 rows).
+/// tap (compressed only, may be null): written at every evaluation with a Jacobian; the block
+/// must outlive neither it nor the samples.
 ceres::CostFunction* make_block_cost(const Structure& structure, Loss loss, const Prepared* samples,
                                      std::size_t count, const Robust& robust = {},
-                                     bool compressed = false);
+                                     bool compressed = false, BlockTap* tap = nullptr);
 
 /// One sample per block, everything by AutoDiffCostFunction<., 3, kParams> over the full
 /// eval_material: the naive reference setup, for tests and the benchmark.
