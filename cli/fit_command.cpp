@@ -369,10 +369,19 @@ void register_fit(CLI::App& app, int& exit_code) {
     } else {
       table = measured::read_table(data_path);
     }
+    const std::size_t gamut = fit::out_of_gamut_samples(table);  // of all, before selection
     stage("read the data");
     fit::FitResult r;
     try {
-      r = fit::fit(table, templ, o);
+      if (merl) {
+        // the table is read only by the fit and the scatter figure (the slices and residual
+        // image interpolate the MERL grid), which takes the fitted samples anyway: selected in
+        // place, not copied (~100 MB of fresh memory)
+        fit::select_samples_in_place(table, o.cutoff_deg);
+        r = fit::fit_selected(table, templ, o);
+      } else {
+        r = fit::fit(table, templ, o);
+      }
     } catch (const std::invalid_argument& e) {
       throw core::InputError(a->data, "", e.what());
     }
@@ -393,9 +402,8 @@ void register_fit(CLI::App& app, int& exit_code) {
     const montecarlo::CheckResult energy = montecarlo::check_energy(fitted, co);
     stage("energy check");
 
-    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path);
+    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut);
     stage("fit block (with the data's SHA-256)");
-    const std::size_t gamut = fit::out_of_gamut_samples(table);
     fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
                           {"max_energy", energy.value},    {"std_error", energy.std_error},
                           {"threshold", energy.threshold}, {"detail", energy.detail}};

@@ -45,7 +45,8 @@ std::vector<Basin> basins(const FitResult& r, const Structure& structure) {
 }
 
 nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
-                         const measured::Table& data, const std::filesystem::path& file) {
+                         const measured::Table& data, const std::filesystem::path& file,
+                         std::size_t out_of_gamut) {
   nlohmann::json fj;
   fj["data"] = file.filename().string();
   fj["data_sha256"] = sha256_file(file);
@@ -66,7 +67,7 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
     fj["lambert_baseline"] = r.lambert.to_json();
     fj["gain_over_lambert"] = r.gain_over_lambert;
   }
-  if (const std::size_t gamut = out_of_gamut_samples(data)) fj["out_of_gamut_samples"] = gamut;
+  if (out_of_gamut) fj["out_of_gamut_samples"] = out_of_gamut;
   fj["sigma"] = r.sigma;
   fj["at_bound"] = nlohmann::json::array();
   for (const auto& b : r.at_bound) fj["at_bound"].push_back(b.to_json());

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -496,6 +497,28 @@ nlohmann::json AtBound::to_json() const {
   return {{"parameter", parameter}, {"value", value}, {"limit", limit}, {"which", which}};
 }
 
+namespace {
+
+bool fitted_sample(const measured::Sample& s, double cos_cutoff) {
+  return s.valid && s.wi.z >= cos_cutoff && s.wo.z >= cos_cutoff && s.weight > 0;
+}
+
+}  // namespace
+
+void select_samples_in_place(measured::Table& data, double cutoff_deg) {
+  const double c = std::cos(cutoff_deg * core::kPi / 180);
+  auto& v = data.samples;
+  v.erase(std::remove_if(v.begin(), v.end(),
+                         [&](const measured::Sample& s) { return !fitted_sample(s, c); }),
+          v.end());
+  if (v.empty())
+    throw std::invalid_argument("no valid samples within the " + std::to_string(cutoff_deg) +
+                                " deg cut-off");
+  double wsum = 0;  // summed in the samples' order, as select_samples sums them
+  for (const auto& s : v) wsum += s.weight;
+  for (auto& s : v) s.weight /= wsum;
+}
+
 measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   measured::Table out = data.without_samples();
   out.samples.reserve(data.samples.size());
@@ -504,7 +527,7 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     const auto& s = data.samples[i];
-    if (!s.valid || s.wi.z < c || s.wo.z < c || !(s.weight > 0)) continue;
+    if (!fitted_sample(s, c)) continue;
     out.samples.push_back(s);
     wsum += s.weight;
   }
@@ -665,7 +688,11 @@ void order_lobes(const Structure& s, std::vector<double>& x, std::vector<int>* h
 
 }  // namespace
 
-FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
+namespace {
+
+// fit() and fit_selected(): `selected` says that data is select_samples' already
+FitResult fit_table(const measured::Table& data, bool selected, const Material& templ,
+                    const FitOptions& o) {
   const auto t0 = Clock::now();
   auto say = [&](const std::string& m) {
     if (o.progress)
@@ -692,7 +719,9 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   }
   const std::size_t nlobes = structure.size();
   const bool lambert = structure[0].model == Model::lambert;
-  const measured::Table sel = select_samples(data, o.cutoff_deg);
+  std::optional<measured::Table> copy;
+  if (!selected) copy = select_samples(data, o.cutoff_deg);
+  const measured::Table& sel = selected ? data : *copy;
   const measured::Table first = stratified(sel, o.first_pass);
   const std::vector<Prepared> first_data = prepare(first, o.loss);
   say("data: " + std::to_string(sel.samples.size()) + " samples within " +
@@ -840,6 +869,26 @@ FitResult fit(const measured::Table& data, const Material& templ, const FitOptio
   }
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
+}
+
+}  // namespace
+
+FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
+  return fit_table(data, false, templ, o);
+}
+
+FitResult fit_selected(const measured::Table& selected, const Material& templ,
+                       const FitOptions& o) {
+  const double c = std::cos(o.cutoff_deg * core::kPi / 180);
+  for (std::size_t i = 0; i < selected.samples.size(); ++i)
+    if (!fitted_sample(selected.samples[i], c))
+      throw std::invalid_argument("fit_selected: sample " + std::to_string(i) +
+                                  " is not one select_samples keeps (valid, within the " +
+                                  std::to_string(o.cutoff_deg) + " deg cut-off, weight > 0)");
+  if (selected.samples.empty())
+    throw std::invalid_argument("no valid samples within the " + std::to_string(o.cutoff_deg) +
+                                " deg cut-off");
+  return fit_table(selected, true, templ, o);
 }
 
 }  // namespace brdfkit::fit

@@ -271,4 +271,32 @@ TEST(FitCovariance, TakesThePolishsJtJAtTheOptimum) {
   }
 }
 
+// The CLI's MERL path selects the samples in place and fits them as they are (fit_selected): the
+// same weights to the bit as select_samples' copy, so the same fit to the bit; a table that
+// still holds a sample beyond the cut-off is refused, not fitted.
+TEST(FitSelected, IsFitOnTheSamplesSelectedInPlace) {
+  const Material truth = test_support::material(with_alpha(kModels[1], 0.2));
+  measured::GonioOptions go = measured::parse_grid("astm-like");
+  go.noise = 0.01;
+  go.seed = 3;
+  const measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
+  const measured::Table copy = select_samples(data, 80);
+  measured::Table in_place = data;
+  select_samples_in_place(in_place, 80);
+  ASSERT_EQ(in_place.samples.size(), copy.samples.size());
+  ASSERT_LT(in_place.samples.size(), data.samples.size()) << "the grid reaches beyond 80 deg";
+  for (std::size_t i = 0; i < copy.samples.size(); ++i) {
+    ASSERT_EQ(in_place.samples[i].weight, copy.samples[i].weight) << i;
+    ASSERT_EQ(in_place.samples[i].wi, copy.samples[i].wi) << i;
+  }
+  Material templ = truth;
+  templ.params.alpha_x = templ.params.alpha_y = 0.35;
+  const FitOptions o;
+  const FitResult a = fit::fit(data, templ, o), b = fit_selected(in_place, templ, o);
+  EXPECT_EQ(pack(lobes_of(a.material)), pack(lobes_of(b.material)));
+  EXPECT_EQ(a.sigma.dump(), b.sigma.dump());
+  EXPECT_EQ(a.metrics.to_json().dump(), b.metrics.to_json().dump());
+  EXPECT_THROW(fit_selected(data, templ, o), std::invalid_argument);
+}
+
 }  // namespace

@@ -21,10 +21,13 @@ struct Basin {
 };
 std::vector<Basin> basins(const FitResult& r, const Structure& structure);
 
-/// The block of fit result r of `templ` to `data`, read from `file` (named and hashed). The
-/// caller adds what it checked beyond the fit (the CLI's "energy_check").
+/// The block of fit result r of `templ` to `data`, read from `file` (named and hashed), with
+/// the count of the file's samples outside the sRGB gamut (out_of_gamut_samples() of the whole
+/// table, which `data` may be a selection of). The caller adds what it checked beyond the fit
+/// (the CLI's "energy_check").
 nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
-                         const measured::Table& data, const std::filesystem::path& file);
+                         const measured::Table& data, const std::filesystem::path& file,
+                         std::size_t out_of_gamut);
 
 /// Samples of `data` outside the sRGB gamut (a negative channel after colour conversion).
 std::size_t out_of_gamut_samples(const measured::Table& data);

@@ -163,6 +163,9 @@ struct FitResult {
 
 /// The samples a fit uses: valid, within the cut-off; their weights normalised to sum 1.
 measured::Table select_samples(const measured::Table& data, double cutoff_deg);
+/// select_samples without a copy: data keeps those samples, in their order, with the same
+/// weights to the bit (the CLI's MERL path: a copy is ~100 MB of fresh memory).
+void select_samples_in_place(measured::Table& data, double cutoff_deg);
 
 Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& p);
 Metrics evaluate(const measured::Table& selected, const Material& m);
@@ -172,6 +175,10 @@ Metrics evaluate(const measured::Table& selected, const Material& m);
 /// differ only in alpha and ks, which the result keeps: the sharper lobe first), kd and both
 /// ks solved linearly at each pair.
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o);
+/// fit() on a table select_samples (or select_samples_in_place) made with o.cutoff_deg, used as
+/// it is (no copy): the same result as fit() on the table it was selected from. Throws
+/// std::invalid_argument on a sample select_samples would not keep.
+FitResult fit_selected(const measured::Table& selected, const Material& templ, const FitOptions& o);
 
 /// The documented default templates: "lambert", "cook-torrance" (Beckmann, height-correlated
 /// Smith, exact dielectric Fresnel, denominator 4, kd 0.5, ks 0.5, alpha 0.2, eta 1.5) and
