@@ -82,8 +82,8 @@ struct BlockTap {
 };
 
 /// The same for several lobes (slot_count(structure) parameters; compressed: that + 1 rows).
-/// tap (compressed only, may be null): written at every evaluation with a Jacobian; the block
-/// must outlive neither it nor the samples.
+/// tap (compressed only, may be null): written at every evaluation with a Jacobian; it and the
+/// samples must outlive the block.
 ceres::CostFunction* make_block_cost(const Structure& structure, Loss loss, const Prepared* samples,
                                      std::size_t count, const Robust& robust = {},
                                      bool compressed = false, BlockTap* tap = nullptr);
