@@ -202,9 +202,10 @@ NbrdfWeights read_weights_isolated(const std::string& file) {
   }
   if (pid == 0) {
     // the child: a fault ends it by its signal (no handler of the parent's runs), a loop in
-    // libhdf5 after 60 s; _exit, so that no exit handler of the parent's runs either
+    // libhdf5 after 10 s (a network is read in milliseconds; the fuzz targets allow an input
+    // 60 s); _exit, so that no exit handler of the parent's runs either
     for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
-    ::alarm(60);
+    ::alarm(10);
     ::close(fd[0]);
     Reply r;
     try {

@@ -63,7 +63,7 @@ class NeuralBrdf : public Brdf {
 /// shape or type, a non-finite weight.
 /// libhdf5 is called in a child process (fork; glibc's malloc is safe after fork, and the child
 /// calls nothing but libhdf5): a fault of libhdf5's on a damaged file, or a child still running
-/// after 60 s, is an InputError too ("libhdf5 failed on it"), not the caller's crash.
+/// after 10 s, is an InputError too ("libhdf5 failed on it"), not the caller's crash.
 NeuralBrdf read_nbrdf(const std::filesystem::path& path);
 
 /// Whether the file is a Neural-BRDF network (by its .h5 extension).
