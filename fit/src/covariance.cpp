@@ -20,10 +20,11 @@ namespace brdfkit::fit {
 // residuals toward the data by their leverage. On 60 re-measurements of an ASTM-like grid
 // CR0 gave 0.87 of the parameters within 2-sigma (tests/fit/coverage_test.cpp).
 // A and B are accumulated block by block (Ceres' Covariance would form the 3N x p Jacobian), on
-// every core. The Jacobian is evaluated twice, once for A and once for B: keeping each sample's
-// J_i and r_i from the first pass for the second (0.3 GB for a MERL table) was slower, 0.51-0.60 s
-// against 0.44-0.47 s on gold (bench_fit_cli's table), because fresh memory is expensive on the
-// VM measured here (first touch of 300 MB: 0.13-0.95 s, by the page faults).
+// every core. A needs a pass over the samples only when the caller has no J^T J at x (jtj: the
+// polish's, BlockTap, where its last Jacobian was at x); B always takes one, after A^-1 is known.
+// Keeping each sample's J_i and r_i from A's pass for B's (0.3 GB for a MERL table) was slower,
+// 0.51-0.60 s against 0.44-0.47 s on gold (bench_fit_cli's table), because fresh memory is
+// expensive on the VM measured here (first touch of 300 MB: 0.13-0.95 s, by the page faults).
 nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
                               const std::vector<double>& x, const FitOptions& o,
                               const std::vector<double>* jtj) {
