@@ -542,6 +542,40 @@ namespace {
 
 constexpr double kLum[3] = {0.2126, 0.7152, 0.0722};  // Rec. 709 / sRGB luminance
 
+}  // namespace
+
+double weighted_median(std::vector<std::pair<double, double>>& v, double wsum) {
+  // The first y, in (y, w) order, at which the cumulative weight reaches wsum / 2, found by
+  // halving the range with nth_element in O(n) rather than by sorting all of it (0.08 s of a
+  // MERL fit's 0.1 s floor): everything left of a partition point precedes it in the sorted
+  // order too, so the answer is on the side where the cumulative weight is reached.
+  const double half = 0.5 * wsum;
+  auto lo = v.begin(), hi = v.end();
+  double below = 0;  // the weight of everything before lo
+  while (hi - lo > 64) {
+    const auto mid = lo + (hi - lo) / 2;
+    std::nth_element(lo, mid, hi);
+    double left = below;
+    for (auto it = lo; it <= mid; ++it) left += it->second;
+    if (left >= half) {
+      hi = mid + 1;
+    } else {
+      below = left;
+      lo = mid + 1;
+    }
+  }
+  std::sort(lo, hi);
+  double cum = below, median = lo < hi ? lo->first : 0;
+  for (auto it = lo; it < hi; ++it) {
+    cum += it->second;
+    median = it->first;
+    if (cum >= half) break;
+  }
+  return median;
+}
+
+namespace {
+
 // The floor of the RMS log ratio: 1% of the weighted median of the data's luminance (clamped
 // at 0); it depends on the data only, so a fit computes it once for all its metrics.
 double log_ratio_floor(const measured::Table& sel) {
@@ -552,14 +586,7 @@ double log_ratio_floor(const measured::Table& sel) {
     v[j] = {std::max(0.0, y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2]), sel.samples[j].weight};
     wsum += v[j].second;
   }
-  std::sort(v.begin(), v.end());
-  double cum = 0, median = 0;
-  for (const auto& [y, w] : v) {
-    cum += w;
-    median = y;
-    if (cum >= 0.5 * wsum) break;
-  }
-  return std::max(0.01 * median, 1e-300);
+  return std::max(0.01 * weighted_median(v, wsum), 1e-300);
 }
 
 // The metrics of each material on the selected samples, in one pass: the data's transforms are

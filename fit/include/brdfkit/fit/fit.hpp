@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -166,6 +167,11 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg);
 /// select_samples without a copy: data keeps those samples, in their order, with the same
 /// weights to the bit (the CLI's MERL path: a copy is ~100 MB of fresh memory).
 void select_samples_in_place(measured::Table& data, double cutoff_deg);
+
+/// The weighted median of (y, w) pairs: the first y, in ascending (y, w) order, at which the
+/// cumulative weight reaches wsum / 2 (the last y if rounding keeps it below; 0 if empty), as a
+/// full sort and scan would find it, in O(n). Reorders v. (Metrics::log_ratio_floor's median.)
+double weighted_median(std::vector<std::pair<double, double>>& v, double wsum);
 
 Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& p);
 Metrics evaluate(const measured::Table& selected, const Material& m);
