@@ -3,6 +3,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <iostream>
 #include <optional>
 
@@ -394,23 +395,19 @@ void register_fit(CLI::App& app, int& exit_code) {
            : templ.name == "ggx_fit"            ? "ggx"
                                                 : "cook_torrance") +
           (templ.lobes.empty() ? "" : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
-    // energy check of the fitted material
+    // energy check of the fitted material, on its own thread while the fit block, the residual
+    // image and its figures are made (most of which is waiting for gnuplot: 0.25 s of a MERL
+    // fit's 0.4 s there); its result does not depend on the threads it shares the cores with
     const AnalyticBrdf fitted(r.material);
     montecarlo::CheckOptions co;
     co.seed = a->seed;
     co.albedo_sigma = 1e-3;
-    const montecarlo::CheckResult energy = montecarlo::check_energy(fitted, co);
-    stage("energy check");
+    std::future<montecarlo::CheckResult> energy_check = std::async(
+        std::launch::async, [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
 
     nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut);
     stage("fit block (with the data's SHA-256)");
-    fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
-                          {"max_energy", energy.value},    {"std_error", energy.std_error},
-                          {"threshold", energy.threshold}, {"detail", energy.detail}};
-    r.material.fit = fj;
-    const nlohmann::json out = material_to_json(r.material);
     core::OutputTransaction outputs;  // the material and its residual images, all or none
-    if (!a->out.empty()) core::write_file_atomically(a->out, json_text(out));
     // residual image
     std::string prefix = a->image;
     if (prefix.empty() && !a->out.empty())
@@ -432,8 +429,17 @@ void register_fit(CLI::App& app, int& exit_code) {
         std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix
                   << "_slices.png / _scatter.png figures\n";
     }
+    stage("wrote the residual image and its figures (the energy check alongside)");
+    const montecarlo::CheckResult energy = energy_check.get();
+    stage("energy check (what was left of it)");
+    fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
+                          {"max_energy", energy.value},    {"std_error", energy.std_error},
+                          {"threshold", energy.threshold}, {"detail", energy.detail}};
+    r.material.fit = fj;
+    const nlohmann::json out = material_to_json(r.material);
+    if (!a->out.empty()) core::write_file_atomically(a->out, json_text(out));
     outputs.commit();
-    stage("wrote the material and the residual image");
+    stage("wrote the material");
     if (a->json) std::cout << json_text(out);
     print_summary(r, templ, o, energy, gamut);
     exit_code = energy.passed ? kExitOk : kExitCheckFailed;
