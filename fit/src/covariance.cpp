@@ -30,8 +30,6 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
                               const std::vector<double>* jtj) {
   // at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
-  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSlots, 1>;
-  using Rows = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxSlots>;
   const std::vector<bool> free = free_parameters(structure);
   const int slots = slot_count(structure);
   std::vector<int> fi;
@@ -41,32 +39,32 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   const std::size_t nblocks = (all.size() + bs - 1) / bs;
   const int parts = resolved_threads(o);
-  // fn(J_i as 3 x nf, r_i) for every sample, over `parts` threads; returns the summed results
+  // fn(J, r, acc) for every block: J its rows (3 per sample) in the free columns, r its
+  // residuals, over `parts` threads; returns the summed results. Per block rather than per
+  // sample, so that the products are matrix products (a third of the covariance's time on a
+  // MERL fit went to 3 x nf products of dynamic size, sample by sample).
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   auto accumulate = [&](auto&& fn) {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
     core::parallel_ranges(
         nblocks, parts,
         [&](std::size_t b0, std::size_t b1, int p) {
-          std::vector<double> r(3 * bs), jac(3 * bs * static_cast<std::size_t>(slots));
+          std::vector<double> jac(3 * bs * static_cast<std::size_t>(slots));
+          Eigen::VectorXd r(static_cast<Eigen::Index>(3 * bs));
           const double* params[] = {x.data()};
           double* jacs[] = {jac.data()};
-          Rows ji(3, nf);
-          Eigen::Vector3d ri;
+          Block j(static_cast<Eigen::Index>(3 * bs), nf);
           for (std::size_t blk = b0; blk < b1; ++blk) {
             const std::size_t b = blk * bs, n = std::min(bs, all.size() - b);
             std::unique_ptr<ceres::CostFunction> cf(
                 make_block_cost(structure, o.loss, all.data() + b, n, o.robust));
             cf->Evaluate(params, r.data(), jacs);
-            for (std::size_t smp = 0; smp < n; ++smp) {
-              for (int c = 0; c < 3; ++c) {
-                const std::size_t row = 3 * smp + static_cast<std::size_t>(c);
-                ri[c] = r[row];
-                for (Eigen::Index u = 0; u < nf; ++u)
-                  ji(c, u) = jac[row * static_cast<std::size_t>(slots) +
-                                 static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
-              }
-              fn(ji, ri, part[static_cast<std::size_t>(p)]);
-            }
+            const Eigen::Index rows = static_cast<Eigen::Index>(3 * n);
+            for (Eigen::Index row = 0; row < rows; ++row)
+              for (Eigen::Index u = 0; u < nf; ++u)
+                j(row, u) = jac[static_cast<std::size_t>(row) * static_cast<std::size_t>(slots) +
+                                static_cast<std::size_t>(fi[static_cast<std::size_t>(u)])];
+            fn(j.topRows(rows), r.head(rows), part[static_cast<std::size_t>(p)]);
           }
         },
         1);  // every block its own part if need be: a MERL table has ~900 blocks
@@ -82,18 +80,24 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
                                                   fi[static_cast<std::size_t>(v)])];
   } else {
     a = accumulate(
-        [](const auto& ji, const auto&, Mat& acc) { acc.noalias() += ji.transpose() * ji; });
+        [](const auto& j, const auto&, Mat& acc) { acc.noalias() += j.transpose() * j; });
   }
   const Eigen::FullPivLU<Mat> lu(a);
   if (!lu.isInvertible())
     return {{"error",
              "J^T J is singular at the optimum: some parameter is not determined by the data"}};
   const Mat ainv = lu.inverse();
-  const Mat b = accumulate([&](const auto& ji, const auto& ri, Mat& acc) {
-    const Rows ja = ji * ainv;
-    const Eigen::Matrix3d h = ja * ji.transpose();
-    const Eigen::Vector3d e = (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(ri);
-    const Vec g = ji.transpose() * e;
+  const Mat b = accumulate([&](const auto& j, const auto& r, Mat& acc) {
+    const Eigen::Index n = j.rows() / 3;
+    const Block ja = j * ainv;  // J_i A^-1, every sample's three rows
+    Eigen::MatrixXd g(nf, n);   // g_i = J_i^T (I - H_ii)^-1 r_i, one column per sample
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Matrix3d h =
+          ja.template middleRows<3>(3 * i) * j.template middleRows<3>(3 * i).transpose();
+      const Eigen::Vector3d e =
+          (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(r.template segment<3>(3 * i));
+      g.col(i).noalias() = j.template middleRows<3>(3 * i).transpose() * e;
+    }
     acc.noalias() += g * g.transpose();
   });
   if (!b.allFinite())  // leverage 1: without one sample, some parameter is not determined at all
