@@ -262,7 +262,9 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   const LossTransform tr{loss};
   std::vector<Prepared> out;
   out.reserve(t.samples.size());
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
   core::advise_huge_pages(out.data(), t.samples.size() * sizeof(Prepared));
+  core::populate_in_parallel(out.data(), t.samples.size() * sizeof(Prepared), parts);
   out.resize(t.samples.size());
   auto range = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
@@ -278,7 +280,6 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   };
   // a MERL table has ~1M samples (log1p or cbrt each): worth a second core
   const std::size_t n = out.size();
-  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
   core::parallel_ranges(
       n, parts, [&](std::size_t begin, std::size_t end, int) { range(begin, end); }, 100000);
   return out;

@@ -189,7 +189,9 @@ Table Merl::to_table(const std::string& source) const {
   t.quantity = Quantity::brdf;
   t.colour = "linear RGB (MERL's channel scales)";
   t.samples.reserve(kMerlSize);
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
   core::advise_huge_pages(t.samples.data(), kMerlSize * sizeof(Sample));
+  core::populate_in_parallel(t.samples.data(), kMerlSize * sizeof(Sample), parts);
   t.samples.resize(kMerlSize);
   const double dtd = kHalfPi / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
   // the sines and cosines of the bin centres' angles, once per angle (each of the 1.46M bins
@@ -209,7 +211,6 @@ Table Merl::to_table(const std::string& source) const {
     spd[k] = std::sin(a), cpd[k] = std::cos(a);
   }
   // rows of theta_h on two threads (a user's fit reads one table)
-  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
   core::parallel_ranges(
       kMerlThetaH, parts,
       [&](std::size_t i0, std::size_t i1, int) {
