@@ -6,11 +6,13 @@
 #include <iterator>
 #include <numeric>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <thread>
 
 #include <Eigen/Dense>
 
+#include "brdfkit/brdf/batch.hpp"
 #include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/linear_convergence.hpp"
@@ -601,33 +603,58 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
   // weighted sum of squared log ratios and the weights
   std::vector<std::array<double, 7>> partial(static_cast<std::size_t>(parts) * nm,
                                              {0, 0, 0, 0, 0, 0, 0});
+  std::vector<std::vector<MaterialParams<double>>> lobes(nm);
+  for (std::size_t k = 0; k < nm; ++k) lobes[k] = lobes_of(*ms[k]);
+  // f by the batch evaluator (batch.hpp: eval_material's terms on SIMD lanes, within 1e-12 of
+  // it), a tile of samples at a time: eval_material sample by sample was half of this pass
+  constexpr std::size_t kTile = 256;
+  // sample j, the i-th of its tile, whose f of material k is fs[(3 k + c) kTile + i]
+  auto tally = [&](std::size_t j, std::size_t i, int part, const std::vector<double>& fs) {
+    const auto& s = sel.samples[j];
+    const Rgb<double> y = sel.f(j);
+    double tb[3][3];  // [loss][channel] of the data
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < 3; ++l) tb[l][c] = LossTransform{kLosses[l]}(y[c] * s.wi.z);
+    const double yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2], b = yl * s.wi.z;
+    const double log_y = std::log(std::max(0.0, yl) + lift);
+    for (std::size_t k = 0; k < nm; ++k) {
+      auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
+      const Rgb<double> f(fs[3 * k * kTile + i], fs[(3 * k + 1) * kTile + i],
+                          fs[(3 * k + 2) * kTile + i]);
+      for (int c = 0; c < 3; ++c) {
+        const double a = f[c] * s.wi.z;
+        for (int l = 0; l < 3; ++l) {
+          const LossTransform t{kLosses[l]};
+          acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - tb[l][c]);
+        }
+      }
+      const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2], a = fl * s.wi.z;
+      acc[3] += s.weight * (a - b) * (a - b);
+      acc[4] += s.weight * b * b;
+      const double d = std::log(fl + lift) - log_y;
+      acc[5] += s.weight * d * d;
+      acc[6] += s.weight;
+    }
+  };
   core::parallel_ranges(
       sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
-        for (std::size_t j = begin; j < end; ++j) {
-          const auto& s = sel.samples[j];
-          const Rgb<double> y = sel.f(j);
-          double tb[3][3];  // [loss][channel] of the data
-          for (int c = 0; c < 3; ++c)
-            for (int l = 0; l < 3; ++l) tb[l][c] = LossTransform{kLosses[l]}(y[c] * s.wi.z);
-          const double yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2], b = yl * s.wi.z;
-          const double log_y = std::log(std::max(0.0, yl) + lift);
-          for (std::size_t k = 0; k < nm; ++k) {
-            auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
-            const Rgb<double> f = eval_material(*ms[k], s.wi, s.wo);
-            for (int c = 0; c < 3; ++c) {
-              const double a = f[c] * s.wi.z;
-              for (int l = 0; l < 3; ++l) {
-                const LossTransform t{kLosses[l]};
-                acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - tb[l][c]);
-              }
-            }
-            const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2], a = fl * s.wi.z;
-            acc[3] += s.weight * (a - b) * (a - b);
-            acc[4] += s.weight * b * b;
-            const double d = std::log(fl + lift) - log_y;
-            acc[5] += s.weight * d * d;
-            acc[6] += s.weight;
+        std::vector<double> dir(6 * kTile), fs(3 * kTile * nm);
+        auto span = [&](std::vector<double>& v, std::size_t at, std::size_t n) {
+          return std::span<double>(v.data() + at * kTile, n);
+        };
+        for (std::size_t t0 = begin; t0 < end; t0 += kTile) {
+          const std::size_t tn = std::min(kTile, end - t0);
+          for (std::size_t i = 0; i < tn; ++i) {
+            const auto& s = sel.samples[t0 + i];
+            dir[i] = s.wi.x, dir[kTile + i] = s.wi.y, dir[2 * kTile + i] = s.wi.z;
+            dir[3 * kTile + i] = s.wo.x, dir[4 * kTile + i] = s.wo.y, dir[5 * kTile + i] = s.wo.z;
           }
+          for (std::size_t k = 0; k < nm; ++k)
+            eval_batch(std::span<const MaterialParams<double>>(lobes[k]),
+                       {span(dir, 0, tn), span(dir, 1, tn), span(dir, 2, tn)},
+                       {span(dir, 3, tn), span(dir, 4, tn), span(dir, 5, tn)},
+                       {span(fs, 3 * k, tn), span(fs, 3 * k + 1, tn), span(fs, 3 * k + 2, tn)});
+          for (std::size_t i = 0; i < tn; ++i) tally(t0 + i, i, part, fs);
         }
       });
   std::vector<Metrics> out(nm);
