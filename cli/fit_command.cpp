@@ -128,7 +128,9 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
          1500,
          520});
   }
-  tools::PlotSeries pts{"samples", "points pt 7 ps 0.3", "1:2", {}},
+  // filled squares: at 0.3 the same 2-pixel marks as filled circles (pt 7), which took gnuplot's
+  // cairo terminal 0.32 s for these 20,000 points against 0.13 s
+  tools::PlotSeries pts{"samples", "points pt 5 ps 0.3", "1:2", {}},
       id{"fit = data", "lines lw 2", "1:2", {}};
   const double cut = std::cos(cutoff_deg * core::kPi / 180);
   std::size_t n = 0;  // the fitted samples: valid, within the cut-off
