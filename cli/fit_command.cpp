@@ -362,24 +362,29 @@ void register_fit(CLI::App& app, int& exit_code) {
 
     std::optional<measured::Merl> merl;
     measured::Table table;
+    // a MERL grid's table holds only the samples the fit keeps (Merl::to_table with the
+    // cut-off: the same samples as select_samples' in the same order, bit for bit)
     if (data_path.extension() == ".binary") {
       merl = measured::Merl::read(data_path);
-      table = merl->to_table(a->data);
+      table = merl->to_table(a->data, o.cutoff_deg);
     } else if (measured::is_nbrdf_file(data_path)) {
       // a Neural-BRDF network is fitted on the MERL grid it was trained from, noise-free
       merl = measured::measure_merl(measured::read_nbrdf(data_path), measured::parse_grid("merl"));
-      table = merl->to_table(a->data);
+      table = merl->to_table(a->data, o.cutoff_deg);
     } else {
       table = measured::read_table(data_path);
     }
-    const std::size_t gamut = fit::out_of_gamut_samples(table);  // of all, before selection
+    // of all the file's samples, before selection (a MERL table flags none: its values are the
+    // file's RGB as stored)
+    const std::size_t gamut = fit::out_of_gamut_samples(table);
     stage("read the data");
     fit::FitResult r;
     try {
       if (merl) {
         // the table is read only by the fit and the scatter figure (the slices and residual
-        // image interpolate the MERL grid), which takes the fitted samples anyway: selected in
-        // place, not copied (~100 MB of fresh memory)
+        // image interpolate the MERL grid), which takes the fitted samples anyway: it holds
+        // only those, and their weights are normalised in place (no copy: ~100 MB of fresh
+        // memory)
         fit::select_samples_in_place(table, o.cutoff_deg);
         r = fit::fit_selected(table, templ, o);
       } else {

@@ -67,7 +67,7 @@ brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
           fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp fit/layout_test.cpp
           fit/linear_convergence_test.cpp fit/weighted_median_test.cpp
-          fit/covariance_test.cpp
+          fit/covariance_test.cpp fit/merl_selection_test.cpp
   LIBS brdfkit::fit Ceres::ceres)
 
 add_subdirectory(cli)

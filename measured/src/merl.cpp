@@ -6,6 +6,8 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "brdfkit/core/error.hpp"
@@ -183,16 +185,24 @@ bool Merl::lookup_interpolated(const Vec3<double>& wi, const Vec3<double>& wo,
 }
 
 Table Merl::to_table(const std::string& source) const {
+  return make_table(source, nullptr);
+}
+
+Table Merl::to_table(const std::string& source, double cutoff_deg) const {
+  if (!(cutoff_deg >= 0 && cutoff_deg <= 90))
+    throw std::invalid_argument("Merl::to_table: the cut-off must be in [0, 90] deg, not " +
+                                std::to_string(cutoff_deg));
+  const double c = std::cos(cutoff_deg * core::kPi / 180);
+  return make_table(source, &c);
+}
+
+Table Merl::make_table(const std::string& source, const double* cos_cutoff) const {
   Table t;
   t.source = source;
   t.format = "merl";
   t.quantity = Quantity::brdf;
   t.colour = "linear RGB (MERL's channel scales)";
-  t.samples.reserve(kMerlSize);
   const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
-  core::advise_huge_pages(t.samples.data(), kMerlSize * sizeof(Sample));
-  core::populate_in_parallel(t.samples.data(), kMerlSize * sizeof(Sample), parts);
-  t.samples.resize(kMerlSize);
   const double dtd = kHalfPi / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
   // the sines and cosines of the bin centres' angles, once per angle (each of the 1.46M bins
   // took eight): the same values from_half_diff(bin_centre()) computes, in the same arithmetic
@@ -210,26 +220,56 @@ Table Merl::to_table(const std::string& source) const {
     const double a = bin_centre(0, 0, k).phi_d;
     spd[k] = std::sin(a), cpd[k] = std::cos(a);
   }
+  // bin (i, j, k) as a sample; with a cut-off, whether a fit keeps it (fit.cpp's fitted_sample:
+  // valid, both directions within the cut-off, weight > 0)
+  auto bin = [&](int i, int j, int k, Sample& s) {
+    const double a = static_cast<double>(i) / kMerlThetaH,
+                 b = static_cast<double>(i + 1) / kMerlThetaH;
+    const double dth = (b * b - a * a) * kHalfPi;
+    // from_half_diff: d rotated about y by theta_h, reflected about h
+    const Vec3<double> d(std_[j] * cpd[k], std_[j] * spd[k], ctd[j]);
+    s.wi = Vec3<double>(cth[i] * d.x + sth[i] * d.z, d.y, -sth[i] * d.x + cth[i] * d.z);
+    s.wo = reflect_about(s.wi, Vec3<double>(sth[i], 0, cth[i]));
+    s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
+    // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
+    // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d
+    s.weight = 4 * ctd[j] * std_[j] * sth[i] * dtd * dpd * dth * 2 * core::kPi * 2;
+    return !cos_cutoff ||
+           (s.valid && s.wi.z >= *cos_cutoff && s.wo.z >= *cos_cutoff && s.weight > 0);
+  };
+  // where each row of theta_h starts in the table: kMerlThetaD x kMerlPhiD bins a row, or, with
+  // a cut-off, the bins a fit keeps (counted on both cores first, so that each row is then
+  // written in place, in to_table's order, with no copy)
+  std::vector<std::size_t> start(kMerlThetaH + 1, 0);
+  if (cos_cutoff) {
+    core::parallel_ranges(
+        kMerlThetaH, parts,
+        [&](std::size_t i0, std::size_t i1, int) {
+          Sample s;
+          for (int i = static_cast<int>(i0); i < static_cast<int>(i1); ++i)
+            for (int j = 0; j < kMerlThetaD; ++j)
+              for (int k = 0; k < kMerlPhiD; ++k) start[i + 1] += bin(i, j, k, s);
+        },
+        1);
+  } else {
+    for (int i = 0; i < kMerlThetaH; ++i) start[i + 1] = kMerlThetaD * kMerlPhiD;
+  }
+  for (int i = 0; i < kMerlThetaH; ++i) start[i + 1] += start[i];
+  const std::size_t n = start.back();
+  t.samples.reserve(n);
+  core::advise_huge_pages(t.samples.data(), n * sizeof(Sample));
+  core::populate_in_parallel(t.samples.data(), n * sizeof(Sample), parts);
+  t.samples.resize(n);
   // rows of theta_h on two threads (a user's fit reads one table)
   core::parallel_ranges(
       kMerlThetaH, parts,
       [&](std::size_t i0, std::size_t i1, int) {
+        Sample s;  // a bin the cut-off drops must not be written over the next row's first
         for (int i = static_cast<int>(i0); i < static_cast<int>(i1); ++i) {
-          const double a = static_cast<double>(i) / kMerlThetaH,
-                       b = static_cast<double>(i + 1) / kMerlThetaH;
-          const double dth = (b * b - a * a) * kHalfPi;
+          std::size_t at = start[i];
           for (int j = 0; j < kMerlThetaD; ++j)
-            for (int k = 0; k < kMerlPhiD; ++k) {
-              Sample& s = t.samples[index(i, j, k)];
-              // from_half_diff: d rotated about y by theta_h, reflected about h
-              const Vec3<double> d(std_[j] * cpd[k], std_[j] * spd[k], ctd[j]);
-              s.wi = Vec3<double>(cth[i] * d.x + sth[i] * d.z, d.y, -sth[i] * d.x + cth[i] * d.z);
-              s.wo = reflect_about(s.wi, Vec3<double>(sth[i], 0, cth[i]));
-              s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
-              // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
-              // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d
-              s.weight = 4 * ctd[j] * std_[j] * sth[i] * dtd * dpd * dth * 2 * core::kPi * 2;
-            }
+            for (int k = 0; k < kMerlPhiD; ++k)
+              if (bin(i, j, k, s)) t.samples[at++] = s;
         }
       },
       1);

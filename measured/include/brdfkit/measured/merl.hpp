@@ -70,9 +70,15 @@ class Merl {
   /// dwi dwo = 4 cos(theta_d) dw_d dw_h, integrated over phi_h (isotropy) and doubled for the
   /// folded phi_d.
   Table to_table(const std::string& source) const;
+  /// Only the samples a fit with this cut-off keeps (fit::select_samples: valid, theta_i and
+  /// theta_o at most cutoff_deg, weight > 0): to_table(source)'s, in its order, bit for bit,
+  /// without the rest (a MERL fit at 80 deg keeps 909,696 of the 1.46M bins: ~57 MB less to
+  /// write). Throws std::invalid_argument for a cut-off outside [0, 90].
+  Table to_table(const std::string& source, double cutoff_deg) const;
   std::size_t valid_count() const;
 
  private:
+  Table make_table(const std::string& source, const double* cos_cutoff) const;
   std::vector<double> data_;  // 3 planes of stored values (f / scale), negative = missing
 };
 
