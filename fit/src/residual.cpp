@@ -89,8 +89,11 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
   }
 }
 
-// N: derivative slots of the Jet, at least one per free nonlinear parameter (log alpha_x,
-// log alpha_y, then the Fresnel slots, in slot order over every lobe, skipping fixed ones).
+// N: derivative slots of the Jet, at least one per free nonlinear parameter of a lobe (log
+// alpha_x, log alpha_y, then the Fresnel slots, in slot order, skipping fixed ones). Each lobe's
+// Jets carry its own slots' derivatives only (a lobe's shape depends on no other lobe's
+// parameters): two lobes take half the derivative arithmetic of one Jet over both lobes' slots,
+// to the same numbers, since a Jet's derivative components never mix.
 // n = slot_count(structure): kParams per lobe.
 //
 // Two output forms of the same residuals:
@@ -126,7 +129,11 @@ class BlockCost : public ceres::CostFunction {
     mutable_parameter_block_sizes()->push_back(n_);
     const std::vector<bool> free = free_parameters(s);
     for (int k = 0; k < n_; ++k)
-      if (k % kParams >= kLogAlphaX && free[static_cast<std::size_t>(k)]) slot_[nslots_++] = k;
+      if (k % kParams >= kLogAlphaX && free[static_cast<std::size_t>(k)]) {
+        const int l = k / kParams;
+        slot_[l][nslots_[l]++] = k;
+      }
+    for (int l = 1; l < kMaxFitLobes; ++l) first_[l] = first_[l - 1] + nslots_[l - 1];
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -183,7 +190,8 @@ class BlockCost : public ceres::CostFunction {
     if (jac) {
       J xj[kMaxSlots];
       for (int i = 0; i < n_; ++i) xj[i] = J(x[i]);
-      for (int k = 0; k < nslots_; ++k) xj[slot_[k]].v[k] = 1;
+      for (std::size_t l = 0; l < lobes; ++l)
+        for (int k = 0; k < nslots_[l]; ++k) xj[slot_[l][k]].v[k] = 1;
       pj = unpack_lobes<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
@@ -192,7 +200,8 @@ class BlockCost : public ceres::CostFunction {
     for (std::size_t j = 0; j < count_; ++j) {
       const Prepared& smp = samples_[j];
       const double cos_i = smp.wi.z;
-      double shape[kMaxFitLobes][3], ds[3][N] = {};
+      // ds[c][first_[l] + k]: dS/d(lobe l's k-th nonlinear slot) times ks, channel c
+      double shape[kMaxFitLobes][3], ds[3][kMaxFitLobes * N] = {};
       for (std::size_t l = 0; l < lobes; ++l) {
         const double* ks = x + kParams * static_cast<int>(l) + kKs;
         if (jac) {
@@ -200,7 +209,7 @@ class BlockCost : public ceres::CostFunction {
           specular_shapes(pj[l], smp, sj);
           for (int c = 0; c < 3; ++c) {
             shape[l][c] = sj[c].a;
-            for (int k = 0; k < N; ++k) ds[c][k] += ks[c] * sj[c].v[k];
+            for (int k = 0; k < nslots_[l]; ++k) ds[c][first_[l] + k] = ks[c] * sj[c].v[k];
           }
         } else {
           specular_shapes(pd[l], smp, shape[l]);
@@ -220,7 +229,9 @@ class BlockCost : public ceres::CostFunction {
           idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
           for (std::size_t l = 0; l < lobes; ++l)
             idx[m] = kParams * static_cast<int>(l) + kKs + c, val[m++] = dr_df * shape[l][c];
-          for (int k = 0; k < nslots_; ++k) idx[m] = slot_[k], val[m++] = dr_df * ds[c][k];
+          for (std::size_t l = 0; l < lobes; ++l)
+            for (int k = 0; k < nslots_[l]; ++k)
+              idx[m] = slot_[l][k], val[m++] = dr_df * ds[c][first_[l] + k];
         }
         sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
@@ -235,8 +246,9 @@ class BlockCost : public ceres::CostFunction {
   std::size_t count_;
   bool compressed_;
   BlockTap* tap_;
-  int slot_[kMaxFitLobes * kMaxNonlinear] = {};
-  int nslots_ = 0;
+  int slot_[kMaxFitLobes][kMaxNonlinear] = {};  ///< each lobe's free nonlinear slots
+  int nslots_[kMaxFitLobes] = {};
+  int first_[kMaxFitLobes] = {};  ///< where lobe l's derivatives start in the row's list
 };
 
 struct NaiveResidual {
@@ -292,8 +304,13 @@ ceres::CostFunction* make_block_cost(const Structure& s, Loss loss, const Prepar
     throw std::invalid_argument("the fitter takes 1 to " + std::to_string(kMaxFitLobes) +
                                 " specular lobes");
   const std::vector<bool> free = free_parameters(s);
-  int n = 0;
-  for (std::size_t k = 0; k < free.size(); ++k) n += free[k] && k % kParams >= kLogAlphaX;
+  int n = 0;  // the most free nonlinear slots of any lobe: the Jets' size (BlockCost)
+  for (std::size_t l = 0; l < s.size(); ++l) {
+    int nl = 0;
+    for (std::size_t k = l * kParams; k < (l + 1) * kParams; ++k)
+      nl += free[k] && k % kParams >= kLogAlphaX;
+    n = std::max(n, nl);
+  }
   switch (n) {
     case 0:  // Lambert: no nonlinear parameter
     case 1:
@@ -304,11 +321,8 @@ ceres::CostFunction* make_block_cost(const Structure& s, Loss loss, const Prepar
       return new BlockCost<3>(s, loss, robust, samples, count, compressed, tap);
     case 4:
       return new BlockCost<4>(s, loss, robust, samples, count, compressed, tap);
-    default:
-      if (n <= kMaxNonlinear)  // per-channel Fresnel (5-8): unused derivative slots stay 0
-        return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed, tap);
-      return new BlockCost<kMaxFitLobes * kMaxNonlinear>(s, loss, robust, samples, count,
-                                                         compressed, tap);
+    default:  // per-channel Fresnel (5-8): unused derivative slots stay 0
+      return new BlockCost<kMaxNonlinear>(s, loss, robust, samples, count, compressed, tap);
   }
 }
 
