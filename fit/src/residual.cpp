@@ -110,6 +110,9 @@ void compress(const double* a, const double* b, int n, double* r, double* z) {
 // its own lobe's slots only, so df_c/d(slot k) = sum_l ks_lc dS_lc/dk.
 template <int N>
 class BlockCost : public ceres::CostFunction {
+  /// the most nonzeros of a residual row: kd_c, each lobe's ks_c and nonlinear slots
+  static constexpr int kMaxRow = 1 + kMaxFitLobes + kMaxFitLobes * kMaxNonlinear;
+
  public:
   BlockCost(const Structure& s, Loss loss, const Robust& robust, const Prepared* samples,
             std::size_t count, bool compressed, BlockTap* tap)
@@ -151,15 +154,38 @@ class BlockCost : public ceres::CostFunction {
            });
       return true;
     }
+    // A channel's rows have their nonzeros at the same slots in every sample (kd_c, each lobe's
+    // ks_c, the nonlinear slots): J^T J and J^T r are summed per channel in a compact m x m
+    // (upper triangle) and scattered into the slots' n x n once per block. Summed straight into
+    // n x n, the three channels' rows updated the shared nonlinear entries back to back, each
+    // update waiting on the last through memory: 18% of a two-lobe fit's time.
     double ss = 0;
+    double ac[3][kMaxRow * kMaxRow] = {}, bc[3][kMaxRow] = {};
+    int cidx[3][kMaxRow] = {}, cm[3] = {};
+    rows(parameters[0], jac,
+         [&](std::size_t row, double r, const int* idx, const double* val, int m) {
+           ss += r * r;
+           const std::size_t c = row % 3;
+           if (cm[c] == 0) std::copy(idx, idx + m, cidx[c]), cm[c] = m;
+           double* ar = ac[c];
+           double* br = bc[c];
+           for (int u = 0; u < m; ++u) {
+             br[u] += val[u] * r;
+             const double vu = val[u];
+             for (int v = u; v < m; ++v) ar[u * kMaxRow + v] += vu * val[v];
+           }
+         });
     double a[kMaxSlots * kMaxSlots] = {}, b[kMaxSlots] = {};
-    rows(parameters[0], jac, [&](std::size_t, double r, const int* idx, const double* val, int m) {
-      ss += r * r;
-      for (int u = 0; u < m; ++u) {
-        b[idx[u]] += val[u] * r;
-        for (int v = 0; v < m; ++v) a[idx[u] * n + idx[v]] += val[u] * val[v];
+    for (int c = 0; c < 3; ++c)
+      for (int u = 0; u < cm[c]; ++u) {
+        const int i = cidx[c][u];
+        b[i] += bc[c][u];
+        for (int v = u; v < cm[c]; ++v) {
+          const int j = cidx[c][v];
+          a[i * n + j] += ac[c][u * kMaxRow + v];
+          if (j != i) a[j * n + i] += ac[c][u * kMaxRow + v];
+        }
       }
-    });
     for (int k = 0; k < n; ++k) residuals[k] = 0;
     if (!jac) {
       residuals[n] = std::sqrt(ss);
@@ -195,13 +221,14 @@ class BlockCost : public ceres::CostFunction {
       pj = unpack_lobes<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
-    int idx[1 + kMaxFitLobes + kMaxFitLobes * kMaxNonlinear];
-    double val[1 + kMaxFitLobes + kMaxFitLobes * kMaxNonlinear];
+    int idx[kMaxRow];
+    double val[kMaxRow];
     for (std::size_t j = 0; j < count_; ++j) {
       const Prepared& smp = samples_[j];
       const double cos_i = smp.wi.z;
-      // ds[c][first_[l] + k]: dS/d(lobe l's k-th nonlinear slot) times ks, channel c
-      double shape[kMaxFitLobes][3], ds[3][kMaxFitLobes * N] = {};
+      // ds[c][first_[l] + k]: dS/d(lobe l's k-th nonlinear slot) times ks, channel c; each
+      // entry read is written first (zeroing all of it, per sample, was 6% of this function)
+      double shape[kMaxFitLobes][3], ds[3][kMaxFitLobes * N];
       for (std::size_t l = 0; l < lobes; ++l) {
         const double* ks = x + kParams * static_cast<int>(l) + kKs;
         if (jac) {
