@@ -403,8 +403,8 @@ void register_fit(CLI::App& app, int& exit_code) {
                                                 : "cook_torrance") +
           (templ.lobes.empty() ? "" : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
     // energy check of the fitted material, on its own thread while the fit block, the residual
-    // image and its figures are made (most of which is waiting for gnuplot: 0.25 s of a MERL
-    // fit's 0.4 s there); its result does not depend on the threads it shares the cores with
+    // image and its figures are made (most of that is waiting for the two gnuplot processes);
+    // its result does not depend on the threads it shares the cores with
     const AnalyticBrdf fitted(r.material);
     montecarlo::CheckOptions co;
     co.seed = a->seed;
