@@ -230,6 +230,7 @@ Table Merl::make_table(const std::string& source, const double* cos_cutoff) cons
     const Vec3<double> d(std_[j] * cpd[k], std_[j] * spd[k], ctd[j]);
     s.wi = Vec3<double>(cth[i] * d.x + sth[i] * d.z, d.y, -sth[i] * d.x + cth[i] * d.z);
     s.wo = reflect_about(s.wi, Vec3<double>(sth[i], 0, cth[i]));
+    s.value = Rgb<double>(0);  // a missing bin's value stays 0 (at() leaves it as it finds it)
     s.valid = at(index(i, j, k), s.value) && s.wi.z > 0 && s.wo.z > 0;
     // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
     // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d

@@ -113,7 +113,7 @@ TEST(MerlTable, EverySampleIsItsBinCentreBitForBit) {
   const Table t = m.to_table("bins");
   ASSERT_EQ(t.samples.size(), kMerlSize);
   const double dtd = core::kPi / 2 / kMerlThetaD, dpd = core::kPi / kMerlPhiD;
-  std::size_t off = 0, valid = 0;
+  std::size_t off = 0, valid = 0, stale = 0;
   for (int i = 0; i < kMerlThetaH; ++i) {
     const double a = static_cast<double>(i) / kMerlThetaH,
                  b = static_cast<double>(i + 1) / kMerlThetaH;
@@ -128,9 +128,11 @@ TEST(MerlTable, EverySampleIsItsBinCentreBitForBit) {
                          dpd * dth * 2 * core::kPi * 2;
         off += !(s.wi == wi && s.wo == wo && s.weight == w);
         valid += s.valid;
+        if (!s.valid) stale += !(s.value == Rgb<double>(0));
       }
   }
   EXPECT_EQ(off, 0u) << "samples whose direction or weight differ from their bin's";
+  EXPECT_EQ(stale, 0u) << "missing samples with a value other than 0";
   EXPECT_EQ(valid, 1u);
   EXPECT_TRUE(t.samples[Merl::index(3, 4, 5)].valid);
 }
