@@ -499,19 +499,11 @@ nlohmann::json AtBound::to_json() const {
   return {{"parameter", parameter}, {"value", value}, {"limit", limit}, {"which", which}};
 }
 
-namespace {
-
-bool fitted_sample(const measured::Sample& s, double cos_cutoff) {
-  return s.valid && s.wi.z >= cos_cutoff && s.wo.z >= cos_cutoff && s.weight > 0;
-}
-
-}  // namespace
-
 void select_samples_in_place(measured::Table& data, double cutoff_deg) {
   const double c = std::cos(cutoff_deg * core::kPi / 180);
   auto& v = data.samples;
   v.erase(std::remove_if(v.begin(), v.end(),
-                         [&](const measured::Sample& s) { return !fitted_sample(s, c); }),
+                         [&](const measured::Sample& s) { return !measured::fitted_sample(s, c); }),
           v.end());
   if (v.empty())
     throw std::invalid_argument("no valid samples within the " + std::to_string(cutoff_deg) +
@@ -529,7 +521,7 @@ measured::Table select_samples(const measured::Table& data, double cutoff_deg) {
   double wsum = 0;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     const auto& s = data.samples[i];
-    if (!fitted_sample(s, c)) continue;
+    if (!measured::fitted_sample(s, c)) continue;
     out.samples.push_back(s);
     wsum += s.weight;
   }
@@ -935,7 +927,7 @@ FitResult fit_selected(const measured::Table& selected, const Material& templ,
                        const FitOptions& o) {
   const double c = std::cos(o.cutoff_deg * core::kPi / 180);
   for (std::size_t i = 0; i < selected.samples.size(); ++i)
-    if (!fitted_sample(selected.samples[i], c))
+    if (!measured::fitted_sample(selected.samples[i], c))
       throw std::invalid_argument("fit_selected: sample " + std::to_string(i) +
                                   " is not one select_samples keeps (valid, within the " +
                                   std::to_string(o.cutoff_deg) + " deg cut-off, weight > 0)");

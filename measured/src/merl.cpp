@@ -220,8 +220,7 @@ Table Merl::make_table(const std::string& source, const double* cos_cutoff) cons
     const double a = bin_centre(0, 0, k).phi_d;
     spd[k] = std::sin(a), cpd[k] = std::cos(a);
   }
-  // bin (i, j, k) as a sample; with a cut-off, whether a fit keeps it (fit.cpp's fitted_sample:
-  // valid, both directions within the cut-off, weight > 0)
+  // bin (i, j, k) as a sample; with a cut-off, whether a fit keeps it (fitted_sample)
   auto bin = [&](int i, int j, int k, Sample& s) {
     const double a = static_cast<double>(i) / kMerlThetaH,
                  b = static_cast<double>(i + 1) / kMerlThetaH;
@@ -235,8 +234,7 @@ Table Merl::make_table(const std::string& source, const double* cos_cutoff) cons
     // dwi dwo = 4 cos(theta_d) sin(theta_d) sin(theta_h) dtheta_d dphi_d dtheta_h
     // dphi_h, phi_h over 2 pi, x 2 for the folded phi_d
     s.weight = 4 * ctd[j] * std_[j] * sth[i] * dtd * dpd * dth * 2 * core::kPi * 2;
-    return !cos_cutoff ||
-           (s.valid && s.wi.z >= *cos_cutoff && s.wo.z >= *cos_cutoff && s.weight > 0);
+    return !cos_cutoff || fitted_sample(s, *cos_cutoff);
   };
   // where each row of theta_h starts in the table: kMerlThetaD x kMerlPhiD bins a row, or, with
   // a cut-off, the bins a fit keeps (counted on both cores first, so that each row is then

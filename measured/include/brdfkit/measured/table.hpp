@@ -26,6 +26,12 @@ struct Sample {
   bool out_of_gamut = false;
 };
 
+/// Whether a fit whose cut-off angle has cosine cos_cutoff uses the sample: valid, theta_i and
+/// theta_o within the cut-off, weight > 0 (fit::select_samples, Merl::to_table with a cut-off).
+inline bool fitted_sample(const Sample& s, double cos_cutoff) {
+  return s.valid && s.wi.z >= cos_cutoff && s.wo.z >= cos_cutoff && s.weight > 0;
+}
+
 struct Table {
   std::string source;  ///< file name
   std::string format;  ///< "merl", "astm", "csv", "alta"
