@@ -9,11 +9,14 @@ add_library(brdfkit_fit
   src/layout.cpp
   src/published.cpp
   src/residual.cpp
+  src/shape_lanes.cpp
   src/sha256.cpp
   src/slice.cpp)
 add_library(brdfkit::fit ALIAS brdfkit_fit)
 target_include_directories(brdfkit_fit PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(brdfkit_fit PUBLIC brdfkit::measured PRIVATE Ceres::ceres OpenSSL::Crypto $<BUILD_INTERFACE:brdfkit_options>)
+# shape_lanes.cpp re-includes itself once per instruction set (Highway's foreach_target)
+target_include_directories(brdfkit_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(brdfkit_fit PUBLIC brdfkit::measured PRIVATE Ceres::ceres OpenSSL::Crypto hwy::hwy $<BUILD_INTERFACE:brdfkit_options>)
 brdfkit_install_module(brdfkit_fit fit)

@@ -67,8 +67,13 @@ brdfkit_test(fit_tests
   SOURCES fit/residual_test.cpp fit/roundtrip_test.cpp fit/real_data_test.cpp fit/published_test.cpp
           fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp fit/layout_test.cpp
           fit/linear_convergence_test.cpp fit/weighted_median_test.cpp
-          fit/covariance_test.cpp fit/merl_selection_test.cpp
+          fit/covariance_test.cpp fit/merl_selection_test.cpp fit/shape_lanes_test.cpp
   LIBS brdfkit::fit Ceres::ceres)
+target_include_directories(fit_tests PRIVATE ${CMAKE_SOURCE_DIR}/fit/src)  # shape_lanes.hpp
+# the blocks' scalar Jets, which a CPU without AVX2 runs: the residual tests once more on them
+add_test(NAME quick.fit_blocks_on_scalar_jets COMMAND fit_tests --gtest_filter=BlockResidual.*)
+set_tests_properties(quick.fit_blocks_on_scalar_jets PROPERTIES LABELS quick
+                     ENVIRONMENT "BRDFKIT_SCALAR_JACOBIANS=1")
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

@@ -25,7 +25,7 @@
 #include <hwy/foreach_target.h>  // re-includes this file once per target
 #include <hwy/highway.h>
 
-#include "lanes-inl.h"
+#include "brdfkit/core/lanes-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace brdfkit::HWY_NAMESPACE {

@@ -9,6 +9,7 @@
 
 #include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
+#include "shape_lanes.hpp"
 
 namespace brdfkit::fit {
 namespace {
@@ -136,7 +137,6 @@ class BlockCost : public ceres::CostFunction {
         const int l = k / kParams;
         slot_[l][nslots_[l]++] = k;
       }
-    for (int l = 1; l < kMaxFitLobes; ++l) first_[l] = first_[l - 1] + nslots_[l - 1];
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -223,44 +223,64 @@ class BlockCost : public ceres::CostFunction {
     const double inv_pi = core::kInvPi;
     int idx[kMaxRow];
     double val[kMaxRow];
-    for (std::size_t j = 0; j < count_; ++j) {
-      const Prepared& smp = samples_[j];
-      const double cos_i = smp.wi.z;
-      // ds[c][first_[l] + k]: dS/d(lobe l's k-th nonlinear slot) times ks, channel c; each
-      // entry read is written first (zeroing all of it, per sample, was 6% of this function)
-      double shape[kMaxFitLobes][3], ds[3][kMaxFitLobes * N];
+    // Each lobe's shapes S_c and their derivatives dS_c/d(slot), a tile of samples at a time,
+    // in planes: SIMD lanes where the CPU has them (shape_lanes.cpp), else per sample here
+    constexpr std::size_t kT = detail::kShapeTile;
+    const bool lanes = detail::shapes_lanes_enabled();
+    double shape[kMaxFitLobes][3 * kT], dshape[kMaxFitLobes][3 * N * kT];
+    for (std::size_t begin = 0; begin < count_; begin += kT) {
+      const std::size_t tile = std::min(kT, count_ - begin);
+      const Prepared* ts = samples_ + begin;
       for (std::size_t l = 0; l < lobes; ++l) {
-        const double* ks = x + kParams * static_cast<int>(l) + kKs;
-        if (jac) {
-          J sj[3];
-          specular_shapes(pj[l], smp, sj);
-          for (int c = 0; c < 3; ++c) {
-            shape[l][c] = sj[c].a;
-            for (int k = 0; k < nslots_[l]; ++k) ds[c][first_[l] + k] = ks[c] * sj[c].v[k];
+        if (lanes) {
+          if (jac)
+            detail::shapes_lanes<N>(pj[l], ts, tile, shape[l], dshape[l]);
+          else
+            detail::shapes_lanes(pd[l], ts, tile, shape[l]);
+          continue;
+        }
+        for (std::size_t j = 0; j < tile; ++j) {
+          if (jac) {
+            J sj[3];
+            specular_shapes(pj[l], ts[j], sj);
+            for (int c = 0; c < 3; ++c) {
+              shape[l][c * kT + j] = sj[c].a;
+              for (int k = 0; k < N; ++k) dshape[l][(c * N + k) * kT + j] = sj[c].v[k];
+            }
+          } else {
+            double sd[3];
+            specular_shapes(pd[l], ts[j], sd);
+            for (int c = 0; c < 3; ++c) shape[l][c * kT + j] = sd[c];
           }
-        } else {
-          specular_shapes(pd[l], smp, shape[l]);
         }
       }
-      for (int c = 0; c < 3; ++c) {
-        double f = x[kKd + c] * inv_pi;
-        for (std::size_t l = 0; l < lobes; ++l)
-          f += x[kParams * static_cast<int>(l) + kKs + c] * shape[l][c];
-        const double v = f * cos_i;
-        double u = t_(v) - smp.y[c];
-        const double robust_scale = robust_.apply(u);
-        const double r = smp.sw * u;
-        int m = 0;
-        if (jac) {
-          const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
-          idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
+      for (std::size_t j = 0; j < tile; ++j) {
+        const Prepared& smp = ts[j];
+        const double cos_i = smp.wi.z;
+        for (int c = 0; c < 3; ++c) {
+          double f = x[kKd + c] * inv_pi;
           for (std::size_t l = 0; l < lobes; ++l)
-            idx[m] = kParams * static_cast<int>(l) + kKs + c, val[m++] = dr_df * shape[l][c];
-          for (std::size_t l = 0; l < lobes; ++l)
-            for (int k = 0; k < nslots_[l]; ++k)
-              idx[m] = slot_[l][k], val[m++] = dr_df * ds[c][first_[l] + k];
+            f += x[kParams * static_cast<int>(l) + kKs + c] * shape[l][c * kT + j];
+          const double v = f * cos_i;
+          double u = t_(v) - smp.y[c];
+          const double robust_scale = robust_.apply(u);
+          const double r = smp.sw * u;
+          int m = 0;
+          if (jac) {
+            const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
+            idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
+            for (std::size_t l = 0; l < lobes; ++l)
+              idx[m] = kParams * static_cast<int>(l) + kKs + c,
+              val[m++] = dr_df * shape[l][c * kT + j];
+            // ks_c dS_c/dk for each lobe's nonlinear slots
+            for (std::size_t l = 0; l < lobes; ++l) {
+              const double ks = x[kParams * static_cast<int>(l) + kKs + c];
+              for (int k = 0; k < nslots_[l]; ++k)
+                idx[m] = slot_[l][k], val[m++] = dr_df * (ks * dshape[l][(c * N + k) * kT + j]);
+            }
+          }
+          sink(begin * 3 + 3 * j + static_cast<std::size_t>(c), r, idx, val, m);
         }
-        sink(3 * j + static_cast<std::size_t>(c), r, idx, val, m);
       }
     }
   }
@@ -275,7 +295,6 @@ class BlockCost : public ceres::CostFunction {
   BlockTap* tap_;
   int slot_[kMaxFitLobes][kMaxNonlinear] = {};  ///< each lobe's free nonlinear slots
   int nslots_[kMaxFitLobes] = {};
-  int first_[kMaxFitLobes] = {};  ///< where lobe l's derivatives start in the row's list
 };
 
 struct NaiveResidual {

@@ -37,10 +37,27 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
                               const std::vector<double>& x, const FitOptions& o,
                               const std::vector<double>* jtj = nullptr);
 
+/// D G F / denom per channel at the geometry of one sample (or, for a core::Lanes T, of one
+/// vector of samples), denom = c cos_i cos_o != 0: the composition specular_shapes() and the
+/// fitter's SIMD Jacobians (shape_lanes.cpp) share. F is computed once for all three channels
+/// unless a Fresnel parameter is fitted per channel (MaterialParams::fresnel_rgb), then once per
+/// channel.
+template <class T>
+void specular_shapes_at(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo,
+                        const Vec3<T>& h, const T& denom, const T& cos_d, const T& cos_o,
+                        T out[3]) {
+  const T dg = microfacet_d(p, h) * microfacet_g(p, wi, wo, h) / denom;
+  out[0] = dg * fresnel_channel(p, 0, cos_d, cos_o);
+  if (p.fresnel_rgb == 0) {  // the channels share F
+    out[1] = out[2] = out[0];
+    return;
+  }
+  out[1] = dg * fresnel_channel(p, 1, cos_d, cos_o);
+  out[2] = dg * fresnel_channel(p, 2, cos_d, cos_o);
+}
+
 /// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
-/// same terms as eval_material, on geometry computed once in double. D G / (c cos_i cos_o) is
-/// computed once; F once for all three channels unless a Fresnel parameter is fitted per
-/// channel (MaterialParams::fresnel_rgb), then once per channel.
+/// same terms as eval_material, on geometry computed once in double.
 template <class T>
 void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
   if (p.model == Model::lambert || !s.g.valid) {
@@ -50,15 +67,7 @@ void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
   const Vec3<T> h(T(s.g.h.x), T(s.g.h.y), T(s.g.h.z));
   const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
   const double denom = denominator_constant<double>(p.denominator) * s.g.cos_i * s.g.cos_o;
-  const T dg = microfacet_d(p, h) * microfacet_g(p, wi, wo, h) / T(denom);
-  const T cos_d(s.g.cos_d), cos_o(s.g.cos_o);
-  out[0] = dg * fresnel_channel(p, 0, cos_d, cos_o);
-  if (p.fresnel_rgb == 0) {  // the channels share F
-    out[1] = out[2] = out[0];
-    return;
-  }
-  out[1] = dg * fresnel_channel(p, 1, cos_d, cos_o);
-  out[2] = dg * fresnel_channel(p, 2, cos_d, cos_o);
+  specular_shapes_at(p, wi, wo, h, T(denom), T(s.g.cos_d), T(s.g.cos_o), out);
 }
 
 /// A block of samples, analytic in kd and ks, automatic (Jet) in the nonlinear parameters (alpha

@@ -1,8 +1,9 @@
 // Pack<L>: a SIMD vector of float or double lanes that the term bodies (cook_torrance.hpp and
-// the headers it includes) accept as their scalar T, so the batch evaluator runs the same bodies
-// as the scalar path, one Highway vector at a time (core::Lanes in scalar.hpp states what a T
-// must provide). Google Highway's per-target idiom: foreach_target.h re-includes this header
-// once per instruction set (the guard below toggles), each inside HWY_NAMESPACE.
+// the headers it includes) accept as their scalar T, so the batch evaluator (brdf/src/batch.cpp)
+// and the fitter's Jacobian lanes (fit/src/shape_lanes.cpp) run the same bodies as the scalar
+// path, one Highway vector at a time (core::Lanes in scalar.hpp states what a T must provide;
+// the includer links hwy::hwy). Google Highway's per-target idiom: foreach_target.h re-includes
+// this header once per instruction set (the guard below toggles), each inside HWY_NAMESPACE.
 //
 // Every function here is `inline`, not always_inline: the term bodies that call them are
 // defined outside Highway's target region, and GCC refuses to inline an always_inline AVX-512

@@ -1,0 +1,284 @@
+// The fitter's specular shapes and their Jacobians on SIMD lanes: the term bodies of
+// cook_torrance.hpp composed as specular_shapes_at() (residual.hpp) composes them for the
+// scalar blocks, instantiated with T = Dual<N> (dual-inl.h: a Jet whose value and derivatives
+// are Highway vectors of doubles), or with T = Pack<double> without derivatives. No term is
+// written here.
+//
+// Compiled for AVX2 only (4 double lanes), chosen at run time: that is the instruction set it
+// was measured and tested on. AVX-512 machines run the AVX2 code; a CPU without AVX2 runs the
+// scalar Jets (shapes_lanes_enabled() is false there).
+#include "shape_lanes.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <type_traits>
+
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3 | HWY_AVX3_DL)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "shape_lanes.cpp"
+#include <hwy/foreach_target.h>  // re-includes this file once per target
+#include <hwy/highway.h>
+
+#include "dual-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace brdfkit::HWY_NAMESPACE {
+namespace {
+
+using fit::Prepared;
+using fit::detail::kShapeTile;
+
+#if HWY_TARGET == HWY_AVX2
+
+/// A tile's geometry, one plane per quantity, padded with invalid samples to whole vectors.
+struct Geometry {
+  alignas(64) double ix[kShapeTile], iy[kShapeTile], iz[kShapeTile];
+  alignas(64) double ox[kShapeTile], oy[kShapeTile], oz[kShapeTile];
+  alignas(64) double hx[kShapeTile], hy[kShapeTile], hz[kShapeTile];
+  alignas(64) double denom[kShapeTile];  ///< c cos_i cos_o; 1 where invalid
+  alignas(64) double cos_d[kShapeTile], cos_o[kShapeTile];
+  alignas(64) double valid[kShapeTile];  ///< 1 or 0
+};
+
+void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t padded, Geometry& g) {
+  const double c = denominator_constant<double>(d);
+  for (std::size_t j = 0; j < padded; ++j) {
+    const bool ok = j < count && s[j].g.valid;
+    if (!ok) {  // what specular_shapes() sees of an invalid pair never reaches the output
+      g.ix[j] = g.iy[j] = g.ox[j] = g.oy[j] = g.hx[j] = g.hy[j] = 0;
+      g.iz[j] = g.oz[j] = g.hz[j] = g.denom[j] = g.cos_d[j] = g.cos_o[j] = 1;
+      g.valid[j] = 0;
+      continue;
+    }
+    const Prepared& p = s[j];
+    g.ix[j] = p.wi.x, g.iy[j] = p.wi.y, g.iz[j] = p.wi.z;
+    g.ox[j] = p.wo.x, g.oy[j] = p.wo.y, g.oz[j] = p.wo.z;
+    g.hx[j] = p.g.h.x, g.hy[j] = p.g.h.y, g.hz[j] = p.g.h.z;
+    g.denom[j] = c * p.g.cos_i * p.g.cos_o;  // as specular_shapes() rounds it
+    g.cos_d[j] = p.g.cos_d, g.cos_o[j] = p.g.cos_o;
+    g.valid[j] = 1;
+  }
+}
+
+// One loop per term, each the table entry's body on T = Dual<N> (or Pack<double> without
+// derivatives), then their product, as specular_shapes_at() composes them: dg = D G / denom,
+// S_c = dg F_c. Not one loop over specular_shapes_at(): its runtime visit() of the entries
+// inside a __attribute__((flatten)) kernel left the term bodies out of line (GCC: "SSA form
+// does not match"), compiled for the baseline target with AVX2 vectors, which crashed. Split
+// as in brdf/src/batch.cpp, the number of kernels is the sum of the entries, not their product.
+
+/// A T in planes: the value at plane 0, derivative k at plane k + 1 (stride kShapeTile).
+template <class T>
+inline constexpr int kPlanes = 1;
+template <int N>
+inline constexpr int kPlanes<Dual<N>> = N + 1;
+
+template <class T>
+inline T load(const double* planes, std::size_t j) {
+  if constexpr (std::is_same_v<T, Pack<double>>) {
+    return Pack<double>::load(planes + j);
+  } else {
+    T r;
+    r.a = Pack<double>::load(planes + j);
+    for (int k = 0; k < kPlanes<T> - 1; ++k)
+      r.v[k] = Pack<double>::load(planes + (k + 1) * kShapeTile + j);
+    return r;
+  }
+}
+template <class T>
+inline void store(const T& x, double* planes, std::size_t j) {
+  if constexpr (std::is_same_v<T, Pack<double>>) {
+    x.store(planes + j);
+  } else {
+    x.a.store(planes + j);
+    for (int k = 0; k < kPlanes<T> - 1; ++k) x.v[k].store(planes + (k + 1) * kShapeTile + j);
+  }
+}
+/// geometry (no derivatives) as a T
+template <class T>
+inline T lift(const double* plane, std::size_t j) {
+  if constexpr (std::is_same_v<T, Pack<double>>)
+    return Pack<double>::load(plane + j);
+  else
+    return T(Pack<double>::load(plane + j));
+}
+template <class T>
+inline Vec3<T> lift3(const double* x, const double* y, const double* z, std::size_t j) {
+  return {lift<T>(x, j), lift<T>(y, j), lift<T>(z, j)};
+}
+
+#define BK_KERNEL __attribute__((flatten)) inline
+
+template <class T, class DTag>
+BK_KERNEL void d_loop(DTag dist, const Lobe<T>& l, const Geometry& g, std::size_t n, double* d) {
+  for (std::size_t j = 0; j < n; j += Pack<double>::size())
+    store(d_term(dist, l, lift3<T>(g.hx, g.hy, g.hz, j)), d, j);
+}
+
+template <class T, class MTag, class DTag, class STag>
+BK_KERNEL void g_loop(MTag m, DTag dist, STag form, const Lobe<T>& l, const Geometry& g,
+                      std::size_t n, double* out) {
+  for (std::size_t j = 0; j < n; j += Pack<double>::size())
+    store(g_term(m, dist, form, l, lift3<T>(g.ix, g.iy, g.iz, j), lift3<T>(g.ox, g.oy, g.oz, j),
+                 lift3<T>(g.hx, g.hy, g.hz, j)),
+          out, j);
+}
+
+template <class T, class FTag>
+BK_KERNEL void f_loop(FTag f, const T& eta, const T& k, const T& f0, SchlickCosine cosine,
+                      const Geometry& g, std::size_t n, double* out) {
+  for (std::size_t j = 0; j < n; j += Pack<double>::size())
+    store(f_term(f, eta, k, f0, cosine, lift<T>(g.cos_d, j), lift<T>(g.cos_o, j)), out, j);
+}
+
+/// S_c = (D G / denom) F_c where the pair is valid, else 0
+template <class T>
+BK_KERNEL void product_loop(const Geometry& g, std::size_t n, const double* d, const double* gm,
+                            const double* const f[3], double* shape, double* ds) {
+  using P = Pack<double>;
+  constexpr int N = kPlanes<T> - 1;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const T dg = load<T>(d, j) * load<T>(gm, j) / lift<T>(g.denom, j);
+    const auto valid = P::load(g.valid + j) > P(0.0);
+    for (int c = 0; c < 3; ++c) {
+      const T r = core::select(valid, dg * load<T>(f[c], j), T(0.0));
+      if constexpr (N == 0) {
+        store(r, shape + c * kShapeTile, j);
+      } else {
+        r.a.store(shape + c * kShapeTile + j);
+        for (int k = 0; k < N; ++k) r.v[k].store(ds + (c * N + k) * kShapeTile + j);
+      }
+    }
+  }
+}
+
+/// T = Pack<double> (values; ds unused) or Dual<N>
+template <class T>
+void shapes_tile(const MaterialParams<T>& p, const Geometry& g, std::size_t n, double* shape,
+                 double* ds) {
+  constexpr std::size_t kP = kPlanes<T> * kShapeTile;
+  alignas(64) double d[kP], gm[kP], f[3][kP];
+  const Lobe<T> l = lobe_of(p);
+  visit(p.distribution, [&](auto dist) { d_loop(dist, l, g, n, d); });
+  visit_masking(p, [&](auto m, auto dist, auto form) { g_loop(m, dist, form, l, g, n, gm); });
+  const int channels = p.fresnel_rgb == 0 ? 1 : 3;  // the channels share F
+  visit(p.fresnel, [&](auto ft) {
+    f_loop(ft, p.eta.x, p.k.x, p.f0.x, p.schlick_cosine, g, n, f[0]);
+    if (channels == 3) {
+      f_loop(ft, p.eta.y, p.k.y, p.f0.y, p.schlick_cosine, g, n, f[1]);
+      f_loop(ft, p.eta.z, p.k.z, p.f0.z, p.schlick_cosine, g, n, f[2]);
+    }
+  });
+  const double* fc[3] = {f[0], f[channels == 3 ? 1 : 0], f[channels == 3 ? 2 : 0]};
+  product_loop<T>(g, n, d, gm, fc, shape, ds);
+}
+
+template <int N>
+void shapes_jets(const void* params, const Prepared* s, std::size_t count, double* shape,
+                 double* ds) {
+  const auto& pj = *static_cast<const MaterialParams<ceres::Jet<double, N>>*>(params);
+  const std::size_t padded =
+      (count + Pack<double>::size() - 1) / Pack<double>::size() * Pack<double>::size();
+  Geometry g;
+  gather(pj.denominator, s, count, padded, g);
+  shapes_tile<Dual<N>>(cast_params<Dual<N>>(pj), g, padded, shape, ds);
+}
+
+#endif  // HWY_TARGET == HWY_AVX2
+
+}  // namespace
+
+/// 1 where this target computes the shapes (AVX2), 0 where it does not (the scalar Jets then)
+int lanes_compiled() {
+  return HWY_TARGET == HWY_AVX2;
+}
+
+// n: the Jets' size, or 0 for values; params: MaterialParams<Jet<double, n>> or <double>
+void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size_t count,
+                         double* shape, double* ds) {
+#if HWY_TARGET == HWY_AVX2
+  switch (n) {
+    case 0: {
+      const auto& p = *static_cast<const MaterialParams<double>*>(params);
+      const std::size_t padded =
+          (count + Pack<double>::size() - 1) / Pack<double>::size() * Pack<double>::size();
+      Geometry g;
+      gather(p.denominator, s, count, padded, g);
+      shapes_tile<Pack<double>>(cast_params<Pack<double>>(p), g, padded, shape, ds);
+      return;
+    }
+    case 1:
+      return shapes_jets<1>(params, s, count, shape, ds);
+    case 2:
+      return shapes_jets<2>(params, s, count, shape, ds);
+    case 3:
+      return shapes_jets<3>(params, s, count, shape, ds);
+    case 4:
+      return shapes_jets<4>(params, s, count, shape, ds);
+    case fit::kMaxNonlinear:
+      return shapes_jets<fit::kMaxNonlinear>(params, s, count, shape, ds);
+    default:
+      std::abort();  // no such block (make_block_cost)
+  }
+#else
+  (void)n, (void)params, (void)s, (void)count, (void)shape, (void)ds;
+  std::abort();  // shapes_lanes_enabled() is false on this target
+#endif
+}
+
+}  // namespace brdfkit::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace brdfkit {
+HWY_EXPORT(lanes_compiled);
+HWY_EXPORT(shapes_lanes_target);
+
+namespace fit::detail {
+
+bool shapes_lanes_enabled() {
+  static const bool on = [] {
+    const char* e = std::getenv("BRDFKIT_SCALAR_JACOBIANS");
+    const bool off = e && std::strcmp(e, "0") != 0 && *e != '\0';
+    return !off && HWY_DYNAMIC_DISPATCH(lanes_compiled)() != 0;
+  }();
+  return on;
+}
+
+namespace {
+// Lambert has no specular shape (specular_shapes())
+void zero(std::size_t planes, std::size_t count, double* out) {
+  for (std::size_t i = 0; i < planes; ++i)
+    std::fill(out + i * kShapeTile, out + i * kShapeTile + count, 0.0);
+}
+}  // namespace
+
+void shapes_lanes(const MaterialParams<double>& p, const Prepared* samples, std::size_t count,
+                  double* shape) {
+  if (p.model == Model::lambert) return zero(3, count, shape);
+  HWY_DYNAMIC_DISPATCH(shapes_lanes_target)(0, &p, samples, count, shape, nullptr);
+}
+
+template <int N>
+void shapes_lanes(const MaterialParams<ceres::Jet<double, N>>& p, const Prepared* samples,
+                  std::size_t count, double* shape, double* ds) {
+  if (p.model == Model::lambert) return zero(3, count, shape), zero(3 * N, count, ds);
+  HWY_DYNAMIC_DISPATCH(shapes_lanes_target)(N, &p, samples, count, shape, ds);
+}
+template void shapes_lanes<1>(const MaterialParams<ceres::Jet<double, 1>>&, const Prepared*,
+                              std::size_t, double*, double*);
+template void shapes_lanes<2>(const MaterialParams<ceres::Jet<double, 2>>&, const Prepared*,
+                              std::size_t, double*, double*);
+template void shapes_lanes<3>(const MaterialParams<ceres::Jet<double, 3>>&, const Prepared*,
+                              std::size_t, double*, double*);
+template void shapes_lanes<4>(const MaterialParams<ceres::Jet<double, 4>>&, const Prepared*,
+                              std::size_t, double*, double*);
+template void shapes_lanes<kMaxNonlinear>(const MaterialParams<ceres::Jet<double, kMaxNonlinear>>&,
+                                          const Prepared*, std::size_t, double*, double*);
+
+}  // namespace fit::detail
+}  // namespace brdfkit
+#endif  // HWY_ONCE

@@ -1,0 +1,179 @@
+// The fitter's SIMD shapes (fit/src/shape_lanes.cpp: the term bodies on Dual<N>, Jets of
+// Highway vectors) against the scalar Jets (specular_shapes() on ceres::Jet), sample by
+// sample, value and every derivative, over every combination of the table's entries.
+#include "shape_lanes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+using namespace brdfkit;
+using namespace brdfkit::fit;
+using J = ceres::Jet<double, 4>;
+constexpr std::size_t kT = fit::detail::kShapeTile;
+
+// Directions over the whole sphere (a quarter of the pairs have a direction below the horizon:
+// invalid, shape 0), plus the special ones: both along the normal (h = n, Lambda's argument
+// infinite), mirror pairs, and grazing ones.
+Vec3<double> unit(const Vec3<double>& v) {
+  return v / std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+}
+
+std::vector<Prepared> geometry(std::size_t n) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  auto dir = [&](double zmin) {
+    const double z = zmin + (1 - zmin) * u(rng), r = std::sqrt(1 - z * z),
+                 p = 2 * core::kPi * u(rng);
+    return Vec3<double>(r * std::cos(p), r * std::sin(p), z);
+  };
+  measured::Table t;
+  for (std::size_t i = 0; i < n; ++i) {
+    measured::Sample s;
+    s.wi = dir(i % 4 == 0 ? -0.3 : 0.0);
+    s.wo = dir(0.0);
+    if (i % 17 == 0) s.wi = s.wo = Vec3<double>(0, 0, 1);
+    if (i % 13 == 0) s.wo = Vec3<double>(-s.wi.x, -s.wi.y, s.wi.z);
+    if (i % 11 == 0) s.wo = unit(Vec3<double>(s.wo.x, s.wo.y, 1e-3));
+    s.value = Rgb<double>(0.5);
+    s.weight = 1;
+    t.samples.push_back(s);
+  }
+  return prepare(t, Loss::ngan_l2);
+}
+
+struct Case {
+  MaterialParams<double> p;
+  std::string name;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> out;
+  for (const Distribution d : {Distribution::beckmann, Distribution::gaussian, Distribution::ggx})
+    for (const Masking m : {Masking::v_cavity, Masking::smith_separable, Masking::smith_correlated})
+      for (const SmithForm s : {SmithForm::exact, SmithForm::rational})
+        for (const FresnelType f : {FresnelType::none, FresnelType::dielectric,
+                                    FresnelType::conductor, FresnelType::schlick})
+          for (const unsigned rgb : {0u, 7u})
+            for (const Denominator den : {Denominator::four, Denominator::pi}) {
+              if (f == FresnelType::none && rgb) continue;
+              MaterialParams<double> p;
+              p.distribution = d, p.masking = m, p.smith_form = s, p.fresnel = f;
+              p.denominator = den;
+              p.schlick_cosine = (rgb && f == FresnelType::schlick) ? SchlickCosine::n_dot_wo
+                                                                    : SchlickCosine::h_dot_wi;
+              p.alpha_x = 0.31, p.alpha_y = d == Distribution::gaussian ? 0.31 : 0.17;
+              p.eta = rgb ? Rgb<double>(0.3, 0.9, 1.6) : Rgb<double>(1.45);
+              if (f == FresnelType::conductor && !rgb) p.eta = Rgb<double>(0.4);
+              p.k = rgb ? Rgb<double>(3.1, 2.4, 1.9) : Rgb<double>(2.7);
+              p.f0 = rgb ? Rgb<double>(0.9, 0.6, 0.3) : Rgb<double>(0.05);
+              p.fresnel_rgb = rgb;
+              update_derived(p);
+              std::ostringstream os;
+              os << "D" << int(d) << " G" << int(m) << " S" << int(s) << " F" << int(f) << " rgb"
+                 << rgb << " den" << int(den);
+              out.push_back({p, os.str()});
+            }
+  return out;
+}
+
+// The Jets' seeds: alpha_x, alpha_y, then the Fresnel parameters (per channel: eta or f0 of
+// red and blue, k of green), as the fitter's slots are laid out in kind if not in number.
+MaterialParams<J> seeded(const MaterialParams<double>& p) {
+  MaterialParams<J> q = cast_params<J>(p);
+  q.alpha_x.v[0] = 1, q.alpha_y.v[1] = 1;
+  q.eta.x.v[2] = q.f0.x.v[2] = 1;
+  q.eta.z.v[3] = q.f0.z.v[3] = 1;
+  q.k.y.v[3] = 1;
+  if (!p.fresnel_rgb) q.eta.y = q.eta.z = q.eta.x, q.f0.y = q.f0.z = q.f0.x, q.k.x = q.k.z = q.k.y;
+  update_derived(q);
+  return q;
+}
+
+// The two paths differ only in rounding: the same operations in the same order, but AVX2 code
+// contracts a * b + c into one FMA and Highway's exp is not glibc's (both within 1 ulp). Each
+// quantity is compared to 2^9 ulps (1.1e-13) of the largest magnitude among the sample's value
+// and derivatives. The worst case, 4.9e-14, is d F / d eta of a dielectric with eta 0.3 near
+// its critical angle, where g = sqrt(eta^2 - 1 + cos^2) -> 0 amplifies rounding; everywhere
+// else the differences are a few ulps (the largest is printed). A defect of 1e-12 fails it
+// (SimdShapes.SeeASmallDefect).
+constexpr double kUlps = 512 * std::numeric_limits<double>::epsilon();
+
+struct Worst {
+  double rel = 0;
+  std::string where;
+};
+
+void compare(const Case& c, const std::vector<Prepared>& s, Worst& worst, double scale_defect,
+             int* failures) {
+  const MaterialParams<J> pj = seeded(c.p);
+  for (std::size_t begin = 0; begin < s.size(); begin += kT) {
+    const std::size_t n = std::min(kT, s.size() - begin);
+    std::vector<double> shape(3 * kT), ds(3 * 4 * kT), value(3 * kT);
+    fit::detail::shapes_lanes<4>(pj, s.data() + begin, n, shape.data(), ds.data());
+    fit::detail::shapes_lanes(c.p, s.data() + begin, n, value.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      J want[3];
+      specular_shapes(pj, s[begin + j], want);
+      double mag = 0;
+      for (int ch = 0; ch < 3; ++ch) {
+        mag = std::max(mag, std::abs(want[ch].a));
+        for (int k = 0; k < 4; ++k) mag = std::max(mag, std::abs(want[ch].v[k]));
+      }
+      const double tol = kUlps * mag;
+      for (int ch = 0; ch < 3; ++ch) {
+        auto check = [&](double got, double w, const char* what, int k) {
+          const double err = std::abs(got - w * scale_defect);
+          if (mag > 0 && err / mag > worst.rel) {
+            worst.rel = err / mag;
+            worst.where = c.name + " " + what + std::to_string(k);
+          }
+          if (!(err <= tol)) {
+            if (failures) {
+              ++*failures;
+              return;
+            }
+            ADD_FAILURE() << c.name << " sample " << begin + j << " channel " << ch << " " << what
+                          << k << ": lanes " << got << ", scalar " << w;
+          }
+        };
+        check(shape[ch * kT + j], want[ch].a, "value", 0);
+        check(value[ch * kT + j], want[ch].a, "value without jets", 0);
+        for (int k = 0; k < 4; ++k) check(ds[(ch * 4 + k) * kT + j], want[ch].v[k], "d/dslot", k);
+      }
+    }
+  }
+}
+
+TEST(SimdShapes, AgreeWithTheScalarJetsOnEveryTableEntry) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  const std::vector<Prepared> s = geometry(1000);  // 3 full tiles and a partial one
+  Worst worst;
+  const std::vector<Case> all = cases();
+  for (const Case& c : all) compare(c, s, worst, 1.0, nullptr);
+  std::printf("%zu cases x %zu samples: largest difference %.2g of the sample's magnitude (%s)\n",
+              all.size(), s.size(), worst.rel, worst.where.c_str());
+}
+
+// The power of the comparison: a scalar reference off by 1e-12 relative (every value and
+// derivative scaled by 1 + 1e-12) fails on nearly every valid sample. A defect this size is
+// below anything a derivative rule written wrong would give.
+TEST(SimdShapes, SeeASmallDefect) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  const std::vector<Prepared> s = geometry(256);
+  Worst worst;
+  int failures = 0;
+  const std::vector<Case> all = cases();
+  for (const Case& c : {all[0], all[all.size() / 2], all.back()})
+    compare(c, s, worst, 1 + 1e-12, &failures);
+  EXPECT_GT(failures, 3 * 256) << "of 3 x 256 samples x 3 channels x 6 quantities";
+}
+
+}  // namespace
