@@ -1,14 +1,18 @@
 #include "brdfkit/measured/merl.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/huge_pages.hpp"
@@ -64,15 +68,51 @@ void from_half_diff(double theta_h, double theta_d, double phi_d, Vec3<double>& 
 }
 
 Merl::Merl() : data_(3 * kMerlSize, -1.0) {}
+Merl::Merl(Unfilled) : data_(3 * kMerlSize) {}
+
+namespace {
+// Reads up to n bytes at offset (pread until n or the end of the file); the bytes read.
+std::size_t read_at(int fd, void* out, std::size_t n, std::size_t offset) {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r =
+        ::pread(fd, static_cast<char*>(out) + got, n - got, static_cast<off_t>(offset + got));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
+}
+// The same for a file without offsets (a pipe): read() until n or the end.
+std::size_t read_next(int fd, void* out, std::size_t n) {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::read(fd, static_cast<char*>(out) + got, n - got);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
+}
+}  // namespace
 
 Merl Merl::read(const std::filesystem::path& file) {
   const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw core::InputError(name, "", "cannot open the file");
+  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw core::InputError(name, "", "cannot open the file");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  // a regular file of exactly the right size is read on two cores, each half into place; any
+  // other (a pipe, a wrong size) in sequence, which finds where it ends
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
   std::int32_t dims[3];
-  in.read(reinterpret_cast<char*>(dims), sizeof dims);
-  if (in.gcount() != static_cast<std::streamsize>(sizeof dims))
-    throw core::InputError(name, "byte " + std::to_string(in.gcount()),
+  const std::size_t head =
+      regular ? read_at(fd, dims, sizeof dims, 0) : read_next(fd, dims, sizeof dims);
+  if (head != sizeof dims)
+    throw core::InputError(name, "byte " + std::to_string(head),
                            "truncated header: a MERL file starts with three int32 dimensions");
   const int expected[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
   const char* what[3] = {"theta_h", "theta_d", "phi_d"};
@@ -82,11 +122,33 @@ Merl Merl::read(const std::filesystem::path& file) {
                              std::string("dimension ") + what[i] + ": expected " +
                                  std::to_string(expected[i]) + ", found " +
                                  std::to_string(dims[i]));
-  Merl m;
-  in.read(reinterpret_cast<char*>(m.data_.data()),
-          static_cast<std::streamsize>(m.data_.size() * sizeof(double)));
-  const std::size_t got = static_cast<std::size_t>(in.gcount());
-  if (got != m.data_.size() * sizeof(double)) {
+  Merl m{Unfilled{}};
+  double* data = m.data_.data();
+  const std::size_t bytes = m.data_.size() * sizeof(double);
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
+  core::advise_huge_pages(data, bytes);
+  core::populate_in_parallel(data, bytes, parts);  // the kernel zeroes the pages on both cores
+  std::size_t got = 0;
+  bool extra = false;
+  if (regular && static_cast<std::size_t>(st.st_size) == kMerlFileBytes) {
+    std::size_t part_got[2] = {0, 0}, part_want[2] = {0, 0};
+    core::parallel_ranges(
+        bytes, parts,
+        [&](std::size_t b, std::size_t e, int k) {
+          part_want[k] = e - b;
+          part_got[k] = read_at(fd, reinterpret_cast<char*>(data) + b, e - b, 12 + b);
+        },
+        1 << 20);
+    // a file that changed under us: as short as its first short part
+    got = part_got[0] == part_want[0] ? part_want[0] + part_got[1] : part_got[0];
+    char c;
+    extra = got == bytes && read_at(fd, &c, 1, 12 + bytes) == 1;
+  } else {
+    got = regular ? read_at(fd, data, bytes, 12) : read_next(fd, data, bytes);
+    char c;
+    extra = got == bytes && (regular ? read_at(fd, &c, 1, 12 + bytes) : read_next(fd, &c, 1)) == 1;
+  }
+  if (got != bytes) {
     const std::size_t sample = got / sizeof(double);
     throw core::InputError(name, "byte " + std::to_string(12 + got),
                            "truncated: expected " + std::to_string(kMerlFileBytes) +
@@ -94,19 +156,30 @@ Merl Merl::read(const std::filesystem::path& file) {
                                std::to_string(sample / kMerlSize) + " at sample " +
                                std::to_string(sample % kMerlSize));
   }
-  char extra;
-  if (in.read(&extra, 1))
+  if (extra)
     throw core::InputError(
         name, "byte " + std::to_string(kMerlFileBytes),
         "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
-  for (std::size_t i = 0; i < m.data_.size(); ++i)
-    if (!std::isfinite(m.data_[i]))
-      throw core::InputError(
-          name, "byte " + std::to_string(12 + 8 * i),
-          "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
-              std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
-              std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
-              std::to_string(i % kMerlPhiD) + ")");
+  // the first non-finite value, if any (each part finds its first; the lowest part's counts)
+  std::size_t first[2] = {m.data_.size(), m.data_.size()};
+  core::parallel_ranges(
+      m.data_.size(), parts,
+      [&](std::size_t b, std::size_t e, int k) {
+        for (std::size_t i = b; i < e; ++i)
+          if (!std::isfinite(data[i])) {
+            first[k] = i;
+            return;
+          }
+      },
+      1 << 18);
+  const std::size_t i = std::min(first[0], first[1]);
+  if (i < m.data_.size())
+    throw core::InputError(
+        name, "byte " + std::to_string(12 + 8 * i),
+        "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
+            std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
+            std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
+            std::to_string(i % kMerlPhiD) + ")");
   return m;
 }
 

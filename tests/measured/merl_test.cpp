@@ -6,7 +6,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
+#include <thread>
+
+#include <sys/stat.h>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/gonio.hpp"
@@ -137,6 +141,37 @@ TEST(MerlTable, EverySampleIsItsBinCentreBitForBit) {
   EXPECT_TRUE(t.samples[Merl::index(3, 4, 5)].valid);
 }
 
+// A file that is not a regular one (a pipe) is read in sequence, to the same table
+TEST(MerlFile, ReadsFromAPipe) {
+  const auto good = tmp("pipe_source.binary");
+  const Merl m = measure_merl(
+      AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":[0.1,0.5,0.9]})")),
+      GonioOptions{});
+  m.write(good);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto fifo = tmp("merl.fifo");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream out(fifo, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  });
+  const Merl r = Merl::read(fifo);
+  writer.join();
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < kMerlSize; ++i) {
+    Rgb<double> a(0), b(0);
+    differ += m.at(i, a) != r.at(i, b) || a != b;
+  }
+  EXPECT_EQ(differ, 0u);
+  std::filesystem::remove(fifo);
+  std::filesystem::remove(good);
+}
+
 TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   const auto good = tmp("good.binary");
   measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")),
@@ -162,6 +197,21 @@ TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   std::memcpy(nan.data() + 12 + 8 * 12345, &q, 8);
   write_bytes(bad, nan);
   expect_input_error(bad, "byte " + std::to_string(12 + 8 * 12345) + ": non-finite value");
+  // Merl::read checks the two halves of the data on two threads: one in the second half alone,
+  // and with another later in the first half, the earliest is named
+  const std::size_t late = 3 * kMerlSize - 7, mid = 3 * kMerlSize / 2 - 3;
+  std::string inf = bytes;
+  const double i = std::numeric_limits<double>::infinity();
+  std::memcpy(inf.data() + 12 + 8 * late, &i, 8);
+  write_bytes(bad, inf);
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * late) + ": non-finite value");
+  std::memcpy(inf.data() + 12 + 8 * mid, &i, 8);
+  write_bytes(bad, inf);
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * mid) + ": non-finite value");
+  // truncated in the second half of the data (one of the two parallel reads comes back short:
+  // read in sequence, as the size is wrong)
+  write_bytes(bad, bytes.substr(0, bytes.size() - 80));
+  expect_input_error(bad, "byte " + std::to_string(bytes.size() - 80) + ": truncated");
   write_bytes(bad, bytes + "x");
   expect_input_error(bad, "trailing bytes");
   write_bytes(bad, "garbage, not a MERL file at all");

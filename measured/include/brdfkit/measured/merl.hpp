@@ -15,6 +15,8 @@
 
 #include <array>
 #include <filesystem>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "brdfkit/brdf/brdf.hpp"
@@ -78,8 +80,28 @@ class Merl {
   std::size_t valid_count() const;
 
  private:
+  /// An allocator that default-initialises: its vector<double> is not filled on construction,
+  /// so read() writes the 35 MB once (from the file), not twice.
+  template <class T>
+  struct Uninitialised : std::allocator<T> {
+    using std::allocator<T>::allocator;
+    template <class U>
+    struct rebind {
+      using other = Uninitialised<U>;
+    };
+    template <class U, class... A>
+    void construct(U* p, A&&... a) {
+      if constexpr (sizeof...(A) == 0)
+        ::new (static_cast<void*>(p)) U;
+      else
+        ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+    }
+  };
+  struct Unfilled {};
+  explicit Merl(Unfilled);  ///< data_ sized, its values indeterminate (read() fills it)
   Table make_table(const std::string& source, const double* cos_cutoff) const;
-  std::vector<double> data_;  // 3 planes of stored values (f / scale), negative = missing
+  /// 3 planes of stored values (f / scale), negative = missing
+  std::vector<double, Uninitialised<double>> data_;
 };
 
 /// A MERL table as a Brdf (interpolated lookup, 0 where missing), for the property checks.
