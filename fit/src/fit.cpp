@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <future>
 #include <iterator>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <span>
@@ -17,6 +19,7 @@
 #include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/linear_convergence.hpp"
 #include "brdfkit/fit/residual.hpp"
+#include "shape_lanes.hpp"
 
 namespace brdfkit::fit {
 namespace {
@@ -600,33 +603,19 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
   // f by the batch evaluator (batch.hpp: eval_material's terms on SIMD lanes, within 1e-12 of
   // it), a tile of samples at a time: eval_material sample by sample was half of this pass
   constexpr std::size_t kTile = 256;
-  // sample j, the i-th of its tile, whose f of material k is fs[(3 k + c) kTile + i]
-  auto tally = [&](std::size_t j, std::size_t i, int part, const std::vector<double>& fs) {
-    const auto& s = sel.samples[j];
-    const Rgb<double> y = sel.f(j);
-    double tb[3][3];  // [loss][channel] of the data
+  // The transcendentals (log1p, cbrt, log) a tile at a time, on SIMD lanes where the fitter's
+  // are (detail::transform): the data's and each material's, then the sums sample by sample.
+  // t[l][c][i]: loss l's transform of channel c of sample i; lg[i]: log(luminance + lift)
+  struct Planes {
+    double t[3][3][kTile];
+    double lg[kTile];
+  };
+  auto transforms = [&](const double(&v)[3][kTile], const double* lum, std::size_t tn, Planes& p) {
     for (int c = 0; c < 3; ++c)
-      for (int l = 0; l < 3; ++l) tb[l][c] = LossTransform{kLosses[l]}(y[c] * s.wi.z);
-    const double yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2], b = yl * s.wi.z;
-    const double log_y = std::log(std::max(0.0, yl) + lift);
-    for (std::size_t k = 0; k < nm; ++k) {
-      auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
-      const Rgb<double> f(fs[3 * k * kTile + i], fs[(3 * k + 1) * kTile + i],
-                          fs[(3 * k + 2) * kTile + i]);
-      for (int c = 0; c < 3; ++c) {
-        const double a = f[c] * s.wi.z;
-        for (int l = 0; l < 3; ++l) {
-          const LossTransform t{kLosses[l]};
-          acc[static_cast<std::size_t>(l)] += s.weight * core::sqr(t(a) - tb[l][c]);
-        }
-      }
-      const double fl = f.x * kLum[0] + f.y * kLum[1] + f.z * kLum[2], a = fl * s.wi.z;
-      acc[3] += s.weight * (a - b) * (a - b);
-      acc[4] += s.weight * b * b;
-      const double d = std::log(fl + lift) - log_y;
-      acc[5] += s.weight * d * d;
-      acc[6] += s.weight;
-    }
+      for (int l = 0; l < 3; ++l) detail::transform(LossTransform{kLosses[l]}, v[c], p.t[l][c], tn);
+    double shifted[kTile];
+    for (std::size_t i = 0; i < tn; ++i) shifted[i] = lum[i] + lift;
+    detail::log(shifted, p.lg, tn);
   };
   core::parallel_ranges(
       sel.samples.size(), parts, [&](std::size_t begin, std::size_t end, int part) {
@@ -634,19 +623,48 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
         auto span = [&](std::vector<double>& v, std::size_t at, std::size_t n) {
           return std::span<double>(v.data() + at * kTile, n);
         };
+        auto data = std::make_unique<Planes>(), model = std::make_unique<Planes>();
+        double v[3][kTile], lum[kTile], b[kTile];
         for (std::size_t t0 = begin; t0 < end; t0 += kTile) {
           const std::size_t tn = std::min(kTile, end - t0);
           for (std::size_t i = 0; i < tn; ++i) {
             const auto& s = sel.samples[t0 + i];
             dir[i] = s.wi.x, dir[kTile + i] = s.wi.y, dir[2 * kTile + i] = s.wi.z;
             dir[3 * kTile + i] = s.wo.x, dir[4 * kTile + i] = s.wo.y, dir[5 * kTile + i] = s.wo.z;
+            const Rgb<double> y = sel.f(t0 + i);
+            for (int c = 0; c < 3; ++c) v[c][i] = y[c] * s.wi.z;
+            const double yl = y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2];
+            lum[i] = std::max(0.0, yl);
+            b[i] = yl * s.wi.z;
           }
-          for (std::size_t k = 0; k < nm; ++k)
+          transforms(v, lum, tn, *data);
+          for (std::size_t k = 0; k < nm; ++k) {
             eval_batch(std::span<const MaterialParams<double>>(lobes[k]),
                        {span(dir, 0, tn), span(dir, 1, tn), span(dir, 2, tn)},
                        {span(dir, 3, tn), span(dir, 4, tn), span(dir, 5, tn)},
                        {span(fs, 3 * k, tn), span(fs, 3 * k + 1, tn), span(fs, 3 * k + 2, tn)});
-          for (std::size_t i = 0; i < tn; ++i) tally(t0 + i, i, part, fs);
+            for (std::size_t i = 0; i < tn; ++i) {
+              const double cos_i = sel.samples[t0 + i].wi.z;
+              for (int c = 0; c < 3; ++c) v[c][i] = fs[(3 * k + c) * kTile + i] * cos_i;
+              lum[i] = fs[3 * k * kTile + i] * kLum[0] + fs[(3 * k + 1) * kTile + i] * kLum[1] +
+                       fs[(3 * k + 2) * kTile + i] * kLum[2];
+            }
+            transforms(v, lum, tn, *model);
+            auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
+            for (std::size_t i = 0; i < tn; ++i) {
+              const double w = sel.samples[t0 + i].weight;
+              for (int c = 0; c < 3; ++c)
+                for (int l = 0; l < 3; ++l)
+                  acc[static_cast<std::size_t>(l)] +=
+                      w * core::sqr(model->t[l][c][i] - data->t[l][c][i]);
+              const double a = lum[i] * sel.samples[t0 + i].wi.z;
+              acc[3] += w * (a - b[i]) * (a - b[i]);
+              acc[4] += w * b[i] * b[i];
+              const double d = model->lg[i] - data->lg[i];
+              acc[5] += w * d * d;
+              acc[6] += w;
+            }
+          }
         }
       });
   std::vector<Metrics> out(nm);
@@ -772,6 +790,10 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   const std::vector<Prepared> first_data = prepare(first, o.loss);
   say("data: " + std::to_string(sel.samples.size()) + " samples within " +
       std::to_string(o.cutoff_deg) + " deg; first pass on " + std::to_string(first.samples.size()));
+  // the metrics' floor depends on the data only: found on its own thread while the starts,
+  // which leave a core partly idle, run (a weighted median of 909,696 values: 0.03 s)
+  std::future<double> lift_async =
+      std::async(std::launch::async, [&sel] { return log_ratio_floor(sel); });
 
   // 1. grid over alpha (for two lobes, over pairs of alphas), the linear albedos solved at each
   const std::vector<double> x0 = pack(structure);
@@ -894,10 +916,10 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
     const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
     lambert_fit = unpack_material(lambert_fit, lp.x);
   }
-  const double floor = log_ratio_floor(sel);
+  const double lift = lift_async.get();
   const std::vector<Metrics> metrics =
-      lambert ? evaluate_with_floor(sel, {&res.material}, floor)
-              : evaluate_with_floor(sel, {&res.material, &lambert_fit}, floor);
+      lambert ? evaluate_with_floor(sel, {&res.material}, lift)
+              : evaluate_with_floor(sel, {&res.material, &lambert_fit}, lift);
   res.metrics = metrics[0];
   say(lambert ? "metrics" : "metrics, and the Lambert baseline's");
   // graded on a metric that weighs the whole lobe (fit.hpp, Metrics::log_ratio_rms), not on

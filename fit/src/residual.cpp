@@ -254,15 +254,22 @@ class BlockCost : public ceres::CostFunction {
           }
         }
       }
-      for (std::size_t j = 0; j < tile; ++j) {
-        const Prepared& smp = ts[j];
-        const double cos_i = smp.wi.z;
+      // f cos_i per channel, and its loss transform (on SIMD lanes too, as prepare() does)
+      double fv[3][kT], tv[3][kT];
+      for (std::size_t j = 0; j < tile; ++j)
         for (int c = 0; c < 3; ++c) {
           double f = x[kKd + c] * inv_pi;
           for (std::size_t l = 0; l < lobes; ++l)
             f += x[kParams * static_cast<int>(l) + kKs + c] * shape[l][c * kT + j];
-          const double v = f * cos_i;
-          double u = t_(v) - smp.y[c];
+          fv[c][j] = f * ts[j].wi.z;
+        }
+      for (int c = 0; c < 3; ++c) detail::transform(t_, fv[c], tv[c], tile);
+      for (std::size_t j = 0; j < tile; ++j) {
+        const Prepared& smp = ts[j];
+        const double cos_i = smp.wi.z;
+        for (int c = 0; c < 3; ++c) {
+          const double v = fv[c][j];
+          double u = tv[c][j] - smp.y[c];
           const double robust_scale = robust_.apply(u);
           const double r = smp.sw * u;
           int m = 0;
@@ -325,15 +332,24 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
   core::populate_in_parallel(out.data(), t.samples.size() * sizeof(Prepared), parts);
   out.resize(t.samples.size());
   auto range = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      const measured::Sample& s = t.samples[i];
-      Prepared& p = out[i];
-      p.wi = s.wi;
-      p.wo = s.wo;
-      p.g = half_vector(s.wi, s.wo);
-      p.sw = std::sqrt(s.weight);
-      const Rgb<double> f = t.f(i);
-      for (int c = 0; c < 3; ++c) p.y[c] = tr(f[c] * s.wi.z);
+    constexpr std::size_t kT = detail::kShapeTile;
+    double v[3][kT], y[3][kT];
+    for (std::size_t b = begin; b < end; b += kT) {
+      const std::size_t n = std::min(kT, end - b);
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t i = b + j;
+        const measured::Sample& s = t.samples[i];
+        Prepared& p = out[i];
+        p.wi = s.wi;
+        p.wo = s.wo;
+        p.g = half_vector(s.wi, s.wo);
+        p.sw = std::sqrt(s.weight);
+        const Rgb<double> f = t.f(i);
+        for (int c = 0; c < 3; ++c) v[c][j] = f[c] * s.wi.z;
+      }
+      for (int c = 0; c < 3; ++c) detail::transform(tr, v[c], y[c], n);
+      for (std::size_t j = 0; j < n; ++j)
+        for (int c = 0; c < 3; ++c) out[b + j].y[c] = y[c][j];
     }
   };
   // a MERL table has ~1M samples (log1p or cbrt each): worth a second core

@@ -10,6 +10,7 @@
 #include "shape_lanes.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <type_traits>
@@ -229,6 +230,26 @@ void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size
 #endif
 }
 
+// out[i] = LossTransform{loss}(v[i]) (loss < 0: log(v[i])), i < n; the tail through a padded
+// vector, so that every value goes through the same code
+void transform_lanes_target(int loss, const double* v, double* out, std::size_t n) {
+#if HWY_TARGET == HWY_AVX2
+  using P = Pack<double>;
+  auto one = [&](P x) { return loss < 0 ? log(x) : fit::LossTransform{fit::Loss(loss)}(x); };
+  std::size_t i = 0;
+  for (; i + P::size() <= n; i += P::size()) one(P::load(v + i)).store(out + i);
+  if (i < n) {
+    HWY_ALIGN double pad[hn::MaxLanes(P::D())];
+    for (std::size_t k = 0; k < P::size(); ++k) pad[k] = i + k < n ? v[i + k] : 1.0;
+    one(P::load(pad)).store(pad);
+    std::copy(pad, pad + (n - i), out + i);
+  }
+#else
+  (void)loss, (void)v, (void)out, (void)n;
+  std::abort();  // shapes_lanes_enabled() is false on this target
+#endif
+}
+
 }  // namespace brdfkit::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -236,6 +257,7 @@ HWY_AFTER_NAMESPACE();
 namespace brdfkit {
 HWY_EXPORT(lanes_compiled);
 HWY_EXPORT(shapes_lanes_target);
+HWY_EXPORT(transform_lanes_target);
 
 namespace fit::detail {
 
@@ -260,6 +282,30 @@ void shapes_lanes(const MaterialParams<double>& p, const Prepared* samples, std:
                   double* shape) {
   if (p.model == Model::lambert) return zero(3, count, shape);
   HWY_DYNAMIC_DISPATCH(shapes_lanes_target)(0, &p, samples, count, shape, nullptr);
+}
+
+void transform_lanes(Loss loss, const double* v, double* out, std::size_t n) {
+  HWY_DYNAMIC_DISPATCH(transform_lanes_target)(static_cast<int>(loss), v, out, n);
+}
+void log_lanes(const double* v, double* out, std::size_t n) {
+  HWY_DYNAMIC_DISPATCH(transform_lanes_target)(-1, v, out, n);
+}
+
+void transform(const LossTransform& t, const double* v, double* out, std::size_t n) {
+  if (t.loss == Loss::ngan_l2) {
+    std::copy(v, v + n, out);
+  } else if (shapes_lanes_enabled()) {
+    transform_lanes(t.loss, v, out, n);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) out[i] = t(v[i]);
+  }
+}
+void log(const double* v, double* out, std::size_t n) {
+  if (shapes_lanes_enabled()) {
+    log_lanes(v, out, n);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) out[i] = std::log(v[i]);
+  }
 }
 
 template <int N>

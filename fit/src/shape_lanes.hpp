@@ -27,4 +27,16 @@ template <int N>
 void shapes_lanes(const MaterialParams<ceres::Jet<double, N>>& p, const Prepared* samples,
                   std::size_t count, double* shape, double* ds);
 
+/// out[i] = LossTransform{loss}(v[i]), i < n, on SIMD lanes: log1p is Highway's (within 2 ulp
+/// of std::log1p), cbrt std::cbrt lane by lane. Only where shapes_lanes_enabled().
+void transform_lanes(Loss loss, const double* v, double* out, std::size_t n);
+/// out[i] = log(v[i]), i < n, Highway's log (within 4 ulp). Only where shapes_lanes_enabled().
+void log_lanes(const double* v, double* out, std::size_t n);
+
+/// out[i] = t(v[i]), i < n: transform_lanes() where shapes_lanes_enabled(), else t itself, so
+/// that the data's transform (prepare(), the metrics) and the model's are the same function
+void transform(const LossTransform& t, const double* v, double* out, std::size_t n);
+/// out[i] = log(v[i]) the same way
+void log(const double* v, double* out, std::size_t n);
+
 }  // namespace brdfkit::fit::detail

@@ -177,3 +177,37 @@ TEST(SimdShapes, SeeASmallDefect) {
 }
 
 }  // namespace
+
+namespace {
+
+// The loss transforms on lanes (the data's in prepare() and the metrics, the model's in the
+// blocks) against LossTransform on doubles: log1p within Highway's documented 2 ulp, log within
+// 4, cbrt (std::cbrt lane by lane) within 2: glibc's cbrt(1e-36) is 2 ulp from the correctly
+// rounded value GCC folds the floor's constant to on the scalar side (elsewhere they are equal);
+// the floors (v < -0.999999 for log1p, v < 1e-36 for cbrt) and a tail shorter than a vector
+// included.
+TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-40, 5);
+  std::vector<double> v(1003);
+  for (double& x : v) x = std::pow(10.0, u(rng));
+  v[0] = 0, v[1] = -0.5, v[2] = -2, v[3] = 1e-300, v[4] = 1e-40, v[5] = 7.5;
+  std::vector<double> out(v.size()), want(v.size());
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (const Loss loss : {Loss::log, Loss::cube_root}) {
+    const LossTransform t{loss};
+    fit::detail::transform_lanes(loss, v.data(), out.data(), v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double w = t(v[i]);
+      const double ulps = 2;
+      EXPECT_LE(std::abs(out[i] - w), ulps * eps * std::abs(w)) << to_string(loss) << " " << v[i];
+    }
+  }
+  std::vector<double> pos(v.begin() + 3, v.end());
+  fit::detail::log_lanes(pos.data(), out.data(), pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    EXPECT_LE(std::abs(out[i] - std::log(pos[i])), 4 * eps * std::abs(std::log(pos[i]))) << pos[i];
+}
+
+}  // namespace

@@ -150,6 +150,23 @@ template <class L>
 inline Pack<L> abs(Pack<L> x) {
   return hn::Abs(x.v);
 }
+/// Highway's log and log1p (hwy/contrib/math: 4 and 2 ulp at most)
+template <class L>
+inline Pack<L> log(Pack<L> x) {
+  return hn::Log(typename Pack<L>::D(), x.v);
+}
+template <class L>
+inline Pack<L> log1p(Pack<L> x) {
+  return hn::Log1p(typename Pack<L>::D(), x.v);
+}
+/// std::cbrt lane by lane (Highway has no cbrt)
+template <class L>
+inline Pack<L> cbrt(Pack<L> x) {
+  HWY_ALIGN L lanes[hn::MaxLanes(typename Pack<L>::D())];
+  hn::Store(x.v, typename Pack<L>::D(), lanes);
+  for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i) lanes[i] = std::cbrt(lanes[i]);
+  return hn::Load(typename Pack<L>::D(), lanes);
+}
 template <class L>
 inline Pack<L> erfc(Pack<L> x) {
   if constexpr (sizeof(L) == 4) {

@@ -50,10 +50,10 @@ struct LossTransform {
     switch (loss) {
       case Loss::ngan_l2:
         return v;
-      case Loss::log:
-        return log1p(v < T(-0.999999) ? T(-0.999999) : v);
+      case Loss::log:  // core::max(v, c) is v < c ? c : v, also for NaN, Jets and SIMD lanes
+        return log1p(core::max(v, T(-0.999999)));
       default:
-        return cbrt(v < T(1e-36) ? T(1e-36) : v);
+        return cbrt(core::max(v, T(1e-36)));
     }
   }
   /// dt/dv, for the analytic Jacobian rows (cbrt's floored at v = 1e-12, as a finite slope)
