@@ -786,6 +786,13 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   std::optional<measured::Table> copy;
   if (!selected) copy = select_samples(data, o.cutoff_deg);
   const measured::Table& sel = selected ? data : *copy;
+  // the polish's samples, prepared on their own thread while the first pass and the starts run
+  // (on a few thousand samples, they leave a core partly idle); stratified() returns all of the
+  // samples, and they are the first pass's, unless it subsamples
+  const bool subsampled = o.first_pass != 0 && sel.samples.size() > o.first_pass;
+  std::future<std::vector<Prepared>> all_async;
+  if (subsampled)
+    all_async = std::async(std::launch::async, [&sel, &o] { return prepare(sel, o.loss); });
   const measured::Table first = stratified(sel, o.first_pass);
   const std::vector<Prepared> first_data = prepare(first, o.loss);
   say("data: " + std::to_string(sel.samples.size()) + " samples within " +
@@ -881,8 +888,7 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
       res.starts.begin());
   const StartResult& best = res.starts[best_k];
   // 3. polish on every selected sample
-  const std::vector<Prepared> all =
-      first.samples.size() == sel.samples.size() ? first_data : prepare(sel, o.loss);
+  const std::vector<Prepared> all = subsampled ? all_async.get() : first_data;
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
   // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
   Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance,
