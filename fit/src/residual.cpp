@@ -144,14 +144,17 @@ class BlockCost : public ceres::CostFunction {
     const bool jac = jacobians && jacobians[0];
     const int n = n_;
     if (!compressed_) {
-      rows(parameters[0], jac,
-           [&](std::size_t row, double r, const int* idx, const double* val, int m) {
-             residuals[row] = r;
-             if (!jac) return;
-             double* jr = jacobians[0] + row * static_cast<std::size_t>(n);
-             for (int k = 0; k < n; ++k) jr[k] = 0;
-             for (int k = 0; k < m; ++k) jr[idx[k]] = val[k];
-           });
+      rows(parameters[0], jac, [&](std::size_t begin, std::size_t count, const RowTile& t) {
+        for (std::size_t j = 0; j < count; ++j)
+          for (int c = 0; c < 3; ++c) {
+            const std::size_t row = 3 * (begin + j) + static_cast<std::size_t>(c);
+            residuals[row] = t.r[c][j];
+            if (!jac) continue;
+            double* jr = jacobians[0] + row * static_cast<std::size_t>(n);
+            for (int k = 0; k < n; ++k) jr[k] = 0;
+            for (int k = 0; k < t.m; ++k) jr[t.idx[c][k]] = t.val[c][k][j];
+          }
+      });
       return true;
     }
     // A channel's rows have their nonzeros at the same slots in every sample (kd_c, each lobe's
@@ -162,19 +165,31 @@ class BlockCost : public ceres::CostFunction {
     double ss = 0;
     double ac[3][kMaxRow * kMaxRow] = {}, bc[3][kMaxRow] = {};
     int cidx[3][kMaxRow] = {}, cm[3] = {};
-    rows(parameters[0], jac,
-         [&](std::size_t row, double r, const int* idx, const double* val, int m) {
-           ss += r * r;
-           const std::size_t c = row % 3;
-           if (cm[c] == 0) std::copy(idx, idx + m, cidx[c]), cm[c] = m;
-           double* ar = ac[c];
-           double* br = bc[c];
-           for (int u = 0; u < m; ++u) {
-             br[u] += val[u] * r;
-             const double vu = val[u];
-             for (int v = u; v < m; ++v) ar[u * kMaxRow + v] += vu * val[v];
-           }
-         });
+    // On SIMD lanes the sums run over the tile's planes (dot products, shape_lanes.cpp);
+    // otherwise sample by sample, channel by channel
+    const bool lanes = detail::shapes_lanes_enabled();
+    rows(parameters[0], jac, [&](std::size_t, std::size_t count, const RowTile& t) {
+      const int m = t.m;
+      for (int c = 0; c < 3; ++c)
+        if (cm[c] == 0) std::copy(t.idx[c], t.idx[c] + m, cidx[c]), cm[c] = m;
+      if (lanes) {
+        for (int c = 0; c < 3; ++c)
+          detail::accumulate_lanes(&t.val[c][0][0], m, t.r[c], count, ac[c], kMaxRow, bc[c], &ss);
+        return;
+      }
+      for (std::size_t j = 0; j < count; ++j)
+        for (int c = 0; c < 3; ++c) {
+          const double r = t.r[c][j];
+          ss += r * r;
+          double* ar = ac[c];
+          double* br = bc[c];
+          for (int u = 0; u < m; ++u) {
+            br[u] += t.val[c][u][j] * r;
+            const double vu = t.val[c][u][j];
+            for (int v = u; v < m; ++v) ar[u * kMaxRow + v] += vu * t.val[c][v][j];
+          }
+        }
+    });
     double a[kMaxSlots * kMaxSlots] = {}, b[kMaxSlots] = {};
     for (int c = 0; c < 3; ++c)
       for (int u = 0; u < cm[c]; ++u) {
@@ -205,8 +220,16 @@ class BlockCost : public ceres::CostFunction {
   }
 
  private:
-  // sink(row, residual, indices, values, count) for every residual row: its value and the
-  // nonzero entries of its Jacobian row (kd_c, each lobe's ks_c and the nonlinear slots).
+  /// The residual rows of a tile of samples: row 3 j + c of the tile is sample j's channel c.
+  /// Every row of a channel has its m Jacobian nonzeros at the same slots idx[c] (kd_c, each
+  /// lobe's ks_c, the lobes' nonlinear slots); m = 0 without a Jacobian.
+  struct RowTile {
+    int m = 0;
+    int idx[3][kMaxRow];
+    double r[3][detail::kShapeTile];
+    double val[3][kMaxRow][detail::kShapeTile];
+  };
+  // sink(begin, count, tile) for every tile of samples [begin, begin + count)
   template <class Sink>
   void rows(const double* x, bool jac, Sink&& sink) const {
     using J = ceres::Jet<double, N>;
@@ -221,8 +244,7 @@ class BlockCost : public ceres::CostFunction {
       pj = unpack_lobes<J>(s_, xj, false);
     }
     const double inv_pi = core::kInvPi;
-    int idx[kMaxRow];
-    double val[kMaxRow];
+    RowTile rt;
     // Each lobe's shapes S_c and their derivatives dS_c/d(slot), a tile of samples at a time,
     // in planes: SIMD lanes where the CPU has them (shape_lanes.cpp), else per sample here
     constexpr std::size_t kT = detail::kShapeTile;
@@ -271,24 +293,26 @@ class BlockCost : public ceres::CostFunction {
           const double v = fv[c][j];
           double u = tv[c][j] - smp.y[c];
           const double robust_scale = robust_.apply(u);
-          const double r = smp.sw * u;
+          rt.r[c][j] = smp.sw * u;
+          if (!jac) continue;
           int m = 0;
-          if (jac) {
-            const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
-            idx[m] = kKd + c, val[m++] = dr_df * inv_pi;
-            for (std::size_t l = 0; l < lobes; ++l)
-              idx[m] = kParams * static_cast<int>(l) + kKs + c,
-              val[m++] = dr_df * shape[l][c * kT + j];
-            // ks_c dS_c/dk for each lobe's nonlinear slots
-            for (std::size_t l = 0; l < lobes; ++l) {
-              const double ks = x[kParams * static_cast<int>(l) + kKs + c];
-              for (int k = 0; k < nslots_[l]; ++k)
-                idx[m] = slot_[l][k], val[m++] = dr_df * (ks * dshape[l][(c * N + k) * kT + j]);
-            }
+          int* idx = rt.idx[c];
+          const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
+          idx[m] = kKd + c, rt.val[c][m++][j] = dr_df * inv_pi;
+          for (std::size_t l = 0; l < lobes; ++l)
+            idx[m] = kParams * static_cast<int>(l) + kKs + c,
+            rt.val[c][m++][j] = dr_df * shape[l][c * kT + j];
+          // ks_c dS_c/dk for each lobe's nonlinear slots
+          for (std::size_t l = 0; l < lobes; ++l) {
+            const double ks = x[kParams * static_cast<int>(l) + kKs + c];
+            for (int k = 0; k < nslots_[l]; ++k)
+              idx[m] = slot_[l][k],
+              rt.val[c][m++][j] = dr_df * (ks * dshape[l][(c * N + k) * kT + j]);
           }
-          sink(begin * 3 + 3 * j + static_cast<std::size_t>(c), r, idx, val, m);
+          rt.m = m;
         }
       }
+      sink(begin, tile, static_cast<const RowTile&>(rt));
     }
   }
 

@@ -250,6 +250,41 @@ void transform_lanes_target(int loss, const double* v, double* out, std::size_t 
 #endif
 }
 
+// see accumulate_lanes (shape_lanes.hpp): each sum a dot product over two vector accumulators,
+// the tail shorter than a vector added lane by lane
+void accumulate_target(const double* val, int m, const double* r, std::size_t n, double* a,
+                       int stride, double* b, double* ss) {
+#if HWY_TARGET == HWY_AVX2
+  const hn::ScalableTag<double> d;
+  const std::size_t L = hn::Lanes(d);
+  auto dot = [&](const double* x, const double* y) {
+    auto s0 = hn::Zero(d), s1 = hn::Zero(d);
+    std::size_t j = 0;
+    for (; j + 2 * L <= n; j += 2 * L) {
+      s0 = hn::MulAdd(hn::LoadU(d, x + j), hn::LoadU(d, y + j), s0);
+      s1 = hn::MulAdd(hn::LoadU(d, x + j + L), hn::LoadU(d, y + j + L), s1);
+    }
+    if (j + L <= n) {
+      s0 = hn::MulAdd(hn::LoadU(d, x + j), hn::LoadU(d, y + j), s0);
+      j += L;
+    }
+    double t = hn::GetLane(hn::SumOfLanes(d, hn::Add(s0, s1)));
+    for (; j < n; ++j) t += x[j] * y[j];
+    return t;
+  };
+  for (int u = 0; u < m; ++u) {
+    const double* vu = val + static_cast<std::size_t>(u) * kShapeTile;
+    b[u] += dot(vu, r);
+    for (int v = u; v < m; ++v)
+      a[u * stride + v] += dot(vu, val + static_cast<std::size_t>(v) * kShapeTile);
+  }
+  *ss += dot(r, r);
+#else
+  (void)val, (void)m, (void)r, (void)n, (void)a, (void)stride, (void)b, (void)ss;
+  std::abort();  // shapes_lanes_enabled() is false on this target
+#endif
+}
+
 }  // namespace brdfkit::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -258,6 +293,7 @@ namespace brdfkit {
 HWY_EXPORT(lanes_compiled);
 HWY_EXPORT(shapes_lanes_target);
 HWY_EXPORT(transform_lanes_target);
+HWY_EXPORT(accumulate_target);
 
 namespace fit::detail {
 
@@ -284,6 +320,10 @@ void shapes_lanes(const MaterialParams<double>& p, const Prepared* samples, std:
   HWY_DYNAMIC_DISPATCH(shapes_lanes_target)(0, &p, samples, count, shape, nullptr);
 }
 
+void accumulate_lanes(const double* val, int m, const double* r, std::size_t n, double* a,
+                      int stride, double* b, double* ss) {
+  HWY_DYNAMIC_DISPATCH(accumulate_target)(val, m, r, n, a, stride, b, ss);
+}
 void transform_lanes(Loss loss, const double* v, double* out, std::size_t n) {
   HWY_DYNAMIC_DISPATCH(transform_lanes_target)(static_cast<int>(loss), v, out, n);
 }

@@ -33,6 +33,13 @@ void transform_lanes(Loss loss, const double* v, double* out, std::size_t n);
 /// out[i] = log(v[i]), i < n, Highway's log (within 4 ulp). Only where shapes_lanes_enabled().
 void log_lanes(const double* v, double* out, std::size_t n);
 
+/// A compressed block's sums over one channel of a tile, on SIMD lanes: with val[u * kShapeTile
+/// + j] the row entries (u < m) and r[j] the residuals of samples j < n, a[u * stride + v] +=
+/// sum_j val_u val_v (u <= v), b[u] += sum_j val_u r and *ss += sum_j r^2. Only where
+/// shapes_lanes_enabled().
+void accumulate_lanes(const double* val, int m, const double* r, std::size_t n, double* a,
+                      int stride, double* b, double* ss);
+
 /// out[i] = t(v[i]), i < n: transform_lanes() where shapes_lanes_enabled(), else t itself, so
 /// that the data's transform (prepare(), the metrics) and the model's are the same function
 void transform(const LossTransform& t, const double* v, double* out, std::size_t n);
