@@ -230,12 +230,14 @@ void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size
 #endif
 }
 
-// out[i] = LossTransform{loss}(v[i]) (loss < 0: log(v[i])), i < n; the tail through a padded
-// vector, so that every value goes through the same code
+// out[i] = LossTransform{loss}(v[i]) (loss -1: log(v[i]), -2: erfc(v[i])), i < n; the tail through
+// a padded vector, so that every value goes through the same code
 void transform_lanes_target(int loss, const double* v, double* out, std::size_t n) {
 #if HWY_TARGET == HWY_AVX2
   using P = Pack<double>;
-  auto one = [&](P x) { return loss < 0 ? log(x) : fit::LossTransform{fit::Loss(loss)}(x); };
+  auto one = [&](P x) {
+    return loss == -2 ? erfc(x) : loss < 0 ? log(x) : fit::LossTransform{fit::Loss(loss)}(x);
+  };
   std::size_t i = 0;
   for (; i + P::size() <= n; i += P::size()) one(P::load(v + i)).store(out + i);
   if (i < n) {
@@ -329,6 +331,9 @@ void transform_lanes(Loss loss, const double* v, double* out, std::size_t n) {
 }
 void log_lanes(const double* v, double* out, std::size_t n) {
   HWY_DYNAMIC_DISPATCH(transform_lanes_target)(-1, v, out, n);
+}
+void erfc_lanes(const double* v, double* out, std::size_t n) {
+  HWY_DYNAMIC_DISPATCH(transform_lanes_target)(-2, v, out, n);
 }
 
 void transform(const LossTransform& t, const double* v, double* out, std::size_t n) {

@@ -32,6 +32,8 @@ void shapes_lanes(const MaterialParams<ceres::Jet<double, N>>& p, const Prepared
 void transform_lanes(Loss loss, const double* v, double* out, std::size_t n);
 /// out[i] = log(v[i]), i < n, Highway's log (within 4 ulp). Only where shapes_lanes_enabled().
 void log_lanes(const double* v, double* out, std::size_t n);
+/// out[i] = erfc(v[i]), i < n: the double lanes' erfc (core/lanes-inl.h), for its test.
+void erfc_lanes(const double* v, double* out, std::size_t n);
 
 /// A compressed block's sums over one channel of a tile, on SIMD lanes: with val[u * kShapeTile
 /// + j] the row entries (u < m) and r[j] the residuals of samples j < n, a[u * stride + v] +=

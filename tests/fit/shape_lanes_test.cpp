@@ -211,3 +211,36 @@ TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
 }
 
 }  // namespace
+
+namespace {
+
+// The double lanes' erfc (core/lanes-inl.h: one Chebyshev series of erfcx in s = (x - 3) / (x +
+// 3), and exp(-x^2) with x^2 split), which the fitter's Smith Lambda and the double batch read,
+// against std::erfc on -10 .. 30 in steps of 2.5e-4: within 5 ulp where erfc > 1e-290 (its
+// header promises 4.1), to 1e-290 in absolute terms beyond (denormal results), NaN and the
+// infinities.
+TEST(SimdShapes, ErfcOfDoubleLanesAgreesWithStdErfc) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  std::vector<double> v;
+  for (int k = -40000; k <= 120000; ++k) v.push_back(k * 2.5e-4);  // -10 .. 30
+  v.push_back(1e-30), v.push_back(-1e-300);
+  const double inf = std::numeric_limits<double>::infinity();
+  v.push_back(inf), v.push_back(-inf), v.push_back(std::nan(""));
+  std::vector<double> out(v.size());
+  fit::detail::erfc_lanes(v.data(), out.data(), v.size());
+  const double eps = std::numeric_limits<double>::epsilon();
+  double worst = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double want = std::erfc(v[i]);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(out[i])) << v[i];
+      continue;
+    }
+    const double tol = want > 1e-290 ? 5 * eps * want : 1e-290;
+    EXPECT_LE(std::abs(out[i] - want), tol) << v[i] << ": " << out[i] << " vs " << want;
+    if (want > 1e-290) worst = std::max(worst, std::abs(out[i] - want) / want);
+  }
+  std::printf("largest relative difference where erfc > 1e-290: %.2f ulp\n", worst / eps);
+}
+
+}  // namespace

@@ -12,9 +12,10 @@
 //
 // Transcendentals: float exp and erfc are brdfkit's own bodies (core::detail::exp_nonpositive_f32,
 // erfc_f32), the ones the scalar float path and the GLSL run; double exp is Highway's
-// (hwy/contrib/math, 1 ulp), double erfc std::erfc lane by lane, atan2 Highway's atan with the
-// quadrant fixed. (SLEEF's vector erfc was tried: Clang rejects calling its AVX2 and AVX-512
-// entry points, whose vector arguments change the ABI, from Highway's per-function targets.)
+// (hwy/contrib/math, 1 ulp), double erfc erfc_f64() below, atan2 Highway's atan with the
+// quadrant fixed. (SLEEF's vector erfc was tried twice: Clang rejects calling its AVX2 and
+// AVX-512 entry points, whose vector arguments change the ABI, from Highway's per-function
+// targets; and with GCC, in a fit, its 1.5-ulp erfc took as long as glibc's lane by lane.)
 #if defined(BRDFKIT_BRDF_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef BRDFKIT_BRDF_LANES_INL_H_
 #undef BRDFKIT_BRDF_LANES_INL_H_
@@ -27,7 +28,9 @@
 
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 
+#include "brdfkit/core/erfc_chebyshev.hpp"
 #include "brdfkit/core/scalar.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -167,19 +170,40 @@ inline Pack<L> cbrt(Pack<L> x) {
   for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i) lanes[i] = std::cbrt(lanes[i]);
   return hn::Load(typename Pack<L>::D(), lanes);
 }
+/// erfc of double lanes (Highway has none): exp(-x^2) erfcx(x), erfcx from the Chebyshev series
+/// of erfc_chebyshev.hpp in s = 1 - 6 / (|x| + 3), exp(-x^2) with x^2 split into its rounded
+/// value and the FMA's remainder; 2 - erfc(-x) for x < 0. Within 4.1 ulp of std::erfc where
+/// erfc > 1e-290 (|x| < 26); 0 at +inf, 2 at -inf, NaN for NaN.
+inline Pack<double> erfc_f64(Pack<double> xp) {
+  using Table = core::detail::ErfcxChebyshev;
+  const hn::ScalableTag<double> d;
+  const Table& t = core::detail::erfcx_chebyshev();
+  const auto x = xp.v, ax = hn::Abs(x);
+  const auto r = hn::Div(hn::Set(d, 1.0), hn::Add(ax, hn::Set(d, Table::kScale)));
+  const auto s = hn::NegMulAdd(hn::Set(d, 2 * Table::kScale), r, hn::Set(d, 1.0));
+  const auto s2 = hn::Add(s, s);
+  auto b1 = hn::Zero(d), b2 = hn::Zero(d);
+  for (int j = Table::kTerms - 1; j >= 1; --j) {  // Clenshaw
+    const auto b0 = hn::MulAdd(s2, b1, hn::Sub(hn::Set(d, t.c[j]), b2));
+    b2 = b1;
+    b1 = b0;
+  }
+  const auto h = hn::MulAdd(s, b1, hn::Sub(hn::Set(d, t.c[0]), b2));
+  const auto erfcx = hn::Mul(hn::Mul(h, hn::Set(d, Table::kScale)), r);  // h / (1 + |x| / 3)
+  // x^2 = hi + lo exactly; lo left out where exp(-x^2) is 0 anyway (it is inf - inf at inf)
+  const auto hi = hn::Mul(ax, ax);
+  const auto lo = hn::IfThenElseZero(hn::Lt(ax, hn::Set(d, 30.0)), hn::MulSub(ax, ax, hi));
+  const auto e = hn::Mul(hn::Exp(d, hn::Neg(hi)), hn::Sub(hn::Set(d, 1.0), lo));
+  const auto y = hn::Mul(e, erfcx);
+  return hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, 2.0), y), y);
+}
+
 template <class L>
 inline Pack<L> erfc(Pack<L> x) {
-  if constexpr (sizeof(L) == 4) {
+  if constexpr (sizeof(L) == 4)
     return core::detail::erfc_f32(x);
-  } else {
-    // double lanes: std::erfc per lane (Highway has no erfc; the double batch is the
-    // reference path, and only the exact Beckmann Smith reads it)
-    HWY_ALIGN L lanes[hn::MaxLanes(typename Pack<L>::D())];
-    hn::Store(x.v, typename Pack<L>::D(), lanes);
-    for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i)
-      lanes[i] = std::erfc(lanes[i]);
-    return hn::Load(typename Pack<L>::D(), lanes);
-  }
+  else
+    return erfc_f64(x);
 }
 template <class L>
 /// atan2(y, x) for y >= 0 (theta_of's use: y = |n x h|), from Highway's atan.
