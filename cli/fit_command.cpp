@@ -378,6 +378,10 @@ void register_fit(CLI::App& app, int& exit_code) {
     // file's RGB as stored)
     const std::size_t gamut = fit::out_of_gamut_samples(table);
     stage("read the data");
+    // the file's SHA-256 for the fit block, on its own thread while the fit runs (0.03 s for a
+    // MERL file; the fit's first pass and starts leave a core partly idle)
+    std::future<std::string> data_sha256 =
+        std::async(std::launch::async, [&data_path] { return fit::sha256_file(data_path); });
     fit::FitResult r;
     try {
       if (merl) {
@@ -412,7 +416,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     std::future<montecarlo::CheckResult> energy_check = std::async(
         std::launch::async, [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
 
-    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut);
+    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut, data_sha256.get());
     stage("fit block (with the data's SHA-256)");
     core::OutputTransaction outputs;  // the material and its residual images, all or none
     // residual image

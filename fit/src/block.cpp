@@ -47,9 +47,15 @@ std::vector<Basin> basins(const FitResult& r, const Structure& structure) {
 nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
                          const measured::Table& data, const std::filesystem::path& file,
                          std::size_t out_of_gamut) {
+  return fit_block(r, templ, o, data, file, out_of_gamut, sha256_file(file));
+}
+
+nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
+                         const measured::Table& data, const std::filesystem::path& file,
+                         std::size_t out_of_gamut, const std::string& file_sha256) {
   nlohmann::json fj;
   fj["data"] = file.filename().string();
-  fj["data_sha256"] = sha256_file(file);
+  fj["data_sha256"] = file_sha256;
   fj["format"] = data.format;
   fj["quantity"] = measured::to_string(data.quantity);
   fj["colour"] = data.colour;

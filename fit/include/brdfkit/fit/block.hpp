@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,11 @@ std::vector<Basin> basins(const FitResult& r, const Structure& structure);
 nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
                          const measured::Table& data, const std::filesystem::path& file,
                          std::size_t out_of_gamut);
+/// The same with the file's SHA-256 (sha256_file(file)) already known: the CLI hashes the file
+/// on its own thread while the fit runs.
+nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOptions& o,
+                         const measured::Table& data, const std::filesystem::path& file,
+                         std::size_t out_of_gamut, const std::string& file_sha256);
 
 /// Samples of `data` outside the sRGB gamut (a negative channel after colour conversion).
 std::size_t out_of_gamut_samples(const measured::Table& data);
