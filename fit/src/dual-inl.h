@@ -35,7 +35,7 @@ struct Dual {
   inline explicit Dual(P x) : a(x) {
     for (int k = 0; k < N; ++k) v[k] = P(0.0);
   }
-  /// every lane the same Jet (a parameter: cast_params)
+  /// every lane the same Jet (a parameter: shape_lanes.cpp's term_params)
   inline explicit Dual(const ceres::Jet<double, N>& j) : a(j.a) {
     for (int k = 0; k < N; ++k) v[k] = P(j.v[k]);
   }

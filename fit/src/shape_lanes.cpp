@@ -156,22 +156,39 @@ BK_KERNEL void product_loop(const Geometry& g, std::size_t n, const double* d, c
   }
 }
 
-/// T = Pack<double> (values; ds unused) or Dual<N>
+/// What the term loops read of a lobe, as T: no MaterialParams<T> (or Vec3<T>) is built outside
+/// the flattened loops. Its glm members' constructors, taking a Pack by value out of line in
+/// the baseline target, crashed GCC 12 in the -O2 sanitizer build (internal compiler error in
+/// convert_move); in the loops everything is inlined.
 template <class T>
-void shapes_tile(const MaterialParams<T>& p, const Geometry& g, std::size_t n, double* shape,
-                 double* ds) {
+struct TermParams {
+  Lobe<T> lobe;
+  T eta[3], k[3], f0[3];
+};
+template <class T, class S>
+TermParams<T> term_params(const MaterialParams<S>& p) {
+  TermParams<T> q;
+  q.lobe.alpha_x = T(p.alpha_x), q.lobe.alpha_y = T(p.alpha_y);
+  q.lobe.gaussian_k = T(p.gaussian_k);
+  const S* eta[3] = {&p.eta.x, &p.eta.y, &p.eta.z};
+  const S* k[3] = {&p.k.x, &p.k.y, &p.k.z};
+  const S* f0[3] = {&p.f0.x, &p.f0.y, &p.f0.z};
+  for (int c = 0; c < 3; ++c) q.eta[c] = T(*eta[c]), q.k[c] = T(*k[c]), q.f0[c] = T(*f0[c]);
+  return q;
+}
+
+/// T = Pack<double> (values; ds unused) or Dual<N>; p gives the entries, q their parameters
+template <class T, class S>
+void shapes_tile(const MaterialParams<S>& p, const TermParams<T>& q, const Geometry& g,
+                 std::size_t n, double* shape, double* ds) {
   constexpr std::size_t kP = kPlanes<T> * kShapeTile;
   alignas(64) double d[kP], gm[kP], f[3][kP];
-  const Lobe<T> l = lobe_of(p);
-  visit(p.distribution, [&](auto dist) { d_loop(dist, l, g, n, d); });
-  visit_masking(p, [&](auto m, auto dist, auto form) { g_loop(m, dist, form, l, g, n, gm); });
+  visit(p.distribution, [&](auto dist) { d_loop(dist, q.lobe, g, n, d); });
+  visit_masking(p, [&](auto m, auto dist, auto form) { g_loop(m, dist, form, q.lobe, g, n, gm); });
   const int channels = p.fresnel_rgb == 0 ? 1 : 3;  // the channels share F
   visit(p.fresnel, [&](auto ft) {
-    f_loop(ft, p.eta.x, p.k.x, p.f0.x, p.schlick_cosine, g, n, f[0]);
-    if (channels == 3) {
-      f_loop(ft, p.eta.y, p.k.y, p.f0.y, p.schlick_cosine, g, n, f[1]);
-      f_loop(ft, p.eta.z, p.k.z, p.f0.z, p.schlick_cosine, g, n, f[2]);
-    }
+    for (int c = 0; c < channels; ++c)
+      f_loop(ft, q.eta[c], q.k[c], q.f0[c], p.schlick_cosine, g, n, f[c]);
   });
   const double* fc[3] = {f[0], f[channels == 3 ? 1 : 0], f[channels == 3 ? 2 : 0]};
   product_loop<T>(g, n, d, gm, fc, shape, ds);
@@ -185,7 +202,7 @@ void shapes_jets(const void* params, const Prepared* s, std::size_t count, doubl
       (count + Pack<double>::size() - 1) / Pack<double>::size() * Pack<double>::size();
   Geometry g;
   gather(pj.denominator, s, count, padded, g);
-  shapes_tile<Dual<N>>(cast_params<Dual<N>>(pj), g, padded, shape, ds);
+  shapes_tile(pj, term_params<Dual<N>>(pj), g, padded, shape, ds);
 }
 
 #endif  // HWY_TARGET == HWY_AVX2
@@ -208,7 +225,7 @@ void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size
           (count + Pack<double>::size() - 1) / Pack<double>::size() * Pack<double>::size();
       Geometry g;
       gather(p.denominator, s, count, padded, g);
-      shapes_tile<Pack<double>>(cast_params<Pack<double>>(p), g, padded, shape, ds);
+      shapes_tile(p, term_params<Pack<double>>(p), g, padded, shape, ds);
       return;
     }
     case 1:
