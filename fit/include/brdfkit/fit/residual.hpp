@@ -37,11 +37,13 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
                               const std::vector<double>& x, const FitOptions& o,
                               const std::vector<double>* jtj = nullptr);
 
-/// D G F / denom per channel at the geometry of one sample (or, for a core::Lanes T, of one
-/// vector of samples), denom = c cos_i cos_o != 0: the composition specular_shapes() and the
-/// fitter's SIMD Jacobians (shape_lanes.cpp) share. F is computed once for all three channels
-/// unless a Fresnel parameter is fitted per channel (MaterialParams::fresnel_rgb), then once per
-/// channel.
+/// D G F / denom per channel at the geometry of one sample, denom = c cos_i cos_o != 0: the
+/// composition of specular_shapes(). The fitter's SIMD Jacobians (shape_lanes.cpp) compose the
+/// same term bodies in the same order, dg = D G / denom then dg F_c, one loop per term: they
+/// cannot call this (a runtime visit() inside a flattened kernel left the bodies out of line;
+/// see there), and SimdShapes.AgreeWithTheScalarJetsOnEveryTableEntry holds the two equal. F is
+/// computed once for all three channels unless a Fresnel parameter is fitted per channel
+/// (MaterialParams::fresnel_rgb), then once per channel.
 template <class T>
 void specular_shapes_at(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<T>& wo,
                         const Vec3<T>& h, const T& denom, const T& cos_d, const T& cos_o,
