@@ -137,24 +137,37 @@ struct Solved {
   std::vector<double> jtj;
 };
 
-// Ends a solve when a free parameter that was inside its range at the start sits on a bound
-// after a step whose actual decrease fell short of its model's (the projection onto the bound
-// is what spoils the model): solve_bounded holds it there.
+// Ends a solve when a free parameter that is not held sits on a bound after a step whose actual
+// decrease fell short of its model's (the projection onto the bound is what spoils the model):
+// solve_bounded holds it there. Not watched: those on a bound at the round's start that the
+// gradient let go (`released`; nullptr: every one on a bound at the start, as in a solve's first
+// round, whose hold the gradient or the caller chose). A parameter that reached its bound in an
+// earlier round of the solve by steps that kept to their model, and was not held, is watched:
+// exempt, it sat on the bound while every later step was projected onto it (a gold start's eta
+// at 10 crawled for 26 iterations, to the iteration cap, at 2-35% of the predicted decrease).
 class BoundReached : public ceres::IterationCallback {
  public:
-  BoundReached(const Structure& s, const double* x, const std::vector<int>& hold)
+  BoundReached(const Structure& s, const double* x, const std::vector<int>& hold,
+               const std::vector<int>* released)
       : x_(x), n_(slot_count(s)) {
     parameter_bounds(s, lo_, hi_);
     const std::vector<bool> free = free_parameters(s);
-    for (int i = 0; i < n_; ++i)
-      watch_[i] = free[static_cast<std::size_t>(i)] && !on_bound(x[i], lo_[i], lo_[i], hi_[i]) &&
-                  !on_bound(x[i], hi_[i], lo_[i], hi_[i]) &&
-                  std::find(hold.begin(), hold.end(), i) == hold.end();
+    auto in = [](const std::vector<int>& v, int i) {
+      return std::find(v.begin(), v.end(), i) != v.end();
+    };
+    for (int i = 0; i < n_; ++i) {
+      const bool at_bound =
+          on_bound(x[i], lo_[i], lo_[i], hi_[i]) || on_bound(x[i], hi_[i], lo_[i], hi_[i]);
+      const bool exempt = at_bound && (released == nullptr || in(*released, i));
+      watch_[i] = free[static_cast<std::size_t>(i)] && !exempt && !in(hold, i);
+    }
   }
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
     // a step that gained at least a quarter of its model's decrease is not hurt by the
     // projection: a bound touched on the way (large early steps) stays free
-    if (!it.step_is_successful || it.relative_decrease >= 0.25) return ceres::SOLVER_CONTINUE;
+    // (iteration 0 took no step)
+    if (it.iteration == 0 || !it.step_is_successful || it.relative_decrease >= 0.25)
+      return ceres::SOLVER_CONTINUE;
     for (int i = 0; i < n_; ++i)
       if (watch_[i] &&
           (on_bound(x_[i], lo_[i], lo_[i], hi_[i]) || on_bound(x_[i], hi_[i], lo_[i], hi_[i])))
@@ -193,13 +206,14 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
   Solved r;
   r.x = x0;
   std::vector<int> hold = hold0 ? *hold0 : outward_at_bound(s, data, r.x, o);
+  std::vector<int> released;  // those the last convergence check let go (BoundReached)
   int leaps = 0;
   std::vector<BlockTap> taps;  // the last round's
   for (int round = 0; round < kRounds + kLeaps && r.iterations < max_iterations; ++round) {
     Problem pr = build(s, data, r.x, o, hold);
     ceres::Solver::Options so =
         solver_options(resolved_threads(o), max_iterations - r.iterations, tolerance);
-    BoundReached bound(s, pr.x.data(), hold);
+    BoundReached bound(s, pr.x.data(), hold, round == 0 ? nullptr : &released);
     so.callbacks.push_back(&bound);
     LinearConvergence linear(pr.x.data(), slot_count(s));
     if (leaps < kLeaps) so.callbacks.push_back(&linear);
@@ -242,6 +256,9 @@ Solved solve_bounded(const Structure& s, const std::vector<Prepared>& data,
     std::set_intersection(hold.begin(), hold.end(), keep.begin(), keep.end(),
                           std::back_inserter(next));
     if (next == hold) break;
+    released.clear();
+    std::set_difference(hold.begin(), hold.end(), next.begin(), next.end(),
+                        std::back_inserter(released));
     hold = std::move(next);
   }
   r.hold = hold;

@@ -107,6 +107,30 @@ TEST(FitAtBound, AlphaBesideTheGridFloorIsFlagged) {
       << "alpha " << higher.material.params.alpha_x << ": " << listed(higher);
 }
 
+// A parameter that reaches its bound in a round of the solve by steps that kept to their model,
+// and sits on it when a later round begins, is held there after its first step that falls short:
+// it is not left free on the bound while every step is projected onto it. Gold fitted with a
+// dielectric Fresnel: the start from the sharpest chosen grid alpha runs eta to 10 in its first
+// round, which LinearConvergence ends; left free on the bound from there, it crawled at 2-35% of
+// the predicted decrease to the iteration cap (50 of 50), now it converges in about 30.
+TEST(FitAtBound, AParameterThatReachedItsBoundIsHeldThere) {
+  measured::GonioOptions go = measured::parse_grid("merl");
+  go.noise = 0.01;
+  go.seed = 1;
+  const AnalyticBrdf gold(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/gold_beckmann_smith.json"));
+  const FitResult r = fit::fit(measured::measure(gold, go, "gold"),
+                               test_support::material(kDielectric), FitOptions{});
+  ASSERT_FALSE(r.starts.empty());
+  bool at_ten = false;
+  for (const StartResult& s : r.starts) {
+    EXPECT_LT(s.iterations, FitOptions{}.max_iterations)
+        << "the start from alpha " << s.alpha0 << " ran to the iteration cap";
+    at_ten = at_ten || s.params[kFresnel0] == 10;
+  }
+  EXPECT_TRUE(at_ten) << "no start ran eta to its bound: the case no longer tests the hold";
+}
+
 // The Cornell measurements: acryl_blue ends at eta = 10, cayman at alpha 0.0059.
 TEST(FitAtBound, CornellFitsSayWhereTheyStopped) {
   const std::string dir = std::string(BRDFKIT_DATA_DIR) + "/measured/";
