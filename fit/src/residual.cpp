@@ -366,7 +366,6 @@ std::vector<Prepared> prepare(const measured::Table& t, Loss loss) {
         Prepared& p = out[i];
         p.wi = s.wi;
         p.wo = s.wo;
-        p.g = half_vector(s.wi, s.wo);
         p.sw = std::sqrt(s.weight);
         const Rgb<double> f = t.f(i);
         for (int c = 0; c < 3; ++c) v[c][j] = f[c] * s.wi.z;

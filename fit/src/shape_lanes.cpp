@@ -44,26 +44,6 @@ struct Geometry {
   alignas(64) double valid[kShapeTile];  ///< 1 or 0
 };
 
-void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t padded, Geometry& g) {
-  const double c = denominator_constant<double>(d);
-  for (std::size_t j = 0; j < padded; ++j) {
-    const bool ok = j < count && s[j].g.valid;
-    if (!ok) {  // what specular_shapes() sees of an invalid pair never reaches the output
-      g.ix[j] = g.iy[j] = g.ox[j] = g.oy[j] = g.hx[j] = g.hy[j] = 0;
-      g.iz[j] = g.oz[j] = g.hz[j] = g.denom[j] = g.cos_d[j] = g.cos_o[j] = 1;
-      g.valid[j] = 0;
-      continue;
-    }
-    const Prepared& p = s[j];
-    g.ix[j] = p.wi.x, g.iy[j] = p.wi.y, g.iz[j] = p.wi.z;
-    g.ox[j] = p.wo.x, g.oy[j] = p.wo.y, g.oz[j] = p.wo.z;
-    g.hx[j] = p.g.h.x, g.hy[j] = p.g.h.y, g.hz[j] = p.g.h.z;
-    g.denom[j] = c * p.g.cos_i * p.g.cos_o;  // as specular_shapes() rounds it
-    g.cos_d[j] = p.g.cos_d, g.cos_o[j] = p.g.cos_o;
-    g.valid[j] = 1;
-  }
-}
-
 // One loop per term, each the table entry's body on T = Dual<N> (or Pack<double> without
 // derivatives), then their product, as specular_shapes_at() composes them: dg = D G / denom,
 // S_c = dg F_c. Not one loop over specular_shapes_at(): its runtime visit() of the entries
@@ -109,6 +89,38 @@ inline T lift(const double* plane, std::size_t j) {
 template <class T>
 inline Vec3<T> lift3(const double* x, const double* y, const double* z, std::size_t j) {
   return {lift<T>(x, j), lift<T>(y, j), lift<T>(z, j)};
+}
+
+void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t padded, Geometry& g) {
+  using P = Pack<double>;
+  for (std::size_t j = 0; j < padded; ++j) {
+    if (j < count) {
+      const Prepared& p = s[j];
+      g.ix[j] = p.wi.x, g.iy[j] = p.wi.y, g.iz[j] = p.wi.z;
+      g.ox[j] = p.wo.x, g.oy[j] = p.wo.y, g.oz[j] = p.wo.z;
+    } else {  // padding: an invalid pair
+      g.ix[j] = g.iy[j] = g.ox[j] = g.oy[j] = 0;
+      g.iz[j] = g.oz[j] = -1;
+    }
+  }
+  // the half vector and cosines as specular_shapes() computes them (half_vector()), on lanes
+  const P c(denominator_constant<double>(d)), zero(0.0), one(1.0);
+  for (std::size_t j = 0; j < padded; j += P::size()) {
+    const Vec3<P> wi = lift3<P>(g.ix, g.iy, g.iz, j), wo = lift3<P>(g.ox, g.oy, g.oz, j);
+    const HalfVector<P> h = half_vector(wi, wo);
+    // what specular_shapes() sees of an invalid pair never reaches the output: a benign
+    // geometry there (both directions at the normal)
+    const auto ok = h.valid;
+    P::select(ok, wi.x, zero).store(g.ix + j), P::select(ok, wi.y, zero).store(g.iy + j);
+    P::select(ok, wi.z, one).store(g.iz + j);
+    P::select(ok, wo.x, zero).store(g.ox + j), P::select(ok, wo.y, zero).store(g.oy + j);
+    P::select(ok, wo.z, one).store(g.oz + j);
+    h.h.x.store(g.hx + j), h.h.y.store(g.hy + j), h.h.z.store(g.hz + j);
+    P::select(ok, c * h.cos_i * h.cos_o, one).store(g.denom + j);  // as specular_shapes() rounds it
+    P::select(ok, h.cos_d, one).store(g.cos_d + j);
+    P::select(ok, h.cos_o, one).store(g.cos_o + j);
+    P::select(ok, one, zero).store(g.valid + j);
+  }
 }
 
 #define BK_KERNEL __attribute__((flatten)) inline

@@ -10,12 +10,15 @@
 
 namespace brdfkit::fit {
 
-/// One sample, precomputed: geometry, the square root of its weight, and the transformed data.
+/// One sample, precomputed: its directions, the square root of its weight, and the transformed
+/// data. The half vector is not kept: it is recomputed where it is used, from wi and wo by
+/// half_vector(), as it would be computed here (the same bits). Kept, it made a MERL fit's
+/// 909,696 samples 136 bytes each instead of 80: 51 MB more of fresh memory, whose first touch
+/// costs ~1.4 ms a MB on the VM this was measured on, and of memory read by every pass.
 struct Prepared {
   Vec3<double> wi, wo;
-  HalfVector<double> g;  ///< half vector and cosines, computed once
-  double sw = 1;         ///< sqrt(weight)
-  double y[3];           ///< data transformed by the loss (y cos, log(1 + y cos), cbrt(y cos))
+  double sw = 1;  ///< sqrt(weight)
+  double y[3];    ///< data transformed by the loss (y cos, log(1 + y cos), cbrt(y cos))
 };
 
 std::vector<Prepared> prepare(const measured::Table& selected, Loss loss);
@@ -62,14 +65,15 @@ void specular_shapes_at(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec
 /// same terms as eval_material, on geometry computed once in double.
 template <class T>
 void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
-  if (p.model == Model::lambert || !s.g.valid) {
+  const HalfVector<double> g = half_vector(s.wi, s.wo);
+  if (p.model == Model::lambert || !g.valid) {
     out[0] = out[1] = out[2] = T(0);
     return;
   }
-  const Vec3<T> h(T(s.g.h.x), T(s.g.h.y), T(s.g.h.z));
+  const Vec3<T> h(T(g.h.x), T(g.h.y), T(g.h.z));
   const Vec3<T> wi(T(s.wi.x), T(s.wi.y), T(s.wi.z)), wo(T(s.wo.x), T(s.wo.y), T(s.wo.z));
-  const double denom = denominator_constant<double>(p.denominator) * s.g.cos_i * s.g.cos_o;
-  specular_shapes_at(p, wi, wo, h, T(denom), T(s.g.cos_d), T(s.g.cos_o), out);
+  const double denom = denominator_constant<double>(p.denominator) * g.cos_i * g.cos_o;
+  specular_shapes_at(p, wi, wo, h, T(denom), T(g.cos_d), T(g.cos_o), out);
 }
 
 /// A block of samples, analytic in kd and ks, automatic (Jet) in the nonlinear parameters (alpha
