@@ -91,7 +91,18 @@ inline Vec3<T> lift3(const double* x, const double* y, const double* z, std::siz
   return {lift<T>(x, j), lift<T>(y, j), lift<T>(z, j)};
 }
 
-void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t padded, Geometry& g) {
+#define BK_KERNEL __attribute__((flatten)) inline
+
+// A tile's directions into planes, and their half vectors and cosines from them on lanes, by
+// half_vector() as specular_shapes() computes them. Flattened, or every Pack operation of
+// half_vector() is a call (0.05 s of a gold fit); without contraction, so that the squared length
+// rounds as the scalar code's (baseline x86-64: no FMA) does, bit for bit: contracted into FMAs it
+// moved cos_d by an ulp, which dF/deta near a critical angle magnified to 6.5e-13 relative
+// (SimdShapes.AgreeWithTheScalarJetsOnEveryTableEntry's bound is 512 ulps, 1.1e-13).
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+BK_KERNEL void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t padded,
+                      Geometry& g) {
   using P = Pack<double>;
   for (std::size_t j = 0; j < padded; ++j) {
     if (j < count) {
@@ -122,8 +133,7 @@ void gather(Denominator d, const Prepared* s, std::size_t count, std::size_t pad
     P::select(ok, one, zero).store(g.valid + j);
   }
 }
-
-#define BK_KERNEL __attribute__((flatten)) inline
+#pragma GCC pop_options
 
 template <class T, class DTag>
 BK_KERNEL void d_loop(DTag dist, const Lobe<T>& l, const Geometry& g, std::size_t n, double* d) {
