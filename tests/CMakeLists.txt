@@ -68,12 +68,17 @@ brdfkit_test(fit_tests
           fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp fit/layout_test.cpp
           fit/linear_convergence_test.cpp fit/weighted_median_test.cpp
           fit/covariance_test.cpp fit/merl_selection_test.cpp fit/shape_lanes_test.cpp
-  LIBS brdfkit::fit Ceres::ceres)
+  LIBS brdfkit::fit Ceres::ceres hwy::hwy)
 target_include_directories(fit_tests PRIVATE ${CMAKE_SOURCE_DIR}/fit/src)  # shape_lanes.hpp
 # the blocks' scalar Jets, which a CPU without AVX2 runs: the residual tests once more on them
 add_test(NAME quick.fit_blocks_on_scalar_jets COMMAND fit_tests --gtest_filter=BlockResidual.*)
 set_tests_properties(quick.fit_blocks_on_scalar_jets PROPERTIES LABELS quick
                      ENVIRONMENT "BRDFKIT_SCALAR_JACOBIANS=1")
+# the lanes on AVX2 where the CPU would choose AVX-512 (on an AVX2 CPU the same as the plain run)
+add_test(NAME quick.fit_lanes_on_avx2
+         COMMAND fit_tests --gtest_filter=SimdShapes.*:BlockResidual.*)
+set_tests_properties(quick.fit_lanes_on_avx2 PROPERTIES LABELS quick
+                     ENVIRONMENT "BRDFKIT_TEST_LANES=AVX2")
 
 add_subdirectory(cli)
 add_subdirectory(consumer)

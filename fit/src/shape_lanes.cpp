@@ -4,9 +4,10 @@
 // are Highway vectors of doubles), or with T = Pack<double> without derivatives. No term is
 // written here.
 //
-// Compiled for AVX2 only (4 double lanes), chosen at run time: that is the instruction set it
-// was measured and tested on. AVX-512 machines run the AVX2 code; a CPU without AVX2 runs the
-// scalar Jets (shapes_lanes_enabled() is false there).
+// Compiled for AVX2 (4 double lanes) and AVX-512 (Highway's AVX3: 8), the best one the CPU has
+// chosen at run time; a CPU without AVX2 runs the scalar Jets (shapes_lanes_enabled() is false
+// there). Both are tested on an AVX-512 machine: ctest's quick.fit_lanes_on_avx2 runs the lanes'
+// tests again with AVX-512 switched off.
 #include "shape_lanes.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@
 #include <type_traits>
 
 #ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3 | HWY_AVX3_DL)
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3_DL)
 #endif
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "shape_lanes.cpp"
@@ -25,6 +26,11 @@
 
 #include "dual-inl.h"
 
+// the targets that compute the shapes: AVX2 (4 double lanes) and AVX-512 (8)
+#ifndef BK_FIT_LANES
+#define BK_FIT_LANES (HWY_TARGET == HWY_AVX2 || HWY_TARGET == HWY_AVX3)
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace brdfkit::HWY_NAMESPACE {
 namespace {
@@ -32,7 +38,7 @@ namespace {
 using fit::Prepared;
 using fit::detail::kShapeTile;
 
-#if HWY_TARGET == HWY_AVX2
+#if BK_FIT_LANES
 
 /// A tile's geometry, one plane per quantity, padded with invalid samples to whole vectors.
 struct Geometry {
@@ -227,19 +233,23 @@ void shapes_jets(const void* params, const Prepared* s, std::size_t count, doubl
   shapes_tile(pj, term_params<Dual<N>>(pj), g, padded, shape, ds);
 }
 
-#endif  // HWY_TARGET == HWY_AVX2
+#endif  // BK_FIT_LANES
 
 }  // namespace
 
-/// 1 where this target computes the shapes (AVX2), 0 where it does not (the scalar Jets then)
+/// 1 where this target computes the shapes (AVX2, AVX3), 0 where it does not (the scalar Jets)
 int lanes_compiled() {
-  return HWY_TARGET == HWY_AVX2;
+  return BK_FIT_LANES;
+}
+
+const char* lanes_target_name_target() {
+  return hwy::TargetName(HWY_TARGET);
 }
 
 // n: the Jets' size, or 0 for values; params: MaterialParams<Jet<double, n>> or <double>
 void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size_t count,
                          double* shape, double* ds) {
-#if HWY_TARGET == HWY_AVX2
+#if BK_FIT_LANES
   switch (n) {
     case 0: {
       const auto& p = *static_cast<const MaterialParams<double>*>(params);
@@ -272,7 +282,7 @@ void shapes_lanes_target(int n, const void* params, const Prepared* s, std::size
 // out[i] = LossTransform{loss}(v[i]) (loss -1: log(v[i]), -2: erfc(v[i])), i < n; the tail through
 // a padded vector, so that every value goes through the same code
 void transform_lanes_target(int loss, const double* v, double* out, std::size_t n) {
-#if HWY_TARGET == HWY_AVX2
+#if BK_FIT_LANES
   using P = Pack<double>;
   auto one = [&](P x) {
     return loss == -2 ? erfc(x) : loss < 0 ? log(x) : fit::LossTransform{fit::Loss(loss)}(x);
@@ -295,7 +305,7 @@ void transform_lanes_target(int loss, const double* v, double* out, std::size_t 
 // the tail shorter than a vector added lane by lane
 void accumulate_target(const double* val, int m, const double* r, std::size_t n, double* a,
                        int stride, double* b, double* ss) {
-#if HWY_TARGET == HWY_AVX2
+#if BK_FIT_LANES
   const hn::ScalableTag<double> d;
   const std::size_t L = hn::Lanes(d);
   auto dot = [&](const double* x, const double* y) {
@@ -332,6 +342,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace brdfkit {
 HWY_EXPORT(lanes_compiled);
+HWY_EXPORT(lanes_target_name_target);
 HWY_EXPORT(shapes_lanes_target);
 HWY_EXPORT(transform_lanes_target);
 HWY_EXPORT(accumulate_target);
@@ -345,6 +356,10 @@ bool shapes_lanes_enabled() {
     return !off && HWY_DYNAMIC_DISPATCH(lanes_compiled)() != 0;
   }();
   return on;
+}
+
+const char* lanes_target_name() {
+  return shapes_lanes_enabled() ? HWY_DYNAMIC_DISPATCH(lanes_target_name_target)() : "scalar";
 }
 
 namespace {

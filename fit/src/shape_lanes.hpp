@@ -14,10 +14,13 @@ namespace brdfkit::fit::detail {
 inline constexpr std::size_t kShapeTile = 256;
 
 /// Whether this CPU runs the SIMD shapes (an instruction set with 4 or more double lanes was
-/// compiled for it: AVX2 today) and they were not switched off with the environment variable
-/// BRDFKIT_SCALAR_JACOBIANS=1 (for benchmarks' scalar baseline). If not, shapes_lanes() must not
-/// be called; the blocks then run specular_shapes() per sample.
+/// compiled for it: AVX2 or AVX-512) and they were not switched off with the environment
+/// variable BRDFKIT_SCALAR_JACOBIANS=1 (for benchmarks' scalar baseline). If not, shapes_lanes()
+/// must not be called; the blocks then run specular_shapes() per sample.
 bool shapes_lanes_enabled();
+/// The instruction set the shapes run on: Highway's name of the target ("AVX2", "AVX3"), or
+/// "scalar" where shapes_lanes_enabled() is false.
+const char* lanes_target_name();
 
 /// shape[c * kShapeTile + j] = S_c of samples[j] (specular_shapes()), j < count <= kShapeTile.
 void shapes_lanes(const MaterialParams<double>& p, const Prepared* samples, std::size_t count,

@@ -4,15 +4,42 @@
 #include "shape_lanes.hpp"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <sstream>
 #include <vector>
 
 namespace {
+
+// BRDFKIT_TEST_LANES=AVX2: the fitter's lanes on AVX2 even where the CPU has AVX-512, so that an
+// AVX-512 machine tests both (ctest's quick.fit_lanes_on_avx2 runs this file's tests and the
+// blocks' that way). Set before any test runs, before the first dispatch.
+const char* const kWantedLanes = [] {
+  const char* e = std::getenv("BRDFKIT_TEST_LANES");
+  if (e && std::strcmp(e, "AVX2") == 0) hwy::DisableTargets(HWY_AVX3 | HWY_AVX3_DL);
+  return e;
+}();
+
+// The lanes run on the best of the compiled targets that the CPU has, or the one asked for.
+TEST(SimdShapes, RunOnTheWantedTarget) {
+  const char* name = brdfkit::fit::detail::lanes_target_name();
+  std::printf("the fitter's lanes run on %s\n", name);
+  const std::int64_t has = hwy::SupportedTargets();
+  const char* scalar = std::getenv("BRDFKIT_SCALAR_JACOBIANS");
+  const char* expected = (scalar && *scalar && std::strcmp(scalar, "0") != 0) ? "scalar"
+                         : (has & HWY_AVX2) == 0                              ? "scalar"
+                         : kWantedLanes                                       ? kWantedLanes
+                         : (has & HWY_AVX3)                                   ? "AVX3"
+                                                                              : "AVX2";
+  EXPECT_STREQ(name, expected);
+}
 
 using namespace brdfkit;
 using namespace brdfkit::fit;
