@@ -4,8 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/brdf/beckmann.hpp"
+#include "brdfkit/core/erfinv.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
@@ -34,6 +37,33 @@ void BM_EnergyCheck(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(check_energy(f, o));
 }
 BENCHMARK(BM_EnergyCheck)->Unit(benchmark::kMillisecond);
+
+// What the energy check spends most of a sample on for Beckmann: visible-normal sampling (an
+// erfinv per slope, and Halley-safeguarded Newton steps on the x-slope's CDF off the normal),
+// at alpha 0.25 from theta_o = Arg degrees; and erfinv itself over (-1, 1).
+void BM_SampleBeckmannVisible(benchmark::State& st) {
+  const double t = static_cast<double>(st.range(0)) * 3.14159265358979323846 / 180;
+  const Vec3<double> wo(std::sin(t), 0, std::cos(t));
+  double u = 0.5, acc = 0;
+  for (auto _ : st) {
+    u = u + 0.6180339887498949 - (u >= 0.3819660112501051 ? 1.0 : 0.0);  // golden-ratio walk
+    acc += sample_beckmann_visible(wo, {u, 1 - u}, 0.25, 0.25).z;
+  }
+  benchmark::DoNotOptimize(acc);
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_SampleBeckmannVisible)->Arg(0)->Arg(60)->Arg(89);
+
+void BM_Erfinv(benchmark::State& st) {
+  double x = 0, acc = 0;
+  for (auto _ : st) {
+    x = x + 0.6180339887498949 - (x >= 0.3819660112501051 ? 1.0 : 0.0);
+    acc += core::erfinv(2 * x - 1);
+  }
+  benchmark::DoNotOptimize(acc);
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Erfinv);
 
 // Solid-angle weights of a measured table with every sample at one incidence (a dense
 // gonioreflectometer scan): 32,400 one-degree cells each go to the nearest measured direction.

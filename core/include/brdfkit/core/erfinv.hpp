@@ -9,7 +9,12 @@
 namespace brdfkit::core {
 
 /// erf^-1(x) for x in (-1, 1): Giles 2010, "Approximating the erfinv function" (single
-/// precision branch), refined to double precision by Newton steps on erf.
+/// precision branch), refined to double precision by Halley steps on erf(y) = x, until a step is
+/// below 1e-6 of y (the error after it, cubic in the step's, is then below double's rounding):
+/// one step over most of the range (Giles' is good to ~4e-7), more in the far tails beyond its
+/// single-precision domain. Within 1.3 ulp of a long-double reference (Erfinv.WithinAnUlp...);
+/// four fixed Newton steps, as before, cost 2.7x as much and, with the residual formed from erfc
+/// near 0, were ~2e4 ulp off there.
 inline double erfinv(double x) {
   if (!(x > -1.0)) return -std::numeric_limits<double>::infinity();
   if (!(x < 1.0)) return std::numeric_limits<double>::infinity();
@@ -38,12 +43,17 @@ inline double erfinv(double x) {
     p = 2.83297682 + p * w;
   }
   double y = p * x;
-  for (int i = 0; i < 4; ++i) {
-    // Newton on erf(y) = x. The residual erf(y) - x is formed from erfc on either tail, where
-    // erf(y) and x agree in all their leading digits.
-    const double r = y > 0 ? (1.0 - x) - std::erfc(y) : std::erfc(-y) - (1.0 + x);
-    const double d = 2.0 / core::kSqrtPi * std::exp(-y * y);
-    y -= r / d;
+  for (int i = 0; i < 8; ++i) {
+    // The residual erf(y) - x: from erf near 0, from erfc on either tail, where erf(y) and x
+    // agree in all their leading digits.
+    const double r = std::abs(y) < 0.5 ? std::erf(y) - x
+                     : y > 0           ? (1.0 - x) - std::erfc(y)
+                                       : std::erfc(-y) - (1.0 + x);
+    const double t = r / (2.0 / core::kSqrtPi * std::exp(-y * y));  // the Newton step
+    // Halley: erf'' = -2 y erf'
+    const double step = t / (1.0 + y * t);
+    y -= step;
+    if (std::abs(step) <= 1e-6 * std::abs(y)) break;
   }
   return y;
 }
