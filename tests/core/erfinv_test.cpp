@@ -16,19 +16,23 @@ TEST(Erfinv, InvertsErf) {
   }
 }
 
-// Against a long-double Newton inversion (erfl near 0, erfcl on the tails), uniform x in (-1, 1)
-// and both tails out to 1e-12 from +-1: within 1.3 ulp (measured 1.18). Four fixed Newton steps
-// with the residual formed from erfc everywhere were 1.7e4 ulp off near 0 (x ~ 5e-6).
+// Against a long-double inversion that does not start from erfinv: bisection on [-8, 8] to a
+// width of 1e-4, then Newton (erfl near 0, erfcl on the tails). Uniform x in (-1, 1) and both
+// tails out to 1e-12 from +-1: within 1.3 ulp (measured 1.18); a non-finite result fails. Four
+// fixed Newton steps with the residual formed from erfc everywhere were 1.7e4 ulp off near 0
+// (x ~ 5e-6).
 TEST(Erfinv, WithinAnUlpAndAQuarterOfALongDoubleReference) {
   auto reference = [](double x) {
-    long double y = brdfkit::core::erfinv(x);
     const long double lx = x, k = 2.0L / std::sqrt(3.14159265358979323846264338327950288L);
-    for (int i = 0; i < 6; ++i) {
-      const long double r = std::fabs(y) < 0.5L ? std::erf(y) - lx
-                            : y > 0             ? (1.0L - lx) - std::erfc(y)
-                                                : std::erfc(-y) - (1.0L + lx);
-      y -= r / (k * std::exp(-y * y));
-    }
+    auto residual = [&](long double y) {  // erf(y) - x, increasing in y
+      return std::fabs(y) < 0.5L ? std::erf(y) - lx
+             : y > 0             ? (1.0L - lx) - std::erfc(y)
+                                 : std::erfc(-y) - (1.0L + lx);
+    };
+    long double lo = -8, hi = 8;
+    while (hi - lo > 1e-4L) (residual(0.5L * (lo + hi)) > 0 ? hi : lo) = 0.5L * (lo + hi);
+    long double y = 0.5L * (lo + hi);
+    for (int i = 0; i < 8; ++i) y -= residual(y) / (k * std::exp(-y * y));
     return y;
   };
   std::mt19937_64 rng(3);
@@ -41,7 +45,7 @@ TEST(Erfinv, WithinAnUlpAndAQuarterOfALongDoubleReference) {
     const double ulps =
         static_cast<double>(std::fabs(brdfkit::core::erfinv(x) - r) / std::fabs(r)) /
         std::numeric_limits<double>::epsilon();
-    if (ulps > worst) worst = ulps, where = x;
+    if (!(ulps <= worst)) worst = std::isfinite(ulps) ? ulps : INFINITY, where = x;
   }
   std::printf("largest difference %.2f ulp at x = %.17g\n", worst, where);
   EXPECT_LE(worst, 1.3) << "at x = " << where;

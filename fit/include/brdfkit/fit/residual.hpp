@@ -62,7 +62,7 @@ void specular_shapes_at(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec
 }
 
 /// The specular shapes S_c with f_c = kd_c / pi + ks_c S_c, for any scalar (double or Jet): the
-/// same terms as eval_material, on geometry computed once in double.
+/// same terms as eval_material, on geometry computed in double from the sample's directions.
 template <class T>
 void specular_shapes(const MaterialParams<T>& p, const Prepared& s, T out[3]) {
   const HalfVector<double> g = half_vector(s.wi, s.wo);
