@@ -18,6 +18,10 @@ namespace brdfkit {
 /// Sums of squares replace the textbook's differences, so no step cancels.
 /// Born & Wolf, "Principles of Optics", §14.2; the a, b form as in Lagarde 2013,
 /// "Memo on Fresnel equations".
+///
+/// Two square roots and two divisions (the batch evaluator's conductor variants spend most of
+/// their time in them): F = Rs_num (Rp_den + Rp_num) / (2 Rs_den Rp_den), one division for Rs
+/// and Rp.
 template <class T>
 inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
   using core::select;
@@ -39,10 +43,9 @@ inline T fresnel_conductor(T cos_theta_i, T eta, T k) {
   const T rp_num = core::sqr(ac - s2) + b2 * c2;
   const T rp_den = core::sqr(ac + s2) + b2 * c2;
   // Both denominators vanish only for eta = 1, k = 0 at grazing: no interface, F = 0.
-  const auto ok = core::both_positive(rs_den, rp_den);
-  const T rs = rs_num / select(ok, rs_den, T(1));
-  const T rp = rs * rp_num / select(ok, rp_den, T(1));
-  return select(ok, T(0.5) * (rs + rp), T(0));
+  const T den = rs_den * rp_den;
+  const auto ok = den > T(0);
+  return select(ok, T(0.5) * rs_num * (rp_den + rp_num) / select(ok, den, T(1)), T(0));
 }
 
 /// Per-channel version.
