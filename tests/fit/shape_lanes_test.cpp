@@ -227,7 +227,8 @@ TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
     fit::detail::transform_lanes(loss, v.data(), out.data(), v.size());
     for (std::size_t i = 0; i < v.size(); ++i) {
       const double w = t(v[i]);
-      const double ulps = 2;
+      // the scalar cube root is glibc's cbrt (within 3.3 ulp), the lanes' within 1 (below)
+      const double ulps = loss == Loss::cube_root ? 4.5 : 2;
       EXPECT_LE(std::abs(out[i] - w), ulps * eps * std::abs(w)) << to_string(loss) << " " << v[i];
     }
   }
@@ -235,6 +236,34 @@ TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
   fit::detail::log_lanes(pos.data(), out.data(), pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i)
     EXPECT_LE(std::abs(out[i] - std::log(pos[i])), 4 * eps * std::abs(std::log(pos[i]))) << pos[i];
+}
+
+// The lanes' cbrt (exp(log / 3), then a Newton step) within an ulp of a long-double cbrt from
+// 1e-36 (the cube-root loss's floor) to 1e270, its vectors of ordinary values; glibc's cbrt is
+// off by up to 3.3 ulp there (measured on 2e6 values). A vector with a lane beyond that range
+// (here the last, padded one: 1e290, 5e285, inf) goes lane by lane through std::cbrt, bit for bit.
+// Without the Newton step the lanes are off by up to 320 ulp.
+TEST(SimdShapes, CubeRootWithinAnUlp) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-36, 270);
+  std::vector<double> v(4099);
+  for (double& x : v) x = std::pow(10.0, u(rng));
+  v[0] = 1e-36, v[1] = 1, v[2] = 8, v[3] = 1e270, v[4] = 0.125;
+  v[4096] = 1e290, v[4097] = 5e285, v[4098] = INFINITY;
+  std::vector<double> out(v.size());
+  fit::detail::transform_lanes(Loss::cube_root, v.data(), out.data(), v.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < 4096; ++i) {
+    const long double ref = std::cbrt(static_cast<long double>(v[i]));
+    const double ulp =
+        std::nextafter(static_cast<double>(ref), INFINITY) - static_cast<double>(ref);
+    const double err = static_cast<double>(std::abs(static_cast<long double>(out[i]) - ref)) / ulp;
+    EXPECT_LE(err, 1.0) << v[i];
+    worst = std::max(worst, std::isfinite(err) ? err : INFINITY);
+  }
+  for (std::size_t i = 4096; i < v.size(); ++i) EXPECT_EQ(out[i], std::cbrt(v[i])) << v[i];
+  std::cout << "worst cbrt error: " << worst << " ulp\n";
 }
 
 }  // namespace

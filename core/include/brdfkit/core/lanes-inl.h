@@ -162,13 +162,29 @@ template <class L>
 inline Pack<L> log1p(Pack<L> x) {
   return hn::Log1p(typename Pack<L>::D(), x.v);
 }
-/// std::cbrt lane by lane (Highway has no cbrt)
+/// cbrt (Highway has none): for |x| in [1e-280, 1e280] (float: [1e-30, 1e30]), y = exp(log|x| / 3)
+/// from Highway's log and exp (a few hundred ulp at most, the exponent's 1/3 rounded), then one
+/// Newton step on y^3 = |x| whose residual y^2 y - |x| is one FMA: within an ulp of std::cbrt.
+/// A vector with any lane outside that range (0, denormals, inf, NaN) goes lane by lane through
+/// std::cbrt. Glibc's cbrt lane by lane was 4% of a MERL fit's CPU time (its metrics).
 template <class L>
 inline Pack<L> cbrt(Pack<L> x) {
-  HWY_ALIGN L lanes[hn::MaxLanes(typename Pack<L>::D())];
-  hn::Store(x.v, typename Pack<L>::D(), lanes);
-  for (std::size_t i = 0; i < hn::Lanes(typename Pack<L>::D()); ++i) lanes[i] = std::cbrt(lanes[i]);
-  return hn::Load(typename Pack<L>::D(), lanes);
+  using D = typename Pack<L>::D;
+  const D d;
+  const auto ax = hn::Abs(x.v);
+  constexpr L lo = sizeof(L) == 8 ? L(1e-280) : L(1e-30), hi = L(1) / lo;
+  // NaN compares false: it takes the lane-by-lane path
+  if (!hn::AllTrue(d, hn::And(hn::Ge(ax, hn::Set(d, lo)), hn::Le(ax, hn::Set(d, hi))))) {
+    HWY_ALIGN L lanes[hn::MaxLanes(D())];
+    hn::Store(x.v, d, lanes);
+    for (std::size_t i = 0; i < hn::Lanes(d); ++i) lanes[i] = std::cbrt(lanes[i]);
+    return hn::Load(d, lanes);
+  }
+  const auto y0 = hn::Exp(d, hn::Mul(hn::Log(d, ax), hn::Set(d, L(1) / L(3))));
+  const auto y2 = hn::Mul(y0, y0);
+  const auto r = hn::MulSub(y2, y0, ax);  // y0^3 - |x|, y2's rounding included
+  const auto y = hn::Sub(y0, hn::Div(r, hn::Mul(hn::Set(d, L(3)), y2)));
+  return hn::CopySignToAbs(y, x.v);
 }
 /// erfc of double lanes (Highway has none): exp(-x^2) erfcx(x), erfcx from the Chebyshev series
 /// of erfc_chebyshev.hpp in s = 1 - 6 / (|x| + 3), exp(-x^2) with x^2 split into its rounded
