@@ -17,14 +17,16 @@ struct Sample {
   Vec3<double> wi, wo;   ///< local frame, unit vectors (conventions.hpp)
   Rgb<double> value{0};  ///< as stored (see Table::quantity); grey data in all 3 channels
   bool valid = true;     ///< false: missing or masked (MERL's negative values)
-  double weight = 1;     ///< the (wi, wo) measure the sample stands for, for fitting losses
-  /// For scattered data with many samples per incidence: the projected solid angle
-  /// (integral of cos theta_o) of the sample's Voronoi cell, for energy integrals; 0 if unknown.
-  double projected_weight = 0;
   /// The measurement itself is non-negative but its conversion to linear sRGB is not (a
   /// saturated colour outside the sRGB gamut); not a defect of the data.
   bool out_of_gamut = false;
+  double weight = 1;  ///< the (wi, wo) measure the sample stands for, for fitting losses
+  /// For scattered data with many samples per incidence: the projected solid angle
+  /// (integral of cos theta_o) of the sample's Voronoi cell, for energy integrals; 0 if unknown.
+  double projected_weight = 0;
 };
+// the two flags share one 8-byte slot: a MERL fit's table is ~910k samples, fresh memory
+static_assert(sizeof(Sample) == 96);
 
 /// Whether a fit whose cut-off angle has cosine cos_cutoff uses the sample: valid, theta_i and
 /// theta_o within the cut-off, weight > 0 (fit::select_samples, Merl::to_table with a cut-off).
