@@ -374,6 +374,23 @@ void register_fit(CLI::App& app, int& exit_code) {
     } else {
       table = measured::read_table(data_path);
     }
+    // residual image and figures: PREFIX.exr/.png, PREFIX_slices.png, PREFIX_scatter.png
+    std::string prefix = a->image;
+    if (prefix.empty() && !a->out.empty())
+      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem())
+                   .string() +
+               "_residual";
+    // a MERL grid's slice interpolates the grid: its data looked up now, and the grid (35 MB)
+    // freed before the fit, whose prepared samples then reuse its pages (fresh memory costs
+    // most on a first run)
+    const bool grid = merl.has_value();
+    std::optional<fit::Slice> grid_slice;
+    if (grid && !prefix.empty())
+      grid_slice =
+          fit::data_slice([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
+            return merl->lookup_interpolated(wi, wo, f);
+          });
+    merl.reset();
     // of all the file's samples, before selection (a MERL table flags none: its values are the
     // file's RGB as stored)
     const std::size_t gamut = fit::out_of_gamut_samples(table);
@@ -384,7 +401,7 @@ void register_fit(CLI::App& app, int& exit_code) {
         std::async(std::launch::async, [&data_path] { return fit::sha256_file(data_path); });
     fit::FitResult r;
     try {
-      if (merl) {
+      if (grid) {
         // the table is read only by the fit and the scatter figure (the slices and residual
         // image interpolate the MERL grid), which takes the fitted samples anyway: it holds
         // only those, and their weights are normalised in place (no copy: ~100 MB of fresh
@@ -419,22 +436,17 @@ void register_fit(CLI::App& app, int& exit_code) {
     nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut, data_sha256.get());
     stage("fit block (with the data's SHA-256)");
     core::OutputTransaction outputs;  // the material and its residual images, all or none
-    // residual image
-    std::string prefix = a->image;
-    if (prefix.empty() && !a->out.empty())
-      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem())
-                   .string() +
-               "_residual";
     if (!prefix.empty()) {
-      const fit::Lookup lookup =
-          merl ? fit::Lookup([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
-            return merl->lookup_interpolated(wi, wo, f);
-          })
-               : fit::nearest_lookup(table);
-      const fit::Slice slice = fit::residual_slice(lookup, r.material);
+      fit::Slice slice;
+      if (grid_slice) {
+        slice = std::move(*grid_slice);
+        fit::fill_model(slice, r.material);
+      } else {
+        slice = fit::residual_slice(fit::nearest_lookup(table), r.material);
+      }
       write_slice(slice, prefix);
       if (tools::have_gnuplot())
-        write_fit_figures(table, o.cutoff_deg, r.material, merl ? &slice : nullptr, r.material.name,
+        write_fit_figures(table, o.cutoff_deg, r.material, grid ? &slice : nullptr, r.material.name,
                           prefix);
       else
         std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix

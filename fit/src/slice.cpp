@@ -6,7 +6,17 @@
 
 namespace brdfkit::fit {
 
-Slice residual_slice(const Lookup& data, const Material& model, double phi_d) {
+namespace {
+// pixel i's directions; false below the horizon (those pixels stay 0 and invalid)
+bool pixel(const Slice& s, int x, int y, Vec3<double>& wi, Vec3<double>& wo) {
+  const double u = (x + 0.5) / s.width;
+  const double theta_h = u * u * 0.5 * core::kPi, theta_d = (y + 0.5) / s.height * 0.5 * core::kPi;
+  measured::from_half_diff(theta_h, theta_d, s.phi_d, wi, wo);
+  return wi.z > 0 && wo.z > 0;
+}
+}  // namespace
+
+Slice data_slice(const Lookup& data, double phi_d) {
   Slice s;
   s.phi_d = phi_d;
   const std::size_t n = static_cast<std::size_t>(s.width * s.height);
@@ -15,20 +25,30 @@ Slice residual_slice(const Lookup& data, const Material& model, double phi_d) {
   s.valid.assign(n, false);
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
-      const double u = (x + 0.5) / s.width;
-      const double theta_h = u * u * 0.5 * core::kPi,
-                   theta_d = (y + 0.5) / s.height * 0.5 * core::kPi;
       Vec3<double> wi, wo;
-      measured::from_half_diff(theta_h, theta_d, phi_d, wi, wo);
+      if (!pixel(s, x, y, wi, wo)) continue;
       const std::size_t i = static_cast<std::size_t>(y * s.width + x);
-      if (wi.z <= 0 || wo.z <= 0) continue;
-      s.model[i] = eval_material(model, wi, wo);
       Rgb<double> f;
       if (data(wi, wo, f)) {
         s.data[i] = f;
         s.valid[i] = true;
       }
     }
+  return s;
+}
+
+void fill_model(Slice& s, const Material& model) {
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      Vec3<double> wi, wo;
+      if (pixel(s, x, y, wi, wo))
+        s.model[static_cast<std::size_t>(y * s.width + x)] = eval_material(model, wi, wo);
+    }
+}
+
+Slice residual_slice(const Lookup& data, const Material& model, double phi_d) {
+  Slice s = data_slice(data, phi_d);
+  fill_model(s, model);
   return s;
 }
 

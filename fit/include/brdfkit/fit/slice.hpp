@@ -22,6 +22,11 @@ using Lookup = std::function<bool(const Vec3<double>& wi, const Vec3<double>& wo
 
 Slice residual_slice(const Lookup& data, const Material& model, double phi_d = 0.5 * core::kPi);
 
+/// residual_slice() in two halves: the data's pixels (the model's left 0), then the model's.
+/// The CLI looks the data up first, so that a MERL grid's 35 MB can be freed before the fit.
+Slice data_slice(const Lookup& data, double phi_d = 0.5 * core::kPi);
+void fill_model(Slice& s, const Material& model);
+
 /// Nearest valid sample whose wi and wo are both within max_deg of the query (brute force).
 Lookup nearest_lookup(const measured::Table& t, double max_deg = 3);
 
