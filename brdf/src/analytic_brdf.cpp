@@ -162,7 +162,13 @@ const MaterialParams<double>& AnalyticBrdf::lobe(std::size_t i) const {
   return i == 0 ? material_.params : material_.lobes[i - 1];
 }
 
-BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in) const {
+BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u) const {
+  BrdfSample s = sample_direction(wo, u);
+  if (s.valid) s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
+  return s;
+}
+
+BrdfSample AnalyticBrdf::sample_direction(const Vec3<double>& wo, const Vec2<double>& u_in) const {
   BrdfSample s;
   if (wo.z <= 0) return s;
   Vec2<double> u = u_in;
@@ -187,9 +193,7 @@ BrdfSample AnalyticBrdf::sample(const Vec3<double>& wo, const Vec2<double>& u_in
   }
   if (s.wi.z <= 0) return s;
   s.pdf = pdf(wo, s.wi);
-  if (!(s.pdf > 0)) return s;
-  s.valid = true;
-  s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
+  s.valid = s.pdf > 0;
   return s;
 }
 

@@ -8,11 +8,16 @@
 
 namespace brdfkit {
 
-BrdfSample Brdf::sample(const Vec3<double>& wo, const Vec2<double>& u) const {
+BrdfSample Brdf::cosine_sample_direction(const Vec3<double>& wo, const Vec2<double>& u) {
   BrdfSample s;
   s.wi = sample_cosine_hemisphere(u);
   s.pdf = cosine_hemisphere_pdf(s.wi);
   s.valid = s.pdf > 0 && wo.z > 0;
+  return s;
+}
+
+BrdfSample Brdf::sample(const Vec3<double>& wo, const Vec2<double>& u) const {
+  BrdfSample s = cosine_sample_direction(wo, u);
   if (s.valid) s.weight = eval(s.wi, wo) * (s.wi.z / s.pdf);
   return s;
 }

@@ -77,7 +77,8 @@ RgbEstimate integrate_brdf(const Brdf& f, const Vec3<double>& fixed, const Integ
       }
       case Mapping::brdf:
       default: {
-        const BrdfSample s = f.sample(fixed, u);
+        // the direction only: the weight's f is in the sampler's argument order, not eval's
+        const BrdfSample s = f.sample_direction(fixed, u);
         if (!s.valid) return Rgb<double>(0);
         return eval(s.wi) * (s.wi.z / s.pdf);
       }

@@ -37,6 +37,36 @@ TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
     }
 }
 
+// sample_direction() (what the Monte Carlo integrators draw) is sample() without its weight:
+// the same direction, pdf and validity bit for bit, below the horizon and at grazing included,
+// for a lobe, a lobe plus Lambert, and two lobes (which pick the lobe from u.x).
+TEST(AnalyticBrdfSampling, SampleDirectionIsSampleWithoutItsWeight) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0, 1);
+  Material two = make(0.3, Masking::smith_correlated, Rgb<double>(0.2));
+  two.lobes.push_back(make(0.05, Masking::smith_correlated, Rgb<double>(0)).params);
+  for (const Material& m : {make(0.2, Masking::smith_correlated, Rgb<double>(0)),
+                            make(0.5, Masking::v_cavity, Rgb<double>(0.3)), two}) {
+    const AnalyticBrdf f(m);
+    int valid = 0;
+    for (int i = 0; i < 4000; ++i) {
+      const double z = i % 10 == 0 ? -u(rng) : i % 10 == 1 ? 1e-4 * u(rng) : u(rng);
+      const Vec3<double> wo(std::sqrt(1 - z * z), 0, z);
+      const Vec2<double> uv(u(rng), u(rng));
+      const BrdfSample a = f.sample(wo, uv), b = f.sample_direction(wo, uv);
+      ASSERT_EQ(a.valid, b.valid) << i;
+      valid += a.valid;
+      if (!a.valid) continue;
+      EXPECT_EQ(a.wi.x, b.wi.x);
+      EXPECT_EQ(a.wi.y, b.wi.y);
+      EXPECT_EQ(a.wi.z, b.wi.z);
+      EXPECT_EQ(a.pdf, b.pdf);
+      EXPECT_EQ(b.weight.x, 0);
+    }
+    EXPECT_GT(valid, 2500);  // a tenth below the horizon, some reflected below it
+  }
+}
+
 TEST(AnalyticBrdfSampling, VisibleNormalWeightIsG2OverG1) {
   // Heitz & d'Eon 2014: with VNDF sampling the weight of the specular lobe is F G2 / G1(wo).
   const AnalyticBrdf f(make(0.3, Masking::smith_separable, Rgb<double>(0)),

@@ -29,6 +29,7 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   std::string name() const override { return material_.name; }
   Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override;
   BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override;
+  BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const override;
   double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const override;
   /// The microfacet terms of a one-lobe Cook-Torrance material; nullptr for Lambert and for
   /// several lobes (the D, G1 and composition checks are checks of one lobe).

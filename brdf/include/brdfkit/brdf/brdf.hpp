@@ -63,12 +63,24 @@ class Brdf {
   virtual Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const = 0;
   /// Draw wi given wo. The default is cosine-weighted hemisphere sampling.
   virtual BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const;
+  /// sample() with its weight left 0: wi, pdf and valid as sample(wo, u) gives them, without
+  /// the evaluation of f the weight costs. For the Monte Carlo integrators, which evaluate f
+  /// in their own argument order. The default calls sample(), so a BRDF that overrides only
+  /// sample() is sampled by its own sample().
+  virtual BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const {
+    return sample(wo, u);
+  }
   /// Density of sample(wo, .) at wi, per solid angle; 0 below the horizon.
   virtual double pdf(const Vec3<double>& wo, const Vec3<double>& wi) const;
   /// nullptr unless the BRDF is a microfacet model.
   virtual const MicrofacetView* microfacet() const { return nullptr; }
   /// Whether the model claims isotropy (the isotropy check then expects invariance).
   virtual bool claims_isotropy() const { return true; }
+
+ protected:
+  /// The default sample() without its weight: a BRDF that keeps that sample() overrides
+  /// sample_direction() with this.
+  static BrdfSample cosine_sample_direction(const Vec3<double>& wo, const Vec2<double>& u);
 };
 
 }  // namespace brdfkit

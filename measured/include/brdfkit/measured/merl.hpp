@@ -110,6 +110,9 @@ class MerlBrdf : public Brdf {
   MerlBrdf(Merl m, std::string name) : m_(std::move(m)), name_(std::move(name)) {}
   std::string name() const override { return name_; }
   Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override;
+  BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    return cosine_sample_direction(wo, u);  // the default sample(), without its evaluation
+  }
   const Merl& merl() const { return m_; }
 
  private:

@@ -47,6 +47,9 @@ class NeuralBrdf : public Brdf {
   NeuralBrdf(NbrdfWeights w, std::string name) : w_(w), name_(std::move(name)) {}
   std::string name() const override { return name_; }
   Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override;
+  BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    return cosine_sample_direction(wo, u);  // the default sample(), without its evaluation
+  }
   /// The network was trained on isotropic MERL data, but nothing in it enforces isotropy (its
   /// input drops phi_h, so it is isotropic by construction: the check still runs).
   bool claims_isotropy() const override { return true; }
