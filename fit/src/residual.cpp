@@ -286,31 +286,38 @@ class BlockCost : public ceres::CostFunction {
           fv[c][j] = f * ts[j].wi.z;
         }
       for (int c = 0; c < 3; ++c) detail::transform(t_, fv[c], tv[c], tile);
-      for (std::size_t j = 0; j < tile; ++j) {
-        const Prepared& smp = ts[j];
-        const double cos_i = smp.wi.z;
-        for (int c = 0; c < 3; ++c) {
-          const double v = fv[c][j];
+      // a channel at a time, each Jacobian column's plane filled in one loop over the tile
+      // (contiguous, vectorised; sample by sample its stores were kT apart: 7% of a MERL fit)
+      for (int c = 0; c < 3; ++c) {
+        double dr_df[kT];
+        for (std::size_t j = 0; j < tile; ++j) {
+          const Prepared& smp = ts[j];
           double u = tv[c][j] - smp.y[c];
           const double robust_scale = robust_.apply(u);
           rt.r[c][j] = smp.sw * u;
-          if (!jac) continue;
-          int m = 0;
-          int* idx = rt.idx[c];
-          const double dr_df = robust_scale * smp.sw * t_.derivative(v) * cos_i;
-          idx[m] = kKd + c, rt.val[c][m++][j] = dr_df * inv_pi;
-          for (std::size_t l = 0; l < lobes; ++l)
-            idx[m] = kParams * static_cast<int>(l) + kKs + c,
-            rt.val[c][m++][j] = dr_df * shape[l][c * kT + j];
-          // ks_c dS_c/dk for each lobe's nonlinear slots
-          for (std::size_t l = 0; l < lobes; ++l) {
-            const double ks = x[kParams * static_cast<int>(l) + kKs + c];
-            for (int k = 0; k < nslots_[l]; ++k)
-              idx[m] = slot_[l][k],
-              rt.val[c][m++][j] = dr_df * (ks * dshape[l][(c * N + k) * kT + j]);
-          }
-          rt.m = m;
+          if (jac) dr_df[j] = robust_scale * smp.sw * t_.derivative(fv[c][j]) * smp.wi.z;
         }
+        if (!jac) continue;
+        int m = 0;
+        int* idx = rt.idx[c];
+        idx[m] = kKd + c;
+        for (std::size_t j = 0; j < tile; ++j) rt.val[c][m][j] = dr_df[j] * inv_pi;
+        ++m;
+        for (std::size_t l = 0; l < lobes; ++l, ++m) {
+          idx[m] = kParams * static_cast<int>(l) + kKs + c;
+          const double* sh = shape[l] + c * kT;
+          for (std::size_t j = 0; j < tile; ++j) rt.val[c][m][j] = dr_df[j] * sh[j];
+        }
+        // ks_c dS_c/dk for each lobe's nonlinear slots
+        for (std::size_t l = 0; l < lobes; ++l) {
+          const double ks = x[kParams * static_cast<int>(l) + kKs + c];
+          for (int k = 0; k < nslots_[l]; ++k, ++m) {
+            idx[m] = slot_[l][k];
+            const double* ds = dshape[l] + (c * N + k) * kT;
+            for (std::size_t j = 0; j < tile; ++j) rt.val[c][m][j] = dr_df[j] * (ks * ds[j]);
+          }
+        }
+        rt.m = m;
       }
       sink(begin, tile, static_cast<const RowTile&>(rt));
     }
