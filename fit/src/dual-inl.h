@@ -155,6 +155,12 @@ inline Dual<N> erfc(const Dual<N>& x) {
   // d erfc(a) = -2 / sqrt(pi) exp(-a^2) da
   return x.chain(erfc(x.a), Pack<double>(-2.0 / core::kSqrtPi) * exp(-(x.a * x.a)));
 }
+/// erfc given e = exp(-a^2) (core::erfc_given_exp): the value from e, and its derivative
+/// -2 / sqrt(pi) e da, without computing the exponential twice more
+template <int N>
+inline Dual<N> erfc_given_exp(const Dual<N>& x, const Dual<N>& e) {
+  return x.chain(erfc_given_exp(x.a, e.a), Pack<double>(-2.0 / core::kSqrtPi) * e.a);
+}
 template <int N>
 inline Dual<N> atan2(const Dual<N>& y, const Dual<N>& x) {
   // d atan2(y, x) = (x dy - y dx) / (x^2 + y^2)

@@ -56,7 +56,8 @@ inline T beckmann_lambda_exact_a(T a) {
   using core::select;
   const auto tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
   const T as = select(tiny, T(1), a);
-  const T l = T(0.5) * (core::exp_nonpositive(-as * as) / (as * T(core::kSqrtPi)) - core::erfc(as));
+  const T e = core::exp_nonpositive(-as * as);
+  const T l = T(0.5) * (e / (as * T(core::kSqrtPi)) - core::erfc_given_exp(as, e));
   return select(tiny, T(0), core::max(l, T(0)));
 }
 

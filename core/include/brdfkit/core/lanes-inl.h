@@ -186,11 +186,9 @@ inline Pack<L> cbrt(Pack<L> x) {
   const auto y = hn::Sub(y0, hn::Div(r, hn::Mul(hn::Set(d, L(3)), y2)));
   return hn::CopySignToAbs(y, x.v);
 }
-/// erfc of double lanes (Highway has none): exp(-x^2) erfcx(x), erfcx from the Chebyshev series
-/// of erfc_chebyshev.hpp in s = 1 - 6 / (|x| + 3), exp(-x^2) with x^2 split into its rounded
-/// value and the FMA's remainder; 2 - erfc(-x) for x < 0. Within 4.1 ulp of std::erfc where
-/// erfc > 1e-290 (|x| < 26); 0 at +inf, 2 at -inf, NaN for NaN.
-inline Pack<double> erfc_f64(Pack<double> xp) {
+/// erfc of double lanes given e = exp(-x^2) (core::erfc_given_exp): e erfcx(|x|), the Chebyshev
+/// series of erfc_f64(), without its exponential; 2 - that for x < 0.
+inline Pack<double> erfc_given_exp(Pack<double> xp, Pack<double> ep) {
   using Table = core::detail::ErfcxChebyshev;
   const hn::ScalableTag<double> d;
   const Table& t = core::detail::erfcx_chebyshev();
@@ -205,13 +203,23 @@ inline Pack<double> erfc_f64(Pack<double> xp) {
     b1 = b0;
   }
   const auto h = hn::MulAdd(s, b1, hn::Sub(hn::Set(d, t.c[0]), b2));
-  const auto erfcx = hn::Mul(hn::Mul(h, hn::Set(d, Table::kScale)), r);  // h / (1 + |x| / 3)
+  const auto erfcx = hn::Mul(hn::Mul(h, hn::Set(d, Table::kScale)), r);
+  const auto y = hn::Mul(ep.v, erfcx);
+  return hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, 2.0), y), y);
+}
+
+/// erfc of double lanes (Highway has none): exp(-x^2) erfcx(x), erfcx from the Chebyshev series
+/// of erfc_chebyshev.hpp in s = 1 - 6 / (|x| + 3), exp(-x^2) with x^2 split into its rounded
+/// value and the FMA's remainder; 2 - erfc(-x) for x < 0. Within 4.1 ulp of std::erfc where
+/// erfc > 1e-290 (|x| < 26); 0 at +inf, 2 at -inf, NaN for NaN.
+inline Pack<double> erfc_f64(Pack<double> xp) {
+  const hn::ScalableTag<double> d;
+  const auto ax = hn::Abs(xp.v);
   // x^2 = hi + lo exactly; lo left out where exp(-x^2) is 0 anyway (it is inf - inf at inf)
   const auto hi = hn::Mul(ax, ax);
   const auto lo = hn::IfThenElseZero(hn::Lt(ax, hn::Set(d, 30.0)), hn::MulSub(ax, ax, hi));
   const auto e = hn::Mul(hn::Exp(d, hn::Neg(hi)), hn::Sub(hn::Set(d, 1.0), lo));
-  const auto y = hn::Mul(e, erfcx);
-  return hn::IfThenElse(hn::Lt(x, hn::Zero(d)), hn::Sub(hn::Set(d, 2.0), y), y);
+  return erfc_given_exp(xp, e);
 }
 
 template <class L>

@@ -362,6 +362,24 @@ inline float erfc(float x) {
   return detail::erfc_f32(x);
 }
 
+namespace detail {
+template <class T>
+inline T erfc_given_exp(const T& x, const T&) {
+  return core::erfc(x);
+}
+template <class T>
+inline T adl_erfc_given_exp(const T& x, const T& e) {
+  return erfc_given_exp(x, e);
+}
+}  // namespace detail
+/// erfc(x), given e = exp(-x^2) that the caller has computed anyway (Smith's Beckmann Lambda):
+/// double SIMD lanes and their duals, whose erfc computes that exponential itself (and a dual's
+/// derivative once more), overload it to use e; everything else ignores e.
+template <class T>
+inline T erfc_given_exp(const T& x, const T& e) {
+  return detail::adl_erfc_given_exp(x, e);
+}
+
 /// (1 - c)^5 by multiplication, with 1 - c kept in [0, 1] (pow of a negative base is
 /// undefined in GLSL, and c can exceed 1 by an ulp after normalisation).
 template <class T>
