@@ -66,7 +66,8 @@ class Brdf {
   /// sample() with its weight left 0: wi, pdf and valid as sample(wo, u) gives them, without
   /// the evaluation of f the weight costs. For the Monte Carlo integrators, which evaluate f
   /// in their own argument order. The default calls sample(), so a BRDF that overrides only
-  /// sample() is sampled by its own sample().
+  /// sample() is sampled by its own sample(); AnalyticBrdf, MerlBrdf and NeuralBrdf override
+  /// both, and a class derived from them that changes sample() must override this too.
   virtual BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const {
     return sample(wo, u);
   }
