@@ -7,7 +7,7 @@
 namespace brdfkit::fit {
 
 namespace {
-// pixel i's directions; false below the horizon (those pixels stay 0 and invalid)
+// pixel (x, y)'s directions; false below the horizon (those pixels stay 0 and invalid)
 bool pixel(const Slice& s, int x, int y, Vec3<double>& wi, Vec3<double>& wo) {
   const double u = (x + 0.5) / s.width;
   const double theta_h = u * u * 0.5 * core::kPi, theta_d = (y + 0.5) / s.height * 0.5 * core::kPi;
