@@ -104,6 +104,21 @@ TEST(FresnelDielectric, FloatAgreesWithDouble) {
     }
 }
 
+// The one-division form keeps its products below eta^4: in float it stays a reflectance up to
+// a relative index of 1e9, seen from outside (eta) and from inside (1 / eta, c < 0); F over
+// s^4 u^2 was NaN from ~1e5 on (its product reached eta^8). (A relative index far below 1 at
+// normal incidence is another matter: g^2 = eta^2 - 1 + c^2 cancels in float.)
+TEST(FresnelDielectric, FloatStaysAReflectanceUpToEtaOneBillion) {
+  for (float eta : {10.0f, 1e3f, 1e5f, 1e7f, 1e9f})
+    for (float c : {1.0f, 0.3f, 1e-3f, 1e-7f, -1.0f, -0.3f, -1e-3f}) {
+      const float e = c > 0 ? eta : 1 / eta;  // the index the light meets is eta either way
+      const float f = fresnel_dielectric(c, e);
+      EXPECT_TRUE(f >= 0 && f <= 1) << e << " " << c << ": " << f;
+      EXPECT_NEAR(f, fresnel_dielectric(static_cast<double>(c), static_cast<double>(e)), 2e-6)
+          << e << " " << c;
+    }
+}
+
 RC_GTEST_PROP(FresnelDielectric, IsAReflectance, ()) {
   const double c = *rc::gen::inRange(-1000000, 1000001) / 1e6;
   const double eta = 0.2 + *rc::gen::inRange(0, 1000000) / 1e6 * 4.8;

@@ -7,6 +7,8 @@
 // either side, total internal reflection included.
 #pragma once
 
+#include <limits>
+
 #include "brdfkit/core/scalar.hpp"
 
 namespace brdfkit {
@@ -14,12 +16,13 @@ namespace brdfkit {
 /// Exact dielectric Fresnel in the cosine ("g") form.
 /// Walter et al. 2007, "Microfacet Models for Refraction through Rough Surfaces", eq. 22;
 /// the form Cook & Torrance 1982 use:
-///   F = 1/2 (g - c)^2 / (g + c)^2 (1 + (c (g + c) - 1)^2 / (c (g - c) + 1)^2).
+///   F = 1/2 a^2 (1 + b^2),  a = (g - c) / (g + c),  b = (c (g + c) - 1) / (c (g - c) + 1).
 /// Written so that it stays accurate as eta -> 1 and at grazing incidence: with s = g + c,
-/// g - c = (eta^2 - 1) / s, which does not cancel, and c (g - c) + 1 = (c eta^2 + g) / s, a sum
-/// of positive terms. Put over one denominator,
-///   F = 1/2 (eta^2 - 1)^2 (u^2 + (c s - 1)^2 s^2) / (s^4 u^2),  u = c eta^2 + g:
-/// one division (the batch evaluator's Fresnel loops are bound by divisions).
+/// g - c = (eta^2 - 1) / s, which does not cancel, and c (g - c) + 1 = u / s with
+/// u = c eta^2 + g, a sum of positive terms. Over one denominator q = 1 / (s^2 u),
+///   a = (eta^2 - 1) u q,  a b = (eta^2 - 1) (c s - 1) s q,  F = 1/2 (a^2 + (a b)^2):
+/// one division (the batch evaluator's Fresnel loops are bound by divisions), and no product
+/// beyond eta^4 (float: eta up to ~1e9).
 /// \return reflectance in [0, 1]; 1 under total internal reflection.
 template <class T>
 inline T fresnel_dielectric(T cos_theta_i, T eta) {
@@ -27,18 +30,20 @@ inline T fresnel_dielectric(T cos_theta_i, T eta) {
   const auto inside = cos_theta_i < T(0);
   const T c = core::min(select(inside, -cos_theta_i, cos_theta_i), T(1));
   const T e = select(inside, T(1) / eta, eta);
-  const T e2 = e * e;
   const T e2m1 = (e - T(1)) * (e + T(1));
   const T g2 = e2m1 + c * c;
   const auto tir = g2 < T(0);
   const T g = core::safe_sqrt(g2);
-  const T s = g + c;       // 0 only for eta == 1 at grazing, where there is no interface
-  const T u = c * e2 + g;  // = s (c (g - c) + 1), 0 exactly when s is
-  const T s2 = s * s;
-  const T den = s2 * s2 * u * u;
-  const auto interface = den > T(0);
-  const T num = e2m1 * e2m1 * (u * u + core::sqr(c * s - T(1)) * s2);
-  const T f = T(0.5) * num / select(interface, den, T(1));
+  const T s = g + c;          // 0 only for eta == 1 at grazing, where there is no interface
+  const T u = c * e * e + g;  // = s (c (g - c) + 1)
+  const T s2u = s * s * u;
+  // s^2 u < FLT_MIN only for eta == 1 (otherwise g >= sqrt(eta^2 - 1) keeps it far above), where
+  // F = 0; its reciprocal could be inf there, and 0 inf is NaN
+  const auto interface = s2u > T(std::numeric_limits<float>::min());
+  const T q = T(1) / select(interface, s2u, T(1));
+  const T a = e2m1 * u * q;
+  const T ab = e2m1 * (c * s - T(1)) * s * q;
+  const T f = T(0.5) * (a * a + ab * ab);
   return select(tir, T(1), select(interface, f, T(0)));
 }
 
