@@ -39,7 +39,9 @@ TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
 
 // sample_direction() (what the Monte Carlo integrators draw) is sample() without its weight:
 // the same direction, pdf and validity bit for bit, below the horizon and at grazing included,
-// for a lobe, a lobe plus Lambert, and two lobes (which pick the lobe from u.x).
+// for a lobe, a lobe plus Lambert, and two lobes (which pick the lobe from u.x). sample() is
+// built on sample_direction(), so this pins the split (weight 0, validity kept), not the
+// distribution: chi2 tests that against pdf(), independently.
 TEST(AnalyticBrdfSampling, SampleDirectionIsSampleWithoutItsWeight) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(0, 1);

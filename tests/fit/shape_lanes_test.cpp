@@ -209,10 +209,9 @@ namespace {
 
 // The loss transforms on lanes (the data's in prepare() and the metrics, the model's in the
 // blocks) against LossTransform on doubles: log1p within Highway's documented 2 ulp, log within
-// 4, cbrt (std::cbrt lane by lane) within 2: glibc's cbrt(1e-36) is 2 ulp from the correctly
-// rounded value GCC folds the floor's constant to on the scalar side (elsewhere they are equal);
-// the floors (v < -0.999999 for log1p, v < 1e-36 for cbrt) and a tail shorter than a vector
-// included.
+// 4, cbrt within 4.5 (the lanes' own cbrt is within an ulp, CubeRootWithinAnUlp below; the
+// scalar side's glibc cbrt within 3.3); the floors (v < -0.999999 for log1p, v < 1e-36 for cbrt)
+// and a tail shorter than a vector included.
 TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
   if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
   std::mt19937_64 rng(3);
