@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,23 +33,31 @@ std::string gp_quote(const std::string& s) {
 std::string plot_script(const std::vector<PlotPanel>& panels, const std::filesystem::path& png,
                         int width, int height) {
   std::ostringstream g;
-  g.precision(9);
-  // the data first, as datablocks ($d0_0 ...): the script alone reproduces the figure
+  // the data first, as datablocks ($d0_0 ...): the script alone reproduces the figure. Numbers
+  // as printf's %.9g writes them, through std::to_chars (a fit's two figures hold ~45,000 rows:
+  // an ostream took 0.03 s for them, before gnuplot could start)
+  std::string data;
+  char buf[32];
   for (std::size_t p = 0; p < panels.size(); ++p)
     for (std::size_t s = 0; s < panels[p].series.size(); ++s) {
-      g << "$d" << p << "_" << s << " << EOD\n";
+      data += "$d" + std::to_string(p) + "_" + std::to_string(s) + " << EOD\n";
       for (const auto& r : panels[p].series[s].rows) {
         for (std::size_t c = 0; c < r.size(); ++c) {
-          if (c) g << ' ';
-          if (std::isfinite(r[c]))
-            g << r[c];
-          else
-            g << "NaN";
+          if (c) data += ' ';
+          if (std::isfinite(r[c])) {
+            const auto res =
+                std::to_chars(buf, buf + sizeof buf, r[c], std::chars_format::general, 9);
+            data.append(buf, res.ptr);
+          } else {
+            data += "NaN";
+          }
         }
-        g << '\n';
+        data += '\n';
       }
-      g << "EOD\n";
+      data += "EOD\n";
     }
+  g << data;
+  g.precision(9);
   g << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'Sans,10'\n"
     << "set output " << gp_quote(png.string()) << "\n";
   if (panels.size() > 1) g << "set multiplot layout 1," << panels.size() << "\n";
