@@ -92,11 +92,32 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
     const Block ja = j * ainv;  // J_i A^-1, every sample's three rows
     Eigen::MatrixXd g(nf, n);   // g_i = J_i^T (I - H_ii)^-1 r_i, one column per sample
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Matrix3d h =
-          ja.template middleRows<3>(3 * i) * j.template middleRows<3>(3 * i).transpose();
-      const Eigen::Vector3d e =
-          (Eigen::Matrix3d::Identity() - h).partialPivLu().solve(r.template segment<3>(3 * i));
-      g.col(i).noalias() = j.template middleRows<3>(3 * i).transpose() * e;
+      // M = I - H_ii, symmetric (H_ii = J_i A^-1 J_i^T), its six entries by plain loops over the
+      // free columns, and M e = r_i by the adjugate (M is near I: a leverage is ~1 / N); an
+      // Eigen product and partialPivLu() per sample, on dynamic-size blocks, were 7% of a MERL
+      // fit's CPU
+      const double* j0 = &j(3 * i, 0);
+      const double* j1 = &j(3 * i + 1, 0);
+      const double* j2 = &j(3 * i + 2, 0);
+      const double* a0 = &ja(3 * i, 0);
+      const double* a1 = &ja(3 * i + 1, 0);
+      const double* a2 = &ja(3 * i + 2, 0);
+      double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0;
+      for (Eigen::Index u = 0; u < nf; ++u) {
+        h00 += a0[u] * j0[u], h01 += a0[u] * j1[u], h02 += a0[u] * j2[u];
+        h11 += a1[u] * j1[u], h12 += a1[u] * j2[u], h22 += a2[u] * j2[u];
+      }
+      const double m00 = 1 - h00, m11 = 1 - h11, m22 = 1 - h22, m01 = -h01, m02 = -h02, m12 = -h12;
+      const double c00 = m11 * m22 - m12 * m12, c01 = m02 * m12 - m01 * m22,
+                   c02 = m01 * m12 - m02 * m11;
+      const double c11 = m00 * m22 - m02 * m02, c12 = m01 * m02 - m00 * m12,
+                   c22 = m00 * m11 - m01 * m01;
+      const double inv_det = 1 / (m00 * c00 + m01 * c01 + m02 * c02);
+      const double r0 = r(3 * i), r1 = r(3 * i + 1), r2 = r(3 * i + 2);
+      const double e0 = (c00 * r0 + c01 * r1 + c02 * r2) * inv_det;
+      const double e1 = (c01 * r0 + c11 * r1 + c12 * r2) * inv_det;
+      const double e2 = (c02 * r0 + c12 * r1 + c22 * r2) * inv_det;
+      for (Eigen::Index u = 0; u < nf; ++u) g(u, i) = j0[u] * e0 + j1[u] * e1 + j2[u] * e2;
     }
     acc.noalias() += g * g.transpose();
   });
