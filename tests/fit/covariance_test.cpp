@@ -109,4 +109,36 @@ TEST(SandwichSigma, IsTheDenseCr3Sandwich) {
   }
 }
 
+// A sample that alone determines a parameter has leverage 1: I - H_ii is singular, its
+// jackknife residual is not defined, and so is the sigma. One Lambert sample: its three
+// channels' kd are each fitted by that sample only (H_ii = I). The estimator must say so, not
+// return a number (with e = r, CR0, it would: a finite sigma from a fit with no redundancy).
+TEST(SandwichSigma, ASampleWithLeverageOneHasNoSigma) {
+  const Material m = test_support::material(R"({"model":"lambert","kd":[0.4,0.2,0.1]})");
+  measured::Table t;
+  measured::Sample smp;
+  smp.wi = Vec3<double>(0.3, 0.1, std::sqrt(1 - 0.1));
+  smp.wo = Vec3<double>(-0.2, 0.4, std::sqrt(1 - 0.2));
+  smp.value = Rgb<double>(0.15, 0.07, 0.03);
+  t.samples = {smp};
+  FitOptions o;
+  o.loss = Loss::log;
+  const std::vector<Prepared> one = prepare(t, o.loss);
+  const Structure s{m.params};
+  const nlohmann::json got = sandwich_sigma(s, one, pack(s), o);
+  ASSERT_TRUE(got.contains("error")) << got.dump();
+  EXPECT_NE(got["error"].get<std::string>().find("leverage 1"), std::string::npos) << got.dump();
+  // two samples at other directions: leverage below 1, a sigma for every kd
+  measured::Sample other = smp;
+  other.wi = Vec3<double>(-0.5, 0.2, std::sqrt(1 - 0.29));
+  other.value = Rgb<double>(0.11, 0.09, 0.02);
+  t.samples.push_back(other);
+  const nlohmann::json two = sandwich_sigma(s, prepare(t, o.loss), pack(s), o);
+  ASSERT_FALSE(two.contains("error")) << two.dump();
+  for (const char* k : {"kd_r", "kd_g", "kd_b"}) {
+    ASSERT_TRUE(two.contains(k)) << two.dump();
+    EXPECT_TRUE(std::isfinite(two[k].get<double>()) && two[k].get<double>() > 0) << k;
+  }
+}
+
 }  // namespace
