@@ -39,8 +39,8 @@ void BM_EnergyCheck(benchmark::State& st) {
 BENCHMARK(BM_EnergyCheck)->Unit(benchmark::kMillisecond);
 
 // What the energy check spends most of a sample on for Beckmann: visible-normal sampling (an
-// erfinv per slope, and Newton steps safeguarded by bisection on the x-slope's CDF off the
-// normal), at alpha 0.25 from theta_o = Arg degrees; and erfinv itself over (-1, 1).
+// erfinv for the y-slope, and Halley steps safeguarded by bisection on the x-slope's CDF off
+// the normal), at alpha 0.25 from theta_o = Arg degrees; and erfinv itself over (-1, 1).
 void BM_SampleBeckmannVisible(benchmark::State& st) {
   const double t = static_cast<double>(st.range(0)) * 3.14159265358979323846 / 180;
   const Vec3<double> wo(std::sin(t), 0, std::cos(t));
