@@ -161,10 +161,10 @@ BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, 
 /// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F at
 /// the cosines c[j] (already the one the entry reads); with kFused the specular factor
 /// D G / (cos_i cos_o) is t.s. The three channels' Fresnel in this loop, not in one loop per
-/// channel before it: what they share (Schlick's (1 - c)^5, the conductor's c^2 and sin^2) is
-/// computed once, and F is never stored (bench_eval, float, medians of 3, alternated: V-cavity +
-/// Schlick 8.2-8.4 -> 7.2-7.3 us per 8192 pairs, GGX + Smith + Schlick 9.3 -> 8.1, the
-/// conductor and dielectric variants 3-7% faster).
+/// channel before it: their bodies are inlined side by side, so what they share (Schlick's
+/// (1 - c)^5, the conductor's c^2 and sin^2) can be computed once, and F is never stored
+/// (bench_eval, float, medians of 3, alternated: V-cavity + Schlick 7.85 -> 6.6 us per 8192
+/// pairs, GGX + Smith + Schlick 8.3 -> 7.4, the conductor and dielectric variants 5-10% faster).
 template <bool kFused, class L, class FTag>
 BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> in, const L* c,
                                     const Terms<L>& t, Out<L> out, std::size_t n) {

@@ -107,9 +107,10 @@ inline double beckmann_d_sampling_pdf(const Vec3<double>& h, double alpha_x, dou
 /// inverted by Halley steps safeguarded by bisection (Jakob 2014, "An Improved Visible Normal
 /// Sampling Routine for the Beckmann Distribution", inverts the same CDF). The start is the
 /// smaller of two upper bounds on the solution, each close where its term dominates C:
-/// C >= norm erfc(-x) gives x <= erfinv(u / norm - 1) (near the normal), and for x < 0
+/// C >= norm erfc(-x) gives x <= erfinv(u / norm - 1) (near the normal), and
 /// C >= norm tan theta exp(-x^2) / sqrt(pi) gives x <= -sqrt(ln(norm tan theta / (sqrt(pi) u)))
-/// (near grazing). The steps stop when |C(x) - u| < 1e-14, or after a step below 1e-6 of x, whose
+/// where u < norm tan theta / sqrt(pi) (< C(0), so the solution is negative there; near
+/// grazing). The steps stop when |C(x) - u| < 1e-14, or after a step below 1e-6 of x, whose
 /// error is cubic in the step's. Per sample (bench_checks, BM_SampleBeckmannVisible at alpha
 /// 0.25) that takes 2-5 evaluations of C where Newton from erfinv(2u - 1) took 4-8.
 /// The y-slope is an independent Gaussian.
