@@ -237,6 +237,29 @@ TEST(SimdShapes, LossTransformsAgreeWithTheScalarOnes) {
     EXPECT_LE(std::abs(out[i] - std::log(pos[i])), 4 * eps * std::abs(std::log(pos[i]))) << pos[i];
 }
 
+// A NaN value stays NaN through the lanes' loss transforms, as through the scalar ones (whose
+// floor is core::max(v, c) = v < c ? c : v): a NaN model value must reach Ceres as NaN, not as
+// the floor's transform. Highway's Max (x86's max instruction) returned the floor: the test's
+// mutant.
+TEST(SimdShapes, LossTransformsKeepNaN) {
+  if (!fit::detail::shapes_lanes_enabled()) GTEST_SKIP() << "this CPU runs the scalar Jets only";
+  std::vector<double> v(19, 0.25), out(v.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  v[0] = v[5] = v[18] = nan;  // in a full vector and in the padded tail
+  for (const Loss loss : {Loss::log, Loss::cube_root}) {
+    const LossTransform t{loss};
+    ASSERT_TRUE(std::isnan(t(nan))) << to_string(loss);
+    fit::detail::transform_lanes(loss, v.data(), out.data(), v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (std::isnan(v[i]))
+        EXPECT_TRUE(std::isnan(out[i])) << to_string(loss) << " lane " << i << ": " << out[i];
+      else  // as LossTransformsAgreeWithTheScalarOnes allows
+        EXPECT_LE(std::abs(out[i] - t(v[i])),
+                  4.5 * std::numeric_limits<double>::epsilon() * std::abs(t(v[i])))
+            << to_string(loss) << " lane " << i;
+  }
+}
+
 // The lanes' cbrt (exp(log / 3), then a Newton step) within an ulp of a long-double cbrt from
 // 1e-36 (the cube-root loss's floor) to 1e270, its vectors of ordinary values; glibc's cbrt is
 // off by up to 3.3 ulp there (measured on 2e6 values). A vector with a lane beyond that range

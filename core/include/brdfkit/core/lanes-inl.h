@@ -59,8 +59,27 @@ struct Pack {
 
   // what core:: asks of a Lanes (scalar.hpp)
   static inline Pack select(mask_type c, Pack a, Pack b) { return hn::IfThenElse(c.m, a.v, b.v); }
-  static inline Pack min(Pack a, Pack b) { return hn::Min(a.v, b.v); }
-  static inline Pack max(Pack a, Pack b) { return hn::Max(a.v, b.v); }
+  // core::min and core::max as the scalar code spells them, a < b ? a : b and a < b ? b : a,
+  // NaN included: max(NaN, c) is NaN, as for a double or a Jet (hn::Max(a, b), x86's max
+  // instruction, returned c: a NaN model value reached the fit's loss as its floor). x86's min
+  // and max return their second operand where either is NaN (or both are zero), so Min(a, b)
+  // and Max(b, a) are exactly those, one instruction each; a compare and a blend instead cost
+  // the float batch 4-7% (bench_eval). Elsewhere (EMU128) the compare and blend.
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR
+  static inline Pack min(Pack a, Pack b) {
+    return hn::Min(a.v, b.v);
+  }
+  static inline Pack max(Pack a, Pack b) {
+    return hn::Max(b.v, a.v);
+  }
+#else
+  static inline Pack min(Pack a, Pack b) {
+    return hn::IfThenElse(hn::Lt(a.v, b.v), a.v, b.v);
+  }
+  static inline Pack max(Pack a, Pack b) {
+    return hn::IfThenElse(hn::Lt(a.v, b.v), b.v, a.v);
+  }
+#endif
   static inline Pack pow2_integral(Pack nf) {  // float lanes holding integers in [-126, 127]
     static_assert(sizeof(L) == 4);
     // nf + 2^23 + 127 is exact and holds nf + 127 in its low mantissa bits, which the shift

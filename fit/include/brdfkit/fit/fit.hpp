@@ -50,7 +50,7 @@ struct LossTransform {
     switch (loss) {
       case Loss::ngan_l2:
         return v;
-      case Loss::log:  // core::max(v, c) is v < c ? c : v, also for NaN, Jets and SIMD lanes
+      case Loss::log:  // core::max(v, c) is v < c ? c : v, also for Jets and SIMD lanes: NaN stays
         return log1p(core::max(v, T(-0.999999)));
       default:
         return cbrt(core::max(v, T(1e-36)));
