@@ -37,6 +37,11 @@ struct Counted {
     ++g_flops;
     return make(std::ldexp(1.0f, static_cast<int>(nf.v)));
   }
+  static bool all(Mask c) { return c.b; }
+  static Counted approx_rsqrt(Counted x) {  // Pack: one estimate instruction
+    ++g_flops;
+    return make(1.0f / std::sqrt(x.v));
+  }
   static Counted exp_nonpositive(Counted x) { return core::detail::exp_nonpositive_f32(x); }
 };
 
@@ -122,8 +127,12 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
     s = core::select(g.valid, d * gm / (wi.z * wo.z), C(0));
     cos_d = g.cos_d;
   }
+  // the batch's conductor loop leaves out the range test where every channel is proven in range
+  bool proven = pd.fresnel == FresnelType::conductor;
+  for (int c = 0; c < 3; ++c) proven = proven && conductor_in_float_range(pd.eta[c], pd.k[c]);
   for (int c = 0; c < 3; ++c) {
-    const C f = fresnel_channel(p, c, cos_d, wo.z);
+    const C f = proven ? fresnel_conductor<C, ConductorRange::proven>(cos_d, p.eta[c], p.k[c])
+                       : fresnel_channel(p, c, cos_d, wo.z);
     (void)(p.kd[c] * C(1) + p.ks[c] * f * s);
   }
   return static_cast<double>(g_flops);

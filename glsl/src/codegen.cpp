@@ -270,7 +270,8 @@ vec3 bk_fresnel_dielectric(float cos_theta_i, vec3 eta) {
 )"}},
       {"bk_fresnel_conductor",
        {{},
-        R"(// brdfkit::fresnel_conductor (fresnel/conductor.hpp): complex index in real arithmetic, no cancellation
+        R"(// brdfkit::fresnel_conductor (fresnel/conductor.hpp): complex index in real arithmetic, no cancellation;
+// a and b^2 as the C++ derives them, with its divisions, which need no float range test here
 float bk_fresnel_conductor(float cos_theta_i, float eta, float k) {
   float c = clamp(cos_theta_i, 0.0, 1.0);
   float c2 = c * c;

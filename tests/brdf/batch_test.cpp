@@ -2,6 +2,7 @@
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/brdf/material.hpp"
+#include "brdfkit/fresnel/conductor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -175,6 +176,76 @@ TEST(BatchEval, RejectsMismatchedLengths) {
   std::vector<float> a(4), b(3);
   MaterialParams<float> p;
   EXPECT_THROW(eval_batch(p, {a, a, a}, {a, a, b}, {a, a, a}), std::invalid_argument);
+}
+
+// The conductor's float range (fresnel_conductor): its division-free terms are ~big^4 in the
+// denominator, so float lanes either prove eta and k in range (conductor_in_float_range, at
+// the edges of which the first material sits) or test the lanes and rescale. Materials from
+// |eta + i k| ~ 1e-9 (underflow without the rescaling) to 1e6 (overflow), through the fused
+// Beckmann + V-cavity loop and the general one, on every target, against the double scalar
+// path to the tolerance above. Mutants: always taking the proven path fails the second, third
+// and fourth materials; a proof bound of 1e12 instead of 1e8 fails the second.
+TEST(BatchEval, ConductorStaysInFloatRangeFromTinyToHugeIndices) {
+  struct Case {
+    Rgb<double> eta, k;
+    bool proven;
+  };
+  const Case cases[] = {{{7000, 2e-4, 1.0}, {0, 1e-4, 1e-4}, true},
+                        {{1e5, 3e5, 3}, {3, 0, 2e5}, false},
+                        {{1e6, 1e6, 3}, {1e6, 0, 1e6}, false},
+                        {{1e-8, 2e-8, 1e-9}, {0, 1e-8, 0}, false},
+                        {{0.5, 0.01, 1e-3}, {0, 0, 1e-9}, false}};
+  Pairs in = random_pairs(2000);
+  // and the retro-reflection at the normal, where cos_d = 1 and s^2 = 0: there the tiny
+  // indices' big is eta^2 and their denominator ~eta^6 (below float's range for eta < 1e-7)
+  for (int c = 0; c < 6; ++c) {
+    in.f[c].push_back(c % 3 == 2 ? 1.0f : 0.0f);
+    in.d[c].push_back(c % 3 == 2 ? 1.0 : 0.0);
+  }
+  const std::size_t n = in.f[0].size();
+  for (const Case& cs : cases)
+    for (auto masking : {Masking::v_cavity, Masking::smith_correlated}) {
+      MaterialParams<double> pd;
+      pd.kd = Rgb<double>(0);
+      pd.ks = {1, 1, 1};
+      pd.masking = masking;
+      pd.fresnel = FresnelType::conductor;
+      pd.eta = cs.eta;
+      pd.k = cs.k;
+      pd.alpha_x = pd.alpha_y = 0.3;
+      update_derived(pd);
+      const MaterialParams<float> pf = cast_params<float>(pd);
+      bool proven = true;
+      for (int c = 0; c < 3; ++c) proven = proven && conductor_in_float_range(pf.eta[c], pf.k[c]);
+      EXPECT_EQ(proven, cs.proven) << cs.eta.x;
+      for_each_target([&](const BatchTarget&) {
+        std::vector<float> rf(n), gf(n), bf(n);
+        eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]}, {rf, gf, bf});
+        for (std::size_t j = 0; j < n; ++j) {
+          const Vec3<double> wi(in.d[0][j], in.d[1][j], in.d[2][j]),
+              wo(in.d[3][j], in.d[4][j], in.d[5][j]);
+          if (wi.z <= 1e-3 || wo.z <= 1e-3) continue;
+          const Rgb<double> ref = eval_material(pd, wi, wo);
+          const float got[3] = {rf[j], gf[j], bf[j]};
+          // near eta < 1's critical angle F's slope in cos_d is unbounded: the tolerance adds
+          // the error that float's cos_d (~3e-7, a few ulp of its dot product) carries into f
+          const Vec3<double> hs = wi + wo;
+          const double cd = (wi.x * hs.x + wi.y * hs.y + wi.z * hs.z) /
+                            std::sqrt(hs.x * hs.x + hs.y * hs.y + hs.z * hs.z);
+          const double dc = 1e-7;
+          for (int c = 0; c < 3; ++c) {
+            const double fc = fresnel_conductor(cd, pd.eta[c], pd.k[c]);
+            const double slope =
+                std::abs(fresnel_conductor(std::min(1.0, cd + dc), pd.eta[c], pd.k[c]) -
+                         fresnel_conductor(cd - dc, pd.eta[c], pd.k[c])) /
+                (std::min(1.0, cd + dc) - (cd - dc));
+            const double carried = fc > 0 ? std::abs(ref[c]) / fc * slope * 3e-7 : 0;
+            ASSERT_NEAR(got[c], ref[c], 1e-6 + 2e-5 * std::abs(ref[c]) + carried)
+                << "eta " << pd.eta[c] << " k " << pd.k[c] << " pair " << j;
+          }
+        }
+      });
+    }
 }
 
 // Grazing and degenerate pairs through the batch kernels (the fused Beckmann + V-cavity float

@@ -87,6 +87,23 @@ TEST(FresnelConductor, FloatAgreesWithDouble) {
   }
 }
 
+// float keeps its range from |eta + i k| ~ 1e-9 to 1e6 (the division-free terms, ~big^4 in the
+// denominator, are rescaled where they would leave it), against double at the same float
+// inputs. Mutant: ConductorRange::proven (no rescaling) gives NaN from eta ~ 1e5 and 0 instead
+// of 1 at normal incidence for eta ~ 1e-8.
+TEST(FresnelConductor, FloatKeepsItsRangeFromTinyToHugeIndices) {
+  for (float eta : {1e-9f, 1e-8f, 3e-5f, 0.2f, 1.0f, 4.0f, 7e3f, 1e5f, 1e6f})
+    for (float k : {0.0f, 1e-8f, 1e-3f, 3.0f, 1e3f, 1e5f, 1e6f})
+      for (int i = 0; i <= 100; ++i) {
+        const float c = i / 100.0f;
+        const float f = fresnel_conductor(c, eta, k);
+        // 2.5e-6: t0 = eta^2 - k^2 - sin^2 cancels for eta ~ 1 near grazing in float (2.0e-6
+        // at eta 1, k 1e-3, cos 0.03, as before the division-free form); elsewhere < 1e-6
+        EXPECT_NEAR(f, fresnel_conductor(double(c), double(eta), double(k)), 2.5e-6)
+            << eta << " " << k << " " << c;
+      }
+}
+
 TEST(NkTable, RejectsMalformedFiles) {
   EXPECT_THROW(brdfkit::read_nk_table("/nonexistent.yml"), brdfkit::core::InputError);
 }

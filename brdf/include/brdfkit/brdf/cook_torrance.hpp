@@ -124,22 +124,23 @@ visit_masking(const MaterialParams<T>& p, F&& f) {
 
 /// The Fresnel term of each entry, for one channel (C = T) or all three (C = Rgb<T>, written
 /// with the Rgb overloads so that Schlick's (1 - c)^5 is computed once). cos_d = wi.h; cos_o =
-/// n.wo, which only the notes' Schlick (n_dot_wo) reads.
-template <class T, class C>
+/// n.wo, which only the notes' Schlick (n_dot_wo) reads. R: the conductor's range handling
+/// (fresnel_conductor), which the other entries ignore.
+template <ConductorRange R = ConductorRange::checked, class T, class C>
 inline C f_term(Tag<FresnelType::none>, const C&, const C&, const C&, SchlickCosine, T, T) {
   return C(T(1));
 }
-template <class T, class C>
+template <ConductorRange R = ConductorRange::checked, class T, class C>
 inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, const C&, SchlickCosine,
                 T cos_d, T) {
   return fresnel_dielectric(cos_d, eta);
 }
-template <class T, class C>
+template <ConductorRange R = ConductorRange::checked, class T, class C>
 inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, const C&, SchlickCosine,
                 T cos_d, T) {
-  return fresnel_conductor(cos_d, eta, k);
+  return fresnel_conductor<T, R>(cos_d, eta, k);
 }
-template <class T, class C>
+template <ConductorRange R = ConductorRange::checked, class T, class C>
 inline C f_term(Tag<FresnelType::schlick>, const C&, const C&, const C& f0, SchlickCosine cosine,
                 T cos_d, T cos_o) {
   return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);

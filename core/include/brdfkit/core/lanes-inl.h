@@ -89,6 +89,13 @@ struct Pack {
     const auto biased = hn::BitCast(di, hn::Add(nf.v, hn::Set(D(), L(8388608.0f + 127.0f))));
     return hn::BitCast(D(), hn::ShiftLeft<23>(biased));
   }
+  // core::all_of and core::rescale_rsqrt
+  static inline bool all(mask_type c) {
+    return hn::AllTrue(D(), c.m);
+  }
+  static inline Pack approx_rsqrt(Pack x) {
+    return hn::ApproximateReciprocalSqrt(hn::Max(x.v, hn::Set(D(), std::numeric_limits<L>::min())));
+  }
   static inline Pack exp_nonpositive(Pack x) {
     if constexpr (sizeof(L) == 4)
       return core::detail::exp_nonpositive_f32(x);

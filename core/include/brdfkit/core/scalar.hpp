@@ -148,6 +148,35 @@ template <Lanes T>
 inline T max(const T& a, const T& b) {
   return T::max(a, b);
 }
+/// Whether c, a comparison of T, holds in every lane (for a scalar T: c), for a branch that
+/// the whole vector takes.
+template <class T>
+inline bool all_of(const Mask<T>& c) {
+  if constexpr (Lanes<T>)
+    return T::all(c);
+  else
+    return c;
+}
+/// True where T has float's exponent range (float, or Lanes of float): term bodies that
+/// rescale their intermediates to stay inside it test this.
+template <class T>
+inline constexpr bool narrow_range = [] {
+  if constexpr (Lanes<T>)
+    return sizeof(typename T::lane_type) == 4;
+  else
+    return std::is_same_v<T, float>;
+}();
+/// For x > 0 of narrow range: a factor near 1 / sqrt(x), to rescale a ratio of homogeneous
+/// terms, whose value it leaves as it is (on Lanes the instruction's estimate, within 2^-12;
+/// x below the smallest normal is taken as that).
+template <class T>
+inline T rescale_rsqrt(const T& x) {
+  static_assert(narrow_range<T>);
+  if constexpr (Lanes<T>)
+    return T::approx_rsqrt(x);
+  else
+    return T(1) / std::sqrt(x < std::numeric_limits<T>::min() ? std::numeric_limits<T>::min() : x);
+}
 /// The smallest normal number of T's precision (for a Lanes, of its lanes).
 template <class T>
 inline T smallest_normal() {
