@@ -113,6 +113,19 @@ BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
   }
 }
 
+/// G straight from g_term where Lambda is a ratio: both directions and G over one division,
+/// where the Lambda loops and smith_loop took three to five
+template <class L, class DTag, class MTag, class STag>
+BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
+                            Terms<L>& t, std::size_t n) {
+  using P = Pack<L>;
+  const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    g_term(m, dist, form, l, wi, wo, load3(t.hx, t.hy, t.hz, j)).store(t.g + j);
+  }
+}
+
 template <class L>
 BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
   using P = Pack<L>;
@@ -239,10 +252,15 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
             v_cavity_loop(in, t, n);
           } else {
             visit(p.smith_form, [&](auto form) {
-              lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
-              lambda_loop(d, form, lobe, in.ox, in.oy, in.oz, t.lambda_o, n);
+              using DT = std::remove_cvref_t<decltype(d)>;
+              if constexpr (kLambdaIsRatio<DT::value, std::remove_cvref_t<decltype(form)>::value>) {
+                ratio_g_loop(d, m, form, lobe, in, t, n);
+              } else {
+                lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
+                lambda_loop(d, form, lobe, in.ox, in.oy, in.oz, t.lambda_o, n);
+                smith_loop(m, in, t, n);
+              }
             });
-            smith_loop(m, in, t, n);
           }
         });
       }

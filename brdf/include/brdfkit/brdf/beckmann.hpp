@@ -73,6 +73,31 @@ inline T beckmann_lambda_rational_a(T a) {
   return select(tail, T(0), core::max(l, T(0)));
 }
 
+/// The rational Lambda of direction w as a ratio: with a = wz / q, q^2 = (ax wx)^2 + (ay wy)^2,
+/// numerator and denominator times q^2 are q^2 - 1.259 wz q + 0.396 wz^2 and
+/// 3.535 wz q + 2.181 wz^2: no division for a or Lambda. {0, 1} from a = 1.6 on (and along
+/// the normal); the numerator clamped at 0 as above; wz clamped at 0 (a = 0: G1 = 0).
+template <class T>
+inline LambdaRatio<T> beckmann_lambda_rational_ratio(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  using core::select;
+  const T q2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);
+  const T z = core::max(w.z, T(0));
+  const auto tail = z * z >= T(1.6 * 1.6) * q2;  // a >= 1.6, q2 = 0 included
+  const T q = core::sqrt(select(tail, T(1), q2));
+  const T num = core::max(q2 - T(1.259) * z * q + T(0.396) * z * z, T(0));
+  const T den = T(3.535) * z * q + T(2.181) * z * z;
+  return {select(tail, T(0), num), select(tail, T(1), den)};
+}
+
+/// The rational Lambda of direction w, from its ratio (FLT_MAX at and below the horizon).
+template <class T>
+inline T beckmann_lambda_rational(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  const LambdaRatio<T> r = beckmann_lambda_rational_ratio(w, alpha_x, alpha_y);
+  const auto pos = r.den > T(0);
+  return core::select(pos, r.num / core::select(pos, r.den, T(1)),
+                      T(std::numeric_limits<float>::max()));
+}
+
 template <class T>
 inline T beckmann_lambda(const Vec3<T>& w, T alpha_x, T alpha_y) {
   return beckmann_lambda_exact_a(beckmann_smith_a(w, alpha_x, alpha_y));

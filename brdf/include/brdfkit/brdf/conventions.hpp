@@ -21,6 +21,14 @@
 
 namespace brdfkit {
 
+/// Smith's Lambda as num / den (den >= 0, num >= 0), for the Lambdas that are ratios anyway
+/// (GGX's, Beckmann's rational form): G1 = den / (den + num), and G of two directions over one
+/// division (smith.hpp), where Lambda, then G1 or G, would take one each.
+template <class T>
+struct LambdaRatio {
+  T num, den;
+};
+
 /// Geometry of one (wi, wo) pair in the local frame.
 template <class T>
 struct HalfVector {

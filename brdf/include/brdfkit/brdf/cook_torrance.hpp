@@ -61,14 +61,27 @@ inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
 /// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
 /// refuses "rational" for it). The Gaussian D has no closed-form Lambda: it uses Beckmann's, an
 /// approximation (the white-furnace check measures how good).
+/// Whether the entry's Lambda is a ratio (lambda_ratio_term): GGX's and the rational form's.
+template <Distribution D, SmithForm S>
+inline constexpr bool kLambdaIsRatio = D == Distribution::ggx || S == SmithForm::rational;
+
+template <class T, Distribution D, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  static_assert(kLambdaIsRatio<D, S>);
+  if constexpr (D == Distribution::ggx)
+    return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
+  else
+    return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
+}
+
 template <class T, Distribution D, SmithForm S>
 inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
   if constexpr (D == Distribution::ggx) {
-    return ggx_lambda(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
+    return ggx_lambda(w, l.alpha_x, l.alpha_y);
   } else if constexpr (S == SmithForm::exact) {
     return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
   } else {
-    return beckmann_lambda_rational_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
+    return beckmann_lambda_rational(w, l.alpha_x, l.alpha_y);
   }
 }
 
@@ -93,15 +106,24 @@ inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Ve
                 const Vec3<T>& wo, const Vec3<T>& h) {
   return v_cavity_g(wi, wo, h);
 }
+/// Where Lambda is a ratio, G over one division from the two ratios (smith.hpp).
 template <class T, Distribution D, SmithForm S>
 inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  return g1_term(m, d, s, l, wi, h) * g1_term(m, d, s, l, wo, h);
+  if constexpr (kLambdaIsRatio<D, S>)
+    return smith_g_separable_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
+                                lambda_ratio_term(d, s, l, wo));
+  else
+    return g1_term(m, d, s, l, wi, h) * g1_term(m, d, s, l, wo, h);
 }
 template <class T, Distribution D, SmithForm S>
 inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, l, wi) + lambda_term(d, s, l, wo));
+  if constexpr (kLambdaIsRatio<D, S>)
+    return smith_g_correlated_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
+                                 lambda_ratio_term(d, s, l, wo));
+  else
+    return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, l, wi) + lambda_term(d, s, l, wo));
 }
 
 /// f(tags...) with the tags of the material's masking, distribution and Smith form.

@@ -33,18 +33,21 @@ inline T ggx_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
 
 /// GGX Smith Lambda, exact and closed-form (Heitz 2014, eq. 86):
 ///   Lambda(w) = (-1 + sqrt(1 + t)) / 2,   t = (ax^2 wx^2 + ay^2 wy^2) / wz^2 = (alpha tan)^2,
-/// written t / (2 (1 + sqrt(1 + t))), which does not cancel near the normal. Below and on the
-/// horizon t is taken at wz^2 = the smallest normal number (Lambda huge, G1 ~ 0; smith_g1_of
-/// gives 0 there anyway).
+/// as the ratio s2 / (2 wz (wz + sqrt(wz^2 + s2))), s2 = ax^2 wx^2 + ay^2 wy^2: the same value
+/// as t / (2 (1 + sqrt(1 + t))), with no cancellation near the normal and no division. wz is
+/// taken at least sqrt(FLT_MIN) ~ 1.1e-19 (at and below the horizon Lambda is huge, G1 ~ 0;
+/// smith_g1_of gives 0 there anyway).
+template <class T>
+inline LambdaRatio<T> ggx_lambda_ratio(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);
+  const T z = core::max(w.z, T(1.0842021724855044e-19));  // sqrt(FLT_MIN)
+  return {s2, T(2) * z * (z + core::sqrt(z * z + s2))};
+}
+/// Lambda itself: FLT_MAX below the horizon.
 template <class T>
 inline T ggx_lambda(const Vec3<T>& w, T alpha_x, T alpha_y) {
-  using core::select;
-  const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);
-  const T wz2 = w.z * w.z;
-  const auto above = w.z > T(0);
-  const T t = s2 / select(above, core::max(wz2, T(std::numeric_limits<float>::min())), T(1));
-  const T l = t / (T(2) * (T(1) + core::sqrt(T(1) + t)));
-  return select(above, l, T(std::numeric_limits<float>::max()));
+  const LambdaRatio<T> r = ggx_lambda_ratio(w, alpha_x, alpha_y);
+  return core::select(w.z > T(0), r.num / r.den, T(std::numeric_limits<float>::max()));
 }
 
 // ---------------------------------------------------------------------------------------------

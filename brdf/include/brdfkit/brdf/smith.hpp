@@ -28,11 +28,35 @@ inline T smith_g_correlated_of(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<
   return core::select(front, T(1) / (T(1) + lambda_sum), T(0));
 }
 
+/// G1(wi) G1(wo) from Lambda ratios: den_i den_o / ((den_i + num_i) (den_o + num_o)), one
+/// division; 0 where smith_g1_of gives 0 for either direction.
+template <class T>
+inline T smith_g_separable_of(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h,
+                              const LambdaRatio<T>& li, const LambdaRatio<T>& lo) {
+  const T hi = wi.x * h.x + wi.y * h.y + wi.z * h.z;
+  const T ho = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  const T den = (li.den + li.num) * (lo.den + lo.num);
+  const auto front = core::both_positive(core::min(hi, ho), core::min(core::min(wi.z, wo.z), den));
+  return core::select(front, li.den * lo.den / core::select(front, den, T(1)), T(0));
+}
+/// 1 / (1 + Lambda(wi) + Lambda(wo)) from Lambda ratios: den_i den_o / (den_i den_o +
+/// num_i den_o + num_o den_i), one division, symmetric in wi and wo bit for bit.
+template <class T>
+inline T smith_g_correlated_of(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h,
+                               const LambdaRatio<T>& li, const LambdaRatio<T>& lo) {
+  const T hi = wi.x * h.x + wi.y * h.y + wi.z * h.z;
+  const T ho = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+  const T dd = li.den * lo.den;
+  const T den = dd + (li.num * lo.den + lo.num * li.den);
+  const auto front = core::both_positive(core::min(hi, ho), core::min(core::min(wi.z, wo.z), den));
+  return core::select(front, dd / core::select(front, den, T(1)), T(0));
+}
+
 /// Beckmann's Lambda in the chosen form.
 template <class T>
 inline T smith_lambda(const Vec3<T>& w, T alpha_x, T alpha_y, SmithForm form) {
-  const T a = beckmann_smith_a(w, alpha_x, alpha_y);
-  return form == SmithForm::exact ? beckmann_lambda_exact_a(a) : beckmann_lambda_rational_a(a);
+  return form == SmithForm::exact ? beckmann_lambda_exact_a(beckmann_smith_a(w, alpha_x, alpha_y))
+                                  : beckmann_lambda_rational(w, alpha_x, alpha_y);
 }
 
 /// Beckmann Smith G1.
