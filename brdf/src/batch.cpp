@@ -114,7 +114,7 @@ BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
 }
 
 /// G straight from g_term where Lambda is a ratio: both directions and G over one division,
-/// where the Lambda loops and smith_loop took three to five
+/// where the Lambda loops and smith_loop took five (height-correlated) or six (separable)
 template <class L, class DTag, class MTag, class STag>
 BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
                             Terms<L>& t, std::size_t n) {

@@ -58,9 +58,6 @@ inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
   return ggx_d(h, l.alpha_x, l.alpha_y);
 }
 
-/// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
-/// refuses "rational" for it). The Gaussian D has no closed-form Lambda: it uses Beckmann's, an
-/// approximation (the white-furnace check measures how good).
 /// Whether the entry's Lambda is a ratio (lambda_ratio_term): GGX's and the rational form's.
 template <Distribution D, SmithForm S>
 inline constexpr bool kLambdaIsRatio = D == Distribution::ggx || S == SmithForm::rational;
@@ -74,6 +71,9 @@ inline LambdaRatio<T> lambda_ratio_term(Tag<D>, Tag<S>, const Lobe<T>& l, const 
     return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
 }
 
+/// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
+/// refuses "rational" for it). The Gaussian D has no closed-form Lambda: it uses Beckmann's, an
+/// approximation (the white-furnace check measures how good).
 template <class T, Distribution D, SmithForm S>
 inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
   if constexpr (D == Distribution::ggx) {
