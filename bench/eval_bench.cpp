@@ -62,6 +62,26 @@ MaterialParams<double> variant(int v) {
       p.eta = {0.22, 0.43, 1.33};
       p.k = {3.2, 2.46, 1.87};
       break;
+    case 8:  // the CLI's default template's terms: exact Smith, exact dielectric
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::dielectric;
+      break;
+    case 9:  // exact Smith with Schlick: what the Smith Lambda costs beside variant 10's
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::schlick;
+      break;
+    case 10:  // rational Smith, Schlick
+      p.masking = Masking::smith_correlated;
+      p.smith_form = SmithForm::rational;
+      p.fresnel = FresnelType::schlick;
+      break;
+    case 11:  // rational Smith, exact conductor
+      p.masking = Masking::smith_correlated;
+      p.smith_form = SmithForm::rational;
+      p.fresnel = FresnelType::conductor;
+      p.eta = {0.22, 0.43, 1.33};
+      p.k = {3.2, 2.46, 1.87};
+      break;
     default:  // Lambert only
       p.model = Model::lambert;
       break;
@@ -69,9 +89,10 @@ MaterialParams<double> variant(int v) {
   update_derived(p);
   return p;
 }
-const char* kNames[] = {"vcavity_schlick",           "vcavity_dielectric", "smith_conductor",
-                        "smith_rational_dielectric", "lambert_only",       "vcavity_conductor",
-                        "ggx_smith_schlick",         "ggx_smith_conductor"};
+const char* kNames[] = {
+    "vcavity_schlick",  "vcavity_dielectric", "smith_conductor",        "smith_rational_dielectric",
+    "lambert_only",     "vcavity_conductor",  "ggx_smith_schlick",      "ggx_smith_conductor",
+    "smith_dielectric", "smith_schlick",      "smith_rational_schlick", "smith_rational_conductor"};
 
 template <class T>
 struct Data {
@@ -190,10 +211,10 @@ void BM_Batch(benchmark::State& st) {
   }
 }
 
-BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 7);
-BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 7);
-BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 7);
-BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 7);
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 11);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 11);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 11);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 11);
 
 // Fresnel alone, one channel, cos spread evenly over [0, 1].
 template <class T, int Kind>

@@ -253,7 +253,8 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
           } else {
             visit(p.smith_form, [&](auto form) {
               using DT = std::remove_cvref_t<decltype(d)>;
-              if constexpr (kLambdaIsRatio<DT::value, std::remove_cvref_t<decltype(form)>::value>) {
+              if constexpr (kLambdaIsRatio<Pack<L>, DT::value,
+                                           std::remove_cvref_t<decltype(form)>::value>) {
                 ratio_g_loop(d, m, form, lobe, in, t, n);
               } else {
                 lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);

@@ -105,27 +105,6 @@ float bk_v_cavity_g(vec3 wi, vec3 wo, vec3 h) {
   return front ? min(1.0, g) : 0.0;
 }
 )"}},
-      {"bk_erfc",
-       {{},
-        R"(// brdfkit::core::erfc(float) (scalar.hpp): GLSL has no erf; Press et al., Numerical Recipes,
-// erfcc, fractional error below 1.2e-7
-float bk_erfc(float x) {
-  float z = abs(x);
-  float t = 1.0 / (1.0 + 0.5 * z);
-  float p = 0.17087277;
-  p = p * t - 0.82215223;
-  p = p * t + 1.48851587;
-  p = p * t - 1.13520398;
-  p = p * t + 0.27886807;
-  p = p * t - 0.18628806;
-  p = p * t + 0.09678418;
-  p = p * t + 0.37409196;
-  p = p * t + 1.00002368;
-  p = p * t - 1.26551223;
-  float r = t * exp(-z * z + p);
-  return x >= 0.0 ? r : 2.0 - r;
-}
-)"}},
       {"bk_beckmann_smith_a",
        {{},
         R"(// brdfkit::beckmann_smith_a (brdf/beckmann.hpp): a = 1 / (alpha(phi) tan theta), floored at 1e-30
@@ -137,13 +116,19 @@ float bk_beckmann_smith_a(vec3 w, float alpha_x, float alpha_y) {
 }
 )"}},
       {"bk_beckmann_lambda_exact_a",
-       {{"bk_erfc"},
-        R"(// brdfkit::beckmann_lambda_exact_a (brdf/beckmann.hpp), Heitz 2014, eq. 69, with erfc
+       {{},
+        R"(// brdfkit::beckmann_lambda_exact_a (brdf/beckmann.hpp) in float, Heitz 2014, eq. 69, as
+// exp(-a^2) h(a) / (2 sqrt(pi) a), h = 1 - sqrt(pi) a erfcx(a) = P(a) / Q(a) within 4.2e-9
 float bk_beckmann_lambda_exact_a(float a) {
-  bool tiny = a > 9.0;
-  float as = tiny ? 1.0 : a;
-  float l = 0.5 * (exp(-as * as) / (as * 1.7724538509) - bk_erfc(as));
-  return tiny ? 0.0 : max(l, 0.0);
+  bool tail = a > 8.0;
+  bool horizon = a <= 1.0e-30;
+  float as = tail ? 1.0 : a;
+  float ae = max(as, 1.0e-18);
+  float p = 1.0 + as * (0.956030155 + as * (0.467885589 + as * (0.126039458 + as * 0.0162305852)));
+  float q = 1.0 + as * (2.72848370 + as * (3.30400407 + as * (2.29766368 + as * (0.983743580 +
+      as * (0.252119320 + as * 0.0324601740)))));
+  float l = exp(-ae * ae) * p / (3.5449077 * as * q);
+  return tail ? 0.0 : (horizon ? 3.4028235e38 : l);
 }
 )"}},
       {"bk_ggx_d",

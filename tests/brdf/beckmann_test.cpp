@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+
 #include "brdfkit/brdf/smith.hpp"
 #include "reference.hpp"
 
@@ -70,6 +75,56 @@ TEST(BeckmannLambda, ErfcFormKeepsRelativeAccuracyInTheTail) {
     }
   }
   EXPECT_EQ(brdfkit::beckmann_lambda_exact_a(20.0), 0.0);
+}
+
+TEST(BeckmannLambda, FloatFormIsTheExactLambdaToFloatPrecision) {
+  // Float's exact Lambda, exp(-a^2) P(a) / (2 sqrt(pi) a Q(a)), against the closed form in long
+  // double at the same float a (the reference's cancellation costs it ~2 a^2 of its 1e-19).
+  // Bound, relative, u = 2^-24: the fit of h, 4.6e-8 with float coefficients, plus the
+  // roundings: a^2 u from a^2's rounding inside exp (Lambda's condition in the exponent), 3 u
+  // for exp_nonpositive, 4 and 6 u for the Horner steps of P and Q (positive terms: no
+  // cancellation), 4 u for the three products and the division.
+  const auto ref_lambda = [](float af) {
+    const long double al = af;
+    return 0.5L *
+           (std::exp(-al * al) / (al * std::sqrt(static_cast<long double>(M_PI))) - std::erfc(al));
+  };
+  const double u = std::ldexp(1.0, -24);
+  double worst = 0;  // error / bound
+  for (double a = 1e-6; a <= 8.0; a *= 1.002) {
+    const float af = static_cast<float>(a);
+    const double ref = static_cast<double>(ref_lambda(af));
+    const double got = brdfkit::beckmann_lambda_exact_a(af);
+    const double bound = 4.6e-8 + (static_cast<double>(af) * af + 17) * u;
+    const double err = std::abs(got - ref) / ref;
+    EXPECT_LE(err, bound) << "a " << af;
+    worst = std::max(worst, err / bound);
+  }
+  std::cout << "float exact Lambda: worst error / bound " << worst << "\n";
+  // beyond a = 8 float's Lambda is 0: what it drops, < 5e-32, is nothing beside G's 1
+  for (float af : {8.001f, 8.5f, 9.5f, 30.0f}) {
+    EXPECT_EQ(brdfkit::beckmann_lambda_exact_a(af), 0.0f);
+    EXPECT_LT(static_cast<double>(ref_lambda(af)), 5e-32);
+  }
+  // the direction form is the same function of beckmann_smith_a's a
+  for (double t : {0.01, 0.4, 1.2, 1.5707}) {
+    const Vec3<float> w(std::sin(static_cast<float>(t)), 0, std::cos(static_cast<float>(t)));
+    const brdfkit::LambdaRatio<float> r = brdfkit::beckmann_lambda_exact_ratio(w, 0.3f, 0.3f);
+    EXPECT_EQ(r.num / r.den,
+              brdfkit::beckmann_lambda_exact_a(brdfkit::beckmann_smith_a(w, 0.3f, 0.3f)));
+  }
+  // along the normal (a = FLT_MAX) Lambda is 0; on and below the horizon (beckmann_smith_a's
+  // floor, a = 1e-30) the ratio is {1, 0}, G1 = 0, and Lambda itself FLT_MAX
+  const brdfkit::LambdaRatio<float> n =
+      brdfkit::beckmann_lambda_exact_ratio(Vec3<float>(0, 0, 1), 0.3f, 0.3f);
+  EXPECT_EQ(n.num, 0.0f);
+  EXPECT_GT(n.den, 0.0f);
+  for (const Vec3<float>& w : {Vec3<float>(1, 0, 0), Vec3<float>(0.8f, 0, -0.6f)}) {
+    const brdfkit::LambdaRatio<float> g = brdfkit::beckmann_lambda_exact_ratio(w, 0.3f, 0.3f);
+    EXPECT_EQ(g.num, 1.0f);
+    EXPECT_EQ(g.den, 0.0f);
+  }
+  EXPECT_EQ(brdfkit::beckmann_lambda_exact_a(1e-30f), std::numeric_limits<float>::max());
 }
 
 TEST(BeckmannLambda, RationalG1WithinWaltersBound) {

@@ -12,11 +12,12 @@
 // (the far tail of a narrow lobe, grazing pairs, the e^-80 cut-off of D) and tight elsewhere.
 // K = 8 ulp per input stands for the roundings of the intermediates that feed on it (half vector,
 // tan^2, a of Smith, cos_d). R u = 64 * 2^-24 = 3.8e-6 is the shader's own chain of roundings on
-// the way to f (up to ~60 float operations, GLSL's exp/sqrt/division at a few ulp) and erfcc's
-// fractional error (1.2e-7, 2 u). FLT_MIN / (cos_i cos_o) is what D G flushed to zero at the
-// smallest normal float becomes after the division by the cosines (ks F <= 1 here).
-// A check that cannot fail proves nothing: the same comparison must reject a shader returning 0,
-// a constant shader and D scaled by 1 + 1e-4, for every material (run_parity).
+// the way to f (up to ~60 float operations, GLSL's exp/sqrt/division at a few ulp) and the exact
+// Lambda's rational h (4.6e-8 relative with float coefficients, under 1 u). FLT_MIN / (cos_i cos_o)
+// is what D G flushed to zero at the smallest normal float becomes after the division by the
+// cosines (ks F <= 1 here). A check that cannot fail proves nothing: the same comparison must
+// reject a shader returning 0, a constant shader and D scaled by 1 + 1e-4, for every material
+// (run_parity).
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 

@@ -48,17 +48,66 @@ inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
   return select(along_normal, T(std::numeric_limits<float>::max()), core::max(a, T(1e-30)));
 }
 
+/// Float's exact Smith Lambda for Beckmann as a ratio {num, den}, Lambda = num / den, for
+/// a >= 0 (a of float range: float, or Lanes of floats). Heitz 2014, eq. 69, rearranged without
+/// approximation: Lambda(a) = exp(-a^2) h(a) / (2 sqrt(pi) a), h(a) = 1 - sqrt(pi) a erfcx(a),
+/// erfcx(a) = exp(a^2) erfc(a); h falls from 1 at a = 0 to ~1 / (2 a^2), and erfc's
+/// cancellation in (erf(a) - 1) / 2 + exp(-a^2) / (2 a sqrt(pi)) is inside h. h = P(a) / Q(a),
+/// degrees 4 and 6, within 4.2e-9 relative on [0, 9.5] (4.6e-8 with the coefficients rounded to
+/// float; scripts/fit-beckmann-lambda.py derives them), all coefficients positive, so Horner
+/// cannot cancel. One exp, no erfc, no division: the float form before it took erfcc's exp,
+/// two divisions, and lost ~2 a^2 x 1.2e-7 of Lambda's relative accuracy to the cancellation.
+/// No value it returns or feeds a product with is subnormal (the vector path ran 1.5x slower on
+/// them, bench_eval, exact Smith + conductor 38.9 -> 29.1 us per 8192 pairs with the CPU
+/// flushing them): beyond a = 8 it is {0, 1} (Lambda(8) < 5e-32, nothing beside G's 1); on and
+/// below the horizon (beckmann_smith_a's floor, a <= 1e-30) {1, 0}, G1 = 0; exp takes
+/// max(a, 1e-18)^2, where exp(-a^2) is 1 in float anyway.
+template <class T>
+inline LambdaRatio<T> beckmann_lambda_exact_ratio_a(T a) {
+  static_assert(core::narrow_range<T>, "double and Jets take the erfc form");
+  using core::select;
+  const auto tail = a > T(8), horizon = a <= T(1e-30);
+  const T as = select(tail, T(1), a);
+  const T ae = core::max(as, T(1e-18f));  // keeps a^2 normal: exp(-a^2) = 1 below
+  const T e = core::exp_nonpositive(-ae * ae);
+  const T p = T(1) + as * (T(0.956030155f) +
+                           as * (T(0.467885589f) + as * (T(0.126039458f) + as * T(0.0162305852f))));
+  const T q =
+      T(1) +
+      as * (T(2.72848370f) +
+            as * (T(3.30400407f) +
+                  as * (T(2.29766368f) +
+                        as * (T(0.983743580f) + as * (T(0.252119320f) + as * T(0.0324601740f))))));
+  const T num = select(tail, T(0), select(horizon, T(1), e * p));
+  const T den = select(tail, T(1), select(horizon, T(0), T(2 * core::kSqrtPi) * as * q));
+  return {num, den};
+}
+
 /// Exact Smith Lambda for Beckmann. Heitz 2014, eq. 69:
 /// Lambda(a) = (erf(a) - 1)/2 + exp(-a^2)/(2 a sqrt(pi)), written with erfc, because erf(a) - 1
-/// cancels completely for large a (Lambda(3) would lose all digits in float).
+/// cancels completely for large a (Lambda(3) would lose all digits in float). In float, the
+/// ratio above (FLT_MAX where it is {1, 0}).
 template <class T>
 inline T beckmann_lambda_exact_a(T a) {
   using core::select;
-  const auto tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
-  const T as = select(tiny, T(1), a);
-  const T e = core::exp_nonpositive(-as * as);
-  const T l = T(0.5) * (e / (as * T(core::kSqrtPi)) - core::erfc_given_exp(as, e));
-  return select(tiny, T(0), core::max(l, T(0)));
+  if constexpr (core::narrow_range<T>) {
+    const LambdaRatio<T> r = beckmann_lambda_exact_ratio_a(a);
+    const auto pos = r.den > T(0);
+    return select(pos, r.num / select(pos, r.den, T(1)), T(std::numeric_limits<float>::max()));
+  } else {
+    const auto tiny = a > T(9);  // Lambda(9) < 1e-37: zero in every precision
+    const T as = select(tiny, T(1), a);
+    const T e = core::exp_nonpositive(-as * as);
+    const T l = T(0.5) * (e / (as * T(core::kSqrtPi)) - core::erfc_given_exp(as, e));
+    return select(tiny, T(0), core::max(l, T(0)));
+  }
+}
+
+/// Float's exact Lambda of direction w as a ratio (beckmann_lambda_exact_ratio_a): {0, 1} along
+/// the normal, {1, 0} on and below the horizon.
+template <class T>
+inline LambdaRatio<T> beckmann_lambda_exact_ratio(const Vec3<T>& w, T alpha_x, T alpha_y) {
+  return beckmann_lambda_exact_ratio_a(beckmann_smith_a(w, alpha_x, alpha_y));
 }
 
 /// Rational approximation of the Beckmann Lambda: Walter et al. 2007, eq. 27 (its G1), the

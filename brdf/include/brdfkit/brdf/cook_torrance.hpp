@@ -58,17 +58,22 @@ inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
   return ggx_d(h, l.alpha_x, l.alpha_y);
 }
 
-/// Whether the entry's Lambda is a ratio (lambda_ratio_term): GGX's and the rational form's.
-template <Distribution D, SmithForm S>
-inline constexpr bool kLambdaIsRatio = D == Distribution::ggx || S == SmithForm::rational;
+/// Whether the entry's Lambda is a ratio in T (lambda_ratio_term): GGX's and the rational form's
+/// in every type, and Beckmann's exact one in float (double and Jets keep its erfc form, whose
+/// accuracy a ratio would not improve and whose Jets would carry the ratio's extra products).
+template <class T, Distribution D, SmithForm S>
+inline constexpr bool kLambdaIsRatio =
+    D == Distribution::ggx || S == SmithForm::rational || core::narrow_range<T>;
 
 template <class T, Distribution D, SmithForm S>
 inline LambdaRatio<T> lambda_ratio_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  static_assert(kLambdaIsRatio<D, S>);
+  static_assert(kLambdaIsRatio<T, D, S>);
   if constexpr (D == Distribution::ggx)
     return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
-  else
+  else if constexpr (S == SmithForm::rational)
     return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
+  else
+    return beckmann_lambda_exact_ratio(w, l.alpha_x, l.alpha_y);
 }
 
 /// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
@@ -110,7 +115,7 @@ inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Ve
 template <class T, Distribution D, SmithForm S>
 inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  if constexpr (kLambdaIsRatio<D, S>)
+  if constexpr (kLambdaIsRatio<T, D, S>)
     return smith_g_separable_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
                                 lambda_ratio_term(d, s, l, wo));
   else
@@ -119,7 +124,7 @@ inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const Lobe<
 template <class T, Distribution D, SmithForm S>
 inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const Lobe<T>& l,
                 const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  if constexpr (kLambdaIsRatio<D, S>)
+  if constexpr (kLambdaIsRatio<T, D, S>)
     return smith_g_correlated_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
                                  lambda_ratio_term(d, s, l, wo));
   else

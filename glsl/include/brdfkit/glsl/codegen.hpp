@@ -1,8 +1,8 @@
 // GLSL export. Every generated function is the twin of a C++ term with the same name and the
 // same numerically stable form (brdfkit::beckmann_d <-> bk_beckmann_d, tan^2 from |n x h|^2,
 // (1 - c)^5 by multiplication, cos_d from |wi + wo| / 2). GLSL has no erf: the exact Smith
-// Lambda uses Numerical Recipes' erfcc (fractional error < 1.2e-7), which is also the C++ float
-// reference (brdfkit::core::erfc(float)). Only what a material uses is emitted.
+// Lambda is the C++ float form, exp(-a^2) times a rational function of a (within 4.2e-9 of the
+// exact one; brdfkit::beckmann_lambda_exact_ratio_a). Only what a material uses is emitted.
 #pragma once
 
 #include <set>
