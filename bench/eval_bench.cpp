@@ -82,6 +82,11 @@ MaterialParams<double> variant(int v) {
       p.eta = {0.22, 0.43, 1.33};
       p.k = {3.2, 2.46, 1.87};
       break;
+    case 12:  // variant 1 with an eta per channel: three Fresnel evaluations, not one
+      p.masking = Masking::v_cavity;
+      p.fresnel = FresnelType::dielectric;
+      p.eta = {1.5, 1.6, 1.7};
+      break;
     default:  // Lambert only
       p.model = Model::lambert;
       break;
@@ -89,10 +94,13 @@ MaterialParams<double> variant(int v) {
   update_derived(p);
   return p;
 }
-const char* kNames[] = {
-    "vcavity_schlick",  "vcavity_dielectric", "smith_conductor",        "smith_rational_dielectric",
-    "lambert_only",     "vcavity_conductor",  "ggx_smith_schlick",      "ggx_smith_conductor",
-    "smith_dielectric", "smith_schlick",      "smith_rational_schlick", "smith_rational_conductor"};
+const char* kNames[] = {"vcavity_schlick",        "vcavity_dielectric",
+                        "smith_conductor",        "smith_rational_dielectric",
+                        "lambert_only",           "vcavity_conductor",
+                        "ggx_smith_schlick",      "ggx_smith_conductor",
+                        "smith_dielectric",       "smith_schlick",
+                        "smith_rational_schlick", "smith_rational_conductor",
+                        "vcavity_dielectric_rgb"};
 
 template <class T>
 struct Data {
@@ -211,10 +219,10 @@ void BM_Batch(benchmark::State& st) {
   }
 }
 
-BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 11);
-BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 11);
-BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 11);
-BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 11);
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 12);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 12);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 12);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 12);
 
 // Fresnel alone, one channel, cos spread evenly over [0, 1].
 template <class T, int Kind>

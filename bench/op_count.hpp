@@ -130,9 +130,13 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
   // the batch's conductor loop leaves out the range test where every channel is proven in range
   bool proven = pd.fresnel == FresnelType::conductor;
   for (int c = 0; c < 3; ++c) proven = proven && conductor_in_float_range(pd.eta[c], pd.k[c]);
+  // and computes one F for the three channels where their Fresnel parameters agree
+  const bool one_f = fresnel_same_in_every_channel(pd);
+  C f;
   for (int c = 0; c < 3; ++c) {
-    const C f = proven ? fresnel_conductor<C, ConductorRange::proven>(cos_d, p.eta[c], p.k[c])
-                       : fresnel_channel(p, c, cos_d, wo.z);
+    if (c == 0 || !one_f)
+      f = proven ? fresnel_conductor<C, ConductorRange::proven>(cos_d, p.eta[c], p.k[c])
+                 : fresnel_channel(p, c, cos_d, wo.z);
     (void)(p.kd[c] * C(1) + p.ks[c] * f * s);
   }
   return static_cast<double>(g_flops);

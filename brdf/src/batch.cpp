@@ -178,7 +178,8 @@ BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, 
 /// (1 - c)^5, the conductor's c^2 and sin^2) can be computed once, and F is never stored
 /// (bench_eval, float, medians of 3, alternated: V-cavity + Schlick 7.85 -> 6.6 us per 8192
 /// pairs, GGX + Smith + Schlick 8.3 -> 7.4, the conductor and dielectric variants 5-10% faster).
-template <bool kFused, ConductorRange R, class L, class FTag>
+/// With kOneF (fresnel_same_in_every_channel) the red channel's F serves all three.
+template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
 BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> in, const L* c,
                                     const Terms<L>& t, Out<L> out, std::size_t n) {
   using P = Pack<L>;
@@ -198,8 +199,11 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> i
     const P cj = P::load(c + j);
     const P diff = core::select(valid, P(1), P(0));
     const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
-    const P fg = f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj);
-    const P fb = f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj);
+    P fg = fr, fb = fr;
+    if constexpr (!kOneF) {
+      fg = f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj);
+      fb = f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj);
+    }
     (kdr * diff + ksr * fr * s).store(out.r + j);
     (kdg * diff + ksg * fg * s).store(out.g + j);
     (kdb * diff + ksb * fb * s).store(out.b + j);
@@ -272,24 +276,30 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
                         : t.cos_d;
   // float lanes: the conductor's range test (fresnel_conductor) leaves the loop where every
   // channel's eta and k are proven inside float's range; the test in the loop cost ~10%
-  // (bench_eval, float, V-cavity + conductor: 17.6 us per 8192 pairs with it, 15.9 without)
-  constexpr auto checked = ConductorRange::checked, proven = ConductorRange::proven;
+  // (bench_eval, float, V-cavity + conductor: 17.6 us per 8192 pairs with it, 15.9 without).
+  // One F for the three channels where their Fresnel parameters agree (bench_eval, float,
+  // V-cavity + dielectric with one eta: 12.8-13.0 -> 8.8-9.1 us per 8192 pairs).
+  const bool one_f = fresnel_same_in_every_channel(p);
+  const auto combine = [&](auto f, auto fused_tag, auto range_tag) {
+    constexpr bool kFused = decltype(fused_tag)::value;
+    constexpr ConductorRange kRange = decltype(range_tag)::value;
+    one_f ? fresnel_combine_loop<kFused, kRange, true>(f, p, in, cosine, t, out, n)
+          : fresnel_combine_loop<kFused, kRange, false>(f, p, in, cosine, t, out, n);
+  };
+  using Checked = std::integral_constant<ConductorRange, ConductorRange::checked>;
+  using Proven = std::integral_constant<ConductorRange, ConductorRange::proven>;
   visit(p.fresnel, [&](auto f) {
+    const auto in_fused = [&](auto range_tag) {
+      fused ? combine(f, std::true_type{}, range_tag) : combine(f, std::false_type{}, range_tag);
+    };
     if constexpr (std::remove_cvref_t<decltype(f)>::value == FresnelType::conductor &&
                   core::narrow_range<Pack<L>>) {
       const bool in_range = conductor_in_float_range(p.eta[0], p.k[0]) &&
                             conductor_in_float_range(p.eta[1], p.k[1]) &&
                             conductor_in_float_range(p.eta[2], p.k[2]);
-      if (fused)
-        in_range ? fresnel_combine_loop<true, proven>(f, p, in, cosine, t, out, n)
-                 : fresnel_combine_loop<true, checked>(f, p, in, cosine, t, out, n);
-      else
-        in_range ? fresnel_combine_loop<false, proven>(f, p, in, cosine, t, out, n)
-                 : fresnel_combine_loop<false, checked>(f, p, in, cosine, t, out, n);
-    } else if (fused) {
-      fresnel_combine_loop<true, checked>(f, p, in, cosine, t, out, n);
+      in_range ? in_fused(Proven{}) : in_fused(Checked{});
     } else {
-      fresnel_combine_loop<false, checked>(f, p, in, cosine, t, out, n);
+      in_fused(Checked{});
     }
   });
 }

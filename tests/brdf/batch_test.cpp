@@ -37,6 +37,14 @@ MaterialParams<double> variant(int v) {
   p.eta = {1.5, 1.6, 1.7};
   if (p.fresnel == FresnelType::conductor) p.eta = {0.2, 0.43, 1.33}, p.k = {3.2, 2.46, 1.87};
   p.f0 = {0.04, 0.5, 0.9};
+  // every second masking step: the same Fresnel parameters in the three channels, which the
+  // batch evaluates once per pair ((i / 2) % 2 against the masking's (i / 2) % 3: both kinds
+  // for every masking and Fresnel type, fused kernels included)
+  if ((i / 2) % 2) {
+    p.eta = Rgb<double>(p.eta.y);
+    p.k = Rgb<double>(p.k.y);
+    p.f0 = Rgb<double>(p.f0.y);
+  }
   p.alpha_x = 0.25;
   p.alpha_y = p.distribution != Distribution::gaussian && i % 3 == 0 ? 0.1 : 0.25;
   update_derived(p);

@@ -352,6 +352,25 @@ inline T inverse_denominator_constant(Denominator d) {
   return d == Denominator::four ? T(0.25) : T(core::kInvPi);
 }
 
+/// Whether the Fresnel entry's parameters are the same in the three channels (a dielectric with
+/// one eta, Schlick with one f0, no Fresnel), so that one F serves all three: the batch
+/// evaluator then computes it once per pair. A NaN parameter compares unequal.
+template <class T>
+inline bool fresnel_same_in_every_channel(const MaterialParams<T>& p) {
+  const auto same = [](const Rgb<T>& c) { return c.x == c.y && c.y == c.z; };
+  switch (p.fresnel) {
+    case FresnelType::none:
+      return true;
+    case FresnelType::dielectric:
+      return same(p.eta);
+    case FresnelType::conductor:
+      return same(p.eta) && same(p.k);
+    case FresnelType::schlick:
+      return same(p.f0);
+  }
+  return false;
+}
+
 /// The same material in another scalar type (double -> float for shaders, -> Jet for fits).
 template <class U, class T>
 inline MaterialParams<U> cast_params(const MaterialParams<T>& p) {
