@@ -182,7 +182,7 @@ int main(int argc, char** argv) {
          R"({"name":"v","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"v_cavity","fresnel":{"type":"dielectric","eta":1.5},"kd":0.3,"ks":0.7})"},
         {"Beckmann + Smith rational + Schlick",
          R"({"name":"v","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"smith_correlated","smith_form":"rational","fresnel":{"type":"schlick","f0":0.04},"kd":0.3,"ks":0.7})"},
-        {"Beckmann + Smith exact (erfc) + dielectric",
+        {"Beckmann + Smith exact + dielectric",
          R"({"name":"v","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"smith_correlated","smith_form":"exact","fresnel":{"type":"dielectric","eta":1.5},"kd":0.3,"ks":0.7})"},
         {"Beckmann + Smith exact + conductor",
          R"({"name":"v","model":"cook_torrance","distribution":"beckmann","alpha":0.2,"masking":"smith_correlated","smith_form":"exact","fresnel":{"type":"conductor","eta":[0.2,0.4,1.3],"k":[3.2,2.5,1.9]},"kd":0,"ks":1})"},

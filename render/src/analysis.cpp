@@ -250,7 +250,7 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
             term(p.distribution).rational_lambda) {
           Material next = current;
           lobe(next, l).smith_form = term(p.smith_form).cheaper;
-          attempt("exact Smith Lambda (erfc) -> Walter's rational G1" + which(l), next);
+          attempt("exact Smith Lambda -> Walter's rational G1" + which(l), next);
         }
       }
       const MaterialParams<double>& p = original.params;
