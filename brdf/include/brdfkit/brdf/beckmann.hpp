@@ -57,11 +57,12 @@ inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
 /// float; scripts/fit-beckmann-lambda.py derives them), all coefficients positive, so Horner
 /// cannot cancel. One exp, no erfc, no division: the float form before it took erfcc's exp,
 /// two divisions, and lost ~2 a^2 x 1.2e-7 of Lambda's relative accuracy to the cancellation.
-/// No value it returns or feeds a product with is subnormal (the vector path ran 1.5x slower on
-/// them, bench_eval, exact Smith + conductor 38.9 -> 29.1 us per 8192 pairs with the CPU
-/// flushing them): beyond a = 8 it is {0, 1} (Lambda(8) < 5e-32, nothing beside G's 1); on and
-/// below the horizon (beckmann_smith_a's floor, a <= 1e-30) {1, 0}, G1 = 0; exp takes
-/// max(a, 1e-18)^2, where exp(-a^2) is 1 in float anyway.
+/// It keeps subnormals out of a^2, of its values and of the products G takes of them for
+/// directions above the horizon's last ~1e-12 (with them the vector path ran 1.5x slower:
+/// bench_eval, float, exact Smith + conductor 44.9 -> 29.5 us per 8192 pairs once they were
+/// gone, the same as with the CPU flushing them): beyond a = 8 it is {0, 1} (Lambda(8) < 5e-32,
+/// nothing beside G's 1); on and below the horizon (beckmann_smith_a's floor, a <= 1e-30)
+/// {1, 0}, G1 = 0; exp takes max(a, 1e-18)^2, where exp(-a^2) is 1 in float anyway.
 template <class T>
 inline LambdaRatio<T> beckmann_lambda_exact_ratio_a(T a) {
   static_assert(core::narrow_range<T>, "double and Jets take the erfc form");
