@@ -128,8 +128,8 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
     cos_d = g.cos_d;
   }
   // the batch's conductor loop leaves out the range test where every channel is proven in range
-  bool proven = pd.fresnel == FresnelType::conductor;
-  for (int c = 0; c < 3; ++c) proven = proven && conductor_in_float_range(pd.eta[c], pd.k[c]);
+  const bool proven =
+      pd.fresnel == FresnelType::conductor && conductor_in_float_range(pd.eta, pd.k);
   // and computes one F for the three channels where their Fresnel parameters agree
   const bool one_f = fresnel_same_in_every_channel(pd);
   C f;

@@ -294,10 +294,7 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
     };
     if constexpr (std::remove_cvref_t<decltype(f)>::value == FresnelType::conductor &&
                   core::narrow_range<Pack<L>>) {
-      const bool in_range = conductor_in_float_range(p.eta[0], p.k[0]) &&
-                            conductor_in_float_range(p.eta[1], p.k[1]) &&
-                            conductor_in_float_range(p.eta[2], p.k[2]);
-      in_range ? in_fused(Proven{}) : in_fused(Checked{});
+      conductor_in_float_range(p.eta, p.k) ? in_fused(Proven{}) : in_fused(Checked{});
     } else {
       in_fused(Checked{});
     }

@@ -22,6 +22,12 @@ inline bool conductor_in_float_range(S eta, S k) {
   return eta > S(0) && k >= S(0) && std::max(eta * k, eta * eta - k * k - S(1)) >= S(1e-8) &&
          S(2) * (eta * eta + k * k) + S(1) <= S(1e8);
 }
+/// The same for all three channels (the batch evaluator decides per call, for all of them).
+template <class S>
+inline bool conductor_in_float_range(const Rgb<S>& eta, const Rgb<S>& k) {
+  return conductor_in_float_range(eta.x, k.x) && conductor_in_float_range(eta.y, k.y) &&
+         conductor_in_float_range(eta.z, k.z);
+}
 
 /// Exact conductor Fresnel, light arriving from the outer medium (cos_theta_i is clamped to
 /// [0, 1]; a conductor is opaque, there is no inside). eta and k are relative to the outer
