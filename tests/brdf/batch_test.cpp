@@ -313,8 +313,8 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
 // variants, isotropic and anisotropic, on random pairs with a fifth of the directions
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),
-// C = 16 in double and in float (float exp and erfc approximations included; measured worst
-// ratio 0.13). Quick: 1e5 pairs per variant;
+// C = 16 in double and in float (float exp and the Lambda's rational h included; measured worst
+// ratios 0.27 scalar, 0.29 double batch, 0.23 float batch). Quick: 1e5 pairs per variant;
 // BRDFKIT_FAST_PATH_PAIRS sets more (the wide label runs 1e6).
 struct PathError {
   double worst = 0;  ///< largest error / tolerance
