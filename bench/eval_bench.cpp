@@ -19,6 +19,13 @@ namespace {
 
 using namespace brdfkit;
 
+/// The conductor every conductor variant uses: eta and k per channel, gold-like.
+void gold_like_conductor(MaterialParams<double>& p) {
+  p.fresnel = FresnelType::conductor;
+  p.eta = {0.22, 0.43, 1.33};
+  p.k = {3.2, 2.46, 1.87};
+}
+
 MaterialParams<double> variant(int v) {
   MaterialParams<double> p;
   p.alpha_x = p.alpha_y = 0.3;
@@ -35,15 +42,11 @@ MaterialParams<double> variant(int v) {
       break;
     case 2:  // exact conductor, height-correlated exact Smith
       p.masking = Masking::smith_correlated;
-      p.fresnel = FresnelType::conductor;
-      p.eta = {0.22, 0.43, 1.33};
-      p.k = {3.2, 2.46, 1.87};
+      gold_like_conductor(p);
       break;
     case 5:  // V-cavity with the exact conductor (the fused kernel's most expensive Fresnel)
       p.masking = Masking::v_cavity;
-      p.fresnel = FresnelType::conductor;
-      p.eta = {0.22, 0.43, 1.33};
-      p.k = {3.2, 2.46, 1.87};
+      gold_like_conductor(p);
       break;
     case 3:  // separable rational Smith, dielectric
       p.masking = Masking::smith_separable;
@@ -58,9 +61,7 @@ MaterialParams<double> variant(int v) {
     case 7:  // GGX, height-correlated Smith, exact conductor
       p.distribution = Distribution::ggx;
       p.masking = Masking::smith_correlated;
-      p.fresnel = FresnelType::conductor;
-      p.eta = {0.22, 0.43, 1.33};
-      p.k = {3.2, 2.46, 1.87};
+      gold_like_conductor(p);
       break;
     case 8:  // the CLI's default template's terms: exact Smith, exact dielectric
       p.masking = Masking::smith_correlated;
@@ -78,9 +79,7 @@ MaterialParams<double> variant(int v) {
     case 11:  // rational Smith, exact conductor
       p.masking = Masking::smith_correlated;
       p.smith_form = SmithForm::rational;
-      p.fresnel = FresnelType::conductor;
-      p.eta = {0.22, 0.43, 1.33};
-      p.k = {3.2, 2.46, 1.87};
+      gold_like_conductor(p);
       break;
     case 12:  // variant 1 with an eta per channel: three Fresnel evaluations, not one
       p.masking = Masking::v_cavity;

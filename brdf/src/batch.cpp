@@ -61,9 +61,10 @@ inline Vec3<Pack<L>> load3(const L* x, const L* y, const L* z, std::size_t j) {
 
 // One loop per term, each the table entry's body (cook_torrance.hpp) on Pack<L>, composed as
 // material_terms() composes them. Short loops, not one fused loop: a Smith + conductor
-// iteration is ~450 instructions with a latency chain through two erfc, which one iteration
-// fills the reorder buffer with, and its loop ran at ~1 instruction per cycle; split, the
-// iterations of each loop overlap.
+// iteration was ~450 instructions with a latency chain through two erfc (double's exact Lambda
+// still has them), which one iteration fills the reorder buffer with, and its loop ran at ~1
+// instruction per cycle; split, the iterations of each loop overlap. With float's one-exp Lambda
+// the fused loop (specular_loop) was still 4-9% slower on every Beckmann + Smith variant.
 
 template <class L>
 BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
