@@ -40,6 +40,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                       img.width <= tools::kMaxImageSide && img.height <= tools::kMaxImageSide &&
                       img.data.size() == static_cast<std::size_t>(img.width) * img.height * 3,
                   "an image is RGB and within the size read_image accepts");
+    const auto pixels = static_cast<long long>(img.width) * img.height;
+    fuzz::require(pixels <= tools::kImageValuesAlwaysRead ||
+                      pixels <= tools::kMaxValuesPerFileByte * static_cast<long long>(size),
+                  "an image larger than 2^24 values holds at most 65536 per byte of its file");
     for (float v : img.data) fuzz::require(std::isfinite(v) && v >= 0, "radiance is finite, >= 0");
   } catch (const core::InputError&) {
   }

@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -224,18 +225,73 @@ void limit_data(std::size_t bytes) {
   ::setrlimit(RLIMIT_DATA, &r);
 }
 
+// A binary PPM header claiming `side` x `side` RGB, padded with zero pixel bytes to `bytes`.
+std::filesystem::path truncated_ppm(const std::string& name, int side, std::size_t bytes) {
+  const std::string header = "P6\n" + std::to_string(side) + " " + std::to_string(side) + "\n255\n";
+  const auto file = test_support::temp_path(name);
+  std::ofstream(file, std::ios::binary)
+      << header << std::string(bytes - std::min(bytes, header.size()), '\0');
+  EXPECT_EQ(std::filesystem::file_size(file), bytes);
+  return file;
+}
+
+std::string read_error(const std::filesystem::path& file) {
+  try {
+    tools::read_image(file);
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(EnvironmentImage, AHeaderThatClaimsMoreValuesThanItsFileCanHoldIsRefusedBeforeDecoding) {
+  // fuzz_image ran out of its 2 GB in CI on a PNG it made (the input stayed on the CI machine).
+  // OpenImageIO 2.4 holds a whole PNG when it is interlaced: these 74 bytes, made here, claim
+  // 16384 x 16384 x 4 at 16 bits and took 2.3 GB before libpng found the data missing. And 649
+  // bytes of tiled EXR, one 16384 x 16384 tile: OpenEXR 3.1 accepted its 64 x 64 tile's data as the
+  // whole tile, and read_image returned the image after 8 GB and 31 s; OpenEXR allocates a tile's
+  // buffers when it opens the file (22 s under AddressSanitizer), so the tile is checked from the
+  // header before OpenEXR reads it
+  expect_image_refused("fuzz/image/interlaced_huge.png",
+                       "interlaced_huge.png: header: the image is 16384 x 16384 with 4 channels "
+                       "(1073741824 values) in a file of 74 bytes; a complete file holds at most "
+                       "65536 values per byte");
+  expect_image_refused("fuzz/image/huge_tile.exr",
+                       "huge_tile.exr: byte 560: an EXR tile of 16384 x 16384 with 3 channels "
+                       "(805306368 values) in a file of 649 bytes");
+  expect_image_refused("fuzz/image/huge_truncated.ppm", "huge_truncated.ppm: header: the image is");
+  // the edges of the rule, exactly: 16384^2 x 3 = 805306368 values = 65536 x 12288 bytes, and
+  // images of at most 2^24 values are read whatever their file's size (2364^2 x 3 <= 2^24 <
+  // 2365^2 x 3); each one not refused fails where its pixels are missing
+  static_assert(16384LL * 16384 * 3 == tools::kMaxValuesPerFileByte * 12288);
+  static_assert(2364LL * 2364 * 3 <= tools::kImageValuesAlwaysRead &&
+                2365LL * 2365 * 3 > tools::kImageValuesAlwaysRead);
+  const std::string refused = ": header: the image is", unread = ": cannot read the pixels";
+  EXPECT_NE(read_error(truncated_ppm("at.ppm", 16384, 12288)).find("at.ppm" + unread),
+            std::string::npos);
+  EXPECT_NE(read_error(truncated_ppm("below.ppm", 16384, 12287)).find("below.ppm" + refused),
+            std::string::npos);
+  EXPECT_NE(read_error(truncated_ppm("small.ppm", 2364, 22)).find("small.ppm" + unread),
+            std::string::npos);
+  EXPECT_NE(read_error(truncated_ppm("large.ppm", 2365, 22)).find("large.ppm" + refused),
+            std::string::npos);
+}
+
 TEST(EnvironmentImage, AHeaderThatClaimsMorePixelsThanTheFileHoldsFailsBeforeAllocatingThem) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   GTEST_SKIP() << "the sanitizers' shadow memory counts against RLIMIT_DATA";
 #endif
-  // 22 bytes claim 16384 x 16384 RGB: 3.2 GB of floats that were allocated before the pixels
-  // turned out to be missing (std::bad_alloc where memory is limited, not core::InputError)
+  // 12288 bytes claim 16384 x 16384 RGB, as many values as the header check lets a file of that
+  // size claim: 3.2 GB of floats that were allocated before the pixels turned out to be missing
+  // (std::bad_alloc where memory is limited, not core::InputError). The pixels are read a band
+  // of rows at a time, so the read fails at the first band that is not there.
+  const auto file = truncated_ppm("huge_truncated.ppm", 16384, 12288);
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   EXPECT_EXIT(
       {
         limit_data(std::size_t{1} << 30);
         try {
-          tools::read_image(test_file("fuzz/image/huge_truncated.ppm"));
+          tools::read_image(file);
         } catch (const core::InputError& e) {
           std::fprintf(stderr, "%s\n", e.what());
           std::exit(0);

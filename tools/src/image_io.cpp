@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -60,9 +61,12 @@ detail::ReadImageFn image_reader() {
 // OpenEXR 3.1 (Debian 12) allocates the size an attribute claims before reading it: a 703-byte EXR
 // whose "Software" string claimed 1.7 GB took that much memory and 15 s before it failed. So
 // before OpenImageIO opens an EXR (which it recognises by content, whatever the extension), every
-// attribute of its headers must fit in the file. What this walk does not understand it leaves to
-// OpenEXR to report.
-void check_exr_attribute_sizes(const std::filesystem::path& file) {
+// attribute of its headers must fit in the file. And OpenEXR allocates a tile's buffers (several
+// per file) when it opens a tiled file: a 649-byte EXR that claimed one 16384 x 16384 tile took
+// 22 s under AddressSanitizer before OpenImageIO's open returned, so a tile is held to the same
+// values-per-byte bound as the image (kMaxValuesPerFileByte) before OpenEXR sees it. What this
+// walk does not understand it leaves to OpenEXR to report.
+void check_exr_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   unsigned char head[8];
   if (!in.read(reinterpret_cast<char*>(head), sizeof head) ||
@@ -84,6 +88,8 @@ void check_exr_attribute_sizes(const std::filesystem::path& file) {
   std::string name, type;
   for (;;) {  // each header is a list of attributes ended by an empty name
     int attributes = 0;
+    long long channels = 0, tile_w = 0, tile_h = 0;
+    std::uintmax_t tile_at = 0;
     for (;; ++attributes) {
       if (!read_name(name)) return;
       if (name.empty()) break;
@@ -97,7 +103,40 @@ void check_exr_attribute_sizes(const std::filesystem::path& file) {
             "EXR attribute \"" + name.substr(0, 32) + "\" (" + type.substr(0, 32) + ") claims " +
                 std::to_string(n) + " bytes, " +
                 std::to_string(size - std::min(size, at + sizeof n)) + " follow in the file");
-      in.seekg(n, std::ios::cur);
+      if (type != "tiledesc" && type != "chlist") {
+        in.seekg(n, std::ios::cur);
+        continue;
+      }
+      std::string value(static_cast<std::size_t>(n), '\0');  // fits in the file: checked above
+      if (!in.read(value.data(), n)) return;
+      if (type == "tiledesc" && n >= 8) {  // uint32 x size, uint32 y size, a mode byte
+        std::uint32_t xy[2];
+        std::memcpy(xy, value.data(), sizeof xy);
+        tile_w = xy[0];
+        tile_h = xy[1];
+        tile_at = at;
+      } else if (type == "chlist") {  // per channel: a name, its NUL, 16 bytes; then a NUL
+        channels = 0;
+        for (std::size_t i = 0; i < value.size() && value[i] != '\0'; ++channels) {
+          const std::size_t end = value.find('\0', i);
+          if (end == std::string::npos) break;
+          i = end + 17;
+        }
+      }
+    }
+    // in double: two uint32 sizes overflow a 64-bit product
+    const double values = static_cast<double>(tile_w) * static_cast<double>(tile_h) *
+                          static_cast<double>(std::max(1LL, channels));
+    if (values > static_cast<double>(kImageValuesAlwaysRead) &&
+        values > static_cast<double>(kMaxValuesPerFileByte) * static_cast<double>(size)) {
+      char v[32];
+      std::snprintf(v, sizeof v, "%.0f", values);
+      throw core::InputError(file.string(), "byte " + std::to_string(tile_at),
+                             "an EXR tile of " + std::to_string(tile_w) + " x " +
+                                 std::to_string(tile_h) + " with " + std::to_string(channels) +
+                                 " channels (" + v + " values) in a file of " +
+                                 std::to_string(size) + " bytes; a complete file holds at most " +
+                                 std::to_string(kMaxValuesPerFileByte) + " values per byte");
     }
     if (!multipart || attributes == 0) return;  // multipart: an empty header ends the headers
   }
@@ -160,7 +199,7 @@ unsigned char to_srgb8(float v) {
 }
 
 render::Image read_image(const std::filesystem::path& file) {
-  check_exr_attribute_sizes(file);
+  check_exr_header(file);
   if (!std::filesystem::exists(file))
     throw core::InputError(file.string(), "", "cannot open the file");
   detail::ImageReadResult r;

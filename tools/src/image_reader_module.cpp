@@ -7,10 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
+#include <filesystem>
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "brdfkit/tools/image_io.hpp"
@@ -23,8 +26,10 @@ struct Failure {
   std::string field, message;
 };
 
+using brdfkit::tools::kImageValuesAlwaysRead;
 using brdfkit::tools::kMaxImageChannels;
 using brdfkit::tools::kMaxImageSide;
+using brdfkit::tools::kMaxValuesPerFileByte;
 
 void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
   auto in = OIIO::ImageInput::open(file);
@@ -43,6 +48,34 @@ void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
                                 std::to_string(kMaxImageSide) + " x " +
                                 std::to_string(kMaxImageSide) + " with " +
                                 std::to_string(kMaxImageChannels) + " channels is read"};
+  // From the header too: how many values the file's bytes can hold. The decoders allocate before
+  // they find the data missing (OpenImageIO 2.4 holds a whole interlaced PNG, OpenEXR 3.1 a whole
+  // tile, and accepts a tile whose data is short), so a header alone must not be trusted with
+  // gigabytes. The most values per byte of file, by format, on complete data:
+  //   PNG: deflate inflates at most 1032:1 (zlib's technical notes), 1-bit samples 8 per byte and
+  //     a 1-bit palette 3 channels per index: 24768.
+  //   OpenEXR: ZIP 1032 bytes per byte (516 halves); RLE 64; PIZ's Huffman run codes ~450 bytes;
+  //     PXR24 1032 x 4/3 bytes of float; B44A 16 halves in 3 bytes; DWAA/DWAB keep a half DC per
+  //     8 x 8 block per channel, deflated: at most 64 x 1032 / 2 = 33024.
+  //   JPEG: each block's DC needs a Huffman code of at least 1 bit; a chroma block subsampled
+  //     4 x 4 covers 1024 pixels: 8192. Radiance HDR: RLE runs of 127 in 2 bytes per RGBE byte: 48.
+  //     PNM: 8.
+  //   TIFF: the above for deflate, LZW (strings of at most 4096 bytes per 12-bit code, 1-bit
+  //     samples: 21845); CCITT fax and ZSTD can exceed it on a blank page, which no environment is.
+  // So 65536 values per byte refuses no complete file of these formats above 2^24 values.
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(file, ec);
+  const long long values = static_cast<long long>(spec.width) * spec.height * spec.nchannels;
+  if (!ec && values > kImageValuesAlwaysRead &&
+      static_cast<std::uintmax_t>(values) > kMaxValuesPerFileByte * file_bytes)
+    throw Failure{"header", "the image is " + std::to_string(spec.width) + " x " +
+                                std::to_string(spec.height) + " with " +
+                                std::to_string(spec.nchannels) + " channels (" +
+                                std::to_string(values) + " values) in a file of " +
+                                std::to_string(file_bytes) +
+                                " bytes; a complete file holds at "
+                                "most " +
+                                std::to_string(kMaxValuesPerFileByte) + " values per byte"};
   // a volume (a DDS volume texture) has depth slices: read_image() wrote all of them, depth times
   // past the end of a buffer sized for one
   if (spec.depth != 1)

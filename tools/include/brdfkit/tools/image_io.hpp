@@ -27,6 +27,13 @@ unsigned char to_srgb8(float linear);
 /// allocated (a lat-long environment of 16384 x 8192 is 1.6 GB as float RGB).
 inline constexpr int kMaxImageSide = 16384;
 inline constexpr int kMaxImageChannels = 16;
+/// An image of more than kImageValuesAlwaysRead values (width x height x channels) is read only
+/// when its file holds at least one byte per kMaxValuesPerFileByte of them, also checked from the
+/// header: a 74-byte interlaced PNG that claimed 16384 x 16384 x 4 took 2.3 GB before its pixels
+/// were found missing. No compression an environment comes in reaches that ratio on real data
+/// (image_reader_module.cpp derives each one's most); a file that claims more is not complete.
+inline constexpr long long kImageValuesAlwaysRead = 1LL << 24;
+inline constexpr long long kMaxValuesPerFileByte = 1LL << 16;
 
 render::Image read_image(const std::filesystem::path& file);
 /// Linear RGB image -> EXR (R, G, B) and a tone-mapped 8-bit sRGB PNG (exposure 2^ev, then
