@@ -214,6 +214,36 @@ TEST(EnvironmentImage, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrRead
                        "\"Software\" (string) claims 1677721737 bytes");
 }
 
+TEST(EnvironmentImage, AnExrHeaderThatCannotDescribeACompleteFileIsRefusedBeforeOpenExrReadsIt) {
+  // OpenEXR 3.1 allocates what a header claims when it opens the file. 649 bytes whose one tile
+  // covers a 16384 x 16384 window: OpenEXR accepted the 64 x 64 tile's data as the whole tile and
+  // read_image returned the image after 8 GB and 31 s (22 s under AddressSanitizer in the open
+  // alone, allocating tile buffers)
+  expect_image_refused("fuzz/image/huge_window.exr",
+                       "huge_window.exr: byte 362: an EXR data window of 16384 x 16384 with 3 "
+                       "channels (805306368 values) in a file of 649 bytes; a complete file holds "
+                       "at most 65536 values per byte");
+  // the same tile over a 64 x 64 window
+  expect_image_refused("fuzz/image/huge_tile.exr",
+                       "huge_tile.exr: byte 560: an EXR tile of 16384 x 16384 with 3 channels "
+                       "(805306368 values) in a file of 649 bytes");
+  // 1 x 5000000 (few values) in as many uncompressed chunks: a 40 MB offset table from 574 bytes
+  expect_image_refused("fuzz/image/many_chunks.exr",
+                       "many_chunks.exr: byte 368: an EXR data window of 1 x 5000000 in 5000000 "
+                       "chunks, whose offsets alone take 40000000 bytes, in a file of 574 bytes");
+  // found by fuzz_image here: a channel list whose size field (55) is larger than its channels
+  // (19 bytes). OpenEXR reads the channels, not the size, so it read the next attribute from
+  // another place than a walk that skips 55 bytes, and allocated 980 MB for it
+  expect_image_refused(
+      "fuzz/image/channel_list.exr",
+      "channel_list.exr: byte 50: EXR attribute \"Exif:Im2026:12}16 20:04:26channe\" "
+      "(chlist) claims 55 bytes; the channel list ends after 19");
+  // the same for a fixed-size type: OpenEXR reads compression's one byte whatever the size says
+  expect_image_refused("fuzz/image/fixed_size.exr",
+                       "fixed_size.exr: byte 340: EXR attribute \"compression\" (compression) "
+                       "claims 2 bytes; its type has 1");
+}
+
 // The process may allocate at most `bytes` more than it has (Linux counts heap and private
 // mappings against RLIMIT_DATA).
 void limit_data(std::size_t bytes) {
@@ -247,18 +277,11 @@ std::string read_error(const std::filesystem::path& file) {
 TEST(EnvironmentImage, AHeaderThatClaimsMoreValuesThanItsFileCanHoldIsRefusedBeforeDecoding) {
   // fuzz_image ran out of its 2 GB in CI on a PNG it made (the input stayed on the CI machine).
   // OpenImageIO 2.4 holds a whole PNG when it is interlaced: these 74 bytes, made here, claim
-  // 16384 x 16384 x 4 at 16 bits and took 2.3 GB before libpng found the data missing. And 649
-  // bytes of tiled EXR, one 16384 x 16384 tile: OpenEXR 3.1 accepted its 64 x 64 tile's data as the
-  // whole tile, and read_image returned the image after 8 GB and 31 s; OpenEXR allocates a tile's
-  // buffers when it opens the file (22 s under AddressSanitizer), so the tile is checked from the
-  // header before OpenEXR reads it
+  // 16384 x 16384 x 4 at 16 bits and took 2.3 GB before libpng found the data missing.
   expect_image_refused("fuzz/image/interlaced_huge.png",
                        "interlaced_huge.png: header: the image is 16384 x 16384 with 4 channels "
                        "(1073741824 values) in a file of 74 bytes; a complete file holds at most "
                        "65536 values per byte");
-  expect_image_refused("fuzz/image/huge_tile.exr",
-                       "huge_tile.exr: byte 560: an EXR tile of 16384 x 16384 with 3 channels "
-                       "(805306368 values) in a file of 649 bytes");
   expect_image_refused("fuzz/image/huge_truncated.ppm", "huge_truncated.ppm: header: the image is");
   // the edges of the rule, exactly: 16384^2 x 3 = 805306368 values = 65536 x 12288 bytes, and
   // images of at most 2^24 values are read whatever their file's size (2364^2 x 3 <= 2^24 <

@@ -58,14 +58,50 @@ detail::ReadImageFn image_reader() {
   return fn;
 }
 
-// OpenEXR 3.1 (Debian 12) allocates the size an attribute claims before reading it: a 703-byte EXR
-// whose "Software" string claimed 1.7 GB took that much memory and 15 s before it failed. So
-// before OpenImageIO opens an EXR (which it recognises by content, whatever the extension), every
-// attribute of its headers must fit in the file. And OpenEXR allocates a tile's buffers (several
-// per file) when it opens a tiled file: a 649-byte EXR that claimed one 16384 x 16384 tile took
-// 22 s under AddressSanitizer before OpenImageIO's open returned, so a tile is held to the same
-// values-per-byte bound as the image (kMaxValuesPerFileByte) before OpenEXR sees it. What this
-// walk does not understand it leaves to OpenEXR to report.
+// The size field of an attribute of each fixed-size type OpenEXR 3.1 knows. Its readers of these
+// types read the type's bytes whatever the field says, so a field that disagrees puts OpenEXR's
+// reading somewhere else in the file than a walk that trusts the field (and the rest of its header
+// unchecked: fuzz_image found a 980 MB attribute that way). -1: not a fixed-size type.
+int exr_fixed_size(std::string_view type) {
+  static constexpr std::pair<std::string_view, int> kSizes[] = {{"box2i", 16},
+                                                                {"box2f", 16},
+                                                                {"chromaticities", 32},
+                                                                {"compression", 1},
+                                                                {"deepImageState", 1},
+                                                                {"double", 8},
+                                                                {"envmap", 1},
+                                                                {"float", 4},
+                                                                {"int", 4},
+                                                                {"keycode", 28},
+                                                                {"lineOrder", 1},
+                                                                {"m33f", 36},
+                                                                {"m33d", 72},
+                                                                {"m44f", 64},
+                                                                {"m44d", 128},
+                                                                {"rational", 8},
+                                                                {"tiledesc", 9},
+                                                                {"timecode", 8},
+                                                                {"v2i", 8},
+                                                                {"v2f", 8},
+                                                                {"v2d", 16},
+                                                                {"v3i", 12},
+                                                                {"v3f", 12},
+                                                                {"v3d", 24}};
+  for (const auto& [name, bytes] : kSizes)
+    if (name == type) return bytes;
+  return -1;
+}
+
+// OpenEXR 3.1 (Debian 12) allocates what a header claims before it reads the data: a 703-byte EXR
+// whose "Software" string claimed 1.7 GB took that much memory and 15 s before it failed; its open
+// allocates a tile's buffers (a 649-byte EXR claiming one 16384 x 16384 tile took 22 s under
+// AddressSanitizer) and a table of every chunk's offset. So before OpenImageIO opens an EXR
+// (which it recognises by content, whatever the extension), its headers are walked as OpenEXR
+// reads them, and refused where they cannot describe a complete file: an attribute larger than
+// the file, a fixed-size type whose size field disagrees with it, a channel list, preview or
+// string vector whose contents do not fill its size exactly, an image or a tile of more values
+// than kMaxValuesPerFileByte per byte of the file, more chunks than the file has 8-byte offsets
+// for. What the walk does not recognise (a file cut short in a header) it refuses too.
 void check_exr_header(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   unsigned char head[8];
@@ -75,69 +111,150 @@ void check_exr_header(const std::filesystem::path& file) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) return;
-  const bool multipart = (head[5] & 0x10) != 0;  // version flag bit 12
-  auto read_name = [&](std::string& s) {         // NUL-terminated, at most 255 characters
+  auto refuse = [&](std::uintmax_t at, const std::string& message) {
+    throw core::InputError(file.string(), "byte " + std::to_string(at), message);
+  };
+  auto le32 = [](const char* p) {
+    std::uint32_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  // the most values, or 8-byte chunk offsets, a complete file of `size` bytes holds
+  auto too_many_values = [&](double values) {
+    return values > static_cast<double>(kImageValuesAlwaysRead) &&
+           values > static_cast<double>(kMaxValuesPerFileByte) * static_cast<double>(size);
+  };
+  auto count = [](double v) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.0f", v);
+    return std::string(s);
+  };
+  const bool multipart = (head[5] & 0x10) != 0;             // version flag bit 12
+  auto read_name = [&](std::string& s, const char* what) {  // NUL-terminated, <= 255 characters
+    const auto at = static_cast<std::uintmax_t>(in.tellg());
     s.clear();
     for (char c; in.get(c);) {
-      if (c == '\0') return true;
-      if (s.size() == 255) return false;
+      if (c == '\0') return;
+      if (s.size() == 255)
+        refuse(at, std::string("an EXR ") + what + " longer than 255 characters");
       s += c;
     }
-    return false;
+    refuse(at, "the file ends inside an EXR header");
   };
   std::string name, type;
   for (;;) {  // each header is a list of attributes ended by an empty name
     int attributes = 0;
-    long long channels = 0, tile_w = 0, tile_h = 0;
-    std::uintmax_t tile_at = 0;
+    long long channels = 0, tile_w = 0, tile_h = 0, chunk_count = -1;
+    std::int32_t window[4] = {};
+    int compression = -1;
+    std::uintmax_t tile_at = 0, window_at = 0, chunk_count_at = 0;
     for (;; ++attributes) {
-      if (!read_name(name)) return;
+      read_name(name, "attribute name");
       if (name.empty()) break;
-      if (!read_name(type)) return;
+      read_name(type, "attribute type name");
       const auto at = static_cast<std::uintmax_t>(in.tellg());
       std::int32_t n = 0;
-      if (!in.read(reinterpret_cast<char*>(&n), sizeof n)) return;
+      if (!in.read(reinterpret_cast<char*>(&n), sizeof n))
+        refuse(at, "the file ends inside an EXR header");
+      const std::string what = "EXR attribute \"" + name.substr(0, 32) + "\" (" +
+                               type.substr(0, 32) + ") claims " + std::to_string(n) + " bytes";
       if (n < 0 || at + sizeof n + static_cast<std::uintmax_t>(n) > size)
-        throw core::InputError(
-            file.string(), "byte " + std::to_string(at),
-            "EXR attribute \"" + name.substr(0, 32) + "\" (" + type.substr(0, 32) + ") claims " +
-                std::to_string(n) + " bytes, " +
-                std::to_string(size - std::min(size, at + sizeof n)) + " follow in the file");
-      if (type != "tiledesc" && type != "chlist") {
+        refuse(at, what + ", " + std::to_string(size - std::min(size, at + sizeof n)) +
+                       " follow in the file");
+      if (const int fixed = exr_fixed_size(type); fixed >= 0 && n != fixed)
+        refuse(at, what + "; its type has " + std::to_string(fixed));
+      static constexpr std::string_view kRead[] = {
+          "chlist", "tiledesc", "box2i", "compression", "int", "preview", "stringvector"};
+      if (std::find(std::begin(kRead), std::end(kRead), type) == std::end(kRead)) {
         in.seekg(n, std::ios::cur);
         continue;
       }
       std::string value(static_cast<std::size_t>(n), '\0');  // fits in the file: checked above
-      if (!in.read(value.data(), n)) return;
-      if (type == "tiledesc" && n >= 8) {  // uint32 x size, uint32 y size, a mode byte
-        std::uint32_t xy[2];
-        std::memcpy(xy, value.data(), sizeof xy);
-        tile_w = xy[0];
-        tile_h = xy[1];
-        tile_at = at;
-      } else if (type == "chlist") {  // per channel: a name, its NUL, 16 bytes; then a NUL
+      if (!in.read(value.data(), n)) refuse(at, "the file ends inside an EXR header");
+      const char* v = value.data();
+      if (type == "chlist") {  // per channel: a name, its NUL, 16 bytes; then a NUL
         channels = 0;
-        for (std::size_t i = 0; i < value.size() && value[i] != '\0'; ++channels) {
+        std::size_t i = 0;
+        for (;; ++channels) {
           const std::size_t end = value.find('\0', i);
-          if (end == std::string::npos) break;
+          if (end == std::string::npos || end - i > 255)
+            refuse(at,
+                   what + "; a channel name in them is not NUL-terminated within 255 characters");
+          if (end == i) {
+            if (end + 1 != value.size())
+              refuse(at, what + "; the channel list ends after " + std::to_string(end + 1));
+            break;
+          }
           i = end + 17;
+          if (i > value.size()) refuse(at, what + "; a channel in them is cut off");
+        }
+      } else if (type == "tiledesc") {  // uint32 x size, uint32 y size, a mode byte
+        tile_w = le32(v);
+        tile_h = le32(v + 4);
+        tile_at = at;
+      } else if (type == "box2i" && name == "dataWindow") {
+        std::memcpy(window, v, sizeof window);
+        window_at = at;
+      } else if (type == "compression") {
+        compression = static_cast<unsigned char>(v[0]);
+      } else if (type == "int" && name == "chunkCount") {
+        chunk_count = static_cast<std::int32_t>(le32(v));
+        chunk_count_at = at;
+      } else if (type == "preview") {  // uint32 width, uint32 height, 4 bytes per pixel
+        if (n < 8 || 8 + 4.0 * le32(v) * le32(v + 4) != n)
+          refuse(at, what + "; a preview image of " +
+                         (n < 8 ? std::string("?") : std::to_string(le32(v))) + " x " +
+                         (n < 8 ? std::string("?") : std::to_string(le32(v + 4))) +
+                         " takes 8 + 4 bytes per pixel");
+      } else if (type == "stringvector") {  // int32 length, then the characters, repeated
+        for (std::size_t i = 0; i < value.size();) {
+          const std::int32_t len =
+              i + 4 <= value.size() ? static_cast<std::int32_t>(le32(v + i)) : -1;
+          if (len < 0 || i + 4 + static_cast<std::size_t>(len) > value.size())
+            refuse(at, what + "; a string in them at " + std::to_string(i) + " does not fit");
+          i += 4 + static_cast<std::size_t>(len);
         }
       }
     }
-    // in double: two uint32 sizes overflow a 64-bit product
-    const double values = static_cast<double>(tile_w) * static_cast<double>(tile_h) *
-                          static_cast<double>(std::max(1LL, channels));
-    if (values > static_cast<double>(kImageValuesAlwaysRead) &&
-        values > static_cast<double>(kMaxValuesPerFileByte) * static_cast<double>(size)) {
-      char v[32];
-      std::snprintf(v, sizeof v, "%.0f", values);
-      throw core::InputError(file.string(), "byte " + std::to_string(tile_at),
-                             "an EXR tile of " + std::to_string(tile_w) + " x " +
-                                 std::to_string(tile_h) + " with " + std::to_string(channels) +
-                                 " channels (" + v + " values) in a file of " +
-                                 std::to_string(size) + " bytes; a complete file holds at most " +
-                                 std::to_string(kMaxValuesPerFileByte) + " values per byte");
+    const double nc = static_cast<double>(std::max(1LL, channels));
+    // the image: its data window's values, and one 8-byte offset per chunk
+    if (window_at != 0) {
+      const double w = static_cast<double>(window[2]) - window[0] + 1,
+                   h = static_cast<double>(window[3]) - window[1] + 1;
+      if (w >= 1 && h >= 1) {
+        if (too_many_values(w * h * nc))
+          refuse(window_at, "an EXR data window of " + count(w) + " x " + count(h) + " with " +
+                                std::to_string(channels) + " channels (" + count(w * h * nc) +
+                                " values) in a file of " + std::to_string(size) +
+                                " bytes; a complete file holds at most " +
+                                std::to_string(kMaxValuesPerFileByte) + " values per byte");
+        // scan lines per chunk by compression: none, RLE, ZIPS 1; ZIP, PXR24 16; PIZ, B44(A),
+        // DWAA 32; DWAB 256 (an unknown one: 256, the fewest chunks)
+        static constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+        const double chunks =
+            tile_w > 0 && tile_h > 0
+                ? std::ceil(w / static_cast<double>(tile_w)) *
+                      std::ceil(h / static_cast<double>(tile_h))
+                : std::ceil(h / (compression >= 0 && compression < 10 ? kLines[compression] : 256));
+        if (8 * chunks > static_cast<double>(size))
+          refuse(window_at, "an EXR data window of " + count(w) + " x " + count(h) + " in " +
+                                count(chunks) + " chunks, whose offsets alone take " +
+                                count(8 * chunks) + " bytes, in a file of " + std::to_string(size) +
+                                " bytes");
+      }
     }
+    if (chunk_count > 0 && 8.0 * static_cast<double>(chunk_count) > static_cast<double>(size))
+      refuse(chunk_count_at, "an EXR part of " + std::to_string(chunk_count) +
+                                 " chunks, whose offsets alone take " +
+                                 count(8.0 * static_cast<double>(chunk_count)) +
+                                 " bytes, in a file of " + std::to_string(size) + " bytes");
+    const double tile_values = static_cast<double>(tile_w) * static_cast<double>(tile_h) * nc;
+    if (too_many_values(tile_values))
+      refuse(tile_at, "an EXR tile of " + std::to_string(tile_w) + " x " + std::to_string(tile_h) +
+                          " with " + std::to_string(channels) + " channels (" + count(tile_values) +
+                          " values) in a file of " + std::to_string(size) +
+                          " bytes; a complete file holds at most " +
+                          std::to_string(kMaxValuesPerFileByte) + " values per byte");
     if (!multipart || attributes == 0) return;  // multipart: an empty header ends the headers
   }
 }
