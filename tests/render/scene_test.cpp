@@ -300,6 +300,25 @@ TEST(EnvironmentImage, AHeaderThatClaimsMoreValuesThanItsFileCanHoldIsRefusedBef
             std::string::npos);
 }
 
+TEST(EnvironmentImage, TheMostCompressibleImagesBrdfkitWritesAreRead) {
+  // a constant image compresses best: 4096 x 2048 RGB (25165824 values, above 2^24) as the
+  // 8-bit PNG and the float EXR (ZIP) that brdfkit writes, each within the values-per-byte bound
+  const int w = 4096, h = 2048;
+  const double values = 3.0 * w * h;
+  const auto png = test_support::temp_path("constant.png");
+  tools::write_png(png, w, h, std::vector<unsigned char>(3 * std::size_t{w} * h, 128));
+  const auto exr = test_support::temp_path("constant.exr");
+  tools::write_exr(exr, w, h, {"R", "G", "B"}, std::vector<float>(3 * std::size_t{w} * h, 0.5f));
+  for (const auto& file : {png, exr}) {
+    const double per_byte = values / static_cast<double>(std::filesystem::file_size(file));
+    std::printf("%s: %.0f values per byte\n", file.filename().c_str(), per_byte);
+    EXPECT_LT(per_byte, static_cast<double>(tools::kMaxValuesPerFileByte)) << file;
+    const Image img = tools::read_image(file);
+    EXPECT_EQ(img.width, w);
+    EXPECT_EQ(img.height, h);
+  }
+}
+
 TEST(EnvironmentImage, AHeaderThatClaimsMorePixelsThanTheFileHoldsFailsBeforeAllocatingThem) {
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   GTEST_SKIP() << "the sanitizers' shadow memory counts against RLIMIT_DATA";
