@@ -2,6 +2,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -70,12 +71,15 @@ namespace {
 // renders, and indexes its joint table with a vw line's id unchecked (UB). Its input is checked
 // here first: each v, vn and vt value is a finite number, and vw lines are refused. Returns the
 // text, which tinyobjloader then parses from memory, so that an mtllib line opens no file.
+// Lines end where tinyobjloader ends them: at \n, \r or \r\n (a vw line after a lone \r, made
+// by fuzz_obj, was read by tinyobjloader and not by a check that split at \n only).
 std::string checked_obj_text(const std::filesystem::path& file) {
   std::string text = core::read_input_file(file);
-  std::istringstream in(text);
-  std::string line;
   int n = 0;
-  while (std::getline(in, line)) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t eol = std::min(text.find_first_of("\r\n", at), text.size());
+    const std::string line = text.substr(at, eol - at);
+    at = eol + (text.compare(eol, 2, "\r\n") == 0 ? 2 : 1);
     ++n;
     std::istringstream s(line);
     std::string key;

@@ -146,6 +146,34 @@ TEST(SceneJson, ObjMeshWithComputedNormals) {
   EXPECT_THROW(tessellate(o), core::InputError);
 }
 
+// tessellate(an OBJ of `text`) throws InputError whose message contains `needle`.
+void expect_obj_refused(const std::string& name, const std::string& text,
+                        const std::string& needle) {
+  Object o;
+  o.type = Object::Type::mesh;
+  o.file = test_support::temp_path(name);
+  std::ofstream(o.file, std::ios::binary) << text;
+  try {
+    tessellate(o);
+    ADD_FAILURE() << name << ": no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneJson, ObjLinesEndWhereTinyobjloaderEndsThem) {
+  // tinyobjloader ends a line at \n, \r or \r\n; a vw line after a lone \r (fuzz_obj found one,
+  // with a joint id of 1e30 that tinyobjloader converted to int: UB) is refused on the line an
+  // editor shows it on, and so are the checked values after one
+  const std::string tri = "v 0 1 0\nv -0.8 -0.5 0.5\nv 0.8 -0.5 0.5\n";
+  expect_obj_refused("cr_vw.obj", "# comment\rvw 2 1e30 1.0\n" + tri + "f 1 2 3\n",
+                     "cr_vw.obj: line 2: vw (skin weight) lines are not supported");
+  expect_obj_refused("crlf_nan.obj", "v 0 1 0\r\nv nan 0 0\r\n",
+                     "crlf_nan.obj: line 2: v value 1: expected a finite number, found \"nan\"");
+  expect_obj_refused("cr_nan.obj", "# a\rv 0 1 0\rv 0 inf 0\r",
+                     "cr_nan.obj: line 3: v value 2: expected a finite number, found \"inf\"");
+}
+
 TEST(SceneJson, ExrEnvironmentRoundTrip) {
   const auto dir = brdfkit::test_support::temp_path("bk_scene_test");
   std::filesystem::create_directories(dir);

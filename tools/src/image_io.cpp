@@ -119,7 +119,7 @@ void check_exr_header(const std::filesystem::path& file) {
     std::memcpy(&v, p, sizeof v);
     return v;
   };
-  // the most values, or 8-byte chunk offsets, a complete file of `size` bytes holds
+  // more values than a complete file of `size` bytes holds (above 2^24, which are always read)
   auto too_many_values = [&](double values) {
     return values > static_cast<double>(kImageValuesAlwaysRead) &&
            values > static_cast<double>(kMaxValuesPerFileByte) * static_cast<double>(size);
