@@ -63,30 +63,14 @@ detail::ReadImageFn image_reader() {
 // reading somewhere else in the file than a walk that trusts the field (and the rest of its header
 // unchecked: fuzz_image found a 980 MB attribute that way). -1: not a fixed-size type.
 int exr_fixed_size(std::string_view type) {
-  static constexpr std::pair<std::string_view, int> kSizes[] = {{"box2i", 16},
-                                                                {"box2f", 16},
-                                                                {"chromaticities", 32},
-                                                                {"compression", 1},
-                                                                {"deepImageState", 1},
-                                                                {"double", 8},
-                                                                {"envmap", 1},
-                                                                {"float", 4},
-                                                                {"int", 4},
-                                                                {"keycode", 28},
-                                                                {"lineOrder", 1},
-                                                                {"m33f", 36},
-                                                                {"m33d", 72},
-                                                                {"m44f", 64},
-                                                                {"m44d", 128},
-                                                                {"rational", 8},
-                                                                {"tiledesc", 9},
-                                                                {"timecode", 8},
-                                                                {"v2i", 8},
-                                                                {"v2f", 8},
-                                                                {"v2d", 16},
-                                                                {"v3i", 12},
-                                                                {"v3f", 12},
-                                                                {"v3d", 24}};
+  // clang-format off
+  static constexpr std::pair<std::string_view, int> kSizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1},
+      {"deepImageState", 1}, {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4},
+      {"keycode", 28}, {"lineOrder", 1}, {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128},
+      {"rational", 8}, {"tiledesc", 9}, {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16},
+      {"v3i", 12}, {"v3f", 12}, {"v3d", 24}};
+  // clang-format on
   for (const auto& [name, bytes] : kSizes)
     if (name == type) return bytes;
   return -1;

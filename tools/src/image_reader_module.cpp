@@ -58,8 +58,9 @@ void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
   //     PXR24 1032 x 4/3 bytes of float; B44A 16 halves in 3 bytes; DWAA/DWAB keep a half DC per
   //     8 x 8 block per channel, deflated: at most 64 x 1032 / 2 = 33024.
   //   JPEG: each block's DC needs a Huffman code of at least 1 bit; a chroma block subsampled
-  //     4 x 4 covers 1024 pixels: 8192. Radiance HDR: RLE runs of 127 in 2 bytes per RGBE byte: 48.
-  //     PNM: 8.
+  //     4 x 4 covers 1024 pixels: 8192. Radiance HDR: RLE runs of 127 in 2 bytes per RGBE byte: 48
+  //     (OpenImageIO 2.4 reads no old-style RLE, whose repeat pixels could go further: a file of
+  //     them fails). PNM: 8.
   //   TIFF: the above for deflate, LZW (strings of at most 4096 bytes per 12-bit code, 1-bit
   //     samples: 21845); CCITT fax and ZSTD can exceed it on a blank page, which no environment is.
   // So 65536 values per byte refuses no complete file of these formats above 2^24 values.
