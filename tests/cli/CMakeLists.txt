@@ -221,7 +221,7 @@ cli_test(render_huge_environment 2 "huge_header.ppm: header: the image is 60000 
 # and how many values its file can hold: 74 bytes of interlaced PNG claimed 2.3 GB (fuzz_image ran out of memory on a PNG)
 cli_test(render_interlaced_environment 2 "interlaced_huge.png: header: the image is 16384 x 16384 with 4 channels .1073741824 values. in a file of 74 bytes" -- ${BK} render ${BAD}/scene_interlaced_environment.json --allow-paths-outside -o ${OUT}/x.exr)
 # an EXR header is walked as OpenEXR reads it: a channel list shorter than its size field
-cli_test(render_exr_channel_list 2 "channel_list.exr: byte 50: EXR attribute .* \\(chlist\\) claims 55 bytes. the channel list ends after 19" -- ${BK} render ${BAD}/scene_exr_channel_list.json --allow-paths-outside -o ${OUT}/x.exr)
+cli_test(render_exr_channel_list 2 "channel_list.exr: byte 51: EXR attribute .* \\(chlist\\) claims 55 bytes. the channel list ends after 19" -- ${BK} render ${BAD}/scene_exr_channel_list.json --allow-paths-outside -o ${OUT}/x.exr)
 # D17: a file name that is not UTF-8 is written with U+FFFD in --json instead of throwing
 add_test(NAME cli.check_json_non_utf8_name
          COMMAND sh -c "f=\"$1/bad$(printf '\\377')name.json\"; cp \"$2\" \"$f\" && \"$3\" check \"$f\" --json --samples 20000 | grep -q '\"schema\"'"

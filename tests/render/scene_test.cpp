@@ -236,9 +236,11 @@ TEST(EnvironmentImage, AFormatEnvironmentsDoNotUseIsRefusedBeforeItsReaderRuns) 
 
 TEST(EnvironmentImage, AnExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrReadsIt) {
   // one byte of a 703-byte EXR changed: "Software" claims 1.7 GB, which OpenEXR allocated (and
-  // filled for 15 s) before finding the file short
+  // filled for 15 s) before finding the file short. Here and below the byte is the first of the
+  // attribute's size field, counted from 1: "Software" starts the file's 153rd byte, its NUL and
+  // "string" and its NUL take 16 (read off the file with a hex dump)
   expect_image_refused("fuzz/image/attribute_size.exr",
-                       "attribute_size.exr: byte 168: EXR attribute "
+                       "attribute_size.exr: byte 169: EXR attribute "
                        "\"Software\" (string) claims 1677721737 bytes");
 }
 
@@ -248,27 +250,27 @@ TEST(EnvironmentImage, AnExrHeaderThatCannotDescribeACompleteFileIsRefusedBefore
   // read_image returned the image after 8 GB and 31 s (22 s under AddressSanitizer in the open
   // alone, allocating tile buffers)
   expect_image_refused("fuzz/image/huge_window.exr",
-                       "huge_window.exr: byte 362: an EXR data window of 16384 x 16384 with 3 "
+                       "huge_window.exr: byte 363: an EXR data window of 16384 x 16384 with 3 "
                        "channels (805306368 values) in a file of 649 bytes; a complete file holds "
                        "at most 65536 values per byte");
   // the same tile over a 64 x 64 window
   expect_image_refused("fuzz/image/huge_tile.exr",
-                       "huge_tile.exr: byte 560: an EXR tile of 16384 x 16384 with 3 channels "
+                       "huge_tile.exr: byte 561: an EXR tile of 16384 x 16384 with 3 channels "
                        "(805306368 values) in a file of 649 bytes");
   // 1 x 5000000 (few values) in as many uncompressed chunks: a 40 MB offset table from 574 bytes
   expect_image_refused("fuzz/image/many_chunks.exr",
-                       "many_chunks.exr: byte 368: an EXR data window of 1 x 5000000 in 5000000 "
+                       "many_chunks.exr: byte 369: an EXR data window of 1 x 5000000 in 5000000 "
                        "chunks, whose offsets alone take 40000000 bytes, in a file of 574 bytes");
   // found by fuzz_image here: a channel list whose size field (55) is larger than its channels
   // (19 bytes). OpenEXR reads the channels, not the size, so it read the next attribute from
   // another place than a walk that skips 55 bytes, and allocated 980 MB for it
   expect_image_refused(
       "fuzz/image/channel_list.exr",
-      "channel_list.exr: byte 50: EXR attribute \"Exif:Im2026:12}16 20:04:26channe\" "
+      "channel_list.exr: byte 51: EXR attribute \"Exif:Im2026:12}16 20:04:26channe\" "
       "(chlist) claims 55 bytes; the channel list ends after 19");
   // the same for a fixed-size type: OpenEXR reads compression's one byte whatever the size says
   expect_image_refused("fuzz/image/fixed_size.exr",
-                       "fixed_size.exr: byte 340: EXR attribute \"compression\" (compression) "
+                       "fixed_size.exr: byte 341: EXR attribute \"compression\" (compression) "
                        "claims 2 bytes; its type has 1");
 }
 

@@ -95,18 +95,17 @@ void check_exr_header(const std::filesystem::path& file) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) return;
+  // at: the 0-based stream offset; the message counts bytes from 1, as every reader's does
   auto refuse = [&](std::uintmax_t at, const std::string& message) {
-    throw core::InputError(file.string(), "byte " + std::to_string(at), message);
+    throw core::InputError(file.string(), "byte " + std::to_string(at + 1), message);
   };
   auto le32 = [](const char* p) {
     std::uint32_t v;
     std::memcpy(&v, p, sizeof v);
     return v;
   };
-  // more values than a complete file of `size` bytes holds (above 2^24, which are always read)
   auto too_many_values = [&](double values) {
-    return values > static_cast<double>(kImageValuesAlwaysRead) &&
-           values > static_cast<double>(kMaxValuesPerFileByte) * static_cast<double>(size);
+    return claims_more_than_file_holds(values, static_cast<double>(size));
   };
   auto count = [](double v) {
     char s[32];
@@ -195,7 +194,8 @@ void check_exr_header(const std::filesystem::path& file) {
           const std::int32_t len =
               i + 4 <= value.size() ? static_cast<std::int32_t>(le32(v + i)) : -1;
           if (len < 0 || i + 4 + static_cast<std::size_t>(len) > value.size())
-            refuse(at, what + "; a string in them at " + std::to_string(i) + " does not fit");
+            refuse(at, what + "; a string from their byte " + std::to_string(i + 1) +
+                           " on does not fit");
           i += 4 + static_cast<std::size_t>(len);
         }
       }

@@ -26,7 +26,7 @@ struct Failure {
   std::string field, message;
 };
 
-using brdfkit::tools::kImageValuesAlwaysRead;
+using brdfkit::tools::claims_more_than_file_holds;
 using brdfkit::tools::kMaxImageChannels;
 using brdfkit::tools::kMaxImageSide;
 using brdfkit::tools::kMaxValuesPerFileByte;
@@ -67,8 +67,8 @@ void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
   std::error_code ec;
   const std::uintmax_t file_bytes = std::filesystem::file_size(file, ec);
   const long long values = static_cast<long long>(spec.width) * spec.height * spec.nchannels;
-  if (!ec && values > kImageValuesAlwaysRead &&
-      static_cast<std::uintmax_t>(values) > kMaxValuesPerFileByte * file_bytes)
+  if (!ec &&
+      claims_more_than_file_holds(static_cast<double>(values), static_cast<double>(file_bytes)))
     throw Failure{"header", "the image is " + std::to_string(spec.width) + " x " +
                                 std::to_string(spec.height) + " with " +
                                 std::to_string(spec.nchannels) + " channels (" +

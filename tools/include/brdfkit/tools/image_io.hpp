@@ -34,6 +34,13 @@ inline constexpr int kMaxImageChannels = 16;
 /// (image_reader_module.cpp derives each one's most); a file that claims more is not complete.
 inline constexpr long long kImageValuesAlwaysRead = 1LL << 24;
 inline constexpr long long kMaxValuesPerFileByte = 1LL << 16;
+/// The rule above: whether an image of `values` values (width x height x channels) claims more
+/// than a complete file of `file_bytes` bytes holds. In double, which holds every count and
+/// product here exactly (an EXR header's window may claim ~2^64 values).
+inline bool claims_more_than_file_holds(double values, double file_bytes) {
+  return values > static_cast<double>(kImageValuesAlwaysRead) &&
+         values > static_cast<double>(kMaxValuesPerFileByte) * file_bytes;
+}
 
 render::Image read_image(const std::filesystem::path& file);
 /// Linear RGB image -> EXR (R, G, B) and a tone-mapped 8-bit sRGB PNG (exposure 2^ev, then
