@@ -112,13 +112,13 @@ Merl Merl::read(const std::filesystem::path& file) {
   const std::size_t head =
       regular ? read_at(fd, dims, sizeof dims, 0) : read_next(fd, dims, sizeof dims);
   if (head != sizeof dims)
-    throw core::InputError(name, "byte " + std::to_string(head),
+    throw core::InputError(name, "byte " + std::to_string(head + 1),
                            "truncated header: a MERL file starts with three int32 dimensions");
   const int expected[3] = {kMerlThetaH, kMerlThetaD, kMerlPhiD};
   const char* what[3] = {"theta_h", "theta_d", "phi_d"};
   for (int i = 0; i < 3; ++i)
     if (dims[i] != expected[i])
-      throw core::InputError(name, "byte " + std::to_string(4 * i),
+      throw core::InputError(name, "byte " + std::to_string(4 * i + 1),
                              std::string("dimension ") + what[i] + ": expected " +
                                  std::to_string(expected[i]) + ", found " +
                                  std::to_string(dims[i]));
@@ -150,7 +150,7 @@ Merl Merl::read(const std::filesystem::path& file) {
   }
   if (got != bytes) {
     const std::size_t sample = got / sizeof(double);
-    throw core::InputError(name, "byte " + std::to_string(12 + got),
+    throw core::InputError(name, "byte " + std::to_string(12 + got + 1),
                            "truncated: expected " + std::to_string(kMerlFileBytes) +
                                " bytes, the data ends in channel " +
                                std::to_string(sample / kMerlSize) + " at sample " +
@@ -158,7 +158,7 @@ Merl Merl::read(const std::filesystem::path& file) {
   }
   if (extra)
     throw core::InputError(
-        name, "byte " + std::to_string(kMerlFileBytes),
+        name, "byte " + std::to_string(kMerlFileBytes + 1),
         "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
   // the first non-finite value, if any (each part finds its first; the lowest part's counts)
   std::size_t first[2] = {m.data_.size(), m.data_.size()};
@@ -175,7 +175,7 @@ Merl Merl::read(const std::filesystem::path& file) {
   const std::size_t i = std::min(first[0], first[1]);
   if (i < m.data_.size())
     throw core::InputError(
-        name, "byte " + std::to_string(12 + 8 * i),
+        name, "byte " + std::to_string(12 + 8 * i + 1),
         "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
             std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
             std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
@@ -198,11 +198,12 @@ HalfDiff Merl::bin_centre(int i, int j, int k) {
 }
 
 bool Merl::at(std::size_t index, Rgb<double>& f) const {
+  Rgb<double> v;  // f is left as it was where the bin is missing, not half-written
   for (int c = 0; c < 3; ++c) {
-    const double v = data_[c * kMerlSize + index];
-    if (v < 0) return false;
-    f[c] = v * kMerlScale[c];
+    v[c] = data_[c * kMerlSize + index];
+    if (v[c] < 0) return false;
   }
+  for (int c = 0; c < 3; ++c) f[c] = v[c] * kMerlScale[c];
   return true;
 }
 

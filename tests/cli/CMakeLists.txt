@@ -118,7 +118,7 @@ cli_test(fit_bad_model 2 "--model: unknown model template" -- ${BK} fit ${CMAKE_
 cli_test(fit_bad_data 2 "unknown data format" -- ${BK} fit ${M}/gold_beckmann_smith.json)
 cli_test(measure_bad_ext 2 "the merl grid is written as MERL .binary" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid merl -o ${OUT}/x.csv)
 cli_test(measure_bad_grid 2 "random:N needs a positive integer" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid random:x -o ${OUT}/x.csv)
-cli_test(check_truncated_merl 2 "bad.binary: byte 12: truncated" -- ${BK} check ${BAD}/bad.binary)
+cli_test(check_truncated_merl 2 "bad.binary: byte 13: truncated" -- ${BK} check ${BAD}/bad.binary)
 cli_test(check_garbage_astm 2 "garbage.astm: line 1: expected a header line" -- ${BK} check ${BAD}/garbage.astm)
 cli_test(import_list 0 "gold-metallic-paint" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit --list)
 cli_test(import_one 0 "\"denominator\": \"4\"" -- ${BK} import ${CMAKE_SOURCE_DIR}/data/published_fits/ngan_cooktorrance.fit gold-metallic-paint)

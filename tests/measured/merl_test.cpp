@@ -172,6 +172,32 @@ TEST(MerlFile, ReadsFromAPipe) {
   std::filesystem::remove(good);
 }
 
+// A bin is missing when any channel is negative; at() then returns false and leaves f as it was
+// (it wrote red before finding green missing). Mutant: the old loop fails the EXPECT_EQ.
+TEST(MerlFile, ABinWithOneChannelMissingIsMissingAndWritesNothing) {
+  const auto path = tmp("one_missing.binary");
+  measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")),
+               GonioOptions{})
+      .write(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::size_t bin = Merl::index(10, 20, 30);
+  const double missing = -1;
+  std::memcpy(bytes.data() + 12 + 8 * (kMerlSize + bin), &missing, 8);  // green only
+  write_bytes(path, bytes);
+  const Merl m = Merl::read(path);
+  const Rgb<double> before(7, 8, 9);
+  Rgb<double> f = before;
+  EXPECT_FALSE(m.at(bin, f));
+  EXPECT_EQ(f, before);
+  EXPECT_TRUE(m.at(bin + 1, f));  // its neighbour is read
+  EXPECT_NEAR(f.x, 0.5 / M_PI, 1e-12);
+  std::filesystem::remove(path);
+}
+
 TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   const auto good = tmp("good.binary");
   measure_merl(AnalyticBrdf(test_support::material(R"({"model":"lambert","kd":0.5})")),
@@ -184,19 +210,20 @@ TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   }
   const auto bad = tmp("bad.binary");
   write_bytes(bad, bytes.substr(0, 1000));
-  expect_input_error(bad, "byte 1000: truncated");
+  // byte offsets count from 1 (README's contract): 1000 bytes, the 1001st is missing
+  expect_input_error(bad, "byte 1001: truncated");
   write_bytes(bad, bytes.substr(0, 7));
   expect_input_error(bad, "truncated header");
   std::string wrong = bytes;
   const std::int32_t d = -90;
   std::memcpy(wrong.data() + 4, &d, 4);
   write_bytes(bad, wrong);
-  expect_input_error(bad, "byte 4: dimension theta_d: expected 90, found -90");
+  expect_input_error(bad, "byte 5: dimension theta_d: expected 90, found -90");
   std::string nan = bytes;
   const double q = std::nan("");
   std::memcpy(nan.data() + 12 + 8 * 12345, &q, 8);
   write_bytes(bad, nan);
-  expect_input_error(bad, "byte " + std::to_string(12 + 8 * 12345) + ": non-finite value");
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * 12345 + 1) + ": non-finite value");
   // Merl::read checks the two halves of the data on two threads: one in the second half alone,
   // and with another later in the first half, the earliest is named
   const std::size_t late = 3 * kMerlSize - 7, mid = 3 * kMerlSize / 2 - 3;
@@ -204,16 +231,16 @@ TEST(MerlFile, RejectsBadFilesNamingTheOffset) {
   const double i = std::numeric_limits<double>::infinity();
   std::memcpy(inf.data() + 12 + 8 * late, &i, 8);
   write_bytes(bad, inf);
-  expect_input_error(bad, "byte " + std::to_string(12 + 8 * late) + ": non-finite value");
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * late + 1) + ": non-finite value");
   std::memcpy(inf.data() + 12 + 8 * mid, &i, 8);
   write_bytes(bad, inf);
-  expect_input_error(bad, "byte " + std::to_string(12 + 8 * mid) + ": non-finite value");
+  expect_input_error(bad, "byte " + std::to_string(12 + 8 * mid + 1) + ": non-finite value");
   // truncated in the second half of the data (one of the two parallel reads comes back short:
   // read in sequence, as the size is wrong)
   write_bytes(bad, bytes.substr(0, bytes.size() - 80));
-  expect_input_error(bad, "byte " + std::to_string(bytes.size() - 80) + ": truncated");
+  expect_input_error(bad, "byte " + std::to_string(bytes.size() - 80 + 1) + ": truncated");
   write_bytes(bad, bytes + "x");
-  expect_input_error(bad, "trailing bytes");
+  expect_input_error(bad, "byte " + std::to_string(bytes.size() + 1) + ": trailing bytes");
   write_bytes(bad, "garbage, not a MERL file at all");
   expect_input_error(bad, "dimension theta_h");
   expect_input_error(tmp("nonexistent.binary"), "cannot open");

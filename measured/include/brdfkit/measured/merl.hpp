@@ -56,7 +56,7 @@ class Merl {
   /// Bin-centre angles of (i, j, k).
   static HalfDiff bin_centre(int i_theta_h, int i_theta_d, int i_phi_d);
 
-  /// f per channel at bin (i, j, k), or false if missing.
+  /// f per channel at bin (i, j, k), or false if missing (f then unchanged).
   bool at(std::size_t index, Rgb<double>& f) const;
   void set(std::size_t index, const Rgb<double>& f);
   void set_missing(std::size_t index);
