@@ -3,6 +3,7 @@
 //
 // Run: cmake --build build --target run_fit_measured
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -166,8 +167,8 @@ void published_section(notebook::Report& rep) {
          "NAME.h5` does), every sample within 80 deg. Fits: `brdfkit::fit::fit` with the "
          "default `cook-torrance` template (Beckmann, height-correlated Smith, exact dielectric "
          "Fresnel, one lobe plus Lambert) and the `ggx` template, each with one lobe and with "
-         "two (the template's lobe twice, as `brdfkit fit --lobes 2`), with the loss named in "
-         "the column, 4 starts, no covariance (it changes no metric). Published: Ngan et al. "
+         "two (the template's lobe twice, as `brdfkit fit --lobes 2`), with the loss named above "
+         "each table, 4 starts, no covariance (it changes no metric). Published: Ngan et al. "
          "2005's Cook-Torrance (Beckmann, V-cavity, Schlick; fitted on their L2 metric) and Loew "
          "et al. 2012's (Beckmann, V-cavity, exact dielectric Fresnel; their E2, the log metric), "
          "imported by `fit::import_ngan_cook_torrance` / `fit::import_low_cook_torrance` "
@@ -185,7 +186,12 @@ void published_section(notebook::Report& rep) {
   for (const auto& e : std::filesystem::directory_iterator(pub.parent_path() / "nbrdf"))
     if (e.path().extension() == ".h5") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
-  std::vector<std::vector<std::string>> rows;
+  // one table per metric, the same six fits in each: brdfkit's fitted with that metric's loss
+  // (cube-root: the log-loss fits), the published ones as published
+  enum { kNganL2, kLog, kCubeRoot, kMetrics };
+  const char* metric_name[kMetrics] = {"ngan-l2", "log", "cube-root"};
+  std::vector<std::vector<std::string>> rows[kMetrics];
+  int best_count[kMetrics][6] = {};  // per metric, how often each column is the row's best
   // comparisons of brdfkit's metric with a published fit's: counted, and named where lost
   struct Tally {
     int n = 0, won = 0;
@@ -226,11 +232,12 @@ void published_section(notebook::Report& rep) {
     };
     const fit::FitResult ct_l2 = run("cook-torrance", fit::Loss::ngan_l2),
                          ct_log = run("cook-torrance", fit::Loss::log),
+                         ggx_l2 = run("ggx", fit::Loss::ngan_l2),
                          ggx_log = run("ggx", fit::Loss::log),
                          ct2_l2 = run("cook-torrance", fit::Loss::ngan_l2, 2),
                          ct2_log = run("cook-torrance", fit::Loss::log, 2),
+                         ggx2_l2 = run("ggx", fit::Loss::ngan_l2, 2),
                          ggx2_log = run("ggx", fit::Loss::log, 2);
-    std::vector<std::string> row{n, num(ct_l2.metrics.ngan_l2, 4), num(ct2_l2.metrics.ngan_l2, 4)};
     std::optional<fit::Metrics> mn, ml;
     Kept k;
     if (has(ngan, n)) {
@@ -243,17 +250,31 @@ void published_section(notebook::Report& rep) {
       ml = fit::evaluate(sel, m);
       k.fits.push_back({"Loew 2012 E2", m});
     }
-    row.push_back(mn ? num(mn->ngan_l2, 4) : "-");
-    row.push_back(num(ct_log.metrics.log, 4));
-    row.push_back(num(ct2_log.metrics.log, 4));
-    row.push_back(num(ggx_log.metrics.log, 4));
-    row.push_back(num(ggx2_log.metrics.log, 4));
-    row.push_back(ml ? num(ml->log, 4) : "-");
-    row.push_back(num(ct_log.metrics.cube_root, 4));
-    row.push_back(num(ct2_log.metrics.cube_root, 4));
-    row.push_back(mn ? num(mn->cube_root, 4) : "-");
-    row.push_back(ml ? num(ml->cube_root, 4) : "-");
-    row.push_back(num(ct_log.metrics.log_ratio_rms, 3) + " (" + ct_log.quality + ")");
+    // columns: CT, CT 2 lobes, GGX, GGX 2 lobes, Ngan 2005, Loew 2012 E2 (NaN: not published)
+    const double none = std::nan("");
+    const std::array<double, 6> l2{ct_l2.metrics.ngan_l2,   ct2_l2.metrics.ngan_l2,
+                                   ggx_l2.metrics.ngan_l2,  ggx2_l2.metrics.ngan_l2,
+                                   mn ? mn->ngan_l2 : none, ml ? ml->ngan_l2 : none},
+        lg{ct_log.metrics.log,   ct2_log.metrics.log, ggx_log.metrics.log,
+           ggx2_log.metrics.log, mn ? mn->log : none, ml ? ml->log : none},
+        cr{ct_log.metrics.cube_root,   ct2_log.metrics.cube_root, ggx_log.metrics.cube_root,
+           ggx2_log.metrics.cube_root, mn ? mn->cube_root : none, ml ? ml->cube_root : none};
+    const std::array<double, 6>* per_metric[kMetrics] = {&l2, &lg, &cr};
+    for (int m = 0; m < kMetrics; ++m) {
+      const std::array<double, 6>& v = *per_metric[m];
+      std::size_t best = 0;
+      for (std::size_t c = 1; c < v.size(); ++c)
+        if (v[c] < v[best]) best = c;  // NaN (not published) is never below
+      ++best_count[m][best];
+      std::vector<std::string> row{n};
+      for (std::size_t c = 0; c < v.size(); ++c)
+        row.push_back(std::isnan(v[c]) ? "-"
+                      : c == best      ? "**" + num(v[c], 4) + "**"
+                                       : num(v[c], 4));
+      if (m == kLog)
+        row.push_back(num(ct_log.metrics.log_ratio_rms, 3) + " (" + ct_log.quality + ")");
+      rows[m].push_back(row);
+    }
     // the two-lobe fits against both published fits, each on the metric its loss minimises
     if (mn) two_t.add(two_lost, n, "ngan-l2", ct2_l2.metrics.ngan_l2, mn->ngan_l2, "Ngan's");
     if (ml) two_t.add(two_lost, n, "log", ct2_log.metrics.log, ml->log, "Loew's");
@@ -264,18 +285,28 @@ void published_section(notebook::Report& rep) {
     std::printf("%s: brdfkit CT ngan-l2 %.4g (Ngan %s), log %.4g (Loew %s)\n", n.c_str(),
                 ct_l2.metrics.ngan_l2, mn ? num(mn->ngan_l2, 4).c_str() : "-", ct_log.metrics.log,
                 ml ? num(ml->log, 4).c_str() : "-");
-    rows.push_back(row);
     if (std::find(figure.begin(), figure.end(), n) != figure.end()) {
       k.fits.insert(k.fits.begin(), {"brdfkit CT, 2 lobes (log)", ct2_log.material});
       k.fits.insert(k.fits.begin(), {"brdfkit CT (log)", ct_log.material});
       kept[n] = std::move(k);
     }
   }
-  rep.table({"material", "ngan-l2: brdfkit CT (ngan-l2 loss)", "CT 2 lobes", "Ngan 2005",
-             "log: brdfkit CT (log loss)", "CT 2 lobes", "brdfkit GGX (log loss)", "GGX 2 lobes",
-             "Loew 2012 E2", "cube-root: brdfkit CT (log loss)", "CT 2 lobes", "Ngan 2005",
-             "Loew 2012 E2", "RMS log ratio, brdfkit CT (log loss)"},
-            rows);
+  const char* loss_note[kMetrics] = {
+      "brdfkit's fits with the ngan-l2 loss", "brdfkit's fits with the log loss",
+      "brdfkit's fits with the log loss (none minimises the cube-root metric)"};
+  const std::vector<std::string> fit_columns = {"brdfkit CT",  "CT 2 lobes", "brdfkit GGX",
+                                                "GGX 2 lobes", "Ngan 2005",  "Loew 2012 E2"};
+  for (int m = 0; m < kMetrics; ++m) {
+    rep.md() << "**The " << metric_name[m] << " metric** (lower is better; " << loss_note[m]
+             << "; bold: the row's best; - : no published fit of that material). Best in a row: ";
+    for (std::size_t c = 0; c < fit_columns.size(); ++c)
+      rep.md() << (c ? ", " : "") << fit_columns[c] << " " << best_count[m][c];
+    rep.md() << ".\n\n";
+    std::vector<std::string> header{"material"};
+    header.insert(header.end(), fit_columns.begin(), fit_columns.end());
+    if (m == kLog) header.push_back("RMS log ratio, brdfkit CT (log loss)");
+    rep.table(header, rows[m]);
+  }
   rep.md() << "On its own metric, brdfkit's one-lobe Cook-Torrance is at least as good as Ngan's "
               "published fit on "
            << ngan_t.won << " of " << ngan_t.n << " materials (ngan-l2) and as Loew's on "
