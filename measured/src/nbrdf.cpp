@@ -159,7 +159,7 @@ void check_architecture(const std::filesystem::path& json_path) {
 NbrdfWeights read_weights(const std::string& file) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported here, not on stderr
   if (H5Fis_hdf5(file.c_str()) <= 0)
-    throw core::InputError(file, "offset 0", "not an HDF5 file (no HDF5 signature)");
+    throw core::InputError(file, "byte 1", "not an HDF5 file (no HDF5 signature)");
   const Handle f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
   if (f.id < 0) throw core::InputError(file, "", "cannot be opened as HDF5 (damaged file?)");
   NbrdfWeights w;

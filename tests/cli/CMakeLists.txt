@@ -29,7 +29,7 @@ set(NB ${CMAKE_SOURCE_DIR}/data/nbrdf)
 cli_test(check_nbrdf_not_reciprocal 1 "reciprocity +FAIL" -- ${BK} check ${NB}/aluminium.h5 --skip energy --samples 20000)
 cli_test(measure_nbrdf 0 "wrote .*valid samples" -- ${BK} measure ${NB}/dark-red-paint.h5 --grid astm-like -o ${CMAKE_CURRENT_BINARY_DIR}/nbrdf.astm)
 cli_test(fit_nbrdf 0 "over 909696 samples \\(good fit" -- ${BK} fit ${NB}/dark-red-paint.h5)
-cli_test(nbrdf_not_hdf5 2 "not_hdf5.h5: offset 0: not an HDF5 file" -- ${BK} check ${BAD}/not_hdf5.h5)
+cli_test(nbrdf_not_hdf5 2 "not_hdf5.h5: byte 1: not an HDF5 file" -- ${BK} check ${BAD}/not_hdf5.h5)
 # a file on which libhdf5 itself faults (fuzz.nbrdf found it): bad input, exit 2, not signal 11
 cli_test(nbrdf_libhdf5_fault 2 "h5dread_segfault.h5: libhdf5 failed on it \\(killed by signal" -- ${BK} fit ${CMAKE_SOURCE_DIR}/tests/data/fuzz/nbrdf/h5dread_segfault.h5)
 cli_test(missing_file 2 "nonexistent.json: cannot open" -- ${BK} check ${BAD}/nonexistent.json)
