@@ -192,6 +192,8 @@ void published_section(notebook::Report& rep) {
   const char* metric_name[kMetrics] = {"ngan-l2", "log", "cube-root"};
   std::vector<std::vector<std::string>> rows[kMetrics];
   int best_count[kMetrics][6] = {};  // per metric, how often each column is the row's best
+  // per metric, for Ngan's and Loew's: published fits, and those below brdfkit's one-lobe CT
+  int published[kMetrics][2] = {}, below_ct[kMetrics][2] = {};
   // comparisons of brdfkit's metric with a published fit's: counted, and named where lost
   struct Tally {
     int n = 0, won = 0;
@@ -266,6 +268,11 @@ void published_section(notebook::Report& rep) {
       for (std::size_t c = 1; c < v.size(); ++c)
         if (v[c] < v[best]) best = c;  // NaN (not published) is never below
       ++best_count[m][best];
+      for (int p = 0; p < 2; ++p)
+        if (!std::isnan(v[4 + p])) {
+          ++published[m][p];
+          below_ct[m][p] += v[4 + p] < v[0];
+        }
       std::vector<std::string> row{n};
       for (std::size_t c = 0; c < v.size(); ++c)
         row.push_back(std::isnan(v[c]) ? "-"
@@ -301,7 +308,9 @@ void published_section(notebook::Report& rep) {
              << "; bold: the row's best; - : no published fit of that material). Best in a row: ";
     for (std::size_t c = 0; c < fit_columns.size(); ++c)
       rep.md() << (c ? ", " : "") << fit_columns[c] << " " << best_count[m][c];
-    rep.md() << ".\n\n";
+    rep.md() << ". Below brdfkit's one-lobe CT: Ngan 2005 on " << below_ct[m][0] << " of "
+             << published[m][0] << ", Loew 2012 E2 on " << below_ct[m][1] << " of "
+             << published[m][1] << ".\n\n";
     std::vector<std::string> header{"material"};
     header.insert(header.end(), fit_columns.begin(), fit_columns.end());
     if (m == kLog) header.push_back("RMS log ratio, brdfkit CT (log loss)");
