@@ -8,15 +8,22 @@
 // 1e-6 relative.
 #include <benchmark/benchmark.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <optional>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/residual.hpp"
 #include "brdfkit/measured/gonio.hpp"
+#include "brdfkit/measured/merl.hpp"
 
 namespace {
 
@@ -125,6 +132,61 @@ void BM_FitMerl_NaiveOneBlockPerSample(benchmark::State& st) {
 BENCHMARK(BM_FitMerl_NaiveOneBlockPerSample)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)
+    ->UseRealTime();
+
+// Reading a MERL .binary (35 MB of float64) against what the file system costs, the same file
+// in the same run, in the page cache for all: Merl::read (header and size checks, the data on
+// two threads into huge pages, the non-finite scan) against one read() of the whole file, into
+// fresh memory (/0: what a plain reader pays, the page faults included) and into a buffer
+// touched before (/1: the page cache's copy alone, the floor of any reader).
+const std::filesystem::path& merl_file() {
+  static const std::filesystem::path p = [] {
+    const auto f = std::filesystem::temp_directory_path() / "brdfkit_bench_fit_red_plastic.binary";
+    measured::GonioOptions o;
+    o.noise = 0.01;
+    measured::measure_merl(AnalyticBrdf(parse_material(kTruth, "truth")), o).write(f);
+    return f;
+  }();
+  return p;
+}
+
+void BM_MerlRead(benchmark::State& st) {
+  const auto& f = merl_file();
+  for (auto _ : st) {
+    const measured::Merl m = measured::Merl::read(f);
+    benchmark::DoNotOptimize(&m);
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(measured::kMerlFileBytes));
+}
+BENCHMARK(BM_MerlRead)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MerlRead_BaselineOneReadCall(benchmark::State& st) {
+  const auto& f = merl_file();
+  const std::size_t n = measured::kMerlFileBytes;
+  const bool reuse = st.range(0) == 1;
+  std::unique_ptr<char[]> kept;
+  if (reuse) {
+    kept.reset(new char[n]);
+    std::fill_n(kept.get(), n, 0);
+  }
+  for (auto _ : st) {
+    std::unique_ptr<char[]> fresh(reuse ? nullptr : new char[n]);
+    char* buf = reuse ? kept.get() : fresh.get();
+    const int fd = ::open(f.c_str(), O_RDONLY);
+    std::size_t got = 0;
+    for (ssize_t r; got < n && (r = ::read(fd, buf + got, n - got)) > 0;)
+      got += static_cast<std::size_t>(r);
+    ::close(fd);
+    if (got != n) st.SkipWithError("short read");
+    benchmark::DoNotOptimize(buf);
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_MerlRead_BaselineOneReadCall)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 }  // namespace
