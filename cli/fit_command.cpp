@@ -1,5 +1,6 @@
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -249,9 +250,23 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
   if (energy.inconclusive)
     std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail
               << "\n";
-  else if (!energy.passed)
-    std::cerr << "brdfkit: the fitted material FAILS the energy check: " << energy.detail << "\n";
-  else
+  else if (!energy.passed) {
+    std::cerr << "brdfkit: the fitted material FAILS the energy check: it reflects up to "
+              << core::format_number(energy.value, 4) << " +- "
+              << core::format_number(energy.std_error, 2) << " of the light it receives; "
+              << energy.detail << "\n";
+    // the usual cause: a Fresnel factor that reaches 1 at grazing (dielectric, Schlick) times
+    // a ks above 1, which data brighter than that Fresnel at normal incidence ask for (a metal)
+    for (const MaterialParams<double>& l : lobes)
+      if (l.fresnel != FresnelType::conductor && std::max({l.ks.x, l.ks.y, l.ks.z}) > 1) {
+        std::cerr << "  likely cause: ks = "
+                  << core::format_number(std::max({l.ks.x, l.ks.y, l.ks.z}), 3)
+                  << " > 1 with a Fresnel factor that reaches 1 at grazing incidence; for a "
+                     "metal, fit a conductor template (per-channel n and k, e.g. "
+                     "data/materials/gold_beckmann_smith.json as --model)\n";
+        break;
+      }
+  } else
     std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
 }
 

@@ -76,6 +76,10 @@ set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 # the calibrated within-sigma recovery is FitRoundTrip.PerChannelConductors..., this is the CLI)
 cli_test(fit_merl_per_channel_nk 0 "eta_r = 0\\.2[12][0-9]* \\+- [0-9.e-]*, eta_g = 0\\.4[23][0-9]* \\+- [0-9.e-]*, eta_b = 1\\.3[23][0-9]* \\+- [0-9.e-]*, k_r = 3\\.2[0-9]* \\+- [0-9.e-]*, k_g = 2\\.4[56][0-9]* \\+- [0-9.e-]*, k_b = 1\\.8[67][0-9]* \\+- " -- ${BK} fit ${OUT}/gold.binary --model ${M}/gold_beckmann_smith.json -o ${OUT}/gold_fit.json)
 set_tests_properties(cli.fit_merl_per_channel_nk PROPERTIES FIXTURES_REQUIRED gold_merl FIXTURES_SETUP gold_fit)
+# the default template (exact dielectric Fresnel) on the same gold: the fit's ks (~2.7) makes the
+# material reflect more than it receives near grazing; exit 1, and the summary names the cause
+cli_test(fit_merl_dielectric_on_metal 1 "likely cause: ks = [0-9.]+ > 1 with a Fresnel factor that reaches 1 at grazing" -- ${BK} fit ${OUT}/gold.binary --model cook-torrance -o ${OUT}/gold_dielectric_fit.json)
+set_tests_properties(cli.fit_merl_dielectric_on_metal PROPERTIES FIXTURES_REQUIRED gold_merl)
 # two specular lobes: the lacquer (a GGX clear coat over a broad Beckmann lobe) measured on the
 # MERL grid at 1% noise and fitted with its own structure (truth: kd 0.18 / 0.05 / 0.03, lobe 1
 # ks 0.9 alpha 0.06 eta 1.5, lobe 2 ks 0.5 / 0.25 / 0.2 alpha 0.35 f0 0.04; the calibrated
