@@ -67,10 +67,42 @@ Mesh plane(const Object& o) {
 
 namespace {
 
+// Whether cell is a decimal number that tinyobjloader's own parser (tryParseDouble) reads as
+// strtod does: [+-] digits [. digits] [(e|E) [+-] digits], a digit in the mantissa, and an
+// exponent of at most 300 (leading zeros aside). tinyobjloader computes mantissa x 5^e x 2^e in
+// an int exponent: one of 10 digits overflowed it (UB; fuzz_obj found "0e21474836480"), and
+// from e ~ 442 on 0 x 5^e is NaN ("0e999" is 0 to strtod). strtod's hex floats ("0x10": 16)
+// are 0 to tinyobjloader, and refused here too.
+bool plain_decimal(const std::string& cell) {
+  std::size_t i = 0, digits = 0;
+  auto is_digit = [&](std::size_t k) {
+    return k < cell.size() && cell[k] >= '0' && cell[k] <= '9';
+  };
+  if (i < cell.size() && (cell[i] == '+' || cell[i] == '-')) ++i;
+  for (; is_digit(i); ++i) ++digits;
+  if (i < cell.size() && cell[i] == '.')
+    for (++i; is_digit(i); ++i) ++digits;
+  if (digits == 0) return false;
+  if (i < cell.size() && (cell[i] == 'e' || cell[i] == 'E')) {
+    ++i;
+    if (i < cell.size() && (cell[i] == '+' || cell[i] == '-')) ++i;
+    if (!is_digit(i)) return false;
+    while (i + 1 < cell.size() && cell[i] == '0' && is_digit(i + 1)) ++i;  // leading zeros
+    int exponent = 0;
+    for (std::size_t n = 0; is_digit(i); ++i, ++n) {
+      if (n == 3) return false;  // 1000 or more
+      exponent = exponent * 10 + (cell[i] - '0');
+    }
+    if (exponent > 300) return false;
+  }
+  return i == cell.size();
+}
+
 // tinyobjloader reads a number that does not parse (nan, inf, abc) as 0, so a broken mesh
 // renders, and indexes its joint table with a vw line's id unchecked (UB). Its input is checked
-// here first: each v, vn and vt value is a finite number, and vw lines are refused. Returns the
-// text, which tinyobjloader then parses from memory, so that an mtllib line opens no file.
+// here first: each v, vn and vt value is a finite number, written as plain_decimal() says, and
+// vw lines are refused. Returns the text, which tinyobjloader then parses from memory, so that
+// an mtllib line opens no file.
 // Lines end where tinyobjloader ends them: at \n, \r or \r\n (a vw line after a lone \r, made
 // by fuzz_obj, was read by tinyobjloader and not by a check that split at \n only).
 std::string checked_obj_text(const std::filesystem::path& file) {
@@ -94,10 +126,12 @@ std::string checked_obj_text(const std::filesystem::path& file) {
       if (cell[0] == '#') break;
       char* end = nullptr;
       const double v = std::strtod(cell.c_str(), &end);
-      if (end != cell.c_str() + cell.size() || !std::isfinite(v) || !(std::abs(v) <= 1e30))
+      if (!plain_decimal(cell) || end != cell.c_str() + cell.size() || !std::isfinite(v) ||
+          !(std::abs(v) <= 1e30))
         throw core::InputError(file.string(), where,
                                key + " value " + std::to_string(count + 1) +
-                                   ": expected a finite number, found \"" +
+                                   ": expected a finite decimal number (exponent within 300), "
+                                   "found \"" +
                                    (cell.size() <= 24 ? cell : cell.substr(0, 24) + "...") + "\"");
       ++count;
     }

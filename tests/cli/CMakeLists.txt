@@ -232,7 +232,7 @@ add_test(NAME cli.check_json_non_utf8_name
                  sh ${OUT} ${M}/lambert_white.json ${BK})
 set_tests_properties(cli.check_json_non_utf8_name PROPERTIES LABELS quick)
 # D13, D27: OBJ values that are not numbers, and vw lines, are refused before tinyobjloader
-cli_test(obj_nan_vertex 2 "nan_vertex.obj: line 2: v value 3: expected a finite number, found \"nan\"" -- ${BK} render ${BAD}/scene_nan_vertex.json -o ${OUT}/x.exr)
+cli_test(obj_nan_vertex 2 "nan_vertex.obj: line 2: v value 3: expected a finite decimal number .exponent within 300., found \"nan\"" -- ${BK} render ${BAD}/scene_nan_vertex.json -o ${OUT}/x.exr)
 cli_test(obj_vw_line 2 "joint.obj: line 4: vw \\(skin weight\\) lines are not supported" -- ${BK} render ${BAD}/scene_joint.json -o ${OUT}/x.exr)
 # scene paths stay in the scene's folder and the data directory unless --allow-paths-outside
 cli_test(scene_path_outside 2 "scene_outside.json: key \"materials.white\": the path /etc/passwd is outside the scene's folder and the data directory" -- ${BK} render ${BAD}/scene_outside.json -o ${OUT}/x.exr)

@@ -168,10 +168,40 @@ TEST(SceneJson, ObjLinesEndWhereTinyobjloaderEndsThem) {
   const std::string tri = "v 0 1 0\nv -0.8 -0.5 0.5\nv 0.8 -0.5 0.5\n";
   expect_obj_refused("cr_vw.obj", "# comment\rvw 2 1e30 1.0\n" + tri + "f 1 2 3\n",
                      "cr_vw.obj: line 2: vw (skin weight) lines are not supported");
-  expect_obj_refused("crlf_nan.obj", "v 0 1 0\r\nv nan 0 0\r\n",
-                     "crlf_nan.obj: line 2: v value 1: expected a finite number, found \"nan\"");
-  expect_obj_refused("cr_nan.obj", "# a\rv 0 1 0\rv 0 inf 0\r",
-                     "cr_nan.obj: line 3: v value 2: expected a finite number, found \"inf\"");
+  expect_obj_refused(
+      "crlf_nan.obj", "v 0 1 0\r\nv nan 0 0\r\n",
+      "crlf_nan.obj: line 2: v value 1: expected a finite decimal number (exponent within "
+      "300), found \"nan\"");
+  expect_obj_refused(
+      "cr_nan.obj", "# a\rv 0 1 0\rv 0 inf 0\r",
+      "cr_nan.obj: line 3: v value 2: expected a finite decimal number (exponent within "
+      "300), found \"inf\"");
+}
+
+// Numbers as tinyobjloader's own parser reads them, not only as strtod does: fuzz_obj found
+// "0e21474836480" (0 to strtod), whose exponent overflowed tinyobjloader's int (UB); "0e999" is 0
+// to strtod and NaN to tinyobjloader (0 x 5^999); "0x10" is 16 to strtod and 0 to it. Refused;
+// the forms both read alike are read. Mutant: without plain_decimal() the first three pass
+// (and tessellate's own finiteness check then fails on the NaN, or the mesh renders).
+TEST(SceneJson, ObjNumbersAreThoseTinyobjloaderReadsAsStrtodDoes) {
+  const std::string tail = " 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  for (const std::string bad : {"0e21474836480", "0e999", "0x10", "1e0301", "1.5e", ".e5", "e5"})
+    expect_obj_refused("bad_number.obj", "v " + bad + tail,
+                       "bad_number.obj: line 1: v value 1: expected a finite decimal number "
+                       "(exponent within 300), found \"" +
+                           bad + "\"");
+  Object o;
+  o.type = Object::Type::mesh;
+  o.file = test_support::temp_path("good_numbers.obj");
+  std::ofstream(o.file, std::ios::binary)
+      << "v 1e-300 +.5 -2.\nv 2.5E+02 0e300 1e005\nv 0 1 000e-0007\nf 1 2 3\n";
+  const Mesh m = tessellate(o);
+  ASSERT_EQ(m.position.size(), 9u);
+  EXPECT_EQ(m.position[1], 0.5f);
+  EXPECT_EQ(m.position[2], -2.0f);
+  EXPECT_EQ(m.position[3], 250.0f);
+  EXPECT_EQ(m.position[4], 0.0f);
+  EXPECT_EQ(m.position[5], 1e5f);
 }
 
 TEST(SceneJson, ExrEnvironmentRoundTrip) {
