@@ -100,9 +100,9 @@ bool plain_decimal(const std::string& cell) {
 
 // tinyobjloader reads a number that does not parse (nan, inf, abc) as 0, so a broken mesh
 // renders, and indexes its joint table with a vw line's id unchecked (UB). Its input is checked
-// here first: each v, vn and vt value is a finite number, written as plain_decimal() says, and
-// vw lines are refused. Returns the text, which tinyobjloader then parses from memory, so that
-// an mtllib line opens no file.
+// here first: each v, vn and vt value is a finite number, written as plain_decimal() says, vw
+// lines are refused and t (tag) lines ignored. Returns the text (t lines made comments), which
+// tinyobjloader then parses from memory, so that an mtllib line opens no file.
 // Lines end where tinyobjloader ends them: at \n, \r or \r\n (a vw line after a lone \r, made
 // by fuzz_obj, was read by tinyobjloader and not by a check that split at \n only).
 std::string checked_obj_text(const std::filesystem::path& file) {
@@ -111,6 +111,13 @@ std::string checked_obj_text(const std::filesystem::path& file) {
   for (std::size_t at = 0; at < text.size();) {
     const std::size_t eol = std::min(text.find_first_of("\r\n", at), text.size());
     const std::string line = text.substr(at, eol - at);
+    // a tag line (t name counts values: subdivision creases and the like, which brdfkit does not
+    // use) is made a comment where tinyobjloader would read it (after spaces and tabs, "t" and a
+    // space or tab): its float values go through the same parser, unchecked
+    if (const std::size_t t = line.find_first_not_of(" \t");
+        t != std::string::npos && line.compare(t, 1, "t") == 0 && t + 1 < line.size() &&
+        (line[t + 1] == ' ' || line[t + 1] == '\t'))
+      text[at + t] = '#';
     at = eol + (text.compare(eol, 2, "\r\n") == 0 ? 2 : 1);
     ++n;
     std::istringstream s(line);

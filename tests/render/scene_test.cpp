@@ -197,6 +197,13 @@ TEST(SceneJson, ObjNumbersAreThoseTinyobjloaderReadsAsStrtodDoes) {
       << "v 1e-300 +.5 -2.\nv 2.5E+02 0e300 1e005\nv 0 1 000e-0007\nf 1 2 3\n";
   const Mesh m = tessellate(o);
   ASSERT_EQ(m.position.size(), 9u);
+  // a tag line's values go through the same parser, unchecked: t lines are ignored (made
+  // comments), so one with the overflowing exponent renders the triangle, as a mesh without it
+  // (where tinyobjloader read it, the sanitizer build, which the README's test command runs,
+  // stops at the overflow)
+  std::ofstream(o.file, std::ios::binary) << "v 0 0 0\nv 1 0 0\n \tt crease 0/1/0 0e21474836480\n"
+                                          << "v 0 1 0\nf 1 2 3\n";
+  EXPECT_EQ(tessellate(o).position.size(), 9u);
   EXPECT_EQ(m.position[1], 0.5f);
   EXPECT_EQ(m.position[2], -2.0f);
   EXPECT_EQ(m.position[3], 250.0f);
