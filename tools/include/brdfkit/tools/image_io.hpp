@@ -35,8 +35,9 @@ inline constexpr int kMaxImageChannels = 16;
 inline constexpr long long kImageValuesAlwaysRead = 1LL << 24;
 inline constexpr long long kMaxValuesPerFileByte = 1LL << 16;
 /// The rule above: whether an image of `values` values (width x height x channels) claims more
-/// than a complete file of `file_bytes` bytes holds. In double, which holds every count and
-/// product here exactly (an EXR header's window may claim ~2^64 values).
+/// than a complete file of `file_bytes` bytes holds. In double: exact for counts below 2^53
+/// (read_image's largest image is 16384 x 16384 x 16 = 2^32 values), and in range for an EXR
+/// header's window, which may claim ~2^64 (far beyond any bound it is compared with).
 inline bool claims_more_than_file_holds(double values, double file_bytes) {
   return values > static_cast<double>(kImageValuesAlwaysRead) &&
          values > static_cast<double>(kMaxValuesPerFileByte) * file_bytes;
