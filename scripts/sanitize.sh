@@ -25,5 +25,28 @@ cmake --build "$build" -j2
 built=$SECONDS
 rc=0
 ctest --test-dir "$build" -L quick -j2 --output-on-failure "$@" || rc=$?
+# LeakSanitizer's exit check can still crash in its own tracer, rarely ("Tracer caught signal 11"
+# ... "LeakSanitizer has encountered a fatal error": once in 413 tests of a CI-like run, in a
+# GL render through the CLI; the check could not run, nothing was found). A test whose output
+# is that and no sanitizer report (no AddressSanitizer or LeakSanitizer ERROR, no UBSan runtime
+# error) is run again, at most twice; any other failure stands as it is.
+tmp="$build/Testing/Temporary"
+for attempt in 1 2; do
+  [ $rc -ne 0 ] && [ -s "$tmp/LastTestsFailed.log" ] || break
+  tracer_only=1
+  while IFS=: read -r _ name; do
+    out=$(awk -v t="Test: $name" '$0 ~ "^[0-9]+/[0-9]+ " t "$" {p = 1; next}
+                                  p && /^<end of output>$/ {exit} p' "$tmp/LastTest.log")
+    if ! grep -q "LeakSanitizer has encountered a fatal error" <<<"$out" ||
+       ! grep -q "Tracer caught signal" <<<"$out" ||
+       grep -Eq "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error" <<<"$out"; then
+      tracer_only=0
+    fi
+  done <"$tmp/LastTestsFailed.log"
+  [ $tracer_only -eq 1 ] || break
+  echo "sanitize: LeakSanitizer's tracer crashed (no report) in: $(cut -d: -f2 "$tmp/LastTestsFailed.log" | tr '\n' ' ')- run again ($attempt of 2)"
+  rc=0
+  ctest --test-dir "$build" --rerun-failed --output-on-failure "$@" || rc=$?
+done
 echo "sanitize: build $((built - start)) s, quick suite $((SECONDS - built)) s"
 exit $rc
