@@ -58,8 +58,12 @@ function(brdfkit_fuzzer reader)
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+# leak_check_at_exit=0: libFuzzer checks each input that allocates more than it frees for leaks
+# (-detect_leaks, on); the whole process's check at exit only adds the global state, and its
+# tracer crashed once here after fuzz_scene's 338,447 runs ("Tracer caught signal 11 ...
+# LeakSanitizer has encountered a fatal error", an empty input: a failed run with no finding)
 set(sanitizer_options
-    "ASAN_OPTIONS=detect_stack_use_after_return=1:strict_string_checks=1"
+    "ASAN_OPTIONS=detect_stack_use_after_return=1:strict_string_checks=1:leak_check_at_exit=0"
     "UBSAN_OPTIONS=print_stacktrace=1"
     "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
 
