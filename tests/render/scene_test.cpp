@@ -259,6 +259,27 @@ void expect_image_refused(const std::string& file, const std::string& needle) {
   }
 }
 
+// The inputs fuzz_obj found (tests/data/fuzz/obj, also its seeds), as files: the overflowing
+// exponent in a v line is refused, in a t line ignored (the sanitizer build would stop in
+// tinyobjloader on either if it read them)
+TEST(SceneJson, TheObjFilesFuzzingFoundAreReadSafely) {
+  Object o;
+  o.type = Object::Type::mesh;
+  o.file = test_file("fuzz/obj/exponent_overflow.obj");
+  try {
+    tessellate(o);
+    ADD_FAILURE() << "exponent_overflow.obj: no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("exponent_overflow.obj: line 2: v value 5: expected a "
+                                         "finite decimal number (exponent within 300), found "
+                                         "\"0e21474836480\""),
+              std::string::npos)
+        << e.what();
+  }
+  o.file = test_file("fuzz/obj/tag_exponent_overflow.obj");
+  EXPECT_EQ(tessellate(o).position.size(), 9u);
+}
+
 TEST(EnvironmentImage, AVolumeImageIsRefusedFromItsHeader) {
   // a 2 x 2 x 8 DDS volume texture: reading it into a 2 x 2 buffer wrote 8 times past its end
   expect_image_refused("fuzz/image/volume.dds", "volume.dds: header: a volume image of depth 8");
