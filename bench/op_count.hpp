@@ -42,6 +42,10 @@ struct Counted {
     ++g_flops;
     return make(1.0f / std::sqrt(x.v));
   }
+  static Counted rsqrt(Counted x) {  // Pack (AVX-512): the estimate, then 4 ops of Newton's step
+    g_flops += 5;
+    return make(1.0f / std::sqrt(x.v));
+  }
   static Counted exp_nonpositive(Counted x) { return core::detail::exp_nonpositive_f32(x); }
 };
 

@@ -1,5 +1,5 @@
-// The batch evaluator: the term bodies of cook_torrance.hpp, instantiated with T = Pack<L>
-// (lanes-inl.h), a Google Highway vector of float or double lanes, and compiled once per
+// The batch evaluator: the term bodies of cook_torrance.hpp, instantiated with T = Wide<L>
+// (two Highway vectors of float or double lanes side by side, lanes-inl.h), compiled once per
 // instruction set (AVX-512, AVX2, SSE4 and Highway's portable EMU128), the best one chosen at
 // run time (HWY_DYNAMIC_DISPATCH). No term is written here: a tile of pairs goes through two
 // loops, the microfacet part D G / (cos_i cos_o) with the Fresnel cosine, then Fresnel and the
@@ -33,6 +33,12 @@ namespace {
 
 constexpr std::size_t kTile = 256;
 
+/// The loops' vector: two Highway vectors side by side (Pack2, lanes-inl.h), so that each
+/// iteration issues two independent dependency chains interleaved (bench_eval, float: 3-7%
+/// faster than one vector on every Beckmann + Smith variant).
+template <class L>
+using Wide = Pack2<L>;
+
 #define BK_KERNEL __attribute__((flatten)) inline
 
 template <class L>
@@ -50,25 +56,35 @@ struct Terms {
   alignas(64) L cos_d[kTile];                      ///< wi.h (0 if invalid)
   alignas(64) L d[kTile], g[kTile];                ///< D and G
   alignas(64) L lambda_i[kTile], lambda_o[kTile];  ///< Smith's Lambda of wi and wo
+  alignas(64) L den_i[kTile], den_o[kTile];        ///< its denominators, where it is a ratio
+  alignas(64) L f[3][kTile];                       ///< Fresnel per channel (staged)
+  alignas(64) L inv_hz2[kTile];                    ///< 1 / hz^2 (Beckmann D, staged)
   alignas(64) L s[kTile];  ///< D G / (cos_i cos_o), 0 if invalid (Beckmann + V-cavity only)
 };
 
 template <class L>
-inline Vec3<Pack<L>> load3(const L* x, const L* y, const L* z, std::size_t j) {
-  using P = Pack<L>;
+inline Vec3<Wide<L>> load3(const L* x, const L* y, const L* z, std::size_t j) {
+  using P = Wide<L>;
   return {P::load(x + j), P::load(y + j), P::load(z + j)};
 }
 
-// One loop per term, each the table entry's body (cook_torrance.hpp) on Pack<L>, composed as
+// One loop per term, each the table entry's body (cook_torrance.hpp) on Wide<L>, composed as
 // material_terms() composes them. Short loops, not one fused loop: a Smith + conductor
 // iteration was ~450 instructions with a latency chain through two erfc (double's exact Lambda
 // still has them), which one iteration fills the reorder buffer with, and its loop ran at ~1
 // instruction per cycle; split, the iterations of each loop overlap. With float's one-exp Lambda
 // the fused loop (specular_loop) was still 4-9% slower on every Beckmann + Smith variant.
+// The same holds inside a term: where its body has two stages (Beckmann's D, the exact Lambda's
+// argument and ratio: d_exponent_term, lambda_argument_term in cook_torrance.hpp), each stage
+// has a loop of its own. These loops are bound by their dependency chains (a square root, a
+// division, an exp's polynomial in series), not by the FMA pipes or the divider: at ~200 FP
+// instructions waiting in the scheduler, the next iteration cannot start, so a shorter chain per
+// loop lets more iterations run at once (bench_eval, float, exact Smith + Schlick: 20.1 us per
+// 8192 pairs in one loop for both Lambdas and G, 16.0 in three; 15.5 with D's two stages).
 
 template <class L>
 BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const HalfVector<P> g =
         half_vector(load3(in.ix, in.iy, in.iz, j), load3(in.ox, in.oy, in.oz, j));
@@ -81,8 +97,19 @@ BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
 
 template <class L, class DTag>
 BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  if constexpr (DTag::value == Distribution::beckmann) {  // two stages (d_exponent_term)
+    for (std::size_t j = 0; j < n; j += P::size()) {
+      const BeckmannExponent<P> x = d_exponent_term(dist, l, load3(t.hx, t.hy, t.hz, j));
+      x.e.store(t.d + j);
+      x.inv_hz2.store(t.inv_hz2 + j);
+    }
+    for (std::size_t j = 0; j < n; j += P::size())
+      d_of_exponent_term(dist, l, BeckmannExponent<P>{P::load(t.d + j), P::load(t.inv_hz2 + j)})
+          .store(t.d + j);
+    return;
+  }
   for (std::size_t j = 0; j < n; j += P::size())
     d_term(dist, l, load3(t.hx, t.hy, t.hz, j)).store(t.d + j);
 }
@@ -91,7 +118,7 @@ BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, Terms<L>& t, std::size_t n
 template <class L, class DTag, class STag>
 BK_KERNEL void lambda_loop(DTag dist, STag form, const Lobe<L>& lobe, const L* x, const L* y,
                            const L* z, L* lambda, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size())
     lambda_term(dist, form, l, load3(x, y, z, j)).store(lambda + j);
@@ -100,7 +127,7 @@ BK_KERNEL void lambda_loop(DTag dist, STag form, const Lobe<L>& lobe, const L* x
 /// G from the Lambdas, as g_term() composes it for the Smith forms
 template <class L, class MTag>
 BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
     const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
@@ -119,7 +146,7 @@ BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
 template <class L, class DTag, class MTag, class STag>
 BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
                             Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
@@ -127,9 +154,53 @@ BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, I
   }
 }
 
+/// Where Lambda has an argument (kLambdaHasArgument): its first stage for wi and wo, into
+/// lambda_i and lambda_o
+template <class L, class DTag, class STag>
+BK_KERNEL void lambda_argument_loop(DTag dist, STag form, const Lobe<L>& lobe, In<L> in,
+                                    Terms<L>& t, std::size_t n) {
+  using P = Wide<L>;
+  const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    lambda_argument_term(dist, form, l, load3(in.ix, in.iy, in.iz, j)).store(t.lambda_i + j);
+    lambda_argument_term(dist, form, l, load3(in.ox, in.oy, in.oz, j)).store(t.lambda_o + j);
+  }
+}
+/// and its second, in place: the ratio's num into lambda_*, den into den_*
+template <class L, class DTag, class STag>
+BK_KERNEL void lambda_ratio_of_argument_loop(DTag dist, STag form, Terms<L>& t, std::size_t n) {
+  using P = Wide<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const LambdaRatio<P> ri = lambda_ratio_of_argument_term(dist, form, P::load(t.lambda_i + j));
+    const LambdaRatio<P> ro = lambda_ratio_of_argument_term(dist, form, P::load(t.lambda_o + j));
+    ri.num.store(t.lambda_i + j);
+    ri.den.store(t.den_i + j);
+    ro.num.store(t.lambda_o + j);
+    ro.den.store(t.den_o + j);
+  }
+}
+
+/// G from the two directions' Lambda ratios, as g_term() composes it
+template <class L, class MTag>
+BK_KERNEL void ratio_smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
+  using P = Wide<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
+    const LambdaRatio<P> li{P::load(t.lambda_i + j), P::load(t.den_i + j)};
+    const LambdaRatio<P> lo{P::load(t.lambda_o + j), P::load(t.den_o + j)};
+    P g;
+    if constexpr (MTag::value == Masking::smith_correlated)
+      g = smith_g_correlated_of(wi, wo, h, li, lo);
+    else
+      g = smith_g_separable_of(wi, wo, h, li, lo);
+    g.store(t.g + j);
+  }
+}
+
 template <class L>
 BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
     const Tag<Masking::v_cavity> m;
@@ -143,7 +214,7 @@ BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
 /// runs too, takes D, G and 1 / (cos_i cos_o) from wi + wo with two divisions instead of four.
 template <class L>
 BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const P iax(L(1) / lobe.alpha_x), iay(L(1) / lobe.alpha_y);
   for (std::size_t j = 0; j < n; j += P::size()) {
     const BeckmannVCavity<P> b =
@@ -160,7 +231,7 @@ BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t
 template <class L, class DTag, class MTag, class STag>
 BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
                              Terms<L>& t, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
@@ -172,18 +243,72 @@ BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, 
   }
 }
 
-/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F at
-/// the cosines c[j] (already the one the entry reads); with kFused the specular factor
-/// D G / (cos_i cos_o) is t.s. The three channels' Fresnel in this loop, not in one loop per
-/// channel before it: their bodies are inlined side by side, so what they share (Schlick's
-/// (1 - c)^5, the conductor's c^2 and sin^2) can be computed once, and F is never stored
-/// (bench_eval, float, medians of 3, alternated: V-cavity + Schlick 7.85 -> 6.6 us per 8192
-/// pairs, GGX + Smith + Schlick 8.3 -> 7.4, the conductor and dielectric variants 5-10% faster).
-/// With kOneF (fresnel_same_in_every_channel) the red channel's F serves all three.
+/// The exact Fresnel terms (dielectric, conductor) of the three channels, at the cosines c[j],
+/// into t.f, a loop before the sum (staged_combine_loop): their square roots and division are
+/// a chain that the sum's own loads and products would lengthen (bench_eval, float, medians of
+/// 3: exact Smith + dielectric 17.8 -> 17.2 us per 8192 pairs, V-cavity + dielectric 8.8 -> 8.4;
+/// the conductor variants within 1%).
+template <ConductorRange R, bool kOneF, class L, class FTag>
+BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Terms<L>& t,
+                            std::size_t n) {
+  using P = Wide<L>;
+  const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
+  const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P cj = P::load(c + j);
+    f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj).store(t.f[0] + j);
+    if constexpr (!kOneF) {
+      f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj).store(t.f[1] + j);
+      f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj).store(t.f[2] + j);
+    }
+  }
+}
+
+/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F
+/// from t.f (fresnel_loop); with kFused the specular factor D G / (cos_i cos_o) is t.s.
+template <bool kFused, bool kOneF, class L>
+BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t,
+                                   Out<L> out, std::size_t n) {
+  using P = Wide<L>;
+  const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
+  const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
+  const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
+    const auto valid = core::both_positive(iz, oz);
+    P s;
+    if constexpr (kFused)
+      s = P::load(t.s + j);
+    else
+      s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
+    const P diff = core::select(valid, P(1), P(0));
+    const P fr = P::load(t.f[0] + j);
+    P fg = fr, fb = fr;
+    if constexpr (!kOneF) {
+      fg = P::load(t.f[1] + j);
+      fb = P::load(t.f[2] + j);
+    }
+    (kdr * diff + ksr * fr * s).store(out.r + j);
+    (kdg * diff + ksg * fg * s).store(out.g + j);
+    (kdb * diff + ksb * fb * s).store(out.b + j);
+  }
+}
+
+/// The same sum with F at the cosines c[j] (already the one the entry reads) computed in the
+/// loop, for Schlick and none: the three channels' bodies inlined side by side, so what they
+/// share (Schlick's (1 - c)^5) is computed once and F is never stored (bench_eval, float,
+/// medians of 3, alternated: V-cavity + Schlick 7.85 -> 6.6 us per 8192 pairs, GGX + Smith +
+/// Schlick 8.3 -> 7.4). With kOneF (fresnel_same_in_every_channel) the red channel's F serves
+/// all three.
 template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
 BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> in, const L* c,
-                                    const Terms<L>& t, Out<L> out, std::size_t n) {
-  using P = Pack<L>;
+                                    Terms<L>& t, Out<L> out, std::size_t n) {
+  if constexpr (FTag::value == FresnelType::conductor || FTag::value == FresnelType::dielectric) {
+    fresnel_loop<R, kOneF>(ft, p, c, t, n);
+    staged_combine_loop<kFused, kOneF>(p, in, t, out, n);
+    return;
+  }
+  using P = Wide<L>;
   const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
   const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
   const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
@@ -213,7 +338,7 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> i
 
 template <class L>
 BK_KERNEL void lambert_loop(const MaterialParams<L>& p, In<L> in, Out<L> out, std::size_t n) {
-  using P = Pack<L>;
+  using P = Wide<L>;
   const L inv_pi = L(core::kInvPi);
   const P kr(p.kd.x * inv_pi), kg(p.kd.y * inv_pi), kb(p.kd.z * inv_pi);
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -258,8 +383,12 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
           } else {
             visit(p.smith_form, [&](auto form) {
               using DT = std::remove_cvref_t<decltype(d)>;
-              if constexpr (kLambdaIsRatio<Pack<L>, DT::value,
-                                           std::remove_cvref_t<decltype(form)>::value>) {
+              using FT = std::remove_cvref_t<decltype(form)>;
+              if constexpr (kLambdaHasArgument<Wide<L>, DT::value, FT::value>) {
+                lambda_argument_loop(d, form, lobe, in, t, n);
+                lambda_ratio_of_argument_loop(d, form, t, n);
+                ratio_smith_loop(m, in, t, n);
+              } else if constexpr (kLambdaIsRatio<Wide<L>, DT::value, FT::value>) {
                 ratio_g_loop(d, m, form, lobe, in, t, n);
               } else {
                 lambda_loop(d, form, lobe, in.ix, in.iy, in.iz, t.lambda_i, n);
@@ -294,7 +423,7 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
       fused ? combine(f, std::true_type{}, range_tag) : combine(f, std::false_type{}, range_tag);
     };
     if constexpr (std::remove_cvref_t<decltype(f)>::value == FresnelType::conductor &&
-                  core::narrow_range<Pack<L>>) {
+                  core::narrow_range<Wide<L>>) {
       conductor_in_float_range(p.eta, p.k) ? in_fused(Proven{}) : in_fused(Checked{});
     } else {
       in_fused(Checked{});
@@ -305,7 +434,7 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
 template <class L>
 void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, DirectionsSoA<L> wo,
                       RgbSoA<L> f) {
-  const std::size_t n = f.size(), lanes = Pack<L>::size();
+  const std::size_t n = f.size(), lanes = Wide<L>::size();
   Terms<L> t;
   for (std::size_t base = 0; base < n; base += kTile) {
     const std::size_t m = std::min(kTile, n - base);
@@ -342,6 +471,11 @@ void eval_batch_double(const MaterialParams<double>& p, DirectionsSoA<double> wi
 const char* target_name() {
   return hwy::TargetName(HWY_TARGET);
 }
+void rsqrt_float(const float* x, float* out, std::size_t n) {
+  using P = Wide<float>;
+  for (std::size_t j = 0; j + P::size() <= n; j += P::size())
+    core::rsqrt(P::load(x + j)).store(out + j);
+}
 
 }  // namespace brdfkit::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -352,6 +486,7 @@ namespace brdfkit {
 HWY_EXPORT(eval_batch_float);
 HWY_EXPORT(eval_batch_double);
 HWY_EXPORT(target_name);
+HWY_EXPORT(rsqrt_float);
 
 namespace {
 template <class T>
@@ -427,6 +562,12 @@ void pin_batch_target(std::int64_t bits) {
 
 std::string batch_target_in_use() {
   return HWY_DYNAMIC_DISPATCH(target_name)();
+}
+
+void detail::rsqrt_lanes(std::span<const float> x, std::span<float> out) {
+  if (x.size() != out.size() || x.size() % 64 != 0)
+    throw std::invalid_argument("rsqrt_lanes: equal lengths, a multiple of 64");
+  HWY_DYNAMIC_DISPATCH(rsqrt_float)(x.data(), out.data(), x.size());
 }
 
 }  // namespace brdfkit

@@ -103,6 +103,37 @@ TEST(BatchEval, EveryTargetCanBePinnedAndThePortableOneIsAmongThem) {
   EXPECT_EQ(batch_target_in_use(), targets.front().name);  // unpinned: the best
 }
 
+// core::rsqrt on float lanes (the exact Smith's a = wz / sqrt(s2) takes it): the estimate and
+// Newton's step, within 2 ulp of the correctly rounded 1 / sqrt(x) on every target, for x from
+// the smallest normal float to the largest (4 random mantissas per binade), and finite below.
+TEST(BatchEval, RsqrtOfFloatLanesIsWithinTwoUlp) {
+  std::vector<float> x;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> m(1.0f, 2.0f);
+  for (int e = -126; e <= 127; ++e)
+    for (int k = 0; k < 4; ++k) x.push_back(std::ldexp(k == 0 ? 1.0f : m(rng), e));
+  x.push_back(std::numeric_limits<float>::max());
+  for (const float tiny : {0.0f, std::numeric_limits<float>::denorm_min(), 1e-40f})
+    x.push_back(tiny);
+  x.resize((x.size() + 63) / 64 * 64, 1.0f);
+  std::vector<float> out(x.size());
+  for_each_target([&](const BatchTarget&) {
+    detail::rsqrt_lanes(x, out);
+    double worst = 0;
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      if (!(x[j] >= std::numeric_limits<float>::min())) {
+        EXPECT_TRUE(std::isfinite(out[j]) && out[j] > 1e18f) << x[j] << " -> " << out[j];
+        continue;
+      }
+      const float ref = static_cast<float>(1.0 / std::sqrt(static_cast<double>(x[j])));
+      const double ulp = std::nextafter(ref, INFINITY) - ref;
+      worst = std::max(worst, std::abs(static_cast<double>(out[j]) - ref) / ulp);
+      EXPECT_LE(std::abs(static_cast<double>(out[j]) - ref), 2 * ulp) << x[j];
+    }
+    std::cout << batch_target_in_use() << ": rsqrt worst " << worst << " ulp\n";
+  });
+}
+
 TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
   for_each_target([](const BatchTarget&) {
     const std::size_t n = 1000;  // not a multiple of the tile size

@@ -1,10 +1,11 @@
 // Many evaluations at once, structure-of-arrays: the fast path for integrators, fitting
 // residuals and benchmarks. The terms are the scalar path's own bodies (cook_torrance.hpp),
-// instantiated with a SIMD vector of lanes in place of the scalar (Google Highway; see
-// brdf/src/lanes-inl.h) and compiled for AVX-512, AVX2, SSE4 and a portable fallback, the best
-// one the CPU runs chosen at the first call. A tile of pairs goes through one loop for the
-// microfacet part (for Beckmann + V-cavity beckmann_v_cavity(), two divisions instead of four)
-// and one for Fresnel and the sum, so every table entry is one instantiation per loop.
+// instantiated with SIMD vectors of lanes in place of the scalar (Google Highway; see
+// core/include/brdfkit/core/lanes-inl.h) and compiled for AVX-512, AVX2, SSE4 and a portable
+// fallback, the best one the CPU runs chosen at the first call. A tile of pairs goes through
+// short loops, one per term or per stage of a term (for Beckmann + V-cavity one fused loop,
+// beckmann_v_cavity(), two divisions instead of four), then one for Fresnel and the sum, so every
+// table entry is one instantiation per loop.
 #pragma once
 
 #include <cstddef>
@@ -54,5 +55,10 @@ std::vector<BatchTarget> batch_targets();
 void pin_batch_target(std::int64_t bits);
 /// The name of the target eval_batch runs now.
 std::string batch_target_in_use();
+
+namespace detail {
+/// core::rsqrt on float lanes of the target in use, out[j] = rsqrt(x[j]) (for the tests).
+void rsqrt_lanes(std::span<const float> x, std::span<float> out);
+}  // namespace detail
 
 }  // namespace brdfkit

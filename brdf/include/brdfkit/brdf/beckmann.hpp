@@ -21,19 +21,34 @@ inline constexpr double kBeckmannMaxExponent = 80.0;
 /// eq. 82. tan^2(theta) is taken from the components, (hx^2 + hy^2) / hz^2 = |n x h|^2 / hz^2,
 /// never from 1 - cos^2, which costs 2e-3 relative error at alpha = 0.01 in float.
 /// Written with one division per call (the reciprocals of alpha are loop-invariant and hoisted).
+/// The two halves of beckmann_d, which the batch evaluator runs in two loops (a shorter
+/// dependency chain in each): the exponent tan^2(theta) / alpha^2 (beyond the cut-off below the
+/// horizon) with 1 / hz^2, then D from them. iax, iay: 1 / alpha_x, 1 / alpha_y.
 template <class T>
-inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
+struct BeckmannExponent {
+  T e, inv_hz2;
+};
+template <class T>
+inline BeckmannExponent<T> beckmann_d_exponent(const Vec3<T>& h, T iax, T iay) {
   using core::select;
-  const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
   const T s = core::sqr(h.x * iax) + core::sqr(h.y * iay);  // tan^2 / alpha^2 * hz^2
   const auto up = h.z > T(0);
   const T inv_hz2 = T(1) / select(up, h.z * h.z, T(1));
   // below the horizon the exponent is set beyond the cut-off, so one comparison decides
-  const T e = select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent));
-  const auto keep = e < T(kBeckmannMaxExponent);
-  const T d = core::exp_nonpositive(-select(keep, e, T(0))) * (T(core::kInvPi) * iax * iay) *
-              inv_hz2 * inv_hz2;
+  return {select(up, s * inv_hz2, T(2 * kBeckmannMaxExponent)), inv_hz2};
+}
+template <class T>
+inline T beckmann_d_of_exponent(BeckmannExponent<T> x, T iax, T iay) {
+  using core::select;
+  const auto keep = x.e < T(kBeckmannMaxExponent);
+  const T d = core::exp_nonpositive(-select(keep, x.e, T(0))) * (T(core::kInvPi) * iax * iay) *
+              x.inv_hz2 * x.inv_hz2;
   return select(keep, d, T(0));
+}
+template <class T>
+inline T beckmann_d(const Vec3<T>& h, T alpha_x, T alpha_y) {
+  const T iax = T(1) / alpha_x, iay = T(1) / alpha_y;
+  return beckmann_d_of_exponent(beckmann_d_exponent(h, iax, iay), iax, iay);
 }
 
 /// The argument a = 1 / (alpha(phi) tan theta) of Smith's Lambda for direction w, with the
@@ -44,7 +59,7 @@ inline T beckmann_smith_a(const Vec3<T>& w, T alpha_x, T alpha_y) {
   using core::select;
   const T s2 = core::sqr(alpha_x * w.x) + core::sqr(alpha_y * w.y);  // (alpha tan * cos)^2
   const auto along_normal = s2 <= T(0);
-  const T a = core::max(w.z, T(0)) / core::sqrt(select(along_normal, T(1), s2));
+  const T a = core::max(w.z, T(0)) * core::rsqrt(select(along_normal, T(1), s2));
   return select(along_normal, T(std::numeric_limits<float>::max()), core::max(a, T(1e-30)));
 }
 

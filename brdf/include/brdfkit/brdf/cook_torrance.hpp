@@ -49,6 +49,19 @@ template <class T>
 inline T d_term(Tag<Distribution::beckmann>, const Lobe<T>& l, const Vec3<T>& h) {
   return beckmann_d(h, l.alpha_x, l.alpha_y);
 }
+/// Beckmann's D in its two stages (beckmann_d_exponent, beckmann_d_of_exponent), which the
+/// batch evaluator runs in two loops (bench_eval, float, exact Smith + Schlick: 16.6 -> 15.5 us
+/// per 8192 pairs). beckmann_d is the two composed.
+template <class T>
+inline BeckmannExponent<T> d_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
+                                           const Vec3<T>& h) {
+  return beckmann_d_exponent(h, T(1) / l.alpha_x, T(1) / l.alpha_y);
+}
+template <class T>
+inline T d_of_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
+                            const BeckmannExponent<T>& x) {
+  return beckmann_d_of_exponent(x, T(1) / l.alpha_x, T(1) / l.alpha_y);
+}
 template <class T>
 inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
   return gaussian_d(h, l.alpha_x, l.gaussian_k);
@@ -65,15 +78,34 @@ template <class T, Distribution D, SmithForm S>
 inline constexpr bool kLambdaIsRatio =
     D == Distribution::ggx || S == SmithForm::rational || core::narrow_range<T>;
 
+/// Whether the ratio is Beckmann's exact one, which splits in two stages: the argument a of the
+/// direction (beckmann_smith_a: a square root and a division) and the ratio of a (an exp and two
+/// polynomials). The batch evaluator runs each stage in a loop of its own, a shorter dependency
+/// chain per iteration (bench_eval, float, exact Smith + Schlick: 20.1 -> 16.0 us per 8192).
 template <class T, Distribution D, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+inline constexpr bool kLambdaHasArgument =
+    kLambdaIsRatio<T, D, S>&& D != Distribution::ggx&& S == SmithForm::exact;
+
+template <class T, Distribution D, SmithForm S>
+inline T lambda_argument_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  static_assert(kLambdaHasArgument<T, D, S>);
+  return beckmann_smith_a(w, l.alpha_x, l.alpha_y);
+}
+template <class T, Distribution D, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<D>, Tag<S>, T a) {
+  static_assert(kLambdaHasArgument<T, D, S>);
+  return beckmann_lambda_exact_ratio_a(a);
+}
+
+template <class T, Distribution D, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
   static_assert(kLambdaIsRatio<T, D, S>);
   if constexpr (D == Distribution::ggx)
     return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
   else if constexpr (S == SmithForm::rational)
     return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
   else
-    return beckmann_lambda_exact_ratio(w, l.alpha_x, l.alpha_y);
+    return lambda_ratio_of_argument_term(d, s, lambda_argument_term(d, s, l, w));
 }
 
 /// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader

@@ -96,6 +96,24 @@ struct Pack {
   static inline Pack approx_rsqrt(Pack x) {
     return hn::ApproximateReciprocalSqrt(hn::Max(x.v, hn::Set(D(), std::numeric_limits<L>::min())));
   }
+  /// core::rsqrt for float lanes: 1 / sqrt(x) for x > 0 (below the smallest normal x is
+  /// taken as that), within 2 ulp (tests/brdf/batch_test.cpp). AVX-512's estimate (within
+  /// 2^-14) takes one Newton step y (1.5 - 0.5 x y^2); the others' (AVX2 and SSE4: 1.5 x 2^-12;
+  /// the portable EMU128 and SCALAR targets' ~2e-3) take two. On this Zen 5 core an AVX-512 square
+  /// root issues every 4.5 cycles and a division every 2.5, the estimate twice per cycle.
+  static inline Pack rsqrt(Pack x) {
+    static_assert(sizeof(L) == 4);
+    const V half = hn::Mul(x.v, hn::Set(D(), L(0.5)));
+    V y = approx_rsqrt(x).v;
+    const auto step = [&](V r) {
+      return hn::Mul(r, hn::NegMulAdd(hn::Mul(half, r), r, hn::Set(D(), L(1.5))));
+    };
+    y = step(y);
+#if !(HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3)
+    y = step(y);
+#endif
+    return y;
+  }
   static inline Pack exp_nonpositive(Pack x) {
     if constexpr (sizeof(L) == 4)
       return core::detail::exp_nonpositive_f32(x);
@@ -266,6 +284,103 @@ inline Pack<L> atan2(Pack<L> y, Pack<L> x) {
   const typename Pack<L>::V pi = hn::Set(d, static_cast<L>(core::kPi));
   const typename Pack<L>::V r = hn::IfThenElse(hn::Lt(x.v, hn::Zero(d)), hn::Sub(pi, t), t);
   return hn::IfThenElse(x_zero, hn::Set(d, static_cast<L>(core::kPi / 2)), r);
+}
+
+/// Two vectors as one: every operation is issued on both halves side by side, so a loop over
+/// Pack2 runs two independent dependency chains interleaved in the instruction stream.
+template <class L>
+struct Pack2Mask {
+  PackMask<L> a, b;
+};
+template <class L>
+inline Pack2Mask<L> operator!(Pack2Mask<L> m) {
+  return {!m.a, !m.b};
+}
+
+template <class L>
+struct Pack2 {
+  using lane_type = L;
+  using mask_type = Pack2Mask<L>;
+  using Half = Pack<L>;
+  Half a, b;
+
+  Pack2() = default;
+  inline Pack2(Half x, Half y) : a(x), b(y) {}
+  inline explicit Pack2(double c) : a(c), b(c) {}
+  static std::size_t size() { return 2 * Half::size(); }
+  static inline Pack2 load(const L* p) { return {Half::load(p), Half::load(p + Half::size())}; }
+  inline void store(L* p) const {
+    a.store(p);
+    b.store(p + Half::size());
+  }
+  static inline Pack2 select(mask_type c, Pack2 x, Pack2 y) {
+    return {Half::select(c.a, x.a, y.a), Half::select(c.b, x.b, y.b)};
+  }
+  static inline Pack2 min(Pack2 x, Pack2 y) { return {Half::min(x.a, y.a), Half::min(x.b, y.b)}; }
+  static inline Pack2 max(Pack2 x, Pack2 y) { return {Half::max(x.a, y.a), Half::max(x.b, y.b)}; }
+  static inline Pack2 pow2_integral(Pack2 nf) {
+    return {Half::pow2_integral(nf.a), Half::pow2_integral(nf.b)};
+  }
+  static inline bool all(mask_type c) { return Half::all(c.a) && Half::all(c.b); }
+  static inline Pack2 approx_rsqrt(Pack2 x) {
+    return {Half::approx_rsqrt(x.a), Half::approx_rsqrt(x.b)};
+  }
+  static inline Pack2 rsqrt(Pack2 x) { return {Half::rsqrt(x.a), Half::rsqrt(x.b)}; }
+  static inline Pack2 exp_nonpositive(Pack2 x) {
+    if constexpr (sizeof(L) == 4)
+      return core::detail::exp_nonpositive_f32(x);
+    else
+      return {Half::exp_nonpositive(x.a), Half::exp_nonpositive(x.b)};
+  }
+};
+
+#define BRDFKIT_PACK2_BINARY(op)                             \
+  template <class L>                                         \
+  inline Pack2<L> operator op(Pack2<L> x, Pack2<L> y) {      \
+    return {x.a op y.a, x.b op y.b};                         \
+  }                                                          \
+  template <class L>                                         \
+  inline Pack2<L>& operator op##=(Pack2<L>& x, Pack2<L> y) { \
+    return x = x op y;                                       \
+  }
+BRDFKIT_PACK2_BINARY(+)
+BRDFKIT_PACK2_BINARY(-)
+BRDFKIT_PACK2_BINARY(*)
+BRDFKIT_PACK2_BINARY(/)
+#undef BRDFKIT_PACK2_BINARY
+#define BRDFKIT_PACK2_COMPARE(op)                           \
+  template <class L>                                        \
+  inline Pack2Mask<L> operator op(Pack2<L> x, Pack2<L> y) { \
+    return {x.a op y.a, x.b op y.b};                        \
+  }
+BRDFKIT_PACK2_COMPARE(<)
+BRDFKIT_PACK2_COMPARE(>)
+BRDFKIT_PACK2_COMPARE(<=)
+BRDFKIT_PACK2_COMPARE(>=)
+BRDFKIT_PACK2_COMPARE(==)
+#undef BRDFKIT_PACK2_COMPARE
+template <class L>
+inline Pack2<L> operator-(Pack2<L> x) {
+  return {-x.a, -x.b};
+}
+#define BRDFKIT_PACK2_UNARY(name)    \
+  template <class L>                 \
+  inline Pack2<L> name(Pack2<L> x) { \
+    return {name(x.a), name(x.b)};   \
+  }
+BRDFKIT_PACK2_UNARY(exp)
+BRDFKIT_PACK2_UNARY(sqrt)
+BRDFKIT_PACK2_UNARY(abs)
+BRDFKIT_PACK2_UNARY(log)
+BRDFKIT_PACK2_UNARY(log1p)
+BRDFKIT_PACK2_UNARY(erfc)
+#undef BRDFKIT_PACK2_UNARY
+template <class L>
+inline Pack2<L> atan2(Pack2<L> y, Pack2<L> x) {
+  return {atan2(y.a, x.a), atan2(y.b, x.b)};
+}
+inline Pack2<double> erfc_given_exp(Pack2<double> x, Pack2<double> e) {
+  return {erfc_given_exp(x.a, e.a), erfc_given_exp(x.b, e.b)};
 }
 
 }  // namespace brdfkit::HWY_NAMESPACE

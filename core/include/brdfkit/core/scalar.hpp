@@ -237,6 +237,17 @@ BRDFKIT_FORWARD_UNARY(erfc)
 #undef BRDFKIT_FORWARD_UNARY_WITH_FLOAT
 #undef BRDFKIT_FORWARD_UNARY
 
+/// 1 / sqrt(x) for x > 0. Scalars, Jets and double lanes: 1 / sqrt(x). Float lanes: the
+/// type's rsqrt(), the instruction's estimate refined by Newton's step (lanes-inl.h), within
+/// 2 ulp of 1 / sqrt(x), where a square root and a division would take the divider twice.
+template <class T>
+inline T rsqrt(const T& x) {
+  if constexpr (Lanes<T> && narrow_range<T>)
+    return T::rsqrt(x);
+  else
+    return T(1) / sqrt(x);
+}
+
 inline float atan2(float y, float x) {
   return std::atan2(y, x);
 }
