@@ -276,5 +276,49 @@ void BM_PeakFma256(benchmark::State& st) {
 }
 BENCHMARK(BM_PeakFma512);
 BENCHMARK(BM_PeakFma256);
+
+// Throughput of the 512-bit instructions the float batch's exact terms are made of, in FMA
+// instruction times (fma_times_per_op: how many FMAs this core issues in the time it takes to
+// issue one; 2 per cycle on this Zen 5 core): square root, division, and the reciprocal square
+// root estimate (core::rsqrt). 8 independent sums of the op's results on 64 float vectors.
+__attribute__((target("avx512f"))) inline __m512 issue_op(int op, __m512 x) {
+  // the masked forms with every lane set: GCC 12's unmasked ones start from an undefined
+  // vector, which -Wuninitialized reports
+  return op == 0   ? _mm512_mask_sqrt_ps(x, 0xFFFF, x)
+         : op == 1 ? _mm512_div_ps(_mm512_set1_ps(1.5f), x)
+                   : _mm512_mask_rsqrt14_ps(x, 0xFFFF, x);
+}
+template <int kOp>
+__attribute__((target("avx512f"))) float issue_chains(std::int64_t reps, const float* in) {
+  __m512 s[8];
+  for (int i = 0; i < 8; ++i) s[i] = _mm512_setzero_ps();
+  for (std::int64_t k = 0; k < reps; ++k)
+    for (int i = 0; i < 8; ++i)
+      s[i] = _mm512_add_ps(s[i], issue_op(kOp, _mm512_loadu_ps(in + ((k * 8 + i) & 63) * 16)));
+  float lanes[16], r = 0;
+  for (int i = 0; i < 8; ++i) {
+    _mm512_storeu_ps(lanes, s[i]);
+    r += lanes[0];
+  }
+  return r;
+}
+template <int kOp>
+void BM_Issue512(benchmark::State& st) {
+  if (!__builtin_cpu_supports("avx512f")) {
+    st.SkipWithError("no AVX-512");
+    return;
+  }
+  std::vector<float> in(64 * 16);
+  for (std::size_t i = 0; i < in.size(); ++i) in[i] = 1.0f + 1e-3f * static_cast<float>(i);
+  for (auto _ : st) benchmark::DoNotOptimize(issue_chains<kOp>(1000, in.data()));
+  const double ops = static_cast<double>(st.iterations()) * 1000 * 8;
+  st.counters["ops"] = benchmark::Counter(ops, benchmark::Counter::kIsRate);
+  if (const double peak = fma_peak_flops(); peak > 0)  // FMA instructions per second: peak / 32
+    st.counters["fma_times_per_op"] = benchmark::Counter(
+        ops / (peak / 32), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK_TEMPLATE(BM_Issue512, 0)->Name("BM_Issue512/sqrt");
+BENCHMARK_TEMPLATE(BM_Issue512, 1)->Name("BM_Issue512/div");
+BENCHMARK_TEMPLATE(BM_Issue512, 2)->Name("BM_Issue512/rsqrt14");
 }  // namespace
 #endif

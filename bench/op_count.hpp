@@ -42,8 +42,9 @@ struct Counted {
     ++g_flops;
     return make(1.0f / std::sqrt(x.v));
   }
-  static Counted rsqrt(Counted x) {  // Pack (AVX-512): the estimate, then 4 ops of Newton's step
-    g_flops += 5;
+  // Pack (AVX-512): the estimate, then Newton's step (three products and an FMA)
+  static Counted rsqrt(Counted x) {
+    g_flops += 6;
     return make(1.0f / std::sqrt(x.v));
   }
   static Counted exp_nonpositive(Counted x) { return core::detail::exp_nonpositive_f32(x); }

@@ -100,7 +100,8 @@ struct Pack {
   /// taken as that), within 2 ulp (tests/brdf/batch_test.cpp). AVX-512's estimate (within
   /// 2^-14) takes one Newton step y (1.5 - 0.5 x y^2); the others' (AVX2 and SSE4: 1.5 x 2^-12;
   /// the portable EMU128 and SCALAR targets' ~2e-3) take two. On this Zen 5 core an AVX-512 square
-  /// root issues every 4.5 cycles and a division every 2.5, the estimate twice per cycle.
+  /// root takes the time of ~9 FMAs, a division ~5, the estimate at most 1.5 (bench_eval
+  /// --benchmark_filter=Issue512).
   static inline Pack rsqrt(Pack x) {
     static_assert(sizeof(L) == 4);
     const V half = hn::Mul(x.v, hn::Set(D(), L(0.5)));
