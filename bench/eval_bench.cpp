@@ -223,6 +223,16 @@ BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 12);
 BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 12);
 BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 12);
 
+// The float batch's Fresnel table (batch.hpp, detail::fresnel_table_report): its build and
+// test, which a batch of 2048 pairs or more pays once per material and thread (then cached),
+// for the conductor variant's three channels and the dielectric's one
+void BM_FresnelTableBuild(benchmark::State& st) {
+  const MaterialParams<float> p = cast_params<float>(variant(static_cast<int>(st.range(0))));
+  for (auto _ : st) benchmark::DoNotOptimize(detail::fresnel_table_report(p).worst_error);
+  st.SetLabel(kNames[st.range(0)]);
+}
+BENCHMARK(BM_FresnelTableBuild)->Arg(2)->Arg(8)->Unit(benchmark::kMicrosecond);
+
 // Fresnel alone, one channel, cos spread evenly over [0, 1].
 template <class T, int Kind>
 void BM_Fresnel(benchmark::State& st) {

@@ -8,6 +8,7 @@
 #include "brdfkit/brdf/batch.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -26,6 +27,7 @@
 #include <hwy/highway.h>
 
 #include "brdfkit/core/lanes-inl.h"
+#include "fresnel_table.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace brdfkit::HWY_NAMESPACE {
@@ -264,56 +266,75 @@ BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Ter
   }
 }
 
-/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F
-/// from t.f (fresnel_loop); with kFused the specular factor D G / (cos_i cos_o) is t.s.
-template <bool kFused, bool kOneF, class L>
-BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t,
-                                   Out<L> out, std::size_t n) {
-  using P = Wide<L>;
-  const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
-  const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
-  const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
-  for (std::size_t j = 0; j < n; j += P::size()) {
-    const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
-    const auto valid = core::both_positive(iz, oz);
-    P s;
-    if constexpr (kFused)
-      s = P::load(t.s + j);
+/// Whether this target reads Fresnel tables (fresnel_table.hpp): float lanes, 8 or 16 to a
+/// vector (AVX2, AVX-512), where a segment's coefficient is one or two permutations away.
+template <class L>
+inline constexpr bool kFresnelTableLanes =
+    std::is_same_v<L, float>&& hn::MaxLanes(hn::ScalableTag<float>()) >= 8;
+
+/// F of the table's channels at the cosines of one vector (fresnel_table_at(), lane by lane):
+/// the segment's index and x from u = 16 c, each coefficient by permutation from its row of 16
+/// (on AVX2 two rows of 8 and a blend), Horner's scheme in fused multiply-adds.
+template <int kChannels>
+inline void table_f(const detail::FresnelTable& tab, Pack<float> c, Pack<float> (&f)[3]) {
+  using D = hn::ScalableTag<float>;
+  const D d;
+  const hn::RebindToSigned<D> di;
+  constexpr std::size_t kN = hn::MaxLanes(D());
+  static_assert(kChannels > 0 && (kN == 8 || kN == 16));  // dependent: checked where used
+  const auto u = hn::Mul(hn::Min(hn::Max(c.v, hn::Zero(d)), hn::Set(d, 1.0f)),
+                         hn::Set(d, float(detail::kFresnelSegments)));
+  const auto r = hn::Add(
+      hn::Min(hn::Sub(u, hn::Set(d, 0.5f)), hn::Set(d, float(detail::kFresnelSegments - 1))),
+      hn::Set(d, 12582912.0f));
+  const auto fi = hn::Sub(r, hn::Set(d, 12582912.0f));
+  const auto x = hn::MulAdd(hn::Sub(u, fi), hn::Set(d, 2.0f), hn::Set(d, -1.0f));
+  // r's low mantissa bits hold the segment
+  const auto idx = hn::IndicesFromVec(d, hn::And(hn::BitCast(di, r), hn::Set(di, int(kN) - 1)));
+  [[maybe_unused]] const auto upper = hn::Gt(fi, hn::Set(d, 7.5f));
+  const auto at = [&](const float* row) {
+    if constexpr (kN == 16)
+      return hn::TableLookupLanes(hn::LoadU(d, row), idx);
     else
-      s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
-    const P diff = core::select(valid, P(1), P(0));
-    const P fr = P::load(t.f[0] + j);
-    P fg = fr, fb = fr;
-    if constexpr (!kOneF) {
-      fg = P::load(t.f[1] + j);
-      fb = P::load(t.f[2] + j);
-    }
-    (kdr * diff + ksr * fr * s).store(out.r + j);
-    (kdg * diff + ksg * fg * s).store(out.g + j);
-    (kdb * diff + ksb * fb * s).store(out.b + j);
+      return hn::IfThenElse(upper, hn::TableLookupLanes(hn::LoadU(d, row + 8), idx),
+                            hn::TableLookupLanes(hn::LoadU(d, row), idx));
+  };
+  for (int ch = 0; ch < kChannels; ++ch) {
+    auto acc = at(tab.coef[ch][detail::kFresnelDegree]);
+    for (int m = detail::kFresnelDegree - 1; m >= 0; --m)
+      acc = hn::MulAdd(acc, x, at(tab.coef[ch][m]));
+    f[ch] = acc;
   }
 }
 
-/// The same sum with F at the cosines c[j] (already the one the entry reads) computed in the
-/// loop, for Schlick and none: the three channels' bodies inlined side by side, so what they
-/// share (Schlick's (1 - c)^5) is computed once and F is never stored (bench_eval, float,
-/// medians of 3, alternated: V-cavity + Schlick 7.85 -> 6.6 us per 8192 pairs, GGX + Smith +
-/// Schlick 8.3 -> 7.4). With kOneF (fresnel_same_in_every_channel) the red channel's F serves
-/// all three.
-template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
-BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> in, const L* c,
-                                    Terms<L>& t, Out<L> out, std::size_t n) {
-  if constexpr (FTag::value == FresnelType::conductor || FTag::value == FresnelType::dielectric) {
-    fresnel_loop<R, kOneF>(ft, p, c, t, n);
-    staged_combine_loop<kFused, kOneF>(p, in, t, out, n);
-    return;
+/// The exact Fresnel of the three channels from the material's table, into t.f (as
+/// fresnel_loop): no square root or division, 24 permutations and 21 FMAs per vector for three
+/// channels (bench_eval, float, medians of 3: V-cavity + conductor 15.4 -> 9.4 us per 8192
+/// pairs, exact Smith + dielectric 17.4 -> 16.2; the table's build is not in these, see
+/// eval_batch).
+template <bool kOneF>
+BK_KERNEL void fresnel_table_loop(const detail::FresnelTable& tab, const float* c, Terms<float>& t,
+                                  std::size_t n) {
+  using P = Wide<float>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P cj = P::load(c + j);
+    Pack<float> fa[3], fb[3];
+    table_f<kOneF ? 1 : 3>(tab, cj.a, fa);
+    table_f<kOneF ? 1 : 3>(tab, cj.b, fb);
+    for (int ch = 0; ch < (kOneF ? 1 : 3); ++ch) P(fa[ch], fb[ch]).store(t.f[ch] + j);
   }
+}
+
+/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel,
+/// F of the three channels at pair j from f3(j); with kFused the specular factor
+/// D G / (cos_i cos_o) is t.s.
+template <bool kFused, class L, class F3>
+BK_KERNEL void combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t, Out<L> out,
+                            std::size_t n, F3 f3) {
   using P = Wide<L>;
   const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
   const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
   const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
-  const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
-  const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
   for (std::size_t j = 0; j < n; j += P::size()) {
     const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
     const auto valid = core::both_positive(iz, oz);
@@ -322,18 +343,56 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p, In<L> i
       s = P::load(t.s + j);
     else
       s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
-    const P cj = P::load(c + j);
     const P diff = core::select(valid, P(1), P(0));
-    const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
-    P fg = fr, fb = fr;
-    if constexpr (!kOneF) {
-      fg = f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj);
-      fb = f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj);
-    }
-    (kdr * diff + ksr * fr * s).store(out.r + j);
-    (kdg * diff + ksg * fg * s).store(out.g + j);
-    (kdb * diff + ksb * fb * s).store(out.b + j);
+    const std::array<P, 3> f = f3(j);
+    (kdr * diff + ksr * f[0] * s).store(out.r + j);
+    (kdg * diff + ksg * f[1] * s).store(out.g + j);
+    (kdb * diff + ksb * f[2] * s).store(out.b + j);
   }
+}
+
+/// Fresnel at the cosines c[j] (already the one the entry reads) and the sum. The exact terms
+/// (dielectric, conductor) first in a loop of their own into t.f, from the material's table
+/// where there is one, else fresnel_loop: their square roots and division are a chain that the
+/// sum's own loads and products would lengthen. Schlick and none inside the sum: the three
+/// channels' bodies inlined side by side, so what they share (Schlick's (1 - c)^5) is computed
+/// once and F is never stored (bench_eval, float, medians of 3, alternated: V-cavity + Schlick
+/// 7.85 -> 6.6 us per 8192 pairs, GGX + Smith + Schlick 8.3 -> 7.4). With kOneF
+/// (fresnel_same_in_every_channel) the red channel's F serves all three.
+template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
+BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
+                                    const detail::FresnelTable* table, In<L> in, const L* c,
+                                    Terms<L>& t, Out<L> out, std::size_t n) {
+  using P = Wide<L>;
+  if constexpr (FTag::value == FresnelType::conductor || FTag::value == FresnelType::dielectric) {
+    if constexpr (kFresnelTableLanes<L>) {
+      if (table)
+        fresnel_table_loop<kOneF>(*table, c, t, n);
+      else
+        fresnel_loop<R, kOneF>(ft, p, c, t, n);
+    } else {
+      fresnel_loop<R, kOneF>(ft, p, c, t, n);
+    }
+    combine_loop<kFused>(p, in, t, out, n, [&](std::size_t j) {
+      const P fr = P::load(t.f[0] + j);
+      if constexpr (kOneF)
+        return std::array<P, 3>{fr, fr, fr};
+      else
+        return std::array<P, 3>{fr, P::load(t.f[1] + j), P::load(t.f[2] + j)};
+    });
+    return;
+  }
+  const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
+  const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
+  combine_loop<kFused>(p, in, t, out, n, [&](std::size_t j) {
+    const P cj = P::load(c + j);
+    const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
+    if constexpr (kOneF)
+      return std::array<P, 3>{fr, fr, fr};
+    else
+      return std::array<P, 3>{fr, f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj),
+                              f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj)};
+  });
 }
 
 template <class L>
@@ -352,7 +411,8 @@ BK_KERNEL void lambert_loop(const MaterialParams<L>& p, In<L> in, Out<L> out, st
 
 /// One tile of n pairs, n a multiple of the vector length.
 template <class L>
-void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::size_t n) {
+void tile(const MaterialParams<L>& p, const detail::FresnelTable* table, In<L> in, Out<L> out,
+          Terms<L>& t, std::size_t n) {
   if (p.model == Model::lambert) return lambert_loop(p, in, out, n);
   const Lobe<L> lobe = lobe_of(p);
   // one loop for the specular factor where its terms are cheap (Beckmann + V-cavity's fused
@@ -413,8 +473,8 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
   const auto combine = [&](auto f, auto fused_tag, auto range_tag) {
     constexpr bool kFused = decltype(fused_tag)::value;
     constexpr ConductorRange kRange = decltype(range_tag)::value;
-    one_f ? fresnel_combine_loop<kFused, kRange, true>(f, p, in, cosine, t, out, n)
-          : fresnel_combine_loop<kFused, kRange, false>(f, p, in, cosine, t, out, n);
+    one_f ? fresnel_combine_loop<kFused, kRange, true>(f, p, table, in, cosine, t, out, n)
+          : fresnel_combine_loop<kFused, kRange, false>(f, p, table, in, cosine, t, out, n);
   };
   using Checked = std::integral_constant<ConductorRange, ConductorRange::checked>;
   using Proven = std::integral_constant<ConductorRange, ConductorRange::proven>;
@@ -432,8 +492,8 @@ void tile(const MaterialParams<L>& p, In<L> in, Out<L> out, Terms<L>& t, std::si
 }
 
 template <class L>
-void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, DirectionsSoA<L> wo,
-                      RgbSoA<L> f) {
+void eval_batch_lanes(const MaterialParams<L>& p, const detail::FresnelTable* table,
+                      DirectionsSoA<L> wi, DirectionsSoA<L> wo, RgbSoA<L> f) {
   const std::size_t n = f.size(), lanes = Wide<L>::size();
   Terms<L> t;
   for (std::size_t base = 0; base < n; base += kTile) {
@@ -442,7 +502,7 @@ void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, Direction
              wo.x.data() + base, wo.y.data() + base, wo.z.data() + base};
     Out<L> out{f.r.data() + base, f.g.data() + base, f.b.data() + base};
     if (m % lanes == 0) {
-      tile(p, in, out, t, m);
+      tile(p, table, in, out, t, m);
       continue;
     }
     // the last, partial vector: through zero-padded copies (a zero direction is below the
@@ -451,7 +511,7 @@ void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, Direction
     const L* src[6] = {in.ix, in.iy, in.iz, in.ox, in.oy, in.oz};
     for (int c = 0; c < 6; ++c) std::copy(src[c], src[c] + m, pad_in[c]);
     const std::size_t padded = (m + lanes - 1) / lanes * lanes;
-    tile(p, {pad_in[0], pad_in[1], pad_in[2], pad_in[3], pad_in[4], pad_in[5]},
+    tile(p, table, {pad_in[0], pad_in[1], pad_in[2], pad_in[3], pad_in[4], pad_in[5]},
          {pad_out[0], pad_out[1], pad_out[2]}, t, padded);
     std::copy(pad_out[0], pad_out[0] + m, out.r);
     std::copy(pad_out[1], pad_out[1] + m, out.g);
@@ -460,13 +520,13 @@ void eval_batch_lanes(const MaterialParams<L>& p, DirectionsSoA<L> wi, Direction
 }
 }  // namespace
 
-void eval_batch_float(const MaterialParams<float>& p, DirectionsSoA<float> wi,
-                      DirectionsSoA<float> wo, RgbSoA<float> f) {
-  eval_batch_lanes(p, wi, wo, f);
+void eval_batch_float(const MaterialParams<float>& p, const detail::FresnelTable* table,
+                      DirectionsSoA<float> wi, DirectionsSoA<float> wo, RgbSoA<float> f) {
+  eval_batch_lanes(p, table, wi, wo, f);
 }
 void eval_batch_double(const MaterialParams<double>& p, DirectionsSoA<double> wi,
                        DirectionsSoA<double> wo, RgbSoA<double> f) {
-  eval_batch_lanes(p, wi, wo, f);
+  eval_batch_lanes(p, nullptr, wi, wo, f);
 }
 const char* target_name() {
   return hwy::TargetName(HWY_TARGET);
@@ -475,6 +535,28 @@ void rsqrt_float(const float* x, float* out, std::size_t n) {
   using P = Wide<float>;
   for (std::size_t j = 0; j + P::size() <= n; j += P::size())
     core::rsqrt(P::load(x + j)).store(out + j);
+}
+
+bool fresnel_table_float(const detail::FresnelTable& tab, const float* c, float* r, float* g,
+                         float* b, std::size_t n) {
+  if constexpr (kFresnelTableLanes<float>) {
+    using H = Pack<float>;
+    for (std::size_t j = 0; j + H::size() <= n; j += H::size()) {
+      H f[3];
+      if (tab.channels == 1) {
+        table_f<1>(tab, H::load(c + j), f);
+        f[1] = f[2] = f[0];
+      } else {
+        table_f<3>(tab, H::load(c + j), f);
+      }
+      f[0].store(r + j);
+      f[1].store(g + j);
+      f[2].store(b + j);
+    }
+    return true;
+  } else {
+    return false;
+  }
 }
 
 }  // namespace brdfkit::HWY_NAMESPACE
@@ -487,8 +569,26 @@ HWY_EXPORT(eval_batch_float);
 HWY_EXPORT(eval_batch_double);
 HWY_EXPORT(target_name);
 HWY_EXPORT(rsqrt_float);
+HWY_EXPORT(fresnel_table_float);
 
 namespace {
+/// The float batch takes an exact Fresnel term (dielectric, conductor) from a table of
+/// polynomials (fresnel_table.hpp) where the batch has at least this many pairs: the table
+/// (within 2^-21 of the double formula, else refused) costs ~40 us to build for a conductor's
+/// three channels, ~12 for one dielectric channel (bench_eval --benchmark_filter=TableBuild),
+/// once per material per thread (a cache of the last 4), and saves ~0.75 ns per pair on a
+/// conductor (three channels), ~0.15 on a dielectric (one).
+/// The choice depends on the call's length alone, never on what ran before, so one call gives
+/// the same numbers every time.
+constexpr std::size_t kFresnelTableMinPairs = 2048;
+
+const detail::FresnelTable* fresnel_table_for(const MaterialParams<float>& p, std::size_t n) {
+  if (n < kFresnelTableMinPairs || p.model == Model::lambert ||
+      (p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric))
+    return nullptr;
+  return detail::cached_fresnel_table(p, fresnel_same_in_every_channel(p));
+}
+
 template <class T>
 void check_lengths(DirectionsSoA<T> wi, DirectionsSoA<T> wo, RgbSoA<T> f) {
   const std::size_t n = f.size();
@@ -501,7 +601,7 @@ void check_lengths(DirectionsSoA<T> wi, DirectionsSoA<T> wo, RgbSoA<T> f) {
 void eval_batch(const MaterialParams<float>& p, DirectionsSoA<float> wi, DirectionsSoA<float> wo,
                 RgbSoA<float> f) {
   check_lengths(wi, wo, f);
-  HWY_DYNAMIC_DISPATCH(eval_batch_float)(p, wi, wo, f);
+  HWY_DYNAMIC_DISPATCH(eval_batch_float)(p, fresnel_table_for(p, f.size()), wi, wo, f);
 }
 void eval_batch(const MaterialParams<double>& p, DirectionsSoA<double> wi, DirectionsSoA<double> wo,
                 RgbSoA<double> f) {
@@ -568,6 +668,22 @@ void detail::rsqrt_lanes(std::span<const float> x, std::span<float> out) {
   if (x.size() != out.size() || x.size() % 64 != 0)
     throw std::invalid_argument("rsqrt_lanes: equal lengths, a multiple of 64");
   HWY_DYNAMIC_DISPATCH(rsqrt_float)(x.data(), out.data(), x.size());
+}
+
+detail::FresnelTableReport detail::fresnel_table_report(const MaterialParams<float>& p,
+                                                        int degree) {
+  const FresnelTable t = build_fresnel_table(p, fresnel_same_in_every_channel(p), degree);
+  return {t.worst_error, t.usable};
+}
+
+bool detail::fresnel_table_lanes(const MaterialParams<float>& p, std::span<const float> c,
+                                 RgbSoA<float> out) {
+  if (out.size() != c.size() || out.g.size() != c.size() || out.b.size() != c.size() ||
+      c.size() % 64 != 0)
+    throw std::invalid_argument("fresnel_table_lanes: equal lengths, a multiple of 64");
+  const FresnelTable* t = cached_fresnel_table(p, fresnel_same_in_every_channel(p));
+  return t && HWY_DYNAMIC_DISPATCH(fresnel_table_float)(*t, c.data(), out.r.data(), out.g.data(),
+                                                        out.b.data(), c.size());
 }
 
 }  // namespace brdfkit

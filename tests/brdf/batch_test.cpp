@@ -3,6 +3,7 @@
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/brdf/material.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
+#include "brdfkit/fresnel/dielectric.hpp"
 
 #include <gtest/gtest.h>
 
@@ -234,7 +235,9 @@ TEST(BatchEval, ConductorStaysInFloatRangeFromTinyToHugeIndices) {
                         {{1e6, 1e6, 3}, {1e6, 0, 1e6}, false},
                         {{1e-8, 2e-8, 1e-9}, {0, 1e-8, 0}, false},
                         {{0.5, 0.01, 1e-3}, {0, 0, 1e-9}, false}};
-  Pairs in = random_pairs(2000);
+  // 5000 pairs: above the float batch's Fresnel-table length (2048), so each case runs the table
+  // where its build's test accepts one, the formula where it refuses (as below 2048 pairs)
+  Pairs in = random_pairs(5000);
   // and the retro-reflection at the normal, where cos_d = 1 and s^2 = 0: there the tiny
   // indices' big is eta^2 and their denominator ~eta^6 (below float's range for eta < 1e-7)
   for (int c = 0; c < 6; ++c) {
@@ -285,6 +288,107 @@ TEST(BatchEval, ConductorStaysInFloatRangeFromTinyToHugeIndices) {
         }
       });
     }
+}
+
+// The float batch's Fresnel table (brdf/src/fresnel_table.hpp), for batches of 2048 pairs and
+// more: on every target that reads one (AVX-512, AVX2), F of six metals' RGB n, k and five
+// dielectrics at 65536 cosines in [0, 1] (the table's test saw 17 per segment) within 2^-21
+// (4 float ulp near 1) of the double formula at the same float cosine. Refused where the
+// polynomials cannot follow F (TIR's kink, F = 0 at normal incidence for eta = 1), and there
+// the batch of 4096 pairs is bit for bit the formula's (the same pairs in calls of 1024, below
+// the table's length). The test's power: a table of degree 5 instead of 7 (errors ~1e-6) is
+// refused for aluminium by the build's own test, and fails this one.
+TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
+  struct Case {
+    const char* name;
+    FresnelType type;
+    Rgb<double> eta, k;
+  };
+  const Case usable[] = {{"Au", FresnelType::conductor, {0.18, 0.42, 1.37}, {3.42, 2.35, 1.77}},
+                         {"Ag", FresnelType::conductor, {0.15, 0.14, 0.13}, {3.47, 2.6, 2.3}},
+                         {"Al", FresnelType::conductor, {1.50, 0.96, 0.62}, {7.6, 6.7, 5.4}},
+                         {"Cu", FresnelType::conductor, {0.27, 0.68, 1.22}, {3.6, 2.6, 2.4}},
+                         {"Cr", FresnelType::conductor, {3.1, 3.0, 2.2}, {3.3, 3.3, 3.2}},
+                         {"Ti", FresnelType::conductor, {2.7, 2.5, 2.2}, {3.8, 3.4, 3.0}},
+                         {"water", FresnelType::dielectric, Rgb<double>(1.33), Rgb<double>(0)},
+                         {"glass", FresnelType::dielectric, Rgb<double>(1.5), Rgb<double>(0)},
+                         {"diamond", FresnelType::dielectric, Rgb<double>(2.42), Rgb<double>(0)},
+                         {"eta 1.01", FresnelType::dielectric, Rgb<double>(1.01), Rgb<double>(0)},
+                         {"RGB glass", FresnelType::dielectric, {1.5, 1.6, 1.7}, Rgb<double>(0)}};
+  const Case refused[] = {
+      {"eta 0.7 (TIR)", FresnelType::dielectric, Rgb<double>(0.7), Rgb<double>(0)},
+      {"eta 1", FresnelType::dielectric, Rgb<double>(1), Rgb<double>(0)},
+      {"conductor eta 1, k 0", FresnelType::conductor, {1, 1.5, 1.5}, {0, 1, 1}}};
+  const auto params = [](const Case& cs) {
+    MaterialParams<double> pd;
+    pd.kd = {0.1, 0.2, 0.3};
+    pd.ks = {1, 1, 1};
+    pd.masking = Masking::smith_correlated;
+    pd.fresnel = cs.type;
+    pd.eta = cs.eta;
+    pd.k = cs.k;
+    pd.alpha_x = pd.alpha_y = 0.3;
+    update_derived(pd);
+    return pd;
+  };
+  const std::size_t n = 65536;
+  std::vector<float> c(n), r(n), g(n), b(n);
+  for (std::size_t j = 0; j < n; ++j) c[j] = static_cast<float>(double(j) / double(n - 1));
+  const double tol = 1.0 / (1 << 21);
+  const auto worst_of = [&](const MaterialParams<float>& pf, double defect) {
+    double worst = 0;
+    for (std::size_t j = 0; j < n; ++j)
+      for (int ch = 0; ch < 3; ++ch) {
+        const double want = pf.fresnel == FresnelType::conductor
+                                ? fresnel_conductor<double>(c[j], pf.eta[ch], pf.k[ch])
+                                : fresnel_dielectric<double>(c[j], pf.eta[ch]);
+        const double got = (ch == 0 ? r : ch == 1 ? g : b)[j] * (1 + defect);
+        worst = std::max(worst, std::abs(got - want) / want);
+      }
+    return worst;
+  };
+  for (const Case& cs : usable) {
+    const MaterialParams<float> pf = cast_params<float>(params(cs));
+    const detail::FresnelTableReport rep = detail::fresnel_table_report(pf);
+    EXPECT_TRUE(rep.usable) << cs.name << ": build's worst " << rep.worst_error;
+    for_each_target([&](const BatchTarget& t) {
+      const bool read = detail::fresnel_table_lanes(pf, c, {r, g, b});
+      EXPECT_EQ(read, t.name == "AVX3" || t.name == "AVX2") << cs.name;
+      if (!read) return;
+      const double worst = worst_of(pf, 0);
+      EXPECT_LE(worst, tol) << cs.name;
+      std::cout << t.name << " " << cs.name << ": table within " << worst / tol
+                << " of 2^-21 (build's test " << rep.worst_error / tol << ")\n";
+    });
+  }
+  for (const Case& cs : refused) {
+    const MaterialParams<double> pd = params(cs);
+    const MaterialParams<float> pf = cast_params<float>(pd);
+    EXPECT_FALSE(detail::fresnel_table_report(pf).usable) << cs.name;
+    EXPECT_FALSE(detail::fresnel_table_lanes(pf, c, {r, g, b})) << cs.name;
+    const Pairs in = random_pairs(4096);
+    std::vector<float> whole[3], parts[3];
+    for (auto* v : {whole, parts})
+      for (int ch = 0; ch < 3; ++ch) v[ch].assign(4096, 0);
+    eval_batch(pf, {in.f[0], in.f[1], in.f[2]}, {in.f[3], in.f[4], in.f[5]},
+               {whole[0], whole[1], whole[2]});
+    for (std::size_t s = 0; s < 4096; s += 1024) {
+      const auto sub = [&](const std::vector<float>& v) {
+        return std::span<const float>(v.data() + s, 1024);
+      };
+      const auto out = [&](std::vector<float>& v) { return std::span<float>(v.data() + s, 1024); };
+      eval_batch(pf, {sub(in.f[0]), sub(in.f[1]), sub(in.f[2])},
+                 {sub(in.f[3]), sub(in.f[4]), sub(in.f[5])},
+                 {out(parts[0]), out(parts[1]), out(parts[2])});
+    }
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(whole[ch], parts[ch]) << cs.name;
+  }
+  // power: aluminium's table at degree 5
+  const MaterialParams<float> al = cast_params<float>(params(usable[2]));
+  const detail::FresnelTableReport weak = detail::fresnel_table_report(al, 5);
+  EXPECT_FALSE(weak.usable) << weak.worst_error;
+  std::cout << "Al at degree 5: build's test measures " << weak.worst_error / tol
+            << " of 2^-21 and refuses it\n";
 }
 
 // Grazing and degenerate pairs through the batch kernels (the fused Beckmann + V-cavity float

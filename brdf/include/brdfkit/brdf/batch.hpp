@@ -59,6 +59,22 @@ std::string batch_target_in_use();
 namespace detail {
 /// core::rsqrt on float lanes of the target in use, out[j] = rsqrt(x[j]) (for the tests).
 void rsqrt_lanes(std::span<const float> x, std::span<float> out);
+
+/// The float batch's exact Fresnel (dielectric, conductor) comes from a table of polynomials
+/// in cos_d, built per material and used only where its own test finds it within 2^-21 of the
+/// double formula (brdf/src/fresnel_table.hpp). Its build for p, uncached: the largest relative
+/// error the test measured (inf where there is no table) and whether eval_batch would use it;
+/// degree below 7: a weaker table, for the tests.
+struct FresnelTableReport {
+  double worst_error;
+  bool usable;
+};
+FresnelTableReport fresnel_table_report(const MaterialParams<float>& p, int degree = 7);
+/// F of the three channels at the cosines c from p's table, on the target in use, as eval_batch
+/// reads it (c.size() a multiple of 64); false, out untouched, where the target reads no table
+/// (fewer than 8 float lanes) or p has none.
+bool fresnel_table_lanes(const MaterialParams<float>& p, std::span<const float> c,
+                         RgbSoA<float> out);
 }  // namespace detail
 
 }  // namespace brdfkit

@@ -1,0 +1,143 @@
+#include "fresnel_table.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+#include "brdfkit/fresnel/conductor.hpp"
+#include "brdfkit/fresnel/dielectric.hpp"
+
+namespace brdfkit::detail {
+namespace {
+
+constexpr int kNodes = kFresnelDegree + 1;
+
+/// The exact F in double of channel ch (the float parameters, widened)
+double exact_f(const MaterialParams<float>& p, int ch, double c) {
+  if (p.fresnel == FresnelType::conductor)
+    return fresnel_conductor<double>(c, double(p.eta[ch]), double(p.k[ch]));
+  return fresnel_dielectric<double>(c, double(p.eta[ch]));
+}
+
+/// What the build needs of Chebyshev's polynomials, per number of nodes n (degree n - 1):
+/// power[m][q], the coefficient of x^q in T_m; node[n][j] = cos(pi (j + 1/2) / n) and
+/// cosine[n][m][j] = T_m(node[n][j]) (computed once: the cosines were most of a build's time).
+struct Chebyshev {
+  using Square = std::array<std::array<double, kNodes>, kNodes>;
+  Square power{};
+  std::array<std::array<double, kNodes>, kNodes + 1> node{};
+  std::array<Square, kNodes + 1> cosine{};
+  Chebyshev() {
+    power[0][0] = 1;
+    power[1][1] = 1;
+    for (int m = 2; m < kNodes; ++m)  // T_m = 2 x T_(m-1) - T_(m-2)
+      for (int q = 0; q < kNodes; ++q)
+        power[m][q] = (q > 0 ? 2 * power[m - 1][q - 1] : 0) - power[m - 2][q];
+    for (int n = 1; n <= kNodes; ++n)
+      for (int j = 0; j < n; ++j) {
+        node[n][j] = std::cos(M_PI * (j + 0.5) / n);
+        for (int m = 0; m < n; ++m) cosine[n][m][j] = std::cos(m * M_PI * (j + 0.5) / n);
+      }
+  }
+};
+
+/// One segment's polynomial in powers of x: Chebyshev interpolation of f at the nodes
+/// x_j = cos(pi (j + 1/2) / n), c = (i + (x + 1) / 2) / 16.
+/// (degree < kFresnelDegree: that many + 1 nodes, the higher powers 0; the tests' weaker table)
+template <class F>
+std::array<double, kNodes> segment_powers(F f, int i, const Chebyshev& ch, int degree) {
+  std::array<double, kNodes> y{}, cheb{}, out{};
+  const int nodes = degree + 1;
+  for (int j = 0; j < nodes; ++j) y[j] = f((i + (ch.node[nodes][j] + 1) / 2) / kFresnelSegments);
+  for (int m = 0; m < nodes; ++m) {
+    double s = 0;
+    for (int j = 0; j < nodes; ++j) s += y[j] * ch.cosine[nodes][m][j];
+    cheb[m] = s * (m == 0 ? 1.0 : 2.0) / nodes;
+  }
+  for (int m = 0; m < nodes; ++m)
+    for (int q = 0; q < kNodes; ++q) out[q] += cheb[m] * ch.power[m][q];
+  return out;
+}
+
+bool same_key(const MaterialParams<float>& a, const MaterialParams<float>& b) {
+  return a.fresnel == b.fresnel && std::memcmp(&a.eta, &b.eta, sizeof a.eta) == 0 &&
+         std::memcmp(&a.k, &b.k, sizeof a.k) == 0;
+}
+
+}  // namespace
+
+float fresnel_table_at(const FresnelTable& t, int ch, float c) {
+  c = std::fmin(std::fmax(c, 0.0f), 1.0f);
+  const float u = c * float(kFresnelSegments);
+  // round to nearest by adding 1.5 2^23 (float spacing 1 there; its low mantissa bits then hold
+  // the integer): i is floor(u) or floor(u) - 1, so u - i is in [0, 1]
+  const float r = std::fmin(u - 0.5f, float(kFresnelSegments - 1)) + 12582912.0f;
+  const float fi = r - 12582912.0f;
+  const int i = static_cast<int>(fi);
+  const float x = std::fma(u - fi, 2.0f, -1.0f);
+  float acc = t.coef[ch][kFresnelDegree][i];
+  for (int m = kFresnelDegree - 1; m >= 0; --m) acc = std::fma(acc, x, t.coef[ch][m][i]);
+  return acc;
+}
+
+FresnelTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int degree) {
+  FresnelTable t;
+  t.channels = one_f ? 1 : 3;
+  t.worst_error = INFINITY;
+  if ((p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric) || degree < 0 ||
+      degree > kFresnelDegree)
+    return t;
+  static const Chebyshev cheb;
+  t.worst_error = 0;
+  t.usable = true;
+  for (int ch = 0; ch < t.channels; ++ch) {
+    if (!(p.eta[ch] > 0) || !std::isfinite(p.eta[ch]) || !(p.k[ch] >= 0) ||
+        !std::isfinite(p.k[ch])) {
+      t.usable = false;
+      t.worst_error = INFINITY;
+      return t;
+    }
+    const auto f = [&](double c) { return exact_f(p, ch, c); };
+    for (int i = 0; i < kFresnelSegments; ++i) {
+      const std::array<double, kNodes> a = segment_powers(f, i, cheb, degree);
+      for (int m = 0; m < kNodes; ++m) t.coef[ch][m][i] = static_cast<float>(a[m]);
+    }
+    // the test: 17 cosines per segment (its ends included) and the nodes, each a float as the
+    // batch would see it, the table's float evaluation against the double formula there
+    const auto test = [&](float c) {
+      const double want = f(c), got = fresnel_table_at(t, ch, c);
+      const double e = want > 1e-30 && std::isfinite(got) ? std::abs(got - want) / want : INFINITY;
+      t.worst_error = std::max(t.worst_error, e);
+    };
+    for (int i = 0; i < kFresnelSegments; ++i) {
+      for (int q = 0; q <= 16; ++q) test(static_cast<float>((i + q / 16.0) / kFresnelSegments));
+      for (int j = 0; j < kNodes; ++j)
+        test(static_cast<float>((i + (cheb.node[kNodes][j] + 1) / 2) / kFresnelSegments));
+    }
+  }
+  t.usable = t.worst_error <= kFresnelTableTolerance;
+  return t;
+}
+
+const FresnelTable* cached_fresnel_table(const MaterialParams<float>& p, bool one_f) {
+  struct Entry {
+    bool used = false;
+    MaterialParams<float> key;
+    bool one_f = false;
+    FresnelTable table;
+  };
+  thread_local std::array<Entry, 4> cache;
+  thread_local std::size_t next = 0;
+  for (Entry& e : cache)
+    if (e.used && e.one_f == one_f && same_key(e.key, p))
+      return e.table.usable ? &e.table : nullptr;
+  Entry& e = cache[next];
+  next = (next + 1) % cache.size();
+  e.used = true;
+  e.key = p;
+  e.one_f = one_f;
+  e.table = build_fresnel_table(p, one_f);
+  return e.table.usable ? &e.table : nullptr;
+}
+
+}  // namespace brdfkit::detail
