@@ -3,7 +3,7 @@
 add_library(brdfkit_brdf
   src/analytic_brdf.cpp
   src/batch.cpp
-  src/fresnel_table.cpp
+  src/segment_table.cpp
   src/brdf.cpp
   src/material.cpp)
 add_library(brdfkit::brdf ALIAS brdfkit_brdf)

@@ -1,7 +1,8 @@
 // The batch evaluator: the term bodies of cook_torrance.hpp, instantiated with T = Wide<L>
 // (two Highway vectors of float or double lanes side by side, lanes-inl.h), compiled once per
 // instruction set (AVX-512, AVX2, SSE4 and Highway's portable EMU128), the best one chosen at
-// run time (HWY_DYNAMIC_DISPATCH). No term is written here: a tile of pairs goes through two
+// run time (HWY_DYNAMIC_DISPATCH). No term is written here (float lanes on AVX-512 and AVX2 read
+// two terms from polynomial tables instead, segment_table.hpp): a tile of pairs goes through two
 // loops, the microfacet part D G / (cos_i cos_o) with the Fresnel cosine, then Fresnel and the
 // sum with the diffuse part, each loop one instantiation per table entry (visit(), model.hpp),
 // so the number of kernels grows with the sum of the entries, not their product.
@@ -27,7 +28,7 @@
 #include <hwy/highway.h>
 
 #include "brdfkit/core/lanes-inl.h"
-#include "fresnel_table.hpp"
+#include "segment_table.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace brdfkit::HWY_NAMESPACE {
@@ -36,8 +37,9 @@ namespace {
 constexpr std::size_t kTile = 256;
 
 /// The loops' vector: two Highway vectors side by side (Pack2, lanes-inl.h), so that each
-/// iteration issues two independent dependency chains interleaved (bench_eval, float: 3-7%
-/// faster than one vector on every Beckmann + Smith variant).
+/// iteration issues two independent dependency chains interleaved (bench_eval, float: 3-9%
+/// faster than one vector on every Beckmann + Smith variant in one loop per term, 2-4% once the
+/// terms' stages had loops of their own).
 template <class L>
 using Wide = Pack2<L>;
 
@@ -266,30 +268,31 @@ BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Ter
   }
 }
 
-/// Whether this target reads Fresnel tables (fresnel_table.hpp): float lanes, 8 or 16 to a
-/// vector (AVX2, AVX-512), where a segment's coefficient is one or two permutations away.
+/// Whether this target reads segment tables (segment_table.hpp: the exact Fresnel terms and
+/// Beckmann's exact Lambda in float): float lanes, 8 or 16 to a vector (AVX2, AVX-512), where a
+/// segment's coefficient is one or two permutations away.
 template <class L>
-inline constexpr bool kFresnelTableLanes =
+inline constexpr bool kTableLanes =
     std::is_same_v<L, float>&& hn::MaxLanes(hn::ScalableTag<float>()) >= 8;
 
-/// F of the table's channels at the cosines of one vector (fresnel_table_at(), lane by lane):
-/// the segment's index and x from u = 16 c, each coefficient by permutation from its row of 16
-/// (on AVX2 two rows of 8 and a blend), Horner's scheme in fused multiply-adds.
-template <int kChannels>
-inline void table_f(const detail::FresnelTable& tab, Pack<float> c, Pack<float> (&f)[3]) {
+/// The table's polynomials of channels [0, kChannels) at u in [0, 16] (segment_table_at(), lane
+/// by lane): the segment's index and x from u, each coefficient by permutation from its row of
+/// 16 (on AVX2 two rows of 8 and a blend), Horner's scheme in fused multiply-adds.
+template <int kChannels, int kDegree>
+inline void table_poly(const detail::SegmentTable& tab, hn::Vec<hn::ScalableTag<float>> u,
+                       Pack<float> (&f)[3]) {
   using D = hn::ScalableTag<float>;
   const D d;
   const hn::RebindToSigned<D> di;
   constexpr std::size_t kN = hn::MaxLanes(D());
   static_assert(kChannels > 0 && (kN == 8 || kN == 16));  // dependent: checked where used
-  const auto u = hn::Mul(hn::Min(hn::Max(c.v, hn::Zero(d)), hn::Set(d, 1.0f)),
-                         hn::Set(d, float(detail::kFresnelSegments)));
-  const auto r = hn::Add(
-      hn::Min(hn::Sub(u, hn::Set(d, 0.5f)), hn::Set(d, float(detail::kFresnelSegments - 1))),
-      hn::Set(d, 12582912.0f));
+  // round to nearest by adding 1.5 2^23, where float's spacing is 1: r's low mantissa bits hold
+  // the segment
+  const auto r =
+      hn::Add(hn::Min(hn::Sub(u, hn::Set(d, 0.5f)), hn::Set(d, float(detail::kSegments - 1))),
+              hn::Set(d, 12582912.0f));
   const auto fi = hn::Sub(r, hn::Set(d, 12582912.0f));
   const auto x = hn::MulAdd(hn::Sub(u, fi), hn::Set(d, 2.0f), hn::Set(d, -1.0f));
-  // r's low mantissa bits hold the segment
   const auto idx = hn::IndicesFromVec(d, hn::And(hn::BitCast(di, r), hn::Set(di, int(kN) - 1)));
   [[maybe_unused]] const auto upper = hn::Gt(fi, hn::Set(d, 7.5f));
   const auto at = [&](const float* row) {
@@ -300,20 +303,65 @@ inline void table_f(const detail::FresnelTable& tab, Pack<float> c, Pack<float> 
                             hn::TableLookupLanes(hn::LoadU(d, row), idx));
   };
   for (int ch = 0; ch < kChannels; ++ch) {
-    auto acc = at(tab.coef[ch][detail::kFresnelDegree]);
-    for (int m = detail::kFresnelDegree - 1; m >= 0; --m)
-      acc = hn::MulAdd(acc, x, at(tab.coef[ch][m]));
+    auto acc = at(tab.coef[ch][kDegree]);
+    for (int m = kDegree - 1; m >= 0; --m) acc = hn::MulAdd(acc, x, at(tab.coef[ch][m]));
     f[ch] = acc;
   }
 }
 
+/// F of the Fresnel table's channels at the cosines c of one vector (fresnel_table_at())
+template <int kChannels>
+inline void table_f(const detail::SegmentTable& tab, Pack<float> c, Pack<float> (&f)[3]) {
+  using D = hn::ScalableTag<float>;
+  const D d;
+  const auto cc = hn::Min(hn::Max(c.v, hn::Zero(d)), hn::Set(d, 1.0f));
+  table_poly<kChannels, detail::kFresnelDegree>(
+      tab, hn::Mul(cc, hn::MulAdd(hn::Set(d, -8.0f), cc, hn::Set(d, 24.0f))), f);  // 16 w(c)
+}
+
+/// Beckmann's exact Lambda as the ratio {num, den} of argument a, from the Lambda table: {g(a),
+/// 2 sqrt(pi) a} below a = 4 (lambda_table_at()), {0, 1} from there on (along the normal too,
+/// where a is FLT_MAX), {1, 0} on and below the horizon (a <= 1e-30), as
+/// beckmann_lambda_exact_ratio_a gives them.
+template <class L>  // float
+inline LambdaRatio<Pack<L>> table_lambda(const detail::SegmentTable& tab, Pack<L> a) {
+  using D = hn::ScalableTag<L>;
+  using H = Pack<L>;
+  const D d;
+  H g[3];
+  table_poly<1, detail::kLambdaDegree>(
+      tab, hn::Min(hn::Mul(a.v, hn::Set(d, 4.0f)), hn::Set(d, float(detail::kSegments))), g);
+  const auto tail = a >= H(detail::kLambdaTableEnd), horizon = a <= H(1e-30);
+  return {core::select(tail, H(0), core::select(horizon, H(1), g[0])),
+          core::select(tail, H(1), core::select(horizon, H(0), H(2 * core::kSqrtPi) * a))};
+}
+
+/// The exact Lambda's second stage from the Lambda table, in place, as
+/// lambda_ratio_of_argument_loop: 6 permutations and 5 FMAs per direction where the formula
+/// takes an exp and polynomials of degree 4 and 6 (bench_eval, float, medians of 3: exact Smith
+/// + Schlick 15.4 -> 12.6 us per 8192 pairs, + dielectric 16.6 -> 14.0, + conductor 17.8 ->
+/// 16.1)
+template <class L>  // float
+BK_KERNEL void lambda_table_loop(const detail::SegmentTable& tab, Terms<L>& t, std::size_t n) {
+  using P = Wide<L>;
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P ai = P::load(t.lambda_i + j), ao = P::load(t.lambda_o + j);
+    const LambdaRatio<Pack<L>> ria = table_lambda(tab, ai.a), rib = table_lambda(tab, ai.b);
+    const LambdaRatio<Pack<L>> roa = table_lambda(tab, ao.a), rob = table_lambda(tab, ao.b);
+    P(ria.num, rib.num).store(t.lambda_i + j);
+    P(ria.den, rib.den).store(t.den_i + j);
+    P(roa.num, rob.num).store(t.lambda_o + j);
+    P(roa.den, rob.den).store(t.den_o + j);
+  }
+}
+
 /// The exact Fresnel of the three channels from the material's table, into t.f (as
-/// fresnel_loop): no square root or division, 24 permutations and 21 FMAs per vector for three
-/// channels (bench_eval, float, medians of 3: V-cavity + conductor 15.4 -> 9.4 us per 8192
-/// pairs, exact Smith + dielectric 17.4 -> 16.2; the table's build is not in these, see
+/// fresnel_loop): no square root or division, 21 permutations and 19 FMAs per vector for three
+/// channels (bench_eval, float, medians of 3: V-cavity + conductor 15.2 -> 9.2 us per 8192
+/// pairs, rational Smith + conductor 18.5 -> 12.8; the table's build is not in these, see
 /// eval_batch).
 template <bool kOneF>
-BK_KERNEL void fresnel_table_loop(const detail::FresnelTable& tab, const float* c, Terms<float>& t,
+BK_KERNEL void fresnel_table_loop(const detail::SegmentTable& tab, const float* c, Terms<float>& t,
                                   std::size_t n) {
   using P = Wide<float>;
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -325,12 +373,11 @@ BK_KERNEL void fresnel_table_loop(const detail::FresnelTable& tab, const float* 
   }
 }
 
-/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel,
-/// F of the three channels at pair j from f3(j); with kFused the specular factor
-/// D G / (cos_i cos_o) is t.s.
-template <bool kFused, class L, class F3>
-BK_KERNEL void combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t, Out<L> out,
-                            std::size_t n, F3 f3) {
+/// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F
+/// from t.f; with kFused the specular factor D G / (cos_i cos_o) is t.s.
+template <bool kFused, bool kOneF, class L>
+BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t,
+                                   Out<L> out, std::size_t n) {
   using P = Wide<L>;
   const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
   const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
@@ -344,10 +391,15 @@ BK_KERNEL void combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>
     else
       s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
     const P diff = core::select(valid, P(1), P(0));
-    const std::array<P, 3> f = f3(j);
-    (kdr * diff + ksr * f[0] * s).store(out.r + j);
-    (kdg * diff + ksg * f[1] * s).store(out.g + j);
-    (kdb * diff + ksb * f[2] * s).store(out.b + j);
+    const P fr = P::load(t.f[0] + j);
+    P fg = fr, fb = fr;
+    if constexpr (!kOneF) {
+      fg = P::load(t.f[1] + j);
+      fb = P::load(t.f[2] + j);
+    }
+    (kdr * diff + ksr * fr * s).store(out.r + j);
+    (kdg * diff + ksg * fg * s).store(out.g + j);
+    (kdb * diff + ksb * fb * s).store(out.b + j);
   }
 }
 
@@ -358,14 +410,18 @@ BK_KERNEL void combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>
 /// channels' bodies inlined side by side, so what they share (Schlick's (1 - c)^5) is computed
 /// once and F is never stored (bench_eval, float, medians of 3, alternated: V-cavity + Schlick
 /// 7.85 -> 6.6 us per 8192 pairs, GGX + Smith + Schlick 8.3 -> 7.4). With kOneF
-/// (fresnel_same_in_every_channel) the red channel's F serves all three.
+/// (fresnel_same_in_every_channel) the red channel's F serves all three. The sum is written
+/// twice, here and in staged_combine_loop: one loop taking F from a callable (std::array of
+/// the three channels) ran 6-10% slower on every Schlick variant and 7% on V-cavity +
+/// dielectric (bench_eval, float, alternated with the binary before: V-cavity + Schlick 6.5 ->
+/// 7.0 us, GGX + Smith + Schlick 7.0 -> 7.6).
 template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
 BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
-                                    const detail::FresnelTable* table, In<L> in, const L* c,
+                                    const detail::SegmentTable* table, In<L> in, const L* c,
                                     Terms<L>& t, Out<L> out, std::size_t n) {
   using P = Wide<L>;
   if constexpr (FTag::value == FresnelType::conductor || FTag::value == FresnelType::dielectric) {
-    if constexpr (kFresnelTableLanes<L>) {
+    if constexpr (kTableLanes<L>) {
       if (table)
         fresnel_table_loop<kOneF>(*table, c, t, n);
       else
@@ -373,26 +429,34 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
     } else {
       fresnel_loop<R, kOneF>(ft, p, c, t, n);
     }
-    combine_loop<kFused>(p, in, t, out, n, [&](std::size_t j) {
-      const P fr = P::load(t.f[0] + j);
-      if constexpr (kOneF)
-        return std::array<P, 3>{fr, fr, fr};
-      else
-        return std::array<P, 3>{fr, P::load(t.f[1] + j), P::load(t.f[2] + j)};
-    });
+    staged_combine_loop<kFused, kOneF>(p, in, t, out, n);
     return;
   }
+  const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
+  const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
+  const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
   const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
   const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
-  combine_loop<kFused>(p, in, t, out, n, [&](std::size_t j) {
-    const P cj = P::load(c + j);
-    const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
-    if constexpr (kOneF)
-      return std::array<P, 3>{fr, fr, fr};
+  for (std::size_t j = 0; j < n; j += P::size()) {
+    const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
+    const auto valid = core::both_positive(iz, oz);
+    P s;
+    if constexpr (kFused)
+      s = P::load(t.s + j);
     else
-      return std::array<P, 3>{fr, f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj),
-                              f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj)};
-  });
+      s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
+    const P cj = P::load(c + j);
+    const P diff = core::select(valid, P(1), P(0));
+    const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
+    P fg = fr, fb = fr;
+    if constexpr (!kOneF) {
+      fg = f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj);
+      fb = f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj);
+    }
+    (kdr * diff + ksr * fr * s).store(out.r + j);
+    (kdg * diff + ksg * fg * s).store(out.g + j);
+    (kdb * diff + ksb * fb * s).store(out.b + j);
+  }
 }
 
 template <class L>
@@ -411,10 +475,14 @@ BK_KERNEL void lambert_loop(const MaterialParams<L>& p, In<L> in, Out<L> out, st
 
 /// One tile of n pairs, n a multiple of the vector length.
 template <class L>
-void tile(const MaterialParams<L>& p, const detail::FresnelTable* table, In<L> in, Out<L> out,
+void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> in, Out<L> out,
           Terms<L>& t, std::size_t n) {
   if (p.model == Model::lambert) return lambert_loop(p, in, out, n);
   const Lobe<L> lobe = lobe_of(p);
+  [[maybe_unused]] const detail::SegmentTable* lambda_table = nullptr;
+  if constexpr (kTableLanes<L>)
+    if (const detail::SegmentTable& lt = detail::beckmann_lambda_table(); lt.usable)
+      lambda_table = &lt;
   // one loop for the specular factor where its terms are cheap (Beckmann + V-cavity's fused
   // body; GGX, whose table entry costs plain arithmetic), else one loop per term
   const bool beckmann_v_cavity =
@@ -446,7 +514,14 @@ void tile(const MaterialParams<L>& p, const detail::FresnelTable* table, In<L> i
               using FT = std::remove_cvref_t<decltype(form)>;
               if constexpr (kLambdaHasArgument<Wide<L>, DT::value, FT::value>) {
                 lambda_argument_loop(d, form, lobe, in, t, n);
-                lambda_ratio_of_argument_loop(d, form, t, n);
+                if constexpr (kTableLanes<L>) {
+                  if (lambda_table)
+                    lambda_table_loop(*lambda_table, t, n);
+                  else
+                    lambda_ratio_of_argument_loop(d, form, t, n);
+                } else {
+                  lambda_ratio_of_argument_loop(d, form, t, n);
+                }
                 ratio_smith_loop(m, in, t, n);
               } else if constexpr (kLambdaIsRatio<Wide<L>, DT::value, FT::value>) {
                 ratio_g_loop(d, m, form, lobe, in, t, n);
@@ -492,7 +567,7 @@ void tile(const MaterialParams<L>& p, const detail::FresnelTable* table, In<L> i
 }
 
 template <class L>
-void eval_batch_lanes(const MaterialParams<L>& p, const detail::FresnelTable* table,
+void eval_batch_lanes(const MaterialParams<L>& p, const detail::SegmentTable* table,
                       DirectionsSoA<L> wi, DirectionsSoA<L> wo, RgbSoA<L> f) {
   const std::size_t n = f.size(), lanes = Wide<L>::size();
   Terms<L> t;
@@ -520,7 +595,7 @@ void eval_batch_lanes(const MaterialParams<L>& p, const detail::FresnelTable* ta
 }
 }  // namespace
 
-void eval_batch_float(const MaterialParams<float>& p, const detail::FresnelTable* table,
+void eval_batch_float(const MaterialParams<float>& p, const detail::SegmentTable* table,
                       DirectionsSoA<float> wi, DirectionsSoA<float> wo, RgbSoA<float> f) {
   eval_batch_lanes(p, table, wi, wo, f);
 }
@@ -537,9 +612,9 @@ void rsqrt_float(const float* x, float* out, std::size_t n) {
     core::rsqrt(P::load(x + j)).store(out + j);
 }
 
-bool fresnel_table_float(const detail::FresnelTable& tab, const float* c, float* r, float* g,
+bool fresnel_table_float(const detail::SegmentTable& tab, const float* c, float* r, float* g,
                          float* b, std::size_t n) {
-  if constexpr (kFresnelTableLanes<float>) {
+  if constexpr (kTableLanes<float>) {
     using H = Pack<float>;
     for (std::size_t j = 0; j + H::size() <= n; j += H::size()) {
       H f[3];
@@ -559,6 +634,21 @@ bool fresnel_table_float(const detail::FresnelTable& tab, const float* c, float*
   }
 }
 
+bool lambda_table_float(const detail::SegmentTable& tab, const float* a, float* num, float* den,
+                        std::size_t n) {
+  if constexpr (kTableLanes<float>) {
+    using H = Pack<float>;
+    for (std::size_t j = 0; j + H::size() <= n; j += H::size()) {
+      const LambdaRatio<H> r = table_lambda(tab, H::load(a + j));
+      r.num.store(num + j);
+      r.den.store(den + j);
+    }
+    return true;
+  } else {
+    return false;
+  }
+}
+
 }  // namespace brdfkit::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -570,19 +660,20 @@ HWY_EXPORT(eval_batch_double);
 HWY_EXPORT(target_name);
 HWY_EXPORT(rsqrt_float);
 HWY_EXPORT(fresnel_table_float);
+HWY_EXPORT(lambda_table_float);
 
 namespace {
 /// The float batch takes an exact Fresnel term (dielectric, conductor) from a table of
-/// polynomials (fresnel_table.hpp) where the batch has at least this many pairs: the table
-/// (within 2^-21 of the double formula, else refused) costs ~40 us to build for a conductor's
-/// three channels, ~12 for one dielectric channel (bench_eval --benchmark_filter=TableBuild),
+/// polynomials (segment_table.hpp) where the batch has at least this many pairs: the table
+/// (within 2^-21 of the double formula, else refused) costs ~44 us to build for a conductor's
+/// three channels, ~14 for one dielectric channel (bench_eval --benchmark_filter=TableBuild),
 /// once per material per thread (a cache of the last 4), and saves ~0.75 ns per pair on a
 /// conductor (three channels), ~0.15 on a dielectric (one).
 /// The choice depends on the call's length alone, never on what ran before, so one call gives
 /// the same numbers every time.
 constexpr std::size_t kFresnelTableMinPairs = 2048;
 
-const detail::FresnelTable* fresnel_table_for(const MaterialParams<float>& p, std::size_t n) {
+const detail::SegmentTable* fresnel_table_for(const MaterialParams<float>& p, std::size_t n) {
   if (n < kFresnelTableMinPairs || p.model == Model::lambert ||
       (p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric))
     return nullptr;
@@ -670,9 +761,8 @@ void detail::rsqrt_lanes(std::span<const float> x, std::span<float> out) {
   HWY_DYNAMIC_DISPATCH(rsqrt_float)(x.data(), out.data(), x.size());
 }
 
-detail::FresnelTableReport detail::fresnel_table_report(const MaterialParams<float>& p,
-                                                        int degree) {
-  const FresnelTable t = build_fresnel_table(p, fresnel_same_in_every_channel(p), degree);
+detail::TableReport detail::fresnel_table_report(const MaterialParams<float>& p, int degree) {
+  const SegmentTable t = build_fresnel_table(p, fresnel_same_in_every_channel(p), degree);
   return {t.worst_error, t.usable};
 }
 
@@ -681,9 +771,23 @@ bool detail::fresnel_table_lanes(const MaterialParams<float>& p, std::span<const
   if (out.size() != c.size() || out.g.size() != c.size() || out.b.size() != c.size() ||
       c.size() % 64 != 0)
     throw std::invalid_argument("fresnel_table_lanes: equal lengths, a multiple of 64");
-  const FresnelTable* t = cached_fresnel_table(p, fresnel_same_in_every_channel(p));
+  const SegmentTable* t = cached_fresnel_table(p, fresnel_same_in_every_channel(p));
   return t && HWY_DYNAMIC_DISPATCH(fresnel_table_float)(*t, c.data(), out.r.data(), out.g.data(),
                                                         out.b.data(), c.size());
+}
+
+detail::TableReport detail::lambda_table_report(int degree) {
+  const SegmentTable t = build_beckmann_lambda_table(degree);
+  return {t.worst_error, t.usable};
+}
+
+bool detail::lambda_table_lanes(std::span<const float> a, std::span<float> num,
+                                std::span<float> den) {
+  if (num.size() != a.size() || den.size() != a.size() || a.size() % 64 != 0)
+    throw std::invalid_argument("lambda_table_lanes: equal lengths, a multiple of 64");
+  const SegmentTable& t = beckmann_lambda_table();
+  return t.usable &&
+         HWY_DYNAMIC_DISPATCH(lambda_table_float)(t, a.data(), num.data(), den.data(), a.size());
 }
 
 }  // namespace brdfkit

@@ -1,6 +1,7 @@
 #include "brdfkit/brdf/batch.hpp"
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/brdf/beckmann.hpp"
 #include "brdfkit/brdf/material.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
@@ -290,14 +291,14 @@ TEST(BatchEval, ConductorStaysInFloatRangeFromTinyToHugeIndices) {
     }
 }
 
-// The float batch's Fresnel table (brdf/src/fresnel_table.hpp), for batches of 2048 pairs and
-// more: on every target that reads one (AVX-512, AVX2), F of six metals' RGB n, k and five
+// The float batch's Fresnel table (brdf/src/segment_table.hpp), for batches of 2048 pairs and
+// more: on every target that reads one (AVX-512, AVX2), F of six metals' RGB n, k and four
 // dielectrics at 65536 cosines in [0, 1] (the table's test saw 17 per segment) within 2^-21
 // (4 float ulp near 1) of the double formula at the same float cosine. Refused where the
-// polynomials cannot follow F (TIR's kink, F = 0 at normal incidence for eta = 1), and there
-// the batch of 4096 pairs is bit for bit the formula's (the same pairs in calls of 1024, below
-// the table's length). The test's power: a table of degree 5 instead of 7 (errors ~1e-6) is
-// refused for aluminium by the build's own test, and fails this one.
+// polynomials cannot follow F (TIR's kink, eta 1.01's fall near grazing, F = 0 at normal
+// incidence for eta = 1), and there the batch of 4096 pairs is bit for bit the formula's (the
+// same pairs in calls of 1024, below the table's length). The test's power: a table of degree 4
+// instead of 6 (2.3x the bound for aluminium) is refused by the build's own test.
 TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
   struct Case {
     const char* name;
@@ -313,10 +314,12 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
                          {"water", FresnelType::dielectric, Rgb<double>(1.33), Rgb<double>(0)},
                          {"glass", FresnelType::dielectric, Rgb<double>(1.5), Rgb<double>(0)},
                          {"diamond", FresnelType::dielectric, Rgb<double>(2.42), Rgb<double>(0)},
-                         {"eta 1.01", FresnelType::dielectric, Rgb<double>(1.01), Rgb<double>(0)},
                          {"RGB glass", FresnelType::dielectric, {1.5, 1.6, 1.7}, Rgb<double>(0)}};
   const Case refused[] = {
       {"eta 0.7 (TIR)", FresnelType::dielectric, Rgb<double>(0.7), Rgb<double>(0)},
+      // F falls from 1 to 2.5e-5 within the first few degrees above grazing: degree 6 misses
+      // the bound there
+      {"eta 1.01", FresnelType::dielectric, Rgb<double>(1.01), Rgb<double>(0)},
       {"eta 1", FresnelType::dielectric, Rgb<double>(1), Rgb<double>(0)},
       {"conductor eta 1, k 0", FresnelType::conductor, {1, 1.5, 1.5}, {0, 1, 1}}};
   const auto params = [](const Case& cs) {
@@ -349,7 +352,7 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
   };
   for (const Case& cs : usable) {
     const MaterialParams<float> pf = cast_params<float>(params(cs));
-    const detail::FresnelTableReport rep = detail::fresnel_table_report(pf);
+    const detail::TableReport rep = detail::fresnel_table_report(pf);
     EXPECT_TRUE(rep.usable) << cs.name << ": build's worst " << rep.worst_error;
     for_each_target([&](const BatchTarget& t) {
       const bool read = detail::fresnel_table_lanes(pf, c, {r, g, b});
@@ -383,12 +386,55 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
     }
     for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(whole[ch], parts[ch]) << cs.name;
   }
-  // power: aluminium's table at degree 5
+  // power: aluminium's table at degree 4
   const MaterialParams<float> al = cast_params<float>(params(usable[2]));
-  const detail::FresnelTableReport weak = detail::fresnel_table_report(al, 5);
+  const detail::TableReport weak = detail::fresnel_table_report(al, 4);
   EXPECT_FALSE(weak.usable) << weak.worst_error;
-  std::cout << "Al at degree 5: build's test measures " << weak.worst_error / tol
+  std::cout << "Al at degree 4: build's test measures " << weak.worst_error / tol
             << " of 2^-21 and refuses it\n";
+}
+
+// The float batch's exact Beckmann Lambda table (segment_table.hpp): on every target that reads
+// it, Lambda = num / den at 2^16 arguments in [0, 4.5] and at 0, the horizon's floor 1e-30 and
+// FLT_MAX (along the normal) within 2^-22 (1 + Lambda) of the double formula
+// (beckmann_lambda_exact_a in double: its erfc form), the bound G and G1 inherit. Power: a
+// table of degree 3 instead of 5 (errors ~5e-6) is refused by the build's own test.
+TEST(BatchEval, LambdaTableIsWithinTwoToTheMinus22OfTheFormula) {
+  const detail::TableReport rep = detail::lambda_table_report();
+  EXPECT_TRUE(rep.usable) << rep.worst_error;
+  const double tol = 1.0 / (1 << 22);
+  std::vector<float> a;
+  for (int j = 0; j < 65536 - 64; ++j) a.push_back(static_cast<float>(4.5 * j / (65536 - 65)));
+  for (float v : {0.0f, 1e-30f, 1e-20f, 1e-6f, 3.999999f, 4.0f, 8.0f, 1e10f,
+                  std::numeric_limits<float>::max()})
+    a.push_back(v);
+  while (a.size() % 64) a.push_back(2.0f);
+  std::vector<float> num(a.size()), den(a.size());
+  for_each_target([&](const BatchTarget& t) {
+    const bool read = detail::lambda_table_lanes(a, num, den);
+    EXPECT_EQ(read, t.name == "AVX3" || t.name == "AVX2");
+    if (!read) return;
+    double worst = 0;
+    for (std::size_t j = 0; j < a.size(); ++j) {
+      const double want = beckmann_lambda_exact_a(static_cast<double>(std::max(a[j], 1e-30f)));
+      if (a[j] <= 1e-30f) {  // the horizon: {1, 0}, G1 = 0
+        EXPECT_EQ(num[j], 1.0f);
+        EXPECT_EQ(den[j], 0.0f);
+        continue;
+      }
+      ASSERT_GT(den[j], 0.0f) << a[j];
+      const double got = double(num[j]) / double(den[j]);
+      const double e = std::abs(got - want) / (1 + want);
+      worst = std::max(worst, e);
+      EXPECT_LE(e, tol) << "a " << a[j] << ": " << got << " against " << want;
+    }
+    std::cout << t.name << ": Lambda table within " << worst / tol << " of 2^-22 (1 + Lambda)"
+              << " (build's test " << rep.worst_error / tol << ")\n";
+  });
+  const detail::TableReport weak = detail::lambda_table_report(3);
+  EXPECT_FALSE(weak.usable) << weak.worst_error;
+  std::cout << "degree 3: build's test measures " << weak.worst_error / tol
+            << " of 2^-22 and refuses it\n";
 }
 
 // Grazing and degenerate pairs through the batch kernels (the fused Beckmann + V-cavity float

@@ -5,7 +5,10 @@
 // fallback, the best one the CPU runs chosen at the first call. A tile of pairs goes through
 // short loops, one per term or per stage of a term (for Beckmann + V-cavity one fused loop,
 // beckmann_v_cavity(), two divisions instead of four), then one for Fresnel and the sum, so every
-// table entry is one instantiation per loop.
+// table entry is one instantiation per loop. Two exceptions, float lanes on AVX-512 and AVX2:
+// Beckmann's exact Lambda, and in batches of 2048 pairs or more the exact Fresnel terms, come
+// from tables of polynomials built from the double formulas and tested against them (detail::
+// below; README, "What the proofs rest on").
 #pragma once
 
 #include <cstddef>
@@ -62,19 +65,28 @@ void rsqrt_lanes(std::span<const float> x, std::span<float> out);
 
 /// The float batch's exact Fresnel (dielectric, conductor) comes from a table of polynomials
 /// in cos_d, built per material and used only where its own test finds it within 2^-21 of the
-/// double formula (brdf/src/fresnel_table.hpp). Its build for p, uncached: the largest relative
+/// double formula (brdf/src/segment_table.hpp). Its build for p, uncached: the largest relative
 /// error the test measured (inf where there is no table) and whether eval_batch would use it;
-/// degree below 7: a weaker table, for the tests.
-struct FresnelTableReport {
+/// degree below 6: a weaker table, for the tests.
+struct TableReport {
   double worst_error;
   bool usable;
 };
-FresnelTableReport fresnel_table_report(const MaterialParams<float>& p, int degree = 7);
+TableReport fresnel_table_report(const MaterialParams<float>& p, int degree = 6);
 /// F of the three channels at the cosines c from p's table, on the target in use, as eval_batch
 /// reads it (c.size() a multiple of 64); false, out untouched, where the target reads no table
 /// (fewer than 8 float lanes) or p has none.
 bool fresnel_table_lanes(const MaterialParams<float>& p, std::span<const float> c,
                          RgbSoA<float> out);
+
+/// The float batch's exact Beckmann Lambda (the exact Smith form, Beckmann and Gaussian D) comes
+/// from a table of polynomials in its argument a on [0, 4), built once and used only where its
+/// own test finds Lambda within 2^-22 (1 + Lambda) of the double formula (segment_table.hpp).
+/// Its build, uncached (degree below 5: a weaker table, for the tests).
+TableReport lambda_table_report(int degree = 5);
+/// The ratio {num[j], den[j]} of Lambda at arguments a[j] from that table on the target in use,
+/// as eval_batch reads it (a.size() a multiple of 64); false where the target reads no table.
+bool lambda_table_lanes(std::span<const float> a, std::span<float> num, std::span<float> den);
 }  // namespace detail
 
 }  // namespace brdfkit

@@ -82,9 +82,14 @@ inline constexpr bool kLambdaIsRatio =
 /// direction (beckmann_smith_a: a square root and a division) and the ratio of a (an exp and two
 /// polynomials). The batch evaluator runs each stage in a loop of its own, a shorter dependency
 /// chain per iteration (bench_eval, float, exact Smith + Schlick: 20.1 -> 16.0 us per 8192).
+// (a function body: clang-format 14 reads `>&&` in a variable template's initialiser as an
+// rvalue reference and glues the operators)
 template <class T, Distribution D, SmithForm S>
-inline constexpr bool kLambdaHasArgument =
-    kLambdaIsRatio<T, D, S>&& D != Distribution::ggx&& S == SmithForm::exact;
+constexpr bool lambda_has_argument() {
+  return D != Distribution::ggx && S == SmithForm::exact && kLambdaIsRatio<T, D, S>;
+}
+template <class T, Distribution D, SmithForm S>
+inline constexpr bool kLambdaHasArgument = lambda_has_argument<T, D, S>();
 
 template <class T, Distribution D, SmithForm S>
 inline T lambda_argument_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {

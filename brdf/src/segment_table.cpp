@@ -1,5 +1,6 @@
-#include "fresnel_table.hpp"
+#include "segment_table.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -10,7 +11,7 @@
 namespace brdfkit::detail {
 namespace {
 
-constexpr int kNodes = kFresnelDegree + 1;
+constexpr int kNodes = kMaxDegree + 1;
 
 /// The exact F in double of channel ch (the float parameters, widened)
 double exact_f(const MaterialParams<float>& p, int ch, double c) {
@@ -41,14 +42,14 @@ struct Chebyshev {
   }
 };
 
-/// One segment's polynomial in powers of x: Chebyshev interpolation of f at the nodes
-/// x_j = cos(pi (j + 1/2) / n), c = (i + (x + 1) / 2) / 16.
-/// (degree < kFresnelDegree: that many + 1 nodes, the higher powers 0; the tests' weaker table)
+/// One segment's polynomial in powers of x: Chebyshev interpolation of f(u) at the nodes
+/// x_j = cos(pi (j + 1/2) / n), u = i + (x + 1) / 2.
+/// (degree + 1 nodes; the higher powers 0)
 template <class F>
 std::array<double, kNodes> segment_powers(F f, int i, const Chebyshev& ch, int degree) {
   std::array<double, kNodes> y{}, cheb{}, out{};
   const int nodes = degree + 1;
-  for (int j = 0; j < nodes; ++j) y[j] = f((i + (ch.node[nodes][j] + 1) / 2) / kFresnelSegments);
+  for (int j = 0; j < nodes; ++j) y[j] = f(i + (ch.node[nodes][j] + 1) / 2);
   for (int m = 0; m < nodes; ++m) {
     double s = 0;
     for (int j = 0; j < nodes; ++j) s += y[j] * ch.cosine[nodes][m][j];
@@ -59,6 +60,11 @@ std::array<double, kNodes> segment_powers(F f, int i, const Chebyshev& ch, int d
   return out;
 }
 
+/// The cosine at the Fresnel table's u (the inverse of u = 16 c (3 - c) / 2)
+double cosine_of(double u) {
+  return std::clamp(1.5 - std::sqrt(std::max(2.25 - u / 8, 0.0)), 0.0, 1.0);
+}
+
 bool same_key(const MaterialParams<float>& a, const MaterialParams<float>& b) {
   return a.fresnel == b.fresnel && std::memcmp(&a.eta, &b.eta, sizeof a.eta) == 0 &&
          std::memcmp(&a.k, &b.k, sizeof a.k) == 0;
@@ -66,23 +72,31 @@ bool same_key(const MaterialParams<float>& a, const MaterialParams<float>& b) {
 
 }  // namespace
 
-float fresnel_table_at(const FresnelTable& t, int ch, float c) {
-  c = std::fmin(std::fmax(c, 0.0f), 1.0f);
-  const float u = c * float(kFresnelSegments);
+float segment_table_at(const SegmentTable& t, int ch, float u) {
   // round to nearest by adding 1.5 2^23 (float spacing 1 there; its low mantissa bits then hold
   // the integer): i is floor(u) or floor(u) - 1, so u - i is in [0, 1]
-  const float r = std::fmin(u - 0.5f, float(kFresnelSegments - 1)) + 12582912.0f;
+  const float r = std::fmin(u - 0.5f, float(kSegments - 1)) + 12582912.0f;
   const float fi = r - 12582912.0f;
   const int i = static_cast<int>(fi);
   const float x = std::fma(u - fi, 2.0f, -1.0f);
-  float acc = t.coef[ch][kFresnelDegree][i];
-  for (int m = kFresnelDegree - 1; m >= 0; --m) acc = std::fma(acc, x, t.coef[ch][m][i]);
+  float acc = t.coef[ch][t.degree][i];
+  for (int m = t.degree - 1; m >= 0; --m) acc = std::fma(acc, x, t.coef[ch][m][i]);
   return acc;
 }
 
-FresnelTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int degree) {
-  FresnelTable t;
+float fresnel_table_at(const SegmentTable& t, int ch, float c) {
+  c = std::fmin(std::fmax(c, 0.0f), 1.0f);
+  return segment_table_at(t, ch, c * std::fma(-8.0f, c, 24.0f));  // 16 c (3 - c) / 2
+}
+
+float lambda_table_at(const SegmentTable& t, float a) {
+  return segment_table_at(t, 0, std::fmin(a * 4.0f, float(kSegments)));
+}
+
+SegmentTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int degree) {
+  SegmentTable t;
   t.channels = one_f ? 1 : 3;
+  t.degree = kFresnelDegree;
   t.worst_error = INFINITY;
   if ((p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric) || degree < 0 ||
       degree > kFresnelDegree)
@@ -98,8 +112,9 @@ FresnelTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int
       return t;
     }
     const auto f = [&](double c) { return exact_f(p, ch, c); };
-    for (int i = 0; i < kFresnelSegments; ++i) {
-      const std::array<double, kNodes> a = segment_powers(f, i, cheb, degree);
+    for (int i = 0; i < kSegments; ++i) {
+      const std::array<double, kNodes> a =
+          segment_powers([&](double u) { return f(cosine_of(u)); }, i, cheb, degree);
       for (int m = 0; m < kNodes; ++m) t.coef[ch][m][i] = static_cast<float>(a[m]);
     }
     // the test: 17 cosines per segment (its ends included) and the nodes, each a float as the
@@ -109,22 +124,60 @@ FresnelTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int
       const double e = want > 1e-30 && std::isfinite(got) ? std::abs(got - want) / want : INFINITY;
       t.worst_error = std::max(t.worst_error, e);
     };
-    for (int i = 0; i < kFresnelSegments; ++i) {
-      for (int q = 0; q <= 16; ++q) test(static_cast<float>((i + q / 16.0) / kFresnelSegments));
-      for (int j = 0; j < kNodes; ++j)
-        test(static_cast<float>((i + (cheb.node[kNodes][j] + 1) / 2) / kFresnelSegments));
+    for (int i = 0; i < kSegments; ++i) {
+      for (int q = 0; q <= 16; ++q) test(static_cast<float>(cosine_of(i + q / 16.0)));
+      for (int j = 0; j <= degree; ++j)
+        test(static_cast<float>(cosine_of(i + (cheb.node[degree + 1][j] + 1) / 2)));
     }
   }
   t.usable = t.worst_error <= kFresnelTableTolerance;
   return t;
 }
 
-const FresnelTable* cached_fresnel_table(const MaterialParams<float>& p, bool one_f) {
+SegmentTable build_beckmann_lambda_table(int degree) {
+  static const Chebyshev cheb;
+  SegmentTable t;
+  t.channels = 1;
+  t.degree = kLambdaDegree;
+  t.worst_error = INFINITY;
+  if (degree < 0 || degree > kLambdaDegree) return t;
+  const double sqrt_pi = std::sqrt(M_PI);
+  // exp(-a^2) - sqrt(pi) a erfc(a): its cancellation costs < 6 of double's digits on [0, 4]
+  const auto g = [&](double a) { return std::exp(-a * a) - sqrt_pi * a * std::erfc(a); };
+  for (int i = 0; i < kSegments; ++i) {
+    const std::array<double, kNodes> a =
+        segment_powers([&](double u) { return g(u / 4); }, i, cheb, degree);
+    for (int m = 0; m < kNodes; ++m) t.coef[0][m][i] = static_cast<float>(a[m]);
+  }
+  t.worst_error = 0;
+  const auto test = [&](float a) {
+    const double want = g(a), got = lambda_table_at(t, a);
+    const double e =
+        std::isfinite(got) ? std::abs(got - want) / (want + 2 * sqrt_pi * a) : INFINITY;
+    t.worst_error = std::max(t.worst_error, e);
+  };
+  const double end = kLambdaTableEnd;
+  for (int i = 0; i < kSegments; ++i) {
+    for (int q = 0; q <= 16; ++q)
+      test(static_cast<float>(std::min((i + q / 16.0) / 4, std::nextafter(end, 0.0))));
+    for (int j = 0; j < kNodes; ++j)
+      test(static_cast<float>((i + (cheb.node[kNodes][j] + 1) / 2) / 4));
+  }
+  t.usable = t.worst_error <= kLambdaTableTolerance;
+  return t;
+}
+
+const SegmentTable& beckmann_lambda_table() {
+  static const SegmentTable t = build_beckmann_lambda_table();
+  return t;
+}
+
+const SegmentTable* cached_fresnel_table(const MaterialParams<float>& p, bool one_f) {
   struct Entry {
     bool used = false;
     MaterialParams<float> key;
     bool one_f = false;
-    FresnelTable table;
+    SegmentTable table;
   };
   thread_local std::array<Entry, 4> cache;
   thread_local std::size_t next = 0;
