@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "brdfkit/brdf/batch.hpp"
 #include "brdfkit/brdf/cook_torrance.hpp"
 
 namespace brdfkit::bench {
@@ -113,6 +114,13 @@ inline Counted atan2(Counted y, Counted x) {  // Highway's atan: a degree-8 poly
 /// then Fresnel per channel and the sum). Operations the bodies compute from parameters alone
 /// (1 / alpha inside beckmann_d, for one) are counted too, though the compiler hoists them out
 /// of the batch's loops: the count is an upper bound on the flops the batch executes.
+///
+/// The float batch (on AVX-512 and AVX2) reads two terms from polynomial tables instead
+/// (brdf/src/segment_table.hpp), counted as its loops compute them: Beckmann's exact Lambda in
+/// place of its formula's second stage, per direction the segment and x (7 flops), Horner of
+/// degree 5 (10) and 2 sqrt(pi) a (1); and, in batches of 2048 pairs or more where the
+/// material's table passes its test, an exact Fresnel term: the segment and x from
+/// u = c (24 - 8 c) (9), then Horner of degree 6 per channel (12).
 inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<double>& wid,
                                    const Vec3<double>& wod) {
   using C = Counted;
@@ -131,17 +139,38 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
     const C d = microfacet_d(p, g.h), gm = microfacet_g(p, wi, wo, g.h);
     s = core::select(g.valid, d * gm / (wi.z * wo.z), C(0));
     cos_d = g.cos_d;
+    if (pd.distribution != Distribution::ggx && pd.smith_form == SmithForm::exact &&
+        pd.masking != Masking::v_cavity && detail::lambda_table_report().usable) {
+      // the formula's second stage of both directions out (its flops: the argument and the
+      // ratio, less the argument's), the table's in
+      const std::uint64_t before = g_flops;
+      for (const Vec3<C>* w : {&wi, &wo})
+        (void)lambda_ratio_of_argument_term(Tag<Distribution::beckmann>{}, Tag<SmithForm::exact>{},
+                                            beckmann_smith_a(*w, p.alpha_x, p.alpha_y));
+      const std::uint64_t both = g_flops;
+      for (const Vec3<C>* w : {&wi, &wo}) (void)beckmann_smith_a(*w, p.alpha_x, p.alpha_y);
+      const std::uint64_t stage = (both - before) - (g_flops - both);
+      g_flops = before - stage + 2 * 18;
+    }
   }
   // the batch's conductor loop leaves out the range test where every channel is proven in range
   const bool proven =
       pd.fresnel == FresnelType::conductor && conductor_in_float_range(pd.eta, pd.k);
   // and computes one F for the three channels where their Fresnel parameters agree
   const bool one_f = fresnel_same_in_every_channel(pd);
+  const bool table =
+      (pd.fresnel == FresnelType::conductor || pd.fresnel == FresnelType::dielectric) &&
+      detail::fresnel_table_report(cast_params<float>(pd)).usable;
+  if (table) g_flops += 9;
   C f;
   for (int c = 0; c < 3; ++c) {
-    if (c == 0 || !one_f)
-      f = proven ? fresnel_conductor<C, ConductorRange::proven>(cos_d, p.eta[c], p.k[c])
-                 : fresnel_channel(p, c, cos_d, wo.z);
+    if (c == 0 || !one_f) {
+      if (table)
+        g_flops += 12;
+      else
+        f = proven ? fresnel_conductor<C, ConductorRange::proven>(cos_d, p.eta[c], p.k[c])
+                   : fresnel_channel(p, c, cos_d, wo.z);
+    }
     (void)(p.kd[c] * C(1) + p.ks[c] * f * s);
   }
   return static_cast<double>(g_flops);
