@@ -336,22 +336,31 @@ inline LambdaRatio<Pack<L>> table_lambda(const detail::SegmentTable& tab, Pack<L
           core::select(tail, H(1), core::select(horizon, H(0), H(2 * core::kSqrtPi) * a))};
 }
 
-/// The exact Lambda's second stage from the Lambda table, in place, as
-/// lambda_ratio_of_argument_loop: 6 permutations and 5 FMAs per direction where the formula
-/// takes an exp and polynomials of degree 4 and 6 (bench_eval, float, medians of 3: exact Smith
-/// + Schlick 15.4 -> 12.6 us per 8192 pairs, + dielectric 16.6 -> 14.0, + conductor 17.8 ->
-/// 16.1)
-template <class L>  // float
-BK_KERNEL void lambda_table_loop(const detail::SegmentTable& tab, Terms<L>& t, std::size_t n) {
+/// The exact Lambda's second stage from the Lambda table, both directions, and G from the
+/// ratios, as lambda_ratio_of_argument_loop and ratio_smith_loop compute them, in one loop: the
+/// table's 6 permutations and 5 FMAs per direction, where the formula takes an exp and
+/// polynomials of degree 4 and 6, leave a chain short enough to share a loop with G's division
+/// (bench_eval, float, medians of 3: exact Smith + Schlick 15.4 -> 12.6 us per 8192 pairs with
+/// the table in a loop of its own, 12.2 in G's; exact Smith + conductor 16.3 -> 15.3)
+template <class L, class MTag>
+BK_KERNEL void table_smith_loop(MTag, const detail::SegmentTable& tab, In<L> in, Terms<L>& t,
+                                std::size_t n) {
   using P = Wide<L>;
+  using H = Pack<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
+    const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
+    const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
     const P ai = P::load(t.lambda_i + j), ao = P::load(t.lambda_o + j);
-    const LambdaRatio<Pack<L>> ria = table_lambda(tab, ai.a), rib = table_lambda(tab, ai.b);
-    const LambdaRatio<Pack<L>> roa = table_lambda(tab, ao.a), rob = table_lambda(tab, ao.b);
-    P(ria.num, rib.num).store(t.lambda_i + j);
-    P(ria.den, rib.den).store(t.den_i + j);
-    P(roa.num, rob.num).store(t.lambda_o + j);
-    P(roa.den, rob.den).store(t.den_o + j);
+    const LambdaRatio<H> ria = table_lambda(tab, ai.a), rib = table_lambda(tab, ai.b);
+    const LambdaRatio<H> roa = table_lambda(tab, ao.a), rob = table_lambda(tab, ao.b);
+    const LambdaRatio<P> li{P(ria.num, rib.num), P(ria.den, rib.den)};
+    const LambdaRatio<P> lo{P(roa.num, rob.num), P(roa.den, rob.den)};
+    P g;
+    if constexpr (MTag::value == Masking::smith_correlated)
+      g = smith_g_correlated_of(wi, wo, h, li, lo);
+    else
+      g = smith_g_separable_of(wi, wo, h, li, lo);
+    g.store(t.g + j);
   }
 }
 
@@ -515,14 +524,16 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
               if constexpr (kLambdaHasArgument<Wide<L>, DT::value, FT::value>) {
                 lambda_argument_loop(d, form, lobe, in, t, n);
                 if constexpr (kTableLanes<L>) {
-                  if (lambda_table)
-                    lambda_table_loop(*lambda_table, t, n);
-                  else
+                  if (lambda_table) {
+                    table_smith_loop(m, *lambda_table, in, t, n);
+                  } else {
                     lambda_ratio_of_argument_loop(d, form, t, n);
+                    ratio_smith_loop(m, in, t, n);
+                  }
                 } else {
                   lambda_ratio_of_argument_loop(d, form, t, n);
+                  ratio_smith_loop(m, in, t, n);
                 }
-                ratio_smith_loop(m, in, t, n);
               } else if constexpr (kLambdaIsRatio<Wide<L>, DT::value, FT::value>) {
                 ratio_g_loop(d, m, form, lobe, in, t, n);
               } else {
