@@ -273,7 +273,7 @@ BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Ter
 /// segment's coefficient is one or two permutations away.
 template <class L>
 inline constexpr bool kTableLanes =
-    std::is_same_v<L, float>&& hn::MaxLanes(hn::ScalableTag<float>()) >= 8;
+    hn::MaxLanes(hn::ScalableTag<float>()) >= 8 && std::is_same_v<L, float>;
 
 /// The table's polynomials of channels [0, kChannels) at u in [0, 16] (segment_table_at(), lane
 /// by lane): the segment's index and x from u, each coefficient by permutation from its row of

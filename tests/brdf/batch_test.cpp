@@ -317,8 +317,8 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
                          {"RGB glass", FresnelType::dielectric, {1.5, 1.6, 1.7}, Rgb<double>(0)}};
   const Case refused[] = {
       {"eta 0.7 (TIR)", FresnelType::dielectric, Rgb<double>(0.7), Rgb<double>(0)},
-      // F falls from 1 to 2.5e-5 within the first few degrees above grazing: degree 6 misses
-      // the bound there
+      // F falls from 1 at grazing to ~2.5e-5 by cos = 0.14 (82 degrees): degree 6 misses the
+      // bound there
       {"eta 1.01", FresnelType::dielectric, Rgb<double>(1.01), Rgb<double>(0)},
       {"eta 1", FresnelType::dielectric, Rgb<double>(1), Rgb<double>(0)},
       {"conductor eta 1, k 0", FresnelType::conductor, {1, 1.5, 1.5}, {0, 1, 1}}};
@@ -338,14 +338,14 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
   std::vector<float> c(n), r(n), g(n), b(n);
   for (std::size_t j = 0; j < n; ++j) c[j] = static_cast<float>(double(j) / double(n - 1));
   const double tol = 1.0 / (1 << 21);
-  const auto worst_of = [&](const MaterialParams<float>& pf, double defect) {
+  const auto worst_of = [&](const MaterialParams<float>& pf) {
     double worst = 0;
     for (std::size_t j = 0; j < n; ++j)
       for (int ch = 0; ch < 3; ++ch) {
         const double want = pf.fresnel == FresnelType::conductor
                                 ? fresnel_conductor<double>(c[j], pf.eta[ch], pf.k[ch])
                                 : fresnel_dielectric<double>(c[j], pf.eta[ch]);
-        const double got = (ch == 0 ? r : ch == 1 ? g : b)[j] * (1 + defect);
+        const double got = (ch == 0 ? r : ch == 1 ? g : b)[j];
         worst = std::max(worst, std::abs(got - want) / want);
       }
     return worst;
@@ -358,7 +358,7 @@ TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
       const bool read = detail::fresnel_table_lanes(pf, c, {r, g, b});
       EXPECT_EQ(read, t.name == "AVX3" || t.name == "AVX2") << cs.name;
       if (!read) return;
-      const double worst = worst_of(pf, 0);
+      const double worst = worst_of(pf);
       EXPECT_LE(worst, tol) << cs.name;
       std::cout << t.name << " " << cs.name << ": table within " << worst / tol
                 << " of 2^-21 (build's test " << rep.worst_error / tol << ")\n";
