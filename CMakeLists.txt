@@ -21,6 +21,20 @@ set(BRDFKIT_SANITIZE "" CACHE STRING "Sanitizers for every target of this build,
 option(BRDFKIT_FUZZ "Build only the libFuzzer targets in fuzz/ (Clang), with ASan and UBSan" OFF)
 set(BRDFKIT_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz test (ctest -L fuzz) runs its target")
 
+# ccache (Debian's ccache; scripts/install-deps.sh installs it): a second build of the same
+# sources, in this folder or in a fresh clone elsewhere, compiles only what changed. base_dir is
+# the source tree, so the compiler's paths are relative to it and two clones hash the same;
+# hash_dir off, so that the -g1 of the sanitizer job does not put the build folder in the hash
+# (its line tables then name the files relative to the folder that first compiled them).
+option(BRDFKIT_CCACHE "Compile through ccache where it is installed" ON)
+if(BRDFKIT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(BRDFKIT_CCACHE_PROGRAM ccache)
+  if(BRDFKIT_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER /usr/bin/env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+        CCACHE_NOHASHDIR=1 ${BRDFKIT_CCACHE_PROGRAM})
+  endif()
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

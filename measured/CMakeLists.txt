@@ -13,5 +13,7 @@ target_include_directories(brdfkit_measured PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(brdfkit_measured PUBLIC brdfkit::montecarlo
                       PRIVATE PkgConfig::BRDFKIT_HDF5 $<BUILD_INTERFACE:brdfkit_options>)
-target_compile_definitions(brdfkit_measured PRIVATE BRDFKIT_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# on the one file that uses it: the others then compile the same in every clone (ccache)
+set_property(SOURCE src/color.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             BRDFKIT_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 brdfkit_install_module(brdfkit_measured measured)

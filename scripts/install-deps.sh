@@ -7,7 +7,8 @@ set -euo pipefail
 # strace: a CLI test shows that an OBJ's mtllib line opens no file.
 # clang-format-14: scripts/check-format.sh. clang, libfuzzer-14-dev: the fuzz targets (fuzz/).
 # libssl-dev: SHA-256 of fitted data from libcrypto. libhwy-dev: the batch evaluator's SIMD
-# (Google Highway). libhdf5-dev: Neural-BRDF networks.
+# (Google Highway). libhdf5-dev: Neural-BRDF networks. ccache: CMakeLists.txt compiles through
+# it, so that a second build (a fresh clone included) compiles only what changed.
 packages=(
   cmake g++ make pkgconf
   libglm-dev nlohmann-json3-dev libcli11-dev
@@ -20,6 +21,7 @@ packages=(
   strace
   clang-format-14 clang libfuzzer-14-dev libssl-dev
   libhwy-dev libhdf5-dev
+  ccache
 )
 missing=()
 for p in "${packages[@]}"; do

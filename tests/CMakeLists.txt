@@ -27,9 +27,17 @@ function(brdfkit_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main rapidcheck_gtest
                         rapidcheck $<BUILD_INTERFACE:brdfkit_options>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  # BRDFKIT_TEST_FILES: tests/data (test meshes; tests/data/fuzz: inputs the fuzzers found)
-  target_compile_definitions(${name} PRIVATE BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}"
-                             BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  # BRDFKIT_TEST_FILES: tests/data (test meshes; tests/data/fuzz: inputs the fuzzers found).
+  # Only the sources that name them get these absolute paths: the others then compile the same
+  # in every clone, and ccache finds them (CMakeLists.txt).
+  foreach(src IN LISTS T_SOURCES)
+    file(STRINGS ${src} uses REGEX "BRDFKIT_(DATA_DIR|TEST_FILES)" LIMIT_COUNT 1)
+    if(uses)
+      set_property(SOURCE ${src} APPEND PROPERTY COMPILE_DEFINITIONS
+                   BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}"
+                   BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
+    endif()
+  endforeach()
   set(env "")
   if(BRDFKIT_TEST_ENV)
     set(env ENVIRONMENT "${BRDFKIT_TEST_ENV}")

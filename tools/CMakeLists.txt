@@ -27,7 +27,9 @@ target_include_directories(brdfkit_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(brdfkit_tools PUBLIC brdfkit::render PRIVATE OpenEXR::OpenEXR PNG::PNG
                       ${CMAKE_DL_LIBS} brdfkit_options)
 add_dependencies(brdfkit_tools brdfkit_image_reader)
-target_compile_definitions(brdfkit_tools PRIVATE
+# the build folder's path on the one file that uses it, so that the others compile the same in
+# every clone (ccache)
+set_property(SOURCE src/image_io.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   BRDFKIT_IMAGE_READER_BUILD="$<TARGET_FILE:brdfkit_image_reader>"
   BRDFKIT_IMAGE_READER_FROM_BIN="${reader_from_bin}/$<TARGET_FILE_NAME:brdfkit_image_reader>")
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
