@@ -340,6 +340,12 @@ void register_fit(CLI::App& app, int& exit_code) {
         throw UsageError(std::string("--model: ") + e.what());
       }
     }
+    // the template's own limits are the template's errors, not the data's
+    if (templ.lobes.size() + 1 > static_cast<std::size_t>(fit::kMaxFitLobes))
+      throw core::InputError(a->model, "key \"lobes\"",
+                             "the fitter takes at most " + std::to_string(fit::kMaxFitLobes) +
+                                 " specular lobes; the template has " +
+                                 std::to_string(templ.lobes.size() + 1));
     if (a->lobes > 0 && templ.params.model == Model::lambert)
       throw UsageError("--lobes: a Lambert template has no specular lobe");
     if (a->lobes > 0 && !templ.lobes.empty() &&

@@ -306,7 +306,8 @@ Material parse_material(std::string_view text, const std::string& source) {
 }
 
 Material load_material(const std::filesystem::path& file) {
-  return parse_material(core::read_input_file(file), file.string());
+  return parse_material(core::read_input_file(file, core::kMaxJsonBytes, "material file"),
+                        file.string());
 }
 
 nlohmann::json material_to_json(const Material& m) {

@@ -30,6 +30,8 @@ struct Shape {
            "(albedo = [r, g, b], " + k1 + " = x, " + k2 + " = y))\"";
   }
 };
+// The published tables are a few hundred KB (Ngan's 100 materials); 16 MB is generous.
+constexpr std::size_t kMaxFitFileBytes = std::size_t{16} << 20;
 constexpr Shape kNgan{"NganCookTorrance", "eta", "roughness"};
 constexpr Shape kLow{"LowCookTorrance", "roughness", "eta"};
 
@@ -110,7 +112,7 @@ class NganLine {
 };
 
 std::vector<Row> read_rows(const std::filesystem::path& file, const Shape& shape) {
-  std::istringstream in(core::read_input_file(file));
+  std::istringstream in(core::read_input_file(file, kMaxFitFileBytes, "published-fit file"));
   std::vector<Row> out;
   std::string line;
   int n = 0;
@@ -212,7 +214,7 @@ std::vector<std::string> low_names(const std::filesystem::path& file) {
 }
 
 bool is_low_cook_torrance_file(const std::filesystem::path& file) {
-  std::istringstream in(core::read_input_file(file));
+  std::istringstream in(core::read_input_file(file, kMaxFitFileBytes, "published-fit file"));
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#' || line == "\r") continue;

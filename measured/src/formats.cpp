@@ -81,9 +81,36 @@ std::string one_line(std::string s) {
 }
 
 std::ifstream open(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw core::InputError(file.string(), "", "is a directory, expected a file");
   std::ifstream in(file);
   if (!in) throw core::InputError(file.string(), "", "cannot open the file");
+  core::note_input(file);
   return in;
+}
+
+/// A table's line is at most 1 MiB (a row of an ASTM file with 81 spectral columns is ~2 KB):
+/// a file without newlines (/dev/zero) is an error at that line, not the end of memory.
+constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+
+/// std::getline, bounded by kMaxLineBytes; line_no is the number of the line being read.
+bool read_line(std::istream& in, std::string& line, const std::string& file, int line_no) {
+  line.clear();
+  std::streambuf* sb = in.rdbuf();
+  for (;;) {
+    const int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(line.empty() ? std::ios::eofbit | std::ios::failbit : std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    if (line.size() == kMaxLineBytes)
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "longer than " + std::to_string(kMaxLineBytes) +
+                                 " bytes (a table's line is at most that)");
+    line.push_back(static_cast<char>(c));
+  }
 }
 
 std::string fmt_cell(double v) {
@@ -107,7 +134,7 @@ struct AstmHeader {
 AstmHeader read_astm_header(std::ifstream& in, const std::string& file, int& line_no) {
   AstmHeader h;
   std::string line;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, file, line_no + 1)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
@@ -263,7 +290,7 @@ Table read_astm(const std::filesystem::path& path) {
              : c.mode == AstmColumns::kXyz    ? "linear sRGB from XYZ (IEC 61966-2-1)"
                                               : "grey";
   std::string line;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, file, line_no + 1)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
@@ -312,7 +339,7 @@ Table read_csv(const std::filesystem::path& path) {
   int line_no = 0;
   std::vector<std::string> names{"theta_i", "phi_i", "theta_o", "phi_o", "value"};
   int columns = 0;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, file, line_no + 1)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
@@ -414,7 +441,7 @@ Table read_alta(const std::filesystem::path& path) {
   int din = -1, dout = -1;
   std::string pin, pout, line;
   int line_no = 0;
-  while (std::getline(in, line)) {
+  while (read_line(in, line, file, line_no + 1)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
@@ -516,10 +543,14 @@ bool is_measured_file(const std::filesystem::path& file) {
 
 Table read_table(const std::filesystem::path& file) {
   const std::string e = file.extension().string();
-  if (e == ".binary") return Merl::read(file).to_table(file.string());
-  if (e == ".astm") return read_astm(file);
-  if (e == ".csv") return read_csv(file);
-  if (e == ".dat" || e == ".alta") return read_alta(file);
+  try {
+    if (e == ".binary") return Merl::read(file).to_table(file.string());
+    if (e == ".astm") return read_astm(file);
+    if (e == ".csv") return read_csv(file);
+    if (e == ".dat" || e == ".alta") return read_alta(file);
+  } catch (const std::bad_alloc&) {
+    throw core::InputError(file.string(), "", "out of memory while reading it");
+  }
   throw core::InputError(
       file.string(), "",
       "unknown data format \"" + e + "\" (expected .binary, .astm, .csv, .dat or .alta)");

@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <glm/geometric.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -18,6 +17,9 @@
 #include <vector>
 
 #include "brdfkit/core/error.hpp"
+#include "brdfkit/core/format.hpp"
+#include "brdfkit/core/io.hpp"
+#include "brdfkit/core/json_reader.hpp"
 
 namespace brdfkit::measured {
 
@@ -68,7 +70,18 @@ nbrdf_forward(const NbrdfWeights& w, const std::array<double, 6>& x) {
 
 Rgb<double> NeuralBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
   if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
-  return nbrdf_forward(w_, nbrdf_input(wi, wo));
+  const Rgb<double> f = nbrdf_forward(w_, nbrdf_input(wi, wo));
+  // finite weights give a finite y; exp(y) - 1 overflows above y = 709.78 (weights scaled by
+  // 1e30 do that). A NaN or infinity is an error, never a missing sample.
+  if (!(std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z))) [[unlikely]] {
+    auto v = [](const Vec3<double>& d) {
+      return "(" + core::format_number(d.x, 6) + ", " + core::format_number(d.y, 6) + ", " +
+             core::format_number(d.z, 6) + ")";
+    };
+    throw core::InputError(source_.empty() ? name_ : source_, "wi " + v(wi) + ", wo " + v(wo),
+                           "the network's output is not finite (exp(y) - 1 overflows a double)");
+  }
+  return f;
 }
 
 bool is_nbrdf_file(const std::filesystem::path& path) {
@@ -122,37 +135,120 @@ void read_dataset(hid_t file, const std::string& path, const std::string& name,
 }
 
 /// The sidecar architecture, if present: Dense 21 relu, Dense 21 relu, Dense 3 linear, Lambda.
-void check_architecture(const std::filesystem::path& json_path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(json_path, ec)) return;
+/// Read as every brdfkit JSON file is (core::load_json: at most 16 MB and 64 levels deep, byte
+/// offsets in its errors); every key it checks is named with what was expected and found.
+void check_architecture_file(const std::filesystem::path& json_path) {
   const std::string file = json_path.string();
-  std::ifstream in(json_path);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(file, "", std::string("not JSON: ") + e.what());
-  }
-  const auto layers = j.value("/config/layers"_json_pointer, nlohmann::json());
+  const core::json j = core::load_json(json_path);
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw core::InputError(file, key.empty() ? "" : "key \"" + key + "\"", what);
+  };
+  // the member `key` of the object `o` (at `path`), which must be there
+  auto member = [&](const core::json& o, const std::string& path,
+                    const std::string& key) -> const core::json& {
+    const std::string at = path.empty() ? key : path + "." + key;
+    if (!o.is_object())
+      fail(path, "expected a JSON object with \"" + key + "\", found " + core::type_name(o));
+    const auto it = o.find(key);
+    if (it == o.end()) fail(at, "missing (a Keras model's architecture has it)");
+    return *it;
+  };
+  auto expect_string = [&](const core::json& v, const std::string& path, const std::string& want) {
+    if (!v.is_string() || v.get<std::string>() != want)
+      fail(path, "expected \"" + want + "\", found " + core::type_name(v));
+  };
+  if (!j.is_object())
+    fail("", "expected a Keras model (a JSON object), found " + core::type_name(j));
+  const core::json& layers = member(member(j, "", "config"), "config", "layers");
   if (!layers.is_array() || layers.size() != 4)
-    throw core::InputError(file, "key \"config.layers\"",
-                           "expected the 4 layers of the 6-21-21-3 Neural-BRDF network");
+    fail("config.layers", "expected the 4 layers of the 6-21-21-3 Neural-BRDF network, found " +
+                              core::type_name(layers));
   const int units[3] = {21, 21, 3};
   const char* activation[3] = {"relu", "relu", "linear"};
   for (int l = 0; l < 3; ++l) {
-    const auto& c = layers[static_cast<std::size_t>(l)];
-    const std::string key = "key \"config.layers[" + std::to_string(l) + "]\"";
-    if (c.value("class_name", "") != "Dense" ||
-        c.value("/config/units"_json_pointer, 0) != units[l] ||
-        c.value("/config/activation"_json_pointer, std::string()) != activation[l] ||
-        !c.value("/config/use_bias"_json_pointer, false))
-      throw core::InputError(
-          file, key,
-          "expected Dense(" + std::to_string(units[l]) + ", " + activation[l] + ", bias)");
+    const std::string at = "config.layers[" + std::to_string(l) + "]";
+    const core::json& layer = layers[static_cast<std::size_t>(l)];
+    expect_string(member(layer, at, "class_name"), at + ".class_name", "Dense");
+    const core::json& c = member(layer, at, "config");
+    const core::json& u = member(c, at + ".config", "units");
+    if (!u.is_number_integer() || u.get<long long>() != units[l])
+      fail(at + ".config.units",
+           "expected the integer " + std::to_string(units[l]) + ", found " + core::type_name(u));
+    expect_string(member(c, at + ".config", "activation"), at + ".config.activation",
+                  activation[l]);
+    const core::json& b = member(c, at + ".config", "use_bias");
+    if (!b.is_boolean() || !b.get<bool>())
+      fail(at + ".config.use_bias", "expected true, found " + core::type_name(b));
   }
-  if (layers[3].value("class_name", "") != "Lambda")
-    throw core::InputError(file, "key \"config.layers[3]\"",
-                           "expected the Lambda layer exp(x) - 1");
+  expect_string(member(layers[3], "config.layers[3]", "class_name"), "config.layers[3].class_name",
+                "Lambda");
+}
+
+bool is_used_layer(const std::string& name) {
+  return name == "dense_1" || name == "dense_2" || name == "dense_3";
+}
+
+/// A layer the reader does not use is refused, not ignored: Keras loads a file into the
+/// 6-21-21-3 model only when the file has exactly its layers (a fourth Dense layer would make it
+/// a different function). Every root group other than dense_1..3 must be empty (the Lambda
+/// layer's, which has no weights), and so must every other name in the root's "layer_names".
+void check_no_other_layer(hid_t file, const std::string& path) {
+  auto weightless = [&](const std::string& name) {
+    if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) return true;
+    const Handle g{H5Gopen2(file, name.c_str(), H5P_DEFAULT), H5Gclose};  // fails: not a group
+    H5G_info_t gi{};
+    return g.id >= 0 && H5Gget_info(g.id, &gi) >= 0 && gi.nlinks == 0;
+  };
+  auto refuse = [&](const std::string& where, const std::string& name) {
+    throw core::InputError(path, where,
+                           "layer \"" + core::excerpt(name) +
+                               "\" is not one of the 6-21-21-3 network's (dense_1, dense_2, "
+                               "dense_3 and a Lambda layer without weights): Keras would not load "
+                               "this file into that model");
+  };
+  H5G_info_t root{};
+  if (H5Gget_info(file, &root) < 0) throw core::InputError(path, "", "cannot list its groups");
+  for (hsize_t i = 0; i < root.nlinks && i < 4096; ++i) {
+    char name[256] = {};
+    if (H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
+                           H5P_DEFAULT) < 0)
+      throw core::InputError(path, "", "cannot list its groups");
+    if (!is_used_layer(name) && !weightless(name))
+      refuse("group \"" + core::excerpt(name) + "\"", name);
+  }
+  if (root.nlinks > 4096) throw core::InputError(path, "", "more than 4096 root groups");
+  if (H5Aexists(file, "layer_names") <= 0) return;
+  const std::string where = "attribute \"layer_names\"";
+  const Handle a{H5Aopen(file, "layer_names", H5P_DEFAULT), H5Aclose};
+  const Handle type{H5Aget_type(a.id), H5Tclose};
+  const Handle space{H5Aget_space(a.id), H5Sclose};
+  const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+  if (a.id < 0 || H5Tget_class(type.id) != H5T_STRING || n < 0 || n > 64)
+    throw core::InputError(path, where, "expected at most 64 layer names");
+  std::vector<std::string> names;
+  if (H5Tis_variable_str(type.id) > 0) {
+    std::vector<char*> v(static_cast<std::size_t>(n), nullptr);
+    const Handle mem{H5Tcopy(H5T_C_S1), H5Tclose};
+    H5Tset_size(mem.id, H5T_VARIABLE);
+    if (H5Aread(a.id, mem.id, v.data()) < 0) throw core::InputError(path, where, "cannot be read");
+    for (char* c : v) {
+      names.emplace_back(c ? c : "");
+      H5free_memory(c);
+    }
+  } else {
+    const std::size_t size = H5Tget_size(type.id);
+    if (size == 0 || size > 256)
+      throw core::InputError(path, where, "expected names of 1-256 bytes");
+    std::vector<char> buf(size * static_cast<std::size_t>(n));
+    if (H5Aread(a.id, type.id, buf.data()) < 0)
+      throw core::InputError(path, where, "cannot be read");
+    for (hssize_t i = 0; i < n; ++i) {
+      const char* c = buf.data() + static_cast<std::size_t>(i) * size;
+      names.emplace_back(c, strnlen(c, size));
+    }
+  }
+  for (const std::string& name : names)
+    if (!is_used_layer(name) && !weightless(name)) refuse(where, name);
 }
 
 /// The six datasets, read in this process.
@@ -169,6 +265,7 @@ NbrdfWeights read_weights(const std::string& file) {
   read_dataset(f.id, file, "dense_2/dense_2/bias:0", {21}, w.b2);
   read_dataset(f.id, file, "dense_3/dense_3/kernel:0", {21, 3}, w.w3);
   read_dataset(f.id, file, "dense_3/dense_3/bias:0", {3}, w.b3);
+  check_no_other_layer(f.id, file);
   return w;
 }
 
@@ -257,13 +354,19 @@ NbrdfWeights read_weights_isolated(const std::string& file) {
 
 }  // namespace
 
+void check_nbrdf_sidecar(const std::filesystem::path& json_path) {
+  check_architecture_file(json_path);
+}
+
 NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(file, "", "no such file");
+  core::note_input(path);
   const NbrdfWeights w = read_weights_isolated(file);
-  check_architecture(std::filesystem::path(path).replace_extension(".json"));
-  return NeuralBrdf(w, path.stem().string());
+  const std::filesystem::path sidecar = std::filesystem::path(path).replace_extension(".json");
+  if (std::filesystem::exists(sidecar, ec)) check_architecture_file(sidecar);
+  return NeuralBrdf(w, path.stem().string(), file);
 }
 
 }  // namespace brdfkit::measured

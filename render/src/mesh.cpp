@@ -106,7 +106,7 @@ bool plain_decimal(const std::string& cell) {
 // Lines end where tinyobjloader ends them: at \n, \r or \r\n (a vw line after a lone \r, made
 // by fuzz_obj, was read by tinyobjloader and not by a check that split at \n only).
 std::string checked_obj_text(const std::filesystem::path& file) {
-  std::string text = core::read_input_file(file);
+  std::string text = core::read_input_file(file, core::kMaxMeshBytes, "mesh");
   int n = 0;
   for (std::size_t at = 0; at < text.size();) {
     const std::size_t eol = std::min(text.find_first_of("\r\n", at), text.size());

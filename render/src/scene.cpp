@@ -55,6 +55,11 @@ std::filesystem::path resolve(const std::filesystem::path& p,
                            "the path " + core::excerpt(p.string(), 80) +
                                " is outside the scene's folder and the data directory "
                                "(--allow-paths-outside allows it)");
+  // a scene that names a file that is not there is a bad scene for every command, also for one
+  // that never opens the file (`glsl --scene` does not read a mesh)
+  if (!std::filesystem::exists(found, ec))
+    throw core::InputError(scene_file.string(), "key \"" + where + "\"",
+                           "no such file: " + core::excerpt(found.string(), 120));
   return found;
 }
 

@@ -174,7 +174,11 @@ set_tests_properties(cli.render_bad_input_writes_nothing PROPERTIES LABELS quick
 # failed run leaves every existing output as it was.
 set(KEEPS ${CMAKE_CURRENT_SOURCE_DIR}/keeps.sh)
 set(HOSTILE ${OUT}/hostile)
-add_test(NAME cli.hostile_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_hostile.sh ${HOSTILE})
+# make_nbrdf_variant: hostile copies of a network (a fourth Dense layer, weights x 1e30)
+add_executable(make_nbrdf_variant make_nbrdf_variant.cpp)
+target_link_libraries(make_nbrdf_variant PRIVATE PkgConfig::BRDFKIT_HDF5)
+add_test(NAME cli.hostile_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_hostile.sh ${HOSTILE}
+         ${CMAKE_SOURCE_DIR}/data/nbrdf/dark-red-paint.h5 $<TARGET_FILE:make_nbrdf_variant>)
 set_tests_properties(cli.hostile_inputs PROPERTIES LABELS quick FIXTURES_SETUP hostile)
 function(hostile_test name code regex)
   cli_test(${name} ${code} ${regex} ${ARGN})
@@ -215,8 +219,8 @@ cli_test(alta_rgb_one_column 2 "rgb_one_column.alta: line 4: #PARAM_OUT RGB_COLO
 cli_test(alta_cos_out_of_range 2 "cos_out_of_range.alta: line 5: column 1: COS_TH 1.5 is outside \\[-1, 1\\]" -- ${BK} check ${BAD}/cos_out_of_range.alta)
 cli_test(material_name_newline 2 "name_newline.json: key \"name\": expected a name on one line" -- ${BK} measure ${BAD}/name_newline.json --grid astm-like -o ${OUT}/injected.astm)
 # options: nan, junk after a number and unbounded sizes are usage errors
-cli_test(albedo_phi_nan 2 "--phi-o: expected degrees in \\[-360, 360\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o 10 --phi-o nan)
-cli_test(albedo_theta_nan 2 "--theta-o: expected degrees in \\[0, 90\\]" -- ${BK} albedo ${M}/lambert_white.json --theta-o nan)
+cli_test(albedo_phi_nan 2 "--phi-o: expected a finite number, found nan" -- ${BK} albedo ${M}/lambert_white.json --theta-o 10 --phi-o nan)
+cli_test(albedo_theta_nan 2 "--theta-o: expected a finite number, found nan" -- ${BK} albedo ${M}/lambert_white.json --theta-o nan)
 cli_test(measure_random_unbounded 2 "random:N needs a positive integer N up to 100000000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid random:100000000000 -o ${OUT}/x.csv)
 cli_test(fit_robust_junk 2 "robust loss \"huber:0.5junk\": the scale must be a finite number > 0" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:0.5junk)
 cli_test(fit_robust_inf 2 "robust loss \"huber:inf\": the scale must be a finite number > 0" "pink-felt" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/pink-felt-1d.alta --model cook-torrance --robust huber:inf)
@@ -254,5 +258,43 @@ if(STRACE)  # an OBJ's mtllib line opens no file (brdfkit's materials come from 
 endif()
 # an error quotes at most a short excerpt of the file
 hostile_test(json_long_string_excerpt 2 "long_string.json: expected a JSON object, found the string \"a{39}\\.\\.\\. \\(100002 characters\\)$" -- ${BK} check ${HOSTILE}/long_string.json)
+
+
+# Hostile input, round 2 (issue 31); each case failed on fcff06e.
+# Crashes: a deep sidecar goes through brdfkit's JSON reader (depth 64), for every command
+hostile_test(nbrdf_deep_sidecar_measure 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep_sidecar.h5 --grid random:50 -o ${OUT}/deep.csv)
+hostile_test(nbrdf_deep_sidecar_check 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} check ${HOSTILE}/deep_sidecar.h5)
+hostile_test(nbrdf_deep_sidecar_fit 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} fit ${HOSTILE}/deep_sidecar.h5)
+hostile_test(nbrdf_depth_100_sidecar 2 "deep100_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep100_sidecar.h5 --grid random:50 -o ${OUT}/deep.csv)
+# sidecar types: named by key, never a library's message or a silent truncation
+hostile_test(nbrdf_units_string 2 "units_string.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the string \"21\"" "json.exception" -- ${BK} measure ${HOSTILE}/units_string.h5 --grid random:50 -o ${OUT}/u.csv)
+hostile_test(nbrdf_units_float 2 "units_float.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the number 21.5" -- ${BK} measure ${HOSTILE}/units_float.h5 --grid random:50 -o ${OUT}/u.csv)
+hostile_test(nbrdf_array_sidecar 2 "array_sidecar.json: expected a Keras model \\(a JSON object\\), found an array of 3" "json.exception" -- ${BK} measure ${HOSTILE}/array_sidecar.h5 --grid random:50 -o ${OUT}/u.csv)
+# a layer the reader does not use is refused; a network whose output overflows is an error
+hostile_test(nbrdf_fourth_layer 2 "dense_4.h5: group \"dense_4\": layer \"dense_4\" is not one of the 6-21-21-3 network's" -- ${BK} measure ${HOSTILE}/dense_4.h5 --grid random:50 -o ${OUT}/u.csv)
+hostile_test(nbrdf_overflow 2 "overflow.h5: wi \\([-0-9.e, ]+\\), wo \\([-0-9.e, ]+\\): the network's output is not finite" -- ${BK} measure ${HOSTILE}/overflow.h5 --grid random:2000 -o ${OUT}/u.csv)
+# endless input: every reader is bounded by its format, and names the file
+cli_test(eval_dev_zero 2 "/dev/zero: byte 16777217: longer than the 16777216 bytes a material file may have" -- ${BK} eval /dev/zero --wi 0,0,1 --wo 0,0,1)
+add_test(NAME cli.table_dev_zero COMMAND sh -c "ln -sf /dev/zero \"$2/zero.csv\" && exec \"$3\" 2 \"zero.csv: line 1: longer than 1048576 bytes\" -- \"$4\" check \"$2/zero.csv\""
+         sh ${OUT} ${OUT} ${EXPECT} ${BK})
+set_tests_properties(cli.table_dev_zero PROPERTIES LABELS quick)
+# NaN options: every floating-point option refuses it, naming the option (outputs.sh nan_options
+# finds them all from the help); these four were accepted or blamed the data file
+cli_test(measure_noise_nan 2 "--noise: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --noise nan -o ${OUT}/n.astm)
+cli_test(measure_max_theta_nan 2 "--max-theta: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --max-theta nan -o ${OUT}/n.astm)
+cli_test(measure_missing_nan 2 "--missing: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --missing nan -o ${OUT}/n.astm)
+cli_test(fit_cutoff_nan 2 "--cutoff: expected a finite number, found nan" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --cutoff nan)
+add_test(NAME cli.every_float_option_refuses_nan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nan_options.sh ${BK})
+set_tests_properties(cli.every_float_option_refuses_nan PROPERTIES LABELS quick)
+# the template's error names the template
+cli_test(fit_three_lobe_template 2 "three_lobes.json: key \"lobes\": the fitter takes at most 2 specular lobes" "cayman" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --model ${BAD}/three_lobes.json)
+# a scene naming a file that is not there is bad for every command
+cli_test(glsl_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file: .*no_such_mesh.obj" -- ${BK} glsl --scene ${BAD}/scene_missing_mesh.json)
+cli_test(render_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file" -- ${BK} render ${BAD}/scene_missing_mesh.json -o ${OUT}/x.exr)
+# outputs: one transaction (outputs.sh, one folder per case)
+foreach(case fsize fifo device directory input same long_name sigterm)
+  add_test(NAME cli.outputs_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/outputs.sh ${case} ${BK} ${OUT}/outputs ${M})
+  set_tests_properties(cli.outputs_${case} PROPERTIES LABELS quick)
+endforeach()
 
 brdfkit_sanitizer_env()

@@ -2,7 +2,7 @@
 # keeps.sh CODE REGEX FILES -- command args...
 # FILES is a comma-separated list of outputs. Puts a sentinel into each, runs the command through
 # expect.sh, and passes only if it passes and every file still holds its sentinel byte for byte,
-# with no temporary (".<stem>.tmp*") left beside it.
+# with no temporary or backup (".brdfkit-*") left beside it.
 set -u
 code=$1; regex=$2; files=$3; shift 3
 IFS=, read -r -a outs <<<"$files"
@@ -10,8 +10,7 @@ for f in "${outs[@]}"; do printf 'sentinel %s\n' "$f" >"$f"; done
 "$(dirname "$0")/expect.sh" "$code" "$regex" "$@" || exit 1
 for f in "${outs[@]}"; do
   if [ "$(cat "$f")" != "sentinel $f" ]; then echo "FAIL: $f was changed or removed"; exit 1; fi
-  stem=$(basename "$f"); stem=${stem%.*}
-  left=$(find "$(dirname "$f")" -maxdepth 1 -name ".$stem.tmp*")
+  left=$(find "$(dirname "$f")" -maxdepth 1 -name ".brdfkit-*")
   if [ -n "$left" ]; then echo "FAIL: temporary left behind: $left"; exit 1; fi
 done
 echo "ok: ${outs[*]} unchanged"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# make_hostile.sh DIR: writes the inputs too large to keep in the repository into DIR.
+# make_hostile.sh DIR [NETWORK.h5 MAKE_NBRDF_VARIANT]: writes the inputs too large to keep in
+# the repository into DIR; with a network and the variant tool, also the hostile networks.
 set -eu
 dir=$1
 mkdir -p "$dir"
@@ -18,3 +19,19 @@ repeat() { printf "%${2}s" "" | tr ' ' "$1"; }
 { printf 'x'; repeat 'a' 200000; printf ' = Aggregate(\n'; } >"$dir/long_name.fit"
 # a material file that is one long JSON string: the error quotes only an excerpt
 { printf '"'; repeat 'a' 100000; printf '"\n'; } >"$dir/long_string.json"
+
+# issue 31: Neural-BRDF networks with hostile sidecars and weights
+if [ $# -ge 3 ]; then
+  net=$2; variant=$3
+  json=${net%.h5}.json
+  for n in deep_sidecar deep100_sidecar units_string units_float array_sidecar; do cp "$net" "$dir/$n.h5"; done
+  # a 300k-deep array inside layers[0] (nlohmann's recursive copy overflowed the stack), and 100
+  { printf '{"class_name": "Sequential", "config": {"layers": [{"x": '; repeat '[' 300000; repeat ']' 300000; printf '}]}}\n'; } >"$dir/deep_sidecar.json"
+  { printf '{"class_name": "Sequential", "config": {"layers": [{"x": '; repeat '[' 100; repeat ']' 100; printf '}]}}\n'; } >"$dir/deep100_sidecar.json"
+  sed 's/"units": 21,/"units": "21",/' "$json" >"$dir/units_string.json"
+  sed 's/"units": 21,/"units": 21.5,/' "$json" >"$dir/units_float.json"
+  printf '[1, 2, 3]\n' >"$dir/array_sidecar.json"
+  "$variant" "$net" "$dir/dense_4.h5" extra-layer
+  cp "$json" "$dir/dense_4.json"
+  "$variant" "$net" "$dir/overflow.h5" scale 1e30
+fi

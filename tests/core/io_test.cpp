@@ -35,7 +35,7 @@ std::string slurp(const fs::path& p) {
 int temporaries_in(const fs::path& dir) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().filename().string().find(".tmp") != std::string::npos) ++n;
+    if (e.path().filename().string().rfind(".brdfkit-", 0) == 0) ++n;
   return n;
 }
 
@@ -85,6 +85,53 @@ TEST(OutputTransaction, NothingIsReplacedUnlessEveryOutputWasWritten) {
   }
   EXPECT_EQ(slurp(d / "a.txt"), "new a\n");
   EXPECT_EQ(slurp(d / "b.txt"), "new b\n");
+  fs::remove_all(d);
+}
+
+TEST(OutputTransaction, ARenameThatFailsPutsBackWhatWasReplaced) {
+  // the second output's folder vanishes after its temporary was written: its rename fails after
+  // the first output was replaced, which must then hold its old content again
+  const fs::path d = fresh_dir("rollback");
+  fs::create_directories(d / "sub");
+  std::ofstream(d / "a.txt") << "old a\n";
+  std::ofstream(d / "c.txt") << "old c\n";
+  try {
+    core::OutputTransaction tx;
+    core::write_file_atomically(d / "a.txt", "new a\n");
+    core::write_file_atomically(d / "new.txt", "new\n");  // had no old file: removed again
+    core::write_file_atomically(d / "sub" / "b.txt", "new b\n");
+    core::write_file_atomically(d / "c.txt", "new c\n");
+    fs::remove_all(d / "sub");
+    tx.commit();
+    FAIL() << "the rename into the removed folder should have failed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("sub/b.txt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slurp(d / "a.txt"), "old a\n");
+  EXPECT_EQ(slurp(d / "c.txt"), "old c\n");
+  EXPECT_FALSE(fs::exists(d / "new.txt"));
+  EXPECT_EQ(temporaries_in(d), 0);  // no temporary, no backup
+  fs::remove_all(d);
+}
+
+TEST(OutputTransaction, RefusesAnInputAndTwoOutputsOnOneFile) {
+  const fs::path d = fresh_dir("refuse");
+  std::ofstream(d / "in.txt") << "input\n";
+  core::note_input(d / "in.txt");
+  EXPECT_THROW(core::write_file_atomically(d / "in.txt", "x"), std::runtime_error);
+  EXPECT_EQ(slurp(d / "in.txt"), "input\n");
+  fs::create_directories(d / "sub");
+  try {
+    core::OutputTransaction tx;
+    core::write_file_atomically(d / "out.txt", "one\n");
+    core::write_file_atomically(d / "sub" / ".." / "out.txt", "two\n");
+    tx.commit();
+    FAIL() << "two outputs on one file should be refused";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("are the same file"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "out.txt"));
+  EXPECT_EQ(temporaries_in(d), 0);
   fs::remove_all(d);
 }
 

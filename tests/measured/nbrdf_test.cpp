@@ -233,7 +233,10 @@ TEST(NeuralBrdf, BadFilesAreRejectedByName) {
   std::ofstream(dir / "net.json") << R"({"config": {"layers": [{"class_name": "Dense",
       "config": {"units": 32, "activation": "relu", "use_bias": true}}, {}, {}, {}]}})";
   const std::string a = message_of(net);
-  EXPECT_NE(a.find("key \"config.layers[0]\""), std::string::npos) << a;
+  EXPECT_NE(a.find("key \"config.layers[0].config.units\": expected the integer 21, found the "
+                   "number 32"),
+            std::string::npos)
+      << a;
   std::filesystem::remove(dir / "net.json");
   EXPECT_EQ(message_of(net), "(no error)");  // without the sidecar the weights are enough
   std::filesystem::remove_all(dir);

@@ -89,7 +89,7 @@ TEST(SceneJson, BadInputNamesTheKey) {
   j["materials"]["white"] = "materials/nonexistent.json";
   EXPECT_NE(error_of(j).find("scene.json: key \"materials.white\": "), std::string::npos)
       << error_of(j);
-  EXPECT_NE(error_of(j).find("nonexistent.json: cannot open the file"), std::string::npos)
+  EXPECT_NE(error_of(j).find("no such file: materials/nonexistent.json"), std::string::npos)
       << error_of(j);
   j = minimal();
   j["materials"]["white"] = json::parse(R"({"name": "w", "model": "lambert", "kd": -0.5})");

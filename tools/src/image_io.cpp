@@ -300,6 +300,7 @@ unsigned char to_srgb8(float v) {
 }
 
 render::Image read_image(const std::filesystem::path& file) {
+  core::note_input(file);
   check_exr_header(file);
   if (!std::filesystem::exists(file))
     throw core::InputError(file.string(), "", "cannot open the file");

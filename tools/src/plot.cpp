@@ -108,16 +108,25 @@ void write_plots(const std::vector<Figure>& figures) {
     }
     // gnuplot reads a script file ~8x faster than the same script on a pipe (1.1 s against
     // 0.13 s for a 90 x 90 x 3 slice figure): each script goes to a temporary file
+    // A signal (core/io.hpp's handler) ends each gnuplot, in its own process group, and waits
+    // for it before it removes the temporaries, the scripts among them: a gnuplot left running
+    // would write its PNG temporary again after it was removed.
     struct Run {
       std::string script;
       pid_t pid = -1;
+      int script_slot = -1, helper_slot = -1;
     };
     std::vector<Run> runs(figures.size());
     std::string error;
     for (std::size_t i = 0; i < figures.size() && error.empty(); ++i) {
       const Figure& fig = figures[i];
       runs[i].script = (std::filesystem::temp_directory_path() / "brdfkit-plot-XXXXXX.gp").string();
-      const int fd = ::mkstemps(runs[i].script.data(), 3);
+      int fd = -1;
+      {
+        const core::detail::CleanupSignalsBlocked blocked;
+        fd = ::mkstemps(runs[i].script.data(), 3);
+        if (fd >= 0) runs[i].script_slot = core::detail::arm_pending_temp(runs[i].script);
+      }
       if (fd < 0) {
         runs[i].script.clear();
         error = "cannot write " + fig.png.string() + ": cannot create a temporary gnuplot script";
@@ -137,7 +146,19 @@ void write_plots(const std::vector<Figure>& figures) {
       posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
       posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
       char* argv[] = {const_cast<char*>("gnuplot"), runs[i].script.data(), nullptr};
-      const int rc = ::posix_spawnp(&runs[i].pid, "gnuplot", &io, nullptr, argv, environ);
+      posix_spawnattr_t attr;
+      posix_spawnattr_init(&attr);
+      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+      posix_spawnattr_setpgroup(&attr, 0);  // its own group, led by itself
+      int rc = 0;
+      {
+        // started and registered with the cleanup signals held back; gnuplot starts with none
+        const core::detail::CleanupSignalsBlocked blocked;
+        posix_spawnattr_setsigmask(&attr, &blocked.previous());
+        rc = ::posix_spawnp(&runs[i].pid, "gnuplot", &io, &attr, argv, environ);
+        if (rc == 0) runs[i].helper_slot = core::detail::arm_helper(runs[i].pid);
+      }
+      posix_spawnattr_destroy(&attr);
       posix_spawn_file_actions_destroy(&io);
       if (rc != 0) {
         runs[i].pid = -1;
@@ -150,11 +171,13 @@ void write_plots(const std::vector<Figure>& figures) {
         int status = 0;
         while (::waitpid(runs[i].pid, &status, 0) < 0 && errno == EINTR) {
         }
+        core::detail::disarm_helper(runs[i].helper_slot);
         if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && error.empty())
           error = "cannot write " + figures[i].png.string() + ": gnuplot failed (status " +
                   std::to_string(status) + ")";
       }
       if (!runs[i].script.empty()) ::unlink(runs[i].script.c_str());
+      core::detail::disarm_pending_temp(runs[i].script_slot);
     }
     if (!error.empty()) throw std::runtime_error(error);
   };

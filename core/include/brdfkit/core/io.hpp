@@ -1,17 +1,21 @@
-// File output that never leaves half a file behind, and never writes through a link someone else
-// planted: each output goes to a fresh temporary created with O_CREAT | O_EXCL | O_NOFOLLOW and a
-// random name in the output's own directory, and is renamed over the destination only when the
-// whole run succeeded. A SIGINT, SIGTERM or SIGHUP removes the pending temporaries.
+// File output that never leaves half a file behind, never writes through a link someone else
+// planted, and changes nothing unless the whole run succeeded: each output goes to a fresh
+// temporary created with O_CREAT | O_EXCL | O_NOFOLLOW and a short random name in the output's
+// own directory; an OutputTransaction collects every output of a run and replaces them all, or
+// none (see commit()). A SIGINT, SIGTERM or SIGHUP ends the helper processes that write into
+// the temporaries (gnuplot), waits for them, and removes the pending temporaries.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -23,6 +27,7 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "brdfkit/core/error.hpp"
@@ -33,26 +38,39 @@ class OutputTransaction;
 
 namespace detail {
 
-// Temporaries the signal handler must remove. Fixed storage: the handler may only call
-// async-signal-safe functions (unlink, signal, raise), so it cannot walk a std::vector.
+// Temporaries the signal handler must remove, and helper processes it must end first. Fixed
+// storage: the handler may only call async-signal-safe functions (kill, waitpid, unlink,
+// signal, raise), so it cannot walk a std::vector.
 struct PendingTemp {
   std::atomic<int> state{0};  // 0 free, 1 being filled, 2 armed
   std::array<char, 4096> path{};
 };
 inline constexpr int kMaxPendingTemps = 64;
 inline std::array<PendingTemp, kMaxPendingTemps> g_pending_temps;
+inline constexpr int kMaxHelpers = 16;
+inline std::array<std::atomic<pid_t>, kMaxHelpers> g_helpers{};  // 0: free
 
 extern "C" inline void remove_pending_temps_and_die(int sig) {
+  // a helper (gnuplot) would write its output again after the temporary is removed: each is in
+  // its own process group, which is ended and waited for first
+  for (auto& h : g_helpers)
+    if (const pid_t pid = h.load(); pid > 0) {
+      ::kill(-pid, SIGKILL);
+      while (::waitpid(pid, nullptr, 0) < 0 && errno == EINTR) {
+      }
+    }
   for (PendingTemp& t : g_pending_temps)
     if (t.state.load() == 2) ::unlink(t.path.data());
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
 
+inline constexpr int kCleanupSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
 inline void install_temp_cleanup_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    for (int sig : kCleanupSignals) {
       struct sigaction old {};
       if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup
       struct sigaction sa {};
@@ -62,6 +80,25 @@ inline void install_temp_cleanup_handlers() {
     }
   });
 }
+
+/// Blocks the cleanup signals for its lifetime: a file created and then registered, or a
+/// process started and then registered, is never seen by the handler half done.
+class CleanupSignalsBlocked {
+ public:
+  CleanupSignalsBlocked() {
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : kCleanupSignals) sigaddset(&set, sig);
+    ::pthread_sigmask(SIG_BLOCK, &set, &old_);
+  }
+  ~CleanupSignalsBlocked() { ::pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
+  CleanupSignalsBlocked(const CleanupSignalsBlocked&) = delete;
+  CleanupSignalsBlocked& operator=(const CleanupSignalsBlocked&) = delete;
+  const sigset_t& previous() const { return old_; }
+
+ private:
+  sigset_t old_;
+};
 
 /// Registers a temporary for removal on a signal; returns its slot, or -1 when all are taken
 /// (the file is then still removed on every normal and exceptional path, only not on a signal).
@@ -83,9 +120,37 @@ inline void disarm_pending_temp(int slot) {
   if (slot >= 0) g_pending_temps[slot].state.store(0);
 }
 
-/// A new, empty regular file next to `path`, named ".<stem>.tmp<random><ext>" (the extension
-/// stays last, for writers that choose the format by it), opened for writing. O_EXCL makes the
-/// creation fail rather than follow a link or reuse a file that is already there.
+/// Registers a helper process (the leader of its own process group) to be ended on a signal;
+/// returns its slot, or -1 when all are taken.
+inline int arm_helper(pid_t pid) {
+  install_temp_cleanup_handlers();
+  for (int i = 0; i < kMaxHelpers; ++i) {
+    pid_t expected = 0;
+    if (g_helpers[i].compare_exchange_strong(expected, pid)) return i;
+  }
+  return -1;
+}
+
+inline void disarm_helper(int slot) {
+  if (slot >= 0) g_helpers[slot].store(0);
+}
+
+/// A short random name in `dir`: ".brdfkit-<10 random>" and `ext`. Never derived from an
+/// output's name, so a legal name of 255 bytes still has a temporary.
+inline std::filesystem::path random_name_in(const std::filesystem::path& dir,
+                                            const std::string& ext) {
+  static thread_local std::random_device rd;
+  static constexpr char kAlphabet[] =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::string name = ".brdfkit-";
+  for (int i = 0; i < 10; ++i) name += kAlphabet[rd() % (sizeof kAlphabet - 1)];
+  return dir / (name + ext);
+}
+
+/// A new, empty regular file in the directory of `path`, opened for writing and armed for
+/// removal on a signal. O_EXCL makes the creation fail rather than follow a link or reuse a file
+/// that is already there. The output's extension, when it is a short one, stays last: writers
+/// (OpenImageIO, gnuplot's png terminal) choose the format by it.
 struct Temp {
   std::filesystem::path path;
   int fd = -1;
@@ -96,15 +161,12 @@ struct Temp {
 
 inline Temp create_temp_next_to(const std::filesystem::path& path) {
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::random_device rd;
-  static constexpr char kAlphabet[] =
-      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::string ext = path.extension().string();
+  if (ext.size() > 16) ext.clear();
   for (int attempt = 0; attempt < 100; ++attempt) {
-    std::string name = "." + path.stem().string() + ".tmp";
-    for (int i = 0; i < 12; ++i) name += kAlphabet[rd() % (sizeof kAlphabet - 1)];
-    name += path.extension().string();
     Temp t;
-    t.path = dir / name;
+    t.path = random_name_in(dir, ext);
+    const CleanupSignalsBlocked blocked;
     t.fd = ::open(t.path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (t.fd < 0) {
       if (errno == EEXIST) continue;
@@ -127,9 +189,10 @@ inline Temp create_temp_next_to(const std::filesystem::path& path) {
 inline void discard_temp(Temp& t) {
   if (t.fd >= 0) ::close(t.fd);
   t.fd = -1;
-  ::unlink(t.path.c_str());
+  if (!t.path.empty()) ::unlink(t.path.c_str());
   disarm_pending_temp(t.slot);
   t.slot = -1;
+  t.path.clear();
 }
 
 /// The temporary must still be the file we created (a writer that reopens it by name must not
@@ -142,46 +205,243 @@ inline void check_temp_unchanged(const Temp& t, const std::filesystem::path& des
                              t.path.string() + " was replaced while it was written");
 }
 
+/// The files this process has read as input (device and inode, and the name it was read by).
+struct InputFile {
+  dev_t dev;
+  ino_t ino;
+  std::string name;
+};
+inline std::mutex g_inputs_mutex;
+inline std::vector<InputFile> g_inputs;
+
+/// Where an output goes: a directory entry that does not exist yet or is a regular file (or a
+/// link, which the rename replaces, never writing through it) is replaced by a rename; a
+/// character device or a FIFO (/dev/null, a pipe) is written directly, as cp does; anything
+/// else is refused. Throws naming the output.
+enum class DestKind { replace, write_through };
+
+inline DestKind check_destination(const std::filesystem::path& dest) {
+  struct stat st {};
+  if (::lstat(dest.c_str(), &st) != 0) {
+    if (errno == ENOENT) return DestKind::replace;
+    throw std::runtime_error("cannot write " + dest.string() + ": " + std::strerror(errno));
+  }
+  struct stat target = st;
+  if (S_ISLNK(st.st_mode) && ::stat(dest.c_str(), &target) != 0) target = st;  // dangling
+  {
+    const std::lock_guard lock(g_inputs_mutex);
+    for (const InputFile& in : g_inputs)
+      if (in.dev == target.st_dev && in.ino == target.st_ino)
+        throw std::runtime_error("cannot write " + dest.string() + ": it is " +
+                                 (in.name == dest.string()
+                                      ? std::string("an input")
+                                      : "the same file as the input " + in.name) +
+                                 " of this run, which an output never replaces");
+  }
+  if (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode)) {
+    if (S_ISLNK(st.st_mode) && S_ISDIR(target.st_mode))
+      throw std::runtime_error("cannot write " + dest.string() + ": it is a directory");
+    return DestKind::replace;
+  }
+  if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return DestKind::write_through;
+  if (S_ISDIR(st.st_mode))
+    throw std::runtime_error("cannot write " + dest.string() + ": it is a directory");
+  throw std::runtime_error("cannot write " + dest.string() +
+                           ": it is not a regular file, a character device or a FIFO");
+}
+
+/// The directory entry an output names, as one string: the real path of its directory and its
+/// file name. Two outputs with the same entry would lose one.
+inline std::string entry_of(const std::filesystem::path& dest) {
+  const std::filesystem::path dir = dest.has_parent_path() ? dest.parent_path() : ".";
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(dir, ec);
+  return ((ec ? std::filesystem::absolute(dir) : real) / dest.filename()).lexically_normal();
+}
+
+/// Copies the temporary's bytes into a character device or FIFO (opened without O_CREAT or
+/// O_TRUNC: nothing is created or replaced).
+inline void write_through(const std::filesystem::path& temp, const std::filesystem::path& dest) {
+  const int in = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (in < 0)
+    throw std::runtime_error("cannot write " + dest.string() + ": " + std::strerror(errno));
+  const int out = ::open(dest.c_str(), O_WRONLY | O_NOCTTY | O_CLOEXEC);
+  if (out < 0) {
+    const std::string why = std::strerror(errno);
+    ::close(in);
+    throw std::runtime_error("cannot write " + dest.string() + ": " + why);
+  }
+  std::string why;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(in, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) why = std::strerror(errno);
+    if (n <= 0) break;
+    for (ssize_t done = 0; done < n && why.empty();) {
+      const ssize_t w = ::write(out, buf + done, static_cast<std::size_t>(n - done));
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0) why = w < 0 ? std::strerror(errno) : "short write";
+      if (w > 0) done += w;
+    }
+    if (!why.empty()) break;
+  }
+  ::close(in);
+  if (::close(out) != 0 && why.empty()) why = std::strerror(errno);
+  if (!why.empty()) throw std::runtime_error("cannot write " + dest.string() + ": " + why);
+}
+
 inline thread_local core::OutputTransaction* g_current_transaction = nullptr;
 
 }  // namespace detail
 
-/// While one is alive on this thread, write_atomically() leaves each output in its temporary and
-/// commit() renames them all; if the run fails before commit(), every temporary is removed and
-/// every existing output is left as it was. A run with several outputs (an image and its PNG,
-/// a fragment and a vertex shader, a fit and its residual images) uses one.
+/// Records that this process reads `file` as input: no output of the run may then replace it
+/// (same device and inode). Every brdfkit reader calls it when it opens a file.
+inline void note_input(const std::filesystem::path& file) {
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return;
+  const std::lock_guard lock(detail::g_inputs_mutex);
+  for (const detail::InputFile& in : detail::g_inputs)
+    if (in.dev == st.st_dev && in.ino == st.st_ino) return;
+  detail::g_inputs.push_back({st.st_dev, st.st_ino, file.string()});
+}
+
+/// All outputs of a run as one transaction. While one is alive on this thread,
+/// write_atomically() leaves each output in its temporary, and stage() refuses at once an
+/// output that is an input of the run, a directory or another special file, or the same
+/// directory entry as an output staged before. commit() then replaces them all, or none: it
+/// checks every destination again, renames each temporary over its destination with a hard
+/// link to the old file kept as a backup, and where a rename fails puts every replaced file back
+/// from its backup (and removes the new ones that had no old file) before it throws. A
+/// character device or FIFO is written last, directly. If the run fails before commit(), every
+/// temporary is removed and every existing output is left as it was. A transaction opened
+/// inside another joins it: the outermost one commits.
 class OutputTransaction {
  public:
   OutputTransaction() : outer_(detail::g_current_transaction) {
-    detail::g_current_transaction = this;
+    if (!outer_) detail::g_current_transaction = this;
   }
   OutputTransaction(const OutputTransaction&) = delete;
   OutputTransaction& operator=(const OutputTransaction&) = delete;
   ~OutputTransaction() {
-    for (auto& [temp, dest] : staged_) detail::discard_temp(temp);
-    detail::g_current_transaction = outer_;
+    if (outer_) return;
+    for (Staged& s : staged_) detail::discard_temp(s.temp);
+    detail::g_current_transaction = nullptr;
   }
 
   void stage(detail::Temp temp, std::filesystem::path dest) {
-    staged_.emplace_back(std::move(temp), std::move(dest));
+    if (outer_) {
+      outer_->stage(std::move(temp), std::move(dest));
+      return;
+    }
+    Staged s{std::move(temp), std::move(dest), detail::DestKind::replace, {}};
+    try {
+      s.kind = detail::check_destination(s.dest);
+      s.entry = detail::entry_of(s.dest);
+      for (const Staged& other : staged_)
+        if (other.entry == s.entry)
+          throw std::runtime_error("cannot write " + s.dest.string() + ": " +
+                                   (other.dest == s.dest
+                                        ? std::string("two outputs of this run")
+                                        : "the output " + other.dest.string() + " and it") +
+                                   " are the same file, and one would be lost");
+    } catch (...) {
+      detail::discard_temp(s.temp);
+      throw;
+    }
+    staged_.push_back(std::move(s));
   }
 
-  /// Renames every staged output over its destination, in the order written.
+  /// Replaces every staged output, all or none (see the class comment).
   void commit() {
-    for (std::size_t i = 0; i < staged_.size(); ++i) {
-      auto& [temp, dest] = staged_[i];
-      std::error_code ec;
-      std::filesystem::rename(temp.path, dest, ec);
-      if (ec) throw std::runtime_error("cannot write " + dest.string() + ": " + ec.message());
-      detail::disarm_pending_temp(temp.slot);
-      temp.slot = -1;
-      temp.path.clear();
+    if (outer_) return;
+    for (Staged& s : staged_) s.kind = detail::check_destination(s.dest);
+    struct Done {
+      std::size_t index;
+      std::filesystem::path backup;  // empty: the destination did not exist
+      int slot = -1;
+    };
+    std::vector<Done> done;
+    auto roll_back = [&] {
+      for (auto it = done.rbegin(); it != done.rend(); ++it) {
+        const std::filesystem::path& dest = staged_[it->index].dest;
+        if (it->backup.empty())
+          ::unlink(dest.c_str());
+        else
+          ::rename(it->backup.c_str(), dest.c_str());
+        detail::disarm_pending_temp(it->slot);
+      }
+    };
+    auto drop_backups = [&] {
+      for (Done& d : done) {
+        if (!d.backup.empty()) ::unlink(d.backup.c_str());
+        detail::disarm_pending_temp(d.slot);
+      }
+    };
+    std::string error;
+    for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
+      Staged& s = staged_[i];
+      if (s.kind != detail::DestKind::replace) continue;
+      Done d{i, {}, -1};
+      struct stat st {};
+      if (::lstat(s.dest.c_str(), &st) == 0) {
+        const std::filesystem::path dir = s.dest.has_parent_path() ? s.dest.parent_path() : ".";
+        for (int attempt = 0; attempt < 100 && d.backup.empty(); ++attempt) {
+          const std::filesystem::path b = detail::random_name_in(dir, ".bak");
+          const detail::CleanupSignalsBlocked blocked;
+          // a file system without hard links (FAT): the old file moved aside instead, so
+          // that for a moment the destination is absent
+          if (::link(s.dest.c_str(), b.c_str()) == 0 ||
+              (errno != EEXIST && ::rename(s.dest.c_str(), b.c_str()) == 0)) {
+            d.backup = b;
+            d.slot = detail::arm_pending_temp(b.string());
+          } else if (errno != EEXIST) {
+            error = "cannot write " + s.dest.string() + ": cannot keep a backup of it (" +
+                    std::strerror(errno) + ")";
+            break;
+          }
+        }
+        if (!error.empty()) break;
+      }
+      if (::rename(s.temp.path.c_str(), s.dest.c_str()) != 0) {
+        error = "cannot write " + s.dest.string() + ": " + std::strerror(errno);
+        if (!d.backup.empty()) ::unlink(d.backup.c_str());
+        detail::disarm_pending_temp(d.slot);
+        break;
+      }
+      detail::disarm_pending_temp(s.temp.slot);
+      s.temp.slot = -1;
+      s.temp.path.clear();
+      done.push_back(std::move(d));
     }
+    for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
+      Staged& s = staged_[i];
+      if (s.kind != detail::DestKind::write_through) continue;
+      try {
+        detail::write_through(s.temp.path, s.dest);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    if (!error.empty()) {
+      roll_back();
+      for (Staged& s : staged_) detail::discard_temp(s.temp);
+      staged_.clear();
+      throw std::runtime_error(error);
+    }
+    drop_backups();
+    for (Staged& s : staged_) detail::discard_temp(s.temp);  // the written-through ones
     staged_.clear();
   }
 
  private:
-  std::vector<std::pair<detail::Temp, std::filesystem::path>> staged_;
+  struct Staged {
+    detail::Temp temp;
+    std::filesystem::path dest;
+    detail::DestKind kind;
+    std::string entry;
+  };
+  std::vector<Staged> staged_;
   OutputTransaction* outer_;
 };
 
@@ -216,7 +476,8 @@ inline void write_atomically(const std::filesystem::path& path, Writer&& write) 
 }
 
 /// Writes bytes to `path` atomically, through the descriptor of the temporary it created (never
-/// reopened by name); throws std::runtime_error naming the file on failure.
+/// reopened by name); throws std::runtime_error naming the file on failure (a full disk, a
+/// file-size limit: EFBIG, where SIGXFSZ is ignored as the CLI does).
 inline void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
   detail::Temp t = detail::create_temp_next_to(path);
   const char* p = contents.data();
@@ -242,19 +503,54 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
   detail::commit_or_stage(std::move(t), path);
 }
 
-/// The whole content of a file that a reader parses; InputError naming the file when it cannot
-/// be opened or is not a regular file (a directory opens, then reads as nothing).
-inline std::string read_input_file(const std::filesystem::path& file) {
+/// The whole content of a file that a reader parses, at most `max_bytes` (a bound each format
+/// sets: a material JSON is a few KB, never 16 MB), so that /dev/zero or a huge file is an error,
+/// not the end of memory. Records the file as an input (note_input). InputError naming the file
+/// when it cannot be opened, is a directory, is longer than the bound, or memory runs out.
+inline std::string read_input_file(const std::filesystem::path& file, std::size_t max_bytes,
+                                   std::string_view what = "file of this kind") {
   std::error_code ec;
   const auto status = std::filesystem::status(file, ec);
   if (!ec && std::filesystem::is_directory(status))
     throw InputError(file.string(), "", "is a directory, expected a file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "", "cannot open the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw InputError(file.string(), "", "cannot read the file");
-  return s.str();
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(file.string(), "", "cannot open the file");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  note_input(file);
+  auto too_long = [&] {
+    return InputError(file.string(), "byte " + std::to_string(max_bytes + 1),
+                      "longer than the " + std::to_string(max_bytes) + " bytes a " +
+                          std::string(what) + " may have");
+  };
+  std::string s;
+  try {
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+      if (static_cast<std::uint64_t>(st.st_size) > max_bytes) throw too_long();
+      s.reserve(static_cast<std::size_t>(st.st_size));
+    }
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw InputError(file.string(), "", "cannot read the file");
+      if (n == 0) break;
+      if (s.size() + static_cast<std::size_t>(n) > max_bytes) throw too_long();
+      s.append(buf, static_cast<std::size_t>(n));
+    }
+  } catch (const std::bad_alloc&) {
+    throw InputError(file.string(), "byte " + std::to_string(s.size() + 1),
+                     "out of memory while reading it");
+  }
+  return s;
 }
+
+/// Bounds read_input_file's callers use: a JSON document brdfkit reads (a material with its
+/// fit block, a scene, a Keras sidecar) and an OBJ mesh.
+inline constexpr std::size_t kMaxJsonBytes = std::size_t{16} << 20;
+inline constexpr std::size_t kMaxMeshBytes = std::size_t{1} << 30;
 
 }  // namespace brdfkit::core

@@ -225,7 +225,7 @@ inline json parse_json(std::string_view text, const std::string& source) {
 }
 
 inline json load_json(const std::filesystem::path& file) {
-  return parse_json(read_input_file(file), file.string());
+  return parse_json(read_input_file(file, kMaxJsonBytes, "JSON document"), file.string());
 }
 
 }  // namespace brdfkit::core

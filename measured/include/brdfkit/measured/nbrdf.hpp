@@ -44,8 +44,12 @@ Rgb<double> nbrdf_forward(const NbrdfWeights& w, const std::array<double, 6>& x)
 
 class NeuralBrdf : public Brdf {
  public:
-  NeuralBrdf(NbrdfWeights w, std::string name) : w_(w), name_(std::move(name)) {}
+  /// source: the file the weights came from, which an error names.
+  NeuralBrdf(NbrdfWeights w, std::string name, std::string source = {})
+      : w_(w), name_(std::move(name)), source_(std::move(source)) {}
   std::string name() const override { return name_; }
+  /// Throws core::InputError naming the network and the directions where its output is not
+  /// finite (exp(y) - 1 overflows).
   Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override;
   BrdfSample sample_direction(const Vec3<double>& wo, const Vec2<double>& u) const override {
     return cosine_sample_direction(wo, u);  // the default sample(), without its evaluation
@@ -58,6 +62,7 @@ class NeuralBrdf : public Brdf {
  private:
   NbrdfWeights w_;
   std::string name_;
+  std::string source_;
 };
 
 /// Reads <path> (.h5, Keras weights); when <path> with .json next to it exists, its layer list
@@ -68,6 +73,11 @@ class NeuralBrdf : public Brdf {
 /// calls nothing but libhdf5): a fault of libhdf5's on a damaged file, or a child still running
 /// after 10 s, is an InputError too ("libhdf5 failed on it"), not the caller's crash.
 NeuralBrdf read_nbrdf(const std::filesystem::path& path);
+
+/// Checks a Keras architecture sidecar (<name>.json) as read_nbrdf does: read as every brdfkit
+/// JSON file is (at most 16 MB, 64 levels deep), its four layers the 6-21-21-3 network's. Throws
+/// core::InputError naming the file and the key.
+void check_nbrdf_sidecar(const std::filesystem::path& json_path);
 
 /// Whether the file is a Neural-BRDF network (by its .h5 extension).
 bool is_nbrdf_file(const std::filesystem::path& path);
