@@ -45,7 +45,7 @@ function(brdfkit_fuzzer reader)
     # never matches (the module loaded by dlopen since 941aa1a). The full unwinder finds
     # libOpenImageIO.so; the target runs as many inputs a second (OpenImageIO dominates).
     list(TRANSFORM options REPLACE "^ASAN_OPTIONS=(.*)$" "ASAN_OPTIONS=\\1:fast_unwind_on_malloc=0")
-  elseif(reader STREQUAL "nbrdf")
+  elseif(reader MATCHES "^nbrdf(_pair)?$")
     # libhdf5 allocates sizes a damaged file states (one of 0xec00000000000128 bytes was found)
     # and reports a failed allocation as a failed open, which read_nbrdf turns into an
     # InputError (the release CLI: exit 2, "cannot be opened as HDF5"). ASan's default aborts on
@@ -90,5 +90,10 @@ brdfkit_fuzzer(fit LIBS brdfkit::fit DICT ${DICTS}/fit.dict
 # a network is 18.7 kB: MAX_LEN keeps the seeds whole
 brdfkit_fuzzer(nbrdf LIBS brdfkit::measured DICT ${DICTS}/nbrdf.dict MAX_LEN 32768
   SEEDS ${SRC}/data/nbrdf/*.h5 ${SRC}/tests/cli/bad/*.h5)
+# the Keras sidecar alone, in this process (fast), and a whole network with its sidecar
+brdfkit_fuzzer(nbrdf_sidecar LIBS brdfkit::measured DICT ${DICTS}/json.dict MAX_LEN 8192
+  SEEDS ${SRC}/data/nbrdf/*.json)
+brdfkit_fuzzer(nbrdf_pair LIBS brdfkit::measured DICT ${DICTS}/nbrdf.dict MAX_LEN 32768
+  SEEDS ${SEEDS}/nbrdf_pair/*)
 brdfkit_fuzzer(image LIBS brdfkit::tools DICT ${DICTS}/image.dict
   SEEDS ${SRC}/tests/cli/bad/*.ppm ${SEEDS}/image/*)
