@@ -134,56 +134,6 @@ void read_dataset(hid_t file, const std::string& path, const std::string& name,
           path, where, "weight " + std::to_string(i) + " is not finite: " + std::to_string(out[i]));
 }
 
-/// The sidecar architecture, if present: Dense 21 relu, Dense 21 relu, Dense 3 linear, Lambda.
-/// Read as every brdfkit JSON file is (core::load_json: at most 16 MB and 64 levels deep, byte
-/// offsets in its errors); every key it checks is named with what was expected and found.
-void check_architecture_file(const std::filesystem::path& json_path) {
-  const std::string file = json_path.string();
-  const core::json j = core::load_json(json_path);
-  auto fail = [&](const std::string& key, const std::string& what) {
-    throw core::InputError(file, key.empty() ? "" : "key \"" + key + "\"", what);
-  };
-  // the member `key` of the object `o` (at `path`), which must be there
-  auto member = [&](const core::json& o, const std::string& path,
-                    const std::string& key) -> const core::json& {
-    const std::string at = path.empty() ? key : path + "." + key;
-    if (!o.is_object())
-      fail(path, "expected a JSON object with \"" + key + "\", found " + core::type_name(o));
-    const auto it = o.find(key);
-    if (it == o.end()) fail(at, "missing (a Keras model's architecture has it)");
-    return *it;
-  };
-  auto expect_string = [&](const core::json& v, const std::string& path, const std::string& want) {
-    if (!v.is_string() || v.get<std::string>() != want)
-      fail(path, "expected \"" + want + "\", found " + core::type_name(v));
-  };
-  if (!j.is_object())
-    fail("", "expected a Keras model (a JSON object), found " + core::type_name(j));
-  const core::json& layers = member(member(j, "", "config"), "config", "layers");
-  if (!layers.is_array() || layers.size() != 4)
-    fail("config.layers", "expected the 4 layers of the 6-21-21-3 Neural-BRDF network, found " +
-                              core::type_name(layers));
-  const int units[3] = {21, 21, 3};
-  const char* activation[3] = {"relu", "relu", "linear"};
-  for (int l = 0; l < 3; ++l) {
-    const std::string at = "config.layers[" + std::to_string(l) + "]";
-    const core::json& layer = layers[static_cast<std::size_t>(l)];
-    expect_string(member(layer, at, "class_name"), at + ".class_name", "Dense");
-    const core::json& c = member(layer, at, "config");
-    const core::json& u = member(c, at + ".config", "units");
-    if (!u.is_number_integer() || u.get<long long>() != units[l])
-      fail(at + ".config.units",
-           "expected the integer " + std::to_string(units[l]) + ", found " + core::type_name(u));
-    expect_string(member(c, at + ".config", "activation"), at + ".config.activation",
-                  activation[l]);
-    const core::json& b = member(c, at + ".config", "use_bias");
-    if (!b.is_boolean() || !b.get<bool>())
-      fail(at + ".config.use_bias", "expected true, found " + core::type_name(b));
-  }
-  expect_string(member(layers[3], "config.layers[3]", "class_name"), "config.layers[3].class_name",
-                "Lambda");
-}
-
 bool is_used_layer(const std::string& name) {
   return name == "dense_1" || name == "dense_2" || name == "dense_3";
 }
@@ -354,8 +304,54 @@ NbrdfWeights read_weights_isolated(const std::string& file) {
 
 }  // namespace
 
+/// The sidecar architecture, if present: Dense 21 relu, Dense 21 relu, Dense 3 linear, Lambda.
+/// Read as every brdfkit JSON file is (core::load_json: at most 16 MB and 64 levels deep, byte
+/// offsets in its errors); every key it checks is named with what was expected and found.
 void check_nbrdf_sidecar(const std::filesystem::path& json_path) {
-  check_architecture_file(json_path);
+  const std::string file = json_path.string();
+  const core::json j = core::load_json(json_path);
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw core::InputError(file, key.empty() ? "" : "key \"" + key + "\"", what);
+  };
+  // the member `key` of the object `o` (at `path`), which must be there
+  auto member = [&](const core::json& o, const std::string& path,
+                    const std::string& key) -> const core::json& {
+    const std::string at = path.empty() ? key : path + "." + key;
+    if (!o.is_object())
+      fail(path, "expected a JSON object with \"" + key + "\", found " + core::type_name(o));
+    const auto it = o.find(key);
+    if (it == o.end()) fail(at, "missing (a Keras model's architecture has it)");
+    return *it;
+  };
+  auto expect_string = [&](const core::json& v, const std::string& path, const std::string& want) {
+    if (!v.is_string() || v.get<std::string>() != want)
+      fail(path, "expected \"" + want + "\", found " + core::type_name(v));
+  };
+  if (!j.is_object())
+    fail("", "expected a Keras model (a JSON object), found " + core::type_name(j));
+  const core::json& layers = member(member(j, "", "config"), "config", "layers");
+  if (!layers.is_array() || layers.size() != 4)
+    fail("config.layers", "expected the 4 layers of the 6-21-21-3 Neural-BRDF network, found " +
+                              core::type_name(layers));
+  const int units[3] = {21, 21, 3};
+  const char* activation[3] = {"relu", "relu", "linear"};
+  for (int l = 0; l < 3; ++l) {
+    const std::string at = "config.layers[" + std::to_string(l) + "]";
+    const core::json& layer = layers[static_cast<std::size_t>(l)];
+    expect_string(member(layer, at, "class_name"), at + ".class_name", "Dense");
+    const core::json& c = member(layer, at, "config");
+    const core::json& u = member(c, at + ".config", "units");
+    if (!u.is_number_integer() || u.get<long long>() != units[l])
+      fail(at + ".config.units",
+           "expected the integer " + std::to_string(units[l]) + ", found " + core::type_name(u));
+    expect_string(member(c, at + ".config", "activation"), at + ".config.activation",
+                  activation[l]);
+    const core::json& b = member(c, at + ".config", "use_bias");
+    if (!b.is_boolean() || !b.get<bool>())
+      fail(at + ".config.use_bias", "expected true, found " + core::type_name(b));
+  }
+  expect_string(member(layers[3], "config.layers[3]", "class_name"), "config.layers[3].class_name",
+                "Lambda");
 }
 
 NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
@@ -365,7 +361,7 @@ NeuralBrdf read_nbrdf(const std::filesystem::path& path) {
   core::note_input(path);
   const NbrdfWeights w = read_weights_isolated(file);
   const std::filesystem::path sidecar = std::filesystem::path(path).replace_extension(".json");
-  if (std::filesystem::exists(sidecar, ec)) check_architecture_file(sidecar);
+  if (std::filesystem::exists(sidecar, ec)) check_nbrdf_sidecar(sidecar);
   return NeuralBrdf(w, path.stem().string(), file);
 }
 
