@@ -213,7 +213,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
             << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
             << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
             << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
-            << " samples (" << r.quality << " fit on the RMS log ratio)\n"
+            << " samples ("
+            << (r.quality == "underdetermined" ? "underdetermined, not graded"
+                                               : r.quality + " fit on the RMS log ratio")
+            << ")\n"
             << "  " << r.iterations << " iterations (" << r.termination << "), "
             << core::format_number(r.seconds, 3) << " s\n";
   if (templ.params.model == Model::cook_torrance)
@@ -241,6 +244,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
                 << " is at its " << b.which << " bound " << core::format_number(b.limit)
                 << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
   }
+  if (r.quality == "underdetermined")
+    std::cerr << "brdfkit: the fit is UNDERDETERMINED: " << r.underdetermined
+              << "; the data cannot fix this model's parameters (its metrics say nothing: "
+                 "fewer constraints than unknowns fit any data), so it is not graded\n";
   if (r.quality == "poor")
     std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
               << core::format_number(r.metrics.log_ratio_rms, 3)
@@ -436,14 +443,18 @@ void register_fit(CLI::App& app, int& exit_code) {
       throw core::InputError(a->data, "", e.what());
     }
     stage("fit");
-    if (templ.name.empty() || templ.name == "lambert_fit" || templ.name == "cook_torrance_fit" ||
-        templ.name == "ggx_fit")
-      r.material.name =
-          data_path.stem().string() + "_" +
-          (templ.params.model == Model::lambert ? "lambert"
-           : templ.name == "ggx_fit"            ? "ggx"
+    // named after the data it was fitted to, then the template it started from: gold_ggx data
+    // fitted from gold_beckmann_smith.json is "gold_ggx_gold", not the template's "gold"
+    const bool builtin = templ.name.empty() || templ.name == "lambert_fit" ||
+                         templ.name == "cook_torrance_fit" || templ.name == "ggx_fit";
+    r.material.name =
+        data_path.stem().string() + "_" +
+        (!builtin                               ? templ.name
+         : templ.params.model == Model::lambert ? "lambert"
+         : templ.name == "ggx_fit"              ? "ggx"
                                                 : "cook_torrance") +
-          (templ.lobes.empty() ? "" : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
+        (!builtin || templ.lobes.empty() ? ""
+                                         : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
     // energy check of the fitted material, on its own thread while the fit block, the residual
     // image and its figures are made (most of that is waiting for the two gnuplot processes);
     // its result does not depend on the threads it shares the cores with
@@ -486,7 +497,7 @@ void register_fit(CLI::App& app, int& exit_code) {
     stage("wrote the material");
     if (a->json) std::cout << json_text(out);
     print_summary(r, templ, o, energy, gamut);
-    exit_code = energy.passed ? kExitOk : kExitCheckFailed;
+    exit_code = energy.passed && r.quality != "underdetermined" ? kExitOk : kExitCheckFailed;
   });
 }
 

@@ -64,6 +64,8 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
   fj["cutoff_deg"] = o.cutoff_deg;
   fj["metrics"] = r.metrics.to_json();
   fj["quality"] = r.quality;
+  if (!r.underdetermined.empty()) fj["underdetermined"] = r.underdetermined;
+  fj["free_parameters"] = r.free_parameters;
   fj["quality_metric"] = {{"name", FitResult::kQualityMetric},
                           {"value", r.metrics.log_ratio_rms},
                           {"floor", r.metrics.log_ratio_floor},

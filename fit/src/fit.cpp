@@ -951,6 +951,41 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   res.quality = res.metrics.log_ratio_rms < FitResult::kGoodBelow   ? "good"
                 : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
                                                                     : "poor";
+  // A fit the data cannot determine is none of those, however small its residual: fewer
+  // samples, or fewer distinct (wi, wo) pairs, than free parameters, or a singular J^T J (a
+  // sigma that is not finite). Distinct pairs are counted only up to free + 1.
+  {
+    const std::vector<bool> free = free_parameters(structure);
+    res.free_parameters = static_cast<int>(std::count(free.begin(), free.end(), true));
+    res.fitted_samples = sel.samples.size();
+    std::vector<const measured::Sample*> seen;
+    for (const measured::Sample& smp : sel.samples) {
+      if (seen.size() > static_cast<std::size_t>(res.free_parameters)) break;
+      const bool again = std::any_of(seen.begin(), seen.end(), [&](const measured::Sample* q) {
+        return q->wi == smp.wi && q->wo == smp.wo;
+      });
+      if (!again) seen.push_back(&smp);
+    }
+    res.distinct_directions = seen.size();
+    std::string why;
+    const auto need = static_cast<std::size_t>(res.free_parameters);
+    if (res.fitted_samples < need)
+      why = std::to_string(res.fitted_samples) + " samples for " + std::to_string(need) +
+            " free parameters";
+    else if (res.distinct_directions < need)
+      why = std::to_string(res.distinct_directions) + " distinct (wi, wo) pairs for " +
+            std::to_string(need) + " free parameters";
+    else if (o.covariance && res.sigma.is_object() && res.sigma.contains("error"))
+      why = res.sigma["error"].get<std::string>();
+    else if (o.covariance)
+      for (auto it = res.sigma.begin(); it != res.sigma.end() && why.empty(); ++it)
+        if (!it->is_number() || !std::isfinite(it->get<double>()))
+          why = "the sigma of " + it.key() + " is not finite (J^T J is singular there)";
+    if (!why.empty()) {
+      res.quality = "underdetermined";
+      res.underdetermined = why;
+    }
+  }
   if (!lambert) {
     res.lambert = metrics[1];
     auto pick = [&](const Metrics& m) {

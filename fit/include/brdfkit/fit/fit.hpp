@@ -153,7 +153,14 @@ struct FitResult {
   /// "good" (metrics.log_ratio_rms < 0.15: fit and data differ by a typical factor below
   /// exp(0.15) = 1.16), "fair" (< 0.5, a factor 1.65) or "poor": the model cannot explain the
   /// data. Graded on log_ratio_rms, not rel_rmse, which a few specular-peak samples can carry.
+  /// ... or "underdetermined", whatever the metric: fewer fitted samples, or fewer distinct
+  /// (wi, wo) pairs, than free parameters, or a singular J^T J (no finite sigma); then
+  /// `underdetermined` says which, with both counts.
   std::string quality;
+  std::string underdetermined;
+  int free_parameters = 0;
+  std::size_t fitted_samples = 0;
+  std::size_t distinct_directions = 0;  ///< counted up to free_parameters + 1
   static constexpr const char* kQualityMetric = "log_ratio_rms";
   static constexpr double kGoodBelow = 0.15, kFairBelow = 0.5;
   /// For Cook-Torrance templates: a Lambert-only fit with the same loss on the same samples,
