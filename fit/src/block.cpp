@@ -66,6 +66,7 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
   fj["quality"] = r.quality;
   if (!r.underdetermined.empty()) fj["underdetermined"] = r.underdetermined;
   fj["free_parameters"] = r.free_parameters;
+  fj["unknowns_per_channel"] = r.unknowns_per_channel;
   fj["quality_metric"] = {{"name", FitResult::kQualityMetric},
                           {"value", r.metrics.log_ratio_rms},
                           {"floor", r.metrics.log_ratio_floor},

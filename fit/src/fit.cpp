@@ -17,6 +17,7 @@
 #include "brdfkit/brdf/batch.hpp"
 #include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
+#include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/linear_convergence.hpp"
 #include "brdfkit/fit/residual.hpp"
 #include "shape_lanes.hpp"
@@ -952,15 +953,30 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
                 : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
                                                                     : "poor";
   // A fit the data cannot determine is none of those, however small its residual: fewer
-  // samples, or fewer distinct (wi, wo) pairs, than free parameters, or a singular J^T J (a
-  // sigma that is not finite). Distinct pairs are counted only up to free + 1.
+  // samples, or fewer distinct (wi, wo) pairs, than the free parameters that act on one colour
+  // channel (a sample gives one equation per channel: kd_r and ks_r are fixed by the red values
+  // alone, alpha and a shared eta by every channel), or a singular J^T J (a sigma that is not
+  // finite). Distinct pairs are counted only up to that number + 1.
   {
     const std::vector<bool> free = free_parameters(structure);
     res.free_parameters = static_cast<int>(std::count(free.begin(), free.end(), true));
+    int shared = 0, per_channel[3] = {0, 0, 0};
+    for (std::size_t slot = 0; slot < free.size(); ++slot) {
+      if (!free[slot]) continue;
+      const int k = static_cast<int>(slot) % kParams;
+      const MaterialParams<double>& lobe = structure[slot / kParams];
+      if (k < kLogAlphaX)
+        ++per_channel[k % 3];  // kd, ks
+      else if (k >= kFresnel0 && fresnel_per_channel(lobe, (k - kFresnel0) / 3))
+        ++per_channel[(k - kFresnel0) % 3];
+      else
+        ++shared;
+    }
+    res.unknowns_per_channel = shared + *std::max_element(per_channel, per_channel + 3);
     res.fitted_samples = sel.samples.size();
     std::vector<const measured::Sample*> seen;
     for (const measured::Sample& smp : sel.samples) {
-      if (seen.size() > static_cast<std::size_t>(res.free_parameters)) break;
+      if (seen.size() > static_cast<std::size_t>(res.unknowns_per_channel)) break;
       const bool again = std::any_of(seen.begin(), seen.end(), [&](const measured::Sample* q) {
         return q->wi == smp.wi && q->wo == smp.wo;
       });
@@ -968,13 +984,13 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
     }
     res.distinct_directions = seen.size();
     std::string why;
-    const auto need = static_cast<std::size_t>(res.free_parameters);
+    const auto need = static_cast<std::size_t>(res.unknowns_per_channel);
+    const std::string unknowns = std::to_string(need) + " free parameters per colour channel (" +
+                                 std::to_string(res.free_parameters) + " in all)";
     if (res.fitted_samples < need)
-      why = std::to_string(res.fitted_samples) + " samples for " + std::to_string(need) +
-            " free parameters";
+      why = std::to_string(res.fitted_samples) + " samples for " + unknowns;
     else if (res.distinct_directions < need)
-      why = std::to_string(res.distinct_directions) + " distinct (wi, wo) pairs for " +
-            std::to_string(need) + " free parameters";
+      why = std::to_string(res.distinct_directions) + " distinct (wi, wo) pairs for " + unknowns;
     else if (o.covariance && res.sigma.is_object() && res.sigma.contains("error"))
       why = res.sigma["error"].get<std::string>();
     else if (o.covariance)

@@ -292,8 +292,8 @@ cli_test(fit_three_lobe_template 2 "three_lobes.json: key \"lobes\": the fitter 
 cli_test(glsl_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file: .*no_such_mesh.obj" -- ${BK} glsl --scene ${BAD}/scene_missing_mesh.json)
 cli_test(render_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file" -- ${BK} render ${BAD}/scene_missing_mesh.json -o ${OUT}/x.exr)
 # issue 38, part 4: a fit the data cannot determine says so and exits 1, whatever its residual
-cli_test(fit_two_samples_underdetermined 1 "UNDERDETERMINED: 2 samples for 8 free parameters" "good fit" -- ${BK} fit ${BAD}/two_samples.csv --model cook-torrance -o ${OUT}/two_samples_fit.json)
-cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi, wo\\) pairs for 8 free parameters" "good fit" -- ${BK} fit ${BAD}/two_directions.csv --model cook-torrance -o ${OUT}/two_dirs_fit.json)
+cli_test(fit_three_samples_underdetermined 1 "UNDERDETERMINED: 3 samples for 4 free parameters per colour channel \\(8 in all\\)" "good fit" -- ${BK} fit ${BAD}/three_samples.csv --model cook-torrance -o ${OUT}/three_samples_fit.json)
+cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi, wo\\) pairs for 4 free parameters per colour channel" "good fit" -- ${BK} fit ${BAD}/two_directions.csv --model cook-torrance -o ${OUT}/two_dirs_fit.json)
 # a fitted material is named after its data file, then its template
 cli_test(measure_gold_ggx 0 "wrote" -- ${BK} measure ${M}/gold_ggx.json --grid astm-like --noise 0.01 -o ${OUT}/gold_ggx.astm)
 set_tests_properties(cli.measure_gold_ggx PROPERTIES FIXTURES_SETUP gold_ggx_astm)

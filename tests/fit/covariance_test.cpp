@@ -12,6 +12,7 @@
 #include <cmath>
 #include <memory>
 
+#include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/residual.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"

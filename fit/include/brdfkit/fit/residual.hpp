@@ -6,7 +6,9 @@
 
 #include <ceres/ceres.h>
 
-#include "brdfkit/fit/fit.hpp"
+#include "brdfkit/fit/layout.hpp"
+#include "brdfkit/fit/options.hpp"
+#include "brdfkit/measured/table.hpp"
 
 namespace brdfkit::fit {
 
