@@ -462,8 +462,14 @@ void register_fit(CLI::App& app, int& exit_code) {
     montecarlo::CheckOptions co;
     co.seed = a->seed;
     co.albedo_sigma = 1e-3;
-    std::future<montecarlo::CheckResult> energy_check = std::async(
-        std::launch::async, [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
+    std::future<montecarlo::CheckResult> energy_check;
+    {
+      // the check's threads leave SIGINT, SIGTERM and SIGHUP to this one, which registers the
+      // temporaries and gnuplot processes the handler must see (core/io.hpp)
+      const core::detail::CleanupSignalsBlocked blocked;
+      energy_check = std::async(std::launch::async,
+                                [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
+    }
 
     nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut, data_sha256.get());
     stage("fit block (with the data's SHA-256)");

@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
   // a file-size limit (ulimit -f) makes write() fail with EFBIG, which the writer reports
   // naming the output, instead of killing the process with its temporaries left behind
   std::signal(SIGXFSZ, SIG_IGN);
+  // a FIFO whose reader went away: EPIPE, reported and rolled back, not a death mid-commit
+  std::signal(SIGPIPE, SIG_IGN);
   if (argc < 2) {  // no command: the usage, and bad usage
     std::cerr << app.help();
     return kExitBadInput;

@@ -100,7 +100,7 @@ Merl Merl::read(const std::filesystem::path& file) {
   const std::string name = file.string();
   const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw core::InputError(name, "", "cannot open the file");
-  core::note_input(file);
+  core::note_input(file, fd);
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }

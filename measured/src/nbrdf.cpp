@@ -160,9 +160,10 @@ void check_no_other_layer(hid_t file, const std::string& path) {
   if (H5Gget_info(file, &root) < 0) throw core::InputError(path, "", "cannot list its groups");
   for (hsize_t i = 0; i < root.nlinks && i < 4096; ++i) {
     char name[256] = {};
-    if (H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, name, sizeof name,
-                           H5P_DEFAULT) < 0)
-      throw core::InputError(path, "", "cannot list its groups");
+    const ssize_t length = H5Lget_name_by_idx(file, ".", H5_INDEX_NAME, H5_ITER_INC, i, name,
+                                              sizeof name, H5P_DEFAULT);
+    if (length < 0) throw core::InputError(path, "", "cannot list its groups");
+    if (static_cast<std::size_t>(length) >= sizeof name) refuse("group " + std::to_string(i), name);
     if (!is_used_layer(name) && !weightless(name))
       refuse("group \"" + core::excerpt(name) + "\"", name);
   }

@@ -58,8 +58,10 @@ std::filesystem::path resolve(const std::filesystem::path& p,
   // a scene that names a file that is not there is a bad scene for every command, also for one
   // that never opens the file (`glsl --scene` does not read a mesh)
   if (!std::filesystem::exists(found, ec))
-    throw core::InputError(scene_file.string(), "key \"" + where + "\"",
-                           "no such file: " + core::excerpt(found.string(), 120));
+    throw core::InputError(
+        scene_file.string(), "key \"" + where + "\"",
+        (ec ? "cannot reach " + core::excerpt(found.string(), 120) + ": " + ec.message()
+            : "no such file: " + core::excerpt(found.string(), 120)));
   return found;
 }
 

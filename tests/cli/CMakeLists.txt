@@ -262,17 +262,17 @@ hostile_test(json_long_string_excerpt 2 "long_string.json: expected a JSON objec
 
 # Hostile input, round 2 (issue 31); each case failed on fcff06e.
 # Crashes: a deep sidecar goes through brdfkit's JSON reader (depth 64), for every command
-hostile_test(nbrdf_deep_sidecar_measure 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep_sidecar.h5 --grid random:50 -o ${OUT}/deep.csv)
+hostile_test(nbrdf_deep_sidecar_measure 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep_sidecar.h5 --grid random:50 -o ${OUT}/nbrdf_deep_sidecar_measure.csv)
 hostile_test(nbrdf_deep_sidecar_check 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} check ${HOSTILE}/deep_sidecar.h5)
 hostile_test(nbrdf_deep_sidecar_fit 2 "deep_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} fit ${HOSTILE}/deep_sidecar.h5)
-hostile_test(nbrdf_depth_100_sidecar 2 "deep100_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep100_sidecar.h5 --grid random:50 -o ${OUT}/deep.csv)
+hostile_test(nbrdf_depth_100_sidecar 2 "deep100_sidecar.json: byte [0-9]+: JSON nested deeper than 64 levels" -- ${BK} measure ${HOSTILE}/deep100_sidecar.h5 --grid random:50 -o ${OUT}/nbrdf_depth_100_sidecar.csv)
 # sidecar types: named by key, never a library's message or a silent truncation
-hostile_test(nbrdf_units_string 2 "units_string.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the string \"21\"" "json.exception" -- ${BK} measure ${HOSTILE}/units_string.h5 --grid random:50 -o ${OUT}/u.csv)
-hostile_test(nbrdf_units_float 2 "units_float.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the number 21.5" -- ${BK} measure ${HOSTILE}/units_float.h5 --grid random:50 -o ${OUT}/u.csv)
-hostile_test(nbrdf_array_sidecar 2 "array_sidecar.json: expected a Keras model \\(a JSON object\\), found an array of 3" "json.exception" -- ${BK} measure ${HOSTILE}/array_sidecar.h5 --grid random:50 -o ${OUT}/u.csv)
+hostile_test(nbrdf_units_string 2 "units_string.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the string \"21\"" "json.exception" -- ${BK} measure ${HOSTILE}/units_string.h5 --grid random:50 -o ${OUT}/nbrdf_units_string.csv)
+hostile_test(nbrdf_units_float 2 "units_float.json: key \"config.layers\\[0\\].config.units\": expected the integer 21, found the number 21.5" -- ${BK} measure ${HOSTILE}/units_float.h5 --grid random:50 -o ${OUT}/nbrdf_units_float.csv)
+hostile_test(nbrdf_array_sidecar 2 "array_sidecar.json: expected a Keras model \\(a JSON object\\), found an array of 3" "json.exception" -- ${BK} measure ${HOSTILE}/array_sidecar.h5 --grid random:50 -o ${OUT}/nbrdf_array_sidecar.csv)
 # a layer the reader does not use is refused; a network whose output overflows is an error
-hostile_test(nbrdf_fourth_layer 2 "dense_4.h5: group \"dense_4\": layer \"dense_4\" is not one of the 6-21-21-3 network's" -- ${BK} measure ${HOSTILE}/dense_4.h5 --grid random:50 -o ${OUT}/u.csv)
-hostile_test(nbrdf_overflow 2 "overflow.h5: wi \\([-0-9.e, ]+\\), wo \\([-0-9.e, ]+\\): the network's output is not finite" -- ${BK} measure ${HOSTILE}/overflow.h5 --grid random:2000 -o ${OUT}/u.csv)
+hostile_test(nbrdf_fourth_layer 2 "dense_4.h5: group \"dense_4\": layer \"dense_4\" is not one of the 6-21-21-3 network's" -- ${BK} measure ${HOSTILE}/dense_4.h5 --grid random:50 -o ${OUT}/nbrdf_fourth_layer.csv)
+hostile_test(nbrdf_overflow 2 "overflow.h5: wi \\([-0-9.e, ]+\\), wo \\([-0-9.e, ]+\\): the network's output is not finite" -- ${BK} measure ${HOSTILE}/overflow.h5 --grid random:2000 -o ${OUT}/nbrdf_overflow.csv)
 # endless input: every reader is bounded by its format, and names the file
 cli_test(eval_dev_zero 2 "/dev/zero: byte 16777217: longer than the 16777216 bytes a material file may have" -- ${BK} eval /dev/zero --wi 0,0,1 --wo 0,0,1)
 add_test(NAME cli.table_dev_zero COMMAND sh -c "ln -sf /dev/zero \"$2/zero.csv\" && exec \"$3\" 2 \"zero.csv: line 1: longer than 1048576 bytes\" -- \"$4\" check \"$2/zero.csv\""
@@ -280,9 +280,9 @@ add_test(NAME cli.table_dev_zero COMMAND sh -c "ln -sf /dev/zero \"$2/zero.csv\"
 set_tests_properties(cli.table_dev_zero PROPERTIES LABELS quick)
 # NaN options: every floating-point option refuses it, naming the option (outputs.sh nan_options
 # finds them all from the help); these four were accepted or blamed the data file
-cli_test(measure_noise_nan 2 "--noise: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --noise nan -o ${OUT}/n.astm)
-cli_test(measure_max_theta_nan 2 "--max-theta: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --max-theta nan -o ${OUT}/n.astm)
-cli_test(measure_missing_nan 2 "--missing: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --missing nan -o ${OUT}/n.astm)
+cli_test(measure_noise_nan 2 "--noise: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --noise nan -o ${OUT}/measure_noise_nan.astm)
+cli_test(measure_max_theta_nan 2 "--max-theta: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --max-theta nan -o ${OUT}/measure_max_theta_nan.astm)
+cli_test(measure_missing_nan 2 "--missing: expected a finite number, found nan" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --missing nan -o ${OUT}/measure_missing_nan.astm)
 cli_test(fit_cutoff_nan 2 "--cutoff: expected a finite number, found nan" -- ${BK} fit ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --cutoff nan)
 add_test(NAME cli.every_float_option_refuses_nan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/nan_options.sh ${BK})
 set_tests_properties(cli.every_float_option_refuses_nan PROPERTIES LABELS quick)

@@ -5,7 +5,7 @@
 set -u
 bk=$1; n=0
 for cmd in $("$bk" help | awk '/^Subcommands:/ {s = 1; next} s && NF {print $1}'); do
-  for opt in $("$bk" help "$cmd" | grep -E '^ +(-[a-zA-Z],)?--[a-z-]+ FLOAT' | grep -oE -- '--[a-z-]+' | head -n 1000 | sort -u); do
+  for opt in $("$bk" help "$cmd" | sed -nE 's/^ +(-[a-zA-Z0-9],)?(--[a-z0-9-]+) FLOAT.*/\2/p' | sort -u); do
     for v in nan inf -inf; do
       out=$("$bk" "$cmd" "$opt" "$v" 2>&1); rc=$?
       if [ $rc -ne 2 ] || ! grep -Eq -- "$opt: " <<<"$out"; then

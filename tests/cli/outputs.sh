@@ -84,12 +84,17 @@ case $case in
     chmod +x bin/gnuplot
     PATH=$dir/bin:$PATH "$bk" fit d.astm --model cook-torrance --starts 1 -o f.json >fit.log 2>&1 &
     pid=$!
-    for _ in $(seq 600); do  # until a gnuplot script exists (up to 60 s)
+    for _ in $(seq 3000); do  # until a gnuplot script exists (up to 300 s: a sanitizer build)
       [ -n "$(find "$TMPDIR" -maxdepth 1 -name 'brdfkit-plot-*')" ] && break
       kill -0 $pid 2>/dev/null || break
       sleep 0.1
     done
-    [ -n "$(find "$TMPDIR" -maxdepth 1 -name 'brdfkit-plot-*')" ] || fail "fit ended before it drew (nothing tested): $(cat fit.log)"
+    if [ -z "$(find "$TMPDIR" -maxdepth 1 -name 'brdfkit-plot-*')" ]; then
+      if kill -0 $pid 2>/dev/null; then
+        kill -KILL $pid; fail "fit drew no figure within 300 s (nothing tested)"
+      fi
+      fail "fit ended before it drew (nothing tested): $(cat fit.log)"
+    fi
     kill -TERM $pid; wait $pid; rc=$?
     [ $rc -eq 143 ] || fail "fit exited $rc, expected 143 (SIGTERM)"
     sleep 1  # a gnuplot left running would write its PNG temporary again by now

@@ -160,21 +160,30 @@ struct Temp {
 };
 
 inline Temp create_temp_next_to(const std::filesystem::path& path) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
+  // a character device or FIFO (or a link to one: /dev/stdout) is written through, never
+  // replaced: its temporary goes to $TMPDIR, not to /dev, where only root may create files
+  struct stat target {};
+  if (::stat(path.c_str(), &target) == 0 && (S_ISCHR(target.st_mode) || S_ISFIFO(target.st_mode)))
+    dir = std::filesystem::temp_directory_path();
   std::string ext = path.extension().string();
   if (ext.size() > 16) ext.clear();
   for (int attempt = 0; attempt < 100; ++attempt) {
     Temp t;
     t.path = random_name_in(dir, ext);
-    const CleanupSignalsBlocked blocked;
+    // armed before it exists, so that a signal delivered to any thread between the creation
+    // and the registration still removes it (a name taken already, EEXIST, is disarmed again:
+    // 10 random characters make that a chance of 62^-10)
+    t.slot = arm_pending_temp(t.path.string());
     t.fd = ::open(t.path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (t.fd < 0) {
-      if (errno == EEXIST) continue;
+      const int err = errno;
+      disarm_pending_temp(t.slot);
+      if (err == EEXIST) continue;
       throw std::runtime_error("cannot write " + path.string() +
                                ": cannot create a temporary file in " + dir.string() + ": " +
-                               std::strerror(errno));
+                               std::strerror(err));
     }
-    t.slot = arm_pending_temp(t.path.string());
     struct stat st {};
     if (::fstat(t.fd, &st) == 0) {
       t.dev = st.st_dev;
@@ -215,9 +224,9 @@ inline std::mutex g_inputs_mutex;
 inline std::vector<InputFile> g_inputs;
 
 /// Where an output goes: a directory entry that does not exist yet or is a regular file (or a
-/// link, which the rename replaces, never writing through it) is replaced by a rename; a
-/// character device or a FIFO (/dev/null, a pipe) is written directly, as cp does; anything
-/// else is refused. Throws naming the output.
+/// link to one, which the rename replaces, never writing through it) is replaced by a rename; a
+/// character device or a FIFO (/dev/null, a pipe, or a link to one such as /dev/stdout) is
+/// written directly, as cp does; anything else is refused. Throws naming the output.
 enum class DestKind { replace, write_through };
 
 inline DestKind check_destination(const std::filesystem::path& dest) {
@@ -238,12 +247,12 @@ inline DestKind check_destination(const std::filesystem::path& dest) {
                                       : "the same file as the input " + in.name) +
                                  " of this run, which an output never replaces");
   }
+  if (S_ISCHR(target.st_mode) || S_ISFIFO(target.st_mode)) return DestKind::write_through;
   if (S_ISREG(st.st_mode) || S_ISLNK(st.st_mode)) {
     if (S_ISLNK(st.st_mode) && S_ISDIR(target.st_mode))
       throw std::runtime_error("cannot write " + dest.string() + ": it is a directory");
     return DestKind::replace;
   }
-  if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) return DestKind::write_through;
   if (S_ISDIR(st.st_mode))
     throw std::runtime_error("cannot write " + dest.string() + ": it is a directory");
   throw std::runtime_error("cannot write " + dest.string() +
@@ -296,10 +305,11 @@ inline thread_local core::OutputTransaction* g_current_transaction = nullptr;
 }  // namespace detail
 
 /// Records that this process reads `file` as input: no output of the run may then replace it
-/// (same device and inode). Every brdfkit reader calls it when it opens a file.
-inline void note_input(const std::filesystem::path& file) {
+/// (same device and inode). Every brdfkit reader calls it when it opens a file, with the
+/// descriptor it opened where it has one (what was opened, not what the name is now).
+inline void note_input(const std::filesystem::path& file, int fd = -1) {
   struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) return;
+  if ((fd >= 0 ? ::fstat(fd, &st) : ::stat(file.c_str(), &st)) != 0) return;
   const std::lock_guard lock(detail::g_inputs_mutex);
   for (const detail::InputFile& in : detail::g_inputs)
     if (in.dev == st.st_dev && in.ino == st.st_ino) return;
@@ -338,8 +348,9 @@ class OutputTransaction {
     try {
       s.kind = detail::check_destination(s.dest);
       s.entry = detail::entry_of(s.dest);
+      // two outputs written through to one device (/dev/null twice) lose nothing
       for (const Staged& other : staged_)
-        if (other.entry == s.entry)
+        if (s.kind == detail::DestKind::replace && other.entry == s.entry)
           throw std::runtime_error("cannot write " + s.dest.string() + ": " +
                                    (other.dest == s.dest
                                         ? std::string("two outputs of this run")
@@ -356,72 +367,77 @@ class OutputTransaction {
   void commit() {
     if (outer_) return;
     for (Staged& s : staged_) s.kind = detail::check_destination(s.dest);
+    // The renames run with the cleanup signals held back in this thread (a signal to the
+    // process meanwhile waits, or runs on another thread: then it removes only temporaries,
+    // never a backup, which is not armed), so a destination is never left without its old file.
+    const detail::CleanupSignalsBlocked blocked;
     struct Done {
       std::size_t index;
       std::filesystem::path backup;  // empty: the destination did not exist
-      int slot = -1;
+      bool moved = false;  // the old file itself was moved to backup (no hard link possible)
     };
     std::vector<Done> done;
+    done.reserve(staged_.size());
+    std::string error;
     auto roll_back = [&] {
       for (auto it = done.rbegin(); it != done.rend(); ++it) {
         const std::filesystem::path& dest = staged_[it->index].dest;
-        if (it->backup.empty())
+        if (it->backup.empty()) {
           ::unlink(dest.c_str());
-        else
-          ::rename(it->backup.c_str(), dest.c_str());
-        detail::disarm_pending_temp(it->slot);
-      }
-    };
-    auto drop_backups = [&] {
-      for (Done& d : done) {
-        if (!d.backup.empty()) ::unlink(d.backup.c_str());
-        detail::disarm_pending_temp(d.slot);
-      }
-    };
-    std::string error;
-    for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
-      Staged& s = staged_[i];
-      if (s.kind != detail::DestKind::replace) continue;
-      Done d{i, {}, -1};
-      struct stat st {};
-      if (::lstat(s.dest.c_str(), &st) == 0) {
-        const std::filesystem::path dir = s.dest.has_parent_path() ? s.dest.parent_path() : ".";
-        for (int attempt = 0; attempt < 100 && d.backup.empty(); ++attempt) {
-          const std::filesystem::path b = detail::random_name_in(dir, ".bak");
-          const detail::CleanupSignalsBlocked blocked;
-          // a file system without hard links (FAT): the old file moved aside instead, so
-          // that for a moment the destination is absent
-          if (::link(s.dest.c_str(), b.c_str()) == 0 ||
-              (errno != EEXIST && ::rename(s.dest.c_str(), b.c_str()) == 0)) {
-            d.backup = b;
-            d.slot = detail::arm_pending_temp(b.string());
-          } else if (errno != EEXIST) {
-            error = "cannot write " + s.dest.string() + ": cannot keep a backup of it (" +
-                    std::strerror(errno) + ")";
-            break;
-          }
+        } else if (::rename(it->backup.c_str(), dest.c_str()) != 0) {
+          error +=
+              "; the old " + dest.string() + " could not be put back: it is " + it->backup.string();
         }
-        if (!error.empty()) break;
       }
-      if (::rename(s.temp.path.c_str(), s.dest.c_str()) != 0) {
-        error = "cannot write " + s.dest.string() + ": " + std::strerror(errno);
-        if (!d.backup.empty()) ::unlink(d.backup.c_str());
-        detail::disarm_pending_temp(d.slot);
-        break;
+    };
+    try {
+      for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
+        Staged& s = staged_[i];
+        if (s.kind != detail::DestKind::replace) continue;
+        Done d{i, {}, false};
+        struct stat st {};
+        if (::lstat(s.dest.c_str(), &st) == 0) {
+          const std::filesystem::path dir = s.dest.has_parent_path() ? s.dest.parent_path() : ".";
+          for (int attempt = 0; attempt < 100 && d.backup.empty() && error.empty(); ++attempt) {
+            const std::filesystem::path b = detail::random_name_in(dir, ".bak");
+            if (::link(s.dest.c_str(), b.c_str()) == 0) {
+              d.backup = b;
+            } else if (errno != EEXIST) {
+              // no hard link here (FAT, protected_hardlinks, EMLINK): the old file is moved
+              // aside instead, and moved back if the rename below fails
+              if (::rename(s.dest.c_str(), b.c_str()) == 0) {
+                d.backup = b;
+                d.moved = true;
+              } else {
+                error = "cannot write " + s.dest.string() + ": cannot keep a backup of it (" +
+                        std::strerror(errno) + ")";
+              }
+            }
+          }
+          if (error.empty() && d.backup.empty())
+            error = "cannot write " + s.dest.string() + ": no free backup name";
+          if (!error.empty()) break;
+        }
+        if (::rename(s.temp.path.c_str(), s.dest.c_str()) != 0) {
+          error = "cannot write " + s.dest.string() + ": " + std::strerror(errno);
+          if (d.moved)
+            ::rename(d.backup.c_str(), s.dest.c_str());
+          else if (!d.backup.empty())
+            ::unlink(d.backup.c_str());
+          break;
+        }
+        detail::disarm_pending_temp(s.temp.slot);
+        s.temp.slot = -1;
+        s.temp.path.clear();
+        done.push_back(std::move(d));
       }
-      detail::disarm_pending_temp(s.temp.slot);
-      s.temp.slot = -1;
-      s.temp.path.clear();
-      done.push_back(std::move(d));
-    }
-    for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
-      Staged& s = staged_[i];
-      if (s.kind != detail::DestKind::write_through) continue;
-      try {
-        detail::write_through(s.temp.path, s.dest);
-      } catch (const std::exception& e) {
-        error = e.what();
+      for (std::size_t i = 0; i < staged_.size() && error.empty(); ++i) {
+        Staged& s = staged_[i];
+        if (s.kind == detail::DestKind::write_through)
+          detail::write_through(s.temp.path, s.dest);  // throws naming the output
       }
+    } catch (const std::exception& e) {
+      if (error.empty()) error = e.what();
     }
     if (!error.empty()) {
       roll_back();
@@ -429,7 +445,8 @@ class OutputTransaction {
       staged_.clear();
       throw std::runtime_error(error);
     }
-    drop_backups();
+    for (Done& d : done)
+      if (!d.backup.empty()) ::unlink(d.backup.c_str());
     for (Staged& s : staged_) detail::discard_temp(s.temp);  // the written-through ones
     staged_.clear();
   }
@@ -519,7 +536,7 @@ inline std::string read_input_file(const std::filesystem::path& file, std::size_
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  note_input(file);
+  note_input(file, fd);
   auto too_long = [&] {
     return InputError(file.string(), "byte " + std::to_string(max_bytes + 1),
                       "longer than the " + std::to_string(max_bytes) + " bytes a " +
