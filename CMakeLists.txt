@@ -36,6 +36,7 @@ if(BRDFKIT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 include(GNUInstallDirs)
+include(cmake/BrdfkitPaths.cmake)
 include(CMakePackageConfigHelpers)
 
 find_package(glm CONFIG REQUIRED)

@@ -22,6 +22,8 @@ target_link_libraries(bench_render PRIVATE brdfkit::render brdfkit::tools benchm
 add_executable(bench_fit_cli fit_cli_bench.cpp)
 target_link_libraries(bench_fit_cli PRIVATE benchmark::benchmark benchmark::benchmark_main
                       $<BUILD_INTERFACE:brdfkit_options>)
-target_compile_definitions(bench_fit_cli PRIVATE BRDFKIT_CLI="$<TARGET_FILE:brdfkit>"
-                           BRDFKIT_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# the paths as constants of a generated source, not -D flags (cmake/BrdfkitPaths.cmake: ccache)
+brdfkit_path_constants(bench_fit_cli fit_cli_paths
+  brdfkit_bench_cli "$<TARGET_FILE:brdfkit>"
+  brdfkit_bench_data_dir "${CMAKE_SOURCE_DIR}/data")
 add_dependencies(bench_fit_cli brdfkit)

@@ -19,6 +19,12 @@
 #include <string>
 #include <vector>
 
+// the CLI and data/, constants of the build's generated fit_cli_paths.cpp (bench/CMakeLists.txt)
+extern "C" const char brdfkit_bench_cli[];
+extern "C" const char brdfkit_bench_data_dir[];
+#define BRDFKIT_CLI brdfkit_bench_cli
+#define BRDFKIT_DATA_DIR brdfkit_bench_data_dir
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -13,7 +13,7 @@ target_include_directories(brdfkit_measured PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(brdfkit_measured PUBLIC brdfkit::montecarlo
                       PRIVATE PkgConfig::BRDFKIT_HDF5 $<BUILD_INTERFACE:brdfkit_options>)
-# on the one file that uses it: the others then compile the same in every clone (ccache)
-set_property(SOURCE src/color.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-             BRDFKIT_SOURCE_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# the source tree's data/ (color.cpp's last resort), generated so no source compiles it (ccache)
+brdfkit_path_constants(brdfkit_measured measured_paths
+  brdfkit_measured_source_data_dir "${CMAKE_SOURCE_DIR}/data")
 brdfkit_install_module(brdfkit_measured measured)

@@ -8,9 +8,10 @@ function(brdfkit_notebook name)
   add_executable(${name} ${name}/main.cpp)
   target_link_libraries(${name} PRIVATE ${N_LIBS} brdfkit::tools $<BUILD_INTERFACE:brdfkit_options>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  target_compile_definitions(${name} PRIVATE
-    BRDFKIT_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
-    BRDFKIT_REPORT_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${name}/report")
+  # the paths as constants of a generated source (common/paths.hpp), not -D flags (ccache)
+  brdfkit_path_constants(${name} ${name}_paths
+    brdfkit_notebook_data_dir "${CMAKE_SOURCE_DIR}/data"
+    brdfkit_notebook_report_dir "${CMAKE_CURRENT_SOURCE_DIR}/${name}/report")
   add_custom_target(run_${name} COMMAND ${name} DEPENDS ${name}
                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} USES_TERMINAL)
   add_dependencies(notebooks run_${name})

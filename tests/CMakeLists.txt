@@ -5,7 +5,14 @@ find_package(rapidcheck CONFIG REQUIRED)
 find_package(Ceres CONFIG REQUIRED)
 include(GoogleTest)
 
-set(BRDFKIT_TEST_DATA ${CMAKE_SOURCE_DIR}/data)
+# BRDFKIT_DATA_DIR (data/) and BRDFKIT_TEST_FILES (tests/data: test meshes; tests/data/fuzz: inputs
+# the fuzzers found) are constants of one generated source (cmake/BrdfkitPaths.cmake), declared by
+# common/test_paths.hpp: no test source compiles a path of this clone, so ccache finds them all.
+add_library(brdfkit_test_paths STATIC)
+brdfkit_path_constants(brdfkit_test_paths test_paths
+  brdfkit_test_data_dir "${CMAKE_SOURCE_DIR}/data"
+  brdfkit_test_files_dir "${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(brdfkit_test_paths PRIVATE brdfkit_options)
 
 # The sanitizer build gives every test the LeakSanitizer suppressions of cmake/lsan.supp (leaks
 # inside Mesa, named by library); brdfkit_sanitizer_env() sets it on a folder's add_test tests.
@@ -25,19 +32,8 @@ function(brdfkit_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main rapidcheck_gtest
-                        rapidcheck $<BUILD_INTERFACE:brdfkit_options>)
+                        rapidcheck brdfkit_test_paths $<BUILD_INTERFACE:brdfkit_options>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-  # BRDFKIT_TEST_FILES: tests/data (test meshes; tests/data/fuzz: inputs the fuzzers found).
-  # Only the sources that name them get these absolute paths: the others then compile the same
-  # in every clone, and ccache finds them (CMakeLists.txt).
-  foreach(src IN LISTS T_SOURCES)
-    file(STRINGS ${src} uses REGEX "BRDFKIT_(DATA_DIR|TEST_FILES)" LIMIT_COUNT 1)
-    if(uses)
-      set_property(SOURCE ${src} APPEND PROPERTY COMPILE_DEFINITIONS
-                   BRDFKIT_DATA_DIR="${BRDFKIT_TEST_DATA}"
-                   BRDFKIT_TEST_FILES="${CMAKE_CURRENT_SOURCE_DIR}/data")
-    endif()
-  endforeach()
   set(env "")
   if(BRDFKIT_TEST_ENV)
     set(env ENVIRONMENT "${BRDFKIT_TEST_ENV}")

@@ -27,11 +27,12 @@ target_include_directories(brdfkit_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(brdfkit_tools PUBLIC brdfkit::render PRIVATE OpenEXR::OpenEXR PNG::PNG
                       ${CMAKE_DL_LIBS} brdfkit_options)
 add_dependencies(brdfkit_tools brdfkit_image_reader)
-# the build folder's path on the one file that uses it, so that the others compile the same in
-# every clone (ccache)
+# the install layout's relative path on the one file that uses it; the build folder's path in a
+# generated source, so that no source compiles a path of this clone (ccache)
 set_property(SOURCE src/image_io.cpp APPEND PROPERTY COMPILE_DEFINITIONS
-  BRDFKIT_IMAGE_READER_BUILD="$<TARGET_FILE:brdfkit_image_reader>"
   BRDFKIT_IMAGE_READER_FROM_BIN="${reader_from_bin}/$<TARGET_FILE_NAME:brdfkit_image_reader>")
+brdfkit_path_constants(brdfkit_tools tools_paths
+  brdfkit_image_reader_build "$<TARGET_FILE:brdfkit_image_reader>")
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 find_program(SPIRV_OPT spirv-opt)
 target_compile_definitions(brdfkit_tools PRIVATE GLSLANG_VALIDATOR="${GLSLANG_VALIDATOR}"

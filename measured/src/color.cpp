@@ -7,6 +7,10 @@
 
 #include "brdfkit/core/error.hpp"
 
+// the source tree's data/, a constant of the build's generated measured_paths.cpp
+// (cmake/BrdfkitPaths.cmake)
+extern "C" const char brdfkit_measured_source_data_dir[];
+
 namespace brdfkit::measured {
 namespace {
 
@@ -90,7 +94,7 @@ std::filesystem::path data_dir() {
     const auto share = exe.parent_path().parent_path() / "share" / "brdfkit";
     if (std::filesystem::exists(share / "cie" / "cie_d65.csv", ec)) return share;
   }
-  return BRDFKIT_SOURCE_DATA_DIR;
+  return brdfkit_measured_source_data_dir;
 }
 
 }  // namespace brdfkit::measured

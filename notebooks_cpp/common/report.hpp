@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "brdfkit/tools/plot.hpp"
+#include "paths.hpp"
 
 namespace brdfkit::notebook {
 

@@ -13,6 +13,7 @@
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

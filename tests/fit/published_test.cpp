@@ -9,6 +9,7 @@
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/fit/sha256.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

@@ -4,6 +4,7 @@
 
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/measured/formats.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

@@ -15,6 +15,7 @@
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/montecarlo/special.hpp"
 #include "mutants.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

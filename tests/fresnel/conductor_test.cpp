@@ -7,6 +7,7 @@
 
 #include "brdfkit/fresnel/dielectric.hpp"
 #include "brdfkit/fresnel/nk_table.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

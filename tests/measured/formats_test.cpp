@@ -11,6 +11,7 @@
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
 #include "temp.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

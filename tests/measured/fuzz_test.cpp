@@ -13,6 +13,7 @@
 #include "brdfkit/measured/merl.hpp"
 #include "mutants.hpp"
 #include "temp.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

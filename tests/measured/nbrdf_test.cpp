@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "brdfkit/core/error.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "mutants.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

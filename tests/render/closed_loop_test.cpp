@@ -12,6 +12,7 @@
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "gl_required.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

@@ -11,6 +11,7 @@
 #include "brdfkit/render/scene_shader.hpp"
 #include "brdfkit/tools/spirv.hpp"
 #include "gl_required.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

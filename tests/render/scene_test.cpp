@@ -17,6 +17,7 @@
 #include "brdfkit/render/shading.hpp"
 #include "brdfkit/tools/image_io.hpp"
 #include "temp.hpp"
+#include "test_paths.hpp"
 
 namespace {
 

@@ -28,6 +28,10 @@
 #include "brdfkit/core/io.hpp"
 #include "image_reader_module.hpp"
 
+// the reader module in the build tree, a constant of the build's generated tools_paths.cpp
+// (cmake/BrdfkitPaths.cmake)
+extern "C" const char brdfkit_image_reader_build[];
+
 namespace brdfkit::tools {
 namespace {
 
@@ -41,7 +45,7 @@ detail::ReadImageFn image_reader() {
     std::error_code ec;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     if (!ec) tried.push_back((exe.parent_path() / BRDFKIT_IMAGE_READER_FROM_BIN).string());
-    tried.emplace_back(BRDFKIT_IMAGE_READER_BUILD);
+    tried.emplace_back(brdfkit_image_reader_build);
     std::string errors;
     for (const std::string& path : tried) {
       if (!std::filesystem::exists(path, ec)) continue;
