@@ -66,6 +66,7 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
     cj["threshold"] = c.threshold;
     cj["rule"] = c.rule;
     cj["detail"] = c.detail;
+    cj["samples"] = c.samples;
     cj["seconds"] = c.seconds;
     j["checks"].push_back(cj);
   }
@@ -92,11 +93,12 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
   for (const auto& c : r.checks)
     if (!c.skipped && (!c.passed || c.inconclusive))
       out += "  " + c.name + ": " + c.rule + "\n    " + c.detail + "\n";
-  int ok = 0, bad = 0;
-  for (const auto& c : r.checks) (c.ok() ? ok : bad) += 1;
+  // a skipped check proved nothing: it is counted apart, never as "as expected"
+  int ok = 0, bad = 0, skipped = 0;
+  for (const auto& c : r.checks) (c.skipped ? skipped : c.ok() ? ok : bad) += 1;
   out += (r.ok() ? "all checks as expected" : "CHECKS FAILED") + std::string(": ") +
-         std::to_string(ok) + " as expected, " + std::to_string(bad) + " not (" +
-         core::format_number(r.seconds, 3) + " s)\n";
+         std::to_string(ok) + " as expected, " + std::to_string(bad) + " not, " +
+         std::to_string(skipped) + " skipped (" + core::format_number(r.seconds, 3) + " s)\n";
   return out;
 }
 
@@ -118,14 +120,15 @@ void register_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--sigma", a->sigma,
-                  "energy resolution: an excess of 3 sigma over 1 is caught with probability 0.99 "
-                  "(each estimate is refined to sigma x 3 / (k + t_0.99))")
+                  "energy resolution: each angle's estimate is sampled until its interval is "
+                  "decided, or its sigma reaches 3 sigma / (k + t_0.99), so that an energy 3 sigma "
+                  "from 1 is decided right with probability 0.99")
       ->check(CLI::Range(1e-7, 1e-1))
       ->capture_default_str();
   cmd->add_option(
          "--energy-budget", a->energy_budget,
          "samples per replicate (16 replicates) the energy check may spend on one incidence "
-         "angle; short of its sigma by then, the check is inconclusive")
+         "angle; an interval that still straddles 1 by then makes the check inconclusive")
       ->check(CLI::Range(std::size_t{256}, std::size_t{1} << 26))
       ->capture_default_str();
   cmd->add_option("--sampling", a->sampling, "specular sampling: auto | d | visible")

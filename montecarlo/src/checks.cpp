@@ -4,6 +4,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -76,6 +77,33 @@ std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t 
     }
   }
   return {worst, where};
+}
+
+// A quadrature check of an equality: value +- err against the band target +- r.threshold. Pass
+// when the interval is inside the band, fail when it is wholly outside, inconclusive when it
+// straddles an edge; a non-finite value or error fails.
+void decide_band(CheckResult& r, double target, double err) {
+  const double dev = std::abs(r.value - target);
+  if (!(std::isfinite(dev) && std::isfinite(err))) {
+    r.passed = false;
+    return;
+  }
+  r.passed = dev + err <= r.threshold;
+  r.inconclusive = !r.passed && dev - err <= r.threshold;
+}
+
+// A quadrature of an integral that should be 1, refined (panels split in 2, 4, 8) until its
+// interval value +- 3 x error is decided against the band 1 +- tolerance, or at the finest level.
+RgbEstimate refined_quadrature(const std::function<RgbEstimate(int level)>& rule,
+                               double tolerance) {
+  RgbEstimate e;
+  for (int level = 0;; ++level) {
+    e = rule(level);
+    const double dev = std::abs(e.value.x - 1), err = 3 * e.std_error.x;
+    const bool decided = !(std::isfinite(dev) && std::isfinite(err)) || dev + err <= tolerance ||
+                         dev - err > tolerance;
+    if (decided || level == 3) return e;
+  }
 }
 
 }  // namespace
@@ -225,8 +253,23 @@ CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o) {
 
 namespace {
 
-RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::uint64_t seed,
-                     bool albedo, std::size_t budget) {
+// The sigma an estimate must reach next, from the estimate so far; negative once no more
+// sampling is wanted.
+using SigmaWanted = std::function<double(const RgbEstimate&)>;
+
+// The sample counts per replicate adaptive() looks at: powers of 2 from min(4096, budget) up to
+// the budget (rounded down to a power of 2). Their number bounds the looks of the energy
+// check's sequential rule.
+std::size_t first_look(std::size_t budget) {
+  return std::min<std::size_t>(4096, std::bit_floor(std::max<std::size_t>(budget, 1)));
+}
+int looks(std::size_t budget) {
+  const std::size_t last = std::bit_floor(std::max<std::size_t>(budget, 1));
+  return std::countr_zero(last) - std::countr_zero(first_look(budget)) + 1;
+}
+
+RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, const SigmaWanted& wanted,
+                     std::uint64_t seed, bool albedo, std::size_t budget) {
   IntegratorOptions io;
   io.points = PointSet::sobol_owen;
   io.mapping = Mapping::brdf;
@@ -235,13 +278,16 @@ RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::ui
   // fall below the horizon, a thin lobe) can be missed by all 16 replicates alike, and their
   // spread then understates the error (measured: 5 sigma deviations at 16 x 256).
   budget = std::bit_floor(std::max<std::size_t>(budget, 1));  // replicates stay nets
-  io.samples = std::min<std::size_t>(4096, budget);
+  io.samples = first_look(budget);
   io.seed = seed;
   RgbEstimate e;
   for (;;) {
+    // the estimate at N samples is a function of (seed, N) alone: the same points and
+    // scrambles whatever path led to N (what the sequential rule's proof needs)
     e = albedo ? directional_albedo(f, w, io) : reflected_energy(f, w, io);
     const double s = std::max({e.std_error.x, e.std_error.y, e.std_error.z});
-    if (!(s > sigma) || io.samples >= budget) break;
+    const double sigma = wanted(e);
+    if (sigma < 0 || !(s > sigma) || io.samples >= budget) break;
     // Owen-scrambled nets on importance-sampled lobes converge about as N^-0.75
     // (performance.md §1.2): grow N for the target at that rate, at most 16x a step, then round
     // up to a power of 2 so every replicate stays a net.
@@ -253,39 +299,85 @@ RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, double sigma, std::ui
   return e;
 }
 
-// The energy check's decision quantile: Student's t (16 replicates, 15 dof) at the family-wise
-// significance, Sidak-corrected over the (angle, channel) estimates.
+// The energy check's decision quantile, one-sided Student's t (16 replicates, 15 dof): Sidak
+// over the incidence angles (independent estimates, each from its own seed), then a union bound
+// over the 3 channels of an angle (one set of samples) and over the looks the sequential rule
+// may take at that angle.
 double energy_k(const CheckOptions& o) {
-  const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
-  return student_t_quantile(1 - sidak(o.significance, tests), 15);
+  const int angles = std::max<int>(1, static_cast<int>(o.energy_theta_deg.size()));
+  const double per_angle = sidak(o.significance, angles);
+  return student_t_quantile(1 - per_angle / (3.0 * looks(o.energy_budget)), 15);
 }
 
 }  // namespace
 
 RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed,
                             std::size_t budget) {
-  return adaptive(f, wi, sigma, seed, false, budget);
+  return adaptive(
+      f, wi, [sigma](const RgbEstimate&) { return sigma; }, seed, false, budget);
 }
 
 RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed,
                             std::size_t budget) {
-  return adaptive(f, wo, sigma, seed, true, budget);
+  return adaptive(
+      f, wo, [sigma](const RgbEstimate&) { return sigma; }, seed, true, budget);
 }
 
-// An estimate of E = 1 + 3 s_target must exceed 1 + k s with probability >= power: with
-// (E_hat - E) / s ~ t_15, that holds when s (k + t_power) <= 3 s_target.
+int energy_looks(const CheckOptions& o) {
+  return looks(o.energy_budget);
+}
+
+double energy_quantile(const CheckOptions& o) {
+  return energy_k(o);
+}
+
+// An estimate of E = 1 + 3 s_target must have its lower bound E_hat - k s above 1 with
+// probability >= power: with (E_hat - E) / s ~ t_15, that holds when s (k + t_power) <= 3 s_target
+// (and the same for E = 1 - 3 s_target and the upper bound).
 double energy_sigma_required(const CheckOptions& o) {
   return 3 * o.albedo_sigma / (energy_k(o) + student_t_quantile(o.power, 15));
 }
 
+// The sequential rule. At each angle the estimate grows (16 replicates of N = 4096, 8192, ...
+// samples, N at most the budget) and after each look every channel's one-sided interval
+// [E - k s, E + k s] is set against the bound B = 1 + 1e-6: below it whole, the channel passes;
+// above it whole, it fails; else it is open. Sampling at an angle stops at the first look where
+// a channel fails or none is open, or where s has reached energy_sigma_required (the resolution
+// S = albedo_sigma: |E - B| >= 3 S is then decided with probability >= power), or at the budget.
+// Error rate: the estimate at N is a function of (seed, N) alone, so a wrong decision at an
+// angle implies that the interval at one of the `looks` possible N (whatever path was taken)
+// misses E on the side that matters. Each misses with probability <= alpha_a / (3 looks), so
+// the angle errs with probability <= alpha_a = 1 - (1 - significance)^(1/angles) (union bound
+// over channels and looks), and the check errs with probability <= significance over its
+// independent angles. The t-intervals themselves rest on the replicate means being normal;
+// EnergyCheck.SequentialDecisionsErrAtMostAtTheStatedRate measures the rate.
 CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve) {
   const auto t0 = Clock::now();
   CheckResult r;
   r.name = "energy";
   const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
   const double k = energy_k(o), needed = energy_sigma_required(o);
-  const double floor = 1e-6;
-  double worst_margin = -INFINITY, worst_sigma = 0;
+  const double bound = 1 + 1e-6;
+  // -1 the channel fails, +1 it passes, 0 it is open
+  auto decide = [&](double e, double s) {
+    if (!(std::isfinite(e) && std::isfinite(s))) return -1;
+    if (e - k * s > bound) return -1;
+    if (e + k * s <= bound) return 1;
+    return 0;
+  };
+  // the sigma a channel needs next: enough to decide it if the estimate stayed where it is, at
+  // least the resolution's
+  const SigmaWanted wanted = [&](const RgbEstimate& e) {
+    double want = INFINITY;
+    for (int c = 0; c < 3; ++c) {
+      const int d = decide(e.value[c], e.std_error[c]);
+      if (d < 0) return -1.0;  // a failed channel decides the check: no more samples here
+      if (d == 0) want = std::min(want, std::abs(e.value[c] - bound) / k);
+    }
+    return std::isinf(want) ? -1.0 : std::max(want, needed);  // -1: every channel passed
+  };
+  std::pair<int, double> worst{-1, -INFINITY};
+  double worst_sigma = 0;
   std::size_t evaluations = 0;
   std::string over, unresolved;
   int n_over = 0;
@@ -295,54 +387,65 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   std::vector<RgbEstimate> estimates(angles.size());
   core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
     const double td = angles[static_cast<std::size_t>(i)];
-    estimates[static_cast<std::size_t>(i)] = adaptive_energy(
-        f, spherical_direction(deg(td), 0.3), needed,
-        derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), o.energy_budget);
+    estimates[static_cast<std::size_t>(i)] = adaptive(
+        f, spherical_direction(deg(td), 0.3), wanted,
+        derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), false, o.energy_budget);
   });
+  bool failed = false;
   for (std::size_t a = 0; a < angles.size(); ++a) {
     const double td = angles[a];
     const RgbEstimate& e = estimates[a];
     evaluations += e.n;
     if (curve) curve->push_back({td, e});
-    bool resolved = true;
+    bool open = false;
     for (int c = 0; c < 3; ++c) {
       const bool finite = std::isfinite(e.value[c]) && std::isfinite(e.std_error[c]);
       const double s = finite ? e.std_error[c] : 0;
-      const double thr = 1 + k * s + floor;
-      const double margin = e.value[c] - thr;
-      if (margin > 0 || !finite)
-        ++n_over;
-      else if (s > needed)
-        resolved = false;
-      worst_sigma = std::max(worst_sigma, s);
-      if (margin > worst_margin || !finite) {
-        worst_margin = finite ? margin : INFINITY;
+      const int d = decide(e.value[c], e.std_error[c]);
+      n_over += d < 0;
+      open = open || d == 0;
+      if (d == 0) worst_sigma = std::max(worst_sigma, s);
+      // the worst channel: a failure with the highest lower bound, else the highest upper bound
+      const double lower = finite ? e.value[c] - k * s : INFINITY;
+      const double upper = finite ? e.value[c] + k * s : INFINITY;
+      const std::pair<int, double> rank = d < 0 ? std::pair{1, lower} : std::pair{0, upper};
+      if (rank > worst) {
+        worst = rank;
         r.value = e.value[c];
         r.std_error = s;
-        r.threshold = thr;
-        over = num(td, 3) + " deg, channel " + std::to_string(c);
+        over = num(td, 3) + " deg, channel " + std::to_string(c) + ": interval [" + num(lower, 8) +
+               ", " + num(upper, 8) + "]";
       }
+      failed = failed || d < 0;
     }
-    if (!resolved) unresolved += (unresolved.empty() ? "" : ", ") + num(td, 3);
+    if (open) {
+      unresolved += (unresolved.empty() ? "" : ", ") + num(td, 3);
+    }
   }
-  r.passed = worst_margin <= 0 && unresolved.empty();
-  r.inconclusive = worst_margin <= 0 && !unresolved.empty();
-  r.rule =
-      "max over theta and channel of E, the energy reflected for light from theta, "
-      "<= 1 + k sigma + 1e-6 (k = " +
-      num(k, 3) + ", Student t, 15 dof, Sidak over " + std::to_string(tests) +
-      "), every sigma <= " + num(needed, 3) + " so that an excess of " +
-      num(3 * o.albedo_sigma, 3) + " is caught with probability " + num(o.power, 3);
+  r.threshold = bound;
+  r.samples = evaluations;
+  r.passed = !failed && unresolved.empty();
+  r.inconclusive = !failed && !unresolved.empty();
+  r.rule = "per theta and channel, E (energy reflected for light from theta) +- k sigma against " +
+           num(bound, 8) +
+           ": pass when every upper bound is below it, FAIL when a lower bound is above "
+           "it, inconclusive when an interval straddles it at the resolution or the budget (k = " +
+           num(k, 3) + ": one-sided Student t, 15 dof, Sidak over " +
+           std::to_string(angles.size()) + " angles, union bound over 3 channels and " +
+           std::to_string(looks(o.energy_budget)) +
+           " looks; sampling stops once decided or sigma <= " + num(needed, 3) +
+           ", so |E - 1| >= " + num(3 * o.albedo_sigma, 3) + " is decided with probability " +
+           num(o.power, 3) + ")";
   r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
              std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
   r.detail += "; worst at " + over;
   if (n_over)
     r.detail += "; " + std::to_string(n_over) + " of " + std::to_string(tests) +
-                " (angle, channel) estimates above the threshold";
+                " (angle, channel) intervals wholly above the bound";
   if (r.inconclusive)
-    r.detail += "; INCONCLUSIVE: sigma " + num(worst_sigma, 3) + " > " + num(needed, 3) +
-                " after " + std::to_string(16 * o.energy_budget) +
-                " samples per angle at theta = " + unresolved + " deg";
+    r.detail += "; INCONCLUSIVE: an interval straddles the bound at theta = " + unresolved +
+                " deg after sigma " + num(worst_sigma, 3) + " (resolution " + num(needed, 3) +
+                ", budget " + std::to_string(16 * o.energy_budget) + " samples per angle)";
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -357,13 +460,19 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
     r.detail = "not a microfacet model";
     return r;
   }
-  const RgbEstimate e = pole_quadrature(
-      [&](const Vec3<double>& h) { return Rgb<double>(m->d(h) * h.z); }, m->width());
+  r.threshold = 1e-6;
+  const RgbEstimate e = refined_quadrature(
+      [&](int level) {
+        return pole_quadrature([&](const Vec3<double>& h) { return Rgb<double>(m->d(h) * h.z); },
+                               m->width(), {}, {}, level);
+      },
+      r.threshold);
   r.value = e.value.x;
   r.std_error = e.std_error.x;
-  r.threshold = 3 * r.std_error + 1e-6;
-  r.passed = std::abs(r.value - 1) <= r.threshold;
-  r.rule = "|integral of D(m)(m.n) dm - 1| <= 3 x quadrature error + 1e-6";
+  decide_band(r, 1, 3 * r.std_error);
+  r.rule =
+      "integral of D(m)(m.n) dm +- 3 x quadrature error against 1 +- 1e-6: pass when inside, FAIL "
+      "when wholly outside, inconclusive when it straddles";
   r.detail = "lobe-adapted Gauss-Legendre quadrature over the hemisphere";
   r.seconds = seconds_since(t0);
   return r;
@@ -379,7 +488,8 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
     r.detail = "not a microfacet model";
     return r;
   }
-  double worst = -1;
+  const double thr = 1e-5 + m->g1_tolerance();
+  std::pair<int, double> worst{-1, 0.0};
   std::string at;
   for (double td : o.furnace_theta_deg) {
     const Vec3<double> wo = spherical_direction(deg(td), 0.4);
@@ -393,25 +503,35 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
       if (!(c > -1 && c < 1)) return {};
       return {phi_o - std::acos(c), phi_o + std::acos(c)};
     };
-    const RgbEstimate e = pole_quadrature(
-        [&](const Vec3<double>& h) {
-          const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-          return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z : 0.0);
+    const RgbEstimate e = refined_quadrature(
+        [&](int level) {
+          return pole_quadrature(
+              [&](const Vec3<double>& h) {
+                const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+                return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z : 0.0);
+              },
+              m->width(), breaks, {0.5 * core::kPi - deg(td)}, level);
         },
-        m->width(), breaks, {0.5 * core::kPi - deg(td)});
-    const double dev = std::abs(e.value.x - 1) - 3 * e.std_error.x;
-    if (dev > worst) {
-      worst = dev;
+        thr);
+    // the worst angle: one whose interval is wholly outside the band, else the widest excursion
+    const double dev = std::abs(e.value.x - 1), err = 3 * e.std_error.x;
+    const bool finite = std::isfinite(dev) && std::isfinite(err);
+    const std::pair<int, double> rank =
+        !finite ? std::pair{2, 0.0}
+                : std::pair{dev - err > thr ? 1 : 0, dev - err > thr ? dev - err : dev + err};
+    if (rank > worst) {
+      worst = rank;
       r.value = e.value.x;
       r.std_error = e.std_error.x;
-      r.threshold = 3 * e.std_error.x + 1e-5 + m->g1_tolerance();
+      r.threshold = thr;
       at = num(td, 3);
     }
   }
-  r.passed = std::abs(r.value - 1) <= r.threshold;
+  decide_band(r, 1, 3 * r.std_error);
   r.rule =
-      "|integral of D G1(wo) / (4 |cos_o|) over the sphere - 1| <= 3 x quadrature error + 1e-5"
-      " + the stated error of an approximate G1, worst theta_o";
+      "integral of D G1(wo) / (4 |cos_o|) over the sphere +- 3 x quadrature error against 1 +- "
+      "(1e-5 + the stated error of an approximate G1), worst theta_o: pass when inside, FAIL when "
+      "wholly outside, inconclusive when it straddles";
   r.detail = "weak white furnace (Heitz 2014), quadrature, worst at theta_o = " + at + " deg";
   if (m->g1_tolerance() > 0)
     r.detail +=

@@ -63,7 +63,8 @@ std::vector<double> theta_panels(double width, const std::vector<double>& extra)
 
 template <int NT, int NP>
 Rgb<double> pole_rule(const std::function<Rgb<double>(const Vec3<double>&)>& g,
-                      const std::vector<double>& panels, const PhiBreaks& breaks, int n_trap) {
+                      const std::vector<double>& panels, const PhiBreaks& breaks, int n_trap,
+                      int phi_split) {
   const auto& rt = core::GaussLegendre<NT>::get();
   const auto& rp = core::GaussLegendre<NP>::get();
   Rgb<double> total(0);
@@ -86,14 +87,16 @@ Rgb<double> pole_rule(const std::function<Rgb<double>(const Vec3<double>&)>& g,
           x = std::fmod(std::fmod(x, 2 * core::kPi) + 2 * core::kPi, 2 * core::kPi);
         std::sort(br.begin(), br.end());
         br.push_back(br.front() + 2 * core::kPi);
-        for (std::size_t q = 0; q + 1 < br.size(); ++q) {
-          const double pa = br[q], pb = br[q + 1];
-          if (pb - pa <= 0) continue;
-          for (int k = 0; k < NP; ++k) {
-            const double phi = 0.5 * (pa + pb) + 0.5 * (pb - pa) * rp.x[k];
-            ring += g({st * std::cos(phi), st * std::sin(phi), ct}) * (0.5 * (pb - pa) * rp.w[k]);
+        for (std::size_t q = 0; q + 1 < br.size(); ++q)
+          for (int part = 0; part < phi_split; ++part) {
+            const double pa = br[q] + (br[q + 1] - br[q]) * part / phi_split;
+            const double pb = br[q] + (br[q + 1] - br[q]) * (part + 1) / phi_split;
+            if (pb - pa <= 0) continue;
+            for (int k = 0; k < NP; ++k) {
+              const double phi = 0.5 * (pa + pb) + 0.5 * (pb - pa) * rp.x[k];
+              ring += g({st * std::cos(phi), st * std::sin(phi), ct}) * (0.5 * (pb - pa) * rp.w[k]);
+            }
           }
-        }
       }
       total += ring * wt;
     }
@@ -135,14 +138,23 @@ Estimate square_quadrature(const std::function<double(const Vec2<double>&)>& g, 
 }
 
 RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g, double width,
-                            const PhiBreaks& breaks, const std::vector<double>& theta_breaks) {
-  const std::vector<double> panels = theta_panels(width, theta_breaks);
-  const Rgb<double> fine = pole_rule<16, 32>(g, panels, breaks, 256);
-  const Rgb<double> coarse = pole_rule<8, 16>(g, panels, breaks, 128);
+                            const PhiBreaks& breaks, const std::vector<double>& theta_breaks,
+                            int refine) {
+  std::vector<double> panels = theta_panels(width, theta_breaks);
+  const int split = 1 << std::clamp(refine, 0, 8);
+  if (split > 1) {
+    std::vector<double> fine_panels{panels.front()};
+    for (std::size_t p = 0; p + 1 < panels.size(); ++p)
+      for (int k = 1; k <= split; ++k)
+        fine_panels.push_back(panels[p] + (panels[p + 1] - panels[p]) * k / split);
+    panels = std::move(fine_panels);
+  }
+  const Rgb<double> fine = pole_rule<16, 32>(g, panels, breaks, 256 * split, split);
+  const Rgb<double> coarse = pole_rule<8, 16>(g, panels, breaks, 128 * split, split);
   RgbEstimate e;
   e.value = fine;
   for (int c = 0; c < 3; ++c) e.std_error[c] = std::abs(fine[c] - coarse[c]);
-  e.n = (panels.size() - 1) * 16 * 256;
+  e.n = (panels.size() - 1) * 16 * 256 * static_cast<std::size_t>(split);
   return e;
 }
 

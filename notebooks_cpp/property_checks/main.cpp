@@ -117,32 +117,54 @@ void power_section(notebook::Report& rep) {
       [&](double d) { return !check_sampling(WeightScaled(iso, d), o).second.passed; });
   rep.table({"check", "mutant", "smallest d caught"}, rows);
 
-  // energy: a BRDF with exactly known energy E = 1 + d and a nonzero sampling variance
+  // energy: a BRDF with exactly known energy E = 1 + d and a nonzero sampling variance; the
+  // check decides from its interval, so each run ends in FAIL, pass or inconclusive
   {
     CheckOptions e = o;
     e.energy_theta_deg = {30};
     const double st = e.albedo_sigma;
-    notebook::Report::Series s("energy, KnownEnergy(1 + d)", "linespoints", "1:2");
+    notebook::Report::Series fail("FAIL", "linespoints", "1:2"), pass("pass", "linespoints", "1:2"),
+        open("inconclusive", "linespoints", "1:2");
     std::vector<std::vector<std::string>> er;
-    for (double k : {0.0, 1.0, 2.0, 3.0, 4.0}) {
-      int rejected = 0;
-      const int seeds = 200;
+    const int seeds = 200;
+    for (double k : {-4.0, -3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0, 4.0}) {
+      int failed = 0, passed = 0, inconclusive = 0;
+      std::size_t samples = 0;
       for (int seed = 1; seed <= seeds; ++seed) {
         e.seed = static_cast<std::uint64_t>(seed);
-        const CheckResult r = check_energy(test_support::KnownEnergy(1 + k * st), e);
-        rejected += !r.passed && !r.inconclusive;
+        // d = 0 is E = 1 + 1e-6, the bound itself: the worst case for a false FAIL
+        const double energy = 1 + 1e-6 + k * st;
+        const CheckResult r = check_energy(test_support::KnownEnergy(energy), e);
+        failed += !r.passed && !r.inconclusive;
+        passed += r.passed;
+        inconclusive += r.inconclusive;
+        samples += r.samples;
       }
-      s.rows.push_back({k, static_cast<double>(rejected) / seeds});
-      er.push_back({num(k, 2) + " sigma_target = " + num(k * st, 2),
-                    std::to_string(rejected) + " / " + std::to_string(seeds)});
+      fail.rows.push_back({k, static_cast<double>(failed) / seeds});
+      pass.rows.push_back({k, static_cast<double>(passed) / seeds});
+      open.rows.push_back({k, static_cast<double>(inconclusive) / seeds});
+      const std::string wrong = k > 0             ? std::to_string(passed)
+                                : k < 0 || k == 0 ? std::to_string(failed)
+                                                  : "";
+      er.push_back({num(k, 2) + " sigma_target", std::to_string(failed), std::to_string(passed),
+                    std::to_string(inconclusive), wrong,
+                    num(static_cast<double>(samples) / seeds, 3)});
     }
-    rep.md() << "### energy\n\nsigma_target = " << num(st, 2)
-             << " (`--sigma`); every estimate is refined to " << num(energy_sigma_required(e), 3)
-             << " so that 3 sigma_target is caught with probability 0.99 "
-             << "(one incidence angle here, so k is Sidak over 3 estimates).\n\n";
-    rep.table({"excess d", "rejected"}, er);
-    rep.plot("power_energy", "energy check: rejection rate against the excess (in sigma_target)",
-             {s}, "excess / sigma_target", "rejection rate", "set yrange [0:1.05]");
+    rep.md() << "### energy\n\nKnownEnergy(E), E = 1 + 1e-6 + d (the bound plus d), sigma_target = "
+             << num(st, 2) << " (`--sigma`), " << seeds
+             << " seeds per row, one incidence angle (k = " << num(energy_quantile(e), 3)
+             << ": Sidak over 1 angle, union bound over 3 channels and " << energy_looks(e)
+             << " looks). Each run samples until its interval [E - k sigma, E + k sigma] is "
+                "decided against the bound, or sigma reaches "
+             << num(energy_sigma_required(e), 3)
+             << ". A wrong decision is a FAIL at d <= 0 or a pass at d > 0; the stated rate is "
+                "at most 0.01 per check.\n\n";
+    rep.table({"d", "FAIL", "pass", "inconclusive", "wrong decisions", "samples per run"}, er);
+    rep.plot("power_energy",
+             "energy check: share of runs that FAIL, pass or are inconclusive, against d (in "
+             "sigma_target)",
+             {fail, pass, open}, "(E - bound) / sigma_target", "share of runs",
+             "set yrange [0:1.05]");
   }
   // chi2: shape defects that integrate to 1, so only the statistic can see them
   {

@@ -21,7 +21,14 @@ cli_test(check_anisotropic_expected 0 "isotropy +FAIL \\(expected\\)" -- ${BK} c
 cli_test(check_notes_schlick_fails 1 "reciprocity +FAIL" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --samples 20000)
 cli_test(check_notes_pi_fails 1 "energy +FAIL" -- ${BK} check ${M}/course_notes/notes_pi_denominator.json --samples 20000)
 cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --skip reciprocity --skip energy --skip chi2 --samples 20000)
-cli_test(check_inconclusive 1 "energy +inconclusive" -- ${BK} check ${M}/gold_beckmann_smith.json --sigma 1e-7 --energy-budget 256 --samples 20000)
+# A check decides from its interval (issue 38, part 3): an estimate far below 1 passes at the first
+# look whatever the resolution asked for (at fcff06e this ran 69.5 s and said inconclusive); a
+# white V-cavity lobe (E = 1 - 1.1e-6) straddles 1 + 1e-6 at the default resolution and is
+# decided at a finer one; a skipped check is counted apart from the ones as expected.
+cli_test(check_far_below_one_passes 0 "9 as expected, 0 not, 1 skipped" -- ${BK} check ${M}/red_plastic.json --sigma 1e-7)
+cli_test(check_inconclusive 1 "INCONCLUSIVE: an interval straddles the bound at theta = 15, 30, 45, 60 deg" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000)
+cli_test(check_inconclusive_decided_finer 0 "energy +pass" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000 --sigma 1e-7)
+cli_test(check_skips_counted_apart 0 "6 as expected, 0 not, 4 skipped" -- ${BK} check ${M}/multi_lobe/two_lobe_lacquer.json --samples 20000)
 cli_test(check_gaussian_beckmann_smith_energy_fails 1 "energy +FAIL" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/gaussian_beckmann_smith.json --samples 20000)
 # Neural-BRDF networks (data/nbrdf): checked as a BRDF (not reciprocal: phi_d spans [0, 2 pi)
 # in training), tabulated, fitted directly

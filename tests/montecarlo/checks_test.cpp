@@ -59,7 +59,11 @@ TEST(EnergyCheck, RejectsThePiDenominatorAtLowAlpha) {
   const CheckResult bad = check_energy(pi, fast()), good = check_energy(four, fast());
   EXPECT_FALSE(bad.passed);
   EXPECT_NEAR(bad.value, 4 / M_PI, 0.01);  // E(mu = 1) -> 4/pi for F = G = 1 at low alpha
-  EXPECT_TRUE(good.passed) << good.value << " +- " << good.std_error;
+  // the 4 denominator with F = G = 1 (V-cavity) loses almost nothing: E = 1 - 1.1e-6 at
+  // 15-60 deg, inside the default resolution (3e-4), so the check may not prove it below the
+  // bound 1 + 1e-6: it is a pass or inconclusive, never a FAIL
+  EXPECT_FALSE(!good.passed && !good.inconclusive) << good.value << " +- " << good.std_error;
+  EXPECT_LT(good.value, 1) << good.detail;
 }
 
 TEST(EnergyCheck, RejectsLambertAboveOne) {
@@ -159,46 +163,99 @@ TEST(EnergyCheck, RejectsAOnePercentExcessWithNonzeroVariance) {
 }
 
 // The decision's power, at the stated resolution 3 sigma_target: over 100 seeds an excess of
-// 3 sigma_target is caught at least 99 times, and a material 3 sigma_target below 1 passes
-// at least 99 times. One incidence angle keeps it fast; the rule is the same.
+// 3 sigma_target is caught at least 99 times and never passes, and a material 3 sigma_target
+// below 1 passes at least 99 times and never fails (the rest may be inconclusive: at the
+// resolution the interval can still straddle 1). One incidence angle keeps it fast; the rule is
+// the same.
 TEST(EnergyCheck, CatchesAThreeSigmaExcessAndPassesThreeSigmaBelow) {
   CheckOptions o = fast();
   o.energy_theta_deg = {30};
   const double s = o.albedo_sigma;
   const test_support::KnownEnergy over(1 + 3 * s), under(1 - 3 * s);
-  int caught = 0, passed = 0, inconclusive = 0;
+  int caught = 0, passed = 0, wrong = 0;
   double max_sigma = 0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed) {
     o.seed = seed;
     const CheckResult a = check_energy(over, o), b = check_energy(under, o);
     caught += !a.passed && !a.inconclusive;
     passed += b.passed;
-    inconclusive += a.inconclusive + b.inconclusive;
+    wrong += a.passed + (!b.passed && !b.inconclusive);
     max_sigma = std::max({max_sigma, a.std_error, b.std_error});
   }
   EXPECT_GE(caught, 99);
   EXPECT_GE(passed, 99);
-  EXPECT_EQ(inconclusive, 0);
+  EXPECT_EQ(wrong, 0);
   EXPECT_GT(max_sigma, 0.1 * energy_sigma_required(o));  // the test runs near its sigma, not at 0
-  EXPECT_LE(max_sigma, energy_sigma_required(o));
 }
 
-// Out of budget before sigma is reached: neither pass nor fail.
-TEST(EnergyCheck, InconclusiveWhenTheBudgetIsSpentFirst) {
+// The case: an estimate far below 1 is a pass at once, whatever the resolution asked
+// for (--sigma 1e-7 ran 69.5 s and said inconclusive at 0.66429338 +- 1.6e-7), after the first
+// look (16 x 4096 samples per angle).
+TEST(EnergyCheck, AnEstimateFarFromTheBoundIsDecidedAtTheFirstLook) {
+  CheckOptions o = fast();
+  o.albedo_sigma = 1e-7;
+  const test_support::KnownEnergy low(0.9), high(1.5);
+  const CheckResult a = check_energy(low, o), b = check_energy(high, o);
+  EXPECT_TRUE(a.passed) << a.detail;
+  EXPECT_FALSE(a.inconclusive);
+  EXPECT_EQ(a.samples, o.energy_theta_deg.size() * 16 * 4096);
+  EXPECT_FALSE(b.passed);
+  EXPECT_FALSE(b.inconclusive);
+  EXPECT_EQ(b.samples, o.energy_theta_deg.size() * 16 * 4096);
+  // and a built-in material at its default resolution the same
+  const AnalyticBrdf red(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/red_plastic.json"));
+  const CheckResult c = check_energy(red, o);
+  EXPECT_TRUE(c.passed) << c.detail;
+  EXPECT_LE(c.samples, 2 * o.energy_theta_deg.size() * 16 * 4096) << c.detail;
+}
+
+// Inconclusive only while the interval straddles the bound: an energy just below 1 with a
+// budget too small to separate it.
+TEST(EnergyCheck, InconclusiveOnlyWhenTheIntervalStraddlesTheBound) {
   CheckOptions o = fast();
   o.albedo_sigma = 1e-7;
   o.energy_budget = 4096;
-  const test_support::KnownEnergy f(0.9);
+  const test_support::KnownEnergy f(1 - 1e-5);
   const CheckResult r = check_energy(f, o);
   EXPECT_TRUE(r.inconclusive) << r.detail;
   EXPECT_FALSE(r.passed);
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.state(), "inconclusive");
-  // a clear excess is a fail even when sigma is not reached
-  const test_support::KnownEnergy over(1.5);
-  const CheckResult f2 = check_energy(over, o);
-  EXPECT_FALSE(f2.passed);
-  EXPECT_FALSE(f2.inconclusive);
+  // the interval does straddle: value within k sigma of the bound
+  const double k = energy_quantile(o);
+  EXPECT_LT(r.value - k * r.std_error, r.threshold);
+  EXPECT_GT(r.value + k * r.std_error, r.threshold);
+  EXPECT_EQ(energy_looks(o), 1);
+}
+
+// The sequential rule's error rate (check_energy's comment proves it <= significance by a union
+// bound over angles, channels and looks). Measured where a wrong decision is most likely: an
+// energy exactly at the bound (every FAIL is wrong) and just above it (every pass is wrong),
+// with a budget of 3 looks and no resolution stop, so that an undecided run uses all of them.
+// 100 seeds each at significance 0.05: the stated rate allows 5 wrong decisions in each set.
+TEST(EnergyCheck, SequentialDecisionsErrAtMostAtTheStatedRate) {
+  CheckOptions o = fast();
+  o.energy_theta_deg = {30};
+  o.significance = 0.05;
+  o.albedo_sigma = 1e-9;  // never stop for resolution: only decisions and the budget stop it
+  o.energy_budget = 4096 * 4;
+  ASSERT_EQ(energy_looks(o), 3);
+  const test_support::KnownEnergy at(1 + 1e-6), above(1 + 1e-6 + 1e-9);
+  int wrong_fail = 0, wrong_pass = 0, decided = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    o.seed = seed;
+    const CheckResult a = check_energy(at, o), b = check_energy(above, o);
+    wrong_fail += !a.passed && !a.inconclusive;
+    wrong_pass += b.passed;
+    decided += !a.inconclusive + !b.inconclusive;
+  }
+  EXPECT_LE(wrong_fail, 5);
+  EXPECT_LE(wrong_pass, 5);
+  std::printf(
+      "energy sequential rule at significance 0.05, 3 looks, 100 seeds: %d wrong FAIL at "
+      "E = bound, %d wrong pass just above it (%d of 200 decided)\n",
+      wrong_fail, wrong_pass, decided);
 }
 
 // The course notes' Gaussian D with the Beckmann Smith G: with a Beckmann proposal its energy
@@ -210,7 +267,7 @@ TEST(EnergyCheck, GaussianDWithBeckmannSmithExceedsOne) {
   const CheckResult r = check_energy(f, fast());
   EXPECT_FALSE(r.inconclusive);
   EXPECT_FALSE(r.passed);
-  EXPECT_LE(r.std_error, energy_sigma_required(fast()));
+  EXPECT_GT(r.value - energy_quantile(fast()) * r.std_error, r.threshold);  // decided: wholly above
   EXPECT_GT(r.value, 1.02);
 }
 

@@ -20,14 +20,17 @@ struct CheckResult {
   /// material is not isotropic): the check must then fail, and passing would be the error.
   bool expected_pass = true;
   bool skipped = false;  ///< not applicable (e.g. no microfacet distribution)
-  /// The check could not reach the uncertainty it needs to decide within its budget: neither
-  /// a pass nor a fail was proven. Counts as not ok (exit 1), never as a pass.
+  /// A check with an uncertainty decides from its interval: pass when the whole interval is on
+  /// the right side of its bound, fail when the whole interval is on the wrong side, and
+  /// inconclusive only when the interval still straddles the bound at the check's resolution or
+  /// budget. Counts as not ok (exit 1), never as a pass.
   bool inconclusive = false;
   double value = 0;
   double std_error = 0;  ///< uncertainty of value (0 for exact, deterministic checks)
   double threshold = 0;
-  std::string rule;    ///< how value and threshold decide, e.g. "value <= threshold"
-  std::string detail;  ///< what was measured, where the worst case was
+  std::string rule;         ///< how value and threshold decide, e.g. "value <= threshold"
+  std::string detail;       ///< what was measured, where the worst case was
+  std::size_t samples = 0;  ///< Monte Carlo samples spent (energy; 0 for the others)
   double seconds = 0;
   /// The result agrees with what the BRDF declares.
   bool ok() const { return skipped || (!inconclusive && passed == expected_pass); }
@@ -40,10 +43,11 @@ struct CheckOptions {
   /// chi-square samples per incident direction, and the number of random pairs for the
   /// reciprocity, isotropy and finiteness checks.
   std::size_t samples = 1 << 17;
-  /// The energy check's resolution: an excess of 3 x albedo_sigma over 1 is caught with
-  /// probability >= power, and a material at 1 - 3 x albedo_sigma passes with at least that
-  /// probability. Each estimate is refined until its sigma is at most
-  /// 3 albedo_sigma / (k + t_power), k the Sidak-corrected decision quantile.
+  /// The energy check's resolution: it decides from each estimate's interval and stops
+  /// sampling an angle as soon as that is decided, or when its sigma reaches
+  /// 3 albedo_sigma / (k + t_power) (k the decision quantile): an excess of 3 x albedo_sigma
+  /// over 1 is then caught with probability >= power, and a material at 1 - 3 x albedo_sigma
+  /// passes with at least that probability; nearer the bound it may end inconclusive.
   double albedo_sigma = 1e-4;
   double power = 0.99;
   /// Samples per replicate the energy check may spend on one incidence angle (16 replicates);
@@ -106,9 +110,15 @@ RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma,
 RgbEstimate adaptive_albedo(const Brdf& f, const Vec3<double>& wo, double sigma, std::uint64_t seed,
                             std::size_t budget = std::size_t{1} << 20);
 
-/// The sigma every energy estimate must reach so that the check has the power stated in
-/// CheckOptions (3 albedo_sigma / (k + t_power)); k is the decision quantile.
+/// The sigma at which the energy check stops refining an undecided estimate, so that it has the
+/// power stated in CheckOptions (3 albedo_sigma / (k + t_power)); k is energy_quantile().
 double energy_sigma_required(const CheckOptions& o);
+/// The energy check's one-sided decision quantile k: Student's t (15 dof) at
+/// 1 - alpha_a / (3 looks), alpha_a the Sidak share of `significance` of one incidence angle.
+double energy_quantile(const CheckOptions& o);
+/// How many sample counts the energy check's sequential rule may look at per angle: the powers
+/// of 2 from min(4096, energy_budget) to energy_budget.
+int energy_looks(const CheckOptions& o);
 
 /// max over channels of |a - b| / max(|a|, |b|, 1e-3): relative, absolute below 1e-3 sr^-1
 /// (differences between values that are both ~0, 1e-27 against 0 deep in a lobe's tail, say

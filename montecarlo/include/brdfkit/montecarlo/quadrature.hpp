@@ -24,9 +24,12 @@ using PhiBreaks = std::function<std::vector<double>(double theta)>;
 /// Gauss-Legendre per panel, phi by the trapezoid rule (spectrally accurate for a smooth
 /// periodic integrand) or by Gauss-Legendre panels between the given breakpoints.
 /// theta_breaks: extra panel edges where the integrand has a kink or jump along theta.
+/// refine: each theta panel and each phi segment split in 2^refine (the trapezoid's points
+/// multiplied by 2^refine), for an integrand the base panels do not resolve; the cost grows
+/// 4^refine.
 RgbEstimate pole_quadrature(const std::function<Rgb<double>(const Vec3<double>&)>& g, double width,
                             const PhiBreaks& breaks = {},
-                            const std::vector<double>& theta_breaks = {});
+                            const std::vector<double>& theta_breaks = {}, int refine = 0);
 
 /// Directional albedo integral f(wi, wo) cos_i dwi by quadrature over the half vector
 /// (wi = reflect(wo, h), dwi = 4 |wo.h| dh), with phi panels split where wi crosses the
