@@ -207,12 +207,12 @@ function(keeps_test name code regex files)
   add_test(NAME cli.${name} COMMAND ${KEEPS} ${code} ${regex} ${files} ${ARGN})
   set_tests_properties(cli.${name} PROPERTIES LABELS quick)
 endfunction()
-keeps_test(render_png_fails_keeps_exr 2 "cannot write .*no_such_dir/x.png" ${OUT}/keep_render.exr
-           -- ${BK} render sphere_point --width 32 --height 24 -o ${OUT}/keep_render.exr --png ${OUT}/no_such_dir/x.png)
-keeps_test(glsl_fragment_fails_keeps_vertex 2 "cannot write .*no_such_dir/x.frag" ${OUT}/keep.vert
-           -- ${BK} glsl --scene sphere_point --vertex ${OUT}/keep.vert -o ${OUT}/no_such_dir/x.frag)
-keeps_test(fit_image_fails_keeps_material 2 "cannot write .*no_such_dir/r" ${OUT}/keep_fit.json
-           -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/keep_fit.json --image ${OUT}/no_such_dir/r)
+keeps_test(render_png_fails_keeps_exr 2 "cannot write .*no_such_dir/x.png" ${OUT}/keeps_render/keep_render.exr
+           -- ${BK} render sphere_point --width 32 --height 24 -o ${OUT}/keeps_render/keep_render.exr --png ${OUT}/no_such_dir/x.png)
+keeps_test(glsl_fragment_fails_keeps_vertex 2 "cannot write .*no_such_dir/x.frag" ${OUT}/keeps_glsl/keep.vert
+           -- ${BK} glsl --scene sphere_point --vertex ${OUT}/keeps_glsl/keep.vert -o ${OUT}/no_such_dir/x.frag)
+keeps_test(fit_image_fails_keeps_material 2 "cannot write .*no_such_dir/r" ${OUT}/keeps_fit/keep_fit.json
+           -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/keeps_fit/keep_fit.json --image ${OUT}/no_such_dir/r)
 set_tests_properties(cli.fit_image_fails_keeps_material PROPERTIES FIXTURES_REQUIRED rp_astm)
 # measured readers: nothing out of range is read silently
 cli_test(astm_nan_wavelength 2 "nan_wavelength.astm: line 3: VARS: spectral column \"nannm\": expected a wavelength in \\[360, 830\\] nm" -- ${BK} check ${BAD}/nan_wavelength.astm)
