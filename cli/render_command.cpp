@@ -120,7 +120,7 @@ void register_render(CLI::App& app, int& exit_code) {
       if (s.lights.size() != 1 || s.environment)
         throw UsageError("--samples-out: the scene must have exactly one light and no environment");
       const std::string first = s.objects.front().material;
-      measured::Table all = render::sphere_samples(s, a->sweep);
+      measured::Table all = render::sphere_samples(s, a->sweep);  // its description: the counts
       all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
                          s.materials.at(first).name + "\")";
       measured::write_csv(all, a->samples_out);

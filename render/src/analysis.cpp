@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "brdfkit/core/format.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
 #include "brdfkit/render/render.hpp"
@@ -126,23 +127,46 @@ std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& g,
   return out;
 }
 
+std::string SampleRejections::summary() const {
+  return std::to_string(recorded) + " of " + std::to_string(pixels) +
+         " pixels of the material "
+         "recorded; rejected: " +
+         std::to_string(shadowed) +
+         " where the light is occluded (an exact shadow ray from the pixel's point), " +
+         std::to_string(grazing_i) + " with cos theta_i below " + core::format_number(min_cos, 3) +
+         " (the light at or below the horizon), " + std::to_string(grazing_o) +
+         " with cos theta_o below it";
+}
+
 measured::Table image_samples(const Scene& s, const RenderBuffers& img, int material,
-                              double min_cos) {
+                              double min_cos, SampleRejections* why) {
   if (s.lights.size() != 1 || s.environment)
     throw std::invalid_argument(
         "BRDF samples from an image need a scene with exactly one light and no environment");
   if (!(s.lights[0].intensity.x > 0 && s.lights[0].intensity.y > 0 && s.lights[0].intensity.z > 0))
     throw std::invalid_argument(
         "BRDF samples from an image need a light with positive intensity in every channel");
+  if (s.lights[0].shadows)
+    throw std::invalid_argument(
+        "BRDF samples from an image need an image rendered with the light's shadows off (the "
+        "shadow map's filtering darkens lit pixels near a shadow's edge by an unknown amount); "
+        "the occluded pixels are then found by exact shadow rays and left out (sphere_samples "
+        "does both)");
   measured::Table t;
   t.source = "image of " + s.name;
   t.format = "csv";
   t.description = "BRDF samples from a rendered image (sphere method): f = L / (E cos theta_i)";
   t.colour = "linear sRGB";
+  SampleRejections r;
+  r.min_cos = min_cos;
+  std::vector<measured::Sample> candidates;
+  std::vector<Vec3<double>> points;
+  std::vector<int> objects;
   for (int y = 0; y < img.color.height; ++y)
     for (int x = 0; x < img.color.width; ++x) {
       const float* p = img.position.at(x, y);
       if (!(p[3] > 0) || std::lround(img.normal.at(x, y)[3]) != material) continue;
+      ++r.pixels;
       const float* n = img.normal.at(x, y);
       const float* tg = img.tangent.at(x, y);
       const Frame f = make_frame({n[0], n[1], n[2]}, {tg[0], tg[1], tg[2]});
@@ -153,11 +177,28 @@ measured::Table image_samples(const Scene& s, const RenderBuffers& img, int mate
       measured::Sample smp;
       smp.wi = f.to_local(wi);
       smp.wo = f.to_local(glm::normalize(s.camera.position - pos));
-      if (smp.wi.z < min_cos || smp.wo.z < min_cos) continue;
+      if (smp.wi.z < min_cos) {
+        ++r.grazing_i;
+        continue;
+      }
+      if (smp.wo.z < min_cos) {
+        ++r.grazing_o;
+        continue;
+      }
       const float* c = img.color.at(x, y);
       smp.value = Rgb<double>(c[0], c[1], c[2]) / (e * smp.wi.z);
-      t.samples.push_back(smp);
+      candidates.push_back(smp);
+      points.push_back(pos);
+      objects.push_back(static_cast<int>(std::lround(p[3])) - 1);
     }
+  const std::vector<unsigned char> lit = light_visible(s, 0, points, objects);
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (lit[i])
+      t.samples.push_back(candidates[i]);
+    else
+      ++r.shadowed;
+  r.recorded = t.samples.size();
+  if (why) *why = r;
   return t;
 }
 
@@ -286,7 +327,7 @@ Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
 }
 }  // namespace
 
-measured::Table sphere_samples(Scene s, int positions, int material) {
+measured::Table sphere_samples(Scene s, int positions, int material, SampleRejections* why) {
   if (positions < 1) throw std::invalid_argument("sphere_samples: positions must be >= 1");
   if (s.lights.size() != 1 || s.environment)
     throw std::invalid_argument(
@@ -296,24 +337,35 @@ measured::Table sphere_samples(Scene s, int positions, int material) {
       s.objects.front().type == Object::Type::sphere ? s.objects.front().center : s.camera.target;
   const Vec3<double> view = glm::normalize(s.camera.position - c);
   const Vec3<double> axis = glm::normalize(glm::cross(view, s.camera.up));
+  // the image is rendered with the light unshadowed, so that a lit pixel has no shadow-map error;
+  // image_samples leaves out the pixels an exact shadow ray finds occluded
+  s.lights[0].shadows = false;
   const Light base = s.lights[0];
   measured::Table all;
+  SampleRejections total;
   for (int k = 0; k < positions; ++k) {
     if (positions > 1) {
+      // rotating view about axis = view x up by +angle turns it toward up: the light rises over
+      // the object (by -angle it went below a floor, which then shadowed the object)
       const double angle = (10 + 140.0 * k / (positions - 1)) * core::kPi / 180;
-      const Vec3<double> to_light = rotate(view, axis, -angle);
+      const Vec3<double> to_light = rotate(view, axis, angle);
       if (base.type == Light::Type::directional)
         s.lights[0].direction = -to_light;
       else
         s.lights[0].position = c + to_light * glm::length(base.position - c);
     }
-    const measured::Table t =
-        image_samples(s, render_raster(s, shading_tables(s), generate_scene_shader(s)), material);
+    SampleRejections r;
+    const measured::Table t = image_samples(
+        s, render_raster(s, shading_tables(s), generate_scene_shader(s)), material, 0.05, &r);
+    total.pixels += r.pixels, total.recorded += r.recorded, total.shadowed += r.shadowed;
+    total.grazing_i += r.grazing_i, total.grazing_o += r.grazing_o, total.min_cos = r.min_cos;
     if (k == 0)
       all = t;
     else
       all.samples.insert(all.samples.end(), t.samples.begin(), t.samples.end());
   }
+  all.description += "; " + total.summary();
+  if (why) *why = total;
   return all;
 }
 

@@ -92,9 +92,11 @@ struct Tracer {
     for (const auto& o : s.objects)
       meshes.push_back(o.type == Object::Type::mesh ? triangles(tessellate(o)) : Triangles{});
   }
-  bool intersect(const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& best) const {
+  bool intersect(const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& best,
+                 int skip = -1) const {
     bool any = false;
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      if (static_cast<int>(i) == skip) continue;
       Hit h;
       h.t = std::min(tmax, best.t);
       const Object& o = s.objects[i];
@@ -112,6 +114,34 @@ struct Tracer {
 };
 
 }  // namespace
+
+std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
+                                         const std::vector<Vec3<double>>& points,
+                                         const std::vector<int>& objects) {
+  const Tracer tracer(s);
+  Vec3<double> bc;
+  double br;
+  s.bounds(bc, br);
+  const Light& l = s.lights.at(light);
+  std::vector<unsigned char> out(points.size());
+  core::parallel_for(static_cast<int>(points.size()), [&](int i) {
+    const Vec3<double>& p = points[static_cast<std::size_t>(i)];
+    const int ob = objects[static_cast<std::size_t>(i)];
+    Vec3<double> wi;
+    Rgb<double> e;
+    light_at(l, p, wi, e);
+    const double tmax = l.type == Light::Type::point ? glm::length(l.position - p) : 1e300;
+    // a sphere or a plane cannot shade its own points that face the light (convex): it is left
+    // out of their shadow ray, so a point on the raster's tessellated surface, a little inside
+    // the exact sphere, is not taken for occluded; a mesh can, and its ray starts off the surface
+    const bool convex = ob >= 0 && static_cast<std::size_t>(ob) < s.objects.size() &&
+                        s.objects[static_cast<std::size_t>(ob)].type != Object::Type::mesh;
+    Hit occ;
+    out[static_cast<std::size_t>(i)] =
+        !tracer.intersect(p + wi * (1e-6 * br), wi, tmax, occ, convex ? ob : -1);
+  });
+  return out;
+}
 
 void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<double>& dir) {
   const Vec3<double> f = glm::normalize(c.target - c.position);

@@ -166,6 +166,18 @@ cli_test(render_samples 0 "BRDF samples from 4 image" -- ${BK} render ${CMAKE_CU
 set_tests_properties(cli.render_samples PROPERTIES FIXTURES_SETUP sphere_samples)
 cli_test(render_samples_fit 0 "good fit" -- ${BK} fit ${OUT}/sphere_samples.csv --model ${M}/red_plastic.json -o ${OUT}/sphere_fit.json)
 set_tests_properties(cli.render_samples_fit PROPERTIES FIXTURES_REQUIRED sphere_samples)
+# The sphere method with sweeps and a floor (issue 38, part 1): the light rises over the sphere,
+# occluded pixels are left out and counted in the CSV header, and the fit from a moved template
+# recovers the truth (at fcff06e: 37,774 of 51,632 samples f = 0, kd 0.158, RMS log ratio 577)
+cli_test(render_samples_sweep 0 "BRDF samples from 8 image" -- ${BK} render sphere_point --samples-out ${OUT}/sp8.csv --sweep 8)
+set_tests_properties(cli.render_samples_sweep PROPERTIES FIXTURES_SETUP sp8)
+cli_test(render_samples_header 0 "rejected: [0-9]+ where the light is occluded .* [0-9]+ with cos theta_i below 0.05" -- grep -m1 "description" ${OUT}/sp8.csv)
+cli_test(render_samples_sweep_fit 0 "alpha = 0\\.2 \\(" -- ${BK} fit ${OUT}/sp8.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/red_plastic_moved.json -o ${OUT}/sp8_fit.json)
+set_tests_properties(cli.render_samples_header cli.render_samples_sweep_fit PROPERTIES FIXTURES_REQUIRED sp8)
+cli_test(render_samples_floor 0 "BRDF samples from 8 image" -- ${BK} render sphere_point --material ${CMAKE_CURRENT_SOURCE_DIR}/beckmann_plastic.json --samples-out ${OUT}/bp8.csv --sweep 8)
+set_tests_properties(cli.render_samples_floor PROPERTIES FIXTURES_SETUP bp8)
+cli_test(render_samples_floor_fit 0 "ks = \\(0\\.6 " -- ${BK} fit ${OUT}/bp8.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/beckmann_plastic_moved.json -o ${OUT}/bp8_fit.json)
+set_tests_properties(cli.render_samples_floor_fit PROPERTIES FIXTURES_REQUIRED bp8)
 cli_test(glsl_scene 0 "skipped: no environment" -- ${BK} glsl --scene sphere_point -o ${OUT}/sphere_point.frag)
 cli_test(glsl_scene_max_error 0 "applied sphere: exact dielectric Fresnel -> Schlick" -- ${BK} glsl --scene sphere_point --max-error 0.02 -o ${OUT}/sphere_point_pruned.frag)
 set_tests_properties(cli.glsl_scene_max_error PROPERTIES FIXTURES_SETUP pruned_frag)

@@ -4,12 +4,20 @@
 // with the fitting module; the parameters must come back.
 #include <gtest/gtest.h>
 
+#include <rapidcheck.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
 
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/gl/context.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
+#include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "gl_required.hpp"
 #include "test_paths.hpp"
@@ -127,6 +135,182 @@ TEST_F(ClosedLoop, GoldOutsideTheSharedFresnelModelStillRecoversAlpha) {
               truth.params.alpha_x, p.ks.x, r.metrics.rel_rmse);
   EXPECT_NEAR(p.alpha_x, truth.params.alpha_x, kTol * truth.params.alpha_x);
   EXPECT_LT(r.metrics.rel_rmse, 0.02);
+}
+
+// ---- The sphere method at the settings a user picks (issue 38, part 1) ----
+//
+// Every recorded sample must be the material's f at the sample's own (wi, wo), and every pixel
+// of the material is either recorded or counted under one reason. Tolerance per sample and
+// channel, from its causes alone: the shader computes wi and wo in float from the same float
+// position and normal the G-buffer keeps, so each of the six local direction components is off
+// by up to K = 16 float ulps (normalize, the light vector, the frame), which moves f by
+// sum_j max_s |f(x + s K ulp(x_j) e_j) - f(x)| (evaluated in double at this pair); and f itself
+// comes out of ~100 float operations (BRDF, E = I / d^2, the float colour target, our division):
+// R u = 128 x 2^-24 relative. An occluded pixel recorded as 0, a light below the horizon, a
+// wrong irradiance or a PCF-darkened pixel is off by far more. Where D's exponential underflows
+// in float (below FLT_MIN) the shader's f is 0 while the double f is not: at most FLT_MIN times
+// the factors D and f divide it by afterwards, 1 / (pi alpha_x alpha_y cos^4 theta_h cos_i cos_o)
+// (the smallest alpha of the material's lobes; ks F <= 1), doubled because the shader may flush
+// an intermediate product at FLT_MIN as well (measured: recorded 0 against f up to 0.99999 of the
+// undoubled floor, where exp() is the first to underflow).
+constexpr double kUlps = 16, kRu = 128.0 / 16777216.0;
+
+double underflow_floor(const Material& m, const Vec3<double>& wi, const Vec3<double>& wo) {
+  double a2 = 1;
+  auto lobe = [&](const MaterialParams<double>& p) {
+    if (p.model == Model::cook_torrance) a2 = std::min(a2, p.alpha_x * p.alpha_y);
+  };
+  lobe(m.params);
+  for (const auto& l : m.lobes) lobe(l);
+  const Vec3<double> h = glm::normalize(wi + wo);
+  return 2 * std::numeric_limits<float>::min() /
+         (M_PI * a2 * std::pow(h.z, 4) * std::max(wi.z, 1e-9) * std::max(wo.z, 1e-9));
+}
+
+double float_ulp(double x) {
+  const float f = static_cast<float>(x);
+  return double(std::nextafter(f, std::numeric_limits<float>::infinity())) - double(f);
+}
+
+// The largest |recorded - true| / tolerance over the samples, and where.
+double worst_sample_ratio(const Material& m, const measured::Table& t, std::string& where) {
+  double worst = 0;
+  for (const auto& smp : t.samples) {
+    const Rgb<double> truth = eval_material(m, smp.wi, smp.wo);
+    double d[3], bound[3];
+    bool cheap = true;
+    for (int c = 0; c < 3; ++c) {
+      d[c] = std::abs(smp.value[c] - truth[c]);
+      bound[c] = kRu * std::abs(truth[c]) + underflow_floor(m, smp.wi, smp.wo);
+      cheap = cheap && d[c] <= bound[c];
+    }
+    if (cheap && worst >= 1) continue;
+    if (!cheap) {  // the pair's float condition, as the GL parity test derives it
+      double x[6] = {smp.wi.x, smp.wi.y, smp.wi.z, smp.wo.x, smp.wo.y, smp.wo.z};
+      for (int j = 0; j < 6; ++j) {
+        Rgb<double> most(0);
+        for (double sgn : {-1.0, 1.0}) {
+          double y[6];
+          std::copy(x, x + 6, y);
+          y[j] += sgn * kUlps * float_ulp(x[j]);
+          const Rgb<double> g =
+              eval_material(m, Vec3<double>(y[0], y[1], y[2]), Vec3<double>(y[3], y[4], y[5]));
+          for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - truth[c]));
+        }
+        for (int c = 0; c < 3; ++c) bound[c] += most[c];
+      }
+    }
+    for (int c = 0; c < 3; ++c) {
+      const double r = std::isfinite(d[c]) ? d[c] / bound[c] : INFINITY;
+      if (r > worst) {
+        worst = r;
+        std::ostringstream o;
+        o << "theta_i " << std::acos(smp.wi.z) * 180 / M_PI << " theta_o "
+          << std::acos(smp.wo.z) * 180 / M_PI << " channel " << c << ": recorded " << smp.value[c]
+          << ", f " << truth[c];
+        where = o.str();
+      }
+    }
+  }
+  return worst;
+}
+
+std::vector<std::filesystem::path> builtin_material_files() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(
+           std::filesystem::path(BRDFKIT_DATA_DIR) / "materials"))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct SphereSettings {
+  std::filesystem::path material;
+  int sweep = 1, width = 320;
+  bool floor = true;
+  double light_elevation_deg = 50, light_azimuth_deg = 45, light_distance = 4;
+  std::string str() const {
+    std::ostringstream o;
+    o << material.filename().string() << ", --sweep " << sweep << ", " << width << " x "
+      << width * 3 / 4 << (floor ? ", with the floor" : ", no floor") << ", light at elevation "
+      << light_elevation_deg << " deg, azimuth " << light_azimuth_deg << " deg, distance "
+      << light_distance;
+    return o.str();
+  }
+};
+
+// sphere_point as `brdfkit render sphere_point --material M --width W --height H --sweep N`
+// makes it (the floor gets the material too), the light moved, the floor taken out or not.
+Scene sphere_scene(const SphereSettings& k, Material& m) {
+  Scene s = builtin_scene("sphere_point");
+  m = load_material(k.material);
+  replace_materials(s, m);
+  if (!k.floor) s.objects.resize(1);
+  s.camera.width = k.width;
+  s.camera.height = k.width * 3 / 4;
+  const double el = k.light_elevation_deg * M_PI / 180, az = k.light_azimuth_deg * M_PI / 180;
+  s.lights[0].position =
+      s.objects[0].center +
+      Vec3<double>(std::cos(el) * std::cos(az), std::sin(el), std::cos(el) * std::sin(az)) *
+          k.light_distance;
+  return s;
+}
+
+rc::Gen<SphereSettings> sphere_settings(int max_width, int max_sweep) {
+  const auto files = builtin_material_files();
+  return rc::gen::exec([files, max_width, max_sweep] {
+    SphereSettings k;
+    k.material = files[*rc::gen::inRange<std::size_t>(0, files.size())];
+    k.sweep = *rc::gen::inRange(1, max_sweep + 1);
+    k.width = *rc::gen::inRange(160, max_width + 1);
+    k.floor = *rc::gen::arbitrary<bool>();
+    k.light_elevation_deg = *rc::gen::inRange(15, 86);
+    k.light_azimuth_deg = *rc::gen::inRange(0, 360);
+    k.light_distance = *rc::gen::inRange(3, 9);
+    return k;
+  });
+}
+
+// Runs the property over `cases` random settings from a fixed seed (no shrinking: each case
+// renders up to 16 images).
+void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_sweep) {
+  rc::detail::TestParams params;
+  params.seed = seed;
+  params.maxSuccess = cases;
+  params.disableShrinking = true;
+  const auto result = rc::detail::checkTestable(
+      [&] {
+        const SphereSettings k = *sphere_settings(max_width, max_sweep);
+        Material m;
+        const Scene s = sphere_scene(k, m);
+        SampleRejections why;
+        const measured::Table t = sphere_samples(s, k.sweep, 0, &why);
+        RC_ASSERT(why.recorded == t.samples.size());
+        RC_ASSERT(why.recorded + why.shadowed + why.grazing_i + why.grazing_o == why.pixels);
+        RC_ASSERT(why.recorded > 0u);
+        std::string where;
+        const double worst = worst_sample_ratio(m, t, where);
+        std::printf(
+            "  %s: %zu samples (%zu shadowed, %zu light below 0.05, %zu view below), "
+            "worst error / tolerance %.5g\n",
+            k.str().c_str(), why.recorded, why.shadowed, why.grazing_i, why.grazing_o, worst);
+        RC_LOG() << k.str() << ": worst " << worst << " at " << where;
+        RC_ASSERT(worst <= 1.0);
+      },
+      rc::detail::TestMetadata{}, params);
+  std::ostringstream msg;
+  rc::detail::printResultMessage(result, msg);
+  EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
+}
+
+// quick: a few fixed cases at the smaller sizes (llvmpipe renders every image)
+TEST_F(ClosedLoop, SphereMethodRecordsOnlyKnownSamplesAtRandomSettings) {
+  check_sphere_method(4, 38, 480, 8);
+}
+
+// wide: sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
+TEST_F(ClosedLoop, DISABLED_WideSphereMethodRecordsOnlyKnownSamples) {
+  check_sphere_method(40, 3801, 1280, 16);
 }
 
 }  // namespace

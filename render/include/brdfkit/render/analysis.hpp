@@ -49,22 +49,41 @@ struct ShadingPoint {
 std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& gbuffer,
                                          int stride = 1);
 
+/// What image_samples did with the pixels of its material.
+struct SampleRejections {
+  std::size_t pixels = 0;     ///< covered pixels of the material
+  std::size_t recorded = 0;   ///< samples recorded
+  std::size_t shadowed = 0;   ///< the light occluded at the point (exact shadow ray)
+  std::size_t grazing_i = 0;  ///< cos theta_i < min_cos (the light at or below the horizon)
+  std::size_t grazing_o = 0;  ///< cos theta_o < min_cos
+  double min_cos = 0;
+  std::string summary() const;  ///< one line, as the CSV header carries it
+};
+
 /// BRDF samples from an image of a scene with one light and no environment (the sphere method):
 /// per covered pixel of material `material`, f = L / (E cos theta_i) at the G-buffer's (wi, wo).
-/// Pixels with cos theta_i or cos theta_o below min_cos are left out. Throws
-/// std::invalid_argument when the scene has other lights or an environment.
+/// A sample is recorded only where all of that is known: the light's direction and E at the
+/// pixel's point (light_at), cos theta_i and cos theta_o at least min_cos, and the light visible
+/// from the point by an exact shadow ray (light_visible). The image must have been rendered with
+/// the light's shadows off (Light::shadows false), so that a visible pixel carries no shadow-map
+/// error; an occluded pixel is left out, never recorded as f = 0. `why` receives the counts.
+/// Throws std::invalid_argument when the scene has other lights, an environment or a shadowing
+/// light.
 measured::Table image_samples(const Scene& s, const RenderBuffers& image, int material,
-                              double min_cos = 0.05);
+                              double min_cos = 0.05, SampleRejections* why = nullptr);
 
 /// The sphere method over `positions` light positions: the scene's one light is swept so that
 /// the angle between light and camera, seen from object 0 (a sphere's centre, otherwise the
-/// camera target), runs 10 .. 150 degrees, rotating about view x up; a point light keeps its
-/// distance. With one position the light stays as given. Each image comes from render_raster
-/// (a GL context must be current) and is read by image_samples(material); the tables are
-/// concatenated. `brdfkit render --samples-out --sweep N`, its tests and the glsl_scenes notebook
-/// all measure through this function. Throws std::invalid_argument for a scene with other
-/// lights or an environment, or positions < 1.
-measured::Table sphere_samples(Scene s, int positions, int material = 0);
+/// camera target), runs 10 .. 150 degrees, rising over the object (rotating view toward the
+/// camera's up); a point light keeps its distance. With one position the light stays as given.
+/// Each image comes from render_raster with the light's shadows off (a GL context must be
+/// current) and is read by image_samples(material), which leaves out the occluded pixels; the
+/// tables are concatenated, and the description ends with the rejection counts of them all.
+/// `brdfkit render --samples-out --sweep N`, its tests and the glsl_scenes notebook all measure
+/// through this function. Throws std::invalid_argument for a scene with other lights or an
+/// environment, or positions < 1.
+measured::Table sphere_samples(Scene s, int positions, int material = 0,
+                               SampleRejections* why = nullptr);
 
 /// One step of pruning and its measured error.
 struct PruneStep {

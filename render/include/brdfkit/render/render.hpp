@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/shading.hpp"
@@ -25,6 +26,13 @@ struct RenderBuffers {
 /// triangles with interpolated normals), exact hard shadows by shadow rays, and the C++ BRDF in
 /// double. Threads over rows.
 RenderBuffers render_reference(const Scene& s, const ShadingTables& t);
+
+/// Per point (on object objects[i], -1 for none): is light `light` visible from it, by an exact
+/// shadow ray against the scene's spheres, planes and meshes? A sphere or plane is left out of
+/// its own points' rays (convex: it cannot occlude a point of itself that faces the light).
+std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
+                                         const std::vector<Vec3<double>>& points,
+                                         const std::vector<int>& objects);
 
 /// The camera's ray through pixel (x, y) (row 0 at the top), as the rasterizer projects it.
 void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<double>& dir);
