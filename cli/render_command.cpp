@@ -161,10 +161,12 @@ void register_render(CLI::App& app, int& exit_code) {
       }
       const auto e = render::compare_images(img, ref);
       std::printf("raster vs reference: %s\n", e.summary().c_str());
-      // the stated image tolerances of the test suite (interior pixels)
-      const bool ok = e.rel_rms <= 5e-3 && e.p99 <= 2e-2;
-      std::printf("image check (interior rel RMS <= 5e-3, p99 <= 2e-2): %s\n",
-                  ok ? "pass" : "FAIL");
+      // the decision: every covered pixel against the C++ shading at the raster's own geometry,
+      // within the tolerance its causes give it (render::check_pixels)
+      const render::PixelCheck pc = render::check_pixels(s, tables, img, &ref);
+      std::printf("image check (every covered pixel within its own tolerance): %s\n  %s\n",
+                  pc.passed() ? "pass" : "FAIL", pc.summary().c_str());
+      const bool ok = pc.passed();
       if (!ok) exit_code = kExitCheckFailed;
       report["error"] = {{"interior_pixels", e.interior},
                          {"rel_rms", e.rel_rms},
@@ -177,6 +179,13 @@ void register_render(CLI::App& app, int& exit_code) {
                          {"shadow_edge_pixels", e.shadow_edge},
                          {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges},
                          {"rel_rms_all", e.rel_rms_all}};
+      report["pixel_check"] = {{"passed", pc.passed()},
+                               {"pixels", pc.pixels},
+                               {"over", pc.over},
+                               {"worst_ratio", pc.worst},
+                               {"shadow_edge_pixels", pc.shadow_edge},
+                               {"tessellation", pc.tessellation},
+                               {"worst_at", pc.where}};
     }
     if (!a->json_out.empty()) core::write_file_atomically(a->json_out, json_text(report));
     outputs.commit();

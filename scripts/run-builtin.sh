@@ -73,7 +73,7 @@ for scene in $("$bk" render --list | cut -d' ' -f1); do
   out=$("$bk" render "$scene" --compare -o "$out_dir/$scene.exr" 2>&1); rc=$?
   echo "$out"
   verdict=$(sed -n 's/^image check .*: \([a-zA-Z]*\)$/image check \1/p' <<<"$out" | head -n 1)
-  row "render $scene --compare" "raster and CPU reference agree" "image check pass (exit 0)" \
+  row "render $scene --compare" "every raster pixel within its tolerance of the C++ shading" "image check pass (exit 0)" \
       "${verdict:-no verdict}, exit $rc" $((rc != 0))
 done
 echo

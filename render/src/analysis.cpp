@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "brdfkit/core/format.hpp"
+#include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
 #include "brdfkit/render/render.hpp"
@@ -200,6 +202,289 @@ measured::Table image_samples(const Scene& s, const RenderBuffers& img, int mate
   r.recorded = t.samples.size();
   if (why) *why = r;
   return t;
+}
+
+namespace {
+
+// Range per channel of the texels a bilinear lookup at uv may read: the 2 x 2 of sample_bilinear's
+// rules and their neighbours, since a GPU that rounds uv differently can step into the next row
+// or column where uv sits on a texel centre (measured: two pixels of material_grid at 1280 x 960
+// whose v sat on a row's centre next to the sun's disc).
+Rgb<double> bilinear_spread(const Image& img, const Vec2<double>& uv) {
+  const double x = uv.x * img.width - 0.5, y = uv.y * img.height - 0.5;
+  const long fx = static_cast<long>(std::floor(x)), fy = static_cast<long>(std::floor(y));
+  auto wrap = [&](long i) { return static_cast<int>(((i % img.width) + img.width) % img.width); };
+  auto clampy = [&](long j) { return static_cast<int>(std::clamp<long>(j, 0, img.height - 1)); };
+  Rgb<double> lo(INFINITY), hi(-INFINITY);
+  for (long dy = -1; dy < 3; ++dy)
+    for (long dx = -1; dx < 3; ++dx) {
+      const float* p = img.at(wrap(fx + dx), clampy(fy + dy));
+      for (int k = 0; k < 3; ++k)
+        lo[k] = std::min(lo[k], double(p[k])), hi[k] = std::max(hi[k], double(p[k]));
+    }
+  return hi - lo;
+}
+
+}  // namespace
+
+std::string PixelCheck::summary() const {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "%zu covered pixels against the C++ shading at the raster's own geometry: worst "
+                "%.3g of its tolerance, %zu over; %zu within a shadow map's filter reach of a "
+                "shadow edge; tessellation (facets against the exact surface) up to %.3g "
+                "relative",
+                pixels, worst, over, shadow_edge, tessellation);
+  return std::string(b) + (where.empty() ? "" : "; worst at " + where);
+}
+
+PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuffers& img,
+                        const RenderBuffers* reference,
+                        const std::map<std::string, Material>& emitted) {
+  const int w = img.color.width, h = img.color.height;
+  constexpr double kRu = 128.0 / 16777216.0, kUlps = 16, kFilter = 1.0 / 128;
+  constexpr double kUnitUlp = 1.0 / 16777216.0;  // ulp(1) / 2: a unit vector's components
+  auto material_of = [&](int mi) -> const Material& {
+    const std::string& key = t.materials.at(static_cast<std::size_t>(mi));
+    const auto it = emitted.find(key);
+    return it != emitted.end() ? it->second : s.materials.at(key);
+  };
+  // the points, and per light their exact visibility and filter-reach state
+  struct Px {
+    int x, y, material, object;
+    Frame f;
+    Vec3<double> p, wo;
+  };
+  std::vector<Px> px;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float* p = img.position.at(x, y);
+      if (!(p[3] > 0)) continue;
+      const float* n = img.normal.at(x, y);
+      const float* tg = img.tangent.at(x, y);
+      Px q;
+      q.x = x, q.y = y;
+      q.material = static_cast<int>(std::lround(n[3]));
+      q.object = static_cast<int>(std::lround(p[3])) - 1;
+      q.f = make_frame({n[0], n[1], n[2]}, {tg[0], tg[1], tg[2]});
+      q.p = Vec3<double>(p[0], p[1], p[2]);
+      q.wo = glm::normalize(s.camera.position - q.p);
+      px.push_back(q);
+    }
+  const std::size_t n = px.size(), nl = s.lights.size();
+  std::vector<unsigned char> visible(n * nl, 1), edge(n * nl, 0);
+  // The shadow map, as the shader reads it: at the point p (light-space depth d_p) it takes the
+  // (2 r + 1)^2 texels around p's own, r the PCF radius, and counts those whose stored depth (the
+  // first surface the light's ray through the texel's centre meets) is >= d_p - bias, bias =
+  // texel (b + s (r + 1/2) tan theta_i). Those centres lie within r + 1/2 texels of p, on the
+  // map's grid, square to its axis. A pixel is exact when every point of that square (sampled
+  // one texel apart, corners included) gives the answer p's exact visibility gives, with a
+  // margin of half the constant bias (b texel / 2: the shader takes theta_i from the facet, this
+  // from the interpolated normal) and m, the depth by which the tessellation's facets can move a
+  // surface (a sphere's sagitta over the cosine of the light's incidence). Elsewhere it may be
+  // lit anything from 0 to 1.
+  const int pcf_r = (s.shadow.pcf - 1) / 2, side = 2 * pcf_r + 2;
+  const double sagitta = [&] {
+    double m = 0;
+    for (const auto& o : s.objects)
+      if (o.type == Object::Type::sphere)
+        m = std::max(m, o.radius * (1 - std::cos(core::kPi / (2 * std::min(o.segments_phi / 2,
+                                                                           o.segments_theta)))));
+    return m;
+  }();
+  const double chord = [&] {
+    double m = 0;
+    for (const auto& o : s.objects)
+      if (o.type == Object::Type::sphere) m = std::max(m, std::sqrt(2 * o.radius * sagitta));
+    return m;
+  }();
+  std::vector<int> no_skip;
+  std::vector<int> own(n);
+  std::vector<Vec3<double>> points(n);
+  for (std::size_t i = 0; i < n; ++i) own[i] = px[i].object, points[i] = px[i].p;
+  for (std::size_t l = 0; l < nl; ++l) {
+    const Light& light = s.lights[l];
+    if (!light.shadows) continue;
+    const std::vector<unsigned char> lit = light_visible(s, l, points, own);
+    const double extent = l < img.shadow_texel.size() ? img.shadow_texel[l] : 0;
+    const Vec3<double> axis =
+        l < img.shadow_axis.size() ? img.shadow_axis[l] : Vec3<double>(0, 0, -1);
+    const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
+    const Vec3<double> ru = glm::normalize(glm::cross(axis, up)), rv = glm::cross(ru, axis);
+    std::vector<Vec3<double>> taps;
+    std::vector<double> dp(n), lo(n), hi(n);
+    taps.reserve(n * static_cast<std::size_t>(side * side));
+    for (std::size_t i = 0; i < n; ++i) {
+      const Px& q = px[i];
+      Vec3<double> wi;
+      Rgb<double> e;
+      light_at(light, q.p, wi, e);
+      const bool point = light.type == Light::Type::point;
+      dp[i] = point ? glm::length(q.p - light.position)
+                    : glm::dot(q.p, glm::normalize(light.direction));
+      const double z = point ? glm::dot(q.p - light.position, axis) : 1;
+      const double texel = extent * z / s.shadow.resolution;
+      // the shader takes theta_i from the facet, which is off the interpolated normal by up to
+      // half a tessellation step: the bias lies between its values at theta_i -+ that step
+      const Object* ob = q.object >= 0 ? &s.objects[static_cast<std::size_t>(q.object)] : nullptr;
+      const double step = ob && ob->type == Object::Type::sphere
+                              ? core::kPi / (2 * std::min(ob->segments_phi / 2, ob->segments_theta))
+                              : 0.0;
+      const double theta = std::acos(std::clamp(glm::dot(q.f.n, wi), -1.0, 1.0));
+      auto tan_of = [](double th) {
+        const double ci = std::max(std::cos(std::clamp(th, 0.0, core::kPi / 2)), 1e-4);
+        return std::min(std::sqrt(std::max(1 - ci * ci, 0.0)) / ci, 20.0);
+      };
+      // the shader's bias texel: per unit distance x the distance (point), as the map stores it
+      const double bt = point ? extent * dp[i] / s.shadow.resolution : texel;
+      auto bias_at = [&](double th) {
+        return bt * (s.shadow.bias + s.shadow.slope_bias * (pcf_r + 0.5) * tan_of(th));
+      };
+      const double margin = 0.5 * s.shadow.bias * bt;
+      lo[i] = dp[i] - bias_at(theta + step) - margin;  // below: shadowed for sure
+      hi[i] = dp[i] - bias_at(theta - step) + margin;  // at or above: lit for sure
+      for (int a = 0; a < side; ++a)
+        for (int b = 0; b < side; ++b) {
+          const double du = (a - (pcf_r + 0.5)) * texel, dv = (b - (pcf_r + 0.5)) * texel;
+          taps.push_back(q.p + ru * du + rv * dv);
+        }
+      visible[i * nl + l] = lit[i];
+    }
+    std::vector<double> cos_hit;
+    const std::vector<double> depth = first_surface_depth(s, l, taps, &cos_hit);
+    const std::size_t per = static_cast<std::size_t>(side * side);
+    for (std::size_t i = 0; i < n; ++i) {
+      bool sure = true;
+      for (std::size_t k = 0; k < per && sure; ++k) {
+        // the facets' depth error where this tap's ray meets a sphere: the sagitta over the
+        // cosine there, at most sqrt(2 R sagitta) (a chord against its arc along a tangent ray)
+        const double c = cos_hit[i * per + k];
+        const double mk = std::min(sagitta / std::max(c, 1e-9), chord);
+        const double d = depth[i * per + k];
+        sure = lit[i] ? d >= hi[i] + mk : d < lo[i] - mk;
+      }
+      edge[i * nl + l] = !sure;
+    }
+  }
+  PixelCheck r;
+  r.pixels = n;
+  std::vector<double> worst_of(n, 0), tess_of(n, 0);
+  std::vector<unsigned char> any_edge(n, 0);
+  core::parallel_for(static_cast<int>(n), [&](int ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    const Px& q = px[i];
+    const Material& m = material_of(q.material);
+    const Vec3<double> wo_l = q.f.to_local(q.wo);
+    Rgb<double> cpu(0), tol(0), mag(0);
+    double a2 = 1;
+    auto lobe = [&](const MaterialParams<double>& p) {
+      if (p.model == Model::cook_torrance) a2 = std::min(a2, p.alpha_x * p.alpha_y);
+    };
+    lobe(m.params);
+    for (const auto& lb : m.lobes) lobe(lb);
+    struct Term {
+      Vec3<double> wi_l;
+      Rgb<double> e, value;
+    };
+    std::vector<Term> terms;
+    for (std::size_t l = 0; l < nl; ++l) {
+      Vec3<double> wi;
+      Rgb<double> e;
+      light_at(s.lights[l], q.p, wi, e);
+      const Vec3<double> wi_l = q.f.to_local(wi);
+      if (wi_l.z <= 0) continue;
+      const Rgb<double> L = eval_material(m, wi_l, wo_l) * wi_l.z * e;
+      mag += L;
+      if (visible[i * nl + l]) cpu += L;
+      if (edge[i * nl + l]) {
+        tol += L;
+        any_edge[i] = 1;
+      }
+      terms.push_back({wi_l, e, L});
+      const Vec3<double> hv = glm::normalize(wi_l + wo_l);
+      tol += e * (2 * std::numeric_limits<float>::min() /
+                  (core::kPi * a2 * std::pow(std::max(hv.z, 1e-3), 4) * std::max(wo_l.z, 1e-9)));
+    }
+    const Rgb<double> env = environment_term(s, t, q.material, m, q.f, q.wo);
+    cpu += env;
+    mag += env;
+    tol += mag * kRu;
+    if (s.environment) {
+      const double c = glm::dot(q.f.n, q.wo);
+      const Vec3<double> rr = q.f.n * (2 * c) - q.wo;
+      const Rgb<double> spec_a =
+          lookup_albedo(t.albedo[static_cast<std::size_t>(q.material)], std::max(c, 0.0));
+      tol += (bilinear_spread(s.environment->radiance, latlong_uv(rr)) * spec_a +
+              m.params.kd * bilinear_spread(t.irradiance, latlong_uv(q.f.n))) *
+             (kFilter * s.environment->scale);
+    }
+    const float* rc = img.color.at(q.x, q.y);
+    auto ratio = [&](const Rgb<double>& bound) {
+      double worst = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::abs(double(rc[c]) - cpu[c]);
+        worst = std::max(worst, std::isfinite(d) ? d / std::max(bound[c], 1e-300) : INFINITY);
+      }
+      return worst;
+    };
+    double wr = ratio(tol);
+    if (wr > 1) {  // the float directions: the pair's condition, as the GL parity test derives it
+      Rgb<double> sens(0);
+      for (const Term& tm : terms) {
+        const double x[6] = {tm.wi_l.x, tm.wi_l.y, tm.wi_l.z, wo_l.x, wo_l.y, wo_l.z};
+        for (int j = 0; j < 6; ++j) {
+          Rgb<double> most(0);
+          for (double sg : {-1.0, 1.0}) {
+            double y[6];
+            std::copy(x, x + 6, y);
+            y[j] += sg * kUlps * kUnitUlp;  // a float dot product with a unit vector
+            const Vec3<double> a(y[0], y[1], y[2]), b(y[3], y[4], y[5]);
+            const Rgb<double> g = eval_material(m, a, b) * std::max(a.z, 0.0) * tm.e;
+            for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - tm.value[c]));
+          }
+          sens += most;
+        }
+      }
+      if (s.environment)  // the mirror direction from the float wo
+        for (int j = 0; j < 3; ++j) {
+          Rgb<double> most(0);
+          for (double sg : {-1.0, 1.0}) {
+            Vec3<double> wo2 = q.wo;
+            wo2[j] += sg * kUlps * kUnitUlp;
+            const Rgb<double> g = environment_term(s, t, q.material, m, q.f, wo2);
+            for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - env[c]));
+          }
+          sens += most;
+        }
+      wr = ratio(tol + sens);
+    }
+    worst_of[i] = wr;
+    if (reference) {
+      const float* ref = reference->color.at(q.x, q.y);
+      if (reference->position.at(q.x, q.y)[3] == img.position.at(q.x, q.y)[3]) {
+        double peak = 0, d = 0;
+        for (int c = 0; c < 3; ++c) {
+          peak = std::max(peak, std::abs(double(ref[c])));
+          d = std::max(d, std::abs(cpu[c] - ref[c]));
+        }
+        tess_of[i] = peak > 0 ? d / peak : 0;
+      }
+    }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    r.shadow_edge += any_edge[i];
+    r.over += worst_of[i] > 1;
+    r.tessellation = std::max(r.tessellation, tess_of[i]);
+    if (worst_of[i] > r.worst || (std::isnan(worst_of[i]) && r.worst < INFINITY)) {
+      r.worst = std::isnan(worst_of[i]) ? INFINITY : worst_of[i];
+      const float* rc = img.color.at(px[i].x, px[i].y);
+      char b[200];
+      std::snprintf(b, sizeof b, "pixel (%d, %d): raster (%.6g, %.6g, %.6g)", px[i].x, px[i].y,
+                    rc[0], rc[1], rc[2]);
+      r.where = b;
+    }
+  }
+  return r;
 }
 
 namespace {

@@ -11,7 +11,7 @@ namespace {
 struct Hit {
   double t = 1e300;
   int object = -1;
-  Vec3<double> n, tangent, geometric;
+  Vec3<double> n{0, 0, 1}, tangent{1, 0, 0}, geometric{0, 0, 1};
 };
 
 bool hit_sphere(const Object& o, const Vec3<double>& org, const Vec3<double>& d, double tmax,
@@ -139,6 +139,34 @@ std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
     Hit occ;
     out[static_cast<std::size_t>(i)] =
         !tracer.intersect(p + wi * (1e-6 * br), wi, tmax, occ, convex ? ob : -1);
+  });
+  return out;
+}
+
+std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
+                                        const std::vector<Vec3<double>>& targets,
+                                        std::vector<double>* cos_hit) {
+  const Tracer tracer(s);
+  Vec3<double> bc;
+  double br;
+  s.bounds(bc, br);
+  const Light& l = s.lights.at(light);
+  std::vector<double> out(targets.size());
+  if (cos_hit) cos_hit->assign(targets.size(), 1.0);
+  core::parallel_for(static_cast<int>(targets.size()), [&](int i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const Vec3<double>& q = targets[k];
+    Hit hit;
+    Vec3<double> d;
+    if (l.type == Light::Type::point) {
+      d = glm::normalize(q - l.position);
+      out[k] = tracer.intersect(l.position, d, 1e300, hit) ? hit.t : INFINITY;
+    } else {
+      d = glm::normalize(l.direction);
+      const Vec3<double> o = q - d * (4 * br + glm::length(q - bc));
+      out[k] = tracer.intersect(o, d, 1e300, hit) ? glm::dot(o + d * hit.t, d) : INFINITY;
+    }
+    if (cos_hit && std::isfinite(out[k])) (*cos_hit)[k] = std::abs(glm::dot(hit.geometric, d));
   });
   return out;
 }

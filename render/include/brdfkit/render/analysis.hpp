@@ -2,6 +2,7 @@
 // from a G-buffer, and pruning a scene's shader within an accuracy budget.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,42 @@ struct ImageError {
 };
 ImageError compare_images(const RenderBuffers& test, const RenderBuffers& reference,
                           int shadow_edge_radius = 2);
+
+/// The raster image checked pixel by pixel against the C++ shading at the raster's own geometry
+/// (its G-buffer's position, normal and tangent: the tessellation's facets are not an error),
+/// each pixel within a tolerance derived from its own causes (render::check_pixels).
+struct PixelCheck {
+  std::size_t pixels = 0;       ///< covered raster pixels, every one checked
+  std::size_t shadow_edge = 0;  ///< of which a light's exact visibility changes within the
+                                ///< reach of its shadow map's filter (they may be lit 0 ... 1)
+  std::size_t over = 0;         ///< pixels whose error exceeds their tolerance
+  double worst = 0;             ///< max over pixels and channels of |raster - C++| / tolerance
+  double tessellation = 0;      ///< max relative |C++ at the raster's geometry - the reference|
+  std::string where;            ///< the worst pixel
+  bool passed() const { return over == 0; }
+  std::string summary() const;
+};
+/// Per pixel and channel, C++ = sum over lights V_l f(wi_l, wo) cos_i E_l + the environment term,
+/// at the raster pixel's point, frame and wo, V_l from an exact shadow ray (0 or 1), and
+///   tolerance = R u (sum_l L_l + env)                       the shader's float chain, R u = 2^-17
+///             + sum_l sum_j max_s |L_l(x + s 16 2^-24 e_j) - L_l(x)|   the float directions (the
+///                six local components of wi and wo, each a float dot product with a unit vector)
+///             + 2^-7 s_env (A_spec spread(env) + kd spread(irradiance))  GL's bilinear weights
+///                (8 bits, truncated, per axis; spread: the range of the texels around the lookup)
+///             + L_l for each shadowing light whose map may answer otherwise than the exact ray
+///                anywhere in the PCF's reach: r + 1/2 texels about the point (r the PCF radius;
+///                texel = extent / res, x the depth along the map's axis for a point light), each
+///                texel's stored depth (the first surface the light's ray through it meets) set
+///                against d_p - bias with the bias at theta_i -+ half a tessellation step, +- half
+///                the constant bias and the facets' depth error where the tap's ray meets a sphere
+///             + 2 FLT_MIN E_l / (pi alpha^2 cos^4 theta_h cos_o)  where D underflows in float.
+/// The tessellation (facets, interpolated normals) is no part of the tolerance: the C++ side is
+/// shaded at the facets' own points; `tessellation` reports how far that is from the reference
+/// on the exact surface. `emitted`: the materials the shader was generated from, when they
+/// differ from the scene's (a pruned shader); by default the scene's.
+PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuffers& raster,
+                        const RenderBuffers* reference = nullptr,
+                        const std::map<std::string, Material>& emitted = {});
 
 /// One (wi, wo) pair per light per covered pixel, in the local frame the G-buffer records.
 struct ScenePair {

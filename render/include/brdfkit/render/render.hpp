@@ -13,11 +13,17 @@
 namespace brdfkit::render {
 
 struct RenderBuffers {
-  Image color;           ///< 3 channels, linear radiance
-  Image position;        ///< xyz, w = object index + 1 (0: background)
-  Image normal;          ///< shading normal xyz, w = material index (into ShadingTables::materials)
-  Image tangent;         ///< shading tangent xyz (orthogonal to the normal)
-  Image visibility;      ///< reference only: 1 channel, bit l set when light l is visible
+  Image color;       ///< 3 channels, linear radiance
+  Image position;    ///< xyz, w = object index + 1 (0: background)
+  Image normal;      ///< shading normal xyz, w = material index (into ShadingTables::materials)
+  Image tangent;     ///< shading tangent xyz (orthogonal to the normal)
+  Image visibility;  ///< reference only: 1 channel, bit l set when light l is visible
+  /// raster only, per light: the extent of its shadow map (world units for a directional light,
+  /// per unit distance for a point light; / resolution per texel), 0 without one
+  std::vector<double> shadow_texel;
+  /// raster only, per light: the shadow map's central direction (from a point light into the
+  /// scene; a directional light's beam), which its texel grid is square to
+  std::vector<Vec3<double>> shadow_axis;
   double frame_ms = 0;   ///< raster: median time of a frame (shadow passes + main pass)
   double shadow_ms = 0;  ///< raster: of which the shadow passes
 };
@@ -33,6 +39,13 @@ RenderBuffers render_reference(const Scene& s, const ShadingTables& t);
 std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
                                          const std::vector<Vec3<double>>& points,
                                          const std::vector<int>& objects);
+/// For each target point q: the light-space depth (point light: the distance from the light;
+/// directional: the coordinate along the beam) of the first surface of the exact scene that the
+/// light's ray through q meets, as a shadow map stores it; infinity where it meets nothing.
+/// cos_hit, when given: |cos| between that ray and the surface's normal there (1 for no hit).
+std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
+                                        const std::vector<Vec3<double>>& targets,
+                                        std::vector<double>* cos_hit = nullptr);
 
 /// The camera's ray through pixel (x, y) (row 0 at the top), as the rasterizer projects it.
 void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<double>& dir);
