@@ -270,16 +270,27 @@ TEST_F(Raster, DISABLED_WideFullResolutionAndShadowSweep) {
 // weights, a shadow map's filter reach, D's float underflow). It must pass on every built-in
 // scene at every size, shadow resolution and PCF, and reject a shader whose one material has ks
 // 1% high.
-PixelCheck check_at(Scene s, int w, int h, const Material* emitted_ks = nullptr) {
+PixelCheck check_at(Scene s, int w, int h, const Material* emitted_ks = nullptr,
+                    bool with_reference = true) {
   s.camera.width = w;
   s.camera.height = h;
-  const ShadingTables t = shading_tables(s);
+  // the tables (the environment's albedo quadratures: ~1 s for material_grid) depend on the
+  // scene's materials, not on its size or shadow settings: built once per scene and mutant
+  static std::map<std::string, ShadingTables> cache;
+  auto tables = [&](const std::string& key, const std::map<std::string, Material>& o) {
+    auto it = cache.find(key);
+    if (it == cache.end()) it = cache.emplace(key, shading_tables(s, o)).first;
+    return it->second;
+  };
+  const ShadingTables t = tables(s.name, {});
   std::map<std::string, Material> emitted;
   if (emitted_ks) emitted.emplace(s.objects.front().material, *emitted_ks);
   // the shader from `emitted` (the mutant), the check against the scene's own materials
-  const RenderBuffers img = render_raster(s, emitted.empty() ? t : shading_tables(s, emitted),
-                                          generate_scene_shader(s, {false, emitted}));
-  const RenderBuffers ref = render_reference(s, t);
+  const RenderBuffers img =
+      render_raster(s, emitted.empty() ? t : tables(s.name + " ks x 1.01", emitted),
+                    generate_scene_shader(s, {false, emitted}));
+  if (!with_reference) return check_pixels(s, t, img);
+  const RenderBuffers ref = render_reference(s, t);  // for the tessellation line only
   return check_pixels(s, t, img, &ref);
 }
 
@@ -293,11 +304,18 @@ void expect_pass(const PixelCheck& c, const std::string& tag, double max_edge_sh
   EXPECT_LE(double(c.shadow_edge), max_edge_share * double(c.pixels)) << tag;
 }
 
-const std::vector<std::pair<int, int>> kQuickSizes{{160, 120}, {480, 360}, {1920, 1080}};
+// quick: every scene at two sizes, and sphere_point at 1920 x 1080 too (material_grid at that size
+// costs ~7 s, more under the sanitizers); ctest -L wide: every scene at seven sizes to 1920 x 1080
+std::vector<std::pair<int, int>> quick_sizes(const std::string& scene) {
+  if (scene == "sphere_point") return {{160, 120}, {480, 360}, {1920, 1080}};
+  return {{160, 120}, {480, 360}};
+}
+const std::vector<std::pair<int, int>> kWideSizes{{160, 120},  {320, 240},  {480, 360},  {640, 480},
+                                                  {1024, 768}, {1280, 960}, {1920, 1080}};
 
 TEST_F(Raster, EveryCoveredPixelWithinItsToleranceOnEveryBuiltInSceneAtEverySize) {
   for (const auto& name : builtin_scene_names())
-    for (const auto& [w, h] : kQuickSizes)
+    for (const auto& [w, h] : quick_sizes(name))
       expect_pass(check_at(builtin_scene(name), w, h),
                   name + " " + std::to_string(w) + "x" + std::to_string(h), 0.2);
 }
@@ -313,31 +331,30 @@ TEST_F(Raster, EveryCoveredPixelWithinItsToleranceAtEveryShadowResolutionAndPcf)
     }
 }
 
+void expect_ks_mutant_rejected(const std::string& name, int w, int h) {
+  const Scene s = builtin_scene(name);
+  Material m = s.materials.at(s.objects.front().material);
+  m.params.ks *= 1.01;
+  const PixelCheck c = check_at(s, w, h, &m, false);
+  std::printf("%s %dx%d, ks x 1.01: %s\n", name.c_str(), w, h, c.summary().c_str());
+  EXPECT_FALSE(c.passed()) << name << " " << w << "x" << h;
+  EXPECT_GT(c.over, 10u) << name << " " << w << "x" << h;
+}
+
 TEST_F(Raster, ThePixelCheckRejectsOneMaterialsKsOnePercentHighAtEverySize) {
   for (const auto& name : builtin_scene_names())
-    for (const auto& [w, h] : kQuickSizes) {
-      const Scene s = builtin_scene(name);
-      Material m = s.materials.at(s.objects.front().material);
-      m.params.ks *= 1.01;
-      const PixelCheck c = check_at(s, w, h, &m);
-      std::printf("%s %dx%d, ks x 1.01: %s\n", name.c_str(), w, h, c.summary().c_str());
-      EXPECT_FALSE(c.passed()) << name << " " << w << "x" << h;
-      EXPECT_GT(c.over, 10u) << name << " " << w << "x" << h;
-    }
+    for (const auto& [w, h] : {std::pair{160, 120}, std::pair{480, 360}})  // wide: 7 sizes
+      expect_ks_mutant_rejected(name, w, h);
 }
 
 // wide: every size step and every shadow option the CLI takes, on every scene
 TEST_F(Raster, DISABLED_WidePixelCheckAtEverySizeAndShadowOption) {
   for (const auto& name : builtin_scene_names()) {
-    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{160, 120},
-                                                               {320, 240},
-                                                               {480, 360},
-                                                               {640, 480},
-                                                               {1024, 768},
-                                                               {1280, 960},
-                                                               {1920, 1080}})
+    for (const auto& [w, h] : kWideSizes) {
       expect_pass(check_at(builtin_scene(name), w, h),
                   name + " " + std::to_string(w) + "x" + std::to_string(h), 0.2);
+      expect_ks_mutant_rejected(name, w, h);
+    }
     for (int pcf : {1, 3, 5, 9, 15})
       for (int res : {16, 128, 1024, 8192}) {  // fails at some: README, GLSL and scenes
         Scene s = builtin_scene(name);
