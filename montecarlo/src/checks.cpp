@@ -100,9 +100,11 @@ RgbEstimate refined_quadrature(const std::function<RgbEstimate(int level)>& rule
   for (int level = 0;; ++level) {
     e = rule(level);
     const double dev = std::abs(e.value.x - 1), err = 3 * e.std_error.x;
-    const bool decided = !(std::isfinite(dev) && std::isfinite(err)) || dev + err <= tolerance ||
-                         dev - err > tolerance;
-    if (decided || level == 3) return e;
+    const bool finite = std::isfinite(dev) && std::isfinite(err);
+    const bool passes = finite && dev + err <= tolerance, fails = !finite || dev - err > tolerance;
+    // a failure is confirmed at the next level (the error estimate, fine against coarse rule,
+    // can understate the fine rule's error where the integrand has a kink between nodes)
+    if (passes || (fails && level >= 1) || level == 3) return e;
   }
 }
 
@@ -491,8 +493,10 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
   const double thr = 1e-5 + m->g1_tolerance();
   std::pair<int, double> worst{-1, 0.0};
   std::string at;
-  for (double td : o.furnace_theta_deg) {
-    const Vec3<double> wo = spherical_direction(deg(td), 0.4);
+  for (std::size_t ai = 0; ai < o.furnace_theta_deg.size(); ++ai) {
+    const double td = o.furnace_theta_deg[ai];
+    const double phi = std::fmod(0.4 + 2.399963229728653 * static_cast<double>(ai), 2 * core::kPi);
+    const Vec3<double> wo = spherical_direction(deg(td), phi);
     // Heitz 2014, §6: integral over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi = 1 for F = 1,
     // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1; the cut wo.h = 0 is a phi
     // breakpoint of the quadrature.

@@ -42,8 +42,12 @@ TEST(Ggx, DIsNormalised) {
     const double i = lobe_integral([&](const Vec3<double>& m) { return ggx_d(m, a.x, a.y) * m.z; },
                                    std::min(a.x, a.y));
     EXPECT_NEAR(i, 1.0, 2e-8) << a.x << "," << a.y;
-    // power: a D 1e-6 too large is seen
-    EXPECT_GT(std::abs(i * (1 + 1e-6) - 1.0), 2e-8);
+    // power, through the same quadrature: D x (1 + 1e-6 cos theta_m), a defect of a few 1e-7 in
+    // the integral that depends on the lobe's shape, is outside the tolerance
+    const double bad = lobe_integral(
+        [&](const Vec3<double>& m) { return ggx_d(m, a.x, a.y) * m.z * (1 + 1e-6 * m.z); },
+        std::min(a.x, a.y));
+    EXPECT_GT(std::abs(bad - 1.0), 2e-8) << a.x << "," << a.y;
   }
 }
 

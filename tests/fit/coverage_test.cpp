@@ -123,7 +123,7 @@ const char* kSchlickVCavity =
     R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.08,"masking":"v_cavity","fresnel":{"type":"schlick","f0":0.5},"kd":[0.05,0.1,0.2],"ks":[0.9,0.7,0.5]})";
 
 // Gold with per-channel conductor Fresnel (data/materials/gold_beckmann_smith.json's n, k):
-// 15 free parameters, the six n, k among them.
+// 13 free parameters: kd and ks per channel, alpha, and the six n, k.
 const char* kGoldPerChannel =
     R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.25,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":[0.2211,0.4283,1.3319],"k":[3.2154,2.4599,1.8693]},"kd":0.02,"ks":1})";
 

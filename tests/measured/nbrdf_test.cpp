@@ -243,6 +243,44 @@ TEST(NeuralBrdf, BadFilesAreRejectedByName) {
   std::filesystem::remove_all(dir);
 }
 
+// A real network with one weight made NaN, or one bias made +inf: an error naming the dataset and
+// the weight, never a network that evaluates to NaN (issue 32, item 5: a reader that dropped the
+// finiteness check passed every gtest).
+TEST(NeuralBrdf, NonFiniteWeightsAreRejectedByName) {
+  const auto dir = std::filesystem::temp_directory_path() / "brdfkit_nbrdf_nonfinite";
+  std::filesystem::create_directories(dir);
+  struct Case {
+    const char* dataset;
+    std::size_t index;
+    float value;
+  };
+  for (const Case c : {Case{"dense_1/dense_1/kernel:0", 17, std::nanf("")},
+                       Case{"dense_3/dense_3/bias:0", 2, INFINITY}}) {
+    const std::string net = (dir / "net.h5").string();
+    std::filesystem::copy_file(kNet, net, std::filesystem::copy_options::overwrite_existing);
+    {
+      const hid_t f = H5Fopen(net.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+      ASSERT_GE(f, 0);
+      const hid_t d = H5Dopen2(f, c.dataset, H5P_DEFAULT);
+      ASSERT_GE(d, 0) << c.dataset;
+      const hid_t sp = H5Dget_space(d);
+      std::vector<float> w(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
+      ASSERT_GE(H5Dread(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, w.data()), 0);
+      ASSERT_LT(c.index, w.size());
+      w[c.index] = c.value;
+      ASSERT_GE(H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, w.data()), 0);
+      H5Sclose(sp);
+      H5Dclose(d);
+      H5Fclose(f);
+    }
+    const std::string m = message_of(net);
+    EXPECT_NE(m.find(std::string("dataset \"") + c.dataset + "\""), std::string::npos) << m;
+    EXPECT_NE(m.find("weight " + std::to_string(c.index) + " is not finite"), std::string::npos)
+        << m;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Damaged networks the fuzz target (fuzz/fuzz_nbrdf.cpp) found: one makes libhdf5 request
 // 0xec00000000000128 bytes, the other makes H5Dread itself fault (a segmentation fault in
 // libhdf5's memcpy, which ended `brdfkit check` with signal 11 before the read was moved to a

@@ -68,6 +68,9 @@ struct CheckOptions {
   double composition_ops = 16;
   std::vector<double> energy_theta_deg{0, 15, 30, 45, 60, 70, 80, 85, 89};
   std::vector<double> chi2_theta_deg{20, 60, 85};
+  /// The white furnace's theta_o; phi_o steps by the golden angle from 0.4 rad, which an
+  /// anisotropic D sees. (A finer grid toward grazing costs seconds per anisotropic material at
+  /// the quadrature's present resolution: see the README's white_furnace row.)
   std::vector<double> furnace_theta_deg{0, 30, 60, 80, 89};
   std::vector<std::string> skip;  ///< names of checks not to run
 };
