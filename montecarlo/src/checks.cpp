@@ -79,17 +79,20 @@ std::pair<double, std::string> max_pair_difference(std::size_t n, std::uint64_t 
   return {worst, where};
 }
 
-// A quadrature check of an equality: value +- err against the band target +- r.threshold. Pass
-// when the interval is inside the band, fail when it is wholly outside, inconclusive when it
-// straddles an edge; a non-finite value or error fails.
+// value +- err against the band target +- tolerance: +1 the interval is inside (pass), -1 it is
+// wholly outside or not finite (fail), 0 it straddles an edge.
+int band_state(double value, double target, double err, double tolerance) {
+  const double dev = std::abs(value - target);
+  if (!(std::isfinite(dev) && std::isfinite(err))) return -1;
+  if (dev + err <= tolerance) return 1;
+  return dev - err > tolerance ? -1 : 0;
+}
+
+// A quadrature check of an equality, decided by band_state against r.threshold.
 void decide_band(CheckResult& r, double target, double err) {
-  const double dev = std::abs(r.value - target);
-  if (!(std::isfinite(dev) && std::isfinite(err))) {
-    r.passed = false;
-    return;
-  }
-  r.passed = dev + err <= r.threshold;
-  r.inconclusive = !r.passed && dev - err <= r.threshold;
+  const int state = band_state(r.value, target, err, r.threshold);
+  r.passed = state > 0;
+  r.inconclusive = state == 0;
 }
 
 // A quadrature of an integral that should be 1, refined (panels split in 2, 4, 8) until its
@@ -99,12 +102,10 @@ RgbEstimate refined_quadrature(const std::function<RgbEstimate(int level)>& rule
   RgbEstimate e;
   for (int level = 0;; ++level) {
     e = rule(level);
-    const double dev = std::abs(e.value.x - 1), err = 3 * e.std_error.x;
-    const bool finite = std::isfinite(dev) && std::isfinite(err);
-    const bool passes = finite && dev + err <= tolerance, fails = !finite || dev - err > tolerance;
+    const int state = band_state(e.value.x, 1, 3 * e.std_error.x, tolerance);
     // a failure is confirmed at the next level (the error estimate, fine against coarse rule,
     // can understate the fine rule's error where the integrand has a kink between nodes)
-    if (passes || (fails && level >= 1) || level == 3) return e;
+    if (state > 0 || (state < 0 && level >= 1) || level == 3) return e;
   }
 }
 
@@ -301,16 +302,6 @@ RgbEstimate adaptive(const Brdf& f, const Vec3<double>& w, const SigmaWanted& wa
   return e;
 }
 
-// The energy check's decision quantile, one-sided Student's t (16 replicates, 15 dof): Sidak
-// over the incidence angles (independent estimates, each from its own seed), then a union bound
-// over the 3 channels of an angle (one set of samples) and over the looks the sequential rule
-// may take at that angle.
-double energy_k(const CheckOptions& o) {
-  const int angles = std::max<int>(1, static_cast<int>(o.energy_theta_deg.size()));
-  const double per_angle = sidak(o.significance, angles);
-  return student_t_quantile(1 - per_angle / (3.0 * looks(o.energy_budget)), 15);
-}
-
 }  // namespace
 
 RgbEstimate adaptive_energy(const Brdf& f, const Vec3<double>& wi, double sigma, std::uint64_t seed,
@@ -329,15 +320,21 @@ int energy_looks(const CheckOptions& o) {
   return looks(o.energy_budget);
 }
 
+// The energy check's decision quantile, one-sided Student's t (16 replicates, 15 dof): Sidak
+// over the incidence angles (independent estimates, each from its own seed), then a union bound
+// over the 3 channels of an angle (one set of samples) and over the looks the sequential rule
+// may take at that angle.
 double energy_quantile(const CheckOptions& o) {
-  return energy_k(o);
+  const int angles = std::max<int>(1, static_cast<int>(o.energy_theta_deg.size()));
+  const double per_angle = sidak(o.significance, angles);
+  return student_t_quantile(1 - per_angle / (3.0 * looks(o.energy_budget)), 15);
 }
 
 // An estimate of E = 1 + 3 s_target must have its lower bound E_hat - k s above 1 with
 // probability >= power: with (E_hat - E) / s ~ t_15, that holds when s (k + t_power) <= 3 s_target
 // (and the same for E = 1 - 3 s_target and the upper bound).
 double energy_sigma_required(const CheckOptions& o) {
-  return 3 * o.albedo_sigma / (energy_k(o) + student_t_quantile(o.power, 15));
+  return 3 * o.albedo_sigma / (energy_quantile(o) + student_t_quantile(o.power, 15));
 }
 
 // The sequential rule. At each angle the estimate grows (16 replicates of N = 4096, 8192, ...
@@ -358,7 +355,7 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   CheckResult r;
   r.name = "energy";
   const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
-  const double k = energy_k(o), needed = energy_sigma_required(o);
+  const double k = energy_quantile(o), needed = energy_sigma_required(o);
   const double bound = 1 + 1e-6;
   // -1 the channel fails, +1 it passes, 0 it is open
   auto decide = [&](double e, double s) {

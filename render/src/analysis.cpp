@@ -119,6 +119,8 @@ std::vector<ShadingPoint> shading_points(const Scene& s, const RenderBuffers& g,
       if (!(p[3] > 0)) continue;
       ShadingPoint sp;
       sp.material = static_cast<int>(std::lround(g.normal.at(x, y)[3]));
+      sp.x = x, sp.y = y;
+      sp.object = static_cast<int>(std::lround(p[3])) - 1;
       const float* n = g.normal.at(x, y);
       const float* t = g.tangent.at(x, y);
       sp.frame = make_frame({n[0], n[1], n[2]}, {t[0], t[1], t[2]});
@@ -225,6 +227,13 @@ Rgb<double> bilinear_spread(const Image& img, const Vec2<double>& uv) {
   return hi - lo;
 }
 
+// Half the angular step of a sphere's tessellation (0 for other objects): how far a facet's
+// normal can be from the interpolated one, and what its chord's sagitta follows from.
+double facet_half_step(const Object& o) {
+  if (o.type != Object::Type::sphere) return 0;
+  return core::kPi / (2 * std::min(o.segments_phi / 2, o.segments_theta));
+}
+
 }  // namespace
 
 std::string PixelCheck::summary() const {
@@ -241,7 +250,6 @@ std::string PixelCheck::summary() const {
 PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuffers& img,
                         const RenderBuffers* reference,
                         const std::map<std::string, Material>& emitted) {
-  const int w = img.color.width, h = img.color.height;
   constexpr double kRu = 128.0 / 16777216.0, kUlps = 16, kFilter = 1.0 / 128;
   constexpr double kUnitUlp = 1.0 / 16777216.0;  // ulp(1) / 2: a unit vector's components
   auto material_of = [&](int mi) -> const Material& {
@@ -250,27 +258,7 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
     return it != emitted.end() ? it->second : s.materials.at(key);
   };
   // the points, and per light their exact visibility and filter-reach state
-  struct Px {
-    int x, y, material, object;
-    Frame f;
-    Vec3<double> p, wo;
-  };
-  std::vector<Px> px;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const float* p = img.position.at(x, y);
-      if (!(p[3] > 0)) continue;
-      const float* n = img.normal.at(x, y);
-      const float* tg = img.tangent.at(x, y);
-      Px q;
-      q.x = x, q.y = y;
-      q.material = static_cast<int>(std::lround(n[3]));
-      q.object = static_cast<int>(std::lround(p[3])) - 1;
-      q.f = make_frame({n[0], n[1], n[2]}, {tg[0], tg[1], tg[2]});
-      q.p = Vec3<double>(p[0], p[1], p[2]);
-      q.wo = glm::normalize(s.camera.position - q.p);
-      px.push_back(q);
-    }
+  const std::vector<ShadingPoint> px = shading_points(s, img, 1);
   const std::size_t n = px.size(), nl = s.lights.size();
   std::vector<unsigned char> visible(n * nl, 1), edge(n * nl, 0);
   // The shadow map, as the shader reads it: at the point p (light-space depth d_p) it takes the
@@ -288,8 +276,7 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
     double m = 0;
     for (const auto& o : s.objects)
       if (o.type == Object::Type::sphere)
-        m = std::max(m, o.radius * (1 - std::cos(core::kPi / (2 * std::min(o.segments_phi / 2,
-                                                                           o.segments_theta)))));
+        m = std::max(m, o.radius * (1 - std::cos(facet_half_step(o))));
     return m;
   }();
   const double chord = [&] {
@@ -298,7 +285,6 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
       if (o.type == Object::Type::sphere) m = std::max(m, std::sqrt(2 * o.radius * sagitta));
     return m;
   }();
-  std::vector<int> no_skip;
   std::vector<int> own(n);
   std::vector<Vec3<double>> points(n);
   for (std::size_t i = 0; i < n; ++i) own[i] = px[i].object, points[i] = px[i].p;
@@ -312,37 +298,35 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
     const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
     const Vec3<double> ru = glm::normalize(glm::cross(axis, up)), rv = glm::cross(ru, axis);
     std::vector<Vec3<double>> taps;
-    std::vector<double> dp(n), lo(n), hi(n);
+    std::vector<double> lo(n), hi(n);
     taps.reserve(n * static_cast<std::size_t>(side * side));
     for (std::size_t i = 0; i < n; ++i) {
-      const Px& q = px[i];
+      const ShadingPoint& q = px[i];
       Vec3<double> wi;
       Rgb<double> e;
       light_at(light, q.p, wi, e);
       const bool point = light.type == Light::Type::point;
-      dp[i] = point ? glm::length(q.p - light.position)
-                    : glm::dot(q.p, glm::normalize(light.direction));
+      const double dp = point ? glm::length(q.p - light.position)
+                              : glm::dot(q.p, glm::normalize(light.direction));
       const double z = point ? glm::dot(q.p - light.position, axis) : 1;
       const double texel = extent * z / s.shadow.resolution;
       // the shader takes theta_i from the facet, which is off the interpolated normal by up to
       // half a tessellation step: the bias lies between its values at theta_i -+ that step
       const Object* ob = q.object >= 0 ? &s.objects[static_cast<std::size_t>(q.object)] : nullptr;
-      const double step = ob && ob->type == Object::Type::sphere
-                              ? core::kPi / (2 * std::min(ob->segments_phi / 2, ob->segments_theta))
-                              : 0.0;
-      const double theta = std::acos(std::clamp(glm::dot(q.f.n, wi), -1.0, 1.0));
+      const double step = ob ? facet_half_step(*ob) : 0.0;
+      const double theta = std::acos(std::clamp(glm::dot(q.frame.n, wi), -1.0, 1.0));
       auto tan_of = [](double th) {
         const double ci = std::max(std::cos(std::clamp(th, 0.0, core::kPi / 2)), 1e-4);
         return std::min(std::sqrt(std::max(1 - ci * ci, 0.0)) / ci, 20.0);
       };
       // the shader's bias texel: per unit distance x the distance (point), as the map stores it
-      const double bt = point ? extent * dp[i] / s.shadow.resolution : texel;
+      const double bt = point ? extent * dp / s.shadow.resolution : texel;
       auto bias_at = [&](double th) {
         return bt * (s.shadow.bias + s.shadow.slope_bias * (pcf_r + 0.5) * tan_of(th));
       };
       const double margin = 0.5 * s.shadow.bias * bt;
-      lo[i] = dp[i] - bias_at(theta + step) - margin;  // below: shadowed for sure
-      hi[i] = dp[i] - bias_at(theta - step) + margin;  // at or above: lit for sure
+      lo[i] = dp - bias_at(theta + step) - margin;  // below: shadowed for sure
+      hi[i] = dp - bias_at(theta - step) + margin;  // at or above: lit for sure
       for (int a = 0; a < side; ++a)
         for (int b = 0; b < side; ++b) {
           const double du = (a - (pcf_r + 0.5)) * texel, dv = (b - (pcf_r + 0.5)) * texel;
@@ -372,9 +356,9 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
   std::vector<unsigned char> any_edge(n, 0);
   core::parallel_for(static_cast<int>(n), [&](int ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
-    const Px& q = px[i];
+    const ShadingPoint& q = px[i];
     const Material& m = material_of(q.material);
-    const Vec3<double> wo_l = q.f.to_local(q.wo);
+    const Vec3<double> wo_l = q.frame.to_local(q.wo);
     Rgb<double> cpu(0), tol(0), mag(0);
     double a2 = 1;
     auto lobe = [&](const MaterialParams<double>& p) {
@@ -391,7 +375,7 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
       Vec3<double> wi;
       Rgb<double> e;
       light_at(s.lights[l], q.p, wi, e);
-      const Vec3<double> wi_l = q.f.to_local(wi);
+      const Vec3<double> wi_l = q.frame.to_local(wi);
       if (wi_l.z <= 0) continue;
       const Rgb<double> L = eval_material(m, wi_l, wo_l) * wi_l.z * e;
       mag += L;
@@ -405,17 +389,17 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
       tol += e * (2 * std::numeric_limits<float>::min() /
                   (core::kPi * a2 * std::pow(std::max(hv.z, 1e-3), 4) * std::max(wo_l.z, 1e-9)));
     }
-    const Rgb<double> env = environment_term(s, t, q.material, m, q.f, q.wo);
+    const Rgb<double> env = environment_term(s, t, q.material, m, q.frame, q.wo);
     cpu += env;
     mag += env;
     tol += mag * kRu;
     if (s.environment) {
-      const double c = glm::dot(q.f.n, q.wo);
-      const Vec3<double> rr = q.f.n * (2 * c) - q.wo;
+      const double c = glm::dot(q.frame.n, q.wo);
+      const Vec3<double> rr = q.frame.n * (2 * c) - q.wo;
       const Rgb<double> spec_a =
           lookup_albedo(t.albedo[static_cast<std::size_t>(q.material)], std::max(c, 0.0));
       tol += (bilinear_spread(s.environment->radiance, latlong_uv(rr)) * spec_a +
-              m.params.kd * bilinear_spread(t.irradiance, latlong_uv(q.f.n))) *
+              m.params.kd * bilinear_spread(t.irradiance, latlong_uv(q.frame.n))) *
              (kFilter * s.environment->scale);
     }
     const float* rc = img.color.at(q.x, q.y);
@@ -451,7 +435,7 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
           for (double sg : {-1.0, 1.0}) {
             Vec3<double> wo2 = q.wo;
             wo2[j] += sg * kUlps * kUnitUlp;
-            const Rgb<double> g = environment_term(s, t, q.material, m, q.f, wo2);
+            const Rgb<double> g = environment_term(s, t, q.material, m, q.frame, wo2);
             for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - env[c]));
           }
           sens += most;

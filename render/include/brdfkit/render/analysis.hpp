@@ -80,6 +80,8 @@ struct ScenePair {
 /// The shading points of a G-buffer (every covered pixel, or every `stride`-th).
 struct ShadingPoint {
   int material = 0;
+  int x = 0, y = 0;  ///< the pixel
+  int object = -1;   ///< index into Scene::objects
   Frame frame;
   Vec3<double> p, wo;
 };
