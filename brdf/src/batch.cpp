@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -623,21 +624,21 @@ void rsqrt_float(const float* x, float* out, std::size_t n) {
     core::rsqrt(P::load(x + j)).store(out + j);
 }
 
+/// detail::fresnel_table_lanes: fresnel_table_loop itself, the loop the batch runs, tile by
+/// tile into a Terms of its own (with one channel, the red channel's F copied to the others)
 bool fresnel_table_float(const detail::SegmentTable& tab, const float* c, float* r, float* g,
                          float* b, std::size_t n) {
   if constexpr (kTableLanes<float>) {
-    using H = Pack<float>;
-    for (std::size_t j = 0; j + H::size() <= n; j += H::size()) {
-      H f[3];
-      if (tab.channels == 1) {
-        table_f<1>(tab, H::load(c + j), f);
-        f[1] = f[2] = f[0];
-      } else {
-        table_f<3>(tab, H::load(c + j), f);
-      }
-      f[0].store(r + j);
-      f[1].store(g + j);
-      f[2].store(b + j);
+    const auto t = std::make_unique<Terms<float>>();
+    const bool one = tab.channels == 1;
+    for (std::size_t j = 0; j < n; j += kTile) {
+      const std::size_t m = std::min(kTile, n - j);
+      if (one)
+        fresnel_table_loop<true>(tab, c + j, *t, m);
+      else
+        fresnel_table_loop<false>(tab, c + j, *t, m);
+      float* out[3] = {r + j, g + j, b + j};
+      for (int ch = 0; ch < 3; ++ch) std::copy_n(t->f[one ? 0 : ch], m, out[ch]);
     }
     return true;
   } else {

@@ -5,6 +5,7 @@
 #include "brdfkit/brdf/material.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/dielectric.hpp"
+#include "sanitized.hpp"
 
 #include <gtest/gtest.h>
 
@@ -298,7 +299,9 @@ TEST(BatchEval, ConductorStaysInFloatRangeFromTinyToHugeIndices) {
 // polynomials cannot follow F (TIR's kink, eta 1.01's fall near grazing, F = 0 at normal
 // incidence for eta = 1), and there the batch of 4096 pairs is bit for bit the formula's (the
 // same pairs in calls of 1024, below the table's length). The test's power: a table of degree 4
-// instead of 6 (2.3x the bound for aluminium) is refused by the build's own test.
+// instead of 6 (2.3x the bound for aluminium) is refused by the build's own test, and
+// fresnel_table_lanes runs fresnel_table_loop, the batch's own loop (its output x 1.0001 fails
+// here on every usable case).
 TEST(BatchEval, FresnelTableIsWithinFourUlpOfTheFormulaOrRefused) {
   struct Case {
     const char* name;
@@ -495,8 +498,9 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),
 // C = 16 in double and in float (float exp and the Lambda's rational h included; measured worst
-// ratios 0.27 scalar, 0.29 double batch, 0.23 float batch). Quick: 1e5 pairs per variant;
-// BRDFKIT_FAST_PATH_PAIRS sets more (the wide label runs 1e6).
+// ratios 0.27 scalar, 0.29 double batch, 0.23 float batch). Quick: 1e5 pairs per variant (2e4
+// in the sanitizer build, sanitized.hpp: every variant and instruction set, 4e3 grazing pairs
+// and 2e3 below the horizon each); BRDFKIT_FAST_PATH_PAIRS sets more (the wide label runs 1e6).
 struct PathError {
   double worst = 0;  ///< largest error / tolerance
   std::size_t failed = 0;
@@ -557,7 +561,9 @@ Pairs grazing_pairs(std::size_t n, std::uint64_t seed) {
 
 TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
   const char* env = std::getenv("BRDFKIT_FAST_PATH_PAIRS");
-  const std::size_t n = env ? std::strtoull(env, nullptr, 10) : 100000;
+  const std::size_t n = env                        ? std::strtoull(env, nullptr, 10)
+                        : test_support::kSanitized ? 20000
+                                                   : 100000;
   const Pairs in = grazing_pairs(n, 2026);
   PathError scalar, batch_d, batch_f;
   std::vector<double> rd(n), gd(n), bd(n);

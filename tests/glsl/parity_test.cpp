@@ -36,6 +36,7 @@
 #include "brdfkit/glsl/codegen.hpp"
 #include "brdfkit/montecarlo/random.hpp"
 #include "gl_required.hpp"
+#include "sanitized.hpp"
 #include "variants.hpp"
 
 namespace {
@@ -357,8 +358,14 @@ TEST(GlParityJudge, NonFiniteReferenceIsAFailure) {
 
 class GlParity : public ::testing::Test {};
 
+// In the sanitizer build (sanitized.hpp) 330 runs at alpha 0.2 only and ES 3.0 at 0.3: the same
+// shaders, materials, interfaces and mutants at one roughness (Mesa compiles every shader again
+// there, with its disk cache off: 34 s of the 330 test's 78 s even in Release).
 TEST_F(GlParity, Gl45CoreRunsGlsl330) {
-  run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01, 0.05, 0.2, 1.0}, {0.01, 0.2});
+  if (test_support::kSanitized)
+    run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.2}, {0.2});
+  else
+    run_parity(GlContext::Api::gl45_core, Target::glsl330, {0.01, 0.05, 0.2, 1.0}, {0.01, 0.2});
 }
 
 // 450 on GL (the Vulkan build of the same source is checked by glslangValidator -V): the uniform
@@ -368,7 +375,10 @@ TEST_F(GlParity, Gl45CoreRunsGlsl450) {
 }
 
 TEST_F(GlParity, Gles32RunsGlslEs300) {
-  run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}, {});
+  if (test_support::kSanitized)
+    run_parity(GlContext::Api::gles32, Target::es300, {0.3}, {});
+  else
+    run_parity(GlContext::Api::gles32, Target::es300, {0.01, 0.3}, {});
 }
 
 // Disney's BRDF Explorer (wdas/brdf) runs a .brdf by splicing it into its shader templates
