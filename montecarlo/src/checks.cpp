@@ -111,6 +111,12 @@ RgbEstimate refined_quadrature(const std::function<RgbEstimate(int level)>& rule
 
 }  // namespace
 
+std::vector<double> furnace_grid() {
+  std::vector<double> t{0};
+  for (int k = 0; k < 90; ++k) t.push_back(k + 0.5);
+  return t;
+}
+
 std::string CheckResult::state() const {
   if (skipped) return "skipped";
   if (inconclusive) return "inconclusive";
@@ -488,32 +494,60 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
     return r;
   }
   const double thr = 1e-5 + m->g1_tolerance();
-  std::pair<int, double> worst{-1, 0.0};
-  std::string at;
-  for (std::size_t ai = 0; ai < o.furnace_theta_deg.size(); ++ai) {
-    const double td = o.furnace_theta_deg[ai];
+  // each angle's quadrature is independent: over the cores, then judged in order
+  const std::vector<double>& angles = o.furnace_theta_deg;
+  const Vec2<double> ws = m->widths();
+  const double width = std::min(ws.x, ws.y), sx = ws.x / width, sy = ws.y / width,
+               jacobian = sx * sy;
+  std::vector<RgbEstimate> estimates(angles.size());
+  core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
+    const auto ai = static_cast<std::size_t>(i);
+    const double td = angles[ai];
     const double phi = std::fmod(0.4 + 2.399963229728653 * static_cast<double>(ai), 2 * core::kPi);
     const Vec3<double> wo = spherical_direction(deg(td), phi);
     // Heitz 2014, §6: integral over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi = 1 for F = 1,
-    // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1; the cut wo.h = 0 is a phi
-    // breakpoint of the quadrature.
-    const double so = std::sqrt(wo.x * wo.x + wo.y * wo.y), phi_o = std::atan2(wo.y, wo.x);
+    // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1. In the variable u with
+    // h = S u / |S u|, S = diag(sx, sy, 1) the widths' ratios (sx = sy = 1, u = h, for an
+    // isotropic lobe), an anisotropic lobe is round on the scale of its smaller width, and
+    // dh = sx sy / |S u|^3 du. The integrand's kinks are phi breakpoints: the cut wo.h = 0,
+    // (S wo).u = 0, and V-cavity's 2 (n.h)(n.wo) = wo.h (where its G1 = min(1, ...) turns), the
+    // great circle h.r = 0 with r = (-wo.x, -wo.y, wo.z), (S r).u = 0.
+    const Vec3<double> cuts[2] = {{sx * wo.x, sy * wo.y, wo.z}, {-sx * wo.x, -sy * wo.y, wo.z}};
+    const double so = std::sqrt(cuts[0].x * cuts[0].x + cuts[0].y * cuts[0].y);
     PhiBreaks breaks = [&](double th) -> std::vector<double> {
-      if (so <= 0) return {};
-      const double c = -wo.z * std::cos(th) / (so * std::sin(th));
-      if (!(c > -1 && c < 1)) return {};
-      return {phi_o - std::acos(c), phi_o + std::acos(c)};
+      std::vector<double> b;
+      if (so <= 0) return b;
+      for (const Vec3<double>& n : cuts) {
+        const double c = -n.z * std::cos(th) / (so * std::sin(th)), phi_n = std::atan2(n.y, n.x);
+        if (c > -1 && c < 1) {
+          b.push_back(phi_n - std::acos(c));
+          b.push_back(phi_n + std::acos(c));
+        }
+      }
+      return b;
     };
-    const RgbEstimate e = refined_quadrature(
+    estimates[ai] = refined_quadrature(
         [&](int level) {
           return pole_quadrature(
-              [&](const Vec3<double>& h) {
+              [&](const Vec3<double>& u) {
+                const Vec3<double> q(sx * u.x, sy * u.y, u.z);
+                const double len = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+                const Vec3<double> h(q.x / len, q.y / len, q.z / len);
                 const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-                return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z : 0.0);
+                return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z * jacobian /
+                                                (len * len * len)
+                                          : 0.0);
               },
-              m->width(), breaks, {0.5 * core::kPi - deg(td)}, level);
+              width, breaks, {0.5 * core::kPi - std::atan2(so, wo.z)}, level);
         },
         thr);
+  });
+  std::pair<int, double> worst{-1, 0.0};
+  std::string at;
+  std::size_t evaluations = 0;
+  for (std::size_t ai = 0; ai < angles.size(); ++ai) {
+    const RgbEstimate& e = estimates[ai];
+    evaluations += e.n;
     // the worst angle: one whose interval is wholly outside the band, else the widest excursion
     const double dev = std::abs(e.value.x - 1), err = 3 * e.std_error.x;
     const bool finite = std::isfinite(dev) && std::isfinite(err);
@@ -525,15 +559,17 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
       r.value = e.value.x;
       r.std_error = e.std_error.x;
       r.threshold = thr;
-      at = num(td, 3);
+      at = num(angles[ai], 3);
     }
   }
+  r.samples = evaluations;
   decide_band(r, 1, 3 * r.std_error);
   r.rule =
       "integral of D G1(wo) / (4 |cos_o|) over the sphere +- 3 x quadrature error against 1 +- "
       "(1e-5 + the stated error of an approximate G1), worst theta_o: pass when inside, FAIL when "
       "wholly outside, inconclusive when it straddles";
-  r.detail = "weak white furnace (Heitz 2014), quadrature, worst at theta_o = " + at + " deg";
+  r.detail = "weak white furnace (Heitz 2014), quadrature at " + std::to_string(angles.size()) +
+             " theta_o, worst at theta_o = " + at + " deg";
   if (m->g1_tolerance() > 0)
     r.detail +=
         "; G1 is an approximation stated to be within " + num(m->g1_tolerance() * 100, 3) + "%";

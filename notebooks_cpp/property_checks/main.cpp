@@ -39,6 +39,7 @@ class ScaledView : public test_support::Forwarding, public MicrofacetView {
     return b_.microfacet()->g1(w, m) * (1 - dg_);
   }
   double width() const override { return b_.microfacet()->width(); }
+  Vec2<double> widths() const override { return b_.microfacet()->widths(); }
 
  private:
   double dd_, dg_;

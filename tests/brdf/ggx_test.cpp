@@ -51,9 +51,10 @@ TEST(Ggx, DIsNormalised) {
   }
 }
 
+// up to 89.5 deg, where a Lambda 1% off in a bump over 87-89 deg (issue 32) is 0.5% off
 TEST(Ggx, LambdaIsTheProjectedAreaOfItsD) {
   for (const Alphas& a : kAlphas)
-    for (double theta_deg : {0.0, 30.0, 60.0, 80.0, 85.0})
+    for (double theta_deg : {0.0, 30.0, 60.0, 80.0, 88.0, 89.5})
       for (double phi : {0.0, 0.7, 1.9}) {
         const Vec3<double> wo = dir(theta_deg * M_PI / 180, phi);
         const double area = lobe_integral(

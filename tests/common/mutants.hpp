@@ -90,9 +90,37 @@ class BrokenMicrofacet : public Forwarding, public MicrofacetView {
     return break_d_ ? b_.microfacet()->g1(w, m) : (m.z > 0 ? 1.0 : 0.0);
   }
   double width() const override { return b_.microfacet()->width(); }
+  Vec2<double> widths() const override { return b_.microfacet()->widths(); }
 
  private:
   bool break_d_;
+};
+
+/// Smith's Lambda(w) x (1 + height b(theta_w)), b a raised-cosine bump of full width at half
+/// maximum `fwhm` degrees centred on `centre` degrees (0 outside centre +- fwhm): G1 = 1 /
+/// (1 + Lambda) of every other theta, D and eval() unchanged. With `on_g1` the bump scales G1
+/// itself instead. A smooth, narrow defect of the masking term at one band of angles.
+class LambdaBump : public Forwarding, public MicrofacetView {
+ public:
+  LambdaBump(const Brdf& b, double centre, double fwhm, double height, bool on_g1 = false)
+      : Forwarding(b), c_(centre), w_(fwhm), h_(height), on_g1_(on_g1) {}
+  const MicrofacetView* microfacet() const override { return this; }
+  double d(const Vec3<double>& m) const override { return b_.microfacet()->d(m); }
+  double g1(const Vec3<double>& w, const Vec3<double>& m) const override {
+    const double g = b_.microfacet()->g1(w, m);
+    const double t = std::acos(std::min(1.0, std::abs(w.z))) * 180 / M_PI - c_;
+    const double bump = std::abs(t) < w_ ? 0.5 * (1 + std::cos(M_PI * t / w_)) : 0.0;
+    if (g <= 0 || bump == 0) return g;
+    if (on_g1_) return g * (1 + h_ * bump);
+    return 1 / (1 + (1 / g - 1) * (1 + h_ * bump));
+  }
+  double width() const override { return b_.microfacet()->width(); }
+  Vec2<double> widths() const override { return b_.microfacet()->widths(); }
+  double g1_tolerance() const override { return b_.microfacet()->g1_tolerance(); }
+
+ private:
+  double c_, w_, h_;
+  bool on_g1_;
 };
 
 /// eval()'s specular part scaled by `factor` (a 2% low D in the fused Beckmann + V-cavity

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <filesystem>
+#include <iostream>
 
 #include "mutants.hpp"
 #include "test_paths.hpp"
@@ -110,6 +111,45 @@ TEST(WhiteFurnaceCheck, RejectsMissingMasking) {
   EXPECT_TRUE(check_white_furnace(good, fast()).passed);
   EXPECT_TRUE(check_white_furnace(vcav, fast()).passed);
   EXPECT_FALSE(check_white_furnace(bad, fast()).passed);
+}
+
+// The white furnace's theta_o grid (0 and 0.5, 1.5, ..., 89.5 deg, furnace_grid) puts every
+// theta within 0.5 deg of an angle it integrates at, with phi_o by the golden angle. Issue 32's
+// surviving mutant: GGX's Lambda 1% high in a smooth bump over 87-89 deg (fwhm 1 deg, centred
+// on 88, between two grid angles), which the former grid {0, 30, 60, 80, 89} at phi 0.4 let
+// through, as this test shows; it fails gold and the anisotropic brushed aluminium now.
+TEST(WhiteFurnaceCheck, CatchesAOnePercentLambdaBumpAtGrazing) {
+  for (const char* name : {"gold_ggx", "brushed_aluminium_ggx"}) {
+    const AnalyticBrdf good(
+        load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/" + name + ".json"));
+    const test_support::LambdaBump bad(good, 88, 1, 0.01);
+    const CheckResult g = check_white_furnace(good, fast());
+    EXPECT_TRUE(g.passed) << name << ": " << g.detail;
+    const CheckResult b = check_white_furnace(bad, fast());
+    EXPECT_EQ(b.state(), "FAIL") << name << ": " << b.detail;
+    CheckOptions old = fast();
+    old.furnace_theta_deg = {0, 30, 60, 80, 89};
+    EXPECT_TRUE(check_white_furnace(bad, old).passed) << name << " on the former grid";
+    std::cout << name << ": Lambda bump at 88 deg: " << b.state() << ", value " << b.value << " at "
+              << b.detail << "\n";
+  }
+}
+
+// What the grid resolves: a bump of G1 itself of full width at half maximum 1 deg, placed
+// halfway between two grid angles (the worst place: it is seen at half its height), of height
+// 4e-5, fails wherever it is; at a tenth of that (4e-6, seen at 2e-6 against the band's 1e-5)
+// it passes. gold_ggx: exact Smith G1, band 1 +- 1e-5.
+TEST(WhiteFurnaceCheck, ResolvesAG1BumpOfOneDegreeAtEveryAngle) {
+  const AnalyticBrdf good(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/gold_ggx.json"));
+  for (double centre : {1.0, 30.0, 63.0, 86.0, 89.0}) {
+    const CheckResult b =
+        check_white_furnace(test_support::LambdaBump(good, centre, 1, -4e-5, true), fast());
+    EXPECT_EQ(b.state(), "FAIL") << "bump at " << centre << " deg: " << b.detail;
+    const CheckResult t =
+        check_white_furnace(test_support::LambdaBump(good, centre, 1, -4e-6, true), fast());
+    EXPECT_TRUE(t.passed) << "a tenth of the bump at " << centre << " deg: " << t.detail;
+  }
 }
 
 TEST(FiniteCheck, RejectsNanAtGrazing) {

@@ -47,6 +47,10 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   double g1(const Vec3<double>& w, const Vec3<double>& m) const override;
   /// The smallest alpha of any lobe.
   double width() const override;
+  /// alpha_x, alpha_y of the one lobe (microfacet() is this only for one lobe)
+  Vec2<double> widths() const override {
+    return {material_.params.alpha_x, material_.params.alpha_y};
+  }
   /// Walter et al. 2007's stated bound (0.35%) for the rational Smith G1, else 0.
   double g1_tolerance() const override;
   /// kd / pi + ks F(wi.h) d(h) G2 / (denominator cos_i cos_o) with G2 = min(G1i, G1o)

@@ -31,6 +31,11 @@ class MicrofacetView {
   virtual double g1(const Vec3<double>& w, const Vec3<double>& m) const = 0;
   /// Width of the lobe in radians of theta_m (used to place quadrature panels).
   virtual double width() const = 0;
+  /// The lobe's widths along x and y (alpha_x, alpha_y): the quadrature checks stretch the
+  /// hemisphere by their ratio, so that an anisotropic lobe is as round in their variables as
+  /// an isotropic one (an exact change of variables; only the cost depends on it). Default: width()
+  /// both ways.
+  virtual Vec2<double> widths() const { return {width(), width()}; }
   /// Stated relative error of g1() when it approximates an exact masking function (0 when
   /// exact). The weak white furnace allows this much.
   virtual double g1_tolerance() const { return 0; }

@@ -38,6 +38,9 @@ struct CheckResult {
   std::string state() const;
 };
 
+/// 0 deg, then 0.5, 1.5, ..., 89.5 deg: the white furnace's default theta_o.
+std::vector<double> furnace_grid();
+
 struct CheckOptions {
   std::uint64_t seed = 1;
   /// chi-square samples per incident direction, and the number of random pairs for the
@@ -68,10 +71,11 @@ struct CheckOptions {
   double composition_ops = 16;
   std::vector<double> energy_theta_deg{0, 15, 30, 45, 60, 70, 80, 85, 89};
   std::vector<double> chi2_theta_deg{20, 60, 85};
-  /// The white furnace's theta_o; phi_o steps by the golden angle from 0.4 rad, which an
-  /// anisotropic D sees. (A finer grid toward grazing costs seconds per anisotropic material at
-  /// the quadrature's present resolution: see the README's white_furnace row.)
-  std::vector<double> furnace_theta_deg{0, 30, 60, 80, 89};
+  /// The white furnace's theta_o: 0 and 0.5, 1.5, ..., 89.5 (furnace_grid, 91 angles), so
+  /// that every theta in [0, 90] is within 0.5 deg of one: a defect of G1 (or of Lambda)
+  /// whose full width at half maximum is 1 deg or more is seen at half its height or more.
+  /// phi_o steps by the golden angle from 0.4 rad, which an anisotropic D sees.
+  std::vector<double> furnace_theta_deg = furnace_grid();
   std::vector<std::string> skip;  ///< names of checks not to run
 };
 
