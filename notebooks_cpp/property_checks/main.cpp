@@ -4,6 +4,7 @@
 // Run: cmake --build build --target run_property_checks
 #include <cmath>
 #include <functional>
+#include <iterator>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
@@ -16,47 +17,9 @@ using namespace brdfkit;
 using namespace brdfkit::montecarlo;
 using notebook::num;
 
-// f x g(wi, wo): one-parameter defects for the deterministic checks.
-class Factor : public test_support::Forwarding {
- public:
-  Factor(const Brdf& b, std::function<double(const Vec3<double>&, const Vec3<double>&)> g)
-      : Forwarding(b), g_(std::move(g)) {}
-  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
-    return b_.eval(wi, wo) * g_(wi, wo);
-  }
-
- private:
-  std::function<double(const Vec3<double>&, const Vec3<double>&)> g_;
-};
-
-// The microfacet view with D x (1 + dd) and G1 x (1 - dg); eval() unchanged.
-class ScaledView : public test_support::Forwarding, public MicrofacetView {
- public:
-  ScaledView(const Brdf& b, double dd, double dg) : Forwarding(b), dd_(dd), dg_(dg) {}
-  const MicrofacetView* microfacet() const override { return this; }
-  double d(const Vec3<double>& m) const override { return b_.microfacet()->d(m) * (1 + dd_); }
-  double g1(const Vec3<double>& w, const Vec3<double>& m) const override {
-    return b_.microfacet()->g1(w, m) * (1 - dg_);
-  }
-  double width() const override { return b_.microfacet()->width(); }
-  Vec2<double> widths() const override { return b_.microfacet()->widths(); }
-
- private:
-  double dd_, dg_;
-};
-
-class WeightScaled : public test_support::Forwarding {
- public:
-  WeightScaled(const Brdf& b, double d) : Forwarding(b), d_(d) {}
-  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
-    BrdfSample s = b_.sample(wo, u);
-    s.weight *= 1 + d_;
-    return s;
-  }
-
- private:
-  double d_;
-};
+using test_support::Factor;
+using test_support::ScaledView;
+using test_support::WeightScaled;
 
 // The smallest defect in 1e-1, 1e-2, ..., 1e-13 that `fails` still rejects (each rejects
 // all larger ones too, checked on the way down); "none" if even 1e-1 passes.
@@ -167,48 +130,67 @@ void power_section(notebook::Report& rep) {
              {fail, pass, open}, "(E - bound) / sigma_target", "share of runs",
              "set yrange [0:1.05]");
   }
-  // chi2: shape defects that integrate to 1, so only the statistic can see them
+  // chi2: shape defects that integrate to 1, so only the statistic can see them, for every
+  // sampler (Beckmann and GGX, D-sampling and visible normals)
   {
-    const AnalyticBrdf lobe(
-        parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,
-      "masking":"smith_correlated","fresnel":{"type":"none"}})",
-                       "lobe"));
+    const auto lobe_json = [](const char* d, double alpha) {
+      return std::string(R"({"model":"cook_torrance","distribution":")") + d + R"(","alpha":)" +
+             std::to_string(alpha) + R"(,"masking":"smith_correlated","fresnel":{"type":"none"}})";
+    };
     Chi2Options co;
     co.samples = 1 << 17;
     co.significance = sidak(0.01, 3);  // as in the suite: 3 directions
     const Vec3<double> wo(std::sin(1.0) * std::cos(0.7), std::sin(1.0) * std::sin(0.7),
                           std::cos(1.0));
-    notebook::Report::Series wide("sampler at alpha (1 + d)", "linespoints", "1:2"),
-        skew("pdf x (1 +- d) across the plane of incidence", "linespoints", "1:2");
-    std::vector<std::vector<std::string>> cr;
+    struct Sampler {
+      const char* d;
+      SpecularSampling s;
+      const char* name;
+    };
+    const Sampler samplers[] = {{"beckmann", SpecularSampling::d, "Beckmann, D"},
+                                {"beckmann", SpecularSampling::visible, "Beckmann, visible"},
+                                {"ggx", SpecularSampling::d, "GGX, D"},
+                                {"ggx", SpecularSampling::visible, "GGX, visible"}};
+    const double defects[] = {0.0, 0.005, 0.01, 0.02, 0.03, 0.05};
     const int seeds = 20;
-    for (double d : {0.0, 0.005, 0.01, 0.02, 0.03, 0.05}) {
-      const AnalyticBrdf sampler(
-          parse_material(R"({"model":"cook_torrance","distribution":"beckmann","alpha":)" +
-                             std::to_string(0.3 * (1 + d)) +
-                             R"(,"masking":"smith_correlated","fresnel":{"type":"none"}})",
-                         "s"));
-      const test_support::SampledFrom a(lobe, sampler);
-      const test_support::SkewedPdf b(lobe, d);
-      int ra = 0, rb = 0;
-      for (int seed = 1; seed <= seeds; ++seed) {
-        co.seed = static_cast<std::uint64_t>(seed);
-        ra += !chi2_test(a, wo, co).passed;
-        rb += !chi2_test(b, wo, co).passed;
+    std::vector<notebook::Report::Series> series;
+    std::vector<std::vector<std::string>> cr(std::size(defects));
+    for (std::size_t k = 0; k < std::size(defects); ++k) cr[k].push_back(num(defects[k], 3));
+    std::vector<std::string> header{"defect d"};
+    for (const Sampler& sm : samplers) {
+      const AnalyticBrdf lobe(parse_material(lobe_json(sm.d, 0.3), "lobe"), sm.s);
+      notebook::Report::Series wide(std::string(sm.name) + ": alpha (1 + d)", "linespoints", "1:2"),
+          skew(std::string(sm.name) + ": skew +- d", "linespoints", "1:2");
+      for (std::size_t k = 0; k < std::size(defects); ++k) {
+        const double d = defects[k];
+        const AnalyticBrdf sampler(parse_material(lobe_json(sm.d, 0.3 * (1 + d)), "s"), sm.s);
+        const test_support::SampledFrom a(lobe, sampler);
+        const test_support::SkewedPdf b(lobe, d);
+        int ra = 0, rb = 0;
+        for (int seed = 1; seed <= seeds; ++seed) {
+          co.seed = static_cast<std::uint64_t>(seed);
+          ra += !chi2_test(a, wo, co).passed;
+          rb += !chi2_test(b, wo, co).passed;
+        }
+        wide.rows.push_back({d, static_cast<double>(ra) / seeds});
+        skew.rows.push_back({d, static_cast<double>(rb) / seeds});
+        cr[k].push_back(std::to_string(ra) + " / " + std::to_string(seeds));
+        cr[k].push_back(std::to_string(rb) + " / " + std::to_string(seeds));
       }
-      wide.rows.push_back({d, static_cast<double>(ra) / seeds});
-      skew.rows.push_back({d, static_cast<double>(rb) / seeds});
-      cr.push_back({num(d, 3), std::to_string(ra) + " / " + std::to_string(seeds),
-                    std::to_string(rb) + " / " + std::to_string(seeds)});
+      header.push_back(std::string(sm.name) + ": alpha (1 + d)");
+      header.push_back(std::string(sm.name) + ": skew +- d");
+      series.push_back(wide);
+      series.push_back(skew);
     }
-    rep.md()
-        << "### chi2\n\nBeckmann alpha 0.3, visible-normal sampling, theta_o 57 deg, 2^17 samples, "
-           "significance 0.01 / 3 (Sidak, as in the suite). Both defects leave the pdf's integral "
-           "unchanged, so the normalisation test cannot see them.\n\n";
-    rep.table({"defect d", "sampler at alpha (1 + d): rejected", "pdf skewed +- d: rejected"}, cr);
-    rep.plot("power_chi2", "chi2: rejection rate against the size of a shape defect", {wide, skew},
+    rep.md() << "### chi2\n\nEvery sampler (Beckmann and GGX, D-sampling and visible normals), "
+                "alpha 0.3, theta_o 57 deg, 2^17 samples, significance 0.01 / 3 (Sidak, as in "
+                "the suite); rejections in 20 seeds. Both defects leave the pdf's integral "
+                "unchanged, so the normalisation test cannot see them.\n\n";
+    rep.table(header, cr);
+    rep.plot("power_chi2", "chi2: rejection rate against the size of a shape defect", series,
              "defect d", "rejection rate",
-             "set yrange [0:1.05]\nset logscale x 10\nset xrange [0.002:0.06]");
+             "set yrange [0:1.05]\nset logscale x 10\nset xrange [0.002:0.06]\nset key inside "
+             "top left font ',9'");
   }
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -235,6 +236,49 @@ class SkewedPdf : public Forwarding {
     return wo.x * wi.y - wo.y * wi.x > 0 ? 1 + delta_ : 1 - delta_;
   }
   double delta_;
+};
+
+// f x g(wi, wo): one-parameter defects for the deterministic checks.
+class Factor : public Forwarding {
+ public:
+  Factor(const Brdf& b, std::function<double(const Vec3<double>&, const Vec3<double>&)> g)
+      : Forwarding(b), g_(std::move(g)) {}
+  Rgb<double> eval(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    return b_.eval(wi, wo) * g_(wi, wo);
+  }
+
+ private:
+  std::function<double(const Vec3<double>&, const Vec3<double>&)> g_;
+};
+
+// The microfacet view with D x (1 + dd) and G1 x (1 - dg); eval() unchanged.
+class ScaledView : public Forwarding, public MicrofacetView {
+ public:
+  ScaledView(const Brdf& b, double dd, double dg) : Forwarding(b), dd_(dd), dg_(dg) {}
+  const MicrofacetView* microfacet() const override { return this; }
+  double d(const Vec3<double>& m) const override { return b_.microfacet()->d(m) * (1 + dd_); }
+  double g1(const Vec3<double>& w, const Vec3<double>& m) const override {
+    return b_.microfacet()->g1(w, m) * (1 - dg_);
+  }
+  double width() const override { return b_.microfacet()->width(); }
+  Vec2<double> widths() const override { return b_.microfacet()->widths(); }
+
+ private:
+  double dd_, dg_;
+};
+
+/// sample()'s weight x (1 + d); pdf and eval unchanged.
+class WeightScaled : public Forwarding {
+ public:
+  WeightScaled(const Brdf& b, double d) : Forwarding(b), d_(d) {}
+  BrdfSample sample(const Vec3<double>& wo, const Vec2<double>& u) const override {
+    BrdfSample s = b_.sample(wo, u);
+    s.weight *= 1 + d_;
+    return s;
+  }
+
+ private:
+  double d_;
 };
 
 }  // namespace brdfkit::test_support

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 #include "mutants.hpp"
@@ -427,6 +429,83 @@ TEST(Chi2Check, RejectsATwoLobeSamplerWhoseLobeSelectionDisagreesWithItsPdf) {
        {std::array<double, 3>{0.2, 0.3, 0.5}, std::array<double, 3>{0.2, 0.45, 0.35}}) {
     const auto chi = check_sampling(Mixture(d, a, b, p, pick), fast()).first;
     EXPECT_FALSE(chi.passed) << pick[1] << ": " << chi.detail;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The README's "smallest defect caught" column, asserted: for every deterministic check, its
+// mutant at the column's size d fails the check, and at d / 10 passes it (the column is the
+// smallest decade caught; the property_checks notebook measures it on the same materials). A
+// loosened threshold (isotropy 1e-8 -> 1e-3, the d_normalization band 1e-6 -> 1e-3, the white
+// furnace's 1e-5 -> 1e-2, sample weights 1e-9 -> 1e-3) fails here.
+TEST(PowerColumn, EveryCheckCatchesItsSmallestDefectAndNotATenthOfIt) {
+  using test_support::Factor;
+  using test_support::ScaledView;
+  using test_support::WeightScaled;
+  CheckOptions o;
+  o.samples = 1 << 17;
+  const std::string base =
+      R"({"model":"cook_torrance","distribution":"beckmann","masking":"smith_correlated",
+    "fresnel":{"type":"dielectric","eta":1.5},"kd":0.2,"ks":0.8,)";
+  const AnalyticBrdf iso(material(base + R"("alpha":0.3})"));
+  const AnalyticBrdf aniso(material(base + R"("alpha_x":0.3,"alpha_y":0.1})"));
+  const AnalyticBrdf copper(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
+  struct Row {
+    const char* check;
+    double d;  // the column's smallest defect caught
+    std::function<bool(double)> fails;
+  };
+  const Row rows[] = {
+      {"reciprocity", 1e-10,
+       [&](double d) {
+         return !check_reciprocity(
+                     Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.z - b.z); }), o)
+                     .passed;
+       }},
+      {"composition", 1e-13,
+       [&](double d) {
+         return !check_composition(test_support::SpecularScaled(copper, 1 - d), o).passed;
+       }},
+      {"isotropy", 1e-8,
+       [&](double d) {
+         return !check_isotropy(Factor(iso, [d](auto& a, auto& b) { return 1 + d * (a.x + b.x); }),
+                                o)
+                     .passed;
+       }},
+      {"anisotropic_symmetry (rotation)", 1e-11,
+       [&](double d) {
+         return !check_anisotropic_symmetry(test_support::RotatedFrame(aniso, d), o).passed;
+       }},
+      {"anisotropic_symmetry (odd in x)", 1e-10,
+       [&](double d) {
+         return !check_anisotropic_symmetry(test_support::OddInX(aniso, d), o).passed;
+       }},
+      {"d_normalization", 1e-5,
+       [&](double d) { return !check_d_normalization(ScaledView(iso, d, 0), o).passed; }},
+      // 2e-5: the band is 1 +- 1e-5, so G1 x (1 - 1e-5) sits on its edge (the notebook's
+      // decade search reports 1e-5 from there, after every angle's finest refinement)
+      {"white_furnace", 2e-5,
+       [&](double d) { return !check_white_furnace(ScaledView(iso, 0, d), o).passed; }},
+      {"sample_weights", 1e-9,
+       [&](double d) {
+         // the weight defect is the same on every sample: 2^12 of them see it as 2^17 do
+         CheckOptions few = o;
+         few.samples = 1 << 12;
+         return !check_sampling(WeightScaled(iso, d), few).second.passed;
+       }},
+  };
+  for (const Row& r : rows) {
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_TRUE(r.fails(r.d)) << r.check << ": a defect of " << r.d << " is not caught";
+    EXPECT_FALSE(r.fails(r.d / 10))
+        << r.check << ": a defect of " << r.d / 10 << " is caught, below the column's smallest";
+    std::cout << r.check << ": " << r.d << " caught, " << r.d / 10 << " passes ("
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+              << " s)\n";
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "brdfkit/montecarlo/special.hpp"
 #include "mutants.hpp"
 
@@ -93,6 +95,34 @@ TEST(Chi2, RejectsShapeDefects) {
     EXPECT_TRUE(b.failure.empty()) << b.failure;
     EXPECT_NEAR(b.pdf_integral, good.pdf_integral, 1e-3);
   }
+}
+
+// Every sampler: Beckmann and GGX, each by D-sampling and by visible normals, at alpha 0.3 and
+// theta_o 34 deg. Issue 32's surviving mutant, GGX's visible-normal sampler drawing from 1.02
+// alpha while its pdf says alpha, passed at the suite's 2^17 samples (the power table: 14 of 20
+// seeds for Beckmann); at 2^20 samples every sampler's 1.02 alpha is rejected, by the statistic,
+// and the true sampler passes.
+TEST(Chi2, EverySamplerRejectsALobeTwoPercentWide) {
+  Chi2Options o;
+  o.samples = 1 << 20;
+  o.significance = 0.01;
+  const Vec3<double> wo(std::sin(0.6) * std::cos(0.3), std::sin(0.6) * std::sin(0.3),
+                        std::cos(0.6));
+  for (const char* d : {"beckmann", "ggx"})
+    for (SpecularSampling s : {SpecularSampling::d, SpecularSampling::visible}) {
+      const char* how = s == SpecularSampling::d ? "D-sampling" : "visible normals";
+      const AnalyticBrdf f(test_support::material(ct(0.3, 0.3, "smith_correlated", d)), s);
+      const AnalyticBrdf wider(test_support::material(ct(0.306, 0.306, "smith_correlated", d)), s);
+      const Chi2Result good = chi2_test(f, wo, o);
+      EXPECT_TRUE(good.passed) << d << ", " << how << ": p = " << good.p_value << " "
+                               << good.failure;
+      const test_support::SampledFrom bad(f, wider);
+      const Chi2Result r = chi2_test(bad, wo, o);
+      EXPECT_FALSE(r.passed) << d << ", " << how << ": 1.02 alpha, p = " << r.p_value;
+      EXPECT_TRUE(r.failure.empty()) << r.failure;
+      std::printf("%s, %s: p = %.3g; sampler at 1.02 alpha: p = %.3g\n", d, how, good.p_value,
+                  r.p_value);
+    }
 }
 
 // Too few cells to test a shape: inconclusive, not a pass.
