@@ -19,7 +19,10 @@ Material make(double alpha, Masking masking, Rgb<double> kd) {
   return m;
 }
 
-TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
+// sample()'s weight against f cos / pdf with f from the general composition (composed(): d(),
+// g1() and F by the textbook formula), not from eval(), which sample() itself calls; within
+// 1e-10 relative (eval and the composition differ by 16 eps (1 + kappa) per pair).
+TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithTheCompositionAndPdf) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (auto s : {SpecularSampling::d, SpecularSampling::visible})
@@ -31,8 +34,8 @@ TEST(AnalyticBrdfSampling, SampleWeightAndPdfAgreeWithEvalAndPdf) {
         const BrdfSample smp = f.sample(wo, {u(rng), u(rng)});
         if (!smp.valid) continue;
         EXPECT_NEAR(smp.pdf, f.pdf(wo, smp.wi), 1e-12 * smp.pdf);
-        const Rgb<double> w = f.eval(smp.wi, wo) * (smp.wi.z / smp.pdf);
-        EXPECT_NEAR(smp.weight.x, w.x, 1e-12 * std::max(1.0, w.x));
+        const Rgb<double> w = f.composed(smp.wi, wo) * (smp.wi.z / smp.pdf);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(smp.weight[c], w[c], 1e-10 * std::max(1.0, w[c]));
       }
     }
 }

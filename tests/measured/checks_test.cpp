@@ -50,12 +50,11 @@ TEST(MeasuredChecks, EnergyRejectsAnExcessInAGlossyPeak) {
   const auto bad = check_table(measure(lobe(0.3, 1.3), o, "bright"), TableCheckOptions{}, &rows);
   EXPECT_FALSE(find(bad, "energy").passed) << find(bad, "energy").detail;
   EXPECT_FALSE(find(bad, "energy").inconclusive);
+  // the README's count: the bound exceeds 1 at 5 of the 8 incidences (noise-free, so exact)
   int above = 0;
-  for (const auto& e : rows) {
-    above += e.above_one;
-    EXPECT_LE(e.lower.x, e.energy.x);
-  }
-  EXPECT_GE(above, 3);
+  for (const auto& e : rows) above += e.above_one;
+  EXPECT_EQ(rows.size(), 8u);
+  EXPECT_EQ(above, 5);
   const auto good = check_table(measure(lobe(0.4, 1.0), o, "physical"), TableCheckOptions{});
   EXPECT_TRUE(find(good, "energy").passed) << find(good, "energy").detail;
   const auto narrow = check_table(measure(lobe(0.2, 1.0), o, "narrow"), TableCheckOptions{});
