@@ -562,7 +562,7 @@ Pairs grazing_pairs(std::size_t n, std::uint64_t seed) {
 TEST(FastPaths, AgreeWithTheGeneralCompositionOnEveryVariant) {
   const char* env = std::getenv("BRDFKIT_FAST_PATH_PAIRS");
   const std::size_t n = env                        ? std::strtoull(env, nullptr, 10)
-                        : test_support::kSanitized ? 20000
+                        : test_support::kSanitized ? 5000
                                                    : 100000;
   const Pairs in = grazing_pairs(n, 2026);
   PathError scalar, batch_d, batch_f;

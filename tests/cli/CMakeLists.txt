@@ -328,3 +328,9 @@ foreach(case fsize fifo device directory input same long_name sigterm)
 endforeach()
 
 brdfkit_sanitizer_env()
+
+# The longest CLI tests (full-grid fits: 17-65 s each under the sanitizers) start first when
+# ctest -j runs without timings of its own (a fresh clone), so that none is left running alone at
+# the end of the suite; after a run, ctest's measured costs take over.
+set_tests_properties(cli.fit_merl_per_channel_nk cli.fit_lobes_2 cli.fit_nbrdf cli.fit_two_lobes
+                     cli.render_samples_floor_fit PROPERTIES COST 1000)

@@ -15,6 +15,7 @@
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/montecarlo/special.hpp"
 #include "mutants.hpp"
+#include "sanitized.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -98,11 +99,17 @@ TEST(FitRoundTrip, AstmLikeSamplingRecoversEveryModel) {
     for (double alpha : {0.05, 0.2, 0.8}) round_trip(with_alpha(m, alpha), "astm-like", seed++, 9);
 }
 
+// Under the sanitizers (tests/common/sanitized.hpp) the MERL round trips keep a random 5% of the
+// grid's bins, still the MERL grid's directions: the fit's path is the same, and the Release
+// suite fits the whole grid and a fifth of it.
+constexpr double kSanitizedMissing = 0.95;
+
 TEST(FitRoundTrip, MerlGridSampling) {
-  round_trip(with_alpha(kModels[0], 0.15), "merl", 11, 2);
+  const double missing = test_support::kSanitized ? kSanitizedMissing : 0;
+  round_trip(with_alpha(kModels[0], 0.15), "merl", 11, 2, missing);
   round_trip(
       R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.4,"masking":"smith_correlated","fresnel":{"type":"conductor","eta":0.22,"k":3.2},"kd":0,"ks":[1,0.8,0.4]})",
-      "merl", 12, 2);
+      "merl", 12, 2, missing);
 }
 
 // Per-channel Fresnel (a template's [r, g, b] Fresnel parameter is fitted per channel): gold and
@@ -124,8 +131,9 @@ std::string metal(const char* table, double alpha, const char* masking) {
 }
 
 TEST(FitRoundTrip, PerChannelConductorsRecoverTheirNkOnTheMerlGrid) {
-  round_trip(metal("Au_Johnson", 0.25, "smith_correlated"), "merl", 31, 2, 0.8, true);
-  round_trip(metal("Cu_Johnson", 0.12, "v_cavity"), "merl", 32, 2, 0.8, true);
+  const double missing = test_support::kSanitized ? kSanitizedMissing : 0.8;
+  round_trip(metal("Au_Johnson", 0.25, "smith_correlated"), "merl", 31, 2, missing, true);
+  round_trip(metal("Cu_Johnson", 0.12, "v_cavity"), "merl", 32, 2, missing, true);
 }
 
 // Schlick's f0 per channel (a coloured specular as Schlick users write it), from a template

@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <vector>
 
 #include "mutants.hpp"
+#include "sanitized.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -144,7 +146,11 @@ TEST(WhiteFurnaceCheck, CatchesAOnePercentLambdaBumpAtGrazing) {
 TEST(WhiteFurnaceCheck, ResolvesAG1BumpOfOneDegreeAtEveryAngle) {
   const AnalyticBrdf good(
       load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/gold_ggx.json"));
-  for (double centre : {1.0, 30.0, 63.0, 86.0, 89.0}) {
+  // the sanitizer job (tests/common/sanitized.hpp) places the bump at the two ends only
+  const std::vector<double> centres = test_support::kSanitized
+                                          ? std::vector<double>{1.0, 89.0}
+                                          : std::vector<double>{1.0, 30.0, 63.0, 86.0, 89.0};
+  for (double centre : centres) {
     const CheckResult b =
         check_white_furnace(test_support::LambdaBump(good, centre, 1, -4e-5, true), fast());
     EXPECT_EQ(b.state(), "FAIL") << "bump at " << centre << " deg: " << b.detail;
@@ -285,19 +291,21 @@ TEST(EnergyCheck, SequentialDecisionsErrAtMostAtTheStatedRate) {
   ASSERT_EQ(energy_looks(o), 3);
   const test_support::KnownEnergy at(1 + 1e-6), above(1 + 1e-6 + 1e-9);
   int wrong_fail = 0, wrong_pass = 0, decided = 0;
-  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+  // the sanitizer job (tests/common/sanitized.hpp) runs the first 25 seeds, at most one wrong
+  const int seeds = test_support::kSanitized ? 25 : 100, allowed = seeds / 20;
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(seeds); ++seed) {
     o.seed = seed;
     const CheckResult a = check_energy(at, o), b = check_energy(above, o);
     wrong_fail += !a.passed && !a.inconclusive;
     wrong_pass += b.passed;
     decided += !a.inconclusive + !b.inconclusive;
   }
-  EXPECT_LE(wrong_fail, 5);
-  EXPECT_LE(wrong_pass, 5);
+  EXPECT_LE(wrong_fail, allowed);
+  EXPECT_LE(wrong_pass, allowed);
   std::printf(
-      "energy sequential rule at significance 0.05, 3 looks, 100 seeds: %d wrong FAIL at "
-      "E = bound, %d wrong pass just above it (%d of 200 decided)\n",
-      wrong_fail, wrong_pass, decided);
+      "energy sequential rule at significance 0.05, 3 looks, %d seeds: %d wrong FAIL at "
+      "E = bound, %d wrong pass just above it (%d of %d decided)\n",
+      seeds, wrong_fail, wrong_pass, decided, 2 * seeds);
 }
 
 // The course notes' Gaussian D with the Beckmann Smith G: with a Beckmann proposal its energy

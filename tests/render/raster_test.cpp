@@ -14,6 +14,7 @@
 #include "brdfkit/render/scene_shader.hpp"
 #include "brdfkit/tools/spirv.hpp"
 #include "gl_required.hpp"
+#include "sanitized.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -306,7 +307,12 @@ void expect_pass(const PixelCheck& c, const std::string& tag, double max_edge_sh
 
 // quick: every scene at two sizes, and sphere_point at 1920 x 1080 too (material_grid at that size
 // costs ~7 s, more under the sanitizers); ctest -L wide: every scene at seven sizes to 1920 x 1080
+// (the sanitizer job, tests/common/sanitized.hpp: every scene at 160 x 120, and sphere_point at
+// 1920 x 1080 too)
 std::vector<std::pair<int, int>> quick_sizes(const std::string& scene) {
+  if (test_support::kSanitized)
+    return scene == "sphere_point" ? std::vector<std::pair<int, int>>{{160, 120}, {1920, 1080}}
+                                   : std::vector<std::pair<int, int>>{{160, 120}};
   if (scene == "sphere_point") return {{160, 120}, {480, 360}, {1920, 1080}};
   return {{160, 120}, {480, 360}};
 }
@@ -343,8 +349,10 @@ void expect_ks_mutant_rejected(const std::string& name, int w, int h) {
 
 TEST_F(Raster, ThePixelCheckRejectsOneMaterialsKsOnePercentHighAtEverySize) {
   for (const auto& name : builtin_scene_names())
-    for (const auto& [w, h] : {std::pair{160, 120}, std::pair{480, 360}})  // wide: 7 sizes
+    for (const auto& [w, h] : {std::pair{160, 120}, std::pair{480, 360}}) {  // wide: 7 sizes
+      if (test_support::kSanitized && w > 160) continue;  // the sanitizer job: 160 x 120
       expect_ks_mutant_rejected(name, w, h);
+    }
 }
 
 // wide: every size step and every shadow option the CLI takes, on every scene
