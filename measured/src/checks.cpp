@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "brdfkit/core/format.hpp"
+#include "brdfkit/montecarlo/special.hpp"
 
 namespace brdfkit::measured {
 namespace {
@@ -151,80 +152,167 @@ struct PairIndex {
   }
 };
 
-/// (wi, wo) against (wo, wi), up to a common rotation about n
-CheckResult reciprocity_check(const Table& t, const PairIndex& index, double allowed) {
-  const double q = index.q;
+// One matched pair: two samples of the same quantity if the property holds, `a` in a fixed
+// orientation (reciprocity: the one with theta_i < theta_o; isotropy: the smaller phi_i).
+struct MatchedPair {
+  std::size_t a, b;
+  PairKey where;
+};
+
+// The pairs' test, per channel, with the noise taken from the pairs themselves. The relative
+// difference r = (f_a - f_b) / ((|f_a| + |f_b|) / 2) of a pair is pure noise when the property
+// holds. Its spread depends on the level (multiplicative noise above the instrument's floor,
+// additive near zero), so the pairs are sorted by level into bins of at least 50, and each bin's
+// standard deviation s (about its mean, n_b - 1 degrees of freedom; never below the resolution)
+// is the noise of its pairs. Two tests, each exact for Gaussian noise:
+// - systematic: each bin's t = mean / (s / sqrt(n_b)), as a signed normal score through the
+//   Student-t law, combined over the bins by Stouffer's sum weighted by sqrt(n_b);
+// - largest: every pair's r / s against Student's t with n_b - 1 degrees of freedom, Sidak over
+//   the pairs.
+// The check fails when the smallest p-value is below the significance, Sidak-corrected over the
+// two tests and the channels tested.
+CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
+                      const std::string& name, const TableCheckOptions& o,
+                      const std::string& what) {
+  constexpr std::size_t kMinPairs = 20, kBin = 50, kMaxBins = 8;
   CheckResult r;
-  r.name = "reciprocity";
-  std::size_t pairs = 0, over = 0;
-  double worst = 0;
-  std::string where;
+  r.name = name;
+  if (pairs.size() < kMinPairs)
+    return skipped(name, std::to_string(pairs.size()) + " " + what + " pairs in the data (within " +
+                             num(o.match_tolerance_deg, 2) + " deg): " + std::to_string(kMinPairs) +
+                             " are needed to estimate their noise");
+  struct Channel {
+    double p_systematic = 1, p_largest = 1, z = 0, mean = 0, noise = 0, largest_t = 0;
+    std::size_t n = 0;
+    std::string where;
+  };
+  std::vector<Channel> channels;
+  for (int c = 0; c < 3; ++c) {
+    struct D {
+      double r, level;
+      const MatchedPair* p;
+    };
+    std::vector<D> d;
+    for (const auto& p : pairs) {
+      const double fa = t.f(p.a)[c], fb = t.f(p.b)[c], level = 0.5 * (std::abs(fa) + std::abs(fb));
+      if (level > 0) d.push_back({(fa - fb) / level, level, &p});
+    }
+    if (d.size() < kMinPairs) continue;
+    std::sort(d.begin(), d.end(), [](const D& x, const D& y) { return x.level < y.level; });
+    const std::size_t bins = std::clamp<std::size_t>(d.size() / kBin, 1, kMaxBins);
+    Channel ch;
+    ch.n = d.size();
+    double stouffer = 0, smallest_p = 1;
+    std::vector<double> noise;
+    for (std::size_t b = 0; b < bins; ++b) {
+      const std::size_t lo = d.size() * b / bins, hi = d.size() * (b + 1) / bins, nb = hi - lo;
+      double mean = 0, var = 0;
+      for (std::size_t k = lo; k < hi; ++k) mean += d[k].r;
+      mean /= static_cast<double>(nb);
+      for (std::size_t k = lo; k < hi; ++k) var += (d[k].r - mean) * (d[k].r - mean);
+      const double nu = static_cast<double>(nb - 1),
+                   sd = std::max(std::sqrt(var / nu), o.pair_resolution);
+      noise.push_back(sd / std::sqrt(2.0));
+      ch.mean += mean * static_cast<double>(nb) / static_cast<double>(d.size());
+      // the bin's t as a normal score with its sign: Phi^-1 of its one-sided Student-t tail
+      const double tb = mean / (sd / std::sqrt(static_cast<double>(nb)));
+      const double tail = std::max(0.5 * montecarlo::student_t_two_sided_p(tb, nu), 1e-300);
+      const double zb = tail >= 0.5 ? 0 : -montecarlo::normal_quantile(tail);
+      stouffer += std::sqrt(static_cast<double>(nb)) * (tb < 0 ? -zb : zb);
+      for (std::size_t k = lo; k < hi; ++k) {
+        const double tk = d[k].r / sd, pk = montecarlo::student_t_two_sided_p(tk, nu);
+        if (pk < smallest_p || ch.where.empty()) {
+          smallest_p = pk;
+          ch.largest_t = tk;
+          const PairKey& w = d[k].p->where;
+          ch.where = "theta_i " + num(w.ti, 3) + ", theta_o " + num(w.to, 3) + ", dphi " +
+                     num(w.dphi, 3) + " deg";
+        }
+      }
+    }
+    ch.z = stouffer / std::sqrt(static_cast<double>(d.size()));
+    ch.p_systematic = std::erfc(std::abs(ch.z) / std::sqrt(2.0));
+    ch.p_largest = -std::expm1(static_cast<double>(d.size()) * std::log1p(-smallest_p));
+    std::sort(noise.begin(), noise.end());
+    ch.noise = noise[noise.size() / 2];
+    channels.push_back(ch);
+  }
+  if (channels.empty())
+    return skipped(name, "fewer than " + std::to_string(kMinPairs) + " " + what +
+                             " pairs with a non-zero value in any channel");
+  const double level = montecarlo::sidak(o.significance, 2 * static_cast<int>(channels.size()));
+  const Channel* worst = &channels[0];
+  for (const auto& ch : channels)
+    if (std::min(ch.p_systematic, ch.p_largest) < std::min(worst->p_systematic, worst->p_largest))
+      worst = &ch;
+  r.value = std::min(worst->p_systematic, worst->p_largest);
+  r.threshold = level;
+  r.passed = r.value >= level;
+  r.rule =
+      "p-value of the pairs' differences, their noise estimated from the pairs (bins by "
+      "level), for a systematic asymmetry (Stouffer over the bins' t) and for the largest "
+      "(Student t, Sidak over the pairs); fails below the significance " +
+      num(o.significance, 2) + ", Sidak over 2 tests x " + std::to_string(channels.size()) +
+      " channels";
+  const char* rgb = "RGB";
+  const int c = static_cast<int>(worst - channels.data());
+  r.detail = std::to_string(pairs.size()) + " pairs; channel " + std::string(1, rgb[c]) + ": " +
+             std::to_string(worst->n) + " tested, noise of one sample " + num(worst->noise, 3) +
+             " relative (the median over the level bins); mean " + "difference " +
+             num(worst->mean, 3) + " (Z = " + num(worst->z, 3) +
+             ", p = " + num(worst->p_systematic, 3) + "); largest |difference| / noise " +
+             num(std::abs(worst->largest_t) / std::sqrt(2.0), 3) + " at " + worst->where +
+             " (p = " + num(worst->p_largest, 3) + " over the pairs)";
+  return r;
+}
+
+/// (wi, wo) against (wo, wi), up to a common rotation about n: each sample with theta_i <
+/// theta_o against its reciprocal, when the data holds it
+CheckResult reciprocity_check(const Table& t, const PairIndex& index, const TableCheckOptions& o) {
+  const double q = index.q;
+  std::vector<MatchedPair> pairs;
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     const Sample& a = t.samples[i];
     if (!a.valid) continue;
     const PairKey k = key(a.wi, a.wo);
-    if (std::abs(k.ti - k.to) < q) continue;  // its own partner
+    if (k.to - k.ti < q) continue;  // its own partner, or the other member's orientation
     const auto range = index.map.equal_range(index.key({k.to, k.ti, k.dphi}));
-    for (auto it = range.first; it != range.second; ++it) {
-      const double d = montecarlo::relative_difference(t.f(i), t.f(it->second));
-      ++pairs;
-      if (d > allowed) ++over;
-      if (d > worst) {
-        worst = d;
-        where = "theta_i " + num(k.ti, 3) + ", theta_o " + num(k.to, 3) + ", dphi " +
-                num(k.dphi, 3) + " deg";
-      }
-      break;
-    }
+    if (range.first != range.second) pairs.push_back({i, range.first->second, k});
   }
-  if (pairs == 0) {
+  if (pairs.empty())
     return skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)");
-  } else {
-    r.value = worst;
-    r.threshold = allowed;
-    r.passed = worst <= allowed;
-    r.rule =
-        "max relative |f(wi, wo) - f(wo, wi)| over matched pairs (up to a rotation about n) <= 3 "
-        "sqrt(2) x noise";
-    r.detail = std::to_string(pairs) + " pairs, " + std::to_string(over) +
-               " above the threshold; worst at " + where;
-    return r;
-  }
+  return pair_test(t, pairs, "reciprocity", o, "reciprocal");
 }
 
-/// pairs with the same (theta_i, theta_o, dphi) and different phi_i
-CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index, double allowed) {
+/// pairs with the same (theta_i, theta_o, dphi) and different phi_i: the members of each such
+/// group paired off in turn, so that no sample is in two pairs
+CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index,
+                           const TableCheckOptions& o) {
   const double q = pairs_index.q;
   const auto& index = pairs_index.map;
-  CheckResult r;
-  r.name = "isotropy";
-  std::size_t pairs = 0;
-  double worst = 0;
+  std::vector<MatchedPair> pairs;
   for (auto it = index.begin(); it != index.end();) {
-    auto next = index.upper_bound(it->first);
-    if (std::distance(it, next) > 1) {
-      const std::size_t a = it->second;
-      const double phi_a = std::atan2(t.samples[a].wi.y, t.samples[a].wi.x);
-      for (auto jt = std::next(it); jt != next; ++jt) {
-        const double phi_b = std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x);
-        if (std::abs(deg_of(phi_a - phi_b)) < q) continue;
-        ++pairs;
-        worst = std::max(worst, montecarlo::relative_difference(t.f(a), t.f(jt->second)));
+    const auto next = index.upper_bound(it->first);
+    std::vector<std::pair<double, std::size_t>> group;
+    for (auto jt = it; jt != next; ++jt)
+      group.push_back(
+          {deg_of(std::atan2(t.samples[jt->second].wi.y, t.samples[jt->second].wi.x)), jt->second});
+    std::sort(group.begin(), group.end());
+    for (std::size_t g = 0; g + 1 < group.size();) {
+      if (std::abs(group[g + 1].first - group[g].first) < q) {
+        ++g;  // the same azimuth: not a rotation
+        continue;
       }
+      const std::size_t a = group[g].second;
+      pairs.push_back({a, group[g + 1].second, key(t.samples[a].wi, t.samples[a].wo)});
+      g += 2;
     }
     it = next;
   }
-  if (pairs == 0) {
+  if (pairs.empty())
     return skipped("isotropy",
                    "no pairs related by a rotation about n (every incidence shares one azimuth?)");
-  } else {
-    r.value = worst;
-    r.threshold = allowed;
-    r.passed = worst <= allowed;
-    r.rule = "max relative change over pairs related by a rotation about n <= 3 sqrt(2) x noise";
-    r.detail = std::to_string(pairs) + " pairs";
-    return r;
-  }
+  return pair_test(t, pairs, "isotropy", o, "rotated");
 }
 
 /// energy per incidence direction, by the Voronoi weights of the outgoing samples
@@ -321,9 +409,8 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o,
   rep.brdf = t.source;
   rep.checks.push_back(finite_check(t));
   const PairIndex index(t, o.match_tolerance_deg);
-  const double allowed = 3 * std::sqrt(2.0) * o.noise;
-  rep.checks.push_back(reciprocity_check(t, index, allowed));
-  rep.checks.push_back(isotropy_check(t, index, allowed));
+  rep.checks.push_back(reciprocity_check(t, index, o));
+  rep.checks.push_back(isotropy_check(t, index, o));
   rep.checks.push_back(energy_check(t, o, energy_rows));
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;

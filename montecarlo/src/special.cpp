@@ -112,6 +112,12 @@ double student_t_quantile(double p, double nu) {
   return 0.5 * (lo + hi);
 }
 
+double student_t_two_sided_p(double t, double nu) {
+  if (!(nu > 0) || std::isnan(t)) throw std::invalid_argument("student_t_two_sided_p: need nu > 0");
+  if (std::isinf(t)) return 0;
+  return incomplete_beta(nu / 2, 0.5, nu / (nu + t * t));
+}
+
 double normal_quantile(double p) {
   if (!(p > 0 && p < 1)) throw std::invalid_argument("normal_quantile: p outside (0, 1)");
   return std::sqrt(2.0) * core::erfinv(2 * p - 1);

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "brdfkit/brdf/material.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "mutants.hpp"
+#include "sanitized.hpp"
+#include "test_paths.hpp"
 
 namespace {
 
@@ -71,6 +74,59 @@ TEST(MeasuredChecks, ReciprocityOnMatchedPairsRejectsTheNotesSchlick) {
   const auto rp = check_table(measure(physical, o, "physical"), TableCheckOptions{});
   EXPECT_FALSE(find(rn, "reciprocity").passed) << find(rn, "reciprocity").detail;
   EXPECT_TRUE(find(rp, "reciprocity").passed) << find(rp, "reciprocity").detail;
+}
+
+// Reciprocity with the noise taken from the data (issue 32, item 6): red plastic on the ASTM-like
+// grid at 1% log-normal noise, made non-reciprocal by f x (1 + d (cos theta_i - cos theta_o)).
+// d = 0.05 fails at every seed (the former rule, 3 sqrt(2) x an assumed 5% noise, passed it at
+// 0.111 and failed only at d = 0.15); d = 0 passes at the stated rate; at 5% noise the test
+// estimates the larger noise itself and d = 0 still passes at that rate.
+struct ReciprocityRun {
+  int failed = 0;
+  double worst_p = 1;
+};
+ReciprocityRun reciprocity_over_seeds(double d, double noise, int seeds) {
+  const AnalyticBrdf plastic(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/red_plastic.json"));
+  const test_support::Factor bent(plastic, [d](const Vec3<double>& wi, const Vec3<double>& wo) {
+    return 1 + d * (wi.z - wo.z);
+  });
+  ReciprocityRun run;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    GonioOptions g = parse_grid("astm-like");
+    g.noise = noise;
+    g.seed = static_cast<std::uint64_t>(seed);
+    const auto& r = find(check_table(measure(bent, g, "bent"), TableCheckOptions{}), "reciprocity");
+    EXPECT_FALSE(r.skipped) << r.detail;
+    run.failed += !r.passed;
+    run.worst_p = std::min(run.worst_p, r.value);
+  }
+  return run;
+}
+
+TEST(MeasuredChecks, ReciprocityEstimatesItsNoiseFromThePairs) {
+  // false alarms at d = 0: at significance 0.01 the count over 100 seeds is Binomial(100, <= 0.01)
+  // (the test is exact for Gaussian noise, and conservative over the correlated channels); 5 or
+  // more has probability 0.003 at the full rate. The sanitizer job (tests/common/sanitized.hpp)
+  // runs seeds 1-25, at most 2.
+  const int seeds = test_support::kSanitized ? 25 : 100, allowed = test_support::kSanitized ? 2 : 4;
+  for (double noise : {0.01, 0.05}) {
+    const ReciprocityRun null = reciprocity_over_seeds(0, noise, seeds);
+    std::printf("reciprocity, d = 0, noise %.2f: %d false alarms in %d seeds\n", noise, null.failed,
+                seeds);
+    EXPECT_LE(null.failed, allowed) << noise;
+  }
+  const ReciprocityRun bent = reciprocity_over_seeds(0.05, 0.01, 10);
+  std::printf("reciprocity, d = 0.05, noise 0.01: %d of 10 seeds fail (largest p %.3g)\n",
+              bent.failed, bent.worst_p);
+  EXPECT_EQ(bent.failed, 10);
+  // the smallest defect: d = 0.005 at 1% noise fails at every seed of 10, a tenth of it at few
+  const ReciprocityRun small = reciprocity_over_seeds(0.005, 0.01, 10),
+                       tenth = reciprocity_over_seeds(0.0005, 0.01, 10);
+  std::printf("reciprocity at 1%% noise: d = 0.005 fails %d of 10 seeds, d = 0.0005 %d of 10\n",
+              small.failed, tenth.failed);
+  EXPECT_EQ(small.failed, 10);
+  EXPECT_LE(tenth.failed, 5);
 }
 
 TEST(MeasuredChecks, MerlEnergyByMonteCarlo) {

@@ -13,9 +13,12 @@
 namespace brdfkit::measured {
 
 struct TableCheckOptions {
-  /// Relative measurement noise assumed for reciprocity and isotropy pairs; two samples of the
-  /// same quantity may differ by 3 sqrt(2) noise before the check fails.
-  double noise = 0.05;
+  /// Family-wise false-alarm rate of the reciprocity and isotropy tests, whose noise is
+  /// estimated from the pairs themselves.
+  double significance = 0.01;
+  /// The smallest relative difference of a pair the tests look at: a pair's noise is taken as
+  /// at least this, so that noise-free data (rounding alone) is not a finding.
+  double pair_resolution = 1e-6;
   /// Allowance above 1 for the energy quadrature over scattered directions (1-degree Voronoi
   /// cells; the hemisphere outside the measured directions is not extrapolated).
   double energy_allowance = 0.02;

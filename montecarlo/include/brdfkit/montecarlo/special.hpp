@@ -19,6 +19,9 @@ double incomplete_beta(double a, double b, double x);
 /// One-sided Student-t quantile: the t with P(T <= t) = p for nu degrees of freedom (p > 0.5).
 double student_t_quantile(double p, double nu);
 
+/// Two-sided Student-t tail P(|T| >= |t|) for nu degrees of freedom: I_{nu/(nu+t^2)}(nu/2, 1/2).
+double student_t_two_sided_p(double t, double nu);
+
 /// Standard normal quantile.
 double normal_quantile(double p);
 
