@@ -170,6 +170,8 @@ void register_check(CLI::App& app, int& exit_code) {
             j["energy_by_incidence"].push_back({{"theta_i_deg", e.theta_deg},
                                                 {"phi_i_deg", e.phi_deg},
                                                 {"energy", rgb_json(e.energy)},
+                                                {"sigma", rgb_json(e.sigma)},
+                                                {"lower_bound", rgb_json(e.lower)},
                                                 {"samples", e.samples},
                                                 {"coverage", e.coverage},
                                                 {"above_one", e.above_one}});
@@ -177,12 +179,16 @@ void register_check(CLI::App& app, int& exit_code) {
         } else {
           std::string out = report_table(r, model);
           if (!rows.empty()) {
-            std::vector<std::vector<std::string>> er{
-                {"theta_i", "phi_i", "energy R", "G", "B", "samples", "coverage", ""}};
+            std::vector<std::vector<std::string>> er{{"theta_i", "phi_i", "energy R", "G", "B",
+                                                      "sigma R", "G", "B", "lower bound R", "G",
+                                                      "B", "samples", "coverage", ""}};
             for (const auto& e : rows)
               er.push_back({core::format_number(e.theta_deg, 4), core::format_number(e.phi_deg, 4),
                             core::format_number(e.energy.x, 4), core::format_number(e.energy.y, 4),
-                            core::format_number(e.energy.z, 4), std::to_string(e.samples),
+                            core::format_number(e.energy.z, 4), core::format_number(e.sigma.x, 2),
+                            core::format_number(e.sigma.y, 2), core::format_number(e.sigma.z, 2),
+                            core::format_number(e.lower.x, 4), core::format_number(e.lower.y, 4),
+                            core::format_number(e.lower.z, 4), std::to_string(e.samples),
                             core::format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
             out +=
                 "energy by measured incidence (sum of f cos x solid angle over the measured "

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "brdfkit/core/format.hpp"
+#include "brdfkit/measured/formats.hpp"
 #include "brdfkit/montecarlo/special.hpp"
 
 namespace brdfkit::measured {
@@ -29,58 +30,6 @@ CheckResult skipped(const std::string& name, const std::string& why) {
   r.skipped = true;
   r.detail = why;
   return r;
-}
-
-// For each live sample (indices into t.samples, all at one incidence), a lower bound of f over
-// its Voronoi cell: sqrt(f_j min_q f_q) over its k nearest others q by outgoing direction
-// (distance on the projected disk, buckets of about 4 samples so the search is O(n k)).
-std::vector<Rgb<double>> neighbourhood_minimum(const Table& t, const std::vector<std::size_t>& live,
-                                               int k) {
-  const std::size_t n = live.size();
-  std::vector<Rgb<double>> out(n);
-  const int g = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(n) / 4)));
-  auto bucket = [&](double v) { return std::clamp(static_cast<int>((v + 1) * 0.5 * g), 0, g - 1); };
-  std::vector<std::vector<std::size_t>> grid(static_cast<std::size_t>(g) * g);
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<double>& wo = t.samples[live[j]].wo;
-    grid[static_cast<std::size_t>(bucket(wo.x)) * g + bucket(wo.y)].push_back(j);
-  }
-  const double cell = 2.0 / g;
-  std::vector<std::pair<double, std::size_t>> best;
-  for (std::size_t j = 0; j < n; ++j) {
-    const Vec3<double>& a = t.samples[live[j]].wo;
-    const int bx = bucket(a.x), by = bucket(a.y);
-    best.clear();
-    for (int ring = 0; ring <= g; ++ring) {
-      for (int x = bx - ring; x <= bx + ring; ++x)
-        for (int y = by - ring; y <= by + ring; ++y) {
-          if (x < 0 || y < 0 || x >= g || y >= g ||
-              (std::abs(x - bx) != ring && std::abs(y - by) != ring))
-            continue;
-          for (std::size_t q : grid[static_cast<std::size_t>(x) * g + y]) {
-            if (q == j) continue;
-            const Vec3<double>& b = t.samples[live[q]].wo;
-            best.push_back({(a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y), q});
-          }
-        }
-      if (static_cast<int>(best.size()) >= k) {
-        std::nth_element(best.begin(), best.begin() + (k - 1), best.end());
-        best.resize(k);
-        // every sample outside the searched rings is at least ring * cell away
-        if (best[k - 1].first <= (ring * cell) * (ring * cell)) break;
-      }
-    }
-    const Rgb<double> fj = t.f(live[j]);
-    Rgb<double> m = fj;
-    for (const auto& [d, q] : best) {
-      const Rgb<double> v = t.f(live[q]);
-      for (int c = 0; c < 3; ++c) m[c] = std::min(m[c], v[c]);
-    }
-    // the cell reaches half-way to its neighbours, where a log-concave f (a lobe) is at least
-    // the geometric mean of the two values
-    for (int c = 0; c < 3; ++c) out[j][c] = std::sqrt(std::max(0.0, fj[c]) * std::max(0.0, m[c]));
-  }
-  return out;
 }
 
 CheckResult finite_check(const Table& t) {
@@ -172,8 +121,8 @@ struct MatchedPair {
 // The check fails when the smallest p-value is below the significance, Sidak-corrected over the
 // two tests and the channels tested.
 CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
-                      const std::string& name, const TableCheckOptions& o,
-                      const std::string& what) {
+                      const std::string& name, const TableCheckOptions& o, const std::string& what,
+                      double* noise_out) {
   constexpr std::size_t kMinPairs = 20, kBin = 50, kMaxBins = 8;
   CheckResult r;
   r.name = name;
@@ -241,6 +190,10 @@ CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
     return skipped(name, "fewer than " + std::to_string(kMinPairs) + " " + what +
                              " pairs with a non-zero value in any channel");
   const double level = montecarlo::sidak(o.significance, 2 * static_cast<int>(channels.size()));
+  if (noise_out) {
+    *noise_out = 0;
+    for (const auto& ch : channels) *noise_out = std::max(*noise_out, ch.noise);
+  }
   const Channel* worst = &channels[0];
   for (const auto& ch : channels)
     if (std::min(ch.p_systematic, ch.p_largest) < std::min(worst->p_systematic, worst->p_largest))
@@ -268,7 +221,8 @@ CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
 
 /// (wi, wo) against (wo, wi), up to a common rotation about n: each sample with theta_i <
 /// theta_o against its reciprocal, when the data holds it
-CheckResult reciprocity_check(const Table& t, const PairIndex& index, const TableCheckOptions& o) {
+CheckResult reciprocity_check(const Table& t, const PairIndex& index, const TableCheckOptions& o,
+                              double* noise) {
   const double q = index.q;
   std::vector<MatchedPair> pairs;
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
@@ -281,7 +235,7 @@ CheckResult reciprocity_check(const Table& t, const PairIndex& index, const Tabl
   }
   if (pairs.empty())
     return skipped("reciprocity", "no reciprocal pairs in the data (within " + num(q, 2) + " deg)");
-  return pair_test(t, pairs, "reciprocity", o, "reciprocal");
+  return pair_test(t, pairs, "reciprocity", o, "reciprocal", noise);
 }
 
 /// pairs with the same (theta_i, theta_o, dphi) and different phi_i: the members of each such
@@ -312,25 +266,42 @@ CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index,
   if (pairs.empty())
     return skipped("isotropy",
                    "no pairs related by a rotation about n (every incidence shares one azimuth?)");
-  return pair_test(t, pairs, "isotropy", o, "rotated");
+  return pair_test(t, pairs, "isotropy", o, "rotated", nullptr);
 }
 
-/// energy per incidence direction, by the Voronoi weights of the outgoing samples
-CheckResult energy_check(const Table& t, const TableCheckOptions& o,
+/// Energy per incidence direction, by the Voronoi weights of the outgoing samples.
+/// - E: the sum of f x the projected solid angle of each sample's cell.
+/// - Its standard error: the noise of one sample (relative, estimated from the reciprocal pairs
+///   when the data holds them, else unknown and 0) times sqrt(sum (f x weight)^2).
+/// - The lower bound L: each cell counted at sqrt(f x the least f of its Voronoi neighbours),
+///   which f is at least at every point of the cell if log f is concave between samples (no dip
+///   narrower than the sampling). Only the neighbours whose cells touch it bound a cell; nearest
+///   neighbours by distance alone lie to one side of a cell on a grid coarser in phi than in
+///   theta, and let a narrow lobe's peak through (copper V-cavity on the ASTM-like grid: L 1.13
+///   at 70 deg where E = 0.87).
+/// FAIL where L is above 1 + allowance by more than its interval, pass where E is below it by
+/// more than its interval, inconclusive otherwise (a lobe the sampling does not resolve).
+CheckResult energy_check(const Table& t, const TableCheckOptions& o, double noise,
                          std::vector<IncidenceEnergy>* energy_rows) {
   std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     const auto& w = t.samples[i].wi;
     groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
   }
+  std::size_t tested = 0;
+  for (const auto& [k, idx] : groups) tested += idx.size() >= 8;
+  if (tested == 0)
+    return skipped("energy", "no incidence direction has 8 or more samples to integrate over");
+  // one-sided, Sidak over the incidences and channels
+  const double z = montecarlo::normal_quantile(
+      1 - montecarlo::sidak(o.significance, 3 * static_cast<int>(tested)));
+  const double bound = 1 + o.energy_allowance;
   CheckResult r;
   r.name = "energy";
   double worst = -1;
   std::string above, uncertain;
-  std::size_t tested = 0;
   for (const auto& [k, idx] : groups) {
     if (idx.size() < 8) continue;
-    ++tested;
     IncidenceEnergy e;
     const Vec3<double>& wi = t.samples[idx[0]].wi;
     e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
@@ -338,6 +309,7 @@ CheckResult energy_check(const Table& t, const TableCheckOptions& o,
     double covered = 0;
     std::vector<std::size_t> live;
     std::vector<double> w;
+    std::vector<Vec3<double>> wo;
     for (std::size_t i : idx) {
       const Sample& s = t.samples[i];
       if (!s.valid) continue;
@@ -347,57 +319,73 @@ CheckResult energy_check(const Table& t, const TableCheckOptions& o,
       e.energy += t.f(i) * pw;
       live.push_back(i);
       w.push_back(pw);
+      wo.push_back(s.wo);
       covered += s.weight;
       ++e.samples;
     }
-    // A lower bound that sparse sampling cannot inflate: each cell counts at the geometric
-    // mean of its own f and the smallest f of its nearest measured neighbours, the least f
-    // can be at the cell's edge, half-way to them, if log f is concave between samples (a
-    // lobe; no dip narrower than the sampling). A single sample on a glossy peak is held
-    // down by its neighbours; a lobe that the sampling resolves keeps its excess.
-    const std::vector<Rgb<double>> low = neighbourhood_minimum(t, live, o.energy_neighbours);
-    for (std::size_t j = 0; j < live.size(); ++j) e.lower += low[j] * w[j];
+    const VoronoiCells cells = voronoi_cells(wo);
+    Rgb<double> var_e{0}, var_l{0};
+    for (std::size_t j = 0; j < live.size(); ++j) {
+      const Rgb<double> fj = t.f(live[j]);
+      Rgb<double> least = fj;
+      for (std::size_t q : cells.neighbours[j]) {
+        const Rgb<double> fq = t.f(live[q]);
+        for (int c = 0; c < 3; ++c) least[c] = std::min(least[c], fq[c]);
+      }
+      for (int c = 0; c < 3; ++c) {
+        const double low = std::sqrt(std::max(0.0, fj[c]) * std::max(0.0, least[c])) * w[j];
+        e.lower[c] += low;
+        var_e[c] += (fj[c] * w[j]) * (fj[c] * w[j]);
+        var_l[c] += low * low;
+      }
+    }
+    Rgb<double> sigma_l{0};
+    for (int c = 0; c < 3; ++c) {
+      e.sigma[c] = noise * std::sqrt(var_e[c]);
+      sigma_l[c] = noise * std::sqrt(var_l[c]);
+    }
     e.coverage = covered / (2 * core::kPi);
     int c = 0;
     for (int ch = 1; ch < 3; ++ch)
       if (e.energy[ch] > e.energy[c]) c = ch;
-    const double m = e.energy[c], lower = std::max({e.lower.x, e.lower.y, e.lower.z});
-    e.above_one = lower > 1 + o.energy_allowance;
-    const std::string at =
-        num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + ", lower bound " + num(lower, 4) + ")";
-    if (e.above_one)
+    bool fails = false, passes = true;
+    for (int ch = 0; ch < 3; ++ch) {
+      fails = fails || e.lower[ch] - z * sigma_l[ch] > bound;
+      passes = passes && e.energy[ch] + z * e.sigma[ch] <= bound;
+    }
+    e.above_one = fails;
+    const double m = e.energy[c];
+    const std::string at = num(e.theta_deg, 3) + " deg (E = " + num(m, 4) + " +- " +
+                           num(e.sigma[c], 2) + ", lower bound " + num(e.lower[c], 4) + ")";
+    if (fails)
       above += (above.empty() ? "" : ", ") + at;
-    else if (m > 1 + o.energy_allowance)
+    else if (!passes)
       uncertain += (uncertain.empty() ? "" : ", ") + at;
     if (m > worst) {
       worst = m;
       r.value = m;
-      r.std_error = m - e.lower[c];
+      r.std_error = e.sigma[c];
     }
     if (energy_rows) energy_rows->push_back(e);
   }
-  if (tested == 0) {
-    return skipped("energy", "no incidence direction has 8 or more samples to integrate over");
-  } else {
-    r.threshold = 1 + o.energy_allowance;
-    r.passed = above.empty() && uncertain.empty();
-    r.inconclusive = above.empty() && !uncertain.empty();
-    r.rule =
-        "per measured incidence: E = sum of f x projected solid angle of its Voronoi cell; fails "
-        "if the lower "
-        "bound (each cell at sqrt(f x the smallest f of its " +
-        std::to_string(o.energy_neighbours) +
-        " nearest neighbours); E minus it shown as sigma) exceeds 1 + allowance; inconclusive if "
-        "E does "
-        "but the bound does not";
-    r.detail = std::to_string(tested) + " incidence directions" +
-               (above.empty() ? "" : "; energy above 1 at theta_i = " + above) +
-               (uncertain.empty() ? ""
-                                  : "; above 1 only by cells whose neighbours are lower "
-                                    "(unresolved peaks) at theta_i = " +
-                                        uncertain);
-    return r;
-  }
+  r.threshold = bound;
+  r.passed = above.empty() && uncertain.empty();
+  r.inconclusive = above.empty() && !uncertain.empty();
+  r.rule =
+      "per measured incidence: E = sum of f x the projected solid angle of its Voronoi cell, "
+      "sigma its noise (from the reciprocal pairs' spread; 0 where the data has none); "
+      "lower bound L: each cell at sqrt(f x the least f of its Voronoi neighbours); fails "
+      "if L - z sigma_L > 1 + allowance, passes if E + z sigma <= 1 + allowance (z = " +
+      num(z, 3) + ", one-sided, Sidak over incidences and channels), else inconclusive";
+  r.detail = std::to_string(tested) + " incidence directions; noise of one sample " +
+             (noise > 0 ? num(noise, 3) + " relative (from the reciprocal pairs)"
+                        : std::string("not known (no reciprocal pairs): sigma 0")) +
+             (above.empty() ? "" : "; the lower bound is above 1 at theta_i = " + above) +
+             (uncertain.empty() ? ""
+                                : "; E is above 1, its lower bound is not (a lobe the sampling "
+                                  "does not resolve) at theta_i = " +
+                                      uncertain);
+  return r;
 }
 
 }  // namespace
@@ -409,9 +397,10 @@ CheckReport check_table(const Table& t, const TableCheckOptions& o,
   rep.brdf = t.source;
   rep.checks.push_back(finite_check(t));
   const PairIndex index(t, o.match_tolerance_deg);
-  rep.checks.push_back(reciprocity_check(t, index, o));
+  double noise = 0;
+  rep.checks.push_back(reciprocity_check(t, index, o, &noise));
   rep.checks.push_back(isotropy_check(t, index, o));
-  rep.checks.push_back(energy_check(t, o, energy_rows));
+  rep.checks.push_back(energy_check(t, o, noise, energy_rows));
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }

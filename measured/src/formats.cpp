@@ -625,6 +625,54 @@ class NearestDirection {
 
 }  // namespace
 
+VoronoiCells voronoi_cells(std::vector<Vec3<double>> wo) {
+  constexpr int nt = 90, np = 360;  // 1-degree cells, each given to the nearest direction
+  const std::size_t n = wo.size();
+  VoronoiCells v;
+  v.solid_angle.assign(n, 0);
+  v.projected.assign(n, 0);
+  v.neighbours.assign(n, {});
+  if (n == 0) return v;
+  const NearestDirection nearest(std::move(wo));
+  std::vector<std::size_t> owner(static_cast<std::size_t>(nt) * np);
+  for (int a = 0; a < nt; ++a) {
+    const double th0 = 0.5 * core::kPi * a / nt, th1 = 0.5 * core::kPi * (a + 1) / nt,
+                 th = 0.5 * (th0 + th1);
+    const double cell = (std::cos(th0) - std::cos(th1)) * 2 * core::kPi / np;
+    const double pcell =
+        0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) * 2 * core::kPi / np;
+    for (int b = 0; b < np; ++b) {
+      const double ph = 2 * core::kPi * (b + 0.5) / np;
+      const std::size_t best = nearest.nearest(dir(th, ph));
+      owner[static_cast<std::size_t>(a) * np + b] = best;
+      v.solid_angle[best] += cell;
+      v.projected[best] += pcell;
+    }
+  }
+  // neighbours: grid cells side by side (phi wraps; the first ring's cells all meet at the pole)
+  auto link = [&](std::size_t x, std::size_t y) {
+    if (x == y) return;
+    v.neighbours[x].push_back(y);
+    v.neighbours[y].push_back(x);
+  };
+  for (int a = 0; a < nt; ++a)
+    for (int b = 0; b < np; ++b) {
+      const std::size_t here = owner[static_cast<std::size_t>(a) * np + b];
+      link(here, owner[static_cast<std::size_t>(a) * np + (b + 1) % np]);
+      if (a + 1 < nt) link(here, owner[static_cast<std::size_t>(a + 1) * np + b]);
+    }
+  std::vector<std::size_t> pole(owner.begin(), owner.begin() + np);
+  std::sort(pole.begin(), pole.end());
+  pole.erase(std::unique(pole.begin(), pole.end()), pole.end());
+  for (std::size_t x : pole)
+    for (std::size_t y : pole) link(x, y);
+  for (auto& nb : v.neighbours) {
+    std::sort(nb.begin(), nb.end());
+    nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
+  }
+  return v;
+}
+
 void assign_solid_angle_weights(Table& t) {
   // group by incidence direction
   std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
@@ -632,28 +680,14 @@ void assign_solid_angle_weights(Table& t) {
     const auto& w = t.samples[i].wi;
     groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
   }
-  const int nt = 90, np = 360;  // 1-degree cells, each given to the nearest measured direction
   for (auto& [key, idx] : groups) {
     if (idx.size() < 8) continue;
     std::vector<Vec3<double>> wo(idx.size());
     for (std::size_t k = 0; k < idx.size(); ++k) wo[k] = t.samples[idx[k]].wo;
-    const NearestDirection nearest(std::move(wo));
-    std::vector<double> w(idx.size(), 0), pw(idx.size(), 0);
-    for (int a = 0; a < nt; ++a) {
-      const double th0 = 0.5 * core::kPi * a / nt, th1 = 0.5 * core::kPi * (a + 1) / nt,
-                   th = 0.5 * (th0 + th1);
-      const double cell = (std::cos(th0) - std::cos(th1)) * 2 * core::kPi / np;
-      const double pcell = 0.5 * (std::cos(th0) * std::cos(th0) - std::cos(th1) * std::cos(th1)) *
-                           2 * core::kPi / np;
-      for (int b = 0; b < np; ++b) {
-        const double ph = 2 * core::kPi * (b + 0.5) / np;
-        const std::size_t best = nearest.nearest(dir(th, ph));
-        w[best] += cell;
-        pw[best] += pcell;
-      }
-    }
+    const VoronoiCells v = voronoi_cells(std::move(wo));
     for (std::size_t k = 0; k < idx.size(); ++k)
-      t.samples[idx[k]].weight = w[k], t.samples[idx[k]].projected_weight = pw[k];
+      t.samples[idx[k]].weight = v.solid_angle[k],
+      t.samples[idx[k]].projected_weight = v.projected[k];
   }
 }
 

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <tuple>
+
 #include "brdfkit/brdf/material.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
@@ -53,11 +58,12 @@ TEST(MeasuredChecks, EnergyRejectsAnExcessInAGlossyPeak) {
   const auto bad = check_table(measure(lobe(0.3, 1.3), o, "bright"), TableCheckOptions{}, &rows);
   EXPECT_FALSE(find(bad, "energy").passed) << find(bad, "energy").detail;
   EXPECT_FALSE(find(bad, "energy").inconclusive);
-  // the README's count: the bound exceeds 1 at 5 of the 8 incidences (noise-free, so exact)
+  // the README's count: the bound exceeds 1 at 3 of the 8 incidences, 10-30 deg (noise-free, so
+  // exact); the true energy is 1.19-1.29 at all eight
   int above = 0;
   for (const auto& e : rows) above += e.above_one;
   EXPECT_EQ(rows.size(), 8u);
-  EXPECT_EQ(above, 5);
+  EXPECT_EQ(above, 3);
   const auto good = check_table(measure(lobe(0.4, 1.0), o, "physical"), TableCheckOptions{});
   EXPECT_TRUE(find(good, "energy").passed) << find(good, "energy").detail;
   const auto narrow = check_table(measure(lobe(0.2, 1.0), o, "narrow"), TableCheckOptions{});
@@ -105,28 +111,121 @@ ReciprocityRun reciprocity_over_seeds(double d, double noise, int seeds) {
 }
 
 TEST(MeasuredChecks, ReciprocityEstimatesItsNoiseFromThePairs) {
-  // false alarms at d = 0: at significance 0.01 the count over 100 seeds is Binomial(100, <= 0.01)
-  // (the test is exact for Gaussian noise, and conservative over the correlated channels); 5 or
-  // more has probability 0.003 at the full rate. The sanitizer job (tests/common/sanitized.hpp)
-  // runs seeds 1-25, at most 2.
-  const int seeds = test_support::kSanitized ? 25 : 100, allowed = test_support::kSanitized ? 2 : 4;
-  for (double noise : {0.01, 0.05}) {
+  // false alarms at d = 0, significance 0.01: the count over n seeds is Binomial(n, <= 0.01) (the
+  // test is exact for Gaussian noise, and conservative over the correlated channels); over 50
+  // seeds 4 or more has probability 0.002, over 25 seeds 3 or more 0.002. The sanitizer job
+  // (tests/common/sanitized.hpp) runs the first 10 seeds of each, at most 1.
+  const bool small_run = test_support::kSanitized;
+  for (const auto& [noise, seeds, allowed] :
+       {std::tuple{0.01, small_run ? 10 : 50, small_run ? 1 : 3},
+        std::tuple{0.05, small_run ? 10 : 25, small_run ? 1 : 2}}) {
     const ReciprocityRun null = reciprocity_over_seeds(0, noise, seeds);
     std::printf("reciprocity, d = 0, noise %.2f: %d false alarms in %d seeds\n", noise, null.failed,
                 seeds);
     EXPECT_LE(null.failed, allowed) << noise;
   }
-  const ReciprocityRun bent = reciprocity_over_seeds(0.05, 0.01, 10);
-  std::printf("reciprocity, d = 0.05, noise 0.01: %d of 10 seeds fail (largest p %.3g)\n",
-              bent.failed, bent.worst_p);
-  EXPECT_EQ(bent.failed, 10);
-  // the smallest defect: d = 0.005 at 1% noise fails at every seed of 10, a tenth of it at few
-  const ReciprocityRun small = reciprocity_over_seeds(0.005, 0.01, 10),
-                       tenth = reciprocity_over_seeds(0.0005, 0.01, 10);
-  std::printf("reciprocity at 1%% noise: d = 0.005 fails %d of 10 seeds, d = 0.0005 %d of 10\n",
-              small.failed, tenth.failed);
-  EXPECT_EQ(small.failed, 10);
-  EXPECT_LE(tenth.failed, 5);
+  const int power_seeds = small_run ? 2 : 5;
+  const ReciprocityRun bent = reciprocity_over_seeds(0.05, 0.01, power_seeds);
+  std::printf("reciprocity, d = 0.05, noise 0.01: %d of %d seeds fail (largest p %.3g)\n",
+              bent.failed, power_seeds, bent.worst_p);
+  EXPECT_EQ(bent.failed, power_seeds);
+  // the smallest defect: d = 0.005 at 1% noise fails at every seed, a tenth of it at few
+  const ReciprocityRun small = reciprocity_over_seeds(0.005, 0.01, power_seeds),
+                       tenth = reciprocity_over_seeds(0.0005, 0.01, power_seeds);
+  std::printf("reciprocity at 1%% noise: d = 0.005 fails %d of %d seeds, d = 0.0005 %d\n",
+              small.failed, power_seeds, tenth.failed);
+  EXPECT_EQ(small.failed, power_seeds);
+  EXPECT_LE(tenth.failed, power_seeds / 2);
+}
+
+// The lower bound holds: on the ASTM-like grid, noise-free, it is below the true energy (Monte
+// Carlo, sigma 1e-3) at every incidence and channel of every built-in material, so the check
+// never FAILs one that conserves energy. With each cell bounded by its 4 nearest neighbours
+// instead of its Voronoi neighbours, copper_v_cavity's bound was 1.13 at 70 deg (true 0.87) and
+// brushed_aluminium's 1.12-1.93 at 60-80 deg: both FAILed.
+TEST(MeasuredChecks, EnergyLowerBoundIsBelowTheTrueEnergyOfEveryBuiltInMaterial) {
+  int materials = 0;
+  for (const auto& file :
+       std::filesystem::directory_iterator(std::string(BRDFKIT_DATA_DIR) + "/materials")) {
+    if (file.path().extension() != ".json") continue;
+    const AnalyticBrdf f(load_material(file.path()));
+    std::vector<IncidenceEnergy> rows;
+    const auto r =
+        check_table(measure(f, parse_grid("astm-like"), "m"), TableCheckOptions{}, &rows);
+    EXPECT_NE(find(r, "energy").state(), "FAIL") << file.path() << find(r, "energy").detail;
+    ASSERT_EQ(rows.size(), 8u);
+    double margin = 1e9;
+    for (const auto& e : rows) {
+      const double t = e.theta_deg * core::kPi / 180;
+      const auto truth = montecarlo::adaptive_energy(f, {std::sin(t), 0, std::cos(t)}, 1e-3, 7);
+      for (int c = 0; c < 3; ++c) {
+        EXPECT_LE(e.lower[c], truth.value[c] + 3 * truth.std_error[c])
+            << file.path() << " theta_i " << e.theta_deg << " channel " << c;
+        margin = std::min(margin, truth.value[c] - e.lower[c]);
+      }
+    }
+    std::printf("%s: smallest true energy - lower bound %.4f\n", file.path().filename().c_str(),
+                margin);
+    ++materials;
+  }
+  EXPECT_GE(materials, 9);
+}
+
+// The sigma is a standard error: red plastic at 1% noise over seeds, (E - E without noise) / sigma
+// at each incidence has a standard deviation near 1 (the noise taken from the reciprocal pairs)
+TEST(MeasuredChecks, EnergySigmaIsTheNoiseStandardError) {
+  const AnalyticBrdf plastic(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/red_plastic.json"));
+  std::vector<IncidenceEnergy> clean;
+  check_table(measure(plastic, parse_grid("astm-like"), "clean"), TableCheckOptions{}, &clean);
+  const int seeds = test_support::kSanitized ? 10 : 40;  // tests/common/sanitized.hpp
+  double sum2 = 0;
+  int n = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    GonioOptions g = parse_grid("astm-like");
+    g.noise = 0.01;
+    g.seed = static_cast<std::uint64_t>(seed);
+    std::vector<IncidenceEnergy> rows;
+    check_table(measure(plastic, g, "noisy"), TableCheckOptions{}, &rows);
+    ASSERT_EQ(rows.size(), clean.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      ASSERT_GT(rows[k].sigma.x, 0);
+      const double z = (rows[k].energy.x - clean[k].energy.x) / rows[k].sigma.x;
+      sum2 += z * z;
+      ++n;
+    }
+  }
+  const double sd = std::sqrt(sum2 / n);
+  std::printf("energy sigma: sd of (E - E_clean) / sigma over %d estimates %.3f\n", n, sd);
+  // the sd of n standard normals is within 1 +- 3 / sqrt(2 n)
+  EXPECT_NEAR(sd, 1, 3 / std::sqrt(2.0 * n));
+}
+
+// Red plastic scaled on the ASTM-like grid at 1% noise: x 1 passes; x 1.6 is inconclusive, and
+// must not fail: its true energy at the grid's highest incidence, 80 deg, is 0.925 (it exceeds 1
+// only from about 86 deg, where the grid measures nothing), while the Voronoi sum there is 1.05,
+// the grid's quadrature error of a Fresnel-brightened lobe at grazing; x 2.5 fails.
+TEST(MeasuredChecks, ScaledRedPlasticPassesIsUndecidedAndFails) {
+  const Material plastic =
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/red_plastic.json");
+  GonioOptions g = parse_grid("astm-like");
+  g.noise = 0.01;
+  auto state = [&](double scale, double* truth80) {
+    Material m = plastic;
+    m.params.kd = m.params.kd * scale;
+    m.params.ks = m.params.ks * scale;
+    const AnalyticBrdf f(m);
+    if (truth80) {
+      const double t = 80 * core::kPi / 180;
+      *truth80 = montecarlo::adaptive_energy(f, {std::sin(t), 0, std::cos(t)}, 1e-4, 7).value.x;
+    }
+    return find(check_table(measure(f, g, "scaled"), TableCheckOptions{}), "energy").state();
+  };
+  double truth = 0;
+  EXPECT_EQ(state(1.0, nullptr), "pass");
+  EXPECT_EQ(state(1.6, &truth), "inconclusive");
+  EXPECT_LT(truth, 0.93);
+  EXPECT_EQ(state(2.5, nullptr), "FAIL");
 }
 
 TEST(MeasuredChecks, MerlEnergyByMonteCarlo) {

@@ -22,8 +22,6 @@ struct TableCheckOptions {
   /// Allowance above 1 for the energy quadrature over scattered directions (1-degree Voronoi
   /// cells; the hemisphere outside the measured directions is not extrapolated).
   double energy_allowance = 0.02;
-  /// Nearest measured neighbours that bound each cell's f from below in the energy check.
-  int energy_neighbours = 4;
   double match_tolerance_deg = 0.5;  ///< how close two directions must be to form a pair
   montecarlo::CheckOptions mc;       ///< for MERL tables (Monte Carlo energy on the lookup)
 };
@@ -32,10 +30,11 @@ struct TableCheckOptions {
 struct IncidenceEnergy {
   double theta_deg = 0, phi_deg = 0;
   Rgb<double> energy{0};
-  Rgb<double> lower{0};  ///< the lower bound: each cell at the smallest f of its neighbourhood
+  Rgb<double> sigma{0};  ///< standard error of energy from the samples' noise (0: not known)
+  Rgb<double> lower{0};  ///< the lower bound: each cell at sqrt(f x the least f of its neighbours)
   std::size_t samples = 0;
-  double coverage = 0;  ///< fraction of the hemisphere's solid angle the samples stand for
-  bool above_one = false;
+  double coverage = 0;     ///< fraction of the hemisphere's solid angle the samples stand for
+  bool above_one = false;  ///< the lower bound is above 1 + allowance, beyond its interval
 };
 
 montecarlo::CheckReport check_table(const Table& t, const TableCheckOptions& o,

@@ -40,4 +40,13 @@ bool is_measured_file(const std::filesystem::path& file);
 /// scattered data with one sample per incidence (uniform random sampling), keep weight 1.
 void assign_solid_angle_weights(Table& t);
 
+/// The spherical Voronoi cells of a set of outgoing directions on the upper hemisphere, on the
+/// same 1-degree grid: each cell's solid angle, its projected solid angle (cos-weighted) and its
+/// neighbours (the directions whose cells share an edge of the grid with it).
+struct VoronoiCells {
+  std::vector<double> solid_angle, projected;
+  std::vector<std::vector<std::size_t>> neighbours;
+};
+VoronoiCells voronoi_cells(std::vector<Vec3<double>> wo);
+
 }  // namespace brdfkit::measured
