@@ -102,7 +102,8 @@ ReciprocityRun reciprocity_over_seeds(double d, double noise, int seeds) {
     GonioOptions g = parse_grid("astm-like");
     g.noise = noise;
     g.seed = static_cast<std::uint64_t>(seed);
-    const auto& r = find(check_table(measure(bent, g, "bent"), TableCheckOptions{}), "reciprocity");
+    const montecarlo::CheckResult r =
+        find(check_table(measure(bent, g, "bent"), TableCheckOptions{}), "reciprocity");
     EXPECT_FALSE(r.skipped) << r.detail;
     run.failed += !r.passed;
     run.worst_p = std::min(run.worst_p, r.value);
