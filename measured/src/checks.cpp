@@ -278,7 +278,7 @@ CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index,
 ///   narrower than the sampling). Only the neighbours whose cells touch it bound a cell; nearest
 ///   neighbours by distance alone lie to one side of a cell on a grid coarser in phi than in
 ///   theta, and let a narrow lobe's peak through (copper V-cavity on the ASTM-like grid: L 1.13
-///   at 70 deg where E = 0.87).
+///   at 70 deg, where the true energy is 0.87).
 /// FAIL where L is above 1 + allowance by more than its interval, pass where E is below it by
 /// more than its interval, inconclusive otherwise (a lobe the sampling does not resolve).
 CheckResult energy_check(const Table& t, const TableCheckOptions& o, double noise,

@@ -372,6 +372,12 @@ TEST(EnvironmentImage, AHeaderThatClaimsMoreValuesThanItsFileCanHoldIsRefusedBef
                        "(1073741824 values) in a file of 74 bytes; a complete file holds at most "
                        "65536 values per byte");
   expect_image_refused("fuzz/image/huge_truncated.ppm", "huge_truncated.ppm: header: the image is");
+  // fuzz_image, in the CI command: 322 bytes whose tEXt chunk claims 1.85 GB, which libpng
+  // allocated when it read the chunk (2.1 GB in all under ASan, past the fuzzer's 2 GB). Every
+  // chunk must fit in the file before libpng sees it.
+  expect_image_refused("fuzz/image/chunk_too_long.png",
+                       "chunk_too_long.png: byte 54: PNG chunk \"tEXt\" claims 1852075895 bytes of "
+                       "data; the file holds 256 after its header");
   // the edges of the rule, exactly: 16384^2 x 3 = 805306368 values = 65536 x 12288 bytes, and
   // images of at most 2^24 values are read whatever their file's size (2364^2 x 3 <= 2^24 <
   // 2365^2 x 3); each one not refused fails where its pixels are missing
