@@ -211,9 +211,9 @@ CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
   const int c = static_cast<int>(worst - channels.data());
   r.detail = std::to_string(pairs.size()) + " pairs; channel " + std::string(1, rgb[c]) + ": " +
              std::to_string(worst->n) + " tested, noise of one sample " + num(worst->noise, 3) +
-             " relative (the median over the level bins); mean " + "difference " +
-             num(worst->mean, 3) + " (Z = " + num(worst->z, 3) +
-             ", p = " + num(worst->p_systematic, 3) + "); largest |difference| / noise " +
+             " relative (the median over the level bins); mean difference " + num(worst->mean, 3) +
+             " (Z = " + num(worst->z, 3) + ", p = " + num(worst->p_systematic, 3) +
+             "); largest |difference| / noise " +
              num(std::abs(worst->largest_t) / std::sqrt(2.0), 3) + " at " + worst->where +
              " (p = " + num(worst->p_largest, 3) + " over the pairs)";
   return r;

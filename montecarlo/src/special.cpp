@@ -96,13 +96,19 @@ double incomplete_beta(double a, double b, double x) {
   return 1 - bt * beta_cf(b, a, 1 - x) / b;
 }
 
+double student_t_two_sided_p(double t, double nu) {
+  if (!(nu > 0) || std::isnan(t)) throw std::invalid_argument("student_t_two_sided_p: need nu > 0");
+  if (std::isinf(t)) return 0;
+  return incomplete_beta(nu / 2, 0.5, nu / (nu + t * t));
+}
+
 double student_t_quantile(double p, double nu) {
   if (!(p > 0.5 && p < 1) || !(nu > 0))
     throw std::invalid_argument("student_t_quantile: need 0.5 < p < 1, nu > 0");
   // P(T <= t) = 1 - I_{nu/(nu+t^2)}(nu/2, 1/2) / 2 for t >= 0; bisection on the upper tail.
   const double tail = 1 - p;
   double lo = 0, hi = 1;
-  auto upper = [&](double t) { return 0.5 * incomplete_beta(nu / 2, 0.5, nu / (nu + t * t)); };
+  auto upper = [&](double t) { return 0.5 * student_t_two_sided_p(t, nu); };
   while (upper(hi) > tail) hi *= 2;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -110,12 +116,6 @@ double student_t_quantile(double p, double nu) {
     if (hi - lo < 1e-12 * hi) break;
   }
   return 0.5 * (lo + hi);
-}
-
-double student_t_two_sided_p(double t, double nu) {
-  if (!(nu > 0) || std::isnan(t)) throw std::invalid_argument("student_t_two_sided_p: need nu > 0");
-  if (std::isinf(t)) return 0;
-  return incomplete_beta(nu / 2, 0.5, nu / (nu + t * t));
 }
 
 double normal_quantile(double p) {

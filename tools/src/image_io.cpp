@@ -10,6 +10,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -247,6 +248,38 @@ void check_exr_header(const std::filesystem::path& file) {
   }
 }
 
+// A PNG's chunks, walked beside the EXR headers and for the same reason: libpng allocates the
+// length a chunk states when it reads it (OpenImageIO keeps the unknown ones), so a 322-byte file
+// whose tEXt chunk claimed 1.85 GB took 2.1 GB (fuzz_image found it). Before OpenImageIO opens a
+// PNG, every chunk up to IEND must fit in what the file holds.
+void check_png_chunks(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  unsigned char head[8];
+  if (!in.read(reinterpret_cast<char*>(head), 8) ||
+      std::string_view(reinterpret_cast<const char*>(head), 8) != "\x89PNG\r\n\x1a\n")
+    return;  // not a PNG: OpenImageIO says so, or reads it as what it is
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return;
+  std::uint64_t pos = 8;
+  while (pos + 8 <= size) {
+    in.seekg(static_cast<std::streamoff>(pos));
+    if (!in.read(reinterpret_cast<char*>(head), 8)) return;
+    const std::uint64_t length = (std::uint64_t{head[0]} << 24) | (std::uint64_t{head[1]} << 16) |
+                                 (std::uint64_t{head[2]} << 8) | head[3];
+    std::string type;
+    for (int k = 4; k < 8; ++k) type += std::isprint(head[k]) ? static_cast<char>(head[k]) : '?';
+    if (length > size - pos - 8 || size - pos - 8 - length < 4)
+      throw core::InputError(file.string(), "byte " + std::to_string(pos),
+                             "PNG chunk \"" + type + "\" claims " + std::to_string(length) +
+                                 " bytes of data; the file holds " +
+                                 std::to_string(size - pos - 8 < 4 ? 0 : size - pos - 12) +
+                                 " after its header");
+    if (type == "IEND") return;
+    pos += 12 + length;
+  }
+}
+
 }  // namespace
 
 void write_exr(const std::filesystem::path& file, int width, int height,
@@ -306,6 +339,7 @@ unsigned char to_srgb8(float v) {
 render::Image read_image(const std::filesystem::path& file) {
   core::note_input(file);
   check_exr_header(file);
+  check_png_chunks(file);
   if (!std::filesystem::exists(file))
     throw core::InputError(file.string(), "", "cannot open the file");
   detail::ImageReadResult r;

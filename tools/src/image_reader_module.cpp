@@ -5,13 +5,11 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <string>
 #include <string_view>
@@ -33,39 +31,7 @@ using brdfkit::tools::kMaxImageChannels;
 using brdfkit::tools::kMaxImageSide;
 using brdfkit::tools::kMaxValuesPerFileByte;
 
-// A PNG's chunks, before libpng sees them: libpng allocates the length a chunk states when it
-// reads it (OpenImageIO keeps the unknown ones), so a 322-byte file whose chunk claimed 1.85 GB
-// took 2.1 GB (fuzz_image found it). Every chunk up to IEND must fit in what the file holds.
-void check_png_chunks(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  unsigned char head[8];
-  if (!in.read(reinterpret_cast<char*>(head), 8) ||
-      std::string_view(reinterpret_cast<const char*>(head), 8) != "\x89PNG\r\n\x1a\n")
-    return;  // not a PNG: OpenImageIO says so, or reads it as what it is
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(file, ec);
-  if (ec) return;
-  std::uint64_t pos = 8;
-  while (pos + 8 <= size) {
-    in.seekg(static_cast<std::streamoff>(pos));
-    if (!in.read(reinterpret_cast<char*>(head), 8)) return;
-    const std::uint64_t length = (std::uint64_t{head[0]} << 24) | (std::uint64_t{head[1]} << 16) |
-                                 (std::uint64_t{head[2]} << 8) | head[3];
-    std::string type;
-    for (int k = 4; k < 8; ++k) type += std::isprint(head[k]) ? static_cast<char>(head[k]) : '?';
-    if (length > size - pos - 8 || size - pos - 8 - length < 4)
-      throw Failure{"byte " + std::to_string(pos),
-                    "PNG chunk \"" + type + "\" claims " + std::to_string(length) +
-                        " bytes of data; the file holds " +
-                        std::to_string(size - pos - 8 < 4 ? 0 : size - pos - 12) +
-                        " after its header"};
-    if (type == "IEND") return;
-    pos += 12 + length;
-  }
-}
-
 void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
-  check_png_chunks(file);
   auto in = OIIO::ImageInput::open(file);
   if (!in) {
     const std::string err = OIIO::geterror();
