@@ -123,10 +123,24 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
   if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
   const Vec3<double> diffuse = p.kd * core::kInvPi;
   if (p.model == Model::lambert) return diffuse;
+  return diffuse + composed_lobe(p, wi, wo);
+}
+
+Rgb<double> AnalyticBrdf::composition(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  // a Lambert material has no microfacet view: no composition (the Brdf default, NaN)
+  if (material_.params.model == Model::lambert) return Brdf::composition(wi, wo);
+  Rgb<double> f = composed(wi, wo);
+  if (!(wi.z > 0 && wo.z > 0)) return f;
+  for (const MaterialParams<double>& l : material_.lobes) f += composed_lobe(l, wi, wo);
+  return f;
+}
+
+Rgb<double> AnalyticBrdf::composed_lobe(const MaterialParams<double>& p, const Vec3<double>& wi,
+                                        const Vec3<double>& wo) {
   Vec3<double> h = wi + wo;
   h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
   const double cos_d = wi.x * h.x + wi.y * h.y + wi.z * h.z;
-  const double gi = g1(wi, h), go = g1(wo, h);
+  const double gi = microfacet_g1(p, wi, h), go = microfacet_g1(p, wo, h);
   double g2 = 0;
   switch (p.masking) {
     case Masking::v_cavity:
@@ -140,7 +154,7 @@ Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& w
       break;
   }
   const double denom = denominator_constant<double>(p.denominator) * wi.z * wo.z;
-  return diffuse + p.ks * fresnel_term(p, cos_d, wo.z) * (d(h) * g2 / denom);
+  return p.ks * fresnel_term(p, cos_d, wo.z) * (microfacet_d(p, h) * g2 / denom);
 }
 
 double AnalyticBrdf::specular_pdf(std::size_t i, const Vec3<double>& wo,

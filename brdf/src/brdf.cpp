@@ -26,15 +26,19 @@ Rgb<double> MicrofacetView::composed(const Vec3<double>&, const Vec3<double>&) c
   return Rgb<double>(std::numeric_limits<double>::quiet_NaN());
 }
 
-double composition_condition(const MicrofacetView& m, const Vec3<double>& wi,
-                             const Vec3<double>& wo) {
+Rgb<double> Brdf::composition(const Vec3<double>& wi, const Vec3<double>& wo) const {
+  const MicrofacetView* m = microfacet();
+  return m ? m->composed(wi, wo) : Rgb<double>(std::numeric_limits<double>::quiet_NaN());
+}
+
+double composition_condition(const Brdf& f, const Vec3<double>& wi, const Vec3<double>& wo) {
   constexpr double h = 1e-7;
-  const Rgb<double> b = m.composed(wi, wo);
+  const Rgb<double> b = f.composition(wi, wo);
   Rgb<double> k(0);
   for (int j = 0; j < 6; ++j) {
     Vec3<double> pi = wi, po = wo;
     (j < 3 ? pi[j] : po[j - 3]) *= 1 + h;
-    const Rgb<double> bp = m.composed(pi, po);
+    const Rgb<double> bp = f.composition(pi, po);
     for (int c = 0; c < 3; ++c)
       if (b[c] > 0) k[c] += std::abs(bp[c] - b[c]) / (b[c] * h);
   }

@@ -154,10 +154,10 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   const auto t0 = Clock::now();
   CheckResult r;
   r.name = "composition";
-  const MicrofacetView* m = f.microfacet();
-  if (!has_composition(m)) {
+  if (!has_composition(f)) {
     r.skipped = true;
-    r.detail = m ? "the BRDF provides no general composition" : "not a microfacet model";
+    r.detail = f.microfacet() ? "the BRDF provides no general composition"
+                              : "not a microfacet model, nor a sum of microfacet lobes";
     return r;
   }
   Pcg32 rng(derive_seed(o.seed, 13));
@@ -170,7 +170,7 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   std::string where;
   for (std::size_t i = 0; i < o.samples; ++i) {
     const Vec3<double> wi = random_direction(rng), wo = random_direction(rng);
-    const Rgb<double> a = f.eval(wi, wo), b = m->composed(wi, wo);
+    const Rgb<double> a = f.eval(wi, wo), b = f.composition(wi, wo);
     double d = 0;
     for (int c = 0; c < 3; ++c) {
       // relative, absolute only below 1e-200 sr^-1 (a value that is 0 in one path and an
@@ -182,7 +182,7 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
     // would be a new worst
     const double bound = d / (o.composition_ops * eps);
     if (!(bound > worst) && !std::isnan(d)) continue;
-    const double kappa = composition_condition(*m, wi, wo);
+    const double kappa = composition_condition(f, wi, wo);
     const double ratio = bound / (1 + kappa);
     if (ratio > worst || std::isnan(ratio)) {
       worst = std::isnan(ratio) ? INFINITY : ratio;
@@ -202,8 +202,12 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) +
              " random pairs, 20% grazing: eval() (and its fused fast path) against the general "
-             "composition "
-             "whose d() and g1() the d_normalization and white_furnace checks integrate";
+             "composition " +
+             (f.microfacet() ? std::string("whose d() and g1() the d_normalization and "
+                                           "white_furnace checks integrate")
+                             : std::string("summed over the lobes (the d_normalization and "
+                                           "white_furnace checks are of one lobe and skip this "
+                                           "BRDF)"));
   r.detail += "; " + where;
   r.seconds = seconds_since(t0);
   return r;

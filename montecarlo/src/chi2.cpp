@@ -95,7 +95,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     return ic * np + ip;
   };
 
-  const MicrofacetView* reference = has_composition(view) ? view : nullptr;
+  const bool composed = has_composition(f);
   Pcg32 rng(derive_seed(o.seed, 77));
   for (std::size_t i = 0; i < o.samples; ++i) {
     const BrdfSample s = f.sample(wo, rng.next_2d());
@@ -110,7 +110,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     res.max_pdf_error = std::max(res.max_pdf_error, rel_err(s.pdf, pdf));
     // f from the general composition where the BRDF has one: sample() builds its weight from
     // eval(), so comparing with eval() again would be a tautology for brdfkit's own materials.
-    const Rgb<double> fv = reference ? reference->composed(s.wi, wo) : f.eval(s.wi, wo);
+    const Rgb<double> fv = composed ? f.composition(s.wi, wo) : f.eval(s.wi, wo);
     const Rgb<double> w = pdf > 0 ? fv * (s.wi.z / pdf) : Rgb<double>(0);
     for (int c = 0; c < 3; ++c)
       res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));

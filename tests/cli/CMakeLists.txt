@@ -28,7 +28,7 @@ cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/no
 cli_test(check_far_below_one_passes 0 "9 as expected, 0 not, 1 skipped" -- ${BK} check ${M}/red_plastic.json --sigma 1e-7)
 cli_test(check_inconclusive 1 "INCONCLUSIVE: an interval straddles the bound at theta = 15, 30, 45, 60 deg" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000)
 cli_test(check_inconclusive_decided_finer 0 "energy +pass" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000 --sigma 1e-7)
-cli_test(check_skips_counted_apart 0 "6 as expected, 0 not, 4 skipped" -- ${BK} check ${M}/multi_lobe/two_lobe_lacquer.json --samples 20000)
+cli_test(check_skips_counted_apart 0 "7 as expected, 0 not, 3 skipped" -- ${BK} check ${M}/multi_lobe/two_lobe_lacquer.json --samples 20000)
 cli_test(check_gaussian_beckmann_smith_energy_fails 1 "energy +FAIL" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/gaussian_beckmann_smith.json --samples 20000)
 # Neural-BRDF networks (data/nbrdf): checked as a BRDF (not reciprocal: phi_d spans [0, 2 pi)
 # in training), tabulated, fitted directly

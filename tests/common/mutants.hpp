@@ -30,6 +30,12 @@ class Forwarding : public Brdf {
   }
   const MicrofacetView* microfacet() const override { return b_.microfacet(); }
   bool claims_isotropy() const override { return b_.claims_isotropy(); }
+  /// The view's composition where the mutant has a view (its own, if it overrides
+  /// microfacet()), else the real BRDF's (a sum of lobes): the reference stays correct.
+  Rgb<double> composition(const Vec3<double>& wi, const Vec3<double>& wo) const override {
+    const MicrofacetView* m = microfacet();
+    return m ? m->composed(wi, wo) : b_.composition(wi, wo);
+  }
 
  protected:
   const Brdf& b_;

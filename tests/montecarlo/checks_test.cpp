@@ -11,6 +11,7 @@
 #include <iostream>
 #include <vector>
 
+#include "brdfkit/montecarlo/random.hpp"
 #include "mutants.hpp"
 #include "sanitized.hpp"
 #include "test_paths.hpp"
@@ -187,6 +188,45 @@ TEST(CompositionCheck, RejectsADefectInTheFusedPathThatNoOtherCheckSees) {
     const test_support::SpecularScaled tiny(copper, 1 - defect);
     EXPECT_FALSE(check_composition(tiny, fast()).passed) << defect;
   }
+}
+
+// Several lobes have a composition too: the sum of each lobe's, composed from that lobe's own
+// D, G1 and F. The lacquer's equals kd / pi plus the compositions of its two lobes each taken
+// as a one-lobe material; it passes the composition and sample-weight checks. A defect in
+// eval() (carried into sample()'s weight, as AnalyticBrdf builds it) fails composition at 1e-10
+// and sample_weights at 1e-8. Before the lobes had a composition, composition skipped them and
+// sample_weights compared eval() with eval(), which no defect fails.
+TEST(CompositionCheck, SeveralLobesAreTheSumOfTheirLobesCompositions) {
+  const AnalyticBrdf lacquer(
+      load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/multi_lobe/two_lobe_lacquer.json"));
+  ASSERT_EQ(lacquer.microfacet(), nullptr);
+  ASSERT_TRUE(has_composition(lacquer));
+  std::vector<AnalyticBrdf> alone;
+  for (const MaterialParams<double>& l : lobes_of(lacquer.material())) {
+    Material one;
+    one.params = l;
+    one.params.kd = Rgb<double>(0);
+    alone.emplace_back(one);
+  }
+  const Rgb<double> diffuse = lacquer.material().params.kd / M_PI;
+  Pcg32 rng(5);
+  for (int i = 0; i < 1000; ++i) {
+    const Vec3<double> wi = sample_cosine_hemisphere(rng.next_2d()),
+                       wo = sample_cosine_hemisphere(rng.next_2d());
+    Rgb<double> sum = diffuse;
+    for (const AnalyticBrdf& a : alone) sum += a.composed(wi, wo);
+    const Rgb<double> c = lacquer.composition(wi, wo);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], sum[k], 4e-16 * sum[k]) << i;
+  }
+  const CheckResult ok = check_composition(lacquer, fast());
+  EXPECT_FALSE(ok.skipped);
+  EXPECT_LT(ok.value, 0.5) << ok.detail;
+  EXPECT_TRUE(check_sampling(lacquer, fast()).second.passed);
+  EXPECT_FALSE(check_composition(test_support::SpecularScaled(lacquer, 1 - 1e-10), fast()).passed);
+  // sample_weights' threshold is 1e-9 relative, and the defect scales the specular part only
+  const CheckResult weights =
+      check_sampling(test_support::SpecularScaled(lacquer, 1 - 1e-8), fast()).second;
+  EXPECT_FALSE(weights.passed) << weights.detail;
 }
 
 TEST(CompositionCheck, PassesEveryBuiltInMaterialWithMargin) {

@@ -57,12 +57,19 @@ class AnalyticBrdf : public Brdf, public MicrofacetView {
   /// (V-cavity), G1i G1o (separable Smith) or 1 / (1/G1i + 1/G1o - 1) (height-correlated
   /// Smith: Lambda = 1/G1 - 1), h and wi.h by normalising wi + wo and a dot product.
   Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const override;
+  /// composed() plus, for several lobes, each further lobe's specular term composed the same
+  /// way: the sum of the single-lobe compositions. NaN for Lambert (no microfacet view).
+  Rgb<double> composition(const Vec3<double>& wi, const Vec3<double>& wo) const override;
 
   const Material& material() const { return material_; }
   /// The first lobe's sampler (automatic resolves per lobe).
   SpecularSampling sampling() const { return sampling_; }
 
  private:
+  /// One lobe's specular term, ks F D G2 / (c cos_i cos_o), composed from microfacet_d() and
+  /// microfacet_g1() (what d() and g1() return for the first lobe)
+  static Rgb<double> composed_lobe(const MaterialParams<double>& p, const Vec3<double>& wi,
+                                   const Vec3<double>& wo);
   double specular_pdf(std::size_t lobe, const Vec3<double>& wo, const Vec3<double>& wi) const;
   const MaterialParams<double>& lobe(std::size_t i) const;
 

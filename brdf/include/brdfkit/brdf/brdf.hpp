@@ -46,20 +46,6 @@ class MicrofacetView {
   virtual Rgb<double> composed(const Vec3<double>& wi, const Vec3<double>& wo) const;
 };
 
-/// Whether m provides composed() (the default returns NaN): the composition check and the
-/// sample-weight check then compare with it.
-inline bool has_composition(const MicrofacetView* m) {
-  return m && !std::isnan(m->composed({0, 0, 1}, {0, 0, 1}).x);
-}
-
-/// The condition number of the composed f at (wi, wo), for tolerances of paths that must
-/// agree with it: the largest over channels of the componentwise condition number (the sum
-/// over the six input components x_j of |d ln f / d ln x_j|, by forward differences of
-/// relative size 1e-7) plus |ln f| (an exponential's rounding error relative to its value
-/// grows with its argument, which the inputs' condition does not show). 0 where f is 0.
-double composition_condition(const MicrofacetView& m, const Vec3<double>& wi,
-                             const Vec3<double>& wo);
-
 class Brdf {
  public:
   virtual ~Brdf() = default;
@@ -82,11 +68,29 @@ class Brdf {
   virtual const MicrofacetView* microfacet() const { return nullptr; }
   /// Whether the model claims isotropy (the isotropy check then expects invariance).
   virtual bool claims_isotropy() const { return true; }
+  /// f(wi, wo) rebuilt by the general composition, the reference that eval() and sample()'s
+  /// weight must match (the composition and sample-weight checks): a microfacet model's
+  /// MicrofacetView::composed(), a BRDF of several lobes the sum of its lobes' compositions.
+  /// The default is microfacet()->composed(), or NaN without a view: a BRDF without one has
+  /// its composition check skipped.
+  virtual Rgb<double> composition(const Vec3<double>& wi, const Vec3<double>& wo) const;
 
  protected:
   /// The default sample() without its weight: a BRDF that keeps that sample() overrides
   /// sample_direction() with this.
   static BrdfSample cosine_sample_direction(const Vec3<double>& wo, const Vec2<double>& u);
 };
+
+/// Whether f provides composition() (the default returns NaN without a microfacet view).
+inline bool has_composition(const Brdf& f) {
+  return !std::isnan(f.composition({0, 0, 1}, {0, 0, 1}).x);
+}
+
+/// The condition number of the composed f at (wi, wo), for tolerances of paths that must
+/// agree with it: the largest over channels of the componentwise condition number (the sum
+/// over the six input components x_j of |d ln f / d ln x_j|, by forward differences of
+/// relative size 1e-7) plus |ln f| (an exponential's rounding error relative to its value
+/// grows with its argument, which the inputs' condition does not show). 0 where f is 0.
+double composition_condition(const Brdf& f, const Vec3<double>& wi, const Vec3<double>& wo);
 
 }  // namespace brdfkit
