@@ -72,6 +72,7 @@ brdfkit_test(fit_tests
           fit/coverage_test.cpp fit/bounds_test.cpp fit/quality_test.cpp fit/layout_test.cpp
           fit/linear_convergence_test.cpp fit/weighted_median_test.cpp
           fit/covariance_test.cpp fit/merl_selection_test.cpp fit/shape_lanes_test.cpp
+          fit/slice_test.cpp
   LIBS brdfkit::fit Ceres::ceres hwy::hwy)
 target_include_directories(fit_tests PRIVATE ${CMAKE_SOURCE_DIR}/fit/src)  # shape_lanes.hpp
 # the blocks' scalar Jets, which a CPU without AVX2 runs: the residual tests once more on them

@@ -74,7 +74,16 @@ set_tests_properties(cli.check_json PROPERTIES LABELS quick)
 set(OUT ${CMAKE_CURRENT_BINARY_DIR})
 cli_test(measure_astm 0 "wrote .*valid samples" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --noise 0.01 -o ${OUT}/rp.astm)
 set_tests_properties(cli.measure_astm PROPERTIES FIXTURES_SETUP rp_astm)
-cli_test(measure_merl 0 "valid bins of 1458000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid merl --noise 0.01 --max-theta 85 -o ${OUT}/gold.binary)
+# Under the sanitizers the two MERL tables that the CLI fits keep a tenth of their bins
+# (--missing 0.9: about 1e5 of 1.1e6): each fit still goes through every stage, and its
+# parameters still fall in the ranges asserted below (measured in Release: gold eta_r 0.2226,
+# k_g 2.462; the lacquer's lobe 2 ks 0.5000, 0.2500, 0.2000). The Release suite fits every bin.
+if(BRDFKIT_SANITIZE)
+  set(MERL_THIN --missing 0.9)
+else()
+  set(MERL_THIN)
+endif()
+cli_test(measure_merl 0 "valid bins of 1458000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid merl --noise 0.01 --max-theta 85 ${MERL_THIN} -o ${OUT}/gold.binary)
 set_tests_properties(cli.measure_merl PROPERTIES FIXTURES_SETUP gold_merl)
 cli_test(check_merl 0 "isotropy +skipped" -- ${BK} check ${OUT}/gold.binary --sigma 1e-3)
 set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
@@ -92,7 +101,7 @@ set_tests_properties(cli.fit_merl_dielectric_on_metal PROPERTIES FIXTURES_REQUIR
 # ks 0.9 alpha 0.06 eta 1.5, lobe 2 ks 0.5 / 0.25 / 0.2 alpha 0.35 f0 0.04; the calibrated
 # recovery is FitRoundTrip.TwoLobesRecoverEveryParameterOfBoth); --lobes 2 adds a second lobe
 # of the template's form; --lobes must agree with a template's own lobes
-cli_test(measure_merl_two_lobes 0 "valid bins of 1458000" -- ${BK} measure ${M}/multi_lobe/two_lobe_lacquer.json --grid merl --noise 0.01 -o ${OUT}/lacquer.binary)
+cli_test(measure_merl_two_lobes 0 "valid bins of 1458000" -- ${BK} measure ${M}/multi_lobe/two_lobe_lacquer.json --grid merl --noise 0.01 ${MERL_THIN} -o ${OUT}/lacquer.binary)
 set_tests_properties(cli.measure_merl_two_lobes PROPERTIES FIXTURES_SETUP lacquer_merl)
 cli_test(fit_two_lobes 0 "lobe 2: ks = \\(0\\.(49|50)[0-9]* \\+- [0-9.e-]*, 0\\.2[45][0-9]* \\+- [0-9.e-]*, 0\\.(19|20)[0-9]* \\+- [0-9.e-]*\\)" -- ${BK} fit ${OUT}/lacquer.binary --model ${M}/multi_lobe/two_lobe_lacquer.json -o ${OUT}/lacquer_fit.json)
 cli_test(fit_lobes_2 0 "lacquer_cook_torrance_2lobes: cook_torrance beckmann .*lobe 2: cook_torrance beckmann" -- ${BK} fit ${OUT}/lacquer.binary --lobes 2)

@@ -27,7 +27,11 @@ Slice residual_slice(const Lookup& data, const Material& model, double phi_d = 0
 Slice data_slice(const Lookup& data, double phi_d = 0.5 * core::kPi);
 void fill_model(Slice& s, const Material& model);
 
-/// Nearest valid sample whose wi and wo are both within max_deg of the query (brute force).
+/// The valid sample nearest the query, the largest wi.wi' + wo.wo' (the lowest index among
+/// equals), of those whose wi and wo are both within max_deg of the query's; false if there is
+/// none. The samples are binned by direction when the lookup is made (O(N log N)); a query
+/// visits the bins around its directions. The table must outlive the lookup, unchanged. At
+/// most 2^32 samples.
 Lookup nearest_lookup(const measured::Table& t, double max_deg = 3);
 
 }  // namespace brdfkit::fit
