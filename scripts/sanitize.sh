@@ -18,6 +18,12 @@ build=${1:-build-asan}
 # ctest, 0 of 4 with the cache off. The cache only saves compile time; the GL tests run slower
 # here without it.
 export MESA_SHADER_CACHE_DISABLE=true
+# Without the cache llvmpipe compiles every shader of the GL tests, and LLVM's optimisation
+# passes are most of that time: GALLIVM_PERF=nopt leaves them out (GlBackends and one GlParity
+# test: 37 s -> 22 s here). The shaders compute the same expressions, unoptimised, and the GL
+# tests still assert everything they assert in Release; what this job looks for is in brdfkit's
+# own code, which keeps its -O2.
+export GALLIVM_PERF=nopt
 start=$SECONDS
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
   -DBRDFKIT_SANITIZE=address,undefined,float-cast-overflow -DBRDFKIT_BUILD_BENCH=OFF -DBRDFKIT_BUILD_NOTEBOOKS=OFF

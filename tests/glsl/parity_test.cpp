@@ -455,6 +455,10 @@ TEST(BrdfExplorer, RunsInTheExplorerTemplateAndFollowsTheSlider) {
   const double alpha = 0.3, moves[] = {0.02, 2.5};  // the default, and where the slider goes
   const auto pairs = make_pairs(alpha);
   Verdict at_default, at_moved[2];
+  // the sanitizer build (sanitized.hpp) moves the slider on the first isotropic and the first
+  // anisotropic Cook-Torrance variant only (each run compiles a program, and every variant sets
+  // its slider through the same code); every variant still runs at its defaults
+  bool moved_iso = false, moved_aniso = false;
   for (const auto& m : test_support::glsl_variants({alpha})) {
     ExplorerFile f;
     parse_explorer(generate_brdf_explorer(m), f);
@@ -466,6 +470,9 @@ TEST(BrdfExplorer, RunsInTheExplorerTemplateAndFollowsTheSlider) {
     EXPECT_EQ(v.failed, 0u) << v.where;
     at_default.merge(v);
     if (m.params.model != Model::cook_torrance) continue;
+    bool& moved = m.params.isotropic() ? moved_iso : moved_aniso;
+    if (test_support::kSanitized && moved) continue;
+    moved = true;
     for (int i = 0; i < 2; ++i) {
       // the slider: the Explorer sets the alpha uniform(s), nothing else changes
       const double ratio = m.params.alpha_y / m.params.alpha_x;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "brdfkit/glsl/codegen.hpp"
+#include "sanitized.hpp"
 #include "temp.hpp"
 #include "variants.hpp"
 
@@ -54,9 +55,14 @@ TEST(GlslValidation, EveryTargetAndInterfaceForEveryVariant) {
       Options o;
       o.target = t;
       o.interface = i;
-      // each material alone: the library as written, without a main
+      // each material alone: the library as written, without a main (the sanitizer build,
+      // sanitized.hpp, generates every one but validates them alone for GLSL 330 baked only:
+      // glslangValidator is not instrumented, and the linked run below validates them all)
+      const bool each =
+          !test_support::kSanitized || (t == Target::glsl330 && i == Interface::baked);
       for (const auto& m : mats) {
         const std::string lib = generate_library({m}, o);
+        if (!each) continue;
         const ToolRun r = validate(lib, "", "bk_lib");
         ASSERT_EQ(r.rc, 0) << to_string(t) << " " << m.name << "\n" << r.out << "\n" << lib;
       }

@@ -376,7 +376,7 @@ TEST(EnvironmentImage, AHeaderThatClaimsMoreValuesThanItsFileCanHoldIsRefusedBef
   // allocated when it read the chunk (2.1 GB in all under ASan, past the fuzzer's 2 GB). Every
   // chunk must fit in the file before libpng sees it.
   expect_image_refused("fuzz/image/chunk_too_long.png",
-                       "chunk_too_long.png: byte 54: PNG chunk \"tEXt\" claims 1852075895 bytes of "
+                       "chunk_too_long.png: byte 55: PNG chunk \"tEXt\" claims 1852075895 bytes of "
                        "data; the file holds 256 after its header");
   // the edges of the rule, exactly: 16384^2 x 3 = 805306368 values = 65536 x 12288 bytes, and
   // images of at most 2^24 values are read whatever their file's size (2364^2 x 3 <= 2^24 <

@@ -270,7 +270,8 @@ void check_png_chunks(const std::filesystem::path& file) {
     std::string type;
     for (int k = 4; k < 8; ++k) type += std::isprint(head[k]) ? static_cast<char>(head[k]) : '?';
     if (length > size - pos - 8 || size - pos - 8 - length < 4)
-      throw core::InputError(file.string(), "byte " + std::to_string(pos),
+      // pos is the chunk's 0-based offset; the message counts bytes from 1, as every reader's
+      throw core::InputError(file.string(), "byte " + std::to_string(pos + 1),
                              "PNG chunk \"" + type + "\" claims " + std::to_string(length) +
                                  " bytes of data; the file holds " +
                                  std::to_string(size - pos - 8 < 4 ? 0 : size - pos - 12) +
