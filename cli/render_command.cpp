@@ -3,8 +3,10 @@
 #include <iostream>
 
 #include "brdfkit/core/error.hpp"
+#include "brdfkit/core/format.hpp"
 #include "brdfkit/core/io.hpp"
 #include "brdfkit/measured/formats.hpp"
+#include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
@@ -42,7 +44,8 @@ void register_render(CLI::App& app, int& exit_code) {
     std::string scene, material, out, png, reference, samples_out, json_out;
     bool list = false, compare = false, full = false, allow_paths_outside = false;
     int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
-    double exposure = 0;
+    double exposure = 0, noise = 0;
+    std::uint64_t seed = 1;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("render",
@@ -81,6 +84,12 @@ void register_render(CLI::App& app, int& exit_code) {
                   "with --samples-out: render this many light positions, from beside the camera "
                   "to behind the object, and write all their samples")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--noise", a->noise,
+                  "with --samples-out: sigma of a camera's multiplicative noise on each sample, "
+                  "as measure --noise applies it (0.01 = 1%)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "with --noise: the noise's seed")->capture_default_str();
   cmd->add_option("--json", a->json_out, "write timings and image errors as JSON");
   cmd->callback([a, &exit_code] {
     if (a->list) {
@@ -104,6 +113,7 @@ void register_render(CLI::App& app, int& exit_code) {
     if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64)
       throw UsageError("--exposure: expected stops in [-64, 64]");
     if (a->sweep > 1 && a->samples_out.empty()) throw UsageError("--sweep needs --samples-out");
+    if (a->noise > 0 && a->samples_out.empty()) throw UsageError("--noise needs --samples-out");
     render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
     if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
     if (a->shadow_res) s.shadow.resolution = a->shadow_res;
@@ -122,7 +132,13 @@ void register_render(CLI::App& app, int& exit_code) {
       const std::string first = s.objects.front().material;
       measured::Table all = render::sphere_samples(s, a->sweep);  // its description: the counts
       all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
-                         s.materials.at(first).name + "\")";
+                         s.materials.at(first).name + "\"";
+      if (a->noise > 0) {
+        measured::add_noise(all, a->noise, a->seed);
+        all.description += ", log-normal noise sigma " + core::format_number(a->noise) + " seed " +
+                           std::to_string(a->seed);
+      }
+      all.description += ")";
       measured::write_csv(all, a->samples_out);
       std::printf("wrote %s: %zu BRDF samples from %d image(s) of %s\n", a->samples_out.c_str(),
                   all.samples.size(), a->sweep, s.name.c_str());

@@ -34,6 +34,16 @@ bool record(const GonioOptions& o, Pcg32& rng, const Vec3<double>& wi, const Vec
 
 }  // namespace
 
+void add_noise(Table& t, double sigma, std::uint64_t seed) {
+  if (!(sigma >= 0 && sigma <= 1))
+    throw std::invalid_argument("add_noise: sigma must be in [0, 1], found " +
+                                std::to_string(sigma));
+  if (sigma == 0) return;
+  Pcg32 rng(montecarlo::derive_seed(seed, 1));
+  for (Sample& s : t.samples)
+    if (s.valid) s.value *= std::exp(sigma * normal(rng) - 0.5 * sigma * sigma);
+}
+
 GonioOptions parse_grid(const std::string& text) {
   GonioOptions o;
   if (text == "merl") {

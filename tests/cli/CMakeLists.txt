@@ -188,6 +188,13 @@ cli_test(render_samples_sweep_fit 0 "alpha = 0\\.2 \\(" -- ${BK} fit ${OUT}/sp8.
 set_tests_properties(cli.render_samples_header cli.render_samples_sweep_fit PROPERTIES FIXTURES_REQUIRED sp8)
 cli_test(render_samples_floor 0 "BRDF samples from 8 image" -- ${BK} render sphere_point --material ${CMAKE_CURRENT_SOURCE_DIR}/beckmann_plastic.json --samples-out ${OUT}/bp8.csv --sweep 8)
 set_tests_properties(cli.render_samples_floor PROPERTIES FIXTURES_SETUP bp8)
+# a camera's noise on the sphere method's samples, as measure --noise adds it; the CSV header says
+# so; without --samples-out there is nothing to add it to
+cli_test(render_samples_noise 0 "wrote .*sphere_noise.csv: [0-9]+ BRDF samples" -- ${BK} render sphere_point --samples-out ${OUT}/sphere_noise.csv --noise 0.01 --seed 7)
+set_tests_properties(cli.render_samples_noise PROPERTIES FIXTURES_SETUP sphere_noise)
+add_test(NAME cli.render_samples_noise_header COMMAND sh -c "grep -q '^# description: .*log-normal noise sigma 0.01 seed 7)' '${OUT}/sphere_noise.csv'")
+set_tests_properties(cli.render_samples_noise_header PROPERTIES LABELS quick FIXTURES_REQUIRED sphere_noise)
+cli_test(render_noise_needs_samples 2 "--noise needs --samples-out" -- ${BK} render sphere_point --noise 0.01 -o ${OUT}/noise_alone.exr)
 cli_test(render_samples_floor_fit 0 "ks = \\(0\\.6 " -- ${BK} fit ${OUT}/bp8.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/beckmann_plastic_moved.json -o ${OUT}/bp8_fit.json)
 set_tests_properties(cli.render_samples_floor_fit PROPERTIES FIXTURES_REQUIRED bp8)
 cli_test(glsl_scene 0 "skipped: no environment" -- ${BK} glsl --scene sphere_point -o ${OUT}/sphere_point.frag)

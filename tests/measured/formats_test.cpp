@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -161,6 +162,46 @@ TEST(SolidAngleWeights, EachCellGoesToTheNearestMeasuredDirection) {
     for (std::size_t k = 0; k < idx.size(); ++k)
       EXPECT_NEAR(t.samples[idx[k]].weight, w[k], 1e-15) << k;
   }
+}
+
+// add_noise is measure()'s noise: log factors with mean -sigma^2/2 and standard deviation
+// sigma (4e4 samples: the mean within 5 standard errors), one factor for the three channels of a
+// sample, missing samples untouched, the same table for the same seed; sigma outside [0, 1] or
+// NaN refused.
+TEST(AddNoise, IsTheGonioreflectometersLogNormalNoise) {
+  measured::Table t;
+  for (int i = 0; i < 40000; ++i) {
+    measured::Sample s;
+    s.wi = s.wo = Vec3<double>(0, 0, 1);
+    s.value = Rgb<double>(1, 2, 4);
+    s.valid = i % 10 != 0;
+    t.samples.push_back(s);
+  }
+  measured::Table a = t, b = t;
+  measured::add_noise(a, 0.05, 9);
+  measured::add_noise(b, 0.05, 9);
+  double sum = 0, sum2 = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    const Rgb<double> v = a.samples[i].value;
+    EXPECT_EQ(v.x, b.samples[i].value.x);
+    if (!t.samples[i].valid) {
+      EXPECT_EQ(v.x, 1.0);
+      continue;
+    }
+    EXPECT_NEAR(v.y / v.x, 2.0, 1e-12);
+    EXPECT_NEAR(v.z / v.x, 4.0, 1e-12);
+    const double l = std::log(v.x);
+    sum += l, sum2 += l * l, ++n;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, -0.5 * 0.05 * 0.05, 5 * 0.05 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.05, 5 * 0.05 / std::sqrt(2.0 * n));
+  measured::Table c = t;
+  measured::add_noise(c, 0, 9);
+  EXPECT_EQ(c.samples[1].value.x, 1.0);
+  EXPECT_THROW(measured::add_noise(c, std::nan(""), 9), std::invalid_argument);
+  EXPECT_THROW(measured::add_noise(c, 1.5, 9), std::invalid_argument);
 }
 
 TEST(Csv, RejectsBadFilesNamingTheLine) {

@@ -14,7 +14,10 @@
 #include <sstream>
 
 #include "brdfkit/fit/fit.hpp"
+#include "brdfkit/fit/layout.hpp"
 #include "brdfkit/gl/context.hpp"
+#include "brdfkit/measured/gonio.hpp"
+#include "brdfkit/montecarlo/special.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene.hpp"
@@ -301,6 +304,111 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
   std::ostringstream msg;
   rc::detail::printResultMessage(result, msg);
   EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
+}
+
+// The loop closed at random settings (issue 38, part 1). It does NOT pass yet, so it is
+// disabled and in no label: `build/tests/render_tests --gtest_also_run_disabled_tests
+// --gtest_filter='*OpenIssue38*'`. The samples of sphere_settings() with a camera's noise (1%,
+// log-normal, as `render --samples-out --noise 0.01` adds it) fitted from a template of the truth's
+// structure with alpha 1.5x off, as `brdfkit fit` fits them. A fit may say it is underdetermined (a
+// metal's ks, eta and k per channel seen at one or two light positions, where theta_d barely
+// varies; the CLI exits 1): counted. Otherwise it must grade itself good, and every free
+// parameter not held at a bound must be within z sigma of the truth (sigma the fit's own, z
+// from Sidak at 0.01 over every parameter of every case). A parameter held at a bound where the
+// truth is not is counted as flagged (the CLI warns). At least a third of the cases must reach
+// the sigma comparison.
+// What fails today (seed 3811, after 8 cases): brushed_aluminium_ggx at --sweep 2, 316 x 237,
+// grades itself good with eta_b 0.520 +- 0.016 against the true 0.686 (10 sigma); and
+// brushed_aluminium at --sweep 3 grades itself "poor" on data its own model explains to 1% (a
+// wrong basin: eta_b 2.49 +- 9.3, k_b 12.3 against 0.686, 5.64). The conductors' ks, eta and k
+// per channel are nearly degenerate over the few theta_d a sphere shows per light position.
+void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep) {
+  rc::detail::TestParams params;
+  params.seed = seed;
+  params.maxSuccess = cases;
+  params.disableShrinking = true;
+  int runs = 0, underdetermined = 0, compared = 0, held_off_truth = 0;
+  const auto result = rc::detail::checkTestable(
+      [&] {
+        const SphereSettings k = *sphere_settings(max_width, max_sweep);
+        ++runs;
+        Material m;
+        const Scene s = sphere_scene(k, m);
+        measured::Table t = sphere_samples(s, k.sweep);
+        // the noise's seed from the settings, so that a failing case reruns as it failed
+        const std::uint64_t noise_seed = static_cast<std::uint64_t>(
+            k.sweep * 1000003 + k.width * 101 + k.light_elevation_deg * 7 +
+            k.light_azimuth_deg * 13 + k.light_distance + (k.floor ? 5 : 0));
+        measured::add_noise(t, 0.01, noise_seed);
+        Material templ = m;
+        templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
+        for (MaterialParams<double>& l : templ.lobes) l.alpha_x *= 1.5, l.alpha_y *= 1.5;
+        const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
+        if (r.quality == "underdetermined") {
+          ++underdetermined;
+          std::printf("  %s: %zu samples, underdetermined: %s\n", k.str().c_str(), t.samples.size(),
+                      r.underdetermined.c_str());
+          return;
+        }
+        const fit::Structure lobes = lobes_of(m);
+        const std::vector<double> want = fit::pack(lobes), got = fit::pack(lobes_of(r.material));
+        const std::vector<bool> free = fit::free_parameters(lobes);
+        RC_LOG() << k.str() << ": graded " << r.quality;
+        RC_ASSERT(r.quality == std::string("good"));
+        bool flagged = false;
+        for (const fit::AtBound& b : r.at_bound) {
+          // alpha's slots hold log alpha; AtBound gives alpha itself
+          const double truth = b.parameter.rfind("log_", 0) == 0
+                                   ? std::exp(want[static_cast<std::size_t>(b.slot)])
+                                   : want[static_cast<std::size_t>(b.slot)];
+          flagged = flagged || std::abs(truth - b.limit) > 1e-9 * std::max(1.0, std::abs(b.limit));
+        }
+        if (flagged) {
+          ++held_off_truth;
+          return;
+        }
+        const int comparisons = cases * static_cast<int>(fit::parameter_names().size());
+        const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
+        double worst = 0;
+        std::string where = "none compared";
+        for (std::size_t j = 0; j < want.size(); ++j) {
+          if (!free[j]) continue;
+          const std::string name = fit::parameter_name(static_cast<int>(j));
+          if (std::any_of(r.at_bound.begin(), r.at_bound.end(),
+                          [&](const fit::AtBound& b) { return b.parameter == name; }))
+            continue;
+          RC_ASSERT(r.sigma.contains(name));
+          const double sigma = r.sigma[name].get<double>();
+          RC_ASSERT(std::isfinite(sigma) && sigma > 0);
+          const double d = std::abs(got[j] - want[j]) / sigma;
+          if (d > worst) {
+            worst = d;
+            std::ostringstream o;
+            o << name << " " << got[j] << " +- " << sigma << " (true " << want[j] << ")";
+            where = o.str();
+          }
+        }
+        std::printf(
+            "  %s: %zu samples, %zu held at a bound, largest |fit - true| / sigma %.3g "
+            "(z %.3g) at %s\n",
+            k.str().c_str(), t.samples.size(), r.at_bound.size(), worst, z, where.c_str());
+        RC_LOG() << k.str() << ": " << where;
+        ++compared;
+        RC_ASSERT(worst <= z);
+      },
+      rc::detail::TestMetadata{}, params);
+  std::ostringstream msg;
+  rc::detail::printResultMessage(result, msg);
+  EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
+  std::printf(
+      "%d cases: %d compared within sigma, %d underdetermined, %d held at a bound off the "
+      "truth\n",
+      runs, compared, underdetermined, held_off_truth);
+  EXPECT_GE(3 * compared, runs) << compared << " of " << runs << " reached the comparison";
+}
+
+TEST_F(ClosedLoop, DISABLED_OpenIssue38SphereMethodFitRecoversEveryParameterWithinSigma) {
+  check_sphere_fit(40, 3811, 1280, 16);
 }
 
 // quick: a few fixed cases at the smaller sizes (llvmpipe renders every image)

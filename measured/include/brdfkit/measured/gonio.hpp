@@ -34,4 +34,10 @@ GonioOptions parse_grid(const std::string& text);
 Table measure(const Brdf& f, const GonioOptions& o, const std::string& description);
 Merl measure_merl(const Brdf& f, const GonioOptions& o);
 
+/// The instrument's noise on a table measured otherwise (the sphere method's samples): each
+/// valid sample's value times exp(sigma n - sigma^2 / 2), n standard normal, one n per sample
+/// (all channels), as measure() applies it; the stream is seeded by `seed` alone. sigma = 0
+/// leaves the table as it is. Throws std::invalid_argument for sigma outside [0, 1] or NaN.
+void add_noise(Table& t, double sigma, std::uint64_t seed);
+
 }  // namespace brdfkit::measured
