@@ -64,9 +64,10 @@ void register_render(CLI::App& app, int& exit_code) {
   cmd->add_option("--exposure", a->exposure, "PNG exposure in stops")->capture_default_str();
   cmd->add_option("--reference", a->reference, "also render the CPU reference to this EXR");
   cmd->add_flag("--compare", a->compare,
-                "render the reference and report the raster's image error against it; exit 1 when "
-                "the interior "
-                "error exceeds the stated tolerances (rel RMS 5e-3, p99 2e-2)");
+                "check every covered pixel against the C++ shading at the raster's own geometry, "
+                "within that pixel's own tolerance (README: \"GLSL and scenes\"); exit 1 when "
+                "one is over. Also renders the exact reference and prints the image error "
+                "against it");
   cmd->add_flag("--full", a->full,
                 "use the full (unpruned) shader instead of the scene's pruned one");
   cmd->add_option("--shadow-res", a->shadow_res, "override the scene's shadow-map resolution")

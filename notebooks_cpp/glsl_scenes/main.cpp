@@ -146,19 +146,18 @@ int main(int argc, char** argv) {
       replace_materials(s, m);
       const ShadingTables t = shading_tables(s);
       const RenderBuffers img = render_raster(s, t, generate_scene_shader(s));
-      const ImageError e = compare_images(img, render_reference(s, t));
+      const RenderBuffers ref = render_reference(s, t);
+      const ImageError e = compare_images(img, ref);
+      // the decision `render --compare` makes: every covered pixel within its own tolerance
+      const PixelCheck pc = check_pixels(s, t, img, &ref);
       std::string file = label.substr(0, label.find(' '));
       image(rep, "fitted_" + file, img.color,
             label + ": raster; interior rel RMS vs reference " + num(e.rel_rms, 3));
-      // the tolerance Raster.BuiltInScenesMatchTheReference holds the built-in scenes to
-      const bool over = e.rel_rms > 5e-3 || e.p99 > 2e-2;
-      rep.md() << "*" << label << "*: " << describe(m.params)
-               << "; raster vs reference interior rel RMS " << num(e.rel_rms, 3) << ", p99 "
-               << num(e.p99, 3)
-               << (over ? " — **outside the test suite's tolerance for the built-in scenes (rel "
-                          "RMS <= 5e-3, p99 <= 2e-2); "
-                          "no test covers this material**"
-                        : "")
+      rep.md() << "*" << label << "*: " << describe(m.params) << "; pixel check "
+               << (pc.passed() ? "pass" : "**FAIL**") << " (worst pixel " << num(pc.worst, 3)
+               << " of its tolerance, " << pc.over << " of " << pc.pixels
+               << " over); raster vs exact reference interior rel RMS " << num(e.rel_rms, 3)
+               << ", p99 " << num(e.p99, 3) << " (the facets and the shadow map's blur)"
                << "\n\n";
     }
   }

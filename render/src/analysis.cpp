@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <glm/matrix.hpp>
 #include <limits>
 #include <stdexcept>
 
@@ -262,16 +263,18 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
   const std::size_t n = px.size(), nl = s.lights.size();
   std::vector<unsigned char> visible(n * nl, 1), edge(n * nl, 0);
   // The shadow map, as the shader reads it: at the point p (light-space depth d_p) it takes the
-  // (2 r + 1)^2 texels around p's own, r the PCF radius, and counts those whose stored depth (the
-  // first surface the light's ray through the texel's centre meets) is >= d_p - bias, bias =
-  // texel (b + s (r + 1/2) tan theta_i). Those centres lie within r + 1/2 texels of p, on the
-  // map's grid, square to its axis. A pixel is exact when every point of that square (sampled
-  // one texel apart, corners included) gives the answer p's exact visibility gives, with a
-  // margin of half the constant bias (b texel / 2: the shader takes theta_i from the facet, this
-  // from the interpolated normal) and m, the depth by which the tessellation's facets can move a
-  // surface (a sphere's sagitta over the cosine of the light's incidence). Elsewhere it may be
-  // lit anything from 0 to 1.
-  const int pcf_r = (s.shadow.pcf - 1) / 2, side = 2 * pcf_r + 2;
+  // (2 r + 1)^2 texels around p's own, r the PCF radius, clamped to the map, and counts those
+  // whose stored depth (the first surface the light's ray through the texel's centre meets) is
+  // >= d_p - bias, bias = texel (b + s (r + 1/2) tan theta_i). The check takes those very texels
+  // from the map's view-projection (both texels where p lies within float rounding of a texel
+  // boundary) and casts the exact ray through each centre. A pixel is exact when every such
+  // ray gives the answer p's exact visibility gives, with a margin of half the constant bias
+  // (b texel / 2: the shader takes theta_i from the facet, this from the interpolated normal)
+  // and m, the depth by which the tessellation's facets can move a surface (a sphere's sagitta
+  // over the cosine of the light's incidence), and no ray passes a sphere nearer its rim than
+  // its facets reach (the raster's sphere may miss that ray). Elsewhere it may be lit anything
+  // from 0 to 1.
+  const int pcf_r = (s.shadow.pcf - 1) / 2;
   const double sagitta = [&] {
     double m = 0;
     for (const auto& o : s.objects)
@@ -293,23 +296,27 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
     if (!light.shadows) continue;
     const std::vector<unsigned char> lit = light_visible(s, l, points, own);
     const double extent = l < img.shadow_texel.size() ? img.shadow_texel[l] : 0;
-    const Vec3<double> axis =
-        l < img.shadow_axis.size() ? img.shadow_axis[l] : Vec3<double>(0, 0, -1);
-    const Vec3<double> up = std::abs(axis.y) < 0.9 ? Vec3<double>(0, 1, 0) : Vec3<double>(1, 0, 0);
-    const Vec3<double> ru = glm::normalize(glm::cross(axis, up)), rv = glm::cross(ru, axis);
+    const glm::dmat4 vp =
+        l < img.shadow_view_projection.size() ? img.shadow_view_projection[l] : glm::dmat4(1);
+    const glm::dmat4 inv = glm::inverse(vp);
+    const int res = s.shadow.resolution;
+    // how far (in texels) float arithmetic can move the shader's uv * res: a point this close to a
+    // texel boundary takes the taps of both texels
+    const double guard = 1e-3 + 5e-6 * res;
     std::vector<Vec3<double>> taps;
+    std::vector<std::size_t> first(n + 1, 0);
+    std::vector<unsigned char> outside(n, 0);
     std::vector<double> lo(n), hi(n);
-    taps.reserve(n * static_cast<std::size_t>(side * side));
     for (std::size_t i = 0; i < n; ++i) {
       const ShadingPoint& q = px[i];
+      first[i] = taps.size();
+      visible[i * nl + l] = lit[i];
       Vec3<double> wi;
       Rgb<double> e;
       light_at(light, q.p, wi, e);
       const bool point = light.type == Light::Type::point;
       const double dp = point ? glm::length(q.p - light.position)
                               : glm::dot(q.p, glm::normalize(light.direction));
-      const double z = point ? glm::dot(q.p - light.position, axis) : 1;
-      const double texel = extent * z / s.shadow.resolution;
       // the shader takes theta_i from the facet, which is off the interpolated normal by up to
       // half a tessellation step: the bias lies between its values at theta_i -+ that step
       const Object* ob = q.object >= 0 ? &s.objects[static_cast<std::size_t>(q.object)] : nullptr;
@@ -320,32 +327,45 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
         return std::min(std::sqrt(std::max(1 - ci * ci, 0.0)) / ci, 20.0);
       };
       // the shader's bias texel: per unit distance x the distance (point), as the map stores it
-      const double bt = point ? extent * dp / s.shadow.resolution : texel;
+      const double bt = extent * (point ? dp : 1.0) / res;
       auto bias_at = [&](double th) {
         return bt * (s.shadow.bias + s.shadow.slope_bias * (pcf_r + 0.5) * tan_of(th));
       };
       const double margin = 0.5 * s.shadow.bias * bt;
       lo[i] = dp - bias_at(theta + step) - margin;  // below: shadowed for sure
       hi[i] = dp - bias_at(theta - step) + margin;  // at or above: lit for sure
-      for (int a = 0; a < side; ++a)
-        for (int b = 0; b < side; ++b) {
-          const double du = (a - (pcf_r + 0.5)) * texel, dv = (b - (pcf_r + 0.5)) * texel;
-          taps.push_back(q.p + ru * du + rv * dv);
+      // the texels the shader reads: its own (both, near a boundary) and r around, clamped
+      const glm::dvec4 c = vp * glm::dvec4(q.p, 1.0);
+      const double u = (c.x / c.w * 0.5 + 0.5) * res, v = (c.y / c.w * 0.5 + 0.5) * res;
+      if (!(c.w > 0) || !(u >= 0 && u <= res && v >= 0 && v <= res)) {
+        outside[i] = 1;  // the shader calls it lit
+        continue;
+      }
+      const int u0 = std::max(int(std::floor(u - guard)) - pcf_r, 0);
+      const int u1 = std::min(int(std::floor(u + guard)) + pcf_r, res - 1);
+      const int v0 = std::max(int(std::floor(v - guard)) - pcf_r, 0);
+      const int v1 = std::min(int(std::floor(v + guard)) + pcf_r, res - 1);
+      const double zn = c.z / c.w;
+      for (int a = u0; a <= u1; ++a)
+        for (int b = v0; b <= v1; ++b) {
+          // a point on the ray through the texel's centre, where the map was rasterized
+          const glm::dvec4 w =
+              inv * glm::dvec4(2 * (a + 0.5) / res - 1, 2 * (b + 0.5) / res - 1, zn, 1.0);
+          taps.push_back(Vec3<double>(w) / w.w);
         }
-      visible[i * nl + l] = lit[i];
     }
+    first[n] = taps.size();
     std::vector<double> cos_hit;
-    const std::vector<double> depth = first_surface_depth(s, l, taps, &cos_hit);
-    const std::size_t per = static_cast<std::size_t>(side * side);
+    std::vector<unsigned char> grazing;
+    const std::vector<double> depth = first_surface_depth(s, l, taps, &cos_hit, &grazing);
     for (std::size_t i = 0; i < n; ++i) {
-      bool sure = true;
-      for (std::size_t k = 0; k < per && sure; ++k) {
+      bool sure = outside[i] ? lit[i] != 0 : true;
+      for (std::size_t k = first[i]; k < first[i + 1] && sure; ++k) {
         // the facets' depth error where this tap's ray meets a sphere: the sagitta over the
         // cosine there, at most sqrt(2 R sagitta) (a chord against its arc along a tangent ray)
-        const double c = cos_hit[i * per + k];
-        const double mk = std::min(sagitta / std::max(c, 1e-9), chord);
-        const double d = depth[i * per + k];
-        sure = lit[i] ? d >= hi[i] + mk : d < lo[i] - mk;
+        const double mk = std::min(sagitta / std::max(cos_hit[k], 1e-9), chord);
+        const double d = depth[k];
+        sure = !grazing[k] && (lit[i] ? d >= hi[i] + mk : d < lo[i] - mk);
       }
       edge[i * nl + l] = !sure;
     }

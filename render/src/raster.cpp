@@ -553,11 +553,14 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   out.tangent = read_attachment(3, w, h, 4);
   out.shadow_texel.assign(s.lights.size(), 0.0);
   out.shadow_axis.assign(s.lights.size(), Vec3<double>(0, 0, -1));
+  out.shadow_view_projection.assign(s.lights.size(), glm::dmat4(1));
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const int slot = sh.shadow_slot[i];
     if (slot >= 0 && maps[static_cast<std::size_t>(slot)].active) {
       out.shadow_texel[i] = maps[static_cast<std::size_t>(slot)].view.texel;
       out.shadow_axis[i] = maps[static_cast<std::size_t>(slot)].view.axis;
+      out.shadow_view_projection[i] =
+          glm::dmat4(to_f(maps[static_cast<std::size_t>(slot)].view.view_projection));
     }
   }
   return out;

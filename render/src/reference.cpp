@@ -88,9 +88,25 @@ struct Tracer {
   const Scene& s;
   std::vector<Triangles> meshes;  // per object (empty for analytic ones)
 
+  // per sphere: the least distance from its centre to the raster's facets (their planes, so
+  // never more), less float rounding; the facets lie between it and the radius
+  std::vector<double> inradius;
+
   explicit Tracer(const Scene& scene) : s(scene) {
-    for (const auto& o : s.objects)
+    for (const auto& o : s.objects) {
       meshes.push_back(o.type == Object::Type::mesh ? triangles(tessellate(o)) : Triangles{});
+      double in = o.radius;
+      if (o.type == Object::Type::sphere) {
+        const Triangles f = triangles(tessellate(o));
+        for (std::size_t i = 0; i < f.p0.size(); ++i) {
+          const Vec3<double> n = glm::cross(f.e1[i], f.e2[i]);
+          const double len = glm::length(n);
+          if (len > 0) in = std::min(in, std::abs(glm::dot(o.center - f.p0[i], n)) / len);
+        }
+        in -= 1e-6 * o.radius;
+      }
+      inradius.push_back(in);
+    }
   }
   bool intersect(const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& best,
                  int skip = -1) const {
@@ -145,7 +161,8 @@ std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
 
 std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
                                         const std::vector<Vec3<double>>& targets,
-                                        std::vector<double>* cos_hit) {
+                                        std::vector<double>* cos_hit,
+                                        std::vector<unsigned char>* grazing) {
   const Tracer tracer(s);
   Vec3<double> bc;
   double br;
@@ -153,6 +170,7 @@ std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
   const Light& l = s.lights.at(light);
   std::vector<double> out(targets.size());
   if (cos_hit) cos_hit->assign(targets.size(), 1.0);
+  if (grazing) grazing->assign(targets.size(), 0);
   core::parallel_for(static_cast<int>(targets.size()), [&](int i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const Vec3<double>& q = targets[k];
@@ -167,6 +185,17 @@ std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
       out[k] = tracer.intersect(o, d, 1e300, hit) ? glm::dot(o + d * hit.t, d) : INFINITY;
     }
     if (cos_hit && std::isfinite(out[k])) (*cos_hit)[k] = std::abs(glm::dot(hit.geometric, d));
+    if (grazing && std::isfinite(out[k]) && hit.object >= 0) {
+      // the ray meets the exact sphere closer to its rim than the facets reach: the raster's
+      // sphere may not be there at all, and the map then holds what lies behind it
+      const Object& o = s.objects[static_cast<std::size_t>(hit.object)];
+      if (o.type == Object::Type::sphere) {
+        const Vec3<double> org = l.type == Light::Type::point ? l.position : q - d * (4 * br);
+        const Vec3<double> oc = o.center - org;
+        const double h = glm::length(oc - d * glm::dot(oc, d));
+        (*grazing)[k] = h >= tracer.inradius[static_cast<std::size_t>(hit.object)];
+      }
+    }
   });
   return out;
 }

@@ -300,7 +300,7 @@ void expect_pass(const PixelCheck& c, const std::string& tag, double max_edge_sh
   EXPECT_TRUE(c.passed()) << tag << ": " << c.summary();
   EXPECT_GT(c.pixels, 0u);
   // the shadow-edge allowance is the part of the tolerance a wrong image could hide in: at the
-  // scenes' own shadow settings it stays a small share (measured 7 to 17%); a 16-texel map or a
+  // scenes' own shadow settings it stays a small share (measured 2.2 to 3.7%); a 16-texel map or a
   // 15 x 15 PCF blurs half the image, and the allowance follows
   EXPECT_LE(double(c.shadow_edge), max_edge_share * double(c.pixels)) << tag;
 }
@@ -323,7 +323,7 @@ TEST_F(Raster, EveryCoveredPixelWithinItsToleranceOnEveryBuiltInSceneAtEverySize
   for (const auto& name : builtin_scene_names())
     for (const auto& [w, h] : quick_sizes(name))
       expect_pass(check_at(builtin_scene(name), w, h),
-                  name + " " + std::to_string(w) + "x" + std::to_string(h), 0.2);
+                  name + " " + std::to_string(w) + "x" + std::to_string(h), 0.05);
 }
 
 TEST_F(Raster, EveryCoveredPixelWithinItsToleranceAtEveryShadowResolutionAndPcf) {
@@ -360,11 +360,11 @@ TEST_F(Raster, DISABLED_WidePixelCheckAtEverySizeAndShadowOption) {
   for (const auto& name : builtin_scene_names()) {
     for (const auto& [w, h] : kWideSizes) {
       expect_pass(check_at(builtin_scene(name), w, h),
-                  name + " " + std::to_string(w) + "x" + std::to_string(h), 0.2);
+                  name + " " + std::to_string(w) + "x" + std::to_string(h), 0.05);
       expect_ks_mutant_rejected(name, w, h);
     }
     for (int pcf : {1, 3, 5, 9, 15})
-      for (int res : {16, 128, 1024, 8192}) {  // fails at some: README, GLSL and scenes
+      for (int res : {16, 128, 1024, 8192}) {  // the ends --shadow-res accepts
         Scene s = builtin_scene(name);
         s.shadow.pcf = pcf;
         s.shadow.resolution = res;

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
+
 #include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/shading.hpp"
 
@@ -24,6 +26,8 @@ struct RenderBuffers {
   /// raster only, per light: the shadow map's central direction (from a point light into the
   /// scene; a directional light's beam), which its texel grid is square to
   std::vector<Vec3<double>> shadow_axis;
+  /// raster only, per light: the shadow map's view-projection, as the shader gets it (float)
+  std::vector<glm::dmat4> shadow_view_projection;
   double frame_ms = 0;   ///< raster: median time of a frame (shadow passes + main pass)
   double shadow_ms = 0;  ///< raster: of which the shadow passes
 };
@@ -43,9 +47,12 @@ std::vector<unsigned char> light_visible(const Scene& s, std::size_t light,
 /// directional: the coordinate along the beam) of the first surface of the exact scene that the
 /// light's ray through q meets, as a shadow map stores it; infinity where it meets nothing.
 /// cos_hit, when given: |cos| between that ray and the surface's normal there (1 for no hit).
+/// grazing, when given: 1 where that surface is a sphere and the ray passes it nearer its rim
+/// than its tessellation's facets reach (the raster's sphere may miss the ray).
 std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
                                         const std::vector<Vec3<double>>& targets,
-                                        std::vector<double>* cos_hit = nullptr);
+                                        std::vector<double>* cos_hit = nullptr,
+                                        std::vector<unsigned char>* grazing = nullptr);
 
 /// The camera's ray through pixel (x, y) (row 0 at the top), as the rasterizer projects it.
 void camera_ray(const Camera& c, double x, double y, Vec3<double>& origin, Vec3<double>& dir);
