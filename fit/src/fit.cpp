@@ -595,13 +595,20 @@ namespace {
 // at 0); it depends on the data only, so a fit computes it once for all its metrics.
 double log_ratio_floor(const measured::Table& sel) {
   std::vector<std::pair<double, double>> v(sel.samples.size());  // (y, weight)
-  double wsum = 0;
+  double wsum = 0, ysum = 0;
   for (std::size_t j = 0; j < v.size(); ++j) {
     const Rgb<double> y = sel.f(j);
     v[j] = {std::max(0.0, y.x * kLum[0] + y.y * kLum[1] + y.z * kLum[2]), sel.samples[j].weight};
     wsum += v[j].second;
+    ysum += v[j].first * v[j].second;
   }
-  return std::max(0.01 * weighted_median(v, wsum), 1e-300);
+  // at least 1e-3 of the mean: a sharp lobe without a diffuse term has its median in a tail of
+  // 0 (D below double's range) or 1e-28, where a model value of 1e-33 (kd held at 0) or 1e-6
+  // (kd 3.6e-6, which the log1p loss cannot see) counted as a factor of e^616 or 1e22 against a
+  // floor of 1% of that median; 1e-3 of the mean is below what a camera or gonioreflectometer
+  // resolves
+  const double mean = wsum > 0 ? ysum / wsum : 0;
+  return std::max({0.01 * weighted_median(v, wsum), 1e-3 * mean, 1e-300});
 }
 
 // The metrics of each material on the selected samples, in one pass: the data's transforms are

@@ -13,6 +13,7 @@
 #include <limits>
 #include <sstream>
 
+#include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/layout.hpp"
 #include "brdfkit/gl/context.hpp"
@@ -23,6 +24,7 @@
 #include "brdfkit/render/scene.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "gl_required.hpp"
+#include "sanitized.hpp"
 #include "test_paths.hpp"
 
 namespace {
@@ -306,22 +308,25 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
   EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
 }
 
-// The loop closed at random settings (issue 38, part 1). It does NOT pass yet, so it is
-// disabled and in no label: `build/tests/render_tests --gtest_also_run_disabled_tests
-// --gtest_filter='*OpenIssue38*'`. The samples of sphere_settings() with a camera's noise (1%,
-// log-normal, as `render --samples-out --noise 0.01` adds it) fitted from a template of the truth's
-// structure with alpha 1.5x off, as `brdfkit fit` fits them. A fit may say it is underdetermined (a
-// metal's ks, eta and k per channel seen at one or two light positions, where theta_d barely
-// varies; the CLI exits 1): counted. Otherwise it must grade itself good, and every free
-// parameter not held at a bound must be within z sigma of the truth (sigma the fit's own, z
-// from Sidak at 0.01 over every parameter of every case). A parameter held at a bound where the
-// truth is not is counted as flagged (the CLI warns). At least a third of the cases must reach
-// the sigma comparison.
-// What fails today (seed 3811, after 8 cases): brushed_aluminium_ggx at --sweep 2, 316 x 237,
-// grades itself good with eta_b 0.520 +- 0.016 against the true 0.686 (10 sigma); and
-// brushed_aluminium at --sweep 3 grades itself "poor" on data its own model explains to 1% (a
-// wrong basin: eta_b 2.49 +- 9.3, k_b 12.3 against 0.686, 5.64). The conductors' ks, eta and k
-// per channel are nearly degenerate over the few theta_d a sphere shows per light position.
+// The loop closed at random settings (issue 38, part 1). The samples of sphere_settings() with a
+// camera's noise (1%, log-normal, as `render --samples-out --noise 0.01` adds it) fitted from a
+// template of the truth's structure with alpha 1.5x off, as `brdfkit fit` fits them. A fit may
+// say it is underdetermined (a metal's ks, eta and k per channel seen at one or two light
+// positions, where theta_d barely varies; the CLI exits 1): counted. Otherwise it must grade
+// itself good, and every free parameter not held at a bound must be within z sigma of the truth
+// (sigma the fit's own, z from Sidak at 0.01 over every parameter of every case). A parameter
+// held at a bound where the truth is not is counted as flagged (the CLI warns). At least a
+// third of the cases must reach the sigma comparison.
+// What it found, and what was fixed (seed 3811, 40 cases: 34 compared, 6 underdetermined):
+// - The first cases were all drawn from the low ends of the ranges (rapidcheck's size ramp):
+//   the draws are now at full size.
+// - brushed_aluminium_ggx at --sweep 2, 316 x 237, graded itself good with eta_b 0.520 +- 0.016
+//   against 0.686 (10 sigma). NOT fixed: it is kept as its own disabled test below, and this
+//   property passes at its seeds only because their draws no longer meet such a case.
+// - A sharp lobe without a diffuse term (notes_pi_denominator, copper_v_cavity) graded itself
+//   poor: data 0 or 1e-28 in the tail against a model of 1e-33 (kd held at 0) or 1e-6 (kd 3.6e-6,
+//   which the log1p loss cannot see) counted as factors of e^616 against a floor of 1% of a median
+//   that lay in the tail. The grade's floor is now at least 1e-3 of the mean (fit.hpp, Metrics).
 void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep) {
   rc::detail::TestParams params;
   params.seed = seed;
@@ -330,7 +335,10 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   int runs = 0, underdetermined = 0, compared = 0, held_off_truth = 0;
   const auto result = rc::detail::checkTestable(
       [&] {
-        const SphereSettings k = *sphere_settings(max_width, max_sweep);
+        // at rapidcheck's full size from the first case: its size ramp (0 up to 100 over the
+        // cases) draws the first cases from the low ends of every range (the first material
+        // files, sweep 1 or 2, 160-wide images, the light low)
+        const SphereSettings k = *rc::gen::resize(100, sphere_settings(max_width, max_sweep));
         ++runs;
         Material m;
         const Scene s = sphere_scene(k, m);
@@ -407,8 +415,46 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   EXPECT_GE(3 * compared, runs) << compared << " of " << runs << " reached the comparison";
 }
 
-TEST_F(ClosedLoop, DISABLED_OpenIssue38SphereMethodFitRecoversEveryParameterWithinSigma) {
+// quick: a few fixed cases at the smaller sizes (the sanitizer job: two)
+TEST_F(ClosedLoop, SphereMethodFitRecoversEveryParameterWithinSigmaAtRandomSettings) {
+  check_sphere_fit(test_support::kSanitized ? 2 : 4, 3812, 320, 6);
+}
+
+// wide: 40 cases, sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
+TEST_F(ClosedLoop, DISABLED_WideSphereMethodFitRecoversEveryParameterWithinSigma) {
   check_sphere_fit(40, 3811, 1280, 16);
+}
+
+// NOT passing, so disabled and in no label (issue 38, part 1 is open): brushed_aluminium_ggx at
+// --sweep 2, 316 x 237, the light at elevation 21, azimuth 39, distance 4 (the case the property
+// found at seed 3811 before its draws were taken at full size). It grades itself good, yet
+// eta_r, eta_g, eta_b are 8, 7 and 10 of their sigmas from the truth (eta_b 0.520 +- 0.016
+// against 0.686), and the fit from the truth itself goes there; the noiseless fit is exact. A
+// profile probe (not in the library: the cost minimised over the others with one parameter
+// held t sigma away, against sigma's quadratic model) measured ratios 0.89, 0.21, 0.26, 0.34 at
+// t = 2, 3, 4, 6 for eta_b: the cost's valley is curved and flatter than sigma says, but not by
+// enough to put the truth within 4.29 profile sigmas. Cause not found.
+TEST_F(ClosedLoop, DISABLED_OpenIssue38BrushedAluminiumGgxAtTwoLightPositionsWithinSigma) {
+  SphereSettings k;
+  k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
+  k.sweep = 2;
+  k.width = 316;
+  k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
+  Material m;
+  const Scene s = sphere_scene(k, m);
+  measured::Table t = sphere_samples(s, k.sweep);
+  measured::add_noise(t, 0.01, 2032585);
+  Material templ = m;
+  templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
+  const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
+  ASSERT_NE(r.quality, "underdetermined") << r.underdetermined;
+  const std::vector<double> want = fit::pack(lobes_of(m)), got = fit::pack(lobes_of(r.material));
+  const std::vector<bool> free = fit::free_parameters(lobes_of(m));
+  for (std::size_t j = 0; j < want.size(); ++j) {
+    const std::string name = fit::parameter_name(static_cast<int>(j));
+    if (!free[j] || !r.sigma.contains(name)) continue;
+    EXPECT_LE(std::abs(got[j] - want[j]), 4.29 * r.sigma[name].get<double>()) << name;
+  }
 }
 
 // quick: a few fixed cases at the smaller sizes (llvmpipe renders every image)

@@ -43,8 +43,9 @@ struct Metrics {
   /// The quality grade's metric, which weighs the whole lobe: the solid-angle-weighted RMS of
   /// log((f + e) / (y + e)) on luminance, so every sample counts as a relative error whatever
   /// its size (a specular peak 1e3 above the diffuse level counts no more than a diffuse sample).
-  /// e = log_ratio_floor = 1% of the weighted median of y: data at the noise floor count as
-  /// differences of that size, not as infinite ratios.
+  /// e = log_ratio_floor = 1% of the weighted median of y, but at least 1e-3 of its weighted
+  /// mean (a sharp lobe's median lies in a tail of 0 or 1e-28): data at the noise floor count
+  /// as differences of that size, not as infinite ratios.
   double log_ratio_rms = 0;
   double log_ratio_floor = 0;
   std::size_t samples = 0;
