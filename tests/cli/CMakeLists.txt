@@ -197,6 +197,12 @@ set_tests_properties(cli.render_samples_noise_header PROPERTIES LABELS quick FIX
 cli_test(render_noise_needs_samples 2 "--noise needs --samples-out" -- ${BK} render sphere_point --noise 0.01 -o ${OUT}/noise_alone.exr)
 cli_test(render_samples_floor_fit 0 "ks = \\(0\\.6 " -- ${BK} fit ${OUT}/bp8.csv --model ${CMAKE_CURRENT_SOURCE_DIR}/beckmann_plastic_moved.json -o ${OUT}/bp8_fit.json)
 set_tests_properties(cli.render_samples_floor_fit PROPERTIES FIXTURES_REQUIRED bp8)
+# A singular J^T J is underdetermined, exit 1 (issue 38, part 4): brushed aluminium's ks, eta and
+# k per channel from one light position, where theta_d barely varies (the sigmas are not finite)
+cli_test(render_samples_one_light_metal 0 "BRDF samples from 1 image" -- ${BK} render sphere_point --material ${M}/brushed_aluminium_ggx.json --width 200 --height 150 --samples-out ${OUT}/metal1.csv)
+set_tests_properties(cli.render_samples_one_light_metal PROPERTIES FIXTURES_SETUP metal1)
+cli_test(fit_singular_jtj_underdetermined 1 "UNDERDETERMINED: J\\^T J is singular at the optimum" -- ${BK} fit ${OUT}/metal1.csv --model ${M}/brushed_aluminium_ggx.json -o ${OUT}/metal1_fit.json)
+set_tests_properties(cli.fit_singular_jtj_underdetermined PROPERTIES FIXTURES_REQUIRED metal1)
 cli_test(glsl_scene 0 "skipped: no environment" -- ${BK} glsl --scene sphere_point -o ${OUT}/sphere_point.frag)
 cli_test(glsl_scene_max_error 0 "applied sphere: exact dielectric Fresnel -> Schlick" -- ${BK} glsl --scene sphere_point --max-error 0.02 -o ${OUT}/sphere_point_pruned.frag)
 set_tests_properties(cli.glsl_scene_max_error PROPERTIES FIXTURES_SETUP pruned_frag)
