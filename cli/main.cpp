@@ -1,14 +1,50 @@
 // brdfkit <command> [options] <files>: see README.md, "CLI reference", or `brdfkit help`.
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "brdfkit/core/error.hpp"
 #include "commands.hpp"
 #include "output.hpp"
+
+namespace {
+
+// Levenshtein distance (the commands are a few letters: two rows suffice)
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// "unknown command 'chek'; did you mean 'check'?" (the nearest command within 2 edits), else the
+// list of commands
+std::string unknown_command(const CLI::App& app, const std::string& word) {
+  std::string best, all;
+  std::size_t best_d = 3;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    const std::string& name = sub->get_name();
+    all += (all.empty() ? "" : ", ") + name;
+    const std::size_t d = edit_distance(word, name);
+    if (d < best_d) best_d = d, best = name;
+  }
+  return "unknown command '" + word + "'; " +
+         (best.empty() ? "the commands are " + all + " (brdfkit help)"
+                       : "did you mean '" + best + "'? (brdfkit help " + best + ")");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace brdfkit::cli;
@@ -51,8 +87,8 @@ int main(int argc, char** argv) {
       sub = app.get_subcommand(help_topic);
     } catch (const CLI::OptionNotFound&) {
     }
-    if (!sub) throw UsageError("help: unknown command \"" + help_topic + "\"");
-    std::cout << sub->help();
+    if (!sub) throw UsageError("help: " + unknown_command(app, help_topic));
+    std::cout << sub->help(app.get_name());  // "Usage: brdfkit check ..."
   });
   // a file-size limit (ulimit -f) makes write() fail with EFBIG, which the writer reports
   // naming the output, instead of killing the process with its temporaries left behind
@@ -62,6 +98,15 @@ int main(int argc, char** argv) {
   if (argc < 2) {  // no command: the usage, and bad usage
     std::cerr << app.help();
     return kExitBadInput;
+  }
+  // a word where the command goes that names none (CLI11 would say "A subcommand is required")
+  if (const std::string word = argv[1]; !word.empty() && word[0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == word;
+    if (!known) {
+      std::cerr << "brdfkit: " << unknown_command(app, word) << "\n";
+      return kExitBadInput;
+    }
   }
   try {
     app.parse(argc, argv);
