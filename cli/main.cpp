@@ -2,9 +2,12 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <new>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -42,6 +45,48 @@ std::string unknown_command(const CLI::App& app, const std::string& word) {
   return "unknown command '" + word + "'; " +
          (best.empty() ? "the commands are " + all + " (brdfkit help)"
                        : "did you mean '" + best + "'? (brdfkit help " + best + ")");
+}
+
+// What a file that failed to parse as JSON is, by its content (empty: unknown): the reason a
+// newcomer's `eval cayman.astm` fails is that it is a table, not a material.
+std::string file_kind(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.empty()) return "";
+  auto starts = [&](std::string_view sig) { return head.compare(0, sig.size(), sig) == 0; };
+  if (starts("\x89HDF\r\n\x1a\n")) return "an HDF5 file (a Neural-BRDF network is one)";
+  if (starts("\x89PNG")) return "a PNG image";
+  if (starts("\x76\x2f\x31\x01")) return "an OpenEXR image";
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && head.size() >= 12 && size == 12 + 90ull * 90 * 180 * 3 * 8)
+    return "a MERL .binary table";
+  auto has_line = [&](std::string_view key) {
+    return starts(key) || head.find("\n" + std::string(key)) != std::string::npos;
+  };
+  if (has_line("NUM_POINTS") || has_line("VARS") || has_line("LAB_NAME"))
+    return "an ASTM E1392 table (measured data)";
+  if (has_line("#DIM") || has_line("#PARAM_IN")) return "an ALTA table (measured data)";
+  const std::string first = head.substr(0, head.find('\n'));
+  if (first.find(',') != std::string::npos && first.find("theta") != std::string::npos)
+    return "a CSV table (measured data)";
+  if (has_line("v ") && has_line("f ")) return "an OBJ mesh";
+  if (starts("#")) return "a text file (Markdown, say)";
+  return "";
+}
+
+// The file a command takes, for the message beside file_kind().
+std::string what_it_takes(const std::string& command) {
+  if (command == "check")
+    return "`check` takes a material JSON or a measured table (.binary, .astm, .csv, .dat, .alta, "
+           ".h5)";
+  if (command == "fit")
+    return "`fit` takes a measured table, and --model a material JSON or a model name";
+  if (command == "render") return "`render --material` takes a material JSON";
+  if (command.empty()) return "this command takes a material JSON";
+  return "`" + command + "` takes a material JSON";
 }
 
 }  // namespace
@@ -118,7 +163,18 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   } catch (const brdfkit::core::InputError& e) {
-    std::cerr << "brdfkit: " << e.what() << "\n";
+    const std::string what = e.what();
+    const std::string kind = what.find("invalid JSON") != std::string::npos ||
+                                     what.find("JSON nested deeper") != std::string::npos
+                                 ? file_kind(e.file())
+                                 : "";
+    if (kind.empty()) {
+      std::cerr << "brdfkit: " << what << "\n";
+    } else {
+      const std::string command = argc > 1 ? argv[1] : "";
+      std::cerr << "brdfkit: " << e.file() << ": not a material JSON: it is " << kind << "; "
+                << what_it_takes(command) << " (brdfkit help " << command << ")\n";
+    }
     return kExitBadInput;
   } catch (const UsageError& e) {
     std::cerr << "brdfkit: " << e.what() << "\n";
