@@ -83,8 +83,11 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
   std::vector<std::vector<std::string>> rows{{"check", "result", "value", "sigma", "threshold"}};
   for (const auto& c : r.checks) {
     std::string result = c.state();
+    // only isotropy is expected to fail, on a BRDF that declares itself anisotropic: its
+    // failure is the expected answer, not a FAIL to read past
     if (!c.skipped && !c.inconclusive && !c.expected_pass)
-      result += c.ok() ? " (expected)" : " (UNEXPECTED)";
+      result = c.ok() ? "anisotropic (" + c.name + " not expected)"
+                      : result + " (UNEXPECTED: the BRDF declares itself anisotropic)";
     rows.push_back({c.name, result, c.skipped ? "-" : core::format_number(c.value, 8),
                     c.skipped ? "-" : core::format_number(c.std_error, 3),
                     c.skipped ? "-" : core::format_number(c.threshold, 6)});

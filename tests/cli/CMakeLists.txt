@@ -25,7 +25,7 @@ cli_test(wrong_kind_hdf5 2 "gold-paint.h5: not a material JSON: it is an HDF5 fi
 cli_test(wrong_kind_text 2 "README.md: not a material JSON: it is a text file .Markdown, say.. .check. takes a material JSON or a measured table" -- ${BK} check ${CMAKE_SOURCE_DIR}/README.md)
 cli_test(check_passes 0 "all checks as expected" -- ${BK} check ${M}/gold_beckmann_smith.json --samples 20000)
 cli_test(check_many 0 "white_diffuse" -- ${BK} check ${M}/lambert_white.json ${M}/copper_v_cavity.json --samples 20000)
-cli_test(check_anisotropic_expected 0 "isotropy +FAIL \\(expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)
+cli_test(check_anisotropic_expected 0 "isotropy +anisotropic \\(isotropy not expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)
 cli_test(check_notes_schlick_fails 1 "reciprocity +FAIL" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --samples 20000)
 cli_test(check_notes_pi_fails 1 "energy +FAIL" -- ${BK} check ${M}/course_notes/notes_pi_denominator.json --samples 20000)
 cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/notes_schlick_n_dot_wo.json --skip reciprocity --skip energy --skip chi2 --samples 20000)
