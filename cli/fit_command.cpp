@@ -244,6 +244,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
                 << " is at its " << b.which << " bound " << core::format_number(b.limit)
                 << ": the data may want a value beyond it, and its sigma is not a 1-sigma\n";
   }
+  if (r.termination == "NO_CONVERGENCE")
+    std::cerr << "brdfkit: warning: the fit did not converge in " << r.iterations
+              << " iterations: the parameters are not at the cost's minimum, and their sigma is "
+                 "not a minimum's\n";
   if (r.quality == "underdetermined")
     std::cerr << "brdfkit: the fit is UNDERDETERMINED: " << r.underdetermined
               << "; the data cannot fix this model's parameters (its metrics say nothing: "

@@ -915,9 +915,20 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   // 3. polish on every selected sample
   const std::vector<Prepared> all = subsampled ? all_async.get() : first_data;
   // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
-  // one; if it needs more than polish_iterations, it reports NO_CONVERGENCE rather than run on.
+  // one.
   Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance,
                             &start_hold[best_k]);
+  if (pr.termination == "NO_CONVERGENCE") {
+    // not an optimum yet (a long, nearly flat valley: brushed aluminium at two light positions
+    // took 29): its sigma would be a slope's, not a minimum's. It goes on, for up to 4x more;
+    // a fit still not converged says so (FitResult::termination; the CLI warns)
+    say("polish: not converged after " + std::to_string(pr.iterations) +
+        " iterations; going on for up to " + std::to_string(4 * o.polish_iterations));
+    Solved more =
+        solve_bounded(structure, all, pr.x, o, 4 * o.polish_iterations, kPolishTolerance, &pr.hold);
+    more.iterations += pr.iterations;
+    pr = std::move(more);
+  }
   const std::vector<double> unordered = pr.x;
   order_lobes(structure, pr.x);
   if (pr.x != unordered || !o.reuse_polish_jtj) pr.jtj.clear();  // swapped lobes: so its slots

@@ -346,10 +346,12 @@ cli_test(render_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0
 # issue 38, part 4: a fit the data cannot determine says so and exits 1, whatever its residual
 cli_test(fit_three_samples_underdetermined 1 "UNDERDETERMINED: 3 samples for 4 free parameters per colour channel \\(8 in all\\)" "good fit" -- ${BK} fit ${BAD}/three_samples.csv --model cook-torrance -o ${OUT}/three_samples_fit.json)
 cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi, wo\\) pairs for 4 free parameters per colour channel" "good fit" -- ${BK} fit ${BAD}/two_directions.csv --model cook-torrance -o ${OUT}/two_dirs_fit.json)
-# a fitted material is named after its data file, then its template
+# a fitted material is named after its data file, then its template (GGX data with a Beckmann
+# template: the polish, no longer cut off at 25 iterations, converges at 44 to an eta_r of 0.013
+# where J^T J is singular, so the fit is underdetermined and exits 1; it is still named)
 cli_test(measure_gold_ggx 0 "wrote" -- ${BK} measure ${M}/gold_ggx.json --grid astm-like --noise 0.01 -o ${OUT}/gold_ggx.astm)
 set_tests_properties(cli.measure_gold_ggx PROPERTIES FIXTURES_SETUP gold_ggx_astm)
-cli_test(fit_named_after_data 0 "\"name\": \"gold_ggx_gold\"" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_beckmann_smith.json --json --starts 2)
+cli_test(fit_named_after_data 1 "\"name\": \"gold_ggx_gold\"" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_beckmann_smith.json --json --starts 2)
 set_tests_properties(cli.fit_named_after_data PROPERTIES FIXTURES_REQUIRED gold_ggx_astm)
 # outputs: one transaction (outputs.sh, one folder per case)
 foreach(case fsize fifo device directory input same long_name sigterm)

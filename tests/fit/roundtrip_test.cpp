@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include "brdfkit/fit/fit.hpp"
@@ -306,6 +307,49 @@ TEST(FitSelected, IsFitOnTheSamplesSelectedInPlace) {
   EXPECT_EQ(a.sigma.dump(), b.sigma.dump());
   EXPECT_EQ(a.metrics.to_json().dump(), b.metrics.to_json().dump());
   EXPECT_THROW(fit_selected(data, templ, o), std::invalid_argument);
+}
+
+}  // namespace
+
+namespace {
+
+// A polish that reaches its iteration budget is not an optimum: it goes on, for up to 4x the
+// budget. Here the default polish takes 7 iterations: a budget of 2 (2 + 8) still ends at the
+// default fit's optimum (within a hundredth of a sigma); a budget of 1 (1 + 4) ends unconverged and
+// says so (the CLI warns).
+TEST(FitPolish, AFitThatNeedsMoreIterationsGoesOnToTheOptimumOrSaysItDidNot) {
+  const Material truth =
+      load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_ggx.json");
+  measured::GonioOptions go = measured::parse_grid("random:80000");  // > first_pass: work to do
+  go.noise = 0.01;
+  const measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
+  Material templ = truth;
+  templ.params.alpha_x *= 1.7, templ.params.alpha_y *= 1.7;
+  const FitResult full = fit::fit(data, templ, FitOptions{});
+  ASSERT_EQ(full.termination, "CONVERGENCE");
+  ASSERT_GT(full.iterations, 5) << "the case needs no more than a budget of 1 gives";
+  ASSERT_LE(full.iterations, 10) << "the case needs more than a budget of 2 gives";
+  for (int budget : {1, 2}) {
+    FitOptions o;
+    o.polish_iterations = budget;
+    const FitResult r = fit::fit(data, templ, o);
+    std::printf("default: %d polish iterations; budget %d: %d, %s\n", full.iterations, budget,
+                r.iterations, r.termination.c_str());
+    if (budget == 1) {
+      EXPECT_EQ(r.termination, "NO_CONVERGENCE");
+      EXPECT_EQ(r.iterations, 5);
+      continue;
+    }
+    EXPECT_EQ(r.termination, "CONVERGENCE");
+    const std::vector<double> a = pack(lobes_of(full.material)), b = pack(lobes_of(r.material));
+    // the same optimum, to the solver's tolerance: a hundredth of a sigma
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const std::string name = parameter_name(static_cast<int>(k));
+      if (full.sigma.contains(name)) {
+        EXPECT_NEAR(a[k], b[k], 0.01 * full.sigma[name].get<double>()) << name;
+      }
+    }
+  }
 }
 
 }  // namespace

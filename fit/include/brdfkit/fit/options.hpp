@@ -72,7 +72,7 @@ struct FitOptions {
   int starts = 4;          ///< LM starts from the best grid points
   std::size_t first_pass = 20000;  ///< stratified subsample for the starts (0: all samples)
   int max_iterations = 50;         ///< per start, on the first-pass samples
-  int polish_iterations = 25;      ///< on all samples
+  int polish_iterations = 25;      ///< on all samples; not converged: up to 4x more
   bool covariance = true;
   /// The covariance takes J^T J from the polish's last evaluation where that was at the
   /// optimum (one pass over the samples fewer); false: it computes J^T J anew (tests compare)
