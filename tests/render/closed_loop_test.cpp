@@ -320,7 +320,7 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
 // What it found, and what was fixed (seed 3811, 40 cases: 34 compared, 6 underdetermined):
 // - The first cases were all drawn from the low ends of the ranges (rapidcheck's size ramp):
 //   the draws are now at full size.
-// - brushed_aluminium_ggx at --sweep 2, 316 x 237, graded itself good with eta_b 0.520 +- 0.016
+// - brushed_aluminium_ggx at --sweep 2, 316 x 237, graded itself good with eta_b 0.520 +- 0.015
 //   against 0.686 (10 sigma). NOT fixed: it is kept as its own disabled test below, and this
 //   property passes at its seeds only because their draws no longer meet such a case.
 // - A sharp lobe without a diffuse term (notes_pi_denominator, copper_v_cavity) graded itself
@@ -428,7 +428,7 @@ TEST_F(ClosedLoop, DISABLED_WideSphereMethodFitRecoversEveryParameterWithinSigma
 // NOT passing, so disabled and in no label (issue 38, part 1 is open): brushed_aluminium_ggx at
 // --sweep 2, 316 x 237, the light at elevation 21, azimuth 39, distance 4 (the case the property
 // found at seed 3811 before its draws were taken at full size). It grades itself good, yet
-// eta_r, eta_g, eta_b are 8, 7 and 10 of their sigmas from the truth (eta_b 0.520 +- 0.016
+// eta_r, eta_g, eta_b are 8, 7 and 10 of their sigmas from the truth (eta_b 0.520 +- 0.015
 // against 0.686), and the fit from the truth itself goes there; the noiseless fit is exact. A
 // profile probe (not in the library: the cost minimised over the others with one parameter
 // held t sigma away, against sigma's quadratic model) measured ratios 0.89, 0.21, 0.26, 0.34 at
