@@ -41,7 +41,8 @@ std::unique_ptr<gl::GlContext> make_gl_context() {
 
 void register_render(CLI::App& app, int& exit_code) {
   struct Args {
-    std::string scene, material, out, png, reference, samples_out, json_out;
+    std::string scene, material, out, png, reference, samples_out;
+    bool json = false;
     bool list = false, compare = false, full = false, allow_paths_outside = false;
     int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
     double exposure = 0, noise = 0;
@@ -91,7 +92,9 @@ void register_render(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "with --noise: the noise's seed")->capture_default_str();
-  cmd->add_option("--json", a->json_out, "write timings and image errors as JSON");
+  cmd->add_flag("--json", a->json,
+                "write one JSON document (timings, image errors, the pixel check) to stdout; the "
+                "text goes to stderr");
   cmd->callback([a, &exit_code] {
     if (a->list) {
       for (const auto& n : render::builtin_scene_names())
@@ -99,6 +102,8 @@ void register_render(CLI::App& app, int& exit_code) {
       exit_code = kExitOk;
       return;
     }
+    // with --json, stdout holds the JSON document alone
+    FILE* const text = a->json ? stderr : stdout;
     if (a->scene.empty())
       throw UsageError("render: give a SCENE (file or built-in name) or --list");
     if (a->out.empty() && a->samples_out.empty() && !a->compare)
@@ -141,11 +146,12 @@ void register_render(CLI::App& app, int& exit_code) {
       }
       all.description += ")";
       measured::write_csv(all, a->samples_out);
-      std::printf("wrote %s: %zu BRDF samples from %d image(s) of %s\n", a->samples_out.c_str(),
-                  all.samples.size(), a->sweep, s.name.c_str());
+      std::fprintf(text, "wrote %s: %zu BRDF samples from %d image(s) of %s\n",
+                   a->samples_out.c_str(), all.samples.size(), a->sweep, s.name.c_str());
       report["samples"] = all.samples.size();
       if (a->out.empty() && !a->compare) {
         outputs.commit();
+        if (a->json) std::cout << json_text(report);
         exit_code = kExitOk;
         return;
       }
@@ -156,10 +162,10 @@ void register_render(CLI::App& app, int& exit_code) {
     render::RasterOptions ro;
     ro.frames = a->frames;
     const auto img = render::render_raster(s, tables, shader, ro);
-    std::printf("%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n",
-                s.name.c_str(), s.camera.width, s.camera.height, a->full ? "full" : "pruned",
-                img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
-    for (const auto& skip : shader.skipped) std::printf("  skipped: %s\n", skip.c_str());
+    std::fprintf(text, "%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n",
+                 s.name.c_str(), s.camera.width, s.camera.height, a->full ? "full" : "pruned",
+                 img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
+    for (const auto& skip : shader.skipped) std::fprintf(text, "  skipped: %s\n", skip.c_str());
     report["frame_ms"] = img.frame_ms;
     report["shadow_ms"] = img.shadow_ms;
     if (!a->out.empty()) {
@@ -168,21 +174,21 @@ void register_render(CLI::App& app, int& exit_code) {
                                   ? std::filesystem::path(a->out).replace_extension(".png").string()
                                   : a->png;
       tools::write_tonemapped_png(png, img.color, a->exposure);
-      std::printf("wrote %s and %s\n", a->out.c_str(), png.c_str());
+      std::fprintf(text, "wrote %s and %s\n", a->out.c_str(), png.c_str());
     }
     if (a->compare || !a->reference.empty()) {
       const auto ref = render::render_reference(s, tables);
       if (!a->reference.empty()) {
         tools::write_exr(a->reference, ref.color);
-        std::printf("wrote %s (CPU reference)\n", a->reference.c_str());
+        std::fprintf(text, "wrote %s (CPU reference)\n", a->reference.c_str());
       }
       const auto e = render::compare_images(img, ref);
-      std::printf("raster vs reference: %s\n", e.summary().c_str());
+      std::fprintf(text, "raster vs reference: %s\n", e.summary().c_str());
       // the decision: every covered pixel against the C++ shading at the raster's own geometry,
       // within the tolerance its causes give it (render::check_pixels)
       const render::PixelCheck pc = render::check_pixels(s, tables, img, &ref);
-      std::printf("image check (every covered pixel within its own tolerance): %s\n  %s\n",
-                  pc.passed() ? "pass" : "FAIL", pc.summary().c_str());
+      std::fprintf(text, "image check (every covered pixel within its own tolerance): %s\n  %s\n",
+                   pc.passed() ? "pass" : "FAIL", pc.summary().c_str());
       const bool ok = pc.passed();
       if (!ok) exit_code = kExitCheckFailed;
       report["error"] = {{"interior_pixels", e.interior},
@@ -204,8 +210,8 @@ void register_render(CLI::App& app, int& exit_code) {
                                {"tessellation", pc.tessellation},
                                {"worst_at", pc.where}};
     }
-    if (!a->json_out.empty()) core::write_file_atomically(a->json_out, json_text(report));
     outputs.commit();
+    if (a->json) std::cout << json_text(report);
     if (exit_code != kExitCheckFailed) exit_code = kExitOk;
   });
 }

@@ -23,6 +23,9 @@ cli_test(help_usage_names_brdfkit 0 "Usage: brdfkit check \\[OPTIONS\\] FILE" --
 cli_test(wrong_kind_astm 2 "cayman.astm: not a material JSON: it is an ASTM E1392 table .measured data.. .eval. takes a material JSON" -- ${BK} eval ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm --wi 0,0,1 --wo 0,0,1)
 cli_test(wrong_kind_hdf5 2 "gold-paint.h5: not a material JSON: it is an HDF5 file" -- ${BK} eval ${CMAKE_SOURCE_DIR}/data/nbrdf/gold-paint.h5 --wi 0,0,1 --wo 0,0,1)
 cli_test(wrong_kind_text 2 "README.md: not a material JSON: it is a text file .Markdown, say.. .check. takes a material JSON or a measured table" -- ${BK} check ${CMAKE_SOURCE_DIR}/README.md)
+add_test(NAME cli.render_json_stdout COMMAND ${CMAKE_COMMAND} -DBK=${BK} -DOUT=${OUT}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/render_json.cmake)
+set_tests_properties(cli.render_json_stdout PROPERTIES LABELS quick)
 cli_test(check_passes 0 "all checks as expected" -- ${BK} check ${M}/gold_beckmann_smith.json --samples 20000)
 cli_test(check_many 0 "white_diffuse" -- ${BK} check ${M}/lambert_white.json ${M}/copper_v_cavity.json --samples 20000)
 cli_test(check_anisotropic_expected 0 "isotropy +anisotropic \\(isotropy not expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)
