@@ -76,11 +76,18 @@ void register_glsl(CLI::App& app, int& exit_code) {
         std::cerr << "pruning within max error " << a->max_error
                   << " (max |change| / peak radiance over " << pr.points
                   << " shading points of the G-buffer):\n";
-        for (const auto& st : pr.steps)
-          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << st.material << ": "
-                    << st.change << "  error " << core::format_number(st.error, 3) << " (rms "
+        for (const auto& st : pr.steps) {
+          // the scene's key and the material's own name ("m0 (gold_ggx)")
+          const auto it = s.materials.find(st.material);
+          const std::string label =
+              it != s.materials.end() && !it->second.name.empty() && it->second.name != st.material
+                  ? st.material + " (" + it->second.name + ")"
+                  : st.material;
+          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << label << ": " << st.change
+                    << "  error " << core::format_number(st.error, 3) << " (rms "
                     << core::format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
                     << "\n";
+        }
         so.overrides = pr.materials;
       }
       const auto sh = render::generate_scene_shader(s, so);
