@@ -93,9 +93,15 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
                     c.skipped ? "-" : core::format_number(c.threshold, 6)});
   }
   std::string out = r.brdf + ": " + model + "\n" + render_table(rows);
-  for (const auto& c : r.checks)
-    if (!c.skipped && (!c.passed || c.inconclusive))
+  for (const auto& c : r.checks) {
+    // a measured table's finite_nonnegative passes beside negative energies when colours fall
+    // outside the sRGB gamut: its detail says so (counts after the "N samples" head), in the
+    // table as well as in --json
+    const bool caveat = c.passed && c.name == "finite_nonnegative" &&
+                        c.detail.find("outside the") != std::string::npos;
+    if (!c.skipped && (!c.passed || c.inconclusive || caveat))
       out += "  " + c.name + ": " + c.rule + "\n    " + c.detail + "\n";
+  }
   // a skipped check proved nothing: it is counted apart, never as "as expected"
   int ok = 0, bad = 0, skipped = 0;
   for (const auto& c : r.checks) (c.skipped ? skipped : c.ok() ? ok : bad) += 1;

@@ -26,6 +26,8 @@ cli_test(wrong_kind_text 2 "README.md: not a material JSON: it is a text file .M
 add_test(NAME cli.render_json_stdout COMMAND ${CMAKE_COMMAND} -DBK=${BK} -DOUT=${OUT}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/render_json.cmake)
 set_tests_properties(cli.render_json_stdout PROPERTIES LABELS quick)
+# a table's negative energies beside finite_nonnegative's pass: the table says why (issue 33, item 6)
+cli_test(check_table_says_out_of_gamut 1 "1409 non-negative measurements with a negative channel after conversion to linear sRGB" -- ${BK} check ${CMAKE_SOURCE_DIR}/data/measured/cayman.astm)
 cli_test(check_passes 0 "all checks as expected" -- ${BK} check ${M}/gold_beckmann_smith.json --samples 20000)
 cli_test(check_many 0 "white_diffuse" -- ${BK} check ${M}/lambert_white.json ${M}/copper_v_cavity.json --samples 20000)
 cli_test(check_anisotropic_expected 0 "isotropy +anisotropic \\(isotropy not expected\\)" -- ${BK} check ${M}/brushed_aluminium.json --samples 20000)
