@@ -77,7 +77,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
                   << " (max |change| / peak radiance over " << pr.points
                   << " shading points of the G-buffer):\n";
         for (const auto& st : pr.steps) {
-          // the scene's key and the material's own name ("m0 (gold_ggx)")
+          // the scene's key and the material's own name ("m0 (gold)")
           const auto it = s.materials.find(st.material);
           const std::string label =
               it != s.materials.end() && !it->second.name.empty() && it->second.name != st.material
