@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <vector>
 
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fresnel/nk_table.hpp"
@@ -320,7 +321,9 @@ namespace {
 TEST(FitPolish, AFitThatNeedsMoreIterationsGoesOnToTheOptimumOrSaysItDidNot) {
   const Material truth =
       load_material(std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "gold_ggx.json");
-  measured::GonioOptions go = measured::parse_grid("random:80000");  // > first_pass: work to do
+  // more samples than the first pass's 20,000, so that the polish has work to do (the iteration
+  // counts asserted below hold at this size, not at 30,000 to 60,000)
+  measured::GonioOptions go = measured::parse_grid("random:80000");
   go.noise = 0.01;
   const measured::Table data = measured::measure(AnalyticBrdf(truth), go, "truth");
   Material templ = truth;
@@ -329,7 +332,8 @@ TEST(FitPolish, AFitThatNeedsMoreIterationsGoesOnToTheOptimumOrSaysItDidNot) {
   ASSERT_EQ(full.termination, "CONVERGENCE");
   ASSERT_GT(full.iterations, 5) << "the case needs no more than a budget of 1 gives";
   ASSERT_LE(full.iterations, 10) << "the case needs more than a budget of 2 gives";
-  for (int budget : {1, 2}) {
+  // the sanitizer job: the budget of 2 only (each fit costs ~17 s there)
+  for (int budget : test_support::kSanitized ? std::vector<int>{2} : std::vector<int>{1, 2}) {
     FitOptions o;
     o.polish_iterations = budget;
     const FitResult r = fit::fit(data, templ, o);

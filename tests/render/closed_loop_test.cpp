@@ -415,9 +415,15 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   EXPECT_GE(3 * compared, runs) << compared << " of " << runs << " reached the comparison";
 }
 
-// quick: a few fixed cases at the smaller sizes (the sanitizer job: two)
+// quick: a few fixed cases at the smaller sizes
 TEST_F(ClosedLoop, SphereMethodFitRecoversEveryParameterWithinSigmaAtRandomSettings) {
-  check_sphere_fit(test_support::kSanitized ? 2 : 4, 3812, 320, 6);
+  // the sanitizer job: two cases to 240 x 180 and --sweep 3, at a seed whose two draws reach the
+  // comparison (schlick_ceramic, two_lobe_lacquer; 3812 at these sizes draws two metals, both
+  // underdetermined)
+  if (test_support::kSanitized)
+    check_sphere_fit(2, 3813, 240, 3);
+  else
+    check_sphere_fit(4, 3812, 320, 6);
 }
 
 // wide: 40 cases, sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
