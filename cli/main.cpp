@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,10 +14,13 @@
 #include <CLI/CLI.hpp>
 
 #include "brdfkit/core/error.hpp"
+#include "brdfkit/measured/merl.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 
 namespace {
+
+namespace measured = brdfkit::measured;
 
 // Levenshtein distance (the commands are a few letters: two rows suffice)
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -59,9 +63,17 @@ std::string file_kind(const std::string& path) {
   if (starts("\x89HDF\r\n\x1a\n")) return "an HDF5 file (a Neural-BRDF network is one)";
   if (starts("\x89PNG")) return "a PNG image";
   if (starts("\x76\x2f\x31\x01")) return "an OpenEXR image";
+  // MERL: the reader's own size and its header's dims (3 x int32, little-endian)
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && head.size() >= 12 && size == 12 + 90ull * 90 * 180 * 3 * 8)
+  auto dim = [&](int k) {
+    const auto* b = reinterpret_cast<const unsigned char*>(head.data()) + 4 * k;
+    return static_cast<std::int32_t>(b[0] | b[1] << 8 | b[2] << 16 |
+                                     static_cast<std::uint32_t>(b[3]) << 24);
+  };
+  if (!ec && size == measured::kMerlFileBytes && head.size() >= 12 &&
+      dim(0) == measured::kMerlThetaH && dim(1) == measured::kMerlThetaD &&
+      dim(2) == measured::kMerlPhiD)
     return "a MERL .binary table";
   auto has_line = [&](std::string_view key) {
     return starts(key) || head.find("\n" + std::string(key)) != std::string::npos;
@@ -164,10 +176,12 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const brdfkit::core::InputError& e) {
     const std::string what = e.what();
-    const std::string kind = what.find("invalid JSON") != std::string::npos ||
-                                     what.find("JSON nested deeper") != std::string::npos
-                                 ? file_kind(e.file())
-                                 : "";
+    // a material file that is not JSON: malformed, nested too deep, or too long (a MERL table's
+    // 35 MB is over a material file's 16 MB)
+    const bool not_json = what.find("invalid JSON") != std::string::npos ||
+                          what.find("JSON nested deeper") != std::string::npos ||
+                          what.find("bytes a material file may have") != std::string::npos;
+    const std::string kind = not_json ? file_kind(e.file()) : "";
     if (kind.empty()) {
       std::cerr << "brdfkit: " << what << "\n";
     } else {

@@ -114,7 +114,6 @@ struct ShadowView {
   glm::vec4 light{0};
   double texel = 0;  ///< extent of the map in world units (directional) or per unit distance
                      ///< (point); / res per texel
-  Vec3<double> axis{0, 0, -1};  ///< the view's direction (lookAt's forward)
 };
 
 ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Vec3<double>& c,
@@ -127,7 +126,6 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
     v.view_projection = glm::ortho(-r, r, -r, r, 0.9 * r, 3.1 * r) * view;
     v.light = glm::vec4(glm::vec3(d), 0.0f);
     v.texel = 2 * r;
-    v.axis = d;
     return v;
   }
   const Vec3<double> lp = l.position;
@@ -154,7 +152,6 @@ ShadowView shadow_view(const Light& l, const std::vector<Mesh>& meshes, const Ve
   v.view_projection = glm::perspective(fov, 1.0, 1e-4 * far, far * 1.05) * view;
   v.texel = 2 * std::tan(fov / 2);
   v.light = glm::vec4(glm::vec3(lp), 1.0f);
-  v.axis = axis;
   return v;
 }
 
@@ -552,13 +549,11 @@ RenderBuffers render_raster(const Scene& s, const ShadingTables& t, const SceneS
   out.normal = read_attachment(2, w, h, 4);
   out.tangent = read_attachment(3, w, h, 4);
   out.shadow_texel.assign(s.lights.size(), 0.0);
-  out.shadow_axis.assign(s.lights.size(), Vec3<double>(0, 0, -1));
   out.shadow_view_projection.assign(s.lights.size(), glm::dmat4(1));
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const int slot = sh.shadow_slot[i];
     if (slot >= 0 && maps[static_cast<std::size_t>(slot)].active) {
       out.shadow_texel[i] = maps[static_cast<std::size_t>(slot)].view.texel;
-      out.shadow_axis[i] = maps[static_cast<std::size_t>(slot)].view.axis;
       out.shadow_view_projection[i] =
           glm::dmat4(to_f(maps[static_cast<std::size_t>(slot)].view.view_projection));
     }

@@ -88,25 +88,9 @@ struct Tracer {
   const Scene& s;
   std::vector<Triangles> meshes;  // per object (empty for analytic ones)
 
-  // per sphere: the least distance from its centre to the raster's facets (their planes, so
-  // never more), less float rounding; the facets lie between it and the radius
-  std::vector<double> inradius;
-
   explicit Tracer(const Scene& scene) : s(scene) {
-    for (const auto& o : s.objects) {
+    for (const auto& o : s.objects)
       meshes.push_back(o.type == Object::Type::mesh ? triangles(tessellate(o)) : Triangles{});
-      double in = o.radius;
-      if (o.type == Object::Type::sphere) {
-        const Triangles f = triangles(tessellate(o));
-        for (std::size_t i = 0; i < f.p0.size(); ++i) {
-          const Vec3<double> n = glm::cross(f.e1[i], f.e2[i]);
-          const double len = glm::length(n);
-          if (len > 0) in = std::min(in, std::abs(glm::dot(o.center - f.p0[i], n)) / len);
-        }
-        in -= 1e-6 * o.radius;
-      }
-      inradius.push_back(in);
-    }
   }
   bool intersect(const Vec3<double>& org, const Vec3<double>& d, double tmax, Hit& best,
                  int skip = -1) const {
@@ -128,6 +112,19 @@ struct Tracer {
     return any;
   }
 };
+
+// The least distance from a sphere's centre to the raster's facets (their planes, so never
+// more), less float rounding: the facets lie between it and the radius.
+double facet_inradius(const Object& o) {
+  double in = o.radius;
+  const Triangles f = triangles(tessellate(o));
+  for (std::size_t i = 0; i < f.p0.size(); ++i) {
+    const Vec3<double> n = glm::cross(f.e1[i], f.e2[i]);
+    const double len = glm::length(n);
+    if (len > 0) in = std::min(in, std::abs(glm::dot(o.center - f.p0[i], n)) / len);
+  }
+  return in - 1e-6 * o.radius;
+}
 
 }  // namespace
 
@@ -171,6 +168,10 @@ std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
   std::vector<double> out(targets.size());
   if (cos_hit) cos_hit->assign(targets.size(), 1.0);
   if (grazing) grazing->assign(targets.size(), 0);
+  std::vector<double> inradius(s.objects.size(), 0.0);  // spheres only, and only for `grazing`
+  if (grazing)
+    for (std::size_t i = 0; i < s.objects.size(); ++i)
+      if (s.objects[i].type == Object::Type::sphere) inradius[i] = facet_inradius(s.objects[i]);
   core::parallel_for(static_cast<int>(targets.size()), [&](int i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const Vec3<double>& q = targets[k];
@@ -193,7 +194,7 @@ std::vector<double> first_surface_depth(const Scene& s, std::size_t light,
         const Vec3<double> org = l.type == Light::Type::point ? l.position : q - d * (4 * br);
         const Vec3<double> oc = o.center - org;
         const double h = glm::length(oc - d * glm::dot(oc, d));
-        (*grazing)[k] = h >= tracer.inradius[static_cast<std::size_t>(hit.object)];
+        (*grazing)[k] = h >= inradius[static_cast<std::size_t>(hit.object)];
       }
     }
   });

@@ -98,6 +98,8 @@ else()
 endif()
 cli_test(measure_merl 0 "valid bins of 1458000" -- ${BK} measure ${M}/gold_beckmann_smith.json --grid merl --noise 0.01 --max-theta 85 ${MERL_THIN} -o ${OUT}/gold.binary)
 set_tests_properties(cli.measure_merl PROPERTIES FIXTURES_SETUP gold_merl)
+cli_test(wrong_kind_merl 2 "gold.binary: not a material JSON: it is a MERL .binary table" -- ${BK} measure ${OUT}/gold.binary -o ${OUT}/not_written.astm)
+set_tests_properties(cli.wrong_kind_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 cli_test(check_merl 0 "isotropy +skipped" -- ${BK} check ${OUT}/gold.binary --sigma 1e-3)
 set_tests_properties(cli.check_merl PROPERTIES FIXTURES_REQUIRED gold_merl)
 # per-channel Fresnel: gold's template gives n and k as [r, g, b], so the fit recovers each

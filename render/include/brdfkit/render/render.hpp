@@ -23,9 +23,6 @@ struct RenderBuffers {
   /// raster only, per light: the extent of its shadow map (world units for a directional light,
   /// per unit distance for a point light; / resolution per texel), 0 without one
   std::vector<double> shadow_texel;
-  /// raster only, per light: the shadow map's central direction (from a point light into the
-  /// scene; a directional light's beam), which its texel grid is square to
-  std::vector<Vec3<double>> shadow_axis;
   /// raster only, per light: the shadow map's view-projection, as the shader gets it (float)
   std::vector<glm::dmat4> shadow_view_projection;
   double frame_ms = 0;   ///< raster: median time of a frame (shadow passes + main pass)
