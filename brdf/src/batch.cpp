@@ -257,14 +257,14 @@ template <ConductorRange R, bool kOneF, class L, class FTag>
 BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Terms<L>& t,
                             std::size_t n) {
   using P = Wide<L>;
-  const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
-  const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
+  const Rgb<L>&a = fresnel_param<FTag::value, 0>(p), &b = fresnel_param<FTag::value, 1>(p);
+  const P a0(a[0]), a1(a[1]), a2(a[2]), b0(b[0]), b1(b[1]), b2(b[2]);
   for (std::size_t j = 0; j < n; j += P::size()) {
     const P cj = P::load(c + j);
-    f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj).store(t.f[0] + j);
+    f_term<R>(ft, a0, b0, SchlickCosine::h_dot_wi, cj, cj).store(t.f[0] + j);
     if constexpr (!kOneF) {
-      f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj).store(t.f[1] + j);
-      f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj).store(t.f[2] + j);
+      f_term<R>(ft, a1, b1, SchlickCosine::h_dot_wi, cj, cj).store(t.f[1] + j);
+      f_term<R>(ft, a2, b2, SchlickCosine::h_dot_wi, cj, cj).store(t.f[2] + j);
     }
   }
 }
@@ -430,7 +430,7 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
                                     const detail::SegmentTable* table, In<L> in, const L* c,
                                     Terms<L>& t, Out<L> out, std::size_t n) {
   using P = Wide<L>;
-  if constexpr (FTag::value == FresnelType::conductor || FTag::value == FresnelType::dielectric) {
+  if constexpr (term(FTag::value).table_backed) {
     if constexpr (kTableLanes<L>) {
       if (table)
         fresnel_table_loop<kOneF>(*table, c, t, n);
@@ -445,8 +445,8 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
   const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
   const P kdr(p.kd.x * inv_pi), kdg(p.kd.y * inv_pi), kdb(p.kd.z * inv_pi);
   const P ksr(p.ks.x * inv_denom), ksg(p.ks.y * inv_denom), ksb(p.ks.z * inv_denom);
-  const P e0(p.eta[0]), e1(p.eta[1]), e2(p.eta[2]), k0(p.k[0]), k1(p.k[1]), k2(p.k[2]);
-  const P r0(p.f0[0]), r1(p.f0[1]), r2(p.f0[2]);
+  const Rgb<L>&a = fresnel_param<FTag::value, 0>(p), &b = fresnel_param<FTag::value, 1>(p);
+  const P a0(a[0]), a1(a[1]), a2(a[2]), b0(b[0]), b1(b[1]), b2(b[2]);
   for (std::size_t j = 0; j < n; j += P::size()) {
     const P iz = P::load(in.iz + j), oz = P::load(in.oz + j);
     const auto valid = core::both_positive(iz, oz);
@@ -457,11 +457,11 @@ BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
       s = core::select(valid, P::load(t.d + j) * P::load(t.g + j) / (iz * oz), P(0));
     const P cj = P::load(c + j);
     const P diff = core::select(valid, P(1), P(0));
-    const P fr = f_term<R>(ft, e0, k0, r0, SchlickCosine::h_dot_wi, cj, cj);
+    const P fr = f_term<R>(ft, a0, b0, SchlickCosine::h_dot_wi, cj, cj);
     P fg = fr, fb = fr;
     if constexpr (!kOneF) {
-      fg = f_term<R>(ft, e1, k1, r1, SchlickCosine::h_dot_wi, cj, cj);
-      fb = f_term<R>(ft, e2, k2, r2, SchlickCosine::h_dot_wi, cj, cj);
+      fg = f_term<R>(ft, a1, b1, SchlickCosine::h_dot_wi, cj, cj);
+      fb = f_term<R>(ft, a2, b2, SchlickCosine::h_dot_wi, cj, cj);
     }
     (kdr * diff + ksr * fr * s).store(out.r + j);
     (kdg * diff + ksg * fg * s).store(out.g + j);
@@ -686,8 +686,7 @@ namespace {
 constexpr std::size_t kFresnelTableMinPairs = 2048;
 
 const detail::SegmentTable* fresnel_table_for(const MaterialParams<float>& p, std::size_t n) {
-  if (n < kFresnelTableMinPairs || p.model == Model::lambert ||
-      (p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric))
+  if (n < kFresnelTableMinPairs || p.model == Model::lambert || !term(p.fresnel).table_backed)
     return nullptr;
   return detail::cached_fresnel_table(p, fresnel_same_in_every_channel(p));
 }

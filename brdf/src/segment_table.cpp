@@ -5,19 +5,25 @@
 #include <cmath>
 #include <cstring>
 
-#include "brdfkit/fresnel/conductor.hpp"
-#include "brdfkit/fresnel/dielectric.hpp"
+#include "brdfkit/brdf/cook_torrance.hpp"
 
 namespace brdfkit::detail {
 namespace {
 
 constexpr int kNodes = kMaxDegree + 1;
 
-/// The exact F in double of channel ch (the float parameters, widened)
-double exact_f(const MaterialParams<float>& p, int ch, double c) {
-  if (p.fresnel == FresnelType::conductor)
-    return fresnel_conductor<double>(c, double(p.eta[ch]), double(p.k[ch]));
-  return fresnel_dielectric<double>(c, double(p.eta[ch]));
+/// The exact F in double of channel ch at cos_d = c (pd: the float parameters, widened)
+double exact_f(const MaterialParams<double>& pd, int ch, double c) {
+  return fresnel_channel(pd, ch, c, c);
+}
+
+/// Whether every parameter the Fresnel entry reads is inside its table range, in every channel
+bool fresnel_params_valid(const MaterialParams<float>& p, int channels) {
+  for (const ParamSpec* s : term(p.fresnel).params)
+    if (s)
+      for (int ch = 0; ch < channels; ++ch)
+        if (!s->valid.contains((*p.colour(s->json))[ch])) return false;
+  return true;
 }
 
 /// What the build needs of Chebyshev's polynomials, per number of nodes n (degree n - 1):
@@ -65,9 +71,13 @@ double cosine_of(double u) {
   return std::clamp(1.5 - std::sqrt(std::max(2.25 - u / 8, 0.0)), 0.0, 1.0);
 }
 
+/// Whether a and b have the same Fresnel entry and parameters, bit for bit
 bool same_key(const MaterialParams<float>& a, const MaterialParams<float>& b) {
-  return a.fresnel == b.fresnel && std::memcmp(&a.eta, &b.eta, sizeof a.eta) == 0 &&
-         std::memcmp(&a.k, &b.k, sizeof a.k) == 0;
+  if (a.fresnel != b.fresnel) return false;
+  for (const ParamSpec* s : term(a.fresnel).params)
+    if (s && std::memcmp(a.colour(s->json), b.colour(s->json), sizeof(Rgb<float>)) != 0)
+      return false;
+  return true;
 }
 
 }  // namespace
@@ -98,20 +108,14 @@ SegmentTable build_fresnel_table(const MaterialParams<float>& p, bool one_f, int
   t.channels = one_f ? 1 : 3;
   t.degree = kFresnelDegree;
   t.worst_error = INFINITY;
-  if ((p.fresnel != FresnelType::conductor && p.fresnel != FresnelType::dielectric) || degree < 0 ||
-      degree > kFresnelDegree)
-    return t;
+  if (!term(p.fresnel).table_backed || degree < 0 || degree > kFresnelDegree) return t;
+  if (!fresnel_params_valid(p, t.channels)) return t;
+  const MaterialParams<double> pd = cast_params<double>(p);
   static const Chebyshev cheb;
   t.worst_error = 0;
   t.usable = true;
   for (int ch = 0; ch < t.channels; ++ch) {
-    if (!(p.eta[ch] > 0) || !std::isfinite(p.eta[ch]) || !(p.k[ch] >= 0) ||
-        !std::isfinite(p.k[ch])) {
-      t.usable = false;
-      t.worst_error = INFINITY;
-      return t;
-    }
-    const auto f = [&](double c) { return exact_f(p, ch, c); };
+    const auto f = [&](double c) { return exact_f(pd, ch, c); };
     for (int i = 0; i < kSegments; ++i) {
       const std::array<double, kNodes> a =
           segment_powers([&](double u) { return f(cosine_of(u)); }, i, cheb, degree);

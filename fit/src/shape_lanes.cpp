@@ -157,10 +157,10 @@ BK_KERNEL void g_loop(MTag m, DTag dist, STag form, const Lobe<T>& l, const Geom
 }
 
 template <class T, class FTag>
-BK_KERNEL void f_loop(FTag f, const T& eta, const T& k, const T& f0, SchlickCosine cosine,
-                      const Geometry& g, std::size_t n, double* out) {
+BK_KERNEL void f_loop(FTag f, const T& a, const T& b, SchlickCosine cosine, const Geometry& g,
+                      std::size_t n, double* out) {
   for (std::size_t j = 0; j < n; j += Pack<double>::size())
-    store(f_term(f, eta, k, f0, cosine, lift<T>(g.cos_d, j), lift<T>(g.cos_o, j)), out, j);
+    store(f_term(f, a, b, cosine, lift<T>(g.cos_d, j), lift<T>(g.cos_o, j)), out, j);
 }
 
 /// S_c = (D G / denom) F_c where the pair is valid, else 0
@@ -191,17 +191,19 @@ BK_KERNEL void product_loop(const Geometry& g, std::size_t n, const double* d, c
 template <class T>
 struct TermParams {
   Lobe<T> lobe;
-  T eta[3], k[3], f0[3];
+  T fresnel[2][3];  ///< the Fresnel entry's parameters 0 and 1 (f_term's a, b), per channel
 };
 template <class T, class S>
 TermParams<T> term_params(const MaterialParams<S>& p) {
   TermParams<T> q;
   q.lobe.alpha_x = T(p.alpha_x), q.lobe.alpha_y = T(p.alpha_y);
   q.lobe.gaussian_k = T(p.gaussian_k);
-  const S* eta[3] = {&p.eta.x, &p.eta.y, &p.eta.z};
-  const S* k[3] = {&p.k.x, &p.k.y, &p.k.z};
-  const S* f0[3] = {&p.f0.x, &p.f0.y, &p.f0.z};
-  for (int c = 0; c < 3; ++c) q.eta[c] = T(*eta[c]), q.k[c] = T(*k[c]), q.f0[c] = T(*f0[c]);
+  for (int i = 0; i < 2; ++i) {
+    const ParamSpec* spec = term(p.fresnel).params[static_cast<std::size_t>(i)];
+    const Rgb<S>& v = spec ? *p.colour(spec->json) : p.f0;  // f_term ignores an unused one
+    const S* c3[3] = {&v.x, &v.y, &v.z};
+    for (int c = 0; c < 3; ++c) q.fresnel[i][c] = T(*c3[c]);
+  }
   return q;
 }
 
@@ -216,7 +218,7 @@ void shapes_tile(const MaterialParams<S>& p, const TermParams<T>& q, const Geome
   const int channels = p.fresnel_rgb == 0 ? 1 : 3;  // the channels share F
   visit(p.fresnel, [&](auto ft) {
     for (int c = 0; c < channels; ++c)
-      f_loop(ft, q.eta[c], q.k[c], q.f0[c], p.schlick_cosine, g, n, f[c]);
+      f_loop(ft, q.fresnel[0][c], q.fresnel[1][c], p.schlick_cosine, g, n, f[c]);
   });
   const double* fc[3] = {f[0], f[channels == 3 ? 1 : 0], f[channels == 3 ? 2 : 0]};
   product_loop<T>(g, n, d, gm, fc, shape, ds);

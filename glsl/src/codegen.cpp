@@ -425,27 +425,15 @@ struct Params {
            : access == Access::block ? instance + ".alpha" + suffix + ".z"
                                      : "bk_gaussian_d_norm(alpha" + suffix + ")";
   }
-  std::string eta() const {
-    return access == Access::baked   ? vec3_literal(p->eta)
-           : access == Access::block ? instance + ".eta" + suffix + ".xyz"
-                                     : "eta" + suffix;
-  }
-  std::string k() const {
-    return access == Access::baked   ? vec3_literal(p->k)
-           : access == Access::block ? instance + ".k" + suffix + ".xyz"
-                                     : "k" + suffix;
-  }
-  std::string f0() const {
-    return access == Access::baked   ? vec3_literal(p->f0)
-           : access == Access::block ? instance + ".f0" + suffix + ".xyz"
-                                     : "f0" + suffix;
-  }
-  /// A Fresnel parameter by its table name (ParamSpec::json, model.hpp).
+  /// A Fresnel parameter by its table name (ParamSpec::json, model.hpp): a literal, the block's
+  /// field of that name, or the Explorer's parameter of that name.
   std::string fresnel_param(std::string_view json) const {
-    if (json == "eta") return eta();
-    if (json == "k") return k();
-    if (json == "f0") return f0();
-    throw std::logic_error("codegen: no GLSL access for Fresnel parameter " + std::string(json));
+    const std::string name(json);
+    const Rgb<double>* v = p->colour(json);
+    if (!v) throw std::logic_error("codegen: no GLSL access for Fresnel parameter " + name);
+    return access == Access::baked   ? vec3_literal(*v)
+           : access == Access::block ? instance + "." + name + suffix + ".xyz"
+                                     : name + suffix;
   }
 };
 

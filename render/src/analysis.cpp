@@ -7,10 +7,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "brdfkit/brdf/cook_torrance.hpp"
 #include "brdfkit/core/format.hpp"
 #include "brdfkit/core/parallel.hpp"
-#include "brdfkit/fresnel/conductor.hpp"
-#include "brdfkit/fresnel/dielectric.hpp"
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "brdfkit/render/shading.hpp"
@@ -493,13 +492,9 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
 
 namespace {
 
-// F(1) of the exact Fresnel, per channel: Schlick's f0
+// F at normal incidence (cos_d = 1), per channel: the f0 of the Schlick that may replace it
 Rgb<double> normal_incidence(const MaterialParams<double>& p) {
-  Rgb<double> f0;
-  for (int c = 0; c < 3; ++c)
-    f0[c] = p.fresnel == FresnelType::dielectric ? fresnel_dielectric(1.0, p.eta[c])
-                                                 : fresnel_conductor(1.0, p.eta[c], p.k[c]);
-  return f0;
+  return fresnel_term(p, 1.0, 1.0);
 }
 
 }  // namespace
@@ -571,8 +566,8 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
           q.fresnel = FresnelType::schlick;
           q.f0 = normal_incidence(p);
           q.schlick_cosine = SchlickCosine::h_dot_wi;
-          attempt(std::string("exact ") +
-                      (p.fresnel == FresnelType::dielectric ? "dielectric" : "conductor") +
+          // "exact dielectric", "exact conductor": the table-backed entries are the exact forms
+          attempt((term(p.fresnel).table_backed ? "exact " : "") + to_string(p.fresnel) +
                       " Fresnel -> Schlick (f0 = F(0 degrees))" + which(l),
                   next);
         }

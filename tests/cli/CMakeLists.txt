@@ -356,9 +356,9 @@ cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi
 # a fitted material is named after its data file, then its template (GGX data with a Beckmann
 # template: the polish, no longer cut off at 25 iterations, converges at 44 to an eta_r of 0.013
 # where J^T J is singular, so the fit is underdetermined and exits 1; it is still named)
-cli_test(measure_gold_ggx 0 "wrote" -- ${BK} measure ${M}/gold_ggx.json --grid astm-like --noise 0.01 -o ${OUT}/gold_ggx.astm)
+cli_test(measure_gold_ggx 0 "wrote" -- ${BK} measure ${M}/gold_ggx.json --grid astm-like --noise 0.01 -o ${OUT}/gold_ggx_named.astm)
 set_tests_properties(cli.measure_gold_ggx PROPERTIES FIXTURES_SETUP gold_ggx_astm)
-cli_test(fit_named_after_data 1 "\"name\": \"gold_ggx_gold\"" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_beckmann_smith.json --json --starts 2)
+cli_test(fit_named_after_data 1 "\"name\": \"gold_ggx_named_gold\"" -- ${BK} fit ${OUT}/gold_ggx_named.astm --model ${M}/gold_beckmann_smith.json --json --starts 2)
 set_tests_properties(cli.fit_named_after_data PROPERTIES FIXTURES_REQUIRED gold_ggx_astm)
 # outputs: one transaction (outputs.sh, one folder per case)
 foreach(case fsize fifo device directory input same long_name sigterm)

@@ -187,26 +187,26 @@ visit_masking(const MaterialParams<T>& p, F&& f) {
 }
 
 /// The Fresnel term of each entry, for one channel (C = T) or all three (C = Rgb<T>, written
-/// with the Rgb overloads so that Schlick's (1 - c)^5 is computed once). cos_d = wi.h; cos_o =
-/// n.wo, which only the notes' Schlick (n_dot_wo) reads. R: the conductor's range handling
-/// (fresnel_conductor), which the other entries ignore.
+/// with the Rgb overloads so that Schlick's (1 - c)^5 is computed once). a, b: the entry's
+/// parameters 0 and 1 (its ParamSpecs in the table, brdf/model.hpp; fresnel_param() picks them
+/// from a material), which an entry with fewer ignores. cos_d = wi.h; cos_o = n.wo, which only
+/// the notes' Schlick (n_dot_wo) reads. R: the conductor's range handling (fresnel_conductor),
+/// which the other entries ignore.
 template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::none>, const C&, const C&, const C&, SchlickCosine, T, T) {
+inline C f_term(Tag<FresnelType::none>, const C&, const C&, SchlickCosine, T, T) {
   return C(T(1));
 }
 template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, const C&, SchlickCosine,
-                T cos_d, T) {
+inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, SchlickCosine, T cos_d, T) {
   return fresnel_dielectric(cos_d, eta);
 }
 template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, const C&, SchlickCosine,
-                T cos_d, T) {
+inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, SchlickCosine, T cos_d, T) {
   return fresnel_conductor<T, R>(cos_d, eta, k);
 }
 template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::schlick>, const C&, const C&, const C& f0, SchlickCosine cosine,
-                T cos_d, T cos_o) {
+inline C f_term(Tag<FresnelType::schlick>, const C& f0, const C&, SchlickCosine cosine, T cos_d,
+                T cos_o) {
   return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
 }
 
@@ -238,7 +238,9 @@ inline T microfacet_g(const MaterialParams<T>& p, const Vec3<T>& wi, const Vec3<
 template <class T>
 inline T fresnel_channel(const MaterialParams<T>& p, int c, T cos_d, T cos_o) {
   return visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
-    return f_term(f, p.eta[c], p.k[c], p.f0[c], p.schlick_cosine, cos_d, cos_o);
+    constexpr FresnelType F = decltype(f)::value;
+    return f_term(f, fresnel_param<F, 0>(p)[c], fresnel_param<F, 1>(p)[c], p.schlick_cosine, cos_d,
+                  cos_o);
   });
 }
 
@@ -246,7 +248,9 @@ inline T fresnel_channel(const MaterialParams<T>& p, int c, T cos_d, T cos_o) {
 template <class T>
 inline Rgb<T> fresnel_term(const MaterialParams<T>& p, T cos_d, T cos_o) {
   return visit(p.fresnel, [&](auto f) BRDFKIT_INLINE_LAMBDA {
-    return f_term(f, p.eta, p.k, p.f0, p.schlick_cosine, cos_d, cos_o);
+    constexpr FresnelType F = decltype(f)::value;
+    return f_term(f, fresnel_param<F, 0>(p), fresnel_param<F, 1>(p), p.schlick_cosine, cos_d,
+                  cos_o);
   });
 }
 

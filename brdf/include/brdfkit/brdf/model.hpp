@@ -113,7 +113,8 @@ template <class E>
 struct Term {
   E value;
   std::string_view json;  ///< JSON spelling
-  std::string_view glsl;  ///< the GLSL twin (glsl/src/library.cpp); empty: inlined or none
+  std::string_view
+      glsl;  ///< the GLSL twin's function (glsl/src/codegen.cpp); empty: inlined or none
   Cost cost;
   E cheaper;  ///< what the pruner may try in its place (itself: nothing cheaper)
   std::array<const ParamSpec*, 2> params{};  ///< the parameters it reads (nullptr: none)
@@ -121,6 +122,10 @@ struct Term {
   /// distributions: Smith's Lambda has the "rational" form (Walter et al. 2007's approximation
   /// of Beckmann's erfc form); GGX's exact Lambda is already closed-form and cheap
   bool rational_lambda = false;
+  /// Fresnel entries: the float batch may take this term from a segment table of its curve
+  /// (brdf/src/segment_table.hpp) where a material has enough pairs: an exact term whose square
+  /// roots and division cost more than the table's polynomial
+  bool table_backed = false;
 };
 
 template <class E>
@@ -200,25 +205,31 @@ template <>
 struct TermTable<FresnelType> {
   static constexpr std::string_view key = "fresnel.type";
   static constexpr auto entries = std::to_array<Term<FresnelType>>({
-      {FresnelType::none, "none", "", Cost::free, FresnelType::none},
-      {FresnelType::dielectric,
-       "dielectric",
-       "bk_fresnel_dielectric",
-       Cost::exp_sqrt,
-       FresnelType::schlick,
-       {&kDielectricEtaParam}},
-      {FresnelType::conductor,
-       "conductor",
-       "bk_fresnel_conductor",
-       Cost::special,
-       FresnelType::schlick,
-       {&kConductorEtaParam, &kConductorKParam}},
-      {FresnelType::schlick,
-       "schlick",
-       "bk_fresnel_schlick",
-       Cost::arithmetic,
-       FresnelType::schlick,
-       {&kSchlickF0Param}},
+      {.value = FresnelType::none,
+       .json = "none",
+       .glsl = "",
+       .cost = Cost::free,
+       .cheaper = FresnelType::none},
+      {.value = FresnelType::dielectric,
+       .json = "dielectric",
+       .glsl = "bk_fresnel_dielectric",
+       .cost = Cost::exp_sqrt,
+       .cheaper = FresnelType::schlick,
+       .params = {&kDielectricEtaParam},
+       .table_backed = true},
+      {.value = FresnelType::conductor,
+       .json = "conductor",
+       .glsl = "bk_fresnel_conductor",
+       .cost = Cost::special,
+       .cheaper = FresnelType::schlick,
+       .params = {&kConductorEtaParam, &kConductorKParam},
+       .table_backed = true},
+      {.value = FresnelType::schlick,
+       .json = "schlick",
+       .glsl = "bk_fresnel_schlick",
+       .cost = Cost::arithmetic,
+       .cheaper = FresnelType::schlick,
+       .params = {&kSchlickF0Param}},
   });
 };
 
@@ -327,19 +338,63 @@ struct MaterialParams {
 
   bool isotropic() const { return alpha_x == alpha_y; }
 
-  /// The colour a parameter spec names ("kd", "ks", "eta", "k", "f0"); nullptr for "alpha".
+  /// The index of the colour a parameter spec names (ParamSpec::json: "kd", "ks", "eta", "k",
+  /// "f0"), for colour_at(); -1 for any other name ("alpha").
+  static constexpr int colour_index(std::string_view json) {
+    return json == "kd"    ? 0
+           : json == "ks"  ? 1
+           : json == "eta" ? 2
+           : json == "k"   ? 3
+           : json == "f0"  ? 4
+                           : -1;
+  }
+  /// The colour of index I, chosen at compile time (the hot loops' access).
+  template <int I>
+  constexpr const Rgb<T>& colour_at() const {
+    static_assert(I >= 0 && I <= 4, "MaterialParams: no colour of that index (colour_index)");
+    if constexpr (I == 0)
+      return kd;
+    else if constexpr (I == 1)
+      return ks;
+    else if constexpr (I == 2)
+      return eta;
+    else if constexpr (I == 3)
+      return k;
+    else
+      return f0;
+  }
+  /// The colour a parameter spec names; nullptr for "alpha".
   const Rgb<T>* colour(std::string_view json) const {
-    return json == "kd"    ? &kd
-           : json == "ks"  ? &ks
-           : json == "eta" ? &eta
-           : json == "k"   ? &k
-           : json == "f0"  ? &f0
-                           : nullptr;
+    switch (colour_index(json)) {
+      case 0:
+        return &kd;
+      case 1:
+        return &ks;
+      case 2:
+        return &eta;
+      case 3:
+        return &k;
+      case 4:
+        return &f0;
+      default:
+        return nullptr;
+    }
   }
   Rgb<T>* colour(std::string_view json) {
     return const_cast<Rgb<T>*>(static_cast<const MaterialParams&>(*this).colour(json));
   }
 };
+
+/// Parameter I (0 or 1) of Fresnel entry F in p, chosen at compile time from the entry's
+/// params; where the entry has no parameter I, p.f0, which its f_term ignores.
+template <FresnelType F, std::size_t I, class T>
+constexpr const Rgb<T>& fresnel_param(const MaterialParams<T>& p) {
+  constexpr const ParamSpec* s = term(F).params[I];
+  if constexpr (s == nullptr)
+    return p.f0;
+  else
+    return p.template colour_at<MaterialParams<T>::colour_index(s->json)>();
+}
 
 /// The specular denominator's constant, 4 or pi (f = ks D G F / (c cos_i cos_o)), and its
 /// inverse (0.25 or 1/pi rounded once to T): the one place the two forms are spelled.
@@ -357,18 +412,12 @@ inline T inverse_denominator_constant(Denominator d) {
 /// evaluator then computes it once per pair. A NaN parameter compares unequal.
 template <class T>
 inline bool fresnel_same_in_every_channel(const MaterialParams<T>& p) {
-  const auto same = [](const Rgb<T>& c) { return c.x == c.y && c.y == c.z; };
-  switch (p.fresnel) {
-    case FresnelType::none:
-      return true;
-    case FresnelType::dielectric:
-      return same(p.eta);
-    case FresnelType::conductor:
-      return same(p.eta) && same(p.k);
-    case FresnelType::schlick:
-      return same(p.f0);
-  }
-  return false;
+  for (const ParamSpec* s : term(p.fresnel).params)
+    if (s) {
+      const Rgb<T>& c = *p.colour(s->json);
+      if (!(c.x == c.y && c.y == c.z)) return false;
+    }
+  return true;
 }
 
 /// The same material in another scalar type (double -> float for shaders, -> Jet for fits).

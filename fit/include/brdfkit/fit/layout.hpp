@@ -50,11 +50,6 @@ inline int slot_count(const Structure& s) {
 inline bool fresnel_per_channel(const MaterialParams<double>& s, int i) {
   return (s.fresnel_rgb >> i & 1u) != 0;
 }
-/// Whether any Fresnel parameter is fitted per channel (then F, and the specular shape, differ
-/// between the channels).
-inline bool any_fresnel_per_channel(const MaterialParams<double>& s) {
-  return s.model != Model::lambert && s.fresnel_rgb != 0;
-}
 
 /// Slot names, as the fit block's "sigma" and "at_bound" name them.
 const std::vector<std::string>& parameter_names();
