@@ -1,5 +1,7 @@
 #include "brdfkit/glsl/codegen.hpp"
 
+#include "embedded_glsl.hpp"
+
 #include "brdfkit/core/format.hpp"
 #include "brdfkit/core/gauss_legendre.hpp"
 
@@ -221,70 +223,6 @@ float bk_one_minus_pow5(float c) {
   return m2 * m2 * m;
 }
 )"}},
-      {"bk_fresnel_schlick",
-       {{"bk_one_minus_pow5"},
-        R"(// brdfkit::fresnel_schlick (fresnel/schlick.hpp), Schlick 1994, eq. 24
-vec3 bk_fresnel_schlick(float cos_theta, vec3 f0) {
-  return f0 + (vec3(1.0) - f0) * bk_one_minus_pow5(cos_theta);
-}
-)"}},
-      {"bk_fresnel_dielectric",
-       {{},
-        R"(// brdfkit::fresnel_dielectric (fresnel/dielectric.hpp), Walter et al. 2007, eq. 22 (g form), either side
-float bk_fresnel_dielectric(float cos_theta_i, float eta) {
-  bool inside = cos_theta_i < 0.0;
-  float c = min(inside ? -cos_theta_i : cos_theta_i, 1.0);
-  float e = inside ? 1.0 / eta : eta;
-  float e2m1 = (e - 1.0) * (e + 1.0);
-  float g2 = e2m1 + c * c;
-  bool tir = g2 < 0.0;
-  float g = g2 > 0.0 ? sqrt(g2) : 0.0;
-  float s = g + c;
-  bool interface_ = s > 0.0;
-  float s_safe = interface_ ? s : 1.0;
-  float d = e2m1 / s_safe;
-  float a = d / s_safe;
-  float b = (c * s - 1.0) / (c * d + 1.0);
-  float f = 0.5 * a * a * (1.0 + b * b);
-  return tir ? 1.0 : (interface_ ? f : 0.0);
-}
-vec3 bk_fresnel_dielectric(float cos_theta_i, vec3 eta) {
-  return vec3(bk_fresnel_dielectric(cos_theta_i, eta.x), bk_fresnel_dielectric(cos_theta_i, eta.y),
-              bk_fresnel_dielectric(cos_theta_i, eta.z));
-}
-)"}},
-      {"bk_fresnel_conductor",
-       {{},
-        R"(// brdfkit::fresnel_conductor (fresnel/conductor.hpp): complex index in real arithmetic, no cancellation;
-// a and b^2 as the C++ derives them, with its divisions, which need no float range test here
-float bk_fresnel_conductor(float cos_theta_i, float eta, float k) {
-  float c = clamp(cos_theta_i, 0.0, 1.0);
-  float c2 = c * c;
-  float s2 = (1.0 - c) * (1.0 + c);
-  float t0 = eta * eta - k * k - s2;
-  float ek = eta * k;
-  float norm = sqrt(t0 * t0 + 4.0 * ek * ek);
-  bool re_pos = t0 >= 0.0;
-  float big = 0.5 * (norm + (re_pos ? t0 : -t0));
-  float small_ = big > 0.0 ? ek * ek / big : 0.0;
-  float a2 = re_pos ? big : small_;
-  float b2 = re_pos ? small_ : big;
-  float a = a2 > 0.0 ? sqrt(a2) : 0.0;
-  float rs_num = (a - c) * (a - c) + b2;
-  float rs_den = (a + c) * (a + c) + b2;
-  float ac = a * c;
-  float rp_num = (ac - s2) * (ac - s2) + b2 * c2;
-  float rp_den = (ac + s2) * (ac + s2) + b2 * c2;
-  bool ok = min(rs_den, rp_den) > 0.0;
-  float rs = rs_num / (ok ? rs_den : 1.0);
-  float rp = rs * rp_num / (ok ? rp_den : 1.0);
-  return ok ? 0.5 * (rs + rp) : 0.0;
-}
-vec3 bk_fresnel_conductor(float cos_theta_i, vec3 eta, vec3 k) {
-  return vec3(bk_fresnel_conductor(cos_theta_i, eta.x, k.x), bk_fresnel_conductor(cos_theta_i, eta.y, k.y),
-              bk_fresnel_conductor(cos_theta_i, eta.z, k.z));
-}
-)"}},
   };
   return s;
 }
@@ -335,8 +273,34 @@ Snippet gaussian_norm_snippet() {
   return {{}, o.str()};
 }
 
+// The term functions kept as GLSL files beside their C++ headers (<module>/include/brdfkit/
+// <module>/<function>.glsl, embedded by glsl/CMakeLists.txt): a line "// needs: f g" names the
+// functions it calls, and is not emitted.
+const std::map<std::string, Snippet>& file_snippets() {
+  static const std::map<std::string, Snippet> s = [] {
+    std::map<std::string, Snippet> m;
+    for (std::size_t i = 0; i < detail::kEmbeddedGlslCount; ++i) {
+      const detail::EmbeddedGlsl& f = detail::kEmbeddedGlsl[i];
+      Snippet sn;
+      std::istringstream in{std::string(f.code)};
+      for (std::string line; std::getline(in, line);) {
+        if (line.rfind("// needs:", 0) == 0) {
+          std::istringstream names(line.substr(9));
+          for (std::string n; names >> n;) sn.needs.push_back(n);
+        } else {
+          sn.code += line + "\n";
+        }
+      }
+      m.emplace(std::string(f.name), std::move(sn));
+    }
+    return m;
+  }();
+  return s;
+}
+
 Snippet find_snippet(const std::string& name) {
   if (name == "bk_gaussian_d_norm") return gaussian_norm_snippet();
+  if (auto it = file_snippets().find(name); it != file_snippets().end()) return it->second;
   if (auto it = snippets().find(name); it != snippets().end()) return it->second;
   if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
   for (const std::string form : {"exact", "rational", "ggx"})
