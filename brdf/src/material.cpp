@@ -86,6 +86,12 @@ void validate(const MaterialParams<double>& p) {
       if (!s->valid.contains(c[i]))
         bad(name + " must be finite and " + range + " in every channel");
   }
+  // a Fresnel entry's parameters, each in its range, may still be invalid together
+  if (const auto& f = term(p.fresnel); p.model == Model::cook_torrance && f.valid_together) {
+    std::string why;
+    if (!f.valid_together(*p.colour(f.params[0]->json), *p.colour(f.params[1]->json), why))
+      bad(why);
+  }
 }
 
 namespace {

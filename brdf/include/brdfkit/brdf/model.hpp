@@ -126,6 +126,9 @@ struct Term {
   /// (brdf/src/segment_table.hpp) where a material has enough pairs: an exact term whose square
   /// roots and division cost more than the table's polynomial
   bool table_backed = false;
+  /// Fresnel entries: whether the parameters 0 and 1, each inside its range, are valid together
+  /// (else why not, in the string); nullptr: every pair is
+  bool (*valid_together)(const Rgb<double>&, const Rgb<double>&, std::string&) = nullptr;
 };
 
 template <class E>
