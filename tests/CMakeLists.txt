@@ -47,6 +47,7 @@ brdfkit_test(core_tests
 
 brdfkit_test(fresnel_tests
   SOURCES fresnel/dielectric_test.cpp fresnel/conductor_test.cpp fresnel/schlick_test.cpp
+          fresnel/f82_tint_test.cpp
   LIBS brdfkit::fresnel)
 
 brdfkit_test(brdf_tests

@@ -20,12 +20,12 @@ namespace {
 
 using namespace brdfkit;
 
-// Variants 0-191: every combination with Beckmann or the Gaussian; 192-383: the same with GGX
+// Variants 0-239: every combination with Beckmann or the Gaussian; 240-479: the same with GGX
 // (whose Lambda has only the exact form).
-constexpr int kVariants = 384;
+constexpr int kVariants = 480;
 MaterialParams<double> variant(int v) {
-  const bool ggx = v >= 192;
-  const int i = v % 192;
+  const bool ggx = v >= 240;
+  const int i = v % 240;
   MaterialParams<double> p;
   p.kd = {0.2, 0.3, 0.1};
   p.ks = {0.9, 0.8, 1.0};
@@ -34,12 +34,13 @@ MaterialParams<double> variant(int v) {
                            : Distribution::beckmann;
   p.masking = static_cast<Masking>((i / 2) % 3);
   p.smith_form = (i / 6) % 2 && !ggx ? SmithForm::rational : SmithForm::exact;
-  p.fresnel = static_cast<FresnelType>((i / 12) % 4);
-  p.schlick_cosine = (i / 48) % 2 ? SchlickCosine::n_dot_wo : SchlickCosine::h_dot_wi;
-  p.denominator = (i / 96) % 2 ? Denominator::pi : Denominator::four;
+  p.fresnel = static_cast<FresnelType>((i / 12) % 5);
+  p.schlick_cosine = (i / 60) % 2 ? SchlickCosine::n_dot_wo : SchlickCosine::h_dot_wi;
+  p.denominator = (i / 120) % 2 ? Denominator::pi : Denominator::four;
   p.eta = {1.5, 1.6, 1.7};
   if (p.fresnel == FresnelType::conductor) p.eta = {0.2, 0.43, 1.33}, p.k = {3.2, 2.46, 1.87};
   p.f0 = {0.04, 0.5, 0.9};
+  p.f82_tint = {0.9, 0.8, 0.7};
   // every second masking step: the same Fresnel parameters in the three channels, which the
   // batch evaluates once per pair ((i / 2) % 2 against the masking's (i / 2) % 3: both kinds
   // for every masking and Fresnel type, fused kernels included)
@@ -47,6 +48,7 @@ MaterialParams<double> variant(int v) {
     p.eta = Rgb<double>(p.eta.y);
     p.k = Rgb<double>(p.k.y);
     p.f0 = Rgb<double>(p.f0.y);
+    p.f82_tint = Rgb<double>(p.f82_tint.y);
   }
   p.alpha_x = 0.25;
   p.alpha_y = p.distribution != Distribution::gaussian && i % 3 == 0 ? 0.1 : 0.25;
@@ -178,7 +180,7 @@ TEST(BatchEval, MatchesScalarEvaluationForEveryVariant) {
 TEST(BatchEval, SeveralLobesSumLikeTheScalarMaterial) {
   Material m;
   m.params = variant(5);
-  m.lobes = {variant(200), variant(77)};
+  m.lobes = {variant(250), variant(77)};
   for (MaterialParams<double>& l : m.lobes) l.kd = Rgb<double>(0);
   const std::vector<MaterialParams<double>> ld = lobes_of(m);
   std::vector<MaterialParams<float>> lf;
@@ -493,7 +495,7 @@ TEST(BatchEval, GrazingAndDegeneratePairsStayFiniteAndAgree) {
 // Every fast path against the general composition (AnalyticBrdf::composed: d(), g1() and F
 // put together by the textbook formula, the functions the quadrature checks integrate): the
 // scalar double eval() (with its fused Beckmann + V-cavity path), the double batch, and the
-// float batch on every instruction set it was compiled for that this CPU runs, for all 384
+// float batch on every instruction set it was compiled for that this CPU runs, for all 480
 // variants, isotropic and anisotropic, on random pairs with a fifth of the directions
 // grazing (cos in [1e-6, 0.05]) and a tenth below the horizon. Per pair the tolerance is
 // C eps_T (1 + kappa), kappa the pair's condition number (brdfkit::composition_condition),

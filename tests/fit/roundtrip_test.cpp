@@ -70,6 +70,7 @@ void round_trip(const std::string& json, const std::string& grid, std::uint64_t 
     templ.params.eta = templ.params.eta * 1.25;
     templ.params.k = templ.params.k * 0.75;
     templ.params.f0 = templ.params.f0 * 0.75;
+    templ.params.f82_tint = templ.params.f82_tint * 0.9;
   }
   FitOptions o;
   o.loss = Loss::log;
@@ -144,6 +145,14 @@ TEST(FitRoundTrip, PerChannelSchlickF0) {
   round_trip(
       R"({"model":"cook_torrance","distribution":"ggx","alpha":0.15,"masking":"smith_correlated","fresnel":{"type":"schlick","f0":[0.9,0.6,0.25]},"kd":0.05,"ks":1})",
       "random:20000", 33, 1, 0, true);
+}
+
+// OpenPBR's F82-tint per channel (f0 and the tint, as a metal's template gives them), from a
+// template 25% off in f0 and 10% in the tint, on 20,000 random directions
+TEST(FitRoundTrip, PerChannelF82Tint) {
+  round_trip(
+      R"({"model":"cook_torrance","distribution":"ggx","alpha":0.15,"masking":"smith_correlated","fresnel":{"type":"f82_tint","f0":[0.95,0.64,0.54],"f82_tint":[0.99,0.9,0.8]},"kd":0.05,"ks":1})",
+      "random:20000", 34, 1, 0, true);
 }
 
 TEST(FitRoundTrip, AnisotropicOnScatteredSampling) {

@@ -20,7 +20,8 @@ inline std::vector<Material> glsl_variants(const std::vector<double>& alphas) {
                {R"({"type":"dielectric","eta":[1.5,1.4,1.33]})",
                 R"({"type":"conductor","eta":[0.22,0.43,1.33],"k":[3.2,2.46,1.87]})",
                 R"({"type":"schlick","f0":[0.04,0.5,0.9],"cosine":"h_dot_wi"})",
-                R"({"type":"schlick","f0":0.04,"cosine":"n_dot_wo"})", R"({"type":"none"})"}) {
+                R"({"type":"schlick","f0":0.04,"cosine":"n_dot_wo"})", R"({"type":"none"})",
+                R"({"type":"f82_tint","f0":[0.95,0.64,0.54],"f82_tint":[0.99,0.9,0.8]})"}) {
             if (std::string(mask) == "v_cavity" && std::string(form) == "rational") continue;
             // GGX's Lambda has one (exact) form
             if (std::string(dist) == "ggx" && std::string(form) == "rational") continue;

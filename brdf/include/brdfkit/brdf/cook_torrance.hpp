@@ -209,6 +209,10 @@ inline C f_term(Tag<FresnelType::schlick>, const C& f0, const C&, SchlickCosine 
                 T cos_o) {
   return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
 }
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::f82_tint>, const C& f0, const C& tint, SchlickCosine, T cos_d, T) {
+  return fresnel_f82_tint(cos_d, f0, tint);
+}
 
 /// The microfacet distribution the material selects.
 template <class T>

@@ -20,6 +20,7 @@
 #include <type_traits>
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/fresnel/f82_tint.hpp"
 
 namespace brdfkit {
 
@@ -28,7 +29,7 @@ enum class Distribution { beckmann, gaussian, ggx };
 enum class Masking { v_cavity, smith_separable, smith_correlated };
 /// Smith's Lambda: exact (erfc) or Walter et al. 2007's rational approximation.
 enum class SmithForm { exact, rational };
-enum class FresnelType { none, dielectric, conductor, schlick };
+enum class FresnelType { none, dielectric, conductor, schlick, f82_tint };
 /// Which cosine Schlick's formula sees. h_dot_wi is the microfacet (reciprocal) choice; the
 /// course notes' n_dot_wo ("V.N") makes f(wi, wo) != f(wo, wi).
 enum class SchlickCosine { h_dot_wi, n_dot_wo };
@@ -104,6 +105,16 @@ inline constexpr ParamSpec kConductorKParam{
     "fresnel_1"};
 inline constexpr ParamSpec kSchlickF0Param{
     "f0", {0, 1, false, "in [0, 1]"}, {0, 1, false, "in [0, 1]"}, "", "fresnel_0"};
+
+/// OpenPBR's F82 tint: F at mu = 1/7 over Schlick's F there (fresnel/f82_tint.hpp); 1 is
+/// Schlick's curve. Above 1 is allowed (the CIE-integrated gold's green is 1.004, `brdfkit
+/// metals`) where the curve stays in [0, 1], which the entry's valid_together tests.
+inline constexpr ParamSpec kF82TintParam{
+    "f82_tint",
+    {0, kNoLimit, false, ">= 0"},
+    {0, 2, false, "in [0, 2]"},
+    "the metals of data/nk have tints in [0.74, 1.01]; a tint of 2 takes F above 1 for f0 > 0.1",
+    "fresnel_1"};
 
 /// Cost classes, for the scene's pruning and the benchmarks' grouping.
 enum class Cost { free, arithmetic, exp_sqrt, special };
@@ -233,6 +244,15 @@ struct TermTable<FresnelType> {
        .cost = Cost::arithmetic,
        .cheaper = FresnelType::schlick,
        .params = {&kSchlickF0Param}},
+      // OpenPBR Surface's metal Fresnel (fresnel/f82_tint.hpp); Schlick with its f0 is the
+      // pruner's cheaper form, exact where the tint is 1
+      {.value = FresnelType::f82_tint,
+       .json = "f82_tint",
+       .glsl = "bk_fresnel_f82_tint",
+       .cost = Cost::arithmetic,
+       .cheaper = FresnelType::schlick,
+       .params = {&kSchlickF0Param, &kF82TintParam},
+       .valid_together = f82_tint_curve_valid},
   });
 };
 
@@ -330,9 +350,10 @@ struct MaterialParams {
   T gaussian_k = T(0);  ///< normalisation of the Gaussian D; set by update_derived()
   Rgb<T> kd = Rgb<T>(T(0));
   Rgb<T> ks = Rgb<T>(T(1));
-  Rgb<T> eta = Rgb<T>(T(1.5));  ///< dielectric or conductor index (relative to the outside)
-  Rgb<T> k = Rgb<T>(T(0));      ///< conductor extinction
-  Rgb<T> f0 = Rgb<T>(T(0.04));  ///< Schlick's reflectance at normal incidence
+  Rgb<T> eta = Rgb<T>(T(1.5));     ///< dielectric or conductor index (relative to the outside)
+  Rgb<T> k = Rgb<T>(T(0));         ///< conductor extinction
+  Rgb<T> f0 = Rgb<T>(T(0.04));     ///< Schlick's and F82-tint's reflectance at normal incidence
+  Rgb<T> f82_tint = Rgb<T>(T(1));  ///< F82-tint's tint (1: Schlick's curve)
   /// Bit i set: the Fresnel entry's parameter i (eta, k or f0) was given per channel, as
   /// [r, g, b], in the material JSON. It changes no value: the fitter fits such a parameter
   /// per channel and a single number as one value shared by the channels, and the JSON writer
@@ -344,17 +365,18 @@ struct MaterialParams {
   /// The index of the colour a parameter spec names (ParamSpec::json: "kd", "ks", "eta", "k",
   /// "f0"), for colour_at(); -1 for any other name ("alpha").
   static constexpr int colour_index(std::string_view json) {
-    return json == "kd"    ? 0
-           : json == "ks"  ? 1
-           : json == "eta" ? 2
-           : json == "k"   ? 3
-           : json == "f0"  ? 4
-                           : -1;
+    return json == "kd"         ? 0
+           : json == "ks"       ? 1
+           : json == "eta"      ? 2
+           : json == "k"        ? 3
+           : json == "f0"       ? 4
+           : json == "f82_tint" ? 5
+                                : -1;
   }
   /// The colour of index I, chosen at compile time (the hot loops' access).
   template <int I>
   constexpr const Rgb<T>& colour_at() const {
-    static_assert(I >= 0 && I <= 4, "MaterialParams: no colour of that index (colour_index)");
+    static_assert(I >= 0 && I <= 5, "MaterialParams: no colour of that index (colour_index)");
     if constexpr (I == 0)
       return kd;
     else if constexpr (I == 1)
@@ -363,8 +385,10 @@ struct MaterialParams {
       return eta;
     else if constexpr (I == 3)
       return k;
-    else
+    else if constexpr (I == 4)
       return f0;
+    else
+      return f82_tint;
   }
   /// The colour a parameter spec names; nullptr for "alpha".
   const Rgb<T>* colour(std::string_view json) const {
@@ -379,6 +403,8 @@ struct MaterialParams {
         return &k;
       case 4:
         return &f0;
+      case 5:
+        return &f82_tint;
       default:
         return nullptr;
     }
@@ -443,6 +469,7 @@ inline MaterialParams<U> cast_params(const MaterialParams<T>& p) {
   q.eta = c(p.eta);
   q.k = c(p.k);
   q.f0 = c(p.f0);
+  q.f82_tint = c(p.f82_tint);
   q.fresnel_rgb = p.fresnel_rgb;
   return q;
 }
