@@ -8,6 +8,7 @@ add_executable(brdfkit
   glsl_command.cpp
   render_command.cpp
   measure_command.cpp
+  metals_command.cpp
   output.cpp)
 target_link_libraries(brdfkit PRIVATE brdfkit::fit brdfkit::glsl brdfkit::render brdfkit::tools CLI11::CLI11 $<BUILD_INTERFACE:brdfkit_options>)
 target_compile_definitions(brdfkit PRIVATE BRDFKIT_VERSION="${PROJECT_VERSION}")

@@ -19,6 +19,7 @@ void register_fit(CLI::App& app, int& exit_code);
 void register_import(CLI::App& app, int& exit_code);
 void register_glsl(CLI::App& app, int& exit_code);
 void register_render(CLI::App& app, int& exit_code);
+void register_metals(CLI::App& app, int& exit_code);
 
 /// Loads any BRDF the CLI understands from a file (material JSON). Throws core::InputError.
 std::unique_ptr<AnalyticBrdf> load_analytic(

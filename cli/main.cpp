@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
   register_import(app, exit_code);
   register_glsl(app, exit_code);
   register_render(app, exit_code);
+  register_metals(app, exit_code);
   // Every floating-point option of every command refuses NaN and infinities, naming the option
   // (CLI::Range lets NaN through: NaN compares false with both ends). Options are found by the
   // type CLI11 gives them, so an option added later gets the check too.

@@ -6,6 +6,7 @@ add_library(brdfkit_measured
   src/formats.cpp
   src/gonio.cpp
   src/merl.cpp
+  src/metal.cpp
   src/nbrdf.cpp)
 add_library(brdfkit::measured ALIAS brdfkit_measured)
 target_include_directories(brdfkit_measured PUBLIC

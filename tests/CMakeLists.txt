@@ -65,7 +65,7 @@ brdfkit_test(montecarlo_tests
 
 brdfkit_test(measured_tests
   SOURCES measured/merl_test.cpp measured/formats_test.cpp measured/checks_test.cpp measured/fuzz_test.cpp
-          measured/merl_reference_test.cpp measured/nbrdf_test.cpp
+          measured/merl_reference_test.cpp measured/nbrdf_test.cpp measured/metal_test.cpp
   LIBS brdfkit::measured PkgConfig::BRDFKIT_HDF5)
 
 brdfkit_test(fit_tests
