@@ -29,21 +29,32 @@ double d_pdf(Tag<Distribution::gaussian>, const MaterialParams<double>& p, const
 double d_pdf(Tag<Distribution::ggx>, const MaterialParams<double>& p, const Vec3<double>& h) {
   return ggx_d_sampling_pdf(h, p.alpha_x, p.alpha_y);
 }
-template <Distribution D>
-Vec3<double> sample_visible(Tag<D>, const MaterialParams<double>& p, const Vec3<double>& wo,
-                            const Vec2<double>& u) {
-  if constexpr (D == Distribution::ggx)
-    return sample_ggx_visible(wo, u, p.alpha_x, p.alpha_y);
-  else
-    return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
+// Visible-normal sampling, one overload per distribution: a distribution without one does not
+// compile. The Gaussian's is Beckmann's, a proposal close to it (D-sampling is its default,
+// `--sampling visible` picks this); its pdf is that proposal's, so the estimates stay unbiased.
+Vec3<double> sample_visible(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
+                            const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
 }
-template <Distribution D>
-double visible_pdf(Tag<D>, const MaterialParams<double>& p, const Vec3<double>& wo,
+Vec3<double> sample_visible(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
+                            const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
+}
+Vec3<double> sample_visible(Tag<Distribution::ggx>, const MaterialParams<double>& p,
+                            const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_ggx_visible(wo, u, p.alpha_x, p.alpha_y);
+}
+double visible_pdf(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
+                   const Vec3<double>& wo, const Vec3<double>& h) {
+  return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
+}
+double visible_pdf(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
+                   const Vec3<double>& wo, const Vec3<double>& h) {
+  return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
+}
+double visible_pdf(Tag<Distribution::ggx>, const MaterialParams<double>& p, const Vec3<double>& wo,
                    const Vec3<double>& h) {
-  if constexpr (D == Distribution::ggx)
-    return ggx_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
-  else
-    return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
+  return ggx_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
 }
 
 }  // namespace

@@ -91,40 +91,70 @@ constexpr bool lambda_has_argument() {
 template <class T, Distribution D, SmithForm S>
 inline constexpr bool kLambdaHasArgument = lambda_has_argument<T, D, S>();
 
-template <class T, Distribution D, SmithForm S>
-inline T lambda_argument_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  static_assert(kLambdaHasArgument<T, D, S>);
+/// The two stages, Beckmann's (the Gaussian takes Beckmann's Lambda, below); no overload for
+/// another distribution, so one whose kLambdaHasArgument is true must bring its own.
+template <class T, SmithForm S>
+inline T lambda_argument_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l,
+                              const Vec3<T>& w) {
+  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
   return beckmann_smith_a(w, l.alpha_x, l.alpha_y);
 }
-template <class T, Distribution D, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<D>, Tag<S>, T a) {
-  static_assert(kLambdaHasArgument<T, D, S>);
+template <class T, SmithForm S>
+inline T lambda_argument_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
+                              const Vec3<T>& w) {
+  return lambda_argument_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::beckmann>, Tag<S>, T a) {
+  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
   return beckmann_lambda_exact_ratio_a(a);
 }
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::gaussian>, Tag<S> s, T a) {
+  return lambda_ratio_of_argument_term(Tag<Distribution::beckmann>{}, s, a);
+}
 
-template <class T, Distribution D, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
-  static_assert(kLambdaIsRatio<T, D, S>);
-  if constexpr (D == Distribution::ggx)
-    return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
-  else if constexpr (S == SmithForm::rational)
+/// Smith's Lambda as a ratio (where kLambdaIsRatio), one overload per distribution: a
+/// distribution without one does not compile under a Smith masking, never falls back.
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::beckmann> d, Tag<S> s, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  static_assert(kLambdaIsRatio<T, Distribution::beckmann, S>);
+  if constexpr (S == SmithForm::rational)
     return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
   else
     return lambda_ratio_of_argument_term(d, s, lambda_argument_term(d, s, l, w));
 }
+/// The Gaussian D has no closed-form Lambda: it takes Beckmann's, an approximation (the
+/// white-furnace check measures how good).
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  return lambda_ratio_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
+}
 
-/// Smith's Lambda of the distribution in the Smith form. GGX has its own (exact; the reader
-/// refuses "rational" for it). The Gaussian D has no closed-form Lambda: it uses Beckmann's, an
-/// approximation (the white-furnace check measures how good).
-template <class T, Distribution D, SmithForm S>
-inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  if constexpr (D == Distribution::ggx) {
-    return ggx_lambda(w, l.alpha_x, l.alpha_y);
-  } else if constexpr (S == SmithForm::exact) {
+/// Smith's Lambda of the distribution in the Smith form, one overload per distribution (as
+/// lambda_ratio_term). GGX has its own (exact; the reader refuses "rational" for it); the
+/// Gaussian takes Beckmann's.
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  if constexpr (S == SmithForm::exact)
     return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
-  } else {
+  else
     return beckmann_lambda_rational(w, l.alpha_x, l.alpha_y);
-  }
+}
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
+  return lambda_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  return ggx_lambda(w, l.alpha_x, l.alpha_y);
 }
 
 // Masking bodies: g1_term (one direction; the white furnace and the sampling weights) and
