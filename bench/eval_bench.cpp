@@ -86,6 +86,13 @@ MaterialParams<double> variant(int v) {
       p.fresnel = FresnelType::dielectric;
       p.eta = {1.5, 1.6, 1.7};
       break;
+    case 13:  // GGX, height-correlated Smith, OpenPBR's F82-tint (copper's, brdfkit metals)
+      p.distribution = Distribution::ggx;
+      p.masking = Masking::smith_correlated;
+      p.fresnel = FresnelType::f82_tint;
+      p.f0 = {0.9318, 0.6227, 0.5223};
+      p.f82_tint = {0.9819, 0.9469, 0.9449};
+      break;
     default:  // Lambert only
       p.model = Model::lambert;
       break;
@@ -99,7 +106,7 @@ const char* kNames[] = {"vcavity_schlick",        "vcavity_dielectric",
                         "ggx_smith_schlick",      "ggx_smith_conductor",
                         "smith_dielectric",       "smith_schlick",
                         "smith_rational_schlick", "smith_rational_conductor",
-                        "vcavity_dielectric_rgb"};
+                        "vcavity_dielectric_rgb", "ggx_smith_f82_tint"};
 
 template <class T>
 struct Data {
@@ -218,10 +225,10 @@ void BM_Batch(benchmark::State& st) {
   }
 }
 
-BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 12);
-BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 12);
-BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 12);
-BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 12);
+BENCHMARK_TEMPLATE(BM_Scalar, double)->DenseRange(0, 13);
+BENCHMARK_TEMPLATE(BM_Scalar, float)->DenseRange(0, 13);
+BENCHMARK_TEMPLATE(BM_Batch, float)->DenseRange(0, 13);
+BENCHMARK_TEMPLATE(BM_Batch, double)->DenseRange(0, 13);
 
 // The float batch's Fresnel table (batch.hpp, detail::fresnel_table_report): its build and
 // test, which a batch of 2048 pairs or more pays once per material and thread (then cached),

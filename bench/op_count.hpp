@@ -159,8 +159,7 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
   // and computes one F for the three channels where their Fresnel parameters agree
   const bool one_f = fresnel_same_in_every_channel(pd);
   const bool table =
-      (pd.fresnel == FresnelType::conductor || pd.fresnel == FresnelType::dielectric) &&
-      detail::fresnel_table_report(cast_params<float>(pd)).usable;
+      term(pd.fresnel).table_backed && detail::fresnel_table_report(cast_params<float>(pd)).usable;
   if (table) g_flops += 9;
   C f;
   for (int c = 0; c < 3; ++c) {
