@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <string>
@@ -116,6 +117,23 @@ inline constexpr ParamSpec kF82TintParam{
     "the metals of data/nk have tints in [0.74, 1.01]; a tint of 2 takes F above 1 for f0 > 0.1",
     "fresnel_1"};
 
+/// The parameters a term reads, at most 2: [0, count) hold them, the rest nullptr. Iterated
+/// and indexed as two pointers; `count` says at compile time which are there without comparing
+/// a pointer with nullptr, which GCC's sanitizer builds do not take as a constant expression
+/// (-fno-delete-null-pointer-checks lets an object lie at address 0).
+struct ParamList {
+  std::array<const ParamSpec*, 2> specs{};
+  std::size_t count = 0;
+  constexpr ParamList() = default;
+  constexpr ParamList(std::initializer_list<const ParamSpec*> l) {
+    for (const ParamSpec* s : l) specs[count++] = s;
+  }
+  constexpr const ParamSpec* operator[](std::size_t i) const { return specs[i]; }
+  static constexpr std::size_t size() { return 2; }
+  constexpr auto begin() const { return specs.begin(); }
+  constexpr auto end() const { return specs.end(); }
+};
+
 /// Cost classes, for the scene's pruning and the benchmarks' grouping.
 enum class Cost { free, arithmetic, exp_sqrt, special };
 
@@ -124,12 +142,11 @@ template <class E>
 struct Term {
   E value;
   std::string_view json;  ///< JSON spelling
-  std::string_view
-      glsl;  ///< the GLSL twin's function (glsl/src/codegen.cpp); empty: inlined or none
+  std::string_view glsl;  ///< the GLSL twin's function name; empty: inlined or none
   Cost cost;
-  E cheaper;  ///< what the pruner may try in its place (itself: nothing cheaper)
-  std::array<const ParamSpec*, 2> params{};  ///< the parameters it reads (nullptr: none)
-  bool anisotropic = false;                  ///< distributions: takes alpha_x != alpha_y
+  E cheaper;                 ///< what the pruner may try in its place (itself: nothing cheaper)
+  ParamList params{};        ///< the parameters it reads (nullptr: none)
+  bool anisotropic = false;  ///< distributions: takes alpha_x != alpha_y
   /// distributions: Smith's Lambda has the "rational" form (Walter et al. 2007's approximation
   /// of Beckmann's erfc form); GGX's exact Lambda is already closed-form and cheap
   bool rational_lambda = false;
@@ -354,7 +371,7 @@ struct MaterialParams {
   Rgb<T> k = Rgb<T>(T(0));         ///< conductor extinction
   Rgb<T> f0 = Rgb<T>(T(0.04));     ///< Schlick's and F82-tint's reflectance at normal incidence
   Rgb<T> f82_tint = Rgb<T>(T(1));  ///< F82-tint's tint (1: Schlick's curve)
-  /// Bit i set: the Fresnel entry's parameter i (eta, k or f0) was given per channel, as
+  /// Bit i set: the Fresnel entry's parameter i (eta, k, f0, f82_tint) was given per channel, as
   /// [r, g, b], in the material JSON. It changes no value: the fitter fits such a parameter
   /// per channel and a single number as one value shared by the channels, and the JSON writer
   /// keeps the form it was given in.
@@ -363,7 +380,7 @@ struct MaterialParams {
   bool isotropic() const { return alpha_x == alpha_y; }
 
   /// The index of the colour a parameter spec names (ParamSpec::json: "kd", "ks", "eta", "k",
-  /// "f0"), for colour_at(); -1 for any other name ("alpha").
+  /// "f0", "f82_tint"), for colour_at(); -1 for any other name ("alpha").
   static constexpr int colour_index(std::string_view json) {
     return json == "kd"         ? 0
            : json == "ks"       ? 1
@@ -418,11 +435,10 @@ struct MaterialParams {
 /// params; where the entry has no parameter I, p.f0, which its f_term ignores.
 template <FresnelType F, std::size_t I, class T>
 constexpr const Rgb<T>& fresnel_param(const MaterialParams<T>& p) {
-  constexpr const ParamSpec* s = term(F).params[I];
-  if constexpr (s == nullptr)
+  if constexpr (I >= term(F).params.count)
     return p.f0;
   else
-    return p.template colour_at<MaterialParams<T>::colour_index(s->json)>();
+    return p.template colour_at<MaterialParams<T>::colour_index(term(F).params[I]->json)>();
 }
 
 /// The specular denominator's constant, 4 or pi (f = ks D G F / (c cos_i cos_o)), and its

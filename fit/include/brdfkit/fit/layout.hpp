@@ -7,7 +7,7 @@
 //   slot  6, 7   log_alpha_x, log_alpha_y (kAlphaParam, through its log; y is free only when
 //                the template is anisotropic)
 //   slot  8-10   fresnel_0 (r, g, b)      the Fresnel entry's parameters: dielectric eta;
-//   slot 11-13   fresnel_1 (r, g, b)      conductor eta, k; Schlick f0
+//   slot 11-13   fresnel_1 (r, g, b)      conductor eta, k; Schlick f0; F82-tint f0, tint
 // A Fresnel parameter the template gives per channel ([r, g, b] in its JSON:
 // MaterialParams::fresnel_rgb) is fitted per channel, in its three slots; one given as a single
 // number is fitted as one value shared by the channels, in its first slot (the other two are
