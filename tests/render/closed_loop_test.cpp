@@ -327,6 +327,33 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
 //   poor: data 0 or 1e-28 in the tail against a model of 1e-33 (kd held at 0) or 1e-6 (kd 3.6e-6,
 //   which the log1p loss cannot see) counted as factors of e^616 against a floor of 1% of a median
 //   that lay in the tail. The grade's floor is now at least 1e-3 of the mean (fit.hpp, Metrics).
+// The noise's seed from the settings, so that a failing case reruns as it failed.
+std::uint64_t noise_seed(const SphereSettings& k) {
+  return static_cast<std::uint64_t>(k.sweep * 1000003 + k.width * 101 + k.light_elevation_deg * 7 +
+                                    k.light_azimuth_deg * 13 + k.light_distance +
+                                    (k.floor ? 5 : 0));
+}
+
+// One known case of the property above (its fit from a template with alpha 1.5x off, on its
+// samples with 1% noise of the seed given): every free parameter within z of its sigma.
+void expect_case_within_sigma(const SphereSettings& k, std::uint64_t seed, double z) {
+  Material m;
+  const Scene s = sphere_scene(k, m);
+  measured::Table t = sphere_samples(s, k.sweep);
+  measured::add_noise(t, 0.01, seed);
+  Material templ = m;
+  templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
+  const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
+  ASSERT_NE(r.quality, "underdetermined") << r.underdetermined;
+  const std::vector<double> want = fit::pack(lobes_of(m)), got = fit::pack(lobes_of(r.material));
+  const std::vector<bool> free = fit::free_parameters(lobes_of(m));
+  for (std::size_t j = 0; j < want.size(); ++j) {
+    const std::string name = fit::parameter_name(static_cast<int>(j));
+    if (!free[j] || !r.sigma.contains(name)) continue;
+    EXPECT_LE(std::abs(got[j] - want[j]), z * r.sigma[name].get<double>()) << name;
+  }
+}
+
 void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep) {
   rc::detail::TestParams params;
   params.seed = seed;
@@ -343,11 +370,7 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
         Material m;
         const Scene s = sphere_scene(k, m);
         measured::Table t = sphere_samples(s, k.sweep);
-        // the noise's seed from the settings, so that a failing case reruns as it failed
-        const std::uint64_t noise_seed = static_cast<std::uint64_t>(
-            k.sweep * 1000003 + k.width * 101 + k.light_elevation_deg * 7 +
-            k.light_azimuth_deg * 13 + k.light_distance + (k.floor ? 5 : 0));
-        measured::add_noise(t, 0.01, noise_seed);
+        measured::add_noise(t, 0.01, noise_seed(k));
         Material templ = m;
         templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
         for (MaterialParams<double>& l : templ.lobes) l.alpha_x *= 1.5, l.alpha_y *= 1.5;
@@ -447,21 +470,7 @@ TEST_F(ClosedLoop, DISABLED_OpenIssue38BrushedAluminiumGgxAtTwoLightPositionsWit
   k.sweep = 2;
   k.width = 316;
   k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
-  Material m;
-  const Scene s = sphere_scene(k, m);
-  measured::Table t = sphere_samples(s, k.sweep);
-  measured::add_noise(t, 0.01, 2032585);
-  Material templ = m;
-  templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
-  const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
-  ASSERT_NE(r.quality, "underdetermined") << r.underdetermined;
-  const std::vector<double> want = fit::pack(lobes_of(m)), got = fit::pack(lobes_of(r.material));
-  const std::vector<bool> free = fit::free_parameters(lobes_of(m));
-  for (std::size_t j = 0; j < want.size(); ++j) {
-    const std::string name = fit::parameter_name(static_cast<int>(j));
-    if (!free[j] || !r.sigma.contains(name)) continue;
-    EXPECT_LE(std::abs(got[j] - want[j]), 4.29 * r.sigma[name].get<double>()) << name;
-  }
+  expect_case_within_sigma(k, 2032585, 4.29);
 }
 
 // NOT passing, so disabled and in no label (issue 38, part 1 is open): copper_v_cavity at
@@ -477,21 +486,7 @@ TEST_F(ClosedLoop, DISABLED_OpenIssue38CopperVCavityWithTheLightOverheadWithinSi
   k.width = 252;
   k.floor = false;
   k.light_elevation_deg = 84, k.light_azimuth_deg = 23, k.light_distance = 3;
-  Material m;
-  const Scene s = sphere_scene(k, m);
-  measured::Table t = sphere_samples(s, k.sweep);
-  measured::add_noise(t, 0.01, 4 * 1000003 + 252 * 101 + 84 * 7 + 23 * 13 + 3);
-  Material templ = m;
-  templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
-  const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
-  ASSERT_NE(r.quality, "underdetermined") << r.underdetermined;
-  const std::vector<double> want = fit::pack(lobes_of(m)), got = fit::pack(lobes_of(r.material));
-  const std::vector<bool> free = fit::free_parameters(lobes_of(m));
-  for (std::size_t j = 0; j < want.size(); ++j) {
-    const std::string name = fit::parameter_name(static_cast<int>(j));
-    if (!free[j] || !r.sigma.contains(name)) continue;
-    EXPECT_LE(std::abs(got[j] - want[j]), 3.75 * r.sigma[name].get<double>()) << name;
-  }
+  expect_case_within_sigma(k, noise_seed(k), 3.75);
 }
 
 // quick: a few fixed cases at the smaller sizes (llvmpipe renders every image)
