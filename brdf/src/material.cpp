@@ -165,6 +165,12 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
           *p.colour(s->json) = read_colour(f, *s);
           if (given_rgb(s->json)) p.fresnel_rgb |= 1u << i;
         }
+      // parameters each in range may still be invalid together (validate() tests the same)
+      if (const auto& t = term(p.fresnel); t.valid_together) {
+        std::string why;
+        if (!t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why))
+          f.fail(std::string(t.params[1]->json), why);
+      }
     }
     f.reject_unknown();
   }

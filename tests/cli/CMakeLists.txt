@@ -379,5 +379,5 @@ set_tests_properties(cli.fit_merl_per_channel_nk cli.fit_lobes_2 cli.fit_nbrdf c
 cli_test(metals_table 0 "Cu_Johnson +0\\.9318 0\\.6227 0\\.5223 +0\\.9819 0\\.9469 0\\.9449 +0\\.01109" -- ${BK} metals)
 cli_test(metals_gold_refused 0 "Au_Johnson: f0_r 1\\.038 is outside \\[0, 1\\] \\(outside the sRGB gamut\\)" -- ${BK} metals)
 cli_test(metals_json 0 "\"refused\": null" -- ${BK} metals --json)
-cli_test(f82_curve_below_zero 2 "f82_negative.json: the F82-tint curve of f0 0\\.040000 and f82_tint 0\\.000000 is below 0 at cos theta = 0\\.14.* \\(channel g\\): raise the tint or f0" -- ${BK} check ${BAD}/f82_negative.json)
+cli_test(f82_curve_below_zero 2 "f82_negative.json: key \"fresnel.f82_tint\": the F82-tint curve of f0 0\\.040000 and f82_tint 0\\.000000 is below 0 at cos theta = 0\\.14.* \\(channel g\\): raise the tint or f0" -- ${BK} check ${BAD}/f82_negative.json)
 cli_test(check_copper_f82 0 "copper_f82: cook_torrance ggx smith_correlated \\(exact\\), f82_tint Fresnel" "FAIL" -- ${BK} check ${M}/copper_f82.json)
