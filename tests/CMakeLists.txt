@@ -16,10 +16,20 @@ target_link_libraries(brdfkit_test_paths PRIVATE brdfkit_options)
 
 # The sanitizer build gives every test the LeakSanitizer suppressions of cmake/lsan.supp (leaks
 # inside Mesa, named by library); brdfkit_sanitizer_env() sets it on a folder's add_test tests.
+# intercept_tls_get_addr=0 (a common flag, read from LSAN_OPTIONS too): GCC 12's libsanitizer records each dynamic TLS block that
+# __tls_get_addr returns, and takes a block whose address is 16 mod 4096 for glibc 2.19's layout,
+# reading its start and size from the 16 bytes before it. A block ASan's allocator placed there
+# (in a GL render, Mesa's block for TLS module 18 at 0x6030000e1010: "glibc >=2.19 suspected;
+# tls={0x1dd5 0x1800001102}" at verbosity=2) becomes a range starting at 0x1dd5, and
+# LeakSanitizer's exit check crashed reading it ("Tracer caught signal 11: addr=0x1dd8 ...
+# LeakSanitizer has encountered a fatal error"), every run of cli.render_material_swap. Where a
+# block lands depends on every allocation before it, so any change could move the crash to another
+# test. Without the interception the blocks are what they are, heap chunks that glibc's DTV points
+# to, and LeakSanitizer still scans them as memory reachable from the thread's TLS.
 set(BRDFKIT_TEST_ENV "")
 if(BRDFKIT_SANITIZE)
   set(BRDFKIT_TEST_ENV
-      "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0")
+      "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/cmake/lsan.supp:print_suppressions=0:intercept_tls_get_addr=0")
 endif()
 function(brdfkit_sanitizer_env)
   get_property(tests DIRECTORY PROPERTY TESTS)
