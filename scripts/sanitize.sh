@@ -11,12 +11,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-asan}
 [ $# -gt 0 ] && shift
-# Mesa's on-disk shader cache off: with shaders already cached (the Release suite that runs first
-# compiles the same ones) LeakSanitizer's exit check crashed in its tracer ("Tracer caught signal
-# 11 ... LeakSanitizer has encountered a fatal error") after every test of the GL test binaries
-# had passed: 7 of 8 runs of BrdfExplorer.RunsInTheExplorerTemplateAndFollowsTheSlider under
-# ctest, 0 of 4 with the cache off. The cache only saves compile time; the GL tests run slower
-# here without it.
+# Mesa's on-disk shader cache off, so that this job compiles every shader itself and does not
+# depend on what the Release suite before it left in the cache. (It was first turned off for a
+# crash of LeakSanitizer's tracer at exit, "Tracer caught signal 11", which came and went with the
+# cache. Its cause was found later: tests/CMakeLists.txt, intercept_tls_get_addr=0.)
 export MESA_SHADER_CACHE_DISABLE=true
 # Without the cache llvmpipe compiles every shader of the GL tests, and LLVM's optimisation
 # passes are most of that time: GALLIVM_PERF=nopt leaves them out (GlBackends and one GlParity
@@ -31,28 +29,8 @@ cmake --build "$build" -j2
 built=$SECONDS
 rc=0
 ctest --test-dir "$build" -L quick -j2 --output-on-failure "$@" || rc=$?
-# LeakSanitizer's exit check can still crash in its own tracer, rarely ("Tracer caught signal 11"
-# ... "LeakSanitizer has encountered a fatal error": once in 413 tests of a CI-like run, in a
-# GL render through the CLI; the check could not run, nothing was found). A test whose output
-# is that and no sanitizer report (no AddressSanitizer or LeakSanitizer ERROR, no UBSan runtime
-# error) is run again, at most twice; any other failure stands as it is.
-tmp="$build/Testing/Temporary"
-for attempt in 1 2; do
-  [ $rc -ne 0 ] && [ -s "$tmp/LastTestsFailed.log" ] || break
-  tracer_only=1
-  while IFS=: read -r _ name; do
-    out=$(awk -v t="Test: $name" '$0 ~ "^[0-9]+/[0-9]+ " t "$" {p = 1; next}
-                                  p && /^<end of output>$/ {exit} p' "$tmp/LastTest.log")
-    if ! grep -q "LeakSanitizer has encountered a fatal error" <<<"$out" ||
-       ! grep -q "Tracer caught signal" <<<"$out" ||
-       grep -Eq "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error" <<<"$out"; then
-      tracer_only=0
-    fi
-  done <"$tmp/LastTestsFailed.log"
-  [ $tracer_only -eq 1 ] || break
-  echo "sanitize: LeakSanitizer's tracer crashed (no report) in: $(cut -d: -f2 "$tmp/LastTestsFailed.log" | tr '\n' ' ')- run again ($attempt of 2)"
-  rc=0
-  ctest --test-dir "$build" --rerun-failed --output-on-failure "$@" || rc=$?
-done
+# No rerun: LeakSanitizer's tracer crash at exit ("Tracer caught signal 11 ... LeakSanitizer has
+# encountered a fatal error"), which this script used to run again, came from GCC 12's dynamic-TLS
+# heuristic, now off (tests/CMakeLists.txt). A test that fails here fails the job.
 echo "sanitize: build $((built - start)) s, quick suite $((SECONDS - built)) s"
 exit $rc
