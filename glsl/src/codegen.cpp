@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,217 +16,13 @@ namespace brdfkit::glsl {
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// The term functions, each the GLSL twin of the C++ function named in its first comment line.
+// The term functions, each the GLSL twin of the C++ function named in its first comment line:
+// GLSL files beside the C++ headers (file_snippets(); the Smith functions are templates, one per
+// Lambda, find_snippet()), and the Gaussian's run-time normalisation, generated here.
 struct Snippet {
   std::vector<std::string> needs;
   std::string code;
 };
-
-const std::map<std::string, Snippet>& snippets() {
-  static const std::map<std::string, Snippet> s = {
-      {"bk_half_vector",
-       {{},
-        R"(// brdfkit::half_vector (brdf/conventions.hpp): cos_d = |wi + wo| / 2 keeps f reciprocal bit for bit
-struct bk_half_vector_t {
-  vec3 h;
-  float cos_i;
-  float cos_o;
-  float cos_d;
-  bool valid;
-};
-bk_half_vector_t bk_half_vector(vec3 wi, vec3 wo) {
-  bk_half_vector_t g;
-  g.cos_i = wi.z;
-  g.cos_o = wo.z;
-  g.valid = min(wi.z, wo.z) > 0.0;
-  vec3 s = wi + wo;
-  float len2 = dot(s, s);
-  float inv = 1.0 / sqrt(g.valid ? len2 : 1.0);
-  g.h = g.valid ? s * inv : vec3(0.0, 0.0, 1.0);
-  g.cos_d = g.valid ? 0.5 * sqrt(len2) : 0.0;
-  return g;
-}
-)"}},
-      {"bk_lambert",
-       {{},
-        R"(// brdfkit::lambert (brdf/lambert.hpp)
-vec3 bk_lambert(vec3 kd, vec3 wi, vec3 wo) {
-  return min(wi.z, wo.z) > 0.0 ? kd * 0.318309886 : vec3(0.0);
-}
-)"}},
-      {"bk_beckmann_d",
-       {{},
-        R"(// brdfkit::beckmann_d (brdf/beckmann.hpp), Walter et al. 2007, eq. 25: tan^2 from the components,
-// not from 1 - cos^2 (2e-3 relative error at alpha = 0.01 in fp32); 0 beyond exp(-80)
-float bk_beckmann_d(vec3 h, float alpha_x, float alpha_y) {
-  float iax = 1.0 / alpha_x;
-  float iay = 1.0 / alpha_y;
-  float s = (h.x * iax) * (h.x * iax) + (h.y * iay) * (h.y * iay);
-  bool up = h.z > 0.0;
-  float inv_hz2 = 1.0 / (up ? h.z * h.z : 1.0);
-  float e = up ? s * inv_hz2 : 160.0;
-  bool keep = e < 80.0;
-  float d = exp(-(keep ? e : 0.0)) * (0.318309886 * iax * iay) * inv_hz2 * inv_hz2;
-  return keep ? d : 0.0;
-}
-)"}},
-      {"bk_theta_of",
-       {{},
-        R"(// brdfkit::theta_of (brdf/gaussian.hpp): atan2(|n x h|, n.h), exact near the normal. The
-// driver's atan is not used: llvmpipe's is good to about 1e-6, which exp(-(theta/alpha)^2) turns
-// into 2e-5 of D at theta = 3 alpha. Two half-angle steps tan(x/2) = t / (1 + sqrt(1 + t^2))
-// bring t below tan(pi/16) = 0.199, where the odd series to t^11 is exact to float rounding.
-float bk_theta_of(vec3 h) {
-  float s = sqrt(h.x * h.x + h.y * h.y);
-  float c = max(h.z, 0.0);
-  bool swap = s > c;
-  float den = swap ? s : c;
-  float t = (swap ? c : s) / (den > 0.0 ? den : 1.0);
-  t = t / (1.0 + sqrt(1.0 + t * t));
-  t = t / (1.0 + sqrt(1.0 + t * t));
-  float t2 = t * t;
-  float a = 4.0 * t * (1.0 + t2 * (-0.333333333 + t2 * (0.2 + t2 * (-0.142857143 + t2 * (0.111111111 + t2 * -0.0909090909)))));
-  return swap ? 1.57079633 - a : a;
-}
-)"}},
-      {"bk_gaussian_d",
-       {{"bk_theta_of"},
-        R"(// brdfkit::gaussian_d (brdf/gaussian.hpp): the course notes' k exp(-(theta_h / alpha)^2)
-float bk_gaussian_d(vec3 h, float alpha, float k) {
-  float t = bk_theta_of(h) / alpha;
-  return h.z > 0.0 ? k * exp(-t * t) : 0.0;
-}
-)"}},
-      {"bk_v_cavity_g",
-       {{},
-        R"(// brdfkit::v_cavity_g (brdf/v_cavity.hpp), Cook & Torrance 1982: min(1, Gs, Gm)
-float bk_v_cavity_g(vec3 wi, vec3 wo, vec3 h) {
-  float vh = 0.5 * (dot(wo, h) + dot(wi, h));
-  float cmin = min(wi.z, wo.z);
-  bool front = min(min(vh, cmin), h.z) > 0.0;
-  float g = 2.0 * h.z * cmin / (front ? vh : 1.0);
-  return front ? min(1.0, g) : 0.0;
-}
-)"}},
-      {"bk_beckmann_smith_a",
-       {{},
-        R"(// brdfkit::beckmann_smith_a (brdf/beckmann.hpp): a = 1 / (alpha(phi) tan theta), floored at 1e-30
-float bk_beckmann_smith_a(vec3 w, float alpha_x, float alpha_y) {
-  float s2 = (alpha_x * w.x) * (alpha_x * w.x) + (alpha_y * w.y) * (alpha_y * w.y);
-  bool along_normal = s2 <= 0.0;
-  float a = max(w.z, 0.0) / sqrt(along_normal ? 1.0 : s2);
-  return along_normal ? 3.4028235e38 : max(a, 1.0e-30);
-}
-)"}},
-      {"bk_beckmann_lambda_exact_a",
-       {{},
-        R"(// brdfkit::beckmann_lambda_exact_a (brdf/beckmann.hpp) in float, Heitz 2014, eq. 69, as
-// exp(-a^2) h(a) / (2 sqrt(pi) a), h = 1 - sqrt(pi) a erfcx(a) = P(a) / Q(a) within 4.2e-9
-float bk_beckmann_lambda_exact_a(float a) {
-  bool tail = a > 8.0;
-  bool horizon = a <= 1.0e-30;
-  float as = tail ? 1.0 : a;
-  float ae = max(as, 1.0e-18);
-  float p = 1.0 + as * (0.956030155 + as * (0.467885589 + as * (0.126039458 + as * 0.0162305852)));
-  float q = 1.0 + as * (2.72848370 + as * (3.30400407 + as * (2.29766368 + as * (0.983743580 +
-      as * (0.252119320 + as * 0.0324601740)))));
-  float l = exp(-ae * ae) * p / (3.5449077 * as * q);
-  return tail ? 0.0 : (horizon ? 3.4028235e38 : l);
-}
-)"}},
-      {"bk_ggx_d",
-       {{},
-        R"(// brdfkit::ggx_d (brdf/ggx.hpp), Walter et al. 2007, eq. 33; Heitz 2014, eq. 85 (anisotropic)
-float bk_ggx_d(vec3 h, float alpha_x, float alpha_y) {
-  float iax = 1.0 / alpha_x;
-  float iay = 1.0 / alpha_y;
-  float s = (h.x * iax) * (h.x * iax) + (h.y * iay) * (h.y * iay) + h.z * h.z;
-  bool up = h.z > 0.0;
-  float su = up ? s : 1.0;
-  float d = (0.318309886 * iax * iay) / (su * su);
-  return up ? d : 0.0;
-}
-)"}},
-      {"bk_ggx_lambda",
-       {{},
-        R"(// brdfkit::ggx_lambda (brdf/ggx.hpp), Heitz 2014, eq. 86, as t / (2 (1 + sqrt(1 + t)))
-float bk_ggx_lambda(vec3 w, float alpha_x, float alpha_y) {
-  float s2 = (alpha_x * w.x) * (alpha_x * w.x) + (alpha_y * w.y) * (alpha_y * w.y);
-  bool above = w.z > 0.0;
-  float t = s2 / (above ? max(w.z * w.z, 1.17549435e-38) : 1.0);
-  float l = t / (2.0 * (1.0 + sqrt(1.0 + t)));
-  return above ? l : 3.4028235e38;
-}
-)"}},
-      {"bk_beckmann_lambda_rational_a",
-       {{},
-        R"(// brdfkit::beckmann_lambda_rational_a (brdf/beckmann.hpp), Walter et al. 2007, eq. 27
-float bk_beckmann_lambda_rational_a(float a) {
-  bool tail = a >= 1.6;
-  float as = tail ? 1.0 : a;
-  float l = (1.0 - 1.259 * as + 0.396 * as * as) / (3.535 * as + 2.181 * as * as);
-  return tail ? 0.0 : max(l, 0.0);
-}
-)"}},
-  };
-  return s;
-}
-
-// Smith functions, generated per form (the C++ takes the form as an argument).
-Snippet smith_snippet(const std::string& name, const std::string& form) {
-  const std::string lam = "bk_beckmann_lambda_" + form + "_a";
-  if (name == "bk_smith_lambda_ggx")  // GGX's exact Lambda (one form)
-    return {
-        {"bk_ggx_lambda"},
-        "// brdfkit::ggx_lambda (brdf/ggx.hpp) as a Smith Lambda\nfloat bk_smith_lambda_ggx(vec3 "
-        "w, float alpha_x, float alpha_y) {\n  return bk_ggx_lambda(w, alpha_x, alpha_y);\n}\n"};
-  if (name == "bk_smith_lambda_" + form)
-    return {{"bk_beckmann_smith_a", lam},
-            "// brdfkit::smith_lambda (brdf/smith.hpp), " + form + " form\nfloat bk_smith_lambda_" +
-                form + "(vec3 w, float alpha_x, float alpha_y) {\n  return " + lam +
-                "(bk_beckmann_smith_a(w, alpha_x, alpha_y));\n}\n"};
-  if (name == "bk_smith_g1_" + form)
-    return {
-        {"bk_smith_lambda_" + form},
-        "// brdfkit::smith_g1 (brdf/smith.hpp): chi+(w.h) / (1 + Lambda(w))\nfloat bk_smith_g1_" +
-            form +
-            "(vec3 w, vec3 h, float alpha_x, float alpha_y) {\n  bool front = min(dot(w, h), w.z) "
-            "> 0.0;\n  float g = 1.0 / (1.0 + bk_smith_lambda_" +
-            form + "(w, alpha_x, alpha_y));\n  return front ? g : 0.0;\n}\n"};
-  if (name == "bk_smith_g_separable_" + form)
-    return {
-        {"bk_smith_g1_" + form},
-        "// brdfkit::smith_g_separable (brdf/smith.hpp): G1(wi) G1(wo)\nfloat "
-        "bk_smith_g_separable_" +
-            form +
-            "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  return bk_smith_g1_" +
-            form + "(wi, h, alpha_x, alpha_y) * bk_smith_g1_" + form +
-            "(wo, h, alpha_x, alpha_y);\n}\n"};
-  return {{"bk_smith_lambda_" + form},
-          "// brdfkit::smith_g_correlated (brdf/smith.hpp): 1 / (1 + (Lambda(wi) + "
-          "Lambda(wo)))\nfloat bk_smith_g_correlated_" +
-              form +
-              "(vec3 wi, vec3 wo, vec3 h, float alpha_x, float alpha_y) {\n  bool front = "
-              "min(min(dot(wi, h), dot(wo, h)), min(wi.z, wo.z)) > 0.0;\n"
-              "  float g = 1.0 / (1.0 + (bk_smith_lambda_" +
-              form + "(wi, alpha_x, alpha_y) + bk_smith_lambda_" + form +
-              "(wo, alpha_x, alpha_y)));\n  return front ? g : 0.0;\n}\n"};
-}
-
-const std::map<std::string, Snippet>& fresnel_snippets() {
-  static const std::map<std::string, Snippet> s = {
-      {"bk_one_minus_pow5",
-       {{},
-        R"(// brdfkit::core::one_minus_pow5 (scalar.hpp): (1 - c)^5 by multiplication, 1 - c in [0, 1] (no pow)
-float bk_one_minus_pow5(float c) {
-  float m = clamp(1.0 - c, 0.0, 1.0);
-  float m2 = m * m;
-  return m2 * m2 * m;
-}
-)"}},
-  };
-  return s;
-}
 
 // brdfkit::gaussian_d_norm in GLSL, for the one export whose alpha can change at run time (the
 // BRDF Explorer's slider), where k cannot be a literal. The same four 16-point Gauss-Legendre
@@ -273,40 +70,74 @@ Snippet gaussian_norm_snippet() {
   return {{}, o.str()};
 }
 
-// The term functions kept as GLSL files beside their C++ headers (<module>/include/brdfkit/
-// <module>/<function>.glsl, embedded by glsl/CMakeLists.txt): a line "// needs: f g" names the
-// functions it calls, and is not emitted.
+// The term functions kept as GLSL files beside their C++ headers (ggx.glsl beside ggx.hpp,
+// embedded by glsl/CMakeLists.txt). A file holds one or more functions, each starting at a
+// comment line "// brdfkit::<its C++ twin>" and named by the first bk_ identifier its code calls
+// with "(" (its definition); a line "// needs: f g" names the functions it calls, and is not
+// emitted. A file whose code comes before its first such line, or two functions of one name,
+// are an error of the build's GLSL files, reported at the first export.
 const std::map<std::string, Snippet>& file_snippets() {
   static const std::map<std::string, Snippet> s = [] {
     std::map<std::string, Snippet> m;
+    const std::regex definition(R"((bk_\w+)\s*\()");
     for (std::size_t i = 0; i < detail::kEmbeddedGlslCount; ++i) {
       const detail::EmbeddedGlsl& f = detail::kEmbeddedGlsl[i];
-      Snippet sn;
+      const std::string where = std::string(f.name) + ".glsl";
+      std::vector<Snippet> blocks;
       std::istringstream in{std::string(f.code)};
       for (std::string line; std::getline(in, line);) {
+        if (line.rfind("// brdfkit::", 0) == 0) blocks.emplace_back();
+        if (blocks.empty()) {
+          if (line.empty()) continue;
+          throw std::logic_error(where + ": code before the first \"// brdfkit::\" line");
+        }
         if (line.rfind("// needs:", 0) == 0) {
           std::istringstream names(line.substr(9));
-          for (std::string n; names >> n;) sn.needs.push_back(n);
+          for (std::string n; names >> n;) blocks.back().needs.push_back(n);
         } else {
-          sn.code += line + "\n";
+          blocks.back().code += line + "\n";
         }
       }
-      m.emplace(std::string(f.name), std::move(sn));
+      for (Snippet& b : blocks) {
+        while (b.code.size() >= 2 && b.code.ends_with("\n\n")) b.code.pop_back();
+        std::string n;
+        std::istringstream lines(b.code);
+        for (std::string line; n.empty() && std::getline(lines, line);)
+          if (std::smatch d; line.rfind("//", 0) != 0 && std::regex_search(line, d, definition))
+            n = d[1].str();
+        if (n.empty()) throw std::logic_error(where + ": a function without a bk_ definition");
+        if (!m.emplace(n, std::move(b)).second)
+          throw std::logic_error(where + ": " + n + " is defined twice");
+      }
     }
     return m;
   }();
   return s;
 }
 
+// A function whose name ends in _FORM (bk_smith_g1_FORM, smith.glsl) stands for one function per
+// Smith Lambda: bk_smith_g1_exact, bk_smith_g1_rational, bk_smith_g1_ggx, ..., with FORM
+// replaced by what follows the rest of its name, everywhere in its code and its needs. A name
+// that no function has, nor any template, is an error of codegen (never of the input).
 Snippet find_snippet(const std::string& name) {
   if (name == "bk_gaussian_d_norm") return gaussian_norm_snippet();
-  if (auto it = file_snippets().find(name); it != file_snippets().end()) return it->second;
-  if (auto it = snippets().find(name); it != snippets().end()) return it->second;
-  if (auto it = fresnel_snippets().find(name); it != fresnel_snippets().end()) return it->second;
-  for (const std::string form : {"exact", "rational", "ggx"})
-    for (const std::string base :
-         {"bk_smith_lambda_", "bk_smith_g1_", "bk_smith_g_separable_", "bk_smith_g_correlated_"})
-      if (name == base + form) return smith_snippet(name, form);
+  const auto& files = file_snippets();
+  if (auto it = files.find(name); it != files.end()) return it->second;
+  constexpr std::string_view kForm = "FORM";
+  for (const auto& [stem, snippet] : files) {
+    if (!stem.ends_with(kForm)) continue;
+    const std::string prefix = stem.substr(0, stem.size() - kForm.size());
+    if (name.size() <= prefix.size() || name.rfind(prefix, 0) != 0) continue;
+    const std::string form = name.substr(prefix.size());
+    auto fill = [&](std::string text) {
+      for (std::size_t at; (at = text.find(kForm)) != std::string::npos;)
+        text.replace(at, kForm.size(), form);
+      return text;
+    };
+    Snippet out{{}, fill(snippet.code)};
+    for (const std::string& n : snippet.needs) out.needs.push_back(fill(n));
+    return out;
+  }
   throw std::logic_error("no GLSL snippet " + name);
 }
 
@@ -338,8 +169,9 @@ std::string d_function(const MaterialParams<double>& p) {
 std::string g_function(const MaterialParams<double>& p) {
   const std::string name(term(p.masking).glsl);
   if (p.masking == Masking::v_cavity) return name;
-  // GGX's Lambda has one (exact) form, named after the distribution
-  return name + "_" + (term(p.distribution).rational_lambda ? form_name(p.smith_form) : "ggx");
+  // a Lambda with one (exact) form, GGX's, is named after its distribution (bk_smith_lambda_ggx)
+  const auto& d = term(p.distribution);
+  return name + "_" + (d.rational_lambda ? form_name(p.smith_form) : std::string(d.json));
 }
 std::string f_function(const MaterialParams<double>& p) {
   return std::string(term(p.fresnel).glsl);
