@@ -56,7 +56,7 @@ struct Out {
 };
 /// A tile's intermediate terms, one array each.
 template <class L>
-struct Terms {
+struct TileTerms {
   alignas(64) L hx[kTile], hy[kTile], hz[kTile];   ///< the half vector ((0, 0, 1) if invalid)
   alignas(64) L cos_d[kTile];                      ///< wi.h (0 if invalid)
   alignas(64) L d[kTile], g[kTile];                ///< D and G
@@ -88,7 +88,7 @@ inline Vec3<Wide<L>> load3(const L* x, const L* y, const L* z, std::size_t j) {
 // 8192 pairs in one loop for both Lambdas and G, 16.0 in three; 15.5 with D's two stages).
 
 template <class L>
-BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
+BK_KERNEL void geometry_loop(In<L> in, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const HalfVector<P> g =
@@ -101,7 +101,7 @@ BK_KERNEL void geometry_loop(In<L> in, Terms<L>& t, std::size_t n) {
 }
 
 template <class L, class DTag>
-BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, Terms<L>& t, std::size_t n) {
+BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   if constexpr (DTag::value == Distribution::beckmann) {  // two stages (d_exponent_term)
@@ -131,7 +131,7 @@ BK_KERNEL void lambda_loop(DTag dist, STag form, const Lobe<L>& lobe, const L* x
 
 /// G from the Lambdas, as g_term() composes it for the Smith forms
 template <class L, class MTag>
-BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
+BK_KERNEL void smith_loop(MTag, In<L> in, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
@@ -150,7 +150,7 @@ BK_KERNEL void smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
 /// where the Lambda loops and smith_loop took five (height-correlated) or six (separable)
 template <class L, class DTag, class MTag, class STag>
 BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
-                            Terms<L>& t, std::size_t n) {
+                            TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -163,7 +163,7 @@ BK_KERNEL void ratio_g_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, I
 /// lambda_i and lambda_o
 template <class L, class DTag, class STag>
 BK_KERNEL void lambda_argument_loop(DTag dist, STag form, const Lobe<L>& lobe, In<L> in,
-                                    Terms<L>& t, std::size_t n) {
+                                    TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -173,7 +173,7 @@ BK_KERNEL void lambda_argument_loop(DTag dist, STag form, const Lobe<L>& lobe, I
 }
 /// and its second, in place: the ratio's num into lambda_*, den into den_*
 template <class L, class DTag, class STag>
-BK_KERNEL void lambda_ratio_of_argument_loop(DTag dist, STag form, Terms<L>& t, std::size_t n) {
+BK_KERNEL void lambda_ratio_of_argument_loop(DTag dist, STag form, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const LambdaRatio<P> ri = lambda_ratio_of_argument_term(dist, form, P::load(t.lambda_i + j));
@@ -187,7 +187,7 @@ BK_KERNEL void lambda_ratio_of_argument_loop(DTag dist, STag form, Terms<L>& t, 
 
 /// G from the two directions' Lambda ratios, as g_term() composes it
 template <class L, class MTag>
-BK_KERNEL void ratio_smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
+BK_KERNEL void ratio_smith_loop(MTag, In<L> in, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
@@ -204,7 +204,7 @@ BK_KERNEL void ratio_smith_loop(MTag, In<L> in, Terms<L>& t, std::size_t n) {
 }
 
 template <class L>
-BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
+BK_KERNEL void v_cavity_loop(In<L> in, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
@@ -218,7 +218,8 @@ BK_KERNEL void v_cavity_loop(In<L> in, Terms<L>& t, std::size_t n) {
 /// Beckmann with the V-cavity G: beckmann_v_cavity() (cook_torrance.hpp), which the scalar path
 /// runs too, takes D, G and 1 / (cos_i cos_o) from wi + wo with two divisions instead of four.
 template <class L>
-BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t, std::size_t n) {
+BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, TileTerms<L>& t,
+                                      std::size_t n) {
   using P = Wide<L>;
   const P iax(L(1) / lobe.alpha_x), iay(L(1) / lobe.alpha_y);
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -235,7 +236,7 @@ BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, Terms<L>& t
 /// 8192 pairs).
 template <class L, class DTag, class MTag, class STag>
 BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, In<L> in,
-                             Terms<L>& t, std::size_t n) {
+                             TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
   for (std::size_t j = 0; j < n; j += P::size()) {
@@ -254,7 +255,7 @@ BK_KERNEL void specular_loop(DTag dist, MTag m, STag form, const Lobe<L>& lobe, 
 /// 3: exact Smith + dielectric 17.8 -> 17.2 us per 8192 pairs, V-cavity + dielectric 8.8 -> 8.4;
 /// the conductor variants within 1%).
 template <ConductorRange R, bool kOneF, class L, class FTag>
-BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, Terms<L>& t,
+BK_KERNEL void fresnel_loop(FTag ft, const MaterialParams<L>& p, const L* c, TileTerms<L>& t,
                             std::size_t n) {
   using P = Wide<L>;
   const Rgb<L>&a = fresnel_param<FTag::value, 0>(p), &b = fresnel_param<FTag::value, 1>(p);
@@ -344,7 +345,7 @@ inline LambdaRatio<Pack<L>> table_lambda(const detail::SegmentTable& tab, Pack<L
 /// (bench_eval, float, medians of 3: exact Smith + Schlick 15.4 -> 12.6 us per 8192 pairs with
 /// the table in a loop of its own, 12.2 in G's; exact Smith + conductor 16.3 -> 15.3)
 template <class L, class MTag>
-BK_KERNEL void table_smith_loop(MTag, const detail::SegmentTable& tab, In<L> in, Terms<L>& t,
+BK_KERNEL void table_smith_loop(MTag, const detail::SegmentTable& tab, In<L> in, TileTerms<L>& t,
                                 std::size_t n) {
   using P = Wide<L>;
   using H = Pack<L>;
@@ -371,8 +372,8 @@ BK_KERNEL void table_smith_loop(MTag, const detail::SegmentTable& tab, In<L> in,
 /// pairs, rational Smith + conductor 18.5 -> 12.8; the table's build is not in these, see
 /// eval_batch).
 template <bool kOneF>
-BK_KERNEL void fresnel_table_loop(const detail::SegmentTable& tab, const float* c, Terms<float>& t,
-                                  std::size_t n) {
+BK_KERNEL void fresnel_table_loop(const detail::SegmentTable& tab, const float* c,
+                                  TileTerms<float>& t, std::size_t n) {
   using P = Wide<float>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const P cj = P::load(c + j);
@@ -386,7 +387,7 @@ BK_KERNEL void fresnel_table_loop(const detail::SegmentTable& tab, const float* 
 /// kd / pi where the pair is valid, plus ks F D G / (denominator cos_i cos_o), per channel, F
 /// from t.f; with kFused the specular factor D G / (cos_i cos_o) is t.s.
 template <bool kFused, bool kOneF, class L>
-BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const Terms<L>& t,
+BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const TileTerms<L>& t,
                                    Out<L> out, std::size_t n) {
   using P = Wide<L>;
   const L inv_pi = L(core::kInvPi), inv_denom = inverse_denominator_constant<L>(p.denominator);
@@ -428,7 +429,7 @@ BK_KERNEL void staged_combine_loop(const MaterialParams<L>& p, In<L> in, const T
 template <bool kFused, ConductorRange R, bool kOneF, class L, class FTag>
 BK_KERNEL void fresnel_combine_loop(FTag ft, const MaterialParams<L>& p,
                                     const detail::SegmentTable* table, In<L> in, const L* c,
-                                    Terms<L>& t, Out<L> out, std::size_t n) {
+                                    TileTerms<L>& t, Out<L> out, std::size_t n) {
   using P = Wide<L>;
   if constexpr (term(FTag::value).table_backed) {
     if constexpr (kTableLanes<L>) {
@@ -486,7 +487,7 @@ BK_KERNEL void lambert_loop(const MaterialParams<L>& p, In<L> in, Out<L> out, st
 /// One tile of n pairs, n a multiple of the vector length.
 template <class L>
 void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> in, Out<L> out,
-          Terms<L>& t, std::size_t n) {
+          TileTerms<L>& t, std::size_t n) {
   if (p.model == Model::lambert) return lambert_loop(p, in, out, n);
   const Lobe<L> lobe = lobe_of(p);
   [[maybe_unused]] const detail::SegmentTable* lambda_table = nullptr;
@@ -582,7 +583,7 @@ template <class L>
 void eval_batch_lanes(const MaterialParams<L>& p, const detail::SegmentTable* table,
                       DirectionsSoA<L> wi, DirectionsSoA<L> wo, RgbSoA<L> f) {
   const std::size_t n = f.size(), lanes = Wide<L>::size();
-  Terms<L> t;
+  TileTerms<L> t;
   for (std::size_t base = 0; base < n; base += kTile) {
     const std::size_t m = std::min(kTile, n - base);
     In<L> in{wi.x.data() + base, wi.y.data() + base, wi.z.data() + base,
@@ -625,11 +626,11 @@ void rsqrt_float(const float* x, float* out, std::size_t n) {
 }
 
 /// detail::fresnel_table_lanes: fresnel_table_loop itself, the loop the batch runs, tile by
-/// tile into a Terms of its own (with one channel, the red channel's F copied to the others)
+/// tile into a TileTerms of its own (with one channel, the red channel's F copied to the others)
 bool fresnel_table_float(const detail::SegmentTable& tab, const float* c, float* r, float* g,
                          float* b, std::size_t n) {
   if constexpr (kTableLanes<float>) {
-    const auto t = std::make_unique<Terms<float>>();
+    const auto t = std::make_unique<TileTerms<float>>();
     const bool one = tab.channels == 1;
     for (std::size_t j = 0; j < n; j += kTile) {
       const std::size_t m = std::min(kTile, n - j);

@@ -18,9 +18,6 @@
 #include "brdfkit/brdf/model.hpp"
 #include "brdfkit/brdf/smith.hpp"
 #include "brdfkit/brdf/v_cavity.hpp"
-#include "brdfkit/fresnel/conductor.hpp"
-#include "brdfkit/fresnel/dielectric.hpp"
-#include "brdfkit/fresnel/schlick.hpp"
 
 namespace brdfkit {
 
@@ -214,34 +211,6 @@ visit_masking(const MaterialParams<T>& p, F&& f) {
         return visit(p.smith_form, [&](auto s) BRDFKIT_INLINE_LAMBDA { return f(m, d, s); });
       });
   });
-}
-
-/// The Fresnel term of each entry, for one channel (C = T) or all three (C = Rgb<T>, written
-/// with the Rgb overloads so that Schlick's (1 - c)^5 is computed once). a, b: the entry's
-/// parameters 0 and 1 (its ParamSpecs in the table, brdf/model.hpp; fresnel_param() picks them
-/// from a material), which an entry with fewer ignores. cos_d = wi.h; cos_o = n.wo, which only
-/// the notes' Schlick (n_dot_wo) reads. R: the conductor's range handling (fresnel_conductor),
-/// which the other entries ignore.
-template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::none>, const C&, const C&, SchlickCosine, T, T) {
-  return C(T(1));
-}
-template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, SchlickCosine, T cos_d, T) {
-  return fresnel_dielectric(cos_d, eta);
-}
-template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, SchlickCosine, T cos_d, T) {
-  return fresnel_conductor<T, R>(cos_d, eta, k);
-}
-template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::schlick>, const C& f0, const C&, SchlickCosine cosine, T cos_d,
-                T cos_o) {
-  return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
-}
-template <ConductorRange R = ConductorRange::checked, class T, class C>
-inline C f_term(Tag<FresnelType::f82_tint>, const C& f0, const C& tint, SchlickCosine, T cos_d, T) {
-  return fresnel_f82_tint(cos_d, f0, tint);
 }
 
 /// The microfacet distribution the material selects.

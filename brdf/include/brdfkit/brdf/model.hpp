@@ -6,8 +6,9 @@
 // pruner may try in its place, and the parameters it reads, each with the range that the JSON
 // reader, validate(), the fitter and the shader sliders all take from here.
 // visit(e, f) turns a runtime choice into the compile-time tag Tag<e> and calls f with it; each
-// term's C++ body is an overload on its tag (cook_torrance.hpp), so an entry without a body, or a
-// dispatch site that does not handle it, does not compile.
+// term's C++ body is an overload on its tag (cook_torrance.hpp; a Fresnel entry's, f_term, here
+// beside its entry), so an entry without a body, or a dispatch site that does not handle it, does
+// not compile.
 #pragma once
 
 #include <array>
@@ -21,7 +22,10 @@
 #include <type_traits>
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/fresnel/conductor.hpp"
+#include "brdfkit/fresnel/dielectric.hpp"
 #include "brdfkit/fresnel/f82_tint.hpp"
+#include "brdfkit/fresnel/schlick.hpp"
 
 namespace brdfkit {
 
@@ -273,6 +277,34 @@ struct TermTable<FresnelType> {
   });
 };
 
+/// The C++ body of each Fresnel entry above, beside it: the Fresnel term, for one channel (C = T)
+/// or all three (C = Rgb<T>, written with the Rgb overloads so that Schlick's (1 - c)^5 is computed
+/// once). a, b: the entry's parameters 0 and 1 (its ParamSpecs in the table, brdf/model.hpp;
+/// fresnel_param() picks them from a material), which an entry with fewer ignores. cos_d = wi.h;
+/// cos_o = n.wo, which only the notes' Schlick (n_dot_wo) reads. R: the conductor's range handling
+/// (fresnel_conductor), which the other entries ignore.
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::none>, const C&, const C&, SchlickCosine, T, T) {
+  return C(T(1));
+}
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::dielectric>, const C& eta, const C&, SchlickCosine, T cos_d, T) {
+  return fresnel_dielectric(cos_d, eta);
+}
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::conductor>, const C& eta, const C& k, SchlickCosine, T cos_d, T) {
+  return fresnel_conductor<T, R>(cos_d, eta, k);
+}
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::schlick>, const C& f0, const C&, SchlickCosine cosine, T cos_d,
+                T cos_o) {
+  return fresnel_schlick(cosine == SchlickCosine::h_dot_wi ? cos_d : cos_o, f0);
+}
+template <ConductorRange R = ConductorRange::checked, class T, class C>
+inline C f_term(Tag<FresnelType::f82_tint>, const C& f0, const C& tint, SchlickCosine, T cos_d, T) {
+  return fresnel_f82_tint(cos_d, f0, tint);
+}
+
 template <>
 struct TermTable<SchlickCosine> {
   static constexpr std::string_view key = "fresnel.cosine";
@@ -328,9 +360,10 @@ constexpr std::optional<E> term_from_json(std::string_view s) {
 }
 
 /// Calls f(Tag<v>{}) for the entry v: f is instantiated once per entry of the table.
-/// Always inlined, and so should f be where it holds a hot loop (BRDFKIT_INLINE_LAMBDA): in a
-/// function compiled for several targets (target_clones), a call that is not inlined runs the
-/// baseline target's code (the batch evaluator's loops were 4-5x slower through one).
+/// Always inlined, and so should f be where it holds a hot loop (BRDFKIT_INLINE_LAMBDA): in code
+/// compiled once per instruction set (Highway's foreach_target, brdf/src/batch.cpp), a call that
+/// is not inlined runs the baseline target's code (the batch evaluator's loops, when GCC's
+/// target_clones compiled them, were 4-5x slower through one).
 #if defined(__GNUC__)
 #define BRDFKIT_INLINE_LAMBDA __attribute__((always_inline))
 #else
