@@ -1,5 +1,7 @@
 #include "brdfkit/montecarlo/random.hpp"
 
+#include "owen_lanes.hpp"
+
 #include <bit>
 #include <cmath>
 #include <stdexcept>
@@ -46,18 +48,10 @@ void sobol_gray(std::vector<std::uint32_t>& a, std::vector<std::uint32_t>& b) {
   }
 }
 
-// owen_scramble() over many values, digit-major so that the inner loop vectorises.
-#if defined(__x86_64__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
+// owen_scramble() of every value of x (owen_lanes.cpp)
 void owen_scramble_all(std::vector<std::uint32_t>& x, std::uint32_t seed) {
-  std::vector<std::uint32_t> out(x.size(), 0);
-  std::uint32_t* o = out.data();
-  const std::uint32_t* in = x.data();
-  const std::size_t n = x.size();
-  for (int b = 31; b >= 0; --b)
-    for (std::size_t i = 0; i < n; ++i)
-      o[i] |= (((in[i] >> b) & 1u) ^ owen_flip(in[i], b, seed)) << b;
+  std::vector<std::uint32_t> out(x.size());
+  detail::owen_scramble_lanes(x.data(), out.data(), x.size(), seed);
   x.swap(out);
 }
 
