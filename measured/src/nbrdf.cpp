@@ -34,40 +34,6 @@ std::array<double, 6> nbrdf_input(const Vec3<double>& wi, const Vec3<double>& wo
   return {st, 0.0, ct, d.x, d.y, d.z};
 }
 
-namespace {
-
-// One dense layer, y_j = b_j + x_0 W_0j + x_1 W_1j + ..., its units innermost: Keras stores W as
-// [inputs][units], so the loop over j runs along a row and the compiler vectorises it. Each
-// unit's sum is added in the order of its inputs, as the plain two loops add it, so the result
-// is the same to the bit (the AVX2 clone has no FMA to contract with).
-template <int In, int Out>
-inline void dense(const float* w, const float* b, const double* x, double* y) {
-  for (int j = 0; j < Out; ++j) y[j] = b[j];
-  for (int i = 0; i < In; ++i) {
-    const double xi = x[i];
-    for (int j = 0; j < Out; ++j) y[j] += xi * static_cast<double>(w[i * Out + j]);
-  }
-}
-
-}  // namespace
-
-// 84% of `brdfkit check NETWORK.h5` (150M network evaluations for the energy check) is this
-// function: an AVX2 clone is chosen at load time where the CPU has it (GCC's target_clones).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-Rgb<double>
-nbrdf_forward(const NbrdfWeights& w, const std::array<double, 6>& x) {
-  double a1[21], a2[21], y[3];
-  dense<6, 21>(w.w1.data(), w.b1.data(), x.data(), a1);
-  for (double& v : a1) v = std::max(v, 0.0);
-  dense<21, 21>(w.w2.data(), w.b2.data(), a1, a2);
-  for (double& v : a2) v = std::max(v, 0.0);
-  dense<21, 3>(w.w3.data(), w.b3.data(), a2, y);
-  return {std::max(std::expm1(y[0]), 0.0), std::max(std::expm1(y[1]), 0.0),
-          std::max(std::expm1(y[2]), 0.0)};
-}
-
 Rgb<double> NeuralBrdf::eval(const Vec3<double>& wi, const Vec3<double>& wo) const {
   if (!(wi.z > 0 && wo.z > 0)) return Rgb<double>(0);
   const Rgb<double> f = nbrdf_forward(w_, nbrdf_input(wi, wo));

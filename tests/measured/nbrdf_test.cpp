@@ -140,9 +140,10 @@ TEST(NeuralBrdf, InputIsTheTrainingScriptsRusinkiewiczVectors) {
       }
 }
 
-// nbrdf_forward runs its units innermost, in an AVX2 clone where the CPU has one; each sum must
-// still be added in its inputs' order, so it equals the textbook loops (written here, compiled
-// for the baseline) to the bit, on 20,000 random inputs of both networks.
+// nbrdf_forward runs its units innermost, compiled per Highway target (the AVX2 one where the CPU
+// has it, which has FMA); each sum must still be added in its inputs' order, without contraction,
+// so it equals the textbook loops (written here, compiled for the baseline) to the bit, on 20,000
+// random inputs of both networks. Mutant rejected: the file compiled without -ffp-contract=off.
 TEST(NeuralBrdf, ForwardPassIsThePlainLoopsToTheBit) {
   for (const std::string& file : {kNet, kPaint}) {
     const measured::NbrdfWeights w = read_nbrdf(file).weights();
