@@ -135,4 +135,13 @@ set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shado
 add_test(NAME wide.fast_paths_1e6 COMMAND brdf_tests --gtest_filter=FastPaths.AgreeWithTheGeneralComposition*)
 set_tests_properties(wide.fast_paths_1e6 PROPERTIES LABELS wide TIMEOUT 1800 ENVIRONMENT BRDFKIT_FAST_PATH_PAIRS=1000000)
 
+# The README's "What a term touches" table is what scripts/term-files.sh prints today (the script
+# lists the files through git: only in a git checkout)
+if(EXISTS ${CMAKE_SOURCE_DIR}/.git)
+  add_test(NAME readme.term_files
+           COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DSCRIPT=scripts/term-files.sh
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.cmake)
+  set_tests_properties(readme.term_files PROPERTIES LABELS quick)
+endif()
+
 brdfkit_sanitizer_env()
