@@ -4,9 +4,12 @@ find_package(Ceres CONFIG REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)  # SHA-256 of the fitted data
 add_library(brdfkit_fit
   src/block.cpp
+  src/bounded_solve.cpp
   src/covariance.cpp
   src/fit.cpp
   src/layout.cpp
+  src/metrics.cpp
+  src/options.cpp
   src/published.cpp
   src/residual.cpp
   src/shape_lanes.cpp
