@@ -281,18 +281,224 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
 }
 
+struct FitArgs {
+  std::string data, model = "cook-torrance", loss = "log", robust = "none", out, image;
+  double cutoff = 80;
+  int threads = 0, starts = 4, lobes = 0;
+  std::size_t first_pass = 20000;
+  std::uint64_t seed = 1;
+  bool json = false, verbose = false;
+};
+
+// The template --model names (a material JSON or a built-in), with --lobes applied; the
+// template's own limits are the template's errors, not the data's.
+Material fit_template(const FitArgs& a) {
+  Material templ;
+  if (std::filesystem::path(a.model).extension() == ".json") {
+    templ = load_material(a.model);
+  } else {
+    try {
+      templ = fit::default_template(a.model);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--model: ") + e.what());
+    }
+  }
+  if (templ.lobes.size() + 1 > static_cast<std::size_t>(fit::kMaxFitLobes))
+    throw core::InputError(a.model, "key \"lobes\"",
+                           "the fitter takes at most " + std::to_string(fit::kMaxFitLobes) +
+                               " specular lobes; the template has " +
+                               std::to_string(templ.lobes.size() + 1));
+  if (a.lobes > 0 && templ.params.model == Model::lambert)
+    throw UsageError("--lobes: a Lambert template has no specular lobe");
+  if (a.lobes > 0 && !templ.lobes.empty() &&
+      static_cast<std::size_t>(a.lobes) != templ.lobes.size() + 1)
+    throw UsageError("--lobes " + std::to_string(a.lobes) + ": the template " + a.model + " has " +
+                     std::to_string(templ.lobes.size() + 1) + " lobes");
+  if (a.lobes == 2 && templ.lobes.empty()) {  // a second lobe of the first one's form
+    MaterialParams<double> second = templ.params;
+    second.kd = Rgb<double>(0);
+    templ.lobes.push_back(second);
+  }
+  return templ;
+}
+
+fit::FitOptions fit_options(const FitArgs& a, bool tty) {
+  fit::FitOptions o;
+  try {
+    o.loss = fit::loss_from_string(a.loss);
+    o.robust = fit::robust_from_string(a.robust);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  o.cutoff_deg = a.cutoff;
+  o.threads = a.threads;
+  o.starts = a.starts;
+  o.first_pass = a.first_pass;
+  if (tty) o.progress = [](const std::string& m) { std::cerr << "fit: " << m << "\n"; };
+  return o;
+}
+
+// Each stage's wall time, with the progress (the fit's own stages say theirs).
+struct Stages {
+  bool tty;
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  void operator()(const std::string& what) {
+    const auto now = std::chrono::steady_clock::now();
+    if (tty)
+      std::cerr << "brdfkit fit: " << what << ": "
+                << core::format_number(std::chrono::duration<double>(now - last).count(), 3)
+                << " s\n";
+    last = now;
+  }
+};
+
+// The data as a table, and the MERL grid it came from where it is one. A MERL grid's table holds
+// only the samples the fit keeps (Merl::to_table with the cut-off: the same samples as
+// select_samples' in the same order, bit for bit); a Neural-BRDF network is fitted on the MERL
+// grid it was trained from, noise-free.
+struct FitData {
+  std::optional<measured::Merl> merl;
+  measured::Table table;
+};
+FitData read_fit_data(const std::filesystem::path& path, const std::string& name, double cutoff) {
+  FitData d;
+  if (path.extension() == ".binary") {
+    d.merl = measured::Merl::read(path);
+    d.table = d.merl->to_table(name, cutoff);
+  } else if (measured::is_nbrdf_file(path)) {
+    d.merl = measured::measure_merl(measured::read_nbrdf(path), measured::parse_grid("merl"));
+    d.table = d.merl->to_table(name, cutoff);
+  } else {
+    d.table = measured::read_table(path);
+  }
+  return d;
+}
+
+// Named after the data it was fitted to, then the template it started from: gold_ggx data fitted
+// from gold_beckmann_smith.json is "gold_ggx_gold", not the template's "gold".
+std::string fitted_name(const std::filesystem::path& data, const Material& templ) {
+  const bool builtin = templ.name.empty() || templ.name == "lambert_fit" ||
+                       templ.name == "cook_torrance_fit" || templ.name == "ggx_fit";
+  const std::string form = !builtin                               ? templ.name
+                           : templ.params.model == Model::lambert ? "lambert"
+                           : templ.name == "ggx_fit"              ? "ggx"
+                                                                  : "cook_torrance";
+  const std::string lobes =
+      !builtin || templ.lobes.empty() ? "" : "_" + std::to_string(templ.lobes.size() + 1) + "lobes";
+  return data.stem().string() + "_" + form + lobes;
+}
+
+// The residual image and its figures: PREFIX.exr/.png, PREFIX_slices.png, PREFIX_scatter.png.
+void write_residuals(const measured::Table& table, const fit::FitOptions& o, const Material& m,
+                     std::optional<fit::Slice>& grid_slice, const std::string& prefix) {
+  const bool from_grid = grid_slice.has_value();
+  fit::Slice slice;
+  if (from_grid) {
+    slice = std::move(*grid_slice);
+    fit::fill_model(slice, m);
+  } else {
+    slice = fit::residual_slice(fit::nearest_lookup(table), m);
+  }
+  write_slice(slice, prefix);
+  if (tools::have_gnuplot())
+    write_fit_figures(table, o.cutoff_deg, m, from_grid ? &slice : nullptr, m.name, prefix);
+  else
+    std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix
+              << "_slices.png / _scatter.png figures\n";
+}
+
+int run_fit(const FitArgs& a) {
+  const std::filesystem::path data_path = a.data;
+  if (!measured::is_measured_file(data_path) && !measured::is_nbrdf_file(data_path))
+    throw core::InputError(
+        a.data, "", "unknown data format (expected .binary, .astm, .csv, .dat, .alta or .h5)");
+  Material templ = fit_template(a);
+  const bool tty = ::isatty(2) || a.verbose;
+  const fit::FitOptions o = fit_options(a, tty);
+  Stages stage{tty};
+
+  FitData d = read_fit_data(data_path, a.data, o.cutoff_deg);
+  measured::Table& table = d.table;
+  std::string prefix = a.image;
+  if (prefix.empty() && !a.out.empty())
+    prefix = (std::filesystem::path(a.out).parent_path() / std::filesystem::path(a.out).stem())
+                 .string() +
+             "_residual";
+  // a MERL grid's slice interpolates the grid: its data looked up now, and the grid (35 MB)
+  // freed before the fit, whose prepared samples then reuse its pages (fresh memory costs most
+  // on a first run)
+  const bool grid = d.merl.has_value();
+  std::optional<fit::Slice> grid_slice;
+  if (grid && !prefix.empty())
+    grid_slice =
+        fit::data_slice([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
+          return d.merl->lookup_interpolated(wi, wo, f);
+        });
+  d.merl.reset();
+  // of all the file's samples, before selection (a MERL table flags none: its values are the
+  // file's RGB as stored)
+  const std::size_t gamut = fit::out_of_gamut_samples(table);
+  stage("read the data");
+  // the file's SHA-256 for the fit block, on its own thread while the fit runs (0.03 s for a
+  // MERL file; the fit's first pass and starts leave a core partly idle)
+  std::future<std::string> data_sha256 =
+      std::async(std::launch::async, [&data_path] { return fit::sha256_file(data_path); });
+  fit::FitResult r;
+  try {
+    if (grid) {
+      // the table is read only by the fit and the scatter figure (the slices and residual image
+      // interpolate the MERL grid), which takes the fitted samples anyway: it holds only those,
+      // and their weights are normalised in place (no copy: ~100 MB of fresh memory)
+      fit::select_samples_in_place(table, o.cutoff_deg);
+      r = fit::fit_selected(table, templ, o);
+    } else {
+      r = fit::fit(table, templ, o);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError(a.data, "", e.what());
+  }
+  stage("fit");
+  r.material.name = fitted_name(data_path, templ);
+  // energy check of the fitted material, on its own thread while the fit block, the residual
+  // image and its figures are made (most of that is waiting for the two gnuplot processes); its
+  // result does not depend on the threads it shares the cores with
+  const AnalyticBrdf fitted(r.material);
+  montecarlo::CheckOptions co;
+  co.seed = a.seed;
+  co.albedo_sigma = 1e-3;
+  std::future<montecarlo::CheckResult> energy_check;
+  {
+    // the check's threads leave SIGINT, SIGTERM and SIGHUP to this one, which registers the
+    // temporaries and gnuplot processes the handler must see (core/io.hpp)
+    const core::detail::CleanupSignalsBlocked blocked;
+    energy_check = std::async(std::launch::async,
+                              [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
+  }
+
+  nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut, data_sha256.get());
+  stage("fit block (with the data's SHA-256)");
+  core::OutputTransaction outputs;  // the material and its residual images, all or none
+  if (!prefix.empty()) write_residuals(table, o, r.material, grid_slice, prefix);
+  stage("wrote the residual image and its figures (the energy check alongside)");
+  const montecarlo::CheckResult energy = energy_check.get();
+  stage("energy check (what was left of it)");
+  fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
+                        {"max_energy", energy.value},    {"std_error", energy.std_error},
+                        {"threshold", energy.threshold}, {"detail", energy.detail}};
+  r.material.fit = fj;
+  const nlohmann::json out = material_to_json(r.material);
+  if (!a.out.empty()) core::write_file_atomically(a.out, json_text(out));
+  outputs.commit();
+  stage("wrote the material");
+  if (a.json) std::cout << json_text(out);
+  print_summary(r, templ, o, energy, gamut);
+  return energy.passed && r.quality != "underdetermined" ? kExitOk : kExitCheckFailed;
+}
+
 }  // namespace
 
 void register_fit(CLI::App& app, int& exit_code) {
-  struct Args {
-    std::string data, model = "cook-torrance", loss = "log", robust = "none", out, image;
-    double cutoff = 80;
-    int threads = 0, starts = 4, lobes = 0;
-    std::size_t first_pass = 20000;
-    std::uint64_t seed = 1;
-    bool json = false, verbose = false;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<FitArgs>();
   CLI::App* cmd = app.add_subcommand(
       "fit",
       "Fit a material to measured data with Ceres. Writes the material JSON with a \"fit\" block "
@@ -336,179 +542,7 @@ void register_fit(CLI::App& app, int& exit_code) {
                   "residual image prefix (default: the output's name + _residual)");
   cmd->add_flag("--json", a->json, "print the fitted material JSON on stdout");
   cmd->add_flag("-v,--verbose", a->verbose, "progress on stderr even when it is not a terminal");
-  cmd->callback([a, &exit_code] {
-    const std::filesystem::path data_path = a->data;
-    if (!measured::is_measured_file(data_path) && !measured::is_nbrdf_file(data_path))
-      throw core::InputError(
-          a->data, "", "unknown data format (expected .binary, .astm, .csv, .dat, .alta or .h5)");
-    Material templ;
-    if (std::filesystem::path(a->model).extension() == ".json") {
-      templ = load_material(a->model);
-    } else {
-      try {
-        templ = fit::default_template(a->model);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--model: ") + e.what());
-      }
-    }
-    // the template's own limits are the template's errors, not the data's
-    if (templ.lobes.size() + 1 > static_cast<std::size_t>(fit::kMaxFitLobes))
-      throw core::InputError(a->model, "key \"lobes\"",
-                             "the fitter takes at most " + std::to_string(fit::kMaxFitLobes) +
-                                 " specular lobes; the template has " +
-                                 std::to_string(templ.lobes.size() + 1));
-    if (a->lobes > 0 && templ.params.model == Model::lambert)
-      throw UsageError("--lobes: a Lambert template has no specular lobe");
-    if (a->lobes > 0 && !templ.lobes.empty() &&
-        static_cast<std::size_t>(a->lobes) != templ.lobes.size() + 1)
-      throw UsageError("--lobes " + std::to_string(a->lobes) + ": the template " + a->model +
-                       " has " + std::to_string(templ.lobes.size() + 1) + " lobes");
-    if (a->lobes == 2 && templ.lobes.empty()) {  // a second lobe of the first one's form
-      MaterialParams<double> second = templ.params;
-      second.kd = Rgb<double>(0);
-      templ.lobes.push_back(second);
-    }
-    fit::FitOptions o;
-    try {
-      o.loss = fit::loss_from_string(a->loss);
-      o.robust = fit::robust_from_string(a->robust);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-    o.cutoff_deg = a->cutoff;
-    o.threads = a->threads;
-    o.starts = a->starts;
-    o.first_pass = a->first_pass;
-    const bool tty = ::isatty(2) || a->verbose;
-    if (tty) o.progress = [](const std::string& m) { std::cerr << "fit: " << m << "\n"; };
-    // each stage's wall time, with the progress (the fit's own stages say theirs)
-    auto last = std::chrono::steady_clock::now();
-    auto stage = [&](const std::string& what) {
-      const auto now = std::chrono::steady_clock::now();
-      if (tty)
-        std::cerr << "brdfkit fit: " << what << ": "
-                  << core::format_number(std::chrono::duration<double>(now - last).count(), 3)
-                  << " s\n";
-      last = now;
-    };
-
-    std::optional<measured::Merl> merl;
-    measured::Table table;
-    // a MERL grid's table holds only the samples the fit keeps (Merl::to_table with the
-    // cut-off: the same samples as select_samples' in the same order, bit for bit)
-    if (data_path.extension() == ".binary") {
-      merl = measured::Merl::read(data_path);
-      table = merl->to_table(a->data, o.cutoff_deg);
-    } else if (measured::is_nbrdf_file(data_path)) {
-      // a Neural-BRDF network is fitted on the MERL grid it was trained from, noise-free
-      merl = measured::measure_merl(measured::read_nbrdf(data_path), measured::parse_grid("merl"));
-      table = merl->to_table(a->data, o.cutoff_deg);
-    } else {
-      table = measured::read_table(data_path);
-    }
-    // residual image and figures: PREFIX.exr/.png, PREFIX_slices.png, PREFIX_scatter.png
-    std::string prefix = a->image;
-    if (prefix.empty() && !a->out.empty())
-      prefix = (std::filesystem::path(a->out).parent_path() / std::filesystem::path(a->out).stem())
-                   .string() +
-               "_residual";
-    // a MERL grid's slice interpolates the grid: its data looked up now, and the grid (35 MB)
-    // freed before the fit, whose prepared samples then reuse its pages (fresh memory costs
-    // most on a first run)
-    const bool grid = merl.has_value();
-    std::optional<fit::Slice> grid_slice;
-    if (grid && !prefix.empty())
-      grid_slice =
-          fit::data_slice([&](const Vec3<double>& wi, const Vec3<double>& wo, Rgb<double>& f) {
-            return merl->lookup_interpolated(wi, wo, f);
-          });
-    merl.reset();
-    // of all the file's samples, before selection (a MERL table flags none: its values are the
-    // file's RGB as stored)
-    const std::size_t gamut = fit::out_of_gamut_samples(table);
-    stage("read the data");
-    // the file's SHA-256 for the fit block, on its own thread while the fit runs (0.03 s for a
-    // MERL file; the fit's first pass and starts leave a core partly idle)
-    std::future<std::string> data_sha256 =
-        std::async(std::launch::async, [&data_path] { return fit::sha256_file(data_path); });
-    fit::FitResult r;
-    try {
-      if (grid) {
-        // the table is read only by the fit and the scatter figure (the slices and residual
-        // image interpolate the MERL grid), which takes the fitted samples anyway: it holds
-        // only those, and their weights are normalised in place (no copy: ~100 MB of fresh
-        // memory)
-        fit::select_samples_in_place(table, o.cutoff_deg);
-        r = fit::fit_selected(table, templ, o);
-      } else {
-        r = fit::fit(table, templ, o);
-      }
-    } catch (const std::invalid_argument& e) {
-      throw core::InputError(a->data, "", e.what());
-    }
-    stage("fit");
-    // named after the data it was fitted to, then the template it started from: gold_ggx data
-    // fitted from gold_beckmann_smith.json is "gold_ggx_gold", not the template's "gold"
-    const bool builtin = templ.name.empty() || templ.name == "lambert_fit" ||
-                         templ.name == "cook_torrance_fit" || templ.name == "ggx_fit";
-    r.material.name =
-        data_path.stem().string() + "_" +
-        (!builtin                               ? templ.name
-         : templ.params.model == Model::lambert ? "lambert"
-         : templ.name == "ggx_fit"              ? "ggx"
-                                                : "cook_torrance") +
-        (!builtin || templ.lobes.empty() ? ""
-                                         : "_" + std::to_string(templ.lobes.size() + 1) + "lobes");
-    // energy check of the fitted material, on its own thread while the fit block, the residual
-    // image and its figures are made (most of that is waiting for the two gnuplot processes);
-    // its result does not depend on the threads it shares the cores with
-    const AnalyticBrdf fitted(r.material);
-    montecarlo::CheckOptions co;
-    co.seed = a->seed;
-    co.albedo_sigma = 1e-3;
-    std::future<montecarlo::CheckResult> energy_check;
-    {
-      // the check's threads leave SIGINT, SIGTERM and SIGHUP to this one, which registers the
-      // temporaries and gnuplot processes the handler must see (core/io.hpp)
-      const core::detail::CleanupSignalsBlocked blocked;
-      energy_check = std::async(std::launch::async,
-                                [&fitted, &co] { return montecarlo::check_energy(fitted, co); });
-    }
-
-    nlohmann::json fj = fit::fit_block(r, templ, o, table, data_path, gamut, data_sha256.get());
-    stage("fit block (with the data's SHA-256)");
-    core::OutputTransaction outputs;  // the material and its residual images, all or none
-    if (!prefix.empty()) {
-      fit::Slice slice;
-      if (grid_slice) {
-        slice = std::move(*grid_slice);
-        fit::fill_model(slice, r.material);
-      } else {
-        slice = fit::residual_slice(fit::nearest_lookup(table), r.material);
-      }
-      write_slice(slice, prefix);
-      if (tools::have_gnuplot())
-        write_fit_figures(table, o.cutoff_deg, r.material, grid ? &slice : nullptr, r.material.name,
-                          prefix);
-      else
-        std::cerr << "brdfkit: warning: gnuplot not found: no " << prefix
-                  << "_slices.png / _scatter.png figures\n";
-    }
-    stage("wrote the residual image and its figures (the energy check alongside)");
-    const montecarlo::CheckResult energy = energy_check.get();
-    stage("energy check (what was left of it)");
-    fj["energy_check"] = {{"state", energy.state()},       {"passed", energy.passed},
-                          {"max_energy", energy.value},    {"std_error", energy.std_error},
-                          {"threshold", energy.threshold}, {"detail", energy.detail}};
-    r.material.fit = fj;
-    const nlohmann::json out = material_to_json(r.material);
-    if (!a->out.empty()) core::write_file_atomically(a->out, json_text(out));
-    outputs.commit();
-    stage("wrote the material");
-    if (a->json) std::cout << json_text(out);
-    print_summary(r, templ, o, energy, gamut);
-    exit_code = energy.passed && r.quality != "underdetermined" ? kExitOk : kExitCheckFailed;
-  });
+  cmd->callback([a, &exit_code] { exit_code = run_fit(*a); });
 }
 
 void register_import(CLI::App& app, int& exit_code) {
