@@ -4,20 +4,21 @@
 //
 // Tolerance, per pair and channel, from that pair alone (no term shared across pairs):
 //   |f_gl - f_cpp| <= sum_j max_(s = +-1) |f(x + s K ulp(x_j) e_j) - f(x)|  +  R u |f(x)|  +
-//   FLT_MIN / (cos_i cos_o)
+//   FLT_MIN / (cos_i cos_o)  [+ ks k FLT_MIN / (denominator cos_i cos_o) per Gaussian lobe]
 // x_j are the floats the shader reads: the six direction components and the parameters it sees
-// (alpha_x, alpha_y, the Gaussian's k, eta, k, f0; kd and ks enter linearly, so their rounding is
-// inside the R u term). The first term is the pair's float condition: what K ulp of error in each
-// input does to f here, evaluated in double, so the bound is wide where fp32 cannot do better
-// (the far tail of a narrow lobe, grazing pairs, the e^-80 cut-off of D) and tight elsewhere.
-// K = 8 ulp per input stands for the roundings of the intermediates that feed on it (half vector,
-// tan^2, a of Smith, cos_d). R u = 64 * 2^-24 = 3.8e-6 is the shader's own chain of roundings on
-// the way to f (up to ~60 float operations, GLSL's exp/sqrt/division at a few ulp) and the exact
-// Lambda's rational h (4.6e-8 relative with float coefficients, under 1 u). FLT_MIN / (cos_i cos_o)
-// is what D G flushed to zero at the smallest normal float becomes after the division by the
-// cosines (ks F <= 1 here). A check that cannot fail proves nothing: the same comparison must
-// reject a shader returning 0, a constant shader and D scaled by 1 + 1e-4, for every material
-// (run_parity).
+// (alpha_x, alpha_y, the Gaussian's k, the Fresnel entry's parameters; kd and ks enter linearly,
+// so their rounding is inside the R u term). The first term is the pair's float condition: what K
+// ulp of error in each input does to f here, evaluated in double, so the bound is wide where fp32
+// cannot do better (the far tail of a narrow lobe, grazing pairs, the e^-80 cut-off of D) and tight
+// elsewhere. K = 8 ulp per input stands for the roundings of the intermediates that feed on it
+// (half vector, tan^2, a of Smith, cos_d). R u = 64 * 2^-24 = 3.8e-6 is the shader's own chain of
+// roundings on the way to f (up to ~60 float operations, GLSL's exp/sqrt/division at a few ulp) and
+// the exact Lambda's rational h (4.6e-8 relative with float coefficients, under 1 u). FLT_MIN /
+// (cos_i cos_o) is what D G flushed to zero at the smallest normal float becomes after the division
+// by the cosines (ks F <= 1 here). Beckmann's D is 0 from e = tan^2 theta_h / alpha^2 = 80 on: a
+// jump, which a pair whose e lies within R u of 80 may see on either side (cutoff_allowance). A
+// check that cannot fail proves nothing: the same comparison must reject a shader returning 0, a
+// constant shader and D scaled by 1 + 1e-4, for every material (run_parity).
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
@@ -94,8 +95,10 @@ struct Expected {
   std::vector<Rgb<double>> f, tol;
 };
 
-// Moves parameter j (0 alpha_x, 1 alpha_y, 2 Gaussian k, 3 eta, 4 k, 5 f0) by s float ulps,
-// without update_derived: the shader reads k as given, whatever alpha is.
+// Moves parameter j (0 alpha_x, 1 alpha_y, 2 Gaussian k, 3 and 4 the Fresnel entry's parameters
+// 0 and 1, as its table entry names them: eta; eta, k; f0; f0, f82_tint) by s float ulps, without
+// update_derived: the shader reads k as given, whatever alpha is.
+constexpr int kNudged = 5;
 bool nudge_param(MaterialParams<double>& q, int j, double s) {
   auto rgb = [s](Rgb<double>& c) {
     for (int i = 0; i < 3; ++i) c[i] += s * float_ulp(c[i]);
@@ -115,18 +118,13 @@ bool nudge_param(MaterialParams<double>& q, int j, double s) {
       q.gaussian_k += s * float_ulp(q.gaussian_k);
       return true;
     case 3:
-      if (!ct || (q.fresnel != FresnelType::dielectric && q.fresnel != FresnelType::conductor))
-        return false;
-      rgb(q.eta);
-      return true;
     case 4:
-      if (!ct || q.fresnel != FresnelType::conductor) return false;
-      rgb(q.k);
-      return true;
-    case 5:
-      if (!ct || q.fresnel != FresnelType::schlick) return false;
-      rgb(q.f0);
-      return true;
+      if (const ParamSpec* spec = term(q.fresnel).params[static_cast<std::size_t>(j - 3)];
+          ct && spec) {
+        rgb(*q.colour(spec->json));
+        return true;
+      }
+      return false;
     default:
       return false;
   }
@@ -168,7 +166,7 @@ void expected_values(const Material& m, const std::vector<Pair>& pairs, Expected
     }
     // every lobe's parameters (lobe 0: m.params, then m.lobes)
     for (std::size_t l = 0; l <= m.lobes.size(); ++l)
-      for (int j = 0; j < 6; ++j) {
+      for (int j = 0; j < kNudged; ++j) {
         Material up = m, down = m;
         if (!nudge_param(l == 0 ? up.params : up.lobes[l - 1], j, kUlps)) continue;
         nudge_param(l == 0 ? down.params : down.lobes[l - 1], j, -kUlps);
@@ -177,12 +175,26 @@ void expected_values(const Material& m, const std::vector<Pair>& pairs, Expected
         if (::testing::Test::HasFatalFailure()) return;
         sens += w;
       }
+    // llvmpipe flushes results below FLT_MIN to zero. A product D G flushed there loses at most
+    // FLT_MIN / (cos_i cos_o) of f (ks F <= 1). The Gaussian D, k exp(-(theta / alpha)^2), has no
+    // cut-off: its exp(-t^2) alone may fall below FLT_MIN and be flushed before k multiplies it,
+    // which loses up to ks_c k FLT_MIN / (denominator cos_i cos_o) of f (F, G <= 1), per lobe.
     const double cos_product = x[2] * x[5];
-    const double underflow =
-        x[2] > 0 && x[5] > 0 ? double(std::numeric_limits<float>::min()) / cos_product : 0.0;
+    Rgb<double> underflow(0);
+    if (x[2] > 0 && x[5] > 0) {
+      const double fmin = double(std::numeric_limits<float>::min());
+      for (int c = 0; c < 3; ++c) underflow[c] = fmin / cos_product;
+      for (std::size_t l = 0; l <= m.lobes.size(); ++l) {
+        const MaterialParams<double>& q = l == 0 ? m.params : m.lobes[l - 1];
+        if (q.model != Model::cook_torrance || q.distribution != Distribution::gaussian) continue;
+        const double den = q.denominator == Denominator::pi ? core::kPi : 4.0;
+        for (int c = 0; c < 3; ++c)
+          underflow[c] += q.ks[c] * q.gaussian_k * fmin / (den * cos_product);
+      }
+    }
     out.f[i] = f;
     for (int c = 0; c < 3; ++c)
-      out.tol[i][c] = sens[c] + kChainRoundoff * std::abs(f[c]) + underflow;
+      out.tol[i][c] = sens[c] + kChainRoundoff * std::abs(f[c]) + underflow[c];
   }
 }
 
