@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "brdfkit/brdf/named_metals.hpp"
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/json_reader.hpp"
 
@@ -101,6 +102,58 @@ namespace {
 constexpr const char* kLobeKeys[] = {"ks",      "distribution", "alpha",   "alpha_x",    "alpha_y",
                                      "masking", "smith_form",   "fresnel", "denominator"};
 
+// Whether a Fresnel entry takes a metal by name: every parameter it reads has a value in the table
+// of named metals (named_metal_value).
+bool takes_named_metal(const Term<FresnelType>& t) {
+  if (t.params.count == 0) return false;
+  for (std::size_t i = 0; i < t.params.count; ++i)
+    if (!named_metal_value(kNamedMetals[0], t.params[i])) return false;
+  return true;
+}
+
+// "fresnel": {"type": ..., "material": "Au"}: the metal's parameters from the table of named
+// metals (named_metals.hpp), per channel, each in its entry's range.
+void read_named_metal(Reader& f, const json& name, MaterialParams<double>& p) {
+  const auto& t = term(p.fresnel);
+  if (!takes_named_metal(t)) {
+    std::vector<std::string> ok;
+    for (const auto& e : TermTable<FresnelType>::entries)
+      if (takes_named_metal(e)) ok.push_back("\"" + std::string(e.json) + "\"");
+    std::string list;
+    for (std::size_t i = 0; i < ok.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == ok.size() ? " or " : ", ") + ok[i];
+    f.fail("material",
+           "a metal by name is a " + list + " Fresnel, not \"" + std::string(t.json) + "\"");
+  }
+  for (std::size_t i = 0; i < t.params.count; ++i)
+    if (f.has(std::string(t.params[i]->json)))
+      f.fail(std::string(t.params[i]->json),
+             "give either \"material\" or the metal's parameters, not both");
+  if (!name.is_string())
+    f.fail("material", "expected a metal's name (a string), found " + type_name(name));
+  std::string why;
+  const NamedMetal* m = find_named_metal(name.get<std::string>(), why);
+  if (!m) f.fail("material", why);
+  for (std::size_t i = 0; i < t.params.count; ++i) {
+    const ParamSpec& s = *t.params[i];
+    const double* v = named_metal_value(*m, &s);
+    Rgb<double>& c = *p.colour(s.json);
+    for (int ch = 0; ch < 3; ++ch) {
+      c[ch] = v[ch];
+      if (!s.valid.contains(c[ch]))
+        f.fail("material", std::string(m->name) + "'s " + std::string(s.json) + "_" + "rgb"[ch] +
+                               " " + fmt(c[ch]) + " is not " + std::string(s.valid.text) +
+                               " (outside the sRGB gamut, see brdfkit metals): the exact " +
+                               "\"conductor\" takes this metal, or give the parameters");
+    }
+    p.fresnel_rgb |= 1u << i;
+  }
+  if (t.valid_together) {
+    if (!t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why))
+      f.fail("material", std::string(m->name) + ": " + why);
+  }
+}
+
 // One specular lobe's keys from r into p (model, kd and the rest of p untouched).
 void read_lobe(Reader& r, const json& j, const std::string& source, MaterialParams<double>& p) {
   p.ks = r.has("ks") ? read_colour(r, kKsParam) : Rgb<double>(1);
@@ -144,7 +197,11 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
       return fj.contains(k) && fj.at(k).is_array();
     };
     p.fresnel_rgb = 0;
-    if (p.fresnel == FresnelType::schlick) {
+    if (f.has("material")) {
+      read_named_metal(f, fj.at("material"), p);
+      if (p.fresnel == FresnelType::schlick && f.has("eta"))  // Schlick's other way to f0
+        f.fail("eta", "give either \"material\" or the metal's parameters, not both");
+    } else if (p.fresnel == FresnelType::schlick) {
       // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
       if (has_f0 == has_eta)
@@ -157,8 +214,6 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
         const Rgb<double> eta = read_colour(f, kDielectricEtaParam);
         for (int i = 0; i < 3; ++i) p.f0[i] = schlick_f0_from_ior(1.0, eta[i]);
       }
-      p.schlick_cosine = SchlickCosine::h_dot_wi;
-      if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
     } else {
       for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
         if (const ParamSpec* s = term(p.fresnel).params[i]) {
@@ -171,6 +226,10 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
         if (!t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why))
           f.fail(std::string(t.params[1]->json), why);
       }
+    }
+    if (p.fresnel == FresnelType::schlick) {
+      p.schlick_cosine = SchlickCosine::h_dot_wi;
+      if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
     }
     f.reject_unknown();
   }
@@ -341,6 +400,28 @@ nlohmann::json material_to_json(const Material& m) {
   }
   if (!m.fit.is_null()) j["fit"] = m.fit;
   return j;
+}
+
+const NamedMetal* find_named_metal(std::string_view name, std::string& why) {
+  std::vector<const NamedMetal*> by_element;
+  std::string all;
+  for (const NamedMetal& m : kNamedMetals) {
+    if (m.name == name) return &m;
+    if (m.name.substr(0, m.name.find('_')) == name) by_element.push_back(&m);
+    all += (all.empty() ? "" : ", ") + std::string(m.name);
+  }
+  if (by_element.size() == 1) return by_element.front();
+  if (by_element.empty()) {
+    why = "unknown metal \"" + std::string(name) + "\": the metals are " + all +
+          " (or the element alone, where one table has it)";
+  } else {
+    std::string tables;
+    for (const NamedMetal* m : by_element)
+      tables += (tables.empty() ? "\"" : ", \"") + std::string(m->name) + "\"";
+    why = "\"" + std::string(name) + "\" has " + std::to_string(by_element.size()) +
+          " tables: name one, " + tables;
+  }
+  return nullptr;
 }
 
 }  // namespace brdfkit

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/brdf/named_metals.hpp"
 #include "brdfkit/core/error.hpp"
 
 namespace {
@@ -87,6 +88,54 @@ TEST(MaterialJson, RejectsBadInputNamingTheKey) {
   expect_error(
       R"({"model":"cook_torrance","distribution":"gaussian","alpha_x":0.1,"alpha_y":0.2,"masking":"v_cavity","fresnel":{"type":"none"}})",
       "isotropic");
+}
+
+// A metal by name (named_metals.hpp): its parameters per channel, written back as numbers, so
+// the canonical JSON reads the same everywhere; the element alone where one table has it.
+std::string named(const std::string& type, const std::string& metal) {
+  return R"({"model":"cook_torrance","distribution":"ggx","alpha":0.2,"masking":"smith_correlated","fresnel":{"type":")" +
+         type + R"(","material":)" + metal + "}}";
+}
+
+TEST(MaterialJson, AMetalByNameTakesItsParametersFromTheTable) {
+  std::string why;
+  const NamedMetal* cu = find_named_metal("Cu_Johnson", why);
+  ASSERT_NE(cu, nullptr) << why;
+  EXPECT_EQ(find_named_metal("Cu", why), cu);
+  const Material c = parse_material(named("conductor", "\"Cu\""), "cu.json");
+  const Material f = parse_material(named("f82_tint", "\"Cu_Johnson\""), "cu.json");
+  const Material sch = parse_material(named("schlick", "\"Cu\""), "cu.json");  // F82's f0
+  for (int ch = 0; ch < 3; ++ch) {
+    EXPECT_EQ(c.params.eta[ch], cu->eta[ch]);
+    EXPECT_EQ(c.params.k[ch], cu->k[ch]);
+    EXPECT_EQ(f.params.f0[ch], cu->f0[ch]);
+    EXPECT_EQ(f.params.f82_tint[ch], cu->tint[ch]);
+    EXPECT_EQ(sch.params.f0[ch], cu->f0[ch]);
+  }
+  const nlohmann::json j = material_to_json(c);
+  EXPECT_TRUE(j.at("fresnel").at("eta").is_array()) << j.dump();
+  EXPECT_FALSE(j.at("fresnel").contains("material")) << j.dump();
+  EXPECT_EQ(material_to_json(material_from_json(j, "round.json")), j);
+}
+
+TEST(MaterialJson, AMetalByNameIsRefusedNamingTheKey) {
+  expect_error(named("conductor", "\"Xx\""), R"(key "fresnel.material": unknown metal "Xx")");
+  expect_error(named("conductor", "\"Al\""),
+               R"(key "fresnel.material": "Al" has 2 tables: name one, "Al_McPeak", "Al_Rakic")");
+  expect_error(named("conductor", "7"), "expected a metal's name (a string), found");
+  expect_error(
+      named("dielectric", "\"Cu\""),
+      R"(a metal by name is a "conductor", "schlick" or "f82_tint" Fresnel, not "dielectric")");
+  expect_error(R"({"model":"cook_torrance","distribution":"ggx","alpha":0.2,"masking":"v_cavity",
+                   "fresnel":{"type":"conductor","material":"Cu","k":3}})",
+               R"(key "fresnel.k": give either "material" or the metal's parameters, not both)");
+  // gold's red reflectance is above 1 in linear sRGB: no F82 curve in [0, 1] has it
+  expect_error(named("f82_tint", "\"Au\""),
+               R"(key "fresnel.material": Au_Johnson's f0_r 1.03761493 is not in [0, 1])");
+  EXPECT_NO_THROW(parse_material(named("conductor", "\"Au\""), "au.json"));
+  expect_error(R"({"model":"cook_torrance","distribution":"ggx","alpha":0.2,"masking":"v_cavity",
+                   "fresnel":{"type":"schlick","material":"Cu","eta":1.5}})",
+               R"(key "fresnel.eta": give either "material" or the metal's parameters, not both)");
 }
 
 TEST(MaterialParams, ValidationRejectsBadParametersWithoutClamping) {

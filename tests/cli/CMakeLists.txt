@@ -379,5 +379,14 @@ set_tests_properties(cli.fit_merl_per_channel_nk cli.fit_lobes_2 cli.fit_nbrdf c
 cli_test(metals_table 0 "Cu_Johnson +0\\.9318 0\\.6227 0\\.5223 +0\\.9819 0\\.9469 0\\.9449 +0\\.01109" -- ${BK} metals)
 cli_test(metals_gold_refused 0 "Au_Johnson: f0_r 1\\.038 is outside \\[0, 1\\] \\(outside the sRGB gamut\\)" -- ${BK} metals)
 cli_test(metals_json 0 "\"refused\": null" -- ${BK} metals --json)
+# a metal by name (issue 33, item 10): the conductor's eta, k per channel, its error, and the
+# materials that name one
+cli_test(metals_conductor_table 0 "Au_Johnson +0\\.01 0\\.4999 1\\.473 +20 2\\.264 1\\.776 +0\\.03771 +1 +r" -- ${BK} metals)
+cli_test(metals_json_conductor 0 "\"conductor\": \\{" -- ${BK} metals --json)
+cli_test(check_gold_named 0 "gold_named: cook_torrance ggx smith_correlated \\(exact\\), conductor Fresnel" "FAIL" -- ${BK} check ${M}/gold_named.json)
+cli_test(eval_gold_named 0 "F = \\(0\\.9999[0-9]*, 0\\.7289[0-9]*, 0\\.3642[0-9]*\\)" -- ${BK} eval ${M}/gold_named.json --wi 0,0,1 --wo 0,0,1)
+cli_test(metal_unknown 2 "metal_unknown.json: key \"fresnel.material\": unknown metal \"Brass\": the metals are Ag_Johnson, Al_McPeak" -- ${BK} check ${BAD}/metal_unknown.json)
+cli_test(metal_two_tables 2 "metal_two_tables.json: key \"fresnel.material\": \"Al\" has 2 tables: name one, \"Al_McPeak\", \"Al_Rakic\"" -- ${BK} check ${BAD}/metal_two_tables.json)
+cli_test(gold_f82_named 2 "gold_f82_named.json: key \"fresnel.material\": Au_Johnson's f0_r 1\\.03761493 is not in \\[0, 1\\] \\(outside the sRGB gamut, see brdfkit metals\\): the exact \"conductor\" takes this metal" -- ${BK} check ${BAD}/gold_f82_named.json)
 cli_test(f82_curve_below_zero 2 "f82_negative.json: key \"fresnel.f82_tint\": the F82-tint curve of f0 0\\.040000 and f82_tint 0\\.000000 is below 0 at cos theta = 0\\.14.* \\(channel g\\): raise the tint or f0" -- ${BK} check ${BAD}/f82_negative.json)
 cli_test(check_copper_f82 0 "copper_f82: cook_torrance ggx smith_correlated \\(exact\\), f82_tint Fresnel" "FAIL" -- ${BK} check ${M}/copper_f82.json)

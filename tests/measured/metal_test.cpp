@@ -5,10 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 
+#include "brdfkit/brdf/named_metals.hpp"
 #include "brdfkit/fresnel/conductor.hpp"
 #include "brdfkit/fresnel/f82_tint.hpp"
 #include "brdfkit/fresnel/schlick.hpp"
@@ -101,6 +106,74 @@ TEST(MetalF82, TheShippedMetalsAreWithinTheirStatedErrors) {
     const bool gold = m.name == "Au_Johnson";
     EXPECT_EQ(m.f0.x > 1, gold) << m.name << " f0_r " << m.f0.x;
   }
+}
+
+// The conductor fit on a flat spectrum, whose white-balanced reflectance is the one-wavelength
+// conductor's own curve in every channel: the fit finds that (eta, k). Its grid ends at a step of
+// 5.6e-5 in log eta and log k (metal.cpp: the 61-point grid's step over six quarterings), so each
+// lands within a relative 1e-4 of the truth, and the curve within (|dF/dlog eta| + |dF/dlog k|)
+// times half a step: 3e-5 where those slopes stay below 0.5 (they do on these three).
+TEST(MetalConductor, AFlatSpectrumGivesItsOwnEtaAndKInEveryChannel) {
+  for (const auto& [n, k] : {std::pair{0.2, 3.0}, std::pair{1.5, 0.5}, std::pair{2.9, 3.3}}) {
+    const measured::MetalConductor m = measured::metal_conductor(flat_table("flat", n, k), cie());
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(m.eta[c], n, 1e-4 * n) << "n " << n << " k " << k << " channel " << c;
+      EXPECT_NEAR(m.k[c], k, 1e-4 * k) << "n " << n << " k " << k << " channel " << c;
+    }
+    EXPECT_LT(m.max_error, 3e-5) << "n " << n << " k " << k;
+  }
+}
+
+// The shipped metals as the conductor, within the errors the README states: gold's red falls
+// short of its 1.038 at normal incidence, which no conductor reaches (0.0377, under 0.038);
+// every other metal within 0.0031 (copper's 0.0030 the largest).
+TEST(MetalConductor, TheShippedMetalsAreWithinTheirStatedErrors) {
+  for (const std::string& t : measured::metal_tables()) {
+    const measured::MetalConductor m = measured::metal_conductor(t, cie());
+    const bool gold = m.name == "Au_Johnson";
+    EXPECT_LT(m.max_error, gold ? 0.038 : 0.0031) << m.name;
+    if (gold) {
+      EXPECT_EQ(m.max_error_channel, 0);
+    }
+  }
+}
+
+// The compiled-in table of named metals (brdf/named_metals.hpp) is what the method gives today,
+// for every shipped table and no other. f0 and the tint are sums, to the 9 digits they are
+// written with (1e-8 relative); eta and k are the best point of a grid search, which a change of
+// the last bit in a sum may move by a step: within two final steps (1.2e-4 relative); the errors
+// move with them, within 1e-5.
+TEST(MetalTable, TheNamedMetalsAreWhatTheMethodGivesToday) {
+  const auto tables = measured::metal_tables();
+  std::string rows;
+  bool same = tables.size() == std::size(kNamedMetals);
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return std::string(b);
+  };
+  auto close = [](double a, double b, double rel) {
+    return std::abs(a - b) <= rel * std::max(1.0, std::abs(b));
+  };
+  for (std::size_t i = 0; i < tables.size(); ++i) {
+    const measured::MetalConductor mc = measured::metal_conductor(tables[i], cie());
+    const measured::MetalF82 mf = measured::metal_f82(tables[i], cie());
+    auto rgb = [&](const Rgb<double>& v) {
+      return "{" + g(v.x) + ", " + g(v.y) + ", " + g(v.z) + "}";
+    };
+    rows += "    {\"" + mc.name + "\", " + rgb(mc.eta) + ", " + rgb(mc.k) + ", " + g(mc.max_error) +
+            ", " + rgb(mf.f0) + ", " + rgb(mf.tint) + ", " + g(mf.max_error) + "},\n";
+    if (!same) continue;
+    const NamedMetal& n = kNamedMetals[i];
+    same = n.name == mc.name && std::abs(n.conductor_error - mc.max_error) <= 1e-5 &&
+           close(n.f82_error, mf.max_error, 1e-8);
+    for (int c = 0; c < 3; ++c)
+      same = same && std::abs(n.eta[c] - mc.eta[c]) <= 1.2e-4 * mc.eta[c] &&
+             std::abs(n.k[c] - mc.k[c]) <= 1.2e-4 * mc.k[c] && close(n.f0[c], mf.f0[c], 1e-8) &&
+             close(n.tint[c], mf.tint[c], 1e-8);
+  }
+  EXPECT_TRUE(same) << "brdf/include/brdfkit/brdf/named_metals.hpp: kNamedMetals should be\n"
+                    << rows;
 }
 
 }  // namespace

@@ -38,6 +38,21 @@ struct MetalF82 {
 /// their error against the CIE-integrated exact conductor Fresnel.
 MetalF82 metal_f82(const std::string& file, const Colorimetry& c);
 
+/// A metal as the exact conductor Fresnel with one (eta, k) per channel: in each channel the
+/// (eta, k) whose fresnel_conductor curve is nearest, in least squares over 65 cosines
+/// mu = j / 64, to that channel of the CIE-integrated reflectance rgb(mu) (the one of MetalF82).
+/// No conductor reflects more than 1: where rgb(1) is above it (gold's red, outside the sRGB
+/// gamut), the curve falls short of it, and the error says by how much.
+struct MetalConductor {
+  std::string name;
+  Rgb<double> eta, k;
+  /// The largest |fresnel_conductor(mu, eta, k) - rgb(mu)| over 1025 cosines mu = j / 1024 and
+  /// the three channels, and where it is.
+  double max_error = 0, max_error_cos = 0;
+  int max_error_channel = 0;
+};
+MetalConductor metal_conductor(const std::string& file, const Colorimetry& c);
+
 /// The metal tables shipped in data_dir()/nk, sorted by name.
 std::vector<std::string> metal_tables();
 
