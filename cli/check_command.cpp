@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iostream>
 
 #include "brdfkit/core/error.hpp"
@@ -39,6 +40,20 @@ SpecularSampling sampling_from(const std::string& s) {
   return SpecularSampling::visible;
 }
 
+// The criterion as the check states it; from its bound and threshold where it states none.
+std::string criterion_text(const montecarlo::CheckResult& c) {
+  if (!c.criterion.empty()) return c.criterion;
+  const std::string t = core::format_number(c.threshold, 6);
+  switch (c.bound) {
+    case montecarlo::CheckResult::Bound::near_one:
+      return "|x - 1| <= " + t;
+    case montecarlo::CheckResult::Bound::at_least:
+      return ">= " + t;
+    default:
+      return "<= " + t;
+  }
+}
+
 nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& file,
                            const std::string& model, const CheckArgs& a) {
   nlohmann::json j;
@@ -64,6 +79,9 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
     cj["value"] = c.value;
     cj["std_error"] = c.std_error;
     cj["threshold"] = c.threshold;
+    cj["criterion"] = criterion_text(c);
+    const double margin = c.margin_sigma();
+    cj["margin_sigma"] = std::isnan(margin) ? nlohmann::json() : nlohmann::json(margin);
     cj["rule"] = c.rule;
     cj["detail"] = c.detail;
     cj["samples"] = c.samples;
@@ -80,7 +98,10 @@ nlohmann::json report_json(const montecarlo::CheckReport& r, const std::string& 
 }
 
 std::string report_table(const montecarlo::CheckReport& r, const std::string& model) {
-  std::vector<std::vector<std::string>> rows{{"check", "result", "value", "sigma", "threshold"}};
+  // each row: the value with its sigma (an exact check has none), the criterion written out, and
+  // how far inside it the value is, in sigma (negative: outside)
+  std::vector<std::vector<std::string>> rows{
+      {"check", "result", "value +- sigma", "criterion", "margin"}};
   for (const auto& c : r.checks) {
     std::string result = c.state();
     // only isotropy is expected to fail, on a BRDF that declares itself anisotropic: its
@@ -88,9 +109,15 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
     if (!c.skipped && !c.inconclusive && !c.expected_pass)
       result = c.ok() ? "anisotropic (" + c.name + " not expected)"
                       : result + " (UNEXPECTED: the BRDF declares itself anisotropic)";
-    rows.push_back({c.name, result, c.skipped ? "-" : core::format_number(c.value, 8),
-                    c.skipped ? "-" : core::format_number(c.std_error, 3),
-                    c.skipped ? "-" : core::format_number(c.threshold, 6)});
+    if (c.skipped) {
+      rows.push_back({c.name, result, "-", "-", "-"});
+      continue;
+    }
+    const double m = c.margin_sigma();
+    rows.push_back({c.name, result,
+                    core::format_number(c.value, 8) +
+                        (c.std_error > 0 ? " +- " + core::format_number(c.std_error, 3) : ""),
+                    criterion_text(c), std::isnan(m) ? "-" : core::format_number(m, 3) + " sigma"});
   }
   std::string out = r.brdf + ": " + model + "\n" + render_table(rows);
   for (const auto& c : r.checks) {

@@ -59,6 +59,7 @@ CheckResult finite_check(const Table& t) {
   r.value = static_cast<double>(nonfinite + negative);
   r.passed = r.value == 0;
   r.rule = "number of valid samples that are NaN, Inf or negative == 0";
+  r.criterion = "count = 0";
   r.detail = std::to_string(t.samples.size()) + " samples, " + std::to_string(missing) +
              " missing or masked (below the horizon or marked missing)";
   if (negative)
@@ -201,6 +202,8 @@ CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
   r.value = std::min(worst->p_systematic, worst->p_largest);
   r.threshold = level;
   r.passed = r.value >= level;
+  r.bound = montecarlo::CheckResult::Bound::at_least;
+  r.criterion = "p >= " + num(level, 3);
   r.rule =
       "p-value of the pairs' differences, their noise estimated from the pairs (bins by "
       "level), for a systematic asymmetry (Stouffer over the bins' t) and for the largest "
@@ -370,6 +373,7 @@ CheckResult energy_check(const Table& t, const TableCheckOptions& o, double nois
   }
   r.threshold = bound;
   r.passed = above.empty() && uncertain.empty();
+  r.criterion = "E + " + num(z, 3) + " sigma <= " + num(bound, 6);
   r.inconclusive = above.empty() && !uncertain.empty();
   r.rule =
       "per measured incidence: E = sum of f x the projected solid angle of its Voronoi cell, "

@@ -123,6 +123,18 @@ std::string CheckResult::state() const {
   return passed ? "pass" : "FAIL";
 }
 
+double CheckResult::margin_sigma() const {
+  if (!(std_error > 0)) return std::numeric_limits<double>::quiet_NaN();
+  switch (bound) {
+    case Bound::near_one:
+      return (threshold - std::abs(value - 1)) / std_error;
+    case Bound::at_least:
+      return (value - threshold) / std_error;
+    default:
+      return (threshold - value) / std_error;
+  }
+}
+
 bool CheckReport::ok() const {
   return std::all_of(checks.begin(), checks.end(), [](const CheckResult& c) { return c.ok(); });
 }
@@ -143,6 +155,7 @@ CheckResult check_reciprocity(const Brdf& f, const CheckOptions& o) {
   r.value = worst;
   r.threshold = o.reciprocity_tolerance;
   r.rule = "max relative |f(wi,wo) - f(wo,wi)| (absolute below 1e-3) <= threshold";
+  r.criterion = "<= " + num(r.threshold, 6);
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) + " random pairs, 20% grazing (cos in [1e-6, 0.05])";
   if (!r.passed) r.detail += "; " + where;
@@ -199,6 +212,7 @@ CheckResult check_composition(const Brdf& f, const CheckOptions& o) {
   r.rule = "max over pairs of relative |eval(wi,wo) - f composed from d(), g1() and F| / (" +
            num(o.composition_ops, 3) +
            " eps (1 + kappa)) <= 1, kappa the pair's componentwise condition number + |ln f|";
+  r.criterion = "<= 1";
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) +
              " random pairs, 20% grazing: eval() (and its fused fast path) against the general "
@@ -228,6 +242,7 @@ CheckResult check_isotropy(const Brdf& f, const CheckOptions& o) {
   r.threshold = o.isotropy_tolerance;
   r.rule =
       "max relative change of f under a common rotation about n (absolute below 1e-3) <= threshold";
+  r.criterion = "<= " + num(r.threshold, 6);
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) + " random pairs and rotations";
   if (!r.expected_pass) r.detail += "; the BRDF declares itself anisotropic, so this must fail";
@@ -257,6 +272,7 @@ CheckResult check_anisotropic_symmetry(const Brdf& f, const CheckOptions& o) {
   r.value = worst;
   r.threshold = o.reciprocity_tolerance;
   r.rule = "max relative change under phi -> phi + pi and y -> -y <= threshold";
+  r.criterion = "<= " + num(r.threshold, 6);
   r.passed = worst <= r.threshold;
   r.detail = std::to_string(o.samples) + " random pairs";
   if (!r.passed) r.detail += "; " + where;
@@ -433,6 +449,7 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
   }
   r.threshold = bound;
   r.samples = evaluations;
+  r.criterion = "E + " + num(k, 3) + " sigma <= " + num(bound, 8);
   r.passed = !failed && unresolved.empty();
   r.inconclusive = !failed && !unresolved.empty();
   r.rule = "per theta and channel, E (energy reflected for light from theta) +- k sigma against " +
@@ -483,6 +500,8 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
       "integral of D(m)(m.n) dm +- 3 x quadrature error against 1 +- 1e-6: pass when inside, FAIL "
       "when wholly outside, inconclusive when it straddles";
   r.detail = "lobe-adapted Gauss-Legendre quadrature over the hemisphere";
+  r.bound = CheckResult::Bound::near_one;
+  r.criterion = "|x - 1| + 3 sigma <= " + num(r.threshold, 6);
   r.seconds = seconds_since(t0);
   return r;
 }
@@ -572,6 +591,8 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
       "integral of D G1(wo) / (4 |cos_o|) over the sphere +- 3 x quadrature error against 1 +- "
       "(1e-5 + the stated error of an approximate G1), worst theta_o: pass when inside, FAIL when "
       "wholly outside, inconclusive when it straddles";
+  r.bound = CheckResult::Bound::near_one;
+  r.criterion = "|x - 1| + 3 sigma <= " + num(r.threshold, 6);
   r.detail = "weak white furnace (Heitz 2014), quadrature at " + std::to_string(angles.size()) +
              " theta_o, worst at theta_o = " + at + " deg";
   if (m->g1_tolerance() > 0)
@@ -616,6 +637,8 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
   chi.passed = min_p >= co.significance && untested.empty();
   chi.inconclusive = min_p >= co.significance && !untested.empty();
   chi.rule = "min p-value >= threshold (0.01, Sidak over " + std::to_string(m) + " directions)";
+  chi.bound = CheckResult::Bound::at_least;
+  chi.criterion = "p >= " + num(chi.threshold, 6);
   chi.detail = std::to_string(m) + " x " + std::to_string(o.samples) + " samples, " +
                std::to_string(co.theta_bins) + " x " + std::to_string(co.phi_bins) +
                " cells in lobe-scaled half-vector coordinates; " + chi.detail +
@@ -625,6 +648,7 @@ std::pair<CheckResult, CheckResult> check_sampling(const Brdf& f, const CheckOpt
   w.value = worst_w;
   w.threshold = 1e-9;
   w.passed = worst_w <= w.threshold;
+  w.criterion = "<= " + num(w.threshold, 6);
   w.rule =
       "max relative |sample() weight - f cos / pdf()| and |sample() pdf - pdf()| <= 1e-9, f from "
       "the "
@@ -683,6 +707,7 @@ CheckResult check_finite_nonnegative(const Brdf& f, const CheckOptions& o) {
   r.threshold = 0;
   r.passed = bad == 0;
   r.rule = "number of NaN, Inf, negative, or below-horizon nonzero values == 0";
+  r.criterion = "count = 0";
   r.detail = std::to_string(n) +
              " evaluations and samples: grazing (cos 1e-4 ... 0), normal, "
              "below-horizon and random directions";

@@ -38,6 +38,11 @@ cli_test(check_skip 0 "reciprocity +skipped" -- ${BK} check ${M}/course_notes/no
 # look whatever the resolution asked for (at fcff06e this ran 69.5 s and said inconclusive); a
 # white V-cavity lobe (E = 1 - 1.1e-6) straddles 1 + 1e-6 at the default resolution and is
 # decided at a finer one; a skipped check is counted apart from the ones as expected.
+# the check table writes each criterion out, with the value +- sigma and the margin in sigma
+# (issue 33, item 6)
+cli_test(check_criterion_band 0 "white_furnace +pass +0\\.9999[0-9]* \\+- [0-9.e-]+ +\\|x - 1\\| \\+ 3 sigma <= 1e-05 +[0-9.]+ sigma" -- ${BK} check ${M}/brushed_aluminium.json)
+cli_test(check_criterion_p 0 "chi2 +pass +[0-9.]+ +p >= 0\\.00334451 +-" -- ${BK} check ${M}/brushed_aluminium.json)
+cli_test(check_criterion_energy 0 "energy +pass +0\\.92[0-9]* \\+- [0-9.e-]+ +E \\+ [0-9.]+ sigma <= 1\\.000001 +[0-9.e+]+ sigma" -- ${BK} check ${M}/brushed_aluminium.json)
 cli_test(check_far_below_one_passes 0 "9 as expected, 0 not, 1 skipped" -- ${BK} check ${M}/red_plastic.json --sigma 1e-7)
 cli_test(check_inconclusive 1 "INCONCLUSIVE: an interval straddles the bound at theta = 15, 30, 45, 60 deg" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000)
 cli_test(check_inconclusive_decided_finer 0 "energy +pass" -- ${BK} check ${CMAKE_CURRENT_SOURCE_DIR}/white_v_cavity.json --samples 20000 --sigma 1e-7)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <array>
 #include <chrono>
 #include <filesystem>
@@ -29,6 +31,30 @@ CheckOptions fast() {
   CheckOptions o;
   o.samples = 1 << 16;
   return o;
+}
+
+// The check table's margin: how far inside its bound a value lies, in sigma, for each kind of
+// bound; none for an exact check (sigma 0).
+TEST(CheckResult, MarginIsTheDistanceInsideTheBoundInSigma) {
+  CheckResult r;
+  r.value = 0.92;
+  r.std_error = 0.02;
+  r.threshold = 1;
+  EXPECT_NEAR(r.margin_sigma(), 4, 1e-12);  // value <= threshold
+  r.bound = CheckResult::Bound::near_one;
+  r.value = 1.00002;
+  r.std_error = 1e-6;
+  r.threshold = 1e-4;
+  EXPECT_NEAR(r.margin_sigma(), 80, 1e-6);  // |value - 1| <= threshold
+  r.value = 0.9998;
+  EXPECT_NEAR(r.margin_sigma(), -100, 1e-6);  // outside: negative
+  r.bound = CheckResult::Bound::at_least;
+  r.value = 0.05;
+  r.std_error = 0.01;
+  r.threshold = 0.01;
+  EXPECT_NEAR(r.margin_sigma(), 4, 1e-12);  // value >= threshold
+  r.std_error = 0;
+  EXPECT_TRUE(std::isnan(r.margin_sigma()));
 }
 
 TEST(Chi2Check, RejectsASamplerWhosePdfIsFivePercentHigh) {

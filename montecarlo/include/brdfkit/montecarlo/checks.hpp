@@ -28,7 +28,14 @@ struct CheckResult {
   double value = 0;
   double std_error = 0;  ///< uncertainty of value (0 for exact, deterministic checks)
   double threshold = 0;
-  std::string rule;         ///< how value and threshold decide, e.g. "value <= threshold"
+  std::string rule;  ///< how value and threshold decide, e.g. "value <= threshold"
+  /// Which side of threshold passes: value <= threshold, |value - 1| <= threshold, or
+  /// value >= threshold.
+  enum class Bound { at_most, near_one, at_least };
+  Bound bound = Bound::at_most;
+  /// The criterion in a few symbols, as the check's table row states it: "<= 1e-10",
+  /// "|x - 1| + 3 sigma <= 1e-06", "p >= 0.00334", "E + 2.9 sigma <= 1", "count = 0".
+  std::string criterion;
   std::string detail;       ///< what was measured, where the worst case was
   std::size_t samples = 0;  ///< Monte Carlo samples spent (energy; 0 for the others)
   double seconds = 0;
@@ -36,6 +43,9 @@ struct CheckResult {
   bool ok() const { return skipped || (!inconclusive && passed == expected_pass); }
   /// "pass", "FAIL", "inconclusive" or "skipped".
   std::string state() const;
+  /// How far value lies inside its bound (negative: outside), in units of std_error; NaN for an
+  /// exact check (std_error 0).
+  double margin_sigma() const;
 };
 
 /// 0 deg, then 0.5, 1.5, ..., 89.5 deg: the white furnace's default theta_o.
