@@ -72,21 +72,25 @@ void register_metals(CLI::App& app, int& exit_code) {
       exit_code = 0;
       return;
     }
+    // one row of a table: the metal, its two parameters per channel, and its curve's error
+    const auto row = [&](const auto& m, const Rgb<double>& a, const Rgb<double>& b) {
+      auto three = [&](const Rgb<double>& v) { return num(v.x) + " " + num(v.y) + " " + num(v.z); };
+      return std::vector<std::string>{m.name,
+                                      three(a),
+                                      three(b),
+                                      num(m.max_error),
+                                      num(m.max_error_cos),
+                                      std::string(1, "rgb"[m.max_error_channel])};
+    };
     std::vector<std::vector<std::string>> rows{
         {"metal", "f0 (r g b)", "f82_tint (r g b)", "max |F82 - exact|", "at cos", "channel"}};
-    for (const auto& m : metals)
-      rows.push_back({m.name, num(m.f0.x) + " " + num(m.f0.y) + " " + num(m.f0.z),
-                      num(m.tint.x) + " " + num(m.tint.y) + " " + num(m.tint.z), num(m.max_error),
-                      num(m.max_error_cos), std::string(1, "rgb"[m.max_error_channel])});
+    for (const auto& m : metals) rows.push_back(row(m, m.f0, m.tint));
     std::string refused;
     for (const auto& m : metals)
       if (const std::string why = usable(m); !why.empty()) refused += m.name + ": " + why + "\n";
     std::vector<std::vector<std::string>> crows{
         {"metal", "eta (r g b)", "k (r g b)", "max |conductor - exact|", "at cos", "channel"}};
-    for (const auto& m : conductors)
-      crows.push_back({m.name, num(m.eta.x) + " " + num(m.eta.y) + " " + num(m.eta.z),
-                       num(m.k.x) + " " + num(m.k.y) + " " + num(m.k.z), num(m.max_error),
-                       num(m.max_error_cos), std::string(1, "rgb"[m.max_error_channel])});
+    for (const auto& m : conductors) crows.push_back(row(m, m.eta, m.k));
     std::cout
         << "As OpenPBR's F82-tint:\n"
         << render_table(rows) << refused
