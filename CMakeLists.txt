@@ -94,10 +94,12 @@ target_compile_options(brdfkit_options INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # brdfkit_module(<name> [INTERFACE]) defines brdfkit_<name>, exported as brdfkit::<name>.
 function(brdfkit_install_module target)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARGV1})
-  # an installed sanitizer build is instrumented code: whatever links it needs the runtimes
+  # a sanitizer build is instrumented code: whatever links it, installed or from the build tree,
+  # needs the runtimes
   if(BRDFKIT_SANITIZE)
-    target_link_options(${target} INTERFACE $<INSTALL_INTERFACE:-fsanitize=${BRDFKIT_SANITIZE}>)
+    target_link_options(${target} INTERFACE -fsanitize=${BRDFKIT_SANITIZE})
   endif()
+  set_property(GLOBAL APPEND PROPERTY BRDFKIT_MODULES ${target})
   install(TARGETS ${target} EXPORT brdfkitTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -125,6 +127,12 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/brdfkit)
 
 install(EXPORT brdfkitTargets NAMESPACE brdfkit::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
+# The build tree is a package too (cmake -Dbrdfkit_DIR=<this build>): the same targets, from here,
+# beside the same brdfkitConfig.cmake. The modules link brdfkit_options (brdfkit's own warning
+# flags) privately, so it is exported with them; link-only, it reaches no consumer's compile line.
+get_property(_modules GLOBAL PROPERTY BRDFKIT_MODULES)
+export(TARGETS ${_modules} brdfkit_options NAMESPACE brdfkit::
+       FILE ${CMAKE_CURRENT_BINARY_DIR}/brdfkitTargets.cmake)
 configure_package_config_file(cmake/brdfkitConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
