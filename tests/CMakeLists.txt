@@ -135,6 +135,19 @@ set_tests_properties(wide.glsl_alpha_sweep wide.render_full_resolution_and_shado
 add_test(NAME wide.fast_paths_1e6 COMMAND brdf_tests --gtest_filter=FastPaths.AgreeWithTheGeneralComposition*)
 set_tests_properties(wide.fast_paths_1e6 PROPERTIES LABELS wide TIMEOUT 1800 ENVIRONMENT BRDFKIT_FAST_PATH_PAIRS=1000000)
 
+# Every sh block of the README (and docs/) but the set-up commands runs as written, in order
+add_test(NAME readme.commands
+         COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme_commands
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.cmake)
+set_tests_properties(readme.commands PROPERTIES LABELS quick TIMEOUT 900)
+
+# The README's scene example is data/scenes/demo.json, which readme.commands renders
+add_test(NAME readme.scene_json
+         COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DFILE=data/scenes/demo.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.cmake)
+set_tests_properties(readme.scene_json PROPERTIES LABELS quick)
+
 # The README's "What a term touches" table is what scripts/term-files.sh prints today (the script
 # lists the files through git: only in a git checkout)
 if(EXISTS ${CMAKE_SOURCE_DIR}/.git)

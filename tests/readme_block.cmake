@@ -1,8 +1,14 @@
-# cmake -DSRC=<source dir> -DSCRIPT=<script, relative to SRC> -P readme_block.cmake
-# Passes when what SCRIPT prints appears in README.md as one block, line for line.
-execute_process(COMMAND ${SRC}/${SCRIPT} OUTPUT_VARIABLE block RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "${SCRIPT} failed (exit ${rc})")
+# cmake -DSRC=<source dir> (-DSCRIPT=<script> | -DFILE=<file>) -P readme_block.cmake (paths
+# relative to SRC). Passes when what SCRIPT prints, or FILE holds, appears in README.md as one
+# block, line for line.
+if(FILE)
+  file(READ ${SRC}/${FILE} block)
+  set(SCRIPT ${FILE})
+else()
+  execute_process(COMMAND ${SRC}/${SCRIPT} OUTPUT_VARIABLE block RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${SCRIPT} failed (exit ${rc})")
+  endif()
 endif()
 file(READ ${SRC}/README.md readme)
 string(FIND "${readme}" "\n${block}" at)

@@ -1,0 +1,37 @@
+# cmake -DSRC=<source dir> -DBUILD_DIR=<build dir> -DWORK=<scratch dir> -P readme_commands.cmake
+# Runs every ```sh block of README.md and docs/*.md, in order, but the set-up commands (the blocks
+# that call scripts/install-deps.sh), as one bash script with -e in WORK, where build, data and
+# scripts are links to this build and the source tree's folders. Fails naming the first command
+# that fails.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+file(CREATE_LINK ${BUILD_DIR} ${WORK}/build SYMBOLIC)
+file(CREATE_LINK ${SRC}/data ${WORK}/data SYMBOLIC)
+file(CREATE_LINK ${SRC}/scripts ${WORK}/scripts SYMBOLIC)
+file(GLOB docs ${SRC}/docs/*.md)
+set(script "set -euo pipefail\ntrap 'echo \"README command failed (exit $?): $BASH_COMMAND\" >&2' ERR\n")
+set(blocks 0)
+foreach(md ${SRC}/README.md ${docs})
+  file(READ ${md} text)
+  string(REGEX MATCHALL "```sh\n[^`]*```" found "${text}")
+  foreach(block IN LISTS found)
+    if(block MATCHES "scripts/install-deps\\.sh")
+      continue()
+    endif()
+    string(REGEX REPLACE "^```sh\n" "" block "${block}")
+    string(REGEX REPLACE "```$" "" block "${block}")
+    string(APPEND script "# from ${md}\n${block}")
+    math(EXPR blocks "${blocks} + 1")
+  endforeach()
+endforeach()
+if(blocks EQUAL 0)
+  message(FATAL_ERROR "no sh block outside the set-up commands in README.md or docs/")
+endif()
+file(WRITE ${WORK}/readme.sh "${script}")
+execute_process(COMMAND bash ${WORK}/readme.sh WORKING_DIRECTORY ${WORK} RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "${err}\n(the commands: ${WORK}/readme.sh)")
+endif()
+message("${blocks} sh blocks ran")
