@@ -111,9 +111,9 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
         "set xrange [0:90]\nset yrange [0:90]\nset size ratio -1\n"
         "set xtics ('0' 0, '1' 9.487, '5' 21.21, '10' 30, '20' 42.43, '45' 63.64, '90' 90)\n"
         "set grid front\n";
-    const std::string grey = axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)'\n" +
-                             "set cbrange [" + std::to_string(peak - 6) + ":" +
-                             std::to_string(peak) + "]\n";
+    const std::string grey =
+        axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)' offset 2,0\n" +
+        "set cbrange [" + std::to_string(peak - 6) + ":" + std::to_string(peak) + "]\n";
     const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
     figures.push_back(
         {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
@@ -122,7 +122,7 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
            xl,
            yl,
            axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
-                  "set cblabel 'log10 (fit / data)'\n",
+                  "set cblabel 'log10 (fit / data)' offset 0.5,0\n",
            {r},
            false}},
          prefix.string() + "_slices.png",
