@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "brdfkit/render/render.hpp"
 #include "brdfkit/render/scene_shader.hpp"
 #include "brdfkit/tools/image_io.hpp"
+#include "brdfkit/tools/plot.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "scene_common.hpp"
@@ -31,6 +33,52 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
   throw UsageError("\"" + arg +
                    "\" is neither a scene file nor a built-in scene (built in:" + names + ")");
 }
+
+namespace {
+
+// --compare's difference image (as pbrt's imgtool diff): per pixel |raster - reference| over the
+// reference (RGB norms, the reference below 1e-3 of its 99th percentile taken as that), log10
+// from 1e-6, in false colour with a colour bar; a pixel neither renderer covers is white (-7 on
+// the bar: gnuplot's image reads its grid from the first rows, which may not be NaN).
+void write_error_figure(const render::RenderBuffers& img, const render::RenderBuffers& ref,
+                        const std::string& name, const std::filesystem::path& png) {
+  const int w = ref.color.width, h = ref.color.height;
+  std::vector<double> peak;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      peak.push_back(*std::max_element(ref.color.at(x, y), ref.color.at(x, y) + 3));
+  std::nth_element(peak.begin(), peak.begin() + static_cast<std::ptrdiff_t>(peak.size() * 99 / 100),
+                   peak.end());
+  const double floor = 1e-3 * std::max(peak[peak.size() * 99 / 100], 1e-30);
+  tools::PlotSeries e{"", "image", "1:2:3", {}};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double d2 = 0, r2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = double(img.color.at(x, y)[k]) - ref.color.at(x, y)[k];
+        d2 += d * d;
+        r2 += double(ref.color.at(x, y)[k]) * ref.color.at(x, y)[k];
+      }
+      const bool covered = img.position.at(x, y)[3] > 0 || ref.position.at(x, y)[3] > 0;
+      const double rel = std::sqrt(d2) / std::max(std::sqrt(r2), floor);
+      e.rows.push_back(
+          {double(x), double(h - 1 - y), covered ? std::log10(std::max(rel, 1e-6)) : -7.0});
+    }
+  tools::write_plot({{name + ": |raster - reference| / reference (white: background)",
+                      "x (pixels)",
+                      "y (pixels)",
+                      "set xrange [-0.5:" + std::to_string(w - 0.5) +
+                          "]\nset yrange [-0.5:" + std::to_string(h - 0.5) +
+                          "]\nset size ratio -1\nset cbrange [-7:0]\n"
+                          "set palette defined (-7 'white', -6.01 'white', -6 'black', -4.5 "
+                          "'blue', -3 'green', -2 'yellow', -1 'orange', 0 'red')\n"
+                          "set cblabel 'log10 relative error' offset 1,0\n",
+                      {e},
+                      false}},
+                    png, std::max(640, 2 * w + 240), std::max(420, 2 * h + 120));
+}
+
+}  // namespace
 
 std::unique_ptr<gl::GlContext> make_gl_context() {
   std::string why;
@@ -184,6 +232,17 @@ void register_render(CLI::App& app, int& exit_code) {
       }
       const auto e = render::compare_images(img, ref);
       std::fprintf(text, "raster vs reference: %s\n", e.summary().c_str());
+      if (!a->out.empty()) {
+        const std::filesystem::path o(a->out);
+        const std::filesystem::path png = o.parent_path() / (o.stem().string() + "_error.png");
+        if (tools::have_gnuplot()) {
+          write_error_figure(img, ref, s.name, png);
+          std::fprintf(text, "wrote %s (relative error against the reference, false colour)\n",
+                       png.string().c_str());
+        } else {
+          std::fprintf(text, "brdfkit: warning: gnuplot not found: no %s\n", png.string().c_str());
+        }
+      }
       // the decision: every covered pixel against the C++ shading at the raster's own geometry,
       // within the tolerance its causes give it (render::check_pixels)
       const render::PixelCheck pc = render::check_pixels(s, tables, img, &ref);

@@ -188,6 +188,8 @@ cli_test(render_compare 0 "raster vs reference: interior" -- ${BK} render sphere
 # render --compare at a size other than the scene's own (issue 38, part 2: at fcff06e 640 x 480
 # failed with an interior rel RMS of 9.43e-3 and a pixel 238 x its tolerance)
 cli_test(render_compare_640 0 "image check \\(every covered pixel within its own tolerance\\): pass" -- ${BK} render sphere_point --width 640 --height 480 --compare)
+# --compare with -o writes the difference image beside the render (issue 33, item 9)
+cli_test(render_compare_error_image 0 "wrote .*cmp_error\\.png \\(relative error against the reference, false colour\\)" -- ${BK} render sphere_point --width 160 --height 120 --compare -o ${OUT}/cmp.exr)
 cli_test(render_material_swap 0 "frame" -- ${BK} render material_grid --width 96 --height 72 --material ${M}/copper_v_cavity.json -o ${OUT}/grid_cu.exr)
 cli_test(render_bad_scene 2 "bad_scene.json: key \"camera.fov_y\": expected a number in \\[0.01, 179\\]" -- ${BK} render ${BAD}/bad_scene.json -o ${OUT}/x.exr)
 cli_test(render_bad_scene_material 2 "negative_alpha.json: key \"alpha\"" -- ${BK} render ${BAD}/scene_bad_material.json -o ${OUT}/x.exr)
