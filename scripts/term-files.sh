@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# scripts/term-files.sh: the source files each term of the table (brdf/model.hpp) touches, as the
-# README's "What a term touches" table gives them. Counted outside tests/, notebooks_cpp/, bench/
-# and fuzz/: the term's own files (its C++ header and the GLSL file beside it), brdf/model.hpp
-# (its entry), and every other source file whose code names its enum value (Enum::value).
+# scripts/term-files.sh: the source files each term of the table (brdf/model.hpp) touches, as
+# docs/layout.md's "What a term touches" table gives them. Counted outside tests/, notebooks_cpp/,
+# bench/ and fuzz/: the term's own files (its C++ header and the GLSL file beside it),
+# brdf/model.hpp (its entry), and every other source file whose code names its enum value
+# (Enum::value).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mapfile -t sources < <(git ls-files '*.cpp' '*.hpp' '*.h' '*.glsl' | grep -vE '^(tests|notebooks_cpp|bench|fuzz)/')

@@ -148,12 +148,12 @@ add_test(NAME readme.scene_json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.cmake)
 set_tests_properties(readme.scene_json PROPERTIES LABELS quick)
 
-# The README's "What a term touches" table is what scripts/term-files.sh prints today (the script
+# docs/layout.md's "What a term touches" table is what scripts/term-files.sh prints today (the script
 # lists the files through git: only in a git checkout)
 if(EXISTS ${CMAKE_SOURCE_DIR}/.git)
   add_test(NAME readme.term_files
            COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DSCRIPT=scripts/term-files.sh
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.cmake)
+                   -DDOC=docs/layout.md -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_block.cmake)
   set_tests_properties(readme.term_files PROPERTIES LABELS quick)
 endif()
 

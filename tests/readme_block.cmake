@@ -1,6 +1,9 @@
-# cmake -DSRC=<source dir> (-DSCRIPT=<script> | -DFILE=<file>) -P readme_block.cmake (paths
-# relative to SRC). Passes when what SCRIPT prints, or FILE holds, appears in README.md as one
-# block, line for line.
+# cmake -DSRC=<source dir> (-DSCRIPT=<script> | -DFILE=<file>) [-DDOC=<page>] -P
+# readme_block.cmake (paths relative to SRC). Passes when what SCRIPT prints, or FILE holds,
+# appears in DOC (default README.md) as one block, line for line.
+if(NOT DOC)
+  set(DOC README.md)
+endif()
 if(FILE)
   file(READ ${SRC}/${FILE} block)
   set(SCRIPT ${FILE})
@@ -10,9 +13,9 @@ else()
     message(FATAL_ERROR "${SCRIPT} failed (exit ${rc})")
   endif()
 endif()
-file(READ ${SRC}/README.md readme)
+file(READ ${SRC}/${DOC} readme)
 string(FIND "${readme}" "\n${block}" at)
 if(at EQUAL -1)
-  message(FATAL_ERROR "README.md does not hold what ${SCRIPT} prints today:\n${block}")
+  message(FATAL_ERROR "${DOC} does not hold what ${SCRIPT} gives today:\n${block}")
 endif()
-message("README.md holds ${SCRIPT}'s output")
+message("${DOC} holds what ${SCRIPT} gives")
