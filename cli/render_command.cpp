@@ -240,7 +240,8 @@ void register_render(CLI::App& app, int& exit_code) {
           std::fprintf(text, "wrote %s (relative error against the reference, false colour)\n",
                        png.string().c_str());
         } else {
-          std::fprintf(text, "brdfkit: warning: gnuplot not found: no %s\n", png.string().c_str());
+          std::fprintf(stderr, "brdfkit: warning: gnuplot not found: no %s\n",
+                       png.string().c_str());
         }
       }
       // the decision: every covered pixel against the C++ shading at the raster's own geometry,

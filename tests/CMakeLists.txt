@@ -140,7 +140,8 @@ add_test(NAME readme.commands
          COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DBUILD_DIR=${CMAKE_BINARY_DIR}
                  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/readme_commands
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_commands.cmake)
-set_tests_properties(readme.commands PROPERTIES LABELS quick TIMEOUT 900)
+# COST: it fits a MERL table; started among the first, it does not end the suite alone
+set_tests_properties(readme.commands PROPERTIES LABELS quick TIMEOUT 900 COST 1000)
 
 # The README's scene example is data/scenes/demo.json, which readme.commands renders
 add_test(NAME readme.scene_json

@@ -13,8 +13,18 @@ set(script "set -euo pipefail\ntrap 'echo \"README command failed (exit $?): $BA
 set(blocks 0)
 foreach(md ${SRC}/README.md ${docs})
   file(READ ${md} text)
+  # a ';' would split the list of blocks: stand-in first, back in each block
+  string(REPLACE ";" "@SEMICOLON@" text "${text}")
   string(REGEX MATCHALL "```sh\n[^`]*```" found "${text}")
+  string(REGEX MATCHALL "```sh\n" opened "${text}")
+  list(LENGTH found n_found)
+  list(LENGTH opened n_opened)
+  if(NOT n_found EQUAL n_opened)
+    message(FATAL_ERROR "${md}: an sh block holds a backtick or is not closed (${n_opened} opened, "
+                        "${n_found} read)")
+  endif()
   foreach(block IN LISTS found)
+    string(REPLACE "@SEMICOLON@" ";" block "${block}")
     if(block MATCHES "scripts/install-deps\\.sh")
       continue()
     endif()

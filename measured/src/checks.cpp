@@ -373,6 +373,7 @@ CheckResult energy_check(const Table& t, const TableCheckOptions& o, double nois
   }
   r.threshold = bound;
   r.passed = above.empty() && uncertain.empty();
+  r.k_sigma = z;
   r.criterion = "E + " + num(z, 3) + " sigma <= " + num(bound, 6);
   r.inconclusive = above.empty() && !uncertain.empty();
   r.rule =

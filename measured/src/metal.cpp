@@ -61,9 +61,10 @@ double conductor_misfit(const std::vector<double>& r, double eta, double k) {
   return s;
 }
 
-// The (eta, k) of least misfit to r: a 61 x 61 grid in log eta and log k over the fitter's search
-// box (kConductorEtaParam, kConductorKParam: eta in [0.01, 10], k in [1e-3, 20] here), then six
-// rounds of a 9 x 9 grid around the best, each a quarter of the last one's span, kept in the box.
+// The (eta, k) of least misfit to r: a 61 x 61 grid in log eta and log k over eta in [0.01, 10]
+// (kConductorEtaParam's search box) and k in [1e-3, 20] (kConductorKParam's, from 1e-3 rather
+// than 0 on a log grid), then six rounds of a 9 x 9 grid around the best, each a quarter of the
+// last one's span, kept in the box. Final steps: 5.6e-5 in log eta, 8.1e-5 in log k.
 std::pair<double, double> fit_conductor(const std::vector<double>& r) {
   const double le0 = std::log(0.01), le1 = std::log(10.0), lk0 = std::log(1e-3),
                lk1 = std::log(20.0);

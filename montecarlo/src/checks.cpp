@@ -127,11 +127,11 @@ double CheckResult::margin_sigma() const {
   if (!(std_error > 0)) return std::numeric_limits<double>::quiet_NaN();
   switch (bound) {
     case Bound::near_one:
-      return (threshold - std::abs(value - 1)) / std_error;
+      return (threshold - std::abs(value - 1)) / std_error - k_sigma;
     case Bound::at_least:
-      return (value - threshold) / std_error;
+      return (value - threshold) / std_error - k_sigma;
     default:
-      return (threshold - value) / std_error;
+      return (threshold - value) / std_error - k_sigma;
   }
 }
 
@@ -451,6 +451,7 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
     }
     r.threshold = bound;
     r.samples = evaluations;
+    r.k_sigma = k;
     r.criterion = "E + " + num(k, 3) + " sigma <= " + num(bound, 8);
     r.passed = !failed && unresolved.empty();
     r.inconclusive = !failed && !unresolved.empty();
@@ -501,6 +502,7 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
         "when wholly outside, inconclusive when it straddles";
     r.detail = "lobe-adapted Gauss-Legendre quadrature over the hemisphere";
     r.bound = CheckResult::Bound::near_one;
+    r.k_sigma = 3;
     r.criterion = "|x - 1| + 3 sigma <= " + num(r.threshold, 6);
   });
 }
@@ -591,6 +593,7 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
         "when "
         "wholly outside, inconclusive when it straddles";
     r.bound = CheckResult::Bound::near_one;
+    r.k_sigma = 3;
     r.criterion = "|x - 1| + 3 sigma <= " + num(r.threshold, 6);
     r.detail = "weak white furnace (Heitz 2014), quadrature at " + std::to_string(angles.size()) +
                " theta_o, worst at theta_o = " + at + " deg";

@@ -110,9 +110,10 @@ TEST(MetalF82, TheShippedMetalsAreWithinTheirStatedErrors) {
 
 // The conductor fit on a flat spectrum, whose white-balanced reflectance is the one-wavelength
 // conductor's own curve in every channel: the fit finds that (eta, k). Its grid ends at a step of
-// 5.6e-5 in log eta and log k (metal.cpp: the 61-point grid's step over six quarterings), so each
-// lands within a relative 1e-4 of the truth, and the curve within (|dF/dlog eta| + |dF/dlog k|)
-// times half a step: 3e-5 where those slopes stay below 0.5 (they do on these three).
+// 5.6e-5 in log eta and 8.1e-5 in log k (metal.cpp: the 61-point grid's step over six
+// quarterings), so each lands within half a step, a relative 1e-4, of the truth, and the curve
+// within (|dF/dlog eta| + |dF/dlog k|) times half a step: 3e-5 where those slopes stay below 0.5
+// (they do on these three).
 TEST(MetalConductor, AFlatSpectrumGivesItsOwnEtaAndKInEveryChannel) {
   for (const auto& [n, k] : {std::pair{0.2, 3.0}, std::pair{1.5, 0.5}, std::pair{2.9, 3.3}}) {
     const measured::MetalConductor m = measured::metal_conductor(flat_table("flat", n, k), cie());
@@ -141,8 +142,9 @@ TEST(MetalConductor, TheShippedMetalsAreWithinTheirStatedErrors) {
 // The compiled-in table of named metals (brdf/named_metals.hpp) is what the method gives today,
 // for every shipped table and no other. f0 and the tint are sums, to the 9 digits they are
 // written with (1e-8 relative); eta and k are the best point of a grid search, which a change of
-// the last bit in a sum may move by a step: within two final steps (1.2e-4 relative); the errors
-// move with them, within 1e-5.
+// the last bit in a sum may move by a step: within two final steps (1.2e-4 relative for eta,
+// 1.7e-4 for k: metal.cpp's 5.6e-5 and 8.1e-5 in their logs); the errors move with them, within
+// 1e-5.
 TEST(MetalTable, TheNamedMetalsAreWhatTheMethodGivesToday) {
   const auto tables = measured::metal_tables();
   std::string rows;
@@ -169,7 +171,7 @@ TEST(MetalTable, TheNamedMetalsAreWhatTheMethodGivesToday) {
            close(n.f82_error, mf.max_error, 1e-8);
     for (int c = 0; c < 3; ++c)
       same = same && std::abs(n.eta[c] - mc.eta[c]) <= 1.2e-4 * mc.eta[c] &&
-             std::abs(n.k[c] - mc.k[c]) <= 1.2e-4 * mc.k[c] && close(n.f0[c], mf.f0[c], 1e-8) &&
+             std::abs(n.k[c] - mc.k[c]) <= 1.7e-4 * mc.k[c] && close(n.f0[c], mf.f0[c], 1e-8) &&
              close(n.tint[c], mf.tint[c], 1e-8);
   }
   EXPECT_TRUE(same) << "brdf/include/brdfkit/brdf/named_metals.hpp: kNamedMetals should be\n"

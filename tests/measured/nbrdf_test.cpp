@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <array>
@@ -140,38 +141,47 @@ TEST(NeuralBrdf, InputIsTheTrainingScriptsRusinkiewiczVectors) {
       }
 }
 
-// nbrdf_forward runs its units innermost, compiled per Highway target (the AVX2 one where the CPU
-// has it, which has FMA); each sum must still be added in its inputs' order, without contraction,
-// so it equals the textbook loops (written here, compiled for the baseline) to the bit, on 20,000
-// random inputs of both networks. Mutant rejected: the file compiled without -ffp-contract=off.
+// nbrdf_forward runs its units innermost, compiled per Highway target (AVX2, which has FMA, SSE4
+// and EMU128: each that the CPU has is run here); each sum must still be added in its inputs'
+// order, without contraction, so it equals the textbook loops (written here, compiled for the
+// baseline) to the bit, on 20,000 random inputs of both networks. Mutant rejected: the file
+// compiled without -ffp-contract=off.
 TEST(NeuralBrdf, ForwardPassIsThePlainLoopsToTheBit) {
-  for (const std::string& file : {kNet, kPaint}) {
-    const measured::NbrdfWeights w = read_nbrdf(file).weights();
-    std::mt19937_64 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (int n = 0; n < 20000; ++n) {
-      std::array<double, 6> x;
-      for (double& v : x) v = u(rng);
-      double a1[21], a2[21], want[3];
-      for (int j = 0; j < 21; ++j) {
-        double s = w.b1[j];
-        for (int i = 0; i < 6; ++i) s += x[i] * w.w1[i * 21 + j];
-        a1[j] = std::max(s, 0.0);
+  // every Highway target this CPU has and nbrdf_forward.cpp compiles (it leaves out SSSE3, AVX3
+  // and AVX3_DL, whose dispatch slots are empty)
+  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    if (target & (HWY_SSSE3 | HWY_AVX3 | HWY_AVX3_DL)) continue;
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (const std::string& file : {kNet, kPaint}) {
+      const measured::NbrdfWeights w = read_nbrdf(file).weights();
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (int n = 0; n < 20000; ++n) {
+        std::array<double, 6> x;
+        for (double& v : x) v = u(rng);
+        double a1[21], a2[21], want[3];
+        for (int j = 0; j < 21; ++j) {
+          double s = w.b1[j];
+          for (int i = 0; i < 6; ++i) s += x[i] * w.w1[i * 21 + j];
+          a1[j] = std::max(s, 0.0);
+        }
+        for (int j = 0; j < 21; ++j) {
+          double s = w.b2[j];
+          for (int i = 0; i < 21; ++i) s += a1[i] * w.w2[i * 21 + j];
+          a2[j] = std::max(s, 0.0);
+        }
+        for (int j = 0; j < 3; ++j) {
+          double s = w.b3[j];
+          for (int i = 0; i < 21; ++i) s += a2[i] * w.w3[i * 3 + j];
+          want[j] = std::max(std::expm1(s), 0.0);
+        }
+        const Rgb<double> got = measured::nbrdf_forward(w, x);
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(got[c], want[c]) << file << " input " << n;
       }
-      for (int j = 0; j < 21; ++j) {
-        double s = w.b2[j];
-        for (int i = 0; i < 21; ++i) s += a1[i] * w.w2[i * 21 + j];
-        a2[j] = std::max(s, 0.0);
-      }
-      for (int j = 0; j < 3; ++j) {
-        double s = w.b3[j];
-        for (int i = 0; i < 21; ++i) s += a2[i] * w.w3[i * 3 + j];
-        want[j] = std::max(std::expm1(s), 0.0);
-      }
-      const Rgb<double> got = measured::nbrdf_forward(w, x);
-      for (int c = 0; c < 3; ++c) ASSERT_EQ(got[c], want[c]) << file << " input " << n;
     }
   }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(NeuralBrdf, ZeroAtAndBelowTheHorizon) {

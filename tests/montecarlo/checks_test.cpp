@@ -33,8 +33,9 @@ CheckOptions fast() {
   return o;
 }
 
-// The check table's margin: how far inside its bound a value lies, in sigma, for each kind of
-// bound; none for an exact check (sigma 0).
+// The check table's margin: how far inside its criterion a value lies, in sigma (its distance
+// from the bound less the sigmas the criterion keeps), for each kind of bound; none for an exact
+// check (sigma 0).
 TEST(CheckResult, MarginIsTheDistanceInsideTheBoundInSigma) {
   CheckResult r;
   r.value = 0.92;
@@ -53,6 +54,8 @@ TEST(CheckResult, MarginIsTheDistanceInsideTheBoundInSigma) {
   r.std_error = 0.01;
   r.threshold = 0.01;
   EXPECT_NEAR(r.margin_sigma(), 4, 1e-12);  // value >= threshold
+  r.k_sigma = 3;  // "p - 3 sigma >= threshold": 4 sigma from the bound is 1 inside it
+  EXPECT_NEAR(r.margin_sigma(), 1, 1e-12);
   r.std_error = 0;
   EXPECT_TRUE(std::isnan(r.margin_sigma()));
 }

@@ -1,6 +1,7 @@
 #include "brdfkit/montecarlo/random.hpp"
 
 #include <gtest/gtest.h>
+#include <hwy/targets.h>
 
 #include <set>
 
@@ -45,22 +46,30 @@ TEST(OwenSobol, ScrambledPointsStayA02Net) {
 
 // The scramble runs on SIMD lanes (owen_lanes.cpp) with a scalar tail: every point, at sizes
 // with and without a tail on every vector width, is owen_scramble() of the Gray-order Sobol
-// point, bit for bit. Smallest defect caught: one flipped digit of one point.
+// point, bit for bit, on every Highway target this CPU has and owen_lanes.cpp compiles (it leaves
+// out SSSE3 and AVX3_DL, whose dispatch slots are empty). Smallest defect caught: one flipped
+// digit of one point.
 TEST(OwenSobol, EveryPointIsTheScalarScrambleOfItsSobolPoint) {
   const double k = 0x1.0p-32;
-  for (std::uint64_t seed : {1u, 7u})
-    for (std::size_t n : {1u, 3u, 4u, 5u, 15u, 16u, 17u, 33u, 1000u}) {
-      const auto pts = generate_points(PointSet::sobol_owen, n, seed);
-      const std::uint64_t h = derive_seed(seed, 3);
-      std::size_t wrong = 0;
-      for (std::uint32_t i = 0; i < n; ++i) {
-        const std::uint32_t g = i ^ (i >> 1);  // Gray-code order
-        const double x = owen_scramble(sobol_dim0(g), static_cast<std::uint32_t>(h)) * k;
-        const double y = owen_scramble(sobol_dim1(g), static_cast<std::uint32_t>(h >> 32)) * k;
-        wrong += pts[i].x != x || pts[i].y != y;
+  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    if (target & (HWY_SSSE3 | HWY_AVX3_DL)) continue;
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    for (std::uint64_t seed : {1u, 7u})
+      for (std::size_t n : {1u, 3u, 4u, 5u, 15u, 16u, 17u, 33u, 1000u}) {
+        const auto pts = generate_points(PointSet::sobol_owen, n, seed);
+        const std::uint64_t h = derive_seed(seed, 3);
+        std::size_t wrong = 0;
+        for (std::uint32_t i = 0; i < n; ++i) {
+          const std::uint32_t g = i ^ (i >> 1);  // Gray-code order
+          const double x = owen_scramble(sobol_dim0(g), static_cast<std::uint32_t>(h)) * k;
+          const double y = owen_scramble(sobol_dim1(g), static_cast<std::uint32_t>(h >> 32)) * k;
+          wrong += pts[i].x != x || pts[i].y != y;
+        }
+        EXPECT_EQ(wrong, 0u) << "seed " << seed << ", n " << n;
       }
-      EXPECT_EQ(wrong, 0u) << "seed " << seed << ", n " << n;
-    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
 }
 
 TEST(Stratified, OnePointPerCell) {

@@ -1,5 +1,5 @@
-// The fitter's detector of linear convergence (solve_bounded in fit.cpp uses it), in a header of
-// its own so that tests/fit/linear_convergence_test.cpp can drive it with made-up paths.
+// The fitter's detector of linear convergence (solve_bounded in bounded_solve.cpp uses it), in a
+// header of its own so that tests/fit/linear_convergence_test.cpp can drive it with made-up paths.
 #pragma once
 
 #include <ceres/iteration_callback.h>

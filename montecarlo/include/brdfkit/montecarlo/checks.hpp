@@ -34,8 +34,11 @@ struct CheckResult {
   enum class Bound { at_most, near_one, at_least };
   Bound bound = Bound::at_most;
   /// The criterion in a few symbols, as the check's table row states it: "<= 1e-10",
-  /// "|x - 1| + 3 sigma <= 1e-06", "p >= 0.00334", "E + 2.9 sigma <= 1", "count = 0".
+  /// "|x - 1| + 3 sigma <= 1e-06", "p >= 0.00334451", "E + 5.34 sigma <= 1.000001", "count = 0".
   std::string criterion;
+  /// The sigmas the criterion keeps between value and bound: 3 for the quadrature checks, the
+  /// energy check's k; 0 where it keeps none.
+  double k_sigma = 0;
   std::string detail;       ///< what was measured, where the worst case was
   std::size_t samples = 0;  ///< Monte Carlo samples spent (energy; 0 for the others)
   double seconds = 0;
@@ -43,8 +46,9 @@ struct CheckResult {
   bool ok() const { return skipped || (!inconclusive && passed == expected_pass); }
   /// "pass", "FAIL", "inconclusive" or "skipped".
   std::string state() const;
-  /// How far value lies inside its bound (negative: outside), in units of std_error; NaN for an
-  /// exact check (std_error 0).
+  /// How far value lies inside its criterion, in units of std_error: its distance from the bound
+  /// less the k_sigma the criterion keeps (negative: the criterion is not met). NaN for an exact
+  /// check (std_error 0).
   double margin_sigma() const;
 };
 
