@@ -206,7 +206,7 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
                   << core::format_number(packed[static_cast<std::size_t>(slot)]) << sig(slot);
         sep = ", ";
       }
-    if (p.fresnel != FresnelType::none) std::cerr << "\n";
+    if (sep == ", ") std::cerr << "\n";  // a line of Fresnel parameters was written
   }
   std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
             << core::format_number(r.metrics.log, 4) << ", cube-root "
