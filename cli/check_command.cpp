@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "brdfkit/core/error.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/measured/checks.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/nbrdf.hpp"
@@ -32,6 +33,7 @@ struct CheckArgs {
   std::size_t energy_budget = std::size_t{1} << 20;
   std::string sampling = "auto";
   std::vector<std::string> skip;
+  bool quiet = false;
 };
 
 SpecularSampling sampling_from(const std::string& s) {
@@ -172,12 +174,19 @@ void register_check(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--skip", a->skip, "skip a check by name (repeatable)")
       ->check(CLI::IsMember(montecarlo::check_names()));
+  cmd->add_flag("--quiet", a->quiet,
+                "no progress line on stderr (it is shown only where stderr is a terminal)");
   cmd->callback([a, &exit_code] {
     nlohmann::json many = nlohmann::json::array();
     bool all_ok = true;
     std::string text;
+    // one line for the whole run: each file's checks (a measured table counts as one step)
+    const std::size_t per_file = montecarlo::check_names().size() - 1;  // chi2 + weights: one
+    core::ProgressLine progress("check", a->files.size() * per_file, !a->quiet);
     for (const auto& file : a->files) {
+      const std::string stem = std::filesystem::path(file).filename().string();
       if (measured::is_measured_file(file)) {
+        for (std::size_t i = 0; i < per_file; ++i) progress.step(stem + ": measured-data checks");
         measured::TableCheckOptions to;
         to.mc.seed = a->seed;
         to.mc.samples = a->samples;
@@ -231,6 +240,7 @@ void register_check(CLI::App& app, int& exit_code) {
                 "directions):\n" +
                 render_table(er);
           }
+          progress.clear();
           std::cout << out << (a->files.size() > 1 ? "\n" : "") << std::flush;
         }
         continue;
@@ -254,7 +264,14 @@ void register_check(CLI::App& app, int& exit_code) {
       o.albedo_sigma = a->sigma;
       o.energy_budget = a->energy_budget;
       o.skip = a->skip;
+      std::size_t announced = 0;
+      o.on_check = [&](const std::string& check) {
+        progress.step(stem + ": " + check);
+        ++announced;
+      };
       const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
+      for (; announced < per_file; ++announced) progress.step(stem + ": skipped checks");
+      progress.clear();
       all_ok = all_ok && r.ok();
       if (a->json)
         many.push_back(report_json(r, file, model, *a));

@@ -728,7 +728,11 @@ CheckReport run_checks(const Brdf& f, const CheckOptions& o) {
     r.detail = "skipped on request";
     return r;
   };
+  auto announce = [&](const std::string& n) {
+    if (o.on_check) o.on_check(n);
+  };
   auto add = [&](const std::string& n, auto&& fn) {
+    if (want(n)) announce(n);
     rep.checks.push_back(want(n) ? fn() : skipped(n));
   };
   add("finite_nonnegative", [&] { return check_finite_nonnegative(f, o); });
@@ -740,6 +744,7 @@ CheckReport run_checks(const Brdf& f, const CheckOptions& o) {
   add("white_furnace", [&] { return check_white_furnace(f, o); });
   add("energy", [&] { return check_energy(f, o, &rep.energy_curve); });
   if (want("chi2") || want("sample_weights")) {
+    announce(want("chi2") ? "chi2" : "sample_weights");
     auto [chi, w] = check_sampling(f, o);
     rep.checks.push_back(want("chi2") ? chi : skipped("chi2"));
     rep.checks.push_back(want("sample_weights") ? w : skipped("sample_weights"));

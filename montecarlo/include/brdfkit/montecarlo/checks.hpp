@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,9 @@ struct CheckResult {
 std::vector<double> furnace_grid();
 
 struct CheckOptions {
+  /// Called with each check's name before it runs (run_checks; `brdfkit check`'s progress
+  /// line); empty: nothing is called.
+  std::function<void(const std::string& check)> on_check;
   std::uint64_t seed = 1;
   /// chi-square samples per incident direction, and the number of random pairs for the
   /// reciprocity, isotropy and finiteness checks.
