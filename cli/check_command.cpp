@@ -186,7 +186,7 @@ void register_check(CLI::App& app, int& exit_code) {
     for (const auto& file : a->files) {
       const std::string stem = std::filesystem::path(file).filename().string();
       if (measured::is_measured_file(file)) {
-        for (std::size_t i = 0; i < per_file; ++i) progress.step(stem + ": measured-data checks");
+        progress.step(stem + ": the measured-data checks");
         measured::TableCheckOptions to;
         to.mc.seed = a->seed;
         to.mc.samples = a->samples;
@@ -208,6 +208,8 @@ void register_check(CLI::App& app, int& exit_code) {
                   std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) +
                   ", " + t.colour;
         }
+        for (std::size_t i = 1; i < per_file; ++i) progress.step(stem + ": done");
+        progress.clear();
         all_ok = all_ok && r.ok();
         if (a->json) {
           nlohmann::json j = report_json(r, file, model, *a);
@@ -240,7 +242,6 @@ void register_check(CLI::App& app, int& exit_code) {
                 "directions):\n" +
                 render_table(er);
           }
-          progress.clear();
           std::cout << out << (a->files.size() > 1 ? "\n" : "") << std::flush;
         }
         continue;
