@@ -208,7 +208,7 @@ void register_check(CLI::App& app, int& exit_code) {
                   std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) +
                   ", " + t.colour;
         }
-        for (std::size_t i = 1; i < per_file; ++i) progress.step(stem + ": done");
+        progress.advance(per_file - 1);
         progress.clear();
         all_ok = all_ok && r.ok();
         if (a->json) {
@@ -271,7 +271,7 @@ void register_check(CLI::App& app, int& exit_code) {
         ++announced;
       };
       const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
-      for (; announced < per_file; ++announced) progress.step(stem + ": skipped checks");
+      progress.advance(per_file - announced);  // the skipped ones
       progress.clear();
       all_ok = all_ok && r.ok();
       if (a->json)

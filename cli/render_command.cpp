@@ -36,33 +36,20 @@ render::Scene load_scene_arg(const std::string& arg, bool allow_paths_outside) {
 
 namespace {
 
-// --compare's difference image (as pbrt's imgtool diff): per pixel |raster - reference| over the
-// reference (RGB norms, the reference below 1e-3 of its 99th percentile taken as that), log10
-// from 1e-6, in false colour with a colour bar; a pixel neither renderer covers is white (-7 on
-// the bar: gnuplot's image reads its grid from the first rows, which may not be NaN).
+// --compare's difference image (as pbrt's imgtool diff): the pixel error whose percentiles it
+// prints (render::pixel_errors), log10 from 1e-6, in false colour with a colour bar; a pixel
+// neither renderer covers is white (-7 on the bar: gnuplot's image reads its grid from the first
+// rows, which may not be NaN).
 void write_error_figure(const render::RenderBuffers& img, const render::RenderBuffers& ref,
                         const std::string& name, const std::filesystem::path& png) {
   const int w = ref.color.width, h = ref.color.height;
-  std::vector<double> peak;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      peak.push_back(*std::max_element(ref.color.at(x, y), ref.color.at(x, y) + 3));
-  std::nth_element(peak.begin(), peak.begin() + static_cast<std::ptrdiff_t>(peak.size() * 99 / 100),
-                   peak.end());
-  const double floor = 1e-3 * std::max(peak[peak.size() * 99 / 100], 1e-30);
+  const std::vector<double> pe = render::pixel_errors(img, ref);
   tools::PlotSeries e{"", "image", "1:2:3", {}};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      double d2 = 0, r2 = 0;
-      for (int k = 0; k < 3; ++k) {
-        const double d = double(img.color.at(x, y)[k]) - ref.color.at(x, y)[k];
-        d2 += d * d;
-        r2 += double(ref.color.at(x, y)[k]) * ref.color.at(x, y)[k];
-      }
-      const bool covered = img.position.at(x, y)[3] > 0 || ref.position.at(x, y)[3] > 0;
-      const double rel = std::sqrt(d2) / std::max(std::sqrt(r2), floor);
+      const double v = pe[static_cast<std::size_t>(y) * w + x];
       e.rows.push_back(
-          {double(x), double(h - 1 - y), covered ? std::log10(std::max(rel, 1e-6)) : -7.0});
+          {double(x), double(h - 1 - y), std::isnan(v) ? -7.0 : std::log10(std::max(v, 1e-6))});
     }
   tools::write_plot({{name + ": |raster - reference| / reference (white: background)",
                       "x (pixels)",

@@ -67,6 +67,16 @@ std::vector<const ParamSpec*> active_params(const MaterialParams<double>& p) {
   return out;
 }
 
+namespace {
+// Whether the Fresnel entry's parameters, each in its range, are valid together (its
+// valid_together column; else why not): validate() and the reader both ask.
+bool fresnel_valid_together(const MaterialParams<double>& p, std::string& why) {
+  const auto& t = term(p.fresnel);
+  return !t.valid_together ||
+         t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why);
+}
+}  // namespace
+
 void validate(const MaterialParams<double>& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
   if (p.model == Model::cook_torrance && p.masking != Masking::v_cavity &&
@@ -88,11 +98,7 @@ void validate(const MaterialParams<double>& p) {
         bad(name + " must be finite and " + range + " in every channel");
   }
   // a Fresnel entry's parameters, each in its range, may still be invalid together
-  if (const auto& f = term(p.fresnel); p.model == Model::cook_torrance && f.valid_together) {
-    std::string why;
-    if (!f.valid_together(*p.colour(f.params[0]->json), *p.colour(f.params[1]->json), why))
-      bad(why);
-  }
+  if (std::string why; p.model == Model::cook_torrance && !fresnel_valid_together(p, why)) bad(why);
 }
 
 namespace {
@@ -148,10 +154,7 @@ void read_named_metal(Reader& f, const json& name, MaterialParams<double>& p) {
     }
     p.fresnel_rgb |= 1u << i;
   }
-  if (t.valid_together) {
-    if (!t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why))
-      f.fail("material", std::string(m->name) + ": " + why);
-  }
+  if (!fresnel_valid_together(p, why)) f.fail("material", std::string(m->name) + ": " + why);
 }
 
 // One specular lobe's keys from r into p (model, kd and the rest of p untouched).
@@ -221,11 +224,8 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
           if (given_rgb(s->json)) p.fresnel_rgb |= 1u << i;
         }
       // parameters each in range may still be invalid together (validate() tests the same)
-      if (const auto& t = term(p.fresnel); t.valid_together) {
-        std::string why;
-        if (!t.valid_together(*p.colour(t.params[0]->json), *p.colour(t.params[1]->json), why))
-          f.fail(std::string(t.params[1]->json), why);
-      }
+      if (std::string why; !fresnel_valid_together(p, why))
+        f.fail(std::string(term(p.fresnel).params[1]->json), why);
     }
     if (p.fresnel == FresnelType::schlick) {
       p.schlick_cosine = SchlickCosine::h_dot_wi;

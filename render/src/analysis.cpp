@@ -38,6 +38,30 @@ std::string ImageError::summary() const {
   return b;
 }
 
+std::vector<double> pixel_errors(const RenderBuffers& a, const RenderBuffers& b) {
+  const int w = b.color.width, h = b.color.height;
+  if (a.color.width != w || a.color.height != h)
+    throw std::invalid_argument("images of different sizes");
+  std::vector<double> lum;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      lum.push_back(*std::max_element(b.color.at(x, y), b.color.at(x, y) + 3));
+  const double floor = 1e-3 * std::max(percentile(lum, 0.99), 1e-30);
+  std::vector<double> out;
+  out.reserve(lum.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double dmax = 0, rmax = 0;
+      for (int k = 0; k < 3; ++k) {
+        dmax = std::max(dmax, std::abs(double(a.color.at(x, y)[k]) - b.color.at(x, y)[k]));
+        rmax = std::max(rmax, double(b.color.at(x, y)[k]));
+      }
+      const bool covered = a.position.at(x, y)[3] > 0 || b.position.at(x, y)[3] > 0;
+      out.push_back(covered ? dmax / (rmax + floor) : std::nan(""));
+    }
+  return out;
+}
+
 ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int radius) {
   const int w = b.color.width, h = b.color.height;
   if (a.color.width != w || a.color.height != h)
@@ -45,11 +69,7 @@ ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int ra
   ImageError e;
   e.pixels = static_cast<std::size_t>(w) * h;
   auto obj = [](const RenderBuffers& r, int x, int y) { return r.position.at(x, y)[3]; };
-  std::vector<double> lum;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      lum.push_back(*std::max_element(b.color.at(x, y), b.color.at(x, y) + 3));
-  const double floor = 1e-3 * std::max(percentile(lum, 0.99), 1e-30);
+  const std::vector<double> pe = pixel_errors(a, b);
   std::vector<double> errs;
   double num = 0, den = 0, num_s = 0, den_s = 0, num_a = 0, den_a = 0;
   for (int y = 0; y < h; ++y)
@@ -74,13 +94,11 @@ ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int ra
               break;
             }
           }
-      double d2 = 0, r2 = 0, dmax = 0, rmax = 0;
+      double d2 = 0, r2 = 0;
       for (int k = 0; k < 3; ++k) {
         const double d = double(a.color.at(x, y)[k]) - b.color.at(x, y)[k];
         d2 += d * d;
         r2 += double(b.color.at(x, y)[k]) * b.color.at(x, y)[k];
-        dmax = std::max(dmax, std::abs(d));
-        rmax = std::max(rmax, double(b.color.at(x, y)[k]));
       }
       num_a += d2;
       den_a += r2;
@@ -98,7 +116,7 @@ ImageError compare_images(const RenderBuffers& a, const RenderBuffers& b, int ra
       ++e.interior;
       num += d2;
       den += r2;
-      errs.push_back(dmax / (rmax + floor));
+      errs.push_back(pe[static_cast<std::size_t>(y) * w + x]);
     }
   e.rel_rms = den > 0 ? std::sqrt(num / den) : 0;
   e.rel_rms_with_shadow_edges = den_s > 0 ? std::sqrt(num_s / den_s) : 0;

@@ -1,3 +1,8 @@
+# cmake -DBUILD_DIR=... -DSOURCE=... -DWORK=... -DMODE=install|build_tree -P run_consumer.cmake
+# Configures, builds and runs the tiny project in SOURCE against brdfkit:
+#   install:    installed from BUILD_DIR, the install tree then moved (it must be relocatable),
+#               found through CMAKE_PREFIX_PATH;
+#   build_tree: BUILD_DIR itself, nothing installed (-Dbrdfkit_DIR=BUILD_DIR).
 file(REMOVE_RECURSE ${WORK})
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -6,10 +11,15 @@ function(run)
     message(FATAL_ERROR "failed (${rc}): ${ARGN}\n${out}\n${err}")
   endif()
 endfunction()
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/staging)
-# relocatable: the package must work from wherever the tree ends up
-file(RENAME ${WORK}/staging ${WORK}/moved)
-run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build -DCMAKE_PREFIX_PATH=${WORK}/moved
-    -DCMAKE_BUILD_TYPE=Release)
+if(MODE STREQUAL "install")
+  run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${WORK}/staging)
+  file(RENAME ${WORK}/staging ${WORK}/moved)
+  set(find -DCMAKE_PREFIX_PATH=${WORK}/moved)
+elseif(MODE STREQUAL "build_tree")
+  set(find -Dbrdfkit_DIR=${BUILD_DIR})
+else()
+  message(FATAL_ERROR "MODE must be install or build_tree, not '${MODE}'")
+endif()
+run(${CMAKE_COMMAND} -S ${SOURCE} -B ${WORK}/build ${find} -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK}/build)
 run(${WORK}/build/consumer)

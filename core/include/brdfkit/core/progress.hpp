@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace brdfkit::core {
 
@@ -40,6 +41,8 @@ class ProgressLine {
     shown_ = true;
     ++done_;
   }
+  /// n steps ended without a line of their own (they counted, e.g. checks that were skipped).
+  void advance(std::size_t n) { done_ += n; }
   /// Erases the line (the destructor does too), so that what follows starts on a clean one.
   void clear() {
     if (!shown_) return;

@@ -32,6 +32,9 @@ struct ImageError {
 };
 ImageError compare_images(const RenderBuffers& test, const RenderBuffers& reference,
                           int shadow_edge_radius = 2);
+/// ImageError's pixel error at every pixel (row-major, row 0 first); NaN where neither image
+/// covers the pixel. `render --compare` draws it.
+std::vector<double> pixel_errors(const RenderBuffers& test, const RenderBuffers& reference);
 
 /// The raster image checked pixel by pixel against the C++ shading at the raster's own geometry
 /// (its G-buffer's position, normal and tangent: the tessellation's facets are not an error),
