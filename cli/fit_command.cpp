@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -176,8 +177,13 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
   const std::vector<bool> free = fit::free_parameters(lobes);
   auto sig = [&](int slot) {
     const std::string k = fit::parameter_name(slot);
-    return r.sigma.contains(k) ? " +- " + core::format_number(r.sigma[k].get<double>(), 2)
-                               : std::string();
+    if (!r.sigma.contains(k)) return std::string();
+    std::string t = " +- " + core::format_number(r.sigma[k].get<double>(), 2);
+    for (const fit::SigmaDrift& d : r.sigma_drift)  // no error bar: the warning below says why
+      if (d.slot == slot && d.factor > fit::FitResult::kSigmaDriftLimit)
+        t += std::isfinite(d.factor) ? " [drifts " + core::format_number(d.factor, 3) + "x]"
+                                     : " [singular 2 sigma away]";
+    return t;
   };
   auto rgb = [&](int slot) {
     std::string t = "(";
@@ -248,10 +254,18 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     std::cerr << "brdfkit: warning: the fit did not converge in " << r.iterations
               << " iterations: the parameters are not at the cost's minimum, and their sigma is "
                  "not a minimum's\n";
+  // a count short of the unknowns: any data fit; a singular or drifting sigma: they fit, but
+  // some parameter is not fixed by them
+  const bool counted = !r.underdetermined.empty() &&
+                       std::isdigit(static_cast<unsigned char>(r.underdetermined.front()));
   if (r.quality == "underdetermined")
     std::cerr << "brdfkit: the fit is UNDERDETERMINED: " << r.underdetermined
-              << "; the data cannot fix this model's parameters (its metrics say nothing: "
-                 "fewer constraints than unknowns fit any data), so it is not graded\n";
+              << (counted ? "; the data cannot fix this model's parameters (its metrics say "
+                            "nothing: fewer constraints than unknowns fit any data)"
+                          : "; the data cannot fix this model's parameters")
+              << ", so it is not graded\n";
+  if (const std::string drift = fit::describe_drift(lobes, r.sigma_drift); !drift.empty())
+    std::cerr << "brdfkit: warning: " << drift << "\n";
   if (r.quality == "poor")
     std::cerr << "brdfkit: warning: poor fit (RMS log ratio "
               << core::format_number(r.metrics.log_ratio_rms, 3)

@@ -80,6 +80,11 @@ nlohmann::json fit_block(const FitResult& r, const Material& templ, const FitOpt
   fj["sigma"] = r.sigma;
   fj["at_bound"] = nlohmann::json::array();
   for (const auto& b : r.at_bound) fj["at_bound"].push_back(b.to_json());
+  // how far each sigma holds (fit.hpp, SigmaDrift): null where J^T J is singular at an end
+  fj["sigma_drift"] = nlohmann::json::object();
+  for (const auto& d : r.sigma_drift)
+    fj["sigma_drift"][d.parameter] =
+        std::isfinite(d.factor) ? nlohmann::json(d.factor) : nlohmann::json(nullptr);
   fj["iterations"] = r.iterations;
   fj["termination"] = r.termination;
   fj["seconds"] = r.seconds;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,26 +26,34 @@ namespace brdfkit::fit {
 // Keeping each sample's J_i and r_i from A's pass for B's (0.3 GB for a MERL table) was slower,
 // 0.51-0.60 s against 0.44-0.47 s on gold (bench_fit_cli's table), because fresh memory is
 // expensive on the VM measured here (first touch of 300 MB: 0.13-0.95 s, by the page faults).
-nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
-                              const std::vector<double>& x, const FitOptions& o,
-                              const std::vector<double>* jtj) {
-  // at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
-  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
+namespace {
+
+// at most kMaxSlots free: fixed-capacity matrices, no heap allocation per sample
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSlots, kMaxSlots>;
+using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+std::vector<int> free_slots(const Structure& structure) {
   const std::vector<bool> free = free_parameters(structure);
-  const int slots = slot_count(structure);
   std::vector<int> fi;
-  for (int i = 0; i < slots; ++i)
+  for (int i = 0; i < slot_count(structure); ++i)
     if (free[static_cast<std::size_t>(i)]) fi.push_back(i);
+  return fi;
+}
+
+// fn(J, r, acc) for every block of `all` at x: J its rows (3 per sample) in the free columns
+// fi, r its residuals, over the fit's threads; returns the summed results. Per block rather
+// than per sample, so that the products are matrix products (a third of the covariance's time
+// on a MERL fit went to 3 x nf products of dynamic size, sample by sample).
+template <class Fn>
+Mat accumulate(const Structure& structure, const std::vector<Prepared>& all,
+               const std::vector<double>& x, const FitOptions& o, const std::vector<int>& fi,
+               Fn&& fn) {
+  const int slots = slot_count(structure);
   const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
   const std::size_t bs = std::max<std::size_t>(1, o.block_size);
   const std::size_t nblocks = (all.size() + bs - 1) / bs;
   const int parts = resolved_threads(o);
-  // fn(J, r, acc) for every block: J its rows (3 per sample) in the free columns, r its
-  // residuals, over `parts` threads; returns the summed results. Per block rather than per
-  // sample, so that the products are matrix products (a third of the covariance's time on a
-  // MERL fit went to 3 x nf products of dynamic size, sample by sample).
-  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  auto accumulate = [&](auto&& fn) {
+  {
     std::vector<Mat> part(static_cast<std::size_t>(parts), Mat::Zero(nf, nf));
     core::parallel_ranges(
         nblocks, parts,
@@ -71,7 +80,24 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
     Mat sum = Mat::Zero(nf, nf);
     for (const Mat& m : part) sum += m;
     return sum;
-  };
+  }
+}
+
+Mat jtj_of(const Structure& structure, const std::vector<Prepared>& all,
+           const std::vector<double>& x, const FitOptions& o, const std::vector<int>& fi) {
+  return accumulate(structure, all, x, o, fi, [](const auto& j, const auto&, Mat& acc) {
+    acc.noalias() += j.transpose() * j;
+  });
+}
+
+}  // namespace
+
+nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
+                              const std::vector<double>& x, const FitOptions& o,
+                              const std::vector<double>* jtj) {
+  const int slots = slot_count(structure);
+  const std::vector<int> fi = free_slots(structure);
+  const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
   Mat a(nf, nf);
   if (jtj) {  // the polish's (residual.hpp, BlockTap): the same sum, in another order
     for (Eigen::Index u = 0; u < nf; ++u)
@@ -79,15 +105,14 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
         a(u, v) = (*jtj)[static_cast<std::size_t>(fi[static_cast<std::size_t>(u)] * slots +
                                                   fi[static_cast<std::size_t>(v)])];
   } else {
-    a = accumulate(
-        [](const auto& j, const auto&, Mat& acc) { acc.noalias() += j.transpose() * j; });
+    a = jtj_of(structure, all, x, o, fi);
   }
   const Eigen::FullPivLU<Mat> lu(a);
   if (!lu.isInvertible())
     return {{"error",
              "J^T J is singular at the optimum: some parameter is not determined by the data"}};
   const Mat ainv = lu.inverse();
-  const Mat b = accumulate([&](const auto& j, const auto& r, Mat& acc) {
+  const Mat b = accumulate(structure, all, x, o, fi, [&](const auto& j, const auto& r, Mat& acc) {
     const Eigen::Index n = j.rows() / 3;
     const Block ja = j * ainv;  // J_i A^-1, every sample's three rows
     Eigen::MatrixXd g(nf, n);   // g_i = J_i^T (I - H_ii)^-1 r_i, one column per sample
@@ -129,6 +154,67 @@ nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prep
   for (Eigen::Index u = 0; u < nf; ++u)
     sigma[parameter_name(fi[static_cast<std::size_t>(u)])] = std::sqrt(std::max(0.0, v(u, u)));
   return sigma;
+}
+
+std::vector<SigmaDrift> sigma_drift(const Structure& structure, const std::vector<Prepared>& all,
+                                    const std::vector<double>& x, const nlohmann::json& sigma,
+                                    const std::vector<int>& skip, const FitOptions& o, double t) {
+  const std::vector<int> fi = free_slots(structure);
+  const Eigen::Index nf = static_cast<Eigen::Index>(fi.size());
+  // every k-th sample, at most kSigmaDriftSamples: the factor is a ratio of two J^T J of the
+  // same samples
+  std::vector<Prepared> sub;
+  const std::size_t stride = (all.size() + kSigmaDriftSamples - 1) / kSigmaDriftSamples;
+  if (stride > 1)
+    for (std::size_t i = 0; i < all.size(); i += stride) sub.push_back(all[i]);
+  const std::vector<Prepared>& use = stride > 1 ? sub : all;
+  const Eigen::FullPivLU<Mat> lu0(jtj_of(structure, use, x, o, fi));
+  if (!lu0.isInvertible()) return {};
+  const Mat v0 = lu0.inverse();
+  double lo[kMaxSlots], hi[kMaxSlots];
+  parameter_bounds(structure, lo, hi);
+  std::vector<SigmaDrift> out;
+  std::vector<Eigen::Index> index;  // out[i] is free column index[i]
+  for (Eigen::Index u = 0; u < nf; ++u) {
+    const int slot = fi[static_cast<std::size_t>(u)];
+    const std::string name = parameter_name(slot);
+    if (std::find(skip.begin(), skip.end(), slot) == skip.end() && sigma.contains(name) &&
+        sigma[name].is_number()) {
+      out.push_back({name, slot, 1, t, slot});
+      index.push_back(u);
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const Eigen::Index u = index[i];
+    const double s = sigma[out[i].parameter].get<double>();
+    for (double sign : {-1.0, 1.0}) {
+      // the linearised profile of the parameter: it moves by t sigma, the others to their
+      // best values under J^T J (V e_u / V_uu), kept within the search's bounds
+      std::vector<double> x1 = x;
+      for (Eigen::Index w = 0; w < nf; ++w) {
+        const auto k = static_cast<std::size_t>(fi[static_cast<std::size_t>(w)]);
+        x1[k] = std::clamp(x[k] + sign * t * s * v0(w, u) / v0(u, u), lo[k], hi[k]);
+      }
+      const Mat a1 = jtj_of(structure, use, x1, o, fi);
+      const Eigen::FullPivLU<Mat> lu1(a1);
+      if (!a1.allFinite() || !lu1.isInvertible()) {  // this parameter's end: singular
+        out[i].factor = std::numeric_limits<double>::infinity();
+        out[i].along_slot = out[i].slot;
+        continue;
+      }
+      // every parameter's sigma at this end: a valley that bends moves the sigma of the
+      // parameters it couples, not only of the one whose profile it is
+      const Mat v1 = lu1.inverse();
+      for (std::size_t j = 0; j < out.size(); ++j) {
+        const double ratio = std::sqrt(v1(index[j], index[j]) / v0(index[j], index[j]));
+        const double f = ratio > 0 && std::isfinite(ratio)
+                             ? std::max(ratio, 1 / ratio)
+                             : std::numeric_limits<double>::infinity();
+        if (f > out[j].factor) out[j].factor = f, out[j].along_slot = out[i].slot;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace brdfkit::fit

@@ -20,6 +20,7 @@
 
 #include "bounded_solve.hpp"
 #include "brdfkit/brdf/batch.hpp"
+#include "brdfkit/core/format.hpp"
 #include "brdfkit/core/huge_pages.hpp"
 #include "brdfkit/core/parallel.hpp"
 #include "brdfkit/fit/fit.hpp"
@@ -383,6 +384,12 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   }
   res.sigma = sigma;
   res.at_bound = find_at_bound(structure, pr.x, o);
+  if (o.covariance && sigma.is_object() && !sigma.contains("error")) {
+    std::vector<int> skip;
+    for (const AtBound& b : res.at_bound) skip.push_back(b.slot);
+    res.sigma_drift = sigma_drift(structure, all, pr.x, sigma, skip, o, FitResult::kSigmaDriftAt);
+    say("sigma drift done");
+  }
   res.material = unpack_material(templ, pr.x);
   // the Lambert-only baseline, fitted on the first-pass samples, judged on all with the fit
   Material lambert_fit;
@@ -468,6 +475,28 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
 }
 
 }  // namespace
+
+std::string describe_drift(const Structure& structure, const std::vector<SigmaDrift>& drift) {
+  std::string list;
+  int n = 0;
+  double at = FitResult::kSigmaDriftAt;
+  for (const SigmaDrift& d : drift) {
+    if (!(d.factor > FitResult::kSigmaDriftLimit)) continue;
+    list += (n ? ", " : "") + slot_label(structure, d.slot) + " (" +
+            (std::isfinite(d.factor) ? core::format_number(d.factor, 3) + "x" : "singular") +
+            (d.along_slot != d.slot ? " on " + slot_label(structure, d.along_slot) + "'s" : "") +
+            ")";
+    at = d.at_sigmas, ++n;
+  }
+  if (n == 0) return {};
+  const std::string t = core::format_number(at);
+  return std::string(n == 1 ? "the sigma of " : "the sigmas of ") + list +
+         (n == 1 ? " is no error bar" : " are no error bars") +
+         ": J^T J formed again at the ends of a profile, " + t +
+         " sigma away, changes the sigma by more than " +
+         core::format_number(FitResult::kSigmaDriftLimit) +
+         "x or is singular there: the cost's valley bends or widens within " + t + " sigma";
+}
 
 FitResult fit(const measured::Table& data, const Material& templ, const FitOptions& o) {
   return fit_table(data, false, templ, o);

@@ -143,7 +143,7 @@ add_test(NAME cli.fit_merl_figures COMMAND sh -c
 set_tests_properties(cli.fit_merl_figures PROPERTIES LABELS quick FIXTURES_REQUIRED gold_fit)
 cli_test(check_astm 0 "energy by measured incidence" -- ${BK} check ${OUT}/rp.astm)
 set_tests_properties(cli.check_astm PROPERTIES FIXTURES_REQUIRED rp_astm)
-cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
+cli_test(fit_astm 0 "good fit" "warning: .* (bound|grid step|no error bar)" -- ${BK} fit ${OUT}/rp.astm --model ${M}/red_plastic.json -o ${OUT}/rp_fit.json)
 set_tests_properties(cli.fit_astm PROPERTIES FIXTURES_REQUIRED rp_astm FIXTURES_SETUP rp_fit)
 # GGX through measure and fit: gold_ggx measured on the ASTM-like grid with 1% noise, fitted with
 # its own structure as the template, recovers alpha 0.25; the built-in "ggx" template names it
@@ -151,6 +151,13 @@ cli_test(measure_ggx_astm 0 "wrote .*valid samples" -- ${BK} measure ${M}/gold_g
 set_tests_properties(cli.measure_ggx_astm PROPERTIES FIXTURES_SETUP ggx_astm)
 cli_test(fit_ggx_closed_loop 0 "alpha = 0\\.2[45]" "poor fit|fair fit" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_ggx.json)
 set_tests_properties(cli.fit_ggx_closed_loop PROPERTIES FIXTURES_REQUIRED ggx_astm)
+# gold's eta and k per channel over an ASTM-like grid's few theta_d: the fit is good, and says
+# which sigmas are no error bars (issue 38, part 1: fit.hpp, SigmaDrift), marking them in the
+# summary; a plastic's sigmas all hold (no warning)
+cli_test(fit_sigma_no_error_bar 0 "warning: the sigmas of .*k_b \\([0-9.]+x[^)]*\\).* are no error bars: J\\^T J formed again at the ends of a profile, 2 sigma away" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_ggx.json)
+cli_test(fit_sigma_no_error_bar_marked 0 "k_b = [0-9.]+ \\+- [0-9.e-]+ \\[drifts [0-9.]+x\\]" -- ${BK} fit ${OUT}/gold_ggx.astm --model ${M}/gold_ggx.json)
+set_tests_properties(cli.fit_sigma_no_error_bar_marked PROPERTIES FIXTURES_REQUIRED ggx_astm)
+set_tests_properties(cli.fit_sigma_no_error_bar PROPERTIES FIXTURES_REQUIRED ggx_astm)
 cli_test(fit_ggx_template 0 "rp_ggx: cook_torrance ggx smith_correlated" -- ${BK} fit ${OUT}/rp.astm --model ggx)
 set_tests_properties(cli.fit_ggx_template PROPERTIES FIXTURES_REQUIRED rp_astm)
 cli_test(fit_output_checks 0 "all checks as expected" -- ${BK} check ${OUT}/rp_fit.json --samples 20000)

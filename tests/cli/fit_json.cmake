@@ -1,8 +1,8 @@
 # The fitted material's "fit" block names the data's hash, the loss and cut-off, every metric,
-# sigma per parameter, iterations and time; the residual image exists as EXR and PNG.
+# sigma per parameter and how far it holds (sigma_drift), iterations and time; the residual image exists as EXR and PNG.
 file(READ ${FILE} j)
-foreach(key data_sha256 loss cutoff_deg metrics sigma at_bound iterations seconds starts basins energy_check
-            quality quality_metric)
+foreach(key data_sha256 loss cutoff_deg metrics sigma sigma_drift at_bound iterations seconds starts
+            basins energy_check quality quality_metric)
   string(JSON v ERROR_VARIABLE err GET "${j}" fit ${key})
   if(err)
     message(FATAL_ERROR "fit block lacks \"${key}\": ${err}")

@@ -94,6 +94,10 @@ Coverage coverage(const std::string& json, const std::string& grid, double noise
     o.starts = 1;  // the template is the truth: every start ends at the same minimum
     const FitResult r = fit::fit(data, truth, o);
     EXPECT_TRUE(r.at_bound.empty()) << json << ": a parameter at a limit has no Gaussian sigma";
+    // these sigmas are calibrated (the rates below), so the fit must not call any of them no
+    // error bar: the false-alarm side of SigmaDrift (closed_loop_test.cpp has the other)
+    for (const SigmaDrift& d : r.sigma_drift)
+      EXPECT_LE(d.factor, FitResult::kSigmaDriftLimit) << json << ": " << d.parameter;
     const std::vector<double> got = pack(lobes_of(r.material));
     std::vector<double> zs;
     for (std::size_t p = 0; p < want.size(); ++p) {

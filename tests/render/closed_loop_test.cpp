@@ -313,16 +313,17 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
 // template of the truth's structure with alpha 1.5x off, as `brdfkit fit` fits them. A fit may
 // say it is underdetermined (a metal's ks, eta and k per channel seen at one or two light
 // positions, where theta_d barely varies; the CLI exits 1): counted. Otherwise it must grade
-// itself good, and every free parameter not held at a bound must be within z sigma of the truth
-// (sigma the fit's own, z from Sidak at 0.01 over every parameter of every case). A parameter
-// held at a bound where the truth is not is counted as flagged (the CLI warns). At least a
-// third of the cases must reach the sigma comparison.
+// itself good, and every free parameter not held at a bound, and whose sigma the fit calls an
+// error bar (SigmaDrift), must be within z sigma of the truth (sigma the fit's own, z from
+// Sidak at 0.01 over every parameter of every case). A parameter held at a bound where the
+// truth is not is counted as flagged (the CLI warns), and so is one whose sigma the fit calls
+// no error bar. At least a third of the cases must reach the sigma comparison.
 // What it found, and what was fixed (seed 3811, 40 cases: 34 compared, 6 underdetermined):
 // - The first cases were all drawn from the low ends of the ranges (rapidcheck's size ramp):
 //   the draws are now at full size.
 // - brushed_aluminium_ggx at --sweep 2, 316 x 237, graded itself good with eta_b 0.520 +- 0.015
-//   against 0.686 (10 sigma). NOT fixed: it is kept as its own disabled test below, and this
-//   property passes at its seeds only because their draws no longer meet such a case.
+//   against 0.686 (10 sigma): a sigma that is no error bar, which the fit now says (the test
+//   of that case below).
 // - A sharp lobe without a diffuse term (notes_pi_denominator, copper_v_cavity) graded itself
 //   poor: data 0 or 1e-28 in the tail against a model of 1e-33 (kd held at 0) or 1e-6 (kd 3.6e-6,
 //   which the log1p loss cannot see) counted as factors of e^616 against a floor of 1% of a median
@@ -334,9 +335,18 @@ std::uint64_t noise_seed(const SphereSettings& k) {
                                     (k.floor ? 5 : 0));
 }
 
+// Whether the fit says the parameter's sigma is no error bar (fit.hpp, SigmaDrift).
+bool drifts(const fit::FitResult& r, const std::string& name) {
+  return std::any_of(r.sigma_drift.begin(), r.sigma_drift.end(), [&](const fit::SigmaDrift& d) {
+    return d.parameter == name && d.factor > fit::FitResult::kSigmaDriftLimit;
+  });
+}
+
 // One known case of the property above (its fit from a template with alpha 1.5x off, on its
-// samples with 1% noise of the seed given): every free parameter within z of its sigma.
-void expect_case_within_sigma(const SphereSettings& k, std::uint64_t seed, double z) {
+// samples with 1% noise of the seed given): every free parameter whose sigma the fit calls an
+// error bar is within z of it. Returns the largest |fit - true| / sigma among those it calls
+// no error bar (the mutant "every sigma is an error bar" fails where that is above z).
+double expect_case_within_sigma(const SphereSettings& k, std::uint64_t seed, double z) {
   Material m;
   const Scene s = sphere_scene(k, m);
   measured::Table t = sphere_samples(s, k.sweep);
@@ -344,14 +354,31 @@ void expect_case_within_sigma(const SphereSettings& k, std::uint64_t seed, doubl
   Material templ = m;
   templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
   const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
-  ASSERT_NE(r.quality, "underdetermined") << r.underdetermined;
+  EXPECT_EQ(r.quality, "good") << r.underdetermined;
   const std::vector<double> want = fit::pack(lobes_of(m)), got = fit::pack(lobes_of(r.material));
   const std::vector<bool> free = fit::free_parameters(lobes_of(m));
+  int compared = 0, no_error_bar = 0;
+  double worst_flagged = 0;
   for (std::size_t j = 0; j < want.size(); ++j) {
     const std::string name = fit::parameter_name(static_cast<int>(j));
     if (!free[j] || !r.sigma.contains(name)) continue;
-    EXPECT_LE(std::abs(got[j] - want[j]), z * r.sigma[name].get<double>()) << name;
+    const double d = std::abs(got[j] - want[j]) / r.sigma[name].get<double>();
+    if (drifts(r, name)) {
+      ++no_error_bar;
+      worst_flagged = std::max(worst_flagged, d);
+      continue;
+    }
+    ++compared;
+    EXPECT_LE(d, z) << name << " " << got[j] << " +- " << r.sigma[name].get<double>() << " (true "
+                    << want[j] << ")";
   }
+  std::printf(
+      "%d parameters compared within %.3g sigma; %d whose sigma is no error bar, the farthest "
+      "%.3g sigma from the truth: %s\n",
+      compared, z, no_error_bar, worst_flagged,
+      fit::describe_drift(lobes_of(m), r.sigma_drift).c_str());
+  EXPECT_GT(compared, 0);
+  return worst_flagged;
 }
 
 void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep) {
@@ -360,6 +387,7 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   params.maxSuccess = cases;
   params.disableShrinking = true;
   int runs = 0, underdetermined = 0, compared = 0, held_off_truth = 0;
+  int compared_parameters = 0, no_error_bar = 0;
   const auto result = rc::detail::checkTestable(
       [&] {
         // at rapidcheck's full size from the first case: its size ramp (0 up to 100 over the
@@ -409,6 +437,11 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
                           [&](const fit::AtBound& b) { return b.parameter == name; }))
             continue;
           RC_ASSERT(r.sigma.contains(name));
+          if (drifts(r, name)) {  // the fit says so (the CLI warns): counted
+            ++no_error_bar;
+            continue;
+          }
+          ++compared_parameters;
           const double sigma = r.sigma[name].get<double>();
           RC_ASSERT(std::isfinite(sigma) && sigma > 0);
           const double d = std::abs(got[j] - want[j]) / sigma;
@@ -424,7 +457,7 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
             "(z %.3g) at %s\n",
             k.str().c_str(), t.samples.size(), r.at_bound.size(), worst, z, where.c_str());
         RC_LOG() << k.str() << ": " << where;
-        ++compared;
+        if (where != "none compared") ++compared;  // a case whose every sigma was flagged: not
         RC_ASSERT(worst <= z);
       },
       rc::detail::TestMetadata{}, params);
@@ -433,21 +466,23 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
   std::printf(
       "%d cases: %d compared within sigma, %d underdetermined, %d held at a bound off the "
-      "truth\n",
-      runs, compared, underdetermined, held_off_truth);
+      "truth; %d parameters compared, %d whose sigma is no error bar\n",
+      runs, compared, underdetermined, held_off_truth, compared_parameters, no_error_bar);
   EXPECT_GE(3 * compared, runs) << compared << " of " << runs << " reached the comparison";
 }
 
 // quick: a few fixed cases at the smaller sizes
 TEST_F(ClosedLoop, SphereMethodFitRecoversEveryParameterWithinSigmaAtRandomSettings) {
-  // the sanitizer job: two cases to 240 x 180 and --sweep 3, at a seed whose two draws reach the
-  // comparison (two gold_ggx cases since data/materials holds copper_f82.json). Release: seed
-  // 3814; 3812, which this ran at before copper_f82.json, now draws copper_v_cavity with the
-  // light overhead, which fails (the open case below, DISABLED_OpenIssue38CopperVCavity...)
+  // Seeds whose draws reach every branch: cases compared within sigma, sigmas the fit calls no
+  // error bar, and (Release) an underdetermined fit and a parameter held at a bound. Most draws
+  // of a metal at a few light positions compare nothing (underdetermined, or every conductor
+  // sigma flagged), and the property needs a third of its cases compared. The sanitizer job:
+  // two cases to 240 x 180 and --sweep 3 (2 compared, 11 parameters, 5 flagged); Release: four
+  // to 320 x 240 and --sweep 6 (2 compared, 21 parameters, 2 flagged).
   if (test_support::kSanitized)
-    check_sphere_fit(2, 3813, 240, 3);
+    check_sphere_fit(2, 3821, 240, 3);
   else
-    check_sphere_fit(4, 3814, 320, 6);
+    check_sphere_fit(4, 3816, 320, 6);
 }
 
 // wide: 40 cases, sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
@@ -455,38 +490,38 @@ TEST_F(ClosedLoop, DISABLED_WideSphereMethodFitRecoversEveryParameterWithinSigma
   check_sphere_fit(40, 3811, 1280, 16);
 }
 
-// NOT passing, so disabled and in no label (issue 38, part 1 is open): brushed_aluminium_ggx at
-// --sweep 2, 316 x 237, the light at elevation 21, azimuth 39, distance 4 (the case the property
-// found at seed 3811 before its draws were taken at full size). It grades itself good, yet
-// eta_r, eta_g, eta_b are 8, 7 and 10 of their sigmas from the truth (eta_b 0.520 +- 0.015
-// against 0.686), and the fit from the truth itself goes there; the noiseless fit is exact. A
-// profile probe (not in the library: the cost minimised over the others with one parameter
-// held t sigma away, against sigma's quadratic model) measured ratios 0.89, 0.21, 0.26, 0.34 at
-// t = 2, 3, 4, 6 for eta_b: the cost's valley is curved and flatter than sigma says, but not by
-// enough to put the truth within 4.29 profile sigmas. Cause not found.
-TEST_F(ClosedLoop, DISABLED_OpenIssue38BrushedAluminiumGgxAtTwoLightPositionsWithinSigma) {
+// The two cases the property met where the fit's sigma was no error bar (issue 38, part 1).
+// brushed_aluminium_ggx at --sweep 2, 316 x 237, the light at elevation 21, azimuth 39,
+// distance 4: it grades itself good, yet eta_b is 0.520 +- 0.015 against 0.686, 10 of its
+// sigmas off, and eta_r, eta_g 8 and 7 (the fit from the truth goes there too; the noiseless
+// fit is exact). Over 30 noise seeds of this case 7 fits put a conductor parameter 3.9 to 24
+// sigmas off, always eta and k low with ks 1.3 to 1.9 sigma high: ks F is fixed over the few
+// theta_d two light positions show, eta and k per channel only along a curved valley, where
+// the sigma at the optimum says little of the distance to the truth. The fit now says so
+// (SigmaDrift: J^T J formed again 2 sigma away along the profiles changes eta's and k's sigmas
+// 4-6x, the limit is 3x; the CLI warns and marks them). Every other sigma must hold, and the
+// flagged ones must include the one that is off: without the flag this case fails.
+TEST_F(ClosedLoop, BrushedAluminiumGgxAtTwoLightPositionsSaysWhichSigmasAreNoErrorBars) {
   SphereSettings k;
   k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
   k.sweep = 2;
   k.width = 316;
   k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
-  expect_case_within_sigma(k, 2032585, 4.29);
+  EXPECT_GT(expect_case_within_sigma(k, 2032585, 4.29), 4.29);
 }
 
-// NOT passing, so disabled and in no label (issue 38, part 1 is open): copper_v_cavity at
-// --sweep 4, 252 x 189, no floor, the light at elevation 84, azimuth 23, distance 3, the case
-// the quick property met at seed 3812 once data/materials held copper_f82.json (the draws pick
-// from the folder's files). It grades itself good, yet k_r is 4.2 of its sigmas from the truth
-// (2.948 +- 0.045 against 3.136; the property's z is 3.75): like the brushed aluminium above, a
-// conductor's n and k nearly traded off against ks, with the light near the normal.
-TEST_F(ClosedLoop, DISABLED_OpenIssue38CopperVCavityWithTheLightOverheadWithinSigma) {
+// copper_v_cavity at --sweep 4, 252 x 189, no floor, the light at elevation 84, azimuth 23,
+// distance 3 (the quick property met it at seed 3812): k_r 2.948 +- 0.045 against 3.136, 4.2
+// of its sigmas (the property's z is 3.75), with the light near the normal. The fit calls the
+// sigmas of ks, eta and k no error bars (J^T J singular or 25-500x changed 2 sigma away).
+TEST_F(ClosedLoop, CopperVCavityWithTheLightOverheadSaysWhichSigmasAreNoErrorBars) {
   SphereSettings k;
   k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "copper_v_cavity.json";
   k.sweep = 4;
   k.width = 252;
   k.floor = false;
   k.light_elevation_deg = 84, k.light_azimuth_deg = 23, k.light_distance = 3;
-  expect_case_within_sigma(k, noise_seed(k), 3.75);
+  EXPECT_GT(expect_case_within_sigma(k, noise_seed(k), 3.75), 3.75);
 }
 
 // quick: a few fixed cases at the smaller sizes (llvmpipe renders every image)

@@ -62,6 +62,17 @@ struct StartResult {
 
 /// A free parameter that ended at, or next to, a limit of the search: the data may want a value
 /// beyond it, and its sigma is no Gaussian 1-sigma there.
+/// How far a free parameter's sigma holds (sigma_drift(), residual.hpp): the most its sigma
+/// changes, as a factor >= 1, where J^T J is formed again t sigma either way along the
+/// linearised profile of any free parameter (its own, or one the valley couples it to).
+struct SigmaDrift {
+  std::string parameter;  ///< a parameter_name() entry
+  int slot = 0;           ///< its slot (layout.hpp)
+  double factor = 1;      ///< max(s1 / s0, s0 / s1) over the ends; infinite: singular there
+  double at_sigmas = 2;   ///< t
+  int along_slot = 0;     ///< the parameter whose profile's end gave `factor`
+};
+
 struct AtBound {
   std::string parameter;  ///< a parameter_name() entry
   int slot = 0;           ///< its slot (layout.hpp)
@@ -80,7 +91,14 @@ struct FitResult {
   nlohmann::json sigma;           ///< 1-sigma per free parameter (sandwich covariance, see fit.cpp)
   bool jtj_from_polish = false;   ///< sigma's J^T J came from the polish (FitOptions)
   std::vector<AtBound> at_bound;  ///< free parameters at a limit (empty: none)
-  int iterations = 0;             ///< of the final polish
+  /// per free parameter with a finite sigma and not at a bound: how far its sigma holds. Above
+  /// kSigmaDriftLimit that sigma is no error bar: the cost's valley bends or widens within
+  /// kSigmaDriftAt sigma (a conductor's eta and k per channel seen over a few theta_d, where
+  /// the data fix ks F, not eta and k; tests/render/closed_loop_test.cpp). The grade is the
+  /// metric's still (the material's values are fixed by the data); the CLI warns.
+  std::vector<SigmaDrift> sigma_drift;
+  static constexpr double kSigmaDriftAt = 2, kSigmaDriftLimit = 3;
+  int iterations = 0;  ///< of the final polish
   double seconds = 0;
   std::string termination;
   /// "good" (metrics.log_ratio_rms < 0.15: fit and data differ by a typical factor below
@@ -119,6 +137,11 @@ double weighted_median(std::vector<std::pair<double, double>>& v, double wsum);
 
 Metrics evaluate(const measured::Table& selected, const MaterialParams<double>& p);
 Metrics evaluate(const measured::Table& selected, const Material& m);
+
+/// The sentence that names every parameter of `drift` whose sigma is no error bar (factor above
+/// FitResult::kSigmaDriftLimit), as the summary names them (slot_label()), with its factor;
+/// empty if none (the CLI's warning).
+std::string describe_drift(const Structure& structure, const std::vector<SigmaDrift>& drift);
 
 /// Fits templ's structure (one diffuse term and 1 to kMaxFitLobes specular lobes) to data.
 /// With two lobes the start grid runs over pairs of alphas (alpha increasing when the lobes

@@ -6,6 +6,7 @@
 
 #include <ceres/ceres.h>
 
+#include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/layout.hpp"
 #include "brdfkit/fit/options.hpp"
 #include "brdfkit/measured/table.hpp"
@@ -41,6 +42,20 @@ int resolved_threads(const FitOptions& o);
 nlohmann::json sandwich_sigma(const Structure& structure, const std::vector<Prepared>& all,
                               const std::vector<double>& x, const FitOptions& o,
                               const std::vector<double>* jtj = nullptr);
+
+/// How far each parameter's sigma holds: every free parameter's linearised profile (that
+/// parameter moved by t sigma either way, the others to their best values under J^T J) taken
+/// to both ends, and J^T J formed again there; a parameter's `factor` is the most its sigma
+/// changes at any of those ends, max(s1/s0, s0/s1). sigma describes the cost's valley over t
+/// sigma only where the factor is near 1.
+/// sigma_drift() returns one per free parameter with a finite sigma, except the slots in
+/// `skip` (those at a bound); a factor is infinite where J^T J is singular at an end. Over at
+/// most kSigmaDriftSamples samples, evenly strided: the factor is a ratio of two sums over the
+/// same samples.
+inline constexpr std::size_t kSigmaDriftSamples = 16384;
+std::vector<SigmaDrift> sigma_drift(const Structure& structure, const std::vector<Prepared>& all,
+                                    const std::vector<double>& x, const nlohmann::json& sigma,
+                                    const std::vector<int>& skip, const FitOptions& o, double t);
 
 /// D G F / denom per channel at the geometry of one sample, denom = c cos_i cos_o != 0: the
 /// composition of specular_shapes(). The fitter's SIMD Jacobians (shape_lanes.cpp) compose the
