@@ -141,6 +141,15 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/brdfkitConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/brdfkit)
+# pkg-config: brdfkit.pc for the models and the checks (tests/consumer: consumer.pkg_config)
+file(RELATIVE_PATH BRDFKIT_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+string(REGEX REPLACE "/$" "" BRDFKIT_PC_TO_PREFIX "${BRDFKIT_PC_TO_PREFIX}")
+set(BRDFKIT_PC_SANITIZE "")
+if(BRDFKIT_SANITIZE)  # instrumented code: whatever links it needs the runtimes
+  set(BRDFKIT_PC_SANITIZE " -fsanitize=${BRDFKIT_SANITIZE}")
+endif()
+configure_file(cmake/brdfkit.pc.in ${CMAKE_CURRENT_BINARY_DIR}/brdfkit.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/brdfkit.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # A fuzzing build has the fuzz tests (ctest -L fuzz) and nothing else: the test suite,
 # benchmarks, notebooks and CLI belong to the normal build.

@@ -1,13 +1,14 @@
 # cmake -DSRC=<source dir> -DBUILD_DIR=<build dir> -DWORK=<scratch dir> -P readme_commands.cmake
 # Runs every ```sh block of README.md and docs/*.md, in order, but the set-up commands (the blocks
-# that call scripts/install-deps.sh), as one bash script with -e in WORK, where build, data and
-# scripts are links to this build and the source tree's folders. Fails naming the first command
-# that fails.
+# that call scripts/install-deps.sh), as one bash script with -e in WORK, where build, data,
+# scripts and examples are links to this build and the source tree's folders. Fails naming the
+# first command that fails.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 file(CREATE_LINK ${BUILD_DIR} ${WORK}/build SYMBOLIC)
 file(CREATE_LINK ${SRC}/data ${WORK}/data SYMBOLIC)
 file(CREATE_LINK ${SRC}/scripts ${WORK}/scripts SYMBOLIC)
+file(CREATE_LINK ${SRC}/examples ${WORK}/examples SYMBOLIC)
 file(GLOB docs ${SRC}/docs/*.md)
 set(script "set -euo pipefail\ntrap 'echo \"README command failed (exit $?): $BASH_COMMAND\" >&2' ERR\n")
 set(blocks 0)
