@@ -2,6 +2,7 @@
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/glsl/codegen.hpp"
 #include "brdfkit/render/analysis.hpp"
 #include "brdfkit/render/render.hpp"
@@ -19,6 +20,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
     double max_error = 0;
     bool full = false;
     bool allow_paths_outside = false;
+    bool quiet = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("glsl",
@@ -43,6 +45,9 @@ void register_glsl(CLI::App& app, int& exit_code) {
   cmd->add_flag("--full", a->full,
                 "with --scene: the full shader (every light slot, shadows, environment)");
   cmd->add_option("--vertex", a->vertex, "with --scene: also write the vertex shader here");
+  cmd->add_flag("--quiet", a->quiet,
+                "with --max-error: no progress line on stderr (it is shown only where stderr is "
+                "a terminal)");
   cmd->add_option("--target", a->target, "330 | 450 | es300")
       ->check(CLI::IsMember({"330", "450", "es300"}))
       ->capture_default_str();
@@ -72,7 +77,10 @@ void register_glsl(CLI::App& app, int& exit_code) {
         auto ctx = make_gl_context();
         const auto tables = render::shading_tables(s);
         const auto gbuffer = render::render_raster(s, tables, render::generate_scene_shader(s));
-        const auto pr = render::prune(s, tables, gbuffer, a->max_error);
+        core::ProgressLine progress("glsl --max-error", tables.materials.size(), !a->quiet);
+        const auto pr = render::prune(s, tables, gbuffer, a->max_error,
+                                      [&](const std::string& key) { progress.step(key); });
+        progress.clear();
         std::cerr << "pruning within max error " << a->max_error
                   << " (max |change| / peak radiance over " << pr.points
                   << " shading points of the G-buffer):\n";

@@ -6,6 +6,7 @@
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/format.hpp"
 #include "brdfkit/core/io.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/render/analysis.hpp"
@@ -78,7 +79,7 @@ void register_render(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scene, material, out, png, reference, samples_out;
     bool json = false;
-    bool list = false, compare = false, full = false, allow_paths_outside = false;
+    bool list = false, compare = false, full = false, allow_paths_outside = false, quiet = false;
     int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
     double exposure = 0, noise = 0;
     std::uint64_t seed = 1;
@@ -127,6 +128,9 @@ void register_render(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "with --noise: the noise's seed")->capture_default_str();
+  cmd->add_flag("--quiet", a->quiet,
+                "with --sweep: no progress line on stderr (it is shown only where stderr is a "
+                "terminal)");
   cmd->add_flag("--json", a->json,
                 "write one JSON document (timings, image errors, the pixel check) to stdout; the "
                 "text goes to stderr");
@@ -171,7 +175,12 @@ void register_render(CLI::App& app, int& exit_code) {
       if (s.lights.size() != 1 || s.environment)
         throw UsageError("--samples-out: the scene must have exactly one light and no environment");
       const std::string first = s.objects.front().material;
-      measured::Table all = render::sphere_samples(s, a->sweep);  // its description: the counts
+      core::ProgressLine progress("render --sweep", static_cast<std::size_t>(a->sweep),
+                                  !a->quiet && a->sweep > 1);
+      // its description: the counts
+      measured::Table all = render::sphere_samples(
+          s, a->sweep, 0, nullptr, [&](const std::string& step) { progress.step(step); });
+      progress.clear();
       all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
                          s.materials.at(first).name + "\"";
       if (a->noise > 0) {

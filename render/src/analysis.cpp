@@ -517,13 +517,14 @@ Rgb<double> normal_incidence(const MaterialParams<double>& p) {
 
 }  // namespace
 
-PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g,
-                  double max_error) {
+PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g, double max_error,
+                  const std::function<void(const std::string&)>& on_material) {
   PruneResult r;
   const auto points = shading_points(s, g, 1);
   r.points = points.size();
   for (std::size_t mi = 0; mi < t.materials.size(); ++mi) {
     const std::string& key = t.materials[mi];
+    if (on_material) on_material(key);
     const Material& original = s.materials.at(key);
     std::vector<const ShadingPoint*> mine;
     for (const auto& p : points)
@@ -629,7 +630,8 @@ Vec3<double> rotate(const Vec3<double>& v, const Vec3<double>& a, double t) {
 }
 }  // namespace
 
-measured::Table sphere_samples(Scene s, int positions, int material, SampleRejections* why) {
+measured::Table sphere_samples(Scene s, int positions, int material, SampleRejections* why,
+                               const std::function<void(const std::string&)>& on_step) {
   if (positions < 1) throw std::invalid_argument("sphere_samples: positions must be >= 1");
   if (s.lights.size() != 1 || s.environment)
     throw std::invalid_argument(
@@ -646,6 +648,10 @@ measured::Table sphere_samples(Scene s, int positions, int material, SampleRejec
   measured::Table all;
   SampleRejections total;
   for (int k = 0; k < positions; ++k) {
+    if (on_step)  // the angle below, in degrees
+      on_step(positions > 1 ? "light " + std::to_string(10 + 140 * k / (positions - 1)) +
+                                  " deg from the camera"
+                            : "the light as given");
     if (positions > 1) {
       // rotating view about axis = view x up by +angle turns it toward up: the light rises over
       // the object (by -angle it went below a floor, which then shadowed the object)

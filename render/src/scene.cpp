@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -376,7 +377,8 @@ Scene builtin_scene(const std::string& name) {
                            "copper_v_cavity.json",     "red_plastic.json",
                            "schlick_ceramic.json",     "glass_gaussian.json"};
     for (int i = 0; i < 8; ++i) {
-      const std::string key = "m" + std::to_string(i);
+      // keyed by its file's name, which the pruning report and the shader's functions show
+      const std::string key = std::filesystem::path(files[i]).stem().string();
       s.materials.emplace(key, mat(files[i]));
       Object b;
       b.material = key;

@@ -2,6 +2,7 @@
 // from a G-buffer, and pruning a scene's shader within an accuracy budget.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -124,8 +125,11 @@ measured::Table image_samples(const Scene& s, const RenderBuffers& image, int ma
 /// `brdfkit render --samples-out --sweep N`, its tests and the glsl_scenes notebook all measure
 /// through this function. Throws std::invalid_argument for a scene with other lights or an
 /// environment, or positions < 1.
+/// on_step, where given, is called before each light position with its label ("light 80 deg
+/// from the camera", the angle rounded down): `brdfkit render --sweep`'s progress line.
 measured::Table sphere_samples(Scene s, int positions, int material = 0,
-                               SampleRejections* why = nullptr);
+                               SampleRejections* why = nullptr,
+                               const std::function<void(const std::string&)>& on_step = {});
 
 /// One step of pruning and its measured error.
 struct PruneStep {
@@ -145,7 +149,10 @@ struct PruneResult {
 /// Walter's rational, dropping the diffuse term, dropping the specular term. Each is measured
 /// cumulatively on the scene's shading points (all lights visible, environment included) against
 /// the material as given, and kept only if the error stays within max_error.
+/// on_material, where given, is called before each material with its key: `brdfkit glsl
+/// --max-error`'s progress line.
 PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& gbuffer,
-                  double max_error);
+                  double max_error,
+                  const std::function<void(const std::string&)>& on_material = {});
 
 }  // namespace brdfkit::render
