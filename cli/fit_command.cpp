@@ -1,7 +1,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -31,16 +30,11 @@ namespace {
 
 // data | model | relative error, side by side; EXR linear (alpha = data present), PNG display.
 void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
+  // data for tools, linear: data | fit | relative error, alpha = data present. Its picture is
+  // PREFIX_slices.png, with axes and colour bars (issue 33, item 9: the axis-less PNG of these
+  // values, 810 x 270, is no longer written)
   const int w = s.width, h = s.height, W = 3 * w;
   std::vector<float> exr(static_cast<std::size_t>(W * h * 4), 0);
-  double peak = 0;
-  for (std::size_t i = 0; i < s.data.size(); ++i)
-    if (s.valid[i])
-      peak = std::max(
-          {peak, s.data[i].x, s.data[i].y, s.data[i].z, s.model[i].x, s.model[i].y, s.model[i].z});
-  const double norm = std::log1p(std::max(peak, 1e-12));
-  const int scale = 3;
-  std::vector<unsigned char> png(static_cast<std::size_t>(W * scale * h * scale * 3), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t i = static_cast<std::size_t>(y * w + x);
@@ -50,29 +44,13 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
       const float panel[3][4] = {{float(d.x), float(d.y), float(d.z), s.valid[i] ? 1.f : 0.f},
                                  {float(m.x), float(m.y), float(m.z), 1.f},
                                  {float(err), float(err), float(err), s.valid[i] ? 1.f : 0.f}};
-      // PNG: theta_d = 0 at the bottom, as in BRDF Explorer; log display of data and model,
-      // relative error from black (0) to white (>= 100%)
+      // theta_d = 0 at the bottom, as in BRDF Explorer
       for (int p = 0; p < 3; ++p) {
         float* px = &exr[static_cast<std::size_t>(((h - 1 - y) * W + p * w + x) * 4)];
         for (int c = 0; c < 4; ++c) px[c] = panel[p][c];
-        const bool show = p == 1 || s.valid[i];
-        auto level = [&](int c) -> unsigned char {
-          if (!show) return c == 2 ? 60 : 20;  // no data: dark blue
-          const double v =
-              p < 2 ? std::log1p(std::max(0.0, double(panel[p][c]))) / norm : std::min(1.0, err);
-          return tools::to_srgb8(static_cast<float>(v));
-        };
-        const std::array<unsigned char, 3> rgb{level(0), level(1), level(2)};
-        for (int a = 0; a < scale; ++a)
-          for (int b = 0; b < scale; ++b) {
-            const std::size_t o = static_cast<std::size_t>(
-                (((h - 1 - y) * scale + a) * W * scale + (p * w + x) * scale + b) * 3);
-            png[o] = rgb[0], png[o + 1] = rgb[1], png[o + 2] = rgb[2];
-          }
       }
     }
   tools::write_exr(prefix.string() + ".exr", W, h, {"R", "G", "B", "A"}, exr);
-  tools::write_png(prefix.string() + ".png", W * scale, h * scale, png);
 }
 
 // Figures a user reads, through gnuplot (tools/plot.hpp): for a dense table (MERL, a network)
@@ -181,8 +159,9 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     std::string t = " +- " + core::format_number(r.sigma[k].get<double>(), 2);
     for (const fit::SigmaDrift& d : r.sigma_drift)  // no error bar: the warning below says why
       if (d.slot == slot && d.factor > fit::FitResult::kSigmaDriftLimit)
-        t += std::isfinite(d.factor) ? " [drifts " + core::format_number(d.factor, 3) + "x]"
-                                     : " [singular 2 sigma away]";
+        t += std::isfinite(d.factor)
+                 ? " [drifts " + core::format_number(d.factor, 3) + "x]"
+                 : " [singular " + core::format_number(d.at_sigmas) + " sigma away]";
     return t;
   };
   auto rgb = [&](int slot) {
@@ -254,8 +233,8 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     std::cerr << "brdfkit: warning: the fit did not converge in " << r.iterations
               << " iterations: the parameters are not at the cost's minimum, and their sigma is "
                  "not a minimum's\n";
-  // a count short of the unknowns: any data fit; a singular or drifting sigma: they fit, but
-  // some parameter is not fixed by them
+  // a count short of the unknowns: any data fit; a singular J^T J: they fit, but some
+  // parameter is not fixed by them
   const bool counted = !r.underdetermined.empty() &&
                        std::isdigit(static_cast<unsigned char>(r.underdetermined.front()));
   if (r.quality == "underdetermined")
@@ -402,7 +381,7 @@ std::string fitted_name(const std::filesystem::path& data, const Material& templ
   return data.stem().string() + "_" + form + lobes;
 }
 
-// The residual image and its figures: PREFIX.exr/.png, PREFIX_slices.png, PREFIX_scatter.png.
+// The residual image and its figures: PREFIX.exr, PREFIX_slices.png, PREFIX_scatter.png.
 void write_residuals(const measured::Table& table, const fit::FitOptions& o, const Material& m,
                      std::optional<fit::Slice>& grid_slice, const std::string& prefix) {
   const bool from_grid = grid_slice.has_value();

@@ -1,5 +1,7 @@
 # The fitted material's "fit" block names the data's hash, the loss and cut-off, every metric,
-# sigma per parameter and how far it holds (sigma_drift), iterations and time; the residual image exists as EXR and PNG.
+# sigma per parameter and how far it holds (sigma_drift), iterations and time; the residual
+# image exists as EXR, with the scatter figure, and the axis-less PNG of the slice is not
+# written (issue 33, item 9).
 file(READ ${FILE} j)
 foreach(key data_sha256 loss cutoff_deg metrics sigma sigma_drift at_bound iterations seconds starts
             basins energy_check quality quality_metric)
@@ -45,11 +47,16 @@ string(LENGTH "${sha}" n)
 if(NOT n EQUAL 64)
   message(FATAL_ERROR "data_sha256 is not a SHA-256: ${sha}")
 endif()
-foreach(ext .exr .png _scatter.png)
+foreach(ext .exr _scatter.png)
   if(NOT EXISTS ${IMAGE}${ext})
     message(FATAL_ERROR "missing residual image ${IMAGE}${ext}")
   endif()
 endforeach()
+# (one left by an older build in a reused build tree is older than this run's EXR, which the
+# PNG used to follow)
+if(EXISTS ${IMAGE}.png AND ${IMAGE}.png IS_NEWER_THAN ${IMAGE}.exr)
+  message(FATAL_ERROR "the axis-less residual PNG is written: ${IMAGE}.png")
+endif()
 # sparse data (the ASTM-like grid): no theta_h x theta_d slices, the scatter instead
 if(EXISTS ${IMAGE}_slices.png)
   message(FATAL_ERROR "a sparse table's fit drew slices: ${IMAGE}_slices.png")

@@ -510,6 +510,47 @@ TEST_F(ClosedLoop, BrushedAluminiumGgxAtTwoLightPositionsSaysWhichSigmasAreNoErr
   EXPECT_GT(expect_case_within_sigma(k, 2032585, 4.29), 4.29);
 }
 
+// wide (ctest -L wide): the brushed-aluminium case above over 30 noise seeds, the README's
+// measurement of the flag: of the parameters more than 3 of their sigmas from the truth, how
+// many the fit calls no error bar (measured: all but one, eta_b at 5.97 sigma, 2.96x).
+TEST_F(ClosedLoop, DISABLED_WideBrushedAluminiumGgxNoiseDrawsFlagWhatIsOff) {
+  SphereSettings k;
+  k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
+  k.sweep = 2;
+  k.width = 316;
+  k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
+  Material m;
+  const Scene s = sphere_scene(k, m);
+  const measured::Table clean = sphere_samples(s, k.sweep);
+  const std::vector<double> want = fit::pack(lobes_of(m));
+  const std::vector<bool> free = fit::free_parameters(lobes_of(m));
+  int off = 0, flagged = 0, compared = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    measured::Table t = clean;
+    measured::add_noise(t, 0.01, seed);
+    Material templ = m;
+    templ.params.alpha_x *= 1.5, templ.params.alpha_y *= 1.5;
+    const fit::FitResult r = fit::fit(t, templ, fit::FitOptions{});
+    const std::vector<double> got = fit::pack(lobes_of(r.material));
+    for (std::size_t j = 0; j < want.size(); ++j) {
+      const std::string name = fit::parameter_name(static_cast<int>(j));
+      if (!free[j] || !r.sigma.contains(name)) continue;
+      ++compared;
+      const double d = std::abs(got[j] - want[j]) / r.sigma[name].get<double>();
+      if (d <= 3) continue;
+      ++off;
+      flagged += drifts(r, name);
+      if (!drifts(r, name))
+        std::printf("  seed %d: %s %.3g sigma off, not flagged\n", static_cast<int>(seed),
+                    name.c_str(), d);
+    }
+  }
+  std::printf("30 noise draws, %d parameters: %d more than 3 sigma off, %d of them flagged\n",
+              compared, off, flagged);
+  EXPECT_GT(off, 0);            // the case has teeth: without the flag it fails
+  EXPECT_GE(flagged, off - 1);  // the measured miss: one
+}
+
 // copper_v_cavity at --sweep 4, 252 x 189, no floor, the light at elevation 84, azimuth 23,
 // distance 3 (the quick property met it at seed 3812): k_r 2.948 +- 0.045 against 3.136, 4.2
 // of its sigmas (the property's z is 3.75), with the light near the normal. The fit calls the

@@ -60,8 +60,6 @@ struct StartResult {
   std::vector<double> alpha0_lobes;  ///< every lobe's grid alpha
 };
 
-/// A free parameter that ended at, or next to, a limit of the search: the data may want a value
-/// beyond it, and its sigma is no Gaussian 1-sigma there.
 /// How far a free parameter's sigma holds (sigma_drift(), residual.hpp): the most its sigma
 /// changes, as a factor >= 1, where J^T J is formed again t sigma either way along the
 /// linearised profile of any free parameter (its own, or one the valley couples it to).
@@ -73,6 +71,8 @@ struct SigmaDrift {
   int along_slot = 0;     ///< the parameter whose profile's end gave `factor`
 };
 
+/// A free parameter that ended at, or next to, a limit of the search: the data may want a value
+/// beyond it, and its sigma is no Gaussian 1-sigma there.
 struct AtBound {
   std::string parameter;  ///< a parameter_name() entry
   int slot = 0;           ///< its slot (layout.hpp)
