@@ -101,8 +101,12 @@ int main(int argc, char** argv) {
     width_rows.push_back({num(a, 3), num(half_max_angle(Distribution::beckmann, a) / kDeg, 4),
                           num(half_max_angle(Distribution::ggx, a) / kDeg, 4), num(ag, 4),
                           num(ag / a, 3)});
-    notebook::Report::Series b("Beckmann a=" + num(a, 2), "lines"),
-        g("GGX a=" + num(a, 2), "lines"), w("GGX a=" + num(ag, 3) + " (equal width)", "lines");
+    // one colour per alpha; Beckmann solid, GGX at equal alpha dashed, at equal width dotted
+    // (the default cycle gave Beckmann a=0.1 and GGX a=0.685 one colour)
+    const std::string lc = " lc " + std::to_string(ds.size() / 3 + 1);
+    notebook::Report::Series b("Beckmann a=" + num(a, 2), "lines dt 1" + lc),
+        g("GGX a=" + num(a, 2), "lines dt 2" + lc),
+        w("GGX a=" + num(ag, 3) + " (equal width)", "lines dt 3 lw 2" + lc);
     for (int i = 0; i <= 890; ++i) {
       const double t = i / 10.0 * kDeg;
       b.rows.push_back({i / 10.0, d_of(Distribution::beckmann, a, t)});

@@ -92,7 +92,10 @@ class Report {
   /// report's folder redraws it), and links the image in the report.
   void plot(const std::string& name, const std::string& caption, const std::vector<Series>& series,
             const std::string& xlabel, const std::string& ylabel, const std::string& extra = "") {
-    tools::PlotPanel panel{"", xlabel, ylabel, "set key outside right\n" + extra, {}, false};
+    // ticks as %g (gnuplot's log-axis default printed "1000.0000000"); `extra` may set its own
+    tools::PlotPanel panel{
+        "", xlabel, ylabel, "set key outside right\nset format x '%g'\nset format y '%g'\n" + extra,
+        {}, false};
     for (const Series& s : series) panel.series.push_back({s.title, s.style, s.using_cols, s.rows});
     {
       std::ofstream g(dir_ / (name + ".gp"));

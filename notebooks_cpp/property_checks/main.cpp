@@ -243,6 +243,7 @@ int main(int argc, char** argv) {
   };
   CheckOptions opt;
   std::vector<notebook::Report::Series> curves;
+  int pair_index = 0;
   for (const Pair& p : pairs) {
     rep.md() << "## " << p.question << "\n\n";
     std::vector<std::vector<std::string>> rows;
@@ -264,9 +265,18 @@ int main(int argc, char** argv) {
     rep.md() << "Verdict: " << p.course_name << " " << (ra.ok() ? "passes" : "fails") << ", "
              << p.physical_name << " " << (rb.ok() ? "passes" : "fails") << " ("
              << num(ra.seconds, 3) << " s and " << num(rb.seconds, 3) << " s).\n\n";
-    for (const auto* r : {&ra, &rb}) {
-      notebook::Report::Series s(r->brdf, "yerrorlines", "1:2:3");
-      for (const auto& e : r->energy_curve)
+    // labelled by the pair's own names (a name's ".05" is not a file extension: the material's
+    // name from parse_material() read "lambert_1.05" and "lambert_1.0" both as "lambert_1");
+    // one colour per pair, the course's form solid and the physical one dashed
+    ++pair_index;
+    for (int k = 0; k < 2; ++k) {
+      const CheckReport& r = k == 0 ? ra : rb;
+      notebook::Report::Series s(k == 0 ? p.course_name : p.physical_name,
+                                 "yerrorlines lc " + std::to_string(pair_index) + " dt " +
+                                     std::to_string(k + 1) + " pt " +
+                                     std::to_string(2 * pair_index + k),
+                                 "1:2:3");
+      for (const auto& e : r.energy_curve)
         s.rows.push_back({e.theta_deg, e.energy.value.x, e.energy.std_error.x});
       curves.push_back(s);
     }

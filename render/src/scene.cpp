@@ -323,7 +323,10 @@ std::string builtin_scene_description(const std::string& name) {
     return "the same sphere and plane under the procedural sky (reflection mapping), plus a "
            "shadowing sun";
   if (name == "material_grid")
-    return "the built-in materials side by side under a directional light and the sky";
+    return "the built-in materials side by side under a directional light and the sky; back "
+           "row, left to right: gold_beckmann_smith, gold_ggx, brushed_aluminium, "
+           "brushed_aluminium_ggx; front row: copper_v_cavity, red_plastic, schlick_ceramic, "
+           "glass_gaussian";
   throw std::invalid_argument("no built-in scene named \"" + name + "\"");
 }
 

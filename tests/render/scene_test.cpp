@@ -53,6 +53,42 @@ TEST(SceneJson, BuiltInScenesLoad) {
   EXPECT_THROW(builtin_scene("nonexistent"), std::invalid_argument);
 }
 
+// material_grid's description names its spheres row by row as the camera sees them (issue 33,
+// item 9: the grid had no labels): each named key is a sphere of that row, left to right on
+// screen (the camera looks down -z from +z, so x grows to the right, and the back row is at
+// the smaller z)
+TEST(SceneJson, MaterialGridDescriptionNamesTheSpheresWhereTheyStand) {
+  const Scene s = builtin_scene("material_grid");
+  const std::string d = builtin_scene_description("material_grid");
+  ASSERT_LT(s.camera.target.z, s.camera.position.z);
+  int named = 0;
+  for (const char* row : {"back row, left to right: ", "front row: "}) {
+    const std::size_t at = d.find(row);
+    ASSERT_NE(at, std::string::npos) << row;
+    std::string list = d.substr(at + std::string(row).size());
+    list = list.substr(0, list.find(';'));
+    double last_x = -1e9, row_z = 0;
+    bool first = true;
+    for (std::size_t p = 0; p <= list.size();) {
+      const std::size_t e = std::min(list.find(", ", p), list.size());
+      const std::string key = list.substr(p, e - p);
+      const auto o = std::find_if(s.objects.begin(), s.objects.end(),
+                                  [&](const Object& x) { return x.material == key; });
+      ASSERT_NE(o, s.objects.end()) << key;
+      EXPECT_GT(o->center.x, last_x) << key << " is not right of the one before it";
+      if (!first) {
+        EXPECT_EQ(o->center.z, row_z) << key << " is not in its row";
+      }
+      last_x = o->center.x, row_z = o->center.z, first = false, ++named;
+      p = e + 2;
+    }
+    if (std::string(row) == "front row: ") {
+      EXPECT_GT(row_z, s.objects.front().center.z) << "the front row is not nearer the camera";
+    }
+  }
+  EXPECT_EQ(named, 8);
+}
+
 TEST(SceneJson, MinimalSceneParses) {
   const Scene s = parse_scene(minimal(), "scene.json", tools::read_image);
   EXPECT_EQ(s.camera.width, 64);

@@ -6,8 +6,8 @@ $d0_0 << EOD
 20 1 0
 25 1 0
 30 1 7.16645881e-18
-35 1 2.33762812e-16
-40 0.999999999 1.10970824e-09
+35 1 2.34092133e-16
+40 0.999999999 1.10970826e-09
 45 0.999999978 1.75186779e-08
 50 0.999999275 3.0651264e-07
 55 0.999993469 1.53863773e-06
@@ -167,5 +167,7 @@ set title ''
 set xlabel 'theta_o (deg)'
 set ylabel 'E'
 set key outside right
+set format x '%g'
+set format y '%g'
 set yrange [0:1.05]
 plot $d0_0 using 1:2:3 with yerrorlines title 'Beckmann a=0.1', $d0_1 using 1:2:3 with yerrorlines title 'GGX a=0.1', $d0_2 using 1:2:3 with yerrorlines title 'Beckmann a=0.3', $d0_3 using 1:2:3 with yerrorlines title 'GGX a=0.3', $d0_4 using 1:2:3 with yerrorlines title 'Beckmann a=0.6', $d0_5 using 1:2:3 with yerrorlines title 'GGX a=0.6', $d0_6 using 1:2:3 with yerrorlines title 'Beckmann a=1', $d0_7 using 1:2:3 with yerrorlines title 'GGX a=1'

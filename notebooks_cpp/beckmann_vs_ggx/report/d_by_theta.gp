@@ -8044,6 +8044,8 @@ set title ''
 set xlabel 'theta_h (deg)'
 set ylabel 'D (1/sr)'
 set key outside right
+set format x '%g'
+set format y '%g'
 set logscale y
 set yrange [1e-6:1e3]
-plot $d0_0 using 1:2 with lines title 'Beckmann a=0.1', $d0_1 using 1:2 with lines title 'GGX a=0.1', $d0_2 using 1:2 with lines title 'GGX a=0.129 (equal width)', $d0_3 using 1:2 with lines title 'Beckmann a=0.3', $d0_4 using 1:2 with lines title 'GGX a=0.3', $d0_5 using 1:2 with lines title 'GGX a=0.381 (equal width)', $d0_6 using 1:2 with lines title 'Beckmann a=0.6', $d0_7 using 1:2 with lines title 'GGX a=0.6', $d0_8 using 1:2 with lines title 'GGX a=0.685 (equal width)'
+plot $d0_0 using 1:2 with lines dt 1 lc 1 title 'Beckmann a=0.1', $d0_1 using 1:2 with lines dt 2 lc 1 title 'GGX a=0.1', $d0_2 using 1:2 with lines dt 3 lw 2 lc 1 title 'GGX a=0.129 (equal width)', $d0_3 using 1:2 with lines dt 1 lc 2 title 'Beckmann a=0.3', $d0_4 using 1:2 with lines dt 2 lc 2 title 'GGX a=0.3', $d0_5 using 1:2 with lines dt 3 lw 2 lc 2 title 'GGX a=0.381 (equal width)', $d0_6 using 1:2 with lines dt 1 lc 3 title 'Beckmann a=0.6', $d0_7 using 1:2 with lines dt 2 lc 3 title 'GGX a=0.6', $d0_8 using 1:2 with lines dt 3 lw 2 lc 3 title 'GGX a=0.685 (equal width)'

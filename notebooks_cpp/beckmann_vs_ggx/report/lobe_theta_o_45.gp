@@ -5410,6 +5410,8 @@ set title ''
 set xlabel 'theta_i (deg; mirror direction at +45)'
 set ylabel 'f cos_i'
 set key outside right
+set format x '%g'
+set format y '%g'
 set logscale y
 set yrange [1e-4:*]
 plot $d0_0 using 1:2 with lines title 'Beckmann a=0.3', $d0_1 using 1:2 with lines title 'GGX a=0.3', $d0_2 using 1:2 with lines title 'GGX equal width'
