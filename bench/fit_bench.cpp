@@ -22,6 +22,7 @@
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/residual.hpp"
+#include "brdfkit/measured/formats.hpp"
 #include "brdfkit/measured/gonio.hpp"
 #include "brdfkit/measured/merl.hpp"
 
@@ -188,6 +189,50 @@ BENCHMARK(BM_MerlRead_BaselineOneReadCall)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Reading a CSV table of 1e6 samples (random directions, red plastic at 1% noise, as
+// write_csv writes them: ~80 MB) against one read() of the same file into fresh memory, in the
+// same run (issue 37: the readers at >= 200 MB/s). read_csv includes the solid-angle weights,
+// which every reader assigns.
+const std::filesystem::path& csv_file() {
+  static const std::filesystem::path p = [] {
+    const auto f = std::filesystem::temp_directory_path() / "brdfkit_bench_fit_red_plastic.csv";
+    measured::GonioOptions o = measured::parse_grid("random:1000000");
+    o.noise = 0.01;
+    measured::write_csv(measured::measure(AnalyticBrdf(parse_material(kTruth, "truth")), o, "t"),
+                        f);
+    return f;
+  }();
+  return p;
+}
+
+void BM_CsvRead(benchmark::State& st) {
+  const auto& f = csv_file();
+  for (auto _ : st) {
+    const measured::Table t = measured::read_csv(f);
+    benchmark::DoNotOptimize(&t);
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(std::filesystem::file_size(f)));
+}
+BENCHMARK(BM_CsvRead)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CsvRead_BaselineOneReadCall(benchmark::State& st) {
+  const auto& f = csv_file();
+  const std::size_t n = std::filesystem::file_size(f);
+  for (auto _ : st) {
+    std::unique_ptr<char[]> buf(new char[n]);
+    const int fd = ::open(f.c_str(), O_RDONLY);
+    std::size_t got = 0;
+    for (ssize_t r; got < n && (r = ::read(fd, buf.get() + got, n - got)) > 0;)
+      got += static_cast<std::size_t>(r);
+    ::close(fd);
+    if (got != n) st.SkipWithError("short read");
+    benchmark::DoNotOptimize(buf.get());
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(n));
+}
+BENCHMARK(BM_CsvRead_BaselineOneReadCall)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -1,10 +1,14 @@
 #include "brdfkit/measured/formats.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <tuple>
 #include <vector>
 
@@ -61,13 +65,26 @@ double number(const std::string& cell, const std::string& file, int line,
   return v;
 }
 
+// The same, for a cell viewed in its line (the CSV reader's): std::from_chars where it gives
+// what std::stod gives (a normal number or zero, the whole cell read; from_chars reads neither
+// a leading '+' nor a hexadecimal prefix, and stod refuses decimal subnormals as out of range),
+// the std::string form otherwise, which also writes every error.
+double number(std::string_view cell, const std::string& file, int line, const std::string& column) {
+  double v = 0;
+  const char* end = cell.data() + cell.size();
+  const auto [ptr, ec] = std::from_chars(cell.data(), end, v);
+  if (ec == std::errc() && ptr == end && (std::isnormal(v) || v == 0)) return v;
+  return number(std::string(cell), file, line, column);
+}
+
 // An angle cell, in the file's unit: finite and within one turn either way.
-double angle(const std::string& cell, double scale, const char* unit, const std::string& file,
-             int line, const std::string& column) {
+template <class Cell>
+double angle(const Cell& cell, double scale, const char* unit, const std::string& file, int line,
+             const std::string& column) {
   const double a = number(cell, file, line, column);
   if (std::abs(a * scale) > 2 * core::kPi + 1e-9)
     throw core::InputError(file, "line " + std::to_string(line),
-                           "column \"" + column + "\": angle " + excerpt(cell) + unit +
+                           "column \"" + column + "\": angle " + excerpt(std::string(cell)) + unit +
                                " out of range (at most one turn either way)");
   return a;
 }
@@ -110,6 +127,84 @@ bool read_line(std::istream& in, std::string& line, const std::string& file, int
                              "longer than " + std::to_string(kMaxLineBytes) +
                                  " bytes (a table's line is at most that)");
     line.push_back(static_cast<char>(c));
+  }
+}
+
+// read_line's lines without a copy each: the stream read in blocks, a line a view into the
+// block (valid until the next call). The same lines, the same limit, the same error.
+class LineReader {
+ public:
+  LineReader(std::istream& in, const std::string& file) : sb_(in.rdbuf()), file_(file) {}
+  /// false at the end; line_no is the number of the line being read
+  bool next(std::string_view& line, int line_no) {
+    for (;;) {
+      const char* from = buf_.data() + pos_;
+      const std::size_t have = buf_.size() - pos_;
+      const std::size_t look = std::min(have, kMaxLineBytes + 1);
+      if (const void* nl = std::memchr(from, '\n', look)) {
+        const std::size_t n = static_cast<std::size_t>(static_cast<const char*>(nl) - from);
+        line = std::string_view(from, n);
+        pos_ += n + 1;
+        return true;
+      }
+      if (have > kMaxLineBytes) too_long(line_no);
+      if (eof_) {
+        if (have == 0) return false;
+        line = std::string_view(from, have);
+        pos_ = buf_.size();
+        return true;
+      }
+      // keep the partial line, read the next block after it
+      buf_.erase(0, pos_);
+      pos_ = 0;
+      const std::size_t old = buf_.size();
+      buf_.resize(old + kBlock);
+      const std::streamsize got =
+          sb_->sgetn(buf_.data() + old, static_cast<std::streamsize>(kBlock));
+      buf_.resize(old + static_cast<std::size_t>(std::max<std::streamsize>(got, 0)));
+      eof_ = got < static_cast<std::streamsize>(kBlock);
+    }
+  }
+
+ private:
+  [[noreturn]] void too_long(int line_no) const {
+    throw core::InputError(
+        file_, "line " + std::to_string(line_no),
+        "longer than " + std::to_string(kMaxLineBytes) + " bytes (a table's line is at most that)");
+  }
+  static constexpr std::size_t kBlock = std::size_t{1} << 20;
+  std::streambuf* sb_;
+  const std::string& file_;
+  std::string buf_;
+  std::size_t pos_ = 0;
+  bool eof_ = false;
+};
+
+std::string_view trim(std::string_view s) {
+  const auto a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string_view::npos) return {};
+  return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
+}
+
+// split() without allocation: the first N cells (trimmed) into `out`, their number returned
+// (all of them, also beyond N), split as std::getline splits: an empty cell after the last
+// separator is no cell.
+template <std::size_t N>
+std::size_t split(std::string_view s, char sep, std::array<std::string_view, N>& out) {
+  std::size_t n = 0, from = 0;
+  for (;;) {
+    const std::size_t at = s.find(sep, from);
+    const std::string_view cell = s.substr(from, at == std::string_view::npos ? s.npos : at - from);
+    if (at == std::string_view::npos) {
+      if (!cell.empty()) {
+        if (n < N) out[n] = trim(cell);
+        ++n;
+      }
+      return n;
+    }
+    if (n < N) out[n] = trim(cell);
+    ++n;
+    from = at + 1;
   }
 }
 
@@ -331,22 +426,24 @@ void write_astm(const Table& t, const std::filesystem::path& path) {
 Table read_csv(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in = open(path);
+  LineReader lines(in, file);
   Table t;
   t.source = file;
   t.format = "csv";
   bool degrees = true, header_seen = false;
-  std::string line;
+  std::string_view line;
   int line_no = 0;
   std::vector<std::string> names{"theta_i", "phi_i", "theta_o", "phi_o", "value"};
   int columns = 0;
-  while (read_line(in, line, file, line_no + 1)) {
+  std::array<std::string_view, 7> cells;
+  while (lines.next(line, line_no + 1)) {
     ++line_no;
-    const std::string l = trim(line);
+    const std::string_view l = trim(line);
     if (l.empty()) continue;
     if (l[0] == '#') {
       const auto colon = l.find(':');
-      if (colon != std::string::npos) {
-        const std::string key = trim(l.substr(1, colon - 1)), value = trim(l.substr(colon + 1));
+      if (colon != std::string_view::npos) {
+        const std::string key(trim(l.substr(1, colon - 1))), value(trim(l.substr(colon + 1)));
         if (key == "quantity") {
           if (value == "brdf")
             t.quantity = Quantity::brdf;
@@ -369,38 +466,41 @@ Table read_csv(const std::filesystem::path& path) {
       }
       continue;
     }
-    const auto cells = split(l, ',');
-    if (!header_seen && !cells.empty() && !std::isdigit(static_cast<unsigned char>(cells[0][0])) &&
-        cells[0][0] != '-' && cells[0][0] != '.') {
+    const std::size_t n = split(l, ',', cells);
+    const char first = n > 0 && !cells[0].empty() ? cells[0][0] : '\0';
+    if (!header_seen && n > 0 && !std::isdigit(static_cast<unsigned char>(first)) && first != '-' &&
+        first != '.') {
       header_seen = true;
-      names = cells;
-      if (cells.size() != 5 && cells.size() != 7)
+      if (n != 5 && n != 7)
         throw core::InputError(
             file, "line " + std::to_string(line_no),
             "header: expected theta_i,phi_i,theta_o,phi_o and 1 or 3 value columns, found " +
-                std::to_string(cells.size()) + " columns");
-      columns = static_cast<int>(cells.size());
+                std::to_string(n) + " columns");
+      names.assign(cells.begin(), cells.begin() + static_cast<std::ptrdiff_t>(n));
+      columns = static_cast<int>(n);
       continue;
     }
     header_seen = true;
     if (columns == 0) {
-      if (cells.size() != 5 && cells.size() != 7)
-        throw core::InputError(file, "line " + std::to_string(line_no),
-                               "expected 5 (grey) or 7 (RGB) comma-separated values, found " +
-                                   std::to_string(cells.size()));
-      columns = static_cast<int>(cells.size());
-      if (names.size() != cells.size())
-        names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
+      if (n != 5 && n != 7)
+        throw core::InputError(
+            file, "line " + std::to_string(line_no),
+            "expected 5 (grey) or 7 (RGB) comma-separated values, found " + std::to_string(n));
+      columns = static_cast<int>(n);
+      if (names.size() != n) names = {"theta_i", "phi_i", "theta_o", "phi_o", "r", "g", "b"};
     }
-    if (static_cast<int>(cells.size()) != columns)
+    if (static_cast<int>(n) != columns)
       throw core::InputError(
           file, "line " + std::to_string(line_no),
-          "expected " + std::to_string(columns) + " values, found " + std::to_string(cells.size()));
+          "expected " + std::to_string(columns) + " values, found " + std::to_string(n));
     double a[7];
     const double scale = degrees ? core::kPi / 180 : 1.0;
     for (int k = 0; k < 4; ++k)
-      a[k] = angle(cells[k], scale, degrees ? " deg" : " rad", file, line_no, names[k]);
-    for (int k = 4; k < columns; ++k) a[k] = number(cells[k], file, line_no, names[k]);
+      a[k] = angle(cells[static_cast<std::size_t>(k)], scale, degrees ? " deg" : " rad", file,
+                   line_no, names[static_cast<std::size_t>(k)]);
+    for (int k = 4; k < columns; ++k)
+      a[k] = number(cells[static_cast<std::size_t>(k)], file, line_no,
+                    names[static_cast<std::size_t>(k)]);
     Sample s;
     s.wi = dir(a[0] * scale, a[1] * scale);
     s.wo = dir(a[2] * scale, a[3] * scale);
@@ -674,20 +774,30 @@ VoronoiCells voronoi_cells(std::vector<Vec3<double>> wo) {
 }
 
 void assign_solid_angle_weights(Table& t) {
-  // group by incidence direction
-  std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
+  // group by incidence direction (to 1e-6): sorted by (direction, index), a group is a run,
+  // its samples in file order. A std::map of vectors took most of read_csv's time on 1e6
+  // random directions, every sample its own group (bench_fit BM_CsvRead: 3.03 s, 0.40 s now)
+  struct Keyed {
+    std::tuple<long, long, long> key;
+    std::size_t i;
+  };
+  std::vector<Keyed> keyed(t.samples.size());
   for (std::size_t i = 0; i < t.samples.size(); ++i) {
     const auto& w = t.samples[i].wi;
-    groups[{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}].push_back(i);
+    keyed[i] = {{std::lround(w.x * 1e6), std::lround(w.y * 1e6), std::lround(w.z * 1e6)}, i};
   }
-  for (auto& [key, idx] : groups) {
-    if (idx.size() < 8) continue;
-    std::vector<Vec3<double>> wo(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k) wo[k] = t.samples[idx[k]].wo;
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return a.key != b.key ? a.key < b.key : a.i < b.i;
+  });
+  for (std::size_t a = 0, b = 0; a < keyed.size(); a = b) {
+    while (b < keyed.size() && keyed[b].key == keyed[a].key) ++b;
+    if (b - a < 8) continue;
+    std::vector<Vec3<double>> wo(b - a);
+    for (std::size_t k = a; k < b; ++k) wo[k - a] = t.samples[keyed[k].i].wo;
     const VoronoiCells v = voronoi_cells(std::move(wo));
-    for (std::size_t k = 0; k < idx.size(); ++k)
-      t.samples[idx[k]].weight = v.solid_angle[k],
-      t.samples[idx[k]].projected_weight = v.projected[k];
+    for (std::size_t k = a; k < b; ++k)
+      t.samples[keyed[k].i].weight = v.solid_angle[k - a],
+      t.samples[keyed[k].i].projected_weight = v.projected[k - a];
   }
 }
 

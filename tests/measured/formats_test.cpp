@@ -3,9 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/measured/color.hpp"
@@ -202,6 +209,59 @@ TEST(AddNoise, IsTheGonioreflectometersLogNormalNoise) {
   EXPECT_EQ(c.samples[1].value.x, 1.0);
   EXPECT_THROW(measured::add_noise(c, std::nan(""), 9), std::invalid_argument);
   EXPECT_THROW(measured::add_noise(c, 1.5, 9), std::invalid_argument);
+}
+
+// The CSV reader's cells go through std::from_chars where it reads what std::stod reads, and
+// through stod otherwise (formats.cpp): the values are stod's to the bit, and a cell stod
+// refuses is refused with the same message. The oracle is stod on the trimmed cell, whole.
+TEST(Csv, CellsReadAsStodReadsThem) {
+  std::mt19937_64 rng(37);
+  std::vector<std::string> cells;
+  char buf[64];
+  for (int k = 0; k < 4000; ++k) {
+    // finite doubles over the whole normal range, in the forms a file may hold them
+    double v;
+    do {
+      const std::uint64_t bits = rng();
+      std::memcpy(&v, &bits, sizeof v);
+    } while (!std::isnormal(v));
+    const char* forms[] = {"%.17g", "%.6e", "%.3f", "%a", "+%.9g", " %.12g\t", "%.0f", "%g"};
+    const double x = k % 8 == 2 || k % 8 == 6 ? std::fmod(v, 1e6) : k % 8 == 4 ? std::fabs(v) : v;
+    std::snprintf(buf, sizeof buf, forms[k % 8], x);
+    cells.push_back(buf);
+  }
+  // (stod reads a hexadecimal subnormal, 0x1p-1074, and refuses a decimal one, 4.9e-324, as
+  // out of range: from_chars is used for neither)
+  for (const char* c : {"0", "-0", "0.0", ".5", "5.", "1e5", "1E-5", "0x1.8p3", "0x1p-1074",
+                        "00012", "1e-307", "2.2250738585072014e-308", "1.7976931348623157e308"})
+    cells.push_back(c);
+  std::string text = "theta_i,phi_i,theta_o,phi_o,value\n";
+  for (const auto& c : cells) text += "10,0,20,180," + c + "\n";
+  const auto p = tmp("cells.csv");
+  write_text(p, text);
+  const Table t = read_csv(p);
+  ASSERT_EQ(t.samples.size(), cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    std::string c = cells[k];
+    c.erase(0, c.find_first_not_of(" \t"));
+    c.erase(c.find_last_not_of(" \t") + 1);
+    EXPECT_EQ(t.samples[k].value.x, std::stod(c)) << cells[k];
+  }
+  // what stod refuses or reads as not finite: the same errors as before from_chars
+  for (const auto& [cell, why] :
+       std::vector<std::pair<std::string, std::string>>{{"1e400", "expected a number"},
+                                                        {"-1e400", "expected a number"},
+                                                        {"4.9e-324", "expected a number"},
+                                                        {"1.5x", "expected a number"},
+                                                        {"--1", "expected a number"},
+                                                        {"1e", "expected a number"},
+                                                        {"e5", "expected a number"},
+                                                        {"inf", "inf is not finite"},
+                                                        {"-infinity", "-infinity is not finite"},
+                                                        {"nan", "nan is not finite"}}) {
+    write_text(p, "10,0,20,180," + cell + "\n");
+    expect_error([&] { read_csv(p); }, "line 1: column \"value\": " + why);
+  }
 }
 
 TEST(Csv, RejectsBadFilesNamingTheLine) {
