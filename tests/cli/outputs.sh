@@ -63,8 +63,8 @@ case $case in
     "$bk" measure "$m/red_plastic.json" --grid astm-like -o d.astm >/dev/null 2>&1 || fail "measure"
     expect 2 "cannot write same.glsl: two outputs of this run are the same file" "$bk" glsl --scene sphere_point -o same.glsl --vertex same.glsl
     [ ! -e same.glsl ] || fail "same.glsl was written"
-    expect 2 "cannot write .*r.png: the output r.png and it are the same file|cannot write r.png: two outputs" "$bk" fit d.astm --model lambert -o r.png --image r
-    [ ! -e r.png ] || fail "r.png was written"
+    expect 2 "cannot write .*r.exr: the output r.exr and it are the same file|cannot write r.exr: two outputs" "$bk" fit d.astm --model lambert -o r.exr --image r
+    [ ! -e r.exr ] || fail "r.exr was written"
     expect 2 "cannot write t.exr: two outputs of this run are the same file" "$bk" render sphere_point --width 32 --height 24 -o t.exr --reference t.exr
     [ ! -e t.exr ] || fail "t.exr was written"
     mkdir sub
