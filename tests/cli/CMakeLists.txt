@@ -249,6 +249,12 @@ set_tests_properties(cli.render_samples_one_light_metal PROPERTIES FIXTURES_SETU
 cli_test(fit_singular_jtj_underdetermined 1 "UNDERDETERMINED: J\\^T J is singular at the optimum" -- ${BK} fit ${OUT}/metal1.csv --model ${M}/brushed_aluminium_ggx.json -o ${OUT}/metal1_fit.json)
 set_tests_properties(cli.fit_singular_jtj_underdetermined PROPERTIES FIXTURES_REQUIRED metal1)
 cli_test(glsl_scene 0 "skipped: no environment" -- ${BK} glsl --scene sphere_point -o ${OUT}/sphere_point.frag)
+# F82-tint in a scene, pruned (issue 34): lit from beside the camera, copper_f82's F82 curve is
+# Schlick's within 3e-6 of the peak over the G-buffer, and the swap is applied; lit from behind
+# (theta_d near grazing, where the tint's dip lies) the swap is measured and kept, for copper
+# (0.044) and for a dark-edged metal (tint 0.2: 3.7)
+cli_test(glsl_f82_pruned_front_lit 0 "applied copper \\(copper_f82\\): f82_tint Fresnel -> Schlick .f0 = F.0 degrees..  error [0-9.e-]+ " -- ${BK} glsl --scene ${CMAKE_CURRENT_SOURCE_DIR}/f82_scene_front.json --max-error 0.02 -o ${OUT}/f82_front.frag)
+cli_test(glsl_f82_kept_back_lit 0 "kept +dark_edge: f82_tint Fresnel -> Schlick .f0 = F.0 degrees..  error [0-9.]+ .rms [0-9.]+. > max error" "applied" -- ${BK} glsl --scene ${CMAKE_CURRENT_SOURCE_DIR}/f82_scene_back.json --max-error 0.02 -o ${OUT}/f82_back.frag)
 # material_grid's materials are keyed by their files' names, as the pruning report and the
 # shader's functions show them (issue 33, item 8: they were m0 ... m7)
 cli_test(glsl_grid_materials_named 0 "vec3 bk_m_gold_beckmann_smith_world\\(" "bk_m_m[0-7]" -- ${BK} glsl --scene material_grid)
