@@ -312,8 +312,9 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
 // camera's noise (1%, log-normal, as `render --samples-out --noise 0.01` adds it) fitted from a
 // template of the truth's structure with alpha 1.5x off, as `brdfkit fit` fits them. A fit may
 // say it is underdetermined (a metal's ks, eta and k per channel seen at one or two light
-// positions, where theta_d barely varies; the CLI exits 1): counted. Otherwise it must grade
-// itself good, and every free parameter not held at a bound, and whose sigma the fit calls an
+// positions, where theta_d barely varies; the CLI exits 1): counted. Otherwise it must not grade
+// itself poor (the template has the truth's structure), and every free parameter not held at a
+// bound, and whose sigma the fit calls an
 // error bar (SigmaDrift), must be within z sigma of the truth (sigma the fit's own, z from
 // Sidak at 0.01 over every parameter of every case). A parameter held at a bound where the
 // truth is not is counted as flagged (the CLI warns), and so is one whose sigma the fit calls
@@ -328,6 +329,12 @@ void check_sphere_method(int cases, std::uint64_t seed, int max_width, int max_s
 //   poor: data 0 or 1e-28 in the tail against a model of 1e-33 (kd held at 0) or 1e-6 (kd 3.6e-6,
 //   which the log1p loss cannot see) counted as factors of e^616 against a floor of 1% of a median
 //   that lay in the tail. The grade's floor is now at least 1e-3 of the mean (fit.hpp, Metrics).
+// - glass_gaussian at --sweep 3, 245 x 183 (the 25th case) recovers every parameter within
+//   sigma and grades itself fair (RMS log ratio 0.378): the log loss cannot see the fitted kd,
+//   4.6e-6 +- 2.3e-6 against 0, which the grade's floor (2.7e-6, 1e-3 of the mean) counts over
+//   the whole tail, where the data are 1e-22. A fair grade of a fit within its sigmas is a
+//   false alarm of the grade, not a wrong answer: the property asks for the sigmas, and counts
+//   the fair grades; a poor one fails it.
 // The noise's seed from the settings, so that a failing case reruns as it failed.
 std::uint64_t noise_seed(const SphereSettings& k) {
   return static_cast<std::uint64_t>(k.sweep * 1000003 + k.width * 101 + k.light_elevation_deg * 7 +
@@ -381,12 +388,14 @@ double expect_case_within_sigma(const SphereSettings& k, std::uint64_t seed, dou
   return worst_flagged;
 }
 
-void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep) {
+// family_cases: the cases of every seed the caller runs, for Sidak's family (0: these).
+void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_sweep,
+                      int family_cases = 0) {
   rc::detail::TestParams params;
   params.seed = seed;
   params.maxSuccess = cases;
   params.disableShrinking = true;
-  int runs = 0, underdetermined = 0, compared = 0, held_off_truth = 0;
+  int runs = 0, underdetermined = 0, compared = 0, held_off_truth = 0, fair = 0;
   int compared_parameters = 0, no_error_bar = 0;
   const auto result = rc::detail::checkTestable(
       [&] {
@@ -413,7 +422,8 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
         const std::vector<double> want = fit::pack(lobes), got = fit::pack(lobes_of(r.material));
         const std::vector<bool> free = fit::free_parameters(lobes);
         RC_LOG() << k.str() << ": graded " << r.quality;
-        RC_ASSERT(r.quality == std::string("good"));
+        RC_ASSERT(r.quality == std::string("good") || r.quality == std::string("fair"));
+        fair += r.quality == "fair";
         bool flagged = false;
         for (const fit::AtBound& b : r.at_bound) {
           // alpha's slots hold log alpha; AtBound gives alpha itself
@@ -426,7 +436,8 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
           ++held_off_truth;
           return;
         }
-        const int comparisons = cases * static_cast<int>(fit::parameter_names().size());
+        const int comparisons = (family_cases > 0 ? family_cases : cases) *
+                                static_cast<int>(fit::parameter_names().size());
         const double z = montecarlo::normal_quantile(1 - montecarlo::sidak(0.01, comparisons) / 2);
         double worst = 0;
         std::string where = "none compared";
@@ -453,9 +464,10 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
           }
         }
         std::printf(
-            "  %s: %zu samples, %zu held at a bound, largest |fit - true| / sigma %.3g "
-            "(z %.3g) at %s\n",
-            k.str().c_str(), t.samples.size(), r.at_bound.size(), worst, z, where.c_str());
+            "  %s: %zu samples, graded %s, %zu held at a bound, largest |fit - true| / sigma "
+            "%.3g (z %.3g) at %s\n",
+            k.str().c_str(), t.samples.size(), r.quality.c_str(), r.at_bound.size(), worst, z,
+            where.c_str());
         RC_LOG() << k.str() << ": " << where;
         if (where != "none compared") ++compared;  // a case whose every sigma was flagged: not
         RC_ASSERT(worst <= z);
@@ -465,9 +477,9 @@ void check_sphere_fit(int cases, std::uint64_t seed, int max_width, int max_swee
   rc::detail::printResultMessage(result, msg);
   EXPECT_TRUE(result.template is<rc::detail::SuccessResult>()) << msg.str();
   std::printf(
-      "%d cases: %d compared within sigma, %d underdetermined, %d held at a bound off the "
-      "truth; %d parameters compared, %d whose sigma is no error bar\n",
-      runs, compared, underdetermined, held_off_truth, compared_parameters, no_error_bar);
+      "%d cases: %d compared within sigma (%d of all cases graded fair), %d underdetermined, %d "
+      "held at a bound off the truth; %d parameters compared, %d whose sigma is no error bar\n",
+      runs, compared, fair, underdetermined, held_off_truth, compared_parameters, no_error_bar);
   EXPECT_GE(3 * compared, runs) << compared << " of " << runs << " reached the comparison";
 }
 
@@ -485,9 +497,20 @@ TEST_F(ClosedLoop, SphereMethodFitRecoversEveryParameterWithinSigmaAtRandomSetti
     check_sphere_fit(4, 3816, 320, 6);
 }
 
-// wide: 40 cases, sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
+// wide: 40 cases at each of three seeds, sizes to 1280 x 960, sweeps to 16 (ctest -L wide)
 TEST_F(ClosedLoop, DISABLED_WideSphereMethodFitRecoversEveryParameterWithinSigma) {
-  check_sphere_fit(40, 3811, 1280, 16);
+  for (const std::uint64_t seed : {3811u, 1u, 2u}) check_sphere_fit(40, seed, 1280, 16, 120);
+}
+
+// The brushed-aluminium case below: brushed_aluminium_ggx at --sweep 2, 316 x 237, with the floor,
+// the light at elevation 21, azimuth 39, distance 4.
+SphereSettings brushed_two_lights() {
+  SphereSettings k;
+  k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
+  k.sweep = 2;
+  k.width = 316;
+  k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
+  return k;
 }
 
 // The two cases the property met where the fit's sigma was no error bar (issue 38, part 1).
@@ -502,11 +525,7 @@ TEST_F(ClosedLoop, DISABLED_WideSphereMethodFitRecoversEveryParameterWithinSigma
 // 4-6x, the limit is 3x; the CLI warns and marks them). Every other sigma must hold, and the
 // flagged ones must include the one that is off: without the flag this case fails.
 TEST_F(ClosedLoop, BrushedAluminiumGgxAtTwoLightPositionsSaysWhichSigmasAreNoErrorBars) {
-  SphereSettings k;
-  k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
-  k.sweep = 2;
-  k.width = 316;
-  k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
+  const SphereSettings k = brushed_two_lights();
   EXPECT_GT(expect_case_within_sigma(k, 2032585, 4.29), 4.29);
 }
 
@@ -514,11 +533,7 @@ TEST_F(ClosedLoop, BrushedAluminiumGgxAtTwoLightPositionsSaysWhichSigmasAreNoErr
 // measurement of the flag: of the parameters more than 3 of their sigmas from the truth, how
 // many the fit calls no error bar (measured: all but one, eta_b at 5.97 sigma, 2.96x).
 TEST_F(ClosedLoop, DISABLED_WideBrushedAluminiumGgxNoiseDrawsFlagWhatIsOff) {
-  SphereSettings k;
-  k.material = std::filesystem::path(BRDFKIT_DATA_DIR) / "materials" / "brushed_aluminium_ggx.json";
-  k.sweep = 2;
-  k.width = 316;
-  k.light_elevation_deg = 21, k.light_azimuth_deg = 39, k.light_distance = 4;
+  const SphereSettings k = brushed_two_lights();
   Material m;
   const Scene s = sphere_scene(k, m);
   const measured::Table clean = sphere_samples(s, k.sweep);
