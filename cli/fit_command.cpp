@@ -1,7 +1,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -233,10 +232,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     std::cerr << "brdfkit: warning: the fit did not converge in " << r.iterations
               << " iterations: the parameters are not at the cost's minimum, and their sigma is "
                  "not a minimum's\n";
-  // a count short of the unknowns: any data fit; a singular J^T J: they fit, but some
-  // parameter is not fixed by them
-  const bool counted = !r.underdetermined.empty() &&
-                       std::isdigit(static_cast<unsigned char>(r.underdetermined.front()));
+  // a count short of the unknowns (fit.cpp's rule, on the counts it reports): any data fit; a
+  // singular J^T J: they fit, but some parameter is not fixed by them
+  const auto need = static_cast<std::size_t>(r.unknowns_per_channel);
+  const bool counted = r.fitted_samples < need || r.distinct_directions < need;
   if (r.quality == "underdetermined")
     std::cerr << "brdfkit: the fit is UNDERDETERMINED: " << r.underdetermined
               << (counted ? "; the data cannot fix this model's parameters (its metrics say "

@@ -246,7 +246,7 @@ set_tests_properties(cli.render_samples_floor_fit PROPERTIES FIXTURES_REQUIRED b
 # k per channel from one light position, where theta_d barely varies (the sigmas are not finite)
 cli_test(render_samples_one_light_metal 0 "BRDF samples from 1 image" -- ${BK} render sphere_point --material ${M}/brushed_aluminium_ggx.json --width 200 --height 150 --samples-out ${OUT}/metal1.csv)
 set_tests_properties(cli.render_samples_one_light_metal PROPERTIES FIXTURES_SETUP metal1)
-cli_test(fit_singular_jtj_underdetermined 1 "UNDERDETERMINED: J\\^T J is singular at the optimum" -- ${BK} fit ${OUT}/metal1.csv --model ${M}/brushed_aluminium_ggx.json -o ${OUT}/metal1_fit.json)
+cli_test(fit_singular_jtj_underdetermined 1 "UNDERDETERMINED: J\\^T J is singular at the optimum" "fewer constraints than unknowns" -- ${BK} fit ${OUT}/metal1.csv --model ${M}/brushed_aluminium_ggx.json -o ${OUT}/metal1_fit.json)
 set_tests_properties(cli.fit_singular_jtj_underdetermined PROPERTIES FIXTURES_REQUIRED metal1)
 cli_test(glsl_scene 0 "skipped: no environment" -- ${BK} glsl --scene sphere_point -o ${OUT}/sphere_point.frag)
 # F82-tint in a scene, pruned (issue 34): lit from beside the camera, copper_f82's F82 curve is
@@ -390,8 +390,8 @@ cli_test(fit_three_lobe_template 2 "three_lobes.json: key \"lobes\": the fitter 
 cli_test(glsl_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file: .*no_such_mesh.obj" -- ${BK} glsl --scene ${BAD}/scene_missing_mesh.json)
 cli_test(render_scene_missing_mesh 2 "scene_missing_mesh.json: key \"objects\\[0\\].file\": no such file" -- ${BK} render ${BAD}/scene_missing_mesh.json -o ${OUT}/x.exr)
 # issue 38, part 4: a fit the data cannot determine says so and exits 1, whatever its residual
-cli_test(fit_three_samples_underdetermined 1 "UNDERDETERMINED: 3 samples for 4 free parameters per colour channel \\(8 in all\\)" "good fit" -- ${BK} fit ${BAD}/three_samples.csv --model cook-torrance -o ${OUT}/three_samples_fit.json)
-cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi, wo\\) pairs for 4 free parameters per colour channel" "good fit" -- ${BK} fit ${BAD}/two_directions.csv --model cook-torrance -o ${OUT}/two_dirs_fit.json)
+cli_test(fit_three_samples_underdetermined 1 "UNDERDETERMINED: 3 samples for 4 free parameters per colour channel \\(8 in all\\). the data cannot fix this model's parameters \\(its metrics say nothing: fewer constraints than unknowns" "good fit" -- ${BK} fit ${BAD}/three_samples.csv --model cook-torrance -o ${OUT}/three_samples_fit.json)
+cli_test(fit_two_directions_underdetermined 1 "UNDERDETERMINED: 2 distinct \\(wi, wo\\) pairs for 4 free parameters per colour channel.*fewer constraints than unknowns" "good fit" -- ${BK} fit ${BAD}/two_directions.csv --model cook-torrance -o ${OUT}/two_dirs_fit.json)
 # a fitted material is named after its data file, then its template (GGX data with a Beckmann
 # template: the polish, no longer cut off at 25 iterations, converges at 44 to an eta_r of 0.013
 # where J^T J is singular, so the fit is underdetermined and exits 1; it is still named)
