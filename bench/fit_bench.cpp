@@ -234,6 +234,93 @@ void BM_CsvRead_BaselineOneReadCall(benchmark::State& st) {
 }
 BENCHMARK(BM_CsvRead_BaselineOneReadCall)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The same for ASTM E1392: the RGB form write_astm writes (the 1e6 samples above, ~80 MB), and
+// a spectral file as the Cornell measurements are (VARS 400nm ... 700nm, 31 value cells a row;
+// 200,000 rows at random angles, ~120 MB), each against one read() of itself (issue 37).
+const std::filesystem::path& astm_rgb_file() {
+  static const std::filesystem::path p = [] {
+    const auto f = std::filesystem::temp_directory_path() / "brdfkit_bench_fit_red_plastic.astm";
+    measured::write_astm(measured::read_csv(csv_file()), f);
+    return f;
+  }();
+  return p;
+}
+
+const std::filesystem::path& astm_spectral_file() {
+  static const std::filesystem::path p = [] {
+    const auto f = std::filesystem::temp_directory_path() / "brdfkit_bench_fit_spectral.astm";
+    constexpr int kRows = 200000;
+    std::string o = "SAMPLE_NAME spectral benchmark\nNUM_POINTS " + std::to_string(kRows) +
+                    "\nVARS theta_i,phi_i,theta_s,phi_s";
+    for (int nm = 400; nm <= 700; nm += 10) o += "," + std::to_string(nm) + "nm";
+    o += "\n";
+    std::uint64_t x = 38;
+    auto u = [&x] {  // a 64-bit LCG's top 53 bits, in [0, 1)
+      x = x * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<double>(x >> 11) * 0x1p-53;
+    };
+    char cell[32];
+    for (int r = 0; r < kRows; ++r) {
+      const double a[4] = {u() * 1.5, u() * 6.28, u() * 1.5, u() * 6.28};
+      for (int k = 0; k < 4; ++k) {
+        std::snprintf(cell, sizeof cell, k ? ",%.6f" : "%.6f", a[k]);
+        o += cell;
+      }
+      for (int k = 0; k < 31; ++k) {
+        std::snprintf(cell, sizeof cell, ",%.5g", 0.02 + 0.3 * u());
+        o += cell;
+      }
+      o += "\n";
+    }
+    std::FILE* out = std::fopen(f.c_str(), "wb");
+    std::fwrite(o.data(), 1, o.size(), out);
+    std::fclose(out);
+    return f;
+  }();
+  return p;
+}
+
+void read_astm_bench(benchmark::State& st, const std::filesystem::path& f) {
+  for (auto _ : st) {
+    const measured::Table t = measured::read_astm(f);
+    benchmark::DoNotOptimize(&t);
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(std::filesystem::file_size(f)));
+}
+
+void one_read_bench(benchmark::State& st, const std::filesystem::path& f) {
+  const std::size_t n = std::filesystem::file_size(f);
+  for (auto _ : st) {
+    std::unique_ptr<char[]> buf(new char[n]);
+    const int fd = ::open(f.c_str(), O_RDONLY);
+    std::size_t got = 0;
+    for (ssize_t r; got < n && (r = ::read(fd, buf.get() + got, n - got)) > 0;)
+      got += static_cast<std::size_t>(r);
+    ::close(fd);
+    if (got != n) st.SkipWithError("short read");
+    benchmark::DoNotOptimize(buf.get());
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(n));
+}
+
+void BM_AstmReadRgb(benchmark::State& st) {
+  read_astm_bench(st, astm_rgb_file());
+}
+BENCHMARK(BM_AstmReadRgb)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_AstmReadRgb_BaselineOneReadCall(benchmark::State& st) {
+  one_read_bench(st, astm_rgb_file());
+}
+BENCHMARK(BM_AstmReadRgb_BaselineOneReadCall)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_AstmReadSpectral(benchmark::State& st) {
+  read_astm_bench(st, astm_spectral_file());
+}
+BENCHMARK(BM_AstmReadSpectral)->Unit(benchmark::kMillisecond)->UseRealTime();
+void BM_AstmReadSpectral_BaselineOneReadCall(benchmark::State& st) {
+  one_read_bench(st, astm_spectral_file());
+}
+BENCHMARK(BM_AstmReadSpectral_BaselineOneReadCall)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 int main(int argc, char** argv) {

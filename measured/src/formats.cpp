@@ -208,6 +208,23 @@ std::size_t split(std::string_view s, char sep, std::array<std::string_view, N>&
   }
 }
 
+// The same into a vector kept across lines (an ASTM row has up to 81 spectral cells): no
+// allocation once it has grown to a row's size.
+void split(std::string_view s, char sep, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t at = s.find(sep, from);
+    const std::string_view cell = s.substr(from, at == std::string_view::npos ? s.npos : at - from);
+    if (at == std::string_view::npos) {
+      if (!cell.empty()) out.push_back(trim(cell));
+      return;
+    }
+    out.push_back(trim(cell));
+    from = at + 1;
+  }
+}
+
 std::string fmt_cell(double v) {
   std::ostringstream o;
   o.precision(10);
@@ -324,13 +341,14 @@ AstmColumns astm_columns(const std::vector<std::string>& vars, const std::string
   return c;
 }
 
-/// One data row (its cells already counted against VARS) as a sample in linear RGB.
-Sample astm_sample(const std::vector<std::string>& cells, const std::vector<std::string>& vars,
+/// One data row (its cells already counted against VARS) as a sample in linear RGB; v holds
+/// the value cells (kept across rows).
+Sample astm_sample(const std::vector<std::string_view>& cells, const std::vector<std::string>& vars,
                    const AstmColumns& c, const Colorimetry& cie, const std::string& colour,
-                   const std::string& file, int line_no) {
+                   const std::string& file, int line_no, std::vector<double>& v) {
   double a[4];
   for (int k = 0; k < 4; ++k) a[k] = angle(cells[k], 1.0, " rad", file, line_no, vars[k]);
-  std::vector<double> v(c.names.size());
+  v.resize(c.names.size());
   for (std::size_t k = 0; k < c.names.size(); ++k)
     v[k] = number(cells[4 + k], file, line_no, c.names[k]);
   Sample s;
@@ -384,18 +402,31 @@ Table read_astm(const std::filesystem::path& path) {
              : c.mode == AstmColumns::kRgb    ? "linear RGB as given"
              : c.mode == AstmColumns::kXyz    ? "linear sRGB from XYZ (IEC 61966-2-1)"
                                               : "grey";
-  std::string line;
-  while (read_line(in, line, file, line_no + 1)) {
+  // the rows as views into blocks of the file (as read_csv reads them), after the header that
+  // read_line took from the same stream buffer; room for NUM_POINTS rows, as many as the file
+  // can hold (a row is at least "0,0,0,0,0\n"), so a NUM_POINTS of 1e15 asks for no memory
+  if (h.num_points > 0) {
+    std::error_code ec;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec)
+      t.samples.reserve(static_cast<std::size_t>(
+          std::min<std::uintmax_t>(static_cast<std::uintmax_t>(h.num_points), bytes / 10)));
+  }
+  LineReader lines(in, file);
+  std::string_view line;
+  std::vector<std::string_view> cells;
+  std::vector<double> values;
+  while (lines.next(line, line_no + 1)) {
     ++line_no;
-    const std::string l = trim(line);
+    const std::string_view l = trim(line);
     if (l.empty()) continue;
-    const auto cells = split(l, ',');
+    split(l, ',', cells);
     if (cells.size() != h.vars.size())
       throw core::InputError(file, "line " + std::to_string(line_no),
                              "expected " + std::to_string(h.vars.size()) +
                                  " comma-separated values (VARS), found " +
                                  std::to_string(cells.size()));
-    t.samples.push_back(astm_sample(cells, h.vars, c, cie, t.colour, file, line_no));
+    t.samples.push_back(astm_sample(cells, h.vars, c, cie, t.colour, file, line_no, values));
   }
   if (h.num_points >= 0 && static_cast<long>(t.samples.size()) != h.num_points)
     throw core::InputError(file, "line " + std::to_string(line_no),
