@@ -3,61 +3,10 @@
 #include <algorithm>
 
 namespace brdfkit {
-namespace {
 
-// The samplers of each distribution entry (model.hpp) and their pdfs per solid angle of h,
-// overloads on its tag. The Gaussian has no visible-normal sampler: asked for one, it uses
-// Beckmann's (a proposal whose pdf is its own, so the estimates stay unbiased).
-Vec3<double> sample_d(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
-                      const Vec2<double>& u) {
-  return sample_beckmann_d(u, p.alpha_x, p.alpha_y);
-}
-Vec3<double> sample_d(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
-                      const Vec2<double>& u) {
-  return sample_gaussian_d(u, p.alpha_x);
-}
-Vec3<double> sample_d(Tag<Distribution::ggx>, const MaterialParams<double>& p,
-                      const Vec2<double>& u) {
-  return sample_ggx_d(u, p.alpha_x, p.alpha_y);
-}
-double d_pdf(Tag<Distribution::beckmann>, const MaterialParams<double>& p, const Vec3<double>& h) {
-  return beckmann_d_sampling_pdf(h, p.alpha_x, p.alpha_y);
-}
-double d_pdf(Tag<Distribution::gaussian>, const MaterialParams<double>& p, const Vec3<double>& h) {
-  return gaussian_d_sampling_pdf(h, p.alpha_x);
-}
-double d_pdf(Tag<Distribution::ggx>, const MaterialParams<double>& p, const Vec3<double>& h) {
-  return ggx_d_sampling_pdf(h, p.alpha_x, p.alpha_y);
-}
-// Visible-normal sampling, one overload per distribution: a distribution without one does not
-// compile. The Gaussian's is Beckmann's, a proposal close to it (D-sampling is its default,
-// `--sampling visible` picks this); its pdf is that proposal's, so the estimates stay unbiased.
-Vec3<double> sample_visible(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
-                            const Vec3<double>& wo, const Vec2<double>& u) {
-  return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
-}
-Vec3<double> sample_visible(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
-                            const Vec3<double>& wo, const Vec2<double>& u) {
-  return sample_beckmann_visible(wo, u, p.alpha_x, p.alpha_y);
-}
-Vec3<double> sample_visible(Tag<Distribution::ggx>, const MaterialParams<double>& p,
-                            const Vec3<double>& wo, const Vec2<double>& u) {
-  return sample_ggx_visible(wo, u, p.alpha_x, p.alpha_y);
-}
-double visible_pdf(Tag<Distribution::beckmann>, const MaterialParams<double>& p,
-                   const Vec3<double>& wo, const Vec3<double>& h) {
-  return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
-}
-double visible_pdf(Tag<Distribution::gaussian>, const MaterialParams<double>& p,
-                   const Vec3<double>& wo, const Vec3<double>& h) {
-  return beckmann_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
-}
-double visible_pdf(Tag<Distribution::ggx>, const MaterialParams<double>& p, const Vec3<double>& wo,
-                   const Vec3<double>& h) {
-  return ggx_visible_pdf(wo, h, p.alpha_x, p.alpha_y);
-}
-
-}  // namespace
+// The samplers of each distribution entry (model.hpp) and their pdfs per solid angle of h are
+// overloads on its tag in the distribution's header (sample_d, d_pdf, sample_visible,
+// visible_pdf): one without them does not compile.
 
 std::string to_string(SpecularSampling s) {
   switch (s) {
@@ -75,10 +24,11 @@ AnalyticBrdf::AnalyticBrdf(Material m, SpecularSampling s) : material_(std::move
   update_derived(material_.params);
   for (MaterialParams<double>& l : material_.lobes) update_derived(l);
   const MaterialParams<double>& p = material_.params;
-  // automatic: per lobe, visible normals for Smith masking, D-sampling otherwise
+  // automatic: per lobe, visible normals for Smith masking where the distribution has a sampler
+  // of its own (its entry's visible_normals), D-sampling otherwise
   auto resolved = [s](const MaterialParams<double>& l) {
     if (s != SpecularSampling::automatic) return s;
-    return l.masking == Masking::v_cavity || l.distribution == Distribution::gaussian
+    return !term(l.masking).smith || !term(l.distribution).visible_normals
                ? SpecularSampling::d
                : SpecularSampling::visible;
   };
@@ -123,7 +73,7 @@ double AnalyticBrdf::width() const {
 
 double AnalyticBrdf::g1_tolerance() const {
   const MaterialParams<double>& p = material_.params;
-  return p.masking != Masking::v_cavity && p.smith_form == SmithForm::rational &&
+  return term(p.masking).smith && p.smith_form == SmithForm::rational &&
                  term(p.distribution).rational_lambda
              ? 0.0035
              : 0.0;
@@ -152,18 +102,7 @@ Rgb<double> AnalyticBrdf::composed_lobe(const MaterialParams<double>& p, const V
   h /= std::sqrt(h.x * h.x + h.y * h.y + h.z * h.z);
   const double cos_d = wi.x * h.x + wi.y * h.y + wi.z * h.z;
   const double gi = microfacet_g1(p, wi, h), go = microfacet_g1(p, wo, h);
-  double g2 = 0;
-  switch (p.masking) {
-    case Masking::v_cavity:
-      g2 = std::min(gi, go);
-      break;
-    case Masking::smith_separable:
-      g2 = gi * go;
-      break;
-    case Masking::smith_correlated:
-      g2 = gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0;
-      break;
-  }
+  const double g2 = visit(p.masking, [&](auto m) { return g_of_g1_term(m, gi, go); });
   const double denom = denominator_constant<double>(p.denominator) * wi.z * wo.z;
   return p.ks * fresnel_term(p, cos_d, wo.z) * (microfacet_d(p, h) * g2 / denom);
 }
@@ -178,7 +117,8 @@ double AnalyticBrdf::specular_pdf(std::size_t i, const Vec3<double>& wo,
   if (wo_h <= 0) return 0;
   // h's density, times the reflection map's Jacobian 1 / (4 wo.h)
   const double ph = visit(p.distribution, [&](auto d) {
-    return sampling == SpecularSampling::visible ? visible_pdf(d, p, wo, g.h) : d_pdf(d, p, g.h);
+    return sampling == SpecularSampling::visible ? visible_pdf(d, lobe_of(p), wo, g.h)
+                                                 : d_pdf(d, lobe_of(p), g.h);
   });
   return ph / (4.0 * wo_h);
 }
@@ -208,8 +148,8 @@ BrdfSample AnalyticBrdf::sample_direction(const Vec3<double>& wo, const Vec2<dou
     u.x = std::clamp((u.x - lo) / p_lobe_[i], 0.0, std::nextafter(1.0, 0.0));
     const MaterialParams<double>& p = lobe(i);
     const Vec3<double> h = visit(p.distribution, [&](auto d) {
-      return lobe_sampling_[i] == SpecularSampling::visible ? sample_visible(d, p, wo, u)
-                                                            : sample_d(d, p, u);
+      return lobe_sampling_[i] == SpecularSampling::visible ? sample_visible(d, lobe_of(p), wo, u)
+                                                            : sample_d(d, lobe_of(p), u);
     });
     s.wi = reflect_about(wo, h);
   } else {

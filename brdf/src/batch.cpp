@@ -104,7 +104,8 @@ template <class L, class DTag>
 BK_KERNEL void d_loop(DTag dist, const Lobe<L>& lobe, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   const Lobe<P> l{P(lobe.alpha_x), P(lobe.alpha_y), P(lobe.gaussian_k)};
-  if constexpr (DTag::value == Distribution::beckmann) {  // two stages (d_exponent_term)
+  // where the entry has D in two stages (d_exponent_term, beckmann.hpp)
+  if constexpr (requires { d_exponent_term(dist, l, load3(t.hx, t.hy, t.hz, 0)); }) {
     for (std::size_t j = 0; j < n; j += P::size()) {
       const BeckmannExponent<P> x = d_exponent_term(dist, l, load3(t.hx, t.hy, t.hz, j));
       x.e.store(t.d + j);
@@ -137,12 +138,7 @@ BK_KERNEL void smith_loop(MTag, In<L> in, TileTerms<L>& t, std::size_t n) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
     const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
     const P li = P::load(t.lambda_i + j), lo = P::load(t.lambda_o + j);
-    P g;
-    if constexpr (MTag::value == Masking::smith_correlated)
-      g = smith_g_correlated_of(wi, wo, h, li + lo);
-    else
-      g = smith_g1_of(wi, h, li) * smith_g1_of(wo, h, lo);
-    g.store(t.g + j);
+    g_of_lambdas_term(MTag{}, wi, wo, h, li, lo).store(t.g + j);
   }
 }
 
@@ -194,12 +190,7 @@ BK_KERNEL void ratio_smith_loop(MTag, In<L> in, TileTerms<L>& t, std::size_t n) 
     const Vec3<P> h = load3(t.hx, t.hy, t.hz, j);
     const LambdaRatio<P> li{P::load(t.lambda_i + j), P::load(t.den_i + j)};
     const LambdaRatio<P> lo{P::load(t.lambda_o + j), P::load(t.den_o + j)};
-    P g;
-    if constexpr (MTag::value == Masking::smith_correlated)
-      g = smith_g_correlated_of(wi, wo, h, li, lo);
-    else
-      g = smith_g_separable_of(wi, wo, h, li, lo);
-    g.store(t.g + j);
+    g_of_lambdas_term(MTag{}, wi, wo, h, li, lo).store(t.g + j);
   }
 }
 
@@ -209,7 +200,7 @@ BK_KERNEL void v_cavity_loop(In<L> in, TileTerms<L>& t, std::size_t n) {
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
     const Tag<Masking::v_cavity> m;
-    g_term(m, Tag<Distribution::beckmann>{}, Tag<SmithForm::exact>{}, Lobe<P>{}, wi, wo,
+    g_term(m, kUnreadDistribution, Tag<SmithForm::exact>{}, Lobe<P>{}, wi, wo,
            load3(t.hx, t.hy, t.hz, j))
         .store(t.g + j);
   }
@@ -357,12 +348,7 @@ BK_KERNEL void table_smith_loop(MTag, const detail::SegmentTable& tab, In<L> in,
     const LambdaRatio<H> roa = table_lambda(tab, ao.a), rob = table_lambda(tab, ao.b);
     const LambdaRatio<P> li{P(ria.num, rib.num), P(ria.den, rib.den)};
     const LambdaRatio<P> lo{P(roa.num, rob.num), P(roa.den, rob.den)};
-    P g;
-    if constexpr (MTag::value == Masking::smith_correlated)
-      g = smith_g_correlated_of(wi, wo, h, li, lo);
-    else
-      g = smith_g_separable_of(wi, wo, h, li, lo);
-    g.store(t.g + j);
+    g_of_lambdas_term(MTag{}, wi, wo, h, li, lo).store(t.g + j);
   }
 }
 
@@ -517,7 +503,7 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
       if constexpr (term(std::remove_cvref_t<decltype(d)>::value).cost != Cost::arithmetic) {
         d_loop(d, lobe, t, n);
         visit(p.masking, [&](auto m) {
-          if constexpr (std::remove_cvref_t<decltype(m)>::value == Masking::v_cavity) {
+          if constexpr (!term(std::remove_cvref_t<decltype(m)>::value).smith) {
             v_cavity_loop(in, t, n);
           } else {
             visit(p.smith_form, [&](auto form) {

@@ -38,7 +38,7 @@ Rgb<double> read_colour(Reader& r, const ParamSpec& s) {
 std::string describe(const MaterialParams<double>& p) {
   if (p.model == Model::lambert) return "lambert";
   std::string s = "cook_torrance " + to_string(p.distribution) + " " + to_string(p.masking);
-  if (p.masking != Masking::v_cavity) s += " (" + to_string(p.smith_form) + ")";
+  if (term(p.masking).smith) s += " (" + to_string(p.smith_form) + ")";
   s += ", " + to_string(p.fresnel) + " Fresnel";
   if (p.fresnel == FresnelType::schlick) s += " at " + to_string(p.schlick_cosine);
   s += ", denominator " + to_string(p.denominator);
@@ -79,7 +79,7 @@ bool fresnel_valid_together(const MaterialParams<double>& p, std::string& why) {
 
 void validate(const MaterialParams<double>& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (p.model == Model::cook_torrance && p.masking != Masking::v_cavity &&
+  if (p.model == Model::cook_torrance && term(p.masking).smith &&
       p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
     bad("the " + to_string(p.distribution) + " distribution has no rational Smith form");
   for (const ParamSpec* s : active_params(p)) {
@@ -181,8 +181,7 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
 
   p.masking = read_term<Masking>(r, "masking");
   if (r.has("smith_form")) {
-    if (p.masking == Masking::v_cavity)
-      r.fail("smith_form", "only meaningful with a Smith masking");
+    if (!term(p.masking).smith) r.fail("smith_form", "only meaningful with a Smith masking");
     p.smith_form = read_term<SmithForm>(r, "smith_form");
     if (p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
       r.fail("smith_form", "the " + to_string(p.distribution) +
@@ -260,7 +259,7 @@ json lobe_to_json(const MaterialParams<double>& p) {
     j["alpha_y"] = p.alpha_y;
   }
   j["masking"] = to_string(p.masking);
-  if (p.masking != Masking::v_cavity) j["smith_form"] = to_string(p.smith_form);
+  if (term(p.masking).smith) j["smith_form"] = to_string(p.smith_form);
   json f;
   f["type"] = to_string(p.fresnel);
   // a parameter given per channel, or whose channels differ, as [r, g, b]; else one number

@@ -105,8 +105,9 @@ Material default_template(const std::string& name) {
   if (name == "cook-torrance" || name == "cook_torrance" || ggx) {
     m.name = ggx ? "ggx_fit" : "cook_torrance_fit";
     m.params.model = Model::cook_torrance;
-    m.params.distribution = ggx ? Distribution::ggx : Distribution::beckmann;
-    m.params.masking = Masking::smith_correlated;
+    // the templates' distributions by their JSON spellings, which the names take
+    m.params.distribution = *term_from_json<Distribution>(ggx ? "ggx" : "beckmann");
+    m.params.masking = *term_from_json<Masking>("smith_correlated");
     m.params.fresnel = FresnelType::dielectric;
     m.params.eta = Rgb<double>(1.5);
     m.params.kd = Rgb<double>(0.5);

@@ -168,7 +168,7 @@ std::string d_function(const MaterialParams<double>& p) {
 }
 std::string g_function(const MaterialParams<double>& p) {
   const std::string name(term(p.masking).glsl);
-  if (p.masking == Masking::v_cavity) return name;
+  if (!term(p.masking).smith) return name;
   // a Lambda with one (exact) form, GGX's, is named after its distribution (bk_smith_lambda_ggx)
   const auto& d = term(p.distribution);
   return name + "_" + (d.rational_lambda ? form_name(p.smith_form) : std::string(d.json));
@@ -256,7 +256,7 @@ std::string lobe_body(const std::string& title, const MaterialParams<double>& p,
   o << "  float D = " << dist.glsl << "(g.h, " << q.alpha_x() << ", "
     << (dist.anisotropic ? q.alpha_y() : q.gaussian_k()) << ");\n";
   o << "  float G = " << g_function(p) << "(wi, wo, g.h";
-  if (p.masking != Masking::v_cavity)  // the V-cavity reads no microfacet parameter
+  if (term(p.masking).smith)  // the V-cavity reads no microfacet parameter
     o << ", " << q.alpha_x() << ", " << q.alpha_y();
   o << ");\n";
   const auto& fresnel = term(p.fresnel);
@@ -467,14 +467,19 @@ std::string generate_brdf_explorer(const Material& m) {
        "bitangent.\n";
   // the Explorer reads each number into a float: 9 significant digits give that float back
   auto num = [](double v) { return core::format_number(v, 9); };
-  bool gaussian = false;
+  std::vector<std::string_view> norms;  // GLSL functions of a normalisation from alpha
   for (const MaterialParams<double>& l : lobes)
-    gaussian =
-        gaussian || (l.model == Model::cook_torrance && l.distribution == Distribution::gaussian);
+    if (l.model == Model::cook_torrance && !term(l.distribution).glsl_norm_from_alpha.empty())
+      norms.push_back(term(l.distribution).glsl_norm_from_alpha);
+  const bool norm_from_alpha = !norms.empty();
   if (p.model == Model::cook_torrance)
     o << "# alpha sliders span brdfkit's whole range [" << num(kMinAlpha) << ", " << num(kMaxAlpha)
       << "] (the Explorer's sliders are linear: type small values)."
-      << (gaussian ? " The Gaussian's k is computed from alpha in the shader." : "") << "\n";
+      << (norm_from_alpha
+              ? " A normalisation that depends on alpha (the Gaussian's k) is computed from "
+                "alpha in the shader."
+              : "")
+      << "\n";
   if (lobes.size() > 1)
     o << "# " << lobes.size()
       << " specular lobes: the second lobe's parameters end in _2, the third's in _3, ...\n";
@@ -503,7 +508,7 @@ std::string generate_brdf_explorer(const Material& m) {
   o << "::end parameters\n\n::begin shader\n";
   Emitter e;
   for (const MaterialParams<double>& l : lobes) need_material(e, l);
-  if (gaussian) e.need("bk_gaussian_d_norm");
+  for (std::string_view n : norms) e.need(std::string(n));
   o << e.str();
   Params q{Access::explorer, "", &p, ""};
   o << material_body(m, "bk_brdf", q) << "\n";

@@ -590,7 +590,7 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
                       " Fresnel -> Schlick (f0 = F(0 degrees))" + which(l),
                   next);
         }
-        if (p.masking != Masking::v_cavity && term(p.smith_form).cheaper != p.smith_form &&
+        if (term(p.masking).smith && term(p.smith_form).cheaper != p.smith_form &&
             term(p.distribution).rational_lambda) {
           Material next = current;
           lobe(next, l).smith_form = term(p.smith_form).cheaper;

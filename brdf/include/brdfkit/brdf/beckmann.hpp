@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/brdf/model.hpp"
 #include "brdfkit/core/erfinv.hpp"
 
 namespace brdfkit {
@@ -259,6 +260,77 @@ inline double beckmann_visible_pdf(const Vec3<double>& wo, const Vec3<double>& h
                                    double alpha_y) {
   return visible_normal_pdf(wo, h, beckmann_d(h, alpha_x, alpha_y),
                             beckmann_lambda(wo, alpha_x, alpha_y));
+}
+
+// The table entry's bodies (model.hpp, Distribution::beckmann), as overloads on its tag: visit()
+// picks them. A distribution's entry must bring each of these: one that lacks a body does not
+// compile, never falls back to another's.
+template <class T>
+inline T d_term(Tag<Distribution::beckmann>, const Lobe<T>& l, const Vec3<T>& h) {
+  return beckmann_d(h, l.alpha_x, l.alpha_y);
+}
+/// D in its two stages (beckmann_d_exponent, beckmann_d_of_exponent), which the batch evaluator
+/// runs in two loops where an entry has them (bench_eval, float, exact Smith + Schlick: 16.6 ->
+/// 15.5 us per 8192 pairs). beckmann_d is the two composed.
+template <class T>
+inline BeckmannExponent<T> d_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
+                                           const Vec3<T>& h) {
+  return beckmann_d_exponent(h, T(1) / l.alpha_x, T(1) / l.alpha_y);
+}
+template <class T>
+inline T d_of_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
+                            const BeckmannExponent<T>& x) {
+  return beckmann_d_of_exponent(x, T(1) / l.alpha_x, T(1) / l.alpha_y);
+}
+/// What depends on alpha: nothing here (the Gaussian's k, gaussian.hpp).
+template <class T>
+inline void update_derived_term(Tag<Distribution::beckmann>, MaterialParams<T>&) {}
+
+/// Smith's Lambda: the erfc form's two stages (kLambdaHasArgument, model.hpp), the ratio
+/// (where kLambdaIsRatio), and Lambda itself, in both Smith forms.
+template <class T, SmithForm S>
+inline T lambda_argument_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l,
+                              const Vec3<T>& w) {
+  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
+  return beckmann_smith_a(w, l.alpha_x, l.alpha_y);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::beckmann>, Tag<S>, T a) {
+  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
+  return beckmann_lambda_exact_ratio_a(a);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::beckmann> d, Tag<S> s, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  static_assert(kLambdaIsRatio<T, Distribution::beckmann, S>);
+  if constexpr (S == SmithForm::rational)
+    return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
+  else
+    return lambda_ratio_of_argument_term(d, s, lambda_argument_term(d, s, l, w));
+}
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  if constexpr (S == SmithForm::exact)
+    return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
+  else
+    return beckmann_lambda_rational(w, l.alpha_x, l.alpha_y);
+}
+
+/// The samplers and their pdfs per solid angle of h (analytic_brdf.cpp).
+inline Vec3<double> sample_d(Tag<Distribution::beckmann>, const Lobe<double>& l,
+                             const Vec2<double>& u) {
+  return sample_beckmann_d(u, l.alpha_x, l.alpha_y);
+}
+inline double d_pdf(Tag<Distribution::beckmann>, const Lobe<double>& l, const Vec3<double>& h) {
+  return beckmann_d_sampling_pdf(h, l.alpha_x, l.alpha_y);
+}
+inline Vec3<double> sample_visible(Tag<Distribution::beckmann>, const Lobe<double>& l,
+                                   const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_beckmann_visible(wo, u, l.alpha_x, l.alpha_y);
+}
+inline double visible_pdf(Tag<Distribution::beckmann>, const Lobe<double>& l,
+                          const Vec3<double>& wo, const Vec3<double>& h) {
+  return beckmann_visible_pdf(wo, h, l.alpha_x, l.alpha_y);
 }
 
 }  // namespace brdfkit

@@ -21,179 +21,21 @@
 
 namespace brdfkit {
 
-/// Recomputes what depends on other parameters (the Gaussian's k). Call after changing alpha.
+/// Recomputes what depends on other parameters (the distribution's update_derived_term: the
+/// Gaussian's k). Call after changing alpha.
 template <class T>
 inline void update_derived(MaterialParams<T>& p) {
-  if (p.distribution == Distribution::gaussian) p.gaussian_k = gaussian_d_norm(p.alpha_x);
+  visit(p.distribution, [&](auto d) { update_derived_term(d, p); });
 }
 
 // The C++ body of each table entry (model.hpp), as an overload on its tag: visit() picks it.
 // A body receives only the parameters it reads (a Lobe for the microfacet terms; eta, k, f0 for
 // Fresnel), never the whole material: in the batch evaluator's loops they stay in registers.
-
-/// The microfacet parameters the D, Lambda and G bodies read.
-template <class T>
-struct Lobe {
-  T alpha_x, alpha_y;
-  T gaussian_k;  ///< the Gaussian D's normalisation (update_derived)
-};
-template <class T>
-inline Lobe<T> lobe_of(const MaterialParams<T>& p) {
-  return {p.alpha_x, p.alpha_y, p.gaussian_k};
-}
-
-template <class T>
-inline T d_term(Tag<Distribution::beckmann>, const Lobe<T>& l, const Vec3<T>& h) {
-  return beckmann_d(h, l.alpha_x, l.alpha_y);
-}
-/// Beckmann's D in its two stages (beckmann_d_exponent, beckmann_d_of_exponent), which the
-/// batch evaluator runs in two loops (bench_eval, float, exact Smith + Schlick: 16.6 -> 15.5 us
-/// per 8192 pairs). beckmann_d is the two composed.
-template <class T>
-inline BeckmannExponent<T> d_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
-                                           const Vec3<T>& h) {
-  return beckmann_d_exponent(h, T(1) / l.alpha_x, T(1) / l.alpha_y);
-}
-template <class T>
-inline T d_of_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
-                            const BeckmannExponent<T>& x) {
-  return beckmann_d_of_exponent(x, T(1) / l.alpha_x, T(1) / l.alpha_y);
-}
-template <class T>
-inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
-  return gaussian_d(h, l.alpha_x, l.gaussian_k);
-}
-template <class T>
-inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
-  return ggx_d(h, l.alpha_x, l.alpha_y);
-}
-
-/// Whether the entry's Lambda is a ratio in T (lambda_ratio_term): GGX's and the rational form's
-/// in every type, and Beckmann's exact one in float (double and Jets keep its erfc form, whose
-/// accuracy a ratio would not improve and whose Jets would carry the ratio's extra products).
-template <class T, Distribution D, SmithForm S>
-inline constexpr bool kLambdaIsRatio =
-    D == Distribution::ggx || S == SmithForm::rational || core::narrow_range<T>;
-
-/// Whether the ratio is Beckmann's exact one, which splits in two stages: the argument a of the
-/// direction (beckmann_smith_a: a square root and a division) and the ratio of a (an exp and two
-/// polynomials). The batch evaluator runs each stage in a loop of its own, a shorter dependency
-/// chain per iteration (bench_eval, float, exact Smith + Schlick: 20.1 -> 16.0 us per 8192).
-// (a function body: clang-format 14 reads `>&&` in a variable template's initialiser as an
-// rvalue reference and glues the operators)
-template <class T, Distribution D, SmithForm S>
-constexpr bool lambda_has_argument() {
-  return D != Distribution::ggx && S == SmithForm::exact && kLambdaIsRatio<T, D, S>;
-}
-template <class T, Distribution D, SmithForm S>
-inline constexpr bool kLambdaHasArgument = lambda_has_argument<T, D, S>();
-
-/// The two stages, Beckmann's (the Gaussian takes Beckmann's Lambda, below); no overload for
-/// another distribution, so one whose kLambdaHasArgument is true must bring its own.
-template <class T, SmithForm S>
-inline T lambda_argument_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l,
-                              const Vec3<T>& w) {
-  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
-  return beckmann_smith_a(w, l.alpha_x, l.alpha_y);
-}
-template <class T, SmithForm S>
-inline T lambda_argument_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
-                              const Vec3<T>& w) {
-  return lambda_argument_term(Tag<Distribution::beckmann>{}, s, l, w);
-}
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::beckmann>, Tag<S>, T a) {
-  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
-  return beckmann_lambda_exact_ratio_a(a);
-}
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::gaussian>, Tag<S> s, T a) {
-  return lambda_ratio_of_argument_term(Tag<Distribution::beckmann>{}, s, a);
-}
-
-/// Smith's Lambda as a ratio (where kLambdaIsRatio), one overload per distribution: a
-/// distribution without one does not compile under a Smith masking, never falls back.
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::beckmann> d, Tag<S> s, const Lobe<T>& l,
-                                        const Vec3<T>& w) {
-  static_assert(kLambdaIsRatio<T, Distribution::beckmann, S>);
-  if constexpr (S == SmithForm::rational)
-    return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
-  else
-    return lambda_ratio_of_argument_term(d, s, lambda_argument_term(d, s, l, w));
-}
-/// The Gaussian D has no closed-form Lambda: it takes Beckmann's, an approximation (the
-/// white-furnace check measures how good).
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
-                                        const Vec3<T>& w) {
-  return lambda_ratio_term(Tag<Distribution::beckmann>{}, s, l, w);
-}
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l,
-                                        const Vec3<T>& w) {
-  return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);  // exact and closed-form: no rational form
-}
-
-/// Smith's Lambda of the distribution in the Smith form, one overload per distribution (as
-/// lambda_ratio_term). GGX has its own (exact; the reader refuses "rational" for it); the
-/// Gaussian takes Beckmann's.
-template <class T, SmithForm S>
-inline T lambda_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  if constexpr (S == SmithForm::exact)
-    return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
-  else
-    return beckmann_lambda_rational(w, l.alpha_x, l.alpha_y);
-}
-template <class T, SmithForm S>
-inline T lambda_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
-  return lambda_term(Tag<Distribution::beckmann>{}, s, l, w);
-}
-template <class T, SmithForm S>
-inline T lambda_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
-  return ggx_lambda(w, l.alpha_x, l.alpha_y);
-}
-
-// Masking bodies: g1_term (one direction; the white furnace and the sampling weights) and
-// g_term, on the tags of the masking, the distribution and the Smith form (the V-cavity
-// ignores the last two).
-template <class T, Distribution D, SmithForm S>
-inline T g1_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& w,
-                 const Vec3<T>& h) {
-  return v_cavity_g1(w, h);
-}
-/// Smith G1 from the distribution's Lambda, for both Smith forms of G.
-/// (The V-cavity overload above is the more specialised one: partial ordering picks it.)
-template <class T, Masking M, Distribution D, SmithForm S>
-inline T g1_term(Tag<M>, Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w, const Vec3<T>& h) {
-  static_assert(M == Masking::smith_separable || M == Masking::smith_correlated);
-  return smith_g1_of(w, h, lambda_term(d, s, l, w));
-}
-
-template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& wi,
-                const Vec3<T>& wo, const Vec3<T>& h) {
-  return v_cavity_g(wi, wo, h);
-}
-/// Where Lambda is a ratio, G over one division from the two ratios (smith.hpp).
-template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::smith_separable> m, Tag<D> d, Tag<S> s, const Lobe<T>& l,
-                const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  if constexpr (kLambdaIsRatio<T, D, S>)
-    return smith_g_separable_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
-                                lambda_ratio_term(d, s, l, wo));
-  else
-    return g1_term(m, d, s, l, wi, h) * g1_term(m, d, s, l, wo, h);
-}
-template <class T, Distribution D, SmithForm S>
-inline T g_term(Tag<Masking::smith_correlated>, Tag<D> d, Tag<S> s, const Lobe<T>& l,
-                const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
-  if constexpr (kLambdaIsRatio<T, D, S>)
-    return smith_g_correlated_of(wi, wo, h, lambda_ratio_term(d, s, l, wi),
-                                 lambda_ratio_term(d, s, l, wo));
-  else
-    return smith_g_correlated_of(wi, wo, h, lambda_term(d, s, l, wi) + lambda_term(d, s, l, wo));
-}
+// The distributions' bodies (d_term, the Lambda stages, the samplers) are in their own headers
+// (beckmann.hpp, gaussian.hpp, ggx.hpp), the Fresnel entries' beside them in model.hpp, and the
+// maskings' (g1_term: one direction, for the white furnace and the sampling weights; g_term;
+// g_of_g1_term) in theirs (v_cavity.hpp, smith.hpp), on the tags of the masking, the
+// distribution and the Smith form.
 
 /// f(tags...) with the tags of the material's masking, distribution and Smith form.
 template <class T, class F>
@@ -204,8 +46,8 @@ inline decltype(auto)
 visit_masking(const MaterialParams<T>& p, F&& f) {
   return visit(p.masking, [&](auto m) BRDFKIT_INLINE_LAMBDA {
     // the V-cavity reads neither D nor the Smith form: one instantiation, not one per pair
-    if constexpr (decltype(m)::value == Masking::v_cavity)
-      return f(m, Tag<Distribution::beckmann>{}, Tag<SmithForm::exact>{});
+    if constexpr (!term(decltype(m)::value).smith)
+      return f(m, kUnreadDistribution, Tag<SmithForm::exact>{});
     else
       return visit(p.distribution, [&](auto d) BRDFKIT_INLINE_LAMBDA {
         return visit(p.smith_form, [&](auto s) BRDFKIT_INLINE_LAMBDA { return f(m, d, s); });

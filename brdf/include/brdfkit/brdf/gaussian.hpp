@@ -2,7 +2,9 @@
 // angle between n and h (Torrance & Sparrow 1967; Blinn 1977). brdfkit calls m "alpha".
 #pragma once
 
+#include "brdfkit/brdf/beckmann.hpp"
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/brdf/model.hpp"
 #include "brdfkit/core/gauss_legendre.hpp"
 
 namespace brdfkit {
@@ -62,6 +64,54 @@ inline double gaussian_d_sampling_pdf(const Vec3<double>& h, double alpha) {
   const double c = -std::expm1(-core::sqr(0.5 * core::kPi / alpha));
   const double ratio = s > 0 ? t / s : 1.0;  // |h| = 1: sin t = s
   return ratio * std::exp(-core::sqr(t / alpha)) / (core::kPi * alpha * alpha * c);
+}
+
+// The table entry's bodies (model.hpp, Distribution::gaussian), as overloads on its tag (as
+// beckmann.hpp's). It has no closed-form Lambda and no visible-normal sampler: it takes
+// Beckmann's, an approximation of its masking (the white-furnace check measures how good) and a
+// proposal close to its visible normals (the pdf is that proposal's, so estimates stay unbiased;
+// its entry's visible_normals is false, so D-sampling is its default).
+template <class T>
+inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
+  return gaussian_d(h, l.alpha_x, l.gaussian_k);
+}
+/// k from alpha (its entry's glsl_norm_from_alpha is the GLSL twin's).
+template <class T>
+inline void update_derived_term(Tag<Distribution::gaussian>, MaterialParams<T>& p) {
+  p.gaussian_k = gaussian_d_norm(p.alpha_x);
+}
+template <class T, SmithForm S>
+inline T lambda_argument_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
+                              const Vec3<T>& w) {
+  return lambda_argument_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::gaussian>, Tag<S> s, T a) {
+  return lambda_ratio_of_argument_term(Tag<Distribution::beckmann>{}, s, a);
+}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  return lambda_ratio_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
+  return lambda_term(Tag<Distribution::beckmann>{}, s, l, w);
+}
+inline Vec3<double> sample_d(Tag<Distribution::gaussian>, const Lobe<double>& l,
+                             const Vec2<double>& u) {
+  return sample_gaussian_d(u, l.alpha_x);
+}
+inline double d_pdf(Tag<Distribution::gaussian>, const Lobe<double>& l, const Vec3<double>& h) {
+  return gaussian_d_sampling_pdf(h, l.alpha_x);
+}
+inline Vec3<double> sample_visible(Tag<Distribution::gaussian>, const Lobe<double>& l,
+                                   const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_beckmann_visible(wo, u, l.alpha_x, l.alpha_y);
+}
+inline double visible_pdf(Tag<Distribution::gaussian>, const Lobe<double>& l,
+                          const Vec3<double>& wo, const Vec3<double>& h) {
+  return beckmann_visible_pdf(wo, h, l.alpha_x, l.alpha_y);
 }
 
 }  // namespace brdfkit

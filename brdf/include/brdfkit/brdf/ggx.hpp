@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/brdf/model.hpp"
 
 namespace brdfkit {
 
@@ -100,6 +101,39 @@ inline Vec3<double> sample_ggx_visible(const Vec3<double>& wo, const Vec2<double
 inline double ggx_visible_pdf(const Vec3<double>& wo, const Vec3<double>& h, double alpha_x,
                               double alpha_y) {
   return visible_normal_pdf(wo, h, ggx_d(h, alpha_x, alpha_y), ggx_lambda(wo, alpha_x, alpha_y));
+}
+
+// The table entry's bodies (model.hpp, Distribution::ggx), as overloads on its tag (as
+// beckmann.hpp's). Its exact Lambda is closed form, a ratio in every type (its entry's
+// rational_lambda is false: the reader refuses "rational" for it), so it has no two stages.
+template <class T>
+inline T d_term(Tag<Distribution::ggx>, const Lobe<T>& l, const Vec3<T>& h) {
+  return ggx_d(h, l.alpha_x, l.alpha_y);
+}
+template <class T>
+inline void update_derived_term(Tag<Distribution::ggx>, MaterialParams<T>&) {}
+template <class T, SmithForm S>
+inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l,
+                                        const Vec3<T>& w) {
+  return ggx_lambda_ratio(w, l.alpha_x, l.alpha_y);
+}
+template <class T, SmithForm S>
+inline T lambda_term(Tag<Distribution::ggx>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  return ggx_lambda(w, l.alpha_x, l.alpha_y);
+}
+inline Vec3<double> sample_d(Tag<Distribution::ggx>, const Lobe<double>& l, const Vec2<double>& u) {
+  return sample_ggx_d(u, l.alpha_x, l.alpha_y);
+}
+inline double d_pdf(Tag<Distribution::ggx>, const Lobe<double>& l, const Vec3<double>& h) {
+  return ggx_d_sampling_pdf(h, l.alpha_x, l.alpha_y);
+}
+inline Vec3<double> sample_visible(Tag<Distribution::ggx>, const Lobe<double>& l,
+                                   const Vec3<double>& wo, const Vec2<double>& u) {
+  return sample_ggx_visible(wo, u, l.alpha_x, l.alpha_y);
+}
+inline double visible_pdf(Tag<Distribution::ggx>, const Lobe<double>& l, const Vec3<double>& wo,
+                          const Vec3<double>& h) {
+  return ggx_visible_pdf(wo, h, l.alpha_x, l.alpha_y);
 }
 
 }  // namespace brdfkit

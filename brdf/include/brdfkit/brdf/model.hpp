@@ -152,8 +152,21 @@ struct Term {
   ParamList params{};        ///< the parameters it reads (nullptr: none)
   bool anisotropic = false;  ///< distributions: takes alpha_x != alpha_y
   /// distributions: Smith's Lambda has the "rational" form (Walter et al. 2007's approximation
-  /// of Beckmann's erfc form); GGX's exact Lambda is already closed-form and cheap
+  /// of Beckmann's erfc form), and its exact form is erfc's, in two stages (the argument a of a
+  /// direction, then the ratio of a: kLambdaHasArgument). false: the exact Lambda is closed
+  /// form, a ratio in every scalar type (GGX's), and the reader refuses "rational" for it.
   bool rational_lambda = false;
+  /// distributions: a visible-normal sampler of its own, which automatic sampling takes under
+  /// Smith masking; false: its visible-normal sampler is another's proposal (the Gaussian takes
+  /// Beckmann's, with that proposal's pdf), so D-sampling is its default
+  bool visible_normals = false;
+  /// distributions: a normalisation computed from alpha (MaterialParams::gaussian_k, by its
+  /// update_derived_term), and the GLSL function that computes it from alpha where a shader's
+  /// alpha moves (the BRDF Explorer's sliders); empty: none
+  std::string_view glsl_norm_from_alpha{};
+  /// maskings: G from the distribution's Smith Lambda, in the material's Smith form (smith.hpp);
+  /// false: it reads neither (the V-cavity: the G bodies take kUnreadDistribution)
+  bool smith = false;
   /// Fresnel entries: the float batch may take this term from a segment table of its curve
   /// (brdf/src/segment_table.hpp) where a material has enough pairs: an exact term whose square
   /// roots and division cost more than the table's polynomial
@@ -185,32 +198,36 @@ struct TermTable<Distribution> {
   static constexpr std::string_view key = "distribution";
   static constexpr auto entries = std::to_array<Term<Distribution>>({
       // Walter et al. 2007, eq. 25; anisotropic as in Heitz 2014, eq. 82 (beckmann.hpp)
-      {Distribution::beckmann,
-       "beckmann",
-       "bk_beckmann_d",
-       Cost::exp_sqrt,
-       Distribution::beckmann,
-       {&kAlphaParam},
-       true,
-       true},
+      {.value = Distribution::beckmann,
+       .json = "beckmann",
+       .glsl = "bk_beckmann_d",
+       .cost = Cost::exp_sqrt,
+       .cheaper = Distribution::beckmann,
+       .params = {&kAlphaParam},
+       .anisotropic = true,
+       .rational_lambda = true,
+       .visible_normals = true},
       // the course notes' k exp(-(theta_h / alpha)^2) (gaussian.hpp)
-      {Distribution::gaussian,
-       "gaussian",
-       "bk_gaussian_d",
-       Cost::special,
-       Distribution::gaussian,
-       {&kAlphaParam},
-       false,
-       true},
+      {.value = Distribution::gaussian,
+       .json = "gaussian",
+       .glsl = "bk_gaussian_d",
+       .cost = Cost::special,
+       .cheaper = Distribution::gaussian,
+       .params = {&kAlphaParam},
+       .anisotropic = false,
+       .rational_lambda = true,
+       .visible_normals = false,
+       .glsl_norm_from_alpha = "bk_gaussian_d_norm"},
       // Trowbridge-Reitz: Walter et al. 2007, eq. 33; anisotropic as in Heitz 2014, eq. 85
-      {Distribution::ggx,
-       "ggx",
-       "bk_ggx_d",
-       Cost::arithmetic,
-       Distribution::ggx,
-       {&kAlphaParam},
-       true,
-       false},
+      {.value = Distribution::ggx,
+       .json = "ggx",
+       .glsl = "bk_ggx_d",
+       .cost = Cost::arithmetic,
+       .cheaper = Distribution::ggx,
+       .params = {&kAlphaParam},
+       .anisotropic = true,
+       .rational_lambda = false,
+       .visible_normals = true},
   });
 };
 
@@ -218,11 +235,25 @@ template <>
 struct TermTable<Masking> {
   static constexpr std::string_view key = "masking";
   static constexpr auto entries = std::to_array<Term<Masking>>({
-      {Masking::v_cavity, "v_cavity", "bk_v_cavity_g", Cost::arithmetic, Masking::v_cavity},
-      {Masking::smith_separable, "smith_separable", "bk_smith_g_separable", Cost::special,
-       Masking::smith_separable},
-      {Masking::smith_correlated, "smith_correlated", "bk_smith_g_correlated", Cost::special,
-       Masking::smith_correlated},
+      // v_cavity.hpp
+      {.value = Masking::v_cavity,
+       .json = "v_cavity",
+       .glsl = "bk_v_cavity_g",
+       .cost = Cost::arithmetic,
+       .cheaper = Masking::v_cavity},
+      // smith.hpp
+      {.value = Masking::smith_separable,
+       .json = "smith_separable",
+       .glsl = "bk_smith_g_separable",
+       .cost = Cost::special,
+       .cheaper = Masking::smith_separable,
+       .smith = true},
+      {.value = Masking::smith_correlated,
+       .json = "smith_correlated",
+       .glsl = "bk_smith_g_correlated",
+       .cost = Cost::special,
+       .cheaper = Masking::smith_correlated,
+       .smith = true},
   });
 };
 
@@ -463,6 +494,44 @@ struct MaterialParams {
     return const_cast<Rgb<T>*>(static_cast<const MaterialParams&>(*this).colour(json));
   }
 };
+
+/// The microfacet parameters the D, Lambda and G bodies read (a distribution's header holds
+/// its bodies, as overloads on its tag: beckmann.hpp, gaussian.hpp, ggx.hpp).
+template <class T>
+struct Lobe {
+  T alpha_x, alpha_y;
+  T gaussian_k;  ///< the Gaussian D's normalisation (update_derived)
+};
+template <class T>
+inline Lobe<T> lobe_of(const MaterialParams<T>& p) {
+  return {p.alpha_x, p.alpha_y, p.gaussian_k};
+}
+
+/// Whether the entry's Lambda is a ratio in T (lambda_ratio_term): a closed-form exact Lambda's
+/// (!rational_lambda: GGX's) and the rational form's in every type, and the erfc form in float
+/// (double and Jets keep its erfc form, whose accuracy a ratio would not improve and whose Jets
+/// would carry the ratio's extra products).
+template <class T, Distribution D, SmithForm S>
+inline constexpr bool kLambdaIsRatio =
+    !term(D).rational_lambda || S == SmithForm::rational || core::narrow_range<T>;
+
+/// Whether the ratio is the erfc form's, which splits in two stages: the argument a of the
+/// direction (a square root and a division) and the ratio of a (an exp and two polynomials),
+/// the entry's lambda_argument_term and lambda_ratio_of_argument_term. The batch evaluator runs
+/// each stage in a loop of its own, a shorter dependency chain per iteration (bench_eval,
+/// float, exact Smith + Schlick: 20.1 -> 16.0 us per 8192).
+// (a function body: clang-format 14 reads `>&&` in a variable template's initialiser as an
+// rvalue reference and glues the operators)
+template <class T, Distribution D, SmithForm S>
+constexpr bool lambda_has_argument() {
+  return term(D).rational_lambda && S == SmithForm::exact && kLambdaIsRatio<T, D, S>;
+}
+template <class T, Distribution D, SmithForm S>
+inline constexpr bool kLambdaHasArgument = lambda_has_argument<T, D, S>();
+
+/// The distribution a body is instantiated with where it reads none (the V-cavity's G): one
+/// instantiation, not one per distribution.
+inline constexpr Tag<Distribution{}> kUnreadDistribution{};
 
 /// Parameter I (0 or 1) of Fresnel entry F in p, chosen at compile time from the entry's
 /// params; where the entry has no parameter I, p.f0, which its f_term ignores.

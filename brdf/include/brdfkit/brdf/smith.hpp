@@ -52,6 +52,57 @@ inline T smith_g_correlated_of(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<
   return core::select(front, dd / core::select(front, den, T(1)), T(0));
 }
 
+// The table entries' bodies (model.hpp, Masking::smith_separable and smith_correlated), as
+// overloads on their tags, from the distribution's Lambda (its header's lambda_term and
+// lambda_ratio_term) in the Smith form.
+
+/// G from the two directions' Lambdas (T) or Lambda ratios (LambdaRatio<T>, one division): the
+/// one composition each form has, which g_term and the batch evaluator's loops share.
+template <class T>
+inline T g_of_lambdas_term(Tag<Masking::smith_separable>, const Vec3<T>& wi, const Vec3<T>& wo,
+                           const Vec3<T>& h, T li, T lo) {
+  return smith_g1_of(wi, h, li) * smith_g1_of(wo, h, lo);
+}
+template <class T>
+inline T g_of_lambdas_term(Tag<Masking::smith_separable>, const Vec3<T>& wi, const Vec3<T>& wo,
+                           const Vec3<T>& h, const LambdaRatio<T>& li, const LambdaRatio<T>& lo) {
+  return smith_g_separable_of(wi, wo, h, li, lo);
+}
+template <class T>
+inline T g_of_lambdas_term(Tag<Masking::smith_correlated>, const Vec3<T>& wi, const Vec3<T>& wo,
+                           const Vec3<T>& h, T li, T lo) {
+  return smith_g_correlated_of(wi, wo, h, li + lo);
+}
+template <class T>
+inline T g_of_lambdas_term(Tag<Masking::smith_correlated>, const Vec3<T>& wi, const Vec3<T>& wo,
+                           const Vec3<T>& h, const LambdaRatio<T>& li, const LambdaRatio<T>& lo) {
+  return smith_g_correlated_of(wi, wo, h, li, lo);
+}
+
+/// Smith G1 from the distribution's Lambda, for both Smith forms of G.
+template <class T, Masking M, Distribution D, SmithForm S>
+requires(term(M).smith) inline T
+    g1_term(Tag<M>, Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w, const Vec3<T>& h) {
+  return smith_g1_of(w, h, lambda_term(d, s, l, w));
+}
+/// G: where Lambda is a ratio, from the two ratios over one division.
+template <class T, Masking M, Distribution D, SmithForm S>
+requires(term(M).smith) inline T g_term(Tag<M> m, Tag<D> d, Tag<S> s, const Lobe<T>& l,
+                                        const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
+  if constexpr (kLambdaIsRatio<T, D, S>)
+    return g_of_lambdas_term(m, wi, wo, h, lambda_ratio_term(d, s, l, wi),
+                             lambda_ratio_term(d, s, l, wo));
+  else
+    return g_of_lambdas_term(m, wi, wo, h, lambda_term(d, s, l, wi), lambda_term(d, s, l, wo));
+}
+/// G from the two directions' G1 (the reference evaluation, AnalyticBrdf).
+inline double g_of_g1_term(Tag<Masking::smith_separable>, double gi, double go) {
+  return gi * go;
+}
+inline double g_of_g1_term(Tag<Masking::smith_correlated>, double gi, double go) {
+  return gi > 0 && go > 0 ? 1 / (1 / gi + 1 / go - 1) : 0;
+}
+
 /// Beckmann's Lambda in the chosen form.
 template <class T>
 inline T smith_lambda(const Vec3<T>& w, T alpha_x, T alpha_y, SmithForm form) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "brdfkit/brdf/conventions.hpp"
+#include "brdfkit/brdf/model.hpp"
 
 namespace brdfkit {
 
@@ -31,6 +32,24 @@ inline T v_cavity_g(const Vec3<T>& wi, const Vec3<T>& wo, const Vec3<T>& h) {
   const auto front = core::all_positive(vh, cmin, h.z);
   const T g = T(2) * h.z * cmin / select(front, vh, T(1));
   return select(front, core::min(T(1), g), T(0));
+}
+
+// The table entry's bodies (model.hpp, Masking::v_cavity), as overloads on its tag: it reads
+// neither the distribution nor the Smith form (its entry's smith is false).
+template <class T, Distribution D, SmithForm S>
+inline T g1_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& w,
+                 const Vec3<T>& h) {
+  return v_cavity_g1(w, h);
+}
+template <class T, Distribution D, SmithForm S>
+inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Vec3<T>& wi,
+                const Vec3<T>& wo, const Vec3<T>& h) {
+  return v_cavity_g(wi, wo, h);
+}
+/// G from the two directions' G1 (the reference evaluation, AnalyticBrdf): min(G1(wi), G1(wo)),
+/// which v_cavity_g is for a reflection pair.
+inline double g_of_g1_term(Tag<Masking::v_cavity>, double gi, double go) {
+  return go < gi ? go : gi;  // std::min(gi, go)
 }
 
 }  // namespace brdfkit
