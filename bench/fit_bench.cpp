@@ -206,19 +206,8 @@ const std::filesystem::path& csv_file() {
   return p;
 }
 
-void BM_CsvRead(benchmark::State& st) {
-  const auto& f = csv_file();
-  for (auto _ : st) {
-    const measured::Table t = measured::read_csv(f);
-    benchmark::DoNotOptimize(&t);
-  }
-  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
-                       static_cast<std::int64_t>(std::filesystem::file_size(f)));
-}
-BENCHMARK(BM_CsvRead)->Unit(benchmark::kMillisecond)->UseRealTime();
-
-void BM_CsvRead_BaselineOneReadCall(benchmark::State& st) {
-  const auto& f = csv_file();
+// One read() of the file into fresh memory: the readers' baseline.
+void one_read_bench(benchmark::State& st, const std::filesystem::path& f) {
   const std::size_t n = std::filesystem::file_size(f);
   for (auto _ : st) {
     std::unique_ptr<char[]> buf(new char[n]);
@@ -231,6 +220,21 @@ void BM_CsvRead_BaselineOneReadCall(benchmark::State& st) {
     benchmark::DoNotOptimize(buf.get());
   }
   st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(n));
+}
+
+void BM_CsvRead(benchmark::State& st) {
+  const auto& f = csv_file();
+  for (auto _ : st) {
+    const measured::Table t = measured::read_csv(f);
+    benchmark::DoNotOptimize(&t);
+  }
+  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
+                       static_cast<std::int64_t>(std::filesystem::file_size(f)));
+}
+BENCHMARK(BM_CsvRead)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CsvRead_BaselineOneReadCall(benchmark::State& st) {
+  one_read_bench(st, csv_file());
 }
 BENCHMARK(BM_CsvRead_BaselineOneReadCall)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -287,21 +291,6 @@ void read_astm_bench(benchmark::State& st, const std::filesystem::path& f) {
   }
   st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) *
                        static_cast<std::int64_t>(std::filesystem::file_size(f)));
-}
-
-void one_read_bench(benchmark::State& st, const std::filesystem::path& f) {
-  const std::size_t n = std::filesystem::file_size(f);
-  for (auto _ : st) {
-    std::unique_ptr<char[]> buf(new char[n]);
-    const int fd = ::open(f.c_str(), O_RDONLY);
-    std::size_t got = 0;
-    for (ssize_t r; got < n && (r = ::read(fd, buf.get() + got, n - got)) > 0;)
-      got += static_cast<std::size_t>(r);
-    ::close(fd);
-    if (got != n) st.SkipWithError("short read");
-    benchmark::DoNotOptimize(buf.get());
-  }
-  st.SetBytesProcessed(static_cast<std::int64_t>(st.iterations()) * static_cast<std::int64_t>(n));
 }
 
 void BM_AstmReadRgb(benchmark::State& st) {

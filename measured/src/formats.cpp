@@ -186,43 +186,40 @@ std::string_view trim(std::string_view s) {
   return s.substr(a, s.find_last_not_of(" \t\r\n") - a + 1);
 }
 
-// split() without allocation: the first N cells (trimmed) into `out`, their number returned
-// (all of them, also beyond N), split as std::getline splits: an empty cell after the last
-// separator is no cell.
-template <std::size_t N>
-std::size_t split(std::string_view s, char sep, std::array<std::string_view, N>& out) {
-  std::size_t n = 0, from = 0;
+// Calls cell(view) for each cell of s (trimmed), split as std::getline splits: an empty cell
+// after the last separator is no cell. The two split()s below are its callers.
+template <class F>
+void for_each_cell(std::string_view s, char sep, F&& cell) {
+  std::size_t from = 0;
   for (;;) {
     const std::size_t at = s.find(sep, from);
-    const std::string_view cell = s.substr(from, at == std::string_view::npos ? s.npos : at - from);
+    const std::string_view c = s.substr(from, at == std::string_view::npos ? s.npos : at - from);
     if (at == std::string_view::npos) {
-      if (!cell.empty()) {
-        if (n < N) out[n] = trim(cell);
-        ++n;
-      }
-      return n;
+      if (!c.empty()) cell(trim(c));
+      return;
     }
-    if (n < N) out[n] = trim(cell);
-    ++n;
+    cell(trim(c));
     from = at + 1;
   }
+}
+
+// split() without allocation: the first N cells into `out`, their number returned (all of
+// them, also beyond N): the CSV reader's, whose rows have 5 or 7 cells.
+template <std::size_t N>
+std::size_t split(std::string_view s, char sep, std::array<std::string_view, N>& out) {
+  std::size_t n = 0;
+  for_each_cell(s, sep, [&](std::string_view c) {
+    if (n < N) out[n] = c;
+    ++n;
+  });
+  return n;
 }
 
 // The same into a vector kept across lines (an ASTM row has up to 81 spectral cells): no
 // allocation once it has grown to a row's size.
 void split(std::string_view s, char sep, std::vector<std::string_view>& out) {
   out.clear();
-  std::size_t from = 0;
-  for (;;) {
-    const std::size_t at = s.find(sep, from);
-    const std::string_view cell = s.substr(from, at == std::string_view::npos ? s.npos : at - from);
-    if (at == std::string_view::npos) {
-      if (!cell.empty()) out.push_back(trim(cell));
-      return;
-    }
-    out.push_back(trim(cell));
-    from = at + 1;
-  }
+  for_each_cell(s, sep, [&](std::string_view c) { out.push_back(c); });
 }
 
 std::string fmt_cell(double v) {
