@@ -110,10 +110,11 @@ inline Counted atan2(Counted y, Counted x) {  // Highway's atan: a degree-8 poly
 }
 
 /// Flops of one evaluation of p, composed as the batch evaluator composes it (brdf/src/batch.cpp:
-/// Beckmann + V-cavity through beckmann_v_cavity(), else half vector, D, G from the Lambdas,
-/// then Fresnel per channel and the sum). Operations the bodies compute from parameters alone
-/// (1 / alpha inside beckmann_d, for one) are counted too, though the compiler hoists them out
-/// of the batch's loops: the count is an upper bound on the flops the batch executes.
+/// a pair with sum forms, Beckmann + V-cavity, through sum_specular(), else half vector, D, G from
+/// the Lambdas, then Fresnel per channel and the sum). Operations the bodies compute from
+/// parameters alone (1 / alpha inside beckmann_d, for one) are counted too, though the compiler
+/// hoists them out of the batch's loops: the count is an upper bound on the flops the batch
+/// executes.
 ///
 /// The float batch (on AVX-512 and AVX2) reads two terms from polynomial tables instead
 /// (brdf/src/segment_table.hpp), counted as its loops compute them: Beckmann's exact Lambda in
@@ -130,10 +131,17 @@ inline double batch_flops_per_eval(const MaterialParams<double>& pd, const Vec3<
   const C iax = C(1) / p.alpha_x, iay = C(1) / p.alpha_y;  // per tile in the batch
   g_flops = 0;
   C s, cos_d;
-  if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
-    const BeckmannVCavity<C> b = beckmann_v_cavity(wi, wo, iax, iay);
-    s = b.d * b.g * b.inv_cos;
-    cos_d = b.cos_d;
+  if (sum_form_pair(pd.distribution, pd.masking)) {
+    visit(pd.distribution, [&](auto d) {
+      visit(pd.masking, [&](auto m) {
+        if constexpr (kSumForm<double, std::remove_cvref_t<decltype(d)>::value,
+                               std::remove_cvref_t<decltype(m)>::value>) {
+          const SumSpecular<C> b = sum_specular(d, m, wi, wo, iax, iay);
+          s = b.d * b.g * b.inv_cos;
+          cos_d = b.cos_d;
+        }
+      });
+    });
   } else {
     const HalfVector<C> g = half_vector(wi, wo);
     const C d = microfacet_d(p, g.h), gm = microfacet_g(p, wi, wo, g.h);

@@ -261,7 +261,7 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
     // the usual cause: a Fresnel factor that reaches 1 at grazing (dielectric, Schlick) times
     // a ks above 1, which data brighter than that Fresnel at normal incidence ask for (a metal)
     for (const MaterialParams<double>& l : lobes)
-      if (l.fresnel != FresnelType::conductor && std::max({l.ks.x, l.ks.y, l.ks.z}) > 1) {
+      if (!term(l.fresnel).metal && std::max({l.ks.x, l.ks.y, l.ks.z}) > 1) {
         std::cerr << "  likely cause: ks = "
                   << core::format_number(std::max({l.ks.x, l.ks.y, l.ks.z}), 3)
                   << " > 1 with a Fresnel factor that reaches 1 at grazing incidence; for a "

@@ -73,10 +73,9 @@ double AnalyticBrdf::width() const {
 
 double AnalyticBrdf::g1_tolerance() const {
   const MaterialParams<double>& p = material_.params;
-  return term(p.masking).smith && p.smith_form == SmithForm::rational &&
-                 term(p.distribution).rational_lambda
-             ? 0.0035
-             : 0.0;
+  // the Smith form's own error against the exact Lambda (its entry's g1_error)
+  return term(p.masking).smith && term(p.distribution).rational_lambda ? term(p.smith_form).g1_error
+                                                                       : 0.0;
 }
 
 Rgb<double> AnalyticBrdf::composed(const Vec3<double>& wi, const Vec3<double>& wo) const {

@@ -194,28 +194,30 @@ BK_KERNEL void ratio_smith_loop(MTag, In<L> in, TileTerms<L>& t, std::size_t n) 
   }
 }
 
-template <class L>
-BK_KERNEL void v_cavity_loop(In<L> in, TileTerms<L>& t, std::size_t n) {
+/// G of a masking that reads no distribution and no Smith form (its entry's smith is false: the
+/// V-cavity), from the half vector: one instantiation.
+template <class L, class MTag>
+BK_KERNEL void unread_distribution_g_loop(MTag m, In<L> in, TileTerms<L>& t, std::size_t n) {
   using P = Wide<L>;
   for (std::size_t j = 0; j < n; j += P::size()) {
     const Vec3<P> wi = load3(in.ix, in.iy, in.iz, j), wo = load3(in.ox, in.oy, in.oz, j);
-    const Tag<Masking::v_cavity> m;
     g_term(m, kUnreadDistribution, Tag<SmithForm::exact>{}, Lobe<P>{}, wi, wo,
            load3(t.hx, t.hy, t.hz, j))
         .store(t.g + j);
   }
 }
 
-/// Beckmann with the V-cavity G: beckmann_v_cavity() (cook_torrance.hpp), which the scalar path
-/// runs too, takes D, G and 1 / (cos_i cos_o) from wi + wo with two divisions instead of four.
-template <class L>
-BK_KERNEL void beckmann_v_cavity_loop(const Lobe<L>& lobe, In<L> in, TileTerms<L>& t,
-                                      std::size_t n) {
+/// A pair with sum forms (kSumForm, cook_torrance.hpp: the Beckmann D with the V-cavity G):
+/// sum_specular(), which the scalar path runs too, takes D, G and 1 / (cos_i cos_o) from wi + wo
+/// with two divisions instead of four.
+template <class L, class DTag, class MTag>
+BK_KERNEL void sum_form_loop(DTag d, MTag m, const Lobe<L>& lobe, In<L> in, TileTerms<L>& t,
+                             std::size_t n) {
   using P = Wide<L>;
   const P iax(L(1) / lobe.alpha_x), iay(L(1) / lobe.alpha_y);
   for (std::size_t j = 0; j < n; j += P::size()) {
-    const BeckmannVCavity<P> b =
-        beckmann_v_cavity(load3(in.ix, in.iy, in.iz, j), load3(in.ox, in.oy, in.oz, j), iax, iay);
+    const SumSpecular<P> b =
+        sum_specular(d, m, load3(in.ix, in.iy, in.iz, j), load3(in.ox, in.oy, in.oz, j), iax, iay);
     (b.d * b.g * b.inv_cos).store(t.s + j);
     b.cos_d.store(t.cos_d + j);
   }
@@ -480,15 +482,24 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
   if constexpr (kTableLanes<L>)
     if (const detail::SegmentTable& lt = detail::beckmann_lambda_table(); lt.usable)
       lambda_table = &lt;
-  // one loop for the specular factor where its terms are cheap (Beckmann + V-cavity's fused
-  // body; GGX, whose table entry costs plain arithmetic), else one loop per term
-  const bool beckmann_v_cavity =
-      p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity;
-  const bool fused = beckmann_v_cavity || term(p.distribution).cost == Cost::arithmetic;
+  // one loop for the specular factor where its terms are cheap (a pair with sum forms, the
+  // Beckmann D with the V-cavity G; GGX, whose table entry costs plain arithmetic), else one
+  // loop per term
+  const bool sum_form = sum_form_pair(p.distribution, p.masking);
+  const bool fused = sum_form || term(p.distribution).cost == Cost::arithmetic;
   // plain lambdas: BRDFKIT_INLINE_LAMBDA's always_inline would have GCC inline this target's
   // code into visit(), which is compiled for the baseline
-  if (beckmann_v_cavity) {
-    beckmann_v_cavity_loop(lobe, in, t, n);
+  if (sum_form) {
+    visit(p.distribution, [&](auto d) {
+      visit(p.masking, [&](auto m) {
+        constexpr Distribution D = std::remove_cvref_t<decltype(d)>::value;
+        constexpr Masking M = std::remove_cvref_t<decltype(m)>::value;
+        if constexpr (kSumForm<double, D, M>) {  // sum_form_pair's choice
+          static_assert(kSumForm<Wide<L>, D, M>, "a pair's sum forms must take the batch's lanes");
+          sum_form_loop(d, m, lobe, in, t, n);
+        }
+      });
+    });
   } else if (fused) {
     visit(p.distribution, [&](auto d) {
       if constexpr (term(std::remove_cvref_t<decltype(d)>::value).cost == Cost::arithmetic)
@@ -504,7 +515,7 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
         d_loop(d, lobe, t, n);
         visit(p.masking, [&](auto m) {
           if constexpr (!term(std::remove_cvref_t<decltype(m)>::value).smith) {
-            v_cavity_loop(in, t, n);
+            unread_distribution_g_loop(m, in, t, n);
           } else {
             visit(p.smith_form, [&](auto form) {
               using DT = std::remove_cvref_t<decltype(d)>;
@@ -535,7 +546,7 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
       }
     });
   }
-  const L* cosine = p.fresnel == FresnelType::schlick && p.schlick_cosine == SchlickCosine::n_dot_wo
+  const L* cosine = term(p.fresnel).cosine_option && p.schlick_cosine == SchlickCosine::n_dot_wo
                         ? in.oz
                         : t.cos_d;
   // float lanes: the conductor's range test (fresnel_conductor) leaves the loop where every
@@ -556,9 +567,11 @@ void tile(const MaterialParams<L>& p, const detail::SegmentTable* table, In<L> i
     const auto in_fused = [&](auto range_tag) {
       fused ? combine(f, std::true_type{}, range_tag) : combine(f, std::false_type{}, range_tag);
     };
-    if constexpr (std::remove_cvref_t<decltype(f)>::value == FresnelType::conductor &&
-                  core::narrow_range<Wide<L>>) {
-      conductor_in_float_range(p.eta, p.k) ? in_fused(Proven{}) : in_fused(Checked{});
+    constexpr FresnelType F = std::remove_cvref_t<decltype(f)>::value;
+    if constexpr (kHasRangeTest<F, L> && core::narrow_range<Wide<L>>) {
+      f_params_in_float_range(f, fresnel_param<F, 0>(p), fresnel_param<F, 1>(p))
+          ? in_fused(Proven{})
+          : in_fused(Checked{});
     } else {
       in_fused(Checked{});
     }

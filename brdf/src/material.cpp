@@ -40,7 +40,7 @@ std::string describe(const MaterialParams<double>& p) {
   std::string s = "cook_torrance " + to_string(p.distribution) + " " + to_string(p.masking);
   if (term(p.masking).smith) s += " (" + to_string(p.smith_form) + ")";
   s += ", " + to_string(p.fresnel) + " Fresnel";
-  if (p.fresnel == FresnelType::schlick) s += " at " + to_string(p.schlick_cosine);
+  if (term(p.fresnel).cosine_option) s += " at " + to_string(p.schlick_cosine);
   s += ", denominator " + to_string(p.denominator);
   return s;
 }
@@ -79,8 +79,8 @@ bool fresnel_valid_together(const MaterialParams<double>& p, std::string& why) {
 
 void validate(const MaterialParams<double>& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
-  if (p.model == Model::cook_torrance && term(p.masking).smith &&
-      p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
+  if (p.model == Model::cook_torrance && term(p.masking).smith && term(p.smith_form).g1_error > 0 &&
+      !term(p.distribution).rational_lambda)
     bad("the " + to_string(p.distribution) + " distribution has no rational Smith form");
   for (const ParamSpec* s : active_params(p)) {
     const std::string name(s->json), range(s->valid.text);
@@ -183,10 +183,11 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
   if (r.has("smith_form")) {
     if (!term(p.masking).smith) r.fail("smith_form", "only meaningful with a Smith masking");
     p.smith_form = read_term<SmithForm>(r, "smith_form");
-    if (p.smith_form == SmithForm::rational && !term(p.distribution).rational_lambda)
+    if (term(p.smith_form).g1_error > 0 && !term(p.distribution).rational_lambda)
       r.fail("smith_form", "the " + to_string(p.distribution) +
-                               " distribution's Lambda is exact and closed-form: \"rational\" "
-                               "is Walter et al.'s approximation of Beckmann's");
+                               " distribution's Lambda is exact and closed-form: \"" +
+                               to_string(p.smith_form) +
+                               "\" is Walter et al.'s approximation of Beckmann's");
   }
 
   {
@@ -201,9 +202,9 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
     p.fresnel_rgb = 0;
     if (f.has("material")) {
       read_named_metal(f, fj.at("material"), p);
-      if (p.fresnel == FresnelType::schlick && f.has("eta"))  // Schlick's other way to f0
+      if (term(p.fresnel).f0_from_eta && f.has("eta"))  // Schlick's other way to f0
         f.fail("eta", "give either \"material\" or the metal's parameters, not both");
-    } else if (p.fresnel == FresnelType::schlick) {
+    } else if (term(p.fresnel).f0_from_eta) {
       // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
       const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
       if (has_f0 == has_eta)
@@ -226,7 +227,7 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
       if (std::string why; !fresnel_valid_together(p, why))
         f.fail(std::string(term(p.fresnel).params[1]->json), why);
     }
-    if (p.fresnel == FresnelType::schlick) {
+    if (term(p.fresnel).cosine_option) {
       p.schlick_cosine = SchlickCosine::h_dot_wi;
       if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
     }
@@ -269,7 +270,7 @@ json lobe_to_json(const MaterialParams<double>& p) {
       const bool grey = c.x == c.y && c.x == c.z && !(p.fresnel_rgb >> i & 1u);
       f[std::string(s->json)] = grey ? json(c.x) : rgb(c);
     }
-  if (p.fresnel == FresnelType::schlick) f["cosine"] = to_string(p.schlick_cosine);
+  if (term(p.fresnel).cosine_option) f["cosine"] = to_string(p.schlick_cosine);
   j["fresnel"] = f;
   j["denominator"] = to_string(p.denominator);
   return j;

@@ -105,10 +105,11 @@ Material default_template(const std::string& name) {
   if (name == "cook-torrance" || name == "cook_torrance" || ggx) {
     m.name = ggx ? "ggx_fit" : "cook_torrance_fit";
     m.params.model = Model::cook_torrance;
-    // the templates' distributions by their JSON spellings, which the names take
-    m.params.distribution = *term_from_json<Distribution>(ggx ? "ggx" : "beckmann");
-    m.params.masking = *term_from_json<Masking>("smith_correlated");
-    m.params.fresnel = FresnelType::dielectric;
+    // the templates' terms by their JSON spellings, as a material file names them (and the
+    // template names take the distribution's)
+    m.params.distribution = term_from_json<Distribution>(ggx ? "ggx" : "beckmann").value();
+    m.params.masking = term_from_json<Masking>("smith_correlated").value();
+    m.params.fresnel = term_from_json<FresnelType>("dielectric").value();
     m.params.eta = Rgb<double>(1.5);
     m.params.kd = Rgb<double>(0.5);
     m.params.ks = Rgb<double>(0.5);

@@ -25,6 +25,11 @@ struct Shape {
   const char* model;  // "NganCookTorrance", "LowCookTorrance"
   const char* k1;
   const char* k2;
+  // the published model's terms, by their material-JSON spellings (checked as the constants
+  // below are compiled: a spelling with no entry does not compile)
+  Distribution distribution;
+  Masking masking;
+  FresnelType fresnel;
   std::string text() const {
     return std::string("expected \"name = Aggregate(Lambertian(albedo = [r, g, b]), ") + model +
            "(albedo = [r, g, b], " + k1 + " = x, " + k2 + " = y))\"";
@@ -32,8 +37,20 @@ struct Shape {
 };
 // The published tables are a few hundred KB (Ngan's 100 materials); 16 MB is generous.
 constexpr std::size_t kMaxFitFileBytes = std::size_t{16} << 20;
-constexpr Shape kNgan{"NganCookTorrance", "eta", "roughness"};
-constexpr Shape kLow{"LowCookTorrance", "roughness", "eta"};
+// Both papers' Cook-Torrance: Beckmann D and the V-cavity G; Ngan et al. 2005 with Schlick's
+// Fresnel at wi.h (its "eta" field is f0), Loew et al. 2012 with the exact dielectric one.
+constexpr Shape kNgan{"NganCookTorrance",
+                      "eta",
+                      "roughness",
+                      term_from_json<Distribution>("beckmann").value(),
+                      term_from_json<Masking>("v_cavity").value(),
+                      term_from_json<FresnelType>("schlick").value()};
+constexpr Shape kLow{"LowCookTorrance",
+                     "roughness",
+                     "eta",
+                     term_from_json<Distribution>("beckmann").value(),
+                     term_from_json<Masking>("v_cavity").value(),
+                     term_from_json<FresnelType>("dielectric").value()};
 
 // One line of the file, read token by token (a std::regex here recursed once per character and
 // overflowed the stack on a long line, GCC bug 86164).
@@ -193,9 +210,9 @@ Material import_ngan_cook_torrance(const std::filesystem::path& file, const std:
                                 : ", converted to brdfkit's convention (4 denominator, ks x 4/pi)");
   MaterialParams<double>& p = m.params;
   p.model = Model::cook_torrance;
-  p.distribution = Distribution::beckmann;
-  p.masking = Masking::v_cavity;
-  p.fresnel = FresnelType::schlick;
+  p.distribution = kNgan.distribution;
+  p.masking = kNgan.masking;
+  p.fresnel = kNgan.fresnel;
   p.schlick_cosine = SchlickCosine::h_dot_wi;
   p.f0 = Rgb<double>(r.a);
   p.alpha_x = p.alpha_y = r.b;
@@ -232,9 +249,9 @@ Material import_low_cook_torrance(const std::filesystem::path& file, const std::
                   ", converted to brdfkit's convention (4 denominator, ks x 4)";
   MaterialParams<double>& p = m.params;
   p.model = Model::cook_torrance;
-  p.distribution = Distribution::beckmann;
-  p.masking = Masking::v_cavity;
-  p.fresnel = FresnelType::dielectric;
+  p.distribution = kLow.distribution;
+  p.masking = kLow.masking;
+  p.fresnel = kLow.fresnel;
   p.alpha_x = p.alpha_y = r.a;
   p.eta = Rgb<double>(r.b);
   p.kd = r.kd;

@@ -263,9 +263,10 @@ std::string lobe_body(const std::string& title, const MaterialParams<double>& p,
   if (fresnel.glsl.empty()) {  // none
     o << "  vec3 F = vec3(1.0);\n";
   } else {
-    // Schlick reads the cosine its entry names; the exact forms the half-vector cosine wi.h
+    // an entry with the cosine option (Schlick) reads the cosine the material names; the
+    // others the half-vector cosine wi.h
     o << "  vec3 F = " << fresnel.glsl << "("
-      << (p.fresnel == FresnelType::schlick ? term(p.schlick_cosine).glsl : "g.cos_d");
+      << (fresnel.cosine_option ? term(p.schlick_cosine).glsl : "g.cos_d");
     for (const ParamSpec* spec : fresnel.params)
       if (spec) o << ", " << q.fresnel_param(spec->json);
     o << ");\n";

@@ -25,6 +25,12 @@ double percentile(std::vector<double> v, double q) {
   return v[k];
 }
 
+/// A term's JSON spelling as a name in a sentence: "schlick" -> "Schlick".
+std::string capitalised(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  return s;
+}
+
 }  // namespace
 
 std::string ImageError::summary() const {
@@ -579,15 +585,18 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
     if (original.params.model == Model::cook_torrance) {
       for (std::size_t l = 0; l < lobes; ++l) {
         const MaterialParams<double>& p = l == 0 ? original.params : original.lobes[l - 1];
-        if (term(p.fresnel).cheaper == FresnelType::schlick && p.fresnel != FresnelType::schlick) {
+        if (const FresnelType cheaper = term(p.fresnel).cheaper; cheaper != p.fresnel) {
+          // the cheaper entry's parameter 0 is its f0 (model.hpp asserts it), set to F at
+          // normal incidence
           Material next = current;
           MaterialParams<double>& q = lobe(next, l);
-          q.fresnel = FresnelType::schlick;
+          q.fresnel = cheaper;
           q.f0 = normal_incidence(p);
           q.schlick_cosine = SchlickCosine::h_dot_wi;
           // "exact dielectric", "exact conductor": the table-backed entries are the exact forms
           attempt((term(p.fresnel).table_backed ? "exact " : "") + to_string(p.fresnel) +
-                      " Fresnel -> Schlick (f0 = F(0 degrees))" + which(l),
+                      " Fresnel -> " + capitalised(to_string(cheaper)) + " (f0 = F(0 degrees))" +
+                      which(l),
                   next);
         }
         if (term(p.masking).smith && term(p.smith_form).cheaper != p.smith_form &&

@@ -3,8 +3,9 @@
 // instantiated with SIMD vectors of lanes in place of the scalar (Google Highway; see
 // core/include/brdfkit/core/lanes-inl.h) and compiled for AVX-512, AVX2, SSE4 and a portable
 // fallback, the best one the CPU runs chosen at the first call. A tile of pairs goes through
-// short loops, one per term or per stage of a term (for Beckmann + V-cavity one fused loop,
-// beckmann_v_cavity(), two divisions instead of four), then one for Fresnel and the sum, so every
+// short loops, one per term or per stage of a term (for a pair with sum forms, Beckmann +
+// V-cavity, one fused loop, sum_specular(), two divisions instead of four), then one for Fresnel
+// and the sum, so every
 // table entry is one instantiation per loop. Two exceptions, float lanes on AVX-512 and AVX2:
 // Beckmann's exact Lambda, and in batches of 2048 pairs or more the exact Fresnel terms, come
 // from tables of polynomials built from the double formulas and tested against them (detail::

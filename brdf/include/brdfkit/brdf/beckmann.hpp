@@ -282,34 +282,61 @@ inline T d_of_exponent_term(Tag<Distribution::beckmann>, const Lobe<T>& l,
                             const BeckmannExponent<T>& x) {
   return beckmann_d_of_exponent(x, T(1) / l.alpha_x, T(1) / l.alpha_y);
 }
+/// D of a reflection pair from its sum form (HalfSum, conventions.hpp), without normalising h:
+///   tan^2(theta_h) / alpha^2 = ((sx/ax)^2 + (sy/ay)^2) / sz^2     (from components, as beckmann_d)
+///   1 / hz^4 = (|s|^2 / sz^2)^2,   1 / sz^2 = u |s|^2
+/// with the inverse alphas (loop invariants in the batch). Same cut-off as beckmann_d (exponent
+/// >= 80: D = 0); where sz^2 |s|^2 underflows (both cosines below ~2e-10 in float, ~1e-77 in
+/// double) D is 0, where beckmann_d may still give a finite value.
+template <class T>
+inline T d_of_sum_term(Tag<Distribution::beckmann>, T inv_alpha_x, T inv_alpha_y,
+                       const HalfSum<T>& s) {
+  using core::select;
+  const T inv_sz2 = s.u * s.len2;
+  const T t2 = core::sqr(s.sx * inv_alpha_x) + core::sqr(s.sy * inv_alpha_y);
+  const T cut = T(kBeckmannMaxExponent);
+  const T e = select(s.valid, t2 * inv_sz2, T(2) * cut);
+  const auto keep = e < cut;     // false for NaN (underflowed u)
+  const T q = s.len2 * inv_sz2;  // 1 / hz^2
+  const T d = core::exp_nonpositive(-select(keep, e, T(0))) *
+              (T(core::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
+  return select(keep, d, T(0));
+}
 /// What depends on alpha: nothing here (the Gaussian's k, gaussian.hpp).
 template <class T>
 inline void update_derived_term(Tag<Distribution::beckmann>, MaterialParams<T>&) {}
 
 /// Smith's Lambda: the erfc form's two stages (kLambdaHasArgument, model.hpp), the ratio
-/// (where kLambdaIsRatio), and Lambda itself, in both Smith forms.
-template <class T, SmithForm S>
-inline T lambda_argument_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l,
-                              const Vec3<T>& w) {
-  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
+/// (where kLambdaIsRatio), and Lambda itself, in both Smith forms. They serve every entry whose
+/// lambda_source() is Beckmann: its own, and the Gaussian's (its entry's lambda_of).
+template <Distribution D>
+concept BeckmannLambda = lambda_source(D)
+== Distribution::beckmann;
+
+template <class T, Distribution D, SmithForm S>
+requires BeckmannLambda<D>
+inline T lambda_argument_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+  static_assert(kLambdaHasArgument<T, D, S>);
   return beckmann_smith_a(w, l.alpha_x, l.alpha_y);
 }
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::beckmann>, Tag<S>, T a) {
-  static_assert(kLambdaHasArgument<T, Distribution::beckmann, S>);
+template <class T, Distribution D, SmithForm S>
+requires BeckmannLambda<D>
+inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<D>, Tag<S>, T a) {
+  static_assert(kLambdaHasArgument<T, D, S>);
   return beckmann_lambda_exact_ratio_a(a);
 }
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::beckmann> d, Tag<S> s, const Lobe<T>& l,
-                                        const Vec3<T>& w) {
-  static_assert(kLambdaIsRatio<T, Distribution::beckmann, S>);
+template <class T, Distribution D, SmithForm S>
+requires BeckmannLambda<D>
+inline LambdaRatio<T> lambda_ratio_term(Tag<D> d, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
+  static_assert(kLambdaIsRatio<T, D, S>);
   if constexpr (S == SmithForm::rational)
     return beckmann_lambda_rational_ratio(w, l.alpha_x, l.alpha_y);
   else
     return lambda_ratio_of_argument_term(d, s, lambda_argument_term(d, s, l, w));
 }
-template <class T, SmithForm S>
-inline T lambda_term(Tag<Distribution::beckmann>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
+template <class T, Distribution D, SmithForm S>
+requires BeckmannLambda<D>
+inline T lambda_term(Tag<D>, Tag<S>, const Lobe<T>& l, const Vec3<T>& w) {
   if constexpr (S == SmithForm::exact)
     return beckmann_lambda_exact_a(beckmann_smith_a(w, l.alpha_x, l.alpha_y));
   else

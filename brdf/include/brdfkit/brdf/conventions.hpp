@@ -62,6 +62,41 @@ inline HalfVector<T> half_vector(const Vec3<T>& wi, const Vec3<T>& wo) {
   return g;
 }
 
+/// A reflection pair by its unnormalised half vector s = wi + wo (h = s / |s|): what the sum
+/// forms of a D and a G read (a distribution's d_of_sum_term, a masking's g_of_sum_term), which
+/// write their term from |s|^2 and sz^2 without normalising h. Two divisions that depend only on
+/// the inputs, u and inv_cos, instead of the general path's chain of four (1 / |s|, the D's
+/// 1 / hz^2, the G's 1 / (h.wo), then the denominator), and the square root only for cos_d: the
+/// scalar path is latency-bound and the batch kernel divider-bound. cos_i cos_o is floored at
+/// the smallest normal number of T (a denormal product would make inv_cos infinite).
+template <class T>
+struct HalfSum {
+  T sx, sy, sz;         ///< s = wi + wo
+  T sz2, len2;          ///< sz^2 and |s|^2
+  T u;                  ///< 1 / (sz^2 |s|^2); 1 when invalid
+  T inv_cos;            ///< 1 / (cos_i cos_o); 1 when invalid
+  T cos_d;              ///< wi.h = |s| / 2 (unit vectors); 0 when invalid
+  T cos_min;            ///< min(cos_i, cos_o)
+  core::Mask<T> valid;  ///< both directions strictly above the horizon
+};
+template <class T>
+inline HalfSum<T> half_sum(const Vec3<T>& wi, const Vec3<T>& wo) {
+  using core::select;
+  HalfSum<T> s;
+  const T iz = wi.z, oz = wo.z;
+  s.valid = core::both_positive(iz, oz);
+  s.sx = wi.x + wo.x;
+  s.sy = wi.y + wo.y;
+  s.sz = iz + oz;
+  s.sz2 = s.sz * s.sz;
+  s.len2 = s.sx * s.sx + s.sy * s.sy + s.sz2;
+  s.u = T(1) / select(s.valid, s.sz2 * s.len2, T(1));
+  s.inv_cos = T(1) / select(s.valid, core::max(iz * oz, core::smallest_normal<T>()), T(1));
+  s.cos_d = select(s.valid, T(0.5) * core::sqrt(select(s.valid, s.len2, T(1))), T(0));
+  s.cos_min = core::min(iz, oz);
+  return s;
+}
+
 /// Unit direction from spherical angles (theta from +z, phi from +x toward +y).
 template <class T>
 inline Vec3<T> spherical_direction(T theta, T phi) {

@@ -46,7 +46,7 @@ inline decltype(auto)
 visit_masking(const MaterialParams<T>& p, F&& f) {
   return visit(p.masking, [&](auto m) BRDFKIT_INLINE_LAMBDA {
     // the V-cavity reads neither D nor the Smith form: one instantiation, not one per pair
-    if constexpr (!term(decltype(m)::value).smith)
+    if constexpr (!term(std::remove_cvref_t<decltype(m)>::value).smith)
       return f(m, kUnreadDistribution, Tag<SmithForm::exact>{});
     else
       return visit(p.distribution, [&](auto d) BRDFKIT_INLINE_LAMBDA {
@@ -110,47 +110,35 @@ struct Terms {
   Rgb<T> f = Rgb<T>(T(0));         ///< diffuse + specular
 };
 
-/// Beckmann D with the V-cavity G for a reflection pair, from s = wi + wo (h = s / |s|,
-/// |s|^2 = len2) without normalising h:
-///   tan^2(theta_h) / alpha^2 = ((sx/ax)^2 + (sy/ay)^2) / sz^2     (from components, as beckmann_d)
-///   1 / hz^4 = (len2 / sz^2)^2,   G = min(1, 2 hz cmin / (h.wo)) = min(1, 4 sz cmin / len2)
-/// (h.wo = |s| / 2 for unit vectors). Two divisions that depend only on the inputs,
-/// 1 / (sz^2 len2) and 1 / (cos_i cos_o), instead of four in a chain (1/|s|, 1/hz^2, 1/(h.wo),
-/// then the denominator), and the square root only for cos_d: the scalar path is latency-bound
-/// and the batch kernel divider-bound. Same cut-off as beckmann_d (exponent >= 80: D = 0).
-/// cos_i cos_o is floored at the smallest normal number of T (a denormal product would make
-/// 1/(cos_i cos_o) infinite). Where sz^2 len2 underflows (both cosines below ~2e-10 in float,
-/// ~1e-77 in double) D is 0, where beckmann_d may still give a finite value.
-template <class T>
-struct BeckmannVCavity {
-  T d, g;               ///< D (0 when cut off or invalid) and G (0 when invalid)
-  T inv_cos;            ///< 1 / (cos_i cos_o), 1 when invalid
-  T cos_d;              ///< wi.h, 0 when invalid
-  core::Mask<T> valid;  ///< both directions strictly above the horizon
+/// Whether the pair (D, G) has sum forms (d_of_sum_term and g_of_sum_term on HalfSum,
+/// conventions.hpp), so that its D G / (cos_i cos_o) comes from s = wi + wo with two divisions
+/// and no normalised h (the Beckmann D and the V-cavity G have them). The scalar path and the
+/// batch evaluator take it where a pair has it, the general path where not.
+template <class T, Distribution D, Masking M>
+inline constexpr bool kSumForm = requires(const HalfSum<T>& s, T a) {
+  d_of_sum_term(Tag<D>{}, a, a, s);
+  g_of_sum_term(Tag<M>{}, s);
 };
+/// kSumForm of a material's pair, chosen at run time.
+inline bool sum_form_pair(Distribution distribution, Masking masking) {
+  return visit(distribution, [&](auto d) {
+    return visit(masking, [&](auto m) {
+      return kSumForm<double, std::remove_cvref_t<decltype(d)>::value,
+                      std::remove_cvref_t<decltype(m)>::value>;
+    });
+  });
+}
+/// D, G, 1 / (cos_i cos_o) (1 when invalid) and wi.h (0 when invalid) of a reflection pair,
+/// through the sum forms; D and G are 0 where the pair is not valid.
 template <class T>
-inline BeckmannVCavity<T> beckmann_v_cavity(const Vec3<T>& wi, const Vec3<T>& wo, T inv_alpha_x,
-                                            T inv_alpha_y) {
-  using core::select;
-  BeckmannVCavity<T> r;
-  const T iz = wi.z, oz = wo.z;
-  r.valid = core::both_positive(iz, oz);
-  const T sx = wi.x + wo.x, sy = wi.y + wo.y, sz = iz + oz;
-  const T sz2 = sz * sz, len2 = sx * sx + sy * sy + sz2;
-  const T u = T(1) / select(r.valid, sz2 * len2, T(1));
-  r.inv_cos = T(1) / select(r.valid, core::max(iz * oz, core::smallest_normal<T>()), T(1));
-  r.cos_d = select(r.valid, T(0.5) * core::sqrt(select(r.valid, len2, T(1))), T(0));
-  const T inv_sz2 = u * len2;
-  const T t2 = core::sqr(sx * inv_alpha_x) + core::sqr(sy * inv_alpha_y);
-  const T cut = T(kBeckmannMaxExponent);
-  const T e = select(r.valid, t2 * inv_sz2, T(2) * cut);
-  const auto keep = e < cut;   // false for NaN (underflowed u)
-  const T q = len2 * inv_sz2;  // 1 / hz^2
-  const T d = core::exp_nonpositive(-select(keep, e, T(0))) *
-              (T(core::kInvPi) * inv_alpha_x * inv_alpha_y) * q * q;
-  r.d = select(keep, d, T(0));
-  r.g = select(r.valid, core::min(T(1), T(4) * sz * core::min(iz, oz) * (u * sz2)), T(0));
-  return r;
+struct SumSpecular {
+  T d, g, inv_cos, cos_d;
+};
+template <class T, Distribution D, Masking M>
+inline SumSpecular<T> sum_specular(Tag<D> d, Tag<M> m, const Vec3<T>& wi, const Vec3<T>& wo,
+                                   T inv_alpha_x, T inv_alpha_y) {
+  const HalfSum<T> s = half_sum(wi, wo);
+  return {d_of_sum_term(d, inv_alpha_x, inv_alpha_y, s), g_of_sum_term(m, s), s.inv_cos, s.cos_d};
 }
 
 template <class T>
@@ -163,13 +151,22 @@ inline Terms<T> material_terms(const MaterialParams<T>& p, const Vec3<T>& wi, co
     return t;
   }
   if constexpr (std::is_floating_point_v<T>) {  // ceres::Jet keeps the general path
-    if (p.distribution == Distribution::beckmann && p.masking == Masking::v_cavity) {
+    if (sum_form_pair(p.distribution, p.masking)) {
       const T inv_denom = inverse_denominator_constant<T>(p.denominator);
-      const BeckmannVCavity<T> b = beckmann_v_cavity(wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
-      t.d = b.d;
-      t.g = b.g;
-      t.fresnel = fresnel_term(p, b.cos_d, wo.z);
-      t.specular = p.ks * t.fresnel * (b.d * b.g * b.inv_cos * inv_denom);
+      visit(p.distribution, [&](auto d) {
+        visit(p.masking, [&](auto m) {
+          constexpr Distribution D = std::remove_cvref_t<decltype(d)>::value;
+          constexpr Masking M = std::remove_cvref_t<decltype(m)>::value;
+          if constexpr (kSumForm<double, D, M>) {  // sum_form_pair's choice
+            static_assert(kSumForm<T, D, M>, "a pair's sum forms must take every floating type");
+            const SumSpecular<T> b = sum_specular(d, m, wi, wo, T(1) / p.alpha_x, T(1) / p.alpha_y);
+            t.d = b.d;
+            t.g = b.g;
+            t.fresnel = fresnel_term(p, b.cos_d, wo.z);
+            t.specular = p.ks * t.fresnel * (b.d * b.g * b.inv_cos * inv_denom);
+          }
+        });
+      });
       t.f = t.diffuse + t.specular;
       return t;
     }

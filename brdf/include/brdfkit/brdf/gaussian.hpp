@@ -68,9 +68,10 @@ inline double gaussian_d_sampling_pdf(const Vec3<double>& h, double alpha) {
 
 // The table entry's bodies (model.hpp, Distribution::gaussian), as overloads on its tag (as
 // beckmann.hpp's). It has no closed-form Lambda and no visible-normal sampler: it takes
-// Beckmann's, an approximation of its masking (the white-furnace check measures how good) and a
-// proposal close to its visible normals (the pdf is that proposal's, so estimates stay unbiased;
-// its entry's visible_normals is false, so D-sampling is its default).
+// Beckmann's, an approximation of its masking (the white-furnace check measures how good; its
+// entry's lambda_of names Beckmann, whose Lambda bodies accept it) and a proposal close to its
+// visible normals (the pdf is that proposal's, so estimates stay unbiased; its entry's
+// visible_normals is false, so D-sampling is its default).
 template <class T>
 inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h) {
   return gaussian_d(h, l.alpha_x, l.gaussian_k);
@@ -79,24 +80,6 @@ inline T d_term(Tag<Distribution::gaussian>, const Lobe<T>& l, const Vec3<T>& h)
 template <class T>
 inline void update_derived_term(Tag<Distribution::gaussian>, MaterialParams<T>& p) {
   p.gaussian_k = gaussian_d_norm(p.alpha_x);
-}
-template <class T, SmithForm S>
-inline T lambda_argument_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
-                              const Vec3<T>& w) {
-  return lambda_argument_term(Tag<Distribution::beckmann>{}, s, l, w);
-}
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_of_argument_term(Tag<Distribution::gaussian>, Tag<S> s, T a) {
-  return lambda_ratio_of_argument_term(Tag<Distribution::beckmann>{}, s, a);
-}
-template <class T, SmithForm S>
-inline LambdaRatio<T> lambda_ratio_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l,
-                                        const Vec3<T>& w) {
-  return lambda_ratio_term(Tag<Distribution::beckmann>{}, s, l, w);
-}
-template <class T, SmithForm S>
-inline T lambda_term(Tag<Distribution::gaussian>, Tag<S> s, const Lobe<T>& l, const Vec3<T>& w) {
-  return lambda_term(Tag<Distribution::beckmann>{}, s, l, w);
 }
 inline Vec3<double> sample_d(Tag<Distribution::gaussian>, const Lobe<double>& l,
                              const Vec2<double>& u) {

@@ -160,6 +160,11 @@ struct Term {
   /// Smith masking; false: its visible-normal sampler is another's proposal (the Gaussian takes
   /// Beckmann's, with that proposal's pdf), so D-sampling is its default
   bool visible_normals = false;
+  /// distributions: whose Smith Lambda it takes, where not its own (the Gaussian takes
+  /// Beckmann's, an approximation of its masking that the white-furnace check measures); the
+  /// Lambda bodies are that entry's (its header's lambda_*_term overloads, which accept every
+  /// distribution whose lambda_source() is theirs)
+  std::optional<Distribution> lambda_of{};
   /// distributions: a normalisation computed from alpha (MaterialParams::gaussian_k, by its
   /// update_derived_term), and the GLSL function that computes it from alpha where a shader's
   /// alpha moves (the BRDF Explorer's sliders); empty: none
@@ -167,6 +172,10 @@ struct Term {
   /// maskings: G from the distribution's Smith Lambda, in the material's Smith form (smith.hpp);
   /// false: it reads neither (the V-cavity: the G bodies take kUnreadDistribution)
   bool smith = false;
+  /// Smith forms: the largest |G1 - G1 exact| the form makes, where it approximates the exact
+  /// Lambda (Walter et al. 2007's rational fit of Beckmann's erfc form: 0.0035, the G1 check's
+  /// tolerance); nonzero only for a form that needs the distribution's rational_lambda
+  double g1_error = 0;
   /// Fresnel entries: the float batch may take this term from a segment table of its curve
   /// (brdf/src/segment_table.hpp) where a material has enough pairs: an exact term whose square
   /// roots and division cost more than the table's polynomial
@@ -174,6 +183,15 @@ struct Term {
   /// Fresnel entries: whether the parameters 0 and 1, each inside its range, are valid together
   /// (else why not, in the string); nullptr: every pair is
   bool (*valid_together)(const Rgb<double>&, const Rgb<double>&, std::string&) = nullptr;
+  /// Fresnel entries: reads the material's SchlickCosine (JSON "fresnel.cosine"): wi.h, or the
+  /// course notes' n.wo
+  bool cosine_option = false;
+  /// Fresnel entries: the JSON may give "eta" in place of the parameter 0, f0 =
+  /// ((1 - eta) / (1 + eta))^2 (schlick_f0_from_ior)
+  bool f0_from_eta = false;
+  /// Fresnel entries: a metal's exact Fresnel (complex index n + ik), which the fit CLI
+  /// suggests where a lobe's ks passes 1 under a Fresnel that does not describe metals
+  bool metal = false;
 };
 
 template <class E>
@@ -217,6 +235,7 @@ struct TermTable<Distribution> {
        .anisotropic = false,
        .rational_lambda = true,
        .visible_normals = false,
+       .lambda_of = Distribution::beckmann,
        .glsl_norm_from_alpha = "bk_gaussian_d_norm"},
       // Trowbridge-Reitz: Walter et al. 2007, eq. 33; anisotropic as in Heitz 2014, eq. 85
       {.value = Distribution::ggx,
@@ -263,7 +282,12 @@ struct TermTable<SmithForm> {
   // the GLSL twin of a Smith masking is its "glsl" name + "_" + the form's
   static constexpr auto entries = std::to_array<Term<SmithForm>>({
       {SmithForm::exact, "exact", "exact", Cost::special, SmithForm::rational},
-      {SmithForm::rational, "rational", "rational", Cost::arithmetic, SmithForm::rational},
+      {.value = SmithForm::rational,
+       .json = "rational",
+       .glsl = "rational",
+       .cost = Cost::arithmetic,
+       .cheaper = SmithForm::rational,
+       .g1_error = 0.0035},
   });
 };
 
@@ -289,13 +313,16 @@ struct TermTable<FresnelType> {
        .cost = Cost::special,
        .cheaper = FresnelType::schlick,
        .params = {&kConductorEtaParam, &kConductorKParam},
-       .table_backed = true},
+       .table_backed = true,
+       .metal = true},
       {.value = FresnelType::schlick,
        .json = "schlick",
        .glsl = "bk_fresnel_schlick",
        .cost = Cost::arithmetic,
        .cheaper = FresnelType::schlick,
-       .params = {&kSchlickF0Param}},
+       .params = {&kSchlickF0Param},
+       .cosine_option = true,
+       .f0_from_eta = true},
       // OpenPBR Surface's metal Fresnel (fresnel/f82_tint.hpp); Schlick with its f0 is the
       // pruner's cheaper form, exact where the tint is 1
       {.value = FresnelType::f82_tint,
@@ -335,6 +362,20 @@ template <ConductorRange R = ConductorRange::checked, class T, class C>
 inline C f_term(Tag<FresnelType::f82_tint>, const C& f0, const C& tint, SchlickCosine, T cos_d, T) {
   return fresnel_f82_tint(cos_d, f0, tint);
 }
+
+/// A Fresnel entry whose body tests its parameters' range (the conductor's, fresnel_conductor:
+/// eta^2 - k^2 and the like overflow float) proves here that a material's parameters are inside
+/// float's range, so that the batch's float loop may skip the test (ConductorRange::proven).
+template <class S>
+inline bool f_params_in_float_range(Tag<FresnelType::conductor>, const Rgb<S>& eta,
+                                    const Rgb<S>& k) {
+  return conductor_in_float_range(eta, k);
+}
+/// Whether Fresnel entry F has that proof (f_params_in_float_range) for parameters of type S.
+template <FresnelType F, class S>
+inline constexpr bool kHasRangeTest = requires(const Rgb<S>& a) {
+  f_params_in_float_range(Tag<F>{}, a, a);
+};
 
 template <>
 struct TermTable<SchlickCosine> {
@@ -389,6 +430,24 @@ constexpr std::optional<E> term_from_json(std::string_view s) {
     if (t.json == s) return t.value;
   return std::nullopt;
 }
+
+/// The distribution whose Smith Lambda bodies d takes: its entry's lambda_of, else its own.
+constexpr Distribution lambda_source(Distribution d) {
+  return term(d).lambda_of.value_or(d);
+}
+
+namespace detail {
+/// The scene's pruner replaces a Fresnel by its entry's `cheaper` with that entry's parameter 0
+/// set to F at normal incidence (render/src/analysis.cpp): a cheaper Fresnel must read f0 there.
+constexpr bool cheaper_fresnels_read_f0() {
+  for (const Term<FresnelType>& t : TermTable<FresnelType>::entries)
+    if (t.cheaper != t.value &&
+        !(term(t.cheaper).params.count > 0 && term(t.cheaper).params[0]->json == "f0"))
+      return false;
+  return true;
+}
+static_assert(cheaper_fresnels_read_f0(), "a cheaper Fresnel entry's parameter 0 must be f0");
+}  // namespace detail
 
 /// Calls f(Tag<v>{}) for the entry v: f is instantiated once per entry of the table.
 /// Always inlined, and so should f be where it holds a hot loop (BRDFKIT_INLINE_LAMBDA): in code

@@ -46,6 +46,12 @@ inline T g_term(Tag<Masking::v_cavity>, Tag<D>, Tag<S>, const Lobe<T>&, const Ve
                 const Vec3<T>& wo, const Vec3<T>& h) {
   return v_cavity_g(wi, wo, h);
 }
+/// G of a reflection pair from its sum form (HalfSum, conventions.hpp): h.wo = |s| / 2 and
+/// hz = sz / |s|, so 2 hz cmin / (h.wo) = 4 sz cmin / |s|^2 = 4 sz cmin sz^2 u.
+template <class T>
+inline T g_of_sum_term(Tag<Masking::v_cavity>, const HalfSum<T>& s) {
+  return core::select(s.valid, core::min(T(1), T(4) * s.sz * s.cos_min * (s.u * s.sz2)), T(0));
+}
 /// G from the two directions' G1 (the reference evaluation, AnalyticBrdf): min(G1(wi), G1(wo)),
 /// which v_cavity_g is for a reflection pair.
 inline double g_of_g1_term(Tag<Masking::v_cavity>, double gi, double go) {
