@@ -496,7 +496,9 @@ void register_fit(CLI::App& app, int& exit_code) {
       "Fit a material to measured data with Ceres. Writes the material JSON with a \"fit\" block "
       "(data hash, loss, cut-off, every metric, 1-sigma per parameter, iterations, time) and a "
       "residual image (theta_h x theta_d slice at phi_d = 90 deg: data | fit | relative error) "
-      "as EXR and PNG. Exit 1 if the fitted material fails the energy check.");
+      "as EXR, with its figures (PNG): that slice of the data, the fit and their log ratio for "
+      "a dense table, and the fit against the data sample by sample. Exit 1 if the fitted "
+      "material fails the energy check.");
   cmd->add_option(
          "DATA", a->data,
          "measured data: .binary (MERL), .astm, .csv, .dat/.alta, or a Neural-BRDF network "

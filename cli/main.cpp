@@ -96,7 +96,11 @@ std::string what_it_takes(const std::string& command) {
            ".h5)";
   if (command == "fit")
     return "`fit` takes a measured table, and --model a material JSON or a model name";
-  if (command == "render") return "`render --material` takes a material JSON";
+  if (command == "render")
+    return "`render --material` takes a material JSON: the raster draws analytic materials "
+           "through their GLSL, and brdfkit has no GLSL for measured data or a network; fit one "
+           "and render the fit (brdfkit fit FILE --lobes 2 -o fit.json, then --material "
+           "fit.json)";
   if (command.empty()) return "this command takes a material JSON";
   return "`" + command + "` takes a material JSON";
 }

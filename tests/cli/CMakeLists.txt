@@ -104,8 +104,10 @@ add_test(NAME cli.check_json COMMAND ${CMAKE_COMMAND} -DBRDFKIT=${BK} -DMATERIAL
          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_json.cmake)
 set_tests_properties(cli.check_json PROPERTIES LABELS quick)
 
-# measure -> check -> fit -> check, through files as a user runs it
 set(OUT ${CMAKE_CURRENT_BINARY_DIR})
+# render says why it cannot draw a network, and what to do instead
+cli_test(wrong_kind_render_network 2 "gold-paint.h5: not a material JSON: it is an HDF5 file .a Neural-BRDF network is one.. .render --material. takes a material JSON: the raster draws analytic materials through their GLSL, and brdfkit has no GLSL for measured data or a network. fit one and render the fit .brdfkit fit FILE --lobes 2 -o fit.json" -- ${BK} render sphere_point --material ${CMAKE_SOURCE_DIR}/data/nbrdf/gold-paint.h5 -o ${OUT}/net_render.exr)
+# measure -> check -> fit -> check, through files as a user runs it
 cli_test(measure_astm 0 "wrote .*valid samples" -- ${BK} measure ${M}/red_plastic.json --grid astm-like --noise 0.01 -o ${OUT}/rp.astm)
 set_tests_properties(cli.measure_astm PROPERTIES FIXTURES_SETUP rp_astm)
 # Under the sanitizers the two MERL tables that the CLI fits keep a tenth of their bins
