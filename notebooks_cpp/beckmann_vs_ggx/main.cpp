@@ -8,11 +8,13 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
 #include "brdfkit/brdf/beckmann.hpp"
 #include "brdfkit/brdf/ggx.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/montecarlo/integrate.hpp"
 #include "report.hpp"
 
@@ -69,27 +71,9 @@ AnalyticBrdf lobe(Distribution d, double alpha) {
   return AnalyticBrdf(Material{to_string(d) + " " + num(alpha, 3), p, "", {}, {}});
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
-                       "Beckmann against GGX");
-  rep.md()
-      << "Question: what changes when a material's distribution of normals is GGX "
-         "(Trowbridge-Reitz; Walter et al. 2007, eq. 33) instead of Beckmann (eq. 25), at the "
-         "same alpha? Both are normalised (the integral of D(m) (m.n) over the hemisphere is 1), "
-         "so both peaks are D(0) = 1 / (pi alpha^2): **equal alpha is equal D(0)**. What differs "
-         "is the tail: Beckmann's slopes are Gaussian (RMS slope alpha), GGX's fall as slope^-4 "
-         "and have no finite variance. A third matching, equal half-maximum width, gives GGX a "
-         "different alpha (computed below).\n\n"
-         "Every material here has ks = 1, F = 1, no diffuse part, the height-correlated exact "
-         "Smith G of its own distribution and the 4 cos_i cos_o denominator, so only D and its "
-         "Smith Lambda differ. D and the lobes are the library's closed forms; the albedos are "
-         "`montecarlo::directional_albedo` with the BRDF's own importance sampling "
-         "(visible normals), 4096 Owen-scrambled Sobol points x 16 replicates, with the standard "
-         "error of each value.\n\n";
-
-  // 1. D by theta_h, log scale
+// 1. D by theta_h, log scale
+/// Returns the range of GGX alpha / Beckmann alpha at equal half-maximum width.
+std::pair<double, double> distributions(notebook::Report& rep) {
   const std::vector<double> alphas{0.1, 0.3, 0.6};
   std::vector<std::vector<std::string>> width_rows;
   std::vector<notebook::Report::Series> ds;
@@ -123,8 +107,11 @@ int main(int argc, char** argv) {
   rep.table({"alpha", "Beckmann half-max theta_h (deg)", "GGX half-max theta_h (deg)",
              "GGX alpha of equal width", "ratio"},
             width_rows);
+  return {ratio_min, ratio_max};
+}
 
-  // 2. In-plane lobes f cos_i at theta_o = 45 deg and 75 deg, alpha = 0.3
+// 2. In-plane lobes f cos_i at theta_o = 45 deg and 75 deg, alpha = 0.3
+void lobes(notebook::Report& rep) {
   rep.md() << "## Lobes\n\n"
               "f(wi, wo) cos_i for wi in the plane of incidence (negative theta_i: on the "
               "viewer's side), alpha = 0.3 and GGX at the equal-width alpha.\n\n";
@@ -149,8 +136,10 @@ int main(int argc, char** argv) {
              "theta_i (deg; mirror direction at +" + num(to, 2) + ")", "f cos_i",
              "set logscale y\nset yrange [1e-4:*]");
   }
+}
 
-  // 3. Directional albedo by theta_o
+// 3. Directional albedo by theta_o
+void directional_albedo(notebook::Report& rep, std::pair<double, double> ratio) {
   rep.md() << "## Directional albedo\n\n"
               "E(wo) = integral of f(wi, wo) cos_i dwi, the energy the single-scattering model "
               "reflects (the rest is what Smith masking removes: multiple scattering is not "
@@ -162,7 +151,9 @@ int main(int argc, char** argv) {
   std::vector<std::vector<std::string>> rows;
   double gap_min = 1e300, gap_max = -1e300,
          se_max = 0;  // E_ggx - E_beckmann at equal alpha, over all cases
+  core::ProgressLine progress_albedo("beckmann_vs_ggx: directional albedo", 4, true);
   for (const double a : {0.1, 0.3, 0.6, 1.0}) {
+    progress_albedo.step("alpha " + num(a, 2));
     const double ag = ggx_alpha_equal_width(a);
     const AnalyticBrdf fb = lobe(Distribution::beckmann, a), fg = lobe(Distribution::ggx, a),
                        fw = lobe(Distribution::ggx, ag);
@@ -189,6 +180,7 @@ int main(int argc, char** argv) {
     es.insert(es.end(), {sb, sg});
     rows.push_back(row);
   }
+  progress_albedo.clear();
   rep.plot("albedo_by_theta_o",
            "Directional albedo E(theta_o), F = 1: Beckmann and GGX at equal alpha", es,
            "theta_o (deg)", "E", "set yrange [0:1.05]");
@@ -204,7 +196,32 @@ int main(int argc, char** argv) {
            << " Beckmann's at every alpha and theta_o computed: E_GGX - E_Beckmann ranges from "
            << num(gap_min, 3) << " to " << num(gap_max, 3) << " (largest standard error "
            << num(se_max, 2) << "). Matched by half-maximum width, GGX takes alpha "
-           << num(ratio_min, 3) << " to " << num(ratio_max, 3)
+           << num(ratio.first, 3) << " to " << num(ratio.second, 3)
            << " times Beckmann's (table above).\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
+                       "Beckmann against GGX");
+  rep.md()
+      << "Question: what changes when a material's distribution of normals is GGX "
+         "(Trowbridge-Reitz; Walter et al. 2007, eq. 33) instead of Beckmann (eq. 25), at the "
+         "same alpha? Both are normalised (the integral of D(m) (m.n) over the hemisphere is 1), "
+         "so both peaks are D(0) = 1 / (pi alpha^2): **equal alpha is equal D(0)**. What differs "
+         "is the tail: Beckmann's slopes are Gaussian (RMS slope alpha), GGX's fall as slope^-4 "
+         "and have no finite variance. A third matching, equal half-maximum width, gives GGX a "
+         "different alpha (computed below).\n\n"
+         "Every material here has ks = 1, F = 1, no diffuse part, the height-correlated exact "
+         "Smith G of its own distribution and the 4 cos_i cos_o denominator, so only D and its "
+         "Smith Lambda differ. D and the lobes are the library's closed forms; the albedos are "
+         "`montecarlo::directional_albedo` with the BRDF's own importance sampling "
+         "(visible normals), 4096 Owen-scrambled Sobol points x 16 replicates, with the standard "
+         "error of each value.\n\n";
+
+  const std::pair<double, double> ratio = distributions(rep);
+  lobes(rep);
+  directional_albedo(rep, ratio);
   rep.write();
 }

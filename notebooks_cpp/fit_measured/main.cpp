@@ -12,6 +12,7 @@
 #include <random>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/fit/fit.hpp"
 #include "brdfkit/fit/published.hpp"
 #include "brdfkit/fit/slice.hpp"
@@ -91,7 +92,9 @@ void neural_brdf_section(notebook::Report& rep) {
   std::sort(names.begin(), names.end());
   std::vector<std::vector<std::string>> rows;
   int non_reciprocal = 0, above_one = 0;
+  core::ProgressLine progress1("fit_measured: the networks' checks", names.size(), true);
   for (const auto& n : names) {
+    progress1.step(n);
     const measured::NeuralBrdf net =
         measured::read_nbrdf(std::filesystem::path(BRDFKIT_DATA_DIR) / "nbrdf" / (n + ".h5"));
     const Rgb<double> peak = net.eval({0, 0, 1}, {0, 0, 1});
@@ -214,7 +217,9 @@ void published_section(notebook::Report& rep) {
   };
   std::map<std::string, Kept> kept;
   const std::vector<std::string> figure = {"green-plastic", "gold-metallic-paint2", "beige-fabric"};
+  core::ProgressLine progress2("fit_measured: fits against the published", names.size(), true);
   for (const auto& n : names) {
+    progress2.step(n);
     const measured::NeuralBrdf net =
         measured::read_nbrdf(pub.parent_path() / "nbrdf" / (n + ".h5"));
     const measured::Table table =
@@ -289,6 +294,7 @@ void published_section(notebook::Report& rep) {
     ggx2_gain.push_back(ggx2_log.metrics.log / ggx_log.metrics.log);
     if (mn) ngan_t.add(lost, n, "ngan-l2", ct_l2.metrics.ngan_l2, mn->ngan_l2, "Ngan's");
     if (ml) low_t.add(lost, n, "log", ct_log.metrics.log, ml->log, "Loew's");
+    progress2.clear();  // the line below goes to stdout, on a line of its own
     std::printf("%s: brdfkit CT ngan-l2 %.4g (Ngan %s), log %.4g (Loew %s)\n", n.c_str(),
                 ct_l2.metrics.ngan_l2, mn ? num(mn->ngan_l2, 4).c_str() : "-", ct_log.metrics.log,
                 ml ? num(ml->log, 4).c_str() : "-");
@@ -382,24 +388,14 @@ void published_section(notebook::Report& rep) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
-                       "Fitting measured data");
-  rep.md()
-      << "Question: how well does Cook-Torrance (Beckmann, height-correlated Smith, exact "
-         "dielectric "
-         "Fresnel, plus Lambert) explain real measurements, how stable are the fits, and what does "
-         "subsampling trade? Every fit is `brdfkit::fit::fit` with the log loss (Loew 2012 E2), "
-         "the "
-         "80 deg cut-off and 4 LM starts, as `brdfkit fit DATA --model cook-torrance` runs it.\n\n";
-
-  // 1. Cornell ASTM and the retro-reflective tapes
+// 1. Cornell ASTM and the retro-reflective tapes
+void real_data(notebook::Report& rep) {
   rep.md() << "## Real data\n\n";
   std::vector<std::vector<std::string>> rows, spread;
+  core::ProgressLine progress_real("fit_measured: real data", 4, true);
   for (const char* f :
        {"acryl_blue.astm", "cayman.astm", "retro-gray-tape.dat", "retro-3M-jaune.dat"}) {
+    progress_real.step(f);
     const measured::Table t = measured::read_table(data(f));
     const fit::FitOptions o;
     const fit::FitResult ct = fit::fit(t, fit::default_template("cook-torrance"), o);
@@ -426,6 +422,7 @@ int main(int argc, char** argv) {
     if (std::string(f).find(".astm") != std::string::npos)
       in_plane_plot(rep, std::string(f).substr(0, std::string(f).size() - 5), t, ct.material);
   }
+  progress_real.clear();
   rep.table({"data, model", "ngan-l2", "log", "cube-root", "relative RMSE (luminance)",
              "RMS log ratio", "quality", "log loss / Lambert's", "at a bound"},
             rows);
@@ -447,8 +444,10 @@ int main(int argc, char** argv) {
   rep.table({"data", "starts", "starts at the best cost", "their alpha", "sigma(log alpha)", "eta",
              "seconds"},
             spread);
+}
 
-  // 2. Subsampling: time against parameter error and held-out error, on a synthetic MERL grid
+// 2. Subsampling: time against parameter error and held-out error, on a synthetic MERL grid
+void subsampling(notebook::Report& rep) {
   rep.md() << "## Subsampling: time against error\n\nData: the virtual gonioreflectometer on the "
               "MERL grid, "
               "red plastic (kd 0.45/0.06/0.04, ks 0.55, alpha 0.2, eta 1.5, separable rational "
@@ -473,7 +472,9 @@ int main(int argc, char** argv) {
   const measured::Table test_sel = fit::select_samples(test, 80);
   std::vector<std::vector<std::string>> trows;
   notebook::Report::Series pe("parameter error"), he("held-out log metric");
+  core::ProgressLine progress_sub("fit_measured: subsampling", 3, true);
   for (double frac : {0.01, 0.1, 1.0}) {
+    progress_sub.step(num(100 * frac, 3) + "% of the samples");
     measured::Table sub = train;
     sub.samples.clear();
     const std::size_t step = static_cast<std::size_t>(std::lround(1 / frac));
@@ -494,6 +495,7 @@ int main(int argc, char** argv) {
     pe.rows.push_back({r.seconds, err});
     he.rows.push_back({r.seconds, held.log});
   }
+  progress_sub.clear();
   rep.table({"fraction", "samples", "seconds (this machine)", "max relative parameter error",
              "held-out log metric"},
             trows);
@@ -506,6 +508,23 @@ int main(int argc, char** argv) {
               "full-grid fit against a one-block-per-sample Ceres setup with the same solver "
               "settings in the same "
               "run, and fails unless both end at the same error.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
+                       "Fitting measured data");
+  rep.md()
+      << "Question: how well does Cook-Torrance (Beckmann, height-correlated Smith, exact "
+         "dielectric "
+         "Fresnel, plus Lambert) explain real measurements, how stable are the fits, and what does "
+         "subsampling trade? Every fit is `brdfkit::fit::fit` with the log loss (Loew 2012 E2), "
+         "the "
+         "80 deg cut-off and 4 LM starts, as `brdfkit fit DATA --model cook-torrance` runs it.\n\n";
+
+  real_data(rep);
+  subsampling(rep);
   neural_brdf_section(rep);
   published_section(rep);
   rep.write();

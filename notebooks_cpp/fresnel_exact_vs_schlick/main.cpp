@@ -25,30 +25,8 @@ struct Interface {
   double f0() const { return exact(1.0); }
 };
 
-int main(int argc, char** argv) {
-  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
-                       "Exact Fresnel against Schlick");
-  rep.md()
-      << "Question: how far is Schlick's approximation F = f0 + (1 - f0)(1 - cos)^5 from the exact "
-         "Fresnel reflectance, at which angles, for which materials; and what does the exact form "
-         "cost? Schlick uses f0 taken from the exact value at normal incidence, so both agree at 0 "
-         "deg.\n\n"
-         "Exact forms: `fresnel_dielectric` (the cosine or g form) and `fresnel_conductor` "
-         "(complex "
-         "index in real arithmetic). Metals: n, k from `data/nk/` (refractiveindex.info, CC0) at "
-         "550 nm.\n\n";
-
-  std::vector<Interface> all{{"glass (1.5)", 1.5, 0}, {"water (1.333)", 1.333, 0}};
-  for (const char* m : {"Au_Johnson", "Ag_Johnson", "Cu_Johnson", "Al_Rakic", "Cr_Johnson",
-                        "Fe_Johnson", "Ni_Johnson", "Ti_Johnson"}) {
-    const auto t = read_nk_table(std::string(BRDFKIT_DATA_DIR) + "/nk/" + m + ".yml");
-    const NkSample s = nk_at(t, 550);
-    all.push_back(
-        {std::string(m).substr(0, 2) + " 550 nm (" + num(s.n, 3) + " + " + num(s.k, 3) + "i)", s.n,
-         s.k});
-  }
-
-  // 1. Curves for the two dielectrics.
+// 1. Curves for the two dielectrics.
+void dielectric_curves(notebook::Report& rep, const std::vector<Interface>& all) {
   std::vector<notebook::Report::Series> curves;
   for (int i = 0; i < 2; ++i) {
     notebook::Report::Series ex(all[i].name + " exact", "lines"),
@@ -63,8 +41,10 @@ int main(int argc, char** argv) {
   }
   rep.plot("dielectric_curves", "Reflectance of glass and water: exact and Schlick", curves,
            "angle of incidence (deg)", "F", "set yrange [0:1]");
+}
 
-  // 2. Errors by angle for everything, and the table.
+// 2. Errors by angle for everything, and the table.
+void errors_by_angle(notebook::Report& rep, const std::vector<Interface>& all) {
   std::vector<notebook::Report::Series> errs;
   std::vector<std::vector<std::string>> rows;
   std::string good, fair, poor;
@@ -104,8 +84,10 @@ int main(int argc, char** argv) {
            << ". The errors peak between 74 and 85 deg; a per-material "
               "choice with an error budget (what `brdfkit glsl --max-error` is for) is worth "
               "having.\n\n";
+}
 
-  // 3. The course notes' sin/tan form against the cosine form.
+// 3. The course notes' sin/tan form against the cosine form.
+void course_notes_form(notebook::Report& rep) {
   double diff = 0;
   for (double eta : {1.5, 1.0 / 1.5, 1.333, 2.4})
     for (int i = -1000; i <= 1000; ++i) {
@@ -121,8 +103,10 @@ int main(int argc, char** argv) {
               "of the "
               "interface the largest difference from the cosine form is **"
            << num(diff, 3) << "**.\n\n";
+}
 
-  // 4. Cost, scalar, this translation unit (the vectorised numbers come from bench_eval).
+// 4. Cost, scalar, this translation unit (the vectorised numbers come from bench_eval).
+void cost(notebook::Report& rep) {
   std::vector<double> cosv(1 << 16), out(cosv.size());
   for (std::size_t i = 0; i < cosv.size(); ++i) cosv[i] = (i + 0.5) / cosv.size();
   auto timed = [&](auto&& f) {
@@ -147,5 +131,34 @@ int main(int argc, char** argv) {
       << "Timings are from this machine and this program's loop (compiled for baseline x86-64); "
          "`build/bench/bench_eval --benchmark_filter=Fresnel` measures the same ratios with Google "
          "Benchmark, and `BM_Batch` shows them inside the full vectorised Cook-Torrance kernel.\n";
+}
+
+int main(int argc, char** argv) {
+  notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
+                       "Exact Fresnel against Schlick");
+  rep.md()
+      << "Question: how far is Schlick's approximation F = f0 + (1 - f0)(1 - cos)^5 from the exact "
+         "Fresnel reflectance, at which angles, for which materials; and what does the exact form "
+         "cost? Schlick uses f0 taken from the exact value at normal incidence, so both agree at 0 "
+         "deg.\n\n"
+         "Exact forms: `fresnel_dielectric` (the cosine or g form) and `fresnel_conductor` "
+         "(complex "
+         "index in real arithmetic). Metals: n, k from `data/nk/` (refractiveindex.info, CC0) at "
+         "550 nm.\n\n";
+
+  std::vector<Interface> all{{"glass (1.5)", 1.5, 0}, {"water (1.333)", 1.333, 0}};
+  for (const char* m : {"Au_Johnson", "Ag_Johnson", "Cu_Johnson", "Al_Rakic", "Cr_Johnson",
+                        "Fe_Johnson", "Ni_Johnson", "Ti_Johnson"}) {
+    const auto t = read_nk_table(std::string(BRDFKIT_DATA_DIR) + "/nk/" + m + ".yml");
+    const NkSample s = nk_at(t, 550);
+    all.push_back(
+        {std::string(m).substr(0, 2) + " 550 nm (" + num(s.n, 3) + " + " + num(s.k, 3) + "i)", s.n,
+         s.k});
+  }
+
+  dielectric_curves(rep, all);
+  errors_by_angle(rep, all);
+  course_notes_form(rep);
+  cost(rep);
   rep.write();
 }

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/montecarlo/integrate.hpp"
 #include "brdfkit/montecarlo/quadrature.hpp"
 #include "report.hpp"
@@ -20,6 +21,105 @@ struct Case {
   std::string name, json;
   double theta_deg, width;
 };
+
+/// A case's reference albedo: kd exactly for Lambert; for the lobes the h-domain quadrature's
+/// error estimate (1e-5 with the V-cavity's kink) is above the errors being measured, so it is
+/// an Owen-Sobol estimate with 64 x 2^20 BRDF samples, shown with its sigma.
+RgbEstimate reference_albedo(const AnalyticBrdf& f, const Vec3<double>& wo) {
+  if (f.material().params.model == Model::lambert) return {f.material().params.kd, Rgb<double>(0)};
+  IntegratorOptions big;
+  big.samples = std::size_t{1} << 20;
+  big.replicates = 64;
+  big.seed = 99;
+  return directional_albedo(f, wo, big);
+}
+
+/// One point set and mapping on a case: the relative RMSE over `reps` randomisations at
+/// N = 2^4 ... 2^14 against N and against time, the least-squares slope of log RMSE on log N
+/// over N >= 256, and at N = 4096 the error, the time of one estimate and the efficiency
+/// 1 / (MSE t).
+struct Convergence {
+  notebook::Report::Series by_n, by_t;
+  double slope, at4096, time4096, efficiency;
+};
+Convergence convergence(const AnalyticBrdf& f, const Vec3<double>& wo, double ref, PointSet ps,
+                        Mapping m, int reps) {
+  notebook::Report::Series sn(to_string(ps) + " + " + to_string(m)),
+      st(to_string(ps) + " + " + to_string(m));
+  std::vector<double> lx, ly;
+  double at4096 = 0, time4096 = 0;
+  for (int k = 4; k <= 14; ++k) {
+    const std::size_t n = std::size_t{1} << k;
+    IntegratorOptions o;
+    o.points = ps;
+    o.mapping = m;
+    o.samples = n;
+    o.replicates = 1;
+    double se = 0;
+    for (int r = 0; r < reps; ++r) {
+      o.seed = derive_seed(7, static_cast<std::uint64_t>(r));
+      se += std::pow(directional_albedo(f, wo, o).value.x - ref, 2);
+    }
+    const double rel = std::sqrt(se / reps) / ref;
+    if (n == 4096) {
+      at4096 = rel;
+      time4096 = notebook::best_time([&] { directional_albedo(f, wo, o); }, 3);
+    }
+    sn.rows.push_back({static_cast<double>(n), rel});
+    if (n >= 256) lx.push_back(std::log(double(n))), ly.push_back(std::log(rel));
+  }
+  const double mx = std::accumulate(lx.begin(), lx.end(), 0.0) / lx.size();
+  const double my = std::accumulate(ly.begin(), ly.end(), 0.0) / ly.size();
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < lx.size(); ++i)
+    sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
+  // time axis: the time of one estimate grows linearly with N, measured at N = 4096
+  for (auto& row : sn.rows) st.rows.push_back({time4096 * row[0] / 4096, row[1]});
+  return {sn, st, sxy / sxx, at4096, time4096, 1 / (at4096 * at4096 * time4096)};
+}
+
+/// One case: its reference, then every point set and mapping, against N and against time.
+void case_section(notebook::Report& rep, const Case& c) {
+  const PointSet sets[] = {PointSet::random, PointSet::stratified, PointSet::sobol_owen};
+  const Mapping maps[] = {Mapping::uniform, Mapping::cosine, Mapping::brdf};
+  const int reps = 32;
+  const AnalyticBrdf f(parse_material(c.json, c.name));
+  const double t = c.theta_deg * M_PI / 180;
+  const Vec3<double> wo(std::sin(t), 0, std::cos(t));
+  // the reference (reference_albedo), next to the quadrature value
+  const RgbEstimate quad = albedo_quadrature(f, wo, c.width);
+  const RgbEstimate ref = reference_albedo(f, wo);
+  rep.md() << "## " << c.name << " (theta_o = " << c.theta_deg << " deg)\n\n"
+           << describe(f.material().params)
+           << (f.material().params.model == Model::lambert
+                   ? std::string()
+                   : ", sampling " + to_string(f.sampling()))
+           << ". Reference albedo " << num(ref.value.x, 10) << " +- " << num(ref.std_error.x, 2)
+           << (f.material().params.model == Model::lambert ? " (exact: kd)"
+                                                           : " (Owen-Sobol, 64 x 2^20)")
+           << "; quadrature " << num(quad.value.x, 10) << " +- " << num(quad.std_error.x, 2)
+           << ".\n\n";
+  std::vector<notebook::Report::Series> by_n, by_t;
+  std::vector<std::vector<std::string>> rows;
+  double base_eff = 0;
+  for (Mapping m : maps)
+    for (PointSet ps : sets) {
+      const Convergence cv = convergence(f, wo, ref.value.x, ps, m, reps);
+      if (ps == PointSet::random && m == Mapping::uniform) base_eff = cv.efficiency;
+      by_n.push_back(cv.by_n);
+      by_t.push_back(cv.by_t);
+      rows.push_back({to_string(ps), to_string(m), num(cv.slope, 3), num(cv.at4096, 3),
+                      num(cv.time4096 * 1e3, 3), num(cv.efficiency / base_eff, 3)});
+    }
+  rep.plot(c.name + "_error_vs_n", c.name + ": relative RMSE against N", by_n,
+           "N (samples per estimate)", "relative RMSE", "set logscale xy\nset format y '%.0e'");
+  rep.plot(c.name + "_error_vs_time", c.name + ": relative RMSE against time (this machine)", by_t,
+           "seconds per estimate", "relative RMSE",
+           "set logscale xy\nset format y '%.0e'\nset format x '%.0e'");
+  rep.table({"points", "mapping", "slope (N >= 256)", "rel. RMSE at 4096",
+             "ms per estimate at 4096", "efficiency 1/(MSE t) vs random+uniform"},
+            rows);
+}
 
 int main(int argc, char** argv) {
   notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
@@ -46,91 +146,12 @@ int main(int argc, char** argv) {
        R"({"model":"cook_torrance","distribution":"beckmann","alpha":0.3,"masking":"smith_correlated","fresnel":{"type":"none"}})",
        60, 0.3},
   };
-  const PointSet sets[] = {PointSet::random, PointSet::stratified, PointSet::sobol_owen};
-  const Mapping maps[] = {Mapping::uniform, Mapping::cosine, Mapping::brdf};
-  const int reps = 32;
+  core::ProgressLine progress_cases("montecarlo_convergence", std::size(cases), true);
   for (const Case& c : cases) {
-    const AnalyticBrdf f(parse_material(c.json, c.name));
-    const double t = c.theta_deg * M_PI / 180;
-    const Vec3<double> wo(std::sin(t), 0, std::cos(t));
-    // Reference: Lambert's albedo is kd exactly. For the lobes, the h-domain quadrature's error
-    // estimate (1e-5 with the V-cavity's kink) is above the errors being measured, so the
-    // reference is an Owen-Sobol estimate with 64 x 2^20 BRDF samples, shown with its sigma and
-    // next to the quadrature value.
-    const RgbEstimate quad = albedo_quadrature(f, wo, c.width);
-    RgbEstimate ref;
-    if (f.material().params.model == Model::lambert) {
-      ref.value = f.material().params.kd;
-      ref.std_error = Rgb<double>(0);
-    } else {
-      IntegratorOptions big;
-      big.samples = std::size_t{1} << 20;
-      big.replicates = 64;
-      big.seed = 99;
-      ref = directional_albedo(f, wo, big);
-    }
-    rep.md() << "## " << c.name << " (theta_o = " << c.theta_deg << " deg)\n\n"
-             << describe(f.material().params)
-             << (f.material().params.model == Model::lambert
-                     ? std::string()
-                     : ", sampling " + to_string(f.sampling()))
-             << ". Reference albedo " << num(ref.value.x, 10) << " +- " << num(ref.std_error.x, 2)
-             << (f.material().params.model == Model::lambert ? " (exact: kd)"
-                                                             : " (Owen-Sobol, 64 x 2^20)")
-             << "; quadrature " << num(quad.value.x, 10) << " +- " << num(quad.std_error.x, 2)
-             << ".\n\n";
-    std::vector<notebook::Report::Series> by_n, by_t;
-    std::vector<std::vector<std::string>> rows;
-    double base_eff = 0;
-    for (Mapping m : maps)
-      for (PointSet ps : sets) {
-        notebook::Report::Series sn(to_string(ps) + " + " + to_string(m)),
-            st(to_string(ps) + " + " + to_string(m));
-        std::vector<double> lx, ly;
-        double at4096 = 0, time4096 = 0;
-        for (int k = 4; k <= 14; ++k) {
-          const std::size_t n = std::size_t{1} << k;
-          IntegratorOptions o;
-          o.points = ps;
-          o.mapping = m;
-          o.samples = n;
-          o.replicates = 1;
-          double se = 0;
-          for (int r = 0; r < reps; ++r) {
-            o.seed = derive_seed(7, static_cast<std::uint64_t>(r));
-            se += std::pow(directional_albedo(f, wo, o).value.x - ref.value.x, 2);
-          }
-          const double rel = std::sqrt(se / reps) / ref.value.x;
-          if (n == 4096) {
-            at4096 = rel;
-            time4096 = notebook::best_time([&] { directional_albedo(f, wo, o); }, 3);
-          }
-          sn.rows.push_back({static_cast<double>(n), rel});
-          if (n >= 256) lx.push_back(std::log(double(n))), ly.push_back(std::log(rel));
-        }
-        const double mx = std::accumulate(lx.begin(), lx.end(), 0.0) / lx.size();
-        const double my = std::accumulate(ly.begin(), ly.end(), 0.0) / ly.size();
-        double sxy = 0, sxx = 0;
-        for (std::size_t i = 0; i < lx.size(); ++i)
-          sxy += (lx[i] - mx) * (ly[i] - my), sxx += (lx[i] - mx) * (lx[i] - mx);
-        const double eff = 1 / (at4096 * at4096 * time4096);
-        if (ps == PointSet::random && m == Mapping::uniform) base_eff = eff;
-        by_n.push_back(sn);
-        // time axis: the time of one estimate grows linearly with N, measured at N = 4096
-        for (auto& row : sn.rows) st.rows.push_back({time4096 * row[0] / 4096, row[1]});
-        by_t.push_back(st);
-        rows.push_back({to_string(ps), to_string(m), num(sxy / sxx, 3), num(at4096, 3),
-                        num(time4096 * 1e3, 3), num(eff / base_eff, 3)});
-      }
-    rep.plot(c.name + "_error_vs_n", c.name + ": relative RMSE against N", by_n,
-             "N (samples per estimate)", "relative RMSE", "set logscale xy\nset format y '%.0e'");
-    rep.plot(c.name + "_error_vs_time", c.name + ": relative RMSE against time (this machine)",
-             by_t, "seconds per estimate", "relative RMSE",
-             "set logscale xy\nset format y '%.0e'\nset format x '%.0e'");
-    rep.table({"points", "mapping", "slope (N >= 256)", "rel. RMSE at 4096",
-               "ms per estimate at 4096", "efficiency 1/(MSE t) vs random+uniform"},
-              rows);
+    progress_cases.step(c.name);
+    case_section(rep, c);
   }
+  progress_cases.clear();
   rep.md()
       << "Reading the tables: with the cosine or BRDF mapping Lambert's estimator has zero "
          "variance "

@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "brdfkit/brdf/analytic_brdf.hpp"
+#include "brdfkit/core/progress.hpp"
 #include "brdfkit/montecarlo/checks.hpp"
 #include "brdfkit/montecarlo/chi2.hpp"
 #include "brdfkit/montecarlo/special.hpp"
@@ -52,8 +53,10 @@ void power_section(notebook::Report& rep) {
   const AnalyticBrdf copper(
       load_material(std::string(BRDFKIT_DATA_DIR) + "/materials/copper_v_cavity.json"));
   std::vector<std::vector<std::string>> rows;
+  core::ProgressLine progress_rows("property_checks: the mutants' smallest defects", 8, true);
   auto row = [&](const std::string& check, const std::string& mutant,
                  const std::function<bool(double)>& fails) {
+    progress_rows.step(check + ", " + mutant);
     rows.push_back({check, mutant, smallest_caught(fails)});
   };
   row("reciprocity", "f x (1 + d (cos_i - cos_o)), iso", [&](double d) {
@@ -79,6 +82,7 @@ void power_section(notebook::Report& rep) {
       [&](double d) { return !check_white_furnace(ScaledView(iso, 0, d), o).passed; });
   row("sample_weights", "sample() weight x (1 + d), iso",
       [&](double d) { return !check_sampling(WeightScaled(iso, d), o).second.passed; });
+  progress_rows.clear();
   rep.table({"check", "mutant", "smallest d caught"}, rows);
 
   // energy: a BRDF with exactly known energy E = 1 + d and a nonzero sampling variance; the
@@ -91,7 +95,9 @@ void power_section(notebook::Report& rep) {
         open("inconclusive", "linespoints", "1:2");
     std::vector<std::vector<std::string>> er;
     const int seeds = 200;
+    core::ProgressLine progress_energy("property_checks: energy at E = bound + k sigma", 9, true);
     for (double k : {-4.0, -3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0, 4.0}) {
+      progress_energy.step("k = " + num(k, 2));
       int failed = 0, passed = 0, inconclusive = 0;
       std::size_t samples = 0;
       for (int seed = 1; seed <= seeds; ++seed) {
@@ -114,6 +120,7 @@ void power_section(notebook::Report& rep) {
                     std::to_string(inconclusive), wrong,
                     num(static_cast<double>(samples) / seeds, 3)});
     }
+    progress_energy.clear();
     rep.md() << "### energy\n\nKnownEnergy(E), E = 1 + 1e-6 + d (the bound plus d), sigma_target = "
              << num(st, 2) << " (`--sigma`), " << seeds
              << " seeds per row, one incidence angle (k = " << num(energy_quantile(e), 3)
@@ -157,7 +164,9 @@ void power_section(notebook::Report& rep) {
     std::vector<std::vector<std::string>> cr(std::size(defects));
     for (std::size_t k = 0; k < std::size(defects); ++k) cr[k].push_back(num(defects[k], 3));
     std::vector<std::string> header{"defect d"};
+    core::ProgressLine progress_chi2("property_checks: chi2 power", std::size(samplers), true);
     for (const Sampler& sm : samplers) {
+      progress_chi2.step(sm.name);
       const AnalyticBrdf lobe(parse_material(lobe_json(sm.d, 0.3), "lobe"), sm.s);
       notebook::Report::Series wide(std::string(sm.name) + ": alpha (1 + d)", "linespoints", "1:2"),
           skew(std::string(sm.name) + ": skew +- d", "linespoints", "1:2");
@@ -182,6 +191,7 @@ void power_section(notebook::Report& rep) {
       series.push_back(wide);
       series.push_back(skew);
     }
+    progress_chi2.clear();
     rep.md() << "### chi2\n\nEvery sampler (Beckmann and GGX, D-sampling and visible normals), "
                 "alpha 0.3, theta_o 57 deg, 2^17 samples, significance 0.01 / 3 (Sidak, as in "
                 "the suite); rejections in 20 seeds. Both defects leave the pdf's integral "
@@ -197,6 +207,46 @@ void power_section(notebook::Report& rep) {
 struct Pair {
   std::string question, course_name, course, physical_name, physical;
 };
+
+/// One pair of the notes' form and the physical one: both check reports side by side, and
+/// their energy curves appended to `curves` (pair_index: its colour).
+void pair_section(notebook::Report& rep, const Pair& p, int pair_index, const CheckOptions& opt,
+                  std::vector<notebook::Report::Series>& curves) {
+  rep.md() << "## " << p.question << "\n\n";
+  std::vector<std::vector<std::string>> rows;
+  const AnalyticBrdf a(parse_material(p.course, p.course_name)),
+      b(parse_material(p.physical, p.physical_name));
+  const CheckReport ra = run_checks(a, opt), rb = run_checks(b, opt);
+  for (std::size_t i = 0; i < ra.checks.size(); ++i) {
+    auto cell = [](const CheckResult& c) {
+      if (c.skipped) return std::string("skipped");
+      std::string s = (c.passed ? "pass " : "**FAIL** ") + num(c.value, 6);
+      if (c.std_error > 0) s += " +- " + num(c.std_error, 2);
+      s += " (threshold " + num(c.threshold, 3) + ")";
+      if (!c.expected_pass) s += c.ok() ? ", expected" : ", UNEXPECTED";
+      return s;
+    };
+    rows.push_back({ra.checks[i].name, cell(ra.checks[i]), cell(rb.checks[i])});
+  }
+  rep.table({"check", p.course_name, p.physical_name}, rows);
+  rep.md() << "Verdict: " << p.course_name << " " << (ra.ok() ? "passes" : "fails") << ", "
+           << p.physical_name << " " << (rb.ok() ? "passes" : "fails") << " (" << num(ra.seconds, 3)
+           << " s and " << num(rb.seconds, 3) << " s).\n\n";
+  // labelled by the pair's own names (a name's ".05" is not a file extension: the material's
+  // name from parse_material() read "lambert_1.05" and "lambert_1.0" both as "lambert_1");
+  // one colour per pair, the course's form solid and the physical one dashed
+  for (int k = 0; k < 2; ++k) {
+    const CheckReport& r = k == 0 ? ra : rb;
+    notebook::Report::Series s(k == 0 ? p.course_name : p.physical_name,
+                               "yerrorlines lc " + std::to_string(pair_index) + " dt " +
+                                   std::to_string(k + 1) + " pt " +
+                                   std::to_string(2 * pair_index + k),
+                               "1:2:3");
+    for (const auto& e : r.energy_curve)
+      s.rows.push_back({e.theta_deg, e.energy.value.x, e.energy.std_error.x});
+    curves.push_back(s);
+  }
+}
 
 int main(int argc, char** argv) {
   notebook::Report rep(notebook::output_dir(argc, argv, BRDFKIT_REPORT_DIR),
@@ -244,43 +294,12 @@ int main(int argc, char** argv) {
   CheckOptions opt;
   std::vector<notebook::Report::Series> curves;
   int pair_index = 0;
+  core::ProgressLine progress_pairs("property_checks: the course notes' forms", pairs.size(), true);
   for (const Pair& p : pairs) {
-    rep.md() << "## " << p.question << "\n\n";
-    std::vector<std::vector<std::string>> rows;
-    const AnalyticBrdf a(parse_material(p.course, p.course_name)),
-        b(parse_material(p.physical, p.physical_name));
-    const CheckReport ra = run_checks(a, opt), rb = run_checks(b, opt);
-    for (std::size_t i = 0; i < ra.checks.size(); ++i) {
-      auto cell = [](const CheckResult& c) {
-        if (c.skipped) return std::string("skipped");
-        std::string s = (c.passed ? "pass " : "**FAIL** ") + num(c.value, 6);
-        if (c.std_error > 0) s += " +- " + num(c.std_error, 2);
-        s += " (threshold " + num(c.threshold, 3) + ")";
-        if (!c.expected_pass) s += c.ok() ? ", expected" : ", UNEXPECTED";
-        return s;
-      };
-      rows.push_back({ra.checks[i].name, cell(ra.checks[i]), cell(rb.checks[i])});
-    }
-    rep.table({"check", p.course_name, p.physical_name}, rows);
-    rep.md() << "Verdict: " << p.course_name << " " << (ra.ok() ? "passes" : "fails") << ", "
-             << p.physical_name << " " << (rb.ok() ? "passes" : "fails") << " ("
-             << num(ra.seconds, 3) << " s and " << num(rb.seconds, 3) << " s).\n\n";
-    // labelled by the pair's own names (a name's ".05" is not a file extension: the material's
-    // name from parse_material() read "lambert_1.05" and "lambert_1.0" both as "lambert_1");
-    // one colour per pair, the course's form solid and the physical one dashed
-    ++pair_index;
-    for (int k = 0; k < 2; ++k) {
-      const CheckReport& r = k == 0 ? ra : rb;
-      notebook::Report::Series s(k == 0 ? p.course_name : p.physical_name,
-                                 "yerrorlines lc " + std::to_string(pair_index) + " dt " +
-                                     std::to_string(k + 1) + " pt " +
-                                     std::to_string(2 * pair_index + k),
-                                 "1:2:3");
-      for (const auto& e : r.energy_curve)
-        s.rows.push_back({e.theta_deg, e.energy.value.x, e.energy.std_error.x});
-      curves.push_back(s);
-    }
+    progress_pairs.step(p.course_name);
+    pair_section(rep, p, ++pair_index, opt, curves);
   }
+  progress_pairs.clear();
   rep.plot("energy_curves", "Energy reflected for light from theta (red channel), +- sigma", curves,
            "theta (deg)", "integral of f cos dwo",
            "set yrange [0:1.35]\nset arrow from 0,1 to 89,1 nohead dt 2");
