@@ -140,6 +140,125 @@ std::string report_table(const montecarlo::CheckReport& r, const std::string& mo
   return out;
 }
 
+/// A measured table's energy by incidence, as a text table.
+std::string energy_rows_table(const std::vector<measured::IncidenceEnergy>& rows) {
+  std::vector<std::vector<std::string>> er{{"theta_i", "phi_i", "energy R", "G", "B", "sigma R",
+                                            "G", "B", "lower bound R", "G", "B", "samples",
+                                            "coverage", ""}};
+  for (const auto& e : rows)
+    er.push_back({core::format_number(e.theta_deg, 4), core::format_number(e.phi_deg, 4),
+                  core::format_number(e.energy.x, 4), core::format_number(e.energy.y, 4),
+                  core::format_number(e.energy.z, 4), core::format_number(e.sigma.x, 2),
+                  core::format_number(e.sigma.y, 2), core::format_number(e.sigma.z, 2),
+                  core::format_number(e.lower.x, 4), core::format_number(e.lower.y, 4),
+                  core::format_number(e.lower.z, 4), std::to_string(e.samples),
+                  core::format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
+  return "energy by measured incidence (sum of f cos x solid angle over the measured "
+         "directions):\n" +
+         render_table(er);
+}
+
+/// The checks of one file, printed (or appended to `many` with --json); whether it is as
+/// expected. `per_file`: the progress steps a file counts for.
+bool check_file(const std::string& file, const CheckArgs& a, core::ProgressLine& progress,
+                std::size_t per_file, nlohmann::json& many) {
+  const std::string stem = std::filesystem::path(file).filename().string();
+  const char* const gap = a.files.size() > 1 ? "\n" : "";
+  if (measured::is_measured_file(file)) {
+    progress.step(stem + ": the measured-data checks");
+    measured::TableCheckOptions to;
+    to.mc.seed = a.seed;
+    to.mc.samples = a.samples;
+    to.mc.albedo_sigma = a.sigma;
+    to.mc.energy_budget = a.energy_budget;
+    std::vector<measured::IncidenceEnergy> rows;
+    montecarlo::CheckReport r;
+    std::string model;
+    if (std::filesystem::path(file).extension() == ".binary") {
+      const measured::MerlBrdf m(measured::Merl::read(file),
+                                 std::filesystem::path(file).stem().string());
+      r = measured::check_merl(m, to);
+      model = "MERL table (" + std::to_string(m.merl().valid_count()) +
+              " valid bins), interpolated lookup";
+    } else {
+      const measured::Table t = measured::read_table(file);
+      r = measured::check_table(t, to, &rows);
+      model = t.format + " table, " + std::to_string(t.samples.size()) + " samples (" +
+              std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) +
+              ", " + t.colour;
+    }
+    progress.advance(per_file - 1);
+    progress.clear();
+    if (a.json) {
+      nlohmann::json j = report_json(r, file, model, a);
+      for (const auto& e : rows)
+        j["energy_by_incidence"].push_back({{"theta_i_deg", e.theta_deg},
+                                            {"phi_i_deg", e.phi_deg},
+                                            {"energy", rgb_json(e.energy)},
+                                            {"sigma", rgb_json(e.sigma)},
+                                            {"lower_bound", rgb_json(e.lower)},
+                                            {"samples", e.samples},
+                                            {"coverage", e.coverage},
+                                            {"above_one", e.above_one}});
+      many.push_back(j);
+    } else {
+      std::cout << report_table(r, model) << (rows.empty() ? "" : energy_rows_table(rows)) << gap
+                << std::flush;
+    }
+    return r.ok();
+  }
+  // a Neural-BRDF network or an analytic material: the BRDF check suite
+  std::unique_ptr<Brdf> brdf;
+  std::string model;
+  if (measured::is_nbrdf_file(file)) {
+    brdf = std::make_unique<measured::NeuralBrdf>(measured::read_nbrdf(file));
+    model = "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
+  } else {
+    auto analytic = load_analytic(file, sampling_from(a.sampling));
+    model = describe(analytic->material());
+    if (analytic->material().params.model == Model::cook_torrance)
+      model += ", " + to_string(analytic->sampling()) + " sampling";
+    brdf = std::move(analytic);
+  }
+  montecarlo::CheckOptions o;
+  o.seed = a.seed;
+  o.samples = a.samples;
+  o.albedo_sigma = a.sigma;
+  o.energy_budget = a.energy_budget;
+  o.skip = a.skip;
+  std::size_t announced = 0;
+  o.on_check = [&](const std::string& check) {
+    progress.step(stem + ": " + check);
+    ++announced;
+  };
+  const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
+  progress.advance(per_file - announced);  // the skipped ones
+  progress.clear();
+  if (a.json)
+    many.push_back(report_json(r, file, model, a));
+  else
+    std::cout << report_table(r, model) << gap << std::flush;
+  return r.ok();
+}
+
+/// `brdfkit check`: its exit code.
+int run_check(const CheckArgs& a) {
+  nlohmann::json many = nlohmann::json::array();
+  bool all_ok = true;
+  // one line for the whole run: each file's checks (a measured table counts as one step)
+  const std::size_t per_file = montecarlo::check_names().size() - 1;  // chi2 + weights: one
+  core::ProgressLine progress("check", a.files.size() * per_file, !a.quiet);
+  for (const auto& file : a.files) all_ok = check_file(file, a, progress, per_file, many) && all_ok;
+  if (a.json) {
+    if (many.size() == 1)
+      std::cout << json_text(many[0]);
+    else
+      std::cout << json_text(nlohmann::json{
+          {"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}});
+  }
+  return all_ok ? kExitOk : kExitCheckFailed;
+}
+
 }  // namespace
 
 void register_check(CLI::App& app, int& exit_code) {
@@ -176,118 +295,7 @@ void register_check(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember(montecarlo::check_names()));
   cmd->add_flag("--quiet", a->quiet,
                 "no progress line on stderr (it is shown only where stderr is a terminal)");
-  cmd->callback([a, &exit_code] {
-    nlohmann::json many = nlohmann::json::array();
-    bool all_ok = true;
-    std::string text;
-    // one line for the whole run: each file's checks (a measured table counts as one step)
-    const std::size_t per_file = montecarlo::check_names().size() - 1;  // chi2 + weights: one
-    core::ProgressLine progress("check", a->files.size() * per_file, !a->quiet);
-    for (const auto& file : a->files) {
-      const std::string stem = std::filesystem::path(file).filename().string();
-      if (measured::is_measured_file(file)) {
-        progress.step(stem + ": the measured-data checks");
-        measured::TableCheckOptions to;
-        to.mc.seed = a->seed;
-        to.mc.samples = a->samples;
-        to.mc.albedo_sigma = a->sigma;
-        to.mc.energy_budget = a->energy_budget;
-        std::vector<measured::IncidenceEnergy> rows;
-        montecarlo::CheckReport r;
-        std::string model;
-        if (std::filesystem::path(file).extension() == ".binary") {
-          const measured::MerlBrdf m(measured::Merl::read(file),
-                                     std::filesystem::path(file).stem().string());
-          r = measured::check_merl(m, to);
-          model = "MERL table (" + std::to_string(m.merl().valid_count()) +
-                  " valid bins), interpolated lookup";
-        } else {
-          const measured::Table t = measured::read_table(file);
-          r = measured::check_table(t, to, &rows);
-          model = t.format + " table, " + std::to_string(t.samples.size()) + " samples (" +
-                  std::to_string(t.valid_count()) + " valid), " + measured::to_string(t.quantity) +
-                  ", " + t.colour;
-        }
-        progress.advance(per_file - 1);
-        progress.clear();
-        all_ok = all_ok && r.ok();
-        if (a->json) {
-          nlohmann::json j = report_json(r, file, model, *a);
-          for (const auto& e : rows)
-            j["energy_by_incidence"].push_back({{"theta_i_deg", e.theta_deg},
-                                                {"phi_i_deg", e.phi_deg},
-                                                {"energy", rgb_json(e.energy)},
-                                                {"sigma", rgb_json(e.sigma)},
-                                                {"lower_bound", rgb_json(e.lower)},
-                                                {"samples", e.samples},
-                                                {"coverage", e.coverage},
-                                                {"above_one", e.above_one}});
-          many.push_back(j);
-        } else {
-          std::string out = report_table(r, model);
-          if (!rows.empty()) {
-            std::vector<std::vector<std::string>> er{{"theta_i", "phi_i", "energy R", "G", "B",
-                                                      "sigma R", "G", "B", "lower bound R", "G",
-                                                      "B", "samples", "coverage", ""}};
-            for (const auto& e : rows)
-              er.push_back({core::format_number(e.theta_deg, 4), core::format_number(e.phi_deg, 4),
-                            core::format_number(e.energy.x, 4), core::format_number(e.energy.y, 4),
-                            core::format_number(e.energy.z, 4), core::format_number(e.sigma.x, 2),
-                            core::format_number(e.sigma.y, 2), core::format_number(e.sigma.z, 2),
-                            core::format_number(e.lower.x, 4), core::format_number(e.lower.y, 4),
-                            core::format_number(e.lower.z, 4), std::to_string(e.samples),
-                            core::format_number(e.coverage, 3), e.above_one ? "ABOVE 1" : ""});
-            out +=
-                "energy by measured incidence (sum of f cos x solid angle over the measured "
-                "directions):\n" +
-                render_table(er);
-          }
-          std::cout << out << (a->files.size() > 1 ? "\n" : "") << std::flush;
-        }
-        continue;
-      }
-      // a Neural-BRDF network or an analytic material: the BRDF check suite
-      std::unique_ptr<Brdf> brdf;
-      std::string model;
-      if (measured::is_nbrdf_file(file)) {
-        brdf = std::make_unique<measured::NeuralBrdf>(measured::read_nbrdf(file));
-        model = "Neural-BRDF network (6-21-21-3 MLP, Sztrajman et al. 2021), cosine sampling";
-      } else {
-        auto analytic = load_analytic(file, sampling_from(a->sampling));
-        model = describe(analytic->material());
-        if (analytic->material().params.model == Model::cook_torrance)
-          model += ", " + to_string(analytic->sampling()) + " sampling";
-        brdf = std::move(analytic);
-      }
-      montecarlo::CheckOptions o;
-      o.seed = a->seed;
-      o.samples = a->samples;
-      o.albedo_sigma = a->sigma;
-      o.energy_budget = a->energy_budget;
-      o.skip = a->skip;
-      std::size_t announced = 0;
-      o.on_check = [&](const std::string& check) {
-        progress.step(stem + ": " + check);
-        ++announced;
-      };
-      const montecarlo::CheckReport r = montecarlo::run_checks(*brdf, o);
-      progress.advance(per_file - announced);  // the skipped ones
-      progress.clear();
-      all_ok = all_ok && r.ok();
-      if (a->json)
-        many.push_back(report_json(r, file, model, *a));
-      else
-        std::cout << report_table(r, model) << (a->files.size() > 1 ? "\n" : "") << std::flush;
-    }
-    if (a->json) {
-      if (many.size() == 1)
-        std::cout << json_text(many[0]);
-      else
-        std::cout << json_text(nlohmann::json{
-            {"schema", "brdfkit.check-many/1"}, {"passed", all_ok}, {"reports", many}});
-    }
-    exit_code = all_ok ? kExitOk : kExitCheckFailed;
-  });
+  cmd->callback([a, &exit_code] { exit_code = run_check(*a); });
 }
 
 }  // namespace brdfkit::cli

@@ -1,4 +1,5 @@
 #include <iostream>
+#include <map>
 
 #include "brdfkit/core/error.hpp"
 #include "brdfkit/core/io.hpp"
@@ -13,16 +14,103 @@
 
 namespace brdfkit::cli {
 
+namespace {
+
+struct GlslArgs {
+  std::vector<std::string> files;
+  std::string target = "330", interface = "baked", format = "glsl", out, scene, vertex;
+  double max_error = 0;
+  bool full = false;
+  bool allow_paths_outside = false;
+  bool quiet = false;
+};
+
+/// --max-error: the scene's materials with every cheaper term whose error over the scene's own
+/// (wi, wo) pairs, from its G-buffer rendered with the shader as written, stays within it; each
+/// step reported on stderr.
+std::map<std::string, Material> pruned_materials(const render::Scene& s, const GlslArgs& a) {
+  auto ctx = make_gl_context();
+  const auto tables = render::shading_tables(s);
+  const auto gbuffer = render::render_raster(s, tables, render::generate_scene_shader(s));
+  core::ProgressLine progress("glsl --max-error", tables.materials.size(), !a.quiet);
+  const auto pr = render::prune(s, tables, gbuffer, a.max_error,
+                                [&](const std::string& key) { progress.step(key); });
+  progress.clear();
+  std::cerr << "pruning within max error " << a.max_error << " (max |change| / peak radiance over "
+            << pr.points << " shading points of the G-buffer):\n";
+  for (const auto& st : pr.steps) {
+    // the scene's key and the material's own name ("m0 (gold)")
+    const auto it = s.materials.find(st.material);
+    const std::string label =
+        it != s.materials.end() && !it->second.name.empty() && it->second.name != st.material
+            ? st.material + " (" + it->second.name + ")"
+            : st.material;
+    std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << label << ": " << st.change
+              << "  error " << core::format_number(st.error, 3) << " (rms "
+              << core::format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
+              << "\n";
+  }
+  return pr.materials;
+}
+
+/// `brdfkit glsl --scene`: the scene's shaders.
+int run_glsl_scene(const GlslArgs& a) {
+  if (!a.files.empty()) throw UsageError("glsl: give MATERIAL files or --scene, not both");
+  if (a.target != "330" || a.interface != "baked" || a.format != "glsl")
+    throw UsageError(
+        "glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, "
+        "--interface and "
+        "--format do not apply");
+  if (a.full && a.max_error > 0)
+    throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
+  render::Scene s = load_scene_arg(a.scene, a.allow_paths_outside);
+  render::SceneShaderOptions so;
+  so.full = a.full;
+  if (a.max_error > 0 && !a.full) so.overrides = pruned_materials(s, a);
+  const auto sh = render::generate_scene_shader(s, so);
+  for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
+  core::OutputTransaction
+      outputs;  // both shaders or neither, and an existing one is kept on failure
+  if (!a.vertex.empty()) core::write_file_atomically(a.vertex, sh.vertex);
+  if (!a.out.empty()) core::write_file_atomically(a.out, sh.fragment);
+  outputs.commit();
+  if (a.out.empty()) std::cout << sh.fragment;
+  return kExitOk;
+}
+
+/// `brdfkit glsl`: its exit code.
+int run_glsl(const GlslArgs& a) {
+  if (!a.scene.empty()) return run_glsl_scene(a);
+  if (a.files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
+  if (!a.vertex.empty() || a.max_error > 0 || a.full || a.allow_paths_outside)
+    throw UsageError("glsl: --vertex, --max-error, --full and --allow-paths-outside need --scene");
+  std::vector<Material> mats;
+  for (const auto& f : a.files) mats.push_back(load_analytic(f)->material());
+  std::string text;
+  if (a.format == "brdf") {
+    if (mats.size() != 1) throw UsageError("--format brdf takes exactly one material");
+    text = glsl::generate_brdf_explorer(mats[0]);
+  } else {
+    glsl::Options o;
+    o.target = glsl::target_from_string(a.target);
+    o.interface = glsl::interface_from_string(a.interface);
+    try {
+      text = glsl::generate_library(mats, o);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+  }
+  if (a.out.empty())
+    std::cout << text;
+  else
+    core::write_file_atomically(a.out, text);
+  return kExitOk;
+}
+
+}  // namespace
+
 void register_glsl(CLI::App& app, int& exit_code) {
-  struct Args {
-    std::vector<std::string> files;
-    std::string target = "330", interface = "baked", format = "glsl", out, scene, vertex;
-    double max_error = 0;
-    bool full = false;
-    bool allow_paths_outside = false;
-    bool quiet = false;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<GlslArgs>();
   CLI::App* cmd = app.add_subcommand("glsl",
                                      "Export materials as a self-contained GLSL library (one "
                                      "function per used term, named like its "
@@ -59,82 +147,7 @@ void register_glsl(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"glsl", "brdf"}))
       ->capture_default_str();
   cmd->add_option("-o,--output", a->out, "output file (default: stdout)");
-  cmd->callback([a, &exit_code] {
-    if (!a->scene.empty()) {
-      if (!a->files.empty()) throw UsageError("glsl: give MATERIAL files or --scene, not both");
-      if (a->target != "330" || a->interface != "baked" || a->format != "glsl")
-        throw UsageError(
-            "glsl --scene: the scene shader is GLSL 330 core with baked materials; --target, "
-            "--interface and "
-            "--format do not apply");
-      if (a->full && a->max_error > 0)
-        throw UsageError("glsl --scene: --max-error prunes; it does not apply to --full");
-      render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
-      render::SceneShaderOptions so;
-      so.full = a->full;
-      if (a->max_error > 0 && !a->full) {
-        // the scene's (wi, wo) pairs come from its G-buffer, rendered with the shader as written
-        auto ctx = make_gl_context();
-        const auto tables = render::shading_tables(s);
-        const auto gbuffer = render::render_raster(s, tables, render::generate_scene_shader(s));
-        core::ProgressLine progress("glsl --max-error", tables.materials.size(), !a->quiet);
-        const auto pr = render::prune(s, tables, gbuffer, a->max_error,
-                                      [&](const std::string& key) { progress.step(key); });
-        progress.clear();
-        std::cerr << "pruning within max error " << a->max_error
-                  << " (max |change| / peak radiance over " << pr.points
-                  << " shading points of the G-buffer):\n";
-        for (const auto& st : pr.steps) {
-          // the scene's key and the material's own name ("m0 (gold)")
-          const auto it = s.materials.find(st.material);
-          const std::string label =
-              it != s.materials.end() && !it->second.name.empty() && it->second.name != st.material
-                  ? st.material + " (" + it->second.name + ")"
-                  : st.material;
-          std::cerr << "  " << (st.accepted ? "applied " : "kept    ") << label << ": " << st.change
-                    << "  error " << core::format_number(st.error, 3) << " (rms "
-                    << core::format_number(st.rms, 3) << ")" << (st.accepted ? "" : " > max error")
-                    << "\n";
-        }
-        so.overrides = pr.materials;
-      }
-      const auto sh = render::generate_scene_shader(s, so);
-      for (const auto& skip : sh.skipped) std::cerr << "  skipped: " << skip << "\n";
-      core::OutputTransaction
-          outputs;  // both shaders or neither, and an existing one is kept on failure
-      if (!a->vertex.empty()) core::write_file_atomically(a->vertex, sh.vertex);
-      if (!a->out.empty()) core::write_file_atomically(a->out, sh.fragment);
-      outputs.commit();
-      if (a->out.empty()) std::cout << sh.fragment;
-      exit_code = kExitOk;
-      return;
-    }
-    if (a->files.empty()) throw UsageError("glsl: give MATERIAL file(s), or --scene");
-    if (!a->vertex.empty() || a->max_error > 0 || a->full || a->allow_paths_outside)
-      throw UsageError(
-          "glsl: --vertex, --max-error, --full and --allow-paths-outside need --scene");
-    std::vector<Material> mats;
-    for (const auto& f : a->files) mats.push_back(load_analytic(f)->material());
-    std::string text;
-    if (a->format == "brdf") {
-      if (mats.size() != 1) throw UsageError("--format brdf takes exactly one material");
-      text = glsl::generate_brdf_explorer(mats[0]);
-    } else {
-      glsl::Options o;
-      o.target = glsl::target_from_string(a->target);
-      o.interface = glsl::interface_from_string(a->interface);
-      try {
-        text = glsl::generate_library(mats, o);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(e.what());
-      }
-    }
-    if (a->out.empty())
-      std::cout << text;
-    else
-      core::write_file_atomically(a->out, text);
-    exit_code = kExitOk;
-  });
+  cmd->callback([a, &exit_code] { exit_code = run_glsl(*a); });
 }
 
 }  // namespace brdfkit::cli

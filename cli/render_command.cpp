@@ -75,16 +75,169 @@ std::unique_ptr<gl::GlContext> make_gl_context() {
   return ctx;
 }
 
+namespace {
+
+struct RenderArgs {
+  std::string scene, material, out, png, reference, samples_out;
+  bool json = false;
+  bool list = false, compare = false, full = false, allow_paths_outside = false, quiet = false;
+  int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
+  double exposure = 0, noise = 0;
+  std::uint64_t seed = 1;
+};
+
+/// The options that do not go together, refused before anything is read.
+void check_render_args(const RenderArgs& a) {
+  if (a.scene.empty()) throw UsageError("render: give a SCENE (file or built-in name) or --list");
+  if (a.out.empty() && a.samples_out.empty() && !a.compare)
+    throw UsageError("render: give -o out.exr, --samples-out or --compare");
+  if (!a.out.empty() && std::filesystem::path(a.out).extension() != ".exr")
+    throw UsageError("-o: the image is written as EXR (.exr)");
+  if (a.pcf && a.pcf % 2 == 0) throw UsageError("--pcf: the kernel size must be odd");
+  if (!a.png.empty() && std::filesystem::path(a.png).extension() != ".png")
+    throw UsageError("--png: the file must end in .png");
+  if (!a.png.empty() && a.out.empty()) throw UsageError("--png needs -o out.exr");
+  if (!a.reference.empty() && std::filesystem::path(a.reference).extension() != ".exr")
+    throw UsageError("--reference: the reference image is written as EXR (.exr)");
+  if (!std::isfinite(a.exposure) || std::abs(a.exposure) > 64)
+    throw UsageError("--exposure: expected stops in [-64, 64]");
+  if (a.sweep > 1 && a.samples_out.empty()) throw UsageError("--sweep needs --samples-out");
+  if (a.noise > 0 && a.samples_out.empty()) throw UsageError("--noise needs --samples-out");
+}
+
+/// --samples-out: the sphere method's samples of the first object's material from --sweep
+/// light positions, with --noise, as CSV. Returns how many.
+std::size_t write_samples(const render::Scene& s, const RenderArgs& a, FILE* text) {
+  if (s.lights.size() != 1 || s.environment)
+    throw UsageError("--samples-out: the scene must have exactly one light and no environment");
+  const std::string first = s.objects.front().material;
+  core::ProgressLine progress("render --sweep", static_cast<std::size_t>(a.sweep),
+                              !a.quiet && a.sweep > 1);
+  // its description: the counts
+  measured::Table all = render::sphere_samples(
+      s, a.sweep, 0, nullptr, [&](const std::string& step) { progress.step(step); });
+  progress.clear();
+  all.description += " (" + std::to_string(a.sweep) + " light position(s), material \"" +
+                     s.materials.at(first).name + "\"";
+  if (a.noise > 0) {
+    measured::add_noise(all, a.noise, a.seed);
+    all.description += ", log-normal noise sigma " + core::format_number(a.noise) + " seed " +
+                       std::to_string(a.seed);
+  }
+  all.description += ")";
+  measured::write_csv(all, a.samples_out);
+  std::fprintf(text, "wrote %s: %zu BRDF samples from %d image(s) of %s\n", a.samples_out.c_str(),
+               all.samples.size(), a.sweep, s.name.c_str());
+  return all.samples.size();
+}
+
+/// --compare and --reference: the CPU reference, its image error and difference figure, and the
+/// pixel check (every covered pixel against the C++ shading at the raster's own geometry, within
+/// the tolerance its causes give it: render::check_pixels), into `report`. Returns whether the
+/// pixel check passed.
+bool compare_with_reference(const render::Scene& s, const render::ShadingTables& tables,
+                            const render::RenderBuffers& img, const RenderArgs& a, FILE* text,
+                            nlohmann::json& report) {
+  const auto ref = render::render_reference(s, tables);
+  if (!a.reference.empty()) {
+    tools::write_exr(a.reference, ref.color);
+    std::fprintf(text, "wrote %s (CPU reference)\n", a.reference.c_str());
+  }
+  const auto e = render::compare_images(img, ref);
+  std::fprintf(text, "raster vs reference: %s\n", e.summary().c_str());
+  if (!a.out.empty()) {
+    const std::filesystem::path o(a.out);
+    const std::filesystem::path png = o.parent_path() / (o.stem().string() + "_error.png");
+    if (tools::have_gnuplot()) {
+      write_error_figure(img, ref, s.name, png);
+      std::fprintf(text, "wrote %s (relative error against the reference, false colour)\n",
+                   png.string().c_str());
+    } else {
+      std::fprintf(stderr, "brdfkit: warning: gnuplot not found: no %s\n", png.string().c_str());
+    }
+  }
+  const render::PixelCheck pc = render::check_pixels(s, tables, img, &ref);
+  std::fprintf(text, "image check (every covered pixel within its own tolerance): %s\n  %s\n",
+               pc.passed() ? "pass" : "FAIL", pc.summary().c_str());
+  report["error"] = {{"interior_pixels", e.interior},
+                     {"rel_rms", e.rel_rms},
+                     {"p50", e.p50},
+                     {"p95", e.p95},
+                     {"p99", e.p99},
+                     {"max", e.max},
+                     {"silhouette_pixels", e.silhouette},
+                     {"coverage_mismatch", e.coverage_mismatch},
+                     {"shadow_edge_pixels", e.shadow_edge},
+                     {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges},
+                     {"rel_rms_all", e.rel_rms_all}};
+  report["pixel_check"] = {{"passed", pc.passed()},
+                           {"pixels", pc.pixels},
+                           {"over", pc.over},
+                           {"worst_ratio", pc.worst},
+                           {"shadow_edge_pixels", pc.shadow_edge},
+                           {"tessellation", pc.tessellation},
+                           {"worst_at", pc.where}};
+  return pc.passed();
+}
+
+/// `brdfkit render`: its exit code (a failed pixel check: kExitCheckFailed).
+int run_render(const RenderArgs& a) {
+  if (a.list) {
+    for (const auto& n : render::builtin_scene_names())
+      std::printf("%-14s %s\n", n.c_str(), render::builtin_scene_description(n).c_str());
+    return kExitOk;
+  }
+  // with --json, stdout holds the JSON document alone
+  FILE* const text = a.json ? stderr : stdout;
+  check_render_args(a);
+  render::Scene s = load_scene_arg(a.scene, a.allow_paths_outside);
+  if (!a.material.empty()) render::replace_materials(s, load_analytic(a.material)->material());
+  if (a.shadow_res) s.shadow.resolution = a.shadow_res;
+  if (a.pcf) s.shadow.pcf = a.pcf;
+  if (a.width) s.camera.width = a.width;
+  if (a.height) s.camera.height = a.height;
+  auto ctx = make_gl_context();
+  core::OutputTransaction outputs;  // every file of the run, or none (existing ones are kept)
+  nlohmann::json report{
+      {"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
+  if (!a.samples_out.empty()) {
+    report["samples"] = write_samples(s, a, text);
+    if (a.out.empty() && !a.compare) {
+      outputs.commit();
+      if (a.json) std::cout << json_text(report);
+      return kExitOk;
+    }
+  }
+  const auto tables = render::shading_tables(s);
+  const auto shader = render::generate_scene_shader(s, {a.full, {}});
+  render::RasterOptions ro;
+  ro.frames = a.frames;
+  const auto img = render::render_raster(s, tables, shader, ro);
+  std::fprintf(text, "%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n",
+               s.name.c_str(), s.camera.width, s.camera.height, a.full ? "full" : "pruned",
+               img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
+  for (const auto& skip : shader.skipped) std::fprintf(text, "  skipped: %s\n", skip.c_str());
+  report["frame_ms"] = img.frame_ms;
+  report["shadow_ms"] = img.shadow_ms;
+  if (!a.out.empty()) {
+    tools::write_exr(a.out, img.color);
+    const std::string png =
+        a.png.empty() ? std::filesystem::path(a.out).replace_extension(".png").string() : a.png;
+    tools::write_tonemapped_png(png, img.color, a.exposure);
+    std::fprintf(text, "wrote %s and %s\n", a.out.c_str(), png.c_str());
+  }
+  bool passed = true;
+  if (a.compare || !a.reference.empty())
+    passed = compare_with_reference(s, tables, img, a, text, report);
+  outputs.commit();
+  if (a.json) std::cout << json_text(report);
+  return passed ? kExitOk : kExitCheckFailed;
+}
+
+}  // namespace
+
 void register_render(CLI::App& app, int& exit_code) {
-  struct Args {
-    std::string scene, material, out, png, reference, samples_out;
-    bool json = false;
-    bool list = false, compare = false, full = false, allow_paths_outside = false, quiet = false;
-    int shadow_res = 0, pcf = 0, width = 0, height = 0, frames = 1, sweep = 1;
-    double exposure = 0, noise = 0;
-    std::uint64_t seed = 1;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render",
                                      "Rasterize a scene (JSON file or built-in name) headless with "
                                      "the generated GLSL: linear EXR + tone-mapped "
@@ -134,142 +287,7 @@ void register_render(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", a->json,
                 "write one JSON document (timings, image errors, the pixel check) to stdout; the "
                 "text goes to stderr");
-  cmd->callback([a, &exit_code] {
-    if (a->list) {
-      for (const auto& n : render::builtin_scene_names())
-        std::printf("%-14s %s\n", n.c_str(), render::builtin_scene_description(n).c_str());
-      exit_code = kExitOk;
-      return;
-    }
-    // with --json, stdout holds the JSON document alone
-    FILE* const text = a->json ? stderr : stdout;
-    if (a->scene.empty())
-      throw UsageError("render: give a SCENE (file or built-in name) or --list");
-    if (a->out.empty() && a->samples_out.empty() && !a->compare)
-      throw UsageError("render: give -o out.exr, --samples-out or --compare");
-    if (!a->out.empty() && std::filesystem::path(a->out).extension() != ".exr")
-      throw UsageError("-o: the image is written as EXR (.exr)");
-    if (a->pcf && a->pcf % 2 == 0) throw UsageError("--pcf: the kernel size must be odd");
-    if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png")
-      throw UsageError("--png: the file must end in .png");
-    if (!a->png.empty() && a->out.empty()) throw UsageError("--png needs -o out.exr");
-    if (!a->reference.empty() && std::filesystem::path(a->reference).extension() != ".exr")
-      throw UsageError("--reference: the reference image is written as EXR (.exr)");
-    if (!std::isfinite(a->exposure) || std::abs(a->exposure) > 64)
-      throw UsageError("--exposure: expected stops in [-64, 64]");
-    if (a->sweep > 1 && a->samples_out.empty()) throw UsageError("--sweep needs --samples-out");
-    if (a->noise > 0 && a->samples_out.empty()) throw UsageError("--noise needs --samples-out");
-    render::Scene s = load_scene_arg(a->scene, a->allow_paths_outside);
-    if (!a->material.empty()) render::replace_materials(s, load_analytic(a->material)->material());
-    if (a->shadow_res) s.shadow.resolution = a->shadow_res;
-    if (a->pcf) s.shadow.pcf = a->pcf;
-    if (a->width) s.camera.width = a->width;
-    if (a->height) s.camera.height = a->height;
-    auto ctx = make_gl_context();
-    core::OutputTransaction
-        outputs;  // every file of the run, or none (existing ones are kept on failure)
-    nlohmann::json report{
-        {"schema", "brdfkit.render/1"}, {"scene", s.name}, {"renderer", ctx->renderer()}};
-
-    if (!a->samples_out.empty()) {
-      if (s.lights.size() != 1 || s.environment)
-        throw UsageError("--samples-out: the scene must have exactly one light and no environment");
-      const std::string first = s.objects.front().material;
-      core::ProgressLine progress("render --sweep", static_cast<std::size_t>(a->sweep),
-                                  !a->quiet && a->sweep > 1);
-      // its description: the counts
-      measured::Table all = render::sphere_samples(
-          s, a->sweep, 0, nullptr, [&](const std::string& step) { progress.step(step); });
-      progress.clear();
-      all.description += " (" + std::to_string(a->sweep) + " light position(s), material \"" +
-                         s.materials.at(first).name + "\"";
-      if (a->noise > 0) {
-        measured::add_noise(all, a->noise, a->seed);
-        all.description += ", log-normal noise sigma " + core::format_number(a->noise) + " seed " +
-                           std::to_string(a->seed);
-      }
-      all.description += ")";
-      measured::write_csv(all, a->samples_out);
-      std::fprintf(text, "wrote %s: %zu BRDF samples from %d image(s) of %s\n",
-                   a->samples_out.c_str(), all.samples.size(), a->sweep, s.name.c_str());
-      report["samples"] = all.samples.size();
-      if (a->out.empty() && !a->compare) {
-        outputs.commit();
-        if (a->json) std::cout << json_text(report);
-        exit_code = kExitOk;
-        return;
-      }
-    }
-
-    const auto tables = render::shading_tables(s);
-    const auto shader = render::generate_scene_shader(s, {a->full, {}});
-    render::RasterOptions ro;
-    ro.frames = a->frames;
-    const auto img = render::render_raster(s, tables, shader, ro);
-    std::fprintf(text, "%s: %dx%d, %s shader, frame %.2f ms (shadow passes %.2f ms) on %s\n",
-                 s.name.c_str(), s.camera.width, s.camera.height, a->full ? "full" : "pruned",
-                 img.frame_ms, img.shadow_ms, ctx->renderer().c_str());
-    for (const auto& skip : shader.skipped) std::fprintf(text, "  skipped: %s\n", skip.c_str());
-    report["frame_ms"] = img.frame_ms;
-    report["shadow_ms"] = img.shadow_ms;
-    if (!a->out.empty()) {
-      tools::write_exr(a->out, img.color);
-      const std::string png = a->png.empty()
-                                  ? std::filesystem::path(a->out).replace_extension(".png").string()
-                                  : a->png;
-      tools::write_tonemapped_png(png, img.color, a->exposure);
-      std::fprintf(text, "wrote %s and %s\n", a->out.c_str(), png.c_str());
-    }
-    if (a->compare || !a->reference.empty()) {
-      const auto ref = render::render_reference(s, tables);
-      if (!a->reference.empty()) {
-        tools::write_exr(a->reference, ref.color);
-        std::fprintf(text, "wrote %s (CPU reference)\n", a->reference.c_str());
-      }
-      const auto e = render::compare_images(img, ref);
-      std::fprintf(text, "raster vs reference: %s\n", e.summary().c_str());
-      if (!a->out.empty()) {
-        const std::filesystem::path o(a->out);
-        const std::filesystem::path png = o.parent_path() / (o.stem().string() + "_error.png");
-        if (tools::have_gnuplot()) {
-          write_error_figure(img, ref, s.name, png);
-          std::fprintf(text, "wrote %s (relative error against the reference, false colour)\n",
-                       png.string().c_str());
-        } else {
-          std::fprintf(stderr, "brdfkit: warning: gnuplot not found: no %s\n",
-                       png.string().c_str());
-        }
-      }
-      // the decision: every covered pixel against the C++ shading at the raster's own geometry,
-      // within the tolerance its causes give it (render::check_pixels)
-      const render::PixelCheck pc = render::check_pixels(s, tables, img, &ref);
-      std::fprintf(text, "image check (every covered pixel within its own tolerance): %s\n  %s\n",
-                   pc.passed() ? "pass" : "FAIL", pc.summary().c_str());
-      const bool ok = pc.passed();
-      if (!ok) exit_code = kExitCheckFailed;
-      report["error"] = {{"interior_pixels", e.interior},
-                         {"rel_rms", e.rel_rms},
-                         {"p50", e.p50},
-                         {"p95", e.p95},
-                         {"p99", e.p99},
-                         {"max", e.max},
-                         {"silhouette_pixels", e.silhouette},
-                         {"coverage_mismatch", e.coverage_mismatch},
-                         {"shadow_edge_pixels", e.shadow_edge},
-                         {"rel_rms_with_shadow_edges", e.rel_rms_with_shadow_edges},
-                         {"rel_rms_all", e.rel_rms_all}};
-      report["pixel_check"] = {{"passed", pc.passed()},
-                               {"pixels", pc.pixels},
-                               {"over", pc.over},
-                               {"worst_ratio", pc.worst},
-                               {"shadow_edge_pixels", pc.shadow_edge},
-                               {"tessellation", pc.tessellation},
-                               {"worst_at", pc.where}};
-    }
-    outputs.commit();
-    if (a->json) std::cout << json_text(report);
-    if (exit_code != kExitCheckFailed) exit_code = kExitOk;
-  });
+  cmd->callback([a, &exit_code] { exit_code = run_render(*a); });
 }
 
 }  // namespace brdfkit::cli
