@@ -105,6 +105,59 @@ std::string what_it_takes(const std::string& command) {
   return "`" + command + "` takes a material JSON";
 }
 
+/// Every floating-point option of every command refuses NaN and infinities, naming the option
+/// (CLI::Range lets NaN through: NaN compares false with both ends). Options are found by the
+/// type CLI11 gives them, so an option added later gets the check too.
+void refuse_non_finite_numbers(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& text) -> std::string {
+        double x = 0;
+        if (!CLI::detail::lexical_cast(text, x)) return "";  // not a number: CLI11 says so
+        return std::isfinite(x) ? "" : "expected a finite number, found " + text;
+      },
+      "");
+  for (CLI::App* sub : app.get_subcommands({}))
+    for (CLI::Option* opt : sub->get_options())
+      if (opt->get_type_name().rfind("FLOAT", 0) == 0) opt->check(finite);
+}
+
+/// `brdfkit help [COMMAND]`: the overview, or one command's usage ("Usage: brdfkit check ...").
+void register_help(CLI::App& app, std::string& help_topic) {
+  CLI::App* help = app.add_subcommand("help", "Show help for a command: brdfkit help <command>");
+  help->add_option("COMMAND", help_topic, "command name");
+  help->callback([&] {
+    if (help_topic.empty()) {
+      // app.help() would describe the selected subcommand, "help" itself
+      std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
+      return;
+    }
+    CLI::App* sub = nullptr;
+    try {
+      sub = app.get_subcommand(help_topic);
+    } catch (const CLI::OptionNotFound&) {
+    }
+    if (!sub) throw brdfkit::cli::UsageError("help: " + unknown_command(app, help_topic));
+    std::cout << sub->help(app.get_name());  // "Usage: brdfkit check ..."
+  });
+}
+
+/// A bad input's message: for a material file that is not JSON (malformed, nested too deep, or
+/// too long: a MERL table's 35 MB is over a material file's 16 MB), what the file is by its
+/// content and what the command takes.
+void report_input_error(const brdfkit::core::InputError& e, const std::string& command) {
+  const std::string what = e.what();
+  const bool not_json = what.find("invalid JSON") != std::string::npos ||
+                        what.find("JSON nested deeper") != std::string::npos ||
+                        what.find("bytes a material file may have") != std::string::npos;
+  const std::string kind = not_json ? file_kind(e.file()) : "";
+  if (kind.empty()) {
+    std::cerr << "brdfkit: " << what << "\n";
+  } else {
+    std::cerr << "brdfkit: " << e.file() << ": not a material JSON: it is " << kind << "; "
+              << what_it_takes(command) << " (brdfkit help " << command << ")\n";
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,36 +175,9 @@ int main(int argc, char** argv) {
   register_glsl(app, exit_code);
   register_render(app, exit_code);
   register_metals(app, exit_code);
-  // Every floating-point option of every command refuses NaN and infinities, naming the option
-  // (CLI::Range lets NaN through: NaN compares false with both ends). Options are found by the
-  // type CLI11 gives them, so an option added later gets the check too.
-  const CLI::Validator finite(
-      [](std::string& text) -> std::string {
-        double x = 0;
-        if (!CLI::detail::lexical_cast(text, x)) return "";  // not a number: CLI11 says so
-        return std::isfinite(x) ? "" : "expected a finite number, found " + text;
-      },
-      "");
-  for (CLI::App* sub : app.get_subcommands({}))
-    for (CLI::Option* opt : sub->get_options())
-      if (opt->get_type_name().rfind("FLOAT", 0) == 0) opt->check(finite);
-  CLI::App* help = app.add_subcommand("help", "Show help for a command: brdfkit help <command>");
+  refuse_non_finite_numbers(app);
   std::string help_topic;
-  help->add_option("COMMAND", help_topic, "command name");
-  help->callback([&] {
-    if (help_topic.empty()) {
-      // app.help() would describe the selected subcommand, "help" itself
-      std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
-      return;
-    }
-    CLI::App* sub = nullptr;
-    try {
-      sub = app.get_subcommand(help_topic);
-    } catch (const CLI::OptionNotFound&) {
-    }
-    if (!sub) throw UsageError("help: " + unknown_command(app, help_topic));
-    std::cout << sub->help(app.get_name());  // "Usage: brdfkit check ..."
-  });
+  register_help(app, help_topic);
   // a file-size limit (ulimit -f) makes write() fail with EFBIG, which the writer reports
   // naming the output, instead of killing the process with its temporaries left behind
   std::signal(SIGXFSZ, SIG_IGN);
@@ -163,9 +189,9 @@ int main(int argc, char** argv) {
   }
   // a word where the command goes that names none (CLI11 would say "A subcommand is required")
   if (const std::string word = argv[1]; !word.empty() && word[0] != '-') {
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->get_name() == word;
-    if (!known) {
+    const auto subs = app.get_subcommands({});
+    if (std::none_of(subs.begin(), subs.end(),
+                     [&](const CLI::App* sub) { return sub->get_name() == word; })) {
       std::cerr << "brdfkit: " << unknown_command(app, word) << "\n";
       return kExitBadInput;
     }
@@ -180,20 +206,7 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kExitBadInput;
   } catch (const brdfkit::core::InputError& e) {
-    const std::string what = e.what();
-    // a material file that is not JSON: malformed, nested too deep, or too long (a MERL table's
-    // 35 MB is over a material file's 16 MB)
-    const bool not_json = what.find("invalid JSON") != std::string::npos ||
-                          what.find("JSON nested deeper") != std::string::npos ||
-                          what.find("bytes a material file may have") != std::string::npos;
-    const std::string kind = not_json ? file_kind(e.file()) : "";
-    if (kind.empty()) {
-      std::cerr << "brdfkit: " << what << "\n";
-    } else {
-      const std::string command = argc > 1 ? argv[1] : "";
-      std::cerr << "brdfkit: " << e.file() << ": not a material JSON: it is " << kind << "; "
-                << what_it_takes(command) << " (brdfkit help " << command << ")\n";
-    }
+    report_input_error(e, argc > 1 ? argv[1] : "");
     return kExitBadInput;
   } catch (const UsageError& e) {
     std::cerr << "brdfkit: " << e.what() << "\n";
