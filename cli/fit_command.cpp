@@ -399,6 +399,28 @@ void write_residuals(const measured::Table& table, const fit::FitOptions& o, con
               << "_slices.png / _scatter.png figures\n";
 }
 
+/// The residual image's prefix: --image, else the output's name + "_residual"; empty: none.
+std::string residual_prefix(const FitArgs& a) {
+  if (!a.image.empty() || a.out.empty()) return a.image;
+  const std::filesystem::path out(a.out);
+  return (out.parent_path() / out.stem()).string() + "_residual";
+}
+
+/// The fit of the table; a template the data cannot take is bad input, naming the data file.
+fit::FitResult fit_table(measured::Table& table, bool grid, const Material& templ,
+                         const fit::FitOptions& o, const std::string& data) {
+  try {
+    if (!grid) return fit::fit(table, templ, o);
+    // the table is read only by the fit and the scatter figure (the slices and residual image
+    // interpolate the MERL grid), which takes the fitted samples anyway: it holds only those,
+    // and their weights are normalised in place (no copy: ~100 MB of fresh memory)
+    fit::select_samples_in_place(table, o.cutoff_deg);
+    return fit::fit_selected(table, templ, o);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError(data, "", e.what());
+  }
+}
+
 int run_fit(const FitArgs& a) {
   const std::filesystem::path data_path = a.data;
   if (!measured::is_measured_file(data_path) && !measured::is_nbrdf_file(data_path))
@@ -411,11 +433,7 @@ int run_fit(const FitArgs& a) {
 
   FitData d = read_fit_data(data_path, a.data, o.cutoff_deg);
   measured::Table& table = d.table;
-  std::string prefix = a.image;
-  if (prefix.empty() && !a.out.empty())
-    prefix = (std::filesystem::path(a.out).parent_path() / std::filesystem::path(a.out).stem())
-                 .string() +
-             "_residual";
+  const std::string prefix = residual_prefix(a);
   // a MERL grid's slice interpolates the grid: its data looked up now, and the grid (35 MB)
   // freed before the fit, whose prepared samples then reuse its pages (fresh memory costs most
   // on a first run)
@@ -435,20 +453,7 @@ int run_fit(const FitArgs& a) {
   // MERL file; the fit's first pass and starts leave a core partly idle)
   std::future<std::string> data_sha256 =
       std::async(std::launch::async, [&data_path] { return fit::sha256_file(data_path); });
-  fit::FitResult r;
-  try {
-    if (grid) {
-      // the table is read only by the fit and the scatter figure (the slices and residual image
-      // interpolate the MERL grid), which takes the fitted samples anyway: it holds only those,
-      // and their weights are normalised in place (no copy: ~100 MB of fresh memory)
-      fit::select_samples_in_place(table, o.cutoff_deg);
-      r = fit::fit_selected(table, templ, o);
-    } else {
-      r = fit::fit(table, templ, o);
-    }
-  } catch (const std::invalid_argument& e) {
-    throw core::InputError(a.data, "", e.what());
-  }
+  fit::FitResult r = fit_table(table, grid, templ, o, a.data);
   stage("fit");
   r.material.name = fitted_name(data_path, templ);
   // energy check of the fitted material, on its own thread while the fit block, the residual
