@@ -158,6 +158,63 @@ void read_named_metal(Reader& f, const json& name, MaterialParams<double>& p) {
 }
 
 // One specular lobe's keys from r into p (model, kd and the rest of p untouched).
+/// The lobe's "fresnel" object: its type, its parameters (per channel or one number; Schlick's f0
+/// from "eta" where its entry allows it, a named metal's from data/nk) and Schlick's cosine.
+void read_fresnel(Reader& r, const std::string& source, MaterialParams<double>& p) {
+  const json& fj = r.at("fresnel");
+  Reader f(fj, source, r.path("fresnel"));
+  p.fresnel = read_term<FresnelType>(f, "type");
+  // which Fresnel parameters were given per channel (MaterialParams::fresnel_rgb)
+  auto given_rgb = [&](std::string_view key) {
+    const std::string k(key);
+    return fj.contains(k) && fj.at(k).is_array();
+  };
+  p.fresnel_rgb = 0;
+  if (f.has("material")) {
+    read_named_metal(f, fj.at("material"), p);
+    if (term(p.fresnel).f0_from_eta && f.has("eta"))  // Schlick's other way to f0
+      f.fail("eta", "give either \"material\" or the metal's parameters, not both");
+  } else if (term(p.fresnel).f0_from_eta) {
+    // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
+    const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
+    if (has_f0 == has_eta)
+      f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
+    if (has_f0) {
+      p.f0 = read_colour(f, kSchlickF0Param);
+      p.fresnel_rgb = given_rgb("f0") ? 1u : 0u;
+    } else {
+      p.fresnel_rgb = given_rgb("eta") ? 1u : 0u;
+      const Rgb<double> eta = read_colour(f, kDielectricEtaParam);
+      for (int i = 0; i < 3; ++i) p.f0[i] = schlick_f0_from_ior(1.0, eta[i]);
+    }
+  } else {
+    for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
+      if (const ParamSpec* s = term(p.fresnel).params[i]) {
+        *p.colour(s->json) = read_colour(f, *s);
+        if (given_rgb(s->json)) p.fresnel_rgb |= 1u << i;
+      }
+    // parameters each in range may still be invalid together (validate() tests the same)
+    if (std::string why; !fresnel_valid_together(p, why))
+      f.fail(std::string(term(p.fresnel).params[1]->json), why);
+  }
+  if (term(p.fresnel).cosine_option) {
+    p.schlick_cosine = SchlickCosine::h_dot_wi;
+    if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
+  }
+  f.reject_unknown();
+}
+
+/// "denominator": "4" (the number 4 too) or "pi"; 4 where absent.
+Denominator read_denominator(Reader& r, const json& j) {
+  if (!r.has("denominator")) return Denominator::four;
+  const json& d = j.at("denominator");
+  if (d.is_number() && d.get<double>() == 4.0)
+    return Denominator::four;  // the number 4 reads as "4"
+  if (!d.is_string())
+    r.fail("denominator", "expected one of \"4\" | \"pi\", found " + type_name(d));
+  return read_term<Denominator>(r, "denominator");
+}
+
 void read_lobe(Reader& r, const json& j, const std::string& source, MaterialParams<double>& p) {
   p.ks = r.has("ks") ? read_colour(r, kKsParam) : Rgb<double>(1);
 
@@ -190,61 +247,9 @@ void read_lobe(Reader& r, const json& j, const std::string& source, MaterialPara
                                "\" is Walter et al.'s approximation of Beckmann's");
   }
 
-  {
-    const json& fj = r.at("fresnel");
-    Reader f(fj, source, r.path("fresnel"));
-    p.fresnel = read_term<FresnelType>(f, "type");
-    // which Fresnel parameters were given per channel (MaterialParams::fresnel_rgb)
-    auto given_rgb = [&](std::string_view key) {
-      const std::string k(key);
-      return fj.contains(k) && fj.at(k).is_array();
-    };
-    p.fresnel_rgb = 0;
-    if (f.has("material")) {
-      read_named_metal(f, fj.at("material"), p);
-      if (term(p.fresnel).f0_from_eta && f.has("eta"))  // Schlick's other way to f0
-        f.fail("eta", "give either \"material\" or the metal's parameters, not both");
-    } else if (term(p.fresnel).f0_from_eta) {
-      // f0 directly, or from an index of refraction: Schlick's f0 = ((n1 - n2) / (n1 + n2))^2
-      const bool has_f0 = f.has("f0"), has_eta = f.has("eta");
-      if (has_f0 == has_eta)
-        f.fail("f0", "give exactly one of \"f0\" and \"eta\" (f0 from n1 = 1, n2 = eta)");
-      if (has_f0) {
-        p.f0 = read_colour(f, kSchlickF0Param);
-        p.fresnel_rgb = given_rgb("f0") ? 1u : 0u;
-      } else {
-        p.fresnel_rgb = given_rgb("eta") ? 1u : 0u;
-        const Rgb<double> eta = read_colour(f, kDielectricEtaParam);
-        for (int i = 0; i < 3; ++i) p.f0[i] = schlick_f0_from_ior(1.0, eta[i]);
-      }
-    } else {
-      for (std::size_t i = 0; i < term(p.fresnel).params.size(); ++i)
-        if (const ParamSpec* s = term(p.fresnel).params[i]) {
-          *p.colour(s->json) = read_colour(f, *s);
-          if (given_rgb(s->json)) p.fresnel_rgb |= 1u << i;
-        }
-      // parameters each in range may still be invalid together (validate() tests the same)
-      if (std::string why; !fresnel_valid_together(p, why))
-        f.fail(std::string(term(p.fresnel).params[1]->json), why);
-    }
-    if (term(p.fresnel).cosine_option) {
-      p.schlick_cosine = SchlickCosine::h_dot_wi;
-      if (f.has("cosine")) p.schlick_cosine = read_term<SchlickCosine>(f, "cosine");
-    }
-    f.reject_unknown();
-  }
+  read_fresnel(r, source, p);
 
-  p.denominator = Denominator::four;
-  if (r.has("denominator")) {
-    const json& d = j.at("denominator");
-    if (d.is_number() && d.get<double>() == 4.0) {
-      p.denominator = Denominator::four;  // the number 4 reads as "4"
-    } else if (!d.is_string()) {
-      r.fail("denominator", "expected one of \"4\" | \"pi\", found " + type_name(d));
-    } else {
-      p.denominator = read_term<Denominator>(r, "denominator");
-    }
-  }
+  p.denominator = read_denominator(r, j);
   update_derived(p);
 }
 
