@@ -96,19 +96,10 @@ std::size_t read_next(int fd, void* out, std::size_t n) {
 }
 }  // namespace
 
-Merl Merl::read(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw core::InputError(name, "", "cannot open the file");
-  core::note_input(file, fd);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  // a regular file of exactly the right size is read on two cores, each half into place; any
-  // other (a pipe, a wrong size) in sequence, which finds where it ends
-  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+namespace {
+
+/// The three int32 dimensions at the file's start, each the MERL grid's.
+void check_merl_header(int fd, bool regular, const std::string& name) {
   std::int32_t dims[3];
   const std::size_t head =
       regular ? read_at(fd, dims, sizeof dims, 0) : read_next(fd, dims, sizeof dims);
@@ -123,15 +114,17 @@ Merl Merl::read(const std::filesystem::path& file) {
                              std::string("dimension ") + what[i] + ": expected " +
                                  std::to_string(expected[i]) + ", found " +
                                  std::to_string(dims[i]));
-  Merl m{Unfilled{}};
-  double* data = m.data_.data();
-  const std::size_t bytes = m.data_.size() * sizeof(double);
-  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
-  core::advise_huge_pages(data, bytes);
-  core::populate_in_parallel(data, bytes, parts);  // the kernel zeroes the pages on both cores
+}
+
+/// The values after the header into data (bytes of them): a regular file of the right size
+/// (`in_place`) in `parts` parts read in parallel, any other in sequence; refused where the file
+/// is shorter or longer.
+void read_merl_values(int fd, bool in_place, bool regular, double* data, std::size_t bytes,
+                      int parts, const std::string& name) {
   std::size_t got = 0;
   bool extra = false;
-  if (regular && static_cast<std::size_t>(st.st_size) == kMerlFileBytes) {
+  char c;
+  if (in_place) {
     std::size_t part_got[2] = {0, 0}, part_want[2] = {0, 0};
     core::parallel_ranges(
         bytes, parts,
@@ -142,11 +135,9 @@ Merl Merl::read(const std::filesystem::path& file) {
         1 << 20);
     // a file that changed under us: as short as its first short part
     got = part_got[0] == part_want[0] ? part_want[0] + part_got[1] : part_got[0];
-    char c;
     extra = got == bytes && read_at(fd, &c, 1, 12 + bytes) == 1;
   } else {
     got = regular ? read_at(fd, data, bytes, 12) : read_next(fd, data, bytes);
-    char c;
     extra = got == bytes && (regular ? read_at(fd, &c, 1, 12 + bytes) : read_next(fd, &c, 1)) == 1;
   }
   if (got != bytes) {
@@ -161,10 +152,14 @@ Merl Merl::read(const std::filesystem::path& file) {
     throw core::InputError(
         name, "byte " + std::to_string(kMerlFileBytes + 1),
         "trailing bytes after the " + std::to_string(kMerlFileBytes) + " of a MERL file");
-  // the first non-finite value, if any (each part finds its first; the lowest part's counts)
-  std::size_t first[2] = {m.data_.size(), m.data_.size()};
+}
+
+/// The first non-finite value, if any, refused with its byte and bin (each part finds its
+/// first; the lowest part's counts).
+void check_merl_finite(const double* data, std::size_t n, int parts, const std::string& name) {
+  std::size_t first[2] = {n, n};
   core::parallel_ranges(
-      m.data_.size(), parts,
+      n, parts,
       [&](std::size_t b, std::size_t e, int k) {
         for (std::size_t i = b; i < e; ++i)
           if (!std::isfinite(data[i])) {
@@ -174,13 +169,40 @@ Merl Merl::read(const std::filesystem::path& file) {
       },
       1 << 18);
   const std::size_t i = std::min(first[0], first[1]);
-  if (i < m.data_.size())
+  if (i < n)
     throw core::InputError(
         name, "byte " + std::to_string(12 + 8 * i + 1),
         "non-finite value (channel " + std::to_string(i / kMerlSize) + ", theta_h " +
             std::to_string(i % kMerlSize / (kMerlThetaD * kMerlPhiD)) + ", theta_d " +
             std::to_string(i % (kMerlThetaD * kMerlPhiD) / kMerlPhiD) + ", phi_d " +
             std::to_string(i % kMerlPhiD) + ")");
+}
+
+}  // namespace
+
+Merl Merl::read(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  const int fd = ::open(name.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw core::InputError(name, "", "cannot open the file");
+  core::note_input(file, fd);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  // a regular file of exactly the right size is read on two cores, each half into place; any
+  // other (a pipe, a wrong size) in sequence, which finds where it ends
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  check_merl_header(fd, regular, name);
+  Merl m{Unfilled{}};
+  double* data = m.data_.data();
+  const std::size_t bytes = m.data_.size() * sizeof(double);
+  const int parts = std::thread::hardware_concurrency() < 2 ? 1 : 2;
+  core::advise_huge_pages(data, bytes);
+  core::populate_in_parallel(data, bytes, parts);  // the kernel zeroes the pages on both cores
+  read_merl_values(fd, regular && static_cast<std::size_t>(st.st_size) == kMerlFileBytes, regular,
+                   data, bytes, parts, name);
+  check_merl_finite(data, m.data_.size(), parts, name);
   return m;
 }
 
