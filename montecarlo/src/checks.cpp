@@ -380,6 +380,36 @@ double energy_sigma_required(const CheckOptions& o) {
 // over channels and looks), and the check errs with probability <= significance over its
 // independent angles. The t-intervals themselves rest on the replicate means being normal;
 // EnergyCheck.SequentialDecisionsErrAtMostAtTheStatedRate measures the rate.
+/// Each incidence angle's energy, sampled until `wanted` has no more to ask: independent
+/// estimates, each from its own seed, over the cores, then judged in order (the result does not
+/// depend on the number of threads).
+std::vector<RgbEstimate> energy_estimates(const Brdf& f, const CheckOptions& o,
+                                          const SigmaWanted& wanted) {
+  const std::vector<double>& angles = o.energy_theta_deg;
+  std::vector<RgbEstimate> estimates(angles.size());
+  core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
+    const double td = angles[static_cast<std::size_t>(i)];
+    estimates[static_cast<std::size_t>(i)] = adaptive(
+        f, spherical_direction(deg(td), 0.3), wanted,
+        derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), false, o.energy_budget);
+  });
+  return estimates;
+}
+
+/// The energy check's rule, as its report states it.
+std::string energy_rule(const CheckOptions& o, double bound, double k, double needed) {
+  return "per theta and channel, E (energy reflected for light from theta) +- k sigma against " +
+         num(bound, 8) +
+         ": pass when every upper bound is below it, FAIL when a lower bound is above "
+         "it, inconclusive when an interval straddles it at the resolution or the budget (k = " +
+         num(k, 3) + ": one-sided Student t, 15 dof, Sidak over " +
+         std::to_string(o.energy_theta_deg.size()) + " angles, union bound over 3 channels and " +
+         std::to_string(looks(o.energy_budget)) +
+         " looks; sampling stops once decided or sigma <= " + num(needed, 3) +
+         ", so |E - 1| >= " + num(3 * o.albedo_sigma, 3) + " is decided with probability " +
+         num(o.power, 3) + ")";
+}
+
 CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve) {
   return timed_check("energy", [&](CheckResult& r) {
     const int tests = static_cast<int>(o.energy_theta_deg.size()) * 3;
@@ -408,16 +438,8 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
     std::size_t evaluations = 0;
     std::string over, unresolved;
     int n_over = 0;
-    // the angles are independent estimates, each from its own seed: over the cores, then judged
-    // in order (the result does not depend on the number of threads)
     const std::vector<double>& angles = o.energy_theta_deg;
-    std::vector<RgbEstimate> estimates(angles.size());
-    core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
-      const double td = angles[static_cast<std::size_t>(i)];
-      estimates[static_cast<std::size_t>(i)] = adaptive(
-          f, spherical_direction(deg(td), 0.3), wanted,
-          derive_seed(o.seed, static_cast<std::uint64_t>(td * 1000)), false, o.energy_budget);
-    });
+    const std::vector<RgbEstimate> estimates = energy_estimates(f, o, wanted);
     bool failed = false;
     for (std::size_t a = 0; a < angles.size(); ++a) {
       const double td = angles[a];
@@ -455,16 +477,7 @@ CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<Energ
     r.criterion = "E + " + num(k, 3) + " sigma <= " + num(bound, 8);
     r.passed = !failed && unresolved.empty();
     r.inconclusive = !failed && !unresolved.empty();
-    r.rule =
-        "per theta and channel, E (energy reflected for light from theta) +- k sigma against " +
-        num(bound, 8) +
-        ": pass when every upper bound is below it, FAIL when a lower bound is above "
-        "it, inconclusive when an interval straddles it at the resolution or the budget (k = " +
-        num(k, 3) + ": one-sided Student t, 15 dof, Sidak over " + std::to_string(angles.size()) +
-        " angles, union bound over 3 channels and " + std::to_string(looks(o.energy_budget)) +
-        " looks; sampling stops once decided or sigma <= " + num(needed, 3) +
-        ", so |E - 1| >= " + num(3 * o.albedo_sigma, 3) + " is decided with probability " +
-        num(o.power, 3) + ")";
+    r.rule = energy_rule(o, bound, k, needed);
     r.detail = std::to_string(o.energy_theta_deg.size()) + " incidence angles, " +
                std::to_string(evaluations) + " samples (Owen-Sobol, BRDF sampling, 16 replicates)";
     r.detail += "; worst at " + over;
@@ -507,6 +520,48 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
   });
 }
 
+/// The weak white furnace's integral at one wo (Heitz 2014, §6), by refined quadrature to thr:
+/// over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi, which is 1 for F = 1.
+RgbEstimate furnace_integral(const MicrofacetView* m, const Vec3<double>& wo, double sx, double sy,
+                             double width, double thr) {
+  const double jacobian = sx * sy;
+  // Heitz 2014, §6: integral over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi = 1 for F = 1,
+  // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1. In the variable u with
+  // h = S u / |S u|, S = diag(sx, sy, 1) the widths' ratios (sx = sy = 1, u = h, for an
+  // isotropic lobe), an anisotropic lobe is round on the scale of its smaller width, and
+  // dh = sx sy / |S u|^3 du. The integrand's kinks are phi breakpoints: the cut wo.h = 0,
+  // (S wo).u = 0, and V-cavity's 2 (n.h)(n.wo) = wo.h (where its G1 = min(1, ...) turns), the
+  // great circle h.r = 0 with r = (-wo.x, -wo.y, wo.z), (S r).u = 0.
+  const Vec3<double> cuts[2] = {{sx * wo.x, sy * wo.y, wo.z}, {-sx * wo.x, -sy * wo.y, wo.z}};
+  const double so = std::sqrt(cuts[0].x * cuts[0].x + cuts[0].y * cuts[0].y);
+  PhiBreaks breaks = [&](double th) -> std::vector<double> {
+    std::vector<double> b;
+    if (so <= 0) return b;
+    for (const Vec3<double>& n : cuts) {
+      const double c = -n.z * std::cos(th) / (so * std::sin(th)), phi_n = std::atan2(n.y, n.x);
+      if (c > -1 && c < 1) {
+        b.push_back(phi_n - std::acos(c));
+        b.push_back(phi_n + std::acos(c));
+      }
+    }
+    return b;
+  };
+  return refined_quadrature(
+      [&](int level) {
+        return pole_quadrature(
+            [&](const Vec3<double>& u) {
+              const Vec3<double> q(sx * u.x, sy * u.y, u.z);
+              const double len = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+              const Vec3<double> h(q.x / len, q.y / len, q.z / len);
+              const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
+              return Rgb<double>(
+                  oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z * jacobian / (len * len * len) : 0.0);
+            },
+            width, breaks, {0.5 * core::kPi - std::atan2(so, wo.z)}, level);
+      },
+      thr);
+}
+
 CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
   return timed_check("white_furnace", [&](CheckResult& r) {
     const MicrofacetView* m = f.microfacet();
@@ -519,8 +574,7 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
     // each angle's quadrature is independent: over the cores, then judged in order
     const std::vector<double>& angles = o.furnace_theta_deg;
     const Vec2<double> ws = m->widths();
-    const double width = std::min(ws.x, ws.y), sx = ws.x / width, sy = ws.y / width,
-                 jacobian = sx * sy;
+    const double width = std::min(ws.x, ws.y), sx = ws.x / width, sy = ws.y / width;
     std::vector<RgbEstimate> estimates(angles.size());
     core::parallel_for(static_cast<int>(angles.size()), [&](int i) {
       const auto ai = static_cast<std::size_t>(i);
@@ -528,42 +582,7 @@ CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
       const double phi =
           std::fmod(0.4 + 2.399963229728653 * static_cast<double>(ai), 2 * core::kPi);
       const Vec3<double> wo = spherical_direction(deg(td), phi);
-      // Heitz 2014, §6: integral over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi = 1 for F = 1,
-      // i.e. integral over h of D(h) G1(wo, h) <wo, h> / wo.z dh = 1. In the variable u with
-      // h = S u / |S u|, S = diag(sx, sy, 1) the widths' ratios (sx = sy = 1, u = h, for an
-      // isotropic lobe), an anisotropic lobe is round on the scale of its smaller width, and
-      // dh = sx sy / |S u|^3 du. The integrand's kinks are phi breakpoints: the cut wo.h = 0,
-      // (S wo).u = 0, and V-cavity's 2 (n.h)(n.wo) = wo.h (where its G1 = min(1, ...) turns), the
-      // great circle h.r = 0 with r = (-wo.x, -wo.y, wo.z), (S r).u = 0.
-      const Vec3<double> cuts[2] = {{sx * wo.x, sy * wo.y, wo.z}, {-sx * wo.x, -sy * wo.y, wo.z}};
-      const double so = std::sqrt(cuts[0].x * cuts[0].x + cuts[0].y * cuts[0].y);
-      PhiBreaks breaks = [&](double th) -> std::vector<double> {
-        std::vector<double> b;
-        if (so <= 0) return b;
-        for (const Vec3<double>& n : cuts) {
-          const double c = -n.z * std::cos(th) / (so * std::sin(th)), phi_n = std::atan2(n.y, n.x);
-          if (c > -1 && c < 1) {
-            b.push_back(phi_n - std::acos(c));
-            b.push_back(phi_n + std::acos(c));
-          }
-        }
-        return b;
-      };
-      estimates[ai] = refined_quadrature(
-          [&](int level) {
-            return pole_quadrature(
-                [&](const Vec3<double>& u) {
-                  const Vec3<double> q(sx * u.x, sy * u.y, u.z);
-                  const double len = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
-                  const Vec3<double> h(q.x / len, q.y / len, q.z / len);
-                  const double oh = wo.x * h.x + wo.y * h.y + wo.z * h.z;
-                  return Rgb<double>(oh > 0 ? m->d(h) * m->g1(wo, h) * oh / wo.z * jacobian /
-                                                  (len * len * len)
-                                            : 0.0);
-                },
-                width, breaks, {0.5 * core::kPi - std::atan2(so, wo.z)}, level);
-          },
-          thr);
+      estimates[ai] = furnace_integral(m, wo, sx, sy, width, thr);
     });
     std::pair<int, double> worst{-1, 0.0};
     std::string at;
