@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 #include "brdfkit/core/gauss_legendre.hpp"
 #include "brdfkit/montecarlo/random.hpp"
@@ -77,6 +79,75 @@ double rel_err(double a, double b) {
 
 }  // namespace
 
+/// Pool cells with small expected counts, smallest first: each cell joins the open pool,
+/// which closes once it expects min_expected. A pool can therefore end in a large cell
+/// (never stands alone below min_expected), and a remainder at the very end joins the last
+/// closed pool: a lone pool expecting 0.02 with 2 samples in it (cells cut thinly by the
+/// horizon) would otherwise dominate the statistic.
+/// Returns the statistic and the number of pools.
+std::pair<double, int> pooled_chi2(const std::vector<double>& expected,
+                                   const std::vector<double>& observed, double min_expected) {
+  const int cells = static_cast<int>(expected.size());
+  std::vector<int> order(cells);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return expected[a] < expected[b]; });
+  auto term = [](double ob, double e) { return (ob - e) * (ob - e) / e; };
+  double pool_e = 0, pool_o = 0, last_e = 0, last_o = 0, chi2 = 0;
+  int used = 0;
+  for (int k : order) {
+    const double e = expected[k], ob = observed[k];
+    if (e <= 0 && ob == 0) continue;
+    pool_e += e;
+    pool_o += ob;
+    if (pool_e >= min_expected) {
+      chi2 += term(pool_o, pool_e);
+      ++used;
+      last_e = pool_e;
+      last_o = pool_o;
+      pool_e = pool_o = 0;
+    }
+  }
+  if (pool_e > 0) {
+    if (used > 0) {
+      chi2 += term(last_o + pool_o, last_e + pool_e) - term(last_o, last_e);
+    } else {
+      chi2 += term(pool_o, pool_e);
+      ++used;
+    }
+  }
+  return {chi2, used};
+}
+
+/// Draws o.samples from f.sample(wo), counts them per cell (res.observed) and records the
+/// largest pdf and weight errors against pdf() and the general composition; false (with
+/// res.failure) when sample() returns a valid sample with a non-finite direction or pdf.
+template <class CellOf>
+bool histogram_samples(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o,
+                       const CellOf& cell_of, Chi2Result& res) {
+  const bool composed = has_composition(f);
+  Pcg32 rng(derive_seed(o.seed, 77));
+  for (std::size_t i = 0; i < o.samples; ++i) {
+    const BrdfSample s = f.sample(wo, rng.next_2d());
+    if (!s.valid) continue;
+    if (!std::isfinite(s.wi.x + s.wi.y + s.wi.z) || !(s.pdf > 0) || !std::isfinite(s.pdf)) {
+      res.failure = "sample() returned a valid sample with a non-finite direction or pdf";
+      return false;
+    }
+    ++res.valid_samples;
+    res.observed[cell_of(s.wi)] += 1;
+    const double pdf = f.pdf(wo, s.wi);
+    res.max_pdf_error = std::max(res.max_pdf_error, rel_err(s.pdf, pdf));
+    // f from the general composition where the BRDF has one: sample() builds its weight from
+    // eval(), so comparing with eval() again would be a tautology for brdfkit's own materials.
+    const Rgb<double> fv = composed ? f.composition(s.wi, wo) : f.eval(s.wi, wo);
+    const Rgb<double> w = pdf > 0 ? fv * (s.wi.z / pdf) : Rgb<double>(0);
+    for (int c = 0; c < 3; ++c)
+      res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));
+  }
+
+  return true;
+}
+
 Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o) {
   Chi2Result res;
   const int nc = o.theta_bins, np = o.phi_bins, cells = nc * np;
@@ -95,26 +166,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     return ic * np + ip;
   };
 
-  const bool composed = has_composition(f);
-  Pcg32 rng(derive_seed(o.seed, 77));
-  for (std::size_t i = 0; i < o.samples; ++i) {
-    const BrdfSample s = f.sample(wo, rng.next_2d());
-    if (!s.valid) continue;
-    if (!std::isfinite(s.wi.x + s.wi.y + s.wi.z) || !(s.pdf > 0) || !std::isfinite(s.pdf)) {
-      res.failure = "sample() returned a valid sample with a non-finite direction or pdf";
-      return res;
-    }
-    ++res.valid_samples;
-    res.observed[cell_of(s.wi)] += 1;
-    const double pdf = f.pdf(wo, s.wi);
-    res.max_pdf_error = std::max(res.max_pdf_error, rel_err(s.pdf, pdf));
-    // f from the general composition where the BRDF has one: sample() builds its weight from
-    // eval(), so comparing with eval() again would be a tautology for brdfkit's own materials.
-    const Rgb<double> fv = composed ? f.composition(s.wi, wo) : f.eval(s.wi, wo);
-    const Rgb<double> w = pdf > 0 ? fv * (s.wi.z / pdf) : Rgb<double>(0);
-    for (int c = 0; c < 3; ++c)
-      res.max_weight_error = std::max(res.max_weight_error, rel_err(s.weight[c], w[c]));
-  }
+  if (!histogram_samples(f, wo, o, cell_of, res)) return res;
 
   const CellIntegrator integ{f, wo, map, 1e-3 / n};
   for (int ic = 0; ic < nc; ++ic) {
@@ -151,39 +203,7 @@ Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o
     return res;
   }
 
-  // Pool cells with small expected counts, smallest first: each cell joins the open pool,
-  // which closes once it expects min_expected. A pool can therefore end in a large cell
-  // (never stands alone below min_expected), and a remainder at the very end joins the last
-  // closed pool: a lone pool expecting 0.02 with 2 samples in it (cells cut thinly by the
-  // horizon) would otherwise dominate the statistic.
-  std::vector<int> order(cells);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return res.expected[a] < res.expected[b]; });
-  auto term = [](double ob, double e) { return (ob - e) * (ob - e) / e; };
-  double pool_e = 0, pool_o = 0, last_e = 0, last_o = 0, chi2 = 0;
-  int used = 0;
-  for (int k : order) {
-    const double e = res.expected[k], ob = res.observed[k];
-    if (e <= 0 && ob == 0) continue;
-    pool_e += e;
-    pool_o += ob;
-    if (pool_e >= o.min_expected) {
-      chi2 += term(pool_o, pool_e);
-      ++used;
-      last_e = pool_e;
-      last_o = pool_o;
-      pool_e = pool_o = 0;
-    }
-  }
-  if (pool_e > 0) {
-    if (used > 0) {
-      chi2 += term(last_o + pool_o, last_e + pool_e) - term(last_o, last_e);
-    } else {
-      chi2 += term(pool_o, pool_e);
-      ++used;
-    }
-  }
+  const auto [chi2, used] = pooled_chi2(res.expected, res.observed, o.min_expected);
   res.statistic = chi2;
   res.dof = used - 1;
   if (res.dof < o.min_dof) {
