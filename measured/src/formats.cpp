@@ -451,6 +451,39 @@ void write_astm(const Table& t, const std::filesystem::path& path) {
   core::write_file_atomically(path, o.str());
 }
 
+namespace {
+
+/// A CSV comment line: "# quantity: brdf | brdf_cos", "# angles: degrees | radians" and
+/// "# description: ..." set the table's; any other comment is skipped.
+void read_csv_comment(std::string_view l, Table& t, bool& degrees, const std::string& file,
+                      int line_no) {
+  const auto colon = l.find(':');
+  if (colon != std::string_view::npos) {
+    const std::string key(trim(l.substr(1, colon - 1))), value(trim(l.substr(colon + 1)));
+    if (key == "quantity") {
+      if (value == "brdf")
+        t.quantity = Quantity::brdf;
+      else if (value == "brdf_cos")
+        t.quantity = Quantity::brdf_cos;
+      else
+        throw core::InputError(file, "line " + std::to_string(line_no),
+                               "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
+    } else if (key == "angles") {
+      if (value == "degrees")
+        degrees = true;
+      else if (value == "radians")
+        degrees = false;
+      else
+        throw core::InputError(file, "line " + std::to_string(line_no),
+                               "angles: expected degrees or radians, found \"" + value + "\"");
+    } else if (key == "description") {
+      t.description = value;
+    }
+  }
+}
+
+}  // namespace
+
 Table read_csv(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in = open(path);
@@ -469,29 +502,7 @@ Table read_csv(const std::filesystem::path& path) {
     const std::string_view l = trim(line);
     if (l.empty()) continue;
     if (l[0] == '#') {
-      const auto colon = l.find(':');
-      if (colon != std::string_view::npos) {
-        const std::string key(trim(l.substr(1, colon - 1))), value(trim(l.substr(colon + 1)));
-        if (key == "quantity") {
-          if (value == "brdf")
-            t.quantity = Quantity::brdf;
-          else if (value == "brdf_cos")
-            t.quantity = Quantity::brdf_cos;
-          else
-            throw core::InputError(file, "line " + std::to_string(line_no),
-                                   "quantity: expected brdf or brdf_cos, found \"" + value + "\"");
-        } else if (key == "angles") {
-          if (value == "degrees")
-            degrees = true;
-          else if (value == "radians")
-            degrees = false;
-          else
-            throw core::InputError(file, "line " + std::to_string(line_no),
-                                   "angles: expected degrees or radians, found \"" + value + "\"");
-        } else if (key == "description") {
-          t.description = value;
-        }
-      }
+      read_csv_comment(l, t, degrees, file, line_no);
       continue;
     }
     const std::size_t n = split(l, ',', cells);

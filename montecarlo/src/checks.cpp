@@ -380,6 +380,8 @@ double energy_sigma_required(const CheckOptions& o) {
 // over channels and looks), and the check errs with probability <= significance over its
 // independent angles. The t-intervals themselves rest on the replicate means being normal;
 // EnergyCheck.SequentialDecisionsErrAtMostAtTheStatedRate measures the rate.
+namespace {
+
 /// Each incidence angle's energy, sampled until `wanted` has no more to ask: independent
 /// estimates, each from its own seed, over the cores, then judged in order (the result does not
 /// depend on the number of threads).
@@ -409,6 +411,8 @@ std::string energy_rule(const CheckOptions& o, double bound, double k, double ne
          ", so |E - 1| >= " + num(3 * o.albedo_sigma, 3) + " is decided with probability " +
          num(o.power, 3) + ")";
 }
+
+}  // namespace
 
 CheckResult check_energy(const Brdf& f, const CheckOptions& o, std::vector<EnergyPoint>* curve) {
   return timed_check("energy", [&](CheckResult& r) {
@@ -520,6 +524,8 @@ CheckResult check_d_normalization(const Brdf& f, const CheckOptions&) {
   });
 }
 
+namespace {
+
 /// The weak white furnace's integral at one wo (Heitz 2014, §6), by refined quadrature to thr:
 /// over the sphere of D(h) G1(wo, h) / (4 |wo.z|) dwi, which is 1 for F = 1.
 RgbEstimate furnace_integral(const MicrofacetView* m, const Vec3<double>& wo, double sx, double sy,
@@ -561,6 +567,8 @@ RgbEstimate furnace_integral(const MicrofacetView* m, const Vec3<double>& wo, do
       },
       thr);
 }
+
+}  // namespace
 
 CheckResult check_white_furnace(const Brdf& f, const CheckOptions& o) {
   return timed_check("white_furnace", [&](CheckResult& r) {

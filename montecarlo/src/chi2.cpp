@@ -77,8 +77,6 @@ double rel_err(double a, double b) {
   return s > 0 ? std::abs(a - b) / s : 0;
 }
 
-}  // namespace
-
 /// Pool cells with small expected counts, smallest first: each cell joins the open pool,
 /// which closes once it expects min_expected. A pool can therefore end in a large cell
 /// (never stands alone below min_expected), and a remainder at the very end joins the last
@@ -147,6 +145,8 @@ bool histogram_samples(const Brdf& f, const Vec3<double>& wo, const Chi2Options&
 
   return true;
 }
+
+}  // namespace
 
 Chi2Result chi2_test(const Brdf& f, const Vec3<double>& wo, const Chi2Options& o) {
   Chi2Result res;
