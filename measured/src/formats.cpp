@@ -571,105 +571,129 @@ void write_csv(const Table& t, const std::filesystem::path& path) {
   core::write_file_atomically(path, o.str());
 }
 
+namespace {
+
+/// What an ALTA file's header says: #DIM din dout, #PARAM_IN, #PARAM_OUT.
+struct AltaHeader {
+  int din = -1, dout = -1;
+  std::string pin, pout;
+};
+
+/// A "#" line of an ALTA file: #DIM, #PARAM_IN and #PARAM_OUT into h (refused after the first
+/// data row, and where unsupported), #SAMPLE the table's description; others are skipped.
+void read_alta_header_line(const std::string& l, AltaHeader& h, Table& t, const std::string& file,
+                           int line_no) {
+  std::istringstream s(l.substr(1));
+  std::string key;
+  s >> key;
+  // rows already read were interpreted with the header as it was (channels, quantity)
+  if (!t.samples.empty() && (key == "DIM" || key == "PARAM_IN" || key == "PARAM_OUT"))
+    throw core::InputError(
+        file, "line " + std::to_string(line_no),
+        "#" + key + " after the first data row: the header comes before the data");
+  if (key == "DIM") {
+    std::string extra;
+    if (!(s >> h.din >> h.dout) || (s >> extra) || h.din < 1 || h.din > 3 ||
+        (h.dout != 1 && h.dout != 3))
+      throw core::InputError(
+          file, "line " + std::to_string(line_no),
+          "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
+  } else if (key == "PARAM_IN") {
+    s >> h.pin;
+    if (h.pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && h.pin != "COS_TH")
+      throw core::InputError(
+          file, "line " + std::to_string(line_no),
+          "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + h.pin + "\"");
+  } else if (key == "PARAM_OUT") {
+    s >> h.pout;
+    if (h.pout != "INV_STERADIAN" && h.pout != "INV_STERADIAN_COSINE_FACTOR" &&
+        h.pout != "RGB_COLOR")
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR "
+                             "and RGB_COLOR, found \"" +
+                                 h.pout + "\"");
+  } else if (key == "SAMPLE") {
+    std::getline(s, t.description);
+    t.description = trim(t.description);
+  }
+}
+
+/// One data row of an ALTA file: din inputs (COS_TH, or theta_l, theta_v cos dphi, theta_v sin
+/// dphi) and dout values.
+Sample alta_row(const std::string& l, const AltaHeader& h, const std::string& file, int line_no) {
+  std::istringstream s(l);
+  std::vector<std::string> cells;
+  std::vector<double> v;
+  for (std::string cell; s >> cell; cells.push_back(cell))
+    v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
+  if (static_cast<int>(v.size()) != h.din + h.dout)
+    throw core::InputError(file, "line " + std::to_string(line_no),
+                           "expected " + std::to_string(h.din + h.dout) +
+                               " numbers (#DIM), found " + std::to_string(v.size()));
+  Sample smp;
+  if (h.pin == "COS_TH") {
+    if (!(v[0] >= -1 && v[0] <= 1))
+      throw core::InputError(file, "line " + std::to_string(line_no),
+                             "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
+    const double th = std::acos(v[0]);
+    smp.wi = smp.wo = dir(th, 0);
+  } else {
+    // theta_l, theta_v cos dphi, theta_v sin dphi (far beyond a turn, hypot() overflows to Inf)
+    for (int k = 0; k < 3; ++k)
+      angle(cells[k], 1.0, " rad", file, line_no, "column " + std::to_string(k + 1));
+    const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);
+    smp.wi = dir(v[0], 0);
+    smp.wo = dir(tv, dphi);
+  }
+  smp.value =
+      h.dout == 3 ? Rgb<double>(v[h.din], v[h.din + 1], v[h.din + 2]) : Rgb<double>(v[h.din]);
+  smp.valid = !(smp.value.x < 0 || smp.value.y < 0 || smp.value.z < 0) && !below_horizon(smp);
+  return smp;
+}
+
+}  // namespace
+
 Table read_alta(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::ifstream in = open(path);
   Table t;
   t.source = file;
   t.format = "alta";
-  int din = -1, dout = -1;
-  std::string pin, pout, line;
+  AltaHeader h;
+  std::string line;
   int line_no = 0;
   while (read_line(in, line, file, line_no + 1)) {
     ++line_no;
     const std::string l = trim(line);
     if (l.empty()) continue;
     if (l[0] == '#') {
-      std::istringstream s(l.substr(1));
-      std::string key;
-      s >> key;
-      // rows already read were interpreted with the header as it was (channels, quantity)
-      if (!t.samples.empty() && (key == "DIM" || key == "PARAM_IN" || key == "PARAM_OUT"))
-        throw core::InputError(
-            file, "line " + std::to_string(line_no),
-            "#" + key + " after the first data row: the header comes before the data");
-      if (key == "DIM") {
-        std::string extra;
-        if (!(s >> din >> dout) || (s >> extra) || din < 1 || din > 3 || (dout != 1 && dout != 3))
-          throw core::InputError(
-              file, "line " + std::to_string(line_no),
-              "#DIM: expected \"#DIM din dout\" with din 1 to 3 and dout 1 (grey) or 3 (RGB)");
-      } else if (key == "PARAM_IN") {
-        s >> pin;
-        if (pin != "ISOTROPIC_TL_TV_PROJ_DPHI" && pin != "COS_TH")
-          throw core::InputError(
-              file, "line " + std::to_string(line_no),
-              "#PARAM_IN: supported are ISOTROPIC_TL_TV_PROJ_DPHI and COS_TH, found \"" + pin +
-                  "\"");
-      } else if (key == "PARAM_OUT") {
-        s >> pout;
-        if (pout != "INV_STERADIAN" && pout != "INV_STERADIAN_COSINE_FACTOR" && pout != "RGB_COLOR")
-          throw core::InputError(
-              file, "line " + std::to_string(line_no),
-              "#PARAM_OUT: supported are INV_STERADIAN, INV_STERADIAN_COSINE_FACTOR "
-              "and RGB_COLOR, found \"" +
-                  pout + "\"");
-      } else if (key == "SAMPLE") {
-        std::getline(s, t.description);
-        t.description = trim(t.description);
-      }
+      read_alta_header_line(l, h, t, file, line_no);
       continue;
     }
-    if (din < 0 || pin.empty())
+    if (h.din < 0 || h.pin.empty())
       throw core::InputError(file, "line " + std::to_string(line_no),
                              "data before the #DIM and #PARAM_IN header lines");
-    if (pout.empty()) {
-      pout = dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
+    if (h.pout.empty()) {
+      h.pout = h.dout == 3 ? "RGB_COLOR" : "INV_STERADIAN";
       t.description +=
-          (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + pout;
+          (t.description.empty() ? "" : "; ") + std::string("no #PARAM_OUT: read as ") + h.pout;
     }
-    if ((pout == "RGB_COLOR") != (dout == 3))
+    if ((h.pout == "RGB_COLOR") != (h.dout == 3))
       throw core::InputError(
           file, "line " + std::to_string(line_no),
-          "#PARAM_OUT " + pout + " with #DIM dout " + std::to_string(dout) +
+          "#PARAM_OUT " + h.pout + " with #DIM dout " + std::to_string(h.dout) +
               ": RGB_COLOR has 3 output columns, INV_STERADIAN and INV_STERADIAN_COSINE_FACTOR 1");
-    const int need_in = pin == "COS_TH" ? 1 : 3;
-    if (din != need_in)
+    const int need_in = h.pin == "COS_TH" ? 1 : 3;
+    if (h.din != need_in)
       throw core::InputError(file, "line " + std::to_string(line_no),
-                             "#DIM says " + std::to_string(din) + " inputs, " + pin + " has " +
+                             "#DIM says " + std::to_string(h.din) + " inputs, " + h.pin + " has " +
                                  std::to_string(need_in));
-    std::istringstream s(l);
-    std::vector<std::string> cells;
-    std::vector<double> v;
-    for (std::string cell; s >> cell; cells.push_back(cell))
-      v.push_back(number(cell, file, line_no, "column " + std::to_string(v.size() + 1)));
-    if (static_cast<int>(v.size()) != din + dout)
-      throw core::InputError(file, "line " + std::to_string(line_no),
-                             "expected " + std::to_string(din + dout) + " numbers (#DIM), found " +
-                                 std::to_string(v.size()));
-    Sample smp;
-    if (pin == "COS_TH") {
-      if (!(v[0] >= -1 && v[0] <= 1))
-        throw core::InputError(file, "line " + std::to_string(line_no),
-                               "column 1: COS_TH " + fmt_cell(v[0]) + " is outside [-1, 1]");
-      const double th = std::acos(v[0]);
-      smp.wi = smp.wo = dir(th, 0);
-    } else {
-      // theta_l, theta_v cos dphi, theta_v sin dphi (far beyond a turn, hypot() overflows to Inf)
-      for (int k = 0; k < 3; ++k)
-        angle(cells[k], 1.0, " rad", file, line_no, "column " + std::to_string(k + 1));
-      const double tv = std::hypot(v[1], v[2]), dphi = std::atan2(v[2], v[1]);
-      smp.wi = dir(v[0], 0);
-      smp.wo = dir(tv, dphi);
-    }
-    smp.value = dout == 3 ? Rgb<double>(v[din], v[din + 1], v[din + 2]) : Rgb<double>(v[din]);
-    smp.valid = !(smp.value.x < 0 || smp.value.y < 0 || smp.value.z < 0) && !below_horizon(smp);
-    t.samples.push_back(smp);
+    t.samples.push_back(alta_row(l, h, file, line_no));
   }
   if (t.samples.empty())
     throw core::InputError(file, "line " + std::to_string(line_no), "no data rows");
-  t.channels = dout == 3 ? 3 : 1;
-  t.quantity = pout == "INV_STERADIAN_COSINE_FACTOR" ? Quantity::brdf_cos : Quantity::brdf;
+  t.channels = h.dout == 3 ? 3 : 1;
+  t.quantity = h.pout == "INV_STERADIAN_COSINE_FACTOR" ? Quantity::brdf_cos : Quantity::brdf;
   t.colour = t.channels == 1 ? "grey" : "linear RGB as given";
   assign_solid_angle_weights(t);
   return t;
