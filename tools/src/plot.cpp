@@ -94,6 +94,89 @@ void write_plot(const std::vector<PlotPanel>& panels, const std::filesystem::pat
   write_plots({{panels, png, width, height}});
 }
 
+namespace {
+
+// One figure's gnuplot: its script's temporary file and its process, each registered with the
+// cleanup signals (core/io.hpp) while it exists.
+struct GnuplotRun {
+  std::string script;
+  pid_t pid = -1;
+  int script_slot = -1, helper_slot = -1;
+};
+
+/// Writes the figure's script, which draws into png_tmp, to a temporary file of its own (gnuplot
+/// reads a script file ~8x faster than the same script on a pipe: 1.1 s against 0.13 s for a
+/// 90 x 90 x 3 slice figure). Returns the error, empty when written.
+std::string write_script(GnuplotRun& run, const Figure& fig, const std::filesystem::path& png_tmp) {
+  run.script = (std::filesystem::temp_directory_path() / "brdfkit-plot-XXXXXX.gp").string();
+  int fd = -1;
+  {
+    const core::detail::CleanupSignalsBlocked blocked;
+    fd = ::mkstemps(run.script.data(), 3);
+    if (fd >= 0) run.script_slot = core::detail::arm_pending_temp(run.script);
+  }
+  if (fd < 0) {
+    run.script.clear();
+    return "cannot write " + fig.png.string() + ": cannot create a temporary gnuplot script";
+  }
+  const std::string script = plot_script(fig.panels, png_tmp, fig.width, fig.height);
+  FILE* f = ::fdopen(fd, "w");
+  const bool wrote = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
+  const bool closed = f ? std::fclose(f) == 0 : ::close(fd) == 0;
+  if (!wrote || !closed)
+    return "cannot write " + fig.png.string() + ": cannot write its gnuplot script";
+  return "";
+}
+
+/// Starts gnuplot on the run's script, in a process group of its own and silent on our stdout
+/// (a --json run prints the material there). Returns the error, empty when started.
+std::string spawn_gnuplot(GnuplotRun& run, const Figure& fig) {
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
+  char* argv[] = {const_cast<char*>("gnuplot"), run.script.data(), nullptr};
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setpgroup(&attr, 0);  // its own group, led by itself
+  int rc = 0;
+  {
+    // started and registered with the cleanup signals held back; gnuplot starts with none
+    const core::detail::CleanupSignalsBlocked blocked;
+    posix_spawnattr_setsigmask(&attr, &blocked.previous());
+    rc = ::posix_spawnp(&run.pid, "gnuplot", &io, &attr, argv, environ);
+    if (rc == 0) run.helper_slot = core::detail::arm_helper(run.pid);
+  }
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&io);
+  if (rc == 0) return "";
+  run.pid = -1;
+  return "cannot write " + fig.png.string() + ": cannot run gnuplot (" + std::strerror(rc) +
+         "; is gnuplot installed?)";
+}
+
+/// Waits for every started gnuplot and removes every script; the first error, given or found.
+std::string finish_runs(std::vector<GnuplotRun>& runs, const std::vector<Figure>& figures,
+                        std::string error) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].pid > 0) {
+      int status = 0;
+      while (::waitpid(runs[i].pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      core::detail::disarm_helper(runs[i].helper_slot);
+      if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && error.empty())
+        error = "cannot write " + figures[i].png.string() + ": gnuplot failed (status " +
+                std::to_string(status) + ")";
+    }
+    if (!runs[i].script.empty()) ::unlink(runs[i].script.c_str());
+    core::detail::disarm_pending_temp(runs[i].script_slot);
+  }
+  return error;
+}
+
+}  // namespace
+
 void write_plots(const std::vector<Figure>& figures) {
   // Every figure's temporary is made (write_atomically, nested) before the processes start, so
   // each is committed, or discarded, like any other output of the run.
@@ -106,79 +189,16 @@ void write_plots(const std::vector<Figure>& figures) {
       });
       return;
     }
-    // gnuplot reads a script file ~8x faster than the same script on a pipe (1.1 s against
-    // 0.13 s for a 90 x 90 x 3 slice figure): each script goes to a temporary file
     // A signal (core/io.hpp's handler) ends each gnuplot, in its own process group, and waits
     // for it before it removes the temporaries, the scripts among them: a gnuplot left running
     // would write its PNG temporary again after it was removed.
-    struct Run {
-      std::string script;
-      pid_t pid = -1;
-      int script_slot = -1, helper_slot = -1;
-    };
-    std::vector<Run> runs(figures.size());
+    std::vector<GnuplotRun> runs(figures.size());
     std::string error;
     for (std::size_t i = 0; i < figures.size() && error.empty(); ++i) {
-      const Figure& fig = figures[i];
-      runs[i].script = (std::filesystem::temp_directory_path() / "brdfkit-plot-XXXXXX.gp").string();
-      int fd = -1;
-      {
-        const core::detail::CleanupSignalsBlocked blocked;
-        fd = ::mkstemps(runs[i].script.data(), 3);
-        if (fd >= 0) runs[i].script_slot = core::detail::arm_pending_temp(runs[i].script);
-      }
-      if (fd < 0) {
-        runs[i].script.clear();
-        error = "cannot write " + fig.png.string() + ": cannot create a temporary gnuplot script";
-        break;
-      }
-      const std::string script = plot_script(fig.panels, temps[i], fig.width, fig.height);
-      FILE* f = ::fdopen(fd, "w");
-      const bool wrote = f && std::fwrite(script.data(), 1, script.size(), f) == script.size();
-      const bool closed = f ? std::fclose(f) == 0 : ::close(fd) == 0;
-      if (!wrote || !closed) {
-        error = "cannot write " + fig.png.string() + ": cannot write its gnuplot script";
-        break;
-      }
-      // gnuplot says nothing on our stdout (a --json run prints the material there)
-      posix_spawn_file_actions_t io;
-      posix_spawn_file_actions_init(&io);
-      posix_spawn_file_actions_addopen(&io, 1, "/dev/null", O_WRONLY, 0);
-      posix_spawn_file_actions_addopen(&io, 2, "/dev/null", O_WRONLY, 0);
-      char* argv[] = {const_cast<char*>("gnuplot"), runs[i].script.data(), nullptr};
-      posix_spawnattr_t attr;
-      posix_spawnattr_init(&attr);
-      posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
-      posix_spawnattr_setpgroup(&attr, 0);  // its own group, led by itself
-      int rc = 0;
-      {
-        // started and registered with the cleanup signals held back; gnuplot starts with none
-        const core::detail::CleanupSignalsBlocked blocked;
-        posix_spawnattr_setsigmask(&attr, &blocked.previous());
-        rc = ::posix_spawnp(&runs[i].pid, "gnuplot", &io, &attr, argv, environ);
-        if (rc == 0) runs[i].helper_slot = core::detail::arm_helper(runs[i].pid);
-      }
-      posix_spawnattr_destroy(&attr);
-      posix_spawn_file_actions_destroy(&io);
-      if (rc != 0) {
-        runs[i].pid = -1;
-        error = "cannot write " + fig.png.string() + ": cannot run gnuplot (" + std::strerror(rc) +
-                "; is gnuplot installed?)";
-      }
+      error = write_script(runs[i], figures[i], temps[i]);
+      if (error.empty()) error = spawn_gnuplot(runs[i], figures[i]);
     }
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      if (runs[i].pid > 0) {
-        int status = 0;
-        while (::waitpid(runs[i].pid, &status, 0) < 0 && errno == EINTR) {
-        }
-        core::detail::disarm_helper(runs[i].helper_slot);
-        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) && error.empty())
-          error = "cannot write " + figures[i].png.string() + ": gnuplot failed (status " +
-                  std::to_string(status) + ")";
-      }
-      if (!runs[i].script.empty()) ::unlink(runs[i].script.c_str());
-      core::detail::disarm_pending_temp(runs[i].script_slot);
-    }
+    error = finish_runs(runs, figures, error);
     if (!error.empty()) throw std::runtime_error(error);
   };
   nest(nest, 0);
