@@ -81,6 +81,180 @@ int exr_fixed_size(std::string_view type) {
   return -1;
 }
 
+// What one EXR header (one part) says that its checks read, and where it says it.
+struct ExrPart {
+  long long channels = 0, tile_w = 0, tile_h = 0, chunk_count = -1;
+  std::int32_t window[4] = {};
+  int compression = -1;
+  std::uintmax_t tile_at = 0, window_at = 0, chunk_count_at = 0;
+};
+
+// The walk over an EXR's headers (check_exr_header): reads them as OpenEXR does and refuses,
+// naming the byte, what cannot describe a complete file of `size` bytes.
+class ExrHeaderWalk {
+ public:
+  ExrHeaderWalk(std::ifstream& in, const std::filesystem::path& file, std::uintmax_t size)
+      : in_(in), file_(file), size_(size) {}
+
+  // at: the 0-based stream offset; the message counts bytes from 1, as every reader's does
+  [[noreturn]] void refuse(std::uintmax_t at, const std::string& message) const {
+    throw core::InputError(file_.string(), "byte " + std::to_string(at + 1), message);
+  }
+
+  // NUL-terminated, <= 255 characters
+  void read_name(std::string& s, const char* what) {
+    const auto at = static_cast<std::uintmax_t>(in_.tellg());
+    s.clear();
+    for (char c; in_.get(c);) {
+      if (c == '\0') return;
+      if (s.size() == 255)
+        refuse(at, std::string("an EXR ") + what + " longer than 255 characters");
+      s += c;
+    }
+    refuse(at, "the file ends inside an EXR header");
+  }
+
+  // One attribute after its name: its type and size, checked against the file and the type,
+  // and the value of each type the part's checks read.
+  void attribute(const std::string& name, ExrPart& part) {
+    std::string type;
+    read_name(type, "attribute type name");
+    const auto at = static_cast<std::uintmax_t>(in_.tellg());
+    std::int32_t n = 0;
+    if (!in_.read(reinterpret_cast<char*>(&n), sizeof n))
+      refuse(at, "the file ends inside an EXR header");
+    const std::string what = "EXR attribute \"" + name.substr(0, 32) + "\" (" + type.substr(0, 32) +
+                             ") claims " + std::to_string(n) + " bytes";
+    if (n < 0 || at + sizeof n + static_cast<std::uintmax_t>(n) > size_)
+      refuse(at, what + ", " + std::to_string(size_ - std::min(size_, at + sizeof n)) +
+                     " follow in the file");
+    if (const int fixed = exr_fixed_size(type); fixed >= 0 && n != fixed)
+      refuse(at, what + "; its type has " + std::to_string(fixed));
+    static constexpr std::string_view kRead[] = {"chlist", "tiledesc", "box2i",       "compression",
+                                                 "int",    "preview",  "stringvector"};
+    if (std::find(std::begin(kRead), std::end(kRead), type) == std::end(kRead)) {
+      in_.seekg(n, std::ios::cur);
+      return;
+    }
+    std::string value(static_cast<std::size_t>(n), '\0');  // fits in the file: checked above
+    if (!in_.read(value.data(), n)) refuse(at, "the file ends inside an EXR header");
+    read_value(name, type, value, at, what, part);
+  }
+
+  // The part's image, its tiles and its chunk table against the file's size.
+  void check_part(const ExrPart& p) const {
+    const double nc = static_cast<double>(std::max(1LL, p.channels));
+    if (p.window_at != 0) check_window(p, nc);
+    if (p.chunk_count > 0 && 8.0 * static_cast<double>(p.chunk_count) > static_cast<double>(size_))
+      refuse(p.chunk_count_at, "an EXR part of " + std::to_string(p.chunk_count) +
+                                   " chunks, whose offsets alone take " +
+                                   count(8.0 * static_cast<double>(p.chunk_count)) +
+                                   " bytes, in a file of " + std::to_string(size_) + " bytes");
+    const double tile_values = static_cast<double>(p.tile_w) * static_cast<double>(p.tile_h) * nc;
+    if (too_many_values(tile_values))
+      refuse(p.tile_at, "an EXR tile of " + std::to_string(p.tile_w) + " x " +
+                            std::to_string(p.tile_h) + " with " + std::to_string(p.channels) +
+                            " channels (" + count(tile_values) + " values) in a file of " +
+                            std::to_string(size_) + " bytes; a complete file holds at most " +
+                            std::to_string(kMaxValuesPerFileByte) + " values per byte");
+  }
+
+ private:
+  static std::uint32_t le32(const char* p) {
+    std::uint32_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+  static std::string count(double v) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.0f", v);
+    return std::string(s);
+  }
+  bool too_many_values(double values) const {
+    return claims_more_than_file_holds(values, static_cast<double>(size_));
+  }
+
+  void read_value(const std::string& name, const std::string& type, const std::string& value,
+                  std::uintmax_t at, const std::string& what, ExrPart& part) const {
+    const char* v = value.data();
+    const auto n = static_cast<std::int32_t>(value.size());
+    if (type == "chlist") {  // per channel: a name, its NUL, 16 bytes; then a NUL
+      part.channels = 0;
+      std::size_t i = 0;
+      for (;; ++part.channels) {
+        const std::size_t end = value.find('\0', i);
+        if (end == std::string::npos || end - i > 255)
+          refuse(at, what + "; a channel name in them is not NUL-terminated within 255 characters");
+        if (end == i) {
+          if (end + 1 != value.size())
+            refuse(at, what + "; the channel list ends after " + std::to_string(end + 1));
+          break;
+        }
+        i = end + 17;
+        if (i > value.size()) refuse(at, what + "; a channel in them is cut off");
+      }
+    } else if (type == "tiledesc") {  // uint32 x size, uint32 y size, a mode byte
+      part.tile_w = le32(v);
+      part.tile_h = le32(v + 4);
+      part.tile_at = at;
+    } else if (type == "box2i" && name == "dataWindow") {
+      std::memcpy(part.window, v, sizeof part.window);
+      part.window_at = at;
+    } else if (type == "compression") {
+      part.compression = static_cast<unsigned char>(v[0]);
+    } else if (type == "int" && name == "chunkCount") {
+      part.chunk_count = static_cast<std::int32_t>(le32(v));
+      part.chunk_count_at = at;
+    } else if (type == "preview") {  // uint32 width, uint32 height, 4 bytes per pixel
+      if (n < 8 || 8 + 4.0 * le32(v) * le32(v + 4) != n)
+        refuse(at, what + "; a preview image of " +
+                       (n < 8 ? std::string("?") : std::to_string(le32(v))) + " x " +
+                       (n < 8 ? std::string("?") : std::to_string(le32(v + 4))) +
+                       " takes 8 + 4 bytes per pixel");
+    } else if (type == "stringvector") {  // int32 length, then the characters, repeated
+      for (std::size_t i = 0; i < value.size();) {
+        const std::int32_t len =
+            i + 4 <= value.size() ? static_cast<std::int32_t>(le32(v + i)) : -1;
+        if (len < 0 || i + 4 + static_cast<std::size_t>(len) > value.size())
+          refuse(at,
+                 what + "; a string from their byte " + std::to_string(i + 1) + " on does not fit");
+        i += 4 + static_cast<std::size_t>(len);
+      }
+    }
+  }
+
+  // the image: its data window's values, and one 8-byte offset per chunk
+  void check_window(const ExrPart& p, double nc) const {
+    const double w = static_cast<double>(p.window[2]) - p.window[0] + 1,
+                 h = static_cast<double>(p.window[3]) - p.window[1] + 1;
+    if (!(w >= 1 && h >= 1)) return;
+    if (too_many_values(w * h * nc))
+      refuse(p.window_at, "an EXR data window of " + count(w) + " x " + count(h) + " with " +
+                              std::to_string(p.channels) + " channels (" + count(w * h * nc) +
+                              " values) in a file of " + std::to_string(size_) +
+                              " bytes; a complete file holds at most " +
+                              std::to_string(kMaxValuesPerFileByte) + " values per byte");
+    // scan lines per chunk by compression: none, RLE, ZIPS 1; ZIP, PXR24 16; PIZ, B44(A),
+    // DWAA 32; DWAB 256 (an unknown one: 256, the fewest chunks)
+    static constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+    const double chunks =
+        p.tile_w > 0 && p.tile_h > 0
+            ? std::ceil(w / static_cast<double>(p.tile_w)) *
+                  std::ceil(h / static_cast<double>(p.tile_h))
+            : std::ceil(h /
+                        (p.compression >= 0 && p.compression < 10 ? kLines[p.compression] : 256));
+    if (8 * chunks > static_cast<double>(size_))
+      refuse(p.window_at, "an EXR data window of " + count(w) + " x " + count(h) + " in " +
+                              count(chunks) + " chunks, whose offsets alone take " +
+                              count(8 * chunks) + " bytes, in a file of " + std::to_string(size_) +
+                              " bytes");
+  }
+
+  std::ifstream& in_;
+  const std::filesystem::path& file_;
+  std::uintmax_t size_;
+};
+
 // OpenEXR 3.1 (Debian 12) allocates what a header claims before it reads the data: a 703-byte EXR
 // whose "Software" string claimed 1.7 GB took that much memory and 15 s before it failed; its open
 // allocates a tile's buffers (a 649-byte EXR claiming one 16384 x 16384 tile took 22 s under
@@ -100,150 +274,18 @@ void check_exr_header(const std::filesystem::path& file) {
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
   if (ec) return;
-  // at: the 0-based stream offset; the message counts bytes from 1, as every reader's does
-  auto refuse = [&](std::uintmax_t at, const std::string& message) {
-    throw core::InputError(file.string(), "byte " + std::to_string(at + 1), message);
-  };
-  auto le32 = [](const char* p) {
-    std::uint32_t v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  };
-  auto too_many_values = [&](double values) {
-    return claims_more_than_file_holds(values, static_cast<double>(size));
-  };
-  auto count = [](double v) {
-    char s[32];
-    std::snprintf(s, sizeof s, "%.0f", v);
-    return std::string(s);
-  };
-  const bool multipart = (head[5] & 0x10) != 0;             // version flag bit 12
-  auto read_name = [&](std::string& s, const char* what) {  // NUL-terminated, <= 255 characters
-    const auto at = static_cast<std::uintmax_t>(in.tellg());
-    s.clear();
-    for (char c; in.get(c);) {
-      if (c == '\0') return;
-      if (s.size() == 255)
-        refuse(at, std::string("an EXR ") + what + " longer than 255 characters");
-      s += c;
-    }
-    refuse(at, "the file ends inside an EXR header");
-  };
-  std::string name, type;
+  ExrHeaderWalk walk(in, file, size);
+  const bool multipart = (head[5] & 0x10) != 0;  // version flag bit 12
+  std::string name;
   for (;;) {  // each header is a list of attributes ended by an empty name
+    ExrPart part;
     int attributes = 0;
-    long long channels = 0, tile_w = 0, tile_h = 0, chunk_count = -1;
-    std::int32_t window[4] = {};
-    int compression = -1;
-    std::uintmax_t tile_at = 0, window_at = 0, chunk_count_at = 0;
     for (;; ++attributes) {
-      read_name(name, "attribute name");
+      walk.read_name(name, "attribute name");
       if (name.empty()) break;
-      read_name(type, "attribute type name");
-      const auto at = static_cast<std::uintmax_t>(in.tellg());
-      std::int32_t n = 0;
-      if (!in.read(reinterpret_cast<char*>(&n), sizeof n))
-        refuse(at, "the file ends inside an EXR header");
-      const std::string what = "EXR attribute \"" + name.substr(0, 32) + "\" (" +
-                               type.substr(0, 32) + ") claims " + std::to_string(n) + " bytes";
-      if (n < 0 || at + sizeof n + static_cast<std::uintmax_t>(n) > size)
-        refuse(at, what + ", " + std::to_string(size - std::min(size, at + sizeof n)) +
-                       " follow in the file");
-      if (const int fixed = exr_fixed_size(type); fixed >= 0 && n != fixed)
-        refuse(at, what + "; its type has " + std::to_string(fixed));
-      static constexpr std::string_view kRead[] = {
-          "chlist", "tiledesc", "box2i", "compression", "int", "preview", "stringvector"};
-      if (std::find(std::begin(kRead), std::end(kRead), type) == std::end(kRead)) {
-        in.seekg(n, std::ios::cur);
-        continue;
-      }
-      std::string value(static_cast<std::size_t>(n), '\0');  // fits in the file: checked above
-      if (!in.read(value.data(), n)) refuse(at, "the file ends inside an EXR header");
-      const char* v = value.data();
-      if (type == "chlist") {  // per channel: a name, its NUL, 16 bytes; then a NUL
-        channels = 0;
-        std::size_t i = 0;
-        for (;; ++channels) {
-          const std::size_t end = value.find('\0', i);
-          if (end == std::string::npos || end - i > 255)
-            refuse(at,
-                   what + "; a channel name in them is not NUL-terminated within 255 characters");
-          if (end == i) {
-            if (end + 1 != value.size())
-              refuse(at, what + "; the channel list ends after " + std::to_string(end + 1));
-            break;
-          }
-          i = end + 17;
-          if (i > value.size()) refuse(at, what + "; a channel in them is cut off");
-        }
-      } else if (type == "tiledesc") {  // uint32 x size, uint32 y size, a mode byte
-        tile_w = le32(v);
-        tile_h = le32(v + 4);
-        tile_at = at;
-      } else if (type == "box2i" && name == "dataWindow") {
-        std::memcpy(window, v, sizeof window);
-        window_at = at;
-      } else if (type == "compression") {
-        compression = static_cast<unsigned char>(v[0]);
-      } else if (type == "int" && name == "chunkCount") {
-        chunk_count = static_cast<std::int32_t>(le32(v));
-        chunk_count_at = at;
-      } else if (type == "preview") {  // uint32 width, uint32 height, 4 bytes per pixel
-        if (n < 8 || 8 + 4.0 * le32(v) * le32(v + 4) != n)
-          refuse(at, what + "; a preview image of " +
-                         (n < 8 ? std::string("?") : std::to_string(le32(v))) + " x " +
-                         (n < 8 ? std::string("?") : std::to_string(le32(v + 4))) +
-                         " takes 8 + 4 bytes per pixel");
-      } else if (type == "stringvector") {  // int32 length, then the characters, repeated
-        for (std::size_t i = 0; i < value.size();) {
-          const std::int32_t len =
-              i + 4 <= value.size() ? static_cast<std::int32_t>(le32(v + i)) : -1;
-          if (len < 0 || i + 4 + static_cast<std::size_t>(len) > value.size())
-            refuse(at, what + "; a string from their byte " + std::to_string(i + 1) +
-                           " on does not fit");
-          i += 4 + static_cast<std::size_t>(len);
-        }
-      }
+      walk.attribute(name, part);
     }
-    const double nc = static_cast<double>(std::max(1LL, channels));
-    // the image: its data window's values, and one 8-byte offset per chunk
-    if (window_at != 0) {
-      const double w = static_cast<double>(window[2]) - window[0] + 1,
-                   h = static_cast<double>(window[3]) - window[1] + 1;
-      if (w >= 1 && h >= 1) {
-        if (too_many_values(w * h * nc))
-          refuse(window_at, "an EXR data window of " + count(w) + " x " + count(h) + " with " +
-                                std::to_string(channels) + " channels (" + count(w * h * nc) +
-                                " values) in a file of " + std::to_string(size) +
-                                " bytes; a complete file holds at most " +
-                                std::to_string(kMaxValuesPerFileByte) + " values per byte");
-        // scan lines per chunk by compression: none, RLE, ZIPS 1; ZIP, PXR24 16; PIZ, B44(A),
-        // DWAA 32; DWAB 256 (an unknown one: 256, the fewest chunks)
-        static constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
-        const double chunks =
-            tile_w > 0 && tile_h > 0
-                ? std::ceil(w / static_cast<double>(tile_w)) *
-                      std::ceil(h / static_cast<double>(tile_h))
-                : std::ceil(h / (compression >= 0 && compression < 10 ? kLines[compression] : 256));
-        if (8 * chunks > static_cast<double>(size))
-          refuse(window_at, "an EXR data window of " + count(w) + " x " + count(h) + " in " +
-                                count(chunks) + " chunks, whose offsets alone take " +
-                                count(8 * chunks) + " bytes, in a file of " + std::to_string(size) +
-                                " bytes");
-      }
-    }
-    if (chunk_count > 0 && 8.0 * static_cast<double>(chunk_count) > static_cast<double>(size))
-      refuse(chunk_count_at, "an EXR part of " + std::to_string(chunk_count) +
-                                 " chunks, whose offsets alone take " +
-                                 count(8.0 * static_cast<double>(chunk_count)) +
-                                 " bytes, in a file of " + std::to_string(size) + " bytes");
-    const double tile_values = static_cast<double>(tile_w) * static_cast<double>(tile_h) * nc;
-    if (too_many_values(tile_values))
-      refuse(tile_at, "an EXR tile of " + std::to_string(tile_w) + " x " + std::to_string(tile_h) +
-                          " with " + std::to_string(channels) + " channels (" + count(tile_values) +
-                          " values) in a file of " + std::to_string(size) +
-                          " bytes; a complete file holds at most " +
-                          std::to_string(kMaxValuesPerFileByte) + " values per byte");
+    walk.check_part(part);
     if (!multipart || attributes == 0) return;  // multipart: an empty header ends the headers
   }
 }
