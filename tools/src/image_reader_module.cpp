@@ -31,13 +31,10 @@ using brdfkit::tools::kMaxImageChannels;
 using brdfkit::tools::kMaxImageSide;
 using brdfkit::tools::kMaxValuesPerFileByte;
 
-void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
-  auto in = OIIO::ImageInput::open(file);
-  if (!in) {
-    const std::string err = OIIO::geterror();
-    throw Failure{"", err.empty() ? "cannot read the image" : err};
-  }
-  const OIIO::ImageSpec& spec = in->spec();
+// What the header claims, refused before any pixel is read where no image brdfkit reads can
+// be that: empty, too large for its side and channel limits or for the file's bytes, a volume,
+// or a format an environment map never comes in.
+void check_header(const std::string& file, const OIIO::ImageSpec& spec, const std::string& format) {
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) throw Failure{"", "empty image"};
   // from the header, before the pixels are allocated: a 64-byte header may claim 60000 x 60000
   if (spec.width > kMaxImageSide || spec.height > kMaxImageSide ||
@@ -86,12 +83,21 @@ void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
   // buffer on a volume texture and loops for minutes on a 183-byte file the fuzzer made
   // (tests/data/fuzz/image/hang.dds); plugins an environment never needs are not trusted.
   static constexpr std::string_view kFormats[] = {"openexr", "hdr", "pnm", "png", "tiff", "jpeg"};
-  const std::string format = in->format_name();
   if (std::find(std::begin(kFormats), std::end(kFormats), format) == std::end(kFormats))
     throw Failure{"header",
                   "a " + format +
                       " image; environment images are OpenEXR, Radiance HDR, PFM/PPM/PGM, "
                       "PNG, TIFF or JPEG"};
+}
+
+void read(const std::string& file, brdfkit::tools::detail::ImageReadResult& r) {
+  auto in = OIIO::ImageInput::open(file);
+  if (!in) {
+    const std::string err = OIIO::geterror();
+    throw Failure{"", err.empty() ? "cannot read the image" : err};
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  check_header(file, spec, in->format_name());
   const int w = spec.width, h = spec.height, nc = spec.nchannels;
   const bool srgb = spec.format.basetype == OIIO::TypeDesc::UINT8 ||
                     spec.format.basetype == OIIO::TypeDesc::UINT16;
