@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <future>
 #include <iterator>
 #include <memory>
@@ -216,63 +217,23 @@ void order_lobes(const Structure& s, std::vector<double>& x, std::vector<int>* h
 
 namespace {
 
-// fit() and fit_selected(): `selected` says that data is select_samples' already
-FitResult fit_table(const measured::Table& data, bool selected, const Material& templ,
-                    const FitOptions& o) {
-  const auto t0 = Clock::now();
-  auto say = [&](const std::string& m) {
-    if (o.progress)
-      o.progress(
-          "[" +
-          std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) +
-          " s] " + m);
-  };
-  validate(templ);
-  if (templ.lobes.size() + 1 > static_cast<std::size_t>(kMaxFitLobes))
-    throw std::invalid_argument("the fitter takes at most " + std::to_string(kMaxFitLobes) +
-                                " specular lobes; the template has " +
-                                std::to_string(templ.lobes.size() + 1));
-  if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))
-    throw std::invalid_argument("robust loss " + to_string(o.robust) +
-                                ": the scale must be a finite number > 0");
-  Structure structure = lobes_of(templ);
-  for (MaterialParams<double>& l : structure) {
-    if (data.format == "merl" && l.model == Model::cook_torrance && !l.isotropic())
-      throw std::invalid_argument(
-          "MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
-          "template cannot be identified from them; use an isotropic one");
-    update_derived(l);
-  }
+// One point of the start grid: an alpha per lobe (and its grid index), the linear albedos solved
+// there (x) and the loss at x.
+struct GridPoint {
+  std::vector<double> alphas;  // per lobe
+  std::vector<int> at;         // grid indices per lobe
+  double cost;
+  std::vector<double> x;
+};
+
+/// The start grid over alpha (for two lobes, over pairs of alphas; interchangeable lobes with
+/// alpha increasing), the linear albedos solved at each point on the first pass's samples.
+std::vector<GridPoint> alpha_grid(const Structure& structure, const measured::Table& first,
+                                  const std::vector<Prepared>& first_data, const FitOptions& o) {
+  const std::vector<double> x0 = pack(structure);
+  std::vector<GridPoint> grid;
   const std::size_t nlobes = structure.size();
   const bool lambert = structure[0].model == Model::lambert;
-  std::optional<measured::Table> copy;
-  if (!selected) copy = select_samples(data, o.cutoff_deg);
-  const measured::Table& sel = selected ? data : *copy;
-  // the polish's samples, prepared on their own thread while the first pass and the starts run
-  // (on a few thousand samples, they leave a core partly idle); stratified() returns all of the
-  // samples, and they are the first pass's, unless it subsamples
-  const bool subsampled = o.first_pass != 0 && sel.samples.size() > o.first_pass;
-  std::future<std::vector<Prepared>> all_async;
-  if (subsampled)
-    all_async = std::async(std::launch::async, [&sel, &o] { return prepare(sel, o.loss); });
-  const measured::Table first = stratified(sel, o.first_pass);
-  const std::vector<Prepared> first_data = prepare(first, o.loss);
-  say("data: " + std::to_string(sel.samples.size()) + " samples within " +
-      std::to_string(o.cutoff_deg) + " deg; first pass on " + std::to_string(first.samples.size()));
-  // the metrics' floor depends on the data only: found on its own thread while the starts,
-  // which leave a core partly idle, run (a weighted median of 909,696 values: 0.03 s)
-  std::future<double> lift_async =
-      std::async(std::launch::async, [&sel] { return log_ratio_floor(sel); });
-
-  // 1. grid over alpha (for two lobes, over pairs of alphas), the linear albedos solved at each
-  const std::vector<double> x0 = pack(structure);
-  struct GridPoint {
-    std::vector<double> alphas;  // per lobe
-    std::vector<int> at;         // grid indices per lobe
-    double cost;
-    std::vector<double> x;
-  };
-  std::vector<GridPoint> grid;
   const int ng = lambert ? 1 : std::max(1, o.alpha_grid);
   auto log_alpha = [](double a) {
     return std::log(std::clamp(a, kAlphaParam.search.lo, kAlphaParam.search.hi));
@@ -314,14 +275,19 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
       if (l == nlobes) break;
     }
   }
-  // 2. LM from the best grid points, at least two grid steps apart (in some lobe's alpha)
+  return grid;
+}
+
+/// The grid points the starts run from: the best, then each next best at least two grid steps
+/// from every one chosen (in some lobe's alpha), up to `starts` of them (at least one).
+std::vector<std::size_t> chosen_starts(const std::vector<GridPoint>& grid, int starts) {
   std::vector<std::size_t> order(grid.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return grid[a].cost < grid[b].cost; });
   std::vector<std::size_t> chosen;
   for (std::size_t k : order) {
-    if (static_cast<int>(chosen.size()) >= std::max(1, o.starts)) break;
+    if (static_cast<int>(chosen.size()) >= std::max(1, starts)) break;
     bool far = true;
     for (std::size_t c : chosen) {
       int d = 0;
@@ -331,51 +297,105 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
     }
     if (far) chosen.push_back(k);
   }
-  FitResult res;
-  std::vector<std::vector<int>> start_hold;  // per start: the parameters it held on a bound
-  for (std::size_t k : chosen) {
-    Solved st =
-        solve_bounded(structure, first_data, grid[k].x, o, o.max_iterations, kStartTolerance);
-    order_lobes(structure, st.x, &st.hold);
-    res.starts.push_back({grid[k].alphas[0], st.cost, st.x, st.iterations, grid[k].alphas});
-    start_hold.push_back(st.hold);
-    std::string alphas;
-    for (double a : grid[k].alphas) alphas += (alphas.empty() ? "" : ", ") + std::to_string(a);
-    say("start alpha " + alphas + ": cost " + std::to_string(st.cost) + " after " +
-        std::to_string(st.iterations) + " iterations");
-  }
-  const std::size_t best_k = static_cast<std::size_t>(
-      std::min_element(res.starts.begin(), res.starts.end(),
-                       [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; }) -
-      res.starts.begin());
-  const StartResult& best = res.starts[best_k];
-  // 3. polish on every selected sample
-  const std::vector<Prepared> all = subsampled ? all_async.get() : first_data;
-  // The polish starts at the first pass's optimum, a few Gauss-Newton steps from the full-data
-  // one.
-  Solved pr = solve_bounded(structure, all, best.params, o, o.polish_iterations, kPolishTolerance,
-                            &start_hold[best_k]);
-  if (pr.termination == "NO_CONVERGENCE") {
-    // not an optimum yet (a long, nearly flat valley: brushed aluminium at two light positions
-    // took 29): its sigma would be a slope's, not a minimum's. It goes on, for up to 4x more;
-    // a fit still not converged says so (FitResult::termination; the CLI warns)
-    say("polish: not converged after " + std::to_string(pr.iterations) +
-        " iterations; going on for up to " + std::to_string(4 * o.polish_iterations));
-    Solved more =
-        solve_bounded(structure, all, pr.x, o, 4 * o.polish_iterations, kPolishTolerance, &pr.hold);
-    more.iterations += pr.iterations;
-    pr = std::move(more);
-  }
-  const std::vector<double> unordered = pr.x;
-  order_lobes(structure, pr.x);
-  if (pr.x != unordered || !o.reuse_polish_jtj) pr.jtj.clear();  // swapped lobes: so its slots
-  if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
-  res.iterations = pr.iterations;
-  res.termination = pr.termination;
-  say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(pr.cost) +
-      ", " + std::to_string(res.iterations) + " iterations, " + res.termination);
+  return chosen;
+}
 
-  // 4. 1-sigma of the free parameters (sandwich_sigma)
+/// A fit the data cannot determine is not graded good, fair or poor, however small its
+/// residual: fewer
+/// samples, or fewer distinct (wi, wo) pairs, than the free parameters that act on one colour
+/// channel (a sample gives one equation per channel: kd_r and ks_r are fixed by the red values
+/// alone, alpha and a shared eta by every channel), or a singular J^T J (a sigma that is not
+/// finite). Distinct pairs are counted only up to that number + 1.
+/// Sets res's free_parameters, unknowns_per_channel, fitted_samples, distinct_directions, and
+/// where the fit is underdetermined its quality and the reason.
+void judge_identifiability(const Structure& structure, const measured::Table& sel, bool covariance,
+                           FitResult& res) {
+  const std::vector<bool> free = free_parameters(structure);
+  res.free_parameters = static_cast<int>(std::count(free.begin(), free.end(), true));
+  int shared = 0, per_channel[3] = {0, 0, 0};
+  for (std::size_t slot = 0; slot < free.size(); ++slot) {
+    if (!free[slot]) continue;
+    const int k = static_cast<int>(slot) % kParams;
+    const MaterialParams<double>& lobe = structure[slot / kParams];
+    if (k < kLogAlphaX)
+      ++per_channel[k % 3];  // kd, ks
+    else if (k >= kFresnel0 && fresnel_per_channel(lobe, (k - kFresnel0) / 3))
+      ++per_channel[(k - kFresnel0) % 3];
+    else
+      ++shared;
+  }
+  res.unknowns_per_channel = shared + *std::max_element(per_channel, per_channel + 3);
+  res.fitted_samples = sel.samples.size();
+  std::vector<const measured::Sample*> seen;
+  for (const measured::Sample& smp : sel.samples) {
+    if (seen.size() > static_cast<std::size_t>(res.unknowns_per_channel)) break;
+    const bool again = std::any_of(seen.begin(), seen.end(), [&](const measured::Sample* q) {
+      return q->wi == smp.wi && q->wo == smp.wo;
+    });
+    if (!again) seen.push_back(&smp);
+  }
+  res.distinct_directions = seen.size();
+  std::string why;
+  const auto need = static_cast<std::size_t>(res.unknowns_per_channel);
+  const std::string unknowns = std::to_string(need) + " free parameters per colour channel (" +
+                               std::to_string(res.free_parameters) + " in all)";
+  if (res.fitted_samples < need)
+    why = std::to_string(res.fitted_samples) + " samples for " + unknowns;
+  else if (res.distinct_directions < need)
+    why = std::to_string(res.distinct_directions) + " distinct (wi, wo) pairs for " + unknowns;
+  else if (covariance && res.sigma.is_object() && res.sigma.contains("error"))
+    why = res.sigma["error"].get<std::string>();
+  else if (covariance)
+    for (auto it = res.sigma.begin(); it != res.sigma.end() && why.empty(); ++it)
+      if (!it->is_number() || !std::isfinite(it->get<double>()))
+        why = "the sigma of " + it.key() + " is not finite (J^T J is singular there)";
+  if (!why.empty()) {
+    res.quality = "underdetermined";
+    res.underdetermined = why;
+  }
+}
+
+/// The Lambert-only material fitted to the first pass's samples: the baseline a fit is judged
+/// against (FitResult::gain_over_lambert).
+Material lambert_baseline(const measured::Table& first, const std::vector<Prepared>& first_data,
+                          const FitOptions& o) {
+  Material lambert_fit;
+  lambert_fit.params.model = Model::lambert;
+  const Structure ls{lambert_fit.params};
+  std::vector<double> lx = pack(ls);
+  linear_albedos(first, {}, lx);
+  const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
+  return unpack_material(lambert_fit, lp.x);
+}
+
+/// The template's lobes as the fit takes them (its derived parameters set), or why it cannot:
+/// an invalid template, more lobes than the fitter takes, a robust loss without a scale, an
+/// anisotropic template for a MERL table.
+Structure fit_structure(const Material& templ, const measured::Table& data, const FitOptions& o) {
+  validate(templ);
+  if (templ.lobes.size() + 1 > static_cast<std::size_t>(kMaxFitLobes))
+    throw std::invalid_argument("the fitter takes at most " + std::to_string(kMaxFitLobes) +
+                                " specular lobes; the template has " +
+                                std::to_string(templ.lobes.size() + 1));
+  if (o.robust.kind != Robust::Kind::none && !(o.robust.scale > 0 && std::isfinite(o.robust.scale)))
+    throw std::invalid_argument("robust loss " + to_string(o.robust) +
+                                ": the scale must be a finite number > 0");
+  Structure structure = lobes_of(templ);
+  for (MaterialParams<double>& l : structure) {
+    if (data.format == "merl" && l.model == Model::cook_torrance && !l.isotropic())
+      throw std::invalid_argument(
+          "MERL tables are isotropic by their format (there is no phi_h): an anisotropic "
+          "template cannot be identified from them; use an isotropic one");
+    update_derived(l);
+  }
+  return structure;
+}
+
+/// The fit's sigma (sandwich_sigma, on the polish's J^T J where it kept one), the parameters at a
+/// bound, and how far each sigma holds (sigma_drift) into res.
+void sigma_stage(const Structure& structure, const std::vector<Prepared>& all, const Solved& pr,
+                 const FitOptions& o, const std::function<void(const std::string&)>& say,
+                 FitResult& res) {
   nlohmann::json sigma;
   if (o.covariance) {
     sigma = sandwich_sigma(structure, all, pr.x, o, pr.jtj.empty() ? nullptr : &pr.jtj);
@@ -390,17 +410,108 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
     res.sigma_drift = sigma_drift(structure, all, pr.x, sigma, skip, o, FitResult::kSigmaDriftAt);
     say("sigma drift done");
   }
+}
+
+/// LM from each chosen grid point on the first pass's samples (each start's result, and what it
+/// held on a bound, appended); returns the index of the start of least cost.
+std::size_t run_starts(const Structure& structure, const std::vector<Prepared>& first_data,
+                       const std::vector<GridPoint>& grid, const std::vector<std::size_t>& chosen,
+                       const FitOptions& o, const std::function<void(const std::string&)>& say,
+                       std::vector<StartResult>& starts,
+                       std::vector<std::vector<int>>& start_hold) {
+  for (std::size_t k : chosen) {
+    Solved st =
+        solve_bounded(structure, first_data, grid[k].x, o, o.max_iterations, kStartTolerance);
+    order_lobes(structure, st.x, &st.hold);
+    starts.push_back({grid[k].alphas[0], st.cost, st.x, st.iterations, grid[k].alphas});
+    start_hold.push_back(st.hold);
+    std::string alphas;
+    for (double a : grid[k].alphas) alphas += (alphas.empty() ? "" : ", ") + std::to_string(a);
+    say("start alpha " + alphas + ": cost " + std::to_string(st.cost) + " after " +
+        std::to_string(st.iterations) + " iterations");
+  }
+  return static_cast<std::size_t>(
+      std::min_element(starts.begin(), starts.end(),
+                       [](const StartResult& a, const StartResult& b) { return a.cost < b.cost; }) -
+      starts.begin());
+}
+
+/// The polish on every selected sample, from the first pass's optimum (a few Gauss-Newton steps
+/// from the full-data one), holding what that start held on a bound. Not an optimum yet after
+/// o.polish_iterations (a long, nearly flat valley: brushed aluminium at two light positions took
+/// 29), its sigma would be a slope's, not a minimum's: it goes on, for up to 4x more; a fit still
+/// not converged says so (FitResult::termination; the CLI warns).
+Solved polish(const Structure& structure, const std::vector<Prepared>& all,
+              const std::vector<double>& start, const std::vector<int>& hold, const FitOptions& o,
+              const std::function<void(const std::string&)>& say) {
+  Solved pr = solve_bounded(structure, all, start, o, o.polish_iterations, kPolishTolerance, &hold);
+  if (pr.termination != "NO_CONVERGENCE") return pr;
+  say("polish: not converged after " + std::to_string(pr.iterations) +
+      " iterations; going on for up to " + std::to_string(4 * o.polish_iterations));
+  Solved more =
+      solve_bounded(structure, all, pr.x, o, 4 * o.polish_iterations, kPolishTolerance, &pr.hold);
+  more.iterations += pr.iterations;
+  return more;
+}
+
+// fit() and fit_selected(): `selected` says that data is select_samples' already
+FitResult fit_table(const measured::Table& data, bool selected, const Material& templ,
+                    const FitOptions& o) {
+  const auto t0 = Clock::now();
+  auto say = [&](const std::string& m) {
+    if (o.progress)
+      o.progress(
+          "[" +
+          std::to_string(std::chrono::duration<double>(Clock::now() - t0).count()).substr(0, 5) +
+          " s] " + m);
+  };
+  const Structure structure = fit_structure(templ, data, o);
+  const bool lambert = structure[0].model == Model::lambert;
+  std::optional<measured::Table> copy;
+  if (!selected) copy = select_samples(data, o.cutoff_deg);
+  const measured::Table& sel = selected ? data : *copy;
+  // the polish's samples, prepared on their own thread while the first pass and the starts run
+  // (on a few thousand samples, they leave a core partly idle); stratified() returns all of the
+  // samples, and they are the first pass's, unless it subsamples
+  const bool subsampled = o.first_pass != 0 && sel.samples.size() > o.first_pass;
+  std::future<std::vector<Prepared>> all_async;
+  if (subsampled)
+    all_async = std::async(std::launch::async, [&sel, &o] { return prepare(sel, o.loss); });
+  const measured::Table first = stratified(sel, o.first_pass);
+  const std::vector<Prepared> first_data = prepare(first, o.loss);
+  say("data: " + std::to_string(sel.samples.size()) + " samples within " +
+      std::to_string(o.cutoff_deg) + " deg; first pass on " + std::to_string(first.samples.size()));
+  // the metrics' floor depends on the data only: found on its own thread while the starts,
+  // which leave a core partly idle, run (a weighted median of 909,696 values: 0.03 s)
+  std::future<double> lift_async =
+      std::async(std::launch::async, [&sel] { return log_ratio_floor(sel); });
+
+  // 1. grid over alpha (for two lobes, over pairs of alphas), the linear albedos solved at each
+  const std::vector<GridPoint> grid = alpha_grid(structure, first, first_data, o);
+  // 2. LM from the best grid points, at least two grid steps apart (in some lobe's alpha)
+  const std::vector<std::size_t> chosen = chosen_starts(grid, o.starts);
+  FitResult res;
+  std::vector<std::vector<int>> start_hold;  // per start: the parameters it held on a bound
+  const std::size_t best_k =
+      run_starts(structure, first_data, grid, chosen, o, say, res.starts, start_hold);
+  const StartResult& best = res.starts[best_k];
+  // 3. polish on every selected sample
+  const std::vector<Prepared> all = subsampled ? all_async.get() : first_data;
+  Solved pr = polish(structure, all, best.params, start_hold[best_k], o, say);
+  const std::vector<double> unordered = pr.x;
+  order_lobes(structure, pr.x);
+  if (pr.x != unordered || !o.reuse_polish_jtj) pr.jtj.clear();  // swapped lobes: so its slots
+  if (std::getenv("BRDFKIT_CERES_REPORT")) say(pr.last.FullReport());
+  res.iterations = pr.iterations;
+  res.termination = pr.termination;
+  say("polish on " + std::to_string(all.size()) + " samples: cost " + std::to_string(pr.cost) +
+      ", " + std::to_string(res.iterations) + " iterations, " + res.termination);
+
+  // 4. 1-sigma of the free parameters (sandwich_sigma), and how far each holds
+  sigma_stage(structure, all, pr, o, say, res);
   res.material = unpack_material(templ, pr.x);
   // the Lambert-only baseline, fitted on the first-pass samples, judged on all with the fit
-  Material lambert_fit;
-  if (!lambert) {
-    lambert_fit.params.model = Model::lambert;
-    const Structure ls{lambert_fit.params};
-    std::vector<double> lx = pack(ls);
-    linear_albedos(first, {}, lx);
-    const Solved lp = solve_bounded(ls, first_data, lx, o, o.max_iterations, 1e-10);
-    lambert_fit = unpack_material(lambert_fit, lp.x);
-  }
+  const Material lambert_fit = lambert ? Material{} : lambert_baseline(first, first_data, o);
   const double lift = lift_async.get();
   const std::vector<Metrics> metrics =
       lambert ? evaluate_with_floor(sel, {&res.material}, lift)
@@ -413,56 +524,7 @@ FitResult fit_table(const measured::Table& data, bool selected, const Material& 
   res.quality = res.metrics.log_ratio_rms < FitResult::kGoodBelow   ? "good"
                 : res.metrics.log_ratio_rms < FitResult::kFairBelow ? "fair"
                                                                     : "poor";
-  // A fit the data cannot determine is none of those, however small its residual: fewer
-  // samples, or fewer distinct (wi, wo) pairs, than the free parameters that act on one colour
-  // channel (a sample gives one equation per channel: kd_r and ks_r are fixed by the red values
-  // alone, alpha and a shared eta by every channel), or a singular J^T J (a sigma that is not
-  // finite). Distinct pairs are counted only up to that number + 1.
-  {
-    const std::vector<bool> free = free_parameters(structure);
-    res.free_parameters = static_cast<int>(std::count(free.begin(), free.end(), true));
-    int shared = 0, per_channel[3] = {0, 0, 0};
-    for (std::size_t slot = 0; slot < free.size(); ++slot) {
-      if (!free[slot]) continue;
-      const int k = static_cast<int>(slot) % kParams;
-      const MaterialParams<double>& lobe = structure[slot / kParams];
-      if (k < kLogAlphaX)
-        ++per_channel[k % 3];  // kd, ks
-      else if (k >= kFresnel0 && fresnel_per_channel(lobe, (k - kFresnel0) / 3))
-        ++per_channel[(k - kFresnel0) % 3];
-      else
-        ++shared;
-    }
-    res.unknowns_per_channel = shared + *std::max_element(per_channel, per_channel + 3);
-    res.fitted_samples = sel.samples.size();
-    std::vector<const measured::Sample*> seen;
-    for (const measured::Sample& smp : sel.samples) {
-      if (seen.size() > static_cast<std::size_t>(res.unknowns_per_channel)) break;
-      const bool again = std::any_of(seen.begin(), seen.end(), [&](const measured::Sample* q) {
-        return q->wi == smp.wi && q->wo == smp.wo;
-      });
-      if (!again) seen.push_back(&smp);
-    }
-    res.distinct_directions = seen.size();
-    std::string why;
-    const auto need = static_cast<std::size_t>(res.unknowns_per_channel);
-    const std::string unknowns = std::to_string(need) + " free parameters per colour channel (" +
-                                 std::to_string(res.free_parameters) + " in all)";
-    if (res.fitted_samples < need)
-      why = std::to_string(res.fitted_samples) + " samples for " + unknowns;
-    else if (res.distinct_directions < need)
-      why = std::to_string(res.distinct_directions) + " distinct (wi, wo) pairs for " + unknowns;
-    else if (o.covariance && res.sigma.is_object() && res.sigma.contains("error"))
-      why = res.sigma["error"].get<std::string>();
-    else if (o.covariance)
-      for (auto it = res.sigma.begin(); it != res.sigma.end() && why.empty(); ++it)
-        if (!it->is_number() || !std::isfinite(it->get<double>()))
-          why = "the sigma of " + it.key() + " is not finite (J^T J is singular there)";
-    if (!why.empty()) {
-      res.quality = "underdetermined";
-      res.underdetermined = why;
-    }
-  }
+  judge_identifiability(structure, sel, o.covariance, res);
   if (!lambert) {
     res.lambert = metrics[1];
     auto pick = [&](const Metrics& m) {
