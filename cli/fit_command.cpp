@@ -59,54 +59,66 @@ void write_slice(const fit::Slice& s, const std::filesystem::path& prefix) {
 // PREFIX_scatter.png), which works for sparse data (ASTM, CSV, ALTA) where a slice is empty.
 // Both show six decades below the brightest value (a conductor's 1e-30 floor would flatten the
 // rest); points below fall off the scatter's axes.
-void write_fit_figures(const measured::Table& table, double cutoff_deg, const Material& m,
-                       const fit::Slice* slice, const std::string& name,
-                       const std::filesystem::path& prefix) {
-  const double lum[3] = {0.2126, 0.7152, 0.0722};
-  auto l = [&](const Rgb<double>& c) { return c.x * lum[0] + c.y * lum[1] + c.z * lum[2]; };
-  std::vector<tools::Figure> figures;  // drawn at the same time (tools::write_plots)
-  if (slice) {
-    tools::PlotSeries d{"", "image", "1:2:3", {}}, f = d, r = d;
-    double peak = -300;  // log10 of the brightest data or fit value: 6 decades below it shown
-    for (std::size_t i = 0; i < slice->data.size(); ++i) {
-      if (slice->valid[i] && l(slice->data[i]) > 0)
-        peak = std::max(peak, std::log10(l(slice->data[i])));
-      if (l(slice->model[i]) > 0) peak = std::max(peak, std::log10(l(slice->model[i])));
-    }
-    for (int y = 0; y < slice->height; ++y)
-      for (int x = 0; x < slice->width; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y * slice->width + x);
-        // x: MERL's sqrt spacing of theta_h, u = 90 sqrt(theta_h / 90 deg); y: theta_d (deg)
-        const double u = (x + 0.5) / slice->width * 90, td = (y + 0.5) / slice->height * 90;
-        const double dv = l(slice->data[i]), fv = l(slice->model[i]);
-        const double nan = std::nan("");
-        const bool ok = slice->valid[i] && dv > 0;
-        d.rows.push_back({u, td, ok ? std::log10(dv) : nan});
-        f.rows.push_back({u, td, fv > 0 ? std::log10(fv) : nan});
-        r.rows.push_back({u, td, ok && fv > 0 ? std::log10(fv / dv) : nan});
-      }
-    const std::string axes =
-        "set xrange [0:90]\nset yrange [0:90]\nset size ratio -1\n"
-        "set xtics ('0' 0, '1' 9.487, '5' 21.21, '10' 30, '20' 42.43, '45' 63.64, '90' 90)\n"
-        "set grid front\n";
-    const std::string grey =
-        axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)' offset 2,0\n" +
-        "set cbrange [" + std::to_string(peak - 6) + ":" + std::to_string(peak) + "]\n";
-    const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
-    figures.push_back(
-        {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
-          {"fit", xl, yl, grey, {f}, false},
-          {"log10(fit / data): red, fit too bright",
-           xl,
-           yl,
-           axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
-                  "set cblabel 'log10 (fit / data)' offset 0.5,0\n",
-           {r},
-           false}},
-         prefix.string() + "_slices.png",
-         1500,
-         520});
+/// The luminance of a colour (Rec. 709).
+double luminance(const Rgb<double>& c) {
+  return c.x * 0.2126 + c.y * 0.7152 + c.z * 0.0722;
+}
+
+/// The dense table's theta_h x theta_d slice at phi_d = 90 deg: the data, the fit and their log
+/// ratio, with axes and colour bars, six decades below the brightest value.
+tools::Figure slice_figure(const fit::Slice& slice, const std::string& name,
+                           const std::filesystem::path& prefix) {
+  const auto l = luminance;
+  std::vector<tools::Figure> figures;
+  tools::PlotSeries d{"", "image", "1:2:3", {}}, f = d, r = d;
+  double peak = -300;  // log10 of the brightest data or fit value: 6 decades below it shown
+  for (std::size_t i = 0; i < slice.data.size(); ++i) {
+    if (slice.valid[i] && l(slice.data[i]) > 0) peak = std::max(peak, std::log10(l(slice.data[i])));
+    if (l(slice.model[i]) > 0) peak = std::max(peak, std::log10(l(slice.model[i])));
   }
+  for (int y = 0; y < slice.height; ++y)
+    for (int x = 0; x < slice.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y * slice.width + x);
+      // x: MERL's sqrt spacing of theta_h, u = 90 sqrt(theta_h / 90 deg); y: theta_d (deg)
+      const double u = (x + 0.5) / slice.width * 90, td = (y + 0.5) / slice.height * 90;
+      const double dv = l(slice.data[i]), fv = l(slice.model[i]);
+      const double nan = std::nan("");
+      const bool ok = slice.valid[i] && dv > 0;
+      d.rows.push_back({u, td, ok ? std::log10(dv) : nan});
+      f.rows.push_back({u, td, fv > 0 ? std::log10(fv) : nan});
+      r.rows.push_back({u, td, ok && fv > 0 ? std::log10(fv / dv) : nan});
+    }
+  const std::string axes =
+      "set xrange [0:90]\nset yrange [0:90]\nset size ratio -1\n"
+      "set xtics ('0' 0, '1' 9.487, '5' 21.21, '10' 30, '20' 42.43, '45' 63.64, '90' 90)\n"
+      "set grid front\n";
+  const std::string grey =
+      axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)' offset 2,0\n" +
+      "set cbrange [" + std::to_string(peak - 6) + ":" + std::to_string(peak) + "]\n";
+  const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
+  figures.push_back(
+      {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
+        {"fit", xl, yl, grey, {f}, false},
+        {"log10(fit / data): red, fit too bright",
+         xl,
+         yl,
+         axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
+                "set cblabel 'log10 (fit / data)' offset 0.5,0\n",
+         {r},
+         false}},
+       prefix.string() + "_slices.png",
+       1500,
+       520});
+  return figures.front();
+}
+
+/// The fitted samples' data against the fit (f cos theta_i on luminance, log-log, at most 20,000
+/// of them); none where no sample is positive in both.
+std::vector<tools::Figure> scatter_figure(const measured::Table& table, double cutoff_deg,
+                                          const Material& m, const std::string& name,
+                                          const std::filesystem::path& prefix) {
+  const auto l = luminance;
+  std::vector<tools::Figure> figures;
   // filled squares: at 0.3 the same 2-pixel marks as filled circles (pt 7), which took gnuplot's
   // cairo terminal 0.32 s for these 20,000 points against 0.13 s
   tools::PlotSeries pts{"samples", "points pt 5 ps 0.3", "1:2", {}},
@@ -141,13 +153,22 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
                        620,
                        600});
   }
-  tools::write_plots(figures);
+  return figures;
+}
+
+void write_fit_figures(const measured::Table& table, double cutoff_deg, const Material& m,
+                       const fit::Slice* slice, const std::string& name,
+                       const std::filesystem::path& prefix) {
+  std::vector<tools::Figure> figures = scatter_figure(table, cutoff_deg, m, name, prefix);
+  if (slice) figures.insert(figures.begin(), slice_figure(*slice, name, prefix));
+  tools::write_plots(figures);  // drawn at the same time
 }
 
 // The fit's summary on stderr: the parameters with their sigmas, the metrics, the comparison
 // with Lambert, and a warning for every parameter at a limit, a poor fit or a failed energy check.
-void print_summary(const fit::FitResult& r, const Material& templ, const fit::FitOptions& o,
-                   const montecarlo::CheckResult& energy, std::size_t gamut) {
+/// The fitted material's parameters, each with its sigma (and where a sigma is no error bar, how
+/// far it drifts), lobe by lobe.
+void print_parameters(const fit::FitResult& r) {
   std::cerr << r.material.name << ": " << describe(r.material) << "\n";
   const fit::Structure lobes = lobes_of(r.material);
   const std::vector<double> packed = fit::pack(lobes);
@@ -192,26 +213,11 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
       }
     if (sep == ", ") std::cerr << "\n";  // a line of Fresnel parameters was written
   }
-  std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
-            << core::format_number(r.metrics.log, 4) << ", cube-root "
-            << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
-            << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
-            << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
-            << " samples ("
-            << (r.quality == "underdetermined" ? "underdetermined, not graded"
-                                               : r.quality + " fit on the RMS log ratio")
-            << ")\n"
-            << "  " << r.iterations << " iterations (" << r.termination << "), "
-            << core::format_number(r.seconds, 3) << " s\n";
-  if (templ.params.model == Model::cook_torrance)
-    std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
-              << core::format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
-              << core::format_number(r.lambert.rel_rmse, 3) << ")\n";
-  if (gamut)
-    std::cerr
-        << "  note: " << gamut
-        << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
-           "kd, ks >= 0 cannot follow them\n";
+}
+
+/// The warnings a fit's result calls for: parameters at a bound or at the grid's floor, no
+/// convergence, too few data for the model, sigmas that are no error bars, a poor fit.
+void print_warnings(const fit::FitResult& r, const fit::Structure& lobes) {
   for (const auto& b : r.at_bound) {
     // the names the summary above prints
     std::string name = fit::slot_label(lobes, b.slot);
@@ -250,6 +256,10 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
               << " >= 0.5: fit and data differ by a typical factor above 1.65 over the lobe): "
                  "this model "
                  "cannot explain the data\n";
+}
+
+/// The fitted material's energy check, and the likely cause where it fails.
+void print_energy(const montecarlo::CheckResult& energy, const fit::Structure& lobes) {
   if (energy.inconclusive)
     std::cerr << "brdfkit: the fitted material's energy check is INCONCLUSIVE: " << energy.detail
               << "\n";
@@ -271,6 +281,34 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
       }
   } else
     std::cerr << "  energy check: pass (max " << core::format_number(energy.value, 5) << ")\n";
+}
+
+void print_summary(const fit::FitResult& r, const Material& templ, const fit::FitOptions& o,
+                   const montecarlo::CheckResult& energy, std::size_t gamut) {
+  print_parameters(r);
+  std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
+            << core::format_number(r.metrics.log, 4) << ", cube-root "
+            << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
+            << core::format_number(r.metrics.rel_rmse, 4) << ", RMS log ratio "
+            << core::format_number(r.metrics.log_ratio_rms, 4) << " over " << r.metrics.samples
+            << " samples ("
+            << (r.quality == "underdetermined" ? "underdetermined, not graded"
+                                               : r.quality + " fit on the RMS log ratio")
+            << ")\n"
+            << "  " << r.iterations << " iterations (" << r.termination << "), "
+            << core::format_number(r.seconds, 3) << " s\n";
+  if (templ.params.model == Model::cook_torrance)
+    std::cerr << "  against a Lambert-only fit: " << fit::to_string(o.loss) << " loss ratio "
+              << core::format_number(r.gain_over_lambert, 3) << " (Lambert relative RMSE "
+              << core::format_number(r.lambert.rel_rmse, 3) << ")\n";
+  if (gamut)
+    std::cerr
+        << "  note: " << gamut
+        << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
+           "kd, ks >= 0 cannot follow them\n";
+  const fit::Structure lobes = lobes_of(r.material);
+  print_warnings(r, lobes);
+  print_energy(energy, lobes);
 }
 
 struct FitArgs {
