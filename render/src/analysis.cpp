@@ -271,32 +271,81 @@ std::string PixelCheck::summary() const {
   return std::string(b) + (where.empty() ? "" : "; worst at " + where);
 }
 
-PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuffers& img,
-                        const RenderBuffers* reference,
-                        const std::map<std::string, Material>& emitted) {
-  constexpr double kRu = 128.0 / 16777216.0, kUlps = 16, kFilter = 1.0 / 128;
-  constexpr double kUnitUlp = 1.0 / 16777216.0;  // ulp(1) / 2: a unit vector's components
-  auto material_of = [&](int mi) -> const Material& {
-    const std::string& key = t.materials.at(static_cast<std::size_t>(mi));
-    const auto it = emitted.find(key);
-    return it != emitted.end() ? it->second : s.materials.at(key);
+namespace {
+
+// The pixel check's constants: a float's relative rounding (128 ulps of 1), the float
+// directions' error (16 ulps of a unit vector's component), and the environment's filtering.
+constexpr double kRu = 128.0 / 16777216.0, kUlps = 16, kFilter = 1.0 / 128;
+constexpr double kUnitUlp = 1.0 / 16777216.0;  // ulp(1) / 2: a unit vector's components
+
+// The shadow map's view of one point (shadow_states): the light-space depths below which it is
+// shadowed for sure (lo) and at or above which it is lit for sure (hi), and a point on the ray
+// through the centre of each texel the shader reads there, appended to taps; false where the
+// point is outside the map, which the shader calls lit.
+bool map_taps(const Scene& s, const Light& light, const ShadingPoint& q, const glm::dmat4& vp,
+              const glm::dmat4& inv, double extent, int pcf_r, double guard, double& lo, double& hi,
+              std::vector<Vec3<double>>& taps) {
+  const int res = s.shadow.resolution;
+  Vec3<double> wi;
+  Rgb<double> e;
+  light_at(light, q.p, wi, e);
+  const bool point = light.type == Light::Type::point;
+  const double dp =
+      point ? glm::length(q.p - light.position) : glm::dot(q.p, glm::normalize(light.direction));
+  // the shader takes theta_i from the facet, which is off the interpolated normal by up to
+  // half a tessellation step: the bias lies between its values at theta_i -+ that step
+  const Object* ob = q.object >= 0 ? &s.objects[static_cast<std::size_t>(q.object)] : nullptr;
+  const double step = ob ? facet_half_step(*ob) : 0.0;
+  const double theta = std::acos(std::clamp(glm::dot(q.frame.n, wi), -1.0, 1.0));
+  auto tan_of = [](double th) {
+    const double ci = std::max(std::cos(std::clamp(th, 0.0, core::kPi / 2)), 1e-4);
+    return std::min(std::sqrt(std::max(1 - ci * ci, 0.0)) / ci, 20.0);
   };
-  // the points, and per light their exact visibility and filter-reach state
-  const std::vector<ShadingPoint> px = shading_points(s, img, 1);
+  // the shader's bias texel: per unit distance x the distance (point), as the map stores it
+  const double bt = extent * (point ? dp : 1.0) / res;
+  auto bias_at = [&](double th) {
+    return bt * (s.shadow.bias + s.shadow.slope_bias * (pcf_r + 0.5) * tan_of(th));
+  };
+  const double margin = 0.5 * s.shadow.bias * bt;
+  lo = dp - bias_at(theta + step) - margin;  // below: shadowed for sure
+  hi = dp - bias_at(theta - step) + margin;  // at or above: lit for sure
+  // the texels the shader reads: its own (both, near a boundary) and r around, clamped
+  const glm::dvec4 c = vp * glm::dvec4(q.p, 1.0);
+  const double u = (c.x / c.w * 0.5 + 0.5) * res, v = (c.y / c.w * 0.5 + 0.5) * res;
+  if (!(c.w > 0) || !(u >= 0 && u <= res && v >= 0 && v <= res))
+    return false;  // outside the map: the shader calls it lit
+  const int u0 = std::max(int(std::floor(u - guard)) - pcf_r, 0);
+  const int u1 = std::min(int(std::floor(u + guard)) + pcf_r, res - 1);
+  const int v0 = std::max(int(std::floor(v - guard)) - pcf_r, 0);
+  const int v1 = std::min(int(std::floor(v + guard)) + pcf_r, res - 1);
+  const double zn = c.z / c.w;
+  for (int a = u0; a <= u1; ++a)
+    for (int b = v0; b <= v1; ++b) {
+      // a point on the ray through the texel's centre, where the map was rasterized
+      const glm::dvec4 w =
+          inv * glm::dvec4(2 * (a + 0.5) / res - 1, 2 * (b + 0.5) / res - 1, zn, 1.0);
+      taps.push_back(Vec3<double>(w) / w.w);
+    }
+  return true;
+}
+
+// Per point i and light l (index i * nl + l): whether the light reaches it (visible) and whether
+// the shadow map's filter may give another answer there (edge).
+// The shadow map, as the shader reads it: at the point p (light-space depth d_p) it takes the
+// (2 r + 1)^2 texels around p's own, r the PCF radius, clamped to the map, and counts those
+// whose stored depth (the first surface the light's ray through the texel's centre meets) is
+// >= d_p - bias, bias = texel (b + s (r + 1/2) tan theta_i). The check takes those very texels
+// from the map's view-projection (both texels where p lies within float rounding of a texel
+// boundary) and casts the exact ray through each centre. A pixel is exact when every such
+// ray gives the answer p's exact visibility gives, with a margin of half the constant bias
+// (b texel / 2: the shader takes theta_i from the facet, this from the interpolated normal)
+// and m, the depth by which the tessellation's facets can move a surface (a sphere's sagitta
+// over the cosine of the light's incidence), and no ray passes a sphere nearer its rim than
+// its facets reach (the raster's sphere may miss that ray). Elsewhere it may be lit anything
+// from 0 to 1.
+void shadow_states(const Scene& s, const RenderBuffers& img, const std::vector<ShadingPoint>& px,
+                   std::vector<unsigned char>& visible, std::vector<unsigned char>& edge) {
   const std::size_t n = px.size(), nl = s.lights.size();
-  std::vector<unsigned char> visible(n * nl, 1), edge(n * nl, 0);
-  // The shadow map, as the shader reads it: at the point p (light-space depth d_p) it takes the
-  // (2 r + 1)^2 texels around p's own, r the PCF radius, clamped to the map, and counts those
-  // whose stored depth (the first surface the light's ray through the texel's centre meets) is
-  // >= d_p - bias, bias = texel (b + s (r + 1/2) tan theta_i). The check takes those very texels
-  // from the map's view-projection (both texels where p lies within float rounding of a texel
-  // boundary) and casts the exact ray through each centre. A pixel is exact when every such
-  // ray gives the answer p's exact visibility gives, with a margin of half the constant bias
-  // (b texel / 2: the shader takes theta_i from the facet, this from the interpolated normal)
-  // and m, the depth by which the tessellation's facets can move a surface (a sphere's sagitta
-  // over the cosine of the light's incidence), and no ray passes a sphere nearer its rim than
-  // its facets reach (the raster's sphere may miss that ray). Elsewhere it may be lit anything
-  // from 0 to 1.
   const int pcf_r = (s.shadow.pcf - 1) / 2;
   const double sagitta = [&] {
     double m = 0;
@@ -331,51 +380,9 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
     std::vector<unsigned char> outside(n, 0);
     std::vector<double> lo(n), hi(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const ShadingPoint& q = px[i];
       first[i] = taps.size();
       visible[i * nl + l] = lit[i];
-      Vec3<double> wi;
-      Rgb<double> e;
-      light_at(light, q.p, wi, e);
-      const bool point = light.type == Light::Type::point;
-      const double dp = point ? glm::length(q.p - light.position)
-                              : glm::dot(q.p, glm::normalize(light.direction));
-      // the shader takes theta_i from the facet, which is off the interpolated normal by up to
-      // half a tessellation step: the bias lies between its values at theta_i -+ that step
-      const Object* ob = q.object >= 0 ? &s.objects[static_cast<std::size_t>(q.object)] : nullptr;
-      const double step = ob ? facet_half_step(*ob) : 0.0;
-      const double theta = std::acos(std::clamp(glm::dot(q.frame.n, wi), -1.0, 1.0));
-      auto tan_of = [](double th) {
-        const double ci = std::max(std::cos(std::clamp(th, 0.0, core::kPi / 2)), 1e-4);
-        return std::min(std::sqrt(std::max(1 - ci * ci, 0.0)) / ci, 20.0);
-      };
-      // the shader's bias texel: per unit distance x the distance (point), as the map stores it
-      const double bt = extent * (point ? dp : 1.0) / res;
-      auto bias_at = [&](double th) {
-        return bt * (s.shadow.bias + s.shadow.slope_bias * (pcf_r + 0.5) * tan_of(th));
-      };
-      const double margin = 0.5 * s.shadow.bias * bt;
-      lo[i] = dp - bias_at(theta + step) - margin;  // below: shadowed for sure
-      hi[i] = dp - bias_at(theta - step) + margin;  // at or above: lit for sure
-      // the texels the shader reads: its own (both, near a boundary) and r around, clamped
-      const glm::dvec4 c = vp * glm::dvec4(q.p, 1.0);
-      const double u = (c.x / c.w * 0.5 + 0.5) * res, v = (c.y / c.w * 0.5 + 0.5) * res;
-      if (!(c.w > 0) || !(u >= 0 && u <= res && v >= 0 && v <= res)) {
-        outside[i] = 1;  // the shader calls it lit
-        continue;
-      }
-      const int u0 = std::max(int(std::floor(u - guard)) - pcf_r, 0);
-      const int u1 = std::min(int(std::floor(u + guard)) + pcf_r, res - 1);
-      const int v0 = std::max(int(std::floor(v - guard)) - pcf_r, 0);
-      const int v1 = std::min(int(std::floor(v + guard)) + pcf_r, res - 1);
-      const double zn = c.z / c.w;
-      for (int a = u0; a <= u1; ++a)
-        for (int b = v0; b <= v1; ++b) {
-          // a point on the ray through the texel's centre, where the map was rasterized
-          const glm::dvec4 w =
-              inv * glm::dvec4(2 * (a + 0.5) / res - 1, 2 * (b + 0.5) / res - 1, zn, 1.0);
-          taps.push_back(Vec3<double>(w) / w.w);
-        }
+      outside[i] = !map_taps(s, light, px[i], vp, inv, extent, pcf_r, guard, lo[i], hi[i], taps);
     }
     first[n] = taps.size();
     std::vector<double> cos_hit;
@@ -393,110 +400,154 @@ PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuff
       edge[i * nl + l] = !sure;
     }
   }
+}
+
+// One light's term at a pixel: its local direction, irradiance and f cos times it.
+struct LightTerm {
+  Vec3<double> wi_l;
+  Rgb<double> e, value;
+};
+
+// How much the pixel's shading can move when its directions are floats (kUlps of a unit
+// vector's component each way, per component) and, with an environment, its mirror direction.
+Rgb<double> float_sensitivity(const Scene& s, const ShadingTables& t, const ShadingPoint& q,
+                              const Material& m, const std::vector<LightTerm>& terms,
+                              const Vec3<double>& wo_l, const Rgb<double>& env) {
+  Rgb<double> sens(0);
+  for (const LightTerm& tm : terms) {
+    const double x[6] = {tm.wi_l.x, tm.wi_l.y, tm.wi_l.z, wo_l.x, wo_l.y, wo_l.z};
+    for (int j = 0; j < 6; ++j) {
+      Rgb<double> most(0);
+      for (double sg : {-1.0, 1.0}) {
+        double y[6];
+        std::copy(x, x + 6, y);
+        y[j] += sg * kUlps * kUnitUlp;  // a float dot product with a unit vector
+        const Vec3<double> a(y[0], y[1], y[2]), b(y[3], y[4], y[5]);
+        const Rgb<double> g = eval_material(m, a, b) * std::max(a.z, 0.0) * tm.e;
+        for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - tm.value[c]));
+      }
+      sens += most;
+    }
+  }
+  if (s.environment)  // the mirror direction from the float wo
+    for (int j = 0; j < 3; ++j) {
+      Rgb<double> most(0);
+      for (double sg : {-1.0, 1.0}) {
+        Vec3<double> wo2 = q.wo;
+        wo2[j] += sg * kUlps * kUnitUlp;
+        const Rgb<double> g = environment_term(s, t, q.material, m, q.frame, wo2);
+        for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - env[c]));
+      }
+      sens += most;
+    }
+  return sens;
+}
+
+// How far one covered pixel is from the C++ shading at the raster's own geometry, as a ratio to
+// its own tolerance (check_pixels): visible and edge hold the point's per-light states
+// (shadow_states), m its material.
+struct PixelVerdict {
+  double ratio = 0;         // |raster - C++| over the tolerance, worst channel
+  double tessellation = 0;  // the C++ shading against the exact reference, relative to its peak
+  bool edge = false;        // within a shadow map's filter reach of a shadow edge
+};
+PixelVerdict judge_pixel(const Scene& s, const ShadingTables& t, const RenderBuffers& img,
+                         const RenderBuffers* reference, const ShadingPoint& q, const Material& m,
+                         const unsigned char* visible, const unsigned char* edge) {
+  PixelVerdict v;
+  const Vec3<double> wo_l = q.frame.to_local(q.wo);
+  Rgb<double> cpu(0), tol(0), mag(0);
+  double a2 = 1;
+  auto lobe = [&](const MaterialParams<double>& p) {
+    if (p.model == Model::cook_torrance) a2 = std::min(a2, p.alpha_x * p.alpha_y);
+  };
+  lobe(m.params);
+  for (const auto& lb : m.lobes) lobe(lb);
+  std::vector<LightTerm> terms;
+  for (std::size_t l = 0; l < s.lights.size(); ++l) {
+    Vec3<double> wi;
+    Rgb<double> e;
+    light_at(s.lights[l], q.p, wi, e);
+    const Vec3<double> wi_l = q.frame.to_local(wi);
+    if (wi_l.z <= 0) continue;
+    const Rgb<double> L = eval_material(m, wi_l, wo_l) * wi_l.z * e;
+    mag += L;
+    if (visible[l]) cpu += L;
+    if (edge[l]) {
+      tol += L;
+      v.edge = true;
+    }
+    terms.push_back({wi_l, e, L});
+    const Vec3<double> hv = glm::normalize(wi_l + wo_l);
+    tol += e * (2 * std::numeric_limits<float>::min() /
+                (core::kPi * a2 * std::pow(std::max(hv.z, 1e-3), 4) * std::max(wo_l.z, 1e-9)));
+  }
+  const Rgb<double> env = environment_term(s, t, q.material, m, q.frame, q.wo);
+  cpu += env;
+  mag += env;
+  tol += mag * kRu;
+  if (s.environment) {
+    const double c = glm::dot(q.frame.n, q.wo);
+    const Vec3<double> rr = q.frame.n * (2 * c) - q.wo;
+    const Rgb<double> spec_a =
+        lookup_albedo(t.albedo[static_cast<std::size_t>(q.material)], std::max(c, 0.0));
+    tol += (bilinear_spread(s.environment->radiance, latlong_uv(rr)) * spec_a +
+            m.params.kd * bilinear_spread(t.irradiance, latlong_uv(q.frame.n))) *
+           (kFilter * s.environment->scale);
+  }
+  const float* rc = img.color.at(q.x, q.y);
+  auto ratio = [&](const Rgb<double>& bound) {
+    double worst = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double d = std::abs(double(rc[c]) - cpu[c]);
+      worst = std::max(worst, std::isfinite(d) ? d / std::max(bound[c], 1e-300) : INFINITY);
+    }
+    return worst;
+  };
+  double wr = ratio(tol);
+  // the float directions: the pair's condition, as the GL parity test derives it
+  if (wr > 1) wr = ratio(tol + float_sensitivity(s, t, q, m, terms, wo_l, env));
+  v.ratio = wr;
+  if (reference) {
+    const float* ref = reference->color.at(q.x, q.y);
+    if (reference->position.at(q.x, q.y)[3] == img.position.at(q.x, q.y)[3]) {
+      double peak = 0, d = 0;
+      for (int c = 0; c < 3; ++c) {
+        peak = std::max(peak, std::abs(double(ref[c])));
+        d = std::max(d, std::abs(cpu[c] - ref[c]));
+      }
+      v.tessellation = peak > 0 ? d / peak : 0;
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+PixelCheck check_pixels(const Scene& s, const ShadingTables& t, const RenderBuffers& img,
+                        const RenderBuffers* reference,
+                        const std::map<std::string, Material>& emitted) {
+  auto material_of = [&](int mi) -> const Material& {
+    const std::string& key = t.materials.at(static_cast<std::size_t>(mi));
+    const auto it = emitted.find(key);
+    return it != emitted.end() ? it->second : s.materials.at(key);
+  };
+  // the points, and per light their exact visibility and filter-reach state
+  const std::vector<ShadingPoint> px = shading_points(s, img, 1);
+  const std::size_t n = px.size(), nl = s.lights.size();
+  std::vector<unsigned char> visible(n * nl, 1), edge(n * nl, 0);
+  shadow_states(s, img, px, visible, edge);
   PixelCheck r;
   r.pixels = n;
   std::vector<double> worst_of(n, 0), tess_of(n, 0);
   std::vector<unsigned char> any_edge(n, 0);
   core::parallel_for(static_cast<int>(n), [&](int ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
-    const ShadingPoint& q = px[i];
-    const Material& m = material_of(q.material);
-    const Vec3<double> wo_l = q.frame.to_local(q.wo);
-    Rgb<double> cpu(0), tol(0), mag(0);
-    double a2 = 1;
-    auto lobe = [&](const MaterialParams<double>& p) {
-      if (p.model == Model::cook_torrance) a2 = std::min(a2, p.alpha_x * p.alpha_y);
-    };
-    lobe(m.params);
-    for (const auto& lb : m.lobes) lobe(lb);
-    struct Term {
-      Vec3<double> wi_l;
-      Rgb<double> e, value;
-    };
-    std::vector<Term> terms;
-    for (std::size_t l = 0; l < nl; ++l) {
-      Vec3<double> wi;
-      Rgb<double> e;
-      light_at(s.lights[l], q.p, wi, e);
-      const Vec3<double> wi_l = q.frame.to_local(wi);
-      if (wi_l.z <= 0) continue;
-      const Rgb<double> L = eval_material(m, wi_l, wo_l) * wi_l.z * e;
-      mag += L;
-      if (visible[i * nl + l]) cpu += L;
-      if (edge[i * nl + l]) {
-        tol += L;
-        any_edge[i] = 1;
-      }
-      terms.push_back({wi_l, e, L});
-      const Vec3<double> hv = glm::normalize(wi_l + wo_l);
-      tol += e * (2 * std::numeric_limits<float>::min() /
-                  (core::kPi * a2 * std::pow(std::max(hv.z, 1e-3), 4) * std::max(wo_l.z, 1e-9)));
-    }
-    const Rgb<double> env = environment_term(s, t, q.material, m, q.frame, q.wo);
-    cpu += env;
-    mag += env;
-    tol += mag * kRu;
-    if (s.environment) {
-      const double c = glm::dot(q.frame.n, q.wo);
-      const Vec3<double> rr = q.frame.n * (2 * c) - q.wo;
-      const Rgb<double> spec_a =
-          lookup_albedo(t.albedo[static_cast<std::size_t>(q.material)], std::max(c, 0.0));
-      tol += (bilinear_spread(s.environment->radiance, latlong_uv(rr)) * spec_a +
-              m.params.kd * bilinear_spread(t.irradiance, latlong_uv(q.frame.n))) *
-             (kFilter * s.environment->scale);
-    }
-    const float* rc = img.color.at(q.x, q.y);
-    auto ratio = [&](const Rgb<double>& bound) {
-      double worst = 0;
-      for (int c = 0; c < 3; ++c) {
-        const double d = std::abs(double(rc[c]) - cpu[c]);
-        worst = std::max(worst, std::isfinite(d) ? d / std::max(bound[c], 1e-300) : INFINITY);
-      }
-      return worst;
-    };
-    double wr = ratio(tol);
-    if (wr > 1) {  // the float directions: the pair's condition, as the GL parity test derives it
-      Rgb<double> sens(0);
-      for (const Term& tm : terms) {
-        const double x[6] = {tm.wi_l.x, tm.wi_l.y, tm.wi_l.z, wo_l.x, wo_l.y, wo_l.z};
-        for (int j = 0; j < 6; ++j) {
-          Rgb<double> most(0);
-          for (double sg : {-1.0, 1.0}) {
-            double y[6];
-            std::copy(x, x + 6, y);
-            y[j] += sg * kUlps * kUnitUlp;  // a float dot product with a unit vector
-            const Vec3<double> a(y[0], y[1], y[2]), b(y[3], y[4], y[5]);
-            const Rgb<double> g = eval_material(m, a, b) * std::max(a.z, 0.0) * tm.e;
-            for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - tm.value[c]));
-          }
-          sens += most;
-        }
-      }
-      if (s.environment)  // the mirror direction from the float wo
-        for (int j = 0; j < 3; ++j) {
-          Rgb<double> most(0);
-          for (double sg : {-1.0, 1.0}) {
-            Vec3<double> wo2 = q.wo;
-            wo2[j] += sg * kUlps * kUnitUlp;
-            const Rgb<double> g = environment_term(s, t, q.material, m, q.frame, wo2);
-            for (int c = 0; c < 3; ++c) most[c] = std::max(most[c], std::abs(g[c] - env[c]));
-          }
-          sens += most;
-        }
-      wr = ratio(tol + sens);
-    }
-    worst_of[i] = wr;
-    if (reference) {
-      const float* ref = reference->color.at(q.x, q.y);
-      if (reference->position.at(q.x, q.y)[3] == img.position.at(q.x, q.y)[3]) {
-        double peak = 0, d = 0;
-        for (int c = 0; c < 3; ++c) {
-          peak = std::max(peak, std::abs(double(ref[c])));
-          d = std::max(d, std::abs(cpu[c] - ref[c]));
-        }
-        tess_of[i] = peak > 0 ? d / peak : 0;
-      }
-    }
+    const PixelVerdict v = judge_pixel(s, t, img, reference, px[i], material_of(px[i].material),
+                                       &visible[i * nl], &edge[i * nl]);
+    worst_of[i] = v.ratio;
+    tess_of[i] = v.tessellation;
+    any_edge[i] = v.edge;
   });
   for (std::size_t i = 0; i < n; ++i) {
     r.shadow_edge += any_edge[i];
