@@ -574,6 +574,122 @@ Rgb<double> normal_incidence(const MaterialParams<double>& p) {
 
 }  // namespace
 
+namespace {
+
+// The cheaper forms prune() tries for a material, in order, each through attempt(change, next),
+// which takes it into `current` where its error is within the budget: each lobe's cheaper
+// Fresnel and Smith form, as entries of the table of terms (brdf/model.hpp) name them, then no
+// diffuse term, no further lobe (the last first), and Lambert only.
+void try_cheaper_forms(const Material& original, const Material& current,
+                       const std::function<void(const std::string&, Material)>& attempt) {
+  // lobe l of a material (0: params, then Material::lobes); each lobe's cheaper terms are
+  // tried in turn, as entries of the table of terms (brdf/model.hpp) name them
+  auto lobe = [](Material& m, std::size_t l) -> MaterialParams<double>& {
+    return l == 0 ? m.params : m.lobes[l - 1];
+  };
+  const std::size_t lobes = original.lobes.size() + 1;
+  auto which = [&](std::size_t l) {
+    return lobes == 1 ? std::string() : " (lobe " + std::to_string(l + 1) + ")";
+  };
+  if (original.params.model == Model::cook_torrance) {
+    for (std::size_t l = 0; l < lobes; ++l) {
+      const MaterialParams<double>& p = l == 0 ? original.params : original.lobes[l - 1];
+      if (const FresnelType cheaper = term(p.fresnel).cheaper; cheaper != p.fresnel) {
+        // the cheaper entry's parameter 0 is its f0 (model.hpp asserts it), set to F at
+        // normal incidence
+        Material next = current;
+        MaterialParams<double>& q = lobe(next, l);
+        q.fresnel = cheaper;
+        q.f0 = normal_incidence(p);
+        q.schlick_cosine = SchlickCosine::h_dot_wi;
+        // "exact dielectric", "exact conductor": the table-backed entries are the exact forms
+        attempt((term(p.fresnel).table_backed ? "exact " : "") + to_string(p.fresnel) +
+                    " Fresnel -> " + capitalised(to_string(cheaper)) + " (f0 = F(0 degrees))" +
+                    which(l),
+                next);
+      }
+      if (term(p.masking).smith && term(p.smith_form).cheaper != p.smith_form &&
+          term(p.distribution).rational_lambda) {
+        Material next = current;
+        lobe(next, l).smith_form = term(p.smith_form).cheaper;
+        attempt("exact Smith Lambda -> Walter's rational G1" + which(l), next);
+      }
+    }
+    const MaterialParams<double>& p = original.params;
+    if (p.kd.x > 0 || p.kd.y > 0 || p.kd.z > 0) {
+      Material next = current;
+      next.params.kd = Rgb<double>(0);
+      attempt("drop the diffuse term (kd -> 0)", next);
+    }
+    for (std::size_t l = lobes; l-- > 1;) {  // a further lobe, the last first
+      Material next = current;
+      next.lobes.erase(next.lobes.begin() + static_cast<std::ptrdiff_t>(l - 1));
+      attempt("drop specular lobe " + std::to_string(l + 1), next);
+    }
+    {
+      Material next = current;
+      next.params.model = Model::lambert;
+      next.lobes.clear();
+      attempt(lobes == 1 ? "drop the specular term (Lambert only)"
+                         : "drop every specular lobe (Lambert only)",
+              next);
+    }
+  }
+}
+
+// One material's pruning (prune): the reference radiance at its points, then each cheaper form
+// (try_cheaper_forms) measured against it; the steps appended, the material it comes to returned.
+Material prune_material(const Scene& s, const ShadingTables& t, std::size_t mi,
+                        const std::vector<ShadingPoint>& points, double max_error,
+                        std::vector<PruneStep>& steps) {
+  const std::string& key = t.materials[mi];
+  const Material& original = s.materials.at(key);
+  std::vector<const ShadingPoint*> mine;
+  for (const auto& p : points)
+    if (p.material == static_cast<int>(mi)) mine.push_back(&p);
+  // the reference radiance of every point, and its peak and RMS
+  ShadingTables tables = t;
+  std::vector<Rgb<double>> ref;
+  double peak = 0, sum2 = 0;
+  for (const auto* p : mine) {
+    ref.push_back(shade(s, t, static_cast<int>(mi), original, p->frame, p->p, p->wo));
+    for (int c = 0; c < 3; ++c) {
+      peak = std::max(peak, ref.back()[c]);
+      sum2 += ref.back()[c] * ref.back()[c];
+    }
+  }
+  const double rms_ref = mine.empty() ? 0 : std::sqrt(sum2 / (3.0 * mine.size()));
+  auto measure = [&](const Material& m, double& err, double& rms) {
+    if (s.environment) tables.albedo[mi] = specular_albedo_table(m);
+    double worst = 0, d2 = 0;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      const Rgb<double> v =
+          shade(s, tables, static_cast<int>(mi), m, mine[i]->frame, mine[i]->p, mine[i]->wo);
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::abs(v[c] - ref[i][c]);
+        worst = std::max(worst, d);
+        d2 += d * d;
+      }
+    }
+    err = peak > 0 ? worst / peak : 0;
+    rms = rms_ref > 0 ? std::sqrt(d2 / (3.0 * std::max<std::size_t>(1, mine.size()))) / rms_ref : 0;
+  };
+  Material current = original;
+  auto attempt = [&](const std::string& change, Material next) {
+    PruneStep step;
+    step.material = key;
+    step.change = change;
+    measure(next, step.error, step.rms);
+    step.accepted = step.error <= max_error;
+    if (step.accepted) current = std::move(next);
+    steps.push_back(step);
+  };
+  try_cheaper_forms(original, current, attempt);
+  return current;
+}
+
+}  // namespace
+
 PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g, double max_error,
                   const std::function<void(const std::string&)>& on_material) {
   PruneResult r;
@@ -582,102 +698,7 @@ PruneResult prune(const Scene& s, const ShadingTables& t, const RenderBuffers& g
   for (std::size_t mi = 0; mi < t.materials.size(); ++mi) {
     const std::string& key = t.materials[mi];
     if (on_material) on_material(key);
-    const Material& original = s.materials.at(key);
-    std::vector<const ShadingPoint*> mine;
-    for (const auto& p : points)
-      if (p.material == static_cast<int>(mi)) mine.push_back(&p);
-    // the reference radiance of every point, and its peak and RMS
-    ShadingTables tables = t;
-    std::vector<Rgb<double>> ref;
-    double peak = 0, sum2 = 0;
-    for (const auto* p : mine) {
-      ref.push_back(shade(s, t, static_cast<int>(mi), original, p->frame, p->p, p->wo));
-      for (int c = 0; c < 3; ++c) {
-        peak = std::max(peak, ref.back()[c]);
-        sum2 += ref.back()[c] * ref.back()[c];
-      }
-    }
-    const double rms_ref = mine.empty() ? 0 : std::sqrt(sum2 / (3.0 * mine.size()));
-    auto measure = [&](const Material& m, double& err, double& rms) {
-      if (s.environment) tables.albedo[mi] = specular_albedo_table(m);
-      double worst = 0, d2 = 0;
-      for (std::size_t i = 0; i < mine.size(); ++i) {
-        const Rgb<double> v =
-            shade(s, tables, static_cast<int>(mi), m, mine[i]->frame, mine[i]->p, mine[i]->wo);
-        for (int c = 0; c < 3; ++c) {
-          const double d = std::abs(v[c] - ref[i][c]);
-          worst = std::max(worst, d);
-          d2 += d * d;
-        }
-      }
-      err = peak > 0 ? worst / peak : 0;
-      rms =
-          rms_ref > 0 ? std::sqrt(d2 / (3.0 * std::max<std::size_t>(1, mine.size()))) / rms_ref : 0;
-    };
-    Material current = original;
-    auto attempt = [&](const std::string& change, Material next) {
-      PruneStep step;
-      step.material = key;
-      step.change = change;
-      measure(next, step.error, step.rms);
-      step.accepted = step.error <= max_error;
-      if (step.accepted) current = std::move(next);
-      r.steps.push_back(step);
-    };
-    // lobe l of a material (0: params, then Material::lobes); each lobe's cheaper terms are
-    // tried in turn, as entries of the table of terms (brdf/model.hpp) name them
-    auto lobe = [](Material& m, std::size_t l) -> MaterialParams<double>& {
-      return l == 0 ? m.params : m.lobes[l - 1];
-    };
-    const std::size_t lobes = original.lobes.size() + 1;
-    auto which = [&](std::size_t l) {
-      return lobes == 1 ? std::string() : " (lobe " + std::to_string(l + 1) + ")";
-    };
-    if (original.params.model == Model::cook_torrance) {
-      for (std::size_t l = 0; l < lobes; ++l) {
-        const MaterialParams<double>& p = l == 0 ? original.params : original.lobes[l - 1];
-        if (const FresnelType cheaper = term(p.fresnel).cheaper; cheaper != p.fresnel) {
-          // the cheaper entry's parameter 0 is its f0 (model.hpp asserts it), set to F at
-          // normal incidence
-          Material next = current;
-          MaterialParams<double>& q = lobe(next, l);
-          q.fresnel = cheaper;
-          q.f0 = normal_incidence(p);
-          q.schlick_cosine = SchlickCosine::h_dot_wi;
-          // "exact dielectric", "exact conductor": the table-backed entries are the exact forms
-          attempt((term(p.fresnel).table_backed ? "exact " : "") + to_string(p.fresnel) +
-                      " Fresnel -> " + capitalised(to_string(cheaper)) + " (f0 = F(0 degrees))" +
-                      which(l),
-                  next);
-        }
-        if (term(p.masking).smith && term(p.smith_form).cheaper != p.smith_form &&
-            term(p.distribution).rational_lambda) {
-          Material next = current;
-          lobe(next, l).smith_form = term(p.smith_form).cheaper;
-          attempt("exact Smith Lambda -> Walter's rational G1" + which(l), next);
-        }
-      }
-      const MaterialParams<double>& p = original.params;
-      if (p.kd.x > 0 || p.kd.y > 0 || p.kd.z > 0) {
-        Material next = current;
-        next.params.kd = Rgb<double>(0);
-        attempt("drop the diffuse term (kd -> 0)", next);
-      }
-      for (std::size_t l = lobes; l-- > 1;) {  // a further lobe, the last first
-        Material next = current;
-        next.lobes.erase(next.lobes.begin() + static_cast<std::ptrdiff_t>(l - 1));
-        attempt("drop specular lobe " + std::to_string(l + 1), next);
-      }
-      {
-        Material next = current;
-        next.params.model = Model::lambert;
-        next.lobes.clear();
-        attempt(lobes == 1 ? "drop the specular term (Lambert only)"
-                           : "drop every specular lobe (Lambert only)",
-                next);
-      }
-    }
-    r.materials.emplace(key, current);
+    r.materials.emplace(key, prune_material(s, t, mi, points, max_error, r.steps));
   }
   return r;
 }
