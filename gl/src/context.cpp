@@ -324,6 +324,56 @@ unsigned compile_program(const std::string& vertex, const std::string& fragment)
   return p;
 }
 
+namespace {
+
+// The uniform blocks' data into buffers of their own (ubos), bound at each block's binding (its
+// index in `blocks` where it names none).
+void bind_blocks(GLuint prog, const std::vector<UniformBlock>& blocks, std::vector<GLuint>& ubos) {
+  ubos.resize(blocks.size());
+  if (!blocks.empty()) glGenBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const GLuint idx = glGetUniformBlockIndex(prog, blocks[b].name.c_str());
+    if (idx == GL_INVALID_INDEX) throw std::runtime_error("no uniform block " + blocks[b].name);
+    GLuint binding = static_cast<GLuint>(b);
+    if (blocks[b].binding < 0)
+      glUniformBlockBinding(prog, idx, binding);
+    else
+      binding = static_cast<GLuint>(blocks[b].binding);
+    glBindBuffer(GL_UNIFORM_BUFFER, ubos[b]);
+    glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(blocks[b].data.size() * sizeof(float)),
+                 blocks[b].data.data(), GL_STATIC_DRAW);
+    glBindBufferBase(GL_UNIFORM_BUFFER, binding, ubos[b]);
+  }
+}
+
+// Each plain uniform, 1 to 4 floats.
+void set_uniforms(GLuint prog, const std::vector<Uniform>& uniforms) {
+  for (const Uniform& u : uniforms) {
+    const GLint loc = glGetUniformLocation(prog, u.name.c_str());
+    if (loc < 0) throw std::runtime_error("no uniform " + u.name);
+    const std::vector<float>& v = u.value;
+    switch (v.size()) {
+      case 1:
+        glUniform1f(loc, v[0]);
+        break;
+      case 2:
+        glUniform2f(loc, v[0], v[1]);
+        break;
+      case 3:
+        glUniform3f(loc, v[0], v[1], v[2]);
+        break;
+      case 4:
+        glUniform4f(loc, v[0], v[1], v[2], v[3]);
+        break;
+      default:
+        throw std::runtime_error("uniform " + u.name + ": 1 to 4 values, got " +
+                                 std::to_string(v.size()));
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<float> evaluate_pairs(const std::string& version_line, const std::string& library,
                                   const std::string& expression, const std::vector<Pair>& pairs,
                                   const std::vector<UniformBlock>& blocks,
@@ -391,44 +441,8 @@ std::vector<float> evaluate_pairs(const std::string& version_line, const std::st
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, tex[1]);
   glUniform1i(glGetUniformLocation(prog, "bk_wo_tex"), 1);
-  std::vector<GLuint>& ubos = o.ubos;
-  ubos.resize(blocks.size());
-  if (!blocks.empty()) glGenBuffers(static_cast<GLsizei>(ubos.size()), ubos.data());
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    const GLuint idx = glGetUniformBlockIndex(prog, blocks[b].name.c_str());
-    if (idx == GL_INVALID_INDEX) throw std::runtime_error("no uniform block " + blocks[b].name);
-    GLuint binding = static_cast<GLuint>(b);
-    if (blocks[b].binding < 0)
-      glUniformBlockBinding(prog, idx, binding);
-    else
-      binding = static_cast<GLuint>(blocks[b].binding);
-    glBindBuffer(GL_UNIFORM_BUFFER, ubos[b]);
-    glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(blocks[b].data.size() * sizeof(float)),
-                 blocks[b].data.data(), GL_STATIC_DRAW);
-    glBindBufferBase(GL_UNIFORM_BUFFER, binding, ubos[b]);
-  }
-  for (const Uniform& u : uniforms) {
-    const GLint loc = glGetUniformLocation(prog, u.name.c_str());
-    if (loc < 0) throw std::runtime_error("no uniform " + u.name);
-    const std::vector<float>& v = u.value;
-    switch (v.size()) {
-      case 1:
-        glUniform1f(loc, v[0]);
-        break;
-      case 2:
-        glUniform2f(loc, v[0], v[1]);
-        break;
-      case 3:
-        glUniform3f(loc, v[0], v[1], v[2]);
-        break;
-      case 4:
-        glUniform4f(loc, v[0], v[1], v[2], v[3]);
-        break;
-      default:
-        throw std::runtime_error("uniform " + u.name + ": 1 to 4 values, got " +
-                                 std::to_string(v.size()));
-    }
-  }
+  bind_blocks(prog, blocks, o.ubos);
+  set_uniforms(prog, uniforms);
   glViewport(0, 0, w, h);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   std::vector<float> out(static_cast<std::size_t>(4 * w * h));
