@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "brdfkit/core/format.hpp"
@@ -121,72 +122,82 @@ struct MatchedPair {
 //   the pairs.
 // The check fails when the smallest p-value is below the significance, Sidak-corrected over the
 // two tests and the channels tested.
+// The pair tests' minimum of pairs, and how many pairs a level bin holds, in at most kMaxBins.
+constexpr std::size_t kMinPairs = 20, kBin = 50, kMaxBins = 8;
+
+// One channel's pair test (pair_test): the relative differences of its pairs, binned by level,
+// each bin's noise and t; Stouffer's Z over the bins for a systematic asymmetry, and the largest
+// single difference over the pairs.
+struct PairChannel {
+  double p_systematic = 1, p_largest = 1, z = 0, mean = 0, noise = 0, largest_t = 0;
+  std::size_t n = 0;
+  std::string where;
+};
+
+std::optional<PairChannel> pair_channel(const Table& t, const std::vector<MatchedPair>& pairs,
+                                        int c, const TableCheckOptions& o) {
+  struct D {
+    double r, level;
+    const MatchedPair* p;
+  };
+  std::vector<D> d;
+  for (const auto& p : pairs) {
+    const double fa = t.f(p.a)[c], fb = t.f(p.b)[c], level = 0.5 * (std::abs(fa) + std::abs(fb));
+    if (level > 0) d.push_back({(fa - fb) / level, level, &p});
+  }
+  if (d.size() < kMinPairs) return std::nullopt;
+  std::sort(d.begin(), d.end(), [](const D& x, const D& y) { return x.level < y.level; });
+  const std::size_t bins = std::clamp<std::size_t>(d.size() / kBin, 1, kMaxBins);
+  PairChannel ch;
+  ch.n = d.size();
+  double stouffer = 0, smallest_p = 1;
+  std::vector<double> noise;
+  for (std::size_t b = 0; b < bins; ++b) {
+    const std::size_t lo = d.size() * b / bins, hi = d.size() * (b + 1) / bins, nb = hi - lo;
+    double mean = 0, var = 0;
+    for (std::size_t k = lo; k < hi; ++k) mean += d[k].r;
+    mean /= static_cast<double>(nb);
+    for (std::size_t k = lo; k < hi; ++k) var += (d[k].r - mean) * (d[k].r - mean);
+    const double nu = static_cast<double>(nb - 1),
+                 sd = std::max(std::sqrt(var / nu), o.pair_resolution);
+    noise.push_back(sd / std::sqrt(2.0));
+    ch.mean += mean * static_cast<double>(nb) / static_cast<double>(d.size());
+    // the bin's t as a normal score with its sign: Phi^-1 of its one-sided Student-t tail
+    const double tb = mean / (sd / std::sqrt(static_cast<double>(nb)));
+    const double tail = std::max(0.5 * montecarlo::student_t_two_sided_p(tb, nu), 1e-300);
+    const double zb = tail >= 0.5 ? 0 : -montecarlo::normal_quantile(tail);
+    stouffer += std::sqrt(static_cast<double>(nb)) * (tb < 0 ? -zb : zb);
+    for (std::size_t k = lo; k < hi; ++k) {
+      const double tk = d[k].r / sd, pk = montecarlo::student_t_two_sided_p(tk, nu);
+      if (pk < smallest_p || ch.where.empty()) {
+        smallest_p = pk;
+        ch.largest_t = tk;
+        const PairKey& w = d[k].p->where;
+        ch.where = "theta_i " + num(w.ti, 3) + ", theta_o " + num(w.to, 3) + ", dphi " +
+                   num(w.dphi, 3) + " deg";
+      }
+    }
+  }
+  ch.z = stouffer / std::sqrt(static_cast<double>(d.size()));
+  ch.p_systematic = std::erfc(std::abs(ch.z) / std::sqrt(2.0));
+  ch.p_largest = -std::expm1(static_cast<double>(d.size()) * std::log1p(-smallest_p));
+  std::sort(noise.begin(), noise.end());
+  ch.noise = noise[noise.size() / 2];
+  return ch;
+}
+
 CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
                       const std::string& name, const TableCheckOptions& o, const std::string& what,
                       double* noise_out) {
-  constexpr std::size_t kMinPairs = 20, kBin = 50, kMaxBins = 8;
   CheckResult r;
   r.name = name;
   if (pairs.size() < kMinPairs)
     return skipped(name, std::to_string(pairs.size()) + " " + what + " pairs in the data (within " +
                              num(o.match_tolerance_deg, 2) + " deg): " + std::to_string(kMinPairs) +
                              " are needed to estimate their noise");
-  struct Channel {
-    double p_systematic = 1, p_largest = 1, z = 0, mean = 0, noise = 0, largest_t = 0;
-    std::size_t n = 0;
-    std::string where;
-  };
-  std::vector<Channel> channels;
-  for (int c = 0; c < 3; ++c) {
-    struct D {
-      double r, level;
-      const MatchedPair* p;
-    };
-    std::vector<D> d;
-    for (const auto& p : pairs) {
-      const double fa = t.f(p.a)[c], fb = t.f(p.b)[c], level = 0.5 * (std::abs(fa) + std::abs(fb));
-      if (level > 0) d.push_back({(fa - fb) / level, level, &p});
-    }
-    if (d.size() < kMinPairs) continue;
-    std::sort(d.begin(), d.end(), [](const D& x, const D& y) { return x.level < y.level; });
-    const std::size_t bins = std::clamp<std::size_t>(d.size() / kBin, 1, kMaxBins);
-    Channel ch;
-    ch.n = d.size();
-    double stouffer = 0, smallest_p = 1;
-    std::vector<double> noise;
-    for (std::size_t b = 0; b < bins; ++b) {
-      const std::size_t lo = d.size() * b / bins, hi = d.size() * (b + 1) / bins, nb = hi - lo;
-      double mean = 0, var = 0;
-      for (std::size_t k = lo; k < hi; ++k) mean += d[k].r;
-      mean /= static_cast<double>(nb);
-      for (std::size_t k = lo; k < hi; ++k) var += (d[k].r - mean) * (d[k].r - mean);
-      const double nu = static_cast<double>(nb - 1),
-                   sd = std::max(std::sqrt(var / nu), o.pair_resolution);
-      noise.push_back(sd / std::sqrt(2.0));
-      ch.mean += mean * static_cast<double>(nb) / static_cast<double>(d.size());
-      // the bin's t as a normal score with its sign: Phi^-1 of its one-sided Student-t tail
-      const double tb = mean / (sd / std::sqrt(static_cast<double>(nb)));
-      const double tail = std::max(0.5 * montecarlo::student_t_two_sided_p(tb, nu), 1e-300);
-      const double zb = tail >= 0.5 ? 0 : -montecarlo::normal_quantile(tail);
-      stouffer += std::sqrt(static_cast<double>(nb)) * (tb < 0 ? -zb : zb);
-      for (std::size_t k = lo; k < hi; ++k) {
-        const double tk = d[k].r / sd, pk = montecarlo::student_t_two_sided_p(tk, nu);
-        if (pk < smallest_p || ch.where.empty()) {
-          smallest_p = pk;
-          ch.largest_t = tk;
-          const PairKey& w = d[k].p->where;
-          ch.where = "theta_i " + num(w.ti, 3) + ", theta_o " + num(w.to, 3) + ", dphi " +
-                     num(w.dphi, 3) + " deg";
-        }
-      }
-    }
-    ch.z = stouffer / std::sqrt(static_cast<double>(d.size()));
-    ch.p_systematic = std::erfc(std::abs(ch.z) / std::sqrt(2.0));
-    ch.p_largest = -std::expm1(static_cast<double>(d.size()) * std::log1p(-smallest_p));
-    std::sort(noise.begin(), noise.end());
-    ch.noise = noise[noise.size() / 2];
-    channels.push_back(ch);
-  }
+  std::vector<PairChannel> channels;
+  for (int c = 0; c < 3; ++c)
+    if (const std::optional<PairChannel> ch = pair_channel(t, pairs, c, o)) channels.push_back(*ch);
   if (channels.empty())
     return skipped(name, "fewer than " + std::to_string(kMinPairs) + " " + what +
                              " pairs with a non-zero value in any channel");
@@ -195,7 +206,7 @@ CheckResult pair_test(const Table& t, const std::vector<MatchedPair>& pairs,
     *noise_out = 0;
     for (const auto& ch : channels) *noise_out = std::max(*noise_out, ch.noise);
   }
-  const Channel* worst = &channels[0];
+  const PairChannel* worst = &channels[0];
   for (const auto& ch : channels)
     if (std::min(ch.p_systematic, ch.p_largest) < std::min(worst->p_systematic, worst->p_largest))
       worst = &ch;
@@ -284,6 +295,57 @@ CheckResult isotropy_check(const Table& t, const PairIndex& pairs_index,
 ///   at 70 deg, where the true energy is 0.87).
 /// FAIL where L is above 1 + allowance by more than its interval, pass where E is below it by
 /// more than its interval, inconclusive otherwise (a lobe the sampling does not resolve).
+// One measured incidence's energy (energy_check): E, the sum of f x each sample's projected
+// solid angle (cos x its solid angle where the table gives none), its sigma from the samples'
+// noise, its coverage, and the lower bound from each sample's cell at sqrt(f x the least f of
+// its Voronoi neighbours), whose sigma goes to sigma_l.
+IncidenceEnergy incidence_energy(const Table& t, const std::vector<std::size_t>& idx, double noise,
+                                 Rgb<double>& sigma_l) {
+  IncidenceEnergy e;
+  const Vec3<double>& wi = t.samples[idx[0]].wi;
+  e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
+  e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
+  double covered = 0;
+  std::vector<std::size_t> live;
+  std::vector<double> w;
+  std::vector<Vec3<double>> wo;
+  for (std::size_t i : idx) {
+    const Sample& s = t.samples[i];
+    if (!s.valid) continue;
+    // the cell's projected solid angle when known (exact for a constant f), else cos x solid
+    // angle
+    const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
+    e.energy += t.f(i) * pw;
+    live.push_back(i);
+    w.push_back(pw);
+    wo.push_back(s.wo);
+    covered += s.weight;
+    ++e.samples;
+  }
+  const VoronoiCells cells = voronoi_cells(wo);
+  Rgb<double> var_e{0}, var_l{0};
+  for (std::size_t j = 0; j < live.size(); ++j) {
+    const Rgb<double> fj = t.f(live[j]);
+    Rgb<double> least = fj;
+    for (std::size_t q : cells.neighbours[j]) {
+      const Rgb<double> fq = t.f(live[q]);
+      for (int c = 0; c < 3; ++c) least[c] = std::min(least[c], fq[c]);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const double low = std::sqrt(std::max(0.0, fj[c]) * std::max(0.0, least[c])) * w[j];
+      e.lower[c] += low;
+      var_e[c] += (fj[c] * w[j]) * (fj[c] * w[j]);
+      var_l[c] += low * low;
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    e.sigma[c] = noise * std::sqrt(var_e[c]);
+    sigma_l[c] = noise * std::sqrt(var_l[c]);
+  }
+  e.coverage = covered / (2 * core::kPi);
+  return e;
+}
+
 CheckResult energy_check(const Table& t, const TableCheckOptions& o, double noise,
                          std::vector<IncidenceEnergy>* energy_rows) {
   std::map<std::tuple<long, long, long>, std::vector<std::size_t>> groups;
@@ -305,49 +367,8 @@ CheckResult energy_check(const Table& t, const TableCheckOptions& o, double nois
   std::string above, uncertain;
   for (const auto& [k, idx] : groups) {
     if (idx.size() < 8) continue;
-    IncidenceEnergy e;
-    const Vec3<double>& wi = t.samples[idx[0]].wi;
-    e.theta_deg = deg_of(std::acos(std::clamp(wi.z, -1.0, 1.0)));
-    e.phi_deg = deg_of(std::atan2(wi.y, wi.x));
-    double covered = 0;
-    std::vector<std::size_t> live;
-    std::vector<double> w;
-    std::vector<Vec3<double>> wo;
-    for (std::size_t i : idx) {
-      const Sample& s = t.samples[i];
-      if (!s.valid) continue;
-      // the cell's projected solid angle when known (exact for a constant f), else cos x solid
-      // angle
-      const double pw = s.projected_weight > 0 ? s.projected_weight : s.wo.z * s.weight;
-      e.energy += t.f(i) * pw;
-      live.push_back(i);
-      w.push_back(pw);
-      wo.push_back(s.wo);
-      covered += s.weight;
-      ++e.samples;
-    }
-    const VoronoiCells cells = voronoi_cells(wo);
-    Rgb<double> var_e{0}, var_l{0};
-    for (std::size_t j = 0; j < live.size(); ++j) {
-      const Rgb<double> fj = t.f(live[j]);
-      Rgb<double> least = fj;
-      for (std::size_t q : cells.neighbours[j]) {
-        const Rgb<double> fq = t.f(live[q]);
-        for (int c = 0; c < 3; ++c) least[c] = std::min(least[c], fq[c]);
-      }
-      for (int c = 0; c < 3; ++c) {
-        const double low = std::sqrt(std::max(0.0, fj[c]) * std::max(0.0, least[c])) * w[j];
-        e.lower[c] += low;
-        var_e[c] += (fj[c] * w[j]) * (fj[c] * w[j]);
-        var_l[c] += low * low;
-      }
-    }
-    Rgb<double> sigma_l{0};
-    for (int c = 0; c < 3; ++c) {
-      e.sigma[c] = noise * std::sqrt(var_e[c]);
-      sigma_l[c] = noise * std::sqrt(var_l[c]);
-    }
-    e.coverage = covered / (2 * core::kPi);
+    Rgb<double> sigma_l{0};  // the lower bound's
+    IncidenceEnergy e = incidence_energy(t, idx, noise, sigma_l);
     int c = 0;
     for (int ch = 1; ch < 3; ++ch)
       if (e.energy[ch] > e.energy[c]) c = ch;
