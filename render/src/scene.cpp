@@ -197,6 +197,72 @@ void Scene::bounds(Vec3<double>& center, double& radius) const {
   radius = std::max(0.5 * glm::length(hi - lo), 1e-6);
 }
 
+namespace {
+
+// The scene's "materials": each a file name (resolved as the path policy allows) or a material
+// object, under a key that becomes a GLSL identifier.
+std::map<std::string, Material> read_materials(Reader& r, const std::string& src,
+                                               const std::filesystem::path& source,
+                                               PathPolicy paths) {
+  std::map<std::string, Material> materials;
+  const json& mats = r.at("materials");
+  if (!mats.is_object() || mats.empty())
+    r.fail("materials", "expected an object {name: material file or material JSON}");
+  for (auto it = mats.begin(); it != mats.end(); ++it) {
+    const std::string key = "materials." + it.key();
+    // keys become GLSL identifiers (m_<key>), so they must be identifiers themselves
+    const bool identifier = !it.key().empty() && it.key().size() <= 64 &&
+                            std::all_of(it.key().begin(), it.key().end(), [](char ch) {
+                              return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                                     (ch >= '0' && ch <= '9') || ch == '_';
+                            });
+    if (!identifier)
+      throw core::InputError(src, "key \"" + key + "\"",
+                             "material names may use only letters, digits and '_' (at most 64)");
+    if (it->is_string()) {
+      const auto file = resolve(it->get<std::string>(), source, paths, key);
+      try {
+        materials.emplace(it.key(), load_material(file));
+      } catch (const core::InputError& e) {
+        throw core::InputError(src, "key \"" + key + "\"", e.what());
+      }
+    } else if (it->is_object()) {
+      materials.emplace(it.key(), material_from_json(*it, src + " (" + key + ")"));
+    } else {
+      throw core::InputError(src, "key \"" + key + "\"",
+                             "expected a material file name or a material object");
+    }
+  }
+  return materials;
+}
+
+// The scene's "environment": a lat-long image file or the procedural sky, and its scale.
+Environment read_environment(Reader e, const std::filesystem::path& source,
+                             const ImageLoader& load_image, PathPolicy paths) {
+  Environment env;
+  if (e.has("file")) {
+    const auto file = resolve(e.any_string("file"), source, paths, "environment.file");
+    env.radiance = load_image(file);
+    env.source = file.string();
+    if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 ||
+        env.radiance.height > 16384)
+      e.fail("file", "the environment image must be between 2 x 2 and 16384 x 16384, found " +
+                         std::to_string(env.radiance.width) + " x " +
+                         std::to_string(env.radiance.height));
+  } else if (e.has("procedural")) {
+    e.string("procedural", {"sky"});
+    env.radiance = procedural_sky(256);
+    env.source = "procedural:sky";
+  } else {
+    e.fail("", "needs \"file\" (a lat-long EXR) or \"procedural\": \"sky\"");
+  }
+  if (e.has("scale")) env.scale = e.number("scale", 0, kBig, false, "in [0, 1e6]");
+  e.reject_unknown();
+  return env;
+}
+
+}  // namespace
+
 Scene parse_scene(const json& j, const std::filesystem::path& source, const ImageLoader& load_image,
                   PathPolicy paths) {
   const std::string src = source.string();
@@ -205,36 +271,7 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
   s.source = source;
   s.name = r.has("name") ? r.any_string("name") : source.stem().string();
   if (r.has("camera")) s.camera = read_camera(Reader(r.at("camera"), src, "camera"));
-  {
-    const json& mats = r.at("materials");
-    if (!mats.is_object() || mats.empty())
-      r.fail("materials", "expected an object {name: material file or material JSON}");
-    for (auto it = mats.begin(); it != mats.end(); ++it) {
-      const std::string key = "materials." + it.key();
-      // keys become GLSL identifiers (m_<key>), so they must be identifiers themselves
-      const bool identifier = !it.key().empty() && it.key().size() <= 64 &&
-                              std::all_of(it.key().begin(), it.key().end(), [](char ch) {
-                                return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
-                                       (ch >= '0' && ch <= '9') || ch == '_';
-                              });
-      if (!identifier)
-        throw core::InputError(src, "key \"" + key + "\"",
-                               "material names may use only letters, digits and '_' (at most 64)");
-      if (it->is_string()) {
-        const auto file = resolve(it->get<std::string>(), source, paths, key);
-        try {
-          s.materials.emplace(it.key(), load_material(file));
-        } catch (const core::InputError& e) {
-          throw core::InputError(src, "key \"" + key + "\"", e.what());
-        }
-      } else if (it->is_object()) {
-        s.materials.emplace(it.key(), material_from_json(*it, src + " (" + key + ")"));
-      } else {
-        throw core::InputError(src, "key \"" + key + "\"",
-                               "expected a material file name or a material object");
-      }
-    }
-  }
+  s.materials = read_materials(r, src, source, paths);
   std::set<std::string> names;
   for (const auto& [k, v] : s.materials) names.insert(k);
   const json& objs = r.at("objects");
@@ -251,29 +288,9 @@ Scene parse_scene(const json& j, const std::filesystem::path& source, const Imag
     for (std::size_t i = 0; i < ls.size(); ++i)
       s.lights.push_back(read_light(Reader(ls[i], src, "lights[" + std::to_string(i) + "]")));
   }
-  if (r.has("environment")) {
-    Reader e(r.at("environment"), src, "environment");
-    Environment env;
-    if (e.has("file")) {
-      const auto file = resolve(e.any_string("file"), source, paths, "environment.file");
-      env.radiance = load_image(file);
-      env.source = file.string();
-      if (env.radiance.width < 2 || env.radiance.height < 2 || env.radiance.width > 16384 ||
-          env.radiance.height > 16384)
-        e.fail("file", "the environment image must be between 2 x 2 and 16384 x 16384, found " +
-                           std::to_string(env.radiance.width) + " x " +
-                           std::to_string(env.radiance.height));
-    } else if (e.has("procedural")) {
-      e.string("procedural", {"sky"});
-      env.radiance = procedural_sky(256);
-      env.source = "procedural:sky";
-    } else {
-      e.fail("", "needs \"file\" (a lat-long EXR) or \"procedural\": \"sky\"");
-    }
-    if (e.has("scale")) env.scale = e.number("scale", 0, kBig, false, "in [0, 1e6]");
-    e.reject_unknown();
-    s.environment = std::move(env);
-  }
+  if (r.has("environment"))
+    s.environment = read_environment(Reader(r.at("environment"), src, "environment"), source,
+                                     load_image, paths);
   if (r.has("shadow_map")) s.shadow = read_shadow(Reader(r.at("shadow_map"), src, "shadow_map"));
   if (r.has("background")) s.background = r.rgb("background", 0, kBig, false, "in [0, 1e6]");
   r.reject_unknown();
