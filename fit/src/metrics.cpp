@@ -124,6 +124,53 @@ double log_ratio_floor(const measured::Table& sel) {
 // The metrics of each material on the selected samples, in one pass: the data's transforms are
 // computed once for all of them (a fit's metrics and its Lambert baseline's: 0.52 s on a MERL
 // table as two passes).
+namespace {
+
+// The metrics' pass works a tile of samples at a time (evaluate_with_floor).
+constexpr std::size_t kTile = 256;
+// The transcendentals (log1p, cbrt, log) a tile at a time, on SIMD lanes where the fitter's
+// are (detail::transform): the data's and each material's, then the sums sample by sample.
+// t[l][c][i]: loss l's transform of channel c of sample i; lg[i]: log(luminance + lift)
+struct Planes {
+  double t[3][3][kTile];
+  double lg[kTile];
+};
+
+// A tile's weighted sums into acc: the three losses, the relative RMSE's numerator and
+// denominator (lum: the model's luminance, b: the data's f cos), the squared log ratios and the
+// weights.
+void add_tile_sums(std::array<double, 7>& acc, const measured::Table& sel, std::size_t t0,
+                   std::size_t tn, const double* lum, const double* b, const Planes& data,
+                   const Planes& model) {
+  for (std::size_t i = 0; i < tn; ++i) {
+    const double w = sel.samples[t0 + i].weight;
+    for (int c = 0; c < 3; ++c)
+      for (int l = 0; l < 3; ++l)
+        acc[static_cast<std::size_t>(l)] += w * core::sqr(model.t[l][c][i] - data.t[l][c][i]);
+    const double a = lum[i] * sel.samples[t0 + i].wi.z;
+    acc[3] += w * (a - b[i]) * (a - b[i]);
+    acc[4] += w * b[i] * b[i];
+    const double d = model.lg[i] - data.lg[i];
+    acc[5] += w * d * d;
+    acc[6] += w;
+  }
+}
+
+// The metrics from their sums (add_tile_sums, over every part).
+Metrics metrics_from_sums(const std::array<double, 7>& e, std::size_t samples, double lift) {
+  Metrics m;
+  m.samples = samples;
+  m.ngan_l2 = std::sqrt(e[0] / 3);
+  m.log = std::sqrt(e[1] / 3);
+  m.cube_root = std::sqrt(e[2] / 3);
+  m.rel_rmse = e[4] > 0 ? std::sqrt(e[3] / e[4]) : 0;
+  m.log_ratio_floor = lift;
+  m.log_ratio_rms = e[6] > 0 ? std::sqrt(e[5] / e[6]) : 0;
+  return m;
+}
+
+}  // namespace
+
 std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
                                          const std::vector<const Material*>& ms, double lift) {
   constexpr Loss kLosses[3] = {Loss::ngan_l2, Loss::log, Loss::cube_root};
@@ -137,14 +184,6 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
   for (std::size_t k = 0; k < nm; ++k) lobes[k] = lobes_of(*ms[k]);
   // f by the batch evaluator (batch.hpp: eval_material's terms on SIMD lanes, within 1e-12 of
   // it), a tile of samples at a time: eval_material sample by sample was half of this pass
-  constexpr std::size_t kTile = 256;
-  // The transcendentals (log1p, cbrt, log) a tile at a time, on SIMD lanes where the fitter's
-  // are (detail::transform): the data's and each material's, then the sums sample by sample.
-  // t[l][c][i]: loss l's transform of channel c of sample i; lg[i]: log(luminance + lift)
-  struct Planes {
-    double t[3][3][kTile];
-    double lg[kTile];
-  };
   auto transforms = [&](const double(&v)[3][kTile], const double* lum, std::size_t tn, Planes& p) {
     for (int c = 0; c < 3; ++c)
       for (int l = 0; l < 3; ++l) detail::transform(LossTransform{kLosses[l]}, v[c], p.t[l][c], tn);
@@ -185,20 +224,8 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
                        fs[(3 * k + 2) * kTile + i] * kLum[2];
             }
             transforms(v, lum, tn, *model);
-            auto& acc = partial[static_cast<std::size_t>(part) * nm + k];
-            for (std::size_t i = 0; i < tn; ++i) {
-              const double w = sel.samples[t0 + i].weight;
-              for (int c = 0; c < 3; ++c)
-                for (int l = 0; l < 3; ++l)
-                  acc[static_cast<std::size_t>(l)] +=
-                      w * core::sqr(model->t[l][c][i] - data->t[l][c][i]);
-              const double a = lum[i] * sel.samples[t0 + i].wi.z;
-              acc[3] += w * (a - b[i]) * (a - b[i]);
-              acc[4] += w * b[i] * b[i];
-              const double d = model->lg[i] - data->lg[i];
-              acc[5] += w * d * d;
-              acc[6] += w;
-            }
+            add_tile_sums(partial[static_cast<std::size_t>(part) * nm + k], sel, t0, tn, lum, b,
+                          *data, *model);
           }
         }
       });
@@ -208,14 +235,7 @@ std::vector<Metrics> evaluate_with_floor(const measured::Table& sel,
     for (int part = 0; part < parts; ++part)
       for (std::size_t q = 0; q < e.size(); ++q)
         e[q] += partial[static_cast<std::size_t>(part) * nm + k][q];
-    Metrics& m = out[k];
-    m.samples = sel.samples.size();
-    m.ngan_l2 = std::sqrt(e[0] / 3);
-    m.log = std::sqrt(e[1] / 3);
-    m.cube_root = std::sqrt(e[2] / 3);
-    m.rel_rmse = e[4] > 0 ? std::sqrt(e[3] / e[4]) : 0;
-    m.log_ratio_floor = lift;
-    m.log_ratio_rms = e[6] > 0 ? std::sqrt(e[5] / e[6]) : 0;
+    out[k] = metrics_from_sums(e, sel.samples.size(), lift);
   }
   return out;
 }
