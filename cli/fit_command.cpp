@@ -68,20 +68,19 @@ double luminance(const Rgb<double>& c) {
 /// ratio, with axes and colour bars, six decades below the brightest value.
 tools::Figure slice_figure(const fit::Slice& slice, const std::string& name,
                            const std::filesystem::path& prefix) {
-  const auto l = luminance;
-  std::vector<tools::Figure> figures;
   tools::PlotSeries d{"", "image", "1:2:3", {}}, f = d, r = d;
   double peak = -300;  // log10 of the brightest data or fit value: 6 decades below it shown
   for (std::size_t i = 0; i < slice.data.size(); ++i) {
-    if (slice.valid[i] && l(slice.data[i]) > 0) peak = std::max(peak, std::log10(l(slice.data[i])));
-    if (l(slice.model[i]) > 0) peak = std::max(peak, std::log10(l(slice.model[i])));
+    if (slice.valid[i] && luminance(slice.data[i]) > 0)
+      peak = std::max(peak, std::log10(luminance(slice.data[i])));
+    if (luminance(slice.model[i]) > 0) peak = std::max(peak, std::log10(luminance(slice.model[i])));
   }
   for (int y = 0; y < slice.height; ++y)
     for (int x = 0; x < slice.width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y * slice.width + x);
       // x: MERL's sqrt spacing of theta_h, u = 90 sqrt(theta_h / 90 deg); y: theta_d (deg)
       const double u = (x + 0.5) / slice.width * 90, td = (y + 0.5) / slice.height * 90;
-      const double dv = l(slice.data[i]), fv = l(slice.model[i]);
+      const double dv = luminance(slice.data[i]), fv = luminance(slice.model[i]);
       const double nan = std::nan("");
       const bool ok = slice.valid[i] && dv > 0;
       d.rows.push_back({u, td, ok ? std::log10(dv) : nan});
@@ -96,20 +95,18 @@ tools::Figure slice_figure(const fit::Slice& slice, const std::string& name,
       axes + "set palette rgb 34,35,36\nset cblabel 'log10 f (1/sr)' offset 2,0\n" +
       "set cbrange [" + std::to_string(peak - 6) + ":" + std::to_string(peak) + "]\n";
   const std::string xl = "theta_h (deg, sqrt spacing)", yl = "theta_d (deg)";
-  figures.push_back(
-      {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
-        {"fit", xl, yl, grey, {f}, false},
-        {"log10(fit / data): red, fit too bright",
-         xl,
-         yl,
-         axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
-                "set cblabel 'log10 (fit / data)' offset 0.5,0\n",
-         {r},
-         false}},
-       prefix.string() + "_slices.png",
-       1500,
-       520});
-  return figures.front();
+  return {{{name + ": data, phi_d = 90 deg", xl, yl, grey, {d}, false},
+           {"fit", xl, yl, grey, {f}, false},
+           {"log10(fit / data): red, fit too bright",
+            xl,
+            yl,
+            axes + "set palette defined (-1 'blue', 0 'white', 1 'red')\nset cbrange [-1:1]\n"
+                   "set cblabel 'log10 (fit / data)' offset 0.5,0\n",
+            {r},
+            false}},
+          prefix.string() + "_slices.png",
+          1500,
+          520};
 }
 
 /// The fitted samples' data against the fit (f cos theta_i on luminance, log-log, at most 20,000
@@ -117,7 +114,6 @@ tools::Figure slice_figure(const fit::Slice& slice, const std::string& name,
 std::vector<tools::Figure> scatter_figure(const measured::Table& table, double cutoff_deg,
                                           const Material& m, const std::string& name,
                                           const std::filesystem::path& prefix) {
-  const auto l = luminance;
   std::vector<tools::Figure> figures;
   // filled squares: at 0.3 the same 2-pixel marks as filled circles (pt 7), which took gnuplot's
   // cairo terminal 0.32 s for these 20,000 points against 0.13 s
@@ -132,7 +128,8 @@ std::vector<tools::Figure> scatter_figure(const measured::Table& table, double c
   for (std::size_t i = 0; i < table.samples.size(); ++i) {
     const auto& s = table.samples[i];
     if (!(s.valid && s.wi.z >= cut && s.wo.z >= cut) || k++ % step != 0) continue;
-    const double y = l(table.f(i)) * s.wi.z, fv = l(eval_material(m, s.wi, s.wo)) * s.wi.z;
+    const double y = luminance(table.f(i)) * s.wi.z,
+                 fv = luminance(eval_material(m, s.wi, s.wo)) * s.wi.z;
     if (!(y > 0) || !(fv > 0)) continue;
     pts.rows.push_back({y, fv});
     hi = std::max({hi, y, fv});
@@ -168,9 +165,8 @@ void write_fit_figures(const measured::Table& table, double cutoff_deg, const Ma
 // with Lambert, and a warning for every parameter at a limit, a poor fit or a failed energy check.
 /// The fitted material's parameters, each with its sigma (and where a sigma is no error bar, how
 /// far it drifts), lobe by lobe.
-void print_parameters(const fit::FitResult& r) {
+void print_parameters(const fit::FitResult& r, const fit::Structure& lobes) {
   std::cerr << r.material.name << ": " << describe(r.material) << "\n";
-  const fit::Structure lobes = lobes_of(r.material);
   const std::vector<double> packed = fit::pack(lobes);
   const std::vector<bool> free = fit::free_parameters(lobes);
   auto sig = [&](int slot) {
@@ -285,7 +281,8 @@ void print_energy(const montecarlo::CheckResult& energy, const fit::Structure& l
 
 void print_summary(const fit::FitResult& r, const Material& templ, const fit::FitOptions& o,
                    const montecarlo::CheckResult& energy, std::size_t gamut) {
-  print_parameters(r);
+  const fit::Structure lobes = lobes_of(r.material);
+  print_parameters(r, lobes);
   std::cerr << "  metrics: ngan-l2 " << core::format_number(r.metrics.ngan_l2, 4) << ", log "
             << core::format_number(r.metrics.log, 4) << ", cube-root "
             << core::format_number(r.metrics.cube_root, 4) << ", relative RMSE "
@@ -306,7 +303,6 @@ void print_summary(const fit::FitResult& r, const Material& templ, const fit::Fi
         << "  note: " << gamut
         << " samples are outside the sRGB gamut (a negative channel after colour conversion); "
            "kd, ks >= 0 cannot follow them\n";
-  const fit::Structure lobes = lobes_of(r.material);
   print_warnings(r, lobes);
   print_energy(energy, lobes);
 }
